@@ -1,0 +1,179 @@
+//! `firefront spread`: the fire alone, on the truth fields.
+
+use clap::Args;
+use firefront::fire::simulate::simulate;
+use firefront::fire::Front;
+use firefront::output::{geojson, perimeters, prepare_out_dir, write_atomic};
+use firefront::scenario::FieldKind;
+use firefront::Result;
+use serde_json::json;
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(Debug, Args)]
+pub struct SpreadArgs {
+    /// Scenario file (TOML); default: the built-in paper scenario with its seeded random fields.
+    #[arg(long)]
+    pub scenario: Option<PathBuf>,
+    /// Seed of the random fields (default: the scenario's).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Simulated time, min.
+    #[arg(long)]
+    pub minutes: Option<f64>,
+    /// Time step, s.
+    #[arg(long = "dt-s")]
+    pub dt_s: Option<f64>,
+    /// Rediscretisation threshold Ω, m.
+    #[arg(long = "omega-m")]
+    pub omega_m: Option<f64>,
+    /// Homogeneous rate of spread, m/min (switches to uniform fields).
+    #[arg(long = "ros")]
+    pub ros_m_per_min: Option<f64>,
+    /// Homogeneous mid-flame wind speed, m/s (switches to uniform fields).
+    #[arg(long = "wind-speed")]
+    pub wind_speed_m_per_s: Option<f64>,
+    /// Direction the wind blows TOWARD (where the head fire goes), degrees clockwise from north
+    /// (switches to uniform fields).
+    #[arg(long = "wind-toward-deg", allow_negative_numbers = true)]
+    pub wind_toward_deg: Option<f64>,
+    /// Ignition centre x, m.
+    #[arg(long = "ignition-x-m", allow_negative_numbers = true)]
+    pub ignition_x_m: Option<f64>,
+    /// Ignition centre y, m.
+    #[arg(long = "ignition-y-m", allow_negative_numbers = true)]
+    pub ignition_y_m: Option<f64>,
+    /// Ignition radius, m.
+    #[arg(long = "ignition-radius-m", allow_negative_numbers = true)]
+    pub ignition_radius_m: Option<f64>,
+    /// Number of ignition vertices.
+    #[arg(long = "ignition-vertices")]
+    pub ignition_vertices: Option<usize>,
+    /// Interval between perimeter snapshots, min.
+    #[arg(long = "snapshot-every-min")]
+    pub snapshot_every_min: Option<f64>,
+    /// Output directory.
+    #[arg(long, default_value = "out/spread")]
+    pub out: PathBuf,
+}
+
+pub fn run(a: SpreadArgs) -> Result<()> {
+    let mut s = super::load_scenario(a.scenario.as_deref())?;
+    if let Some(v) = a.seed {
+        s.seed = v;
+    }
+    if let Some(v) = a.minutes {
+        s.time.duration_min = v;
+    }
+    if let Some(v) = a.dt_s {
+        s.time.dt_s = v;
+    }
+    if let Some(v) = a.omega_m {
+        s.fire.omega_m = v;
+    }
+    if let Some(v) = a.snapshot_every_min {
+        s.time.snapshot_every_min = v;
+    }
+    if a.ros_m_per_min.is_some() || a.wind_speed_m_per_s.is_some() || a.wind_toward_deg.is_some() {
+        s.fields.kind = FieldKind::Uniform;
+        if let Some(v) = a.ros_m_per_min {
+            s.fields.uniform.ros_m_per_min = v;
+        }
+        if let Some(v) = a.wind_speed_m_per_s {
+            s.fields.uniform.wind_speed_m_per_s = v;
+        }
+        if let Some(v) = a.wind_toward_deg {
+            s.fields.uniform.wind_toward_deg = v;
+        }
+    }
+    if let Some(v) = a.ignition_x_m {
+        s.ignition.x_m = v;
+    }
+    if let Some(v) = a.ignition_y_m {
+        s.ignition.y_m = v;
+    }
+    if let Some(v) = a.ignition_radius_m {
+        s.ignition.radius_m = v;
+    }
+    if let Some(v) = a.ignition_vertices {
+        s.ignition.vertices = v;
+    }
+    super::recheck(
+        &s,
+        &[
+            ("time.duration_min", "--minutes"),
+            ("time.dt_s", "--dt-s"),
+            ("fire.omega_m", "--omega-m"),
+            ("time.snapshot_every_min", "--snapshot-every-min"),
+            ("fields.uniform.ros_m_per_min", "--ros"),
+            ("fields.uniform.wind_speed_m_per_s", "--wind-speed"),
+            ("fields.uniform.wind_toward_deg", "--wind-toward-deg"),
+            ("ignition.x_m", "--ignition-x-m/--ignition-y-m"),
+            ("ignition.radius_m", "--ignition-radius-m"),
+            ("ignition.vertices", "--ignition-vertices"),
+        ],
+    )?;
+    let out = prepare_out_dir(&a.out, "--out")?;
+    let inputs = s.true_inputs(s.seed)?;
+    let p = s.step_params();
+    let start = Instant::now();
+    let run = simulate(
+        Front::new(s.ignition_ring(), 0.0),
+        &inputs,
+        &p,
+        s.time.duration_min,
+        s.time.snapshot_every_min,
+        "true",
+    );
+    let wall_s = start.elapsed().as_secs_f64();
+
+    write_atomic(
+        &out.join("perimeters.csv"),
+        perimeters::perimeters_csv(&run.snapshots).as_bytes(),
+    )?;
+    let features = run
+        .snapshots
+        .iter()
+        .map(|snap| {
+            geojson::polygon_feature(
+                &s.georef,
+                &snap.ring,
+                json!({ "t_min": snap.t_min, "role": snap.role }),
+            )
+        })
+        .collect();
+    write_atomic(
+        &out.join("perimeters.geojson"),
+        serde_json::to_string(&geojson::collection(features))
+            .expect("json")
+            .as_bytes(),
+    )?;
+    let f = &run.front;
+    let summary = json!({
+        "t_min": f.t_min,
+        "area_m2": f.area_m2(),
+        "perimeter_m": f.perimeter_m(),
+        "vertices": f.ring.len(),
+        "steps": run.steps,
+        "wall_s": wall_s,
+        "seed": s.seed,
+        "fields": format!("{:?}", s.fields.kind).to_lowercase(),
+    });
+    write_atomic(
+        &out.join("summary.json"),
+        serde_json::to_string_pretty(&summary)
+            .expect("json")
+            .as_bytes(),
+    )?;
+    println!(
+        "spread: {:.0} min in {} steps ({:.3} s wall): area {:.3} km², perimeter {:.2} km, {} vertices\nwrote {}/perimeters.csv, perimeters.geojson, summary.json",
+        f.t_min,
+        run.steps,
+        wall_s,
+        f.area_m2() / 1e6,
+        f.perimeter_m() / 1e3,
+        f.ring.len(),
+        out.display()
+    );
+    Ok(())
+}

@@ -1,0 +1,108 @@
+//! A fire front (one CCW ring and its time) and the full step of the paper's eq. (1):
+//! Huygens move (eq. 2–3) → domain edge → merge crowded vertices → loop clipping → eq. (4).
+
+use crate::field::FireInputs;
+use crate::fire::ellipse::{EllipseParams, DEFAULT_LB_MAX};
+use crate::fire::richards::spread_rate;
+use crate::geometry::{
+    clip_loops, rediscretise::merge_close, rediscretise::split_by_eq4, RediscretiseParams,
+};
+use crate::math::{Point, Real, Vector};
+
+/// Parameters of one step of the fire model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepParams {
+    /// Time step Δt, s (paper: 5 s).
+    pub dt_s: Real,
+    /// Cap on the length-to-breadth ratio (FARSITE: 8).
+    pub lb_max: Real,
+    /// Ω and the merge fraction.
+    pub rediscretise: RediscretiseParams,
+    /// Side of the square domain [0, G]², m. Its edge is non-burnable: vertices stop there.
+    pub domain_m: Real,
+}
+
+impl Default for StepParams {
+    fn default() -> Self {
+        Self {
+            dt_s: 5.0,
+            lb_max: DEFAULT_LB_MAX,
+            rediscretise: RediscretiseParams::default(),
+            domain_m: 25_000.0,
+        }
+    }
+}
+
+/// A fire perimeter at a time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Front {
+    /// Counter-clockwise ring, first vertex not repeated, m.
+    pub ring: Vec<Point>,
+    /// Time since ignition, min.
+    pub t_min: Real,
+}
+
+/// Huygens displacement Δt·Q_i (m) of every vertex, fields sampled at q_i(t).
+pub fn huygens_displacements(
+    ring: &[Point],
+    inputs: &FireInputs,
+    t_min: Real,
+    p: &StepParams,
+) -> Vec<Vector> {
+    let n = ring.len();
+    let dt_min = p.dt_s / 60.0;
+    (0..n)
+        .map(|i| {
+            let q = ring[i];
+            let prev = ring[(i + n - 1) % n];
+            let next = ring[(i + 1) % n];
+            let s = inputs.sample(q.x, q.y, t_min);
+            let e = EllipseParams::new(s.ros_m_per_min, s.wind_speed_m_per_s, p.lb_max);
+            spread_rate(next.x - prev.x, next.y - prev.y, &e, s.wind_toward_rad) * dt_min
+        })
+        .collect()
+}
+
+/// Apply the topology part of a step to a moved ring: domain edge, merge, clip, eq. (4).
+/// Returns `None` only if nothing with positive area is left (it cannot happen when R ≥ 0).
+pub fn finish_step(mut moved: Vec<Point>, p: &StepParams) -> Option<Vec<Point>> {
+    let g = p.domain_m;
+    for q in &mut moved {
+        q.x = q.x.clamp(0.0, g);
+        q.y = q.y.clamp(0.0, g);
+    }
+    let merged = merge_close(
+        &moved,
+        p.rediscretise.merge_fraction * p.rediscretise.omega_m,
+    );
+    let clipped = clip_loops(&merged)?;
+    Some(split_by_eq4(&clipped, p.rediscretise.omega_m))
+}
+
+impl Front {
+    /// A front from an ignition ring (made CCW).
+    pub fn new(mut ring: Vec<Point>, t_min: Real) -> Self {
+        crate::geometry::make_ccw(&mut ring);
+        Self { ring, t_min }
+    }
+
+    /// Advance by one time step with the given inputs.
+    pub fn step(&mut self, inputs: &FireInputs, p: &StepParams) {
+        let d = huygens_displacements(&self.ring, inputs, self.t_min, p);
+        let moved: Vec<Point> = self.ring.iter().zip(&d).map(|(q, d)| q + d).collect();
+        if let Some(r) = finish_step(moved, p) {
+            self.ring = r;
+        }
+        self.t_min += p.dt_s / 60.0;
+    }
+
+    /// Burned area, m².
+    pub fn area_m2(&self) -> Real {
+        crate::geometry::area(&self.ring)
+    }
+
+    /// Perimeter length, m.
+    pub fn perimeter_m(&self) -> Real {
+        crate::geometry::perimeter_length(&self.ring)
+    }
+}

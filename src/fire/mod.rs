@@ -1,0 +1,12 @@
+//! The fire model of the paper's Section II: ellipse shape (LB, HB, a, b, c), the Richards
+//! differential equations (eq. 2–3), and the front that steps with loop clipping and
+//! rediscretisation.
+
+pub mod ellipse;
+pub mod front;
+pub mod richards;
+pub mod simulate;
+
+pub use ellipse::{EllipseParams, DEFAULT_LB_MAX};
+pub use front::{Front, StepParams};
+pub use richards::spread_rate;

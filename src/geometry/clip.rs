@@ -1,0 +1,125 @@
+//! Loop clipping: the outer boundary of the region a self-intersecting front encloses.
+//!
+//! After a Huygens step a front may cross itself: small reversed "swallowtail" loops at
+//! concave corners, and large overlaps when two arms of the fire meet around a slow patch.
+//! With the ring counter-clockwise, burned ground has winding number ≥ 1, swallowtails have
+//! winding −1 and unburned islands 0. So the burned region is {winding > 0} (the *positive*
+//! fill rule) and the new front is the outer ring of its largest component. Islands (holes)
+//! are dropped, as the paper keeps only the outer perimeter.
+//!
+//! The boolean work is done by `i_overlay` (a sweep-line overlay in integer space, O(N log N)),
+//! which is robust on collinear and overlapping segments and on vertices lying exactly on other
+//! segments. A ring that is already simple is returned unchanged, which is the common case.
+
+use crate::geometry::ring::{is_simple, make_ccw, signed_area};
+use crate::math::{pt, Point};
+use i_overlay::core::fill_rule::FillRule;
+use i_overlay::core::overlay_rule::OverlayRule;
+use i_overlay::float::overlay::{FloatOverlay, OverlayOptions};
+
+/// Remove every self-intersection of `ring`; returns the outer ring of the largest burned
+/// component, counter-clockwise, or `None` when nothing with positive area is left.
+pub fn clip_loops(ring: &[Point]) -> Option<Vec<Point>> {
+    if ring.len() < 3 {
+        return None;
+    }
+    if signed_area(ring) > 0.0 && is_simple(ring) {
+        return Some(ring.to_vec());
+    }
+    let shapes = positive_region(&[ring]);
+    let best = shapes
+        .into_iter()
+        .filter_map(|mut contours| {
+            if contours.is_empty() {
+                return None;
+            }
+            let outer = contours.swap_remove(0);
+            let a = signed_area(&outer).abs();
+            Some((a, outer))
+        })
+        .max_by(|a, b| a.0.total_cmp(&b.0))?;
+    let mut outer = best.1;
+    if outer.len() < 3 {
+        return None;
+    }
+    make_ccw(&mut outer);
+    Some(outer)
+}
+
+/// The region of positive winding number of a set of rings, as shapes (outer ring first,
+/// then holes), each ring counter-clockwise for outers.
+pub fn positive_region(rings: &[&[Point]]) -> Vec<Vec<Vec<Point>>> {
+    let subj: Vec<Vec<[f64; 2]>> = rings
+        .iter()
+        .map(|r| r.iter().map(|p| [p.x, p.y]).collect())
+        .collect();
+    let options = OverlayOptions::<f64>::ogc();
+    let shapes = FloatOverlay::with_subj_custom(&subj, options, Default::default())
+        .overlay(OverlayRule::Subject, FillRule::Positive);
+    to_points(shapes)
+}
+
+pub(crate) fn to_points(shapes: Vec<Vec<Vec<[f64; 2]>>>) -> Vec<Vec<Vec<Point>>> {
+    shapes
+        .into_iter()
+        .map(|s| {
+            s.into_iter()
+                .map(|c| c.into_iter().map(|p| pt(p[0], p[1])).collect())
+                .collect()
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::ring::{area, is_ccw, regular_polygon};
+
+    #[test]
+    fn simple_ring_is_kept_as_is() {
+        let r = regular_polygon(pt(0.0, 0.0), 10.0, 12);
+        assert_eq!(clip_loops(&r).unwrap(), r);
+    }
+
+    #[test]
+    fn swallowtail_is_removed() {
+        // A square whose top edge carries a reversed (clockwise) little loop.
+        let r = vec![
+            pt(0.0, 0.0),
+            pt(10.0, 0.0),
+            pt(10.0, 10.0),
+            pt(4.0, 10.0),
+            pt(6.0, 12.0),
+            pt(6.0, 10.5),
+            pt(4.0, 12.0),
+            pt(0.0, 10.0),
+        ];
+        assert!(!is_simple(&r));
+        let c = clip_loops(&r).unwrap();
+        assert!(is_simple(&c));
+        assert!(is_ccw(&c));
+        assert!(c.iter().all(|p| p.y <= 12.0));
+    }
+
+    #[test]
+    fn arms_meeting_leave_one_outer_ring() {
+        // A C shape whose two arms overlap: the overlap has winding 2, the enclosed patch 0.
+        let r = vec![
+            pt(0.0, 0.0),
+            pt(10.0, 0.0),
+            pt(10.0, 4.0),
+            pt(3.0, 4.0),
+            pt(3.0, 6.0),
+            pt(12.0, 6.0),
+            pt(12.0, 10.0),
+            pt(0.0, 10.0),
+        ];
+        // make arms overlap by extending the lower arm past the upper one's start
+        let mut r2 = r.clone();
+        r2[2] = pt(10.0, 7.0);
+        r2[3] = pt(3.0, 7.0);
+        let c = clip_loops(&r2).unwrap();
+        assert!(is_simple(&c));
+        assert!(area(&c) >= area(&r) - 1e-6);
+    }
+}

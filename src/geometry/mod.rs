@@ -1,0 +1,12 @@
+//! Planar ring geometry: orientation, area, loop clipping, rediscretisation, booleans.
+//!
+//! A ring is a closed polygon stored counter-clockwise without repeating its first vertex.
+
+pub mod boolean;
+pub mod clip;
+pub mod rediscretise;
+pub mod ring;
+
+pub use clip::clip_loops;
+pub use rediscretise::{rediscretise, RediscretiseParams};
+pub use ring::*;

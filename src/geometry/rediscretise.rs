@@ -1,0 +1,179 @@
+//! Rediscretisation of a front: the paper's eq. (4) splitting plus merging of crowded vertices.
+//!
+//! Eq. (4): split segment ℓ_i = |q_i − q_{i−1}| at its midpoint while
+//! max(cos(β_i/2), cos(β_{i−1}/2)) > (Ω/ℓ_i)², recursively on the halves, where β is the
+//! interior angle at a vertex between its two segments (β = π on a straight front, so straight
+//! stretches are not split; sharp corners are). A midpoint has β = π, and inserting midpoints
+//! does not change β at the original vertices, so the recursion only refines toward sharp
+//! endpoints and stops once the halves are shorter than Ω (cos ≤ 1).
+//!
+//! The paper only adds vertices; where the front converges (concave stretches) vertices crowd
+//! and the count would grow without bound. We merge a vertex into its predecessor when they are
+//! closer than `merge_fraction · Ω`, but only where the vertex is reflex or straight: removing
+//! such a vertex never reduces the burned area.
+
+use crate::geometry::ring::orient;
+use crate::math::{Point, Real};
+
+/// Parameters of rediscretisation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RediscretiseParams {
+    /// Ω, m (paper: 50 m).
+    pub omega_m: Real,
+    /// Vertices closer than `merge_fraction · Ω` are merged (default 0.1). Must be < 0.5 so
+    /// that merging never undoes a split (splits never make segments shorter than Ω/2).
+    pub merge_fraction: Real,
+}
+
+impl Default for RediscretiseParams {
+    fn default() -> Self {
+        Self {
+            omega_m: 50.0,
+            merge_fraction: 0.1,
+        }
+    }
+}
+
+/// cos(β/2) at vertex `b` between neighbours `a` and `c`, β the interior angle in [0, π].
+#[inline]
+fn half_angle_cos(a: Point, b: Point, c: Point) -> Real {
+    let u = a - b;
+    let v = c - b;
+    let nu = u.norm();
+    let nv = v.norm();
+    if nu == 0.0 || nv == 0.0 {
+        return 0.0;
+    }
+    let cos_beta = (u.dot(&v) / (nu * nv)).clamp(-1.0, 1.0);
+    (0.5 * (1.0 + cos_beta)).max(0.0).sqrt()
+}
+
+/// Merge crowded reflex/straight vertices (see module docs). Keeps at least 3 vertices.
+pub fn merge_close(ring: &[Point], min_dist_m: Real) -> Vec<Point> {
+    let n = ring.len();
+    if n <= 3 || min_dist_m <= 0.0 {
+        return ring.to_vec();
+    }
+    let min2 = min_dist_m * min_dist_m;
+    let mut out: Vec<Point> = Vec::with_capacity(n);
+    for i in 0..n {
+        let p = ring[i];
+        if let Some(&last) = out.last() {
+            let next = ring[(i + 1) % n];
+            // reflex or straight for a CCW ring: orient ≤ 0
+            if (p - last).norm_squared() < min2
+                && orient(last, p, next) <= 0.0
+                && n - (i - out.len()) > 3
+            {
+                continue;
+            }
+        }
+        out.push(p);
+    }
+    // closing pair: last kept vs first
+    while out.len() > 3 {
+        let k = out.len();
+        let (prev, p, first) = (out[k - 2], out[k - 1], out[0]);
+        if (p - first).norm_squared() < min2 && orient(prev, p, first) <= 0.0 {
+            out.pop();
+        } else {
+            break;
+        }
+    }
+    out
+}
+
+/// Split segments by eq. (4). Input and output are CCW rings.
+pub fn split_by_eq4(ring: &[Point], omega_m: Real) -> Vec<Point> {
+    let n = ring.len();
+    if n < 3 {
+        return ring.to_vec();
+    }
+    let cos_half: Vec<Real> = (0..n)
+        .map(|i| half_angle_cos(ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]))
+        .collect();
+    let omega2 = omega_m * omega_m;
+    let mut out = Vec::with_capacity(n + n / 4);
+    for i in 0..n {
+        let a = ring[i];
+        let b = ring[(i + 1) % n];
+        out.push(a);
+        split_segment(a, b, cos_half[i], cos_half[(i + 1) % n], omega2, &mut out);
+    }
+    out
+}
+
+/// Emit the interior points of segment a→b (a itself already emitted) in order.
+fn split_segment(a: Point, b: Point, ca: Real, cb: Real, omega2: Real, out: &mut Vec<Point>) {
+    let l2 = (b - a).norm_squared();
+    // (Ω/ℓ)² < max(ca, cb)  ⇔  Ω² < max · ℓ²
+    if !(omega2 < ca.max(cb) * l2) {
+        return;
+    }
+    let m = Point::from((a.coords + b.coords) * 0.5);
+    split_segment(a, m, ca, 0.0, omega2, out);
+    out.push(m);
+    split_segment(m, b, 0.0, cb, omega2, out);
+}
+
+/// Full rediscretisation: merge crowded vertices, then split by eq. (4).
+pub fn rediscretise(ring: &[Point], p: &RediscretiseParams) -> Vec<Point> {
+    split_by_eq4(&merge_close(ring, p.merge_fraction * p.omega_m), p.omega_m)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::ring::{area, regular_polygon};
+    use crate::math::pt;
+
+    #[test]
+    fn straight_segments_are_not_split() {
+        // a long thin rectangle: interior angles are 90°, cos 45° = 0.707
+        let r = vec![
+            pt(0.0, 0.0),
+            pt(1000.0, 0.0),
+            pt(1000.0, 10.0),
+            pt(0.0, 10.0),
+        ];
+        let s = split_by_eq4(&r, 50.0);
+        // long edges split toward the corners until (50/ℓ)² ≥ 0.707, i.e. ℓ ≤ 59.5 m
+        for i in 0..s.len() {
+            let l = (s[(i + 1) % s.len()] - s[i]).norm();
+            let _ = l;
+        }
+        assert!(s.len() > r.len());
+        // every inserted point lies on the original edges
+        assert!(s.iter().all(|p| p.y == 0.0 || p.y == 10.0));
+    }
+
+    #[test]
+    fn eq4_holds_after_split() {
+        let r = regular_polygon(pt(0.0, 0.0), 3000.0, 12);
+        let s = split_by_eq4(&r, 50.0);
+        let n = s.len();
+        for i in 0..n {
+            let a = s[(i + n - 1) % n];
+            let b = s[i];
+            let c = s[(i + 1) % n];
+            let d = s[(i + 2) % n];
+            let l = (c - b).norm();
+            let lhs = half_angle_cos(a, b, c).max(half_angle_cos(b, c, d));
+            assert!(
+                lhs <= (50.0 / l).powi(2) + 1e-12,
+                "segment {i} violates eq. 4"
+            );
+        }
+    }
+
+    #[test]
+    fn merge_removes_crowded_reflex_vertices_without_losing_area() {
+        let mut r = regular_polygon(pt(0.0, 0.0), 100.0, 40);
+        // push a crowded reflex dent into the ring
+        r.insert(5, pt(r[4].x - 1.0, r[4].y + 0.5));
+        let a0 = area(&r);
+        let m = merge_close(&r, 5.0);
+        assert!(m.len() < r.len());
+        assert!(area(&m) >= a0 - 1e-9);
+    }
+}

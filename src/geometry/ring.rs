@@ -1,0 +1,235 @@
+//! Basic measures of a ring: signed area, length, orientation, simplicity.
+
+use crate::math::{pt, Point, Real};
+
+/// Signed area (shoelace), positive for counter-clockwise rings, m².
+///
+/// ```
+/// use firefront::geometry::signed_area;
+/// use firefront::math::pt;
+/// let sq = [pt(0.0, 0.0), pt(1.0, 0.0), pt(1.0, 1.0), pt(0.0, 1.0)];
+/// assert_eq!(signed_area(&sq), 1.0);
+/// ```
+pub fn signed_area(ring: &[Point]) -> Real {
+    let n = ring.len();
+    if n < 3 {
+        return 0.0;
+    }
+    // Relative to the first vertex: keeps precision for rings far from the origin.
+    let o = ring[0];
+    let mut s = 0.0;
+    for i in 1..n - 1 {
+        let a = ring[i] - o;
+        let b = ring[i + 1] - o;
+        s += a.x * b.y - a.y * b.x;
+    }
+    0.5 * s
+}
+
+/// Unsigned area, m².
+pub fn area(ring: &[Point]) -> Real {
+    signed_area(ring).abs()
+}
+
+/// Closed length of the ring, m.
+pub fn perimeter_length(ring: &[Point]) -> Real {
+    let n = ring.len();
+    if n < 2 {
+        return 0.0;
+    }
+    (0..n).map(|i| (ring[(i + 1) % n] - ring[i]).norm()).sum()
+}
+
+/// True when the ring is counter-clockwise (positive signed area).
+pub fn is_ccw(ring: &[Point]) -> bool {
+    signed_area(ring) > 0.0
+}
+
+/// Reverse the ring in place if it is clockwise.
+pub fn make_ccw(ring: &mut [Point]) {
+    if signed_area(ring) < 0.0 {
+        ring.reverse();
+    }
+}
+
+/// Area centroid of a simple ring (vertex mean for degenerate rings).
+pub fn centroid(ring: &[Point]) -> Point {
+    let n = ring.len();
+    if n == 0 {
+        return pt(0.0, 0.0);
+    }
+    let o = ring[0];
+    let (mut cx, mut cy, mut a2) = (0.0, 0.0, 0.0);
+    for i in 0..n {
+        let p = ring[i] - o;
+        let q = ring[(i + 1) % n] - o;
+        let cross = p.x * q.y - q.x * p.y;
+        a2 += cross;
+        cx += (p.x + q.x) * cross;
+        cy += (p.y + q.y) * cross;
+    }
+    if a2.abs() < 1e-12 {
+        let m = ring
+            .iter()
+            .fold(pt(0.0, 0.0), |acc, p| pt(acc.x + p.x, acc.y + p.y));
+        return pt(m.x / n as Real, m.y / n as Real);
+    }
+    pt(o.x + cx / (3.0 * a2), o.y + cy / (3.0 * a2))
+}
+
+/// A regular `n`-gon of circumradius `radius_m` around `center`, counter-clockwise,
+/// first vertex due east.
+pub fn regular_polygon(center: Point, radius_m: Real, n: usize) -> Vec<Point> {
+    (0..n)
+        .map(|i| {
+            let a = std::f64::consts::TAU * i as Real / n as Real;
+            pt(center.x + radius_m * a.cos(), center.y + radius_m * a.sin())
+        })
+        .collect()
+}
+
+/// Axis-aligned bounding box `(min, max)` of a point set.
+pub fn bbox(points: &[Point]) -> (Point, Point) {
+    let mut lo = pt(Real::INFINITY, Real::INFINITY);
+    let mut hi = pt(Real::NEG_INFINITY, Real::NEG_INFINITY);
+    for p in points {
+        lo.x = lo.x.min(p.x);
+        lo.y = lo.y.min(p.y);
+        hi.x = hi.x.max(p.x);
+        hi.y = hi.y.max(p.y);
+    }
+    (lo, hi)
+}
+
+/// Even-odd point-in-ring test (boundary points may go either way).
+pub fn contains_point(ring: &[Point], p: Point) -> bool {
+    let n = ring.len();
+    let mut inside = false;
+    let mut j = n.wrapping_sub(1);
+    for i in 0..n {
+        let (a, b) = (ring[i], ring[j]);
+        if (a.y > p.y) != (b.y > p.y) {
+            let x = a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x);
+            if p.x < x {
+                inside = !inside;
+            }
+        }
+        j = i;
+    }
+    inside
+}
+
+/// Orientation of the triple (a, b, c): > 0 left turn, < 0 right turn, 0 collinear.
+#[inline]
+pub fn orient(a: Point, b: Point, c: Point) -> Real {
+    (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x)
+}
+
+/// Do the closed segments [a, b] and [c, d] intersect (touching counts)?
+pub fn segments_intersect(a: Point, b: Point, c: Point, d: Point) -> bool {
+    let d1 = orient(c, d, a);
+    let d2 = orient(c, d, b);
+    let d3 = orient(a, b, c);
+    let d4 = orient(a, b, d);
+    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
+        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
+    {
+        return true;
+    }
+    let on = |p: Point, q: Point, r: Point| {
+        r.x >= p.x.min(q.x) && r.x <= p.x.max(q.x) && r.y >= p.y.min(q.y) && r.y <= p.y.max(q.y)
+    };
+    (d1 == 0.0 && on(c, d, a))
+        || (d2 == 0.0 && on(c, d, b))
+        || (d3 == 0.0 && on(a, b, c))
+        || (d4 == 0.0 && on(a, b, d))
+}
+
+/// Is the ring simple: no two non-adjacent edges touch, no repeated vertex?
+///
+/// Sweep over edges sorted by their lowest x: each edge is tested only against edges whose
+/// x-extent overlaps, so typical fronts cost O(N log N + K). Used by tests and debug checks.
+pub fn is_simple(ring: &[Point]) -> bool {
+    let n = ring.len();
+    if n < 3 {
+        return false;
+    }
+    let edge = |i: usize| (ring[i], ring[(i + 1) % n]);
+    let mut order: Vec<usize> = (0..n).collect();
+    let xmin = |i: usize| {
+        let (a, b) = edge(i);
+        a.x.min(b.x)
+    };
+    order.sort_by(|&i, &j| xmin(i).total_cmp(&xmin(j)));
+    let mut active: Vec<usize> = Vec::new();
+    for &i in &order {
+        let (a, b) = edge(i);
+        let x0 = a.x.min(b.x);
+        active.retain(|&j| {
+            let (c, d) = edge(j);
+            c.x.max(d.x) >= x0
+        });
+        for &j in &active {
+            let adjacent = (i + 1) % n == j || (j + 1) % n == i;
+            let (c, d) = edge(j);
+            if adjacent {
+                // Adjacent edges share one vertex; they must not fold back onto each other.
+                let shared = if (i + 1) % n == j { b } else { a };
+                let other_i = if shared == b { a } else { b };
+                let other_j = if shared == c { d } else { c };
+                if orient(shared, other_i, other_j) == 0.0 {
+                    let u = other_i - shared;
+                    let v = other_j - shared;
+                    if u.dot(&v) > 0.0 {
+                        return false;
+                    }
+                }
+                continue;
+            }
+            if segments_intersect(a, b, c, d) {
+                return false;
+            }
+        }
+        active.push(i);
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn square_measures() {
+        let sq = vec![pt(0.0, 0.0), pt(2.0, 0.0), pt(2.0, 2.0), pt(0.0, 2.0)];
+        assert_eq!(signed_area(&sq), 4.0);
+        assert_eq!(perimeter_length(&sq), 8.0);
+        assert!(is_ccw(&sq));
+        assert_eq!(centroid(&sq), pt(1.0, 1.0));
+        assert!(is_simple(&sq));
+        assert!(contains_point(&sq, pt(1.0, 1.0)));
+        assert!(!contains_point(&sq, pt(3.0, 1.0)));
+    }
+
+    #[test]
+    fn bow_tie_is_not_simple() {
+        let bow = vec![pt(0.0, 0.0), pt(2.0, 2.0), pt(2.0, 0.0), pt(0.0, 2.0)];
+        assert!(!is_simple(&bow));
+        // a vertex lying exactly on another edge
+        let touch = vec![
+            pt(0.0, 0.0),
+            pt(4.0, 0.0),
+            pt(4.0, 4.0),
+            pt(2.0, 0.0),
+            pt(0.0, 4.0),
+        ];
+        assert!(!is_simple(&touch));
+    }
+
+    #[test]
+    fn polygon_area_converges_to_circle() {
+        let p = regular_polygon(pt(5.0, 5.0), 10.0, 1000);
+        let exact = std::f64::consts::PI * 100.0;
+        assert!((area(&p) - exact).abs() / exact < 1e-4);
+    }
+}
