@@ -1,1 +1,32 @@
-//! (to be written)
+//! Forecast ensembles: many perturbed copies of a fire stepped together.
+//!
+//! The Huygens step of every vertex of every member runs in one WGSL dispatch
+//! (`shaders/huygens.wgsl`, [`gpu`]) or in its CPU mirror ([`cpu`], rayon, the same f32 math);
+//! loop clipping and rediscretisation run on the CPU between steps, rayon over members
+//! ([`topology`]). Members are perturbed ([`perturb`]) with draws from a counter-based RNG keyed by
+//! (seed, member) ([`rng`]), so both backends draw the same members. [`forecast`] turns an
+//! ensemble into burn-probability and arrival-time grids, P10/P50/P90 perimeters and skill
+//! scores; [`bench`] times the backends.
+//!
+//! Data layout ([`layout`]): struct of arrays over all vertices (f32 positions relative to a
+//! local origin, (prev, next) neighbour indices, member index), member offsets, per-member
+//! perturbation structs, and the input fields sampled on a grid of (R, U, sin θ, cos θ).
+
+pub mod bench;
+pub mod contour;
+pub mod cpu;
+pub mod engine;
+pub mod fields;
+pub mod forecast;
+#[cfg(feature = "gpu")]
+pub mod gpu;
+pub mod grid;
+pub mod layout;
+pub mod perturb;
+pub mod rng;
+pub mod skill;
+pub mod topology;
+
+pub use engine::{AdapterSummary, Backend, BackendChoice, Ensemble, Timings};
+pub use layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
+pub use perturb::PerturbationSpec;

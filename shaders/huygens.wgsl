@@ -1,0 +1,129 @@
+// One Huygens step (paper eq. 2–3, Richards' differentials) for every vertex of every member
+// of a forecast ensemble, in one dispatch.
+//
+// Layout (struct of arrays, see src/ensemble/layout.rs, which mirrors every struct here):
+//   pos[v]            vertex position, m, relative to the ensemble's local origin (f32)
+//   links[v]          (prev, next): global indices of the ring neighbours of v
+//   vertex_member[v]  which member v belongs to
+//   members[m]        per-member perturbation (R factor, wind speed offset, direction offset)
+//   field[c]          input grid cell c = iy * nx + ix: (R m/min, U m/s, sin θ, cos θ)
+//   noise[m * nodes + j * noise_nx + i]   per-member R factor at the nodes of a coarse lattice
+//                                         (spatially correlated perturbation), bilinear
+// Output: out_pos[v] = pos[v] + Δt · (X, Y), Δt in minutes.
+//
+// The CPU mirror is src/ensemble/cpu/huygens.rs: same operations in the same order, f32.
+
+struct Params {
+    vertex_count: u32,
+    dt_min: f32,
+    lb_max: f32,
+    field_nx: u32,
+    field_ny: u32,
+    field_x0_m: f32,
+    field_y0_m: f32,
+    field_cell_m: f32,
+    noise_nx: u32,
+    noise_ny: u32,
+    noise_x0_m: f32,
+    noise_y0_m: f32,
+    noise_spacing_m: f32,
+    noise_on: u32,
+    row_stride: u32,
+    _pad: u32,
+}
+
+struct Member {
+    ros_factor: f32,
+    wind_speed_add_m_per_s: f32,
+    dir_sin: f32,
+    dir_cos: f32,
+}
+
+@group(0) @binding(0) var<uniform> params: Params;
+@group(0) @binding(1) var<storage, read> pos: array<vec2<f32>>;
+@group(0) @binding(2) var<storage, read> links: array<vec2<u32>>;
+@group(0) @binding(3) var<storage, read> vertex_member: array<u32>;
+@group(0) @binding(4) var<storage, read> members: array<Member>;
+@group(0) @binding(5) var<storage, read> field: array<vec4<f32>>;
+@group(0) @binding(6) var<storage, read> noise: array<f32>;
+@group(0) @binding(7) var<storage, read_write> out_pos: array<vec2<f32>>;
+
+// Nearest input cell; points outside the grid read the nearest edge cell.
+fn sample_field(q: vec2<f32>) -> vec4<f32> {
+    let fx = floor((q.x - params.field_x0_m) / params.field_cell_m);
+    let fy = floor((q.y - params.field_y0_m) / params.field_cell_m);
+    let ix = u32(clamp(fx, 0.0, f32(params.field_nx - 1u)));
+    let iy = u32(clamp(fy, 0.0, f32(params.field_ny - 1u)));
+    return field[iy * params.field_nx + ix];
+}
+
+// Bilinear R factor of member m at q (1 when the correlated noise is off).
+fn noise_factor(m: u32, q: vec2<f32>) -> f32 {
+    if (params.noise_on == 0u) {
+        return 1.0;
+    }
+    let nx = params.noise_nx;
+    let ny = params.noise_ny;
+    let gx = clamp((q.x - params.noise_x0_m) / params.noise_spacing_m, 0.0, f32(nx - 1u));
+    let gy = clamp((q.y - params.noise_y0_m) / params.noise_spacing_m, 0.0, f32(ny - 1u));
+    let ix = min(u32(floor(gx)), nx - 2u);
+    let iy = min(u32(floor(gy)), ny - 2u);
+    let tx = gx - f32(ix);
+    let ty = gy - f32(iy);
+    let base = m * nx * ny + iy * nx + ix;
+    let v00 = noise[base];
+    let v10 = noise[base + 1u];
+    let v01 = noise[base + nx];
+    let v11 = noise[base + nx + 1u];
+    let lo = v00 * (1.0 - tx) + v10 * tx;
+    let hi = v01 * (1.0 - tx) + v11 * tx;
+    return lo * (1.0 - ty) + hi * ty;
+}
+
+@compute @workgroup_size(256)
+fn huygens_step(@builtin(global_invocation_id) gid: vec3<u32>) {
+    // 2-D dispatch when the vertex count needs more than 65535 workgroups in x.
+    let v = gid.y * params.row_stride + gid.x;
+    if (v >= params.vertex_count) {
+        return;
+    }
+    let q = pos[v];
+    let link = links[v];
+    let prev = pos[link.x];
+    let next = pos[link.y];
+    let m = vertex_member[v];
+    let mp = members[m];
+    let f = sample_field(q);
+
+    // Perturbed inputs: R scaled, U shifted (≥ 0), θ rotated by the member's offset.
+    let ros = max(f.x * mp.ros_factor * noise_factor(m, q), 0.0);
+    let u = max(f.y + mp.wind_speed_add_m_per_s, 0.0);
+    let s = f.z * mp.dir_cos + f.w * mp.dir_sin;
+    let c = f.w * mp.dir_cos - f.z * mp.dir_sin;
+
+    // Ellipse (Anderson LB, as in FARSITE). HB = (LB + √(LB²−1))², the same as
+    // (LB + r)/(LB − r) since (LB − r)(LB + r) = 1, without the cancellation in LB − r.
+    let lb_raw = 0.936 * exp(0.2566 * u) + 0.461 * exp(-0.1548 * u) - 0.397;
+    let lb = clamp(lb_raw, 1.0, max(params.lb_max, 1.0));
+    let r = sqrt(max(lb * lb - 1.0, 0.0));
+    let hb = (lb + r) * (lb + r);
+    let back = ros / hb;
+    let b = 0.5 * (ros + back);
+    let a = b / lb;
+    let cc = b - back;
+
+    // Richards' eq. (3).
+    let xs = next.x - prev.x;
+    let ys = next.y - prev.y;
+    let a2 = a * a;
+    let b2 = b * b;
+    let p = xs * s + ys * c;
+    let qq = xs * c - ys * s;
+    let d2 = b2 * qq * qq + a2 * p * p;
+    var rate = vec2<f32>(0.0, 0.0);
+    if (d2 > 0.0) {
+        let d = sqrt(d2);
+        rate = vec2<f32>((a2 * c * p - b2 * s * qq) / d + cc * s, (-a2 * s * p - b2 * c * qq) / d + cc * c);
+    }
+    out_pos[v] = q + params.dt_min * rate;
+}

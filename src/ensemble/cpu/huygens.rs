@@ -1,0 +1,191 @@
+//! CPU mirror of `shaders/huygens.wgsl`: one Huygens step (eq. 2–3) of every vertex of a
+//! [`Batch`], in `f32`, over rayon.
+
+use crate::ensemble::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
+use rayon::prelude::*;
+
+/// `sample_field` of the shader.
+#[inline]
+pub fn sample_field(grid: &FieldGrid, q: [f32; 2]) -> [f32; 4] {
+    let fx = ((q[0] - grid.x0_m) / grid.cell_m).floor();
+    let fy = ((q[1] - grid.y0_m) / grid.cell_m).floor();
+    let ix = fx.clamp(0.0, (grid.nx - 1) as f32) as u32;
+    let iy = fy.clamp(0.0, (grid.ny - 1) as f32) as u32;
+    grid.cells[(iy * grid.nx + ix) as usize]
+}
+
+/// `noise_factor` of the shader.
+#[inline]
+pub fn noise_factor(noise: Option<&NoiseLattice>, m: u32, q: [f32; 2]) -> f32 {
+    let Some(n) = noise else {
+        return 1.0;
+    };
+    let (nx, ny) = (n.nx, n.ny);
+    let gx = ((q[0] - n.x0_m) / n.spacing_m).clamp(0.0, (nx - 1) as f32);
+    let gy = ((q[1] - n.y0_m) / n.spacing_m).clamp(0.0, (ny - 1) as f32);
+    let ix = (gx.floor() as u32).min(nx - 2);
+    let iy = (gy.floor() as u32).min(ny - 2);
+    let tx = gx - ix as f32;
+    let ty = gy - iy as f32;
+    let base = (m * nx * ny + iy * nx + ix) as usize;
+    let v00 = n.factors[base];
+    let v10 = n.factors[base + 1];
+    let v01 = n.factors[base + nx as usize];
+    let v11 = n.factors[base + nx as usize + 1];
+    let lo = v00 * (1.0 - tx) + v10 * tx;
+    let hi = v01 * (1.0 - tx) + v11 * tx;
+    lo * (1.0 - ty) + hi * ty
+}
+
+/// The body of `huygens_step` for one vertex: its new position.
+#[inline]
+pub fn huygens_vertex(
+    q: [f32; 2],
+    prev: [f32; 2],
+    next: [f32; 2],
+    m: u32,
+    mp: &Member32,
+    params: &StepParams32,
+    grid: &FieldGrid,
+    noise: Option<&NoiseLattice>,
+) -> [f32; 2] {
+    let f = sample_field(grid, q);
+
+    let ros = (f[0] * mp.ros_factor * noise_factor(noise, m, q)).max(0.0);
+    let u = (f[1] + mp.wind_speed_add_m_per_s).max(0.0);
+    let s = f[2] * mp.dir_cos + f[3] * mp.dir_sin;
+    let c = f[3] * mp.dir_cos - f[2] * mp.dir_sin;
+
+    let lb_raw = 0.936 * (0.2566 * u).exp() + 0.461 * (-0.1548 * u).exp() - 0.397;
+    let lb = lb_raw.clamp(1.0, params.lb_max.max(1.0));
+    let r = (lb * lb - 1.0).max(0.0).sqrt();
+    let hb = (lb + r) * (lb + r);
+    let back = ros / hb;
+    let b = 0.5 * (ros + back);
+    let a = b / lb;
+    let cc = b - back;
+
+    let xs = next[0] - prev[0];
+    let ys = next[1] - prev[1];
+    let a2 = a * a;
+    let b2 = b * b;
+    let p = xs * s + ys * c;
+    let qq = xs * c - ys * s;
+    let d2 = b2 * qq * qq + a2 * p * p;
+    let mut rate = [0.0f32, 0.0];
+    if d2 > 0.0 {
+        let d = d2.sqrt();
+        rate = [(a2 * c * p - b2 * s * qq) / d + cc * s, (-a2 * s * p - b2 * c * qq) / d + cc * c];
+    }
+    [q[0] + params.dt_min * rate[0], q[1] + params.dt_min * rate[1]]
+}
+
+/// Step every vertex of `batch` into `out_pos` (resized to fit), in parallel over vertices.
+pub fn huygens_step(
+    batch: &Batch,
+    members: &[Member32],
+    params: &StepParams32,
+    grid: &FieldGrid,
+    noise: Option<&NoiseLattice>,
+    out_pos: &mut Vec<[f32; 2]>,
+) {
+    out_pos.resize(batch.pos.len(), [0.0; 2]);
+    let noise = if params.noise_on != 0 { noise } else { None };
+    out_pos.par_chunks_mut(4096).enumerate().for_each(|(k, chunk)| {
+        let v0 = k * 4096;
+        for (j, out) in chunk.iter_mut().enumerate() {
+            let v = v0 + j;
+            let [ip, inx] = batch.links[v];
+            let m = batch.vertex_member[v];
+            *out = huygens_vertex(
+                batch.pos[v],
+                batch.pos[ip as usize],
+                batch.pos[inx as usize],
+                m,
+                &members[m as usize],
+                params,
+                grid,
+                noise,
+            );
+        }
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fire::{spread_rate, EllipseParams};
+
+    fn params(dt_min: f32) -> StepParams32 {
+        StepParams32 {
+            vertex_count: 0,
+            dt_min,
+            lb_max: 8.0,
+            field_nx: 1,
+            field_ny: 1,
+            field_x0_m: 0.0,
+            field_y0_m: 0.0,
+            field_cell_m: 1.0,
+            noise_nx: 2,
+            noise_ny: 2,
+            noise_x0_m: 0.0,
+            noise_y0_m: 0.0,
+            noise_spacing_m: 1.0,
+            noise_on: 0,
+            row_stride: 0,
+            _pad: 0,
+        }
+    }
+
+    #[test]
+    fn matches_the_f64_engine() {
+        // The f64 engine's Richards step is the reference; f32 agrees to ~1e-5 relative.
+        for &(r, u, th) in &[(10.0f64, 0.0f64, 0.3f64), (30.0, 4.0, 1.2), (80.0, 9.0, -2.0), (5.0, 30.0, 3.0)] {
+            let grid = FieldGrid::uniform(r as f32, u as f32, th as f32);
+            let p = params(1.0);
+            let (q, prev, next) = ([3.0f32, 4.0], [5.0f32, 1.0], [1.0f32, 6.0]);
+            let out = huygens_vertex(q, prev, next, 0, &Member32::IDENTITY, &p, &grid, None);
+            let e = EllipseParams::new(r, u, 8.0);
+            let d = spread_rate((next[0] - prev[0]) as f64, (next[1] - prev[1]) as f64, &e, th);
+            let scale = r.max(1.0);
+            assert!(((out[0] - q[0]) as f64 - d.x).abs() < 1e-5 * scale, "{r} {u} {th}: {out:?} vs {d:?}");
+            assert!(((out[1] - q[1]) as f64 - d.y).abs() < 1e-5 * scale, "{r} {u} {th}: {out:?} vs {d:?}");
+        }
+    }
+
+    #[test]
+    fn member_rotation_equals_rotated_field() {
+        let g0 = FieldGrid::uniform(20.0, 3.0, 0.4);
+        let g1 = FieldGrid::uniform(20.0, 3.0, 0.4 + 0.25);
+        let p = params(0.5);
+        let rot = Member32 { ros_factor: 1.0, wind_speed_add_m_per_s: 0.0, dir_sin: 0.25f32.sin(), dir_cos: 0.25f32.cos() };
+        let a = huygens_vertex([0.0, 0.0], [1.0, -1.0], [1.0, 1.0], 0, &rot, &p, &g0, None);
+        let b = huygens_vertex([0.0, 0.0], [1.0, -1.0], [1.0, 1.0], 0, &Member32::IDENTITY, &p, &g1, None);
+        assert!((a[0] - b[0]).abs() < 1e-4 && (a[1] - b[1]).abs() < 1e-4, "{a:?} {b:?}");
+    }
+
+    #[test]
+    fn noise_is_bilinear_between_nodes() {
+        let n = NoiseLattice { nx: 2, ny: 2, x0_m: 0.0, y0_m: 0.0, spacing_m: 10.0, factors: vec![1.0, 2.0, 3.0, 4.0] };
+        assert_eq!(noise_factor(Some(&n), 0, [5.0, 5.0]), 2.5);
+        assert_eq!(noise_factor(Some(&n), 0, [-5.0, 50.0]), 3.0);
+        assert_eq!(noise_factor(None, 0, [5.0, 5.0]), 1.0);
+    }
+
+    #[test]
+    fn field_lookup_is_nearest_cell_and_clamped() {
+        let g = FieldGrid {
+            nx: 2,
+            ny: 2,
+            x0_m: -10.0,
+            y0_m: -10.0,
+            cell_m: 10.0,
+            cells: vec![[1.0; 4], [2.0; 4], [3.0; 4], [4.0; 4]],
+        };
+        assert_eq!(sample_field(&g, [-5.0, -5.0])[0], 1.0);
+        assert_eq!(sample_field(&g, [5.0, -5.0])[0], 2.0);
+        assert_eq!(sample_field(&g, [-5.0, 5.0])[0], 3.0);
+        assert_eq!(sample_field(&g, [500.0, 500.0])[0], 4.0);
+        assert_eq!(sample_field(&g, [-500.0, -500.0])[0], 1.0);
+    }
+}
