@@ -16,16 +16,10 @@ pub enum Error {
     Usage { flag: String, message: String },
     /// A file could not be read.
     #[error("cannot read {path}: {source}")]
-    Read {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    Read { path: PathBuf, source: std::io::Error },
     /// A file or directory could not be written.
     #[error("cannot write {path}: {source}")]
-    Write {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    Write { path: PathBuf, source: std::io::Error },
     /// A failure at run time (GPU lost, internal invariant broken).
     #[error("{0}")]
     Runtime(String),
@@ -42,10 +36,7 @@ impl Error {
 
     /// Shorthand for a usage error on a flag.
     pub fn usage(flag: impl Into<String>, message: impl Into<String>) -> Self {
-        Error::Usage {
-            flag: flag.into(),
-            message: message.into(),
-        }
+        Error::Usage { flag: flag.into(), message: message.into() }
     }
 }
 

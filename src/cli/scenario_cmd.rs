@@ -14,9 +14,6 @@ pub fn run(a: ScenarioArgs) -> Result<()> {
             print!("{}", Scenario::paper().to_commented_toml());
             Ok(())
         }
-        other => Err(Error::usage(
-            "NAME",
-            format!("unknown built-in scenario `{other}` (expected: paper)"),
-        )),
+        other => Err(Error::usage("NAME", format!("unknown built-in scenario `{other}` (expected: paper)"))),
     }
 }

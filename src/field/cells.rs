@@ -46,11 +46,7 @@ mod tests {
 
     #[test]
     fn lookup_is_exact_at_cuts() {
-        let f = CellPartition {
-            x_cuts_m: vec![10.0],
-            y_cuts_m: vec![5.0],
-            values: vec![1.0, 2.0, 3.0, 4.0],
-        };
+        let f = CellPartition { x_cuts_m: vec![10.0], y_cuts_m: vec![5.0], values: vec![1.0, 2.0, 3.0, 4.0] };
         assert_eq!(f.value(9.999, 0.0, 0.0), 1.0);
         assert_eq!(f.value(10.0, 0.0, 0.0), 2.0);
         assert_eq!(f.value(0.0, 5.0, 0.0), 3.0);

@@ -35,12 +35,7 @@ mod tests {
 
     #[test]
     fn bilinear_midpoint() {
-        let l = Lattice {
-            nx: 2,
-            ny: 2,
-            spacing_m: 10.0,
-            values: vec![0.0, 1.0, 2.0, 3.0],
-        };
+        let l = Lattice { nx: 2, ny: 2, spacing_m: 10.0, values: vec![0.0, 1.0, 2.0, 3.0] };
         assert_eq!(l.value(5.0, 5.0, 0.0), 1.5);
         assert_eq!(l.value(-100.0, -100.0, 0.0), 0.0);
         assert_eq!(l.value(100.0, 100.0, 0.0), 3.0);

@@ -93,12 +93,7 @@ impl FireInputs {
 
     /// These inputs with R, U and θ each multiplied by `factor` (the paper's historical data).
     pub fn scaled(&self, factor: f64) -> Self {
-        let s = |f: &Arc<dyn Field>| -> Arc<dyn Field> {
-            Arc::new(Scaled {
-                inner: f.clone(),
-                factor,
-            })
-        };
+        let s = |f: &Arc<dyn Field>| -> Arc<dyn Field> { Arc::new(Scaled { inner: f.clone(), factor }) };
         Self {
             ros_m_per_min: s(&self.ros_m_per_min),
             wind_speed_m_per_s: s(&self.wind_speed_m_per_s),

@@ -99,15 +99,10 @@ pub fn generate(seed: u64, domain_m: f64, duration_min: f64, p: &PaperFieldParam
     let ncell = (x_cuts_m.len() + 1) * (y_cuts_m.len() + 1);
     let nr = Normal::new(mu_r, (p.ros_rel_std * mu_r).max(0.0)).expect("finite σ");
     let values = (0..ncell).map(|_| nr.sample(&mut rng).max(0.0)).collect();
-    let ros = CellPartition {
-        x_cuts_m,
-        y_cuts_m,
-        values,
-    };
+    let ros = CellPartition { x_cuts_m, y_cuts_m, values };
 
     let n = (domain_m / p.wind_lattice_m).ceil() as usize + 1;
-    let nu = Normal::new(p.wind_speed_mean_m_per_s, p.wind_speed_std_m_per_s.max(0.0))
-        .expect("finite σ");
+    let nu = Normal::new(p.wind_speed_mean_m_per_s, p.wind_speed_std_m_per_s.max(0.0)).expect("finite σ");
     let speed = Lattice {
         nx: n,
         ny: n,
@@ -118,11 +113,7 @@ pub fn generate(seed: u64, domain_m: f64, duration_min: f64, p: &PaperFieldParam
     let nd = Normal::new(0.0, p.wind_dir_std_deg.to_radians().max(0.0)).expect("finite σ");
     let mut periods: Vec<(f64, Arc<dyn super::Field>)> = Vec::new();
     let mut t = 0.0;
-    let redraw = if p.wind_redraw_min > 0.0 {
-        p.wind_redraw_min
-    } else {
-        f64::INFINITY
-    };
+    let redraw = if p.wind_redraw_min > 0.0 { p.wind_redraw_min } else { f64::INFINITY };
     while t <= duration_min.max(0.0) + 1e-9 {
         let mu = paper_mean_wind_toward_rad(t);
         // Draw the period's nodes; a period straddling a change of μ_θ starts at the change.
@@ -161,11 +152,7 @@ mod tests {
         let a = generate(7, 25_000.0, 120.0, &p);
         let b = generate(7, 25_000.0, 120.0, &p);
         let c = generate(8, 25_000.0, 120.0, &p);
-        for &(x, y, t) in &[
-            (10_000.0, 10_000.0, 0.0),
-            (3_000.0, 20_000.0, 45.0),
-            (24_000.0, 1.0, 100.0),
-        ] {
+        for &(x, y, t) in &[(10_000.0, 10_000.0, 0.0), (3_000.0, 20_000.0, 45.0), (24_000.0, 1.0, 100.0)] {
             assert_eq!(a.inputs.sample(x, y, t), b.inputs.sample(x, y, t));
         }
         assert_ne!(a.ros_mean_m_per_min, c.ros_mean_m_per_min);
@@ -176,17 +163,9 @@ mod tests {
     fn wind_follows_the_schedule() {
         let p = PaperFieldParams::default();
         let f = generate(3, 25_000.0, 120.0, &p);
-        for (t, mu) in [
-            (10.0, PI / 4.0),
-            (45.0, 19.0 * PI / 12.0),
-            (75.0, 5.0 * PI / 12.0),
-            (110.0, 5.0 * PI / 36.0),
-        ] {
+        for (t, mu) in [(10.0, PI / 4.0), (45.0, 19.0 * PI / 12.0), (75.0, 5.0 * PI / 12.0), (110.0, 5.0 * PI / 36.0)] {
             let th = f.inputs.sample(12_000.0, 9_000.0, t).wind_toward_rad;
-            assert!(
-                (th - mu).abs() < 4.0 * 5f64.to_radians(),
-                "t={t}: {th} vs {mu}"
-            );
+            assert!((th - mu).abs() < 4.0 * 5f64.to_radians(), "t={t}: {th} vs {mu}");
         }
     }
 }

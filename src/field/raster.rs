@@ -26,14 +26,9 @@ pub struct Raster {
 impl Raster {
     /// Read an ESRI ASCII grid. Every problem names the file and the header key or line.
     pub fn read_esri_ascii(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Self::parse_esri_ascii(&text).map_err(|msg| Error::Invalid {
-            path: path.display().to_string(),
-            problems: vec![msg],
-        })
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Read { path: path.to_path_buf(), source })?;
+        Self::parse_esri_ascii(&text)
+            .map_err(|msg| Error::Invalid { path: path.display().to_string(), problems: vec![msg] })
     }
 
     /// Parse the text of an ESRI ASCII grid.
@@ -48,32 +43,20 @@ impl Raster {
             };
             if key.chars().next().is_some_and(|c| c.is_ascii_alphabetic()) {
                 let (no, _) = lines.next().unwrap();
-                let val = it
-                    .next()
-                    .ok_or(format!("line {}: header `{key}` has no value", no + 1))?;
-                let v: f64 = val.parse().map_err(|_| {
-                    format!(
-                        "line {}: header `{key}`: expected a number, got `{val}`",
-                        no + 1
-                    )
-                })?;
+                let val = it.next().ok_or(format!("line {}: header `{key}` has no value", no + 1))?;
+                let v: f64 = val
+                    .parse()
+                    .map_err(|_| format!("line {}: header `{key}`: expected a number, got `{val}`", no + 1))?;
                 header.insert(key.to_ascii_lowercase(), v);
             } else {
                 break;
             }
         }
-        let get = |k: &str| {
-            header
-                .get(k)
-                .copied()
-                .ok_or(format!("missing header `{k}`"))
-        };
+        let get = |k: &str| header.get(k).copied().ok_or(format!("missing header `{k}`"));
         let ncols = get("ncols")?;
         let nrows = get("nrows")?;
         if ncols < 1.0 || nrows < 1.0 || ncols.fract() != 0.0 || nrows.fract() != 0.0 {
-            return Err(format!(
-                "ncols and nrows must be positive integers (got {ncols}, {nrows})"
-            ));
+            return Err(format!("ncols and nrows must be positive integers (got {ncols}, {nrows})"));
         }
         let cellsize = get("cellsize")?;
         if !(cellsize > 0.0 && cellsize.is_finite()) {
@@ -83,12 +66,7 @@ impl Raster {
             (Some(&x), Some(&y)) => (x, y),
             _ => match (header.get("xllcenter"), header.get("yllcenter")) {
                 (Some(&x), Some(&y)) => (x - 0.5 * cellsize, y - 0.5 * cellsize),
-                _ => {
-                    return Err(
-                        "missing header `xllcorner`/`yllcorner` (or `xllcenter`/`yllcenter`)"
-                            .into(),
-                    )
-                }
+                _ => return Err("missing header `xllcorner`/`yllcorner` (or `xllcenter`/`yllcenter`)".into()),
             },
         };
         let nodata = header.get("nodata_value").copied().unwrap_or(-9999.0);
@@ -96,35 +74,17 @@ impl Raster {
         let mut values = Vec::with_capacity(ncols * nrows);
         for (no, line) in lines {
             for tok in line.split_whitespace() {
-                let v: f64 = tok
-                    .parse()
-                    .map_err(|_| format!("line {}: expected a number, got `{tok}`", no + 1))?;
+                let v: f64 = tok.parse().map_err(|_| format!("line {}: expected a number, got `{tok}`", no + 1))?;
                 if v.is_nan() {
-                    return Err(format!(
-                        "line {}: NaN is not a valid cell value (use NODATA_value)",
-                        no + 1
-                    ));
+                    return Err(format!("line {}: NaN is not a valid cell value (use NODATA_value)", no + 1));
                 }
                 values.push(v);
             }
         }
         if values.len() != ncols * nrows {
-            return Err(format!(
-                "expected {} cell values (ncols × nrows), found {}",
-                ncols * nrows,
-                values.len()
-            ));
+            return Err(format!("expected {} cell values (ncols × nrows), found {}", ncols * nrows, values.len()));
         }
-        Ok(Self {
-            ncols,
-            nrows,
-            xll_m: xll,
-            yll_m: yll,
-            cellsize_m: cellsize,
-            nodata,
-            values,
-            outside_value: 0.0,
-        })
+        Ok(Self { ncols, nrows, xll_m: xll, yll_m: yll, cellsize_m: cellsize, nodata, values, outside_value: 0.0 })
     }
 
     /// Write as an ESRI ASCII grid.
@@ -134,9 +94,7 @@ impl Raster {
             self.ncols, self.nrows, self.xll_m, self.yll_m, self.cellsize_m, self.nodata
         );
         for r in 0..self.nrows {
-            let row: Vec<String> = (0..self.ncols)
-                .map(|c| format!("{}", self.values[r * self.ncols + c]))
-                .collect();
+            let row: Vec<String> = (0..self.ncols).map(|c| format!("{}", self.values[r * self.ncols + c])).collect();
             s.push_str(&row.join(" "));
             s.push('\n');
         }
@@ -148,11 +106,7 @@ impl Field for Raster {
     fn value(&self, x_m: f64, y_m: f64, _t: f64) -> f64 {
         let c = ((x_m - self.xll_m) / self.cellsize_m).floor();
         let r_from_south = ((y_m - self.yll_m) / self.cellsize_m).floor();
-        if c < 0.0
-            || r_from_south < 0.0
-            || c >= self.ncols as f64
-            || r_from_south >= self.nrows as f64
-        {
+        if c < 0.0 || r_from_south < 0.0 || c >= self.ncols as f64 || r_from_south >= self.nrows as f64 {
             return self.outside_value;
         }
         let row = self.nrows - 1 - r_from_south as usize;
@@ -171,8 +125,7 @@ mod tests {
 
     #[test]
     fn reads_and_samples() {
-        let t =
-            "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 10\nNODATA_value -1\n1 2\n3 -1\n";
+        let t = "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 10\nNODATA_value -1\n1 2\n3 -1\n";
         let r = Raster::parse_esri_ascii(t).unwrap();
         assert_eq!(r.value(5.0, 15.0, 0.0), 1.0); // north-west
         assert_eq!(r.value(15.0, 15.0, 0.0), 2.0);
@@ -185,17 +138,8 @@ mod tests {
 
     #[test]
     fn rejects_bad_grids() {
-        assert!(Raster::parse_esri_ascii(
-            "ncols 2\nnrows 1\nxllcorner 0\nyllcorner 0\ncellsize 1\n1\n"
-        )
-        .is_err());
-        assert!(Raster::parse_esri_ascii(
-            "ncols 1\nnrows 1\nxllcorner 0\nyllcorner 0\ncellsize 0\n1\n"
-        )
-        .is_err());
-        assert!(Raster::parse_esri_ascii(
-            "ncols 1\nnrows 1\nxllcorner 0\nyllcorner 0\ncellsize 1\nabc\n"
-        )
-        .is_err());
+        assert!(Raster::parse_esri_ascii("ncols 2\nnrows 1\nxllcorner 0\nyllcorner 0\ncellsize 1\n1\n").is_err());
+        assert!(Raster::parse_esri_ascii("ncols 1\nnrows 1\nxllcorner 0\nyllcorner 0\ncellsize 0\n1\n").is_err());
+        assert!(Raster::parse_esri_ascii("ncols 1\nnrows 1\nxllcorner 0\nyllcorner 0\ncellsize 1\nabc\n").is_err());
     }
 }

@@ -11,10 +11,7 @@ pub struct Schedule {
 
 impl Field for Schedule {
     fn value(&self, x: f64, y: f64, t: f64) -> f64 {
-        let k = self
-            .periods
-            .partition_point(|(s, _)| *s <= t)
-            .saturating_sub(1);
+        let k = self.periods.partition_point(|(s, _)| *s <= t).saturating_sub(1);
         self.periods[k].1.value(x, y, t)
     }
 }
@@ -26,12 +23,7 @@ mod tests {
 
     #[test]
     fn picks_the_current_period() {
-        let s = Schedule {
-            periods: vec![
-                (0.0, Arc::new(Uniform(1.0))),
-                (30.0, Arc::new(Uniform(2.0))),
-            ],
-        };
+        let s = Schedule { periods: vec![(0.0, Arc::new(Uniform(1.0))), (30.0, Arc::new(Uniform(2.0)))] };
         assert_eq!(s.value(0.0, 0.0, -1.0), 1.0);
         assert_eq!(s.value(0.0, 0.0, 29.9), 1.0);
         assert_eq!(s.value(0.0, 0.0, 30.0), 2.0);

@@ -46,11 +46,7 @@ impl EllipseParams {
         let hb = head_to_back(lb);
         let back = ros_m_per_min / hb;
         let b = 0.5 * (ros_m_per_min + back);
-        Self {
-            a: b / lb,
-            b,
-            c: b - back,
-        }
+        Self { a: b / lb, b, c: b - back }
     }
 }
 
@@ -64,10 +60,7 @@ mod tests {
         for u in [0.5f64, 2.0, 5.0, 10.0] {
             let mph: f64 = u * 2.236_936;
             let far = 0.936 * (0.1147 * mph).exp() + 0.461 * (-0.0692 * mph).exp() - 0.397;
-            assert!(
-                (length_to_breadth(u, 100.0) - far.max(1.0)).abs() < 1e-3 * far,
-                "u={u}"
-            );
+            assert!((length_to_breadth(u, 100.0) - far.max(1.0)).abs() < 1e-3 * far, "u={u}");
         }
     }
 

@@ -4,9 +4,7 @@
 use crate::field::FireInputs;
 use crate::fire::ellipse::{EllipseParams, DEFAULT_LB_MAX};
 use crate::fire::richards::spread_rate;
-use crate::geometry::{
-    clip_loops, rediscretise::merge_close, rediscretise::split_by_eq4, RediscretiseParams,
-};
+use crate::geometry::{clip_loops, rediscretise::merge_close, rediscretise::split_by_eq4, RediscretiseParams};
 use crate::math::{Point, Real, Vector};
 
 /// Parameters of one step of the fire model.
@@ -24,12 +22,7 @@ pub struct StepParams {
 
 impl Default for StepParams {
     fn default() -> Self {
-        Self {
-            dt_s: 5.0,
-            lb_max: DEFAULT_LB_MAX,
-            rediscretise: RediscretiseParams::default(),
-            domain_m: 25_000.0,
-        }
+        Self { dt_s: 5.0, lb_max: DEFAULT_LB_MAX, rediscretise: RediscretiseParams::default(), domain_m: 25_000.0 }
     }
 }
 
@@ -43,12 +36,7 @@ pub struct Front {
 }
 
 /// Huygens displacement Δt·Q_i (m) of every vertex, fields sampled at q_i(t).
-pub fn huygens_displacements(
-    ring: &[Point],
-    inputs: &FireInputs,
-    t_min: Real,
-    p: &StepParams,
-) -> Vec<Vector> {
+pub fn huygens_displacements(ring: &[Point], inputs: &FireInputs, t_min: Real, p: &StepParams) -> Vec<Vector> {
     let n = ring.len();
     let dt_min = p.dt_s / 60.0;
     (0..n)
@@ -71,10 +59,7 @@ pub fn finish_step(mut moved: Vec<Point>, p: &StepParams) -> Option<Vec<Point>> 
         q.x = q.x.clamp(0.0, g);
         q.y = q.y.clamp(0.0, g);
     }
-    let merged = merge_close(
-        &moved,
-        p.rediscretise.merge_fraction * p.rediscretise.omega_m,
-    );
+    let merged = merge_close(&moved, p.rediscretise.merge_fraction * p.rediscretise.omega_m);
     let clipped = clip_loops(&merged)?;
     Some(split_by_eq4(&clipped, p.rediscretise.omega_m))
 }

@@ -23,10 +23,7 @@ pub fn spread_rate(xs: f64, ys: f64, e: &EllipseParams, wind_toward_rad: f64) ->
         return Vector::zeros();
     }
     let d = d2.sqrt();
-    Vector::new(
-        (a2 * c * p - b2 * s * q) / d + e.c * s,
-        (-a2 * s * p - b2 * c * q) / d + e.c * c,
-    )
+    Vector::new((a2 * c * p - b2 * s * q) / d + e.c * s, (-a2 * s * p - b2 * c * q) / d + e.c * c)
 }
 
 #[cfg(test)]
@@ -46,16 +43,10 @@ mod tests {
         let e = EllipseParams::new(10.0, 4.0, 8.0);
         // vertex at the north of a CCW ring: chord points west (−x)
         let north = spread_rate(-2.0, 0.0, &e, 0.0);
-        assert!(
-            (north.y - 10.0).abs() < 1e-9 && north.x.abs() < 1e-9,
-            "{north:?}"
-        );
+        assert!((north.y - 10.0).abs() < 1e-9 && north.x.abs() < 1e-9, "{north:?}");
         // θ = 90°: head goes east; the east vertex has chord pointing north (+y)
         let east = spread_rate(0.0, 2.0, &e, std::f64::consts::FRAC_PI_2);
-        assert!(
-            (east.x - 10.0).abs() < 1e-9 && east.y.abs() < 1e-9,
-            "{east:?}"
-        );
+        assert!((east.x - 10.0).abs() < 1e-9 && east.y.abs() < 1e-9, "{east:?}");
     }
 
     #[test]

@@ -44,9 +44,5 @@ pub fn simulate(
             snapshots.push(snap(&front, k));
         }
     }
-    SpreadRun {
-        front,
-        snapshots,
-        steps,
-    }
+    SpreadRun { front, snapshots, steps }
 }

@@ -13,22 +13,14 @@ use i_overlay::float::overlay::{FloatOverlay, OverlayOptions};
 pub type Region = Vec<Vec<Vec<Point>>>;
 
 fn raw(rings: &[&[Point]]) -> Vec<Vec<[f64; 2]>> {
-    rings
-        .iter()
-        .map(|r| r.iter().map(|p| [p.x, p.y]).collect())
-        .collect()
+    rings.iter().map(|r| r.iter().map(|p| [p.x, p.y]).collect()).collect()
 }
 
 /// Apply `rule` to subject rings and clip rings (non-zero fill).
 pub fn overlay(subject: &[&[Point]], clip: &[&[Point]], rule: OverlayRule) -> Region {
     let options = OverlayOptions::<f64>::ogc();
-    let shapes = FloatOverlay::with_subj_and_clip_custom(
-        &raw(subject),
-        &raw(clip),
-        options,
-        Default::default(),
-    )
-    .overlay(rule, FillRule::NonZero);
+    let shapes = FloatOverlay::with_subj_and_clip_custom(&raw(subject), &raw(clip), options, Default::default())
+        .overlay(rule, FillRule::NonZero);
     to_points(shapes)
 }
 
@@ -40,13 +32,7 @@ pub fn region_area(region: &Region) -> f64 {
             shape
                 .iter()
                 .enumerate()
-                .map(|(k, c)| {
-                    if k == 0 {
-                        signed_area(c).abs()
-                    } else {
-                        -signed_area(c).abs()
-                    }
-                })
+                .map(|(k, c)| if k == 0 { signed_area(c).abs() } else { -signed_area(c).abs() })
                 .sum::<f64>()
         })
         .sum()

@@ -49,10 +49,7 @@ pub fn clip_loops(ring: &[Point]) -> Option<Vec<Point>> {
 /// The region of positive winding number of a set of rings, as shapes (outer ring first,
 /// then holes), each ring counter-clockwise for outers.
 pub fn positive_region(rings: &[&[Point]]) -> Vec<Vec<Vec<Point>>> {
-    let subj: Vec<Vec<[f64; 2]>> = rings
-        .iter()
-        .map(|r| r.iter().map(|p| [p.x, p.y]).collect())
-        .collect();
+    let subj: Vec<Vec<[f64; 2]>> = rings.iter().map(|r| r.iter().map(|p| [p.x, p.y]).collect()).collect();
     let options = OverlayOptions::<f64>::ogc();
     let shapes = FloatOverlay::with_subj_custom(&subj, options, Default::default())
         .overlay(OverlayRule::Subject, FillRule::Positive);
@@ -62,11 +59,7 @@ pub fn positive_region(rings: &[&[Point]]) -> Vec<Vec<Vec<Point>>> {
 pub(crate) fn to_points(shapes: Vec<Vec<Vec<[f64; 2]>>>) -> Vec<Vec<Vec<Point>>> {
     shapes
         .into_iter()
-        .map(|s| {
-            s.into_iter()
-                .map(|c| c.into_iter().map(|p| pt(p[0], p[1])).collect())
-                .collect()
-        })
+        .map(|s| s.into_iter().map(|c| c.into_iter().map(|p| pt(p[0], p[1])).collect()).collect())
         .collect()
 }
 

@@ -27,10 +27,7 @@ pub struct RediscretiseParams {
 
 impl Default for RediscretiseParams {
     fn default() -> Self {
-        Self {
-            omega_m: 50.0,
-            merge_fraction: 0.1,
-        }
+        Self { omega_m: 50.0, merge_fraction: 0.1 }
     }
 }
 
@@ -61,10 +58,7 @@ pub fn merge_close(ring: &[Point], min_dist_m: Real) -> Vec<Point> {
         if let Some(&last) = out.last() {
             let next = ring[(i + 1) % n];
             // reflex or straight for a CCW ring: orient ≤ 0
-            if (p - last).norm_squared() < min2
-                && orient(last, p, next) <= 0.0
-                && n - (i - out.len()) > 3
-            {
+            if (p - last).norm_squared() < min2 && orient(last, p, next) <= 0.0 && n - (i - out.len()) > 3 {
                 continue;
             }
         }
@@ -89,9 +83,8 @@ pub fn split_by_eq4(ring: &[Point], omega_m: Real) -> Vec<Point> {
     if n < 3 {
         return ring.to_vec();
     }
-    let cos_half: Vec<Real> = (0..n)
-        .map(|i| half_angle_cos(ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]))
-        .collect();
+    let cos_half: Vec<Real> =
+        (0..n).map(|i| half_angle_cos(ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n])).collect();
     let omega2 = omega_m * omega_m;
     let mut out = Vec::with_capacity(n + n / 4);
     for i in 0..n {
@@ -130,12 +123,7 @@ mod tests {
     #[test]
     fn straight_segments_are_not_split() {
         // a long thin rectangle: interior angles are 90°, cos 45° = 0.707
-        let r = vec![
-            pt(0.0, 0.0),
-            pt(1000.0, 0.0),
-            pt(1000.0, 10.0),
-            pt(0.0, 10.0),
-        ];
+        let r = vec![pt(0.0, 0.0), pt(1000.0, 0.0), pt(1000.0, 10.0), pt(0.0, 10.0)];
         let s = split_by_eq4(&r, 50.0);
         // long edges split toward the corners until (50/ℓ)² ≥ 0.707, i.e. ℓ ≤ 59.5 m
         for i in 0..s.len() {
@@ -159,10 +147,7 @@ mod tests {
             let d = s[(i + 2) % n];
             let l = (c - b).norm();
             let lhs = half_angle_cos(a, b, c).max(half_angle_cos(b, c, d));
-            assert!(
-                lhs <= (50.0 / l).powi(2) + 1e-12,
-                "segment {i} violates eq. 4"
-            );
+            assert!(lhs <= (50.0 / l).powi(2) + 1e-12, "segment {i} violates eq. 4");
         }
     }
 

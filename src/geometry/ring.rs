@@ -69,9 +69,7 @@ pub fn centroid(ring: &[Point]) -> Point {
         cy += (p.y + q.y) * cross;
     }
     if a2.abs() < 1e-12 {
-        let m = ring
-            .iter()
-            .fold(pt(0.0, 0.0), |acc, p| pt(acc.x + p.x, acc.y + p.y));
+        let m = ring.iter().fold(pt(0.0, 0.0), |acc, p| pt(acc.x + p.x, acc.y + p.y));
         return pt(m.x / n as Real, m.y / n as Real);
     }
     pt(o.x + cx / (3.0 * a2), o.y + cy / (3.0 * a2))
@@ -131,18 +129,13 @@ pub fn segments_intersect(a: Point, b: Point, c: Point, d: Point) -> bool {
     let d2 = orient(c, d, b);
     let d3 = orient(a, b, c);
     let d4 = orient(a, b, d);
-    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
-        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
-    {
+    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0)) && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0)) {
         return true;
     }
     let on = |p: Point, q: Point, r: Point| {
         r.x >= p.x.min(q.x) && r.x <= p.x.max(q.x) && r.y >= p.y.min(q.y) && r.y <= p.y.max(q.y)
     };
-    (d1 == 0.0 && on(c, d, a))
-        || (d2 == 0.0 && on(c, d, b))
-        || (d3 == 0.0 && on(a, b, c))
-        || (d4 == 0.0 && on(a, b, d))
+    (d1 == 0.0 && on(c, d, a)) || (d2 == 0.0 && on(c, d, b)) || (d3 == 0.0 && on(a, b, c)) || (d4 == 0.0 && on(a, b, d))
 }
 
 /// Is the ring simple: no two non-adjacent edges touch, no repeated vertex?
@@ -216,13 +209,7 @@ mod tests {
         let bow = vec![pt(0.0, 0.0), pt(2.0, 2.0), pt(2.0, 0.0), pt(0.0, 2.0)];
         assert!(!is_simple(&bow));
         // a vertex lying exactly on another edge
-        let touch = vec![
-            pt(0.0, 0.0),
-            pt(4.0, 0.0),
-            pt(4.0, 4.0),
-            pt(2.0, 0.0),
-            pt(0.0, 4.0),
-        ];
+        let touch = vec![pt(0.0, 0.0), pt(4.0, 0.0), pt(4.0, 4.0), pt(2.0, 0.0), pt(0.0, 4.0)];
         assert!(!is_simple(&touch));
     }
 

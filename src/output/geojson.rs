@@ -16,8 +16,7 @@ impl GeoRef {
     /// WGS84 `[lon, lat]` of a local point, degrees, rounded to 1e-7° (about 1 cm).
     pub fn to_lon_lat(&self, p: Point) -> [f64; 2] {
         let lat = self.origin_lat_deg + (p.y / EARTH_RADIUS_M).to_degrees();
-        let lon = self.origin_lon_deg
-            + (p.x / (EARTH_RADIUS_M * self.origin_lat_deg.to_radians().cos())).to_degrees();
+        let lon = self.origin_lon_deg + (p.x / (EARTH_RADIUS_M * self.origin_lat_deg.to_radians().cos())).to_degrees();
         [(lon * 1e7).round() / 1e7, (lat * 1e7).round() / 1e7]
     }
 
@@ -58,10 +57,7 @@ mod tests {
 
     #[test]
     fn one_km_north_is_about_0_009_degrees() {
-        let g = GeoRef {
-            origin_lat_deg: 35.0,
-            origin_lon_deg: 33.0,
-        };
+        let g = GeoRef { origin_lat_deg: 35.0, origin_lon_deg: 33.0 };
         let [lon, lat] = g.to_lon_lat(pt(0.0, 1000.0));
         assert_eq!(lon, 33.0);
         assert!((lat - 35.0 - 0.0089932).abs() < 1e-6);

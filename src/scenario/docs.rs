@@ -10,9 +10,15 @@ pub(super) const KEY_DOCS: &[(&str, &str)] = &[
     ("time.dt_s", "time step Δt, s (paper: 5)"),
     ("time.duration_min", "simulated time T, min (paper: 120)"),
     ("time.snapshot_every_min", "interval between perimeter snapshots in the outputs, min"),
-    ("domain", "the square domain [0, size_m]², x east, y north, origin at the south-west corner; its edge is non-burnable"),
+    (
+        "domain",
+        "the square domain [0, size_m]², x east, y north, origin at the south-west corner; its edge is non-burnable",
+    ),
     ("domain.size_m", "side G, m (paper: 25 km)"),
-    ("georef", "geo-reference for GeoJSON: WGS84 position of the domain's south-west corner, local equirectangular projection"),
+    (
+        "georef",
+        "geo-reference for GeoJSON: WGS84 position of the domain's south-west corner, local equirectangular projection",
+    ),
     ("georef.origin_lat_deg", "latitude of (0, 0), degrees north"),
     ("georef.origin_lon_deg", "longitude of (0, 0), degrees east"),
     ("fire", "fire-front model"),
@@ -40,11 +46,17 @@ pub(super) const KEY_DOCS: &[(&str, &str)] = &[
     ("fields.uniform", "homogeneous inputs (also the fallback of missing rasters)"),
     ("fields.uniform.ros_m_per_min", "rate of spread R, m/min"),
     ("fields.uniform.wind_speed_m_per_s", "mid-flame wind speed U, m/s"),
-    ("fields.uniform.wind_toward_deg", "direction the wind blows TOWARD (where the head fire goes), degrees clockwise from north"),
+    (
+        "fields.uniform.wind_toward_deg",
+        "direction the wind blows TOWARD (where the head fire goes), degrees clockwise from north",
+    ),
     ("fields.raster", "ESRI ASCII grids in domain metres; paths relative to this file"),
     ("fields.raster.ros_path", "grid of R, m/min (required for kind = \"raster\")"),
     ("fields.raster.wind_speed_path", "grid of U, m/s (optional)"),
-    ("fields.raster.wind_toward_deg_path", "grid of the direction the wind blows toward, degrees clockwise from north (optional)"),
+    (
+        "fields.raster.wind_toward_deg_path",
+        "grid of the direction the wind blows toward, degrees clockwise from north (optional)",
+    ),
     ("uavs", "the UAV team (paper Table I)"),
     ("uavs.count", "number of UAVs M"),
     ("uavs.depot_x_m", "depot x, m (paper: 11.5 km)"),
@@ -92,11 +104,7 @@ pub(super) fn commented_toml(s: &Scenario) -> String {
 fn emit(t: &toml::Table, prefix: &str, out: &mut String) {
     // plain keys first, then sub-tables, as TOML requires
     for (k, v) in t.iter().filter(|(_, v)| !v.is_table()) {
-        let path = if prefix.is_empty() {
-            k.clone()
-        } else {
-            format!("{prefix}.{k}")
-        };
+        let path = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
         let value = v.to_string();
         match doc(&path) {
             Some(d) => out.push_str(&format!("{k} = {value}  # {d}\n")),
@@ -108,11 +116,7 @@ fn emit(t: &toml::Table, prefix: &str, out: &mut String) {
         out.push('\n');
     }
     for (k, v) in t.iter().filter(|(_, v)| v.is_table()) {
-        let path = if prefix.is_empty() {
-            k.clone()
-        } else {
-            format!("{prefix}.{k}")
-        };
+        let path = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
         out.push('\n');
         if let Some(d) = doc(&path) {
             out.push_str(&format!("# {d}\n"));
@@ -128,11 +132,7 @@ mod tests {
 
     fn paths(t: &toml::Table, prefix: &str, out: &mut Vec<String>) {
         for (k, v) in t {
-            let p = if prefix.is_empty() {
-                k.clone()
-            } else {
-                format!("{prefix}.{k}")
-            };
+            let p = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
             if let Some(st) = v.as_table() {
                 paths(st, &p, out);
             }
@@ -146,10 +146,7 @@ mod tests {
         let mut all = Vec::new();
         paths(v.as_table().unwrap(), "", &mut all);
         for p in all {
-            assert!(
-                doc(&p).is_some(),
-                "key `{p}` has no documentation in KEY_DOCS"
-            );
+            assert!(doc(&p).is_some(), "key `{p}` has no documentation in KEY_DOCS");
         }
     }
 }

@@ -58,11 +58,7 @@ pub struct TimeCfg {
 }
 impl Default for TimeCfg {
     fn default() -> Self {
-        Self {
-            dt_s: 5.0,
-            duration_min: 120.0,
-            snapshot_every_min: 10.0,
-        }
+        Self { dt_s: 5.0, duration_min: 120.0, snapshot_every_min: 10.0 }
     }
 }
 
@@ -88,10 +84,7 @@ pub struct GeoRef {
 impl Default for GeoRef {
     fn default() -> Self {
         // Central Cyprus, where the paper's authors work; an arbitrary but real place.
-        Self {
-            origin_lat_deg: 35.0,
-            origin_lon_deg: 33.0,
-        }
+        Self { origin_lat_deg: 35.0, origin_lon_deg: 33.0 }
     }
 }
 
@@ -104,11 +97,7 @@ pub struct FireCfg {
 }
 impl Default for FireCfg {
     fn default() -> Self {
-        Self {
-            omega_m: 50.0,
-            merge_fraction: 0.1,
-            lb_max: crate::fire::DEFAULT_LB_MAX,
-        }
+        Self { omega_m: 50.0, merge_fraction: 0.1, lb_max: crate::fire::DEFAULT_LB_MAX }
     }
 }
 
@@ -122,12 +111,7 @@ pub struct IgnitionCfg {
 }
 impl Default for IgnitionCfg {
     fn default() -> Self {
-        Self {
-            x_m: 10_000.0,
-            y_m: 10_000.0,
-            radius_m: 100.0,
-            vertices: 80,
-        }
+        Self { x_m: 10_000.0, y_m: 10_000.0, radius_m: 100.0, vertices: 80 }
     }
 }
 
@@ -172,11 +156,7 @@ pub struct UniformFieldCfg {
 }
 impl Default for UniformFieldCfg {
     fn default() -> Self {
-        Self {
-            ros_m_per_min: 30.0,
-            wind_speed_m_per_s: 2.0,
-            wind_toward_deg: 45.0,
-        }
+        Self { ros_m_per_min: 30.0, wind_speed_m_per_s: 2.0, wind_toward_deg: 45.0 }
     }
 }
 
@@ -246,12 +226,7 @@ pub struct HistoricalCfg {
 }
 impl Default for HistoricalCfg {
     fn default() -> Self {
-        Self {
-            scenario: "A".into(),
-            factor_a: 0.6,
-            factor_b: 1.05,
-            factor_c: 1.4,
-        }
+        Self { scenario: "A".into(), factor_a: 0.6, factor_b: 1.05, factor_c: 1.4 }
     }
 }
 
@@ -275,10 +250,7 @@ impl Scenario {
 
     /// Read and validate a scenario file; all problems are reported in one error.
     pub fn from_file(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Read { path: path.to_path_buf(), source })?;
         let mut s = parse_scenario(&text).map_err(|problems| Error::Invalid {
             path: path.display().to_string(),
             problems: problems.iter().map(|p| p.to_string()).collect(),
@@ -339,25 +311,15 @@ impl Scenario {
         let u = &self.fields.uniform;
         Ok(match self.fields.kind {
             FieldKind::Paper => {
-                crate::field::paper::generate(
-                    seed,
-                    self.domain.size_m,
-                    self.time.duration_min,
-                    &self.fields.paper,
-                )
-                .inputs
+                crate::field::paper::generate(seed, self.domain.size_m, self.time.duration_min, &self.fields.paper)
+                    .inputs
             }
-            FieldKind::Uniform => FireInputs::uniform(
-                u.ros_m_per_min,
-                u.wind_speed_m_per_s,
-                u.wind_toward_deg.to_radians(),
-            ),
+            FieldKind::Uniform => {
+                FireInputs::uniform(u.ros_m_per_min, u.wind_speed_m_per_s, u.wind_toward_deg.to_radians())
+            }
             FieldKind::Raster => {
                 let r = &self.fields.raster;
-                let load = |p: &Option<String>,
-                            fallback: f64,
-                            deg: bool|
-                 -> Result<Arc<dyn crate::field::Field>> {
+                let load = |p: &Option<String>, fallback: f64, deg: bool| -> Result<Arc<dyn crate::field::Field>> {
                     Ok(match p {
                         Some(path) => {
                             let mut raster = Raster::read_esri_ascii(Path::new(path))?;
@@ -377,11 +339,7 @@ impl Scenario {
                 FireInputs {
                     ros_m_per_min: load(&r.ros_path, u.ros_m_per_min, false)?,
                     wind_speed_m_per_s: load(&r.wind_speed_path, u.wind_speed_m_per_s, false)?,
-                    wind_toward_rad: load(
-                        &r.wind_toward_deg_path,
-                        u.wind_toward_deg.to_radians(),
-                        true,
-                    )?,
+                    wind_toward_rad: load(&r.wind_toward_deg_path, u.wind_toward_deg.to_radians(), true)?,
                 }
             }
         })

@@ -103,13 +103,7 @@ pub fn parse_scenario(text: &str) -> Result<Scenario, Vec<Problem>> {
     };
     let schema = toml::Value::try_from(Scenario::default()).expect("defaults serialise");
     let mut problems = Vec::new();
-    walk(
-        text,
-        doc.get_ref(),
-        schema.as_table().expect("table"),
-        "",
-        &mut problems,
-    );
+    walk(text, doc.get_ref(), schema.as_table().expect("table"), "", &mut problems);
     if !problems.is_empty() {
         return Err(problems);
     }
@@ -131,11 +125,7 @@ pub fn parse_scenario(text: &str) -> Result<Scenario, Vec<Problem>> {
         .into_iter()
         .map(|(key, message)| {
             let line_col = find_value_span(doc.get_ref(), &key).map(|s| line_col(text, s.start));
-            Problem {
-                key,
-                line_col,
-                message,
-            }
+            Problem { key, line_col, message }
         })
         .collect())
 }
@@ -143,19 +133,12 @@ pub fn parse_scenario(text: &str) -> Result<Scenario, Vec<Problem>> {
 fn walk(text: &str, user: &DeTable, schema: &toml::Table, prefix: &str, out: &mut Vec<Problem>) {
     for (k, v) in user.iter() {
         let key = k.get_ref().to_string();
-        let path = if prefix.is_empty() {
-            key.clone()
-        } else {
-            format!("{prefix}.{key}")
-        };
+        let path = if prefix.is_empty() { key.clone() } else { format!("{prefix}.{key}") };
         let at = Some(line_col(text, k.span().start));
         let uk = Kind::of_user(v.get_ref());
         let expected: Option<(Kind, Option<&toml::Value>)> = match schema.get(&key) {
             Some(s) => Some((Kind::of_schema(s), Some(s))),
-            None => OPTIONAL_KEYS
-                .iter()
-                .find(|(p, _)| *p == path)
-                .map(|(_, k)| (*k, None)),
+            None => OPTIONAL_KEYS.iter().find(|(p, _)| *p == path).map(|(_, k)| (*k, None)),
         };
         match expected {
             None => {
@@ -164,13 +147,7 @@ fn walk(text: &str, user: &DeTable, schema: &toml::Table, prefix: &str, out: &mu
                 known.extend(
                     OPTIONAL_KEYS
                         .iter()
-                        .filter_map(|(p, _)| {
-                            if prefix.is_empty() {
-                                Some(*p)
-                            } else {
-                                p.strip_prefix(dotted.as_str())
-                            }
-                        })
+                        .filter_map(|(p, _)| if prefix.is_empty() { Some(*p) } else { p.strip_prefix(dotted.as_str()) })
                         .filter(|r| !r.contains('.')),
                 );
                 out.push(Problem {
@@ -204,8 +181,7 @@ fn find_value_span(doc: &DeTable, path: &str) -> Option<std::ops::Range<usize>> 
     let mut table = doc;
     let parts: Vec<&str> = path.split('.').collect();
     for (i, part) in parts.iter().enumerate() {
-        let (_, v): (&Spanned<_>, &Spanned<DeValue>) =
-            table.iter().find(|(k, _)| k.get_ref().as_ref() == *part)?;
+        let (_, v): (&Spanned<_>, &Spanned<DeValue>) = table.iter().find(|(k, _)| k.get_ref().as_ref() == *part)?;
         if i + 1 == parts.len() {
             return Some(v.span());
         }
@@ -239,50 +215,26 @@ pub fn check_ranges(s: &Scenario) -> Vec<(String, String)> {
     positive("historical.factor_a", s.historical.factor_a);
     positive("historical.factor_b", s.historical.factor_b);
     positive("historical.factor_c", s.historical.factor_c);
-    positive(
-        "fields.paper.ros_mean_max_m_per_min",
-        s.fields.paper.ros_mean_max_m_per_min,
-    );
+    positive("fields.paper.ros_mean_max_m_per_min", s.fields.paper.ros_mean_max_m_per_min);
     positive("fields.paper.wind_lattice_m", s.fields.paper.wind_lattice_m);
-    positive(
-        "fields.paper.wind_redraw_min",
-        s.fields.paper.wind_redraw_min,
-    );
+    positive("fields.paper.wind_redraw_min", s.fields.paper.wind_redraw_min);
     let mut non_negative = |key: &str, v: f64| {
         if !(v >= 0.0 && v.is_finite()) {
             p.push((key.into(), format!("must be a finite number ≥ 0 (got {v})")));
         }
     };
     non_negative("fields.paper.ros_rel_std", s.fields.paper.ros_rel_std);
-    non_negative(
-        "fields.paper.wind_speed_mean_m_per_s",
-        s.fields.paper.wind_speed_mean_m_per_s,
-    );
-    non_negative(
-        "fields.paper.wind_speed_std_m_per_s",
-        s.fields.paper.wind_speed_std_m_per_s,
-    );
-    non_negative(
-        "fields.paper.wind_dir_std_deg",
-        s.fields.paper.wind_dir_std_deg,
-    );
-    non_negative(
-        "fields.uniform.ros_m_per_min",
-        s.fields.uniform.ros_m_per_min,
-    );
-    non_negative(
-        "fields.uniform.wind_speed_m_per_s",
-        s.fields.uniform.wind_speed_m_per_s,
-    );
+    non_negative("fields.paper.wind_speed_mean_m_per_s", s.fields.paper.wind_speed_mean_m_per_s);
+    non_negative("fields.paper.wind_speed_std_m_per_s", s.fields.paper.wind_speed_std_m_per_s);
+    non_negative("fields.paper.wind_dir_std_deg", s.fields.paper.wind_dir_std_deg);
+    non_negative("fields.uniform.ros_m_per_min", s.fields.uniform.ros_m_per_min);
+    non_negative("fields.uniform.wind_speed_m_per_s", s.fields.uniform.wind_speed_m_per_s);
     non_negative("uavs.first_deploy_min", s.uavs.first_deploy_min);
     non_negative("uavs.deploy_interval_min", s.uavs.deploy_interval_min);
     non_negative("uavs.wind_sense_radius_m", s.uavs.wind_sense_radius_m);
     non_negative("uavs.noise_position_m", s.uavs.noise_position_m);
     non_negative("uavs.noise_ros_rel", s.uavs.noise_ros_rel);
-    non_negative(
-        "uavs.noise_wind_speed_m_per_s",
-        s.uavs.noise_wind_speed_m_per_s,
-    );
+    non_negative("uavs.noise_wind_speed_m_per_s", s.uavs.noise_wind_speed_m_per_s);
     non_negative("uavs.noise_wind_dir_deg", s.uavs.noise_wind_dir_deg);
     let mut finite = |key: &str, v: f64| {
         if !v.is_finite() {
@@ -291,54 +243,33 @@ pub fn check_ranges(s: &Scenario) -> Vec<(String, String)> {
     };
     finite("georef.origin_lat_deg", s.georef.origin_lat_deg);
     finite("georef.origin_lon_deg", s.georef.origin_lon_deg);
-    finite(
-        "fields.uniform.wind_toward_deg",
-        s.fields.uniform.wind_toward_deg,
-    );
+    finite("fields.uniform.wind_toward_deg", s.fields.uniform.wind_toward_deg);
     finite("ignition.x_m", s.ignition.x_m);
     finite("ignition.y_m", s.ignition.y_m);
     finite("uavs.depot_x_m", s.uavs.depot_x_m);
     finite("uavs.depot_y_m", s.uavs.depot_y_m);
     if let Some(m) = s.fields.paper.ros_mean_m_per_min {
         if !(m > 0.0 && m.is_finite()) {
-            p.push((
-                "fields.paper.ros_mean_m_per_min".into(),
-                format!("must be a finite number > 0 (got {m})"),
-            ));
+            p.push(("fields.paper.ros_mean_m_per_min".into(), format!("must be a finite number > 0 (got {m})")));
         }
     }
     if !(s.georef.origin_lat_deg.abs() <= 85.0) {
-        p.push((
-            "georef.origin_lat_deg".into(),
-            format!("must be within ±85° (got {})", s.georef.origin_lat_deg),
-        ));
+        p.push(("georef.origin_lat_deg".into(), format!("must be within ±85° (got {})", s.georef.origin_lat_deg)));
     }
     if !(s.georef.origin_lon_deg.abs() <= 180.0) {
-        p.push((
-            "georef.origin_lon_deg".into(),
-            format!("must be within ±180° (got {})", s.georef.origin_lon_deg),
-        ));
+        p.push(("georef.origin_lon_deg".into(), format!("must be within ±180° (got {})", s.georef.origin_lon_deg)));
     }
     if !(s.fire.merge_fraction >= 0.0 && s.fire.merge_fraction < 0.5) {
         p.push((
             "fire.merge_fraction".into(),
-            format!(
-                "must be in [0, 0.5) so merging never undoes eq. (4) splits (got {})",
-                s.fire.merge_fraction
-            ),
+            format!("must be in [0, 0.5) so merging never undoes eq. (4) splits (got {})", s.fire.merge_fraction),
         ));
     }
     if !(s.fire.lb_max >= 1.0 && s.fire.lb_max.is_finite()) {
-        p.push((
-            "fire.lb_max".into(),
-            format!("must be a finite number ≥ 1 (got {})", s.fire.lb_max),
-        ));
+        p.push(("fire.lb_max".into(), format!("must be a finite number ≥ 1 (got {})", s.fire.lb_max)));
     }
     if s.ignition.vertices < 3 {
-        p.push((
-            "ignition.vertices".into(),
-            format!("must be at least 3 (got {})", s.ignition.vertices),
-        ));
+        p.push(("ignition.vertices".into(), format!("must be at least 3 (got {})", s.ignition.vertices)));
     }
     let g = s.domain.size_m;
     let r = s.ignition.radius_m;
@@ -360,51 +291,30 @@ pub fn check_ranges(s: &Scenario) -> Vec<(String, String)> {
     if s.fields.paper.cuts_min > s.fields.paper.cuts_max {
         p.push((
             "fields.paper.cuts_min".into(),
-            format!(
-                "must be ≤ cuts_max ({} > {})",
-                s.fields.paper.cuts_min, s.fields.paper.cuts_max
-            ),
+            format!("must be ≤ cuts_max ({} > {})", s.fields.paper.cuts_min, s.fields.paper.cuts_max),
         ));
     }
     if s.uavs.altitude_min_m > s.uavs.altitude_max_m {
         p.push((
             "uavs.altitude_min_m".into(),
-            format!(
-                "must be ≤ altitude_max_m ({} > {})",
-                s.uavs.altitude_min_m, s.uavs.altitude_max_m
-            ),
+            format!("must be ≤ altitude_max_m ({} > {})", s.uavs.altitude_min_m, s.uavs.altitude_max_m),
         ));
     }
     if s.uavs.scaling < 1.0 || !s.uavs.scaling.is_finite() {
-        p.push((
-            "uavs.scaling".into(),
-            format!(
-                "must be a finite number ≥ 1 (paper: s ≥ 1) (got {})",
-                s.uavs.scaling
-            ),
-        ));
+        p.push(("uavs.scaling".into(), format!("must be a finite number ≥ 1 (paper: s ≥ 1) (got {})", s.uavs.scaling)));
     }
     if s.historical.factor(&s.historical.scenario).is_none() {
-        p.push((
-            "historical.scenario".into(),
-            format!("must be A, B or C (got `{}`)", s.historical.scenario),
-        ));
+        p.push(("historical.scenario".into(), format!("must be A, B or C (got `{}`)", s.historical.scenario)));
     }
     if s.fields.kind == super::FieldKind::Raster && s.fields.raster.ros_path.is_none() {
-        p.push((
-            "fields.raster.ros_path".into(),
-            "required when fields.kind = \"raster\"".into(),
-        ));
+        p.push(("fields.raster.ros_path".into(), "required when fields.kind = \"raster\"".into()));
     }
     if s.time.dt_s.is_finite()
         && s.time.duration_min.is_finite()
         && s.time.dt_s > 0.0
         && s.time.duration_min * 60.0 / s.time.dt_s > 10_000_000.0
     {
-        p.push((
-            "time.dt_s".into(),
-            "more than 10 million steps: choose a larger dt_s or a shorter duration".into(),
-        ));
+        p.push(("time.dt_s".into(), "more than 10 million steps: choose a larger dt_s or a shorter duration".into()));
     }
     p
 }
@@ -425,10 +335,7 @@ mod tests {
         let text = "seed = 3\n[fire]\nomega_m = -5\nbogus = 1\n[time]\ndt_s = \"five\"\n[nope]\n";
         let e = parse_scenario(text).unwrap_err();
         let keys: Vec<&str> = e.iter().map(|p| p.key.as_str()).collect();
-        assert!(
-            keys.contains(&"fire.bogus") && keys.contains(&"time.dt_s") && keys.contains(&"nope"),
-            "{e:?}"
-        );
+        assert!(keys.contains(&"fire.bogus") && keys.contains(&"time.dt_s") && keys.contains(&"nope"), "{e:?}");
         let bogus = e.iter().find(|p| p.key == "fire.bogus").unwrap();
         assert_eq!(bogus.line_col, Some((4, 1)));
     }
