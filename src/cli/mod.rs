@@ -1,8 +1,10 @@
 //! Subcommands, one file each.
 
 mod check;
+mod merge;
 mod scenario_cmd;
 mod spread;
+mod study;
 
 use clap::{Parser, Subcommand};
 use firefront::Result;
@@ -23,6 +25,10 @@ pub enum Command {
     Scenario(scenario_cmd::ScenarioArgs),
     /// Validate a scenario file and list all its problems.
     Check(check::CheckArgs),
+    /// Monte Carlo study of the paper's Fig. 9/10 grid: resumable, shardable (Slurm arrays).
+    Study(study::StudyArgs),
+    /// Combine study shards and write the summaries (summary.csv, fig9/10.png, report.md).
+    Merge(merge::MergeArgs),
 }
 
 pub fn run(cli: Cli) -> Result<()> {
@@ -30,6 +36,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Spread(a) => spread::run(a),
         Command::Scenario(a) => scenario_cmd::run(a),
         Command::Check(a) => check::run(a),
+        Command::Study(a) => study::run(a),
+        Command::Merge(a) => merge::run(a),
     }
 }
 

@@ -1,0 +1,223 @@
+//! `DIR/study.json`: the configuration of the study a directory holds.
+//!
+//! Written when a study starts in an empty directory; every later start (a resume, another
+//! shard, a merge) compares its own configuration with it and refuses to mix results of a
+//! different one, listing each key that differs. Thread count, shard and output paths are not
+//! part of it: they do not change results. The scenario is stored whole, and raster inputs by
+//! a content fingerprint (FNV-1a 64), so an edited raster file is noticed too.
+
+use crate::error::{Error, Result};
+use crate::mission::{Historical, PlannerKind};
+use crate::output::write_atomic;
+use crate::scenario::Scenario;
+use crate::study::plan::{Seeding, StudyPlan};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+use std::path::Path;
+
+/// File name of the manifest inside a study directory.
+pub const MANIFEST_FILE: &str = "study.json";
+/// Version of the directory layout and record format.
+pub const FORMAT: u32 = 1;
+
+/// Everything that determines a study's results.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Manifest {
+    pub format: u32,
+    pub firefront_version: String,
+    pub planners: Vec<String>,
+    pub historical: Vec<String>,
+    pub uavs: Vec<usize>,
+    pub runs: usize,
+    pub seed: u64,
+    pub seeding: Seeding,
+    pub minutes: f64,
+    pub total_runs: usize,
+    /// FNV-1a 64 (hex) of each raster input file the scenario names.
+    pub input_fingerprints: Vec<(String, String)>,
+    pub scenario: Scenario,
+}
+
+impl Manifest {
+    pub fn new(plan: &StudyPlan, scenario: &Scenario) -> Result<Self> {
+        let r = &scenario.fields.raster;
+        let mut input_fingerprints = Vec::new();
+        for p in [&r.ros_path, &r.wind_speed_path, &r.wind_toward_deg_path].into_iter().flatten() {
+            let bytes = std::fs::read(p).map_err(|source| Error::Read { path: p.into(), source })?;
+            input_fingerprints.push((p.clone(), format!("{:016x}", fnv1a64(&bytes))));
+        }
+        Ok(Self {
+            format: FORMAT,
+            firefront_version: env!("CARGO_PKG_VERSION").to_string(),
+            planners: plan.planners.iter().map(|p| p.name().to_string()).collect(),
+            historical: plan.historical.iter().map(|h| h.letter().to_string()).collect(),
+            uavs: plan.uavs.clone(),
+            runs: plan.runs,
+            seed: plan.seed,
+            seeding: plan.seeding,
+            minutes: plan.minutes,
+            total_runs: plan.total_runs(),
+            input_fingerprints,
+            scenario: scenario.clone(),
+        })
+    }
+
+    /// The grid this manifest describes.
+    pub fn plan(&self) -> std::result::Result<StudyPlan, String> {
+        let planners = self
+            .planners
+            .iter()
+            .map(|p| PlannerKind::parse(p).ok_or_else(|| format!("unknown planner '{p}'")))
+            .collect::<std::result::Result<Vec<_>, _>>()?;
+        let historical = self
+            .historical
+            .iter()
+            .map(|h| Historical::parse(h).ok_or_else(|| format!("unknown historical scenario '{h}'")))
+            .collect::<std::result::Result<Vec<_>, _>>()?;
+        if planners.is_empty() || historical.is_empty() || self.uavs.is_empty() || self.runs == 0 {
+            return Err("empty grid".into());
+        }
+        let plan = StudyPlan {
+            planners,
+            historical,
+            uavs: self.uavs.clone(),
+            runs: self.runs,
+            seed: self.seed,
+            seeding: self.seeding,
+            minutes: self.minutes,
+        };
+        if plan.total_runs() != self.total_runs {
+            return Err(format!("total_runs {} does not match the grid ({})", self.total_runs, plan.total_runs()));
+        }
+        Ok(plan)
+    }
+
+    /// Canonical JSON text.
+    pub fn to_json(&self) -> String {
+        let mut s = serde_json::to_string_pretty(self).expect("manifest serialises");
+        s.push('\n');
+        s
+    }
+
+    /// Read `DIR/study.json` if there is one.
+    pub fn load(dir: &Path) -> Result<Option<Self>> {
+        let path = dir.join(MANIFEST_FILE);
+        if !path.exists() {
+            return Ok(None);
+        }
+        let text = std::fs::read_to_string(&path).map_err(|source| Error::Read { path: path.clone(), source })?;
+        let m: Manifest = serde_json::from_str(&text).map_err(|e| Error::Invalid {
+            path: path.display().to_string(),
+            problems: vec![format!("not a firefront study manifest (format {FORMAT}): {e}")],
+        })?;
+        Ok(Some(m))
+    }
+
+    /// Keys whose values differ between `self` (stored) and `now`, as `key: stored X, now Y`.
+    pub fn differences(&self, now: &Manifest) -> Vec<String> {
+        // Compare both through the same text → Value path, so float formatting cannot differ.
+        let a: Value = serde_json::from_str(&self.to_json()).expect("json");
+        let b: Value = serde_json::from_str(&now.to_json()).expect("json");
+        let mut out = Vec::new();
+        diff_values("", &a, &b, &mut out);
+        out
+    }
+
+    /// Write `DIR/study.json` if absent, else check that it matches. `flag` names the flag that
+    /// chose DIR in the message.
+    pub fn write_or_check(&self, dir: &Path, flag: &str) -> Result<()> {
+        match Self::load(dir)? {
+            None => write_atomic(&dir.join(MANIFEST_FILE), self.to_json().as_bytes()),
+            Some(stored) => {
+                let diffs = stored.differences(self);
+                if diffs.is_empty() {
+                    Ok(())
+                } else {
+                    Err(Error::usage(
+                        flag,
+                        format!(
+                            "{} holds a study with a different configuration, refusing to mix results:\n  {}\n\
+                             Run with the stored configuration to resume it, or choose a new directory.",
+                            dir.display(),
+                            diffs.join("\n  ")
+                        ),
+                    ))
+                }
+            }
+        }
+    }
+}
+
+fn diff_values(path: &str, a: &Value, b: &Value, out: &mut Vec<String>) {
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) => {
+            let mut keys: Vec<&String> = x.keys().chain(y.keys()).collect();
+            keys.sort();
+            keys.dedup();
+            for k in keys {
+                let p = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
+                match (x.get(k), y.get(k)) {
+                    (Some(u), Some(v)) => diff_values(&p, u, v, out),
+                    (u, v) => out.push(format!("{p}: stored {}, now {}", show(u), show(v))),
+                }
+            }
+        }
+        _ if a != b => out.push(format!("{}: stored {a}, now {b}", if path.is_empty() { "(root)" } else { path })),
+        _ => {}
+    }
+}
+
+fn show(v: Option<&Value>) -> String {
+    v.map_or("(absent)".into(), |v| v.to_string())
+}
+
+/// FNV-1a, 64 bit: a stable content fingerprint (not a cryptographic hash).
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn plan() -> StudyPlan {
+        StudyPlan {
+            planners: vec![PlannerKind::Paper],
+            historical: vec![Historical::A],
+            uavs: vec![1, 2],
+            runs: 3,
+            seed: 5,
+            seeding: Seeding::Paired,
+            minutes: 20.0,
+        }
+    }
+
+    #[test]
+    fn round_trip_and_differences() {
+        let s = Scenario::paper();
+        let m = Manifest::new(&plan(), &s).unwrap();
+        let back: Manifest = serde_json::from_str(&m.to_json()).unwrap();
+        assert!(back.differences(&m).is_empty());
+        assert_eq!(back.plan().unwrap(), plan());
+        let mut p2 = plan();
+        p2.runs = 4;
+        let mut s2 = s.clone();
+        s2.fire.omega_m = 40.0;
+        let d = m.differences(&Manifest::new(&p2, &s2).unwrap());
+        assert!(d.iter().any(|l| l.starts_with("runs: stored 3, now 4")), "{d:?}");
+        assert!(d.iter().any(|l| l.starts_with("scenario.fire.omega_m")), "{d:?}");
+        assert!(d.iter().any(|l| l.starts_with("total_runs")), "{d:?}");
+    }
+
+    #[test]
+    fn fnv_reference() {
+        assert_eq!(fnv1a64(b""), 0xcbf29ce484222325);
+        assert_eq!(fnv1a64(b"a"), 0xaf63dc4c8601ec8c);
+    }
+}
