@@ -23,6 +23,7 @@ pub mod field;
 pub mod fire;
 pub mod fusion;
 pub mod geometry;
+pub mod guidance;
 pub mod math;
 pub mod metrics;
 pub mod mission;

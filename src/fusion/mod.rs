@@ -1,1 +1,9 @@
-//! (to be written)
+//! Data fusion of the paper's Section IV-B: historical fields merged with the UAVs' field
+//! measurements ([`field`]), and the simulated perimeter merged with the measured one inside the
+//! FOVs ([`perimeter`]).
+
+pub mod field;
+pub mod perimeter;
+
+pub use field::{FusedField, FusedInputs, MeasuredGrid};
+pub use perimeter::{convex_hull, fuse_perimeter, Sighting};
