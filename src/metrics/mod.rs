@@ -1,7 +1,24 @@
 //! Error metrics between an estimated and the true perimeter (paper eqs. 7–8, Fig. 3) and the
-//! area-based scores that complement them.
+//! scores that complement them.
 //!
-//! (Interface fixed; the full implementation of eq. 8's normal-line intersection lives here.)
+//! - [`eps_d`]: the paper's ε_d, midpoint-normal distances (`normal_line`), with a
+//!   length-weighted variant and a count of nearest-point fallbacks.
+//! - [`symmetric_mean_distance`], [`hausdorff`]: two-sided curve distances (`distance`).
+//! - [`sorensen`], [`jaccard`]: overlap of the burned regions (`area`).
+//! - [`score`]: all of them for one (estimate, truth) pair, indexing each ring once.
+//!
+//! All queries against a perimeter go through [`SegmentIndex`], an `f64` BVH over its
+//! segments, so one ε_d call costs O(N log M) for N estimate and M truth vertices.
+
+pub mod area;
+pub mod distance;
+pub mod normal_line;
+pub mod segment_index;
+
+pub use area::{area_scores, jaccard, sorensen, AreaScores};
+pub use distance::{hausdorff, nearest_distance, symmetric_mean_distance};
+pub use normal_line::{eps_d, eps_d_indexed, segment_distances, SegmentDistance};
+pub use segment_index::SegmentIndex;
 
 use crate::math::Point;
 
@@ -18,46 +35,52 @@ pub struct PerimeterError {
     pub segments: usize,
 }
 
-/// Paper eq. (8) between `estimate` and `truth` (both CCW rings).
-pub fn eps_d(estimate: &[Point], truth: &[Point]) -> PerimeterError {
-    // Preliminary: nearest-point distance from segment midpoints (replaced by the normal-line
-    // intersection of Fig. 3).
-    let n = estimate.len();
-    let mut sum = 0.0;
-    let mut wsum = 0.0;
-    let mut lsum = 0.0;
-    for i in 0..n {
-        let a = estimate[i];
-        let b = estimate[(i + 1) % n];
-        let m = Point::from((a.coords + b.coords) * 0.5);
-        let d = nearest_distance(m, truth);
-        let l = (b - a).norm();
-        sum += d;
-        wsum += d * l;
-        lsum += l;
-    }
-    PerimeterError {
-        eps_d_m: if n > 0 { sum / n as f64 } else { 0.0 },
-        length_weighted_m: if lsum > 0.0 { wsum / lsum } else { 0.0 },
-        fallbacks: n,
-        segments: n,
+/// Every metric of one estimate against the truth at one time.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct PerimeterScores {
+    /// Paper eq. (8) and its length-weighted variant.
+    pub error: PerimeterError,
+    /// Symmetric mean distance, m.
+    pub smd_m: f64,
+    /// Hausdorff distance (vertex + edge-midpoint sampled), m.
+    pub hausdorff_m: f64,
+    /// Sørensen and Jaccard of the burned regions.
+    pub area: AreaScores,
+}
+
+/// All metrics of `estimate` against `truth`. To score several estimates against one truth,
+/// index the truth once and call [`score_indexed`].
+pub fn score(estimate: &[Point], truth: &[Point]) -> PerimeterScores {
+    score_indexed(estimate, truth, &SegmentIndex::from_ring(truth))
+}
+
+/// [`score`] with the truth already indexed (`truth_idx` must be `SegmentIndex::from_ring(truth)`).
+pub fn score_indexed(estimate: &[Point], truth: &[Point], truth_idx: &SegmentIndex) -> PerimeterScores {
+    let est_idx = SegmentIndex::from_ring(estimate);
+    let (smd_m, hausdorff_m) = distance::smd_and_hausdorff_indexed(estimate, &est_idx, truth, truth_idx);
+    PerimeterScores {
+        error: eps_d_indexed(estimate, truth_idx),
+        smd_m,
+        hausdorff_m,
+        area: area_scores(estimate, truth),
     }
 }
 
-/// Distance from `p` to the closest point of the closed ring.
-pub fn nearest_distance(p: Point, ring: &[Point]) -> f64 {
-    let n = ring.len();
-    let mut best = f64::INFINITY;
-    for i in 0..n {
-        let a = ring[i];
-        let b = ring[(i + 1) % n];
-        let ab = b - a;
-        let t = if ab.norm_squared() > 0.0 {
-            ((p - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        best = best.min((p - (a + ab * t)).norm());
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::regular_polygon;
+    use crate::math::pt;
+
+    #[test]
+    fn score_agrees_with_the_single_metrics() {
+        let truth = regular_polygon(pt(10_000.0, 10_000.0), 500.0, 300);
+        let est = regular_polygon(pt(10_050.0, 10_000.0), 450.0, 120);
+        let s = score(&est, &truth);
+        assert_eq!(s.error, eps_d(&est, &truth));
+        assert_eq!(s.smd_m, symmetric_mean_distance(&est, &truth));
+        assert_eq!(s.hausdorff_m, hausdorff(&est, &truth));
+        assert_eq!(s.area.sorensen, sorensen(&est, &truth));
+        assert!(s.hausdorff_m >= s.smd_m && s.smd_m > 0.0);
     }
-    best
 }

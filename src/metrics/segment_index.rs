@@ -1,0 +1,437 @@
+//! A static bounding-volume hierarchy over the segments of a ring or polyline, in `f64`.
+//!
+//! The metrics ask two questions many times against one perimeter: "nearest point to p" and
+//! "nearest crossing of the line through p along n". A brute-force scan is O(M) per question
+//! (O(N·M) per metric call); this tree answers both in about O(log M). It is written here,
+//! rather than taken from parry2d, because parry2d is `f32`: at 10–25 km from the origin an
+//! `f32` coordinate has a resolution of about 1–2 mm, so two identical rings would not give
+//! exactly zero error, and the CPU engine is `f64` throughout.
+//!
+//! Build: bottom-up over runs of consecutive segments (a perimeter's neighbours in order are
+//! neighbours in space), leaves of up to [`LEAF_SIZE`] segments, O(n). Queries walk the tree depth first, nearer child first, and prune
+//! every box that cannot beat the best answer so far.
+
+use crate::math::{Point, Vector};
+
+/// Segments per leaf: small enough to prune well, big enough to keep the tree shallow.
+const LEAF_SIZE: usize = 4;
+/// Padding of leaf boxes, m: far above the rounding of 25 km coordinates (~4e-12 m), far
+/// below anything the metrics resolve.
+const BOX_PAD_M: f64 = 1e-6;
+
+/// Axis-aligned box.
+#[derive(Debug, Clone, Copy)]
+struct Aabb {
+    min: [f64; 2],
+    max: [f64; 2],
+}
+
+impl Aabb {
+    const EMPTY: Aabb = Aabb { min: [f64::INFINITY; 2], max: [f64::NEG_INFINITY; 2] };
+
+    fn grow(&mut self, p: Point) {
+        for k in 0..2 {
+            self.min[k] = self.min[k].min(p[k]);
+            self.max[k] = self.max[k].max(p[k]);
+        }
+    }
+
+    fn merge(&self, o: &Aabb) -> Aabb {
+        Aabb {
+            min: [self.min[0].min(o.min[0]), self.min[1].min(o.min[1])],
+            max: [self.max[0].max(o.max[0]), self.max[1].max(o.max[1])],
+        }
+    }
+
+    /// Squared distance from `p` to the box (0 inside).
+    fn dist2(&self, p: Point) -> f64 {
+        let mut d2 = 0.0;
+        for k in 0..2 {
+            let d = (self.min[k] - p[k]).max(0.0).max(p[k] - self.max[k]);
+            d2 += d * d;
+        }
+        d2
+    }
+
+    /// Parameter interval [t0, t1] over which `o + t·d` lies in the box, clipped to
+    /// [lo, hi]; `None` when empty (slab method, with the axis-parallel case done apart so a
+    /// zero direction component never divides).
+    fn line_interval(&self, o: Point, d: Vector, lo: f64, hi: f64) -> Option<(f64, f64)> {
+        let (mut t0, mut t1) = (lo, hi);
+        for k in 0..2 {
+            if d[k] == 0.0 {
+                if o[k] < self.min[k] || o[k] > self.max[k] {
+                    return None;
+                }
+            } else {
+                let inv = 1.0 / d[k];
+                let (mut a, mut b) = ((self.min[k] - o[k]) * inv, (self.max[k] - o[k]) * inv);
+                if a > b {
+                    std::mem::swap(&mut a, &mut b);
+                }
+                t0 = t0.max(a);
+                t1 = t1.min(b);
+                if t0 > t1 {
+                    return None;
+                }
+            }
+        }
+        Some((t0, t1))
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+enum Kind {
+    /// Children at these node indices.
+    Inner(u32, u32),
+    /// Segments `order[start..start + count]`.
+    Leaf(u32, u32),
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    bbox: Aabb,
+    kind: Kind,
+}
+
+/// The closest point of an indexed set of segments to a query point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Nearest {
+    /// Euclidean distance, m.
+    pub distance_m: f64,
+    /// The closest point.
+    pub point: Point,
+    /// Index of the segment it lies on.
+    pub segment: usize,
+}
+
+/// A crossing of a query line with an indexed segment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LineHit {
+    /// Signed parameter along the (unit) query direction: the hit is `origin + t·dir`, so
+    /// |t| is the distance in metres.
+    pub t_m: f64,
+    /// The crossing point.
+    pub point: Point,
+    /// Index of the segment crossed.
+    pub segment: usize,
+}
+
+/// Static BVH over segments; see the module docs.
+#[derive(Debug, Clone)]
+pub struct SegmentIndex {
+    segs: Vec<(Point, Point)>,
+    nodes: Vec<Node>,
+    root: u32,
+}
+
+impl SegmentIndex {
+    /// Index the closing segments of a ring (vertex i to vertex i+1, last to first). A ring of
+    /// one vertex is one degenerate segment; an empty ring gives an empty index.
+    pub fn from_ring(ring: &[Point]) -> Self {
+        let n = ring.len();
+        Self::from_segments((0..n).map(|i| (ring[i], ring[(i + 1) % n])).collect())
+    }
+
+    /// Index an open polyline (n − 1 segments).
+    pub fn from_polyline(line: &[Point]) -> Self {
+        Self::from_segments(line.windows(2).map(|w| (w[0], w[1])).collect())
+    }
+
+    /// Index arbitrary segments; segments with non-finite coordinates are dropped, since no
+    /// distance to them means anything (the `segment` numbers of answers count the kept ones).
+    /// Any order gives correct answers; path order (as along a perimeter) gives fast ones.
+    pub fn from_segments(segs: Vec<(Point, Point)>) -> Self {
+        let segs: Vec<(Point, Point)> = segs
+            .into_iter()
+            .filter(|(a, b)| a.x.is_finite() && a.y.is_finite() && b.x.is_finite() && b.y.is_finite())
+            .collect();
+        let mut nodes = Vec::with_capacity(2 * segs.len().div_ceil(LEAF_SIZE));
+        let root = if segs.is_empty() { 0 } else { build(&segs, &mut nodes) };
+        SegmentIndex { segs, nodes, root }
+    }
+
+    /// Number of indexed segments.
+    pub fn len(&self) -> usize {
+        self.segs.len()
+    }
+
+    /// True when no segment is indexed.
+    pub fn is_empty(&self) -> bool {
+        self.segs.is_empty()
+    }
+
+    /// Closest point of the segments to `p`; `None` for an empty index or a non-finite `p`.
+    pub fn nearest(&self, p: Point) -> Option<Nearest> {
+        if self.nodes.is_empty() || !(p.x.is_finite() && p.y.is_finite()) {
+            return None;
+        }
+        let mut best_d2 = f64::INFINITY;
+        let mut best: Option<(Point, usize)> = None;
+        let mut stack: Vec<u32> = Vec::with_capacity(64);
+        stack.push(self.root);
+        while let Some(ni) = stack.pop() {
+            let node = &self.nodes[ni as usize];
+            if node.bbox.dist2(p) >= best_d2 && best.is_some() {
+                continue;
+            }
+            match node.kind {
+                Kind::Leaf(start, count) => {
+                    for pos in start as usize..(start + count) as usize {
+                        let (a, b) = self.segs[pos];
+                        let q = closest_on_segment(p, a, b);
+                        let d2 = (p - q).norm_squared();
+                        if d2 < best_d2 || best.is_none() {
+                            best_d2 = d2;
+                            best = Some((q, pos));
+                        }
+                    }
+                }
+                Kind::Inner(l, r) => {
+                    let dl = self.nodes[l as usize].bbox.dist2(p);
+                    let dr = self.nodes[r as usize].bbox.dist2(p);
+                    // Push the farther child first so the nearer one is searched first.
+                    if dl <= dr {
+                        stack.push(r);
+                        stack.push(l);
+                    } else {
+                        stack.push(l);
+                        stack.push(r);
+                    }
+                }
+            }
+        }
+        best.map(|(point, segment)| Nearest { distance_m: best_d2.sqrt(), point, segment })
+    }
+
+    /// The crossing of the infinite line `origin + t·dir` with the segments that has the least
+    /// |t| (both directions along the line). `dir` must be a unit vector for |t| to be metres.
+    /// A segment lying on the line counts at its point nearest to `origin`. `None` when the
+    /// line misses every segment.
+    pub fn nearest_line_hit(&self, origin: Point, dir: Vector) -> Option<LineHit> {
+        if self.nodes.is_empty()
+            || !(origin.x.is_finite() && origin.y.is_finite() && dir.x.is_finite() && dir.y.is_finite())
+            || dir.norm_squared() == 0.0
+        {
+            return None;
+        }
+        let mut best_abs = f64::INFINITY;
+        let mut best: Option<LineHit> = None;
+        let mut stack: Vec<(u32, f64)> = Vec::with_capacity(64);
+        stack.push((self.root, 0.0));
+        while let Some((ni, lower)) = stack.pop() {
+            if lower > best_abs {
+                continue;
+            }
+            let node = &self.nodes[ni as usize];
+            match node.kind {
+                Kind::Leaf(start, count) => {
+                    for pos in start as usize..(start + count) as usize {
+                        let (a, b) = self.segs[pos];
+                        if let Some((t, q)) = line_segment_hit(origin, dir, a, b) {
+                            if t.abs() < best_abs {
+                                best_abs = t.abs();
+                                best = Some(LineHit { t_m: t, point: q, segment: pos });
+                            }
+                        }
+                    }
+                }
+                Kind::Inner(l, r) => {
+                    let mut kids: [(u32, f64); 2] = [(l, f64::INFINITY), (r, f64::INFINITY)];
+                    for kid in kids.iter_mut() {
+                        let bb = &self.nodes[kid.0 as usize].bbox;
+                        if let Some((t0, t1)) = bb.line_interval(origin, dir, -best_abs, best_abs) {
+                            kid.1 = if t0 <= 0.0 && t1 >= 0.0 { 0.0 } else { t0.abs().min(t1.abs()) };
+                        }
+                    }
+                    kids.sort_by(|x, y| y.1.total_cmp(&x.1));
+                    for (k, lb) in kids {
+                        if lb.is_finite() {
+                            stack.push((k, lb));
+                        }
+                    }
+                }
+            }
+        }
+        best
+    }
+}
+
+/// Bottom-up build over runs of consecutive segments: leaves are runs of [`LEAF_SIZE`], each
+/// parent joins two neighbouring nodes. Consecutive segments of a perimeter are neighbours in
+/// space, so the boxes are as tight as a sorted split's at O(n) cost and no sorting. Returns
+/// the root's index (the last node).
+fn build(segs: &[(Point, Point)], nodes: &mut Vec<Node>) -> u32 {
+    let mut level: Vec<u32> = Vec::with_capacity(segs.len().div_ceil(LEAF_SIZE));
+    for (k, chunk) in segs.chunks(LEAF_SIZE).enumerate() {
+        let mut bbox = Aabb::EMPTY;
+        for &(a, b) in chunk {
+            bbox.grow(a);
+            bbox.grow(b);
+        }
+        // Pad leaves by a micrometre so that rounding in the slab test cannot drop a line
+        // that crosses a segment exactly at its box's edge (axis-parallel segments).
+        for k in 0..2 {
+            bbox.min[k] -= BOX_PAD_M;
+            bbox.max[k] += BOX_PAD_M;
+        }
+        level.push(nodes.len() as u32);
+        nodes.push(Node { bbox, kind: Kind::Leaf((k * LEAF_SIZE) as u32, chunk.len() as u32) });
+    }
+    while level.len() > 1 {
+        let mut up = Vec::with_capacity(level.len().div_ceil(2));
+        for pair in level.chunks(2) {
+            if let [l, r] = *pair {
+                let bbox = nodes[l as usize].bbox.merge(&nodes[r as usize].bbox);
+                up.push(nodes.len() as u32);
+                nodes.push(Node { bbox, kind: Kind::Inner(l, r) });
+            } else {
+                up.push(pair[0]);
+            }
+        }
+        level = up;
+    }
+    level[0]
+}
+
+/// Closest point to `p` on segment [a, b] (a itself when the segment is degenerate).
+pub fn closest_on_segment(p: Point, a: Point, b: Point) -> Point {
+    let ab = b - a;
+    let l2 = ab.norm_squared();
+    if l2 > 0.0 {
+        a + ab * ((p - a).dot(&ab) / l2).clamp(0.0, 1.0)
+    } else {
+        a
+    }
+}
+
+fn cross(u: Vector, v: Vector) -> f64 {
+    u.x * v.y - u.y * v.x
+}
+
+/// Crossing of the line `o + t·d` with segment [a, b]: (t, point). The segment parameter gets
+/// a tolerance of a few ulps so a line through a shared vertex is not missed by rounding.
+fn line_segment_hit(o: Point, d: Vector, a: Point, b: Point) -> Option<(f64, Point)> {
+    const S_TOL: f64 = 1e-12;
+    let e = b - a;
+    let denom = cross(d, e);
+    let w = a - o;
+    let scale = d.norm() * e.norm();
+    if denom.abs() <= 1e-14 * scale || scale == 0.0 {
+        // Parallel (or a degenerate segment): a hit only if the segment lies on the line.
+        let off = cross(d, w);
+        if off.abs() > 1e-9 * d.norm() * (w.norm() + 1.0) {
+            return None;
+        }
+        let dn2 = d.norm_squared();
+        let ta = w.dot(&d) / dn2;
+        let tb = (b - o).dot(&d) / dn2;
+        let (t0, t1) = if ta <= tb { (ta, tb) } else { (tb, ta) };
+        let t = if t0 <= 0.0 && t1 >= 0.0 {
+            0.0
+        } else if t0 > 0.0 {
+            t0
+        } else {
+            t1
+        };
+        return Some((t, o + d * t));
+    }
+    let t = cross(w, e) / denom;
+    let s = cross(w, d) / denom;
+    if (-S_TOL..=1.0 + S_TOL).contains(&s) {
+        Some((t, a + e * s.clamp(0.0, 1.0)))
+    } else {
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::regular_polygon;
+    use crate::math::pt;
+
+    fn brute_nearest(p: Point, ring: &[Point]) -> f64 {
+        let n = ring.len();
+        (0..n).map(|i| (p - closest_on_segment(p, ring[i], ring[(i + 1) % n])).norm()).fold(f64::INFINITY, f64::min)
+    }
+
+    fn brute_line(o: Point, d: Vector, ring: &[Point]) -> Option<f64> {
+        let n = ring.len();
+        (0..n).filter_map(|i| line_segment_hit(o, d, ring[i], ring[(i + 1) % n]).map(|(t, _)| t.abs())).reduce(f64::min)
+    }
+
+    /// A wiggly star ring so that many boxes overlap.
+    fn star(n: usize) -> Vec<Point> {
+        (0..n)
+            .map(|i| {
+                let a = i as f64 / n as f64 * std::f64::consts::TAU;
+                let r = 1000.0 + 300.0 * (7.0 * a).sin() + 50.0 * (31.0 * a).cos();
+                pt(10_000.0 + r * a.cos(), 10_000.0 + r * a.sin())
+            })
+            .collect()
+    }
+
+    #[test]
+    fn nearest_matches_brute_force() {
+        let ring = star(997);
+        let idx = SegmentIndex::from_ring(&ring);
+        for k in 0..300 {
+            let a = k as f64 * 0.37;
+            let r = 200.0 + (k as f64 * 13.7) % 1800.0;
+            let p = pt(10_000.0 + r * a.cos(), 10_000.0 + r * a.sin());
+            let got = idx.nearest(p).unwrap().distance_m;
+            let want = brute_nearest(p, &ring);
+            assert!((got - want).abs() < 1e-9, "k={k}: {got} vs {want}");
+        }
+    }
+
+    #[test]
+    fn line_hit_matches_brute_force() {
+        let ring = star(501);
+        let idx = SegmentIndex::from_ring(&ring);
+        for k in 0..300 {
+            let a = k as f64 * 0.91;
+            let r = (k as f64 * 17.3) % 2500.0;
+            let o = pt(10_000.0 + r * a.cos(), 10_000.0 + r * a.sin());
+            let dir = Vector::new((k as f64 * 2.3).cos(), (k as f64 * 2.3).sin());
+            let got = idx.nearest_line_hit(o, dir).map(|h| h.t_m.abs());
+            let want = brute_line(o, dir, &ring);
+            match (got, want) {
+                (Some(g), Some(w)) => assert!((g - w).abs() < 1e-9, "k={k}: {g} vs {w}"),
+                (None, None) => {}
+                other => panic!("k={k}: {other:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn line_hits_both_directions_and_misses() {
+        let sq = vec![pt(0.0, 0.0), pt(10.0, 0.0), pt(10.0, 10.0), pt(0.0, 10.0)];
+        let idx = SegmentIndex::from_ring(&sq);
+        // From inside, 3 m from the left edge, looking right: nearest hit is behind (t = −3).
+        let h = idx.nearest_line_hit(pt(3.0, 5.0), Vector::new(1.0, 0.0)).unwrap();
+        assert!((h.t_m + 3.0).abs() < 1e-12 && (h.point - pt(0.0, 5.0)).norm() < 1e-12);
+        // Along a line that passes above the square: a miss.
+        assert!(idx.nearest_line_hit(pt(3.0, 20.0), Vector::new(1.0, 0.0)).is_none());
+        // Along the line containing the bottom edge: the edge itself counts, nearest end.
+        let h = idx.nearest_line_hit(pt(-4.0, 0.0), Vector::new(1.0, 0.0)).unwrap();
+        assert!((h.t_m - 4.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn empty_and_degenerate_inputs() {
+        let idx = SegmentIndex::from_ring(&[]);
+        assert!(idx.is_empty() && idx.nearest(pt(0.0, 0.0)).is_none());
+        assert!(idx.nearest_line_hit(pt(0.0, 0.0), Vector::new(1.0, 0.0)).is_none());
+        let one = SegmentIndex::from_ring(&[pt(3.0, 4.0)]);
+        assert!((one.nearest(pt(0.0, 0.0)).unwrap().distance_m - 5.0).abs() < 1e-12);
+        let ring = regular_polygon(pt(0.0, 0.0), 10.0, 16);
+        let idx = SegmentIndex::from_ring(&ring);
+        assert!(idx.nearest(pt(f64::NAN, 0.0)).is_none());
+        assert!(idx.nearest_line_hit(pt(0.0, 0.0), Vector::new(0.0, 0.0)).is_none());
+        let nan_ring = vec![pt(0.0, 0.0), pt(f64::NAN, 1.0), pt(1.0, 1.0)];
+        let idx = SegmentIndex::from_ring(&nan_ring);
+        assert_eq!(idx.len(), 1);
+    }
+}
