@@ -1,6 +1,8 @@
 //! Subcommands, one file each.
 
+mod bench;
 mod check;
+mod forecast;
 mod merge;
 mod scenario_cmd;
 mod spread;
@@ -29,6 +31,10 @@ pub enum Command {
     Study(study::StudyArgs),
     /// Combine study shards and write the summaries (summary.csv, fig9/10.png, report.md).
     Merge(merge::MergeArgs),
+    /// Ensemble forecast (GPU or CPU): burn probability, arrival quantiles, P10/P50/P90, skill.
+    Forecast(forecast::ForecastArgs),
+    /// Time the ensemble backends (CPU one thread, all threads, GPU) over members × vertices.
+    Bench(bench::BenchArgs),
 }
 
 pub fn run(cli: Cli) -> Result<()> {
@@ -38,6 +44,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Check(a) => check::run(a),
         Command::Study(a) => study::run(a),
         Command::Merge(a) => merge::run(a),
+        Command::Forecast(a) => forecast::run(a),
+        Command::Bench(a) => bench::run(a),
     }
 }
 

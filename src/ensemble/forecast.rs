@@ -1,1 +1,225 @@
-//! (in progress)
+//! A forecast: an ensemble of perturbed fires from one start state, turned into a burn
+//! probability grid, arrival-time quantile grids, P10/P50/P90 perimeters (contours of burn
+//! probability) and, where the truth is known, skill scores.
+//!
+//! The start state is a ring at `start_t_min`. Every member starts from it; member m draws its
+//! perturbation from (seed, m). The input fields are sampled onto the kernel grid at the start
+//! and re-sampled every `field_refresh_min` (a new grid is uploaded only when it changed).
+//! Fronts are rasterised every `snapshot_every_min` onto the output grid (cells of
+//! `grid_cell_m` over the whole domain; outputs are cropped to where anything burned).
+//!
+//! Pq perimeter: the contour of burn probability q, bounding the cells burned by at least a
+//! fraction q of the members. P10 is the wide envelope, P90 the core.
+
+use crate::ensemble::contour::{contour_polygons, Polygon};
+use crate::ensemble::engine::{AdapterSummary, Backend, Ensemble, Timings};
+use crate::ensemble::fields::sample_grid;
+use crate::ensemble::grid::{active_window, ArrivalAccumulator, GridSpec};
+use crate::ensemble::perturb::{draw_member, draw_noise, PerturbationSpec};
+use crate::ensemble::skill::{brier, reliability, sorensen, Skill};
+use crate::error::Result;
+use crate::field::FireInputs;
+use crate::fire::simulate::step_count;
+use crate::fire::{Front, StepParams};
+use crate::geometry::centroid;
+use crate::math::Point;
+use std::time::Instant;
+
+/// Probability levels of the perimeters and arrival quantiles.
+pub const LEVELS: [f64; 3] = [0.1, 0.5, 0.9];
+
+/// The true fire to score against: its ring at the start time and its fields.
+#[derive(Debug, Clone)]
+pub struct TruthSpec {
+    pub ring: Vec<Point>,
+    pub inputs: FireInputs,
+}
+
+/// Everything a forecast needs.
+#[derive(Debug, Clone)]
+pub struct ForecastConfig {
+    /// Start ring, absolute m.
+    pub start_ring: Vec<Point>,
+    /// Start time, min since ignition.
+    pub start_t_min: f64,
+    pub horizon_min: f64,
+    pub members: usize,
+    pub seed: u64,
+    pub perturb: PerturbationSpec,
+    /// The forecast's (unperturbed) input fields.
+    pub inputs: FireInputs,
+    pub truth: Option<TruthSpec>,
+    pub step: StepParams,
+    /// Cell of the kernel's input grid, m.
+    pub field_cell_m: f64,
+    /// Re-sample the inputs this often, min (0: every step).
+    pub field_refresh_min: f64,
+    /// Cell of the output grids, m.
+    pub grid_cell_m: f64,
+    /// Rasterise fronts this often, min (the resolution of arrival times).
+    pub snapshot_every_min: f64,
+}
+
+/// A contour level's polygons.
+#[derive(Debug, Clone)]
+pub struct LevelPolygons {
+    pub level: f64,
+    pub polygons: Vec<Polygon>,
+}
+
+/// What a forecast produced.
+#[derive(Debug, Clone)]
+pub struct ForecastResult {
+    pub backend: &'static str,
+    pub adapter: Option<AdapterSummary>,
+    pub members: usize,
+    pub steps: usize,
+    pub end_t_min: f64,
+    /// The output grid (whole domain) and the window (c0, c1, r0, r1) worth writing.
+    pub grid: GridSpec,
+    pub window: (usize, usize, usize, usize),
+    /// Burn probability at the horizon, whole grid.
+    pub probability: Vec<f32>,
+    /// Arrival-time quantile grids (min since ignition; NaN where fewer than q·M members
+    /// arrived), one per level of [`LEVELS`].
+    pub arrival_quantiles: Vec<(f64, Vec<f32>)>,
+    pub truth_arrival_min: Option<Vec<f32>>,
+    pub contours: Vec<LevelPolygons>,
+    pub truth_final: Option<Vec<Point>>,
+    pub skill: Option<Skill>,
+    pub timings: Timings,
+    /// Rasterising and accumulating the output grids, s.
+    pub accumulate_s: f64,
+    /// The true fire's f64 steps, s.
+    pub truth_s: f64,
+    pub wall_s: f64,
+    pub vertex_steps: u64,
+    /// Vertex count of the members at the end (min, mean, max).
+    pub final_vertices: (usize, f64, usize),
+}
+
+/// Build the ensemble of a forecast (members drawn, fields sampled at the start time).
+pub fn build_ensemble(cfg: &ForecastConfig) -> Ensemble {
+    let origin = centroid(&cfg.start_ring);
+    let members = (0..cfg.members as u64).map(|m| draw_member(&cfg.perturb, cfg.seed, m).to_gpu()).collect();
+    let g = cfg.step.domain_m;
+    let noise = draw_noise(&cfg.perturb, cfg.seed, cfg.members, -origin.x, -origin.y, g, g);
+    let grid = sample_grid(&cfg.inputs, origin, g, cfg.field_cell_m, cfg.start_t_min);
+    Ensemble::new(&cfg.start_ring, cfg.start_t_min, origin, members, noise, grid, cfg.step)
+}
+
+/// Run a forecast on `backend`.
+pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<ForecastResult> {
+    let wall = Instant::now();
+    let t_fields = Instant::now();
+    let mut ens = build_ensemble(cfg);
+    ens.timings.fields_s += t_fields.elapsed().as_secs_f64();
+    let p = cfg.step;
+    let dt_min = p.dt_s / 60.0;
+    let steps = step_count(cfg.horizon_min, p.dt_s);
+    let every = step_count(cfg.snapshot_every_min, p.dt_s).max(1);
+    let refresh = step_count(cfg.field_refresh_min, p.dt_s).max(1);
+    let grid = GridSpec::covering_domain(p.domain_m, cfg.grid_cell_m);
+    let mut acc = ArrivalAccumulator::new(grid, cfg.members, &LEVELS, cfg.truth.is_some());
+    let mut truth = cfg.truth.as_ref().map(|t| (Front::new(t.ring.clone(), cfg.start_t_min), &t.inputs));
+    let (mut accumulate_s, mut truth_s) = (0.0, 0.0);
+
+    let snapshot = |ens: &Ensemble, truth: &Option<(Front, &FireInputs)>, acc: &mut ArrivalAccumulator, t: f64| {
+        let rings: Vec<Vec<Point>> = (0..ens.rings.len()).map(|m| ens.ring_abs(m)).collect();
+        acc.add_snapshot(t, &rings, truth.as_ref().map(|(f, _)| f.ring.as_slice()));
+    };
+    let t = Instant::now();
+    snapshot(&ens, &truth, &mut acc, cfg.start_t_min);
+    accumulate_s += t.elapsed().as_secs_f64();
+
+    for k in 1..=steps {
+        let t_now = cfg.start_t_min + (k - 1) as f64 * dt_min;
+        if k > 1 && (k - 1) % refresh == 0 {
+            let t = Instant::now();
+            let g = sample_grid(&cfg.inputs, ens.origin, p.domain_m, cfg.field_cell_m, t_now);
+            ens.set_grid(g);
+            ens.timings.fields_s += t.elapsed().as_secs_f64();
+        }
+        ens.step(backend)?;
+        let t_next = cfg.start_t_min + k as f64 * dt_min;
+        ens.t_min = t_next;
+        if let Some((front, inputs)) = truth.as_mut() {
+            let t = Instant::now();
+            front.step(inputs, &p);
+            front.t_min = t_next;
+            truth_s += t.elapsed().as_secs_f64();
+        }
+        if k % every == 0 || k == steps {
+            let t = Instant::now();
+            snapshot(&ens, &truth, &mut acc, t_next);
+            accumulate_s += t.elapsed().as_secs_f64();
+        }
+    }
+
+    let t = Instant::now();
+    let probability = acc.probability();
+    let observed: Vec<bool> = match &acc.truth_arrival_min {
+        Some(ta) => ta.iter().map(|v| !v.is_nan()).collect(),
+        None => vec![false; grid.len()],
+    };
+    let active: Vec<bool> = probability.iter().zip(&observed).map(|(&p, &o)| p > 0.0 || o).collect();
+    let window = active_window(&grid, |i| active[i], 2);
+    let (c0, c1, r0, r1) = window;
+    let sub = grid.crop(c0, c1, r0, r1);
+    let mut sub_p = Vec::with_capacity(sub.len());
+    for r in r0..r1 {
+        sub_p.extend_from_slice(&probability[r * grid.nx + c0..r * grid.nx + c1]);
+    }
+    // the region {p ≥ q}: a hair below q so that cells at exactly q are inside
+    let contours: Vec<LevelPolygons> = LEVELS
+        .iter()
+        .map(|&q| LevelPolygons { level: q, polygons: contour_polygons(&sub, &sub_p, q - 1e-6) })
+        .collect();
+    let truth_final = truth.as_ref().map(|(f, _)| f.ring.clone());
+    let skill = truth_final.as_ref().map(|tr| {
+        let (b, bref, n) = brier(&probability, &observed, &active);
+        let rel = reliability(&probability, &observed, &active, 10);
+        let p50 = &contours.iter().find(|c| c.level == 0.5).expect("P50 level").polygons;
+        let (s, a50, at) = sorensen(p50, tr);
+        let crps = acc.crps_min();
+        let crps_mean = if n > 0 { (0..grid.len()).filter(|&i| active[i]).map(|i| crps[i]).sum::<f64>() / n as f64 } else { 0.0 };
+        Skill {
+            active_cells: n,
+            brier: b,
+            brier_reference: bref,
+            reliability: rel,
+            sorensen_p50: s,
+            crps_arrival_min: crps_mean,
+            true_area_m2: at,
+            p50_area_m2: a50,
+        }
+    });
+    accumulate_s += t.elapsed().as_secs_f64();
+    let nv: Vec<usize> = ens.rings.iter().map(Vec::len).collect();
+    let final_vertices = (
+        nv.iter().copied().min().unwrap_or(0),
+        nv.iter().sum::<usize>() as f64 / nv.len().max(1) as f64,
+        nv.iter().copied().max().unwrap_or(0),
+    );
+    Ok(ForecastResult {
+        backend: backend.name(),
+        adapter: backend.adapter(),
+        members: cfg.members,
+        steps,
+        end_t_min: cfg.start_t_min + steps as f64 * dt_min,
+        grid,
+        window,
+        arrival_quantiles: LEVELS.iter().copied().zip(acc.quantile_min.iter().cloned()).collect(),
+        truth_arrival_min: acc.truth_arrival_min.clone(),
+        probability,
+        contours,
+        truth_final,
+        skill,
+        timings: ens.timings,
+        accumulate_s,
+        truth_s,
+        wall_s: wall.elapsed().as_secs_f64(),
+        vertex_steps: ens.vertex_steps,
+        final_vertices,
+    })
+}

@@ -1,1 +1,359 @@
-//! (in progress)
+//! Output grids of a forecast: rasterising rings onto cells, and accumulating, snapshot by
+//! snapshot, how many members have burned each cell (→ burn probability, arrival-time
+//! quantiles, and the CRPS of arrival time against the truth).
+//!
+//! Grids are in the domain's local metres (x east, y north from the south-west corner); a cell
+//! is burned by a ring when its centre is inside the ring (even-odd rule). A member's arrival time
+//! at a cell is the first snapshot time at which the cell is inside its front, so arrival times
+//! have the resolution of the snapshot interval.
+
+use crate::math::Point;
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicU32, Ordering};
+
+/// A regular grid of square cells; row 0 is the southern-most row here (ESRI output flips it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GridSpec {
+    pub nx: usize,
+    pub ny: usize,
+    /// South-west corner, m.
+    pub x0_m: f64,
+    pub y0_m: f64,
+    pub cell_m: f64,
+}
+
+impl GridSpec {
+    /// Cells of `cell_m` covering `[0, domain_m]²`.
+    pub fn covering_domain(domain_m: f64, cell_m: f64) -> Self {
+        let n = ((domain_m / cell_m).ceil() as usize).max(1);
+        Self { nx: n, ny: n, x0_m: 0.0, y0_m: 0.0, cell_m }
+    }
+
+    /// Number of cells.
+    pub fn len(&self) -> usize {
+        self.nx * self.ny
+    }
+
+    /// True when the grid has no cells.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Centre of cell (ix, iy).
+    pub fn centre(&self, ix: usize, iy: usize) -> Point {
+        crate::math::pt(self.x0_m + (ix as f64 + 0.5) * self.cell_m, self.y0_m + (iy as f64 + 0.5) * self.cell_m)
+    }
+
+    /// The sub-grid of columns `c0..c1`, rows `r0..r1`.
+    pub fn crop(&self, c0: usize, c1: usize, r0: usize, r1: usize) -> Self {
+        Self {
+            nx: c1 - c0,
+            ny: r1 - r0,
+            x0_m: self.x0_m + c0 as f64 * self.cell_m,
+            y0_m: self.y0_m + r0 as f64 * self.cell_m,
+            cell_m: self.cell_m,
+        }
+    }
+}
+
+/// Call `span(row, col_start, col_end)` for every run of cells whose centre is inside `ring`
+/// (even-odd rule, the half-open crossing rule of [`crate::geometry::contains_point`]).
+pub fn rasterize(ring: &[Point], g: &GridSpec, mut span: impl FnMut(usize, usize, usize)) {
+    let n = ring.len();
+    if n < 3 || g.is_empty() {
+        return;
+    }
+    let (lo, hi) = crate::geometry::bbox(ring);
+    // rows whose centre y lies in [lo.y, hi.y]
+    let r0 = (((lo.y - g.y0_m) / g.cell_m - 0.5).ceil().max(0.0)) as usize;
+    let r1f = ((hi.y - g.y0_m) / g.cell_m - 0.5).floor();
+    if r1f < 0.0 || r0 >= g.ny {
+        return;
+    }
+    let r1 = (r1f as usize).min(g.ny - 1);
+    if r0 > r1 {
+        return;
+    }
+    let mut xs: Vec<(u32, f64)> = Vec::with_capacity(2 * (r1 - r0 + 1));
+    for i in 0..n {
+        let a = ring[i];
+        let b = ring[(i + 1) % n];
+        if a.y == b.y {
+            continue;
+        }
+        let (ylo, yhi) = if a.y < b.y { (a.y, b.y) } else { (b.y, a.y) };
+        // rows with centre yc: ylo ≤ yc < yhi  ⇔  (a.y > yc) != (b.y > yc)
+        let ra = (((ylo - g.y0_m) / g.cell_m - 0.5).ceil().max(r0 as f64)) as usize;
+        let rb_f = ((yhi - g.y0_m) / g.cell_m - 0.5).ceil() - 1.0;
+        if rb_f < ra as f64 {
+            continue;
+        }
+        let rb = (rb_f as usize).min(r1);
+        for r in ra..=rb {
+            let yc = g.y0_m + (r as f64 + 0.5) * g.cell_m;
+            if (a.y > yc) == (b.y > yc) {
+                continue; // rounding at the ends
+            }
+            let x = a.x + (yc - a.y) / (b.y - a.y) * (b.x - a.x);
+            xs.push((r as u32, x));
+        }
+    }
+    xs.sort_unstable_by(|p, q| p.0.cmp(&q.0).then(p.1.total_cmp(&q.1)));
+    let col = |x: f64| (((x - g.x0_m) / g.cell_m - 0.5).ceil().clamp(0.0, g.nx as f64)) as usize;
+    let mut k = 0;
+    while k + 1 < xs.len() {
+        let (r, xa) = xs[k];
+        let (r2, xb) = xs[k + 1];
+        if r != r2 {
+            k += 1;
+            continue;
+        }
+        // centres with xa ≤ xc < xb
+        let (c0, c1) = (col(xa), col(xb));
+        if c1 > c0 {
+            span(r as usize, c0, c1);
+        }
+        k += 2;
+    }
+}
+
+/// Per-member record of which cells have burned.
+#[derive(Debug, Clone)]
+struct Bits(Vec<u64>);
+
+impl Bits {
+    fn new(n: usize) -> Self {
+        Bits(vec![0; n.div_ceil(64)])
+    }
+    #[inline]
+    fn test_and_set(&mut self, i: usize) -> bool {
+        let (w, b) = (i / 64, 1u64 << (i % 64));
+        let was = self.0[w] & b != 0;
+        self.0[w] |= b;
+        was
+    }
+}
+
+/// Streaming accumulation of arrivals over snapshots.
+#[derive(Debug)]
+pub struct ArrivalAccumulator {
+    pub grid: GridSpec,
+    pub members: usize,
+    /// Quantile levels of arrival time (e.g. 0.1, 0.5, 0.9).
+    pub levels: Vec<f64>,
+    seen: Vec<Bits>,
+    count: Vec<AtomicU32>,
+    /// Per level, the first snapshot time at which at least ⌈q·M⌉ members had burned the cell
+    /// (NaN until then).
+    pub quantile_min: Vec<Vec<f32>>,
+    /// The truth's arrival time, min (NaN while unburned), when a truth is given.
+    pub truth_arrival_min: Option<Vec<f32>>,
+    /// Per cell ∫ (F(t) − H(t))² dt so far, min (F: ensemble CDF of arrival, H: truth's step).
+    crps_sum: Vec<f64>,
+    last_t_min: Option<f64>,
+    pub snapshot_times_min: Vec<f64>,
+}
+
+impl ArrivalAccumulator {
+    /// An accumulator for `members` members, with a truth to score against when `with_truth`.
+    pub fn new(grid: GridSpec, members: usize, levels: &[f64], with_truth: bool) -> Self {
+        let n = grid.len();
+        Self {
+            grid,
+            members,
+            levels: levels.to_vec(),
+            seen: (0..members).map(|_| Bits::new(n)).collect(),
+            count: (0..n).map(|_| AtomicU32::new(0)).collect(),
+            quantile_min: levels.iter().map(|_| vec![f32::NAN; n]).collect(),
+            truth_arrival_min: with_truth.then(|| vec![f32::NAN; n]),
+            crps_sum: if with_truth { vec![0.0; n] } else { Vec::new() },
+            last_t_min: None,
+            snapshot_times_min: Vec::new(),
+        }
+    }
+
+    /// Record the members' fronts (absolute m) and the truth's at time `t_min`.
+    pub fn add_snapshot(&mut self, t_min: f64, rings: &[Vec<Point>], truth: Option<&[Point]>) {
+        let g = self.grid;
+        // CRPS: F and H held their previous values over [last_t, t).
+        if let (Some(t_prev), Some(ta)) = (self.last_t_min, &self.truth_arrival_min) {
+            let dt = t_min - t_prev;
+            let m = self.members as f64;
+            self.crps_sum.par_iter_mut().zip(self.count.par_iter()).zip(ta.par_iter()).with_min_len(4096).for_each(
+                |((s, c), &tt)| {
+                    let f = c.load(Ordering::Relaxed) as f64 / m;
+                    let h = if tt.is_nan() { 0.0 } else { 1.0 };
+                    *s += (f - h) * (f - h) * dt;
+                },
+            );
+        }
+        let count = &self.count;
+        self.seen.par_iter_mut().zip(rings.par_iter()).for_each(|(bits, ring)| {
+            rasterize(ring, &g, |r, c0, c1| {
+                for c in c0..c1 {
+                    let i = r * g.nx + c;
+                    if !bits.test_and_set(i) {
+                        count[i].fetch_add(1, Ordering::Relaxed);
+                    }
+                }
+            });
+        });
+        if let (Some(ta), Some(truth)) = (self.truth_arrival_min.as_mut(), truth) {
+            rasterize(truth, &g, |r, c0, c1| {
+                for v in &mut ta[r * g.nx + c0..r * g.nx + c1] {
+                    if v.is_nan() {
+                        *v = t_min as f32;
+                    }
+                }
+            });
+        }
+        let m = self.members;
+        for (q, grid) in self.levels.iter().zip(self.quantile_min.iter_mut()) {
+            let need = ((q * m as f64).ceil() as u32).max(1);
+            grid.par_iter_mut().zip(count.par_iter()).with_min_len(4096).for_each(|(v, c)| {
+                if v.is_nan() && c.load(Ordering::Relaxed) >= need {
+                    *v = t_min as f32;
+                }
+            });
+        }
+        self.last_t_min = Some(t_min);
+        self.snapshot_times_min.push(t_min);
+    }
+
+    /// Members that have burned each cell so far.
+    pub fn counts(&self) -> Vec<u32> {
+        self.count.iter().map(|c| c.load(Ordering::Relaxed)).collect()
+    }
+
+    /// Burn probability so far.
+    pub fn probability(&self) -> Vec<f32> {
+        let m = self.members.max(1) as f32;
+        self.count.iter().map(|c| c.load(Ordering::Relaxed) as f32 / m).collect()
+    }
+
+    /// Per-cell CRPS of arrival time, min (empty without a truth).
+    pub fn crps_min(&self) -> &[f64] {
+        &self.crps_sum
+    }
+}
+
+/// Bounding box `(c0, c1, r0, r1)` (exclusive ends) of the cells where `keep` holds, grown by
+/// `margin` cells and clipped to the grid; the whole grid when no cell qualifies.
+pub fn active_window(g: &GridSpec, keep: impl Fn(usize) -> bool, margin: usize) -> (usize, usize, usize, usize) {
+    let (mut c0, mut c1, mut r0, mut r1) = (usize::MAX, 0, usize::MAX, 0);
+    for r in 0..g.ny {
+        for c in 0..g.nx {
+            if keep(r * g.nx + c) {
+                c0 = c0.min(c);
+                c1 = c1.max(c + 1);
+                r0 = r0.min(r);
+                r1 = r1.max(r + 1);
+            }
+        }
+    }
+    if c0 == usize::MAX {
+        return (0, g.nx, 0, g.ny);
+    }
+    (c0.saturating_sub(margin), (c1 + margin).min(g.nx), r0.saturating_sub(margin), (r1 + margin).min(g.ny))
+}
+
+/// ESRI ASCII grid text of `values` on `window` (`(c0, c1, r0, r1)` of `g`); NaN → NODATA.
+pub fn esri_ascii(g: &GridSpec, window: (usize, usize, usize, usize), values: &[f32], decimals: usize) -> String {
+    let (c0, c1, r0, r1) = window;
+    let sub = g.crop(c0, c1, r0, r1);
+    let mut s = format!(
+        "ncols {}\nnrows {}\nxllcorner {}\nyllcorner {}\ncellsize {}\nNODATA_value -9999\n",
+        sub.nx,
+        sub.ny,
+        crate::output::fmt_f64(sub.x0_m),
+        crate::output::fmt_f64(sub.y0_m),
+        crate::output::fmt_f64(sub.cell_m)
+    );
+    for r in (r0..r1).rev() {
+        let row: Vec<String> = (c0..c1)
+            .map(|c| {
+                let v = values[r * g.nx + c];
+                if v.is_nan() {
+                    "-9999".to_string()
+                } else {
+                    format!("{v:.decimals$}")
+                }
+            })
+            .collect();
+        s.push_str(&row.join(" "));
+        s.push('\n');
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{contains_point, regular_polygon};
+    use crate::math::pt;
+
+    #[test]
+    fn rasterize_agrees_with_point_in_polygon() {
+        let g = GridSpec { nx: 60, ny: 50, x0_m: -30.0, y0_m: -20.0, cell_m: 2.0 };
+        let mut ring = regular_polygon(pt(10.0, 15.0), 35.0, 7);
+        ring.push(pt(0.0, 0.0)); // a concave notch
+        let mut inside = vec![false; g.len()];
+        rasterize(&ring, &g, |r, c0, c1| {
+            for c in c0..c1 {
+                assert!(!inside[r * g.nx + c], "cell filled twice");
+                inside[r * g.nx + c] = true;
+            }
+        });
+        for r in 0..g.ny {
+            for c in 0..g.nx {
+                assert_eq!(inside[r * g.nx + c], contains_point(&ring, g.centre(c, r)), "cell ({c}, {r})");
+            }
+        }
+    }
+
+    #[test]
+    fn square_covers_the_expected_cells() {
+        let g = GridSpec::covering_domain(100.0, 10.0);
+        let sq = vec![pt(20.0, 20.0), pt(50.0, 20.0), pt(50.0, 40.0), pt(20.0, 40.0)];
+        let mut n = 0;
+        rasterize(&sq, &g, |_, c0, c1| n += c1 - c0);
+        assert_eq!(n, 3 * 2);
+    }
+
+    #[test]
+    fn quantiles_probability_and_crps_by_hand() {
+        // 4 members on a 1-cell-wide strip: member k burns cell c at snapshot k ≥ c.
+        let g = GridSpec { nx: 4, ny: 1, x0_m: 0.0, y0_m: 0.0, cell_m: 1.0 };
+        let mut acc = ArrivalAccumulator::new(g, 4, &[0.5], true);
+        let strip = |x1: f64| vec![pt(0.0, 0.0), pt(x1, 0.0), pt(x1, 1.0), pt(0.0, 1.0)];
+        for k in 0..3 {
+            let t = k as f64 * 10.0;
+            // member m's front reaches x = 1 + k + m (so larger m burns earlier)
+            let rings: Vec<Vec<Point>> = (0..4).map(|m| strip((1 + k + m) as f64)).collect();
+            acc.add_snapshot(t, &rings, Some(&strip(1.0 + k as f64)));
+        }
+        let p = acc.probability();
+        assert_eq!(p, vec![1.0, 1.0, 1.0, 0.75]);
+        // cell 2: arrivals 0 (m=2,3), 10 (m=1), 20 (m=0) → median arrival 0 (2 of 4 at t=0)
+        assert_eq!(acc.quantile_min[0][2], 0.0);
+        assert_eq!(acc.quantile_min[0][3], 10.0); // m=3 at 0, m=2 at 10
+        // truth: cell c burns at 10·c (c ≤ 2), cell 3 never
+        let ta = acc.truth_arrival_min.as_ref().unwrap();
+        assert_eq!(ta[..3], [0.0, 10.0, 20.0]);
+        assert!(ta[3].is_nan());
+        // CRPS cell 1: F = 0.75 on [0,10) (m=1,2,3 burned at 0), 1 on [10,20); H = 0, then 1
+        // → 0.75²·10 + 0 = 5.625
+        assert!((acc.crps_min()[1] - 5.625).abs() < 1e-9, "{}", acc.crps_min()[1]);
+    }
+
+    #[test]
+    fn esri_rows_run_north_to_south() {
+        let g = GridSpec { nx: 2, ny: 2, x0_m: 0.0, y0_m: 0.0, cell_m: 5.0 };
+        let s = esri_ascii(&g, (0, 2, 0, 2), &[1.0, 2.0, 3.0, f32::NAN], 1);
+        assert!(s.ends_with("3.0 -9999\n1.0 2.0\n"), "{s}");
+        let r = crate::field::Raster::parse_esri_ascii(&s).unwrap();
+        use crate::field::Field;
+        assert_eq!(r.value(2.0, 2.0, 0.0), 1.0);
+        assert_eq!(r.value(2.0, 7.0, 0.0), 3.0);
+    }
+}

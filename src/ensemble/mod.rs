@@ -23,6 +23,7 @@ pub mod gpu;
 pub mod grid;
 pub mod layout;
 pub mod perturb;
+pub mod render;
 pub mod rng;
 pub mod skill;
 pub mod topology;

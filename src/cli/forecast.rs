@@ -1,0 +1,373 @@
+//! `firefront forecast`: a burn-probability forecast from a start state, on the CPU or a GPU.
+
+use clap::Args;
+use firefront::ensemble::engine::{Backend, BackendChoice};
+use firefront::ensemble::forecast::{run_forecast, ForecastConfig, ForecastResult, TruthSpec};
+use firefront::ensemble::grid::esri_ascii;
+use firefront::ensemble::PerturbationSpec;
+use firefront::error::Error;
+use firefront::field::FireInputs;
+use firefront::fire::simulate::simulate;
+use firefront::fire::Front;
+use firefront::math::{pt, Point};
+use firefront::output::{prepare_out_dir, write_atomic};
+use firefront::scenario::Scenario;
+use firefront::Result;
+use serde_json::{json, Value};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, Args)]
+pub struct ForecastArgs {
+    /// Scenario file (TOML); default: the built-in paper scenario.
+    #[arg(long)]
+    pub scenario: Option<PathBuf>,
+    /// Seed of the scenario's fields and of the members' perturbations (default: the
+    /// scenario's, or the monitoring run's with --from-monitor).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Start from the true fire at this time, min since ignition (default 30). With
+    /// --from-monitor: the SWS snapshot at this time (default: the last one).
+    #[arg(long = "from-min")]
+    pub from_min: Option<f64>,
+    /// Start from the fused SWS perimeter a `firefront monitor` run wrote into DIR
+    /// (DIR/perimeters.csv, role `sws`; seed and historical scenario from DIR/summary.json).
+    #[arg(long = "from-monitor")]
+    pub from_monitor: Option<PathBuf>,
+    /// Number of members.
+    #[arg(long, default_value_t = 512)]
+    pub members: usize,
+    /// Forecast horizon, min.
+    #[arg(long = "horizon-min", default_value_t = 60.0)]
+    pub horizon_min: f64,
+    /// auto (a real GPU if there is one, else the CPU), cpu, or gpu (any adapter, lavapipe too).
+    #[arg(long, default_value = "auto")]
+    pub backend: String,
+    /// Fields the members are perturbations of: `truth` (the scenario's true fields) or the
+    /// historical scenario A, B or C (the truth scaled by Table I's factor). Default: truth,
+    /// or the monitoring run's historical scenario with --from-monitor.
+    #[arg(long)]
+    pub fields: Option<String>,
+    /// σ of ln(R multiplier) per member.
+    #[arg(long = "ros-log-std", default_value_t = PerturbationSpec::default().ros_log_std)]
+    pub ros_log_std: f64,
+    /// σ of the wind speed offset per member, m/s.
+    #[arg(long = "wind-speed-std", default_value_t = PerturbationSpec::default().wind_speed_std_m_per_s)]
+    pub wind_speed_std: f64,
+    /// σ of the wind direction offset per member, degrees.
+    #[arg(long = "wind-dir-std-deg", default_value_t = PerturbationSpec::default().wind_dir_std_deg)]
+    pub wind_dir_std_deg: f64,
+    /// σ of ln(spatially correlated R factor); 0 turns it off.
+    #[arg(long = "noise-log-std", default_value_t = PerturbationSpec::default().noise_log_std)]
+    pub noise_log_std: f64,
+    /// Correlation length (lattice spacing) of the R noise, m.
+    #[arg(long = "noise-length-m", default_value_t = PerturbationSpec::default().noise_length_m)]
+    pub noise_length_m: f64,
+    /// Output grid cell, m.
+    #[arg(long = "cell-m", default_value_t = 50.0)]
+    pub cell_m: f64,
+    /// Cell of the kernel's input grid, m.
+    #[arg(long = "field-cell-m", default_value_t = 50.0)]
+    pub field_cell_m: f64,
+    /// Re-sample the input fields this often, min (0: every step).
+    #[arg(long = "field-refresh-min", default_value_t = 1.0)]
+    pub field_refresh_min: f64,
+    /// Rasterise the fronts this often, min (the resolution of arrival times).
+    #[arg(long = "snapshot-every-min", default_value_t = 1.0)]
+    pub snapshot_every_min: f64,
+    /// Output directory.
+    #[arg(long, default_value = "out/forecast")]
+    pub out: PathBuf,
+}
+
+fn positive(flag: &str, v: f64) -> Result<()> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::usage(flag, format!("must be a finite number > 0 (got {v})")))
+    }
+}
+
+/// The start of a forecast.
+struct Start {
+    ring: Vec<Point>,
+    t_min: f64,
+    truth_ring: Vec<Point>,
+    fields: String,
+    source: Value,
+}
+
+/// `t_min,role,vertex,x_m,y_m` rows → rings by (t, role), in file order of vertices.
+fn read_perimeters(path: &Path) -> Result<BTreeMap<(u64, String), Vec<Point>>> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Read { path: path.to_path_buf(), source })?;
+    let bad = |line: usize, msg: String| Error::Invalid { path: path.display().to_string(), problems: vec![format!("line {line}: {msg}")] };
+    let mut lines = text.lines().enumerate();
+    match lines.next() {
+        Some((_, h)) if h.trim().starts_with("t_min,role,vertex,x_m,y_m") => {}
+        _ => return Err(bad(1, "expected the header `t_min,role,vertex,x_m,y_m`".into())),
+    }
+    let mut out: BTreeMap<(u64, String), Vec<Point>> = BTreeMap::new();
+    for (no, line) in lines {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() < 5 {
+            return Err(bad(no + 1, format!("expected 5 fields, found {}", f.len())));
+        }
+        let num = |s: &str, what: &str| -> Result<f64> {
+            s.trim().parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| bad(no + 1, format!("{what}: expected a number, got `{s}`")))
+        };
+        let t = num(f[0], "t_min")?;
+        let (x, y) = (num(f[3], "x_m")?, num(f[4], "y_m")?);
+        out.entry((t.to_bits(), f[1].trim().to_string())).or_default().push(pt(x, y));
+    }
+    Ok(out)
+}
+
+fn start_from_monitor(dir: &Path, from_min: Option<f64>, s: &mut Scenario, seed_flag: Option<u64>) -> Result<Start> {
+    let per = dir.join("perimeters.csv");
+    let rings = read_perimeters(&per)?;
+    let summary_path = dir.join("summary.json");
+    let summary: Option<Value> = match std::fs::read_to_string(&summary_path) {
+        Ok(t) => Some(serde_json::from_str(&t).map_err(|e| Error::Invalid {
+            path: summary_path.display().to_string(),
+            problems: vec![format!("not valid JSON: {e}")],
+        })?),
+        Err(_) => None,
+    };
+    if let Some(seed) = seed_flag.or_else(|| summary.as_ref().and_then(|v| v.get("seed")).and_then(Value::as_u64)) {
+        s.seed = seed;
+    }
+    let historical = summary
+        .as_ref()
+        .and_then(|v| v.get("historical"))
+        .and_then(Value::as_str)
+        .unwrap_or(&s.historical.scenario)
+        .to_string();
+    let sws: Vec<f64> = rings.keys().filter(|(_, r)| r == "sws").map(|(t, _)| f64::from_bits(*t)).collect();
+    let t = match from_min {
+        Some(want) => sws.iter().copied().filter(|&t| t <= want + 1e-9).fold(None, |a: Option<f64>, t| Some(a.map_or(t, |a| a.max(t)))),
+        None => sws.iter().copied().reduce(f64::max),
+    }
+    .ok_or_else(|| match from_min {
+        Some(w) => Error::usage("--from-min", format!("{} has no `sws` perimeter at or before {w} min", per.display())),
+        None => Error::Invalid { path: per.display().to_string(), problems: vec!["no rows with role `sws`".into()] },
+    })?;
+    let ring = rings[&(t.to_bits(), "sws".to_string())].clone();
+    let truth_ring = match rings.get(&(t.to_bits(), "true".to_string())) {
+        Some(r) => r.clone(),
+        None => true_fire_at(s, t)?,
+    };
+    if ring.len() < 3 {
+        return Err(Error::Invalid { path: per.display().to_string(), problems: vec![format!("the `sws` ring at {t} min has fewer than 3 vertices")] });
+    }
+    Ok(Start {
+        ring,
+        t_min: t,
+        truth_ring,
+        fields: historical,
+        source: json!({ "kind": "monitor", "dir": dir.display().to_string(), "t_min": t }),
+    })
+}
+
+/// The true fire of the scenario at `t_min` (the `spread` engine from the ignition).
+fn true_fire_at(s: &Scenario, t_min: f64) -> Result<Vec<Point>> {
+    let inputs = s.true_inputs(s.seed)?;
+    let run = simulate(Front::new(s.ignition_ring(), 0.0), &inputs, &s.step_params(), t_min, t_min.max(1.0), "true");
+    Ok(run.front.ring)
+}
+
+fn fields_for(s: &Scenario, truth: &FireInputs, which: &str) -> Result<FireInputs> {
+    match which {
+        "truth" => Ok(truth.clone()),
+        w => match s.historical.factor(w) {
+            Some(f) => Ok(truth.scaled(f)),
+            None => Err(Error::usage("--fields", format!("expected truth, A, B or C (got `{w}`)"))),
+        },
+    }
+}
+
+pub fn run(a: ForecastArgs) -> Result<()> {
+    let choice = BackendChoice::parse(&a.backend)
+        .ok_or_else(|| Error::usage("--backend", format!("expected auto, cpu or gpu (got `{}`)", a.backend)))?;
+    if a.members == 0 || a.members > 65_536 {
+        return Err(Error::usage("--members", format!("must be between 1 and 65536 (got {})", a.members)));
+    }
+    positive("--horizon-min", a.horizon_min)?;
+    positive("--cell-m", a.cell_m)?;
+    positive("--field-cell-m", a.field_cell_m)?;
+    positive("--snapshot-every-min", a.snapshot_every_min)?;
+    if !(a.field_refresh_min.is_finite() && a.field_refresh_min >= 0.0) {
+        return Err(Error::usage("--field-refresh-min", format!("must be ≥ 0 (got {})", a.field_refresh_min)));
+    }
+    if let Some(t) = a.from_min {
+        if !(t.is_finite() && t >= 0.0) {
+            return Err(Error::usage("--from-min", format!("must be a finite number ≥ 0 (got {t})")));
+        }
+    }
+    let perturb = PerturbationSpec {
+        ros_log_std: a.ros_log_std,
+        wind_speed_std_m_per_s: a.wind_speed_std,
+        wind_dir_std_deg: a.wind_dir_std_deg,
+        noise_log_std: a.noise_log_std,
+        noise_length_m: a.noise_length_m,
+        control_member: false,
+    };
+    if let Some((flag, msg)) = perturb.problems().into_iter().next() {
+        return Err(Error::usage(flag, msg));
+    }
+    let mut s = super::load_scenario(a.scenario.as_deref())?;
+    if let Some(seed) = a.seed {
+        s.seed = seed;
+    }
+    let g = s.domain.size_m;
+    for (flag, cell) in [("--cell-m", a.cell_m), ("--field-cell-m", a.field_cell_m)] {
+        let n = (g / cell).ceil();
+        if n * n > 16.0e6 {
+            return Err(Error::usage(flag, format!("{cell} m cells over a {g} m domain make {n}² cells; at most 16 M (use a larger cell)")));
+        }
+    }
+    let start = match &a.from_monitor {
+        Some(dir) => start_from_monitor(dir, a.from_min, &mut s, a.seed)?,
+        None => {
+            let t0 = a.from_min.unwrap_or(30.0);
+            let ring = true_fire_at(&s, t0)?;
+            Start { truth_ring: ring.clone(), ring, t_min: t0, fields: "truth".into(), source: json!({ "kind": "truth", "t_min": t0 }) }
+        }
+    };
+    let fields_name = a.fields.clone().unwrap_or(start.fields.clone());
+    let truth_inputs = s.true_inputs(s.seed)?;
+    let inputs = fields_for(&s, &truth_inputs, &fields_name)?;
+    let out = prepare_out_dir(&a.out, "--out")?;
+    let (mut backend, notice) = Backend::select(choice)?;
+    if let Some(n) = notice {
+        eprintln!("{n}");
+    }
+    let cfg = ForecastConfig {
+        start_ring: start.ring.clone(),
+        start_t_min: start.t_min,
+        horizon_min: a.horizon_min,
+        members: a.members,
+        seed: s.seed,
+        perturb,
+        inputs,
+        truth: Some(TruthSpec { ring: start.truth_ring.clone(), inputs: truth_inputs }),
+        step: s.step_params(),
+        field_cell_m: a.field_cell_m,
+        field_refresh_min: a.field_refresh_min,
+        grid_cell_m: a.cell_m,
+        snapshot_every_min: a.snapshot_every_min,
+    };
+    let r = run_forecast(&cfg, &mut backend)?;
+    write_outputs(&out, &s, &cfg, &r, &start, &fields_name)?;
+    print_summary(&out, &r);
+    Ok(())
+}
+
+fn write_outputs(out: &Path, s: &Scenario, cfg: &ForecastConfig, r: &ForecastResult, start: &Start, fields: &str) -> Result<()> {
+    let w = r.window;
+    write_atomic(&out.join("burn_probability.asc"), esri_ascii(&r.grid, w, &r.probability, 4).as_bytes())?;
+    firefront::ensemble::render::burn_probability_png(&out.join("burn_probability.png"), r, &cfg.start_ring)?;
+    let mut grids = Vec::new();
+    for (q, g) in &r.arrival_quantiles {
+        let name = format!("arrival_p{:02}_min.asc", (q * 100.0).round() as u32);
+        write_atomic(&out.join(&name), esri_ascii(&r.grid, w, g, 2).as_bytes())?;
+        grids.push(name);
+    }
+    if let Some(ta) = &r.truth_arrival_min {
+        write_atomic(&out.join("true_arrival_min.asc"), esri_ascii(&r.grid, w, ta, 2).as_bytes())?;
+        grids.push("true_arrival_min.asc".into());
+    }
+    // Perimeters: CSV (ring 0 = outer, ≥ 1 = holes) and GeoJSON.
+    let mut csv = String::from("level,name,polygon,ring,vertex,x_m,y_m\n");
+    let mut features = Vec::new();
+    for lp in &r.contours {
+        let name = format!("P{:02}", (lp.level * 100.0).round() as u32);
+        for (k, poly) in lp.polygons.iter().enumerate() {
+            let mut coords = Vec::new();
+            for (j, ring) in std::iter::once(&poly.outer).chain(&poly.holes).enumerate() {
+                for (v, p) in ring.iter().enumerate() {
+                    csv.push_str(&format!("{},{name},{k},{j},{v},{:.3},{:.3}\n", lp.level, p.x, p.y));
+                }
+                coords.push(s.georef.ring_coords(ring));
+            }
+            features.push(json!({
+                "type": "Feature",
+                "geometry": { "type": "Polygon", "coordinates": coords },
+                "properties": { "name": name, "level": lp.level, "polygon": k, "t_min": r.end_t_min, "area_m2": poly.area_m2() },
+            }));
+        }
+    }
+    if let Some(tr) = &r.truth_final {
+        features.push(firefront::output::geojson::polygon_feature(&s.georef, tr, json!({ "name": "true", "t_min": r.end_t_min })));
+    }
+    features.push(firefront::output::geojson::polygon_feature(&s.georef, &cfg.start_ring, json!({ "name": "start", "t_min": cfg.start_t_min })));
+    write_atomic(&out.join("perimeters_probability.csv"), csv.as_bytes())?;
+    let fc = firefront::output::geojson::collection(features);
+    write_atomic(&out.join("perimeters_probability.geojson"), serde_json::to_string(&fc).expect("json").as_bytes())?;
+
+    let t = &r.timings;
+    let (c0, c1, r0, r1) = w;
+    let sub = r.grid.crop(c0, c1, r0, r1);
+    let doc = json!({
+        "backend": r.backend,
+        "adapter": r.adapter.as_ref().map(|a| json!({ "name": a.name, "type": a.device_type, "api": a.backend, "driver": a.driver })),
+        "members": r.members,
+        "steps": r.steps,
+        "dt_s": cfg.step.dt_s,
+        "seed": cfg.seed,
+        "start": start.source,
+        "start_t_min": cfg.start_t_min,
+        "end_t_min": r.end_t_min,
+        "horizon_min": cfg.horizon_min,
+        "fields": fields,
+        "perturbation": cfg.perturb,
+        "grid": { "cell_m": sub.cell_m, "xll_m": sub.x0_m, "yll_m": sub.y0_m, "ncols": sub.nx, "nrows": sub.ny,
+                  "frame": "local metres, x east, y north from the domain's south-west corner",
+                  "arrival_unit": "min since ignition", "files": grids },
+        "vertex_steps": r.vertex_steps,
+        "final_vertices": { "min": r.final_vertices.0, "mean": r.final_vertices.1, "max": r.final_vertices.2 },
+        "timings_s": {
+            "gpu_kernel": if r.backend == "gpu" { t.kernel_s } else { 0.0 },
+            "cpu_kernel": if r.backend == "cpu" { t.kernel_s } else { 0.0 },
+            "kernel_from_timestamps": t.kernel_from_timestamps,
+            "transfers": t.upload_s + t.download_s,
+            "upload": t.upload_s,
+            "download": t.download_s,
+            "cpu_topology": t.topology_s,
+            "pack": t.pack_s,
+            "fields": t.fields_s,
+            "rasterise_and_scores": r.accumulate_s,
+            "truth": r.truth_s,
+            "wall": r.wall_s,
+        },
+        "member_vertex_steps_per_s": r.vertex_steps as f64 / t.total_s().max(1e-12),
+        "skill": r.skill,
+    });
+    write_atomic(&out.join("forecast.json"), serde_json::to_string_pretty(&doc).expect("json").as_bytes())?;
+    Ok(())
+}
+
+fn print_summary(out: &Path, r: &ForecastResult) {
+    let t = &r.timings;
+    println!(
+        "forecast: {} members × {} steps to t = {:.1} min on {}{} in {:.2} s (kernel {:.3} s, transfers {:.3} s, topology {:.3} s)",
+        r.members,
+        r.steps,
+        r.end_t_min,
+        r.backend,
+        r.adapter.as_ref().map(|a| format!(" ({}, {})", a.name, a.device_type)).unwrap_or_default(),
+        r.wall_s,
+        t.kernel_s,
+        t.upload_s + t.download_s,
+        t.topology_s
+    );
+    if let Some(sk) = &r.skill {
+        println!(
+            "skill: Brier {:.4} (climatology {:.4}) over {} cells, Sørensen(P50, truth) {:.3}, CRPS of arrival {:.2} min",
+            sk.brier, sk.brier_reference, sk.active_cells, sk.sorensen_p50, sk.crps_arrival_min
+        );
+    }
+    println!("wrote {}/burn_probability.asc, .png, arrival_p{{10,50,90}}_min.asc, perimeters_probability.csv/.geojson, forecast.json", out.display());
+}
