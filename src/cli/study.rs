@@ -43,7 +43,7 @@ pub struct StudyArgs {
     #[arg(long)]
     pub shard: Option<String>,
     /// Simulated minutes per run (default: the scenario's duration, 120 in the paper).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub minutes: Option<f64>,
     /// Scenario file (TOML); default: the built-in paper scenario.
     #[arg(long)]

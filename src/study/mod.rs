@@ -102,7 +102,7 @@ pub fn run_study(opts: &StudyOptions, stop: &AtomicBool) -> Result<StudyOutcome>
     drop(writer);
     let mut summaries = Vec::new();
     if !exec.interrupted && opts.shard.n == 1 {
-        let records = load_complete(&[out.clone()], plan)?;
+        let records = load_complete(std::slice::from_ref(out), plan)?;
         summaries = write_summaries(out, &manifest, plan, &records)?;
     }
     Ok(StudyOutcome {

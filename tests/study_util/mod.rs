@@ -1,0 +1,120 @@
+//! Helpers shared by the `study_*` integration tests: run the real binary, compare summaries.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The summary files a complete study writes (all must be byte-identical between two ways of
+/// producing the same study).
+pub const SUMMARIES: [&str; 5] = ["summary.csv", "fig10.csv", "report.md", "fig9.png", "fig10.png"];
+
+pub fn bin() -> &'static str {
+    env!("CARGO_BIN_EXE_firefront")
+}
+
+/// A small study: historical A, 1 and 2 UAVs, `runs` per cell, 10 simulated minutes.
+pub fn small(out: &Path, runs: usize) -> Vec<String> {
+    vec![
+        "study".into(),
+        "--historical".into(),
+        "A".into(),
+        "--uavs".into(),
+        "1,2".into(),
+        "--runs".into(),
+        runs.to_string(),
+        "--minutes".into(),
+        "10".into(),
+        "--seed".into(),
+        "7".into(),
+        "--progress".into(),
+        "quiet".into(),
+        "--out".into(),
+        out.display().to_string(),
+    ]
+}
+
+/// `args` with `flag`'s value replaced (or the flag appended).
+pub fn with(mut args: Vec<String>, flag: &str, value: &str) -> Vec<String> {
+    match args.iter().position(|x| x == flag) {
+        Some(i) => args[i + 1] = value.into(),
+        None => args.extend([flag.to_string(), value.to_string()]),
+    }
+    args
+}
+
+/// Run the binary with `args` (and extra environment), without any Slurm variables leaking in.
+pub fn run(args: &[String], env: &[(&str, &str)]) -> Output {
+    let mut c = Command::new(bin());
+    c.args(args);
+    for (k, _) in std::env::vars() {
+        if k.starts_with("SLURM_") {
+            c.env_remove(k);
+        }
+    }
+    for (k, v) in env {
+        c.env(k, v);
+    }
+    c.output().expect("run firefront")
+}
+
+pub fn text(o: &Output) -> String {
+    format!(
+        "status {:?}\nstdout:\n{}\nstderr:\n{}",
+        o.status,
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+/// Run and require success.
+pub fn ok(args: &[String], env: &[(&str, &str)]) -> Output {
+    let o = run(args, env);
+    assert!(o.status.success(), "firefront {} failed:\n{}", args.join(" "), text(&o));
+    o
+}
+
+/// Run and require exit code 2; returns stderr.
+pub fn usage_error(args: &[String], env: &[(&str, &str)]) -> String {
+    let o = run(args, env);
+    assert_eq!(o.status.code(), Some(2), "expected exit 2 from firefront {}:\n{}", args.join(" "), text(&o));
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Assert that two directories hold byte-identical summaries.
+pub fn same_summaries(a: &Path, b: &Path) {
+    for f in SUMMARIES {
+        if f.ends_with(".png") && !a.join(f).exists() && !b.join(f).exists() {
+            continue; // TEMPORARY until output::plot lands
+        }
+        let x = std::fs::read(a.join(f)).unwrap_or_else(|e| panic!("{}: {e}", a.join(f).display()));
+        let y = std::fs::read(b.join(f)).unwrap_or_else(|e| panic!("{}: {e}", b.join(f).display()));
+        assert!(x == y, "{f} differs between {} and {}", a.display(), b.display());
+    }
+}
+
+/// Lines of all records files of a study directory.
+pub fn record_lines(dir: &Path) -> usize {
+    records_files(dir)
+        .iter()
+        .map(|p| std::fs::read_to_string(p).unwrap_or_default().bytes().filter(|&b| b == b'\n').count())
+        .sum()
+}
+
+pub fn records_files(dir: &Path) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir.join("records"))
+        .map(|rd| rd.filter_map(|e| e.ok().map(|e| e.path())).collect())
+        .unwrap_or_default();
+    v.sort();
+    v
+}
+
+pub fn remove_summaries(dir: &Path) {
+    for f in SUMMARIES {
+        let _ = std::fs::remove_file(dir.join(f));
+    }
+}
+
+/// A reference study (uninterrupted, 1 thread) in `dir`.
+pub fn reference(dir: &Path, runs: usize) {
+    ok(&with(small(dir, runs), "--threads", "1"), &[]);
+}
