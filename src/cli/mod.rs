@@ -4,6 +4,7 @@ mod bench;
 mod check;
 mod forecast;
 mod merge;
+mod monitor;
 mod scenario_cmd;
 mod spread;
 mod study;
@@ -27,6 +28,8 @@ pub enum Command {
     Scenario(scenario_cmd::ScenarioArgs),
     /// Validate a scenario file and list all its problems.
     Check(check::CheckArgs),
+    /// The paper's closed-loop multi-UAV monitoring run (truth, SWS, SWH, MWU): metrics, figures, replay.
+    Monitor(monitor::MonitorArgs),
     /// Monte Carlo study of the paper's Fig. 9/10 grid: resumable, shardable (Slurm arrays).
     Study(study::StudyArgs),
     /// Combine study shards and write the summaries (summary.csv, fig9/10.png, report.md).
@@ -42,6 +45,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Spread(a) => spread::run(a),
         Command::Scenario(a) => scenario_cmd::run(a),
         Command::Check(a) => check::run(a),
+        Command::Monitor(a) => monitor::run(a),
         Command::Study(a) => study::run(a),
         Command::Merge(a) => merge::run(a),
         Command::Forecast(a) => forecast::run(a),
