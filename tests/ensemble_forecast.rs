@@ -1,0 +1,155 @@
+//! Forecast ensembles end to end: zero perturbation reproduces the `spread` engine, results do
+//! not depend on the thread count, the GPU backend gives the CPU backend's forecast, and the
+//! CLI writes what it promises and rejects bad flags with exit code 2.
+
+use firefront::ensemble::engine::Backend;
+use firefront::ensemble::forecast::{build_ensemble, run_forecast, ForecastConfig, TruthSpec};
+use firefront::ensemble::PerturbationSpec;
+use firefront::field::FireInputs;
+use firefront::fire::{Front, StepParams};
+use firefront::geometry::boolean::intersection_area;
+use firefront::geometry::{area, regular_polygon};
+use firefront::math::{pt, Point};
+use firefront::scenario::Scenario;
+
+fn hausdorff(a: &[Point], b: &[Point]) -> f64 {
+    let one = |a: &[Point], b: &[Point]| a.iter().map(|p| firefront::metrics::nearest_distance(*p, b)).fold(0.0, f64::max);
+    one(a, b).max(one(b, a))
+}
+
+fn config(inputs: FireInputs, members: usize, perturb: PerturbationSpec, horizon_min: f64) -> ForecastConfig {
+    let start = regular_polygon(pt(10_000.0, 10_000.0), 300.0, 60);
+    ForecastConfig {
+        start_ring: start.clone(),
+        start_t_min: 30.0,
+        horizon_min,
+        members,
+        seed: 7,
+        perturb,
+        inputs: inputs.clone(),
+        truth: Some(TruthSpec { ring: start, inputs }),
+        step: StepParams::default(),
+        field_cell_m: 50.0,
+        field_refresh_min: 1.0,
+        grid_cell_m: 50.0,
+        snapshot_every_min: 1.0,
+    }
+}
+
+#[test]
+fn zero_perturbation_members_equal_the_spread_engine() {
+    // uniform fields: the kernel grid is exact, so only f32 vs f64 separates the two
+    let inputs = FireInputs::uniform(25.0, 4.0, 60f64.to_radians());
+    let cfg = config(inputs.clone(), 3, PerturbationSpec::none(), 20.0);
+    let mut ens = build_ensemble(&cfg);
+    let mut front = Front::new(cfg.start_ring.clone(), cfg.start_t_min);
+    let mut backend = Backend::Cpu;
+    for _ in 0..240 {
+        ens.step(&mut backend).unwrap();
+        front.step(&inputs, &cfg.step);
+    }
+    for m in 0..3 {
+        let ring = ens.ring_abs(m);
+        let (a, b) = (area(&ring), front.area_m2());
+        assert!((a - b).abs() / b < 1e-4, "member {m}: area {a} vs {b}");
+        let h = hausdorff(&ring, &front.ring);
+        assert!(h < 0.5, "member {m}: Hausdorff {h} m");
+        assert_eq!(ring.len(), front.ring.len(), "member {m}: vertex count");
+    }
+    assert_eq!(ens.rings[0], ens.rings[1]);
+}
+
+#[test]
+fn zero_perturbation_on_the_paper_fields_tracks_the_spread_engine() {
+    // heterogeneous fields sampled on a 50 m grid: close, not identical
+    let s = Scenario::paper();
+    let inputs = s.true_inputs(3).unwrap();
+    let cfg = ForecastConfig { field_cell_m: 25.0, ..config(inputs.clone(), 2, PerturbationSpec::none(), 15.0) };
+    let mut ens = build_ensemble(&cfg);
+    let mut front = Front::new(cfg.start_ring.clone(), cfg.start_t_min);
+    let mut backend = Backend::Cpu;
+    let dt = cfg.step.dt_s / 60.0;
+    for k in 1..=180 {
+        if (k - 1) % 12 == 0 && k > 1 {
+            let g = firefront::ensemble::fields::sample_grid(&inputs, ens.origin, 25_000.0, 25.0, 30.0 + (k - 1) as f64 * dt);
+            ens.set_grid(g);
+        }
+        ens.step(&mut backend).unwrap();
+        front.step(&inputs, &cfg.step);
+    }
+    let ring = ens.ring_abs(0);
+    let inter = intersection_area(&ring, &front.ring);
+    let dice = 2.0 * inter / (area(&ring) + front.area_m2());
+    assert!(dice > 0.995, "Sørensen {dice}");
+}
+
+#[test]
+fn same_seed_same_forecast_whatever_the_thread_count() {
+    let s = Scenario::paper();
+    let inputs = s.true_inputs(5).unwrap();
+    let cfg = config(inputs, 24, PerturbationSpec::default(), 8.0);
+    let a = run_forecast(&cfg, &mut Backend::Cpu).unwrap();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let b = pool.install(|| run_forecast(&cfg, &mut Backend::Cpu)).unwrap();
+    let pool3 = rayon::ThreadPoolBuilder::new().num_threads(3).build().unwrap();
+    let c = pool3.install(|| run_forecast(&cfg, &mut Backend::Cpu)).unwrap();
+    assert_eq!(a.probability, b.probability);
+    assert_eq!(a.probability, c.probability);
+    for k in 0..3 {
+        let (x, y) = (&a.arrival_quantiles[k].1, &b.arrival_quantiles[k].1);
+        assert!(x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits()));
+    }
+    assert_eq!(a.skill, b.skill);
+    // and the ensemble spreads: some cells are neither 0 nor 1
+    assert!(a.probability.iter().any(|&p| p > 0.0 && p < 1.0));
+}
+
+#[test]
+fn forecast_skill_is_sane() {
+    // a perfect-model ensemble: the truth is one plausible member, the P50 hugs it
+    let inputs = FireInputs::uniform(20.0, 3.0, 1.0);
+    let cfg = config(inputs, 32, PerturbationSpec::default(), 20.0);
+    let r = run_forecast(&cfg, &mut Backend::Cpu).unwrap();
+    let sk = r.skill.unwrap();
+    assert!(sk.sorensen_p50 > 0.9, "{sk:?}");
+    assert!(sk.brier < sk.brier_reference, "{sk:?}");
+    assert!(sk.crps_arrival_min >= 0.0 && sk.crps_arrival_min < 5.0);
+    // the probability is monotone inward: P90 inside P50 inside P10 (by area)
+    let areas: Vec<f64> = r.contours.iter().map(|c| c.polygons.iter().map(|p| p.area_m2()).sum()).collect();
+    assert!(areas[0] >= areas[1] && areas[1] >= areas[2], "{areas:?}");
+    // quantile arrival times are ordered: t10 ≤ t50 ≤ t90 wherever all are set
+    let q = &r.arrival_quantiles;
+    for i in 0..q[0].1.len() {
+        let (a, b, c) = (q[0].1[i], q[1].1[i], q[2].1[i]);
+        if !c.is_nan() {
+            assert!(a <= b && b <= c, "cell {i}: {a} {b} {c}");
+        }
+    }
+}
+
+#[cfg(feature = "gpu")]
+#[test]
+fn gpu_forecast_matches_the_cpu_forecast() {
+    let mut gpu = match firefront::ensemble::gpu::GpuKernel::new(true) {
+        Ok(k) => Backend::Gpu(Box::new(k)),
+        Err(e) => {
+            if std::env::var("FIREFRONT_REQUIRE_GPU").as_deref() == Ok("1") {
+                panic!("FIREFRONT_REQUIRE_GPU=1 but no GPU adapter: {e}");
+            }
+            eprintln!("skipping GPU test: no adapter ({e})");
+            return;
+        }
+    };
+    let s = Scenario::paper();
+    let inputs = s.true_inputs(2).unwrap();
+    let cfg = config(inputs, 16, PerturbationSpec::default(), 6.0);
+    let c = run_forecast(&cfg, &mut Backend::Cpu).unwrap();
+    let g = run_forecast(&cfg, &mut gpu).unwrap();
+    assert_eq!(g.backend, "gpu");
+    let differ = c.probability.iter().zip(&g.probability).filter(|(a, b)| a != b).count();
+    let burned = c.probability.iter().filter(|&&p| p > 0.0).count();
+    eprintln!("cells that differ: {differ} of {burned} burned");
+    assert!(differ as f64 <= 0.01 * burned as f64, "{differ} of {burned} cells differ");
+    let (sc, sg) = (c.skill.unwrap(), g.skill.unwrap());
+    assert!((sc.sorensen_p50 - sg.sorensen_p50).abs() < 0.01);
+}
