@@ -26,7 +26,8 @@ fn wavy_ring(n: usize) -> Vec<Point> {
 
 fn step_vs_vertices(c: &mut Criterion) {
     let inputs = FireInputs::uniform(40.0, 3.0, 0.8);
-    let p = StepParams { rediscretise: RediscretiseParams { omega_m: 50.0, merge_fraction: 0.1 }, ..StepParams::default() };
+    let p =
+        StepParams { rediscretise: RediscretiseParams { omega_m: 50.0, merge_fraction: 0.1 }, ..StepParams::default() };
     let mut g = c.benchmark_group("fire_step");
     for &n in &[1024usize, 4096, 16_384, 65_536] {
         let ring = wavy_ring(n);

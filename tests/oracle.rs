@@ -28,7 +28,8 @@ fn worst_relative_error(case: &Case, dt_s: f64, omega_m: f64) -> f64 {
     let ignition = regular_polygon(pt(12_500.0, 12_500.0), 100.0, 80);
     let theta = case.toward_deg.to_radians();
     let inputs = FireInputs::uniform(case.ros_m_per_min, case.wind_m_per_s, theta);
-    let p = StepParams { dt_s, rediscretise: RediscretiseParams { omega_m, merge_fraction: 0.1 }, ..StepParams::default() };
+    let p =
+        StepParams { dt_s, rediscretise: RediscretiseParams { omega_m, merge_fraction: 0.1 }, ..StepParams::default() };
     let run = simulate(Front::new(ignition.clone(), 0.0), &inputs, &p, case.minutes, case.minutes, "true");
     let ring = &run.front.ring;
     assert!(is_simple(ring) && is_ccw(ring));
@@ -56,8 +57,22 @@ const CASES: &[Case] = &[
 fn support_function_matches_the_exact_ellipse_at_paper_resolution() {
     for c in CASES {
         let err = worst_relative_error(c, 5.0, 50.0);
-        println!("R={} U={} θ={}° t={}: worst |Δh|/(R t) = {:.4} %", c.ros_m_per_min, c.wind_m_per_s, c.toward_deg, c.minutes, 100.0 * err);
-        assert!(err < 0.005, "R={} U={} θ={}: {:.3} % of R·t", c.ros_m_per_min, c.wind_m_per_s, c.toward_deg, 100.0 * err);
+        println!(
+            "R={} U={} θ={}° t={}: worst |Δh|/(R t) = {:.4} %",
+            c.ros_m_per_min,
+            c.wind_m_per_s,
+            c.toward_deg,
+            c.minutes,
+            100.0 * err
+        );
+        assert!(
+            err < 0.005,
+            "R={} U={} θ={}: {:.3} % of R·t",
+            c.ros_m_per_min,
+            c.wind_m_per_s,
+            c.toward_deg,
+            100.0 * err
+        );
     }
 }
 
@@ -76,7 +91,14 @@ fn head_goes_north_for_theta_0_and_east_for_90() {
     for (deg, dir) in [(0.0, (0.0, 1.0)), (90.0, (1.0, 0.0)), (180.0, (0.0, -1.0)), (270.0, (-1.0, 0.0))] {
         let inputs = FireInputs::uniform(30.0, 5.0, f64::to_radians(deg));
         let c0 = pt(12_500.0, 12_500.0);
-        let run = simulate(Front::new(regular_polygon(c0, 100.0, 80), 0.0), &inputs, &StepParams::default(), 30.0, 30.0, "true");
+        let run = simulate(
+            Front::new(regular_polygon(c0, 100.0, 80), 0.0),
+            &inputs,
+            &StepParams::default(),
+            30.0,
+            30.0,
+            "true",
+        );
         // the farthest vertex from the ignition lies in the wind direction, at about R·t + r0
         let far = run.front.ring.iter().max_by(|a, b| (*a - c0).norm().total_cmp(&(*b - c0).norm())).unwrap();
         let d = far - c0;

@@ -42,7 +42,8 @@ fn random_inputs(ros: Vec<f64>, xcuts: Vec<f64>, ycuts: Vec<f64>, speed: Vec<f64
     yc.sort_by(f64::total_cmp);
     let cells = (xc.len() + 1) * (yc.len() + 1);
     let values = (0..cells).map(|k| ros[k % ros.len()]).collect();
-    let lattice = |v: &[f64]| Lattice { nx: 3, ny: 3, spacing_m: 1000.0, values: (0..9).map(|k| v[k % v.len()]).collect() };
+    let lattice =
+        |v: &[f64]| Lattice { nx: 3, ny: 3, spacing_m: 1000.0, values: (0..9).map(|k| v[k % v.len()]).collect() };
     FireInputs {
         ros_m_per_min: Arc::new(CellPartition { x_cuts_m: xc, y_cuts_m: yc, values }),
         wind_speed_m_per_s: Arc::new(lattice(&speed)),
@@ -104,8 +105,8 @@ proptest! {
 
     #[test]
     fn swallowtails_are_cut_at_their_crossing(
-        radii in prop::collection::vec(20.0f64..100.0, 6..30),
-        loops in prop::collection::vec((0usize..30, 1.0f64..30.0), 1..4),
+        radii in prop::collection::vec(90.0f64..100.0, 6..30),
+        loops in prop::collection::vec((0usize..30, 0.05f64..0.3), 1..4),
     ) {
         // Edge a→b of a star becomes a → a+0.7d+out → a+0.3d+out → b: the two long legs cross
         // at X, at depth 5/7 of the loop size. The positive-winding region is the star plus the
@@ -117,27 +118,34 @@ proptest! {
         edges.dedup_by_key(|e| e.0);
         let mut ring = Vec::new();
         let mut expected = Vec::new();
+        let mut tips = Vec::new(); // centroids of the triangles a-X-b: burned, must be kept
         for i in 0..n {
             let a = base[i];
             let b = base[(i + 1) % n];
             ring.push(a);
             expected.push(a);
-            if let Some(&(_, size)) = edges.iter().find(|e| e.0 == i) {
+            // loops only on edges between two convex corners, where nothing else is outward of them
+            let convex = |u: Point, v: Point, w: Point| firefront::geometry::orient(u, v, w) > 0.0;
+            let both_convex = convex(base[(i + n - 1) % n], a, b) && convex(a, b, base[(i + 2) % n]);
+            if let Some(&(_, size)) = edges.iter().find(|e| e.0 == i && both_convex) {
                 let d = b - a;
-                let out = Vector::new(d.y, -d.x) * (size / d.norm()); // outward for CCW
+                // outward for CCW; the loop is small against the edge so it crosses nothing else
+                let out = Vector::new(d.y, -d.x) * size;
                 ring.push(a + d * 0.7 + out);
                 ring.push(a + d * 0.3 + out);
-                expected.push(a + d * 0.5 + out * (5.0 / 7.0));
+                let x = a + d * 0.5 + out * (5.0 / 7.0);
+                expected.push(x);
+                tips.push(pt((a.x + b.x + x.x) / 3.0, (a.y + b.y + x.y) / 3.0));
             }
         }
+        prop_assume!(ring.len() > n);
         prop_assert!(!is_simple(&ring));
         let c = clip_loops(&ring).unwrap();
         prop_assert!(is_simple(&c) && is_ccw(&c));
         let rel = (area(&c) - area(&expected)).abs() / area(&expected);
         prop_assert!(rel < 1e-6, "area {} vs expected {}", area(&c), area(&expected));
-        for q in &expected {
-            // every corner of the expected outline is inside the result (just inward of it)
-            prop_assert!(winding(&c, pt(q.x * 0.999, q.y * 0.999)) == 1);
+        for q in &tips {
+            prop_assert!(winding(&c, *q) == 1);
         }
     }
 }

@@ -4,7 +4,9 @@
 use crate::field::FireInputs;
 use crate::fire::ellipse::{EllipseParams, DEFAULT_LB_MAX};
 use crate::fire::richards::spread_rate;
-use crate::geometry::{clip_loops, rediscretise::merge_close, rediscretise::split_by_eq4, RediscretiseParams};
+use crate::geometry::{
+    clip::clip_loops_grown, clip_loops, rediscretise::merge_close, rediscretise::split_by_eq4, RediscretiseParams,
+};
 use crate::math::{Point, Real, Vector};
 
 /// Parameters of one step of the fire model.
@@ -64,6 +66,21 @@ pub fn finish_step(mut moved: Vec<Point>, p: &StepParams) -> Option<Vec<Point>> 
     Some(split_by_eq4(&clipped, p.rediscretise.omega_m))
 }
 
+/// [`finish_step`] that also keeps burned ground burned (see
+/// [`crate::geometry::clip::clip_loops_grown`]): the new front encloses `previous`, so the
+/// burned area never shrinks, even when the front pinches into pieces. This is what
+/// [`Front::step`] uses.
+pub fn finish_step_grown(previous: &[Point], mut moved: Vec<Point>, p: &StepParams) -> Option<Vec<Point>> {
+    let g = p.domain_m;
+    for q in &mut moved {
+        q.x = q.x.clamp(0.0, g);
+        q.y = q.y.clamp(0.0, g);
+    }
+    let merged = merge_close(&moved, p.rediscretise.merge_fraction * p.rediscretise.omega_m);
+    let clipped = clip_loops_grown(&merged, previous)?;
+    Some(split_by_eq4(&clipped, p.rediscretise.omega_m))
+}
+
 impl Front {
     /// A front from an ignition ring (made CCW).
     pub fn new(mut ring: Vec<Point>, t_min: Real) -> Self {
@@ -75,7 +92,7 @@ impl Front {
     pub fn step(&mut self, inputs: &FireInputs, p: &StepParams) {
         let d = huygens_displacements(&self.ring, inputs, self.t_min, p);
         let moved: Vec<Point> = self.ring.iter().zip(&d).map(|(q, d)| q + d).collect();
-        if let Some(r) = finish_step(moved, p) {
+        if let Some(r) = finish_step_grown(&self.ring, moved, p) {
             self.ring = r;
         }
         self.t_min += p.dt_s / 60.0;

@@ -26,19 +26,47 @@ pub fn clip_loops(ring: &[Point]) -> Option<Vec<Point>> {
     if signed_area(ring) > 0.0 && is_simple(ring) {
         return Some(ring.to_vec());
     }
-    let shapes = positive_region(&[ring]);
-    let best = shapes
+    largest_outer(positive_region(&[ring]))
+}
+
+/// Loop clipping that also keeps burned ground burned: the outer ring of
+/// {winding(ring) > 0} ∪ previous, where `previous` is the front before the step.
+///
+/// When a front pinches (two arms cross through a thin neck) its positive region can split
+/// into pieces; keeping only the largest would drop burned area. The union with the previous
+/// front reconnects the pieces (each grew out of it), so the burned area never shrinks.
+/// The overlay runs only when the moved ring is not simple or lost area; otherwise the ring is
+/// returned unchanged.
+pub fn clip_loops_grown(ring: &[Point], previous: &[Point]) -> Option<Vec<Point>> {
+    if ring.len() < 3 {
+        return None;
+    }
+    if previous.len() < 3 {
+        return clip_loops(ring);
+    }
+    if signed_area(ring) >= signed_area(previous) && is_simple(ring) {
+        return Some(ring.to_vec());
+    }
+    let subj = vec![ring.iter().map(|p| [p.x, p.y]).collect::<Vec<_>>()];
+    let clip = vec![previous.iter().map(|p| [p.x, p.y]).collect::<Vec<_>>()];
+    let shapes =
+        FloatOverlay::with_subj_and_clip_custom(&subj, &clip, OverlayOptions::<f64>::ogc(), Default::default())
+            .overlay(OverlayRule::Union, FillRule::Positive);
+    largest_outer(to_points(shapes))
+}
+
+fn largest_outer(shapes: Vec<Vec<Vec<Point>>>) -> Option<Vec<Point>> {
+    let mut outer = shapes
         .into_iter()
         .filter_map(|mut contours| {
             if contours.is_empty() {
                 return None;
             }
             let outer = contours.swap_remove(0);
-            let a = signed_area(&outer).abs();
-            Some((a, outer))
+            Some((signed_area(&outer).abs(), outer))
         })
-        .max_by(|a, b| a.0.total_cmp(&b.0))?;
-    let mut outer = best.1;
+        .max_by(|a, b| a.0.total_cmp(&b.0))?
+        .1;
     if outer.len() < 3 {
         return None;
     }
