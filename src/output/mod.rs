@@ -3,6 +3,7 @@
 
 pub mod geojson;
 pub mod perimeters;
+pub mod plot;
 
 use crate::error::{Error, Result};
 use std::io::Write;
