@@ -19,19 +19,19 @@ pub struct SpreadArgs {
     #[arg(long)]
     pub seed: Option<u64>,
     /// Simulated time, min.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub minutes: Option<f64>,
     /// Time step, s.
-    #[arg(long = "dt-s")]
+    #[arg(long = "dt-s", allow_negative_numbers = true)]
     pub dt_s: Option<f64>,
     /// Rediscretisation threshold Ω, m.
-    #[arg(long = "omega-m")]
+    #[arg(long = "omega-m", allow_negative_numbers = true)]
     pub omega_m: Option<f64>,
     /// Homogeneous rate of spread, m/min (switches to uniform fields).
-    #[arg(long = "ros")]
+    #[arg(long = "ros", allow_negative_numbers = true)]
     pub ros_m_per_min: Option<f64>,
     /// Homogeneous mid-flame wind speed, m/s (switches to uniform fields).
-    #[arg(long = "wind-speed")]
+    #[arg(long = "wind-speed", allow_negative_numbers = true)]
     pub wind_speed_m_per_s: Option<f64>,
     /// Direction the wind blows TOWARD (where the head fire goes), degrees clockwise from north
     /// (switches to uniform fields).
@@ -50,7 +50,7 @@ pub struct SpreadArgs {
     #[arg(long = "ignition-vertices")]
     pub ignition_vertices: Option<usize>,
     /// Interval between perimeter snapshots, min.
-    #[arg(long = "snapshot-every-min")]
+    #[arg(long = "snapshot-every-min", allow_negative_numbers = true)]
     pub snapshot_every_min: Option<f64>,
     /// Output directory.
     #[arg(long, default_value = "out/spread")]
