@@ -28,7 +28,7 @@ pub struct ForecastArgs {
     pub seed: Option<u64>,
     /// Start from the true fire at this time, min since ignition (default 30). With
     /// --from-monitor: the SWS snapshot at this time (default: the last one).
-    #[arg(long = "from-min")]
+    #[arg(long = "from-min", allow_negative_numbers = true)]
     pub from_min: Option<f64>,
     /// Start from the fused SWS perimeter a `firefront monitor` run wrote into DIR
     /// (DIR/perimeters.csv, role `sws`; seed and historical scenario from DIR/summary.json).
@@ -38,7 +38,7 @@ pub struct ForecastArgs {
     #[arg(long, default_value_t = 512)]
     pub members: usize,
     /// Forecast horizon, min.
-    #[arg(long = "horizon-min", default_value_t = 60.0)]
+    #[arg(long = "horizon-min", allow_negative_numbers = true, default_value_t = 60.0)]
     pub horizon_min: f64,
     /// auto (a real GPU if there is one, else the CPU), cpu, or gpu (any adapter, lavapipe too).
     #[arg(long, default_value = "auto")]
@@ -49,31 +49,31 @@ pub struct ForecastArgs {
     #[arg(long)]
     pub fields: Option<String>,
     /// σ of ln(R multiplier) per member.
-    #[arg(long = "ros-log-std", default_value_t = PerturbationSpec::default().ros_log_std)]
+    #[arg(long = "ros-log-std", allow_negative_numbers = true, default_value_t = PerturbationSpec::default().ros_log_std)]
     pub ros_log_std: f64,
     /// σ of the wind speed offset per member, m/s.
-    #[arg(long = "wind-speed-std", default_value_t = PerturbationSpec::default().wind_speed_std_m_per_s)]
+    #[arg(long = "wind-speed-std", allow_negative_numbers = true, default_value_t = PerturbationSpec::default().wind_speed_std_m_per_s)]
     pub wind_speed_std: f64,
     /// σ of the wind direction offset per member, degrees.
-    #[arg(long = "wind-dir-std-deg", default_value_t = PerturbationSpec::default().wind_dir_std_deg)]
+    #[arg(long = "wind-dir-std-deg", allow_negative_numbers = true, default_value_t = PerturbationSpec::default().wind_dir_std_deg)]
     pub wind_dir_std_deg: f64,
     /// σ of ln(spatially correlated R factor); 0 turns it off.
-    #[arg(long = "noise-log-std", default_value_t = PerturbationSpec::default().noise_log_std)]
+    #[arg(long = "noise-log-std", allow_negative_numbers = true, default_value_t = PerturbationSpec::default().noise_log_std)]
     pub noise_log_std: f64,
     /// Correlation length (lattice spacing) of the R noise, m.
-    #[arg(long = "noise-length-m", default_value_t = PerturbationSpec::default().noise_length_m)]
+    #[arg(long = "noise-length-m", allow_negative_numbers = true, default_value_t = PerturbationSpec::default().noise_length_m)]
     pub noise_length_m: f64,
     /// Output grid cell, m.
-    #[arg(long = "cell-m", default_value_t = 50.0)]
+    #[arg(long = "cell-m", allow_negative_numbers = true, default_value_t = 50.0)]
     pub cell_m: f64,
     /// Cell of the kernel's input grid, m.
-    #[arg(long = "field-cell-m", default_value_t = 50.0)]
+    #[arg(long = "field-cell-m", allow_negative_numbers = true, default_value_t = 50.0)]
     pub field_cell_m: f64,
     /// Re-sample the input fields this often, min (0: every step).
-    #[arg(long = "field-refresh-min", default_value_t = 1.0)]
+    #[arg(long = "field-refresh-min", allow_negative_numbers = true, default_value_t = 1.0)]
     pub field_refresh_min: f64,
     /// Rasterise the fronts this often, min (the resolution of arrival times).
-    #[arg(long = "snapshot-every-min", default_value_t = 1.0)]
+    #[arg(long = "snapshot-every-min", allow_negative_numbers = true, default_value_t = 1.0)]
     pub snapshot_every_min: f64,
     /// Output directory.
     #[arg(long, default_value = "out/forecast")]
@@ -100,7 +100,10 @@ struct Start {
 /// `t_min,role,vertex,x_m,y_m` rows → rings by (t, role), in file order of vertices.
 fn read_perimeters(path: &Path) -> Result<BTreeMap<(u64, String), Vec<Point>>> {
     let text = std::fs::read_to_string(path).map_err(|source| Error::Read { path: path.to_path_buf(), source })?;
-    let bad = |line: usize, msg: String| Error::Invalid { path: path.display().to_string(), problems: vec![format!("line {line}: {msg}")] };
+    let bad = |line: usize, msg: String| Error::Invalid {
+        path: path.display().to_string(),
+        problems: vec![format!("line {line}: {msg}")],
+    };
     let mut lines = text.lines().enumerate();
     match lines.next() {
         Some((_, h)) if h.trim().starts_with("t_min,role,vertex,x_m,y_m") => {}
@@ -116,7 +119,11 @@ fn read_perimeters(path: &Path) -> Result<BTreeMap<(u64, String), Vec<Point>>> {
             return Err(bad(no + 1, format!("expected 5 fields, found {}", f.len())));
         }
         let num = |s: &str, what: &str| -> Result<f64> {
-            s.trim().parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| bad(no + 1, format!("{what}: expected a number, got `{s}`")))
+            s.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| bad(no + 1, format!("{what}: expected a number, got `{s}`")))
         };
         let t = num(f[0], "t_min")?;
         let (x, y) = (num(f[3], "x_m")?, num(f[4], "y_m")?);
@@ -147,7 +154,11 @@ fn start_from_monitor(dir: &Path, from_min: Option<f64>, s: &mut Scenario, seed_
         .to_string();
     let sws: Vec<f64> = rings.keys().filter(|(_, r)| r == "sws").map(|(t, _)| f64::from_bits(*t)).collect();
     let t = match from_min {
-        Some(want) => sws.iter().copied().filter(|&t| t <= want + 1e-9).fold(None, |a: Option<f64>, t| Some(a.map_or(t, |a| a.max(t)))),
+        Some(want) => sws
+            .iter()
+            .copied()
+            .filter(|&t| t <= want + 1e-9)
+            .fold(None, |a: Option<f64>, t| Some(a.map_or(t, |a| a.max(t)))),
         None => sws.iter().copied().reduce(f64::max),
     }
     .ok_or_else(|| match from_min {
@@ -160,7 +171,10 @@ fn start_from_monitor(dir: &Path, from_min: Option<f64>, s: &mut Scenario, seed_
         None => true_fire_at(s, t)?,
     };
     if ring.len() < 3 {
-        return Err(Error::Invalid { path: per.display().to_string(), problems: vec![format!("the `sws` ring at {t} min has fewer than 3 vertices")] });
+        return Err(Error::Invalid {
+            path: per.display().to_string(),
+            problems: vec![format!("the `sws` ring at {t} min has fewer than 3 vertices")],
+        });
     }
     Ok(Start {
         ring,
@@ -225,7 +239,10 @@ pub fn run(a: ForecastArgs) -> Result<()> {
     for (flag, cell) in [("--cell-m", a.cell_m), ("--field-cell-m", a.field_cell_m)] {
         let n = (g / cell).ceil();
         if n * n > 16.0e6 {
-            return Err(Error::usage(flag, format!("{cell} m cells over a {g} m domain make {n}² cells; at most 16 M (use a larger cell)")));
+            return Err(Error::usage(
+                flag,
+                format!("{cell} m cells over a {g} m domain make {n}² cells; at most 16 M (use a larger cell)"),
+            ));
         }
     }
     let start = match &a.from_monitor {
@@ -233,7 +250,13 @@ pub fn run(a: ForecastArgs) -> Result<()> {
         None => {
             let t0 = a.from_min.unwrap_or(30.0);
             let ring = true_fire_at(&s, t0)?;
-            Start { truth_ring: ring.clone(), ring, t_min: t0, fields: "truth".into(), source: json!({ "kind": "truth", "t_min": t0 }) }
+            Start {
+                truth_ring: ring.clone(),
+                ring,
+                t_min: t0,
+                fields: "truth".into(),
+                source: json!({ "kind": "truth", "t_min": t0 }),
+            }
         }
     };
     let fields_name = a.fields.clone().unwrap_or(start.fields.clone());
@@ -265,7 +288,14 @@ pub fn run(a: ForecastArgs) -> Result<()> {
     Ok(())
 }
 
-fn write_outputs(out: &Path, s: &Scenario, cfg: &ForecastConfig, r: &ForecastResult, start: &Start, fields: &str) -> Result<()> {
+fn write_outputs(
+    out: &Path,
+    s: &Scenario,
+    cfg: &ForecastConfig,
+    r: &ForecastResult,
+    start: &Start,
+    fields: &str,
+) -> Result<()> {
     let w = r.window;
     write_atomic(&out.join("burn_probability.asc"), esri_ascii(&r.grid, w, &r.probability, 4).as_bytes())?;
     firefront::ensemble::render::burn_probability_png(&out.join("burn_probability.png"), r, &cfg.start_ring)?;
@@ -300,9 +330,17 @@ fn write_outputs(out: &Path, s: &Scenario, cfg: &ForecastConfig, r: &ForecastRes
         }
     }
     if let Some(tr) = &r.truth_final {
-        features.push(firefront::output::geojson::polygon_feature(&s.georef, tr, json!({ "name": "true", "t_min": r.end_t_min })));
+        features.push(firefront::output::geojson::polygon_feature(
+            &s.georef,
+            tr,
+            json!({ "name": "true", "t_min": r.end_t_min }),
+        ));
     }
-    features.push(firefront::output::geojson::polygon_feature(&s.georef, &cfg.start_ring, json!({ "name": "start", "t_min": cfg.start_t_min })));
+    features.push(firefront::output::geojson::polygon_feature(
+        &s.georef,
+        &cfg.start_ring,
+        json!({ "name": "start", "t_min": cfg.start_t_min }),
+    ));
     write_atomic(&out.join("perimeters_probability.csv"), csv.as_bytes())?;
     let fc = firefront::output::geojson::collection(features);
     write_atomic(&out.join("perimeters_probability.geojson"), serde_json::to_string(&fc).expect("json").as_bytes())?;
