@@ -160,10 +160,8 @@ say "running the same study locally"
 
 diffs=0
 for f in summary.csv fig10.csv report.md fig9.png fig10.png; do
-  if [ ! -e "$work/local/$f" ] && [ ! -e "$work/cluster/$f" ]; then
-    say "note: neither run wrote $f"
-    continue
-  fi
+  [ -s "$work/local/$f" ] || die "the local study wrote no $f"
+  [ -s "$work/cluster/$f" ] || die "the Slurm study wrote no $f"
   if cmp -s "$work/local/$f" "$work/cluster/$f"; then
     say "identical: $f"
   else

@@ -107,3 +107,35 @@ fn changed_configuration_is_refused() {
     // The thread count is not part of the configuration.
     ok(&with(small(&dir, 2), "--threads", "2"), &[]);
 }
+
+#[test]
+fn sigint_stops_cleanly_keeping_finished_runs() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (refd, dir) = (tmp.path().join("ref"), tmp.path().join("int"));
+    let runs = 6;
+    reference(&refd, runs);
+    let args = with(small(&dir, runs), "--threads", "1");
+    let child = Command::new(bin()).args(&args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    let start = Instant::now();
+    while record_lines(&dir) < 1 && start.elapsed() < Duration::from_secs(300) {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let sent = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(sent.success());
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    if o.status.success() {
+        eprintln!("notice: the study finished before SIGINT arrived");
+    } else {
+        assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+        assert!(err.contains("interrupted") && err.contains("run the same command again"), "{err}");
+        let n = record_lines(&dir);
+        assert!(n < 12, "stopped early ({n} runs)");
+        // Every line complete: nothing torn by a clean stop.
+        assert!(std::fs::read(&records_files(&dir)[0]).unwrap().ends_with(b"\n"));
+        assert!(!dir.join("summary.csv").exists());
+    }
+    let o = ok(&args, &[]);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("skipped"));
+    same_summaries(&refd, &dir);
+}

@@ -83,9 +83,6 @@ pub fn usage_error(args: &[String], env: &[(&str, &str)]) -> String {
 /// Assert that two directories hold byte-identical summaries.
 pub fn same_summaries(a: &Path, b: &Path) {
     for f in SUMMARIES {
-        if f.ends_with(".png") && !a.join(f).exists() && !b.join(f).exists() {
-            continue; // TEMPORARY until output::plot lands
-        }
         let x = std::fs::read(a.join(f)).unwrap_or_else(|e| panic!("{}: {e}", a.join(f).display()));
         let y = std::fs::read(b.join(f)).unwrap_or_else(|e| panic!("{}: {e}", b.join(f).display()));
         assert!(x == y, "{f} differs between {} and {}", a.display(), b.display());
