@@ -26,7 +26,8 @@ fn is_root() -> bool {
 fn study_through_a_real_single_node_slurm_cluster() {
     let required = std::env::var("FIREFRONT_REQUIRE_SLURM").is_ok_and(|v| v == "1");
     let have = ["slurmctld", "slurmd", "sbatch", "munged"].iter().all(|b| installed(b));
-    if !required && !(have && is_root()) {
+    let runnable = required || (have && is_root());
+    if !runnable {
         eprintln!(
             "notice: skipping the Slurm cluster test (Slurm installed: {have}, root: {}); \
              set FIREFRONT_REQUIRE_SLURM=1 to make it mandatory",
