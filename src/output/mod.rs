@@ -4,6 +4,7 @@
 pub mod geojson;
 pub mod perimeters;
 pub mod plot;
+pub mod replay;
 
 use crate::error::{Error, Result};
 use std::io::Write;

@@ -1,0 +1,104 @@
+//! replay.html renders in headless Chromium: its script runs, draws, and the screenshot is not
+//! blank (scripts/check-replay.sh does the checking). Skipped with a notice when no Chromium is
+//! installed, unless FIREFRONT_REQUIRE_CHROMIUM=1 (CI sets it and installs chromium).
+
+use firefront::geometry::regular_polygon;
+use firefront::math::{pt, Point};
+use firefront::output::plot::{FigureFrame, UavMark};
+use firefront::output::replay::replay_html;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn browser() -> Option<PathBuf> {
+    if let Ok(b) = std::env::var("CHROMIUM") {
+        return Some(PathBuf::from(b));
+    }
+    let path = std::env::var_os("PATH")?;
+    ["chromium", "chromium-browser", "google-chrome"]
+        .iter()
+        .flat_map(|b| std::env::split_paths(&path).map(move |d| d.join(b)))
+        .find(|p| p.is_file())
+}
+
+/// A run-like sequence: a wind-driven ellipse growing for 120 min, estimates around it, two
+/// UAVs circling with FOV squares and growing tracks.
+fn frames() -> Vec<FigureFrame> {
+    let mut tracks: Vec<Vec<Point>> = vec![vec![pt(11_500.0, 11_500.0)]; 2];
+    (0..=120)
+        .map(|k| {
+            let t = k as f64;
+            let (a, b) = (80.0 + 12.0 * t, 60.0 + 6.0 * t);
+            let ellipse = |s: f64, n: usize| -> Vec<Point> {
+                (0..n)
+                    .map(|i| {
+                        let th = i as f64 / n as f64 * std::f64::consts::TAU;
+                        pt(10_000.0 + 4.0 * t + s * a * th.cos(), 10_000.0 + 2.0 * t + s * b * th.sin())
+                    })
+                    .collect()
+            };
+            let uavs = (0..2)
+                .map(|j| {
+                    let th = t / 15.0 + j as f64 * std::f64::consts::PI;
+                    let p = pt(10_000.0 + 4.0 * t + a * th.cos(), 10_000.0 + 2.0 * t + b * th.sin());
+                    tracks[j].push(p);
+                    UavMark { x_m: p.x, y_m: p.y, z_m: 150.0, fov_side_m: 300.0, track: tracks[j].clone() }
+                })
+                .collect();
+            FigureFrame {
+                t_min: t,
+                truth: ellipse(1.0, 600),
+                sws: ellipse(0.96, 400),
+                swh: ellipse(0.75, 300),
+                mwu: regular_polygon(pt(10_000.0, 10_000.0), 80.0 + 5.0 * t, 80),
+                uavs,
+            }
+        })
+        .collect()
+}
+
+fn check(html_path: &Path, shot: &Path) -> std::process::Output {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/check-replay.sh");
+    let mut cmd = Command::new("bash");
+    cmd.arg(script).arg(html_path).arg(shot);
+    if let Some(b) = browser() {
+        cmd.env("CHROMIUM", b);
+    }
+    cmd.output().expect("run scripts/check-replay.sh")
+}
+
+#[test]
+fn replay_renders_in_headless_chromium() {
+    let required = std::env::var("FIREFRONT_REQUIRE_CHROMIUM").is_ok_and(|v| v == "1");
+    if browser().is_none() {
+        assert!(!required, "FIREFRONT_REQUIRE_CHROMIUM=1 but no chromium on PATH");
+        println!("SKIPPED replay_renders_in_headless_chromium: no chromium on PATH (apt-get install chromium)");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let html_path = dir.path().join("replay.html");
+    let html = replay_html(&frames(), "replay render test: 2 UAVs, 121 frames");
+    std::fs::write(&html_path, &html).unwrap();
+    // Keep the screenshot where a person can look at it.
+    let shot = Path::new(env!("CARGO_TARGET_TMPDIR")).join("replay_render.png");
+    let out = check(&html_path, &shot);
+    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    println!("{text}\nhtml: {} bytes; screenshot: {}", html.len(), shot.display());
+    assert!(out.status.success(), "check-replay failed:\n{text}");
+    assert!(text.contains("uavs=2"), "the last frame should show both UAVs:\n{text}");
+}
+
+/// The checker itself must be able to fail: a page whose script never runs is rejected.
+#[test]
+fn checker_rejects_a_page_that_does_not_draw() {
+    if browser().is_none() {
+        println!("SKIPPED checker_rejects_a_page_that_does_not_draw: no chromium on PATH");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let html_path = dir.path().join("broken.html");
+    let html =
+        replay_html(&frames()[..3], "broken").replace("\"use strict\";", "\"use strict\"; throw new Error('x');");
+    std::fs::write(&html_path, html).unwrap();
+    let out = check(&html_path, &dir.path().join("broken.png"));
+    assert!(!out.status.success(), "a page whose script throws must fail the check");
+}
