@@ -139,7 +139,7 @@ pub struct KernelCost {
 }
 
 /// A batch of members, each a CCW ring, stepped together.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct Ensemble {
     /// Absolute position (m) of the local origin of the f32 frame.
     pub origin: Point,

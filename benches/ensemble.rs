@@ -1,0 +1,77 @@
+//! The ensemble backends: the Huygens kernel alone and whole steps (pack, kernel, transfers,
+//! topology), CPU on one thread and on all threads, and the GPU when a real one is present
+//! (FIREFRONT_BENCH_ANY_ADAPTER=1 lets lavapipe stand in). Throughput in member-vertex-steps.
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use firefront::ensemble::bench::bench_ensemble;
+use firefront::ensemble::engine::{Backend, BackendChoice};
+use std::hint::black_box;
+
+const CASES: [(usize, usize); 3] = [(64, 1024), (1024, 1024), (4096, 1024)];
+
+fn backends() -> Vec<(&'static str, Option<rayon::ThreadPool>, Backend)> {
+    let mut v = vec![
+        ("cpu-1", Some(rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("pool")), Backend::Cpu),
+        ("cpu-all", None, Backend::Cpu),
+    ];
+    let choice = if std::env::var("FIREFRONT_BENCH_ANY_ADAPTER").as_deref() == Ok("1") {
+        BackendChoice::Gpu
+    } else {
+        BackendChoice::Auto
+    };
+    if let Ok((b, _)) = Backend::select(choice) {
+        if b.name() == "gpu" {
+            v.push(("gpu", None, b));
+        }
+    }
+    v
+}
+
+fn run_in<R: Send>(pool: &Option<rayon::ThreadPool>, f: impl FnOnce() -> R + Send) -> R {
+    match pool {
+        Some(p) => p.install(f),
+        None => f(),
+    }
+}
+
+fn kernel(c: &mut Criterion) {
+    let mut g = c.benchmark_group("ensemble_kernel");
+    g.sample_size(10);
+    for (name, pool, mut backend) in backends() {
+        for &(m, v) in &CASES {
+            let mut ens = bench_ensemble(m, v, 1);
+            ens.pack();
+            g.throughput(Throughput::Elements((ens.batch().vertices()) as u64));
+            g.bench_function(BenchmarkId::new(name, format!("{m}x{v}")), |b| {
+                b.iter(|| run_in(&pool, || ens.run_kernel(&mut backend, 1).expect("kernel")));
+                black_box(ens.moved().len());
+            });
+        }
+    }
+    g.finish();
+}
+
+fn end_to_end(c: &mut Criterion) {
+    let mut g = c.benchmark_group("ensemble_step");
+    g.sample_size(10);
+    for (name, pool, mut backend) in backends() {
+        for &(m, v) in &CASES {
+            let ens0 = bench_ensemble(m, v, 1);
+            g.throughput(Throughput::Elements((m * v) as u64));
+            g.bench_function(BenchmarkId::new(name, format!("{m}x{v}")), |b| {
+                b.iter_batched(
+                    || ens0.clone(),
+                    |mut e| {
+                        run_in(&pool, || e.step(&mut backend).expect("step"));
+                        black_box(e.vertex_count())
+                    },
+                    criterion::BatchSize::LargeInput,
+                );
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, kernel, end_to_end);
+criterion_main!(benches);
