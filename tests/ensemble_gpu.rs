@@ -4,8 +4,8 @@
 //! GPU tests skip with a notice when no adapter exists, and fail when FIREFRONT_REQUIRE_GPU=1.
 
 use firefront::ensemble::cpu::huygens::huygens_step;
-use firefront::ensemble::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
-use firefront::ensemble::rng::CounterRng;
+use firefront::ensemble::layout::{Member32, StepParams32};
+use firefront::ensemble::verify::{compare, random_case, REL_TOLERANCE};
 
 fn shader_sources() -> Vec<(String, String)> {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
@@ -24,7 +24,8 @@ fn shader_sources() -> Vec<(String, String)> {
 #[test]
 fn every_shader_parses_and_validates_with_naga() {
     for (path, src) in shader_sources() {
-        let module = naga::front::wgsl::parse_str(&src).unwrap_or_else(|e| panic!("{path}: {}", e.emit_to_string(&src)));
+        let module =
+            naga::front::wgsl::parse_str(&src).unwrap_or_else(|e| panic!("{path}: {}", e.emit_to_string(&src)));
         naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::default())
             .validate(&module)
             .unwrap_or_else(|e| panic!("{path}: {e:?}"));
@@ -107,103 +108,6 @@ fn gpu() -> Option<firefront::ensemble::gpu::GpuKernel> {
     }
 }
 
-/// A random ensemble: members with wobbly rings, random perturbations, a random field grid.
-fn random_case(seed: u64, members: usize, noise_on: bool) -> (Batch, Vec<Member32>, StepParams32, FieldGrid, Option<NoiseLattice>) {
-    let mut r = CounterRng::new(seed, 0, 77);
-    let mut rings = Vec::new();
-    for _ in 0..members {
-        let n = 3 + (r.next_u64() % 300) as usize;
-        let c = [(r.uniform() - 0.5) as f32 * 8000.0, (r.uniform() - 0.5) as f32 * 8000.0];
-        let rad = 50.0 + 3000.0 * r.uniform();
-        let ring: Vec<[f32; 2]> = (0..n)
-            .map(|i| {
-                let a = std::f64::consts::TAU * i as f64 / n as f64;
-                let rr = rad * (1.0 + 0.2 * r.normal());
-                [c[0] + (rr * a.cos()) as f32, c[1] + (rr * a.sin()) as f32]
-            })
-            .collect();
-        rings.push(ring);
-    }
-    // a few coincident neighbours (degenerate chords)
-    if let Some(ring) = rings.first_mut() {
-        if ring.len() > 4 {
-            ring[2] = ring[0];
-        }
-    }
-    let batch = Batch::from_rings(&rings);
-    let ms: Vec<Member32> = (0..members)
-        .map(|_| {
-            let d = 0.3 * r.normal();
-            Member32 {
-                ros_factor: (0.3 * r.normal()).exp() as f32,
-                wind_speed_add_m_per_s: r.normal() as f32,
-                dir_sin: d.sin() as f32,
-                dir_cos: d.cos() as f32,
-            }
-        })
-        .collect();
-    let (nx, ny) = (97u32, 83u32);
-    let cells: Vec<[f32; 4]> = (0..nx * ny)
-        .map(|_| {
-            let th = std::f64::consts::TAU * r.uniform();
-            let ros = if r.uniform() < 0.05 { 0.0 } else { 120.0 * r.uniform() };
-            [ros as f32, (12.0 * r.uniform()) as f32, th.sin() as f32, th.cos() as f32]
-        })
-        .collect();
-    let grid = FieldGrid { nx, ny, x0_m: -4500.0, y0_m: -4000.0, cell_m: 97.0, cells };
-    let noise = noise_on.then(|| {
-        let (nx, ny) = (9u32, 7u32);
-        NoiseLattice {
-            nx,
-            ny,
-            x0_m: -4000.0,
-            y0_m: -4000.0,
-            spacing_m: 1000.0,
-            factors: (0..members as u32 * nx * ny).map(|_| (0.2 * r.normal()).exp() as f32).collect(),
-        }
-    });
-    let n = noise.as_ref();
-    let params = StepParams32 {
-        vertex_count: batch.vertices() as u32,
-        dt_min: 5.0 / 60.0,
-        lb_max: 8.0,
-        field_nx: nx,
-        field_ny: ny,
-        field_x0_m: grid.x0_m,
-        field_y0_m: grid.y0_m,
-        field_cell_m: grid.cell_m,
-        noise_nx: n.map_or(2, |n| n.nx),
-        noise_ny: n.map_or(2, |n| n.ny),
-        noise_x0_m: n.map_or(0.0, |n| n.x0_m),
-        noise_y0_m: n.map_or(0.0, |n| n.y0_m),
-        noise_spacing_m: n.map_or(1.0, |n| n.spacing_m),
-        noise_on: noise_on as u32,
-        row_stride: 0,
-        _pad: 0,
-    };
-    (batch, ms, params, grid, noise)
-}
-
-/// Compare GPU and CPU displacements: the error vector relative to the displacement's length
-/// (floored at 1 mm so a zero displacement compares absolutely, plus the f32 resolution of the
-/// position). Returns (max relative error, bitwise-equal fraction).
-fn compare(batch: &Batch, cpu: &[[f32; 2]], gpu: &[[f32; 2]]) -> (f64, f64) {
-    assert_eq!(cpu.len(), gpu.len());
-    let (mut worst, mut same) = (0.0f64, 0usize);
-    for v in 0..cpu.len() {
-        let q = batch.pos[v];
-        if cpu[v] == gpu[v] {
-            same += 1;
-            continue;
-        }
-        let dc = [(cpu[v][0] - q[0]) as f64, (cpu[v][1] - q[1]) as f64];
-        let dg = [(gpu[v][0] - q[0]) as f64, (gpu[v][1] - q[1]) as f64];
-        let size = dc[0].hypot(dc[1]).max(1e-3) + 1e-6 * q[0].abs().max(q[1].abs()) as f64;
-        worst = worst.max((dc[0] - dg[0]).hypot(dc[1] - dg[1]) / size);
-    }
-    (worst, same as f64 / cpu.len() as f64)
-}
-
 #[test]
 fn gpu_agrees_with_the_cpu_mirror_on_random_inputs() {
     let Some(mut k) = gpu() else { return };
@@ -214,9 +118,13 @@ fn gpu_agrees_with_the_cpu_mirror_on_random_inputs() {
         let mut out = Vec::new();
         k.step(&batch, &ms, &params, (&grid, seed), noise.as_ref(), &mut out, 1).expect("gpu step");
         let (worst, same) = compare(&batch, &cpu, &out);
-        eprintln!("seed {seed}: {} vertices, max rel. error {worst:.2e}, bitwise equal {:.1} %", batch.vertices(), 100.0 * same);
+        eprintln!(
+            "seed {seed}: {} vertices, max rel. error {worst:.2e}, bitwise equal {:.1} %",
+            batch.vertices(),
+            100.0 * same
+        );
         // f32 with the WGSL spec's 2.5 ULP division/sqrt and implementation-defined exp
-        assert!(worst < 1e-3, "seed {seed}: max relative error {worst}");
+        assert!(worst < REL_TOLERANCE, "seed {seed}: max relative error {worst}");
     }
 }
 

@@ -23,6 +23,13 @@ pub struct BenchArgs {
     /// Let the gpu rows run on a CPU-type adapter (lavapipe) when no real GPU exists.
     #[arg(long = "allow-cpu-adapter")]
     pub allow_cpu_adapter: bool,
+    /// Before timing, check the GPU kernel against its CPU mirror on random inputs (exit 1 on a
+    /// mismatch); with --modes gpu only this check and the GPU rows run.
+    #[arg(long)]
+    pub verify: bool,
+    /// List the wgpu adapters and exit.
+    #[arg(long)]
+    pub adapters: bool,
     /// Print JSON (one object with all rows) instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -46,8 +53,13 @@ pub fn run(a: BenchArgs) -> Result<()> {
     if a.steps == 0 || a.steps > 10_000 {
         return Err(Error::usage("--steps", format!("must be between 1 and 10000 (got {})", a.steps)));
     }
+    if a.adapters {
+        list_adapters();
+        return Ok(());
+    }
     let mut rows: Vec<BenchRow> = Vec::new();
     let mut notes: Vec<String> = Vec::new();
+    let verified = if a.verify { Some(verify(a.allow_cpu_adapter)?) } else { None };
     let cases: Vec<(usize, usize)> = a.members.iter().flat_map(|&m| a.vertices.iter().map(move |&v| (m, v))).collect();
     for mode in &a.modes {
         match mode.as_str() {
@@ -94,6 +106,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
             "kernel_bytes_per_vertex": KERNEL_BYTES_PER_VERTEX,
             "cpu_threads_available": rayon::current_num_threads(),
             "rows": rows,
+            "verify": verified,
             "notes": notes,
         });
         println!("{}", serde_json::to_string_pretty(&doc).expect("json"));
@@ -127,4 +140,56 @@ pub fn run(a: BenchArgs) -> Result<()> {
     }
     println!("(Mvs/s = million member-vertex-steps per second; GB/s at {KERNEL_BYTES_PER_VERTEX} B per vertex; e2e = pack + kernel + transfers + topology)");
     Ok(())
+}
+
+#[cfg(feature = "gpu")]
+fn list_adapters() {
+    let list = firefront::ensemble::gpu::list_adapters();
+    if list.is_empty() {
+        println!("no wgpu adapter");
+    }
+    for a in list {
+        println!("{} | {} | {} | {}", a.name, a.device_type, a.backend, a.driver);
+    }
+}
+
+#[cfg(not(feature = "gpu"))]
+fn list_adapters() {
+    println!("built without the `gpu` feature");
+}
+
+/// GPU kernel vs CPU mirror on random inputs; an error (exit 1) on any mismatch.
+#[cfg(feature = "gpu")]
+fn verify(allow_cpu_adapter: bool) -> Result<Vec<firefront::ensemble::verify::VerifyCase>> {
+    use firefront::ensemble::verify::{verify_gpu, REL_TOLERANCE};
+    let mut k = firefront::ensemble::gpu::GpuKernel::new(allow_cpu_adapter)
+        .map_err(|e| Error::usage("--verify", format!("no GPU adapter to verify: {e}")))?;
+    let cases = verify_gpu(&mut k)?;
+    eprintln!("verify on {} ({:?}):", k.info().name, k.info().device_type);
+    eprintln!("{:>5} {:>8} {:>9} {:>6} {:>14} {:>10} {:>8}", "seed", "members", "vertices", "noise", "max rel. err", "bitwise %", "chunked");
+    let mut ok = true;
+    for c in &cases {
+        let pass = c.max_rel_error < REL_TOLERANCE && c.chunked_equal;
+        ok &= pass;
+        eprintln!(
+            "{:>5} {:>8} {:>9} {:>6} {:>14.2e} {:>10.2} {:>8} {}",
+            c.seed,
+            c.members,
+            c.vertices,
+            c.noise,
+            c.max_rel_error,
+            100.0 * c.bitwise_equal,
+            if c.chunked_equal { "same" } else { "DIFFERS" },
+            if pass { "ok" } else { "FAIL" }
+        );
+    }
+    if !ok {
+        return Err(Error::Runtime(format!("GPU and CPU disagree beyond the relative tolerance {REL_TOLERANCE}")));
+    }
+    Ok(cases)
+}
+
+#[cfg(not(feature = "gpu"))]
+fn verify(_allow_cpu_adapter: bool) -> Result<Vec<()>> {
+    Err(Error::usage("--verify", "this binary was built without the `gpu` feature"))
 }

@@ -21,7 +21,10 @@ const POLL_TIMEOUT: Duration = Duration::from_secs(60);
 /// List the adapters wgpu can see: (summary, is a real GPU).
 pub fn list_adapters() -> Vec<AdapterSummary> {
     let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
-    pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all())).iter().map(|a| summary(&a.get_info())).collect()
+    pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()))
+        .iter()
+        .map(|a| summary(&a.get_info()))
+        .collect()
 }
 
 fn summary(info: &wgpu::AdapterInfo) -> AdapterSummary {
@@ -197,6 +200,11 @@ impl GpuKernel {
     /// The adapter's wgpu info.
     pub fn info(&self) -> &wgpu::AdapterInfo {
         &self.info
+    }
+
+    /// The largest chunk, in vertices.
+    pub fn max_chunk_vertices(&self) -> usize {
+        self.max_chunk_vertices
     }
 
     /// Cap the chunk size (tests use it to exercise chunking).

@@ -27,6 +27,7 @@ pub mod render;
 pub mod rng;
 pub mod skill;
 pub mod topology;
+pub mod verify;
 
 pub use engine::{AdapterSummary, Backend, BackendChoice, Ensemble, Timings};
 pub use layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};

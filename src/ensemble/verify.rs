@@ -1,0 +1,159 @@
+//! GPU-vs-CPU verification on random inputs, shared by the tests and by `firefront bench
+//! --verify` (so a machine with a GPU but no toolchain can run the check from the binary).
+
+use crate::ensemble::cpu::huygens::huygens_step;
+use crate::ensemble::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
+use crate::ensemble::rng::CounterRng;
+use serde::Serialize;
+
+/// A random ensemble (seeded): members with wobbly rings, random perturbations, a random field grid.
+pub fn random_case(
+    seed: u64,
+    members: usize,
+    noise_on: bool,
+) -> (Batch, Vec<Member32>, StepParams32, FieldGrid, Option<NoiseLattice>) {
+    let mut r = CounterRng::new(seed, 0, 77);
+    let mut rings = Vec::new();
+    for _ in 0..members {
+        let n = 3 + (r.next_u64() % 300) as usize;
+        let c = [(r.uniform() - 0.5) as f32 * 8000.0, (r.uniform() - 0.5) as f32 * 8000.0];
+        let rad = 50.0 + 3000.0 * r.uniform();
+        let ring: Vec<[f32; 2]> = (0..n)
+            .map(|i| {
+                let a = std::f64::consts::TAU * i as f64 / n as f64;
+                let rr = rad * (1.0 + 0.2 * r.normal());
+                [c[0] + (rr * a.cos()) as f32, c[1] + (rr * a.sin()) as f32]
+            })
+            .collect();
+        rings.push(ring);
+    }
+    // a few coincident neighbours (degenerate chords)
+    if let Some(ring) = rings.first_mut() {
+        if ring.len() > 4 {
+            ring[2] = ring[0];
+        }
+    }
+    let batch = Batch::from_rings(&rings);
+    let ms: Vec<Member32> = (0..members)
+        .map(|_| {
+            let d = 0.3 * r.normal();
+            Member32 {
+                ros_factor: (0.3 * r.normal()).exp() as f32,
+                wind_speed_add_m_per_s: r.normal() as f32,
+                dir_sin: d.sin() as f32,
+                dir_cos: d.cos() as f32,
+            }
+        })
+        .collect();
+    let (nx, ny) = (97u32, 83u32);
+    let cells: Vec<[f32; 4]> = (0..nx * ny)
+        .map(|_| {
+            let th = std::f64::consts::TAU * r.uniform();
+            let ros = if r.uniform() < 0.05 { 0.0 } else { 120.0 * r.uniform() };
+            [ros as f32, (12.0 * r.uniform()) as f32, th.sin() as f32, th.cos() as f32]
+        })
+        .collect();
+    let grid = FieldGrid { nx, ny, x0_m: -4500.0, y0_m: -4000.0, cell_m: 97.0, cells };
+    let noise = noise_on.then(|| {
+        let (nx, ny) = (9u32, 7u32);
+        NoiseLattice {
+            nx,
+            ny,
+            x0_m: -4000.0,
+            y0_m: -4000.0,
+            spacing_m: 1000.0,
+            factors: (0..members as u32 * nx * ny).map(|_| (0.2 * r.normal()).exp() as f32).collect(),
+        }
+    });
+    let n = noise.as_ref();
+    let params = StepParams32 {
+        vertex_count: batch.vertices() as u32,
+        dt_min: 5.0 / 60.0,
+        lb_max: 8.0,
+        field_nx: nx,
+        field_ny: ny,
+        field_x0_m: grid.x0_m,
+        field_y0_m: grid.y0_m,
+        field_cell_m: grid.cell_m,
+        noise_nx: n.map_or(2, |n| n.nx),
+        noise_ny: n.map_or(2, |n| n.ny),
+        noise_x0_m: n.map_or(0.0, |n| n.x0_m),
+        noise_y0_m: n.map_or(0.0, |n| n.y0_m),
+        noise_spacing_m: n.map_or(1.0, |n| n.spacing_m),
+        noise_on: noise_on as u32,
+        row_stride: 0,
+        _pad: 0,
+    };
+    (batch, ms, params, grid, noise)
+}
+
+/// Compare GPU and CPU displacements: the length of the error vector, less two f32 ULPs of the
+/// position (the output is a position, so a hair of difference in the rate can round the final
+/// add to the neighbouring float), relative to the displacement's length (floored at 1 mm).
+/// Returns (max relative error, bitwise-equal fraction).
+pub fn compare(batch: &Batch, cpu: &[[f32; 2]], gpu: &[[f32; 2]]) -> (f64, f64) {
+    assert_eq!(cpu.len(), gpu.len());
+    let (mut worst, mut same) = (0.0f64, 0usize);
+    for v in 0..cpu.len() {
+        let q = batch.pos[v];
+        if cpu[v] == gpu[v] {
+            same += 1;
+            continue;
+        }
+        let dc = [(cpu[v][0] - q[0]) as f64, (cpu[v][1] - q[1]) as f64];
+        let dg = [(gpu[v][0] - q[0]) as f64, (gpu[v][1] - q[1]) as f64];
+        let ulp = f32::EPSILON as f64 * q[0].abs().max(q[1].abs()).max(1.0) as f64;
+        let err = ((dc[0] - dg[0]).hypot(dc[1] - dg[1]) - 2.0 * ulp).max(0.0);
+        worst = worst.max(err / dc[0].hypot(dc[1]).max(1e-3));
+    }
+    (worst, same as f64 / cpu.len() as f64)
+}
+
+/// One verification case.
+#[derive(Debug, Clone, Serialize)]
+pub struct VerifyCase {
+    pub seed: u64,
+    pub members: usize,
+    pub vertices: usize,
+    pub noise: bool,
+    /// Largest |GPU − CPU| displacement error relative to the displacement.
+    pub max_rel_error: f64,
+    /// Fraction of vertices where the two backends agree bit for bit.
+    pub bitwise_equal: f64,
+    /// Chunked dispatch (many small chunks) gave exactly the unchunked result.
+    pub chunked_equal: bool,
+}
+
+/// Relative tolerance of the GPU-vs-CPU comparison: f32 with the WGSL spec's 2.5 ULP division
+/// and sqrt, implementation-defined `exp`, and FMA contraction allowed.
+pub const REL_TOLERANCE: f64 = 1e-3;
+
+/// Run the GPU kernel against its CPU mirror on random batches.
+#[cfg(feature = "gpu")]
+pub fn verify_gpu(k: &mut crate::ensemble::gpu::GpuKernel) -> crate::error::Result<Vec<VerifyCase>> {
+    let mut out = Vec::new();
+    for (seed, members, noise_on) in [(1u64, 40usize, false), (2, 123, true), (3, 1, true), (4, 2000, true)] {
+        let (batch, ms, params, grid, noise) = random_case(seed, members, noise_on);
+        let mut cpu = Vec::new();
+        huygens_step(&batch, &ms, &params, &grid, noise.as_ref(), &mut cpu);
+        let mut gpu = Vec::new();
+        k.step(&batch, &ms, &params, (&grid, seed), noise.as_ref(), &mut gpu, 1)?;
+        let (max_rel_error, bitwise_equal) = compare(&batch, &cpu, &gpu);
+        let saved = k.max_chunk_vertices();
+        k.set_max_chunk_vertices(997);
+        let mut chunked = Vec::new();
+        let r = k.step(&batch, &ms, &params, (&grid, seed), noise.as_ref(), &mut chunked, 1);
+        k.set_max_chunk_vertices(saved);
+        r?;
+        out.push(VerifyCase {
+            seed,
+            members,
+            vertices: batch.vertices(),
+            noise: noise_on,
+            max_rel_error,
+            bitwise_equal,
+            chunked_equal: chunked == gpu,
+        });
+    }
+    Ok(out)
+}
