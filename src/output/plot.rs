@@ -462,7 +462,7 @@ fn snapshot_panel(panel: &Area, f: &FigureFrame) -> DrawResult<()> {
             }
         }
         for run in view.clip_path(&to_km(&u.track), false) {
-            chart.draw_series(LineSeries::new(run, c.mix(0.7).stroke_width(1)))?;
+            chart.draw_series(LineSeries::new(run, c.mix(0.75).stroke_width(2)))?;
         }
     }
     let closed = |ring: &[Point]| view.clip_path(&to_km(ring), true);

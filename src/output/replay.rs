@@ -6,8 +6,8 @@
 //! offline and can be mailed around. To keep it small, coordinates are stored as integer
 //! decimetres relative to one origin, delta-encoded along each ring, and each ring is first
 //! simplified (Douglas–Peucker) with a tolerance of [`SIMPLIFY_TOLERANCE_M`], invisible at any
-//! zoom the page offers. UAV tracks are stored once per UAV (the longest one seen) and each
-//! frame keeps only how much of it has been flown. ε_d of the three estimates (eq. 8) is
+//! zoom the page offers. UAV tracks are stitched into one stored track per UAV and each frame
+//! keeps only which slice of it to show (frames may carry the track so far or a sliding tail). ε_d of the three estimates (eq. 8) is
 //! computed here for every frame and shown as a small chart under the map.
 //!
 //! When the page has drawn its first frame it sets `document.title` to "… — replay ready"
@@ -115,6 +115,50 @@ fn round1(v: f64) -> Value {
     }
 }
 
+/// One UAV's track as stored in the page: every frame's track is a contiguous slice of it.
+/// Frames usually carry the track so far (a prefix) or its last minutes (a sliding tail); both
+/// overlap the previous frame's, so the overlap is found and only the new part is appended.
+#[derive(Debug, Default)]
+struct Stitched {
+    pts: Vec<(i64, i64)>,
+}
+
+impl Stitched {
+    /// Add a frame's track; returns (start, len) of its slice.
+    fn add(&mut self, track: &[Point], origin: (f64, f64)) -> (usize, usize) {
+        let mut q: Vec<(i64, i64)> = track.iter().filter(|p| finite(p)).map(|p| quantise(p, origin)).collect();
+        q.dedup();
+        if q.is_empty() {
+            return (0, 0);
+        }
+        let len = self.pts.len();
+        // Earliest start j such that pts[j..] is a prefix of q or q lies inside pts[j..].
+        for j in len.saturating_sub(q.len())..len {
+            let overlap = (len - j).min(q.len());
+            if self.pts[j..j + overlap] == q[..overlap] {
+                self.pts.extend_from_slice(&q[overlap..]);
+                return (j, q.len());
+            }
+        }
+        // Not an extension of the end: is it already stored somewhere (e.g. a repeated frame)?
+        if let Some(j) = self.pts.windows(q.len()).position(|w| w == q.as_slice()) {
+            return (j, q.len());
+        }
+        self.pts.extend_from_slice(&q);
+        (len, q.len())
+    }
+
+    fn encoded(&self) -> Vec<i64> {
+        let mut out = Vec::with_capacity(self.pts.len() * 2);
+        let mut prev = (0, 0);
+        for &p in &self.pts {
+            out.extend([p.0 - prev.0, p.1 - prev.1]);
+            prev = p;
+        }
+        out
+    }
+}
+
 /// The JSON the page reads.
 fn replay_data(frames: &[FigureFrame], title: &str) -> Value {
     // Origin: the south-west corner of everything, rounded down to 100 m.
@@ -134,22 +178,18 @@ fn replay_data(frames: &[FigureFrame], title: &str) -> Value {
     }
     let origin = if ox.is_finite() { ((ox / 100.0).floor() * 100.0, (oy / 100.0).floor() * 100.0) } else { (0.0, 0.0) };
 
-    // One full track per UAV: the longest seen.
+    // One stitched track per UAV; each frame refers to the slice of it that it shows.
     let n_uavs = frames.iter().map(|f| f.uavs.len()).max().unwrap_or(0);
-    let full: Vec<&[Point]> = (0..n_uavs)
-        .map(|k| {
-            frames
-                .iter()
-                .filter_map(|f| f.uavs.get(k))
-                .map(|u| u.track.as_slice())
-                .max_by_key(|t| t.len())
-                .unwrap_or(&[])
-        })
+    let mut stitched: Vec<Stitched> = (0..n_uavs).map(|_| Stitched::default()).collect();
+    let slices: Vec<Vec<(usize, usize)>> = frames
+        .iter()
+        .map(|f| f.uavs.iter().enumerate().map(|(k, u)| stitched[k].add(&u.track, origin)).collect())
         .collect();
     let ring = |r: &[Point]| delta_encode(&simplify_ring(r, SIMPLIFY_TOLERANCE_M), origin);
     let out_frames: Vec<Value> = frames
         .iter()
-        .map(|f| {
+        .enumerate()
+        .map(|(fi, f)| {
             let idx = SegmentIndex::from_ring(&f.truth);
             let eps = |est: &[Point]| {
                 if est.is_empty() || f.truth.is_empty() {
@@ -165,24 +205,15 @@ fn replay_data(frames: &[FigureFrame], title: &str) -> Value {
                 .map(|(k, u)| {
                     let p = quantise(&Point::new(u.x_m, u.y_m), origin);
                     let ok = u.x_m.is_finite() && u.y_m.is_finite();
-                    // The flown part of the full track, or this frame's own track when it is
-                    // not a prefix of the full one.
-                    let n = u.track.len();
-                    let is_prefix = n <= full[k].len()
-                        && (n == 0 || quantise(&u.track[n - 1], origin) == quantise(&full[k][n - 1], origin))
-                        && (n == 0 || quantise(&u.track[0], origin) == quantise(&full[k][0], origin));
-                    let mut v = json!({
+                    let (start, n) = slices[fi][k];
+                    json!({
                         "x": if ok { json!(p.0) } else { Value::Null },
                         "y": if ok { json!(p.1) } else { Value::Null },
                         "z": round1(u.z_m),
                         "fov": round1(u.fov_side_m),
-                    });
-                    if is_prefix {
-                        v["n"] = json!(n);
-                    } else {
-                        v["track"] = json!(delta_encode(&u.track, origin));
-                    }
-                    v
+                        "s": start,
+                        "n": n,
+                    })
                 })
                 .collect();
             json!({
@@ -196,7 +227,7 @@ fn replay_data(frames: &[FigureFrame], title: &str) -> Value {
             })
         })
         .collect();
-    let tracks: Vec<Value> = full.iter().map(|t| json!(delta_encode(t, origin))).collect();
+    let tracks: Vec<Value> = stitched.iter().map(|t| json!(t.encoded())).collect();
     json!({
         "title": title,
         "origin_m": [origin.0, origin.1],
@@ -292,7 +323,7 @@ const TEMPLATE: &str = r##"<!DOCTYPE html>
     (f.uavs || []).forEach(function (u) {
       g.uavs.push({
         x: u.x === null ? null : OX + u.x * RES, y: u.y === null ? null : OY + u.y * RES,
-        z: u.z, fov: u.fov, n: u.n, track: u.track ? decode(u.track) : null
+        z: u.z, fov: u.fov, s: u.s || 0, n: u.n || 0
       });
     });
     return g;
@@ -399,7 +430,7 @@ const TEMPLATE: &str = r##"<!DOCTYPE html>
     if (show.uavs) {
       f.uavs.forEach(function (u, k) {
         var c = UAVC[k % UAVC.length];
-        var tr = u.track || (tracks[k] || []).slice(0, u.n || 0);
+        var tr = (tracks[k] || []).slice(u.s, u.s + u.n);
         if (u.x !== null && tr.length) tr = tr.concat([[u.x, u.y]]);
         ctx.setLineDash([]); ctx.strokeStyle = c; ctx.globalAlpha = 0.65; ctx.lineWidth = 1.2 * s;
         if (path(tr, false)) ctx.stroke();
@@ -466,7 +497,7 @@ const TEMPLATE: &str = r##"<!DOCTYPE html>
   }
 
   function drawChart() {
-    var W = chart.width, H = chart.height, s = dpr(), pl = 34 * s, pb = 16 * s, pt = 6 * s;
+    var W = chart.width, H = chart.height, s = dpr(), pl = 46 * s, pb = 16 * s, pt = 6 * s;
     cctx.clearRect(0, 0, W, H);
     if (frames.length < 2) return;
     var t0 = frames[0].t, t1 = frames[frames.length - 1].t, ymax = 0;
@@ -536,7 +567,7 @@ const TEMPLATE: &str = r##"<!DOCTYPE html>
   });
   chart.addEventListener("click", function (e) {
     if (frames.length < 2) return;
-    var r = chart.getBoundingClientRect(), s = dpr(), pl = 34 * s;
+    var r = chart.getBoundingClientRect(), s = dpr(), pl = 46 * s;
     var t = frames[0].t + ((e.clientX - r.left) * s - pl) / (chart.width - pl - 4 * s) * (frames[frames.length - 1].t - frames[0].t);
     var best = 0;
     frames.forEach(function (f, i) { if (Math.abs(f.t - t) < Math.abs(frames[best].t - t)) best = i; });
@@ -654,6 +685,33 @@ mod tests {
         assert!(v["frames"][60]["eps"]["sws"].as_f64().unwrap() > 0.0);
         // Size: 121 frames of 400 + 3×300-vertex rings stay well under a megabyte.
         assert!(html.len() < 1_000_000, "{} bytes", html.len());
+    }
+
+    #[test]
+    fn tracks_are_stitched_from_prefixes_and_tails() {
+        let path: Vec<Point> = (0..100).map(|i| pt(i as f64 * 10.0, (i * i) as f64 * 0.5)).collect();
+        let o = (0.0, 0.0);
+        // Sliding tails of 20 points, one frame per 5 points.
+        let mut st = Stitched::default();
+        for end in (5usize..=100).step_by(5) {
+            let start = end.saturating_sub(20);
+            let (s, n) = st.add(&path[start..end], o);
+            assert_eq!(n, end - start);
+            let want: Vec<(i64, i64)> = path[start..end].iter().map(|p| quantise(p, o)).collect();
+            assert_eq!(&st.pts[s..s + n], want.as_slice(), "frame ending at {end}");
+        }
+        assert_eq!(st.pts.len(), 100, "each point stored once");
+        // Prefixes.
+        let mut st = Stitched::default();
+        for end in 1..=100 {
+            assert_eq!(st.add(&path[..end], o), (0, end));
+        }
+        assert_eq!(st.pts.len(), 100);
+        // A track that is not a continuation is appended whole, and still sliced right.
+        let other = [pt(5000.0, 5000.0), pt(5010.0, 5000.0)];
+        let (s, n) = st.add(&other, o);
+        assert_eq!((s, n), (100, 2));
+        assert_eq!(st.add(&[], o), (0, 0));
     }
 
     #[test]
