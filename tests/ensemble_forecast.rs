@@ -13,7 +13,8 @@ use firefront::math::{pt, Point};
 use firefront::scenario::Scenario;
 
 fn hausdorff(a: &[Point], b: &[Point]) -> f64 {
-    let one = |a: &[Point], b: &[Point]| a.iter().map(|p| firefront::metrics::nearest_distance(*p, b)).fold(0.0, f64::max);
+    let one =
+        |a: &[Point], b: &[Point]| a.iter().map(|p| firefront::metrics::nearest_distance(*p, b)).fold(0.0, f64::max);
     one(a, b).max(one(b, a))
 }
 
@@ -71,7 +72,13 @@ fn zero_perturbation_on_the_paper_fields_tracks_the_spread_engine() {
     let dt = cfg.step.dt_s / 60.0;
     for k in 1..=180 {
         if (k - 1) % 12 == 0 && k > 1 {
-            let g = firefront::ensemble::fields::sample_grid(&inputs, ens.origin, 25_000.0, 25.0, 30.0 + (k - 1) as f64 * dt);
+            let g = firefront::ensemble::fields::sample_grid(
+                &inputs,
+                ens.origin,
+                25_000.0,
+                25.0,
+                30.0 + (k - 1) as f64 * dt,
+            );
             ens.set_grid(g);
         }
         ens.step(&mut backend).unwrap();

@@ -20,7 +20,17 @@ fn forecast_writes_grids_perimeters_and_a_report() {
     let out = dir.path().join("fc");
     let o = out.display().to_string();
     let (code, stdout, stderr) = firefront(&[
-        "forecast", "--members", "12", "--horizon-min", "5", "--from-min", "10", "--backend", "cpu", "--out", &o,
+        "forecast",
+        "--members",
+        "12",
+        "--horizon-min",
+        "5",
+        "--from-min",
+        "10",
+        "--backend",
+        "cpu",
+        "--out",
+        &o,
     ]);
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.contains("skill:"), "{stdout}");
@@ -41,11 +51,12 @@ fn forecast_writes_grids_perimeters_and_a_report() {
     let asc = firefront::field::Raster::read_esri_ascii(&out.join("burn_probability.asc")).unwrap();
     assert_eq!(asc.cellsize_m, 50.0);
     assert!(asc.values.iter().all(|&v| (0.0..=1.0).contains(&v)));
-    assert!(asc.values.iter().any(|&v| v == 1.0));
+    assert!(asc.values.contains(&1.0));
     // arrival quantiles lie in the forecast window, or are NODATA
     let a50 = firefront::field::Raster::read_esri_ascii(&out.join("arrival_p50_min.asc")).unwrap();
     assert!(a50.values.iter().all(|&v| v == -9999.0 || (10.0..=15.0 + 1e-6).contains(&v)));
-    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("forecast.json")).unwrap()).unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("forecast.json")).unwrap()).unwrap();
     assert_eq!(json["backend"], "cpu");
     assert_eq!(json["members"], 12);
     assert_eq!(json["steps"], 60);
@@ -70,12 +81,26 @@ fn forecast_writes_grids_perimeters_and_a_report() {
     let out2 = dir.path().join("fc2");
     let o2 = out2.display().to_string();
     let status = Command::new(env!("CARGO_BIN_EXE_firefront"))
-        .args(["forecast", "--members", "12", "--horizon-min", "5", "--from-min", "10", "--backend", "cpu", "--out", &o2])
+        .args([
+            "forecast",
+            "--members",
+            "12",
+            "--horizon-min",
+            "5",
+            "--from-min",
+            "10",
+            "--backend",
+            "cpu",
+            "--out",
+            &o2,
+        ])
         .env("RAYON_NUM_THREADS", "1")
         .output()
         .unwrap();
     assert!(status.status.success());
-    for f in ["burn_probability.asc", "arrival_p50_min.asc", "perimeters_probability.csv", "perimeters_probability.geojson"] {
+    for f in
+        ["burn_probability.asc", "arrival_p50_min.asc", "perimeters_probability.csv", "perimeters_probability.geojson"]
+    {
         assert_eq!(std::fs::read(out.join(f)).unwrap(), std::fs::read(out2.join(f)).unwrap(), "{f} differs");
     }
 }
@@ -97,20 +122,45 @@ fn forecast_from_a_monitoring_run() {
     std::fs::write(mon.join("summary.json"), r#"{"seed": 4, "historical": "B"}"#).unwrap();
     let out = dir.path().join("fc");
     let (m, o) = (mon.display().to_string(), out.display().to_string());
-    let (code, _, stderr) =
-        firefront(&["forecast", "--from-monitor", &m, "--members", "8", "--horizon-min", "3", "--backend", "cpu", "--out", &o]);
+    let (code, _, stderr) = firefront(&[
+        "forecast",
+        "--from-monitor",
+        &m,
+        "--members",
+        "8",
+        "--horizon-min",
+        "3",
+        "--backend",
+        "cpu",
+        "--out",
+        &o,
+    ]);
     assert_eq!(code, 0, "{stderr}");
-    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("forecast.json")).unwrap()).unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("forecast.json")).unwrap()).unwrap();
     assert_eq!(json["start_t_min"], 20.0);
     assert_eq!(json["fields"], "B");
     assert_eq!(json["seed"], 4);
     assert_eq!(json["start"]["kind"], "monitor");
     // --from-min picks the SWS snapshot at or before it
     let (code, _, stderr) = firefront(&[
-        "forecast", "--from-monitor", &m, "--from-min", "15", "--members", "4", "--horizon-min", "2", "--backend", "cpu", "--out", &o,
+        "forecast",
+        "--from-monitor",
+        &m,
+        "--from-min",
+        "15",
+        "--members",
+        "4",
+        "--horizon-min",
+        "2",
+        "--backend",
+        "cpu",
+        "--out",
+        &o,
     ]);
     assert_eq!(code, 0, "{stderr}");
-    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("forecast.json")).unwrap()).unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("forecast.json")).unwrap()).unwrap();
     assert_eq!(json["start_t_min"], 10.0);
     // no snapshot early enough, a missing directory, a broken file
     let (code, _, e) = firefront(&["forecast", "--from-monitor", &m, "--from-min", "5", "--out", &o]);
@@ -156,8 +206,18 @@ fn bad_flags_exit_2_and_name_the_flag() {
 
 #[test]
 fn bench_prints_json_rows() {
-    let (code, stdout, stderr) =
-        firefront(&["bench", "--members", "2,4", "--vertices", "64", "--steps", "1", "--modes", "cpu-1,cpu-all", "--json"]);
+    let (code, stdout, stderr) = firefront(&[
+        "bench",
+        "--members",
+        "2,4",
+        "--vertices",
+        "64",
+        "--steps",
+        "1",
+        "--modes",
+        "cpu-1,cpu-all",
+        "--json",
+    ]);
     assert_eq!(code, 0, "{stderr}");
     let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
     let rows = v["rows"].as_array().unwrap();

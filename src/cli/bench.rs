@@ -166,7 +166,10 @@ fn verify(allow_cpu_adapter: bool) -> Result<Vec<firefront::ensemble::verify::Ve
         .map_err(|e| Error::usage("--verify", format!("no GPU adapter to verify: {e}")))?;
     let cases = verify_gpu(&mut k)?;
     eprintln!("verify on {} ({:?}):", k.info().name, k.info().device_type);
-    eprintln!("{:>5} {:>8} {:>9} {:>6} {:>14} {:>10} {:>8}", "seed", "members", "vertices", "noise", "max rel. err", "bitwise %", "chunked");
+    eprintln!(
+        "{:>5} {:>8} {:>9} {:>6} {:>14} {:>10} {:>8}",
+        "seed", "members", "vertices", "noise", "max rel. err", "bitwise %", "chunked"
+    );
     let mut ok = true;
     for c in &cases {
         let pass = c.max_rel_error < REL_TOLERANCE && c.chunked_equal;

@@ -75,7 +75,8 @@ pub fn bench_case(backend: &mut Backend, members: usize, vertices: usize, steps:
     let t = Instant::now();
     ens.run_kernel(backend, steps as u32)?;
     let wall = t.elapsed().as_secs_f64();
-    let kernel_s = if ens.timings.kernel_from_timestamps { ens.timings.kernel_s } else { ens.timings.kernel_s.min(wall) };
+    let kernel_s =
+        if ens.timings.kernel_from_timestamps { ens.timings.kernel_s } else { ens.timings.kernel_s.min(wall) };
     let kernel_ts = ens.timings.kernel_from_timestamps;
     let mvs = (ens.batch().vertices() * steps) as f64;
 

@@ -57,9 +57,7 @@ pub fn contour_rings(g: &GridSpec, values: &[f32], level: f64) -> Vec<Vec<Point>
             v
         }
     };
-    let node = |i: usize, j: usize| {
-        pt(g.x0_m + (i as f64 - 0.5) * g.cell_m, g.y0_m + (j as f64 - 0.5) * g.cell_m)
-    };
+    let node = |i: usize, j: usize| pt(g.x0_m + (i as f64 - 0.5) * g.cell_m, g.y0_m + (j as f64 - 0.5) * g.cell_m);
     // Edge keys: horizontal edge (i,j)-(i+1,j) → 2·(j·nx + i); vertical (i,j)-(i,j+1) → that + 1.
     let hkey = |i: usize, j: usize| 2 * (j * nx + i) as u64;
     let vkey = |i: usize, j: usize| 2 * (j * nx + i) as u64 + 1;

@@ -182,7 +182,8 @@ pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<Forec
         let p50 = &contours.iter().find(|c| c.level == 0.5).expect("P50 level").polygons;
         let (s, a50, at) = sorensen(p50, tr);
         let crps = acc.crps_min();
-        let crps_mean = if n > 0 { (0..grid.len()).filter(|&i| active[i]).map(|i| crps[i]).sum::<f64>() / n as f64 } else { 0.0 };
+        let crps_mean =
+            if n > 0 { (0..grid.len()).filter(|&i| active[i]).map(|i| crps[i]).sum::<f64>() / n as f64 } else { 0.0 };
         Skill {
             active_cells: n,
             brier: b,

@@ -337,7 +337,7 @@ mod tests {
         // cell 2: arrivals 0 (m=2,3), 10 (m=1), 20 (m=0) → median arrival 0 (2 of 4 at t=0)
         assert_eq!(acc.quantile_min[0][2], 0.0);
         assert_eq!(acc.quantile_min[0][3], 10.0); // m=3 at 0, m=2 at 10
-        // truth: cell c burns at 10·c (c ≤ 2), cell 3 never
+                                                  // truth: cell c burns at 10·c (c ≤ 2), cell 3 never
         let ta = acc.truth_arrival_min.as_ref().unwrap();
         assert_eq!(ta[..3], [0.0, 10.0, 20.0]);
         assert!(ta[3].is_nan());

@@ -50,7 +50,8 @@ pub struct Member32 {
 
 impl Member32 {
     /// The unperturbed member.
-    pub const IDENTITY: Member32 = Member32 { ros_factor: 1.0, wind_speed_add_m_per_s: 0.0, dir_sin: 0.0, dir_cos: 1.0 };
+    pub const IDENTITY: Member32 =
+        Member32 { ros_factor: 1.0, wind_speed_add_m_per_s: 0.0, dir_sin: 0.0, dir_cos: 1.0 };
 }
 
 /// Input grid: cell `iy * nx + ix` holds (R m/min, U m/s, sin θ, cos θ), θ toward, clockwise

@@ -164,7 +164,12 @@ mod tests {
 
     #[test]
     fn draws_follow_their_distributions() {
-        let s = PerturbationSpec { ros_log_std: 0.3, wind_speed_std_m_per_s: 0.7, wind_dir_std_deg: 12.0, ..Default::default() };
+        let s = PerturbationSpec {
+            ros_log_std: 0.3,
+            wind_speed_std_m_per_s: 0.7,
+            wind_dir_std_deg: 12.0,
+            ..Default::default()
+        };
         let n = 40_000u64;
         let d: Vec<MemberDraw> = (0..n).map(|m| draw_member(&s, 11, m)).collect();
         let mean = |f: &dyn Fn(&MemberDraw) -> f64| d.iter().map(f).sum::<f64>() / n as f64;

@@ -104,7 +104,9 @@ pub fn burn_probability_png(path: &Path, r: &ForecastResult, start_ring: &[Point
             let c = styles.iter().find(|s| s.0 == lp.level).map_or(BLACK, |s| s.1);
             for poly in &lp.polygons {
                 for ring in std::iter::once(&poly.outer).chain(&poly.holes) {
-                    chart.draw_series(LineSeries::new(closed(ring), c.stroke_width(2))).map_err(|e| werr(e.to_string()))?;
+                    chart
+                        .draw_series(LineSeries::new(closed(ring), c.stroke_width(2)))
+                        .map_err(|e| werr(e.to_string()))?;
                 }
             }
         }
@@ -124,7 +126,9 @@ pub fn burn_probability_png(path: &Path, r: &ForecastResult, start_ring: &[Point
             ];
             for (k, (label, c)) in lines.iter().enumerate() {
                 let y = 60 + 22 * k as i32;
-                legend.draw(&PathElement::new(vec![(5, y), (30, y)], c.stroke_width(3))).map_err(|e| werr(e.to_string()))?;
+                legend
+                    .draw(&PathElement::new(vec![(5, y), (30, y)], c.stroke_width(3)))
+                    .map_err(|e| werr(e.to_string()))?;
                 legend.draw(&Text::new(*label, (36, y - 7), ("sans-serif", 13))).map_err(|e| werr(e.to_string()))?;
             }
             for k in 0..=10 {

@@ -87,8 +87,10 @@ pub fn reliability(prob: &[f32], observed: &[bool], active: &[bool], bins: usize
 
 /// Sørensen index of a set of polygons against a ring; also returns the two areas.
 pub fn sorensen(polys: &[Polygon], truth: &[Point]) -> (f64, f64, f64) {
-    let rings: Vec<&[Point]> =
-        polys.iter().flat_map(|p| std::iter::once(p.outer.as_slice()).chain(p.holes.iter().map(|h| h.as_slice()))).collect();
+    let rings: Vec<&[Point]> = polys
+        .iter()
+        .flat_map(|p| std::iter::once(p.outer.as_slice()).chain(p.holes.iter().map(|h| h.as_slice())))
+        .collect();
     let a: f64 = polys.iter().map(Polygon::area_m2).sum();
     let b = signed_area(truth).abs();
     if a + b <= 0.0 {
@@ -122,9 +124,9 @@ mod tests {
     fn sorensen_of_offset_squares() {
         let a = Polygon { outer: vec![pt(0.0, 0.0), pt(2.0, 0.0), pt(2.0, 2.0), pt(0.0, 2.0)], holes: vec![] };
         let b = vec![pt(1.0, 0.0), pt(3.0, 0.0), pt(3.0, 2.0), pt(1.0, 2.0)];
-        let (s, aa, bb) = sorensen(&[a.clone()], &b);
+        let (s, aa, bb) = sorensen(std::slice::from_ref(&a), &b);
         assert!((s - 0.5).abs() < 1e-6 && aa == 4.0 && bb == 4.0, "{s}");
-        assert!((sorensen(&[a.clone()], &a.outer).0 - 1.0).abs() < 1e-9);
+        assert!((sorensen(std::slice::from_ref(&a), &a.outer).0 - 1.0).abs() < 1e-9);
         assert_eq!(sorensen(&[], &b).0, 0.0);
     }
 }

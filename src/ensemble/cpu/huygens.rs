@@ -158,7 +158,8 @@ mod tests {
         let g0 = FieldGrid::uniform(20.0, 3.0, 0.4);
         let g1 = FieldGrid::uniform(20.0, 3.0, 0.4 + 0.25);
         let p = params(0.5);
-        let rot = Member32 { ros_factor: 1.0, wind_speed_add_m_per_s: 0.0, dir_sin: 0.25f32.sin(), dir_cos: 0.25f32.cos() };
+        let rot =
+            Member32 { ros_factor: 1.0, wind_speed_add_m_per_s: 0.0, dir_sin: 0.25f32.sin(), dir_cos: 0.25f32.cos() };
         let a = huygens_vertex([0.0, 0.0], [1.0, -1.0], [1.0, 1.0], 0, &rot, &p, &g0, None);
         let b = huygens_vertex([0.0, 0.0], [1.0, -1.0], [1.0, 1.0], 0, &Member32::IDENTITY, &p, &g1, None);
         assert!((a[0] - b[0]).abs() < 1e-4 && (a[1] - b[1]).abs() < 1e-4, "{a:?} {b:?}");

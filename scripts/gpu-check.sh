@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# GPU check and benchmark in one go, from a firefront binary built elsewhere (the GPU machine
+# needs no Rust toolchain and no network, only the Vulkan loader and the GPU driver).
+#
+#   scripts/gpu-check.sh [path/to/firefront] [out-dir]
+#
+# 1. lists the wgpu adapters (points VK_DRIVER_FILES at the NVIDIA ICD if only CPU adapters show);
+# 2. checks the WGSL kernel against its CPU mirror on random inputs (`bench --verify`, exit 1 on a
+#    mismatch);
+# 3. benchmarks CPU (all threads) and GPU over members × vertices up to 4096 × 1024 (JSON kept);
+# 4. runs the same 4096-member forecast on the CPU and on the GPU and compares their outputs;
+# 5. prints a short table last.
+# Set FIREFRONT_ANY_ADAPTER=1 to let lavapipe stand in for a GPU (for trying the script out).
+set -euo pipefail
+BIN=${1:-target/release/firefront}
+OUT=${2:-${OUT:-gpu-check-out}}
+mkdir -p "$OUT"
+export NODEVICE_SELECT=1
+ANY=()
+if [ "${FIREFRONT_ANY_ADAPTER:-0}" = 1 ]; then ANY=(--allow-cpu-adapter); fi
+
+echo "== adapters"
+"$BIN" bench --adapters | tee "$OUT/adapters.txt"
+if ! grep -qvE '\| Cpu \|' "$OUT/adapters.txt" || grep -q '^no wgpu adapter' "$OUT/adapters.txt"; then
+  for icd in /usr/share/vulkan/icd.d/nvidia_icd.json /etc/vulkan/icd.d/nvidia_icd.json \
+             /usr/share/vulkan/icd.d/nvidia_icd.x86_64.json; do
+    if [ -f "$icd" ]; then
+      echo "no real GPU adapter: retrying with VK_DRIVER_FILES=$icd"
+      export VK_DRIVER_FILES=$icd
+      "$BIN" bench --adapters | tee "$OUT/adapters.txt"
+      break
+    fi
+  done
+fi
+command -v nvidia-smi >/dev/null && nvidia-smi --query-gpu=name,memory.total,clocks.max.memory --format=csv | tee "$OUT/nvidia-smi.txt" || true
+
+echo "== GPU vs CPU on random inputs"
+"$BIN" bench --verify "${ANY[@]}" --modes gpu --members 64 --vertices 256 --steps 1 >/dev/null 2>"$OUT/verify.txt" \
+  || { cat "$OUT/verify.txt"; echo "GPU CHECK FAILED"; exit 1; }
+cat "$OUT/verify.txt"
+
+echo "== bench"
+"$BIN" bench "${ANY[@]}" --modes cpu-all,gpu --members 256,1024,4096 --vertices 256,1024 --steps 10 --json \
+  > "$OUT/bench.json"
+"$BIN" bench "${ANY[@]}" --modes cpu-1 --members 1024 --vertices 1024 --steps 5 --json > "$OUT/bench-cpu1.json"
+
+echo "== forecast, 4096 members, CPU vs GPU"
+"$BIN" forecast --members 4096 --horizon-min 30 --backend cpu --out "$OUT/forecast-cpu" | tee "$OUT/forecast-cpu.txt"
+"$BIN" forecast --members 4096 --horizon-min 30 --backend gpu --out "$OUT/forecast-gpu" | tee "$OUT/forecast-gpu.txt"
+
+python3 - "$OUT" <<'PY'
+import json, sys, os
+out = sys.argv[1]
+rows = json.load(open(f"{out}/bench.json"))["rows"] + json.load(open(f"{out}/bench-cpu1.json"))["rows"]
+print("\n== summary (Mvs/s = million member-vertex-steps per second)")
+print(f"{'mode':<8}{'members':>8}{'verts':>7}{'kernel Mvs/s':>14}{'GB/s':>9}{'e2e Mvs/s':>11}{'kern%':>7}{'xfer%':>7}{'topo%':>7}")
+for r in rows:
+    e = max(r["e2e_s"], 1e-12)
+    print(f"{r['mode']:<8}{r['members']:>8}{r['vertices']:>7}{r['kernel_mvs_per_s']/1e6:>14.1f}{r['kernel_gb_per_s']:>9.1f}"
+          f"{r['e2e_mvs_per_s']/1e6:>11.2f}{100*r['e2e_kernel_s']/e:>7.1f}{100*r['e2e_transfer_s']/e:>7.1f}{100*r['e2e_topology_s']/e:>7.1f}")
+def pick(mode, m, v):
+    return next((r for r in rows if r["mode"] == mode and r["members"] == m and r["vertices"] == v), None)
+c, g = pick("cpu-all", 4096, 1024), pick("gpu", 4096, 1024)
+if c and g:
+    print(f"4096 x 1024 end to end: GPU / CPU = {g['e2e_mvs_per_s']/c['e2e_mvs_per_s']:.2f}x; "
+          f"kernel {g['kernel_gb_per_s']:.0f} GB/s at 28 B/vertex ({g['adapter']})")
+fc = {b: json.load(open(f"{out}/forecast-{b}/forecast.json")) for b in ("cpu", "gpu")}
+for b, f in fc.items():
+    t = f["timings_s"]
+    print(f"forecast {b}: wall {t['wall']:.2f} s, kernel {t['gpu_kernel'] + t['cpu_kernel']:.3f} s, transfers {t['transfers']:.3f} s, "
+          f"topology {t['cpu_topology']:.3f} s, Sørensen(P50) {f['skill']['sorensen_p50']:.4f}, Brier {f['skill']['brier']:.5f}")
+def grid(p):
+    v = []
+    for line in open(p).read().split("\n")[6:]:
+        v += [float(x) for x in line.split()]
+    return v
+a, b = grid(f"{out}/forecast-cpu/burn_probability.asc"), grid(f"{out}/forecast-gpu/burn_probability.asc")
+if len(a) == len(b):
+    d = max(abs(x - y) for x, y in zip(a, b))
+    n = sum(1 for x, y in zip(a, b) if x != y)
+    print(f"burn probability CPU vs GPU: {n} of {len(a)} cells differ, max |Δp| = {d:.4f}")
+else:
+    print("burn probability CPU vs GPU: grids have different windows")
+PY
