@@ -51,7 +51,9 @@ echo "== forecast, 4096 members, CPU vs GPU"
 python3 - "$OUT" <<'PY'
 import json, sys, os
 out = sys.argv[1]
-rows = json.load(open(f"{out}/bench.json"))["rows"] + json.load(open(f"{out}/bench-cpu1.json"))["rows"]
+bench = json.load(open(f"{out}/bench.json"))
+bpv = bench["kernel_bytes_per_vertex"]
+rows = bench["rows"] + json.load(open(f"{out}/bench-cpu1.json"))["rows"]
 print("\n== summary (Mvs/s = million member-vertex-steps per second)")
 print(f"{'mode':<8}{'members':>8}{'verts':>7}{'kernel Mvs/s':>14}{'GB/s':>9}{'e2e Mvs/s':>11}{'kern%':>7}{'xfer%':>7}{'topo%':>7}")
 for r in rows:
@@ -63,7 +65,7 @@ def pick(mode, m, v):
 c, g = pick("cpu-all", 4096, 1024), pick("gpu", 4096, 1024)
 if c and g:
     print(f"4096 x 1024 end to end: GPU / CPU = {g['e2e_mvs_per_s']/c['e2e_mvs_per_s']:.2f}x; "
-          f"kernel {g['kernel_gb_per_s']:.0f} GB/s at 28 B/vertex ({g['adapter']})")
+          f"kernel {g['kernel_gb_per_s']:.0f} GB/s at {bpv:.0f} B/vertex ({g['adapter']})")
 fc = {b: json.load(open(f"{out}/forecast-{b}/forecast.json")) for b in ("cpu", "gpu")}
 for b, f in fc.items():
     t = f["timings_s"]

@@ -3,8 +3,9 @@
 //
 // Layout (struct of arrays, see src/ensemble/layout.rs, which mirrors every struct here):
 //   pos[v]            vertex position, m, relative to the ensemble's local origin (f32)
-//   links[v]          (prev, next): global indices of the ring neighbours of v
 //   vertex_member[v]  which member v belongs to
+//   member_offsets[m] member m owns vertices member_offsets[m] .. member_offsets[m + 1] (one ring,
+//                     CCW); the neighbour indices of v (prev, next) follow from them
 //   members[m]        per-member perturbation (R factor, wind speed offset, direction offset)
 //   field[c]          input grid cell c = iy * nx + ix: (R m/min, U m/s, sin θ, cos θ)
 //   noise[m * nodes + j * noise_nx + i]   per-member R factor at the nodes of a coarse lattice
@@ -41,7 +42,7 @@ struct Member {
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> pos: array<vec2<f32>>;
-@group(0) @binding(2) var<storage, read> links: array<vec2<u32>>;
+@group(0) @binding(2) var<storage, read> member_offsets: array<u32>;
 @group(0) @binding(3) var<storage, read> vertex_member: array<u32>;
 @group(0) @binding(4) var<storage, read> members: array<Member>;
 @group(0) @binding(5) var<storage, read> field: array<vec4<f32>>;
@@ -87,11 +88,15 @@ fn huygens_step(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (v >= params.vertex_count) {
         return;
     }
-    let q = pos[v];
-    let link = links[v];
-    let prev = pos[link.x];
-    let next = pos[link.y];
     let m = vertex_member[v];
+    let first = member_offsets[m];
+    let end = member_offsets[m + 1u];
+    // ring neighbours (u32 arithmetic wraps; the unused branch of select is harmless)
+    let ip = select(v - 1u, end - 1u, v == first);
+    let inx = select(v + 1u, first, v + 1u == end);
+    let q = pos[v];
+    let prev = pos[ip];
+    let next = pos[inx];
     let mp = members[m];
     let f = sample_field(q);
 

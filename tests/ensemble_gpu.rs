@@ -86,9 +86,8 @@ fn rust_and_wgsl_struct_layouts_match() {
         assert_eq!((wn.as_str(), *wo as usize), (*rn, *ro), "Member field");
     }
     assert_eq!(span as usize, size_of::<Member32>());
-    // per-vertex arrays are vec2<f32>, vec2<u32>, u32, and the field grid vec4<f32>
+    // per-vertex arrays are vec2<f32> and u32, member offsets u32, the field grid vec4<f32>
     assert_eq!(size_of::<[f32; 2]>(), 8);
-    assert_eq!(size_of::<[u32; 2]>(), 8);
     assert_eq!(size_of::<[f32; 4]>(), 16);
 }
 

@@ -17,9 +17,9 @@ use crate::math::pt;
 use serde::Serialize;
 use std::time::Instant;
 
-/// Bytes the kernel must move per vertex: position, links and member index in, position out
-/// (neighbour positions, members and fields come from cache).
-pub const KERNEL_BYTES_PER_VERTEX: f64 = 8.0 + 8.0 + 4.0 + 8.0;
+/// Bytes the kernel must move per vertex: position and member index in, position out
+/// (neighbour positions, member offsets, members and fields come from cache).
+pub const KERNEL_BYTES_PER_VERTEX: f64 = 8.0 + 4.0 + 8.0;
 
 /// One measured case.
 #[derive(Debug, Clone, Serialize)]

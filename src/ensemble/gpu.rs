@@ -49,7 +49,6 @@ fn rank(t: wgpu::DeviceType) -> u32 {
 struct VertexBuffers {
     capacity: usize,
     pos: wgpu::Buffer,
-    links: wgpu::Buffer,
     member: wgpu::Buffer,
     out: wgpu::Buffer,
     readback: wgpu::Buffer,
@@ -73,6 +72,7 @@ pub struct GpuKernel {
     max_chunk_vertices: usize,
     max_workgroups: u32,
     vertex: Option<VertexBuffers>,
+    offsets: Option<wgpu::Buffer>,
     members: Option<(wgpu::Buffer, Vec<Member32>)>,
     field: Option<(wgpu::Buffer, u64)>,
     noise: Option<(wgpu::Buffer, Vec<f32>)>,
@@ -146,7 +146,7 @@ impl GpuKernel {
         let layout = pipeline.get_bind_group_layout(0);
         let limits = device.limits();
         let binding = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size).min(u32::MAX as u64);
-        // 8 bytes per vertex in the largest per-vertex binding (positions, links, output).
+        // 8 bytes per vertex in the largest per-vertex binding (positions, output).
         let max_chunk_vertices = (binding as usize / 8).max(WORKGROUP as usize);
         let uniform = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("params"),
@@ -184,6 +184,7 @@ impl GpuKernel {
             max_chunk_vertices,
             max_workgroups: limits.max_compute_workgroups_per_dimension.max(1),
             vertex: None,
+            offsets: None,
             members: None,
             field: None,
             noise: None,
@@ -230,7 +231,7 @@ impl GpuKernel {
     fn storage(&self, label: &str, size: u64, extra: wgpu::BufferUsages) -> wgpu::Buffer {
         self.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some(label),
-            size: size.max(16),
+            size: size.max(16).next_multiple_of(16),
             usage: wgpu::BufferUsages::STORAGE | extra,
             mapped_at_creation: false,
         })
@@ -246,7 +247,6 @@ impl GpuKernel {
         self.vertex = Some(VertexBuffers {
             capacity: cap,
             pos: self.storage("pos", b8, dst),
-            links: self.storage("links", b8, dst),
             member: self.storage("vertex_member", 4 * cap as u64, dst),
             out: self.storage("out_pos", b8, wgpu::BufferUsages::COPY_SRC),
             readback: self.device.create_buffer(&wgpu::BufferDescriptor {
@@ -335,6 +335,10 @@ impl GpuKernel {
             return Ok(());
         }
         self.ensure_vertex_capacity(n);
+        let need = 4 * batch.offsets.len() as u64;
+        if self.offsets.as_ref().is_none_or(|b| b.size() < need) {
+            self.offsets = Some(self.storage("member_offsets", need + need / 2, wgpu::BufferUsages::COPY_DST));
+        }
         let wg = (n as u32).div_ceil(WORKGROUP);
         let wx = wg.min(self.max_workgroups);
         let wy = wg.div_ceil(wx);
@@ -347,13 +351,9 @@ impl GpuKernel {
         {
             let vb = self.vertex.as_ref().expect("allocated");
             self.queue.write_buffer(&vb.pos, 0, bytemuck::cast_slice(&batch.pos[v0..v1]));
-            if v0 == 0 {
-                self.queue.write_buffer(&vb.links, 0, bytemuck::cast_slice(&batch.links[v0..v1]));
-            } else {
-                let shifted: Vec<[u32; 2]> =
-                    batch.links[v0..v1].iter().map(|l| [l[0] - v0 as u32, l[1] - v0 as u32]).collect();
-                self.queue.write_buffer(&vb.links, 0, bytemuck::cast_slice(&shifted));
-            }
+            // offsets relative to the chunk (members outside it are never read)
+            let shifted: Vec<u32> = batch.offsets.iter().map(|o| o.wrapping_sub(v0 as u32)).collect();
+            self.queue.write_buffer(self.offsets.as_ref().expect("allocated"), 0, bytemuck::cast_slice(&shifted));
             self.queue.write_buffer(&vb.member, 0, bytemuck::cast_slice(&batch.vertex_member[v0..v1]));
             self.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&p));
             self.queue.submit(None);
@@ -373,7 +373,7 @@ impl GpuKernel {
             entries: &[
                 entry(0, &self.uniform),
                 entry(1, &vb.pos),
-                entry(2, &vb.links),
+                entry(2, self.offsets.as_ref().expect("allocated")),
                 entry(3, &vb.member),
                 entry(4, &self.members.as_ref().expect("uploaded").0),
                 entry(5, &self.field.as_ref().expect("uploaded").0),

@@ -93,11 +93,10 @@ pub struct NoiseLattice {
 pub struct Batch {
     /// Position of every vertex, m, local frame.
     pub pos: Vec<[f32; 2]>,
-    /// (prev, next) neighbour of every vertex, global indices.
-    pub links: Vec<[u32; 2]>,
     /// Member of every vertex.
     pub vertex_member: Vec<u32>,
-    /// Member m owns vertices `offsets[m]..offsets[m + 1]`.
+    /// Member m owns vertices `offsets[m]..offsets[m + 1]`, one CCW ring; the neighbour indices
+    /// of a vertex follow from them ([`Batch::neighbours`]), so they need not be stored or sent.
     pub offsets: Vec<u32>,
 }
 
@@ -109,7 +108,7 @@ impl Batch {
         b
     }
 
-    /// Refill from rings, reusing the allocations. Links and members are derived from offsets.
+    /// Refill from rings, reusing the allocations.
     pub fn repack(&mut self, rings: &[Vec<[f32; 2]>]) {
         use rayon::prelude::*;
         self.offsets.clear();
@@ -120,31 +119,32 @@ impl Batch {
             self.offsets.push(total as u32);
         }
         self.pos.resize(total, [0.0; 2]);
-        self.links.resize(total, [0; 2]);
         self.vertex_member.resize(total, 0);
         // Split the flat arrays at member boundaries and fill members in parallel.
         let mut parts = Vec::with_capacity(rings.len());
-        let (mut pos, mut links, mut mem) = (&mut self.pos[..], &mut self.links[..], &mut self.vertex_member[..]);
+        let (mut pos, mut mem) = (&mut self.pos[..], &mut self.vertex_member[..]);
         for r in rings {
             let n = r.len();
             let (p0, p1) = pos.split_at_mut(n);
-            let (l0, l1) = links.split_at_mut(n);
             let (m0, m1) = mem.split_at_mut(n);
-            parts.push((p0, l0, m0));
+            parts.push((p0, m0));
             pos = p1;
-            links = l1;
             mem = m1;
         }
-        let offsets = &self.offsets;
-        parts.into_par_iter().zip(rings.par_iter()).enumerate().with_min_len(8).for_each(|(m, ((p, l, mm), ring))| {
-            let base = offsets[m];
-            let n = ring.len() as u32;
+        parts.into_par_iter().zip(rings.par_iter()).enumerate().with_min_len(8).for_each(|(m, ((p, mm), ring))| {
             p.copy_from_slice(ring);
-            for i in 0..n {
-                l[i as usize] = [base + (i + n - 1) % n, base + (i + 1) % n];
-            }
             mm.fill(m as u32);
         });
+    }
+
+    /// (prev, next) neighbour indices of vertex `v` of member `m`, as the shader computes them.
+    #[inline]
+    pub fn neighbours(offsets: &[u32], m: u32, v: u32) -> [u32; 2] {
+        let first = offsets[m as usize];
+        let end = offsets[m as usize + 1];
+        let prev = if v == first { end - 1 } else { v - 1 };
+        let next = if v + 1 == end { first } else { v + 1 };
+        [prev, next]
     }
 
     /// Number of members.

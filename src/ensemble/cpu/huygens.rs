@@ -95,8 +95,8 @@ pub fn huygens_step(
         let v0 = k * 4096;
         for (j, out) in chunk.iter_mut().enumerate() {
             let v = v0 + j;
-            let [ip, inx] = batch.links[v];
             let m = batch.vertex_member[v];
+            let [ip, inx] = Batch::neighbours(&batch.offsets, m, v as u32);
             *out = huygens_vertex(
                 batch.pos[v],
                 batch.pos[ip as usize],
