@@ -149,3 +149,24 @@ fn gpu_is_deterministic_run_to_run() {
     k.step(&batch, &ms, &params, (&grid, 1), noise.as_ref(), &mut b, 1).expect("gpu step");
     assert_eq!(a, b);
 }
+
+#[test]
+fn auto_never_picks_a_cpu_type_adapter() {
+    use firefront::ensemble::engine::{Backend, BackendChoice};
+    let (b, notice) = Backend::select(BackendChoice::Auto).expect("auto always gives a backend");
+    match b.adapter() {
+        Some(a) => assert_ne!(a.device_type, "Cpu", "auto picked {a:?}"),
+        None => {
+            assert_eq!(b.name(), "cpu");
+            assert!(notice.is_some_and(|n| n.contains("using the CPU")));
+        }
+    }
+    // an explicit gpu request takes any adapter, lavapipe included, or fails with a message
+    match Backend::select(BackendChoice::Gpu) {
+        Ok((g, _)) => assert_eq!(g.name(), "gpu"),
+        Err(e) => {
+            assert_eq!(e.exit_code(), 2);
+            assert!(e.to_string().contains("--backend gpu"), "{e}");
+        }
+    }
+}

@@ -226,3 +226,27 @@ fn bench_prints_json_rows() {
     assert_eq!(rows[0]["threads"], 1);
     assert!(rows.iter().all(|r| r["e2e_mvs_per_s"].as_f64().unwrap() > 0.0));
 }
+
+#[test]
+fn gpu_request_without_an_adapter_fails_cleanly_and_auto_falls_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = dir.path().join("x").display().to_string();
+    let run = |backend: &str| {
+        Command::new(env!("CARGO_BIN_EXE_firefront"))
+            .args(["forecast", "--backend", backend, "--members", "2", "--horizon-min", "1", "--out", &o])
+            .env("NODEVICE_SELECT", "1")
+            .env("WGPU_BACKEND", "vulkan")
+            .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
+            .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
+            .output()
+            .unwrap()
+    };
+    let g = run("gpu");
+    let e = String::from_utf8_lossy(&g.stderr);
+    assert_eq!(g.status.code(), Some(2), "{e}");
+    assert!(e.contains("--backend gpu") && e.contains("no usable GPU adapter"), "{e}");
+    let a = run("auto");
+    let e = String::from_utf8_lossy(&a.stderr);
+    assert!(a.status.success(), "{e}");
+    assert!(e.contains("backend auto: using the CPU"), "{e}");
+}
