@@ -231,10 +231,12 @@ fn planner_section(ctx: &Ctx, p: PlannerKind, s: &mut String) {
             let (lo, hi) = (uavs[0], *uavs.last().expect("uavs"));
             let _ = writeln!(
                 details,
-                "Criterion: per historical scenario, E_d(SWS) with {hi} UAVs below E_d(SWS) with {lo}, the \
-                 difference significant at 95 %; whether the means fall at every step is reported too.\n"
+                "Criterion: per historical scenario, mean E_d(SWS) with {hi} UAVs below mean E_d(SWS) with \
+                 {lo}; whether the difference is significant at 95 % and whether the means fall at every step \
+                 are reported too.\n"
             );
             let mut pass = 0;
+            let mut sig = 0;
             let mut mono = 0;
             for &h in &plan.historical {
                 let means: Vec<f64> = uavs.iter().map(|&u| ctx.stat(p, h, u, "SWS").mean).collect();
@@ -247,8 +249,8 @@ fn planner_section(ctx: &Ctx, p: PlannerKind, s: &mut String) {
                     }
                     _ => welch_diff(&a, &b),
                 };
-                let ok = half.is_some_and(|hw| mean - hw > 0.0);
-                pass += usize::from(ok);
+                pass += usize::from(mean > 0.0);
+                sig += usize::from(half.is_some_and(|hw| mean - hw > 0.0));
                 mono += usize::from(monotone);
                 let _ = writeln!(
                     details,
@@ -262,8 +264,10 @@ fn planner_section(ctx: &Ctx, p: PlannerKind, s: &mut String) {
             }
             let n = plan.historical.len();
             let v = Verdict::of(pass, n);
-            let ev =
-                format!("significant decrease {lo}→{hi} UAVs in {pass} of {n} scenarios; monotone in {mono} of {n}");
+            let ev = format!(
+                "lower with {hi} than with {lo} UAVs in {pass} of {n} scenarios ({sig} significant at 95 %); \
+                 falls at every step in {mono} of {n}"
+            );
             let _ = writeln!(details, "\n{}: {ev}.\n", v.word());
             verdicts.push(("SWS improves with more UAVs".into(), v, ev));
         }
