@@ -170,8 +170,17 @@ pub fn fuse_perimeter(estimate: &[Point], sightings: &[Sighting]) -> Option<Vec<
     if relevant.is_empty() {
         return None;
     }
+    if let Some(local) = fuse_windowed(estimate, &relevant) {
+        return Some(local);
+    }
+    fuse_global(estimate, &relevant)
+}
+
+/// The full boolean over the whole ring (the reference; used when the windowed splice cannot
+/// decide).
+fn fuse_global(estimate: &[Point], relevant: &[&Sighting]) -> Option<Vec<Point>> {
     let mut rings: Vec<Vec<Point>> = Vec::with_capacity(1 + 2 * relevant.len());
-    for s in &relevant {
+    for s in relevant {
         let mut inside = clip_ring_to_box(estimate, s.fov.min(), s.fov.max());
         if !inside.is_empty() {
             inside.reverse();
@@ -189,7 +198,194 @@ pub fn fuse_perimeter(estimate: &[Point], sightings: &[Sighting]) -> Option<Vec<
         // that we can trust more than the estimate, so keep it.
         return None;
     }
-    connect(outers)
+    connect(outers).map(remove_spikes).filter(|r| r.len() >= 3)
+}
+
+/// Drop repeated vertices and zero-width spikes (a vertex where the ring turns straight back:
+/// i_overlay's snapping can leave one where a segment grazes a FOV edge).
+pub fn remove_spikes(ring: Vec<Point>) -> Vec<Point> {
+    let mut out: Vec<Point> = Vec::with_capacity(ring.len());
+    let folds = |a: Point, b: Point, c: Point| {
+        let (u, v) = (a - b, c - b);
+        let cross = u.x * v.y - u.y * v.x;
+        u.norm_squared() == 0.0
+            || v.norm_squared() == 0.0
+            || (cross.abs() <= 1e-6 * u.norm() * v.norm() && u.dot(&v) > 0.0)
+    };
+    for p in ring {
+        out.push(p);
+        while out.len() >= 3 && folds(out[out.len() - 3], out[out.len() - 2], out[out.len() - 1]) {
+            let last = out.pop().expect("len ≥ 3");
+            out.pop();
+            out.push(last);
+        }
+    }
+    // the seam: vertices around the start
+    loop {
+        let m = out.len();
+        if m < 3 {
+            break;
+        }
+        if folds(out[m - 2], out[m - 1], out[0]) {
+            out.pop();
+        } else if folds(out[m - 1], out[0], out[1]) {
+            out.remove(0);
+        } else {
+            break;
+        }
+    }
+    out
+}
+
+/// The same fusion computed on a window W (the FOVs' bounding box plus a margin) and spliced
+/// into the untouched rest of the ring: the boolean sees only the estimate's vertices near the
+/// FOVs, not the whole front. Outside W the fused region is the estimate; within the margin it is
+/// still estimate ∩ W, so the fused boundary is the estimate's chains outside W joined, at the
+/// points where the estimate crosses ∂W, by the interior chains of the local result.
+/// Returns `None` (caller falls back to [`fuse_global`]) whenever that picture does not hold:
+/// no crossing, a local component apart from ∂W (needs bridging), points that do not match, or
+/// more than one resulting ring.
+fn fuse_windowed(estimate: &[Point], relevant: &[&Sighting]) -> Option<Vec<Point>> {
+    let mut lo = Point::new(f64::INFINITY, f64::INFINITY);
+    let mut hi = Point::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
+    for s in relevant {
+        let (a, b) = (s.fov.min(), s.fov.max());
+        lo = Point::new(lo.x.min(a.x), lo.y.min(a.y));
+        hi = Point::new(hi.x.max(b.x), hi.y.max(b.y));
+    }
+    let margin = 1.0 + 1e-6 * (hi.x - lo.x).max(hi.y - lo.y);
+    lo = Point::new(lo.x - margin, lo.y - margin);
+    hi = Point::new(hi.x + margin, hi.y + margin);
+    let n = estimate.len();
+    let strictly_outside = |p: &Point| p.x < lo.x || p.x > hi.x || p.y < lo.y || p.y > hi.y;
+    let start = (0..n).find(|&i| strictly_outside(&estimate[i]))?;
+    // Outside chains: [exit point, outside vertices…, entry point].
+    let mut chains: Vec<Vec<Point>> = Vec::new();
+    let mut cur: Vec<Point> = vec![estimate[start]];
+    for k in 0..n {
+        let a = estimate[(start + k) % n];
+        let b = estimate[(start + k + 1) % n];
+        match clip_segment_to_box(a, b, lo, hi) {
+            Some((t0, t1)) if t1 > t0 => {
+                if t0 > 0.0 {
+                    if cur.is_empty() {
+                        return None;
+                    }
+                    cur.push(a + (b - a) * t0);
+                    chains.push(std::mem::take(&mut cur));
+                } else if !cur.is_empty() {
+                    return None; // a vertex on ∂W: let the global path decide
+                }
+                if t1 < 1.0 {
+                    cur = vec![a + (b - a) * t1];
+                    if k + 1 < n {
+                        cur.push(b);
+                    }
+                }
+            }
+            _ => {
+                if cur.is_empty() {
+                    return None;
+                }
+                if k + 1 < n {
+                    cur.push(b);
+                }
+            }
+        }
+    }
+    if chains.is_empty() {
+        return None; // the estimate never enters W
+    }
+    // the last (open) chain runs into the first one through `start`
+    if !cur.is_empty() {
+        let first = chains.remove(0);
+        cur.extend(first);
+        chains.insert(0, cur);
+    } else {
+        return None;
+    }
+    // Local boolean.
+    let local_est = clip_ring_to_box(estimate, lo, hi);
+    let mut rings: Vec<Vec<Point>> = Vec::with_capacity(1 + 2 * relevant.len());
+    for s in relevant {
+        let mut inside = clip_ring_to_box(&local_est, s.fov.min(), s.fov.max());
+        if !inside.is_empty() {
+            inside.reverse();
+            rings.push(inside);
+        }
+        if !s.burned.is_empty() {
+            rings.push(s.burned.clone());
+        }
+    }
+    let mut refs: Vec<&[Point]> = vec![&local_est];
+    refs.extend(rings.iter().map(|r| r.as_slice()));
+    let local = outer_rings(positive_region(&refs));
+    let tol = 1e-6 * (hi.x - lo.x).max(hi.y - lo.y) + 1e-6;
+    let on_edge = |p: &Point| {
+        (p.x - lo.x).abs() <= tol || (p.x - hi.x).abs() <= tol || (p.y - lo.y).abs() <= tol || (p.y - hi.y).abs() <= tol
+    };
+    // Interior chains of the local rings: maximal runs of edges that are not along ∂W.
+    let mut inner: Vec<Vec<Point>> = Vec::new();
+    for r in &local {
+        let m = r.len();
+        let along = |i: usize| {
+            let (a, b) = (r[i], r[(i + 1) % m]);
+            on_edge(&a) && on_edge(&b) && on_edge(&Point::from((a.coords + b.coords) * 0.5))
+        };
+        let Some(s0) = (0..m).find(|&i| along(i)) else {
+            return None; // a component apart from ∂W
+        };
+        let mut chain: Vec<Point> = Vec::new();
+        for k in 1..=m {
+            let i = (s0 + k) % m;
+            if along(i) {
+                if !chain.is_empty() {
+                    inner.push(std::mem::take(&mut chain));
+                }
+            } else {
+                if chain.is_empty() {
+                    chain.push(r[i]);
+                }
+                chain.push(r[(i + 1) % m]);
+            }
+        }
+        if !chain.is_empty() {
+            return None;
+        }
+    }
+    // Splice: outside chain k ends at an entry point, which starts an interior chain, which ends at
+    // the exit point that starts the next outside chain.
+    let find = |p: Point, cands: &mut dyn Iterator<Item = (usize, Point)>| -> Option<usize> {
+        let (i, q) = cands.min_by(|a, b| (a.1 - p).norm().total_cmp(&(b.1 - p).norm()))?;
+        ((q - p).norm() <= tol.max(1e-3)).then_some(i)
+    };
+    let mut used_inner = vec![false; inner.len()];
+    let mut used_out = vec![false; chains.len()];
+    let mut ring: Vec<Point> = Vec::new();
+    let mut c = 0usize;
+    loop {
+        if used_out[c] {
+            break;
+        }
+        used_out[c] = true;
+        let ch = &chains[c];
+        ring.extend_from_slice(ch);
+        let entry = *ch.last()?;
+        let j = find(entry, &mut inner.iter().enumerate().filter(|(j, _)| !used_inner[*j]).map(|(j, v)| (j, v[0])))?;
+        used_inner[j] = true;
+        let ic = &inner[j];
+        ring.extend_from_slice(&ic[1..ic.len() - 1]);
+        let exit = *ic.last()?;
+        c = find(exit, &mut chains.iter().enumerate().map(|(k, v)| (k, v[0])))?;
+    }
+    if used_out.iter().any(|u| !u) || used_inner.iter().any(|u| !u) || c != 0 {
+        return None;
+    }
+    let ring = remove_spikes(ring);
+    if ring.len() < 3 || signed_area(&ring) <= 0.0 {
+        return None;
+    }
+    Some(ring)
 }
 
 #[cfg(test)]
@@ -260,6 +456,40 @@ mod tests {
         assert!(contains_point(&fused, pt(580.0, 0.0)), "holds the seen piece");
         assert!(contains_point(&fused, pt(300.0, 0.0)), "bridged");
         assert!(!contains_point(&fused, pt(650.0, 0.0)));
+    }
+
+    #[test]
+    fn windowed_splice_matches_the_global_boolean() {
+        // a wobbly estimate and truth; FOVs in various places along the edge
+        let wobble = |r0: f64, amp: f64, k: f64, n: usize| -> Vec<Point> {
+            (0..n)
+                .map(|i| {
+                    let a = i as f64 / n as f64 * std::f64::consts::TAU;
+                    let r = r0 + amp * (k * a).sin();
+                    pt(5000.0 + r * a.cos(), 5000.0 + r * a.sin())
+                })
+                .collect()
+        };
+        let est = wobble(1000.0, 80.0, 5.0, 300);
+        let truth = wobble(1050.0, 120.0, 3.0, 400);
+        let mut windowed = 0;
+        for k in 0..24 {
+            let a = k as f64 * 0.261;
+            let c = pt(5000.0 + 1030.0 * a.cos(), 5000.0 + 1030.0 * a.sin());
+            let fovs = [Fov::new(c, 150.0 + 20.0 * k as f64), Fov::new(pt(c.x + 100.0, c.y - 60.0), 200.0)];
+            let sightings: Vec<Sighting> = fovs.iter().map(|f| Sighting::new(&truth, *f)).collect();
+            let refs: Vec<&Sighting> = sightings.iter().collect();
+            let global = fuse_global(&est, &refs).expect("global");
+            if let Some(local) = fuse_windowed(&est, &refs) {
+                windowed += 1;
+                assert!(is_simple(&local), "{k}");
+                let (ag, al) = (area(&global), area(&local));
+                assert!((ag - al).abs() < 1e-6 * ag, "{k}: {ag} vs {al}");
+                let sym = crate::geometry::boolean::intersection_area(&global, &local);
+                assert!((sym - ag).abs() < 1e-6 * ag, "{k}: overlap {sym} vs {ag}");
+            }
+        }
+        assert!(windowed >= 20, "the splice should handle the common case ({windowed}/24)");
     }
 
     #[test]
