@@ -41,10 +41,10 @@ fn kernel(c: &mut Criterion) {
         for &(m, v) in &CASES {
             let mut ens = bench_ensemble(m, v, 1);
             ens.pack();
-            g.throughput(Throughput::Elements((ens.batch().vertices()) as u64));
+            g.throughput(Throughput::Elements(ens.packed_vertices() as u64));
             g.bench_function(BenchmarkId::new(name, format!("{m}x{v}")), |b| {
                 b.iter(|| run_in(&pool, || ens.run_kernel(&mut backend, 1).expect("kernel")));
-                black_box(ens.moved().len());
+                black_box(ens.moved_len());
             });
         }
     }

@@ -4,8 +4,8 @@
 // Layout (struct of arrays, see src/ensemble/layout.rs, which mirrors every struct here):
 //   pos[v]            vertex position, m, relative to the ensemble's local origin (f32)
 //   vertex_member[v]  which member v belongs to
-//   member_offsets[m] member m owns vertices member_offsets[m] .. member_offsets[m + 1] (one ring,
-//                     CCW); the neighbour indices of v (prev, next) follow from them
+//   member_offsets[k] member member_base + k owns vertices member_offsets[k] .. member_offsets[k + 1]
+//                     (one CCW ring); the neighbour indices of v (prev, next) follow from them
 //   members[m]        per-member perturbation (R factor, wind speed offset, direction offset)
 //   field[c]          input grid cell c = iy * nx + ix: (R m/min, U m/s, sin θ, cos θ)
 //   noise[m * nodes + j * noise_nx + i]   per-member R factor at the nodes of a coarse lattice
@@ -30,7 +30,8 @@ struct Params {
     noise_spacing_m: f32,
     noise_on: u32,
     row_stride: u32,
-    _pad: u32,
+    // vertex_member holds global member indices; member_offsets starts at this member
+    member_base: u32,
 }
 
 struct Member {
@@ -89,8 +90,8 @@ fn huygens_step(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     let m = vertex_member[v];
-    let first = member_offsets[m];
-    let end = member_offsets[m + 1u];
+    let first = member_offsets[m - params.member_base];
+    let end = member_offsets[m - params.member_base + 1u];
     // ring neighbours (u32 arithmetic wraps; the unused branch of select is harmless)
     let ip = select(v - 1u, end - 1u, v == first);
     let inx = select(v + 1u, first, v + 1u == end);

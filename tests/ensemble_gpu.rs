@@ -66,7 +66,7 @@ fn rust_and_wgsl_struct_layouts_match() {
         ("noise_spacing_m", offset_of!(StepParams32, noise_spacing_m)),
         ("noise_on", offset_of!(StepParams32, noise_on)),
         ("row_stride", offset_of!(StepParams32, row_stride)),
-        ("_pad", offset_of!(StepParams32, _pad)),
+        ("member_base", offset_of!(StepParams32, member_base)),
     ];
     assert_eq!(members.len(), rust.len(), "Params: field count");
     for ((wn, wo), (rn, ro)) in members.iter().zip(&rust) {

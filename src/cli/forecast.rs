@@ -378,9 +378,11 @@ fn write_outputs(
             "fields": t.fields_s,
             "rasterise_and_scores": r.accumulate_s,
             "truth": r.truth_s,
+            "ensemble_wall": r.ensemble_s,
+            "phases_overlap": t.overlapped_wall_s > 0.0,
             "wall": r.wall_s,
         },
-        "member_vertex_steps_per_s": r.vertex_steps as f64 / t.total_s().max(1e-12),
+        "member_vertex_steps_per_s": r.vertex_steps as f64 / r.ensemble_s.max(1e-12),
         "skill": r.skill,
     });
     write_atomic(&out.join("forecast.json"), serde_json::to_string_pretty(&doc).expect("json").as_bytes())?;

@@ -78,7 +78,7 @@ pub fn bench_case(backend: &mut Backend, members: usize, vertices: usize, steps:
     let kernel_s =
         if ens.timings.kernel_from_timestamps { ens.timings.kernel_s } else { ens.timings.kernel_s.min(wall) };
     let kernel_ts = ens.timings.kernel_from_timestamps;
-    let mvs = (ens.batch().vertices() * steps) as f64;
+    let mvs = (ens.packed_vertices() * steps) as f64;
 
     // whole steps, after one warm-up step
     let mut ens = bench_ensemble(members, vertices, seed);

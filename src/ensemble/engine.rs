@@ -120,6 +120,9 @@ pub struct Timings {
     pub fields_s: f64,
     /// True when `kernel_s` came from GPU timestamp queries.
     pub kernel_from_timestamps: bool,
+    /// Wall time of the pipelined GPU steps, in which kernel, transfers and topology overlap
+    /// (so the phases above sum to more than this).
+    pub overlapped_wall_s: f64,
 }
 
 impl Timings {
@@ -137,6 +140,18 @@ pub struct KernelCost {
     pub download_s: f64,
     pub from_timestamps: bool,
 }
+
+/// A contiguous range of members packed into one batch (the GPU backend overlaps the kernel of
+/// one group with the topology work of the previous one).
+#[derive(Debug, Clone, Default)]
+struct Group {
+    members: std::ops::Range<usize>,
+    batch: Batch,
+    moved: Vec<[f32; 2]>,
+}
+
+/// Groups a GPU step is split into, so that the CPU clips group g − 1 while the GPU moves g.
+const PIPELINE_GROUPS: usize = 4;
 
 /// A batch of members, each a CCW ring, stepped together.
 #[derive(Debug, Clone)]
@@ -162,8 +177,7 @@ pub struct Ensemble {
     pub timings: Timings,
     /// Vertex-steps done (sum over steps of the vertex count).
     pub vertex_steps: u64,
-    batch: Batch,
-    moved: Vec<[f32; 2]>,
+    groups: Vec<Group>,
 }
 
 impl Ensemble {
@@ -193,8 +207,7 @@ impl Ensemble {
             steps_done: 0,
             timings: Timings::default(),
             vertex_steps: 0,
-            batch: Batch::default(),
-            moved: Vec::new(),
+            groups: Vec::new(),
         }
     }
 
@@ -206,11 +219,12 @@ impl Ensemble {
         }
     }
 
-    /// The uniform parameters of the kernel (vertex count and row stride set by the backend).
+    /// The uniform parameters of the kernel (vertex count, row stride and member base are set
+    /// per dispatch by the backend).
     pub fn kernel_params(&self) -> StepParams32 {
         let n = self.noise.as_ref();
         StepParams32 {
-            vertex_count: self.batch.vertices() as u32,
+            vertex_count: 0,
             dt_min: (self.step_params.dt_s / 60.0) as f32,
             lb_max: self.step_params.lb_max as f32,
             field_nx: self.grid.nx,
@@ -225,96 +239,184 @@ impl Ensemble {
             noise_spacing_m: n.map_or(1.0, |n| n.spacing_m),
             noise_on: n.is_some() as u32,
             row_stride: 0,
-            _pad: 0,
+            member_base: 0,
         }
     }
 
-    /// Pack the rings into the batch.
+    /// Split the members into `g` contiguous groups (empty groups dropped).
+    fn regroup(&mut self, g: usize) {
+        let m = self.rings.len();
+        let g = g.clamp(1, m.max(1));
+        if self.groups.len() == g && self.groups.last().is_some_and(|l| l.members.end == m) {
+            return;
+        }
+        self.groups = (0..g)
+            .map(|k| Group { members: k * m / g..(k + 1) * m / g, ..Default::default() })
+            .filter(|gr| !gr.members.is_empty())
+            .collect();
+    }
+
+    fn pack_group(rings: &[Vec<[f32; 2]>], gr: &mut Group) {
+        gr.batch.repack(&rings[gr.members.clone()], gr.members.start as u32);
+    }
+
+    /// Pack all rings into the batches (one group).
     pub fn pack(&mut self) {
         let t = Instant::now();
-        self.batch.repack(&self.rings);
+        self.regroup(1);
+        let rings = &self.rings;
+        for gr in &mut self.groups {
+            Self::pack_group(rings, gr);
+        }
         self.timings.pack_s += t.elapsed().as_secs_f64();
     }
 
-    /// The packed batch (after [`Self::pack`]).
-    pub fn batch(&self) -> &Batch {
-        &self.batch
+    /// Vertices in the packed batches.
+    pub fn packed_vertices(&self) -> usize {
+        self.groups.iter().map(|g| g.batch.vertices()).sum()
     }
 
-    /// Positions after the last kernel run.
-    pub fn moved(&self) -> &[[f32; 2]] {
-        &self.moved
+    /// The packed batch of the first group (after [`Self::pack`], the whole ensemble).
+    pub fn batch(&self) -> Option<&Batch> {
+        self.groups.first().map(|g| &g.batch)
     }
 
-    /// Run the kernel `repeats` times on the packed batch (the result lands in `moved`; the
-    /// rings are not changed). Benches use repeats > 1 to time the kernel alone.
-    pub fn run_kernel(&mut self, backend: &mut Backend, repeats: u32) -> Result<()> {
-        let params = self.kernel_params();
-        let cost = match backend {
+    /// Positions after the last kernel run, per group.
+    pub fn moved_len(&self) -> usize {
+        self.groups.iter().map(|g| g.moved.len()).sum()
+    }
+
+    fn kernel_on(
+        backend: &mut Backend,
+        gr: &mut Group,
+        members: &[Member32],
+        params: &StepParams32,
+        grid: (&FieldGrid, u64),
+        noise: Option<&NoiseLattice>,
+        repeats: u32,
+    ) -> Result<KernelCost> {
+        Ok(match backend {
             Backend::Cpu => {
                 let t = Instant::now();
                 for _ in 0..repeats.max(1) {
-                    cpu::huygens::huygens_step(
-                        &self.batch,
-                        &self.members,
-                        &params,
-                        &self.grid,
-                        self.noise.as_ref(),
-                        &mut self.moved,
-                    );
+                    cpu::huygens::huygens_step(&gr.batch, members, params, grid.0, noise, &mut gr.moved);
                 }
                 KernelCost { kernel_s: t.elapsed().as_secs_f64(), ..Default::default() }
             }
             #[cfg(feature = "gpu")]
-            Backend::Gpu(k) => k.step(
-                &self.batch,
-                &self.members,
-                &params,
-                (&self.grid, self.grid_version),
-                self.noise.as_ref(),
-                &mut self.moved,
-                repeats.max(1),
-            )?,
-        };
+            Backend::Gpu(k) => k.step(&gr.batch, members, params, grid, noise, &mut gr.moved, repeats.max(1))?,
+        })
+    }
+
+    fn add_cost(&mut self, cost: KernelCost) {
         self.timings.kernel_s += cost.kernel_s;
         self.timings.upload_s += cost.upload_s;
         self.timings.download_s += cost.download_s;
         self.timings.kernel_from_timestamps = cost.from_timestamps;
+    }
+
+    /// Run the kernel `repeats` times on the packed batches (the results land in the groups'
+    /// `moved`; the rings are not changed). Benches use repeats > 1 to time the kernel alone.
+    pub fn run_kernel(&mut self, backend: &mut Backend, repeats: u32) -> Result<()> {
+        let params = self.kernel_params();
+        let grid = (&self.grid, self.grid_version);
+        let mut total = KernelCost::default();
+        for gr in &mut self.groups {
+            let c = Self::kernel_on(backend, gr, &self.members, &params, grid, self.noise.as_ref(), repeats)?;
+            total.kernel_s += c.kernel_s;
+            total.upload_s += c.upload_s;
+            total.download_s += c.download_s;
+            total.from_timestamps = c.from_timestamps;
+        }
+        self.add_cost(total);
         Ok(())
     }
 
-    /// One full step: pack, kernel, topology.
+    /// One full step: pack, kernel, topology. On a GPU the members go in groups and the CPU
+    /// clips and rediscretises one group while the GPU moves the next (the phase timings then
+    /// overlap and sum to more than the wall time).
     pub fn step(&mut self, backend: &mut Backend) -> Result<()> {
-        self.pack();
-        self.run_kernel(backend, 1)?;
-        self.vertex_steps += self.batch.vertices() as u64;
-        self.topology()?;
+        match backend {
+            Backend::Cpu => {
+                self.pack();
+                self.run_kernel(backend, 1)?;
+                self.vertex_steps += self.packed_vertices() as u64;
+                let t = Instant::now();
+                for k in 0..self.groups.len() {
+                    self.topology(k)?;
+                }
+                self.timings.topology_s += t.elapsed().as_secs_f64();
+            }
+            #[cfg(feature = "gpu")]
+            Backend::Gpu(_) => self.step_pipelined(backend)?,
+        }
         self.steps_done += 1;
         self.t_min += self.step_params.dt_s / 60.0;
         Ok(())
     }
 
-    /// Clip and rediscretise every member's moved ring (rayon over members).
-    fn topology(&mut self) -> Result<()> {
-        let t = Instant::now();
-        if self.moved.len() != self.batch.vertices() {
-            return Err(Error::Runtime(format!(
-                "ensemble: kernel returned {} positions for {} vertices",
-                self.moved.len(),
-                self.batch.vertices()
-            )));
+    #[cfg(feature = "gpu")]
+    fn step_pipelined(&mut self, backend: &mut Backend) -> Result<()> {
+        let wall = Instant::now();
+        let g = if self.rings.len() >= 4 * PIPELINE_GROUPS { PIPELINE_GROUPS } else { 1 };
+        self.regroup(g);
+        let params = self.kernel_params();
+        let (members, grid, noise) = (&self.members, (&self.grid, self.grid_version), self.noise.as_ref());
+        let (origin, sp) = (self.origin, &self.step_params);
+        // the rings of each group, as disjoint mutable slices
+        let mut ring_parts: Vec<&mut [Vec<[f32; 2]>]> = Vec::with_capacity(self.groups.len());
+        let mut rest = &mut self.rings[..];
+        for gr in &self.groups {
+            let (a, b) = rest.split_at_mut(gr.members.len());
+            ring_parts.push(a);
+            rest = b;
         }
-        let (o, p, batch, moved) = (self.origin, self.step_params, &self.batch, &self.moved);
-        self.rings.par_iter_mut().enumerate().for_each(|(m, ring)| {
-            let r = batch.member_range(m);
-            let abs: Vec<Point> = moved[r].iter().map(|q| pt(o.x + q[0] as f64, o.y + q[1] as f64)).collect();
-            if let Some(next) = finish_step_fast(abs, &p) {
-                ring.clear();
-                ring.extend(next.iter().map(|q| [(q.x - o.x) as f32, (q.y - o.y) as f32]));
+        let groups = &mut self.groups;
+        let n = groups.len();
+        let (mut cost, mut pack_s, mut topo_s, mut vertices) = (KernelCost::default(), 0.0, 0.0, 0u64);
+        for k in 0..=n {
+            // the GPU moves group k (packed first) while the CPU clips group k − 1
+            let (done, todo) = groups.split_at_mut(k);
+            let (rings_done, rings_todo) = ring_parts.split_at_mut(k);
+            let (gpu_side, cpu_side) = rayon::join(
+                || -> Result<Option<(KernelCost, f64, usize)>> {
+                    let (Some(gr), Some(rings)) = (todo.first_mut(), rings_todo.first()) else { return Ok(None) };
+                    let t = Instant::now();
+                    gr.batch.repack(rings, gr.members.start as u32);
+                    let pack = t.elapsed().as_secs_f64();
+                    let c = Self::kernel_on(backend, gr, members, &params, grid, noise, 1)?;
+                    Ok(Some((c, pack, gr.batch.vertices())))
+                },
+                || -> Result<f64> {
+                    let (Some(gr), Some(rings)) = (done.last(), rings_done.last_mut()) else { return Ok(0.0) };
+                    let t = Instant::now();
+                    finish_group(origin, sp, gr, rings)?;
+                    Ok(t.elapsed().as_secs_f64())
+                },
+            );
+            topo_s += cpu_side?;
+            if let Some((c, p, nv)) = gpu_side? {
+                cost.kernel_s += c.kernel_s;
+                cost.upload_s += c.upload_s;
+                cost.download_s += c.download_s;
+                cost.from_timestamps = c.from_timestamps;
+                pack_s += p;
+                vertices += nv as u64;
             }
-        });
-        self.timings.topology_s += t.elapsed().as_secs_f64();
+        }
+        self.add_cost(cost);
+        self.timings.pack_s += pack_s;
+        self.timings.topology_s += topo_s;
+        self.timings.overlapped_wall_s += wall.elapsed().as_secs_f64();
+        self.vertex_steps += vertices;
         Ok(())
+    }
+
+    /// Clip and rediscretise the moved rings of group `k` (rayon over its members).
+    fn topology(&mut self, k: usize) -> Result<()> {
+        let gr = &self.groups[k];
+        let range = gr.members.clone();
+        finish_group(self.origin, &self.step_params, gr, &mut self.rings[range])
     }
 
     /// Member `m`'s ring in absolute metres.
@@ -326,4 +428,25 @@ impl Ensemble {
     pub fn vertex_count(&self) -> usize {
         self.rings.iter().map(Vec::len).sum()
     }
+}
+
+/// Clip and rediscretise the moved rings of one group into `rings` (the group's members).
+fn finish_group(origin: Point, p: &StepParams, gr: &Group, rings: &mut [Vec<[f32; 2]>]) -> Result<()> {
+    if gr.moved.len() != gr.batch.vertices() {
+        return Err(Error::Runtime(format!(
+            "ensemble: kernel returned {} positions for {} vertices",
+            gr.moved.len(),
+            gr.batch.vertices()
+        )));
+    }
+    let o = origin;
+    rings.par_iter_mut().enumerate().for_each(|(k, ring)| {
+        let r = gr.batch.member_range(k);
+        let abs: Vec<Point> = gr.moved[r].iter().map(|q| pt(o.x + q[0] as f64, o.y + q[1] as f64)).collect();
+        if let Some(next) = finish_step_fast(abs, p) {
+            ring.clear();
+            ring.extend(next.iter().map(|q| [(q.x - o.x) as f32, (q.y - o.y) as f32]));
+        }
+    });
+    Ok(())
 }

@@ -92,6 +92,8 @@ pub struct ForecastResult {
     pub accumulate_s: f64,
     /// The true fire's f64 steps, s.
     pub truth_s: f64,
+    /// Wall time of the ensemble's steps and field sampling, s.
+    pub ensemble_s: f64,
     pub wall_s: f64,
     pub vertex_steps: u64,
     /// Vertex count of the members at the end (min, mean, max).
@@ -122,7 +124,7 @@ pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<Forec
     let grid = GridSpec::covering_domain(p.domain_m, cfg.grid_cell_m);
     let mut acc = ArrivalAccumulator::new(grid, cfg.members, &LEVELS, cfg.truth.is_some());
     let mut truth = cfg.truth.as_ref().map(|t| (Front::new(t.ring.clone(), cfg.start_t_min), &t.inputs));
-    let (mut accumulate_s, mut truth_s) = (0.0, 0.0);
+    let (mut accumulate_s, mut truth_s, mut ensemble_s) = (0.0, 0.0, 0.0);
 
     let snapshot = |ens: &Ensemble, truth: &Option<(Front, &FireInputs)>, acc: &mut ArrivalAccumulator, t: f64| {
         let rings: Vec<Vec<Point>> = (0..ens.rings.len()).map(|m| ens.ring_abs(m)).collect();
@@ -133,6 +135,7 @@ pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<Forec
     accumulate_s += t.elapsed().as_secs_f64();
 
     for k in 1..=steps {
+        let t_step = Instant::now();
         let t_now = cfg.start_t_min + (k - 1) as f64 * dt_min;
         if k > 1 && (k - 1) % refresh == 0 {
             let t = Instant::now();
@@ -141,6 +144,7 @@ pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<Forec
             ens.timings.fields_s += t.elapsed().as_secs_f64();
         }
         ens.step(backend)?;
+        ensemble_s += t_step.elapsed().as_secs_f64();
         let t_next = cfg.start_t_min + k as f64 * dt_min;
         ens.t_min = t_next;
         if let Some((front, inputs)) = truth.as_mut() {
@@ -219,6 +223,7 @@ pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<Forec
         timings: ens.timings,
         accumulate_s,
         truth_s,
+        ensemble_s,
         wall_s: wall.elapsed().as_secs_f64(),
         vertex_steps: ens.vertex_steps,
         final_vertices,

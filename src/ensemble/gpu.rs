@@ -313,7 +313,7 @@ impl GpuKernel {
                 m1 += 1;
             }
             let v1 = batch.offsets[m1] as usize;
-            self.chunk(batch, v0, v1, params, &mut out[v0..v1], repeats, &mut cost)?;
+            self.chunk(batch, (m0, m1), (v0, v1), params, &mut out[v0..v1], repeats, &mut cost)?;
             m0 = m1;
         }
         Ok(cost)
@@ -323,8 +323,8 @@ impl GpuKernel {
     fn chunk(
         &mut self,
         batch: &Batch,
-        v0: usize,
-        v1: usize,
+        (m0, m1): (usize, usize),
+        (v0, v1): (usize, usize),
         params: &StepParams32,
         out: &mut [[f32; 2]],
         repeats: u32,
@@ -335,7 +335,7 @@ impl GpuKernel {
             return Ok(());
         }
         self.ensure_vertex_capacity(n);
-        let need = 4 * batch.offsets.len() as u64;
+        let need = 4 * (m1 - m0 + 1) as u64;
         if self.offsets.as_ref().is_none_or(|b| b.size() < need) {
             self.offsets = Some(self.storage("member_offsets", need + need / 2, wgpu::BufferUsages::COPY_DST));
         }
@@ -345,14 +345,15 @@ impl GpuKernel {
         let mut p = *params;
         p.vertex_count = n as u32;
         p.row_stride = wx * WORKGROUP;
+        p.member_base = batch.member_base + m0 as u32;
 
         // 1. upload
         let t = Instant::now();
         {
             let vb = self.vertex.as_ref().expect("allocated");
             self.queue.write_buffer(&vb.pos, 0, bytemuck::cast_slice(&batch.pos[v0..v1]));
-            // offsets relative to the chunk (members outside it are never read)
-            let shifted: Vec<u32> = batch.offsets.iter().map(|o| o.wrapping_sub(v0 as u32)).collect();
+            // the chunk's members' offsets, relative to its first vertex
+            let shifted: Vec<u32> = batch.offsets[m0..=m1].iter().map(|o| o - v0 as u32).collect();
             self.queue.write_buffer(self.offsets.as_ref().expect("allocated"), 0, bytemuck::cast_slice(&shifted));
             self.queue.write_buffer(&vb.member, 0, bytemuck::cast_slice(&batch.vertex_member[v0..v1]));
             self.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&p));

@@ -32,7 +32,8 @@ pub struct StepParams32 {
     pub noise_on: u32,
     /// Invocations per row of a 2-D dispatch (workgroups in x × 256).
     pub row_stride: u32,
-    pub _pad: u32,
+    /// Global index of the first member of the batch (offsets are indexed from it).
+    pub member_base: u32,
 }
 
 /// Mirror of WGSL `Member`: one member's perturbation (16 bytes).
@@ -93,9 +94,11 @@ pub struct NoiseLattice {
 pub struct Batch {
     /// Position of every vertex, m, local frame.
     pub pos: Vec<[f32; 2]>,
-    /// Member of every vertex.
+    /// Member of every vertex (global index: `member_base` + position in the batch).
     pub vertex_member: Vec<u32>,
-    /// Member m owns vertices `offsets[m]..offsets[m + 1]`, one CCW ring; the neighbour indices
+    /// Global index of the batch's first member.
+    pub member_base: u32,
+    /// Member `member_base + k` owns vertices `offsets[k]..offsets[k + 1]`, one CCW ring; the neighbour indices
     /// of a vertex follow from them ([`Batch::neighbours`]), so they need not be stored or sent.
     pub offsets: Vec<u32>,
 }
@@ -104,13 +107,14 @@ impl Batch {
     /// Pack rings (one per member, CCW, local frame) into a batch.
     pub fn from_rings(rings: &[Vec<[f32; 2]>]) -> Self {
         let mut b = Batch::default();
-        b.repack(rings);
+        b.repack(rings, 0);
         b
     }
 
     /// Refill from rings, reusing the allocations.
-    pub fn repack(&mut self, rings: &[Vec<[f32; 2]>]) {
+    pub fn repack(&mut self, rings: &[Vec<[f32; 2]>], member_base: u32) {
         use rayon::prelude::*;
+        self.member_base = member_base;
         self.offsets.clear();
         self.offsets.push(0);
         let mut total = 0usize;
@@ -133,15 +137,16 @@ impl Batch {
         }
         parts.into_par_iter().zip(rings.par_iter()).enumerate().with_min_len(8).for_each(|(m, ((p, mm), ring))| {
             p.copy_from_slice(ring);
-            mm.fill(m as u32);
+            mm.fill(member_base + m as u32);
         });
     }
 
-    /// (prev, next) neighbour indices of vertex `v` of member `m`, as the shader computes them.
+    /// (prev, next) neighbour indices of vertex `v` of the batch's `k`-th member, as the shader
+    /// computes them.
     #[inline]
-    pub fn neighbours(offsets: &[u32], m: u32, v: u32) -> [u32; 2] {
-        let first = offsets[m as usize];
-        let end = offsets[m as usize + 1];
+    pub fn neighbours(offsets: &[u32], k: u32, v: u32) -> [u32; 2] {
+        let first = offsets[k as usize];
+        let end = offsets[k as usize + 1];
         let prev = if v == first { end - 1 } else { v - 1 };
         let next = if v + 1 == end { first } else { v + 1 };
         [prev, next]
@@ -157,8 +162,8 @@ impl Batch {
         self.pos.len()
     }
 
-    /// Vertices of member `m`.
-    pub fn member_range(&self, m: usize) -> std::ops::Range<usize> {
-        self.offsets[m] as usize..self.offsets[m + 1] as usize
+    /// Vertices of the batch's `k`-th member.
+    pub fn member_range(&self, k: usize) -> std::ops::Range<usize> {
+        self.offsets[k] as usize..self.offsets[k + 1] as usize
     }
 }

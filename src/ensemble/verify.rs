@@ -82,7 +82,7 @@ pub fn random_case(
         noise_spacing_m: n.map_or(1.0, |n| n.spacing_m),
         noise_on: noise_on as u32,
         row_stride: 0,
-        _pad: 0,
+        member_base: 0,
     };
     (batch, ms, params, grid, noise)
 }

@@ -96,7 +96,7 @@ pub fn huygens_step(
         for (j, out) in chunk.iter_mut().enumerate() {
             let v = v0 + j;
             let m = batch.vertex_member[v];
-            let [ip, inx] = Batch::neighbours(&batch.offsets, m, v as u32);
+            let [ip, inx] = Batch::neighbours(&batch.offsets, m - batch.member_base, v as u32);
             *out = huygens_vertex(
                 batch.pos[v],
                 batch.pos[ip as usize],
@@ -133,7 +133,7 @@ mod tests {
             noise_spacing_m: 1.0,
             noise_on: 0,
             row_stride: 0,
-            _pad: 0,
+            member_base: 0,
         }
     }
 
