@@ -3,8 +3,10 @@
 //!
 //! GPU tests skip with a notice when no adapter exists, and fail when FIREFRONT_REQUIRE_GPU=1.
 
+#[cfg(feature = "gpu")]
 use firefront::ensemble::cpu::huygens::huygens_step;
 use firefront::ensemble::layout::{Member32, StepParams32};
+#[cfg(feature = "gpu")]
 use firefront::ensemble::verify::{compare, random_case, REL_TOLERANCE};
 
 fn shader_sources() -> Vec<(String, String)> {
@@ -47,7 +49,7 @@ fn wgsl_struct(module: &naga::Module, name: &str) -> (Vec<(String, u32)>, u32) {
 #[test]
 fn rust_and_wgsl_struct_layouts_match() {
     use std::mem::{offset_of, size_of};
-    let src = firefront::ensemble::gpu::HUYGENS_WGSL;
+    let src = include_str!("../shaders/huygens.wgsl");
     let module = naga::front::wgsl::parse_str(src).expect("parse");
     let (members, span) = wgsl_struct(&module, "Params");
     let rust: Vec<(&str, usize)> = vec![
@@ -91,6 +93,7 @@ fn rust_and_wgsl_struct_layouts_match() {
     assert_eq!(size_of::<[f32; 4]>(), 16);
 }
 
+#[cfg(feature = "gpu")]
 fn gpu() -> Option<firefront::ensemble::gpu::GpuKernel> {
     match firefront::ensemble::gpu::GpuKernel::new(true) {
         Ok(k) => {
@@ -107,6 +110,7 @@ fn gpu() -> Option<firefront::ensemble::gpu::GpuKernel> {
     }
 }
 
+#[cfg(feature = "gpu")]
 #[test]
 fn gpu_agrees_with_the_cpu_mirror_on_random_inputs() {
     let Some(mut k) = gpu() else { return };
@@ -127,6 +131,7 @@ fn gpu_agrees_with_the_cpu_mirror_on_random_inputs() {
     }
 }
 
+#[cfg(feature = "gpu")]
 #[test]
 fn chunked_and_2d_dispatch_give_the_same_result() {
     let Some(mut k) = gpu() else { return };
@@ -139,6 +144,7 @@ fn chunked_and_2d_dispatch_give_the_same_result() {
     assert_eq!(whole, chunked);
 }
 
+#[cfg(feature = "gpu")]
 #[test]
 fn gpu_is_deterministic_run_to_run() {
     let Some(mut k) = gpu() else { return };

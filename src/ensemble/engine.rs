@@ -151,6 +151,7 @@ struct Group {
 }
 
 /// Groups a GPU step is split into, so that the CPU clips group g − 1 while the GPU moves g.
+#[cfg(feature = "gpu")]
 const PIPELINE_GROUPS: usize = 4;
 
 /// A batch of members, each a CCW ring, stepped together.

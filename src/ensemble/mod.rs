@@ -6,11 +6,13 @@
 //! ([`topology`]). Members are perturbed ([`perturb`]) with draws from a counter-based RNG keyed by
 //! (seed, member) ([`rng`]), so both backends draw the same members. [`forecast`] turns an
 //! ensemble into burn-probability and arrival-time grids, P10/P50/P90 perimeters and skill
-//! scores; [`bench`] times the backends.
+//! scores; [`mod@bench`] times the backends.
 //!
 //! Data layout ([`layout`]): struct of arrays over all vertices (f32 positions relative to a
-//! local origin, (prev, next) neighbour indices, member index), member offsets, per-member
-//! perturbation structs, and the input fields sampled on a grid of (R, U, sin θ, cos θ).
+//! local origin, member index), member offsets (from which the (prev, next) neighbour indices
+//! follow), per-member perturbation structs, and the input fields sampled on a grid of
+//! (R, U, sin θ, cos θ). On a GPU the members go in groups so that the CPU clips one group while
+//! the GPU moves the next.
 
 pub mod bench;
 pub mod contour;

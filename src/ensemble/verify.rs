@@ -1,6 +1,7 @@
 //! GPU-vs-CPU verification on random inputs, shared by the tests and by `firefront bench
 //! --verify` (so a machine with a GPU but no toolchain can run the check from the binary).
 
+#[cfg(feature = "gpu")]
 use crate::ensemble::cpu::huygens::huygens_step;
 use crate::ensemble::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
 use crate::ensemble::rng::CounterRng;
