@@ -102,3 +102,46 @@ fn checker_rejects_a_page_that_does_not_draw() {
     let out = check(&html_path, &dir.path().join("broken.png"));
     assert!(!out.status.success(), "a page whose script throws must fail the check");
 }
+
+/// Playback: opened with "#play", the page advances through the frames on its own (5 simulated
+/// min per second by default, so after 3 s of virtual time it is near frame 15, not at the end).
+#[test]
+fn replay_plays_in_headless_chromium() {
+    let required = std::env::var("FIREFRONT_REQUIRE_CHROMIUM").is_ok_and(|v| v == "1");
+    let Some(b) = browser() else {
+        assert!(!required, "FIREFRONT_REQUIRE_CHROMIUM=1 but no chromium on PATH");
+        println!("SKIPPED replay_plays_in_headless_chromium: no chromium on PATH");
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let html_path = dir.path().join("replay.html");
+    std::fs::write(&html_path, replay_html(&frames(), "playback")).unwrap();
+    let profile = tempfile::tempdir().unwrap();
+    let out = Command::new(b)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--disable-dev-shm-usage",
+            "--window-size=1200,900",
+            "--virtual-time-budget=3000",
+            "--dump-dom",
+        ])
+        .arg(format!("--user-data-dir={}", profile.path().display()))
+        .arg(format!("file://{}#play", html_path.canonicalize().unwrap().display()))
+        .output()
+        .expect("run chromium");
+    let dom = String::from_utf8_lossy(&out.stdout);
+    let status = dom.split("<pre id=\"status\">").nth(1).and_then(|s| s.split("</pre>").next()).unwrap_or("");
+    let frame: usize = status
+        .strip_prefix("frame ")
+        .and_then(|s| s.split_whitespace().next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no frame in status '{status}'"));
+    assert!(frame > 0 && frame < 120, "after 3 s of playback the page should be mid-run, at frame {frame}: {status}");
+}

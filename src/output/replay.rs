@@ -539,10 +539,13 @@ const TEMPLATE: &str = r##"<!DOCTYPE html>
   function setPlaying(p) {
     playing = p && frames.length > 1;
     playBtn.innerHTML = playing ? "&#10074;&#10074; Pause" : "&#9654; Play";
-    if (playing) { if (cur >= frames.length - 1) setFrame(0); lastTs = null; acc = 0; requestAnimationFrame(tick); }
+    if (playing) { if (cur >= frames.length - 1) setFrame(0); lastTs = null; acc = 0; tick(); }
   }
-  function tick(ts) {
+  // Timer-driven (not requestAnimationFrame) so that playback also advances in headless
+  // browsers, where the render test checks it.
+  function tick() {
     if (!playing) return;
+    var ts = performance.now();
     if (lastTs !== null) {
       // Advance by simulated minutes at the chosen rate, whatever the frame spacing.
       acc += (ts - lastTs) / 1000 * Number(document.getElementById("speed").value);
@@ -554,7 +557,7 @@ const TEMPLATE: &str = r##"<!DOCTYPE html>
       if (cur >= frames.length - 1) { setPlaying(false); return; }
     }
     lastTs = ts;
-    requestAnimationFrame(tick);
+    setTimeout(tick, 33);
   }
   playBtn.addEventListener("click", function () { setPlaying(!playing); });
   slider.addEventListener("input", function () { setPlaying(false); setFrame(Number(slider.value)); });
@@ -597,6 +600,8 @@ const TEMPLATE: &str = r##"<!DOCTYPE html>
   });
   window.addEventListener("resize", resize);
   resize();
+  // "#play" in the URL starts playing at once (used by the render test to check playback).
+  if (location.hash === "#play") setPlaying(true);
 })();
 </script>
 </body>
