@@ -189,6 +189,8 @@ fn bad_flags_exit_2_and_name_the_flag() {
         (vec!["forecast", "--cell-m", "0"], "--cell-m"),
         (vec!["forecast", "--cell-m", "1"], "--cell-m"),
         (vec!["forecast", "--from-min", "-1"], "--from-min"),
+        (vec!["forecast", "--horizon-min", "1e9"], "--horizon-min"),
+        (vec!["forecast", "--members", "60000", "--cell-m", "20"], "--members"),
         (vec!["forecast", "--ros-log-std", "-0.1"], "--ros-log-std"),
         (vec!["forecast", "--noise-length-m", "0"], "--noise-length-m"),
         (vec!["bench", "--modes", "tpu"], "--modes"),

@@ -80,6 +80,9 @@ pub struct ForecastArgs {
     pub out: PathBuf,
 }
 
+/// Longest start time and horizon accepted, min (a week).
+const MAX_MIN: f64 = 10_080.0;
+
 fn positive(flag: &str, v: f64) -> Result<()> {
     if v.is_finite() && v > 0.0 {
         Ok(())
@@ -209,6 +212,9 @@ pub fn run(a: ForecastArgs) -> Result<()> {
         return Err(Error::usage("--members", format!("must be between 1 and 65536 (got {})", a.members)));
     }
     positive("--horizon-min", a.horizon_min)?;
+    if a.horizon_min > MAX_MIN {
+        return Err(Error::usage("--horizon-min", format!("at most {MAX_MIN} min (a week) (got {})", a.horizon_min)));
+    }
     positive("--cell-m", a.cell_m)?;
     positive("--field-cell-m", a.field_cell_m)?;
     positive("--snapshot-every-min", a.snapshot_every_min)?;
@@ -216,8 +222,8 @@ pub fn run(a: ForecastArgs) -> Result<()> {
         return Err(Error::usage("--field-refresh-min", format!("must be ≥ 0 (got {})", a.field_refresh_min)));
     }
     if let Some(t) = a.from_min {
-        if !(t.is_finite() && t >= 0.0) {
-            return Err(Error::usage("--from-min", format!("must be a finite number ≥ 0 (got {t})")));
+        if !(t.is_finite() && (0.0..=MAX_MIN).contains(&t)) {
+            return Err(Error::usage("--from-min", format!("must be between 0 and {MAX_MIN} min (got {t})")));
         }
     }
     let perturb = PerturbationSpec {
@@ -238,12 +244,26 @@ pub fn run(a: ForecastArgs) -> Result<()> {
     let g = s.domain.size_m;
     for (flag, cell) in [("--cell-m", a.cell_m), ("--field-cell-m", a.field_cell_m)] {
         let n = (g / cell).ceil();
-        if n * n > 16.0e6 {
+        if n * n > 4.0e6 {
             return Err(Error::usage(
                 flag,
-                format!("{cell} m cells over a {g} m domain make {n}² cells; at most 16 M (use a larger cell)"),
+                format!("{cell} m cells over a {g} m domain make {n}² cells; at most 4 M (use a larger cell)"),
             ));
         }
+    }
+    // each member keeps one bit per output cell (which cells it has burned)
+    let cells = (g / a.cell_m).ceil().powi(2);
+    let bytes = a.members as f64 * (cells / 8.0).ceil();
+    if bytes > 2f64.powi(30) {
+        return Err(Error::usage(
+            "--members",
+            format!(
+                "{} members × {cells} cells of --cell-m {} need {:.1} GiB of arrival bits; at most 1 GiB (fewer members or larger cells)",
+                a.members,
+                a.cell_m,
+                bytes / 2f64.powi(30)
+            ),
+        ));
     }
     let start = match &a.from_monitor {
         Some(dir) => start_from_monitor(dir, a.from_min, &mut s, a.seed)?,
