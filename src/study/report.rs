@@ -216,7 +216,11 @@ fn planner_section(ctx: &Ctx, p: PlannerKind, s: &mut String) {
         let b_ratio = plan.historical.contains(&Historical::B).then(|| ratio(Historical::B));
         let ok = far.iter().filter(|&&h| ratio(h) >= BY_FAR_RATIO && b_ratio.is_none_or(|b| ratio(h) > b)).count();
         let v = Verdict::of(ok, far.len());
-        let ev = format!("mean SWH/SWS ratio: {}", parts.join(", "));
+        let ev = if far.is_empty() {
+            format!("A and C are not in this study; mean SWH/SWS ratio: {}", parts.join(", "))
+        } else {
+            format!("mean SWH/SWS ratio: {}", parts.join(", "))
+        };
         let _ = writeln!(details, "{}: {ev}.\n", v.word());
         verdicts.push(("SWS beats SWH by far in A and C".into(), v, ev));
     }
