@@ -16,6 +16,7 @@ fn resume_after_kill_9_gives_identical_summaries() {
     let args = with(small(&dir, runs), "--threads", "2");
     // Kill after 1, then 3, then 6 recorded runs; then let it finish.
     let mut kills = 0;
+    let mut seen = Vec::new();
     for after in [1usize, 3, 6] {
         let mut child = Command::new(bin())
             .args(&args)
@@ -32,6 +33,7 @@ fn resume_after_kill_9_gives_identical_summaries() {
                 child.kill().unwrap(); // SIGKILL
                 child.wait().unwrap();
                 kills += 1;
+                seen.push(record_lines(&dir));
                 break;
             }
             std::thread::sleep(Duration::from_millis(5));
@@ -45,6 +47,7 @@ fn resume_after_kill_9_gives_identical_summaries() {
     assert!(stdout.contains("skipped"), "{stdout}");
     assert_eq!(record_lines(&dir), 12, "every run exactly once");
     same_summaries(&refd, &dir);
+    eprintln!("killed {kills} time(s), with {seen:?} runs recorded");
     if kills == 0 {
         eprintln!("notice: the study always finished before it could be killed; only resume-of-complete was tested");
     }

@@ -12,7 +12,17 @@ pub fn bin() -> &'static str {
     env!("CARGO_BIN_EXE_firefront")
 }
 
-/// A small study: historical A, 1 and 2 UAVs, `runs` per cell, 10 simulated minutes.
+/// Simulated minutes of the test studies: longer in release builds (CI), where runs are ~10×
+/// faster, so that a kill still lands in the middle of a study.
+pub fn minutes() -> &'static str {
+    if cfg!(debug_assertions) {
+        "10"
+    } else {
+        "30"
+    }
+}
+
+/// A small study: historical A, 1 and 2 UAVs, `runs` per cell, [`minutes`] simulated minutes.
 pub fn small(out: &Path, runs: usize) -> Vec<String> {
     vec![
         "study".into(),
@@ -23,7 +33,7 @@ pub fn small(out: &Path, runs: usize) -> Vec<String> {
         "--runs".into(),
         runs.to_string(),
         "--minutes".into(),
-        "10".into(),
+        minutes().into(),
         "--seed".into(),
         "7".into(),
         "--progress".into(),
