@@ -349,7 +349,8 @@ const HEADER_PX: u32 = 96;
 const PANEL_MARGIN_PX: u32 = 8;
 const X_LABEL_PX: u32 = 30;
 const Y_LABEL_PX: u32 = 48;
-const PANEL_TITLE_PX: u32 = 24;
+/// Fig. 8 is never narrower than this, so the legend fits above one or two panels.
+const FIG8_MIN_WIDTH_PX: u32 = 1320;
 
 /// Columns of a grid of `n` panels: rows of 4 up to 16 panels (12 snapshots of Fig. 8 are
 /// 4 × 3), a near-square grid beyond.
@@ -370,7 +371,8 @@ fn grid_columns(n: usize) -> usize {
 pub fn fig8_snapshots_png(path: &Path, frames: &[FigureFrame], title_text: &str) -> Result<()> {
     let cols = grid_columns(frames.len());
     let rows = frames.len().div_ceil(cols).max(1);
-    let size = (cols as u32 * PANEL_PX + 20, HEADER_PX + rows as u32 * PANEL_PX + 10);
+    // At least as wide as the legend's perimeter entries; fewer columns get wider panels.
+    let size = ((cols as u32 * PANEL_PX + 20).max(FIG8_MIN_WIDTH_PX), HEADER_PX + rows as u32 * PANEL_PX + 10);
     let max_uavs = frames.iter().map(|f| f.uavs.len()).max().unwrap_or(0);
     render_png(path, size, |root| {
         let (header, body) = root.split_vertically(HEADER_PX);
@@ -387,15 +389,23 @@ pub fn fig8_snapshots_png(path: &Path, frames: &[FigureFrame], title_text: &str)
         x = legend_line(&header, x, y, SWS_C.stroke_width(3), false, "SWS (system)")?;
         x = legend_line(&header, x, y, SWH_C.stroke_width(3), true, "SWH (historical only)")?;
         x = legend_line(&header, x, y, MWU_C.stroke_width(3), false, "MWU (UAV measurements only)")?;
-        for k in 0..max_uavs.min(UAV_C.len() * 2) {
+        let (width, _) = header.dim_in_pixel();
+        for k in 0..max_uavs {
             let c = uav_colour(k);
+            let label = if k == 0 { format!("UAV {} (FOV, track)", k + 1) } else { format!("UAV {}", k + 1) };
+            let need = 22 + header.estimate_text_size(&label, &font(16))?.0 as i32 + 20;
+            if x + need > width as i32 - 40 {
+                // More UAVs than fit: the colours repeat anyway, so say how many there are.
+                let more = format!("… {} UAVs in all", max_uavs);
+                header.draw(&Text::new(more, (x, y), font(16).pos(Pos::new(HPos::Left, VPos::Center))))?;
+                break;
+            }
             header.draw(&Rectangle::new([(x, y - 8), (x + 16, y + 8)], c.mix(0.15).filled()))?;
             header.draw(&Rectangle::new([(x, y - 8), (x + 16, y + 8)], c.stroke_width(1)))?;
             header.draw(&TriangleMarker::new((x + 8, y), 10, BLACK.filled()))?;
             header.draw(&TriangleMarker::new((x + 8, y), 6, c.filled()))?;
-            let label = if k == 0 { format!("UAV {} (FOV, track)", k + 1) } else { format!("UAV {}", k + 1) };
             header.draw(&Text::new(label.clone(), (x + 22, y), font(16).pos(Pos::new(HPos::Left, VPos::Center))))?;
-            x += 22 + header.estimate_text_size(&label, &font(16))?.0 as i32 + 20;
+            x += need;
         }
         if frames.is_empty() {
             return centred_note(&body, "no snapshots");
@@ -413,7 +423,6 @@ fn snapshot_panel(panel: &Area, f: &FigureFrame) -> DrawResult<()> {
     let (aw, ah) = panel.dim_in_pixel();
     let pw = aw.saturating_sub(2 * PANEL_MARGIN_PX + Y_LABEL_PX);
     let ph = ah.saturating_sub(2 * PANEL_MARGIN_PX + X_LABEL_PX);
-    let _ = PANEL_TITLE_PX;
     let mut bounds = View::empty();
     for ring in [&f.truth, &f.sws, &f.swh, &f.mwu] {
         for p in ring.iter() {
@@ -723,6 +732,9 @@ mod tests {
         let path = dir.path().join("snapshots.png");
         fig8_snapshots_png(&path, &frames(12, 3), "test run").unwrap();
         assert_eq!(png_size(&path), (4 * PANEL_PX + 20, HEADER_PX + 3 * PANEL_PX + 10));
+        // Two frames: the minimum width, one row; twelve UAVs: the legend stops in time.
+        fig8_snapshots_png(&path, &frames(2, 12), "two").unwrap();
+        assert_eq!(png_size(&path), (FIG8_MIN_WIDTH_PX, HEADER_PX + PANEL_PX + 10));
         // No temp file left behind.
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
     }
