@@ -8,8 +8,8 @@
 //! exactly zero error, and the CPU engine is `f64` throughout.
 //!
 //! Build: bottom-up over runs of consecutive segments (a perimeter's neighbours in order are
-//! neighbours in space), leaves of up to [`LEAF_SIZE`] segments, O(n). Queries walk the tree depth first, nearer child first, and prune
-//! every box that cannot beat the best answer so far.
+//! neighbours in space), leaves of up to `LEAF_SIZE` (4) segments, O(n). Queries walk the tree
+//! depth first, nearer child first, and prune every box that cannot beat the best answer so far.
 
 use crate::math::{Point, Vector};
 
