@@ -652,6 +652,8 @@ pub fn fig10_png_titled(path: &Path, series: &[Fig10Series], title_text: &str) -
                     .map(|p| (p.0 / 1000.0, p.1))
                     .collect();
                 line.sort_by(|a, b| a.0.total_cmp(&b.0));
+                // Markers show where the length bins are.
+                chart.draw_series(line.iter().map(|&p| Circle::new(p, 3, c.filled())))?;
                 chart.draw_series(LineSeries::new(line, c.stroke_width(2)))?;
             }
         }
