@@ -220,6 +220,24 @@ impl Ensemble {
         }
     }
 
+    /// Mark the input grid as changed in place (see [`crate::ensemble::fields::resample_window`]).
+    pub fn grid_changed(&mut self) {
+        self.grid_version += 1;
+    }
+
+    /// Bounding box of all members' rings, absolute m.
+    pub fn bbox_abs(&self) -> Option<(Point, Point)> {
+        let (mut lo, mut hi) = ([f32::INFINITY; 2], [f32::NEG_INFINITY; 2]);
+        for q in self.rings.iter().flatten() {
+            lo = [lo[0].min(q[0]), lo[1].min(q[1])];
+            hi = [hi[0].max(q[0]), hi[1].max(q[1])];
+        }
+        (lo[0] <= hi[0]).then(|| {
+            let o = self.origin;
+            (pt(o.x + lo[0] as f64, o.y + lo[1] as f64), pt(o.x + hi[0] as f64, o.y + hi[1] as f64))
+        })
+    }
+
     /// The uniform parameters of the kernel (vertex count, row stride and member base are set
     /// per dispatch by the backend).
     pub fn kernel_params(&self) -> StepParams32 {

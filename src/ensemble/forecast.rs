@@ -13,7 +13,7 @@
 
 use crate::ensemble::contour::{contour_polygons, Polygon};
 use crate::ensemble::engine::{AdapterSummary, Backend, Ensemble, Timings};
-use crate::ensemble::fields::sample_grid;
+use crate::ensemble::fields::{resample_window, sample_grid};
 use crate::ensemble::grid::{active_window, ArrivalAccumulator, GridSpec};
 use crate::ensemble::perturb::{draw_member, draw_noise, PerturbationSpec};
 use crate::ensemble::skill::{brier, reliability, sorensen, Skill};
@@ -122,6 +122,12 @@ pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<Forec
     let every = step_count(cfg.snapshot_every_min, p.dt_s).max(1);
     let refresh = step_count(cfg.field_refresh_min, p.dt_s).max(1);
     let grid = GridSpec::covering_domain(p.domain_m, cfg.grid_cell_m);
+    // fastest spread any member can have: max R of the grid × largest R factor × largest noise
+    let factor = ens.members.iter().map(|m| m.ros_factor).fold(0.0f32, f32::max)
+        * ens.noise.as_ref().map_or(1.0, |n| n.factors.iter().copied().fold(0.0f32, f32::max));
+    let factor = factor as f64;
+    let max_ros = |g: &crate::ensemble::layout::FieldGrid| g.cells.iter().map(|c| c[0]).fold(0.0f32, f32::max) as f64;
+    let mut reach_m_per_min = max_ros(&ens.grid) * factor;
     let mut acc = ArrivalAccumulator::new(grid, cfg.members, &LEVELS, cfg.truth.is_some());
     let mut truth = cfg.truth.as_ref().map(|t| (Front::new(t.ring.clone(), cfg.start_t_min), &t.inputs));
     let (mut accumulate_s, mut truth_s, mut ensemble_s) = (0.0, 0.0, 0.0);
@@ -139,8 +145,18 @@ pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<Forec
         let t_now = cfg.start_t_min + (k - 1) as f64 * dt_min;
         if k > 1 && (k - 1) % refresh == 0 {
             let t = Instant::now();
-            let g = sample_grid(&cfg.inputs, ens.origin, p.domain_m, cfg.field_cell_m, t_now);
-            ens.set_grid(g);
+            // Only the cells the fronts can reach before the next refresh: their bounding box
+            // grown by twice the fastest head spread seen in the grid (with the largest member
+            // factors) over the refresh interval, and at least 500 m.
+            if let Some((lo, hi)) = ens.bbox_abs() {
+                let margin = (2.0 * reach_m_per_min * (refresh as f64 * dt_min)).max(500.0);
+                let (lo, hi) =
+                    (crate::math::pt(lo.x - margin, lo.y - margin), crate::math::pt(hi.x + margin, hi.y + margin));
+                if resample_window(&cfg.inputs, &mut ens.grid, lo, hi, t_now) {
+                    ens.grid_changed();
+                    reach_m_per_min = max_ros(&ens.grid) * factor;
+                }
+            }
             ens.timings.fields_s += t.elapsed().as_secs_f64();
         }
         ens.step(backend)?;
