@@ -134,26 +134,30 @@ say "node state: $state"
 # The study: 1 historical scenario × 2 UAV counts × 2 runs × 20 simulated minutes = 4 runs,
 # as a 3-task array (shards get 2, 1 and 1 runs) and an afterok merge job.
 study=(--historical A --uavs 1,2 --runs 2 --minutes 20 --seed 11)
-t0=$(date +%s)
-ids=$(FIREFRONT_BIN=$bin slurm/submit.sh -n 3 -c 1 "$work/cluster" "${study[@]}" | tail -n 1)
-read -r array merge <<<"$ids"
-[ -n "$array" ] && [ -n "$merge" ] || die "submit.sh printed no job ids"
-say "array job $array, merge job $merge"
-
 state_of() { scontrol show job "$1" 2>/dev/null | grep -o 'JobState=[A-Z_]*' | sort | uniq -c | tr '\n' ' '; }
-for i in $(seq 600); do
-  if [ -z "$(squeue -h -j "$array,$merge" 2>/dev/null)" ]; then break; fi
-  [ "$i" = 600 ] && die "jobs still queued after 300 s: $(squeue -j "$array,$merge" 2>&1)"
-  sleep 0.5
-done
-merge_state=$(state_of "$merge")
-array_state=$(state_of "$array")
-say "array: $array_state; merge: $merge_state ($(($(date +%s) - t0)) s)"
-for f in "$work/cluster/logs/"*.out; do say "--- $f"; cat "$f" >&2; done
-case $merge_state in *COMPLETED*) ;; *) die "merge job did not complete: $merge_state" ;; esac
-case $array_state in *FAILED* | *CANCELLED* | *TIMEOUT*) die "array tasks failed: $array_state" ;; esac
-n_shards=$(ls "$work/cluster/records" | wc -l)
-[ "$n_shards" = 3 ] || die "expected 3 shard record files, found $n_shards: $(ls "$work/cluster/records")"
+# Submit the study through slurm/submit.sh and wait for the array and the merge job.
+submit_and_wait() {
+  local t0 ids array merge i merge_state array_state
+  t0=$(date +%s)
+  ids=$(FIREFRONT_BIN=$bin slurm/submit.sh -n 3 -c 1 "$work/cluster" "${study[@]}" | tail -n 1)
+  read -r array merge <<<"$ids"
+  [ -n "$array" ] && [ -n "$merge" ] || die "submit.sh printed no job ids"
+  say "array job $array, merge job $merge"
+  for i in $(seq 600); do
+    if [ -z "$(squeue -h -j "$array,$merge" 2>/dev/null)" ]; then break; fi
+    [ "$i" = 600 ] && die "jobs still queued after 300 s: $(squeue -j "$array,$merge" 2>&1)"
+    sleep 0.5
+  done
+  merge_state=$(state_of "$merge")
+  array_state=$(state_of "$array")
+  say "array: $array_state; merge: $merge_state ($(($(date +%s) - t0)) s)"
+  for f in "$work/cluster/logs/"*.out; do say "--- $f"; cat "$f" >&2; done
+  case $merge_state in *COMPLETED*) ;; *) die "merge job did not complete: $merge_state" ;; esac
+  case $array_state in *FAILED* | *CANCELLED* | *TIMEOUT*) die "array tasks failed: $array_state" ;; esac
+  n_shards=$(ls "$work/cluster/records" | wc -l)
+  [ "$n_shards" = 3 ] || die "expected 3 shard record files, found $n_shards: $(ls "$work/cluster/records")"
+}
+submit_and_wait
 
 say "running the same study locally"
 "$bin" study "${study[@]}" --threads 2 --progress quiet --out "$work/local" >&2
@@ -170,4 +174,16 @@ for f in summary.csv fig10.csv report.md fig9.png fig10.png; do
   fi
 done
 [ $diffs = 0 ] || die "$diffs summary file(s) differ between the Slurm and the local study"
+
+# A lost shard (its records deleted, as after a node failure) and the same submission again:
+# only that shard's runs are redone, and the summaries are the same again.
+say "resubmitting after losing shard 1's records"
+rm -f "$work/cluster/records/shard-1-of-3.jsonl" "$work/cluster/summary.csv" "$work/cluster/logs/"*.out
+submit_and_wait
+grep -q "0 runs done now, 2 skipped" "$work/cluster/logs/shard-0.out" || die "shard 0 redid runs on resubmission"
+grep -q "1 runs done now, 0 skipped" "$work/cluster/logs/shard-1.out" || die "shard 1 did not redo its run"
+for f in summary.csv fig10.csv report.md fig9.png fig10.png; do
+  cmp -s "$work/local/$f" "$work/cluster/$f" || die "$f differs after the resubmission"
+done
+say "resubmission redid only the missing run; summaries identical again"
 say "OK: the 3-shard Slurm study and the local study have byte-identical summaries"

@@ -140,14 +140,18 @@ pub fn run(a: StudyArgs) -> Result<()> {
 
     let opts = StudyOptions { plan, scenario, out: out.clone(), shard, threads, progress };
     let o = run_study(&opts, &STOP)?;
-    let rate = o.finished as f64 / o.wall_s.max(1e-9);
+    let rate = if o.finished > 0 {
+        format!("{:.2} runs/s", o.finished as f64 / o.wall_s.max(1e-9))
+    } else {
+        "nothing to run".to_string()
+    };
     let part = if shard == Shard::WHOLE {
         String::new()
     } else {
         format!(" (shard {shard}: {} of {} runs)", o.shard_runs, o.total_runs)
     };
     println!(
-        "study{part}: {} runs done now, {} skipped (already recorded), {:.1} s wall, {:.2} runs/s with {} thread(s)",
+        "study{part}: {} runs done now, {} skipped (already recorded), {:.1} s wall, {} with {} thread(s)",
         o.finished, o.skipped, o.wall_s, rate, threads
     );
     if o.interrupted {
