@@ -11,7 +11,8 @@
 //! which is robust on collinear and overlapping segments and on vertices lying exactly on other
 //! segments. A ring that is already simple is returned unchanged, which is the common case.
 
-use crate::geometry::ring::{is_simple, make_ccw, signed_area};
+use crate::geometry::crossings::{cut_swallowtails, self_intersections, SelfIntersections};
+use crate::geometry::ring::{make_ccw, signed_area};
 use crate::math::{pt, Point};
 use i_overlay::core::fill_rule::FillRule;
 use i_overlay::core::overlay_rule::OverlayRule;
@@ -23,8 +24,15 @@ pub fn clip_loops(ring: &[Point]) -> Option<Vec<Point>> {
     if ring.len() < 3 {
         return None;
     }
-    if signed_area(ring) > 0.0 && is_simple(ring) {
-        return Some(ring.to_vec());
+    if signed_area(ring) > 0.0 {
+        if let SelfIntersections::Proper(c) = self_intersections(ring, false) {
+            if c.is_empty() {
+                return Some(ring.to_vec());
+            }
+            if let Some(cut) = cut_swallowtails(ring, &c) {
+                return Some(cut);
+            }
+        }
     }
     largest_outer(positive_region(&[ring]))
 }
@@ -44,8 +52,24 @@ pub fn clip_loops_grown(ring: &[Point], previous: &[Point]) -> Option<Vec<Point>
     if previous.len() < 3 {
         return clip_loops(ring);
     }
-    if signed_area(ring) >= signed_area(previous) && is_simple(ring) {
-        return Some(ring.to_vec());
+    let a_prev = signed_area(previous);
+    // Fast paths: no crossing at all, or only swallowtails, which are cut at their crossing.
+    if let SelfIntersections::Proper(c) = self_intersections(ring, false) {
+        let candidate = if c.is_empty() { Some(ring.to_vec()) } else { cut_swallowtails(ring, &c) };
+        if let Some(r) = candidate {
+            if signed_area(&r) >= a_prev {
+                return Some(r);
+            }
+        }
+    }
+    // General case: the positive region; one piece that did not lose area is the answer.
+    let pieces = positive_region(&[ring]);
+    if pieces.len() == 1 {
+        if let Some(r) = largest_outer(pieces) {
+            if signed_area(&r) >= a_prev {
+                return Some(r);
+            }
+        }
     }
     let subj = vec![ring.iter().map(|p| [p.x, p.y]).collect::<Vec<_>>()];
     let clip = vec![previous.iter().map(|p| [p.x, p.y]).collect::<Vec<_>>()];
@@ -94,7 +118,7 @@ pub(crate) fn to_points(shapes: Vec<Vec<Vec<[f64; 2]>>>) -> Vec<Vec<Vec<Point>>>
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::ring::{area, is_ccw, regular_polygon};
+    use crate::geometry::ring::{area, is_ccw, is_simple, regular_polygon};
 
     #[test]
     fn simple_ring_is_kept_as_is() {

@@ -4,6 +4,7 @@
 
 pub mod boolean;
 pub mod clip;
+pub mod crossings;
 pub mod rediscretise;
 pub mod ring;
 

@@ -138,54 +138,10 @@ pub fn segments_intersect(a: Point, b: Point, c: Point, d: Point) -> bool {
     (d1 == 0.0 && on(c, d, a)) || (d2 == 0.0 && on(c, d, b)) || (d3 == 0.0 && on(a, b, c)) || (d4 == 0.0 && on(a, b, d))
 }
 
-/// Is the ring simple: no two non-adjacent edges touch, no repeated vertex?
-///
-/// Sweep over edges sorted by their lowest x: each edge is tested only against edges whose
-/// x-extent overlaps, so typical fronts cost O(N log N + K). Used by tests and debug checks.
+/// Is the ring simple: no two non-adjacent edges touch, no repeated vertex, no fold-back?
+/// O(N log N) for typical fronts (see [`crate::geometry::crossings`]).
 pub fn is_simple(ring: &[Point]) -> bool {
-    let n = ring.len();
-    if n < 3 {
-        return false;
-    }
-    let edge = |i: usize| (ring[i], ring[(i + 1) % n]);
-    let mut order: Vec<usize> = (0..n).collect();
-    let xmin = |i: usize| {
-        let (a, b) = edge(i);
-        a.x.min(b.x)
-    };
-    order.sort_by(|&i, &j| xmin(i).total_cmp(&xmin(j)));
-    let mut active: Vec<usize> = Vec::new();
-    for &i in &order {
-        let (a, b) = edge(i);
-        let x0 = a.x.min(b.x);
-        active.retain(|&j| {
-            let (c, d) = edge(j);
-            c.x.max(d.x) >= x0
-        });
-        for &j in &active {
-            let adjacent = (i + 1) % n == j || (j + 1) % n == i;
-            let (c, d) = edge(j);
-            if adjacent {
-                // Adjacent edges share one vertex; they must not fold back onto each other.
-                let shared = if (i + 1) % n == j { b } else { a };
-                let other_i = if shared == b { a } else { b };
-                let other_j = if shared == c { d } else { c };
-                if orient(shared, other_i, other_j) == 0.0 {
-                    let u = other_i - shared;
-                    let v = other_j - shared;
-                    if u.dot(&v) > 0.0 {
-                        return false;
-                    }
-                }
-                continue;
-            }
-            if segments_intersect(a, b, c, d) {
-                return false;
-            }
-        }
-        active.push(i);
-    }
-    true
+    matches!(crate::geometry::crossings::self_intersections(ring, true), crate::geometry::crossings::SelfIntersections::Proper(c) if c.is_empty())
 }
 
 #[cfg(test)]
