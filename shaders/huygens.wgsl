@@ -128,8 +128,8 @@ fn huygens_step(@builtin(global_invocation_id) gid: vec3<u32>) {
     let d2 = b2 * qq * qq + a2 * p * p;
     var rate = vec2<f32>(0.0, 0.0);
     if (d2 > 0.0) {
-        let d = sqrt(d2);
-        rate = vec2<f32>((a2 * c * p - b2 * s * qq) / d + cc * s, (-a2 * s * p - b2 * c * qq) / d + cc * c);
+        let inv_d = 1.0 / sqrt(d2);
+        rate = vec2<f32>((a2 * c * p - b2 * s * qq) * inv_d + cc * s, (-a2 * s * p - b2 * c * qq) * inv_d + cc * c);
     }
     out_pos[v] = q + params.dt_min * rate;
 }

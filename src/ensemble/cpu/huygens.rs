@@ -4,11 +4,27 @@
 use crate::ensemble::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
 use rayon::prelude::*;
 
+/// WGSL `floor`: the same value as `f32::floor`, without a libm call on x86-64 baselines that
+/// lack SSE4.1 (exact for |x| < 2³¹; beyond, and for NaN, `f32::floor` itself).
+#[inline]
+pub fn floor(x: f32) -> f32 {
+    if x.abs() < 2_147_483_648.0 {
+        let t = x as i32 as f32;
+        if t > x {
+            t - 1.0
+        } else {
+            t
+        }
+    } else {
+        x.floor()
+    }
+}
+
 /// `sample_field` of the shader.
 #[inline]
 pub fn sample_field(grid: &FieldGrid, q: [f32; 2]) -> [f32; 4] {
-    let fx = ((q[0] - grid.x0_m) / grid.cell_m).floor();
-    let fy = ((q[1] - grid.y0_m) / grid.cell_m).floor();
+    let fx = floor((q[0] - grid.x0_m) / grid.cell_m);
+    let fy = floor((q[1] - grid.y0_m) / grid.cell_m);
     let ix = fx.clamp(0.0, (grid.nx - 1) as f32) as u32;
     let iy = fy.clamp(0.0, (grid.ny - 1) as f32) as u32;
     grid.cells[(iy * grid.nx + ix) as usize]
@@ -23,8 +39,8 @@ pub fn noise_factor(noise: Option<&NoiseLattice>, m: u32, q: [f32; 2]) -> f32 {
     let (nx, ny) = (n.nx, n.ny);
     let gx = ((q[0] - n.x0_m) / n.spacing_m).clamp(0.0, (nx - 1) as f32);
     let gy = ((q[1] - n.y0_m) / n.spacing_m).clamp(0.0, (ny - 1) as f32);
-    let ix = (gx.floor() as u32).min(nx - 2);
-    let iy = (gy.floor() as u32).min(ny - 2);
+    let ix = (floor(gx) as u32).min(nx - 2);
+    let iy = (floor(gy) as u32).min(ny - 2);
     let tx = gx - ix as f32;
     let ty = gy - iy as f32;
     let base = (m * nx * ny + iy * nx + ix) as usize;
@@ -74,8 +90,8 @@ pub fn huygens_vertex(
     let d2 = b2 * qq * qq + a2 * p * p;
     let mut rate = [0.0f32, 0.0];
     if d2 > 0.0 {
-        let d = d2.sqrt();
-        rate = [(a2 * c * p - b2 * s * qq) / d + cc * s, (-a2 * s * p - b2 * c * qq) / d + cc * c];
+        let inv_d = 1.0 / d2.sqrt();
+        rate = [(a2 * c * p - b2 * s * qq) * inv_d + cc * s, (-a2 * s * p - b2 * c * qq) * inv_d + cc * c];
     }
     [q[0] + params.dt_min * rate[0], q[1] + params.dt_min * rate[1]]
 }
@@ -163,6 +179,19 @@ mod tests {
         let a = huygens_vertex([0.0, 0.0], [1.0, -1.0], [1.0, 1.0], 0, &rot, &p, &g0, None);
         let b = huygens_vertex([0.0, 0.0], [1.0, -1.0], [1.0, 1.0], 0, &Member32::IDENTITY, &p, &g1, None);
         assert!((a[0] - b[0]).abs() < 1e-4 && (a[1] - b[1]).abs() < 1e-4, "{a:?} {b:?}");
+    }
+
+    #[test]
+    fn floor_is_f32_floor() {
+        let mut r = crate::ensemble::rng::CounterRng::new(1, 2, 3);
+        for _ in 0..100_000 {
+            let x = ((r.uniform() - 0.5) * 2e5) as f32;
+            assert_eq!(floor(x).to_bits(), x.floor().to_bits(), "{x}");
+        }
+        for x in [0.0f32, -0.0, 1.0, -1.0, 0.5, -0.5, 2.5e9, -2.5e9, f32::MAX, f32::MIN, 1e-40, -1e-40] {
+            assert_eq!(floor(x), x.floor(), "{x}");
+        }
+        assert!(floor(f32::NAN).is_nan());
     }
 
     #[test]
