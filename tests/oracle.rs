@@ -107,3 +107,31 @@ fn head_goes_north_for_theta_0_and_east_for_90() {
         assert!((d.norm() - (30.0 * 30.0 + 100.0)).abs() < 0.01 * 900.0, "head distance {}", d.norm());
     }
 }
+
+#[test]
+fn rotating_ignition_and_wind_rotates_the_front() {
+    // A quarter turn counter-clockwise maps the 80-gon onto itself; the wind's clockwise-from-north
+    // angle then drops by 90°. The fronts must match up to rounding, direction by direction.
+    let c0 = pt(12_500.0, 12_500.0);
+    let rot = |p: Point| pt(c0.x - (p.y - c0.y), c0.y + (p.x - c0.x));
+    let ign = regular_polygon(c0, 100.0, 80);
+    let ign_rot: Vec<Point> = ign.iter().map(|&p| rot(p)).collect();
+    let p = StepParams::default();
+    let a = simulate(Front::new(ign, 0.0), &FireInputs::uniform(30.0, 4.0, 30f64.to_radians()), &p, 45.0, 45.0, "true");
+    let b = simulate(
+        Front::new(ign_rot, 0.0),
+        &FireInputs::uniform(30.0, 4.0, (-60f64).to_radians()),
+        &p,
+        45.0,
+        45.0,
+        "true",
+    );
+    let ra: Vec<Point> = a.front.ring.iter().map(|&q| rot(q)).collect();
+    for k in 0..360 {
+        let t = std::f64::consts::TAU * k as f64 / 360.0;
+        let (nx, ny) = (t.cos(), t.sin());
+        let h = |r: &[Point]| r.iter().map(|q| nx * q.x + ny * q.y).fold(f64::NEG_INFINITY, f64::max);
+        assert!((h(&ra) - h(&b.front.ring)).abs() < 1e-6 * 30.0 * 45.0, "direction {k}°");
+    }
+    assert!((a.front.area_m2() - b.front.area_m2()).abs() < 1e-6 * a.front.area_m2());
+}
