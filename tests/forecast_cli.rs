@@ -196,6 +196,7 @@ fn bad_flags_exit_2_and_name_the_flag() {
         (vec!["bench", "--modes", "tpu"], "--modes"),
         (vec!["bench", "--members", "0"], "--members"),
         (vec!["bench", "--steps", "0"], "--steps"),
+        (vec!["bench", "--members", "65536", "--vertices", "100000"], "--members/--vertices"),
     ] {
         let mut a = args.clone();
         a.extend(["--out", &o]);

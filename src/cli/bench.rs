@@ -50,6 +50,13 @@ pub fn run(a: BenchArgs) -> Result<()> {
     if let Some(&v) = a.vertices.iter().find(|&&v| !(3..=1 << 20).contains(&v)) {
         return Err(Error::usage("--vertices", format!("each must be between 3 and 1048576 (got {v})")));
     }
+    let (mmax, vmax) = (a.members.iter().max().copied().unwrap_or(1), a.vertices.iter().max().copied().unwrap_or(3));
+    if mmax * vmax > 1 << 26 {
+        return Err(Error::usage(
+            "--members/--vertices",
+            format!("{mmax} members × {vmax} vertices is more than 2^26 (67 M) vertices in one case"),
+        ));
+    }
     if a.steps == 0 || a.steps > 10_000 {
         return Err(Error::usage("--steps", format!("must be between 1 and 10000 (got {})", a.steps)));
     }
