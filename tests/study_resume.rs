@@ -142,3 +142,19 @@ fn sigint_stops_cleanly_keeping_finished_runs() {
     assert!(String::from_utf8_lossy(&o.stdout).contains("skipped"));
     same_summaries(&refd, &dir);
 }
+
+#[test]
+fn a_program_that_computes_different_results_is_refused() {
+    // Simulates resuming with another build of firefront: the stored model check differs.
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("s");
+    reference(&dir, 1);
+    let path = dir.join("study.json");
+    let mut m: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let bits = &mut m["model_check"]["e_bits"][0];
+    let v = u64::from_str_radix(bits.as_str().unwrap(), 16).unwrap();
+    *bits = serde_json::Value::String(format!("{:016x}", v ^ 1)); // one ulp away
+    std::fs::write(&path, serde_json::to_string_pretty(&m).unwrap()).unwrap();
+    let err = usage_error(&small(&dir, 1), &[]);
+    assert!(err.contains("results differ") && err.contains("model check"), "{err}");
+}

@@ -5,6 +5,12 @@
 //! different one, listing each key that differs. Thread count, shard and output paths are not
 //! part of it: they do not change results. The scenario is stored whole, and raster inputs by
 //! a content fingerprint (FNV-1a 64), so an edited raster file is noticed too.
+//!
+//! The same flags do not make the same results if the program changed in between (a new
+//! build with a changed fire model, a cluster node with another binary). So the manifest also
+//! holds a [`ModelCheck`]: the exact bits of a short run of the study's first cell, recomputed
+//! by every process that starts on the directory. A different answer is refused, naming the
+//! cause, instead of mixing two models' runs in one summary.
 
 use crate::error::{Error, Result};
 use crate::mission::{Historical, PlannerKind};
@@ -36,11 +42,37 @@ pub struct Manifest {
     pub total_runs: usize,
     /// FNV-1a 64 (hex) of each raster input file the scenario names.
     pub input_fingerprints: Vec<(String, String)>,
+    pub model_check: ModelCheck,
     pub scenario: Scenario,
 }
 
+/// A short run of the grid's first cell (run 0's seed, at most `MODEL_CHECK_MINUTES` simulated
+/// minutes) and the exact bits of its E_sws, E_swh, E_mwu: same program, same bits.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelCheck {
+    pub minutes: f64,
+    /// `f64::to_bits` of E_sws_m, E_swh_m, E_mwu_m, in hex (exact, unlike decimal JSON floats).
+    pub e_bits: Vec<String>,
+}
+
+/// Length of the model check run, simulated minutes.
+pub const MODEL_CHECK_MINUTES: f64 = 10.0;
+
+impl ModelCheck {
+    /// From the three E_d values of the check run.
+    pub fn from_values(minutes: f64, e_m: [f64; 3]) -> Self {
+        Self { minutes, e_bits: e_m.iter().map(|v| format!("{:016x}", v.to_bits())).collect() }
+    }
+
+    /// The three values, readable.
+    pub fn values(&self) -> Vec<f64> {
+        self.e_bits.iter().map(|b| u64::from_str_radix(b, 16).map_or(f64::NAN, f64::from_bits)).collect()
+    }
+}
+
 impl Manifest {
-    pub fn new(plan: &StudyPlan, scenario: &Scenario) -> Result<Self> {
+    pub fn new(plan: &StudyPlan, scenario: &Scenario, model_check: ModelCheck) -> Result<Self> {
         let r = &scenario.fields.raster;
         let mut input_fingerprints = Vec::new();
         for p in [&r.ros_path, &r.wind_speed_path, &r.wind_toward_deg_path].into_iter().flatten() {
@@ -59,6 +91,7 @@ impl Manifest {
             minutes: plan.minutes,
             total_runs: plan.total_runs(),
             input_fingerprints,
+            model_check,
             scenario: scenario.clone(),
         })
     }
@@ -133,6 +166,21 @@ impl Manifest {
                 let diffs = stored.differences(self);
                 if diffs.is_empty() {
                     Ok(())
+                } else if diffs.iter().all(|d| d.starts_with("model_check")) {
+                    let f = |v: Vec<f64>| v.iter().map(|x| format!("{x}")).collect::<Vec<_>>().join(", ");
+                    Err(Error::usage(
+                        flag,
+                        format!(
+                            "{} holds runs computed by a firefront whose results differ from this one's: the \
+                             model check run (first cell, {} min) gave E_sws, E_swh, E_mwu = {} m then and {} m now. \
+                             Resuming would mix two models in one study; use the build that started it, or a new \
+                             directory.",
+                            dir.display(),
+                            self.model_check.minutes,
+                            f(stored.model_check.values()),
+                            f(self.model_check.values())
+                        ),
+                    ))
                 } else {
                     Err(Error::usage(
                         flag,
@@ -201,7 +249,9 @@ mod tests {
     #[test]
     fn round_trip_and_differences() {
         let s = Scenario::paper();
-        let m = Manifest::new(&plan(), &s).unwrap();
+        let mc = ModelCheck::from_values(10.0, [1.5, 2.25, 1.0 / 3.0]);
+        assert_eq!(mc.values(), vec![1.5, 2.25, 1.0 / 3.0]);
+        let m = Manifest::new(&plan(), &s, mc.clone()).unwrap();
         let back: Manifest = serde_json::from_str(&m.to_json()).unwrap();
         assert!(back.differences(&m).is_empty());
         assert_eq!(back.plan().unwrap(), plan());
@@ -209,7 +259,7 @@ mod tests {
         p2.runs = 4;
         let mut s2 = s.clone();
         s2.fire.omega_m = 40.0;
-        let d = m.differences(&Manifest::new(&p2, &s2).unwrap());
+        let d = m.differences(&Manifest::new(&p2, &s2, mc).unwrap());
         assert!(d.iter().any(|l| l.starts_with("runs: stored 3, now 4")), "{d:?}");
         assert!(d.iter().any(|l| l.starts_with("scenario.fire.omega_m")), "{d:?}");
         assert!(d.iter().any(|l| l.starts_with("total_runs")), "{d:?}");

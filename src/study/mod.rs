@@ -3,7 +3,8 @@
 //! and summarised.
 //!
 //! A study directory holds:
-//! - `study.json` ([`manifest`]): the configuration; a different configuration is refused.
+//! - `study.json` ([`manifest`]): the configuration and a model check; a different
+//!   configuration, or a program that computes different results, is refused.
 //! - `records/shard-K-of-N.jsonl` ([`records`]): one JSON line per finished run.
 //! - `summary.csv`, `fig10.csv`, `fig9.png`, `fig10.png`, `report.md` ([`summary`],
 //!   [`figures`], [`report`]): written when every run is there, computed from the records in
@@ -72,7 +73,7 @@ pub struct StudyOutcome {
 pub fn run_study(opts: &StudyOptions, stop: &AtomicBool) -> Result<StudyOutcome> {
     let plan = &opts.plan;
     let out = &opts.out;
-    let manifest = Manifest::new(plan, &opts.scenario)?;
+    let manifest = Manifest::new(plan, &opts.scenario, runner::model_check(plan, &opts.scenario)?)?;
     manifest.write_or_check(out, "--out")?;
     let (mut writer, torn_own) = RecordWriter::open(out, &opts.shard.records_file_name())?;
     let (recs, torn_other) = records::read_dir(out, plan)?;

@@ -9,6 +9,7 @@
 use crate::error::{Error, Result};
 use crate::mission::{run_monitor, MonitorConfig, MonitorOutcome};
 use crate::scenario::Scenario;
+use crate::study::manifest::ModelCheck;
 use crate::study::plan::{RunSpec, StudyPlan};
 use crate::study::progress::Progress;
 use crate::study::records::{RecordWriter, RunRecord};
@@ -37,6 +38,17 @@ pub fn monitor_config(plan: &StudyPlan, scenario: &Scenario, spec: &RunSpec) -> 
         minutes: plan.minutes,
         planner: spec.planner,
     }
+}
+
+/// The model check of a study: run 0 of the grid, shortened to at most
+/// [`MODEL_CHECK_MINUTES`](crate::study::manifest::MODEL_CHECK_MINUTES).
+pub fn model_check(plan: &StudyPlan, scenario: &Scenario) -> Result<ModelCheck> {
+    let spec = plan.run(0);
+    let mut cfg = monitor_config(plan, scenario, &spec);
+    cfg.minutes = plan.minutes.min(crate::study::manifest::MODEL_CHECK_MINUTES);
+    let o = run_monitor(&cfg)
+        .map_err(|e| Error::Runtime(format!("model check run (run 0, {} min) failed: {e}", cfg.minutes)))?;
+    Ok(ModelCheck::from_values(cfg.minutes, [o.e_sws_m, o.e_swh_m, o.e_mwu_m]))
 }
 
 /// Run `todo` (run indices of `plan`) with `threads` workers; append records to `writer`.
