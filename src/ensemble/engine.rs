@@ -462,7 +462,8 @@ fn finish_group(origin: Point, p: &StepParams, gr: &Group, rings: &mut [Vec<[f32
     rings.par_iter_mut().enumerate().for_each(|(k, ring)| {
         let r = gr.batch.member_range(k);
         let abs: Vec<Point> = gr.moved[r].iter().map(|q| pt(o.x + q[0] as f64, o.y + q[1] as f64)).collect();
-        if let Some(next) = finish_step_fast(abs, p) {
+        let previous: Vec<Point> = ring.iter().map(|q| pt(o.x + q[0] as f64, o.y + q[1] as f64)).collect();
+        if let Some(next) = finish_step_fast(&previous, abs, p) {
             ring.clear();
             ring.extend(next.iter().map(|q| [(q.x - o.x) as f32, (q.y - o.y) as f32]));
         }

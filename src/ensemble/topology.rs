@@ -1,15 +1,17 @@
 //! The CPU part of an ensemble step: domain edge, merging, loop clipping and eq. (4)
-//! rediscretisation of each member's moved ring — the same operations as
-//! [`crate::fire::front::finish_step`], with a linear-time shortcut for the common case.
+//! rediscretisation of each member's moved ring — the same operations as the `spread` engine's
+//! [`crate::fire::front::finish_step_grown`] (clipping that keeps burned ground burned), with a
+//! linear-time shortcut for the common case.
 //!
 //! Shortcut: a ring whose every edge turns counter-clockwise around its vertex centroid and
-//! winds around it exactly once is star-shaped about that point, hence simple and CCW, so loop
-//! clipping would return it unchanged. Only rings that fail this O(N) test go through the full
-//! sweep-line simplicity test and the polygon overlay. The result is identical to
-//! `finish_step` (a test checks it).
+//! winds around it exactly once is star-shaped about that point, hence simple and CCW; if it
+//! also did not lose area against the previous front, loop clipping would return it unchanged.
+//! Only rings that fail these O(N) tests go through the sweep-line crossing search and the
+//! polygon overlay. The result is identical to `finish_step_grown` (a test checks it).
 
 use crate::fire::StepParams;
-use crate::geometry::{clip_loops, rediscretise::merge_close, rediscretise::split_by_eq4};
+use crate::geometry::clip::clip_loops_grown;
+use crate::geometry::{rediscretise::merge_close, rediscretise::split_by_eq4, signed_area};
 use crate::math::{pt, Point};
 
 /// True when `ring` is strictly star-shaped about its vertex centroid with winding number 1
@@ -40,15 +42,17 @@ pub fn is_star_ccw(ring: &[Point]) -> bool {
     crossings == 1
 }
 
-/// [`crate::fire::front::finish_step`] with the star-shape shortcut; same result.
-pub fn finish_step_fast(mut moved: Vec<Point>, p: &StepParams) -> Option<Vec<Point>> {
+/// [`crate::fire::front::finish_step_grown`] (`previous`: the front before the step) with the
+/// star-shape shortcut; same result.
+pub fn finish_step_fast(previous: &[Point], mut moved: Vec<Point>, p: &StepParams) -> Option<Vec<Point>> {
     let g = p.domain_m;
     for q in &mut moved {
         q.x = q.x.clamp(0.0, g);
         q.y = q.y.clamp(0.0, g);
     }
     let merged = merge_close(&moved, p.rediscretise.merge_fraction * p.rediscretise.omega_m);
-    let clipped = if is_star_ccw(&merged) { merged } else { clip_loops(&merged)? };
+    let keep = is_star_ccw(&merged) && (previous.len() < 3 || signed_area(&merged) >= signed_area(previous));
+    let clipped = if keep { merged } else { clip_loops_grown(&merged, previous)? };
     Some(split_by_eq4(&clipped, p.rediscretise.omega_m))
 }
 
@@ -56,7 +60,7 @@ pub fn finish_step_fast(mut moved: Vec<Point>, p: &StepParams) -> Option<Vec<Poi
 mod tests {
     use super::*;
     use crate::ensemble::rng::CounterRng;
-    use crate::fire::front::finish_step;
+    use crate::fire::front::finish_step_grown;
     use crate::geometry::{is_simple, regular_polygon};
 
     #[test]
@@ -93,8 +97,12 @@ mod tests {
                     pt(10_000.0 + r * a.cos(), 10_000.0 + r * a.sin())
                 })
                 .collect();
-            let a = finish_step(ring.clone(), &p);
-            let b = finish_step_fast(ring.clone(), &p);
+            // the front before: the same wobble, smaller (or, now and then, larger: area lost)
+            let s = if k % 7 == 0 { 1.02 } else { 0.97 };
+            let prev: Vec<Point> =
+                ring.iter().map(|q| pt(10_000.0 + s * (q.x - 10_000.0), 10_000.0 + s * (q.y - 10_000.0))).collect();
+            let a = finish_step_grown(&prev, ring.clone(), &p);
+            let b = finish_step_fast(&prev, ring.clone(), &p);
             assert_eq!(a, b, "ring {k}");
             if is_star_ccw(&ring) {
                 assert!(is_simple(&ring));
