@@ -74,8 +74,5 @@ pub fn recheck(s: &firefront::scenario::Scenario, flags: &[(&str, &str)]) -> Res
             None => format!("{key}: {msg}"),
         })
         .collect();
-    Err(firefront::Error::Invalid {
-        path: "command line".into(),
-        problems: lines,
-    })
+    Err(firefront::Error::Invalid { path: "command line".into(), problems: lines })
 }

@@ -13,19 +13,11 @@ use std::path::{Path, PathBuf};
 /// Create the output directory (and parents) and check that it is writable.
 /// `flag` names the command-line flag in the error message.
 pub fn prepare_out_dir(dir: &Path, flag: &str) -> Result<PathBuf> {
-    std::fs::create_dir_all(dir).map_err(|e| {
-        Error::usage(
-            flag,
-            format!("cannot create output directory {}: {e}", dir.display()),
-        )
-    })?;
+    std::fs::create_dir_all(dir)
+        .map_err(|e| Error::usage(flag, format!("cannot create output directory {}: {e}", dir.display())))?;
     let probe = dir.join(".firefront-write-test");
-    std::fs::write(&probe, b"").map_err(|e| {
-        Error::usage(
-            flag,
-            format!("output directory {} is not writable: {e}", dir.display()),
-        )
-    })?;
+    std::fs::write(&probe, b"")
+        .map_err(|e| Error::usage(flag, format!("output directory {} is not writable: {e}", dir.display())))?;
     let _ = std::fs::remove_file(&probe);
     Ok(dir.to_path_buf())
 }
@@ -33,15 +25,9 @@ pub fn prepare_out_dir(dir: &Path, flag: &str) -> Result<PathBuf> {
 /// Write `bytes` to `path` atomically: a temp file in the same directory, fsync, rename.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let dir = path.parent().unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
-    let werr = |source| Error::Write {
-        path: path.to_path_buf(),
-        source,
-    };
+    let werr = |source| Error::Write { path: path.to_path_buf(), source };
     let mut f = std::fs::File::create(&tmp).map_err(werr)?;
     f.write_all(bytes).map_err(werr)?;
     f.sync_all().map_err(werr)?;
