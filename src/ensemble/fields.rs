@@ -32,6 +32,40 @@ pub fn sample_grid(inputs: &FireInputs, origin: Point, domain_m: f64, cell_m: f6
     }
 }
 
+/// Re-sample the cells of `grid` (made by [`sample_grid`], covering the domain from (0, 0))
+/// whose centres lie in the box `lo..hi` (absolute m) at time `t_min`; cells outside keep their
+/// values. Returns true when any cell changed.
+pub fn resample_window(inputs: &FireInputs, grid: &mut FieldGrid, lo: Point, hi: Point, t_min: f64) -> bool {
+    let cell = grid.cell_m as f64;
+    let (nx, ny) = (grid.nx as usize, grid.ny as usize);
+    let idx = |v: f64, n: usize| ((v / cell).floor().max(0.0) as usize).min(n);
+    let (c0, c1) = (idx(lo.x, nx), (idx(hi.x, nx) + 1).min(nx));
+    let (r0, r1) = (idx(lo.y, ny), (idx(hi.y, ny) + 1).min(ny));
+    if c0 >= c1 || r0 >= r1 {
+        return false;
+    }
+    let rows: Vec<bool> = grid.cells[r0 * nx..r1 * nx]
+        .par_chunks_mut(nx)
+        .enumerate()
+        .map(|(k, row)| {
+            let y = ((r0 + k) as f64 + 0.5) * cell;
+            let mut changed = false;
+            for (ix, c) in row.iter_mut().enumerate().take(c1).skip(c0) {
+                let x = (ix as f64 + 0.5) * cell;
+                let s = inputs.sample(x, y, t_min);
+                let (sn, cs) = s.wind_toward_rad.sin_cos();
+                let v = [s.ros_m_per_min as f32, s.wind_speed_m_per_s as f32, sn as f32, cs as f32];
+                if *c != v {
+                    *c = v;
+                    changed = true;
+                }
+            }
+            changed
+        })
+        .collect();
+    rows.into_iter().any(|c| c)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -65,38 +99,4 @@ mod tests {
             assert!((v[2] - 0.5f32.sin()).abs() < 1e-7 && (v[3] - 0.5f32.cos()).abs() < 1e-7);
         }
     }
-}
-
-/// Re-sample the cells of `grid` (made by [`sample_grid`], covering the domain from (0, 0))
-/// whose centres lie in the box `lo..hi` (absolute m) at time `t_min`; cells outside keep their
-/// values. Returns true when any cell changed.
-pub fn resample_window(inputs: &FireInputs, grid: &mut FieldGrid, lo: Point, hi: Point, t_min: f64) -> bool {
-    let cell = grid.cell_m as f64;
-    let (nx, ny) = (grid.nx as usize, grid.ny as usize);
-    let idx = |v: f64, n: usize| ((v / cell).floor().max(0.0) as usize).min(n);
-    let (c0, c1) = (idx(lo.x, nx), (idx(hi.x, nx) + 1).min(nx));
-    let (r0, r1) = (idx(lo.y, ny), (idx(hi.y, ny) + 1).min(ny));
-    if c0 >= c1 || r0 >= r1 {
-        return false;
-    }
-    let rows: Vec<bool> = grid.cells[r0 * nx..r1 * nx]
-        .par_chunks_mut(nx)
-        .enumerate()
-        .map(|(k, row)| {
-            let y = ((r0 + k) as f64 + 0.5) * cell;
-            let mut changed = false;
-            for (ix, c) in row.iter_mut().enumerate().take(c1).skip(c0) {
-                let x = (ix as f64 + 0.5) * cell;
-                let s = inputs.sample(x, y, t_min);
-                let (sn, cs) = s.wind_toward_rad.sin_cos();
-                let v = [s.ros_m_per_min as f32, s.wind_speed_m_per_s as f32, sn as f32, cs as f32];
-                if *c != v {
-                    *c = v;
-                    changed = true;
-                }
-            }
-            changed
-        })
-        .collect();
-    rows.into_iter().any(|c| c)
 }
