@@ -4,7 +4,7 @@
 
 use crate::ensemble::cpu;
 use crate::ensemble::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
-use crate::ensemble::topology::finish_step_fast;
+use crate::ensemble::topology::finish_step_lazy;
 use crate::error::{Error, Result};
 use crate::fire::StepParams;
 use crate::math::{pt, Point};
@@ -462,8 +462,22 @@ fn finish_group(origin: Point, p: &StepParams, gr: &Group, rings: &mut [Vec<[f32
     rings.par_iter_mut().enumerate().for_each(|(k, ring)| {
         let r = gr.batch.member_range(k);
         let abs: Vec<Point> = gr.moved[r].iter().map(|q| pt(o.x + q[0] as f64, o.y + q[1] as f64)).collect();
-        let previous: Vec<Point> = ring.iter().map(|q| pt(o.x + q[0] as f64, o.y + q[1] as f64)).collect();
-        if let Some(next) = finish_step_fast(&previous, abs, p) {
+        let to_abs = |q: &[f32; 2]| pt(o.x + q[0] as f64, o.y + q[1] as f64);
+        let n = ring.len();
+        // signed area of the previous front in absolute coordinates, as `signed_area` computes it
+        let area = if n < 3 {
+            0.0
+        } else {
+            let o0 = to_abs(&ring[0]);
+            let mut s = 0.0;
+            for i in 1..n - 1 {
+                let (a, b) = (to_abs(&ring[i]) - o0, to_abs(&ring[i + 1]) - o0);
+                s += a.x * b.y - a.y * b.x;
+            }
+            0.5 * s
+        };
+        let prev = || ring.iter().map(to_abs).collect::<Vec<Point>>();
+        if let Some(next) = finish_step_lazy(n, area, prev, abs, p) {
             ring.clear();
             ring.extend(next.iter().map(|q| [(q.x - o.x) as f32, (q.y - o.y) as f32]));
         }

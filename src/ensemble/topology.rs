@@ -44,15 +44,27 @@ pub fn is_star_ccw(ring: &[Point]) -> bool {
 
 /// [`crate::fire::front::finish_step_grown`] (`previous`: the front before the step) with the
 /// star-shape shortcut; same result.
-pub fn finish_step_fast(previous: &[Point], mut moved: Vec<Point>, p: &StepParams) -> Option<Vec<Point>> {
+pub fn finish_step_fast(previous: &[Point], moved: Vec<Point>, p: &StepParams) -> Option<Vec<Point>> {
+    finish_step_lazy(previous.len(), signed_area(previous), || previous.to_vec(), moved, p)
+}
+
+/// [`finish_step_fast`] with the previous front given by its vertex count and signed area, and
+/// built only when the shortcut does not apply.
+pub fn finish_step_lazy(
+    previous_len: usize,
+    previous_area: f64,
+    previous: impl FnOnce() -> Vec<Point>,
+    mut moved: Vec<Point>,
+    p: &StepParams,
+) -> Option<Vec<Point>> {
     let g = p.domain_m;
     for q in &mut moved {
         q.x = q.x.clamp(0.0, g);
         q.y = q.y.clamp(0.0, g);
     }
     let merged = merge_close(&moved, p.rediscretise.merge_fraction * p.rediscretise.omega_m);
-    let keep = is_star_ccw(&merged) && (previous.len() < 3 || signed_area(&merged) >= signed_area(previous));
-    let clipped = if keep { merged } else { clip_loops_grown(&merged, previous)? };
+    let keep = is_star_ccw(&merged) && (previous_len < 3 || signed_area(&merged) >= previous_area);
+    let clipped = if keep { merged } else { clip_loops_grown(&merged, &previous())? };
     Some(split_by_eq4(&clipped, p.rediscretise.omega_m))
 }
 
