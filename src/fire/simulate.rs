@@ -40,7 +40,7 @@ pub fn simulate(
         front.step(inputs, p);
         // t from the step count, not accumulated floats, so times print exactly
         front.t_min = t0 + k as f64 * p.dt_s / 60.0;
-        if k % every == 0 || k == steps {
+        if k.is_multiple_of(every) || k == steps {
             snapshots.push(snap(&front, k));
         }
     }
