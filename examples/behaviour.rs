@@ -11,6 +11,9 @@ use firefront::mission::{run_monitor, Historical, MonitorConfig, PlannerKind};
 use firefront::scenario::Scenario;
 use rayon::prelude::*;
 
+/// (historical, UAVs, seed, E_sws, E_swh, E_mwu, wall s)
+type Run = (Historical, usize, u64, f64, f64, f64, f64);
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let first: u64 = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(1000);
@@ -34,7 +37,7 @@ fn main() {
         }
     }
     let t0 = std::time::Instant::now();
-    let results: Vec<_> = jobs
+    let results: Vec<Run> = jobs
         .par_iter()
         .map(|&(h, m, seed)| {
             let cfg = MonitorConfig { scenario: Scenario::paper(), uavs: m, historical: h, seed, minutes, planner };
@@ -49,8 +52,7 @@ fn main() {
         for &m in &uavs {
             let r: Vec<_> = results.iter().filter(|x| x.0 == h && x.1 == m).collect();
             let k = r.len() as f64;
-            let mean =
-                |f: &dyn Fn(&&(Historical, usize, u64, f64, f64, f64, f64)) -> f64| r.iter().map(f).sum::<f64>() / k;
+            let mean = |f: &dyn Fn(&&Run) -> f64| r.iter().map(f).sum::<f64>() / k;
             let (s, w, u, wall) = (mean(&|x| x.3), mean(&|x| x.4), mean(&|x| x.5), mean(&|x| x.6));
             let beats_h = r.iter().filter(|x| x.3 < x.4).count();
             let beats_m = r.iter().filter(|x| x.3 < x.5).count();

@@ -5,6 +5,8 @@ use firefront::math::Point;
 use firefront::mission::{
     run_monitor_detailed, DetailOptions, Frame, Historical, MonitorConfig, MonitorDetail, PlannerKind,
 };
+use firefront::output::plot::{self, FigureFrame, UavMark};
+use firefront::output::replay as plot_replay;
 use firefront::output::{fmt_f64, geojson, perimeters, prepare_out_dir, write_atomic};
 use firefront::{Error, Result};
 use serde_json::json;
@@ -16,14 +18,14 @@ pub struct MonitorArgs {
     #[arg(long)]
     pub scenario: Option<PathBuf>,
     /// Number of UAVs (default: the scenario's, 3).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub uavs: Option<usize>,
     /// Historical data scenario of Table I: A (×0.6), B (×1.05) or C (×1.4) (default: the
     /// scenario's, A).
     #[arg(long)]
     pub historical: Option<String>,
     /// Seed of the random fields and of the sensor noise (default: the scenario's, 1).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub seed: Option<u64>,
     /// Simulated time, min (default: the scenario's, 120).
     #[arg(long, allow_negative_numbers = true)]
@@ -149,6 +151,22 @@ pub fn uavs_csv(d: &MonitorDetail) -> String {
     s
 }
 
+/// The plot and replay's view of a frame.
+fn figure_frame(fr: &Frame) -> FigureFrame {
+    FigureFrame {
+        t_min: fr.t_min,
+        truth: fr.truth.clone(),
+        sws: fr.sws.clone(),
+        swh: fr.swh.clone(),
+        mwu: fr.mwu.clone(),
+        uavs: fr
+            .uavs
+            .iter()
+            .map(|u| UavMark { x_m: u.x_m, y_m: u.y_m, z_m: u.z_m, fov_side_m: u.fov_side_m, track: u.track.clone() })
+            .collect(),
+    }
+}
+
 fn fov_ring(x: f64, y: f64, side: f64) -> Vec<Point> {
     let h = side / 2.0;
     vec![Point::new(x - h, y - h), Point::new(x + h, y - h), Point::new(x + h, y + h), Point::new(x - h, y + h)]
@@ -235,5 +253,24 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
         "true_ring": ring_json(&d.final_truth),
     });
     put("state.json", to_json(&state).as_bytes())?;
+
+    let title = format!(
+        "firefront monitor: {} UAV(s), historical {}, seed {}, planner {}",
+        cfg.uavs,
+        cfg.historical.letter(),
+        cfg.seed,
+        cfg.planner.name()
+    );
+    let figure_frames: Vec<FigureFrame> = d.frames.iter().map(figure_frame).collect();
+    let every_10: Vec<FigureFrame> =
+        figure_frames.iter().filter(|fr| (fr.t_min / 10.0 - (fr.t_min / 10.0).round()).abs() < 1e-9).cloned().collect();
+    plot::fig8_snapshots_png(&out.join("snapshots.png"), &every_10, &title)?;
+    names.push("snapshots.png".to_string());
+    let mut put = |name: &str, bytes: &[u8]| -> Result<()> {
+        write_atomic(&out.join(name), bytes)?;
+        names.push(name.to_string());
+        Ok(())
+    };
+    put("replay.html", plot_replay::replay_html(&figure_frames, &title).as_bytes())?;
     Ok(names)
 }

@@ -103,7 +103,8 @@ fn outer_rings(shapes: Vec<Vec<Vec<Point>>>) -> Vec<Vec<Point>> {
             }
             let mut o = s.swap_remove(0);
             make_ccw(&mut o);
-            (o.len() >= 3 && signed_area(&o) > 0.0).then_some(o)
+            // numerical slivers of near-coincident edges are not burned ground
+            (o.len() >= 3 && signed_area(&o) > 1e-6).then_some(o)
         })
         .collect()
 }
@@ -201,20 +202,28 @@ fn fuse_global(estimate: &[Point], relevant: &[&Sighting]) -> Option<Vec<Point>>
     connect(outers).map(remove_spikes).filter(|r| r.len() >= 3)
 }
 
-/// Drop repeated vertices and zero-width spikes (a vertex where the ring turns straight back:
-/// i_overlay's snapping can leave one where a segment grazes a FOV edge).
+/// Drop vertices that carry no shape: repeats, zero-width spikes and vertices within
+/// `CLEAN_TOL_M` of the line through their neighbours. i_overlay's snapping leaves such vertices
+/// where the estimate and the measured perimeter (nearly) coincide inside a FOV, and without
+/// this they would multiply from one fusion to the next.
 pub fn remove_spikes(ring: Vec<Point>) -> Vec<Point> {
-    let mut out: Vec<Point> = Vec::with_capacity(ring.len());
-    let folds = |a: Point, b: Point, c: Point| {
-        let (u, v) = (a - b, c - b);
-        let cross = u.x * v.y - u.y * v.x;
-        u.norm_squared() == 0.0
-            || v.norm_squared() == 0.0
-            || (cross.abs() <= 1e-6 * u.norm() * v.norm() && u.dot(&v) > 0.0)
+    let tol = CLEAN_TOL_M;
+    let redundant = |a: Point, b: Point, c: Point| {
+        let (u, w) = (b - a, c - a);
+        let lw = w.norm();
+        if u.norm() <= tol || (c - b).norm() <= tol {
+            return true;
+        }
+        if lw <= tol {
+            return true; // a spike out and back to (nearly) the same point
+        }
+        let dist = (u.x * w.y - u.y * w.x).abs() / lw;
+        dist <= tol
     };
+    let mut out: Vec<Point> = Vec::with_capacity(ring.len());
     for p in ring {
         out.push(p);
-        while out.len() >= 3 && folds(out[out.len() - 3], out[out.len() - 2], out[out.len() - 1]) {
+        while out.len() >= 3 && redundant(out[out.len() - 3], out[out.len() - 2], out[out.len() - 1]) {
             let last = out.pop().expect("len ≥ 3");
             out.pop();
             out.push(last);
@@ -223,12 +232,12 @@ pub fn remove_spikes(ring: Vec<Point>) -> Vec<Point> {
     // the seam: vertices around the start
     loop {
         let m = out.len();
-        if m < 3 {
+        if m < 4 {
             break;
         }
-        if folds(out[m - 2], out[m - 1], out[0]) {
+        if redundant(out[m - 2], out[m - 1], out[0]) {
             out.pop();
-        } else if folds(out[m - 1], out[0], out[1]) {
+        } else if redundant(out[m - 1], out[0], out[1]) {
             out.remove(0);
         } else {
             break;
@@ -236,6 +245,9 @@ pub fn remove_spikes(ring: Vec<Point>) -> Vec<Point> {
     }
     out
 }
+
+/// Tolerance of [`remove_spikes`], m.
+pub const CLEAN_TOL_M: f64 = 1e-3;
 
 /// The same fusion computed on a window W (the FOVs' bounding box plus a margin) and spliced
 /// into the untouched rest of the ring: the boolean sees only the estimate's vertices near the

@@ -257,7 +257,7 @@ pub fn run_monitor_detailed(cfg: &MonitorConfig, opts: &DetailOptions) -> Result
     let u = &s.uavs;
     let cam = Camera::from_mm(u.sensor_size_mm, u.focal_length_mm);
     let noise = SensorNoise::from_cfg(u);
-    let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed ^ 0x5EED_0F_0AF5_u64);
+    let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed ^ 0x005E_ED0F_0AF5_u64);
     let mut fused = FusedInputs::new(
         &hist_in,
         s.domain.size_m,
@@ -313,7 +313,7 @@ pub fn run_monitor_detailed(cfg: &MonitorConfig, opts: &DetailOptions) -> Result
                     fov_side_m: cam.fov_side_m(uav.pos.z),
                 });
             }
-            if k % snap_every == 0 || k == steps {
+            if k.is_multiple_of(snap_every) || k == steps {
                 for (role, ring) in
                     [("true", &truth.ring[..]), ("sws", &sws.ring[..]), ("swh", &swh.ring[..]), ("mwu", mwu)]
                 {
@@ -321,7 +321,7 @@ pub fn run_monitor_detailed(cfg: &MonitorConfig, opts: &DetailOptions) -> Result
                 }
             }
         }
-        if frame_every > 0 && (k % frame_every == 0 || k == steps) {
+        if frame_every > 0 && (k.is_multiple_of(frame_every) || k == steps) {
             let views = uavs
                 .iter()
                 .zip(tracks)
@@ -467,7 +467,7 @@ pub fn run_monitor_detailed(cfg: &MonitorConfig, opts: &DetailOptions) -> Result
         sws.t_min = t1;
         swh.t_min = t1;
         // 6. metrics
-        if (k + 1) % per_min == 0 || (k + 1 == steps && minutes.is_empty()) {
+        if (k + 1).is_multiple_of(per_min) || (k + 1 == steps && minutes.is_empty()) {
             let index = SegmentIndex::from_ring(&truth.ring);
             let e = [eps_d_indexed(&sws.ring, &index), eps_d_indexed(&swh.ring, &index), eps_d_indexed(&mwu, &index)];
             let mut rec = MinuteRecord {

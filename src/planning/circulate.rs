@@ -27,7 +27,7 @@ impl Default for CirculateParams {
 
 /// Direction of UAV `id`: counter-clockwise for even ids.
 pub fn counter_clockwise(id: usize) -> bool {
-    id % 2 == 0
+    id.is_multiple_of(2)
 }
 
 /// The carrot for a UAV at ground position `p` on CCW ring `ring`.

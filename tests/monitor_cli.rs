@@ -1,0 +1,145 @@
+//! `firefront monitor` end to end: the files it writes, determinism across thread counts, and
+//! bad flags.
+
+use std::path::Path;
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_firefront"))
+}
+
+fn run_monitor(out: &Path, threads: &str, extra: &[&str]) -> std::process::Output {
+    let mut c = bin();
+    c.env("RAYON_NUM_THREADS", threads).args(["monitor", "--minutes", "25", "--seed", "7", "--out"]).arg(out);
+    c.args(extra);
+    c.output().expect("runs")
+}
+
+/// Every output file's bytes, except the wall time in summary.json.
+fn contents(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file())
+        .map(|p| {
+            let name = p.file_name().unwrap().to_string_lossy().into_owned();
+            let mut bytes = std::fs::read(&p).unwrap();
+            if name == "summary.json" {
+                let mut j: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
+                j.as_object_mut().unwrap().remove("wall_s");
+                bytes = serde_json::to_vec(&j).unwrap();
+            }
+            (name, bytes)
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn writes_every_file_and_is_deterministic_across_threads() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    let oa = run_monitor(&a, "1", &[]);
+    assert!(oa.status.success(), "{}", String::from_utf8_lossy(&oa.stderr));
+    let ob = run_monitor(&b, "2", &[]);
+    assert!(ob.status.success());
+    let stdout = String::from_utf8_lossy(&oa.stdout);
+    assert!(stdout.contains("SWS") && stdout.contains("SWH") && stdout.contains("MWU"), "{stdout}");
+
+    let ca = contents(&a);
+    let cb = contents(&b);
+    let names: Vec<&str> = ca.iter().map(|(n, _)| n.as_str()).collect();
+    for f in [
+        "metrics.csv",
+        "summary.json",
+        "perimeters.csv",
+        "uavs.csv",
+        "perimeters.geojson",
+        "tracks.geojson",
+        "fovs.geojson",
+        "state.json",
+        "snapshots.png",
+        "replay.html",
+    ] {
+        assert!(names.contains(&f), "missing {f}: {names:?}");
+    }
+    assert_eq!(ca.len(), cb.len());
+    for ((na, xa), (nb, xb)) in ca.iter().zip(&cb) {
+        assert_eq!(na, nb);
+        assert!(xa == xb, "{na} differs between RAYON_NUM_THREADS=1 and 2");
+    }
+
+    // metrics.csv: header and one row per minute
+    let m = std::fs::read_to_string(a.join("metrics.csv")).unwrap();
+    let mut lines = m.lines();
+    assert!(lines.next().unwrap().starts_with("t_min,eps_sws_m,eps_swh_m,eps_mwu_m,true_perimeter_m"));
+    assert_eq!(lines.count(), 25);
+    let u = std::fs::read_to_string(a.join("uavs.csv")).unwrap();
+    assert!(u.starts_with("t_min,uav,x_m,y_m,z_m,fov_side_m\n"));
+    let p = std::fs::read_to_string(a.join("perimeters.csv")).unwrap();
+    for role in [",true,", ",sws,", ",swh,", ",mwu,"] {
+        assert!(p.contains(role), "perimeters.csv lacks {role}");
+    }
+
+    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(a.join("summary.json")).unwrap()).unwrap();
+    for k in ["E_sws_m", "E_swh_m", "E_mwu_m", "uavs", "historical", "seed", "wall_s"] {
+        assert!(s.get(k).is_some(), "summary.json lacks {k}");
+    }
+    assert_eq!(s["uavs"], 3);
+    assert_eq!(s["historical"], "A");
+    assert_eq!(s["seed"], 7);
+
+    // state.json: exactly the forecaster's format
+    let st: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(a.join("state.json")).unwrap()).unwrap();
+    let mut keys: Vec<&str> = st.as_object().unwrap().keys().map(|k| k.as_str()).collect();
+    keys.sort();
+    assert_eq!(keys, ["historical", "scenario_toml", "seed", "sws_ring", "t_min", "true_ring", "uavs"]);
+    assert_eq!(st["t_min"].as_f64(), Some(25.0));
+    assert_eq!(st["seed"].as_u64(), Some(7));
+    assert_eq!(st["historical"], "A");
+    assert_eq!(st["uavs"].as_u64(), Some(3));
+    let toml_text = st["scenario_toml"].as_str().unwrap();
+    let back: firefront::scenario::Scenario = toml::from_str(toml_text).expect("scenario_toml parses");
+    assert_eq!(back.seed, 7);
+    for ring in ["sws_ring", "true_ring"] {
+        let r = st[ring].as_array().unwrap();
+        assert!(r.len() >= 3);
+        assert!(r.iter().all(|p| p.as_array().map(|xy| xy.len() == 2).unwrap_or(false)));
+    }
+    let html = std::fs::read_to_string(a.join("replay.html")).unwrap();
+    assert!(html.contains("<canvas") && !html.contains("src=\"http"));
+}
+
+#[test]
+fn circulate_planner_and_other_flags_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = run_monitor(tmp.path(), "1", &["--planner", "circulate", "--uavs", "2", "--historical", "C"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(tmp.path().join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["planner"], "circulate");
+    assert_eq!(s["historical"], "C");
+    assert_eq!(s["uavs"], 2);
+}
+
+#[test]
+fn bad_flags_exit_2_naming_the_flag() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("x");
+    for (args, flag) in [
+        (vec!["--uavs", "three"], "--uavs"),
+        (vec!["--uavs", "1000"], "--uavs"),
+        (vec!["--historical", "D"], "--historical"),
+        (vec!["--planner", "zigzag"], "--planner"),
+        (vec!["--minutes", "-5"], "--minutes"),
+        (vec!["--minutes", "nan"], "--minutes"),
+        (vec!["--seed", "-1"], "--seed"),
+        (vec!["--scenario", "/nonexistent/scenario.toml"], "/nonexistent/scenario.toml"),
+    ] {
+        let o = bin().arg("monitor").args(&args).arg("--out").arg(&out).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(flag), "{args:?}: message should name {flag}: {err}");
+    }
+}
