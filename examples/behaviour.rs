@@ -2,7 +2,7 @@
 //! (historical scenario, number of UAVs), the paper's Fig. 9 in a table.
 //!
 //! ```text
-//! cargo run --release --example behaviour -- [first_seed] [seeds] [planner] [minutes] [uavs list] [hist list]
+//! cargo run --release --example behaviour -- [first_seed] [seeds] [planner] [minutes] [uavs list] [hist list] [altitude_min_m]
 //! cargo run --release --example behaviour -- 1000 10 paper 120 1,3,5 A,B,C
 //! ```
 //! Runs in parallel over rayon's threads (RAYON_NUM_THREADS); the per-run wall time is reported.
@@ -28,6 +28,12 @@ fn main() {
         .get(6)
         .map(|s| s.split(',').filter_map(Historical::parse).collect())
         .unwrap_or_else(|| vec![Historical::A, Historical::B, Historical::C]);
+    // optional: override [uavs] altitude_min_m (to test how much the FOV size matters)
+    let mut scenario = Scenario::paper();
+    if let Some(z) = args.get(7).and_then(|s| s.parse::<f64>().ok()) {
+        scenario.uavs.altitude_min_m = z;
+        scenario.uavs.altitude_max_m = scenario.uavs.altitude_max_m.max(z);
+    }
     let mut jobs = Vec::new();
     for &h in &hists {
         for &m in &uavs {
@@ -40,13 +46,21 @@ fn main() {
     let results: Vec<Run> = jobs
         .par_iter()
         .map(|&(h, m, seed)| {
-            let cfg = MonitorConfig { scenario: Scenario::paper(), uavs: m, historical: h, seed, minutes, planner };
+            let cfg = MonitorConfig { scenario: scenario.clone(), uavs: m, historical: h, seed, minutes, planner };
             let o = run_monitor(&cfg).expect("run");
             (h, m, seed, o.e_sws_m, o.e_swh_m, o.e_mwu_m, o.wall_s)
         })
         .collect();
     let total = t0.elapsed().as_secs_f64();
-    println!("planner {}, seeds {}..{}, {} min", planner.name(), first, first + n - 1, minutes);
+    println!(
+        "planner {}, seeds {}..{}, {} min, altitude {}–{} m",
+        planner.name(),
+        first,
+        first + n - 1,
+        minutes,
+        scenario.uavs.altitude_min_m,
+        scenario.uavs.altitude_max_m
+    );
     println!("hist uavs |  E_sws   E_swh   E_mwu (m, mean)  | sws<swh sws<mwu | wall/run s");
     for &h in &hists {
         for &m in &uavs {

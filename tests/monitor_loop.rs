@@ -110,3 +110,19 @@ fn same_seed_same_outcome_and_planners_differ() {
     assert_ne!(format!("{:?}", a.minutes), format!("{:?}", k.minutes));
     assert!(k.e_sws_m.is_finite());
 }
+
+#[test]
+fn sensor_noise_is_seeded_and_changes_the_run() {
+    let mut s = Scenario::paper();
+    s.uavs.noise_position_m = 5.0;
+    s.uavs.noise_ros_rel = 0.1;
+    s.uavs.noise_wind_speed_m_per_s = 0.2;
+    s.uavs.noise_wind_dir_deg = 5.0;
+    let noisy = cfg(s, 2, 20.0);
+    let a = run_monitor(&noisy).unwrap();
+    let b = run_monitor(&noisy).unwrap();
+    assert_eq!(format!("{:?}", a.minutes), format!("{:?}", b.minutes));
+    let clean = run_monitor(&cfg(Scenario::paper(), 2, 20.0)).unwrap();
+    assert_ne!(format!("{:?}", a.minutes), format!("{:?}", clean.minutes));
+    assert!(a.e_sws_m.is_finite() && a.e_sws_m < a.e_swh_m);
+}
