@@ -32,7 +32,7 @@ pub fn wavy_ring(n: usize) -> Vec<Point> {
 fn checkerboard(side_m: f64) -> FireInputs {
     let k = (side_m / 150.0) as usize + 1;
     let cuts: Vec<f64> = (1..k).map(|i| i as f64 * 150.0).collect();
-    let values = (0..k * k).map(|c| if (c / k + c % k) % 2 == 0 { 10.0 } else { 80.0 }).collect();
+    let values = (0..k * k).map(|c| if (c / k + c % k).is_multiple_of(2) { 10.0 } else { 80.0 }).collect();
     let mut inputs = FireInputs::uniform(40.0, 3.0, 0.8);
     inputs.ros_m_per_min = Arc::new(CellPartition { x_cuts_m: cuts.clone(), y_cuts_m: cuts, values });
     inputs
