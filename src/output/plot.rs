@@ -278,12 +278,41 @@ impl View {
         if cur.len() > 1 {
             runs.push(cur);
         }
-        runs
+        // plotters joins thick polylines with unlimited mitres: where a path turns back on itself
+        // (a UAV reversing, a spike of a front) the join shoots far out of the panel. Break the
+        // path there so each piece has only gentle joins.
+        runs.into_iter().flat_map(split_at_sharp_turns).collect()
     }
 }
 
 fn km(p: &Point) -> (f64, f64) {
     (p.x / 1000.0, p.y / 1000.0)
+}
+
+/// Split a polyline where it turns by more than ~100°.
+fn split_at_sharp_turns(run: Vec<(f64, f64)>) -> Vec<Vec<(f64, f64)>> {
+    const COS_MAX_TURN: f64 = -0.17; // cos 100°
+    let mut out = Vec::new();
+    let mut cur: Vec<(f64, f64)> = Vec::with_capacity(run.len());
+    for p in run {
+        if cur.last() == Some(&p) {
+            continue;
+        }
+        if cur.len() >= 2 {
+            let (a, b) = (cur[cur.len() - 2], cur[cur.len() - 1]);
+            let (u, v) = ((b.0 - a.0, b.1 - a.1), (p.0 - b.0, p.1 - b.1));
+            let dot = u.0 * v.0 + u.1 * v.1;
+            let norms = (u.0.hypot(u.1)) * (v.0.hypot(v.1));
+            if dot < COS_MAX_TURN * norms {
+                out.push(std::mem::replace(&mut cur, vec![b]));
+            }
+        }
+        cur.push(p);
+    }
+    if cur.len() > 1 {
+        out.push(cur);
+    }
+    out
 }
 
 fn to_km(ring: &[Point]) -> Vec<(f64, f64)> {
@@ -712,6 +741,16 @@ mod tests {
         assert!(v.x0 < 1.0 && v.x1 > 3.0 && v.y0 < 2.0 && v.y1 > 2.5);
         let (mx, my) = ((v.x1 - v.x0) / 400.0, (v.y1 - v.y0) / 300.0);
         assert!((mx - my).abs() < 1e-12 * mx, "{mx} vs {my}");
+    }
+
+    #[test]
+    fn paths_are_broken_where_they_turn_back() {
+        // a UAV going east, then straight back west: two pieces, so no mitre spike at the turn
+        let runs = split_at_sharp_turns(vec![(0.0, 0.0), (1.0, 0.0), (0.0, 0.01)]);
+        assert_eq!(runs, vec![vec![(0.0, 0.0), (1.0, 0.0)], vec![(1.0, 0.0), (0.0, 0.01)]]);
+        // a gentle polyline (a polygon's 30° turns) stays one piece
+        let ring: Vec<(f64, f64)> = (0..=12).map(|k| (f64::from(k) * 0.5236).sin_cos()).collect();
+        assert_eq!(split_at_sharp_turns(ring).len(), 1);
     }
 
     #[test]
