@@ -5,7 +5,7 @@ use crate::field::FireInputs;
 use crate::fire::ellipse::{EllipseParams, DEFAULT_LB_MAX};
 use crate::fire::richards::spread_rate;
 use crate::geometry::{
-    clip::clip_loops_grown, clip_loops, rediscretise::merge_close, rediscretise::split_by_eq4, RediscretiseParams,
+    clip::clip_loops_grown, rediscretise::merge_close, rediscretise::split_by_eq4, RediscretiseParams,
 };
 use crate::math::{Point, Real, Vector};
 
@@ -53,23 +53,11 @@ pub fn huygens_displacements(ring: &[Point], inputs: &FireInputs, t_min: Real, p
         .collect()
 }
 
-/// Apply the topology part of a step to a moved ring: domain edge, merge, clip, eq. (4).
-/// Returns `None` only if nothing with positive area is left (it cannot happen when R ≥ 0).
-pub fn finish_step(mut moved: Vec<Point>, p: &StepParams) -> Option<Vec<Point>> {
-    let g = p.domain_m;
-    for q in &mut moved {
-        q.x = q.x.clamp(0.0, g);
-        q.y = q.y.clamp(0.0, g);
-    }
-    let merged = merge_close(&moved, p.rediscretise.merge_fraction * p.rediscretise.omega_m);
-    let clipped = clip_loops(&merged)?;
-    Some(split_by_eq4(&clipped, p.rediscretise.omega_m))
-}
-
-/// [`finish_step`] that also keeps burned ground burned (see
-/// [`crate::geometry::clip::clip_loops_grown`]): the new front encloses `previous`, so the
-/// burned area never shrinks, even when the front pinches into pieces. This is what
-/// [`Front::step`] uses.
+/// The topology part of a step, applied to the moved ring: domain edge, merge, loop clipping
+/// against the previous front (see [`crate::geometry::clip::clip_loops_grown`]: burned ground
+/// stays burned, so the area never shrinks even when the front pinches into pieces), eq. (4).
+/// [`Front::step`] and the ensemble's CPU topology both use it. Returns `None` only if nothing
+/// with positive area is left.
 pub fn finish_step_grown(previous: &[Point], mut moved: Vec<Point>, p: &StepParams) -> Option<Vec<Point>> {
     let g = p.domain_m;
     for q in &mut moved {
