@@ -749,7 +749,7 @@ mod tests {
         let runs = split_at_sharp_turns(vec![(0.0, 0.0), (1.0, 0.0), (0.0, 0.01)]);
         assert_eq!(runs, vec![vec![(0.0, 0.0), (1.0, 0.0)], vec![(1.0, 0.0), (0.0, 0.01)]]);
         // a gentle polyline (a polygon's 30° turns) stays one piece
-        let ring: Vec<(f64, f64)> = (0..=12).map(|k| (f64::from(k) * 0.5236).sin_cos()).collect();
+        let ring: Vec<(f64, f64)> = (0..=12).map(|k| (f64::from(k) * std::f64::consts::FRAC_PI_6).sin_cos()).collect();
         assert_eq!(split_at_sharp_turns(ring).len(), 1);
     }
 
