@@ -5,7 +5,7 @@ use firefront::math::Point;
 use firefront::mission::{
     run_monitor_detailed, DetailOptions, Frame, Historical, MonitorConfig, MonitorDetail, PlannerKind,
 };
-use firefront::output::plot::{self, FigureFrame, UavMark};
+use firefront::output::plot::{self, FigureFrame};
 use firefront::output::replay as plot_replay;
 use firefront::output::{fmt_f64, geojson, perimeters, prepare_out_dir, write_atomic};
 use firefront::{Error, Result};
@@ -151,22 +151,6 @@ pub fn uavs_csv(d: &MonitorDetail) -> String {
     s
 }
 
-/// The plot and replay's view of a frame.
-fn figure_frame(fr: &Frame) -> FigureFrame {
-    FigureFrame {
-        t_min: fr.t_min,
-        truth: fr.truth.clone(),
-        sws: fr.sws.clone(),
-        swh: fr.swh.clone(),
-        mwu: fr.mwu.clone(),
-        uavs: fr
-            .uavs
-            .iter()
-            .map(|u| UavMark { x_m: u.x_m, y_m: u.y_m, z_m: u.z_m, fov_side_m: u.fov_side_m, track: u.track.clone() })
-            .collect(),
-    }
-}
-
 fn fov_ring(x: f64, y: f64, side: f64) -> Vec<Point> {
     let h = side / 2.0;
     vec![Point::new(x - h, y - h), Point::new(x + h, y - h), Point::new(x + h, y + h), Point::new(x - h, y + h)]
@@ -261,7 +245,7 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
         cfg.seed,
         cfg.planner.name()
     );
-    let figure_frames: Vec<FigureFrame> = d.frames.iter().map(figure_frame).collect();
+    let figure_frames: &[FigureFrame] = &d.frames;
     let every_10: Vec<FigureFrame> =
         figure_frames.iter().filter(|fr| (fr.t_min / 10.0 - (fr.t_min / 10.0).round()).abs() < 1e-9).cloned().collect();
     plot::fig8_snapshots_png(&out.join("snapshots.png"), &every_10, &title)?;
@@ -271,6 +255,6 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
         names.push(name.to_string());
         Ok(())
     };
-    put("replay.html", plot_replay::replay_html(&figure_frames, &title).as_bytes())?;
+    put("replay.html", plot_replay::replay_html(figure_frames, &title).as_bytes())?;
     Ok(names)
 }

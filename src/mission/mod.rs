@@ -171,27 +171,10 @@ impl DetailOptions {
     }
 }
 
-/// One UAV in a frame.
-#[derive(Debug, Clone, PartialEq)]
-pub struct UavView {
-    pub x_m: f64,
-    pub y_m: f64,
-    pub z_m: f64,
-    pub fov_side_m: f64,
-    /// Ground track over the last `track_tail_min`, oldest first, ending at the UAV.
-    pub track: Vec<Point>,
-}
-
-/// The state at one time, for figures and the replay.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Frame {
-    pub t_min: f64,
-    pub truth: Vec<Point>,
-    pub sws: Vec<Point>,
-    pub swh: Vec<Point>,
-    pub mwu: Vec<Point>,
-    pub uavs: Vec<UavView>,
-}
+/// The state at one time, for figures and the replay: the figure module's own frame type, so
+/// nothing is copied field by field on the way to the PNG and the HTML. A UAV's `track` is its
+/// ground track over the last `track_tail_min`, oldest first, ending at the UAV.
+pub use crate::output::plot::{FigureFrame as Frame, UavMark as UavView};
 
 /// A UAV's state at one time (`uavs.csv`).
 #[derive(Debug, Clone, Copy, PartialEq)]
