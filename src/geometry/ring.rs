@@ -117,25 +117,31 @@ pub fn contains_point(ring: &[Point], p: Point) -> bool {
     inside
 }
 
+/// Closest point of segment [a, b] to `p` (a itself for a zero-length segment).
+#[inline]
+pub fn closest_on_segment(p: Point, a: Point, b: Point) -> Point {
+    let ab = b - a;
+    let l2 = ab.norm_squared();
+    if l2 > 0.0 {
+        a + ab * ((p - a).dot(&ab) / l2).clamp(0.0, 1.0)
+    } else {
+        a
+    }
+}
+
+/// Closest point of a closed ring to `p`, by a scan of its edges (`None` for an empty ring).
+/// For many queries against one ring use `metrics::SegmentIndex`.
+pub fn nearest_point_on_ring(ring: &[Point], p: Point) -> Option<Point> {
+    let n = ring.len();
+    (0..n)
+        .map(|i| closest_on_segment(p, ring[i], ring[(i + 1) % n]))
+        .min_by(|q, r| (p - q).norm_squared().total_cmp(&(p - r).norm_squared()))
+}
+
 /// Orientation of the triple (a, b, c): > 0 left turn, < 0 right turn, 0 collinear.
 #[inline]
 pub fn orient(a: Point, b: Point, c: Point) -> Real {
     (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x)
-}
-
-/// Do the closed segments [a, b] and [c, d] intersect (touching counts)?
-pub fn segments_intersect(a: Point, b: Point, c: Point, d: Point) -> bool {
-    let d1 = orient(c, d, a);
-    let d2 = orient(c, d, b);
-    let d3 = orient(a, b, c);
-    let d4 = orient(a, b, d);
-    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0)) && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0)) {
-        return true;
-    }
-    let on = |p: Point, q: Point, r: Point| {
-        r.x >= p.x.min(q.x) && r.x <= p.x.max(q.x) && r.y >= p.y.min(q.y) && r.y <= p.y.max(q.y)
-    };
-    (d1 == 0.0 && on(c, d, a)) || (d2 == 0.0 && on(c, d, b)) || (d3 == 0.0 && on(a, b, c)) || (d4 == 0.0 && on(a, b, d))
 }
 
 /// Is the ring simple: no two non-adjacent edges touch, no repeated vertex, no fold-back?

@@ -3,19 +3,13 @@
 //! that misses a lobe of the truth is penalised) and they integrate along the curves, so vertex
 //! density does not bias them.
 
-use super::segment_index::{closest_on_segment, SegmentIndex};
+use super::segment_index::SegmentIndex;
 use crate::math::Point;
 
 /// Distance from `p` to the closest point of the closed ring (∞ for an empty ring). One query,
 /// so a linear scan: build a [`SegmentIndex`] for many queries against one ring.
 pub fn nearest_distance(p: Point, ring: &[Point]) -> f64 {
-    let n = ring.len();
-    let mut best = f64::INFINITY;
-    for i in 0..n {
-        let q = closest_on_segment(p, ring[i], ring[(i + 1) % n]);
-        best = best.min((p - q).norm());
-    }
-    best
+    crate::geometry::nearest_point_on_ring(ring, p).map_or(f64::INFINITY, |q| (p - q).norm())
 }
 
 fn dist(p: Point, idx: &SegmentIndex) -> f64 {

@@ -294,16 +294,7 @@ fn build(segs: &[(Point, Point)], nodes: &mut Vec<Node>) -> u32 {
     level[0]
 }
 
-/// Closest point to `p` on segment [a, b] (a itself when the segment is degenerate).
-pub fn closest_on_segment(p: Point, a: Point, b: Point) -> Point {
-    let ab = b - a;
-    let l2 = ab.norm_squared();
-    if l2 > 0.0 {
-        a + ab * ((p - a).dot(&ab) / l2).clamp(0.0, 1.0)
-    } else {
-        a
-    }
-}
+pub use crate::geometry::closest_on_segment;
 
 fn cross(u: Vector, v: Vector) -> f64 {
     u.x * v.y - u.y * v.x

@@ -42,24 +42,7 @@ pub fn altitude_m(d_m: f64, scaling: f64, tan_half_fov: f64, z_min_m: f64, z_max
     }
 }
 
-/// Closest point of a closed ring to `p`.
-pub fn nearest_point_on_ring(ring: &[Point], p: Point) -> Option<Point> {
-    let n = ring.len();
-    let mut best: Option<(f64, Point)> = None;
-    for i in 0..n {
-        let a = ring[i];
-        let b = ring[(i + 1) % n];
-        let ab = b - a;
-        let l2 = ab.norm_squared();
-        let t = if l2 > 0.0 { ((p - a).dot(&ab) / l2).clamp(0.0, 1.0) } else { 0.0 };
-        let q = a + ab * t;
-        let d2 = (p - q).norm_squared();
-        if best.is_none_or(|(bd, _)| d2 < bd) {
-            best = Some((d2, q));
-        }
-    }
-    best.map(|b| b.1)
-}
+pub use crate::geometry::nearest_point_on_ring;
 
 /// Algorithm 1's waypointsGeneration: one waypoint per segment of the simulated perimeter.
 pub fn generate(
