@@ -75,7 +75,7 @@ pub fn huygens_vertex(
     let lb_raw = 0.936 * (0.2566 * u).exp() + 0.461 * (-0.1548 * u).exp() - 0.397;
     let lb = lb_raw.clamp(1.0, params.lb_max.max(1.0));
     let r = (lb * lb - 1.0).max(0.0).sqrt();
-    let hb = (lb + r) * (lb + r);
+    let hb = (lb + r) / (lb - r);
     let back = ros / hb;
     let b = 0.5 * (ros + back);
     let a = b / lb;
@@ -90,8 +90,8 @@ pub fn huygens_vertex(
     let d2 = b2 * qq * qq + a2 * p * p;
     let mut rate = [0.0f32, 0.0];
     if d2 > 0.0 {
-        let inv_d = 1.0 / d2.sqrt();
-        rate = [(a2 * c * p - b2 * s * qq) * inv_d + cc * s, (-a2 * s * p - b2 * c * qq) * inv_d + cc * c];
+        let d = d2.sqrt();
+        rate = [(a2 * c * p - b2 * s * qq) / d + cc * s, (-a2 * s * p - b2 * c * qq) / d + cc * c];
     }
     [q[0] + params.dt_min * rate[0], q[1] + params.dt_min * rate[1]]
 }
