@@ -1,4 +1,5 @@
-//! Richards' differential equations (paper eq. 3): the spread-rate vector of one vertex.
+//! Richards' differential equations (paper eq. 3): the spread-rate vector of one vertex, written
+//! once for any float type (the f64 engine and the f32 CPU mirror of the WGSL kernel).
 //!
 //! Geometrically (X, Y) is the support point, in the outward normal direction of the chord
 //! q_{i−1} → q_{i+1}, of the spread ellipse (semi-axes b along the wind w = (sin θ, cos θ),
@@ -7,23 +8,32 @@
 
 use crate::fire::ellipse::EllipseParams;
 use crate::math::Vector;
+use num_traits::Float;
 
-/// Spread-rate vector Q = (X, Y), m/min, for chord differential (x_s, y_s) = q_{i+1} − q_{i−1},
-/// ellipse `e` and wind direction θ (radians clockwise from north, blowing toward).
-/// Returns zero when the chord is degenerate (coincident neighbours).
+/// Spread-rate vector (X, Y), m/min, for chord differential (x_s, y_s) = q_{i+1} − q_{i−1},
+/// ellipse `e` and the wind direction given by (sin θ, cos θ) (θ clockwise from north, blowing
+/// toward). Zero when the chord is degenerate (coincident neighbours).
 #[inline]
-pub fn spread_rate(xs: f64, ys: f64, e: &EllipseParams, wind_toward_rad: f64) -> Vector {
-    let (s, c) = wind_toward_rad.sin_cos();
+pub fn spread_rate_sc<T: Float>(xs: T, ys: T, e: &EllipseParams<T>, sin_theta: T, cos_theta: T) -> [T; 2] {
+    let (s, c) = (sin_theta, cos_theta);
     let a2 = e.a * e.a;
     let b2 = e.b * e.b;
     let p = xs * s + ys * c; // chord component along the wind
     let q = xs * c - ys * s; // chord component across the wind
     let d2 = b2 * q * q + a2 * p * p;
-    if !(d2 > 0.0) {
-        return Vector::zeros();
+    if !(d2 > T::zero()) {
+        return [T::zero(), T::zero()];
     }
     let d = d2.sqrt();
-    Vector::new((a2 * c * p - b2 * s * q) / d + e.c * s, (-a2 * s * p - b2 * c * q) / d + e.c * c)
+    [(a2 * c * p - b2 * s * q) / d + e.c * s, (-a2 * s * p - b2 * c * q) / d + e.c * c]
+}
+
+/// [`spread_rate_sc`] in the f64 engine's types, θ in radians.
+#[inline]
+pub fn spread_rate(xs: f64, ys: f64, e: &EllipseParams, wind_toward_rad: f64) -> Vector {
+    let (s, c) = wind_toward_rad.sin_cos();
+    let [x, y] = spread_rate_sc(xs, ys, e, s, c);
+    Vector::new(x, y)
 }
 
 #[cfg(test)]
@@ -53,5 +63,7 @@ mod tests {
     fn degenerate_chord_is_zero() {
         let e = EllipseParams::new(10.0, 4.0, 8.0);
         assert_eq!(spread_rate(0.0, 0.0, &e, 1.0), Vector::zeros());
+        let e32 = EllipseParams::new(10.0f32, 4.0, 8.0);
+        assert_eq!(spread_rate_sc(0.0, 0.0, &e32, 0.0, 1.0), [0.0, 0.0]);
     }
 }

@@ -1,7 +1,11 @@
 //! CPU mirror of `shaders/huygens.wgsl`: one Huygens step (eq. 2–3) of every vertex of a
-//! [`Batch`], in `f32`, over rayon.
+//! [`Batch`], in `f32`, over rayon. The ellipse and eq. 3 are the f64 engine's own generic code
+//! ([`crate::fire::ellipse`], [`crate::fire::richards`]) at `f32`; what is written here is the
+//! shader's part around them (field lookup, member perturbation, noise).
 
 use crate::ensemble::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
+use crate::fire::ellipse::EllipseParams;
+use crate::fire::richards::spread_rate_sc;
 use rayon::prelude::*;
 
 /// WGSL `floor`: the same value as `f32::floor`, without a libm call on x86-64 baselines that
@@ -72,27 +76,8 @@ pub fn huygens_vertex(
     let s = f[2] * mp.dir_cos + f[3] * mp.dir_sin;
     let c = f[3] * mp.dir_cos - f[2] * mp.dir_sin;
 
-    let lb_raw = 0.936 * (0.2566 * u).exp() + 0.461 * (-0.1548 * u).exp() - 0.397;
-    let lb = lb_raw.clamp(1.0, params.lb_max.max(1.0));
-    let r = (lb * lb - 1.0).max(0.0).sqrt();
-    let hb = (lb + r) / (lb - r);
-    let back = ros / hb;
-    let b = 0.5 * (ros + back);
-    let a = b / lb;
-    let cc = b - back;
-
-    let xs = next[0] - prev[0];
-    let ys = next[1] - prev[1];
-    let a2 = a * a;
-    let b2 = b * b;
-    let p = xs * s + ys * c;
-    let qq = xs * c - ys * s;
-    let d2 = b2 * qq * qq + a2 * p * p;
-    let mut rate = [0.0f32, 0.0];
-    if d2 > 0.0 {
-        let d = d2.sqrt();
-        rate = [(a2 * c * p - b2 * s * qq) / d + cc * s, (-a2 * s * p - b2 * c * qq) / d + cc * c];
-    }
+    let e = EllipseParams::new(ros, u, params.lb_max);
+    let rate = spread_rate_sc(next[0] - prev[0], next[1] - prev[1], &e, s, c);
     [q[0] + params.dt_min * rate[0], q[1] + params.dt_min * rate[1]]
 }
 
