@@ -4,8 +4,8 @@
 
 use crate::ensemble::cpu;
 use crate::ensemble::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
-use crate::ensemble::topology::finish_step_lazy;
 use crate::error::{Error, Result};
+use crate::fire::front::{finish_step, PreviousFront};
 use crate::fire::StepParams;
 use crate::math::{pt, Point};
 use rayon::prelude::*;
@@ -477,7 +477,7 @@ fn finish_group(origin: Point, p: &StepParams, gr: &Group, rings: &mut [Vec<[f32
             0.5 * s
         };
         let prev = || ring.iter().map(to_abs).collect::<Vec<Point>>();
-        if let Some(next) = finish_step_lazy(n, area, prev, abs, p) {
+        if let Some(next) = finish_step(PreviousFront { len: n, signed_area_m2: area }, prev, abs, p) {
             ring.clear();
             ring.extend(next.iter().map(|q| [(q.x - o.x) as f32, (q.y - o.y) as f32]));
         }

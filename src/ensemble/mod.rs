@@ -2,9 +2,10 @@
 //!
 //! The Huygens step of every vertex of every member runs in one WGSL dispatch
 //! (`shaders/huygens.wgsl`, [`gpu`]) or in its CPU mirror ([`cpu`], rayon, the same f32 math);
-//! loop clipping and rediscretisation run on the CPU between steps, rayon over members
-//! ([`topology`]). Members are perturbed ([`perturb`]) with draws from a counter-based RNG keyed by
-//! (seed, member) ([`rng`]), so both backends draw the same members. [`forecast`] turns an
+//! loop clipping and rediscretisation run on the CPU between steps, rayon over members, with
+//! the spread engine's own topology step ([`crate::fire::front::finish_step`]). Members are
+//! perturbed ([`perturb`]) with draws from a counter-based RNG keyed by (seed, member)
+//! ([`rng`]), so both backends draw the same members. [`forecast`] turns an
 //! ensemble into burn-probability and arrival-time grids, P10/P50/P90 perimeters and skill
 //! scores; [`mod@bench`] times the backends.
 //!
@@ -28,7 +29,6 @@ pub mod perturb;
 pub mod render;
 pub mod rng;
 pub mod skill;
-pub mod topology;
 pub mod verify;
 
 pub use engine::{AdapterSummary, Backend, BackendChoice, Ensemble, Timings};

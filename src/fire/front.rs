@@ -4,9 +4,9 @@
 use crate::field::FireInputs;
 use crate::fire::ellipse::{EllipseParams, DEFAULT_LB_MAX};
 use crate::fire::richards::spread_rate;
-use crate::geometry::{
-    clip::clip_loops_grown, rediscretise::merge_close, rediscretise::split_by_eq4, RediscretiseParams,
-};
+use crate::geometry::clip::{clip_loops_grown, is_star_ccw};
+use crate::geometry::rediscretise::{merge_close, split_by_eq4};
+use crate::geometry::{signed_area, RediscretiseParams};
 use crate::math::{Point, Real, Vector};
 
 /// Parameters of one step of the fire model.
@@ -56,16 +56,44 @@ pub fn huygens_displacements(ring: &[Point], inputs: &FireInputs, t_min: Real, p
 /// The topology part of a step, applied to the moved ring: domain edge, merge, loop clipping
 /// against the previous front (see [`crate::geometry::clip::clip_loops_grown`]: burned ground
 /// stays burned, so the area never shrinks even when the front pinches into pieces), eq. (4).
-/// [`Front::step`] and the ensemble's CPU topology both use it. Returns `None` only if nothing
-/// with positive area is left.
-pub fn finish_step_grown(previous: &[Point], mut moved: Vec<Point>, p: &StepParams) -> Option<Vec<Point>> {
+/// Every engine uses it: [`Front::step`] (`spread`, `monitor`) and the ensemble. Returns `None`
+/// only if nothing with positive area is left.
+pub fn finish_step_grown(previous: &[Point], moved: Vec<Point>, p: &StepParams) -> Option<Vec<Point>> {
+    finish_step(
+        PreviousFront { len: previous.len(), signed_area_m2: signed_area(previous) },
+        || previous.to_vec(),
+        moved,
+        p,
+    )
+}
+
+/// What the topology step needs of the front before the step without building it: its vertex
+/// count and signed area (the ensemble keeps its rings in f32 and builds the f64 ring only when
+/// the shortcut does not apply).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PreviousFront {
+    pub len: usize,
+    pub signed_area_m2: Real,
+}
+
+/// [`finish_step_grown`] with the previous front given by [`PreviousFront`] and built by
+/// `previous` only when needed. Shortcut: a merged ring that is star-shaped and CCW
+/// ([`is_star_ccw`]) and did not lose area is what loop clipping would return unchanged, so the
+/// sweep and the overlay run only for the rest (a test checks the result is the same).
+pub fn finish_step(
+    prev: PreviousFront,
+    previous: impl FnOnce() -> Vec<Point>,
+    mut moved: Vec<Point>,
+    p: &StepParams,
+) -> Option<Vec<Point>> {
     let g = p.domain_m;
     for q in &mut moved {
         q.x = q.x.clamp(0.0, g);
         q.y = q.y.clamp(0.0, g);
     }
     let merged = merge_close(&moved, p.rediscretise.merge_fraction * p.rediscretise.omega_m);
-    let clipped = clip_loops_grown(&merged, previous)?;
+    let keep = is_star_ccw(&merged) && (prev.len < 3 || signed_area(&merged) >= prev.signed_area_m2);
+    let clipped = if keep { merged } else { clip_loops_grown(&merged, &previous())? };
     Some(split_by_eq4(&clipped, p.rediscretise.omega_m))
 }
 
@@ -94,5 +122,52 @@ impl Front {
     /// Perimeter length, m.
     pub fn perimeter_m(&self) -> Real {
         crate::geometry::perimeter_length(&self.ring)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ensemble::rng::CounterRng;
+    use crate::geometry::is_simple;
+    use crate::math::pt;
+
+    /// The step's topology with loop clipping always run.
+    fn without_shortcut(previous: &[Point], mut moved: Vec<Point>, p: &StepParams) -> Option<Vec<Point>> {
+        for q in &mut moved {
+            q.x = q.x.clamp(0.0, p.domain_m);
+            q.y = q.y.clamp(0.0, p.domain_m);
+        }
+        let merged = merge_close(&moved, p.rediscretise.merge_fraction * p.rediscretise.omega_m);
+        Some(split_by_eq4(&clip_loops_grown(&merged, previous)?, p.rediscretise.omega_m))
+    }
+
+    #[test]
+    fn shortcut_equals_clipping_on_random_rings() {
+        let p = StepParams::default();
+        let mut rng = CounterRng::new(42, 0, 0);
+        for k in 0..300 {
+            // wobbly rings, some self-intersecting
+            let n = 20 + (k % 50);
+            let amp = 0.05 + 0.6 * rng.uniform();
+            let freq = 1 + (rng.next_u64() % 9) as usize;
+            let ring: Vec<Point> = (0..n)
+                .map(|i| {
+                    let a = std::f64::consts::TAU * i as f64 / n as f64;
+                    let r = 500.0 * (1.0 + amp * (freq as f64 * a).sin()) + 30.0 * rng.normal();
+                    pt(10_000.0 + r * a.cos(), 10_000.0 + r * a.sin())
+                })
+                .collect();
+            // the front before: the same wobble, smaller (or, now and then, larger: area lost)
+            let s = if k % 7 == 0 { 1.02 } else { 0.97 };
+            let prev: Vec<Point> =
+                ring.iter().map(|q| pt(10_000.0 + s * (q.x - 10_000.0), 10_000.0 + s * (q.y - 10_000.0))).collect();
+            let a = without_shortcut(&prev, ring.clone(), &p);
+            let b = finish_step_grown(&prev, ring.clone(), &p);
+            assert_eq!(a, b, "ring {k}");
+            if is_star_ccw(&ring) {
+                assert!(is_simple(&ring));
+            }
+        }
     }
 }

@@ -18,6 +18,39 @@ use i_overlay::core::fill_rule::FillRule;
 use i_overlay::core::overlay_rule::OverlayRule;
 use i_overlay::float::overlay::{FloatOverlay, OverlayOptions};
 
+/// The star-shape shortcut of loop clipping: a ring whose every edge turns counter-clockwise
+/// around its vertex centroid and winds around it exactly once is star-shaped about that point,
+/// hence simple and counter-clockwise, so it has no loop to clip. An O(N) test that spares most
+/// steps the sweep-line crossing search.
+///
+/// True when `ring` is strictly star-shaped about its vertex centroid with winding number 1
+/// (so it is simple and counter-clockwise).
+pub fn is_star_ccw(ring: &[Point]) -> bool {
+    let n = ring.len();
+    if n < 3 {
+        return false;
+    }
+    let (mut cx, mut cy) = (0.0, 0.0);
+    for p in ring {
+        cx += p.x;
+        cy += p.y;
+    }
+    let c = pt(cx / n as f64, cy / n as f64);
+    let mut crossings = 0usize;
+    for i in 0..n {
+        let a = ring[i] - c;
+        let b = ring[(i + 1) % n] - c;
+        if a.x * b.y - a.y * b.x <= 0.0 {
+            return false;
+        }
+        // Each edge turns CCW by less than π, so the total turn is 2π·(crossings of +x ray).
+        if a.y < 0.0 && b.y >= 0.0 {
+            crossings += 1;
+        }
+    }
+    crossings == 1
+}
+
 /// Remove every self-intersection of `ring`; returns the outer ring of the largest burned
 /// component, counter-clockwise, or `None` when nothing with positive area is left.
 pub fn clip_loops(ring: &[Point]) -> Option<Vec<Point>> {
@@ -119,6 +152,24 @@ pub(crate) fn to_points(shapes: Vec<Vec<Vec<[f64; 2]>>>) -> Vec<Vec<Vec<Point>>>
 mod tests {
     use super::*;
     use crate::geometry::ring::{area, is_ccw, is_simple, regular_polygon};
+
+    #[test]
+    fn star_test_accepts_convex_and_rejects_loops() {
+        assert!(is_star_ccw(&regular_polygon(pt(5.0, 5.0), 10.0, 30)));
+        let mut cw = regular_polygon(pt(5.0, 5.0), 10.0, 30);
+        cw.reverse();
+        assert!(!is_star_ccw(&cw));
+        // winding twice around the centre
+        let twice: Vec<Point> = (0..40)
+            .map(|i| {
+                let a = std::f64::consts::TAU * 2.0 * i as f64 / 40.0;
+                pt(a.cos(), a.sin())
+            })
+            .collect();
+        assert!(!is_star_ccw(&twice));
+        let bow = vec![pt(0.0, 0.0), pt(2.0, 2.0), pt(2.0, 0.0), pt(0.0, 2.0)];
+        assert!(!is_star_ccw(&bow));
+    }
 
     #[test]
     fn simple_ring_is_kept_as_is() {
