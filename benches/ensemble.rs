@@ -4,7 +4,7 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use firefront::ensemble::bench::bench_ensemble;
-use firefront::ensemble::engine::{Backend, BackendChoice};
+use firefront::ensemble::{Backend, BackendChoice};
 use std::hint::black_box;
 
 const CASES: [(usize, usize); 3] = [(64, 1024), (1024, 1024), (4096, 1024)];

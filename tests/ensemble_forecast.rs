@@ -2,8 +2,8 @@
 //! not depend on the thread count, the GPU backend gives the CPU backend's forecast, and the
 //! CLI writes what it promises and rejects bad flags with exit code 2.
 
-use firefront::ensemble::engine::Backend;
 use firefront::ensemble::forecast::{build_ensemble, run_forecast, ForecastConfig, TruthSpec};
+use firefront::ensemble::Backend;
 use firefront::ensemble::PerturbationSpec;
 use firefront::field::FireInputs;
 use firefront::fire::{Front, StepParams};
@@ -134,10 +134,9 @@ fn forecast_skill_is_sane() {
     }
 }
 
-#[cfg(feature = "gpu")]
 #[test]
 fn gpu_forecast_matches_the_cpu_forecast() {
-    let mut gpu = match firefront::ensemble::gpu::GpuKernel::new(true) {
+    let mut gpu = match firefront::ensemble::kernel::gpu::GpuKernel::new(true) {
         Ok(k) => Backend::Gpu(Box::new(k)),
         Err(e) => {
             if std::env::var("FIREFRONT_REQUIRE_GPU").as_deref() == Ok("1") {

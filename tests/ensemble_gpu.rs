@@ -3,21 +3,27 @@
 //!
 //! GPU tests skip with a notice when no adapter exists, and fail when FIREFRONT_REQUIRE_GPU=1.
 
-#[cfg(feature = "gpu")]
-use firefront::ensemble::cpu::huygens::huygens_step;
-use firefront::ensemble::layout::{Member32, StepParams32};
-#[cfg(feature = "gpu")]
-use firefront::ensemble::verify::{compare, random_case, REL_TOLERANCE};
+use firefront::ensemble::kernel::cpu::huygens_step;
+use firefront::ensemble::kernel::gpu::GpuKernel;
+use firefront::ensemble::kernel::layout::{Member32, StepParams32};
+use firefront::ensemble::kernel::verify::{compare, random_case, REL_TOLERANCE};
+use firefront::ensemble::kernel::HuygensKernel;
 
+/// Every `.wgsl` file under `src/` (each kernel keeps its shader in its own module folder).
 fn shader_sources() -> Vec<(String, String)> {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
-    let mut v: Vec<(String, String)> = std::fs::read_dir(&dir)
-        .expect("shaders/")
-        .filter_map(|e| e.ok())
-        .map(|e| e.path())
-        .filter(|p| p.extension().is_some_and(|x| x == "wgsl"))
-        .map(|p| (p.display().to_string(), std::fs::read_to_string(&p).expect("read shader")))
-        .collect();
+    fn walk(dir: &std::path::Path, out: &mut Vec<(String, String)>) {
+        for e in std::fs::read_dir(dir).expect("read src/").flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                walk(&p, out);
+            } else if p.extension().is_some_and(|x| x == "wgsl") {
+                out.push((p.display().to_string(), std::fs::read_to_string(&p).expect("read shader")));
+            }
+        }
+    }
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut v = Vec::new();
+    walk(&dir, &mut v);
     v.sort();
     assert!(!v.is_empty(), "no shaders found in {}", dir.display());
     v
@@ -49,7 +55,7 @@ fn wgsl_struct(module: &naga::Module, name: &str) -> (Vec<(String, u32)>, u32) {
 #[test]
 fn rust_and_wgsl_struct_layouts_match() {
     use std::mem::{offset_of, size_of};
-    let src = include_str!("../shaders/huygens.wgsl");
+    let src = firefront::ensemble::kernel::HUYGENS_WGSL;
     let module = naga::front::wgsl::parse_str(src).expect("parse");
     let (members, span) = wgsl_struct(&module, "Params");
     let rust: Vec<(&str, usize)> = vec![
@@ -93,11 +99,11 @@ fn rust_and_wgsl_struct_layouts_match() {
     assert_eq!(size_of::<[f32; 4]>(), 16);
 }
 
-#[cfg(feature = "gpu")]
-fn gpu() -> Option<firefront::ensemble::gpu::GpuKernel> {
-    match firefront::ensemble::gpu::GpuKernel::new(true) {
+fn gpu() -> Option<GpuKernel> {
+    match GpuKernel::new(true) {
         Ok(k) => {
-            eprintln!("GPU adapter: {} ({:?})", k.info().name, k.info().device_type);
+            let a = k.summary();
+            eprintln!("GPU adapter: {} ({})", a.name, a.device_type);
             Some(k)
         }
         Err(e) => {
@@ -110,7 +116,6 @@ fn gpu() -> Option<firefront::ensemble::gpu::GpuKernel> {
     }
 }
 
-#[cfg(feature = "gpu")]
 #[test]
 fn gpu_agrees_with_the_cpu_mirror_on_random_inputs() {
     let Some(mut k) = gpu() else { return };
@@ -119,7 +124,7 @@ fn gpu_agrees_with_the_cpu_mirror_on_random_inputs() {
         let mut cpu = Vec::new();
         huygens_step(&batch, &ms, &params, &grid, noise.as_ref(), &mut cpu);
         let mut out = Vec::new();
-        k.step(&batch, &ms, &params, (&grid, seed), noise.as_ref(), &mut out, 1).expect("gpu step");
+        k.run(&batch, &ms, &params, (&grid, seed), noise.as_ref(), &mut out, 1).expect("gpu step");
         let (worst, same) = compare(&batch, &cpu, &out);
         eprintln!(
             "seed {seed}: {} vertices, max rel. error {worst:.2e}, bitwise equal {:.1} %",
@@ -131,34 +136,32 @@ fn gpu_agrees_with_the_cpu_mirror_on_random_inputs() {
     }
 }
 
-#[cfg(feature = "gpu")]
 #[test]
 fn chunked_and_2d_dispatch_give_the_same_result() {
     let Some(mut k) = gpu() else { return };
     let (batch, ms, params, grid, noise) = random_case(9, 200, true);
     let mut whole = Vec::new();
-    k.step(&batch, &ms, &params, (&grid, 1), noise.as_ref(), &mut whole, 1).expect("gpu step");
+    k.run(&batch, &ms, &params, (&grid, 1), noise.as_ref(), &mut whole, 1).expect("gpu step");
     k.set_max_chunk_vertices(700); // many chunks of whole members
     let mut chunked = Vec::new();
-    k.step(&batch, &ms, &params, (&grid, 1), noise.as_ref(), &mut chunked, 1).expect("gpu chunked step");
+    k.run(&batch, &ms, &params, (&grid, 1), noise.as_ref(), &mut chunked, 1).expect("gpu chunked step");
     assert_eq!(whole, chunked);
 }
 
-#[cfg(feature = "gpu")]
 #[test]
 fn gpu_is_deterministic_run_to_run() {
     let Some(mut k) = gpu() else { return };
     let (batch, ms, params, grid, noise) = random_case(5, 64, true);
     let mut a = Vec::new();
     let mut b = Vec::new();
-    k.step(&batch, &ms, &params, (&grid, 1), noise.as_ref(), &mut a, 1).expect("gpu step");
-    k.step(&batch, &ms, &params, (&grid, 1), noise.as_ref(), &mut b, 1).expect("gpu step");
+    k.run(&batch, &ms, &params, (&grid, 1), noise.as_ref(), &mut a, 1).expect("gpu step");
+    k.run(&batch, &ms, &params, (&grid, 1), noise.as_ref(), &mut b, 1).expect("gpu step");
     assert_eq!(a, b);
 }
 
 #[test]
 fn auto_never_picks_a_cpu_type_adapter() {
-    use firefront::ensemble::engine::{Backend, BackendChoice};
+    use firefront::ensemble::{Backend, BackendChoice};
     let (b, notice) = Backend::select(BackendChoice::Auto).expect("auto always gives a backend");
     match b.adapter() {
         Some(a) => assert_ne!(a.device_type, "Cpu", "auto picked {a:?}"),

@@ -2,7 +2,9 @@
 
 use clap::Args;
 use firefront::ensemble::bench::{bench_case, BenchRow, KERNEL_BYTES_PER_VERTEX};
-use firefront::ensemble::engine::{Backend, BackendChoice};
+use firefront::ensemble::kernel::gpu::{list_adapters as wgpu_adapters, GpuKernel};
+use firefront::ensemble::kernel::verify::{verify_gpu, VerifyCase, REL_TOLERANCE};
+use firefront::ensemble::{Backend, BackendChoice};
 use firefront::error::Error;
 use firefront::Result;
 
@@ -149,30 +151,23 @@ pub fn run(a: BenchArgs) -> Result<()> {
     Ok(())
 }
 
-#[cfg(feature = "gpu")]
 fn list_adapters() {
-    let list = firefront::ensemble::gpu::list_adapters();
+    let list = wgpu_adapters();
     if list.is_empty() {
-        println!("no wgpu adapter");
+        println!("no wgpu adapter (or a build without the `gpu` feature)");
     }
     for a in list {
         println!("{} | {} | {} | {}", a.name, a.device_type, a.backend, a.driver);
     }
 }
 
-#[cfg(not(feature = "gpu"))]
-fn list_adapters() {
-    println!("built without the `gpu` feature");
-}
-
 /// GPU kernel vs CPU mirror on random inputs; an error (exit 1) on any mismatch.
-#[cfg(feature = "gpu")]
-fn verify(allow_cpu_adapter: bool) -> Result<Vec<firefront::ensemble::verify::VerifyCase>> {
-    use firefront::ensemble::verify::{verify_gpu, REL_TOLERANCE};
-    let mut k = firefront::ensemble::gpu::GpuKernel::new(allow_cpu_adapter)
+fn verify(allow_cpu_adapter: bool) -> Result<Vec<VerifyCase>> {
+    let mut k = GpuKernel::new(allow_cpu_adapter)
         .map_err(|e| Error::usage("--verify", format!("no GPU adapter to verify: {e}")))?;
     let cases = verify_gpu(&mut k)?;
-    eprintln!("verify on {} ({:?}):", k.info().name, k.info().device_type);
+    let adapter = k.summary();
+    eprintln!("verify on {} ({}):", adapter.name, adapter.device_type);
     eprintln!(
         "{:>5} {:>8} {:>9} {:>6} {:>14} {:>10} {:>8}",
         "seed", "members", "vertices", "noise", "max rel. err", "bitwise %", "chunked"
@@ -197,9 +192,4 @@ fn verify(allow_cpu_adapter: bool) -> Result<Vec<firefront::ensemble::verify::Ve
         return Err(Error::Runtime(format!("GPU and CPU disagree beyond the relative tolerance {REL_TOLERANCE}")));
     }
     Ok(cases)
-}
-
-#[cfg(not(feature = "gpu"))]
-fn verify(_allow_cpu_adapter: bool) -> Result<Vec<()>> {
-    Err(Error::usage("--verify", "this binary was built without the `gpu` feature"))
 }

@@ -1,10 +1,10 @@
 //! `firefront forecast`: a burn-probability forecast from a start state, on the CPU or a GPU.
 
 use clap::Args;
-use firefront::ensemble::engine::{Backend, BackendChoice};
 use firefront::ensemble::forecast::{run_forecast, ForecastConfig, ForecastResult, TruthSpec};
 use firefront::ensemble::grid::esri_ascii;
 use firefront::ensemble::PerturbationSpec;
+use firefront::ensemble::{Backend, BackendChoice};
 use firefront::error::Error;
 use firefront::field::FireInputs;
 use firefront::fire::simulate::simulate;
@@ -41,8 +41,8 @@ pub struct ForecastArgs {
     #[arg(long = "horizon-min", allow_negative_numbers = true, default_value_t = 60.0)]
     pub horizon_min: f64,
     /// auto (a real GPU if there is one, else the CPU), cpu, or gpu (any adapter, lavapipe too).
-    #[arg(long, default_value = "auto")]
-    pub backend: String,
+    #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
+    pub backend: BackendChoice,
     /// Fields the members are perturbations of: `truth` (the scenario's true fields) or the
     /// historical scenario A, B or C (the truth scaled by Table I's factor). Default: truth,
     /// or the monitoring run's historical scenario with --from-monitor.
@@ -206,8 +206,6 @@ fn fields_for(s: &Scenario, truth: &FireInputs, which: &str) -> Result<FireInput
 }
 
 pub fn run(a: ForecastArgs) -> Result<()> {
-    let choice = BackendChoice::parse(&a.backend)
-        .ok_or_else(|| Error::usage("--backend", format!("expected auto, cpu or gpu (got `{}`)", a.backend)))?;
     if a.members == 0 || a.members > 65_536 {
         return Err(Error::usage("--members", format!("must be between 1 and 65536 (got {})", a.members)));
     }
@@ -283,7 +281,7 @@ pub fn run(a: ForecastArgs) -> Result<()> {
     let truth_inputs = s.true_inputs(s.seed)?;
     let inputs = fields_for(&s, &truth_inputs, &fields_name)?;
     let out = prepare_out_dir(&a.out, "--out")?;
-    let (mut backend, notice) = Backend::select(choice)?;
+    let (mut backend, notice) = Backend::select(a.backend)?;
     if let Some(n) = notice {
         eprintln!("{n}");
     }

@@ -6,8 +6,9 @@
 //! `vertices` vertices 30 m apart (0.6 Ω, so rediscretisation keeps the count about constant
 //! over a few steps).
 
-use crate::ensemble::engine::{Backend, Ensemble};
+use crate::ensemble::engine::Ensemble;
 use crate::ensemble::fields::sample_grid;
+use crate::ensemble::kernel::Backend;
 use crate::ensemble::perturb::{draw_member, draw_noise, PerturbationSpec};
 use crate::error::Result;
 use crate::field::paper::{generate, PaperFieldParams};

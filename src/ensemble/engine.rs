@@ -2,8 +2,8 @@
 //! members at once, then the topology work (clipping, rediscretisation) on the CPU, rayon over
 //! members. Timings are kept per phase.
 
-use crate::ensemble::cpu;
-use crate::ensemble::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
+use crate::ensemble::kernel::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
+use crate::ensemble::kernel::{Backend, HuygensKernel, KernelCost};
 use crate::error::{Error, Result};
 use crate::fire::front::{finish_step, PreviousFront};
 use crate::fire::StepParams;
@@ -11,96 +11,6 @@ use crate::math::{pt, Point};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::time::Instant;
-
-/// Which backend the user asked for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum BackendChoice {
-    /// A real GPU when there is one (not a CPU-type adapter such as lavapipe), else the CPU.
-    Auto,
-    /// rayon on the CPU.
-    Cpu,
-    /// Any wgpu adapter, lavapipe included; an error when there is none.
-    Gpu,
-}
-
-impl BackendChoice {
-    /// Parse `auto|cpu|gpu`.
-    pub fn parse(s: &str) -> Option<Self> {
-        match s {
-            "auto" => Some(Self::Auto),
-            "cpu" => Some(Self::Cpu),
-            "gpu" => Some(Self::Gpu),
-            _ => None,
-        }
-    }
-}
-
-/// What we know of the adapter a backend runs on.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct AdapterSummary {
-    pub name: String,
-    /// wgpu's device type: DiscreteGpu, IntegratedGpu, VirtualGpu, Cpu, Other.
-    pub device_type: String,
-    pub backend: String,
-    pub driver: String,
-}
-
-/// The backend in use, chosen at run time.
-pub enum Backend {
-    Cpu,
-    #[cfg(feature = "gpu")]
-    Gpu(Box<crate::ensemble::gpu::GpuKernel>),
-}
-
-impl std::fmt::Debug for Backend {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "Backend::{}", self.name())
-    }
-}
-
-impl Backend {
-    /// Resolve a choice. Returns the backend and, for `auto` falling back to the CPU, a one-line
-    /// notice saying why.
-    pub fn select(choice: BackendChoice) -> Result<(Backend, Option<String>)> {
-        match choice {
-            BackendChoice::Cpu => Ok((Backend::Cpu, None)),
-            #[cfg(feature = "gpu")]
-            BackendChoice::Auto => match crate::ensemble::gpu::GpuKernel::new(false) {
-                Ok(k) => Ok((Backend::Gpu(Box::new(k)), None)),
-                Err(why) => Ok((Backend::Cpu, Some(format!("backend auto: using the CPU ({why})")))),
-            },
-            #[cfg(feature = "gpu")]
-            BackendChoice::Gpu => match crate::ensemble::gpu::GpuKernel::new(true) {
-                Ok(k) => Ok((Backend::Gpu(Box::new(k)), None)),
-                Err(why) => Err(Error::usage("--backend gpu", format!("no usable GPU adapter: {why}"))),
-            },
-            #[cfg(not(feature = "gpu"))]
-            BackendChoice::Auto => {
-                Ok((Backend::Cpu, Some("backend auto: using the CPU (built without the `gpu` feature)".into())))
-            }
-            #[cfg(not(feature = "gpu"))]
-            BackendChoice::Gpu => Err(Error::usage("--backend gpu", "this binary was built without the `gpu` feature")),
-        }
-    }
-
-    /// `cpu` or `gpu`.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Backend::Cpu => "cpu",
-            #[cfg(feature = "gpu")]
-            Backend::Gpu(_) => "gpu",
-        }
-    }
-
-    /// The adapter of a GPU backend.
-    pub fn adapter(&self) -> Option<AdapterSummary> {
-        match self {
-            Backend::Cpu => None,
-            #[cfg(feature = "gpu")]
-            Backend::Gpu(k) => Some(k.summary()),
-        }
-    }
-}
 
 /// Seconds spent per phase (summed over steps).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
@@ -125,20 +35,20 @@ pub struct Timings {
     pub overlapped_wall_s: f64,
 }
 
+impl std::ops::AddAssign<KernelCost> for Timings {
+    fn add_assign(&mut self, cost: KernelCost) {
+        self.kernel_s += cost.kernel_s;
+        self.upload_s += cost.upload_s;
+        self.download_s += cost.download_s;
+        self.kernel_from_timestamps = cost.from_timestamps;
+    }
+}
+
 impl Timings {
     /// Sum of the phases.
     pub fn total_s(&self) -> f64 {
         self.kernel_s + self.upload_s + self.download_s + self.topology_s + self.pack_s + self.fields_s
     }
-}
-
-/// What one kernel run cost, as a backend reports it.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct KernelCost {
-    pub kernel_s: f64,
-    pub upload_s: f64,
-    pub download_s: f64,
-    pub from_timestamps: bool,
 }
 
 /// A contiguous range of members packed into one batch (the GPU backend overlaps the kernel of
@@ -151,7 +61,6 @@ struct Group {
 }
 
 /// Groups a GPU step is split into, so that the CPU clips group g − 1 while the GPU moves g.
-#[cfg(feature = "gpu")]
 const PIPELINE_GROUPS: usize = 4;
 
 /// A batch of members, each a CCW ring, stepped together.
@@ -314,24 +223,7 @@ impl Ensemble {
         noise: Option<&NoiseLattice>,
         repeats: u32,
     ) -> Result<KernelCost> {
-        Ok(match backend {
-            Backend::Cpu => {
-                let t = Instant::now();
-                for _ in 0..repeats.max(1) {
-                    cpu::huygens::huygens_step(&gr.batch, members, params, grid.0, noise, &mut gr.moved);
-                }
-                KernelCost { kernel_s: t.elapsed().as_secs_f64(), ..Default::default() }
-            }
-            #[cfg(feature = "gpu")]
-            Backend::Gpu(k) => k.step(&gr.batch, members, params, grid, noise, &mut gr.moved, repeats.max(1))?,
-        })
-    }
-
-    fn add_cost(&mut self, cost: KernelCost) {
-        self.timings.kernel_s += cost.kernel_s;
-        self.timings.upload_s += cost.upload_s;
-        self.timings.download_s += cost.download_s;
-        self.timings.kernel_from_timestamps = cost.from_timestamps;
+        backend.run(&gr.batch, members, params, grid, noise, &mut gr.moved, repeats)
     }
 
     /// Run the kernel `repeats` times on the packed batches (the results land in the groups'
@@ -341,13 +233,9 @@ impl Ensemble {
         let grid = (&self.grid, self.grid_version);
         let mut total = KernelCost::default();
         for gr in &mut self.groups {
-            let c = Self::kernel_on(backend, gr, &self.members, &params, grid, self.noise.as_ref(), repeats)?;
-            total.kernel_s += c.kernel_s;
-            total.upload_s += c.upload_s;
-            total.download_s += c.download_s;
-            total.from_timestamps = c.from_timestamps;
+            total += Self::kernel_on(backend, gr, &self.members, &params, grid, self.noise.as_ref(), repeats)?;
         }
-        self.add_cost(total);
+        self.timings += total;
         Ok(())
     }
 
@@ -366,7 +254,6 @@ impl Ensemble {
                 }
                 self.timings.topology_s += t.elapsed().as_secs_f64();
             }
-            #[cfg(feature = "gpu")]
             Backend::Gpu(_) => self.step_pipelined(backend)?,
         }
         self.steps_done += 1;
@@ -374,7 +261,6 @@ impl Ensemble {
         Ok(())
     }
 
-    #[cfg(feature = "gpu")]
     fn step_pipelined(&mut self, backend: &mut Backend) -> Result<()> {
         let wall = Instant::now();
         let g = if self.rings.len() >= 4 * PIPELINE_GROUPS { PIPELINE_GROUPS } else { 1 };
@@ -415,15 +301,12 @@ impl Ensemble {
             );
             topo_s += cpu_side?;
             if let Some((c, p, nv)) = gpu_side? {
-                cost.kernel_s += c.kernel_s;
-                cost.upload_s += c.upload_s;
-                cost.download_s += c.download_s;
-                cost.from_timestamps = c.from_timestamps;
+                cost += c;
                 pack_s += p;
                 vertices += nv as u64;
             }
         }
-        self.add_cost(cost);
+        self.timings += cost;
         self.timings.pack_s += pack_s;
         self.timings.topology_s += topo_s;
         self.timings.overlapped_wall_s += wall.elapsed().as_secs_f64();

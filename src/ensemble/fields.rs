@@ -1,6 +1,6 @@
 //! Sampling the model's input fields (any [`FireInputs`]) onto the f32 grid the kernels read.
 
-use crate::ensemble::layout::FieldGrid;
+use crate::ensemble::kernel::layout::FieldGrid;
 use crate::field::FireInputs;
 use crate::math::Point;
 use rayon::prelude::*;
@@ -69,7 +69,7 @@ pub fn resample_window(inputs: &FireInputs, grid: &mut FieldGrid, lo: Point, hi:
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ensemble::cpu::huygens::sample_field;
+    use crate::ensemble::kernel::cpu::sample_field;
     use crate::field::{CellPartition, FireInputs, Uniform};
     use crate::math::pt;
     use std::sync::Arc;

@@ -12,9 +12,10 @@
 //! fraction q of the members. P10 is the wide envelope, P90 the core.
 
 use crate::ensemble::contour::{contour_polygons, Polygon};
-use crate::ensemble::engine::{AdapterSummary, Backend, Ensemble, Timings};
+use crate::ensemble::engine::{Ensemble, Timings};
 use crate::ensemble::fields::{resample_window, sample_grid};
 use crate::ensemble::grid::{active_window, ArrivalAccumulator, GridSpec};
+use crate::ensemble::kernel::{AdapterSummary, Backend};
 use crate::ensemble::perturb::{draw_member, draw_noise, PerturbationSpec};
 use crate::ensemble::skill::{brier, reliability, sorensen, Skill};
 use crate::error::Result;
@@ -126,7 +127,8 @@ pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<Forec
     let factor = ens.members.iter().map(|m| m.ros_factor).fold(0.0f32, f32::max)
         * ens.noise.as_ref().map_or(1.0, |n| n.factors.iter().copied().fold(0.0f32, f32::max));
     let factor = factor as f64;
-    let max_ros = |g: &crate::ensemble::layout::FieldGrid| g.cells.iter().map(|c| c[0]).fold(0.0f32, f32::max) as f64;
+    let max_ros =
+        |g: &crate::ensemble::kernel::layout::FieldGrid| g.cells.iter().map(|c| c[0]).fold(0.0f32, f32::max) as f64;
     let mut reach_m_per_min = max_ros(&ens.grid) * factor;
     let mut acc = ArrivalAccumulator::new(grid, cfg.members, &LEVELS, cfg.truth.is_some());
     let mut truth = cfg.truth.as_ref().map(|t| (Front::new(t.ring.clone(), cfg.start_t_min), &t.inputs));

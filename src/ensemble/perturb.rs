@@ -10,7 +10,7 @@
 //!
 //! Member 0 is always the unperturbed control run when `control_member` is set.
 
-use crate::ensemble::layout::{Member32, NoiseLattice};
+use crate::ensemble::kernel::layout::{Member32, NoiseLattice};
 use crate::ensemble::rng::{streams, CounterRng};
 use serde::{Deserialize, Serialize};
 

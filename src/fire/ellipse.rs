@@ -1,6 +1,6 @@
 //! Elliptical fire shape from rate of spread and wind speed (Anderson's length-to-breadth ratio,
 //! as in FARSITE), written once for any float type: the f64 engine and the f32 CPU mirror of the
-//! WGSL kernel call this same code; `shaders/huygens.wgsl` is the only second copy (a test ties
+//! WGSL kernel call this same code; `ensemble/kernel/huygens.wgsl` is the only second copy (a test ties
 //! its coefficients to [`LB_COEFFICIENTS`]).
 
 use num_traits::Float;
@@ -112,7 +112,7 @@ mod tests {
 
     #[test]
     fn the_shader_uses_the_same_curve() {
-        let wgsl = include_str!("../../shaders/huygens.wgsl");
+        let wgsl = crate::ensemble::kernel::HUYGENS_WGSL;
         let [k0, k1, k2, k3, k4] = LB_COEFFICIENTS;
         let line = format!("{k0} * exp({k1} * u) + {k2} * exp(-{k3} * u) - {k4}");
         assert!(wgsl.contains(&line), "huygens.wgsl no longer has `{line}`");

@@ -1,9 +1,10 @@
 //! GPU-vs-CPU verification on random inputs, shared by the tests and by `firefront bench
 //! --verify` (so a machine with a GPU but no toolchain can run the check from the binary).
 
-#[cfg(feature = "gpu")]
-use crate::ensemble::cpu::huygens::huygens_step;
-use crate::ensemble::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
+use super::cpu::huygens_step;
+use super::gpu::GpuKernel;
+use super::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
+use super::HuygensKernel;
 use crate::ensemble::rng::CounterRng;
 use serde::Serialize;
 
@@ -130,20 +131,19 @@ pub struct VerifyCase {
 pub const REL_TOLERANCE: f64 = 1e-3;
 
 /// Run the GPU kernel against its CPU mirror on random batches.
-#[cfg(feature = "gpu")]
-pub fn verify_gpu(k: &mut crate::ensemble::gpu::GpuKernel) -> crate::error::Result<Vec<VerifyCase>> {
+pub fn verify_gpu(k: &mut GpuKernel) -> crate::error::Result<Vec<VerifyCase>> {
     let mut out = Vec::new();
     for (seed, members, noise_on) in [(1u64, 40usize, false), (2, 123, true), (3, 1, true), (4, 2000, true)] {
         let (batch, ms, params, grid, noise) = random_case(seed, members, noise_on);
         let mut cpu = Vec::new();
         huygens_step(&batch, &ms, &params, &grid, noise.as_ref(), &mut cpu);
         let mut gpu = Vec::new();
-        k.step(&batch, &ms, &params, (&grid, seed), noise.as_ref(), &mut gpu, 1)?;
+        k.run(&batch, &ms, &params, (&grid, seed), noise.as_ref(), &mut gpu, 1)?;
         let (max_rel_error, bitwise_equal) = compare(&batch, &cpu, &gpu);
         let saved = k.max_chunk_vertices();
         k.set_max_chunk_vertices(997);
         let mut chunked = Vec::new();
-        let r = k.step(&batch, &ms, &params, (&grid, seed), noise.as_ref(), &mut chunked, 1);
+        let r = k.run(&batch, &ms, &params, (&grid, seed), noise.as_ref(), &mut chunked, 1);
         k.set_max_chunk_vertices(saved);
         r?;
         out.push(VerifyCase {

@@ -1,4 +1,4 @@
-//! The wgpu backend: `shaders/huygens.wgsl` over all vertices of all members per dispatch.
+//! The wgpu backend: `huygens.wgsl` over all vertices of all members per dispatch.
 //!
 //! Buffers persist between steps and grow as needed; the input grid, the members and the noise
 //! lattice are uploaded only when they change. Each step is three submissions so the timing
@@ -6,15 +6,13 @@
 //! Batches larger than one storage binding allows, or than the dispatch limits, run in chunks of
 //! whole members; more than 65535 workgroups dispatch in 2-D.
 
-use crate::ensemble::engine::{AdapterSummary, KernelCost};
-use crate::ensemble::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
+use super::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
+use super::{AdapterSummary, HuygensKernel, KernelCost, HUYGENS_WGSL};
 use crate::error::{Error, Result};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 use wgpu::util::DeviceExt;
 
-/// The WGSL source of the Huygens kernel.
-pub const HUYGENS_WGSL: &str = include_str!("../../shaders/huygens.wgsl");
 const WORKGROUP: u32 = 256;
 const POLL_TIMEOUT: Duration = Duration::from_secs(60);
 
@@ -288,7 +286,7 @@ impl GpuKernel {
     }
 
     /// Run the kernel `repeats` times over the batch and read the moved positions into `out`.
-    pub fn step(
+    fn step(
         &mut self,
         batch: &Batch,
         members: &[Member32],
@@ -449,5 +447,20 @@ impl GpuKernel {
         };
         buffer.unmap();
         Ok(v)
+    }
+}
+
+impl HuygensKernel for GpuKernel {
+    fn run(
+        &mut self,
+        batch: &Batch,
+        members: &[Member32],
+        params: &StepParams32,
+        grid: (&FieldGrid, u64),
+        noise: Option<&NoiseLattice>,
+        out: &mut Vec<[f32; 2]>,
+        repeats: u32,
+    ) -> Result<KernelCost> {
+        self.step(batch, members, params, grid, noise, out, repeats)
     }
 }

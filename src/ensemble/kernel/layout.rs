@@ -1,6 +1,6 @@
 //! The ensemble as the GPU sees it: struct of arrays over all vertices of all members, member
 //! offsets and neighbour indices, and the `#[repr(C)]` mirrors of the WGSL structs in
-//! `shaders/huygens.wgsl` (tests check that sizes and offsets agree with naga's layout).
+//! `huygens.wgsl` (tests check that sizes and offsets agree with naga's layout).
 //!
 //! Positions are `f32` metres relative to the ensemble's local origin (WGSL has no `f64`; near
 //! the origin f32 resolves millimetres over tens of kilometres).

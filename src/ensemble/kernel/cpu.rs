@@ -1,9 +1,9 @@
-//! CPU mirror of `shaders/huygens.wgsl`: one Huygens step (eq. 2–3) of every vertex of a
+//! CPU mirror of `huygens.wgsl`: one Huygens step (eq. 2–3) of every vertex of a
 //! [`Batch`], in `f32`, over rayon. The ellipse and eq. 3 are the f64 engine's own generic code
 //! ([`crate::fire::ellipse`], [`crate::fire::richards`]) at `f32`; what is written here is the
 //! shader's part around them (field lookup, member perturbation, noise).
 
-use crate::ensemble::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
+use crate::ensemble::kernel::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
 use crate::fire::ellipse::EllipseParams;
 use crate::fire::richards::spread_rate_sc;
 use rayon::prelude::*;
