@@ -19,9 +19,10 @@
 //! as everywhere in the model. If a boolean returns nothing, the estimate is kept.
 
 use crate::geometry::clip::positive_region;
+use crate::geometry::Aabb;
 use crate::geometry::{contains_point, make_ccw, signed_area};
 use crate::math::Point;
-use crate::uav::{clip_ring_to_box, clip_segment_to_box, Fov};
+use crate::uav::Fov;
 
 /// What one UAV saw of the true fire at one time.
 #[derive(Debug, Clone, PartialEq)]
@@ -39,7 +40,7 @@ impl Sighting {
     /// Sense the true ring `truth` through `fov`.
     pub fn new(truth: &[Point], fov: Fov) -> Self {
         let (lo, hi) = (fov.min(), fov.max());
-        let burned = if fov.is_empty() { Vec::new() } else { clip_ring_to_box(truth, lo, hi) };
+        let burned = if fov.is_empty() { Vec::new() } else { Aabb::new(lo, hi).clip_ring(truth) };
         Self {
             fov,
             boundary_seen: ring_crosses_box(truth, &fov),
@@ -63,7 +64,7 @@ pub fn ring_crosses_box(ring: &[Point], fov: &Fov) -> bool {
         if a.x.max(b.x) < lo.x || a.x.min(b.x) > hi.x || a.y.max(b.y) < lo.y || a.y.min(b.y) > hi.y {
             return false;
         }
-        clip_segment_to_box(a, b, lo, hi).is_some()
+        Aabb::new(lo, hi).clip_segment(a, b).is_some()
     })
 }
 
@@ -182,7 +183,7 @@ pub fn fuse_perimeter(estimate: &[Point], sightings: &[Sighting]) -> Option<Vec<
 fn fuse_global(estimate: &[Point], relevant: &[&Sighting]) -> Option<Vec<Point>> {
     let mut rings: Vec<Vec<Point>> = Vec::with_capacity(1 + 2 * relevant.len());
     for s in relevant {
-        let mut inside = clip_ring_to_box(estimate, s.fov.min(), s.fov.max());
+        let mut inside = s.fov.aabb().clip_ring(estimate);
         if !inside.is_empty() {
             inside.reverse();
             rings.push(inside);
@@ -277,7 +278,7 @@ fn fuse_windowed(estimate: &[Point], relevant: &[&Sighting]) -> Option<Vec<Point
     for k in 0..n {
         let a = estimate[(start + k) % n];
         let b = estimate[(start + k + 1) % n];
-        match clip_segment_to_box(a, b, lo, hi) {
+        match Aabb::new(lo, hi).clip_segment(a, b) {
             Some((t0, t1)) if t1 > t0 => {
                 if t0 > 0.0 {
                     if cur.is_empty() {
@@ -317,10 +318,10 @@ fn fuse_windowed(estimate: &[Point], relevant: &[&Sighting]) -> Option<Vec<Point
         return None;
     }
     // Local boolean.
-    let local_est = clip_ring_to_box(estimate, lo, hi);
+    let local_est = Aabb::new(lo, hi).clip_ring(estimate);
     let mut rings: Vec<Vec<Point>> = Vec::with_capacity(1 + 2 * relevant.len());
     for s in relevant {
-        let mut inside = clip_ring_to_box(&local_est, s.fov.min(), s.fov.max());
+        let mut inside = s.fov.aabb().clip_ring(&local_est);
         if !inside.is_empty() {
             inside.reverse();
             rings.push(inside);

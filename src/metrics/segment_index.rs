@@ -11,6 +11,7 @@
 //! neighbours in space), leaves of up to `LEAF_SIZE` (4) segments, O(n). Queries walk the tree
 //! depth first, nearer child first, and prune every box that cannot beat the best answer so far.
 
+use crate::geometry::Aabb;
 use crate::math::{Point, Vector};
 
 /// Segments per leaf: small enough to prune well, big enough to keep the tree shallow.
@@ -18,67 +19,6 @@ const LEAF_SIZE: usize = 4;
 /// Padding of leaf boxes, m: far above the rounding of 25 km coordinates (~4e-12 m), far
 /// below anything the metrics resolve.
 const BOX_PAD_M: f64 = 1e-6;
-
-/// Axis-aligned box.
-#[derive(Debug, Clone, Copy)]
-struct Aabb {
-    min: [f64; 2],
-    max: [f64; 2],
-}
-
-impl Aabb {
-    const EMPTY: Aabb = Aabb { min: [f64::INFINITY; 2], max: [f64::NEG_INFINITY; 2] };
-
-    fn grow(&mut self, p: Point) {
-        for k in 0..2 {
-            self.min[k] = self.min[k].min(p[k]);
-            self.max[k] = self.max[k].max(p[k]);
-        }
-    }
-
-    fn merge(&self, o: &Aabb) -> Aabb {
-        Aabb {
-            min: [self.min[0].min(o.min[0]), self.min[1].min(o.min[1])],
-            max: [self.max[0].max(o.max[0]), self.max[1].max(o.max[1])],
-        }
-    }
-
-    /// Squared distance from `p` to the box (0 inside).
-    fn dist2(&self, p: Point) -> f64 {
-        let mut d2 = 0.0;
-        for k in 0..2 {
-            let d = (self.min[k] - p[k]).max(0.0).max(p[k] - self.max[k]);
-            d2 += d * d;
-        }
-        d2
-    }
-
-    /// Parameter interval [t0, t1] over which `o + t·d` lies in the box, clipped to
-    /// [lo, hi]; `None` when empty (slab method, with the axis-parallel case done apart so a
-    /// zero direction component never divides).
-    fn line_interval(&self, o: Point, d: Vector, lo: f64, hi: f64) -> Option<(f64, f64)> {
-        let (mut t0, mut t1) = (lo, hi);
-        for k in 0..2 {
-            if d[k] == 0.0 {
-                if o[k] < self.min[k] || o[k] > self.max[k] {
-                    return None;
-                }
-            } else {
-                let inv = 1.0 / d[k];
-                let (mut a, mut b) = ((self.min[k] - o[k]) * inv, (self.max[k] - o[k]) * inv);
-                if a > b {
-                    std::mem::swap(&mut a, &mut b);
-                }
-                t0 = t0.max(a);
-                t1 = t1.min(b);
-                if t0 > t1 {
-                    return None;
-                }
-            }
-        }
-        Some((t0, t1))
-    }
-}
 
 #[derive(Debug, Clone, Copy)]
 enum Kind {

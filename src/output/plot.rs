@@ -11,7 +11,8 @@
 //! with a note rather than failing.
 
 use crate::error::{Error, Result};
-use crate::math::Point;
+use crate::geometry::Aabb;
+use crate::math::{pt, Point};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::register_font;
@@ -212,27 +213,11 @@ impl View {
         View { x0: cx - 0.5 * mpp * w, x1: cx + 0.5 * mpp * w, y0: cy - 0.5 * mpp * h, y1: cy + 0.5 * mpp * h }
     }
 
-    /// Liang–Barsky clip of segment p→q; `None` when it lies outside.
+    /// Clip segment p→q to the view ([`Aabb::clip_segment`]); `None` when it lies outside.
     fn clip_segment(&self, p: (f64, f64), q: (f64, f64)) -> Option<((f64, f64), (f64, f64))> {
+        let view = Aabb::new(pt(self.x0, self.y0), pt(self.x1, self.y1));
+        let (t0, t1) = view.clip_segment(pt(p.0, p.1), pt(q.0, q.1))?;
         let (dx, dy) = (q.0 - p.0, q.1 - p.1);
-        let (mut t0, mut t1) = (0.0f64, 1.0f64);
-        for (pk, qk) in [(-dx, p.0 - self.x0), (dx, self.x1 - p.0), (-dy, p.1 - self.y0), (dy, self.y1 - p.1)] {
-            if pk == 0.0 {
-                if qk < 0.0 {
-                    return None;
-                }
-            } else {
-                let r = qk / pk;
-                if pk < 0.0 {
-                    t0 = t0.max(r);
-                } else {
-                    t1 = t1.min(r);
-                }
-                if t0 > t1 {
-                    return None;
-                }
-            }
-        }
         // Unclipped ends are returned exactly, so consecutive segments still join up.
         let a = if t0 == 0.0 { p } else { (p.0 + t0 * dx, p.1 + t0 * dy) };
         let b = if t1 == 1.0 { q } else { (p.0 + t1 * dx, p.1 + t1 * dy) };

@@ -15,7 +15,7 @@
 //!   with the text; we follow the text. Before that it sits on the ground at the depot and senses
 //!   nothing.
 
-use crate::geometry::signed_area;
+use crate::geometry::Aabb;
 use crate::math::{pt, Point};
 use crate::scenario::UavCfg;
 use nalgebra::{Point3, Vector3};
@@ -84,38 +84,14 @@ impl Fov {
         let (lo, hi) = (self.min(), self.max());
         vec![lo, pt(hi.x, lo.y), hi, pt(lo.x, hi.y)]
     }
+    /// The square as a box.
+    pub fn aabb(&self) -> Aabb {
+        Aabb::new(self.min(), self.max())
+    }
     /// True when the square has positive area.
     pub fn is_empty(&self) -> bool {
         !(self.half_side_m > 0.0)
     }
-}
-
-/// Clip segment a→b to the closed box [lo, hi] (Liang–Barsky). Returns the parameters (t0, t1)
-/// of the part inside, if any.
-pub fn clip_segment_to_box(a: Point, b: Point, lo: Point, hi: Point) -> Option<(f64, f64)> {
-    let d = b - a;
-    let (mut t0, mut t1) = (0.0f64, 1.0f64);
-    for (p, q) in [(-d.x, a.x - lo.x), (d.x, hi.x - a.x), (-d.y, a.y - lo.y), (d.y, hi.y - a.y)] {
-        if p == 0.0 {
-            if q < 0.0 {
-                return None;
-            }
-        } else {
-            let r = q / p;
-            if p < 0.0 {
-                if r > t1 {
-                    return None;
-                }
-                t0 = t0.max(r);
-            } else {
-                if r < t0 {
-                    return None;
-                }
-                t1 = t1.min(r);
-            }
-        }
-    }
-    (t0 <= t1).then_some((t0, t1))
 }
 
 /// The arcs of a closed ring inside the FOV, in ring order, each starting and ending on the
@@ -126,13 +102,13 @@ pub fn perimeter_arcs(ring: &[Point], fov: &Fov) -> Vec<Vec<Point>> {
     if n < 2 || fov.is_empty() {
         return Vec::new();
     }
-    let (lo, hi) = (fov.min(), fov.max());
+    let box_ = fov.aabb();
     let mut arcs: Vec<Vec<Point>> = Vec::new();
     let mut cur: Vec<Point> = Vec::new();
     for i in 0..n {
         let a = ring[i];
         let b = ring[(i + 1) % n];
-        match clip_segment_to_box(a, b, lo, hi) {
+        match box_.clip_segment(a, b) {
             Some((t0, t1)) => {
                 let p0 = a + (b - a) * t0;
                 let p1 = a + (b - a) * t1;
@@ -166,62 +142,6 @@ pub fn perimeter_arcs(ring: &[Point], fov: &Fov) -> Vec<Vec<Point>> {
     }
     arcs.retain(|a| a.len() >= 2);
     arcs
-}
-
-/// Sutherland–Hodgman clip of a ring to the FOV square. The result may run along the square's
-/// edges (zero-width bridges between pieces), but its winding-number region is exactly
-/// ring ∩ square, which is what the fusion's boolean needs. Empty when they do not overlap.
-pub fn clip_ring_to_box(ring: &[Point], lo: Point, hi: Point) -> Vec<Point> {
-    let mut poly: Vec<Point> = ring.to_vec();
-    // (axis, bound, keep >= bound?)
-    for (axis, bound, keep_ge) in [(0usize, lo.x, true), (0, hi.x, false), (1, lo.y, true), (1, hi.y, false)] {
-        if poly.is_empty() {
-            break;
-        }
-        let inside = |p: &Point| {
-            let v = if axis == 0 { p.x } else { p.y };
-            if keep_ge {
-                v >= bound
-            } else {
-                v <= bound
-            }
-        };
-        let cut = |a: Point, b: Point| {
-            let (va, vb) = if axis == 0 { (a.x, b.x) } else { (a.y, b.y) };
-            let t = (bound - va) / (vb - va);
-            let mut p = a + (b - a) * t;
-            if axis == 0 {
-                p.x = bound;
-            } else {
-                p.y = bound;
-            }
-            p
-        };
-        let mut out = Vec::with_capacity(poly.len() + 4);
-        let n = poly.len();
-        for i in 0..n {
-            let cur = poly[i];
-            let prev = poly[(i + n - 1) % n];
-            let (ic, ip) = (inside(&cur), inside(&prev));
-            if ic {
-                if !ip {
-                    out.push(cut(prev, cur));
-                }
-                out.push(cur);
-            } else if ip {
-                out.push(cut(prev, cur));
-            }
-        }
-        out.dedup();
-        if out.len() > 1 && out.first() == out.last() {
-            out.pop();
-        }
-        poly = out;
-    }
-    if poly.len() < 3 || signed_area(&poly).abs() < 1e-6 {
-        return Vec::new();
-    }
-    poly
 }
 
 /// Measurement noise of the sensors (all zero by default).
@@ -344,26 +264,5 @@ mod tests {
         assert_eq!(arcs[0].len(), 9);
         // disjoint
         assert!(perimeter_arcs(&ring, &Fov::new(pt(500.0, 0.0), 40.0)).is_empty());
-    }
-
-    #[test]
-    fn clipped_ring_has_the_intersection_area() {
-        let sq = vec![pt(0.0, 0.0), pt(10.0, 0.0), pt(10.0, 10.0), pt(0.0, 10.0)];
-        let c = clip_ring_to_box(&sq, pt(5.0, 5.0), pt(20.0, 20.0));
-        assert!((area(&c) - 25.0).abs() < 1e-9);
-        assert!(clip_ring_to_box(&sq, pt(20.0, 20.0), pt(30.0, 30.0)).is_empty());
-        // concave U shape: two prongs in the box joined along the box edge (degenerate bridge)
-        let u = vec![
-            pt(0.0, 0.0),
-            pt(30.0, 0.0),
-            pt(30.0, 30.0),
-            pt(20.0, 30.0),
-            pt(20.0, 10.0),
-            pt(10.0, 10.0),
-            pt(10.0, 30.0),
-            pt(0.0, 30.0),
-        ];
-        let c = clip_ring_to_box(&u, pt(-5.0, 20.0), pt(35.0, 40.0));
-        assert!((signed_area(&c) - 200.0).abs() < 1e-9, "{}", signed_area(&c));
     }
 }
