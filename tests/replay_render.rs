@@ -4,7 +4,7 @@
 
 use firefront::geometry::regular_polygon;
 use firefront::math::{pt, Point};
-use firefront::output::plot::{FigureFrame, UavMark};
+use firefront::mission::{Frame, UavView};
 use firefront::output::replay::replay_html;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -22,7 +22,7 @@ fn browser() -> Option<PathBuf> {
 
 /// A run-like sequence: a wind-driven ellipse growing for 120 min, estimates around it, two
 /// UAVs circling with FOV squares and growing tracks.
-fn frames() -> Vec<FigureFrame> {
+fn frames() -> Vec<Frame> {
     let mut tracks: Vec<Vec<Point>> = vec![vec![pt(11_500.0, 11_500.0)]; 2];
     (0..=120)
         .map(|k| {
@@ -41,10 +41,10 @@ fn frames() -> Vec<FigureFrame> {
                     let th = t / 15.0 + j as f64 * std::f64::consts::PI;
                     let p = pt(10_000.0 + 4.0 * t + a * th.cos(), 10_000.0 + 2.0 * t + b * th.sin());
                     tracks[j].push(p);
-                    UavMark { x_m: p.x, y_m: p.y, z_m: 150.0, fov_side_m: 300.0, track: tracks[j].clone() }
+                    UavView { x_m: p.x, y_m: p.y, z_m: 150.0, fov_side_m: 300.0, track: tracks[j].clone() }
                 })
                 .collect();
-            FigureFrame {
+            Frame {
                 t_min: t,
                 truth: ellipse(1.0, 600),
                 sws: ellipse(0.96, 400),

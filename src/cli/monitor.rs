@@ -5,7 +5,7 @@ use firefront::math::Point;
 use firefront::mission::{
     run_monitor_detailed, DetailOptions, Frame, Historical, MonitorConfig, MonitorDetail, PlannerKind,
 };
-use firefront::output::plot::{self, FigureFrame};
+use firefront::output::plot;
 use firefront::output::replay as plot_replay;
 use firefront::output::{fmt_f64, geojson, perimeters, prepare_out_dir, write_atomic};
 use firefront::{Error, Result};
@@ -245,8 +245,8 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
         cfg.seed,
         cfg.planner.name()
     );
-    let figure_frames: &[FigureFrame] = &d.frames;
-    let every_10: Vec<FigureFrame> =
+    let figure_frames: &[Frame] = &d.frames;
+    let every_10: Vec<Frame> =
         figure_frames.iter().filter(|fr| (fr.t_min / 10.0 - (fr.t_min / 10.0).round()).abs() < 1e-9).cloned().collect();
     plot::fig8_snapshots_png(&out.join("snapshots.png"), &every_10, &title)?;
     names.push("snapshots.png".to_string());

@@ -28,6 +28,14 @@ impl Default for StepParams {
     }
 }
 
+/// A perimeter at a snapshot time with its role (`true`, `sws`, `swh`, `mwu`, …).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Snapshot {
+    pub t_min: f64,
+    pub role: String,
+    pub ring: Vec<Point>,
+}
+
 /// A fire perimeter at a time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Front {

@@ -8,5 +8,5 @@ pub mod richards;
 pub mod simulate;
 
 pub use ellipse::{EllipseParams, DEFAULT_LB_MAX};
-pub use front::{Front, StepParams};
+pub use front::{Front, Snapshot, StepParams};
 pub use richards::spread_rate;

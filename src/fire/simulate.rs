@@ -1,8 +1,8 @@
 //! Running a front for a duration with snapshots (the engine behind `firefront spread`).
 
 use crate::field::FireInputs;
+use crate::fire::Snapshot;
 use crate::fire::{Front, StepParams};
-use crate::output::perimeters::Snapshot;
 
 /// Result of a run.
 #[derive(Debug, Clone)]

@@ -22,16 +22,20 @@
 //! Replan storms are avoided: a UAV whose new plan ends where it already is holds position and
 //! triggers a replan only after `hold_replan_min` (30 s); at most one replan per step.
 
+pub mod frame;
+
+pub use frame::{Frame, UavView};
+
 use crate::error::Result;
 use crate::field::FireInputs;
 use crate::fire::simulate::step_count;
+use crate::fire::Snapshot;
 use crate::fire::{Front, StepParams};
 use crate::fusion::field::FieldFusionParams;
 use crate::fusion::{fuse_perimeter, FusedInputs, Sighting};
 use crate::guidance::{velocity_toward, Follower};
 use crate::math::{pt, Point};
 use crate::metrics::{eps_d_indexed, score_indexed, SegmentIndex};
-use crate::output::perimeters::Snapshot;
 use crate::planning::circulate::{self, CirculateParams};
 use crate::planning::plan_all;
 use crate::planning::waypoints::{self, altitude_m, nearest_point_on_ring};
@@ -170,11 +174,6 @@ impl DetailOptions {
         Self { frame_every_min: 1.0, track_tail_min: 10.0, rows_and_snapshots: true, extras: true }
     }
 }
-
-/// The state at one time, for figures and the replay: the figure module's own frame type, so
-/// nothing is copied field by field on the way to the PNG and the HTML. A UAV's `track` is its
-/// ground track over the last `track_tail_min`, oldest first, ending at the UAV.
-pub use crate::output::plot::{FigureFrame as Frame, UavMark as UavView};
 
 /// A UAV's state at one time (`uavs.csv`).
 #[derive(Debug, Clone, Copy, PartialEq)]

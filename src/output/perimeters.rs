@@ -1,15 +1,7 @@
 //! `perimeters.csv`: `t_min,role,vertex,x_m,y_m`, one row per vertex, counter-clockwise, ring
 //! not closed, one ring per snapshot and role.
 
-use crate::math::Point;
-
-/// A perimeter at a snapshot time with its role (`true`, `sws`, `swh`, `mwu`, …).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Snapshot {
-    pub t_min: f64,
-    pub role: String,
-    pub ring: Vec<Point>,
-}
+use crate::fire::Snapshot;
 
 /// The CSV text of a list of snapshots.
 pub fn perimeters_csv(snapshots: &[Snapshot]) -> String {

@@ -13,6 +13,7 @@
 use crate::error::{Error, Result};
 use crate::geometry::Aabb;
 use crate::math::{pt, Point};
+use crate::mission::{Frame, UavView};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::register_font;
@@ -22,38 +23,6 @@ use std::path::{Path, PathBuf};
 static DEJAVU_SANS: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 /// The family every figure asks for; the embedded font is registered under it.
 const FONT: &str = "sans-serif";
-
-/// One UAV in a snapshot.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct UavMark {
-    /// Position, m.
-    pub x_m: f64,
-    /// Position, m.
-    pub y_m: f64,
-    /// Altitude above ground, m.
-    pub z_m: f64,
-    /// Side of its square field of view (eq. 6), m.
-    pub fov_side_m: f64,
-    /// The path flown so far (up to this snapshot), m.
-    pub track: Vec<Point>,
-}
-
-/// One snapshot of a run: the true perimeter, the three estimates and the UAVs.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct FigureFrame {
-    /// Simulated time, min.
-    pub t_min: f64,
-    /// True perimeter.
-    pub truth: Vec<Point>,
-    /// The system's estimate (model on fused perimeter and fields).
-    pub sws: Vec<Point>,
-    /// The model on historical fields only.
-    pub swh: Vec<Point>,
-    /// What the UAVs alone have seen.
-    pub mwu: Vec<Point>,
-    /// The UAVs at this time.
-    pub uavs: Vec<UavMark>,
-}
 
 /// One line of Fig. 9: E_d of one estimator against the number of UAVs, for one historical
 /// scenario.
@@ -304,7 +273,7 @@ fn to_km(ring: &[Point]) -> Vec<(f64, f64)> {
     ring.iter().map(km).collect()
 }
 
-fn fov_square_km(u: &UavMark) -> Option<[(f64, f64); 4]> {
+fn fov_square_km(u: &UavView) -> Option<[(f64, f64); 4]> {
     let h = 0.5 * u.fov_side_m;
     if !(h.is_finite() && h > 0.0 && u.x_m.is_finite() && u.y_m.is_finite()) {
         return None;
@@ -382,7 +351,7 @@ fn grid_columns(n: usize) -> usize {
 /// the fire and the UAVs at that time with equal x/y scale, axes in km. The true perimeter is
 /// black, SWS blue, SWH orange dashed, MWU green; each UAV has a colour, its FOV square is
 /// shaded, its track so far is a thin line, its position a triangle. One legend on top.
-pub fn fig8_snapshots_png(path: &Path, frames: &[FigureFrame], title_text: &str) -> Result<()> {
+pub fn fig8_snapshots_png(path: &Path, frames: &[Frame], title_text: &str) -> Result<()> {
     let cols = grid_columns(frames.len());
     let rows = frames.len().div_ceil(cols).max(1);
     // At least as wide as the legend's perimeter entries; fewer columns get wider panels.
@@ -432,7 +401,7 @@ pub fn fig8_snapshots_png(path: &Path, frames: &[FigureFrame], title_text: &str)
     })
 }
 
-fn snapshot_panel(panel: &Area, f: &FigureFrame) -> DrawResult<()> {
+fn snapshot_panel(panel: &Area, f: &Frame) -> DrawResult<()> {
     let panel = panel.titled(&format!("t = {:.0} min", f.t_min), font(18))?;
     let (aw, ah) = panel.dim_in_pixel();
     let pw = aw.saturating_sub(2 * PANEL_MARGIN_PX + Y_LABEL_PX);
@@ -688,13 +657,13 @@ mod tests {
         (be(16), be(20))
     }
 
-    fn frames(n: usize, uavs: usize) -> Vec<FigureFrame> {
+    fn frames(n: usize, uavs: usize) -> Vec<Frame> {
         (0..n)
             .map(|k| {
                 let t = 10.0 * (k + 1) as f64;
                 let c = pt(10_000.0, 10_000.0);
                 let r = 100.0 + 20.0 * t;
-                FigureFrame {
+                Frame {
                     t_min: t,
                     truth: regular_polygon(c, r, 200),
                     sws: regular_polygon(pt(c.x + 10.0, c.y), r * 0.97, 150),
@@ -703,7 +672,7 @@ mod tests {
                     uavs: (0..uavs)
                         .map(|j| {
                             let a = j as f64 * 2.0 + t / 30.0;
-                            UavMark {
+                            UavView {
                                 x_m: c.x + r * a.cos(),
                                 y_m: c.y + r * a.sin(),
                                 z_m: 120.0,
@@ -770,12 +739,12 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         fig8_snapshots_png(&dir.path().join("a.png"), &[], "empty").unwrap();
         let odd = vec![
-            FigureFrame { t_min: 0.0, ..Default::default() },
-            FigureFrame { t_min: 1.0, truth: vec![pt(5.0, 5.0)], ..Default::default() },
-            FigureFrame {
+            Frame { t_min: 0.0, ..Default::default() },
+            Frame { t_min: 1.0, truth: vec![pt(5.0, 5.0)], ..Default::default() },
+            Frame {
                 t_min: 2.0,
                 truth: vec![pt(f64::NAN, 1.0), pt(2.0, 2.0), pt(3.0, 1.0)],
-                uavs: vec![UavMark { x_m: 1.0, y_m: 1.0, z_m: 0.0, fov_side_m: 0.0, track: vec![] }],
+                uavs: vec![UavView { x_m: 1.0, y_m: 1.0, z_m: 0.0, fov_side_m: 0.0, track: vec![] }],
                 ..Default::default()
             },
         ];

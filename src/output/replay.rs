@@ -15,7 +15,7 @@
 
 use crate::math::Point;
 use crate::metrics::{eps_d_indexed, SegmentIndex};
-use crate::output::plot::FigureFrame;
+use crate::mission::Frame;
 use serde_json::{json, Value};
 
 /// Douglas–Peucker tolerance for the perimeters in the page, m. The page never zooms below
@@ -25,7 +25,7 @@ pub const SIMPLIFY_TOLERANCE_M: f64 = 0.25;
 const RESOLUTION_M: f64 = 0.1;
 
 /// Build the page for `frames` (the caller passes one per simulated minute).
-pub fn replay_html(frames: &[FigureFrame], title: &str) -> String {
+pub fn replay_html(frames: &[Frame], title: &str) -> String {
     let data = replay_data(frames, title);
     // "</" inside the JSON (only possible in strings) would end the script element early.
     let json = serde_json::to_string(&data).unwrap_or_else(|_| "{}".into()).replace("</", "<\\/");
@@ -160,7 +160,7 @@ impl Stitched {
 }
 
 /// The JSON the page reads.
-fn replay_data(frames: &[FigureFrame], title: &str) -> Value {
+fn replay_data(frames: &[Frame], title: &str) -> Value {
     // Origin: the south-west corner of everything, rounded down to 100 m.
     let (mut ox, mut oy) = (f64::INFINITY, f64::INFINITY);
     let all = frames.iter().flat_map(|f| {
@@ -613,22 +613,22 @@ mod tests {
     use super::*;
     use crate::geometry::regular_polygon;
     use crate::math::pt;
-    use crate::output::plot::UavMark;
+    use crate::mission::UavView;
 
-    fn frames(n: usize) -> Vec<FigureFrame> {
+    fn frames(n: usize) -> Vec<Frame> {
         let mut track = vec![pt(11_500.0, 11_500.0)];
         (0..n)
             .map(|k| {
                 let t = k as f64;
                 let r = 100.0 + 15.0 * t;
                 track.push(pt(10_000.0 + r, 10_000.0 + t));
-                FigureFrame {
+                Frame {
                     t_min: t,
                     truth: regular_polygon(pt(10_000.0, 10_000.0), r, 400),
                     sws: regular_polygon(pt(10_000.0, 10_000.0), r * 0.95, 300),
                     swh: regular_polygon(pt(10_000.0, 10_000.0), r * 0.8, 300),
                     mwu: regular_polygon(pt(10_000.0, 10_000.0), 100.0, 80),
-                    uavs: vec![UavMark {
+                    uavs: vec![UavView {
                         x_m: 10_000.0 + r,
                         y_m: 10_000.0 + t,
                         z_m: 100.0,
@@ -729,10 +729,10 @@ mod tests {
     fn empty_and_degenerate_frames() {
         let html = replay_html(&[], "empty");
         assert!(html.contains("\"frames\":[]"));
-        let odd = vec![FigureFrame {
+        let odd = vec![Frame {
             t_min: f64::NAN,
             truth: vec![pt(f64::NAN, 0.0)],
-            uavs: vec![UavMark { x_m: f64::INFINITY, ..Default::default() }],
+            uavs: vec![UavView { x_m: f64::INFINITY, ..Default::default() }],
             ..Default::default()
         }];
         let html = replay_html(&odd, "odd");

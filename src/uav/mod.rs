@@ -222,7 +222,7 @@ impl Uav {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{area, regular_polygon};
+    use crate::geometry::regular_polygon;
 
     #[test]
     fn fov_side_of_table_one_camera() {

@@ -1,0 +1,37 @@
+//! What a monitoring run shows at one time (Fig. 8 panels, replay frames).
+
+use crate::math::Point;
+
+/// One UAV in a snapshot.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct UavView {
+    /// Position, m.
+    pub x_m: f64,
+    /// Position, m.
+    pub y_m: f64,
+    /// Altitude above ground, m.
+    pub z_m: f64,
+    /// Side of its square field of view (eq. 6), m.
+    pub fov_side_m: f64,
+    /// The path flown so far (up to this snapshot), m.
+    pub track: Vec<Point>,
+}
+
+/// The state of a monitoring run at one time, for figures and the replay: the true perimeter,
+/// the three estimates and the UAVs. A UAV's `track` is its ground track over the last
+/// `track_tail_min`, oldest first, ending at the UAV.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Frame {
+    /// Simulated time, min.
+    pub t_min: f64,
+    /// True perimeter.
+    pub truth: Vec<Point>,
+    /// The system's estimate (model on fused perimeter and fields).
+    pub sws: Vec<Point>,
+    /// The model on historical fields only.
+    pub swh: Vec<Point>,
+    /// What the UAVs alone have seen.
+    pub mwu: Vec<Point>,
+    /// The UAVs at this time.
+    pub uavs: Vec<UavView>,
+}
