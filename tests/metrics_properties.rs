@@ -3,9 +3,10 @@
 //! eq. (8) distances bounded below by nearest-point distances, symmetry, SMD ≤ Hausdorff, and
 //! the Sørensen–Jaccard identity J = S / (2 − S).
 
+use firefront::geometry::SegmentIndex;
 use firefront::math::{pt, Point, Vector};
 use firefront::metrics::{
-    eps_d, hausdorff, jaccard, nearest_distance, segment_distances, sorensen, symmetric_mean_distance, SegmentIndex,
+    eps_d, hausdorff, jaccard, nearest_distance, segment_distances, sorensen, symmetric_mean_distance,
 };
 use proptest::prelude::*;
 

@@ -81,7 +81,7 @@ fn eps_d_timing_and_brute_force_agreement() {
 #[test]
 #[ignore]
 fn index_build_vs_query() {
-    use firefront::metrics::SegmentIndex;
+    use firefront::geometry::SegmentIndex;
     let truth = fire(2000, 2000.0, 0.0);
     let est = fire(2000, 1800.0, 0.7);
     let t0 = Instant::now();

@@ -13,7 +13,7 @@
 //!   arrived); the mean over active cells.
 
 use crate::ensemble::contour::Polygon;
-use crate::geometry::boolean::{overlay, region_area, Rule};
+use crate::geometry::boolean::{overlay, region_area, BoolOp, Fill};
 use crate::geometry::signed_area;
 use crate::math::Point;
 use serde::Serialize;
@@ -96,7 +96,11 @@ pub fn sorensen(polys: &[Polygon], truth: &[Point]) -> (f64, f64, f64) {
     if a + b <= 0.0 {
         return (1.0, a, b);
     }
-    let inter = if rings.is_empty() { 0.0 } else { region_area(&overlay(&rings, &[truth], Rule::Intersect)) };
+    let inter = if rings.is_empty() {
+        0.0
+    } else {
+        region_area(&overlay(&rings, &[truth], BoolOp::Intersection, Fill::NonZero))
+    };
     (2.0 * inter / (a + b), a, b)
 }
 

@@ -6,4 +6,4 @@ pub mod field;
 pub mod perimeter;
 
 pub use field::{FusedField, FusedInputs, MeasuredGrid};
-pub use perimeter::{convex_hull, fuse_perimeter, Sighting};
+pub use perimeter::{fuse_perimeter, Sighting};

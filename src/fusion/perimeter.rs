@@ -6,7 +6,7 @@
 //! S_j = S ∩ Q_j and T_j = truth ∩ Q_j (Sutherland–Hodgman clips to the squares), the ring set
 //! {S, reversed S_j …, T_j …} has winding number w = [S](1 − k) + k[T] at a point inside k FOVs,
 //! which is positive exactly on the fused region (also where FOVs overlap). Its positive region
-//! comes from `geometry::clip::positive_region` (i_overlay).
+//! comes from `geometry::boolean::positive_region` (i_overlay).
 //!
 //! Where nothing can change the estimate is kept without any boolean: a FOV changes nothing when
 //! neither perimeter crosses it and its centre is burned in both or in neither.
@@ -18,9 +18,9 @@
 //! re-unioned; whatever is still apart is dropped (the largest component wins). Holes are dropped
 //! as everywhere in the model. If a boolean returns nothing, the estimate is kept.
 
-use crate::geometry::clip::positive_region;
-use crate::geometry::Aabb;
+use crate::geometry::boolean::positive_region;
 use crate::geometry::{contains_point, make_ccw, signed_area};
+use crate::geometry::{convex_hull, Aabb};
 use crate::math::Point;
 use crate::uav::Fov;
 
@@ -66,33 +66,6 @@ pub fn ring_crosses_box(ring: &[Point], fov: &Fov) -> bool {
         }
         Aabb::new(lo, hi).clip_segment(a, b).is_some()
     })
-}
-
-/// Andrew's monotone chain: the convex hull, CCW, no repeated vertex (collinear points dropped).
-pub fn convex_hull(points: &[Point]) -> Vec<Point> {
-    let mut p: Vec<Point> = points.iter().copied().filter(|q| q.x.is_finite() && q.y.is_finite()).collect();
-    p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
-    p.dedup();
-    if p.len() < 3 {
-        return p;
-    }
-    let cross = |o: Point, a: Point, b: Point| (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
-    let mut h: Vec<Point> = Vec::with_capacity(2 * p.len());
-    for &q in &p {
-        while h.len() >= 2 && cross(h[h.len() - 2], h[h.len() - 1], q) <= 0.0 {
-            h.pop();
-        }
-        h.push(q);
-    }
-    let lower = h.len() + 1;
-    for &q in p.iter().rev().skip(1) {
-        while h.len() >= lower && cross(h[h.len() - 2], h[h.len() - 1], q) <= 0.0 {
-            h.pop();
-        }
-        h.push(q);
-    }
-    h.pop();
-    h
 }
 
 fn outer_rings(shapes: Vec<Vec<Vec<Point>>>) -> Vec<Vec<Point>> {
@@ -406,14 +379,6 @@ mod tests {
     use super::*;
     use crate::geometry::{area, is_simple, regular_polygon};
     use crate::math::pt;
-
-    #[test]
-    fn hull_of_a_square_with_inner_points() {
-        let pts = [pt(0.0, 0.0), pt(2.0, 0.0), pt(1.0, 1.0), pt(2.0, 2.0), pt(0.0, 2.0), pt(1.0, 0.0)];
-        let h = convex_hull(&pts);
-        assert_eq!(h.len(), 4);
-        assert!((signed_area(&h) - 4.0).abs() < 1e-12);
-    }
 
     #[test]
     fn square_fov_over_a_ring_takes_the_truth_inside() {

@@ -11,12 +11,10 @@
 //! which is robust on collinear and overlapping segments and on vertices lying exactly on other
 //! segments. A ring that is already simple is returned unchanged, which is the common case.
 
+use crate::geometry::boolean::{overlay, positive_region, BoolOp, Fill};
 use crate::geometry::crossings::{cut_swallowtails, self_intersections, SelfIntersections};
 use crate::geometry::ring::{make_ccw, signed_area};
 use crate::math::{pt, Point};
-use i_overlay::core::fill_rule::FillRule;
-use i_overlay::core::overlay_rule::OverlayRule;
-use i_overlay::float::overlay::{FloatOverlay, OverlayOptions};
 
 /// The star-shape shortcut of loop clipping: a ring whose every edge turns counter-clockwise
 /// around its vertex centroid and winds around it exactly once is star-shaped about that point,
@@ -104,12 +102,7 @@ pub fn clip_loops_grown(ring: &[Point], previous: &[Point]) -> Option<Vec<Point>
             }
         }
     }
-    let subj = vec![ring.iter().map(|p| [p.x, p.y]).collect::<Vec<_>>()];
-    let clip = vec![previous.iter().map(|p| [p.x, p.y]).collect::<Vec<_>>()];
-    let shapes =
-        FloatOverlay::with_subj_and_clip_custom(&subj, &clip, OverlayOptions::<f64>::ogc(), Default::default())
-            .overlay(OverlayRule::Union, FillRule::Positive);
-    largest_outer(to_points(shapes))
+    largest_outer(overlay(&[ring], &[previous], BoolOp::Union, Fill::Positive))
 }
 
 fn largest_outer(shapes: Vec<Vec<Vec<Point>>>) -> Option<Vec<Point>> {
@@ -131,27 +124,11 @@ fn largest_outer(shapes: Vec<Vec<Vec<Point>>>) -> Option<Vec<Point>> {
     Some(outer)
 }
 
-/// The region of positive winding number of a set of rings, as shapes (outer ring first,
-/// then holes), each ring counter-clockwise for outers.
-pub fn positive_region(rings: &[&[Point]]) -> Vec<Vec<Vec<Point>>> {
-    let subj: Vec<Vec<[f64; 2]>> = rings.iter().map(|r| r.iter().map(|p| [p.x, p.y]).collect()).collect();
-    let options = OverlayOptions::<f64>::ogc();
-    let shapes = FloatOverlay::with_subj_custom(&subj, options, Default::default())
-        .overlay(OverlayRule::Subject, FillRule::Positive);
-    to_points(shapes)
-}
-
-pub(crate) fn to_points(shapes: Vec<Vec<Vec<[f64; 2]>>>) -> Vec<Vec<Vec<Point>>> {
-    shapes
-        .into_iter()
-        .map(|s| s.into_iter().map(|c| c.into_iter().map(|p| pt(p[0], p[1])).collect()).collect())
-        .collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::ring::{area, is_ccw, is_simple, regular_polygon};
+    use crate::geometry::crossings::is_simple;
+    use crate::geometry::ring::{area, is_ccw, regular_polygon};
 
     #[test]
     fn star_test_accepts_convex_and_rejects_loops() {

@@ -165,6 +165,12 @@ pub fn cut_swallowtails(ring: &[Point], crossings: &[Crossing]) -> Option<Vec<Po
     Some(out)
 }
 
+/// Is the ring simple: no two non-adjacent edges touch, no repeated vertex, no fold-back?
+/// O(N log N) for typical fronts.
+pub fn is_simple(ring: &[Point]) -> bool {
+    matches!(self_intersections(ring, true), SelfIntersections::Proper(c) if c.is_empty())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -197,7 +203,7 @@ mod tests {
         assert_eq!(c.len(), 1);
         let cut = cut_swallowtails(&r, &c).expect("a clockwise loop");
         assert_eq!(cut.len(), 5);
-        assert!(crate::geometry::ring::is_simple(&cut));
+        assert!(is_simple(&cut));
     }
 
     #[test]
@@ -208,7 +214,7 @@ mod tests {
         assert_eq!(c.len(), 1);
         let cut = cut_swallowtails(&r, &c).expect("a clockwise loop");
         assert_eq!(cut.len(), 5);
-        assert!(crate::geometry::ring::is_simple(&cut));
+        assert!(is_simple(&cut));
         assert!((crate::geometry::ring::signed_area(&cut) - (100.0 + 25.0 / 3.0)).abs() < 1e-9);
     }
 

@@ -130,7 +130,7 @@ pub fn closest_on_segment(p: Point, a: Point, b: Point) -> Point {
 }
 
 /// Closest point of a closed ring to `p`, by a scan of its edges (`None` for an empty ring).
-/// For many queries against one ring use `metrics::SegmentIndex`.
+/// For many queries against one ring use [`crate::geometry::SegmentIndex`].
 pub fn nearest_point_on_ring(ring: &[Point], p: Point) -> Option<Point> {
     let n = ring.len();
     (0..n)
@@ -144,15 +144,10 @@ pub fn orient(a: Point, b: Point, c: Point) -> Real {
     (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x)
 }
 
-/// Is the ring simple: no two non-adjacent edges touch, no repeated vertex, no fold-back?
-/// O(N log N) for typical fronts (see [`crate::geometry::crossings`]).
-pub fn is_simple(ring: &[Point]) -> bool {
-    matches!(crate::geometry::crossings::self_intersections(ring, true), crate::geometry::crossings::SelfIntersections::Proper(c) if c.is_empty())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::crossings::is_simple;
 
     #[test]
     fn square_measures() {

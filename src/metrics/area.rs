@@ -4,7 +4,7 @@
 //! taken as |A ∪ B| + |A ∩ B| (inclusion–exclusion), so the two scores are consistent with each
 //! other and stay within [0, 1] even for rings that are not simple.
 
-use crate::geometry::boolean::{overlay, region_area, Rule};
+use crate::geometry::boolean::{overlay, region_area, BoolOp, Fill};
 use crate::math::Point;
 
 /// Both overlap scores and the areas they come from.
@@ -30,9 +30,16 @@ pub fn area_scores(a: &[Point], b: &[Point]) -> AreaScores {
     // Fewer than 3 vertices bound no area; i_overlay is not asked about them.
     let subj: Vec<&[Point]> = if a.len() >= 3 { vec![a] } else { vec![] };
     let clip: Vec<&[Point]> = if b.len() >= 3 { vec![b] } else { vec![] };
-    let inter =
-        if subj.is_empty() || clip.is_empty() { 0.0 } else { region_area(&overlay(&subj, &clip, Rule::Intersect)) };
-    let union = if subj.is_empty() && clip.is_empty() { 0.0 } else { region_area(&overlay(&subj, &clip, Rule::Union)) };
+    let inter = if subj.is_empty() || clip.is_empty() {
+        0.0
+    } else {
+        region_area(&overlay(&subj, &clip, BoolOp::Intersection, Fill::NonZero))
+    };
+    let union = if subj.is_empty() && clip.is_empty() {
+        0.0
+    } else {
+        region_area(&overlay(&subj, &clip, BoolOp::Union, Fill::NonZero))
+    };
     if union <= 0.0 {
         return AreaScores { sorensen: 1.0, jaccard: 1.0, intersection_m2: 0.0, union_m2: 0.0 };
     }

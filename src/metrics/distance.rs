@@ -3,7 +3,7 @@
 //! that misses a lobe of the truth is penalised) and they integrate along the curves, so vertex
 //! density does not bias them.
 
-use super::segment_index::SegmentIndex;
+use crate::geometry::SegmentIndex;
 use crate::math::Point;
 
 /// Distance from `p` to the closest point of the closed ring (∞ for an empty ring). One query,

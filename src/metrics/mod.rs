@@ -13,13 +13,12 @@
 pub mod area;
 pub mod distance;
 pub mod normal_line;
-pub mod segment_index;
 
 pub use area::{area_scores, jaccard, sorensen, AreaScores};
 pub use distance::{hausdorff, nearest_distance, symmetric_mean_distance};
 pub use normal_line::{eps_d, eps_d_indexed, segment_distances, SegmentDistance};
-pub use segment_index::SegmentIndex;
 
+use crate::geometry::SegmentIndex;
 use crate::math::Point;
 
 /// ε_d of one estimate against the truth at one time, plus companions.

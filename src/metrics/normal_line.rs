@@ -9,8 +9,8 @@
 //! counted. The same distances, against the measured perimeter, are the d^m of Algorithm 1's
 //! waypoints, so they are exposed per segment by [`segment_distances`].
 
-use super::segment_index::SegmentIndex;
 use super::PerimeterError;
+use crate::geometry::SegmentIndex;
 use crate::math::{Point, Vector};
 
 /// The distance of one estimate segment to the truth.

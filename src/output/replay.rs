@@ -13,8 +13,9 @@
 //! When the page has drawn its first frame it sets `document.title` to "… — replay ready"
 //! and fills `<pre id="status">`; scripts/check-replay.sh looks for both in headless Chromium.
 
+use crate::geometry::SegmentIndex;
 use crate::math::Point;
-use crate::metrics::{eps_d_indexed, SegmentIndex};
+use crate::metrics::eps_d_indexed;
 use crate::mission::Frame;
 use serde_json::{json, Value};
 
@@ -62,7 +63,7 @@ fn delta_encode(pts: &[Point], origin: (f64, f64)) -> Vec<i64> {
 }
 
 fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
-    (p - crate::metrics::segment_index::closest_on_segment(p, a, b)).norm()
+    (p - crate::geometry::closest_on_segment(p, a, b)).norm()
 }
 
 /// Douglas–Peucker on the open chain `pts[lo..=hi]`, marking kept vertices (iterative, so a

@@ -12,8 +12,9 @@
 //! The normal-line distances are those of the metric (`metrics::segment_distances`, BVH-indexed),
 //! so the planner and the score agree on what "distance between perimeters" means.
 
+use crate::geometry::SegmentIndex;
 use crate::math::Point;
-use crate::metrics::{segment_distances, SegmentIndex};
+use crate::metrics::segment_distances;
 use nalgebra::Point3;
 
 /// A waypoint w_i = [κ̂_i^m, z_i] and its d_i^m.

@@ -2,10 +2,11 @@
 //!
 //! The metrics ask two questions many times against one perimeter: "nearest point to p" and
 //! "nearest crossing of the line through p along n". A brute-force scan is O(M) per question
-//! (O(N·M) per metric call); this tree answers both in about O(log M). It is written here,
-//! rather than taken from parry2d, because parry2d is `f32`: at 10–25 km from the origin an
-//! `f32` coordinate has a resolution of about 1–2 mm, so two identical rings would not give
-//! exactly zero error, and the CPU engine is `f64` throughout.
+//! (O(N·M) per metric call); this tree answers both in about O(log M). It is `f64` because at
+//! 10–25 km from the origin an `f32` coordinate has a resolution of about 1–2 mm, so two
+//! identical rings would not give exactly zero error. (parry2d, once listed as a dependency, is
+//! `f32` and was never used; parry2d-f64's BVH could answer the same queries, but every metric
+//! value of the paper's runs comes from this tree, tested against brute force, so it stays.)
 //!
 //! Build: bottom-up over runs of consecutive segments (a perimeter's neighbours in order are
 //! neighbours in space), leaves of up to `LEAF_SIZE` (4) segments, O(n). Queries walk the tree
@@ -234,7 +235,7 @@ fn build(segs: &[(Point, Point)], nodes: &mut Vec<Node>) -> u32 {
     level[0]
 }
 
-pub use crate::geometry::closest_on_segment;
+use crate::geometry::closest_on_segment;
 
 fn cross(u: Vector, v: Vector) -> f64 {
     u.x * v.y - u.y * v.x
