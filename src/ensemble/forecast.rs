@@ -11,10 +11,9 @@
 //! Pq perimeter: the contour of burn probability q, bounding the cells burned by at least a
 //! fraction q of the members. P10 is the wide envelope, P90 the core.
 
-use crate::ensemble::contour::{contour_polygons, Polygon};
 use crate::ensemble::engine::{Ensemble, Timings};
 use crate::ensemble::fields::{resample_window, sample_grid};
-use crate::ensemble::grid::{active_window, ArrivalAccumulator, GridSpec};
+use crate::ensemble::grid::{active_window, ArrivalAccumulator};
 use crate::ensemble::kernel::{AdapterSummary, Backend};
 use crate::ensemble::perturb::{draw_member, draw_noise, PerturbationSpec};
 use crate::ensemble::skill::{brier, reliability, sorensen, Skill};
@@ -23,6 +22,9 @@ use crate::field::FireInputs;
 use crate::fire::simulate::step_count;
 use crate::fire::{Front, StepParams};
 use crate::geometry::centroid;
+use crate::geometry::contour::contour_polygons;
+use crate::geometry::grid::GridSpec;
+use crate::geometry::Polygon;
 use crate::math::Point;
 use std::time::Instant;
 

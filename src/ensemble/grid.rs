@@ -1,4 +1,4 @@
-//! Output grids of a forecast: rasterising rings onto cells, and accumulating, snapshot by
+//! Output grids of a forecast: accumulating, snapshot by
 //! snapshot, how many members have burned each cell (→ burn probability, arrival-time
 //! quantiles, and the CRPS of arrival time against the truth).
 //!
@@ -7,115 +7,10 @@
 //! at a cell is the first snapshot time at which the cell is inside its front, so arrival times
 //! have the resolution of the snapshot interval.
 
+use crate::geometry::grid::{rasterize, GridSpec};
 use crate::math::Point;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU32, Ordering};
-
-/// A regular grid of square cells; row 0 is the southern-most row here (ESRI output flips it).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct GridSpec {
-    pub nx: usize,
-    pub ny: usize,
-    /// South-west corner, m.
-    pub x0_m: f64,
-    pub y0_m: f64,
-    pub cell_m: f64,
-}
-
-impl GridSpec {
-    /// Cells of `cell_m` covering `[0, domain_m]²`.
-    pub fn covering_domain(domain_m: f64, cell_m: f64) -> Self {
-        let n = ((domain_m / cell_m).ceil() as usize).max(1);
-        Self { nx: n, ny: n, x0_m: 0.0, y0_m: 0.0, cell_m }
-    }
-
-    /// Number of cells.
-    pub fn len(&self) -> usize {
-        self.nx * self.ny
-    }
-
-    /// True when the grid has no cells.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
-    /// Centre of cell (ix, iy).
-    pub fn centre(&self, ix: usize, iy: usize) -> Point {
-        crate::math::pt(self.x0_m + (ix as f64 + 0.5) * self.cell_m, self.y0_m + (iy as f64 + 0.5) * self.cell_m)
-    }
-
-    /// The sub-grid of columns `c0..c1`, rows `r0..r1`.
-    pub fn crop(&self, c0: usize, c1: usize, r0: usize, r1: usize) -> Self {
-        Self {
-            nx: c1 - c0,
-            ny: r1 - r0,
-            x0_m: self.x0_m + c0 as f64 * self.cell_m,
-            y0_m: self.y0_m + r0 as f64 * self.cell_m,
-            cell_m: self.cell_m,
-        }
-    }
-}
-
-/// Call `span(row, col_start, col_end)` for every run of cells whose centre is inside `ring`
-/// (even-odd rule, the half-open crossing rule of [`crate::geometry::contains_point`]).
-pub fn rasterize(ring: &[Point], g: &GridSpec, mut span: impl FnMut(usize, usize, usize)) {
-    let n = ring.len();
-    if n < 3 || g.is_empty() {
-        return;
-    }
-    let (lo, hi) = crate::geometry::bbox(ring);
-    // rows whose centre y lies in [lo.y, hi.y]
-    let r0 = (((lo.y - g.y0_m) / g.cell_m - 0.5).ceil().max(0.0)) as usize;
-    let r1f = ((hi.y - g.y0_m) / g.cell_m - 0.5).floor();
-    if r1f < 0.0 || r0 >= g.ny {
-        return;
-    }
-    let r1 = (r1f as usize).min(g.ny - 1);
-    if r0 > r1 {
-        return;
-    }
-    let mut xs: Vec<(u32, f64)> = Vec::with_capacity(2 * (r1 - r0 + 1));
-    for i in 0..n {
-        let a = ring[i];
-        let b = ring[(i + 1) % n];
-        if a.y == b.y {
-            continue;
-        }
-        let (ylo, yhi) = if a.y < b.y { (a.y, b.y) } else { (b.y, a.y) };
-        // rows with centre yc: ylo ≤ yc < yhi  ⇔  (a.y > yc) != (b.y > yc)
-        let ra = (((ylo - g.y0_m) / g.cell_m - 0.5).ceil().max(r0 as f64)) as usize;
-        let rb_f = ((yhi - g.y0_m) / g.cell_m - 0.5).ceil() - 1.0;
-        if rb_f < ra as f64 {
-            continue;
-        }
-        let rb = (rb_f as usize).min(r1);
-        for r in ra..=rb {
-            let yc = g.y0_m + (r as f64 + 0.5) * g.cell_m;
-            if (a.y > yc) == (b.y > yc) {
-                continue; // rounding at the ends
-            }
-            let x = a.x + (yc - a.y) / (b.y - a.y) * (b.x - a.x);
-            xs.push((r as u32, x));
-        }
-    }
-    xs.sort_unstable_by(|p, q| p.0.cmp(&q.0).then(p.1.total_cmp(&q.1)));
-    let col = |x: f64| (((x - g.x0_m) / g.cell_m - 0.5).ceil().clamp(0.0, g.nx as f64)) as usize;
-    let mut k = 0;
-    while k + 1 < xs.len() {
-        let (r, xa) = xs[k];
-        let (r2, xb) = xs[k + 1];
-        if r != r2 {
-            k += 1;
-            continue;
-        }
-        // centres with xa ≤ xc < xb
-        let (c0, c1) = (col(xa), col(xb));
-        if c1 > c0 {
-            span(r as usize, c0, c1);
-        }
-        k += 2;
-    }
-}
 
 /// Per-member record of which cells have burned.
 #[derive(Debug, Clone)]
@@ -289,36 +184,7 @@ pub fn esri_ascii(g: &GridSpec, window: (usize, usize, usize, usize), values: &[
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{contains_point, regular_polygon};
     use crate::math::pt;
-
-    #[test]
-    fn rasterize_agrees_with_point_in_polygon() {
-        let g = GridSpec { nx: 60, ny: 50, x0_m: -30.0, y0_m: -20.0, cell_m: 2.0 };
-        let mut ring = regular_polygon(pt(10.0, 15.0), 35.0, 7);
-        ring.push(pt(0.0, 0.0)); // a concave notch
-        let mut inside = vec![false; g.len()];
-        rasterize(&ring, &g, |r, c0, c1| {
-            for c in c0..c1 {
-                assert!(!inside[r * g.nx + c], "cell filled twice");
-                inside[r * g.nx + c] = true;
-            }
-        });
-        for r in 0..g.ny {
-            for c in 0..g.nx {
-                assert_eq!(inside[r * g.nx + c], contains_point(&ring, g.centre(c, r)), "cell ({c}, {r})");
-            }
-        }
-    }
-
-    #[test]
-    fn square_covers_the_expected_cells() {
-        let g = GridSpec::covering_domain(100.0, 10.0);
-        let sq = vec![pt(20.0, 20.0), pt(50.0, 20.0), pt(50.0, 40.0), pt(20.0, 40.0)];
-        let mut n = 0;
-        rasterize(&sq, &g, |_, c0, c1| n += c1 - c0);
-        assert_eq!(n, 3 * 2);
-    }
 
     #[test]
     fn quantiles_probability_and_crps_by_hand() {

@@ -16,7 +16,6 @@
 //! the GPU moves the next.
 
 pub mod bench;
-pub mod contour;
 pub mod engine;
 pub mod fields;
 pub mod forecast;

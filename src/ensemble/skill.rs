@@ -12,9 +12,9 @@
 //!   F the ensemble's CDF of arrival, H the truth's step (0 throughout where the truth never
 //!   arrived); the mean over active cells.
 
-use crate::ensemble::contour::Polygon;
 use crate::geometry::boolean::{overlay, region_area, BoolOp, Fill};
 use crate::geometry::signed_area;
+use crate::geometry::Polygon;
 use crate::math::Point;
 use serde::Serialize;
 

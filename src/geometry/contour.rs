@@ -7,24 +7,11 @@
 //! resolved by the mean of their four corners. Crossing points are placed by linear
 //! interpolation along cell edges; node values are at cell centres.
 
-use crate::ensemble::grid::GridSpec;
+use crate::geometry::grid::GridSpec;
+use crate::geometry::polygon::Polygon;
 use crate::geometry::{contains_point, signed_area};
 use crate::math::{pt, Point};
 use std::collections::HashMap;
-
-/// A polygon: an outer ring (CCW) and its holes (CW).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Polygon {
-    pub outer: Vec<Point>,
-    pub holes: Vec<Vec<Point>>,
-}
-
-impl Polygon {
-    /// Area of the outer ring minus the holes, m².
-    pub fn area_m2(&self) -> f64 {
-        signed_area(&self.outer) + self.holes.iter().map(|h| signed_area(h)).sum::<f64>()
-    }
-}
 
 /// Contours of `values` (row-major on `g`, row 0 south) at `level`: the polygons of
 /// {value ≥ level}, largest first. NaN reads as below every level.
