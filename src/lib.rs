@@ -13,7 +13,7 @@
 //! - Perimeters are counter-clockwise rings without a repeated first vertex.
 //!
 //! ## Data flow
-//! `scenario` → `field` → `fire` (the model) → `uav` / `fusion` / `planning` / `guidance` →
+//! `scenario` → `field` → `fire` (the model) → `uav` / `fusion` / `planning` (with guidance) →
 //! `mission` (the closed loop) → `metrics` → `study` (Monte Carlo) / `ensemble` (forecasts) →
 //! `output`.
 
@@ -23,7 +23,6 @@ pub mod field;
 pub mod fire;
 pub mod fusion;
 pub mod geometry;
-pub mod guidance;
 pub mod math;
 pub mod metrics;
 pub mod mission;

@@ -7,6 +7,7 @@
 //!   path between them by Dijkstra over the chain graph (petgraph: edges only between
 //!   neighbouring waypoints, the ring closed, weight = 3-D distance).
 //! - [`circulate`]: the baseline after Casbeer et al. (2006).
+//! - [`guidance`]: Algorithm 2, constant-speed flight toward the current waypoint.
 //!
 //! Edge cases the paper leaves open (our choices):
 //! - no waypoints (no simulated perimeter): every UAV gets an empty plan and holds position;
@@ -20,6 +21,7 @@
 //!   with a one-waypoint region the plan is that waypoint.
 
 pub mod circulate;
+pub mod guidance;
 pub mod waypoints;
 
 use nalgebra::Point3;

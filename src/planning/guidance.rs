@@ -11,7 +11,7 @@ use nalgebra::{Point3, Vector3};
 /// Alg. 2 lines 9–14: the velocity toward `w` at speed `v_ref_m_per_s`.
 ///
 /// ```
-/// use firefront::guidance::velocity_toward;
+/// use firefront::planning::guidance::velocity_toward;
 /// use nalgebra::Point3;
 /// let v = velocity_toward(&Point3::new(0.0, 0.0, 100.0), &Point3::new(-30.0, 40.0, 100.0), 15.0);
 /// assert!((v.x + 9.0).abs() < 1e-12 && (v.y - 12.0).abs() < 1e-12 && v.z.abs() < 1e-12);
