@@ -17,6 +17,7 @@
 //! `mission` (the closed loop) → `metrics` → `study` (Monte Carlo) / `ensemble` (forecasts) →
 //! `output`.
 
+pub mod behave;
 pub mod ensemble;
 pub mod error;
 pub mod field;

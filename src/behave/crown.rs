@@ -1,0 +1,192 @@
+//! Crown fire: initiation (Van Wagner 1977), active crown rate of spread and fire type by
+//! Rothermel (1991) with Scott & Reinhardt (2001), as FARSITE and FlamMap, or by Cruz, Alexander &
+//! Wakimoto (2005), as ELMFIRE.
+//!
+//! - Initiation: a surface fire of Byram intensity I ≥ I₀ = (0.010 CBH (460 + 25.9 FMC))^1.5
+//!   kW/m (CBH m, foliar moisture %) lights the crowns. R′_init = 60 I₀ / HPA (m/min).
+//! - Active crowning needs the crown rate R ≥ R′_active = 3 / CBD (m/min, CBD kg/m³).
+//! - Scott & Reinhardt: R_CA = 3.34 × R(FM10), FM10 at the surface moistures with midflame
+//!   wind 0.4 × the 20-ft wind, on the same slope and wind direction. Passive fires spread at
+//!   R_S + CFB (R_CA − R_S), CFB = (R_S − R′_init)/(R′_SA − R′_init), R′_SA the surface rate at
+//!   the crowning-index wind (the 20-ft wind at which R_CA = R′_active). Fire types: surface,
+//!   torching (passive), crowning (active), conditional (not initiated, but would be active).
+//! - Cruz et al.: R_CA = 11.02 U₁₀^0.90 CBD^0.19 e^(−0.17 EFFM) (m/min; U₁₀ the 10-m wind,
+//!   km/h, taken as 1.15 × the 20-ft wind as ELMFIRE does; EFFM the 1-h moisture, %). With the
+//!   criterion CAC = R_CA / R′_active: active when CAC ≥ 1, otherwise passive at R_CA e^(−CAC).
+//!
+//! Out of scope: spotting from torching trees, crown fire flame length and intensity.
+
+use super::fuel_models::{lookup, Fuel};
+use super::surface::{FuelMoisture, SiteInputs, SurfaceFire, SurfaceFuelbed, SurfaceOptions};
+use super::units::m_per_s_to_km_per_h;
+
+/// Which crown fire model to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CrownMethod {
+    /// Rothermel 1991 + Scott & Reinhardt 2001 (FARSITE, FlamMap).
+    #[default]
+    ScottReinhardt,
+    /// Cruz, Alexander & Wakimoto 2005 (ELMFIRE).
+    Cruz,
+}
+
+/// Fire type.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FireType {
+    Surface,
+    /// Passive crown fire: single trees or groups torch.
+    Torching,
+    /// Active crown fire.
+    Crowning,
+    /// Not initiated from the surface, but a crown fire entering from elsewhere would be active.
+    Conditional,
+}
+
+/// The canopy, for crown fire.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CrownInputs {
+    pub canopy_base_height_m: f64,
+    pub canopy_bulk_density_kg_per_m3: f64,
+    pub foliar_moisture_pct: f64,
+    /// 20-ft (6.1 m) open wind, m/s.
+    pub wind_20ft_m_per_s: f64,
+    /// Wind adjustment factor of the surface fuel (for the crowning-index surface rate).
+    pub surface_waf: f64,
+    pub method: CrownMethod,
+}
+
+/// Crown fire results.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct CrownFire {
+    pub fire_type: FireType,
+    /// Active crown fire rate of spread of the chosen method, m/min.
+    pub crown_ros_m_per_min: f64,
+    /// Rate of spread of the fire given its type (surface, passive or active), m/min.
+    pub final_ros_m_per_min: f64,
+    /// Critical surface fireline intensity for initiation, kW/m.
+    pub critical_intensity_kw_per_m: f64,
+    /// Critical surface rate for initiation, m/min.
+    pub critical_surface_ros_m_per_min: f64,
+    /// Critical crown rate for active crowning, 3/CBD, m/min.
+    pub critical_active_ros_m_per_min: f64,
+    /// Crown fraction burned: Scott & Reinhardt's CFB; for Cruz, whose model has none, the
+    /// criterion CAC capped at 1. 0 for surface fires, 1 for active ones.
+    pub crown_fraction_burned: f64,
+    /// 20-ft wind at which an active crown fire can be sustained (Scott & Reinhardt), m/s.
+    pub crowning_index_20ft_m_per_s: Option<f64>,
+}
+
+/// Van Wagner's critical surface fireline intensity, kW/m.
+pub fn critical_intensity_kw_per_m(cbh_m: f64, foliar_moisture_pct: f64) -> f64 {
+    (0.010 * cbh_m.max(0.0) * (460.0 + 25.9 * foliar_moisture_pct)).powf(1.5)
+}
+
+/// Cruz et al. (2005) active crown rate of spread, m/min (10-m wind km/h, CBD kg/m³, EFFM %).
+pub fn cruz_active_ros_m_per_min(wind_10m_km_per_h: f64, cbd_kg_per_m3: f64, effm_pct: f64) -> f64 {
+    11.02 * wind_10m_km_per_h.max(0.0).powf(0.90) * cbd_kg_per_m3.max(0.0).powf(0.19) * (-0.17 * effm_pct).exp()
+}
+
+/// Fuel model 10's bed at `moisture`, for Rothermel's crown rate.
+pub fn fm10_fuelbed(moisture: &FuelMoisture) -> SurfaceFuelbed {
+    match lookup("10") {
+        Some(Fuel::Burnable(m)) => SurfaceFuelbed::new(&m, moisture),
+        _ => SurfaceFuelbed::non_burnable(), // unreachable: model 10 is in the table
+    }
+}
+
+/// Crown fire from a computed surface fire. `fm10` is [`fm10_fuelbed`] at the same moistures
+/// (passed in so a caller can cache it with the surface bed).
+pub fn crown_fire(
+    surface_bed: &SurfaceFuelbed,
+    surface: &SurfaceFire,
+    fm10: &SurfaceFuelbed,
+    moisture: &FuelMoisture,
+    site: &SiteInputs,
+    crown: &CrownInputs,
+    opt: &SurfaceOptions,
+) -> CrownFire {
+    let i0 = critical_intensity_kw_per_m(crown.canopy_base_height_m, crown.foliar_moisture_pct);
+    let hpa = surface.heat_per_unit_area_kj_per_m2;
+    let r_init = if hpa > 0.0 { 60.0 * i0 / hpa } else { f64::INFINITY };
+    let cbd = crown.canopy_bulk_density_kg_per_m3;
+    let r_active = if cbd > 0.0 { 3.0 / cbd } else { f64::INFINITY };
+    let initiated = surface.ros_head_m_per_min > 0.0 && surface.fireline_intensity_kw_per_m >= i0;
+    let rs = surface.ros_head_m_per_min;
+    let mut out = CrownFire {
+        fire_type: FireType::Surface,
+        crown_ros_m_per_min: 0.0,
+        final_ros_m_per_min: rs,
+        critical_intensity_kw_per_m: i0,
+        critical_surface_ros_m_per_min: r_init,
+        critical_active_ros_m_per_min: r_active,
+        crown_fraction_burned: 0.0,
+        crowning_index_20ft_m_per_s: None,
+    };
+    match crown.method {
+        CrownMethod::ScottReinhardt => {
+            let crown_site = SiteInputs { wind_midflame_m_per_s: 0.4 * crown.wind_20ft_m_per_s, ..*site };
+            let r_ca = 3.34 * fm10.spread(&crown_site, opt).ros_head_m_per_min;
+            out.crown_ros_m_per_min = r_ca;
+            // Crowning index: the 20-ft wind at which 3.34 R10 = R'_active (wind taken along the
+            // direction of maximum spread, so the slope adds as a scalar, as Scott & Reinhardt).
+            let r10_0 = super::units::ft_per_min_to_m_per_min(fm10.ros0_ft_per_min);
+            let phi_s = fm10.slope_factor(site.slope_pct.max(0.0) / 100.0);
+            let ci = if r10_0 > 0.0 && r_active.is_finite() {
+                let phi_w = (r_active / (3.34 * r10_0) - 1.0 - phi_s).max(0.0);
+                Some(super::units::ft_per_min_to_m_per_s(fm10.wind_for_factor(phi_w)) / 0.4)
+            } else {
+                None
+            };
+            out.crowning_index_20ft_m_per_s = ci;
+            let active = r_ca >= r_active;
+            out.fire_type = match (initiated, active) {
+                (false, false) => FireType::Surface,
+                (false, true) => FireType::Conditional,
+                (true, false) => FireType::Torching,
+                (true, true) => FireType::Crowning,
+            };
+            match out.fire_type {
+                FireType::Crowning => {
+                    out.crown_fraction_burned = 1.0;
+                    out.final_ros_m_per_min = r_ca.max(rs);
+                }
+                FireType::Torching => {
+                    // R'_SA: the surface rate at the crowning-index wind.
+                    let r_sa = ci.map_or(f64::INFINITY, |ci_m_s| {
+                        let s = SiteInputs { wind_midflame_m_per_s: ci_m_s * crown.surface_waf, ..*site };
+                        surface_bed.spread(&s, opt).ros_head_m_per_min
+                    });
+                    let cfb = if r_sa > r_init { ((rs - r_init) / (r_sa - r_init)).clamp(0.0, 1.0) } else { 1.0 };
+                    out.crown_fraction_burned = cfb;
+                    out.final_ros_m_per_min = rs + cfb * (r_ca - rs).max(0.0);
+                }
+                _ => {}
+            }
+        }
+        CrownMethod::Cruz => {
+            let u10_km_h = m_per_s_to_km_per_h(1.15 * crown.wind_20ft_m_per_s);
+            let r_ca = cruz_active_ros_m_per_min(u10_km_h, cbd, moisture.m1h_pct);
+            out.crown_ros_m_per_min = r_ca;
+            let cac = r_ca / r_active;
+            out.fire_type = match (initiated, cac >= 1.0) {
+                (false, false) => FireType::Surface,
+                (false, true) => FireType::Conditional,
+                (true, false) => FireType::Torching,
+                (true, true) => FireType::Crowning,
+            };
+            match out.fire_type {
+                FireType::Crowning => {
+                    out.crown_fraction_burned = 1.0;
+                    out.final_ros_m_per_min = r_ca.max(rs);
+                }
+                FireType::Torching => {
+                    out.crown_fraction_burned = cac.clamp(0.0, 1.0);
+                    out.final_ros_m_per_min = (r_ca * (-cac).exp()).max(rs);
+                }
+                _ => {}
+            }
+        }
+    }
+    out
+}
