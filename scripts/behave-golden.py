@@ -18,6 +18,9 @@ Traps handled here (see shared spec, "Fire behaviour on landscapes"):
 - Behave's FM7 live woody SAV is 1500/ft; Anderson (1982) gives 1550/ft, which firefront uses, so
   FM7 is built here with 1550 to compare like with like.
 - wind is given directly at midflame (mi/h): the WAF is checked separately.
+
+`python3 scripts/behave-golden.py crown > tests/fixtures/behave_crown_golden.csv` writes the crown
+fire table (Scott & Reinhardt, Behave's doCrownRunScottAndReinhardt) instead.
 """
 import math
 import sys
@@ -84,5 +87,46 @@ def pyrothermel_version():
         return getattr(pyrothermel, "__version__", "unknown")
 
 
+CROWN_FUELS = ["FM10", "TL8", "TU5", "SH5", "GR2", "TL3"]
+CROWN_MOISTURES = [(3, 4, 5, 60, 90), (6, 7, 8, 90, 120)]
+WINDS_20FT_MPH = [5.0, 15.0, 30.0]
+CROWN_SLOPES_PCT = [0.0, 40.0]
+# (canopy cover %, canopy height ft, canopy base height ft, bulk density kg/m3, foliar moisture %)
+STANDS = [(50.0, 60.0, 3.0, 0.05, 100.0), (60.0, 60.0, 10.0, 0.15, 100.0), (70.0, 80.0, 20.0, 0.30, 120.0)]
+KG_M3_PER_LB_FT3 = 16.018463
+
+
+def crown():
+    out = sys.stdout
+    out.write(f"# pyrothermel {pyrothermel_version()} (Behave C++), scripts/behave-golden.py crown; us_standard,\n")
+    out.write("# 20-ft wind mi/h from 180 deg, aspect 180, slope percent, crown ratio = (height - base) / height;\n")
+    out.write("# transition_ratio = surface fireline intensity / critical; active_ratio = crown ROS / (3/CBD).\n")
+    out.write("fuel,m1h_pct,m10h_pct,m100h_pct,mherb_pct,mwoody_pct,wind_20ft_mph,slope_pct,canopy_cover_pct,"
+              "canopy_height_ft,canopy_base_height_ft,canopy_bulk_density_kg_per_m3,foliar_moisture_pct,"
+              "surface_ros_ft_per_min,final_ros_ft_per_min,transition_ratio,active_ratio,fire_type\n")
+    for code in CROWN_FUELS:
+        fm = FuelModel.from_existing(code, units_preset="us_standard")
+        for m in CROWN_MOISTURES:
+            for (cc, h, cbh, cbd, fmc) in STANDS:
+                ms = MoistureScenario(*[v / 100.0 for v in m], foliar_moisture=fmc / 100.0)
+                for wind in WINDS_20FT_MPH:
+                    for slope in CROWN_SLOPES_PCT:
+                        slope_deg = math.degrees(math.atan(slope / 100.0))
+                        run = PyrothermelRun(fm, ms, wind, units_preset="us_standard", wind_input_mode="twenty_foot",
+                                             wind_direction=180.0, slope=slope_deg, aspect=180.0,
+                                             canopy_cover=cc / 100.0, canopy_height=h, canopy_ratio=(h - cbh) / h,
+                                             canopy_base_height=cbh, canopy_bulk_density=cbd / KG_M3_PER_LB_FT3)
+                        run.run_surface_fire_in_direction_of_max_spread()
+                        surface_ros = run._run.surface.getSpreadRate(FT_PER_MIN)
+                        r = run.run_crown_fire_scott_and_reinhardt()
+                        final = run._run.crown.getFinalSpreadRate(FT_PER_MIN)
+                        out.write(f"{code},{m[0]},{m[1]},{m[2]},{m[3]},{m[4]},{wind},{slope},{cc},{h},{cbh},{cbd},{fmc},"
+                                  f"{surface_ros:.6f},{final:.6f},{r['transition_ratio']:.6f},{r['active_ratio']:.6f},"
+                                  f"{r['fire_type']}\n")
+
+
 if __name__ == "__main__":
-    main()
+    if sys.argv[1:] == ["crown"]:
+        crown()
+    else:
+        main()

@@ -94,6 +94,7 @@ fn surface_fire_matches_behave() {
     assert!(rows.len() > 1000, "the table has {} rows", rows.len());
     let mut worst = [0.0f64; 6];
     let mut failures = Vec::new();
+    let mut limited = 0;
     for r in &rows {
         let Some(Fuel::Burnable(model)) = lookup(&r.fuel.replace("FM", "")) else { panic!("{}", r.fuel) };
         let bed = SurfaceFuelbed::new(&model, &r.moisture);
@@ -105,6 +106,7 @@ fn surface_fire_matches_behave() {
         };
         let fire = bed.spread(&site, &SurfaceOptions::default());
         let ros = units::m_per_min_to_ft_per_min(fire.ros_head_m_per_min);
+        limited += fire.wind_limited as usize;
         let errs = [
             rel(ros, r.ros_ft_min),
             if r.ros_ft_min > 1e-6 && (r.wind_mph > 0.0 || r.slope_pct > 0.0) {
@@ -137,7 +139,7 @@ fn surface_fire_matches_behave() {
         }
     }
     println!(
-        "{} rows; worst: head ROS {:.4} %, direction {:.4} deg, fireline intensity {:.4} %, flame length {:.4} %, \
+        "{} rows ({limited} wind-limited); worst: head ROS {:.4} %, direction {:.4} deg, fireline intensity {:.4} %, flame length {:.4} %, \
          reaction intensity {:.4} %, back ROS {:.4} %",
         rows.len(),
         worst[0] * 100.0,
@@ -153,5 +155,84 @@ fn surface_fire_matches_behave() {
         failures.len(),
         rows.len(),
         failures[..failures.len().min(30)].join("\n")
+    );
+}
+
+/// Crown fire (Scott & Reinhardt) against Behave's doCrownRunScottAndReinhardt:
+/// `tests/fixtures/behave_crown_golden.csv` (`scripts/behave-golden.py crown`).
+#[test]
+fn crown_fire_matches_behave() {
+    use firefront::behave::crown::{CrownMethod, FireType};
+    use firefront::behave::{FireBehavior, Stand, Wind};
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/behave_crown_golden.csv"))
+        .unwrap();
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let mut n = 0;
+    let mut types = std::collections::BTreeMap::new();
+    let mut failures = Vec::new();
+    let mut worst = [0.0f64; 4];
+    for l in lines {
+        let f: Vec<&str> = l.split(',').collect();
+        let get = |name: &str| -> f64 { f[header.iter().position(|h| *h == name).unwrap()].parse().unwrap() };
+        let fuel = lookup(&f[0].replace("FM", "")).unwrap();
+        let moisture = FuelMoisture {
+            m1h_pct: get("m1h_pct"),
+            m10h_pct: get("m10h_pct"),
+            m100h_pct: get("m100h_pct"),
+            herb_pct: get("mherb_pct"),
+            woody_pct: get("mwoody_pct"),
+        };
+        let stand = Stand {
+            canopy_cover_pct: get("canopy_cover_pct"),
+            canopy_height_m: units::ft_to_m(get("canopy_height_ft")),
+            canopy_base_height_m: units::ft_to_m(get("canopy_base_height_ft")),
+            canopy_bulk_density_kg_per_m3: get("canopy_bulk_density_kg_per_m3"),
+            foliar_moisture_pct: get("foliar_moisture_pct"),
+        };
+        let fb =
+            FireBehavior::new(&fuel, moisture, Some(stand), CrownMethod::ScottReinhardt, SurfaceOptions::default());
+        let wind = Wind::TwentyFoot { speed_m_per_s: units::mi_per_h_to_m_per_s(get("wind_20ft_mph")), waf: fb.waf() };
+        let b = fb.evaluate(wind, 180.0, get("slope_pct"), 180.0);
+        let c = b.crown.unwrap();
+        let want_type = match *f.last().unwrap() {
+            "surface" => FireType::Surface,
+            "torching" => FireType::Torching,
+            "crowning" => FireType::Crowning,
+            "conditional_crown_fire" => FireType::Conditional,
+            t => panic!("fire type {t}"),
+        };
+        *types.entry(format!("{want_type:?}")).or_insert(0) += 1;
+        let errs = [
+            rel(units::m_per_min_to_ft_per_min(b.surface.ros_head_m_per_min), get("surface_ros_ft_per_min")),
+            rel(b.surface.fireline_intensity_kw_per_m / c.critical_intensity_kw_per_m, get("transition_ratio")),
+            rel(c.crown_ros_m_per_min / c.critical_active_ros_m_per_min, get("active_ratio")),
+            rel(units::m_per_min_to_ft_per_min(c.final_ros_m_per_min), get("final_ros_ft_per_min")),
+        ];
+        for k in 0..4 {
+            worst[k] = worst[k].max(errs[k]);
+        }
+        if c.fire_type != want_type || errs[0] > 0.01 || errs[1] > 0.02 || errs[2] > 0.01 || errs[3] > 0.02 {
+            failures.push(format!(
+                "{l}\n   got {:?} final {:.4} ft/min, errs {errs:.4?}",
+                c.fire_type,
+                units::m_per_min_to_ft_per_min(c.final_ros_m_per_min)
+            ));
+        }
+        n += 1;
+    }
+    println!(
+        "{n} crown rows {types:?}; worst: surface ROS {:.4} %, transition ratio {:.4} %, active ratio {:.4} %, final ROS {:.4} %",
+        worst[0] * 100.0,
+        worst[1] * 100.0,
+        worst[2] * 100.0,
+        worst[3] * 100.0
+    );
+    assert!(n > 200 && types.len() == 4, "{n} rows, types {types:?}");
+    assert!(
+        failures.is_empty(),
+        "{} of {n} rows off:\n{}",
+        failures.len(),
+        failures[..failures.len().min(20)].join("\n")
     );
 }

@@ -6,7 +6,8 @@
 //!   kW/m (CBH m, foliar moisture %) lights the crowns. R′_init = 60 I₀ / HPA (m/min).
 //! - Active crowning needs the crown rate R ≥ R′_active = 3 / CBD (m/min, CBD kg/m³).
 //! - Scott & Reinhardt: R_CA = 3.34 × R(FM10), FM10 at the surface moistures with midflame
-//!   wind 0.4 × the 20-ft wind, on the same slope and wind direction. Passive fires spread at
+//!   wind 0.4 × the 20-ft wind on flat ground (as Behave: the correlation is for wind-driven
+//!   fires). Passive fires spread at
 //!   R_S + CFB (R_CA − R_S), CFB = (R_S − R′_init)/(R′_SA − R′_init), R′_SA the surface rate at
 //!   the crowning-index wind (the 20-ft wind at which R_CA = R′_active). Fire types: surface,
 //!   torching (passive), crowning (active), conditional (not initiated, but would be active).
@@ -125,15 +126,15 @@ pub fn crown_fire(
     };
     match crown.method {
         CrownMethod::ScottReinhardt => {
-            let crown_site = SiteInputs { wind_midflame_m_per_s: 0.4 * crown.wind_20ft_m_per_s, ..*site };
+            // Rothermel's correlation is for wind-driven fires: FM10 on flat ground, as Behave.
+            let crown_site =
+                SiteInputs { wind_midflame_m_per_s: 0.4 * crown.wind_20ft_m_per_s, slope_pct: 0.0, ..*site };
             let r_ca = 3.34 * fm10.spread(&crown_site, opt).ros_head_m_per_min;
             out.crown_ros_m_per_min = r_ca;
-            // Crowning index: the 20-ft wind at which 3.34 R10 = R'_active (wind taken along the
-            // direction of maximum spread, so the slope adds as a scalar, as Scott & Reinhardt).
+            // Crowning index: the 20-ft wind at which 3.34 R10 = R'_active (flat, as R_CA).
             let r10_0 = super::units::ft_per_min_to_m_per_min(fm10.ros0_ft_per_min);
-            let phi_s = fm10.slope_factor(site.slope_pct.max(0.0) / 100.0);
             let ci = if r10_0 > 0.0 && r_active.is_finite() {
-                let phi_w = (r_active / (3.34 * r10_0) - 1.0 - phi_s).max(0.0);
+                let phi_w = (r_active / (3.34 * r10_0) - 1.0).max(0.0);
                 Some(super::units::ft_per_min_to_m_per_s(fm10.wind_for_factor(phi_w)) / 0.4)
             } else {
                 None
@@ -159,7 +160,8 @@ pub fn crown_fire(
                     });
                     let cfb = if r_sa > r_init { ((rs - r_init) / (r_sa - r_init)).clamp(0.0, 1.0) } else { 1.0 };
                     out.crown_fraction_burned = cfb;
-                    out.final_ros_m_per_min = rs + cfb * (r_ca - rs).max(0.0);
+                    // As published (and Behave): below a slow crown rate this is under R_S.
+                    out.final_ros_m_per_min = rs + cfb * (r_ca - rs);
                 }
                 _ => {}
             }

@@ -135,3 +135,6 @@ impl FireBehavior {
         Behavior { surface, wind_midflame_m_per_s: mid, crown }
     }
 }
+
+#[cfg(test)]
+mod tests;

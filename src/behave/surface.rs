@@ -139,7 +139,10 @@ fn moisture_damping(moisture: f64, extinction: f64) -> f64 {
     if extinction <= 0.0 {
         return 0.0;
     }
-    let r = (moisture / extinction).min(1.0);
+    let r = moisture / extinction;
+    if r >= 1.0 {
+        return 0.0; // at extinction the cubic is 0 only up to rounding
+    }
     (1.0 - 2.59 * r + 5.11 * r * r - 3.52 * r * r * r).clamp(0.0, 1.0)
 }
 
