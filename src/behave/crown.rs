@@ -125,70 +125,84 @@ pub fn crown_fire(
         crowning_index_20ft_m_per_s: None,
     };
     match crown.method {
-        CrownMethod::ScottReinhardt => {
-            // Rothermel's correlation is for wind-driven fires: FM10 on flat ground, as Behave.
-            let crown_site =
-                SiteInputs { wind_midflame_m_per_s: 0.4 * crown.wind_20ft_m_per_s, slope_pct: 0.0, ..*site };
-            let r_ca = 3.34 * fm10.spread(&crown_site, opt).ros_head_m_per_min;
-            out.crown_ros_m_per_min = r_ca;
-            // Crowning index: the 20-ft wind at which 3.34 R10 = R'_active (flat, as R_CA).
-            let r10_0 = super::units::ft_per_min_to_m_per_min(fm10.ros0_ft_per_min);
-            let ci = if r10_0 > 0.0 && r_active.is_finite() {
-                let phi_w = (r_active / (3.34 * r10_0) - 1.0).max(0.0);
-                Some(super::units::ft_per_min_to_m_per_s(fm10.wind_for_factor(phi_w)) / 0.4)
-            } else {
-                None
-            };
-            out.crowning_index_20ft_m_per_s = ci;
-            let active = r_ca >= r_active;
-            out.fire_type = match (initiated, active) {
-                (false, false) => FireType::Surface,
-                (false, true) => FireType::Conditional,
-                (true, false) => FireType::Torching,
-                (true, true) => FireType::Crowning,
-            };
-            match out.fire_type {
-                FireType::Crowning => {
-                    out.crown_fraction_burned = 1.0;
-                    out.final_ros_m_per_min = r_ca.max(rs);
-                }
-                FireType::Torching => {
-                    // R'_SA: the surface rate at the crowning-index wind.
-                    let r_sa = ci.map_or(f64::INFINITY, |ci_m_s| {
-                        let s = SiteInputs { wind_midflame_m_per_s: ci_m_s * crown.surface_waf, ..*site };
-                        surface_bed.spread(&s, opt).ros_head_m_per_min
-                    });
-                    let cfb = if r_sa > r_init { ((rs - r_init) / (r_sa - r_init)).clamp(0.0, 1.0) } else { 1.0 };
-                    out.crown_fraction_burned = cfb;
-                    // As published (and Behave): below a slow crown rate this is under R_S.
-                    out.final_ros_m_per_min = rs + cfb * (r_ca - rs);
-                }
-                _ => {}
-            }
-        }
-        CrownMethod::Cruz => {
-            let u10_km_h = m_per_s_to_km_per_h(1.15 * crown.wind_20ft_m_per_s);
-            let r_ca = cruz_active_ros_m_per_min(u10_km_h, cbd, moisture.m1h_pct);
-            out.crown_ros_m_per_min = r_ca;
-            let cac = r_ca / r_active;
-            out.fire_type = match (initiated, cac >= 1.0) {
-                (false, false) => FireType::Surface,
-                (false, true) => FireType::Conditional,
-                (true, false) => FireType::Torching,
-                (true, true) => FireType::Crowning,
-            };
-            match out.fire_type {
-                FireType::Crowning => {
-                    out.crown_fraction_burned = 1.0;
-                    out.final_ros_m_per_min = r_ca.max(rs);
-                }
-                FireType::Torching => {
-                    out.crown_fraction_burned = cac.clamp(0.0, 1.0);
-                    out.final_ros_m_per_min = (r_ca * (-cac).exp()).max(rs);
-                }
-                _ => {}
-            }
-        }
+        CrownMethod::ScottReinhardt => scott_reinhardt(&mut out, initiated, surface_bed, fm10, site, crown, opt),
+        CrownMethod::Cruz => cruz(&mut out, initiated, moisture.m1h_pct, crown),
     }
     out
+}
+
+fn fire_type(initiated: bool, active: bool) -> FireType {
+    match (initiated, active) {
+        (false, false) => FireType::Surface,
+        (false, true) => FireType::Conditional,
+        (true, false) => FireType::Torching,
+        (true, true) => FireType::Crowning,
+    }
+}
+
+/// Rothermel 1991 crown rate with Scott & Reinhardt 2001 fire types and passive rate.
+fn scott_reinhardt(
+    out: &mut CrownFire,
+    initiated: bool,
+    surface_bed: &SurfaceFuelbed,
+    fm10: &SurfaceFuelbed,
+    site: &SiteInputs,
+    crown: &CrownInputs,
+    opt: &SurfaceOptions,
+) {
+    let (rs, r_init, r_active) =
+        (out.final_ros_m_per_min, out.critical_surface_ros_m_per_min, out.critical_active_ros_m_per_min);
+    // Rothermel's correlation is for wind-driven fires: FM10 on flat ground, as Behave.
+    let crown_site = SiteInputs { wind_midflame_m_per_s: 0.4 * crown.wind_20ft_m_per_s, slope_pct: 0.0, ..*site };
+    let r_ca = 3.34 * fm10.spread(&crown_site, opt).ros_head_m_per_min;
+    out.crown_ros_m_per_min = r_ca;
+    // Crowning index: the 20-ft wind at which 3.34 R10 = R'_active (flat, as R_CA).
+    let r10_0 = super::units::ft_per_min_to_m_per_min(fm10.ros0_ft_per_min);
+    let ci = if r10_0 > 0.0 && r_active.is_finite() {
+        let phi_w = (r_active / (3.34 * r10_0) - 1.0).max(0.0);
+        Some(super::units::ft_per_min_to_m_per_s(fm10.wind_for_factor(phi_w)) / 0.4)
+    } else {
+        None
+    };
+    out.crowning_index_20ft_m_per_s = ci;
+    out.fire_type = fire_type(initiated, r_ca >= r_active);
+    match out.fire_type {
+        FireType::Crowning => {
+            out.crown_fraction_burned = 1.0;
+            out.final_ros_m_per_min = r_ca.max(rs);
+        }
+        FireType::Torching => {
+            // R'_SA: the surface rate at the crowning-index wind.
+            let r_sa = ci.map_or(f64::INFINITY, |ci_m_s| {
+                let s = SiteInputs { wind_midflame_m_per_s: ci_m_s * crown.surface_waf, ..*site };
+                surface_bed.spread(&s, opt).ros_head_m_per_min
+            });
+            let cfb = if r_sa > r_init { ((rs - r_init) / (r_sa - r_init)).clamp(0.0, 1.0) } else { 1.0 };
+            out.crown_fraction_burned = cfb;
+            // As published (and Behave): below a slow crown rate this is under R_S.
+            out.final_ros_m_per_min = rs + cfb * (r_ca - rs);
+        }
+        _ => {}
+    }
+}
+
+/// Cruz, Alexander & Wakimoto 2005 active and passive crown rates.
+fn cruz(out: &mut CrownFire, initiated: bool, effm_pct: f64, crown: &CrownInputs) {
+    let rs = out.final_ros_m_per_min;
+    let u10_km_h = m_per_s_to_km_per_h(1.15 * crown.wind_20ft_m_per_s);
+    let r_ca = cruz_active_ros_m_per_min(u10_km_h, crown.canopy_bulk_density_kg_per_m3, effm_pct);
+    out.crown_ros_m_per_min = r_ca;
+    let cac = r_ca / out.critical_active_ros_m_per_min;
+    out.fire_type = fire_type(initiated, cac >= 1.0);
+    match out.fire_type {
+        FireType::Crowning => {
+            out.crown_fraction_burned = 1.0;
+            out.final_ros_m_per_min = r_ca.max(rs);
+        }
+        FireType::Torching => {
+            out.crown_fraction_burned = cac.clamp(0.0, 1.0);
+            out.final_ros_m_per_min = (r_ca * (-cac).exp()).max(rs);
+        }
+        _ => {}
+    }
 }

@@ -201,6 +201,51 @@ fn live_extinction(dead: &[Particle], live: &[Particle], mx_dead: f64) -> f64 {
     (2.9 * w * (1.0 - fine_dead_moisture / mx_dead) - 0.226).max(mx_dead)
 }
 
+/// The dead (1-h, 10-h, 100-h, cured herb) and live (herb, woody) particle classes.
+fn particles(model: &FuelModel, moisture: &FuelMoisture) -> ([Particle; 4], [Particle; 2]) {
+    let m = |pct: f64| pct / 100.0;
+    let herb_m = m(moisture.herb_pct);
+    // Scott & Burgan 2005 dynamic curing, in BehavePlus's rounded form: all herb load is
+    // cured below 30 % herb moisture, none above 120 %.
+    let cured = if !model.dynamic {
+        0.0
+    } else if herb_m < 0.30 {
+        1.0
+    } else if herb_m <= 1.20 {
+        1.333 - 1.11 * herb_m
+    } else {
+        0.0
+    };
+    let (hd, hl) = (model.heat_dead_btu_per_lb, model.heat_live_btu_per_lb);
+    let dead = [
+        Particle { load: model.load_1h_lb_per_ft2, sav: model.sav_1h_per_ft, moisture: m(moisture.m1h_pct), heat: hd },
+        Particle { load: model.load_10h_lb_per_ft2, sav: SAV_10H_PER_FT, moisture: m(moisture.m10h_pct), heat: hd },
+        Particle { load: model.load_100h_lb_per_ft2, sav: SAV_100H_PER_FT, moisture: m(moisture.m100h_pct), heat: hd },
+        // Cured herbs burn as dead fuel at the 1-h moisture, keeping the herb SAV.
+        Particle {
+            load: model.load_herb_lb_per_ft2 * cured,
+            sav: model.sav_herb_per_ft,
+            moisture: m(moisture.m1h_pct),
+            heat: hd,
+        },
+    ];
+    let live = [
+        Particle {
+            load: model.load_herb_lb_per_ft2 * (1.0 - cured),
+            sav: model.sav_herb_per_ft,
+            moisture: herb_m,
+            heat: hl,
+        },
+        Particle {
+            load: model.load_woody_lb_per_ft2,
+            sav: model.sav_woody_per_ft,
+            moisture: m(moisture.woody_pct),
+            heat: hl,
+        },
+    ];
+    (dead, live)
+}
+
 impl SurfaceFuelbed {
     /// A fuel bed that does not burn (non-burnable codes).
     pub fn non_burnable() -> Self {
@@ -230,56 +275,7 @@ impl SurfaceFuelbed {
     /// assert!(SurfaceFuelbed::new(&gr2, &m).ros0_ft_per_min > 0.0);
     /// ```
     pub fn new(model: &FuelModel, moisture: &FuelMoisture) -> Self {
-        let m = |pct: f64| pct / 100.0;
-        let herb_m = m(moisture.herb_pct);
-        // Scott & Burgan 2005 dynamic curing, in BehavePlus's rounded form: all herb load is
-        // cured below 30 % herb moisture, none above 120 %.
-        let cured = if !model.dynamic {
-            0.0
-        } else if herb_m < 0.30 {
-            1.0
-        } else if herb_m <= 1.20 {
-            1.333 - 1.11 * herb_m
-        } else {
-            0.0
-        };
-        let (hd, hl) = (model.heat_dead_btu_per_lb, model.heat_live_btu_per_lb);
-        let dead = [
-            Particle {
-                load: model.load_1h_lb_per_ft2,
-                sav: model.sav_1h_per_ft,
-                moisture: m(moisture.m1h_pct),
-                heat: hd,
-            },
-            Particle { load: model.load_10h_lb_per_ft2, sav: SAV_10H_PER_FT, moisture: m(moisture.m10h_pct), heat: hd },
-            Particle {
-                load: model.load_100h_lb_per_ft2,
-                sav: SAV_100H_PER_FT,
-                moisture: m(moisture.m100h_pct),
-                heat: hd,
-            },
-            // Cured herbs burn as dead fuel at the 1-h moisture, keeping the herb SAV.
-            Particle {
-                load: model.load_herb_lb_per_ft2 * cured,
-                sav: model.sav_herb_per_ft,
-                moisture: m(moisture.m1h_pct),
-                heat: hd,
-            },
-        ];
-        let live = [
-            Particle {
-                load: model.load_herb_lb_per_ft2 * (1.0 - cured),
-                sav: model.sav_herb_per_ft,
-                moisture: herb_m,
-                heat: hl,
-            },
-            Particle {
-                load: model.load_woody_lb_per_ft2,
-                sav: model.sav_woody_per_ft,
-                moisture: m(moisture.woody_pct),
-                heat: hl,
-            },
-        ];
+        let (dead, live) = particles(model, moisture);
         let total_load: f64 = dead.iter().chain(&live).map(|p| p.load).sum();
         if total_load <= 0.0 || model.depth_ft <= 0.0 {
             return Self::non_burnable();

@@ -1,5 +1,6 @@
 //! Subcommands, one file each.
 
+mod behave;
 mod bench;
 mod check;
 mod forecast;
@@ -38,6 +39,8 @@ pub enum Command {
     Forecast(forecast::ForecastArgs),
     /// Time the ensemble backends (CPU one thread, all threads, GPU) over members × vertices.
     Bench(bench::BenchArgs),
+    /// Surface and crown fire behaviour at one point (Rothermel, as BehavePlus; Van Wagner, Scott & Reinhardt or Cruz).
+    Behave(behave::BehaveArgs),
 }
 
 pub fn run(cli: Cli) -> Result<()> {
@@ -50,6 +53,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Merge(a) => merge::run(a),
         Command::Forecast(a) => forecast::run(a),
         Command::Bench(a) => bench::run(a),
+        Command::Behave(a) => behave::run(a),
     }
 }
 
