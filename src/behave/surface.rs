@@ -162,18 +162,19 @@ struct Category {
 }
 
 fn category(particles: &[Particle]) -> Category {
-    let areas: Vec<f64> = particles.iter().map(|p| p.sav * p.load / PARTICLE_DENSITY_LB_FT3).collect();
-    let area: f64 = areas.iter().sum();
+    // No allocation: this runs once per cell and weather period in the landscape engine.
+    let area_of = |p: &Particle| p.sav * p.load / PARTICLE_DENSITY_LB_FT3;
+    let area: f64 = particles.iter().map(area_of).sum();
     if area <= 0.0 {
         return Category::default();
     }
     let mut class_fraction = [0.0; 6];
-    for (p, a) in particles.iter().zip(&areas) {
-        class_fraction[size_class(p.sav)] += a / area;
+    for p in particles {
+        class_fraction[size_class(p.sav)] += area_of(p) / area;
     }
     let mut c = Category { area, ..Category::default() };
-    for (p, a) in particles.iter().zip(&areas) {
-        let f = a / area;
+    for p in particles {
+        let f = area_of(p) / area;
         c.sav += f * p.sav;
         c.moisture += f * p.moisture;
         c.heat += f * p.heat;
