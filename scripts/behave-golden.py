@@ -37,6 +37,10 @@ WINDS_MPH = [0.0, 3.0, 10.0]      # midflame
 SLOPES_PCT = [0.0, 30.0, 70.0]
 # (wind from, aspect) degrees clockwise from north.
 DIRECTIONS = [(180.0, 180.0), (270.0, 135.0)]
+# Every other standard model once more, at one moisture set, wind and slope: checks the table.
+ALL_FUELS = [f"FM{i}" for i in range(1, 14)] + [
+    f"{p}{i}" for p, n in [("GR", 9), ("GS", 4), ("SH", 9), ("TU", 5), ("TL", 9), ("SB", 4)] for i in range(1, n + 1)]
+ONE_CASE = ((6, 7, 8, 60, 90), 5.0, 30.0, (225.0, 200.0))
 
 FT_PER_MIN = units.SpeedUnits.FeetPerMinute
 FEET = units.LengthUnits.Feet
@@ -53,30 +57,29 @@ def main():
     out.write("fuel,m1h_pct,m10h_pct,m100h_pct,mherb_pct,mwoody_pct,wind_midflame_mph,wind_from_deg,slope_pct,aspect_deg,"
               "ros_head_ft_per_min,direction_max_deg,fireline_intensity_btu_per_ft_s,flame_length_ft,"
               "reaction_intensity_btu_per_ft2_min,ros_back_ft_per_min\n")
-    for code in FUELS:
+    cases = [(code, m, wind, slope, d) for code in FUELS for m in MOISTURES for wind in WINDS_MPH
+             for slope in SLOPES_PCT for d in DIRECTIONS]
+    cases += [(code, *ONE_CASE) for code in ALL_FUELS if code not in FUELS]
+    for code, m, wind, slope, (wind_from, aspect) in cases:
         fm = FuelModel.from_existing(code, units_preset="us_standard")
         if code == "FM7":
             fm.savr_live_woody = 1550.0
-        for m in MOISTURES:
-            ms = MoistureScenario(*[v / 100.0 for v in m])
-            for wind in WINDS_MPH:
-                for slope in SLOPES_PCT:
-                    for wind_from, aspect in DIRECTIONS:
-                        slope_deg = math.degrees(math.atan(slope / 100.0))
-                        run = PyrothermelRun(fm, ms, wind, units_preset="us_standard",
-                                             wind_input_mode="direct_midflame", wind_direction=wind_from,
-                                             slope=slope_deg, aspect=aspect)
-                        run.run_surface_fire_in_direction_of_max_spread()
-                        s = run._run.surface
-                        ros = s.getSpreadRate(FT_PER_MIN)
-                        direction = s.getDirectionOfMaxSpread()
-                        fli = s.getFirelineIntensity(BTU_FT_S)
-                        fl = s.getFlameLength(FEET)
-                        ri = run.reaction_intensity * 60.0
-                        run.run_surface_fire_in_direction_of_interest((direction + 180.0) % 360.0)
-                        back = run.spread_rate * 1.1  # chains/h -> ft/min
-                        out.write(f"{code},{m[0]},{m[1]},{m[2]},{m[3]},{m[4]},{wind},{wind_from},{slope},{aspect},"
-                                  f"{ros:.6f},{direction:.4f},{fli:.6f},{fl:.6f},{ri:.5f},{back:.6f}\n")
+        ms = MoistureScenario(*[v / 100.0 for v in m])
+        slope_deg = math.degrees(math.atan(slope / 100.0))
+        run = PyrothermelRun(fm, ms, wind, units_preset="us_standard",
+                             wind_input_mode="direct_midflame", wind_direction=wind_from,
+                             slope=slope_deg, aspect=aspect)
+        run.run_surface_fire_in_direction_of_max_spread()
+        s = run._run.surface
+        ros = s.getSpreadRate(FT_PER_MIN)
+        direction = s.getDirectionOfMaxSpread()
+        fli = s.getFirelineIntensity(BTU_FT_S)
+        fl = s.getFlameLength(FEET)
+        ri = run.reaction_intensity * 60.0
+        run.run_surface_fire_in_direction_of_interest((direction + 180.0) % 360.0)
+        back = run.spread_rate * 1.1  # chains/h -> ft/min
+        out.write(f"{code},{m[0]},{m[1]},{m[2]},{m[3]},{m[4]},{wind},{wind_from},{slope},{aspect},"
+                  f"{ros:.6f},{direction:.4f},{fli:.6f},{fl:.6f},{ri:.5f},{back:.6f}\n")
 
 
 def pyrothermel_version():

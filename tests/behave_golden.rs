@@ -91,7 +91,9 @@ fn angle_diff(a: f64, b: f64) -> f64 {
 #[test]
 fn surface_fire_matches_behave() {
     let rows = rows();
-    assert!(rows.len() > 1000, "the table has {} rows", rows.len());
+    assert!(rows.len() > 1300, "the table has {} rows", rows.len());
+    let models: std::collections::BTreeSet<&str> = rows.iter().map(|r| r.fuel.as_str()).collect();
+    assert_eq!(models.len(), 53, "every standard model is in the table");
     let mut worst = [0.0f64; 6];
     let mut failures = Vec::new();
     let mut limited = 0;
