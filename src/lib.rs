@@ -15,7 +15,9 @@
 //! ## Data flow
 //! `scenario` → `field` → `fire` (the model) → `uav` / `fusion` / `planning` / `guidance` →
 //! `mission` (the closed loop) → `metrics` → `study` (Monte Carlo) / `ensemble` (forecasts) →
-//! `output`.
+//! `output`. `behave` (fuel models, Rothermel surface fire, WAF, crown fire) turns fuels, weather
+//! and terrain into R, U and the spread direction, with the fire community's conventions (wind
+//! FROM, aspect downslope, slope in percent; see `docs/behave.md`).
 
 pub mod behave;
 pub mod ensemble;

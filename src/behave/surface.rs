@@ -113,6 +113,13 @@ pub struct SurfaceFuelbed {
     pub mx_live: f64,
     /// Heat per unit area, Btu/ft² (I_R × 384/σ).
     pub heat_per_unit_area_btu_per_ft2: f64,
+    /// Propagating flux ratio ξ.
+    pub propagating_flux_ratio: f64,
+    /// Heat sink ρ_b ε Q_ig, Btu/ft³.
+    pub heat_sink_btu_per_ft3: f64,
+    /// Moisture damping coefficients of the dead and live categories.
+    pub eta_m_dead: f64,
+    pub eta_m_live: f64,
     /// φ_w = wind_coef × U^wind_b, U in ft/min (C (β/β_op)^-E folded in).
     wind_coef: f64,
     wind_b: f64,
@@ -258,6 +265,10 @@ impl SurfaceFuelbed {
             packing_ratio_optimum: 0.0,
             mx_live: 0.0,
             heat_per_unit_area_btu_per_ft2: 0.0,
+            propagating_flux_ratio: 0.0,
+            heat_sink_btu_per_ft3: 0.0,
+            eta_m_dead: 0.0,
+            eta_m_live: 0.0,
             wind_coef: 0.0,
             wind_b: 1.0,
             slope_coef: 0.0,
@@ -317,6 +328,10 @@ impl SurfaceFuelbed {
             packing_ratio_optimum: beta_op,
             mx_live,
             heat_per_unit_area_btu_per_ft2: ir * 384.0 / sigma,
+            propagating_flux_ratio: xi,
+            heat_sink_btu_per_ft3: heat_sink,
+            eta_m_dead: eta_dead,
+            eta_m_live: eta_live,
             wind_coef: c * rel.powf(-e),
             wind_b: b,
             slope_coef: 5.275 * beta.powf(-0.3),
@@ -388,7 +403,11 @@ impl SurfaceFuelbed {
             ros_head_m_per_min: units::ft_per_min_to_m_per_min(head),
             ros_flank_m_per_min: units::ft_per_min_to_m_per_min(flank),
             ros_back_m_per_min: units::ft_per_min_to_m_per_min(back),
-            direction_max_spread_deg: (upslope_deg + rel_deg).rem_euclid(360.0),
+            // rem_euclid can round to exactly 360 for a tiny negative angle.
+            direction_max_spread_deg: match (upslope_deg + rel_deg).rem_euclid(360.0) {
+                d if d >= 360.0 => 0.0,
+                d => d,
+            },
             effective_wind_midflame_m_per_s: ue_m_s,
             length_to_breadth: lb,
             fireline_intensity_kw_per_m: units::btu_per_ft_s_to_kw_per_m(fireline_btu_ft_s),
