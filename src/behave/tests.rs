@@ -37,7 +37,7 @@ fn elmfire_case_01() {
     assert!((f.length_to_breadth - 1.380).abs() < 0.001, "L/W {}", f.length_to_breadth);
     assert!(!f.wind_limited);
     assert!((f.direction_max_spread_deg - 90.0).abs() < 1e-9);
-    let elmfire = crate::fire::ellipse::length_to_breadth(10.0 * 0.362, 8.0);
+    let elmfire = crate::fire::ellipse::length_to_breadth(10.0_f64 * 0.362, 8.0);
     assert!((elmfire - 2.236).abs() < 0.001, "{elmfire}");
 }
 
