@@ -22,8 +22,8 @@ pub struct MonitorArgs {
     pub uavs: Option<usize>,
     /// Historical data scenario of Table I: A (×0.6), B (×1.05) or C (×1.4) (default: the
     /// scenario's, A).
-    #[arg(long)]
-    pub historical: Option<String>,
+    #[arg(long, value_enum)]
+    pub historical: Option<Historical>,
     /// Seed of the random fields and of the sensor noise (default: the scenario's, 1).
     #[arg(long, allow_negative_numbers = true)]
     pub seed: Option<u64>,
@@ -31,8 +31,8 @@ pub struct MonitorArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub minutes: Option<f64>,
     /// Planner: `paper` (Algorithm 1) or `circulate` (Casbeer et al. 2006 baseline).
-    #[arg(long, default_value = "paper")]
-    pub planner: String,
+    #[arg(long, value_enum, default_value_t = PlannerKind::Paper)]
+    pub planner: PlannerKind,
     /// Output directory.
     #[arg(long, default_value = "out/monitor")]
     pub out: PathBuf,
@@ -55,14 +55,10 @@ pub fn run(a: MonitorArgs) -> Result<()> {
         }
         s.uavs.count = v;
     }
-    if let Some(h) = &a.historical {
-        if Historical::parse(h).is_none() {
-            return Err(Error::usage("--historical", format!("must be A, B or C (got `{h}`)")));
-        }
-        s.historical.scenario = h.to_uppercase();
+    if let Some(h) = a.historical {
+        s.historical.scenario = h.letter().to_string();
     }
-    let planner = PlannerKind::parse(&a.planner)
-        .ok_or_else(|| Error::usage("--planner", format!("must be `paper` or `circulate` (got `{}`)", a.planner)))?;
+    let planner = a.planner;
     super::recheck(&s, &[("time.duration_min", "--minutes"), ("historical.scenario", "--historical")])?;
     if s.uavs.count > MAX_UAVS {
         return Err(Error::usage("uavs.count", format!("at most {MAX_UAVS} UAVs (got {})", s.uavs.count)));

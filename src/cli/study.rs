@@ -14,8 +14,8 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 #[derive(Debug, Args)]
 pub struct StudyArgs {
     /// Historical-data scenarios (Table I), comma-separated: A (−40 %), B (+5 %), C (+40 %).
-    #[arg(long, value_delimiter = ',', default_value = "A,B,C")]
-    pub historical: Vec<String>,
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "A,B,C")]
+    pub historical: Vec<Historical>,
     /// UAV counts, comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "1,2,3,4,5")]
     pub uavs: Vec<String>,
@@ -23,15 +23,15 @@ pub struct StudyArgs {
     #[arg(long, default_value_t = 50)]
     pub runs: usize,
     /// Planners, comma-separated: paper, circulate.
-    #[arg(long, value_delimiter = ',', default_value = "paper")]
-    pub planner: Vec<String>,
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "paper")]
+    pub planner: Vec<PlannerKind>,
     /// Study seed; every run's seed is derived from it and the run's index.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// How run seeds are derived: `paired` (the same fires in every cell, seed from the
     /// replicate number) or `independent` (seed from the run index).
-    #[arg(long, default_value = "paired")]
-    pub seeding: String,
+    #[arg(long, value_enum, default_value_t = Seeding::Paired)]
+    pub seeding: Seeding,
     /// Worker threads (default: SLURM_CPUS_PER_TASK inside Slurm, else all cores).
     #[arg(long)]
     pub threads: Option<usize>,
@@ -49,8 +49,8 @@ pub struct StudyArgs {
     #[arg(long)]
     pub scenario: Option<PathBuf>,
     /// Progress: auto (bar on a terminal, plain lines otherwise), lines, quiet.
-    #[arg(long, default_value = "auto")]
-    pub progress: String,
+    #[arg(long, value_enum, default_value_t = ProgressMode::Auto)]
+    pub progress: ProgressMode,
 }
 
 /// Signals received (Ctrl-C, SIGTERM, SIGHUP).
@@ -76,6 +76,21 @@ where
     Ok(out)
 }
 
+/// A list flag's values, refusing an empty list and repeats.
+fn unique<T: PartialEq + std::fmt::Debug>(flag: &str, items: Vec<T>) -> Result<Vec<T>> {
+    let mut out: Vec<T> = Vec::new();
+    for v in items {
+        if out.contains(&v) {
+            return Err(Error::usage(flag, format!("{v:?} is listed twice")));
+        }
+        out.push(v);
+    }
+    if out.is_empty() {
+        return Err(Error::usage(flag, "the list is empty"));
+    }
+    Ok(out)
+}
+
 fn default_threads() -> usize {
     if let Some(n) = std::env::var("SLURM_CPUS_PER_TASK").ok().and_then(|v| v.trim().parse::<usize>().ok()) {
         if n > 0 {
@@ -86,20 +101,13 @@ fn default_threads() -> usize {
 }
 
 pub fn run(a: StudyArgs) -> Result<()> {
-    let historical = parse_list("--historical", &a.historical, Historical::parse, "A, B or C")?;
+    let historical = unique("--historical", a.historical)?;
     let uavs = parse_list("--uavs", &a.uavs, |s| s.parse::<usize>().ok().filter(|&n| n >= 1), "a UAV count >= 1")?;
-    let planners = parse_list("--planner", &a.planner, PlannerKind::parse, "a planner (paper, circulate)")?;
+    let planners = unique("--planner", a.planner)?;
     if a.runs == 0 {
         return Err(Error::usage("--runs", "must be at least 1"));
     }
-    let seeding = Seeding::parse(&a.seeding)
-        .ok_or_else(|| Error::usage("--seeding", format!("'{}' is not paired or independent", a.seeding)))?;
-    let progress = match a.progress.as_str() {
-        "auto" => ProgressMode::Auto,
-        "lines" => ProgressMode::Lines,
-        "quiet" => ProgressMode::Quiet,
-        other => return Err(Error::usage("--progress", format!("'{other}' is not auto, lines or quiet"))),
-    };
+    let (seeding, progress) = (a.seeding, a.progress);
     let threads = match a.threads {
         Some(0) => return Err(Error::usage("--threads", "must be at least 1")),
         Some(n) => n,

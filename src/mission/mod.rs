@@ -48,21 +48,23 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 /// Historical data scenario of Table I.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, clap::ValueEnum)]
 pub enum Historical {
+    /// The truth ×0.6.
+    #[value(name = "A", alias = "a")]
     A,
+    /// The truth ×1.05.
+    #[value(name = "B", alias = "b")]
     B,
+    /// The truth ×1.4.
+    #[value(name = "C", alias = "c")]
     C,
 }
 
 impl Historical {
+    /// `A`, `B` or `C` (either case), as the command line takes it.
     pub fn parse(s: &str) -> Option<Self> {
-        match s {
-            "A" | "a" => Some(Self::A),
-            "B" | "b" => Some(Self::B),
-            "C" | "c" => Some(Self::C),
-            _ => None,
-        }
+        <Self as clap::ValueEnum>::from_str(s, false).ok()
     }
     pub fn letter(self) -> &'static str {
         match self {
@@ -73,8 +75,45 @@ impl Historical {
     }
 }
 
-/// Which planner steers the UAVs.
+/// The estimates a monitoring run compares with the truth (the paper's Fig. 9).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+pub enum Estimator {
+    /// The system: the model stepped from the fused perimeter on the fused fields.
+    Sws,
+    /// The model on the historical fields only.
+    Swh,
+    /// The UAVs' own picture: the ignition ring updated only by what they see.
+    Mwu,
+}
+
+impl Estimator {
+    /// In the order of the per-estimator arrays ([`MinuteRecord::smd_m`] etc.) and of the files.
+    pub const ALL: [Estimator; 3] = [Estimator::Sws, Estimator::Swh, Estimator::Mwu];
+
+    /// Index into per-estimator arrays.
+    pub fn index(self) -> usize {
+        self as usize
+    }
+    /// `SWS`, `SWH`, `MWU` (summaries, figures, report).
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Sws => "SWS",
+            Self::Swh => "SWH",
+            Self::Mwu => "MWU",
+        }
+    }
+    /// `sws`, `swh`, `mwu` (perimeter roles, column prefixes).
+    pub fn role(self) -> &'static str {
+        match self {
+            Self::Sws => "sws",
+            Self::Swh => "swh",
+            Self::Mwu => "mwu",
+        }
+    }
+}
+
+/// Which planner steers the UAVs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, clap::ValueEnum)]
 pub enum PlannerKind {
     /// The paper's Algorithm 1 (waypoints, partition, Dijkstra).
     Paper,
@@ -83,12 +122,9 @@ pub enum PlannerKind {
 }
 
 impl PlannerKind {
+    /// `paper` or `circulate`, as the command line takes it.
     pub fn parse(s: &str) -> Option<Self> {
-        match s {
-            "paper" => Some(Self::Paper),
-            "circulate" => Some(Self::Circulate),
-            _ => None,
-        }
+        <Self as clap::ValueEnum>::from_str(s, false).ok()
     }
     pub fn name(self) -> &'static str {
         match self {

@@ -5,10 +5,11 @@
 //! true perimeter length, binned (bins with fewer than `FIG10_MIN_SAMPLES` samples left out).
 
 use crate::error::Result;
+use crate::mission::Estimator;
 use crate::mission::PlannerKind;
 use crate::output::plot::{fig10_png, fig9_png, Fig10Series, Fig9Series};
 use crate::study::plan::StudyPlan;
-use crate::study::summary::{CellStats, Fig10Bin, ESTIMATORS, FIG10_MIN_SAMPLES};
+use crate::study::summary::{CellStats, Fig10Bin, FIG10_MIN_SAMPLES};
 use std::path::Path;
 
 /// Fig. 9 series of one planner: per historical scenario and estimator, (uavs, mean E_d, CI
@@ -18,13 +19,13 @@ pub fn fig9_series(plan: &StudyPlan, planner: PlannerKind, stats: &[CellStats]) 
     uavs.sort_unstable();
     let mut out = Vec::new();
     for &h in &plan.historical {
-        for est in ESTIMATORS {
+        for est in Estimator::ALL {
             let points = uavs
                 .iter()
                 .filter_map(|&u| crate::study::summary::find(stats, planner, h, u, est))
                 .map(|c| (c.cell.uavs, c.stats.mean, c.stats.ci95_half.unwrap_or(0.0)))
                 .collect();
-            out.push(Fig9Series { historical: h.letter().to_string(), estimator: est.to_string(), points });
+            out.push(Fig9Series { historical: h.letter().to_string(), estimator: est.label().to_string(), points });
         }
     }
     out

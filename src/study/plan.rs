@@ -16,7 +16,7 @@ use crate::study::seeds::run_seed;
 use serde::{Deserialize, Serialize};
 
 /// How run seeds are derived from the study seed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum Seeding {
     /// `run_seed(seed, replicate)`: the same fires in every cell (common random numbers).
@@ -26,13 +26,6 @@ pub enum Seeding {
 }
 
 impl Seeding {
-    pub fn parse(s: &str) -> Option<Self> {
-        match s {
-            "paired" => Some(Self::Paired),
-            "independent" => Some(Self::Independent),
-            _ => None,
-        }
-    }
     pub fn name(self) -> &'static str {
         match self {
             Self::Paired => "paired",

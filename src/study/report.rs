@@ -8,12 +8,12 @@
 //! All CIs are 95 %, Student t. Like every summary, the report holds no wall time or thread
 //! count, so it is byte-identical however the study was split, interrupted or merged.
 
-use crate::mission::{Historical, PlannerKind};
+use crate::mission::{Estimator, Historical, PlannerKind};
 use crate::study::manifest::Manifest;
 use crate::study::plan::{Seeding, StudyPlan};
 use crate::study::records::RunRecord;
 use crate::study::stats::{welch_diff, SampleStats};
-use crate::study::summary::{cell_records, e_of, eps_slope_m_per_km, find, CellStats, ESTIMATORS};
+use crate::study::summary::{cell_records, e_of, eps_slope_m_per_km, find, CellStats};
 use std::fmt::Write;
 
 /// "By far" in the claim "SWS beats SWH by far in A and C": mean SWH/SWS ratio over the UAV
@@ -93,10 +93,10 @@ impl Ctx<'_> {
     fn cell_index(&self, p: PlannerKind, h: Historical, u: usize) -> usize {
         self.plan.cells().iter().position(|c| c.planner == p && c.historical == h && c.uavs == u).expect("cell")
     }
-    fn values(&self, p: PlannerKind, h: Historical, u: usize, est: &str) -> Vec<f64> {
+    fn values(&self, p: PlannerKind, h: Historical, u: usize, est: Estimator) -> Vec<f64> {
         cell_records(self.plan, self.records, self.cell_index(p, h, u)).iter().map(|r| e_of(r, est)).collect()
     }
-    fn stat(&self, p: PlannerKind, h: Historical, u: usize, est: &str) -> SampleStats {
+    fn stat(&self, p: PlannerKind, h: Historical, u: usize, est: Estimator) -> SampleStats {
         find(self.stats, p, h, u, est).expect("stat").stats
     }
     fn sorted_uavs(&self) -> Vec<usize> {
@@ -154,7 +154,7 @@ fn planner_section(ctx: &Ctx, p: PlannerKind, s: &mut String) {
     let _ = writeln!(s, "|---|---|---|---|---|---|---|");
     for &h in &plan.historical {
         for &u in &uavs {
-            let st: Vec<SampleStats> = ESTIMATORS.iter().map(|e| ctx.stat(p, h, u, e)).collect();
+            let st: Vec<SampleStats> = Estimator::ALL.iter().map(|&e| ctx.stat(p, h, u, e)).collect();
             let _ = writeln!(
                 s,
                 "| {} | {} | {} | {} | {} | {:.2} | {:.2} |",
@@ -185,7 +185,7 @@ fn planner_section(ctx: &Ctx, p: PlannerKind, s: &mut String) {
         );
         for &h in &plan.historical {
             for &u in &uavs {
-                let d = paired(&ctx.values(p, h, u, "SWH"), &ctx.values(p, h, u, "SWS"));
+                let d = paired(&ctx.values(p, h, u, Estimator::Swh), &ctx.values(p, h, u, Estimator::Sws));
                 total += 1;
                 pass += usize::from(d.mean > 0.0);
                 sig += usize::from(d.ci95_low().is_some_and(|l| l > 0.0));
@@ -199,7 +199,9 @@ fn planner_section(ctx: &Ctx, p: PlannerKind, s: &mut String) {
 
         // By far in A and C (ratio), and less so in B.
         let ratio = |h: Historical| -> f64 {
-            uavs.iter().map(|&u| ctx.stat(p, h, u, "SWH").mean / ctx.stat(p, h, u, "SWS").mean).sum::<f64>()
+            uavs.iter()
+                .map(|&u| ctx.stat(p, h, u, Estimator::Swh).mean / ctx.stat(p, h, u, Estimator::Sws).mean)
+                .sum::<f64>()
                 / uavs.len() as f64
         };
         let far: Vec<Historical> =
@@ -243,9 +245,9 @@ fn planner_section(ctx: &Ctx, p: PlannerKind, s: &mut String) {
             let mut sig = 0;
             let mut mono = 0;
             for &h in &plan.historical {
-                let means: Vec<f64> = uavs.iter().map(|&u| ctx.stat(p, h, u, "SWS").mean).collect();
+                let means: Vec<f64> = uavs.iter().map(|&u| ctx.stat(p, h, u, Estimator::Sws).mean).collect();
                 let monotone = means.windows(2).all(|w| w[1] < w[0]);
-                let (a, b) = (ctx.values(p, h, lo, "SWS"), ctx.values(p, h, hi, "SWS"));
+                let (a, b) = (ctx.values(p, h, lo, Estimator::Sws), ctx.values(p, h, hi, Estimator::Sws));
                 let (mean, half) = match plan.seeding {
                     Seeding::Paired if a.len() == b.len() => {
                         let d = paired(&a, &b);
@@ -287,7 +289,7 @@ fn planner_section(ctx: &Ctx, p: PlannerKind, s: &mut String) {
         let (mut pass, mut total, mut sig) = (0, 0, 0);
         for &h in &plan.historical {
             for &u in &uavs {
-                let d = paired(&ctx.values(p, h, u, "MWU"), &ctx.values(p, h, u, "SWS"));
+                let d = paired(&ctx.values(p, h, u, Estimator::Mwu), &ctx.values(p, h, u, Estimator::Sws));
                 total += 1;
                 pass += usize::from(d.mean > 0.0);
                 sig += usize::from(d.ci95_low().is_some_and(|l| l > 0.0));
@@ -300,8 +302,8 @@ fn planner_section(ctx: &Ctx, p: PlannerKind, s: &mut String) {
             let parts: Vec<String> = uavs
                 .iter()
                 .map(|&k| {
-                    let target = ctx.stat(p, h, k, "SWS").mean;
-                    match uavs.iter().find(|&&j| ctx.stat(p, h, j, "MWU").mean <= target) {
+                    let target = ctx.stat(p, h, k, Estimator::Sws).mean;
+                    match uavs.iter().find(|&&j| ctx.stat(p, h, j, Estimator::Mwu).mean <= target) {
                         Some(j) => format!("k={k}: {j}"),
                         None => format!("k={k}: more than {}", uavs.last().expect("uavs")),
                     }

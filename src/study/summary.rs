@@ -7,21 +7,18 @@
 //!
 //! Confidence intervals are Student-t: `mean ± t(0.975, n−1)·s/√n` (see [`stats`](super::stats)).
 
-use crate::mission::{Historical, PlannerKind};
+use crate::mission::{Estimator, Historical, PlannerKind};
 use crate::output::fmt_f64;
 use crate::study::plan::{Cell, StudyPlan};
 use crate::study::records::RunRecord;
 use crate::study::stats::{linear_fit, SampleStats};
 
-/// The three estimates of the paper's Fig. 9.
-pub const ESTIMATORS: [&str; 3] = ["SWS", "SWH", "MWU"];
-
 /// E_d of one estimator of one record.
-pub fn e_of(r: &RunRecord, estimator: &str) -> f64 {
+pub fn e_of(r: &RunRecord, estimator: Estimator) -> f64 {
     match estimator {
-        "SWS" => r.e_sws_m,
-        "SWH" => r.e_swh_m,
-        _ => r.e_mwu_m,
+        Estimator::Sws => r.e_sws_m,
+        Estimator::Swh => r.e_swh_m,
+        Estimator::Mwu => r.e_mwu_m,
     }
 }
 
@@ -29,7 +26,7 @@ pub fn e_of(r: &RunRecord, estimator: &str) -> f64 {
 #[derive(Debug, Clone, PartialEq)]
 pub struct CellStats {
     pub cell: Cell,
-    pub estimator: &'static str,
+    pub estimator: Estimator,
     pub stats: SampleStats,
 }
 
@@ -45,7 +42,7 @@ pub fn cell_stats(plan: &StudyPlan, records: &[RunRecord]) -> Vec<CellStats> {
     let mut out = Vec::new();
     for (ci, cell) in plan.cells().into_iter().enumerate() {
         let recs = cell_records(plan, records, ci);
-        for est in ESTIMATORS {
+        for est in Estimator::ALL {
             let values: Vec<f64> = recs.iter().map(|r| e_of(r, est)).collect();
             out.push(CellStats { cell, estimator: est, stats: SampleStats::of(&values) });
         }
@@ -59,7 +56,7 @@ pub fn find<'a>(
     planner: PlannerKind,
     historical: Historical,
     uavs: usize,
-    estimator: &str,
+    estimator: Estimator,
 ) -> Option<&'a CellStats> {
     stats.iter().find(|s| {
         s.cell.planner == planner && s.cell.historical == historical && s.cell.uavs == uavs && s.estimator == estimator
@@ -79,7 +76,7 @@ pub fn summary_csv(stats: &[CellStats]) -> String {
             c.cell.historical.letter(),
             c.cell.uavs,
             c.cell.planner.name(),
-            c.estimator,
+            c.estimator.label(),
             c.stats.n,
             fmt_f64(c.stats.mean),
             opt(c.stats.std),
