@@ -22,29 +22,17 @@
 //! Replan storms are avoided: a UAV whose new plan ends where it already is holds position and
 //! triggers a replan only after `hold_replan_min` (30 s); at most one replan per step.
 
+pub mod closed_loop;
 pub mod frame;
 
+pub use closed_loop::{Mission, Recorder};
 pub use frame::{Frame, UavView};
 
 use crate::error::Result;
-use crate::field::FireInputs;
-use crate::fire::simulate::step_count;
 use crate::fire::Snapshot;
-use crate::fire::{Front, StepParams};
-use crate::fusion::field::FieldFusionParams;
-use crate::fusion::{fuse_perimeter, FusedInputs, Sighting};
-use crate::geometry::SegmentIndex;
-use crate::math::{pt, Point};
-use crate::metrics::{eps_d_indexed, score_indexed};
-use crate::planning::circulate::{self, CirculateParams};
-use crate::planning::guidance::{velocity_toward, Follower};
-use crate::planning::plan_all;
-use crate::planning::waypoints::{self, altitude_m, nearest_point_on_ring};
+use crate::math::Point;
 use crate::scenario::Scenario;
-use crate::uav::{gauss, Camera, SensorNoise, Uav};
-use nalgebra::{Point3, Vector3};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
+use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
 
 /// Historical data scenario of Table I.
@@ -239,310 +227,19 @@ pub struct MonitorDetail {
     pub final_sws: Vec<Point>,
 }
 
-#[derive(Debug, Clone, PartialEq)]
-enum Phase {
-    Depot,
-    Transit,
-    Track { follower: Follower, hold: bool },
-}
-
 /// Run one monitoring simulation without writing files.
 pub fn run_monitor(cfg: &MonitorConfig) -> Result<MonitorOutcome> {
     Ok(run_monitor_detailed(cfg, &DetailOptions::outcome_only())?.outcome)
 }
 
-fn mean(v: impl Iterator<Item = f64>) -> f64 {
-    let (s, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
-    if n == 0 {
-        0.0
-    } else {
-        s / n as f64
-    }
-}
-
 /// Run one monitoring simulation and keep what `opts` asks for.
 pub fn run_monitor_detailed(cfg: &MonitorConfig, opts: &DetailOptions) -> Result<MonitorDetail> {
     let start = std::time::Instant::now();
-    // the fields must cover the whole run (wind periods are drawn up to the scenario's duration;
-    // a longer run only appends periods, so the earlier ones are the same)
-    let mut scenario = cfg.scenario.clone();
-    scenario.time.duration_min = scenario.time.duration_min.max(cfg.minutes);
-    let s = &scenario;
-    let p: StepParams = s.step_params();
-    let dt_s = p.dt_s;
-    let truth_in = s.true_inputs(cfg.seed)?;
-    let factor = s.historical.factor(cfg.historical.letter()).unwrap_or(1.0);
-    let hist_in = truth_in.scaled(factor);
-    let u = &s.uavs;
-    let cam = Camera::from_mm(u.sensor_size_mm, u.focal_length_mm);
-    let noise = SensorNoise::from_cfg(u);
-    let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed ^ 0x005E_ED0F_0AF5_u64);
-    let mut fused = FusedInputs::new(
-        &hist_in,
-        s.domain.size_m,
-        FieldFusionParams { wind_sense_radius_m: u.wind_sense_radius_m, ..FieldFusionParams::default() },
-    );
-    let ignition = s.ignition_ring();
-    let mut truth = Front::new(ignition.clone(), 0.0);
-    let mut sws = Front::new(ignition.clone(), 0.0);
-    let mut swh = Front::new(ignition.clone(), 0.0);
-    let mut mwu: Vec<Point> = truth.ring.clone();
-    let mut uavs: Vec<Uav> = (0..cfg.uavs).map(|j| Uav::at_depot(j, u)).collect();
-    let mut phases: Vec<Phase> = vec![Phase::Depot; cfg.uavs];
-    let v_ref = u.speed_m_per_s;
-    let eps_m = v_ref * dt_s;
-    let (z_min, z_max) = (u.altitude_min_m, u.altitude_max_m.max(u.altitude_min_m));
-    let circ = CirculateParams::default();
-    let z_circulate = altitude_m(circ.offset_m, u.scaling, cam.tan_half_fov, z_min, z_max);
-    let steps = step_count(cfg.minutes, dt_s);
-    let per_min = step_count(1.0, dt_s).max(1);
-    let snap_every = step_count(s.time.snapshot_every_min, dt_s).max(1);
-    let frame_every = if opts.frame_every_min > 0.0 { step_count(opts.frame_every_min, dt_s).max(1) } else { 0 };
-    let tail_steps = step_count(opts.track_tail_min, dt_s);
-    let hold_steps = step_count(0.5, dt_s).max(1);
-
-    let mut minutes: Vec<MinuteRecord> = Vec::new();
-    let mut snapshots: Vec<Snapshot> = Vec::new();
-    let mut uav_rows: Vec<UavRow> = Vec::new();
-    let mut frames: Vec<Frame> = Vec::new();
-    let mut tracks: Vec<Vec<Point3<f64>>> = vec![Vec::new(); cfg.uavs];
-    let mut replans = 0usize;
-    let mut last_replan_step: Option<usize> = None;
-
-    let t_of = |k: usize| k as f64 * dt_s / 60.0;
-    let keep = |k: usize,
-                truth: &Front,
-                sws: &Front,
-                swh: &Front,
-                mwu: &[Point],
-                uavs: &[Uav],
-                tracks: &[Vec<Point3<f64>>],
-                snapshots: &mut Vec<Snapshot>,
-                uav_rows: &mut Vec<UavRow>,
-                frames: &mut Vec<Frame>| {
-        let t = t_of(k);
-        if opts.rows_and_snapshots {
-            for uav in uavs {
-                uav_rows.push(UavRow {
-                    t_min: t,
-                    uav: uav.id,
-                    x_m: uav.pos.x,
-                    y_m: uav.pos.y,
-                    z_m: uav.pos.z,
-                    fov_side_m: cam.fov_side_m(uav.pos.z),
-                });
-            }
-            if k.is_multiple_of(snap_every) || k == steps {
-                for (role, ring) in
-                    [("true", &truth.ring[..]), ("sws", &sws.ring[..]), ("swh", &swh.ring[..]), ("mwu", mwu)]
-                {
-                    snapshots.push(Snapshot { t_min: t, role: role.to_string(), ring: ring.to_vec() });
-                }
-            }
-        }
-        if frame_every > 0 && (k.is_multiple_of(frame_every) || k == steps) {
-            let views = uavs
-                .iter()
-                .zip(tracks)
-                .map(|(uav, tr)| {
-                    let from = tr.len().saturating_sub(tail_steps + 1);
-                    UavView {
-                        x_m: uav.pos.x,
-                        y_m: uav.pos.y,
-                        z_m: uav.pos.z,
-                        fov_side_m: cam.fov_side_m(uav.pos.z),
-                        track: tr[from..].iter().map(|q| pt(q.x, q.y)).collect(),
-                    }
-                })
-                .collect();
-            frames.push(Frame {
-                t_min: t,
-                truth: truth.ring.clone(),
-                sws: sws.ring.clone(),
-                swh: swh.ring.clone(),
-                mwu: mwu.to_vec(),
-                uavs: views,
-            });
-        }
-    };
-    keep(0, &truth, &sws, &swh, &mwu, &uavs, &tracks, &mut snapshots, &mut uav_rows, &mut frames);
-
-    for k in 0..steps {
-        let t = t_of(k);
-        // 1. deployment
-        for (uav, ph) in uavs.iter().zip(phases.iter_mut()) {
-            if *ph == Phase::Depot && uav.deployed(t) {
-                *ph = Phase::Transit;
-            }
-        }
-        // 2. sensing
-        let mut sightings: Vec<Sighting> = Vec::new();
-        for (uav, ph) in uavs.iter().zip(&phases) {
-            if *ph == Phase::Depot || uav.pos.z <= 0.0 {
-                continue;
-            }
-            let fov = uav.fov(&cam);
-            let mut sg = Sighting::new(&truth.ring, fov);
-            if noise.position_m > 0.0 {
-                for q in sg.burned.iter_mut() {
-                    // vertices on the square's edges stay there; the ones inside move
-                    let inner = (q.x - fov.center.x).abs() < fov.half_side_m - 1e-9
-                        && (q.y - fov.center.y).abs() < fov.half_side_m - 1e-9;
-                    if inner {
-                        q.x += gauss(&mut rng, noise.position_m);
-                        q.y += gauss(&mut rng, noise.position_m);
-                    }
-                }
-            }
-            sightings.push(sg);
-            let ros_field = &truth_in.ros_m_per_min;
-            let rel = noise.ros_rel;
-            let rng_ref = &mut rng;
-            fused.record_ros(&fov, t, |x, y| {
-                let r = ros_field.value(x, y, t);
-                (r * (1.0 + gauss(rng_ref, rel))).max(0.0)
-            });
-            let (x, y) = (uav.pos.x, uav.pos.y);
-            let ws = truth_in.wind_speed_m_per_s.value(x, y, t) + gauss(&mut rng, noise.wind_speed_m_per_s);
-            let wd = truth_in.wind_toward_rad.value(x, y, t) + gauss(&mut rng, noise.wind_dir_rad);
-            fused.record_wind(x, y, t, ws.max(0.0), wd);
-        }
-        // 3. perimeter fusion
-        if !sightings.is_empty() {
-            if let Some(r) = fuse_perimeter(&sws.ring, &sightings) {
-                sws.ring = r;
-            }
-            if let Some(r) = fuse_perimeter(&mwu, &sightings) {
-                mwu = r;
-            }
-        }
-        // 4. planning and guidance
-        let mut replan = false;
-        for (uav, ph) in uavs.iter().zip(phases.iter_mut()) {
-            match ph {
-                Phase::Transit => {
-                    if let Some(q) = nearest_point_on_ring(&sws.ring, uav.xy()) {
-                        if (q - uav.xy()).norm() <= eps_m {
-                            *ph = Phase::Track { follower: Follower::default(), hold: false };
-                            replan = true;
-                        }
-                    }
-                }
-                Phase::Track { follower, hold } => {
-                    if cfg.planner == PlannerKind::Paper && follower.done(&uav.pos, eps_m) {
-                        let waited = last_replan_step.is_none_or(|r| k >= r + hold_steps);
-                        if !*hold || waited {
-                            replan = true;
-                        }
-                    }
-                }
-                Phase::Depot => {}
-            }
-        }
-        if replan && cfg.planner == PlannerKind::Paper {
-            let wps = waypoints::generate(&sws.ring, &mwu, u.scaling, cam.tan_half_fov, z_min, z_max);
-            let tracking: Vec<usize> = (0..uavs.len()).filter(|&j| matches!(phases[j], Phase::Track { .. })).collect();
-            let positions: Vec<Point3<f64>> = tracking.iter().map(|&j| uavs[j].pos).collect();
-            let plans = plan_all(&wps, &positions);
-            for (&j, plan) in tracking.iter().zip(plans) {
-                let follower = Follower::new(plan.waypoints);
-                let hold = follower.done(&uavs[j].pos, eps_m);
-                phases[j] = Phase::Track { follower, hold };
-            }
-            replans += 1;
-            last_replan_step = Some(k);
-        }
-        for (j, (uav, ph)) in uavs.iter_mut().zip(phases.iter_mut()).enumerate() {
-            let v = match ph {
-                Phase::Depot => Vector3::zeros(),
-                Phase::Transit => match nearest_point_on_ring(&sws.ring, uav.xy()) {
-                    Some(q) => velocity_toward(&uav.pos, &Point3::new(q.x, q.y, z_max), v_ref),
-                    None => Vector3::zeros(),
-                },
-                Phase::Track { follower, .. } => match cfg.planner {
-                    PlannerKind::Paper => follower.command(&uav.pos, v_ref, eps_m),
-                    PlannerKind::Circulate => {
-                        match circulate::carrot(&sws.ring, uav.xy(), circulate::counter_clockwise(j), &circ) {
-                            Some(c) => velocity_toward(&uav.pos, &Point3::new(c.x, c.y, z_circulate), v_ref),
-                            None => Vector3::zeros(),
-                        }
-                    }
-                },
-            };
-            uav.advance(v, dt_s);
-            if *ph != Phase::Depot {
-                tracks[j].push(uav.pos);
-            }
-        }
-        // 5. propagation (eq. 9)
-        truth.step(&truth_in, &p);
-        {
-            let fused_in: FireInputs = fused.inputs();
-            sws.step(&fused_in, &p);
-        }
-        swh.step(&hist_in, &p);
-        let t1 = t_of(k + 1);
-        truth.t_min = t1;
-        sws.t_min = t1;
-        swh.t_min = t1;
-        // 6. metrics
-        if (k + 1).is_multiple_of(per_min) || (k + 1 == steps && minutes.is_empty()) {
-            let index = SegmentIndex::from_ring(&truth.ring);
-            let e = [eps_d_indexed(&sws.ring, &index), eps_d_indexed(&swh.ring, &index), eps_d_indexed(&mwu, &index)];
-            let mut rec = MinuteRecord {
-                t_min: t1,
-                eps_sws_m: e[0].eps_d_m,
-                eps_swh_m: e[1].eps_d_m,
-                eps_mwu_m: e[2].eps_d_m,
-                true_perimeter_m: truth.perimeter_m(),
-                lw_sws_m: e[0].length_weighted_m,
-                lw_swh_m: e[1].length_weighted_m,
-                lw_mwu_m: e[2].length_weighted_m,
-                true_area_m2: truth.area_m2(),
-                sws_area_m2: sws.area_m2(),
-                swh_area_m2: swh.area_m2(),
-                mwu_area_m2: crate::geometry::area(&mwu),
-                smd_m: [f64::NAN; 3],
-                hausdorff_m: [f64::NAN; 3],
-                sorensen: [f64::NAN; 3],
-                jaccard: [f64::NAN; 3],
-                airborne: phases.iter().filter(|ph| **ph != Phase::Depot).count(),
-            };
-            if opts.extras {
-                for (i, est) in [&sws.ring[..], &swh.ring[..], &mwu[..]].into_iter().enumerate() {
-                    let sc = score_indexed(est, &truth.ring, &index);
-                    rec.smd_m[i] = sc.smd_m;
-                    rec.hausdorff_m[i] = sc.hausdorff_m;
-                    rec.sorensen[i] = sc.area.sorensen;
-                    rec.jaccard[i] = sc.area.jaccard;
-                }
-            }
-            minutes.push(rec);
-        }
-        keep(k + 1, &truth, &sws, &swh, &mwu, &uavs, &tracks, &mut snapshots, &mut uav_rows, &mut frames);
+    let mut mission = Mission::new(cfg, opts)?;
+    while !mission.done() {
+        mission.step();
     }
-
-    let outcome = MonitorOutcome {
-        e_sws_m: mean(minutes.iter().map(|m| m.eps_sws_m)),
-        e_swh_m: mean(minutes.iter().map(|m| m.eps_swh_m)),
-        e_mwu_m: mean(minutes.iter().map(|m| m.eps_mwu_m)),
-        e_sws_lw_m: mean(minutes.iter().map(|m| m.lw_sws_m)),
-        e_swh_lw_m: mean(minutes.iter().map(|m| m.lw_swh_m)),
-        e_mwu_lw_m: mean(minutes.iter().map(|m| m.lw_mwu_m)),
-        minutes,
-        wall_s: start.elapsed().as_secs_f64(),
-        replans,
-    };
-    Ok(MonitorDetail {
-        outcome,
-        snapshots,
-        uav_rows,
-        frames,
-        tracks,
-        final_t_min: t_of(steps),
-        final_truth: truth.ring,
-        final_sws: sws.ring,
-    })
+    Ok(mission.finish(start.elapsed().as_secs_f64()))
 }
 
 #[cfg(test)]

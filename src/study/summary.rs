@@ -51,13 +51,13 @@ pub fn cell_stats(plan: &StudyPlan, records: &[RunRecord]) -> Vec<CellStats> {
 }
 
 /// Find one cell's statistics.
-pub fn find<'a>(
-    stats: &'a [CellStats],
+pub fn find(
+    stats: &[CellStats],
     planner: PlannerKind,
     historical: Historical,
     uavs: usize,
     estimator: Estimator,
-) -> Option<&'a CellStats> {
+) -> Option<&CellStats> {
     stats.iter().find(|s| {
         s.cell.planner == planner && s.cell.historical == historical && s.cell.uavs == uavs && s.estimator == estimator
     })

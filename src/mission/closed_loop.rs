@@ -1,0 +1,478 @@
+//! The closed loop as a state machine: [`Mission::step`] reads sense → fuse → plan → fly →
+//! propagate → score, and a [`Recorder`] keeps the detailed outputs (UAV rows, perimeter
+//! snapshots, frames) that `firefront monitor` writes and a study does not need.
+//!
+//! The order of the random draws (sensor noise, UAV by UAV) is part of the results: a
+//! reordering changes every noisy run, so each phase keeps the order of the paper's loop.
+
+use crate::error::Result;
+use crate::field::FireInputs;
+use crate::fire::simulate::step_count;
+use crate::fire::{Front, Snapshot, StepParams};
+use crate::fusion::field::FieldFusionParams;
+use crate::fusion::{fuse_perimeter, FusedInputs, Sighting};
+use crate::geometry::SegmentIndex;
+use crate::math::{pt, Point};
+use crate::metrics::{eps_d_indexed, score_indexed};
+use crate::mission::{
+    DetailOptions, Estimator, Frame, MinuteRecord, MonitorConfig, MonitorDetail, MonitorOutcome, PlannerKind, UavRow,
+    UavView,
+};
+use crate::planning::circulate::{self, CirculateParams};
+use crate::planning::guidance::{velocity_toward, Follower};
+use crate::planning::plan_all;
+use crate::planning::waypoints::{self, altitude_m, nearest_point_on_ring};
+use crate::scenario::Scenario;
+use crate::uav::{gauss, Camera, SensorNoise, Uav};
+use nalgebra::{Point3, Vector3};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+/// Where a UAV is in its mission.
+#[derive(Debug, Clone, PartialEq)]
+enum Phase {
+    Depot,
+    Transit,
+    Track { follower: Follower, hold: bool },
+}
+
+/// What the UAVs' flight depends on, fixed for the run.
+struct FlightRules {
+    planner: PlannerKind,
+    v_ref_m_per_s: f64,
+    /// Waypoint switching distance ε = V_ref·Δt, m.
+    eps_m: f64,
+    z_min_m: f64,
+    z_max_m: f64,
+    circulate: CirculateParams,
+    z_circulate_m: f64,
+    /// Steps a holding UAV waits before it may trigger a replan (30 s).
+    hold_steps: usize,
+}
+
+/// The state of one monitoring run between steps.
+pub struct Mission {
+    scenario: Scenario,
+    p: StepParams,
+    truth_in: FireInputs,
+    hist_in: FireInputs,
+    fused: FusedInputs,
+    cam: Camera,
+    noise: SensorNoise,
+    rng: ChaCha8Rng,
+    rules: FlightRules,
+    truth: Front,
+    sws: Front,
+    swh: Front,
+    mwu: Vec<Point>,
+    uavs: Vec<Uav>,
+    phases: Vec<Phase>,
+    /// Steps of the whole run, steps per minute.
+    steps: usize,
+    per_min: usize,
+    /// Steps done.
+    k: usize,
+    replans: usize,
+    last_replan_step: Option<usize>,
+    minutes: Vec<MinuteRecord>,
+    extras: bool,
+    recorder: Recorder,
+}
+
+impl Mission {
+    /// Set up the run at t = 0 (fields drawn, UAVs at the depot, the fires at ignition).
+    pub fn new(cfg: &MonitorConfig, opts: &DetailOptions) -> Result<Self> {
+        // the fields must cover the whole run (wind periods are drawn up to the scenario's
+        // duration; a longer run only appends periods, so the earlier ones are the same)
+        let mut scenario = cfg.scenario.clone();
+        scenario.time.duration_min = scenario.time.duration_min.max(cfg.minutes);
+        let s = &scenario;
+        let p: StepParams = s.step_params();
+        let dt_s = p.dt_s;
+        let truth_in = s.true_inputs(cfg.seed)?;
+        let factor = s.historical.factor(cfg.historical.letter()).unwrap_or(1.0);
+        let hist_in = truth_in.scaled(factor);
+        let u = &s.uavs;
+        let cam = Camera::from_mm(u.sensor_size_mm, u.focal_length_mm);
+        let fused = FusedInputs::new(
+            &hist_in,
+            s.domain.size_m,
+            FieldFusionParams { wind_sense_radius_m: u.wind_sense_radius_m, ..FieldFusionParams::default() },
+        );
+        let ignition = s.ignition_ring();
+        let truth = Front::new(ignition.clone(), 0.0);
+        let (z_min_m, z_max_m) = (u.altitude_min_m, u.altitude_max_m.max(u.altitude_min_m));
+        let circ = CirculateParams::default();
+        let rules = FlightRules {
+            planner: cfg.planner,
+            v_ref_m_per_s: u.speed_m_per_s,
+            eps_m: u.speed_m_per_s * dt_s,
+            z_min_m,
+            z_max_m,
+            z_circulate_m: altitude_m(circ.offset_m, u.scaling, cam.tan_half_fov, z_min_m, z_max_m),
+            circulate: circ,
+            hold_steps: step_count(0.5, dt_s).max(1),
+        };
+        let steps = step_count(cfg.minutes, dt_s);
+        let recorder = Recorder::new(opts, s.time.snapshot_every_min, dt_s, steps, cfg.uavs);
+        let mut m = Mission {
+            noise: SensorNoise::from_cfg(u),
+            rng: ChaCha8Rng::seed_from_u64(cfg.seed ^ 0x005E_ED0F_0AF5_u64),
+            sws: Front::new(ignition.clone(), 0.0),
+            swh: Front::new(ignition, 0.0),
+            mwu: truth.ring.clone(),
+            uavs: (0..cfg.uavs).map(|j| Uav::at_depot(j, u)).collect(),
+            phases: vec![Phase::Depot; cfg.uavs],
+            per_min: step_count(1.0, dt_s).max(1),
+            steps,
+            k: 0,
+            replans: 0,
+            last_replan_step: None,
+            minutes: Vec::new(),
+            extras: opts.extras,
+            recorder,
+            truth,
+            p,
+            truth_in,
+            hist_in,
+            fused,
+            cam,
+            rules,
+            scenario,
+        };
+        m.record();
+        Ok(m)
+    }
+
+    /// True when every step of the run is done.
+    pub fn done(&self) -> bool {
+        self.k >= self.steps
+    }
+
+    /// One step of Δt, from t to t + Δt.
+    pub fn step(&mut self) {
+        let t = self.t_of(self.k);
+        self.deploy(t);
+        let sightings = self.sense(t);
+        self.fuse(&sightings);
+        self.plan();
+        self.fly();
+        self.propagate();
+        self.score();
+        self.k += 1;
+        self.record();
+    }
+
+    fn t_of(&self, k: usize) -> f64 {
+        k as f64 * self.p.dt_s / 60.0
+    }
+
+    /// UAV j leaves the depot at `first_deploy_min + j·deploy_interval_min`.
+    fn deploy(&mut self, t: f64) {
+        for (uav, ph) in self.uavs.iter().zip(self.phases.iter_mut()) {
+            if *ph == Phase::Depot && uav.deployed(t) {
+                *ph = Phase::Transit;
+            }
+        }
+    }
+
+    /// Every airborne UAV sees the true perimeter q(t) through its FOV (eq. 6), R over the
+    /// FOV and U, θ at its position (true fields at t, plus optional noise); the fused fields
+    /// take the measurements.
+    fn sense(&mut self, t: f64) -> Vec<Sighting> {
+        let mut sightings: Vec<Sighting> = Vec::new();
+        let noise = self.noise;
+        for (uav, ph) in self.uavs.iter().zip(&self.phases) {
+            if *ph == Phase::Depot || uav.pos.z <= 0.0 {
+                continue;
+            }
+            let fov = uav.fov(&self.cam);
+            let mut sg = Sighting::new(&self.truth.ring, fov);
+            if noise.position_m > 0.0 {
+                for q in sg.burned.iter_mut() {
+                    // vertices on the square's edges stay there; the ones inside move
+                    let inner = (q.x - fov.center.x).abs() < fov.half_side_m - 1e-9
+                        && (q.y - fov.center.y).abs() < fov.half_side_m - 1e-9;
+                    if inner {
+                        q.x += gauss(&mut self.rng, noise.position_m);
+                        q.y += gauss(&mut self.rng, noise.position_m);
+                    }
+                }
+            }
+            sightings.push(sg);
+            let ros_field = &self.truth_in.ros_m_per_min;
+            let rel = noise.ros_rel;
+            let rng_ref = &mut self.rng;
+            self.fused.record_ros(&fov, t, |x, y| {
+                let r = ros_field.value(x, y, t);
+                (r * (1.0 + gauss(rng_ref, rel))).max(0.0)
+            });
+            let (x, y) = (uav.pos.x, uav.pos.y);
+            let ws = self.truth_in.wind_speed_m_per_s.value(x, y, t) + gauss(&mut self.rng, noise.wind_speed_m_per_s);
+            let wd = self.truth_in.wind_toward_rad.value(x, y, t) + gauss(&mut self.rng, noise.wind_dir_rad);
+            self.fused.record_wind(x, y, t, ws.max(0.0), wd);
+        }
+        sightings
+    }
+
+    /// Perimeter fusion (Fig. 5): SWS and MWU take what the FOVs show, giving q̂_f(t).
+    fn fuse(&mut self, sightings: &[Sighting]) {
+        if sightings.is_empty() {
+            return;
+        }
+        if let Some(r) = fuse_perimeter(&self.sws.ring, sightings) {
+            self.sws.ring = r;
+        }
+        if let Some(r) = fuse_perimeter(&self.mwu, sightings) {
+            self.mwu = r;
+        }
+    }
+
+    /// A UAV in transit starts tracking once within ε of the simulated perimeter; Algorithm 1
+    /// replans for all tracking UAVs when one arrives or reaches its last waypoint (a holding
+    /// UAV waits `hold_steps` first; at most one replan per step).
+    fn plan(&mut self) {
+        let (eps_m, planner) = (self.rules.eps_m, self.rules.planner);
+        let mut replan = false;
+        for (uav, ph) in self.uavs.iter().zip(self.phases.iter_mut()) {
+            match ph {
+                Phase::Transit => {
+                    if let Some(q) = nearest_point_on_ring(&self.sws.ring, uav.xy()) {
+                        if (q - uav.xy()).norm() <= eps_m {
+                            *ph = Phase::Track { follower: Follower::default(), hold: false };
+                            replan = true;
+                        }
+                    }
+                }
+                Phase::Track { follower, hold } => {
+                    if planner == PlannerKind::Paper && follower.done(&uav.pos, eps_m) {
+                        let waited = self.last_replan_step.is_none_or(|r| self.k >= r + self.rules.hold_steps);
+                        if !*hold || waited {
+                            replan = true;
+                        }
+                    }
+                }
+                Phase::Depot => {}
+            }
+        }
+        if !(replan && planner == PlannerKind::Paper) {
+            return;
+        }
+        let u = &self.scenario.uavs;
+        let wps = waypoints::generate(
+            &self.sws.ring,
+            &self.mwu,
+            u.scaling,
+            self.cam.tan_half_fov,
+            self.rules.z_min_m,
+            self.rules.z_max_m,
+        );
+        let tracking: Vec<usize> =
+            (0..self.uavs.len()).filter(|&j| matches!(self.phases[j], Phase::Track { .. })).collect();
+        let positions: Vec<Point3<f64>> = tracking.iter().map(|&j| self.uavs[j].pos).collect();
+        let plans = plan_all(&wps, &positions);
+        for (&j, plan) in tracking.iter().zip(plans) {
+            let follower = Follower::new(plan.waypoints);
+            let hold = follower.done(&self.uavs[j].pos, eps_m);
+            self.phases[j] = Phase::Track { follower, hold };
+        }
+        self.replans += 1;
+        self.last_replan_step = Some(self.k);
+    }
+
+    /// Algorithm 2 (or the circulating carrot) gives each UAV's velocity; eq. (5) moves it.
+    fn fly(&mut self) {
+        let r = &self.rules;
+        let dt_s = self.p.dt_s;
+        for (j, (uav, ph)) in self.uavs.iter_mut().zip(self.phases.iter_mut()).enumerate() {
+            let v = match ph {
+                Phase::Depot => Vector3::zeros(),
+                Phase::Transit => match nearest_point_on_ring(&self.sws.ring, uav.xy()) {
+                    Some(q) => velocity_toward(&uav.pos, &Point3::new(q.x, q.y, r.z_max_m), r.v_ref_m_per_s),
+                    None => Vector3::zeros(),
+                },
+                Phase::Track { follower, .. } => match r.planner {
+                    PlannerKind::Paper => follower.command(&uav.pos, r.v_ref_m_per_s, r.eps_m),
+                    PlannerKind::Circulate => {
+                        let ccw = circulate::counter_clockwise(j);
+                        match circulate::carrot(&self.sws.ring, uav.xy(), ccw, &r.circulate) {
+                            Some(c) => {
+                                velocity_toward(&uav.pos, &Point3::new(c.x, c.y, r.z_circulate_m), r.v_ref_m_per_s)
+                            }
+                            None => Vector3::zeros(),
+                        }
+                    }
+                },
+            };
+            uav.advance(v, dt_s);
+            if *ph != Phase::Depot {
+                self.recorder.tracks[j].push(uav.pos);
+            }
+        }
+    }
+
+    /// Eq. (9): truth q(t+Δt) = f(q(t), u), SWS q̂(t+Δt) = f(q̂_f(t), u_f), SWH = f(SWH, u_d);
+    /// MWU is not propagated.
+    fn propagate(&mut self) {
+        self.truth.step(&self.truth_in, &self.p);
+        let fused_in: FireInputs = self.fused.inputs();
+        self.sws.step(&fused_in, &self.p);
+        self.swh.step(&self.hist_in, &self.p);
+        let t1 = self.t_of(self.k + 1);
+        self.truth.t_min = t1;
+        self.sws.t_min = t1;
+        self.swh.t_min = t1;
+    }
+
+    /// At every whole minute, ε_d (eq. 8) of SWS, SWH and MWU against the truth (SWS before
+    /// the next fusion: the system's prediction, which is what it outputs).
+    fn score(&mut self) {
+        let k1 = self.k + 1;
+        if !(k1.is_multiple_of(self.per_min) || (k1 == self.steps && self.minutes.is_empty())) {
+            return;
+        }
+        let index = SegmentIndex::from_ring(&self.truth.ring);
+        let estimates: [&[Point]; 3] = [&self.sws.ring, &self.swh.ring, &self.mwu];
+        let e = estimates.map(|ring| eps_d_indexed(ring, &index));
+        let (s, h, m) = (Estimator::Sws.index(), Estimator::Swh.index(), Estimator::Mwu.index());
+        let mut rec = MinuteRecord {
+            t_min: self.t_of(k1),
+            eps_sws_m: e[s].eps_d_m,
+            eps_swh_m: e[h].eps_d_m,
+            eps_mwu_m: e[m].eps_d_m,
+            true_perimeter_m: self.truth.perimeter_m(),
+            lw_sws_m: e[s].length_weighted_m,
+            lw_swh_m: e[h].length_weighted_m,
+            lw_mwu_m: e[m].length_weighted_m,
+            true_area_m2: self.truth.area_m2(),
+            sws_area_m2: self.sws.area_m2(),
+            swh_area_m2: self.swh.area_m2(),
+            mwu_area_m2: crate::geometry::area(&self.mwu),
+            smd_m: [f64::NAN; 3],
+            hausdorff_m: [f64::NAN; 3],
+            sorensen: [f64::NAN; 3],
+            jaccard: [f64::NAN; 3],
+            airborne: self.phases.iter().filter(|ph| **ph != Phase::Depot).count(),
+        };
+        if self.extras {
+            for est in Estimator::ALL {
+                let i = est.index();
+                let sc = score_indexed(estimates[i], &self.truth.ring, &index);
+                rec.smd_m[i] = sc.smd_m;
+                rec.hausdorff_m[i] = sc.hausdorff_m;
+                rec.sorensen[i] = sc.area.sorensen;
+                rec.jaccard[i] = sc.area.jaccard;
+            }
+        }
+        self.minutes.push(rec);
+    }
+
+    fn record(&mut self) {
+        let t = self.t_of(self.k);
+        let fronts = [&self.truth.ring[..], &self.sws.ring[..], &self.swh.ring[..], &self.mwu[..]];
+        self.recorder.keep(self.k, t, fronts, &self.uavs, &self.cam);
+    }
+
+    /// The run's outcome and what the recorder kept.
+    pub fn finish(self, wall_s: f64) -> MonitorDetail {
+        let mean = |f: fn(&MinuteRecord) -> f64| {
+            let (s, n) = self.minutes.iter().map(f).fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
+            if n == 0 {
+                0.0
+            } else {
+                s / n as f64
+            }
+        };
+        let outcome = MonitorOutcome {
+            e_sws_m: mean(|m| m.eps_sws_m),
+            e_swh_m: mean(|m| m.eps_swh_m),
+            e_mwu_m: mean(|m| m.eps_mwu_m),
+            e_sws_lw_m: mean(|m| m.lw_sws_m),
+            e_swh_lw_m: mean(|m| m.lw_swh_m),
+            e_mwu_lw_m: mean(|m| m.lw_mwu_m),
+            minutes: self.minutes,
+            wall_s,
+            replans: self.replans,
+        };
+        let final_t_min = self.k as f64 * self.p.dt_s / 60.0;
+        let Recorder { snapshots, uav_rows, frames, tracks, .. } = self.recorder;
+        MonitorDetail {
+            outcome,
+            snapshots,
+            uav_rows,
+            frames,
+            tracks,
+            final_t_min,
+            final_truth: self.truth.ring,
+            final_sws: self.sws.ring,
+        }
+    }
+}
+
+/// The detailed outputs of a run, kept as [`DetailOptions`] asks.
+pub struct Recorder {
+    rows_and_snapshots: bool,
+    /// Steps between perimeter snapshots, between frames (0: none), of a frame's track tail.
+    snap_every: usize,
+    frame_every: usize,
+    tail_steps: usize,
+    /// Steps of the whole run (the last step is always kept).
+    steps: usize,
+    snapshots: Vec<Snapshot>,
+    uav_rows: Vec<UavRow>,
+    frames: Vec<Frame>,
+    /// Full ground tracks of the UAVs (x, y, z every step once deployed).
+    tracks: Vec<Vec<Point3<f64>>>,
+}
+
+impl Recorder {
+    fn new(opts: &DetailOptions, snapshot_every_min: f64, dt_s: f64, steps: usize, uavs: usize) -> Self {
+        let frame_every = if opts.frame_every_min > 0.0 { step_count(opts.frame_every_min, dt_s).max(1) } else { 0 };
+        Recorder {
+            rows_and_snapshots: opts.rows_and_snapshots,
+            snap_every: step_count(snapshot_every_min, dt_s).max(1),
+            frame_every,
+            tail_steps: step_count(opts.track_tail_min, dt_s),
+            steps,
+            snapshots: Vec::new(),
+            uav_rows: Vec::new(),
+            frames: Vec::new(),
+            tracks: vec![Vec::new(); uavs],
+        }
+    }
+
+    /// Keep what step `k` (time `t`) asks for; `fronts` are truth, SWS, SWH, MWU.
+    fn keep(&mut self, k: usize, t: f64, fronts: [&[Point]; 4], uavs: &[Uav], cam: &Camera) {
+        let last = k == self.steps;
+        if self.rows_and_snapshots {
+            for uav in uavs {
+                let p = uav.pos;
+                let fov_side_m = cam.fov_side_m(p.z);
+                self.uav_rows.push(UavRow { t_min: t, uav: uav.id, x_m: p.x, y_m: p.y, z_m: p.z, fov_side_m });
+            }
+            if k.is_multiple_of(self.snap_every) || last {
+                for (role, ring) in ["true", "sws", "swh", "mwu"].into_iter().zip(fronts) {
+                    self.snapshots.push(Snapshot { t_min: t, role: role.to_string(), ring: ring.to_vec() });
+                }
+            }
+        }
+        if self.frame_every > 0 && (k.is_multiple_of(self.frame_every) || last) {
+            let views = uavs
+                .iter()
+                .zip(&self.tracks)
+                .map(|(uav, tr)| {
+                    let from = tr.len().saturating_sub(self.tail_steps + 1);
+                    UavView {
+                        x_m: uav.pos.x,
+                        y_m: uav.pos.y,
+                        z_m: uav.pos.z,
+                        fov_side_m: cam.fov_side_m(uav.pos.z),
+                        track: tr[from..].iter().map(|q| pt(q.x, q.y)).collect(),
+                    }
+                })
+                .collect();
+            let [truth, sws, swh, mwu] = fronts.map(<[Point]>::to_vec);
+            self.frames.push(Frame { t_min: t, truth, sws, swh, mwu, uavs: views });
+        }
+    }
+}
