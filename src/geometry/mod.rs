@@ -8,6 +8,7 @@ pub mod clip;
 pub mod crossings;
 pub mod rediscretise;
 pub mod ring;
+pub mod simplify;
 
 pub use aabb::Aabb;
 pub use clip::clip_loops;
