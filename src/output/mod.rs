@@ -24,16 +24,29 @@ pub fn prepare_out_dir(dir: &Path, flag: &str) -> Result<PathBuf> {
 
 /// Write `bytes` to `path` atomically: a temp file in the same directory, fsync, rename.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_atomic_via(path, "", |tmp| {
+        let werr = |source| Error::Write { path: path.to_path_buf(), source };
+        let mut f = std::fs::File::create(tmp).map_err(werr)?;
+        f.write_all(bytes).map_err(werr)
+    })
+}
+
+/// Create `path` atomically from a writer that needs a file name rather than bytes (the PNG
+/// encoder): `fill` writes the whole file at the temporary path it is given (`.NAME.tmpPID`
+/// plus `tmp_suffix`, in the same directory as `path`), which is then fsynced and renamed into
+/// place. On any error the temporary file is removed and `path` is left as it was.
+pub fn write_atomic_via(path: &Path, tmp_suffix: &str, fill: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
     let dir = path.parent().unwrap_or(Path::new("."));
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
+    let tmp = dir.join(format!(".{name}.tmp{}{tmp_suffix}", std::process::id()));
     let werr = |source| Error::Write { path: path.to_path_buf(), source };
-    let mut f = std::fs::File::create(&tmp).map_err(werr)?;
-    f.write_all(bytes).map_err(werr)?;
-    f.sync_all().map_err(werr)?;
-    drop(f);
-    std::fs::rename(&tmp, path).map_err(werr)?;
-    Ok(())
+    let result = fill(&tmp)
+        .and_then(|()| std::fs::File::open(&tmp).and_then(|f| f.sync_all()).map_err(werr))
+        .and_then(|()| std::fs::rename(&tmp, path).map_err(werr));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
 }
 
 /// Format a float for CSV/JSON output: shortest round-trip form, stable across platforms.
@@ -42,5 +55,36 @@ pub fn fmt_f64(v: f64) -> String {
         format!("{v:.1}")
     } else {
         format!("{v}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn write_atomic_replaces_the_file_and_leaves_no_temp() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("a.csv");
+        write_atomic(&path, b"one").unwrap();
+        write_atomic(&path, b"two").unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"two");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn a_failed_fill_removes_its_temp_and_keeps_the_old_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("b.png");
+        write_atomic(&path, b"old").unwrap();
+        let e = write_atomic_via(&path, ".png", |tmp| {
+            assert!(tmp.to_string_lossy().ends_with(".png"), "{}", tmp.display());
+            std::fs::write(tmp, b"half").unwrap();
+            Err(Error::Runtime("encoder failed".into()))
+        })
+        .unwrap_err();
+        assert!(matches!(e, Error::Runtime(_)), "{e}");
+        assert_eq!(std::fs::read(&path).unwrap(), b"old");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
     }
 }
