@@ -3,7 +3,8 @@
 //! same members. The mixing function is SplitMix64's finaliser (Steele, Lea & Flood 2014), which
 //! passes BigCrush as a counter-mode generator; keys are chained through it.
 
-/// SplitMix64 finaliser: a bijective 64-bit mix.
+/// SplitMix64 finaliser: a bijective 64-bit mix. The crate's only copy: the study's per-run
+/// seeds (`study::seeds::splitmix64`) call it as well.
 #[inline]
 pub fn mix64(x: u64) -> u64 {
     let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
@@ -67,6 +68,13 @@ impl CounterRng {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn mix64_reference_values() {
+        // First outputs of the reference SplitMix64 generator seeded with 0 (state += golden each call).
+        assert_eq!(mix64(0), 0xE220A8397B1DCDAF);
+        assert_eq!(mix64(0x9E37_79B9_7F4A_7C15), 0x6E789E6AA1B965F4);
+    }
 
     #[test]
     fn keyed_and_reproducible() {

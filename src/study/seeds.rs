@@ -5,17 +5,17 @@
 //! xoshiro family) is used as a mixer: `run_seed(s, k) = mix(mix(s) ^ k)`. Neighbouring stream
 //! numbers give unrelated 64-bit seeds; the result does not depend on the platform.
 
-/// One SplitMix64 step: a bijective 64-bit mixer.
+/// One SplitMix64 step: a bijective 64-bit mixer. The one implementation is
+/// [`crate::ensemble::rng::mix64`] (the ensemble's counter-based generator mixes with it too);
+/// this is its name in the study's seeding.
 ///
 /// ```
 /// use firefront::study::seeds::splitmix64;
 /// assert_eq!(splitmix64(0), 0xE220A8397B1DCDAF);
 /// ```
+#[inline]
 pub fn splitmix64(x: u64) -> u64 {
-    let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
+    crate::ensemble::rng::mix64(x)
 }
 
 /// Seed of stream `stream` of a study seeded with `study_seed`.
