@@ -1,14 +1,9 @@
 //! Bad input never panics: each case gives one message naming the file, key or flag and what
 //! was expected, and exit code 2.
 
-use std::process::Command;
+mod common;
 
-fn firefront(args: &[&str]) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_firefront")).args(args).output().expect("run firefront");
-    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert!(!stderr.contains("panicked"), "panic for {args:?}: {stderr}");
-    (out.status.code().unwrap_or(-1), stderr)
-}
+use common::firefront;
 
 fn scenario_file(dir: &tempfile::TempDir, name: &str, text: &str) -> String {
     let p = dir.path().join(name);
@@ -56,7 +51,7 @@ fn bad_inputs_exit_2_with_a_message_that_names_the_problem() {
         (vec!["scenario", "moon"], vec!["moon", "paper"]),
     ];
     for (args, needles) in cases {
-        let (code, stderr) = firefront(&args);
+        let (code, _, stderr) = firefront(&args);
         assert_eq!(code, 2, "{args:?} should exit 2, got {code}: {stderr}");
         for n in needles {
             assert!(stderr.contains(n), "{args:?}: message should mention `{n}`:\n{stderr}");
@@ -71,12 +66,12 @@ fn check_lists_every_problem_of_a_file_at_once() {
     let dir = tempfile::tempdir().unwrap();
     let f =
         scenario_file(&dir, "many.toml", "[fire]\nomega_m = -1\nlb_max = 0.5\nfoo = 1\n[uavs]\nspeed_m_per_s = 0\n");
-    let (code, stderr) = firefront(&["check", &f]);
+    let (code, _, stderr) = firefront(&["check", &f]);
     assert_eq!(code, 2);
     // type/unknown-key problems are reported first; fix the unknown key and the ranges show
     assert!(stderr.contains("fire.foo"), "{stderr}");
     let f = scenario_file(&dir, "ranges.toml", "[fire]\nomega_m = -1\nlb_max = 0.5\n[uavs]\nspeed_m_per_s = 0\n");
-    let (code, stderr) = firefront(&["check", &f]);
+    let (code, _, stderr) = firefront(&["check", &f]);
     assert_eq!(code, 2);
     for k in ["fire.omega_m", "fire.lb_max", "uavs.speed_m_per_s", "3 problem"] {
         assert!(stderr.contains(k), "missing {k}: {stderr}");
@@ -86,11 +81,11 @@ fn check_lists_every_problem_of_a_file_at_once() {
 #[test]
 fn the_printed_paper_scenario_checks_clean_and_runs() {
     let dir = tempfile::tempdir().unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_firefront")).args(["scenario", "paper"]).output().unwrap();
+    let out = common::run(&["scenario", "paper"], &[]);
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.contains("dt_s = 5.0") && text.contains("omega_m = 50.0") && text.contains("TOWARD"));
     let f = scenario_file(&dir, "paper.toml", &text);
-    let (code, stderr) = firefront(&["check", &f]);
+    let (code, _, stderr) = firefront(&["check", &f]);
     assert_eq!(code, 0, "{stderr}");
 }

@@ -1,18 +1,9 @@
 //! `firefront forecast` and `firefront bench` from the outside: the files they write, what is
 //! in them, and exit code 2 with a message naming the flag for bad input.
 
-use std::process::Command;
+mod common;
 
-fn firefront(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_firefront"))
-        .args(args)
-        .env("NODEVICE_SELECT", "1")
-        .output()
-        .expect("run firefront");
-    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert!(!stderr.contains("panicked"), "panic for {args:?}: {stderr}");
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into_owned(), stderr)
-}
+use common::firefront;
 
 #[test]
 fn forecast_writes_grids_perimeters_and_a_report() {
@@ -80,23 +71,10 @@ fn forecast_writes_grids_perimeters_and_a_report() {
     // same seed ⇒ byte-identical outputs, whatever RAYON_NUM_THREADS
     let out2 = dir.path().join("fc2");
     let o2 = out2.display().to_string();
-    let status = Command::new(env!("CARGO_BIN_EXE_firefront"))
-        .args([
-            "forecast",
-            "--members",
-            "12",
-            "--horizon-min",
-            "5",
-            "--from-min",
-            "10",
-            "--backend",
-            "cpu",
-            "--out",
-            &o2,
-        ])
-        .env("RAYON_NUM_THREADS", "1")
-        .output()
-        .unwrap();
+    let status = common::run(
+        &["forecast", "--members", "12", "--horizon-min", "5", "--from-min", "10", "--backend", "cpu", "--out", &o2],
+        &[("RAYON_NUM_THREADS", "1")],
+    );
     assert!(status.status.success());
     for f in
         ["burn_probability.asc", "arrival_p50_min.asc", "perimeters_probability.csv", "perimeters_probability.geojson"]
@@ -235,9 +213,8 @@ fn gpu_request_without_an_adapter_fails_cleanly_and_auto_falls_back() {
     let dir = tempfile::tempdir().unwrap();
     let o = dir.path().join("x").display().to_string();
     let run = |backend: &str| {
-        Command::new(env!("CARGO_BIN_EXE_firefront"))
+        common::command()
             .args(["forecast", "--backend", backend, "--members", "2", "--horizon-min", "1", "--out", &o])
-            .env("NODEVICE_SELECT", "1")
             .env("WGPU_BACKEND", "vulkan")
             .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
             .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")

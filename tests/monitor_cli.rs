@@ -1,15 +1,13 @@
 //! `firefront monitor` end to end: the files it writes, determinism across thread counts, and
 //! bad flags.
 
-use std::path::Path;
-use std::process::Command;
+mod common;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_firefront"))
-}
+use common::command;
+use std::path::Path;
 
 fn run_monitor(out: &Path, threads: &str, extra: &[&str]) -> std::process::Output {
-    let mut c = bin();
+    let mut c = command();
     c.env("RAYON_NUM_THREADS", threads).args(["monitor", "--minutes", "25", "--seed", "7", "--out"]).arg(out);
     c.args(extra);
     c.output().expect("runs")
@@ -137,7 +135,7 @@ fn bad_flags_exit_2_naming_the_flag() {
         (vec!["--seed", "-1"], "--seed"),
         (vec!["--scenario", "/nonexistent/scenario.toml"], "/nonexistent/scenario.toml"),
     ] {
-        let o = bin().arg("monitor").args(&args).arg("--out").arg(&out).output().unwrap();
+        let o = command().arg("monitor").args(&args).arg("--out").arg(&out).output().unwrap();
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains(flag), "{args:?}: message should name {flag}: {err}");

@@ -1,9 +1,10 @@
 //! Bad flags and inputs of `firefront study` / `firefront merge`: one message naming the flag
 //! or file, exit code 2, never a panic.
 
-mod study_util;
+mod common;
 
-use study_util::*;
+use common::study::*;
+use common::*;
 
 #[test]
 fn bad_flags_exit_2_naming_the_flag() {

@@ -1,11 +1,12 @@
 //! Crash safety of `firefront study`: kill -9 at some moment and run the same command again,
 //! torn last lines, corrupted lines, and a changed configuration in an existing directory.
 
-mod study_util;
+mod common;
 
+use common::study::*;
+use common::*;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-use study_util::*;
 
 #[test]
 fn resume_after_kill_9_gives_identical_summaries() {
@@ -18,12 +19,8 @@ fn resume_after_kill_9_gives_identical_summaries() {
     let mut kills = 0;
     let mut seen = Vec::new();
     for after in [1usize, 3, 6] {
-        let mut child = Command::new(bin())
-            .args(&args)
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("spawn firefront study");
+        let mut child =
+            command().args(&args).stdout(Stdio::null()).stderr(Stdio::null()).spawn().expect("spawn firefront study");
         let start = Instant::now();
         loop {
             if let Some(_status) = child.try_wait().unwrap() {
@@ -118,7 +115,7 @@ fn sigint_stops_cleanly_keeping_finished_runs() {
     let runs = 6;
     reference(&refd, runs);
     let args = with(small(&dir, runs), "--threads", "1");
-    let child = Command::new(bin()).args(&args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    let child = command().args(&args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
     let start = Instant::now();
     while record_lines(&dir) < 1 && start.elapsed() < Duration::from_secs(300) {
         std::thread::sleep(Duration::from_millis(5));

@@ -2,10 +2,11 @@
 //! in, the thread count, or whether the shard came from --shard or a Slurm array's environment;
 //! a merge names missing, duplicate and mismatched runs with exit 2.
 
-mod study_util;
+mod common;
 
+use common::study::*;
+use common::*;
 use std::path::{Path, PathBuf};
-use study_util::*;
 
 const RUNS: usize = 3; // 6 runs: A × {1, 2} UAVs × 3
 

@@ -1,16 +1,11 @@
-//! Helpers shared by the `study_*` integration tests: run the real binary, compare summaries.
-#![allow(dead_code)]
+//! Helpers of the `study_*` integration tests: small studies, their summaries and records.
 
+use super::ok;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 /// The summary files a complete study writes (all must be byte-identical between two ways of
 /// producing the same study).
 pub const SUMMARIES: [&str; 5] = ["summary.csv", "fig10.csv", "report.md", "fig9.png", "fig10.png"];
-
-pub fn bin() -> &'static str {
-    env!("CARGO_BIN_EXE_firefront")
-}
 
 /// Simulated minutes of the test studies: longer in release builds (CI), where runs are ~10×
 /// faster, so that a kill still lands in the middle of a study.
@@ -50,44 +45,6 @@ pub fn with(mut args: Vec<String>, flag: &str, value: &str) -> Vec<String> {
         None => args.extend([flag.to_string(), value.to_string()]),
     }
     args
-}
-
-/// Run the binary with `args` (and extra environment), without any Slurm variables leaking in.
-pub fn run(args: &[String], env: &[(&str, &str)]) -> Output {
-    let mut c = Command::new(bin());
-    c.args(args);
-    for (k, _) in std::env::vars() {
-        if k.starts_with("SLURM_") {
-            c.env_remove(k);
-        }
-    }
-    for (k, v) in env {
-        c.env(k, v);
-    }
-    c.output().expect("run firefront")
-}
-
-pub fn text(o: &Output) -> String {
-    format!(
-        "status {:?}\nstdout:\n{}\nstderr:\n{}",
-        o.status,
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
-
-/// Run and require success.
-pub fn ok(args: &[String], env: &[(&str, &str)]) -> Output {
-    let o = run(args, env);
-    assert!(o.status.success(), "firefront {} failed:\n{}", args.join(" "), text(&o));
-    o
-}
-
-/// Run and require exit code 2; returns stderr.
-pub fn usage_error(args: &[String], env: &[(&str, &str)]) -> String {
-    let o = run(args, env);
-    assert_eq!(o.status.code(), Some(2), "expected exit 2 from firefront {}:\n{}", args.join(" "), text(&o));
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 /// Assert that two directories hold byte-identical summaries.
