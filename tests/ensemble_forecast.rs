@@ -9,14 +9,9 @@ use firefront::field::FireInputs;
 use firefront::fire::{Front, StepParams};
 use firefront::geometry::boolean::intersection_area;
 use firefront::geometry::{area, regular_polygon};
-use firefront::math::{pt, Point};
+use firefront::math::pt;
+use firefront::metrics::hausdorff;
 use firefront::scenario::Scenario;
-
-fn hausdorff(a: &[Point], b: &[Point]) -> f64 {
-    let one =
-        |a: &[Point], b: &[Point]| a.iter().map(|p| firefront::metrics::nearest_distance(*p, b)).fold(0.0, f64::max);
-    one(a, b).max(one(b, a))
-}
 
 fn config(inputs: FireInputs, members: usize, perturb: PerturbationSpec, horizon_min: f64) -> ForecastConfig {
     let start = regular_polygon(pt(10_000.0, 10_000.0), 300.0, 60);
