@@ -214,25 +214,37 @@ mod tests {
 
     #[test]
     fn a_counter_clockwise_loop_is_not_a_swallowtail() {
-        // figure eight whose small lobe is counter-clockwise (burned): must not be cut away
-        let r = vec![
+        // (The old ring here had two crossings on one edge, so the cut always declined and the
+        // assertion was never reached; both cases below have exactly one crossing.)
+        let area = crate::geometry::ring::signed_area;
+        let one_crossing = |r: &[Point], edges: (usize, usize)| {
+            let SelfIntersections::Proper(c) = self_intersections(r, false) else { panic!("degenerate: {r:?}") };
+            assert_eq!(c.len(), 1, "{c:?}");
+            assert_eq!((c[0].i, c[0].j), edges);
+            c
+        };
+        // Figure eight whose small lobe is counter-clockwise (burned) and whose big lobe is
+        // clockwise: the small lobe is the burned region, so it must not be cut away.
+        let eight = vec![pt(0.0, 0.0), pt(0.0, 10.0), pt(6.0, 12.0), pt(4.0, 12.0), pt(10.0, 10.0), pt(10.0, 0.0)];
+        let c = one_crossing(&eight, (1, 3));
+        assert!(area(&eight) < 0.0);
+        assert_eq!(cut_swallowtails(&eight, &c), None);
+        // A counter-clockwise curl of a counter-clockwise front lies inside the body (winding 2):
+        // cutting it keeps the whole body, square plus the sliver above y = 10.
+        let curl = vec![
             pt(0.0, 0.0),
             pt(10.0, 0.0),
             pt(10.0, 10.0),
-            pt(6.0, 10.0),
-            pt(4.0, 14.0),
-            pt(4.0, 12.0),
-            pt(6.0, 12.0),
             pt(4.0, 10.0),
+            pt(5.0, 8.0),
+            pt(6.0, 11.0),
             pt(0.0, 10.0),
         ];
-        if let SelfIntersections::Proper(c) = self_intersections(&r, false) {
-            if !c.is_empty() {
-                let cut = cut_swallowtails(&r, &c);
-                if let Some(cut) = cut {
-                    assert!(crate::geometry::ring::signed_area(&cut) >= 100.0);
-                }
-            }
-        }
+        let c = one_crossing(&curl, (2, 4));
+        let cut = cut_swallowtails(&curl, &c).expect("a curl inside the body is cut");
+        assert_eq!(cut.len(), 6);
+        assert!(!cut.contains(&pt(4.0, 10.0)) && !cut.contains(&pt(5.0, 8.0)));
+        assert!(crate::geometry::ring::is_simple(&cut));
+        assert!((area(&cut) - (100.0 + 17.0 / 6.0)).abs() < 1e-9, "{}", area(&cut));
     }
 }
