@@ -18,6 +18,7 @@ pub mod polygon;
 pub mod rediscretise;
 pub mod ring;
 pub mod segment_index;
+pub mod simplify;
 
 pub use aabb::Aabb;
 pub use clip::clip_loops;
