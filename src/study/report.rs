@@ -144,6 +144,8 @@ pub fn report_md(manifest: &Manifest, plan: &StudyPlan, records: &[RunRecord], s
     s
 }
 
+/// One planner's part of the report: the E_d table, then each of the paper's claims with its
+/// evidence and verdict.
 fn planner_section(ctx: &Ctx, p: PlannerKind, s: &mut String) {
     let plan = ctx.plan;
     let uavs = ctx.sorted_uavs();
@@ -170,203 +172,16 @@ fn planner_section(ctx: &Ctx, p: PlannerKind, s: &mut String) {
     }
     let _ = writeln!(s);
 
-    let mut verdicts: Vec<(String, Verdict, String)> = Vec::new();
+    let mut verdicts: Vec<Claim> = Vec::new();
     let mut details = String::new();
 
-    // Claim 1: SWS beats SWH in every scenario.
-    {
-        let mut pass = 0;
-        let mut total = 0;
-        let mut sig = 0;
-        let _ = writeln!(details, "### Claim 1: SWS beats SWH in every scenario (by far in A and C)\n");
-        let _ = writeln!(
-            details,
-            "Criterion: in every cell mean E_d(SWS) < mean E_d(SWH). Paired difference SWH − SWS per cell:\n"
-        );
-        for &h in &plan.historical {
-            for &u in &uavs {
-                let d = paired(&ctx.values(p, h, u, Estimator::Swh), &ctx.values(p, h, u, Estimator::Sws));
-                total += 1;
-                pass += usize::from(d.mean > 0.0);
-                sig += usize::from(d.ci95_low().is_some_and(|l| l > 0.0));
-                let _ = writeln!(details, "- {} with {} UAV(s): {}", h.letter(), u, diff_text(d.mean, d.ci95_half));
-            }
-        }
-        let v = Verdict::of(pass, total);
-        let ev = format!("SWS lower in {pass} of {total} cells ({sig} significant at 95 %)");
-        let _ = writeln!(details, "\n{}: {ev}.\n", v.word());
-        verdicts.push(("SWS beats SWH in every scenario and UAV count".into(), v, ev));
+    claim_sws_beats_swh(ctx, p, &uavs, &mut details, &mut verdicts);
 
-        // By far in A and C (ratio), and less so in B.
-        let ratio = |h: Historical| -> f64 {
-            uavs.iter()
-                .map(|&u| ctx.stat(p, h, u, Estimator::Swh).mean / ctx.stat(p, h, u, Estimator::Sws).mean)
-                .sum::<f64>()
-                / uavs.len() as f64
-        };
-        let far: Vec<Historical> =
-            [Historical::A, Historical::C].into_iter().filter(|h| plan.historical.contains(h)).collect();
-        let _ = writeln!(
-            details,
-            "\"By far\" criterion: mean over UAV counts of SWH/SWS ≥ {BY_FAR_RATIO:.1} in A and C{}.\n",
-            if plan.historical.contains(&Historical::B) { ", and larger than in B" } else { "" }
-        );
-        let mut parts = Vec::new();
-        for &h in &plan.historical {
-            parts.push(format!("{} {:.2}", h.letter(), ratio(h)));
-        }
-        let b_ratio = plan.historical.contains(&Historical::B).then(|| ratio(Historical::B));
-        let ok = far.iter().filter(|&&h| ratio(h) >= BY_FAR_RATIO && b_ratio.is_none_or(|b| ratio(h) > b)).count();
-        let v = Verdict::of(ok, far.len());
-        let ev = if far.is_empty() {
-            format!("A and C are not in this study; mean SWH/SWS ratio: {}", parts.join(", "))
-        } else {
-            format!("mean SWH/SWS ratio: {}", parts.join(", "))
-        };
-        let _ = writeln!(details, "{}: {ev}.\n", v.word());
-        verdicts.push(("SWS beats SWH by far in A and C".into(), v, ev));
-    }
+    claim_more_uavs_help(ctx, p, &uavs, &mut details, &mut verdicts);
 
-    // Claim 2: SWS improves with more UAVs.
-    {
-        let _ = writeln!(details, "### Claim 2: SWS improves with more UAVs\n");
-        if uavs.len() < 2 {
-            let _ = writeln!(details, "NOT TESTED: the study has one UAV count.\n");
-            verdicts.push(("SWS improves with more UAVs".into(), Verdict::NotTested, "one UAV count".into()));
-        } else {
-            let (lo, hi) = (uavs[0], *uavs.last().expect("uavs"));
-            let _ = writeln!(
-                details,
-                "Criterion: per historical scenario, mean E_d(SWS) with {hi} UAVs below mean E_d(SWS) with \
-                 {lo}; whether the difference is significant at 95 % and whether the means fall at every step \
-                 are reported too.\n"
-            );
-            let mut pass = 0;
-            let mut sig = 0;
-            let mut mono = 0;
-            for &h in &plan.historical {
-                let means: Vec<f64> = uavs.iter().map(|&u| ctx.stat(p, h, u, Estimator::Sws).mean).collect();
-                let monotone = means.windows(2).all(|w| w[1] < w[0]);
-                let (a, b) = (ctx.values(p, h, lo, Estimator::Sws), ctx.values(p, h, hi, Estimator::Sws));
-                let (mean, half) = match plan.seeding {
-                    Seeding::Paired if a.len() == b.len() => {
-                        let d = paired(&a, &b);
-                        (d.mean, d.ci95_half)
-                    }
-                    _ => welch_diff(&a, &b),
-                };
-                pass += usize::from(mean > 0.0);
-                sig += usize::from(half.is_some_and(|hw| mean - hw > 0.0));
-                mono += usize::from(monotone);
-                let _ = writeln!(
-                    details,
-                    "- {}: SWS means {} m for {} UAVs ({}); E({lo}) − E({hi}) = {}",
-                    h.letter(),
-                    means.iter().map(|v| m(*v)).collect::<Vec<_>>().join(" → "),
-                    uavs.iter().map(|u| u.to_string()).collect::<Vec<_>>().join(", "),
-                    if monotone { "falls at every step" } else { "not monotone" },
-                    diff_text(mean, half)
-                );
-            }
-            let n = plan.historical.len();
-            let v = Verdict::of(pass, n);
-            let ev = format!(
-                "lower with {hi} than with {lo} UAVs in {pass} of {n} scenarios ({sig} significant at 95 %); \
-                 falls at every step in {mono} of {n}"
-            );
-            let _ = writeln!(details, "\n{}: {ev}.\n", v.word());
-            verdicts.push(("SWS improves with more UAVs".into(), v, ev));
-        }
-    }
+    claim_sws_beats_mwu(ctx, p, &uavs, &mut details, &mut verdicts);
 
-    // Claim 3: SWS beats MWU; MWU needs more UAVs to match it.
-    {
-        let _ = writeln!(details, "### Claim 3: SWS beats MWU (MWU needs more UAVs to match it)\n");
-        let _ = writeln!(
-            details,
-            "Criterion: in every cell mean E_d(SWS) < mean E_d(MWU). Paired difference MWU − SWS per cell:\n"
-        );
-        let (mut pass, mut total, mut sig) = (0, 0, 0);
-        for &h in &plan.historical {
-            for &u in &uavs {
-                let d = paired(&ctx.values(p, h, u, Estimator::Mwu), &ctx.values(p, h, u, Estimator::Sws));
-                total += 1;
-                pass += usize::from(d.mean > 0.0);
-                sig += usize::from(d.ci95_low().is_some_and(|l| l > 0.0));
-                let _ = writeln!(details, "- {} with {} UAV(s): {}", h.letter(), u, diff_text(d.mean, d.ci95_half));
-            }
-        }
-        let _ =
-            writeln!(details, "\nUAVs MWU needs to match SWS with k UAVs (smallest count with E(MWU) ≤ E(SWS, k)):\n");
-        for &h in &plan.historical {
-            let parts: Vec<String> = uavs
-                .iter()
-                .map(|&k| {
-                    let target = ctx.stat(p, h, k, Estimator::Sws).mean;
-                    match uavs.iter().find(|&&j| ctx.stat(p, h, j, Estimator::Mwu).mean <= target) {
-                        Some(j) => format!("k={k}: {j}"),
-                        None => format!("k={k}: more than {}", uavs.last().expect("uavs")),
-                    }
-                })
-                .collect();
-            let _ = writeln!(details, "- {}: {}", h.letter(), parts.join("; "));
-        }
-        let v = Verdict::of(pass, total);
-        let ev = format!("SWS lower in {pass} of {total} cells ({sig} significant at 95 %)");
-        let _ = writeln!(details, "\n{}: {ev}.\n", v.word());
-        verdicts.push(("SWS beats MWU".into(), v, ev));
-    }
-
-    // Claim 4: error grows with perimeter length, less so with more UAVs.
-    {
-        let _ = writeln!(details, "### Claim 4: error grows with perimeter length, less so with more UAVs\n");
-        let _ = writeln!(
-            details,
-            "Criterion: the least-squares slope of SWS ε_d against the true perimeter length, over every \
-             (run, minute) sample of a cell, is positive in every cell; and per historical scenario it is \
-             smaller with the most UAVs than with the fewest. Slopes in m of error per km of perimeter:\n"
-        );
-        let mut grows = 0;
-        let mut total = 0;
-        let mut less = 0;
-        for &h in &plan.historical {
-            let slopes: Vec<Option<f64>> = uavs
-                .iter()
-                .map(|&u| eps_slope_m_per_km(cell_records(ctx.plan, ctx.records, ctx.cell_index(p, h, u))))
-                .collect();
-            for sl in &slopes {
-                total += 1;
-                grows += usize::from(sl.is_some_and(|v| v > 0.0));
-            }
-            let first = slopes.first().copied().flatten();
-            let last = slopes.last().copied().flatten();
-            let smaller = uavs.len() > 1 && matches!((first, last), (Some(a), Some(b)) if b < a);
-            less += usize::from(smaller);
-            let _ = writeln!(
-                details,
-                "- {}: {}",
-                h.letter(),
-                uavs.iter()
-                    .zip(&slopes)
-                    .map(|(u, sl)| format!("{u} UAV(s) {}", sl.map_or("n/a".into(), |v| format!("{v:.2}"))))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            );
-        }
-        let v = Verdict::of(grows, total);
-        let ev = format!("positive slope in {grows} of {total} cells");
-        let _ = writeln!(details, "\nGrowth with length: {}: {ev}.", v.word());
-        verdicts.push(("SWS error grows with perimeter length".into(), v, ev));
-        let n = if uavs.len() > 1 { plan.historical.len() } else { 0 };
-        let v = Verdict::of(less, n);
-        let ev = if n == 0 {
-            "one UAV count".to_string()
-        } else {
-            format!("slope smaller with {} than with {} UAVs in {less} of {n} scenarios", uavs.last().unwrap(), uavs[0])
-        };
-        let _ = writeln!(details, "Less so with more UAVs: {}: {ev}.\n", v.word());
-        verdicts.push(("... and grows less with more UAVs".into(), v, ev));
-    }
+    claim_error_grows_with_length(ctx, p, &uavs, &mut details, &mut verdicts);
 
     let _ = writeln!(s, "### Verdicts\n");
     let _ = writeln!(s, "| paper's claim | verdict | evidence |");
@@ -376,4 +191,211 @@ fn planner_section(ctx: &Ctx, p: PlannerKind, s: &mut String) {
     }
     let _ = writeln!(s);
     s.push_str(&details);
+}
+
+/// A claim of the paper, its verdict and the evidence in words.
+type Claim = (String, Verdict, String);
+
+/// Claim 1: SWS beats SWH in every scenario (by far in A and C).
+fn claim_sws_beats_swh(ctx: &Ctx, p: PlannerKind, uavs: &[usize], details: &mut String, verdicts: &mut Vec<Claim>) {
+    let plan = ctx.plan;
+    let mut pass = 0;
+    let mut total = 0;
+    let mut sig = 0;
+    let _ = writeln!(details, "### Claim 1: SWS beats SWH in every scenario (by far in A and C)\n");
+    let _ = writeln!(
+        details,
+        "Criterion: in every cell mean E_d(SWS) < mean E_d(SWH). Paired difference SWH − SWS per cell:\n"
+    );
+    for &h in &plan.historical {
+        for &u in uavs {
+            let d = paired(&ctx.values(p, h, u, Estimator::Swh), &ctx.values(p, h, u, Estimator::Sws));
+            total += 1;
+            pass += usize::from(d.mean > 0.0);
+            sig += usize::from(d.ci95_low().is_some_and(|l| l > 0.0));
+            let _ = writeln!(details, "- {} with {} UAV(s): {}", h.letter(), u, diff_text(d.mean, d.ci95_half));
+        }
+    }
+    let v = Verdict::of(pass, total);
+    let ev = format!("SWS lower in {pass} of {total} cells ({sig} significant at 95 %)");
+    let _ = writeln!(details, "\n{}: {ev}.\n", v.word());
+    verdicts.push(("SWS beats SWH in every scenario and UAV count".into(), v, ev));
+
+    // By far in A and C (ratio), and less so in B.
+    let ratio = |h: Historical| -> f64 {
+        uavs.iter()
+            .map(|&u| ctx.stat(p, h, u, Estimator::Swh).mean / ctx.stat(p, h, u, Estimator::Sws).mean)
+            .sum::<f64>()
+            / uavs.len() as f64
+    };
+    let far: Vec<Historical> =
+        [Historical::A, Historical::C].into_iter().filter(|h| plan.historical.contains(h)).collect();
+    let _ = writeln!(
+        details,
+        "\"By far\" criterion: mean over UAV counts of SWH/SWS ≥ {BY_FAR_RATIO:.1} in A and C{}.\n",
+        if plan.historical.contains(&Historical::B) { ", and larger than in B" } else { "" }
+    );
+    let mut parts = Vec::new();
+    for &h in &plan.historical {
+        parts.push(format!("{} {:.2}", h.letter(), ratio(h)));
+    }
+    let b_ratio = plan.historical.contains(&Historical::B).then(|| ratio(Historical::B));
+    let ok = far.iter().filter(|&&h| ratio(h) >= BY_FAR_RATIO && b_ratio.is_none_or(|b| ratio(h) > b)).count();
+    let v = Verdict::of(ok, far.len());
+    let ev = if far.is_empty() {
+        format!("A and C are not in this study; mean SWH/SWS ratio: {}", parts.join(", "))
+    } else {
+        format!("mean SWH/SWS ratio: {}", parts.join(", "))
+    };
+    let _ = writeln!(details, "{}: {ev}.\n", v.word());
+    verdicts.push(("SWS beats SWH by far in A and C".into(), v, ev));
+}
+
+/// Claim 2: SWS improves with more UAVs.
+fn claim_more_uavs_help(ctx: &Ctx, p: PlannerKind, uavs: &[usize], details: &mut String, verdicts: &mut Vec<Claim>) {
+    let plan = ctx.plan;
+    let _ = writeln!(details, "### Claim 2: SWS improves with more UAVs\n");
+    if uavs.len() < 2 {
+        let _ = writeln!(details, "NOT TESTED: the study has one UAV count.\n");
+        verdicts.push(("SWS improves with more UAVs".into(), Verdict::NotTested, "one UAV count".into()));
+    } else {
+        let (lo, hi) = (uavs[0], *uavs.last().expect("uavs"));
+        let _ = writeln!(
+            details,
+            "Criterion: per historical scenario, mean E_d(SWS) with {hi} UAVs below mean E_d(SWS) with \
+             {lo}; whether the difference is significant at 95 % and whether the means fall at every step \
+             are reported too.\n"
+        );
+        let mut pass = 0;
+        let mut sig = 0;
+        let mut mono = 0;
+        for &h in &plan.historical {
+            let means: Vec<f64> = uavs.iter().map(|&u| ctx.stat(p, h, u, Estimator::Sws).mean).collect();
+            let monotone = means.windows(2).all(|w| w[1] < w[0]);
+            let (a, b) = (ctx.values(p, h, lo, Estimator::Sws), ctx.values(p, h, hi, Estimator::Sws));
+            let (mean, half) = match plan.seeding {
+                Seeding::Paired if a.len() == b.len() => {
+                    let d = paired(&a, &b);
+                    (d.mean, d.ci95_half)
+                }
+                _ => welch_diff(&a, &b),
+            };
+            pass += usize::from(mean > 0.0);
+            sig += usize::from(half.is_some_and(|hw| mean - hw > 0.0));
+            mono += usize::from(monotone);
+            let _ = writeln!(
+                details,
+                "- {}: SWS means {} m for {} UAVs ({}); E({lo}) − E({hi}) = {}",
+                h.letter(),
+                means.iter().map(|v| m(*v)).collect::<Vec<_>>().join(" → "),
+                uavs.iter().map(|u| u.to_string()).collect::<Vec<_>>().join(", "),
+                if monotone { "falls at every step" } else { "not monotone" },
+                diff_text(mean, half)
+            );
+        }
+        let n = plan.historical.len();
+        let v = Verdict::of(pass, n);
+        let ev = format!(
+            "lower with {hi} than with {lo} UAVs in {pass} of {n} scenarios ({sig} significant at 95 %); \
+             falls at every step in {mono} of {n}"
+        );
+        let _ = writeln!(details, "\n{}: {ev}.\n", v.word());
+        verdicts.push(("SWS improves with more UAVs".into(), v, ev));
+    }
+}
+
+/// Claim 3: SWS beats MWU; MWU needs more UAVs to match it.
+fn claim_sws_beats_mwu(ctx: &Ctx, p: PlannerKind, uavs: &[usize], details: &mut String, verdicts: &mut Vec<Claim>) {
+    let plan = ctx.plan;
+    let _ = writeln!(details, "### Claim 3: SWS beats MWU (MWU needs more UAVs to match it)\n");
+    let _ = writeln!(
+        details,
+        "Criterion: in every cell mean E_d(SWS) < mean E_d(MWU). Paired difference MWU − SWS per cell:\n"
+    );
+    let (mut pass, mut total, mut sig) = (0, 0, 0);
+    for &h in &plan.historical {
+        for &u in uavs {
+            let d = paired(&ctx.values(p, h, u, Estimator::Mwu), &ctx.values(p, h, u, Estimator::Sws));
+            total += 1;
+            pass += usize::from(d.mean > 0.0);
+            sig += usize::from(d.ci95_low().is_some_and(|l| l > 0.0));
+            let _ = writeln!(details, "- {} with {} UAV(s): {}", h.letter(), u, diff_text(d.mean, d.ci95_half));
+        }
+    }
+    let _ = writeln!(details, "\nUAVs MWU needs to match SWS with k UAVs (smallest count with E(MWU) ≤ E(SWS, k)):\n");
+    for &h in &plan.historical {
+        let parts: Vec<String> = uavs
+            .iter()
+            .map(|&k| {
+                let target = ctx.stat(p, h, k, Estimator::Sws).mean;
+                match uavs.iter().find(|&&j| ctx.stat(p, h, j, Estimator::Mwu).mean <= target) {
+                    Some(j) => format!("k={k}: {j}"),
+                    None => format!("k={k}: more than {}", uavs.last().expect("uavs")),
+                }
+            })
+            .collect();
+        let _ = writeln!(details, "- {}: {}", h.letter(), parts.join("; "));
+    }
+    let v = Verdict::of(pass, total);
+    let ev = format!("SWS lower in {pass} of {total} cells ({sig} significant at 95 %)");
+    let _ = writeln!(details, "\n{}: {ev}.\n", v.word());
+    verdicts.push(("SWS beats MWU".into(), v, ev));
+}
+
+/// Claim 4: error grows with perimeter length, less so with more UAVs.
+fn claim_error_grows_with_length(
+    ctx: &Ctx,
+    p: PlannerKind,
+    uavs: &[usize],
+    details: &mut String,
+    verdicts: &mut Vec<Claim>,
+) {
+    let plan = ctx.plan;
+    let _ = writeln!(details, "### Claim 4: error grows with perimeter length, less so with more UAVs\n");
+    let _ = writeln!(
+        details,
+        "Criterion: the least-squares slope of SWS ε_d against the true perimeter length, over every \
+         (run, minute) sample of a cell, is positive in every cell; and per historical scenario it is \
+         smaller with the most UAVs than with the fewest. Slopes in m of error per km of perimeter:\n"
+    );
+    let mut grows = 0;
+    let mut total = 0;
+    let mut less = 0;
+    for &h in &plan.historical {
+        let slopes: Vec<Option<f64>> = uavs
+            .iter()
+            .map(|&u| eps_slope_m_per_km(cell_records(ctx.plan, ctx.records, ctx.cell_index(p, h, u))))
+            .collect();
+        for sl in &slopes {
+            total += 1;
+            grows += usize::from(sl.is_some_and(|v| v > 0.0));
+        }
+        let first = slopes.first().copied().flatten();
+        let last = slopes.last().copied().flatten();
+        let smaller = uavs.len() > 1 && matches!((first, last), (Some(a), Some(b)) if b < a);
+        less += usize::from(smaller);
+        let _ = writeln!(
+            details,
+            "- {}: {}",
+            h.letter(),
+            uavs.iter()
+                .zip(&slopes)
+                .map(|(u, sl)| format!("{u} UAV(s) {}", sl.map_or("n/a".into(), |v| format!("{v:.2}"))))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    let v = Verdict::of(grows, total);
+    let ev = format!("positive slope in {grows} of {total} cells");
+    let _ = writeln!(details, "\nGrowth with length: {}: {ev}.", v.word());
+    verdicts.push(("SWS error grows with perimeter length".into(), v, ev));
+    let n = if uavs.len() > 1 { plan.historical.len() } else { 0 };
+    let v = Verdict::of(less, n);
+    let ev = if n == 0 {
+        "one UAV count".to_string()
+    } else {
+        format!("slope smaller with {} than with {} UAVs in {less} of {n} scenarios", uavs.last().unwrap(), uavs[0])
+    };
+    let _ = writeln!(details, "Less so with more UAVs: {}: {ev}.\n", v.word());
+    verdicts.push(("... and grows less with more UAVs".into(), v, ev));
 }
