@@ -17,6 +17,7 @@
 //! `mission` (the closed loop) → `metrics` → `study` (Monte Carlo) / `ensemble` (forecasts) →
 //! `output`.
 
+pub mod budget;
 pub mod ensemble;
 pub mod error;
 pub mod field;
@@ -24,6 +25,7 @@ pub mod fire;
 pub mod fusion;
 pub mod geometry;
 pub mod guidance;
+pub mod limits;
 pub mod math;
 pub mod metrics;
 pub mod mission;

@@ -24,15 +24,30 @@ pub struct Raster {
 }
 
 impl Raster {
-    /// Read an ESRI ASCII grid. Every problem names the file and the header key or line.
+    /// Read an ESRI ASCII grid. Every problem names the file and the header key or line. The
+    /// file is read only as far as the memory budget allows (see [`crate::budget`]).
     pub fn read_esri_ascii(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Read { path: path.to_path_buf(), source })?;
+        let (limit, _) = crate::budget::budget();
+        // the text, and the cells parsed from it (8 bytes a cell from at least 2 bytes of text)
+        let max = (limit / 5).min(16 << 30);
+        if let Ok(m) = std::fs::metadata(path) {
+            if m.is_file() && m.len() > max {
+                crate::budget::check(&path.display().to_string(), "reading this grid", m.len() as f64 * 5.0)?;
+            }
+        }
+        let text = crate::budget::read_text_limited(path, max)?;
         Self::parse_esri_ascii(&text)
             .map_err(|msg| Error::Invalid { path: path.display().to_string(), problems: vec![msg] })
     }
 
-    /// Parse the text of an ESRI ASCII grid.
+    /// Parse the text of an ESRI ASCII grid. The header is checked before any cell is stored:
+    /// ncols and nrows integers in [1, 10⁶] and at most 10⁹ cells within the memory budget,
+    /// finite georeference and NODATA; cells are counted before they are stored, and must be
+    /// finite numbers.
     pub fn parse_esri_ascii(text: &str) -> std::result::Result<Self, String> {
+        use crate::limits::{MAX_GRID_AXIS, MAX_GRID_CELLS};
+        const KEYS: [&str; 8] =
+            ["ncols", "nrows", "xllcorner", "yllcorner", "xllcenter", "yllcenter", "cellsize", "nodata_value"];
         let mut header = std::collections::HashMap::new();
         let mut lines = text.lines().enumerate().peekable();
         while let Some((_, line)) = lines.peek() {
@@ -41,13 +56,25 @@ impl Raster {
                 lines.next();
                 continue;
             };
-            if key.chars().next().is_some_and(|c| c.is_ascii_alphabetic()) {
+            // a header line starts with a letter and is not a number (`inf`, `nan` are cells)
+            if key.chars().next().is_some_and(|c| c.is_ascii_alphabetic()) && key.parse::<f64>().is_err() {
                 let (no, _) = lines.next().unwrap();
+                let lower = key.to_ascii_lowercase();
+                if !KEYS.contains(&lower.as_str()) {
+                    return Err(format!(
+                        "line {}: unknown header `{key}` (expected one of: {})",
+                        no + 1,
+                        KEYS.join(", ")
+                    ));
+                }
                 let val = it.next().ok_or(format!("line {}: header `{key}` has no value", no + 1))?;
                 let v: f64 = val
                     .parse()
                     .map_err(|_| format!("line {}: header `{key}`: expected a number, got `{val}`", no + 1))?;
-                header.insert(key.to_ascii_lowercase(), v);
+                if !v.is_finite() {
+                    return Err(format!("line {}: header `{key}`: must be a finite number (got {val})", no + 1));
+                }
+                header.insert(lower, v);
             } else {
                 break;
             }
@@ -55,12 +82,22 @@ impl Raster {
         let get = |k: &str| header.get(k).copied().ok_or(format!("missing header `{k}`"));
         let ncols = get("ncols")?;
         let nrows = get("nrows")?;
-        if ncols < 1.0 || nrows < 1.0 || ncols.fract() != 0.0 || nrows.fract() != 0.0 {
-            return Err(format!("ncols and nrows must be positive integers (got {ncols}, {nrows})"));
+        for (k, v) in [("ncols", ncols), ("nrows", nrows)] {
+            if !((1.0..=MAX_GRID_AXIS).contains(&v) && v.fract() == 0.0) {
+                return Err(format!(
+                    "{k}: must be an integer between 1 and {MAX_GRID_AXIS} (got {})",
+                    crate::limits::fmt(v)
+                ));
+            }
         }
+        if ncols * nrows > MAX_GRID_CELLS {
+            return Err(format!("ncols × nrows = {} cells, more than {MAX_GRID_CELLS:e}", ncols * nrows));
+        }
+        crate::budget::check("ncols × nrows", &format!("a grid of {ncols} × {nrows} cells"), ncols * nrows * 8.0)
+            .map_err(|e| e.to_string())?;
         let cellsize = get("cellsize")?;
-        if !(cellsize > 0.0 && cellsize.is_finite()) {
-            return Err(format!("cellsize: must be > 0 (got {cellsize})"));
+        if !(cellsize > 0.0 && cellsize <= crate::limits::MAX_DOMAIN_M) {
+            return Err(format!("cellsize: must be > 0 and ≤ {} (got {cellsize})", crate::limits::MAX_DOMAIN_M));
         }
         let (xll, yll) = match (header.get("xllcorner"), header.get("yllcorner")) {
             (Some(&x), Some(&y)) => (x, y),
@@ -71,18 +108,24 @@ impl Raster {
         };
         let nodata = header.get("nodata_value").copied().unwrap_or(-9999.0);
         let (ncols, nrows) = (ncols as usize, nrows as usize);
-        let mut values = Vec::with_capacity(ncols * nrows);
+        let lines: Vec<(usize, &str)> = lines.collect();
+        // count first: a header may promise more cells than the file holds
+        let found: usize = lines.iter().map(|(_, l)| l.split_whitespace().count()).sum();
+        if found != ncols * nrows {
+            return Err(format!("expected {} cell values (ncols × nrows), found {found}", ncols * nrows));
+        }
+        let mut values = Vec::with_capacity(found);
         for (no, line) in lines {
             for tok in line.split_whitespace() {
                 let v: f64 = tok.parse().map_err(|_| format!("line {}: expected a number, got `{tok}`", no + 1))?;
                 if v.is_nan() {
                     return Err(format!("line {}: NaN is not a valid cell value (use NODATA_value)", no + 1));
                 }
+                if !v.is_finite() {
+                    return Err(format!("line {}: `{tok}` is not a finite cell value", no + 1));
+                }
                 values.push(v);
             }
-        }
-        if values.len() != ncols * nrows {
-            return Err(format!("expected {} cell values (ncols × nrows), found {}", ncols * nrows, values.len()));
         }
         Ok(Self { ncols, nrows, xll_m: xll, yll_m: yll, cellsize_m: cellsize, nodata, values, outside_value: 0.0 })
     }

@@ -250,7 +250,7 @@ impl Scenario {
 
     /// Read and validate a scenario file; all problems are reported in one error.
     pub fn from_file(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Read { path: path.to_path_buf(), source })?;
+        let text = crate::budget::read_text_limited(path, crate::limits::MAX_SCENARIO_BYTES)?;
         let mut s = parse_scenario(&text).map_err(|problems| Error::Invalid {
             path: path.display().to_string(),
             problems: problems.iter().map(|p| p.to_string()).collect(),
@@ -304,26 +304,60 @@ impl Scenario {
         )
     }
 
-    /// Build the true fields of this scenario for `seed`.
+    /// Build the true fields of this scenario for `seed`. Their size is checked against the
+    /// memory budget first; raster cells must be finite and within the physical ranges.
     pub fn true_inputs(&self, seed: u64) -> Result<crate::field::FireInputs> {
         use crate::field::{FireInputs, Raster, Uniform};
         use std::sync::Arc;
         let u = &self.fields.uniform;
         Ok(match self.fields.kind {
             FieldKind::Paper => {
-                crate::field::paper::generate(seed, self.domain.size_m, self.time.duration_min, &self.fields.paper)
-                    .inputs
+                let p = &self.fields.paper;
+                let n = crate::limits::lattice_nodes_per_axis(self.domain.size_m, p.wind_lattice_m);
+                let periods = crate::limits::wind_periods(self.time.duration_min, p.wind_redraw_min);
+                crate::budget::check(
+                    "fields.paper.wind_lattice_m",
+                    &format!("the paper's wind fields ({n}² lattice nodes × {} periods)", periods + 1.0),
+                    n * n * (periods + 1.0) * 8.0 + (p.cuts_max as f64 + 1.0).powi(2) * 8.0,
+                )?;
+                crate::field::paper::generate(seed, self.domain.size_m, self.time.duration_min, p).inputs
             }
             FieldKind::Uniform => {
                 FireInputs::uniform(u.ros_m_per_min, u.wind_speed_m_per_s, u.wind_toward_deg.to_radians())
             }
             FieldKind::Raster => {
                 let r = &self.fields.raster;
-                let load = |p: &Option<String>, fallback: f64, deg: bool| -> Result<Arc<dyn crate::field::Field>> {
+                // (key, physical range of the cells: None for directions)
+                let load = |key: &str,
+                            p: &Option<String>,
+                            fallback: f64,
+                            max: Option<f64>|
+                 -> Result<Arc<dyn crate::field::Field>> {
                     Ok(match p {
                         Some(path) => {
                             let mut raster = Raster::read_esri_ascii(Path::new(path))?;
-                            if deg {
+                            let bad = raster.values.iter().enumerate().find(|(_, &v)| {
+                                v != raster.nodata
+                                    && match max {
+                                        Some(m) => !(0.0..=m).contains(&v),
+                                        None => !(v.abs() <= crate::limits::MAX_ANGLE_DEG),
+                                    }
+                            });
+                            if let Some((i, &v)) = bad {
+                                let range = match max {
+                                    Some(m) => format!("in [0, {}]", crate::limits::fmt(m)),
+                                    None => format!("within ±{}°", crate::limits::fmt(crate::limits::MAX_ANGLE_DEG)),
+                                };
+                                return Err(Error::Invalid {
+                                    path: path.clone(),
+                                    problems: vec![format!(
+                                        "{key}: cell (row {}, column {}) is {v}; cells must be {range} or NODATA",
+                                        i / raster.ncols + 1,
+                                        i % raster.ncols + 1
+                                    )],
+                                });
+                            }
+                            if max.is_none() {
                                 raster.values.iter_mut().for_each(|v| {
                                     if *v != raster.nodata {
                                         *v = v.to_radians()
@@ -337,9 +371,24 @@ impl Scenario {
                     })
                 };
                 FireInputs {
-                    ros_m_per_min: load(&r.ros_path, u.ros_m_per_min, false)?,
-                    wind_speed_m_per_s: load(&r.wind_speed_path, u.wind_speed_m_per_s, false)?,
-                    wind_toward_rad: load(&r.wind_toward_deg_path, u.wind_toward_deg.to_radians(), true)?,
+                    ros_m_per_min: load(
+                        "fields.raster.ros_path",
+                        &r.ros_path,
+                        u.ros_m_per_min,
+                        Some(crate::limits::MAX_ROS_M_PER_MIN),
+                    )?,
+                    wind_speed_m_per_s: load(
+                        "fields.raster.wind_speed_path",
+                        &r.wind_speed_path,
+                        u.wind_speed_m_per_s,
+                        Some(crate::limits::MAX_WIND_M_PER_S),
+                    )?,
+                    wind_toward_rad: load(
+                        "fields.raster.wind_toward_deg_path",
+                        &r.wind_toward_deg_path,
+                        u.wind_toward_deg.to_radians(),
+                        None,
+                    )?,
                 }
             }
         })

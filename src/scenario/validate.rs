@@ -82,59 +82,154 @@ impl Kind {
     }
 }
 
-fn line_col(text: &str, offset: usize) -> (usize, usize) {
-    let before = &text[..offset.min(text.len())];
-    let line = before.matches('\n').count() + 1;
-    let col = before.rsplit('\n').next().map_or(0, |s| s.chars().count()) + 1;
-    (line, col)
+/// Line starts of a text, so that any offset maps to line:column in O(log lines).
+pub struct LineIndex<'a> {
+    text: &'a str,
+    starts: Vec<usize>,
 }
 
-/// Parse a scenario; on failure return every problem found.
+impl<'a> LineIndex<'a> {
+    pub fn new(text: &'a str) -> Self {
+        let mut starts = vec![0];
+        starts.extend(text.bytes().enumerate().filter(|(_, b)| *b == b'\n').map(|(i, _)| i + 1));
+        Self { text, starts }
+    }
+
+    /// 1-based line and column (in characters) of a byte offset.
+    pub fn line_col(&self, offset: usize) -> (usize, usize) {
+        let offset = offset.min(self.text.len());
+        let line = self.starts.partition_point(|&s| s <= offset);
+        let start = self.starts[line - 1];
+        let mut end = offset;
+        while !self.text.is_char_boundary(end) {
+            end -= 1;
+        }
+        (line, self.text[start..end].chars().count() + 1)
+    }
+
+    /// The text of 1-based line `line`.
+    fn line(&self, line: usize) -> &'a str {
+        let start = self.starts[line - 1];
+        let end = self.starts.get(line).map_or(self.text.len(), |&e| e - 1);
+        &self.text[start..end]
+    }
+
+    /// The dotted key whose `key = value` line holds `offset`, by the text alone (for values the
+    /// TOML parser could not read): the last `[table]` header above, and the key.
+    fn key_at(&self, offset: usize) -> String {
+        let (line, _) = self.line_col(offset);
+        let Some((lhs, _)) = self.line(line).split_once('=') else {
+            return String::new();
+        };
+        let key = lhs.trim().trim_matches('"');
+        if key.is_empty() || key.starts_with('[') || key.contains(char::is_whitespace) {
+            return String::new();
+        }
+        let table = (1..line)
+            .rev()
+            .map(|l| self.line(l).trim())
+            .find(|l| l.starts_with('['))
+            .map(|h| h.trim_start_matches('[').split(']').next().unwrap_or("").trim().to_string());
+        match table {
+            Some(t) if !t.is_empty() => format!("{t}.{key}"),
+            _ => key.to_string(),
+        }
+    }
+}
+
+/// A problem and the byte offset it was found at, before line:column are worked out.
+struct Found {
+    offset: Option<usize>,
+    key: String,
+    message: String,
+}
+
+/// Problems in file order (those without a place last), at most
+/// [`MAX_PROBLEMS_LISTED`](crate::limits::MAX_PROBLEMS_LISTED) of them and a line counting the rest.
+fn finish(index: &LineIndex, mut found: Vec<Found>) -> Vec<Problem> {
+    found.sort_by_key(|f| f.offset.unwrap_or(usize::MAX));
+    let max = crate::limits::MAX_PROBLEMS_LISTED;
+    let rest = found.len().saturating_sub(max);
+    found.truncate(max);
+    let mut out: Vec<Problem> = found
+        .into_iter()
+        .map(|f| Problem { key: f.key, line_col: f.offset.map(|o| index.line_col(o)), message: f.message })
+        .collect();
+    if rest > 0 {
+        out.push(Problem { key: String::new(), line_col: None, message: format!("… and {rest} more problem(s)") });
+    }
+    out
+}
+
+/// Parse a scenario; on failure return every problem found, in file order.
 pub fn parse_scenario(text: &str) -> Result<Scenario, Vec<Problem>> {
+    let index = LineIndex::new(text);
     let doc = match DeTable::parse(text) {
         Ok(d) => d,
         Err(e) => {
-            return Err(vec![Problem {
-                key: String::new(),
-                line_col: e.span().map(|s| line_col(text, s.start)),
-                message: format!("invalid TOML: {}", e.message().trim()),
-            }])
+            let at = e.span().map(|s| s.start);
+            return Err(finish(
+                &index,
+                vec![Found {
+                    offset: at,
+                    key: at.map(|o| index.key_at(o)).unwrap_or_default(),
+                    message: format!("invalid TOML: {}", e.message().trim()),
+                }],
+            ));
         }
     };
     let schema = toml::Value::try_from(Scenario::default()).expect("defaults serialise");
     let mut problems = Vec::new();
-    walk(text, doc.get_ref(), schema.as_table().expect("table"), "", &mut problems);
+    walk(doc.get_ref(), schema.as_table().expect("table"), "", &mut problems);
     if !problems.is_empty() {
-        return Err(problems);
+        return Err(finish(&index, problems));
     }
     let scenario: Scenario = match toml::from_str(text) {
         Ok(s) => s,
         Err(e) => {
-            return Err(vec![Problem {
-                key: String::new(),
-                line_col: e.span().map(|s| line_col(text, s.start)),
-                message: e.message().trim().to_string(),
-            }])
+            let at = e.span().map(|s| s.start);
+            let key = at.and_then(|o| key_of_offset(doc.get_ref(), "", o)).unwrap_or_default();
+            return Err(finish(&index, vec![Found { offset: at, key, message: e.message().trim().to_string() }]));
         }
     };
     let range = check_ranges(&scenario);
     if range.is_empty() {
         return Ok(scenario);
     }
-    Err(range
-        .into_iter()
-        .map(|(key, message)| {
-            let line_col = find_value_span(doc.get_ref(), &key).map(|s| line_col(text, s.start));
-            Problem { key, line_col, message }
-        })
-        .collect())
+    Err(finish(
+        &index,
+        range
+            .into_iter()
+            .map(|(key, message)| {
+                let offset = find_value_span(doc.get_ref(), &key).map(|s| s.start);
+                Found { offset, key, message }
+            })
+            .collect(),
+    ))
 }
 
-fn walk(text: &str, user: &DeTable, schema: &toml::Table, prefix: &str, out: &mut Vec<Problem>) {
+/// The dotted key whose value holds byte `offset`.
+fn key_of_offset(table: &DeTable, prefix: &str, offset: usize) -> Option<String> {
+    for (k, v) in table.iter() {
+        let path = if prefix.is_empty() { k.get_ref().to_string() } else { format!("{prefix}.{}", k.get_ref()) };
+        if let DeValue::Table(t) = v.get_ref() {
+            if let Some(p) = key_of_offset(t, &path, offset) {
+                return Some(p);
+            }
+        }
+        let span = v.span();
+        if span.start <= offset && offset < span.end.max(span.start + 1) {
+            return Some(path);
+        }
+    }
+    None
+}
+
+fn walk(user: &DeTable, schema: &toml::Table, prefix: &str, out: &mut Vec<Found>) {
     for (k, v) in user.iter() {
         let key = k.get_ref().to_string();
         let path = if prefix.is_empty() { key.clone() } else { format!("{prefix}.{key}") };
-        let at = Some(line_col(text, k.span().start));
+        let at = Some(k.span().start);
         let uk = Kind::of_user(v.get_ref());
         let expected: Option<(Kind, Option<&toml::Value>)> = match schema.get(&key) {
             Some(s) => Some((Kind::of_schema(s), Some(s))),
@@ -150,25 +245,21 @@ fn walk(text: &str, user: &DeTable, schema: &toml::Table, prefix: &str, out: &mu
                         .filter_map(|(p, _)| if prefix.is_empty() { Some(*p) } else { p.strip_prefix(dotted.as_str()) })
                         .filter(|r| !r.contains('.')),
                 );
-                out.push(Problem {
+                out.push(Found {
                     key: path,
-                    line_col: at,
+                    offset: at,
                     message: format!("unknown key (expected one of: {})", known.join(", ")),
                 });
             }
             Some((Kind::Table, s)) => match (v.get_ref(), s) {
-                (DeValue::Table(t), Some(toml::Value::Table(st))) => walk(text, t, st, &path, out),
-                _ => out.push(Problem {
-                    key: path,
-                    line_col: at,
-                    message: format!("expected a table, got {}", uk.name()),
-                }),
+                (DeValue::Table(t), Some(toml::Value::Table(st))) => walk(t, st, &path, out),
+                _ => out.push(Found { key: path, offset: at, message: format!("expected a table, got {}", uk.name()) }),
             },
             Some((kind, _)) => {
                 if !kind.accepts(uk) {
-                    out.push(Problem {
+                    out.push(Found {
                         key: path,
-                        line_col: Some(line_col(text, v.span().start)),
+                        offset: Some(v.span().start),
                         message: format!("expected {}, got {}", kind.name(), uk.name()),
                     });
                 }
@@ -193,71 +284,116 @@ fn find_value_span(doc: &DeTable, path: &str) -> Option<std::ops::Range<usize>> 
     None
 }
 
-/// Range checks on a typed scenario.
+/// Range checks on a typed scenario: every numeric key against its range in [`crate::limits`]
+/// (the table there), and the checks that involve several keys.
 pub fn check_ranges(s: &Scenario) -> Vec<(String, String)> {
+    use crate::limits::{self as l, in_range};
     let mut p: Vec<(String, String)> = Vec::new();
-    let mut positive = |key: &str, v: f64| {
-        if !(v > 0.0 && v.is_finite()) {
-            p.push((key.into(), format!("must be a finite number > 0 (got {v})")));
+    let range = |p: &mut Vec<(String, String)>, key: &str, v: f64, lo: f64, hi: f64, lo_open: bool| {
+        if let Err(m) = in_range(v, lo, hi, lo_open) {
+            p.push((key.into(), m));
         }
     };
-    positive("time.dt_s", s.time.dt_s);
-    positive("time.duration_min", s.time.duration_min);
-    positive("time.snapshot_every_min", s.time.snapshot_every_min);
-    positive("domain.size_m", s.domain.size_m);
-    positive("fire.omega_m", s.fire.omega_m);
-    positive("ignition.radius_m", s.ignition.radius_m);
-    positive("uavs.speed_m_per_s", s.uavs.speed_m_per_s);
-    positive("uavs.sensor_size_mm", s.uavs.sensor_size_mm);
-    positive("uavs.focal_length_mm", s.uavs.focal_length_mm);
-    positive("uavs.altitude_min_m", s.uavs.altitude_min_m);
-    positive("uavs.altitude_max_m", s.uavs.altitude_max_m);
-    positive("historical.factor_a", s.historical.factor_a);
-    positive("historical.factor_b", s.historical.factor_b);
-    positive("historical.factor_c", s.historical.factor_c);
-    positive("fields.paper.ros_mean_max_m_per_min", s.fields.paper.ros_mean_max_m_per_min);
-    positive("fields.paper.wind_lattice_m", s.fields.paper.wind_lattice_m);
-    positive("fields.paper.wind_redraw_min", s.fields.paper.wind_redraw_min);
-    let mut non_negative = |key: &str, v: f64| {
-        if !(v >= 0.0 && v.is_finite()) {
-            p.push((key.into(), format!("must be a finite number ≥ 0 (got {v})")));
+    let inf = f64::INFINITY;
+    let g_ok = s.domain.size_m.is_finite() && s.domain.size_m > 0.0 && s.domain.size_m <= l::MAX_DOMAIN_M;
+    // relative ranges use the domain when it is valid, else the largest domain
+    let g = if g_ok { s.domain.size_m } else { l::MAX_DOMAIN_M };
+    range(&mut p, "time.dt_s", s.time.dt_s, 0.0, l::MAX_DT_S, true);
+    range(&mut p, "time.duration_min", s.time.duration_min, 0.0, l::MAX_DURATION_MIN, true);
+    range(&mut p, "time.snapshot_every_min", s.time.snapshot_every_min, 0.0, l::MAX_DURATION_MIN, true);
+    range(&mut p, "domain.size_m", s.domain.size_m, 0.0, l::MAX_DOMAIN_M, true);
+    if s.fire.omega_m.is_finite() && s.fire.omega_m > 0.0 && s.fire.omega_m < l::min_omega_m(g) {
+        p.push((
+            "fire.omega_m".into(),
+            format!(
+                "must be ≥ {} m (0.1 m, and 1/100000 of domain.size_m) so that fronts keep a bounded number of vertices (got {})",
+                l::fmt(l::min_omega_m(g)),
+                l::fmt(s.fire.omega_m)
+            ),
+        ));
+    } else {
+        range(&mut p, "fire.omega_m", s.fire.omega_m, 0.0, g, true);
+    }
+    range(&mut p, "ignition.radius_m", s.ignition.radius_m, 0.0, g, true);
+    range(&mut p, "uavs.speed_m_per_s", s.uavs.speed_m_per_s, 0.0, l::MAX_UAV_SPEED_M_PER_S, true);
+    range(&mut p, "uavs.sensor_size_mm", s.uavs.sensor_size_mm, 0.0, l::MAX_OPTICS_MM, true);
+    range(&mut p, "uavs.focal_length_mm", s.uavs.focal_length_mm, 0.0, l::MAX_OPTICS_MM, true);
+    range(&mut p, "uavs.altitude_min_m", s.uavs.altitude_min_m, 0.0, l::MAX_ALTITUDE_M, true);
+    range(&mut p, "uavs.altitude_max_m", s.uavs.altitude_max_m, 0.0, l::MAX_ALTITUDE_M, true);
+    range(&mut p, "historical.factor_a", s.historical.factor_a, 0.0, l::MAX_FACTOR, true);
+    range(&mut p, "historical.factor_b", s.historical.factor_b, 0.0, l::MAX_FACTOR, true);
+    range(&mut p, "historical.factor_c", s.historical.factor_c, 0.0, l::MAX_FACTOR, true);
+    let fp = &s.fields.paper;
+    range(&mut p, "fields.paper.ros_mean_max_m_per_min", fp.ros_mean_max_m_per_min, 0.0, l::MAX_ROS_M_PER_MIN, true);
+    if let Some(m) = fp.ros_mean_m_per_min {
+        range(&mut p, "fields.paper.ros_mean_m_per_min", m, 0.0, l::MAX_ROS_M_PER_MIN, true);
+    }
+    range(&mut p, "fields.paper.ros_rel_std", fp.ros_rel_std, 0.0, l::MAX_REL_STD, false);
+    range(&mut p, "fields.paper.wind_speed_mean_m_per_s", fp.wind_speed_mean_m_per_s, 0.0, l::MAX_WIND_M_PER_S, false);
+    range(&mut p, "fields.paper.wind_speed_std_m_per_s", fp.wind_speed_std_m_per_s, 0.0, l::MAX_WIND_M_PER_S, false);
+    range(&mut p, "fields.paper.wind_dir_std_deg", fp.wind_dir_std_deg, 0.0, l::MAX_ANGLE_STD_DEG, false);
+    let lattice_ok = fp.wind_lattice_m.is_finite() && fp.wind_lattice_m >= l::min_lattice_m(g);
+    if fp.wind_lattice_m.is_finite() && fp.wind_lattice_m > 0.0 && !lattice_ok {
+        p.push((
+            "fields.paper.wind_lattice_m".into(),
+            format!(
+                "must be ≥ {} m (1 m, and 1/1000 of domain.size_m: at most 1000 × 1000 lattice cells) (got {})",
+                l::fmt(l::min_lattice_m(g)),
+                l::fmt(fp.wind_lattice_m)
+            ),
+        ));
+    } else {
+        range(&mut p, "fields.paper.wind_lattice_m", fp.wind_lattice_m, 0.0, 10.0 * g, true);
+    }
+    range(&mut p, "fields.paper.wind_redraw_min", fp.wind_redraw_min, l::MIN_REDRAW_MIN, inf, false);
+    if lattice_ok
+        && fp.wind_redraw_min >= l::MIN_REDRAW_MIN
+        && s.time.duration_min.is_finite()
+        && s.time.duration_min <= l::MAX_DURATION_MIN
+    {
+        let n = l::lattice_nodes_per_axis(g, fp.wind_lattice_m);
+        let periods = l::wind_periods(s.time.duration_min.max(0.0), fp.wind_redraw_min);
+        let values = n * n * (periods + 1.0);
+        if values > l::MAX_LATTICE_VALUES {
+            p.push((
+                "fields.paper.wind_redraw_min".into(),
+                format!(
+                    "{n}² wind lattice nodes × {periods} wind periods are {values:.3e} values, more than {:e}: \
+                     choose a larger wind_redraw_min or wind_lattice_m",
+                    l::MAX_LATTICE_VALUES
+                ),
+            ));
         }
-    };
-    non_negative("fields.paper.ros_rel_std", s.fields.paper.ros_rel_std);
-    non_negative("fields.paper.wind_speed_mean_m_per_s", s.fields.paper.wind_speed_mean_m_per_s);
-    non_negative("fields.paper.wind_speed_std_m_per_s", s.fields.paper.wind_speed_std_m_per_s);
-    non_negative("fields.paper.wind_dir_std_deg", s.fields.paper.wind_dir_std_deg);
-    non_negative("fields.uniform.ros_m_per_min", s.fields.uniform.ros_m_per_min);
-    non_negative("fields.uniform.wind_speed_m_per_s", s.fields.uniform.wind_speed_m_per_s);
-    non_negative("uavs.first_deploy_min", s.uavs.first_deploy_min);
-    non_negative("uavs.deploy_interval_min", s.uavs.deploy_interval_min);
-    non_negative("uavs.wind_sense_radius_m", s.uavs.wind_sense_radius_m);
-    non_negative("uavs.noise_position_m", s.uavs.noise_position_m);
-    non_negative("uavs.noise_ros_rel", s.uavs.noise_ros_rel);
-    non_negative("uavs.noise_wind_speed_m_per_s", s.uavs.noise_wind_speed_m_per_s);
-    non_negative("uavs.noise_wind_dir_deg", s.uavs.noise_wind_dir_deg);
-    let mut finite = |key: &str, v: f64| {
+    }
+    for (key, v) in [("fields.paper.cuts_min", fp.cuts_min), ("fields.paper.cuts_max", fp.cuts_max)] {
+        if v > l::MAX_CUTS {
+            p.push((key.into(), format!("must be at most {} (got {v})", l::MAX_CUTS)));
+        }
+    }
+    let fu = &s.fields.uniform;
+    range(&mut p, "fields.uniform.ros_m_per_min", fu.ros_m_per_min, 0.0, l::MAX_ROS_M_PER_MIN, false);
+    range(&mut p, "fields.uniform.wind_speed_m_per_s", fu.wind_speed_m_per_s, 0.0, l::MAX_WIND_M_PER_S, false);
+    range(&mut p, "fields.uniform.wind_toward_deg", fu.wind_toward_deg, -l::MAX_ANGLE_DEG, l::MAX_ANGLE_DEG, false);
+    let u = &s.uavs;
+    range(&mut p, "uavs.first_deploy_min", u.first_deploy_min, 0.0, l::MAX_DURATION_MIN, false);
+    range(&mut p, "uavs.deploy_interval_min", u.deploy_interval_min, 0.0, l::MAX_DURATION_MIN, false);
+    range(&mut p, "uavs.wind_sense_radius_m", u.wind_sense_radius_m, 0.0, g, false);
+    range(&mut p, "uavs.noise_position_m", u.noise_position_m, 0.0, g, false);
+    range(&mut p, "uavs.noise_ros_rel", u.noise_ros_rel, 0.0, l::MAX_REL_STD, false);
+    range(&mut p, "uavs.noise_wind_speed_m_per_s", u.noise_wind_speed_m_per_s, 0.0, l::MAX_WIND_M_PER_S, false);
+    range(&mut p, "uavs.noise_wind_dir_deg", u.noise_wind_dir_deg, 0.0, l::MAX_ANGLE_STD_DEG, false);
+    range(&mut p, "uavs.depot_x_m", u.depot_x_m, -g, 2.0 * g, false);
+    range(&mut p, "uavs.depot_y_m", u.depot_y_m, -g, 2.0 * g, false);
+    range(&mut p, "georef.origin_lat_deg", s.georef.origin_lat_deg, -85.0, 85.0, false);
+    range(&mut p, "georef.origin_lon_deg", s.georef.origin_lon_deg, -180.0, 180.0, false);
+    for (key, v) in [("ignition.x_m", s.ignition.x_m), ("ignition.y_m", s.ignition.y_m)] {
         if !v.is_finite() {
-            p.push((key.into(), format!("must be a finite number (got {v})")));
-        }
-    };
-    finite("georef.origin_lat_deg", s.georef.origin_lat_deg);
-    finite("georef.origin_lon_deg", s.georef.origin_lon_deg);
-    finite("fields.uniform.wind_toward_deg", s.fields.uniform.wind_toward_deg);
-    finite("ignition.x_m", s.ignition.x_m);
-    finite("ignition.y_m", s.ignition.y_m);
-    finite("uavs.depot_x_m", s.uavs.depot_x_m);
-    finite("uavs.depot_y_m", s.uavs.depot_y_m);
-    if let Some(m) = s.fields.paper.ros_mean_m_per_min {
-        if !(m > 0.0 && m.is_finite()) {
-            p.push(("fields.paper.ros_mean_m_per_min".into(), format!("must be a finite number > 0 (got {m})")));
+            p.push((key.into(), format!("must be a finite number (got {})", l::fmt(v))));
         }
     }
-    if !(s.georef.origin_lat_deg.abs() <= 85.0) {
-        p.push(("georef.origin_lat_deg".into(), format!("must be within ±85° (got {})", s.georef.origin_lat_deg)));
-    }
-    if !(s.georef.origin_lon_deg.abs() <= 180.0) {
-        p.push(("georef.origin_lon_deg".into(), format!("must be within ±180° (got {})", s.georef.origin_lon_deg)));
+    range(&mut p, "fire.lb_max", s.fire.lb_max, 1.0, l::MAX_LB, false);
+    if u.count > l::MAX_UAVS {
+        p.push(("uavs.count".into(), format!("at most {} UAVs (got {})", l::MAX_UAVS, u.count)));
     }
     if !(s.fire.merge_fraction >= 0.0 && s.fire.merge_fraction < 0.5) {
         p.push((
@@ -265,19 +401,21 @@ pub fn check_ranges(s: &Scenario) -> Vec<(String, String)> {
             format!("must be in [0, 0.5) so merging never undoes eq. (4) splits (got {})", s.fire.merge_fraction),
         ));
     }
-    if !(s.fire.lb_max >= 1.0 && s.fire.lb_max.is_finite()) {
-        p.push(("fire.lb_max".into(), format!("must be a finite number ≥ 1 (got {})", s.fire.lb_max)));
-    }
     if s.ignition.vertices < 3 {
         p.push(("ignition.vertices".into(), format!("must be at least 3 (got {})", s.ignition.vertices)));
+    } else if s.ignition.vertices > l::MAX_IGNITION_VERTICES {
+        p.push((
+            "ignition.vertices".into(),
+            format!("must be at most {} (got {})", l::MAX_IGNITION_VERTICES, s.ignition.vertices),
+        ));
     }
-    let g = s.domain.size_m;
     let r = s.ignition.radius_m;
     let inside = |x: f64, y: f64| x - r > 0.0 && y - r > 0.0 && x + r < g && y + r < g;
-    if s.ignition.x_m.is_finite()
+    if g_ok
+        && s.ignition.x_m.is_finite()
         && s.ignition.y_m.is_finite()
-        && g > 0.0
         && r > 0.0
+        && r <= g
         && !inside(s.ignition.x_m, s.ignition.y_m)
     {
         p.push((
@@ -288,20 +426,17 @@ pub fn check_ranges(s: &Scenario) -> Vec<(String, String)> {
             ),
         ));
     }
-    if s.fields.paper.cuts_min > s.fields.paper.cuts_max {
-        p.push((
-            "fields.paper.cuts_min".into(),
-            format!("must be ≤ cuts_max ({} > {})", s.fields.paper.cuts_min, s.fields.paper.cuts_max),
-        ));
+    if fp.cuts_min > fp.cuts_max {
+        p.push(("fields.paper.cuts_min".into(), format!("must be ≤ cuts_max ({} > {})", fp.cuts_min, fp.cuts_max)));
     }
-    if s.uavs.altitude_min_m > s.uavs.altitude_max_m {
+    if u.altitude_min_m > u.altitude_max_m {
         p.push((
             "uavs.altitude_min_m".into(),
-            format!("must be ≤ altitude_max_m ({} > {})", s.uavs.altitude_min_m, s.uavs.altitude_max_m),
+            format!("must be ≤ altitude_max_m ({} > {})", u.altitude_min_m, u.altitude_max_m),
         ));
     }
-    if s.uavs.scaling < 1.0 || !s.uavs.scaling.is_finite() {
-        p.push(("uavs.scaling".into(), format!("must be a finite number ≥ 1 (paper: s ≥ 1) (got {})", s.uavs.scaling)));
+    if let Err(m) = in_range(u.scaling, 1.0, l::MAX_SCALING, false) {
+        p.push(("uavs.scaling".into(), format!("{m} (paper: s ≥ 1)")));
     }
     if s.historical.factor(&s.historical.scenario).is_none() {
         p.push(("historical.scenario".into(), format!("must be A, B or C (got `{}`)", s.historical.scenario)));
@@ -309,12 +444,21 @@ pub fn check_ranges(s: &Scenario) -> Vec<(String, String)> {
     if s.fields.kind == super::FieldKind::Raster && s.fields.raster.ros_path.is_none() {
         p.push(("fields.raster.ros_path".into(), "required when fields.kind = \"raster\"".into()));
     }
-    if s.time.dt_s.is_finite()
-        && s.time.duration_min.is_finite()
-        && s.time.dt_s > 0.0
-        && s.time.duration_min * 60.0 / s.time.dt_s > 10_000_000.0
-    {
-        p.push(("time.dt_s".into(), "more than 10 million steps: choose a larger dt_s or a shorter duration".into()));
+    let (dt, dur) = (s.time.dt_s, s.time.duration_min);
+    if dt.is_finite() && dur.is_finite() && dt > 0.0 && dur > 0.0 && dt <= l::MAX_DT_S && dur <= l::MAX_DURATION_MIN {
+        if dt >= dur * 60.0 {
+            p.push((
+                "time.duration_min".into(),
+                format!("must be longer than one time step (time.dt_s = {dt} s): {dur} min would run no step at all"),
+            ));
+        } else if dur * 60.0 / dt > l::MAX_STEPS {
+            p.push((
+                "time.dt_s".into(),
+                format!(
+                    "{dur} min in steps of {dt} s are more than 10 million steps: choose a larger dt_s or a shorter duration"
+                ),
+            ));
+        }
     }
     p
 }

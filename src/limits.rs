@@ -1,0 +1,171 @@
+//! Physical and size ranges of every numeric input, in one place.
+//!
+//! `firefront check` and every command apply the same checks (scenario keys through
+//! [`crate::scenario::Scenario::check`], flags through the commands, values read back from CSV,
+//! JSON and grid files through their readers), so a file `check` accepts is accepted by the
+//! commands and the other way round. The ranges are generous for real fires and small enough
+//! that nothing a file or flag asks for can exhaust memory or run without end:
+//!
+//! | input | range |
+//! |---|---|
+//! | `domain.size_m` | (0, 1000 km] |
+//! | `time.duration_min`, start times, horizons | (0, one week = 10 080 min] |
+//! | `time.dt_s` | (0, 3600 s], shorter than the duration, at most 10 M steps |
+//! | `time.snapshot_every_min` | (0, one week] |
+//! | rates of spread R (`ros_*`, `--ros`, raster cells) | [0, 1000 m/min] |
+//! | wind speeds U (`wind_speed_*`, `--wind-speed`, raster cells) | [0, 100 m/s] |
+//! | relative σ (`ros_rel_std`, `uavs.noise_ros_rel`) | [0, 10] |
+//! | angles (`*_deg`, toward directions) | within ±3600° (σ: [0, 360°]) |
+//! | `fire.omega_m` (Ω) | [max(0.1 m, domain / 10⁵), domain] |
+//! | `fire.lb_max` | [1, 100] |
+//! | `ignition.vertices` | [3, 1 000 000] |
+//! | `fields.paper.cuts_min/max` | [0, 10 000] |
+//! | `fields.paper.wind_lattice_m` | [max(1 m, domain / 1000), 10 × domain] |
+//! | `fields.paper.wind_redraw_min` | [0.1 min, ∞), and lattice nodes × periods ≤ 10⁸ |
+//! | `uavs.count`, `--uavs` | [0, 64] (a study: [1, 64]) |
+//! | UAV speed | (0, 500 m/s]; altitudes (0, 20 km]; sensor/focal length (0, 1000 mm]; scaling [1, 1000] |
+//! | UAV noise on positions / wind sensing radius | [0, domain] |
+//! | depot | within [−domain, 2 × domain]² |
+//! | historical factors | (0, 10] |
+//! | ensemble members | [1, 65 536] |
+//! | study runs in all | [1, 10 000 000] |
+//! | worker threads (`--threads`, `RAYON_NUM_THREADS`) | [1, 4096] and within the memory budget |
+//! | scenario files | at most 16 MiB |
+//! | ESRI grids | ncols, nrows integers in [1, 10⁶], at most 10⁹ cells, finite georeference |
+//!
+//! Sizes that depend on several inputs (lattices, grids, member arrays) are also checked
+//! against the memory budget ([`crate::budget`]) before they are allocated.
+
+/// Largest domain side, m (1000 km).
+pub const MAX_DOMAIN_M: f64 = 1_000_000.0;
+/// Longest simulated duration, start time or horizon, min (a week).
+pub const MAX_DURATION_MIN: f64 = 10_080.0;
+/// Longest time step, s.
+pub const MAX_DT_S: f64 = 3600.0;
+/// Most time steps of one run.
+pub const MAX_STEPS: f64 = 10_000_000.0;
+/// Largest rate of spread, m/min.
+pub const MAX_ROS_M_PER_MIN: f64 = 1000.0;
+/// Largest wind speed, m/s.
+pub const MAX_WIND_M_PER_S: f64 = 100.0;
+/// Largest relative standard deviation.
+pub const MAX_REL_STD: f64 = 10.0;
+/// Largest |angle|, degrees (directions).
+pub const MAX_ANGLE_DEG: f64 = 3600.0;
+/// Largest angular σ, degrees.
+pub const MAX_ANGLE_STD_DEG: f64 = 360.0;
+/// Smallest Ω, m, whatever the domain.
+pub const MIN_OMEGA_M: f64 = 0.1;
+/// Smallest Ω as a fraction of the domain side.
+pub const MIN_OMEGA_DOMAIN_FRACTION: f64 = 1e-5;
+/// Largest length-to-breadth ratio of the fire ellipse.
+pub const MAX_LB: f64 = 100.0;
+/// Most ignition vertices.
+pub const MAX_IGNITION_VERTICES: usize = 1_000_000;
+/// Most random cuts per axis of the paper's R partition.
+pub const MAX_CUTS: usize = 10_000;
+/// Smallest wind lattice spacing, m, whatever the domain.
+pub const MIN_LATTICE_M: f64 = 1.0;
+/// Most wind lattice intervals per axis (spacing ≥ domain / this).
+pub const MAX_LATTICE_INTERVALS: f64 = 1000.0;
+/// Shortest wind re-draw interval, min.
+pub const MIN_REDRAW_MIN: f64 = 0.1;
+/// Most lattice node values over all wind periods of a run.
+pub const MAX_LATTICE_VALUES: f64 = 1e8;
+/// Most UAVs of a monitoring run.
+pub const MAX_UAVS: usize = 64;
+/// Fastest UAV, m/s.
+pub const MAX_UAV_SPEED_M_PER_S: f64 = 500.0;
+/// Highest UAV altitude, m.
+pub const MAX_ALTITUDE_M: f64 = 20_000.0;
+/// Largest sensor size or focal length, mm.
+pub const MAX_OPTICS_MM: f64 = 1000.0;
+/// Largest FOV scaling s.
+pub const MAX_SCALING: f64 = 1000.0;
+/// Largest historical factor.
+pub const MAX_FACTOR: f64 = 10.0;
+/// Most ensemble members.
+pub const MAX_MEMBERS: usize = 65_536;
+/// Most runs of a study (all cells).
+pub const MAX_STUDY_RUNS: usize = 10_000_000;
+/// Bytes a study keeps per run (records, bookkeeping), for the budget.
+pub const STUDY_BYTES_PER_RUN: f64 = 1024.0;
+/// Most worker threads.
+pub const MAX_THREADS: usize = 4096;
+/// Address space a worker thread takes (stack and bookkeeping), bytes, for the budget.
+pub const THREAD_BYTES: f64 = 4.0 * 1024.0 * 1024.0;
+/// Largest scenario file, bytes.
+pub const MAX_SCENARIO_BYTES: u64 = 16 * 1024 * 1024;
+/// Most columns or rows of an ESRI grid.
+pub const MAX_GRID_AXIS: f64 = 1_000_000.0;
+/// Most cells of an ESRI grid.
+pub const MAX_GRID_CELLS: f64 = 1e9;
+/// Most problems listed for one file (the count of the rest is given).
+pub const MAX_PROBLEMS_LISTED: usize = 100;
+
+/// Smallest Ω for a domain of side `domain_m`.
+pub fn min_omega_m(domain_m: f64) -> f64 {
+    MIN_OMEGA_M.max(domain_m * MIN_OMEGA_DOMAIN_FRACTION)
+}
+
+/// Smallest wind lattice spacing for a domain of side `domain_m`.
+pub fn min_lattice_m(domain_m: f64) -> f64 {
+    MIN_LATTICE_M.max(domain_m / MAX_LATTICE_INTERVALS)
+}
+
+/// Nodes per axis of the paper's wind lattice (as `field::paper::generate` builds it).
+pub fn lattice_nodes_per_axis(domain_m: f64, spacing_m: f64) -> f64 {
+    (domain_m / spacing_m).ceil() + 1.0
+}
+
+/// Upper bound of the number of wind periods of the paper's fields over `duration_min`.
+pub fn wind_periods(duration_min: f64, redraw_min: f64) -> f64 {
+    (duration_min / redraw_min).floor() + 5.0
+}
+
+/// `v` in `[lo, hi]` (`lo_open`: `(lo, hi]`) and finite; else a message naming the range.
+pub fn in_range(v: f64, lo: f64, hi: f64, lo_open: bool) -> Result<(), String> {
+    let ok = v.is_finite() && if lo_open { v > lo } else { v >= lo } && v <= hi;
+    if ok {
+        return Ok(());
+    }
+    let lo_s = if lo_open { format!("> {}", fmt(lo)) } else { format!("≥ {}", fmt(lo)) };
+    if hi.is_finite() {
+        Err(format!("must be a finite number {lo_s} and ≤ {} (got {})", fmt(hi), fmt(v)))
+    } else {
+        Err(format!("must be a finite number {lo_s} (got {})", fmt(v)))
+    }
+}
+
+/// A number for a message: integers without a fraction, very large and very small numbers in
+/// exponent form (`1e300`, not 301 digits), else the shortest form.
+pub fn fmt(v: f64) -> String {
+    if !v.is_finite() {
+        format!("{v}")
+    } else if v != 0.0 && (v.abs() >= 1e15 || v.abs() < 1e-4) {
+        format!("{v:e}")
+    } else if v == v.trunc() {
+        format!("{}", v as i64)
+    } else {
+        format!("{v}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_read_well() {
+        assert!(in_range(5.0, 0.0, 10.0, true).is_ok());
+        assert!(in_range(0.0, 0.0, 10.0, true).unwrap_err().contains("> 0 and ≤ 10"));
+        assert!(in_range(f64::NAN, 0.0, 10.0, false).unwrap_err().contains("NaN"));
+        assert!(in_range(f64::INFINITY, 0.0, f64::INFINITY, false).is_err());
+        assert_eq!(min_omega_m(25_000.0), 0.25);
+        assert_eq!(fmt(1e300), "1e300");
+        assert_eq!(fmt(-1e-12), "-1e-12");
+        assert_eq!(fmt(2.5), "2.5");
+        assert_eq!(fmt(25_000.0), "25000");
+        assert_eq!(min_lattice_m(25_000.0), 25.0);
+    }
+}
