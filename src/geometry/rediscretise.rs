@@ -97,16 +97,37 @@ pub fn split_by_eq4(ring: &[Point], omega_m: Real) -> Vec<Point> {
 }
 
 /// Emit the interior points of segment a→b (a itself already emitted) in order.
+///
+/// The recursion "split at the midpoint, then each half" runs on an explicit stack, so its
+/// depth never lives on the call stack. A half that cannot get shorter (its midpoint rounds to
+/// an end, and that end would be split again with the same test) is left as it is: recursing
+/// on it would never end.
 fn split_segment(a: Point, b: Point, ca: Real, cb: Real, omega2: Real, out: &mut Vec<Point>) {
-    let l2 = (b - a).norm_squared();
-    // (Ω/ℓ)² < max(ca, cb)  ⇔  Ω² < max · ℓ²
-    if !(omega2 < ca.max(cb) * l2) {
-        return;
+    enum Task {
+        Segment(Point, Point, Real, Real),
+        Emit(Point),
     }
-    let m = Point::from((a.coords + b.coords) * 0.5);
-    split_segment(a, m, ca, 0.0, omega2, out);
-    out.push(m);
-    split_segment(m, b, 0.0, cb, omega2, out);
+    let mut stack = vec![Task::Segment(a, b, ca, cb)];
+    while let Some(task) = stack.pop() {
+        match task {
+            Task::Emit(m) => out.push(m),
+            Task::Segment(a, b, ca, cb) => {
+                let l2 = (b - a).norm_squared();
+                // (Ω/ℓ)² < max(ca, cb)  ⇔  Ω² < max · ℓ²
+                if !(omega2 < ca.max(cb) * l2) {
+                    continue;
+                }
+                let m = Point::from((a.coords + b.coords) * 0.5);
+                if (m == a && ca == 0.0) || (m == b && cb == 0.0) {
+                    continue;
+                }
+                // in order: the first half, the midpoint, the second half
+                stack.push(Task::Segment(m, b, 0.0, cb));
+                stack.push(Task::Emit(m));
+                stack.push(Task::Segment(a, m, ca, 0.0));
+            }
+        }
+    }
 }
 
 /// Full rediscretisation: merge crowded vertices, then split by eq. (4).
@@ -149,6 +170,70 @@ mod tests {
             let lhs = half_angle_cos(a, b, c).max(half_angle_cos(b, c, d));
             assert!(lhs <= (50.0 / l).powi(2) + 1e-12, "segment {i} violates eq. 4");
         }
+    }
+
+    /// The recursive form `split_segment` had before it ran on an explicit stack.
+    fn split_segment_recursive(a: Point, b: Point, ca: Real, cb: Real, omega2: Real, out: &mut Vec<Point>) {
+        let l2 = (b - a).norm_squared();
+        if !(omega2 < ca.max(cb) * l2) {
+            return;
+        }
+        let m = Point::from((a.coords + b.coords) * 0.5);
+        split_segment_recursive(a, m, ca, 0.0, omega2, out);
+        out.push(m);
+        split_segment_recursive(m, b, 0.0, cb, omega2, out);
+    }
+
+    fn split_by_eq4_recursive(ring: &[Point], omega_m: Real) -> Vec<Point> {
+        let n = ring.len();
+        if n < 3 {
+            return ring.to_vec();
+        }
+        let cos_half: Vec<Real> =
+            (0..n).map(|i| half_angle_cos(ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n])).collect();
+        let mut out = Vec::new();
+        for i in 0..n {
+            out.push(ring[i]);
+            split_segment_recursive(
+                ring[i],
+                ring[(i + 1) % n],
+                cos_half[i],
+                cos_half[(i + 1) % n],
+                omega_m * omega_m,
+                &mut out,
+            );
+        }
+        out
+    }
+
+    #[test]
+    fn explicit_stack_gives_the_recursive_result_bit_for_bit() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        for case in 0..300 {
+            let n = rng.random_range(3..40);
+            let c = pt(rng.random_range(-1e4..1e4), rng.random_range(-1e4..1e4));
+            let ring: Vec<Point> = (0..n)
+                .map(|k| {
+                    let a = std::f64::consts::TAU * (k as f64 + rng.random::<f64>() * 0.9) / n as f64;
+                    let r = rng.random_range(1.0..3000.0);
+                    pt(c.x + r * a.cos(), c.y + r * a.sin())
+                })
+                .collect();
+            let omega = [0.5, 5.0, 50.0, 400.0][case % 4];
+            let a = split_by_eq4(&ring, omega);
+            let b = split_by_eq4_recursive(&ring, omega);
+            assert_eq!(a.len(), b.len(), "case {case}");
+            assert!(a.iter().zip(&b).all(|(p, q)| p.x.to_bits() == q.x.to_bits() && p.y.to_bits() == q.y.to_bits()));
+        }
+    }
+
+    #[test]
+    fn tiny_omega_ends() {
+        // Ω below the spacing of f64 near 10 km: halves stop where they cannot get shorter
+        let r = vec![pt(10_000.0, 10_000.0), pt(10_001.0, 10_000.0), pt(10_000.0, 10_000.5)];
+        let s = split_by_eq4(&r, 1e-15);
+        assert!(s.len() > 3 && s.len() < 1 << 20, "{}", s.len());
     }
 
     #[test]
