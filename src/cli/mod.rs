@@ -16,8 +16,43 @@ use firefront::Result;
 #[derive(Debug, Parser)]
 #[command(name = "firefront", version, about, long_about = None)]
 pub struct Cli {
+    /// Memory budget (bytes, or with K, M, G, T): inputs that would need more are refused before
+    /// anything is allocated. Default: the smaller of the address-space limit (ulimit -v) and
+    /// the memory available; also FIREFRONT_MAX_MEMORY.
+    #[arg(long = "max-memory", global = true, value_parser = parse_max_memory)]
+    pub max_memory: Option<u64>,
     #[command(subcommand)]
     pub command: Command,
+}
+
+fn parse_max_memory(s: &str) -> std::result::Result<u64, String> {
+    firefront::budget::parse_size(s).ok_or_else(|| format!("expected a size such as 512M or 4G (got `{s}`)"))
+}
+
+/// Worker threads of the global pool: `RAYON_NUM_THREADS` when set, checked against
+/// [`MAX_THREADS`](firefront::limits::MAX_THREADS) and the memory budget; the pool is built
+/// here so that a failure to start it is an error, not a panic later.
+pub fn start_thread_pool() -> Result<()> {
+    use firefront::Error;
+    let var = "RAYON_NUM_THREADS";
+    if let Ok(v) = std::env::var(var) {
+        let n: usize =
+            v.trim().parse().map_err(|_| Error::usage(var, format!("expected a thread count (got `{v}`)")))?;
+        check_threads(var, n)?;
+    }
+    rayon::ThreadPoolBuilder::new()
+        .build_global()
+        .map_err(|e| Error::Runtime(format!("cannot start the worker threads: {e}")))
+}
+
+/// A thread count within [0, MAX_THREADS] whose stacks fit the memory budget; `what` names the
+/// flag or variable.
+pub fn check_threads(what: &str, n: usize) -> Result<()> {
+    use firefront::limits::{MAX_THREADS, THREAD_BYTES};
+    if n > MAX_THREADS {
+        return Err(firefront::Error::usage(what, format!("at most {MAX_THREADS} threads (got {n})")));
+    }
+    firefront::budget::check(what, &format!("{n} worker threads"), n as f64 * THREAD_BYTES)
 }
 
 #[derive(Debug, Subcommand)]
@@ -41,6 +76,10 @@ pub enum Command {
 }
 
 pub fn run(cli: Cli) -> Result<()> {
+    if let Some(b) = cli.max_memory {
+        firefront::budget::set_max_memory(b);
+    }
+    start_thread_pool()?;
     match cli.command {
         Command::Spread(a) => spread::run(a),
         Command::Scenario(a) => scenario_cmd::run(a),

@@ -39,7 +39,7 @@ pub struct MonitorArgs {
 }
 
 /// Most UAVs a run accepts.
-const MAX_UAVS: usize = 64;
+const MAX_UAVS: usize = firefront::limits::MAX_UAVS;
 
 pub fn run(a: MonitorArgs) -> Result<()> {
     let mut s = super::load_scenario(a.scenario.as_deref())?;
@@ -63,7 +63,10 @@ pub fn run(a: MonitorArgs) -> Result<()> {
     }
     let planner = PlannerKind::parse(&a.planner)
         .ok_or_else(|| Error::usage("--planner", format!("must be `paper` or `circulate` (got `{}`)", a.planner)))?;
-    super::recheck(&s, &[("time.duration_min", "--minutes"), ("historical.scenario", "--historical")])?;
+    super::recheck(
+        &s,
+        &[("time.duration_min", "--minutes"), ("historical.scenario", "--historical"), ("uavs.count", "--uavs")],
+    )?;
     if s.uavs.count > MAX_UAVS {
         return Err(Error::usage("uavs.count", format!("at most {MAX_UAVS} UAVs (got {})", s.uavs.count)));
     }

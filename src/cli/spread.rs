@@ -109,6 +109,7 @@ pub fn run(a: SpreadArgs) -> Result<()> {
             ("fields.uniform.wind_speed_m_per_s", "--wind-speed"),
             ("fields.uniform.wind_toward_deg", "--wind-toward-deg"),
             ("ignition.x_m", "--ignition-x-m/--ignition-y-m"),
+            ("ignition.y_m", "--ignition-y-m"),
             ("ignition.radius_m", "--ignition-radius-m"),
             ("ignition.vertices", "--ignition-vertices"),
         ],

@@ -87,11 +87,33 @@ fn default_threads() -> usize {
 
 pub fn run(a: StudyArgs) -> Result<()> {
     let historical = parse_list("--historical", &a.historical, Historical::parse, "A, B or C")?;
-    let uavs = parse_list("--uavs", &a.uavs, |s| s.parse::<usize>().ok().filter(|&n| n >= 1), "a UAV count >= 1")?;
+    let max_uavs = firefront::limits::MAX_UAVS;
+    let uavs = parse_list(
+        "--uavs",
+        &a.uavs,
+        |s| s.parse::<usize>().ok().filter(|&n| (1..=max_uavs).contains(&n)),
+        &format!("a UAV count between 1 and {max_uavs}"),
+    )?;
     let planners = parse_list("--planner", &a.planner, PlannerKind::parse, "a planner (paper, circulate)")?;
     if a.runs == 0 {
         return Err(Error::usage("--runs", "must be at least 1"));
     }
+    let max_runs = firefront::limits::MAX_STUDY_RUNS;
+    let cells = planners.len() * historical.len() * uavs.len();
+    let total = a.runs.checked_mul(cells).filter(|&t| t <= max_runs).ok_or_else(|| {
+        Error::usage(
+            "--runs",
+            format!(
+                "{} runs × {cells} cells is more than {max_runs} runs in one study (fewer runs, or split the grid)",
+                a.runs
+            ),
+        )
+    })?;
+    firefront::budget::check(
+        "--runs",
+        &format!("the bookkeeping of {total} runs"),
+        total as f64 * firefront::limits::STUDY_BYTES_PER_RUN,
+    )?;
     let seeding = Seeding::parse(&a.seeding)
         .ok_or_else(|| Error::usage("--seeding", format!("'{}' is not paired or independent", a.seeding)))?;
     let progress = match a.progress.as_str() {
@@ -105,6 +127,7 @@ pub fn run(a: StudyArgs) -> Result<()> {
         Some(n) => n,
         None => default_threads(),
     };
+    super::check_threads(if a.threads.is_some() { "--threads" } else { "--threads (default)" }, threads)?;
     let mut scenario = super::load_scenario(a.scenario.as_deref())?;
     if let Some(m) = a.minutes {
         scenario.time.duration_min = m;
