@@ -18,7 +18,7 @@
 //! | angles (`*_deg`, toward directions) | within ±3600° (σ: [0, 360°]) |
 //! | `fire.omega_m` (Ω) | [max(0.1 m, domain / 10⁵), domain] |
 //! | `fire.lb_max` | [1, 100] |
-//! | `ignition.vertices` | [3, 1 000 000] |
+//! | `ignition.vertices` | [3, 100 000] |
 //! | `fields.paper.cuts_min/max` | [0, 10 000] |
 //! | `fields.paper.wind_lattice_m` | [max(1 m, domain / 1000), 10 × domain] |
 //! | `fields.paper.wind_redraw_min` | [0.1 min, ∞), and lattice nodes × periods ≤ 10⁸ |
@@ -61,7 +61,7 @@ pub const MIN_OMEGA_DOMAIN_FRACTION: f64 = 1e-5;
 /// Largest length-to-breadth ratio of the fire ellipse.
 pub const MAX_LB: f64 = 100.0;
 /// Most ignition vertices.
-pub const MAX_IGNITION_VERTICES: usize = 1_000_000;
+pub const MAX_IGNITION_VERTICES: usize = 100_000;
 /// Most random cuts per axis of the paper's R partition.
 pub const MAX_CUTS: usize = 10_000;
 /// Smallest wind lattice spacing, m, whatever the domain.
