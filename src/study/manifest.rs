@@ -148,20 +148,48 @@ impl Manifest {
     }
 
     /// Keys whose values differ between `self` (stored) and `now`, as `key: stored X, now Y`.
+    /// Input files are compared by content: how their paths are spelled (`rs.toml` or
+    /// `./rs.toml`, another working directory) does not matter.
     pub fn differences(&self, now: &Manifest) -> Vec<String> {
         // Compare both through the same text → Value path, so float formatting cannot differ.
-        let a: Value = serde_json::from_str(&self.to_json()).expect("json");
-        let b: Value = serde_json::from_str(&now.to_json()).expect("json");
+        let a: Value = content_only(serde_json::from_str(&self.to_json()).expect("json"));
+        let b: Value = content_only(serde_json::from_str(&now.to_json()).expect("json"));
         let mut out = Vec::new();
         diff_values("", &a, &b, &mut out);
         out
     }
 
-    /// Write `DIR/study.json` if absent, else check that it matches. `flag` names the flag that
-    /// chose DIR in the message.
+    /// Create `DIR/study.json` if absent, else check that it matches. The file is created
+    /// exclusively and whole (written beside, then hard-linked into place, which fails if it
+    /// exists), so of two studies started at once on one empty directory exactly one creates
+    /// it and the other is compared with it. Returns whether this call created it. `flag`
+    /// names the flag that chose DIR in the message.
+    pub fn create_or_check(&self, dir: &Path, flag: &str) -> Result<bool> {
+        let path = dir.join(MANIFEST_FILE);
+        if !path.exists() {
+            let tmp = dir.join(format!(".{MANIFEST_FILE}.new{}", std::process::id()));
+            write_atomic(&tmp, self.to_json().as_bytes())?;
+            let linked = std::fs::hard_link(&tmp, &path);
+            let _ = std::fs::remove_file(&tmp);
+            match linked {
+                Ok(()) => return Ok(true),
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {}
+                Err(source) => return Err(Error::Write { path, source }),
+            }
+        }
+        self.check_stored(dir, flag).map(|()| false)
+    }
+
+    /// Write `DIR/study.json` if absent, else check that it matches (see [`Self::create_or_check`]).
     pub fn write_or_check(&self, dir: &Path, flag: &str) -> Result<()> {
+        self.create_or_check(dir, flag).map(|_| ())
+    }
+
+    fn check_stored(&self, dir: &Path, flag: &str) -> Result<()> {
         match Self::load(dir)? {
-            None => write_atomic(&dir.join(MANIFEST_FILE), self.to_json().as_bytes()),
+            None => {
+                Err(Error::Runtime(format!("{} vanished while this study started", dir.join(MANIFEST_FILE).display())))
+            }
             Some(stored) => {
                 let diffs = stored.differences(self);
                 if diffs.is_empty() {
@@ -195,6 +223,29 @@ impl Manifest {
             }
         }
     }
+}
+
+/// A manifest as JSON without what names input files rather than says what they hold: the
+/// raster paths of the scenario and the paths beside the input fingerprints (their order is
+/// fixed: R, U, θ).
+fn content_only(mut v: Value) -> Value {
+    if let Some(r) = v.pointer_mut("/scenario/fields/raster").and_then(Value::as_object_mut) {
+        for k in ["ros_path", "wind_speed_path", "wind_toward_deg_path"] {
+            if let Some(p) = r.get_mut(k) {
+                if !p.is_null() {
+                    *p = Value::String("(a file, compared by content)".into());
+                }
+            }
+        }
+    }
+    if let Some(list) = v.get_mut("input_fingerprints").and_then(Value::as_array_mut) {
+        for pair in list.iter_mut() {
+            if let Some(name) = pair.get_mut(0) {
+                *name = Value::String("(path)".into());
+            }
+        }
+    }
+    v
 }
 
 fn diff_values(path: &str, a: &Value, b: &Value, out: &mut Vec<String>) {

@@ -73,8 +73,32 @@ pub struct StudyOutcome {
 pub fn run_study(opts: &StudyOptions, stop: &AtomicBool) -> Result<StudyOutcome> {
     let plan = &opts.plan;
     let out = &opts.out;
+    // Everything that can be checked is checked before study.json exists: the grid's size, and
+    // the inputs (a missing or broken raster is an input error naming it, exit 2).
+    if plan.total_runs() == 0 || plan.total_runs() > crate::limits::MAX_STUDY_RUNS {
+        return Err(Error::usage(
+            "--runs",
+            format!("a study has 1 to {} runs (got {})", crate::limits::MAX_STUDY_RUNS, plan.total_runs()),
+        ));
+    }
+    opts.scenario.true_inputs(plan.seed)?;
     let manifest = Manifest::new(plan, &opts.scenario, runner::model_check(plan, &opts.scenario)?)?;
-    manifest.write_or_check(out, "--out")?;
+    let created = manifest.create_or_check(out, "--out")?;
+    let result = run_checked(opts, stop, &manifest);
+    if result.is_err()
+        && created
+        && records::list_files(out).is_ok_and(|f| f.iter().all(|p| std::fs::metadata(p).is_ok_and(|m| m.len() == 0)))
+    {
+        // nothing recorded: leave the directory as it was found, free for any configuration
+        let _ = std::fs::remove_file(out.join(manifest::MANIFEST_FILE));
+    }
+    result
+}
+
+/// The part of [`run_study`] after `study.json` is in place.
+fn run_checked(opts: &StudyOptions, stop: &AtomicBool, manifest: &Manifest) -> Result<StudyOutcome> {
+    let plan = &opts.plan;
+    let out = &opts.out;
     let (mut writer, torn_own) = RecordWriter::open(out, &opts.shard.records_file_name())?;
     let (recs, torn_other) = records::read_dir(out, plan)?;
     // Torn lines of other shards' files may be writes in progress: counted, never cut here.
@@ -104,7 +128,7 @@ pub fn run_study(opts: &StudyOptions, stop: &AtomicBool) -> Result<StudyOutcome>
     let mut summaries = Vec::new();
     if !exec.interrupted && opts.shard.n == 1 {
         let records = load_complete(std::slice::from_ref(out), plan)?;
-        summaries = write_summaries(out, &manifest, plan, &records)?;
+        summaries = write_summaries(out, manifest, plan, &records)?;
     }
     Ok(StudyOutcome {
         total_runs: plan.total_runs(),

@@ -46,8 +46,11 @@ pub fn model_check(plan: &StudyPlan, scenario: &Scenario) -> Result<ModelCheck> 
     let spec = plan.run(0);
     let mut cfg = monitor_config(plan, scenario, &spec);
     cfg.minutes = plan.minutes.min(crate::study::manifest::MODEL_CHECK_MINUTES);
-    let o = run_monitor(&cfg)
-        .map_err(|e| Error::Runtime(format!("model check run (run 0, {} min) failed: {e}", cfg.minutes)))?;
+    let o = run_monitor(&cfg).map_err(|e| match e {
+        // an unreadable or invalid input stays an input error (exit 2), naming the input
+        Error::Runtime(_) => Error::Runtime(format!("model check run (run 0, {} min) failed: {e}", cfg.minutes)),
+        other => other,
+    })?;
     Ok(ModelCheck::from_values(cfg.minutes, [o.e_sws_m, o.e_swh_m, o.e_mwu_m]))
 }
 
