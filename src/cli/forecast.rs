@@ -101,8 +101,11 @@ struct Start {
 }
 
 /// `t_min,role,vertex,x_m,y_m` rows → rings by (t, role), in file order of vertices.
-fn read_perimeters(path: &Path) -> Result<BTreeMap<(u64, String), Vec<Point>>> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Read { path: path.to_path_buf(), source })?;
+/// Times must lie in [0, a week], coordinates within the scenario's domain `[0, g]²` widened by
+/// one domain on every side: what a monitoring run of this scenario can have written.
+fn read_perimeters(path: &Path, g: f64) -> Result<BTreeMap<(u64, String), Vec<Point>>> {
+    let (limit, _) = firefront::budget::budget();
+    let text = firefront::budget::read_text_limited(path, (limit / 8).min(4 << 30))?;
     let bad = |line: usize, msg: String| Error::Invalid {
         path: path.display().to_string(),
         problems: vec![format!("line {line}: {msg}")],
@@ -129,32 +132,64 @@ fn read_perimeters(path: &Path) -> Result<BTreeMap<(u64, String), Vec<Point>>> {
                 .ok_or_else(|| bad(no + 1, format!("{what}: expected a number, got `{s}`")))
         };
         let t = num(f[0], "t_min")?;
+        if !(0.0..=MAX_MIN).contains(&t) {
+            return Err(bad(
+                no + 1,
+                format!("t_min: must be between 0 and {MAX_MIN} min (got {})", firefront::limits::fmt(t)),
+            ));
+        }
         let (x, y) = (num(f[3], "x_m")?, num(f[4], "y_m")?);
+        for (what, v) in [("x_m", x), ("y_m", y)] {
+            if !(-g..=2.0 * g).contains(&v) {
+                return Err(bad(
+                    no + 1,
+                    format!(
+                        "{what}: {} m is far outside the scenario's domain [0, {g}] m (allowed: [−{g}, {}])",
+                        firefront::limits::fmt(v),
+                        2.0 * g
+                    ),
+                ));
+            }
+        }
         out.entry((t.to_bits(), f[1].trim().to_string())).or_default().push(pt(x, y));
     }
     Ok(out)
 }
 
-fn start_from_monitor(dir: &Path, from_min: Option<f64>, s: &mut Scenario, seed_flag: Option<u64>) -> Result<Start> {
+fn start_from_monitor(
+    dir: &Path,
+    from_min: Option<f64>,
+    s: &mut Scenario,
+    seed_flag: Option<u64>,
+    fields_flag: Option<&str>,
+) -> Result<Start> {
     let per = dir.join("perimeters.csv");
-    let rings = read_perimeters(&per)?;
+    let rings = read_perimeters(&per, s.domain.size_m)?;
     let summary_path = dir.join("summary.json");
-    let summary: Option<Value> = match std::fs::read_to_string(&summary_path) {
-        Ok(t) => Some(serde_json::from_str(&t).map_err(|e| Error::Invalid {
-            path: summary_path.display().to_string(),
-            problems: vec![format!("not valid JSON: {e}")],
-        })?),
-        Err(_) => None,
+    let invalid = |msg: String| Error::Invalid { path: summary_path.display().to_string(), problems: vec![msg] };
+    // summary.json gives the seed and the historical scenario unless both flags do
+    let summary: Option<Value> = if seed_flag.is_some() && fields_flag.is_some() {
+        None
+    } else {
+        let text = firefront::budget::read_text_limited(&summary_path, 1 << 20)?;
+        Some(serde_json::from_str(&text).map_err(|e| invalid(format!("not valid JSON: {e}")))?)
     };
-    if let Some(seed) = seed_flag.or_else(|| summary.as_ref().and_then(|v| v.get("seed")).and_then(Value::as_u64)) {
-        s.seed = seed;
-    }
-    let historical = summary
-        .as_ref()
-        .and_then(|v| v.get("historical"))
-        .and_then(Value::as_str)
-        .unwrap_or(&s.historical.scenario)
-        .to_string();
+    let seed = match seed_flag {
+        Some(seed) => seed,
+        None => match summary.as_ref().and_then(|v| v.get("seed")) {
+            Some(v) => v.as_u64().ok_or_else(|| invalid(format!("seed: must be an integer in [0, 2^64) (got {v})")))?,
+            None => return Err(invalid("seed: missing (or give --seed)".into())),
+        },
+    };
+    s.seed = seed;
+    let historical = match fields_flag {
+        Some(f) => f.to_string(),
+        None => match summary.as_ref().and_then(|v| v.get("historical")) {
+            Some(Value::String(h)) if s.historical.factor(h).is_some() => h.clone(),
+            Some(v) => return Err(invalid(format!("historical: must be \"A\", \"B\" or \"C\" (got {v})"))),
+            None => return Err(invalid("historical: missing (or give --fields)".into())),
+        },
+    };
     let sws: Vec<f64> = rings.keys().filter(|(_, r)| r == "sws").map(|(t, _)| f64::from_bits(*t)).collect();
     let t = match from_min {
         Some(want) => sws
@@ -242,6 +277,31 @@ pub fn run(a: ForecastArgs) -> Result<()> {
         s.seed = seed;
     }
     let g = s.domain.size_m;
+    if a.horizon_min * 60.0 <= s.time.dt_s {
+        return Err(Error::usage(
+            "--horizon-min",
+            format!("must be longer than one time step (time.dt_s = {} s) (got {} min)", s.time.dt_s, a.horizon_min),
+        ));
+    }
+    if perturb.noise_log_std > 0.0 {
+        // the noise lattice: members × nodes over (at most) the domain, 4 bytes a node
+        let min_len = (g / 10_000.0).max(1.0);
+        if a.noise_length_m < min_len {
+            return Err(Error::usage(
+                "--noise-length-m",
+                format!(
+                    "must be ≥ {min_len} m (1 m, and 1/10000 of the domain) (got {})",
+                    firefront::limits::fmt(a.noise_length_m)
+                ),
+            ));
+        }
+        let nodes = ((g / a.noise_length_m).ceil() + 2.0).powi(2);
+        firefront::budget::check(
+            "--noise-length-m",
+            &format!("the noise lattices of {} members ({nodes} nodes each)", a.members),
+            a.members as f64 * nodes * 4.0,
+        )?;
+    }
     for (flag, cell) in [("--cell-m", a.cell_m), ("--field-cell-m", a.field_cell_m)] {
         let n = (g / cell).ceil();
         if n * n > 4.0e6 {
@@ -266,7 +326,7 @@ pub fn run(a: ForecastArgs) -> Result<()> {
         ));
     }
     let start = match &a.from_monitor {
-        Some(dir) => start_from_monitor(dir, a.from_min, &mut s, a.seed)?,
+        Some(dir) => start_from_monitor(dir, a.from_min, &mut s, a.seed, a.fields.as_deref())?,
         None => {
             let t0 = a.from_min.unwrap_or(30.0);
             let ring = true_fire_at(&s, t0)?;
