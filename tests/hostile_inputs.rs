@@ -1,0 +1,424 @@
+//! The hostile-input table: inputs at the extremes (issue 9). Every case runs the real binary
+//! under a 4 GB address-space cap (`ulimit -v`) and a 20 s timeout, and must end in time with
+//! exit 2 (input) or 1 (run time), one message naming the key, flag or file, never a panic, and
+//! nothing written into `--out`. The timeout guards against hangs; it is not a benchmark.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+const CAP_KIB: &str = "4194304"; // 4 GiB
+const TIMEOUT_S: &str = "20";
+
+struct Ran {
+    code: i32,
+    stderr: String,
+    took: Duration,
+}
+
+/// Run firefront under the address-space cap and the timeout, in `cwd`.
+fn capped(cwd: &Path, args: &[&str], env: &[(&str, &str)]) -> Ran {
+    let script = format!("ulimit -v {CAP_KIB} && exec timeout -k 5 {TIMEOUT_S} \"$0\" \"$@\"");
+    let mut c = Command::new("sh");
+    c.arg("-c").arg(script).arg(env!("CARGO_BIN_EXE_firefront")).args(args).current_dir(cwd);
+    for (k, _) in std::env::vars() {
+        if k.starts_with("SLURM_") || k == "RAYON_NUM_THREADS" || k == "FIREFRONT_MAX_MEMORY" {
+            c.env_remove(k);
+        }
+    }
+    for (k, v) in env {
+        c.env(k, v);
+    }
+    let t = Instant::now();
+    let out = c.output().expect("run sh");
+    Ran {
+        code: out.status.code().unwrap_or(-1),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+        took: t.elapsed(),
+    }
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    if let Some(d) = p.parent() {
+        std::fs::create_dir_all(d).unwrap();
+    }
+    std::fs::write(&p, text).unwrap();
+    name.to_string()
+}
+
+fn raster_scenario(dir: &Path, name: &str, grid: &str) -> String {
+    let asc = format!("{name}.asc");
+    write(dir, &asc, grid);
+    write(
+        dir,
+        &format!("{name}.toml"),
+        &format!("[fields]\nkind = \"raster\"\n[fields.raster]\nros_path = \"{asc}\"\n"),
+    )
+}
+
+/// A monitoring run's directory: an `sws` ring at `t` (its coordinates scaled by `scale`) and
+/// the given summary.json.
+fn monitor_dir(dir: &Path, name: &str, t: &str, scale: &str, summary: &str) -> String {
+    let mut csv = String::from("t_min,role,vertex,x_m,y_m\n");
+    for k in 0..24 {
+        let a = std::f64::consts::TAU * k as f64 / 24.0;
+        csv.push_str(&format!(
+            "{t},sws,{k},{}{scale},{}{scale}\n",
+            10_000.0 + 300.0 * a.cos(),
+            10_000.0 + 300.0 * a.sin()
+        ));
+    }
+    write(dir, &format!("{name}/perimeters.csv"), &csv);
+    write(dir, &format!("{name}/summary.json"), summary);
+    name.to_string()
+}
+
+/// Files under `dir` (recursively), for "nothing half-written".
+fn files_under(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    if let Ok(rd) = std::fs::read_dir(dir) {
+        for e in rd.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                out.extend(files_under(&p));
+            } else {
+                out.push(p);
+            }
+        }
+    }
+    out
+}
+
+/// Arguments, environment, what the message must name.
+type Case<'a> = (Vec<String>, Vec<(&'a str, &'a str)>, Vec<&'a str>);
+
+fn check_case(dir: &Path, args: &[&str], env: &[(&str, &str)], code: i32, needles: &[&str]) {
+    let out = dir.join("out");
+    let _ = std::fs::remove_dir_all(&out);
+    let r = capped(dir, args, env);
+    let what = format!("{env:?} {args:?}");
+    assert!(r.took < Duration::from_secs(20), "{what}: took {:?}", r.took);
+    assert!(!r.stderr.contains("panicked") && !r.stderr.contains("memory allocation"), "{what}: {}", r.stderr);
+    assert_eq!(r.code, code, "{what}: exit {} (want {code}): {}", r.code, r.stderr);
+    assert_eq!(r.stderr.matches("error:").count(), 1, "{what}: one message: {}", r.stderr);
+    for n in needles {
+        assert!(r.stderr.contains(n), "{what}: the message should name `{n}`: {}", r.stderr);
+    }
+    let written = files_under(&out);
+    assert!(written.is_empty(), "{what}: wrote {written:?}");
+}
+
+#[test]
+fn hostile_scenario_files_and_flags_end_quickly_with_exit_2() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let s = |name: &str, text: &str| write(d, name, text);
+    let cases: Vec<Case> = vec![
+        // hangs and stack overflows
+        (v(&["spread", "--omega-m", "1e-12"]), vec![], vec!["--omega-m"]),
+        (v(&["spread", "--omega-m", "1e-15"]), vec![], vec!["--omega-m"]),
+        (v(&["study", "--uavs", "100000", "--runs", "1"]), vec![], vec!["--uavs"]),
+        // memory blow-ups
+        (
+            v(&["check", &s("redraw.toml", "[fields.paper]\nwind_redraw_min = 1e-300\n")]),
+            vec![],
+            vec!["fields.paper.wind_redraw_min", "line 2"],
+        ),
+        (v(&["spread", "--scenario", "redraw.toml"]), vec![], vec!["fields.paper.wind_redraw_min"]),
+        (
+            v(&["check", &s("lattice2.toml", "[fields.paper]\nwind_lattice_m = 2\n")]),
+            vec![],
+            vec!["fields.paper.wind_lattice_m"],
+        ),
+        (v(&["spread", "--scenario", "lattice2.toml"]), vec![], vec!["fields.paper.wind_lattice_m"]),
+        (v(&["spread", "--scenario", &s("size12.toml", "[domain]\nsize_m = 1e12\n")]), vec![], vec!["domain.size_m"]),
+        (v(&["check", &s("size15.toml", "[domain]\nsize_m = 1e15\n")]), vec![], vec!["domain.size_m"]),
+        (
+            v(&["spread", "--scenario", &s("cuts.toml", "[fields.paper]\ncuts_max = 100000000000\n")]),
+            vec![],
+            vec!["fields.paper.cuts_max"],
+        ),
+        (v(&["check", &s("verts.toml", "[ignition]\nvertices = 1000000000000\n")]), vec![], vec!["ignition.vertices"]),
+        (v(&["spread", "--ignition-vertices", "500000000"]), vec![], vec!["--ignition-vertices"]),
+        (v(&["forecast", "--noise-length-m", "1e-6", "--members", "4"]), vec![], vec!["--noise-length-m"]),
+        (v(&["study", "--runs", "100000000000"]), vec![], vec!["--runs"]),
+        (
+            v(&[
+                "check",
+                &raster_scenario(
+                    d,
+                    "big",
+                    "ncols 1000000\nnrows 1000000\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2 3\n",
+                ),
+            ]),
+            vec![],
+            vec!["big.asc", "cells"],
+        ),
+        (v(&["check", "/dev/zero"]), vec![], vec!["/dev/zero"]),
+        // panics
+        (v(&["check", &s("size308.toml", "[domain]\nsize_m = 1e308\n")]), vec![], vec!["domain.size_m"]),
+        (v(&["check", &s("size20.toml", "[domain]\nsize_m = 1e20\n")]), vec![], vec!["domain.size_m"]),
+        (
+            v(&["check", &s("lattice0.toml", "[fields.paper]\nwind_lattice_m = 1e-300\n")]),
+            vec![],
+            vec!["fields.paper.wind_lattice_m"],
+        ),
+        (
+            v(&["spread", "--scenario", &s("rosstd.toml", "[fields.paper]\nros_rel_std = 1e308\n")]),
+            vec![],
+            vec!["fields.paper.ros_rel_std"],
+        ),
+        (v(&["spread", "--ros", "1e308"]), vec![], vec!["--ros"]),
+        (
+            v(&["spread", "--scenario", &s("rosmax.toml", "[fields.paper]\nros_mean_max_m_per_min = 1e308\n")]),
+            vec![],
+            vec!["ros_mean_max_m_per_min"],
+        ),
+        (
+            v(&["monitor", "--scenario", &s("noisepos.toml", "[uavs]\nnoise_position_m = 1e308\n")]),
+            vec![],
+            vec!["uavs.noise_position_m"],
+        ),
+        (
+            v(&["check", &s("vmax.toml", "[ignition]\nvertices = 9223372036854775807\n")]),
+            vec![],
+            vec!["ignition.vertices"],
+        ),
+        (
+            v(&[
+                "check",
+                &raster_scenario(d, "c32", "ncols 4294967296\nnrows 1\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2 3\n"),
+            ]),
+            vec![],
+            vec!["c32.asc", "ncols"],
+        ),
+        (
+            v(&[
+                "check",
+                &raster_scenario(d, "c300", "ncols 1e300\nnrows 1\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2 3\n"),
+            ]),
+            vec![],
+            vec!["c300.asc", "ncols"],
+        ),
+        (v(&["study", "--runs", "18446744073709551615"]), vec![], vec!["--runs"]),
+        (
+            v(&["forecast", "--members", "4", "--horizon-min", "2"]),
+            vec![("RAYON_NUM_THREADS", "20000")],
+            vec!["RAYON_NUM_THREADS"],
+        ),
+        (v(&["study", "--threads", "1000000", "--runs", "1"]), vec![], vec!["--threads"]),
+        // silently wrong results
+        (
+            v(&[
+                "check",
+                &raster_scenario(d, "inf", "ncols 2\nnrows 1\nxllcorner 0\nyllcorner 0\ncellsize 1000\ninf 5\n"),
+            ]),
+            vec![],
+            vec!["inf.asc", "finite"],
+        ),
+        (
+            v(&[
+                "check",
+                &raster_scenario(d, "neg", "ncols 2\nnrows 1\nxllcorner 0\nyllcorner 0\ncellsize 1000\n-5 5\n"),
+            ]),
+            vec![],
+            vec!["neg.asc", "fields.raster.ros_path", "-5"],
+        ),
+        (
+            v(&[
+                "check",
+                &raster_scenario(d, "xnan", "ncols 2\nnrows 1\nxllcorner nan\nyllcorner 0\ncellsize 1000\n5 5\n"),
+            ]),
+            vec![],
+            vec!["xnan.asc", "xllcorner"],
+        ),
+        (
+            v(&["monitor", "--scenario", &s("dtdur.toml", "[time]\ndt_s = 600\nduration_min = 5\n")]),
+            vec![],
+            vec!["time.duration_min", "dt_s"],
+        ),
+        (v(&["monitor", "--minutes", "1e-9"]), vec![], vec!["--minutes"]),
+        (v(&["spread", "--minutes", "1e-9"]), vec![], vec!["--minutes"]),
+        (v(&["forecast", "--horizon-min", "0.01", "--members", "4"]), vec![], vec!["--horizon-min"]),
+        // messages
+        (v(&["spread", "--minutes", "1e9"]), vec![], vec!["--minutes"]),
+        (v(&["check", &s("seedneg.toml", "seed = -1\n")]), vec![], vec!["seed", "line 1"]),
+        (v(&["check", &s("dt400.toml", "[time]\ndt_s = 1e400\n")]), vec![], vec!["time.dt_s", "line 2"]),
+        (v(&["spread", "--max-memory", "1K"]), vec![], vec!["fields.paper.wind_lattice_m", "memory budget"]),
+        (v(&["spread"]), vec![("FIREFRONT_MAX_MEMORY", "1K")], vec!["memory budget", "FIREFRONT_MAX_MEMORY"]),
+    ];
+    for (args, env, needles) in cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).chain(["--out", "out"]).collect();
+        let args: Vec<&str> = if args[0] == "check" { args[..2].to_vec() } else { args };
+        check_case(d, &args, &env, 2, &needles);
+    }
+}
+
+fn v(a: &[&str]) -> Vec<String> {
+    a.iter().map(|s| s.to_string()).collect()
+}
+
+#[test]
+fn check_on_many_unknown_keys_is_linear_and_in_file_order() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut text = String::new();
+    for i in (0..100_000).rev() {
+        text.push_str(&format!("k{i} = 1\n"));
+    }
+    let f = write(tmp.path(), "unknown.toml", &text); // 1.1 MB
+    let r = capped(tmp.path(), &["check", &f], &[]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.took < Duration::from_secs(10), "took {:?}", r.took);
+    let lines: Vec<usize> =
+        r.stderr.lines().filter_map(|l| l.trim().strip_prefix("line ")?.split(',').next()?.parse().ok()).collect();
+    assert_eq!(lines.len(), 100, "at most 100 problems listed: {}", &r.stderr[..500]);
+    assert!(lines.windows(2).all(|w| w[0] < w[1]), "file order: {lines:?}");
+    assert!(r.stderr.contains("99900 more problem"), "{}", &r.stderr[r.stderr.len() - 200..]);
+}
+
+#[test]
+fn monitor_files_that_cannot_be_represented_are_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let ok = r#"{"seed": 1, "historical": "A"}"#;
+    let cases: Vec<(String, Vec<&str>)> = vec![
+        (monitor_dir(d, "t300", "1e300", "", ok), vec!["perimeters.csv", "t_min"]),
+        (monitor_dir(d, "tneg", "-1e9", "", ok), vec!["perimeters.csv", "t_min"]),
+        (monitor_dir(d, "xbig", "10", "e300", ok), vec!["perimeters.csv", "x_m"]),
+        (monitor_dir(d, "seedneg", "10", "", r#"{"seed": -5, "historical": "A"}"#), vec!["summary.json", "seed"]),
+        (monitor_dir(d, "seedstr", "10", "", r#"{"seed": "12", "historical": "A"}"#), vec!["summary.json", "seed"]),
+        (monitor_dir(d, "seedmiss", "10", "", r#"{"historical": "A"}"#), vec!["summary.json", "seed"]),
+        (monitor_dir(d, "histz", "10", "", r#"{"seed": 1, "historical": "Z"}"#), vec!["summary.json", "historical"]),
+    ];
+    for (dir, needles) in cases {
+        check_case(
+            d,
+            &["forecast", "--from-monitor", &dir, "--members", "4", "--backend", "cpu", "--out", "out"],
+            &[],
+            2,
+            &needles,
+        );
+    }
+    // the same directory with a good file runs
+    let good = monitor_dir(d, "good", "10", "", ok);
+    let r = capped(
+        d,
+        &[
+            "forecast",
+            "--from-monitor",
+            &good,
+            "--members",
+            "4",
+            "--horizon-min",
+            "2",
+            "--backend",
+            "cpu",
+            "--out",
+            "out",
+        ],
+        &[],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+}
+
+/// Every numeric flag at its extremes ends in time with exit 0, 1 or 2 and never panics.
+#[test]
+fn numeric_flags_at_their_extremes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let extremes = ["0", "-1", "1e-300", "1e308", "inf", "-inf", "nan", "18446744073709551615"];
+    let spread = [
+        "--seed",
+        "--minutes",
+        "--dt-s",
+        "--omega-m",
+        "--ros",
+        "--wind-speed",
+        "--wind-toward-deg",
+        "--ignition-x-m",
+        "--ignition-y-m",
+        "--ignition-radius-m",
+        "--ignition-vertices",
+        "--snapshot-every-min",
+    ];
+    let forecast = [
+        "--members",
+        "--horizon-min",
+        "--from-min",
+        "--ros-log-std",
+        "--wind-speed-std",
+        "--wind-dir-std-deg",
+        "--noise-log-std",
+        "--noise-length-m",
+        "--cell-m",
+        "--field-cell-m",
+        "--field-refresh-min",
+        "--snapshot-every-min",
+    ];
+    let mut runs: Vec<Vec<String>> = Vec::new();
+    for f in spread {
+        for x in extremes {
+            runs.push(v(&["spread", "--minutes", "10", f, x]));
+        }
+    }
+    for f in forecast {
+        for x in extremes {
+            runs.push(v(&["forecast", "--members", "4", "--horizon-min", "3", "--backend", "cpu", f, x]));
+        }
+    }
+    for f in ["--uavs", "--minutes", "--seed"] {
+        for x in extremes {
+            runs.push(v(&["monitor", "--minutes", "5", f, x]));
+        }
+    }
+    // and each command once as it is, so the harness is seen to run them
+    runs.push(v(&[
+        "study",
+        "--runs",
+        "1",
+        "--uavs",
+        "1",
+        "--historical",
+        "A",
+        "--minutes",
+        "3",
+        "--progress",
+        "quiet",
+    ]));
+    for f in ["--runs", "--uavs", "--threads", "--minutes"] {
+        for x in extremes {
+            runs.push(v(&[
+                "study",
+                "--runs",
+                "1",
+                "--uavs",
+                "1",
+                "--historical",
+                "A",
+                "--minutes",
+                "3",
+                "--progress",
+                "quiet",
+                f,
+                x,
+            ]));
+        }
+    }
+    let mut succeeded = std::collections::BTreeMap::<String, usize>::new();
+    for args in runs {
+        let mut a: Vec<&str> = args.iter().map(String::as_str).collect();
+        a.extend(["--out", "out"]);
+        let r = capped(d, &a, &[]);
+        assert!(r.took < Duration::from_secs(20), "{a:?}: took {:?}", r.took);
+        assert!(!r.stderr.contains("panicked") && !r.stderr.contains("memory allocation"), "{a:?}: {}", r.stderr);
+        assert!([0, 1, 2].contains(&r.code), "{a:?}: exit {}: {}", r.code, r.stderr);
+        *succeeded.entry(a[0].to_string()).or_default() += usize::from(r.code == 0);
+        let _ = std::fs::remove_dir_all(d.join("out"));
+    }
+    // the harness really runs the commands: some extremes are valid values
+    for cmd in ["spread", "forecast", "monitor", "study"] {
+        assert!(succeeded.get(cmd).is_some_and(|&n| n > 0), "no {cmd} run succeeded: {succeeded:?}");
+    }
+    eprintln!("runs that succeeded: {succeeded:?}");
+}
