@@ -8,7 +8,7 @@
 //!
 //! | input | range |
 //! |---|---|
-//! | `domain.size_m` | (0, 1000 km] |
+//! | `domain.size_m` | [10 m, 1000 km] |
 //! | `time.duration_min`, start times, horizons | (0, one week = 10 080 min] |
 //! | `time.dt_s` | (0, 3600 s], shorter than the duration, at most 10 M steps |
 //! | `time.snapshot_every_min` | (0, one week] |
@@ -18,7 +18,7 @@
 //! | angles (`*_deg`, toward directions) | within ±3600° (σ: [0, 360°]) |
 //! | `fire.omega_m` (Ω) | [max(0.1 m, domain / 10⁵), domain] |
 //! | `fire.lb_max` | [1, 100] |
-//! | `ignition.vertices` | [3, 100 000] |
+//! | `ignition.vertices` | [3, 10 000] |
 //! | `fields.paper.cuts_min/max` | [0, 10 000] |
 //! | `fields.paper.wind_lattice_m` | [max(1 m, domain / 1000), 10 × domain] |
 //! | `fields.paper.wind_redraw_min` | [0.1 min, ∞), and lattice nodes × periods ≤ 10⁸ |
@@ -36,6 +36,8 @@
 //! Sizes that depend on several inputs (lattices, grids, member arrays) are also checked
 //! against the memory budget ([`crate::budget`]) before they are allocated.
 
+/// Smallest domain side, m.
+pub const MIN_DOMAIN_M: f64 = 10.0;
 /// Largest domain side, m (1000 km).
 pub const MAX_DOMAIN_M: f64 = 1_000_000.0;
 /// Longest simulated duration, start time or horizon, min (a week).
@@ -61,7 +63,7 @@ pub const MIN_OMEGA_DOMAIN_FRACTION: f64 = 1e-5;
 /// Largest length-to-breadth ratio of the fire ellipse.
 pub const MAX_LB: f64 = 100.0;
 /// Most ignition vertices.
-pub const MAX_IGNITION_VERTICES: usize = 100_000;
+pub const MAX_IGNITION_VERTICES: usize = 10_000;
 /// Most random cuts per axis of the paper's R partition.
 pub const MAX_CUTS: usize = 10_000;
 /// Smallest wind lattice spacing, m, whatever the domain.

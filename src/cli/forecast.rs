@@ -87,7 +87,7 @@ fn positive(flag: &str, v: f64) -> Result<()> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
-        Err(Error::usage(flag, format!("must be a finite number > 0 (got {v})")))
+        Err(Error::usage(flag, format!("must be a finite number > 0 (got {})", firefront::limits::fmt(v))))
     }
 }
 
@@ -248,17 +248,26 @@ pub fn run(a: ForecastArgs) -> Result<()> {
     }
     positive("--horizon-min", a.horizon_min)?;
     if a.horizon_min > MAX_MIN {
-        return Err(Error::usage("--horizon-min", format!("at most {MAX_MIN} min (a week) (got {})", a.horizon_min)));
+        return Err(Error::usage(
+            "--horizon-min",
+            format!("at most {MAX_MIN} min (a week) (got {})", firefront::limits::fmt(a.horizon_min)),
+        ));
     }
     positive("--cell-m", a.cell_m)?;
     positive("--field-cell-m", a.field_cell_m)?;
     positive("--snapshot-every-min", a.snapshot_every_min)?;
     if !(a.field_refresh_min.is_finite() && a.field_refresh_min >= 0.0) {
-        return Err(Error::usage("--field-refresh-min", format!("must be ≥ 0 (got {})", a.field_refresh_min)));
+        return Err(Error::usage(
+            "--field-refresh-min",
+            format!("must be ≥ 0 (got {})", firefront::limits::fmt(a.field_refresh_min)),
+        ));
     }
     if let Some(t) = a.from_min {
         if !(t.is_finite() && (0.0..=MAX_MIN).contains(&t)) {
-            return Err(Error::usage("--from-min", format!("must be between 0 and {MAX_MIN} min (got {t})")));
+            return Err(Error::usage(
+                "--from-min",
+                format!("must be between 0 and {MAX_MIN} min (got {})", firefront::limits::fmt(t)),
+            ));
         }
     }
     let perturb = PerturbationSpec {
@@ -272,6 +281,18 @@ pub fn run(a: ForecastArgs) -> Result<()> {
     if let Some((flag, msg)) = perturb.problems().into_iter().next() {
         return Err(Error::usage(flag, msg));
     }
+    // ceilings of the perturbations (σ of ln R: a factor e^±3 at one σ is already extreme)
+    use firefront::limits::{in_range, MAX_ANGLE_STD_DEG, MAX_WIND_M_PER_S};
+    for (flag, v, max) in [
+        ("--ros-log-std", a.ros_log_std, 3.0),
+        ("--noise-log-std", a.noise_log_std, 3.0),
+        ("--wind-speed-std", a.wind_speed_std, MAX_WIND_M_PER_S),
+        ("--wind-dir-std-deg", a.wind_dir_std_deg, MAX_ANGLE_STD_DEG),
+        ("--field-refresh-min", a.field_refresh_min, MAX_MIN),
+        ("--snapshot-every-min", a.snapshot_every_min, MAX_MIN),
+    ] {
+        in_range(v, 0.0, max, false).map_err(|m| Error::usage(flag, m))?;
+    }
     let mut s = super::load_scenario(a.scenario.as_deref())?;
     if let Some(seed) = a.seed {
         s.seed = seed;
@@ -280,7 +301,11 @@ pub fn run(a: ForecastArgs) -> Result<()> {
     if a.horizon_min * 60.0 <= s.time.dt_s {
         return Err(Error::usage(
             "--horizon-min",
-            format!("must be longer than one time step (time.dt_s = {} s) (got {} min)", s.time.dt_s, a.horizon_min),
+            format!(
+                "must be longer than one time step (time.dt_s = {} s) (got {} min)",
+                s.time.dt_s,
+                firefront::limits::fmt(a.horizon_min)
+            ),
         ));
     }
     if perturb.noise_log_std > 0.0 {

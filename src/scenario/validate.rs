@@ -295,13 +295,13 @@ pub fn check_ranges(s: &Scenario) -> Vec<(String, String)> {
         }
     };
     let inf = f64::INFINITY;
-    let g_ok = s.domain.size_m.is_finite() && s.domain.size_m > 0.0 && s.domain.size_m <= l::MAX_DOMAIN_M;
+    let g_ok = (l::MIN_DOMAIN_M..=l::MAX_DOMAIN_M).contains(&s.domain.size_m);
     // relative ranges use the domain when it is valid, else the largest domain
     let g = if g_ok { s.domain.size_m } else { l::MAX_DOMAIN_M };
     range(&mut p, "time.dt_s", s.time.dt_s, 0.0, l::MAX_DT_S, true);
     range(&mut p, "time.duration_min", s.time.duration_min, 0.0, l::MAX_DURATION_MIN, true);
     range(&mut p, "time.snapshot_every_min", s.time.snapshot_every_min, 0.0, l::MAX_DURATION_MIN, true);
-    range(&mut p, "domain.size_m", s.domain.size_m, 0.0, l::MAX_DOMAIN_M, true);
+    range(&mut p, "domain.size_m", s.domain.size_m, l::MIN_DOMAIN_M, l::MAX_DOMAIN_M, false);
     if s.fire.omega_m.is_finite() && s.fire.omega_m > 0.0 && s.fire.omega_m < l::min_omega_m(g) {
         p.push((
             "fire.omega_m".into(),
@@ -421,8 +421,11 @@ pub fn check_ranges(s: &Scenario) -> Vec<(String, String)> {
         p.push((
             "ignition.x_m".into(),
             format!(
-                "the ignition circle ({}, {}) r={r} m must lie inside the domain [0, {g}]²",
-                s.ignition.x_m, s.ignition.y_m
+                "the ignition circle ({}, {}) r={} m must lie inside the domain [0, {}]²",
+                l::fmt(s.ignition.x_m),
+                l::fmt(s.ignition.y_m),
+                l::fmt(r),
+                l::fmt(g)
             ),
         ));
     }
@@ -432,7 +435,7 @@ pub fn check_ranges(s: &Scenario) -> Vec<(String, String)> {
     if u.altitude_min_m > u.altitude_max_m {
         p.push((
             "uavs.altitude_min_m".into(),
-            format!("must be ≤ altitude_max_m ({} > {})", u.altitude_min_m, u.altitude_max_m),
+            format!("must be ≤ altitude_max_m ({} > {})", l::fmt(u.altitude_min_m), l::fmt(u.altitude_max_m)),
         ));
     }
     if let Err(m) = in_range(u.scaling, 1.0, l::MAX_SCALING, false) {
@@ -449,13 +452,19 @@ pub fn check_ranges(s: &Scenario) -> Vec<(String, String)> {
         if dt >= dur * 60.0 {
             p.push((
                 "time.duration_min".into(),
-                format!("must be longer than one time step (time.dt_s = {dt} s): {dur} min would run no step at all"),
+                format!(
+                    "must be longer than one time step (time.dt_s = {} s): {} min would run no step at all",
+                    l::fmt(dt),
+                    l::fmt(dur)
+                ),
             ));
         } else if dur * 60.0 / dt > l::MAX_STEPS {
             p.push((
                 "time.dt_s".into(),
                 format!(
-                    "{dur} min in steps of {dt} s are more than 10 million steps: choose a larger dt_s or a shorter duration"
+                    "{} min in steps of {} s are more than 10 million steps: choose a larger dt_s or a shorter duration",
+                    l::fmt(dur),
+                    l::fmt(dt)
                 ),
             ));
         }
