@@ -1,7 +1,8 @@
 //! Typed errors and how they map to exit codes.
 //!
 //! Exit code 2: usage and input errors the user can fix (bad flag, bad scenario file, unreadable
-//! input, unwritable output directory). Exit code 1: failures at run time.
+//! input, unwritable output directory, an input too large for the memory budget). Exit code 1:
+//! failures at run time, including failing writes once a run has started (a full disk).
 
 use std::path::PathBuf;
 
@@ -17,7 +18,8 @@ pub enum Error {
     /// A file could not be read.
     #[error("cannot read {path}: {source}")]
     Read { path: PathBuf, source: std::io::Error },
-    /// A file or directory could not be written.
+    /// A file or directory could not be written while a run was under way (run time: exit 1;
+    /// an output directory that cannot be written at all is a usage error found before).
     #[error("cannot write {path}: {source}")]
     Write { path: PathBuf, source: std::io::Error },
     /// A failure at run time (GPU lost, internal invariant broken).
@@ -29,7 +31,7 @@ impl Error {
     /// Process exit code: 2 for usage and input errors, 1 for run-time failures.
     pub fn exit_code(&self) -> i32 {
         match self {
-            Error::Runtime(_) => 1,
+            Error::Runtime(_) | Error::Write { .. } => 1,
             _ => 2,
         }
     }

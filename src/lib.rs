@@ -32,6 +32,7 @@ pub mod mission;
 pub mod output;
 pub mod planning;
 pub mod scenario;
+pub mod staged;
 pub mod study;
 pub mod uav;
 

@@ -388,7 +388,9 @@ pub fn run(a: ForecastArgs) -> Result<()> {
         snapshot_every_min: a.snapshot_every_min,
     };
     let r = run_forecast(&cfg, &mut backend)?;
-    write_outputs(&out, &s, &cfg, &r, &start, &fields_name)?;
+    let staged = firefront::staged::Staged::new(&out)?;
+    write_outputs(staged.dir(), &s, &cfg, &r, &start, &fields_name)?;
+    staged.commit()?;
     print_summary(&out, &r);
     Ok(())
 }

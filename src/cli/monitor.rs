@@ -89,7 +89,9 @@ pub fn run(a: MonitorArgs) -> Result<()> {
         planner.name()
     );
     let d = run_monitor_detailed(&cfg, &DetailOptions::full())?;
-    let written = write_outputs(&out, &cfg, &d)?;
+    let staged = firefront::staged::Staged::new(&out)?;
+    let written = write_outputs(staged.dir(), &cfg, &d)?;
+    staged.commit()?;
     let o = &d.outcome;
     println!(
         "monitor: {} min, {} UAV(s), historical {}, seed {}, planner {}: {} replans, {:.2} s wall",

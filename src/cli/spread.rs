@@ -114,8 +114,10 @@ pub fn run(a: SpreadArgs) -> Result<()> {
             ("ignition.vertices", "--ignition-vertices"),
         ],
     )?;
-    let out = prepare_out_dir(&a.out, "--out")?;
     let inputs = s.true_inputs(s.seed)?;
+    let out = prepare_out_dir(&a.out, "--out")?;
+    let staged = firefront::staged::Staged::new(&out)?;
+    let dir = staged.dir().to_path_buf();
     let p = s.step_params();
     let start = Instant::now();
     let run = simulate(
@@ -128,14 +130,14 @@ pub fn run(a: SpreadArgs) -> Result<()> {
     );
     let wall_s = start.elapsed().as_secs_f64();
 
-    write_atomic(&out.join("perimeters.csv"), perimeters::perimeters_csv(&run.snapshots).as_bytes())?;
+    write_atomic(&dir.join("perimeters.csv"), perimeters::perimeters_csv(&run.snapshots).as_bytes())?;
     let features = run
         .snapshots
         .iter()
         .map(|snap| geojson::polygon_feature(&s.georef, &snap.ring, json!({ "t_min": snap.t_min, "role": snap.role })))
         .collect();
     write_atomic(
-        &out.join("perimeters.geojson"),
+        &dir.join("perimeters.geojson"),
         serde_json::to_string(&geojson::collection(features)).expect("json").as_bytes(),
     )?;
     let f = &run.front;
@@ -149,7 +151,8 @@ pub fn run(a: SpreadArgs) -> Result<()> {
         "seed": s.seed,
         "fields": format!("{:?}", s.fields.kind).to_lowercase(),
     });
-    write_atomic(&out.join("summary.json"), serde_json::to_string_pretty(&summary).expect("json").as_bytes())?;
+    write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(&summary).expect("json").as_bytes())?;
+    staged.commit()?;
     println!(
         "spread: {:.0} min in {} steps ({:.3} s wall): area {:.3} km², perimeter {:.2} km, {} vertices\nwrote {}/perimeters.csv, perimeters.geojson, summary.json",
         f.t_min,
