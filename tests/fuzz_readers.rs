@@ -137,3 +137,27 @@ fn every_key_at_every_extreme() {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases() / 4 + 1, ..ProptestConfig::default() })]
+
+    /// Study records files and manifests: arbitrary bytes and torn or mutated lines of a real
+    /// record never panic the readers.
+    #[test]
+    fn study_readers_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..400), cut in 0usize..400, byte in any::<u8>()) {
+        let tmp = tempfile::tempdir().unwrap();
+        let records = tmp.path().join("r.jsonl");
+        std::fs::write(&records, &bytes).unwrap();
+        let _ = firefront::study::records::read_file(&records);
+        let good = r#"{"index":0,"seed":1,"historical":"A","uavs":1,"planner":"paper","replicate":0,"E_sws_m":1.0,"E_swh_m":2.0,"E_mwu_m":3.0,"t_min":[1.0],"eps_sws_m":[1.0],"eps_swh_m":[1.0],"eps_mwu_m":[1.0],"true_perimeter_m":[1.0],"wall_s":0.1}"#;
+        let mut line = good.as_bytes().to_vec();
+        let at = cut % line.len();
+        line[at] = byte;
+        line.push(b'\n');
+        line.extend_from_slice(&good.as_bytes()[..cut.min(good.len())]);
+        std::fs::write(&records, &line).unwrap();
+        let _ = firefront::study::records::read_file(&records);
+        std::fs::write(tmp.path().join("study.json"), &bytes).unwrap();
+        let _ = firefront::study::manifest::Manifest::load(tmp.path());
+    }
+}

@@ -422,3 +422,34 @@ fn numeric_flags_at_their_extremes() {
     }
     eprintln!("runs that succeeded: {succeeded:?}");
 }
+
+/// A run whose writes fail midway (a file-size limit, with SIGXFSZ ignored as Python and some
+/// batch systems do) is a run-time failure: exit 1, and `--out` is left exactly as it was, with
+/// no temporary file or staging directory behind.
+#[test]
+fn a_run_that_cannot_finish_writing_leaves_out_as_it_was() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let first =
+        Command::new(env!("CARGO_BIN_EXE_firefront")).current_dir(d).args(["spread", "--out", "out"]).output().unwrap();
+    assert!(first.status.success(), "{}", String::from_utf8_lossy(&first.stderr));
+    let snapshot = |p: &Path| -> Vec<(PathBuf, Vec<u8>)> {
+        let mut v: Vec<_> = files_under(p).into_iter().map(|f| (f.clone(), std::fs::read(&f).unwrap())).collect();
+        v.sort();
+        v
+    };
+    let before = snapshot(&d.join("out"));
+    let out = Command::new("sh")
+        .arg("-c")
+        .arg("trap '' XFSZ; ulimit -f 20 && exec \"$0\" spread --seed 2 --out out")
+        .arg(env!("CARGO_BIN_EXE_firefront"))
+        .current_dir(d)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("cannot write") && !stderr.contains("panicked"), "{stderr}");
+    assert_eq!(snapshot(&d.join("out")), before, "--out changed");
+    let entries: Vec<_> = std::fs::read_dir(d.join("out")).unwrap().flatten().map(|e| e.file_name()).collect();
+    assert_eq!(entries.len(), 3, "{entries:?}");
+}

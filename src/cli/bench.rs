@@ -57,6 +57,12 @@ pub fn run(a: BenchArgs) -> Result<()> {
             format!("{mmax} members × {vmax} vertices is more than 2^26 (67 M) vertices in one case"),
         ));
     }
+    // the largest case's member and vertex arrays (host copies and the kernel's buffers)
+    firefront::budget::check(
+        "--members/--vertices",
+        &format!("{mmax} members × {vmax} vertices"),
+        mmax as f64 * vmax as f64 * KERNEL_BYTES_PER_VERTEX * 4.0,
+    )?;
     if a.steps == 0 || a.steps > 10_000 {
         return Err(Error::usage("--steps", format!("must be between 1 and 10000 (got {})", a.steps)));
     }

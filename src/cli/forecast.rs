@@ -350,6 +350,11 @@ pub fn run(a: ForecastArgs) -> Result<()> {
             ),
         ));
     }
+    firefront::budget::check(
+        "--members",
+        &format!("the arrival bits of {} members over {cells} cells", a.members),
+        bytes,
+    )?;
     let start = match &a.from_monitor {
         Some(dir) => start_from_monitor(dir, a.from_min, &mut s, a.seed, a.fields.as_deref())?,
         None => {

@@ -139,6 +139,12 @@ pub fn read_file(path: &Path) -> Result<FileContents> {
         }
     }
     if !problems.is_empty() {
+        let max = crate::limits::MAX_PROBLEMS_LISTED;
+        if problems.len() > max {
+            let rest = problems.len() - max;
+            problems.truncate(max);
+            problems.push(format!("… and {rest} more line(s) that are not run records"));
+        }
         return Err(Error::Invalid { path: path.display().to_string(), problems });
     }
     Ok(FileContents { records, valid_len: valid_len as u64, torn_bytes: (bytes.len() - valid_len) as u64 })
