@@ -453,3 +453,38 @@ fn a_run_that_cannot_finish_writing_leaves_out_as_it_was() {
     let entries: Vec<_> = std::fs::read_dir(d.join("out")).unwrap().flatten().map(|e| e.file_name()).collect();
     assert_eq!(entries.len(), 3, "{entries:?}");
 }
+
+/// A study.json edited to promise an absurd grid is refused by merge and by a resume (exit 2,
+/// naming study.json), before anything is allocated for it.
+#[test]
+fn an_absurd_study_manifest_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let study = [
+        "study",
+        "--historical",
+        "A",
+        "--uavs",
+        "1",
+        "--runs",
+        "1",
+        "--minutes",
+        "3",
+        "--progress",
+        "quiet",
+        "--out",
+        "s",
+    ];
+    let r = capped(d, &study, &[]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let path = d.join("s").join("study.json");
+    let mut m: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    m["runs"] = serde_json::json!(100_000_000_000u64);
+    m["total_runs"] = serde_json::json!(100_000_000_000u64);
+    std::fs::write(&path, serde_json::to_string_pretty(&m).unwrap()).unwrap();
+    for args in [&["merge", "s"][..], &study[..]] {
+        let r = capped(d, args, &[]);
+        assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+        assert!(r.stderr.contains("study") && !r.stderr.contains("panicked"), "{args:?}: {}", r.stderr);
+    }
+}

@@ -111,6 +111,14 @@ impl Manifest {
         if planners.is_empty() || historical.is_empty() || self.uavs.is_empty() || self.runs == 0 {
             return Err("empty grid".into());
         }
+        let max = crate::limits::MAX_STUDY_RUNS;
+        let cells = planners.len().checked_mul(historical.len()).and_then(|c| c.checked_mul(self.uavs.len()));
+        if cells.and_then(|c| c.checked_mul(self.runs)).is_none_or(|t| t > max) {
+            return Err(format!("more than {max} runs: not a study this firefront runs"));
+        }
+        if let Some(&u) = self.uavs.iter().find(|&&u| u == 0 || u > crate::limits::MAX_UAVS) {
+            return Err(format!("UAV count {u} outside 1..={}", crate::limits::MAX_UAVS));
+        }
         let plan = StudyPlan {
             planners,
             historical,
@@ -139,7 +147,7 @@ impl Manifest {
         if !path.exists() {
             return Ok(None);
         }
-        let text = std::fs::read_to_string(&path).map_err(|source| Error::Read { path: path.clone(), source })?;
+        let text = crate::budget::read_text_limited(&path, 64 << 20)?;
         let m: Manifest = serde_json::from_str(&text).map_err(|e| Error::Invalid {
             path: path.display().to_string(),
             problems: vec![format!("not a firefront study manifest (format {FORMAT}): {e}")],
