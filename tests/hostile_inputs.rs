@@ -247,6 +247,8 @@ fn hostile_scenario_files_and_flags_end_quickly_with_exit_2() {
         (v(&["check", &s("dt400.toml", "[time]\ndt_s = 1e400\n")]), vec![], vec!["time.dt_s", "line 2"]),
         (v(&["spread", "--max-memory", "1K"]), vec![], vec!["fields.paper.wind_lattice_m", "memory budget"]),
         (v(&["spread"]), vec![("FIREFRONT_MAX_MEMORY", "1K")], vec!["memory budget", "FIREFRONT_MAX_MEMORY"]),
+        (v(&["spread"]), vec![("FIREFRONT_MAX_MEMORY", "lots")], vec!["FIREFRONT_MAX_MEMORY", "lots"]),
+        (v(&["spread", "--max-memory", "0"]), vec![], vec!["--max-memory"]),
     ];
     for (args, env, needles) in cases {
         let args: Vec<&str> = args.iter().map(String::as_str).chain(["--out", "out"]).collect();

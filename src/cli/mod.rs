@@ -78,6 +78,13 @@ pub enum Command {
 pub fn run(cli: Cli) -> Result<()> {
     if let Some(b) = cli.max_memory {
         firefront::budget::set_max_memory(b);
+    } else if let Ok(v) = std::env::var(firefront::budget::ENV_VAR) {
+        if firefront::budget::parse_size(&v).is_none() {
+            return Err(firefront::Error::usage(
+                firefront::budget::ENV_VAR,
+                format!("expected a size such as 512M or 4G (got `{v}`)"),
+            ));
+        }
     }
     start_thread_pool()?;
     match cli.command {
