@@ -16,16 +16,16 @@
 //! | wind speeds U (`wind_speed_*`, `--wind-speed`, raster cells) | [0, 100 m/s] |
 //! | relative σ (`ros_rel_std`, `uavs.noise_ros_rel`) | [0, 10] |
 //! | angles (`*_deg`, toward directions) | within ±3600° (σ: [0, 360°]) |
-//! | `fire.omega_m` (Ω) | [max(0.1 m, domain / 10⁵), domain] |
+//! | `fire.omega_m` (Ω) | [max(0.1 m, domain / 10⁵), 1000 km] |
 //! | `fire.lb_max` | [1, 100] |
 //! | `ignition.vertices` | [3, 10 000] |
 //! | `fields.paper.cuts_min/max` | [0, 10 000] |
-//! | `fields.paper.wind_lattice_m` | [max(1 m, domain / 1000), 10 × domain] |
+//! | `fields.paper.wind_lattice_m` | [max(1 m, domain / 1000), 10 000 km] |
 //! | `fields.paper.wind_redraw_min` | [0.1 min, ∞), and lattice nodes × periods ≤ 10⁸ |
 //! | `uavs.count`, `--uavs` | [0, 64] (a study: [1, 64]) |
 //! | UAV speed | (0, 500 m/s]; altitudes (0, 20 km]; sensor/focal length (0, 1000 mm]; scaling [1, 1000] |
-//! | UAV noise on positions / wind sensing radius | [0, domain] |
-//! | depot | within [−domain, 2 × domain]² |
+//! | UAV noise on positions / wind sensing radius | [0, 1000 km] |
+//! | depot | within [−1000 km, 2000 km]² |
 //! | historical factors | (0, 10] |
 //! | ensemble members | [1, 65 536] |
 //! | study runs in all | [1, 10 000 000] |

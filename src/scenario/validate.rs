@@ -312,7 +312,7 @@ pub fn check_ranges(s: &Scenario) -> Vec<(String, String)> {
             ),
         ));
     } else {
-        range(&mut p, "fire.omega_m", s.fire.omega_m, 0.0, g, true);
+        range(&mut p, "fire.omega_m", s.fire.omega_m, 0.0, l::MAX_DOMAIN_M, true);
     }
     range(&mut p, "ignition.radius_m", s.ignition.radius_m, 0.0, g, true);
     range(&mut p, "uavs.speed_m_per_s", s.uavs.speed_m_per_s, 0.0, l::MAX_UAV_SPEED_M_PER_S, true);
@@ -343,7 +343,7 @@ pub fn check_ranges(s: &Scenario) -> Vec<(String, String)> {
             ),
         ));
     } else {
-        range(&mut p, "fields.paper.wind_lattice_m", fp.wind_lattice_m, 0.0, 10.0 * g, true);
+        range(&mut p, "fields.paper.wind_lattice_m", fp.wind_lattice_m, 0.0, 10.0 * l::MAX_DOMAIN_M, true);
     }
     range(&mut p, "fields.paper.wind_redraw_min", fp.wind_redraw_min, l::MIN_REDRAW_MIN, inf, false);
     if lattice_ok
@@ -377,13 +377,13 @@ pub fn check_ranges(s: &Scenario) -> Vec<(String, String)> {
     let u = &s.uavs;
     range(&mut p, "uavs.first_deploy_min", u.first_deploy_min, 0.0, l::MAX_DURATION_MIN, false);
     range(&mut p, "uavs.deploy_interval_min", u.deploy_interval_min, 0.0, l::MAX_DURATION_MIN, false);
-    range(&mut p, "uavs.wind_sense_radius_m", u.wind_sense_radius_m, 0.0, g, false);
-    range(&mut p, "uavs.noise_position_m", u.noise_position_m, 0.0, g, false);
+    range(&mut p, "uavs.wind_sense_radius_m", u.wind_sense_radius_m, 0.0, l::MAX_DOMAIN_M, false);
+    range(&mut p, "uavs.noise_position_m", u.noise_position_m, 0.0, l::MAX_DOMAIN_M, false);
     range(&mut p, "uavs.noise_ros_rel", u.noise_ros_rel, 0.0, l::MAX_REL_STD, false);
     range(&mut p, "uavs.noise_wind_speed_m_per_s", u.noise_wind_speed_m_per_s, 0.0, l::MAX_WIND_M_PER_S, false);
     range(&mut p, "uavs.noise_wind_dir_deg", u.noise_wind_dir_deg, 0.0, l::MAX_ANGLE_STD_DEG, false);
-    range(&mut p, "uavs.depot_x_m", u.depot_x_m, -g, 2.0 * g, false);
-    range(&mut p, "uavs.depot_y_m", u.depot_y_m, -g, 2.0 * g, false);
+    range(&mut p, "uavs.depot_x_m", u.depot_x_m, -l::MAX_DOMAIN_M, 2.0 * l::MAX_DOMAIN_M, false);
+    range(&mut p, "uavs.depot_y_m", u.depot_y_m, -l::MAX_DOMAIN_M, 2.0 * l::MAX_DOMAIN_M, false);
     range(&mut p, "georef.origin_lat_deg", s.georef.origin_lat_deg, -85.0, 85.0, false);
     range(&mut p, "georef.origin_lon_deg", s.georef.origin_lon_deg, -180.0, 180.0, false);
     for (key, v) in [("ignition.x_m", s.ignition.x_m), ("ignition.y_m", s.ignition.y_m)] {
