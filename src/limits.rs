@@ -27,7 +27,12 @@
 //! | UAV noise on positions / wind sensing radius | [0, 1000 km] |
 //! | depot | within [−1000 km, 2000 km]² |
 //! | historical factors | (0, 10] |
-//! | ensemble members | [1, 65 536] |
+//! | ensemble members | [1, 65 536], their arrival bits and noise lattices within the memory budget |
+//! | forecast σ (`--ros-log-std`, `--noise-log-std`) | [0, 3]; wind σ [0, 100 m/s]; direction σ [0, 360°] |
+//! | `--noise-length-m` | ≥ max(1 m, domain / 10 000) |
+//! | `--horizon-min` | longer than one time step, at most a week |
+//! | `--from-monitor` files | times in [0, a week], coordinates in [−domain, 2 × domain], seed a u64, historical A/B/C |
+//! | `study.json` read back | at most 64 MiB, 10⁷ runs, UAV counts in [1, 64] |
 //! | study runs in all | [1, 10 000 000] |
 //! | worker threads (`--threads`, `RAYON_NUM_THREADS`) | [1, 4096] and within the memory budget |
 //! | scenario files | at most 16 MiB |

@@ -241,6 +241,17 @@ fn hostile_scenario_files_and_flags_end_quickly_with_exit_2() {
         (v(&["monitor", "--minutes", "1e-9"]), vec![], vec!["--minutes"]),
         (v(&["spread", "--minutes", "1e-9"]), vec![], vec!["--minutes"]),
         (v(&["forecast", "--horizon-min", "0.01", "--members", "4"]), vec![], vec!["--horizon-min"]),
+        // nesting deeper than any parser stack
+        (
+            v(&["check", &s("deep.toml", &format!("a = {}{}\n", "[".repeat(200_000), "]".repeat(200_000)))]),
+            vec![],
+            vec!["deep.toml", "line 1"],
+        ),
+        (
+            v(&["check", &s("deeptables.toml", &format!("[{}]\nx = 1\n", vec!["a"; 100_000].join(".")))]),
+            vec![],
+            vec!["deeptables.toml", "line 1"],
+        ),
         // messages
         (v(&["spread", "--minutes", "1e9"]), vec![], vec!["--minutes"]),
         (v(&["check", &s("seedneg.toml", "seed = -1\n")]), vec![], vec!["seed", "line 1"]),
