@@ -182,7 +182,12 @@ impl Manifest {
             match linked {
                 Ok(()) => return Ok(true),
                 Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {}
-                Err(source) => return Err(Error::Write { path, source }),
+                // a file system without hard links: create it exclusively and write it in place
+                Err(_) => match create_new(&path, self.to_json().as_bytes()) {
+                    Ok(()) => return Ok(true),
+                    Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {}
+                    Err(source) => return Err(Error::Write { path, source }),
+                },
             }
         }
         self.check_stored(dir, flag).map(|()| false)
@@ -254,6 +259,14 @@ fn content_only(mut v: Value) -> Value {
         }
     }
     v
+}
+
+/// Create `path` (failing if it exists) and write `bytes` into it.
+fn create_new(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    use std::io::Write;
+    let mut f = std::fs::OpenOptions::new().write(true).create_new(true).open(path)?;
+    f.write_all(bytes)?;
+    f.sync_all()
 }
 
 fn diff_values(path: &str, a: &Value, b: &Value, out: &mut Vec<String>) {
