@@ -11,7 +11,7 @@
 //! | `domain.size_m` | [10 m, 1000 km] |
 //! | `time.duration_min`, start times, horizons | (0, one week = 10 080 min] |
 //! | `time.dt_s` | (0, 3600 s], shorter than the duration, at most 10 M steps |
-//! | `time.snapshot_every_min` | (0, one week] |
+//! | `time.snapshot_every_min` | (0, one week], at most 100 000 snapshots a run |
 //! | rates of spread R (`ros_*`, `--ros`, raster cells) | [0, 1000 m/min] |
 //! | wind speeds U (`wind_speed_*`, `--wind-speed`, raster cells) | [0, 100 m/s] |
 //! | relative σ (`ros_rel_std`, `uavs.noise_ros_rel`) | [0, 10] |
@@ -51,6 +51,8 @@ pub const MAX_DURATION_MIN: f64 = 10_080.0;
 pub const MAX_DT_S: f64 = 3600.0;
 /// Most time steps of one run.
 pub const MAX_STEPS: f64 = 10_000_000.0;
+/// Most perimeter snapshots of one run (duration / snapshot interval).
+pub const MAX_SNAPSHOTS: f64 = 100_000.0;
 /// Largest rate of spread, m/min.
 pub const MAX_ROS_M_PER_MIN: f64 = 1000.0;
 /// Largest wind speed, m/s.

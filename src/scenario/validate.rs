@@ -447,6 +447,22 @@ pub fn check_ranges(s: &Scenario) -> Vec<(String, String)> {
     if s.fields.kind == super::FieldKind::Raster && s.fields.raster.ros_path.is_none() {
         p.push(("fields.raster.ros_path".into(), "required when fields.kind = \"raster\"".into()));
     }
+    let snap = s.time.snapshot_every_min;
+    if snap.is_finite()
+        && snap > 0.0
+        && s.time.duration_min.is_finite()
+        && s.time.duration_min / snap > l::MAX_SNAPSHOTS
+    {
+        p.push((
+            "time.snapshot_every_min".into(),
+            format!(
+                "{} min every {} min are more than {} perimeter snapshots: choose a longer interval",
+                l::fmt(s.time.duration_min),
+                l::fmt(snap),
+                l::fmt(l::MAX_SNAPSHOTS)
+            ),
+        ));
+    }
     let (dt, dur) = (s.time.dt_s, s.time.duration_min);
     if dt.is_finite() && dur.is_finite() && dt > 0.0 && dur > 0.0 && dt <= l::MAX_DT_S && dur <= l::MAX_DURATION_MIN {
         if dt >= dur * 60.0 {
