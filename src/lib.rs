@@ -20,18 +20,21 @@
 //! FROM, aspect downslope, slope in percent; see `docs/behave.md`).
 
 pub mod behave;
+pub mod budget;
 pub mod ensemble;
 pub mod error;
 pub mod field;
 pub mod fire;
 pub mod fusion;
 pub mod geometry;
+pub mod limits;
 pub mod math;
 pub mod metrics;
 pub mod mission;
 pub mod output;
 pub mod planning;
 pub mod scenario;
+pub mod staged;
 pub mod study;
 pub mod uav;
 

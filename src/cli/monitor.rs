@@ -39,7 +39,7 @@ pub struct MonitorArgs {
 }
 
 /// Most UAVs a run accepts.
-const MAX_UAVS: usize = 64;
+const MAX_UAVS: usize = firefront::limits::MAX_UAVS;
 
 pub fn run(a: MonitorArgs) -> Result<()> {
     let mut s = super::load_scenario(a.scenario.as_deref())?;
@@ -59,7 +59,10 @@ pub fn run(a: MonitorArgs) -> Result<()> {
         s.historical.scenario = h.letter().to_string();
     }
     let planner = a.planner;
-    super::recheck(&s, &[("time.duration_min", "--minutes"), ("historical.scenario", "--historical")])?;
+    super::recheck(
+        &s,
+        &[("time.duration_min", "--minutes"), ("historical.scenario", "--historical"), ("uavs.count", "--uavs")],
+    )?;
     if s.uavs.count > MAX_UAVS {
         return Err(Error::usage("uavs.count", format!("at most {MAX_UAVS} UAVs (got {})", s.uavs.count)));
     }
@@ -82,7 +85,9 @@ pub fn run(a: MonitorArgs) -> Result<()> {
         planner.name()
     );
     let d = run_monitor_detailed(&cfg, &DetailOptions::full())?;
-    let written = write_outputs(&out, &cfg, &d)?;
+    let staged = firefront::staged::Staged::new(&out)?;
+    let written = write_outputs(staged.dir(), &cfg, &d)?;
+    staged.commit()?;
     let o = &d.outcome;
     println!(
         "monitor: {} min, {} UAV(s), historical {}, seed {}, planner {}: {} replans, {:.2} s wall",
