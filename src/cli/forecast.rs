@@ -2,7 +2,6 @@
 
 use clap::Args;
 use firefront::ensemble::forecast::{run_forecast, ForecastConfig, ForecastResult, TruthSpec};
-use firefront::ensemble::grid::esri_ascii;
 use firefront::ensemble::PerturbationSpec;
 use firefront::ensemble::{Backend, BackendChoice};
 use firefront::error::Error;
@@ -10,6 +9,7 @@ use firefront::field::FireInputs;
 use firefront::fire::simulate::simulate;
 use firefront::fire::Front;
 use firefront::math::{pt, Point};
+use firefront::output::esri::esri_ascii;
 use firefront::output::{prepare_out_dir, write_atomic};
 use firefront::scenario::Scenario;
 use firefront::Result;
@@ -408,7 +408,7 @@ fn write_outputs(
 ) -> Result<()> {
     let w = r.window;
     write_atomic(&out.join("burn_probability.asc"), esri_ascii(&r.grid, w, &r.probability, 4).as_bytes())?;
-    firefront::ensemble::render::burn_probability_png(&out.join("burn_probability.png"), r, &cfg.start_ring)?;
+    firefront::output::plot::burn_probability_png(&out.join("burn_probability.png"), r, &cfg.start_ring)?;
     let mut grids = Vec::new();
     for (q, g) in &r.arrival_quantiles {
         let name = format!("arrival_p{:02}_min.asc", (q * 100.0).round() as u32);

@@ -22,7 +22,6 @@ pub mod forecast;
 pub mod grid;
 pub mod kernel;
 pub mod perturb;
-pub mod render;
 pub mod rng;
 pub mod skill;
 

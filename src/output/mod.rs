@@ -1,6 +1,7 @@
 //! Output files: CSV, GeoJSON, JSON summaries, written atomically (temp file + rename), so a
 //! run killed mid-write never leaves a half-written file behind.
 
+pub mod esri;
 pub mod geojson;
 pub mod perimeters;
 pub mod plot;

@@ -13,10 +13,12 @@
 //! place ([`crate::output::write_atomic_via`]), so a killed run never leaves a half-written
 //! PNG. Empty inputs draw an empty figure with a note rather than failing.
 
+mod burn_probability;
 mod fig10;
 mod fig8;
 mod fig9;
 
+pub use burn_probability::burn_probability_png;
 pub use fig10::{fig10_png, fig10_png_titled, Fig10Series};
 pub use fig8::fig8_snapshots_png;
 pub use fig9::{fig9_png, Fig9Series};

@@ -1,10 +1,10 @@
 //! PNG of a burn-probability forecast: cells coloured by probability, the P10/P50/P90 contours,
 //! the start perimeter and (when known) the true perimeter at the horizon.
 
+use super::{render_png, FONT};
 use crate::ensemble::forecast::ForecastResult;
 use crate::error::Result;
 use crate::math::Point;
-use crate::output::plot::{render_png, FONT};
 use plotters::prelude::*;
 use std::path::Path;
 
