@@ -151,12 +151,13 @@ pub fn fuse_perimeter(estimate: &[Point], sightings: &[Sighting]) -> Option<Vec<
     fuse_global(estimate, &relevant)
 }
 
-/// The full boolean over the whole ring (the reference; used when the windowed splice cannot
-/// decide).
-fn fuse_global(estimate: &[Point], relevant: &[&Sighting]) -> Option<Vec<Point>> {
+/// The outer rings of the fused region of `base` (the estimate, or its part in a window): base
+/// minus the FOVs (each FOV's part of base added reversed, so it cancels) plus the burned
+/// ground seen in them, by the positive fill rule.
+fn fused_outer_rings(base: &[Point], relevant: &[&Sighting]) -> Vec<Vec<Point>> {
     let mut rings: Vec<Vec<Point>> = Vec::with_capacity(1 + 2 * relevant.len());
     for s in relevant {
-        let mut inside = s.fov.aabb().clip_ring(estimate);
+        let mut inside = s.fov.aabb().clip_ring(base);
         if !inside.is_empty() {
             inside.reverse();
             rings.push(inside);
@@ -165,9 +166,15 @@ fn fuse_global(estimate: &[Point], relevant: &[&Sighting]) -> Option<Vec<Point>>
             rings.push(s.burned.clone());
         }
     }
-    let mut refs: Vec<&[Point]> = vec![estimate];
+    let mut refs: Vec<&[Point]> = vec![base];
     refs.extend(rings.iter().map(|r| r.as_slice()));
-    let outers = outer_rings(positive_region(&refs));
+    outer_rings(positive_region(&refs))
+}
+
+/// The full boolean over the whole ring (the reference; used when the windowed splice cannot
+/// decide).
+fn fuse_global(estimate: &[Point], relevant: &[&Sighting]) -> Option<Vec<Point>> {
+    let outers = fused_outer_rings(estimate, relevant);
     if outers.is_empty() {
         // everything in view is unburned and the estimate lay inside the FOVs: nothing is left
         // that we can trust more than the estimate, so keep it.
@@ -231,7 +238,8 @@ pub const CLEAN_TOL_M: f64 = 1e-3;
 /// Returns `None` (caller falls back to [`fuse_global`]) whenever that picture does not hold:
 /// no crossing, a local component apart from ∂W (needs bridging), points that do not match, or
 /// more than one resulting ring.
-fn fuse_windowed(estimate: &[Point], relevant: &[&Sighting]) -> Option<Vec<Point>> {
+/// The window W of a windowed fusion: the FOVs' bounding box plus a margin.
+fn fov_window(relevant: &[&Sighting]) -> (Point, Point) {
     let mut lo = Point::new(f64::INFINITY, f64::INFINITY);
     let mut hi = Point::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
     for s in relevant {
@@ -242,6 +250,12 @@ fn fuse_windowed(estimate: &[Point], relevant: &[&Sighting]) -> Option<Vec<Point
     let margin = 1.0 + 1e-6 * (hi.x - lo.x).max(hi.y - lo.y);
     lo = Point::new(lo.x - margin, lo.y - margin);
     hi = Point::new(hi.x + margin, hi.y + margin);
+    (lo, hi)
+}
+
+/// The estimate's chains outside W, each [exit point, outside vertices…, entry point], in ring
+/// order; `None` when the picture of [`fuse_windowed`] does not hold.
+fn outside_chains(estimate: &[Point], lo: Point, hi: Point) -> Option<Vec<Vec<Point>>> {
     let n = estimate.len();
     let strictly_outside = |p: &Point| p.x < lo.x || p.x > hi.x || p.y < lo.y || p.y > hi.y;
     let start = (0..n).find(|&i| strictly_outside(&estimate[i]))?;
@@ -290,29 +304,17 @@ fn fuse_windowed(estimate: &[Point], relevant: &[&Sighting]) -> Option<Vec<Point
     } else {
         return None;
     }
-    // Local boolean.
-    let local_est = Aabb::new(lo, hi).clip_ring(estimate);
-    let mut rings: Vec<Vec<Point>> = Vec::with_capacity(1 + 2 * relevant.len());
-    for s in relevant {
-        let mut inside = s.fov.aabb().clip_ring(&local_est);
-        if !inside.is_empty() {
-            inside.reverse();
-            rings.push(inside);
-        }
-        if !s.burned.is_empty() {
-            rings.push(s.burned.clone());
-        }
-    }
-    let mut refs: Vec<&[Point]> = vec![&local_est];
-    refs.extend(rings.iter().map(|r| r.as_slice()));
-    let local = outer_rings(positive_region(&refs));
-    let tol = 1e-6 * (hi.x - lo.x).max(hi.y - lo.y) + 1e-6;
+    Some(chains)
+}
+
+/// The interior chains of the local rings: maximal runs of edges that are not along ∂W;
+/// `None` when a local component lies apart from ∂W.
+fn interior_chains(local: &[Vec<Point>], lo: Point, hi: Point, tol: f64) -> Option<Vec<Vec<Point>>> {
     let on_edge = |p: &Point| {
         (p.x - lo.x).abs() <= tol || (p.x - hi.x).abs() <= tol || (p.y - lo.y).abs() <= tol || (p.y - hi.y).abs() <= tol
     };
-    // Interior chains of the local rings: maximal runs of edges that are not along ∂W.
     let mut inner: Vec<Vec<Point>> = Vec::new();
-    for r in &local {
+    for r in local {
         let m = r.len();
         let along = |i: usize| {
             let (a, b) = (r[i], r[(i + 1) % m]);
@@ -339,6 +341,12 @@ fn fuse_windowed(estimate: &[Point], relevant: &[&Sighting]) -> Option<Vec<Point
             return None;
         }
     }
+    Some(inner)
+}
+
+/// Splice outside and interior chains into one ring; `None` unless every chain is used once
+/// and the walk closes.
+fn splice(chains: &[Vec<Point>], inner: &[Vec<Point>], tol: f64) -> Option<Vec<Point>> {
     // Splice: outside chain k ends at an entry point, which starts an interior chain, which ends at
     // the exit point that starts the next outside chain.
     let find = |p: Point, cands: &mut dyn Iterator<Item = (usize, Point)>| -> Option<usize> {
@@ -367,6 +375,17 @@ fn fuse_windowed(estimate: &[Point], relevant: &[&Sighting]) -> Option<Vec<Point
     if used_out.iter().any(|u| !u) || used_inner.iter().any(|u| !u) || c != 0 {
         return None;
     }
+    Some(ring)
+}
+
+fn fuse_windowed(estimate: &[Point], relevant: &[&Sighting]) -> Option<Vec<Point>> {
+    let (lo, hi) = fov_window(relevant);
+    let chains = outside_chains(estimate, lo, hi)?;
+    // Local boolean.
+    let local = fused_outer_rings(&Aabb::new(lo, hi).clip_ring(estimate), relevant);
+    let tol = 1e-6 * (hi.x - lo.x).max(hi.y - lo.y) + 1e-6;
+    let inner = interior_chains(&local, lo, hi, tol)?;
+    let ring = splice(&chains, &inner, tol)?;
     let ring = remove_spikes(ring);
     if ring.len() < 3 || signed_area(&ring) <= 0.0 {
         return None;
