@@ -40,6 +40,7 @@ pub struct BenchArgs {
     pub seed: u64,
 }
 
+// Long by design: one straight pass: check the flags, verify, then one block per bench mode and the table; splitting it would scatter the flag checks from the rows they guard.
 pub fn run(a: BenchArgs) -> Result<()> {
     for m in &a.modes {
         if !["cpu-1", "cpu-all", "gpu"].contains(&m.as_str()) {

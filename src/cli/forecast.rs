@@ -240,6 +240,7 @@ fn fields_for(s: &Scenario, truth: &FireInputs, which: &str) -> Result<FireInput
     }
 }
 
+// Long by design: the flags are checked one by one in --help order, then the start state is built from either source; each step is a few lines and reads top to bottom.
 pub fn run(a: ForecastArgs) -> Result<()> {
     if a.members == 0 || a.members > 65_536 {
         return Err(Error::usage("--members", format!("must be between 1 and 65536 (got {})", a.members)));
@@ -398,6 +399,7 @@ pub fn run(a: ForecastArgs) -> Result<()> {
     Ok(())
 }
 
+// Long by design: one block per output file, in the order the docs list them.
 fn write_outputs(
     out: &Path,
     s: &Scenario,

@@ -158,6 +158,7 @@ fn fov_ring(x: f64, y: f64, side: f64) -> Vec<Point> {
 }
 
 /// Write every output file; returns their names.
+// Long by design: one block per output file, in the order the docs list them.
 fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<Vec<String>> {
     let s = &cfg.scenario;
     let geo = &s.georef;

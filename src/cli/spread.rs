@@ -57,6 +57,7 @@ pub struct SpreadArgs {
     pub out: PathBuf,
 }
 
+// Long by design: flag checks in --help order, the run, then its files; a straight sequence.
 pub fn run(a: SpreadArgs) -> Result<()> {
     let mut s = super::load_scenario(a.scenario.as_deref())?;
     if let Some(v) = a.seed {

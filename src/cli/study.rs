@@ -100,6 +100,7 @@ fn default_threads() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
+// Long by design: flag checks in --help order, then plan, manifest, runs, summaries: a straight sequence.
 pub fn run(a: StudyArgs) -> Result<()> {
     let historical = unique("--historical", a.historical)?;
     let max_uavs = firefront::limits::MAX_UAVS;

@@ -114,6 +114,7 @@ pub fn build_ensemble(cfg: &ForecastConfig) -> Ensemble {
 }
 
 /// Run a forecast on `backend`.
+// Long by design: the forecast's loop (refresh fields, step, snapshot into the accumulators) with its timing; its parts share a dozen locals.
 pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<ForecastResult> {
     let wall = Instant::now();
     let t_fields = Instant::now();

@@ -44,6 +44,7 @@ impl Raster {
     /// ncols and nrows integers in [1, 10⁶] and at most 10⁹ cells within the memory budget,
     /// finite georeference and NODATA; cells are counted before they are stored, and must be
     /// finite numbers.
+    // Long by design: the header keys, then the budget and the cells, each check with its own message.
     pub fn parse_esri_ascii(text: &str) -> std::result::Result<Self, String> {
         use crate::limits::{MAX_GRID_AXIS, MAX_GRID_CELLS};
         const KEYS: [&str; 8] =

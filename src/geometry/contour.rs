@@ -31,6 +31,7 @@ pub fn contour_polygons(g: &GridSpec, values: &[f32], level: f64) -> Vec<Polygon
 }
 
 /// The oriented closed rings of the contour at `level`.
+// Long by design: marching squares' case table and the linking of segments into rings belong together.
 pub fn contour_rings(g: &GridSpec, values: &[f32], level: f64) -> Vec<Vec<Point>> {
     let (nx, ny) = (g.nx + 2, g.ny + 2); // padded
     let val = |i: usize, j: usize| -> f64 {

@@ -306,6 +306,7 @@ impl Scenario {
 
     /// Build the true fields of this scenario for `seed`. Their size is checked against the
     /// memory budget first; raster cells must be finite and within the physical ranges.
+    // Long by design: one arm per field source (paper, uniform, rasters), each building R, U and θ.
     pub fn true_inputs(&self, seed: u64) -> Result<crate::field::FireInputs> {
         use crate::field::{FireInputs, Raster, Uniform};
         use std::sync::Arc;

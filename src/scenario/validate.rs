@@ -286,6 +286,7 @@ fn find_value_span(doc: &DeTable, path: &str) -> Option<std::ops::Range<usize>> 
 
 /// Range checks on a typed scenario: every numeric key against its range in [`crate::limits`]
 /// (the table there), and the checks that involve several keys.
+// Long by design: a table: one range check per scenario key, in the file's order, so each key's rule is in one place.
 pub fn check_ranges(s: &Scenario) -> Vec<(String, String)> {
     use crate::limits::{self as l, in_range};
     let mut p: Vec<(String, String)> = Vec::new();

@@ -104,6 +104,7 @@ impl GpuKernel {
     }
 
     /// Open a device on `adapter` and compile the kernel.
+    // Long by design: wgpu's device, pipeline, layout and timestamp setup, each a short block with no logic to split out.
     pub fn from_adapter(adapter: wgpu::Adapter) -> std::result::Result<Self, String> {
         let info = adapter.get_info();
         let want = wgpu::Features::TIMESTAMP_QUERY;
@@ -317,6 +318,7 @@ impl GpuKernel {
         Ok(cost)
     }
 
+    // Long by design: one dispatch's buffer copies, bind group, pass and read-back, in submission order.
     #[allow(clippy::too_many_arguments)]
     fn chunk(
         &mut self,
