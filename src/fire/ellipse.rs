@@ -1,9 +1,9 @@
 //! Elliptical fire shape from rate of spread and wind speed (Anderson's length-to-breadth ratio,
 //! as in FARSITE), written once for any float type: the f64 engine and the f32 CPU mirror of the
-//! WGSL kernel call this same code; `ensemble/kernel/huygens.wgsl` is the only second copy (a test ties
-//! its coefficients to [`LB_COEFFICIENTS`]).
+//! WGSL kernel call this same code; `ensemble/kernel/huygens.wgsl` is the only second copy (a test
+//! in `ensemble::kernel` ties its coefficients to [`LB_COEFFICIENTS`]).
 
-use num_traits::Float;
+use crate::math::Float;
 
 /// FARSITE caps the length-to-breadth ratio at 8.
 pub const DEFAULT_LB_MAX: f64 = 8.0;
@@ -24,9 +24,9 @@ pub struct EllipseParams<T = f64> {
 }
 
 /// `x` as `T` (the coefficients above are exact in f32 too: a test checks it).
-#[inline]
+#[inline(always)]
 fn k<T: Float>(x: f64) -> T {
-    T::from(x).unwrap_or_else(T::nan)
+    T::of(x)
 }
 
 /// Length-to-breadth ratio LB(U), U in m/s, clamped to [1, lb_max] (NaN stays NaN, as
@@ -36,7 +36,7 @@ pub fn length_to_breadth<T: Float>(wind_speed_m_per_s: T, lb_max: T) -> T {
     let u = wind_speed_m_per_s;
     let [k0, k1, k2, k3, k4] = LB_COEFFICIENTS;
     let lb = k::<T>(k0) * (k::<T>(k1) * u).exp() + k::<T>(k2) * (-k::<T>(k3) * u).exp() - k::<T>(k4);
-    let (lo, hi) = (T::one(), lb_max.max(T::one()));
+    let (lo, hi) = (T::ONE, lb_max.max(T::ONE));
     if lb < lo {
         lo
     } else if lb > hi {
@@ -46,16 +46,12 @@ pub fn length_to_breadth<T: Float>(wind_speed_m_per_s: T, lb_max: T) -> T {
     }
 }
 
-/// Head-to-back ratio HB(LB) = (LB + √(LB²−1)) / (LB − √(LB²−1)).
-///
-/// (LB + r)² is the same number without the subtraction, but this is the form the paper's runs
-/// were made with, and the closed loop is chaotic: the squared form (a 1e-14 relative change in
-/// f64) moved one seed's E_sws from 89 to 45 m. In f32 the quotient loses ~1e-5 of HB at the cap
-/// LB = 8, under 1e-7·R in the back rate R/HB.
+/// Head-to-back ratio HB(LB) = (LB + √(LB²−1)) / (LB − √(LB²−1)), in the form of `T`
+/// ([`crate::math::Float::head_to_back`]: the quotient in f64, the equal (LB + √(LB²−1))² in f32).
 #[inline]
 pub fn head_to_back<T: Float>(lb: T) -> T {
-    let r = (lb * lb - T::one()).max(T::zero()).sqrt();
-    (lb + r) / (lb - r)
+    let r = (lb * lb - T::ONE).max(T::ZERO).sqrt();
+    T::head_to_back(lb, r)
 }
 
 impl<T: Float> EllipseParams<T> {
@@ -108,15 +104,6 @@ mod tests {
         for (x, lit) in LB_COEFFICIENTS.iter().chain([0.5].iter()).zip(f32_literals) {
             assert_eq!(k::<f32>(*x).to_bits(), lit.to_bits(), "{x}");
         }
-    }
-
-    #[test]
-    fn the_shader_uses_the_same_curve() {
-        let wgsl = crate::ensemble::kernel::HUYGENS_WGSL;
-        let [k0, k1, k2, k3, k4] = LB_COEFFICIENTS;
-        let line = format!("{k0} * exp({k1} * u) + {k2} * exp(-{k3} * u) - {k4}");
-        assert!(wgsl.contains(&line), "huygens.wgsl no longer has `{line}`");
-        assert!(wgsl.contains("let hb = (lb + r) / (lb - r);"), "huygens.wgsl: HB form differs from head_to_back");
     }
 
     #[test]

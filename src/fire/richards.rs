@@ -7,8 +7,8 @@
 //! outward; with U = 0 it is R times the outward unit normal.
 
 use crate::fire::ellipse::EllipseParams;
+use crate::math::Float;
 use crate::math::Vector;
-use num_traits::Float;
 
 /// Spread-rate vector (X, Y), m/min, for chord differential (x_s, y_s) = q_{i+1} − q_{i−1},
 /// ellipse `e` and the wind direction given by (sin θ, cos θ) (θ clockwise from north, blowing
@@ -21,11 +21,11 @@ pub fn spread_rate_sc<T: Float>(xs: T, ys: T, e: &EllipseParams<T>, sin_theta: T
     let p = xs * s + ys * c; // chord component along the wind
     let q = xs * c - ys * s; // chord component across the wind
     let d2 = b2 * q * q + a2 * p * p;
-    if !(d2 > T::zero()) {
-        return [T::zero(), T::zero()];
+    if !(d2 > T::ZERO) {
+        return [T::ZERO, T::ZERO];
     }
-    let d = d2.sqrt();
-    [(a2 * c * p - b2 * s * q) / d + e.c * s, (-a2 * s * p - b2 * c * q) / d + e.c * c]
+    let (x, y) = T::div_by(a2 * c * p - b2 * s * q, -a2 * s * p - b2 * c * q, d2.sqrt());
+    [x + e.c * s, y + e.c * c]
 }
 
 /// [`spread_rate_sc`] in the f64 engine's types, θ in radians.

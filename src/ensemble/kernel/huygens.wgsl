@@ -12,7 +12,8 @@
 //                                         (spatially correlated perturbation), bilinear
 // Output: out_pos[v] = pos[v] + Δt · (X, Y), Δt in minutes.
 //
-// The CPU mirror is src/ensemble/cpu/huygens.rs: same operations in the same order, f32.
+// The CPU mirror is src/ensemble/kernel/cpu.rs (with fire::ellipse and fire::richards at f32):
+// same operations in the same order, f32.
 
 struct Params {
     vertex_count: u32,
@@ -107,12 +108,12 @@ fn huygens_step(@builtin(global_invocation_id) gid: vec3<u32>) {
     let s = f.z * mp.dir_cos + f.w * mp.dir_sin;
     let c = f.w * mp.dir_cos - f.z * mp.dir_sin;
 
-    // Ellipse (Anderson LB, as in FARSITE), HB = (LB + r)/(LB − r) with r = √(LB²−1): the
-    // operations of `fire::ellipse` in the same order (see there why this form is kept).
+    // Ellipse (Anderson LB, as in FARSITE). HB = (LB + √(LB²−1))², the same as
+    // (LB + r)/(LB − r) since (LB − r)(LB + r) = 1, without the cancellation in LB − r.
     let lb_raw = 0.936 * exp(0.2566 * u) + 0.461 * exp(-0.1548 * u) - 0.397;
     let lb = clamp(lb_raw, 1.0, max(params.lb_max, 1.0));
     let r = sqrt(max(lb * lb - 1.0, 0.0));
-    let hb = (lb + r) / (lb - r);
+    let hb = (lb + r) * (lb + r);
     let back = ros / hb;
     let b = 0.5 * (ros + back);
     let a = b / lb;
@@ -128,8 +129,8 @@ fn huygens_step(@builtin(global_invocation_id) gid: vec3<u32>) {
     let d2 = b2 * qq * qq + a2 * p * p;
     var rate = vec2<f32>(0.0, 0.0);
     if (d2 > 0.0) {
-        let d = sqrt(d2);
-        rate = vec2<f32>((a2 * c * p - b2 * s * qq) / d + cc * s, (-a2 * s * p - b2 * c * qq) / d + cc * c);
+        let inv_d = 1.0 / sqrt(d2);
+        rate = vec2<f32>((a2 * c * p - b2 * s * qq) * inv_d + cc * s, (-a2 * s * p - b2 * c * qq) * inv_d + cc * c);
     }
     out_pos[v] = q + params.dt_min * rate;
 }

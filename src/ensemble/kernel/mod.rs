@@ -167,3 +167,22 @@ impl HuygensKernel for Backend {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The shader is the one second copy of the Huygens step: same LB curve, same HB form.
+    #[test]
+    fn the_shader_uses_the_same_curve() {
+        let wgsl = HUYGENS_WGSL;
+        let [k0, k1, k2, k3, k4] = crate::fire::ellipse::LB_COEFFICIENTS;
+        let line = format!("{k0} * exp({k1} * u) + {k2} * exp(-{k3} * u) - {k4}");
+        assert!(wgsl.contains(&line), "huygens.wgsl no longer has `{line}`");
+        assert!(wgsl.contains("let hb = (lb + r) * (lb + r);"), "huygens.wgsl: HB form differs from f32 head_to_back");
+        assert!(
+            wgsl.contains("let inv_d = 1.0 / sqrt(d2);"),
+            "huygens.wgsl: eq. 3 no longer divides by D as f32 div_by does"
+        );
+    }
+}
