@@ -5,11 +5,12 @@
 use crate::ensemble::kernel::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
 use crate::ensemble::kernel::{Backend, HuygensKernel, KernelCost};
 use crate::error::{Error, Result};
-use crate::fire::front::{finish_step, PreviousFront};
+use crate::fire::front::finish_step;
 use crate::fire::StepParams;
 use crate::math::{pt, Point};
 use rayon::prelude::*;
 use serde::Serialize;
+use std::borrow::Cow;
 use std::time::Instant;
 
 /// Seconds spent per phase (summed over steps).
@@ -348,9 +349,10 @@ fn finish_group(origin: Point, p: &StepParams, gr: &Group, rings: &mut [Vec<[f32
         let to_abs = |q: &[f32; 2]| pt(o.x + q[0] as f64, o.y + q[1] as f64);
         let n = ring.len();
         // signed area of the previous front in absolute coordinates, as `signed_area` computes it
-        let area = if n < 3 {
-            0.0
-        } else {
+        let area = || {
+            if n < 3 {
+                return 0.0;
+            }
             let o0 = to_abs(&ring[0]);
             let mut s = 0.0;
             for i in 1..n - 1 {
@@ -359,8 +361,8 @@ fn finish_group(origin: Point, p: &StepParams, gr: &Group, rings: &mut [Vec<[f32
             }
             0.5 * s
         };
-        let prev = || ring.iter().map(to_abs).collect::<Vec<Point>>();
-        if let Some(next) = finish_step(PreviousFront { len: n, signed_area_m2: area }, prev, abs, p) {
+        let prev = || Cow::Owned(ring.iter().map(to_abs).collect::<Vec<Point>>());
+        if let Some(next) = finish_step(n, area, prev, abs, p) {
             ring.clear();
             ring.extend(next.iter().map(|q| [(q.x - o.x) as f32, (q.y - o.y) as f32]));
         }

@@ -8,6 +8,7 @@ use crate::geometry::clip::{clip_loops_grown, is_star_ccw};
 use crate::geometry::rediscretise::{merge_close, split_by_eq4};
 use crate::geometry::{signed_area, RediscretiseParams};
 use crate::math::{Point, Real, Vector};
+use std::borrow::Cow;
 
 /// Parameters of one step of the fire model.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -67,30 +68,19 @@ pub fn huygens_displacements(ring: &[Point], inputs: &FireInputs, t_min: Real, p
 /// Every engine uses it: [`Front::step`] (`spread`, `monitor`) and the ensemble. Returns `None`
 /// only if nothing with positive area is left.
 pub fn finish_step_grown(previous: &[Point], moved: Vec<Point>, p: &StepParams) -> Option<Vec<Point>> {
-    finish_step(
-        PreviousFront { len: previous.len(), signed_area_m2: signed_area(previous) },
-        || previous.to_vec(),
-        moved,
-        p,
-    )
+    finish_step(previous.len(), || signed_area(previous), || Cow::Borrowed(previous), moved, p)
 }
 
-/// What the topology step needs of the front before the step without building it: its vertex
-/// count and signed area (the ensemble keeps its rings in f32 and builds the f64 ring only when
-/// the shortcut does not apply).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PreviousFront {
-    pub len: usize,
-    pub signed_area_m2: Real,
-}
-
-/// [`finish_step_grown`] with the previous front given by [`PreviousFront`] and built by
-/// `previous` only when needed. Shortcut: a merged ring that is star-shaped and CCW
-/// ([`is_star_ccw`]) and did not lose area is what loop clipping would return unchanged, so the
-/// sweep and the overlay run only for the rest (a test checks the result is the same).
-pub fn finish_step(
-    prev: PreviousFront,
-    previous: impl FnOnce() -> Vec<Point>,
+/// [`finish_step_grown`] with the front before the step given by its vertex count, its signed
+/// area and the ring itself, the last two computed only when needed (the ensemble keeps its rings
+/// in f32 and builds the f64 ring only when the shortcut does not apply). Shortcut: a merged ring
+/// that is star-shaped and CCW ([`is_star_ccw`]) and did not lose area is what loop clipping
+/// would return unchanged, so the sweep and the overlay run only for the rest (a test checks the
+/// result is the same).
+pub fn finish_step<'a>(
+    previous_len: usize,
+    previous_signed_area_m2: impl FnOnce() -> Real,
+    previous: impl FnOnce() -> Cow<'a, [Point]>,
     mut moved: Vec<Point>,
     p: &StepParams,
 ) -> Option<Vec<Point>> {
@@ -100,7 +90,7 @@ pub fn finish_step(
         q.y = q.y.clamp(0.0, g);
     }
     let merged = merge_close(&moved, p.rediscretise.merge_fraction * p.rediscretise.omega_m);
-    let keep = is_star_ccw(&merged) && (prev.len < 3 || signed_area(&merged) >= prev.signed_area_m2);
+    let keep = is_star_ccw(&merged) && (previous_len < 3 || signed_area(&merged) >= previous_signed_area_m2());
     let clipped = if keep { merged } else { clip_loops_grown(&merged, &previous())? };
     Some(split_by_eq4(&clipped, p.rediscretise.omega_m))
 }
