@@ -44,6 +44,8 @@ pub trait Float:
     fn sqrt(self) -> Self;
     fn exp(self) -> Self;
     fn max(self, other: Self) -> Self;
+    /// `f64::clamp` (NaN stays NaN; `lo ≤ hi` is the caller's to keep).
+    fn clamp(self, lo: Self, hi: Self) -> Self;
     /// HB from LB and r = √(LB²−1) (see above for the two forms).
     fn head_to_back(lb: Self, r: Self) -> Self;
     /// (x / d, y / d) (see above for the two forms).
@@ -70,6 +72,10 @@ macro_rules! impl_float {
             #[inline(always)]
             fn max(self, other: $t) -> $t {
                 <$t>::max(self, other)
+            }
+            #[inline(always)]
+            fn clamp(self, lo: $t, hi: $t) -> $t {
+                <$t>::clamp(self, lo, hi)
             }
             #[inline(always)]
             fn head_to_back($lb: $t, $r: $t) -> $t {

@@ -7,7 +7,7 @@ use firefront::ensemble::kernel::cpu::huygens_step;
 use firefront::ensemble::kernel::gpu::GpuKernel;
 use firefront::ensemble::kernel::layout::{Member32, StepParams32};
 use firefront::ensemble::kernel::verify::{compare, random_case, REL_TOLERANCE};
-use firefront::ensemble::kernel::HuygensKernel;
+use firefront::ensemble::kernel::{HuygensKernel, KernelInput};
 
 /// Every `.wgsl` file under `src/` (each kernel keeps its shader in its own module folder).
 fn shader_sources() -> Vec<(String, String)> {
@@ -124,7 +124,12 @@ fn gpu_agrees_with_the_cpu_mirror_on_random_inputs() {
         let mut cpu = Vec::new();
         huygens_step(&batch, &ms, &params, &grid, noise.as_ref(), &mut cpu);
         let mut out = Vec::new();
-        k.run(&batch, &ms, &params, (&grid, seed), noise.as_ref(), &mut out, 1).expect("gpu step");
+        k.run(
+            &KernelInput { batch: &batch, members: &ms, params: &params, grid: (&grid, seed), noise: noise.as_ref() },
+            &mut out,
+            1,
+        )
+        .expect("gpu step");
         let (worst, same) = compare(&batch, &cpu, &out);
         eprintln!(
             "seed {seed}: {} vertices, max rel. error {worst:.2e}, bitwise equal {:.1} %",
@@ -141,10 +146,20 @@ fn chunked_and_2d_dispatch_give_the_same_result() {
     let Some(mut k) = gpu() else { return };
     let (batch, ms, params, grid, noise) = random_case(9, 200, true);
     let mut whole = Vec::new();
-    k.run(&batch, &ms, &params, (&grid, 1), noise.as_ref(), &mut whole, 1).expect("gpu step");
+    k.run(
+        &KernelInput { batch: &batch, members: &ms, params: &params, grid: (&grid, 1), noise: noise.as_ref() },
+        &mut whole,
+        1,
+    )
+    .expect("gpu step");
     k.set_max_chunk_vertices(700); // many chunks of whole members
     let mut chunked = Vec::new();
-    k.run(&batch, &ms, &params, (&grid, 1), noise.as_ref(), &mut chunked, 1).expect("gpu chunked step");
+    k.run(
+        &KernelInput { batch: &batch, members: &ms, params: &params, grid: (&grid, 1), noise: noise.as_ref() },
+        &mut chunked,
+        1,
+    )
+    .expect("gpu chunked step");
     assert_eq!(whole, chunked);
 }
 
@@ -154,8 +169,18 @@ fn gpu_is_deterministic_run_to_run() {
     let (batch, ms, params, grid, noise) = random_case(5, 64, true);
     let mut a = Vec::new();
     let mut b = Vec::new();
-    k.run(&batch, &ms, &params, (&grid, 1), noise.as_ref(), &mut a, 1).expect("gpu step");
-    k.run(&batch, &ms, &params, (&grid, 1), noise.as_ref(), &mut b, 1).expect("gpu step");
+    k.run(
+        &KernelInput { batch: &batch, members: &ms, params: &params, grid: (&grid, 1), noise: noise.as_ref() },
+        &mut a,
+        1,
+    )
+    .expect("gpu step");
+    k.run(
+        &KernelInput { batch: &batch, members: &ms, params: &params, grid: (&grid, 1), noise: noise.as_ref() },
+        &mut b,
+        1,
+    )
+    .expect("gpu step");
     assert_eq!(a, b);
 }
 

@@ -3,7 +3,7 @@
 //! members. Timings are kept per phase.
 
 use crate::ensemble::kernel::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
-use crate::ensemble::kernel::{Backend, HuygensKernel, KernelCost};
+use crate::ensemble::kernel::{Backend, HuygensKernel, KernelCost, KernelInput};
 use crate::error::{Error, Result};
 use crate::fire::front::finish_step;
 use crate::fire::StepParams;
@@ -224,7 +224,7 @@ impl Ensemble {
         noise: Option<&NoiseLattice>,
         repeats: u32,
     ) -> Result<KernelCost> {
-        backend.run(&gr.batch, members, params, grid, noise, &mut gr.moved, repeats)
+        backend.run(&KernelInput { batch: &gr.batch, members, params, grid, noise }, &mut gr.moved, repeats)
     }
 
     /// Run the kernel `repeats` times on the packed batches (the results land in the groups'

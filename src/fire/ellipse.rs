@@ -31,24 +31,18 @@ fn k<T: Float>(x: f64) -> T {
 
 /// Length-to-breadth ratio LB(U), U in m/s, clamped to [1, lb_max] (NaN stays NaN, as
 /// `f64::clamp` does).
-#[inline]
+#[inline(always)]
 pub fn length_to_breadth<T: Float>(wind_speed_m_per_s: T, lb_max: T) -> T {
     let u = wind_speed_m_per_s;
     let [k0, k1, k2, k3, k4] = LB_COEFFICIENTS;
     let lb = k::<T>(k0) * (k::<T>(k1) * u).exp() + k::<T>(k2) * (-k::<T>(k3) * u).exp() - k::<T>(k4);
-    let (lo, hi) = (T::ONE, lb_max.max(T::ONE));
-    if lb < lo {
-        lo
-    } else if lb > hi {
-        hi
-    } else {
-        lb
-    }
+    // lb_max.max(1) ≥ 1, so clamp's lo ≤ hi holds (and a NaN cap reads as 1)
+    lb.clamp(T::ONE, lb_max.max(T::ONE))
 }
 
 /// Head-to-back ratio HB(LB) = (LB + √(LB²−1)) / (LB − √(LB²−1)), in the form of `T`
 /// ([`crate::math::Float::head_to_back`]: the quotient in f64, the equal (LB + √(LB²−1))² in f32).
-#[inline]
+#[inline(always)]
 pub fn head_to_back<T: Float>(lb: T) -> T {
     let r = (lb * lb - T::ONE).max(T::ZERO).sqrt();
     T::head_to_back(lb, r)
@@ -64,7 +58,7 @@ impl<T: Float> EllipseParams<T> {
     /// let w = EllipseParams::new(10.0_f64, 5.0, 8.0);
     /// assert!((w.b + w.c - 10.0).abs() < 1e-9 && w.a < w.b);
     /// ```
-    #[inline]
+    #[inline(always)]
     pub fn new(ros_m_per_min: T, wind_speed_m_per_s: T, lb_max: T) -> Self {
         let lb = length_to_breadth(wind_speed_m_per_s, lb_max);
         let hb = head_to_back(lb);

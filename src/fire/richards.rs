@@ -13,7 +13,7 @@ use crate::math::Vector;
 /// Spread-rate vector (X, Y), m/min, for chord differential (x_s, y_s) = q_{i+1} − q_{i−1},
 /// ellipse `e` and the wind direction given by (sin θ, cos θ) (θ clockwise from north, blowing
 /// toward). Zero when the chord is degenerate (coincident neighbours).
-#[inline]
+#[inline(always)]
 pub fn spread_rate_sc<T: Float>(xs: T, ys: T, e: &EllipseParams<T>, sin_theta: T, cos_theta: T) -> [T; 2] {
     let (s, c) = (sin_theta, cos_theta);
     let a2 = e.a * e.a;
@@ -29,7 +29,7 @@ pub fn spread_rate_sc<T: Float>(xs: T, ys: T, e: &EllipseParams<T>, sin_theta: T
 }
 
 /// [`spread_rate_sc`] in the f64 engine's types, θ in radians.
-#[inline]
+#[inline(always)]
 pub fn spread_rate(xs: f64, ys: f64, e: &EllipseParams, wind_toward_rad: f64) -> Vector {
     let (s, c) = wind_toward_rad.sin_cos();
     let [x, y] = spread_rate_sc(xs, ys, e, s, c);

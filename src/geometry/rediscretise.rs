@@ -107,6 +107,11 @@ fn split_segment(a: Point, b: Point, ca: Real, cb: Real, omega2: Real, out: &mut
         Segment(Point, Point, Real, Real),
         Emit(Point),
     }
+    // Most segments need no split: test before the stack is allocated (an allocation per
+    // segment cost 10-13 % of a whole fire step at 1k-16k vertices).
+    if !(omega2 < ca.max(cb) * (b - a).norm_squared()) {
+        return;
+    }
     let mut stack = vec![Task::Segment(a, b, ca, cb)];
     while let Some(task) = stack.pop() {
         match task {

@@ -7,7 +7,7 @@
 //! whole members; more than 65535 workgroups dispatch in 2-D.
 
 use super::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
-use super::{AdapterSummary, HuygensKernel, KernelCost, HUYGENS_WGSL};
+use super::{AdapterSummary, HuygensKernel, KernelCost, KernelInput, HUYGENS_WGSL};
 use crate::error::{Error, Result};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -287,16 +287,8 @@ impl GpuKernel {
     }
 
     /// Run the kernel `repeats` times over the batch and read the moved positions into `out`.
-    fn step(
-        &mut self,
-        batch: &Batch,
-        members: &[Member32],
-        params: &StepParams32,
-        grid: (&FieldGrid, u64),
-        noise: Option<&NoiseLattice>,
-        out: &mut Vec<[f32; 2]>,
-        repeats: u32,
-    ) -> Result<KernelCost> {
+    fn step(&mut self, input: &KernelInput, out: &mut Vec<[f32; 2]>, repeats: u32) -> Result<KernelCost> {
+        let KernelInput { batch, members, params, grid, noise } = *input;
         let mut cost = KernelCost { from_timestamps: self.timestamps.is_some(), ..Default::default() };
         let t = Instant::now();
         self.upload_shared(members, grid, noise);
@@ -453,16 +445,7 @@ impl GpuKernel {
 }
 
 impl HuygensKernel for GpuKernel {
-    fn run(
-        &mut self,
-        batch: &Batch,
-        members: &[Member32],
-        params: &StepParams32,
-        grid: (&FieldGrid, u64),
-        noise: Option<&NoiseLattice>,
-        out: &mut Vec<[f32; 2]>,
-        repeats: u32,
-    ) -> Result<KernelCost> {
-        self.step(batch, members, params, grid, noise, out, repeats)
+    fn run(&mut self, input: &KernelInput, out: &mut Vec<[f32; 2]>, repeats: u32) -> Result<KernelCost> {
+        self.step(input, out, repeats)
     }
 }

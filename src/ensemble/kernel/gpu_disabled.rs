@@ -1,8 +1,7 @@
 //! Stand-in for the wgpu backend in a build without the `gpu` feature: a `GpuKernel` that
 //! cannot be built, with the real one's API, so callers need no `cfg`.
 
-use super::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
-use super::{AdapterSummary, HuygensKernel, KernelCost};
+use super::{AdapterSummary, HuygensKernel, KernelCost, KernelInput};
 use crate::error::Result;
 
 /// No value of this type exists.
@@ -30,16 +29,7 @@ impl GpuKernel {
 }
 
 impl HuygensKernel for GpuKernel {
-    fn run(
-        &mut self,
-        _: &Batch,
-        _: &[Member32],
-        _: &StepParams32,
-        _: (&FieldGrid, u64),
-        _: Option<&NoiseLattice>,
-        _: &mut Vec<[f32; 2]>,
-        _: u32,
-    ) -> Result<KernelCost> {
+    fn run(&mut self, _: &KernelInput, _: &mut Vec<[f32; 2]>, _: u32) -> Result<KernelCost> {
         match *self {}
     }
 }

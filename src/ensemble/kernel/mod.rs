@@ -44,20 +44,22 @@ impl std::ops::AddAssign for KernelCost {
     }
 }
 
+/// What one kernel run reads: the packed vertices, the members' perturbations, the uniform
+/// parameters, the input grid with its version (a GPU backend re-uploads it only when the
+/// version changes) and the optional noise lattice.
+#[derive(Debug, Clone, Copy)]
+pub struct KernelInput<'a> {
+    pub batch: &'a Batch,
+    pub members: &'a [Member32],
+    pub params: &'a StepParams32,
+    pub grid: (&'a FieldGrid, u64),
+    pub noise: Option<&'a NoiseLattice>,
+}
+
 /// One Huygens step of every vertex of a packed batch into `out` (resized to fit), run
 /// `repeats` times (benches time the kernel alone that way).
 pub trait HuygensKernel {
-    #[allow(clippy::too_many_arguments)]
-    fn run(
-        &mut self,
-        batch: &Batch,
-        members: &[Member32],
-        params: &StepParams32,
-        grid: (&FieldGrid, u64),
-        noise: Option<&NoiseLattice>,
-        out: &mut Vec<[f32; 2]>,
-        repeats: u32,
-    ) -> Result<KernelCost>;
+    fn run(&mut self, input: &KernelInput, out: &mut Vec<[f32; 2]>, repeats: u32) -> Result<KernelCost>;
 }
 
 /// The CPU mirror as a kernel.
@@ -65,19 +67,10 @@ pub trait HuygensKernel {
 pub struct CpuKernel;
 
 impl HuygensKernel for CpuKernel {
-    fn run(
-        &mut self,
-        batch: &Batch,
-        members: &[Member32],
-        params: &StepParams32,
-        grid: (&FieldGrid, u64),
-        noise: Option<&NoiseLattice>,
-        out: &mut Vec<[f32; 2]>,
-        repeats: u32,
-    ) -> Result<KernelCost> {
+    fn run(&mut self, input: &KernelInput, out: &mut Vec<[f32; 2]>, repeats: u32) -> Result<KernelCost> {
         let t = Instant::now();
         for _ in 0..repeats.max(1) {
-            cpu::huygens_step(batch, members, params, grid.0, noise, out);
+            cpu::huygens_step(input.batch, input.members, input.params, input.grid.0, input.noise, out);
         }
         Ok(KernelCost { kernel_s: t.elapsed().as_secs_f64(), ..Default::default() })
     }
@@ -151,19 +144,10 @@ impl Backend {
 }
 
 impl HuygensKernel for Backend {
-    fn run(
-        &mut self,
-        batch: &Batch,
-        members: &[Member32],
-        params: &StepParams32,
-        grid: (&FieldGrid, u64),
-        noise: Option<&NoiseLattice>,
-        out: &mut Vec<[f32; 2]>,
-        repeats: u32,
-    ) -> Result<KernelCost> {
+    fn run(&mut self, input: &KernelInput, out: &mut Vec<[f32; 2]>, repeats: u32) -> Result<KernelCost> {
         match self {
-            Backend::Cpu => CpuKernel.run(batch, members, params, grid, noise, out, repeats),
-            Backend::Gpu(k) => k.run(batch, members, params, grid, noise, out, repeats),
+            Backend::Cpu => CpuKernel.run(input, out, repeats),
+            Backend::Gpu(k) => k.run(input, out, repeats),
         }
     }
 }

@@ -4,7 +4,7 @@
 use super::cpu::huygens_step;
 use super::gpu::GpuKernel;
 use super::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
-use super::HuygensKernel;
+use super::{HuygensKernel, KernelInput};
 use crate::ensemble::rng::CounterRng;
 use serde::Serialize;
 
@@ -138,12 +138,14 @@ pub fn verify_gpu(k: &mut GpuKernel) -> crate::error::Result<Vec<VerifyCase>> {
         let mut cpu = Vec::new();
         huygens_step(&batch, &ms, &params, &grid, noise.as_ref(), &mut cpu);
         let mut gpu = Vec::new();
-        k.run(&batch, &ms, &params, (&grid, seed), noise.as_ref(), &mut gpu, 1)?;
+        let input =
+            KernelInput { batch: &batch, members: &ms, params: &params, grid: (&grid, seed), noise: noise.as_ref() };
+        k.run(&input, &mut gpu, 1)?;
         let (max_rel_error, bitwise_equal) = compare(&batch, &cpu, &gpu);
         let saved = k.max_chunk_vertices();
         k.set_max_chunk_vertices(997);
         let mut chunked = Vec::new();
-        let r = k.run(&batch, &ms, &params, (&grid, seed), noise.as_ref(), &mut chunked, 1);
+        let r = k.run(&input, &mut chunked, 1);
         k.set_max_chunk_vertices(saved);
         r?;
         out.push(VerifyCase {
