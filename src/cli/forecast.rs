@@ -479,8 +479,9 @@ fn write_outputs(
         "vertex_steps": r.vertex_steps,
         "final_vertices": { "min": r.final_vertices.0, "mean": r.final_vertices.1, "max": r.final_vertices.2 },
         "timings_s": {
-            "gpu_kernel": if r.backend == "gpu" { t.kernel_s } else { 0.0 },
-            "cpu_kernel": if r.backend == "cpu" { t.kernel_s } else { 0.0 },
+            // a GPU backend is the one that reports an adapter
+            "gpu_kernel": if r.adapter.is_some() { t.kernel_s } else { 0.0 },
+            "cpu_kernel": if r.adapter.is_none() { t.kernel_s } else { 0.0 },
             "kernel_from_timestamps": t.kernel_from_timestamps,
             "transfers": t.upload_s + t.download_s,
             "upload": t.upload_s,
