@@ -21,12 +21,14 @@
 
 pub mod behave;
 pub mod budget;
+pub mod crs;
 pub mod ensemble;
 pub mod error;
 pub mod field;
 pub mod fire;
 pub mod fusion;
 pub mod geometry;
+pub mod landscape;
 pub mod limits;
 pub mod math;
 pub mod metrics;
@@ -37,5 +39,6 @@ pub mod scenario;
 pub mod staged;
 pub mod study;
 pub mod uav;
+pub mod weather;
 
 pub use error::{Error, Result};

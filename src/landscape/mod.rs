@@ -1,0 +1,147 @@
+//! Landscapes: the gridded layers fire analysts already have (FARSITE `.lcp`, LANDFIRE-style
+//! GeoTIFF): elevation, slope, aspect, fuel model, canopy cover, canopy height, canopy base
+//! height, canopy bulk density, on one grid in the file's own projected CRS (metres).
+//!
+//! Conventions (those of the files): slope in percent, aspect the direction the slope faces
+//! (downslope), degrees clockwise from north; rows north to south as the files store them.
+//! A cell without data holds NaN in the float layers and fuel code 0 (non-burnable).
+
+use crate::crs::Crs;
+
+/// The grid of a landscape: `ncols × nrows` square cells of `cell_m`, south-west corner at
+/// (`x_min_m`, `y_min_m`) in the landscape's CRS. Row 0 is the northern-most row.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LandscapeGrid {
+    pub ncols: usize,
+    pub nrows: usize,
+    pub x_min_m: f64,
+    pub y_min_m: f64,
+    pub cell_m: f64,
+}
+
+impl LandscapeGrid {
+    /// Number of cells.
+    pub fn len(&self) -> usize {
+        self.ncols * self.nrows
+    }
+
+    /// True when the grid has no cells.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// East edge, m.
+    pub fn x_max_m(&self) -> f64 {
+        self.x_min_m + self.ncols as f64 * self.cell_m
+    }
+
+    /// North edge, m.
+    pub fn y_max_m(&self) -> f64 {
+        self.y_min_m + self.nrows as f64 * self.cell_m
+    }
+
+    /// Row-major index (row 0 north) of the cell holding (x, y), `None` outside the grid.
+    #[inline]
+    pub fn index(&self, x_m: f64, y_m: f64) -> Option<usize> {
+        let c = (x_m - self.x_min_m) / self.cell_m;
+        let r = (self.y_max_m() - y_m) / self.cell_m;
+        if !(c >= 0.0 && r >= 0.0 && c < self.ncols as f64 && r < self.nrows as f64) {
+            return None;
+        }
+        Some(r as usize * self.ncols + c as usize)
+    }
+
+    /// (column, row) of a row-major index.
+    pub fn col_row(&self, index: usize) -> (usize, usize) {
+        (index % self.ncols, index / self.ncols)
+    }
+
+    /// Centre of cell (column, row), m.
+    pub fn centre(&self, col: usize, row: usize) -> (f64, f64) {
+        (self.x_min_m + (col as f64 + 0.5) * self.cell_m, self.y_max_m() - (row as f64 + 0.5) * self.cell_m)
+    }
+
+    /// The same grid as a [`crate::geometry::grid::GridSpec`] (whose row 0 is south).
+    pub fn grid_spec(&self) -> crate::geometry::grid::GridSpec {
+        crate::geometry::grid::GridSpec {
+            nx: self.ncols,
+            ny: self.nrows,
+            x0_m: self.x_min_m,
+            y0_m: self.y_min_m,
+            cell_m: self.cell_m,
+        }
+    }
+}
+
+/// A landscape: the eight layers on one grid. Every layer has `grid.len()` values, row 0 north.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Landscape {
+    pub grid: LandscapeGrid,
+    pub elevation_m: Vec<f32>,
+    /// Percent (rise/run × 100).
+    pub slope_pct: Vec<f32>,
+    /// Direction the slope faces, degrees clockwise from north, in [0, 360).
+    pub aspect_deg: Vec<f32>,
+    /// Fuel model numbers (Anderson 1–13, Scott & Burgan 101–204, non-burnable 91–99, custom);
+    /// 0 where the file has no data (non-burnable).
+    pub fuel_model: Vec<u16>,
+    pub canopy_cover_pct: Vec<f32>,
+    pub canopy_height_m: Vec<f32>,
+    pub canopy_base_height_m: Vec<f32>,
+    pub canopy_bulk_density_kg_per_m3: Vec<f32>,
+    /// False when the file has no canopy bands (no crown fire, unsheltered WAF).
+    pub has_canopy: bool,
+    /// The landscape's CRS, when the file or a `.prj` beside it gives one.
+    pub crs: Option<Crs>,
+    /// Where it came from (a path, or `demo`), for messages and outputs.
+    pub source: String,
+}
+
+/// The layers of one cell.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CellLayers {
+    pub elevation_m: f32,
+    pub slope_pct: f32,
+    pub aspect_deg: f32,
+    pub fuel_model: u16,
+    pub canopy_cover_pct: f32,
+    pub canopy_height_m: f32,
+    pub canopy_base_height_m: f32,
+    pub canopy_bulk_density_kg_per_m3: f32,
+}
+
+impl Landscape {
+    /// The layers of cell `index` (row-major, row 0 north).
+    #[inline]
+    pub fn cell(&self, index: usize) -> CellLayers {
+        CellLayers {
+            elevation_m: self.elevation_m[index],
+            slope_pct: self.slope_pct[index],
+            aspect_deg: self.aspect_deg[index],
+            fuel_model: self.fuel_model[index],
+            canopy_cover_pct: self.canopy_cover_pct[index],
+            canopy_height_m: self.canopy_height_m[index],
+            canopy_base_height_m: self.canopy_base_height_m[index],
+            canopy_bulk_density_kg_per_m3: self.canopy_bulk_density_kg_per_m3[index],
+        }
+    }
+
+    /// A landscape of one fuel model on a uniform plane slope (tests, examples).
+    pub fn uniform(grid: LandscapeGrid, fuel_model: u16, slope_pct: f32, aspect_deg: f32) -> Self {
+        let n = grid.len();
+        Self {
+            grid,
+            elevation_m: vec![0.0; n],
+            slope_pct: vec![slope_pct; n],
+            aspect_deg: vec![aspect_deg; n],
+            fuel_model: vec![fuel_model; n],
+            canopy_cover_pct: vec![0.0; n],
+            canopy_height_m: vec![0.0; n],
+            canopy_base_height_m: vec![0.0; n],
+            canopy_bulk_density_kg_per_m3: vec![0.0; n],
+            has_canopy: false,
+            crs: None,
+            source: "uniform".to_string(),
+        }
+    }
+}
