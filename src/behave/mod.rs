@@ -88,7 +88,12 @@ impl FireBehavior {
     /// The unsheltered or sheltered WAF of this fuel bed under its stand (crown ratio from the
     /// stand's base and top heights).
     pub fn waf(&self) -> f64 {
-        let canopy = self.stand.map_or(waf::Canopy::default(), |s| waf::Canopy {
+        self.waf_in(self.stand.as_ref())
+    }
+
+    /// The WAF of this fuel bed under `stand` (none: unsheltered).
+    pub fn waf_in(&self, stand: Option<&Stand>) -> f64 {
+        let canopy = stand.map_or(waf::Canopy::default(), |s| waf::Canopy {
             cover_pct: s.canopy_cover_pct,
             height_m: s.canopy_height_m,
             crown_ratio: if s.canopy_height_m > 0.0 {
@@ -100,18 +105,40 @@ impl FireBehavior {
         waf::wind_adjustment_factor(self.depth_ft.max(0.01), &canopy)
     }
 
+    /// Build the fuel model 10 bed of Rothermel's crown rate too (for [`Self::evaluate_in_stand`]
+    /// on landscapes, where the canopy varies from cell to cell).
+    pub fn with_crown_bed(mut self) -> Self {
+        if self.fm10.is_none() {
+            self.fm10 = Some(crown::fm10_fuelbed(&self.moisture));
+        }
+        self
+    }
+
     /// Fire behaviour at one site.
     pub fn evaluate(&self, wind: Wind, wind_from_deg: f64, slope_pct: f64, aspect_deg: f64) -> Behavior {
+        self.evaluate_in_stand(self.stand.as_ref(), wind, wind_from_deg, slope_pct, aspect_deg)
+    }
+
+    /// Fire behaviour at one site under `stand` (none: surface fire only; crown fire also needs
+    /// the bed of [`Self::with_crown_bed`] or a stand given at construction).
+    pub fn evaluate_in_stand(
+        &self,
+        stand: Option<&Stand>,
+        wind: Wind,
+        wind_from_deg: f64,
+        slope_pct: f64,
+        aspect_deg: f64,
+    ) -> Behavior {
         let (mid, twenty, waf) = match wind {
             Wind::Midflame { speed_m_per_s } => (speed_m_per_s, None, None),
             Wind::TwentyFoot { speed_m_per_s, waf } => (speed_m_per_s * waf, Some(speed_m_per_s), Some(waf)),
         };
         let site = SiteInputs { wind_midflame_m_per_s: mid, wind_from_deg, slope_pct, aspect_deg };
         let surface = self.surface_bed.spread(&site, &self.options);
-        let crown = match (self.stand, &self.fm10) {
+        let crown = match (stand.copied(), &self.fm10) {
             (Some(s), Some(fm10)) => {
                 // Without a 20-ft wind, assume the midflame wind came through this bed's WAF.
-                let waf = waf.unwrap_or_else(|| self.waf());
+                let waf = waf.unwrap_or_else(|| self.waf_in(Some(&s)));
                 let inputs = crown::CrownInputs {
                     canopy_base_height_m: s.canopy_base_height_m,
                     canopy_bulk_density_kg_per_m3: s.canopy_bulk_density_kg_per_m3,

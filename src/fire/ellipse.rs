@@ -68,6 +68,18 @@ impl<T: Float> EllipseParams<T> {
     }
 }
 
+impl EllipseParams<f64> {
+    /// a, b, c for a head rate of spread (m/min) and a length-to-breadth ratio given directly
+    /// (landscapes: Rothermel's head rate and the ratio of the effective wind or of a crown
+    /// fire). Same forms as [`EllipseParams::new`]: head b + c = R, back R/HB, a = b/LB.
+    pub fn from_head_and_lb(ros_head_m_per_min: f64, length_to_breadth: f64) -> Self {
+        let lb = if length_to_breadth >= 1.0 { length_to_breadth } else { 1.0 };
+        let back = ros_head_m_per_min / head_to_back(lb);
+        let b = 0.5 * (ros_head_m_per_min + back);
+        Self { a: b / lb, b, c: b - back }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

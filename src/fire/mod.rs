@@ -2,10 +2,14 @@
 //! differential equations (eq. 2–3), and the front that steps with loop clipping and
 //! rediscretisation.
 
+pub mod arrival;
 pub mod ellipse;
 pub mod front;
+pub mod fronts;
+pub mod landscape_model;
 pub mod richards;
 pub mod simulate;
+pub mod terrain;
 
 pub use ellipse::{EllipseParams, DEFAULT_LB_MAX};
 pub use front::{Front, Snapshot, StepParams};

@@ -1,6 +1,7 @@
 //! Running a front for a duration with snapshots (the engine behind `firefront spread`).
 
 use crate::field::FireInputs;
+use crate::fire::fronts::{max_rate_m_per_min, Fronts, FrontsParams, SpreadModel};
 use crate::fire::Snapshot;
 use crate::fire::{Front, StepParams};
 
@@ -45,4 +46,82 @@ pub fn simulate(
         }
     }
     SpreadRun { front, snapshots, steps }
+}
+
+/// How a run of [`Fronts`] is timed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrontsSchedule {
+    /// Simulated time, min.
+    pub minutes: f64,
+    /// A snapshot every this many minutes (and at the end).
+    pub snapshot_every_min: f64,
+    /// Longest time step, s.
+    pub dt_max_s: f64,
+    /// Farthest a vertex may move in one step, m (FARSITE's distance resolution): the step is
+    /// shortened where the fire runs fast, so no cell is jumped.
+    pub distance_resolution_m: f64,
+}
+
+/// A run of [`Fronts`]: its snapshots and step count.
+#[derive(Debug, Clone)]
+pub struct FrontsRun {
+    pub fronts: Fronts,
+    pub snapshots: Vec<Fronts>,
+    pub steps: usize,
+}
+
+/// Step `fronts` through `schedule`: each step as long as the distance resolution allows (at
+/// most `dt_max_s`), ending exactly on snapshot times and weather changes (`breaks` gives the
+/// next time, after a time, at which a step must end). `after_step(before, after)` sees every
+/// step (arrival-time rasters).
+pub fn simulate_fronts<M: SpreadModel>(
+    mut fronts: Fronts,
+    model: &mut M,
+    p: &FrontsParams,
+    schedule: &FrontsSchedule,
+    breaks: impl Fn(f64) -> Option<f64>,
+    mut after_step: impl FnMut(&Fronts, &Fronts),
+) -> FrontsRun {
+    let t0 = fronts.t_min;
+    let t_end = t0 + schedule.minutes;
+    let every = schedule.snapshot_every_min.max(1e-6);
+    let mut snapshots = vec![fronts.clone()];
+    let mut next_snapshot = 1usize;
+    let mut steps = 0usize;
+    let dt_max_min = schedule.dt_max_s / 60.0;
+    // times within a millionth of a minute are the same time (snapshot times print exactly)
+    let eps = 1e-6;
+    while fronts.t_min < t_end - eps {
+        let t = fronts.t_min;
+        let t_snap = (t0 + next_snapshot as f64 * every).min(t_end);
+        let mut t_next = t_snap;
+        if let Some(b) = breaks(t) {
+            if b > t + eps {
+                t_next = t_next.min(b);
+            }
+        }
+        let rates = fronts.rates(model);
+        let vmax = max_rate_m_per_min(&rates);
+        let mut dt = dt_max_min.min(t_next - t);
+        if vmax > 0.0 {
+            dt = dt.min(schedule.distance_resolution_m / vmax);
+        }
+        // land exactly on the break instead of a sliver step before it
+        let lands = t + dt >= t_next - eps;
+        let before = fronts.clone();
+        fronts.advance(&rates, if lands { t_next - t } else { dt }, model, p);
+        if lands {
+            fronts.t_min = t_next;
+        }
+        steps += 1;
+        after_step(&before, &fronts);
+        if lands && (t_next - t_snap).abs() <= eps {
+            snapshots.push(fronts.clone());
+            next_snapshot += 1;
+        }
+    }
+    if snapshots.last().is_none_or(|s| (s.t_min - fronts.t_min).abs() > eps) {
+        snapshots.push(fronts.clone());
+    }
+    FrontsRun { fronts, snapshots, steps }
 }

@@ -135,6 +135,31 @@ fn split_segment(a: Point, b: Point, ca: Real, cb: Real, omega2: Real, out: &mut
     }
 }
 
+/// Split every segment longer than `max_len_m` into equal pieces no longer than it: a cap on the
+/// vertex spacing beside eq. (4), which alone lets vertices drift far apart on straight stretches
+/// of a large fire (so heterogeneity finer than the spacing is missed). Infinite or non-positive:
+/// the ring unchanged.
+pub fn split_longer_than(ring: &[Point], max_len_m: Real) -> Vec<Point> {
+    let n = ring.len();
+    if !(max_len_m.is_finite() && max_len_m > 0.0) || n < 2 {
+        return ring.to_vec();
+    }
+    let mut out = Vec::with_capacity(n);
+    for i in 0..n {
+        let a = ring[i];
+        let b = ring[(i + 1) % n];
+        out.push(a);
+        let pieces = ((b - a).norm() / max_len_m).ceil();
+        if pieces > 1.0 {
+            let k = pieces as usize;
+            for j in 1..k {
+                out.push(a + (b - a) * (j as Real / pieces));
+            }
+        }
+    }
+    out
+}
+
 /// Full rediscretisation: merge crowded vertices, then split by eq. (4).
 pub fn rediscretise(ring: &[Point], p: &RediscretiseParams) -> Vec<Point> {
     split_by_eq4(&merge_close(ring, p.merge_fraction * p.omega_m), p.omega_m)

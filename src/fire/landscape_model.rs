@@ -1,0 +1,368 @@
+//! Spread rates on a landscape: fuels, terrain, weather and fuel moisture through [`crate::behave`]
+//! (Rothermel's surface fire, the WAF, crown fire), turned into the ground ellipse of each cell.
+//!
+//! Everything depends only on the cell and the weather period, so a cell is evaluated once per
+//! period and cached; the fuel beds (what depends on the fuel model and moistures only) are
+//! built once per period for the fuel models present. A vertex samples the cell it stands in.
+//!
+//! Non-burnable ground (codes 91–99, cells without data, barrier cells, the landscape's edge)
+//! stops a vertex where its move would enter it ([`SpreadModel::limit_move`]: a walk through the
+//! cells the move crosses), so fronts wrap around lakes and stop at fuel breaks.
+//!
+//! Crown fire (when the landscape has canopy layers): passive or active crown fire spreads at
+//! the crown model's final rate, with Rothermel's (1991) crown-fire length-to-breadth ratio
+//! 1 + 0.125·U₂₀ (U₂₀ the 20-ft wind in mi/h), capped as the surface ratio is. Spotting and
+//! FARSITE's point-ignition acceleration are out of scope: rates are steady-state.
+
+use crate::behave::crown::{CrownMethod, FireType};
+use crate::behave::fuel_models::{lookup, Fuel};
+use crate::behave::surface::SurfaceOptions;
+use crate::behave::units::{m_per_s_to_mi_per_h, slope_pct_to_deg};
+use crate::behave::{Behavior, FireBehavior, Stand, Wind};
+use crate::fire::ellipse::EllipseParams;
+use crate::fire::fronts::SpreadModel;
+use crate::fire::terrain::{GroundEllipse, SlopePlane};
+use crate::landscape::{CellLayers, Landscape};
+use crate::math::{Point, Vector};
+use crate::weather::{MoistureTable, Weather};
+use std::collections::{HashMap, HashSet};
+
+/// Options of fire behaviour on a landscape.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LandscapeOptions {
+    /// A wind adjustment factor for every cell; `None`: from each cell's fuel bed depth and
+    /// canopy (Albini & Baughman, as BehavePlus and FARSITE).
+    pub waf: Option<f64>,
+    /// The weather's wind speeds are midflame already (no WAF applied).
+    pub wind_is_midflame: bool,
+    pub crown_method: CrownMethod,
+    /// Foliar moisture of the canopy, % (FARSITE's default 100).
+    pub foliar_moisture_pct: f64,
+    /// Wind limit and the length-to-breadth cap.
+    pub surface: SurfaceOptions,
+    /// Crown fire where the landscape has canopy layers.
+    pub crown_fire: bool,
+}
+
+impl Default for LandscapeOptions {
+    fn default() -> Self {
+        Self {
+            waf: None,
+            wind_is_midflame: false,
+            crown_method: CrownMethod::default(),
+            foliar_moisture_pct: 100.0,
+            surface: SurfaceOptions::default(),
+            crown_fire: true,
+        }
+    }
+}
+
+/// A landscape, its weather and moistures as a [`SpreadModel`].
+pub struct LandscapeFire<'a> {
+    pub land: &'a Landscape,
+    pub weather: &'a Weather,
+    pub moisture: &'a MoistureTable,
+    pub opt: LandscapeOptions,
+    /// Cells that barriers make non-burnable.
+    blocked: HashSet<usize>,
+    /// Fuel code → its model, for the codes present.
+    fuels: HashMap<u16, Option<Fuel>>,
+    /// The weather period the beds and the cache are for (`usize::MAX`: none yet).
+    period: usize,
+    beds: HashMap<u16, FireBehavior>,
+    cache: HashMap<usize, GroundEllipse>,
+}
+
+/// A fire that does not spread (non-burnable ground, outside the landscape).
+const STILL: GroundEllipse =
+    GroundEllipse { ellipse: EllipseParams { a: 0.0, b: 0.0, c: 0.0 }, heading: (0.0, 1.0), plane: SlopePlane::FLAT };
+
+/// Rothermel's (1991) crown fire length-to-breadth ratio from the 20-ft wind.
+pub fn crown_length_to_breadth(wind_20ft_m_per_s: f64, lb_max: f64) -> f64 {
+    (1.0 + 0.125 * m_per_s_to_mi_per_h(wind_20ft_m_per_s.max(0.0))).clamp(1.0, lb_max.max(1.0))
+}
+
+impl<'a> LandscapeFire<'a> {
+    pub fn new(land: &'a Landscape, weather: &'a Weather, moisture: &'a MoistureTable, opt: LandscapeOptions) -> Self {
+        let mut fuels = HashMap::new();
+        for &code in &land.fuel_model {
+            fuels.entry(code).or_insert_with(|| if code == 0 { None } else { lookup(&code.to_string()) });
+        }
+        Self {
+            land,
+            weather,
+            moisture,
+            opt,
+            blocked: HashSet::new(),
+            fuels,
+            period: usize::MAX,
+            beds: HashMap::new(),
+            cache: HashMap::new(),
+        }
+    }
+
+    /// Make these cells non-burnable (barriers).
+    pub fn block_cells(&mut self, cells: impl IntoIterator<Item = usize>) {
+        self.blocked.extend(cells);
+        self.cache.clear();
+    }
+
+    /// True when cell `index` can burn (a burnable fuel model, not behind a barrier).
+    pub fn burnable(&self, index: usize) -> bool {
+        !self.blocked.contains(&index)
+            && matches!(self.fuels.get(&self.land.fuel_model[index]), Some(Some(Fuel::Burnable(_))))
+    }
+
+    /// Build the fuel beds for the period in force at `t_min` (once per period).
+    fn enter_period(&mut self, t_min: f64) {
+        let p = self.weather.period_index(t_min);
+        if p == self.period {
+            return;
+        }
+        self.period = p;
+        self.cache.clear();
+        self.beds.clear();
+        let period_moisture = self.weather.periods.get(p).and_then(|w| w.moisture);
+        for (&code, fuel) in &self.fuels {
+            if let Some(fuel @ Fuel::Burnable(_)) = fuel {
+                let m = period_moisture.unwrap_or_else(|| self.moisture.for_model(code));
+                let mut fb = FireBehavior::new(fuel, m, None, self.opt.crown_method, self.opt.surface);
+                if self.opt.crown_fire && self.land.has_canopy {
+                    fb = fb.with_crown_bed();
+                }
+                self.beds.insert(code, fb);
+            }
+        }
+    }
+
+    /// The stand of a cell, when crown fire applies there.
+    fn stand(&self, c: &CellLayers) -> Option<Stand> {
+        let ok = |v: f32| v.is_finite() && v > 0.0;
+        (self.opt.crown_fire
+            && self.land.has_canopy
+            && ok(c.canopy_cover_pct)
+            && ok(c.canopy_height_m)
+            && ok(c.canopy_bulk_density_kg_per_m3))
+        .then(|| Stand {
+            canopy_cover_pct: c.canopy_cover_pct as f64,
+            canopy_height_m: c.canopy_height_m as f64,
+            canopy_base_height_m: if c.canopy_base_height_m.is_finite() {
+                c.canopy_base_height_m.max(0.0) as f64
+            } else {
+                0.0
+            },
+            canopy_bulk_density_kg_per_m3: c.canopy_bulk_density_kg_per_m3 as f64,
+            foliar_moisture_pct: self.opt.foliar_moisture_pct,
+        })
+    }
+
+    /// Full fire behaviour of cell `index` at `t_min` (`None` where it cannot burn), and the
+    /// 20-ft wind used.
+    pub fn cell_behavior(&mut self, index: usize, t_min: f64) -> Option<(Behavior, f64)> {
+        self.enter_period(t_min);
+        if !self.burnable(index) {
+            return None;
+        }
+        let c = self.land.cell(index);
+        let fb = self.beds.get(&c.fuel_model)?;
+        let w = self.weather.periods.get(self.period)?;
+        let stand = self.stand(&c);
+        let slope = if c.slope_pct.is_finite() { c.slope_pct.max(0.0) as f64 } else { 0.0 };
+        let aspect = if c.aspect_deg.is_finite() { c.aspect_deg as f64 } else { 0.0 };
+        let wind = if self.opt.wind_is_midflame {
+            Wind::Midflame { speed_m_per_s: w.wind_20ft_m_per_s }
+        } else {
+            let waf = self.opt.waf.unwrap_or_else(|| fb.waf_in(stand.as_ref()));
+            Wind::TwentyFoot { speed_m_per_s: w.wind_20ft_m_per_s, waf }
+        };
+        let b = fb.evaluate_in_stand(stand.as_ref(), wind, w.wind_from_deg, slope, aspect);
+        Some((b, w.wind_20ft_m_per_s))
+    }
+
+    /// The ground ellipse of a behaviour: the surface head and ratio, or the crown fire's rate
+    /// and ratio where the fire is a passive or active crown fire.
+    pub fn ground_ellipse(&self, b: &Behavior, wind_20ft_m_per_s: f64, cell: &CellLayers) -> GroundEllipse {
+        let s = &b.surface;
+        let (ros, lb) = match b.crown {
+            Some(c) if matches!(c.fire_type, FireType::Torching | FireType::Crowning) => (
+                c.final_ros_m_per_min.max(s.ros_head_m_per_min),
+                crown_length_to_breadth(wind_20ft_m_per_s, self.opt.surface.lb_max).max(s.length_to_breadth),
+            ),
+            _ => (s.ros_head_m_per_min, s.length_to_breadth),
+        };
+        if !(ros > 0.0) || !ros.is_finite() {
+            return STILL;
+        }
+        let slope = if cell.slope_pct.is_finite() { cell.slope_pct as f64 } else { 0.0 };
+        let aspect = if cell.aspect_deg.is_finite() { cell.aspect_deg as f64 } else { 0.0 };
+        GroundEllipse {
+            ellipse: EllipseParams::from_head_and_lb(ros, lb),
+            heading: s.direction_max_spread_deg.to_radians().sin_cos(),
+            plane: SlopePlane::new(slope, aspect),
+        }
+    }
+
+    /// Slope angle of a cell, degrees (for outputs).
+    pub fn slope_deg(&self, index: usize) -> f64 {
+        slope_pct_to_deg(self.land.slope_pct[index] as f64)
+    }
+
+    fn passable(&self, col: i64, row: i64) -> bool {
+        let g = &self.land.grid;
+        if col < 0 || row < 0 || col >= g.ncols as i64 || row >= g.nrows as i64 {
+            return false;
+        }
+        self.burnable(row as usize * g.ncols + col as usize)
+    }
+}
+
+impl SpreadModel for LandscapeFire<'_> {
+    fn ellipse_at(&mut self, x_m: f64, y_m: f64, t_min: f64) -> GroundEllipse {
+        self.enter_period(t_min);
+        let Some(index) = self.land.grid.index(x_m, y_m) else {
+            return STILL;
+        };
+        if let Some(g) = self.cache.get(&index) {
+            return *g;
+        }
+        let g = match self.cell_behavior(index, t_min) {
+            Some((b, w20)) => self.ground_ellipse(&b, w20, &self.land.cell(index)),
+            None => STILL,
+        };
+        self.cache.insert(index, g);
+        g
+    }
+
+    /// Walk the cells the move crosses (Amanatides & Woo); stop just before the first one that
+    /// cannot burn.
+    fn limit_move(&self, from: Point, to: Point) -> Point {
+        let g = &self.land.grid;
+        let u = |p: Point| ((p.x - g.x_min_m) / g.cell_m, (g.y_max_m() - p.y) / g.cell_m);
+        let (u0, v0) = u(from);
+        let (u1, v1) = u(to);
+        if !(u0.is_finite() && v0.is_finite() && u1.is_finite() && v1.is_finite()) {
+            return from;
+        }
+        let (mut c, mut r) = (u0.floor() as i64, v0.floor() as i64);
+        let (c1, r1) = (u1.floor() as i64, v1.floor() as i64);
+        if (c, r) == (c1, r1) {
+            return to;
+        }
+        let (du, dv) = (u1 - u0, v1 - v0);
+        let next = |x0: f64, d: f64, cell: i64| -> (f64, f64) {
+            if d > 0.0 {
+                (((cell + 1) as f64 - x0) / d, 1.0 / d)
+            } else if d < 0.0 {
+                ((cell as f64 - x0) / d, -1.0 / d)
+            } else {
+                (f64::INFINITY, f64::INFINITY)
+            }
+        };
+        let (mut t_c, dt_c) = next(u0, du, c);
+        let (mut t_r, dt_r) = next(v0, dv, r);
+        let len = (to - from).norm();
+        // a vertex stops 1 mm short of non-burnable ground
+        let back = if len > 0.0 { 1e-3 / len } else { 0.0 };
+        let cells = (c1 - c).unsigned_abs() + (r1 - r).unsigned_abs();
+        for _ in 0..cells.min(1 << 20) {
+            let t = if t_c < t_r {
+                c += du.signum() as i64;
+                let t = t_c;
+                t_c += dt_c;
+                t
+            } else {
+                r += dv.signum() as i64;
+                let t = t_r;
+                t_r += dt_r;
+                t
+            };
+            if t >= 1.0 {
+                return to;
+            }
+            if !self.passable(c, r) {
+                return from + (to - from) * (t - back).max(0.0);
+            }
+            if (c, r) == (c1, r1) {
+                return to;
+            }
+        }
+        to
+    }
+}
+
+/// The horizontal unit vector of a map azimuth (degrees clockwise from north).
+pub fn azimuth_vector(deg: f64) -> Vector {
+    let (s, c) = deg.to_radians().sin_cos();
+    Vector::new(s, c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::behave::surface::FuelMoisture;
+    use crate::landscape::LandscapeGrid;
+    use crate::math::pt;
+
+    fn moisture() -> MoistureTable {
+        MoistureTable::uniform(FuelMoisture {
+            m1h_pct: 6.0,
+            m10h_pct: 7.0,
+            m100h_pct: 8.0,
+            herb_pct: 60.0,
+            woody_pct: 90.0,
+        })
+    }
+
+    fn grid() -> LandscapeGrid {
+        LandscapeGrid { ncols: 10, nrows: 10, x_min_m: 0.0, y_min_m: 0.0, cell_m: 30.0 }
+    }
+
+    #[test]
+    fn rates_match_behave_on_flat_ground() {
+        let land = Landscape::uniform(grid(), 102, 0.0, 0.0);
+        let weather = Weather::constant(4.5, 180.0);
+        let m = moisture();
+        let opt = LandscapeOptions { waf: Some(0.4), ..Default::default() };
+        let mut f = LandscapeFire::new(&land, &weather, &m, opt);
+        let g = f.ellipse_at(150.0, 150.0, 0.0);
+        let Some(Fuel::Burnable(gr2)) = lookup("GR2") else { panic!() };
+        let fb = FireBehavior::new(&Fuel::Burnable(gr2), m.default, None, CrownMethod::default(), opt.surface);
+        let b = fb.evaluate(Wind::TwentyFoot { speed_m_per_s: 4.5, waf: 0.4 }, 180.0, 0.0, 0.0);
+        // wind from the south: the head goes north at the BehavePlus rate
+        assert!((g.ellipse.b + g.ellipse.c - b.surface.ros_head_m_per_min).abs() < 1e-9);
+        assert!((g.heading.1 - 1.0).abs() < 1e-9, "{:?}", g.heading);
+        let head = g.spread_rate(-1.0, 0.0);
+        assert!((head.y - b.surface.ros_head_m_per_min).abs() < 1e-9);
+    }
+
+    #[test]
+    fn non_burnable_cells_stop_vertices() {
+        let mut land = Landscape::uniform(grid(), 102, 0.0, 0.0);
+        // column 5 is water (NB8)
+        for r in 0..10 {
+            land.fuel_model[r * 10 + 5] = 98;
+        }
+        let weather = Weather::constant(4.5, 270.0);
+        let m = moisture();
+        let mut f = LandscapeFire::new(&land, &weather, &m, LandscapeOptions::default());
+        // a move from x = 140 to 170 crosses into column 5 at x = 150
+        let stop = f.limit_move(pt(140.0, 100.0), pt(170.0, 100.0));
+        assert!((stop.x - 150.0).abs() < 0.01 && stop.x < 150.0, "{stop:?}");
+        // a move inside column 4 is free
+        assert_eq!(f.limit_move(pt(121.0, 100.0), pt(149.0, 105.0)), pt(149.0, 105.0));
+        // leaving the landscape stops at its edge
+        let edge = f.limit_move(pt(10.0, 100.0), pt(-20.0, 100.0));
+        assert!(edge.x > 0.0 && edge.x < 0.01, "{edge:?}");
+        assert_eq!(f.ellipse_at(160.0, 100.0, 0.0), STILL);
+        f.block_cells([3 * 10 + 2]);
+        assert!(!f.burnable(32));
+    }
+
+    #[test]
+    fn crown_ratio_from_twenty_foot_wind() {
+        // 20 mi/h → 3.5
+        let u = crate::behave::units::mi_per_h_to_m_per_s(20.0);
+        assert!((crown_length_to_breadth(u, 8.0) - 3.5).abs() < 1e-9);
+        assert_eq!(crown_length_to_breadth(1000.0, 8.0), 8.0);
+    }
+}

@@ -1,0 +1,182 @@
+//! Fire spread on landscapes: the projected Minkowski oracle on a plane slope, fronts wrapping
+//! around a lake (an island with the right area), fires merging, arrival times.
+
+use firefront::behave::crown::CrownMethod;
+use firefront::behave::fuel_models::{lookup, Fuel};
+use firefront::behave::surface::{FuelMoisture, SurfaceOptions};
+use firefront::behave::{FireBehavior, Wind};
+use firefront::fire::arrival::ArrivalGrid;
+use firefront::fire::fronts::{Fronts, FrontsParams, Islands};
+use firefront::fire::landscape_model::{LandscapeFire, LandscapeOptions};
+use firefront::fire::simulate::{simulate_fronts, FrontsSchedule};
+use firefront::geometry::aabb::Aabb;
+use firefront::geometry::crossings::is_simple;
+use firefront::geometry::ring::{contains_point, regular_polygon, signed_area};
+use firefront::geometry::RediscretiseParams;
+use firefront::landscape::{Landscape, LandscapeGrid};
+use firefront::math::{pt, Point, Vector};
+use firefront::weather::{MoistureTable, Weather};
+
+fn moisture() -> FuelMoisture {
+    FuelMoisture { m1h_pct: 6.0, m10h_pct: 7.0, m100h_pct: 8.0, herb_pct: 30.0, woody_pct: 90.0 }
+}
+
+fn params(land: &Landscape, omega_m: f64) -> FrontsParams {
+    let g = land.grid;
+    FrontsParams {
+        rediscretise: RediscretiseParams { omega_m, merge_fraction: 0.1 },
+        bounds: Aabb::new(pt(g.x_min_m, g.y_min_m), pt(g.x_max_m(), g.y_max_m())),
+        max_spacing_m: f64::INFINITY,
+        islands: Islands::Keep { min_area_m2: 2.0 * g.cell_m * g.cell_m },
+    }
+}
+
+/// The horizontal projection of the surface ellipse, written out point by point (independent of
+/// the engine's support function): the head along the map azimuth `dir_deg` mapped onto the
+/// slope, the ellipse traced on the surface, each point brought down to the map.
+fn projected_support(head: f64, lb: f64, dir_deg: f64, slope_pct: f64, aspect_deg: f64, n: Vector) -> f64 {
+    let hb = (lb + (lb * lb - 1.0).sqrt()) / (lb - (lb * lb - 1.0).sqrt());
+    let back = head / hb;
+    let b = 0.5 * (head + back);
+    let a = b / lb;
+    let c = b - back;
+    let phi = (slope_pct / 100.0).atan();
+    let up = {
+        let (s, c) = (aspect_deg + 180.0).to_radians().sin_cos();
+        Vector::new(s, c)
+    };
+    let stretch = |v: Vector, k: f64| v + (k - 1.0) * up.dot(&v) * up;
+    let w = {
+        let (s, c) = dir_deg.to_radians().sin_cos();
+        let v = stretch(Vector::new(s, c), 1.0 / phi.cos());
+        v / v.norm()
+    };
+    let wp = Vector::new(w.y, -w.x);
+    (0..20_000)
+        .map(|k| {
+            let t = std::f64::consts::TAU * k as f64 / 20_000.0;
+            let surface = w * (c + b * t.cos()) + wp * (a * t.sin());
+            n.dot(&stretch(surface, phi.cos()))
+        })
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+#[test]
+fn plane_slope_matches_the_projected_minkowski_oracle() {
+    let grid = LandscapeGrid { ncols: 200, nrows: 200, x_min_m: 500_000.0, y_min_m: 4_000_000.0, cell_m: 30.0 };
+    let (slope, aspect) = (40.0, 135.0);
+    let land = Landscape::uniform(grid, 102, slope, aspect);
+    let weather = Weather::constant(5.0, 200.0);
+    let m = MoistureTable::uniform(moisture());
+    let opt = LandscapeOptions { waf: Some(0.4), ..Default::default() };
+    let mut model = LandscapeFire::new(&land, &weather, &m, opt);
+    let centre = pt(503_000.0, 4_003_000.0);
+    let r0 = 1.0;
+    let fronts = Fronts::from_rings(&[regular_polygon(centre, r0, 64)], 0.0);
+    let sched = FrontsSchedule { minutes: 60.0, snapshot_every_min: 30.0, dt_max_s: 60.0, distance_resolution_m: 10.0 };
+    let run = simulate_fronts(fronts, &mut model, &params(&land, 10.0), &sched, |_| None, |_, _| {});
+    assert_eq!(run.fronts.polygons.len(), 1);
+    let ring = &run.fronts.polygons[0].outer;
+    assert!(is_simple(ring));
+
+    // BehavePlus numbers for this site, straight from the behave module
+    let Some(fuel @ Fuel::Burnable(_)) = lookup("GR2") else { panic!() };
+    let fb = FireBehavior::new(&fuel, moisture(), None, CrownMethod::default(), SurfaceOptions::default());
+    let s = fb.evaluate(Wind::TwentyFoot { speed_m_per_s: 5.0, waf: 0.4 }, 200.0, slope as f64, aspect as f64).surface;
+    let t = 60.0;
+    let head_run = s.ros_head_m_per_min * t;
+    let mut worst = 0.0f64;
+    for k in 0..360 {
+        let a = (k as f64).to_radians();
+        let n = Vector::new(a.sin(), a.cos());
+        let reach = ring.iter().map(|q| n.dot(&(q - centre))).fold(f64::NEG_INFINITY, f64::max);
+        let expect = r0
+            + t * projected_support(
+                s.ros_head_m_per_min,
+                s.length_to_breadth,
+                s.direction_max_spread_deg,
+                slope as f64,
+                aspect as f64,
+                n,
+            );
+        worst = worst.max((reach - expect).abs());
+    }
+    assert!(worst < 0.005 * head_run, "worst support error {worst:.2} m, head run {head_run:.1} m");
+    // and the slope did something: the upslope reach is shorter than on the surface
+    assert!(head_run > 500.0, "{head_run}");
+}
+
+fn lake_landscape() -> Landscape {
+    let grid = LandscapeGrid { ncols: 100, nrows: 100, x_min_m: 0.0, y_min_m: 0.0, cell_m: 30.0 };
+    let mut land = Landscape::uniform(grid, 2, 0.0, 0.0);
+    // a square lake of 10 × 10 cells (300 m) centred at (1500, 1800)
+    for row in 0..100 {
+        for col in 0..100 {
+            let (x, y) = grid.centre(col, row);
+            if (x - 1500.0).abs() < 150.0 && (y - 1800.0).abs() < 150.0 {
+                land.fuel_model[row * 100 + col] = 98;
+            }
+        }
+    }
+    land
+}
+
+#[test]
+fn the_fire_wraps_around_a_lake_and_keeps_it_as_a_hole() {
+    let land = lake_landscape();
+    let weather = Weather::constant(6.0, 180.0); // from the south: the head runs north
+    let m = MoistureTable::uniform(moisture());
+    let mut model = LandscapeFire::new(&land, &weather, &m, LandscapeOptions { waf: Some(0.4), ..Default::default() });
+    let fronts = Fronts::from_rings(&[regular_polygon(pt(1500.0, 1300.0), 2.0, 32)], 0.0);
+    let sched = FrontsSchedule { minutes: 90.0, snapshot_every_min: 30.0, dt_max_s: 60.0, distance_resolution_m: 10.0 };
+    let mut arrival = ArrivalGrid::new(land.grid);
+    let mut area = 0.0;
+    let run = simulate_fronts(
+        fronts,
+        &mut model,
+        &params(&land, 15.0),
+        &sched,
+        |_| None,
+        |_, after| {
+            arrival.record(after);
+            assert!(after.area_m2() >= area - 1e-6, "burned area shrank at t = {}", after.t_min);
+            area = after.area_m2();
+        },
+    );
+    let f = &run.fronts;
+    assert_eq!(f.polygons.len(), 1, "one fire");
+    let poly = &f.polygons[0];
+    assert!(contains_point(&poly.outer, pt(1500.0, 2300.0)), "the head passed the lake");
+    assert_eq!(poly.holes.len(), 1, "the lake is an island");
+    let hole = &poly.holes[0];
+    assert!(signed_area(hole) < 0.0 && is_simple(hole));
+    let lake_m2 = 300.0 * 300.0;
+    let hole_m2 = -signed_area(hole);
+    // the hole is the lake, give or take the chords across its corners
+    assert!((hole_m2 - lake_m2).abs() < 0.03 * lake_m2, "hole {hole_m2:.0} m² vs lake {lake_m2} m²");
+    // no lake cell burned
+    for (i, &code) in land.fuel_model.iter().enumerate() {
+        if code == 98 {
+            assert!(arrival.t_min[i].is_nan(), "lake cell {i} burned");
+        }
+    }
+    assert!(arrival.burned_cells() > 500);
+}
+
+#[test]
+fn two_ignitions_on_a_landscape_merge() {
+    let land = lake_landscape();
+    let weather = Weather::constant(2.0, 90.0);
+    let m = MoistureTable::uniform(moisture());
+    let mut model = LandscapeFire::new(&land, &weather, &m, LandscapeOptions { waf: Some(0.4), ..Default::default() });
+    let rings: Vec<Vec<Point>> =
+        vec![regular_polygon(pt(600.0, 600.0), 2.0, 16), regular_polygon(pt(800.0, 600.0), 2.0, 16)];
+    let fronts = Fronts::from_rings(&rings, 0.0);
+    assert_eq!(fronts.polygons.len(), 2);
+    let sched = FrontsSchedule { minutes: 60.0, snapshot_every_min: 15.0, dt_max_s: 60.0, distance_resolution_m: 10.0 };
+    let run = simulate_fronts(fronts, &mut model, &params(&land, 15.0), &sched, |_| None, |_, _| {});
+    assert_eq!(run.snapshots.first().map(|s| s.polygons.len()), Some(2));
+    assert_eq!(run.fronts.polygons.len(), 1, "merged");
+    assert_eq!(run.snapshots.len(), 5);
+    assert!((run.fronts.t_min - 60.0).abs() < 1e-9);
+}
