@@ -7,6 +7,17 @@
 //! A cell without data holds NaN in the float layers and fuel code 0 (non-burnable).
 
 use crate::crs::Crs;
+use crate::error::{Error, Result};
+use std::path::Path;
+
+mod assemble;
+pub mod demo;
+pub mod geotiff;
+pub mod lcp;
+pub mod summary;
+pub mod terrain;
+
+pub use assemble::check_grid;
 
 /// The grid of a landscape: `ncols × nrows` square cells of `cell_m`, south-west corner at
 /// (`x_min_m`, `y_min_m`) in the landscape's CRS. Row 0 is the northern-most row.
@@ -95,6 +106,9 @@ pub struct Landscape {
     pub crs: Option<Crs>,
     /// Where it came from (a path, or `demo`), for messages and outputs.
     pub source: String,
+    /// One-line notices for the user about how the file was read (no CRS, units guessed,
+    /// slope derived from elevation, cells without data), in the order they arose.
+    pub notices: Vec<String>,
 }
 
 /// The layers of one cell.
@@ -142,6 +156,49 @@ impl Landscape {
             has_canopy: false,
             crs: None,
             source: "uniform".to_string(),
+            notices: Vec::new(),
         }
+    }
+
+    /// Read a landscape file, by its extension: FARSITE `.lcp` (a `.prj` beside it gives the
+    /// CRS), or a multi-band GeoTIFF (`.tif`, `.tiff`) in LANDFIRE's band order and units
+    /// ([`geotiff::GeoTiffUnits::LANDFIRE`]). A directory is read as one GeoTIFF per layer named
+    /// as LANDFIRE names them ([`geotiff::read_landfire_dir`]). Every problem is one message
+    /// naming the file (exit 2).
+    pub fn read(path: &Path) -> Result<Landscape> {
+        if path.is_dir() {
+            return geotiff::read_landfire_dir(path);
+        }
+        let ext = path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase());
+        match ext.as_deref() {
+            Some("lcp") => lcp::read_lcp(path),
+            Some("tif") | Some("tiff") => geotiff::read_geotiff(path, &geotiff::GeoTiffUnits::LANDFIRE),
+            _ => Err(Error::Invalid {
+                path: path.display().to_string(),
+                problems: vec![
+                    "not a landscape file firefront reads: expected a FARSITE `.lcp`, a GeoTIFF `.tif`/`.tiff`, \
+                     or a directory of LANDFIRE GeoTIFF layers"
+                        .into(),
+                ],
+            }),
+        }
+    }
+
+    /// A landscape named on the command line: `demo` is [`Landscape::demo`], anything else a
+    /// path for [`Landscape::read`].
+    pub fn open(spec: &str) -> Result<Landscape> {
+        if spec == "demo" && !Path::new(spec).exists() {
+            return Ok(Landscape::demo());
+        }
+        Landscape::read(Path::new(spec))
+    }
+
+    /// True when `spec` names a landscape rather than a scenario file: `demo`, a `.lcp`, a
+    /// `.tif`/`.tiff`, or a directory.
+    pub fn is_landscape_path(spec: &Path) -> bool {
+        let ext = spec.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase());
+        matches!(ext.as_deref(), Some("lcp") | Some("tif") | Some("tiff"))
+            || spec.is_dir()
+            || (spec == Path::new("demo") && !spec.exists())
     }
 }
