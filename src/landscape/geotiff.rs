@@ -96,18 +96,23 @@ struct Raster {
 /// grid the limits allow fit.
 const MAX_IFD_VALUE_BYTES: usize = 256 << 20;
 
+/// Most that compressed pixels expand, decoded bytes per stored byte (Deflate's bound is about
+/// 1032; LZW and PackBits stay below it).
+const MAX_EXPANSION: f64 = 1100.0;
+
 /// Read a multi-band landscape GeoTIFF (LANDFIRE's band order).
 pub fn read_geotiff(path: &Path, units: &GeoTiffUnits) -> Result<Landscape> {
     let name = path.display().to_string();
     let invalid = |problems: Vec<String>| Error::Invalid { path: name.clone(), problems };
     let file = std::fs::File::open(path).map_err(|source| Error::Read { path: path.to_path_buf(), source })?;
-    let raster = decode(std::io::BufReader::new(file), &name).map_err(|p| invalid(vec![p]))?;
+    let len = file.metadata().map_err(|source| Error::Read { path: path.to_path_buf(), source })?.len();
+    let raster = decode(std::io::BufReader::new(file), len, &name).map_err(|p| invalid(vec![p]))?;
     from_bands(raster, &name, units).map_err(invalid)
 }
 
 /// [`read_geotiff`] on a file held in memory.
 pub fn parse_geotiff(bytes: &[u8], source: &str, units: &GeoTiffUnits) -> std::result::Result<Landscape, Vec<String>> {
-    let raster = decode(std::io::Cursor::new(bytes), source).map_err(|p| vec![p])?;
+    let raster = decode(std::io::Cursor::new(bytes), bytes.len() as u64, source).map_err(|p| vec![p])?;
     from_bands(raster, source, units)
 }
 
@@ -173,7 +178,8 @@ fn read_single(path: &Path, on: Option<(&LandscapeGrid, &Path)>) -> Result<Raste
     let name = path.display().to_string();
     let invalid = |p: String| Error::Invalid { path: name.clone(), problems: vec![p] };
     let file = std::fs::File::open(path).map_err(|source| Error::Read { path: path.to_path_buf(), source })?;
-    let raster = decode(std::io::BufReader::new(file), &name).map_err(invalid)?;
+    let len = file.metadata().map_err(|source| Error::Read { path: path.to_path_buf(), source })?.len();
+    let raster = decode(std::io::BufReader::new(file), len, &name).map_err(invalid)?;
     if raster.bands.len() != 1 {
         return Err(invalid(format!("wrong band count: {} bands, a layer file has one", raster.bands.len())));
     }
@@ -420,8 +426,8 @@ fn crs_of(keys: Option<&GeoKeys>, notices: &mut Vec<String>) -> Option<crate::cr
 /// Decode a GeoTIFF: its first image, every band, georeference and GeoKeys. The declared size
 /// is checked against the limits and the memory budget before the pixels are read; a panic
 /// inside the decoder (it should have none) becomes a message, not a crash.
-fn decode<R: Read + Seek>(reader: R, source: &str) -> std::result::Result<Raster, String> {
-    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| decode_inner(reader, source))) {
+fn decode<R: Read + Seek>(reader: R, file_len: u64, source: &str) -> std::result::Result<Raster, String> {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| decode_inner(reader, file_len, source))) {
         Ok(r) => r,
         Err(_) => Err("not a GeoTIFF the decoder can read (it failed inside)".into()),
     }
@@ -432,7 +438,7 @@ fn tiff_err(what: &str) -> impl Fn(tiff::TiffError) -> String + '_ {
 }
 
 // Long by design: header, georeference, budget, pixels, each step with its own message.
-fn decode_inner<R: Read + Seek>(reader: R, source: &str) -> std::result::Result<Raster, String> {
+fn decode_inner<R: Read + Seek>(reader: R, file_len: u64, source: &str) -> std::result::Result<Raster, String> {
     let (budget, _) = crate::budget::budget();
     let mut limits = Limits::default();
     limits.decoding_buffer_size = usize::try_from(budget).unwrap_or(usize::MAX);
@@ -453,7 +459,22 @@ fn decode_inner<R: Read + Seek>(reader: R, source: &str) -> std::result::Result<
     let pixel_is_point = geokeys.as_ref().is_some_and(|k| geokey_short(k, 1025) == Some(2));
     let grid = georeference(&mut d, w as usize, h as usize, pixel_is_point)?;
     assemble::check_grid(&grid)?;
-    assemble::check_budget(source, &grid, samples as f64 * (bits as f64 / 8.0).max(1.0))?;
+    let sample_bytes = samples as f64 * (bits as f64 / 8.0).max(1.0);
+    assemble::check_budget(source, &grid, sample_bytes)?;
+    // the pixels must fit in the file: stored plainly, byte for byte; compressed, within what
+    // Deflate, LZW or PackBits can expand to
+    let compression = d.find_tag_unsigned::<u16>(Tag::Compression).map_err(tiff_err("Compression"))?.unwrap_or(1);
+    let most = file_len as f64 * if compression == 1 { 1.0 } else { MAX_EXPANSION };
+    let need = grid.len() as f64 * sample_bytes;
+    if need > most {
+        return Err(format!(
+            "declared size the bytes cannot hold: {} × {} cells × {samples} samples of {bits} bits need {need} bytes, \
+             the file holds {file_len}{}",
+            grid.ncols,
+            grid.nrows,
+            if compression == 1 { "" } else { " (compressed)" }
+        ));
+    }
     let nodata = match d.find_tag(Tag::GdalNodata).map_err(tiff_err("GDAL_NODATA"))? {
         Some(v) => {
             let s = v.into_string().map_err(tiff_err("GDAL_NODATA"))?;
@@ -490,6 +511,17 @@ fn geokeys<R: Read + Seek>(d: &mut Decoder<R>) -> std::result::Result<Option<Geo
         None => String::new(),
     };
     Ok(Some(GeoKeys { directory, doubles, ascii }))
+}
+
+/// The raw GeoKeys of a GeoTIFF (tags 34735–34737), `None` when it has none: what
+/// [`crate::crs::Crs::from_geokeys`] is handed.
+pub fn read_geokeys(path: &Path) -> Result<Option<GeoKeys>> {
+    let name = path.display().to_string();
+    let file = std::fs::File::open(path).map_err(|source| Error::Read { path: path.to_path_buf(), source })?;
+    let mut d = Decoder::new(std::io::BufReader::new(file))
+        .map_err(tiff_err("not a TIFF file"))
+        .map_err(|p| Error::Invalid { path: name.clone(), problems: vec![p] })?;
+    geokeys(&mut d).map_err(|p| Error::Invalid { path: name, problems: vec![p] })
 }
 
 /// The value of a short GeoKey held in the directory itself (location 0).

@@ -3,9 +3,9 @@
 //!
 //! Slope in percent (rise/run × 100); aspect the direction the slope faces (downslope),
 //! degrees clockwise from north in [0, 360), 0 on flat cells. Rows run north to south, as in
-//! the landscape files. At the grid's edges and next to NODATA the missing neighbours take the
-//! centre cell's value (so an edge cell sees the slope of its inner neighbours only); a NODATA
-//! centre gives NaN.
+//! the landscape files. At the grid's edges and next to NODATA a missing neighbour is
+//! extrapolated linearly through the centre from the opposite neighbour (exact on planes; a
+//! corner's from its two axis neighbours), or takes the centre's value when nothing is left; a NODATA centre gives NaN.
 
 /// (slope %, aspect °) of every cell of a row-major `ncols × nrows` elevation grid (row 0
 /// north) of square cells of `cell_m`. NaN elevations are NODATA.
@@ -16,16 +16,12 @@ pub fn slope_aspect_horn(elevation_m: &[f32], ncols: usize, nrows: usize, cell_m
     if elevation_m.len() != n || !(cell_m > 0.0) {
         return (slope, aspect);
     }
-    let at = |c: isize, r: isize, centre: f64| -> f64 {
+    let at = |c: isize, r: isize| -> Option<f64> {
         if c < 0 || r < 0 || c >= ncols as isize || r >= nrows as isize {
-            return centre;
+            return None;
         }
         let v = elevation_m[r as usize * ncols + c as usize] as f64;
-        if v.is_nan() {
-            centre
-        } else {
-            v
-        }
+        (!v.is_nan()).then_some(v)
     };
     for r in 0..nrows {
         for c in 0..ncols {
@@ -35,15 +31,24 @@ pub fn slope_aspect_horn(elevation_m: &[f32], ncols: usize, nrows: usize, cell_m
                 continue;
             }
             let (ci, ri) = (c as isize, r as isize);
+            // a missing neighbour is extrapolated through the centre from the opposite one
+            // (exact on a plane), or takes the centre's value when both are missing
+            let axis = |dc: isize, dr: isize| {
+                at(ci + dc, ri + dr).or_else(|| at(ci - dc, ri - dr).map(|o| 2.0 * e - o)).unwrap_or(e)
+            };
+            // a diagonal with both ends missing (a corner) from the two axis neighbours
+            let z = |dc: isize, dr: isize| {
+                if dc == 0 || dr == 0 {
+                    return axis(dc, dr);
+                }
+                at(ci + dc, ri + dr)
+                    .or_else(|| at(ci - dc, ri - dr).map(|o| 2.0 * e - o))
+                    .unwrap_or_else(|| axis(dc, 0) + axis(0, dr) - e)
+            };
             // a b c / d e f / g h i, row above (north) first
-            let a = at(ci - 1, ri - 1, e);
-            let b = at(ci, ri - 1, e);
-            let cc = at(ci + 1, ri - 1, e);
-            let d = at(ci - 1, ri, e);
-            let f = at(ci + 1, ri, e);
-            let g = at(ci - 1, ri + 1, e);
-            let h = at(ci, ri + 1, e);
-            let ii = at(ci + 1, ri + 1, e);
+            let (a, b, cc) = (z(-1, -1), z(0, -1), z(1, -1));
+            let (d, f) = (z(-1, 0), z(1, 0));
+            let (g, h, ii) = (z(-1, 1), z(0, 1), z(1, 1));
             let dz_dx = ((cc + 2.0 * f + ii) - (a + 2.0 * d + g)) / (8.0 * cell_m);
             let dz_dy_north = ((a + 2.0 * b + cc) - (g + 2.0 * h + ii)) / (8.0 * cell_m);
             let (s, asp) = slope_aspect_from_gradient(dz_dx, dz_dy_north);
