@@ -74,6 +74,9 @@ pub(crate) struct Decoded {
     pub notices: Vec<String>,
 }
 
+/// The notice of a landscape without a CRS.
+pub(crate) const NO_CRS: &str = "no CRS: outputs stay in the file's coordinates, WGS84 copies are skipped";
+
 /// Most distinct unknown fuel codes listed in one message.
 const MAX_LISTED_CODES: usize = 8;
 
@@ -156,8 +159,8 @@ pub(crate) fn assemble(d: Decoded, source: &str) -> Result<Landscape, Vec<String
     } else {
         (d.slope_pct.unwrap_or_default(), d.aspect_deg.unwrap_or_default())
     };
-    if d.crs.is_none() {
-        notices.push("no CRS: outputs stay in the file's coordinates, WGS84 copies are skipped".into());
+    if d.crs.is_none() && !notices.iter().any(|n| n.starts_with("CRS:")) {
+        notices.push(NO_CRS.into());
     }
     let has_canopy = d.canopy.is_some();
     let canopy = d.canopy.unwrap_or_else(|| Canopy {

@@ -56,7 +56,8 @@ impl Landscape {
     /// module decodes EPSG codes (`None` until then, with the usual notice).
     pub fn demo() -> Landscape {
         let n = DEMO_CELLS;
-        let grid = LandscapeGrid { ncols: n, nrows: n, x_min_m: DEMO_X_MIN_M, y_min_m: DEMO_Y_MIN_M, cell_m: DEMO_CELL_M };
+        let grid =
+            LandscapeGrid { ncols: n, nrows: n, x_min_m: DEMO_X_MIN_M, y_min_m: DEMO_Y_MIN_M, cell_m: DEMO_CELL_M };
         let lake_level_m = ground_m(DEMO_LAKE_CENTRE_M.0, DEMO_LAKE_CENTRE_M.1);
         let local = |c: usize, r: usize| ((c as f64 + 0.5) * DEMO_CELL_M, ((n - r) as f64 - 0.5) * DEMO_CELL_M);
         let mut elevation_m = Vec::with_capacity(n * n);
@@ -108,7 +109,7 @@ impl Landscape {
         let crs = crate::crs::Crs::from_epsg(5070).ok();
         let mut notices = Vec::new();
         if crs.is_none() {
-            notices.push("no CRS: outputs stay in the file's coordinates, WGS84 copies are skipped".into());
+            notices.push(super::assemble::NO_CRS.into());
         }
         Landscape {
             grid,

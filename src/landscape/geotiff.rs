@@ -164,7 +164,10 @@ fn read_layers(paths: &LayerPaths, units: &GeoTiffUnits, source: &str, mut notic
     let aspect = optional(&paths.aspect)?;
     let cover = optional(&paths.canopy_cover)?;
     let canopy = if given == 3 {
-        Some([optional(canopy_paths[0])?, optional(canopy_paths[1])?, optional(canopy_paths[2])?].map(Option::unwrap_or_default))
+        Some(
+            [optional(canopy_paths[0])?, optional(canopy_paths[1])?, optional(canopy_paths[2])?]
+                .map(Option::unwrap_or_default),
+        )
     } else {
         None
     };
@@ -417,7 +420,9 @@ fn crs_of(keys: Option<&GeoKeys>, notices: &mut Vec<String>) -> Option<crate::cr
     match crate::crs::Crs::from_geokeys(keys) {
         Ok(c) => Some(c),
         Err(e) => {
-            notices.push(format!("CRS: the GeoKeys could not be used ({e})"));
+            notices.push(format!(
+                "CRS: the GeoKeys could not be used ({e}); outputs stay in the file's coordinates, WGS84 copies are skipped"
+            ));
             None
         }
     }
@@ -454,7 +459,8 @@ fn decode_inner<R: Read + Seek>(reader: R, file_len: u64, source: &str) -> std::
     if samples == 0 {
         return Err("SamplesPerPixel: 0".into());
     }
-    let planar = d.find_tag_unsigned::<u16>(Tag::PlanarConfiguration).map_err(tiff_err("PlanarConfiguration"))? == Some(2);
+    let planar =
+        d.find_tag_unsigned::<u16>(Tag::PlanarConfiguration).map_err(tiff_err("PlanarConfiguration"))? == Some(2);
     let geokeys = geokeys(&mut d)?;
     let pixel_is_point = geokeys.as_ref().is_some_and(|k| geokey_short(k, 1025) == Some(2));
     let grid = georeference(&mut d, w as usize, h as usize, pixel_is_point)?;
@@ -527,12 +533,7 @@ pub fn read_geokeys(path: &Path) -> Result<Option<GeoKeys>> {
 /// The value of a short GeoKey held in the directory itself (location 0).
 pub fn geokey_short(keys: &GeoKeys, key: u16) -> Option<u16> {
     let count = *keys.directory.get(3)? as usize;
-    keys.directory
-        .get(4..)?
-        .chunks_exact(4)
-        .take(count)
-        .find(|e| e[0] == key && e[1] == 0)
-        .map(|e| e[3])
+    keys.directory.get(4..)?.chunks_exact(4).take(count).find(|e| e[0] == key && e[1] == 0).map(|e| e[3])
 }
 
 /// The grid from ModelPixelScale + ModelTiepoint or a north-up ModelTransformation.
@@ -586,13 +587,7 @@ fn georeference<R: Read + Seek>(
         return Err(format!("georeference: cells of {sx} × {sy}; firefront needs square cells"));
     }
     let half = if pixel_is_point { 0.5 * sx } else { 0.0 };
-    Ok(LandscapeGrid {
-        ncols,
-        nrows,
-        x_min_m: x_left - half,
-        y_min_m: y_top + half - nrows as f64 * sx,
-        cell_m: sx,
-    })
+    Ok(LandscapeGrid { ncols, nrows, x_min_m: x_left - half, y_min_m: y_top + half - nrows as f64 * sx, cell_m: sx })
 }
 
 /// The decoded samples as one NaN-for-NODATA f32 vector per band, or `None` when the buffer

@@ -167,10 +167,7 @@ impl LcpHeader {
     /// Parse the first [`HEADER_BYTES`] of `bytes`.
     pub fn parse(bytes: &[u8]) -> std::result::Result<Self, String> {
         let Some(head) = bytes.get(..HEADER_BYTES) else {
-            return Err(format!(
-                "truncated: {} bytes, shorter than the {HEADER_BYTES}-byte LCP header",
-                bytes.len()
-            ));
+            return Err(format!("truncated: {} bytes, shorter than the {HEADER_BYTES}-byte LCP header", bytes.len()));
         };
         let mut b = [0u8; HEADER_BYTES];
         b.copy_from_slice(head);
@@ -278,10 +275,7 @@ impl LcpHeader {
         };
         assemble::check_grid(&grid)?;
         if !(self.y_res.is_finite() && (self.y_res - self.x_res).abs() <= 1e-6 * self.x_res) {
-            return Err(format!(
-                "cell size: {} × {} (x × y); firefront needs square cells",
-                self.x_res, self.y_res
-            ));
+            return Err(format!("cell size: {} × {} (x × y); firefront needs square cells", self.x_res, self.y_res));
         }
         // the edges must agree with columns × resolution (within half a cell)
         for (what, span, n) in
@@ -289,10 +283,7 @@ impl LcpHeader {
         {
             let want = n as f64 * self.x_res;
             if !((span - want).abs() <= 0.5 * self.x_res) {
-                return Err(format!(
-                    "georeference: {what} = {span}, but {n} cells of {} make {want}",
-                    self.x_res
-                ));
+                return Err(format!("georeference: {what} = {span}, but {n} cells of {} make {want}", self.x_res));
             }
         }
         Ok(grid)
@@ -423,9 +414,8 @@ fn decode_cells(
             .collect()
     };
     let unit = |k: usize| h.units[k];
-    let bad_code = |k: usize, expected: &str| {
-        format!("{} units: code {}, expected {expected}", THEME_NAMES[k], h.units[k])
-    };
+    let bad_code =
+        |k: usize, expected: &str| format!("{} units: code {}, expected {expected}", THEME_NAMES[k], h.units[k]);
     let nan = f32::NAN;
 
     let elevation_scale = match unit(0) {
@@ -552,10 +542,7 @@ fn decode_cells(
                 (0.01, false)
             }
             _ => {
-                problems.push(bad_code(
-                    7,
-                    "1 (kg/m³), 2 (lb/ft³), 3 (kg/m³ × 100) or 4 (lb/ft³ × 1000)",
-                ));
+                problems.push(bad_code(7, "1 (kg/m³), 2 (lb/ft³), 3 (kg/m³ × 100) or 4 (lb/ft³ × 1000)"));
                 (0.01, false)
             }
         };
@@ -621,6 +608,8 @@ fn rescale_implausible(
     }
 }
 
+const CONSEQUENCE: &str = "outputs stay in the file's coordinates, WGS84 copies are skipped";
+
 /// The CRS from the `.prj` beside `path`, if there is one, and a notice when it cannot be used.
 fn crs_beside(path: &Path) -> (Option<crate::crs::Crs>, Option<String>) {
     let prj = ["prj", "PRJ"].iter().map(|e| path.with_extension(e)).find(|p| p.is_file());
@@ -628,9 +617,9 @@ fn crs_beside(path: &Path) -> (Option<crate::crs::Crs>, Option<String>) {
     match crate::budget::read_text_limited(&prj, 1 << 20) {
         Ok(text) => match crate::crs::Crs::from_wkt(&text) {
             Ok(crs) => (Some(crs), None),
-            Err(e) => (None, Some(format!("CRS: {} not understood ({e})", prj.display()))),
+            Err(e) => (None, Some(format!("CRS: {} not understood ({e}); {}", prj.display(), CONSEQUENCE))),
         },
-        Err(e) => (None, Some(format!("CRS: {e}"))),
+        Err(e) => (None, Some(format!("CRS: {e}; {CONSEQUENCE}"))),
     }
 }
 
@@ -666,7 +655,8 @@ pub fn write_lcp(l: &Landscape) -> Vec<u8> {
     }
     let g = &l.grid;
     let centre = (0.5 * (g.x_min_m + g.x_max_m()), 0.5 * (g.y_min_m + g.y_max_m()));
-    let latitude = l.crs.as_ref().and_then(|c| c.to_wgs84(centre.0, centre.1).ok()).map_or(0, |(_, lat)| lat.round() as i32);
+    let latitude =
+        l.crs.as_ref().and_then(|c| c.to_wgs84(centre.0, centre.1).ok()).map_or(0, |(_, lat)| lat.round() as i32);
     let header = LcpHeader {
         crown_flag: if l.has_canopy { FLAG_PRESENT } else { FLAG_ABSENT },
         ground_flag: FLAG_ABSENT,
@@ -724,7 +714,7 @@ mod tests {
         assert_eq!(f64_at(&b, WEST_AT), 500_000.0);
         assert_eq!(f64_at(&b, NORTH_AT), 4_100_060.0);
         assert_eq!(i16_at(&b, UNITS_AT + 2 * 5), 3); // canopy height m × 10
-        // elevation theme: lo 100, hi 105, 5 distinct values (one NODATA)
+                                                     // elevation theme: lo 100, hi 105, 5 distinct values (one NODATA)
         assert_eq!((i32_at(&b, 44), i32_at(&b, 48), i32_at(&b, 52)), (100, 105, 5));
         // first cell, fourth band (fuel) right after the header
         assert_eq!(i16::from_le_bytes([bytes[HEADER_BYTES + 6], bytes[HEADER_BYTES + 7]]), 102);

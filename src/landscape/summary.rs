@@ -68,8 +68,7 @@ pub fn summary(l: &Landscape) -> String {
     );
     let _ = writeln!(s, "  extent: x {} to {} m, y {} to {} m", g.x_min_m, g.x_max_m(), g.y_min_m, g.y_max_m());
     let _ = writeln!(s, "  CRS: {}", l.crs.as_ref().map_or("none".to_string(), |c| c.name.clone()));
-    let fuels: Vec<String> =
-        fuel_counts(l).iter().map(|(&f, &n)| format!("{} {f}: {n}", fuel_code(f))).collect();
+    let fuels: Vec<String> = fuel_counts(l).iter().map(|(&f, &n)| format!("{} {f}: {n}", fuel_code(f))).collect();
     let _ = writeln!(s, "  fuels (code: cells): {}", fuels.join(", "));
     let mut layers: Vec<(&str, &[f32])> = vec![
         ("elevation_m", &l.elevation_m),

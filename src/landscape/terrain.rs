@@ -104,7 +104,7 @@ mod tests {
         // (gx, gy) → downslope azimuth
         for (gx, gy, az) in [(-0.3, 0.0, 90.0), (0.3, 0.0, 270.0), (0.0, -0.3, 0.0), (-0.2, -0.2, 45.0)] {
             let (s, a) = slope_aspect_horn(&plane(gx, gy, 4, 10.0), 4, 4, 10.0);
-            let want = 100.0 * (gx as f64).hypot(gy);
+            let want = 100.0 * gx.hypot(gy);
             assert!((s[5] as f64 - want).abs() < 1e-2, "slope {} want {want}", s[5]);
             assert!((a[5] as f64 - az).abs() < 1e-2, "aspect {} want {az}", a[5]);
         }
