@@ -3,6 +3,7 @@
 
 pub mod esri;
 pub mod geojson;
+pub mod geotiff;
 pub mod perimeters;
 pub mod plot;
 pub mod replay;
