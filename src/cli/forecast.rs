@@ -409,16 +409,32 @@ fn write_outputs(
     fields: &str,
 ) -> Result<()> {
     let w = r.window;
-    write_atomic(&out.join("burn_probability.asc"), esri_ascii(&r.grid, w, &r.probability, 4).as_bytes())?;
+    // Each ESRI grid gets a `.prj` naming the local plane's CRS, so a GIS lays it under the
+    // WGS84 perimeters.
+    let prj = match s.georef.crs() {
+        Ok(c) => Some(c.to_esri_wkt()),
+        Err(e) => {
+            eprintln!("notice: no .prj beside the grids: {e}");
+            None
+        }
+    };
+    let write_grid = |name: &str, text: String| -> Result<()> {
+        write_atomic(&out.join(name), text.as_bytes())?;
+        if let Some(p) = &prj {
+            write_atomic(&out.join(Path::new(name).with_extension("prj")), p.as_bytes())?;
+        }
+        Ok(())
+    };
+    write_grid("burn_probability.asc", esri_ascii(&r.grid, w, &r.probability, 4))?;
     firefront::output::plot::burn_probability_png(&out.join("burn_probability.png"), r, &cfg.start_ring)?;
     let mut grids = Vec::new();
     for (q, g) in &r.arrival_quantiles {
         let name = format!("arrival_p{:02}_min.asc", (q * 100.0).round() as u32);
-        write_atomic(&out.join(&name), esri_ascii(&r.grid, w, g, 2).as_bytes())?;
+        write_grid(&name, esri_ascii(&r.grid, w, g, 2))?;
         grids.push(name);
     }
     if let Some(ta) = &r.truth_arrival_min {
-        write_atomic(&out.join("true_arrival_min.asc"), esri_ascii(&r.grid, w, ta, 2).as_bytes())?;
+        write_grid("true_arrival_min.asc", esri_ascii(&r.grid, w, ta, 2))?;
         grids.push("true_arrival_min.asc".into());
     }
     // Perimeters: CSV (ring 0 = outer, ≥ 1 = holes) and GeoJSON.

@@ -1,23 +1,42 @@
 //! GeoJSON (RFC 7946): WGS84 longitude/latitude through the scenario's geo-reference.
 //!
-//! The local plane (x east, y north, metres from the domain's south-west corner) is mapped by a
-//! local equirectangular projection around the corner (lat0, lon0):
-//! lat = lat0 + y / R · 180/π, lon = lon0 + x / (R cos lat0) · 180/π, R = 6 371 008.8 m (mean
-//! Earth radius). Over a 25 km domain at mid latitudes this is within a few metres of a proper
-//! transverse Mercator; it is a documented reference, not survey-grade geodesy.
+//! The local plane (x east, y north, metres from the domain's south-west corner) is the CRS
+//! [`Crs::local_plane`]: a transverse Mercator on WGS84 centred on the corner (lat0, lon0),
+//! run by proj4rs. The same definition goes into the `.prj` beside the ESRI grids, so grids and
+//! perimeters overlay in a GIS.
 
+use crate::crs::Crs;
 use crate::math::Point;
 use crate::scenario::GeoRef;
 use serde_json::{json, Value};
+use std::cell::RefCell;
 
-const EARTH_RADIUS_M: f64 = 6_371_008.8;
+thread_local! {
+    // Building a CRS parses its definition: keep the last one (every output of a run shares
+    // one origin) instead of rebuilding it per vertex.
+    static LOCAL: RefCell<Option<((u64, u64), Result<Crs, String>)>> = const { RefCell::new(None) };
+}
 
 impl GeoRef {
-    /// WGS84 `[lon, lat]` of a local point, degrees, rounded to 1e-7° (about 1 cm).
+    /// The local plane's CRS (an error only for an origin outside the validated range).
+    pub fn crs(&self) -> Result<Crs, String> {
+        Crs::local_plane(self.origin_lat_deg, self.origin_lon_deg)
+    }
+
+    /// WGS84 `[lon, lat]` of a local point, degrees, rounded to 1e-7° (about 1 cm); NaN (null
+    /// in JSON) for a point the projection cannot take.
     pub fn to_lon_lat(&self, p: Point) -> [f64; 2] {
-        let lat = self.origin_lat_deg + (p.y / EARTH_RADIUS_M).to_degrees();
-        let lon = self.origin_lon_deg + (p.x / (EARTH_RADIUS_M * self.origin_lat_deg.to_radians().cos())).to_degrees();
-        [(lon * 1e7).round() / 1e7, (lat * 1e7).round() / 1e7]
+        let key = (self.origin_lat_deg.to_bits(), self.origin_lon_deg.to_bits());
+        LOCAL.with(|cell| {
+            let mut c = cell.borrow_mut();
+            if c.as_ref().is_none_or(|(k, _)| *k != key) {
+                *c = Some((key, self.crs()));
+            }
+            match c.as_ref().map(|(_, crs)| crs.as_ref().map(|crs| crs.to_wgs84(p.x, p.y))) {
+                Some(Ok(Ok((lon, lat)))) => [(lon * 1e7).round() / 1e7, (lat * 1e7).round() / 1e7],
+                _ => [f64::NAN, f64::NAN],
+            }
+        })
     }
 
     /// A closed GeoJSON linear ring (first position repeated last), counter-clockwise.
@@ -56,12 +75,18 @@ mod tests {
     use crate::math::pt;
 
     #[test]
-    fn one_km_north_is_about_0_009_degrees() {
+    fn local_plane_positions_match_proj() {
+        // Reference: PROJ 9.1.1, echo X Y | gdaltransform -s_srs "+proj=tmerc +lat_0=35
+        // +lon_0=33 +k=1 +x_0=0 +y_0=0 +datum=WGS84 +units=m +no_defs" -t_srs EPSG:4326.
+        // (The equirectangular formula used before put 1 km north at 35.0089932°, 2.3 m short.)
         let g = GeoRef { origin_lat_deg: 35.0, origin_lon_deg: 33.0 };
-        let [lon, lat] = g.to_lon_lat(pt(0.0, 1000.0));
-        assert_eq!(lon, 33.0);
-        assert!((lat - 35.0 - 0.0089932).abs() < 1e-6);
-        let [lon, _] = g.to_lon_lat(pt(1000.0, 0.0));
-        assert!((lon - 33.0 - 0.0109786).abs() < 1e-6);
+        assert_eq!(g.to_lon_lat(pt(0.0, 0.0)), [33.0, 35.0]);
+        assert_eq!(g.to_lon_lat(pt(0.0, 1000.0)), [33.0, 35.0090138]);
+        assert_eq!(g.to_lon_lat(pt(1000.0, 0.0)), [33.0109543, 34.9999995]);
+        assert_eq!(g.to_lon_lat(pt(25_000.0, 25_000.0)), [33.2746116, 35.2250302]);
+        // Another origin in the same thread replaces the cached CRS.
+        let h = GeoRef { origin_lat_deg: -33.9, origin_lon_deg: 18.4 };
+        assert_eq!(h.to_lon_lat(pt(0.0, 0.0)), [18.4, -33.9]);
+        assert_eq!(g.to_lon_lat(pt(0.0, 1000.0)), [33.0, 35.0090138]);
     }
 }

@@ -17,7 +17,7 @@ pub(super) const KEY_DOCS: &[(&str, &str)] = &[
     ("domain.size_m", "side G, m (paper: 25 km)"),
     (
         "georef",
-        "geo-reference for GeoJSON: WGS84 position of the domain's south-west corner, local equirectangular projection",
+        "geo-reference for GeoJSON and .prj files: WGS84 position of the domain's south-west corner, transverse Mercator centred on it",
     ),
     ("georef.origin_lat_deg", "latitude of (0, 0), degrees north"),
     ("georef.origin_lon_deg", "longitude of (0, 0), degrees east"),

@@ -73,8 +73,8 @@ impl Default for DomainCfg {
     }
 }
 
-/// Geo-reference of the local plane: the domain's south-west corner in WGS84, and a local
-/// equirectangular projection around it (error below 0.1 m over 25 km at mid latitudes).
+/// Geo-reference of the local plane: the domain's south-west corner in WGS84; the plane is the
+/// transverse Mercator centred on it (`crate::crs::Crs::local_plane`, see `GeoRef::crs`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct GeoRef {
