@@ -338,3 +338,21 @@ fn crs_is_send_and_sync() {
     fn f<T: Send + Sync>() {}
     f::<Crs>();
 }
+
+#[test]
+fn landfire_clip_geokeys() {
+    // The GeoKeys of LC20_Elev_220.tif, a LANDFIRE 2020 elevation clip (pyretechnics' test data,
+    // cropped by gdal_translate; tests/fixtures/landfire in the landscape readers' work), dumped
+    // tag by tag from the file at development time.
+    let k = GeoKeys {
+        directory: vec![
+            1, 1, 0, 7, 1024, 0, 1, 1, 1025, 0, 1, 1, 1026, 34737, 21, 0, 2049, 34737, 6, 21, 2054, 0, 1, 9102, 3072,
+            0, 1, 5070, 3076, 0, 1, 9001,
+        ],
+        doubles: vec![],
+        ascii: "NAD83 / Conus Albers|NAD83|".into(),
+    };
+    let c = Crs::from_geokeys(&k).unwrap();
+    assert_eq!(c.epsg(), Some(5070));
+    check(&c, EPSG_5070);
+}
