@@ -38,7 +38,9 @@ pub mod planning;
 pub mod scenario;
 pub mod staged;
 pub mod study;
+pub mod text_input;
 pub mod uav;
+pub mod vector_input;
 pub mod weather;
 
 pub use error::{Error, Result};

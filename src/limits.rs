@@ -37,6 +37,13 @@
 //! | worker threads (`--threads`, `RAYON_NUM_THREADS`) | [1, 4096] and within the memory budget |
 //! | scenario files | at most 16 MiB |
 //! | ESRI grids | ncols, nrows integers in [1, 10⁶], at most 10⁹ cells, finite georeference |
+//! | weather streams (CSV, `.wnd`, `.wtr`, `.wxs`), `.fms` | at most 16 MiB and 100 000 rows, times within a year (±527 040 min) of the start, strictly increasing |
+//! | 20-ft wind speeds in weather streams and wind grids | [0, 100 m/s]; directions (FROM) [0, 360°] |
+//! | dead fuel moistures (1-h, 10-h, 100-h) | [1, 100] % |
+//! | live fuel moistures (herbaceous, woody) | [10, 400] % |
+//! | `.fms` fuel model numbers | [0, 256] (0: every model) |
+//! | gridded wind periods | at most 10 000, their grids within the memory budget |
+//! | ignition and barrier files (CSV, GeoJSON, shapefile) | at most 256 MiB, 100 000 features, 10⁶ vertices in all, finite coordinates (longitude [−180, 180]°, latitude [−90, 90]°) |
 //!
 //! Sizes that depend on several inputs (lattices, grids, member arrays) are also checked
 //! against the memory budget ([`crate::budget`]) before they are allocated.
@@ -109,6 +116,28 @@ pub const MAX_SCENARIO_BYTES: u64 = 16 * 1024 * 1024;
 pub const MAX_GRID_AXIS: f64 = 1_000_000.0;
 /// Most cells of an ESRI grid.
 pub const MAX_GRID_CELLS: f64 = 1e9;
+/// Largest weather stream or `.fms` file, bytes.
+pub const MAX_WEATHER_BYTES: u64 = 16 * 1024 * 1024;
+/// Most rows (periods) of a weather stream.
+pub const MAX_WEATHER_PERIODS: usize = 100_000;
+/// Farthest a weather row may lie from the start, min (a leap year).
+pub const MAX_WEATHER_SPAN_MIN: f64 = 527_040.0;
+/// Smallest and largest dead fuel moisture (1-h, 10-h, 100-h), %.
+pub const MIN_DEAD_MOISTURE_PCT: f64 = 1.0;
+pub const MAX_DEAD_MOISTURE_PCT: f64 = 100.0;
+/// Smallest and largest live fuel moisture (herbaceous, woody), %.
+pub const MIN_LIVE_MOISTURE_PCT: f64 = 10.0;
+pub const MAX_LIVE_MOISTURE_PCT: f64 = 400.0;
+/// Largest fuel model number in an `.fms` file.
+pub const MAX_FUEL_MODEL_NUMBER: f64 = 256.0;
+/// Most periods of a gridded wind series.
+pub const MAX_WIND_GRID_PERIODS: usize = 10_000;
+/// Largest ignition or barrier file (CSV, GeoJSON, `.shp`), bytes.
+pub const MAX_VECTOR_BYTES: u64 = 256 * 1024 * 1024;
+/// Most features of an ignition or barrier file.
+pub const MAX_VECTOR_FEATURES: usize = 100_000;
+/// Most vertices of an ignition or barrier file, all features together.
+pub const MAX_VECTOR_VERTICES: usize = 1_000_000;
 /// Most problems listed for one file (the count of the rest is given).
 pub const MAX_PROBLEMS_LISTED: usize = 100;
 

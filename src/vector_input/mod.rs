@@ -1,0 +1,1 @@
+//! Ignitions and barriers (placeholder).
