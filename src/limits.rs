@@ -43,7 +43,7 @@
 //! | live fuel moistures (herbaceous, woody) | [10, 400] % |
 //! | `.fms` fuel model numbers | [0, 256] (0: every model) |
 //! | gridded wind periods | at most 10 000, their grids within the memory budget |
-//! | ignition and barrier files (CSV, GeoJSON, shapefile) | at most 256 MiB, 100 000 features, 10⁶ vertices in all, finite coordinates (longitude [−180, 180]°, latitude [−90, 90]°) |
+//! | ignition and barrier files (CSV, GeoJSON, shapefile) | at most 64 MiB, 100 000 features, 10⁶ vertices in all, finite coordinates (projected within ±10⁸ m; longitude [−180, 180]°, latitude [−90, 90]°) |
 //!
 //! Sizes that depend on several inputs (lattices, grids, member arrays) are also checked
 //! against the memory budget ([`crate::budget`]) before they are allocated.
@@ -133,11 +133,13 @@ pub const MAX_FUEL_MODEL_NUMBER: f64 = 256.0;
 /// Most periods of a gridded wind series.
 pub const MAX_WIND_GRID_PERIODS: usize = 10_000;
 /// Largest ignition or barrier file (CSV, GeoJSON, `.shp`), bytes.
-pub const MAX_VECTOR_BYTES: u64 = 256 * 1024 * 1024;
+pub const MAX_VECTOR_BYTES: u64 = 64 * 1024 * 1024;
 /// Most features of an ignition or barrier file.
 pub const MAX_VECTOR_FEATURES: usize = 100_000;
 /// Most vertices of an ignition or barrier file, all features together.
 pub const MAX_VECTOR_VERTICES: usize = 1_000_000;
+/// Largest |x| or |y| of a projected coordinate in an ignition or barrier file, m.
+pub const MAX_PROJECTED_COORD_M: f64 = 1e8;
 /// Most problems listed for one file (the count of the rest is given).
 pub const MAX_PROBLEMS_LISTED: usize = 100;
 
