@@ -199,7 +199,9 @@ fn geojson_ignitions_and_barriers() {
     assert_eq!(v.rings.len(), 1);
     assert_eq!(v.names.get(&2).map(String::as_str), Some("lake"));
     let e = read_geojson(&fixture("vector/broken/projected.geojson"), kilo).unwrap_err();
-    assert!(input_error(e, "projected.geojson").contains("features[1].geometry.coordinates: (612000, 4230000) is no WGS84"));
+    assert!(
+        input_error(e, "projected.geojson").contains("features[1].geometry.coordinates: (612000, 4230000) is no WGS84")
+    );
     let e = read_geojson(&fixture("vector/broken/truncated.geojson"), kilo).unwrap_err();
     assert!(input_error(e, "truncated.geojson").contains("not JSON"));
 }
@@ -221,11 +223,10 @@ fn shapefiles_points_lines_polygons() {
     let dir = tempfile::tempdir().unwrap();
     let outer = vec![sp(0.0, 0.0), sp(0.0, 100.0), sp(100.0, 100.0), sp(100.0, 0.0), sp(0.0, 0.0)];
     let hole = vec![sp(40.0, 40.0), sp(60.0, 40.0), sp(60.0, 60.0), sp(40.0, 40.0)];
-    let poly = shapefile::Polygon::with_rings(vec![
-        shapefile::PolygonRing::Outer(outer),
-        shapefile::PolygonRing::Inner(hole),
-    ]);
-    let other = shapefile::Polygon::new(shapefile::PolygonRing::Outer(vec![sp(200.0, 0.0), sp(300.0, 0.0), sp(250.0, 50.0)]));
+    let poly =
+        shapefile::Polygon::with_rings(vec![shapefile::PolygonRing::Outer(outer), shapefile::PolygonRing::Inner(hole)]);
+    let other =
+        shapefile::Polygon::new(shapefile::PolygonRing::Outer(vec![sp(200.0, 0.0), sp(300.0, 0.0), sp(250.0, 50.0)]));
     let polys = write_shp(dir.path(), "ignition", &[poly, other]);
     std::fs::write(dir.path().join("ignition.prj"), "PROJCS[\"NAD_1983_Albers\"]\n").unwrap();
     let v = read_shapefile(&polys).unwrap();
@@ -238,7 +239,10 @@ fn shapefiles_points_lines_polygons() {
     let lines = write_shp(
         dir.path(),
         "roads",
-        &[shapefile::Polyline::with_parts(vec![vec![sp(0.0, 0.0), sp(10.0, 10.0)], vec![sp(5.0, 5.0), sp(5.0, 20.0), sp(9.0, 9.0)]])],
+        &[shapefile::Polyline::with_parts(vec![
+            vec![sp(0.0, 0.0), sp(10.0, 10.0)],
+            vec![sp(5.0, 5.0), sp(5.0, 20.0), sp(9.0, 9.0)],
+        ])],
     );
     let v = read_vector_file(&lines, kilo).unwrap();
     assert_eq!(v.lines.iter().map(Vec::len).collect::<Vec<_>>(), vec![2, 3]);
@@ -282,9 +286,45 @@ fn read_all(path: &Path) {
 
 /// Tokens that make lines look nearly right to the readers.
 const TOKENS: &[&str] = &[
-    "0", "1", "-1", "12", "29", "2", "31", "2359", "2400", "1260", "60", "1e308", "-1e308", "nan", "inf", "4.5", "180",
-    "360", "361", "English", "Metric", "RAWS:", "RAWS_UNITS:", "t_min", "time", "wind_20ft_m_per_s", "wind_from_deg",
-    "m1h_pct", "x_m", "y_m", "fire", "2026-07-14T13:00", "2026-02-29T00:00", "9999999999", ",", "#", "\"", "{", "[",
+    "0",
+    "1",
+    "-1",
+    "12",
+    "29",
+    "2",
+    "31",
+    "2359",
+    "2400",
+    "1260",
+    "60",
+    "1e308",
+    "-1e308",
+    "nan",
+    "inf",
+    "4.5",
+    "180",
+    "360",
+    "361",
+    "English",
+    "Metric",
+    "RAWS:",
+    "RAWS_UNITS:",
+    "t_min",
+    "time",
+    "wind_20ft_m_per_s",
+    "wind_from_deg",
+    "m1h_pct",
+    "x_m",
+    "y_m",
+    "fire",
+    "2026-07-14T13:00",
+    "2026-02-29T00:00",
+    "9999999999",
+    ",",
+    "#",
+    "\"",
+    "{",
+    "[",
 ];
 
 fn lines_strategy() -> impl Strategy<Value = String> {

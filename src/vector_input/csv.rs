@@ -39,7 +39,8 @@ fn parse(text: &str) -> Builder {
                 }
             },
         };
-        let xy = number(f[xc], "x_m").and_then(|x| number(f[yc], "y_m").map(|y| (x, y))).and_then(|(x, y)| check_xy(x, y));
+        let xy =
+            number(f[xc], "x_m").and_then(|x| number(f[yc], "y_m").map(|y| (x, y))).and_then(|(x, y)| check_xy(x, y));
         match xy {
             Ok(p) => {
                 let e = fires.entry(fire).or_default();

@@ -189,7 +189,7 @@ fn positions(b: &mut Builder, c: &Value, at: &str, project: Project) -> Option<V
 
 /// One position `[lon, lat(, altitude)]`, projected.
 fn position(b: &mut Builder, c: &Value, at: &str, project: Project) -> Option<Point> {
-    let nums: Option<Vec<f64>> = c.as_array().map(|a| a.iter().take(3).map(Value::as_f64).collect()).flatten();
+    let nums: Option<Vec<f64>> = c.as_array().and_then(|a| a.iter().take(3).map(Value::as_f64).collect());
     let Some([lon, lat, ..]) = nums.as_deref() else {
         b.problems.push(format!("{at}: expected a position [longitude, latitude]"));
         return None;
@@ -262,7 +262,10 @@ mod tests {
             ("{", "not JSON"),
             ("[]", "expected a GeoJSON object"),
             (r#"{"type":"FeatureCollection"}"#, "expected a `features` array"),
-            (r#"{"type":"Point","coordinates":[500000,4000000]}"#, "geometry.coordinates: (500000, 4000000) is no WGS84"),
+            (
+                r#"{"type":"Point","coordinates":[500000,4000000]}"#,
+                "geometry.coordinates: (500000, 4000000) is no WGS84",
+            ),
             (r#"{"type":"Point","coordinates":["a",1]}"#, "expected a position"),
             (r#"{"type":"Circle","coordinates":[0,0]}"#, "unknown geometry type `Circle`"),
             (

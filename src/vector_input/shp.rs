@@ -70,13 +70,17 @@ fn validate(bytes: &[u8]) -> std::result::Result<(), String> {
                 let parts = count(36, "number of parts")?;
                 let points = count(40, "number of points")?;
                 if 44 + 4 * parts + 16 * points > len {
-                    return Err(format!("{place}: {parts} parts and {points} points do not fit in the record's {len} bytes"));
+                    return Err(format!(
+                        "{place}: {parts} parts and {points} points do not fit in the record's {len} bytes"
+                    ));
                 }
                 let mut prev = 0;
                 for k in 0..parts as usize {
                     let p = le_i32(rec, 44 + 4 * k).unwrap_or(-1);
                     if (k == 0 && p != 0) || p < prev || p > points {
-                        return Err(format!("{place}: part {k} starts at point {p}, expected 0 and increasing up to {points}"));
+                        return Err(format!(
+                            "{place}: part {k} starts at point {p}, expected 0 and increasing up to {points}"
+                        ));
                     }
                     prev = p;
                 }
@@ -89,7 +93,11 @@ fn validate(bytes: &[u8]) -> std::result::Result<(), String> {
                 }
                 vertices += points;
             }
-            31 => return Err(format!("{place}: multipatch shapes are not supported (expected points, lines or polygons)")),
+            31 => {
+                return Err(format!(
+                    "{place}: multipatch shapes are not supported (expected points, lines or polygons)"
+                ))
+            }
             k => return Err(format!("{place}: unknown shape type {k}")),
         }
         if vertices > crate::limits::MAX_VECTOR_VERTICES as i64 {
@@ -136,9 +144,15 @@ fn decode(bytes: &[u8], b: &mut Builder) {
             Shape::Multipoint(m) => (m.points().iter().map(|p| vec![(p.x, p.y)]).collect(), Kind::Points),
             Shape::MultipointM(m) => (m.points().iter().map(|p| vec![(p.x, p.y)]).collect(), Kind::Points),
             Shape::MultipointZ(m) => (m.points().iter().map(|p| vec![(p.x, p.y)]).collect(), Kind::Points),
-            Shape::Polyline(l) => (l.parts().iter().map(|p| p.iter().map(|q| (q.x, q.y)).collect()).collect(), Kind::Lines),
-            Shape::PolylineM(l) => (l.parts().iter().map(|p| p.iter().map(|q| (q.x, q.y)).collect()).collect(), Kind::Lines),
-            Shape::PolylineZ(l) => (l.parts().iter().map(|p| p.iter().map(|q| (q.x, q.y)).collect()).collect(), Kind::Lines),
+            Shape::Polyline(l) => {
+                (l.parts().iter().map(|p| p.iter().map(|q| (q.x, q.y)).collect()).collect(), Kind::Lines)
+            }
+            Shape::PolylineM(l) => {
+                (l.parts().iter().map(|p| p.iter().map(|q| (q.x, q.y)).collect()).collect(), Kind::Lines)
+            }
+            Shape::PolylineZ(l) => {
+                (l.parts().iter().map(|p| p.iter().map(|q| (q.x, q.y)).collect()).collect(), Kind::Lines)
+            }
             Shape::Polygon(g) => rings_of(g.rings(), |q| (q.x, q.y)),
             Shape::PolygonM(g) => rings_of(g.rings(), |q| (q.x, q.y)),
             Shape::PolygonZ(g) => rings_of(g.rings(), |q| (q.x, q.y)),

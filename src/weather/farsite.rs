@@ -223,7 +223,10 @@ fn parse_wnd(text: &str, start: Option<&ClockTime>, problems: &mut Problems) -> 
     let mut periods = Vec::new();
     for (line, f) in fields.iter().take(crate::limits::MAX_WEATHER_PERIODS) {
         if f.len() != 6 {
-            problems.at(*line, format!("expected 6 fields `month day hhmm speed direction cloud_cover`, found {}", f.len()));
+            problems.at(
+                *line,
+                format!("expected 6 fields `month day hhmm speed direction cloud_cover`, found {}", f.len()),
+            );
             continue;
         }
         let mut row = || -> std::result::Result<WeatherPeriod, String> {
@@ -237,7 +240,12 @@ fn parse_wnd(text: &str, start: Option<&ClockTime>, problems: &mut Problems) -> 
             check_direction(dir)?;
             crate::text_input::number_in(f[5], "cloud cover (%)", 0.0, 100.0)?;
             let t = dates.at(month, day, h, m)?;
-            Ok(WeatherPeriod { start_min: minutes(&t, start, &mut first), wind_20ft_m_per_s: v, wind_from_deg: dir, moisture: None })
+            Ok(WeatherPeriod {
+                start_min: minutes(&t, start, &mut first),
+                wind_20ft_m_per_s: v,
+                wind_from_deg: dir,
+                moisture: None,
+            })
         };
         match row() {
             Ok(p) => periods.push((*line, p)),
@@ -289,7 +297,7 @@ fn parse_wtr(text: &str, problems: &mut Problems) -> DailyWeather {
             let month = int_in(f[0], "month", 1, 12)?;
             let day = int_in(f[1], "day", 1, 31)?;
             let precip = number(f[2], "precipitation")?;
-            if !(precip >= 0.0 && precip <= 1e5) {
+            if !(0.0..=1e5).contains(&precip) {
                 return Err(format!("precipitation: must be ≥ 0 and ≤ 100000 (got {})", crate::limits::fmt(precip)));
             }
             let (h1, m1) = hhmm(f[3], "hour of the minimum temperature")?;
@@ -399,7 +407,8 @@ fn parse_wxs(text: &str, start: Option<&ClockTime>, problems: &mut Problems) -> 
             match key.as_str() {
                 "RAWS_UNITS" => match Units::parse(value) {
                     Some(u) => units = Some(u),
-                    None => problems.at(line, format!("RAWS_UNITS: unknown units `{}` (expected English or Metric)", clip(value))),
+                    None => problems
+                        .at(line, format!("RAWS_UNITS: unknown units `{}` (expected English or Metric)", clip(value))),
                 },
                 "RAWS_ELEVATION" => {
                     if let Err(m) = number(value, "RAWS_ELEVATION") {
@@ -455,7 +464,12 @@ fn parse_wxs(text: &str, start: Option<&ClockTime>, problems: &mut Problems) -> 
             check_direction(dir)?;
             crate::text_input::number_in(f[9], "cloud cover (%)", 0.0, 100.0)?;
             let t = ClockTime::from_civil(i64::from(year), month, day, h, m);
-            Ok(WeatherPeriod { start_min: minutes(&t, start, &mut first), wind_20ft_m_per_s: v, wind_from_deg: dir, moisture: None })
+            Ok(WeatherPeriod {
+                start_min: minutes(&t, start, &mut first),
+                wind_20ft_m_per_s: v,
+                wind_from_deg: dir,
+                moisture: None,
+            })
         };
         match row() {
             Ok(p) => periods.push((line, p)),
@@ -556,7 +570,10 @@ mod tests {
             ("English\n4 26 0 2200 1300 59 79 52 19\n", "line 2: expected 10 or 12 fields"),
             ("English\n4 26 0 2200 1300 59 79 152 19 4159\n", "line 2: maximum relative humidity"),
             ("Metric\n4 26 0 2200 1300 65 79 52 19 4159\n", "line 2: minimum temperature: `65` is 65.0 °C"),
-            ("English\n4 26 0 2200 1300 59 79 52 19 4159\n4 26 0 2200 1300 59 79 52 19 4159\n", "line 3: day 04-26 repeats"),
+            (
+                "English\n4 26 0 2200 1300 59 79 52 19 4159\n4 26 0 2200 1300 59 79 52 19 4159\n",
+                "line 3: day 04-26 repeats",
+            ),
             ("Kelvin\n4 26 0 2200 1300 59 79 52 19 4159\n", "unknown units"),
         ] {
             let e = run(|p| parse_wtr(t, p)).unwrap_err();
@@ -587,9 +604,15 @@ mod tests {
     fn wxs_broken_files_name_the_line() {
         let head = "RAWS_ELEVATION: 4159\nRAWS_UNITS: English\nRAWS: 1\n";
         for (t, want) in [
-            ("RAWS_UNITS: Furlongs\nRAWS: 1\n2013 4 26 1200 77 26 0.00 4 220 25\n", "line 1: RAWS_UNITS: unknown units `Furlongs`"),
+            (
+                "RAWS_UNITS: Furlongs\nRAWS: 1\n2013 4 26 1200 77 26 0.00 4 220 25\n",
+                "line 1: RAWS_UNITS: unknown units `Furlongs`",
+            ),
             ("RAWS_UNITS: English\n2013 4 26 1200 77 26 0.00 4 220 25\n", "missing `RAWS: n`"),
-            ("RAWS_UNITS: English\nRAWS: 2\n2013 4 26 1200 77 26 0.00 4 220 25\n", "line 2: RAWS: 2 rows declared, 1 found"),
+            (
+                "RAWS_UNITS: English\nRAWS: 2\n2013 4 26 1200 77 26 0.00 4 220 25\n",
+                "line 2: RAWS: 2 rows declared, 1 found",
+            ),
             (&format!("{head}2013 4 26 1200 77 26 0.00 4 220\n"), "line 4: expected 10 fields"),
             (&format!("{head}2013 4 26 1200 77 126 0.00 4 220 25\n"), "line 4: relative humidity"),
             (&format!("{head}2013 2 29 1200 77 26 0.00 4 220 25\n"), "line 4: 2013-02 has no day 29"),
@@ -599,7 +622,8 @@ mod tests {
             let e = run(|p| parse_wxs(t, None, p)).unwrap_err();
             assert!(e.contains(want), "{t:?}: {e}");
         }
-        let t = "RAWS_UNITS: English\nRAWS: 2\n2013 4 26 1200 77 26 0.00 4 220 25\n2013 4 26 1200 77 26 0.00 4 220 25\n";
+        let t =
+            "RAWS_UNITS: English\nRAWS: 2\n2013 4 26 1200 77 26 0.00 4 220 25\n2013 4 26 1200 77 26 0.00 4 220 25\n";
         assert!(run(|p| parse_wxs(t, None, p)).unwrap_err().contains("line 4: time 0 min is not after line 3's 0 min"));
     }
 }

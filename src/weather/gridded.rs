@@ -85,7 +85,10 @@ pub fn read_wind_grids(path: &Path) -> Result<GriddedWind> {
         let same = (speed.ncols, speed.nrows, speed.xll_m, speed.yll_m, speed.cellsize_m)
             == (from.ncols, from.nrows, from.xll_m, from.yll_m, from.cellsize_m);
         let line = row.line;
-        let fail = |m: String| Error::Invalid { path: path.display().to_string(), problems: vec![format!("line {line}: {m}")] };
+        let fail = |m: String| Error::Invalid {
+            path: path.display().to_string(),
+            problems: vec![format!("line {line}: {m}")],
+        };
         if !same {
             return Err(fail(format!(
                 "{} and {} do not share their grid (ncols, nrows, corner, cell size)",
@@ -101,7 +104,11 @@ pub fn read_wind_grids(path: &Path) -> Result<GriddedWind> {
             }
         }
         if let Some(v) = from.values.iter().find(|v| **v != from.nodata && check_direction(**v).is_err()) {
-            return Err(fail(format!("{}: direction cell {} outside [0, 360]°", dir_path.display(), crate::limits::fmt(*v))));
+            return Err(fail(format!(
+                "{}: direction cell {} outside [0, 360]°",
+                dir_path.display(),
+                crate::limits::fmt(*v)
+            )));
         }
         periods.push(WindGridPeriod { start_min: row.t_min, speed_m_per_s: speed, from_deg: from });
     }
@@ -163,7 +170,14 @@ fn parse_list(text: &str, problems: &mut Problems) -> Vec<ListRow> {
         }
         if let Some(prev) = rows.last() {
             if !(t > prev.t_min) {
-                problems.at(*line, format!("t_min {} is not after line {}'s: times must increase strictly", crate::limits::fmt(t), prev.line));
+                problems.at(
+                    *line,
+                    format!(
+                        "t_min {} is not after line {}'s: times must increase strictly",
+                        crate::limits::fmt(t),
+                        prev.line
+                    ),
+                );
             }
         }
         rows.push(ListRow { line: *line, t_min: t, speed_file: f[sc].into(), direction_file: f[dc].into(), factor });
@@ -183,7 +197,10 @@ mod tests {
     #[test]
     fn lists_parse_and_refuse() {
         let mut p = Problems::new();
-        let rows = parse_list("t_min,speed_file,direction_file,speed_units\n0,a_vel.asc,a_ang.asc,mph\n60,b.asc,c.asc,\n", &mut p);
+        let rows = parse_list(
+            "t_min,speed_file,direction_file,speed_units\n0,a_vel.asc,a_ang.asc,mph\n60,b.asc,c.asc,\n",
+            &mut p,
+        );
         assert!(p.is_empty());
         assert_eq!(rows.len(), 2);
         assert_eq!(rows[0].factor, super::super::farsite::MPH_TO_M_PER_S);
@@ -216,7 +233,11 @@ mod tests {
         };
         let g = GriddedWind {
             periods: vec![
-                WindGridPeriod { start_min: 0.0, speed_m_per_s: grid([1.0, 2.0, 3.0, -9999.0]), from_deg: grid([10.0, 20.0, 30.0, 40.0]) },
+                WindGridPeriod {
+                    start_min: 0.0,
+                    speed_m_per_s: grid([1.0, 2.0, 3.0, -9999.0]),
+                    from_deg: grid([10.0, 20.0, 30.0, 40.0]),
+                },
                 WindGridPeriod { start_min: 60.0, speed_m_per_s: grid([5.0; 4]), from_deg: grid([270.0; 4]) },
             ],
         };

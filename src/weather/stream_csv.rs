@@ -26,7 +26,8 @@ pub fn read_weather_csv(path: &Path, start: Option<&str>) -> Result<Weather> {
 /// The stream in `text`; `None` when the header is unusable (the problems say why).
 fn parse(text: &str, start: Option<clock::ClockTime>, problems: &mut Problems) -> Option<Weather> {
     let table = CsvTable::parse(text, crate::limits::MAX_WEATHER_PERIODS, problems)?;
-    let known = |c: &str| ["t_min", "time", "wind_20ft_m_per_s", "wind_from_deg"].contains(&c) || MOISTURE_COLUMNS.contains(&c);
+    let known =
+        |c: &str| ["t_min", "time", "wind_20ft_m_per_s", "wind_from_deg"].contains(&c) || MOISTURE_COLUMNS.contains(&c);
     let unknown: Vec<&str> = table.columns.iter().map(String::as_str).filter(|c| !known(c)).collect();
     if !unknown.is_empty() {
         problems.at(
@@ -54,7 +55,8 @@ fn parse(text: &str, start: Option<clock::ClockTime>, problems: &mut Problems) -
     let m_cols: Vec<Option<usize>> = MOISTURE_COLUMNS.iter().map(|c| table.column(c)).collect();
     let m_given = m_cols.iter().filter(|c| c.is_some()).count();
     if m_given != 0 && m_given != 5 {
-        let missing: Vec<&str> = MOISTURE_COLUMNS.iter().zip(&m_cols).filter(|(_, c)| c.is_none()).map(|(n, _)| *n).collect();
+        let missing: Vec<&str> =
+            MOISTURE_COLUMNS.iter().zip(&m_cols).filter(|(_, c)| c.is_none()).map(|(n, _)| *n).collect();
         problems.push(format!("header: moisture columns come all five or none; missing {}", missing.join(", ")));
     }
     let (Some(wind_col), Some(dir_col)) = (wind_col, dir_col) else { return None };
@@ -94,10 +96,14 @@ fn parse(text: &str, start: Option<clock::ClockTime>, problems: &mut Problems) -
             .and_then(|v| check_wind(v, &format!("{v} m/s")).map(|_| v))
             .map_err(&mut bad)
             .ok();
-        let dir = number(f[dir_col], "wind_from_deg").and_then(|v| check_direction(v).map(|_| v)).map_err(&mut bad).ok();
+        let dir =
+            number(f[dir_col], "wind_from_deg").and_then(|v| check_direction(v).map(|_| v)).map_err(&mut bad).ok();
         let moisture = if m_given == 5 {
-            let v: Vec<Option<f64>> =
-                m_cols.iter().zip(MOISTURE_COLUMNS).map(|(c, n)| number(f[c.unwrap_or(0)], n).map_err(&mut bad).ok()).collect();
+            let v: Vec<Option<f64>> = m_cols
+                .iter()
+                .zip(MOISTURE_COLUMNS)
+                .map(|(c, n)| number(f[c.unwrap_or(0)], n).map_err(&mut bad).ok())
+                .collect();
             match v[..] {
                 [Some(a), Some(b), Some(c), Some(d), Some(e)] => {
                     let m = FuelMoisture { m1h_pct: a, m10h_pct: b, m100h_pct: c, herb_pct: d, woody_pct: e };
@@ -143,14 +149,20 @@ mod tests {
 
     #[test]
     fn moistures_ride_along() {
-        let w = read("t_min,wind_20ft_m_per_s,wind_from_deg,m1h_pct,m10h_pct,m100h_pct,herb_pct,woody_pct\n0,3,90,6,7,8,60,90\n", None)
-            .unwrap();
+        let w = read(
+            "t_min,wind_20ft_m_per_s,wind_from_deg,m1h_pct,m10h_pct,m100h_pct,herb_pct,woody_pct\n0,3,90,6,7,8,60,90\n",
+            None,
+        )
+        .unwrap();
         let m = w.periods[0].moisture.unwrap();
         assert_eq!((m.m1h_pct, m.m100h_pct, m.woody_pct), (6.0, 8.0, 90.0));
         let e = read("t_min,wind_20ft_m_per_s,wind_from_deg,m1h_pct\n0,3,90,6\n", None).unwrap_err();
         assert!(e.contains("all five or none"), "{e}");
-        let e = read("t_min,wind_20ft_m_per_s,wind_from_deg,m1h_pct,m10h_pct,m100h_pct,herb_pct,woody_pct\n0,3,90,0,7,8,60,90\n", None)
-            .unwrap_err();
+        let e = read(
+            "t_min,wind_20ft_m_per_s,wind_from_deg,m1h_pct,m10h_pct,m100h_pct,herb_pct,woody_pct\n0,3,90,0,7,8,60,90\n",
+            None,
+        )
+        .unwrap_err();
         assert!(e.contains("line 2: 1-h moisture"), "{e}");
     }
 
