@@ -180,3 +180,37 @@ fn two_ignitions_on_a_landscape_merge() {
     assert_eq!(run.snapshots.len(), 5);
     assert!((run.fronts.t_min - 60.0).abs() < 1e-9);
 }
+
+#[test]
+fn rasters_report_the_head_where_the_head_crossed() {
+    use firefront::fire::behaviour_rasters::behaviour_rasters;
+    let grid = LandscapeGrid { ncols: 80, nrows: 80, x_min_m: 0.0, y_min_m: 0.0, cell_m: 30.0 };
+    let land = Landscape::uniform(grid, 2, 0.0, 0.0);
+    let weather = Weather::constant(6.0, 270.0); // from the west: the head runs east
+    let m = MoistureTable::uniform(moisture());
+    let opt = LandscapeOptions { waf: Some(0.4), ..Default::default() };
+    let mut model = LandscapeFire::new(&land, &weather, &m, opt);
+    let fronts = Fronts::from_rings(&[regular_polygon(pt(600.0, 1200.0), 2.0, 32)], 0.0);
+    let sched = FrontsSchedule { minutes: 60.0, snapshot_every_min: 60.0, dt_max_s: 60.0, distance_resolution_m: 10.0 };
+    let mut arrival = ArrivalGrid::new(land.grid);
+    simulate_fronts(fronts, &mut model, &params(&land, 15.0), &sched, |_| None, |_, a| arrival.record(a));
+    let r = behaviour_rasters(&mut model, &arrival);
+    let Some(fuel @ Fuel::Burnable(_)) = lookup("2") else { panic!() };
+    let fb = FireBehavior::new(&fuel, moisture(), None, CrownMethod::default(), SurfaceOptions::default());
+    let s = fb.evaluate(Wind::TwentyFoot { speed_m_per_s: 6.0, waf: 0.4 }, 270.0, 0.0, 0.0).surface;
+    // the row of the ignition, a few cells behind the farthest burned cell east
+    let row = (grid.nrows as f64 - 1200.0 / 30.0) as usize;
+    let last = (0..grid.ncols).rev().find(|&c| !arrival.t_min[row * grid.ncols + c].is_nan()).unwrap();
+    let i = row * grid.ncols + last - 3;
+    let rel = |a: f32, b: f64| (a as f64 - b).abs() / b;
+    assert!(rel(r.ros_m_per_min[i], s.ros_head_m_per_min) < 0.02, "{} vs {}", r.ros_m_per_min[i], s.ros_head_m_per_min);
+    assert!(rel(r.fireline_intensity_kw_per_m[i], s.fireline_intensity_kw_per_m) < 0.02);
+    assert!(rel(r.flame_length_m[i], s.flame_length_m) < 0.02);
+    assert_eq!(r.crown_fire_activity[i], 1);
+    // the back of the fire, west of the ignition, burns slower
+    let first = (0..grid.ncols).find(|&c| !arrival.t_min[row * grid.ncols + c].is_nan()).unwrap();
+    let back = r.ros_m_per_min[row * grid.ncols + first + 2];
+    assert!((back as f64) < 0.3 * s.ros_head_m_per_min, "back {back}");
+    // unburned cells are NaN / activity 0
+    assert!(r.ros_m_per_min[0].is_nan() && r.crown_fire_activity[0] == 0);
+}

@@ -3,6 +3,7 @@
 //! rediscretisation.
 
 pub mod arrival;
+pub mod behaviour_rasters;
 pub mod ellipse;
 pub mod front;
 pub mod fronts;

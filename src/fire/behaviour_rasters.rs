@@ -1,0 +1,112 @@
+//! The rasters FARSITE and FlamMap users expect beside the perimeters: rate of spread, fireline
+//! intensity, flame length and crown fire activity of the fire as it crossed each cell.
+//!
+//! Each burned cell is evaluated at its arrival time (its fuel, terrain, canopy and the weather
+//! then), in the direction the front crossed it: the normal n = ∇T/|∇T| of the arrival-time
+//! field (central differences over burned neighbours; the head direction where there is none).
+//! - rate of spread: the ellipse's reach along n (its support function) on the ground surface,
+//!   m/min (the head rate where the head crossed, flank and back rates elsewhere);
+//! - fireline intensity (Byram): heat per unit area × that rate, plus, in crown fire, the canopy
+//!   fuel burned (crown fraction burned × CBD × (CH − CBH) × 18 000 kJ/kg, Scott & Reinhardt);
+//! - flame length: Byram's 0.0775·I^0.46 for surface fire, Thomas's 0.2·I^(2/3) for crown fire
+//!   (as FARSITE), m;
+//! - crown fire activity: 0 unburned, 1 surface, 2 passive, 3 active (FlamMap's codes): the head's
+//!   fire type where the surface intensity in the crossing direction reaches the critical
+//!   intensity for initiation, surface otherwise.
+
+use crate::behave::crown::FireType;
+use crate::fire::arrival::ArrivalGrid;
+use crate::fire::landscape_model::LandscapeFire;
+use crate::math::Vector;
+
+/// Heat content of canopy fuel, kJ/kg (Scott & Reinhardt 2001).
+const CANOPY_HEAT_KJ_PER_KG: f64 = 18_000.0;
+
+/// Per-cell fire behaviour, row 0 north; NaN (activity 0) where the fire did not reach.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BehaviourRasters {
+    pub ros_m_per_min: Vec<f32>,
+    pub fireline_intensity_kw_per_m: Vec<f32>,
+    pub flame_length_m: Vec<f32>,
+    pub crown_fire_activity: Vec<u8>,
+}
+
+/// The unit direction the front moved through cell (col, row): along the arrival-time gradient.
+fn crossing_direction(arrival: &ArrivalGrid, col: usize, row: usize) -> Option<Vector> {
+    let g = &arrival.grid;
+    let t = |c: i64, r: i64| -> Option<f64> {
+        if c < 0 || r < 0 || c >= g.ncols as i64 || r >= g.nrows as i64 {
+            return None;
+        }
+        let v = arrival.t_min[r as usize * g.ncols + c as usize];
+        (!v.is_nan()).then_some(v as f64)
+    };
+    let (c, r) = (col as i64, row as i64);
+    let here = t(c, r)?;
+    let diff = |minus: Option<f64>, plus: Option<f64>| match (minus, plus) {
+        (Some(a), Some(b)) => (b - a) / 2.0,
+        (None, Some(b)) => b - here,
+        (Some(a), None) => here - a,
+        (None, None) => 0.0,
+    };
+    // x grows with the column, y with the row toward the north (row − 1)
+    let gx = diff(t(c - 1, r), t(c + 1, r));
+    let gy = diff(t(c, r + 1), t(c, r - 1));
+    let n = (gx * gx + gy * gy).sqrt();
+    (n > 0.0).then(|| Vector::new(gx / n, gy / n))
+}
+
+/// The rasters of a finished run (see the module docs).
+pub fn behaviour_rasters(model: &mut LandscapeFire, arrival: &ArrivalGrid) -> BehaviourRasters {
+    let g = arrival.grid;
+    let n = g.len();
+    let mut out = BehaviourRasters {
+        ros_m_per_min: vec![f32::NAN; n],
+        fireline_intensity_kw_per_m: vec![f32::NAN; n],
+        flame_length_m: vec![f32::NAN; n],
+        crown_fire_activity: vec![0; n],
+    };
+    for i in 0..n {
+        let t = arrival.t_min[i];
+        if t.is_nan() {
+            continue;
+        }
+        let (col, row) = g.col_row(i);
+        let cell = model.land.cell(i);
+        let Some((b, w20)) = model.cell_behavior(i, t as f64) else {
+            // burned where it cannot burn (an ignition on rock): no behaviour to report
+            out.ros_m_per_min[i] = 0.0;
+            out.fireline_intensity_kw_per_m[i] = 0.0;
+            out.flame_length_m[i] = 0.0;
+            out.crown_fire_activity[i] = 1;
+            continue;
+        };
+        let ground = model.ground_ellipse(&b, w20, &cell);
+        let head_dir = Vector::new(ground.heading.0, ground.heading.1);
+        let dir = crossing_direction(arrival, col, row).unwrap_or(head_dir);
+        let reach = ground.support_m_per_min(dir).max(0.0);
+        let ros = reach * ground.plane.to_surface(dir).norm();
+        let head = ground.ellipse.b + ground.ellipse.c;
+        let share = if head > 0.0 { (reach / ground.support_m_per_min(head_dir).max(1e-12)).min(1.0) } else { 0.0 };
+        let surface_i = b.surface.fireline_intensity_kw_per_m * share;
+        let (activity, canopy_kj_per_m2) = match b.crown {
+            Some(c) if surface_i >= c.critical_intensity_kw_per_m && c.critical_intensity_kw_per_m.is_finite() => {
+                let load = cell.canopy_bulk_density_kg_per_m3 as f64
+                    * (cell.canopy_height_m as f64 - cell.canopy_base_height_m.max(0.0) as f64).max(0.0);
+                match c.fire_type {
+                    FireType::Crowning => (3u8, c.crown_fraction_burned * load * CANOPY_HEAT_KJ_PER_KG),
+                    FireType::Torching => (2u8, c.crown_fraction_burned * load * CANOPY_HEAT_KJ_PER_KG),
+                    _ => (1u8, 0.0),
+                }
+            }
+            _ => (1u8, 0.0),
+        };
+        let intensity = (b.surface.heat_per_unit_area_kj_per_m2 + canopy_kj_per_m2) * ros / 60.0;
+        let flame = if activity >= 2 { 0.2 * intensity.powf(2.0 / 3.0) } else { 0.0775 * intensity.powf(0.46) };
+        out.ros_m_per_min[i] = ros as f32;
+        out.fireline_intensity_kw_per_m[i] = intensity as f32;
+        out.flame_length_m[i] = flame as f32;
+        out.crown_fire_activity[i] = activity;
+    }
+    out
+}
