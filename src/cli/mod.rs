@@ -8,6 +8,7 @@ mod merge;
 mod monitor;
 mod scenario_cmd;
 mod spread;
+mod spread_landscape;
 mod study;
 
 use clap::{Parser, Subcommand};

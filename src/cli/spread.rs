@@ -55,10 +55,37 @@ pub struct SpreadArgs {
     /// Output directory.
     #[arg(long, default_value = "out/spread")]
     pub out: PathBuf,
+    #[command(flatten)]
+    pub land: super::spread_landscape::LandscapeArgs,
 }
 
 // Long by design: flag checks in --help order, the run, then its files; a straight sequence.
 pub fn run(a: SpreadArgs) -> Result<()> {
+    if let Some(flag) = a.land.landscape_only_flag() {
+        if a.land.landscape.is_none() {
+            return Err(firefront::Error::usage(flag, "applies to a landscape run: add --landscape FILE (or demo)"));
+        }
+    }
+    if a.land.landscape.is_some() {
+        let common = super::spread_landscape::CommonFlags {
+            minutes: a.minutes,
+            dt_s: a.dt_s,
+            omega_m: a.omega_m,
+            snapshot_every_min: a.snapshot_every_min,
+            ignition_x_m: a.ignition_x_m,
+            ignition_y_m: a.ignition_y_m,
+            ignition_radius_m: a.ignition_radius_m,
+            ignition_vertices: a.ignition_vertices,
+            out: a.out.clone(),
+        };
+        let paper = super::spread_landscape::PaperFlags {
+            ros: a.ros_m_per_min.is_some(),
+            wind_speed: a.wind_speed_m_per_s.is_some(),
+            wind_toward: a.wind_toward_deg.is_some(),
+            scenario: a.scenario.is_some(),
+        };
+        return super::spread_landscape::run(&a.land, &common, &paper);
+    }
     let mut s = super::load_scenario(a.scenario.as_deref())?;
     if let Some(v) = a.seed {
         s.seed = v;

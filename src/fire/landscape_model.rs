@@ -24,6 +24,7 @@ use crate::fire::fronts::SpreadModel;
 use crate::fire::terrain::{GroundEllipse, SlopePlane};
 use crate::landscape::{CellLayers, Landscape};
 use crate::math::{Point, Vector};
+use crate::weather::gridded::GriddedWind;
 use crate::weather::{MoistureTable, Weather};
 use std::collections::{HashMap, HashSet};
 
@@ -62,13 +63,17 @@ pub struct LandscapeFire<'a> {
     pub land: &'a Landscape,
     pub weather: &'a Weather,
     pub moisture: &'a MoistureTable,
+    /// Winds on grids (WindNinja), in place of the weather's wind where they cover a cell.
+    pub gridded: Option<&'a GriddedWind>,
     pub opt: LandscapeOptions,
     /// Cells that barriers make non-burnable.
     blocked: HashSet<usize>,
     /// Fuel code → its model, for the codes present.
     fuels: HashMap<u16, Option<Fuel>>,
-    /// The weather period the beds and the cache are for (`usize::MAX`: none yet).
+    /// The weather period the beds and the cache are for (`usize::MAX`: none yet), and the
+    /// gridded-wind period.
     period: usize,
+    wind_period: usize,
     beds: HashMap<u16, FireBehavior>,
     cache: HashMap<usize, GroundEllipse>,
 }
@@ -92,12 +97,31 @@ impl<'a> LandscapeFire<'a> {
             land,
             weather,
             moisture,
+            gridded: None,
             opt,
             blocked: HashSet::new(),
             fuels,
             period: usize::MAX,
+            wind_period: usize::MAX,
             beds: HashMap::new(),
             cache: HashMap::new(),
+        }
+    }
+
+    /// Use winds on grids where they cover a cell.
+    pub fn with_gridded_wind(mut self, gridded: &'a GriddedWind) -> Self {
+        self.gridded = Some(gridded);
+        self.period = usize::MAX;
+        self
+    }
+
+    /// The next time after `t_min` at which the weather or the gridded wind changes.
+    pub fn next_change_min(&self, t_min: f64) -> Option<f64> {
+        let a = self.weather.next_change_min(t_min);
+        let b = self.gridded.and_then(|g| g.next_change_min(t_min));
+        match (a, b) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
         }
     }
 
@@ -116,6 +140,11 @@ impl<'a> LandscapeFire<'a> {
     /// Build the fuel beds for the period in force at `t_min` (once per period).
     fn enter_period(&mut self, t_min: f64) {
         let p = self.weather.period_index(t_min);
+        let q = self.gridded.map_or(0, |g| g.period_index(t_min));
+        if q != self.wind_period {
+            self.wind_period = q;
+            self.cache.clear();
+        }
         if p == self.period {
             return;
         }
@@ -166,17 +195,23 @@ impl<'a> LandscapeFire<'a> {
         let c = self.land.cell(index);
         let fb = self.beds.get(&c.fuel_model)?;
         let w = self.weather.periods.get(self.period)?;
+        let (x, y) = {
+            let (col, row) = self.land.grid.col_row(index);
+            self.land.grid.centre(col, row)
+        };
+        let (speed, from_deg) =
+            self.gridded.and_then(|g| g.wind_at(x, y, t_min)).unwrap_or((w.wind_20ft_m_per_s, w.wind_from_deg));
         let stand = self.stand(&c);
         let slope = if c.slope_pct.is_finite() { c.slope_pct.max(0.0) as f64 } else { 0.0 };
         let aspect = if c.aspect_deg.is_finite() { c.aspect_deg as f64 } else { 0.0 };
         let wind = if self.opt.wind_is_midflame {
-            Wind::Midflame { speed_m_per_s: w.wind_20ft_m_per_s }
+            Wind::Midflame { speed_m_per_s: speed }
         } else {
             let waf = self.opt.waf.unwrap_or_else(|| fb.waf_in(stand.as_ref()));
-            Wind::TwentyFoot { speed_m_per_s: w.wind_20ft_m_per_s, waf }
+            Wind::TwentyFoot { speed_m_per_s: speed, waf }
         };
-        let b = fb.evaluate_in_stand(stand.as_ref(), wind, w.wind_from_deg, slope, aspect);
-        Some((b, w.wind_20ft_m_per_s))
+        let b = fb.evaluate_in_stand(stand.as_ref(), wind, from_deg, slope, aspect);
+        Some((b, speed))
     }
 
     /// The ground ellipse of a behaviour: the surface head and ratio, or the crown fire's rate

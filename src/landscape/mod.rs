@@ -11,6 +11,7 @@ use crate::error::{Error, Result};
 use std::path::Path;
 
 mod assemble;
+pub mod barriers;
 pub mod demo;
 pub mod geotiff;
 pub mod lcp;

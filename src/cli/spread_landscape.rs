@@ -1,0 +1,578 @@
+//! `firefront spread --landscape …`: a fire on a real landscape (fuels, terrain, weather), with
+//! the perimeters and the rasters FARSITE and FlamMap users expect.
+
+use clap::Args;
+use firefront::behave::crown::CrownMethod;
+use firefront::behave::surface::FuelMoisture;
+use firefront::crs::Crs;
+use firefront::fire::arrival::ArrivalGrid;
+use firefront::fire::behaviour_rasters::behaviour_rasters;
+use firefront::fire::fronts::{Fronts, FrontsParams, Islands};
+use firefront::fire::landscape_model::{LandscapeFire, LandscapeOptions};
+use firefront::fire::simulate::{simulate_fronts, FrontsSchedule};
+use firefront::geometry::aabb::Aabb;
+use firefront::geometry::ring::regular_polygon;
+use firefront::geometry::RediscretiseParams;
+use firefront::landscape::barriers::barrier_cells;
+use firefront::landscape::Landscape;
+use firefront::math::{pt, Point};
+use firefront::output::{fmt_f64, geojson, prepare_out_dir, write_atomic};
+use firefront::weather::fms::{check_moisture, parse_fuel_moisture, read_fms};
+use firefront::weather::{MoistureTable, Weather};
+use firefront::{Error, Result};
+use serde_json::{json, Value};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Flags of `spread` on a landscape.
+#[derive(Debug, Args, Default)]
+pub struct LandscapeArgs {
+    /// Landscape: FARSITE `.lcp`, GeoTIFF (LANDFIRE band order), a directory of LANDFIRE layers,
+    /// or `demo` (built in). Coordinates of every other input and output are the landscape's.
+    #[arg(long, help_heading = "Landscape")]
+    pub landscape: Option<String>,
+    /// Weather stream: CSV `t_min,wind_20ft_m_per_s,wind_from_deg[,moistures]` or with a `time`
+    /// column, FARSITE `.wnd`, `.wxs`.
+    #[arg(long, help_heading = "Landscape")]
+    pub weather: Option<PathBuf>,
+    /// Clock time at t = 0 (ISO 8601, e.g. 2026-07-14T13:00), for weather streams with clock times.
+    #[arg(long, help_heading = "Landscape")]
+    pub start: Option<String>,
+    /// Winds on grids (WindNinja): CSV `t_min,speed_file,direction_file`.
+    #[arg(long = "wind-grids", help_heading = "Landscape")]
+    pub wind_grids: Option<PathBuf>,
+    /// 20-ft (6.1 m) wind speed, m/s.
+    #[arg(long = "wind-20ft-m-s", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub wind_20ft_m_s: Option<f64>,
+    /// Midflame wind speed, m/s (no WAF applied).
+    #[arg(long = "wind-midflame-m-s", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub wind_midflame_m_s: Option<f64>,
+    /// Where the wind blows FROM, degrees clockwise from north.
+    #[arg(long = "wind-from-deg", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub wind_from_deg: Option<f64>,
+    /// Fuel moistures `1h,10h,100h,herb,woody`, percent.
+    #[arg(long = "fuel-moisture", help_heading = "Landscape")]
+    pub fuel_moisture: Option<String>,
+    /// FARSITE fuel moisture file (`model 1h 10h 100h herb woody` rows; model 0 for all).
+    #[arg(long, help_heading = "Landscape")]
+    pub fms: Option<PathBuf>,
+    /// 1-h dead fuel moisture, %.
+    #[arg(long, allow_negative_numbers = true, help_heading = "Landscape")]
+    pub m1h: Option<f64>,
+    /// 10-h dead fuel moisture, %.
+    #[arg(long, allow_negative_numbers = true, help_heading = "Landscape")]
+    pub m10h: Option<f64>,
+    /// 100-h dead fuel moisture, %.
+    #[arg(long, allow_negative_numbers = true, help_heading = "Landscape")]
+    pub m100h: Option<f64>,
+    /// Live herbaceous fuel moisture, %.
+    #[arg(long, allow_negative_numbers = true, help_heading = "Landscape")]
+    pub mherb: Option<f64>,
+    /// Live woody fuel moisture, %.
+    #[arg(long, allow_negative_numbers = true, help_heading = "Landscape")]
+    pub mwoody: Option<f64>,
+    /// Ignition file: CSV `x_m,y_m[,fire]`, GeoJSON (WGS84) points or polygons, or a shapefile.
+    #[arg(long, help_heading = "Landscape")]
+    pub ignition: Option<PathBuf>,
+    /// Barriers (fuel breaks, roads, rivers): GeoJSON or shapefile lines or polygons, or CSV rings.
+    #[arg(long, help_heading = "Landscape")]
+    pub barriers: Option<PathBuf>,
+    /// Wind adjustment factor for every cell (default: from each cell's fuel depth and canopy).
+    #[arg(long, allow_negative_numbers = true, help_heading = "Landscape")]
+    pub waf: Option<f64>,
+    /// Cap on the vertex spacing beside eq. (4), m (default: twice the cell size).
+    #[arg(long = "max-spacing-m", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub max_spacing_m: Option<f64>,
+    /// Farthest a vertex moves in one step, m (FARSITE's distance resolution; default: the cell size).
+    #[arg(long = "distance-resolution-m", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub distance_resolution_m: Option<f64>,
+    /// Crown fire rate: Scott & Reinhardt (FARSITE, FlamMap) or Cruz et al. (ELMFIRE).
+    #[arg(long = "crown-method", value_enum, help_heading = "Landscape")]
+    pub crown_method: Option<CrownMethodArg>,
+    /// Foliar moisture of the canopy, %.
+    #[arg(long = "foliar-moisture-pct", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub foliar_moisture_pct: Option<f64>,
+}
+
+impl LandscapeArgs {
+    /// The first landscape-only flag given, if any (for a run without `--landscape`).
+    pub fn landscape_only_flag(&self) -> Option<&'static str> {
+        [
+            (self.weather.is_some(), "--weather"),
+            (self.start.is_some(), "--start"),
+            (self.wind_grids.is_some(), "--wind-grids"),
+            (self.wind_20ft_m_s.is_some(), "--wind-20ft-m-s"),
+            (self.wind_midflame_m_s.is_some(), "--wind-midflame-m-s"),
+            (self.wind_from_deg.is_some(), "--wind-from-deg"),
+            (self.fuel_moisture.is_some(), "--fuel-moisture"),
+            (self.fms.is_some(), "--fms"),
+            (self.m1h.is_some() || self.m10h.is_some() || self.m100h.is_some(), "--m1h/--m10h/--m100h"),
+            (self.mherb.is_some() || self.mwoody.is_some(), "--mherb/--mwoody"),
+            (self.ignition.is_some(), "--ignition"),
+            (self.barriers.is_some(), "--barriers"),
+            (self.waf.is_some(), "--waf"),
+            (self.max_spacing_m.is_some(), "--max-spacing-m"),
+            (self.distance_resolution_m.is_some(), "--distance-resolution-m"),
+            (self.crown_method.is_some(), "--crown-method"),
+            (self.foliar_moisture_pct.is_some(), "--foliar-moisture-pct"),
+        ]
+        .into_iter()
+        .find_map(|(given, flag)| given.then_some(flag))
+    }
+}
+
+/// `--crown-method` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum CrownMethodArg {
+    ScottReinhardt,
+    Cruz,
+}
+
+/// Wind and moistures used when none are given (and said so on stderr): a moderate dry day.
+const DEFAULT_WIND_20FT_M_PER_S: f64 = 4.5;
+const DEFAULT_WIND_FROM_DEG: f64 = 225.0;
+const DEFAULT_MOISTURE: FuelMoisture =
+    FuelMoisture { m1h_pct: 6.0, m10h_pct: 7.0, m100h_pct: 8.0, herb_pct: 60.0, woody_pct: 90.0 };
+
+/// The paper's flags that make no sense beside `--landscape`.
+pub struct PaperFlags {
+    pub ros: bool,
+    pub wind_speed: bool,
+    pub wind_toward: bool,
+    pub scenario: bool,
+}
+
+/// Everything else `spread` takes that a landscape run uses too.
+pub struct CommonFlags {
+    pub minutes: Option<f64>,
+    pub dt_s: Option<f64>,
+    pub omega_m: Option<f64>,
+    pub snapshot_every_min: Option<f64>,
+    pub ignition_x_m: Option<f64>,
+    pub ignition_y_m: Option<f64>,
+    pub ignition_radius_m: Option<f64>,
+    pub ignition_vertices: Option<usize>,
+    pub out: PathBuf,
+}
+
+fn check_range(flag: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64> {
+    if !(v >= lo && v <= hi) {
+        return Err(Error::usage(flag, format!("expected a number in [{lo}, {hi}] {unit}, got {v}")));
+    }
+    Ok(v)
+}
+
+fn weather(a: &LandscapeArgs) -> Result<(Weather, bool, Vec<String>)> {
+    let mut notices = Vec::new();
+    if a.wind_20ft_m_s.is_some() && a.wind_midflame_m_s.is_some() {
+        return Err(Error::usage("--wind-20ft-m-s", "give either --wind-20ft-m-s or --wind-midflame-m-s, not both"));
+    }
+    if let Some(path) = &a.weather {
+        for (given, flag) in [
+            (a.wind_20ft_m_s.is_some(), "--wind-20ft-m-s"),
+            (a.wind_midflame_m_s.is_some(), "--wind-midflame-m-s"),
+            (a.wind_from_deg.is_some(), "--wind-from-deg"),
+        ] {
+            if given {
+                return Err(Error::usage(flag, "the wind comes from --weather; give one or the other"));
+            }
+        }
+        return Ok((firefront::weather::read_weather(path, a.start.as_deref())?, false, notices));
+    }
+    let from = match a.wind_from_deg {
+        Some(d) => check_range("--wind-from-deg", d, -360.0, 720.0, "degrees")?,
+        None => DEFAULT_WIND_FROM_DEG,
+    };
+    let (speed, midflame) = match (a.wind_20ft_m_s, a.wind_midflame_m_s) {
+        (Some(s), _) => (check_range("--wind-20ft-m-s", s, 0.0, 100.0, "m/s")?, false),
+        (None, Some(s)) => (check_range("--wind-midflame-m-s", s, 0.0, 100.0, "m/s")?, true),
+        (None, None) => {
+            notices.push(format!(
+                "no wind given: 20-ft wind {DEFAULT_WIND_20FT_M_PER_S} m/s from {from}° (set --wind-20ft-m-s and --wind-from-deg, or --weather)"
+            ));
+            (DEFAULT_WIND_20FT_M_PER_S, false)
+        }
+    };
+    let mut w = Weather::constant(speed, from);
+    w.clock_start = a.start.clone();
+    Ok((w, midflame, notices))
+}
+
+fn moisture(a: &LandscapeArgs, land: &Landscape) -> Result<(MoistureTable, Vec<String>)> {
+    let singles = [a.m1h, a.m10h, a.m100h, a.mherb, a.mwoody];
+    let any_single = singles.iter().any(|v| v.is_some());
+    let ways = [a.fuel_moisture.is_some(), a.fms.is_some(), any_single].iter().filter(|&&b| b).count();
+    if ways > 1 {
+        return Err(Error::usage(
+            "--fuel-moisture",
+            "give the moistures one way: --fuel-moisture, --fms, or the single flags --m1h … --mwoody",
+        ));
+    }
+    if let Some(s) = &a.fuel_moisture {
+        let m = parse_fuel_moisture(s).map_err(|e| Error::usage("--fuel-moisture", e))?;
+        return Ok((MoistureTable::uniform(m), Vec::new()));
+    }
+    if let Some(path) = &a.fms {
+        let t = read_fms(path)?;
+        let missing = t.missing(land.fuel_model.iter().copied().filter(|&c| c != 0 && !(91..=99).contains(&c)));
+        if !missing.is_empty() {
+            return Err(Error::Invalid {
+                path: path.display().to_string(),
+                problems: vec![format!(
+                    "no moistures for fuel model(s) {:?} of the landscape and no model-0 row for the rest",
+                    missing
+                )],
+            });
+        }
+        return Ok((t.table, Vec::new()));
+    }
+    if any_single {
+        let names = ["--m1h", "--m10h", "--m100h", "--mherb", "--mwoody"];
+        if let Some(k) = singles.iter().position(|v| v.is_none()) {
+            return Err(Error::usage(names[k], "give all five moistures (--m1h --m10h --m100h --mherb --mwoody)"));
+        }
+        let v: Vec<f64> = singles.iter().map(|v| v.unwrap_or(0.0)).collect();
+        let m = FuelMoisture { m1h_pct: v[0], m10h_pct: v[1], m100h_pct: v[2], herb_pct: v[3], woody_pct: v[4] };
+        check_moisture(&m).map_err(|e| Error::usage("--m1h", e))?;
+        return Ok((MoistureTable::uniform(m), Vec::new()));
+    }
+    Ok((
+        MoistureTable::uniform(DEFAULT_MOISTURE),
+        vec!["no fuel moistures given: 6,7,8,60,90 % (1h,10h,100h,herb,woody; set --fuel-moisture or --fms)".into()],
+    ))
+}
+
+/// The ignition rings: from `--ignition`, or a small circle at `--ignition-x-m/-y-m`, or at the
+/// burnable cell nearest the landscape's centre.
+fn ignitions(
+    a: &LandscapeArgs,
+    c: &CommonFlags,
+    land: &Landscape,
+    model: &LandscapeFire,
+    notices: &mut Vec<String>,
+) -> Result<Vec<Vec<Point>>> {
+    let radius = check_range("--ignition-radius-m", c.ignition_radius_m.unwrap_or(2.0), 0.01, 1000.0, "m")?;
+    let vertices = c.ignition_vertices.unwrap_or(16);
+    if !(3..=firefront::limits::MAX_IGNITION_VERTICES).contains(&vertices) {
+        return Err(Error::usage(
+            "--ignition-vertices",
+            format!("expected an integer in [3, {}]", firefront::limits::MAX_IGNITION_VERTICES),
+        ));
+    }
+    let g = land.grid;
+    let inside = |p: Point| g.index(p.x, p.y).is_some();
+    if let Some(path) = &a.ignition {
+        if c.ignition_x_m.is_some() || c.ignition_y_m.is_some() {
+            return Err(Error::usage("--ignition", "give --ignition or --ignition-x-m/--ignition-y-m, not both"));
+        }
+        let crs = land.crs.clone();
+        let f = firefront::vector_input::read_vector_file(path, |lon, lat| match &crs {
+            Some(crs) => crs.from_wgs84(lon, lat),
+            None => Err("the landscape has no CRS, so WGS84 coordinates cannot be placed on it".into()),
+        })?;
+        notices.extend(f.notices.iter().cloned());
+        let mut rings: Vec<Vec<Point>> = f.rings.into_iter().map(|(_, r)| r).collect();
+        rings.extend(f.points.iter().map(|&(_, p)| regular_polygon(p, radius, vertices)));
+        let outside: Vec<String> = rings
+            .iter()
+            .filter(|r| !r.iter().any(|&p| inside(p)))
+            .take(3)
+            .map(|r| format!("({:.1}, {:.1})", r[0].x, r[0].y))
+            .collect();
+        if rings.is_empty() {
+            return Err(Error::Invalid {
+                path: path.display().to_string(),
+                problems: vec!["no ignition point or polygon in the file".into()],
+            });
+        }
+        if !outside.is_empty() {
+            return Err(Error::Invalid {
+                path: path.display().to_string(),
+                problems: vec![format!(
+                    "ignition(s) outside the landscape (x {}..{}, y {}..{}): {}",
+                    g.x_min_m,
+                    g.x_max_m(),
+                    g.y_min_m,
+                    g.y_max_m(),
+                    outside.join(", ")
+                )],
+            });
+        }
+        return Ok(rings);
+    }
+    let p = match (c.ignition_x_m, c.ignition_y_m) {
+        (Some(x), Some(y)) => {
+            let p = pt(x, y);
+            if !x.is_finite() || !y.is_finite() || !inside(p) {
+                return Err(Error::usage(
+                    "--ignition-x-m/--ignition-y-m",
+                    format!(
+                        "({x}, {y}) is not on the landscape (x {}..{}, y {}..{}, its CRS's metres)",
+                        g.x_min_m,
+                        g.x_max_m(),
+                        g.y_min_m,
+                        g.y_max_m()
+                    ),
+                ));
+            }
+            p
+        }
+        (None, None) => {
+            let p = nearest_burnable_to_centre(land, model).ok_or_else(|| Error::Invalid {
+                path: land.source.clone(),
+                problems: vec!["no burnable cell on the landscape".into()],
+            })?;
+            notices
+                .push(format!("no ignition given: at ({:.1}, {:.1}), the burnable cell nearest the centre", p.x, p.y));
+            p
+        }
+        _ => return Err(Error::usage("--ignition-x-m/--ignition-y-m", "give both coordinates")),
+    };
+    if let Some(i) = g.index(p.x, p.y) {
+        if !model.burnable(i) {
+            return Err(Error::usage(
+                "--ignition-x-m/--ignition-y-m",
+                format!("({:.1}, {:.1}) is on non-burnable ground (fuel code {})", p.x, p.y, land.fuel_model[i]),
+            ));
+        }
+    }
+    Ok(vec![regular_polygon(p, radius, vertices)])
+}
+
+fn nearest_burnable_to_centre(land: &Landscape, model: &LandscapeFire) -> Option<Point> {
+    let g = land.grid;
+    let (cc, cr) = (g.ncols / 2, g.nrows / 2);
+    (0..g.len())
+        .filter(|&i| model.burnable(i))
+        .min_by_key(|&i| {
+            let (c, r) = g.col_row(i);
+            let (dc, dr) = (c as i64 - cc as i64, r as i64 - cr as i64);
+            (dc * dc + dr * dr, i)
+        })
+        .map(|i| {
+            let (c, r) = g.col_row(i);
+            let (x, y) = g.centre(c, r);
+            pt(x, y)
+        })
+}
+
+// Long by design: the inputs in --help order, the run, then its files; a straight sequence.
+pub fn run(a: &LandscapeArgs, c: &CommonFlags, paper: &PaperFlags) -> Result<()> {
+    for (given, flag) in [
+        (paper.ros, "--ros"),
+        (paper.wind_speed, "--wind-speed"),
+        (paper.wind_toward, "--wind-toward-deg"),
+        (paper.scenario, "--scenario"),
+    ] {
+        if given {
+            return Err(Error::usage(
+                format!("{flag} and --landscape"),
+                "the paper's fields do not apply on a landscape: give the wind as --wind-20ft-m-s (or --wind-midflame-m-s) with --wind-from-deg, or --weather",
+            ));
+        }
+    }
+    let spec = a.landscape.as_deref().unwrap_or("demo");
+    let land = Landscape::open(spec)?;
+    let mut notices: Vec<String> = land.notices.clone();
+    let (weather, midflame, wn) = weather(a)?;
+    notices.extend(wn);
+    let gridded = match &a.wind_grids {
+        Some(p) => Some(firefront::weather::gridded::read_wind_grids(p)?),
+        None => None,
+    };
+    let (moist, mn) = moisture(a, &land)?;
+    notices.extend(mn);
+    let cell = land.grid.cell_m;
+    let minutes =
+        check_range("--minutes", c.minutes.unwrap_or(120.0), 1e-3, firefront::limits::MAX_DURATION_MIN, "min")?;
+    let dt_max_s = check_range("--dt-s", c.dt_s.unwrap_or(60.0), 0.01, firefront::limits::MAX_DT_S, "s")?;
+    let omega = check_range("--omega-m", c.omega_m.unwrap_or(cell), firefront::limits::MIN_OMEGA_M, 1e5, "m")?;
+    let max_spacing =
+        check_range("--max-spacing-m", a.max_spacing_m.unwrap_or(2.0 * cell), omega / 2.0, 1e6, "m (at least Ω/2)")?;
+    let dres = check_range("--distance-resolution-m", a.distance_resolution_m.unwrap_or(cell), 0.1, 1e5, "m")?;
+    let every = check_range("--snapshot-every-min", c.snapshot_every_min.unwrap_or(60.0), 1e-3, 1e6, "min")?;
+    if minutes / every > firefront::limits::MAX_SNAPSHOTS {
+        return Err(Error::usage(
+            "--snapshot-every-min",
+            format!("{minutes} min / {every} min is over {} snapshots", firefront::limits::MAX_SNAPSHOTS),
+        ));
+    }
+    if minutes * 60.0 / dt_max_s > firefront::limits::MAX_STEPS {
+        return Err(Error::usage(
+            "--dt-s",
+            format!("{minutes} min in steps of {dt_max_s} s is over {} steps", firefront::limits::MAX_STEPS),
+        ));
+    }
+    let waf = match a.waf {
+        Some(w) => Some(check_range("--waf", w, 0.01, 1.0, "")?),
+        None => None,
+    };
+    let foliar = check_range("--foliar-moisture-pct", a.foliar_moisture_pct.unwrap_or(100.0), 30.0, 300.0, "%")?;
+    let opt = LandscapeOptions {
+        waf,
+        wind_is_midflame: midflame,
+        crown_method: match a.crown_method {
+            Some(CrownMethodArg::Cruz) => CrownMethod::Cruz,
+            _ => CrownMethod::ScottReinhardt,
+        },
+        foliar_moisture_pct: foliar,
+        ..Default::default()
+    };
+    let mut model = LandscapeFire::new(&land, &weather, &moist, opt);
+    if let Some(g) = &gridded {
+        model = model.with_gridded_wind(g);
+    }
+    if let Some(path) = &a.barriers {
+        let crs = land.crs.clone();
+        let f = firefront::vector_input::read_vector_file(path, |lon, lat| match &crs {
+            Some(crs) => crs.from_wgs84(lon, lat),
+            None => Err("the landscape has no CRS, so WGS84 coordinates cannot be placed on it".into()),
+        })?;
+        let rings: Vec<Vec<Point>> = f.rings.iter().map(|(_, r)| r.clone()).collect();
+        let cells = barrier_cells(&land.grid, &f.lines, &rings);
+        notices.push(format!("barriers: {} cells made non-burnable", cells.len()));
+        model.block_cells(cells);
+    }
+    let rings = ignitions(a, c, &land, &model, &mut notices)?;
+    for n in &notices {
+        eprintln!("notice: {n}");
+    }
+
+    let out = prepare_out_dir(&c.out, "--out")?;
+    let staged = firefront::staged::Staged::new(&out)?;
+    let dir = staged.dir().to_path_buf();
+    let g = land.grid;
+    let params = FrontsParams {
+        rediscretise: RediscretiseParams { omega_m: omega, merge_fraction: 0.1 },
+        bounds: Aabb::new(pt(g.x_min_m, g.y_min_m), pt(g.x_max_m(), g.y_max_m())),
+        max_spacing_m: max_spacing,
+        islands: Islands::Keep { min_area_m2: 2.0 * cell * cell },
+    };
+    let schedule = FrontsSchedule { minutes, snapshot_every_min: every, dt_max_s, distance_resolution_m: dres };
+    let start = Instant::now();
+    let mut arrival = ArrivalGrid::new(g);
+    let fronts = Fronts::from_rings(&rings, 0.0);
+    arrival.record(&fronts);
+    let breaks = {
+        let w = &weather;
+        let gw = gridded.as_ref();
+        move |t: f64| {
+            let a = w.next_change_min(t);
+            let b = gw.and_then(|g| g.next_change_min(t));
+            match (a, b) {
+                (Some(a), Some(b)) => Some(a.min(b)),
+                (a, b) => a.or(b),
+            }
+        }
+    };
+    let run = simulate_fronts(fronts, &mut model, &params, &schedule, breaks, |_, after| arrival.record(after));
+    let sim_s = start.elapsed().as_secs_f64();
+    let rasters = behaviour_rasters(&mut model, &arrival);
+    let rasters_s = start.elapsed().as_secs_f64() - sim_s;
+
+    write_atomic(&dir.join("perimeters.csv"), perimeters_csv(&run.snapshots, &weather).as_bytes())?;
+    let crs = land.crs.as_ref();
+    match crs {
+        Some(crs) => {
+            let features: Vec<Value> = run.snapshots.iter().map(|f| multipolygon_feature(crs, f, &weather)).collect();
+            write_atomic(
+                &dir.join("perimeters.geojson"),
+                serde_json::to_string(&geojson::collection(features)).expect("json").as_bytes(),
+            )?;
+        }
+        None => eprintln!("notice: the landscape has no CRS: perimeters.geojson (WGS84) skipped; perimeters.csv and the rasters are in the file's coordinates"),
+    }
+    let tif = |name: &str, values: &[f32]| -> Result<()> {
+        let bytes = firefront::output::geotiff::try_geotiff_f32(&g, values, -9999.0, crs).map_err(Error::Runtime)?;
+        write_atomic(&dir.join(name), &bytes)
+    };
+    tif("arrival_time_min.tif", &arrival.t_min)?;
+    tif("rate_of_spread_m_per_min.tif", &rasters.ros_m_per_min)?;
+    tif("fireline_intensity_kw_per_m.tif", &rasters.fireline_intensity_kw_per_m)?;
+    tif("flame_length_m.tif", &rasters.flame_length_m)?;
+    let activity = firefront::output::geotiff::try_geotiff_u8(&g, &rasters.crown_fire_activity, None, crs)
+        .map_err(Error::Runtime)?;
+    write_atomic(&dir.join("crown_fire_activity.tif"), &activity)?;
+    let f = &run.fronts;
+    let counts = |k: u8| rasters.crown_fire_activity.iter().filter(|&&v| v == k).count();
+    let summary = json!({
+        "t_min": f.t_min,
+        "clock": weather.clock_at(f.t_min),
+        "area_m2": f.area_m2(),
+        "perimeter_m": f.perimeter_m(),
+        "polygons": f.polygons.len(),
+        "holes": f.polygons.iter().map(|p| p.holes.len()).sum::<usize>(),
+        "vertices": f.vertex_count(),
+        "steps": run.steps,
+        "simulation_s": sim_s,
+        "rasters_s": rasters_s,
+        "landscape": land.source,
+        "crs": crs.map(|c| c.name.clone()),
+        "cell_m": cell,
+        "burned_cells": arrival.burned_cells(),
+        "crown_fire_cells": { "surface": counts(1), "passive": counts(2), "active": counts(3) },
+        "omega_m": omega,
+        "max_spacing_m": max_spacing,
+        "distance_resolution_m": dres,
+        "dt_max_s": dt_max_s,
+    });
+    write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(&summary).expect("json").as_bytes())?;
+    staged.commit()?;
+    println!(
+        "spread: {:.0} min on {} in {} steps ({:.3} s simulation, {:.3} s rasters): {} fire(s), {} island(s), area {:.3} km², {} vertices\nwrote {}/perimeters.csv{}, arrival_time_min.tif, rate_of_spread_m_per_min.tif, fireline_intensity_kw_per_m.tif, flame_length_m.tif, crown_fire_activity.tif, summary.json",
+        f.t_min,
+        land.source,
+        run.steps,
+        sim_s,
+        rasters_s,
+        f.polygons.len(),
+        f.polygons.iter().map(|p| p.holes.len()).sum::<usize>(),
+        f.area_m2() / 1e6,
+        f.vertex_count(),
+        out.display(),
+        if crs.is_some() { ", perimeters.geojson" } else { "" },
+    );
+    Ok(())
+}
+
+/// `t_min,clock,role,polygon,ring,vertex,x_m,y_m`: ring 0 the outer ring (CCW), then the holes
+/// (CW); `clock` empty without a clock start.
+fn perimeters_csv(snapshots: &[Fronts], weather: &Weather) -> String {
+    let mut s = String::from("t_min,clock,role,polygon,ring,vertex,x_m,y_m\n");
+    for f in snapshots {
+        let t = fmt_f64(f.t_min);
+        let clock = weather.clock_at(f.t_min).unwrap_or_default();
+        for (k, poly) in f.polygons.iter().enumerate() {
+            for (r, ring) in std::iter::once(&poly.outer).chain(&poly.holes).enumerate() {
+                for (i, p) in ring.iter().enumerate() {
+                    s.push_str(&format!("{t},{clock},spread,{k},{r},{i},{:.3},{:.3}\n", p.x, p.y));
+                }
+            }
+        }
+    }
+    s
+}
+
+/// A MultiPolygon feature (RFC 7946: WGS84, outer rings CCW, holes CW, rings closed).
+fn multipolygon_feature(crs: &Crs, f: &Fronts, weather: &Weather) -> Value {
+    let ring = |r: &[Point]| -> Vec<[f64; 2]> {
+        let mut c: Vec<[f64; 2]> = r
+            .iter()
+            .map(|p| match crs.to_wgs84(p.x, p.y) {
+                Ok((lon, lat)) => [(lon * 1e7).round() / 1e7, (lat * 1e7).round() / 1e7],
+                Err(_) => [f64::NAN, f64::NAN],
+            })
+            .collect();
+        if let Some(&first) = c.first() {
+            c.push(first);
+        }
+        c
+    };
+    let polys: Vec<Vec<Vec<[f64; 2]>>> =
+        f.polygons.iter().map(|p| std::iter::once(&p.outer).chain(&p.holes).map(|r| ring(r)).collect()).collect();
+    json!({
+        "type": "Feature",
+        "geometry": { "type": "MultiPolygon", "coordinates": polys },
+        "properties": { "t_min": f.t_min, "clock": weather.clock_at(f.t_min), "role": "spread", "area_m2": f.area_m2() },
+    })
+}
