@@ -330,10 +330,12 @@ fn ignitions(
     };
     if let Some(i) = g.index(p.x, p.y) {
         if !model.burnable(i) {
-            return Err(Error::usage(
-                "--ignition-x-m/--ignition-y-m",
-                format!("({:.1}, {:.1}) is on non-burnable ground (fuel code {})", p.x, p.y, land.fuel_model[i]),
-            ));
+            let why = if model.fuel_burnable(land.fuel_model[i]) {
+                "inside a barrier".to_string()
+            } else {
+                format!("on non-burnable ground (fuel code {})", land.fuel_model[i])
+            };
+            return Err(Error::usage("--ignition-x-m/--ignition-y-m", format!("({:.1}, {:.1}) is {why}", p.x, p.y)));
         }
     }
     Ok(vec![regular_polygon(p, radius, vertices)])
@@ -483,7 +485,9 @@ pub fn run(a: &LandscapeArgs, c: &CommonFlags, paper: &PaperFlags) -> Result<()>
         None => eprintln!("notice: the landscape has no CRS: perimeters.geojson (WGS84) skipped; perimeters.csv and the rasters are in the file's coordinates"),
     }
     let tif = |name: &str, values: &[f32]| -> Result<()> {
-        let bytes = firefront::output::geotiff::try_geotiff_f32(&g, values, -9999.0, crs).map_err(Error::Runtime)?;
+        // unburned cells (NaN) are the file's NODATA
+        let cells: Vec<f32> = values.iter().map(|&v| if v.is_nan() { -9999.0 } else { v }).collect();
+        let bytes = firefront::output::geotiff::try_geotiff_f32(&g, &cells, -9999.0, crs).map_err(Error::Runtime)?;
         write_atomic(&dir.join(name), &bytes)
     };
     tif("arrival_time_min.tif", &arrival.t_min)?;

@@ -131,6 +131,11 @@ impl<'a> LandscapeFire<'a> {
         self.cache.clear();
     }
 
+    /// True when fuel code `code` is a burnable model.
+    pub fn fuel_burnable(&self, code: u16) -> bool {
+        matches!(self.fuels.get(&code), Some(Some(Fuel::Burnable(_))))
+    }
+
     /// True when cell `index` can burn (a burnable fuel model, not behind a barrier).
     pub fn burnable(&self, index: usize) -> bool {
         !self.blocked.contains(&index)

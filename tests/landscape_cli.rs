@@ -1,0 +1,165 @@
+//! `firefront spread --landscape`: outputs a GIS opens (GeoTIFF with the CRS, WGS84 GeoJSON,
+//! perimeters with polygon/ring columns), several fires, barriers, and the refusals.
+
+mod common;
+
+use common::{firefront, usage_error};
+use std::path::Path;
+
+fn read_tif_f32(path: &Path) -> (u32, u32, Vec<f32>) {
+    let f = std::fs::File::open(path).unwrap();
+    let mut d = tiff::decoder::Decoder::new(std::io::BufReader::new(f)).unwrap();
+    let (w, h) = d.dimensions().unwrap();
+    match d.read_image().unwrap() {
+        tiff::decoder::DecodingResult::F32(v) => (w, h, v),
+        _ => panic!("not f32"),
+    }
+}
+
+#[test]
+fn demo_run_writes_perimeters_and_rasters() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("demo");
+    let (code, stdout, stderr) =
+        firefront(&["spread", "--landscape", "demo", "--minutes", "120", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stdout}\n{stderr}");
+    // defaults are said, once each
+    assert!(stderr.contains("no wind given") && stderr.contains("no fuel moistures given"), "{stderr}");
+    let csv = std::fs::read_to_string(out.join("perimeters.csv")).unwrap();
+    assert!(csv.starts_with("t_min,clock,role,polygon,ring,vertex,x_m,y_m\n"));
+    let rows = csv.lines().count();
+    assert!(rows > 50, "{rows}");
+    let (w, h, arrival) = read_tif_f32(&out.join("arrival_time_min.tif"));
+    assert_eq!((w, h), (200, 200));
+    let burned = arrival.iter().filter(|&&t| t >= 0.0).count();
+    assert!(burned > 100, "{burned}");
+    assert!(arrival.iter().all(|&t| t == -9999.0 || (0.0..=120.0).contains(&t)));
+    let (_, _, ros) = read_tif_f32(&out.join("rate_of_spread_m_per_min.tif"));
+    assert!(ros.iter().zip(&arrival).all(|(&r, &t)| (t < 0.0) == (r == -9999.0)), "ROS where burned, NODATA elsewhere");
+    let gj: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("perimeters.geojson")).unwrap()).unwrap();
+    let f0 = &gj["features"][0];
+    assert_eq!(f0["geometry"]["type"], "MultiPolygon");
+    let lon = f0["geometry"]["coordinates"][0][0][0][0].as_f64().unwrap();
+    let lat = f0["geometry"]["coordinates"][0][0][0][1].as_f64().unwrap();
+    // the demo sits in the northern Sierra Nevada
+    assert!((-122.0..-119.0).contains(&lon) && (37.0..40.0).contains(&lat), "{lon} {lat}");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["t_min"], 120.0);
+    assert!(s["crs"].as_str().unwrap().contains("5070"));
+}
+
+#[test]
+fn gdal_reads_the_rasters_with_their_crs() {
+    let have = std::process::Command::new("gdalinfo").arg("--version").output().is_ok();
+    if !have {
+        assert!(std::env::var("FIREFRONT_REQUIRE_GDAL").is_err(), "gdalinfo required but missing");
+        eprintln!("skipped: no gdalinfo");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("g");
+    let (code, _, e) = firefront(&["spread", "--landscape", "demo", "--minutes", "30", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{e}");
+    for name in ["arrival_time_min.tif", "crown_fire_activity.tif", "flame_length_m.tif"] {
+        let o = std::process::Command::new("gdalinfo").arg("-json").arg(out.join(name)).output().unwrap();
+        let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(j["size"], serde_json::json!([200, 200]), "{name}");
+        let wkt = j["coordinateSystem"]["wkt"].as_str().unwrap_or("");
+        assert!(wkt.contains("Albers"), "{name}: {wkt}");
+        let gt = j["geoTransform"].as_array().unwrap();
+        assert_eq!(gt[0].as_f64(), Some(-2_100_000.0));
+        assert_eq!(gt[1].as_f64(), Some(30.0));
+    }
+    let o = std::process::Command::new("ogrinfo")
+        .args(["-so", "-al"])
+        .arg(out.join("perimeters.geojson"))
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&o.stdout).contains("Multi Polygon"));
+}
+
+#[test]
+fn two_fires_from_an_ignition_csv_and_a_barrier_ring() {
+    let dir = tempfile::tempdir().unwrap();
+    let ign = dir.path().join("ign.csv");
+    // two point fires on the demo's grass, 600 m apart
+    std::fs::write(&ign, "fire,x_m,y_m\n1,-2097300,2041800\n2,-2096700,2041800\n").unwrap();
+    let out = dir.path().join("two");
+    let (code, _, e) = firefront(&[
+        "spread",
+        "--landscape",
+        "demo",
+        "--minutes",
+        "10",
+        "--ignition",
+        ign.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{e}");
+    let csv = std::fs::read_to_string(out.join("perimeters.csv")).unwrap();
+    let first: std::collections::BTreeSet<&str> =
+        csv.lines().skip(1).filter(|l| l.starts_with("0.0,")).map(|l| l.split(',').nth(3).unwrap()).collect();
+    assert_eq!(first.len(), 2, "two polygons at t = 0");
+
+    // a barrier polygon (a 200 m square north-east of the ignition, downwind) never burns,
+    // while the ground beside it does
+    let bar = dir.path().join("bar.csv");
+    std::fs::write(&bar, "x_m,y_m\n-2097150,2041900\n-2096950,2041900\n-2096950,2042100\n-2097150,2042100\n").unwrap();
+    let out2 = dir.path().join("held");
+    let (code, _, e) = firefront(&[
+        "spread",
+        "--landscape",
+        "demo",
+        "--minutes",
+        "240",
+        "--ignition-x-m",
+        "-2097300",
+        "--ignition-y-m",
+        "2041800",
+        "--barriers",
+        bar.to_str().unwrap(),
+        "--out",
+        out2.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{e}");
+    assert!(e.contains("cells made non-burnable"), "{e}");
+    let (w, _, arrival) = read_tif_f32(&out2.join("arrival_time_min.tif"));
+    let at = |x: f64, y: f64| {
+        arrival[((2_046_000.0 - y) / 30.0) as usize * w as usize + ((x + 2_100_000.0) / 30.0) as usize]
+    };
+    assert_eq!(at(-2097050.0, 2042000.0), -9999.0, "the barrier burned");
+    assert!(at(-2097250.0, 2042000.0) >= 0.0, "west of the barrier burned");
+    assert!(at(-2097050.0, 2042200.0) >= 0.0, "north of the barrier burned");
+}
+
+#[test]
+fn landscape_refusals_name_the_flag_or_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x");
+    let o = out.to_str().unwrap();
+    let e = usage_error(&["spread", "--landscape", "demo", "--wind-speed", "3", "--out", o], &[]);
+    assert!(e.contains("--wind-speed and --landscape"), "{e}");
+    let e = usage_error(&["spread", "--landscape", "demo", "--wind-toward-deg", "30", "--out", o], &[]);
+    assert!(e.contains("--wind-toward-deg and --landscape"), "{e}");
+    let e = usage_error(&["spread", "--wind-from-deg", "30", "--out", o], &[]);
+    assert!(e.contains("--wind-from-deg") && e.contains("--landscape"), "{e}");
+    let e = usage_error(&["spread", "--landscape", "/nonexistent/x.lcp", "--out", o], &[]);
+    assert!(e.contains("/nonexistent/x.lcp"), "{e}");
+    let e = usage_error(&["spread", "--landscape", "demo", "--wind-20ft-m-s", "1e9", "--out", o], &[]);
+    assert!(e.contains("--wind-20ft-m-s"), "{e}");
+    let e = usage_error(&["spread", "--landscape", "demo", "--fuel-moisture", "6,7,8", "--out", o], &[]);
+    assert!(e.contains("--fuel-moisture"), "{e}");
+    // the middle of the demo's lake
+    let e = usage_error(
+        &["spread", "--landscape", "demo", "--ignition-x-m", "-2096700", "--ignition-y-m", "2042400", "--out", o],
+        &[],
+    );
+    assert!(e.contains("non-burnable"), "{e}");
+    let e =
+        usage_error(&["spread", "--landscape", "demo", "--ignition-x-m", "0", "--ignition-y-m", "0", "--out", o], &[]);
+    assert!(e.contains("not on the landscape"), "{e}");
+    assert!(!out.exists(), "nothing written on refusal");
+}
