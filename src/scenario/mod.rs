@@ -5,6 +5,7 @@
 //! commented TOML file; `firefront check FILE` lists all problems of a file.
 
 mod docs;
+pub mod landscape;
 mod validate;
 
 use crate::error::{Error, Result};
