@@ -249,6 +249,19 @@ fn shapefiles_points_lines_polygons() {
     assert_eq!(v.crs_wkt, None);
     assert!(v.notices.iter().any(|n| n.contains("CRS is unknown")));
 
+    // a lone counter-clockwise ring (a hole by ESRI's rule, as FARSITE's example ignitions are
+    // drawn) has no outer ring to be a hole of: it is read as the outer ring
+    let ccw = shapefile::Polygon::with_rings(vec![shapefile::PolygonRing::Inner(vec![
+        sp(0.0, 0.0),
+        sp(50.0, 0.0),
+        sp(50.0, 50.0),
+        sp(0.0, 0.0),
+    ])]);
+    let lone = write_shp(dir.path(), "ccw", &[ccw]);
+    let v = read_shapefile(&lone).unwrap();
+    assert_eq!(v.rings.len(), 1);
+    assert!(close(firefront::geometry::ring::area(&v.rings[0].1), 1250.0));
+
     let points = write_shp(dir.path(), "points", &[sp(1.0, 2.0), sp(3.0, 4.0)]);
     let v = read_shapefile(&points).unwrap();
     assert_eq!(v.points, vec![(0, firefront::math::pt(1.0, 2.0)), (1, firefront::math::pt(3.0, 4.0))]);

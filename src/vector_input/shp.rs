@@ -207,15 +207,20 @@ enum Kind {
     Rings(Vec<bool>),
 }
 
-/// A polygon's rings as (x, y) lists and their outer/hole flags.
+/// A polygon's rings as (x, y) lists and their outer/hole flags. ESRI's rule makes outer
+/// rings clockwise and holes counter-clockwise, each hole after its outer ring; a ring the
+/// crate calls a hole before any outer ring has none to be a hole of, so it is read as an
+/// outer ring drawn the other way round (FARSITE's own example ignitions are drawn so).
 fn rings_of<P>(rings: &[PolygonRing<P>], xy: impl Fn(&P) -> (f64, f64)) -> (Vec<Vec<(f64, f64)>>, Kind) {
     let mut parts = Vec::with_capacity(rings.len());
     let mut flags = Vec::with_capacity(rings.len());
+    let mut outer_seen = false;
     for r in rings {
         let (pts, outer) = match r {
             PolygonRing::Outer(p) => (p, true),
-            PolygonRing::Inner(p) => (p, false),
+            PolygonRing::Inner(p) => (p, !outer_seen),
         };
+        outer_seen |= outer;
         parts.push(pts.iter().map(&xy).collect());
         flags.push(outer);
     }

@@ -81,7 +81,7 @@ pub fn read_fms(path: &Path) -> Result<FmsTable> {
     let mut problems = Problems::new();
     let table = parse_fms(&text, &mut problems);
     problems.into_result(path)?;
-    Ok(table.expect("no problems means a table"))
+    table.ok_or_else(|| crate::text_input::invalid(path, "no moisture table could be read"))
 }
 
 fn parse_fms(text: &str, problems: &mut Problems) -> Option<FmsTable> {

@@ -20,7 +20,7 @@ pub fn read_weather_csv(path: &Path, start: Option<&str>) -> Result<Weather> {
     let mut problems = Problems::new();
     let weather = parse(&text, start, &mut problems);
     problems.into_result(path)?;
-    Ok(weather.expect("no problems means a stream"))
+    weather.ok_or_else(|| crate::text_input::invalid(path, "no weather stream could be read"))
 }
 
 /// The stream in `text`; `None` when the header is unusable (the problems say why).
