@@ -217,7 +217,7 @@ fn parse_wnd(text: &str, start: Option<&ClockTime>, problems: &mut Problems) -> 
     }
     let fields: Vec<(usize, Vec<&str>)> = rows.iter().map(|(n, l)| (*n, l.split_whitespace().collect())).collect();
     let first_md = fields.first().and_then(|(_, f)| Some((f.first()?.parse().ok()?, f.get(1)?.parse().ok()?)));
-    let leap = fields.iter().any(|(_, f)| f.len() > 1 && f[0] == "2" && f[1] == "29");
+    let leap = fields.iter().any(|(_, f)| f.len() > 1 && f[0].parse() == Ok(2.0) && f[1].parse() == Ok(29.0));
     let mut dates = YearlessDates::new(first_md, start, leap);
     let mut first = None;
     let mut periods = Vec::new();
@@ -534,6 +534,9 @@ mod tests {
         let w = run(|p| parse_wnd("metric\n12 31 2300 23 90 0\n1 1 0 23 90 0\n", None, p)).unwrap();
         assert_eq!(w.periods[1].start_min, 60.0);
         assert!((w.periods[0].wind_20ft_m_per_s - 5.555_555_6).abs() < 1e-6);
+        // a 29 February (written with a leading zero) makes the year a leap year
+        let w = run(|p| parse_wnd("English\n02 28 2300 4 220 25\n02 29 0 4 220 25\n", None, p)).unwrap();
+        assert_eq!(w.periods[1].start_min, 60.0);
         // no units line: English with a notice
         let w = run(|p| parse_wnd("4 26 1200 4 220 25\n", None, p)).unwrap();
         assert!(w.notices[0].contains("English"));

@@ -124,8 +124,13 @@ pub(crate) fn read_text(path: &Path) -> Result<String> {
 
 /// A 20-ft wind speed (m/s, converted from `as_written`) in range, else the problem.
 pub(crate) fn check_wind(speed_m_per_s: f64, as_written: &str) -> std::result::Result<(), String> {
-    crate::limits::in_range(speed_m_per_s, 0.0, crate::limits::MAX_WIND_M_PER_S, false)
-        .map_err(|m| format!("wind speed {as_written} is {:.1} m/s: {m} m/s", speed_m_per_s))
+    crate::limits::in_range(speed_m_per_s, 0.0, crate::limits::MAX_WIND_M_PER_S, false).map_err(|m| {
+        if as_written.ends_with(" m/s") {
+            format!("wind speed {as_written}: {m} m/s")
+        } else {
+            format!("wind speed {as_written} is {speed_m_per_s:.1} m/s: {m} m/s")
+        }
+    })
 }
 
 /// A wind direction (FROM, degrees) in [0, 360], else the problem.
