@@ -120,7 +120,7 @@ fn fms_moistures_per_model() {
 
 #[test]
 fn gridded_winds_from_windninja_grids() {
-    let g = read_wind_grids(&fixture("weather/winds/grids.csv")).unwrap();
+    let g = read_wind_grids(&fixture("weather/winds/grids.csv"), None).unwrap();
     assert_eq!(g.periods.len(), 2);
     // the grid's north-west cell is (1000–1100, 2100–2200): 10 mph from 180°
     let (s, d) = g.wind_at(1050.0, 2150.0, 0.0).unwrap();
@@ -131,6 +131,11 @@ fn gridded_winds_from_windninja_grids() {
     assert_eq!(g.wind_at(900.0, 2050.0, 0.0), None, "outside");
     let (s, d) = g.wind_at(1150.0, 2050.0, 60.0).unwrap();
     assert!(close(s, 0.44704) && d == 270.0);
+    // the same grids through FARSITE's .atm list (English: 20-ft mph), with clock times
+    let atm = read_wind_grids(&fixture("weather/winds/grids.atm"), Some("2026-07-14T12:00")).unwrap();
+    assert_eq!(atm, g);
+    let late = read_wind_grids(&fixture("weather/winds/grids.atm"), Some("2026-07-14T12:30")).unwrap();
+    assert_eq!(late.periods[1].start_min, 30.0);
 }
 
 #[test]
@@ -291,7 +296,11 @@ fn read_all(path: &Path) {
     let _ = read_wtr(path);
     let _ = read_wxs(path, None);
     let _ = read_fms(path);
-    let _ = read_wind_grids(path);
+    let _ = read_wind_grids(path, None);
+    let atm = path.with_extension("atm");
+    if std::fs::copy(path, &atm).is_ok() {
+        let _ = read_wind_grids(&atm, Some("2026-07-14T13:00"));
+    }
     let _ = read_ignition_csv(path);
     let _ = read_geojson(path, kilo);
     let _ = read_shapefile(path);

@@ -133,7 +133,7 @@ fn units_line<'a>(
 }
 
 /// An integer field in `[lo, hi]`.
-fn int_in(token: &str, name: &str, lo: u32, hi: u32) -> std::result::Result<u32, String> {
+pub(crate) fn int_in(token: &str, name: &str, lo: u32, hi: u32) -> std::result::Result<u32, String> {
     let v = number(token, name)?;
     if v.fract() != 0.0 || v < f64::from(lo) || v > f64::from(hi) {
         return Err(format!("{name}: expected an integer in [{lo}, {hi}], got {}", crate::limits::fmt(v)));
@@ -142,7 +142,7 @@ fn int_in(token: &str, name: &str, lo: u32, hi: u32) -> std::result::Result<u32,
 }
 
 /// A time of day `hhmm` (0–2359) as (hour, minute).
-fn hhmm(token: &str, name: &str) -> std::result::Result<(u32, u32), String> {
+pub(crate) fn hhmm(token: &str, name: &str) -> std::result::Result<(u32, u32), String> {
     let v = int_in(token, name, 0, 2359)?;
     if v % 100 > 59 {
         return Err(format!("{name}: `{token}` is not a time hhmm (minutes 00–59)"));
@@ -151,7 +151,7 @@ fn hhmm(token: &str, name: &str) -> std::result::Result<(u32, u32), String> {
 }
 
 /// Years for rows that give only month and day.
-struct YearlessDates {
+pub(crate) struct YearlessDates {
     year: i64,
     prev: Option<(u32, u32)>,
 }
@@ -159,7 +159,7 @@ struct YearlessDates {
 impl YearlessDates {
     /// The first year: that of `start` (or the one before or after, whichever puts the first
     /// row nearest to it), else 2001, or 2000 when a 29 February appears.
-    fn new(first: Option<(u32, u32)>, start: Option<&ClockTime>, has_leap_day: bool) -> Self {
+    pub(crate) fn new(first: Option<(u32, u32)>, start: Option<&ClockTime>, has_leap_day: bool) -> Self {
         let year = match (start, first) {
             (Some(s), Some((m, d))) => {
                 let (y, _, _) = clock::civil_from_days((s.wall_min / 1440.0).floor() as i64);
@@ -177,7 +177,13 @@ impl YearlessDates {
     }
 
     /// The wall-clock time of (month, day, hour, minute), or why it is no date.
-    fn at(&mut self, month: u32, day: u32, hour: u32, minute: u32) -> std::result::Result<ClockTime, String> {
+    pub(crate) fn at(
+        &mut self,
+        month: u32,
+        day: u32,
+        hour: u32,
+        minute: u32,
+    ) -> std::result::Result<ClockTime, String> {
         if self.prev.is_some_and(|p| (month, day) < p) {
             self.year += 1;
         }
@@ -190,7 +196,7 @@ impl YearlessDates {
 }
 
 /// Minutes from the start: `--start` when given, else the first row.
-fn minutes(t: &ClockTime, start: Option<&ClockTime>, first: &mut Option<ClockTime>) -> f64 {
+pub(crate) fn minutes(t: &ClockTime, start: Option<&ClockTime>, first: &mut Option<ClockTime>) -> f64 {
     let s = *start.or(first.as_ref()).unwrap_or(t);
     first.get_or_insert(*t);
     t.minutes_since(&s)

@@ -1,7 +1,10 @@
 //! Gridded winds: per period a 20-ft speed grid and a direction grid (FROM, degrees clockwise
 //! from north), ESRI ASCII as WindNinja writes them (`*_vel.asc`, `*_ang.asc`), listed in a CSV
 //! `t_min,speed_file,direction_file` (optional column `speed_units`: `m/s` (the default),
-//! `mph` or `km/h`; paths relative to the CSV).
+//! `mph` or `km/h`), or in FARSITE's `.atm` file (an optional header word and `ENGLISH` or
+//! `METRIC`, then rows `month day hhmm speed_file direction_file [cloud_file]`, or with
+//! temperature, humidity and rain grids before them; English speeds are 20-ft mph, metric
+//! speeds 10-m km/h ÷ 1.15 as FARSITE reads them). Paths are relative to the list.
 
 use super::check_direction;
 use crate::error::{Error, Result};
@@ -64,13 +67,16 @@ fn speed_factor(unit: &str) -> Option<f64> {
     }
 }
 
-/// Read the CSV listing the grids, then each grid (within the memory budget, all together).
-/// Speed and direction grids of a period must share their geometry; speeds within [0, 100]
-/// m/s, directions within [0, 360]° (NODATA cells excepted).
-pub fn read_wind_grids(path: &Path) -> Result<GriddedWind> {
+/// Read the list of grids (a `.csv`, or FARSITE's `.atm`; `start` is `--start`, for the
+/// `.atm`'s clock times), then each grid (within the memory budget, all together). Speed and
+/// direction grids of a period must share their geometry; speeds within [0, 100] m/s,
+/// directions within [0, 360]° (NODATA cells excepted).
+pub fn read_wind_grids(path: &Path, start: Option<&str>) -> Result<GriddedWind> {
+    let start = super::parse_start(start)?;
     let text = super::read_text(path)?;
     let mut problems = Problems::new();
-    let list = parse_list(&text, &mut problems);
+    let is_atm = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("atm"));
+    let list = if is_atm { parse_atm(&text, start.as_ref(), &mut problems) } else { parse_list(&text, &mut problems) };
     problems.into_result(path)?;
     let dir = path.parent().unwrap_or(Path::new(""));
     let mut bytes = 0.0;
@@ -125,6 +131,110 @@ struct ListRow {
     factor: f64,
 }
 
+/// A FARSITE `.atm` list (see the module doc).
+fn parse_atm(text: &str, start: Option<&super::clock::ClockTime>, problems: &mut Problems) -> Vec<ListRow> {
+    use super::farsite::{hhmm, int_in, minutes, Units, YearlessDates};
+    let mut units = None;
+    let mut lines = crate::text_input::data_lines(text).peekable();
+    // header words before the first row: a title (WINDS_AND_CLOUDS) and the units
+    while let Some(&(line, l)) = lines.peek() {
+        let first = l.split_whitespace().next().unwrap_or("");
+        if first.parse::<f64>().is_ok() {
+            break;
+        }
+        for w in l.split_whitespace() {
+            match w.to_ascii_lowercase().as_str() {
+                "english" => units = Some(Units::English),
+                "metric" => units = Some(Units::Metric),
+                _ if units.is_some() => {
+                    problems.at(line, format!("unexpected `{}` after the units", crate::text_input::clip(w)))
+                }
+                _ => {}
+            }
+        }
+        lines.next();
+    }
+    let units = units.unwrap_or(Units::English);
+    let rows: Vec<(usize, Vec<&str>)> = lines
+        .take(crate::limits::MAX_WIND_GRID_PERIODS + 1)
+        .map(|(n, l)| (n, l.split_whitespace().collect()))
+        .collect();
+    if rows.len() > crate::limits::MAX_WIND_GRID_PERIODS {
+        problems.push(format!("more than {} periods", crate::limits::MAX_WIND_GRID_PERIODS));
+        return Vec::new();
+    }
+    let first_md = rows.first().and_then(|(_, f)| Some((f.first()?.parse().ok()?, f.get(1)?.parse().ok()?)));
+    let leap = rows.iter().any(|(_, f)| f.len() > 1 && f[0].parse() == Ok(2.0) && f[1].parse() == Ok(29.0));
+    let mut dates = YearlessDates::new(first_md, start, leap);
+    let mut first = None;
+    let factor = units.wind_20ft_m_per_s(1.0);
+    let mut out: Vec<ListRow> = Vec::new();
+    for (line, f) in &rows {
+        // month day hhmm [temp humid rain] speed direction [cloud]
+        let (si, di) = match f.len() {
+            5 | 6 => (3, 4),
+            9 => (6, 7),
+            n => {
+                problems.at(
+                    *line,
+                    format!("expected `month day hhmm speed_file direction_file [cloud_file]` (or 9 fields), found {n} fields"),
+                );
+                continue;
+            }
+        };
+        let when = int_in(f[0], "month", 1, 12).and_then(|m| {
+            let d = int_in(f[1], "day", 1, 31)?;
+            let (h, mi) = hhmm(f[2], "hhmm")?;
+            dates.at(m, d, h, mi)
+        });
+        match when {
+            Ok(t) => {
+                let t_min = minutes(&t, start, &mut first);
+                out.push(ListRow {
+                    line: *line,
+                    t_min,
+                    speed_file: f[si].into(),
+                    direction_file: f[di].into(),
+                    factor,
+                });
+            }
+            Err(m) => problems.at(*line, m),
+        }
+        if problems.is_full() {
+            return Vec::new();
+        }
+    }
+    check_times(&out, problems);
+    out
+}
+
+/// Times strictly increasing, within a year, the first at or before t = 0.
+fn check_times(rows: &[ListRow], problems: &mut Problems) {
+    for w in rows.windows(2) {
+        if !(w[1].t_min > w[0].t_min) {
+            problems.at(
+                w[1].line,
+                format!(
+                    "time {} min is not after line {}'s: times must increase strictly",
+                    crate::limits::fmt(w[1].t_min),
+                    w[0].line
+                ),
+            );
+        }
+    }
+    for r in rows {
+        if !(r.t_min.abs() <= crate::limits::MAX_WEATHER_SPAN_MIN) {
+            problems
+                .at(r.line, format!("time {} min must lie within a year of the start", crate::limits::fmt(r.t_min)));
+        }
+    }
+    match rows.first() {
+        None if problems.is_empty() => problems.push("no rows: expected one row per period"),
+        Some(r) if r.t_min > 0.0 => problems.at(r.line, "the first period must start at or before t = 0"),
+        _ => {}
+    }
+}
+
 fn parse_list(text: &str, problems: &mut Problems) -> Vec<ListRow> {
     let Some(table) = CsvTable::parse(text, crate::limits::MAX_WIND_GRID_PERIODS, problems) else { return Vec::new() };
     let known = ["t_min", "speed_file", "direction_file", "speed_units"];
@@ -149,11 +259,7 @@ fn parse_list(text: &str, problems: &mut Problems) -> Vec<ListRow> {
     let mut rows: Vec<ListRow> = Vec::new();
     for (line, f) in &table.rows {
         let t = match number(f[tc], "t_min") {
-            Ok(t) if t.abs() <= crate::limits::MAX_WEATHER_SPAN_MIN => t,
-            Ok(t) => {
-                problems.at(*line, format!("t_min {} must lie within a year of the start", crate::limits::fmt(t)));
-                continue;
-            }
+            Ok(t) => t,
             Err(m) => {
                 problems.at(*line, m);
                 continue;
@@ -168,25 +274,9 @@ fn parse_list(text: &str, problems: &mut Problems) -> Vec<ListRow> {
             problems.at(*line, "speed_file and direction_file must name files");
             continue;
         }
-        if let Some(prev) = rows.last() {
-            if !(t > prev.t_min) {
-                problems.at(
-                    *line,
-                    format!(
-                        "t_min {} is not after line {}'s: times must increase strictly",
-                        crate::limits::fmt(t),
-                        prev.line
-                    ),
-                );
-            }
-        }
         rows.push(ListRow { line: *line, t_min: t, speed_file: f[sc].into(), direction_file: f[dc].into(), factor });
     }
-    match rows.first() {
-        None if problems.is_empty() => problems.push("no rows: expected one row per period"),
-        Some(r) if r.t_min > 0.0 => problems.at(r.line, "the first period must start at or before t = 0"),
-        _ => {}
-    }
+    check_times(&rows, problems);
     rows
 }
 
@@ -208,7 +298,8 @@ mod tests {
         for (t, want) in [
             ("t_min,speed_file\n0,a\n", "missing column `direction_file`"),
             ("t_min,speed_file,direction_file,height\n0,a,b,7\n", "unknown column(s) `height`"),
-            ("t_min,speed_file,direction_file\n0,a,b\n0,a,b\n", "line 3: t_min 0 is not after line 2's"),
+            ("t_min,speed_file,direction_file\n0,a,b\n0,a,b\n", "line 3: time 0 min is not after line 2's"),
+            ("t_min,speed_file,direction_file\n0,a,b\n1e9,a,b\n", "line 3: time 1000000000 min must lie within a year"),
             ("t_min,speed_file,direction_file,speed_units\n0,a,b,knots\n", "line 2: speed_units: unknown `knots`"),
             ("t_min,speed_file,direction_file\n30,a,b\n", "line 2: the first period must start at or before"),
         ] {
@@ -217,6 +308,35 @@ mod tests {
             let e = p.into_result(Path::new("g.csv")).unwrap_err().to_string();
             assert!(e.contains(want), "{t:?}: {e}");
         }
+    }
+
+    #[test]
+    fn atm_lists_parse_as_farsite() {
+        let mut p = Problems::new();
+        let t = "WINDS_AND_CLOUDS\nMETRIC\n08 10 1200 a_vel.asc a_ang.asc a_cld.asc\n08 10 1300 b_vel.asc b_ang.asc b_cld.asc\n";
+        let rows = parse_atm(t, None, &mut p);
+        assert!(p.is_empty());
+        assert_eq!(rows.iter().map(|r| r.t_min).collect::<Vec<_>>(), [0.0, 60.0]);
+        assert_eq!(rows[1].speed_file, PathBuf::from("b_vel.asc"));
+        // metric: 10-m km/h → 20-ft m/s
+        assert!((rows[0].factor - 1.0 / 3.6 / 1.15).abs() < 1e-12);
+        // no header: English, 20-ft mph; the nine-field form takes speed and direction from 7 and 8
+        let rows = parse_atm("8 10 1200 t.asc h.asc r.asc s.asc d.asc c.asc\n", None, &mut p);
+        assert!(p.is_empty());
+        assert_eq!(
+            (rows[0].speed_file.to_str(), rows[0].factor),
+            (Some("s.asc"), super::super::farsite::MPH_TO_M_PER_S)
+        );
+        let start = super::super::clock::parse_iso8601("2015-08-10T11:00").unwrap();
+        parse_atm("08 10 1200 a b c\n", Some(&start), &mut p);
+        let e = p.into_result(Path::new("w.atm")).unwrap_err().to_string();
+        assert!(e.contains("line 1: the first period must start at or before t = 0"), "{e}");
+        let mut p = Problems::new();
+        parse_atm("08 10 1200 a b c\n08 10 1100 a b c\n08 32 1100 a b c\n8 10 1200 a\n", None, &mut p);
+        let e = p.into_result(Path::new("w.atm")).unwrap_err().to_string();
+        assert!(e.contains("line 2: time -60 min is not after line 1's"), "{e}");
+        assert!(e.contains("line 3: day: expected an integer in [1, 31]"), "{e}");
+        assert!(e.contains("line 4: expected `month day hhmm speed_file"), "{e}");
     }
 
     #[test]
