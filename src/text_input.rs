@@ -77,13 +77,21 @@ pub fn number_in(token: &str, name: &str, lo: f64, hi: f64) -> std::result::Resu
 }
 
 /// The data lines of a text file: (1-based line number, trimmed text), blank lines and lines
-/// starting with `#` left out.
+/// starting with `#` left out, and a byte-order mark (as spreadsheets write) dropped.
 pub fn data_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     text.lines().enumerate().map(|(i, l)| (i + 1, l.trim())).filter(|(_, l)| !l.is_empty() && !l.starts_with('#'))
 }
 
+/// A CSV field without surrounding blanks and double quotes.
+fn field(f: &str) -> &str {
+    let f = f.trim();
+    f.strip_prefix('"').and_then(|g| g.strip_suffix('"')).unwrap_or(f).trim()
+}
+
 /// A CSV table: the header's column names (trimmed, lower case) and the data rows with their
-/// line numbers. Quoting is not supported: fields hold numbers, times and file names.
+/// line numbers. A field may be wrapped in double quotes; commas inside quotes are not
+/// supported (fields hold numbers, times and file names).
 #[derive(Debug)]
 pub struct CsvTable<'a> {
     pub columns: Vec<String>,
@@ -100,7 +108,7 @@ impl<'a> CsvTable<'a> {
             problems.push("empty file: expected a header line naming the columns");
             return None;
         };
-        let columns: Vec<String> = header.split(',').map(|c| c.trim().to_ascii_lowercase()).collect();
+        let columns: Vec<String> = header.split(',').map(|c| field(c).to_ascii_lowercase()).collect();
         if columns.iter().any(|c| c.parse::<f64>().is_ok()) {
             problems.at(hline, format!("expected a header line naming the columns, got `{}`", clip(header)));
             return None;
@@ -119,7 +127,7 @@ impl<'a> CsvTable<'a> {
                 problems.at(no, format!("more than {max_rows} rows (the most this file may hold)"));
                 break;
             }
-            let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+            let fields: Vec<&str> = line.split(',').map(field).collect();
             if fields.len() != columns.len() {
                 problems.at(no, format!("expected {} comma-separated fields, found {}", columns.len(), fields.len()));
                 if problems.is_full() {
@@ -163,7 +171,7 @@ mod tests {
     #[test]
     fn csv_header_and_rows() {
         let mut p = Problems::new();
-        let t = CsvTable::parse("# comment\nA, b\n1,2\n\n3\n", 10, &mut p).unwrap();
+        let t = CsvTable::parse("\u{feff}# comment\n\"A\", b\n1,\"2\"\n\n3\n", 10, &mut p).unwrap();
         assert_eq!(t.columns, ["a", "b"]);
         assert_eq!(t.rows, vec![(3, vec!["1", "2"])]);
         let e = p.into_result(Path::new("f.csv")).unwrap_err().to_string();
