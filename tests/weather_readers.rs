@@ -5,7 +5,7 @@
 
 use firefront::vector_input::{read_geojson, read_ignition_csv, read_shapefile, read_vector_file};
 use firefront::weather::{
-    read_fms, read_weather, read_weather_csv, read_wind_grids, read_wnd, read_wtr, read_wxs, Weather,
+    clock, read_fms, read_weather, read_weather_csv, read_wind_grids, read_wnd, read_wtr, read_wxs, Weather,
 };
 use firefront::Error;
 use proptest::prelude::*;
@@ -372,6 +372,24 @@ proptest! {
         let p = dir.path().join("f");
         std::fs::write(&p, text.as_bytes()).unwrap();
         read_all(&p);
+    }
+
+    #[test]
+    fn clock_times_never_panic_and_round_trip(
+        junk in "\\PC{0,30}",
+        (y, mo, d, h, mi, off) in (1i64..9999, 1u32..13, 1u32..32, 0u32..24, 0u32..60, -1080i32..1081),
+    ) {
+        let _ = clock::parse_iso8601(&junk);
+        let text = format!("{y:04}-{mo:02}-{d:02}T{h:02}:{mi:02}{}{:02}:{:02}", if off < 0 { '-' } else { '+' }, off.abs() / 60, off.abs() % 60);
+        match clock::parse_iso8601(&text) {
+            Ok(t) => {
+                prop_assert!(d <= clock::days_in_month(y, mo));
+                let back = clock::format_iso8601(&t);
+                let again = clock::parse_iso8601(&back).unwrap();
+                prop_assert_eq!(again.minutes_since(&t), 0.0, "{} → {}", text, back);
+            }
+            Err(_) => prop_assert!(d > clock::days_in_month(y, mo), "{} refused", text),
+        }
     }
 
     #[test]
