@@ -16,7 +16,8 @@
 //!
 //! Directions are where the wind comes FROM, degrees clockwise from north. Rows without a
 //! year (`.wnd`, `.wtr`) take the year of `--start`, else a common year (a leap year when the
-//! file has a 29 February), and the next year whenever the date goes back (31 Dec → 1 Jan).
+//! file has a 29 February), and the next year when the date goes from December to January
+//! (any other step back is an error).
 
 use super::clock::{self, ClockTime};
 use super::{check_direction, check_wind, periods_from_rows, Weather, WeatherPeriod};
@@ -184,7 +185,8 @@ impl YearlessDates {
         hour: u32,
         minute: u32,
     ) -> std::result::Result<ClockTime, String> {
-        if self.prev.is_some_and(|p| (month, day) < p) {
+        if let Some(p) = self.prev.filter(|p| (month, day) < *p) {
+            next_year(p, (month, day))?;
             self.year += 1;
         }
         self.prev = Some((month, day));
@@ -192,6 +194,19 @@ impl YearlessDates {
             return Err(format!("{:04}-{month:02} has no day {day}", self.year));
         }
         Ok(ClockTime::from_civil(self.year, month, day, hour, minute))
+    }
+}
+
+/// A date that goes back from `prev` starts a new year only from December to January; any
+/// other step back is a mistake in the file.
+fn next_year(prev: (u32, u32), now: (u32, u32)) -> std::result::Result<(), String> {
+    if prev.0 == 12 && now.0 == 1 {
+        Ok(())
+    } else {
+        Err(format!(
+            "date {:02}-{:02} goes back from {:02}-{:02} (only December → January starts a new year)",
+            now.0, now.1, prev.0, prev.1
+        ))
     }
 }
 
@@ -343,6 +358,8 @@ fn parse_wtr(text: &str, problems: &mut Problems) -> DailyWeather {
                     if (r.month, r.day) <= p {
                         if (r.month, r.day) == p {
                             problems.at(line, format!("day {:02}-{:02} repeats line {pl}", r.month, r.day));
+                        } else if let Err(m) = next_year(p, (r.month, r.day)) {
+                            problems.at(line, m);
                         } else {
                             year += 1;
                         }
@@ -560,6 +577,7 @@ mod tests {
             ("English\n4 26 1200 4 -10 25\n", "line 2: wind direction"),
             ("English\n4 26 1200 4 220 25\n4 26 1100 4 220 25\n", "line 3: time -60 min is not after"),
             ("English\n4 26 1200 x 220 25\n", "line 2: wind speed: expected a number"),
+            ("English\n7 15 1200 4 220 25\n7 14 1300 4 220 25\n", "line 3: date 07-14 goes back from 07-15"),
         ] {
             let e = run(|p| parse_wnd(t, None, p)).unwrap_err();
             assert!(e.contains(want), "{t:?}: {e}");
@@ -584,6 +602,10 @@ mod tests {
                 "line 3: day 04-26 repeats",
             ),
             ("Kelvin\n4 26 0 2200 1300 59 79 52 19 4159\n", "unknown units"),
+            (
+                "English\n4 27 0 2200 1300 59 79 52 19 4159\n4 26 0 2200 1300 59 79 52 19 4159\n",
+                "line 3: date 04-26 goes back",
+            ),
         ] {
             let e = run(|p| parse_wtr(t, p)).unwrap_err();
             assert!(e.contains(want), "{t:?}: {e}");

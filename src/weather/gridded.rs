@@ -332,11 +332,12 @@ mod tests {
         let e = p.into_result(Path::new("w.atm")).unwrap_err().to_string();
         assert!(e.contains("line 1: the first period must start at or before t = 0"), "{e}");
         let mut p = Problems::new();
-        parse_atm("08 10 1200 a b c\n08 10 1100 a b c\n08 32 1100 a b c\n8 10 1200 a\n", None, &mut p);
+        parse_atm("08 10 1200 a b c\n08 10 1100 a b c\n08 32 1100 a b c\n8 10 1200 a\n08 09 0 a b c\n", None, &mut p);
         let e = p.into_result(Path::new("w.atm")).unwrap_err().to_string();
         assert!(e.contains("line 2: time -60 min is not after line 1's"), "{e}");
         assert!(e.contains("line 3: day: expected an integer in [1, 31]"), "{e}");
         assert!(e.contains("line 4: expected `month day hhmm speed_file"), "{e}");
+        assert!(e.contains("line 5: date 08-09 goes back from 08-10"), "{e}");
     }
 
     #[test]
