@@ -5,7 +5,7 @@
 
 use firefront::vector_input::{read_geojson, read_ignition_csv, read_shapefile, read_vector_file};
 use firefront::weather::{
-    read_fms, read_weather, read_weather_csv, read_wind_grids, read_wnd, read_wtr, read_wxs, Weather,
+    clock, read_fms, read_weather, read_weather_csv, read_wind_grids, read_wnd, read_wtr, read_wxs, Weather,
 };
 use firefront::Error;
 use proptest::prelude::*;
@@ -120,7 +120,7 @@ fn fms_moistures_per_model() {
 
 #[test]
 fn gridded_winds_from_windninja_grids() {
-    let g = read_wind_grids(&fixture("weather/winds/grids.csv")).unwrap();
+    let g = read_wind_grids(&fixture("weather/winds/grids.csv"), None).unwrap();
     assert_eq!(g.periods.len(), 2);
     // the grid's north-west cell is (1000–1100, 2100–2200): 10 mph from 180°
     let (s, d) = g.wind_at(1050.0, 2150.0, 0.0).unwrap();
@@ -131,6 +131,11 @@ fn gridded_winds_from_windninja_grids() {
     assert_eq!(g.wind_at(900.0, 2050.0, 0.0), None, "outside");
     let (s, d) = g.wind_at(1150.0, 2050.0, 60.0).unwrap();
     assert!(close(s, 0.44704) && d == 270.0);
+    // the same grids through FARSITE's .atm list (English: 20-ft mph), with clock times
+    let atm = read_wind_grids(&fixture("weather/winds/grids.atm"), Some("2026-07-14T12:00")).unwrap();
+    assert_eq!(atm, g);
+    let late = read_wind_grids(&fixture("weather/winds/grids.atm"), Some("2026-07-14T12:30")).unwrap();
+    assert_eq!(late.periods[1].start_min, 30.0);
 }
 
 #[test]
@@ -249,6 +254,19 @@ fn shapefiles_points_lines_polygons() {
     assert_eq!(v.crs_wkt, None);
     assert!(v.notices.iter().any(|n| n.contains("CRS is unknown")));
 
+    // a lone counter-clockwise ring (a hole by ESRI's rule, as FARSITE's example ignitions are
+    // drawn) has no outer ring to be a hole of: it is read as the outer ring
+    let ccw = shapefile::Polygon::with_rings(vec![shapefile::PolygonRing::Inner(vec![
+        sp(0.0, 0.0),
+        sp(50.0, 0.0),
+        sp(50.0, 50.0),
+        sp(0.0, 0.0),
+    ])]);
+    let lone = write_shp(dir.path(), "ccw", &[ccw]);
+    let v = read_shapefile(&lone).unwrap();
+    assert_eq!(v.rings.len(), 1);
+    assert!(close(firefront::geometry::ring::area(&v.rings[0].1), 1250.0));
+
     let points = write_shp(dir.path(), "points", &[sp(1.0, 2.0), sp(3.0, 4.0)]);
     let v = read_shapefile(&points).unwrap();
     assert_eq!(v.points, vec![(0, firefront::math::pt(1.0, 2.0)), (1, firefront::math::pt(3.0, 4.0))]);
@@ -278,7 +296,11 @@ fn read_all(path: &Path) {
     let _ = read_wtr(path);
     let _ = read_wxs(path, None);
     let _ = read_fms(path);
-    let _ = read_wind_grids(path);
+    let _ = read_wind_grids(path, None);
+    let atm = path.with_extension("atm");
+    if std::fs::copy(path, &atm).is_ok() {
+        let _ = read_wind_grids(&atm, Some("2026-07-14T13:00"));
+    }
     let _ = read_ignition_csv(path);
     let _ = read_geojson(path, kilo);
     let _ = read_shapefile(path);
@@ -350,6 +372,24 @@ proptest! {
         let p = dir.path().join("f");
         std::fs::write(&p, text.as_bytes()).unwrap();
         read_all(&p);
+    }
+
+    #[test]
+    fn clock_times_never_panic_and_round_trip(
+        junk in "\\PC{0,30}",
+        (y, mo, d, h, mi, off) in (1i64..9999, 1u32..13, 1u32..32, 0u32..24, 0u32..60, -1080i32..1081),
+    ) {
+        let _ = clock::parse_iso8601(&junk);
+        let text = format!("{y:04}-{mo:02}-{d:02}T{h:02}:{mi:02}{}{:02}:{:02}", if off < 0 { '-' } else { '+' }, off.abs() / 60, off.abs() % 60);
+        match clock::parse_iso8601(&text) {
+            Ok(t) => {
+                prop_assert!(d <= clock::days_in_month(y, mo));
+                let back = clock::format_iso8601(&t);
+                let again = clock::parse_iso8601(&back).unwrap();
+                prop_assert_eq!(again.minutes_since(&t), 0.0, "{} → {}", text, back);
+            }
+            Err(_) => prop_assert!(d > clock::days_in_month(y, mo), "{} refused", text),
+        }
     }
 
     #[test]

@@ -16,7 +16,8 @@
 //!
 //! Directions are where the wind comes FROM, degrees clockwise from north. Rows without a
 //! year (`.wnd`, `.wtr`) take the year of `--start`, else a common year (a leap year when the
-//! file has a 29 February), and the next year whenever the date goes back (31 Dec → 1 Jan).
+//! file has a 29 February), and the next year when the date goes from December to January
+//! (any other step back is an error).
 
 use super::clock::{self, ClockTime};
 use super::{check_direction, check_wind, periods_from_rows, Weather, WeatherPeriod};
@@ -133,7 +134,7 @@ fn units_line<'a>(
 }
 
 /// An integer field in `[lo, hi]`.
-fn int_in(token: &str, name: &str, lo: u32, hi: u32) -> std::result::Result<u32, String> {
+pub(crate) fn int_in(token: &str, name: &str, lo: u32, hi: u32) -> std::result::Result<u32, String> {
     let v = number(token, name)?;
     if v.fract() != 0.0 || v < f64::from(lo) || v > f64::from(hi) {
         return Err(format!("{name}: expected an integer in [{lo}, {hi}], got {}", crate::limits::fmt(v)));
@@ -142,7 +143,7 @@ fn int_in(token: &str, name: &str, lo: u32, hi: u32) -> std::result::Result<u32,
 }
 
 /// A time of day `hhmm` (0–2359) as (hour, minute).
-fn hhmm(token: &str, name: &str) -> std::result::Result<(u32, u32), String> {
+pub(crate) fn hhmm(token: &str, name: &str) -> std::result::Result<(u32, u32), String> {
     let v = int_in(token, name, 0, 2359)?;
     if v % 100 > 59 {
         return Err(format!("{name}: `{token}` is not a time hhmm (minutes 00–59)"));
@@ -151,7 +152,7 @@ fn hhmm(token: &str, name: &str) -> std::result::Result<(u32, u32), String> {
 }
 
 /// Years for rows that give only month and day.
-struct YearlessDates {
+pub(crate) struct YearlessDates {
     year: i64,
     prev: Option<(u32, u32)>,
 }
@@ -159,7 +160,7 @@ struct YearlessDates {
 impl YearlessDates {
     /// The first year: that of `start` (or the one before or after, whichever puts the first
     /// row nearest to it), else 2001, or 2000 when a 29 February appears.
-    fn new(first: Option<(u32, u32)>, start: Option<&ClockTime>, has_leap_day: bool) -> Self {
+    pub(crate) fn new(first: Option<(u32, u32)>, start: Option<&ClockTime>, has_leap_day: bool) -> Self {
         let year = match (start, first) {
             (Some(s), Some((m, d))) => {
                 let (y, _, _) = clock::civil_from_days((s.wall_min / 1440.0).floor() as i64);
@@ -177,8 +178,15 @@ impl YearlessDates {
     }
 
     /// The wall-clock time of (month, day, hour, minute), or why it is no date.
-    fn at(&mut self, month: u32, day: u32, hour: u32, minute: u32) -> std::result::Result<ClockTime, String> {
-        if self.prev.is_some_and(|p| (month, day) < p) {
+    pub(crate) fn at(
+        &mut self,
+        month: u32,
+        day: u32,
+        hour: u32,
+        minute: u32,
+    ) -> std::result::Result<ClockTime, String> {
+        if let Some(p) = self.prev.filter(|p| (month, day) < *p) {
+            next_year(p, (month, day))?;
             self.year += 1;
         }
         self.prev = Some((month, day));
@@ -189,8 +197,21 @@ impl YearlessDates {
     }
 }
 
+/// A date that goes back from `prev` starts a new year only from December to January; any
+/// other step back is a mistake in the file.
+fn next_year(prev: (u32, u32), now: (u32, u32)) -> std::result::Result<(), String> {
+    if prev.0 == 12 && now.0 == 1 {
+        Ok(())
+    } else {
+        Err(format!(
+            "date {:02}-{:02} goes back from {:02}-{:02} (only December → January starts a new year)",
+            now.0, now.1, prev.0, prev.1
+        ))
+    }
+}
+
 /// Minutes from the start: `--start` when given, else the first row.
-fn minutes(t: &ClockTime, start: Option<&ClockTime>, first: &mut Option<ClockTime>) -> f64 {
+pub(crate) fn minutes(t: &ClockTime, start: Option<&ClockTime>, first: &mut Option<ClockTime>) -> f64 {
     let s = *start.or(first.as_ref()).unwrap_or(t);
     first.get_or_insert(*t);
     t.minutes_since(&s)
@@ -217,7 +238,7 @@ fn parse_wnd(text: &str, start: Option<&ClockTime>, problems: &mut Problems) -> 
     }
     let fields: Vec<(usize, Vec<&str>)> = rows.iter().map(|(n, l)| (*n, l.split_whitespace().collect())).collect();
     let first_md = fields.first().and_then(|(_, f)| Some((f.first()?.parse().ok()?, f.get(1)?.parse().ok()?)));
-    let leap = fields.iter().any(|(_, f)| f.len() > 1 && f[0] == "2" && f[1] == "29");
+    let leap = fields.iter().any(|(_, f)| f.len() > 1 && f[0].parse() == Ok(2.0) && f[1].parse() == Ok(29.0));
     let mut dates = YearlessDates::new(first_md, start, leap);
     let mut first = None;
     let mut periods = Vec::new();
@@ -337,6 +358,8 @@ fn parse_wtr(text: &str, problems: &mut Problems) -> DailyWeather {
                     if (r.month, r.day) <= p {
                         if (r.month, r.day) == p {
                             problems.at(line, format!("day {:02}-{:02} repeats line {pl}", r.month, r.day));
+                        } else if let Err(m) = next_year(p, (r.month, r.day)) {
+                            problems.at(line, m);
                         } else {
                             year += 1;
                         }
@@ -534,6 +557,9 @@ mod tests {
         let w = run(|p| parse_wnd("metric\n12 31 2300 23 90 0\n1 1 0 23 90 0\n", None, p)).unwrap();
         assert_eq!(w.periods[1].start_min, 60.0);
         assert!((w.periods[0].wind_20ft_m_per_s - 5.555_555_6).abs() < 1e-6);
+        // a 29 February (written with a leading zero) makes the year a leap year
+        let w = run(|p| parse_wnd("English\n02 28 2300 4 220 25\n02 29 0 4 220 25\n", None, p)).unwrap();
+        assert_eq!(w.periods[1].start_min, 60.0);
         // no units line: English with a notice
         let w = run(|p| parse_wnd("4 26 1200 4 220 25\n", None, p)).unwrap();
         assert!(w.notices[0].contains("English"));
@@ -551,6 +577,7 @@ mod tests {
             ("English\n4 26 1200 4 -10 25\n", "line 2: wind direction"),
             ("English\n4 26 1200 4 220 25\n4 26 1100 4 220 25\n", "line 3: time -60 min is not after"),
             ("English\n4 26 1200 x 220 25\n", "line 2: wind speed: expected a number"),
+            ("English\n7 15 1200 4 220 25\n7 14 1300 4 220 25\n", "line 3: date 07-14 goes back from 07-15"),
         ] {
             let e = run(|p| parse_wnd(t, None, p)).unwrap_err();
             assert!(e.contains(want), "{t:?}: {e}");
@@ -575,6 +602,10 @@ mod tests {
                 "line 3: day 04-26 repeats",
             ),
             ("Kelvin\n4 26 0 2200 1300 59 79 52 19 4159\n", "unknown units"),
+            (
+                "English\n4 27 0 2200 1300 59 79 52 19 4159\n4 26 0 2200 1300 59 79 52 19 4159\n",
+                "line 3: date 04-26 goes back",
+            ),
         ] {
             let e = run(|p| parse_wtr(t, p)).unwrap_err();
             assert!(e.contains(want), "{t:?}: {e}");
