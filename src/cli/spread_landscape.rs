@@ -379,7 +379,7 @@ pub fn run(a: &LandscapeArgs, c: &CommonFlags, paper: &PaperFlags) -> Result<()>
     let (weather, midflame, wn) = weather(a)?;
     notices.extend(wn);
     let gridded = match &a.wind_grids {
-        Some(p) => Some(firefront::weather::gridded::read_wind_grids(p)?),
+        Some(p) => Some(firefront::weather::gridded::read_wind_grids(p, a.start.as_deref())?),
         None => None,
     };
     let (moist, mn) = moisture(a, &land)?;
