@@ -163,9 +163,69 @@ fn a_header_declaring_a_billion_cells_is_refused_before_allocating() {
     let e = Landscape::read(&path).unwrap_err().to_string();
     assert!(t.elapsed() < Duration::from_secs(1), "took {:?}", t.elapsed());
     assert!(e.contains("40000 × 25000 cells") && e.contains("declares"), "{e}");
-    // the same under a tiny memory budget: refused by size first, never allocated
-    let out = common::run(&["check", path.to_str().unwrap()], &[("FIREFRONT_MAX_MEMORY", "64M")]);
+    // a file whose cells are all there, but more than the memory budget allows
+    let grid = LandscapeGrid { ncols: 500, nrows: 500, x_min_m: 0.0, y_min_m: 0.0, cell_m: 30.0 };
+    let big = dir.path().join("big.lcp");
+    std::fs::write(&big, lcp::write_lcp(&Landscape::uniform(grid, 102, 0.0, 0.0))).unwrap();
+    let out = common::run(&["check", big.to_str().unwrap()], &[("FIREFRONT_MAX_MEMORY", "1M")]);
+    let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{}", common::text(&out));
+    assert!(err.contains("big.lcp") && err.contains("memory budget"), "{err}");
+    let out = common::run(&["check", big.to_str().unwrap()], &[]);
+    assert_eq!(out.status.code(), Some(0), "{}", common::text(&out));
+}
+
+/// A little-endian TIFF of one IFD that declares a `width × height` int16 image with a
+/// georeference, and holds no pixels.
+fn tiff_header_only(width: u32, height: u32) -> Vec<u8> {
+    // (tag, type, count, value): SHORT 3, LONG 4, DOUBLE 12 (value = offset of the doubles)
+    let n = 11u32;
+    let doubles_at = 8 + 2 + 12 * n + 4;
+    let entries: [(u16, u16, u32, u32); 11] = [
+        (256, 4, 1, width),
+        (257, 4, 1, height),
+        (258, 3, 1, 16),
+        (259, 3, 1, 1),
+        (262, 3, 1, 1),
+        (273, 4, 1, doubles_at + 72),
+        (277, 3, 1, 1),
+        (278, 4, 1, height),
+        (279, 4, 1, width.saturating_mul(height).saturating_mul(2)),
+        (33550, 12, 3, doubles_at),
+        (33922, 12, 6, doubles_at + 24),
+    ];
+    let mut b = Vec::new();
+    b.extend_from_slice(b"II");
+    b.extend_from_slice(&42u16.to_le_bytes());
+    b.extend_from_slice(&8u32.to_le_bytes());
+    b.extend_from_slice(&(n as u16).to_le_bytes());
+    for (tag, ty, count, value) in entries {
+        b.extend_from_slice(&tag.to_le_bytes());
+        b.extend_from_slice(&ty.to_le_bytes());
+        b.extend_from_slice(&count.to_le_bytes());
+        b.extend_from_slice(&value.to_le_bytes());
+    }
+    b.extend_from_slice(&0u32.to_le_bytes());
+    for v in [30.0f64, 30.0, 0.0, 0.0, 0.0, 0.0, 500_000.0, 4_000_000.0, 0.0] {
+        b.extend_from_slice(&v.to_le_bytes());
+    }
+    b
+}
+
+#[test]
+fn a_geotiff_declaring_a_billion_cells_is_refused_before_allocating() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("huge.tif");
+    std::fs::write(&path, tiff_header_only(40_000, 25_000)).unwrap();
+    let t = Instant::now();
+    let e = geotiff::read_geotiff(&path, &GeoTiffUnits::LANDFIRE).unwrap_err().to_string();
+    assert!(t.elapsed() < Duration::from_secs(1), "took {:?}", t.elapsed());
+    assert!(e.contains("40000 × 25000"), "{e}");
+    check_refuses(&path, "40000 × 25000");
+    // a small header-only file is refused by its size, not by the budget
+    std::fs::write(&path, tiff_header_only(300, 200)).unwrap();
+    let e = geotiff::read_geotiff(&path, &GeoTiffUnits::LANDFIRE).unwrap_err().to_string();
+    assert!(e.contains("declared size the bytes cannot hold"), "{e}");
 }
 
 /// An 8-band int16 GeoTIFF in LANDFIRE's order and units, with GeoKeys and GDAL_NODATA.

@@ -40,11 +40,11 @@ pub fn check_grid(grid: &LandscapeGrid) -> Result<(), String> {
 }
 
 /// Error unless `cells` cells of `raw_bytes_per_cell` bytes as read, plus the landscape built
-/// from them, fit the memory budget. `subject` is the file.
-pub(crate) fn check_budget(subject: &str, grid: &LandscapeGrid, raw_bytes_per_cell: f64) -> Result<(), String> {
+/// from them, fit the memory budget. The message is for a list under the file's name.
+pub(crate) fn check_budget(grid: &LandscapeGrid, raw_bytes_per_cell: f64) -> Result<(), String> {
     let cells = grid.ncols as f64 * grid.nrows as f64;
     crate::budget::check(
-        subject,
+        "declared size",
         &format!("a landscape of {} × {} cells", grid.ncols, grid.nrows),
         cells * (raw_bytes_per_cell + LANDSCAPE_BYTES_PER_CELL),
     )

@@ -106,13 +106,13 @@ pub fn read_geotiff(path: &Path, units: &GeoTiffUnits) -> Result<Landscape> {
     let invalid = |problems: Vec<String>| Error::Invalid { path: name.clone(), problems };
     let file = std::fs::File::open(path).map_err(|source| Error::Read { path: path.to_path_buf(), source })?;
     let len = file.metadata().map_err(|source| Error::Read { path: path.to_path_buf(), source })?.len();
-    let raster = decode(std::io::BufReader::new(file), len, &name).map_err(|p| invalid(vec![p]))?;
+    let raster = decode(std::io::BufReader::new(file), len).map_err(|p| invalid(vec![p]))?;
     from_bands(raster, &name, units).map_err(invalid)
 }
 
 /// [`read_geotiff`] on a file held in memory.
 pub fn parse_geotiff(bytes: &[u8], source: &str, units: &GeoTiffUnits) -> std::result::Result<Landscape, Vec<String>> {
-    let raster = decode(std::io::Cursor::new(bytes), bytes.len() as u64, source).map_err(|p| vec![p])?;
+    let raster = decode(std::io::Cursor::new(bytes), bytes.len() as u64).map_err(|p| vec![p])?;
     from_bands(raster, source, units)
 }
 
@@ -182,7 +182,7 @@ fn read_single(path: &Path, on: Option<(&LandscapeGrid, &Path)>) -> Result<Raste
     let invalid = |p: String| Error::Invalid { path: name.clone(), problems: vec![p] };
     let file = std::fs::File::open(path).map_err(|source| Error::Read { path: path.to_path_buf(), source })?;
     let len = file.metadata().map_err(|source| Error::Read { path: path.to_path_buf(), source })?.len();
-    let raster = decode(std::io::BufReader::new(file), len, &name).map_err(invalid)?;
+    let raster = decode(std::io::BufReader::new(file), len).map_err(invalid)?;
     if raster.bands.len() != 1 {
         return Err(invalid(format!("wrong band count: {} bands, a layer file has one", raster.bands.len())));
     }
@@ -431,8 +431,8 @@ fn crs_of(keys: Option<&GeoKeys>, notices: &mut Vec<String>) -> Option<crate::cr
 /// Decode a GeoTIFF: its first image, every band, georeference and GeoKeys. The declared size
 /// is checked against the limits and the memory budget before the pixels are read; a panic
 /// inside the decoder (it should have none) becomes a message, not a crash.
-fn decode<R: Read + Seek>(reader: R, file_len: u64, source: &str) -> std::result::Result<Raster, String> {
-    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| decode_inner(reader, file_len, source))) {
+fn decode<R: Read + Seek>(reader: R, file_len: u64) -> std::result::Result<Raster, String> {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| decode_inner(reader, file_len))) {
         Ok(r) => r,
         Err(_) => Err("not a GeoTIFF the decoder can read (it failed inside)".into()),
     }
@@ -443,7 +443,7 @@ fn tiff_err(what: &str) -> impl Fn(tiff::TiffError) -> String + '_ {
 }
 
 // Long by design: header, georeference, budget, pixels, each step with its own message.
-fn decode_inner<R: Read + Seek>(reader: R, file_len: u64, source: &str) -> std::result::Result<Raster, String> {
+fn decode_inner<R: Read + Seek>(reader: R, file_len: u64) -> std::result::Result<Raster, String> {
     let (budget, _) = crate::budget::budget();
     let mut limits = Limits::default();
     limits.decoding_buffer_size = usize::try_from(budget).unwrap_or(usize::MAX);
@@ -466,7 +466,6 @@ fn decode_inner<R: Read + Seek>(reader: R, file_len: u64, source: &str) -> std::
     let grid = georeference(&mut d, w as usize, h as usize, pixel_is_point)?;
     assemble::check_grid(&grid)?;
     let sample_bytes = samples as f64 * (bits as f64 / 8.0).max(1.0);
-    assemble::check_budget(source, &grid, sample_bytes)?;
     // the pixels must fit in the file: stored plainly, byte for byte; compressed, within what
     // Deflate, LZW or PackBits can expand to
     let compression = d.find_tag_unsigned::<u16>(Tag::Compression).map_err(tiff_err("Compression"))?.unwrap_or(1);
@@ -481,6 +480,8 @@ fn decode_inner<R: Read + Seek>(reader: R, file_len: u64, source: &str) -> std::
             if compression == 1 { "" } else { " (compressed)" }
         ));
     }
+    // the decoded samples, and each band split out as f32
+    assemble::check_budget(&grid, sample_bytes + samples as f64 * 4.0)?;
     let nodata = match d.find_tag(Tag::GdalNodata).map_err(tiff_err("GDAL_NODATA"))? {
         Some(v) => {
             let s = v.into_string().map_err(tiff_err("GDAL_NODATA"))?;

@@ -306,7 +306,7 @@ pub fn read_lcp(path: &Path) -> Result<Landscape> {
     let need = body_bytes(&grid, bands);
     let have = file_len.saturating_sub(HEADER_BYTES as u64) as f64;
     size_problem(&grid, bands, have, &mut notices).map_err(|p| invalid(vec![p]))?;
-    assemble::check_budget(&name, &grid, 2.0 * bands as f64).map_err(|p| invalid(vec![p]))?;
+    assemble::check_budget(&grid, 2.0 * bands as f64).map_err(|p| invalid(vec![p]))?;
     let mut body = Vec::with_capacity(need as usize);
     f.take(need as u64).read_to_end(&mut body).map_err(rerr)?;
     if (body.len() as f64) < need {
@@ -328,7 +328,7 @@ pub fn parse_lcp(bytes: &[u8], source: &str) -> std::result::Result<Landscape, V
     let mut notices = Vec::new();
     let have = (bytes.len() - HEADER_BYTES) as f64;
     size_problem(&grid, bands, have, &mut notices).map_err(|p| vec![p])?;
-    assemble::check_budget(source, &grid, 2.0 * bands as f64).map_err(|p| vec![p])?;
+    assemble::check_budget(&grid, 2.0 * bands as f64).map_err(|p| vec![p])?;
     let body = &bytes[HEADER_BYTES..];
     let mut decoded = decode_cells(&header, grid, bands, body)?;
     notices.append(&mut decoded.notices);
