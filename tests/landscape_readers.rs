@@ -362,6 +362,58 @@ fn geotiff_layers_one_file_each() {
     assert!(e.contains("slope: 2 files"), "{e}");
 }
 
+/// How [`tiff_with`] georeferences its image.
+enum Georef {
+    Transform([f64; 16]),
+    /// Pixel scale 10 m, the tiepoint (1005, 4995) at a cell centre (PixelIsPoint).
+    PointTiepoint,
+}
+
+/// A one-band int16 image of 7s georeferenced by `how`.
+fn tiff_with(w: u32, h: u32, how: &Georef) -> Vec<u8> {
+    let mut buf = std::io::Cursor::new(Vec::new());
+    {
+        let mut enc = TiffEncoder::new(&mut buf).unwrap();
+        let mut img = enc.new_image::<colortype::GrayI16>(w, h).unwrap();
+        let e = img.encoder();
+        match how {
+            Georef::Transform(m) => e.write_tag(Tag::ModelTransformationTag, &m[..]).unwrap(),
+            Georef::PointTiepoint => {
+                e.write_tag(Tag::ModelPixelScaleTag, &[10.0, 10.0, 0.0][..]).unwrap();
+                e.write_tag(Tag::ModelTiepointTag, &[0.0, 0.0, 0.0, 1005.0, 4995.0, 0.0][..]).unwrap();
+                e.write_tag(Tag::GeoKeyDirectoryTag, &[1u16, 1, 0, 1, 1025, 0, 1, 2][..]).unwrap();
+            }
+        }
+        img.write_data(&vec![7i16; (w * h) as usize]).unwrap();
+    }
+    buf.into_inner()
+}
+
+#[test]
+fn geotiff_transformation_and_pixel_is_point() {
+    let dir = tempfile::tempdir().unwrap();
+    let elev = dir.path().join("elevation.tif");
+    let fuel = dir.path().join("fuel.tif");
+    // north-up ModelTransformation: x = 10 col + 1000, y = −10 row + 5000
+    let m = [10.0, 0.0, 0.0, 1000.0, 0.0, -10.0, 0.0, 5000.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0];
+    std::fs::write(&elev, tiff_with(3, 2, &Georef::Transform(m))).unwrap();
+    std::fs::write(&fuel, tiff_with(3, 2, &Georef::Transform(m))).unwrap();
+    let l = Landscape::read(dir.path()).unwrap();
+    assert_eq!(l.grid, LandscapeGrid { ncols: 3, nrows: 2, x_min_m: 1000.0, y_min_m: 4980.0, cell_m: 10.0 });
+    assert_eq!(l.fuel_model, vec![7; 6]);
+    // rotated: refused, naming the file
+    let mut r = m;
+    r[1] = 0.5;
+    std::fs::write(&elev, tiff_with(3, 2, &Georef::Transform(r))).unwrap();
+    let e = Landscape::read(dir.path()).unwrap_err().to_string();
+    assert!(e.contains("elevation.tif") && e.contains("rotated"), "{e}");
+    // PixelIsPoint: the tiepoint is a cell centre, the grid starts half a cell west and north
+    std::fs::write(&elev, tiff_with(3, 2, &Georef::PointTiepoint)).unwrap();
+    std::fs::write(&fuel, tiff_with(3, 2, &Georef::PointTiepoint)).unwrap();
+    let l = Landscape::read(dir.path()).unwrap();
+    assert_eq!((l.grid.x_min_m, l.grid.y_max_m()), (1000.0, 5000.0));
+}
+
 #[test]
 fn broken_geotiffs_exit_2_naming_the_file() {
     let dir = tempfile::tempdir().unwrap();
@@ -459,8 +511,14 @@ fn bounded<T>(f: impl FnOnce() -> T) -> T {
     r
 }
 
+/// 64 cases a property, or `PROPTEST_CASES` (a longer run: `PROPTEST_CASES=5000 cargo test
+/// --release --test landscape_readers`).
+fn cases() -> u32 {
+    std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(64)
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: cases(), ..ProptestConfig::default() })]
 
     #[test]
     fn lcp_random_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..9000)) {
@@ -499,6 +557,19 @@ proptest! {
         }
         if let Ok(l) = bounded(|| geotiff::parse_geotiff(&bytes, "fuzz", &GeoTiffUnits::LANDFIRE)) {
             prop_assert_eq!(l.elevation_m.len(), l.grid.len());
+        }
+    }
+
+    #[test]
+    fn landfire_tiff_mutations(edits in proptest::collection::vec((0usize..14_000, any::<u8>()), 1..12)) {
+        // compressed (Deflate), pixel-interleaved: the decompressor sees the damage too
+        let mut bytes = std::fs::read(fixture("LF_landscape_8band.tif")).unwrap();
+        for (at, v) in edits {
+            let n = bytes.len();
+            bytes[at % n] = v;
+        }
+        if let Ok(l) = bounded(|| geotiff::parse_geotiff(&bytes, "fuzz", &GeoTiffUnits::LANDFIRE)) {
+            prop_assert_eq!(l.fuel_model.len(), l.grid.len());
         }
     }
 }

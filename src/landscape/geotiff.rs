@@ -120,7 +120,8 @@ fn from_bands(raster: Raster, source: &str, units: &GeoTiffUnits) -> std::result
     let count = raster.bands.len();
     if !matches!(count, 5 | 8 | 10) {
         return Err(vec![format!(
-            "wrong band count: {count} band(s); a landscape GeoTIFF has 5, 8 or 10 in LANDFIRE's order ({})",
+            "wrong band count: {count} band(s); a landscape GeoTIFF has 5, 8 or 10 in LANDFIRE's order ({}) \
+             (for one file per layer, name the directory that holds them)",
             LANDFIRE_BANDS.join(", ")
         )]);
     }
