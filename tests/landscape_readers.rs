@@ -150,6 +150,27 @@ fn broken_lcp_files_exit_2_naming_the_file() {
 }
 
 #[test]
+fn farsite_example_landscape_reads_as_farsite_wrote_it() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/farsite/flatland.lcp");
+    let bytes = std::fs::read(&path).unwrap();
+    let h = LcpHeader::parse(&bytes).unwrap();
+    assert_eq!((h.crown_flag, h.ground_flag, h.latitude), (21, 20, 45));
+    assert_eq!(h.description, "Flat land with coarse woody and duff loadings");
+    assert_eq!(h.units[..8], [0, 1, 2, 0, 1, 1, 1, 1]);
+    let l = Landscape::read(&path).unwrap();
+    assert_eq!(l.grid, LandscapeGrid { ncols: 100, nrows: 100, x_min_m: 20_000.0, y_min_m: 20_000.0, cell_m: 30.0 });
+    assert!(l.fuel_model.iter().all(|&f| f == 1));
+    assert!(l.elevation_m.iter().all(|&z| z == 100.0));
+    assert!(l.slope_pct.iter().all(|&s| s == 0.0));
+    assert!(l.has_canopy && l.canopy_height_m.iter().all(|&v| v == 0.0));
+    // its .prj is found (decoded once the CRS module lands, else named in a notice)
+    assert!(l.crs.is_some() || l.notices.iter().any(|n| n.contains("flatland.prj")), "{:?}", l.notices);
+    // our writer's file reads back to the same landscape
+    let again = lcp::parse_lcp(&lcp::write_lcp(&l), "again").unwrap();
+    assert_eq!((again.grid, &again.fuel_model, &again.elevation_m), (l.grid, &l.fuel_model, &l.elevation_m));
+}
+
+#[test]
 fn a_header_declaring_a_billion_cells_is_refused_before_allocating() {
     let dir = tempfile::tempdir().unwrap();
     let huge = edit_header(&lcp::write_lcp(&small()), |h| {

@@ -21,11 +21,13 @@
 //! Unit codes: elevation 0 m, 1 ft; slope 0 degrees, 1 percent; aspect 0 GRASS categories
 //! (1–24 every 15° counter-clockwise from east, 25 flat), 1 GRASS degrees (counter-clockwise
 //! from east), 2 azimuth degrees; canopy cover 0 categories (1: 10 %, 2: 30 %, 3: 60 %, 4: 75 %,
-//! 99: 0 %), 1 percent; canopy height and base height 1 m, 2 ft, 3 m × 10, 4 ft × 10; bulk
-//! density 1 kg/m³, 2 lb/ft³, 3 kg/m³ × 100, 4 lb/ft³ × 1000. A code 0 for a canopy band is
-//! read as FARSITE reads it (× 10, kg/m³ × 100). FARSITE also divides heights above 100 m by
-//! 10 and densities above 1 kg/m³ by 100 ("probably got wrong units"); this reader does the
-//! same for a whole band whose unscaled code (1, 2) gives values that no canopy has, and says so.
+//! 99: 0 %), 1 percent. Canopy height and base height: 1 m, 2 ft, 3 m × 10, 4 ft × 10; bulk
+//! density 1 kg/m³, 2 lb/ft³, 3 kg/m³ × 100, 4 lb/ft³ × 1000 (GDAL's documentation). FARSITE
+//! itself reads every canopy band as stored × 10 (heights, m or ft by the code) or as kg/m³ × 100
+//! / lb/ft³ × 1000 (density), whatever the code says about the scale, and divides a height above
+//! 100 m by 10 and a density above 1 kg/m³ by 100 ("probably got wrong units"); the files FARSITE
+//! and FlamMap write carry code 1 over values stored × 10. This reader reads as FARSITE does (a
+//! notice says so for codes 0–2), so a landscape gives the same canopy here as in FARSITE.
 //!
 //! NODATA: −9999, and any value outside the range [lo, hi] of the band's theme summary when
 //! the header declares one. An `.lcp` has no CRS: a `.prj` beside it (same stem) gives it.
@@ -504,56 +506,74 @@ fn decode_cells(
         .collect();
 
     let canopy = if bands == 8 || bands == 10 {
-        let height = |k: usize, problems: &mut Vec<String>, notices: &mut Vec<String>, outside: &mut [usize; 10]| {
-            let (scale, unscaled) = match unit(k) {
-                1 => (1.0, true),
-                2 => (0.3048, true),
-                3 => (0.1, false),
-                4 => (0.03048, false),
-                0 => {
-                    notices.push(format!("{}: unit code 0, read as FARSITE does (m × 10)", THEME_NAMES[k]));
-                    (0.1, false)
-                }
+        // FARSITE reads every canopy band as stored × 10 (heights) or × 100 (density), metric
+        // or imperial by the code, whatever the code says about the scale; files that FARSITE
+        // and FlamMap write follow it, so this reader does too
+        let band = |k: usize,
+                    metric: f64,
+                    imperial: f64,
+                    most: f32,
+                    divisor: f32,
+                    unit_name: &str,
+                    problems: &mut Vec<String>,
+                    notices: &mut Vec<String>,
+                    outside: &mut [usize; 10]| {
+            let scale = match unit(k) {
+                0 | 1 | 3 => metric,
+                2 | 4 => imperial,
                 _ => {
-                    problems.push(bad_code(k, "1 (m), 2 (ft), 3 (m × 10) or 4 (ft × 10)"));
-                    (0.1, false)
+                    problems.push(bad_code(k, "1 or 3 (metric), 2 or 4 (imperial)"));
+                    metric
                 }
             };
-            let mut v: Vec<f32> = raw(k, outside)
+            if matches!(unit(k), 0..=2) {
+                notices.push(format!(
+                    "{}: unit code {} read as FARSITE reads it ({unit_name} stored × {})",
+                    THEME_NAMES[k],
+                    unit(k),
+                    if k == 7 { "100" } else { "10" }
+                ));
+            }
+            let mut guarded = 0usize;
+            let v: Vec<f32> = raw(k, outside)
                 .iter()
                 .map(|v| match *v {
-                    Some(x) if x >= 0 => (x as f64 * scale) as f32,
+                    Some(x) if x >= 0 => {
+                        let y = (x as f64 * scale) as f32;
+                        if y > most {
+                            guarded += 1;
+                            y / divisor
+                        } else {
+                            y
+                        }
+                    }
                     _ => nan,
                 })
                 .collect();
-            rescale_implausible(&mut v, unscaled, 100.0, 10.0, THEME_NAMES[k], "m", notices);
+            if guarded > 0 {
+                notices.push(format!(
+                    "{}: {guarded} cells above {most} {unit_name} divided by {divisor} (stored in the wrong units), \
+                     as FARSITE does",
+                    THEME_NAMES[k]
+                ));
+            }
             v
         };
-        let height_m = height(5, &mut problems, &mut notices, &mut outside);
-        let base_height_m = height(6, &mut problems, &mut notices, &mut outside);
+        const FT_PER_M: f64 = 3.280_839;
         const LB_PER_FT3_TO_KG_PER_M3: f64 = 16.018_463;
-        let (scale, unscaled) = match unit(7) {
-            1 => (1.0, true),
-            2 => (LB_PER_FT3_TO_KG_PER_M3, true),
-            3 => (0.01, false),
-            4 => (LB_PER_FT3_TO_KG_PER_M3 / 1000.0, false),
-            0 => {
-                notices.push("canopy bulk density: unit code 0, read as FARSITE does (kg/m³ × 100)".into());
-                (0.01, false)
-            }
-            _ => {
-                problems.push(bad_code(7, "1 (kg/m³), 2 (lb/ft³), 3 (kg/m³ × 100) or 4 (lb/ft³ × 1000)"));
-                (0.01, false)
-            }
-        };
-        let mut bulk_density_kg_per_m3: Vec<f32> = raw(7, &mut outside)
-            .iter()
-            .map(|v| match *v {
-                Some(x) if x >= 0 => (x as f64 * scale) as f32,
-                _ => nan,
-            })
-            .collect();
-        rescale_implausible(&mut bulk_density_kg_per_m3, unscaled, 1.0, 100.0, THEME_NAMES[7], "kg/m³", &mut notices);
+        let height_m = band(5, 0.1, 0.1 / FT_PER_M, 100.0, 10.0, "m", &mut problems, &mut notices, &mut outside);
+        let base_height_m = band(6, 0.1, 0.1 / FT_PER_M, 100.0, 10.0, "m", &mut problems, &mut notices, &mut outside);
+        let bulk_density_kg_per_m3 = band(
+            7,
+            0.01,
+            LB_PER_FT3_TO_KG_PER_M3 / 1000.0,
+            1.0,
+            100.0,
+            "kg/m³",
+            &mut problems,
+            &mut notices,
+            &mut outside,
+        );
         Some(Canopy { height_m, base_height_m, bulk_density_kg_per_m3 })
     } else {
         None
@@ -586,26 +606,6 @@ fn decode_cells(
 fn wrap_deg(a: f64) -> f32 {
     let w = a.rem_euclid(360.0);
     (if w >= 360.0 { 0.0 } else { w }) as f32
-}
-
-/// FARSITE's guard against canopy bands stored ×10 (×100) under a code that says unscaled: a
-/// band whose largest value exceeds what any canopy has is divided by `divisor`, with a notice.
-fn rescale_implausible(
-    v: &mut [f32],
-    unscaled: bool,
-    most: f32,
-    divisor: f32,
-    name: &str,
-    unit: &str,
-    notices: &mut Vec<String>,
-) {
-    let max = v.iter().copied().filter(|x| !x.is_nan()).fold(f32::NEG_INFINITY, f32::max);
-    if unscaled && max > most {
-        v.iter_mut().for_each(|x| *x /= divisor);
-        notices.push(format!(
-            "{name}: values up to {max} {unit} under an unscaled unit code; read as stored × {divisor}, as FARSITE does"
-        ));
-    }
 }
 
 const CONSEQUENCE: &str = "outputs stay in the file's coordinates, WGS84 copies are skipped";
@@ -762,6 +762,7 @@ mod tests {
             h.units[0] = 1;
             h.units[5] = 4;
             h.units[7] = 4;
+            h.units[6] = 1;
             h.themes = std::array::from_fn(|_| Theme::empty());
         });
         let cell = |i: usize, k: usize| HEADER_BYTES + 2 * (i * 8 + k);
@@ -774,6 +775,7 @@ mod tests {
         put(1, 2, 25);
         put(2, 2, 1);
         put(0, 5, 100); // 10 ft
+        put(0, 6, 25); // code 1: 2.5 m, as FARSITE reads it
         put(0, 7, 10); // 0.010 lb/ft³
         let back = parse_lcp(&bytes, "mem").unwrap();
         assert!((back.slope_pct[0] - 100.0).abs() < 1e-3);
@@ -782,6 +784,8 @@ mod tests {
         assert_eq!(back.aspect_deg[2], 90.0);
         assert!((back.elevation_m[0] - 30.48).abs() < 1e-3);
         assert!((back.canopy_height_m[0] - 3.048).abs() < 1e-4);
+        assert!((back.canopy_base_height_m[0] - 2.5).abs() < 1e-5);
+        assert!(back.notices.iter().any(|n| n.contains("canopy base height: unit code 1")), "{:?}", back.notices);
         assert!((back.canopy_bulk_density_kg_per_m3[0] - 0.160_18).abs() < 1e-4);
     }
 
@@ -796,11 +800,18 @@ mod tests {
     }
 
     #[test]
-    fn implausible_unscaled_heights_are_rescaled_as_farsite_does() {
-        let bytes = with_header(&small(), |h| h.units[5] = 1);
+    fn implausible_canopy_values_are_guarded_as_farsite_does() {
+        let l = small();
+        let mut bytes = with_header(&l, |h| h.themes = std::array::from_fn(|_| Theme::empty()));
+        let at = HEADER_BYTES + 2 * (5 * 8 + 5); // cell 5, canopy height
+        bytes[at..at + 2].copy_from_slice(&3120i16.to_le_bytes()); // 312 m: stored × 100
+        let at = HEADER_BYTES + 2 * (5 * 8 + 7); // cell 5, bulk density
+        bytes[at..at + 2].copy_from_slice(&3300i16.to_le_bytes()); // 33 kg/m³
         let back = parse_lcp(&bytes, "mem").unwrap();
-        assert!((back.canopy_height_m[5] - 31.2).abs() < 1e-4);
-        assert!(back.notices.iter().any(|n| n.contains("canopy height")), "{:?}", back.notices);
+        assert!((back.canopy_height_m[5] - 31.2).abs() < 1e-4, "{}", back.canopy_height_m[5]);
+        assert!((back.canopy_bulk_density_kg_per_m3[5] - 0.33).abs() < 1e-5);
+        assert!((back.canopy_height_m[1] - 20.5).abs() < 1e-4, "other cells untouched");
+        assert!(back.notices.iter().any(|n| n.contains("1 cells above 100 m")), "{:?}", back.notices);
     }
 
     #[test]
