@@ -25,9 +25,9 @@
 //! density 1 kg/m³, 2 lb/ft³, 3 kg/m³ × 100, 4 lb/ft³ × 1000 (GDAL's documentation). FARSITE
 //! itself reads every canopy band as stored × 10 (heights, m or ft by the code) or as kg/m³ × 100
 //! / lb/ft³ × 1000 (density), whatever the code says about the scale, and divides a height above
-//! 100 m by 10 and a density above 1 kg/m³ by 100 ("probably got wrong units"); the files FARSITE
-//! and FlamMap write carry code 1 over values stored × 10. This reader reads as FARSITE does (a
-//! notice says so for codes 0–2), so a landscape gives the same canopy here as in FARSITE.
+//! 100 m by 10 and a density above 1 kg/m³ by 100 ("probably got wrong units"); FARSITE's own
+//! example files carry code 1. This reader reads as FARSITE does (a notice says so for codes
+//! 0–2 and for the guard), so a landscape gives the same canopy here as in FARSITE.
 //!
 //! NODATA: −9999, and any value outside the range [lo, hi] of the band's theme summary when
 //! the header declares one. An `.lcp` has no CRS: a `.prj` beside it (same stem) gives it.
