@@ -326,6 +326,24 @@ fn multiband_geotiff_reads_back() {
     close(&back.aspect_deg, &l.aspect_deg, 0.0, "aspect");
     close(&back.canopy_height_m, &l.canopy_height_m, 1e-5, "height");
     close(&back.canopy_bulk_density_kg_per_m3, &l.canopy_bulk_density_kg_per_m3, 1e-6, "density");
+    // a file without GDAL_NODATA: −9999 is NODATA by LANDFIRE's convention
+    let plain = dir.path().join("plain.tif");
+    let g = l.grid;
+    let mut buf = std::io::Cursor::new(Vec::new());
+    {
+        let mut enc = TiffEncoder::new(&mut buf).unwrap();
+        let mut img = enc.new_image::<colortype::GrayI16>(g.ncols as u32, g.nrows as u32).unwrap();
+        img.extra_samples(&[ExtraSamples::Unspecified; 4]).unwrap();
+        img.encoder().write_tag(Tag::ModelPixelScaleTag, &[g.cell_m, g.cell_m, 0.0][..]).unwrap();
+        img.encoder().write_tag(Tag::ModelTiepointTag, &[0.0, 0.0, 0.0, g.x_min_m, g.y_max_m(), 0.0][..]).unwrap();
+        let mut data = vec![102i16; g.len() * 5];
+        data[0] = -9999; // elevation of cell 0
+        img.write_data(&data).unwrap();
+    }
+    std::fs::write(&plain, buf.into_inner()).unwrap();
+    let five = Landscape::read(&plain).unwrap();
+    assert!(five.elevation_m[0].is_nan() && five.elevation_m[1] == 102.0);
+    assert!(!five.has_canopy);
     let keys = geotiff::read_geokeys(&path).unwrap().unwrap();
     assert_eq!(keys.directory, geokey_directory());
     assert_eq!(keys.ascii, "NAD83 / Conus Albers|");

@@ -15,8 +15,8 @@
 //! Georeference: ModelPixelScale (33550) with ModelTiepoint (33922), or ModelTransformation
 //! (34264) when it is north-up (a rotated or sheared raster is refused); PixelIsPoint rasters
 //! (GTRasterTypeGeoKey 1025 = 2) are shifted half a cell. The GeoKeys (34735–34737) go to
-//! [`crate::crs::Crs::from_geokeys`]; GDAL_NODATA (42113) gives the NODATA value (NaN in float
-//! rasters is NODATA too). Any integer or float sample type, stripped or tiled, chunky or
+//! [`crate::crs::Crs::from_geokeys`]; GDAL_NODATA (42113) gives the NODATA value (−9999, LANDFIRE's
+//! convention, without it; NaN in float rasters is NODATA too). Any integer or float sample type, stripped or tiled, chunky or
 //! planar, with the compressions the crate decodes (none, LZW, Deflate, PackBits).
 
 use super::assemble::{self, Canopy, Decoded};
@@ -94,7 +94,10 @@ struct Raster {
 
 /// Largest IFD value (tag array) the decoder reads, bytes: strip and tile tables of the largest
 /// grid the limits allow fit.
-const MAX_IFD_VALUE_BYTES: usize = 256 << 20;
+const MAX_IFD_VALUE_BYTES: usize = 64 << 20;
+
+/// NODATA of a file without GDAL_NODATA (LANDFIRE's and FARSITE's −9999).
+const CONVENTIONAL_NODATA: f64 = -9999.0;
 
 /// Most that compressed pixels expand, decoded bytes per stored byte (Deflate's bound is about
 /// 1032; LZW and PackBits stay below it).
@@ -448,7 +451,8 @@ fn decode_inner<R: Read + Seek>(reader: R, file_len: u64) -> std::result::Result
     let (budget, _) = crate::budget::budget();
     let mut limits = Limits::default();
     limits.decoding_buffer_size = usize::try_from(budget).unwrap_or(usize::MAX);
-    limits.ifd_value_size = MAX_IFD_VALUE_BYTES;
+    // no tag's values can be larger than the file that holds them
+    limits.ifd_value_size = usize::try_from(file_len).unwrap_or(usize::MAX).min(MAX_IFD_VALUE_BYTES);
     let mut d = Decoder::new(reader).map_err(tiff_err("not a TIFF file"))?.with_limits(limits);
     let (w, h) = d.dimensions().map_err(tiff_err("image size"))?;
     let samples = d.find_tag_unsigned::<u16>(Tag::SamplesPerPixel).map_err(tiff_err("SamplesPerPixel"))?.unwrap_or(1);
@@ -489,7 +493,8 @@ fn decode_inner<R: Read + Seek>(reader: R, file_len: u64) -> std::result::Result
             let t = s.trim_matches(char::from(0)).trim();
             Some(t.parse::<f64>().map_err(|_| format!("GDAL_NODATA: `{t}` is not a number"))?)
         }
-        None => None,
+        // LANDFIRE's and FARSITE's convention where the file names none
+        None => Some(CONVENTIONAL_NODATA),
     };
     let mut result = DecodingResult::U8(Vec::new());
     let layout = d.read_image_to_buffer(&mut result).map_err(tiff_err("pixels"))?;
