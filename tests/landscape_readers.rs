@@ -446,6 +446,11 @@ fn geotiff_transformation_and_pixel_is_point() {
     std::fs::write(&elev, tiff_with(3, 2, &Georef::Transform(r))).unwrap();
     let e = Landscape::read(dir.path()).unwrap_err().to_string();
     assert!(e.contains("elevation.tif") && e.contains("rotated"), "{e}");
+    // non-finite: refused, naming the file
+    let mut nan = m;
+    nan[3] = f64::NAN;
+    std::fs::write(&elev, tiff_with(3, 2, &Georef::Transform(nan))).unwrap();
+    check_refuses(&elev, "georeference: non-finite");
     // PixelIsPoint: the tiepoint is a cell centre, the grid starts half a cell west and north
     std::fs::write(&elev, tiff_with(3, 2, &Georef::PointTiepoint)).unwrap();
     std::fs::write(&fuel, tiff_with(3, 2, &Georef::PointTiepoint)).unwrap();
