@@ -52,8 +52,8 @@ fn in_lake(x: f64, y: f64) -> bool {
 }
 
 impl Landscape {
-    /// The demo landscape (see the module documentation). Its CRS is EPSG:5070 once the CRS
-    /// module decodes EPSG codes (`None` until then, with the usual notice).
+    /// The demo landscape (see the module documentation), in EPSG:5070 (`None`, with the usual
+    /// notice, only if the CRS module cannot build that CRS).
     pub fn demo() -> Landscape {
         let n = DEMO_CELLS;
         let grid =
