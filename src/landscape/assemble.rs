@@ -143,22 +143,8 @@ pub(crate) fn assemble(d: Decoded, source: &str) -> Result<Landscape, Vec<String
         return Err(problems);
     }
 
-    let all_nan = |v: &Option<Vec<f32>>| v.as_ref().is_none_or(|v| v.iter().all(|x| x.is_nan()));
-    let (slope_pct, aspect_deg) = if all_nan(&d.slope_pct) || all_nan(&d.aspect_deg) {
-        let (s, a) = terrain::slope_aspect_horn(&d.elevation_m, d.grid.ncols, d.grid.nrows, d.grid.cell_m);
-        let which = match (all_nan(&d.slope_pct), all_nan(&d.aspect_deg)) {
-            (true, true) => "slope and aspect",
-            (true, false) => "slope",
-            _ => "aspect",
-        };
-        notices.push(format!("{which}: not in the file, derived from the elevation (Horn's method)"));
-        (
-            if all_nan(&d.slope_pct) { s } else { d.slope_pct.unwrap_or_default() },
-            if all_nan(&d.aspect_deg) { a } else { d.aspect_deg.unwrap_or_default() },
-        )
-    } else {
-        (d.slope_pct.unwrap_or_default(), d.aspect_deg.unwrap_or_default())
-    };
+    let (slope_pct, aspect_deg) =
+        slope_aspect(&d.grid, &d.elevation_m, d.slope_pct, d.aspect_deg, &fuel_model, &mut notices);
     if d.crs.is_none() && !notices.iter().any(|n| n.starts_with("CRS:")) {
         notices.push(NO_CRS.into());
     }
@@ -183,6 +169,62 @@ pub(crate) fn assemble(d: Decoded, source: &str) -> Result<Landscape, Vec<String
         source: source.to_string(),
         notices,
     })
+}
+
+/// Slope and aspect: as decoded, with Horn's from the elevation for a layer the file lacks (or
+/// holds no data in), and for burnable cells whose slope or aspect alone is NODATA.
+fn slope_aspect(
+    g: &LandscapeGrid,
+    elevation_m: &[f32],
+    slope_pct: Option<Vec<f32>>,
+    aspect_deg: Option<Vec<f32>>,
+    fuel: &[u16],
+    notices: &mut Vec<String>,
+) -> (Vec<f32>, Vec<f32>) {
+    let all_nan = |v: &Option<Vec<f32>>| v.as_ref().is_none_or(|v| v.iter().all(|x| x.is_nan()));
+    let (no_slope, no_aspect) = (all_nan(&slope_pct), all_nan(&aspect_deg));
+    let mut slope = slope_pct.filter(|_| !no_slope).unwrap_or_default();
+    let mut aspect = aspect_deg.filter(|_| !no_aspect).unwrap_or_default();
+    let gaps =
+        |v: &[f32]| (0..fuel.len()).filter(|&i| fuel[i] != 0 && v[i].is_nan() && !elevation_m[i].is_nan()).count();
+    let holes = if no_slope || no_aspect { 0 } else { gaps(&slope) + gaps(&aspect) };
+    if !(no_slope || no_aspect || holes > 0) {
+        return (slope, aspect);
+    }
+    let (s, a) = terrain::slope_aspect_horn(elevation_m, g.ncols, g.nrows, g.cell_m);
+    if no_slope || no_aspect {
+        let which = match (no_slope, no_aspect) {
+            (true, true) => "slope and aspect",
+            (true, false) => "slope",
+            _ => "aspect",
+        };
+        notices.push(format!("{which}: not in the file, derived from the elevation (Horn's method)"));
+    }
+    if no_slope {
+        slope = s;
+    } else {
+        fill_burnable(&mut slope, &s, fuel);
+    }
+    if no_aspect {
+        aspect = a;
+    } else {
+        fill_burnable(&mut aspect, &a, fuel);
+    }
+    if holes > 0 {
+        notices.push(format!(
+            "slope/aspect: {holes} NODATA values on burnable cells filled from the elevation (Horn's method)"
+        ));
+    }
+    (slope, aspect)
+}
+
+/// NaN values of burnable cells replaced by the derived ones.
+fn fill_burnable(v: &mut [f32], derived: &[f32], fuel: &[u16]) {
+    for i in 0..v.len() {
+        if fuel[i] != 0 && v[i].is_nan() {
+            v[i] = derived[i];
+        }
+    }
 }
 
 /// Fuel numbers from the decoded values: (codes with NODATA as 0, NODATA cells, unknown codes
@@ -255,6 +297,13 @@ mod tests {
         assert!(p[0].contains("57 (2 cells)") && p[0].contains("1.5 (1 cells)"), "{p:?}");
         let p = assemble(decoded(vec![f32::NAN; 4]), "x").unwrap_err();
         assert!(p[0].contains("NODATA in every cell"), "{p:?}");
+        let mut d = decoded(vec![102.0, 0.0, f32::NAN, 98.0]);
+        d.slope_pct = Some(vec![f32::NAN, 5.0, f32::NAN, 5.0]);
+        d.aspect_deg = Some(vec![90.0; 4]);
+        let l = assemble(d, "x").unwrap();
+        // cell 0 (burnable, slope NODATA) filled from the elevation, cell 2 (NODATA fuel) left
+        assert!(l.slope_pct[0].is_finite() && l.slope_pct[2].is_nan(), "{:?}", l.slope_pct);
+        assert!(l.notices.iter().any(|n| n.contains("1 NODATA values on burnable cells")), "{:?}", l.notices);
         let l = assemble(decoded(vec![102.0, 0.0, f32::NAN, 98.0]), "x").unwrap();
         assert_eq!(l.fuel_model, vec![102, 0, 0, 98]);
         assert!(l.notices.iter().any(|n| n.contains("derived from the elevation")));
