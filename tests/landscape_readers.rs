@@ -547,6 +547,28 @@ fn landfire_multiband_matches_the_layer_files() {
     assert!(out.contains("48 × 48 cells of 30 m") && out.contains("TL6 186: 1533"), "{out}");
 }
 
+#[test]
+fn gdal_written_lcp_of_the_landfire_clip_matches_the_geotiffs() {
+    // GDAL's LCP driver wrote it from LF_landscape_8band.tif (slope percent, heights m × 10,
+    // density kg/m³ × 100: codes 1, 3, 3, 3), theme summaries and a .prj beside it
+    let path = fixture("LF_clip_gdal.lcp");
+    let h = LcpHeader::parse(&std::fs::read(&path).unwrap()).unwrap();
+    assert_eq!(h.units[..8], [0, 1, 2, 0, 1, 3, 3, 3]);
+    assert_eq!((h.themes[3].lo, h.themes[3].hi, h.themes[3].num), (91, 189, 16));
+    let lcp = Landscape::read(&path).unwrap();
+    let tifs = Landscape::read(&fixture("")).unwrap();
+    assert_eq!(lcp.grid, tifs.grid);
+    assert_eq!(lcp.fuel_model, tifs.fuel_model);
+    assert_eq!(lcp.elevation_m, tifs.elevation_m);
+    assert_eq!(lcp.slope_pct, tifs.slope_pct);
+    assert_eq!(lcp.aspect_deg, tifs.aspect_deg);
+    assert_eq!(lcp.canopy_cover_pct, tifs.canopy_cover_pct);
+    assert_eq!(lcp.canopy_height_m, tifs.canopy_height_m);
+    assert_eq!(lcp.canopy_base_height_m, tifs.canopy_base_height_m);
+    assert_eq!(lcp.canopy_bulk_density_kg_per_m3, tifs.canopy_bulk_density_kg_per_m3);
+    assert!(lcp.crs.is_some() || lcp.notices.iter().any(|n| n.contains("LF_clip_gdal.prj")), "{:?}", lcp.notices);
+}
+
 /// Parse must end, without a panic, well within the time bound.
 fn bounded<T>(f: impl FnOnce() -> T) -> T {
     let t = Instant::now();

@@ -47,9 +47,10 @@ pub fn fuel_code(number: u16) -> String {
     }
 }
 
-/// `v` with at most three decimals, for reading.
+/// `v` with at most three decimals, for reading (truncated: an aspect of 359.9998 shows as
+/// 359.999, not 360).
 fn round3(v: f32) -> f64 {
-    (v as f64 * 1000.0).round() / 1000.0
+    (v as f64 * 1000.0).floor() / 1000.0
 }
 
 /// The summary, several lines, the first naming the source.
