@@ -150,6 +150,27 @@ fn broken_lcp_files_exit_2_naming_the_file() {
 }
 
 #[test]
+fn farsite_example_landscape_reads_as_farsite_wrote_it() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/farsite/flatland.lcp");
+    let bytes = std::fs::read(&path).unwrap();
+    let h = LcpHeader::parse(&bytes).unwrap();
+    assert_eq!((h.crown_flag, h.ground_flag, h.latitude), (21, 20, 45));
+    assert_eq!(h.description, "Flat land with coarse woody and duff loadings");
+    assert_eq!(h.units[..8], [0, 1, 2, 0, 1, 1, 1, 1]);
+    let l = Landscape::read(&path).unwrap();
+    assert_eq!(l.grid, LandscapeGrid { ncols: 100, nrows: 100, x_min_m: 20_000.0, y_min_m: 20_000.0, cell_m: 30.0 });
+    assert!(l.fuel_model.iter().all(|&f| f == 1));
+    assert!(l.elevation_m.iter().all(|&z| z == 100.0));
+    assert!(l.slope_pct.iter().all(|&s| s == 0.0));
+    assert!(l.has_canopy && l.canopy_height_m.iter().all(|&v| v == 0.0));
+    // its .prj is found (decoded once the CRS module lands, else named in a notice)
+    assert!(l.crs.is_some() || l.notices.iter().any(|n| n.contains("flatland.prj")), "{:?}", l.notices);
+    // our writer's file reads back to the same landscape
+    let again = lcp::parse_lcp(&lcp::write_lcp(&l), "again").unwrap();
+    assert_eq!((again.grid, &again.fuel_model, &again.elevation_m), (l.grid, &l.fuel_model, &l.elevation_m));
+}
+
+#[test]
 fn a_header_declaring_a_billion_cells_is_refused_before_allocating() {
     let dir = tempfile::tempdir().unwrap();
     let huge = edit_header(&lcp::write_lcp(&small()), |h| {
@@ -163,9 +184,69 @@ fn a_header_declaring_a_billion_cells_is_refused_before_allocating() {
     let e = Landscape::read(&path).unwrap_err().to_string();
     assert!(t.elapsed() < Duration::from_secs(1), "took {:?}", t.elapsed());
     assert!(e.contains("40000 × 25000 cells") && e.contains("declares"), "{e}");
-    // the same under a tiny memory budget: refused by size first, never allocated
-    let out = common::run(&["check", path.to_str().unwrap()], &[("FIREFRONT_MAX_MEMORY", "64M")]);
+    // a file whose cells are all there, but more than the memory budget allows
+    let grid = LandscapeGrid { ncols: 500, nrows: 500, x_min_m: 0.0, y_min_m: 0.0, cell_m: 30.0 };
+    let big = dir.path().join("big.lcp");
+    std::fs::write(&big, lcp::write_lcp(&Landscape::uniform(grid, 102, 0.0, 0.0))).unwrap();
+    let out = common::run(&["check", big.to_str().unwrap()], &[("FIREFRONT_MAX_MEMORY", "1M")]);
+    let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{}", common::text(&out));
+    assert!(err.contains("big.lcp") && err.contains("memory budget"), "{err}");
+    let out = common::run(&["check", big.to_str().unwrap()], &[]);
+    assert_eq!(out.status.code(), Some(0), "{}", common::text(&out));
+}
+
+/// A little-endian TIFF of one IFD that declares a `width × height` int16 image with a
+/// georeference, and holds no pixels.
+fn tiff_header_only(width: u32, height: u32) -> Vec<u8> {
+    // (tag, type, count, value): SHORT 3, LONG 4, DOUBLE 12 (value = offset of the doubles)
+    let n = 11u32;
+    let doubles_at = 8 + 2 + 12 * n + 4;
+    let entries: [(u16, u16, u32, u32); 11] = [
+        (256, 4, 1, width),
+        (257, 4, 1, height),
+        (258, 3, 1, 16),
+        (259, 3, 1, 1),
+        (262, 3, 1, 1),
+        (273, 4, 1, doubles_at + 72),
+        (277, 3, 1, 1),
+        (278, 4, 1, height),
+        (279, 4, 1, width.saturating_mul(height).saturating_mul(2)),
+        (33550, 12, 3, doubles_at),
+        (33922, 12, 6, doubles_at + 24),
+    ];
+    let mut b = Vec::new();
+    b.extend_from_slice(b"II");
+    b.extend_from_slice(&42u16.to_le_bytes());
+    b.extend_from_slice(&8u32.to_le_bytes());
+    b.extend_from_slice(&(n as u16).to_le_bytes());
+    for (tag, ty, count, value) in entries {
+        b.extend_from_slice(&tag.to_le_bytes());
+        b.extend_from_slice(&ty.to_le_bytes());
+        b.extend_from_slice(&count.to_le_bytes());
+        b.extend_from_slice(&value.to_le_bytes());
+    }
+    b.extend_from_slice(&0u32.to_le_bytes());
+    for v in [30.0f64, 30.0, 0.0, 0.0, 0.0, 0.0, 500_000.0, 4_000_000.0, 0.0] {
+        b.extend_from_slice(&v.to_le_bytes());
+    }
+    b
+}
+
+#[test]
+fn a_geotiff_declaring_a_billion_cells_is_refused_before_allocating() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("huge.tif");
+    std::fs::write(&path, tiff_header_only(40_000, 25_000)).unwrap();
+    let t = Instant::now();
+    let e = geotiff::read_geotiff(&path, &GeoTiffUnits::LANDFIRE).unwrap_err().to_string();
+    assert!(t.elapsed() < Duration::from_secs(1), "took {:?}", t.elapsed());
+    assert!(e.contains("40000 × 25000"), "{e}");
+    check_refuses(&path, "40000 × 25000");
+    // a small header-only file is refused by its size, not by the budget
+    std::fs::write(&path, tiff_header_only(300, 200)).unwrap();
+    let e = geotiff::read_geotiff(&path, &GeoTiffUnits::LANDFIRE).unwrap_err().to_string();
+    assert!(e.contains("declared size the bytes cannot hold"), "{e}");
 }
 
 /// An 8-band int16 GeoTIFF in LANDFIRE's order and units, with GeoKeys and GDAL_NODATA.
@@ -245,6 +326,24 @@ fn multiband_geotiff_reads_back() {
     close(&back.aspect_deg, &l.aspect_deg, 0.0, "aspect");
     close(&back.canopy_height_m, &l.canopy_height_m, 1e-5, "height");
     close(&back.canopy_bulk_density_kg_per_m3, &l.canopy_bulk_density_kg_per_m3, 1e-6, "density");
+    // a file without GDAL_NODATA: −9999 is NODATA by LANDFIRE's convention
+    let plain = dir.path().join("plain.tif");
+    let g = l.grid;
+    let mut buf = std::io::Cursor::new(Vec::new());
+    {
+        let mut enc = TiffEncoder::new(&mut buf).unwrap();
+        let mut img = enc.new_image::<colortype::GrayI16>(g.ncols as u32, g.nrows as u32).unwrap();
+        img.extra_samples(&[ExtraSamples::Unspecified; 4]).unwrap();
+        img.encoder().write_tag(Tag::ModelPixelScaleTag, &[g.cell_m, g.cell_m, 0.0][..]).unwrap();
+        img.encoder().write_tag(Tag::ModelTiepointTag, &[0.0, 0.0, 0.0, g.x_min_m, g.y_max_m(), 0.0][..]).unwrap();
+        let mut data = vec![102i16; g.len() * 5];
+        data[0] = -9999; // elevation of cell 0
+        img.write_data(&data).unwrap();
+    }
+    std::fs::write(&plain, buf.into_inner()).unwrap();
+    let five = Landscape::read(&plain).unwrap();
+    assert!(five.elevation_m[0].is_nan() && five.elevation_m[1] == 102.0);
+    assert!(!five.has_canopy);
     let keys = geotiff::read_geokeys(&path).unwrap().unwrap();
     assert_eq!(keys.directory, geokey_directory());
     assert_eq!(keys.ascii, "NAD83 / Conus Albers|");
@@ -300,6 +399,63 @@ fn geotiff_layers_one_file_each() {
     std::fs::copy(dir.path().join("slope.tif"), dir.path().join("dup_slope.tif")).unwrap();
     let e = Landscape::read(dir.path()).unwrap_err().to_string();
     assert!(e.contains("slope: 2 files"), "{e}");
+}
+
+/// How [`tiff_with`] georeferences its image.
+enum Georef {
+    Transform([f64; 16]),
+    /// Pixel scale 10 m, the tiepoint (1005, 4995) at a cell centre (PixelIsPoint).
+    PointTiepoint,
+}
+
+/// A one-band int16 image of 7s georeferenced by `how`.
+fn tiff_with(w: u32, h: u32, how: &Georef) -> Vec<u8> {
+    let mut buf = std::io::Cursor::new(Vec::new());
+    {
+        let mut enc = TiffEncoder::new(&mut buf).unwrap();
+        let mut img = enc.new_image::<colortype::GrayI16>(w, h).unwrap();
+        let e = img.encoder();
+        match how {
+            Georef::Transform(m) => e.write_tag(Tag::ModelTransformationTag, &m[..]).unwrap(),
+            Georef::PointTiepoint => {
+                e.write_tag(Tag::ModelPixelScaleTag, &[10.0, 10.0, 0.0][..]).unwrap();
+                e.write_tag(Tag::ModelTiepointTag, &[0.0, 0.0, 0.0, 1005.0, 4995.0, 0.0][..]).unwrap();
+                e.write_tag(Tag::GeoKeyDirectoryTag, &[1u16, 1, 0, 1, 1025, 0, 1, 2][..]).unwrap();
+            }
+        }
+        img.write_data(&vec![7i16; (w * h) as usize]).unwrap();
+    }
+    buf.into_inner()
+}
+
+#[test]
+fn geotiff_transformation_and_pixel_is_point() {
+    let dir = tempfile::tempdir().unwrap();
+    let elev = dir.path().join("elevation.tif");
+    let fuel = dir.path().join("fuel.tif");
+    // north-up ModelTransformation: x = 10 col + 1000, y = −10 row + 5000
+    let m = [10.0, 0.0, 0.0, 1000.0, 0.0, -10.0, 0.0, 5000.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0];
+    std::fs::write(&elev, tiff_with(3, 2, &Georef::Transform(m))).unwrap();
+    std::fs::write(&fuel, tiff_with(3, 2, &Georef::Transform(m))).unwrap();
+    let l = Landscape::read(dir.path()).unwrap();
+    assert_eq!(l.grid, LandscapeGrid { ncols: 3, nrows: 2, x_min_m: 1000.0, y_min_m: 4980.0, cell_m: 10.0 });
+    assert_eq!(l.fuel_model, vec![7; 6]);
+    // rotated: refused, naming the file
+    let mut r = m;
+    r[1] = 0.5;
+    std::fs::write(&elev, tiff_with(3, 2, &Georef::Transform(r))).unwrap();
+    let e = Landscape::read(dir.path()).unwrap_err().to_string();
+    assert!(e.contains("elevation.tif") && e.contains("rotated"), "{e}");
+    // non-finite: refused, naming the file
+    let mut nan = m;
+    nan[3] = f64::NAN;
+    std::fs::write(&elev, tiff_with(3, 2, &Georef::Transform(nan))).unwrap();
+    check_refuses(&elev, "georeference: non-finite");
+    // PixelIsPoint: the tiepoint is a cell centre, the grid starts half a cell west and north
+    std::fs::write(&elev, tiff_with(3, 2, &Georef::PointTiepoint)).unwrap();
+    std::fs::write(&fuel, tiff_with(3, 2, &Georef::PointTiepoint)).unwrap();
+    let l = Landscape::read(dir.path()).unwrap();
+    assert_eq!((l.grid.x_min_m, l.grid.y_max_m()), (1000.0, 5000.0));
 }
 
 #[test]
@@ -391,6 +547,28 @@ fn landfire_multiband_matches_the_layer_files() {
     assert!(out.contains("48 × 48 cells of 30 m") && out.contains("TL6 186: 1533"), "{out}");
 }
 
+#[test]
+fn gdal_written_lcp_of_the_landfire_clip_matches_the_geotiffs() {
+    // GDAL's LCP driver wrote it from LF_landscape_8band.tif (slope percent, heights m × 10,
+    // density kg/m³ × 100: codes 1, 3, 3, 3), theme summaries and a .prj beside it
+    let path = fixture("LF_clip_gdal.lcp");
+    let h = LcpHeader::parse(&std::fs::read(&path).unwrap()).unwrap();
+    assert_eq!(h.units[..8], [0, 1, 2, 0, 1, 3, 3, 3]);
+    assert_eq!((h.themes[3].lo, h.themes[3].hi, h.themes[3].num), (91, 189, 16));
+    let lcp = Landscape::read(&path).unwrap();
+    let tifs = Landscape::read(&fixture("")).unwrap();
+    assert_eq!(lcp.grid, tifs.grid);
+    assert_eq!(lcp.fuel_model, tifs.fuel_model);
+    assert_eq!(lcp.elevation_m, tifs.elevation_m);
+    assert_eq!(lcp.slope_pct, tifs.slope_pct);
+    assert_eq!(lcp.aspect_deg, tifs.aspect_deg);
+    assert_eq!(lcp.canopy_cover_pct, tifs.canopy_cover_pct);
+    assert_eq!(lcp.canopy_height_m, tifs.canopy_height_m);
+    assert_eq!(lcp.canopy_base_height_m, tifs.canopy_base_height_m);
+    assert_eq!(lcp.canopy_bulk_density_kg_per_m3, tifs.canopy_bulk_density_kg_per_m3);
+    assert!(lcp.crs.is_some() || lcp.notices.iter().any(|n| n.contains("LF_clip_gdal.prj")), "{:?}", lcp.notices);
+}
+
 /// Parse must end, without a panic, well within the time bound.
 fn bounded<T>(f: impl FnOnce() -> T) -> T {
     let t = Instant::now();
@@ -399,8 +577,14 @@ fn bounded<T>(f: impl FnOnce() -> T) -> T {
     r
 }
 
+/// 64 cases a property, or `PROPTEST_CASES` (a longer run: `PROPTEST_CASES=5000 cargo test
+/// --release --test landscape_readers`).
+fn cases() -> u32 {
+    std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(64)
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: cases(), ..ProptestConfig::default() })]
 
     #[test]
     fn lcp_random_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..9000)) {
@@ -439,6 +623,19 @@ proptest! {
         }
         if let Ok(l) = bounded(|| geotiff::parse_geotiff(&bytes, "fuzz", &GeoTiffUnits::LANDFIRE)) {
             prop_assert_eq!(l.elevation_m.len(), l.grid.len());
+        }
+    }
+
+    #[test]
+    fn landfire_tiff_mutations(edits in proptest::collection::vec((0usize..14_000, any::<u8>()), 1..12)) {
+        // compressed (Deflate), pixel-interleaved: the decompressor sees the damage too
+        let mut bytes = std::fs::read(fixture("LF_landscape_8band.tif")).unwrap();
+        for (at, v) in edits {
+            let n = bytes.len();
+            bytes[at % n] = v;
+        }
+        if let Ok(l) = bounded(|| geotiff::parse_geotiff(&bytes, "fuzz", &GeoTiffUnits::LANDFIRE)) {
+            prop_assert_eq!(l.fuel_model.len(), l.grid.len());
         }
     }
 }

@@ -15,8 +15,8 @@
 //! Georeference: ModelPixelScale (33550) with ModelTiepoint (33922), or ModelTransformation
 //! (34264) when it is north-up (a rotated or sheared raster is refused); PixelIsPoint rasters
 //! (GTRasterTypeGeoKey 1025 = 2) are shifted half a cell. The GeoKeys (34735–34737) go to
-//! [`crate::crs::Crs::from_geokeys`]; GDAL_NODATA (42113) gives the NODATA value (NaN in float
-//! rasters is NODATA too). Any integer or float sample type, stripped or tiled, chunky or
+//! [`crate::crs::Crs::from_geokeys`]; GDAL_NODATA (42113) gives the NODATA value (−9999, LANDFIRE's
+//! convention, without it; NaN in float rasters is NODATA too). Any integer or float sample type, stripped or tiled, chunky or
 //! planar, with the compressions the crate decodes (none, LZW, Deflate, PackBits).
 
 use super::assemble::{self, Canopy, Decoded};
@@ -94,7 +94,10 @@ struct Raster {
 
 /// Largest IFD value (tag array) the decoder reads, bytes: strip and tile tables of the largest
 /// grid the limits allow fit.
-const MAX_IFD_VALUE_BYTES: usize = 256 << 20;
+const MAX_IFD_VALUE_BYTES: usize = 64 << 20;
+
+/// NODATA of a file without GDAL_NODATA (LANDFIRE's and FARSITE's −9999).
+const CONVENTIONAL_NODATA: f64 = -9999.0;
 
 /// Most that compressed pixels expand, decoded bytes per stored byte (Deflate's bound is about
 /// 1032; LZW and PackBits stay below it).
@@ -106,13 +109,13 @@ pub fn read_geotiff(path: &Path, units: &GeoTiffUnits) -> Result<Landscape> {
     let invalid = |problems: Vec<String>| Error::Invalid { path: name.clone(), problems };
     let file = std::fs::File::open(path).map_err(|source| Error::Read { path: path.to_path_buf(), source })?;
     let len = file.metadata().map_err(|source| Error::Read { path: path.to_path_buf(), source })?.len();
-    let raster = decode(std::io::BufReader::new(file), len, &name).map_err(|p| invalid(vec![p]))?;
+    let raster = decode(std::io::BufReader::new(file), len).map_err(|p| invalid(vec![p]))?;
     from_bands(raster, &name, units).map_err(invalid)
 }
 
 /// [`read_geotiff`] on a file held in memory.
 pub fn parse_geotiff(bytes: &[u8], source: &str, units: &GeoTiffUnits) -> std::result::Result<Landscape, Vec<String>> {
-    let raster = decode(std::io::Cursor::new(bytes), bytes.len() as u64, source).map_err(|p| vec![p])?;
+    let raster = decode(std::io::Cursor::new(bytes), bytes.len() as u64).map_err(|p| vec![p])?;
     from_bands(raster, source, units)
 }
 
@@ -120,7 +123,8 @@ fn from_bands(raster: Raster, source: &str, units: &GeoTiffUnits) -> std::result
     let count = raster.bands.len();
     if !matches!(count, 5 | 8 | 10) {
         return Err(vec![format!(
-            "wrong band count: {count} band(s); a landscape GeoTIFF has 5, 8 or 10 in LANDFIRE's order ({})",
+            "wrong band count: {count} band(s); a landscape GeoTIFF has 5, 8 or 10 in LANDFIRE's order ({}) \
+             (for one file per layer, name the directory that holds them)",
             LANDFIRE_BANDS.join(", ")
         )]);
     }
@@ -182,7 +186,7 @@ fn read_single(path: &Path, on: Option<(&LandscapeGrid, &Path)>) -> Result<Raste
     let invalid = |p: String| Error::Invalid { path: name.clone(), problems: vec![p] };
     let file = std::fs::File::open(path).map_err(|source| Error::Read { path: path.to_path_buf(), source })?;
     let len = file.metadata().map_err(|source| Error::Read { path: path.to_path_buf(), source })?.len();
-    let raster = decode(std::io::BufReader::new(file), len, &name).map_err(invalid)?;
+    let raster = decode(std::io::BufReader::new(file), len).map_err(invalid)?;
     if raster.bands.len() != 1 {
         return Err(invalid(format!("wrong band count: {} bands, a layer file has one", raster.bands.len())));
     }
@@ -431,8 +435,8 @@ fn crs_of(keys: Option<&GeoKeys>, notices: &mut Vec<String>) -> Option<crate::cr
 /// Decode a GeoTIFF: its first image, every band, georeference and GeoKeys. The declared size
 /// is checked against the limits and the memory budget before the pixels are read; a panic
 /// inside the decoder (it should have none) becomes a message, not a crash.
-fn decode<R: Read + Seek>(reader: R, file_len: u64, source: &str) -> std::result::Result<Raster, String> {
-    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| decode_inner(reader, file_len, source))) {
+fn decode<R: Read + Seek>(reader: R, file_len: u64) -> std::result::Result<Raster, String> {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| decode_inner(reader, file_len))) {
         Ok(r) => r,
         Err(_) => Err("not a GeoTIFF the decoder can read (it failed inside)".into()),
     }
@@ -443,11 +447,12 @@ fn tiff_err(what: &str) -> impl Fn(tiff::TiffError) -> String + '_ {
 }
 
 // Long by design: header, georeference, budget, pixels, each step with its own message.
-fn decode_inner<R: Read + Seek>(reader: R, file_len: u64, source: &str) -> std::result::Result<Raster, String> {
+fn decode_inner<R: Read + Seek>(reader: R, file_len: u64) -> std::result::Result<Raster, String> {
     let (budget, _) = crate::budget::budget();
     let mut limits = Limits::default();
     limits.decoding_buffer_size = usize::try_from(budget).unwrap_or(usize::MAX);
-    limits.ifd_value_size = MAX_IFD_VALUE_BYTES;
+    // no tag's values can be larger than the file that holds them
+    limits.ifd_value_size = usize::try_from(file_len).unwrap_or(usize::MAX).min(MAX_IFD_VALUE_BYTES);
     let mut d = Decoder::new(reader).map_err(tiff_err("not a TIFF file"))?.with_limits(limits);
     let (w, h) = d.dimensions().map_err(tiff_err("image size"))?;
     let samples = d.find_tag_unsigned::<u16>(Tag::SamplesPerPixel).map_err(tiff_err("SamplesPerPixel"))?.unwrap_or(1);
@@ -466,7 +471,6 @@ fn decode_inner<R: Read + Seek>(reader: R, file_len: u64, source: &str) -> std::
     let grid = georeference(&mut d, w as usize, h as usize, pixel_is_point)?;
     assemble::check_grid(&grid)?;
     let sample_bytes = samples as f64 * (bits as f64 / 8.0).max(1.0);
-    assemble::check_budget(source, &grid, sample_bytes)?;
     // the pixels must fit in the file: stored plainly, byte for byte; compressed, within what
     // Deflate, LZW or PackBits can expand to
     let compression = d.find_tag_unsigned::<u16>(Tag::Compression).map_err(tiff_err("Compression"))?.unwrap_or(1);
@@ -481,13 +485,16 @@ fn decode_inner<R: Read + Seek>(reader: R, file_len: u64, source: &str) -> std::
             if compression == 1 { "" } else { " (compressed)" }
         ));
     }
+    // the decoded samples, and each band split out as f32
+    assemble::check_budget(&grid, sample_bytes + samples as f64 * 4.0)?;
     let nodata = match d.find_tag(Tag::GdalNodata).map_err(tiff_err("GDAL_NODATA"))? {
         Some(v) => {
             let s = v.into_string().map_err(tiff_err("GDAL_NODATA"))?;
             let t = s.trim_matches(char::from(0)).trim();
             Some(t.parse::<f64>().map_err(|_| format!("GDAL_NODATA: `{t}` is not a number"))?)
         }
-        None => None,
+        // LANDFIRE's and FARSITE's convention where the file names none
+        None => Some(CONVENTIONAL_NODATA),
     };
     let mut result = DecodingResult::U8(Vec::new());
     let layout = d.read_image_to_buffer(&mut result).map_err(tiff_err("pixels"))?;
