@@ -137,7 +137,7 @@ fn written_esri_wkt_reads_back_the_same() {
         Crs::from_epsg(2154).unwrap(),
         Crs::from_epsg(3395).unwrap(),
         Crs::local_plane(35.0, 33.0).unwrap(),
-        Crs::from_wkt(&AEQD_WKT).unwrap(),
+        Crs::from_wkt(AEQD_WKT).unwrap(),
     ] {
         let w = crs.to_esri_wkt();
         assert!(w.starts_with("PROJCS[\"") && w.contains("GEOGCS[\"GCS_"), "{w}");

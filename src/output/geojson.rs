@@ -11,10 +11,13 @@ use crate::scenario::GeoRef;
 use serde_json::{json, Value};
 use std::cell::RefCell;
 
+/// The cached local plane: (origin bits, the CRS or why there is none).
+type Cached = Option<((u64, u64), Result<Crs, String>)>;
+
 thread_local! {
     // Building a CRS parses its definition: keep the last one (every output of a run shares
     // one origin) instead of rebuilding it per vertex.
-    static LOCAL: RefCell<Option<((u64, u64), Result<Crs, String>)>> = const { RefCell::new(None) };
+    static LOCAL: RefCell<Cached> = const { RefCell::new(None) };
 }
 
 impl GeoRef {
