@@ -53,6 +53,19 @@ fn gdal_reads_an_epsg_5070_geotiff() {
     assert_eq!(j["bands"][0]["type"], "Float32");
 }
 
+/// A user-defined ESRI WKT on WGS84 with false easting/northing 1000/500 and `params`.
+fn user(projection: &str, params: &str) -> Crs {
+    let w = format!(
+        "PROJCS[\"Custom\",GEOGCS[\"GCS_WGS_1984\",DATUM[\"D_WGS_1984\",SPHEROID[\"WGS_1984\",6378137.0,\
+         298.257223563]],PRIMEM[\"Greenwich\",0.0],UNIT[\"Degree\",0.0174532925199433]],\
+         PROJECTION[\"{projection}\"],PARAMETER[\"False_Easting\",1000.0],PARAMETER[\"False_Northing\",500.0],\
+         PARAMETER{params},UNIT[\"Meter\",1.0]]"
+    );
+    let c = Crs::from_wkt(&w).unwrap_or_else(|e| panic!("{w}: {e}"));
+    assert_eq!(c.epsg(), None, "{w}");
+    c
+}
+
 #[test]
 fn gdal_reads_a_user_defined_geotiff_at_the_same_place() {
     if !gdal() {
@@ -73,51 +86,73 @@ fn gdal_reads_a_user_defined_geotiff_at_the_same_place() {
         (Crs::local_plane(35.0, 33.0).unwrap(), 0.0, 0.0),
         (Crs::local_plane(-33.9, 18.4).unwrap(), 5_000.0, -2_000.0),
         (albers, 10_000.0, 4_000_000.0),
+        (user("Lambert_Conformal_Conic", "[\"Standard_Parallel_1\",33.0],PARAMETER[\"Standard_Parallel_2\",45.0],PARAMETER[\"Latitude_Of_Origin\",39.0],PARAMETER[\"Central_Meridian\",-96.0]"), 200_000.0, 100_000.0),
+        (user("Lambert_Conformal_Conic", "[\"Standard_Parallel_1\",46.8],PARAMETER[\"Scale_Factor\",0.99987742],PARAMETER[\"Latitude_Of_Origin\",46.8],PARAMETER[\"Central_Meridian\",2.337229]"), 600_000.0, 2_200_000.0),
+        (user("Azimuthal_Equidistant", "[\"Latitude_Of_Origin\",40.0],PARAMETER[\"Central_Meridian\",-105.0]"), -3_000.0, 7_000.0),
+        (user("Mercator", "[\"Standard_Parallel_1\",20.0],PARAMETER[\"Central_Meridian\",100.0]"), 1_000_000.0, 2_000_000.0),
+        (user("Transverse_Mercator", "[\"Scale_Factor\",0.9996],PARAMETER[\"Latitude_Of_Origin\",0.0],PARAMETER[\"Central_Meridian\",-117.0]"), 400_000.0, 3_700_000.0),
     ];
     let dir = tempfile::tempdir().unwrap();
     for (k, (crs, x0, y0)) in cases.iter().enumerate() {
         let grid = LandscapeGrid { ncols: 100, nrows: 80, x_min_m: *x0, y_min_m: *y0, cell_m: 50.0 };
-        let path = dir.path().join(format!("u{k}.tif"));
-        std::fs::write(&path, geotiff_f32(&grid, &vec![1.0; grid.len()], f32::NAN, Some(crs))).unwrap();
-        let j = gdalinfo(&path);
-        assert!(j["coordinateSystem"]["wkt"].as_str().is_some_and(|w| w.starts_with("PROJCRS")), "{}: {j}", crs.name);
-        // GDAL's own WGS84 corners (through PROJ) against ours (through proj4rs).
-        let corners = &j["cornerCoordinates"];
-        let ll = j["wgs84Extent"]["coordinates"][0].as_array().unwrap();
-        assert!(!ll.is_empty());
-        for (name, x, y) in [
-            ("upperLeft", grid.x_min_m, grid.y_max_m()),
-            ("lowerLeft", grid.x_min_m, grid.y_min_m),
-            ("upperRight", grid.x_max_m(), grid.y_max_m()),
-            ("lowerRight", grid.x_max_m(), grid.y_min_m),
-        ] {
-            let c = &corners[name];
-            assert!(close(c[0].as_f64().unwrap(), x, 1e-6) && close(c[1].as_f64().unwrap(), y, 1e-6), "{name}: {c}");
-            let (lon, lat) = crs.to_wgs84(x, y).unwrap();
-            let o = Command::new("gdaltransform")
-                .args(["-output_xy", "-t_srs", "EPSG:4326"])
-                .arg(&path)
-                .stdin(std::process::Stdio::piped())
-                .stdout(std::process::Stdio::piped())
-                .spawn()
-                .and_then(|mut ch| {
-                    use std::io::Write;
-                    // Pixel/line coordinates of the corner.
-                    let (px, py) = ((x - grid.x_min_m) / grid.cell_m, (grid.y_max_m() - y) / grid.cell_m);
-                    writeln!(ch.stdin.take().unwrap(), "{px} {py}")?;
-                    ch.wait_with_output()
-                })
-                .expect("gdaltransform");
-            let t = String::from_utf8_lossy(&o.stdout);
-            let g: Vec<f64> = t.split_whitespace().filter_map(|v| v.parse().ok()).collect();
-            assert_eq!(g.len(), 2, "gdaltransform said {t:?}");
-            // 1e-7° ≈ 1 cm: the same place.
-            assert!(
-                close(g[0], lon, 1e-7) && close(g[1], lat, 1e-7),
-                "{}: {name} GDAL {g:?}, ours ({lon}, {lat})",
-                crs.name
-            );
+        let tif = dir.path().join(format!("u{k}.tif"));
+        std::fs::write(&tif, geotiff_f32(&grid, &vec![1.0; grid.len()], f32::NAN, Some(crs))).unwrap();
+        // The same grid as ESRI ASCII with the CRS's .prj beside it.
+        let asc = dir.path().join(format!("u{k}.asc"));
+        let mut text = format!(
+            "ncols {}\nnrows {}\nxllcorner {}\nyllcorner {}\ncellsize {}\nNODATA_value -9999\n",
+            grid.ncols, grid.nrows, grid.x_min_m, grid.y_min_m, grid.cell_m
+        );
+        for _ in 0..grid.nrows {
+            text.push_str(&vec!["1"; grid.ncols].join(" "));
+            text.push('\n');
         }
+        std::fs::write(&asc, text).unwrap();
+        std::fs::write(asc.with_extension("prj"), crs.to_esri_wkt()).unwrap();
+        for path in [&tif, &asc] {
+            same_corners(path, &grid, crs);
+        }
+    }
+}
+
+/// GDAL's own WGS84 corners of a raster (through PROJ) against ours (through proj4rs).
+fn same_corners(path: &Path, grid: &LandscapeGrid, crs: &Crs) {
+    let j = gdalinfo(path);
+    assert!(j["coordinateSystem"]["wkt"].as_str().is_some_and(|w| w.starts_with("PROJCRS")), "{}: {j}", crs.name);
+    let corners = &j["cornerCoordinates"];
+    for (name, x, y) in [
+        ("upperLeft", grid.x_min_m, grid.y_max_m()),
+        ("lowerLeft", grid.x_min_m, grid.y_min_m),
+        ("upperRight", grid.x_max_m(), grid.y_max_m()),
+        ("lowerRight", grid.x_max_m(), grid.y_min_m),
+    ] {
+        let c = &corners[name];
+        assert!(close(c[0].as_f64().unwrap(), x, 1e-6) && close(c[1].as_f64().unwrap(), y, 1e-6), "{name}: {c}");
+        let (lon, lat) = crs.to_wgs84(x, y).unwrap();
+        let o = Command::new("gdaltransform")
+            .args(["-output_xy", "-t_srs", "EPSG:4326"])
+            .arg(path)
+            .stdin(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::piped())
+            .spawn()
+            .and_then(|mut ch| {
+                use std::io::Write;
+                // Pixel/line coordinates of the corner.
+                let (px, py) = ((x - grid.x_min_m) / grid.cell_m, (grid.y_max_m() - y) / grid.cell_m);
+                writeln!(ch.stdin.take().unwrap(), "{px} {py}")?;
+                ch.wait_with_output()
+            })
+            .expect("gdaltransform");
+        let t = String::from_utf8_lossy(&o.stdout);
+        let g: Vec<f64> = t.split_whitespace().filter_map(|v| v.parse().ok()).collect();
+        assert_eq!(g.len(), 2, "gdaltransform said {t:?}");
+        // 1e-7° ≈ 1 cm: the same place.
+        assert!(
+            close(g[0], lon, 1e-7) && close(g[1], lat, 1e-7),
+            "{} ({}): {name} GDAL {g:?}, ours ({lon}, {lat})",
+            crs.name,
+            path.display()
+        );
     }
 }
 
