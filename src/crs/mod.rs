@@ -123,6 +123,35 @@ impl Crs {
         Ok(Crs { name: format!("EPSG:{code} ({title})"), title, epsg: Some(code), def, proj4: d.proj4.into(), engine })
     }
 
+    /// From what a user types or a file holds: `EPSG:5070`, `ESRI:102039`, a bare code, a proj4
+    /// string (`+proj=aea ...`, the methods `.prj`/GeoKeys support) or WKT1.
+    pub fn from_user_text(text: &str) -> Result<Crs, String> {
+        let t = text.trim();
+        let code = t
+            .strip_prefix("EPSG:")
+            .or_else(|| t.strip_prefix("epsg:"))
+            .or_else(|| t.strip_prefix("ESRI:"))
+            .or_else(|| t.strip_prefix("esri:"))
+            .unwrap_or(t);
+        if !code.is_empty() && code.bytes().all(|b| b.is_ascii_digit()) {
+            let n: u32 = code.parse().map_err(|_| format!("{t:?} is not a CRS code"))?;
+            return Crs::from_epsg(n);
+        }
+        if t.starts_with('+') {
+            let def = Def::from_proj4(t)?.ok_or_else(|| {
+                format!(
+                    "proj4 {t:?}: only Albers, Transverse Mercator/UTM, Lambert Conformal Conic, Mercator, Azimuthal \
+                     Equidistant and longlat on a named datum or ellipsoid are read (give an EPSG code instead)"
+                )
+            })?;
+            return Crs::from_def(t.to_string(), "Custom".into(), def);
+        }
+        if t.contains('[') {
+            return Crs::from_wkt(t);
+        }
+        Err(format!("{t:?} is not a CRS: give EPSG:NNNN, a proj4 string or WKT"))
+    }
+
     /// From a GeoTIFF's GeoKeys: ProjectedCSTypeGeoKey / GeographicTypeGeoKey with an EPSG code,
     /// or a user-defined (32767) projection.
     pub fn from_geokeys(keys: &GeoKeys) -> Result<Crs, String> {

@@ -356,3 +356,21 @@ fn landfire_clip_geokeys() {
     assert_eq!(c.epsg(), Some(5070));
     check(&c, EPSG_5070);
 }
+
+#[test]
+fn user_text_forms() {
+    check(&Crs::from_user_text("EPSG:5070").unwrap(), EPSG_5070);
+    check(&Crs::from_user_text(" 32610 ").unwrap(), EPSG_32610);
+    assert_eq!(Crs::from_user_text("ESRI:102039").unwrap().epsg(), Some(5070));
+    let p =
+        Crs::from_user_text("+proj=aeqd +lat_0=40 +lon_0=-105 +x_0=0 +y_0=0 +datum=WGS84 +units=m +no_defs").unwrap();
+    check(&p, AEQD_40N_105W);
+    check(&Crs::from_user_text(LANDFIRE_PRJ).unwrap(), EPSG_5070);
+    // A compound CRS: its horizontal part.
+    let compound = format!("COMPD_CS[\"Albers + height\",{LANDFIRE_PRJ},VERT_CS[\"NAVD88\",VERT_DATUM[\"x\",2005]]]");
+    check(&Crs::from_wkt(&compound).unwrap(), EPSG_5070);
+    for bad in ["", "EPSG:", "EPSG:12x", "+proj=robin", "+proj=aea +units=us-ft", "hello", "EPSG:99999999999"] {
+        assert!(Crs::from_user_text(bad).is_err(), "{bad}");
+    }
+    assert!(Crs::from_user_text("+proj=aea +units=us-ft").unwrap_err().contains("not metres"));
+}

@@ -241,6 +241,20 @@ pub(crate) fn to_def(n: &Node) -> Result<(String, Def, Option<u32>), String> {
             let d = Def { datum, method, x_0_m: p(&["falseeasting"], 0.0), y_0_m: p(&["falsenorthing"], 0.0) };
             Ok((name, d, authority))
         }
+        // A compound CRS (horizontal + vertical): the horizontal part is the map CRS.
+        "COMPD_CS" => {
+            let h = n
+                .args
+                .iter()
+                .find_map(|a| match a {
+                    Arg::Node(c) if c.name.eq_ignore_ascii_case("PROJCS") || c.name.eq_ignore_ascii_case("GEOGCS") => {
+                        Some(c)
+                    }
+                    _ => None,
+                })
+                .ok_or("COMPD_CS has no PROJCS or GEOGCS")?;
+            to_def(h)
+        }
         "PROJCRS" | "GEOGCRS" | "GEODCRS" | "BOUNDCRS" | "COMPOUNDCRS" => {
             Err(format!("{top}: WKT2 is not read; give WKT1 (gdalsrsinfo -o wkt1 or -o wkt_esri) or an EPSG code"))
         }
