@@ -317,6 +317,29 @@ mod fuzz {
         }
 
         #[test]
+        fn odd_parameters_never_panic(m in 0usize..6, a in -200.0f64..200.0, b in -200.0f64..200.0,
+                                      c in -100.0f64..100.0, d in -400.0f64..400.0, k in -1.0f64..3.0,
+                                      x in -1e8f64..1e8, y in -1e8f64..1e8, lon in -400.0f64..400.0,
+                                      lat in -100.0f64..100.0) {
+            let (proj, params) = [
+                ("Albers", format!("[\"Standard_Parallel_1\",{a}],PARAMETER[\"Standard_Parallel_2\",{b}],PARAMETER[\"Latitude_Of_Origin\",{c}],PARAMETER[\"Central_Meridian\",{d}]")),
+                ("Transverse_Mercator", format!("[\"Scale_Factor\",{k}],PARAMETER[\"Latitude_Of_Origin\",{c}],PARAMETER[\"Central_Meridian\",{d}]")),
+                ("Lambert_Conformal_Conic", format!("[\"Standard_Parallel_1\",{a}],PARAMETER[\"Standard_Parallel_2\",{b}],PARAMETER[\"Latitude_Of_Origin\",{c}],PARAMETER[\"Central_Meridian\",{d}],PARAMETER[\"Scale_Factor\",{k}]")),
+                ("Mercator", format!("[\"Standard_Parallel_1\",{a}],PARAMETER[\"Central_Meridian\",{d}]")),
+                ("Mercator", format!("[\"Scale_Factor\",{k}],PARAMETER[\"Central_Meridian\",{d}]")),
+                ("Azimuthal_Equidistant", format!("[\"Latitude_Of_Origin\",{c}],PARAMETER[\"Central_Meridian\",{d}]")),
+            ][m].clone();
+            let w = format!("PROJCS[\"p\",GEOGCS[\"g\",DATUM[\"D_WGS_1984\",SPHEROID[\"s\",6378137.0,298.257223563]]],\
+                             PROJECTION[\"{proj}\"],PARAMETER[\"False_Easting\",{x}],PARAMETER{params}]");
+            if let Ok(crs) = Crs::from_wkt(&w) {
+                let _ = crs.to_wgs84(x, y);
+                let _ = crs.from_wgs84(lon, lat);
+                let _ = Crs::from_geokeys(&crs.to_geokeys());
+                let _ = Crs::from_wkt(&crs.to_esri_wkt());
+            }
+        }
+
+        #[test]
         fn from_geokeys_never_panics(dir in proptest::collection::vec(any::<u16>(), 0..40),
                                      doubles in proptest::collection::vec(any::<f64>(), 0..8),
                                      ascii in "\\PC{0,40}") {
@@ -373,4 +396,33 @@ fn user_text_forms() {
         assert!(Crs::from_user_text(bad).is_err(), "{bad}");
     }
     assert!(Crs::from_user_text("+proj=aea +units=us-ft").unwrap_err().contains("not metres"));
+}
+
+#[test]
+fn degenerate_parameters_are_errors_or_work_never_panics() {
+    // Poles, opposite standard parallels, zero scale: the cases projection code divides by.
+    let edge = [0.0, 90.0, -90.0, 45.0, -45.0];
+    let mut n = 0;
+    for proj in ["Albers", "Lambert_Conformal_Conic", "Transverse_Mercator", "Mercator", "Azimuthal_Equidistant"] {
+        for a in edge {
+            for b in edge {
+                for k in [0.0, 1.0] {
+                    let w = format!(
+                        "PROJCS[\"p\",GEOGCS[\"g\",DATUM[\"D_WGS_1984\",SPHEROID[\"s\",6378137.0,298.257223563]]],\
+                         PROJECTION[\"{proj}\"],PARAMETER[\"Standard_Parallel_1\",{a}],\
+                         PARAMETER[\"Standard_Parallel_2\",{b}],PARAMETER[\"Latitude_Of_Origin\",{b}],\
+                         PARAMETER[\"Scale_Factor\",{k}]]"
+                    );
+                    if let Ok(c) = Crs::from_wkt(&w) {
+                        let _ = c.to_wgs84(1000.0, -2000.0);
+                        let _ = c.from_wgs84(10.0, 89.9);
+                        let _ = c.from_wgs84(180.0, -90.0);
+                        n += 1;
+                    }
+                }
+            }
+        }
+    }
+    // Most are valid projections; the point is that none panics.
+    assert!(n > 0);
 }
