@@ -10,7 +10,8 @@
 //!
 //! Datums: WGS84, NAD83 and NAD27 by name, anything else by its ellipsoid (and TOWGS84 shift
 //! where given). NAD83 is taken as WGS84 (they differ by about a metre; PROJ does the same
-//! without a grid). Linear units must be metres: feet-based CRSs are refused with a message.
+//! without a grid). NAD27 needs NADCON grids we do not carry: refused, saying so. Linear units
+//! must be metres: feet-based CRSs are refused with a message.
 
 mod def;
 mod geokeys;
@@ -264,7 +265,17 @@ impl Crs {
 
 impl Engine {
     fn new(proj4: &str) -> Result<Engine, String> {
-        let src = Proj::from_proj_string(proj4).map_err(|e| format!("proj4rs refuses {proj4:?}: {e}"))?;
+        let src = Proj::from_proj_string(proj4).map_err(|e| {
+            let e = e.to_string();
+            if e.contains("NAD grid") {
+                // proj4rs has NAD27's datum only through NADCON grids, which we do not ship.
+                "the datum needs a NADCON/NTv2 shift grid (NAD27 does), which firefront does not carry; \
+                 reproject the data to NAD83 or WGS84 first (e.g. gdalwarp -t_srs EPSG:5070)"
+                    .to_string()
+            } else {
+                format!("proj4rs refuses {proj4:?}: {e}")
+            }
+        })?;
         let dst = Proj::from_proj_string(WGS84_PROJ4).map_err(|e| format!("proj4rs: {e}"))?;
         Ok(Engine(Arc::new((src, dst))))
     }

@@ -261,6 +261,9 @@ fn bad_input_is_a_clear_error() {
     // Feet: refused with a message that says what to do.
     let e = Crs::from_epsg(2227).unwrap_err(); // NAD83 / California zone 3 (ftUS)
     assert!(e.contains("not metres") && e.contains("reproject"), "{e}");
+    // NAD27 needs shift grids: refused, saying so.
+    let e = Crs::from_epsg(26711).unwrap_err();
+    assert!(e.contains("EPSG:26711") && e.contains("NAD27") && e.contains("reproject"), "{e}");
     let feet = LANDFIRE_PRJ.replace("UNIT[\"Meter\",1.0]]", "UNIT[\"Foot_US\",0.3048006096012192]]");
     assert!(Crs::from_wkt(&feet).unwrap_err().contains("Foot_US"));
     let mut k = landfire_user_keys();
