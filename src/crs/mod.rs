@@ -10,7 +10,8 @@
 //!
 //! Datums: WGS84, NAD83 and NAD27 by name, anything else by its ellipsoid (and TOWGS84 shift
 //! where given). NAD83 is taken as WGS84 (they differ by about a metre; PROJ does the same
-//! without a grid). Linear units must be metres: feet-based CRSs are refused with a message.
+//! without a grid). NAD27 needs NADCON grids we do not carry: refused, saying so. Linear units
+//! must be metres: feet-based CRSs are refused with a message.
 
 mod def;
 mod geokeys;
@@ -121,6 +122,35 @@ impl Crs {
         let title = d.wkt.split('"').nth(1).unwrap_or("").to_string();
         let engine = Engine::new(d.proj4).map_err(|e| format!("EPSG:{code}: {e}"))?;
         Ok(Crs { name: format!("EPSG:{code} ({title})"), title, epsg: Some(code), def, proj4: d.proj4.into(), engine })
+    }
+
+    /// From what a user types or a file holds: `EPSG:5070`, `ESRI:102039`, a bare code, a proj4
+    /// string (`+proj=aea ...`, the methods `.prj`/GeoKeys support) or WKT1.
+    pub fn from_user_text(text: &str) -> Result<Crs, String> {
+        let t = text.trim();
+        let code = t
+            .strip_prefix("EPSG:")
+            .or_else(|| t.strip_prefix("epsg:"))
+            .or_else(|| t.strip_prefix("ESRI:"))
+            .or_else(|| t.strip_prefix("esri:"))
+            .unwrap_or(t);
+        if !code.is_empty() && code.bytes().all(|b| b.is_ascii_digit()) {
+            let n: u32 = code.parse().map_err(|_| format!("{t:?} is not a CRS code"))?;
+            return Crs::from_epsg(n);
+        }
+        if t.starts_with('+') {
+            let def = Def::from_proj4(t)?.ok_or_else(|| {
+                format!(
+                    "proj4 {t:?}: only Albers, Transverse Mercator/UTM, Lambert Conformal Conic, Mercator, Azimuthal \
+                     Equidistant and longlat on a named datum or ellipsoid are read (give an EPSG code instead)"
+                )
+            })?;
+            return Crs::from_def(t.to_string(), "Custom".into(), def);
+        }
+        if t.contains('[') {
+            return Crs::from_wkt(t);
+        }
+        Err(format!("{t:?} is not a CRS: give EPSG:NNNN, a proj4 string or WKT"))
     }
 
     /// From a GeoTIFF's GeoKeys: ProjectedCSTypeGeoKey / GeographicTypeGeoKey with an EPSG code,
@@ -235,7 +265,17 @@ impl Crs {
 
 impl Engine {
     fn new(proj4: &str) -> Result<Engine, String> {
-        let src = Proj::from_proj_string(proj4).map_err(|e| format!("proj4rs refuses {proj4:?}: {e}"))?;
+        let src = Proj::from_proj_string(proj4).map_err(|e| {
+            let e = e.to_string();
+            if e.contains("NAD grid") {
+                // proj4rs has NAD27's datum only through NADCON grids, which we do not ship.
+                "the datum needs a NADCON/NTv2 shift grid (NAD27 does), which firefront does not carry; \
+                 reproject the data to NAD83 or WGS84 first (e.g. gdalwarp -t_srs EPSG:5070)"
+                    .to_string()
+            } else {
+                format!("proj4rs refuses {proj4:?}: {e}")
+            }
+        })?;
         let dst = Proj::from_proj_string(WGS84_PROJ4).map_err(|e| format!("proj4rs: {e}"))?;
         Ok(Engine(Arc::new((src, dst))))
     }

@@ -137,7 +137,7 @@ fn written_esri_wkt_reads_back_the_same() {
         Crs::from_epsg(2154).unwrap(),
         Crs::from_epsg(3395).unwrap(),
         Crs::local_plane(35.0, 33.0).unwrap(),
-        Crs::from_wkt(&AEQD_WKT).unwrap(),
+        Crs::from_wkt(AEQD_WKT).unwrap(),
     ] {
         let w = crs.to_esri_wkt();
         assert!(w.starts_with("PROJCS[\"") && w.contains("GEOGCS[\"GCS_"), "{w}");
@@ -261,6 +261,9 @@ fn bad_input_is_a_clear_error() {
     // Feet: refused with a message that says what to do.
     let e = Crs::from_epsg(2227).unwrap_err(); // NAD83 / California zone 3 (ftUS)
     assert!(e.contains("not metres") && e.contains("reproject"), "{e}");
+    // NAD27 needs shift grids: refused, saying so.
+    let e = Crs::from_epsg(26711).unwrap_err();
+    assert!(e.contains("EPSG:26711") && e.contains("NAD27") && e.contains("reproject"), "{e}");
     let feet = LANDFIRE_PRJ.replace("UNIT[\"Meter\",1.0]]", "UNIT[\"Foot_US\",0.3048006096012192]]");
     assert!(Crs::from_wkt(&feet).unwrap_err().contains("Foot_US"));
     let mut k = landfire_user_keys();
@@ -317,6 +320,29 @@ mod fuzz {
         }
 
         #[test]
+        fn odd_parameters_never_panic(m in 0usize..6, a in -200.0f64..200.0, b in -200.0f64..200.0,
+                                      c in -100.0f64..100.0, d in -400.0f64..400.0, k in -1.0f64..3.0,
+                                      x in -1e8f64..1e8, y in -1e8f64..1e8, lon in -400.0f64..400.0,
+                                      lat in -100.0f64..100.0) {
+            let (proj, params) = [
+                ("Albers", format!("[\"Standard_Parallel_1\",{a}],PARAMETER[\"Standard_Parallel_2\",{b}],PARAMETER[\"Latitude_Of_Origin\",{c}],PARAMETER[\"Central_Meridian\",{d}]")),
+                ("Transverse_Mercator", format!("[\"Scale_Factor\",{k}],PARAMETER[\"Latitude_Of_Origin\",{c}],PARAMETER[\"Central_Meridian\",{d}]")),
+                ("Lambert_Conformal_Conic", format!("[\"Standard_Parallel_1\",{a}],PARAMETER[\"Standard_Parallel_2\",{b}],PARAMETER[\"Latitude_Of_Origin\",{c}],PARAMETER[\"Central_Meridian\",{d}],PARAMETER[\"Scale_Factor\",{k}]")),
+                ("Mercator", format!("[\"Standard_Parallel_1\",{a}],PARAMETER[\"Central_Meridian\",{d}]")),
+                ("Mercator", format!("[\"Scale_Factor\",{k}],PARAMETER[\"Central_Meridian\",{d}]")),
+                ("Azimuthal_Equidistant", format!("[\"Latitude_Of_Origin\",{c}],PARAMETER[\"Central_Meridian\",{d}]")),
+            ][m].clone();
+            let w = format!("PROJCS[\"p\",GEOGCS[\"g\",DATUM[\"D_WGS_1984\",SPHEROID[\"s\",6378137.0,298.257223563]]],\
+                             PROJECTION[\"{proj}\"],PARAMETER[\"False_Easting\",{x}],PARAMETER{params}]");
+            if let Ok(crs) = Crs::from_wkt(&w) {
+                let _ = crs.to_wgs84(x, y);
+                let _ = crs.from_wgs84(lon, lat);
+                let _ = Crs::from_geokeys(&crs.to_geokeys());
+                let _ = Crs::from_wkt(&crs.to_esri_wkt());
+            }
+        }
+
+        #[test]
         fn from_geokeys_never_panics(dir in proptest::collection::vec(any::<u16>(), 0..40),
                                      doubles in proptest::collection::vec(any::<f64>(), 0..8),
                                      ascii in "\\PC{0,40}") {
@@ -355,4 +381,51 @@ fn landfire_clip_geokeys() {
     let c = Crs::from_geokeys(&k).unwrap();
     assert_eq!(c.epsg(), Some(5070));
     check(&c, EPSG_5070);
+}
+
+#[test]
+fn user_text_forms() {
+    check(&Crs::from_user_text("EPSG:5070").unwrap(), EPSG_5070);
+    check(&Crs::from_user_text(" 32610 ").unwrap(), EPSG_32610);
+    assert_eq!(Crs::from_user_text("ESRI:102039").unwrap().epsg(), Some(5070));
+    let p =
+        Crs::from_user_text("+proj=aeqd +lat_0=40 +lon_0=-105 +x_0=0 +y_0=0 +datum=WGS84 +units=m +no_defs").unwrap();
+    check(&p, AEQD_40N_105W);
+    check(&Crs::from_user_text(LANDFIRE_PRJ).unwrap(), EPSG_5070);
+    // A compound CRS: its horizontal part.
+    let compound = format!("COMPD_CS[\"Albers + height\",{LANDFIRE_PRJ},VERT_CS[\"NAVD88\",VERT_DATUM[\"x\",2005]]]");
+    check(&Crs::from_wkt(&compound).unwrap(), EPSG_5070);
+    for bad in ["", "EPSG:", "EPSG:12x", "+proj=robin", "+proj=aea +units=us-ft", "hello", "EPSG:99999999999"] {
+        assert!(Crs::from_user_text(bad).is_err(), "{bad}");
+    }
+    assert!(Crs::from_user_text("+proj=aea +units=us-ft").unwrap_err().contains("not metres"));
+}
+
+#[test]
+fn degenerate_parameters_are_errors_or_work_never_panics() {
+    // Poles, opposite standard parallels, zero scale: the cases projection code divides by.
+    let edge = [0.0, 90.0, -90.0, 45.0, -45.0];
+    let mut n = 0;
+    for proj in ["Albers", "Lambert_Conformal_Conic", "Transverse_Mercator", "Mercator", "Azimuthal_Equidistant"] {
+        for a in edge {
+            for b in edge {
+                for k in [0.0, 1.0] {
+                    let w = format!(
+                        "PROJCS[\"p\",GEOGCS[\"g\",DATUM[\"D_WGS_1984\",SPHEROID[\"s\",6378137.0,298.257223563]]],\
+                         PROJECTION[\"{proj}\"],PARAMETER[\"Standard_Parallel_1\",{a}],\
+                         PARAMETER[\"Standard_Parallel_2\",{b}],PARAMETER[\"Latitude_Of_Origin\",{b}],\
+                         PARAMETER[\"Scale_Factor\",{k}]]"
+                    );
+                    if let Ok(c) = Crs::from_wkt(&w) {
+                        let _ = c.to_wgs84(1000.0, -2000.0);
+                        let _ = c.from_wgs84(10.0, 89.9);
+                        let _ = c.from_wgs84(180.0, -90.0);
+                        n += 1;
+                    }
+                }
+            }
+        }
+    }
+    // Most are valid projections; the point is that none panics.
+    assert!(n > 0);
 }
