@@ -60,7 +60,7 @@ pub fn check_threads(what: &str, n: usize) -> Result<()> {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Run the fire alone (truth fields) and write its perimeters.
-    Spread(spread::SpreadArgs),
+    Spread(Box<spread::SpreadArgs>),
     /// Print a built-in scenario as commented TOML (`firefront scenario paper`).
     Scenario(scenario_cmd::ScenarioArgs),
     /// Validate a scenario file and list all its problems.
@@ -92,7 +92,7 @@ pub fn run(cli: Cli) -> Result<()> {
     }
     start_thread_pool()?;
     match cli.command {
-        Command::Spread(a) => spread::run(a),
+        Command::Spread(a) => spread::run(*a),
         Command::Scenario(a) => scenario_cmd::run(a),
         Command::Check(a) => check::run(a),
         Command::Monitor(a) => monitor::run(a),
