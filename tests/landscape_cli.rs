@@ -163,3 +163,46 @@ fn landscape_refusals_name_the_flag_or_file() {
     assert!(e.contains("not on the landscape"), "{e}");
     assert!(!out.exists(), "nothing written on refusal");
 }
+
+#[test]
+fn landscape_scenario_with_a_custom_fuel_model() {
+    use firefront::landscape::{lcp::write_lcp, Landscape, LandscapeGrid};
+    let dir = tempfile::tempdir().unwrap();
+    let grid = LandscapeGrid { ncols: 40, nrows: 40, x_min_m: 1000.0, y_min_m: 2000.0, cell_m: 30.0 };
+    let land = Landscape::uniform(grid, 150, 0.0, 0.0);
+    std::fs::write(dir.path().join("custom.lcp"), write_lcp(&land)).unwrap();
+    // the built-in example, on this landscape, with the custom model uncommented
+    let example = firefront::scenario::landscape::EXAMPLE;
+    let model: String = example
+        .lines()
+        .skip_while(|l| !l.starts_with("# [[fuel_models]]"))
+        .map(|l| format!("{}\n", l.trim_start_matches("# ")))
+        .collect();
+    let head = "[landscape]\nfile = \"custom.lcp\"\n[weather]\nwind_20ft_m_per_s = 5\nwind_from_deg = 270\n\
+                [moisture]\nfuel_moisture = [6, 7, 8, 60, 90]\n[ignition]\nx_m = 1300\ny_m = 2600\n[run]\nminutes = 30\n";
+    let with = dir.path().join("with.toml");
+    std::fs::write(&with, format!("{head}{model}")).unwrap();
+    let (code, out, e) = firefront(&["check", with.to_str().unwrap()]);
+    assert_eq!(code, 0, "{out}{e}");
+    let o = dir.path().join("o");
+    let (code, _, e) = firefront(&["spread", "--scenario", with.to_str().unwrap(), "--out", o.to_str().unwrap()]);
+    assert_eq!(code, 0, "{e}");
+    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(o.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["t_min"], 30.0, "the file's minutes");
+    assert!(s["area_m2"].as_f64().unwrap() > 1000.0, "the custom grass burned");
+    // a flag wins over the file
+    let o2 = dir.path().join("o2");
+    let (code, _, e) =
+        firefront(&["spread", "--scenario", with.to_str().unwrap(), "--minutes", "10", "--out", o2.to_str().unwrap()]);
+    assert_eq!(code, 0, "{e}");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(o2.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["t_min"], 10.0);
+    // without the model, code 150 is unknown: exit 2 naming it
+    let without = dir.path().join("without.toml");
+    std::fs::write(&without, head).unwrap();
+    let e = usage_error(&["spread", "--scenario", without.to_str().unwrap(), "--out", o.to_str().unwrap()], &[]);
+    assert!(e.contains("150"), "{e}");
+    let e = usage_error(&["check", without.to_str().unwrap()], &[]);
+    assert!(e.contains("150"), "{e}");
+}

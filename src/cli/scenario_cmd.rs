@@ -4,7 +4,8 @@ use firefront::{Error, Result};
 
 #[derive(Debug, Args)]
 pub struct ScenarioArgs {
-    /// Built-in scenario name (only `paper`: Table I of the paper).
+    /// Built-in scenario name: `paper` (Table I of the paper) or `landscape` (a commented landscape
+    /// scenario on the demo landscape).
     pub name: String,
 }
 
@@ -14,6 +15,10 @@ pub fn run(a: ScenarioArgs) -> Result<()> {
             print!("{}", Scenario::paper().to_commented_toml());
             Ok(())
         }
-        other => Err(Error::usage("NAME", format!("unknown built-in scenario `{other}` (expected: paper)"))),
+        "landscape" => {
+            print!("{}", firefront::scenario::landscape::EXAMPLE);
+            Ok(())
+        }
+        other => Err(Error::usage("NAME", format!("unknown built-in scenario `{other}` (expected: paper, landscape)"))),
     }
 }

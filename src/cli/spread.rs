@@ -62,12 +62,24 @@ pub struct SpreadArgs {
 // Long by design: flag checks in --help order, the run, then its files; a straight sequence.
 pub fn run(a: SpreadArgs) -> Result<()> {
     if let Some(flag) = a.land.landscape_only_flag() {
-        if a.land.landscape.is_none() {
+        if a.land.landscape.is_none() && a.scenario.is_none() {
             return Err(firefront::Error::usage(flag, "applies to a landscape run: add --landscape FILE (or demo)"));
         }
     }
-    if a.land.landscape.is_some() {
-        let common = super::spread_landscape::CommonFlags {
+    let scenario = match &a.scenario {
+        Some(path) => {
+            let text = firefront::budget::read_text_limited(path, firefront::limits::MAX_SCENARIO_BYTES)?;
+            if firefront::scenario::landscape::is_landscape_scenario(&text) {
+                Some(firefront::scenario::landscape::LandscapeScenario::from_file(path)?)
+            } else {
+                None
+            }
+        }
+        None => None,
+    };
+    if a.land.landscape.is_some() || scenario.is_some() {
+        let mut land = a.land.clone();
+        let mut common = super::spread_landscape::CommonFlags {
             minutes: a.minutes,
             dt_s: a.dt_s,
             omega_m: a.omega_m,
@@ -82,9 +94,16 @@ pub fn run(a: SpreadArgs) -> Result<()> {
             ros: a.ros_m_per_min.is_some(),
             wind_speed: a.wind_speed_m_per_s.is_some(),
             wind_toward: a.wind_toward_deg.is_some(),
-            scenario: a.scenario.is_some(),
+            scenario: a.scenario.is_some() && scenario.is_none(),
         };
-        return super::spread_landscape::run(&a.land, &common, &paper);
+        let custom = match &scenario {
+            Some(s) => {
+                super::spread_landscape::apply_scenario(s, &mut land, &mut common)?;
+                s.fuel_models.clone()
+            }
+            None => Vec::new(),
+        };
+        return super::spread_landscape::run(&land, &common, &paper, &custom);
     }
     let mut s = super::load_scenario(a.scenario.as_deref())?;
     if let Some(v) = a.seed {

@@ -25,7 +25,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 /// Flags of `spread` on a landscape.
-#[derive(Debug, Args, Default)]
+#[derive(Debug, Args, Default, Clone)]
 pub struct LandscapeArgs {
     /// Landscape: FARSITE `.lcp`, GeoTIFF (LANDFIRE band order), a directory of LANDFIRE layers,
     /// or `demo` (built in). Coordinates of every other input and output are the landscape's.
@@ -119,6 +119,65 @@ impl LandscapeArgs {
         .into_iter()
         .find_map(|(given, flag)| given.then_some(flag))
     }
+}
+
+/// A landscape scenario file's values under the flags: a flag given wins.
+pub fn apply_scenario(
+    s: &firefront::scenario::landscape::LandscapeScenario,
+    a: &mut LandscapeArgs,
+    c: &mut CommonFlags,
+) -> Result<()> {
+    fn or<T: Clone>(flag: &mut Option<T>, file: &Option<T>) {
+        if flag.is_none() {
+            *flag = file.clone();
+        }
+    }
+    let l = &s.landscape;
+    or(&mut a.landscape, &Some(l.file.clone()));
+    if a.crown_method.is_none() {
+        a.crown_method = match l.crown_method.as_deref() {
+            Some("cruz") => Some(CrownMethodArg::Cruz),
+            Some(_) => Some(CrownMethodArg::ScottReinhardt),
+            None => None,
+        };
+    }
+    or(&mut a.foliar_moisture_pct, &l.foliar_moisture_pct);
+    or(&mut a.waf, &l.waf);
+    let w = &s.weather;
+    let wind_flags = a.weather.is_some() || a.wind_20ft_m_s.is_some() || a.wind_midflame_m_s.is_some();
+    if !wind_flags {
+        a.weather = w.file.as_ref().map(PathBuf::from);
+        a.wind_20ft_m_s = w.wind_20ft_m_per_s;
+        a.wind_midflame_m_s = w.wind_midflame_m_per_s;
+        if a.weather.is_none() {
+            or(&mut a.wind_from_deg, &w.wind_from_deg);
+        }
+    }
+    or(&mut a.start, &w.start);
+    or(&mut a.wind_grids, &w.wind_grids.as_ref().map(PathBuf::from));
+    let m = &s.moisture;
+    let moisture_flags = a.fuel_moisture.is_some() || a.fms.is_some() || a.m1h.is_some() || a.mherb.is_some();
+    if !moisture_flags {
+        a.fuel_moisture = m.fuel_moisture.map(|v| v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(","));
+        a.fms = m.fms.as_ref().map(PathBuf::from);
+    }
+    let i = &s.ignition;
+    if a.ignition.is_none() && c.ignition_x_m.is_none() && c.ignition_y_m.is_none() {
+        a.ignition = i.file.as_ref().map(PathBuf::from);
+        c.ignition_x_m = i.x_m;
+        c.ignition_y_m = i.y_m;
+    }
+    or(&mut c.ignition_radius_m, &i.radius_m);
+    or(&mut c.ignition_vertices, &i.vertices);
+    or(&mut a.barriers, &s.barriers.as_ref().map(PathBuf::from));
+    let r = &s.run;
+    or(&mut c.minutes, &r.minutes);
+    or(&mut c.snapshot_every_min, &r.snapshot_every_min);
+    or(&mut c.dt_s, &r.dt_s);
+    or(&mut c.omega_m, &r.omega_m);
+    or(&mut a.max_spacing_m, &r.max_spacing_m);
+    or(&mut a.distance_resolution_m, &r.distance_resolution_m);
+    Ok(())
 }
 
 /// `--crown-method` values.
@@ -359,7 +418,12 @@ fn nearest_burnable_to_centre(land: &Landscape, model: &LandscapeFire) -> Option
 }
 
 // Long by design: the inputs in --help order, the run, then its files; a straight sequence.
-pub fn run(a: &LandscapeArgs, c: &CommonFlags, paper: &PaperFlags) -> Result<()> {
+pub fn run(
+    a: &LandscapeArgs,
+    c: &CommonFlags,
+    paper: &PaperFlags,
+    custom_models: &[firefront::behave::fuel_models::FuelModel],
+) -> Result<()> {
     for (given, flag) in [
         (paper.ros, "--ros"),
         (paper.wind_speed, "--wind-speed"),
@@ -375,6 +439,7 @@ pub fn run(a: &LandscapeArgs, c: &CommonFlags, paper: &PaperFlags) -> Result<()>
     }
     let spec = a.landscape.as_deref().unwrap_or("demo");
     let land = Landscape::open(spec)?;
+    land.require_known_fuels(&custom_models.iter().map(|m| m.number).collect::<Vec<_>>())?;
     let mut notices: Vec<String> = land.notices.clone();
     let (weather, midflame, wn) = weather(a)?;
     notices.extend(wn);
@@ -420,7 +485,7 @@ pub fn run(a: &LandscapeArgs, c: &CommonFlags, paper: &PaperFlags) -> Result<()>
         foliar_moisture_pct: foliar,
         ..Default::default()
     };
-    let mut model = LandscapeFire::new(&land, &weather, &moist, opt);
+    let mut model = LandscapeFire::new(&land, &weather, &moist, opt).with_custom_models(custom_models);
     if let Some(g) = &gridded {
         model = model.with_gridded_wind(g);
     }

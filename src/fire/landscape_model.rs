@@ -108,6 +108,18 @@ impl<'a> LandscapeFire<'a> {
         }
     }
 
+    /// Custom fuel models (a scenario file's), for the codes of the landscape they number; they
+    /// take the place of a standard model of the same number.
+    pub fn with_custom_models(mut self, models: &[crate::behave::fuel_models::FuelModel]) -> Self {
+        for m in models {
+            if self.fuels.contains_key(&m.number) {
+                self.fuels.insert(m.number, Some(Fuel::Burnable(m.clone())));
+            }
+        }
+        self.period = usize::MAX;
+        self
+    }
+
     /// Use winds on grids where they cover a cell.
     pub fn with_gridded_wind(mut self, gridded: &'a GriddedWind) -> Self {
         self.gridded = Some(gridded);

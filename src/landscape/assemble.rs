@@ -116,6 +116,7 @@ pub(crate) fn assemble(d: Decoded, source: &str) -> Result<Landscape, Vec<String
     }
 
     let (fuel_model, fuel_nodata, unknown) = fuel_codes(&d.fuel);
+    let mut unknown_message = None;
     if fuel_nodata == n {
         problems.push("fuel model: NODATA in every cell (nothing to burn or to check)".into());
     } else if fuel_nodata > 0 {
@@ -129,11 +130,18 @@ pub(crate) fn assemble(d: Decoded, source: &str) -> Result<Landscape, Vec<String
         } else {
             String::new()
         };
-        problems.push(format!(
+        let message = format!(
             "fuel model: unknown code(s) {}{more}; known: Anderson 1–13, Scott & Burgan 101–204, \
-             non-burnable 91–99, 0 or NODATA",
+             non-burnable 91–99, 0 or NODATA, and custom models of a scenario file",
             listed.join(", ")
-        ));
+        );
+        if unknown.keys().all(|k| k.parse::<u16>().is_ok()) {
+            // whole numbers are not a problem of the file yet: a scenario's custom fuel models
+            // may define them (`Landscape::require_known_fuels` is the check every command makes)
+            unknown_message = Some(message);
+        } else {
+            problems.push(message);
+        }
     }
     let elevation_nodata = d.elevation_m.iter().filter(|v| v.is_nan()).count();
     if elevation_nodata == n {
@@ -168,6 +176,8 @@ pub(crate) fn assemble(d: Decoded, source: &str) -> Result<Landscape, Vec<String
         crs: d.crs,
         source: source.to_string(),
         notices,
+        unknown_fuel_codes: unknown.keys().filter_map(|k| k.parse().ok()).collect(),
+        unknown_fuel_message: unknown_message,
     })
 }
 

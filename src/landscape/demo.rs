@@ -125,6 +125,8 @@ impl Landscape {
             crs,
             source: "demo".into(),
             notices,
+            unknown_fuel_codes: Vec::new(),
+            unknown_fuel_message: None,
         }
     }
 }

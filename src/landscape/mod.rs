@@ -110,6 +110,10 @@ pub struct Landscape {
     /// One-line notices for the user about how the file was read (no CRS, units guessed,
     /// slope derived from elevation, cells without data), in the order they arose.
     pub notices: Vec<String>,
+    /// Fuel codes the standard tables do not know (a scenario's custom models may define them;
+    /// [`Landscape::require_known_fuels`]), and the message naming them with their cell counts.
+    pub unknown_fuel_codes: Vec<u16>,
+    pub unknown_fuel_message: Option<String>,
 }
 
 /// The layers of one cell.
@@ -158,6 +162,8 @@ impl Landscape {
             crs: None,
             source: "uniform".to_string(),
             notices: Vec::new(),
+            unknown_fuel_codes: Vec::new(),
+            unknown_fuel_message: None,
         }
     }
 
@@ -183,6 +189,19 @@ impl Landscape {
                 ],
             }),
         }
+    }
+
+    /// Exit 2 naming the file when a fuel code is neither a standard model nor one of `custom`.
+    pub fn require_known_fuels(&self, custom: &[u16]) -> Result<()> {
+        let missing: Vec<u16> = self.unknown_fuel_codes.iter().copied().filter(|c| !custom.contains(c)).collect();
+        if missing.is_empty() {
+            return Ok(());
+        }
+        let msg = match (&self.unknown_fuel_message, custom.is_empty()) {
+            (Some(m), true) => m.clone(),
+            _ => format!("fuel model: code(s) {missing:?} are neither standard models nor the scenario's custom ones"),
+        };
+        Err(Error::Invalid { path: self.source.clone(), problems: vec![msg] })
     }
 
     /// A landscape named on the command line: `demo` is [`Landscape::demo`], anything else a

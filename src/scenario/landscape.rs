@@ -98,7 +98,8 @@ impl LandscapeScenario {
     pub fn from_file(path: &Path) -> Result<Self> {
         let text = crate::budget::read_text_limited(path, crate::limits::MAX_SCENARIO_BYTES)?;
         let invalid = |problems: Vec<String>| Error::Invalid { path: path.display().to_string(), problems };
-        let mut s: LandscapeScenario = toml::from_str(&text).map_err(|e| invalid(vec![e.to_string().trim().to_string()]))?;
+        let mut s: LandscapeScenario =
+            toml::from_str(&text).map_err(|e| invalid(vec![e.to_string().trim().to_string()]))?;
         let problems = s.check();
         if !problems.is_empty() {
             return Err(invalid(problems));
@@ -112,9 +113,10 @@ impl LandscapeScenario {
         if s.landscape.file != "demo" || base.join("demo").exists() {
             rel(&mut s.landscape.file);
         }
-        for p in [&mut s.weather.file, &mut s.weather.wind_grids, &mut s.moisture.fms, &mut s.ignition.file, &mut s.barriers]
-            .into_iter()
-            .flatten()
+        for p in
+            [&mut s.weather.file, &mut s.weather.wind_grids, &mut s.moisture.fms, &mut s.ignition.file, &mut s.barriers]
+                .into_iter()
+                .flatten()
         {
             rel(p);
         }
