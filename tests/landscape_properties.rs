@@ -65,7 +65,7 @@ proptest! {
         let sched = FrontsSchedule { minutes: 40.0, snapshot_every_min: 10.0, dt_max_s: 60.0, distance_resolution_m: 30.0 };
         let mut area = fronts.area_m2();
         let mut failures: Vec<String> = Vec::new();
-        simulate_fronts(fronts, &mut model, &p, &sched, |_| None, |_, f| {
+        simulate_fronts(fronts, &mut model, &p, &sched, |_| None, |f| {
             let a = f.area_m2();
             if a < area - 1e-6 * area.max(1.0) {
                 failures.push(format!("t = {}: area {a} < {area}", f.t_min));

@@ -74,7 +74,7 @@ fn plane_slope_matches_the_projected_minkowski_oracle() {
     let r0 = 1.0;
     let fronts = Fronts::from_rings(&[regular_polygon(centre, r0, 64)], 0.0);
     let sched = FrontsSchedule { minutes: 60.0, snapshot_every_min: 30.0, dt_max_s: 60.0, distance_resolution_m: 10.0 };
-    let run = simulate_fronts(fronts, &mut model, &params(&land, 10.0), &sched, |_| None, |_, _| {});
+    let run = simulate_fronts(fronts, &mut model, &params(&land, 10.0), &sched, |_| None, |_| {});
     assert_eq!(run.fronts.polygons.len(), 1);
     let ring = &run.fronts.polygons[0].outer;
     assert!(is_simple(ring));
@@ -83,6 +83,16 @@ fn plane_slope_matches_the_projected_minkowski_oracle() {
     let Some(fuel @ Fuel::Burnable(_)) = lookup("GR2") else { panic!() };
     let fb = FireBehavior::new(&fuel, moisture(), None, CrownMethod::default(), SurfaceOptions::default());
     let s = fb.evaluate(Wind::TwentyFoot { speed_m_per_s: 5.0, waf: 0.4 }, 200.0, slope as f64, aspect as f64).surface;
+    // FARSITE's ratio on a slope: from the vector sum of the midflame wind and the slope's
+    // equivalent wind (the wind whose factor equals the slope factor), in ft/min
+    let bed = &fb.surface_bed;
+    let ft_min = 196.850_393_700_787_4; // per m/s
+    let u_mid = 5.0 * 0.4 * ft_min;
+    let u_slope = bed.wind_for_factor(bed.slope_factor(slope as f64 / 100.0));
+    let theta = (200.0f64 - aspect as f64).to_radians();
+    let u_sum = (u_mid * u_mid + u_slope * u_slope + 2.0 * u_mid * u_slope * theta.cos()).sqrt() / ft_min;
+    let lb = firefront::fire::ellipse::length_to_breadth(u_sum, 8.0);
+    assert!(lb > s.length_to_breadth, "FARSITE's slope ratio is the wider one: {lb} vs {}", s.length_to_breadth);
     let t = 60.0;
     let head_run = s.ros_head_m_per_min * t;
     let mut worst = 0.0f64;
@@ -93,7 +103,7 @@ fn plane_slope_matches_the_projected_minkowski_oracle() {
         let expect = r0
             + t * projected_support(
                 s.ros_head_m_per_min,
-                s.length_to_breadth,
+                lb,
                 s.direction_max_spread_deg,
                 slope as f64,
                 aspect as f64,
@@ -137,7 +147,7 @@ fn the_fire_wraps_around_a_lake_and_keeps_it_as_a_hole() {
         &params(&land, 15.0),
         &sched,
         |_| None,
-        |_, after| {
+        |after| {
             arrival.record(after);
             assert!(after.area_m2() >= area - 1e-6, "burned area shrank at t = {}", after.t_min);
             area = after.area_m2();
@@ -174,7 +184,7 @@ fn two_ignitions_on_a_landscape_merge() {
     let fronts = Fronts::from_rings(&rings, 0.0);
     assert_eq!(fronts.polygons.len(), 2);
     let sched = FrontsSchedule { minutes: 60.0, snapshot_every_min: 15.0, dt_max_s: 60.0, distance_resolution_m: 10.0 };
-    let run = simulate_fronts(fronts, &mut model, &params(&land, 15.0), &sched, |_| None, |_, _| {});
+    let run = simulate_fronts(fronts, &mut model, &params(&land, 15.0), &sched, |_| None, |_| {});
     assert_eq!(run.snapshots.first().map(|s| s.polygons.len()), Some(2));
     assert_eq!(run.fronts.polygons.len(), 1, "merged");
     assert_eq!(run.snapshots.len(), 5);
@@ -193,7 +203,7 @@ fn rasters_report_the_head_where_the_head_crossed() {
     let fronts = Fronts::from_rings(&[regular_polygon(pt(600.0, 1200.0), 2.0, 32)], 0.0);
     let sched = FrontsSchedule { minutes: 60.0, snapshot_every_min: 60.0, dt_max_s: 60.0, distance_resolution_m: 10.0 };
     let mut arrival = ArrivalGrid::new(land.grid);
-    simulate_fronts(fronts, &mut model, &params(&land, 15.0), &sched, |_| None, |_, a| arrival.record(a));
+    simulate_fronts(fronts, &mut model, &params(&land, 15.0), &sched, |_| None, |a| arrival.record(a));
     let r = behaviour_rasters(&mut model, &arrival);
     let Some(fuel @ Fuel::Burnable(_)) = lookup("2") else { panic!() };
     let fb = FireBehavior::new(&fuel, moisture(), None, CrownMethod::default(), SurfaceOptions::default());

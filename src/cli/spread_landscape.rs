@@ -532,7 +532,7 @@ pub fn run(
             }
         }
     };
-    let run = simulate_fronts(fronts, &mut model, &params, &schedule, breaks, |_, after| arrival.record(after));
+    let run = simulate_fronts(fronts, &mut model, &params, &schedule, breaks, |after| arrival.record(after));
     let sim_s = start.elapsed().as_secs_f64();
     let rasters = behaviour_rasters(&mut model, &arrival);
     let rasters_s = start.elapsed().as_secs_f64() - sim_s;

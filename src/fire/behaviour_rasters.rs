@@ -73,7 +73,7 @@ pub fn behaviour_rasters(model: &mut LandscapeFire, arrival: &ArrivalGrid) -> Be
         }
         let (col, row) = g.col_row(i);
         let cell = model.land.cell(i);
-        let Some((b, w20)) = model.cell_behavior(i, t as f64) else {
+        let Some(fire) = model.cell_behavior(i, t as f64) else {
             // burned where it cannot burn (an ignition on rock): no behaviour to report
             out.ros_m_per_min[i] = 0.0;
             out.fireline_intensity_kw_per_m[i] = 0.0;
@@ -81,7 +81,8 @@ pub fn behaviour_rasters(model: &mut LandscapeFire, arrival: &ArrivalGrid) -> Be
             out.crown_fire_activity[i] = 1;
             continue;
         };
-        let ground = model.ground_ellipse(&b, w20, &cell);
+        let ground = model.ground_ellipse(&fire, &cell);
+        let b = &fire.behavior;
         let head_dir = Vector::new(ground.heading.0, ground.heading.1);
         let dir = crossing_direction(arrival, col, row).unwrap_or(head_dir);
         let reach = ground.support_m_per_min(dir).max(0.0);

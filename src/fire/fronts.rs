@@ -18,9 +18,11 @@ use crate::fire::terrain::GroundEllipse;
 use crate::geometry::aabb::Aabb;
 use crate::geometry::boolean::{overlay, positive_region, BoolOp, Fill};
 use crate::geometry::clip::is_star_ccw;
+use crate::geometry::crossings::{cut_swallowtails, self_intersections, SelfIntersections};
 use crate::geometry::polygon::Polygon;
 use crate::geometry::rediscretise::{merge_close, split_by_eq4, split_longer_than};
-use crate::geometry::ring::{perimeter_length, signed_area};
+use crate::geometry::ring::{contains_point, perimeter_length, signed_area};
+use crate::geometry::segment_index::SegmentIndex;
 use crate::geometry::RediscretiseParams;
 use crate::math::{Point, Vector};
 
@@ -144,38 +146,56 @@ impl Fronts {
     /// Move every vertex by `dt_min` × its rate (stopped where the model says and at the
     /// bounds), then loop clipping, islands and rediscretisation. `t_min` advances by `dt_min`.
     pub fn advance(&mut self, rates: &Rates, dt_min: f64, model: &impl SpreadModel, p: &FrontsParams) {
+        self.advance_with(rates, dt_min, model, p, true);
+    }
+
+    /// [`Self::advance`], with the shortcut past the overlay on or off (tests compare both).
+    fn advance_with(&mut self, rates: &Rates, dt_min: f64, model: &impl SpreadModel, p: &FrontsParams, shortcut: bool) {
         let b = p.bounds;
         let merge = p.rediscretise.merge_fraction * p.rediscretise.omega_m;
-        let moved: Vec<Vec<Point>> = self
-            .rings()
-            .zip(rates)
-            .filter_map(|(ring, v)| {
+        // the moved rings of each polygon (outer first), holes that burned out left out
+        let mut k = 0;
+        let mut moved: Vec<Vec<Vec<Point>>> = Vec::with_capacity(self.polygons.len());
+        for poly in &self.polygons {
+            let mut rings = Vec::with_capacity(1 + poly.holes.len());
+            for (j, ring) in std::iter::once(&poly.outer).chain(&poly.holes).enumerate() {
                 let m: Vec<Point> = ring
                     .iter()
-                    .zip(v)
+                    .zip(&rates[k])
                     .map(|(&q, &r)| {
                         let to = model.limit_move(q, q + r * dt_min);
                         Point::new(to.x.clamp(b.min.x, b.max.x), to.y.clamp(b.min.y, b.max.y))
                     })
                     .collect();
+                k += 1;
                 // a hole whose every point the fire reaches within the step comes out turned
                 // inside out (still clockwise, so still a hole): it burned out
-                (signed_area(ring) > 0.0 || !turned_inside_out(ring, &m)).then(|| merge_close(&m, merge))
-            })
-            .collect();
-        let single = self.polygons.len() == 1 && self.polygons[0].holes.is_empty();
-        let polygons = if single
-            && moved.len() == 1
-            && is_star_ccw(&moved[0])
-            && signed_area(&moved[0]) >= self.polygons[0].area_m2()
-        {
-            // a star-shaped ring that did not lose area is what the overlay would return
-            vec![Polygon { outer: moved.into_iter().next().unwrap_or_default(), holes: Vec::new() }]
-        } else {
-            let subject: Vec<&[Point]> = moved.iter().filter(|r| r.len() >= 3).map(|r| r.as_slice()).collect();
-            let before: Vec<&[Point]> = self.rings().map(|r| r.as_slice()).collect();
-            region_to_polygons(overlay(&subject, &before, BoolOp::Union, Fill::Positive))
-        };
+                if j == 0 || !turned_inside_out(ring, &m) {
+                    rings.push(merge_close(&m, merge));
+                }
+            }
+            moved.push(rings);
+        }
+        let mut polygons = Vec::with_capacity(self.polygons.len());
+        for cluster in clusters(&moved, &self.polygons) {
+            if let (true, [i]) = (shortcut, &cluster[..]) {
+                let i = *i;
+                if let Some(mut rings) = grown_without_overlay(&moved[i], &self.polygons[i]) {
+                    let outer = rings.remove(0);
+                    polygons.push(Polygon { outer, holes: rings });
+                    continue;
+                }
+            }
+            let subject: Vec<&[Point]> =
+                cluster.iter().flat_map(|&i| moved[i].iter()).filter(|r| r.len() >= 3).map(|r| r.as_slice()).collect();
+            let before: Vec<&[Point]> = cluster
+                .iter()
+                .flat_map(|&i| std::iter::once(&self.polygons[i].outer).chain(&self.polygons[i].holes))
+                .map(|r| r.as_slice())
+                .collect();
+            polygons.extend(region_to_polygons(overlay(&subject, &before, BoolOp::Union, Fill::Positive)));
+        }
+        polygons.sort_by(|a, b| b.area_m2().total_cmp(&a.area_m2()));
         let mut out = Vec::with_capacity(polygons.len());
         for mut poly in polygons {
             poly.holes.retain(|h| match p.islands {
@@ -215,6 +235,102 @@ fn turned_inside_out(before: &[Point], after: &[Point]) -> bool {
         }
     }
     back > 0.5 * total
+}
+
+/// A moved ring that needs no overlay: star-shaped, simple, or simple once its swallowtails are
+/// cut, counter-clockwise, and not smaller than `min_area_m2` (`None` otherwise).
+fn simple_without_overlay(ring: &[Point], min_area_m2: f64) -> Option<Vec<Point>> {
+    if ring.len() < 3 {
+        return None;
+    }
+    if is_star_ccw(ring) && signed_area(ring) >= min_area_m2 {
+        return Some(ring.to_vec());
+    }
+    let SelfIntersections::Proper(c) = self_intersections(ring, false) else { return None };
+    let candidate = if c.is_empty() { Some(ring.to_vec()) } else { cut_swallowtails(ring, &c) }?;
+    (signed_area(&candidate) > 0.0 && signed_area(&candidate) >= min_area_m2).then_some(candidate)
+}
+
+/// The new rings of a polygon that need no overlay (what the overlay would return), or `None`
+/// (pockets, pinches, rings that cross each other, area lost: the overlay decides).
+///
+/// Each ring on its own: the outer one simple and not smaller than before; each hole, turned
+/// counter-clockwise (its unburned inside then has winding +1 and its overshoots are the
+/// swallowtails), simple and not larger than before. Then no two rings may cross: a segment
+/// crossing another ring passes within half its length of that ring at one of its ends, so
+/// rings whose every vertex is farther than half their longest segment from the others do not
+/// cross; and each hole lies inside the outer ring.
+fn grown_without_overlay(moved: &[Vec<Point>], before: &Polygon) -> Option<Vec<Vec<Point>>> {
+    if moved.len() != 1 + before.holes.len() {
+        return None; // a hole burned out: the overlay tidies up
+    }
+    let outer = simple_without_overlay(&moved[0], signed_area(&before.outer))?;
+    if moved.len() == 1 {
+        return Some(vec![outer]);
+    }
+    let mut rings = vec![outer];
+    for (h, old) in moved[1..].iter().zip(&before.holes) {
+        let ccw: Vec<Point> = h.iter().rev().copied().collect();
+        let mut smaller = simple_without_overlay(&ccw, 0.0)?;
+        if signed_area(&smaller) > -signed_area(old) {
+            return None;
+        }
+        smaller.reverse();
+        rings.push(smaller);
+    }
+    let longest = |r: &[Point]| (0..r.len()).map(|i| (r[(i + 1) % r.len()] - r[i]).norm()).fold(0.0, f64::max);
+    let indexes: Vec<SegmentIndex> = rings.iter().map(|r| SegmentIndex::from_ring(r)).collect();
+    for (i, r) in rings.iter().enumerate() {
+        let half = 0.5 * longest(r);
+        for (j, index) in indexes.iter().enumerate() {
+            if i != j && r.iter().any(|&q| index.nearest(q).is_none_or(|n| n.distance_m <= half)) {
+                return None;
+            }
+        }
+        if i > 0 && !contains_point(&rings[0], r[0]) {
+            return None;
+        }
+    }
+    Some(rings)
+}
+
+/// Groups of polygons whose moved rings' boxes (or boxes before the step) overlap: only
+/// polygons of one group can merge, so each group is clipped on its own.
+fn clusters(moved: &[Vec<Vec<Point>>], before: &[Polygon]) -> Vec<Vec<usize>> {
+    let n = moved.len();
+    let boxes: Vec<Aabb> = (0..n)
+        .map(|i| {
+            let mut b = Aabb::around(&before[i].outer);
+            for r in &moved[i] {
+                b = b.merge(&Aabb::around(r));
+            }
+            b
+        })
+        .collect();
+    // union-find over overlapping boxes (few polygons: the quadratic scan is fine)
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    for i in 0..n {
+        for j in i + 1..n {
+            let (a, b) = (&boxes[i], &boxes[j]);
+            if a.min.x <= b.max.x && b.min.x <= a.max.x && a.min.y <= b.max.y && b.min.y <= a.max.y {
+                let (ri, rj) = (root(&mut parent, i), root(&mut parent, j));
+                parent[ri] = rj;
+            }
+        }
+    }
+    let mut groups: std::collections::BTreeMap<usize, Vec<usize>> = std::collections::BTreeMap::new();
+    for i in 0..n {
+        let r = root(&mut parent, i);
+        groups.entry(r).or_default().push(i);
+    }
+    groups.into_values().collect()
 }
 
 /// The largest rate magnitude, m/min (0 for no vertex).
@@ -354,6 +470,42 @@ mod tests {
         let p = FrontsParams { islands: Islands::Fill, ..params() };
         f.step(&mut m, 60.0, &p);
         assert!(f.polygons[0].holes.is_empty());
+    }
+
+    #[test]
+    fn shortcut_equals_overlay_with_holes_and_pockets() {
+        // wobbly fires with islands, in a field that varies: the shortcut must give the region
+        // the overlay gives
+        let mut rng = crate::ensemble::rng::CounterRng::new(7, 0, 0);
+        let p = FrontsParams { islands: Islands::Keep { min_area_m2: 10.0 }, ..params() };
+        for k in 0..60 {
+            let inputs = FireInputs::uniform(2.0 + 3.0 * rng.uniform(), 4.0 * rng.uniform(), rng.uniform() * 6.28);
+            let mut m = FieldModel { inputs: &inputs, lb_max: 8.0 };
+            let wobble = |r0: f64, amp: f64, freq: f64, n: usize| -> Vec<Point> {
+                (0..n)
+                    .map(|i| {
+                        let a = std::f64::consts::TAU * i as f64 / n as f64;
+                        let r = r0 * (1.0 + amp * (freq * a).sin());
+                        pt(1000.0 + r * a.cos(), 1000.0 + r * a.sin())
+                    })
+                    .collect()
+            };
+            let outer = wobble(400.0, 0.3 * rng.uniform(), (1 + k % 7) as f64, 90);
+            let mut hole = wobble(80.0 + 60.0 * rng.uniform(), 0.2 * rng.uniform(), (1 + k % 5) as f64, 40);
+            hole.reverse();
+            let f0 = Fronts { polygons: vec![Polygon { outer, holes: vec![hole] }], t_min: 0.0 };
+            let rates = f0.rates(&mut m);
+            let dt = 1.0 + 5.0 * rng.uniform();
+            let mut fast = f0.clone();
+            fast.advance_with(&rates, dt, &m, &p, true);
+            let mut slow = f0.clone();
+            slow.advance_with(&rates, dt, &m, &p, false);
+            let (a, b) = (fast.area_m2(), slow.area_m2());
+            assert!((a - b).abs() <= 1e-6 * b, "case {k}: {a} vs {b}");
+            assert_eq!(fast.polygons.len(), slow.polygons.len(), "case {k}");
+            let holes = |f: &Fronts| f.polygons.iter().map(|p| p.holes.len()).sum::<usize>();
+            assert_eq!(holes(&fast), holes(&slow), "case {k}");
+        }
     }
 
     #[test]

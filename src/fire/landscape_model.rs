@@ -17,8 +17,9 @@
 use crate::behave::crown::{CrownMethod, FireType};
 use crate::behave::fuel_models::{lookup, Fuel};
 use crate::behave::surface::SurfaceOptions;
-use crate::behave::units::{m_per_s_to_mi_per_h, slope_pct_to_deg};
+use crate::behave::units::{ft_per_min_to_m_per_s, m_per_s_to_ft_per_min, m_per_s_to_mi_per_h, slope_pct_to_deg};
 use crate::behave::{Behavior, FireBehavior, Stand, Wind};
+use crate::fire::ellipse::length_to_breadth;
 use crate::fire::ellipse::EllipseParams;
 use crate::fire::fronts::SpreadModel;
 use crate::fire::terrain::{GroundEllipse, SlopePlane};
@@ -43,6 +44,21 @@ pub struct LandscapeOptions {
     pub surface: SurfaceOptions,
     /// Crown fire where the landscape has canopy layers.
     pub crown_fire: bool,
+    /// The wind the surface length-to-breadth ratio comes from on a slope.
+    pub slope_lb: SlopeLb,
+}
+
+/// Which wind gives the surface fire's length-to-breadth ratio on a slope (on flat ground both
+/// are BehavePlus's effective wind).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SlopeLb {
+    /// FARSITE's: the vector sum of the midflame wind and the slope's equivalent wind (the wind
+    /// whose wind factor equals the slope factor), as FARSITE feeds its ellipse (the default:
+    /// fronts on slopes compare with FARSITE's).
+    #[default]
+    Farsite,
+    /// BehavePlus's effective wind of the combined wind and slope factors (narrower on slopes).
+    Behave,
 }
 
 impl Default for LandscapeOptions {
@@ -54,8 +70,19 @@ impl Default for LandscapeOptions {
             foliar_moisture_pct: 100.0,
             surface: SurfaceOptions::default(),
             crown_fire: true,
+            slope_lb: SlopeLb::default(),
         }
     }
+}
+
+/// The fire behaviour of one cell in one weather period.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CellFire {
+    pub behavior: Behavior,
+    /// The 20-ft wind used, m/s.
+    pub wind_20ft_m_per_s: f64,
+    /// The surface fire's length-to-breadth ratio ([`SlopeLb`]).
+    pub surface_lb: f64,
 }
 
 /// A landscape, its weather and moistures as a [`SpreadModel`].
@@ -202,9 +229,8 @@ impl<'a> LandscapeFire<'a> {
         })
     }
 
-    /// Full fire behaviour of cell `index` at `t_min` (`None` where it cannot burn), and the
-    /// 20-ft wind used.
-    pub fn cell_behavior(&mut self, index: usize, t_min: f64) -> Option<(Behavior, f64)> {
+    /// Full fire behaviour of cell `index` at `t_min` (`None` where it cannot burn).
+    pub fn cell_behavior(&mut self, index: usize, t_min: f64) -> Option<CellFire> {
         self.enter_period(t_min);
         if !self.burnable(index) {
             return None;
@@ -228,19 +254,32 @@ impl<'a> LandscapeFire<'a> {
             Wind::TwentyFoot { speed_m_per_s: speed, waf }
         };
         let b = fb.evaluate_in_stand(stand.as_ref(), wind, from_deg, slope, aspect);
-        Some((b, speed))
+        let surface_lb = match self.opt.slope_lb {
+            SlopeLb::Farsite if slope > 0.0 => {
+                let bed = &fb.surface_bed;
+                let u_mid = m_per_s_to_ft_per_min(b.wind_midflame_m_per_s.max(0.0));
+                let u_slope = bed.wind_for_factor(bed.slope_factor(slope / 100.0));
+                // wind toward (from + 180) and upslope (aspect + 180) are θ = from − aspect apart
+                let theta = (from_deg - aspect).to_radians();
+                let sum = (u_mid * u_mid + u_slope * u_slope + 2.0 * u_mid * u_slope * theta.cos()).max(0.0).sqrt();
+                length_to_breadth(ft_per_min_to_m_per_s(sum), self.opt.surface.lb_max)
+            }
+            _ => b.surface.length_to_breadth,
+        };
+        Some(CellFire { behavior: b, wind_20ft_m_per_s: speed, surface_lb })
     }
 
     /// The ground ellipse of a behaviour: the surface head and ratio, or the crown fire's rate
     /// and ratio where the fire is a passive or active crown fire.
-    pub fn ground_ellipse(&self, b: &Behavior, wind_20ft_m_per_s: f64, cell: &CellLayers) -> GroundEllipse {
+    pub fn ground_ellipse(&self, f: &CellFire, cell: &CellLayers) -> GroundEllipse {
+        let b = &f.behavior;
         let s = &b.surface;
         let (ros, lb) = match b.crown {
             Some(c) if matches!(c.fire_type, FireType::Torching | FireType::Crowning) => (
                 c.final_ros_m_per_min.max(s.ros_head_m_per_min),
-                crown_length_to_breadth(wind_20ft_m_per_s, self.opt.surface.lb_max).max(s.length_to_breadth),
+                crown_length_to_breadth(f.wind_20ft_m_per_s, self.opt.surface.lb_max).max(f.surface_lb),
             ),
-            _ => (s.ros_head_m_per_min, s.length_to_breadth),
+            _ => (s.ros_head_m_per_min, f.surface_lb),
         };
         if !(ros > 0.0) || !ros.is_finite() {
             return STILL;
@@ -278,7 +317,7 @@ impl SpreadModel for LandscapeFire<'_> {
             return *g;
         }
         let g = match self.cell_behavior(index, t_min) {
-            Some((b, w20)) => self.ground_ellipse(&b, w20, &self.land.cell(index)),
+            Some(f) => self.ground_ellipse(&f, &self.land.cell(index)),
             None => STILL,
         };
         self.cache.insert(index, g);

@@ -72,7 +72,7 @@ pub struct FrontsRun {
 
 /// Step `fronts` through `schedule`: each step as long as the distance resolution allows (at
 /// most `dt_max_s`), ending exactly on snapshot times and weather changes (`breaks` gives the
-/// next time, after a time, at which a step must end). `after_step(before, after)` sees every
+/// next time, after a time, at which a step must end). `after_step` sees the fronts after every
 /// step (arrival-time rasters).
 pub fn simulate_fronts<M: SpreadModel>(
     mut fronts: Fronts,
@@ -80,7 +80,7 @@ pub fn simulate_fronts<M: SpreadModel>(
     p: &FrontsParams,
     schedule: &FrontsSchedule,
     breaks: impl Fn(f64) -> Option<f64>,
-    mut after_step: impl FnMut(&Fronts, &Fronts),
+    mut after_step: impl FnMut(&Fronts),
 ) -> FrontsRun {
     let t0 = fronts.t_min;
     let t_end = t0 + schedule.minutes;
@@ -108,13 +108,12 @@ pub fn simulate_fronts<M: SpreadModel>(
         }
         // land exactly on the break instead of a sliver step before it
         let lands = t + dt >= t_next - eps;
-        let before = fronts.clone();
         fronts.advance(&rates, if lands { t_next - t } else { dt }, model, p);
         if lands {
             fronts.t_min = t_next;
         }
         steps += 1;
-        after_step(&before, &fronts);
+        after_step(&fronts);
         if lands && (t_next - t_snap).abs() <= eps {
             snapshots.push(fronts.clone());
             next_snapshot += 1;

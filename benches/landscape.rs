@@ -1,0 +1,108 @@
+//! Landscape fire speed: fire-behaviour evaluations per second (one cell, one weather period;
+//! what the per-cell cache saves), the share of a step that the rates take (cached), and whole
+//! 4-hour runs on the demo landscape (30 m cells, 200 × 200), the FARSITE-style case.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use firefront::behave::surface::FuelMoisture;
+use firefront::fire::arrival::ArrivalGrid;
+use firefront::fire::fronts::{Fronts, FrontsParams, Islands, SpreadModel};
+use firefront::fire::landscape_model::{LandscapeFire, LandscapeOptions};
+use firefront::fire::simulate::{simulate_fronts, FrontsSchedule};
+use firefront::geometry::aabb::Aabb;
+use firefront::geometry::ring::regular_polygon;
+use firefront::geometry::RediscretiseParams;
+use firefront::landscape::Landscape;
+use firefront::math::pt;
+use firefront::weather::{MoistureTable, Weather};
+use std::hint::black_box;
+
+fn setup() -> (Landscape, Weather, MoistureTable) {
+    let land = Landscape::demo();
+    let weather = Weather::constant(4.5, 225.0);
+    let m = MoistureTable::uniform(FuelMoisture {
+        m1h_pct: 6.0,
+        m10h_pct: 7.0,
+        m100h_pct: 8.0,
+        herb_pct: 60.0,
+        woody_pct: 90.0,
+    });
+    (land, weather, m)
+}
+
+fn params(land: &Landscape) -> FrontsParams {
+    let g = land.grid;
+    FrontsParams {
+        rediscretise: RediscretiseParams { omega_m: g.cell_m, merge_fraction: 0.1 },
+        bounds: Aabb::new(pt(g.x_min_m, g.y_min_m), pt(g.x_max_m(), g.y_max_m())),
+        max_spacing_m: 2.0 * g.cell_m,
+        islands: Islands::Keep { min_area_m2: 2.0 * g.cell_m * g.cell_m },
+    }
+}
+
+/// The demo's ignition south-west of the lake (as docs/spread-landscape.md).
+fn ignition() -> Vec<firefront::math::Point> {
+    regular_polygon(pt(-2_097_300.0, 2_041_800.0), 2.0, 16)
+}
+
+fn bench(c: &mut Criterion) {
+    let (land, weather, m) = setup();
+    let mut g = c.benchmark_group("landscape");
+    // uncached evaluations: every cell once
+    g.bench_function("cell_behavior/40000-cells", |b| {
+        b.iter(|| {
+            let mut model = LandscapeFire::new(&land, &weather, &m, LandscapeOptions::default());
+            let mut s = 0.0;
+            for i in 0..land.grid.len() {
+                if let Some(f) = model.cell_behavior(i, 0.0) {
+                    s += f.behavior.surface.ros_head_m_per_min;
+                }
+            }
+            black_box(s)
+        })
+    });
+    // a 4-h fire's front, for the step and its rates
+    let mut model = LandscapeFire::new(&land, &weather, &m, LandscapeOptions::default());
+    let p = params(&land);
+    let sched =
+        FrontsSchedule { minutes: 240.0, snapshot_every_min: 60.0, dt_max_s: 60.0, distance_resolution_m: 30.0 };
+    let run = simulate_fronts(Fronts::from_rings(&[ignition()], 0.0), &mut model, &p, &sched, |_| None, |_| {});
+    let front = run.fronts.clone();
+    let n = front.vertex_count();
+    g.bench_function(format!("rates-cached/{n}-vertices"), |b| b.iter(|| black_box(front.rates(&mut model))));
+    g.bench_function(format!("step/{n}-vertices"), |b| {
+        b.iter(|| {
+            let mut f = front.clone();
+            f.step(&mut model, 30.0, &p);
+            black_box(f.vertex_count())
+        })
+    });
+    g.sample_size(10);
+    g.bench_function("demo-240-min/simulation", |b| {
+        b.iter(|| {
+            let mut model = LandscapeFire::new(&land, &weather, &m, LandscapeOptions::default());
+            black_box(
+                simulate_fronts(Fronts::from_rings(&[ignition()], 0.0), &mut model, &p, &sched, |_| None, |_| {}).steps,
+            )
+        })
+    });
+    g.bench_function("demo-240-min/simulation+arrival", |b| {
+        b.iter(|| {
+            let mut model = LandscapeFire::new(&land, &weather, &m, LandscapeOptions::default());
+            let mut arrival = ArrivalGrid::new(land.grid);
+            simulate_fronts(
+                Fronts::from_rings(&[ignition()], 0.0),
+                &mut model,
+                &p,
+                &sched,
+                |_| None,
+                |f| arrival.record(f),
+            );
+            black_box(arrival.burned_cells())
+        })
+    });
+    g.finish();
+    let _ = model.ellipse_at(0.0, 0.0, 0.0);
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
