@@ -1,0 +1,50 @@
+//! Write the landscapes of the FARSITE comparison (docs/farsite-comparison.md) as FARSITE `.lcp`
+//! files, with firefront's own writer (`landscape::lcp::write_lcp`).
+//!
+//! ```text
+//! cargo run --release --example make_lcp -- OUT_DIR
+//! ```
+//! Writes `OUT_DIR/flat.lcp` (300 × 300 cells of 30 m, GR2, flat), `OUT_DIR/slope30.lcp` (the
+//! same grid, GR2 on a uniform 30 % slope facing south, the elevation band level: see below) and `OUT_DIR/demo.lcp` (the built-in demo landscape: hills, a lake,
+//! a fuel mosaic and canopy).
+
+use firefront::landscape::lcp::write_lcp;
+use firefront::landscape::{Landscape, LandscapeGrid};
+use std::path::PathBuf;
+
+fn main() {
+    let out: PathBuf = std::env::args().nth(1).unwrap_or_else(|| "out/farsite-lcp".into()).into();
+    std::fs::create_dir_all(&out).expect("create the output directory");
+    let grid = LandscapeGrid { ncols: 300, nrows: 300, x_min_m: 500_000.0, y_min_m: 4_100_000.0, cell_m: 30.0 };
+
+    let flat = Landscape::uniform(grid, 102, 0.0, 0.0);
+    write(&out, "flat", &flat);
+
+    // The slope band says 30 % facing south; the elevation band is kept level (500 m) on
+    // purpose: FARSITE adjusts temperature and humidity by elevation (lapse rates) before it
+    // conditions the dead fuel moistures, and a real 30 % ramp over 9 km (2.7 km of relief) gave
+    // 1-h moistures from 4.4 % to 8.6 % across it. Neither model takes its spread slope from
+    // the elevation band when a slope band is given.
+    let mut slope = Landscape::uniform(grid, 102, 30.0, 180.0);
+    slope.elevation_m.iter_mut().for_each(|z| *z = 500.0);
+    write(&out, "slope30", &slope);
+
+    write(&out, "demo", &Landscape::demo());
+}
+
+fn write(dir: &std::path::Path, name: &str, l: &Landscape) {
+    let path = dir.join(format!("{name}.lcp"));
+    std::fs::write(&path, write_lcp(l)).expect("write the .lcp");
+    let g = l.grid;
+    println!(
+        "{}: {} x {} cells of {} m, x {}..{}, y {}..{}",
+        path.display(),
+        g.ncols,
+        g.nrows,
+        g.cell_m,
+        g.x_min_m,
+        g.x_max_m(),
+        g.y_min_m,
+        g.y_max_m()
+    );
+}
