@@ -452,7 +452,7 @@ pub fn run(
     let cell = land.grid.cell_m;
     let minutes =
         check_range("--minutes", c.minutes.unwrap_or(120.0), 1e-3, firefront::limits::MAX_DURATION_MIN, "min")?;
-    let dt_max_s = check_range("--dt-s", c.dt_s.unwrap_or(60.0), 0.01, firefront::limits::MAX_DT_S, "s")?;
+    let dt_max_s = check_range("--dt-s", c.dt_s.unwrap_or(600.0), 0.01, firefront::limits::MAX_DT_S, "s")?;
     let omega = check_range("--omega-m", c.omega_m.unwrap_or(cell), firefront::limits::MIN_OMEGA_M, 1e5, "m")?;
     let max_spacing =
         check_range("--max-spacing-m", a.max_spacing_m.unwrap_or(2.0 * cell), omega / 2.0, 1e6, "m (at least Ω/2)")?;
