@@ -31,7 +31,7 @@
 //! | forecast σ (`--ros-log-std`, `--noise-log-std`) | [0, 3]; wind σ [0, 100 m/s]; direction σ [0, 360°] |
 //! | `--noise-length-m` | ≥ max(1 m, domain / 10 000) |
 //! | `--horizon-min` | longer than one time step, at most a week |
-//! | `--from-monitor` files | times in [0, a week], coordinates in [−domain, 2 × domain], seed a u64, historical A/B/C |
+//! | `--from-monitor` files (`state.json`; an older run's CSV and summary) | every key present, times in [0, a week], coordinates in [−domain, 2 × domain], rings ≥ 3 vertices, seed a u64, historical A/B/C, UAVs [0, 64], `scenario_toml` as a scenario file |
 //! | `study.json` read back | at most 64 MiB, 10⁷ runs, UAV counts in [1, 64] |
 //! | study runs in all | [1, 10 000 000] |
 //! | worker threads (`--threads`, `RAYON_NUM_THREADS`) | [1, 4096] and within the memory budget |

@@ -230,3 +230,160 @@ fn gpu_request_without_an_adapter_fails_cleanly_and_auto_falls_back() {
     assert!(a.status.success(), "{e}");
     assert!(e.contains("backend auto: using the CPU"), "{e}");
 }
+
+/// A state.json as `firefront monitor` writes it: a 24-vertex SWS ring of radius 300 m and a
+/// true ring of 320 m around (10 km, 10 km), the built-in scenario (an empty TOML document).
+fn state_json(t_min: f64, seed: u64, historical: &str) -> serde_json::Map<String, serde_json::Value> {
+    let ring = |r: f64| -> Vec<[f64; 2]> {
+        (0..24)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / 24.0;
+                [10_000.0 + r * a.cos(), 10_000.0 + r * a.sin()]
+            })
+            .collect()
+    };
+    serde_json::json!({
+        "t_min": t_min, "seed": seed, "historical": historical, "uavs": 3,
+        "scenario_toml": "", "sws_ring": ring(300.0), "true_ring": ring(320.0),
+    })
+    .as_object()
+    .unwrap()
+    .clone()
+}
+
+fn forecast_json(out: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(out.join("forecast.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn forecast_from_monitor_reads_state_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let mon = dir.path().join("mon");
+    let out = dir.path().join("fc");
+    let (m, o) = (mon.display().to_string(), out.display().to_string());
+    let (code, _, e) = firefront(&["monitor", "--minutes", "10", "--seed", "3", "--historical", "B", "--out", &m]);
+    assert_eq!(code, 0, "{e}");
+    let fc = |extra: &[&str]| {
+        let mut args = vec!["forecast", "--from-monitor", &m, "--members", "4", "--horizon-min", "2"];
+        args.extend(["--backend", "cpu", "--out", &o]);
+        args.extend(extra);
+        firefront(&args)
+    };
+    let (code, _, e) = fc(&[]);
+    assert_eq!(code, 0, "{e}");
+    assert!(!e.contains("notice: no"), "state.json is there: {e}");
+    let j = forecast_json(&out);
+    assert_eq!((j["start_t_min"].as_f64(), j["seed"].as_u64(), j["fields"].as_str()), (Some(10.0), Some(3), Some("B")));
+    // what the members start from is the state's: edit it and the forecast follows
+    let state_path = mon.join("state.json");
+    let mut st: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&state_path).unwrap()).unwrap();
+    st["t_min"] = serde_json::json!(9.5);
+    st["seed"] = serde_json::json!(11);
+    st["historical"] = serde_json::json!("C");
+    std::fs::write(&state_path, st.to_string()).unwrap();
+    let (code, _, e) = fc(&[]);
+    assert_eq!(code, 0, "{e}");
+    let j = forecast_json(&out);
+    assert_eq!((j["start_t_min"].as_f64(), j["seed"].as_u64(), j["fields"].as_str()), (Some(9.5), Some(11), Some("C")));
+    // the flags win over the state
+    let (code, _, e) = fc(&["--seed", "5", "--fields", "A"]);
+    assert_eq!(code, 0, "{e}");
+    let j = forecast_json(&out);
+    assert_eq!((j["seed"].as_u64(), j["fields"].as_str()), (Some(5), Some("A")));
+    // an earlier --from-min takes that snapshot of perimeters.csv (every 10 min: 0 and 10)
+    let (code, _, e) = fc(&["--from-min", "5"]);
+    assert_eq!(code, 0, "{e}");
+    assert_eq!(forecast_json(&out)["start_t_min"].as_f64(), Some(0.0));
+    // the scenario is the state's: a domain too small for the rings is refused, naming the key
+    st["scenario_toml"] = serde_json::json!("[domain]\nsize_m = 3000\n[ignition]\nx_m = 1000.0\ny_m = 1000.0\n");
+    std::fs::write(&state_path, st.to_string()).unwrap();
+    let (code, _, e) = fc(&[]);
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("state.json") && e.contains("sws_ring[0] x_m"), "{e}");
+    // without state.json (an older run) perimeters.csv and summary.json are read, with a notice
+    std::fs::remove_file(&state_path).unwrap();
+    let (code, _, e) = fc(&[]);
+    assert_eq!(code, 0, "{e}");
+    assert!(e.contains("notice: no") && e.contains("state.json"), "{e}");
+    assert_eq!(forecast_json(&out)["seed"].as_u64(), Some(3));
+}
+
+#[test]
+fn bad_state_json_keys_exit_2_naming_the_file_and_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = dir.path().join("fc").display().to_string();
+    let good = state_json(20.0, 4, "B");
+    let run = |name: &str, text: String| {
+        let mon = dir.path().join(name);
+        std::fs::create_dir_all(&mon).unwrap();
+        std::fs::write(mon.join("state.json"), text).unwrap();
+        let m = mon.display().to_string();
+        firefront(&[
+            "forecast",
+            "--from-monitor",
+            &m,
+            "--members",
+            "4",
+            "--horizon-min",
+            "2",
+            "--backend",
+            "cpu",
+            "--out",
+            &o,
+        ])
+    };
+    // the good one runs, from the state's time and seed
+    let (code, _, e) = run("good", serde_json::Value::Object(good.clone()).to_string());
+    assert_eq!(code, 0, "{e}");
+    let j = forecast_json(&dir.path().join("fc"));
+    assert_eq!((j["start_t_min"].as_f64(), j["seed"].as_u64(), j["fields"].as_str()), (Some(20.0), Some(4), Some("B")));
+    let mut cases: Vec<(String, serde_json::Value)> = Vec::new();
+    for key in good.keys() {
+        let mut m = good.clone();
+        m.remove(key);
+        cases.push((key.clone(), serde_json::Value::Object(m)));
+    }
+    let j = |s: &str| -> serde_json::Value { serde_json::from_str(s).unwrap() };
+    for (key, bad) in [
+        ("t_min", j(r#""20""#)),
+        ("t_min", j("-1")),
+        ("t_min", j("1e300")),
+        ("t_min", j("null")),
+        ("seed", j("-5")),
+        ("seed", j(r#""12""#)),
+        ("seed", j("2.5")),
+        ("seed", j("18446744073709551616")),
+        ("historical", j(r#""Z""#)),
+        ("historical", j("1")),
+        ("uavs", j("65")),
+        ("uavs", j("-1")),
+        ("uavs", j(r#""3""#)),
+        ("scenario_toml", j("{}")),
+        ("scenario_toml", j(r#""[domain]\nsize_m = 1e20\n""#)),
+        ("scenario_toml", j(r#""nonsense = [""#)),
+        ("sws_ring", j("[[10000, 10000], [10010, 10000]]")),
+        ("sws_ring", j(r#""ring""#)),
+        ("sws_ring", j(r#"[[10000, 10000], [10010, 10000], [10000, "x"]]"#)),
+        ("sws_ring", j("[[10000, 10000], [10010, 10000], [10000, 1e300]]")),
+        ("true_ring", j("[[10000, 10000], [10010, 10000], [-1e9, 10010]]")),
+        ("true_ring", j("[[10000, 10000], [10010, 10000], [10000]]")),
+        ("true_ring", j("[]")),
+    ] {
+        let mut m = good.clone();
+        m.insert(key.to_string(), bad);
+        cases.push((key.to_string(), serde_json::Value::Object(m)));
+    }
+    cases.push(("JSON".into(), serde_json::Value::String("not an object".into())));
+    for (i, (key, doc)) in cases.into_iter().enumerate() {
+        let text = doc.to_string();
+        let (code, _, e) = run(&format!("bad{i}"), text.clone());
+        assert_eq!(code, 2, "{key}: {text}\n{e}");
+        assert!(e.contains(&format!("bad{i}/state.json")), "{key}: the file: {e}");
+        assert!(e.contains(&key) || key == "JSON", "{key}: the key: {e}");
+        assert!(!e.contains("panicked"), "{e}");
+    }
+    // and not JSON at all
+    let (code, _, e) = run("torn", r#"{"t_min": 20, "se"#.into());
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("torn/state.json") && e.contains("JSON"), "{e}");
+}

@@ -2,19 +2,19 @@
 
 use clap::Args;
 use firefront::ensemble::forecast::{run_forecast, ForecastConfig, ForecastResult, TruthSpec};
+use firefront::ensemble::from_monitor::{read_monitor_start, MonitorStart};
 use firefront::ensemble::PerturbationSpec;
 use firefront::ensemble::{Backend, BackendChoice};
 use firefront::error::Error;
 use firefront::field::FireInputs;
 use firefront::fire::simulate::simulate;
 use firefront::fire::Front;
-use firefront::math::{pt, Point};
+use firefront::math::Point;
 use firefront::output::esri::esri_ascii;
 use firefront::output::{prepare_out_dir, write_atomic};
 use firefront::scenario::Scenario;
 use firefront::Result;
 use serde_json::{json, Value};
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, Args)]
@@ -30,8 +30,9 @@ pub struct ForecastArgs {
     /// --from-monitor: the SWS snapshot at this time (default: the last one).
     #[arg(long = "from-min", allow_negative_numbers = true)]
     pub from_min: Option<f64>,
-    /// Start from the fused SWS perimeter a `firefront monitor` run wrote into DIR
-    /// (DIR/perimeters.csv, role `sws`; seed and historical scenario from DIR/summary.json).
+    /// Start from the fused SWS perimeter a `firefront monitor` run wrote into DIR: its final
+    /// state, DIR/state.json (ring, truth, scenario, seed, historical scenario); an earlier
+    /// --from-min takes that snapshot from DIR/perimeters.csv.
     #[arg(long = "from-monitor")]
     pub from_monitor: Option<PathBuf>,
     /// Number of members.
@@ -81,7 +82,7 @@ pub struct ForecastArgs {
 }
 
 /// Longest start time and horizon accepted, min (a week).
-const MAX_MIN: f64 = 10_080.0;
+const MAX_MIN: f64 = firefront::ensemble::from_monitor::MAX_T_MIN;
 
 fn positive(flag: &str, v: f64) -> Result<()> {
     if v.is_finite() && v > 0.0 {
@@ -100,126 +101,20 @@ struct Start {
     source: Value,
 }
 
-/// `t_min,role,vertex,x_m,y_m` rows → rings by (t, role), in file order of vertices.
-/// Times must lie in [0, a week], coordinates within the scenario's domain `[0, g]²` widened by
-/// one domain on every side: what a monitoring run of this scenario can have written.
-fn read_perimeters(path: &Path, g: f64) -> Result<BTreeMap<(u64, String), Vec<Point>>> {
-    let (limit, _) = firefront::budget::budget();
-    let text = firefront::budget::read_text_limited(path, (limit / 8).min(4 << 30))?;
-    let bad = |line: usize, msg: String| Error::Invalid {
-        path: path.display().to_string(),
-        problems: vec![format!("line {line}: {msg}")],
+/// The start from a monitoring run read by `firefront::ensemble::from_monitor`: the truth from
+/// its true ring, or simulated when an older run has none at that time.
+fn start_from_monitor(dir: &Path, m: MonitorStart) -> Result<Start> {
+    let truth_ring = match m.truth_ring {
+        Some(r) => r,
+        None => true_fire_at(&m.scenario, m.t_min)?,
     };
-    let mut lines = text.lines().enumerate();
-    match lines.next() {
-        Some((_, h)) if h.trim().starts_with("t_min,role,vertex,x_m,y_m") => {}
-        _ => return Err(bad(1, "expected the header `t_min,role,vertex,x_m,y_m`".into())),
-    }
-    let mut out: BTreeMap<(u64, String), Vec<Point>> = BTreeMap::new();
-    for (no, line) in lines {
-        if line.trim().is_empty() {
-            continue;
-        }
-        let f: Vec<&str> = line.split(',').collect();
-        if f.len() < 5 {
-            return Err(bad(no + 1, format!("expected 5 fields, found {}", f.len())));
-        }
-        let num = |s: &str, what: &str| -> Result<f64> {
-            s.trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| bad(no + 1, format!("{what}: expected a number, got `{s}`")))
-        };
-        let t = num(f[0], "t_min")?;
-        if !(0.0..=MAX_MIN).contains(&t) {
-            return Err(bad(
-                no + 1,
-                format!("t_min: must be between 0 and {MAX_MIN} min (got {})", firefront::limits::fmt(t)),
-            ));
-        }
-        let (x, y) = (num(f[3], "x_m")?, num(f[4], "y_m")?);
-        for (what, v) in [("x_m", x), ("y_m", y)] {
-            if !(-g..=2.0 * g).contains(&v) {
-                return Err(bad(
-                    no + 1,
-                    format!(
-                        "{what}: {} m is far outside the scenario's domain [0, {g}] m (allowed: [−{g}, {}])",
-                        firefront::limits::fmt(v),
-                        2.0 * g
-                    ),
-                ));
-            }
-        }
-        out.entry((t.to_bits(), f[1].trim().to_string())).or_default().push(pt(x, y));
-    }
-    Ok(out)
-}
-
-fn start_from_monitor(
-    dir: &Path,
-    from_min: Option<f64>,
-    s: &mut Scenario,
-    seed_flag: Option<u64>,
-    fields_flag: Option<&str>,
-) -> Result<Start> {
-    let per = dir.join("perimeters.csv");
-    let rings = read_perimeters(&per, s.domain.size_m)?;
-    let summary_path = dir.join("summary.json");
-    let invalid = |msg: String| Error::Invalid { path: summary_path.display().to_string(), problems: vec![msg] };
-    // summary.json gives the seed and the historical scenario unless both flags do
-    let summary: Option<Value> = if seed_flag.is_some() && fields_flag.is_some() {
-        None
-    } else {
-        let text = firefront::budget::read_text_limited(&summary_path, 1 << 20)?;
-        Some(serde_json::from_str(&text).map_err(|e| invalid(format!("not valid JSON: {e}")))?)
-    };
-    let seed = match seed_flag {
-        Some(seed) => seed,
-        None => match summary.as_ref().and_then(|v| v.get("seed")) {
-            Some(v) => v.as_u64().ok_or_else(|| invalid(format!("seed: must be an integer in [0, 2^64) (got {v})")))?,
-            None => return Err(invalid("seed: missing (or give --seed)".into())),
-        },
-    };
-    s.seed = seed;
-    let historical = match fields_flag {
-        Some(f) => f.to_string(),
-        None => match summary.as_ref().and_then(|v| v.get("historical")) {
-            Some(Value::String(h)) if s.historical.factor(h).is_some() => h.clone(),
-            Some(v) => return Err(invalid(format!("historical: must be \"A\", \"B\" or \"C\" (got {v})"))),
-            None => return Err(invalid("historical: missing (or give --fields)".into())),
-        },
-    };
-    let sws: Vec<f64> = rings.keys().filter(|(_, r)| r == "sws").map(|(t, _)| f64::from_bits(*t)).collect();
-    let t = match from_min {
-        Some(want) => sws
-            .iter()
-            .copied()
-            .filter(|&t| t <= want + 1e-9)
-            .fold(None, |a: Option<f64>, t| Some(a.map_or(t, |a| a.max(t)))),
-        None => sws.iter().copied().reduce(f64::max),
-    }
-    .ok_or_else(|| match from_min {
-        Some(w) => Error::usage("--from-min", format!("{} has no `sws` perimeter at or before {w} min", per.display())),
-        None => Error::Invalid { path: per.display().to_string(), problems: vec!["no rows with role `sws`".into()] },
-    })?;
-    let ring = rings[&(t.to_bits(), "sws".to_string())].clone();
-    let truth_ring = match rings.get(&(t.to_bits(), "true".to_string())) {
-        Some(r) => r.clone(),
-        None => true_fire_at(s, t)?,
-    };
-    if ring.len() < 3 {
-        return Err(Error::Invalid {
-            path: per.display().to_string(),
-            problems: vec![format!("the `sws` ring at {t} min has fewer than 3 vertices")],
-        });
-    }
     Ok(Start {
-        ring,
-        t_min: t,
+        ring: m.ring,
+        t_min: m.t_min,
         truth_ring,
-        fields: historical,
-        source: json!({ "kind": "monitor", "dir": dir.display().to_string(), "t_min": t }),
+        // None only when --fields is given (an older run's summary.json is then not read for it)
+        fields: m.historical.map(|h| h.letter().to_string()).unwrap_or_else(|| "truth".into()),
+        source: json!({ "kind": "monitor", "dir": dir.display().to_string(), "t_min": m.t_min }),
     })
 }
 
@@ -292,10 +187,24 @@ pub fn run(a: ForecastArgs) -> Result<()> {
     ] {
         in_range(v, 0.0, max, false).map_err(|m| Error::usage(flag, m))?;
     }
-    let mut s = super::load_scenario(a.scenario.as_deref())?;
-    if let Some(seed) = a.seed {
-        s.seed = seed;
-    }
+    // from a monitoring run, its state gives the scenario and seed (the flags win)
+    let (s, monitor) = match &a.from_monitor {
+        Some(dir) => {
+            let flag_scenario = a.scenario.as_deref().map(Scenario::from_file).transpose()?;
+            let m = read_monitor_start(dir, a.from_min, flag_scenario, a.seed, a.fields.is_some())?;
+            if let Some(n) = &m.notice {
+                eprintln!("{n}");
+            }
+            (m.scenario.clone(), Some((dir, m)))
+        }
+        None => {
+            let mut s = super::load_scenario(a.scenario.as_deref())?;
+            if let Some(seed) = a.seed {
+                s.seed = seed;
+            }
+            (s, None)
+        }
+    };
     let g = s.domain.size_m;
     if a.horizon_min * 60.0 <= s.time.dt_s {
         return Err(Error::usage(
@@ -354,8 +263,8 @@ pub fn run(a: ForecastArgs) -> Result<()> {
         &format!("the arrival bits of {} members over {cells} cells", a.members),
         bytes,
     )?;
-    let start = match &a.from_monitor {
-        Some(dir) => start_from_monitor(dir, a.from_min, &mut s, a.seed, a.fields.as_deref())?,
+    let start = match monitor {
+        Some((dir, m)) => start_from_monitor(dir, m)?,
         None => {
             let t0 = a.from_min.unwrap_or(30.0);
             let ring = true_fire_at(&s, t0)?;

@@ -19,6 +19,7 @@ pub mod bench;
 pub mod engine;
 pub mod fields;
 pub mod forecast;
+pub mod from_monitor;
 pub mod grid;
 pub mod kernel;
 pub mod perturb;

@@ -1,0 +1,484 @@
+//! A `firefront monitor` run read back as the start of a forecast (`forecast --from-monitor DIR`).
+//!
+//! The input is `DIR/state.json`, the monitor's final state: `t_min`, `seed`, `historical`,
+//! `uavs`, `scenario_toml`, `sws_ring`, `true_ring`. Every key is required and checked (type,
+//! range, finite coordinates near the domain, rings of at least 3 vertices); a problem names the
+//! file and the key, never a silent default. Ring coordinates are taken to the millimetre, as
+//! perimeters.csv has them. Keys this reader does not know are ignored, so a
+//! later monitor may add to the file. `--from-min` earlier than the state's time takes the last
+//! snapshot at or before it from `DIR/perimeters.csv` (the state holds only the end). A run
+//! without `state.json` (an older firefront) is read from `perimeters.csv` and `summary.json`,
+//! with a notice.
+
+use crate::error::{Error, Result};
+use crate::limits::{fmt, MAX_DURATION_MIN, MAX_UAVS};
+use crate::math::{pt, Point};
+use crate::mission::Historical;
+use crate::scenario::{parse_scenario, Scenario};
+use serde_json::Value;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// Latest start time read back, min (a week, as every duration).
+pub const MAX_T_MIN: f64 = MAX_DURATION_MIN;
+
+/// What `forecast --from-monitor` starts from.
+#[derive(Debug, Clone)]
+pub struct MonitorStart {
+    /// The scenario to run: `--scenario` when given, else the state's `scenario_toml` (the
+    /// built-in paper scenario for an older run); its seed is the one resolved below.
+    pub scenario: Scenario,
+    /// The fused SWS perimeter the members start from (CCW).
+    pub ring: Vec<Point>,
+    /// Its time, min since ignition.
+    pub t_min: f64,
+    /// The true perimeter at `t_min`; `None` when an older run's perimeters.csv has no `true`
+    /// ring there (the caller then simulates the truth).
+    pub truth_ring: Option<Vec<Point>>,
+    /// The monitoring run's historical scenario (`--fields` wins over it).
+    pub historical: Option<Historical>,
+    /// A line for stderr (an older run read from its CSV and summary).
+    pub notice: Option<String>,
+}
+
+/// The checked contents of `state.json`.
+#[derive(Debug, Clone)]
+pub struct MonitorState {
+    pub t_min: f64,
+    pub seed: u64,
+    pub historical: Historical,
+    pub uavs: usize,
+    pub scenario: Scenario,
+    pub sws_ring: Vec<Point>,
+    pub true_ring: Vec<Point>,
+}
+
+/// Largest monitor file read, bytes: an eighth of the memory budget, at most 4 GiB (the text
+/// and its parsed values must fit beside the forecast).
+fn max_file_bytes() -> u64 {
+    (crate::budget::budget().0 / 8).min(4 << 30)
+}
+
+fn invalid(path: &str, problems: Vec<String>) -> Error {
+    Error::Invalid { path: path.to_string(), problems }
+}
+
+/// Coordinates a monitoring run of a domain of side `g` can have written: the domain widened by
+/// one domain on every side.
+fn coord_problem(what: &str, v: f64, g: f64) -> Option<String> {
+    (!(-g..=2.0 * g).contains(&v)).then(|| {
+        format!("{what}: {} m is far outside the scenario's domain [0, {g}] m (allowed: [−{g}, {}])", fmt(v), 2.0 * g)
+    })
+}
+
+/// A ring `[[x, y], …]` of `key`; problems are pushed, the ring returned when it is good.
+fn ring_of(v: Option<&Value>, key: &str, g: f64, problems: &mut Vec<String>) -> Option<Vec<Point>> {
+    let Some(v) = v else {
+        problems.push(format!("{key}: missing"));
+        return None;
+    };
+    let Some(items) = v.as_array() else {
+        problems.push(format!("{key}: expected an array of [x_m, y_m] pairs (got {})", kind(v)));
+        return None;
+    };
+    if items.len() < 3 {
+        problems.push(format!("{key}: a ring needs at least 3 vertices (got {})", items.len()));
+        return None;
+    }
+    let mut ring = Vec::with_capacity(items.len());
+    for (i, p) in items.iter().enumerate() {
+        let xy = p.as_array().filter(|a| a.len() == 2).and_then(|a| Some((a[0].as_f64()?, a[1].as_f64()?)));
+        let Some((x, y)) = xy else {
+            problems.push(format!("{key}[{i}]: expected a pair of numbers [x_m, y_m] (got {})", short(p)));
+            return None;
+        };
+        // serde_json never yields a non-finite f64, but the range check also covers it
+        for (what, c) in [("x_m", x), ("y_m", y)] {
+            if let Some(m) = coord_problem(&format!("{key}[{i}] {what}"), c, g) {
+                problems.push(m);
+                return None;
+            }
+        }
+        ring.push(pt(mm(x), mm(y)));
+    }
+    Some(ring)
+}
+
+/// `v` m to the millimetre, exactly as perimeters.csv writes it (`{:.3}`) and reads it back: a
+/// run's forecast is then the same number for number whichever of the two files it starts
+/// from (the monitor's rings are otherwise kept at full precision; 0.5 mm is far below any
+/// scale of the model).
+fn mm(v: f64) -> f64 {
+    format!("{v:.3}").parse().unwrap_or(v)
+}
+
+/// What a JSON value is, for a message.
+fn kind(v: &Value) -> &'static str {
+    match v {
+        Value::Null => "null",
+        Value::Bool(_) => "a boolean",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a string",
+        Value::Array(_) => "an array",
+        Value::Object(_) => "an object",
+    }
+}
+
+/// A value for a message, cut short.
+fn short(v: &Value) -> String {
+    let s = v.to_string();
+    match s.char_indices().nth(40) {
+        Some((i, _)) => format!("{}…", &s[..i]),
+        None => s,
+    }
+}
+
+/// Parse and check `state.json` text; `path` names the file in messages. Coordinates are checked
+/// against `domain_m` when given (the `--scenario` in use), else against the state's scenario.
+/// Every problem is listed at once.
+// Long by design: one block per key, in the order monitor writes them.
+pub fn parse_state(text: &str, path: &str, domain_m: Option<f64>) -> Result<MonitorState> {
+    let doc: Value = serde_json::from_str(text).map_err(|e| invalid(path, vec![format!("not valid JSON: {e}")]))?;
+    let Some(obj) = doc.as_object() else {
+        return Err(invalid(path, vec![format!("expected a JSON object (got {})", kind(&doc))]));
+    };
+    let mut problems = Vec::new();
+    let t_min = match obj.get("t_min") {
+        None => {
+            problems.push("t_min: missing".into());
+            None
+        }
+        Some(v) => match v.as_f64() {
+            Some(t) if (0.0..=MAX_T_MIN).contains(&t) => Some(t),
+            Some(t) => {
+                problems.push(format!("t_min: must be between 0 and {MAX_T_MIN} min (got {})", fmt(t)));
+                None
+            }
+            None => {
+                problems.push(format!("t_min: expected a number of minutes (got {})", short(v)));
+                None
+            }
+        },
+    };
+    let seed = match obj.get("seed") {
+        None => {
+            problems.push("seed: missing".into());
+            None
+        }
+        Some(v) => v.as_u64().or_else(|| {
+            problems.push(format!("seed: must be an integer in [0, 2^64) (got {})", short(v)));
+            None
+        }),
+    };
+    let historical = match obj.get("historical") {
+        None => {
+            problems.push("historical: missing".into());
+            None
+        }
+        Some(v) => v.as_str().and_then(Historical::parse).or_else(|| {
+            problems.push(format!("historical: must be \"A\", \"B\" or \"C\" (got {})", short(v)));
+            None
+        }),
+    };
+    let uavs = match obj.get("uavs") {
+        None => {
+            problems.push("uavs: missing".into());
+            None
+        }
+        Some(v) => match v.as_u64() {
+            Some(n) if n <= MAX_UAVS as u64 => Some(n as usize),
+            _ => {
+                problems.push(format!("uavs: must be an integer in [0, {MAX_UAVS}] (got {})", short(v)));
+                None
+            }
+        },
+    };
+    let scenario = match obj.get("scenario_toml") {
+        None => {
+            problems.push("scenario_toml: missing".into());
+            None
+        }
+        Some(Value::String(t)) if t.len() as u64 > crate::limits::MAX_SCENARIO_BYTES => {
+            problems.push(format!(
+                "scenario_toml: at most {} bytes, as a scenario file (got {})",
+                crate::limits::MAX_SCENARIO_BYTES,
+                t.len()
+            ));
+            None
+        }
+        Some(Value::String(t)) => match parse_scenario(t) {
+            Ok(s) => Some(s),
+            Err(ps) => {
+                problems.extend(ps.iter().map(|p| format!("scenario_toml: {p}")));
+                None
+            }
+        },
+        Some(v) => {
+            problems.push(format!("scenario_toml: expected the scenario as a TOML string (got {})", kind(v)));
+            None
+        }
+    };
+    // without a scenario the domain is unknown; the rings are still checked for shape
+    let g = domain_m.or(scenario.as_ref().map(|s| s.domain.size_m)).unwrap_or(crate::limits::MAX_DOMAIN_M);
+    let sws_ring = ring_of(obj.get("sws_ring"), "sws_ring", g, &mut problems);
+    let true_ring = ring_of(obj.get("true_ring"), "true_ring", g, &mut problems);
+    match (t_min, seed, historical, uavs, scenario, sws_ring, true_ring) {
+        (Some(t_min), Some(seed), Some(historical), Some(uavs), Some(scenario), Some(sws_ring), Some(true_ring))
+            if problems.is_empty() =>
+        {
+            Ok(MonitorState { t_min, seed, historical, uavs, scenario, sws_ring, true_ring })
+        }
+        _ => Err(invalid(path, problems)),
+    }
+}
+
+/// `t_min,role,vertex,x_m,y_m` rows → rings by (t, role), in file order of vertices. Times must
+/// lie in [0, a week], coordinates within `[0, g]²` widened by one domain on every side.
+pub fn parse_perimeters(text: &str, path: &str, g: f64) -> Result<BTreeMap<(u64, String), Vec<Point>>> {
+    let bad = |line: usize, msg: String| invalid(path, vec![format!("line {line}: {msg}")]);
+    let mut lines = text.lines().enumerate();
+    match lines.next() {
+        Some((_, h)) if h.trim().starts_with("t_min,role,vertex,x_m,y_m") => {}
+        _ => return Err(bad(1, "expected the header `t_min,role,vertex,x_m,y_m`".into())),
+    }
+    let mut out: BTreeMap<(u64, String), Vec<Point>> = BTreeMap::new();
+    for (no, line) in lines {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() < 5 {
+            return Err(bad(no + 1, format!("expected 5 fields, found {}", f.len())));
+        }
+        let num = |s: &str, what: &str| -> Result<f64> {
+            s.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| bad(no + 1, format!("{what}: expected a number, got `{s}`")))
+        };
+        let t = num(f[0], "t_min")?;
+        if !(0.0..=MAX_T_MIN).contains(&t) {
+            return Err(bad(no + 1, format!("t_min: must be between 0 and {MAX_T_MIN} min (got {})", fmt(t))));
+        }
+        let (x, y) = (num(f[3], "x_m")?, num(f[4], "y_m")?);
+        for (what, v) in [("x_m", x), ("y_m", y)] {
+            if let Some(m) = coord_problem(what, v, g) {
+                return Err(bad(no + 1, m));
+            }
+        }
+        out.entry((t.to_bits(), f[1].trim().to_string())).or_default().push(pt(x, y));
+    }
+    Ok(out)
+}
+
+/// The seed and historical scenario of an older run's `summary.json` text; each only when its
+/// flag does not give it (`None` there).
+pub fn parse_summary(
+    text: &str,
+    path: &str,
+    need_seed: bool,
+    need_historical: bool,
+) -> Result<(Option<u64>, Option<Historical>)> {
+    let summary: Value = serde_json::from_str(text).map_err(|e| invalid(path, vec![format!("not valid JSON: {e}")]))?;
+    let seed = if need_seed {
+        Some(match summary.get("seed") {
+            Some(v) => v.as_u64().ok_or_else(|| {
+                invalid(path, vec![format!("seed: must be an integer in [0, 2^64) (got {})", short(v))])
+            })?,
+            None => return Err(invalid(path, vec!["seed: missing (or give --seed)".into()])),
+        })
+    } else {
+        None
+    };
+    let historical = if need_historical {
+        Some(match summary.get("historical") {
+            Some(v) => v.as_str().and_then(Historical::parse).ok_or_else(|| {
+                invalid(path, vec![format!("historical: must be \"A\", \"B\" or \"C\" (got {})", short(v))])
+            })?,
+            None => return Err(invalid(path, vec!["historical: missing (or give --fields)".into()])),
+        })
+    } else {
+        None
+    };
+    Ok((seed, historical))
+}
+
+/// The `sws` ring of perimeters.csv at its last time at or before `from_min` (or its last time),
+/// with the `true` ring of the same time when there is one.
+fn snapshot_from_csv(path: &Path, g: f64, from_min: Option<f64>) -> Result<(f64, Vec<Point>, Option<Vec<Point>>)> {
+    let shown = path.display().to_string();
+    let text = crate::budget::read_text_limited(path, max_file_bytes())?;
+    let rings = parse_perimeters(&text, &shown, g)?;
+    let sws = rings.keys().filter(|(_, r)| r == "sws").map(|(t, _)| f64::from_bits(*t));
+    let t = match from_min {
+        Some(want) => sws.filter(|&t| t <= want + 1e-9).reduce(f64::max),
+        None => sws.reduce(f64::max),
+    }
+    .ok_or_else(|| match from_min {
+        Some(w) => Error::usage("--from-min", format!("{shown} has no `sws` perimeter at or before {w} min")),
+        None => invalid(&shown, vec!["no rows with role `sws`".into()]),
+    })?;
+    let ring = rings[&(t.to_bits(), "sws".to_string())].clone();
+    if ring.len() < 3 {
+        return Err(invalid(&shown, vec![format!("the `sws` ring at {t} min has fewer than 3 vertices")]));
+    }
+    let truth = rings.get(&(t.to_bits(), "true".to_string())).cloned();
+    Ok((t, ring, truth))
+}
+
+/// Read a monitoring run's directory as a forecast's start. `scenario_flag` (`--scenario`),
+/// `seed_flag` (`--seed`) and `fields_flag` (whether `--fields` is given) win over the run's
+/// values; `from_min` picks an earlier snapshot.
+pub fn read_monitor_start(
+    dir: &Path,
+    from_min: Option<f64>,
+    scenario_flag: Option<Scenario>,
+    seed_flag: Option<u64>,
+    fields_flag: bool,
+) -> Result<MonitorStart> {
+    let state_path = dir.join("state.json");
+    let per = dir.join("perimeters.csv");
+    match std::fs::metadata(&state_path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+        // present (or unreadable for another reason: the read below says why)
+        _ => {
+            let shown = state_path.display().to_string();
+            let text = crate::budget::read_text_limited(&state_path, max_file_bytes())?;
+            let st = parse_state(&text, &shown, scenario_flag.as_ref().map(|s| s.domain.size_m))?;
+            let mut scenario = scenario_flag.unwrap_or(st.scenario);
+            scenario.seed = seed_flag.unwrap_or(st.seed);
+            let (t_min, ring, truth_ring) = match from_min {
+                // the state holds only the end; an earlier start is a snapshot of the CSV
+                Some(want) if want + 1e-9 < st.t_min => snapshot_from_csv(&per, scenario.domain.size_m, Some(want))?,
+                _ => (st.t_min, st.sws_ring, Some(st.true_ring)),
+            };
+            return Ok(MonitorStart {
+                scenario,
+                ring,
+                t_min,
+                truth_ring,
+                historical: Some(st.historical),
+                notice: None,
+            });
+        }
+    }
+    // an older run: perimeters.csv and summary.json
+    let mut scenario = scenario_flag.unwrap_or_else(Scenario::paper);
+    let (t_min, ring, truth_ring) = snapshot_from_csv(&per, scenario.domain.size_m, from_min)?;
+    let summary_path = dir.join("summary.json");
+    let (seed, historical) = if seed_flag.is_some() && fields_flag {
+        (None, None)
+    } else {
+        let text = crate::budget::read_text_limited(&summary_path, 1 << 20)?;
+        parse_summary(&text, &summary_path.display().to_string(), seed_flag.is_none(), !fields_flag)?
+    };
+    scenario.seed = seed_flag.or(seed).unwrap_or(scenario.seed);
+    Ok(MonitorStart {
+        scenario,
+        ring,
+        t_min,
+        truth_ring,
+        historical,
+        notice: Some(format!(
+            "notice: no {} (a run of an older firefront); reading {} and {}",
+            state_path.display(),
+            per.display(),
+            summary_path.display()
+        )),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn state(scenario: &Scenario) -> serde_json::Map<String, Value> {
+        let ring: Vec<[f64; 2]> = (0..8)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / 8.0;
+                [10_000.0 + 300.0 * a.cos(), 10_000.0 + 300.0 * a.sin()]
+            })
+            .collect();
+        let v = serde_json::json!({
+            "t_min": 30.0, "seed": 7, "historical": "B", "uavs": 3,
+            "scenario_toml": toml::to_string(scenario).unwrap(),
+            "sws_ring": ring, "true_ring": ring,
+        });
+        v.as_object().unwrap().clone()
+    }
+
+    #[test]
+    fn a_good_state_round_trips_the_scenario() {
+        let mut s = Scenario::paper();
+        s.seed = 7;
+        s.time.duration_min = 60.0;
+        let text = Value::Object(state(&s)).to_string();
+        let st = parse_state(&text, "state.json", None).unwrap();
+        assert_eq!(st.scenario, s, "scenario_toml must give back the monitor's scenario exactly");
+        assert_eq!((st.t_min, st.seed, st.historical, st.uavs), (30.0, 7, Historical::B, 3));
+        assert_eq!(st.sws_ring.len(), 8);
+    }
+
+    #[test]
+    fn rings_read_as_perimeters_csv_has_them() {
+        // full-precision coordinates come back exactly as the CSV path gives them
+        let ring: Vec<[f64; 2]> = (0..5).map(|k| [10_000.123_456_789 + k as f64 / 3.0, 9_999.987_654_321]).collect();
+        let mut m = state(&Scenario::paper());
+        m.insert("sws_ring".into(), serde_json::json!(ring));
+        let st = parse_state(&Value::Object(m).to_string(), "state.json", None).unwrap();
+        let mut csv = String::from("t_min,role,vertex,x_m,y_m\n");
+        for (k, [x, y]) in ring.iter().enumerate() {
+            csv.push_str(&format!("30,sws,{k},{x:.3},{y:.3}\n"));
+        }
+        let rings = parse_perimeters(&csv, "perimeters.csv", 25_000.0).unwrap();
+        let from_csv = &rings[&(30f64.to_bits(), "sws".to_string())];
+        assert_eq!(&st.sws_ring, from_csv);
+        assert_ne!(st.sws_ring[0].x, ring[0][0], "rounded to the millimetre");
+    }
+
+    #[test]
+    fn every_key_is_required_and_named() {
+        let good = state(&Scenario::paper());
+        for key in good.keys() {
+            let mut m = good.clone();
+            m.remove(key);
+            let e = parse_state(&Value::Object(m).to_string(), "D/state.json", None).unwrap_err().to_string();
+            assert!(e.contains("D/state.json") && e.contains(&format!("{key}: missing")), "{key}: {e}");
+        }
+    }
+
+    #[test]
+    fn wrong_types_and_ranges_are_named() {
+        let good = state(&Scenario::paper());
+        let cases: &[(&str, Value)] = &[
+            ("t_min", serde_json::json!("30")),
+            ("t_min", serde_json::json!(-1.0)),
+            ("t_min", serde_json::json!(1e300)),
+            ("seed", serde_json::json!(-5)),
+            ("seed", serde_json::json!("12")),
+            ("seed", serde_json::json!(1.5)),
+            ("historical", serde_json::json!("Z")),
+            ("historical", serde_json::json!(1)),
+            ("uavs", serde_json::json!(65)),
+            ("uavs", serde_json::json!(-1)),
+            ("scenario_toml", serde_json::json!(3)),
+            ("scenario_toml", serde_json::json!("[domain]\nsize_m = -1\n")),
+            ("sws_ring", serde_json::json!([[1.0, 2.0], [3.0, 4.0]])),
+            ("sws_ring", serde_json::json!("ring")),
+            ("sws_ring", serde_json::json!([[1.0, 2.0], [3.0, 4.0], [5.0, "x"]])),
+            ("true_ring", serde_json::json!([[1.0, 2.0], [3.0, 4.0], [5.0, 1e300]])),
+            ("true_ring", serde_json::json!([[1.0, 2.0], [3.0, 4.0], [5.0]])),
+        ];
+        for (key, v) in cases {
+            let mut m = good.clone();
+            m.insert(key.to_string(), v.clone());
+            let e = parse_state(&Value::Object(m).to_string(), "D/state.json", None).unwrap_err().to_string();
+            assert!(e.contains("D/state.json") && e.contains(key), "{key} = {v}: {e}");
+        }
+        // a --scenario with a smaller domain checks the coordinates against it
+        let text = Value::Object(good).to_string();
+        let e = parse_state(&text, "D/state.json", Some(1000.0)).unwrap_err().to_string();
+        assert!(e.contains("sws_ring[0] x_m"), "{e}");
+    }
+}
