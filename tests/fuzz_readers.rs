@@ -161,3 +161,263 @@ proptest! {
         let _ = firefront::study::manifest::Manifest::load(tmp.path());
     }
 }
+
+// ---- `forecast --from-monitor` readers: state.json, perimeters.csv, summary.json ----
+
+use firefront::ensemble::from_monitor::{parse_perimeters, parse_state, parse_summary, read_monitor_start};
+use std::time::{Duration, Instant};
+
+/// JSON values a hostile user would put in place of any key of state.json or summary.json.
+const JSON_EXTREMES: &[&str] = &[
+    "0",
+    "-0.0",
+    "-1",
+    "1e-300",
+    "5e-324",
+    "1e308",
+    "-1e308",
+    "10081",
+    "9223372036854775807",
+    "18446744073709551615",
+    "18446744073709551616",
+    "-9223372036854775808",
+    "0.5",
+    "null",
+    "true",
+    "\"\"",
+    "\"A\"",
+    "\"Z\"",
+    "\"12\"",
+    "[]",
+    "[[0, 0]]",
+    "[[0, 0], [1, 0], [0, 1]]",
+    "[[0, 0], [1, 0], [0, 1e300]]",
+    "[[0, 0], [1, 0], [0]]",
+    "[[0, 0], [1, 0], [\"a\", 1]]",
+    "[[-1e9, 0], [1, 0], [0, 1]]",
+    "{}",
+    "{\"a\": 1}",
+    "\"[domain]\\nsize_m = 1e20\\n\"",
+    "\"[domain]\\nsize_m = 500\\n\"",
+    "\"seed = 3\\n[ignition]\\nvertices = 9223372036854775807\\n\"",
+    "\"[[[\"",
+];
+
+/// CSV field values for perimeters.csv.
+const CSV_EXTREMES: &[&str] = &[
+    "0",
+    "-0",
+    "-1",
+    "1e-300",
+    "1e300",
+    "-1e300",
+    "nan",
+    "inf",
+    "-inf",
+    "10080",
+    "10081",
+    "",
+    "x",
+    "sws",
+    "true",
+    "18446744073709551615",
+    "1e",
+];
+
+const STATE_KEYS: &[&str] = &["t_min", "seed", "historical", "uavs", "scenario_toml", "sws_ring", "true_ring"];
+
+fn circle(r: f64, n: usize) -> Vec<[f64; 2]> {
+    (0..n)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / n as f64;
+            [10_000.0 + r * a.cos(), 10_000.0 + r * a.sin()]
+        })
+        .collect()
+}
+
+fn good_state() -> serde_json::Map<String, serde_json::Value> {
+    serde_json::json!({
+        "t_min": 30.0, "seed": 7, "historical": "B", "uavs": 3,
+        "scenario_toml": "seed = 7\n[time]\nduration_min = 60.0\n",
+        "sws_ring": circle(300.0, 12), "true_ring": circle(320.0, 12),
+    })
+    .as_object()
+    .unwrap()
+    .clone()
+}
+
+fn good_perimeters() -> String {
+    let mut csv = String::from("t_min,role,vertex,x_m,y_m\n");
+    for (t, role, r) in [(10.0, "true", 200.0), (10.0, "sws", 190.0), (30.0, "true", 320.0), (30.0, "sws", 300.0)] {
+        for (k, [x, y]) in circle(r, 12).into_iter().enumerate() {
+            csv.push_str(&format!("{t},{role},{k},{x:.3},{y:.3}\n"));
+        }
+    }
+    csv
+}
+
+/// (key, value) edits of a JSON object: Some(value) replaces the key's value, None drops it.
+fn edit_object(
+    mut m: serde_json::Map<String, serde_json::Value>,
+    keys: &[&str],
+    edits: &[(usize, Option<usize>)],
+) -> String {
+    for &(k, v) in edits {
+        let key = keys[k % keys.len()].to_string();
+        match v {
+            Some(v) => {
+                let text = JSON_EXTREMES[v % JSON_EXTREMES.len()];
+                m.insert(key, serde_json::from_str(text).unwrap_or(serde_json::Value::Null));
+            }
+            None => {
+                m.remove(&key);
+            }
+        }
+    }
+    serde_json::Value::Object(m).to_string()
+}
+
+/// What parse_state accepts is what the forecast can use.
+fn state_accepted_is_usable(text: &str) {
+    if let Ok(st) = parse_state(text, "state.json", None) {
+        let g = st.scenario.domain.size_m;
+        assert!((0.0..=10_080.0).contains(&st.t_min), "t_min {}", st.t_min);
+        assert!(st.uavs <= 64);
+        assert!(st.scenario.check().is_empty(), "{:?}", st.scenario.check());
+        for ring in [&st.sws_ring, &st.true_ring] {
+            assert!(ring.len() >= 3);
+            assert!(ring.iter().all(|p| (-g..=2.0 * g).contains(&p.x) && (-g..=2.0 * g).contains(&p.y)));
+        }
+    }
+}
+
+/// `f` ends within `limit` (a guard against hangs, not a benchmark).
+fn bounded<T>(limit_s: u64, what: &str, f: impl FnOnce() -> T) -> T {
+    let t = Instant::now();
+    let r = f();
+    assert!(t.elapsed() < Duration::from_secs(limit_s), "{what}: took {:?}", t.elapsed());
+    r
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases(), ..ProptestConfig::default() })]
+
+    #[test]
+    fn state_reader_never_panics_on_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..512)) {
+        bounded(5, "bytes", || state_accepted_is_usable(&String::from_utf8_lossy(&bytes)));
+    }
+
+    #[test]
+    fn state_reader_on_mutated_keys(edits in proptest::collection::vec((0usize..100, proptest::option::weighted(0.8, 0usize..1000)), 1..4)) {
+        let text = edit_object(good_state(), STATE_KEYS, &edits);
+        bounded(5, &text, || state_accepted_is_usable(&text));
+        // a dropped key is always an error that names it
+        let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+        for key in STATE_KEYS.iter().filter(|k| doc.get(**k).is_none()) {
+            let e = parse_state(&text, "D/state.json", None).unwrap_err().to_string();
+            prop_assert!(e.contains("D/state.json") && e.contains(&format!("{key}: missing")), "{}", e);
+        }
+    }
+
+    #[test]
+    fn state_reader_on_spliced_text(cut in 0usize..2000, len in 0usize..100, insert in "[\\[\\]{}:,\"a-z0-9.e+-]{0,20}") {
+        let t = serde_json::Value::Object(good_state()).to_string();
+        let a = floor_char(&t, cut.min(t.len()));
+        let b = floor_char(&t, (a + len).min(t.len()));
+        let text = format!("{}{insert}{}", &t[..a], &t[b..]);
+        bounded(5, &text, || state_accepted_is_usable(&text));
+    }
+
+    #[test]
+    fn perimeters_reader_never_panics(bytes in proptest::collection::vec(any::<u8>(), 0..512), g in prop::sample::select(vec![10.0, 25_000.0, 1e6])) {
+        let text = String::from_utf8_lossy(&bytes);
+        if let Ok(rings) = parse_perimeters(&text, "perimeters.csv", g) {
+            for ((t, _), ring) in rings {
+                let t = f64::from_bits(t);
+                prop_assert!((0.0..=10_080.0).contains(&t));
+                prop_assert!(ring.iter().all(|p| p.x.is_finite() && p.y.is_finite()));
+            }
+        }
+    }
+
+    #[test]
+    fn perimeters_reader_on_mutated_fields(edits in proptest::collection::vec((0usize..49, 0usize..5, 0usize..100), 1..4)) {
+        let mut rows: Vec<Vec<String>> = good_perimeters().lines().map(|l| l.split(',').map(str::to_string).collect()).collect();
+        for &(r, f, v) in &edits {
+            let n = rows.len();
+            rows[r % n][f] = CSV_EXTREMES[v % CSV_EXTREMES.len()].to_string();
+        }
+        let text: String = rows.iter().map(|r| r.join(",") + "\n").collect();
+        let _ = bounded(5, &text, || parse_perimeters(&text, "perimeters.csv", 25_000.0));
+    }
+
+    #[test]
+    fn summary_reader_on_bytes_and_mutations(bytes in proptest::collection::vec(any::<u8>(), 0..256), edits in proptest::collection::vec((0usize..2, proptest::option::of(0usize..1000)), 1..3)) {
+        let _ = parse_summary(&String::from_utf8_lossy(&bytes), "summary.json", true, true);
+        let good = serde_json::json!({"seed": 4, "historical": "B", "E_sws_m": 1.0}).as_object().unwrap().clone();
+        let text = edit_object(good, &["seed", "historical"], &edits);
+        if let Ok((seed, h)) = parse_summary(&text, "summary.json", true, true) {
+            prop_assert!(seed.is_some() && h.is_some());
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases() / 4 + 1, ..ProptestConfig::default() })]
+
+    /// The whole from-monitor path through the library (files in a directory, no simulation):
+    /// mutated state.json, perimeters.csv and summary.json, with and without state.json, any
+    /// --from-min; it ends in time, and what it accepts has a usable ring.
+    #[test]
+    fn monitor_directory_reader_never_panics(
+        state_edits in proptest::collection::vec((0usize..100, proptest::option::weighted(0.8, 0usize..1000)), 0..3),
+        csv_edits in proptest::collection::vec((0usize..49, 0usize..5, 0usize..100), 0..3),
+        summary_edits in proptest::collection::vec((0usize..2, proptest::option::of(0usize..1000)), 0..2),
+        with_state in any::<bool>(),
+        from_min in proptest::option::of(prop::sample::select(vec![0.0, 5.0, 10.0, 29.0, 30.0, 1e300, -1.0])),
+        seed_flag in proptest::option::of(any::<u64>()),
+        fields_flag in any::<bool>(),
+    ) {
+        let tmp = tempfile::tempdir().unwrap();
+        let d = tmp.path();
+        if with_state {
+            std::fs::write(d.join("state.json"), edit_object(good_state(), STATE_KEYS, &state_edits)).unwrap();
+        }
+        let mut rows: Vec<Vec<String>> = good_perimeters().lines().map(|l| l.split(',').map(str::to_string).collect()).collect();
+        for &(r, f, v) in &csv_edits {
+            let n = rows.len();
+            rows[r % n][f] = CSV_EXTREMES[v % CSV_EXTREMES.len()].to_string();
+        }
+        std::fs::write(d.join("perimeters.csv"), rows.iter().map(|r| r.join(",") + "\n").collect::<String>()).unwrap();
+        let summary = serde_json::json!({"seed": 4, "historical": "B"}).as_object().unwrap().clone();
+        std::fs::write(d.join("summary.json"), edit_object(summary, &["seed", "historical"], &summary_edits)).unwrap();
+        let r = bounded(5, "directory", || read_monitor_start(d, from_min, None, seed_flag, fields_flag));
+        if let Ok(m) = r {
+            let g = m.scenario.domain.size_m;
+            prop_assert!(m.ring.len() >= 3);
+            prop_assert!(m.ring.iter().all(|p| (-g..=2.0 * g).contains(&p.x) && (-g..=2.0 * g).contains(&p.y)));
+            prop_assert!((0.0..=10_080.0).contains(&m.t_min));
+            prop_assert_eq!(m.notice.is_some(), !with_state);
+            if let Some(s) = seed_flag {
+                prop_assert_eq!(m.scenario.seed, s);
+            }
+        }
+    }
+}
+
+#[test]
+fn state_reader_on_every_key_at_every_extreme_and_deep_nesting() {
+    for k in 0..STATE_KEYS.len() {
+        for v in 0..JSON_EXTREMES.len() {
+            let text = edit_object(good_state(), STATE_KEYS, &[(k, Some(v))]);
+            bounded(5, &text, || state_accepted_is_usable(&text));
+        }
+    }
+    // nesting deeper than any parser stack, and a long ring: errors or values, in time
+    let deep = format!("{{\"sws_ring\": {}{}}}", "[".repeat(200_000), "]".repeat(200_000));
+    assert!(bounded(5, "deep", || parse_state(&deep, "state.json", None)).is_err());
+    let mut m = good_state();
+    m.insert("sws_ring".into(), serde_json::json!(circle(300.0, 200_000)));
+    let text = serde_json::Value::Object(m).to_string();
+    assert_eq!(bounded(20, "long ring", || parse_state(&text, "state.json", None)).unwrap().sws_ring.len(), 200_000);
+}
