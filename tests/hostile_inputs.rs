@@ -74,6 +74,32 @@ fn monitor_dir(dir: &Path, name: &str, t: &str, scale: &str, summary: &str) -> S
     name.to_string()
 }
 
+/// A monitoring run's directory with a state.json: a 24-vertex ring of radius 300 m at 10 km,
+/// 10 km for both rings, `key` set to the JSON `value` (`None`: the key dropped).
+fn state_dir(dir: &Path, name: &str, key: &str, value: Option<&str>) -> String {
+    let ring: Vec<[f64; 2]> = (0..24)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / 24.0;
+            [10_000.0 + 300.0 * a.cos(), 10_000.0 + 300.0 * a.sin()]
+        })
+        .collect();
+    let mut m = serde_json::json!({
+        "t_min": 10.0, "seed": 1, "historical": "A", "uavs": 3, "scenario_toml": "",
+        "sws_ring": ring, "true_ring": ring,
+    });
+    let obj = m.as_object_mut().unwrap();
+    match value {
+        Some(v) => {
+            obj.insert(key.to_string(), serde_json::from_str(v).unwrap());
+        }
+        None => {
+            obj.remove(key);
+        }
+    }
+    write(dir, &format!("{name}/state.json"), &m.to_string());
+    name.to_string()
+}
+
 /// Files under `dir` (recursively), for "nothing half-written".
 fn files_under(dir: &Path) -> Vec<PathBuf> {
     let mut out = Vec::new();
@@ -303,6 +329,25 @@ fn monitor_files_that_cannot_be_represented_are_refused() {
         (monitor_dir(d, "seedstr", "10", "", r#"{"seed": "12", "historical": "A"}"#), vec!["summary.json", "seed"]),
         (monitor_dir(d, "seedmiss", "10", "", r#"{"historical": "A"}"#), vec!["summary.json", "seed"]),
         (monitor_dir(d, "histz", "10", "", r#"{"seed": 1, "historical": "Z"}"#), vec!["summary.json", "historical"]),
+        // the same kinds in state.json, which is read first when it is there
+        (state_dir(d, "st300", "t_min", Some("1e300")), vec!["st300/state.json", "t_min"]),
+        (state_dir(d, "stneg", "t_min", Some("-1e9")), vec!["stneg/state.json", "t_min"]),
+        (state_dir(d, "stxbig", "sws_ring", Some("[[1e300, 0], [1, 0], [0, 1]]")), vec!["state.json", "sws_ring"]),
+        (state_dir(d, "sttbig", "true_ring", Some("[[0, 0], [1, 0], [0, -1e300]]")), vec!["state.json", "true_ring"]),
+        (state_dir(d, "stseedneg", "seed", Some("-5")), vec!["state.json", "seed"]),
+        (state_dir(d, "stseedstr", "seed", Some(r#""12""#)), vec!["state.json", "seed"]),
+        (state_dir(d, "stseedmiss", "seed", None), vec!["state.json", "seed", "missing"]),
+        (state_dir(d, "sthistz", "historical", Some(r#""Z""#)), vec!["state.json", "historical"]),
+        (
+            state_dir(d, "stscen", "scenario_toml", Some(r#""[domain]\nsize_m = 1e308\n""#)),
+            vec!["state.json", "scenario_toml", "domain.size_m"],
+        ),
+        (
+            state_dir(d, "stverts", "scenario_toml", Some(r#""[ignition]\nvertices = 9223372036854775807\n""#)),
+            vec!["state.json", "ignition.vertices"],
+        ),
+        (state_dir(d, "stuavs", "uavs", Some("100000")), vec!["state.json", "uavs"]),
+        (state_dir(d, "string2", "sws_ring", Some("[[0, 0], [1, 0]]")), vec!["state.json", "sws_ring"]),
     ];
     for (dir, needles) in cases {
         check_case(
@@ -313,26 +358,27 @@ fn monitor_files_that_cannot_be_represented_are_refused() {
             &needles,
         );
     }
-    // the same directory with a good file runs
-    let good = monitor_dir(d, "good", "10", "", ok);
-    let r = capped(
-        d,
-        &[
-            "forecast",
-            "--from-monitor",
-            &good,
-            "--members",
-            "4",
-            "--horizon-min",
-            "2",
-            "--backend",
-            "cpu",
-            "--out",
-            "out",
-        ],
-        &[],
-    );
-    assert_eq!(r.code, 0, "{}", r.stderr);
+    // the same directories with good files run
+    for good in [monitor_dir(d, "good", "10", "", ok), state_dir(d, "stgood", "uavs", Some("3"))] {
+        let r = capped(
+            d,
+            &[
+                "forecast",
+                "--from-monitor",
+                &good,
+                "--members",
+                "4",
+                "--horizon-min",
+                "2",
+                "--backend",
+                "cpu",
+                "--out",
+                "out",
+            ],
+            &[],
+        );
+        assert_eq!(r.code, 0, "{good}: {}", r.stderr);
+    }
 }
 
 /// Every numeric flag at its extremes ends in time with exit 0, 1 or 2 and never panics.
@@ -500,4 +546,95 @@ fn an_absurd_study_manifest_is_refused() {
         assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
         assert!(r.stderr.contains("study") && !r.stderr.contains("panicked"), "{args:?}: {}", r.stderr);
     }
+}
+
+/// Every numeric flag of `bench` and `merge` (and the global `--max-memory` with each) at its
+/// extremes: each run ends in time with exit 0, 1 or 2, never a panic, and a refusal is one
+/// message naming the flag.
+#[test]
+fn bench_and_merge_flags_at_their_extremes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let extremes = ["0", "-1", "1e-300", "1e308", "inf", "-inf", "nan", "18446744073709551615"];
+    // a small sweep, so that the values that are valid run quickly
+    let bench = |flag: &str, x: &str| -> Vec<String> {
+        let mut a = v(&["bench", "--members", "4", "--vertices", "16", "--steps", "1", "--modes", "cpu-1", "--json"]);
+        match a.iter().position(|s| s == flag) {
+            Some(i) => a[i + 1] = x.to_string(),
+            None => a.extend([flag.to_string(), x.to_string()]),
+        }
+        a
+    };
+    let mut runs: Vec<(Vec<String>, &str)> = Vec::new();
+    for flag in ["--members", "--vertices", "--steps", "--seed", "--max-memory"] {
+        for x in extremes {
+            runs.push((bench(flag, x), flag));
+        }
+    }
+    // the lists: empty items, a bad item after a good one, just past each ceiling
+    for (flag, x) in [
+        ("--members", ","),
+        ("--members", ""),
+        ("--members", "4,0"),
+        ("--members", "4,-1"),
+        ("--members", "65537"),
+        ("--vertices", "16,2"),
+        ("--vertices", "1048577"),
+        ("--vertices", "16,1e308"),
+        ("--steps", "10001"),
+    ] {
+        runs.push((bench(flag, x), flag));
+    }
+    // both at their ceilings: more vertices in one case than allowed
+    let mut both = bench("--members", "65536");
+    both.extend(v(&["--vertices", "1048576"]));
+    runs.push((both, "--members/--vertices"));
+    // merge: a real study to merge, then --max-memory at each extreme; numbers as the directory
+    let study = capped(
+        d,
+        &[
+            "study",
+            "--historical",
+            "A",
+            "--uavs",
+            "1",
+            "--runs",
+            "1",
+            "--minutes",
+            "3",
+            "--progress",
+            "quiet",
+            "--out",
+            "s",
+        ],
+        &[],
+    );
+    assert_eq!(study.code, 0, "{}", study.stderr);
+    runs.push((v(&["merge", "s"]), "merge"));
+    for x in extremes {
+        runs.push((v(&["merge", "s", "--max-memory", x]), "--max-memory"));
+        runs.push((v(&["merge", "--", x]), x));
+        runs.push((v(&["merge", "s", "--out", x]), x));
+    }
+    let mut succeeded = std::collections::BTreeMap::<String, usize>::new();
+    for (args, names) in runs {
+        let a: Vec<&str> = args.iter().map(String::as_str).collect();
+        let r = capped(d, &a, &[]);
+        assert!(r.took < Duration::from_secs(20), "{a:?}: took {:?}", r.took);
+        assert!(!r.stderr.contains("panicked") && !r.stderr.contains("memory allocation"), "{a:?}: {}", r.stderr);
+        assert!([0, 1, 2].contains(&r.code), "{a:?}: exit {}: {}", r.code, r.stderr);
+        if r.code != 0 {
+            assert_eq!(r.stderr.matches("error:").count(), 1, "{a:?}: one message: {}", r.stderr);
+            assert!(r.stderr.contains(names), "{a:?}: the message should name `{names}`: {}", r.stderr);
+        }
+        *succeeded.entry(a[0].to_string()).or_default() += usize::from(r.code == 0);
+        for x in extremes {
+            let _ = std::fs::remove_dir_all(d.join(x));
+        }
+    }
+    // the harness really runs both: some extremes are valid values
+    for cmd in ["bench", "merge"] {
+        assert!(succeeded.get(cmd).is_some_and(|&n| n > 0), "no {cmd} run succeeded: {succeeded:?}");
+    }
+    eprintln!("runs that succeeded: {succeeded:?}");
 }

@@ -8,16 +8,18 @@ use firefront::ensemble::{Backend, BackendChoice};
 use firefront::error::Error;
 use firefront::Result;
 
+// allow_hyphen_values: `--steps -1` or `--steps -inf` is then refused as a bad value of
+// --steps (naming the flag), not as an unknown argument `-1` or `-i`.
 #[derive(Debug, Args)]
 pub struct BenchArgs {
     /// Member counts to sweep (comma-separated).
-    #[arg(long, value_delimiter = ',', default_value = "64,256,1024,4096")]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, default_value = "64,256,1024,4096")]
     pub members: Vec<usize>,
     /// Vertices per member to sweep (comma-separated).
-    #[arg(long, value_delimiter = ',', default_value = "256,1024")]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, default_value = "256,1024")]
     pub vertices: Vec<usize>,
     /// Steps timed per case.
-    #[arg(long, default_value_t = 5)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 5)]
     pub steps: usize,
     /// Which rows: any of cpu-1, cpu-all, gpu (comma-separated).
     #[arg(long, value_delimiter = ',', default_value = "cpu-1,cpu-all,gpu")]
@@ -36,7 +38,7 @@ pub struct BenchArgs {
     #[arg(long)]
     pub json: bool,
     /// Seed of the bench fields and members.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 1)]
     pub seed: u64,
 }
 

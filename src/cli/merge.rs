@@ -13,7 +13,8 @@ pub struct MergeArgs {
     #[arg(required = true, value_name = "DIR")]
     pub dirs: Vec<PathBuf>,
     /// Where to write the summaries (default: DIR when there is one; required with several).
-    #[arg(long)]
+    // a path may start with `-`: `--out -x` is that directory, not an unknown flag `-x`
+    #[arg(long, allow_hyphen_values = true)]
     pub out: Option<PathBuf>,
 }
 

@@ -21,7 +21,7 @@ pub struct Cli {
     /// Memory budget (bytes, or with K, M, G, T): inputs that would need more are refused before
     /// anything is allocated. Default: the smaller of the address-space limit (ulimit -v) and
     /// the memory available; also FIREFRONT_MAX_MEMORY.
-    #[arg(long = "max-memory", global = true, value_parser = parse_max_memory)]
+    #[arg(long = "max-memory", global = true, allow_hyphen_values = true, value_parser = parse_max_memory)]
     pub max_memory: Option<u64>,
     #[command(subcommand)]
     pub command: Command,
