@@ -638,3 +638,20 @@ fn bench_and_merge_flags_at_their_extremes() {
     }
     eprintln!("runs that succeeded: {succeeded:?}");
 }
+
+/// A monitoring run whose perimeters outgrow the memory budget while it runs (here a budget of
+/// 1 MiB, enough to start) stops with exit 1, a message saying what grew, and nothing written.
+#[test]
+fn a_monitor_run_whose_rings_outgrow_the_budget_stops_with_exit_1() {
+    let tmp = tempfile::tempdir().unwrap();
+    check_case(
+        tmp.path(),
+        &["monitor", "--minutes", "20", "--max-memory", "1M", "--out", "out"],
+        &[],
+        1,
+        &["perimeters have grown", "vertices", "memory budget", "--max-memory", "fire.omega_m"],
+    );
+    // and with room it runs
+    let r = capped(tmp.path(), &["monitor", "--minutes", "5", "--max-memory", "64M", "--out", "out"], &[]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+}

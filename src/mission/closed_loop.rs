@@ -77,7 +77,16 @@ pub struct Mission {
     minutes: Vec<MinuteRecord>,
     extras: bool,
     recorder: Recorder,
+    /// Most vertices the rings and what the recorder keeps may hold: the memory budget at the
+    /// start over [`RING_VERTEX_BYTES`].
+    max_vertices: f64,
+    budget: (u64, String),
 }
+
+/// Memory a ring vertex costs while the loop runs, B: the point (16 B) and the step's working
+/// copies of it (clipping, rediscretisation, the segment index, the fusion booleans), counted
+/// generously, so that a run refuses to grow well before it could exhaust the budget.
+pub const RING_VERTEX_BYTES: f64 = 256.0;
 
 impl Mission {
     /// Set up the run at t = 0 (fields drawn, UAVs at the depot, the fires at ignition).
@@ -115,7 +124,10 @@ impl Mission {
         };
         let steps = step_count(cfg.minutes, dt_s);
         let recorder = Recorder::new(opts, s.time.snapshot_every_min, dt_s, steps, cfg.uavs);
+        let budget = crate::budget::budget();
         let mut m = Mission {
+            max_vertices: budget.0 as f64 / RING_VERTEX_BYTES,
+            budget,
             noise: SensorNoise::from_cfg(u),
             rng: ChaCha8Rng::seed_from_u64(cfg.seed ^ 0x005E_ED0F_0AF5_u64),
             sws: Front::new(ignition.clone(), 0.0),
@@ -147,6 +159,38 @@ impl Mission {
     /// True when every step of the run is done.
     pub fn done(&self) -> bool {
         self.k >= self.steps
+    }
+
+    /// A run-time error when the perimeters (with what the recorder has kept of them) have grown
+    /// past what the memory budget allows; it says how many vertices the kept snapshots and
+    /// each ring hold. The floors on Ω
+    /// bound the vertex count only relative to the perimeter's length, so a fire that keeps
+    /// growing is stopped here, not by the allocator.
+    pub fn check_growth(&self) -> Result<()> {
+        let rings = [
+            ("true", self.truth.ring.len()),
+            ("SWS", self.sws.ring.len()),
+            ("SWH", self.swh.ring.len()),
+            ("MWU", self.mwu.len()),
+        ];
+        let all = rings.iter().map(|r| r.1).sum::<usize>() + self.recorder.kept_vertices;
+        if (all as f64) <= self.max_vertices {
+            return Ok(());
+        }
+        let now: Vec<String> = rings.iter().map(|(role, n)| format!("{role} {n}")).collect();
+        let (limit, source) = &self.budget;
+        Err(crate::error::Error::Runtime(format!(
+            "at t = {} min the perimeters have grown to {all} vertices: {} kept in the snapshots and frames, \
+             and the rings now ({}); at {RING_VERTEX_BYTES} B a vertex they need {}, more than the memory \
+             budget of {} ({source}); a larger fire.omega_m (now {} m) keeps fewer vertices, or raise the \
+             budget with --max-memory",
+            crate::limits::fmt(self.t_of(self.k)),
+            self.recorder.kept_vertices,
+            now.join(", "),
+            crate::budget::human(all as f64 * RING_VERTEX_BYTES),
+            crate::budget::human(*limit as f64),
+            crate::limits::fmt(self.p.rediscretise.omega_m),
+        )))
     }
 
     /// One step of Δt, from t to t + Δt.
@@ -419,6 +463,8 @@ pub struct Recorder {
     /// Steps of the whole run (the last step is always kept).
     steps: usize,
     snapshots: Vec<Snapshot>,
+    /// Ring vertices held in snapshots and frames.
+    kept_vertices: usize,
     uav_rows: Vec<UavRow>,
     frames: Vec<Frame>,
     /// Full ground tracks of the UAVs (x, y, z every step once deployed).
@@ -435,6 +481,7 @@ impl Recorder {
             tail_steps: step_count(opts.track_tail_min, dt_s),
             steps,
             snapshots: Vec::new(),
+            kept_vertices: 0,
             uav_rows: Vec::new(),
             frames: Vec::new(),
             tracks: vec![Vec::new(); uavs],
@@ -452,6 +499,7 @@ impl Recorder {
             }
             if k.is_multiple_of(self.snap_every) || last {
                 for (role, ring) in ["true", "sws", "swh", "mwu"].into_iter().zip(fronts) {
+                    self.kept_vertices += ring.len();
                     self.snapshots.push(Snapshot { t_min: t, role: role.to_string(), ring: ring.to_vec() });
                 }
             }
@@ -471,6 +519,7 @@ impl Recorder {
                     }
                 })
                 .collect();
+            self.kept_vertices += fronts.iter().map(|r| r.len()).sum::<usize>();
             let [truth, sws, swh, mwu] = fronts.map(<[Point]>::to_vec);
             self.frames.push(Frame { t_min: t, truth, sws, swh, mwu, uavs: views });
         }

@@ -236,8 +236,10 @@ pub fn run_monitor(cfg: &MonitorConfig) -> Result<MonitorOutcome> {
 pub fn run_monitor_detailed(cfg: &MonitorConfig, opts: &DetailOptions) -> Result<MonitorDetail> {
     let start = std::time::Instant::now();
     let mut mission = Mission::new(cfg, opts)?;
+    mission.check_growth()?;
     while !mission.done() {
         mission.step();
+        mission.check_growth()?;
     }
     Ok(mission.finish(start.elapsed().as_secs_f64()))
 }
