@@ -1,7 +1,9 @@
 //! Fuzzing of the readers in CI: arbitrary bytes and structured mutations of valid files for
-//! the scenario TOML reader and the ESRI grid reader. Each case must return (Ok or a list of
-//! problems) without a panic, and what the scenario reader accepts must pass the range checks
-//! the commands apply. Case counts are small so CI stays fast; for a longer local run:
+//! the scenario TOML reader, the ESRI grid reader, the study records and the monitor files that
+//! `forecast --from-monitor` reads (state.json, perimeters.csv, summary.json, and the whole
+//! directory through `ensemble::from_monitor`). Each case must return (Ok or a list of
+//! problems) without a panic and in bounded time, and what a reader accepts must pass the range
+//! checks the commands apply. Case counts are small so CI stays fast; for a longer local run:
 //! `PROPTEST_CASES=20000 cargo test --release --test fuzz_readers`.
 
 use firefront::field::Raster;
