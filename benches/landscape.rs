@@ -63,8 +63,13 @@ fn bench(c: &mut Criterion) {
     // a 4-h fire's front, for the step and its rates
     let mut model = LandscapeFire::new(&land, &weather, &m, LandscapeOptions::default());
     let p = params(&land);
-    let sched =
-        FrontsSchedule { minutes: 240.0, snapshot_every_min: 60.0, dt_max_s: 60.0, distance_resolution_m: 30.0 };
+    let sched = FrontsSchedule {
+        minutes: 240.0,
+        snapshot_every_min: 60.0,
+        dt_max_s: 60.0,
+        distance_resolution_m: 30.0,
+        max_vertices: f64::INFINITY,
+    };
     let run = simulate_fronts(Fronts::from_rings(&[ignition()], 0.0), &mut model, &p, &sched, |_| None, |_| {});
     let front = run.fronts.clone();
     let n = front.vertex_count();

@@ -206,3 +206,21 @@ fn landscape_scenario_with_a_custom_fuel_model() {
     let e = usage_error(&["check", without.to_str().unwrap()], &[]);
     assert!(e.contains("150"), "{e}");
 }
+
+#[test]
+fn fronts_that_outgrow_the_memory_budget_stop_with_exit_1() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("big");
+    let o = out.to_str().unwrap();
+    for args in [
+        vec!["spread", "--landscape", "demo", "--omega-m", "1", "--max-spacing-m", "1", "--minutes", "120"],
+        vec!["spread", "--omega-m", "1", "--minutes", "60"],
+    ] {
+        let mut a = args.clone();
+        a.extend(["--max-memory", "2M", "--out", o]);
+        let (code, _, e) = firefront(&a);
+        assert_eq!(code, 1, "{a:?}: {e}");
+        assert!(e.contains("memory budget") && e.contains("vertices"), "{e}");
+        assert!(!out.exists(), "nothing written");
+    }
+}

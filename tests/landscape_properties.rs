@@ -62,7 +62,7 @@ proptest! {
             max_spacing_m: 60.0,
             islands: Islands::Keep { min_area_m2: 1800.0 },
         };
-        let sched = FrontsSchedule { minutes: 40.0, snapshot_every_min: 10.0, dt_max_s: 60.0, distance_resolution_m: 30.0 };
+        let sched = FrontsSchedule { minutes: 40.0, snapshot_every_min: 10.0, dt_max_s: 60.0, distance_resolution_m: 30.0, max_vertices: f64::INFINITY };
         let mut area = fronts.area_m2();
         let mut failures: Vec<String> = Vec::new();
         simulate_fronts(fronts, &mut model, &p, &sched, |_| None, |f| {

@@ -73,7 +73,13 @@ fn plane_slope_matches_the_projected_minkowski_oracle() {
     let centre = pt(503_000.0, 4_003_000.0);
     let r0 = 1.0;
     let fronts = Fronts::from_rings(&[regular_polygon(centre, r0, 64)], 0.0);
-    let sched = FrontsSchedule { minutes: 60.0, snapshot_every_min: 30.0, dt_max_s: 60.0, distance_resolution_m: 10.0 };
+    let sched = FrontsSchedule {
+        minutes: 60.0,
+        snapshot_every_min: 30.0,
+        dt_max_s: 60.0,
+        distance_resolution_m: 10.0,
+        max_vertices: f64::INFINITY,
+    };
     let run = simulate_fronts(fronts, &mut model, &params(&land, 10.0), &sched, |_| None, |_| {});
     assert_eq!(run.fronts.polygons.len(), 1);
     let ring = &run.fronts.polygons[0].outer;
@@ -138,7 +144,13 @@ fn the_fire_wraps_around_a_lake_and_keeps_it_as_a_hole() {
     let m = MoistureTable::uniform(moisture());
     let mut model = LandscapeFire::new(&land, &weather, &m, LandscapeOptions { waf: Some(0.4), ..Default::default() });
     let fronts = Fronts::from_rings(&[regular_polygon(pt(1500.0, 1300.0), 2.0, 32)], 0.0);
-    let sched = FrontsSchedule { minutes: 90.0, snapshot_every_min: 30.0, dt_max_s: 60.0, distance_resolution_m: 10.0 };
+    let sched = FrontsSchedule {
+        minutes: 90.0,
+        snapshot_every_min: 30.0,
+        dt_max_s: 60.0,
+        distance_resolution_m: 10.0,
+        max_vertices: f64::INFINITY,
+    };
     let mut arrival = ArrivalGrid::new(land.grid);
     let mut area = 0.0;
     let run = simulate_fronts(
@@ -183,7 +195,13 @@ fn two_ignitions_on_a_landscape_merge() {
         vec![regular_polygon(pt(600.0, 600.0), 2.0, 16), regular_polygon(pt(800.0, 600.0), 2.0, 16)];
     let fronts = Fronts::from_rings(&rings, 0.0);
     assert_eq!(fronts.polygons.len(), 2);
-    let sched = FrontsSchedule { minutes: 60.0, snapshot_every_min: 15.0, dt_max_s: 60.0, distance_resolution_m: 10.0 };
+    let sched = FrontsSchedule {
+        minutes: 60.0,
+        snapshot_every_min: 15.0,
+        dt_max_s: 60.0,
+        distance_resolution_m: 10.0,
+        max_vertices: f64::INFINITY,
+    };
     let run = simulate_fronts(fronts, &mut model, &params(&land, 15.0), &sched, |_| None, |_| {});
     assert_eq!(run.snapshots.first().map(|s| s.polygons.len()), Some(2));
     assert_eq!(run.fronts.polygons.len(), 1, "merged");
@@ -201,7 +219,13 @@ fn rasters_report_the_head_where_the_head_crossed() {
     let opt = LandscapeOptions { waf: Some(0.4), ..Default::default() };
     let mut model = LandscapeFire::new(&land, &weather, &m, opt);
     let fronts = Fronts::from_rings(&[regular_polygon(pt(600.0, 1200.0), 2.0, 32)], 0.0);
-    let sched = FrontsSchedule { minutes: 60.0, snapshot_every_min: 60.0, dt_max_s: 60.0, distance_resolution_m: 10.0 };
+    let sched = FrontsSchedule {
+        minutes: 60.0,
+        snapshot_every_min: 60.0,
+        dt_max_s: 60.0,
+        distance_resolution_m: 10.0,
+        max_vertices: f64::INFINITY,
+    };
     let mut arrival = ArrivalGrid::new(land.grid);
     simulate_fronts(fronts, &mut model, &params(&land, 15.0), &sched, |_| None, |a| arrival.record(a));
     let r = behaviour_rasters(&mut model, &arrival);

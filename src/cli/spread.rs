@@ -1,7 +1,7 @@
 //! `firefront spread`: the fire alone, on the truth fields.
 
 use clap::Args;
-use firefront::fire::simulate::simulate;
+use firefront::fire::simulate::simulate_within;
 use firefront::fire::Front;
 use firefront::output::{geojson, perimeters, prepare_out_dir, write_atomic};
 use firefront::scenario::FieldKind;
@@ -167,14 +167,18 @@ pub fn run(a: SpreadArgs) -> Result<()> {
     let dir = staged.dir().to_path_buf();
     let p = s.step_params();
     let start = Instant::now();
-    let run = simulate(
+    let (limit, _) = firefront::budget::budget();
+    let max_vertices = limit as f64 / firefront::mission::closed_loop::RING_VERTEX_BYTES;
+    let run = simulate_within(
         Front::new(s.ignition_ring(), 0.0),
         &inputs,
         &p,
         s.time.duration_min,
         s.time.snapshot_every_min,
         "true",
-    );
+        max_vertices,
+    )
+    .map_err(|g| outgrown_error(g.vertices, g.run.front.t_min, limit))?;
     let wall_s = start.elapsed().as_secs_f64();
 
     write_atomic(&dir.join("perimeters.csv"), perimeters::perimeters_csv(&run.snapshots).as_bytes())?;
@@ -211,4 +215,15 @@ pub fn run(a: SpreadArgs) -> Result<()> {
         out.display()
     );
     Ok(())
+}
+
+/// The run-time failure of a fire whose vertices outgrew the memory budget.
+pub fn outgrown_error(vertices: usize, t_min: f64, budget_bytes: u64) -> firefront::Error {
+    firefront::Error::Runtime(format!(
+        "the fire's perimeters grew to {vertices} vertices at t = {t_min:.1} min; at {} B a vertex \
+         that is more than the memory budget ({}): a larger --omega-m (or --max-spacing-m), a \
+         shorter run or --max-memory",
+        firefront::mission::closed_loop::RING_VERTEX_BYTES,
+        firefront::budget::human(budget_bytes as f64)
+    ))
 }

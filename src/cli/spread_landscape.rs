@@ -515,7 +515,10 @@ pub fn run(
         max_spacing_m: max_spacing,
         islands: Islands::Keep { min_area_m2: 2.0 * cell * cell },
     };
-    let schedule = FrontsSchedule { minutes, snapshot_every_min: every, dt_max_s, distance_resolution_m: dres };
+    let (limit, _) = firefront::budget::budget();
+    let max_vertices = limit as f64 / firefront::mission::closed_loop::RING_VERTEX_BYTES;
+    let schedule =
+        FrontsSchedule { minutes, snapshot_every_min: every, dt_max_s, distance_resolution_m: dres, max_vertices };
     let start = Instant::now();
     let mut arrival = ArrivalGrid::new(g);
     let fronts = Fronts::from_rings(&rings, 0.0);
@@ -533,6 +536,9 @@ pub fn run(
         }
     };
     let run = simulate_fronts(fronts, &mut model, &params, &schedule, breaks, |after| arrival.record(after));
+    if let Some(v) = run.outgrown {
+        return Err(super::spread::outgrown_error(v, run.fronts.t_min, limit));
+    }
     let sim_s = start.elapsed().as_secs_f64();
     let rasters = behaviour_rasters(&mut model, &arrival);
     let rasters_s = start.elapsed().as_secs_f64() - sim_s;
