@@ -387,3 +387,32 @@ fn bad_state_json_keys_exit_2_naming_the_file_and_key() {
     assert_eq!(code, 2, "{e}");
     assert!(e.contains("torn/state.json") && e.contains("JSON"), "{e}");
 }
+
+#[test]
+fn members_that_outgrow_the_memory_budget_stop_with_exit_1() {
+    let dir = tempfile::tempdir().unwrap();
+    let paper = common::run(&["scenario", "paper"], &[]);
+    let text = String::from_utf8_lossy(&paper.stdout).replace("omega_m = 50.0", "omega_m = 1.0");
+    let toml = dir.path().join("fine.toml");
+    std::fs::write(&toml, text).unwrap();
+    let out = dir.path().join("f");
+    let o = common::run(
+        &[
+            "forecast",
+            "--scenario",
+            toml.to_str().unwrap(),
+            "--members",
+            "16",
+            "--backend",
+            "cpu",
+            "--max-memory",
+            "3M",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &[],
+    );
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(e.contains("members' perimeters grew") && e.contains("memory budget"), "{e}");
+}

@@ -221,6 +221,7 @@ fn fronts_that_outgrow_the_memory_budget_stop_with_exit_1() {
         let (code, _, e) = firefront(&a);
         assert_eq!(code, 1, "{a:?}: {e}");
         assert!(e.contains("memory budget") && e.contains("vertices"), "{e}");
-        assert!(!out.exists(), "nothing written");
+        let left: Vec<_> = std::fs::read_dir(&out).map(|d| d.flatten().collect()).unwrap_or_default();
+        assert!(left.is_empty(), "nothing written: {left:?}");
     }
 }

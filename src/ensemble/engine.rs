@@ -13,6 +13,11 @@ use serde::Serialize;
 use std::borrow::Cow;
 use std::time::Instant;
 
+/// Memory a member's ring vertex costs while the ensemble steps, B: the f32 ring, the packed
+/// kernel input and output, and the f64 working copies of a topology group, counted
+/// generously.
+pub const MEMBER_VERTEX_BYTES: f64 = 128.0;
+
 /// Seconds spent per phase (summed over steps).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 pub struct Timings {
@@ -259,6 +264,26 @@ impl Ensemble {
         }
         self.steps_done += 1;
         self.t_min += self.step_params.dt_s / 60.0;
+        self.check_growth()
+    }
+
+    /// The members' rings grow at run time, so their size cannot be checked before the run:
+    /// after each step their vertices, at [`MEMBER_VERTEX_BYTES`] each, must fit the memory
+    /// budget (exit 1 naming the count otherwise).
+    fn check_growth(&self) -> Result<()> {
+        let vertices = self.packed_vertices();
+        let (limit, source) = crate::budget::budget();
+        let need = vertices as f64 * MEMBER_VERTEX_BYTES;
+        if need > limit as f64 {
+            return Err(crate::Error::Runtime(format!(
+                "the members' perimeters grew to {vertices} vertices at t = {:.1} min; at {MEMBER_VERTEX_BYTES} B \
+                 a vertex they need {}, more than the memory budget ({}, {source}): fewer --members, a larger \
+                 Ω, a shorter horizon, or --max-memory",
+                self.t_min,
+                crate::budget::human(need),
+                crate::budget::human(limit as f64)
+            )));
+        }
         Ok(())
     }
 

@@ -479,7 +479,11 @@ mod tests {
         let mut rng = crate::ensemble::rng::CounterRng::new(7, 0, 0);
         let p = FrontsParams { islands: Islands::Keep { min_area_m2: 10.0 }, ..params() };
         for k in 0..60 {
-            let inputs = FireInputs::uniform(2.0 + 3.0 * rng.uniform(), 4.0 * rng.uniform(), rng.uniform() * 6.28);
+            let inputs = FireInputs::uniform(
+                2.0 + 3.0 * rng.uniform(),
+                4.0 * rng.uniform(),
+                rng.uniform() * std::f64::consts::TAU,
+            );
             let mut m = FieldModel { inputs: &inputs, lb_max: 8.0 };
             let wobble = |r0: f64, amp: f64, freq: f64, n: usize| -> Vec<Point> {
                 (0..n)
