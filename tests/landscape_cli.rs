@@ -150,6 +150,8 @@ fn landscape_refusals_name_the_flag_or_file() {
     assert!(e.contains("/nonexistent/x.lcp"), "{e}");
     let e = usage_error(&["spread", "--landscape", "demo", "--wind-20ft-m-s", "1e9", "--out", o], &[]);
     assert!(e.contains("--wind-20ft-m-s"), "{e}");
+    let e = usage_error(&["spread", "--landscape", "demo", "--omega-m", "0.5", "--out", o], &[]);
+    assert!(e.contains("--omega-m") && e.contains("tenth of the cell"), "{e}");
     let e = usage_error(&["spread", "--landscape", "demo", "--fuel-moisture", "6,7,8", "--out", o], &[]);
     assert!(e.contains("--fuel-moisture"), "{e}");
     // the middle of the demo's lake
@@ -213,11 +215,25 @@ fn fronts_that_outgrow_the_memory_budget_stop_with_exit_1() {
     let out = dir.path().join("big");
     let o = out.to_str().unwrap();
     for args in [
-        vec!["spread", "--landscape", "demo", "--omega-m", "1", "--max-spacing-m", "1", "--minutes", "120"],
-        vec!["spread", "--omega-m", "1", "--minutes", "60"],
+        vec![
+            "spread",
+            "--landscape",
+            "demo",
+            "--omega-m",
+            "3",
+            "--max-spacing-m",
+            "3",
+            "--minutes",
+            "300",
+            "--snapshot-every-min",
+            "5",
+            "--max-memory",
+            "1M",
+        ],
+        vec!["spread", "--omega-m", "1", "--minutes", "60", "--max-memory", "2M"],
     ] {
         let mut a = args.clone();
-        a.extend(["--max-memory", "2M", "--out", o]);
+        a.extend(["--out", o]);
         let (code, _, e) = firefront(&a);
         assert_eq!(code, 1, "{a:?}: {e}");
         assert!(e.contains("memory budget") && e.contains("vertices"), "{e}");

@@ -453,10 +453,24 @@ pub fn run(
     let minutes =
         check_range("--minutes", c.minutes.unwrap_or(120.0), 1e-3, firefront::limits::MAX_DURATION_MIN, "min")?;
     let dt_max_s = check_range("--dt-s", c.dt_s.unwrap_or(600.0), 0.01, firefront::limits::MAX_DT_S, "s")?;
-    let omega = check_range("--omega-m", c.omega_m.unwrap_or(cell), firefront::limits::MIN_OMEGA_M, 1e5, "m")?;
-    let max_spacing =
-        check_range("--max-spacing-m", a.max_spacing_m.unwrap_or(2.0 * cell), omega / 2.0, 1e6, "m (at least Ω/2)")?;
-    let dres = check_range("--distance-resolution-m", a.distance_resolution_m.unwrap_or(cell), 0.1, 1e5, "m")?;
+    // Vertices and steps finer than a tenth of a cell add nothing (fuels, terrain and wind are
+    // constant within a cell) and would let a run grow without end: the floors below.
+    let tenth = (cell / 10.0).max(firefront::limits::MIN_OMEGA_M);
+    let omega = check_range("--omega-m", c.omega_m.unwrap_or(cell), tenth, 1e5, "m (at least a tenth of the cell)")?;
+    let max_spacing = check_range(
+        "--max-spacing-m",
+        a.max_spacing_m.unwrap_or(2.0 * cell),
+        (omega / 2.0).max(tenth),
+        1e6,
+        "m (at least Ω/2 and a tenth of the cell)",
+    )?;
+    let dres = check_range(
+        "--distance-resolution-m",
+        a.distance_resolution_m.unwrap_or(cell),
+        tenth,
+        1e5,
+        "m (at least a tenth of the cell)",
+    )?;
     let every = check_range("--snapshot-every-min", c.snapshot_every_min.unwrap_or(60.0), 1e-3, 1e6, "min")?;
     if minutes / every > firefront::limits::MAX_SNAPSHOTS {
         return Err(Error::usage(
