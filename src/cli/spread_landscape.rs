@@ -376,6 +376,12 @@ fn ignitions(
             }
             p
         }
+        (None, None) if land.source == "demo" => {
+            let (dx, dy) = firefront::landscape::demo::DEMO_IGNITION_M;
+            let p = pt(g.x_min_m + dx, g.y_min_m + dy);
+            notices.push(format!("no ignition given: the demo's, at ({:.1}, {:.1}), south-west of its lake", p.x, p.y));
+            p
+        }
         (None, None) => {
             let p = nearest_burnable_to_centre(land, model).ok_or_else(|| Error::Invalid {
                 path: land.source.clone(),

@@ -22,6 +22,10 @@ pub const DEMO_Y_MIN_M: f64 = 2_040_000.0;
 pub const DEMO_LAKE_CENTRE_M: (f64, f64) = (3300.0, 2400.0);
 pub const DEMO_LAKE_SEMI_AXES_M: (f64, f64) = (160.0, 120.0);
 
+/// Where a demo fire starts when no ignition is given, m from the south-west corner: on grass
+/// south-west of the lake, so the default wind (from the south-west) drives it around the lake.
+pub const DEMO_IGNITION_M: (f64, f64) = (2700.0, 1800.0);
+
 /// (x, y) m from the south-west corner, height m, σ m of each hill.
 const HILLS: [(f64, f64, f64, f64); 3] =
     [(1500.0, 4300.0, 380.0, 700.0), (4400.0, 4000.0, 450.0, 900.0), (4200.0, 1200.0, 220.0, 600.0)];
