@@ -4,11 +4,10 @@
 use clap::Args;
 use firefront::behave::crown::CrownMethod;
 use firefront::behave::surface::FuelMoisture;
-use firefront::crs::Crs;
 use firefront::fire::arrival::ArrivalGrid;
 use firefront::fire::behaviour_rasters::behaviour_rasters;
 use firefront::fire::fronts::{Fronts, FrontsParams, Islands};
-use firefront::fire::landscape_model::{LandscapeFire, LandscapeOptions};
+use firefront::fire::landscape_model::{next_weather_change_min, LandscapeFire, LandscapeOptions};
 use firefront::fire::simulate::{simulate_fronts, FrontsSchedule};
 use firefront::geometry::aabb::Aabb;
 use firefront::geometry::ring::regular_polygon;
@@ -16,7 +15,7 @@ use firefront::geometry::RediscretiseParams;
 use firefront::landscape::barriers::barrier_cells;
 use firefront::landscape::Landscape;
 use firefront::math::{pt, Point};
-use firefront::output::{fmt_f64, geojson, prepare_out_dir, write_atomic};
+use firefront::output::{geojson, perimeters, prepare_out_dir, write_atomic};
 use firefront::weather::fms::{check_moisture, parse_fuel_moisture, read_fms};
 use firefront::weather::{MoistureTable, Weather};
 use firefront::{Error, Result};
@@ -324,11 +323,7 @@ fn ignitions(
         if c.ignition_x_m.is_some() || c.ignition_y_m.is_some() {
             return Err(Error::usage("--ignition", "give --ignition or --ignition-x-m/--ignition-y-m, not both"));
         }
-        let crs = land.crs.clone();
-        let f = firefront::vector_input::read_vector_file(path, |lon, lat| match &crs {
-            Some(crs) => crs.from_wgs84(lon, lat),
-            None => Err("the landscape has no CRS, so WGS84 coordinates cannot be placed on it".into()),
-        })?;
+        let f = read_on_landscape(path, land)?;
         notices.extend(f.notices.iter().cloned());
         let mut rings: Vec<Vec<Point>> = f.rings.into_iter().map(|(_, r)| r).collect();
         rings.extend(f.points.iter().map(|&(_, p)| regular_polygon(p, radius, vertices)));
@@ -404,6 +399,14 @@ fn ignitions(
         }
     }
     Ok(vec![regular_polygon(p, radius, vertices)])
+}
+
+/// An ignition or barrier file in the landscape's coordinates (GeoJSON's WGS84 through its CRS).
+fn read_on_landscape(path: &std::path::Path, land: &Landscape) -> Result<firefront::vector_input::VectorFeatures> {
+    firefront::vector_input::read_vector_file(path, |lon, lat| match &land.crs {
+        Some(crs) => crs.from_wgs84(lon, lat),
+        None => Err("the landscape has no CRS, so WGS84 coordinates cannot be placed on it".into()),
+    })
 }
 
 fn nearest_burnable_to_centre(land: &Landscape, model: &LandscapeFire) -> Option<Point> {
@@ -510,11 +513,7 @@ pub fn run(
         model = model.with_gridded_wind(g);
     }
     if let Some(path) = &a.barriers {
-        let crs = land.crs.clone();
-        let f = firefront::vector_input::read_vector_file(path, |lon, lat| match &crs {
-            Some(crs) => crs.from_wgs84(lon, lat),
-            None => Err("the landscape has no CRS, so WGS84 coordinates cannot be placed on it".into()),
-        })?;
+        let f = read_on_landscape(path, &land)?;
         let rings: Vec<Vec<Point>> = f.rings.iter().map(|(_, r)| r.clone()).collect();
         let cells = barrier_cells(&land.grid, &f.lines, &rings);
         notices.push(format!("barriers: {} cells made non-burnable", cells.len()));
@@ -543,18 +542,7 @@ pub fn run(
     let mut arrival = ArrivalGrid::new(g);
     let fronts = Fronts::from_rings(&rings, 0.0);
     arrival.record(&fronts);
-    let breaks = {
-        let w = &weather;
-        let gw = gridded.as_ref();
-        move |t: f64| {
-            let a = w.next_change_min(t);
-            let b = gw.and_then(|g| g.next_change_min(t));
-            match (a, b) {
-                (Some(a), Some(b)) => Some(a.min(b)),
-                (a, b) => a.or(b),
-            }
-        }
-    };
+    let breaks = |t: f64| next_weather_change_min(&weather, gridded.as_ref(), t);
     let run = simulate_fronts(fronts, &mut model, &params, &schedule, breaks, |after| arrival.record(after));
     if let Some(v) = run.outgrown {
         return Err(super::spread::outgrown_error(v, run.fronts.t_min, limit));
@@ -563,11 +551,17 @@ pub fn run(
     let rasters = behaviour_rasters(&mut model, &arrival);
     let rasters_s = start.elapsed().as_secs_f64() - sim_s;
 
-    write_atomic(&dir.join("perimeters.csv"), perimeters_csv(&run.snapshots, &weather).as_bytes())?;
+    write_atomic(
+        &dir.join("perimeters.csv"),
+        perimeters::fronts_csv(&run.snapshots, |t| weather.clock_at(t), "spread").as_bytes(),
+    )?;
     let crs = land.crs.as_ref();
     match crs {
         Some(crs) => {
-            let features: Vec<Value> = run.snapshots.iter().map(|f| multipolygon_feature(crs, f, &weather)).collect();
+            let features: Vec<Value> = run.snapshots.iter().map(|f| {
+                    let props = json!({ "t_min": f.t_min, "clock": weather.clock_at(f.t_min), "role": "spread", "area_m2": f.area_m2() });
+                    geojson::multipolygon_feature(crs, &f.polygons, props)
+                }).collect();
             write_atomic(
                 &dir.join("perimeters.geojson"),
                 serde_json::to_string(&geojson::collection(features)).expect("json").as_bytes(),
@@ -628,46 +622,4 @@ pub fn run(
         if crs.is_some() { ", perimeters.geojson" } else { "" },
     );
     Ok(())
-}
-
-/// `t_min,clock,role,polygon,ring,vertex,x_m,y_m`: ring 0 the outer ring (CCW), then the holes
-/// (CW); `clock` empty without a clock start.
-fn perimeters_csv(snapshots: &[Fronts], weather: &Weather) -> String {
-    let mut s = String::from("t_min,clock,role,polygon,ring,vertex,x_m,y_m\n");
-    for f in snapshots {
-        let t = fmt_f64(f.t_min);
-        let clock = weather.clock_at(f.t_min).unwrap_or_default();
-        for (k, poly) in f.polygons.iter().enumerate() {
-            for (r, ring) in std::iter::once(&poly.outer).chain(&poly.holes).enumerate() {
-                for (i, p) in ring.iter().enumerate() {
-                    s.push_str(&format!("{t},{clock},spread,{k},{r},{i},{:.3},{:.3}\n", p.x, p.y));
-                }
-            }
-        }
-    }
-    s
-}
-
-/// A MultiPolygon feature (RFC 7946: WGS84, outer rings CCW, holes CW, rings closed).
-fn multipolygon_feature(crs: &Crs, f: &Fronts, weather: &Weather) -> Value {
-    let ring = |r: &[Point]| -> Vec<[f64; 2]> {
-        let mut c: Vec<[f64; 2]> = r
-            .iter()
-            .map(|p| match crs.to_wgs84(p.x, p.y) {
-                Ok((lon, lat)) => [(lon * 1e7).round() / 1e7, (lat * 1e7).round() / 1e7],
-                Err(_) => [f64::NAN, f64::NAN],
-            })
-            .collect();
-        if let Some(&first) = c.first() {
-            c.push(first);
-        }
-        c
-    };
-    let polys: Vec<Vec<Vec<[f64; 2]>>> =
-        f.polygons.iter().map(|p| std::iter::once(&p.outer).chain(&p.holes).map(|r| ring(r)).collect()).collect();
-    json!({
-        "type": "Feature",
-        "geometry": { "type": "MultiPolygon", "coordinates": polys },
-        "properties": { "t_min": f.t_min, "clock": weather.clock_at(f.t_min), "role": "spread", "area_m2": f.area_m2() },
-    })
 }

@@ -437,15 +437,20 @@ mod tests {
         assert!((f.area_m2() - expect).abs() / expect < 0.03, "{} vs {expect}", f.area_m2());
     }
 
+    /// A burned ring of radius 400 m around an unburned disc of radius 100 m.
+    fn ring_around_an_island() -> Fronts {
+        let outer = regular_polygon(pt(1000.0, 1000.0), 400.0, 120);
+        let mut hole = regular_polygon(pt(1000.0, 1000.0), 100.0, 60);
+        hole.reverse();
+        Fronts { polygons: vec![Polygon { outer, holes: vec![hole] }], t_min: 0.0 }
+    }
+
     #[test]
     fn a_burnable_island_burns_inward() {
         // a ring burned around an unburned square: the hole shrinks at R and disappears
         let inputs = FireInputs::uniform(3.0, 0.0, 0.0);
         let mut m = FieldModel { inputs: &inputs, lb_max: 8.0 };
-        let outer = regular_polygon(pt(1000.0, 1000.0), 400.0, 120);
-        let mut hole = regular_polygon(pt(1000.0, 1000.0), 100.0, 60);
-        hole.reverse();
-        let mut f = Fronts { polygons: vec![Polygon { outer, holes: vec![hole] }], t_min: 0.0 };
+        let mut f = ring_around_an_island();
         let p = params();
         f.step(&mut m, 600.0, &p); // 10 min: hole radius 100 → 70
         check_invariants(&f);
@@ -463,10 +468,7 @@ mod tests {
     fn fill_rule_drops_pockets() {
         let inputs = FireInputs::uniform(3.0, 0.0, 0.0);
         let mut m = FieldModel { inputs: &inputs, lb_max: 8.0 };
-        let outer = regular_polygon(pt(1000.0, 1000.0), 400.0, 120);
-        let mut hole = regular_polygon(pt(1000.0, 1000.0), 100.0, 60);
-        hole.reverse();
-        let mut f = Fronts { polygons: vec![Polygon { outer, holes: vec![hole] }], t_min: 0.0 };
+        let mut f = ring_around_an_island();
         let p = FrontsParams { islands: Islands::Fill, ..params() };
         f.step(&mut m, 60.0, &p);
         assert!(f.polygons[0].holes.is_empty());

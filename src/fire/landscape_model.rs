@@ -17,14 +17,14 @@
 use crate::behave::crown::{CrownMethod, FireType};
 use crate::behave::fuel_models::{lookup, Fuel};
 use crate::behave::surface::SurfaceOptions;
-use crate::behave::units::{ft_per_min_to_m_per_s, m_per_s_to_ft_per_min, m_per_s_to_mi_per_h, slope_pct_to_deg};
+use crate::behave::units::{ft_per_min_to_m_per_s, m_per_s_to_ft_per_min, m_per_s_to_mi_per_h};
 use crate::behave::{Behavior, FireBehavior, Stand, Wind};
 use crate::fire::ellipse::length_to_breadth;
 use crate::fire::ellipse::EllipseParams;
 use crate::fire::fronts::SpreadModel;
 use crate::fire::terrain::{GroundEllipse, SlopePlane};
 use crate::landscape::{CellLayers, Landscape};
-use crate::math::{Point, Vector};
+use crate::math::Point;
 use crate::weather::gridded::GriddedWind;
 use crate::weather::{MoistureTable, Weather};
 use std::collections::{HashMap, HashSet};
@@ -152,16 +152,6 @@ impl<'a> LandscapeFire<'a> {
         self.gridded = Some(gridded);
         self.period = usize::MAX;
         self
-    }
-
-    /// The next time after `t_min` at which the weather or the gridded wind changes.
-    pub fn next_change_min(&self, t_min: f64) -> Option<f64> {
-        let a = self.weather.next_change_min(t_min);
-        let b = self.gridded.and_then(|g| g.next_change_min(t_min));
-        match (a, b) {
-            (Some(a), Some(b)) => Some(a.min(b)),
-            (a, b) => a.or(b),
-        }
     }
 
     /// Make these cells non-burnable (barriers).
@@ -293,11 +283,6 @@ impl<'a> LandscapeFire<'a> {
         }
     }
 
-    /// Slope angle of a cell, degrees (for outputs).
-    pub fn slope_deg(&self, index: usize) -> f64 {
-        slope_pct_to_deg(self.land.slope_pct[index] as f64)
-    }
-
     fn passable(&self, col: i64, row: i64) -> bool {
         let g = &self.land.grid;
         if col < 0 || row < 0 || col >= g.ncols as i64 || row >= g.nrows as i64 {
@@ -381,10 +366,15 @@ impl SpreadModel for LandscapeFire<'_> {
     }
 }
 
-/// The horizontal unit vector of a map azimuth (degrees clockwise from north).
-pub fn azimuth_vector(deg: f64) -> Vector {
-    let (s, c) = deg.to_radians().sin_cos();
-    Vector::new(s, c)
+/// The next time after `t_min` at which the weather or the gridded wind changes (a step must
+/// end there: the cells' behaviour changes).
+pub fn next_weather_change_min(weather: &Weather, gridded: Option<&GriddedWind>, t_min: f64) -> Option<f64> {
+    let a = weather.next_change_min(t_min);
+    let b = gridded.and_then(|g| g.next_change_min(t_min));
+    match (a, b) {
+        (Some(a), Some(b)) => Some(a.min(b)),
+        (a, b) => a.or(b),
+    }
 }
 
 #[cfg(test)]

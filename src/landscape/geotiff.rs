@@ -28,17 +28,8 @@ use std::path::{Path, PathBuf};
 use tiff::decoder::{Decoder, DecodingResult, Limits};
 use tiff::tags::Tag;
 
-/// LANDFIRE's band order of a multi-band landscape GeoTIFF.
-pub const LANDFIRE_BANDS: [&str; 8] = [
-    "elevation",
-    "slope",
-    "aspect",
-    "fuel model",
-    "canopy cover",
-    "canopy height",
-    "canopy base height",
-    "canopy bulk density",
-];
+/// LANDFIRE's band order of a multi-band landscape GeoTIFF: the first eight themes of an `.lcp`.
+pub const LANDFIRE_BANDS: usize = 8;
 
 /// How a file stores slope.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -125,7 +116,7 @@ fn from_bands(raster: Raster, source: &str, units: &GeoTiffUnits) -> std::result
         return Err(vec![format!(
             "wrong band count: {count} band(s); a landscape GeoTIFF has 5, 8 or 10 in LANDFIRE's order ({}) \
              (for one file per layer, name the directory that holds them)",
-            LANDFIRE_BANDS.join(", ")
+            super::lcp::THEME_NAMES[..LANDFIRE_BANDS].join(", ")
         )]);
     }
     let mut notices = Vec::new();

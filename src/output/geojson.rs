@@ -35,8 +35,8 @@ impl GeoRef {
             if c.as_ref().is_none_or(|(k, _)| *k != key) {
                 *c = Some((key, self.crs()));
             }
-            match c.as_ref().map(|(_, crs)| crs.as_ref().map(|crs| crs.to_wgs84(p.x, p.y))) {
-                Some(Ok(Ok((lon, lat)))) => [(lon * 1e7).round() / 1e7, (lat * 1e7).round() / 1e7],
+            match c.as_ref().map(|(_, crs)| crs.as_ref().map(|crs| lon_lat(crs, p))) {
+                Some(Ok(ll)) => ll,
                 _ => [f64::NAN, f64::NAN],
             }
         })
@@ -50,6 +50,30 @@ impl GeoRef {
         }
         c
     }
+}
+
+/// WGS84 `[lon, lat]` of a point in `crs`, degrees, rounded to 1e-7° (about 1 cm); NaN (null in
+/// JSON) for a point the projection cannot take.
+pub fn lon_lat(crs: &Crs, p: Point) -> [f64; 2] {
+    match crs.to_wgs84(p.x, p.y) {
+        Ok((lon, lat)) => [(lon * 1e7).round() / 1e7, (lat * 1e7).round() / 1e7],
+        Err(_) => [f64::NAN, f64::NAN],
+    }
+}
+
+/// A MultiPolygon feature of polygons with holes in `crs` (RFC 7946: WGS84, outer rings CCW,
+/// holes CW, every ring closed).
+pub fn multipolygon_feature(crs: &Crs, polygons: &[crate::geometry::polygon::Polygon], properties: Value) -> Value {
+    let ring = |r: &[Point]| -> Vec<[f64; 2]> {
+        let mut c: Vec<[f64; 2]> = r.iter().map(|&p| lon_lat(crs, p)).collect();
+        if let Some(&first) = c.first() {
+            c.push(first);
+        }
+        c
+    };
+    let coords: Vec<Vec<Vec<[f64; 2]>>> =
+        polygons.iter().map(|p| std::iter::once(&p.outer).chain(&p.holes).map(|r| ring(r)).collect()).collect();
+    json!({ "type": "Feature", "geometry": { "type": "MultiPolygon", "coordinates": coords }, "properties": properties })
 }
 
 /// A Polygon feature.
