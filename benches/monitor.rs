@@ -17,6 +17,7 @@ fn default_run(c: &mut Criterion) {
             seed: 1,
             minutes: 120.0,
             planner,
+            ensemble: None,
         };
         g.bench_function(format!("120min_3uavs_A_{}", planner.name()), |b| {
             b.iter(|| black_box(run_monitor(&cfg).unwrap().e_sws_m))

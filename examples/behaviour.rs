@@ -46,7 +46,15 @@ fn main() {
     let results: Vec<Run> = jobs
         .par_iter()
         .map(|&(h, m, seed)| {
-            let cfg = MonitorConfig { scenario: scenario.clone(), uavs: m, historical: h, seed, minutes, planner };
+            let cfg = MonitorConfig {
+                scenario: scenario.clone(),
+                uavs: m,
+                historical: h,
+                seed,
+                minutes,
+                planner,
+                ensemble: None,
+            };
             let o = run_monitor(&cfg).expect("run");
             (h, m, seed, o.e_sws_m, o.e_swh_m, o.e_mwu_m, o.wall_s)
         })

@@ -19,6 +19,7 @@
 //! and terrain into R, U and the spread direction, with the fire community's conventions (wind
 //! FROM, aspect downslope, slope in percent; see `docs/behave.md`).
 
+pub mod assimilation;
 pub mod behave;
 pub mod budget;
 pub mod crs;

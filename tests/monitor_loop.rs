@@ -14,7 +14,15 @@ fn uniform(ros: f64, wind: f64, toward_deg: f64) -> Scenario {
 }
 
 fn cfg(s: Scenario, uavs: usize, minutes: f64) -> MonitorConfig {
-    MonitorConfig { scenario: s, uavs, historical: Historical::A, seed: 3, minutes, planner: PlannerKind::Paper }
+    MonitorConfig {
+        scenario: s,
+        uavs,
+        historical: Historical::A,
+        seed: 3,
+        minutes,
+        planner: PlannerKind::Paper,
+        ensemble: None,
+    }
 }
 
 #[test]

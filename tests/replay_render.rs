@@ -50,6 +50,7 @@ fn frames() -> Vec<Frame> {
                 sws: ellipse(0.96, 400),
                 swh: ellipse(0.75, 300),
                 mwu: regular_polygon(pt(10_000.0, 10_000.0), 80.0 + 5.0 * t, 80),
+                swe: Vec::new(),
                 uavs,
             }
         })

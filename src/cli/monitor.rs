@@ -1,7 +1,9 @@
 //! `firefront monitor`: the paper's closed-loop multi-UAV monitoring run, with its files.
 
 use clap::Args;
+use firefront::ensemble::kernel::BackendChoice;
 use firefront::math::Point;
+use firefront::mission::swe::SweConfig;
 use firefront::mission::{
     run_monitor_detailed, DetailOptions, Frame, Historical, MonitorConfig, MonitorDetail, PlannerKind,
 };
@@ -33,9 +35,59 @@ pub struct MonitorArgs {
     /// Planner: `paper` (Algorithm 1) or `circulate` (Casbeer et al. 2006 baseline).
     #[arg(long, value_enum, default_value_t = PlannerKind::Paper)]
     pub planner: PlannerKind,
+    /// The estimate the UAVs plan on: `sws` (the paper's system) or `ensemble` (an assimilating
+    /// ensemble, SWE, run beside SWS, SWH and MWU; the UAVs then plan on SWE).
+    #[arg(long, value_enum, default_value_t = EstimatorChoice::Sws)]
+    pub estimator: EstimatorChoice,
+    /// Members of the assimilating ensemble (with `--estimator ensemble`).
+    #[arg(long, default_value_t = 256, allow_negative_numbers = true)]
+    pub members: i64,
+    /// Where the ensemble's Huygens kernel runs: `auto` (a real GPU if there is one, else the
+    /// CPU), `cpu` or `gpu` (any adapter, lavapipe included; an error when there is none).
+    #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
+    pub backend: BackendChoice,
+    /// The ensemble takes the UAVs' observations this often, s (a multiple of the time step).
+    #[arg(long, default_value_t = 30.0, allow_negative_numbers = true)]
+    pub assimilate_every_s: f64,
     /// Output directory.
     #[arg(long, default_value = "out/monitor")]
     pub out: PathBuf,
+}
+
+/// The estimate the UAVs plan on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum EstimatorChoice {
+    /// The paper's system (model on the fused perimeter and fields).
+    Sws,
+    /// The assimilating ensemble (SWE).
+    Ensemble,
+}
+
+/// The ensemble's settings from the flags (None for `--estimator sws`, which has no ensemble
+/// and ignores its flags).
+fn ensemble_config(a: &MonitorArgs, dt_s: f64) -> Result<Option<SweConfig>> {
+    if a.estimator == EstimatorChoice::Sws {
+        return Ok(None);
+    }
+    if !(2..=firefront::limits::MAX_MEMBERS as i64).contains(&a.members) {
+        return Err(Error::usage(
+            "--members",
+            format!("must be between 2 and {} (got {})", firefront::limits::MAX_MEMBERS, a.members),
+        ));
+    }
+    let every = a.assimilate_every_s;
+    if !(every.is_finite() && every >= dt_s && every <= 3600.0) {
+        return Err(Error::usage(
+            "--assimilate-every-s",
+            format!("must be between the time step ({} s) and 3600 s (got {every})", fmt_f64(dt_s)),
+        ));
+    }
+    Ok(Some(SweConfig {
+        members: a.members as usize,
+        backend: a.backend,
+        assimilate_every_s: every,
+        ..SweConfig::default()
+    }))
 }
 
 /// Most UAVs a run accepts.
@@ -67,6 +119,7 @@ pub fn run(a: MonitorArgs) -> Result<()> {
         return Err(Error::usage("uavs.count", format!("at most {MAX_UAVS} UAVs (got {})", s.uavs.count)));
     }
     let historical = Historical::parse(&s.historical.scenario).expect("checked");
+    let ensemble = ensemble_config(&a, s.time.dt_s)?;
     let out = prepare_out_dir(&a.out, "--out")?;
     let cfg = MonitorConfig {
         scenario: s.clone(),
@@ -75,6 +128,7 @@ pub fn run(a: MonitorArgs) -> Result<()> {
         seed: s.seed,
         minutes: s.time.duration_min,
         planner,
+        ensemble,
     };
     eprintln!(
         "monitor: {} min, {} UAV(s), historical {}, seed {}, planner {} …",
@@ -84,7 +138,13 @@ pub fn run(a: MonitorArgs) -> Result<()> {
         cfg.seed,
         planner.name()
     );
+    if let Some(e) = &cfg.ensemble {
+        eprintln!("  with an assimilating ensemble of {} members (SWE; the UAVs plan on it)", e.members);
+    }
     let d = run_monitor_detailed(&cfg, &DetailOptions::full())?;
+    if let Some(n) = &d.notice {
+        eprintln!("{n}");
+    }
     let staged = firefront::staged::Staged::new(&out)?;
     let written = write_outputs(staged.dir(), &cfg, &d)?;
     staged.commit()?;
@@ -103,6 +163,17 @@ pub fn run(a: MonitorArgs) -> Result<()> {
     println!("  SWS (system: model on fused perimeter and fields)  {:>9.1} m", o.e_sws_m);
     println!("  SWH (model on historical fields only)              {:>9.1} m", o.e_swh_m);
     println!("  MWU (UAV measurements only, no model)              {:>9.1} m", o.e_mwu_m);
+    if let Some(w) = &o.swe {
+        println!("  SWE (assimilating ensemble, P50 of {} members)     {:>9.1} m", w.members, w.e_swe_m);
+        println!(
+            "SWE calibration: spread/skill {:.2}, P10–P90 band coverage {:.0} %, front CRPS {:.1} m ({} analyses, backend {})",
+            w.spread_skill_ratio,
+            100.0 * w.band_coverage,
+            w.crps_front_m,
+            w.analyses,
+            w.backend
+        );
+    }
     println!("wrote {}/{{{}}}", out.display(), written.join(", "));
     Ok(())
 }
@@ -127,7 +198,12 @@ pub fn metrics_csv(d: &MonitorDetail) -> String {
             h.push_str(&format!(",{name}_{r}{unit}"));
         }
     }
-    h.push_str(",true_area_m2,sws_area_m2,swh_area_m2,mwu_area_m2,airborne_uavs\n");
+    h.push_str(",true_area_m2,sws_area_m2,swh_area_m2,mwu_area_m2,airborne_uavs");
+    let swe = d.outcome.swe.is_some();
+    if swe {
+        h.push_str(",eps_swe_m,lw_swe_m,swe_area_m2,spread_swe_m,skill_swe_m,band_coverage_swe,crps_front_swe_m");
+    }
+    h.push('\n');
     let mut s = h;
     for m in &d.outcome.minutes {
         let mut row = vec![f(m.t_min), f(m.eps_sws_m), f(m.eps_swh_m), f(m.eps_mwu_m), f(m.true_perimeter_m)];
@@ -137,6 +213,29 @@ pub fn metrics_csv(d: &MonitorDetail) -> String {
         }
         row.extend([m.true_area_m2, m.sws_area_m2, m.swh_area_m2, m.mwu_area_m2].map(f));
         row.push(m.airborne.to_string());
+        if swe {
+            let w = m.swe.unwrap_or(firefront::mission::swe::SweMinute {
+                eps_swe_m: f64::NAN,
+                lw_swe_m: f64::NAN,
+                swe_area_m2: f64::NAN,
+                spread_swe_m: f64::NAN,
+                skill_swe_m: f64::NAN,
+                band_coverage_swe: f64::NAN,
+                crps_front_swe_m: f64::NAN,
+            });
+            row.extend(
+                [
+                    w.eps_swe_m,
+                    w.lw_swe_m,
+                    w.swe_area_m2,
+                    w.spread_swe_m,
+                    w.skill_swe_m,
+                    w.band_coverage_swe,
+                    w.crps_front_swe_m,
+                ]
+                .map(f),
+            );
+        }
         s.push_str(&row.join(","));
         s.push('\n');
     }
@@ -193,6 +292,21 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
         "final_true_area_m2": o.minutes.last().map(|m| m.true_area_m2),
         "wall_s": o.wall_s,
     });
+    let mut summary = summary;
+    if let Some(w) = &o.swe {
+        let extra = json!({
+            "estimator": "ensemble",
+            "E_swe_m": w.e_swe_m,
+            "E_swe_length_weighted_m": w.e_swe_lw_m,
+            "spread_skill_ratio": w.spread_skill_ratio,
+            "band_coverage": w.band_coverage,
+            "crps_front_m": w.crps_front_m,
+            "ensemble": w,
+        });
+        if let (Some(obj), Some(more)) = (summary.as_object_mut(), extra.as_object()) {
+            obj.extend(more.clone());
+        }
+    }
     put("summary.json", serde_json::to_string_pretty(&summary).expect("json").as_bytes())?;
 
     let perims: Vec<_> = d
@@ -238,6 +352,12 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
         "sws_ring": ring_json(&d.final_sws),
         "true_ring": ring_json(&d.final_truth),
     });
+    let mut state = state;
+    if !d.final_swe.is_empty() {
+        if let Some(obj) = state.as_object_mut() {
+            obj.insert("swe_ring".into(), json!(ring_json(&d.final_swe)));
+        }
+    }
     put("state.json", to_json(&state).as_bytes())?;
 
     let title = format!(

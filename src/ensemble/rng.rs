@@ -26,6 +26,8 @@ pub mod streams {
     pub const SCALARS: u64 = 1;
     /// The member's correlated-noise lattice.
     pub const NOISE: u64 = 2;
+    /// The prior of an assimilating ensemble's parameters (`assimilation::parameters`).
+    pub const ASSIMILATION_PRIOR: u64 = 3;
 }
 
 impl CounterRng {

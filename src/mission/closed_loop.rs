@@ -14,6 +14,7 @@ use crate::fusion::{fuse_perimeter, FusedInputs, Sighting};
 use crate::geometry::SegmentIndex;
 use crate::math::{pt, Point};
 use crate::metrics::{eps_d_indexed, score_indexed};
+use crate::mission::swe::{InstrumentNoise, Swe, SweMinute, UavMeasurement};
 use crate::mission::{
     DetailOptions, Estimator, Frame, MinuteRecord, MonitorConfig, MonitorDetail, MonitorOutcome, PlannerKind, UavRow,
     UavView,
@@ -65,6 +66,10 @@ pub struct Mission {
     sws: Front,
     swh: Front,
     mwu: Vec<Point>,
+    /// The assimilating ensemble, when the run has one (the UAVs then plan on it).
+    swe: Option<Swe>,
+    /// Steps between the ensemble's analyses.
+    swe_every: usize,
     uavs: Vec<Uav>,
     phases: Vec<Phase>,
     /// Steps of the whole run, steps per minute.
@@ -81,6 +86,8 @@ pub struct Mission {
     /// start over [`RING_VERTEX_BYTES`].
     max_vertices: f64,
     budget: (u64, String),
+    /// A run-time failure of the ensemble's backend, reported by the next growth check.
+    failure: Option<crate::error::Error>,
 }
 
 /// Memory a ring vertex costs while the loop runs, B: the point (16 B) and the step's working
@@ -125,7 +132,15 @@ impl Mission {
         let steps = step_count(cfg.minutes, dt_s);
         let recorder = Recorder::new(opts, s.time.snapshot_every_min, dt_s, steps, cfg.uavs);
         let budget = crate::budget::budget();
+        let swe = match &cfg.ensemble {
+            Some(e) => Some(Swe::new(e, &hist_in, &ignition, p, 0.0, cfg.seed)?),
+            None => None,
+        };
+        let swe_every = swe.as_ref().map_or(1, Swe::analysis_every_steps);
         let mut m = Mission {
+            swe,
+            swe_every,
+            failure: None,
             max_vertices: budget.0 as f64 / RING_VERTEX_BYTES,
             budget,
             noise: SensorNoise::from_cfg(u),
@@ -166,12 +181,16 @@ impl Mission {
     /// each ring hold. The floors on Ω
     /// bound the vertex count only relative to the perimeter's length, so a fire that keeps
     /// growing is stopped here, not by the allocator.
-    pub fn check_growth(&self) -> Result<()> {
+    pub fn check_growth(&mut self) -> Result<()> {
+        if let Some(e) = self.failure.take() {
+            return Err(e);
+        }
         let rings = [
             ("true", self.truth.ring.len()),
             ("SWS", self.sws.ring.len()),
             ("SWH", self.swh.ring.len()),
             ("MWU", self.mwu.len()),
+            ("SWE members", self.swe.as_ref().map_or(0, Swe::vertex_count)),
         ];
         let all = rings.iter().map(|r| r.1).sum::<usize>() + self.recorder.kept_vertices;
         if (all as f64) <= self.max_vertices {
@@ -199,6 +218,7 @@ impl Mission {
         self.deploy(t);
         let sightings = self.sense(t);
         self.fuse(&sightings);
+        self.assimilate(t, &sightings);
         self.plan();
         self.fly();
         self.propagate();
@@ -259,6 +279,66 @@ impl Mission {
         sightings
     }
 
+    /// The ensemble's observations at time t: per airborne UAV, the R just recorded in the fused
+    /// grid at 3 × 3 points of its FOV and the wind at its position (the same noisy values SWS
+    /// took, so the ensemble draws no random numbers of its own).
+    fn measurements(&self, t: f64) -> Vec<UavMeasurement> {
+        let fused = self.fused.inputs();
+        let mut out = Vec::new();
+        for (uav, ph) in self.uavs.iter().zip(&self.phases) {
+            if *ph == Phase::Depot || uav.pos.z <= 0.0 {
+                continue;
+            }
+            let fov = uav.fov(&self.cam);
+            let h = fov.half_side_m;
+            let mut ros = Vec::with_capacity(9);
+            for i in [-2.0, 0.0, 2.0] {
+                for j in [-2.0, 0.0, 2.0] {
+                    let q = pt(fov.center.x + i * h / 3.0, fov.center.y + j * h / 3.0);
+                    if let Some(r) = self.fused.ros.measured.get(q.x, q.y) {
+                        ros.push((q, r));
+                    }
+                }
+            }
+            let (x, y) = (uav.pos.x, uav.pos.y);
+            out.push(UavMeasurement {
+                fov,
+                position: uav.xy(),
+                ros,
+                wind_speed_m_per_s: fused.wind_speed_m_per_s.value(x, y, t),
+                wind_toward_rad: fused.wind_toward_rad.value(x, y, t),
+            });
+        }
+        out
+    }
+
+    /// The assimilating ensemble: the carried SWE fuses every step; every `swe_every` steps the
+    /// members take the measurements and the FOVs.
+    fn assimilate(&mut self, t: f64, sightings: &[Sighting]) {
+        if self.swe.is_none() {
+            return;
+        }
+        let analyse = self.k.is_multiple_of(self.swe_every);
+        let measured = if analyse { self.measurements(t) } else { Vec::new() };
+        let noise = InstrumentNoise {
+            ros_rel: self.noise.ros_rel,
+            wind_speed_m_per_s: self.noise.wind_speed_m_per_s,
+            wind_dir_rad: self.noise.wind_dir_rad,
+        };
+        let swe = self.swe.as_mut().expect("checked");
+        if !sightings.is_empty() {
+            swe.fuse_carried(sightings);
+        }
+        if analyse && !measured.is_empty() {
+            swe.analyse(t, sightings, &measured, noise);
+        }
+    }
+
+    /// The estimate the UAVs plan on: SWE's carried front when the run has an ensemble, else SWS.
+    fn planning_ring(&self) -> &[Point] {
+        self.swe.as_ref().map_or(&self.sws.ring[..], Swe::carried_ring)
+    }
+
     /// Perimeter fusion (Fig. 5): SWS and MWU take what the FOVs show, giving q̂_f(t).
     fn fuse(&mut self, sightings: &[Sighting]) {
         if sightings.is_empty() {
@@ -278,10 +358,11 @@ impl Mission {
     fn plan(&mut self) {
         let (eps_m, planner) = (self.rules.eps_m, self.rules.planner);
         let mut replan = false;
+        let est = self.swe.as_ref().map_or(&self.sws.ring[..], Swe::carried_ring);
         for (uav, ph) in self.uavs.iter().zip(self.phases.iter_mut()) {
             match ph {
                 Phase::Transit => {
-                    if let Some(q) = nearest_point_on_ring(&self.sws.ring, uav.xy()) {
+                    if let Some(q) = nearest_point_on_ring(est, uav.xy()) {
                         if (q - uav.xy()).norm() <= eps_m {
                             *ph = Phase::Track { follower: Follower::default(), hold: false };
                             replan = true;
@@ -304,7 +385,7 @@ impl Mission {
         }
         let u = &self.scenario.uavs;
         let wps = waypoints::generate(
-            &self.sws.ring,
+            self.planning_ring(),
             &self.mwu,
             u.scaling,
             self.cam.tan_half_fov,
@@ -328,10 +409,11 @@ impl Mission {
     fn fly(&mut self) {
         let r = &self.rules;
         let dt_s = self.p.dt_s;
+        let est = self.swe.as_ref().map_or(&self.sws.ring[..], Swe::carried_ring);
         for (j, (uav, ph)) in self.uavs.iter_mut().zip(self.phases.iter_mut()).enumerate() {
             let v = match ph {
                 Phase::Depot => Vector3::zeros(),
-                Phase::Transit => match nearest_point_on_ring(&self.sws.ring, uav.xy()) {
+                Phase::Transit => match nearest_point_on_ring(est, uav.xy()) {
                     Some(q) => velocity_toward(&uav.pos, &Point3::new(q.x, q.y, r.z_max_m), r.v_ref_m_per_s),
                     None => Vector3::zeros(),
                 },
@@ -339,7 +421,7 @@ impl Mission {
                     PlannerKind::Paper => follower.command(&uav.pos, r.v_ref_m_per_s, r.eps_m),
                     PlannerKind::Circulate => {
                         let ccw = circulate::counter_clockwise(j);
-                        match circulate::carrot(&self.sws.ring, uav.xy(), ccw, &r.circulate) {
+                        match circulate::carrot(est, uav.xy(), ccw, &r.circulate) {
                             Some(c) => {
                                 velocity_toward(&uav.pos, &Point3::new(c.x, c.y, r.z_circulate_m), r.v_ref_m_per_s)
                             }
@@ -356,8 +438,15 @@ impl Mission {
     }
 
     /// Eq. (9): truth q(t+Δt) = f(q(t), u), SWS q̂(t+Δt) = f(q̂_f(t), u_f), SWH = f(SWH, u_d);
-    /// MWU is not propagated.
+    /// MWU is not propagated. The ensemble steps too.
     fn propagate(&mut self) {
+        let t0 = self.t_of(self.k);
+        if let Some(swe) = self.swe.as_mut() {
+            // a failing backend (a lost GPU) ends the run at the next growth check
+            if let Err(e) = swe.step(t0) {
+                self.failure = Some(e);
+            }
+        }
         self.truth.step(&self.truth_in, &self.p);
         let fused_in: FireInputs = self.fused.inputs();
         self.sws.step(&fused_in, &self.p);
@@ -366,6 +455,9 @@ impl Mission {
         self.truth.t_min = t1;
         self.sws.t_min = t1;
         self.swh.t_min = t1;
+        if let Some(swe) = self.swe.as_mut() {
+            swe.set_time(t1);
+        }
     }
 
     /// At every whole minute, ε_d (eq. 8) of SWS, SWH and MWU against the truth (SWS before
@@ -397,7 +489,22 @@ impl Mission {
             sorensen: [f64::NAN; 3],
             jaccard: [f64::NAN; 3],
             airborne: self.phases.iter().filter(|ph| **ph != Phase::Depot).count(),
+            swe: None,
         };
+        if let Some(swe) = self.swe.as_mut() {
+            let (p50, cal) = swe.estimate(Some(&self.truth.ring));
+            let e = eps_d_indexed(&p50, &index);
+            let cal = cal.expect("truth given");
+            rec.swe = Some(SweMinute {
+                eps_swe_m: e.eps_d_m,
+                lw_swe_m: e.length_weighted_m,
+                swe_area_m2: crate::geometry::area(&p50),
+                spread_swe_m: cal.spread_m,
+                skill_swe_m: cal.skill_m,
+                band_coverage_swe: cal.band_coverage,
+                crps_front_swe_m: cal.crps_m,
+            });
+        }
         if self.extras {
             for est in Estimator::ALL {
                 let i = est.index();
@@ -414,7 +521,8 @@ impl Mission {
     fn record(&mut self) {
         let t = self.t_of(self.k);
         let fronts = [&self.truth.ring[..], &self.sws.ring[..], &self.swh.ring[..], &self.mwu[..]];
-        self.recorder.keep(self.k, t, fronts, &self.uavs, &self.cam);
+        let swe = self.swe.as_ref().map(Swe::carried_ring);
+        self.recorder.keep(self.k, t, fronts, swe, &self.uavs, &self.cam);
     }
 
     /// The run's outcome and what the recorder kept.
@@ -427,6 +535,8 @@ impl Mission {
                 s / n as f64
             }
         };
+        let swe_minutes: Vec<SweMinute> = self.minutes.iter().filter_map(|m| m.swe).collect();
+        let swe_summary = self.swe.as_ref().map(|s| s.summary(&swe_minutes));
         let outcome = MonitorOutcome {
             e_sws_m: mean(|m| m.eps_sws_m),
             e_swh_m: mean(|m| m.eps_swh_m),
@@ -437,8 +547,12 @@ impl Mission {
             minutes: self.minutes,
             wall_s,
             replans: self.replans,
+            swe: swe_summary,
         };
         let final_t_min = self.k as f64 * self.p.dt_s / 60.0;
+        let final_swe = self.swe.as_ref().map_or(Vec::new(), |s| s.carried_ring().to_vec());
+        let final_members = self.swe.as_ref().map_or(Vec::new(), Swe::member_rings);
+        let notice = self.swe.as_ref().and_then(|s| s.notice.clone());
         let Recorder { snapshots, uav_rows, frames, tracks, .. } = self.recorder;
         MonitorDetail {
             outcome,
@@ -449,6 +563,9 @@ impl Mission {
             final_t_min,
             final_truth: self.truth.ring,
             final_sws: self.sws.ring,
+            final_swe,
+            final_members,
+            notice,
         }
     }
 }
@@ -488,8 +605,9 @@ impl Recorder {
         }
     }
 
-    /// Keep what step `k` (time `t`) asks for; `fronts` are truth, SWS, SWH, MWU.
-    fn keep(&mut self, k: usize, t: f64, fronts: [&[Point]; 4], uavs: &[Uav], cam: &Camera) {
+    /// Keep what step `k` (time `t`) asks for; `fronts` are truth, SWS, SWH, MWU; `swe` the
+    /// ensemble's estimate when the run has one.
+    fn keep(&mut self, k: usize, t: f64, fronts: [&[Point]; 4], swe: Option<&[Point]>, uavs: &[Uav], cam: &Camera) {
         let last = k == self.steps;
         if self.rows_and_snapshots {
             for uav in uavs {
@@ -501,6 +619,10 @@ impl Recorder {
                 for (role, ring) in ["true", "sws", "swh", "mwu"].into_iter().zip(fronts) {
                     self.kept_vertices += ring.len();
                     self.snapshots.push(Snapshot { t_min: t, role: role.to_string(), ring: ring.to_vec() });
+                }
+                if let Some(ring) = swe {
+                    self.kept_vertices += ring.len();
+                    self.snapshots.push(Snapshot { t_min: t, role: "swe".to_string(), ring: ring.to_vec() });
                 }
             }
         }
@@ -519,9 +641,10 @@ impl Recorder {
                     }
                 })
                 .collect();
-            self.kept_vertices += fronts.iter().map(|r| r.len()).sum::<usize>();
+            self.kept_vertices += fronts.iter().map(|r| r.len()).sum::<usize>() + swe.map_or(0, <[Point]>::len);
             let [truth, sws, swh, mwu] = fronts.map(<[Point]>::to_vec);
-            self.frames.push(Frame { t_min: t, truth, sws, swh, mwu, uavs: views });
+            let swe = swe.map_or(Vec::new(), <[Point]>::to_vec);
+            self.frames.push(Frame { t_min: t, truth, sws, swh, mwu, swe, uavs: views });
         }
     }
 }

@@ -32,6 +32,8 @@ pub struct Frame {
     pub swh: Vec<Point>,
     /// What the UAVs alone have seen.
     pub mwu: Vec<Point>,
+    /// The assimilating ensemble's P50 (empty when the run has none).
+    pub swe: Vec<Point>,
     /// The UAVs at this time.
     pub uavs: Vec<UavView>,
 }

@@ -24,6 +24,7 @@
 
 pub mod closed_loop;
 pub mod frame;
+pub mod swe;
 
 pub use closed_loop::{Mission, Recorder};
 pub use frame::{Frame, UavView};
@@ -131,6 +132,8 @@ pub struct MonitorConfig {
     pub seed: u64,
     pub minutes: f64,
     pub planner: PlannerKind,
+    /// The assimilating ensemble (SWE), when the run has one: the UAVs then plan on SWE.
+    pub ensemble: Option<swe::SweConfig>,
 }
 
 /// Per simulated minute.
@@ -158,6 +161,9 @@ pub struct MinuteRecord {
     pub jaccard: [f64; 3],
     /// How many UAVs are airborne.
     pub airborne: usize,
+    /// SWE's scores, when the run has an assimilating ensemble.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub swe: Option<swe::SweMinute>,
 }
 
 /// What a monitoring run produced (the records a study keeps).
@@ -174,6 +180,9 @@ pub struct MonitorOutcome {
     pub e_mwu_lw_m: f64,
     /// Number of Algorithm 1 replans.
     pub replans: usize,
+    /// SWE over the run, when it had an assimilating ensemble.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub swe: Option<swe::SweSummary>,
 }
 
 /// What to keep beyond the outcome.
@@ -225,6 +234,11 @@ pub struct MonitorDetail {
     pub final_t_min: f64,
     pub final_truth: Vec<Point>,
     pub final_sws: Vec<Point>,
+    /// SWE's P50 at the end and the members' rings (empty without an ensemble).
+    pub final_swe: Vec<Point>,
+    pub final_members: Vec<Vec<Point>>,
+    /// A notice of the ensemble's backend choice (auto fell back to the CPU).
+    pub notice: Option<String>,
 }
 
 /// Run one monitoring simulation without writing files.
@@ -256,6 +270,7 @@ mod tests {
             seed: 1,
             minutes,
             planner: PlannerKind::Paper,
+            ensemble: None,
         }
     }
 

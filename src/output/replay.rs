@@ -225,6 +225,7 @@ mod tests {
                     sws: regular_polygon(pt(10_000.0, 10_000.0), r * 0.95, 300),
                     swh: regular_polygon(pt(10_000.0, 10_000.0), r * 0.8, 300),
                     mwu: regular_polygon(pt(10_000.0, 10_000.0), 100.0, 80),
+                    swe: Vec::new(),
                     uavs: vec![UavView {
                         x_m: 10_000.0 + r,
                         y_m: 10_000.0 + t,

@@ -37,6 +37,7 @@ pub fn monitor_config(plan: &StudyPlan, scenario: &Scenario, spec: &RunSpec) -> 
         seed: spec.seed,
         minutes: plan.minutes,
         planner: spec.planner,
+        ensemble: None,
     }
 }
 

@@ -322,6 +322,7 @@ mod tests {
                     sws: regular_polygon(pt(c.x + 10.0, c.y), r * 0.97, 150),
                     swh: regular_polygon(c, r * 0.7, 120),
                     mwu: regular_polygon(c, r * 0.5, 80),
+                    swe: Vec::new(),
                     uavs: (0..uavs)
                         .map(|j| {
                             let a = j as f64 * 2.0 + t / 30.0;

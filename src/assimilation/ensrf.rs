@@ -1,0 +1,226 @@
+//! The serial ensemble square-root filter (EnSRF, Whitaker & Hamill 2002): observations are
+//! assimilated one at a time; each moves the ensemble mean by the Kalman gain times the
+//! innovation and shrinks the perturbations by the square-root factor, so the analysis mean and
+//! covariance are the Kalman filter's for the ensemble's own (sample) prior — no perturbed
+//! observations, hence no sampling noise and no random draws (same answer on every run).
+//!
+//! Localisation is a weight per state component (Schur product of the gain with a taper such as
+//! [`gaspari_cohn`]): 1 for a component the observation may correct fully, 0 for one it must not
+//! touch. Inflation by relaxation to the prior spread (RTPS, Whitaker & Hamill 2012) and a floor
+//! on each component's spread keep the ensemble from collapsing onto a parameter that can drift
+//! (the wind changes; a new place has its own error).
+
+/// One scalar observation of the ensemble state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Observation {
+    /// The observed value.
+    pub value: f64,
+    /// Variance of its error (instrument and representativeness), in the value's units².
+    pub error_var: f64,
+    /// An angle in radians: innovations are wrapped into (−π, π].
+    pub angular: bool,
+}
+
+/// Wrap an angle difference into (−π, π].
+pub fn wrap_angle(d: f64) -> f64 {
+    let t = std::f64::consts::TAU;
+    let w = d - t * (d / t).round();
+    if w <= -std::f64::consts::PI {
+        w + t
+    } else {
+        w
+    }
+}
+
+/// Gaspari & Cohn's (1999) compactly supported fifth-order taper: 1 at r = 0, 0 for
+/// r ≥ 2·`half_width`, close to a Gaussian of that length in between.
+pub fn gaspari_cohn(r: f64, half_width: f64) -> f64 {
+    if !(half_width > 0.0) {
+        return if r == 0.0 { 1.0 } else { 0.0 };
+    }
+    let z = (r / half_width).abs();
+    if z >= 2.0 {
+        0.0
+    } else if z <= 1.0 {
+        -0.25 * z.powi(5) + 0.5 * z.powi(4) + 0.625 * z.powi(3) - 5.0 / 3.0 * z * z + 1.0
+    } else {
+        z.powi(5) / 12.0 - 0.5 * z.powi(4) + 0.625 * z.powi(3) + 5.0 / 3.0 * z * z - 5.0 * z + 4.0 - 2.0 / (3.0 * z)
+    }
+}
+
+/// Assimilate one observation into `states` (one state vector per member, all the same
+/// length). `predicted[m]` is member m's predicted observation H(x_m); `localisation[d]` tapers
+/// the update of component d. Returns the innovation (observation − predicted mean), or `None`
+/// when nothing could be learned (fewer than 2 members, no predicted spread and no gain, a
+/// non-finite value).
+pub fn assimilate(states: &mut [Vec<f64>], predicted: &[f64], obs: &Observation, localisation: &[f64]) -> Option<f64> {
+    let n = states.len();
+    if n < 2 || predicted.len() != n || !obs.value.is_finite() || !(obs.error_var > 0.0) {
+        return None;
+    }
+    let dims = states[0].len();
+    if localisation.len() != dims || states.iter().any(|s| s.len() != dims) {
+        return None;
+    }
+    let nf = n as f64;
+    // predicted observations: angles relative to the first member, so that a spread across ±π
+    // is not torn apart
+    let h: Vec<f64> = if obs.angular {
+        predicted.iter().map(|&p| predicted[0] + wrap_angle(p - predicted[0])).collect()
+    } else {
+        predicted.to_vec()
+    };
+    if h.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let h_mean = h.iter().sum::<f64>() / nf;
+    let hp: Vec<f64> = h.iter().map(|v| v - h_mean).collect();
+    let var_h = hp.iter().map(|v| v * v).sum::<f64>() / (nf - 1.0);
+    let innovation = if obs.angular { wrap_angle(obs.value - h_mean) } else { obs.value - h_mean };
+    let denom = var_h + obs.error_var;
+    if !(var_h > 0.0) {
+        return Some(innovation);
+    }
+    // square-root factor of the perturbation update
+    let alpha = 1.0 / (1.0 + (obs.error_var / denom).sqrt());
+    for d in 0..dims {
+        let rho = localisation[d];
+        if rho == 0.0 {
+            continue;
+        }
+        let mean = states.iter().map(|s| s[d]).sum::<f64>() / nf;
+        let cov = states.iter().zip(&hp).map(|(s, &p)| (s[d] - mean) * p).sum::<f64>() / (nf - 1.0);
+        let gain = rho * cov / denom;
+        if !gain.is_finite() || gain == 0.0 {
+            continue;
+        }
+        let new_mean = mean + gain * innovation;
+        for (s, &p) in states.iter_mut().zip(&hp) {
+            let pert = s[d] - mean - alpha * gain * p;
+            s[d] = new_mean + pert;
+        }
+    }
+    Some(innovation)
+}
+
+/// Per-component sample mean and standard deviation.
+pub fn mean_and_sd(states: &[Vec<f64>]) -> (Vec<f64>, Vec<f64>) {
+    let n = states.len();
+    let dims = states.first().map_or(0, Vec::len);
+    let mut mean = vec![0.0; dims];
+    let mut sd = vec![0.0; dims];
+    if n == 0 {
+        return (mean, sd);
+    }
+    for s in states {
+        for (m, v) in mean.iter_mut().zip(s) {
+            *m += v;
+        }
+    }
+    mean.iter_mut().for_each(|m| *m /= n as f64);
+    if n > 1 {
+        for s in states {
+            for ((q, v), m) in sd.iter_mut().zip(s).zip(&mean) {
+                *q += (v - m) * (v - m);
+            }
+        }
+        sd.iter_mut().for_each(|q| *q = (*q / (n as f64 - 1.0)).sqrt());
+    }
+    (mean, sd)
+}
+
+/// Inflation after an analysis: each component's perturbations are scaled so that its spread
+/// is `rtps`·prior + (1 − `rtps`)·posterior (relaxation to prior spread), and at least
+/// `floor_sd[d]`.
+pub fn inflate(states: &mut [Vec<f64>], prior_sd: &[f64], rtps: f64, floor_sd: &[f64]) {
+    let (mean, sd) = mean_and_sd(states);
+    for d in 0..mean.len() {
+        let post = sd[d];
+        if !(post > 0.0) {
+            continue;
+        }
+        let relaxed = rtps * prior_sd[d] + (1.0 - rtps) * post;
+        let target = relaxed.max(floor_sd.get(d).copied().unwrap_or(0.0));
+        let k = target / post;
+        if k.is_finite() && k != 1.0 {
+            for s in states.iter_mut() {
+                s[d] = mean[d] + k * (s[d] - mean[d]);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ensemble(values: &[[f64; 2]]) -> Vec<Vec<f64>> {
+        values.iter().map(|v| v.to_vec()).collect()
+    }
+
+    #[test]
+    fn scalar_update_is_the_kalman_filter_of_the_sample_prior() {
+        // members with a known sample mean and variance, H = first component
+        let xs: Vec<f64> = (0..40).map(|i| ((i as f64) * 0.37).sin() * 2.0 + 1.0).collect();
+        let mut st: Vec<Vec<f64>> = xs.iter().map(|&x| vec![x, 3.0 * x]).collect();
+        let (m0, s0) = mean_and_sd(&st);
+        let (pb, r, y) = (s0[0] * s0[0], 0.5, 4.0);
+        let pred: Vec<f64> = st.iter().map(|s| s[0]).collect();
+        let inn = assimilate(&mut st, &pred, &Observation { value: y, error_var: r, angular: false }, &[1.0, 1.0]);
+        assert!((inn.unwrap() - (y - m0[0])).abs() < 1e-12);
+        let (m1, s1) = mean_and_sd(&st);
+        let k = pb / (pb + r);
+        assert!((m1[0] - (m0[0] + k * (y - m0[0]))).abs() < 1e-12, "{} vs {}", m1[0], m0[0] + k * (y - m0[0]));
+        assert!((s1[0] * s1[0] - (1.0 - k) * pb).abs() < 1e-12, "posterior variance");
+        // the second component is perfectly correlated: it moves by 3× as much
+        assert!((m1[1] - (m0[1] + 3.0 * k * (y - m0[0]))).abs() < 1e-11);
+        assert!((s1[1] - 3.0 * s1[0]).abs() < 1e-11);
+    }
+
+    #[test]
+    fn zero_localisation_leaves_a_component_alone() {
+        let mut st = ensemble(&[[0.0, 0.0], [1.0, 1.0], [2.0, 2.0], [3.0, 3.0]]);
+        let before: Vec<f64> = st.iter().map(|s| s[1]).collect();
+        let pred: Vec<f64> = st.iter().map(|s| s[0]).collect();
+        assimilate(&mut st, &pred, &Observation { value: 10.0, error_var: 1.0, angular: false }, &[1.0, 0.0]);
+        assert_eq!(st.iter().map(|s| s[1]).collect::<Vec<_>>(), before);
+        assert!(st[0][0] > 0.0, "the observed component moved");
+    }
+
+    #[test]
+    fn angles_are_innovated_the_short_way_round() {
+        let d = 1f64.to_radians();
+        let mut st: Vec<Vec<f64>> = (0..8).map(|i| vec![179f64.to_radians() + (i as f64 - 3.5) * d]).collect();
+        let pred: Vec<f64> = st.iter().map(|s| s[0]).collect();
+        let obs = Observation { value: -179f64.to_radians(), error_var: 1e-9, angular: true };
+        let inn = assimilate(&mut st, &pred, &obs, &[1.0]).unwrap();
+        assert!((inn.to_degrees() - 2.0).abs() < 1e-6, "{}", inn.to_degrees());
+        let (m, _) = mean_and_sd(&st);
+        assert!((wrap_angle(m[0] - obs.value)).abs() < 1e-3);
+    }
+
+    #[test]
+    fn inflation_relaxes_to_prior_spread_and_keeps_the_floor() {
+        let mut st = ensemble(&[[0.0, 10.0], [1.0, 10.1], [2.0, 10.2]]);
+        inflate(&mut st, &[2.0, 1.0], 0.5, &[0.0, 0.5]);
+        let (m, s) = mean_and_sd(&st);
+        assert!((m[0] - 1.0).abs() < 1e-12 && (s[0] - 1.5).abs() < 1e-12, "{s:?}");
+        assert!((m[1] - 10.1).abs() < 1e-12 && (s[1] - 0.55).abs() < 1e-12, "{s:?}");
+        let mut st = ensemble(&[[0.0, 10.0], [1.0, 10.1], [2.0, 10.2]]);
+        inflate(&mut st, &[2.0, 0.1], 0.0, &[0.0, 0.5]);
+        assert!((mean_and_sd(&st).1[1] - 0.5).abs() < 1e-12, "floor");
+    }
+
+    #[test]
+    fn gaspari_cohn_is_a_taper() {
+        assert_eq!(gaspari_cohn(0.0, 1.0), 1.0);
+        assert!(gaspari_cohn(2.0, 1.0).abs() < 1e-12 && gaspari_cohn(5.0, 1.0) == 0.0);
+        assert!((gaspari_cohn(1.0, 1.0) - 0.2083333333).abs() < 1e-6);
+        let mut last = 1.0;
+        for i in 1..40 {
+            let v = gaspari_cohn(i as f64 * 0.05, 1.0);
+            assert!(v <= last && v >= 0.0);
+            last = v;
+        }
+    }
+}

@@ -1,0 +1,15 @@
+//! Data assimilation: the pieces that let an ensemble of fires learn from what the UAVs see.
+//!
+//! - [`ensrf`]: the serial ensemble square-root filter with localisation and inflation, for the
+//!   members' spread parameters;
+//! - [`parameters`]: the parameter state of a member (R, wind speed and wind direction biases,
+//!   and a spatially correlated R factor field on a lattice), its prior and its mapping onto the
+//!   ensemble kernel's inputs;
+//! - [`front_offsets`]: the members' fronts measured along a reference ring's normals: the
+//!   calibration scores against the truth and the ensemble's median (P50) front.
+//!
+//! The assimilating estimator of the monitoring loop (SWE) is `mission::swe`.
+
+pub mod ensrf;
+pub mod front_offsets;
+pub mod parameters;

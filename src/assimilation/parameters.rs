@@ -1,0 +1,314 @@
+//! The spread parameters an assimilating ensemble learns, member by member:
+//!
+//! - `ln f`: the log of a global R multiplier;
+//! - `du`: a wind speed offset, m/s (added to U);
+//! - `dθ`: a wind direction offset, rad (added to θ);
+//! - `ln L_k`: the log of a local R multiplier at the nodes of a lattice over the domain
+//!   (bilinear between nodes, as the ensemble kernel's noise lattice), so that one look corrects
+//!   the ground near it and not the far side of the fire.
+//!
+//! The state vector of a member is `[ln f, du, dθ, ln L_0 … ln L_{K−1}]`; R at a point is
+//! R_historical · f · L(x, y). The prior: independent normals for the three globals; for the
+//! lattice, white noise smoothed by a Gaussian kernel and renormalised per node, so the prior
+//! field has unit-σ-scaled Gaussian covariance exp(−r²/2ℓ²) of correlation length ℓ — a look at
+//! one place informs the nodes within about ℓ of it, through the ensemble's own covariance.
+
+use crate::ensemble::kernel::layout::{Member32, NoiseLattice};
+use crate::ensemble::rng::{streams, CounterRng};
+use crate::field::{Field, FireInputs, Lattice};
+use crate::math::Point;
+use std::sync::Arc;
+
+/// Index of `ln f`, `du`, `dθ` in the state; the lattice follows.
+pub const LN_ROS: usize = 0;
+pub const WIND_SPEED: usize = 1;
+pub const WIND_DIR: usize = 2;
+pub const FIRST_NODE: usize = 3;
+
+/// The prior of the parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ParameterPrior {
+    /// σ of ln f.
+    pub ros_log_std: f64,
+    /// σ of du, m/s.
+    pub wind_speed_std_m_per_s: f64,
+    /// σ of dθ, degrees.
+    pub wind_dir_std_deg: f64,
+    /// σ of ln L at a node (0: no lattice).
+    pub local_log_std: f64,
+    /// Node spacing of the lattice, m.
+    pub lattice_m: f64,
+    /// Correlation length ℓ of the prior lattice field, m.
+    pub correlation_m: f64,
+}
+
+impl Default for ParameterPrior {
+    fn default() -> Self {
+        Self {
+            ros_log_std: 0.3,
+            wind_speed_std_m_per_s: 0.5,
+            wind_dir_std_deg: 15.0,
+            local_log_std: 0.3,
+            lattice_m: 1000.0,
+            correlation_m: 2000.0,
+        }
+    }
+}
+
+/// Where the lattice nodes lie: a regular grid from the domain's (0, 0) corner, covering
+/// [0, domain_m]².
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LatticeLayout {
+    pub nx: usize,
+    pub ny: usize,
+    pub spacing_m: f64,
+}
+
+impl LatticeLayout {
+    /// Nodes every `spacing_m` over [0, domain_m]² (at least 2 × 2; coarser if it would exceed
+    /// 128 × 128 nodes).
+    pub fn covering(domain_m: f64, spacing_m: f64) -> Self {
+        let spacing = spacing_m.max(domain_m / 127.0).max(1.0);
+        let n = ((domain_m / spacing).ceil() as usize + 1).max(2);
+        Self { nx: n, ny: n, spacing_m: spacing }
+    }
+
+    pub fn nodes(&self) -> usize {
+        self.nx * self.ny
+    }
+
+    /// Absolute position of node k.
+    pub fn node(&self, k: usize) -> Point {
+        Point::new((k % self.nx) as f64 * self.spacing_m, (k / self.nx) as f64 * self.spacing_m)
+    }
+
+    /// The four nodes around p with their bilinear weights (clamped at the edges, as the
+    /// kernel's noise lattice).
+    pub fn weights(&self, p: Point) -> [(usize, f64); 4] {
+        let gx = (p.x / self.spacing_m).clamp(0.0, (self.nx - 1) as f64);
+        let gy = (p.y / self.spacing_m).clamp(0.0, (self.ny - 1) as f64);
+        let ix = (gx.floor() as usize).min(self.nx - 2);
+        let iy = (gy.floor() as usize).min(self.ny - 2);
+        let (tx, ty) = (gx - ix as f64, gy - iy as f64);
+        let k = iy * self.nx + ix;
+        [
+            (k, (1.0 - tx) * (1.0 - ty)),
+            (k + 1, tx * (1.0 - ty)),
+            (k + self.nx, (1.0 - tx) * ty),
+            (k + self.nx + 1, tx * ty),
+        ]
+    }
+}
+
+/// The parameter vectors of all members and the lattice they share.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MemberParameters {
+    pub layout: LatticeLayout,
+    /// One state vector per member (see the module docs).
+    pub states: Vec<Vec<f64>>,
+    /// The lattice is on (`local_log_std` > 0).
+    pub local: bool,
+}
+
+impl MemberParameters {
+    /// Draw `members` state vectors from the prior, keyed by (seed, member): the same members
+    /// for any thread count or backend.
+    pub fn draw(prior: &ParameterPrior, domain_m: f64, seed: u64, members: usize) -> Self {
+        let local = prior.local_log_std > 0.0;
+        let layout = LatticeLayout::covering(domain_m, prior.lattice_m);
+        let k = if local { layout.nodes() } else { 0 };
+        let smoother = local.then(|| Smoother::new(&layout, prior.correlation_m));
+        let states = (0..members as u64)
+            .map(|m| {
+                let mut r = CounterRng::new(seed, m, streams::ASSIMILATION_PRIOR);
+                let mut s = Vec::with_capacity(FIRST_NODE + k);
+                s.push(prior.ros_log_std * r.normal() - 0.5 * prior.ros_log_std.powi(2));
+                s.push(prior.wind_speed_std_m_per_s * r.normal());
+                s.push(prior.wind_dir_std_deg.to_radians() * r.normal());
+                if let Some(sm) = &smoother {
+                    let white: Vec<f64> = (0..k).map(|_| r.normal()).collect();
+                    let sd = prior.local_log_std;
+                    s.extend(sm.apply(&white).into_iter().map(|z| sd * z - 0.5 * sd * sd));
+                }
+                s
+            })
+            .collect();
+        Self { layout, states, local }
+    }
+
+    pub fn members(&self) -> usize {
+        self.states.len()
+    }
+
+    /// ln of member m's R multiplier at p: ln f + ln L(p), L bilinear between the nodes' L.
+    pub fn ln_ros_factor(&self, m: usize, p: Point) -> f64 {
+        let s = &self.states[m];
+        if !self.local {
+            return s[LN_ROS];
+        }
+        let l: f64 = self.layout.weights(p).iter().map(|&(k, w)| w * s[FIRST_NODE + k].exp()).sum();
+        s[LN_ROS] + l.ln()
+    }
+
+    /// The kernel's view of member m.
+    pub fn member32(&self, m: usize) -> Member32 {
+        let s = &self.states[m];
+        let (sn, cs) = s[WIND_DIR].sin_cos();
+        Member32 {
+            ros_factor: s[LN_ROS].exp() as f32,
+            wind_speed_add_m_per_s: s[WIND_SPEED] as f32,
+            dir_sin: sn as f32,
+            dir_cos: cs as f32,
+        }
+    }
+
+    /// The kernel's noise lattice of all members, in the frame of `origin` (`None` without a
+    /// lattice).
+    pub fn lattice32(&self, origin: Point) -> Option<NoiseLattice> {
+        if !self.local {
+            return None;
+        }
+        let factors = self.states.iter().flat_map(|s| s[FIRST_NODE..].iter().map(|v| v.exp() as f32)).collect();
+        Some(NoiseLattice {
+            nx: self.layout.nx as u32,
+            ny: self.layout.ny as u32,
+            x0_m: (-origin.x) as f32,
+            y0_m: (-origin.y) as f32,
+            spacing_m: self.layout.spacing_m as f32,
+            factors,
+        })
+    }
+
+    /// The historical inputs corrected by the ensemble-mean parameters (the mean of each state
+    /// component): what one deterministic front on the ensemble's best guess runs on.
+    pub fn mean_inputs(&self, historical: &FireInputs) -> FireInputs {
+        let (mean, _) = crate::assimilation::ensrf::mean_and_sd(&self.states);
+        let local = self.local.then(|| Lattice {
+            nx: self.layout.nx,
+            ny: self.layout.ny,
+            spacing_m: self.layout.spacing_m,
+            values: mean[FIRST_NODE..].iter().map(|v| v.exp()).collect(),
+        });
+        FireInputs {
+            ros_m_per_min: Arc::new(CorrectedRos {
+                inner: historical.ros_m_per_min.clone(),
+                factor: mean[LN_ROS].exp(),
+                local,
+            }),
+            wind_speed_m_per_s: Arc::new(Offset {
+                inner: historical.wind_speed_m_per_s.clone(),
+                add: mean[WIND_SPEED],
+            }),
+            wind_toward_rad: Arc::new(Offset { inner: historical.wind_toward_rad.clone(), add: mean[WIND_DIR] }),
+        }
+    }
+}
+
+/// R × a global factor × a lattice factor.
+#[derive(Debug)]
+struct CorrectedRos {
+    inner: Arc<dyn Field>,
+    factor: f64,
+    local: Option<Lattice>,
+}
+
+impl Field for CorrectedRos {
+    fn value(&self, x_m: f64, y_m: f64, t_min: f64) -> f64 {
+        let l = self.local.as_ref().map_or(1.0, |l| l.value(x_m, y_m, t_min));
+        self.inner.value(x_m, y_m, t_min) * self.factor * l
+    }
+}
+
+/// A field plus a constant.
+#[derive(Debug)]
+struct Offset {
+    inner: Arc<dyn Field>,
+    add: f64,
+}
+
+impl Field for Offset {
+    fn value(&self, x_m: f64, y_m: f64, t_min: f64) -> f64 {
+        self.inner.value(x_m, y_m, t_min) + self.add
+    }
+}
+
+/// Gaussian smoothing of white noise on the lattice, renormalised per node to unit variance.
+struct Smoother {
+    /// Per node: (neighbour, weight) with Σ weight² = 1.
+    taps: Vec<Vec<(usize, f64)>>,
+}
+
+impl Smoother {
+    fn new(layout: &LatticeLayout, correlation_m: f64) -> Self {
+        // white noise ⊛ exp(−r²/2s²) has covariance ∝ exp(−r²/4s²): s = ℓ/√2 gives exp(−r²/2ℓ²)
+        let s = (correlation_m / std::f64::consts::SQRT_2).max(1e-9);
+        let reach = ((3.0 * s) / layout.spacing_m).ceil() as i64;
+        let (nx, ny) = (layout.nx as i64, layout.ny as i64);
+        let taps = (0..layout.nodes())
+            .map(|k| {
+                let (ix, iy) = ((k % layout.nx) as i64, (k / layout.nx) as i64);
+                let mut t = Vec::new();
+                for jy in (iy - reach).max(0)..=(iy + reach).min(ny - 1) {
+                    for jx in (ix - reach).max(0)..=(ix + reach).min(nx - 1) {
+                        let d2 = (((jx - ix).pow(2) + (jy - iy).pow(2)) as f64) * layout.spacing_m.powi(2);
+                        t.push(((jy * nx + jx) as usize, (-d2 / (2.0 * s * s)).exp()));
+                    }
+                }
+                let norm = t.iter().map(|(_, w)| w * w).sum::<f64>().sqrt();
+                t.iter_mut().for_each(|(_, w)| *w /= norm);
+                t
+            })
+            .collect();
+        Self { taps }
+    }
+
+    fn apply(&self, white: &[f64]) -> Vec<f64> {
+        self.taps.iter().map(|t| t.iter().map(|&(j, w)| w * white[j]).sum()).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::assimilation::ensrf::mean_and_sd;
+    use crate::math::pt;
+
+    #[test]
+    fn prior_has_the_stated_spread_and_correlation() {
+        let prior = ParameterPrior::default();
+        let p = MemberParameters::draw(&prior, 10_000.0, 5, 4000);
+        assert_eq!(p.layout.nodes(), 11 * 11);
+        let (mean, sd) = mean_and_sd(&p.states);
+        assert!((sd[LN_ROS] - 0.3).abs() < 0.015 && (mean[LN_ROS] + 0.045).abs() < 0.015);
+        assert!((sd[WIND_SPEED] - 0.5).abs() < 0.02 && (sd[WIND_DIR].to_degrees() - 15.0).abs() < 0.6);
+        let centre = FIRST_NODE + 5 * 11 + 5;
+        assert!((sd[centre] - 0.3).abs() < 0.015, "node σ {}", sd[centre]);
+        // correlation of two nodes 2 km apart: exp(−1/2); 5 km apart: exp(−25/8) ≈ 0.04
+        let corr = |a: usize, b: usize| {
+            let c = p.states.iter().map(|s| (s[a] - mean[a]) * (s[b] - mean[b])).sum::<f64>()
+                / (p.states.len() as f64 - 1.0);
+            c / (sd[a] * sd[b])
+        };
+        assert!((corr(centre, centre + 2) - (-0.5f64).exp()).abs() < 0.05, "{}", corr(centre, centre + 2));
+        assert!(corr(centre, centre + 5).abs() < 0.08);
+        assert!(corr(LN_ROS, centre).abs() < 0.05, "globals independent of the lattice");
+    }
+
+    #[test]
+    fn kernel_views_match_the_state() {
+        let p = MemberParameters::draw(&ParameterPrior::default(), 5_000.0, 9, 3);
+        let origin = pt(1200.0, 800.0);
+        let lat = p.lattice32(origin).unwrap();
+        for m in 0..3 {
+            let q = pt(2345.0, 1717.0);
+            let local = [(q.x - origin.x) as f32, (q.y - origin.y) as f32];
+            let kernel = crate::ensemble::kernel::cpu::noise_factor(Some(&lat), m as u32, local) as f64
+                * p.member32(m).ros_factor as f64;
+            assert!((kernel.ln() - p.ln_ros_factor(m, q)).abs() < 1e-5, "member {m}");
+        }
+        // the mean inputs carry the mean factor
+        let hist = FireInputs::uniform(10.0, 2.0, 0.3);
+        let f = p.mean_inputs(&hist);
+        assert!(f.sample(100.0, 100.0, 0.0).ros_m_per_min > 0.0);
+    }
+}

@@ -1,0 +1,388 @@
+//! SWE: the monitoring loop's assimilating ensemble estimator (issue 11).
+//!
+//! N members start from the ignition on the historical fields, each with its own spread
+//! parameters ([`crate::assimilation::parameters`]: a global R multiplier, wind speed and
+//! direction offsets, a correlated field of local R multipliers), stepped together by the
+//! ensemble engine (the Huygens kernel on the CPU or the GPU, the topology on the CPU). Every
+//! `assimilate_every_s` the ensemble takes what the UAVs saw:
+//!
+//! 1. **parameters** — a serial EnSRF ([`crate::assimilation::ensrf`]): per airborne UAV, the
+//!    log ratio of measured to historical R over its FOV (an observation of ln f + ln L there,
+//!    the lattice part localised by Gaspari–Cohn around the FOV), and the measured wind speed and
+//!    direction minus the historical ones at its position (observations of du and dθ); then
+//!    relaxation to the prior spread and a floor on each parameter's spread, so the ensemble
+//!    keeps room to follow a wind that changes;
+//! 2. **fronts** — each member's perimeter takes what the FOVs show (the paper's perimeter
+//!    fusion, member by member). This is the ensemble Kalman update of the front markers in the
+//!    limit the cameras put it in: the observation error of a seen perimeter (metres) is far
+//!    below the members' spread (tens to hundreds of metres), so the gain inside a FOV is 1, and
+//!    the FOV is the localisation. A particle filter was the alternative; with a few FOVs on a
+//!    perimeter of tens of kilometres its weights would degenerate within minutes, and
+//!    resampling whole fronts would discard what each member learned elsewhere.
+//!
+//! The estimate SWE is the members' median front (P50), computed at vector precision along the
+//! normals of a reference ring ([`crate::assimilation::front_offsets`]) at every whole minute.
+//! Between minutes the planner follows a "carried" SWE: the last P50, stepped by the model on
+//! the ensemble-mean parameters and fused with every step's FOVs, as SWS is.
+
+use crate::assimilation::ensrf::{assimilate, gaspari_cohn, inflate, mean_and_sd, wrap_angle, Observation};
+use crate::assimilation::front_offsets::{
+    calibration, median_front, normal_offsets, vertex_lengths, FrontCalibration, IndexedFronts,
+};
+use crate::assimilation::parameters::{MemberParameters, ParameterPrior, FIRST_NODE, LN_ROS, WIND_DIR, WIND_SPEED};
+use crate::ensemble::engine::Ensemble;
+use crate::ensemble::fields::{resample_window, sample_grid};
+use crate::ensemble::kernel::{Backend, BackendChoice};
+use crate::error::Result;
+use crate::field::FireInputs;
+use crate::fire::{Front, StepParams};
+use crate::fusion::{fuse_perimeter, Sighting};
+use crate::geometry::centroid;
+use crate::geometry::clip::clip_loops;
+use crate::geometry::rediscretise::split_by_eq4;
+use crate::math::{pt, Point};
+use crate::uav::Fov;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// How the assimilating ensemble is set up.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweConfig {
+    pub members: usize,
+    pub backend: BackendChoice,
+    pub prior: ParameterPrior,
+    /// The ensemble takes the UAVs' observations this often, s (a multiple of Δt).
+    pub assimilate_every_s: f64,
+    /// Relaxation to prior spread after each analysis, in [0, 1].
+    pub rtps: f64,
+    /// No parameter's spread falls below this fraction of its prior spread.
+    pub spread_floor: f64,
+    /// σ of the representativeness error of ln(R measured / R historical) over a FOV.
+    pub ros_obs_log_std: f64,
+    /// σ of the representativeness error of a wind speed measurement, m/s.
+    pub wind_speed_obs_std_m_per_s: f64,
+    /// σ of the representativeness error of a wind direction measurement, degrees.
+    pub wind_dir_obs_std_deg: f64,
+    /// Gaspari–Cohn half-width of the lattice update around a FOV, m.
+    pub localisation_m: f64,
+    /// Cell of the kernel's input grid, m.
+    pub field_cell_m: f64,
+}
+
+impl Default for SweConfig {
+    fn default() -> Self {
+        Self {
+            members: 256,
+            backend: BackendChoice::Cpu,
+            prior: ParameterPrior::default(),
+            assimilate_every_s: 30.0,
+            rtps: 0.5,
+            spread_floor: 0.25,
+            ros_obs_log_std: 0.05,
+            wind_speed_obs_std_m_per_s: 0.3,
+            wind_dir_obs_std_deg: 5.0,
+            localisation_m: 2000.0,
+            field_cell_m: 100.0,
+        }
+    }
+}
+
+/// What one UAV measured at one time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UavMeasurement {
+    pub fov: Fov,
+    /// Where the UAV is (its wind measurement).
+    pub position: Point,
+    /// Measured R at points of the FOV, m/min.
+    pub ros: Vec<(Point, f64)>,
+    pub wind_speed_m_per_s: f64,
+    pub wind_toward_rad: f64,
+}
+
+/// Instrument noise the observations carry on top of their representativeness error.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct InstrumentNoise {
+    pub ros_rel: f64,
+    pub wind_speed_m_per_s: f64,
+    pub wind_dir_rad: f64,
+}
+
+/// SWE's scores at one whole minute.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SweMinute {
+    pub eps_swe_m: f64,
+    pub lw_swe_m: f64,
+    pub swe_area_m2: f64,
+    pub spread_swe_m: f64,
+    pub skill_swe_m: f64,
+    pub band_coverage_swe: f64,
+    pub crps_front_swe_m: f64,
+}
+
+/// SWE over a run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweSummary {
+    pub e_swe_m: f64,
+    pub e_swe_lw_m: f64,
+    /// RMS over minutes of the spread over RMS over minutes of the skill.
+    pub spread_skill_ratio: f64,
+    /// Mean over minutes of the band coverage.
+    pub band_coverage: f64,
+    /// Mean over minutes of the front CRPS, m.
+    pub crps_front_m: f64,
+    pub members: usize,
+    pub backend: String,
+    pub analyses: usize,
+    /// Ensemble-mean parameters at the end: R multiplier (global), wind speed offset (m/s),
+    /// wind direction offset (degrees).
+    pub final_ros_factor: f64,
+    pub final_wind_speed_add_m_per_s: f64,
+    pub final_wind_dir_add_deg: f64,
+    /// Seconds in the ensemble's steps, analyses and estimates.
+    pub step_s: f64,
+    pub analysis_s: f64,
+    pub estimate_s: f64,
+}
+
+/// The assimilating ensemble and its carried estimate.
+pub struct Swe {
+    cfg: SweConfig,
+    historical: FireInputs,
+    ens: Ensemble,
+    backend: Backend,
+    params: MemberParameters,
+    floor_sd: Vec<f64>,
+    /// The carried SWE the planner follows between minutes.
+    carried: Front,
+    carried_inputs: FireInputs,
+    step: StepParams,
+    analyses: usize,
+    field_refresh_steps: usize,
+    steps: usize,
+    step_s: f64,
+    analysis_s: f64,
+    estimate_s: f64,
+    /// A notice from the backend choice (auto fell back to the CPU).
+    pub notice: Option<String>,
+}
+
+impl Swe {
+    /// Members drawn from (seed, member) on the historical fields, all at the ignition ring.
+    pub fn new(
+        cfg: &SweConfig,
+        historical: &FireInputs,
+        ignition: &[Point],
+        step: StepParams,
+        t_min: f64,
+        seed: u64,
+    ) -> Result<Self> {
+        let (backend, notice) = Backend::select(cfg.backend)?;
+        let params = MemberParameters::draw(&cfg.prior, step.domain_m, seed, cfg.members.max(2));
+        let (_, prior_sd) = mean_and_sd(&params.states);
+        let floor_sd = prior_sd.iter().map(|s| s * cfg.spread_floor).collect();
+        let origin = centroid(ignition);
+        let members = (0..params.members()).map(|m| params.member32(m)).collect();
+        let grid = sample_grid(historical, origin, step.domain_m, cfg.field_cell_m, t_min);
+        let ens = Ensemble::new(ignition, t_min, origin, members, params.lattice32(origin), grid, step);
+        let carried_inputs = params.mean_inputs(historical);
+        Ok(Self {
+            cfg: *cfg,
+            historical: historical.clone(),
+            ens,
+            backend,
+            params,
+            floor_sd,
+            carried: Front::new(ignition.to_vec(), t_min),
+            carried_inputs,
+            field_refresh_steps: crate::fire::simulate::step_count(1.0, step.dt_s).max(1),
+            step,
+            analyses: 0,
+            steps: 0,
+            step_s: 0.0,
+            analysis_s: 0.0,
+            estimate_s: 0.0,
+            notice,
+        })
+    }
+
+    /// The ring the planner follows.
+    pub fn carried_ring(&self) -> &[Point] {
+        &self.carried.ring
+    }
+
+    /// Vertices held by the members and the carried front.
+    pub fn vertex_count(&self) -> usize {
+        self.ens.vertex_count() + self.carried.ring.len()
+    }
+
+    /// Every step: the carried SWE takes what the FOVs show, as SWS does.
+    pub fn fuse_carried(&mut self, sightings: &[Sighting]) {
+        if let Some(r) = fuse_perimeter(&self.carried.ring, sightings) {
+            self.carried.ring = r;
+        }
+    }
+
+    /// The analysis at time `t_min`: parameters from the measurements, fronts from the FOVs.
+    pub fn analyse(&mut self, t_min: f64, sightings: &[Sighting], measured: &[UavMeasurement], noise: InstrumentNoise) {
+        let start = std::time::Instant::now();
+        self.analyses += 1;
+        let (_, prior_sd) = mean_and_sd(&self.params.states);
+        let dims = prior_sd.len();
+        let n = self.params.members();
+        for meas in measured {
+            // R over the FOV: ln(R measured / R historical), averaged over the points where both are > 0
+            let pts: Vec<(Point, f64)> = meas
+                .ros
+                .iter()
+                .filter_map(|&(p, r)| {
+                    let h = self.historical.ros_m_per_min.value(p.x, p.y, t_min);
+                    (r > 0.0 && h > 0.0 && r.is_finite() && h.is_finite()).then(|| (p, (r / h).ln()))
+                })
+                .collect();
+            if !pts.is_empty() {
+                let y = pts.iter().map(|q| q.1).sum::<f64>() / pts.len() as f64;
+                let predicted: Vec<f64> = (0..n)
+                    .map(|m| pts.iter().map(|&(p, _)| self.params.ln_ros_factor(m, p)).sum::<f64>() / pts.len() as f64)
+                    .collect();
+                let mut loc = vec![0.0; dims];
+                loc[LN_ROS] = 1.0;
+                if self.params.local {
+                    for (k, l) in loc[FIRST_NODE..].iter_mut().enumerate() {
+                        let d = (self.params.layout.node(k) - meas.fov.center).norm();
+                        *l = gaspari_cohn(d, self.cfg.localisation_m);
+                    }
+                }
+                let var = self.cfg.ros_obs_log_std.powi(2) + noise.ros_rel.powi(2) / pts.len() as f64;
+                let obs = Observation { value: y, error_var: var, angular: false };
+                assimilate(&mut self.params.states, &predicted, &obs, &loc);
+            }
+            let p = meas.position;
+            let mut scalar = |dim: usize, value: f64, var: f64, angular: bool| {
+                let predicted: Vec<f64> = self.params.states.iter().map(|s| s[dim]).collect();
+                let mut loc = vec![0.0; dims];
+                loc[dim] = 1.0;
+                assimilate(&mut self.params.states, &predicted, &Observation { value, error_var: var, angular }, &loc);
+            };
+            let u_hist = self.historical.wind_speed_m_per_s.value(p.x, p.y, t_min);
+            if meas.wind_speed_m_per_s.is_finite() && u_hist.is_finite() {
+                let var = self.cfg.wind_speed_obs_std_m_per_s.powi(2) + noise.wind_speed_m_per_s.powi(2);
+                scalar(WIND_SPEED, meas.wind_speed_m_per_s - u_hist, var, false);
+            }
+            let th_hist = self.historical.wind_toward_rad.value(p.x, p.y, t_min);
+            if meas.wind_toward_rad.is_finite() && th_hist.is_finite() {
+                let var = self.cfg.wind_dir_obs_std_deg.to_radians().powi(2) + noise.wind_dir_rad.powi(2);
+                scalar(WIND_DIR, wrap_angle(meas.wind_toward_rad - th_hist), var, true);
+            }
+        }
+        if !measured.is_empty() {
+            inflate(&mut self.params.states, &prior_sd, self.cfg.rtps, &self.floor_sd);
+            for s in &mut self.params.states {
+                s[WIND_DIR] = wrap_angle(s[WIND_DIR]);
+            }
+            self.ens.members = (0..n).map(|m| self.params.member32(m)).collect();
+            self.ens.noise = self.params.lattice32(self.ens.origin);
+            self.carried_inputs = self.params.mean_inputs(&self.historical);
+        }
+        // fronts: every member takes what the FOVs show
+        if !sightings.is_empty() {
+            let o = self.ens.origin;
+            self.ens.rings.par_iter_mut().for_each(|ring| {
+                let abs: Vec<Point> = ring.iter().map(|q| pt(o.x + q[0] as f64, o.y + q[1] as f64)).collect();
+                if let Some(r) = fuse_perimeter(&abs, sightings) {
+                    ring.clear();
+                    ring.extend(r.iter().map(|q| [(q.x - o.x) as f32, (q.y - o.y) as f32]));
+                }
+            });
+        }
+        self.analysis_s += start.elapsed().as_secs_f64();
+    }
+
+    /// One step of Δt from `t_min`: the members (fields refreshed every minute) and the carried
+    /// front.
+    pub fn step(&mut self, t_min: f64) -> Result<()> {
+        let start = std::time::Instant::now();
+        if self.steps > 0 && self.steps.is_multiple_of(self.field_refresh_steps) {
+            if let Some((lo, hi)) = self.ens.bbox_abs() {
+                let margin = 2000.0;
+                let (lo, hi) = (pt(lo.x - margin, lo.y - margin), pt(hi.x + margin, hi.y + margin));
+                if resample_window(&self.historical, &mut self.ens.grid, lo, hi, t_min) {
+                    self.ens.grid_changed();
+                }
+            }
+        }
+        self.ens.step(&mut self.backend)?;
+        self.carried.step(&self.carried_inputs, &self.step);
+        self.steps += 1;
+        self.step_s += start.elapsed().as_secs_f64();
+        Ok(())
+    }
+
+    /// Set the carried front's time.
+    pub fn set_time(&mut self, t_min: f64) {
+        self.carried.t_min = t_min;
+        self.ens.t_min = t_min;
+    }
+
+    /// The members' P50 front, and their calibration against `truth` when given. The carried
+    /// front restarts from the P50.
+    pub fn estimate(&mut self, truth: Option<&[Point]>) -> (Vec<Point>, Option<FrontCalibration>) {
+        let start = std::time::Instant::now();
+        let rings: Vec<Vec<Point>> = (0..self.ens.rings.len()).map(|m| self.ens.ring_abs(m)).collect();
+        let fronts = IndexedFronts::new(rings.iter().map(|r| r.as_slice()).collect());
+        let reference = self.carried.ring.clone();
+        let moved = median_front(&reference, &normal_offsets(&reference, &fronts));
+        let p50 = clip_loops(&moved).map(|r| split_by_eq4(&r, self.step.rediscretise.omega_m)).unwrap_or(reference);
+        let cal = truth.map(|t| calibration(&normal_offsets(t, &fronts), &vertex_lengths(t)));
+        self.carried.ring = p50.clone();
+        self.estimate_s += start.elapsed().as_secs_f64();
+        (p50, cal)
+    }
+
+    /// The run's summary from its minutes.
+    pub fn summary(&self, minutes: &[SweMinute]) -> SweSummary {
+        let n = minutes.len().max(1) as f64;
+        let mean = |f: fn(&SweMinute) -> f64| {
+            let v: Vec<f64> = minutes.iter().map(f).filter(|v| v.is_finite()).collect();
+            if v.is_empty() {
+                f64::NAN
+            } else {
+                v.iter().sum::<f64>() / v.len() as f64
+            }
+        };
+        let rms = |f: fn(&SweMinute) -> f64| {
+            (minutes.iter().map(|m| f(m).powi(2)).filter(|v| v.is_finite()).sum::<f64>() / n).sqrt()
+        };
+        let (mean_p, _) = mean_and_sd(&self.params.states);
+        SweSummary {
+            e_swe_m: mean(|m| m.eps_swe_m),
+            e_swe_lw_m: mean(|m| m.lw_swe_m),
+            spread_skill_ratio: rms(|m| m.spread_swe_m) / rms(|m| m.skill_swe_m),
+            band_coverage: mean(|m| m.band_coverage_swe),
+            crps_front_m: mean(|m| m.crps_front_swe_m),
+            members: self.params.members(),
+            backend: self.backend.name().to_string(),
+            analyses: self.analyses,
+            final_ros_factor: mean_p[LN_ROS].exp(),
+            final_wind_speed_add_m_per_s: mean_p[WIND_SPEED],
+            final_wind_dir_add_deg: mean_p[WIND_DIR].to_degrees(),
+            step_s: self.step_s,
+            analysis_s: self.analysis_s,
+            estimate_s: self.estimate_s,
+        }
+    }
+
+    /// Each member's ring, absolute m.
+    pub fn member_rings(&self) -> Vec<Vec<Point>> {
+        (0..self.ens.rings.len()).map(|m| self.ens.ring_abs(m)).collect()
+    }
+
+    /// The members' parameter vectors.
+    pub fn parameters(&self) -> &MemberParameters {
+        &self.params
+    }
+
+    /// Steps the analysis comes every.
+    pub fn analysis_every_steps(&self) -> usize {
+        crate::fire::simulate::step_count(self.cfg.assimilate_every_s / 60.0, self.step.dt_s).max(1)
+    }
+}
