@@ -141,3 +141,49 @@ fn bad_flags_exit_2_naming_the_flag() {
         assert!(err.contains(flag), "{args:?}: message should name {flag}: {err}");
     }
 }
+
+#[test]
+fn ensemble_estimator_writes_swe_scores() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("e");
+    let mut c = command();
+    c.args(["monitor", "--minutes", "6", "--estimator", "ensemble", "--members", "16", "--backend", "cpu"]);
+    c.args(["--planner", "uncertainty", "--out"]).arg(&out);
+    let o = c.output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let metrics = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
+    let header: Vec<&str> = metrics.lines().next().unwrap().split(',').collect();
+    for col in ["eps_swe_m", "spread_swe_m", "band_coverage_swe", "crps_front_swe_m"] {
+        assert!(header.contains(&col), "{col} in {header:?}");
+    }
+    assert_eq!(metrics.lines().count(), 7);
+    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for key in ["E_swe_m", "spread_skill_ratio", "band_coverage", "crps_front_m"] {
+        assert!(s[key].is_number(), "{key}: {}", s[key]);
+    }
+    assert_eq!(s["estimator"], "ensemble");
+    assert_eq!(s["planner"], "uncertainty");
+    assert_eq!(s["ensemble"]["members"], 16);
+    let perims = std::fs::read_to_string(out.join("perimeters.csv")).unwrap();
+    assert!(perims.lines().any(|l| l.contains(",swe,")), "SWE snapshots in perimeters.csv");
+    let state: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("state.json")).unwrap()).unwrap();
+    assert!(state["swe_ring"].as_array().is_some_and(|r| r.len() >= 3));
+}
+
+#[test]
+fn ensemble_flags_are_checked() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (args, flag) in [
+        (vec!["--members", "1"], "--members"),
+        (vec!["--assimilate-every-s", "1"], "--assimilate-every-s"),
+        (vec!["--rtps", "2"], "--rtps"),
+        (vec!["--drift", "nan"], "--drift"),
+    ] {
+        let mut c = command();
+        c.args(["monitor", "--minutes", "2", "--estimator", "ensemble", "--out"]).arg(tmp.path().join("x"));
+        c.args(&args);
+        let o = c.output().unwrap();
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(String::from_utf8_lossy(&o.stderr).contains(flag), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+}

@@ -32,7 +32,9 @@ pub struct MonitorArgs {
     /// Simulated time, min (default: the scenario's, 120).
     #[arg(long, allow_negative_numbers = true)]
     pub minutes: Option<f64>,
-    /// Planner: `paper` (Algorithm 1) or `circulate` (Casbeer et al. 2006 baseline).
+    /// Planner: `paper` (Algorithm 1), `circulate` (Casbeer et al. 2006 baseline) or
+    /// `uncertainty` (Algorithm 1 with waypoints where the assimilating ensemble's fronts spread
+    /// most; runs the ensemble even with `--estimator sws`).
     #[arg(long, value_enum, default_value_t = PlannerKind::Paper)]
     pub planner: PlannerKind,
     /// The estimate the UAVs plan on: `sws` (the paper's system) or `ensemble` (an assimilating
@@ -49,6 +51,17 @@ pub struct MonitorArgs {
     /// The ensemble takes the UAVs' observations this often, s (a multiple of the time step).
     #[arg(long, default_value_t = 30.0, allow_negative_numbers = true)]
     pub assimilate_every_s: f64,
+    /// Inflation of the ensemble's parameters after each analysis: relaxation to the prior
+    /// spread, in [0, 1] (0: none).
+    #[arg(long, default_value_t = SweConfig::default().rtps, allow_negative_numbers = true)]
+    pub rtps: f64,
+    /// No parameter's spread falls below this fraction of its prior spread, in [0, 1].
+    #[arg(long, default_value_t = SweConfig::default().spread_floor, allow_negative_numbers = true)]
+    pub spread_floor: f64,
+    /// Parameter drift between analyses: σ of a random walk over 10 min as a fraction of each
+    /// parameter's prior σ, in [0, 1].
+    #[arg(long, default_value_t = SweConfig::default().drift, allow_negative_numbers = true)]
+    pub drift: f64,
     /// Output directory.
     #[arg(long, default_value = "out/monitor")]
     pub out: PathBuf,
@@ -63,10 +76,11 @@ pub enum EstimatorChoice {
     Ensemble,
 }
 
-/// The ensemble's settings from the flags (None for `--estimator sws`, which has no ensemble
-/// and ignores its flags).
+/// The ensemble's settings from the flags (None for `--estimator sws` with the paper or
+/// circulate planner, which have no ensemble and ignore its flags).
 fn ensemble_config(a: &MonitorArgs, dt_s: f64) -> Result<Option<SweConfig>> {
-    if a.estimator == EstimatorChoice::Sws {
+    // the uncertainty planner needs the ensemble's spread even when the UAVs plan on SWS
+    if a.estimator == EstimatorChoice::Sws && a.planner != PlannerKind::Uncertainty {
         return Ok(None);
     }
     if !(2..=firefront::limits::MAX_MEMBERS as i64).contains(&a.members) {
@@ -82,10 +96,19 @@ fn ensemble_config(a: &MonitorArgs, dt_s: f64) -> Result<Option<SweConfig>> {
             format!("must be between the time step ({} s) and 3600 s (got {every})", fmt_f64(dt_s)),
         ));
     }
+    for (flag, v) in [("--rtps", a.rtps), ("--spread-floor", a.spread_floor), ("--drift", a.drift)] {
+        if !(v.is_finite() && (0.0..=1.0).contains(&v)) {
+            return Err(Error::usage(flag, format!("must be between 0 and 1 (got {v})")));
+        }
+    }
     Ok(Some(SweConfig {
+        rtps: a.rtps,
+        spread_floor: a.spread_floor,
+        drift: a.drift,
         members: a.members as usize,
         backend: a.backend,
         assimilate_every_s: every,
+        plan_on_swe: a.estimator == EstimatorChoice::Ensemble,
         ..SweConfig::default()
     }))
 }
@@ -295,7 +318,7 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
     let mut summary = summary;
     if let Some(w) = &o.swe {
         let extra = json!({
-            "estimator": "ensemble",
+            "estimator": if cfg.ensemble.is_some_and(|e| e.plan_on_swe) { "ensemble" } else { "sws" },
             "E_swe_m": w.e_swe_m,
             "E_swe_length_weighted_m": w.e_swe_lw_m,
             "spread_skill_ratio": w.spread_skill_ratio,

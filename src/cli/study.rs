@@ -2,7 +2,8 @@
 //! shardable (see `firefront::study` and docs/study.md).
 
 use clap::Args;
-use firefront::mission::{Historical, PlannerKind};
+use firefront::mission::Historical;
+use firefront::study::arm::{Arm, PlanOn};
 use firefront::study::plan::{Seeding, StudyPlan};
 use firefront::study::progress::ProgressMode;
 use firefront::study::shard::Shard;
@@ -22,9 +23,14 @@ pub struct StudyArgs {
     /// Runs per cell (historical × UAV count × planner).
     #[arg(long, default_value_t = 50)]
     pub runs: usize,
-    /// Planners, comma-separated: paper, circulate.
-    #[arg(long, value_enum, value_delimiter = ',', default_value = "paper")]
-    pub planner: Vec<PlannerKind>,
+    /// Planners, comma-separated: paper, circulate, uncertainty; each may say what the UAVs
+    /// plan on, `sws:paper` or `ensemble:uncertainty` (bare names take `--estimator`).
+    #[arg(long, value_delimiter = ',', default_value = "paper")]
+    pub planner: Vec<String>,
+    /// What the UAVs of a bare planner name plan on: `sws` (the paper's system) or `ensemble`
+    /// (the assimilating ensemble, SWE, 256 members on the CPU, beside SWS).
+    #[arg(long, default_value = "sws")]
+    pub estimator: String,
     /// Study seed; every run's seed is derived from it and the run's index.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -110,7 +116,17 @@ pub fn run(a: StudyArgs) -> Result<()> {
         |s| s.parse::<usize>().ok().filter(|&n| (1..=max_uavs).contains(&n)),
         &format!("a UAV count between 1 and {max_uavs}"),
     )?;
-    let planners = unique("--planner", a.planner)?;
+    let default_on = match a.estimator.trim().to_ascii_lowercase().as_str() {
+        "sws" => PlanOn::Sws,
+        "ensemble" | "swe" => PlanOn::Swe,
+        other => return Err(Error::usage("--estimator", format!("expected sws or ensemble (got '{other}')"))),
+    };
+    let planners = parse_list(
+        "--planner",
+        &a.planner,
+        |s| Arm::parse_with(s, default_on),
+        "a planner (paper, circulate, uncertainty, optionally as sws:NAME or ensemble:NAME)",
+    )?;
     if a.runs == 0 {
         return Err(Error::usage("--runs", "must be at least 1"));
     }

@@ -28,6 +28,8 @@ pub mod streams {
     pub const NOISE: u64 = 2;
     /// The prior of an assimilating ensemble's parameters (`assimilation::parameters`).
     pub const ASSIMILATION_PRIOR: u64 = 3;
+    /// The random-walk drift of an assimilating ensemble's parameters between analyses.
+    pub const ASSIMILATION_DRIFT: u64 = 4;
 }
 
 impl CounterRng {

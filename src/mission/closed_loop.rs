@@ -336,7 +336,10 @@ impl Mission {
 
     /// The estimate the UAVs plan on: SWE's carried front when the run has an ensemble, else SWS.
     fn planning_ring(&self) -> &[Point] {
-        self.swe.as_ref().map_or(&self.sws.ring[..], Swe::carried_ring)
+        match &self.swe {
+            Some(swe) if swe.plan_on_swe() => swe.carried_ring(),
+            _ => &self.sws.ring,
+        }
     }
 
     /// Perimeter fusion (Fig. 5): SWS and MWU take what the FOVs show, giving q̂_f(t).
@@ -358,7 +361,10 @@ impl Mission {
     fn plan(&mut self) {
         let (eps_m, planner) = (self.rules.eps_m, self.rules.planner);
         let mut replan = false;
-        let est = self.swe.as_ref().map_or(&self.sws.ring[..], Swe::carried_ring);
+        let est = match &self.swe {
+            Some(swe) if swe.plan_on_swe() => swe.carried_ring(),
+            _ => &self.sws.ring[..],
+        };
         for (uav, ph) in self.uavs.iter().zip(self.phases.iter_mut()) {
             match ph {
                 Phase::Transit => {
@@ -370,7 +376,7 @@ impl Mission {
                     }
                 }
                 Phase::Track { follower, hold } => {
-                    if planner == PlannerKind::Paper && follower.done(&uav.pos, eps_m) {
+                    if planner.uses_waypoints() && follower.done(&uav.pos, eps_m) {
                         let waited = self.last_replan_step.is_none_or(|r| self.k >= r + self.rules.hold_steps);
                         if !*hold || waited {
                             replan = true;
@@ -380,18 +386,19 @@ impl Mission {
                 Phase::Depot => {}
             }
         }
-        if !(replan && planner == PlannerKind::Paper) {
+        if !(replan && planner.uses_waypoints()) {
             return;
         }
         let u = &self.scenario.uavs;
-        let wps = waypoints::generate(
-            self.planning_ring(),
-            &self.mwu,
-            u.scaling,
-            self.cam.tan_half_fov,
-            self.rules.z_min_m,
-            self.rules.z_max_m,
-        );
+        let (scaling, tan, z0, z1) = (u.scaling, self.cam.tan_half_fov, self.rules.z_min_m, self.rules.z_max_m);
+        let wps = match (planner, &self.swe) {
+            (PlannerKind::Uncertainty, Some(swe)) => {
+                let ring = self.planning_ring();
+                let spread = swe.front_spread_at_segments(ring);
+                waypoints::from_distances(ring, &spread, scaling, tan, z0, z1)
+            }
+            _ => waypoints::generate(self.planning_ring(), &self.mwu, scaling, tan, z0, z1),
+        };
         let tracking: Vec<usize> =
             (0..self.uavs.len()).filter(|&j| matches!(self.phases[j], Phase::Track { .. })).collect();
         let positions: Vec<Point3<f64>> = tracking.iter().map(|&j| self.uavs[j].pos).collect();
@@ -409,7 +416,10 @@ impl Mission {
     fn fly(&mut self) {
         let r = &self.rules;
         let dt_s = self.p.dt_s;
-        let est = self.swe.as_ref().map_or(&self.sws.ring[..], Swe::carried_ring);
+        let est = match &self.swe {
+            Some(swe) if swe.plan_on_swe() => swe.carried_ring(),
+            _ => &self.sws.ring[..],
+        };
         for (j, (uav, ph)) in self.uavs.iter_mut().zip(self.phases.iter_mut()).enumerate() {
             let v = match ph {
                 Phase::Depot => Vector3::zeros(),
@@ -418,7 +428,9 @@ impl Mission {
                     None => Vector3::zeros(),
                 },
                 Phase::Track { follower, .. } => match r.planner {
-                    PlannerKind::Paper => follower.command(&uav.pos, r.v_ref_m_per_s, r.eps_m),
+                    PlannerKind::Paper | PlannerKind::Uncertainty => {
+                        follower.command(&uav.pos, r.v_ref_m_per_s, r.eps_m)
+                    }
                     PlannerKind::Circulate => {
                         let ccw = circulate::counter_clockwise(j);
                         match circulate::carrot(est, uav.xy(), ccw, &r.circulate) {

@@ -108,10 +108,18 @@ pub enum PlannerKind {
     Paper,
     /// Casbeer et al. 2006: UAVs split and circulate the perimeter in opposite directions.
     Circulate,
+    /// Algorithm 1's partition and Dijkstra, with waypoints weighted by the assimilating
+    /// ensemble's front-position spread instead of d^m (the UAVs go where the forecast is least
+    /// sure); runs an ensemble even when the UAVs plan on SWS.
+    Uncertainty,
 }
 
 impl PlannerKind {
-    /// `paper` or `circulate`, as the command line takes it.
+    /// Does the planner fly Algorithm 1's waypoints (replanning on arrival)?
+    pub fn uses_waypoints(self) -> bool {
+        matches!(self, Self::Paper | Self::Uncertainty)
+    }
+    /// `paper`, `circulate` or `uncertainty`, as the command line takes it.
     pub fn parse(s: &str) -> Option<Self> {
         <Self as clap::ValueEnum>::from_str(s, false).ok()
     }
@@ -119,6 +127,7 @@ impl PlannerKind {
         match self {
             Self::Paper => "paper",
             Self::Circulate => "circulate",
+            Self::Uncertainty => "uncertainty",
         }
     }
 }

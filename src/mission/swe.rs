@@ -57,12 +57,19 @@ pub struct SweConfig {
     pub rtps: f64,
     /// No parameter's spread falls below this fraction of its prior spread.
     pub spread_floor: f64,
+    /// Parameter drift: between analyses every parameter takes a random-walk step whose σ over
+    /// 10 minutes is this fraction of its prior σ (the wind changes, a new place has its own
+    /// error), capped so no spread exceeds the prior's.
+    pub drift: f64,
     /// σ of the representativeness error of ln(R measured / R historical) over a FOV.
     pub ros_obs_log_std: f64,
     /// σ of the representativeness error of a wind speed measurement, m/s.
     pub wind_speed_obs_std_m_per_s: f64,
     /// σ of the representativeness error of a wind direction measurement, degrees.
     pub wind_dir_obs_std_deg: f64,
+    /// The UAVs plan on SWE (`--estimator ensemble`); false when the ensemble runs only for the
+    /// `uncertainty` planner's spread while the UAVs plan on SWS.
+    pub plan_on_swe: bool,
     /// Gaspari–Cohn half-width of the lattice update around a FOV, m.
     pub localisation_m: f64,
     /// Cell of the kernel's input grid, m.
@@ -76,8 +83,10 @@ impl Default for SweConfig {
             backend: BackendChoice::Cpu,
             prior: ParameterPrior::default(),
             assimilate_every_s: 30.0,
+            plan_on_swe: true,
             rtps: 0.5,
             spread_floor: 0.25,
+            drift: 0.0,
             ros_obs_log_std: 0.05,
             wind_speed_obs_std_m_per_s: 0.3,
             wind_dir_obs_std_deg: 5.0,
@@ -152,6 +161,9 @@ pub struct Swe {
     backend: Backend,
     params: MemberParameters,
     floor_sd: Vec<f64>,
+    prior_sd: Vec<f64>,
+    seed: u64,
+    last_analysis_min: f64,
     /// The carried SWE the planner follows between minutes.
     carried: Front,
     carried_inputs: FireInputs,
@@ -180,6 +192,7 @@ impl Swe {
         let params = MemberParameters::draw(&cfg.prior, step.domain_m, seed, cfg.members.max(2));
         let (_, prior_sd) = mean_and_sd(&params.states);
         let floor_sd = prior_sd.iter().map(|s| s * cfg.spread_floor).collect();
+        let prior_sd_kept = prior_sd.clone();
         let origin = centroid(ignition);
         let members = (0..params.members()).map(|m| params.member32(m)).collect();
         let grid = sample_grid(historical, origin, step.domain_m, cfg.field_cell_m, t_min);
@@ -192,6 +205,9 @@ impl Swe {
             backend,
             params,
             floor_sd,
+            prior_sd: prior_sd_kept,
+            seed,
+            last_analysis_min: t_min,
             carried: Front::new(ignition.to_vec(), t_min),
             carried_inputs,
             field_refresh_steps: crate::fire::simulate::step_count(1.0, step.dt_s).max(1),
@@ -203,6 +219,37 @@ impl Swe {
             estimate_s: 0.0,
             notice,
         })
+    }
+
+    /// Do the UAVs plan on SWE?
+    pub fn plan_on_swe(&self) -> bool {
+        self.cfg.plan_on_swe
+    }
+
+    /// The P10–P90 half-width of the members' fronts at each segment of `ring` (CCW): the
+    /// standard deviation of their offsets along the segment's normal at its midpoint, × 1.28
+    /// (the 90 % quantile of a unit normal). What the `uncertainty` planner weights waypoints by.
+    pub fn front_spread_at_segments(&self, ring: &[Point]) -> Vec<f64> {
+        let n = ring.len();
+        if n < 3 {
+            return Vec::new();
+        }
+        let rings = self.member_rings();
+        let fronts = IndexedFronts::new(rings.iter().map(|r| r.as_slice()).collect());
+        // the midpoints as a ring of their own: its vertex normals are the segments' normals
+        let mids: Vec<Point> = (0..n).map(|i| Point::from((ring[i].coords + ring[(i + 1) % n].coords) * 0.5)).collect();
+        normal_offsets(&mids, &fronts)
+            .iter()
+            .map(|row| {
+                let d: Vec<f64> = row.iter().copied().filter(|v| v.is_finite()).collect();
+                if d.len() < 2 {
+                    return 0.0;
+                }
+                let mean = d.iter().sum::<f64>() / d.len() as f64;
+                let var = d.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (d.len() as f64 - 1.0);
+                1.2816 * var.sqrt()
+            })
+            .collect()
     }
 
     /// The ring the planner follows.
@@ -226,6 +273,7 @@ impl Swe {
     pub fn analyse(&mut self, t_min: f64, sightings: &[Sighting], measured: &[UavMeasurement], noise: InstrumentNoise) {
         let start = std::time::Instant::now();
         self.analyses += 1;
+        self.add_drift(t_min);
         let (_, prior_sd) = mean_and_sd(&self.params.states);
         let dims = prior_sd.len();
         let n = self.params.members();
@@ -295,6 +343,35 @@ impl Swe {
             });
         }
         self.analysis_s += start.elapsed().as_secs_f64();
+    }
+
+    /// The random-walk drift of the parameters since the last analysis (see
+    /// [`SweConfig::drift`]), drawn from (seed, analysis, member) so the ensemble draws the same
+    /// on every run.
+    fn add_drift(&mut self, t_min: f64) {
+        let dt = (t_min - self.last_analysis_min).max(0.0);
+        self.last_analysis_min = t_min;
+        if !(self.cfg.drift > 0.0 && dt > 0.0) {
+            return;
+        }
+        let scale = self.cfg.drift * (dt / 10.0).sqrt();
+        let key = self.seed ^ (self.analyses as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        for (m, s) in self.params.states.iter_mut().enumerate() {
+            let mut r = crate::ensemble::rng::CounterRng::new(key, m as u64, crate::ensemble::rng::streams::ASSIMILATION_DRIFT);
+            for (v, sd) in s.iter_mut().zip(&self.prior_sd) {
+                *v += scale * sd * r.normal();
+            }
+        }
+        // no spread above the prior's
+        let (mean, sd) = mean_and_sd(&self.params.states);
+        for d in 0..mean.len() {
+            if sd[d] > self.prior_sd[d] && sd[d] > 0.0 {
+                let k = self.prior_sd[d] / sd[d];
+                for s in self.params.states.iter_mut() {
+                    s[d] = mean[d] + k * (s[d] - mean[d]);
+                }
+            }
+        }
     }
 
     /// One step of Δt from `t_min`: the members (fields refreshed every minute) and the carried

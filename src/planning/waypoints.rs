@@ -68,6 +68,30 @@ pub fn generate(
         .collect()
 }
 
+/// Waypoints at the midpoints of `simulated`'s segments with given distances (one per segment,
+/// e.g. the ensemble's front-position spread there for the `uncertainty` planner), the altitude
+/// from eq. (10) as for d^m.
+pub fn from_distances(
+    simulated: &[Point],
+    distances_m: &[f64],
+    scaling: f64,
+    tan_half_fov: f64,
+    z_min_m: f64,
+    z_max_m: f64,
+) -> Vec<Waypoint> {
+    let n = simulated.len();
+    if n < 3 || distances_m.len() != n {
+        return Vec::new();
+    }
+    (0..n)
+        .map(|i| {
+            let m = Point::from((simulated[i].coords + simulated[(i + 1) % n].coords) * 0.5);
+            let d = if distances_m[i].is_finite() { distances_m[i].max(0.0) } else { 0.0 };
+            Waypoint { pos: Point3::new(m.x, m.y, altitude_m(d, scaling, tan_half_fov, z_min_m, z_max_m)), d_m: d }
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -83,6 +107,15 @@ mod tests {
         for x in &w {
             assert!((x.d_m - 30.0).abs() < 0.2 && (x.pos.z - 8.0 * x.d_m).abs() < 1e-9, "{x:?}");
         }
+    }
+
+    #[test]
+    fn given_distances_set_the_altitudes() {
+        let sim = vec![pt(0.0, 0.0), pt(100.0, 0.0), pt(100.0, 100.0), pt(0.0, 100.0)];
+        let w = from_distances(&sim, &[10.0, 0.0, f64::NAN, 200.0], 2.0, 0.5, 50.0, 1000.0);
+        assert_eq!(w.iter().map(|x| x.pos.z).collect::<Vec<_>>(), vec![80.0, 50.0, 50.0, 1000.0]);
+        assert_eq!((w[3].pos.x, w[3].pos.y, w[3].d_m), (0.0, 50.0, 200.0));
+        assert!(from_distances(&sim, &[1.0], 2.0, 0.5, 50.0, 1000.0).is_empty());
     }
 
     #[test]

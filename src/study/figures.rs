@@ -6,7 +6,7 @@
 
 use crate::error::Result;
 use crate::mission::Estimator;
-use crate::mission::PlannerKind;
+use crate::study::arm::Arm;
 use crate::output::plot::{fig10_png, fig9_png, Fig10Series, Fig9Series};
 use crate::study::plan::StudyPlan;
 use crate::study::summary::{CellStats, Fig10Bin, FIG10_MIN_SAMPLES};
@@ -14,7 +14,7 @@ use std::path::Path;
 
 /// Fig. 9 series of one planner: per historical scenario and estimator, (uavs, mean E_d, CI
 /// half-width) with UAV counts sorted.
-pub fn fig9_series(plan: &StudyPlan, planner: PlannerKind, stats: &[CellStats]) -> Vec<Fig9Series> {
+pub fn fig9_series(plan: &StudyPlan, planner: Arm, stats: &[CellStats]) -> Vec<Fig9Series> {
     let mut uavs = plan.uavs.clone();
     uavs.sort_unstable();
     let mut out = Vec::new();
@@ -33,7 +33,7 @@ pub fn fig9_series(plan: &StudyPlan, planner: PlannerKind, stats: &[CellStats]) 
 
 /// Fig. 10 series of one planner: per historical scenario and UAV count, (mean length, mean
 /// SWS ε_d) of the bins with enough samples, sorted by length.
-pub fn fig10_series(planner: PlannerKind, bins: &[Fig10Bin]) -> Vec<Fig10Series> {
+pub fn fig10_series(planner: Arm, bins: &[Fig10Bin]) -> Vec<Fig10Series> {
     let mut out: Vec<Fig10Series> = Vec::new();
     for b in bins.iter().filter(|b| b.planner == planner && b.n >= FIG10_MIN_SAMPLES) {
         let h = b.historical.letter();
@@ -53,11 +53,11 @@ pub fn fig10_series(planner: PlannerKind, bins: &[Fig10Bin]) -> Vec<Fig10Series>
 }
 
 /// Write Fig. 9 of `planner` to `path`.
-pub fn write_fig9(path: &Path, plan: &StudyPlan, planner: PlannerKind, stats: &[CellStats]) -> Result<()> {
+pub fn write_fig9(path: &Path, plan: &StudyPlan, planner: Arm, stats: &[CellStats]) -> Result<()> {
     fig9_png(path, &fig9_series(plan, planner, stats))
 }
 
 /// Write Fig. 10 of `planner` to `path`.
-pub fn write_fig10(path: &Path, planner: PlannerKind, bins: &[Fig10Bin]) -> Result<()> {
+pub fn write_fig10(path: &Path, planner: Arm, bins: &[Fig10Bin]) -> Result<()> {
     fig10_png(path, &fig10_series(planner, bins))
 }

@@ -13,7 +13,8 @@
 //! cause, instead of mixing two models' runs in one summary.
 
 use crate::error::{Error, Result};
-use crate::mission::{Historical, PlannerKind};
+use crate::mission::Historical;
+use crate::study::arm::Arm;
 use crate::output::write_atomic;
 use crate::scenario::Scenario;
 use crate::study::plan::{Seeding, StudyPlan};
@@ -101,7 +102,7 @@ impl Manifest {
         let planners = self
             .planners
             .iter()
-            .map(|p| PlannerKind::parse(p).ok_or_else(|| format!("unknown planner '{p}'")))
+            .map(|p| Arm::parse(p).ok_or_else(|| format!("unknown planner (arm) '{p}'")))
             .collect::<std::result::Result<Vec<_>, _>>()?;
         let historical = self
             .historical
@@ -305,10 +306,11 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::mission::PlannerKind;
 
     fn plan() -> StudyPlan {
         StudyPlan {
-            planners: vec![PlannerKind::Paper],
+            planners: vec![Arm::sws(PlannerKind::Paper)],
             historical: vec![Historical::A],
             uavs: vec![1, 2],
             runs: 3,

@@ -15,6 +15,7 @@
 //! [`runner`] (rayon pool, [`progress`], stop flag) → [`records`] → [`merge`] (shards) →
 //! summaries.
 
+pub mod arm;
 pub mod figures;
 pub mod manifest;
 pub mod merge;
@@ -22,6 +23,7 @@ pub mod plan;
 pub mod progress;
 pub mod records;
 pub mod report;
+pub mod report_swe;
 pub mod runner;
 pub mod seeds;
 pub mod shard;
@@ -173,11 +175,14 @@ pub fn write_summaries(
         written.push(p);
         Ok(())
     };
-    put("summary.csv", summary::summary_csv(&stats).as_bytes())?;
+    let swe_stats = summary::swe_cell_stats(plan, records);
+    put("summary.csv", summary::summary_csv_with_swe(&stats, &swe_stats).as_bytes())?;
     put("fig10.csv", summary::fig10_csv(&bins).as_bytes())?;
-    put("report.md", report::report_md(manifest, plan, records, &stats).as_bytes())?;
+    let report = report::report_md(manifest, plan, records, &stats) + &report_swe::swe_section(plan, records);
+    put("report.md", report.as_bytes())?;
     for (i, &planner) in plan.planners.iter().enumerate() {
-        let suffix = if i == 0 { String::new() } else { format!("-{}", planner.name()) };
+        // `ensemble:paper` → fig9-ensemble-paper.png (no colon in file names)
+        let suffix = if i == 0 { String::new() } else { format!("-{}", planner.name().replace(':', "-")) };
         let f9 = out.join(format!("fig9{suffix}.png"));
         let f10 = out.join(format!("fig10{suffix}.png"));
         figures::write_fig9(&f9, plan, planner, &stats)?;

@@ -11,7 +11,8 @@
 //! uses `run_seed(seed, index)`: every run its own fire. Either way a run's seed is a function
 //! of `--seed` and the run's index only.
 
-use crate::mission::{Historical, PlannerKind};
+use crate::mission::Historical;
+use crate::study::arm::Arm;
 use crate::study::seeds::run_seed;
 use serde::{Deserialize, Serialize};
 
@@ -37,7 +38,7 @@ impl Seeding {
 /// The grid of a study.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StudyPlan {
-    pub planners: Vec<PlannerKind>,
+    pub planners: Vec<Arm>,
     pub historical: Vec<Historical>,
     pub uavs: Vec<usize>,
     /// Runs (replicates) per cell.
@@ -52,7 +53,7 @@ pub struct StudyPlan {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunSpec {
     pub index: usize,
-    pub planner: PlannerKind,
+    pub planner: Arm,
     pub historical: Historical,
     pub uavs: usize,
     pub replicate: usize,
@@ -62,7 +63,7 @@ pub struct RunSpec {
 /// One cell of the grid (all its replicates).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Cell {
-    pub planner: PlannerKind,
+    pub planner: Arm,
     pub historical: Historical,
     pub uavs: usize,
 }
@@ -95,9 +96,10 @@ impl StudyPlan {
     ///
     /// ```
     /// use firefront::mission::{Historical, PlannerKind};
+    /// use firefront::study::arm::Arm;
     /// use firefront::study::plan::{Seeding, StudyPlan};
     /// let plan = StudyPlan {
-    ///     planners: vec![PlannerKind::Paper],
+    ///     planners: vec![Arm::sws(PlannerKind::Paper)],
     ///     historical: vec![Historical::A, Historical::C],
     ///     uavs: vec![1, 3],
     ///     runs: 2,
@@ -138,10 +140,11 @@ impl StudyPlan {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::mission::PlannerKind;
 
     fn plan(seeding: Seeding) -> StudyPlan {
         StudyPlan {
-            planners: vec![PlannerKind::Paper, PlannerKind::Circulate],
+            planners: vec![Arm::sws(PlannerKind::Paper), Arm::sws(PlannerKind::Circulate)],
             historical: vec![Historical::A, Historical::B, Historical::C],
             uavs: vec![1, 2, 3, 4, 5],
             runs: 4,
@@ -164,7 +167,7 @@ mod tests {
         }
         assert_eq!(p.run(4).uavs, 2);
         assert_eq!(p.run(20).historical, Historical::B);
-        assert_eq!(p.run(60).planner, PlannerKind::Circulate);
+        assert_eq!(p.run(60).planner, Arm::sws(PlannerKind::Circulate));
     }
 
     #[test]

@@ -46,6 +46,25 @@ pub struct RunRecord {
     pub true_perimeter_m: Vec<f64>,
     /// Wall time of the run, s (kept for timing studies; never enters a summary).
     pub wall_s: f64,
+    /// The assimilating ensemble's scores, in runs that had one (absent otherwise, so records
+    /// of studies without an ensemble read as before).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub swe: Option<SweRecord>,
+}
+
+/// What a run with an assimilating ensemble adds to its record.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweRecord {
+    /// Eq. (7) of SWE (the ensemble's P50), m.
+    #[serde(rename = "E_swe_m")]
+    pub e_swe_m: f64,
+    /// Per minute: ε_d of SWE, m.
+    pub eps_swe_m: Vec<f64>,
+    /// Over the run: spread / skill, P10–P90 band coverage, front CRPS (m).
+    pub spread_skill_ratio: f64,
+    pub band_coverage: f64,
+    pub crps_front_m: f64,
 }
 
 impl RunRecord {
@@ -67,11 +86,22 @@ impl RunRecord {
             eps_mwu_m: o.minutes.iter().map(|m| m.eps_mwu_m).collect(),
             true_perimeter_m: o.minutes.iter().map(|m| m.true_perimeter_m).collect(),
             wall_s: o.wall_s,
+            swe: o.swe.as_ref().map(|w| SweRecord {
+                e_swe_m: w.e_swe_m,
+                eps_swe_m: o.minutes.iter().map(|m| m.swe.map_or(f64::NAN, |x| x.eps_swe_m)).collect(),
+                spread_skill_ratio: w.spread_skill_ratio,
+                band_coverage: w.band_coverage,
+                crps_front_m: w.crps_front_m,
+            }),
         };
         let series = [&r.t_min, &r.eps_sws_m, &r.eps_swh_m, &r.eps_mwu_m, &r.true_perimeter_m];
         let finite = [r.e_sws_m, r.e_swh_m, r.e_mwu_m, r.wall_s].iter().all(|v| v.is_finite())
             && series.iter().all(|s| s.iter().all(|v| v.is_finite()));
-        if !finite {
+        let swe_finite = r.swe.as_ref().is_none_or(|w| {
+            [w.e_swe_m, w.spread_skill_ratio, w.band_coverage, w.crps_front_m].iter().all(|v| v.is_finite())
+                && w.eps_swe_m.iter().all(|v| v.is_finite())
+        });
+        if !finite || !swe_finite {
             return Err("the run produced a non-finite value (NaN or infinity)".into());
         }
         Ok(r)

@@ -8,7 +8,8 @@
 //! All CIs are 95 %, Student t. Like every summary, the report holds no wall time or thread
 //! count, so it is byte-identical however the study was split, interrupted or merged.
 
-use crate::mission::{Estimator, Historical, PlannerKind};
+use crate::mission::{Estimator, Historical};
+use crate::study::arm::Arm;
 use crate::study::manifest::Manifest;
 use crate::study::plan::{Seeding, StudyPlan};
 use crate::study::records::RunRecord;
@@ -90,13 +91,13 @@ struct Ctx<'a> {
 }
 
 impl Ctx<'_> {
-    fn cell_index(&self, p: PlannerKind, h: Historical, u: usize) -> usize {
+    fn cell_index(&self, p: Arm, h: Historical, u: usize) -> usize {
         self.plan.cells().iter().position(|c| c.planner == p && c.historical == h && c.uavs == u).expect("cell")
     }
-    fn values(&self, p: PlannerKind, h: Historical, u: usize, est: Estimator) -> Vec<f64> {
+    fn values(&self, p: Arm, h: Historical, u: usize, est: Estimator) -> Vec<f64> {
         cell_records(self.plan, self.records, self.cell_index(p, h, u)).iter().map(|r| e_of(r, est)).collect()
     }
-    fn stat(&self, p: PlannerKind, h: Historical, u: usize, est: Estimator) -> SampleStats {
+    fn stat(&self, p: Arm, h: Historical, u: usize, est: Estimator) -> SampleStats {
         find(self.stats, p, h, u, est).expect("stat").stats
     }
     fn sorted_uavs(&self) -> Vec<usize> {
@@ -146,7 +147,7 @@ pub fn report_md(manifest: &Manifest, plan: &StudyPlan, records: &[RunRecord], s
 
 /// One planner's part of the report: the E_d table, then each of the paper's claims with its
 /// evidence and verdict.
-fn planner_section(ctx: &Ctx, p: PlannerKind, s: &mut String) {
+fn planner_section(ctx: &Ctx, p: Arm, s: &mut String) {
     let plan = ctx.plan;
     let uavs = ctx.sorted_uavs();
     let _ = writeln!(s, "## Planner `{}`\n", p.name());
@@ -197,7 +198,7 @@ fn planner_section(ctx: &Ctx, p: PlannerKind, s: &mut String) {
 type Claim = (String, Verdict, String);
 
 /// Claim 1: SWS beats SWH in every scenario (by far in A and C).
-fn claim_sws_beats_swh(ctx: &Ctx, p: PlannerKind, uavs: &[usize], details: &mut String, verdicts: &mut Vec<Claim>) {
+fn claim_sws_beats_swh(ctx: &Ctx, p: Arm, uavs: &[usize], details: &mut String, verdicts: &mut Vec<Claim>) {
     let plan = ctx.plan;
     let mut pass = 0;
     let mut total = 0;
@@ -252,7 +253,7 @@ fn claim_sws_beats_swh(ctx: &Ctx, p: PlannerKind, uavs: &[usize], details: &mut 
 }
 
 /// Claim 2: SWS improves with more UAVs.
-fn claim_more_uavs_help(ctx: &Ctx, p: PlannerKind, uavs: &[usize], details: &mut String, verdicts: &mut Vec<Claim>) {
+fn claim_more_uavs_help(ctx: &Ctx, p: Arm, uavs: &[usize], details: &mut String, verdicts: &mut Vec<Claim>) {
     let plan = ctx.plan;
     let _ = writeln!(details, "### Claim 2: SWS improves with more UAVs\n");
     if uavs.len() < 2 {
@@ -305,7 +306,7 @@ fn claim_more_uavs_help(ctx: &Ctx, p: PlannerKind, uavs: &[usize], details: &mut
 }
 
 /// Claim 3: SWS beats MWU; MWU needs more UAVs to match it.
-fn claim_sws_beats_mwu(ctx: &Ctx, p: PlannerKind, uavs: &[usize], details: &mut String, verdicts: &mut Vec<Claim>) {
+fn claim_sws_beats_mwu(ctx: &Ctx, p: Arm, uavs: &[usize], details: &mut String, verdicts: &mut Vec<Claim>) {
     let plan = ctx.plan;
     let _ = writeln!(details, "### Claim 3: SWS beats MWU (MWU needs more UAVs to match it)\n");
     let _ = writeln!(
@@ -345,7 +346,7 @@ fn claim_sws_beats_mwu(ctx: &Ctx, p: PlannerKind, uavs: &[usize], details: &mut 
 /// Claim 4: error grows with perimeter length, less so with more UAVs.
 fn claim_error_grows_with_length(
     ctx: &Ctx,
-    p: PlannerKind,
+    p: Arm,
     uavs: &[usize],
     details: &mut String,
     verdicts: &mut Vec<Claim>,

@@ -36,8 +36,8 @@ pub fn monitor_config(plan: &StudyPlan, scenario: &Scenario, spec: &RunSpec) -> 
         historical: spec.historical,
         seed: spec.seed,
         minutes: plan.minutes,
-        planner: spec.planner,
-        ensemble: None,
+        planner: spec.planner.planner,
+        ensemble: spec.planner.ensemble(),
     }
 }
 

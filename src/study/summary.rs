@@ -7,7 +7,8 @@
 //!
 //! Confidence intervals are Student-t: `mean ± t(0.975, n−1)·s/√n` (see [`stats`](super::stats)).
 
-use crate::mission::{Estimator, Historical, PlannerKind};
+use crate::mission::{Estimator, Historical};
+use crate::study::arm::Arm;
 use crate::output::fmt_f64;
 use crate::study::plan::{Cell, StudyPlan};
 use crate::study::records::RunRecord;
@@ -28,6 +29,26 @@ pub struct CellStats {
     pub cell: Cell,
     pub estimator: Estimator,
     pub stats: SampleStats,
+}
+
+/// E_d of SWE (the assimilating ensemble's P50) over the runs of one cell that had it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweCellStats {
+    pub cell: Cell,
+    pub stats: SampleStats,
+}
+
+/// SWE's statistics of every cell whose runs carry an ensemble, in grid order.
+pub fn swe_cell_stats(plan: &StudyPlan, records: &[RunRecord]) -> Vec<SweCellStats> {
+    let mut out = Vec::new();
+    for (ci, cell) in plan.cells().into_iter().enumerate() {
+        let values: Vec<f64> =
+            cell_records(plan, records, ci).iter().filter_map(|r| r.swe.as_ref().map(|w| w.e_swe_m)).collect();
+        if !values.is_empty() {
+            out.push(SweCellStats { cell, stats: SampleStats::of(&values) });
+        }
+    }
+    out
 }
 
 /// Records of one cell, in replicate order. `records` must be sorted by index.
@@ -53,7 +74,7 @@ pub fn cell_stats(plan: &StudyPlan, records: &[RunRecord]) -> Vec<CellStats> {
 /// Find one cell's statistics.
 pub fn find(
     stats: &[CellStats],
-    planner: PlannerKind,
+    planner: Arm,
     historical: Historical,
     uavs: usize,
     estimator: Estimator,
@@ -65,6 +86,25 @@ pub fn find(
 
 fn opt(v: Option<f64>) -> String {
     v.map(fmt_f64).unwrap_or_default()
+}
+
+/// `summary.csv` with SWE's rows (estimator `SWE`) after the others, where the study has them.
+pub fn summary_csv_with_swe(stats: &[CellStats], swe: &[SweCellStats]) -> String {
+    let mut s = summary_csv(stats);
+    for c in swe {
+        s.push_str(&format!(
+            "{},{},{},SWE,{},{},{},{},{}\n",
+            c.cell.historical.letter(),
+            c.cell.uavs,
+            c.cell.planner.name(),
+            c.stats.n,
+            fmt_f64(c.stats.mean),
+            opt(c.stats.std),
+            opt(c.stats.ci95_low()),
+            opt(c.stats.ci95_high())
+        ));
+    }
+    s
 }
 
 /// `summary.csv`: one row per cell and estimator; E_d in metres; empty std/CI for n < 2.
@@ -96,7 +136,7 @@ pub const FIG10_MIN_SAMPLES: usize = 5;
 /// falls in `[lo_m, hi_m)` (the last bin is closed).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Fig10Bin {
-    pub planner: PlannerKind,
+    pub planner: Arm,
     pub historical: Historical,
     pub uavs: usize,
     pub bin: usize,

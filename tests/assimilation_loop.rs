@@ -1,0 +1,109 @@
+//! The assimilating ensemble in the monitoring loop (SWE): it learns a parameter the historical
+//! data get wrong, its P50 beats SWS where the model is right and the data are not, it is the
+//! same for any thread count, and the CPU and GPU backends agree.
+
+use firefront::ensemble::kernel::BackendChoice;
+use firefront::mission::swe::SweConfig;
+use firefront::mission::{run_monitor_detailed, DetailOptions, Historical, MonitorConfig, MonitorOutcome, PlannerKind};
+use firefront::scenario::{FieldKind, Scenario};
+
+fn uniform(ros: f64, wind: f64, toward_deg: f64) -> Scenario {
+    let mut s = Scenario::paper();
+    s.fields.kind = FieldKind::Uniform;
+    s.fields.uniform.ros_m_per_min = ros;
+    s.fields.uniform.wind_speed_m_per_s = wind;
+    s.fields.uniform.wind_toward_deg = toward_deg;
+    s
+}
+
+fn cfg(s: Scenario, minutes: f64, members: usize, planner: PlannerKind, backend: BackendChoice) -> MonitorConfig {
+    MonitorConfig {
+        scenario: s,
+        uavs: 3,
+        historical: Historical::A,
+        seed: 11,
+        minutes,
+        planner,
+        ensemble: Some(SweConfig { members, backend, ..SweConfig::default() }),
+    }
+}
+
+fn run(c: &MonitorConfig) -> MonitorOutcome {
+    run_monitor_detailed(c, &DetailOptions::outcome_only()).unwrap().outcome
+}
+
+#[test]
+fn learns_the_rate_of_spread_the_historical_data_underestimate() {
+    // historical A: R, U and θ × 0.6; the R factor the ensemble must learn is 1/0.6
+    let o = run(&cfg(uniform(30.0, 2.0, 45.0), 40.0, 64, PlannerKind::Paper, BackendChoice::Cpu));
+    let w = o.swe.as_ref().expect("an ensemble ran");
+    assert!(w.analyses > 50, "{} analyses", w.analyses);
+    assert!((w.final_ros_factor - 1.0 / 0.6).abs() < 0.05 / 0.6, "R factor {}", w.final_ros_factor);
+    // θ toward 45° seen as 27°: a +18° offset to learn; U 2 seen as 1.2: +0.8 m/s
+    assert!((w.final_wind_dir_add_deg - 18.0).abs() < 3.0, "dθ {}", w.final_wind_dir_add_deg);
+    assert!((w.final_wind_speed_add_m_per_s - 0.8).abs() < 0.25, "du {}", w.final_wind_speed_add_m_per_s);
+    // SWE's P50 ends up closer to the truth than SWS, which keeps the historical R where unseen
+    assert!(w.e_swe_m < o.e_sws_m, "E_swe {} vs E_sws {}", w.e_swe_m, o.e_sws_m);
+    for m in &o.minutes {
+        let s = m.swe.expect("every minute scored");
+        assert!(s.eps_swe_m.is_finite() && s.spread_swe_m >= 0.0 && (0.0..=1.0).contains(&s.band_coverage_swe));
+        assert!(s.crps_front_swe_m >= 0.0 && s.swe_area_m2 > 0.0);
+    }
+}
+
+#[test]
+fn same_outcome_for_any_thread_count() {
+    let c = cfg(Scenario::paper(), 12.0, 24, PlannerKind::Uncertainty, BackendChoice::Cpu);
+    let in_pool = |n: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap();
+        pool.install(|| run(&c))
+    };
+    let (a, b) = (in_pool(1), in_pool(2));
+    let strip = |mut o: MonitorOutcome| {
+        o.wall_s = 0.0;
+        if let Some(w) = o.swe.as_mut() {
+            (w.step_s, w.analysis_s, w.estimate_s) = (0.0, 0.0, 0.0);
+        }
+        o
+    };
+    assert_eq!(strip(a), strip(b));
+}
+
+#[test]
+fn an_ensemble_beside_sws_changes_none_of_the_papers_numbers() {
+    // the ensemble reads the measurements SWS took and draws nothing from the loop's generator,
+    // so with the UAVs planning on SWS every SWS, SWH and MWU number is the same as without it
+    let mut c = cfg(Scenario::paper(), 15.0, 16, PlannerKind::Paper, BackendChoice::Cpu);
+    c.ensemble.as_mut().unwrap().plan_on_swe = false;
+    let with = run(&c);
+    c.ensemble = None;
+    let without = run(&c);
+    assert!(with.swe.is_some() && without.swe.is_none());
+    assert_eq!((with.e_sws_m, with.e_swh_m, with.e_mwu_m), (without.e_sws_m, without.e_swh_m, without.e_mwu_m));
+    assert_eq!(with.replans, without.replans);
+    let strip = |o: &MonitorOutcome| o.minutes.iter().map(|m| (m.eps_sws_m, m.eps_mwu_m, m.airborne)).collect::<Vec<_>>();
+    assert_eq!(strip(&with), strip(&without));
+}
+
+#[test]
+fn gpu_backend_agrees_with_the_cpu() {
+    let c = cfg(uniform(30.0, 2.0, 45.0), 10.0, 16, PlannerKind::Paper, BackendChoice::Gpu);
+    let gpu = match run_monitor_detailed(&c, &DetailOptions::outcome_only()) {
+        Ok(d) => d.outcome,
+        Err(e) => {
+            if std::env::var("FIREFRONT_REQUIRE_GPU").as_deref() == Ok("1") {
+                panic!("FIREFRONT_REQUIRE_GPU=1 but the GPU backend failed: {e}");
+            }
+            eprintln!("skipping: no GPU adapter ({e})");
+            return;
+        }
+    };
+    let mut cc = c.clone();
+    cc.ensemble.as_mut().unwrap().backend = BackendChoice::Cpu;
+    let cpu = run(&cc);
+    let (g, k) = (gpu.swe.unwrap(), cpu.swe.unwrap());
+    assert_eq!(g.backend, "gpu");
+    // the kernels agree to f32 rounding; the loop's decisions may then differ a little
+    assert!((g.e_swe_m - k.e_swe_m).abs() < 0.5 + 0.05 * k.e_swe_m, "gpu {} cpu {}", g.e_swe_m, k.e_swe_m);
+    assert!((g.final_ros_factor - k.final_ros_factor).abs() < 0.02);
+}

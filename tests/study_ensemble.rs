@@ -1,0 +1,50 @@
+//! A study with the assimilating ensemble: arms that plan on SWE beside the SWS baselines, the
+//! SWE rows of summary.csv, and the SWE section of report.md.
+
+mod common;
+
+use common::study::*;
+use common::*;
+
+#[test]
+fn ensemble_arms_are_recorded_summarised_and_reported() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("s");
+    let mut args = with(small(&out, 2), "--uavs", "1");
+    args = with(args, "--minutes", "5");
+    args = with(args, "--planner", "paper,circulate,ensemble:uncertainty");
+    let o = command().args(&args).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    let swe_rows: Vec<&str> = summary.lines().filter(|l| l.contains(",SWE,")).collect();
+    assert_eq!(swe_rows.len(), 1, "{summary}");
+    assert!(swe_rows[0].starts_with("A,1,ensemble:uncertainty,SWE,2,"), "{}", swe_rows[0]);
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("## Assimilating ensemble (SWE)"), "{report}");
+    assert!(report.contains("SWE arm: `ensemble:uncertainty`"), "{report}");
+    assert!(report.contains("| A | 1 |"), "{report}");
+    assert!(report.contains("### Calibration"), "{report}");
+    assert!(out.join("fig9-ensemble-uncertainty.png").exists());
+    // records of the ensemble arm carry SWE; the others do not
+    let mut with_swe = 0;
+    for entry in std::fs::read_dir(out.join("records")).unwrap() {
+        for line in std::fs::read_to_string(entry.unwrap().path()).unwrap().lines() {
+            let r: serde_json::Value = serde_json::from_str(line).unwrap();
+            let ensemble = r["planner"] == "ensemble:uncertainty";
+            assert_eq!(r["swe"].is_object(), ensemble, "{line}");
+            with_swe += ensemble as usize;
+        }
+    }
+    assert_eq!(with_swe, 2);
+}
+
+#[test]
+fn the_estimator_flag_sets_bare_planner_names() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("s");
+    let args = with(with(with(small(&out, 2), "--estimator", "bogus"), "--uavs", "1"), "--minutes", "2");
+    let err = usage_error(&args, &[]);
+    assert!(err.contains("--estimator"), "{err}");
+    let err = usage_error(&with(small(&out, 2), "--planner", "gpu:paper"), &[]);
+    assert!(err.contains("--planner"), "{err}");
+}
