@@ -2,13 +2,15 @@
 //!
 //! The paper's grid is 25 km at 1 m (625 M cells a matrix), so nothing here stores a dense 1 m
 //! raster: fields are uniform, piecewise-constant over a random cell partition (exact at any
-//! resolution), bilinear over a coarse lattice, a raster at its own resolution, or a schedule
-//! in time of other fields.
+//! resolution), bilinear over a coarse lattice, a raster at its own resolution, a schedule
+//! in time of other fields, or a smooth Gaussian random field tabulated on a grid
+//! ([`gaussian`], historical scenario D).
 //!
 //! Units: R in m/min, U in m/s, θ in radians clockwise from north, the direction the wind blows
 //! TOWARD (where the head fire goes).
 
 pub mod cells;
+pub mod gaussian;
 pub mod lattice;
 pub mod paper;
 pub mod raster;
@@ -17,6 +19,7 @@ pub mod schedule;
 use std::sync::Arc;
 
 pub use cells::CellPartition;
+pub use gaussian::SmoothGaussianField;
 pub use lattice::Lattice;
 pub use raster::Raster;
 pub use schedule::Schedule;
