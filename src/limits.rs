@@ -27,11 +27,12 @@
 //! | UAV noise on positions / wind sensing radius | [0, 1000 km] |
 //! | depot | within [−1000 km, 2000 km]² |
 //! | historical factors | (0, 10] |
+//! | historical D (`d_log_std`, `d_length_m`, `d_dir_std_deg`, `d_time_min`) | [0, 3]; [max(1 m, domain / 100), 10 000 km]; [0, 360°]; [0.1 min, 10⁶ min] |
 //! | ensemble members | [1, 65 536], their arrival bits and noise lattices within the memory budget |
 //! | forecast σ (`--ros-log-std`, `--noise-log-std`) | [0, 3]; wind σ [0, 100 m/s]; direction σ [0, 360°] |
 //! | `--noise-length-m` | ≥ max(1 m, domain / 10 000) |
 //! | `--horizon-min` | longer than one time step, at most a week |
-//! | `--from-monitor` files (`state.json`; an older run's CSV and summary) | every key present, times in [0, a week], coordinates in [−domain, 2 × domain], rings ≥ 3 vertices, seed a u64, historical A/B/C, UAVs [0, 64], `scenario_toml` as a scenario file |
+//! | `--from-monitor` files (`state.json`; an older run's CSV and summary) | every key present, times in [0, a week], coordinates in [−domain, 2 × domain], rings ≥ 3 vertices, seed a u64, historical A/B/C/D, UAVs [0, 64], `scenario_toml` as a scenario file |
 //! | `study.json` read back | at most 64 MiB, 10⁷ runs, UAV counts in [1, 64] |
 //! | study runs in all | [1, 10 000 000] |
 //! | worker threads (`--threads`, `RAYON_NUM_THREADS`) | [1, 4096] and within the memory budget |
@@ -100,6 +101,14 @@ pub const MAX_OPTICS_MM: f64 = 1000.0;
 pub const MAX_SCALING: f64 = 1000.0;
 /// Largest historical factor.
 pub const MAX_FACTOR: f64 = 10.0;
+/// Largest σ of ln(factor) of historical scenario D.
+pub const MAX_D_LOG_STD: f64 = 3.0;
+/// Largest correlation length of historical scenario D, m (10 000 km).
+pub const MAX_D_LENGTH_M: f64 = 1e7;
+/// Smallest correlation length of historical scenario D as a fraction of the domain side.
+pub const MIN_D_LENGTH_DOMAIN_FRACTION: f64 = 0.01;
+/// Longest correlation time of historical scenario D, min.
+pub const MAX_D_TIME_MIN: f64 = 1e6;
 /// Most ensemble members.
 pub const MAX_MEMBERS: usize = 65_536;
 /// Most runs of a study (all cells).
@@ -146,6 +155,11 @@ pub const MAX_PROBLEMS_LISTED: usize = 100;
 /// Smallest Ω for a domain of side `domain_m`.
 pub fn min_omega_m(domain_m: f64) -> f64 {
     MIN_OMEGA_M.max(domain_m * MIN_OMEGA_DOMAIN_FRACTION)
+}
+
+/// Smallest correlation length of historical scenario D for a domain of side `domain_m`.
+pub fn min_d_length_m(domain_m: f64) -> f64 {
+    1.0f64.max(domain_m * MIN_D_LENGTH_DOMAIN_FRACTION)
 }
 
 /// Smallest wind lattice spacing for a domain of side `domain_m`.

@@ -99,8 +99,7 @@ impl Mission {
         let p: StepParams = s.step_params();
         let dt_s = p.dt_s;
         let truth_in = s.true_inputs(cfg.seed)?;
-        let factor = s.historical.factor(cfg.historical.letter()).unwrap_or(1.0);
-        let hist_in = truth_in.scaled(factor);
+        let hist_in = s.historical_inputs(&truth_in, cfg.historical, cfg.seed, s.time.duration_min);
         let u = &s.uavs;
         let cam = Camera::from_mm(u.sensor_size_mm, u.focal_length_mm);
         let fused = FusedInputs::new(

@@ -35,7 +35,7 @@ use crate::scenario::Scenario;
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
 
-/// Historical data scenario of Table I.
+/// Historical data scenario: A, B, C of Table I, and D (a spatially varying error).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, clap::ValueEnum)]
 pub enum Historical {
     /// The truth ×0.6.
@@ -47,10 +47,14 @@ pub enum Historical {
     /// The truth ×1.4.
     #[value(name = "C", alias = "c")]
     C,
+    /// Not in the paper: a spatially varying error (R, U × log-normal smooth random factors,
+    /// θ + a smooth random offset; `[historical] d_*` of the scenario).
+    #[value(name = "D", alias = "d")]
+    D,
 }
 
 impl Historical {
-    /// `A`, `B` or `C` (either case), as the command line takes it.
+    /// `A`, `B`, `C` or `D` (either case), as the command line takes it.
     pub fn parse(s: &str) -> Option<Self> {
         <Self as clap::ValueEnum>::from_str(s, false).ok()
     }
@@ -59,6 +63,7 @@ impl Historical {
             Self::A => "A",
             Self::B => "B",
             Self::C => "C",
+            Self::D => "D",
         }
     }
 }

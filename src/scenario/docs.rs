@@ -74,11 +74,27 @@ pub(super) const KEY_DOCS: &[(&str, &str)] = &[
     ("uavs.noise_ros_rel", "relative σ of the noise on measured R (0: exact)"),
     ("uavs.noise_wind_speed_m_per_s", "σ of the noise on measured U, m/s"),
     ("uavs.noise_wind_dir_deg", "σ of the noise on measured θ, degrees"),
-    ("historical", "historical data = true fields × factor (Table I: R, U and θ alike)"),
-    ("historical.scenario", "A (under-estimated), B (close) or C (over-estimated)"),
+    (
+        "historical",
+        "historical data: A, B, C = true fields × factor (Table I: R, U and θ alike); D = a spatially varying error (not in the paper)",
+    ),
+    (
+        "historical.scenario",
+        "A (under-estimated), B (close), C (over-estimated) or D (smooth random error, the d_* keys)",
+    ),
     ("historical.factor_a", "factor of scenario A (paper: 0.6)"),
     ("historical.factor_b", "factor of scenario B (paper: 1.05)"),
     ("historical.factor_c", "factor of scenario C (paper: 1.4)"),
+    (
+        "historical.d_log_std",
+        "D: R and U are the truth × exp(σZ − σ²/2), Z a smooth unit Gaussian random field per input (mean-one factor); this is σ, in [0, 3]",
+    ),
+    (
+        "historical.d_length_m",
+        "D: correlation length ℓ of the Z fields (Gaussian covariance exp(−r²/2ℓ²), 0.61 at ℓ), m, ≥ domain/100",
+    ),
+    ("historical.d_dir_std_deg", "D: θ is the truth + s·Z_θ(x, y, t); this is s, degrees"),
+    ("historical.d_time_min", "D: correlation time of Z_θ (exp(−τ²/2T²), 0.61 at T), min"),
 ];
 
 fn doc(path: &str) -> Option<&'static str> {

@@ -215,8 +215,10 @@ impl Default for UavCfg {
     }
 }
 
-/// Historical data: the true fields scaled by a factor (Table I: A 0.6, B 1.05, C 1.4,
-/// applied to R, U and θ alike).
+/// Historical data. Scenarios A, B, C of Table I: the true fields scaled by a factor (A 0.6,
+/// B 1.05, C 1.4, applied to R, U and θ alike). Scenario D (not in the paper): a spatially
+/// varying error, R and U times mean-one log-normal factors exp(σZ − σ²/2) and θ plus s·Z, with
+/// Z smooth Gaussian random fields drawn from the run's seed ([`crate::field::gaussian`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct HistoricalCfg {
@@ -224,21 +226,50 @@ pub struct HistoricalCfg {
     pub factor_a: f64,
     pub factor_b: f64,
     pub factor_c: f64,
+    /// D: σ of ln(R_hist/R_true) and ln(U_hist/U_true).
+    pub d_log_std: f64,
+    /// D: correlation length ℓ of the error fields, m (correlation e^(−1/2) at ℓ).
+    pub d_length_m: f64,
+    /// D: σ s of the wind direction offset, degrees.
+    pub d_dir_std_deg: f64,
+    /// D: correlation time of the wind direction offset, min.
+    pub d_time_min: f64,
 }
 impl Default for HistoricalCfg {
     fn default() -> Self {
-        Self { scenario: "A".into(), factor_a: 0.6, factor_b: 1.05, factor_c: 1.4 }
+        let d = crate::field::gaussian::VaryingErrorParams::default();
+        Self {
+            scenario: "A".into(),
+            factor_a: 0.6,
+            factor_b: 1.05,
+            factor_c: 1.4,
+            d_log_std: d.log_std,
+            d_length_m: d.length_m,
+            d_dir_std_deg: d.dir_std_deg,
+            d_time_min: d.time_min,
+        }
     }
 }
 
 impl HistoricalCfg {
-    /// Factor of scenario `A`, `B` or `C`.
+    /// Factor of scenario `A`, `B` or `C` (None for D, which has no single factor, and for
+    /// anything else).
     pub fn factor(&self, scenario: &str) -> Option<f64> {
         match scenario {
             "A" | "a" => Some(self.factor_a),
             "B" | "b" => Some(self.factor_b),
             "C" | "c" => Some(self.factor_c),
             _ => None,
+        }
+    }
+
+    /// Parameters of scenario D.
+    pub fn varying_error(&self) -> crate::field::gaussian::VaryingErrorParams {
+        crate::field::gaussian::VaryingErrorParams {
+            log_std: self.d_log_std,
+            length_m: self.d_length_m,
+            dir_std_deg: self.d_dir_std_deg,
+            time_min: self.d_time_min,
         }
     }
 }
@@ -303,6 +334,30 @@ impl Scenario {
             self.ignition.radius_m,
             self.ignition.vertices,
         )
+    }
+
+    /// The historical inputs of scenario `h` built from the true ones `truth` of run `seed`:
+    /// A, B, C the truth × their factor; D the truth with [`crate::field::gaussian`]'s spatially
+    /// varying error drawn from `seed` over the domain and t ∈ [0, `duration_min`] (its own
+    /// random stream: nothing else a run draws changes). The one place a historical scenario
+    /// becomes fields (the monitor's loop, `forecast --fields`).
+    pub fn historical_inputs(
+        &self,
+        truth: &crate::field::FireInputs,
+        h: crate::mission::Historical,
+        seed: u64,
+        duration_min: f64,
+    ) -> crate::field::FireInputs {
+        match self.historical.factor(h.letter()) {
+            Some(f) => truth.scaled(f),
+            None => crate::field::gaussian::spatially_varying_historical(
+                truth,
+                seed,
+                self.domain.size_m,
+                duration_min,
+                &self.historical.varying_error(),
+            ),
+        }
     }
 
     /// Build the true fields of this scenario for `seed`. Their size is checked against the

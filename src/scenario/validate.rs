@@ -324,6 +324,22 @@ pub fn check_ranges(s: &Scenario) -> Vec<(String, String)> {
     range(&mut p, "historical.factor_a", s.historical.factor_a, 0.0, l::MAX_FACTOR, true);
     range(&mut p, "historical.factor_b", s.historical.factor_b, 0.0, l::MAX_FACTOR, true);
     range(&mut p, "historical.factor_c", s.historical.factor_c, 0.0, l::MAX_FACTOR, true);
+    let h = &s.historical;
+    range(&mut p, "historical.d_log_std", h.d_log_std, 0.0, l::MAX_D_LOG_STD, false);
+    if h.d_length_m.is_finite() && h.d_length_m > 0.0 && h.d_length_m < l::min_d_length_m(g) {
+        p.push((
+            "historical.d_length_m".into(),
+            format!(
+                "must be ≥ {} m (1 m, and 1/100 of domain.size_m) so that the tabulated field resolves it (got {})",
+                l::fmt(l::min_d_length_m(g)),
+                l::fmt(h.d_length_m)
+            ),
+        ));
+    } else {
+        range(&mut p, "historical.d_length_m", h.d_length_m, 0.0, l::MAX_D_LENGTH_M, true);
+    }
+    range(&mut p, "historical.d_dir_std_deg", h.d_dir_std_deg, 0.0, l::MAX_ANGLE_STD_DEG, false);
+    range(&mut p, "historical.d_time_min", h.d_time_min, l::MIN_REDRAW_MIN, l::MAX_D_TIME_MIN, false);
     let fp = &s.fields.paper;
     range(&mut p, "fields.paper.ros_mean_max_m_per_min", fp.ros_mean_max_m_per_min, 0.0, l::MAX_ROS_M_PER_MIN, true);
     if let Some(m) = fp.ros_mean_m_per_min {
@@ -442,8 +458,8 @@ pub fn check_ranges(s: &Scenario) -> Vec<(String, String)> {
     if let Err(m) = in_range(u.scaling, 1.0, l::MAX_SCALING, false) {
         p.push(("uavs.scaling".into(), format!("{m} (paper: s ≥ 1)")));
     }
-    if s.historical.factor(&s.historical.scenario).is_none() {
-        p.push(("historical.scenario".into(), format!("must be A, B or C (got `{}`)", s.historical.scenario)));
+    if crate::mission::Historical::parse(&s.historical.scenario).is_none() {
+        p.push(("historical.scenario".into(), format!("must be A, B, C or D (got `{}`)", s.historical.scenario)));
     }
     if s.fields.kind == super::FieldKind::Raster && s.fields.raster.ros_path.is_none() {
         p.push(("fields.raster.ros_path".into(), "required when fields.kind = \"raster\"".into()));
