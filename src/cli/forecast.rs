@@ -45,7 +45,8 @@ pub struct ForecastArgs {
     #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
     pub backend: BackendChoice,
     /// Fields the members are perturbations of: `truth` (the scenario's true fields) or the
-    /// historical scenario A, B or C (the truth scaled by Table I's factor). Default: truth,
+    /// historical scenario A, B or C (the truth scaled by Table I's factor) or D (the truth with
+    /// a smooth random error drawn from the seed, as `monitor --historical D`). Default: truth,
     /// or the monitoring run's historical scenario with --from-monitor.
     #[arg(long)]
     pub fields: Option<String>,
@@ -125,12 +126,15 @@ fn true_fire_at(s: &Scenario, t_min: f64) -> Result<Vec<Point>> {
     Ok(run.front.ring)
 }
 
-fn fields_for(s: &Scenario, truth: &FireInputs, which: &str) -> Result<FireInputs> {
+/// The members' base fields: the truth, or historical scenario A–D of the run's seed
+/// (through [`Scenario::historical_inputs`], as the monitor builds them), covering the
+/// forecast up to `end_min`.
+fn fields_for(s: &Scenario, truth: &FireInputs, which: &str, end_min: f64) -> Result<FireInputs> {
     match which {
         "truth" => Ok(truth.clone()),
-        w => match s.historical.factor(w) {
-            Some(f) => Ok(truth.scaled(f)),
-            None => Err(Error::usage("--fields", format!("expected truth, A, B or C (got `{w}`)"))),
+        w => match firefront::mission::Historical::parse(w) {
+            Some(h) => Ok(s.historical_inputs(truth, h, s.seed, s.time.duration_min.max(end_min))),
+            None => Err(Error::usage("--fields", format!("expected truth, A, B, C or D (got `{w}`)"))),
         },
     }
 }
@@ -279,7 +283,7 @@ pub fn run(a: ForecastArgs) -> Result<()> {
     };
     let fields_name = a.fields.clone().unwrap_or(start.fields.clone());
     let truth_inputs = s.true_inputs(s.seed)?;
-    let inputs = fields_for(&s, &truth_inputs, &fields_name)?;
+    let inputs = fields_for(&s, &truth_inputs, &fields_name, start.t_min + a.horizon_min)?;
     let out = prepare_out_dir(&a.out, "--out")?;
     let (mut backend, notice) = Backend::select(a.backend)?;
     if let Some(n) = notice {

@@ -20,8 +20,9 @@ pub struct MonitorArgs {
     /// Number of UAVs (default: the scenario's, 3).
     #[arg(long, allow_negative_numbers = true)]
     pub uavs: Option<usize>,
-    /// Historical data scenario of Table I: A (×0.6), B (×1.05) or C (×1.4) (default: the
-    /// scenario's, A).
+    /// Historical data scenario of Table I: A (×0.6), B (×1.05) or C (×1.4); or D, a spatially
+    /// varying error (R, U × smooth log-normal factors, θ + a smooth offset; the scenario's
+    /// `[historical] d_*` keys) (default: the scenario's, A).
     #[arg(long, value_enum)]
     pub historical: Option<Historical>,
     /// Seed of the random fields and of the sensor noise (default: the scenario's, 1).
@@ -174,7 +175,7 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
     put("uavs.csv", uavs_csv(d).as_bytes())?;
 
     let o = &d.outcome;
-    let summary = json!({
+    let mut summary = json!({
         "E_sws_m": o.e_sws_m,
         "E_swh_m": o.e_swh_m,
         "E_mwu_m": o.e_mwu_m,
@@ -193,6 +194,10 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
         "final_true_area_m2": o.minutes.last().map(|m| m.true_area_m2),
         "wall_s": o.wall_s,
     });
+    if cfg.historical == Historical::D {
+        // no single factor (historical_factor is null): D's parameters instead
+        summary["historical_d"] = serde_json::to_value(s.historical.varying_error()).expect("json");
+    }
     put("summary.json", serde_json::to_string_pretty(&summary).expect("json").as_bytes())?;
 
     let perims: Vec<_> = d

@@ -13,7 +13,8 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 #[derive(Debug, Args)]
 pub struct StudyArgs {
-    /// Historical-data scenarios (Table I), comma-separated: A (−40 %), B (+5 %), C (+40 %).
+    /// Historical-data scenarios (Table I), comma-separated: A (−40 %), B (+5 %), C (+40 %);
+    /// D (not in the paper): a spatially varying error (the scenario's `[historical] d_*`).
     #[arg(long, value_enum, value_delimiter = ',', default_value = "A,B,C")]
     pub historical: Vec<Historical>,
     /// UAV counts, comma-separated.

@@ -176,7 +176,7 @@ pub fn parse_state(text: &str, path: &str, domain_m: Option<f64>) -> Result<Moni
             None
         }
         Some(v) => v.as_str().and_then(Historical::parse).or_else(|| {
-            problems.push(format!("historical: must be \"A\", \"B\" or \"C\" (got {})", short(v)));
+            problems.push(format!("historical: must be \"A\", \"B\", \"C\" or \"D\" (got {})", short(v)));
             None
         }),
     };
@@ -294,7 +294,7 @@ pub fn parse_summary(
     let historical = if need_historical {
         Some(match summary.get("historical") {
             Some(v) => v.as_str().and_then(Historical::parse).ok_or_else(|| {
-                invalid(path, vec![format!("historical: must be \"A\", \"B\" or \"C\" (got {})", short(v))])
+                invalid(path, vec![format!("historical: must be \"A\", \"B\", \"C\" or \"D\" (got {})", short(v))])
             })?,
             None => return Err(invalid(path, vec!["historical: missing (or give --fields)".into()])),
         })

@@ -138,6 +138,15 @@ pub fn report_md(manifest: &Manifest, plan: &StudyPlan, records: &[RunRecord], s
             Seeding::Independent => "Welch two-sample (independent seeding)",
         }
     );
+    if plan.historical.contains(&Historical::D) {
+        let _ = writeln!(
+            s,
+            "Historical scenario D is not the paper's: its historical fields carry a spatially varying \
+             error (R and U × smooth mean-one log-normal factors, θ + a smooth offset; the scenario's \
+             `[historical] d_*` keys) instead of one factor. It counts in the claims about every \
+             scenario; the \"by far\" criterion is about A and C only.\n"
+        );
+    }
     for &p in &plan.planners {
         planner_section(&ctx, p, &mut s);
     }
