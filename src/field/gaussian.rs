@@ -25,7 +25,7 @@
 //! bilinear lookup (two, linear in time between them) per sample. Outside [0, G]² the table
 //! clamps to its edge, before t = 0 to the first slice. A table holds at most
 //! [`MAX_TABLE_NODES`] nodes (f32, 16 MiB): a run longer than its slices reach (for the paper's
-//! 25 km domain and T = 30 min, 391 slices, 32.5 h) keeps the last slice's values from there on
+//! 25 km domain and T = 30 min, 411 slices, 2050 min ≈ 34 h) keeps the last slice's values from there on
 //! (documented clamp, no error). Node values depend only on the seed, the domain, ℓ and T — not
 //! on the run's duration nor on the number of threads — so a forecast started from a monitoring
 //! run sees the same historical fields as the run did.
@@ -378,6 +378,11 @@ mod tests {
         assert!(f.values.len() <= MAX_TABLE_NODES, "{}", f.values.len());
         assert!(f.nt >= 2);
         assert!(f.value(500_000.0, 500_000.0, 10_080.0).is_finite());
+        // the paper's domain: 101² nodes a slice, 411 slices of 5 min reach 2050 min
+        let g = field(1, 25_000.0, 2000.0, Some((30.0, 10_080.0)));
+        assert_eq!((g.nx, g.nt), (101, 411));
+        assert_eq!(g.value(1000.0, 1000.0, 3000.0), g.value(1000.0, 1000.0, 2050.0));
+        assert_ne!(g.value(1000.0, 1000.0, 2050.0), g.value(1000.0, 1000.0, 2000.0));
     }
 
     #[test]

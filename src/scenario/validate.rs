@@ -527,6 +527,52 @@ mod tests {
     }
 
     #[test]
+    fn historical_d_and_its_keys() {
+        let s = parse_scenario("[historical]\nscenario = \"D\"\nd_log_std = 0.5\nd_time_min = 60\n").unwrap();
+        assert_eq!((s.historical.scenario.as_str(), s.historical.d_log_std), ("D", 0.5));
+        assert_eq!((s.historical.d_length_m, s.historical.d_time_min), (2000.0, 60.0));
+        let text = "[historical]\nscenario = \"E\"\nd_log_std = -0.1\nd_length_m = 100\n\
+                    d_dir_std_deg = nan\nd_time_min = 0\n";
+        let e = parse_scenario(text).unwrap_err();
+        for (key, line) in [
+            ("historical.scenario", 2),
+            ("historical.d_log_std", 3),
+            ("historical.d_length_m", 4),
+            ("historical.d_dir_std_deg", 5),
+            ("historical.d_time_min", 6),
+        ] {
+            let p = e.iter().find(|p| p.key == key).unwrap_or_else(|| panic!("{key}: {e:?}"));
+            assert_eq!(p.line_col.map(|l| l.0), Some(line), "{key}");
+        }
+        // ℓ ≥ domain / 100: 200 m is fine on a 20 km domain, 199 m is not
+        let at = |l: f64| parse_scenario(&format!("[domain]\nsize_m = 20000\n[historical]\nd_length_m = {l}\n"));
+        assert!(at(200.0).is_ok(), "{:?}", at(200.0));
+        assert_eq!(at(199.0).unwrap_err()[0].key, "historical.d_length_m");
+        let e = parse_scenario("[historical]\nd_bogus = 1\n").unwrap_err();
+        assert_eq!(e[0].key, "historical.d_bogus");
+    }
+
+    #[test]
+    fn historical_inputs_a_b_c_are_the_scaled_truth_and_d_varies() {
+        use crate::mission::Historical;
+        let s = Scenario::paper();
+        let truth = s.true_inputs(3).unwrap();
+        for (h, f) in [(Historical::A, 0.6), (Historical::B, 1.05), (Historical::C, 1.4)] {
+            let got = s.historical_inputs(&truth, h, 3, 120.0);
+            let want = truth.scaled(f);
+            for &(x, y, t) in &[(10_000.0, 10_000.0, 0.0), (3_000.0, 21_000.0, 75.0)] {
+                assert_eq!(got.sample(x, y, t), want.sample(x, y, t), "{h:?}");
+            }
+        }
+        let d = s.historical_inputs(&truth, Historical::D, 3, 120.0);
+        let (p, q) = (d.sample(10_000.0, 10_000.0, 50.0), truth.sample(10_000.0, 10_000.0, 50.0));
+        assert_ne!(p.ros_m_per_min, q.ros_m_per_min);
+        assert_ne!(p.wind_toward_rad, q.wind_toward_rad);
+        let d2 = s.historical_inputs(&truth, Historical::D, 3, 200.0);
+        assert_eq!(d2.sample(10_000.0, 10_000.0, 50.0), p, "the fields do not depend on the duration");
+    }
+
+    #[test]
     fn range_problems_name_their_line() {
         let text = "[fire]\nomega_m = nan\n[ignition]\nvertices = 0\n";
         let e = parse_scenario(text).unwrap_err();
