@@ -128,7 +128,7 @@ fn bad_flags_exit_2_naming_the_flag() {
     for (args, flag) in [
         (vec!["--uavs", "three"], "--uavs"),
         (vec!["--uavs", "1000"], "--uavs"),
-        (vec!["--historical", "D"], "--historical"),
+        (vec!["--historical", "E"], "--historical"),
         (vec!["--planner", "zigzag"], "--planner"),
         (vec!["--minutes", "-5"], "--minutes"),
         (vec!["--minutes", "nan"], "--minutes"),
@@ -140,4 +140,74 @@ fn bad_flags_exit_2_naming_the_flag() {
         assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains(flag), "{args:?}: message should name {flag}: {err}");
     }
+}
+
+#[test]
+fn historical_d_runs_is_deterministic_and_forecast_reads_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, b, c) = (tmp.path().join("d1"), tmp.path().join("d2"), tmp.path().join("a"));
+    let mon = |out: &Path, threads: &str, h: &str| {
+        let mut cmd = command();
+        cmd.env("RAYON_NUM_THREADS", threads).args(["monitor", "--minutes", "10", "--seed", "7", "--historical", h]);
+        let o = cmd.arg("--out").arg(out).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    let stdout = mon(&a, "1", "D");
+    assert!(stdout.contains("historical D"), "{stdout}");
+    mon(&b, "2", "d");
+    mon(&c, "1", "A");
+    let (ca, cb) = (contents(&a), contents(&b));
+    for ((na, xa), (_, xb)) in ca.iter().zip(&cb) {
+        assert!(xa == xb, "{na} differs between RAYON_NUM_THREADS=1 and 2");
+    }
+    let json = |d: &Path, f: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(d.join(f)).unwrap()).unwrap()
+    };
+    let s = json(&a, "summary.json");
+    assert_eq!(s["historical"], "D");
+    assert!(s["historical_factor"].is_null(), "{s}");
+    assert_eq!(s["historical_d"]["log_std"], 0.3);
+    assert_eq!(s["historical_d"]["length_m"], 2000.0);
+    assert_eq!(s["historical_d"]["dir_std_deg"], 20.0);
+    assert_eq!(s["historical_d"]["time_min"], 30.0);
+    assert_eq!(json(&a, "state.json")["historical"], "D");
+    // same seed, same truth, other historical fields: the same true fire, another SWH
+    let sa = json(&c, "summary.json");
+    assert_eq!(sa["historical_factor"], 0.6);
+    assert!(sa.get("historical_d").is_none(), "{sa}");
+    assert_eq!(s["final_true_area_m2"], sa["final_true_area_m2"]);
+    assert_ne!(s["E_swh_m"], sa["E_swh_m"]);
+
+    // forecast from the D run: its fields are D, drawn from the run's seed
+    let fc = tmp.path().join("fc");
+    let (m, o) = (a.display().to_string(), fc.display().to_string());
+    let args = ["forecast", "--from-monitor", &m, "--members", "4", "--horizon-min", "2", "--backend", "cpu"];
+    let (code, _, e) = common::firefront(&[&args[..], &["--out", &o]].concat());
+    assert_eq!(code, 0, "{e}");
+    let j = json(&fc, "forecast.json");
+    assert_eq!((j["fields"].as_str(), j["seed"].as_u64()), (Some("D"), Some(7)));
+    // and --fields D from the truth at 10 min
+    let fc2 = tmp.path().join("fc2");
+    let o2 = fc2.display().to_string();
+    let (code, _, e) = common::firefront(&[
+        "forecast",
+        "--fields",
+        "D",
+        "--from-min",
+        "10",
+        "--members",
+        "4",
+        "--horizon-min",
+        "2",
+        "--backend",
+        "cpu",
+        "--out",
+        &o2,
+    ]);
+    assert_eq!(code, 0, "{e}");
+    assert_eq!(json(&fc2, "forecast.json")["fields"], "D");
+    let (code, _, e) = common::firefront(&["forecast", "--fields", "E", "--horizon-min", "2", "--out", &o2]);
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("--fields") && e.contains("D"), "{e}");
 }

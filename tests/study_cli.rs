@@ -15,7 +15,7 @@ fn bad_flags_exit_2_naming_the_flag() {
         ("--shard", "1", "--shard"),
         ("--shard", "a/b", "--shard"),
         ("--shard", "0/0", "--shard"),
-        ("--historical", "D", "--historical"),
+        ("--historical", "E", "--historical"),
         ("--historical", "A,A", "--historical"),
         ("--uavs", "0", "--uavs"),
         ("--uavs", "two", "--uavs"),
@@ -57,4 +57,23 @@ fn unwritable_or_odd_directories_exit_2() {
     assert!(err.contains("study.json"), "{err}");
     let err = usage_error(&["merge".into(), tmp.path().join("nope").display().to_string()], &[]);
     assert!(err.contains("nope"), "{err}");
+}
+
+#[test]
+fn a_study_with_historical_d_runs_and_reports_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("s");
+    let args = with(with(with(small(&out, 2), "--historical", "A,D"), "--minutes", "5"), "--uavs", "1");
+    ok(&args, &[]);
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("historical scenarios A, D"), "{report}");
+    assert!(report.contains("| D | 1 |"), "{report}");
+    assert!(report.contains("Historical scenario D is not the paper's"), "{report}");
+    let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    assert!(summary.lines().any(|l| l.starts_with("D,1,paper,SWH,2,")), "{summary}");
+    let manifest = std::fs::read_to_string(out.join("study.json")).unwrap();
+    assert!(manifest.contains("\"D\""), "{manifest}");
+    // resumable: the same command again runs nothing and writes the same report
+    ok(&args, &[]);
+    assert_eq!(std::fs::read_to_string(out.join("report.md")).unwrap(), report);
 }
