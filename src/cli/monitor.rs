@@ -22,8 +22,9 @@ pub struct MonitorArgs {
     /// Number of UAVs (default: the scenario's, 3).
     #[arg(long, allow_negative_numbers = true)]
     pub uavs: Option<usize>,
-    /// Historical data scenario of Table I: A (×0.6), B (×1.05) or C (×1.4) (default: the
-    /// scenario's, A).
+    /// Historical data scenario of Table I: A (×0.6), B (×1.05) or C (×1.4); or D, a spatially
+    /// varying error (R, U × smooth log-normal factors, θ + a smooth offset; the scenario's
+    /// `[historical] d_*` keys) (default: the scenario's, A).
     #[arg(long, value_enum)]
     pub historical: Option<Historical>,
     /// Seed of the random fields and of the sensor noise (default: the scenario's, 1).
@@ -296,7 +297,7 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
     put("uavs.csv", uavs_csv(d).as_bytes())?;
 
     let o = &d.outcome;
-    let summary = json!({
+    let mut summary = json!({
         "E_sws_m": o.e_sws_m,
         "E_swh_m": o.e_swh_m,
         "E_mwu_m": o.e_mwu_m,
@@ -315,7 +316,6 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
         "final_true_area_m2": o.minutes.last().map(|m| m.true_area_m2),
         "wall_s": o.wall_s,
     });
-    let mut summary = summary;
     if let Some(w) = &o.swe {
         let extra = json!({
             "estimator": if cfg.ensemble.is_some_and(|e| e.plan_on_swe) { "ensemble" } else { "sws" },
@@ -329,6 +329,10 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
         if let (Some(obj), Some(more)) = (summary.as_object_mut(), extra.as_object()) {
             obj.extend(more.clone());
         }
+    }
+    if cfg.historical == Historical::D {
+        // no single factor (historical_factor is null): D's parameters instead
+        summary["historical_d"] = serde_json::to_value(s.historical.varying_error()).expect("json");
     }
     put("summary.json", serde_json::to_string_pretty(&summary).expect("json").as_bytes())?;
 

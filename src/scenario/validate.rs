@@ -324,6 +324,22 @@ pub fn check_ranges(s: &Scenario) -> Vec<(String, String)> {
     range(&mut p, "historical.factor_a", s.historical.factor_a, 0.0, l::MAX_FACTOR, true);
     range(&mut p, "historical.factor_b", s.historical.factor_b, 0.0, l::MAX_FACTOR, true);
     range(&mut p, "historical.factor_c", s.historical.factor_c, 0.0, l::MAX_FACTOR, true);
+    let h = &s.historical;
+    range(&mut p, "historical.d_log_std", h.d_log_std, 0.0, l::MAX_D_LOG_STD, false);
+    if h.d_length_m.is_finite() && h.d_length_m > 0.0 && h.d_length_m < l::min_d_length_m(g) {
+        p.push((
+            "historical.d_length_m".into(),
+            format!(
+                "must be ≥ {} m (1 m, and 1/100 of domain.size_m) so that the tabulated field resolves it (got {})",
+                l::fmt(l::min_d_length_m(g)),
+                l::fmt(h.d_length_m)
+            ),
+        ));
+    } else {
+        range(&mut p, "historical.d_length_m", h.d_length_m, 0.0, l::MAX_D_LENGTH_M, true);
+    }
+    range(&mut p, "historical.d_dir_std_deg", h.d_dir_std_deg, 0.0, l::MAX_ANGLE_STD_DEG, false);
+    range(&mut p, "historical.d_time_min", h.d_time_min, l::MIN_REDRAW_MIN, l::MAX_D_TIME_MIN, false);
     let fp = &s.fields.paper;
     range(&mut p, "fields.paper.ros_mean_max_m_per_min", fp.ros_mean_max_m_per_min, 0.0, l::MAX_ROS_M_PER_MIN, true);
     if let Some(m) = fp.ros_mean_m_per_min {
@@ -442,8 +458,8 @@ pub fn check_ranges(s: &Scenario) -> Vec<(String, String)> {
     if let Err(m) = in_range(u.scaling, 1.0, l::MAX_SCALING, false) {
         p.push(("uavs.scaling".into(), format!("{m} (paper: s ≥ 1)")));
     }
-    if s.historical.factor(&s.historical.scenario).is_none() {
-        p.push(("historical.scenario".into(), format!("must be A, B or C (got `{}`)", s.historical.scenario)));
+    if crate::mission::Historical::parse(&s.historical.scenario).is_none() {
+        p.push(("historical.scenario".into(), format!("must be A, B, C or D (got `{}`)", s.historical.scenario)));
     }
     if s.fields.kind == super::FieldKind::Raster && s.fields.raster.ros_path.is_none() {
         p.push(("fields.raster.ros_path".into(), "required when fields.kind = \"raster\"".into()));
@@ -508,6 +524,52 @@ mod tests {
         assert!(keys.contains(&"fire.bogus") && keys.contains(&"time.dt_s") && keys.contains(&"nope"), "{e:?}");
         let bogus = e.iter().find(|p| p.key == "fire.bogus").unwrap();
         assert_eq!(bogus.line_col, Some((4, 1)));
+    }
+
+    #[test]
+    fn historical_d_and_its_keys() {
+        let s = parse_scenario("[historical]\nscenario = \"D\"\nd_log_std = 0.5\nd_time_min = 60\n").unwrap();
+        assert_eq!((s.historical.scenario.as_str(), s.historical.d_log_std), ("D", 0.5));
+        assert_eq!((s.historical.d_length_m, s.historical.d_time_min), (2000.0, 60.0));
+        let text = "[historical]\nscenario = \"E\"\nd_log_std = -0.1\nd_length_m = 100\n\
+                    d_dir_std_deg = nan\nd_time_min = 0\n";
+        let e = parse_scenario(text).unwrap_err();
+        for (key, line) in [
+            ("historical.scenario", 2),
+            ("historical.d_log_std", 3),
+            ("historical.d_length_m", 4),
+            ("historical.d_dir_std_deg", 5),
+            ("historical.d_time_min", 6),
+        ] {
+            let p = e.iter().find(|p| p.key == key).unwrap_or_else(|| panic!("{key}: {e:?}"));
+            assert_eq!(p.line_col.map(|l| l.0), Some(line), "{key}");
+        }
+        // ℓ ≥ domain / 100: 200 m is fine on a 20 km domain, 199 m is not
+        let at = |l: f64| parse_scenario(&format!("[domain]\nsize_m = 20000\n[historical]\nd_length_m = {l}\n"));
+        assert!(at(200.0).is_ok(), "{:?}", at(200.0));
+        assert_eq!(at(199.0).unwrap_err()[0].key, "historical.d_length_m");
+        let e = parse_scenario("[historical]\nd_bogus = 1\n").unwrap_err();
+        assert_eq!(e[0].key, "historical.d_bogus");
+    }
+
+    #[test]
+    fn historical_inputs_a_b_c_are_the_scaled_truth_and_d_varies() {
+        use crate::mission::Historical;
+        let s = Scenario::paper();
+        let truth = s.true_inputs(3).unwrap();
+        for (h, f) in [(Historical::A, 0.6), (Historical::B, 1.05), (Historical::C, 1.4)] {
+            let got = s.historical_inputs(&truth, h, 3, 120.0);
+            let want = truth.scaled(f);
+            for &(x, y, t) in &[(10_000.0, 10_000.0, 0.0), (3_000.0, 21_000.0, 75.0)] {
+                assert_eq!(got.sample(x, y, t), want.sample(x, y, t), "{h:?}");
+            }
+        }
+        let d = s.historical_inputs(&truth, Historical::D, 3, 120.0);
+        let (p, q) = (d.sample(10_000.0, 10_000.0, 50.0), truth.sample(10_000.0, 10_000.0, 50.0));
+        assert_ne!(p.ros_m_per_min, q.ros_m_per_min);
+        assert_ne!(p.wind_toward_rad, q.wind_toward_rad);
+        let d2 = s.historical_inputs(&truth, Historical::D, 3, 200.0);
+        assert_eq!(d2.sample(10_000.0, 10_000.0, 50.0), p, "the fields do not depend on the duration");
     }
 
     #[test]
