@@ -9,7 +9,10 @@
     { key: "mwu", name: "MWU (UAV measurements only)", color: "#2ca02c", width: 2, dash: [] }
   ];
   var UAVC = ["#d62728", "#9467bd", "#8c564b", "#e377c2", "#17becf", "#bcbd22"];
-  var show = { truth: true, sws: true, swh: true, mwu: true, uavs: true };
+  var show = { truth: true, sws: true, swh: true, mwu: true, swe: true, uavs: true };
+  // runs with an assimilating ensemble carry its P50 (SWE) as a fifth layer
+  if (D.has_swe) LAYERS.push({ key: "swe", name: "SWE (assimilating ensemble, P50)", color: "#9467bd", width: 2, dash: [3, 4] });
+  var EST = D.has_swe ? ["sws", "swh", "mwu", "swe"] : ["sws", "swh", "mwu"];
 
   // Decode [x0, y0, dx, dy, ...] (decimetres from the origin) into metres.
   function decode(a) {
@@ -185,7 +188,7 @@
   function fmt(v) { return v === null || v === undefined ? "–" : v.toFixed(1) + " m"; }
   function sidePanel(f) {
     var rows = '<tr><th>estimate</th><th>&epsilon;<sub>d</sub> now</th><th>mean so far</th></tr>';
-    ["sws", "swh", "mwu"].forEach(function (k, i) {
+    EST.forEach(function (k, i) {
       var L = LAYERS[i + 1], sum = 0, n = 0;
       for (var j = 0; j <= cur; j++) { var e = frames[j].eps[k]; if (e !== null && e !== undefined) { sum += e; n++; } }
       rows += '<tr><td><span class="sw' + (L.dash.length ? ' dash' : '') + '" style="border-color:' + L.color + '"></span> ' + k.toUpperCase() + '</td><td>' + fmt(f.eps[k]) + '</td><td>' + (n ? fmt(sum / n) : "–") + '</td></tr>';
@@ -204,7 +207,7 @@
     cctx.clearRect(0, 0, W, H);
     if (frames.length < 2) return;
     var t0 = frames[0].t, t1 = frames[frames.length - 1].t, ymax = 0;
-    frames.forEach(function (f) { ["sws", "swh", "mwu"].forEach(function (k) { var e = f.eps[k]; if (e !== null && e !== undefined) ymax = Math.max(ymax, e); }); });
+    frames.forEach(function (f) { EST.forEach(function (k) { var e = f.eps[k]; if (e !== null && e !== undefined) ymax = Math.max(ymax, e); }); });
     if (!(ymax > 0)) ymax = 1;
     function cx(t) { return pl + (t - t0) / Math.max(t1 - t0, 1e-9) * (W - pl - 4 * s); }
     function cy(e) { return pt + (1 - e / ymax) * (H - pt - pb); }
@@ -213,7 +216,7 @@
     cctx.fillText(ymax.toFixed(0) + " m", pl - 3 * s, pt + 4 * s); cctx.fillText("0", pl - 3 * s, H - pb);
     cctx.textAlign = "center"; cctx.textBaseline = "top";
     cctx.fillText(t0 + " min", pl + 12 * s, H - pb + 2 * s); cctx.fillText(t1 + " min", W - 22 * s, H - pb + 2 * s);
-    ["mwu", "swh", "sws"].forEach(function (k) {
+    EST.slice().reverse().forEach(function (k) {
       var L = LAYERS.filter(function (l) { return l.key === k; })[0], started = false;
       cctx.strokeStyle = L.color; cctx.lineWidth = 1.6 * s; cctx.setLineDash(L.dash.map(function (d) { return d * s / 2; }));
       cctx.beginPath();

@@ -34,7 +34,8 @@ fn run(c: &MonitorConfig) -> MonitorOutcome {
 
 #[test]
 fn learns_the_rate_of_spread_the_historical_data_underestimate() {
-    // historical A: R, U and θ × 0.6; the R factor the ensemble must learn is 1/0.6
+    // historical A: R, U and θ × 0.6; the R multiplier the ensemble must learn at the fire is
+    // 1/0.6 (shared between the global factor and the lattice there)
     let o = run(&cfg(uniform(30.0, 2.0, 45.0), 40.0, 64, PlannerKind::Paper, BackendChoice::Cpu));
     let w = o.swe.as_ref().expect("an ensemble ran");
     assert!(w.analyses > 50, "{} analyses", w.analyses);
@@ -58,6 +59,7 @@ fn same_outcome_for_any_thread_count() {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap();
         pool.install(|| run(&c))
     };
+    // NaN fields (the extras this run skips) make `==` false: compare the printed values
     let (a, b) = (in_pool(1), in_pool(2));
     let strip = |mut o: MonitorOutcome| {
         o.wall_s = 0.0;
@@ -66,7 +68,7 @@ fn same_outcome_for_any_thread_count() {
         }
         o
     };
-    assert_eq!(strip(a), strip(b));
+    assert_eq!(format!("{:?}", strip(a)), format!("{:?}", strip(b)));
 }
 
 #[test]
@@ -81,7 +83,8 @@ fn an_ensemble_beside_sws_changes_none_of_the_papers_numbers() {
     assert!(with.swe.is_some() && without.swe.is_none());
     assert_eq!((with.e_sws_m, with.e_swh_m, with.e_mwu_m), (without.e_sws_m, without.e_swh_m, without.e_mwu_m));
     assert_eq!(with.replans, without.replans);
-    let strip = |o: &MonitorOutcome| o.minutes.iter().map(|m| (m.eps_sws_m, m.eps_mwu_m, m.airborne)).collect::<Vec<_>>();
+    let strip =
+        |o: &MonitorOutcome| o.minutes.iter().map(|m| (m.eps_sws_m, m.eps_mwu_m, m.airborne)).collect::<Vec<_>>();
     assert_eq!(strip(&with), strip(&without));
 }
 

@@ -157,7 +157,8 @@ fn ensemble_estimator_writes_swe_scores() {
         assert!(header.contains(&col), "{col} in {header:?}");
     }
     assert_eq!(metrics.lines().count(), 7);
-    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     for key in ["E_swe_m", "spread_skill_ratio", "band_coverage", "crps_front_m"] {
         assert!(s[key].is_number(), "{key}: {}", s[key]);
     }
@@ -166,7 +167,8 @@ fn ensemble_estimator_writes_swe_scores() {
     assert_eq!(s["ensemble"]["members"], 16);
     let perims = std::fs::read_to_string(out.join("perimeters.csv")).unwrap();
     assert!(perims.lines().any(|l| l.contains(",swe,")), "SWE snapshots in perimeters.csv");
-    let state: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("state.json")).unwrap()).unwrap();
+    let state: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("state.json")).unwrap()).unwrap();
     assert!(state["swe_ring"].as_array().is_some_and(|r| r.len() >= 3));
 }
 

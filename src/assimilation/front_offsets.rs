@@ -77,13 +77,18 @@ fn signed_offset(p: Point, normal: Vector, ring: &[Point], index: &SegmentIndex)
 
 /// d_{i,m} for every vertex i of `reference` (CCW) and every member m: row i, column m.
 pub fn normal_offsets(reference: &[Point], fronts: &IndexedFronts) -> Vec<Vec<f64>> {
-    (0..reference.len())
-        .into_par_iter()
+    let probes: Vec<(Point, Vector)> =
+        (0..reference.len()).map(|i| (reference[i], vertex_normal(reference, i))).collect();
+    offsets_at(&probes, fronts)
+}
+
+/// The signed offsets of every member's front from each (point, outward unit normal): row per
+/// point, column per member.
+pub fn offsets_at(probes: &[(Point, Vector)], fronts: &IndexedFronts) -> Vec<Vec<f64>> {
+    probes
+        .par_iter()
         .with_min_len(16)
-        .map(|i| {
-            let (p, nrm) = (reference[i], vertex_normal(reference, i));
-            fronts.rings.iter().zip(&fronts.index).map(|(r, ix)| signed_offset(p, nrm, r, ix)).collect()
-        })
+        .map(|&(p, nrm)| fronts.rings.iter().zip(&fronts.index).map(|(r, ix)| signed_offset(p, nrm, r, ix)).collect())
         .collect()
 }
 

@@ -84,9 +84,9 @@ impl Default for SweConfig {
             prior: ParameterPrior::default(),
             assimilate_every_s: 30.0,
             plan_on_swe: true,
-            rtps: 0.5,
-            spread_floor: 0.25,
-            drift: 0.0,
+            rtps: 0.0,
+            spread_floor: 0.0,
+            drift: 0.25,
             ros_obs_log_std: 0.05,
             wind_speed_obs_std_m_per_s: 0.3,
             wind_dir_obs_std_deg: 5.0,
@@ -142,11 +142,14 @@ pub struct SweSummary {
     pub members: usize,
     pub backend: String,
     pub analyses: usize,
-    /// Ensemble-mean parameters at the end: R multiplier (global), wind speed offset (m/s),
-    /// wind direction offset (degrees).
+    /// Ensemble-mean parameters at the end: the R multiplier at the ignition point (global ×
+    /// local there), wind speed offset (m/s), wind direction offset (degrees).
     pub final_ros_factor: f64,
     pub final_wind_speed_add_m_per_s: f64,
     pub final_wind_dir_add_deg: f64,
+    /// The adaptive inflation at the end: √(mean squared innovation / mean ensemble variance)
+    /// of the fronts seen in the FOVs (1: the spread matched the errors the UAVs found).
+    pub final_inflation: f64,
     /// Seconds in the ensemble's steps, analyses and estimates.
     pub step_s: f64,
     pub analysis_s: f64,
@@ -164,6 +167,13 @@ pub struct Swe {
     prior_sd: Vec<f64>,
     seed: u64,
     last_analysis_min: f64,
+    ignition_centre: Point,
+    /// Exponentially forgotten sums of the squared ensemble-mean offset (innovation) and of the
+    /// ensemble variance of the fronts seen in the FOVs, and their ratio's root (λ).
+    innovation2: f64,
+    variance2: f64,
+    inflation: f64,
+    last_inflation_min: f64,
     /// The carried SWE the planner follows between minutes.
     carried: Front,
     carried_inputs: FireInputs,
@@ -208,6 +218,11 @@ impl Swe {
             prior_sd: prior_sd_kept,
             seed,
             last_analysis_min: t_min,
+            ignition_centre: origin,
+            innovation2: 0.0,
+            variance2: 0.0,
+            inflation: 1.0,
+            last_inflation_min: t_min,
             carried: Front::new(ignition.to_vec(), t_min),
             carried_inputs,
             field_refresh_steps: crate::fire::simulate::step_count(1.0, step.dt_s).max(1),
@@ -331,6 +346,7 @@ impl Swe {
             self.ens.noise = self.params.lattice32(self.ens.origin);
             self.carried_inputs = self.params.mean_inputs(&self.historical);
         }
+        self.update_inflation(t_min, sightings);
         // fronts: every member takes what the FOVs show
         if !sightings.is_empty() {
             let o = self.ens.origin;
@@ -345,6 +361,61 @@ impl Swe {
         self.analysis_s += start.elapsed().as_secs_f64();
     }
 
+    /// The ensemble-mean R multiplier at p (global × local).
+    pub fn mean_ros_factor_at(&self, p: Point) -> f64 {
+        let n = self.params.members().max(1);
+        (0..self.params.members()).map(|m| self.params.ln_ros_factor(m, p).exp()).sum::<f64>() / n as f64
+    }
+
+    /// Adaptive inflation from the fronts the UAVs see, before the members take them: at the
+    /// true-front points in each FOV, the ensemble-mean offset of the members' fronts is the
+    /// innovation and their variance what the ensemble expected of it (the cameras' error is
+    /// negligible beside both). λ² = Σ innovation² / Σ variance, both forgotten with a 10-min
+    /// time constant, scales the parameters' drift (bounded to [0.25, 4]): a too-narrow ensemble
+    /// drifts more, a too-wide one less (innovation-consistency inflation, after Li, Kalnay &
+    /// Miyoshi 2009).
+    fn update_inflation(&mut self, t_min: f64, sightings: &[Sighting]) {
+        const MAX_POINTS: usize = 96;
+        let mut pts: Vec<Point> = Vec::new();
+        let mut normals = Vec::new();
+        for sg in sightings.iter().filter(|s| s.boundary_seen && s.burned.len() >= 3) {
+            let (lo, hi) = (sg.fov.min(), sg.fov.max());
+            let margin = 1e-6 * (1.0 + sg.fov.side_m());
+            for (i, q) in sg.burned.iter().enumerate() {
+                let inside = q.x > lo.x + margin && q.x < hi.x - margin && q.y > lo.y + margin && q.y < hi.y - margin;
+                if inside {
+                    pts.push(*q);
+                    normals.push(crate::assimilation::front_offsets::vertex_normal(&sg.burned, i));
+                }
+            }
+        }
+        if pts.is_empty() {
+            return;
+        }
+        let stride = pts.len().div_ceil(MAX_POINTS);
+        let probes: Vec<(Point, crate::math::Vector)> =
+            pts.into_iter().zip(normals).step_by(stride).filter(|(_, n)| n.norm_squared() > 0.0).collect();
+        let rings = self.member_rings();
+        let fronts = IndexedFronts::new(rings.iter().map(|r| r.as_slice()).collect());
+        let (mut inn, mut var) = (0.0, 0.0);
+        for row in crate::assimilation::front_offsets::offsets_at(&probes, &fronts) {
+            let d: Vec<f64> = row.into_iter().filter(|v| v.is_finite()).collect();
+            if d.len() < 2 {
+                continue;
+            }
+            let mean = d.iter().sum::<f64>() / d.len() as f64;
+            inn += mean * mean;
+            var += d.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (d.len() as f64 - 1.0);
+        }
+        let keep = (-(t_min - self.last_inflation_min).max(0.0) / 10.0).exp();
+        self.last_inflation_min = t_min;
+        self.innovation2 = self.innovation2 * keep + inn;
+        self.variance2 = self.variance2 * keep + var;
+        if self.variance2 > 0.0 && self.innovation2.is_finite() {
+            self.inflation = (self.innovation2 / self.variance2).sqrt().clamp(0.25, 4.0);
+        }
+    }
+
     /// The random-walk drift of the parameters since the last analysis (see
     /// [`SweConfig::drift`]), drawn from (seed, analysis, member) so the ensemble draws the same
     /// on every run.
@@ -354,10 +425,11 @@ impl Swe {
         if !(self.cfg.drift > 0.0 && dt > 0.0) {
             return;
         }
-        let scale = self.cfg.drift * (dt / 10.0).sqrt();
+        let scale = self.cfg.drift * self.inflation * (dt / 10.0).sqrt();
         let key = self.seed ^ (self.analyses as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
         for (m, s) in self.params.states.iter_mut().enumerate() {
-            let mut r = crate::ensemble::rng::CounterRng::new(key, m as u64, crate::ensemble::rng::streams::ASSIMILATION_DRIFT);
+            let mut r =
+                crate::ensemble::rng::CounterRng::new(key, m as u64, crate::ensemble::rng::streams::ASSIMILATION_DRIFT);
             for (v, sd) in s.iter_mut().zip(&self.prior_sd) {
                 *v += scale * sd * r.normal();
             }
@@ -439,9 +511,10 @@ impl Swe {
             members: self.params.members(),
             backend: self.backend.name().to_string(),
             analyses: self.analyses,
-            final_ros_factor: mean_p[LN_ROS].exp(),
+            final_ros_factor: self.mean_ros_factor_at(self.ignition_centre),
             final_wind_speed_add_m_per_s: mean_p[WIND_SPEED],
             final_wind_dir_add_deg: mean_p[WIND_DIR].to_degrees(),
+            final_inflation: self.inflation,
             step_s: self.step_s,
             analysis_s: self.analysis_s,
             estimate_s: self.estimate_s,

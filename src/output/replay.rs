@@ -130,6 +130,7 @@ fn replay_data(frames: &[Frame], title: &str) -> Value {
             .chain(&f.sws)
             .chain(&f.swh)
             .chain(&f.mwu)
+            .chain(&f.swe)
             .copied()
             .chain(f.uavs.iter().flat_map(|u| u.track.iter().copied().chain([Point::new(u.x_m, u.y_m)])))
     });
@@ -147,6 +148,8 @@ fn replay_data(frames: &[Frame], title: &str) -> Value {
         .map(|f| f.uavs.iter().enumerate().map(|(k, u)| stitched[k].add(&u.track, origin)).collect())
         .collect();
     let ring = |r: &[Point]| delta_encode(&simplify_ring(r, SIMPLIFY_TOLERANCE_M), origin);
+    // the assimilating ensemble's P50, in runs that had one
+    let has_swe = frames.iter().any(|f| !f.swe.is_empty());
     let out_frames: Vec<Value> = frames
         .iter()
         .enumerate()
@@ -177,7 +180,7 @@ fn replay_data(frames: &[Frame], title: &str) -> Value {
                     })
                 })
                 .collect();
-            json!({
+            let mut frame = json!({
                 "t": round1(f.t_min),
                 "truth": ring(&f.truth),
                 "sws": ring(&f.sws),
@@ -185,17 +188,26 @@ fn replay_data(frames: &[Frame], title: &str) -> Value {
                 "mwu": ring(&f.mwu),
                 "uavs": uavs,
                 "eps": { "sws": eps(&f.sws), "swh": eps(&f.swh), "mwu": eps(&f.mwu) },
-            })
+            });
+            if has_swe {
+                frame["swe"] = json!(ring(&f.swe));
+                frame["eps"]["swe"] = eps(&f.swe);
+            }
+            frame
         })
         .collect();
     let tracks: Vec<Value> = stitched.iter().map(|t| json!(t.encoded())).collect();
-    json!({
+    let mut data = json!({
         "title": title,
         "origin_m": [origin.0, origin.1],
         "resolution_m": RESOLUTION_M,
         "frames": out_frames,
         "tracks": tracks,
-    })
+    });
+    if has_swe {
+        data["has_swe"] = json!(true);
+    }
+    data
 }
 
 /// The page: assets/replay.html with the stylesheet and the script put in their elements.

@@ -6,8 +6,8 @@
 
 use crate::error::Result;
 use crate::mission::Estimator;
-use crate::study::arm::Arm;
 use crate::output::plot::{fig10_png, fig9_png, Fig10Series, Fig9Series};
+use crate::study::arm::Arm;
 use crate::study::plan::StudyPlan;
 use crate::study::summary::{CellStats, Fig10Bin, FIG10_MIN_SAMPLES};
 use std::path::Path;

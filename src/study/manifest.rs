@@ -14,9 +14,9 @@
 
 use crate::error::{Error, Result};
 use crate::mission::Historical;
-use crate::study::arm::Arm;
 use crate::output::write_atomic;
 use crate::scenario::Scenario;
+use crate::study::arm::Arm;
 use crate::study::plan::{Seeding, StudyPlan};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;

@@ -353,13 +353,7 @@ fn claim_sws_beats_mwu(ctx: &Ctx, p: Arm, uavs: &[usize], details: &mut String, 
 }
 
 /// Claim 4: error grows with perimeter length, less so with more UAVs.
-fn claim_error_grows_with_length(
-    ctx: &Ctx,
-    p: Arm,
-    uavs: &[usize],
-    details: &mut String,
-    verdicts: &mut Vec<Claim>,
-) {
+fn claim_error_grows_with_length(ctx: &Ctx, p: Arm, uavs: &[usize], details: &mut String, verdicts: &mut Vec<Claim>) {
     let plan = ctx.plan;
     let _ = writeln!(details, "### Claim 4: error grows with perimeter length, less so with more UAVs\n");
     let _ = writeln!(

@@ -21,7 +21,14 @@ use std::fmt::Write;
 /// Cells SWE must win, out of 20, in the issue's target.
 const TARGET_CELLS: usize = 17;
 
-fn cell_values(plan: &StudyPlan, records: &[RunRecord], arm: Arm, h: Historical, u: usize, swe: bool) -> BTreeMap<usize, f64> {
+fn cell_values(
+    plan: &StudyPlan,
+    records: &[RunRecord],
+    arm: Arm,
+    h: Historical,
+    u: usize,
+    swe: bool,
+) -> BTreeMap<usize, f64> {
     let Some(ci) = plan.cells().iter().position(|c| c.planner == arm && c.historical == h && c.uavs == u) else {
         return BTreeMap::new();
     };
@@ -44,8 +51,7 @@ fn fmt_stat(s: &SampleStats) -> String {
 /// The section, or an empty string when no arm of the study plans on SWE.
 pub fn swe_section(plan: &StudyPlan, records: &[RunRecord]) -> String {
     let swe_arms: Vec<Arm> = plan.planners.iter().copied().filter(|a| a.plan_on == PlanOn::Swe).collect();
-    let Some(&target) =
-        swe_arms.iter().find(|a| a.planner == PlannerKind::Uncertainty).or_else(|| swe_arms.first())
+    let Some(&target) = swe_arms.iter().find(|a| a.planner == PlannerKind::Uncertainty).or_else(|| swe_arms.first())
     else {
         return String::new();
     };
@@ -59,7 +65,10 @@ pub fn swe_section(plan: &StudyPlan, records: &[RunRecord]) -> String {
     let base_name = if baselines.is_empty() {
         "SWS of the same run".to_string()
     } else {
-        format!("min over {} of E_sws", baselines.iter().map(|a| format!("`{}`", a.name())).collect::<Vec<_>>().join(", "))
+        format!(
+            "min over {} of E_sws",
+            baselines.iter().map(|a| format!("`{}`", a.name())).collect::<Vec<_>>().join(", ")
+        )
     };
     let _ = writeln!(s, "## Assimilating ensemble (SWE)\n");
     let _ = writeln!(
@@ -69,7 +78,10 @@ pub fn swe_section(plan: &StudyPlan, records: &[RunRecord]) -> String {
          UAVs plan on (E_swe for `ensemble:` arms, E_sws otherwise).\n",
         target.name()
     );
-    let _ = writeln!(s, "| historical | UAVs | baseline E_sws (m) | SWE E_swe (m) | SWE − baseline (m) | SWE beats SWS | winner |");
+    let _ = writeln!(
+        s,
+        "| historical | UAVs | baseline E_sws (m) | SWE E_swe (m) | SWE − baseline (m) | SWE beats SWS | winner |"
+    );
     let _ = writeln!(s, "|---|---|---|---|---|---|---|");
     let (mut cells, mut wins, mut significant) = (0usize, 0usize, 0usize);
     for &h in &plan.historical {
@@ -148,8 +160,10 @@ pub fn swe_section(plan: &StudyPlan, records: &[RunRecord]) -> String {
         if w.is_empty() {
             continue;
         }
-        let mean = |f: &dyn Fn(&crate::study::records::SweRecord) -> f64| w.iter().map(|x| f(x)).sum::<f64>() / w.len() as f64;
-        let (ratio, cov, crps) = (mean(&|x| x.spread_skill_ratio), mean(&|x| x.band_coverage), mean(&|x| x.crps_front_m));
+        let mean =
+            |f: &dyn Fn(&crate::study::records::SweRecord) -> f64| w.iter().map(|x| f(x)).sum::<f64>() / w.len() as f64;
+        let (ratio, cov, crps) =
+            (mean(&|x| x.spread_skill_ratio), mean(&|x| x.band_coverage), mean(&|x| x.crps_front_m));
         let ok = (0.8..=1.2).contains(&ratio) && (0.7..=0.9).contains(&cov);
         let _ = writeln!(
             s,

@@ -8,8 +8,8 @@
 //! Confidence intervals are Student-t: `mean ± t(0.975, n−1)·s/√n` (see [`stats`](super::stats)).
 
 use crate::mission::{Estimator, Historical};
-use crate::study::arm::Arm;
 use crate::output::fmt_f64;
+use crate::study::arm::Arm;
 use crate::study::plan::{Cell, StudyPlan};
 use crate::study::records::RunRecord;
 use crate::study::stats::{linear_fit, SampleStats};
