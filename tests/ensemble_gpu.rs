@@ -142,6 +142,32 @@ fn gpu_agrees_with_the_cpu_mirror_on_random_inputs() {
 }
 
 #[test]
+fn gpu_agrees_with_the_cpu_mirror_with_a_direction_lattice() {
+    let Some(mut k) = gpu() else { return };
+    for (seed, members) in [(21u64, 60usize), (22, 1)] {
+        let (batch, ms, params, grid, noise) = firefront::ensemble::kernel::verify::random_case_with(seed, members, 2);
+        assert_eq!(params.noise_on, 2);
+        let mut cpu = Vec::new();
+        huygens_step(&batch, &ms, &params, &grid, noise.as_ref(), &mut cpu);
+        let mut out = Vec::new();
+        k.run(
+            &KernelInput { batch: &batch, members: &ms, params: &params, grid: (&grid, seed), noise: noise.as_ref() },
+            &mut out,
+            1,
+        )
+        .expect("gpu step");
+        let (worst, _) = compare(&batch, &cpu, &out);
+        assert!(worst < REL_TOLERANCE, "seed {seed}: max relative error {worst}");
+        // and the direction channel matters: the same case without it moves the vertices elsewhere
+        let mut p1 = params;
+        p1.noise_on = 1;
+        let mut without = Vec::new();
+        huygens_step(&batch, &ms, &p1, &grid, noise.as_ref(), &mut without);
+        assert_ne!(cpu, without);
+    }
+}
+
+#[test]
 fn chunked_and_2d_dispatch_give_the_same_result() {
     let Some(mut k) = gpu() else { return };
     let (batch, ms, params, grid, noise) = random_case(9, 200, true);

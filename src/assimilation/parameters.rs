@@ -5,10 +5,12 @@
 //! - `dθ`: a wind direction offset, rad (added to θ);
 //! - `ln L_k`: the log of a local R multiplier at the nodes of a lattice over the domain
 //!   (bilinear between nodes, as the ensemble kernel's noise lattice), so that one look corrects
-//!   the ground near it and not the far side of the fire.
+//!   the ground near it and not the far side of the fire;
+//! - `δ_k`: a local wind-direction offset (rad) at the same nodes (the kernel lattice's second
+//!   channel), for historical winds whose direction error varies in space (scenario D).
 //!
-//! The state vector of a member is `[ln f, du, dθ, ln L_0 … ln L_{K−1}]`; R at a point is
-//! R_historical · f · L(x, y). The prior: independent normals for the three globals; for the
+//! The state vector of a member is `[ln f, du, dθ, ln L_0 … ln L_{K−1}, δ_0 … δ_{K−1}]`; R at a
+//! point is R_historical · f · L(x, y) and θ is θ_historical + dθ + δ(x, y). The prior: independent normals for the three globals; for the
 //! lattice, white noise smoothed by a Gaussian kernel and renormalised per node, so the prior
 //! field has unit-σ-scaled Gaussian covariance exp(−r²/2ℓ²) of correlation length ℓ — a look at
 //! one place informs the nodes within about ℓ of it, through the ensemble's own covariance.
@@ -34,8 +36,10 @@ pub struct ParameterPrior {
     pub wind_speed_std_m_per_s: f64,
     /// σ of dθ, degrees.
     pub wind_dir_std_deg: f64,
-    /// σ of ln L at a node (0: no lattice).
+    /// σ of ln L at a node (0 with `local_dir_std_deg` 0: no lattice).
     pub local_log_std: f64,
+    /// σ of the local direction offset δ at a node, degrees.
+    pub local_dir_std_deg: f64,
     /// Node spacing of the lattice, m.
     pub lattice_m: f64,
     /// Correlation length ℓ of the prior lattice field, m.
@@ -49,6 +53,7 @@ impl Default for ParameterPrior {
             wind_speed_std_m_per_s: 0.5,
             wind_dir_std_deg: 15.0,
             local_log_std: 0.3,
+            local_dir_std_deg: 15.0,
             lattice_m: 1000.0,
             correlation_m: 2000.0,
         }
@@ -106,7 +111,8 @@ pub struct MemberParameters {
     pub layout: LatticeLayout,
     /// One state vector per member (see the module docs).
     pub states: Vec<Vec<f64>>,
-    /// The lattice is on (`local_log_std` > 0).
+    /// The lattice is on (`local_log_std` or `local_dir_std_deg` > 0): K R nodes and K
+    /// direction nodes follow the globals.
     pub local: bool,
 }
 
@@ -114,7 +120,7 @@ impl MemberParameters {
     /// Draw `members` state vectors from the prior, keyed by (seed, member): the same members
     /// for any thread count or backend.
     pub fn draw(prior: &ParameterPrior, domain_m: f64, seed: u64, members: usize) -> Self {
-        let local = prior.local_log_std > 0.0;
+        let local = prior.local_log_std > 0.0 || prior.local_dir_std_deg > 0.0;
         let layout = LatticeLayout::covering(domain_m, prior.lattice_m);
         let k = if local { layout.nodes() } else { 0 };
         let smoother = local.then(|| Smoother::new(&layout, prior.correlation_m));
@@ -129,6 +135,9 @@ impl MemberParameters {
                     let white: Vec<f64> = (0..k).map(|_| r.normal()).collect();
                     let sd = prior.local_log_std;
                     s.extend(sm.apply(&white).into_iter().map(|z| sd * z - 0.5 * sd * sd));
+                    let white: Vec<f64> = (0..k).map(|_| r.normal()).collect();
+                    let sd = prior.local_dir_std_deg.to_radians();
+                    s.extend(sm.apply(&white).into_iter().map(|z| sd * z));
                 }
                 s
             })
@@ -150,6 +159,21 @@ impl MemberParameters {
         s[LN_ROS] + l.ln()
     }
 
+    /// Index in the state of direction node k.
+    pub fn dir_node(&self, k: usize) -> usize {
+        FIRST_NODE + self.layout.nodes() + k
+    }
+
+    /// Member m's wind-direction offset at p: dθ + δ(p), rad.
+    pub fn dir_offset(&self, m: usize, p: Point) -> f64 {
+        let s = &self.states[m];
+        if !self.local {
+            return s[WIND_DIR];
+        }
+        let k0 = FIRST_NODE + self.layout.nodes();
+        s[WIND_DIR] + self.layout.weights(p).iter().map(|&(k, w)| w * s[k0 + k]).sum::<f64>()
+    }
+
     /// The kernel's view of member m.
     pub fn member32(&self, m: usize) -> Member32 {
         let s = &self.states[m];
@@ -168,13 +192,19 @@ impl MemberParameters {
         if !self.local {
             return None;
         }
-        let factors = self.states.iter().flat_map(|s| s[FIRST_NODE..].iter().map(|v| v.exp() as f32)).collect();
+        let k = self.layout.nodes();
+        let factors = self
+            .states
+            .iter()
+            .flat_map(|s| (0..k).flat_map(move |j| [s[FIRST_NODE + j].exp() as f32, s[FIRST_NODE + k + j] as f32]))
+            .collect();
         Some(NoiseLattice {
             nx: self.layout.nx as u32,
             ny: self.layout.ny as u32,
             x0_m: (-origin.x) as f32,
             y0_m: (-origin.y) as f32,
             spacing_m: self.layout.spacing_m as f32,
+            channels: 2,
             factors,
         })
     }
@@ -183,12 +213,15 @@ impl MemberParameters {
     /// component): what one deterministic front on the ensemble's best guess runs on.
     pub fn mean_inputs(&self, historical: &FireInputs) -> FireInputs {
         let (mean, _) = crate::assimilation::ensrf::mean_and_sd(&self.states);
-        let local = self.local.then(|| Lattice {
+        let k = self.layout.nodes();
+        let lattice = |values: Vec<f64>| Lattice {
             nx: self.layout.nx,
             ny: self.layout.ny,
             spacing_m: self.layout.spacing_m,
-            values: mean[FIRST_NODE..].iter().map(|v| v.exp()).collect(),
-        });
+            values,
+        };
+        let local = self.local.then(|| lattice(mean[FIRST_NODE..FIRST_NODE + k].iter().map(|v| v.exp()).collect()));
+        let local_dir = self.local.then(|| lattice(mean[FIRST_NODE + k..].to_vec()));
         FireInputs {
             ros_m_per_min: Arc::new(CorrectedRos {
                 inner: historical.ros_m_per_min.clone(),
@@ -198,8 +231,13 @@ impl MemberParameters {
             wind_speed_m_per_s: Arc::new(Offset {
                 inner: historical.wind_speed_m_per_s.clone(),
                 add: mean[WIND_SPEED],
+                local: None,
             }),
-            wind_toward_rad: Arc::new(Offset { inner: historical.wind_toward_rad.clone(), add: mean[WIND_DIR] }),
+            wind_toward_rad: Arc::new(Offset {
+                inner: historical.wind_toward_rad.clone(),
+                add: mean[WIND_DIR],
+                local: local_dir,
+            }),
         }
     }
 }
@@ -219,16 +257,18 @@ impl Field for CorrectedRos {
     }
 }
 
-/// A field plus a constant.
+/// A field plus a constant plus a lattice.
 #[derive(Debug)]
 struct Offset {
     inner: Arc<dyn Field>,
     add: f64,
+    local: Option<Lattice>,
 }
 
 impl Field for Offset {
     fn value(&self, x_m: f64, y_m: f64, t_min: f64) -> f64 {
-        self.inner.value(x_m, y_m, t_min) + self.add
+        let l = self.local.as_ref().map_or(0.0, |l| l.value(x_m, y_m, t_min));
+        self.inner.value(x_m, y_m, t_min) + self.add + l
     }
 }
 
@@ -292,6 +332,11 @@ mod tests {
         assert!((corr(centre, centre + 2) - (-0.5f64).exp()).abs() < 0.05, "{}", corr(centre, centre + 2));
         assert!(corr(centre, centre + 5).abs() < 0.08);
         assert!(corr(LN_ROS, centre).abs() < 0.05, "globals independent of the lattice");
+        // the direction lattice: its own σ, independent of the R lattice
+        let dir = p.dir_node(5 * 11 + 5);
+        assert!((sd[dir].to_degrees() - 15.0).abs() < 0.8, "δ σ {}", sd[dir].to_degrees());
+        assert!(corr(dir, centre).abs() < 0.05);
+        assert_eq!(p.states[0].len(), FIRST_NODE + 2 * 121);
     }
 
     #[test]
@@ -305,6 +350,9 @@ mod tests {
             let kernel = crate::ensemble::kernel::cpu::noise_factor(Some(&lat), m as u32, local) as f64
                 * p.member32(m).ros_factor as f64;
             assert!((kernel.ln() - p.ln_ros_factor(m, q)).abs() < 1e-5, "member {m}");
+            let (sn, cs) = (p.member32(m).dir_sin as f64, p.member32(m).dir_cos as f64);
+            let kernel_dir = sn.atan2(cs) + crate::ensemble::kernel::cpu::noise_dir(Some(&lat), m as u32, local) as f64;
+            assert!((kernel_dir - p.dir_offset(m, q)).abs() < 1e-5, "member {m} direction");
         }
         // the mean inputs carry the mean factor
         let hist = FireInputs::uniform(10.0, 2.0, 0.3);

@@ -145,6 +145,7 @@ pub fn draw_noise(
         x0_m: x0_m as f32,
         y0_m: y0_m as f32,
         spacing_m: l as f32,
+        channels: 1,
         factors,
     })
 }

@@ -310,7 +310,8 @@ impl Swe {
                 let mut loc = vec![0.0; dims];
                 loc[LN_ROS] = 1.0;
                 if self.params.local {
-                    for (k, l) in loc[FIRST_NODE..].iter_mut().enumerate() {
+                    let k_nodes = self.params.layout.nodes();
+                    for (k, l) in loc[FIRST_NODE..FIRST_NODE + k_nodes].iter_mut().enumerate() {
                         let d = (self.params.layout.node(k) - meas.fov.center).norm();
                         *l = gaspari_cohn(d, self.cfg.localisation_m);
                     }
@@ -320,21 +321,31 @@ impl Swe {
                 assimilate(&mut self.params.states, &predicted, &obs, &loc);
             }
             let p = meas.position;
-            let mut scalar = |dim: usize, value: f64, var: f64, angular: bool| {
-                let predicted: Vec<f64> = self.params.states.iter().map(|s| s[dim]).collect();
-                let mut loc = vec![0.0; dims];
-                loc[dim] = 1.0;
-                assimilate(&mut self.params.states, &predicted, &Observation { value, error_var: var, angular }, &loc);
-            };
             let u_hist = self.historical.wind_speed_m_per_s.value(p.x, p.y, t_min);
             if meas.wind_speed_m_per_s.is_finite() && u_hist.is_finite() {
                 let var = self.cfg.wind_speed_obs_std_m_per_s.powi(2) + noise.wind_speed_m_per_s.powi(2);
-                scalar(WIND_SPEED, meas.wind_speed_m_per_s - u_hist, var, false);
+                let predicted: Vec<f64> = self.params.states.iter().map(|s| s[WIND_SPEED]).collect();
+                let mut loc = vec![0.0; dims];
+                loc[WIND_SPEED] = 1.0;
+                let obs = Observation { value: meas.wind_speed_m_per_s - u_hist, error_var: var, angular: false };
+                assimilate(&mut self.params.states, &predicted, &obs, &loc);
             }
+            // the direction: of dθ + δ(p), the lattice part localised around the UAV
             let th_hist = self.historical.wind_toward_rad.value(p.x, p.y, t_min);
             if meas.wind_toward_rad.is_finite() && th_hist.is_finite() {
                 let var = self.cfg.wind_dir_obs_std_deg.to_radians().powi(2) + noise.wind_dir_rad.powi(2);
-                scalar(WIND_DIR, wrap_angle(meas.wind_toward_rad - th_hist), var, true);
+                let predicted: Vec<f64> = (0..n).map(|m| self.params.dir_offset(m, p)).collect();
+                let mut loc = vec![0.0; dims];
+                loc[WIND_DIR] = 1.0;
+                if self.params.local {
+                    for k in 0..self.params.layout.nodes() {
+                        let d = (self.params.layout.node(k) - p).norm();
+                        loc[self.params.dir_node(k)] = gaspari_cohn(d, self.cfg.localisation_m);
+                    }
+                }
+                let obs =
+                    Observation { value: wrap_angle(meas.wind_toward_rad - th_hist), error_var: var, angular: true };
+                assimilate(&mut self.params.states, &predicted, &obs, &loc);
             }
         }
         if !measured.is_empty() {

@@ -34,12 +34,27 @@ pub fn sample_field(grid: &FieldGrid, q: [f32; 2]) -> [f32; 4] {
     grid.cells[(iy * grid.nx + ix) as usize]
 }
 
-/// `noise_factor` of the shader.
+/// `noise_factor` of the shader: channel 0 of the lattice (1 when off).
 #[inline]
 pub fn noise_factor(noise: Option<&NoiseLattice>, m: u32, q: [f32; 2]) -> f32 {
-    let Some(n) = noise else {
-        return 1.0;
-    };
+    match noise {
+        Some(n) => lattice_value(n, m, q, 0),
+        None => 1.0,
+    }
+}
+
+/// `noise_dir` of the shader: channel 1 of the lattice, the direction offset (0 without one).
+#[inline]
+pub fn noise_dir(noise: Option<&NoiseLattice>, m: u32, q: [f32; 2]) -> f32 {
+    match noise {
+        Some(n) if n.channels == 2 => lattice_value(n, m, q, 1),
+        _ => 0.0,
+    }
+}
+
+/// `lattice_value` of the shader: bilinear value of member m's channel `ch` at q.
+#[inline]
+pub fn lattice_value(n: &NoiseLattice, m: u32, q: [f32; 2], ch: u32) -> f32 {
     let (nx, ny) = (n.nx, n.ny);
     let gx = ((q[0] - n.x0_m) / n.spacing_m).clamp(0.0, (nx - 1) as f32);
     let gy = ((q[1] - n.y0_m) / n.spacing_m).clamp(0.0, (ny - 1) as f32);
@@ -47,11 +62,13 @@ pub fn noise_factor(noise: Option<&NoiseLattice>, m: u32, q: [f32; 2]) -> f32 {
     let iy = (floor(gy) as u32).min(ny - 2);
     let tx = gx - ix as f32;
     let ty = gy - iy as f32;
-    let base = (m * nx * ny + iy * nx + ix) as usize;
-    let v00 = n.factors[base];
-    let v10 = n.factors[base + 1];
-    let v01 = n.factors[base + nx as usize];
-    let v11 = n.factors[base + nx as usize + 1];
+    let stride = if n.channels == 2 { 2 } else { 1 };
+    let base = (m * nx * ny + iy * nx + ix) * stride + ch;
+    let at = |k: u32| n.factors[k as usize];
+    let v00 = at(base);
+    let v10 = at(base + stride);
+    let v01 = at(base + nx * stride);
+    let v11 = at(base + (nx + 1) * stride);
     let lo = v00 * (1.0 - tx) + v10 * tx;
     let hi = v01 * (1.0 - tx) + v11 * tx;
     lo * (1.0 - ty) + hi * ty
@@ -73,8 +90,14 @@ pub fn huygens_vertex(
 
     let ros = (f[0] * mp.ros_factor * noise_factor(noise, m, q)).max(0.0);
     let u = (f[1] + mp.wind_speed_add_m_per_s).max(0.0);
-    let s = f[2] * mp.dir_cos + f[3] * mp.dir_sin;
-    let c = f[3] * mp.dir_cos - f[2] * mp.dir_sin;
+    let mut s = f[2] * mp.dir_cos + f[3] * mp.dir_sin;
+    let mut c = f[3] * mp.dir_cos - f[2] * mp.dir_sin;
+    if params.noise_on == 2 {
+        // the lattice's local direction offset on top of the member's
+        let d = noise_dir(noise, m, q);
+        let (sd, cd) = (d.sin(), d.cos());
+        (s, c) = (s * cd + c * sd, c * cd - s * sd);
+    }
 
     let e = EllipseParams::new(ros, u, params.lb_max);
     let rate = spread_rate_sc(next[0] - prev[0], next[1] - prev[1], &e, s, c);
@@ -167,6 +190,32 @@ mod tests {
     }
 
     #[test]
+    fn direction_lattice_rotates_like_a_member_offset() {
+        // a lattice whose direction channel is 0.25 rad everywhere (R factor 1) turns the wind as
+        // a member offset of 0.25 rad does
+        let g = FieldGrid::uniform(20.0, 3.0, 0.4);
+        let mut p = params(0.5);
+        let n = NoiseLattice {
+            nx: 2,
+            ny: 2,
+            x0_m: -100.0,
+            y0_m: -100.0,
+            spacing_m: 200.0,
+            channels: 2,
+            factors: vec![1.0, 0.25, 1.0, 0.25, 1.0, 0.25, 1.0, 0.25],
+        };
+        p.noise_on = 2;
+        let (q, prev, next) = ([0.0, 0.0], [1.0, -1.0], [1.0, 1.0]);
+        let a = huygens_vertex(q, prev, next, 0, &Member32::IDENTITY, &p, &g, Some(&n));
+        let rot =
+            Member32 { ros_factor: 1.0, wind_speed_add_m_per_s: 0.0, dir_sin: 0.25f32.sin(), dir_cos: 0.25f32.cos() };
+        let b = huygens_vertex(q, prev, next, 0, &rot, &params(0.5), &g, None);
+        assert!((a[0] - b[0]).abs() < 1e-4 && (a[1] - b[1]).abs() < 1e-4, "{a:?} {b:?}");
+        assert_eq!(noise_dir(Some(&n), 0, [30.0, -20.0]), 0.25);
+        assert_eq!(noise_factor(Some(&n), 0, [30.0, -20.0]), 1.0);
+    }
+
+    #[test]
     fn floor_is_f32_floor() {
         let mut r = crate::ensemble::rng::CounterRng::new(1, 2, 3);
         for _ in 0..100_000 {
@@ -181,7 +230,15 @@ mod tests {
 
     #[test]
     fn noise_is_bilinear_between_nodes() {
-        let n = NoiseLattice { nx: 2, ny: 2, x0_m: 0.0, y0_m: 0.0, spacing_m: 10.0, factors: vec![1.0, 2.0, 3.0, 4.0] };
+        let n = NoiseLattice {
+            nx: 2,
+            ny: 2,
+            x0_m: 0.0,
+            y0_m: 0.0,
+            spacing_m: 10.0,
+            channels: 1,
+            factors: vec![1.0, 2.0, 3.0, 4.0],
+        };
         assert_eq!(noise_factor(Some(&n), 0, [5.0, 5.0]), 2.5);
         assert_eq!(noise_factor(Some(&n), 0, [-5.0, 50.0]), 3.0);
         assert_eq!(noise_factor(None, 0, [5.0, 5.0]), 1.0);

@@ -8,8 +8,9 @@
 //                     (one CCW ring); the neighbour indices of v (prev, next) follow from them
 //   members[m]        per-member perturbation (R factor, wind speed offset, direction offset)
 //   field[c]          input grid cell c = iy * nx + ix: (R m/min, U m/s, sin θ, cos θ)
-//   noise[m * nodes + j * noise_nx + i]   per-member R factor at the nodes of a coarse lattice
-//                                         (spatially correlated perturbation), bilinear
+//   noise[(m * nodes + j * noise_nx + i) * ch + c]   per-member values at the nodes of a coarse
+//                     lattice, bilinear: c = 0 the R factor (spatially correlated perturbation);
+//                     with noise_on = 2 (ch = 2) also c = 1, a wind-direction offset (rad)
 // Output: out_pos[v] = pos[v] + Δt · (X, Y), Δt in minutes.
 //
 // The CPU mirror is src/ensemble/kernel/cpu.rs (with fire::ellipse and fire::richards at f32):
@@ -65,6 +66,19 @@ fn noise_factor(m: u32, q: vec2<f32>) -> f32 {
     if (params.noise_on == 0u) {
         return 1.0;
     }
+    return lattice_value(m, q, 0u);
+}
+
+// Bilinear wind-direction offset of member m at q (0 unless noise_on = 2).
+fn noise_dir(m: u32, q: vec2<f32>) -> f32 {
+    if (params.noise_on != 2u) {
+        return 0.0;
+    }
+    return lattice_value(m, q, 1u);
+}
+
+// Bilinear value of channel ch of member m's lattice at q.
+fn lattice_value(m: u32, q: vec2<f32>, ch: u32) -> f32 {
     let nx = params.noise_nx;
     let ny = params.noise_ny;
     let gx = clamp((q.x - params.noise_x0_m) / params.noise_spacing_m, 0.0, f32(nx - 1u));
@@ -73,11 +87,12 @@ fn noise_factor(m: u32, q: vec2<f32>) -> f32 {
     let iy = min(u32(floor(gy)), ny - 2u);
     let tx = gx - f32(ix);
     let ty = gy - f32(iy);
-    let base = m * nx * ny + iy * nx + ix;
+    let stride = select(1u, 2u, params.noise_on == 2u);
+    let base = (m * nx * ny + iy * nx + ix) * stride + ch;
     let v00 = noise[base];
-    let v10 = noise[base + 1u];
-    let v01 = noise[base + nx];
-    let v11 = noise[base + nx + 1u];
+    let v10 = noise[base + stride];
+    let v01 = noise[base + nx * stride];
+    let v11 = noise[base + (nx + 1u) * stride];
     let lo = v00 * (1.0 - tx) + v10 * tx;
     let hi = v01 * (1.0 - tx) + v11 * tx;
     return lo * (1.0 - ty) + hi * ty;
@@ -105,8 +120,18 @@ fn huygens_step(@builtin(global_invocation_id) gid: vec3<u32>) {
     // Perturbed inputs: R scaled, U shifted (≥ 0), θ rotated by the member's offset.
     let ros = max(f.x * mp.ros_factor * noise_factor(m, q), 0.0);
     let u = max(f.y + mp.wind_speed_add_m_per_s, 0.0);
-    let s = f.z * mp.dir_cos + f.w * mp.dir_sin;
-    let c = f.w * mp.dir_cos - f.z * mp.dir_sin;
+    var s = f.z * mp.dir_cos + f.w * mp.dir_sin;
+    var c = f.w * mp.dir_cos - f.z * mp.dir_sin;
+    if (params.noise_on == 2u) {
+        // the lattice's local direction offset on top of the member's
+        let d = noise_dir(m, q);
+        let sd = sin(d);
+        let cd = cos(d);
+        let s2 = s * cd + c * sd;
+        let c2 = c * cd - s * sd;
+        s = s2;
+        c = c2;
+    }
 
     // Ellipse (Anderson LB, as in FARSITE). HB = (LB + √(LB²−1))², the same as
     // (LB + r)/(LB − r) since (LB − r)(LB + r) = 1, without the cancellation in LB − r.

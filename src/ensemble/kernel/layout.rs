@@ -85,7 +85,10 @@ pub struct NoiseLattice {
     pub x0_m: f32,
     pub y0_m: f32,
     pub spacing_m: f32,
-    /// `members × nx × ny`, member-major, row = y.
+    /// Values per node: 1 (the R factor) or 2 (the R factor, then a wind-direction offset in
+    /// radians, added to θ: the assimilating ensemble's local direction error).
+    pub channels: u32,
+    /// `members × nx × ny × channels`, member-major, row = y, channels innermost.
     pub factors: Vec<f32>,
 }
 

@@ -14,6 +14,17 @@ pub fn random_case(
     members: usize,
     noise_on: bool,
 ) -> (Batch, Vec<Member32>, StepParams32, FieldGrid, Option<NoiseLattice>) {
+    random_case_with(seed, members, noise_on as u32)
+}
+
+/// [`random_case`] with `channels` lattice values per node: 0 (no lattice), 1 (R factor) or 2
+/// (R factor and wind-direction offset).
+pub fn random_case_with(
+    seed: u64,
+    members: usize,
+    channels: u32,
+) -> (Batch, Vec<Member32>, StepParams32, FieldGrid, Option<NoiseLattice>) {
+    let noise_on = channels > 0;
     let mut r = CounterRng::new(seed, 0, 77);
     let mut rings = Vec::new();
     for _ in 0..members {
@@ -64,7 +75,14 @@ pub fn random_case(
             x0_m: -4000.0,
             y0_m: -4000.0,
             spacing_m: 1000.0,
-            factors: (0..members as u32 * nx * ny).map(|_| (0.2 * r.normal()).exp() as f32).collect(),
+            channels: channels.min(2),
+            factors: (0..members as u32 * nx * ny)
+                .flat_map(|_| {
+                    let f = (0.2 * r.normal()).exp() as f32;
+                    let d = if channels >= 2 { (0.3 * r.normal()) as f32 } else { f32::NAN };
+                    [f, d].into_iter().take(channels.clamp(1, 2) as usize).collect::<Vec<f32>>()
+                })
+                .collect(),
         }
     });
     let n = noise.as_ref();
@@ -82,7 +100,7 @@ pub fn random_case(
         noise_x0_m: n.map_or(0.0, |n| n.x0_m),
         noise_y0_m: n.map_or(0.0, |n| n.y0_m),
         noise_spacing_m: n.map_or(1.0, |n| n.spacing_m),
-        noise_on: noise_on as u32,
+        noise_on: if noise_on { channels.min(2) } else { 0 },
         row_stride: 0,
         member_base: 0,
     };
