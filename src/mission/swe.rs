@@ -58,8 +58,8 @@ pub struct SweConfig {
     /// No parameter's spread falls below this fraction of its prior spread.
     pub spread_floor: f64,
     /// Parameter drift: between analyses every parameter takes a random-walk step whose σ over
-    /// 10 minutes is this fraction of its prior σ (the wind changes, a new place has its own
-    /// error), capped so no spread exceeds the prior's.
+    /// 10 minutes is this fraction of its prior σ times the adaptive inflation λ (the wind
+    /// changes, a new place has its own error), capped so no spread exceeds twice the prior's.
     pub drift: f64,
     /// σ of the representativeness error of ln(R measured / R historical) over a FOV.
     pub ros_obs_log_std: f64,
@@ -143,7 +143,8 @@ pub struct SweSummary {
     pub backend: String,
     pub analyses: usize,
     /// Ensemble-mean parameters at the end: the R multiplier at the ignition point (global ×
-    /// local there), wind speed offset (m/s), wind direction offset (degrees).
+    /// local there), the wind speed offset (m/s), the wind direction offset at the ignition
+    /// point (global + local, degrees).
     pub final_ros_factor: f64,
     pub final_wind_speed_add_m_per_s: f64,
     pub final_wind_dir_add_deg: f64,
@@ -372,6 +373,17 @@ impl Swe {
         self.analysis_s += start.elapsed().as_secs_f64();
     }
 
+    /// The ensemble-mean wind-direction offset at p (global + local), rad (a circular mean).
+    pub fn mean_dir_offset_at(&self, p: Point) -> f64 {
+        let (mut sn, mut cs) = (0.0, 0.0);
+        for m in 0..self.params.members() {
+            let (a, b) = self.params.dir_offset(m, p).sin_cos();
+            sn += a;
+            cs += b;
+        }
+        sn.atan2(cs)
+    }
+
     /// The ensemble-mean R multiplier at p (global × local).
     pub fn mean_ros_factor_at(&self, p: Point) -> f64 {
         let n = self.params.members().max(1);
@@ -445,11 +457,11 @@ impl Swe {
                 *v += scale * sd * r.normal();
             }
         }
-        // no spread above the prior's
+        // no spread above twice the prior's
         let (mean, sd) = mean_and_sd(&self.params.states);
         for d in 0..mean.len() {
-            if sd[d] > self.prior_sd[d] && sd[d] > 0.0 {
-                let k = self.prior_sd[d] / sd[d];
+            if sd[d] > 2.0 * self.prior_sd[d] && sd[d] > 0.0 {
+                let k = 2.0 * self.prior_sd[d] / sd[d];
                 for s in self.params.states.iter_mut() {
                     s[d] = mean[d] + k * (s[d] - mean[d]);
                 }
@@ -524,7 +536,7 @@ impl Swe {
             analyses: self.analyses,
             final_ros_factor: self.mean_ros_factor_at(self.ignition_centre),
             final_wind_speed_add_m_per_s: mean_p[WIND_SPEED],
-            final_wind_dir_add_deg: mean_p[WIND_DIR].to_degrees(),
+            final_wind_dir_add_deg: self.mean_dir_offset_at(self.ignition_centre).to_degrees(),
             final_inflation: self.inflation,
             step_s: self.step_s,
             analysis_s: self.analysis_s,
