@@ -92,8 +92,8 @@ impl SmoothGaussianField {
     /// Draw a field over [0, `domain_m`]² with correlation length `length_m` and, when
     /// `time` = Some((correlation time T, duration)), varying in time with slices every T/6
     /// up to the duration (within [`MAX_TABLE_NODES`]). `length_m` and T must be finite and
-    /// > 0 (the scenario's checks see to it). Draws 3K (constant: k_x, k_y, φ per feature) or
-    /// 4K (varying: k_x, k_y, ω, φ) numbers from `rng`.
+    /// positive (the scenario's checks see to it). Draws 3K (constant: k_x, k_y, φ per feature)
+    /// or 4K (varying: k_x, k_y, ω, φ) numbers from `rng`.
     pub fn draw(rng: &mut ChaCha8Rng, domain_m: f64, length_m: f64, time: Option<(f64, f64)>) -> Self {
         let features: Vec<Feature> = (0..FEATURES)
             .map(|_| {
