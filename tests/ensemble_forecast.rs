@@ -16,6 +16,7 @@ use firefront::scenario::Scenario;
 fn config(inputs: FireInputs, members: usize, perturb: PerturbationSpec, horizon_min: f64) -> ForecastConfig {
     let start = regular_polygon(pt(10_000.0, 10_000.0), 300.0, 60);
     ForecastConfig {
+        assimilated: None,
         start_ring: start.clone(),
         start_t_min: 30.0,
         horizon_min,

@@ -259,3 +259,69 @@ fn historical_d_runs_is_deterministic_and_forecast_reads_it() {
     assert_eq!(code, 2, "{e}");
     assert!(e.contains("--fields") && e.contains("D"), "{e}");
 }
+
+#[test]
+fn forecast_continues_from_the_assimilated_ensemble() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (m, plain) = (tmp.path().join("m"), tmp.path().join("plain"));
+    let p = |x: &Path| x.display().to_string();
+    let (code, _, e) = common::firefront(&[
+        "monitor",
+        "--minutes",
+        "6",
+        "--estimator",
+        "ensemble",
+        "--members",
+        "8",
+        "--backend",
+        "cpu",
+        "--out",
+        &p(&m),
+    ]);
+    assert_eq!(code, 0, "{e}");
+    let state: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(m.join("state.json")).unwrap()).unwrap();
+    assert_eq!(state["ensemble"]["members"].as_array().unwrap().len(), 8);
+    // continue from the members (the default), or start afresh from SWS
+    let fe = tmp.path().join("fe");
+    let args = ["forecast", "--from-monitor", &p(&m), "--horizon-min", "3", "--backend", "cpu", "--cell-m", "50"];
+    let (code, _, e) = common::firefront(&[&args[..], &["--out", &p(&fe)]].concat());
+    assert_eq!(code, 0, "{e}");
+    assert!(e.contains("assimilated ensemble (8 members"), "{e}");
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(fe.join("forecast.json")).unwrap()).unwrap();
+    assert_eq!(j["members"], 8);
+    assert_eq!(j["start"]["start"], "ensemble");
+    let fs = tmp.path().join("fs");
+    let (code, _, e) =
+        common::firefront(&[&args[..], &["--start", "sws", "--members", "16", "--out", &p(&fs)]].concat());
+    assert_eq!(code, 0, "{e}");
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(fs.join("forecast.json")).unwrap()).unwrap();
+    assert_eq!((j["members"].as_u64(), j["start"]["start"].as_str()), (Some(16), Some("sws")));
+    // other fields than the ones the parameters correct are refused; so is --start ensemble
+    // on a run without an ensemble, and a state whose parameters do not fit its lattice
+    let (code, _, e) =
+        common::firefront(&[&args[..], &["--fields", "truth", "--out", &p(&tmp.path().join("x"))]].concat());
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("--fields"), "{e}");
+    let (code, _, e) = common::firefront(&["monitor", "--minutes", "3", "--out", &p(&plain)]);
+    assert_eq!(code, 0, "{e}");
+    let (code, _, e) = common::firefront(&[
+        "forecast",
+        "--from-monitor",
+        &p(&plain),
+        "--start",
+        "ensemble",
+        "--out",
+        &p(&tmp.path().join("y")),
+    ]);
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("--start ensemble"), "{e}");
+    let mut bad = state.clone();
+    bad["ensemble"]["members"][3]["parameters"] = serde_json::json!([1.0, 2.0]);
+    std::fs::write(m.join("state.json"), serde_json::to_string(&bad).unwrap()).unwrap();
+    let (code, _, e) = common::firefront(&[&args[..], &["--out", &p(&tmp.path().join("z"))]].concat());
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("ensemble.members"), "{e}");
+}

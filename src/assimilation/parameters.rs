@@ -149,6 +149,20 @@ impl MemberParameters {
         self.states.len()
     }
 
+    /// Parameters read back (a monitoring run's state): `None` when the state vectors do not
+    /// fit the lattice (each must hold the 3 globals and, with the lattice, 2 values per node)
+    /// or hold a non-finite value.
+    pub fn from_parts(layout: LatticeLayout, local: bool, states: Vec<Vec<f64>>) -> Option<Self> {
+        let want = FIRST_NODE + if local { 2 * layout.nodes() } else { 0 };
+        let ok = layout.nx >= 2
+            && layout.ny >= 2
+            && layout.spacing_m.is_finite()
+            && layout.spacing_m > 0.0
+            && !states.is_empty()
+            && states.iter().all(|s| s.len() == want && s.iter().all(|v| v.is_finite()));
+        ok.then_some(Self { layout, states, local })
+    }
+
     /// ln of member m's R multiplier at p: ln f + ln L(p), L bilinear between the nodes' L.
     pub fn ln_ros_factor(&self, m: usize, p: Point) -> f64 {
         let s = &self.states[m];

@@ -38,6 +38,12 @@ pub struct ForecastArgs {
     /// Number of members.
     #[arg(long, default_value_t = 512)]
     pub members: usize,
+    /// With --from-monitor of a run that had an assimilating ensemble (`monitor --estimator
+    /// ensemble`): `ensemble` continues from its members, each with its own ring and learned
+    /// parameters (--members and the perturbation flags are then unused); `sws` starts fresh
+    /// perturbations from the fused SWS perimeter. Default: ensemble when the run has one.
+    #[arg(long, value_enum)]
+    pub start: Option<StartChoice>,
     /// Forecast horizon, min.
     #[arg(long = "horizon-min", allow_negative_numbers = true, default_value_t = 60.0)]
     pub horizon_min: f64,
@@ -100,11 +106,36 @@ struct Start {
     truth_ring: Vec<Point>,
     fields: String,
     source: Value,
+    assimilated: Option<firefront::ensemble::from_monitor::AssimilatedStart>,
+}
+
+/// What a forecast from a monitoring run starts from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum StartChoice {
+    /// The run's assimilated ensemble (members and their parameters).
+    Ensemble,
+    /// The run's fused SWS perimeter, perturbed afresh.
+    Sws,
 }
 
 /// The start from a monitoring run read by `firefront::ensemble::from_monitor`: the truth from
 /// its true ring, or simulated when an older run has none at that time.
-fn start_from_monitor(dir: &Path, m: MonitorStart) -> Result<Start> {
+fn start_from_monitor(dir: &Path, m: MonitorStart, choice: Option<StartChoice>) -> Result<Start> {
+    let assimilated = match (choice, m.ensemble) {
+        (Some(StartChoice::Sws), _) => None,
+        (_, Some(e)) => Some(e),
+        (Some(StartChoice::Ensemble), None) => {
+            return Err(Error::usage(
+                "--start ensemble",
+                format!(
+                    "{} holds no assimilated ensemble at {} min (a run of `monitor --estimator ensemble` writes one at its end)",
+                    dir.join("state.json").display(),
+                    firefront::limits::fmt(m.t_min)
+                ),
+            ))
+        }
+        (None, None) => None,
+    };
     let truth_ring = match m.truth_ring {
         Some(r) => r,
         None => true_fire_at(&m.scenario, m.t_min)?,
@@ -115,7 +146,13 @@ fn start_from_monitor(dir: &Path, m: MonitorStart) -> Result<Start> {
         truth_ring,
         // None only when --fields is given (an older run's summary.json is then not read for it)
         fields: m.historical.map(|h| h.letter().to_string()).unwrap_or_else(|| "truth".into()),
-        source: json!({ "kind": "monitor", "dir": dir.display().to_string(), "t_min": m.t_min }),
+        source: json!({
+            "kind": "monitor",
+            "dir": dir.display().to_string(),
+            "t_min": m.t_min,
+            "start": if assimilated.is_some() { "ensemble" } else { "sws" },
+        }),
+        assimilated,
     })
 }
 
@@ -268,7 +305,7 @@ pub fn run(a: ForecastArgs) -> Result<()> {
         bytes,
     )?;
     let start = match monitor {
-        Some((dir, m)) => start_from_monitor(dir, m)?,
+        Some((dir, m)) => start_from_monitor(dir, m, a.start)?,
         None => {
             let t0 = a.from_min.unwrap_or(30.0);
             let ring = true_fire_at(&s, t0)?;
@@ -278,9 +315,32 @@ pub fn run(a: ForecastArgs) -> Result<()> {
                 t_min: t0,
                 fields: "truth".into(),
                 source: json!({ "kind": "truth", "t_min": t0 }),
+                assimilated: None,
             }
         }
     };
+    if a.start.is_some() && a.from_monitor.is_none() {
+        return Err(Error::usage("--start", "needs --from-monitor DIR (the run to start from)"));
+    }
+    if let (Some(f), Some(_)) = (&a.fields, &start.assimilated) {
+        if !f.eq_ignore_ascii_case(&start.fields) {
+            return Err(Error::usage(
+                "--fields",
+                format!(
+                    "the assimilated ensemble's parameters correct the run's historical fields {}, not {f}; \
+                     --start sws forecasts on other fields",
+                    start.fields
+                ),
+            ));
+        }
+    }
+    if let Some(e) = &start.assimilated {
+        eprintln!(
+            "forecast: continuing the monitoring run's assimilated ensemble ({} members, their learned parameters; \
+             --members and the perturbation flags are not used)",
+            e.rings.len()
+        );
+    }
     let fields_name = a.fields.clone().unwrap_or(start.fields.clone());
     let truth_inputs = s.true_inputs(s.seed)?;
     let inputs = fields_for(&s, &truth_inputs, &fields_name, start.t_min + a.horizon_min)?;
@@ -303,6 +363,7 @@ pub fn run(a: ForecastArgs) -> Result<()> {
         field_refresh_min: a.field_refresh_min,
         grid_cell_m: a.cell_m,
         snapshot_every_min: a.snapshot_every_min,
+        assimilated: start.assimilated.clone(),
     };
     let r = run_forecast(&cfg, &mut backend)?;
     let staged = firefront::staged::Staged::new(&out)?;

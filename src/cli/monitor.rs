@@ -385,6 +385,24 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
             obj.insert("swe_ring".into(), json!(ring_json(&d.final_swe)));
         }
     }
+    if let (Some(p), Some(obj)) = (&d.final_parameters, state.as_object_mut()) {
+        // the assimilated ensemble: what `forecast --from-monitor` continues from (rings to the
+        // millimetre, as perimeters.csv has them)
+        let mm = |v: f64| (v * 1000.0).round() / 1000.0;
+        let members: Vec<serde_json::Value> = d
+            .final_members
+            .iter()
+            .zip(&p.states)
+            .map(|(ring, st)| json!({ "ring": ring.iter().map(|q| [mm(q.x), mm(q.y)]).collect::<Vec<_>>(), "parameters": st }))
+            .collect();
+        obj.insert(
+            "ensemble".into(),
+            json!({
+                "lattice": { "nx": p.layout.nx, "ny": p.layout.ny, "spacing_m": p.layout.spacing_m, "local": p.local },
+                "members": members,
+            }),
+        );
+    }
     put("state.json", to_json(&state).as_bytes())?;
 
     let title = format!(

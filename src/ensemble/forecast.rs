@@ -61,6 +61,10 @@ pub struct ForecastConfig {
     pub grid_cell_m: f64,
     /// Rasterise fronts this often, min (the resolution of arrival times).
     pub snapshot_every_min: f64,
+    /// Start from an assimilated ensemble (a monitoring run's members, each with its own ring and
+    /// parameters) instead of perturbing `start_ring`: `members` and `perturb` are then unused
+    /// and `inputs` must be the fields the parameters correct (the run's historical fields).
+    pub assimilated: Option<crate::ensemble::from_monitor::AssimilatedStart>,
 }
 
 /// A contour level's polygons.
@@ -106,6 +110,20 @@ pub struct ForecastResult {
 /// Build the ensemble of a forecast (members drawn, fields sampled at the start time).
 pub fn build_ensemble(cfg: &ForecastConfig) -> Ensemble {
     let origin = centroid(&cfg.start_ring);
+    if let Some(a) = &cfg.assimilated {
+        let p = &a.parameters;
+        let members = (0..p.members()).map(|m| p.member32(m)).collect();
+        let g = cfg.step.domain_m;
+        let grid = sample_grid(&cfg.inputs, origin, g, cfg.field_cell_m, cfg.start_t_min);
+        let mut ens =
+            Ensemble::new(&cfg.start_ring, cfg.start_t_min, origin, members, p.lattice32(origin), grid, cfg.step);
+        for (local, ring) in ens.rings.iter_mut().zip(&a.rings) {
+            let mut r = ring.clone();
+            crate::geometry::make_ccw(&mut r);
+            *local = r.iter().map(|q| [(q.x - origin.x) as f32, (q.y - origin.y) as f32]).collect();
+        }
+        return ens;
+    }
     let members = (0..cfg.members as u64).map(|m| draw_member(&cfg.perturb, cfg.seed, m).to_gpu()).collect();
     let g = cfg.step.domain_m;
     let noise = draw_noise(&cfg.perturb, cfg.seed, cfg.members, -origin.x, -origin.y, g, g);
@@ -133,7 +151,7 @@ pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<Forec
     let max_ros =
         |g: &crate::ensemble::kernel::layout::FieldGrid| g.cells.iter().map(|c| c[0]).fold(0.0f32, f32::max) as f64;
     let mut reach_m_per_min = max_ros(&ens.grid) * factor;
-    let mut acc = ArrivalAccumulator::new(grid, cfg.members, &LEVELS, cfg.truth.is_some());
+    let mut acc = ArrivalAccumulator::new(grid, ens.rings.len(), &LEVELS, cfg.truth.is_some());
     let mut truth = cfg.truth.as_ref().map(|t| (Front::new(t.ring.clone(), cfg.start_t_min), &t.inputs));
     let (mut accumulate_s, mut truth_s, mut ensemble_s) = (0.0, 0.0, 0.0);
 
@@ -230,7 +248,7 @@ pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<Forec
     Ok(ForecastResult {
         backend: backend.name(),
         adapter: backend.adapter(),
-        members: cfg.members,
+        members: ens.rings.len(),
         steps,
         end_t_min: cfg.start_t_min + steps as f64 * dt_min,
         grid,

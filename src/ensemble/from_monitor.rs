@@ -39,6 +39,15 @@ pub struct MonitorStart {
     pub historical: Option<Historical>,
     /// A line for stderr (an older run read from its CSV and summary).
     pub notice: Option<String>,
+    /// The assimilated ensemble at `t_min`, when the run had one (and the start is its end).
+    pub ensemble: Option<AssimilatedStart>,
+}
+
+/// A monitoring run's assimilating ensemble at its end: each member's ring and parameters.
+#[derive(Debug, Clone)]
+pub struct AssimilatedStart {
+    pub rings: Vec<Vec<Point>>,
+    pub parameters: crate::assimilation::parameters::MemberParameters,
 }
 
 /// The checked contents of `state.json`.
@@ -51,6 +60,46 @@ pub struct MonitorState {
     pub scenario: Scenario,
     pub sws_ring: Vec<Point>,
     pub true_ring: Vec<Point>,
+    pub ensemble: Option<AssimilatedStart>,
+}
+
+/// The optional `ensemble` key: `{lattice: {nx, ny, spacing_m, local}, members: [{ring,
+/// parameters}, …]}`.
+fn ensemble_of(v: Option<&Value>, g: f64, problems: &mut Vec<String>) -> Option<AssimilatedStart> {
+    use crate::assimilation::parameters::{LatticeLayout, MemberParameters};
+    let v = v?;
+    let lat = &v["lattice"];
+    let dim = |k: &str| lat[k].as_u64().filter(|&n| (2..=128).contains(&n)).map(|n| n as usize);
+    let (Some(nx), Some(ny), Some(spacing_m), Some(local)) =
+        (dim("nx"), dim("ny"), lat["spacing_m"].as_f64(), lat["local"].as_bool())
+    else {
+        problems.push("ensemble.lattice: expected {nx, ny (2..=128), spacing_m, local}".into());
+        return None;
+    };
+    let Some(items) = v["members"].as_array().filter(|a| a.len() >= 2 && a.len() <= crate::limits::MAX_MEMBERS) else {
+        problems.push(format!("ensemble.members: expected an array of 2 to {} members", crate::limits::MAX_MEMBERS));
+        return None;
+    };
+    let mut rings = Vec::with_capacity(items.len());
+    let mut states = Vec::with_capacity(items.len());
+    for (m, item) in items.iter().enumerate() {
+        rings.push(ring_of(item.get("ring"), &format!("ensemble.members[{m}].ring"), g, problems)?);
+        let st: Option<Vec<f64>> =
+            item["parameters"].as_array().and_then(|a| a.iter().map(Value::as_f64).collect::<Option<Vec<f64>>>());
+        let Some(st) = st else {
+            problems.push(format!("ensemble.members[{m}].parameters: expected an array of numbers"));
+            return None;
+        };
+        states.push(st);
+    }
+    match MemberParameters::from_parts(LatticeLayout { nx, ny, spacing_m }, local, states) {
+        Some(parameters) => Some(AssimilatedStart { rings, parameters }),
+        None => {
+            problems
+                .push("ensemble.members[].parameters: do not fit the lattice (3 + 2·nx·ny finite numbers each)".into());
+            None
+        }
+    }
 }
 
 /// Largest monitor file read, bytes: an eighth of the memory budget, at most 4 GiB (the text
@@ -222,11 +271,12 @@ pub fn parse_state(text: &str, path: &str, domain_m: Option<f64>) -> Result<Moni
     let g = domain_m.or(scenario.as_ref().map(|s| s.domain.size_m)).unwrap_or(crate::limits::MAX_DOMAIN_M);
     let sws_ring = ring_of(obj.get("sws_ring"), "sws_ring", g, &mut problems);
     let true_ring = ring_of(obj.get("true_ring"), "true_ring", g, &mut problems);
+    let ensemble = ensemble_of(obj.get("ensemble"), g, &mut problems);
     match (t_min, seed, historical, uavs, scenario, sws_ring, true_ring) {
         (Some(t_min), Some(seed), Some(historical), Some(uavs), Some(scenario), Some(sws_ring), Some(true_ring))
             if problems.is_empty() =>
         {
-            Ok(MonitorState { t_min, seed, historical, uavs, scenario, sws_ring, true_ring })
+            Ok(MonitorState { t_min, seed, historical, uavs, scenario, sws_ring, true_ring, ensemble })
         }
         _ => Err(invalid(path, problems)),
     }
@@ -348,10 +398,13 @@ pub fn read_monitor_start(
             let st = parse_state(&text, &shown, scenario_flag.as_ref().map(|s| s.domain.size_m))?;
             let mut scenario = scenario_flag.unwrap_or(st.scenario);
             scenario.seed = seed_flag.unwrap_or(st.seed);
-            let (t_min, ring, truth_ring) = match from_min {
+            let (t_min, ring, truth_ring, ensemble) = match from_min {
                 // the state holds only the end; an earlier start is a snapshot of the CSV
-                Some(want) if want + 1e-9 < st.t_min => snapshot_from_csv(&per, scenario.domain.size_m, Some(want))?,
-                _ => (st.t_min, st.sws_ring, Some(st.true_ring)),
+                Some(want) if want + 1e-9 < st.t_min => {
+                    let (t, r, tr) = snapshot_from_csv(&per, scenario.domain.size_m, Some(want))?;
+                    (t, r, tr, None)
+                }
+                _ => (st.t_min, st.sws_ring, Some(st.true_ring), st.ensemble),
             };
             return Ok(MonitorStart {
                 scenario,
@@ -360,6 +413,7 @@ pub fn read_monitor_start(
                 truth_ring,
                 historical: Some(st.historical),
                 notice: None,
+                ensemble,
             });
         }
     }
@@ -386,6 +440,7 @@ pub fn read_monitor_start(
             per.display(),
             summary_path.display()
         )),
+        ensemble: None,
     })
 }
 

@@ -564,6 +564,7 @@ impl Mission {
         let final_swe = self.swe.as_ref().map_or(Vec::new(), |s| s.carried_ring().to_vec());
         let final_members = self.swe.as_ref().map_or(Vec::new(), Swe::member_rings);
         let notice = self.swe.as_ref().and_then(|s| s.notice.clone());
+        let final_parameters = self.swe.as_ref().map(|s| s.parameters().clone());
         let Recorder { snapshots, uav_rows, frames, tracks, .. } = self.recorder;
         MonitorDetail {
             outcome,
@@ -576,6 +577,7 @@ impl Mission {
             final_sws: self.sws.ring,
             final_swe,
             final_members,
+            final_parameters,
             notice,
         }
     }

@@ -251,6 +251,9 @@ pub struct MonitorDetail {
     /// SWE's P50 at the end and the members' rings (empty without an ensemble).
     pub final_swe: Vec<Point>,
     pub final_members: Vec<Vec<Point>>,
+    /// The members' parameters at the end (with `final_members`, what `forecast
+    /// --from-monitor` continues from).
+    pub final_parameters: Option<crate::assimilation::parameters::MemberParameters>,
     /// A notice of the ensemble's backend choice (auto fell back to the CPU).
     pub notice: Option<String>,
 }
