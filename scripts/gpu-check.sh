@@ -8,7 +8,8 @@
 # 2. checks the WGSL kernel against its CPU mirror on random inputs (`bench --verify`, exit 1 on a
 #    mismatch);
 # 3. benchmarks CPU (all threads) and GPU over members × vertices up to 4096 × 1024 (JSON kept);
-# 4. runs the same 4096-member forecast on the CPU and on the GPU and compares their outputs;
+# 4. runs the same 4096-member forecast on the CPU and on the GPU and compares their outputs,
+#    and times the assimilating monitor run (256 members, 120 min) on both;
 # 5. prints a short table last.
 # Set FIREFRONT_ANY_ADAPTER=1 to let lavapipe stand in for a GPU (for trying the script out).
 set -euo pipefail
@@ -48,6 +49,12 @@ echo "== forecast, 4096 members, CPU vs GPU"
 "$BIN" forecast --members 4096 --horizon-min 30 --backend cpu --out "$OUT/forecast-cpu" | tee "$OUT/forecast-cpu.txt"
 "$BIN" forecast --members 4096 --horizon-min 30 --backend gpu --out "$OUT/forecast-gpu" | tee "$OUT/forecast-gpu.txt"
 
+echo "== assimilating monitor run (SWE), 256 members, 120 min, 3 UAVs, seed 1: CPU vs GPU"
+for b in cpu gpu; do
+  "$BIN" monitor --estimator ensemble --planner uncertainty --members 256 --backend $b --seed 1 \
+    --out "$OUT/monitor-swe-$b" | tee "$OUT/monitor-swe-$b.txt"
+done
+
 python3 - "$OUT" <<'PY'
 import json, sys, os
 out = sys.argv[1]
@@ -76,6 +83,12 @@ def grid(p):
     for line in open(p).read().split("\n")[6:]:
         v += [float(x) for x in line.split()]
     return v
+for b in ("cpu", "gpu"):
+    m = json.load(open(f"{out}/monitor-swe-{b}/summary.json"))
+    e = m["ensemble"]
+    print(f"monitor SWE {b}: wall {m['wall_s']:.2f} s (ensemble steps {e['step_s']:.2f} s, analyses {e['analysis_s']:.2f} s, "
+          f"P50 and calibration {e['estimate_s']:.2f} s), E_swe {m['E_swe_m']:.2f} m, E_sws {m['E_sws_m']:.2f} m, "
+          f"spread/skill {m['spread_skill_ratio']:.2f}, coverage {m['band_coverage']:.2f}")
 a, b = grid(f"{out}/forecast-cpu/burn_probability.asc"), grid(f"{out}/forecast-gpu/burn_probability.asc")
 if len(a) == len(b):
     d = max(abs(x - y) for x, y in zip(a, b))
