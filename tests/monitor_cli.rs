@@ -180,6 +180,7 @@ fn ensemble_flags_are_checked() {
         (vec!["--assimilate-every-s", "1"], "--assimilate-every-s"),
         (vec!["--rtps", "2"], "--rtps"),
         (vec!["--drift", "nan"], "--drift"),
+        (vec!["--members", "65536", "--max-memory", "64M"], "--members"),
     ] {
         let mut c = command();
         c.args(["monitor", "--minutes", "2", "--estimator", "ensemble", "--out"]).arg(tmp.path().join("x"));

@@ -199,6 +199,15 @@ impl Swe {
         t_min: f64,
         seed: u64,
     ) -> Result<Self> {
+        // the members' parameter vectors (3 globals and 2 values per lattice node) and the
+        // filter's working copies of them, before anything is allocated
+        let layout = crate::assimilation::parameters::LatticeLayout::covering(step.domain_m, cfg.prior.lattice_m);
+        let dims = crate::assimilation::parameters::FIRST_NODE + 2 * layout.nodes();
+        crate::budget::check(
+            "--members",
+            &format!("the parameters of {} members ({dims} each, with the filter's copies)", cfg.members),
+            cfg.members as f64 * dims as f64 * 8.0 * 4.0,
+        )?;
         let (backend, notice) = Backend::select(cfg.backend)?;
         let params = MemberParameters::draw(&cfg.prior, step.domain_m, seed, cfg.members.max(2));
         let (_, prior_sd) = mean_and_sd(&params.states);
