@@ -116,26 +116,34 @@ fn gpu() -> Option<GpuKernel> {
     }
 }
 
+/// The GPU's step of a random case against the CPU mirror: its largest relative error (and the
+/// mirror's positions).
+fn against_mirror(k: &mut GpuKernel, seed: u64, channels: u32, members: usize) -> (f64, Vec<[f32; 2]>) {
+    let (batch, ms, params, grid, noise) =
+        firefront::ensemble::kernel::verify::random_case_with(seed, members, channels);
+    let mut cpu = Vec::new();
+    huygens_step(&batch, &ms, &params, &grid, noise.as_ref(), &mut cpu);
+    let mut out = Vec::new();
+    k.run(
+        &KernelInput { batch: &batch, members: &ms, params: &params, grid: (&grid, seed), noise: noise.as_ref() },
+        &mut out,
+        1,
+    )
+    .expect("gpu step");
+    let (worst, same) = compare(&batch, &cpu, &out);
+    eprintln!(
+        "seed {seed}, {channels} lattice channel(s): {} vertices, max rel. error {worst:.2e}, bitwise equal {:.1} %",
+        batch.vertices(),
+        100.0 * same
+    );
+    (worst, cpu)
+}
+
 #[test]
 fn gpu_agrees_with_the_cpu_mirror_on_random_inputs() {
     let Some(mut k) = gpu() else { return };
     for (seed, members, noise) in [(1u64, 40usize, false), (2, 123, true), (3, 1, true)] {
-        let (batch, ms, params, grid, noise) = random_case(seed, members, noise);
-        let mut cpu = Vec::new();
-        huygens_step(&batch, &ms, &params, &grid, noise.as_ref(), &mut cpu);
-        let mut out = Vec::new();
-        k.run(
-            &KernelInput { batch: &batch, members: &ms, params: &params, grid: (&grid, seed), noise: noise.as_ref() },
-            &mut out,
-            1,
-        )
-        .expect("gpu step");
-        let (worst, same) = compare(&batch, &cpu, &out);
-        eprintln!(
-            "seed {seed}: {} vertices, max rel. error {worst:.2e}, bitwise equal {:.1} %",
-            batch.vertices(),
-            100.0 * same
-        );
+        let (worst, _) = against_mirror(&mut k, seed, noise as u32, members);
         // f32 with the WGSL spec's 2.5 ULP division/sqrt and implementation-defined exp
         assert!(worst < REL_TOLERANCE, "seed {seed}: max relative error {worst}");
     }
@@ -145,21 +153,11 @@ fn gpu_agrees_with_the_cpu_mirror_on_random_inputs() {
 fn gpu_agrees_with_the_cpu_mirror_with_a_direction_lattice() {
     let Some(mut k) = gpu() else { return };
     for (seed, members) in [(21u64, 60usize), (22, 1)] {
-        let (batch, ms, params, grid, noise) = firefront::ensemble::kernel::verify::random_case_with(seed, members, 2);
-        assert_eq!(params.noise_on, 2);
-        let mut cpu = Vec::new();
-        huygens_step(&batch, &ms, &params, &grid, noise.as_ref(), &mut cpu);
-        let mut out = Vec::new();
-        k.run(
-            &KernelInput { batch: &batch, members: &ms, params: &params, grid: (&grid, seed), noise: noise.as_ref() },
-            &mut out,
-            1,
-        )
-        .expect("gpu step");
-        let (worst, _) = compare(&batch, &cpu, &out);
+        let (worst, cpu) = against_mirror(&mut k, seed, 2, members);
         assert!(worst < REL_TOLERANCE, "seed {seed}: max relative error {worst}");
         // and the direction channel matters: the same case without it moves the vertices elsewhere
-        let mut p1 = params;
+        let (batch, ms, mut p1, grid, noise) = firefront::ensemble::kernel::verify::random_case_with(seed, members, 2);
+        assert_eq!(p1.noise_on, 2);
         p1.noise_on = 1;
         let mut without = Vec::new();
         huygens_step(&batch, &ms, &p1, &grid, noise.as_ref(), &mut without);

@@ -17,7 +17,8 @@
 
 use crate::ensemble::kernel::layout::{Member32, NoiseLattice};
 use crate::ensemble::rng::{streams, CounterRng};
-use crate::field::{Field, FireInputs, Lattice};
+use crate::field::gaussian::{FieldProduct, FieldSum};
+use crate::field::{Field, FireInputs, Lattice, Uniform};
 use crate::math::Point;
 use std::sync::Arc;
 
@@ -234,55 +235,24 @@ impl MemberParameters {
             spacing_m: self.layout.spacing_m,
             values,
         };
-        let local = self.local.then(|| lattice(mean[FIRST_NODE..FIRST_NODE + k].iter().map(|v| v.exp()).collect()));
-        let local_dir = self.local.then(|| lattice(mean[FIRST_NODE + k..].to_vec()));
+        // the globals folded into the lattices (bilinear interpolation is linear in the values)
+        let (f, du, dth) = (mean[LN_ROS].exp(), mean[WIND_SPEED], mean[WIND_DIR]);
+        let ros_factor: Arc<dyn Field> = match self.local {
+            true => Arc::new(lattice(mean[FIRST_NODE..FIRST_NODE + k].iter().map(|v| f * v.exp()).collect())),
+            false => Arc::new(Uniform(f)),
+        };
+        let dir_offset: Arc<dyn Field> = match self.local {
+            true => Arc::new(lattice(mean[FIRST_NODE + k..].iter().map(|v| dth + v).collect())),
+            false => Arc::new(Uniform(dth)),
+        };
         FireInputs {
-            ros_m_per_min: Arc::new(CorrectedRos {
-                inner: historical.ros_m_per_min.clone(),
-                factor: mean[LN_ROS].exp(),
-                local,
-            }),
-            wind_speed_m_per_s: Arc::new(Offset {
+            ros_m_per_min: Arc::new(FieldProduct { inner: historical.ros_m_per_min.clone(), factor: ros_factor }),
+            wind_speed_m_per_s: Arc::new(FieldSum {
                 inner: historical.wind_speed_m_per_s.clone(),
-                add: mean[WIND_SPEED],
-                local: None,
+                offset: Arc::new(Uniform(du)),
             }),
-            wind_toward_rad: Arc::new(Offset {
-                inner: historical.wind_toward_rad.clone(),
-                add: mean[WIND_DIR],
-                local: local_dir,
-            }),
+            wind_toward_rad: Arc::new(FieldSum { inner: historical.wind_toward_rad.clone(), offset: dir_offset }),
         }
-    }
-}
-
-/// R × a global factor × a lattice factor.
-#[derive(Debug)]
-struct CorrectedRos {
-    inner: Arc<dyn Field>,
-    factor: f64,
-    local: Option<Lattice>,
-}
-
-impl Field for CorrectedRos {
-    fn value(&self, x_m: f64, y_m: f64, t_min: f64) -> f64 {
-        let l = self.local.as_ref().map_or(1.0, |l| l.value(x_m, y_m, t_min));
-        self.inner.value(x_m, y_m, t_min) * self.factor * l
-    }
-}
-
-/// A field plus a constant plus a lattice.
-#[derive(Debug)]
-struct Offset {
-    inner: Arc<dyn Field>,
-    add: f64,
-    local: Option<Lattice>,
-}
-
-impl Field for Offset {
-    fn value(&self, x_m: f64, y_m: f64, t_min: f64) -> f64 {
-        let l = self.local.as_ref().map_or(0.0, |l| l.value(x_m, y_m, t_min));
-        self.inner.value(x_m, y_m, t_min) + self.add + l
     }
 }
 
