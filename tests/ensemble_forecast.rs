@@ -17,6 +17,7 @@ fn config(inputs: FireInputs, members: usize, perturb: PerturbationSpec, horizon
     let start = regular_polygon(pt(10_000.0, 10_000.0), 300.0, 60);
     ForecastConfig {
         assimilated: None,
+        memory: firefront::assimilation::memory::ParameterMemory::default(),
         start_ring: start.clone(),
         start_t_min: 30.0,
         horizon_min,
@@ -105,6 +106,24 @@ fn same_seed_same_forecast_whatever_the_thread_count() {
     assert_eq!(a.skill, b.skill);
     // and the ensemble spreads: some cells are neither 0 nor 1
     assert!(a.probability.iter().any(|&p| p > 0.0 && p < 1.0));
+}
+
+#[test]
+fn scores_by_lead_time_are_the_scores_of_the_shorter_forecast() {
+    // the score at lead 30 min of a 65-min forecast is the score of the 30-min forecast (the
+    // same members, snapshots and truth up to then); the last lead is the horizon's skill
+    let inputs = FireInputs::uniform(8.0, 3.0, 1.0);
+    let long = run_forecast(&config(inputs.clone(), 6, PerturbationSpec::default(), 65.0), &mut Backend::Cpu).unwrap();
+    let short = run_forecast(&config(inputs, 6, PerturbationSpec::default(), 30.0), &mut Backend::Cpu).unwrap();
+    let leads: Vec<f64> = long.leads.iter().map(|l| l.lead_min).collect();
+    assert_eq!(leads, vec![30.0, 60.0, 65.0]);
+    assert_eq!(long.leads[0].t_min, 60.0);
+    // (compared as JSON: empty reliability bins hold NaN, which is not equal to itself)
+    let json = |s: &firefront::ensemble::skill::Skill| serde_json::to_string(s).unwrap();
+    assert_eq!(json(&long.leads[0].skill), json(short.skill.as_ref().unwrap()));
+    assert_eq!(json(&long.leads[2].skill), json(long.skill.as_ref().unwrap()));
+    assert!(long.leads[1].skill.crps_arrival_min > 0.0);
+    assert_eq!(short.leads.len(), 1, "a 30-min forecast: its horizon only");
 }
 
 #[test]

@@ -293,6 +293,29 @@ fn forecast_continues_from_the_assimilated_ensemble() {
         serde_json::from_str(&std::fs::read_to_string(fe.join("forecast.json")).unwrap()).unwrap();
     assert_eq!(j["members"], 8);
     assert_eq!(j["start"]["start"], "ensemble");
+    assert_eq!(j["parameter_memory_min"], serde_json::json!({ "ros_min": null, "wind_min": 30.0 }));
+    assert!(state["ensemble"]["prior"]["wind_dir_std_deg"].as_f64().unwrap() > 0.0, "the prior is written");
+    // the wind offsets forget (default 30 min) unless told to keep them: the forecasts differ
+    // (relaxed every 5 min of forecast: a 7-min horizon sees one)
+    let (keep, forget) = (tmp.path().join("keep"), tmp.path().join("forget"));
+    let long = ["forecast", "--from-monitor", &p(&m), "--horizon-min", "7", "--backend", "cpu"];
+    let (code, _, e) = common::firefront(&[&long[..], &["--wind-memory-min", "inf", "--out", &p(&keep)]].concat());
+    assert_eq!(code, 0, "{e}");
+    let (code, _, e) = common::firefront(&[&long[..], &["--wind-memory-min", "1", "--out", &p(&forget)]].concat());
+    assert_eq!(code, 0, "{e}");
+    let k: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(keep.join("forecast.json")).unwrap()).unwrap();
+    assert_eq!(k["parameter_memory_min"]["wind_min"], serde_json::Value::Null);
+    assert_ne!(
+        std::fs::read(forget.join("arrival_p50_min.asc")).unwrap(),
+        std::fs::read(keep.join("arrival_p50_min.asc")).unwrap()
+    );
+    for bad in ["0", "-5", "nan"] {
+        let (code, _, e) =
+            common::firefront(&[&args[..], &["--wind-memory-min", bad, "--out", &p(&tmp.path().join("w"))]].concat());
+        assert_eq!(code, 2, "{bad}: {e}");
+        assert!(e.contains("--wind-memory-min"), "{e}");
+    }
     let fs = tmp.path().join("fs");
     let (code, _, e) =
         common::firefront(&[&args[..], &["--start", "sws", "--members", "16", "--out", &p(&fs)]].concat());
@@ -319,6 +342,12 @@ fn forecast_continues_from_the_assimilated_ensemble() {
     ]);
     assert_eq!(code, 2, "{e}");
     assert!(e.contains("--start ensemble"), "{e}");
+    let mut bad = state.clone();
+    bad["ensemble"]["prior"]["correlation_m"] = serde_json::json!(-1.0);
+    std::fs::write(m.join("state.json"), serde_json::to_string(&bad).unwrap()).unwrap();
+    let (code, _, e) = common::firefront(&[&args[..], &["--out", &p(&tmp.path().join("z"))]].concat());
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("ensemble.prior.correlation_m"), "{e}");
     let mut bad = state.clone();
     bad["ensemble"]["members"][3]["parameters"] = serde_json::json!([1.0, 2.0]);
     std::fs::write(m.join("state.json"), serde_json::to_string(&bad).unwrap()).unwrap();

@@ -5,6 +5,8 @@
 //! - [`parameters`]: the parameter state of a member (R, wind speed and wind direction biases,
 //!   and a spatially correlated R factor field on a lattice), its prior and its mapping onto the
 //!   ensemble kernel's inputs;
+//! - [`memory`]: how the learned parameters forget in a forecast (wind offsets relax toward the
+//!   prior within the hour, R factors keep);
 //! - [`front_offsets`]: the members' fronts measured along a reference ring's normals: the
 //!   calibration scores against the truth and the ensemble's median (P50) front.
 //!
@@ -12,4 +14,5 @@
 
 pub mod ensrf;
 pub mod front_offsets;
+pub mod memory;
 pub mod parameters;

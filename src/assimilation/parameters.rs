@@ -29,7 +29,7 @@ pub const WIND_DIR: usize = 2;
 pub const FIRST_NODE: usize = 3;
 
 /// The prior of the parameters.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct ParameterPrior {
     /// σ of ln f.
     pub ros_log_std: f64,
@@ -257,13 +257,13 @@ impl MemberParameters {
 }
 
 /// Gaussian smoothing of white noise on the lattice, renormalised per node to unit variance.
-struct Smoother {
+pub(crate) struct Smoother {
     /// Per node: (neighbour, weight) with Σ weight² = 1.
     taps: Vec<Vec<(usize, f64)>>,
 }
 
 impl Smoother {
-    fn new(layout: &LatticeLayout, correlation_m: f64) -> Self {
+    pub(crate) fn new(layout: &LatticeLayout, correlation_m: f64) -> Self {
         // white noise ⊛ exp(−r²/2s²) has covariance ∝ exp(−r²/4s²): s = ℓ/√2 gives exp(−r²/2ℓ²)
         let s = (correlation_m / std::f64::consts::SQRT_2).max(1e-9);
         let reach = ((3.0 * s) / layout.spacing_m).ceil() as i64;
@@ -286,7 +286,7 @@ impl Smoother {
         Self { taps }
     }
 
-    fn apply(&self, white: &[f64]) -> Vec<f64> {
+    pub(crate) fn apply(&self, white: &[f64]) -> Vec<f64> {
         self.taps.iter().map(|t| t.iter().map(|&(j, w)| w * white[j]).sum()).collect()
     }
 }

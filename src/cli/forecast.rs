@@ -1,6 +1,7 @@
 //! `firefront forecast`: a burn-probability forecast from a start state, on the CPU or a GPU.
 
 use clap::Args;
+use firefront::assimilation::memory::ParameterMemory;
 use firefront::ensemble::forecast::{run_forecast, ForecastConfig, ForecastResult, TruthSpec};
 use firefront::ensemble::from_monitor::{read_monitor_start, MonitorStart};
 use firefront::ensemble::PerturbationSpec;
@@ -44,6 +45,15 @@ pub struct ForecastArgs {
     /// perturbations from the fused SWS perimeter. Default: ensemble when the run has one.
     #[arg(long, value_enum)]
     pub start: Option<StartChoice>,
+    /// With `--start ensemble`: the memory of the learned wind speed and direction offsets, min
+    /// (they relax toward the prior on this time scale: a wind-forecast error does not outlast a
+    /// change of the wind); `inf` keeps them as learned.
+    #[arg(long = "wind-memory-min", allow_negative_numbers = true, default_value_t = ParameterMemory::default().wind_min)]
+    pub wind_memory_min: f64,
+    /// With `--start ensemble`: the memory of the learned R factors, min (default `inf`: fuels
+    /// keep their error through a forecast).
+    #[arg(long = "ros-memory-min", allow_negative_numbers = true, default_value_t = ParameterMemory::default().ros_min)]
+    pub ros_memory_min: f64,
     /// Forecast horizon, min.
     #[arg(long = "horizon-min", allow_negative_numbers = true, default_value_t = 60.0)]
     pub horizon_min: f64,
@@ -319,6 +329,11 @@ pub fn run(a: ForecastArgs) -> Result<()> {
             }
         }
     };
+    for (flag, v) in [("--wind-memory-min", a.wind_memory_min), ("--ros-memory-min", a.ros_memory_min)] {
+        if !(v > 0.0) {
+            return Err(Error::usage(flag, format!("must be > 0 min, or inf (got {})", firefront::limits::fmt(v))));
+        }
+    }
     if a.start.is_some() && a.from_monitor.is_none() {
         return Err(Error::usage("--start", "needs --from-monitor DIR (the run to start from)"));
     }
@@ -364,6 +379,7 @@ pub fn run(a: ForecastArgs) -> Result<()> {
         grid_cell_m: a.cell_m,
         snapshot_every_min: a.snapshot_every_min,
         assimilated: start.assimilated.clone(),
+        memory: ParameterMemory { ros_min: a.ros_memory_min, wind_min: a.wind_memory_min },
     };
     let r = run_forecast(&cfg, &mut backend)?;
     let staged = firefront::staged::Staged::new(&out)?;
@@ -463,6 +479,8 @@ fn write_outputs(
         "horizon_min": cfg.horizon_min,
         "fields": fields,
         "perturbation": cfg.perturb,
+        // with an assimilated start: how long its learned parameters were kept (null: forever)
+        "parameter_memory_min": cfg.assimilated.as_ref().map(|_| cfg.memory),
         "grid": { "cell_m": sub.cell_m, "xll_m": sub.x0_m, "yll_m": sub.y0_m, "ncols": sub.nx, "nrows": sub.ny,
                   "frame": "local metres, x east, y north from the domain's south-west corner",
                   "arrival_unit": "min since ignition", "files": grids },
@@ -487,6 +505,8 @@ fn write_outputs(
         },
         "member_vertex_steps_per_s": r.vertex_steps as f64 / r.ensemble_s.max(1e-12),
         "skill": r.skill,
+        // the same scores at every whole 30 min of lead time and at the horizon
+        "skill_by_lead": r.leads,
     });
     write_atomic(&out.join("forecast.json"), serde_json::to_string_pretty(&doc).expect("json").as_bytes())?;
     Ok(())
@@ -511,6 +531,14 @@ fn print_summary(out: &Path, r: &ForecastResult) {
             "skill: Brier {:.4} (climatology {:.4}) over {} cells, Sørensen(P50, truth) {:.3}, CRPS of arrival {:.2} min",
             sk.brier, sk.brier_reference, sk.active_cells, sk.sorensen_p50, sk.crps_arrival_min
         );
+    }
+    if r.leads.len() > 1 {
+        let by: Vec<String> = r
+            .leads
+            .iter()
+            .map(|l| format!("+{} min {:.2}", firefront::limits::fmt(l.lead_min), l.skill.crps_arrival_min))
+            .collect();
+        println!("CRPS of arrival by lead time: {}", by.join(", "));
     }
     println!("wrote {}/burn_probability.asc, .png, arrival_p{{10,50,90}}_min.asc, perimeters_probability.csv/.geojson, forecast.json", out.display());
 }

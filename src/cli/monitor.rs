@@ -399,6 +399,7 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
             "ensemble".into(),
             json!({
                 "lattice": { "nx": p.layout.nx, "ny": p.layout.ny, "spacing_m": p.layout.spacing_m, "local": p.local },
+                "prior": cfg.ensemble.as_ref().map(|e| e.prior),
                 "members": members,
             }),
         );

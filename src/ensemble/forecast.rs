@@ -11,6 +11,7 @@
 //! Pq perimeter: the contour of burn probability q, bounding the cells burned by at least a
 //! fraction q of the members. P10 is the wide envelope, P90 the core.
 
+use crate::assimilation::memory::{ParameterMemory, Relaxation};
 use crate::ensemble::engine::{Ensemble, Timings};
 use crate::ensemble::fields::{resample_window, sample_grid};
 use crate::ensemble::grid::{active_window, ArrivalAccumulator};
@@ -65,7 +66,14 @@ pub struct ForecastConfig {
     /// parameters) instead of perturbing `start_ring`: `members` and `perturb` are then unused
     /// and `inputs` must be the fields the parameters correct (the run's historical fields).
     pub assimilated: Option<crate::ensemble::from_monitor::AssimilatedStart>,
+    /// How long the assimilated parameters stay true (see [`crate::assimilation::memory`]);
+    /// unused without `assimilated`.
+    pub memory: ParameterMemory,
 }
+
+/// The assimilated parameters relax toward their prior this often, min of forecast time (the
+/// relaxation is exact for any interval; this only sets how finely the members follow it).
+pub const RELAX_EVERY_MIN: f64 = 5.0;
 
 /// A contour level's polygons.
 #[derive(Debug, Clone)]
@@ -94,6 +102,9 @@ pub struct ForecastResult {
     pub contours: Vec<LevelPolygons>,
     pub truth_final: Option<Vec<Point>>,
     pub skill: Option<Skill>,
+    /// The skill at every whole 30 min of lead time before the horizon and at the horizon
+    /// (empty without a truth).
+    pub leads: Vec<LeadSkill>,
     pub timings: Timings,
     /// Rasterising and accumulating the output grids, s.
     pub accumulate_s: f64,
@@ -105,6 +116,76 @@ pub struct ForecastResult {
     pub vertex_steps: u64,
     /// Vertex count of the members at the end (min, mean, max).
     pub final_vertices: (usize, f64, usize),
+}
+
+/// Lead times scored before the horizon: every whole this many minutes after the start.
+pub const LEAD_EVERY_MIN: f64 = 30.0;
+
+/// The skill of a forecast at one lead time (the scores of [`Skill`] as of then: cells burned by
+/// then, arrival times censored at then).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct LeadSkill {
+    /// Minutes after the start.
+    pub lead_min: f64,
+    /// Minutes since ignition.
+    pub t_min: f64,
+    #[serde(flatten)]
+    pub skill: Skill,
+}
+
+/// Step k (of Δt = `dt_min`) ends a whole multiple of [`LEAD_EVERY_MIN`] after the start.
+fn lead_step(k: usize, dt_min: f64) -> bool {
+    let whole = |j: usize| (j as f64 * dt_min / LEAD_EVERY_MIN + 1e-9).floor();
+    k >= 1 && whole(k) > whole(k - 1)
+}
+
+/// What the accumulated snapshots say now: the window worth writing, the probability contours
+/// and, given the truth's ring now, the skill.
+struct Scored {
+    window: (usize, usize, usize, usize),
+    contours: Vec<LevelPolygons>,
+    skill: Option<Skill>,
+}
+
+fn score_now(acc: &ArrivalAccumulator, probability: &[f32], truth_ring: Option<&[Point]>) -> Scored {
+    let grid = acc.grid;
+    let observed: Vec<bool> = match &acc.truth_arrival_min {
+        Some(ta) => ta.iter().map(|v| !v.is_nan()).collect(),
+        None => vec![false; grid.len()],
+    };
+    let active: Vec<bool> = probability.iter().zip(&observed).map(|(&p, &o)| p > 0.0 || o).collect();
+    let window = active_window(&grid, |i| active[i], 2);
+    let (c0, c1, r0, r1) = window;
+    let sub = grid.crop(c0, c1, r0, r1);
+    let mut sub_p = Vec::with_capacity(sub.len());
+    for r in r0..r1 {
+        sub_p.extend_from_slice(&probability[r * grid.nx + c0..r * grid.nx + c1]);
+    }
+    // the region {p ≥ q}: a hair below q so that cells at exactly q are inside
+    let contours: Vec<LevelPolygons> = LEVELS
+        .iter()
+        .map(|&q| LevelPolygons { level: q, polygons: contour_polygons(&sub, &sub_p, q - 1e-6) })
+        .collect();
+    let skill = truth_ring.map(|tr| {
+        let (b, bref, n) = brier(&probability, &observed, &active);
+        let rel = reliability(&probability, &observed, &active, 10);
+        let p50 = &contours.iter().find(|c| c.level == 0.5).expect("P50 level").polygons;
+        let (s, a50, at) = sorensen(p50, tr);
+        let crps = acc.crps_min();
+        let crps_mean =
+            if n > 0 { (0..grid.len()).filter(|&i| active[i]).map(|i| crps[i]).sum::<f64>() / n as f64 } else { 0.0 };
+        Skill {
+            active_cells: n,
+            brier: b,
+            brier_reference: bref,
+            reliability: rel,
+            sorensen_p50: s,
+            crps_arrival_min: crps_mean,
+            true_area_m2: at,
+            p50_area_m2: a50,
+        }
+    });
+    Scored { window, contours, skill }
 }
 
 /// Build the ensemble of a forecast (members drawn, fields sampled at the start time).
@@ -145,15 +226,25 @@ pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<Forec
     let refresh = step_count(cfg.field_refresh_min, p.dt_s).max(1);
     let grid = GridSpec::covering_domain(p.domain_m, cfg.grid_cell_m);
     // fastest spread any member can have: max R of the grid × largest R factor × largest noise
-    let factor = ens.members.iter().map(|m| m.ros_factor).fold(0.0f32, f32::max)
-        * ens.noise.as_ref().map_or(1.0, |n| n.factors.iter().copied().fold(0.0f32, f32::max));
-    let factor = factor as f64;
+    let largest_factor = |ens: &Ensemble| {
+        let f = ens.members.iter().map(|m| m.ros_factor).fold(0.0f32, f32::max)
+            * ens.noise.as_ref().map_or(1.0, |n| n.factors.iter().copied().fold(0.0f32, f32::max));
+        f as f64
+    };
+    let mut factor = largest_factor(&ens);
+    // the assimilated parameters, relaxing toward their prior as the forecast runs
+    let mut learned = cfg.assimilated.as_ref().filter(|_| !cfg.memory.is_forever()).map(|a| {
+        let relax = Relaxation::new(a.prior, cfg.memory, &a.parameters, cfg.seed);
+        (a.parameters.clone(), relax)
+    });
+    let relax_every = step_count(RELAX_EVERY_MIN, p.dt_s).max(1);
     let max_ros =
         |g: &crate::ensemble::kernel::layout::FieldGrid| g.cells.iter().map(|c| c[0]).fold(0.0f32, f32::max) as f64;
     let mut reach_m_per_min = max_ros(&ens.grid) * factor;
     let mut acc = ArrivalAccumulator::new(grid, ens.rings.len(), &LEVELS, cfg.truth.is_some());
     let mut truth = cfg.truth.as_ref().map(|t| (Front::new(t.ring.clone(), cfg.start_t_min), &t.inputs));
     let (mut accumulate_s, mut truth_s, mut ensemble_s) = (0.0, 0.0, 0.0);
+    let mut leads: Vec<LeadSkill> = Vec::new();
 
     let snapshot = |ens: &Ensemble, truth: &Option<(Front, &FireInputs)>, acc: &mut ArrivalAccumulator, t: f64| {
         let rings: Vec<Vec<Point>> = (0..ens.rings.len()).map(|m| ens.ring_abs(m)).collect();
@@ -166,6 +257,15 @@ pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<Forec
     for k in 1..=steps {
         let t_step = Instant::now();
         let t_now = cfg.start_t_min + (k - 1) as f64 * dt_min;
+        if let Some((params, relax)) = learned.as_mut().filter(|_| k > 1 && (k - 1) % relax_every == 0) {
+            let t = Instant::now();
+            relax.relax(params, relax_every as f64 * dt_min);
+            ens.members = (0..params.members()).map(|m| params.member32(m)).collect();
+            ens.noise = params.lattice32(ens.origin);
+            factor = largest_factor(&ens);
+            reach_m_per_min = max_ros(&ens.grid) * factor;
+            ens.timings.fields_s += t.elapsed().as_secs_f64();
+        }
         if k > 1 && (k - 1) % refresh == 0 {
             let t = Instant::now();
             // Only the cells the fronts can reach before the next refresh: their bounding box
@@ -192,52 +292,24 @@ pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<Forec
             front.t_min = t_next;
             truth_s += t.elapsed().as_secs_f64();
         }
-        if k % every == 0 || k == steps {
+        let lead_min = k as f64 * dt_min;
+        let at_lead = k < steps && lead_step(k, dt_min);
+        if k % every == 0 || k == steps || at_lead {
             let t = Instant::now();
             snapshot(&ens, &truth, &mut acc, t_next);
+            if let (true, Some((front, _))) = (at_lead, truth.as_ref()) {
+                let scored = score_now(&acc, &acc.probability(), Some(&front.ring));
+                leads.extend(scored.skill.map(|skill| LeadSkill { lead_min, t_min: t_next, skill }));
+            }
             accumulate_s += t.elapsed().as_secs_f64();
         }
     }
 
     let t = Instant::now();
     let probability = acc.probability();
-    let observed: Vec<bool> = match &acc.truth_arrival_min {
-        Some(ta) => ta.iter().map(|v| !v.is_nan()).collect(),
-        None => vec![false; grid.len()],
-    };
-    let active: Vec<bool> = probability.iter().zip(&observed).map(|(&p, &o)| p > 0.0 || o).collect();
-    let window = active_window(&grid, |i| active[i], 2);
-    let (c0, c1, r0, r1) = window;
-    let sub = grid.crop(c0, c1, r0, r1);
-    let mut sub_p = Vec::with_capacity(sub.len());
-    for r in r0..r1 {
-        sub_p.extend_from_slice(&probability[r * grid.nx + c0..r * grid.nx + c1]);
-    }
-    // the region {p ≥ q}: a hair below q so that cells at exactly q are inside
-    let contours: Vec<LevelPolygons> = LEVELS
-        .iter()
-        .map(|&q| LevelPolygons { level: q, polygons: contour_polygons(&sub, &sub_p, q - 1e-6) })
-        .collect();
+    let Scored { window, contours, skill } =
+        score_now(&acc, &probability, truth.as_ref().map(|(f, _)| f.ring.as_slice()));
     let truth_final = truth.as_ref().map(|(f, _)| f.ring.clone());
-    let skill = truth_final.as_ref().map(|tr| {
-        let (b, bref, n) = brier(&probability, &observed, &active);
-        let rel = reliability(&probability, &observed, &active, 10);
-        let p50 = &contours.iter().find(|c| c.level == 0.5).expect("P50 level").polygons;
-        let (s, a50, at) = sorensen(p50, tr);
-        let crps = acc.crps_min();
-        let crps_mean =
-            if n > 0 { (0..grid.len()).filter(|&i| active[i]).map(|i| crps[i]).sum::<f64>() / n as f64 } else { 0.0 };
-        Skill {
-            active_cells: n,
-            brier: b,
-            brier_reference: bref,
-            reliability: rel,
-            sorensen_p50: s,
-            crps_arrival_min: crps_mean,
-            true_area_m2: at,
-            p50_area_m2: a50,
-        }
-    });
     accumulate_s += t.elapsed().as_secs_f64();
     let nv: Vec<usize> = ens.rings.iter().map(Vec::len).collect();
     let final_vertices = (
@@ -258,6 +330,14 @@ pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<Forec
         probability,
         contours,
         truth_final,
+        leads: {
+            leads.extend(skill.clone().map(|skill| LeadSkill {
+                lead_min: steps as f64 * dt_min,
+                t_min: cfg.start_t_min + steps as f64 * dt_min,
+                skill,
+            }));
+            leads
+        },
         skill,
         timings: ens.timings,
         accumulate_s,

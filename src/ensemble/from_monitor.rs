@@ -48,6 +48,8 @@ pub struct MonitorStart {
 pub struct AssimilatedStart {
     pub rings: Vec<Vec<Point>>,
     pub parameters: crate::assimilation::parameters::MemberParameters,
+    /// The prior the parameters were drawn from (what they relax toward in a forecast).
+    pub prior: crate::assimilation::parameters::ParameterPrior,
 }
 
 /// The checked contents of `state.json`.
@@ -92,14 +94,48 @@ fn ensemble_of(v: Option<&Value>, g: f64, problems: &mut Vec<String>) -> Option<
         };
         states.push(st);
     }
+    let prior = prior_of(v.get("prior"), problems)?;
     match MemberParameters::from_parts(LatticeLayout { nx, ny, spacing_m }, local, states) {
-        Some(parameters) => Some(AssimilatedStart { rings, parameters }),
+        Some(parameters) => Some(AssimilatedStart { rings, parameters, prior }),
         None => {
             problems
                 .push("ensemble.members[].parameters: do not fit the lattice (3 + 2·nx·ny finite numbers each)".into());
             None
         }
     }
+}
+
+/// The optional `ensemble.prior` (a run before it was written: the monitor's default prior, the
+/// only one it has used).
+fn prior_of(v: Option<&Value>, problems: &mut Vec<String>) -> Option<crate::assimilation::parameters::ParameterPrior> {
+    use crate::assimilation::parameters::ParameterPrior;
+    let Some(v) = v.filter(|v| !v.is_null()) else { return Some(ParameterPrior::default()) };
+    let num = |k: &str, lo: f64, hi: f64| v[k].as_f64().filter(|x| x.is_finite() && (lo..=hi).contains(x));
+    let keys = [
+        ("ros_log_std", 0.0, 3.0),
+        ("wind_speed_std_m_per_s", 0.0, 50.0),
+        ("wind_dir_std_deg", 0.0, 180.0),
+        ("local_log_std", 0.0, 3.0),
+        ("local_dir_std_deg", 0.0, 180.0),
+        ("lattice_m", 1.0, 1e6),
+        ("correlation_m", 1.0, 1e6),
+    ];
+    let got: Vec<Option<f64>> = keys.iter().map(|&(k, lo, hi)| num(k, lo, hi)).collect();
+    if let Some(i) = got.iter().position(Option::is_none) {
+        let (k, lo, hi) = keys[i];
+        problems.push(format!("ensemble.prior.{k}: expected a number in [{lo}, {hi}]"));
+        return None;
+    }
+    let g: Vec<f64> = got.into_iter().flatten().collect();
+    Some(ParameterPrior {
+        ros_log_std: g[0],
+        wind_speed_std_m_per_s: g[1],
+        wind_dir_std_deg: g[2],
+        local_log_std: g[3],
+        local_dir_std_deg: g[4],
+        lattice_m: g[5],
+        correlation_m: g[6],
+    })
 }
 
 /// Largest monitor file read, bytes: an eighth of the memory budget, at most 4 GiB (the text

@@ -30,6 +30,8 @@ pub mod streams {
     pub const ASSIMILATION_PRIOR: u64 = 3;
     /// The random-walk drift of an assimilating ensemble's parameters between analyses.
     pub const ASSIMILATION_DRIFT: u64 = 4;
+    /// The relaxation of an assimilated ensemble's parameters in a forecast (`assimilation::memory`).
+    pub const FORECAST_MEMORY: u64 = 5;
 }
 
 impl CounterRng {
