@@ -59,6 +59,11 @@ fn writes_every_file_and_is_deterministic_across_threads() {
         "state.json",
         "snapshots.png",
         "replay.html",
+        "sws_fused_ros_m_per_min.asc",
+        "sws_fused_ros_m_per_min.prj",
+        "sws_fused_wind_speed_m_per_s.asc",
+        "sws_fused_wind_toward_deg.asc",
+        "sws_fused_wind_toward_deg.prj",
     ] {
         assert!(names.contains(&f), "missing {f}: {names:?}");
     }
@@ -92,7 +97,10 @@ fn writes_every_file_and_is_deterministic_across_threads() {
     let st: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(a.join("state.json")).unwrap()).unwrap();
     let mut keys: Vec<&str> = st.as_object().unwrap().keys().map(|k| k.as_str()).collect();
     keys.sort();
-    assert_eq!(keys, ["historical", "scenario_toml", "seed", "sws_ring", "t_min", "true_ring", "uavs"]);
+    assert_eq!(
+        keys,
+        ["historical", "scenario_toml", "seed", "sws_fused_files", "sws_ring", "t_min", "true_ring", "uavs"]
+    );
     assert_eq!(st["t_min"].as_f64(), Some(25.0));
     assert_eq!(st["seed"].as_u64(), Some(7));
     assert_eq!(st["historical"], "A");
@@ -107,6 +115,42 @@ fn writes_every_file_and_is_deterministic_across_threads() {
     }
     let html = std::fs::read_to_string(a.join("replay.html")).unwrap();
     assert!(html.contains("<canvas") && !html.contains("src=\"http"));
+
+    // SWS's fused fields: measured cells only (historical A is ×0.6 of the truth, so a measured
+    // R is the truth's: larger than the historical), and a forecast on them
+    let g = std::fs::read_to_string(a.join("sws_fused_ros_m_per_min.asc")).unwrap();
+    let cells: Vec<f64> =
+        g.lines().skip(6).flat_map(|l| l.split_whitespace().map(|v| v.parse::<f64>().unwrap())).collect();
+    let measured = cells.iter().filter(|&&v| v != -9999.0).count();
+    assert!(measured > 0 && measured < cells.len(), "{measured} of {}", cells.len());
+    let p = |x: &Path| x.display().to_string();
+    let (fs, fh) = (tmp.path().join("fs"), tmp.path().join("fh"));
+    let args = ["forecast", "--from-monitor", &p(&a), "--members", "8", "--horizon-min", "4", "--backend", "cpu"];
+    let (code, _, e) = common::firefront(&[&args[..], &["--fields", "sws", "--out", &p(&fs)]].concat());
+    assert_eq!(code, 0, "{e}");
+    let (code, _, e) = common::firefront(&[&args[..], &["--out", &p(&fh)]].concat());
+    assert_eq!(code, 0, "{e}");
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(fs.join("forecast.json")).unwrap()).unwrap();
+    assert_eq!(j["fields"], "sws");
+    let area = |d: &Path| {
+        let j: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(d.join("forecast.json")).unwrap()).unwrap();
+        j["skill"]["p50_area_m2"].as_f64().unwrap()
+    };
+    assert!(area(&fs) > area(&fh), "the measured (true) R spreads faster than historical A's");
+    // no fused grids in the directory, or no monitoring run: exit 2 naming --fields
+    for f in ["sws_fused_ros_m_per_min.asc", "sws_fused_wind_speed_m_per_s.asc", "sws_fused_wind_toward_deg.asc"] {
+        std::fs::remove_file(a.join(f)).unwrap();
+    }
+    let (code, _, e) =
+        common::firefront(&[&args[..], &["--fields", "sws", "--out", &p(&tmp.path().join("x"))]].concat());
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("--fields") && e.contains("sws_fused"), "{e}");
+    let (code, _, e) =
+        common::firefront(&["forecast", "--fields", "sws", "--members", "2", "--out", &p(&tmp.path().join("y"))]);
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("--fields") && e.contains("--from-monitor"), "{e}");
 }
 
 #[test]

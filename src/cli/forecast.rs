@@ -7,7 +7,7 @@ use firefront::ensemble::from_monitor::{read_monitor_start, MonitorStart};
 use firefront::ensemble::PerturbationSpec;
 use firefront::ensemble::{Backend, BackendChoice};
 use firefront::error::Error;
-use firefront::field::FireInputs;
+use firefront::field::{Field, FireInputs, Raster};
 use firefront::fire::simulate::simulate;
 use firefront::fire::Front;
 use firefront::math::Point;
@@ -62,8 +62,10 @@ pub struct ForecastArgs {
     pub backend: BackendChoice,
     /// Fields the members are perturbations of: `truth` (the scenario's true fields) or the
     /// historical scenario A, B or C (the truth scaled by Table I's factor) or D (the truth with
-    /// a smooth random error drawn from the seed, as `monitor --historical D`). Default: truth,
-    /// or the monitoring run's historical scenario with --from-monitor.
+    /// a smooth random error drawn from the seed, as `monitor --historical D`), or with
+    /// --from-monitor `sws`: the run's SWS fused fields (its historical fields overwritten where
+    /// the UAVs measured, from DIR/sws_fused_*.asc). Default: truth, or the monitoring run's
+    /// historical scenario with --from-monitor.
     #[arg(long)]
     pub fields: Option<String>,
     /// σ of ln(R multiplier) per member.
@@ -184,6 +186,34 @@ fn fields_for(s: &Scenario, truth: &FireInputs, which: &str, end_min: f64) -> Re
             None => Err(Error::usage("--fields", format!("expected truth, A, B, C or D (got `{w}`)"))),
         },
     }
+}
+
+/// SWS's fused fields of a monitoring run: its historical fields `historical`, overwritten
+/// where DIR's `sws_fused_*.asc` grids hold a measurement.
+fn sws_fused_fields(dir: &Path, historical: &FireInputs) -> Result<FireInputs> {
+    use firefront::fusion::MeasuredOverlay;
+    use std::sync::Arc;
+    let [ros, speed, toward] = crate::cli::monitor::SWS_FUSED_FILES.map(|n| dir.join(n));
+    if ![&ros, &speed, &toward].iter().any(|p| p.exists()) {
+        return Err(Error::usage(
+            "--fields",
+            format!(
+                "sws: {} holds no sws_fused_*.asc grids (a monitoring run writes them where its UAVs measured)",
+                dir.display()
+            ),
+        ));
+    }
+    let overlay = |path: &Path, base: &Arc<dyn Field>, unit: fn(f64) -> f64| -> Result<Arc<dyn Field>> {
+        Ok(match path.exists() {
+            true => Arc::new(MeasuredOverlay::new(Raster::read_esri_ascii(path)?, base.clone(), unit)),
+            false => base.clone(),
+        })
+    };
+    Ok(FireInputs {
+        ros_m_per_min: overlay(&ros, &historical.ros_m_per_min, |v| v)?,
+        wind_speed_m_per_s: overlay(&speed, &historical.wind_speed_m_per_s, |v| v)?,
+        wind_toward_rad: overlay(&toward, &historical.wind_toward_rad, f64::to_radians)?,
+    })
 }
 
 // Long by design: the flags are checked one by one in --help order, then the start state is built from either source; each step is a few lines and reads top to bottom.
@@ -358,7 +388,14 @@ pub fn run(a: ForecastArgs) -> Result<()> {
     }
     let fields_name = a.fields.clone().unwrap_or(start.fields.clone());
     let truth_inputs = s.true_inputs(s.seed)?;
-    let inputs = fields_for(&s, &truth_inputs, &fields_name, start.t_min + a.horizon_min)?;
+    let end_min = start.t_min + a.horizon_min;
+    let inputs = match (fields_name.eq_ignore_ascii_case("sws"), a.from_monitor.as_ref()) {
+        (true, Some(dir)) => sws_fused_fields(dir, &fields_for(&s, &truth_inputs, &start.fields, end_min)?)?,
+        (true, None) => {
+            return Err(Error::usage("--fields", "sws needs --from-monitor DIR (the run whose fused fields to read)"))
+        }
+        (false, _) => fields_for(&s, &truth_inputs, &fields_name, end_min)?,
+    };
     let out = prepare_out_dir(&a.out, "--out")?;
     let (mut backend, notice) = Backend::select(a.backend)?;
     if let Some(n) = notice {

@@ -282,6 +282,11 @@ fn fov_ring(x: f64, y: f64, side: f64) -> Vec<Point> {
 
 /// Write every output file; returns their names.
 // Long by design: one block per output file, in the order the docs list them.
+/// SWS's fused fields at the end of a run, as written beside state.json: R (m/min), U (m/s),
+/// θ (degrees toward, clockwise from north); NODATA where nothing was measured.
+pub const SWS_FUSED_FILES: [&str; 3] =
+    ["sws_fused_ros_m_per_min.asc", "sws_fused_wind_speed_m_per_s.asc", "sws_fused_wind_toward_deg.asc"];
+
 fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<Vec<String>> {
     let s = &cfg.scenario;
     let geo = &s.georef;
@@ -368,6 +373,24 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
         .collect();
     put("fovs.geojson", to_json(&geojson::collection(fovs)).as_bytes())?;
 
+    // SWS's fused fields: what the UAVs measured (NODATA where the historical field holds), for
+    // `forecast --from-monitor DIR --fields sws` and for a GIS (a .prj beside each grid)
+    let prj = s.georef.crs().ok().map(|c| c.to_esri_wkt());
+    let fu = &d.final_fused;
+    let mut fused_files = Vec::new();
+    for (name, grid, decimals, unit) in [
+        (SWS_FUSED_FILES[0], &fu.ros.measured, 3, (|v| v) as fn(f64) -> f64),
+        (SWS_FUSED_FILES[1], &fu.wind_speed.measured, 3, |v| v),
+        (SWS_FUSED_FILES[2], &fu.wind_dir.measured, 2, |v: f64| v.to_degrees().rem_euclid(360.0)),
+    ] {
+        if let Some(text) = grid.esri_ascii(decimals, unit) {
+            put(name, text.as_bytes())?;
+            if let Some(p) = &prj {
+                put(&std::path::Path::new(name).with_extension("prj").display().to_string(), p.as_bytes())?;
+            }
+            fused_files.push(name);
+        }
+    }
     let scenario_toml =
         toml::to_string(s).map_err(|e| Error::Runtime(format!("cannot serialise the scenario as TOML: {e}")))?;
     let state = json!({
@@ -378,6 +401,7 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
         "scenario_toml": scenario_toml,
         "sws_ring": ring_json(&d.final_sws),
         "true_ring": ring_json(&d.final_truth),
+        "sws_fused_files": fused_files,
     });
     let mut state = state;
     if !d.final_swe.is_empty() {

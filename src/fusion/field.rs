@@ -124,6 +124,55 @@ impl MeasuredGrid {
     }
 }
 
+impl MeasuredGrid {
+    /// The measured cells as an ESRI ASCII grid in the domain's local metres, cropped to the
+    /// cells measured (NODATA where nothing was: the historical field holds there), each value
+    /// through `unit` (e.g. radians to degrees); `None` when nothing was measured.
+    pub fn esri_ascii(&self, decimals: usize, unit: impl Fn(f64) -> f64) -> Option<String> {
+        let g = crate::geometry::grid::GridSpec { nx: self.n, ny: self.n, x0_m: 0.0, y0_m: 0.0, cell_m: self.cell_m };
+        let values: Vec<f32> =
+            self.values.iter().map(|&v| if v.is_nan() { f32::NAN } else { unit(v) as f32 }).collect();
+        values.iter().any(|v| !v.is_nan()).then(|| {
+            let window = crate::ensemble::grid::active_window(&g, |i| !values[i].is_nan(), 0);
+            crate::output::esri::esri_ascii(&g, window, &values, decimals)
+        })
+    }
+}
+
+/// A field read back from a measured grid (a monitoring run's `sws_fused_*.asc`): the grid's
+/// value where it has one, `base` (the historical field) elsewhere and outside it.
+#[derive(Debug, Clone)]
+pub struct MeasuredOverlay {
+    /// NODATA and outside read as NaN (see [`MeasuredOverlay::new`]).
+    pub measured: crate::field::Raster,
+    pub base: Arc<dyn Field>,
+}
+
+impl MeasuredOverlay {
+    /// `unit` maps the file's values to the field's (degrees to radians for a direction).
+    pub fn new(mut measured: crate::field::Raster, base: Arc<dyn Field>, unit: impl Fn(f64) -> f64) -> Self {
+        let nodata = measured.nodata;
+        for v in &mut measured.values {
+            *v = if *v == nodata { f64::NAN } else { unit(*v) };
+        }
+        measured.nodata = f64::NAN;
+        measured.outside_value = f64::NAN;
+        Self { measured, base }
+    }
+}
+
+impl Field for MeasuredOverlay {
+    #[inline]
+    fn value(&self, x_m: f64, y_m: f64, t_min: f64) -> f64 {
+        let v = self.measured.value(x_m, y_m, t_min);
+        if v.is_nan() {
+            self.base.value(x_m, y_m, t_min)
+        } else {
+            v
+        }
+    }
+}
+
 /// A fused field: measured where measured, historical elsewhere.
 #[derive(Debug, Clone)]
 pub struct FusedField {
@@ -216,6 +265,34 @@ mod tests {
     use super::*;
     use crate::field::Uniform;
     use crate::math::pt;
+
+    #[test]
+    fn measured_grids_written_and_read_back_give_the_fused_field() {
+        let hist = FireInputs::uniform(10.0, 1.0, 0.5);
+        let mut f = FusedInputs::new(&hist, 10_000.0, FieldFusionParams::default());
+        assert!(f.ros.measured.esri_ascii(2, |v| v).is_none(), "nothing measured, nothing written");
+        f.record_ros(&Fov::new(pt(5_000.0, 5_000.0), 200.0), 1.0, |x, _| 20.0 + x / 1000.0);
+        f.record_wind(3_000.0, 7_000.0, 1.0, 3.0, 1.5);
+        let (ros, dir) =
+            (f.ros.measured.esri_ascii(3, |v| v).unwrap(), f.wind_dir.measured.esri_ascii(3, f64::to_degrees).unwrap());
+        let back = |text: &str, base: &Arc<dyn Field>, unit: fn(f64) -> f64| {
+            MeasuredOverlay::new(crate::field::Raster::parse_esri_ascii(text).unwrap(), base.clone(), unit)
+        };
+        let (r, d) = (back(&ros, &hist.ros_m_per_min, |v| v), back(&dir, &hist.wind_toward_rad, f64::to_radians));
+        let fused = f.inputs();
+        for &(x, y) in &[
+            (5_010.0, 4_990.0),
+            (5_090.0, 5_090.0),
+            (4_000.0, 4_000.0),
+            (3_020.0, 7_030.0),
+            (3_600.0, 7_000.0),
+            (-5.0, 1.0),
+        ] {
+            let want = fused.sample(x, y, 2.0);
+            assert!((r.value(x, y, 2.0) - want.ros_m_per_min).abs() < 1e-3, "R at ({x}, {y})");
+            assert!((d.value(x, y, 2.0) - want.wind_toward_rad).abs() < 1e-4, "θ at ({x}, {y})");
+        }
+    }
 
     #[test]
     fn measured_where_seen_historical_elsewhere() {

@@ -5,5 +5,5 @@
 pub mod field;
 pub mod perimeter;
 
-pub use field::{FusedField, FusedInputs, MeasuredGrid};
+pub use field::{FusedField, FusedInputs, MeasuredGrid, MeasuredOverlay};
 pub use perimeter::{fuse_perimeter, Sighting};

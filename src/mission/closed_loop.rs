@@ -579,6 +579,7 @@ impl Mission {
             final_members,
             final_parameters,
             notice,
+            final_fused: self.fused,
         }
     }
 }

@@ -256,6 +256,8 @@ pub struct MonitorDetail {
     pub final_parameters: Option<crate::assimilation::parameters::MemberParameters>,
     /// A notice of the ensemble's backend choice (auto fell back to the CPU).
     pub notice: Option<String>,
+    /// SWS's fused fields at the end (historical, overwritten where the UAVs measured).
+    pub final_fused: crate::fusion::FusedInputs,
 }
 
 /// Run one monitoring simulation without writing files.
