@@ -1,7 +1,11 @@
 //! The paper's default monitoring run (120 min, 3 UAVs, historical A, seed 1) end to end,
-//! without file output: the study's unit of work (`mission::run_monitor`).
+//! without file output: the study's unit of work (`mission::run_monitor`); and the same run
+//! with the 256-member assimilating ensemble on the CPU, the UAVs planning on SWE (issue 11's
+//! speed target: under 30 s on the project's 2-core machine).
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use firefront::ensemble::BackendChoice;
+use firefront::mission::swe::SweConfig;
 use firefront::mission::{run_monitor, Historical, MonitorConfig, PlannerKind};
 use firefront::scenario::Scenario;
 use std::hint::black_box;
@@ -20,6 +24,25 @@ fn default_run(c: &mut Criterion) {
             ensemble: None,
         };
         g.bench_function(format!("120min_3uavs_A_{}", planner.name()), |b| {
+            b.iter(|| black_box(run_monitor(&cfg).unwrap().e_sws_m))
+        });
+    }
+    for planner in [PlannerKind::Paper, PlannerKind::Uncertainty] {
+        let cfg = MonitorConfig {
+            scenario: Scenario::paper(),
+            uavs: 3,
+            historical: Historical::A,
+            seed: 1,
+            minutes: 120.0,
+            planner,
+            ensemble: Some(SweConfig {
+                members: 256,
+                backend: BackendChoice::Cpu,
+                plan_on_swe: true,
+                ..SweConfig::default()
+            }),
+        };
+        g.bench_function(format!("120min_3uavs_A_swe256_cpu_{}", planner.name()), |b| {
             b.iter(|| black_box(run_monitor(&cfg).unwrap().e_sws_m))
         });
     }

@@ -167,8 +167,8 @@ fn score_now(acc: &ArrivalAccumulator, probability: &[f32], truth_ring: Option<&
         .map(|&q| LevelPolygons { level: q, polygons: contour_polygons(&sub, &sub_p, q - 1e-6) })
         .collect();
     let skill = truth_ring.map(|tr| {
-        let (b, bref, n) = brier(&probability, &observed, &active);
-        let rel = reliability(&probability, &observed, &active, 10);
+        let (b, bref, n) = brier(probability, &observed, &active);
+        let rel = reliability(probability, &observed, &active, 10);
         let p50 = &contours.iter().find(|c| c.level == 0.5).expect("P50 level").polygons;
         let (s, a50, at) = sorensen(p50, tr);
         let crps = acc.crps_min();
