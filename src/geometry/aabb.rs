@@ -49,6 +49,16 @@ impl Aabb {
         }
     }
 
+    /// True when the two closed boxes share a point (touching counts).
+    pub fn overlaps(&self, o: &Aabb) -> bool {
+        self.min.x <= o.max.x && o.min.x <= self.max.x && self.min.y <= o.max.y && o.min.y <= self.max.y
+    }
+
+    /// True when `p` is in the closed box.
+    pub fn contains(&self, p: Point) -> bool {
+        self.min.x <= p.x && p.x <= self.max.x && self.min.y <= p.y && p.y <= self.max.y
+    }
+
     /// Squared distance from `p` to the box (0 inside).
     pub fn dist2(&self, p: Point) -> f64 {
         let mut d2 = 0.0;

@@ -117,6 +117,54 @@ pub fn contains_point(ring: &[Point], p: Point) -> bool {
     inside
 }
 
+/// True when `p` is inside the ring or on its boundary (one pass: the even-odd crossings and,
+/// exactly, whether `p` lies on an edge).
+pub fn covers_point(ring: &[Point], p: Point) -> bool {
+    let n = ring.len();
+    let mut inside = false;
+    let mut j = n.wrapping_sub(1);
+    for i in 0..n {
+        let (a, b) = (ring[i], ring[j]);
+        if on_segment(a, b, p) {
+            return true;
+        }
+        if (a.y > p.y) != (b.y > p.y) {
+            let x = a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x);
+            if p.x < x {
+                inside = !inside;
+            }
+        }
+        j = i;
+    }
+    inside
+}
+
+/// True when `p` lies on the closed segment [a, b] (exact orientation test).
+#[inline]
+pub fn on_segment(a: Point, b: Point, p: Point) -> bool {
+    orient(a, b, p) == 0.0 && in_span(a, b, p)
+}
+
+/// `p` within the bounding box of [a, b].
+#[inline]
+fn in_span(a: Point, b: Point, p: Point) -> bool {
+    a.x.min(b.x) <= p.x && p.x <= a.x.max(b.x) && a.y.min(b.y) <= p.y && p.y <= a.y.max(b.y)
+}
+
+/// True when the closed segments [a, b] and [c, d] share a point: a proper crossing, an
+/// endpoint on the other segment, or a collinear overlap.
+pub fn segments_touch(a: Point, b: Point, c: Point, d: Point) -> bool {
+    let (d1, d2) = (orient(c, d, a), orient(c, d, b));
+    let (d3, d4) = (orient(a, b, c), orient(a, b, d));
+    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0)) && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0)) {
+        return true;
+    }
+    (d1 == 0.0 && in_span(c, d, a))
+        || (d2 == 0.0 && in_span(c, d, b))
+        || (d3 == 0.0 && in_span(a, b, c))
+        || (d4 == 0.0 && in_span(a, b, d))
+}
+
 /// Closest point of segment [a, b] to `p` (a itself for a zero-length segment).
 #[inline]
 pub fn closest_on_segment(p: Point, a: Point, b: Point) -> Point {
@@ -159,6 +207,23 @@ mod tests {
         assert!(is_simple(&sq));
         assert!(contains_point(&sq, pt(1.0, 1.0)));
         assert!(!contains_point(&sq, pt(3.0, 1.0)));
+    }
+
+    #[test]
+    fn boundary_points_and_touching_segments() {
+        let sq = vec![pt(0.0, 0.0), pt(2.0, 0.0), pt(2.0, 2.0), pt(0.0, 2.0)];
+        assert!(covers_point(&sq, pt(1.0, 1.0)));
+        assert!(covers_point(&sq, pt(2.0, 1.0)), "on an edge");
+        assert!(covers_point(&sq, pt(0.0, 0.0)), "a vertex");
+        assert!(!covers_point(&sq, pt(2.0 + 1e-9, 1.0)));
+        let (a, b) = (pt(0.0, 0.0), pt(2.0, 2.0));
+        assert!(segments_touch(a, b, pt(0.0, 2.0), pt(2.0, 0.0)), "proper crossing");
+        assert!(segments_touch(a, b, pt(1.0, 1.0), pt(3.0, 0.0)), "endpoint on the other");
+        assert!(segments_touch(a, b, pt(2.0, 2.0), pt(3.0, 3.0)), "shared endpoint, collinear");
+        assert!(segments_touch(a, b, pt(1.0, 1.0), pt(3.0, 3.0)), "collinear overlap");
+        assert!(!segments_touch(a, b, pt(2.5, 2.5), pt(3.0, 3.0)), "collinear, apart");
+        assert!(!segments_touch(a, b, pt(0.0, 1.0), pt(0.9, 1.0)), "short of the diagonal");
+        assert!(!segments_touch(a, b, pt(3.0, 0.0), pt(3.0, 5.0)), "beyond the end");
     }
 
     #[test]
