@@ -30,6 +30,7 @@ fn config(inputs: FireInputs, members: usize, perturb: PerturbationSpec, horizon
         field_refresh_min: 1.0,
         grid_cell_m: 50.0,
         snapshot_every_min: 1.0,
+        assets: Vec::new(),
     }
 }
 
@@ -154,4 +155,48 @@ fn gpu_forecast_matches_the_cpu_forecast() {
     assert!(differ as f64 <= 0.01 * burned as f64, "{differ} of {burned} cells differ");
     let (sc, sg) = (c.skill.unwrap(), g.skill.unwrap());
     assert!((sc.sorensen_p50 - sg.sorensen_p50).abs() < 0.01);
+}
+
+#[test]
+fn point_assets_at_cell_centres_agree_with_the_arrival_grids() {
+    // A point asset at a cell's centre is reached exactly when that cell burns (both test the
+    // centre against the same ring, even-odd), so its probability and arrival quantiles are the
+    // grids' values there, and its true arrival the true arrival grid's.
+    use firefront::ensemble::assets::{Asset, AssetShape};
+    use firefront::geometry::grid::GridSpec;
+    let inputs = FireInputs::uniform(20.0, 3.0, 1.0);
+    let mut cfg = config(inputs, 16, PerturbationSpec::default(), 20.0);
+    let g = GridSpec::covering_domain(cfg.step.domain_m, cfg.grid_cell_m);
+    let (c0, r0) = ((10_000.0 / g.cell_m) as i64, (10_000.0 / g.cell_m) as i64);
+    let cells: Vec<(usize, usize)> =
+        (-4..=4).flat_map(|i| (-4..=4).map(move |j| ((c0 + 3 * i) as usize, (r0 + 3 * j) as usize))).collect();
+    cfg.assets = cells
+        .iter()
+        .map(|&(ix, iy)| Asset { name: format!("{ix},{iy}"), shape: AssetShape::Points(vec![g.centre(ix, iy)]) })
+        .collect();
+    let r = run_forecast(&cfg, &mut Backend::Cpu).unwrap();
+    assert_eq!(r.grid, g);
+    assert_eq!(r.assets.len(), cells.len());
+    let ta = r.truth_arrival_min.as_ref().unwrap();
+    let mut partial = 0;
+    for (a, &(ix, iy)) in r.assets.iter().zip(&cells) {
+        let i = iy * g.nx + ix;
+        assert_eq!(a.reached as f32, (r.probability[i] * r.members as f32).round(), "{}", a.name);
+        partial += usize::from(a.reached > 0 && a.reached < r.members);
+        for (k, &(q, t)) in a.arrival_quantiles_min.iter().enumerate() {
+            let cell = r.arrival_quantiles[k].1[i];
+            match t {
+                Some(t) => assert!((t as f32 - cell).abs() < 1e-3, "{} P{q}: {t} vs {cell}", a.name),
+                None => assert!(cell.is_nan(), "{} P{q}: none vs {cell}", a.name),
+            }
+        }
+        match a.true_arrival_min.expect("a truth") {
+            Some(t) => assert!((t as f32 - ta[i]).abs() < 1e-3, "{}: {t} vs {}", a.name, ta[i]),
+            None => assert!(ta[i].is_nan(), "{}", a.name),
+        }
+    }
+    // the set is not trivial: some assets are reached by some members only, some never, some at the start
+    assert!(partial > 0, "{:?}", r.assets);
+    assert!(r.assets.iter().any(|a| a.reached == 0));
+    assert!(r.assets.iter().any(|a| a.arrival_quantiles_min[2].1 == Some(cfg.start_t_min)));
 }

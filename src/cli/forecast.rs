@@ -364,6 +364,7 @@ pub fn run(a: ForecastArgs) -> Result<()> {
         grid_cell_m: a.cell_m,
         snapshot_every_min: a.snapshot_every_min,
         assimilated: start.assimilated.clone(),
+        assets: Vec::new(),
     };
     let r = run_forecast(&cfg, &mut backend)?;
     let staged = firefront::staged::Staged::new(&out)?;

@@ -10,7 +10,11 @@
 //!
 //! Pq perimeter: the contour of burn probability q, bounding the cells burned by at least a
 //! fraction q of the members. P10 is the wide envelope, P90 the core.
+//!
+//! Assets ([`crate::ensemble::assets`]): at every snapshot, which members' fronts (and the
+//! truth's) reach each asset; their first such time is the arrival time at the asset.
 
+use crate::ensemble::assets::{Asset, AssetResult, AssetTracker};
 use crate::ensemble::engine::{Ensemble, Timings};
 use crate::ensemble::fields::{resample_window, sample_grid};
 use crate::ensemble::grid::{active_window, ArrivalAccumulator};
@@ -65,6 +69,8 @@ pub struct ForecastConfig {
     /// parameters) instead of perturbing `start_ring`: `members` and `perturb` are then unused
     /// and `inputs` must be the fields the parameters correct (the run's historical fields).
     pub assimilated: Option<crate::ensemble::from_monitor::AssimilatedStart>,
+    /// Assets (absolute m) whose arrival times to report, at the snapshots' resolution.
+    pub assets: Vec<Asset>,
 }
 
 /// A contour level's polygons.
@@ -105,6 +111,9 @@ pub struct ForecastResult {
     pub vertex_steps: u64,
     /// Vertex count of the members at the end (min, mean, max).
     pub final_vertices: (usize, f64, usize),
+    /// Per asset of the config, in its order: probability of reaching it and arrival quantiles at
+    /// [`LEVELS`].
+    pub assets: Vec<AssetResult>,
 }
 
 /// Build the ensemble of a forecast (members drawn, fields sampled at the start time).
@@ -152,15 +161,22 @@ pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<Forec
         |g: &crate::ensemble::kernel::layout::FieldGrid| g.cells.iter().map(|c| c[0]).fold(0.0f32, f32::max) as f64;
     let mut reach_m_per_min = max_ros(&ens.grid) * factor;
     let mut acc = ArrivalAccumulator::new(grid, ens.rings.len(), &LEVELS, cfg.truth.is_some());
+    let mut assets = AssetTracker::new(&cfg.assets, ens.rings.len(), cfg.truth.is_some());
     let mut truth = cfg.truth.as_ref().map(|t| (Front::new(t.ring.clone(), cfg.start_t_min), &t.inputs));
     let (mut accumulate_s, mut truth_s, mut ensemble_s) = (0.0, 0.0, 0.0);
 
-    let snapshot = |ens: &Ensemble, truth: &Option<(Front, &FireInputs)>, acc: &mut ArrivalAccumulator, t: f64| {
+    let snapshot = |ens: &Ensemble,
+                    truth: &Option<(Front, &FireInputs)>,
+                    acc: &mut ArrivalAccumulator,
+                    assets: &mut AssetTracker,
+                    t: f64| {
         let rings: Vec<Vec<Point>> = (0..ens.rings.len()).map(|m| ens.ring_abs(m)).collect();
-        acc.add_snapshot(t, &rings, truth.as_ref().map(|(f, _)| f.ring.as_slice()));
+        let truth_ring = truth.as_ref().map(|(f, _)| f.ring.as_slice());
+        acc.add_snapshot(t, &rings, truth_ring);
+        assets.snapshot(t, &rings, truth_ring);
     };
     let t = Instant::now();
-    snapshot(&ens, &truth, &mut acc, cfg.start_t_min);
+    snapshot(&ens, &truth, &mut acc, &mut assets, cfg.start_t_min);
     accumulate_s += t.elapsed().as_secs_f64();
 
     for k in 1..=steps {
@@ -194,7 +210,7 @@ pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<Forec
         }
         if k % every == 0 || k == steps {
             let t = Instant::now();
-            snapshot(&ens, &truth, &mut acc, t_next);
+            snapshot(&ens, &truth, &mut acc, &mut assets, t_next);
             accumulate_s += t.elapsed().as_secs_f64();
         }
     }
@@ -266,5 +282,6 @@ pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<Forec
         wall_s: wall.elapsed().as_secs_f64(),
         vertex_steps: ens.vertex_steps,
         final_vertices,
+        assets: assets.results(&LEVELS),
     })
 }

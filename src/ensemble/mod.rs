@@ -7,7 +7,8 @@
 //! ([`crate::fire::front::finish_step`]). Members are perturbed ([`perturb`]) with draws from a
 //! counter-based RNG keyed by (seed, member) ([`rng`]), so both backends draw the same members.
 //! [`forecast`] turns an ensemble into burn-probability and arrival-time grids, P10/P50/P90
-//! perimeters and skill scores; [`mod@bench`] times the backends.
+//! perimeters and skill scores, and with [`assets`] when the fire reaches given assets;
+//! [`mod@bench`] times the backends.
 //!
 //! Data layout ([`kernel::layout`]): struct of arrays over all vertices (f32 positions relative
 //! to a local origin, member index), member offsets (from which the (prev, next) neighbour indices
@@ -15,6 +16,7 @@
 //! (R, U, sin θ, cos θ). On a GPU the members go in groups so that the CPU clips one group while
 //! the GPU moves the next.
 
+pub mod assets;
 pub mod bench;
 pub mod engine;
 pub mod fields;
