@@ -44,7 +44,7 @@
 //! | live fuel moistures (herbaceous, woody) | [10, 400] % |
 //! | `.fms` fuel model numbers | [0, 256] (0: every model) |
 //! | gridded wind periods | at most 10 000, their grids within the memory budget |
-//! | ignition and barrier files (CSV, GeoJSON, shapefile) | at most 64 MiB, 100 000 features, 10⁶ vertices in all, finite coordinates (projected within ±10⁸ m; longitude [−180, 180]°, latitude [−90, 90]°) |
+//! | ignition and barrier files (CSV, GeoJSON, shapefile), `forecast --assets` (GeoJSON) | at most 64 MiB, 100 000 features, 10⁶ vertices in all, finite coordinates (projected within ±10⁸ m; longitude [−180, 180]°, latitude [−90, 90]°) |
 //!
 //! Sizes that depend on several inputs (lattices, grids, member arrays) are also checked
 //! against the memory budget ([`crate::budget`]) before they are allocated.

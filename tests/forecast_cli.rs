@@ -416,3 +416,159 @@ fn members_that_outgrow_the_memory_budget_stop_with_exit_1() {
     assert_eq!(o.status.code(), Some(1), "{e}");
     assert!(e.contains("members' perimeters grew") && e.contains("memory budget"), "{e}");
 }
+
+/// `forecast --assets` with a small fast run; returns (exit code, stdout, stderr).
+fn forecast_with_assets(
+    assets: &std::path::Path,
+    out: &std::path::Path,
+    env: &[(&str, &str)],
+) -> (i32, String, String) {
+    let (a, o) = (assets.display().to_string(), out.display().to_string());
+    let args = [
+        "forecast",
+        "--members",
+        "12",
+        "--horizon-min",
+        "5",
+        "--from-min",
+        "10",
+        "--backend",
+        "cpu",
+        "--assets",
+        &a,
+        "--out",
+        &o,
+    ];
+    let r = common::run(&args, env);
+    let stderr = String::from_utf8_lossy(&r.stderr).into_owned();
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    (r.status.code().unwrap_or(-1), String::from_utf8_lossy(&r.stdout).into_owned(), stderr)
+}
+
+#[test]
+fn forecast_assets_at_the_ignition_and_far_away() {
+    use firefront::math::pt;
+    let s = firefront::scenario::Scenario::paper();
+    let (ix, iy) = (s.ignition.x_m, s.ignition.y_m);
+    let ll = |x: f64, y: f64| {
+        let [lon, lat] = s.georef.to_lon_lat(pt(x, y));
+        format!("[{lon},{lat}]")
+    };
+    let far = ll(-50_000.0, -50_000.0);
+    // a road through the fire whose vertices are all 3 km away from it, and a parcel holding it
+    let road = format!("[{},{}]", ll(ix - 3000.0, iy + 1.0), ll(ix + 3000.0, iy - 1.0));
+    let parcel = format!(
+        "[[{},{},{},{},{}]]",
+        ll(ix - 5000.0, iy - 5000.0),
+        ll(ix + 5000.0, iy - 5000.0),
+        ll(ix + 5000.0, iy + 5000.0),
+        ll(ix - 5000.0, iy + 5000.0),
+        ll(ix - 5000.0, iy - 5000.0)
+    );
+    let gj = format!(
+        r#"{{"type":"FeatureCollection","features":[
+          {{"type":"Feature","properties":{{"name":"camp"}},"geometry":{{"type":"Point","coordinates":{}}}}},
+          {{"type":"Feature","properties":{{"name":"far"}},"geometry":{{"type":"Point","coordinates":{far}}}}},
+          {{"type":"Feature","properties":{{}},"geometry":{{"type":"LineString","coordinates":{road}}}}},
+          {{"type":"Feature","properties":{{"name":"parcel"}},"geometry":{{"type":"Polygon","coordinates":{parcel}}}}}
+        ]}}"#,
+        ll(ix, iy)
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("assets.geojson");
+    std::fs::write(&file, gj).unwrap();
+    let out = dir.path().join("fc");
+    let (code, stdout, stderr) = forecast_with_assets(&file, &out, &[]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stderr.contains("--assets") && stderr.contains("`far` lies outside the domain"), "{stderr}");
+    assert!(stdout.contains("asset `camp` (point): reached by 12/12 members"), "{stdout}");
+    assert!(stdout.contains("asset `far` (point): reached by 0/12 members"), "{stdout}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("forecast.json")).unwrap()).unwrap();
+    let a = json["assets"].as_array().expect("an assets list");
+    assert_eq!(a.len(), 4);
+    let names: Vec<&str> = a.iter().map(|x| x["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["camp", "far", "asset 3", "parcel"]);
+    let kinds: Vec<&str> = a.iter().map(|x| x["kind"].as_str().unwrap()).collect();
+    assert_eq!(kinds, ["point", "point", "line", "polygon"]);
+    // inside the start ring (the true fire at 10 min): every member and the truth at the start
+    for x in [&a[0], &a[2], &a[3]] {
+        assert_eq!(x["probability"], 1.0, "{x}");
+        for k in ["arrival_p10_min", "arrival_p50_min", "arrival_p90_min", "true_arrival_min"] {
+            assert_eq!(x[k], 10.0, "{k}: {x}");
+        }
+    }
+    assert_eq!(a[1]["probability"], 0.0);
+    for k in ["arrival_p10_min", "arrival_p50_min", "arrival_p90_min", "true_arrival_min"] {
+        assert!(a[1][k].is_null(), "{k}: {}", a[1]);
+    }
+    // no --assets: no `assets` key
+    let (code, _, stderr) = firefront(&[
+        "forecast",
+        "--members",
+        "4",
+        "--horizon-min",
+        "2",
+        "--backend",
+        "cpu",
+        "--out",
+        &dir.path().join("plain").display().to_string(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let plain: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("plain/forecast.json")).unwrap()).unwrap();
+    assert!(plain.get("assets").is_none());
+    // same seed, one thread: the same assets
+    let out2 = dir.path().join("fc2");
+    let (code, stdout2, stderr) = forecast_with_assets(&file, &out2, &[("RAYON_NUM_THREADS", "1")]);
+    assert_eq!(code, 0, "{stderr}");
+    let json2: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out2.join("forecast.json")).unwrap()).unwrap();
+    assert_eq!(json["assets"], json2["assets"]);
+    let lines = |s: &str| s.lines().filter(|l| l.starts_with("asset ")).map(String::from).collect::<Vec<_>>();
+    assert_eq!(lines(&stdout), lines(&stdout2));
+}
+
+#[test]
+fn forecast_refuses_bad_asset_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("fc");
+    let point = r#"{"type":"Feature","geometry":{"type":"Point","coordinates":[33.1,35.1]}}"#;
+    for (name, text, want) in [
+        ("missing.geojson", None, "cannot read"),
+        ("text.geojson", Some("hello"), "not JSON"),
+        ("feature.geojson", Some(point), "expected a GeoJSON FeatureCollection"),
+        ("empty.geojson", Some(r#"{"type":"FeatureCollection","features":[]}"#), "has no features"),
+        (
+            "collection.geojson",
+            Some(
+                r#"{"type":"FeatureCollection","features":[{"type":"Feature","geometry":{"type":"GeometryCollection","geometries":[]}}]}"#,
+            ),
+            "is not supported for an asset",
+        ),
+        (
+            "lon.geojson",
+            Some(
+                r#"{"type":"FeatureCollection","features":[{"type":"Feature","geometry":{"type":"Point","coordinates":[500,35]}}]}"#,
+            ),
+            "is no WGS84 longitude, latitude",
+        ),
+        (
+            "inf.geojson",
+            Some(
+                r#"{"type":"FeatureCollection","features":[{"type":"Feature","geometry":{"type":"LineString","coordinates":[[33,35],[1e999,35]]}}]}"#,
+            ),
+            "not JSON",
+        ),
+    ] {
+        let file = dir.path().join(name);
+        if let Some(t) = text {
+            std::fs::write(&file, t).unwrap();
+        }
+        let (code, _, stderr) = forecast_with_assets(&file, &out, &[]);
+        assert_eq!(code, 2, "{name}: {stderr}");
+        assert!(stderr.contains("--assets") && stderr.contains(name) && stderr.contains(want), "{name}: {stderr}");
+    }
+    // refused before anything is written
+    assert!(!out.join("forecast.json").exists());
+}

@@ -1,6 +1,7 @@
 //! `firefront forecast`: a burn-probability forecast from a start state, on the CPU or a GPU.
 
 use clap::Args;
+use firefront::ensemble::assets::Asset;
 use firefront::ensemble::forecast::{run_forecast, ForecastConfig, ForecastResult, TruthSpec};
 use firefront::ensemble::from_monitor::{read_monitor_start, MonitorStart};
 use firefront::ensemble::PerturbationSpec;
@@ -83,6 +84,12 @@ pub struct ForecastArgs {
     /// Rasterise the fronts this often, min (the resolution of arrival times).
     #[arg(long = "snapshot-every-min", allow_negative_numbers = true, default_value_t = 1.0)]
     pub snapshot_every_min: f64,
+    /// Assets to report on (towns, roads, power lines): a GeoJSON FeatureCollection (WGS84) of
+    /// Point, MultiPoint, LineString, MultiLineString, Polygon or MultiPolygon features, each
+    /// named by its `name` property. forecast.json's `assets` then gives, per feature, the
+    /// probability that the fire reaches it within the horizon and the P10/P50/P90 arrival times.
+    #[arg(long)]
+    pub assets: Option<PathBuf>,
     /// Output directory.
     #[arg(long, default_value = "out/forecast")]
     pub out: PathBuf,
@@ -97,6 +104,41 @@ fn positive(flag: &str, v: f64) -> Result<()> {
     } else {
         Err(Error::usage(flag, format!("must be a finite number > 0 (got {})", firefront::limits::fmt(v))))
     }
+}
+
+/// The assets of `--assets FILE` in the scenario's local metres, with a notice on stderr for
+/// what the reader dropped and for each asset wholly outside the domain.
+fn read_assets(path: &Path, s: &Scenario) -> Result<Vec<Asset>> {
+    let file = path.display();
+    let crs = s.georef.crs().map_err(|e| {
+        Error::usage("--assets", format!("{file}: the scenario's [georef] gives no CRS to place it: {e}"))
+    })?;
+    let (assets, notices) = firefront::vector_input::read_assets_geojson(path, |lon, lat| crs.from_wgs84(lon, lat))
+        .map_err(|e| match e {
+            Error::Invalid { .. } => Error::usage("--assets", e.to_string()),
+            Error::Read { .. } => Error::usage(
+                "--assets",
+                format!("{e} (expected a GeoJSON FeatureCollection of point, line or polygon features)"),
+            ),
+            // the memory budget's message names the file already
+            e if e.exit_code() == 2 => Error::usage("--assets", e.to_string()),
+            e => e,
+        })?;
+    for n in notices {
+        eprintln!("notice: --assets {file}: {n}");
+    }
+    let g = s.domain.size_m;
+    let domain = firefront::geometry::Aabb::new(firefront::math::pt(0.0, 0.0), firefront::math::pt(g, g));
+    for a in &assets {
+        if !a.shape.bbox().overlaps(&domain) {
+            eprintln!(
+                "notice: --assets {file}: `{}` lies outside the domain (0 to {g} m east and north of [georef]); \
+                 no fire reaches it",
+                a.name
+            );
+        }
+    }
+    Ok(assets)
 }
 
 /// The start of a forecast.
@@ -247,6 +289,10 @@ pub fn run(a: ForecastArgs) -> Result<()> {
         }
     };
     let g = s.domain.size_m;
+    let assets = match &a.assets {
+        Some(path) => read_assets(path, &s)?,
+        None => Vec::new(),
+    };
     if a.horizon_min * 60.0 <= s.time.dt_s {
         return Err(Error::usage(
             "--horizon-min",
@@ -304,6 +350,13 @@ pub fn run(a: ForecastArgs) -> Result<()> {
         &format!("the arrival bits of {} members over {cells} cells", a.members),
         bytes,
     )?;
+    if !assets.is_empty() {
+        firefront::budget::check(
+            "--assets",
+            &format!("the arrival times of {} members at {} assets", a.members, assets.len()),
+            firefront::ensemble::assets::AssetTracker::bytes(assets.len(), a.members),
+        )?;
+    }
     let start = match monitor {
         Some((dir, m)) => start_from_monitor(dir, m, a.start)?,
         None => {
@@ -364,7 +417,7 @@ pub fn run(a: ForecastArgs) -> Result<()> {
         grid_cell_m: a.cell_m,
         snapshot_every_min: a.snapshot_every_min,
         assimilated: start.assimilated.clone(),
-        assets: Vec::new(),
+        assets,
     };
     let r = run_forecast(&cfg, &mut backend)?;
     let staged = firefront::staged::Staged::new(&out)?;
@@ -451,7 +504,7 @@ fn write_outputs(
     let t = &r.timings;
     let (c0, c1, r0, r1) = w;
     let sub = r.grid.crop(c0, c1, r0, r1);
-    let doc = json!({
+    let mut doc = json!({
         "backend": r.backend,
         "adapter": r.adapter.as_ref().map(|a| json!({ "name": a.name, "type": a.device_type, "api": a.backend, "driver": a.driver })),
         "members": r.members,
@@ -489,8 +542,51 @@ fn write_outputs(
         "member_vertex_steps_per_s": r.vertex_steps as f64 / r.ensemble_s.max(1e-12),
         "skill": r.skill,
     });
+    if !cfg.assets.is_empty() {
+        doc["assets"] = Value::Array(r.assets.iter().map(asset_json).collect());
+    }
     write_atomic(&out.join("forecast.json"), serde_json::to_string_pretty(&doc).expect("json").as_bytes())?;
     Ok(())
+}
+
+/// `{name, kind, probability, arrival_p10_min, arrival_p50_min, arrival_p90_min,
+/// true_arrival_min}` of one asset (null for a quantile fewer members reached, and for a truth
+/// that never reached it).
+fn asset_json(a: &firefront::ensemble::assets::AssetResult) -> Value {
+    let mut o = serde_json::Map::new();
+    o.insert("name".into(), json!(a.name));
+    o.insert("kind".into(), json!(a.kind));
+    o.insert("probability".into(), json!(a.probability));
+    o.insert("members_reached".into(), json!(a.reached));
+    for (q, t) in &a.arrival_quantiles_min {
+        o.insert(format!("arrival_p{:02}_min", (q * 100.0).round() as u32), json!(t));
+    }
+    if let Some(t) = a.true_arrival_min {
+        o.insert("true_arrival_min".into(), json!(t));
+    }
+    Value::Object(o)
+}
+
+/// One line per asset: its probability, arrival quantiles and true arrival.
+fn asset_line(a: &firefront::ensemble::assets::AssetResult, members: usize) -> String {
+    let t = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v:.1}"));
+    let qs: Vec<String> = a.arrival_quantiles_min.iter().map(|(_, v)| t(*v)).collect();
+    let labels: Vec<String> =
+        a.arrival_quantiles_min.iter().map(|(q, _)| format!("P{:02}", (q * 100.0).round() as u32)).collect();
+    let truth = match a.true_arrival_min {
+        Some(Some(v)) => format!(", true {v:.1} min"),
+        Some(None) => ", true: not reached".to_string(),
+        None => String::new(),
+    };
+    format!(
+        "asset `{}` ({}): reached by {}/{members} members (p = {:.3}), arrival {} {} min{truth}",
+        a.name,
+        a.kind,
+        a.reached,
+        a.probability,
+        labels.join("/"),
+        qs.join("/")
+    )
 }
 
 fn print_summary(out: &Path, r: &ForecastResult) {
@@ -512,6 +608,9 @@ fn print_summary(out: &Path, r: &ForecastResult) {
             "skill: Brier {:.4} (climatology {:.4}) over {} cells, Sørensen(P50, truth) {:.3}, CRPS of arrival {:.2} min",
             sk.brier, sk.brier_reference, sk.active_cells, sk.sorensen_p50, sk.crps_arrival_min
         );
+    }
+    for a in &r.assets {
+        println!("{}", asset_line(a, r.members));
     }
     println!("wrote {}/burn_probability.asc, .png, arrival_p{{10,50,90}}_min.asc, perimeters_probability.csv/.geojson, forecast.json", out.display());
 }

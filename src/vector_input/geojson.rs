@@ -23,17 +23,22 @@ pub fn read_geojson(
     parse(&bytes, &project).finish(path)
 }
 
-type Project<'a> = &'a dyn Fn(f64, f64) -> std::result::Result<(f64, f64), String>;
+pub(crate) type Project<'a> = &'a dyn Fn(f64, f64) -> std::result::Result<(f64, f64), String>;
 
 fn parse(bytes: &[u8], project: Project) -> Builder {
-    let mut b = Builder::new();
-    let doc: Value = match serde_json::from_slice(bytes) {
-        Ok(v) => v,
+    match serde_json::from_slice::<Value>(bytes) {
+        Ok(doc) => parse_value(&doc, project),
         Err(e) => {
+            let mut b = Builder::new();
             b.problems.push(format!("not JSON: {e}"));
-            return b;
+            b
         }
-    };
+    }
+}
+
+/// Collect the features of a parsed GeoJSON document.
+pub(crate) fn parse_value(doc: &Value, project: Project) -> Builder {
+    let mut b = Builder::new();
     if doc.get("crs").is_some() {
         b.out.notices.push("the `crs` member is ignored: RFC 7946 GeoJSON is WGS84 longitude, latitude".into());
     }
@@ -52,11 +57,11 @@ fn parse(bytes: &[u8], project: Project) -> Builder {
         }
         Some("Feature") => {
             b.feature("feature");
-            feature(&mut b, &doc, 0, "feature", project)
+            feature(&mut b, doc, 0, "feature", project)
         }
         Some(_) => {
             b.feature("geometry");
-            geometry(&mut b, &doc, 0, "geometry", project)
+            geometry(&mut b, doc, 0, "geometry", project)
         }
         None => b.problems.push("expected a GeoJSON object with a `type` (FeatureCollection, Feature or a geometry)"),
     }
@@ -114,14 +119,14 @@ fn geometry(b: &mut Builder, g: &Value, fire: u32, place: &str, project: Project
             }
             "LineString" => {
                 if let Some(l) = positions(b, c, &at, project) {
-                    b.line(l, &at);
+                    b.line(fire, l, &at);
                 }
             }
             "MultiLineString" => {
                 for (k, l) in array(b, c, &at).iter().enumerate() {
                     let at = format!("{at}[{k}]");
                     if let Some(l) = positions(b, l, &at, project) {
-                        b.line(l, &at);
+                        b.line(fire, l, &at);
                     }
                 }
             }
@@ -247,6 +252,7 @@ mod tests {
         assert!(crate::geometry::ring::is_ccw(&v.rings[0].1));
         assert_eq!(v.rings[1].0, 2);
         assert_eq!(v.lines.len(), 2);
+        assert_eq!(v.line_fires, vec![2, 2]);
         assert_eq!(v.names.get(&0).map(String::as_str), Some("camp"));
         assert!(v.notices.iter().any(|n| n.contains("1 polygon hole(s) ignored")), "{:?}", v.notices);
         assert!(v.notices.iter().any(|n| n.contains("features[3]: no geometry")), "{:?}", v.notices);

@@ -8,10 +8,12 @@
 //! [`crate::limits::MAX_VECTOR_VERTICES`]) and refuses non-finite coordinates. The formats:
 //! `docs/weather.md`.
 
+pub mod assets;
 pub mod csv;
 pub mod geojson;
 pub mod shp;
 
+pub use assets::read_assets_geojson;
 pub use csv::read_ignition_csv;
 pub use geojson::read_geojson;
 pub use shp::read_shapefile;
@@ -32,6 +34,8 @@ pub struct VectorFeatures {
     pub rings: Vec<(u32, Vec<Point>)>,
     /// Polylines (barriers: roads, fuel breaks, rivers), at least 2 vertices.
     pub lines: Vec<Vec<Point>>,
+    /// The fire number of each line (parallel to `lines`): the feature or shape it came from.
+    pub line_fires: Vec<u32>,
     /// A feature's `name` property (GeoJSON), by fire number.
     pub names: BTreeMap<u32, String>,
     /// One-line notices: what was dropped or assumed.
@@ -139,14 +143,15 @@ impl Builder {
         self.out.rings.push((fire, r));
     }
 
-    /// Add a polyline.
-    pub fn line(&mut self, mut l: Vec<Point>, place: &str) {
+    /// Add a polyline of feature `fire`.
+    pub fn line(&mut self, fire: u32, mut l: Vec<Point>, place: &str) {
         l.dedup();
         if l.len() < 2 {
             self.problems.push(format!("{place}: a line needs at least 2 distinct vertices, found {}", l.len()));
             return;
         }
         self.out.lines.push(l);
+        self.out.line_fires.push(fire);
     }
 
     /// The features, or every problem naming `path`.
@@ -211,7 +216,7 @@ mod tests {
         assert!(crate::geometry::ring::is_ccw(r));
         b.ring(1, vec![pt(0.0, 0.0), pt(1.0, 1.0), pt(2.0, 2.0)], "g");
         b.ring(2, vec![pt(0.0, 0.0), pt(1.0, 1.0), pt(0.0, 0.0)], "h");
-        b.line(vec![pt(0.0, 0.0), pt(0.0, 0.0)], "k");
+        b.line(3, vec![pt(0.0, 0.0), pt(0.0, 0.0)], "k");
         let e = b.finish(Path::new("x")).unwrap_err().to_string();
         assert!(e.contains("g: the ring has no area"), "{e}");
         assert!(e.contains("h: a ring needs at least 3 distinct vertices, found 2"), "{e}");

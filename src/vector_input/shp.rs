@@ -180,7 +180,7 @@ fn decode(bytes: &[u8], b: &mut Builder) {
             Kind::Points => pts.into_iter().filter_map(|v| v.first().copied()).for_each(|p| b.point(fire, p)),
             Kind::Lines => {
                 for (k, v) in pts.into_iter().enumerate() {
-                    b.line(v, &format!("{place} part {k}"));
+                    b.line(fire, v, &format!("{place} part {k}"));
                 }
             }
             Kind::Rings(flags) => {
