@@ -549,9 +549,9 @@ fn write_outputs(
     Ok(())
 }
 
-/// `{name, kind, probability, arrival_p10_min, arrival_p50_min, arrival_p90_min,
-/// true_arrival_min}` of one asset (null for a quantile fewer members reached, and for a truth
-/// that never reached it).
+/// `{name, kind, probability, members_reached, arrival_p10_min, arrival_p50_min,
+/// arrival_p90_min, true_arrival_min}` of one asset (null for a quantile fewer members reached,
+/// and for a truth that never reached it).
 fn asset_json(a: &firefront::ensemble::assets::AssetResult) -> Value {
     let mut o = serde_json::Map::new();
     o.insert("name".into(), json!(a.name));
