@@ -36,8 +36,9 @@ pub struct ParameterMemory {
 impl Default for ParameterMemory {
     fn default() -> Self {
         // a wind-forecast error decorrelates within the hour (the paper's winds are re-drawn every
-        // 30 min); fuels do not change during a forecast
-        Self { ros_min: f64::INFINITY, wind_min: 30.0 }
+        // 10 min and change regime every 30 min; 15 min was the better of 15/30/60 on the
+        // development seeds); fuels do not change during a forecast
+        Self { ros_min: f64::INFINITY, wind_min: 15.0 }
     }
 }
 
@@ -141,7 +142,8 @@ mod tests {
     fn winds_forget_on_their_time_scale_and_fuels_keep() {
         let prior = ParameterPrior::default();
         let mut p = learned(2000);
-        let mut r = Relaxation::new(prior, ParameterMemory::default(), &p, 7);
+        let memory = ParameterMemory { wind_min: 30.0, ..ParameterMemory::default() };
+        let mut r = Relaxation::new(prior, memory, &p, 7);
         // 30 min in 5-min steps with τ_wind = 30 min: the offsets keep e^−1 of their value
         for _ in 0..6 {
             r.relax(&mut p, 5.0);
