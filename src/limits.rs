@@ -147,6 +147,11 @@ pub const MAX_VECTOR_BYTES: u64 = 64 * 1024 * 1024;
 pub const MAX_VECTOR_FEATURES: usize = 100_000;
 /// Most vertices of an ignition or barrier file, all features together.
 pub const MAX_VECTOR_VERTICES: usize = 1_000_000;
+/// Most probes one observation (`forecast --observe`) assimilates: a perimeter's probes or a
+/// time's hotspots (the augmented filter costs members × (parameters + probes) per probe).
+pub const MAX_OBSERVATION_PROBES: usize = 2_000;
+/// Most observation times of an `--observe` file.
+pub const MAX_OBSERVATIONS: usize = 10_000;
 /// Largest |x| or |y| of a projected coordinate in an ignition or barrier file, m.
 pub const MAX_PROJECTED_COORD_M: f64 = 1e8;
 /// Most problems listed for one file (the count of the rest is given).

@@ -32,6 +32,8 @@ fn config(inputs: FireInputs, members: usize, perturb: PerturbationSpec, horizon
         grid_cell_m: 50.0,
         snapshot_every_min: 1.0,
         assets: Vec::new(),
+        observations: Vec::new(),
+        observe: Default::default(),
     }
 }
 

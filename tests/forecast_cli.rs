@@ -572,3 +572,96 @@ fn forecast_refuses_bad_asset_files() {
     // refused before anything is written
     assert!(!out.join("forecast.json").exists());
 }
+
+/// The true perimeter at `t_min` as an `--observe` file, taken from a forecast's own
+/// `perimeters_probability.geojson` (its `true` feature, WGS84).
+fn observed_truth(dir: &std::path::Path, t_min: f64) -> std::path::PathBuf {
+    let out = dir.join(format!("truth-{t_min}"));
+    let o = out.display().to_string();
+    let h = format!("{}", t_min - 30.0);
+    let (code, _, e) = firefront(&[
+        "forecast",
+        "--from-min",
+        "30",
+        "--horizon-min",
+        &h,
+        "--members",
+        "2",
+        "--backend",
+        "cpu",
+        "--out",
+        &o,
+    ]);
+    assert_eq!(code, 0, "{e}");
+    let fc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("perimeters_probability.geojson")).unwrap()).unwrap();
+    let mut truth =
+        fc["features"].as_array().unwrap().iter().find(|f| f["properties"]["name"] == "true").unwrap().clone();
+    truth["properties"] = serde_json::json!({ "t_min": t_min });
+    let path = dir.join(format!("observed-{t_min}.geojson"));
+    std::fs::write(&path, serde_json::json!({ "type": "FeatureCollection", "features": [truth] }).to_string()).unwrap();
+    path
+}
+
+#[test]
+fn observed_perimeters_are_assimilated() {
+    // historical A is 0.6× the truth: a forecast on it falls behind; one look at the true
+    // perimeter at 40 min teaches the members R ×≈1/0.6 and puts their fronts on it
+    let dir = tempfile::tempdir().unwrap();
+    let obs = observed_truth(dir.path(), 40.0);
+    let run = |name: &str, extra: &[&str]| {
+        let out = dir.path().join(name);
+        let o = out.display().to_string();
+        let args = ["forecast", "--from-min", "30", "--horizon-min", "30", "--fields", "A", "--members", "32"];
+        let (code, stdout, e) = firefront(&[&args[..], &["--backend", "cpu", "--out", &o], extra].concat());
+        assert_eq!(code, 0, "{e}");
+        (forecast_json(&out), stdout, e)
+    };
+    let (plain, _, _) = run("plain", &[]);
+    let obs_s = obs.display().to_string();
+    let (seen, stdout, e) = run("seen", &["--observe", &obs_s]);
+    assert!(e.contains("drawn from the assimilation's parameter prior"), "{e}");
+    assert!(stdout.contains("observed perimeter at t = 40 min"), "{stdout}");
+    let a = &seen["observations"]["analyses"][0];
+    assert_eq!(a["kind"], "perimeter");
+    assert!(a["probes"].as_u64().unwrap() >= 5, "{a}");
+    let f = a["mean_ros_factor"].as_f64().unwrap();
+    assert!((1.3..2.1).contains(&f), "learned R factor {f} (the truth is 1/0.6 ≈ 1.67 × A)");
+    let crps = |j: &serde_json::Value| j["skill"]["crps_arrival_min"].as_f64().unwrap();
+    assert!(crps(&seen) < 0.6 * crps(&plain), "CRPS {} with the observation vs {} without", crps(&seen), crps(&plain));
+    assert!(plain.get("observations").is_none_or(|v| v.is_null()));
+    // the same observation again: the same forecast, byte for byte
+    let (again, _, _) = run("again", &["--observe", &obs_s]);
+    assert_eq!(
+        std::fs::read(dir.path().join("seen/arrival_p50_min.asc")).unwrap(),
+        std::fs::read(dir.path().join("again/arrival_p50_min.asc")).unwrap()
+    );
+    assert_eq!(again["observations"], seen["observations"]);
+    // an observation outside the forecast's window is said and skipped
+    let late = observed_truth(dir.path(), 70.0);
+    let (j, _, e) = run("late", &["--observe", &late.display().to_string()]);
+    assert!(e.contains("outside the forecast"), "{e}");
+    assert!(j.get("observations").is_none_or(|v| v.is_null()));
+    // bad files: exit 2 naming --observe
+    let bad = dir.path().join("bad.geojson");
+    for text in [
+        "not json",
+        r#"{"type":"FeatureCollection","features":[{"type":"Feature","properties":{},"geometry":{"type":"Point","coordinates":[33,35]}}]}"#,
+    ] {
+        std::fs::write(&bad, text).unwrap();
+        let (code, _, e) = firefront(&[
+            "forecast",
+            "--observe",
+            &bad.display().to_string(),
+            "--members",
+            "2",
+            "--out",
+            &dir.path().join("x").display().to_string(),
+        ]);
+        assert_eq!(code, 2, "{e}");
+        assert!(e.contains("--observe") && e.contains("bad.geojson"), "{e}");
+    }
+    let (code, _, e) = firefront(&["forecast", "--observe", "/nonexistent/o.geojson", "--members", "2"]);
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("--observe"), "{e}");
+}

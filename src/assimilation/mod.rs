@@ -7,6 +7,8 @@
 //!   ensemble kernel's inputs;
 //! - [`memory`]: how the learned parameters forget in a forecast (wind offsets relax toward the
 //!   prior within the hour, R factors keep);
+//! - [`observed`]: observed perimeters and hotspots from a file (`forecast --observe`) through
+//!   the same filter, the front position as the observation;
 //! - [`front_offsets`]: the members' fronts measured along a reference ring's normals: the
 //!   calibration scores against the truth and the ensemble's median (P50) front.
 //!
@@ -15,4 +17,5 @@
 pub mod ensrf;
 pub mod front_offsets;
 pub mod memory;
+pub mod observed;
 pub mod parameters;

@@ -2,8 +2,11 @@
 
 use clap::Args;
 use firefront::assimilation::memory::ParameterMemory;
+use firefront::assimilation::observed::{ObserveSettings, TimedObservation};
+use firefront::assimilation::parameters::{MemberParameters, ParameterPrior};
 use firefront::ensemble::assets::Asset;
 use firefront::ensemble::forecast::{run_forecast, ForecastConfig, ForecastResult, TruthSpec};
+use firefront::ensemble::from_monitor::AssimilatedStart;
 use firefront::ensemble::from_monitor::{read_monitor_start, MonitorStart};
 use firefront::ensemble::PerturbationSpec;
 use firefront::ensemble::{Backend, BackendChoice};
@@ -102,9 +105,34 @@ pub struct ForecastArgs {
     /// probability that the fire reaches it within the horizon and the P10/P50/P90 arrival times.
     #[arg(long)]
     pub assets: Option<PathBuf>,
+    /// Observations to assimilate as the forecast runs (a fire no UAV of ours flew): a GeoJSON
+    /// FeatureCollection (WGS84) of Polygon features (observed perimeters, e.g. from an infrared
+    /// flight) and Point/MultiPoint features (hotspot detections), each with a `t_min` property
+    /// (minutes since ignition). Without an assimilated start the members are drawn from the
+    /// assimilation's parameter prior (the perturbation flags are then unused).
+    #[arg(long)]
+    pub observe: Option<PathBuf>,
     /// Output directory.
     #[arg(long, default_value = "out/forecast")]
     pub out: PathBuf,
+}
+
+/// The observations of `--observe FILE` in the scenario's local metres, sorted by time.
+fn read_observations(path: &Path, s: &Scenario) -> Result<Vec<TimedObservation>> {
+    let file = path.display();
+    let crs = s.georef.crs().map_err(|e| {
+        Error::usage("--observe", format!("{file}: the scenario's [georef] gives no CRS to place it: {e}"))
+    })?;
+    let (obs, notices) = firefront::vector_input::read_observations_geojson(path, |lon, lat| crs.from_wgs84(lon, lat))
+        .map_err(|e| match e {
+            Error::Invalid { .. } | Error::Read { .. } => Error::usage("--observe", e.to_string()),
+            e if e.exit_code() == 2 => Error::usage("--observe", e.to_string()),
+            e => e,
+        })?;
+    for n in notices {
+        eprintln!("notice: --observe {file}: {n}");
+    }
+    Ok(obs)
 }
 
 /// Longest start time and horizon accepted, min (a week).
@@ -329,6 +357,10 @@ pub fn run(a: ForecastArgs) -> Result<()> {
         }
     };
     let g = s.domain.size_m;
+    let observations = match &a.observe {
+        Some(path) => read_observations(path, &s)?,
+        None => Vec::new(),
+    };
     let assets = match &a.assets {
         Some(path) => read_assets(path, &s)?,
         None => Vec::new(),
@@ -449,6 +481,41 @@ pub fn run(a: ForecastArgs) -> Result<()> {
         }
         (false, _) => fields_for(&s, &truth_inputs, &fields_name, end_min)?,
     };
+    // observations within the forecast's window; the rest cannot be assimilated
+    let (observations, outside): (Vec<_>, Vec<_>) =
+        observations.into_iter().partition(|o| o.t_min >= start.t_min && o.t_min <= end_min);
+    for o in &outside {
+        eprintln!(
+            "notice: --observe: features[{}] at t = {} min lies outside the forecast ({} to {} min); not assimilated",
+            o.feature,
+            firefront::limits::fmt(o.t_min),
+            firefront::limits::fmt(start.t_min),
+            firefront::limits::fmt(end_min)
+        );
+    }
+    // a fire no UAV flew: learnable members drawn from the assimilation's prior
+    let assimilated = match (&start.assimilated, a.observe.is_some()) {
+        (Some(e), _) => Some(e.clone()),
+        (None, false) => None,
+        (None, true) => {
+            let prior = ParameterPrior::default();
+            let members = a.members.max(2);
+            let layout = firefront::assimilation::parameters::LatticeLayout::covering(s.domain.size_m, prior.lattice_m);
+            firefront::budget::check(
+                "--members",
+                &format!("the parameters of {members} members to assimilate --observe into"),
+                members as f64
+                    * (3.0 + 2.0 * layout.nodes() as f64 + firefront::limits::MAX_OBSERVATION_PROBES as f64)
+                    * 16.0,
+            )?;
+            eprintln!(
+                "forecast: --observe: {members} members drawn from the assimilation's parameter prior (R, wind speed and \
+                 direction offsets, local R and direction fields); the perturbation flags are not used"
+            );
+            let parameters = MemberParameters::draw(&prior, s.domain.size_m, s.seed, members);
+            Some(AssimilatedStart { rings: vec![start.ring.clone(); members], parameters, prior })
+        }
+    };
     let out = prepare_out_dir(&a.out, "--out")?;
     let (mut backend, notice) = Backend::select(a.backend)?;
     if let Some(n) = notice {
@@ -468,9 +535,11 @@ pub fn run(a: ForecastArgs) -> Result<()> {
         field_refresh_min: a.field_refresh_min,
         grid_cell_m: a.cell_m,
         snapshot_every_min: a.snapshot_every_min,
-        assimilated: start.assimilated.clone(),
+        assimilated,
         memory: ParameterMemory { ros_min: a.ros_memory_min, wind_min: a.wind_memory_min },
         assets,
+        observations,
+        observe: ObserveSettings::default(),
     };
     let r = run_forecast(&cfg, &mut backend)?;
     let staged = firefront::staged::Staged::new(&out)?;
@@ -572,6 +641,8 @@ fn write_outputs(
         "perturbation": cfg.perturb,
         // with an assimilated start: how long its learned parameters were kept (null: forever)
         "parameter_memory_min": cfg.assimilated.as_ref().map(|_| cfg.memory),
+        // with --observe: the update's settings and what each observation did
+        "observations": (!cfg.observations.is_empty()).then(|| json!({ "settings": cfg.observe, "analyses": r.analyses })),
         "grid": { "cell_m": sub.cell_m, "xll_m": sub.x0_m, "yll_m": sub.y0_m, "ncols": sub.nx, "nrows": sub.ny,
                   "frame": "local metres, x east, y north from the domain's south-west corner",
                   "arrival_unit": "min since ignition", "files": grids },
@@ -673,6 +744,18 @@ fn print_summary(out: &Path, r: &ForecastResult) {
             .map(|l| format!("+{} min {:.2}", firefront::limits::fmt(l.lead_min), l.skill.crps_arrival_min))
             .collect();
         println!("CRPS of arrival by lead time: {}", by.join(", "));
+    }
+    for o in &r.analyses {
+        println!(
+            "observed {} at t = {} min (features[{}]): {} probes, fronts {:.0} m RMS from it before; mean R factor now {:.3}, wind direction offset {:+.1}°",
+            o.kind,
+            firefront::limits::fmt(o.t_min),
+            o.feature,
+            o.probes,
+            o.rms_offset_before_m,
+            o.mean_ros_factor,
+            o.mean_wind_dir_add_deg
+        );
     }
     for a in &r.assets {
         println!("{}", asset_line(a, r.members));

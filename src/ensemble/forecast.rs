@@ -15,6 +15,7 @@
 //! truth's) reach each asset; their first such time is the arrival time at the asset.
 
 use crate::assimilation::memory::{ParameterMemory, Relaxation};
+use crate::assimilation::observed::{analyse, AnalysisReport, ObserveSettings, TimedObservation};
 use crate::ensemble::assets::{Asset, AssetResult, AssetTracker};
 use crate::ensemble::engine::{Ensemble, Timings};
 use crate::ensemble::fields::{resample_window, sample_grid};
@@ -75,6 +76,10 @@ pub struct ForecastConfig {
     pub memory: ParameterMemory,
     /// Assets (absolute m) whose arrival times to report, at the snapshots' resolution.
     pub assets: Vec<Asset>,
+    /// Observed perimeters and hotspots to assimilate, sorted by time (`forecast --observe`);
+    /// they need `assimilated` (learnable parameters).
+    pub observations: Vec<TimedObservation>,
+    pub observe: ObserveSettings,
 }
 
 /// The assimilated parameters relax toward their prior this often, min of forecast time (the
@@ -125,6 +130,8 @@ pub struct ForecastResult {
     /// Per asset of the config, in its order: probability of reaching it and arrival quantiles at
     /// [`LEVELS`].
     pub assets: Vec<AssetResult>,
+    /// One per observation assimilated (`observations` of the config), in time order.
+    pub analyses: Vec<AnalysisReport>,
 }
 
 /// Lead times scored before the horizon: every whole this many minutes after the start.
@@ -242,7 +249,7 @@ pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<Forec
     };
     let mut factor = largest_factor(&ens);
     // the assimilated parameters, relaxing toward their prior as the forecast runs
-    let mut learned = cfg.assimilated.as_ref().filter(|_| !cfg.memory.is_forever()).map(|a| {
+    let mut learned = cfg.assimilated.as_ref().map(|a| {
         let relax = Relaxation::new(a.prior, cfg.memory, &a.parameters, cfg.seed);
         (a.parameters.clone(), relax)
     });
@@ -255,6 +262,7 @@ pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<Forec
     let mut truth = cfg.truth.as_ref().map(|t| (Front::new(t.ring.clone(), cfg.start_t_min), &t.inputs));
     let (mut accumulate_s, mut truth_s, mut ensemble_s) = (0.0, 0.0, 0.0);
     let mut leads: Vec<LeadSkill> = Vec::new();
+    let (mut next_obs, mut analyses) = (0usize, Vec::new());
 
     let snapshot = |ens: &Ensemble,
                     truth: &Option<(Front, &FireInputs)>,
@@ -280,6 +288,29 @@ pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<Forec
             ens.noise = params.lattice32(ens.origin);
             factor = largest_factor(&ens);
             reach_m_per_min = max_ros(&ens.grid) * factor;
+            ens.timings.fields_s += t.elapsed().as_secs_f64();
+        }
+        // observations due by now (a file's perimeters and hotspots; they need learnable
+        // parameters, which every ensemble with observations has: see the CLI)
+        while let (Some(o), Some((params, _))) = (cfg.observations.get(next_obs), learned.as_mut()) {
+            if o.t_min > t_now + 0.5 * dt_min {
+                break;
+            }
+            next_obs += 1;
+            let t = Instant::now();
+            let rings: Vec<Vec<Point>> = (0..ens.rings.len()).map(|m| ens.ring_abs(m)).collect();
+            let (front, report) = analyse(params, &rings, o, &cfg.observe);
+            ens.members = (0..params.members()).map(|m| params.member32(m)).collect();
+            ens.noise = params.lattice32(ens.origin);
+            if let Some(mut r) = front {
+                crate::geometry::make_ccw(&mut r);
+                let local: Vec<[f32; 2]> =
+                    r.iter().map(|q| [(q.x - ens.origin.x) as f32, (q.y - ens.origin.y) as f32]).collect();
+                ens.rings.iter_mut().for_each(|ring| ring.clone_from(&local));
+            }
+            factor = largest_factor(&ens);
+            reach_m_per_min = max_ros(&ens.grid) * factor;
+            analyses.push(report);
             ens.timings.fields_s += t.elapsed().as_secs_f64();
         }
         if k > 1 && (k - 1) % refresh == 0 {
@@ -363,5 +394,6 @@ pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<Forec
         vertex_steps: ens.vertex_steps,
         final_vertices,
         assets: assets.results(&LEVELS),
+        analyses,
     })
 }

@@ -11,11 +11,13 @@
 pub mod assets;
 pub mod csv;
 pub mod geojson;
+pub mod observations;
 pub mod shp;
 
 pub use assets::read_assets_geojson;
 pub use csv::read_ignition_csv;
 pub use geojson::read_geojson;
+pub use observations::read_observations_geojson;
 pub use shp::read_shapefile;
 
 use crate::error::Result;
