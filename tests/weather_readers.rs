@@ -303,6 +303,8 @@ fn read_all(path: &Path) {
     }
     let _ = read_ignition_csv(path);
     let _ = read_geojson(path, kilo);
+    let _ = firefront::vector_input::read_observations_geojson(path, kilo);
+    let _ = firefront::vector_input::read_assets_geojson(path, kilo);
     let _ = read_shapefile(path);
 }
 

@@ -118,6 +118,38 @@ mod tests {
         assert_eq!(o[1].what, Observed::Hotspots(vec![pt(1e5, 2e5), pt(2e5, 2e5)]));
     }
 
+    proptest::proptest! {
+        /// A good file cut and spliced with JSON-ish fragments: an error or observations that
+        /// hold what the forecast needs, never a panic.
+        #[test]
+        fn spliced_files_never_panic(cut in 0usize..400, len in 0usize..60, insert in "[\\[\\]{}:,\"a-zA-Z0-9._e+-]{0,24}") {
+            let good = r#"{"type":"FeatureCollection","features":[
+              {"type":"Feature","properties":{"t_min":50},"geometry":{"type":"MultiPoint","coordinates":[[1,2],[2,2]]}},
+              {"type":"Feature","properties":{"t_min":40.5},"geometry":{"type":"Polygon","coordinates":[[[0,0],[1,0],[1,1],[0,1],[0,0]]]}}
+            ]}"#;
+            let a = cut.min(good.len());
+            let b = (a + len).min(good.len());
+            let (a, b) = (floor(good, a), floor(good, b));
+            let text = format!("{}{}{}", &good[..a], insert, &good[b..]);
+            if let Ok((obs, _)) = read(&text) {
+                for o in &obs {
+                    proptest::prop_assert!(o.t_min.is_finite() && o.t_min >= 0.0);
+                    match &o.what {
+                        Observed::Perimeter(r) => proptest::prop_assert!(r.len() >= 3),
+                        Observed::Hotspots(p) => proptest::prop_assert!(!p.is_empty()),
+                    }
+                }
+            }
+        }
+    }
+
+    fn floor(s: &str, mut i: usize) -> usize {
+        while !s.is_char_boundary(i) {
+            i -= 1;
+        }
+        i
+    }
+
     #[test]
     fn bad_files_name_the_feature_and_what_was_expected() {
         let cases = [
