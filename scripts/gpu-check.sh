@@ -9,7 +9,8 @@
 #    mismatch);
 # 3. benchmarks CPU (all threads) and GPU over members × vertices up to 4096 × 1024 (JSON kept);
 # 4. runs the same 4096-member forecast on the CPU and on the GPU and compares their outputs,
-#    and times the assimilating monitor run (256 members, 120 min) on both;
+#    and times the assimilating monitor run (256 members, 120 min) on both, and a forecast
+#    from its ensemble on both;
 # 5. prints a short table last.
 # Set FIREFRONT_ANY_ADAPTER=1 to let lavapipe stand in for a GPU (for trying the script out).
 set -euo pipefail
@@ -55,6 +56,12 @@ for b in cpu gpu; do
     --out "$OUT/monitor-swe-$b" | tee "$OUT/monitor-swe-$b.txt"
 done
 
+echo "== forecast from the GPU run's assimilated ensemble (+60 min; wind offsets relaxing), CPU vs GPU"
+for b in cpu gpu; do
+  "$BIN" forecast --from-monitor "$OUT/monitor-swe-gpu" --horizon-min 60 --backend $b \
+    --out "$OUT/forecast-swe-$b" | tee "$OUT/forecast-swe-$b.txt"
+done
+
 python3 - "$OUT" <<'PY'
 import json, sys, os
 out = sys.argv[1]
@@ -89,6 +96,11 @@ for b in ("cpu", "gpu"):
     print(f"monitor SWE {b}: wall {m['wall_s']:.2f} s (ensemble steps {e['step_s']:.2f} s, analyses {e['analysis_s']:.2f} s, "
           f"P50 and calibration {e['estimate_s']:.2f} s), E_swe {m['E_swe_m']:.2f} m, E_sws {m['E_sws_m']:.2f} m, "
           f"spread/skill {m['spread_skill_ratio']:.2f}, coverage {m['band_coverage']:.2f}")
+for b in ("cpu", "gpu"):
+    f = json.load(open(f"{out}/forecast-swe-{b}/forecast.json"))
+    t = f["timings_s"]
+    print(f"forecast from SWE {b}: wall {t['wall']:.2f} s, CRPS of arrival {f['skill']['crps_arrival_min']:.3f} min, "
+          f"Sørensen(P50) {f['skill']['sorensen_p50']:.4f}")
 a, b = grid(f"{out}/forecast-cpu/burn_probability.asc"), grid(f"{out}/forecast-gpu/burn_probability.asc")
 if len(a) == len(b):
     d = max(abs(x - y) for x, y in zip(a, b))
