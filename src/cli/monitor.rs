@@ -383,7 +383,10 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
         (SWS_FUSED_FILES[1], &fu.wind_speed.measured, 3, |v| v),
         (SWS_FUSED_FILES[2], &fu.wind_dir.measured, 2, |v: f64| v.to_degrees().rem_euclid(360.0)),
     ] {
-        if let Some(text) = grid.esri_ascii(decimals, unit) {
+        let (g, values) = grid.cells(unit);
+        if values.iter().any(|v| !v.is_nan()) {
+            let window = firefront::ensemble::grid::active_window(&g, |i| !values[i].is_nan(), 0);
+            let text = firefront::output::esri::esri_ascii(&g, window, &values, decimals);
             put(name, text.as_bytes())?;
             if let Some(p) = &prj {
                 put(&std::path::Path::new(name).with_extension("prj").display().to_string(), p.as_bytes())?;

@@ -125,17 +125,12 @@ impl MeasuredGrid {
 }
 
 impl MeasuredGrid {
-    /// The measured cells as an ESRI ASCII grid in the domain's local metres, cropped to the
-    /// cells measured (NODATA where nothing was: the historical field holds there), each value
-    /// through `unit` (e.g. radians to degrees); `None` when nothing was measured.
-    pub fn esri_ascii(&self, decimals: usize, unit: impl Fn(f64) -> f64) -> Option<String> {
+    /// The grid as cells over the domain's local metres (row 0 south) and its values through
+    /// `unit` (e.g. radians to degrees), NaN where nothing was measured: what the monitor writes
+    /// as `sws_fused_*.asc`, cropped to the measured cells.
+    pub fn cells(&self, unit: impl Fn(f64) -> f64) -> (crate::geometry::grid::GridSpec, Vec<f32>) {
         let g = crate::geometry::grid::GridSpec { nx: self.n, ny: self.n, x0_m: 0.0, y0_m: 0.0, cell_m: self.cell_m };
-        let values: Vec<f32> =
-            self.values.iter().map(|&v| if v.is_nan() { f32::NAN } else { unit(v) as f32 }).collect();
-        values.iter().any(|v| !v.is_nan()).then(|| {
-            let window = crate::ensemble::grid::active_window(&g, |i| !values[i].is_nan(), 0);
-            crate::output::esri::esri_ascii(&g, window, &values, decimals)
-        })
+        (g, self.values.iter().map(|&v| if v.is_nan() { f32::NAN } else { unit(v) as f32 }).collect())
     }
 }
 
@@ -270,11 +265,19 @@ mod tests {
     fn measured_grids_written_and_read_back_give_the_fused_field() {
         let hist = FireInputs::uniform(10.0, 1.0, 0.5);
         let mut f = FusedInputs::new(&hist, 10_000.0, FieldFusionParams::default());
-        assert!(f.ros.measured.esri_ascii(2, |v| v).is_none(), "nothing measured, nothing written");
+        // written as the monitor writes them: cropped to the measured cells
+        let esri = |m: &MeasuredGrid, decimals: usize, unit: fn(f64) -> f64| {
+            let (g, v) = m.cells(unit);
+            v.iter().any(|x| !x.is_nan()).then(|| {
+                let w = crate::ensemble::grid::active_window(&g, |i| !v[i].is_nan(), 0);
+                crate::output::esri::esri_ascii(&g, w, &v, decimals)
+            })
+        };
+        assert!(esri(&f.ros.measured, 2, |v| v).is_none(), "nothing measured, nothing written");
         f.record_ros(&Fov::new(pt(5_000.0, 5_000.0), 200.0), 1.0, |x, _| 20.0 + x / 1000.0);
         f.record_wind(3_000.0, 7_000.0, 1.0, 3.0, 1.5);
         let (ros, dir) =
-            (f.ros.measured.esri_ascii(3, |v| v).unwrap(), f.wind_dir.measured.esri_ascii(3, f64::to_degrees).unwrap());
+            (esri(&f.ros.measured, 3, |v| v).unwrap(), esri(&f.wind_dir.measured, 3, f64::to_degrees).unwrap());
         let back = |text: &str, base: &Arc<dyn Field>, unit: fn(f64) -> f64| {
             MeasuredOverlay::new(crate::field::Raster::parse_esri_ascii(text).unwrap(), base.clone(), unit)
         };
