@@ -221,3 +221,46 @@ fn point_assets_at_cell_centres_agree_with_the_arrival_grids() {
     assert!(r.assets.iter().any(|a| a.reached == 0));
     assert!(r.assets.iter().any(|a| a.arrival_quantiles_min[2].1 == Some(cfg.start_t_min)));
 }
+
+#[test]
+fn gpu_forecast_matches_the_cpu_forecast_when_members_learn_mid_run() {
+    // the members' parameters change between steps (an observed perimeter at 34 min, the wind
+    // offsets relaxing every 5 min): the GPU must see every change, as the CPU does
+    use firefront::assimilation::memory::ParameterMemory;
+    use firefront::assimilation::observed::{Observed, TimedObservation};
+    use firefront::assimilation::parameters::{MemberParameters, ParameterPrior};
+    use firefront::ensemble::from_monitor::AssimilatedStart;
+    let mut gpu = match firefront::ensemble::kernel::gpu::GpuKernel::new(true) {
+        Ok(k) => Backend::Gpu(Box::new(k)),
+        Err(e) => {
+            if std::env::var("FIREFRONT_REQUIRE_GPU").as_deref() == Ok("1") {
+                panic!("FIREFRONT_REQUIRE_GPU=1 but no GPU adapter: {e}");
+            }
+            eprintln!("skipping GPU test: no adapter ({e})");
+            return;
+        }
+    };
+    let s = Scenario::paper();
+    let inputs = s.true_inputs(2).unwrap();
+    let mut cfg = config(inputs, 16, PerturbationSpec::default(), 12.0);
+    let prior = ParameterPrior::default();
+    let parameters = MemberParameters::draw(&prior, s.domain.size_m, 3, 16);
+    cfg.assimilated = Some(AssimilatedStart { rings: vec![cfg.start_ring.clone(); 16], parameters, prior });
+    cfg.memory = ParameterMemory { ros_min: 20.0, wind_min: 2.0 };
+    let seen = regular_polygon(pt(10_000.0, 10_000.0), 700.0, 80);
+    cfg.observations = vec![TimedObservation { t_min: 34.0, what: Observed::Perimeter(seen), feature: 0 }];
+    let c = run_forecast(&cfg, &mut Backend::Cpu).unwrap();
+    let g = run_forecast(&cfg, &mut gpu).unwrap();
+    assert_eq!((c.analyses.len(), g.analyses.len()), (1, 1));
+    assert!((c.analyses[0].mean_ros_factor - g.analyses[0].mean_ros_factor).abs() < 1e-3);
+    let differ = c.probability.iter().zip(&g.probability).filter(|(a, b)| a != b).count();
+    let burned = c.probability.iter().filter(|&&p| p > 0.0).count();
+    assert!(differ as f64 <= 0.01 * burned as f64, "{differ} of {burned} cells differ");
+    // and the learning mattered: without it the forecast is another one
+    let mut frozen = cfg.clone();
+    frozen.observations.clear();
+    frozen.memory = ParameterMemory::forever();
+    let f = run_forecast(&frozen, &mut Backend::Cpu).unwrap();
+    let moved = c.probability.iter().zip(&f.probability).filter(|(a, b)| a != b).count();
+    assert!(moved as f64 > 0.05 * burned as f64, "only {moved} of {burned} cells changed");
+}
