@@ -258,6 +258,14 @@ fn fields_for(s: &Scenario, truth: &FireInputs, which: &str, end_min: f64) -> Re
     }
 }
 
+/// A parameter memory for people: "15 min", or no limit for `inf`.
+fn memory_text(tau_min: f64) -> String {
+    match tau_min.is_finite() {
+        true => format!("{} min", firefront::limits::fmt(tau_min)),
+        false => "kept as learned".into(),
+    }
+}
+
 /// SWS's fused fields of a monitoring run: its historical fields `historical`, overwritten
 /// where DIR's `sws_fused_*.asc` grids hold a measurement.
 fn sws_fused_fields(dir: &Path, historical: &FireInputs) -> Result<FireInputs> {
@@ -467,8 +475,11 @@ pub fn run(a: ForecastArgs) -> Result<()> {
     if let Some(e) = &start.assimilated {
         eprintln!(
             "forecast: continuing the monitoring run's assimilated ensemble ({} members, their learned parameters; \
-             --members and the perturbation flags are not used)",
-            e.rings.len()
+             --members and the perturbation flags are not used); memory of the wind offsets: {} \
+             (--wind-memory-min), of the R factors: {} (--ros-memory-min)",
+            e.rings.len(),
+            memory_text(a.wind_memory_min),
+            memory_text(a.ros_memory_min)
         );
     }
     let fields_name = a.fields.clone().unwrap_or(start.fields.clone());
