@@ -7,7 +7,8 @@
 //! observation is the signed distance d_m from the probe to its front along that normal, and the
 //! observed value is 0 (the front is there). A hotspot is a probe at the detection with the
 //! normal pointing away from the ensemble's mean fire centre (an active-fire pixel lies near the
-//! front), with the pixel's size as its error. The offsets are appended to each member's
+//! front), with the pixel's size as its error; only hotspots beyond the members' mean front count
+//! (one inside it is consistent with any front that passed it). The offsets are appended to each member's
 //! parameter vector and the augmented vectors go through the serial EnSRF together, so later
 //! probes see the offsets the earlier ones corrected; the parameters learn through the ensemble's
 //! own covariance between "spread further" and "R larger / the wind turned", localised
@@ -124,9 +125,15 @@ pub fn analyse(
     };
     let fronts = IndexedFronts::new(rings.iter().map(Vec::as_slice).collect());
     let offsets = offsets_at(&probes, &fronts);
-    // only probes every member's front can be measured from
-    let used: Vec<usize> = (0..probes.len()).filter(|&j| offsets[j].iter().all(|v| v.is_finite())).collect();
+    // only probes every member's front can be measured from; a hotspot says "burning by now",
+    // which any front beyond it already honours: only hotspots the mean front falls short of
+    // are assimilated (an inequality, not a position)
     let n = params.members();
+    let hotspots = matches!(obs.what, Observed::Hotspots(_));
+    let used: Vec<usize> = (0..probes.len())
+        .filter(|&j| offsets[j].iter().all(|v| v.is_finite()))
+        .filter(|&j| !hotspots || offsets[j].iter().sum::<f64>() < 0.0)
+        .collect();
     let dims = params.states.first().map_or(0, Vec::len);
     let before = {
         let ms: Vec<f64> = used.iter().map(|&j| offsets[j].iter().sum::<f64>() / n as f64).collect();
@@ -248,6 +255,20 @@ mod tests {
         assert_eq!(rep.probes, 8);
         let after = p.states.iter().map(|s| s[LN_ROS]).sum::<f64>() / 200.0;
         assert!(after > before + 0.2, "ln f: {before} → {after}");
+    }
+
+    #[test]
+    fn hotspots_inside_the_fronts_teach_nothing() {
+        let mut p = MemberParameters::draw(&prior_without_lattice(), 20_000.0, 5, 100);
+        let p0 = p.clone();
+        let c = pt(10_000.0, 10_000.0);
+        let rings = circles(&p, c);
+        let hot: Vec<Point> =
+            (0..8).map(|i| (i as f64 * 0.785).sin_cos()).map(|(s, co)| pt(c.x + 300.0 * co, c.y + 300.0 * s)).collect();
+        let obs = TimedObservation { t_min: 50.0, what: Observed::Hotspots(hot), feature: 0 };
+        let (_, rep) = analyse(&mut p, &rings, &obs, &ObserveSettings::default());
+        assert_eq!(rep.probes, 0);
+        assert_eq!(p, p0);
     }
 
     #[test]

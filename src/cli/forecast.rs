@@ -492,12 +492,13 @@ pub fn run(a: ForecastArgs) -> Result<()> {
         }
         (false, _) => fields_for(&s, &truth_inputs, &fields_name, end_min)?,
     };
-    // observations within the forecast's window; the rest cannot be assimilated
+    // observations within the forecast's window (one at the horizon could change nothing); the
+    // rest cannot be assimilated
     let (observations, outside): (Vec<_>, Vec<_>) =
-        observations.into_iter().partition(|o| o.t_min >= start.t_min && o.t_min <= end_min);
+        observations.into_iter().partition(|o| o.t_min >= start.t_min && o.t_min < end_min);
     for o in &outside {
         eprintln!(
-            "notice: --observe: features[{}] at t = {} min lies outside the forecast ({} to {} min); not assimilated",
+            "notice: --observe: features[{}] at t = {} min lies outside the forecast ([{}, {}) min); not assimilated",
             o.feature,
             firefront::limits::fmt(o.t_min),
             firefront::limits::fmt(start.t_min),
