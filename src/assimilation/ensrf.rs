@@ -83,20 +83,40 @@ pub fn assimilate(states: &mut [Vec<f64>], predicted: &[f64], obs: &Observation,
     }
     // square-root factor of the perturbation update
     let alpha = 1.0 / (1.0 + (obs.error_var / denom).sqrt());
-    for d in 0..dims {
-        let rho = localisation[d];
-        if rho == 0.0 {
-            continue;
+    // Per component d: mean, covariance with the predicted observation, gain; computed in
+    // passes over the members' rows (cache-friendly; the sums run over members in order, as a
+    // per-component loop would, so the result is the same to the bit).
+    let mut mean = vec![-0.0f64; dims];
+    for s in states.iter() {
+        for (acc, &v) in mean.iter_mut().zip(s.iter()) {
+            *acc += v;
         }
-        let mean = states.iter().map(|s| s[d]).sum::<f64>() / nf;
-        let cov = states.iter().zip(&hp).map(|(s, &p)| (s[d] - mean) * p).sum::<f64>() / (nf - 1.0);
-        let gain = rho * cov / denom;
-        if !gain.is_finite() || gain == 0.0 {
-            continue;
+    }
+    mean.iter_mut().for_each(|v| *v /= nf);
+    let mut cov = vec![-0.0f64; dims];
+    for (s, &p) in states.iter().zip(&hp) {
+        for ((acc, &v), &mu) in cov.iter_mut().zip(s.iter()).zip(&mean) {
+            *acc += (v - mu) * p;
         }
-        let new_mean = mean + gain * innovation;
-        for (s, &p) in states.iter_mut().zip(&hp) {
-            let pert = s[d] - mean - alpha * gain * p;
+    }
+    let gain: Vec<f64> = (0..dims)
+        .map(|d| {
+            let g = localisation[d] * (cov[d] / (nf - 1.0)) / denom;
+            if localisation[d] == 0.0 || !g.is_finite() {
+                0.0
+            } else {
+                g
+            }
+        })
+        .collect();
+    for (s, &p) in states.iter_mut().zip(&hp) {
+        for d in 0..dims {
+            let g = gain[d];
+            if g == 0.0 {
+                continue;
+            }
+            let new_mean = mean[d] + g * innovation;
+            let pert = s[d] - mean[d] - alpha * g * p;
             s[d] = new_mean + pert;
         }
     }

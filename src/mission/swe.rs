@@ -459,13 +459,16 @@ impl Swe {
         }
         let scale = self.cfg.drift * self.inflation * (dt / 10.0).sqrt();
         let key = self.seed ^ (self.analyses as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-        for (m, s) in self.params.states.iter_mut().enumerate() {
+        // members in parallel: each draws from its own (key, member) stream, so the thread count
+        // changes nothing
+        let prior_sd = &self.prior_sd;
+        self.params.states.par_iter_mut().enumerate().for_each(|(m, s)| {
             let mut r =
                 crate::ensemble::rng::CounterRng::new(key, m as u64, crate::ensemble::rng::streams::ASSIMILATION_DRIFT);
-            for (v, sd) in s.iter_mut().zip(&self.prior_sd) {
+            for (v, sd) in s.iter_mut().zip(prior_sd) {
                 *v += scale * sd * r.normal();
             }
-        }
+        });
         // no spread above twice the prior's
         let (mean, sd) = mean_and_sd(&self.params.states);
         for d in 0..mean.len() {
