@@ -13,7 +13,14 @@ use std::hint::black_box;
 fn default_run(c: &mut Criterion) {
     let mut g = c.benchmark_group("monitor");
     g.sample_size(10);
-    for planner in [PlannerKind::Paper, PlannerKind::Circulate] {
+    let swe = SweConfig { members: 256, backend: BackendChoice::Cpu, plan_on_swe: true, ..SweConfig::default() };
+    let runs = [
+        (PlannerKind::Paper, None, ""),
+        (PlannerKind::Circulate, None, ""),
+        (PlannerKind::Paper, Some(swe), "swe256_cpu_"),
+        (PlannerKind::Uncertainty, Some(swe), "swe256_cpu_"),
+    ];
+    for (planner, ensemble, tag) in runs {
         let cfg = MonitorConfig {
             scenario: Scenario::paper(),
             uavs: 3,
@@ -21,28 +28,9 @@ fn default_run(c: &mut Criterion) {
             seed: 1,
             minutes: 120.0,
             planner,
-            ensemble: None,
+            ensemble,
         };
-        g.bench_function(format!("120min_3uavs_A_{}", planner.name()), |b| {
-            b.iter(|| black_box(run_monitor(&cfg).unwrap().e_sws_m))
-        });
-    }
-    for planner in [PlannerKind::Paper, PlannerKind::Uncertainty] {
-        let cfg = MonitorConfig {
-            scenario: Scenario::paper(),
-            uavs: 3,
-            historical: Historical::A,
-            seed: 1,
-            minutes: 120.0,
-            planner,
-            ensemble: Some(SweConfig {
-                members: 256,
-                backend: BackendChoice::Cpu,
-                plan_on_swe: true,
-                ..SweConfig::default()
-            }),
-        };
-        g.bench_function(format!("120min_3uavs_A_swe256_cpu_{}", planner.name()), |b| {
+        g.bench_function(format!("120min_3uavs_A_{tag}{}", planner.name()), |b| {
             b.iter(|| black_box(run_monitor(&cfg).unwrap().e_sws_m))
         });
     }

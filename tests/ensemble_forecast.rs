@@ -152,18 +152,24 @@ fn forecast_skill_is_sane() {
     }
 }
 
-#[test]
-fn gpu_forecast_matches_the_cpu_forecast() {
-    let mut gpu = match firefront::ensemble::kernel::gpu::GpuKernel::new(true) {
-        Ok(k) => Backend::Gpu(Box::new(k)),
+/// Any wgpu adapter (lavapipe in CI), or `None` with a notice; CI sets FIREFRONT_REQUIRE_GPU=1 so
+/// that a missing adapter fails instead of skipping.
+fn gpu_backend() -> Option<Backend> {
+    match firefront::ensemble::kernel::gpu::GpuKernel::new(true) {
+        Ok(k) => Some(Backend::Gpu(Box::new(k))),
         Err(e) => {
             if std::env::var("FIREFRONT_REQUIRE_GPU").as_deref() == Ok("1") {
                 panic!("FIREFRONT_REQUIRE_GPU=1 but no GPU adapter: {e}");
             }
             eprintln!("skipping GPU test: no adapter ({e})");
-            return;
+            None
         }
-    };
+    }
+}
+
+#[test]
+fn gpu_forecast_matches_the_cpu_forecast() {
+    let Some(mut gpu) = gpu_backend() else { return };
     let s = Scenario::paper();
     let inputs = s.true_inputs(2).unwrap();
     let cfg = config(inputs, 16, PerturbationSpec::default(), 6.0);
@@ -230,16 +236,7 @@ fn gpu_forecast_matches_the_cpu_forecast_when_members_learn_mid_run() {
     use firefront::assimilation::observed::{Observed, TimedObservation};
     use firefront::assimilation::parameters::{MemberParameters, ParameterPrior};
     use firefront::ensemble::from_monitor::AssimilatedStart;
-    let mut gpu = match firefront::ensemble::kernel::gpu::GpuKernel::new(true) {
-        Ok(k) => Backend::Gpu(Box::new(k)),
-        Err(e) => {
-            if std::env::var("FIREFRONT_REQUIRE_GPU").as_deref() == Ok("1") {
-                panic!("FIREFRONT_REQUIRE_GPU=1 but no GPU adapter: {e}");
-            }
-            eprintln!("skipping GPU test: no adapter ({e})");
-            return;
-        }
-    };
+    let Some(mut gpu) = gpu_backend() else { return };
     let s = Scenario::paper();
     let inputs = s.true_inputs(2).unwrap();
     let mut cfg = config(inputs, 16, PerturbationSpec::default(), 12.0);

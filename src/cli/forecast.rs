@@ -117,22 +117,42 @@ pub struct ForecastArgs {
     pub out: PathBuf,
 }
 
+/// A GeoJSON file of `flag` read through `reader` into the scenario's local metres: a problem
+/// with the file is a usage error naming the flag (exit 2), the reader's notices go to stderr.
+fn read_wgs84_file<T>(
+    flag: &str,
+    path: &Path,
+    s: &Scenario,
+    expected: &str,
+    reader: impl FnOnce(&Path, &dyn Fn(f64, f64) -> std::result::Result<(f64, f64), String>) -> Result<(T, Vec<String>)>,
+) -> Result<T> {
+    let file = path.display();
+    let crs = s
+        .georef
+        .crs()
+        .map_err(|e| Error::usage(flag, format!("{file}: the scenario's [georef] gives no CRS to place it: {e}")))?;
+    let (v, notices) = reader(path, &|lon, lat| crs.from_wgs84(lon, lat)).map_err(|e| match e {
+        Error::Invalid { .. } => Error::usage(flag, e.to_string()),
+        Error::Read { .. } => Error::usage(flag, format!("{e} (expected {expected})")),
+        // the memory budget's message names the file already
+        e if e.exit_code() == 2 => Error::usage(flag, e.to_string()),
+        e => e,
+    })?;
+    for n in notices {
+        eprintln!("notice: {flag} {file}: {n}");
+    }
+    Ok(v)
+}
+
 /// The observations of `--observe FILE` in the scenario's local metres, sorted by time.
 fn read_observations(path: &Path, s: &Scenario) -> Result<Vec<TimedObservation>> {
-    let file = path.display();
-    let crs = s.georef.crs().map_err(|e| {
-        Error::usage("--observe", format!("{file}: the scenario's [georef] gives no CRS to place it: {e}"))
-    })?;
-    let (obs, notices) = firefront::vector_input::read_observations_geojson(path, |lon, lat| crs.from_wgs84(lon, lat))
-        .map_err(|e| match e {
-            Error::Invalid { .. } | Error::Read { .. } => Error::usage("--observe", e.to_string()),
-            e if e.exit_code() == 2 => Error::usage("--observe", e.to_string()),
-            e => e,
-        })?;
-    for n in notices {
-        eprintln!("notice: --observe {file}: {n}");
-    }
-    Ok(obs)
+    read_wgs84_file(
+        "--observe",
+        path,
+        s,
+        "a GeoJSON FeatureCollection of perimeter polygons and hotspot points with `t_min`",
+        |p, project| firefront::vector_input::read_observations_geojson(p, project),
+    )
 }
 
 /// Longest start time and horizon accepted, min (a week).
@@ -150,23 +170,13 @@ fn positive(flag: &str, v: f64) -> Result<()> {
 /// what the reader dropped and for each asset wholly outside the domain.
 fn read_assets(path: &Path, s: &Scenario) -> Result<Vec<Asset>> {
     let file = path.display();
-    let crs = s.georef.crs().map_err(|e| {
-        Error::usage("--assets", format!("{file}: the scenario's [georef] gives no CRS to place it: {e}"))
-    })?;
-    let (assets, notices) = firefront::vector_input::read_assets_geojson(path, |lon, lat| crs.from_wgs84(lon, lat))
-        .map_err(|e| match e {
-            Error::Invalid { .. } => Error::usage("--assets", e.to_string()),
-            Error::Read { .. } => Error::usage(
-                "--assets",
-                format!("{e} (expected a GeoJSON FeatureCollection of point, line or polygon features)"),
-            ),
-            // the memory budget's message names the file already
-            e if e.exit_code() == 2 => Error::usage("--assets", e.to_string()),
-            e => e,
-        })?;
-    for n in notices {
-        eprintln!("notice: --assets {file}: {n}");
-    }
+    let assets = read_wgs84_file(
+        "--assets",
+        path,
+        s,
+        "a GeoJSON FeatureCollection of point, line or polygon features",
+        |p, project| firefront::vector_input::read_assets_geojson(p, project),
+    )?;
     let g = s.domain.size_m;
     let domain = firefront::geometry::Aabb::new(firefront::math::pt(0.0, 0.0), firefront::math::pt(g, g));
     for a in &assets {
