@@ -208,12 +208,29 @@ fn ensemble_estimator_writes_swe_scores() {
     }
     assert_eq!(s["estimator"], "ensemble");
     assert_eq!(s["planner"], "uncertainty");
+    assert!(s["shortcuts"].is_u64(), "the steered planner says how often it cut across");
     assert_eq!(s["ensemble"]["members"], 16);
     let perims = std::fs::read_to_string(out.join("perimeters.csv")).unwrap();
     assert!(perims.lines().any(|l| l.contains(",swe,")), "SWE snapshots in perimeters.csv");
     let state: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("state.json")).unwrap()).unwrap();
     assert!(state["swe_ring"].as_array().is_some_and(|r| r.len() >= 3));
+}
+
+#[test]
+fn the_waypoint_form_of_the_uncertainty_planner_still_runs() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("w");
+    let mut c = command();
+    c.args(["monitor", "--minutes", "6", "--estimator", "ensemble", "--members", "16", "--backend", "cpu"]);
+    c.args(["--planner", "uncertainty-waypoints", "--out"]).arg(&out);
+    let o = c.output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["planner"], "uncertainty-waypoints");
+    assert!(s["replans"].as_u64().is_some_and(|r| r >= 1), "Algorithm 1 replans: {}", s["replans"]);
+    assert!(s.get("shortcuts").is_none());
 }
 
 #[test]

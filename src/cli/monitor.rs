@@ -81,7 +81,7 @@ pub enum EstimatorChoice {
 /// circulate planner, which have no ensemble and ignore its flags).
 fn ensemble_config(a: &MonitorArgs, dt_s: f64) -> Result<Option<SweConfig>> {
     // the uncertainty planner needs the ensemble's spread even when the UAVs plan on SWS
-    if a.estimator == EstimatorChoice::Sws && a.planner != PlannerKind::Uncertainty {
+    if a.estimator == EstimatorChoice::Sws && !a.planner.needs_spread() {
         return Ok(None);
     }
     if !(2..=firefront::limits::MAX_MEMBERS as i64).contains(&a.members) {
@@ -321,6 +321,9 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
         "final_true_area_m2": o.minutes.last().map(|m| m.true_area_m2),
         "wall_s": o.wall_s,
     });
+    if cfg.planner == PlannerKind::Uncertainty {
+        summary["shortcuts"] = json!(o.shortcuts);
+    }
     if let Some(w) = &o.swe {
         let extra = json!({
             "estimator": if cfg.ensemble.is_some_and(|e| e.plan_on_swe) { "ensemble" } else { "sws" },

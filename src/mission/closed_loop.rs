@@ -22,6 +22,7 @@ use crate::mission::{
 use crate::planning::circulate::{self, CirculateParams};
 use crate::planning::guidance::{velocity_toward, Follower};
 use crate::planning::plan_all;
+use crate::planning::steer::{self, SteerParams};
 use crate::planning::waypoints::{self, altitude_m, nearest_point_on_ring};
 use crate::scenario::Scenario;
 use crate::uav::{gauss, Camera, SensorNoise, Uav};
@@ -47,6 +48,7 @@ struct FlightRules {
     z_max_m: f64,
     circulate: CirculateParams,
     z_circulate_m: f64,
+    steer: SteerParams,
     /// Steps a holding UAV waits before it may trigger a replan (30 s).
     hold_steps: usize,
 }
@@ -72,6 +74,12 @@ pub struct Mission {
     swe_every: usize,
     uavs: Vec<Uav>,
     phases: Vec<Phase>,
+    /// The `uncertainty` planner: each UAV's shortcut target, while it cuts across.
+    shortcuts: Vec<Option<Point>>,
+    shortcuts_taken: usize,
+    /// The `uncertainty` planner: the planning ring and the ensemble's spread on each of its
+    /// segments, refreshed at every analysis.
+    spread_on_ring: Option<(Vec<Point>, Vec<f64>)>,
     /// Steps of the whole run, steps per minute.
     steps: usize,
     per_min: usize,
@@ -126,6 +134,7 @@ impl Mission {
             z_max_m,
             z_circulate_m: altitude_m(circ.offset_m, u.scaling, cam.tan_half_fov, z_min_m, z_max_m),
             circulate: circ,
+            steer: SteerParams::default(),
             hold_steps: step_count(0.5, dt_s).max(1),
         };
         let steps = step_count(cfg.minutes, dt_s);
@@ -149,6 +158,9 @@ impl Mission {
             mwu: truth.ring.clone(),
             uavs: (0..cfg.uavs).map(|j| Uav::at_depot(j, u)).collect(),
             phases: vec![Phase::Depot; cfg.uavs],
+            shortcuts: vec![None; cfg.uavs],
+            shortcuts_taken: 0,
+            spread_on_ring: None,
             per_min: step_count(1.0, dt_s).max(1),
             steps,
             k: 0,
@@ -317,7 +329,9 @@ impl Mission {
         if self.swe.is_none() {
             return;
         }
-        let analyse = self.k.is_multiple_of(self.swe_every);
+        // the analysis cycle ends at each output minute: the members take the FOVs of the step
+        // before a score, as SWS does (fused, then stepped once), not up to a cycle earlier
+        let analyse = (self.k + 1).is_multiple_of(self.swe_every);
         let measured = if analyse { self.measurements(t) } else { Vec::new() };
         let noise = InstrumentNoise {
             ros_rel: self.noise.ros_rel,
@@ -359,6 +373,13 @@ impl Mission {
     /// UAV waits `hold_steps` first; at most one replan per step).
     fn plan(&mut self) {
         let (eps_m, planner) = (self.rules.eps_m, self.rules.planner);
+        if planner == PlannerKind::Uncertainty && (self.k + 1).is_multiple_of(self.swe_every) {
+            if let Some(swe) = &self.swe {
+                let ring = self.planning_ring().to_vec();
+                let spread = swe.front_spread_at_segments(&ring);
+                self.spread_on_ring = Some((ring, spread));
+            }
+        }
         let mut replan = false;
         let est = match &self.swe {
             Some(swe) if swe.plan_on_swe() => swe.carried_ring(),
@@ -391,7 +412,7 @@ impl Mission {
         let u = &self.scenario.uavs;
         let (scaling, tan, z0, z1) = (u.scaling, self.cam.tan_half_fov, self.rules.z_min_m, self.rules.z_max_m);
         let wps = match (planner, &self.swe) {
-            (PlannerKind::Uncertainty, Some(swe)) => {
+            (PlannerKind::UncertaintyWaypoints, Some(swe)) => {
                 let ring = self.planning_ring();
                 let spread = swe.front_spread_at_segments(ring);
                 waypoints::from_distances(ring, &spread, scaling, tan, z0, z1)
@@ -419,6 +440,8 @@ impl Mission {
             Some(swe) if swe.plan_on_swe() => swe.carried_ring(),
             _ => &self.sws.ring[..],
         };
+        let airborne: Vec<Point> =
+            self.uavs.iter().zip(&self.phases).filter(|(_, ph)| **ph != Phase::Depot).map(|(u, _)| u.xy()).collect();
         for (j, (uav, ph)) in self.uavs.iter_mut().zip(self.phases.iter_mut()).enumerate() {
             let v = match ph {
                 Phase::Depot => Vector3::zeros(),
@@ -427,8 +450,29 @@ impl Mission {
                     None => Vector3::zeros(),
                 },
                 Phase::Track { follower, .. } => match r.planner {
-                    PlannerKind::Paper | PlannerKind::Uncertainty => {
+                    PlannerKind::Paper | PlannerKind::UncertaintyWaypoints => {
                         follower.command(&uav.pos, r.v_ref_m_per_s, r.eps_m)
+                    }
+                    PlannerKind::Uncertainty => {
+                        let ccw = circulate::counter_clockwise(j);
+                        let here = uav.xy();
+                        let cut = &mut self.shortcuts[j];
+                        if cut.is_some_and(|c| (c - here).norm() <= r.steer.arrive_m) {
+                            *cut = None;
+                        }
+                        if cut.is_none() {
+                            if let Some((ring, spread)) = &self.spread_on_ring {
+                                let others: Vec<Point> = airborne.iter().copied().filter(|o| *o != here).collect();
+                                *cut = steer::shortcut(ring, spread, here, ccw, &others, &r.circulate, &r.steer);
+                                self.shortcuts_taken += usize::from(cut.is_some());
+                            }
+                        }
+                        match cut.or_else(|| circulate::carrot(est, here, ccw, &r.circulate)) {
+                            Some(c) => {
+                                velocity_toward(&uav.pos, &Point3::new(c.x, c.y, r.z_circulate_m), r.v_ref_m_per_s)
+                            }
+                            None => Vector3::zeros(),
+                        }
                     }
                     PlannerKind::Circulate => {
                         let ccw = circulate::counter_clockwise(j);
@@ -558,6 +602,7 @@ impl Mission {
             minutes: self.minutes,
             wall_s,
             replans: self.replans,
+            shortcuts: self.shortcuts_taken,
             swe: swe_summary,
         };
         let final_t_min = self.k as f64 * self.p.dt_s / 60.0;

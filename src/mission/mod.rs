@@ -113,18 +113,27 @@ pub enum PlannerKind {
     Paper,
     /// Casbeer et al. 2006: UAVs split and circulate the perimeter in opposite directions.
     Circulate,
-    /// Algorithm 1's partition and Dijkstra, with waypoints weighted by the assimilating
-    /// ensemble's front-position spread instead of d^m (the UAVs go where the forecast is least
-    /// sure); runs an ensemble even when the UAVs plan on SWS.
+    /// Circulation steered by the assimilating ensemble's front-position spread: the UAVs
+    /// circulate as `circulate` does and cut across the stretches of front the ensemble is sure
+    /// of, to the next one it is not (the UAVs go where the forecast is least sure); runs an
+    /// ensemble even when the UAVs plan on SWS.
     Uncertainty,
+    /// Algorithm 1's partition and Dijkstra, with waypoints weighted by the assimilating
+    /// ensemble's front-position spread instead of d^m; runs an ensemble even when the UAVs plan
+    /// on SWS.
+    UncertaintyWaypoints,
 }
 
 impl PlannerKind {
     /// Does the planner fly Algorithm 1's waypoints (replanning on arrival)?
     pub fn uses_waypoints(self) -> bool {
-        matches!(self, Self::Paper | Self::Uncertainty)
+        matches!(self, Self::Paper | Self::UncertaintyWaypoints)
     }
-    /// `paper`, `circulate` or `uncertainty`, as the command line takes it.
+    /// Does the planner need the ensemble's spread (an ensemble even with `--estimator sws`)?
+    pub fn needs_spread(self) -> bool {
+        matches!(self, Self::Uncertainty | Self::UncertaintyWaypoints)
+    }
+    /// `paper`, `circulate`, `uncertainty` or `uncertainty-waypoints`, as the command line takes it.
     pub fn parse(s: &str) -> Option<Self> {
         <Self as clap::ValueEnum>::from_str(s, false).ok()
     }
@@ -133,6 +142,7 @@ impl PlannerKind {
             Self::Paper => "paper",
             Self::Circulate => "circulate",
             Self::Uncertainty => "uncertainty",
+            Self::UncertaintyWaypoints => "uncertainty-waypoints",
         }
     }
 }
@@ -194,6 +204,8 @@ pub struct MonitorOutcome {
     pub e_mwu_lw_m: f64,
     /// Number of Algorithm 1 replans.
     pub replans: usize,
+    /// Times a UAV of the `uncertainty` planner cut across a sure stretch of front.
+    pub shortcuts: usize,
     /// SWE over the run, when it had an assimilating ensemble.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub swe: Option<swe::SweSummary>,

@@ -7,6 +7,7 @@
 //!   path between them by Dijkstra over the chain graph (petgraph: edges only between
 //!   neighbouring waypoints, the ring closed, weight = 3-D distance).
 //! - [`circulate`]: the baseline after Casbeer et al. (2006).
+//! - [`steer`]: the `uncertainty` planner, circulation that skips what the ensemble is sure of.
 //! - [`guidance`]: Algorithm 2, constant-speed flight toward the current waypoint.
 //!
 //! Edge cases the paper leaves open (our choices):
@@ -22,6 +23,7 @@
 
 pub mod circulate;
 pub mod guidance;
+pub mod steer;
 pub mod waypoints;
 
 use nalgebra::Point3;

@@ -39,9 +39,11 @@ impl Arm {
             (PlanOn::Sws, PlannerKind::Paper) => "paper",
             (PlanOn::Sws, PlannerKind::Circulate) => "circulate",
             (PlanOn::Sws, PlannerKind::Uncertainty) => "uncertainty",
+            (PlanOn::Sws, PlannerKind::UncertaintyWaypoints) => "uncertainty-waypoints",
             (PlanOn::Swe, PlannerKind::Paper) => "ensemble:paper",
             (PlanOn::Swe, PlannerKind::Circulate) => "ensemble:circulate",
             (PlanOn::Swe, PlannerKind::Uncertainty) => "ensemble:uncertainty",
+            (PlanOn::Swe, PlannerKind::UncertaintyWaypoints) => "ensemble:uncertainty-waypoints",
         }
     }
 
@@ -69,7 +71,7 @@ impl Arm {
 
     /// Does a run of this arm carry the assimilating ensemble?
     pub fn has_ensemble(self) -> bool {
-        self.plan_on == PlanOn::Swe || self.planner == PlannerKind::Uncertainty
+        self.plan_on == PlanOn::Swe || self.planner.needs_spread()
     }
 
     /// The ensemble of a run of this arm (`None` when it has none).
@@ -85,7 +87,12 @@ mod tests {
     #[test]
     fn names_round_trip() {
         for on in [PlanOn::Sws, PlanOn::Swe] {
-            for p in [PlannerKind::Paper, PlannerKind::Circulate, PlannerKind::Uncertainty] {
+            for p in [
+                PlannerKind::Paper,
+                PlannerKind::Circulate,
+                PlannerKind::Uncertainty,
+                PlannerKind::UncertaintyWaypoints,
+            ] {
                 let a = Arm { plan_on: on, planner: p };
                 assert_eq!(Arm::parse(a.name()), Some(a));
             }
