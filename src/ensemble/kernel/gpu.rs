@@ -6,8 +6,9 @@
 //! Batches larger than one storage binding allows, or than the dispatch limits, run in chunks of
 //! whole members; more than 65535 workgroups dispatch in 2-D.
 
+use super::land::{LandInput, LandParams32, LandscapeLayers, MemberMoisture32};
 use super::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
-use super::{AdapterSummary, HuygensKernel, KernelCost, KernelInput, HUYGENS_WGSL};
+use super::{AdapterSummary, HuygensKernel, KernelCost, KernelInput, LandscapeKernel, HUYGENS_WGSL};
 use crate::error::{Error, Result};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -76,6 +77,20 @@ pub struct GpuKernel {
     noise: Option<(wgpu::Buffer, Vec<f32>)>,
     timestamps: Option<Timestamps>,
     error: Arc<Mutex<Option<String>>>,
+    /// The `huygens_landscape` entry point and its buffers (uploaded on its first run).
+    land_pipeline: wgpu::ComputePipeline,
+    land_layout: wgpu::BindGroupLayout,
+    land: Option<LandBuffers>,
+}
+
+/// The landscape mode's buffers: its uniform, the layers (with their version) and the members'
+/// moistures.
+struct LandBuffers {
+    uniform: wgpu::Buffer,
+    fuel_table: wgpu::Buffer,
+    cells: wgpu::Buffer,
+    version: u64,
+    moisture: (wgpu::Buffer, Vec<MemberMoisture32>),
 }
 
 impl GpuKernel {
@@ -139,10 +154,19 @@ impl GpuKernel {
             compilation_options: Default::default(),
             cache: None,
         });
+        let land_pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("huygens_landscape"),
+            layout: None,
+            module: &module,
+            entry_point: Some("huygens_landscape"),
+            compilation_options: Default::default(),
+            cache: None,
+        });
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(format!("the Huygens kernel does not compile on {}: {e}", info.name));
         }
         let layout = pipeline.get_bind_group_layout(0);
+        let land_layout = land_pipeline.get_bind_group_layout(0);
         let limits = device.limits();
         let binding = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size).min(u32::MAX as u64);
         // 8 bytes per vertex in the largest per-vertex binding (positions, output).
@@ -189,6 +213,9 @@ impl GpuKernel {
             noise: None,
             timestamps,
             error,
+            land_pipeline,
+            land_layout,
+            land: None,
         })
     }
 
@@ -286,12 +313,55 @@ impl GpuKernel {
         wrote
     }
 
+    /// Upload the landscape's layers when their version changed, its uniform, and the members'
+    /// moistures when they changed.
+    fn upload_land(&mut self, land: &LandInput) {
+        let (layers, version): (&LandscapeLayers, u64) = land.layers;
+        let init = |label: &str, bytes: &[u8], usage: wgpu::BufferUsages, d: &wgpu::Device| {
+            d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: if bytes.len() < 16 { &[0u8; 16][..] } else { bytes },
+                usage: usage | wgpu::BufferUsages::COPY_DST,
+            })
+        };
+        let storage = wgpu::BufferUsages::STORAGE;
+        if self.land.as_ref().is_none_or(|l| l.version != version) {
+            let d = &self.device;
+            self.land = Some(LandBuffers {
+                uniform: init("land params", bytemuck::bytes_of(&layers.params), wgpu::BufferUsages::UNIFORM, d),
+                fuel_table: init("fuel table", bytemuck::cast_slice(&layers.fuel_table), storage, d),
+                cells: init("land cells", bytemuck::cast_slice(&layers.cells), storage, d),
+                version,
+                moisture: (
+                    init("member moisture", bytemuck::cast_slice(land.moisture), storage, d),
+                    land.moisture.to_vec(),
+                ),
+            });
+        }
+        let lb = self.land.as_mut().expect("just set");
+        let p: &LandParams32 = &layers.params;
+        self.queue.write_buffer(&lb.uniform, 0, bytemuck::bytes_of(p));
+        if lb.moisture.1.as_slice() != land.moisture {
+            let buf = init("member moisture", bytemuck::cast_slice(land.moisture), storage, &self.device);
+            lb.moisture = (buf, land.moisture.to_vec());
+        }
+    }
+
     /// Run the kernel `repeats` times over the batch and read the moved positions into `out`.
-    fn step(&mut self, input: &KernelInput, out: &mut Vec<[f32; 2]>, repeats: u32) -> Result<KernelCost> {
+    fn step(
+        &mut self,
+        input: &KernelInput,
+        land: Option<&LandInput>,
+        out: &mut Vec<[f32; 2]>,
+        repeats: u32,
+    ) -> Result<KernelCost> {
         let KernelInput { batch, members, params, grid, noise } = *input;
         let mut cost = KernelCost { from_timestamps: self.timestamps.is_some(), ..Default::default() };
         let t = Instant::now();
         self.upload_shared(members, grid, noise);
+        if let Some(l) = land {
+            self.upload_land(l);
+        }
         cost.upload_s += t.elapsed().as_secs_f64();
         out.resize(batch.vertices(), [0.0; 2]);
         // Chunks of whole members that fit one binding.
@@ -304,7 +374,7 @@ impl GpuKernel {
                 m1 += 1;
             }
             let v1 = batch.offsets[m1] as usize;
-            self.chunk(batch, (m0, m1), (v0, v1), params, &mut out[v0..v1], repeats, &mut cost)?;
+            self.chunk(batch, (m0, m1), (v0, v1), params, land.is_some(), &mut out[v0..v1], repeats, &mut cost)?;
             m0 = m1;
         }
         Ok(cost)
@@ -318,6 +388,7 @@ impl GpuKernel {
         (m0, m1): (usize, usize),
         (v0, v1): (usize, usize),
         params: &StepParams32,
+        land_mode: bool,
         out: &mut [[f32; 2]],
         repeats: u32,
         cost: &mut KernelCost,
@@ -360,19 +431,32 @@ impl GpuKernel {
         fn entry(binding: u32, buffer: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
             wgpu::BindGroupEntry { binding, resource: buffer.as_entire_binding() }
         }
+        let mut entries = vec![
+            entry(0, &self.uniform),
+            entry(1, &vb.pos),
+            entry(2, self.offsets.as_ref().expect("allocated")),
+            entry(3, &vb.member),
+            entry(4, &self.members.as_ref().expect("uploaded").0),
+            entry(5, &self.field.as_ref().expect("uploaded").0),
+            entry(6, &self.noise.as_ref().expect("uploaded").0),
+            entry(7, &vb.out),
+        ];
+        let (pipeline, layout) = match (land_mode, self.land.as_ref()) {
+            (true, Some(lb)) => {
+                entries.extend([
+                    entry(8, &lb.uniform),
+                    entry(9, &lb.fuel_table),
+                    entry(10, &lb.cells),
+                    entry(11, &lb.moisture.0),
+                ]);
+                (&self.land_pipeline, &self.land_layout)
+            }
+            _ => (&self.pipeline, &self.layout),
+        };
         let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("huygens"),
-            layout: &self.layout,
-            entries: &[
-                entry(0, &self.uniform),
-                entry(1, &vb.pos),
-                entry(2, self.offsets.as_ref().expect("allocated")),
-                entry(3, &vb.member),
-                entry(4, &self.members.as_ref().expect("uploaded").0),
-                entry(5, &self.field.as_ref().expect("uploaded").0),
-                entry(6, &self.noise.as_ref().expect("uploaded").0),
-                entry(7, &vb.out),
-            ],
+            layout,
+            entries: &entries,
         });
         let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("huygens") });
         {
@@ -384,7 +468,7 @@ impl GpuKernel {
                     end_of_pass_write_index: Some(1),
                 }),
             });
-            pass.set_pipeline(&self.pipeline);
+            pass.set_pipeline(pipeline);
             pass.set_bind_group(0, &bind, &[]);
             for _ in 0..repeats {
                 pass.dispatch_workgroups(wx, wy, 1);
@@ -446,6 +530,18 @@ impl GpuKernel {
 
 impl HuygensKernel for GpuKernel {
     fn run(&mut self, input: &KernelInput, out: &mut Vec<[f32; 2]>, repeats: u32) -> Result<KernelCost> {
-        self.step(input, out, repeats)
+        self.step(input, None, out, repeats)
+    }
+}
+
+impl LandscapeKernel for GpuKernel {
+    fn run_landscape(
+        &mut self,
+        input: &KernelInput,
+        land: &LandInput,
+        out: &mut Vec<[f32; 2]>,
+        repeats: u32,
+    ) -> Result<KernelCost> {
+        self.step(input, Some(land), out, repeats)
     }
 }

@@ -1,7 +1,8 @@
 //! Stand-in for the wgpu backend in a build without the `gpu` feature: a `GpuKernel` that
 //! cannot be built, with the real one's API, so callers need no `cfg`.
 
-use super::{AdapterSummary, HuygensKernel, KernelCost, KernelInput};
+use super::land::LandInput;
+use super::{AdapterSummary, HuygensKernel, KernelCost, KernelInput, LandscapeKernel};
 use crate::error::Result;
 
 /// No value of this type exists.
@@ -30,6 +31,12 @@ impl GpuKernel {
 
 impl HuygensKernel for GpuKernel {
     fn run(&mut self, _: &KernelInput, _: &mut Vec<[f32; 2]>, _: u32) -> Result<KernelCost> {
+        match *self {}
+    }
+}
+
+impl LandscapeKernel for GpuKernel {
+    fn run_landscape(&mut self, _: &KernelInput, _: &LandInput, _: &mut Vec<[f32; 2]>, _: u32) -> Result<KernelCost> {
         match *self {}
     }
 }

@@ -159,3 +159,431 @@ fn huygens_step(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     out_pos[v] = q + params.dt_min * rate;
 }
+
+// ---------------------------------------------------------------------------------------------
+// Landscape surface fire: entry point `huygens_landscape`.
+//
+// The same step, but R, the direction of maximum spread and the length-to-breadth ratio come
+// from Rothermel's surface fire model (src/behave/surface.rs) evaluated per vertex, for the
+// member's fuel moistures, from the fuel model and terrain of the landscape cell the vertex
+// stands in. The wind (20-ft or midflame speed, direction) still comes from `field` (its R
+// channel is unused here) with the member's speed offset and rotation; the lattice's R factor
+// scales the head rate, its direction channel turns the wind. Wind and slope combine as vectors;
+// on a slope the ellipse lies on the slope plane and its horizontal projection moves the vertex
+// (src/fire/terrain.rs). Crown fire is NOT modelled here (surface fire only).
+//
+// A separate entry point (not a mode switch in Params) so the paper-fields entry above and its
+// bind group stay exactly as they were. Its CPU mirror is src/ensemble/kernel/land.rs.
+//   land                 grid of the landscape (row 0 south here, unlike the landscape files)
+//   fuel_table[k]        one row per fuel model present (Rothermel's units: lb/ft², 1/ft, Btu/lb, ft)
+//   land_cells[c]        c = iy * land_nx + ix: fuel row (NO_FUEL: cannot burn), WAF, slope, upslope
+//   member_moisture[m]   member m's fuel moistures (fractions)
+
+const NO_FUEL: u32 = 0xffffffffu;
+
+struct LandParams {
+    land_nx: u32,
+    land_ny: u32,
+    land_x0_m: f32,
+    land_y0_m: f32,
+    land_cell_m: f32,
+    // 1: cap the effective wind at 0.9 I_R (BehavePlus's default)
+    wind_limit: u32,
+    // 1: on a slope, LB from the vector sum of midflame and slope-equivalent winds (FARSITE);
+    // 0: from the effective wind (BehavePlus)
+    farsite_lb: u32,
+    land_pad: u32,
+}
+
+struct FuelRow {
+    load_1h_lb_ft2: f32,
+    load_10h_lb_ft2: f32,
+    load_100h_lb_ft2: f32,
+    load_herb_lb_ft2: f32,
+    load_woody_lb_ft2: f32,
+    sav_1h_per_ft: f32,
+    sav_herb_per_ft: f32,
+    sav_woody_per_ft: f32,
+    heat_dead_btu_lb: f32,
+    heat_live_btu_lb: f32,
+    depth_ft: f32,
+    mx_dead: f32,
+    dynamic: u32,
+    fuel_pad0: u32,
+    fuel_pad1: u32,
+    fuel_pad2: u32,
+}
+
+struct LandCell {
+    fuel_row: u32,
+    waf: f32,
+    slope_tan: f32,
+    upslope_sin: f32,
+    upslope_cos: f32,
+    cell_pad: u32,
+}
+
+struct MemberMoisture {
+    m1h: f32,
+    m10h: f32,
+    m100h: f32,
+    herb: f32,
+    woody: f32,
+    moisture_pad0: f32,
+    moisture_pad1: f32,
+    moisture_pad2: f32,
+}
+
+@group(0) @binding(8) var<uniform> land: LandParams;
+@group(0) @binding(9) var<storage, read> fuel_table: array<FuelRow>;
+@group(0) @binding(10) var<storage, read> land_cells: array<LandCell>;
+@group(0) @binding(11) var<storage, read> member_moisture: array<MemberMoisture>;
+
+struct Particle {
+    load: f32,
+    sav: f32,
+    moisture: f32,
+    heat: f32,
+}
+
+struct Category {
+    area: f32,
+    sav: f32,
+    moisture: f32,
+    heat: f32,
+    net_load: f32,
+    heat_sink: f32,
+}
+
+// What depends on the fuel and moistures only (SurfaceFuelbed), ft/min and Btu.
+struct Bed {
+    ros0: f32,
+    wind_coef: f32,
+    wind_b: f32,
+    slope_coef: f32,
+    wind_limit: f32,
+}
+
+// Albini's size classes by SAV (1/ft).
+fn size_class(sav: f32) -> u32 {
+    if (sav >= 1200.0) {
+        return 0u;
+    }
+    if (sav >= 192.0) {
+        return 1u;
+    }
+    if (sav >= 96.0) {
+        return 2u;
+    }
+    if (sav >= 48.0) {
+        return 3u;
+    }
+    if (sav >= 16.0) {
+        return 4u;
+    }
+    return 5u;
+}
+
+fn moisture_damping(moisture: f32, extinction: f32) -> f32 {
+    if (extinction <= 0.0) {
+        return 0.0;
+    }
+    let r = moisture / extinction;
+    if (r >= 1.0) {
+        return 0.0;
+    }
+    return clamp(1.0 - 2.59 * r + 5.11 * r * r - 3.52 * r * r * r, 0.0, 1.0);
+}
+
+// Surface-area-weighted sums of up to four particles (unused slots have zero load).
+fn category(p_in: array<Particle, 4>) -> Category {
+    var p = p_in;
+    var cat = Category(0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    var area = 0.0;
+    for (var i = 0u; i < 4u; i++) {
+        area += p[i].sav * p[i].load / 32.0;
+    }
+    if (area <= 0.0) {
+        return cat;
+    }
+    var cf = array<f32, 6>(0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    for (var i = 0u; i < 4u; i++) {
+        let k = size_class(p[i].sav);
+        cf[k] += p[i].sav * p[i].load / 32.0 / area;
+    }
+    cat.area = area;
+    for (var i = 0u; i < 4u; i++) {
+        let f = p[i].sav * p[i].load / 32.0 / area;
+        cat.sav += f * p[i].sav;
+        cat.moisture += f * p[i].moisture;
+        cat.heat += f * p[i].heat;
+        cat.net_load += cf[size_class(p[i].sav)] * p[i].load * 0.9445;
+        if (p[i].sav > 0.0) {
+            cat.heat_sink += f * exp(-138.0 / p[i].sav) * (250.0 + 1116.0 * p[i].moisture);
+        }
+    }
+    return cat;
+}
+
+fn fine_load(p: Particle, k: f32) -> f32 {
+    if (p.sav > 0.0) {
+        return p.load * exp(-k / p.sav);
+    }
+    return 0.0;
+}
+
+// Live moisture of extinction (fraction; 0 without live fuel).
+fn live_extinction(dead_in: array<Particle, 4>, live_in: array<Particle, 4>, mx_dead: f32) -> f32 {
+    var dead = dead_in;
+    var live = live_in;
+    var dead_fine = 0.0;
+    var dead_fine_m = 0.0;
+    var live_fine = 0.0;
+    for (var i = 0u; i < 4u; i++) {
+        let fd = fine_load(dead[i], 138.0);
+        dead_fine += fd;
+        dead_fine_m += fd * dead[i].moisture;
+        live_fine += fine_load(live[i], 500.0);
+    }
+    if (live_fine <= 0.0) {
+        return 0.0;
+    }
+    var fdm = 0.0;
+    if (dead_fine > 0.0) {
+        fdm = dead_fine_m / dead_fine;
+    }
+    let w = dead_fine / live_fine;
+    return max(2.9 * w * (1.0 - fdm / mx_dead) - 0.226, mx_dead);
+}
+
+// Rothermel's fuel bed for one fuel row at one member's moistures (zero ros0: does not burn).
+fn fuel_bed(row: FuelRow, mo: MemberMoisture) -> Bed {
+    var bed = Bed(0.0, 0.0, 1.0, 0.0, 0.0);
+    var cured = 0.0;
+    if (row.dynamic != 0u) {
+        if (mo.herb < 0.30) {
+            cured = 1.0;
+        } else if (mo.herb <= 1.20) {
+            cured = 1.333 - 1.11 * mo.herb;
+        }
+    }
+    let hd = row.heat_dead_btu_lb;
+    let hl = row.heat_live_btu_lb;
+    let dead = array<Particle, 4>(
+        Particle(row.load_1h_lb_ft2, row.sav_1h_per_ft, mo.m1h, hd),
+        Particle(row.load_10h_lb_ft2, 109.0, mo.m10h, hd),
+        Particle(row.load_100h_lb_ft2, 30.0, mo.m100h, hd),
+        Particle(row.load_herb_lb_ft2 * cured, row.sav_herb_per_ft, mo.m1h, hd),
+    );
+    let live = array<Particle, 4>(
+        Particle(row.load_herb_lb_ft2 * (1.0 - cured), row.sav_herb_per_ft, mo.herb, hl),
+        Particle(row.load_woody_lb_ft2, row.sav_woody_per_ft, mo.woody, hl),
+        Particle(0.0, 0.0, 0.0, 0.0),
+        Particle(0.0, 0.0, 0.0, 0.0),
+    );
+    let total_load = dead[0].load + dead[1].load + dead[2].load + dead[3].load + live[0].load + live[1].load;
+    if (total_load <= 0.0 || row.depth_ft <= 0.0) {
+        return bed;
+    }
+    let d = category(dead);
+    let l = category(live);
+    let total_area = d.area + l.area;
+    let fd = d.area / total_area;
+    let fl = l.area / total_area;
+    let sigma = fd * d.sav + fl * l.sav;
+    let bulk = total_load / row.depth_ft;
+    let beta = bulk / 32.0;
+    let beta_op = 3.348 * pow(sigma, -0.8189);
+    let rel = beta / beta_op;
+    let s15 = pow(sigma, 1.5);
+    let gamma_max = s15 / (495.0 + 0.0594 * s15);
+    let a = 133.0 * pow(sigma, -0.7913);
+    let gamma = gamma_max * pow(rel, a) * exp(a * (1.0 - rel));
+    let mx_live = live_extinction(dead, live, row.mx_dead);
+    // η_s = min(0.174 · 0.01^−0.19, 1)
+    let eta_s = 0.41739693;
+    let eta_dead = moisture_damping(d.moisture, row.mx_dead);
+    var eta_live = 0.0;
+    if (l.area > 0.0) {
+        eta_live = moisture_damping(l.moisture, mx_live);
+    }
+    let ir = gamma * eta_s * (d.net_load * d.heat * eta_dead + l.net_load * l.heat * eta_live);
+    let xi = exp((0.792 + 0.681 * sqrt(sigma)) * (beta + 0.1)) / (192.0 + 0.2595 * sigma);
+    let heat_sink = bulk * (fd * d.heat_sink + fl * l.heat_sink);
+    if (heat_sink > 0.0) {
+        bed.ros0 = ir * xi / heat_sink;
+    }
+    let cw = 7.47 * exp(-0.133 * pow(sigma, 0.55));
+    let e = 0.715 * exp(-3.59e-4 * sigma);
+    bed.wind_coef = cw * pow(rel, -e);
+    bed.wind_b = 0.02526 * pow(sigma, 0.54);
+    bed.slope_coef = 5.275 * pow(beta, -0.3);
+    bed.wind_limit = 0.9 * ir;
+    return bed;
+}
+
+fn wind_factor(bed: Bed, u_ft_min: f32) -> f32 {
+    if (u_ft_min > 0.0) {
+        return bed.wind_coef * pow(u_ft_min, bed.wind_b);
+    }
+    return 0.0;
+}
+
+// Midflame wind (ft/min) whose wind factor alone is phi.
+fn wind_for_factor(bed: Bed, phi: f32) -> f32 {
+    if (phi > 0.0 && bed.wind_coef > 0.0) {
+        return pow(phi / bed.wind_coef, 1.0 / bed.wind_b);
+    }
+    return 0.0;
+}
+
+fn length_to_breadth(u: f32) -> f32 {
+    let lb_raw = 0.936 * exp(0.2566 * u) + 0.461 * exp(-0.1548 * u) - 0.397;
+    return clamp(lb_raw, 1.0, max(params.lb_max, 1.0));
+}
+
+// Head rate (m/min), head direction (sin, cos of the map azimuth) and length-to-breadth ratio.
+struct SurfaceFire {
+    ros_m_min: f32,
+    head: vec2<f32>,
+    lb: f32,
+}
+
+// SurfaceFuelbed::spread: wind (midflame, m/s, toward the unit vector w) and slope (tan, upslope
+// unit vector up) rate increments added as vectors, the wind limit, the LB of the cell.
+fn surface_fire(bed: Bed, mid_m_s: f32, w: vec2<f32>, slope_tan: f32, up: vec2<f32>) -> SurfaceFire {
+    let u = max(mid_m_s, 0.0) * 196.85039; // m/s → ft/min (60 / 0.3048)
+    let r0 = bed.ros0;
+    let slope_phi = bed.slope_coef * slope_tan * slope_tan;
+    let slope_rate = r0 * slope_phi;
+    let wind_rate = r0 * wind_factor(bed, u);
+    let vx = slope_rate * up.x + wind_rate * w.x;
+    let vy = slope_rate * up.y + wind_rate * w.y;
+    let vector_rate = sqrt(vx * vx + vy * vy);
+    var head_dir = up;
+    if (vector_rate > 1e-12) {
+        head_dir = vec2<f32>(vx / vector_rate, vy / vector_rate);
+    }
+    var head = r0 + vector_rate;
+    var eff = 0.0;
+    if (r0 > 0.0) {
+        eff = wind_for_factor(bed, vector_rate / r0);
+    }
+    if (land.wind_limit != 0u && eff > bed.wind_limit) {
+        eff = bed.wind_limit;
+        head = r0 * (1.0 + wind_factor(bed, eff));
+    }
+    var lb_wind = eff;
+    if (land.farsite_lb != 0u && slope_tan > 0.0) {
+        let us = wind_for_factor(bed, slope_phi);
+        let cos_t = w.x * up.x + w.y * up.y;
+        lb_wind = sqrt(max(u * u + us * us + 2.0 * u * us * cos_t, 0.0));
+    }
+    let lb = length_to_breadth(lb_wind * 0.00508); // ft/min → m/s (0.3048 / 60)
+    return SurfaceFire(head * 0.3048, head_dir, lb);
+}
+
+// Richards' eq. (3) for the ellipse (a, b, cc) heading (s, c) and chord (xs, ys); the paper
+// entry point has the same lines inline.
+fn richards_rate(a: f32, b: f32, cc: f32, s: f32, c: f32, xs: f32, ys: f32) -> vec2<f32> {
+    let a2 = a * a;
+    let b2 = b * b;
+    let p = xs * s + ys * c;
+    let qq = xs * c - ys * s;
+    let d2 = b2 * qq * qq + a2 * p * p;
+    if (d2 > 0.0) {
+        let inv_d = 1.0 / sqrt(d2);
+        return vec2<f32>((a2 * c * p - b2 * s * qq) * inv_d + cc * s, (-a2 * s * p - b2 * c * qq) * inv_d + cc * c);
+    }
+    return vec2<f32>(0.0, 0.0);
+}
+
+@compute @workgroup_size(256)
+fn huygens_landscape(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let v = gid.y * params.row_stride + gid.x;
+    if (v >= params.vertex_count) {
+        return;
+    }
+    let m = vertex_member[v];
+    let first = member_offsets[m - params.member_base];
+    let end = member_offsets[m - params.member_base + 1u];
+    let ip = select(v - 1u, end - 1u, v == first);
+    let inx = select(v + 1u, first, v + 1u == end);
+    let q = pos[v];
+    let prev = pos[ip];
+    let next = pos[inx];
+    out_pos[v] = q;
+
+    // the landscape cell the vertex stands in; outside the landscape nothing spreads
+    let fx = floor((q.x - land.land_x0_m) / land.land_cell_m);
+    let fy = floor((q.y - land.land_y0_m) / land.land_cell_m);
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < f32(land.land_nx) && fy < f32(land.land_ny))) {
+        return;
+    }
+    let cell = land_cells[u32(fy) * land.land_nx + u32(fx)];
+    if (cell.fuel_row == NO_FUEL) {
+        return;
+    }
+    let bed = fuel_bed(fuel_table[cell.fuel_row], member_moisture[m]);
+    if (!(bed.ros0 > 0.0)) {
+        return;
+    }
+
+    // the member's wind: speed shifted (≥ 0) and direction rotated as in the paper entry point
+    let mp = members[m];
+    let f = sample_field(q);
+    let u = max(f.y + mp.wind_speed_add_m_per_s, 0.0);
+    var s = f.z * mp.dir_cos + f.w * mp.dir_sin;
+    var c = f.w * mp.dir_cos - f.z * mp.dir_sin;
+    if (params.noise_on == 2u) {
+        let d = noise_dir(m, q);
+        let sd = sin(d);
+        let cd = cos(d);
+        let s2 = s * cd + c * sd;
+        let c2 = c * cd - s * sd;
+        s = s2;
+        c = c2;
+    }
+    let up = vec2<f32>(cell.upslope_sin, cell.upslope_cos);
+    let fire = surface_fire(bed, u * cell.waf, vec2<f32>(s, c), cell.slope_tan, up);
+    let ros = max(fire.ros_m_min * mp.ros_factor * noise_factor(m, q), 0.0);
+    if (!(ros > 0.0)) {
+        return;
+    }
+
+    // EllipseParams::from_head_and_lb
+    let lb = fire.lb;
+    let r = sqrt(max(lb * lb - 1.0, 0.0));
+    let hb = (lb + r) * (lb + r);
+    let back = ros / hb;
+    let b = 0.5 * (ros + back);
+    let a = b / lb;
+    let cc = b - back;
+
+    var xs = next.x - prev.x;
+    var ys = next.y - prev.y;
+    var hs = fire.head.x;
+    var hc = fire.head.y;
+    if (cell.slope_tan > 0.0) {
+        // GroundEllipse::spread_rate: chord and axis onto the slope plane, the rate back off it
+        let cos_slope = 1.0 / sqrt(1.0 + cell.slope_tan * cell.slope_tan);
+        let k_up = 1.0 / cos_slope - 1.0;
+        let dc = up.x * xs + up.y * ys;
+        xs = xs + k_up * dc * up.x;
+        ys = ys + k_up * dc * up.y;
+        let dh = up.x * hs + up.y * hc;
+        let ax = hs + k_up * dh * up.x;
+        let ay = hc + k_up * dh * up.y;
+        let n = sqrt(ax * ax + ay * ay);
+        if (n > 0.0) {
+            hs = ax / n;
+            hc = ay / n;
+        }
+        let rate_s = richards_rate(a, b, cc, hs, hc, xs, ys);
+        let dr = up.x * rate_s.x + up.y * rate_s.y;
+        let rate = vec2<f32>(rate_s.x + (cos_slope - 1.0) * dr * up.x, rate_s.y + (cos_slope - 1.0) * dr * up.y);
+        out_pos[v] = q + params.dt_min * rate;
+        return;
+    }
+    out_pos[v] = q + params.dt_min * richards_rate(a, b, cc, hs, hc, xs, ys);
+}

@@ -14,6 +14,7 @@ pub mod gpu;
 #[cfg(not(feature = "gpu"))]
 #[path = "gpu_disabled.rs"]
 pub mod gpu;
+pub mod land;
 pub mod layout;
 pub mod verify;
 
@@ -60,6 +61,42 @@ pub struct KernelInput<'a> {
 /// `repeats` times (benches time the kernel alone that way).
 pub trait HuygensKernel {
     fn run(&mut self, input: &KernelInput, out: &mut Vec<[f32; 2]>, repeats: u32) -> Result<KernelCost>;
+}
+
+/// One Huygens step on a landscape (`huygens_landscape`: Rothermel surface fire per vertex at each
+/// member's moistures, see [`land`]); `input.grid` holds the wind, its R channel unused.
+pub trait LandscapeKernel {
+    fn run_landscape(
+        &mut self,
+        input: &KernelInput,
+        land: &land::LandInput,
+        out: &mut Vec<[f32; 2]>,
+        repeats: u32,
+    ) -> Result<KernelCost>;
+}
+
+impl LandscapeKernel for CpuKernel {
+    fn run_landscape(
+        &mut self,
+        input: &KernelInput,
+        land: &land::LandInput,
+        out: &mut Vec<[f32; 2]>,
+        repeats: u32,
+    ) -> Result<KernelCost> {
+        let t = Instant::now();
+        for _ in 0..repeats.max(1) {
+            land::huygens_step_landscape(
+                input.batch,
+                input.members,
+                input.params,
+                input.grid.0,
+                input.noise,
+                land,
+                out,
+            );
+        }
+        Ok(KernelCost { kernel_s: t.elapsed().as_secs_f64(), ..Default::default() })
+    }
 }
 
 /// The CPU mirror as a kernel.
@@ -148,6 +185,21 @@ impl HuygensKernel for Backend {
         match self {
             Backend::Cpu => CpuKernel.run(input, out, repeats),
             Backend::Gpu(k) => k.run(input, out, repeats),
+        }
+    }
+}
+
+impl LandscapeKernel for Backend {
+    fn run_landscape(
+        &mut self,
+        input: &KernelInput,
+        land: &land::LandInput,
+        out: &mut Vec<[f32; 2]>,
+        repeats: u32,
+    ) -> Result<KernelCost> {
+        match self {
+            Backend::Cpu => CpuKernel.run_landscape(input, land, out, repeats),
+            Backend::Gpu(k) => k.run_landscape(input, land, out, repeats),
         }
     }
 }

@@ -1,0 +1,833 @@
+//! Landscape surface fire in the Huygens kernel: the buffers of `huygens.wgsl`'s
+//! `huygens_landscape` entry point (`#[repr(C)]` mirrors of its structs), their packing from a
+//! [`Landscape`], and the CPU mirror of its f32 math: Rothermel's fuel bed
+//! ([`crate::behave::surface::SurfaceFuelbed::new`]) and spread
+//! ([`crate::behave::surface::SurfaceFuelbed::spread`]) per vertex, at each member's moistures,
+//! then the ground ellipse of [`crate::fire::terrain::GroundEllipse`].
+//!
+//! What the kernel does not do (the CPU landscape engine, `fire::landscape_model`, does): crown
+//! fire (surface fire only), moistures per fuel model (one set per member), stopping a move at
+//! the edge of a non-burnable cell (a vertex in a non-burnable cell or outside the landscape
+//! stands still, but a move from a burnable cell may end a step's length inside one).
+
+use super::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
+use crate::behave::fuel_models::{lookup, Fuel, FuelModel};
+use crate::behave::surface::FuelMoisture;
+use crate::behave::waf;
+use crate::fire::ellipse::{head_to_back, length_to_breadth, EllipseParams};
+use crate::fire::landscape_model::{LandscapeOptions, SlopeLb};
+use crate::fire::richards::spread_rate_sc;
+use crate::landscape::Landscape;
+use crate::math::Point;
+use bytemuck::{Pod, Zeroable};
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+
+/// `fuel_row` of a cell that cannot burn (non-burnable codes 91–99, no data, unknown codes).
+pub const NO_FUEL: u32 = u32::MAX;
+
+/// Mirror of WGSL `LandParams` (uniform, 32 bytes).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct LandParams32 {
+    pub land_nx: u32,
+    pub land_ny: u32,
+    /// South-west corner relative to the ensemble's local origin, m.
+    pub land_x0_m: f32,
+    pub land_y0_m: f32,
+    pub land_cell_m: f32,
+    /// 1: cap the effective wind at 0.9 I_R (BehavePlus's default).
+    pub wind_limit: u32,
+    /// 1: on slopes, the length-to-breadth ratio from FARSITE's wind + slope-equivalent wind.
+    pub farsite_lb: u32,
+    pub land_pad: u32,
+}
+
+/// Mirror of WGSL `FuelRow`: one fuel model in Rothermel's units (64 bytes).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct FuelRow32 {
+    pub load_1h_lb_ft2: f32,
+    pub load_10h_lb_ft2: f32,
+    pub load_100h_lb_ft2: f32,
+    pub load_herb_lb_ft2: f32,
+    pub load_woody_lb_ft2: f32,
+    pub sav_1h_per_ft: f32,
+    pub sav_herb_per_ft: f32,
+    pub sav_woody_per_ft: f32,
+    pub heat_dead_btu_lb: f32,
+    pub heat_live_btu_lb: f32,
+    pub depth_ft: f32,
+    /// Dead fuel moisture of extinction, fraction.
+    pub mx_dead: f32,
+    /// 1 for a dynamic model (herbs cure with herb moisture).
+    pub dynamic: u32,
+    pub fuel_pad0: u32,
+    pub fuel_pad1: u32,
+    pub fuel_pad2: u32,
+}
+
+impl FuelRow32 {
+    pub fn from_model(m: &FuelModel) -> Self {
+        Self {
+            load_1h_lb_ft2: m.load_1h_lb_per_ft2 as f32,
+            load_10h_lb_ft2: m.load_10h_lb_per_ft2 as f32,
+            load_100h_lb_ft2: m.load_100h_lb_per_ft2 as f32,
+            load_herb_lb_ft2: m.load_herb_lb_per_ft2 as f32,
+            load_woody_lb_ft2: m.load_woody_lb_per_ft2 as f32,
+            sav_1h_per_ft: m.sav_1h_per_ft as f32,
+            sav_herb_per_ft: m.sav_herb_per_ft as f32,
+            sav_woody_per_ft: m.sav_woody_per_ft as f32,
+            heat_dead_btu_lb: m.heat_dead_btu_per_lb as f32,
+            heat_live_btu_lb: m.heat_live_btu_per_lb as f32,
+            depth_ft: m.depth_ft as f32,
+            mx_dead: (m.mx_dead_pct / 100.0) as f32,
+            dynamic: m.dynamic as u32,
+            fuel_pad0: 0,
+            fuel_pad1: 0,
+            fuel_pad2: 0,
+        }
+    }
+}
+
+/// Mirror of WGSL `LandCell` (24 bytes).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct LandCell32 {
+    /// Row of the fuel table, or [`NO_FUEL`].
+    pub fuel_row: u32,
+    /// Midflame / 20-ft wind (1 when the weather's wind is midflame already).
+    pub waf: f32,
+    /// rise / run, ≥ 0.
+    pub slope_tan: f32,
+    /// Horizontal unit vector pointing upslope (aspect + 180°), (sin, cos) of its azimuth.
+    pub upslope_sin: f32,
+    pub upslope_cos: f32,
+    pub cell_pad: u32,
+}
+
+/// Mirror of WGSL `MemberMoisture`: one member's fuel moistures, fractions (32 bytes).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct MemberMoisture32 {
+    pub m1h: f32,
+    pub m10h: f32,
+    pub m100h: f32,
+    pub herb: f32,
+    pub woody: f32,
+    pub moisture_pad0: f32,
+    pub moisture_pad1: f32,
+    pub moisture_pad2: f32,
+}
+
+impl MemberMoisture32 {
+    /// From percentages.
+    pub fn from_pct(m: &FuelMoisture) -> Self {
+        let f = |pct: f64| (pct / 100.0) as f32;
+        Self {
+            m1h: f(m.m1h_pct),
+            m10h: f(m.m10h_pct),
+            m100h: f(m.m100h_pct),
+            herb: f(m.herb_pct),
+            woody: f(m.woody_pct),
+            moisture_pad0: 0.0,
+            moisture_pad1: 0.0,
+            moisture_pad2: 0.0,
+        }
+    }
+}
+
+/// The landscape as the kernel reads it: fuel table, cells (row 0 south), grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LandscapeLayers {
+    pub params: LandParams32,
+    pub fuel_table: Vec<FuelRow32>,
+    /// Fuel code of each table row (for messages and tests).
+    pub fuel_codes: Vec<u16>,
+    pub cells: Vec<LandCell32>,
+}
+
+impl LandscapeLayers {
+    /// Pack `land` relative to the local `origin`. The WAF is `opt.waf`, 1 when the wind is
+    /// midflame, else computed per cell as the CPU landscape engine does (unsheltered from the
+    /// fuel depth; sheltered under a canopy when the landscape has canopy layers and
+    /// `opt.crown_fire`, as `LandscapeFire` gives it its stand). `opt.crown_fire` adds no crown
+    /// fire here: the kernel has surface fire only.
+    pub fn from_landscape(land: &Landscape, origin: Point, opt: &LandscapeOptions) -> Self {
+        let mut rows: BTreeMap<u16, u32> = BTreeMap::new();
+        let mut fuel_table = Vec::new();
+        let mut fuel_codes = Vec::new();
+        let mut models: BTreeMap<u16, Option<FuelModel>> = BTreeMap::new();
+        for &code in &land.fuel_model {
+            models.entry(code).or_insert_with(|| match (code, lookup(&code.to_string())) {
+                (0, _) => None,
+                (_, Some(Fuel::Burnable(m))) => Some(m),
+                _ => None,
+            });
+        }
+        for (&code, m) in &models {
+            if let Some(m) = m {
+                rows.insert(code, fuel_table.len() as u32);
+                fuel_table.push(FuelRow32::from_model(m));
+                fuel_codes.push(code);
+            }
+        }
+        let g = &land.grid;
+        let mut cells = Vec::with_capacity(g.len());
+        for iy in 0..g.nrows {
+            // kernel row iy (from the south) is landscape row nrows − 1 − iy (row 0 north)
+            let row = g.nrows - 1 - iy;
+            for col in 0..g.ncols {
+                let c = land.cell(row * g.ncols + col);
+                let Some(&fuel_row) = rows.get(&c.fuel_model) else {
+                    cells.push(LandCell32 {
+                        fuel_row: NO_FUEL,
+                        waf: 0.0,
+                        slope_tan: 0.0,
+                        upslope_sin: 0.0,
+                        upslope_cos: 1.0,
+                        cell_pad: 0,
+                    });
+                    continue;
+                };
+                let depth_ft = models[&c.fuel_model].as_ref().map_or(1.0, |m| m.depth_ft);
+                let waf = if opt.wind_is_midflame {
+                    1.0
+                } else if let Some(w) = opt.waf {
+                    w
+                } else {
+                    let ok = |v: f32| v.is_finite() && v > 0.0;
+                    let canopy = (opt.crown_fire
+                        && land.has_canopy
+                        && ok(c.canopy_cover_pct)
+                        && ok(c.canopy_height_m)
+                        && ok(c.canopy_bulk_density_kg_per_m3))
+                    .then(|| {
+                        let h = c.canopy_height_m as f64;
+                        let base = if c.canopy_base_height_m.is_finite() {
+                            c.canopy_base_height_m.max(0.0) as f64
+                        } else {
+                            0.0
+                        };
+                        waf::Canopy {
+                            cover_pct: c.canopy_cover_pct as f64,
+                            height_m: h,
+                            crown_ratio: ((h - base) / h).clamp(0.0, 1.0),
+                        }
+                    })
+                    .unwrap_or_default();
+                    waf::wind_adjustment_factor(depth_ft.max(0.01), &canopy)
+                };
+                let slope_pct = if c.slope_pct.is_finite() { c.slope_pct.max(0.0) as f64 } else { 0.0 };
+                let aspect = if c.aspect_deg.is_finite() { c.aspect_deg as f64 } else { 0.0 };
+                let (us, uc) = (aspect + 180.0).to_radians().sin_cos();
+                cells.push(LandCell32 {
+                    fuel_row,
+                    waf: waf as f32,
+                    slope_tan: (slope_pct / 100.0) as f32,
+                    upslope_sin: us as f32,
+                    upslope_cos: uc as f32,
+                    cell_pad: 0,
+                });
+            }
+        }
+        let params = LandParams32 {
+            land_nx: g.ncols as u32,
+            land_ny: g.nrows as u32,
+            land_x0_m: (g.x_min_m - origin.x) as f32,
+            land_y0_m: (g.y_min_m - origin.y) as f32,
+            land_cell_m: g.cell_m as f32,
+            wind_limit: opt.surface.wind_limit as u32,
+            farsite_lb: (opt.slope_lb == SlopeLb::Farsite) as u32,
+            land_pad: 0,
+        };
+        Self { params, fuel_table, fuel_codes, cells }
+    }
+}
+
+/// What a landscape kernel run reads besides [`super::KernelInput`]: the layers with their
+/// version (a GPU backend re-uploads them only when it changes) and every member's moistures
+/// (indexed by global member, as `members`).
+#[derive(Debug, Clone, Copy)]
+pub struct LandInput<'a> {
+    pub layers: (&'a LandscapeLayers, u64),
+    pub moisture: &'a [MemberMoisture32],
+}
+
+// ---- CPU mirror of the shader's Rothermel (f32, same operations in the same order) ----
+
+#[derive(Debug, Clone, Copy, Default)]
+struct Particle {
+    load: f32,
+    sav: f32,
+    moisture: f32,
+    heat: f32,
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+struct Category {
+    area: f32,
+    sav: f32,
+    moisture: f32,
+    heat: f32,
+    net_load: f32,
+    heat_sink: f32,
+}
+
+/// `Bed` of the shader: what depends on the fuel and the moistures only (ft/min, Btu).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bed32 {
+    pub ros0_ft_per_min: f32,
+    pub wind_coef: f32,
+    pub wind_b: f32,
+    pub slope_coef: f32,
+    pub wind_limit_ft_per_min: f32,
+}
+
+fn size_class(sav: f32) -> usize {
+    match sav {
+        s if s >= 1200.0 => 0,
+        s if s >= 192.0 => 1,
+        s if s >= 96.0 => 2,
+        s if s >= 48.0 => 3,
+        s if s >= 16.0 => 4,
+        _ => 5,
+    }
+}
+
+fn moisture_damping(moisture: f32, extinction: f32) -> f32 {
+    if extinction <= 0.0 {
+        return 0.0;
+    }
+    let r = moisture / extinction;
+    if r >= 1.0 {
+        return 0.0;
+    }
+    (1.0 - 2.59 * r + 5.11 * r * r - 3.52 * r * r * r).clamp(0.0, 1.0)
+}
+
+fn category(p: &[Particle; 4]) -> Category {
+    let mut area = 0.0f32;
+    for x in p {
+        area += x.sav * x.load / 32.0;
+    }
+    if area <= 0.0 {
+        return Category::default();
+    }
+    let mut cf = [0.0f32; 6];
+    for x in p {
+        cf[size_class(x.sav)] += x.sav * x.load / 32.0 / area;
+    }
+    let mut c = Category { area, ..Category::default() };
+    for x in p {
+        let f = x.sav * x.load / 32.0 / area;
+        c.sav += f * x.sav;
+        c.moisture += f * x.moisture;
+        c.heat += f * x.heat;
+        c.net_load += cf[size_class(x.sav)] * x.load * 0.9445;
+        if x.sav > 0.0 {
+            c.heat_sink += f * (-138.0 / x.sav).exp() * (250.0 + 1116.0 * x.moisture);
+        }
+    }
+    c
+}
+
+fn fine_load(p: &Particle, k: f32) -> f32 {
+    if p.sav > 0.0 {
+        p.load * (-k / p.sav).exp()
+    } else {
+        0.0
+    }
+}
+
+fn live_extinction(dead: &[Particle; 4], live: &[Particle; 4], mx_dead: f32) -> f32 {
+    let (mut dead_fine, mut dead_fine_m, mut live_fine) = (0.0f32, 0.0f32, 0.0f32);
+    for i in 0..4 {
+        let fd = fine_load(&dead[i], 138.0);
+        dead_fine += fd;
+        dead_fine_m += fd * dead[i].moisture;
+        live_fine += fine_load(&live[i], 500.0);
+    }
+    if live_fine <= 0.0 {
+        return 0.0;
+    }
+    let fdm = if dead_fine > 0.0 { dead_fine_m / dead_fine } else { 0.0 };
+    let w = dead_fine / live_fine;
+    (2.9 * w * (1.0 - fdm / mx_dead) - 0.226).max(mx_dead)
+}
+
+/// η_s = min(0.174 · 0.01^−0.19, 1), the shader's literal.
+pub const ETA_S: f32 = 0.417_396_93;
+
+/// `fuel_bed` of the shader.
+pub fn fuel_bed(row: &FuelRow32, mo: &MemberMoisture32) -> Bed32 {
+    let mut bed =
+        Bed32 { ros0_ft_per_min: 0.0, wind_coef: 0.0, wind_b: 1.0, slope_coef: 0.0, wind_limit_ft_per_min: 0.0 };
+    let cured = if row.dynamic == 0 {
+        0.0
+    } else if mo.herb < 0.30 {
+        1.0
+    } else if mo.herb <= 1.20 {
+        1.333 - 1.11 * mo.herb
+    } else {
+        0.0
+    };
+    let (hd, hl) = (row.heat_dead_btu_lb, row.heat_live_btu_lb);
+    let p = |load, sav, moisture, heat| Particle { load, sav, moisture, heat };
+    let dead = [
+        p(row.load_1h_lb_ft2, row.sav_1h_per_ft, mo.m1h, hd),
+        p(row.load_10h_lb_ft2, 109.0, mo.m10h, hd),
+        p(row.load_100h_lb_ft2, 30.0, mo.m100h, hd),
+        p(row.load_herb_lb_ft2 * cured, row.sav_herb_per_ft, mo.m1h, hd),
+    ];
+    let live = [
+        p(row.load_herb_lb_ft2 * (1.0 - cured), row.sav_herb_per_ft, mo.herb, hl),
+        p(row.load_woody_lb_ft2, row.sav_woody_per_ft, mo.woody, hl),
+        Particle::default(),
+        Particle::default(),
+    ];
+    let total_load = dead[0].load + dead[1].load + dead[2].load + dead[3].load + live[0].load + live[1].load;
+    if total_load <= 0.0 || row.depth_ft <= 0.0 {
+        return bed;
+    }
+    let (d, l) = (category(&dead), category(&live));
+    let total_area = d.area + l.area;
+    let (fd, fl) = (d.area / total_area, l.area / total_area);
+    let sigma = fd * d.sav + fl * l.sav;
+    let bulk = total_load / row.depth_ft;
+    let beta = bulk / 32.0;
+    let beta_op = 3.348 * sigma.powf(-0.8189);
+    let rel = beta / beta_op;
+    let s15 = sigma.powf(1.5);
+    let gamma_max = s15 / (495.0 + 0.0594 * s15);
+    let a = 133.0 * sigma.powf(-0.7913);
+    let gamma = gamma_max * rel.powf(a) * (a * (1.0 - rel)).exp();
+    let mx_live = live_extinction(&dead, &live, row.mx_dead);
+    let eta_dead = moisture_damping(d.moisture, row.mx_dead);
+    let eta_live = if l.area > 0.0 { moisture_damping(l.moisture, mx_live) } else { 0.0 };
+    let ir = gamma * ETA_S * (d.net_load * d.heat * eta_dead + l.net_load * l.heat * eta_live);
+    let xi = ((0.792 + 0.681 * sigma.sqrt()) * (beta + 0.1)).exp() / (192.0 + 0.2595 * sigma);
+    let heat_sink = bulk * (fd * d.heat_sink + fl * l.heat_sink);
+    if heat_sink > 0.0 {
+        bed.ros0_ft_per_min = ir * xi / heat_sink;
+    }
+    let cw = 7.47 * (-0.133 * sigma.powf(0.55)).exp();
+    let e = 0.715 * (-3.59e-4 * sigma).exp();
+    bed.wind_coef = cw * rel.powf(-e);
+    bed.wind_b = 0.02526 * sigma.powf(0.54);
+    bed.slope_coef = 5.275 * beta.powf(-0.3);
+    bed.wind_limit_ft_per_min = 0.9 * ir;
+    bed
+}
+
+fn wind_factor(bed: &Bed32, u_ft_per_min: f32) -> f32 {
+    if u_ft_per_min > 0.0 {
+        bed.wind_coef * u_ft_per_min.powf(bed.wind_b)
+    } else {
+        0.0
+    }
+}
+
+fn wind_for_factor(bed: &Bed32, phi: f32) -> f32 {
+    if phi > 0.0 && bed.wind_coef > 0.0 {
+        (phi / bed.wind_coef).powf(1.0 / bed.wind_b)
+    } else {
+        0.0
+    }
+}
+
+/// `SurfaceFire` of the shader: head rate m/min, head direction (sin, cos of its azimuth), LB.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfaceFire32 {
+    pub ros_m_per_min: f32,
+    pub head: [f32; 2],
+    pub lb: f32,
+}
+
+/// `surface_fire` of the shader: midflame wind `mid_m_s` toward the unit vector `w`, slope
+/// `slope_tan` rising toward the unit vector `up`.
+pub fn surface_fire(
+    bed: &Bed32,
+    mid_m_s: f32,
+    w: [f32; 2],
+    slope_tan: f32,
+    up: [f32; 2],
+    land: &LandParams32,
+    lb_max: f32,
+) -> SurfaceFire32 {
+    let u = mid_m_s.max(0.0) * 196.850_39;
+    let r0 = bed.ros0_ft_per_min;
+    let slope_phi = bed.slope_coef * slope_tan * slope_tan;
+    let slope_rate = r0 * slope_phi;
+    let wind_rate = r0 * wind_factor(bed, u);
+    let vx = slope_rate * up[0] + wind_rate * w[0];
+    let vy = slope_rate * up[1] + wind_rate * w[1];
+    let vector_rate = (vx * vx + vy * vy).sqrt();
+    let head_dir = if vector_rate > 1e-12 { [vx / vector_rate, vy / vector_rate] } else { up };
+    let mut head = r0 + vector_rate;
+    let mut eff = if r0 > 0.0 { wind_for_factor(bed, vector_rate / r0) } else { 0.0 };
+    if land.wind_limit != 0 && eff > bed.wind_limit_ft_per_min {
+        eff = bed.wind_limit_ft_per_min;
+        head = r0 * (1.0 + wind_factor(bed, eff));
+    }
+    let mut lb_wind = eff;
+    if land.farsite_lb != 0 && slope_tan > 0.0 {
+        let us = wind_for_factor(bed, slope_phi);
+        let cos_t = w[0] * up[0] + w[1] * up[1];
+        lb_wind = (u * u + us * us + 2.0 * u * us * cos_t).max(0.0).sqrt();
+    }
+    let lb = length_to_breadth(lb_wind * 0.005_08, lb_max);
+    SurfaceFire32 { ros_m_per_min: head * 0.3048, head: head_dir, lb }
+}
+
+/// The body of `huygens_landscape` for one vertex: its new position.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn landscape_vertex(
+    q: [f32; 2],
+    prev: [f32; 2],
+    next: [f32; 2],
+    m: u32,
+    mp: &Member32,
+    params: &StepParams32,
+    grid: &FieldGrid,
+    noise: Option<&NoiseLattice>,
+    layers: &LandscapeLayers,
+    mo: &MemberMoisture32,
+) -> [f32; 2] {
+    use super::cpu::{floor, noise_dir, noise_factor, sample_field};
+    let lp = &layers.params;
+    let fx = floor((q[0] - lp.land_x0_m) / lp.land_cell_m);
+    let fy = floor((q[1] - lp.land_y0_m) / lp.land_cell_m);
+    if !(fx >= 0.0 && fy >= 0.0 && fx < lp.land_nx as f32 && fy < lp.land_ny as f32) {
+        return q;
+    }
+    let cell = &layers.cells[(fy as u32 * lp.land_nx + fx as u32) as usize];
+    if cell.fuel_row == NO_FUEL {
+        return q;
+    }
+    let bed = fuel_bed(&layers.fuel_table[cell.fuel_row as usize], mo);
+    if !(bed.ros0_ft_per_min > 0.0) {
+        return q;
+    }
+    let f = sample_field(grid, q);
+    let u = (f[1] + mp.wind_speed_add_m_per_s).max(0.0);
+    let mut s = f[2] * mp.dir_cos + f[3] * mp.dir_sin;
+    let mut c = f[3] * mp.dir_cos - f[2] * mp.dir_sin;
+    if params.noise_on == 2 {
+        let d = noise_dir(noise, m, q);
+        let (sd, cd) = (d.sin(), d.cos());
+        (s, c) = (s * cd + c * sd, c * cd - s * sd);
+    }
+    let up = [cell.upslope_sin, cell.upslope_cos];
+    let fire = surface_fire(&bed, u * cell.waf, [s, c], cell.slope_tan, up, lp, params.lb_max);
+    let ros = (fire.ros_m_per_min * mp.ros_factor * noise_factor(noise, m, q)).max(0.0);
+    if !(ros > 0.0) {
+        return q;
+    }
+    let lb = fire.lb;
+    let back = ros / head_to_back(lb);
+    let b = 0.5 * (ros + back);
+    let e = EllipseParams { a: b / lb, b, c: b - back };
+    let (mut xs, mut ys) = (next[0] - prev[0], next[1] - prev[1]);
+    let [mut hs, mut hc] = fire.head;
+    if cell.slope_tan > 0.0 {
+        let cos_slope = 1.0 / (1.0 + cell.slope_tan * cell.slope_tan).sqrt();
+        let k_up = 1.0 / cos_slope - 1.0;
+        let dc = up[0] * xs + up[1] * ys;
+        xs += k_up * dc * up[0];
+        ys += k_up * dc * up[1];
+        let dh = up[0] * hs + up[1] * hc;
+        let (ax, ay) = (hs + k_up * dh * up[0], hc + k_up * dh * up[1]);
+        let n = (ax * ax + ay * ay).sqrt();
+        if n > 0.0 {
+            (hs, hc) = (ax / n, ay / n);
+        }
+        let rs = spread_rate_sc(xs, ys, &e, hs, hc);
+        let dr = up[0] * rs[0] + up[1] * rs[1];
+        let rate = [rs[0] + (cos_slope - 1.0) * dr * up[0], rs[1] + (cos_slope - 1.0) * dr * up[1]];
+        return [q[0] + params.dt_min * rate[0], q[1] + params.dt_min * rate[1]];
+    }
+    let rate = spread_rate_sc(xs, ys, &e, hs, hc);
+    [q[0] + params.dt_min * rate[0], q[1] + params.dt_min * rate[1]]
+}
+
+/// Step every vertex of `batch` on the landscape into `out_pos` (resized), rayon over vertices.
+pub fn huygens_step_landscape(
+    batch: &Batch,
+    members: &[Member32],
+    params: &StepParams32,
+    grid: &FieldGrid,
+    noise: Option<&NoiseLattice>,
+    land: &LandInput,
+    out_pos: &mut Vec<[f32; 2]>,
+) {
+    out_pos.resize(batch.pos.len(), [0.0; 2]);
+    let noise = if params.noise_on != 0 { noise } else { None };
+    let layers = land.layers.0;
+    out_pos.par_chunks_mut(4096).enumerate().for_each(|(k, chunk)| {
+        let v0 = k * 4096;
+        for (j, out) in chunk.iter_mut().enumerate() {
+            let v = v0 + j;
+            let m = batch.vertex_member[v];
+            let [ip, inx] = Batch::neighbours(&batch.offsets, m - batch.member_base, v as u32);
+            *out = landscape_vertex(
+                batch.pos[v],
+                batch.pos[ip as usize],
+                batch.pos[inx as usize],
+                m,
+                &members[m as usize],
+                params,
+                grid,
+                noise,
+                layers,
+                &land.moisture[m as usize],
+            );
+        }
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::behave::surface::{SiteInputs, SurfaceFuelbed, SurfaceOptions};
+    use crate::fire::fronts::SpreadModel;
+    use crate::fire::landscape_model::LandscapeFire;
+    use crate::landscape::LandscapeGrid;
+    use crate::weather::{MoistureTable, Weather};
+
+    fn model(code: &str) -> FuelModel {
+        match lookup(code) {
+            Some(Fuel::Burnable(m)) => m,
+            other => panic!("{code}: {other:?}"),
+        }
+    }
+
+    fn moisture(m: [f64; 5]) -> FuelMoisture {
+        FuelMoisture { m1h_pct: m[0], m10h_pct: m[1], m100h_pct: m[2], herb_pct: m[3], woody_pct: m[4] }
+    }
+
+    fn land_params(farsite_lb: bool) -> LandParams32 {
+        LandParams32 {
+            land_nx: 1,
+            land_ny: 1,
+            land_x0_m: 0.0,
+            land_y0_m: 0.0,
+            land_cell_m: 1.0,
+            wind_limit: 1,
+            farsite_lb: farsite_lb as u32,
+            land_pad: 0,
+        }
+    }
+
+    fn sin_cos_deg(deg: f64) -> [f32; 2] {
+        let (s, c) = deg.to_radians().sin_cos();
+        [s as f32, c as f32]
+    }
+
+    #[test]
+    fn eta_s_is_the_f64_expression() {
+        let e = (0.174f64 * 0.01f64.powf(-0.19)).min(1.0);
+        assert!((ETA_S as f64 - e).abs() < 1e-7, "{e}");
+        assert_eq!(196.850_39f32, (60.0 / 0.3048) as f32);
+        assert_eq!(0.005_08f32, (0.3048 / 60.0) as f32);
+    }
+
+    /// The f32 Rothermel of the kernel (through its CPU mirror) against `behave::surface` in f64:
+    /// head rate, direction of maximum spread and length-to-breadth ratio.
+    #[test]
+    fn mirror_rothermel_matches_behave_surface() {
+        let (mut worst_ros, mut worst_dir_deg, mut worst_lb, mut cases) = (0.0f64, 0.0f64, 0.0f64, 0);
+        let models = ["GR2", "TU5", "1", "4", "SH5", "GS2", "TL3", "10"];
+        let moistures = [[3.0, 4.0, 5.0, 30.0, 60.0], [6.0, 7.0, 8.0, 60.0, 90.0], [10.0, 11.0, 12.0, 120.0, 150.0]];
+        for code in models {
+            let fm = model(code);
+            let row = FuelRow32::from_model(&fm);
+            for mo in moistures {
+                let mo = moisture(mo);
+                let bed64 = SurfaceFuelbed::new(&fm, &mo);
+                let bed32 = fuel_bed(&row, &MemberMoisture32::from_pct(&mo));
+                for wind in [0.0, 1.5, 4.0, 9.0] {
+                    for (slope, aspect, from) in
+                        [(0.0, 0.0, 225.0), (25.0, 135.0, 0.0), (70.0, 250.0, 90.0), (40.0, 180.0, 180.0)]
+                    {
+                        let site = SiteInputs {
+                            wind_midflame_m_per_s: wind,
+                            wind_from_deg: from,
+                            slope_pct: slope,
+                            aspect_deg: aspect,
+                        };
+                        let want = bed64.spread(&site, &SurfaceOptions::default());
+                        let got = surface_fire(
+                            &bed32,
+                            wind as f32,
+                            sin_cos_deg(from + 180.0),
+                            (slope / 100.0) as f32,
+                            sin_cos_deg(aspect + 180.0),
+                            &land_params(false),
+                            8.0,
+                        );
+                        let r = want.ros_head_m_per_min;
+                        if r == 0.0 {
+                            assert_eq!(got.ros_m_per_min, 0.0, "{code} {mo:?}");
+                            continue;
+                        }
+                        cases += 1;
+                        let rel = (got.ros_m_per_min as f64 - r).abs() / r;
+                        worst_ros = worst_ros.max(rel);
+                        assert!(rel < 5e-3, "{code} {mo:?} wind {wind} slope {slope}: {} vs {r}", got.ros_m_per_min);
+                        let rel_lb = (got.lb as f64 - want.length_to_breadth).abs() / want.length_to_breadth;
+                        worst_lb = worst_lb.max(rel_lb);
+                        assert!(
+                            rel_lb < 5e-3,
+                            "{code} wind {wind} slope {slope}: LB {} vs {}",
+                            got.lb,
+                            want.length_to_breadth
+                        );
+                        if wind > 0.0 || slope > 0.0 {
+                            let got_deg = (got.head[0] as f64).atan2(got.head[1] as f64).to_degrees();
+                            let d = (got_deg - want.direction_max_spread_deg).rem_euclid(360.0);
+                            let d = d.min(360.0 - d);
+                            worst_dir_deg = worst_dir_deg.max(d);
+                            assert!(
+                                d < 0.05,
+                                "{code} wind {wind} slope {slope}: {got_deg} vs {}",
+                                want.direction_max_spread_deg
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        eprintln!(
+            "mirror vs behave: {cases} burning cases, max rel. head ROS error {worst_ros:.2e}, LB {worst_lb:.2e}, direction {worst_dir_deg:.2e} deg"
+        );
+        assert!(cases > 300);
+    }
+
+    fn demo_like(fuel: u16, slope: f32, aspect: f32) -> Landscape {
+        let grid = LandscapeGrid { ncols: 8, nrows: 6, x_min_m: 1000.0, y_min_m: 2000.0, cell_m: 30.0 };
+        Landscape::uniform(grid, fuel, slope, aspect)
+    }
+
+    /// One vertex step of the mirror against the f64 landscape engine's ground ellipse (surface
+    /// fire only): WAF, slope vectoring, FARSITE's LB and the slope-plane projection.
+    #[test]
+    fn mirror_step_matches_the_landscape_engine() {
+        let mo = moisture([6.0, 7.0, 8.0, 60.0, 90.0]);
+        let mut worst = 0.0f64;
+        for (fuel, slope, aspect, wind, from) in [
+            (102u16, 0.0f32, 0.0f32, 6.0, 225.0),
+            (165, 45.0, 200.0, 4.0, 300.0),
+            (145, 80.0, 90.0, 8.0, 10.0),
+            (1, 30.0, 0.0, 0.0, 0.0),
+        ] {
+            let land = demo_like(fuel, slope, aspect);
+            let weather = Weather::constant(wind, from);
+            let table = MoistureTable::uniform(mo);
+            let opt = LandscapeOptions { crown_fire: false, ..LandscapeOptions::default() };
+            let mut lf = LandscapeFire::new(&land, &weather, &table, opt);
+            let origin = Point::new(1100.0, 2080.0);
+            let layers = LandscapeLayers::from_landscape(&land, origin, &opt);
+            let grid = FieldGrid::uniform(0.0, wind as f32, ((from + 180.0) as f32).to_radians());
+            let params = StepParams32 {
+                vertex_count: 0,
+                dt_min: 1.0,
+                lb_max: 8.0,
+                field_nx: 1,
+                field_ny: 1,
+                field_x0_m: 0.0,
+                field_y0_m: 0.0,
+                field_cell_m: 1.0,
+                noise_nx: 2,
+                noise_ny: 2,
+                noise_x0_m: 0.0,
+                noise_y0_m: 0.0,
+                noise_spacing_m: 1.0,
+                noise_on: 0,
+                row_stride: 0,
+                member_base: 0,
+            };
+            let q = [3.0f32, 4.0];
+            let ge = lf.ellipse_at(origin.x + q[0] as f64, origin.y + q[1] as f64, 0.0);
+            for k in 0..16 {
+                let a = k as f64 * std::f64::consts::TAU / 16.0;
+                let chord = [a.cos() as f32 * 2.0, a.sin() as f32 * 2.0];
+                let prev = [q[0] - chord[0] / 2.0, q[1] - chord[1] / 2.0];
+                let next = [q[0] + chord[0] / 2.0, q[1] + chord[1] / 2.0];
+                let out = landscape_vertex(
+                    q,
+                    prev,
+                    next,
+                    0,
+                    &Member32::IDENTITY,
+                    &params,
+                    &grid,
+                    None,
+                    &layers,
+                    &MemberMoisture32::from_pct(&mo),
+                );
+                let want = ge.spread_rate((next[0] - prev[0]) as f64, (next[1] - prev[1]) as f64);
+                let got = [(out[0] - q[0]) as f64, (out[1] - q[1]) as f64];
+                let err = (got[0] - want.x).hypot(got[1] - want.y) / want.norm().max(1e-3);
+                worst = worst.max(err);
+                assert!(err < 5e-3, "fuel {fuel} slope {slope} k {k}: {got:?} vs {want:?}");
+            }
+        }
+        eprintln!("mirror step vs landscape engine: max rel. error {worst:.2e}");
+    }
+
+    #[test]
+    fn non_burnable_and_outside_stand_still() {
+        let mut land = demo_like(102, 0.0, 0.0);
+        land.fuel_model[0] = 98; // north-west cell: water
+        land.fuel_model[1] = 0; // no data
+        let opt = LandscapeOptions::default();
+        let layers = LandscapeLayers::from_landscape(&land, Point::new(1000.0, 2000.0), &opt);
+        assert_eq!(layers.fuel_codes, vec![102]);
+        // landscape row 0 (north) is the kernel's last row
+        let top = (land.grid.nrows - 1) * land.grid.ncols;
+        assert_eq!(layers.cells[top].fuel_row, NO_FUEL);
+        assert_eq!(layers.cells[top + 1].fuel_row, NO_FUEL);
+        assert_eq!(layers.cells[0].fuel_row, 0);
+        assert!((layers.cells[0].waf - waf::unsheltered(1.0) as f32).abs() < 1e-6);
+        let mut params = StepParams32::zeroed();
+        params.dt_min = 1.0;
+        params.lb_max = 8.0;
+        params.field_nx = 1;
+        params.field_ny = 1;
+        params.field_cell_m = 1.0;
+        let grid = FieldGrid::uniform(0.0, 5.0, 0.3);
+        let mo = MemberMoisture32::from_pct(&moisture([6.0, 7.0, 8.0, 60.0, 90.0]));
+        let step = |q: [f32; 2]| {
+            landscape_vertex(
+                q,
+                [q[0], q[1] - 1.0],
+                [q[0], q[1] + 1.0],
+                0,
+                &Member32::IDENTITY,
+                &params,
+                &grid,
+                None,
+                &layers,
+                &mo,
+            )
+        };
+        // in the water cell (x 0..30, y 150..180 from the corner), outside, and in grass
+        assert_eq!(step([10.0, 170.0]), [10.0, 170.0]);
+        assert_eq!(step([40.0, 170.0]), [40.0, 170.0]);
+        assert_eq!(step([-5.0, 10.0]), [-5.0, 10.0]);
+        assert_eq!(step([10.0, 190.0]), [10.0, 190.0]);
+        assert_ne!(step([10.0, 10.0]), [10.0, 10.0]);
+    }
+
+    #[test]
+    fn wetter_members_spread_slower() {
+        let row = FuelRow32::from_model(&model("GR2"));
+        let dry = fuel_bed(&row, &MemberMoisture32::from_pct(&moisture([4.0, 5.0, 6.0, 40.0, 70.0])));
+        let wet = fuel_bed(&row, &MemberMoisture32::from_pct(&moisture([12.0, 13.0, 14.0, 90.0, 120.0])));
+        assert!(dry.ros0_ft_per_min > wet.ros0_ft_per_min && wet.ros0_ft_per_min > 0.0);
+        let out = fuel_bed(&row, &MemberMoisture32::from_pct(&moisture([16.0, 17.0, 18.0, 200.0, 200.0])));
+        assert_eq!(out.ros0_ft_per_min, 0.0, "above the dead extinction moisture (15 %)");
+    }
+}
