@@ -178,3 +178,49 @@ pub fn verify_gpu(k: &mut GpuKernel) -> crate::error::Result<Vec<VerifyCase>> {
     }
     Ok(out)
 }
+
+/// A random case of the landscape mode: [`random_case_with`]'s rings, members, wind grid and
+/// lattice, on a random landscape (fuel models of several kinds, non-burnable and no-data cells,
+/// slopes to 100 %, any aspect) and random member moistures.
+pub struct LandscapeCase {
+    pub batch: Batch,
+    pub members: Vec<Member32>,
+    pub params: StepParams32,
+    pub grid: FieldGrid,
+    pub noise: Option<NoiseLattice>,
+    pub layers: super::land::LandscapeLayers,
+    pub moisture: Vec<super::land::MemberMoisture32>,
+}
+
+/// [`LandscapeCase`] for `seed`.
+pub fn random_landscape_case(seed: u64, members: usize, channels: u32) -> LandscapeCase {
+    use crate::behave::surface::FuelMoisture;
+    use crate::fire::landscape_model::LandscapeOptions;
+    use crate::landscape::{Landscape, LandscapeGrid};
+    let (batch, ms, params, grid, noise) = random_case_with(seed, members, channels);
+    let mut r = CounterRng::new(seed, 1, 78);
+    let g = LandscapeGrid { ncols: 95, nrows: 87, x_min_m: -4700.0, y_min_m: -4400.0, cell_m: 100.0 };
+    let mut land = Landscape::uniform(g, 102, 0.0, 0.0);
+    let fuels = [102u16, 165, 1, 4, 145, 122, 10, 183, 98, 91, 0];
+    for i in 0..g.len() {
+        land.fuel_model[i] = fuels[(r.next_u64() % fuels.len() as u64) as usize];
+        land.slope_pct[i] = if r.uniform() < 0.2 { 0.0 } else { (100.0 * r.uniform()) as f32 };
+        land.aspect_deg[i] = (360.0 * r.uniform()) as f32;
+    }
+    let opt = LandscapeOptions::default();
+    let layers = super::land::LandscapeLayers::from_landscape(&land, crate::math::Point::new(0.0, 0.0), &opt);
+    let moisture = (0..members)
+        .map(|_| {
+            let d = 3.0 + 9.0 * r.uniform();
+            let m = FuelMoisture {
+                m1h_pct: d,
+                m10h_pct: d + 1.0,
+                m100h_pct: d + 2.0,
+                herb_pct: 30.0 + 120.0 * r.uniform(),
+                woody_pct: 60.0 + 100.0 * r.uniform(),
+            };
+            super::land::MemberMoisture32::from_pct(&m)
+        })
+        .collect();
+    LandscapeCase { batch, members: ms, params, grid, noise, layers, moisture }
+}

@@ -1,0 +1,159 @@
+//! The landscape mode of the Huygens kernel (`huygens_landscape`): its WGSL structs match the
+//! Rust mirrors (naga's layout, no GPU needed) and, on a GPU adapter (lavapipe in CI), the GPU
+//! agrees with the CPU mirror. The mirror itself is checked against `behave::surface` in the
+//! unit tests of `ensemble::kernel::land`.
+//!
+//! GPU tests skip with a notice when no adapter exists, and fail when FIREFRONT_REQUIRE_GPU=1.
+
+use firefront::ensemble::kernel::gpu::GpuKernel;
+use firefront::ensemble::kernel::land::{
+    huygens_step_landscape, FuelRow32, LandCell32, LandInput, LandParams32, MemberMoisture32,
+};
+use firefront::ensemble::kernel::verify::{compare, random_landscape_case, REL_TOLERANCE};
+use firefront::ensemble::kernel::{KernelInput, LandscapeKernel};
+
+/// (member name, offset) of a WGSL struct, and its size.
+fn wgsl_struct(module: &naga::Module, name: &str) -> (Vec<(String, u32)>, u32) {
+    for (_, ty) in module.types.iter() {
+        if ty.name.as_deref() == Some(name) {
+            if let naga::TypeInner::Struct { members, span } = &ty.inner {
+                return (members.iter().map(|m| (m.name.clone().unwrap_or_default(), m.offset)).collect(), *span);
+            }
+        }
+    }
+    panic!("struct {name} not in the shader")
+}
+
+fn check(module: &naga::Module, name: &str, rust: &[(&str, usize)], size: usize) {
+    let (members, span) = wgsl_struct(module, name);
+    assert_eq!(members.len(), rust.len(), "{name}: field count");
+    for ((wn, wo), (rn, ro)) in members.iter().zip(rust) {
+        assert_eq!((wn.as_str(), *wo as usize), (*rn, *ro), "{name} field");
+    }
+    assert_eq!(span as usize, size, "{name}: size");
+    assert_eq!(size % 4, 0);
+}
+
+#[test]
+fn landscape_structs_match_the_shader() {
+    use std::mem::{offset_of, size_of};
+    let module = naga::front::wgsl::parse_str(firefront::ensemble::kernel::HUYGENS_WGSL).expect("parse");
+    macro_rules! fields {
+        ($t:ty: $($f:ident),*) => { vec![$((stringify!($f), offset_of!($t, $f))),*] };
+    }
+    check(
+        &module,
+        "LandParams",
+        &fields!(LandParams32: land_nx, land_ny, land_x0_m, land_y0_m, land_cell_m, wind_limit, farsite_lb, land_pad),
+        size_of::<LandParams32>(),
+    );
+    // a uniform buffer: a multiple of 16 bytes
+    assert_eq!(size_of::<LandParams32>() % 16, 0);
+    check(
+        &module,
+        "FuelRow",
+        &fields!(FuelRow32: load_1h_lb_ft2, load_10h_lb_ft2, load_100h_lb_ft2, load_herb_lb_ft2, load_woody_lb_ft2,
+            sav_1h_per_ft, sav_herb_per_ft, sav_woody_per_ft, heat_dead_btu_lb, heat_live_btu_lb, depth_ft, mx_dead,
+            dynamic, fuel_pad0, fuel_pad1, fuel_pad2),
+        size_of::<FuelRow32>(),
+    );
+    check(
+        &module,
+        "LandCell",
+        &fields!(LandCell32: fuel_row, waf, slope_tan, upslope_sin, upslope_cos, cell_pad),
+        size_of::<LandCell32>(),
+    );
+    check(
+        &module,
+        "MemberMoisture",
+        &fields!(MemberMoisture32: m1h, m10h, m100h, herb, woody, moisture_pad0, moisture_pad1, moisture_pad2),
+        size_of::<MemberMoisture32>(),
+    );
+    assert!(module.entry_points.iter().any(|e| e.name == "huygens_landscape"));
+    assert!(module.entry_points.iter().any(|e| e.name == "huygens_step"));
+}
+
+fn gpu() -> Option<GpuKernel> {
+    match GpuKernel::new(true) {
+        Ok(k) => {
+            let a = k.summary();
+            eprintln!("GPU adapter: {} ({})", a.name, a.device_type);
+            Some(k)
+        }
+        Err(e) => {
+            if std::env::var("FIREFRONT_REQUIRE_GPU").as_deref() == Ok("1") {
+                panic!("FIREFRONT_REQUIRE_GPU=1 but no GPU adapter: {e}");
+            }
+            eprintln!("skipping GPU test: no adapter ({e})");
+            None
+        }
+    }
+}
+
+#[test]
+fn gpu_landscape_agrees_with_the_cpu_mirror() {
+    let Some(mut k) = gpu() else { return };
+    for (seed, members, channels) in [(31u64, 40usize, 0u32), (32, 123, 1), (33, 1, 2), (34, 300, 2)] {
+        let c = random_landscape_case(seed, members, channels);
+        let land = LandInput { layers: (&c.layers, seed), moisture: &c.moisture };
+        let mut cpu = Vec::new();
+        huygens_step_landscape(&c.batch, &c.members, &c.params, &c.grid, c.noise.as_ref(), &land, &mut cpu);
+        let input = KernelInput {
+            batch: &c.batch,
+            members: &c.members,
+            params: &c.params,
+            grid: (&c.grid, seed),
+            noise: c.noise.as_ref(),
+        };
+        let mut out = Vec::new();
+        k.run_landscape(&input, &land, &mut out, 1).expect("gpu landscape step");
+        let (worst, same) = compare(&c.batch, &cpu, &out);
+        let moved = cpu.iter().zip(&c.batch.pos).filter(|(a, b)| a != b).count();
+        eprintln!(
+            "seed {seed}: {} vertices ({moved} moved), max rel. error {worst:.2e}, bitwise equal {:.1} %",
+            c.batch.vertices(),
+            100.0 * same
+        );
+        assert!(worst < REL_TOLERANCE, "seed {seed}: max relative error {worst}");
+        // the case exercises both burning and still vertices
+        assert!(moved > 0 && moved < c.batch.vertices() || members == 1, "seed {seed}: {moved} moved");
+        // the paper entry point on the same buffers still gives its own result (the pipelines
+        // do not share state that matters)
+        let mut paper = Vec::new();
+        firefront::ensemble::kernel::HuygensKernel::run(&mut k, &input, &mut paper, 1).expect("paper step");
+        let mut paper_cpu = Vec::new();
+        firefront::ensemble::kernel::cpu::huygens_step(
+            &c.batch,
+            &c.members,
+            &c.params,
+            &c.grid,
+            c.noise.as_ref(),
+            &mut paper_cpu,
+        );
+        assert!(compare(&c.batch, &paper_cpu, &paper).0 < REL_TOLERANCE);
+    }
+}
+
+#[test]
+fn gpu_landscape_re_uploads_changed_moistures() {
+    let Some(mut k) = gpu() else { return };
+    let mut c = random_landscape_case(41, 50, 0);
+    let input = |c: &firefront::ensemble::kernel::verify::LandscapeCase| {
+        (c.batch.clone(), c.members.clone(), c.params, c.grid.clone())
+    };
+    let (batch, members, params, grid) = input(&c);
+    let ki = KernelInput { batch: &batch, members: &members, params: &params, grid: (&grid, 1), noise: None };
+    let mut a = Vec::new();
+    k.run_landscape(&ki, &LandInput { layers: (&c.layers, 1), moisture: &c.moisture }, &mut a, 1).expect("step");
+    for m in &mut c.moisture {
+        m.m1h *= 1.5;
+        m.m10h *= 1.5;
+    }
+    let mut b = Vec::new();
+    k.run_landscape(&ki, &LandInput { layers: (&c.layers, 1), moisture: &c.moisture }, &mut b, 1).expect("step");
+    let mut cpu = Vec::new();
+    let land = LandInput { layers: (&c.layers, 1), moisture: &c.moisture };
+    huygens_step_landscape(&batch, &members, &params, &grid, None, &land, &mut cpu);
+    assert_ne!(a, b);
+    assert!(compare(&batch, &cpu, &b).0 < REL_TOLERANCE);
+}
