@@ -39,7 +39,7 @@ fn landscape_structs_match_the_shader() {
     use std::mem::{offset_of, size_of};
     let module = naga::front::wgsl::parse_str(firefront::ensemble::kernel::HUYGENS_WGSL).expect("parse");
     macro_rules! fields {
-        ($t:ty: $($f:ident),*) => { vec![$((stringify!($f), offset_of!($t, $f))),*] };
+        ($t:ty: $($f:ident),*) => { [$((stringify!($f), offset_of!($t, $f))),*] };
     }
     check(
         &module,

@@ -197,12 +197,12 @@ impl LandscapeLayers {
                     w
                 } else {
                     let ok = |v: f32| v.is_finite() && v > 0.0;
-                    let canopy = (opt.crown_fire
+                    let sheltered = opt.crown_fire
                         && land.has_canopy
                         && ok(c.canopy_cover_pct)
                         && ok(c.canopy_height_m)
-                        && ok(c.canopy_bulk_density_kg_per_m3))
-                    .then(|| {
+                        && ok(c.canopy_bulk_density_kg_per_m3);
+                    let canopy = if sheltered {
                         let h = c.canopy_height_m as f64;
                         let base = if c.canopy_base_height_m.is_finite() {
                             c.canopy_base_height_m.max(0.0) as f64
@@ -214,8 +214,9 @@ impl LandscapeLayers {
                             height_m: h,
                             crown_ratio: ((h - base) / h).clamp(0.0, 1.0),
                         }
-                    })
-                    .unwrap_or_default();
+                    } else {
+                        waf::Canopy::default()
+                    };
                     waf::wind_adjustment_factor(depth_ft.max(0.01), &canopy)
                 };
                 let slope_pct = if c.slope_pct.is_finite() { c.slope_pct.max(0.0) as f64 } else { 0.0 };
