@@ -115,6 +115,50 @@ pub struct ForecastArgs {
     /// Output directory.
     #[arg(long, default_value = "out/forecast")]
     pub out: PathBuf,
+    /// Forecast on a landscape: FARSITE `.lcp`, GeoTIFF (LANDFIRE band order), a directory of
+    /// LANDFIRE layers, or `demo`. The kernel then computes Rothermel's surface fire per vertex
+    /// (no crown fire); members perturb the fuel moistures and the wind. Coordinates of inputs
+    /// and outputs are the landscape's CRS.
+    #[arg(long, help_heading = "Landscape")]
+    pub landscape: Option<String>,
+    /// 20-ft (6.1 m) wind speed, m/s (default 4.5).
+    #[arg(long = "wind-20ft-m-s", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub wind_20ft_m_s: Option<f64>,
+    /// Midflame wind speed, m/s (no WAF applied).
+    #[arg(long = "wind-midflame-m-s", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub wind_midflame_m_s: Option<f64>,
+    /// Where the wind blows FROM, degrees clockwise from north (default 225).
+    #[arg(long = "wind-from-deg", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub wind_from_deg: Option<f64>,
+    /// Fuel moistures `1h,10h,100h,herb,woody`, percent (default 6,7,8,60,90).
+    #[arg(long = "fuel-moisture", help_heading = "Landscape")]
+    pub fuel_moisture: Option<String>,
+    /// σ of ln(moisture factor) per member, drawn apart for the dead and the live classes.
+    #[arg(long = "moisture-log-std", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub moisture_log_std: Option<f64>,
+    /// Ignition point in the landscape's CRS, m (default: the demo's, or the burnable cell
+    /// nearest the centre).
+    #[arg(long = "ignition-x-m", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub ignition_x_m: Option<f64>,
+    #[arg(long = "ignition-y-m", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub ignition_y_m: Option<f64>,
+}
+
+impl ForecastArgs {
+    /// The first flag given that only a forecast on a landscape takes.
+    pub fn landscape_only_flag(&self) -> Option<&'static str> {
+        [
+            (self.wind_20ft_m_s.is_some(), "--wind-20ft-m-s"),
+            (self.wind_midflame_m_s.is_some(), "--wind-midflame-m-s"),
+            (self.wind_from_deg.is_some(), "--wind-from-deg"),
+            (self.fuel_moisture.is_some(), "--fuel-moisture"),
+            (self.moisture_log_std.is_some(), "--moisture-log-std"),
+            (self.ignition_x_m.is_some(), "--ignition-x-m"),
+            (self.ignition_y_m.is_some(), "--ignition-y-m"),
+        ]
+        .into_iter()
+        .find_map(|(given, flag)| given.then_some(flag))
+    }
 }
 
 /// A GeoJSON file of `flag` read through `reader` into the scenario's local metres: a problem
@@ -158,7 +202,7 @@ fn read_observations(path: &Path, s: &Scenario) -> Result<Vec<TimedObservation>>
 /// Longest start time and horizon accepted, min (a week).
 const MAX_MIN: f64 = firefront::ensemble::from_monitor::MAX_T_MIN;
 
-fn positive(flag: &str, v: f64) -> Result<()> {
+pub(super) fn positive(flag: &str, v: f64) -> Result<()> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
@@ -306,6 +350,12 @@ fn sws_fused_fields(dir: &Path, historical: &FireInputs) -> Result<FireInputs> {
 
 // Long by design: the flags are checked one by one in --help order, then the start state is built from either source; each step is a few lines and reads top to bottom.
 pub fn run(a: ForecastArgs) -> Result<()> {
+    if a.landscape.is_some() {
+        return super::forecast_landscape::run(&a);
+    }
+    if let Some(flag) = a.landscape_only_flag() {
+        return Err(Error::usage(flag, "applies to a forecast on a landscape: add --landscape FILE (or demo)"));
+    }
     if a.members == 0 || a.members > 65_536 {
         return Err(Error::usage("--members", format!("must be between 1 and 65536 (got {})", a.members)));
     }
@@ -739,7 +789,7 @@ fn asset_line(a: &firefront::ensemble::assets::AssetResult, members: usize) -> S
     )
 }
 
-fn print_summary(out: &Path, r: &ForecastResult) {
+pub(super) fn print_summary(out: &Path, r: &ForecastResult) {
     let t = &r.timings;
     println!(
         "forecast: {} members × {} steps to t = {:.1} min on {}{} in {:.2} s (kernel {:.3} s, transfers {:.3} s, topology {:.3} s)",

@@ -4,6 +4,7 @@ mod behave;
 mod bench;
 mod check;
 mod forecast;
+mod forecast_landscape;
 mod merge;
 mod monitor;
 mod scenario_cmd;

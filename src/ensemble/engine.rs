@@ -2,8 +2,9 @@
 //! members at once, then the topology work (clipping, rediscretisation) on the CPU, rayon over
 //! members. Timings are kept per phase.
 
+use crate::ensemble::kernel::land::{LandInput, LandscapeLayers, MemberMoisture32};
 use crate::ensemble::kernel::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
-use crate::ensemble::kernel::{Backend, HuygensKernel, KernelCost, KernelInput};
+use crate::ensemble::kernel::{Backend, HuygensKernel, KernelCost, KernelInput, LandscapeKernel};
 use crate::error::{Error, Result};
 use crate::fire::front::finish_step;
 use crate::fire::StepParams;
@@ -66,6 +67,16 @@ struct Group {
     moved: Vec<[f32; 2]>,
 }
 
+/// The kernel's landscape mode (`huygens_landscape`): the layers in the ensemble's local frame,
+/// their version (bump it when they change, so a GPU backend re-uploads them) and every member's
+/// fuel moistures.
+#[derive(Debug, Clone)]
+pub struct EnsembleLand {
+    pub layers: LandscapeLayers,
+    pub version: u64,
+    pub moisture: Vec<MemberMoisture32>,
+}
+
 /// Groups a GPU step is split into, so that the CPU clips group g − 1 while the GPU moves g.
 const PIPELINE_GROUPS: usize = 4;
 
@@ -93,6 +104,9 @@ pub struct Ensemble {
     pub timings: Timings,
     /// Vertex-steps done (sum over steps of the vertex count).
     pub vertex_steps: u64,
+    /// With a landscape, the kernel's landscape mode: Rothermel surface fire per vertex, the
+    /// grid's wind; without, the paper's fields.
+    pub land: Option<EnsembleLand>,
     groups: Vec<Group>,
 }
 
@@ -123,6 +137,7 @@ impl Ensemble {
             steps_done: 0,
             timings: Timings::default(),
             vertex_steps: 0,
+            land: None,
             groups: Vec::new(),
         }
     }
@@ -220,6 +235,7 @@ impl Ensemble {
         self.groups.iter().map(|g| g.moved.len()).sum()
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn kernel_on(
         backend: &mut Backend,
         gr: &mut Group,
@@ -227,9 +243,17 @@ impl Ensemble {
         params: &StepParams32,
         grid: (&FieldGrid, u64),
         noise: Option<&NoiseLattice>,
+        land: Option<&EnsembleLand>,
         repeats: u32,
     ) -> Result<KernelCost> {
-        backend.run(&KernelInput { batch: &gr.batch, members, params, grid, noise }, &mut gr.moved, repeats)
+        let input = KernelInput { batch: &gr.batch, members, params, grid, noise };
+        match land {
+            Some(l) => {
+                let li = LandInput { layers: (&l.layers, l.version), moisture: &l.moisture };
+                backend.run_landscape(&input, &li, &mut gr.moved, repeats)
+            }
+            None => backend.run(&input, &mut gr.moved, repeats),
+        }
     }
 
     /// Run the kernel `repeats` times on the packed batches (the results land in the groups'
@@ -239,7 +263,16 @@ impl Ensemble {
         let grid = (&self.grid, self.grid_version);
         let mut total = KernelCost::default();
         for gr in &mut self.groups {
-            total += Self::kernel_on(backend, gr, &self.members, &params, grid, self.noise.as_ref(), repeats)?;
+            total += Self::kernel_on(
+                backend,
+                gr,
+                &self.members,
+                &params,
+                grid,
+                self.noise.as_ref(),
+                self.land.as_ref(),
+                repeats,
+            )?;
         }
         self.timings += total;
         Ok(())
@@ -293,6 +326,7 @@ impl Ensemble {
         self.regroup(g);
         let params = self.kernel_params();
         let (members, grid, noise) = (&self.members, (&self.grid, self.grid_version), self.noise.as_ref());
+        let land = self.land.as_ref();
         let (origin, sp) = (self.origin, &self.step_params);
         // the rings of each group, as disjoint mutable slices
         let mut ring_parts: Vec<&mut [Vec<[f32; 2]>]> = Vec::with_capacity(self.groups.len());
@@ -315,7 +349,7 @@ impl Ensemble {
                     let t = Instant::now();
                     gr.batch.repack(rings, gr.members.start as u32);
                     let pack = t.elapsed().as_secs_f64();
-                    let c = Self::kernel_on(backend, gr, members, &params, grid, noise, 1)?;
+                    let c = Self::kernel_on(backend, gr, members, &params, grid, noise, land, 1)?;
                     Ok(Some((c, pack, gr.batch.vertices())))
                 },
                 || -> Result<f64> {

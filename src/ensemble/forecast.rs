@@ -229,11 +229,25 @@ pub fn build_ensemble(cfg: &ForecastConfig) -> Ensemble {
 }
 
 /// Run a forecast on `backend`.
-// Long by design: the forecast's loop (refresh fields, step, snapshot into the accumulators) with its timing; its parts share a dozen locals.
 pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<ForecastResult> {
+    run_forecast_with(cfg, backend, None)
+}
+
+/// Run a forecast on `backend`, on a landscape when `land` is given (the kernel's landscape
+/// mode; `cfg`'s rings, domain and wind fields then in the landscape forecast's frame, and the
+/// output cells that cannot burn masked: see [`crate::ensemble::landscape_forecast`]).
+// Long by design: the forecast's loop (refresh fields, step, snapshot into the accumulators) with its timing; its parts share a dozen locals.
+pub fn run_forecast_with(
+    cfg: &ForecastConfig,
+    backend: &mut Backend,
+    land: Option<&crate::ensemble::landscape_forecast::LandscapeForecast>,
+) -> Result<ForecastResult> {
     let wall = Instant::now();
     let t_fields = Instant::now();
     let mut ens = build_ensemble(cfg);
+    if let Some(l) = land {
+        l.attach(&mut ens, cfg.seed);
+    }
     ens.timings.fields_s += t_fields.elapsed().as_secs_f64();
     let p = cfg.step;
     let dt_min = p.dt_s / 60.0;
@@ -241,6 +255,7 @@ pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<Forec
     let every = step_count(cfg.snapshot_every_min, p.dt_s).max(1);
     let refresh = step_count(cfg.field_refresh_min, p.dt_s).max(1);
     let grid = GridSpec::covering_domain(p.domain_m, cfg.grid_cell_m);
+    let burnable = land.map(|l| l.burnable_mask(&grid));
     // fastest spread any member can have: max R of the grid × largest R factor × largest noise
     let largest_factor = |ens: &Ensemble| {
         let f = ens.members.iter().map(|m| m.ros_factor).fold(0.0f32, f32::max)
@@ -353,7 +368,14 @@ pub fn run_forecast(cfg: &ForecastConfig, backend: &mut Backend) -> Result<Forec
     }
 
     let t = Instant::now();
-    let probability = acc.probability();
+    let mut probability = acc.probability();
+    if let Some(mask) = &burnable {
+        // ground that cannot burn did not (a vertex may end a step inside it)
+        for (i, _) in mask.iter().enumerate().filter(|(_, &b)| !b) {
+            probability[i] = 0.0;
+            acc.quantile_min.iter_mut().for_each(|q| q[i] = f32::NAN);
+        }
+    }
     let Scored { window, contours, skill } =
         score_now(&acc, &probability, truth.as_ref().map(|(f, _)| f.ring.as_slice()));
     let truth_final = truth.as_ref().map(|(f, _)| f.ring.clone());

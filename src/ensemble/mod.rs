@@ -24,6 +24,7 @@ pub mod forecast;
 pub mod from_monitor;
 pub mod grid;
 pub mod kernel;
+pub mod landscape_forecast;
 pub mod perturb;
 pub mod rng;
 pub mod skill;

@@ -32,6 +32,8 @@ pub mod streams {
     pub const ASSIMILATION_DRIFT: u64 = 4;
     /// The relaxation of an assimilated ensemble's parameters in a forecast (`assimilation::memory`).
     pub const FORECAST_MEMORY: u64 = 5;
+    /// The member's fuel moisture factors (dead, live) of a forecast on a landscape.
+    pub const MOISTURE: u64 = 6;
 }
 
 impl CounterRng {

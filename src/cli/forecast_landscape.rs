@@ -1,0 +1,397 @@
+//! `firefront forecast --landscape FILE|demo`: an ensemble forecast on a real landscape. The
+//! kernel's landscape mode computes Rothermel's surface fire per vertex from the landscape's
+//! fuels and terrain at each member's fuel moistures (no crown fire); members perturb the
+//! moistures and the wind. Outputs as `forecast` writes them, in the landscape's CRS.
+
+use super::forecast::{positive, ForecastArgs};
+use firefront::behave::fuel_models::{lookup, Fuel};
+use firefront::behave::surface::{FuelMoisture, SiteInputs, SurfaceFuelbed, SurfaceOptions};
+use firefront::ensemble::forecast::{run_forecast_with, ForecastConfig, ForecastResult};
+use firefront::ensemble::landscape_forecast::LandscapeForecast;
+use firefront::ensemble::{Backend, PerturbationSpec};
+use firefront::error::Error;
+use firefront::field::FireInputs;
+use firefront::fire::landscape_model::LandscapeOptions;
+use firefront::fire::StepParams;
+use firefront::geometry::grid::GridSpec;
+use firefront::geometry::ring::regular_polygon;
+use firefront::geometry::RediscretiseParams;
+use firefront::landscape::Landscape;
+use firefront::math::{pt, Point};
+use firefront::output::esri::esri_ascii;
+use firefront::output::{prepare_out_dir, write_atomic};
+use firefront::weather::fms::parse_fuel_moisture;
+use firefront::Result;
+use serde_json::json;
+use std::path::Path;
+
+/// Wind and moistures used when none are given (as `spread --landscape` takes them).
+const DEFAULT_WIND_20FT_M_PER_S: f64 = 4.5;
+const DEFAULT_WIND_FROM_DEG: f64 = 225.0;
+const DEFAULT_MOISTURE: FuelMoisture =
+    FuelMoisture { m1h_pct: 6.0, m10h_pct: 7.0, m100h_pct: 8.0, herb_pct: 60.0, woody_pct: 90.0 };
+/// σ of ln(moisture factor) per member by default: ±15 % at one σ.
+const DEFAULT_MOISTURE_LOG_STD: f64 = 0.15;
+/// Radius of the start ring around the ignition point, m, and its vertices.
+const IGNITION_RADIUS_M: f64 = 10.0;
+const IGNITION_VERTICES: usize = 16;
+
+fn check_range(flag: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64> {
+    if !(v >= lo && v <= hi) {
+        return Err(Error::usage(flag, format!("expected a number in [{lo}, {hi}] {unit}, got {v}")));
+    }
+    Ok(v)
+}
+
+/// The flags of the paper's forecast that have no meaning on a landscape.
+fn paper_only_flag(a: &ForecastArgs) -> Option<&'static str> {
+    [
+        (a.scenario.is_some(), "--scenario"),
+        (a.from_monitor.is_some(), "--from-monitor"),
+        (a.from_min.is_some(), "--from-min"),
+        (a.start.is_some(), "--start"),
+        (a.fields.is_some(), "--fields"),
+        (a.assets.is_some(), "--assets"),
+        (a.observe.is_some(), "--observe"),
+    ]
+    .into_iter()
+    .find_map(|(given, flag)| given.then_some(flag))
+}
+
+/// The fastest head rate (m/min) any member can have anywhere: the driest member moistures
+/// (three σ), the strongest wind (three σ), the steepest slope, wind and slope aligned. It sets
+/// the time step and the kernel grid's reach; it need not be tight.
+fn fastest_head_m_per_min(land: &Landscape, lf: &LandscapeForecast, wind_m_s: f64, wind_std: f64) -> f64 {
+    let dry = (-3.0 * lf.moisture_log_std).exp();
+    let m = &lf.moisture;
+    let m = FuelMoisture {
+        m1h_pct: m.m1h_pct * dry,
+        m10h_pct: m.m10h_pct * dry,
+        m100h_pct: m.m100h_pct * dry,
+        herb_pct: m.herb_pct * dry,
+        woody_pct: m.woody_pct * dry,
+    };
+    let slope = land.slope_pct.iter().copied().filter(|s| s.is_finite()).fold(0.0f32, f32::max) as f64;
+    let mut codes: Vec<u16> = land.fuel_model.clone();
+    codes.sort_unstable();
+    codes.dedup();
+    let wind = wind_m_s + 3.0 * wind_std;
+    codes
+        .iter()
+        .filter_map(|&c| match lookup(&c.to_string()) {
+            Some(Fuel::Burnable(fm)) if c != 0 => Some(fm),
+            _ => None,
+        })
+        .map(|fm| {
+            let waf = if lf.options.wind_is_midflame { 1.0 } else { 1.0f64.min(lf.options.waf.unwrap_or(1.0)) };
+            let site =
+                SiteInputs { wind_midflame_m_per_s: wind * waf, wind_from_deg: 0.0, slope_pct: slope, aspect_deg: 0.0 };
+            SurfaceFuelbed::new(&fm, &m).spread(&site, &SurfaceOptions::default()).ros_head_m_per_min
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The ignition point (CRS m): the flags', the demo's, or the burnable cell nearest the centre.
+fn ignition_point(a: &ForecastArgs, land: &Landscape, notices: &mut Vec<String>) -> Result<Point> {
+    let g = land.grid;
+    let burnable = |i: usize| {
+        let c = land.fuel_model[i];
+        c != 0 && matches!(lookup(&c.to_string()), Some(Fuel::Burnable(_)))
+    };
+    let p = match (a.ignition_x_m, a.ignition_y_m) {
+        (Some(x), Some(y)) => pt(x, y),
+        (None, None) if land.source == "demo" => {
+            let (dx, dy) = firefront::landscape::demo::DEMO_IGNITION_M;
+            let p = pt(g.x_min_m + dx, g.y_min_m + dy);
+            notices.push(format!("no ignition given: the demo's, at ({:.1}, {:.1}), south-west of its lake", p.x, p.y));
+            p
+        }
+        (None, None) => {
+            let (cc, cr) = (g.ncols as i64 / 2, g.nrows as i64 / 2);
+            let i = (0..g.len())
+                .filter(|&i| burnable(i))
+                .min_by_key(|&i| {
+                    let (c, r) = g.col_row(i);
+                    let (dc, dr) = (c as i64 - cc, r as i64 - cr);
+                    (dc * dc + dr * dr, i)
+                })
+                .ok_or_else(|| Error::Invalid {
+                    path: land.source.clone(),
+                    problems: vec!["no burnable cell on the landscape".into()],
+                })?;
+            let (c, r) = g.col_row(i);
+            let (x, y) = g.centre(c, r);
+            notices.push(format!("no ignition given: at ({x:.1}, {y:.1}), the burnable cell nearest the centre"));
+            pt(x, y)
+        }
+        _ => return Err(Error::usage("--ignition-x-m/--ignition-y-m", "give both coordinates")),
+    };
+    let flag = "--ignition-x-m/--ignition-y-m";
+    match g.index(p.x, p.y) {
+        None => Err(Error::usage(
+            flag,
+            format!(
+                "({}, {}) is not on the landscape (x {}..{}, y {}..{}, its CRS's metres)",
+                p.x,
+                p.y,
+                g.x_min_m,
+                g.x_max_m(),
+                g.y_min_m,
+                g.y_max_m()
+            ),
+        )),
+        Some(i) if !burnable(i) => Err(Error::usage(
+            flag,
+            format!("({:.1}, {:.1}) is on non-burnable ground (fuel code {})", p.x, p.y, land.fuel_model[i]),
+        )),
+        Some(_) => Ok(p),
+    }
+}
+
+// Long by design: the flags checked in --help order, then the config, the run and the files.
+pub fn run(a: &ForecastArgs) -> Result<()> {
+    if let Some(flag) = paper_only_flag(a) {
+        return Err(Error::usage(flag, "does not apply to a forecast on a landscape (--landscape)"));
+    }
+    if a.members == 0 || a.members > 65_536 {
+        return Err(Error::usage("--members", format!("must be between 1 and 65536 (got {})", a.members)));
+    }
+    positive("--horizon-min", a.horizon_min)?;
+    check_range("--horizon-min", a.horizon_min, 0.0, firefront::ensemble::from_monitor::MAX_T_MIN, "min")?;
+    positive("--cell-m", a.cell_m)?;
+    positive("--field-cell-m", a.field_cell_m)?;
+    positive("--snapshot-every-min", a.snapshot_every_min)?;
+    let perturb = PerturbationSpec {
+        ros_log_std: a.ros_log_std,
+        wind_speed_std_m_per_s: a.wind_speed_std,
+        wind_dir_std_deg: a.wind_dir_std_deg,
+        noise_log_std: a.noise_log_std,
+        noise_length_m: a.noise_length_m,
+        control_member: false,
+    };
+    if let Some((flag, msg)) = perturb.problems().into_iter().next() {
+        return Err(Error::usage(flag, msg));
+    }
+    use firefront::limits::{in_range, MAX_ANGLE_STD_DEG, MAX_WIND_M_PER_S};
+    for (flag, v, max) in [
+        ("--ros-log-std", a.ros_log_std, 3.0),
+        ("--noise-log-std", a.noise_log_std, 3.0),
+        ("--wind-speed-std", a.wind_speed_std, MAX_WIND_M_PER_S),
+        ("--wind-dir-std-deg", a.wind_dir_std_deg, MAX_ANGLE_STD_DEG),
+        ("--snapshot-every-min", a.snapshot_every_min, a.horizon_min.max(1.0)),
+    ] {
+        in_range(v, 0.0, max, false).map_err(|m| Error::usage(flag, m))?;
+    }
+    let moisture_log_std =
+        check_range("--moisture-log-std", a.moisture_log_std.unwrap_or(DEFAULT_MOISTURE_LOG_STD), 0.0, 2.0, "")?;
+    let mut notices = Vec::new();
+    if a.wind_20ft_m_s.is_some() && a.wind_midflame_m_s.is_some() {
+        return Err(Error::usage("--wind-20ft-m-s", "give either --wind-20ft-m-s or --wind-midflame-m-s, not both"));
+    }
+    let from_deg =
+        check_range("--wind-from-deg", a.wind_from_deg.unwrap_or(DEFAULT_WIND_FROM_DEG), -360.0, 720.0, "degrees")?;
+    let (wind_m_s, midflame) = match (a.wind_20ft_m_s, a.wind_midflame_m_s) {
+        (Some(s), _) => (check_range("--wind-20ft-m-s", s, 0.0, 100.0, "m/s")?, false),
+        (None, Some(s)) => (check_range("--wind-midflame-m-s", s, 0.0, 100.0, "m/s")?, true),
+        (None, None) => {
+            notices.push(format!(
+                "no wind given: 20-ft wind {DEFAULT_WIND_20FT_M_PER_S} m/s from {from_deg}° (set --wind-20ft-m-s and --wind-from-deg)"
+            ));
+            (DEFAULT_WIND_20FT_M_PER_S, false)
+        }
+    };
+    let moisture = match &a.fuel_moisture {
+        Some(s) => parse_fuel_moisture(s).map_err(|e| Error::usage("--fuel-moisture", e))?,
+        None => {
+            notices.push("no fuel moistures given: 6,7,8,60,90 % (1h,10h,100h,herb,woody; set --fuel-moisture)".into());
+            DEFAULT_MOISTURE
+        }
+    };
+    let spec = a.landscape.as_deref().unwrap_or("demo");
+    let land = Landscape::open(spec)?;
+    land.require_known_fuels(&[])?;
+    notices.extend(land.notices.iter().cloned());
+    let cell = land.grid.cell_m;
+    let options = LandscapeOptions { wind_is_midflame: midflame, ..LandscapeOptions::default() };
+    let lf = LandscapeForecast { land: &land, options, moisture, moisture_log_std };
+    let ignition = ignition_point(a, &land, &mut notices)?;
+    let domain_m = lf.domain_m();
+    for (flag, c) in [("--cell-m", a.cell_m), ("--field-cell-m", a.field_cell_m)] {
+        let n = (domain_m / c).ceil();
+        if n * n > 4.0e6 {
+            return Err(Error::usage(
+                flag,
+                format!(
+                    "{c} m cells over the landscape's {domain_m} m make {n}² cells; at most 4 M (use a larger cell)"
+                ),
+            ));
+        }
+    }
+    let cells = (domain_m / a.cell_m).ceil().powi(2);
+    firefront::budget::check(
+        "--members",
+        &format!("the arrival bits of {} members over {cells} cells", a.members),
+        a.members as f64 * (cells / 8.0).ceil(),
+    )?;
+    // the time step: the fastest head crosses at most a third of a cell per step
+    let fastest = fastest_head_m_per_min(&land, &lf, wind_m_s, a.wind_speed_std).max(1e-3);
+    let dt_s = (60.0 * cell / 3.0 / fastest).clamp(1.0, 60.0);
+    if a.horizon_min * 60.0 <= dt_s {
+        return Err(Error::usage("--horizon-min", format!("must be longer than one time step ({dt_s:.1} s)")));
+    }
+    let frame = lf.frame_origin();
+    let start_ring: Vec<Point> =
+        regular_polygon(pt(ignition.x - frame.x, ignition.y - frame.y), IGNITION_RADIUS_M, IGNITION_VERTICES);
+    let toward_rad = (from_deg + 180.0).to_radians();
+    let cfg = ForecastConfig {
+        start_ring,
+        start_t_min: 0.0,
+        horizon_min: a.horizon_min,
+        members: a.members,
+        seed: a.seed.unwrap_or(1),
+        perturb,
+        // the wind the members perturb; R here is only the kernel grid's reach (the landscape
+        // kernel computes R itself)
+        inputs: FireInputs::uniform(fastest, wind_m_s, toward_rad),
+        truth: None,
+        step: StepParams {
+            dt_s,
+            lb_max: options.surface.lb_max,
+            rediscretise: RediscretiseParams { omega_m: cell, merge_fraction: 0.1 },
+            domain_m,
+        },
+        field_cell_m: a.field_cell_m,
+        field_refresh_min: a.field_refresh_min,
+        grid_cell_m: a.cell_m,
+        snapshot_every_min: a.snapshot_every_min,
+        assimilated: None,
+        memory: Default::default(),
+        assets: Vec::new(),
+        observations: Vec::new(),
+        observe: Default::default(),
+    };
+    for n in &notices {
+        eprintln!("notice: {n}");
+    }
+    let out = prepare_out_dir(&a.out, "--out")?;
+    let (mut backend, notice) = Backend::select(a.backend)?;
+    if let Some(n) = notice {
+        eprintln!("{n}");
+    }
+    let r = run_forecast_with(&cfg, &mut backend, Some(&lf))?;
+    let staged = firefront::staged::Staged::new(&out)?;
+    let weather = json!({
+        "wind_m_per_s": wind_m_s,
+        "wind_height": if midflame { "midflame" } else { "20ft" },
+        "wind_from_deg": from_deg,
+        "fuel_moisture_pct": [moisture.m1h_pct, moisture.m10h_pct, moisture.m100h_pct, moisture.herb_pct, moisture.woody_pct],
+        "moisture_log_std": moisture_log_std,
+        "ignition_m": [ignition.x, ignition.y],
+    });
+    write_outputs(staged.dir(), &land, &cfg, &r, frame, weather)?;
+    staged.commit()?;
+    let t = &r.timings;
+    println!(
+        "forecast on landscape {}: {} members × {} steps (Δt {:.1} s) to t = {:.1} min on {}{} in {:.2} s (kernel {:.3} s, transfers {:.3} s, topology {:.3} s)",
+        land.source,
+        r.members,
+        r.steps,
+        cfg.step.dt_s,
+        r.end_t_min,
+        r.backend,
+        r.adapter.as_ref().map(|a| format!(" ({}, {})", a.name, a.device_type)).unwrap_or_default(),
+        r.wall_s,
+        t.kernel_s,
+        t.upload_s + t.download_s,
+        t.topology_s
+    );
+    println!(
+        "wrote {}/burn_probability.asc, .png, arrival_p{{10,50,90}}_min.asc, perimeters_probability.csv, forecast.json",
+        out.display()
+    );
+    Ok(())
+}
+
+/// The forecast's files, as `forecast` writes them, shifted from the forecast's frame to the
+/// landscape's CRS.
+fn write_outputs(
+    out: &Path,
+    land: &Landscape,
+    cfg: &ForecastConfig,
+    r: &ForecastResult,
+    frame: Point,
+    weather: serde_json::Value,
+) -> Result<()> {
+    let w = r.window;
+    let grid = GridSpec { x0_m: r.grid.x0_m + frame.x, y0_m: r.grid.y0_m + frame.y, ..r.grid };
+    let prj = land.crs.as_ref().map(|c| c.to_esri_wkt());
+    let write_grid = |name: &str, text: String| -> Result<()> {
+        write_atomic(&out.join(name), text.as_bytes())?;
+        if let Some(p) = &prj {
+            write_atomic(&out.join(Path::new(name).with_extension("prj")), p.as_bytes())?;
+        }
+        Ok(())
+    };
+    write_grid("burn_probability.asc", esri_ascii(&grid, w, &r.probability, 4))?;
+    firefront::output::plot::burn_probability_png(&out.join("burn_probability.png"), r, &cfg.start_ring)?;
+    let mut grids = Vec::new();
+    for (q, g) in &r.arrival_quantiles {
+        let name = format!("arrival_p{:02}_min.asc", (q * 100.0).round() as u32);
+        write_grid(&name, esri_ascii(&grid, w, g, 2))?;
+        grids.push(name);
+    }
+    let mut csv = String::from("level,name,polygon,ring,vertex,x_m,y_m\n");
+    for lp in &r.contours {
+        let name = format!("P{:02}", (lp.level * 100.0).round() as u32);
+        for (k, poly) in lp.polygons.iter().enumerate() {
+            for (j, ring) in std::iter::once(&poly.outer).chain(&poly.holes).enumerate() {
+                for (v, p) in ring.iter().enumerate() {
+                    csv.push_str(&format!(
+                        "{},{name},{k},{j},{v},{:.3},{:.3}\n",
+                        lp.level,
+                        p.x + frame.x,
+                        p.y + frame.y
+                    ));
+                }
+            }
+        }
+    }
+    write_atomic(&out.join("perimeters_probability.csv"), csv.as_bytes())?;
+    let (c0, c1, r0, r1) = w;
+    let sub = grid.crop(c0, c1, r0, r1);
+    let t = &r.timings;
+    let doc = json!({
+        "backend": r.backend,
+        "adapter": r.adapter.as_ref().map(|a| json!({ "name": a.name, "type": a.device_type, "api": a.backend, "driver": a.driver })),
+        "kernel": "landscape surface fire (Rothermel per vertex; no crown fire)",
+        "landscape": land.source,
+        "crs": land.crs.as_ref().map(|c| c.name.clone()),
+        "members": r.members,
+        "steps": r.steps,
+        "dt_s": cfg.step.dt_s,
+        "omega_m": cfg.step.rediscretise.omega_m,
+        "seed": cfg.seed,
+        "start_t_min": cfg.start_t_min,
+        "end_t_min": r.end_t_min,
+        "horizon_min": cfg.horizon_min,
+        "weather": weather,
+        "perturbation": cfg.perturb,
+        "grid": { "cell_m": sub.cell_m, "xll_m": sub.x0_m, "yll_m": sub.y0_m, "ncols": sub.nx, "nrows": sub.ny,
+                  "frame": "the landscape's CRS, m",
+                  "arrival_unit": "min since ignition", "files": grids,
+                  "masked": "cells whose centre cannot burn (non-burnable fuel, no data, off the landscape): probability 0, no arrival" },
+        "vertex_steps": r.vertex_steps,
+        "final_vertices": { "min": r.final_vertices.0, "mean": r.final_vertices.1, "max": r.final_vertices.2 },
+        "timings_s": {
+            "gpu_kernel": if r.adapter.is_some() { t.kernel_s } else { 0.0 },
+            "cpu_kernel": if r.adapter.is_none() { t.kernel_s } else { 0.0 },
+            "transfers": t.upload_s + t.download_s,
+            "cpu_topology": t.topology_s,
+            "rasterise": r.accumulate_s,
+            "ensemble_wall": r.ensemble_s,
+            "wall": r.wall_s,
+        },
+    });
+    write_atomic(&out.join("forecast.json"), serde_json::to_string_pretty(&doc).expect("json").as_bytes())?;
+    Ok(())
+}
