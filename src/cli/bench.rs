@@ -178,16 +178,17 @@ fn verify(allow_cpu_adapter: bool) -> Result<Vec<VerifyCase>> {
     let adapter = k.summary();
     eprintln!("verify on {} ({}):", adapter.name, adapter.device_type);
     eprintln!(
-        "{:>5} {:>8} {:>9} {:>6} {:>14} {:>10} {:>8}",
-        "seed", "members", "vertices", "noise", "max rel. err", "bitwise %", "chunked"
+        "{:>5} {:>6} {:>8} {:>9} {:>6} {:>14} {:>10} {:>8}",
+        "seed", "mode", "members", "vertices", "noise", "max rel. err", "bitwise %", "chunked"
     );
     let mut ok = true;
     for c in &cases {
         let pass = c.max_rel_error < REL_TOLERANCE && c.chunked_equal;
         ok &= pass;
         eprintln!(
-            "{:>5} {:>8} {:>9} {:>6} {:>14.2e} {:>10.2} {:>8} {}",
+            "{:>5} {:>6} {:>8} {:>9} {:>6} {:>14.2e} {:>10.2} {:>8} {}",
             c.seed,
+            if c.landscape { "land" } else { "paper" },
             c.members,
             c.vertices,
             c.noise,

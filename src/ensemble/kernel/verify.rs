@@ -136,6 +136,8 @@ pub struct VerifyCase {
     pub members: usize,
     pub vertices: usize,
     pub noise: bool,
+    /// The kernel's landscape mode (`huygens_landscape`) rather than the paper's fields.
+    pub landscape: bool,
     /// Largest |GPU − CPU| displacement error relative to the displacement.
     pub max_rel_error: f64,
     /// Fraction of vertices where the two backends agree bit for bit.
@@ -171,6 +173,48 @@ pub fn verify_gpu(k: &mut GpuKernel) -> crate::error::Result<Vec<VerifyCase>> {
             members,
             vertices: batch.vertices(),
             noise: noise_on,
+            landscape: false,
+            max_rel_error,
+            bitwise_equal,
+            chunked_equal: chunked == gpu,
+        });
+    }
+    // the landscape mode: Rothermel per vertex (pow, exp of the GPU's own precision)
+    for (seed, members, channels) in [(31u64, 40usize, 0u32), (32, 123, 1), (34, 300, 2)] {
+        let c = random_landscape_case(seed, members, channels);
+        let land = super::land::LandInput { layers: (&c.layers, seed), moisture: &c.moisture };
+        let mut cpu = Vec::new();
+        super::land::huygens_step_landscape(
+            &c.batch,
+            &c.members,
+            &c.params,
+            &c.grid,
+            c.noise.as_ref(),
+            &land,
+            &mut cpu,
+        );
+        let input = KernelInput {
+            batch: &c.batch,
+            members: &c.members,
+            params: &c.params,
+            grid: (&c.grid, seed),
+            noise: c.noise.as_ref(),
+        };
+        let mut gpu = Vec::new();
+        super::LandscapeKernel::run_landscape(k, &input, &land, &mut gpu, 1)?;
+        let (max_rel_error, bitwise_equal) = compare(&c.batch, &cpu, &gpu);
+        let saved = k.max_chunk_vertices();
+        k.set_max_chunk_vertices(997);
+        let mut chunked = Vec::new();
+        let r = super::LandscapeKernel::run_landscape(k, &input, &land, &mut chunked, 1);
+        k.set_max_chunk_vertices(saved);
+        r?;
+        out.push(VerifyCase {
+            seed,
+            members,
+            vertices: c.batch.vertices(),
+            noise: channels > 0,
+            landscape: true,
             max_rel_error,
             bitwise_equal,
             chunked_equal: chunked == gpu,
