@@ -103,3 +103,106 @@ impl LandscapeForecast<'_> {
         mask
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::behave::fuel_models::{lookup, Fuel};
+    use crate::behave::surface::{SiteInputs, SurfaceFuelbed, SurfaceOptions};
+    use crate::ensemble::kernel::layout::{FieldGrid, Member32};
+    use crate::ensemble::Backend;
+    use crate::fire::ellipse::EllipseParams;
+    use crate::fire::StepParams;
+    use crate::geometry::ring::{area, regular_polygon};
+    use crate::geometry::RediscretiseParams;
+    use crate::landscape::LandscapeGrid;
+
+    /// An unperturbed member on a flat, uniform GR2 landscape grows as Rothermel's ellipse does:
+    /// the start circle ⊕ the ellipse of the f64 `behave::surface` rates (area and head).
+    #[test]
+    fn unperturbed_member_grows_the_behave_ellipse() {
+        let grid = LandscapeGrid { ncols: 100, nrows: 100, x_min_m: 500_000.0, y_min_m: 4_100_000.0, cell_m: 30.0 };
+        let land = Landscape::uniform(grid, 102, 0.0, 0.0);
+        let moisture = FuelMoisture { m1h_pct: 6.0, m10h_pct: 7.0, m100h_pct: 8.0, herb_pct: 60.0, woody_pct: 90.0 };
+        let lf =
+            LandscapeForecast { land: &land, options: LandscapeOptions::default(), moisture, moisture_log_std: 0.0 };
+        let (wind_20ft, from_deg) = (5.0, 270.0);
+        let Some(Fuel::Burnable(gr2)) = lookup("GR2") else { panic!("GR2") };
+        let waf = crate::behave::waf::unsheltered(gr2.depth_ft);
+        let site = SiteInputs {
+            wind_midflame_m_per_s: wind_20ft * waf,
+            wind_from_deg: from_deg,
+            slope_pct: 0.0,
+            aspect_deg: 0.0,
+        };
+        let fire = SurfaceFuelbed::new(&gr2, &moisture).spread(&site, &SurfaceOptions::default());
+        let e = EllipseParams::from_head_and_lb(fire.ros_head_m_per_min, fire.length_to_breadth);
+
+        let (r0, t_min) = (10.0, 20.0);
+        let centre = pt(1000.0, 1500.0);
+        let start = regular_polygon(centre, r0, 64);
+        let step = StepParams {
+            dt_s: 5.0,
+            lb_max: 8.0,
+            rediscretise: RediscretiseParams { omega_m: 10.0, merge_fraction: 0.1 },
+            domain_m: lf.domain_m(),
+        };
+        let toward = ((from_deg + 180.0) as f32).to_radians();
+        let wind = FieldGrid::uniform(0.0, wind_20ft as f32, toward);
+        let mut ens = Ensemble::new(&start, 0.0, centre, vec![Member32::IDENTITY; 2], None, wind, step);
+        lf.attach(&mut ens, 1);
+        let mut backend = Backend::Cpu;
+        let steps = (t_min * 60.0 / step.dt_s) as usize;
+        for _ in 0..steps {
+            ens.step(&mut backend).expect("step");
+        }
+        let ring = ens.ring_abs(0);
+        assert_eq!(ens.rings[0], ens.rings[1], "identical members differ");
+        // Minkowski sum of the start disk and the ellipse grown over t: A = πr² + r·P(E) + πab
+        let (a, b) = (e.a * t_min, e.b * t_min);
+        let h = ((a - b) / (a + b)).powi(2);
+        let perimeter = std::f64::consts::PI * (a + b) * (1.0 + 3.0 * h / (10.0 + (4.0 - 3.0 * h).sqrt()));
+        let want = std::f64::consts::PI * r0 * r0 + r0 * perimeter + std::f64::consts::PI * a * b;
+        let got = area(&ring);
+        let rel = (got - want).abs() / want;
+        // the head: wind from the west drives it east, b + c per minute beyond the circle
+        let head_x = ring.iter().map(|p| p.x).fold(f64::MIN, f64::max) - centre.x;
+        let want_head = r0 + (e.b + e.c) * t_min;
+        eprintln!(
+            "R {:.2} m/min, LB {:.2}: area {got:.0} m² vs {want:.0} (rel {rel:.2e}), head {head_x:.1} m vs {want_head:.1}",
+            fire.ros_head_m_per_min, fire.length_to_breadth
+        );
+        assert!(rel < 0.01, "area {got} vs {want}");
+        assert!((head_x - want_head).abs() < 0.01 * want_head + 1.0, "head {head_x} vs {want_head}");
+    }
+
+    #[test]
+    fn moisture_factors_are_lognormal_with_mean_one() {
+        let land = Landscape::uniform(
+            LandscapeGrid { ncols: 2, nrows: 2, x_min_m: 0.0, y_min_m: 0.0, cell_m: 30.0 },
+            102,
+            0.0,
+            0.0,
+        );
+        let moisture = FuelMoisture { m1h_pct: 6.0, m10h_pct: 7.0, m100h_pct: 8.0, herb_pct: 60.0, woody_pct: 90.0 };
+        let lf =
+            LandscapeForecast { land: &land, options: LandscapeOptions::default(), moisture, moisture_log_std: 0.2 };
+        let n = 20_000;
+        let (mut sd, mut sl, mut sdl) = (0.0, 0.0, 0.0);
+        for m in 0..n {
+            let (d, l) = lf.moisture_factors(7, m);
+            sd += d;
+            sl += l;
+            sdl += d.ln() * l.ln();
+        }
+        let n = n as f64;
+        assert!((sd / n - 1.0).abs() < 0.01 && (sl / n - 1.0).abs() < 0.01, "{} {}", sd / n, sl / n);
+        assert!((sdl / n - 0.02f64.powi(2)).abs() < 0.002, "dead and live drawn apart");
+        let ms = lf.member_moistures(7, 3);
+        assert_eq!(ms, lf.member_moistures(7, 3), "a pure function of (seed, member)");
+        let (d, _) = lf.moisture_factors(7, 1);
+        assert!((ms[1].m10h as f64 - 0.07 * d).abs() < 1e-6);
+        let off = LandscapeForecast { moisture_log_std: 0.0, ..lf.clone() };
+        assert_eq!(off.moisture_factors(7, 5), (1.0, 1.0));
+    }
+}
