@@ -41,10 +41,16 @@ fn forecast_on_the_demo_landscape_writes_its_files_and_spares_the_lake() {
         "arrival_p50_min.asc",
         "arrival_p90_min.asc",
         "perimeters_probability.csv",
+        "perimeters_probability.geojson",
         "forecast.json",
     ] {
         assert!(out.join(f).is_file(), "missing {f}");
     }
+    // the GeoJSON is WGS84 (the demo lies in the western US)
+    let gj: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("perimeters_probability.geojson")).unwrap()).unwrap();
+    let lon = &gj["features"][0]["geometry"]["coordinates"][0][0][0][0];
+    assert!(lon.as_f64().is_some_and(|v| (-180.0..0.0).contains(&v)), "{lon}");
     let p = firefront::field::Raster::read_esri_ascii(&out.join("burn_probability.asc")).unwrap();
     // in the landscape's CRS: the window lies inside the demo's extent
     assert!(p.xll_m >= DEMO_X_MIN_M && p.yll_m >= DEMO_Y_MIN_M, "{} {}", p.xll_m, p.yll_m);

@@ -14,12 +14,13 @@ use firefront::field::FireInputs;
 use firefront::fire::landscape_model::LandscapeOptions;
 use firefront::fire::StepParams;
 use firefront::geometry::grid::GridSpec;
+use firefront::geometry::polygon::Polygon;
 use firefront::geometry::ring::regular_polygon;
 use firefront::geometry::RediscretiseParams;
 use firefront::landscape::Landscape;
 use firefront::math::{pt, Point};
 use firefront::output::esri::esri_ascii;
-use firefront::output::{prepare_out_dir, write_atomic};
+use firefront::output::{geojson, prepare_out_dir, write_atomic};
 use firefront::weather::fms::parse_fuel_moisture;
 use firefront::Result;
 use serde_json::json;
@@ -210,6 +211,12 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
     let spec = a.landscape.as_deref().unwrap_or("demo");
     let land = Landscape::open(spec)?;
     land.require_known_fuels(&[])?;
+    // the kernel's per-cell layers (24 B a cell), on the host and on a GPU
+    firefront::budget::check(
+        "--landscape",
+        &format!("the kernel's layers of {} cells", land.grid.len()),
+        2.0 * land.grid.len() as f64 * std::mem::size_of::<firefront::ensemble::kernel::land::LandCell32>() as f64,
+    )?;
     notices.extend(land.notices.iter().cloned());
     let cell = land.grid.cell_m;
     let options = LandscapeOptions { wind_is_midflame: midflame, ..LandscapeOptions::default() };
@@ -306,7 +313,7 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         t.topology_s
     );
     println!(
-        "wrote {}/burn_probability.asc, .png, arrival_p{{10,50,90}}_min.asc, perimeters_probability.csv, forecast.json",
+        "wrote {}/burn_probability.asc, .png, arrival_p{{10,50,90}}_min.asc, perimeters_probability.csv/.geojson, forecast.json",
         out.display()
     );
     Ok(())
@@ -357,6 +364,41 @@ fn write_outputs(
         }
     }
     write_atomic(&out.join("perimeters_probability.csv"), csv.as_bytes())?;
+    // GeoJSON (WGS84) needs the landscape's CRS
+    match &land.crs {
+        Some(crs) => {
+            let shift = |r: &[Point]| r.iter().map(|p| pt(p.x + frame.x, p.y + frame.y)).collect::<Vec<Point>>();
+            let mut features = Vec::new();
+            for lp in &r.contours {
+                let polygons: Vec<Polygon> = lp
+                    .polygons
+                    .iter()
+                    .map(|poly| Polygon {
+                        outer: shift(&poly.outer),
+                        holes: poly.holes.iter().map(|h| shift(h)).collect(),
+                    })
+                    .collect();
+                let name = format!("P{:02}", (lp.level * 100.0).round() as u32);
+                features.push(geojson::multipolygon_feature(
+                    crs,
+                    &polygons,
+                    json!({ "name": name, "level": lp.level, "t_min": r.end_t_min }),
+                ));
+            }
+            let start = Polygon { outer: shift(&cfg.start_ring), holes: Vec::new() };
+            features.push(geojson::multipolygon_feature(
+                crs,
+                &[start],
+                json!({ "name": "start", "t_min": cfg.start_t_min }),
+            ));
+            let fc = geojson::collection(features);
+            write_atomic(
+                &out.join("perimeters_probability.geojson"),
+                serde_json::to_string(&fc).expect("json").as_bytes(),
+            )?;
+        }
+        None => eprintln!("notice: the landscape has no CRS: no perimeters_probability.geojson (WGS84)"),
+    }
     let (c0, c1, r0, r1) = w;
     let sub = grid.crop(c0, c1, r0, r1);
     let t = &r.timings;
