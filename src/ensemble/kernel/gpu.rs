@@ -77,9 +77,11 @@ pub struct GpuKernel {
     noise: Option<(wgpu::Buffer, Vec<f32>)>,
     timestamps: Option<Timestamps>,
     error: Arc<Mutex<Option<String>>>,
-    /// The `huygens_landscape` entry point and its buffers (uploaded on its first run).
-    land_pipeline: wgpu::ComputePipeline,
-    land_layout: wgpu::BindGroupLayout,
+    /// The shader module, for the landscape pipeline.
+    module: wgpu::ShaderModule,
+    /// The `huygens_landscape` entry point and its buffers, built on its first run (so a
+    /// paper-fields run never compiles it).
+    land_pipeline: Option<(wgpu::ComputePipeline, wgpu::BindGroupLayout)>,
     land: Option<LandBuffers>,
 }
 
@@ -154,19 +156,10 @@ impl GpuKernel {
             compilation_options: Default::default(),
             cache: None,
         });
-        let land_pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("huygens_landscape"),
-            layout: None,
-            module: &module,
-            entry_point: Some("huygens_landscape"),
-            compilation_options: Default::default(),
-            cache: None,
-        });
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(format!("the Huygens kernel does not compile on {}: {e}", info.name));
         }
         let layout = pipeline.get_bind_group_layout(0);
-        let land_layout = land_pipeline.get_bind_group_layout(0);
         let limits = device.limits();
         let binding = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size).min(u32::MAX as u64);
         // 8 bytes per vertex in the largest per-vertex binding (positions, output).
@@ -213,8 +206,8 @@ impl GpuKernel {
             noise: None,
             timestamps,
             error,
-            land_pipeline,
-            land_layout,
+            module,
+            land_pipeline: None,
             land: None,
         })
     }
@@ -315,7 +308,26 @@ impl GpuKernel {
 
     /// Upload the landscape's layers when their version changed, its uniform, and the members'
     /// moistures when they changed.
-    fn upload_land(&mut self, land: &LandInput) {
+    fn upload_land(&mut self, land: &LandInput) -> Result<()> {
+        if self.land_pipeline.is_none() {
+            let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+            let pipeline = self.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some("huygens_landscape"),
+                layout: None,
+                module: &self.module,
+                entry_point: Some("huygens_landscape"),
+                compilation_options: Default::default(),
+                cache: None,
+            });
+            if let Some(e) = pollster::block_on(scope.pop()) {
+                return Err(Error::Runtime(format!(
+                    "the landscape Huygens kernel does not compile on {}: {e}",
+                    self.info.name
+                )));
+            }
+            let layout = pipeline.get_bind_group_layout(0);
+            self.land_pipeline = Some((pipeline, layout));
+        }
         let (layers, version): (&LandscapeLayers, u64) = land.layers;
         let init = |label: &str, bytes: &[u8], usage: wgpu::BufferUsages, d: &wgpu::Device| {
             d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -345,6 +357,7 @@ impl GpuKernel {
             let buf = init("member moisture", bytemuck::cast_slice(land.moisture), storage, &self.device);
             lb.moisture = (buf, land.moisture.to_vec());
         }
+        Ok(())
     }
 
     /// Run the kernel `repeats` times over the batch and read the moved positions into `out`.
@@ -360,7 +373,7 @@ impl GpuKernel {
         let t = Instant::now();
         self.upload_shared(members, grid, noise);
         if let Some(l) = land {
-            self.upload_land(l);
+            self.upload_land(l)?;
         }
         cost.upload_s += t.elapsed().as_secs_f64();
         out.resize(batch.vertices(), [0.0; 2]);
@@ -441,17 +454,18 @@ impl GpuKernel {
             entry(6, &self.noise.as_ref().expect("uploaded").0),
             entry(7, &vb.out),
         ];
-        let (pipeline, layout) = match (land_mode, self.land.as_ref()) {
-            (true, Some(lb)) => {
+        let (pipeline, layout) = match (land_mode, self.land.as_ref(), self.land_pipeline.as_ref()) {
+            (false, _, _) => (&self.pipeline, &self.layout),
+            (true, Some(lb), Some((p, l))) => {
                 entries.extend([
                     entry(8, &lb.uniform),
                     entry(9, &lb.fuel_table),
                     entry(10, &lb.cells),
                     entry(11, &lb.moisture.0),
                 ]);
-                (&self.land_pipeline, &self.land_layout)
+                (p, l)
             }
-            _ => (&self.pipeline, &self.layout),
+            (true, _, _) => return Err(Error::Runtime("GPU landscape step before its buffers were uploaded".into())),
         };
         let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("huygens"),
