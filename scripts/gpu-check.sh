@@ -50,6 +50,12 @@ echo "== forecast, 4096 members, CPU vs GPU"
 "$BIN" forecast --members 4096 --horizon-min 30 --backend cpu --out "$OUT/forecast-cpu" | tee "$OUT/forecast-cpu.txt"
 "$BIN" forecast --members 4096 --horizon-min 30 --backend gpu --out "$OUT/forecast-gpu" | tee "$OUT/forecast-gpu.txt"
 
+echo "== forecast on the demo landscape (Rothermel per vertex in the kernel), 1024 members, CPU vs GPU"
+for b in cpu gpu; do
+  "$BIN" forecast --landscape demo --members 1024 --horizon-min 60 --wind-20ft-m-s 8 --backend $b \
+    --out "$OUT/forecast-land-$b" | tee "$OUT/forecast-land-$b.txt"
+done
+
 echo "== assimilating monitor run (SWE), 256 members, 120 min, 3 UAVs, seed 1: CPU vs GPU"
 for b in cpu gpu; do
   "$BIN" monitor --estimator ensemble --planner uncertainty --members 256 --backend $b --seed 1 \
@@ -101,6 +107,14 @@ for b in ("cpu", "gpu"):
     t = f["timings_s"]
     print(f"forecast from SWE {b}: wall {t['wall']:.2f} s, CRPS of arrival {f['skill']['crps_arrival_min']:.3f} min, "
           f"Sørensen(P50) {f['skill']['sorensen_p50']:.4f}")
+for b in ("cpu", "gpu"):
+    t = json.load(open(f"{out}/forecast-land-{b}/forecast.json"))["timings_s"]
+    print(f"landscape forecast {b}: wall {t['wall']:.2f} s, kernel {t['gpu_kernel'] + t['cpu_kernel']:.3f} s, "
+          f"transfers {t['transfers']:.3f} s, topology {t['cpu_topology']:.3f} s")
+la, lb = grid(f"{out}/forecast-land-cpu/burn_probability.asc"), grid(f"{out}/forecast-land-gpu/burn_probability.asc")
+if len(la) == len(lb):
+    print(f"landscape burn probability CPU vs GPU: {sum(1 for x, y in zip(la, lb) if x != y)} of {len(la)} cells differ, "
+          f"max |Δp| = {max(abs(x - y) for x, y in zip(la, lb)):.4f}")
 a, b = grid(f"{out}/forecast-cpu/burn_probability.asc"), grid(f"{out}/forecast-gpu/burn_probability.asc")
 if len(a) == len(b):
     d = max(abs(x - y) for x, y in zip(a, b))

@@ -1,7 +1,8 @@
 // One Huygens step (paper eq. 2–3, Richards' differentials) for every vertex of every member
 // of a forecast ensemble, in one dispatch.
 //
-// Layout (struct of arrays, see src/ensemble/kernel/layout.rs, which mirrors every struct here):
+// Layout (struct of arrays, see src/ensemble/kernel/layout.rs, which mirrors every struct here;
+// the structs of the landscape entry point at the end of this file: kernel/land.rs):
 //   pos[v]            vertex position, m, relative to the ensemble's local origin (f32)
 //   vertex_member[v]  which member v belongs to
 //   member_offsets[k] member member_base + k owns vertices member_offsets[k] .. member_offsets[k + 1]

@@ -1,7 +1,9 @@
 //! The Huygens kernel (paper eq. 2–3 over every vertex of every member) and its backends, side
 //! by side: the WGSL shader (`huygens.wgsl`), its buffer layout ([`layout`]), its CPU mirror
 //! ([`cpu`], the same f32 math over rayon), the wgpu backend ([`gpu`]) and the check of one
-//! against the other ([`verify`]).
+//! against the other ([`verify`]). The shader's second entry point, `huygens_landscape`
+//! (Rothermel surface fire per vertex on a landscape, no crown fire), has its buffers and CPU
+//! mirror in [`land`] and runs through [`LandscapeKernel`].
 //!
 //! The backend is chosen at run time by the [`Backend`] enum; both implement [`HuygensKernel`].
 //! The `gpu` cargo feature is gated here and only here: without it [`gpu`] is a stand-in whose
