@@ -107,6 +107,8 @@ fn bad_flags_beside_landscape_exit_2_naming_the_flag() {
         (vec!["--moisture-log-std", "nan"], "--moisture-log-std"),
         (vec!["--ignition-x-m", "0", "--ignition-y-m", "0"], "--ignition-x-m"),
         (vec!["--ignition-x-m", "-2097000"], "--ignition-x-m"),
+        (vec!["--waf", "1.5"], "--waf"),
+        (vec!["--waf", "0.4", "--wind-midflame-m-s", "2"], "--waf"),
     ] {
         let mut args: Vec<&str> = base.to_vec();
         args.extend(&extra);

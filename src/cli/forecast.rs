@@ -142,6 +142,10 @@ pub struct ForecastArgs {
     pub ignition_x_m: Option<f64>,
     #[arg(long = "ignition-y-m", allow_negative_numbers = true, help_heading = "Landscape")]
     pub ignition_y_m: Option<f64>,
+    /// Wind adjustment factor for every cell, (0, 1] (default: from each cell's fuel depth and
+    /// canopy).
+    #[arg(long, allow_negative_numbers = true, help_heading = "Landscape")]
+    pub waf: Option<f64>,
 }
 
 impl ForecastArgs {
@@ -155,6 +159,7 @@ impl ForecastArgs {
             (self.moisture_log_std.is_some(), "--moisture-log-std"),
             (self.ignition_x_m.is_some(), "--ignition-x-m"),
             (self.ignition_y_m.is_some(), "--ignition-y-m"),
+            (self.waf.is_some(), "--waf"),
         ]
         .into_iter()
         .find_map(|(given, flag)| given.then_some(flag))

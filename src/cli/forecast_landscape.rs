@@ -219,7 +219,16 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
     )?;
     notices.extend(land.notices.iter().cloned());
     let cell = land.grid.cell_m;
-    let options = LandscapeOptions { wind_is_midflame: midflame, ..LandscapeOptions::default() };
+    let waf = match a.waf {
+        Some(w) if midflame => {
+            return Err(Error::usage("--waf", format!("{w}: the wind is midflame already (--wind-midflame-m-s)")))
+        }
+        Some(w) if !(w > 0.0 && w <= 1.0) => {
+            return Err(Error::usage("--waf", format!("expected a factor in (0, 1], got {w}")))
+        }
+        w => w,
+    };
+    let options = LandscapeOptions { wind_is_midflame: midflame, waf, ..LandscapeOptions::default() };
     let lf = LandscapeForecast { land: &land, options, moisture, moisture_log_std };
     let ignition = ignition_point(a, &land, &mut notices)?;
     let domain_m = lf.domain_m();
@@ -291,6 +300,8 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         "wind_m_per_s": wind_m_s,
         "wind_height": if midflame { "midflame" } else { "20ft" },
         "wind_from_deg": from_deg,
+        // null: per cell from the fuel depth and canopy
+        "waf": waf,
         "fuel_moisture_pct": [moisture.m1h_pct, moisture.m10h_pct, moisture.m100h_pct, moisture.herb_pct, moisture.woody_pct],
         "moisture_log_std": moisture_log_std,
         "ignition_m": [ignition.x, ignition.y],
