@@ -157,3 +157,35 @@ fn gpu_landscape_re_uploads_changed_moistures() {
     assert_ne!(a, b);
     assert!(compare(&batch, &cpu, &b).0 < REL_TOLERANCE);
 }
+
+/// The CPU step takes each member's fuel beds from a table it fills once; vertex by vertex it
+/// gives exactly what the per-vertex evaluation (the shader's way) gives.
+#[test]
+fn cpu_step_equals_the_per_vertex_evaluation() {
+    use firefront::ensemble::kernel::land::landscape_vertex;
+    use firefront::ensemble::kernel::layout::Batch;
+    for (seed, members, channels) in [(51u64, 30usize, 0u32), (52, 7, 2)] {
+        let c = random_landscape_case(seed, members, channels);
+        let land = LandInput { layers: (&c.layers, seed), moisture: &c.moisture };
+        let mut step = Vec::new();
+        huygens_step_landscape(&c.batch, &c.members, &c.params, &c.grid, c.noise.as_ref(), &land, &mut step);
+        let noise = if c.params.noise_on != 0 { c.noise.as_ref() } else { None };
+        for v in 0..c.batch.vertices() {
+            let m = c.batch.vertex_member[v];
+            let [ip, inx] = Batch::neighbours(&c.batch.offsets, m - c.batch.member_base, v as u32);
+            let one = landscape_vertex(
+                c.batch.pos[v],
+                c.batch.pos[ip as usize],
+                c.batch.pos[inx as usize],
+                m,
+                &c.members[m as usize],
+                &c.params,
+                &c.grid,
+                noise,
+                &c.layers,
+                &c.moisture[m as usize],
+            );
+            assert_eq!(one, step[v], "seed {seed}, vertex {v}");
+        }
+    }
+}

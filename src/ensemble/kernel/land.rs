@@ -496,6 +496,27 @@ pub fn landscape_vertex(
     layers: &LandscapeLayers,
     mo: &MemberMoisture32,
 ) -> [f32; 2] {
+    let bed_of = |row: u32| fuel_bed(&layers.fuel_table[row as usize], mo);
+    landscape_vertex_with(q, prev, next, m, mp, params, grid, noise, layers, bed_of)
+}
+
+/// [`landscape_vertex`] with the member's fuel bed of a fuel row from `bed_of` (the CPU step
+/// takes them from a table it fills once per call: the same f32 values the shader computes per
+/// vertex).
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn landscape_vertex_with(
+    q: [f32; 2],
+    prev: [f32; 2],
+    next: [f32; 2],
+    m: u32,
+    mp: &Member32,
+    params: &StepParams32,
+    grid: &FieldGrid,
+    noise: Option<&NoiseLattice>,
+    layers: &LandscapeLayers,
+    bed_of: impl Fn(u32) -> Bed32,
+) -> [f32; 2] {
     use super::cpu::{floor, noise_dir, noise_factor, sample_field};
     let lp = &layers.params;
     let fx = floor((q[0] - lp.land_x0_m) / lp.land_cell_m);
@@ -507,7 +528,7 @@ pub fn landscape_vertex(
     if cell.fuel_row == NO_FUEL {
         return q;
     }
-    let bed = fuel_bed(&layers.fuel_table[cell.fuel_row as usize], mo);
+    let bed = bed_of(cell.fuel_row);
     if !(bed.ros0_ft_per_min > 0.0) {
         return q;
     }
@@ -566,13 +587,22 @@ pub fn huygens_step_landscape(
     out_pos.resize(batch.pos.len(), [0.0; 2]);
     let noise = if params.noise_on != 0 { noise } else { None };
     let layers = land.layers.0;
+    // the fuel bed of every (member of the batch, fuel row) once, not per vertex: it depends on
+    // nothing else
+    let rows = layers.fuel_table.len();
+    let m0 = batch.member_base as usize;
+    let beds: Vec<Bed32> = (0..batch.members() * rows)
+        .into_par_iter()
+        .map(|k| fuel_bed(&layers.fuel_table[k % rows], &land.moisture[m0 + k / rows]))
+        .collect();
     out_pos.par_chunks_mut(4096).enumerate().for_each(|(k, chunk)| {
         let v0 = k * 4096;
         for (j, out) in chunk.iter_mut().enumerate() {
             let v = v0 + j;
             let m = batch.vertex_member[v];
             let [ip, inx] = Batch::neighbours(&batch.offsets, m - batch.member_base, v as u32);
-            *out = landscape_vertex(
+            let member_beds = &beds[(m as usize - m0) * rows..];
+            *out = landscape_vertex_with(
                 batch.pos[v],
                 batch.pos[ip as usize],
                 batch.pos[inx as usize],
@@ -582,7 +612,7 @@ pub fn huygens_step_landscape(
                 grid,
                 noise,
                 layers,
-                &land.moisture[m as usize],
+                |row| member_beds[row as usize],
             );
         }
     });
