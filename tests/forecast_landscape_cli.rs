@@ -33,6 +33,8 @@ fn forecast_on_the_demo_landscape_writes_its_files_and_spares_the_lake() {
     ]);
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.contains("forecast on landscape demo: 8 members"), "{stdout}");
+    // the demo has canopy layers: the user is told the kernel has no crown fire
+    assert!(stderr.contains("no crown fire"), "{stderr}");
     for f in [
         "burn_probability.asc",
         "burn_probability.prj",

@@ -218,6 +218,13 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         2.0 * land.grid.len() as f64 * std::mem::size_of::<firefront::ensemble::kernel::land::LandCell32>() as f64,
     )?;
     notices.extend(land.notices.iter().cloned());
+    if land.has_canopy {
+        notices.push(
+            "the landscape has canopy layers, but the ensemble kernel models surface fire only (no crown fire): \
+             where `spread --landscape` would torch or crown, the forecast spreads at the surface rate"
+                .into(),
+        );
+    }
     let cell = land.grid.cell_m;
     let waf = match a.waf {
         Some(w) if midflame => {
