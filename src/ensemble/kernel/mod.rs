@@ -1,7 +1,9 @@
 //! The Huygens kernel (paper eq. 2–3 over every vertex of every member) and its backends, side
 //! by side: the WGSL shader (`huygens.wgsl`), its buffer layout ([`layout`]), its CPU mirror
 //! ([`cpu`], the same f32 math over rayon), the wgpu backend ([`gpu`]) and the check of one
-//! against the other ([`verify`]).
+//! against the other ([`verify`]). The shader's second entry point, `huygens_landscape`
+//! (Rothermel surface fire per vertex on a landscape, no crown fire), has its buffers and CPU
+//! mirror in [`land`] and runs through [`LandscapeKernel`].
 //!
 //! The backend is chosen at run time by the [`Backend`] enum; both implement [`HuygensKernel`].
 //! The `gpu` cargo feature is gated here and only here: without it [`gpu`] is a stand-in whose
@@ -14,6 +16,7 @@ pub mod gpu;
 #[cfg(not(feature = "gpu"))]
 #[path = "gpu_disabled.rs"]
 pub mod gpu;
+pub mod land;
 pub mod layout;
 pub mod verify;
 
@@ -60,6 +63,42 @@ pub struct KernelInput<'a> {
 /// `repeats` times (benches time the kernel alone that way).
 pub trait HuygensKernel {
     fn run(&mut self, input: &KernelInput, out: &mut Vec<[f32; 2]>, repeats: u32) -> Result<KernelCost>;
+}
+
+/// One Huygens step on a landscape (`huygens_landscape`: Rothermel surface fire per vertex at each
+/// member's moistures, see [`land`]); `input.grid` holds the wind, its R channel unused.
+pub trait LandscapeKernel {
+    fn run_landscape(
+        &mut self,
+        input: &KernelInput,
+        land: &land::LandInput,
+        out: &mut Vec<[f32; 2]>,
+        repeats: u32,
+    ) -> Result<KernelCost>;
+}
+
+impl LandscapeKernel for CpuKernel {
+    fn run_landscape(
+        &mut self,
+        input: &KernelInput,
+        land: &land::LandInput,
+        out: &mut Vec<[f32; 2]>,
+        repeats: u32,
+    ) -> Result<KernelCost> {
+        let t = Instant::now();
+        for _ in 0..repeats.max(1) {
+            land::huygens_step_landscape(
+                input.batch,
+                input.members,
+                input.params,
+                input.grid.0,
+                input.noise,
+                land,
+                out,
+            );
+        }
+        Ok(KernelCost { kernel_s: t.elapsed().as_secs_f64(), ..Default::default() })
+    }
 }
 
 /// The CPU mirror as a kernel.
@@ -148,6 +187,21 @@ impl HuygensKernel for Backend {
         match self {
             Backend::Cpu => CpuKernel.run(input, out, repeats),
             Backend::Gpu(k) => k.run(input, out, repeats),
+        }
+    }
+}
+
+impl LandscapeKernel for Backend {
+    fn run_landscape(
+        &mut self,
+        input: &KernelInput,
+        land: &land::LandInput,
+        out: &mut Vec<[f32; 2]>,
+        repeats: u32,
+    ) -> Result<KernelCost> {
+        match self {
+            Backend::Cpu => CpuKernel.run_landscape(input, land, out, repeats),
+            Backend::Gpu(k) => k.run_landscape(input, land, out, repeats),
         }
     }
 }

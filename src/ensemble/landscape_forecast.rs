@@ -1,0 +1,208 @@
+//! A forecast on a landscape: the ensemble's kernel in its landscape mode (Rothermel surface
+//! fire per vertex from the landscape's fuels and terrain, [`crate::ensemble::kernel::land`]),
+//! each member with its own fuel moistures (the base moistures times a dead and a live factor,
+//! log-normal with mean 1) and its own wind speed and direction offsets (the forecast's
+//! existing perturbations).
+//!
+//! The forecast's frame: metres east and north of the landscape's south-west corner (the
+//! ensemble's domain [0, G]², G the longer side), so outputs shift by that corner to the
+//! landscape's CRS. Output cells that cannot burn (their centre on a non-burnable landscape cell
+//! or off the landscape) are masked: burn probability 0, no arrival time. Without crown fire
+//! (the kernel models surface fire only) and with one set of moistures for every fuel model.
+
+use crate::behave::surface::FuelMoisture;
+use crate::ensemble::engine::{Ensemble, EnsembleLand};
+use crate::ensemble::kernel::land::{LandscapeLayers, MemberMoisture32, NO_FUEL};
+use crate::ensemble::rng::{streams, CounterRng};
+use crate::fire::landscape_model::LandscapeOptions;
+use crate::geometry::grid::GridSpec;
+use crate::landscape::Landscape;
+use crate::math::{pt, Point};
+
+/// What a forecast on a landscape adds to a [`crate::ensemble::forecast::ForecastConfig`] (whose
+/// rings, domain and wind fields are then in this forecast's frame).
+#[derive(Debug, Clone)]
+pub struct LandscapeForecast<'a> {
+    pub land: &'a Landscape,
+    pub options: LandscapeOptions,
+    /// The base moistures, %.
+    pub moisture: FuelMoisture,
+    /// σ of ln(moisture factor) per member, for the dead and the live classes (drawn apart).
+    pub moisture_log_std: f64,
+}
+
+impl LandscapeForecast<'_> {
+    /// The frame's origin in the landscape's CRS: its south-west corner.
+    pub fn frame_origin(&self) -> Point {
+        pt(self.land.grid.x_min_m, self.land.grid.y_min_m)
+    }
+
+    /// Side of the square domain that holds the landscape, m.
+    pub fn domain_m(&self) -> f64 {
+        let g = &self.land.grid;
+        (g.ncols as f64 * g.cell_m).max(g.nrows as f64 * g.cell_m)
+    }
+
+    /// Member `m`'s (dead, live) moisture factors: log-normal, mean 1.
+    pub fn moisture_factors(&self, seed: u64, m: u64) -> (f64, f64) {
+        let s = self.moisture_log_std;
+        if s <= 0.0 {
+            return (1.0, 1.0);
+        }
+        let mut r = CounterRng::new(seed, m, streams::MOISTURE);
+        let (z1, z2) = (r.normal(), r.normal());
+        ((s * z1 - 0.5 * s * s).exp(), (s * z2 - 0.5 * s * s).exp())
+    }
+
+    /// Every member's moistures.
+    pub fn member_moistures(&self, seed: u64, members: usize) -> Vec<MemberMoisture32> {
+        (0..members as u64)
+            .map(|m| {
+                let (d, l) = self.moisture_factors(seed, m);
+                let b = &self.moisture;
+                MemberMoisture32::from_pct(&FuelMoisture {
+                    m1h_pct: b.m1h_pct * d,
+                    m10h_pct: b.m10h_pct * d,
+                    m100h_pct: b.m100h_pct * d,
+                    herb_pct: b.herb_pct * l,
+                    woody_pct: b.woody_pct * l,
+                })
+            })
+            .collect()
+    }
+
+    /// Put the ensemble's kernel in landscape mode (its origin is in the forecast's frame).
+    pub fn attach(&self, ens: &mut Ensemble, seed: u64) {
+        let f = self.frame_origin();
+        let origin_crs = pt(f.x + ens.origin.x, f.y + ens.origin.y);
+        let layers = LandscapeLayers::from_landscape(self.land, origin_crs, &self.options);
+        let moisture = self.member_moistures(seed, ens.members.len());
+        ens.land = Some(EnsembleLand { layers, version: 1, moisture });
+    }
+
+    /// For each cell of an output grid in the forecast's frame: whether its centre can burn.
+    pub fn burnable_mask(&self, grid: &GridSpec) -> Vec<bool> {
+        let f = self.frame_origin();
+        let layers = LandscapeLayers::from_landscape(self.land, f, &self.options);
+        let g = &self.land.grid;
+        let mut mask = Vec::with_capacity(grid.len());
+        for j in 0..grid.ny {
+            for i in 0..grid.nx {
+                let (x, y) = (grid.x0_m + (i as f64 + 0.5) * grid.cell_m, grid.y0_m + (j as f64 + 0.5) * grid.cell_m);
+                let burnable = match g.index(f.x + x, f.y + y) {
+                    // layers rows run from the south; landscape rows from the north
+                    Some(k) => {
+                        let (col, row) = g.col_row(k);
+                        layers.cells[(g.nrows - 1 - row) * g.ncols + col].fuel_row != NO_FUEL
+                    }
+                    None => false,
+                };
+                mask.push(burnable);
+            }
+        }
+        mask
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::behave::fuel_models::{lookup, Fuel};
+    use crate::behave::surface::{SiteInputs, SurfaceFuelbed, SurfaceOptions};
+    use crate::ensemble::kernel::layout::{FieldGrid, Member32};
+    use crate::ensemble::Backend;
+    use crate::fire::ellipse::EllipseParams;
+    use crate::fire::StepParams;
+    use crate::geometry::ring::{area, regular_polygon};
+    use crate::geometry::RediscretiseParams;
+    use crate::landscape::LandscapeGrid;
+
+    /// An unperturbed member on a flat, uniform GR2 landscape grows as Rothermel's ellipse does:
+    /// the start circle ⊕ the ellipse of the f64 `behave::surface` rates (area and head).
+    #[test]
+    fn unperturbed_member_grows_the_behave_ellipse() {
+        let grid = LandscapeGrid { ncols: 100, nrows: 100, x_min_m: 500_000.0, y_min_m: 4_100_000.0, cell_m: 30.0 };
+        let land = Landscape::uniform(grid, 102, 0.0, 0.0);
+        let moisture = FuelMoisture { m1h_pct: 6.0, m10h_pct: 7.0, m100h_pct: 8.0, herb_pct: 60.0, woody_pct: 90.0 };
+        let lf =
+            LandscapeForecast { land: &land, options: LandscapeOptions::default(), moisture, moisture_log_std: 0.0 };
+        let (wind_20ft, from_deg) = (5.0, 270.0);
+        let Some(Fuel::Burnable(gr2)) = lookup("GR2") else { panic!("GR2") };
+        let waf = crate::behave::waf::unsheltered(gr2.depth_ft);
+        let site = SiteInputs {
+            wind_midflame_m_per_s: wind_20ft * waf,
+            wind_from_deg: from_deg,
+            slope_pct: 0.0,
+            aspect_deg: 0.0,
+        };
+        let fire = SurfaceFuelbed::new(&gr2, &moisture).spread(&site, &SurfaceOptions::default());
+        let e = EllipseParams::from_head_and_lb(fire.ros_head_m_per_min, fire.length_to_breadth);
+
+        let (r0, t_min) = (10.0, 20.0);
+        let centre = pt(1000.0, 1500.0);
+        let start = regular_polygon(centre, r0, 64);
+        let step = StepParams {
+            dt_s: 5.0,
+            lb_max: 8.0,
+            rediscretise: RediscretiseParams { omega_m: 10.0, merge_fraction: 0.1 },
+            domain_m: lf.domain_m(),
+        };
+        let toward = ((from_deg + 180.0) as f32).to_radians();
+        let wind = FieldGrid::uniform(0.0, wind_20ft as f32, toward);
+        let mut ens = Ensemble::new(&start, 0.0, centre, vec![Member32::IDENTITY; 2], None, wind, step);
+        lf.attach(&mut ens, 1);
+        let mut backend = Backend::Cpu;
+        let steps = (t_min * 60.0 / step.dt_s) as usize;
+        for _ in 0..steps {
+            ens.step(&mut backend).expect("step");
+        }
+        let ring = ens.ring_abs(0);
+        assert_eq!(ens.rings[0], ens.rings[1], "identical members differ");
+        // Minkowski sum of the start disk and the ellipse grown over t: A = πr² + r·P(E) + πab
+        let (a, b) = (e.a * t_min, e.b * t_min);
+        let h = ((a - b) / (a + b)).powi(2);
+        let perimeter = std::f64::consts::PI * (a + b) * (1.0 + 3.0 * h / (10.0 + (4.0 - 3.0 * h).sqrt()));
+        let want = std::f64::consts::PI * r0 * r0 + r0 * perimeter + std::f64::consts::PI * a * b;
+        let got = area(&ring);
+        let rel = (got - want).abs() / want;
+        // the head: wind from the west drives it east, b + c per minute beyond the circle
+        let head_x = ring.iter().map(|p| p.x).fold(f64::MIN, f64::max) - centre.x;
+        let want_head = r0 + (e.b + e.c) * t_min;
+        eprintln!(
+            "R {:.2} m/min, LB {:.2}: area {got:.0} m² vs {want:.0} (rel {rel:.2e}), head {head_x:.1} m vs {want_head:.1}",
+            fire.ros_head_m_per_min, fire.length_to_breadth
+        );
+        assert!(rel < 0.01, "area {got} vs {want}");
+        assert!((head_x - want_head).abs() < 0.01 * want_head + 1.0, "head {head_x} vs {want_head}");
+    }
+
+    #[test]
+    fn moisture_factors_are_lognormal_with_mean_one() {
+        let land = Landscape::uniform(
+            LandscapeGrid { ncols: 2, nrows: 2, x_min_m: 0.0, y_min_m: 0.0, cell_m: 30.0 },
+            102,
+            0.0,
+            0.0,
+        );
+        let moisture = FuelMoisture { m1h_pct: 6.0, m10h_pct: 7.0, m100h_pct: 8.0, herb_pct: 60.0, woody_pct: 90.0 };
+        let lf =
+            LandscapeForecast { land: &land, options: LandscapeOptions::default(), moisture, moisture_log_std: 0.2 };
+        let n = 20_000;
+        let (mut sd, mut sl, mut sdl) = (0.0, 0.0, 0.0);
+        for m in 0..n {
+            let (d, l) = lf.moisture_factors(7, m);
+            sd += d;
+            sl += l;
+            sdl += d.ln() * l.ln();
+        }
+        let n = n as f64;
+        assert!((sd / n - 1.0).abs() < 0.01 && (sl / n - 1.0).abs() < 0.01, "{} {}", sd / n, sl / n);
+        assert!((sdl / n - 0.02f64.powi(2)).abs() < 0.002, "dead and live drawn apart");
+        let ms = lf.member_moistures(7, 3);
+        assert_eq!(ms, lf.member_moistures(7, 3), "a pure function of (seed, member)");
+        let (d, _) = lf.moisture_factors(7, 1);
+        assert!((ms[1].m10h as f64 - 0.07 * d).abs() < 1e-6);
+        let off = LandscapeForecast { moisture_log_std: 0.0, ..lf.clone() };
+        assert_eq!(off.moisture_factors(7, 5), (1.0, 1.0));
+    }
+}
