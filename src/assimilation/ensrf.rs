@@ -170,6 +170,34 @@ pub fn inflate(states: &mut [Vec<f64>], prior_sd: &[f64], rtps: f64, floor_sd: &
     }
 }
 
+/// Multiplicative inflation (g > 1) or deflation (g < 1) of every dimension's anomalies about
+/// the ensemble mean, each dimension's standard deviation kept inside [min_sd, max_sd] where the
+/// scaling would take it out (a dimension already outside is not pushed further out). Returns
+/// whether anything changed.
+pub fn scale_anomalies(states: &mut [Vec<f64>], g: f64, min_sd: &[f64], max_sd: &[f64]) -> bool {
+    if !(g.is_finite() && g > 0.0) || g == 1.0 {
+        return false;
+    }
+    let (mean, sd) = mean_and_sd(states);
+    let mut changed = false;
+    for d in 0..mean.len() {
+        let now = sd[d];
+        if !(now > 0.0) {
+            continue;
+        }
+        let lo = min_sd.get(d).copied().unwrap_or(0.0);
+        let hi = max_sd.get(d).copied().unwrap_or(f64::INFINITY);
+        let k = if g < 1.0 { g.max((lo / now).min(1.0)) } else { g.min((hi / now).max(1.0)) };
+        if k.is_finite() && k != 1.0 {
+            for s in states.iter_mut() {
+                s[d] = mean[d] + k * (s[d] - mean[d]);
+            }
+            changed = true;
+        }
+    }
+    changed
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -242,5 +270,37 @@ mod tests {
             assert!(v <= last && v >= 0.0);
             last = v;
         }
+    }
+
+    #[test]
+    fn scaling_anomalies_keeps_the_mean_and_respects_the_bounds() {
+        let mut st: Vec<Vec<f64>> =
+            (0..50).map(|i| vec![(i as f64 * 0.7).sin() + 2.0, (i as f64 * 1.3).cos()]).collect();
+        let (m0, sd0) = mean_and_sd(&st);
+        // deflate by half, the second dimension may not fall below 0.8 of its sd
+        let changed = scale_anomalies(&mut st, 0.5, &[0.0, 0.8 * sd0[1]], &[f64::INFINITY; 2]);
+        assert!(changed);
+        let (m1, sd1) = mean_and_sd(&st);
+        for d in 0..2 {
+            assert!((m1[d] - m0[d]).abs() < 1e-12, "the mean moved");
+        }
+        assert!((sd1[0] / sd0[0] - 0.5).abs() < 1e-12);
+        assert!((sd1[1] / sd0[1] - 0.8).abs() < 1e-12);
+        // inflate by 3 with a cap at 2× the first sd: capped; the second is free
+        let (_, base) = mean_and_sd(&st);
+        scale_anomalies(&mut st, 3.0, &[0.0; 2], &[2.0 * base[0], f64::INFINITY]);
+        let (_, sd2) = mean_and_sd(&st);
+        assert!((sd2[0] / base[0] - 2.0).abs() < 1e-12);
+        assert!((sd2[1] / base[1] - 3.0).abs() < 1e-12);
+        // a dimension already below its floor is not deflated further, nor raised
+        let (_, before) = mean_and_sd(&st);
+        scale_anomalies(&mut st, 0.5, &[10.0 * before[0], 0.0], &[f64::INFINITY; 2]);
+        let (_, after) = mean_and_sd(&st);
+        assert!((after[0] - before[0]).abs() < 1e-12);
+        assert!((after[1] / before[1] - 0.5).abs() < 1e-12);
+        // no change for g = 1 or a bad g
+        assert!(!scale_anomalies(&mut st, 1.0, &[], &[]));
+        assert!(!scale_anomalies(&mut st, f64::NAN, &[], &[]));
+        assert!(!scale_anomalies(&mut st, -2.0, &[], &[]));
     }
 }

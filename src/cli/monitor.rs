@@ -63,6 +63,25 @@ pub struct MonitorArgs {
     /// parameter's prior σ, in [0, 1].
     #[arg(long, default_value_t = SweConfig::default().drift, allow_negative_numbers = true)]
     pub drift: f64,
+    /// Time constant of the two-sided adaptive inflation, minutes: the parameters' spread is
+    /// scaled by the fronts' innovation ratio λ over this time (narrowed when the UAVs find the
+    /// members' fronts closer to the truth than their spread says, widened when farther); 0
+    /// leaves λ scaling only the drift. In [0, 600].
+    #[arg(long, default_value_t = SweConfig::default().inflation_time_min, allow_negative_numbers = true)]
+    pub inflation_time_min: f64,
+    /// The two-sided inflation narrows no parameter's spread below this fraction of its prior
+    /// σ, in [0, 1].
+    #[arg(long, default_value_t = SweConfig::default().min_spread, allow_negative_numbers = true)]
+    pub min_spread: f64,
+    /// A member whose front lies farther than this many robust σ of the members (and than
+    /// `--escape-floor-m`) from their median, where a UAV sees the true front, takes another
+    /// member's front before the FOVs are fused (a fire that ran ahead cannot un-burn, and a
+    /// FOV corrects only what it sees). 0: off. In [0, 100].
+    #[arg(long, default_value_t = SweConfig::default().escape_sigmas, allow_negative_numbers = true)]
+    pub escape_sigmas: f64,
+    /// The least distance from the members' median that counts as an escape, m, in [0, 10000].
+    #[arg(long, default_value_t = SweConfig::default().escape_floor_m, allow_negative_numbers = true)]
+    pub escape_floor_m: f64,
     /// Output directory.
     #[arg(long, default_value = "out/monitor")]
     pub out: PathBuf,
@@ -97,7 +116,18 @@ fn ensemble_config(a: &MonitorArgs, dt_s: f64) -> Result<Option<SweConfig>> {
             format!("must be between the time step ({} s) and 3600 s (got {every})", fmt_f64(dt_s)),
         ));
     }
-    for (flag, v) in [("--rtps", a.rtps), ("--spread-floor", a.spread_floor), ("--drift", a.drift)] {
+    let tau = a.inflation_time_min;
+    if !(tau.is_finite() && (0.0..=600.0).contains(&tau)) {
+        return Err(Error::usage("--inflation-time-min", format!("must be between 0 and 600 minutes (got {tau})")));
+    }
+    for (flag, v, hi) in [("--escape-sigmas", a.escape_sigmas, 100.0), ("--escape-floor-m", a.escape_floor_m, 1e4)] {
+        if !(v.is_finite() && (0.0..=hi).contains(&v)) {
+            return Err(Error::usage(flag, format!("must be between 0 and {hi} (got {v})")));
+        }
+    }
+    for (flag, v) in
+        [("--rtps", a.rtps), ("--spread-floor", a.spread_floor), ("--drift", a.drift), ("--min-spread", a.min_spread)]
+    {
         if !(v.is_finite() && (0.0..=1.0).contains(&v)) {
             return Err(Error::usage(flag, format!("must be between 0 and 1 (got {v})")));
         }
@@ -106,6 +136,10 @@ fn ensemble_config(a: &MonitorArgs, dt_s: f64) -> Result<Option<SweConfig>> {
         rtps: a.rtps,
         spread_floor: a.spread_floor,
         drift: a.drift,
+        inflation_time_min: tau,
+        min_spread: a.min_spread,
+        escape_sigmas: a.escape_sigmas,
+        escape_floor_m: a.escape_floor_m,
         members: a.members as usize,
         backend: a.backend,
         assimilate_every_s: every,

@@ -34,6 +34,8 @@ pub mod streams {
     pub const FORECAST_MEMORY: u64 = 5;
     /// The member's fuel moisture factors (dead, live) of a forecast on a landscape.
     pub const MOISTURE: u64 = 6;
+    /// The donor an assimilating ensemble's escaped member takes its front from.
+    pub const ASSIMILATION_DONOR: u64 = 7;
 }
 
 impl CounterRng {

@@ -78,7 +78,7 @@ pub struct Mission {
     shortcuts: Vec<Option<Point>>,
     shortcuts_taken: usize,
     /// The `uncertainty` planner: the planning ring and the ensemble's spread on each of its
-    /// segments, refreshed at every analysis.
+    /// segments, refreshed at every estimate (each whole minute) from the offsets it measured.
     spread_on_ring: Option<(Vec<Point>, Vec<f64>)>,
     /// Steps of the whole run, steps per minute.
     steps: usize,
@@ -373,13 +373,6 @@ impl Mission {
     /// UAV waits `hold_steps` first; at most one replan per step).
     fn plan(&mut self) {
         let (eps_m, planner) = (self.rules.eps_m, self.rules.planner);
-        if planner == PlannerKind::Uncertainty && (self.k + 1).is_multiple_of(self.swe_every) {
-            if let Some(swe) = &self.swe {
-                let ring = self.planning_ring().to_vec();
-                let spread = swe.front_spread_at_segments(&ring);
-                self.spread_on_ring = Some((ring, spread));
-            }
-        }
         let mut replan = false;
         let est = match &self.swe {
             Some(swe) if swe.plan_on_swe() => swe.carried_ring(),
@@ -548,6 +541,9 @@ impl Mission {
         };
         if let Some(swe) = self.swe.as_mut() {
             let (p50, cal) = swe.estimate(Some(&self.truth.ring));
+            if self.rules.planner == PlannerKind::Uncertainty {
+                self.spread_on_ring = swe.spread_at_estimate().cloned();
+            }
             let e = eps_d_indexed(&p50, &index);
             let cal = cal.expect("truth given");
             rec.swe = Some(SweMinute {

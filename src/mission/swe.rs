@@ -25,7 +25,9 @@
 //! Between minutes the planner follows a "carried" SWE: the last P50, stepped by the model on
 //! the ensemble-mean parameters and fused with every step's FOVs, as SWS is.
 
-use crate::assimilation::ensrf::{assimilate, gaspari_cohn, inflate, mean_and_sd, wrap_angle, Observation};
+use crate::assimilation::ensrf::{
+    assimilate, gaspari_cohn, inflate, mean_and_sd, scale_anomalies, wrap_angle, Observation,
+};
 use crate::assimilation::front_offsets::{
     calibration, median_front, normal_offsets, vertex_lengths, FrontCalibration, IndexedFronts,
 };
@@ -61,6 +63,20 @@ pub struct SweConfig {
     /// 10 minutes is this fraction of its prior σ times the adaptive inflation λ (the wind
     /// changes, a new place has its own error), capped so no spread exceeds twice the prior's.
     pub drift: f64,
+    /// Time constant of the two-sided adaptive inflation, minutes: at each analysis the
+    /// parameters' anomalies are scaled by λ^(Δt/τ) (λ the innovation ratio of the fronts the
+    /// UAVs see), so a too-wide ensemble narrows and a too-narrow one widens by λ over τ.
+    /// 0 (the default): λ scales only the drift.
+    pub inflation_time_min: f64,
+    /// The two-sided inflation narrows no parameter's spread below this fraction of its prior's.
+    pub min_spread: f64,
+    /// A member whose front lies farther than this many robust σ (P10–P90 width / 2.563, at
+    /// least `escape_floor_m`) from the members' median at a seen point of the true front has
+    /// escaped: it takes the front of another member before the FOVs are fused (its parameters
+    /// stay its own). 0: off.
+    pub escape_sigmas: f64,
+    /// The least distance from the median that counts as an escape, m.
+    pub escape_floor_m: f64,
     /// σ of the representativeness error of ln(R measured / R historical) over a FOV.
     pub ros_obs_log_std: f64,
     /// σ of the representativeness error of a wind speed measurement, m/s.
@@ -87,6 +103,11 @@ impl Default for SweConfig {
             rtps: 0.0,
             spread_floor: 0.0,
             drift: 0.25,
+            // off: on dev seeds it narrowed B but lost accuracy in A and D (docs/assimilation.md)
+            inflation_time_min: 0.0,
+            min_spread: 0.1,
+            escape_sigmas: 3.0,
+            escape_floor_m: 25.0,
             ros_obs_log_std: 0.05,
             wind_speed_obs_std_m_per_s: 0.3,
             wind_dir_obs_std_deg: 5.0,
@@ -151,6 +172,9 @@ pub struct SweSummary {
     /// The adaptive inflation at the end: √(mean squared innovation / mean ensemble variance)
     /// of the fronts seen in the FOVs (1: the spread matched the errors the UAVs found).
     pub final_inflation: f64,
+    /// Members that escaped (see [`SweConfig::escape_sigmas`]) and took another's front.
+    #[serde(default)]
+    pub escapes: usize,
     /// Seconds in the ensemble's steps, analyses and estimates.
     pub step_s: f64,
     pub analysis_s: f64,
@@ -185,6 +209,10 @@ pub struct Swe {
     step_s: f64,
     analysis_s: f64,
     estimate_s: f64,
+    /// Members that escaped and took another's front, over the run.
+    escapes: usize,
+    /// The reference ring of the last estimate and the spread at each of its segments.
+    spread_at_estimate: Option<(Vec<Point>, Vec<f64>)>,
     /// A notice from the backend choice (auto fell back to the CPU).
     pub notice: Option<String>,
 }
@@ -242,6 +270,8 @@ impl Swe {
             step_s: 0.0,
             analysis_s: 0.0,
             estimate_s: 0.0,
+            spread_at_estimate: None,
+            escapes: 0,
             notice,
         })
     }
@@ -263,18 +293,14 @@ impl Swe {
         let fronts = IndexedFronts::new(rings.iter().map(|r| r.as_slice()).collect());
         // the midpoints as a ring of their own: its vertex normals are the segments' normals
         let mids: Vec<Point> = (0..n).map(|i| Point::from((ring[i].coords + ring[(i + 1) % n].coords) * 0.5)).collect();
-        normal_offsets(&mids, &fronts)
-            .iter()
-            .map(|row| {
-                let d: Vec<f64> = row.iter().copied().filter(|v| v.is_finite()).collect();
-                if d.len() < 2 {
-                    return 0.0;
-                }
-                let mean = d.iter().sum::<f64>() / d.len() as f64;
-                let var = d.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (d.len() as f64 - 1.0);
-                1.2816 * var.sqrt()
-            })
-            .collect()
+        normal_offsets(&mids, &fronts).iter().map(|row| half_band_m(row)).collect()
+    }
+
+    /// The spread the last [`Swe::estimate`] found: its reference ring and the P10–P90
+    /// half-width at each segment of it (as [`Swe::front_spread_at_segments`], from the
+    /// offsets the estimate measured anyway: no second pass over the members).
+    pub fn spread_at_estimate(&self) -> Option<&(Vec<Point>, Vec<f64>)> {
+        self.spread_at_estimate.as_ref()
     }
 
     /// The ring the planner follows.
@@ -298,6 +324,7 @@ impl Swe {
     pub fn analyse(&mut self, t_min: f64, sightings: &[Sighting], measured: &[UavMeasurement], noise: InstrumentNoise) {
         let start = std::time::Instant::now();
         self.analyses += 1;
+        let dt_min = (t_min - self.last_analysis_min).max(0.0);
         self.add_drift(t_min);
         let (_, prior_sd) = mean_and_sd(&self.params.states);
         let dims = prior_sd.len();
@@ -360,6 +387,10 @@ impl Swe {
         }
         if !measured.is_empty() {
             inflate(&mut self.params.states, &prior_sd, self.cfg.rtps, &self.floor_sd);
+        }
+        self.update_inflation(t_min, sightings);
+        let scaled = self.scale_by_inflation(dt_min);
+        if !measured.is_empty() || scaled {
             for s in &mut self.params.states {
                 s[WIND_DIR] = wrap_angle(s[WIND_DIR]);
             }
@@ -367,7 +398,6 @@ impl Swe {
             self.ens.noise = self.params.lattice32(self.ens.origin);
             self.carried_inputs = self.params.mean_inputs(&self.historical);
         }
-        self.update_inflation(t_min, sightings);
         // fronts: every member takes what the FOVs show
         if !sightings.is_empty() {
             let o = self.ens.origin;
@@ -429,8 +459,12 @@ impl Swe {
             pts.into_iter().zip(normals).step_by(stride).filter(|(_, n)| n.norm_squared() > 0.0).collect();
         let rings = self.member_rings();
         let fronts = IndexedFronts::new(rings.iter().map(|r| r.as_slice()).collect());
+        let rows = crate::assimilation::front_offsets::offsets_at(&probes, &fronts);
+        let escaped = escaped_members(&rows, self.cfg.escape_sigmas, self.cfg.escape_floor_m);
+        drop(fronts);
+        self.replace_escaped(&escaped);
         let (mut inn, mut var) = (0.0, 0.0);
-        for row in crate::assimilation::front_offsets::offsets_at(&probes, &fronts) {
+        for row in rows {
             let d: Vec<f64> = row.into_iter().filter(|v| v.is_finite()).collect();
             if d.len() < 2 {
                 continue;
@@ -446,6 +480,37 @@ impl Swe {
         if self.variance2 > 0.0 && self.innovation2.is_finite() {
             self.inflation = (self.innovation2 / self.variance2).sqrt().clamp(0.25, 4.0);
         }
+    }
+
+    /// Escaped members take the front of a member that has not escaped, drawn from (seed,
+    /// analysis, member): the same donors for any thread count.
+    fn replace_escaped(&mut self, escaped: &[bool]) {
+        let stayed: Vec<usize> = (0..escaped.len()).filter(|&m| !escaped[m]).collect();
+        if stayed.is_empty() || stayed.len() == escaped.len() {
+            return;
+        }
+        let key = self.seed ^ (self.analyses as u64).wrapping_mul(0xD1B5_4A32_D192_ED03);
+        for m in (0..escaped.len()).filter(|&m| escaped[m]) {
+            let mut r =
+                crate::ensemble::rng::CounterRng::new(key, m as u64, crate::ensemble::rng::streams::ASSIMILATION_DONOR);
+            let donor = stayed[((r.uniform() * stayed.len() as f64) as usize).min(stayed.len() - 1)];
+            self.ens.rings[m] = self.ens.rings[donor].clone();
+            self.escapes += 1;
+        }
+    }
+
+    /// The two-sided inflation (see [`SweConfig::inflation_time_min`]) over the `dt_min` since
+    /// the last analysis: the anomalies × λ^(Δt/τ), no spread pushed below `min_spread` × or
+    /// above 2 × the prior's. Returns whether the parameters changed.
+    fn scale_by_inflation(&mut self, dt_min: f64) -> bool {
+        let tau = self.cfg.inflation_time_min;
+        if !(tau > 0.0 && dt_min > 0.0) {
+            return false;
+        }
+        let g = self.inflation.powf(dt_min / tau);
+        let lo: Vec<f64> = self.prior_sd.iter().map(|s| s * self.cfg.min_spread).collect();
+        let hi: Vec<f64> = self.prior_sd.iter().map(|s| 2.0 * s).collect();
+        scale_anomalies(&mut self.params.states, g, &lo, &hi)
     }
 
     /// The random-walk drift of the parameters since the last analysis (see
@@ -514,9 +579,16 @@ impl Swe {
         let rings: Vec<Vec<Point>> = (0..self.ens.rings.len()).map(|m| self.ens.ring_abs(m)).collect();
         let fronts = IndexedFronts::new(rings.iter().map(|r| r.as_slice()).collect());
         let reference = self.carried.ring.clone();
-        let moved = median_front(&reference, &normal_offsets(&reference, &fronts));
-        let p50 = clip_loops(&moved).map(|r| split_by_eq4(&r, self.step.rediscretise.omega_m)).unwrap_or(reference);
+        let offsets = normal_offsets(&reference, &fronts);
+        let moved = median_front(&reference, &offsets);
+        // the spread at the reference comes free with its offsets: the `uncertainty` planner
+        // steers by it until the next estimate
+        let spread = segment_spread(&offsets);
+        let p50 = clip_loops(&moved)
+            .map(|r| split_by_eq4(&r, self.step.rediscretise.omega_m))
+            .unwrap_or_else(|| reference.clone());
         let cal = truth.map(|t| calibration(&normal_offsets(t, &fronts), &vertex_lengths(t)));
+        self.spread_at_estimate = Some((reference, spread));
         self.carried.ring = p50.clone();
         self.estimate_s += start.elapsed().as_secs_f64();
         (p50, cal)
@@ -550,6 +622,7 @@ impl Swe {
             final_wind_speed_add_m_per_s: mean_p[WIND_SPEED],
             final_wind_dir_add_deg: self.mean_dir_offset_at(self.ignition_centre).to_degrees(),
             final_inflation: self.inflation,
+            escapes: self.escapes,
             step_s: self.step_s,
             analysis_s: self.analysis_s,
             estimate_s: self.estimate_s,
@@ -569,5 +642,117 @@ impl Swe {
     /// Steps the analysis comes every.
     pub fn analysis_every_steps(&self) -> usize {
         crate::fire::simulate::step_count(self.cfg.assimilate_every_s / 60.0, self.step.dt_s).max(1)
+    }
+}
+
+/// Which members have escaped: at some probe (a row of the members' offsets), farther from the
+/// row's median than `sigmas` robust σ ((P90 − P10) / 2.563) and than `floor_m`. All false with
+/// `sigmas` ≤ 0 or fewer than 8 finite offsets in a row.
+fn escaped_members(rows: &[Vec<f64>], sigmas: f64, floor_m: f64) -> Vec<bool> {
+    let n = rows.first().map_or(0, Vec::len);
+    let mut out = vec![false; n];
+    if !(sigmas > 0.0) {
+        return out;
+    }
+    for row in rows {
+        let mut d: Vec<f64> = row.iter().copied().filter(|v| v.is_finite()).collect();
+        if d.len() < 8 {
+            continue;
+        }
+        d.sort_by(f64::total_cmp);
+        let q = |p: f64| d[((p * (d.len() - 1) as f64).round() as usize).min(d.len() - 1)];
+        let (med, sd) = (q(0.5), (q(0.9) - q(0.1)) / 2.563);
+        let limit = (sigmas * sd).max(floor_m);
+        for (m, v) in row.iter().enumerate() {
+            if v.is_finite() && (v - med).abs() > limit {
+                out[m] = true;
+            }
+        }
+    }
+    out
+}
+
+/// The P10–P90 half-width of one row of offsets (the members' d at one point): 1.2816 × their
+/// standard deviation (the 90 % quantile of a unit normal); 0 with fewer than 2 finite values.
+fn half_band_m(row: &[f64]) -> f64 {
+    let d: Vec<f64> = row.iter().copied().filter(|v| v.is_finite()).collect();
+    if d.len() < 2 {
+        return 0.0;
+    }
+    let mean = d.iter().sum::<f64>() / d.len() as f64;
+    let var = d.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (d.len() as f64 - 1.0);
+    1.2816 * var.sqrt()
+}
+
+/// The half-width at each segment of a closed ring from the offsets at its vertices (row per
+/// vertex): the mean of the segment's two ends.
+fn segment_spread(offsets: &[Vec<f64>]) -> Vec<f64> {
+    let at_vertex: Vec<f64> = offsets.iter().map(|row| half_band_m(row)).collect();
+    let n = at_vertex.len();
+    (0..n).map(|i| 0.5 * (at_vertex[i] + at_vertex[(i + 1) % n])).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mission::Historical;
+    use crate::scenario::Scenario;
+
+    #[test]
+    fn segment_spread_is_the_half_band_of_each_segments_two_ends() {
+        // vertex rows with standard deviations 0, 2, 4 (and a NaN member ignored)
+        let rows = vec![vec![5.0, 5.0, 5.0], vec![-2.0, 0.0, 2.0, f64::NAN], vec![-4.0, 0.0, 4.0]];
+        let s = segment_spread(&rows);
+        let k = 1.2816;
+        assert_eq!(s.len(), 3);
+        assert!((s[0] - k * 1.0).abs() < 1e-12, "{s:?}");
+        assert!((s[1] - k * 3.0).abs() < 1e-12, "{s:?}");
+        assert!((s[2] - k * 2.0).abs() < 1e-12, "{s:?}"); // the closing segment: ends 2 and 0
+        assert_eq!(half_band_m(&[1.0, f64::NAN]), 0.0);
+    }
+
+    #[test]
+    fn the_estimate_keeps_the_spread_on_its_reference_ring() {
+        let s = Scenario::paper();
+        let p = s.step_params();
+        let truth = s.true_inputs(3).unwrap();
+        let hist = s.historical_inputs(&truth, Historical::A, 3, 20.0);
+        let cfg = SweConfig { members: 16, ..SweConfig::default() };
+        let mut swe = Swe::new(&cfg, &hist, &s.ignition_ring(), p, 0.0, 3).unwrap();
+        assert!(swe.spread_at_estimate().is_none());
+        for k in 0..36 {
+            swe.step(k as f64 * p.dt_s / 60.0).unwrap();
+        }
+        let reference = swe.carried_ring().to_vec();
+        let direct = swe.front_spread_at_segments(&reference);
+        swe.estimate(None);
+        let (ring, spread) = swe.spread_at_estimate().expect("kept").clone();
+        assert_eq!(ring, reference, "the spread belongs to the ring the estimate measured on");
+        assert_eq!(spread.len(), ring.len());
+        assert!(spread.iter().all(|v| v.is_finite() && *v >= 0.0));
+        // at the segments' ends rather than their midpoints: the same spread to within 10 %
+        // on this smooth, finely spaced front
+        let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
+        let diff: Vec<f64> = spread.iter().zip(&direct).map(|(a, b)| a - b).collect();
+        assert!(rms(&direct) > 1.0, "the members have spread apart: {}", rms(&direct));
+        assert!(rms(&diff) < 0.1 * rms(&direct), "{} vs {}", rms(&diff), rms(&direct));
+    }
+
+    #[test]
+    fn a_member_far_outside_the_rest_has_escaped() {
+        // 20 members within ±10 m, member 3 at +600 m at the second probe, member 7 at −40 m
+        let mut rows: Vec<Vec<f64>> =
+            (0..2).map(|k| (0..20).map(|m| ((m * 7 + k) % 21) as f64 - 10.0).collect()).collect();
+        rows[1][3] = 600.0;
+        rows[0][7] = -40.0;
+        let e = escaped_members(&rows, 4.0, 50.0);
+        assert_eq!(e.iter().filter(|x| **x).count(), 1, "{e:?}");
+        assert!(e[3]);
+        // −40 m is more than 4 σ here but within the floor; with a lower floor it escapes
+        assert!(escaped_members(&rows, 4.0, 20.0)[7]);
+        // off, or too few members to tell
+        assert!(escaped_members(&rows, 0.0, 50.0).iter().all(|x| !x));
+        let few: Vec<Vec<f64>> = vec![vec![0.0, 1.0, 900.0]];
+        assert!(escaped_members(&few, 4.0, 50.0).iter().all(|x| !x));
     }
 }
