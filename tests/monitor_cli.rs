@@ -210,6 +210,7 @@ fn ensemble_estimator_writes_swe_scores() {
     assert_eq!(s["planner"], "uncertainty");
     assert!(s["shortcuts"].is_u64(), "the steered planner says how often it cut across");
     assert_eq!(s["ensemble"]["members"], 16);
+    assert!(s["ensemble"]["escapes"].is_u64(), "escaped members are counted: {}", s["ensemble"]);
     let perims = std::fs::read_to_string(out.join("perimeters.csv")).unwrap();
     assert!(perims.lines().any(|l| l.contains(",swe,")), "SWE snapshots in perimeters.csv");
     let state: serde_json::Value =
@@ -241,6 +242,10 @@ fn ensemble_flags_are_checked() {
         (vec!["--assimilate-every-s", "1"], "--assimilate-every-s"),
         (vec!["--rtps", "2"], "--rtps"),
         (vec!["--drift", "nan"], "--drift"),
+        (vec!["--inflation-time-min", "-1"], "--inflation-time-min"),
+        (vec!["--min-spread", "1.5"], "--min-spread"),
+        (vec!["--escape-sigmas", "inf"], "--escape-sigmas"),
+        (vec!["--escape-floor-m", "-3"], "--escape-floor-m"),
         (vec!["--members", "65536", "--max-memory", "64M"], "--members"),
     ] {
         let mut c = command();
