@@ -388,7 +388,11 @@ impl Swe {
         if !measured.is_empty() {
             inflate(&mut self.params.states, &prior_sd, self.cfg.rtps, &self.floor_sd);
         }
-        self.update_inflation(t_min, sightings);
+        // one pass over the members at the seen front serves the inflation and the escape rule
+        if let Some(rows) = self.seen_front_offsets(sightings) {
+            self.update_inflation(t_min, &rows);
+            self.replace_escaped(&escaped_members(&rows, self.cfg.escape_sigmas, self.cfg.escape_floor_m));
+        }
         let scaled = self.scale_by_inflation(dt_min);
         if !measured.is_empty() || scaled {
             for s in &mut self.params.states {
@@ -433,10 +437,33 @@ impl Swe {
     /// true-front points in each FOV, the ensemble-mean offset of the members' fronts is the
     /// innovation and their variance what the ensemble expected of it (the cameras' error is
     /// negligible beside both). λ² = Σ innovation² / Σ variance, both forgotten with a 10-min
-    /// time constant, scales the parameters' drift (bounded to [0.25, 4]): a too-narrow ensemble
-    /// drifts more, a too-wide one less (innovation-consistency inflation, after Li, Kalnay &
-    /// Miyoshi 2009).
-    fn update_inflation(&mut self, t_min: f64, sightings: &[Sighting]) {
+    /// time constant and bounded to [0.25, 4], scales the parameters' drift (and, with
+    /// `inflation_time_min`, their anomalies): a too-narrow ensemble drifts more, a too-wide one
+    /// less (innovation-consistency inflation, after Li, Kalnay & Miyoshi 2009).
+    fn update_inflation(&mut self, t_min: f64, rows: &[Vec<f64>]) {
+        let (mut inn, mut var) = (0.0, 0.0);
+        for row in rows {
+            let d: Vec<f64> = row.iter().copied().filter(|v| v.is_finite()).collect();
+            if d.len() < 2 {
+                continue;
+            }
+            let mean = d.iter().sum::<f64>() / d.len() as f64;
+            inn += mean * mean;
+            var += d.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (d.len() as f64 - 1.0);
+        }
+        let keep = (-(t_min - self.last_inflation_min).max(0.0) / 10.0).exp();
+        self.last_inflation_min = t_min;
+        self.innovation2 = self.innovation2 * keep + inn;
+        self.variance2 = self.variance2 * keep + var;
+        if self.variance2 > 0.0 && self.innovation2.is_finite() {
+            self.inflation = (self.innovation2 / self.variance2).sqrt().clamp(0.25, 4.0);
+        }
+    }
+
+    /// The members' offsets (row per point, column per member) at up to 96 points of the true
+    /// front inside the FOVs, along its normals: what the inflation and the escape rule read.
+    /// None when no FOV shows the front.
+    fn seen_front_offsets(&self, sightings: &[Sighting]) -> Option<Vec<Vec<f64>>> {
         const MAX_POINTS: usize = 96;
         let mut pts: Vec<Point> = Vec::new();
         let mut normals = Vec::new();
@@ -452,34 +479,14 @@ impl Swe {
             }
         }
         if pts.is_empty() {
-            return;
+            return None;
         }
         let stride = pts.len().div_ceil(MAX_POINTS);
         let probes: Vec<(Point, crate::math::Vector)> =
             pts.into_iter().zip(normals).step_by(stride).filter(|(_, n)| n.norm_squared() > 0.0).collect();
         let rings = self.member_rings();
         let fronts = IndexedFronts::new(rings.iter().map(|r| r.as_slice()).collect());
-        let rows = crate::assimilation::front_offsets::offsets_at(&probes, &fronts);
-        let escaped = escaped_members(&rows, self.cfg.escape_sigmas, self.cfg.escape_floor_m);
-        drop(fronts);
-        self.replace_escaped(&escaped);
-        let (mut inn, mut var) = (0.0, 0.0);
-        for row in rows {
-            let d: Vec<f64> = row.into_iter().filter(|v| v.is_finite()).collect();
-            if d.len() < 2 {
-                continue;
-            }
-            let mean = d.iter().sum::<f64>() / d.len() as f64;
-            inn += mean * mean;
-            var += d.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (d.len() as f64 - 1.0);
-        }
-        let keep = (-(t_min - self.last_inflation_min).max(0.0) / 10.0).exp();
-        self.last_inflation_min = t_min;
-        self.innovation2 = self.innovation2 * keep + inn;
-        self.variance2 = self.variance2 * keep + var;
-        if self.variance2 > 0.0 && self.innovation2.is_finite() {
-            self.inflation = (self.innovation2 / self.variance2).sqrt().clamp(0.25, 4.0);
-        }
+        Some(crate::assimilation::front_offsets::offsets_at(&probes, &fronts))
     }
 
     /// Escaped members take the front of a member that has not escaped, drawn from (seed,
