@@ -29,6 +29,7 @@ fn default_run(c: &mut Criterion) {
             minutes: 120.0,
             planner,
             ensemble,
+            landscape: None,
         };
         g.bench_function(format!("120min_3uavs_A_{tag}{}", planner.name()), |b| {
             b.iter(|| black_box(run_monitor(&cfg).unwrap().e_sws_m))

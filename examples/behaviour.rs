@@ -54,6 +54,7 @@ fn main() {
                 minutes,
                 planner,
                 ensemble: None,
+                landscape: None,
             };
             let o = run_monitor(&cfg).expect("run");
             (h, m, seed, o.e_sws_m, o.e_swh_m, o.e_mwu_m, o.wall_s)

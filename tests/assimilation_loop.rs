@@ -25,6 +25,7 @@ fn cfg(s: Scenario, minutes: f64, members: usize, planner: PlannerKind, backend:
         minutes,
         planner,
         ensemble: Some(SweConfig { members, backend, ..SweConfig::default() }),
+        landscape: None,
     }
 }
 

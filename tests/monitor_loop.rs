@@ -22,6 +22,7 @@ fn cfg(s: Scenario, uavs: usize, minutes: f64) -> MonitorConfig {
         minutes,
         planner: PlannerKind::Paper,
         ensemble: None,
+        landscape: None,
     }
 }
 

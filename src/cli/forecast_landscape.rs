@@ -37,11 +37,79 @@ const DEFAULT_MOISTURE_LOG_STD: f64 = 0.15;
 const IGNITION_RADIUS_M: f64 = 10.0;
 const IGNITION_VERTICES: usize = 16;
 
-fn check_range(flag: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64> {
+pub fn check_range(flag: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64> {
     if !(v >= lo && v <= hi) {
         return Err(Error::usage(flag, format!("expected a number in [{lo}, {hi}] {unit}, got {v}")));
     }
     Ok(v)
+}
+
+/// The weather flags of a run on a landscape (`forecast` and `monitor` take the same).
+pub struct WeatherFlags<'a> {
+    pub wind_20ft_m_s: Option<f64>,
+    pub wind_midflame_m_s: Option<f64>,
+    pub wind_from_deg: Option<f64>,
+    pub fuel_moisture: Option<&'a str>,
+    pub waf: Option<f64>,
+}
+
+/// The weather they give, defaults filled in.
+pub struct LandscapeWeather {
+    /// At 20 ft, or midflame when `midflame`, m/s.
+    pub wind_m_s: f64,
+    pub midflame: bool,
+    pub from_deg: f64,
+    pub moisture: FuelMoisture,
+    /// None: from each cell's fuel depth and canopy.
+    pub waf: Option<f64>,
+}
+
+impl WeatherFlags<'_> {
+    /// Check the flags (each error names its flag); defaults taken are said in `notices`.
+    pub fn parse(&self, notices: &mut Vec<String>) -> Result<LandscapeWeather> {
+        if self.wind_20ft_m_s.is_some() && self.wind_midflame_m_s.is_some() {
+            return Err(Error::usage(
+                "--wind-20ft-m-s",
+                "give either --wind-20ft-m-s or --wind-midflame-m-s, not both",
+            ));
+        }
+        let from_deg = check_range(
+            "--wind-from-deg",
+            self.wind_from_deg.unwrap_or(DEFAULT_WIND_FROM_DEG),
+            -360.0,
+            720.0,
+            "degrees",
+        )?;
+        let (wind_m_s, midflame) = match (self.wind_20ft_m_s, self.wind_midflame_m_s) {
+            (Some(s), _) => (check_range("--wind-20ft-m-s", s, 0.0, 100.0, "m/s")?, false),
+            (None, Some(s)) => (check_range("--wind-midflame-m-s", s, 0.0, 100.0, "m/s")?, true),
+            (None, None) => {
+                notices.push(format!(
+                    "no wind given: 20-ft wind {DEFAULT_WIND_20FT_M_PER_S} m/s from {from_deg}° (set --wind-20ft-m-s and --wind-from-deg)"
+                ));
+                (DEFAULT_WIND_20FT_M_PER_S, false)
+            }
+        };
+        let moisture = match self.fuel_moisture {
+            Some(s) => parse_fuel_moisture(s).map_err(|e| Error::usage("--fuel-moisture", e))?,
+            None => {
+                notices.push(
+                    "no fuel moistures given: 6,7,8,60,90 % (1h,10h,100h,herb,woody; set --fuel-moisture)".into(),
+                );
+                DEFAULT_MOISTURE
+            }
+        };
+        let waf = match self.waf {
+            Some(w) if midflame => {
+                return Err(Error::usage("--waf", format!("{w}: the wind is midflame already (--wind-midflame-m-s)")))
+            }
+            Some(w) if !(w > 0.0 && w <= 1.0) => {
+                return Err(Error::usage("--waf", format!("expected a factor in (0, 1], got {w}")))
+            }
+            w => w,
+        };
+        Ok(LandscapeWeather { wind_m_s, midflame, from_deg, moisture, waf })
+    }
 }
 
 /// The flags of the paper's forecast that have no meaning on a landscape.
@@ -62,7 +130,7 @@ fn paper_only_flag(a: &ForecastArgs) -> Option<&'static str> {
 /// The fastest head rate (m/min) any member can have anywhere: the driest member moistures
 /// (three σ), the strongest wind (three σ), the steepest slope, wind and slope aligned. It sets
 /// the time step and the kernel grid's reach; it need not be tight.
-fn fastest_head_m_per_min(land: &Landscape, lf: &LandscapeForecast, wind_m_s: f64, wind_std: f64) -> f64 {
+pub fn fastest_head_m_per_min(land: &Landscape, lf: &LandscapeForecast, wind_m_s: f64, wind_std: f64) -> f64 {
     let dry = (-3.0 * lf.moisture_log_std).exp();
     let m = &lf.moisture;
     let m = FuelMoisture {
@@ -93,13 +161,18 @@ fn fastest_head_m_per_min(land: &Landscape, lf: &LandscapeForecast, wind_m_s: f6
 }
 
 /// The ignition point (CRS m): the flags', the demo's, or the burnable cell nearest the centre.
-fn ignition_point(a: &ForecastArgs, land: &Landscape, notices: &mut Vec<String>) -> Result<Point> {
+pub fn ignition_point(
+    x_m: Option<f64>,
+    y_m: Option<f64>,
+    land: &Landscape,
+    notices: &mut Vec<String>,
+) -> Result<Point> {
     let g = land.grid;
     let burnable = |i: usize| {
         let c = land.fuel_model[i];
         c != 0 && matches!(lookup(&c.to_string()), Some(Fuel::Burnable(_)))
     };
-    let p = match (a.ignition_x_m, a.ignition_y_m) {
+    let p = match (x_m, y_m) {
         (Some(x), Some(y)) => pt(x, y),
         (None, None) if land.source == "demo" => {
             let (dx, dy) = firefront::landscape::demo::DEMO_IGNITION_M;
@@ -186,28 +259,14 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
     let moisture_log_std =
         check_range("--moisture-log-std", a.moisture_log_std.unwrap_or(DEFAULT_MOISTURE_LOG_STD), 0.0, 2.0, "")?;
     let mut notices = Vec::new();
-    if a.wind_20ft_m_s.is_some() && a.wind_midflame_m_s.is_some() {
-        return Err(Error::usage("--wind-20ft-m-s", "give either --wind-20ft-m-s or --wind-midflame-m-s, not both"));
-    }
-    let from_deg =
-        check_range("--wind-from-deg", a.wind_from_deg.unwrap_or(DEFAULT_WIND_FROM_DEG), -360.0, 720.0, "degrees")?;
-    let (wind_m_s, midflame) = match (a.wind_20ft_m_s, a.wind_midflame_m_s) {
-        (Some(s), _) => (check_range("--wind-20ft-m-s", s, 0.0, 100.0, "m/s")?, false),
-        (None, Some(s)) => (check_range("--wind-midflame-m-s", s, 0.0, 100.0, "m/s")?, true),
-        (None, None) => {
-            notices.push(format!(
-                "no wind given: 20-ft wind {DEFAULT_WIND_20FT_M_PER_S} m/s from {from_deg}° (set --wind-20ft-m-s and --wind-from-deg)"
-            ));
-            (DEFAULT_WIND_20FT_M_PER_S, false)
-        }
+    let flags = WeatherFlags {
+        wind_20ft_m_s: a.wind_20ft_m_s,
+        wind_midflame_m_s: a.wind_midflame_m_s,
+        wind_from_deg: a.wind_from_deg,
+        fuel_moisture: a.fuel_moisture.as_deref(),
+        waf: a.waf,
     };
-    let moisture = match &a.fuel_moisture {
-        Some(s) => parse_fuel_moisture(s).map_err(|e| Error::usage("--fuel-moisture", e))?,
-        None => {
-            notices.push("no fuel moistures given: 6,7,8,60,90 % (1h,10h,100h,herb,woody; set --fuel-moisture)".into());
-            DEFAULT_MOISTURE
-        }
-    };
+    let LandscapeWeather { wind_m_s, midflame, from_deg, moisture, waf } = flags.parse(&mut notices)?;
     let spec = a.landscape.as_deref().unwrap_or("demo");
     let land = Landscape::open(spec)?;
     land.require_known_fuels(&[])?;
@@ -226,18 +285,9 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         );
     }
     let cell = land.grid.cell_m;
-    let waf = match a.waf {
-        Some(w) if midflame => {
-            return Err(Error::usage("--waf", format!("{w}: the wind is midflame already (--wind-midflame-m-s)")))
-        }
-        Some(w) if !(w > 0.0 && w <= 1.0) => {
-            return Err(Error::usage("--waf", format!("expected a factor in (0, 1], got {w}")))
-        }
-        w => w,
-    };
     let options = LandscapeOptions { wind_is_midflame: midflame, waf, ..LandscapeOptions::default() };
     let lf = LandscapeForecast { land: &land, options, moisture, moisture_log_std };
-    let ignition = ignition_point(a, &land, &mut notices)?;
+    let ignition = ignition_point(a.ignition_x_m, a.ignition_y_m, &land, &mut notices)?;
     let domain_m = lf.domain_m();
     for (flag, c) in [("--cell-m", a.cell_m), ("--field-cell-m", a.field_cell_m)] {
         let n = (domain_m / c).ceil();

@@ -7,6 +7,7 @@ mod forecast;
 mod forecast_landscape;
 mod merge;
 mod monitor;
+mod monitor_landscape;
 mod scenario_cmd;
 mod spread;
 mod spread_landscape;

@@ -85,6 +85,8 @@ pub struct MonitorArgs {
     /// Output directory.
     #[arg(long, default_value = "out/monitor")]
     pub out: PathBuf,
+    #[command(flatten)]
+    pub land: super::monitor_landscape::LandscapeMonitorArgs,
 }
 
 /// The estimate the UAVs plan on.
@@ -152,6 +154,15 @@ fn ensemble_config(a: &MonitorArgs, dt_s: f64) -> Result<Option<SweConfig>> {
 const MAX_UAVS: usize = firefront::limits::MAX_UAVS;
 
 pub fn run(a: MonitorArgs) -> Result<()> {
+    if let Some(flag) = a.land.stray_flag() {
+        return Err(Error::usage(flag, "applies only to a run on a landscape (give --landscape FILE|demo)"));
+    }
+    if a.land.landscape.is_some() && a.scenario.is_some() {
+        return Err(Error::usage(
+            "--scenario",
+            "does not apply beside --landscape (the landscape, its weather flags and the loop's flags set the run)",
+        ));
+    }
     let mut s = super::load_scenario(a.scenario.as_deref())?;
     if let Some(v) = a.seed {
         s.seed = v;
@@ -177,7 +188,25 @@ pub fn run(a: MonitorArgs) -> Result<()> {
         return Err(Error::usage("uavs.count", format!("at most {MAX_UAVS} UAVs (got {})", s.uavs.count)));
     }
     let historical = Historical::parse(&s.historical.scenario).expect("checked");
-    let ensemble = ensemble_config(&a, s.time.dt_s)?;
+    let landscape = match a.land.landscape.as_deref() {
+        None => None,
+        Some(spec) => {
+            let run = super::monitor_landscape::setup(&a.land, spec, s)?;
+            for n in &run.notices {
+                eprintln!("notice: {n}");
+            }
+            s = run.scenario;
+            super::recheck(&s, &[])?;
+            Some(std::sync::Arc::new(run.setup))
+        }
+    };
+    let mut ensemble = ensemble_config(&a, s.time.dt_s)?;
+    if let (Some(e), Some(_)) = (ensemble.as_mut(), &landscape) {
+        // no UAV measures R on a landscape: the members' spread of R comes from their
+        // moistures, not from R multipliers nothing would correct
+        e.prior.ros_log_std = 0.0;
+        e.prior.local_log_std = 0.0;
+    }
     let out = prepare_out_dir(&a.out, "--out")?;
     let cfg = MonitorConfig {
         scenario: s.clone(),
@@ -187,6 +216,7 @@ pub fn run(a: MonitorArgs) -> Result<()> {
         minutes: s.time.duration_min,
         planner,
         ensemble,
+        landscape,
     };
     eprintln!(
         "monitor: {} min, {} UAV(s), historical {}, seed {}, planner {} …",
@@ -199,9 +229,13 @@ pub fn run(a: MonitorArgs) -> Result<()> {
     if let Some(e) = &cfg.ensemble {
         eprintln!("  with an assimilating ensemble of {} members (SWE; the UAVs plan on it)", e.members);
     }
-    let d = run_monitor_detailed(&cfg, &DetailOptions::full())?;
+    let mut d = run_monitor_detailed(&cfg, &DetailOptions::full())?;
     if let Some(n) = &d.notice {
         eprintln!("{n}");
+    }
+    if let Some(l) = &cfg.landscape {
+        // every output in the landscape's CRS
+        d.shift(l.origin());
     }
     let staged = firefront::staged::Staged::new(&out)?;
     let written = write_outputs(staged.dir(), &cfg, &d)?;
@@ -309,6 +343,35 @@ pub fn uavs_csv(d: &MonitorDetail) -> String {
     s
 }
 
+/// What a landscape run ran on (summary.json and state.json).
+fn landscape_json(l: &firefront::mission::landscape::LandscapeSetup, cfg: &MonitorConfig) -> serde_json::Value {
+    let m = &l.moisture;
+    let factor = cfg.scenario.historical.factor(cfg.historical.letter());
+    json!({
+        "source": l.land.source,
+        "crs": l.land.crs.as_ref().map(|c| c.name.clone()),
+        "frame_origin_m": [l.origin().x, l.origin().y],
+        "coordinates": "the landscape's CRS, m (the loop runs in metres from its south-west corner)",
+        "fire": "Rothermel surface fire (no crown fire), one perimeter per estimate",
+        "true_wind_m_per_s": l.wind_m_per_s,
+        "wind_height": if l.options.wind_is_midflame { "midflame" } else { "20ft" },
+        "true_wind_from_deg": l.wind_from_deg,
+        "waf": l.options.waf,
+        "fuel_moisture_pct": [m.m1h_pct, m.m10h_pct, m.m100h_pct, m.herb_pct, m.woody_pct],
+        "moisture_log_std": l.moisture_log_std,
+        "true_wind_variability": l.variability,
+        "historical_wind": match factor {
+            Some(f) if cfg.historical != Historical::D => json!({
+                "speed_factor": f,
+                "turn_deg": (f - 1.0) * firefront::mission::landscape::TURN_PER_FACTOR_DEG,
+            }),
+            _ => json!("D: speed × a smooth log-normal field, direction + a smooth offset (historical_d)"),
+        },
+        "dt_s": cfg.scenario.time.dt_s,
+        "omega_m": cfg.scenario.fire.omega_m,
+    })
+}
+
 fn fov_ring(x: f64, y: f64, side: f64) -> Vec<Point> {
     let h = side / 2.0;
     vec![Point::new(x - h, y - h), Point::new(x + h, y - h), Point::new(x + h, y + h), Point::new(x - h, y + h)]
@@ -331,6 +394,13 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
         Ok(())
     };
     let to_json = |v: &serde_json::Value| serde_json::to_string(v).expect("json");
+    // WGS84 positions: through the scenario's plane, or a landscape's CRS (none without one)
+    let lon_lat: Option<Box<dyn Fn(Point) -> [f64; 2] + '_>> = match &cfg.landscape {
+        None => Some(Box::new(|p| geo.to_lon_lat(p))),
+        Some(l) => {
+            l.land.crs.as_ref().map(|c| Box::new(move |p| geojson::lon_lat(c, p)) as Box<dyn Fn(Point) -> [f64; 2]>)
+        }
+    };
     put("metrics.csv", metrics_csv(d).as_bytes())?;
     put("perimeters.csv", perimeters::perimeters_csv(&d.snapshots).as_bytes())?;
     put("uavs.csv", uavs_csv(d).as_bytes())?;
@@ -376,43 +446,57 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
         // no single factor (historical_factor is null): D's parameters instead
         summary["historical_d"] = serde_json::to_value(s.historical.varying_error()).expect("json");
     }
+    if let Some(l) = &cfg.landscape {
+        summary["landscape"] = landscape_json(l, cfg);
+    }
     put("summary.json", serde_json::to_string_pretty(&summary).expect("json").as_bytes())?;
 
-    let perims: Vec<_> = d
-        .snapshots
-        .iter()
-        .map(|snap| geojson::polygon_feature(geo, &snap.ring, json!({ "t_min": snap.t_min, "role": snap.role })))
-        .collect();
-    put("perimeters.geojson", to_json(&geojson::collection(perims)).as_bytes())?;
-    let tracks: Vec<_> = d
-        .tracks
-        .iter()
-        .enumerate()
-        .filter(|(_, t)| t.len() >= 2)
-        .map(|(j, t)| {
-            let line: Vec<Point> = t.iter().map(|q| Point::new(q.x, q.y)).collect();
-            geojson::line_feature(geo, &line, json!({ "uav": j }))
-        })
-        .collect();
-    put("tracks.geojson", to_json(&geojson::collection(tracks)).as_bytes())?;
-    let fovs: Vec<_> = d
-        .frames
-        .iter()
-        .flat_map(|fr: &Frame| {
-            fr.uavs.iter().enumerate().filter(|(_, u)| u.fov_side_m > 0.0).map(move |(j, u)| {
-                geojson::polygon_feature(
-                    geo,
-                    &fov_ring(u.x_m, u.y_m, u.fov_side_m),
-                    json!({ "t_min": fr.t_min, "uav": j, "z_m": u.z_m, "fov_side_m": u.fov_side_m }),
-                )
-            })
-        })
-        .collect();
-    put("fovs.geojson", to_json(&geojson::collection(fovs)).as_bytes())?;
+    match &lon_lat {
+        Some(ll) => {
+            let perims: Vec<_> = d
+                .snapshots
+                .iter()
+                .map(|snap| {
+                    geojson::polygon_feature_with(ll, &snap.ring, json!({ "t_min": snap.t_min, "role": snap.role }))
+                })
+                .collect();
+            put("perimeters.geojson", to_json(&geojson::collection(perims)).as_bytes())?;
+            let tracks: Vec<_> = d
+                .tracks
+                .iter()
+                .enumerate()
+                .filter(|(_, t)| t.len() >= 2)
+                .map(|(j, t)| {
+                    let line: Vec<Point> = t.iter().map(|q| Point::new(q.x, q.y)).collect();
+                    geojson::line_feature_with(ll, &line, json!({ "uav": j }))
+                })
+                .collect();
+            put("tracks.geojson", to_json(&geojson::collection(tracks)).as_bytes())?;
+            let fovs: Vec<_> = d
+                .frames
+                .iter()
+                .flat_map(|fr: &Frame| {
+                    fr.uavs.iter().enumerate().filter(|(_, u)| u.fov_side_m > 0.0).map(move |(j, u)| {
+                        geojson::polygon_feature_with(
+                            ll,
+                            &fov_ring(u.x_m, u.y_m, u.fov_side_m),
+                            json!({ "t_min": fr.t_min, "uav": j, "z_m": u.z_m, "fov_side_m": u.fov_side_m }),
+                        )
+                    })
+                })
+                .collect();
+            put("fovs.geojson", to_json(&geojson::collection(fovs)).as_bytes())?;
+        }
+        None => eprintln!("notice: the landscape has no CRS: no perimeters/tracks/fovs.geojson (WGS84)"),
+    }
 
     // SWS's fused fields: what the UAVs measured (NODATA where the historical field holds), for
-    // `forecast --from-monitor DIR --fields sws` and for a GIS (a .prj beside each grid)
-    let prj = s.georef.crs().ok().map(|c| c.to_esri_wkt());
+    // `forecast --from-monitor DIR --fields sws` and for a GIS (a .prj beside each grid); on a
+    // landscape in its CRS
+    let (prj, shift) = match &cfg.landscape {
+        None => (s.georef.crs().ok().map(|c| c.to_esri_wkt()), Point::origin()),
+        Some(l) => (l.land.crs.as_ref().map(|c| c.to_esri_wkt()), l.origin()),
+    };
     let fu = &d.final_fused;
     let mut fused_files = Vec::new();
     for (name, grid, decimals, unit) in [
@@ -420,7 +504,9 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
         (SWS_FUSED_FILES[1], &fu.wind_speed.measured, 3, |v| v),
         (SWS_FUSED_FILES[2], &fu.wind_dir.measured, 2, |v: f64| v.to_degrees().rem_euclid(360.0)),
     ] {
-        let (g, values) = grid.cells(unit);
+        let (mut g, values) = grid.cells(unit);
+        g.x0_m += shift.x;
+        g.y0_m += shift.y;
         if values.iter().any(|v| !v.is_nan()) {
             let window = firefront::ensemble::grid::active_window(&g, |i| !values[i].is_nan(), 0);
             let text = firefront::output::esri::esri_ascii(&g, window, &values, decimals);
@@ -444,6 +530,10 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
         "sws_fused_files": fused_files,
     });
     let mut state = state;
+    if let (Some(l), Some(obj)) = (&cfg.landscape, state.as_object_mut()) {
+        // `forecast --from-monitor` does not continue on a landscape (it refuses this key)
+        obj.insert("landscape".into(), landscape_json(l, cfg));
+    }
     if !d.final_swe.is_empty() {
         if let Some(obj) = state.as_object_mut() {
             obj.insert("swe_ring".into(), json!(ring_json(&d.final_swe)));

@@ -227,6 +227,15 @@ pub fn parse_state(text: &str, path: &str, domain_m: Option<f64>) -> Result<Moni
     let Some(obj) = doc.as_object() else {
         return Err(invalid(path, vec![format!("expected a JSON object (got {})", kind(&doc))]));
     };
+    if obj.contains_key("landscape") {
+        // its rings are in a landscape's CRS and its members ran on the landscape's fuels
+        return Err(invalid(
+            path,
+            vec!["landscape: the state of a `monitor --landscape` run; `forecast --from-monitor` continues only \
+                  the paper's loop (a forecast on a landscape starts from an ignition: `forecast --landscape`)"
+                .into()],
+        ));
+    }
     let mut problems = Vec::new();
     let t_min = match obj.get("t_min") {
         None => {

@@ -92,6 +92,9 @@ pub struct LandscapeFire<'a> {
     pub moisture: &'a MoistureTable,
     /// Winds on grids (WindNinja), in place of the weather's wind where they cover a cell.
     pub gridded: Option<&'a GriddedWind>,
+    /// Winds from fields (the monitoring loop's true, fused or historical wind), in place of
+    /// the weather's and the grids' everywhere.
+    field_wind: Option<FieldWind>,
     pub opt: LandscapeOptions,
     /// Cells that barriers make non-burnable.
     blocked: HashSet<usize>,
@@ -103,6 +106,30 @@ pub struct LandscapeFire<'a> {
     wind_period: usize,
     beds: HashMap<u16, FireBehavior>,
     cache: HashMap<usize, GroundEllipse>,
+}
+
+/// Wind from fields given in a frame of their own (the loop's: metres from the landscape's
+/// south-west corner), as a landscape's weather: the speed at the weather's height (20 ft or
+/// midflame, as [`LandscapeOptions::wind_is_midflame`] says) and the direction the wind blows
+/// toward (radians clockwise from north, the fields' convention).
+#[derive(Debug, Clone)]
+pub struct FieldWind {
+    pub speed_m_per_s: std::sync::Arc<dyn crate::field::Field>,
+    pub toward_rad: std::sync::Arc<dyn crate::field::Field>,
+    /// Where the fields' (0, 0) lies in the landscape's CRS.
+    pub origin: Point,
+}
+
+impl FieldWind {
+    /// (speed m/s, FROM direction in degrees clockwise from north) at a point of the landscape.
+    pub fn at(&self, x_m: f64, y_m: f64, t_min: f64) -> (f64, f64) {
+        let (x, y) = (x_m - self.origin.x, y_m - self.origin.y);
+        let u = self.speed_m_per_s.value(x, y, t_min);
+        let toward = self.toward_rad.value(x, y, t_min);
+        let speed = if u.is_finite() && u > 0.0 { u } else { 0.0 };
+        let from_deg = if toward.is_finite() { (toward.to_degrees() + 180.0).rem_euclid(360.0) } else { 0.0 };
+        (speed, from_deg)
+    }
 }
 
 /// A fire that does not spread (non-burnable ground, outside the landscape).
@@ -125,6 +152,7 @@ impl<'a> LandscapeFire<'a> {
             weather,
             moisture,
             gridded: None,
+            field_wind: None,
             opt,
             blocked: HashSet::new(),
             fuels,
@@ -152,6 +180,12 @@ impl<'a> LandscapeFire<'a> {
         self.gridded = Some(gridded);
         self.period = usize::MAX;
         self
+    }
+
+    /// Take the wind from fields from now on (the cached cells are evaluated again).
+    pub fn set_field_wind(&mut self, wind: FieldWind) {
+        self.field_wind = Some(wind);
+        self.cache.clear();
     }
 
     /// Make these cells non-burnable (barriers).
@@ -232,8 +266,10 @@ impl<'a> LandscapeFire<'a> {
             let (col, row) = self.land.grid.col_row(index);
             self.land.grid.centre(col, row)
         };
-        let (speed, from_deg) =
-            self.gridded.and_then(|g| g.wind_at(x, y, t_min)).unwrap_or((w.wind_20ft_m_per_s, w.wind_from_deg));
+        let (speed, from_deg) = match &self.field_wind {
+            Some(f) => f.at(x, y, t_min),
+            None => self.gridded.and_then(|g| g.wind_at(x, y, t_min)).unwrap_or((w.wind_20ft_m_per_s, w.wind_from_deg)),
+        };
         let stand = self.stand(&c);
         let slope = if c.slope_pct.is_finite() { c.slope_pct.max(0.0) as f64 } else { 0.0 };
         let aspect = if c.aspect_deg.is_finite() { c.aspect_deg as f64 } else { 0.0 };

@@ -14,6 +14,7 @@ use crate::fusion::{fuse_perimeter, FusedInputs, Sighting};
 use crate::geometry::SegmentIndex;
 use crate::math::{pt, Point};
 use crate::metrics::{eps_d_indexed, score_indexed};
+use crate::mission::landscape::{self, LandModels};
 use crate::mission::swe::{InstrumentNoise, Swe, SweMinute, UavMeasurement};
 use crate::mission::{
     DetailOptions, Estimator, Frame, MinuteRecord, MonitorConfig, MonitorDetail, MonitorOutcome, PlannerKind, UavRow,
@@ -54,7 +55,7 @@ struct FlightRules {
 }
 
 /// The state of one monitoring run between steps.
-pub struct Mission {
+pub struct Mission<'a> {
     scenario: Scenario,
     p: StepParams,
     truth_in: FireInputs,
@@ -96,6 +97,8 @@ pub struct Mission {
     budget: (u64, String),
     /// A run-time failure of the ensemble's backend, reported by the next growth check.
     failure: Option<crate::error::Error>,
+    /// On a landscape: the models of the truth, SWS, SWH and the carried SWE.
+    land: Option<LandModels<'a>>,
 }
 
 /// Memory a ring vertex costs while the loop runs, B: the point (16 B) and the step's working
@@ -103,9 +106,9 @@ pub struct Mission {
 /// generously, so that a run refuses to grow well before it could exhaust the budget.
 pub const RING_VERTEX_BYTES: f64 = 256.0;
 
-impl Mission {
+impl<'a> Mission<'a> {
     /// Set up the run at t = 0 (fields drawn, UAVs at the depot, the fires at ignition).
-    pub fn new(cfg: &MonitorConfig, opts: &DetailOptions) -> Result<Self> {
+    pub fn new(cfg: &'a MonitorConfig, opts: &DetailOptions) -> Result<Self> {
         // the fields must cover the whole run (wind periods are drawn up to the scenario's
         // duration; a longer run only appends periods, so the earlier ones are the same)
         let mut scenario = cfg.scenario.clone();
@@ -113,8 +116,21 @@ impl Mission {
         let s = &scenario;
         let p: StepParams = s.step_params();
         let dt_s = p.dt_s;
-        let truth_in = s.true_inputs(cfg.seed)?;
-        let hist_in = s.historical_inputs(&truth_in, cfg.historical, cfg.seed, s.time.duration_min);
+        let setup = cfg.landscape.as_deref();
+        let (truth_in, hist_in) = match setup {
+            None => {
+                let truth_in = s.true_inputs(cfg.seed)?;
+                let hist_in = s.historical_inputs(&truth_in, cfg.historical, cfg.seed, s.time.duration_min);
+                (truth_in, hist_in)
+            }
+            Some(l) => {
+                let factor = s.historical.factor(cfg.historical.letter());
+                let d = s.historical.varying_error();
+                let truth_in = l.true_inputs(cfg.seed, s.time.duration_min);
+                let hist_in = l.historical_inputs(&truth_in, cfg.historical, factor, cfg.seed, s.time.duration_min, &d);
+                (truth_in, hist_in)
+            }
+        };
         let u = &s.uavs;
         let cam = Camera::from_mm(u.sensor_size_mm, u.focal_length_mm);
         let fused = FusedInputs::new(
@@ -141,11 +157,13 @@ impl Mission {
         let recorder = Recorder::new(opts, s.time.snapshot_every_min, dt_s, steps, cfg.uavs);
         let budget = crate::budget::budget();
         let swe = match &cfg.ensemble {
-            Some(e) => Some(Swe::new(e, &hist_in, &ignition, p, 0.0, cfg.seed)?),
+            Some(e) => Some(Swe::new(e, &hist_in, &ignition, p, 0.0, cfg.seed, setup)?),
             None => None,
         };
         let swe_every = swe.as_ref().map_or(1, Swe::analysis_every_steps);
+        let land = setup.map(|l| LandModels::new(l, p.rediscretise));
         let mut m = Mission {
+            land,
             swe,
             swe_every,
             failure: None,
@@ -275,13 +293,16 @@ impl Mission {
                 }
             }
             sightings.push(sg);
-            let ros_field = &self.truth_in.ros_m_per_min;
-            let rel = noise.ros_rel;
-            let rng_ref = &mut self.rng;
-            self.fused.record_ros(&fov, t, |x, y| {
-                let r = ros_field.value(x, y, t);
-                (r * (1.0 + gauss(rng_ref, rel))).max(0.0)
-            });
+            // on a landscape R is the fuels' and the wind's doing: the UAVs measure the wind only
+            if self.land.is_none() {
+                let ros_field = &self.truth_in.ros_m_per_min;
+                let rel = noise.ros_rel;
+                let rng_ref = &mut self.rng;
+                self.fused.record_ros(&fov, t, |x, y| {
+                    let r = ros_field.value(x, y, t);
+                    (r * (1.0 + gauss(rng_ref, rel))).max(0.0)
+                });
+            }
             let (x, y) = (uav.pos.x, uav.pos.y);
             let ws = self.truth_in.wind_speed_m_per_s.value(x, y, t) + gauss(&mut self.rng, noise.wind_speed_m_per_s);
             let wd = self.truth_in.wind_toward_rad.value(x, y, t) + gauss(&mut self.rng, noise.wind_dir_rad);
@@ -489,16 +510,42 @@ impl Mission {
     /// MWU is not propagated. The ensemble steps too.
     fn propagate(&mut self) {
         let t0 = self.t_of(self.k);
+        if let Some(land) = self.land.as_mut() {
+            // the landscape models take their winds once a minute (see `mission::landscape`)
+            if self.k.is_multiple_of(self.per_min) {
+                let fused_in: FireInputs = self.fused.inputs();
+                let carried = self.swe.as_ref().map(Swe::carried_inputs);
+                land.refresh(&self.truth_in, &fused_in, &self.hist_in, carried);
+            }
+        }
         if let Some(swe) = self.swe.as_mut() {
             // a failing backend (a lost GPU) ends the run at the next growth check
-            if let Err(e) = swe.step(t0) {
+            let stepped = match self.land.as_mut() {
+                None => swe.step(t0, |f, i, p| f.step(i, p)),
+                Some(land) => {
+                    let (origin, params) = (land.setup.origin(), land.params);
+                    let fire = &mut land.carried;
+                    swe.step(t0, |f, _, p| landscape::step_front(f, fire, origin, p.dt_s, &params))
+                }
+            };
+            if let Err(e) = stepped {
                 self.failure = Some(e);
             }
         }
-        self.truth.step(&self.truth_in, &self.p);
-        let fused_in: FireInputs = self.fused.inputs();
-        self.sws.step(&fused_in, &self.p);
-        self.swh.step(&self.hist_in, &self.p);
+        match self.land.as_mut() {
+            None => {
+                self.truth.step(&self.truth_in, &self.p);
+                let fused_in: FireInputs = self.fused.inputs();
+                self.sws.step(&fused_in, &self.p);
+                self.swh.step(&self.hist_in, &self.p);
+            }
+            Some(land) => {
+                let (origin, params, dt_s) = (land.setup.origin(), land.params, self.p.dt_s);
+                landscape::step_front(&mut self.truth, &mut land.truth, origin, dt_s, &params);
+                landscape::step_front(&mut self.sws, &mut land.sws, origin, dt_s, &params);
+                landscape::step_front(&mut self.swh, &mut land.swh, origin, dt_s, &params);
+            }
+        }
         let t1 = self.t_of(self.k + 1);
         self.truth.t_min = t1;
         self.sws.t_min = t1;

@@ -24,6 +24,7 @@
 
 pub mod closed_loop;
 pub mod frame;
+pub mod landscape;
 pub mod swe;
 
 pub use closed_loop::{Mission, Recorder};
@@ -158,6 +159,10 @@ pub struct MonitorConfig {
     pub planner: PlannerKind,
     /// The assimilating ensemble (SWE), when the run has one: the UAVs then plan on SWE.
     pub ensemble: Option<swe::SweConfig>,
+    /// A landscape to run on (`monitor --landscape`) instead of the scenario's fields; the
+    /// scenario then gives the loop's frame (domain, ignition, depot: metres from the
+    /// landscape's south-west corner), the time step and the UAVs.
+    pub landscape: Option<std::sync::Arc<landscape::LandscapeSetup>>,
 }
 
 /// Per simulated minute.
@@ -272,6 +277,42 @@ pub struct MonitorDetail {
     pub final_fused: crate::fusion::FusedInputs,
 }
 
+impl MonitorDetail {
+    /// Move every kept position by `by` (the loop's frame to a landscape's CRS). The fused
+    /// fields stay in the loop's frame (their grids say where they lie).
+    pub fn shift(&mut self, by: Point) {
+        let v = by.coords;
+        let ring = |r: &mut Vec<Point>| r.iter_mut().for_each(|q| *q += v);
+        for s in &mut self.snapshots {
+            ring(&mut s.ring);
+        }
+        for r in &mut self.uav_rows {
+            r.x_m += by.x;
+            r.y_m += by.y;
+        }
+        for f in &mut self.frames {
+            for r in [&mut f.truth, &mut f.sws, &mut f.swh, &mut f.mwu, &mut f.swe] {
+                ring(r);
+            }
+            for u in &mut f.uavs {
+                u.x_m += by.x;
+                u.y_m += by.y;
+                ring(&mut u.track);
+            }
+        }
+        for t in &mut self.tracks {
+            for q in t.iter_mut() {
+                q.x += by.x;
+                q.y += by.y;
+            }
+        }
+        for r in [&mut self.final_truth, &mut self.final_sws, &mut self.final_swe] {
+            ring(r);
+        }
+        self.final_members.iter_mut().for_each(ring);
+    }
+}
+
 /// Run one monitoring simulation without writing files.
 pub fn run_monitor(cfg: &MonitorConfig) -> Result<MonitorOutcome> {
     Ok(run_monitor_detailed(cfg, &DetailOptions::outcome_only())?.outcome)
@@ -302,6 +343,7 @@ mod tests {
             minutes,
             planner: PlannerKind::Paper,
             ensemble: None,
+            landscape: None,
         }
     }
 

@@ -218,7 +218,8 @@ pub struct Swe {
 }
 
 impl Swe {
-    /// Members drawn from (seed, member) on the historical fields, all at the ignition ring.
+    /// Members drawn from (seed, member) on the historical fields, all at the ignition ring; on
+    /// a landscape (`land`), the kernel in its landscape mode with each member's moistures.
     pub fn new(
         cfg: &SweConfig,
         historical: &FireInputs,
@@ -226,6 +227,7 @@ impl Swe {
         step: StepParams,
         t_min: f64,
         seed: u64,
+        land: Option<&crate::mission::landscape::LandscapeSetup>,
     ) -> Result<Self> {
         // the members' parameter vectors (3 globals and 2 values per lattice node) and the
         // filter's working copies of them, before anything is allocated
@@ -244,7 +246,16 @@ impl Swe {
         let origin = centroid(ignition);
         let members = (0..params.members()).map(|m| params.member32(m)).collect();
         let grid = sample_grid(historical, origin, step.domain_m, cfg.field_cell_m, t_min);
-        let ens = Ensemble::new(ignition, t_min, origin, members, params.lattice32(origin), grid, step);
+        let mut ens = Ensemble::new(ignition, t_min, origin, members, params.lattice32(origin), grid, step);
+        if let Some(l) = land {
+            let lf = crate::ensemble::landscape_forecast::LandscapeForecast {
+                land: &l.land,
+                options: l.options,
+                moisture: l.moisture,
+                moisture_log_std: l.moisture_log_std,
+            };
+            lf.attach(&mut ens, seed);
+        }
         let carried_inputs = params.mean_inputs(historical);
         Ok(Self {
             cfg: *cfg,
@@ -554,8 +565,9 @@ impl Swe {
     }
 
     /// One step of Δt from `t_min`: the members (fields refreshed every minute) and the carried
-    /// front.
-    pub fn step(&mut self, t_min: f64) -> Result<()> {
+    /// front, which `step_carried` moves on the ensemble-mean inputs (the paper's model, or the
+    /// landscape's).
+    pub fn step(&mut self, t_min: f64, step_carried: impl FnOnce(&mut Front, &FireInputs, &StepParams)) -> Result<()> {
         let start = std::time::Instant::now();
         if self.steps > 0 && self.steps.is_multiple_of(self.field_refresh_steps) {
             if let Some((lo, hi)) = self.ens.bbox_abs() {
@@ -567,10 +579,15 @@ impl Swe {
             }
         }
         self.ens.step(&mut self.backend)?;
-        self.carried.step(&self.carried_inputs, &self.step);
+        step_carried(&mut self.carried, &self.carried_inputs, &self.step);
         self.steps += 1;
         self.step_s += start.elapsed().as_secs_f64();
         Ok(())
+    }
+
+    /// The ensemble-mean inputs the carried front moves on.
+    pub fn carried_inputs(&self) -> &FireInputs {
+        &self.carried_inputs
     }
 
     /// Set the carried front's time.
@@ -725,10 +742,10 @@ mod tests {
         let truth = s.true_inputs(3).unwrap();
         let hist = s.historical_inputs(&truth, Historical::A, 3, 20.0);
         let cfg = SweConfig { members: 16, ..SweConfig::default() };
-        let mut swe = Swe::new(&cfg, &hist, &s.ignition_ring(), p, 0.0, 3).unwrap();
+        let mut swe = Swe::new(&cfg, &hist, &s.ignition_ring(), p, 0.0, 3, None).unwrap();
         assert!(swe.spread_at_estimate().is_none());
         for k in 0..36 {
-            swe.step(k as f64 * p.dt_s / 60.0).unwrap();
+            swe.step(k as f64 * p.dt_s / 60.0, |f, i, p| f.step(i, p)).unwrap();
         }
         let reference = swe.carried_ring().to_vec();
         let direct = swe.front_spread_at_segments(&reference);

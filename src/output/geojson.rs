@@ -78,16 +78,30 @@ pub fn multipolygon_feature(crs: &Crs, polygons: &[crate::geometry::polygon::Pol
 
 /// A Polygon feature.
 pub fn polygon_feature(geo: &GeoRef, ring: &[Point], properties: Value) -> Value {
+    polygon_feature_with(&|p| geo.to_lon_lat(p), ring, properties)
+}
+
+/// A Polygon feature, positions from `lon_lat` (a scenario's plane or a landscape's CRS).
+pub fn polygon_feature_with(lon_lat: &dyn Fn(Point) -> [f64; 2], ring: &[Point], properties: Value) -> Value {
+    let mut c: Vec<[f64; 2]> = ring.iter().map(|&p| lon_lat(p)).collect();
+    if let Some(&first) = c.first() {
+        c.push(first);
+    }
     json!({
         "type": "Feature",
-        "geometry": { "type": "Polygon", "coordinates": [geo.ring_coords(ring)] },
+        "geometry": { "type": "Polygon", "coordinates": [c] },
         "properties": properties,
     })
 }
 
 /// A LineString feature.
 pub fn line_feature(geo: &GeoRef, line: &[Point], properties: Value) -> Value {
-    let c: Vec<[f64; 2]> = line.iter().map(|&p| geo.to_lon_lat(p)).collect();
+    line_feature_with(&|p| geo.to_lon_lat(p), line, properties)
+}
+
+/// A LineString feature, positions from `lon_lat`.
+pub fn line_feature_with(lon_lat: &dyn Fn(Point) -> [f64; 2], line: &[Point], properties: Value) -> Value {
+    let c: Vec<[f64; 2]> = line.iter().map(|&p| lon_lat(p)).collect();
     json!({ "type": "Feature", "geometry": { "type": "LineString", "coordinates": c }, "properties": properties })
 }
 

@@ -38,6 +38,7 @@ pub fn monitor_config(plan: &StudyPlan, scenario: &Scenario, spec: &RunSpec) -> 
         minutes: plan.minutes,
         planner: spec.planner.planner,
         ensemble: spec.planner.ensemble(),
+        landscape: None,
     }
 }
 

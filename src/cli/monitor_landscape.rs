@@ -1,0 +1,199 @@
+//! `firefront monitor --landscape FILE|demo`: the closed loop on a real landscape
+//! ([`firefront::mission::landscape`]). The flags that set the landscape's weather are
+//! `forecast --landscape`'s; coordinates of flags and outputs are the landscape's CRS.
+
+use super::forecast_landscape::{check_range, fastest_head_m_per_min, ignition_point, WeatherFlags};
+use clap::Args;
+use firefront::ensemble::landscape_forecast::LandscapeForecast;
+use firefront::fire::landscape_model::LandscapeOptions;
+use firefront::landscape::Landscape;
+use firefront::math::Point;
+use firefront::mission::landscape::LandscapeSetup;
+use firefront::scenario::Scenario;
+use firefront::{Error, Result};
+
+/// σ of the members' ln(moisture factor) by default (as `forecast --landscape`).
+const DEFAULT_MOISTURE_LOG_STD: f64 = 0.15;
+/// The start ring around the ignition point: radius, m, and vertices.
+const IGNITION_RADIUS_M: f64 = 10.0;
+const IGNITION_VERTICES: usize = 16;
+/// The depot's default offset from the ignition point, m east and north (the paper's
+/// 1.5 km, 1.5 km).
+const DEPOT_OFFSET_M: f64 = 1500.0;
+
+#[derive(Debug, Args)]
+pub struct LandscapeMonitorArgs {
+    /// Run the loop on a landscape (`.lcp`, GeoTIFF, a directory of LANDFIRE layers, or `demo`)
+    /// instead of the paper's fields: the fire spreads by Rothermel's surface fire on its fuels
+    /// and terrain, the historical weather is a biased wind forecast (`--historical`), and the
+    /// UAVs measure the perimeter and the wind. Coordinates of flags and outputs are the
+    /// landscape's CRS. See docs/monitor-landscape.md.
+    #[arg(long, help_heading = "Landscape")]
+    pub landscape: Option<String>,
+    /// The true 20-ft (6.1 m) wind speed, m/s (default 4.5).
+    #[arg(long = "wind-20ft-m-s", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub wind_20ft_m_s: Option<f64>,
+    /// The true midflame wind speed, m/s (no WAF applied).
+    #[arg(long = "wind-midflame-m-s", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub wind_midflame_m_s: Option<f64>,
+    /// Where the true wind blows FROM, degrees clockwise from north (default 225).
+    #[arg(long = "wind-from-deg", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub wind_from_deg: Option<f64>,
+    /// Fuel moistures `1h,10h,100h,herb,woody`, percent (default 6,7,8,60,90).
+    #[arg(long = "fuel-moisture", help_heading = "Landscape")]
+    pub fuel_moisture: Option<String>,
+    /// σ of the ensemble members' ln(moisture factor), dead and live drawn apart (default 0.15).
+    #[arg(long = "moisture-log-std", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub moisture_log_std: Option<f64>,
+    /// Wind adjustment factor for every cell, (0, 1] (default: from each cell's fuel depth and
+    /// canopy).
+    #[arg(long, allow_negative_numbers = true, help_heading = "Landscape")]
+    pub waf: Option<f64>,
+    /// Ignition point in the landscape's CRS, m (default: the demo's, or the burnable cell
+    /// nearest the centre).
+    #[arg(long = "ignition-x-m", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub ignition_x_m: Option<f64>,
+    #[arg(long = "ignition-y-m", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub ignition_y_m: Option<f64>,
+    /// σ of ln(true wind speed / the given one): the true wind's variability in space (2 km)
+    /// (default 0.2; with `--true-wind-dir-std-deg 0`, 0 makes the wind steady).
+    #[arg(long = "true-wind-log-std", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub true_wind_log_std: Option<f64>,
+    /// σ of the true wind's direction about the given one, degrees, varying in space (2 km) and
+    /// time (30 min) (default 20).
+    #[arg(long = "true-wind-dir-std-deg", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub true_wind_dir_std_deg: Option<f64>,
+    /// The UAVs' depot in the landscape's CRS, m (default: 1.5 km east and 1.5 km north of the
+    /// ignition, kept on the landscape).
+    #[arg(long = "depot-x-m", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub depot_x_m: Option<f64>,
+    #[arg(long = "depot-y-m", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub depot_y_m: Option<f64>,
+}
+
+impl LandscapeMonitorArgs {
+    /// The first landscape flag given without `--landscape`.
+    pub fn stray_flag(&self) -> Option<&'static str> {
+        if self.landscape.is_some() {
+            return None;
+        }
+        [
+            (self.wind_20ft_m_s.is_some(), "--wind-20ft-m-s"),
+            (self.wind_midflame_m_s.is_some(), "--wind-midflame-m-s"),
+            (self.wind_from_deg.is_some(), "--wind-from-deg"),
+            (self.fuel_moisture.is_some(), "--fuel-moisture"),
+            (self.moisture_log_std.is_some(), "--moisture-log-std"),
+            (self.waf.is_some(), "--waf"),
+            (self.true_wind_log_std.is_some(), "--true-wind-log-std"),
+            (self.true_wind_dir_std_deg.is_some(), "--true-wind-dir-std-deg"),
+            (self.ignition_x_m.is_some(), "--ignition-x-m"),
+            (self.ignition_y_m.is_some(), "--ignition-y-m"),
+            (self.depot_x_m.is_some(), "--depot-x-m"),
+            (self.depot_y_m.is_some(), "--depot-y-m"),
+        ]
+        .into_iter()
+        .find_map(|(given, flag)| given.then_some(flag))
+    }
+}
+
+/// What a landscape run is set up from: the landscape and its weather, and the loop's scenario
+/// in the landscape's frame (metres from its south-west corner).
+pub struct LandscapeRun {
+    pub setup: LandscapeSetup,
+    pub scenario: Scenario,
+    pub notices: Vec<String>,
+}
+
+/// Check the flags and build the run; `base` is the paper scenario with the loop's flags
+/// (`--seed`, `--minutes`, `--uavs`, `--historical`) applied.
+pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result<LandscapeRun> {
+    let moisture_log_std =
+        check_range("--moisture-log-std", a.moisture_log_std.unwrap_or(DEFAULT_MOISTURE_LOG_STD), 0.0, 2.0, "")?;
+    let d = firefront::mission::landscape::DEFAULT_VARIABILITY;
+    let variability = firefront::field::gaussian::VaryingErrorParams {
+        log_std: check_range("--true-wind-log-std", a.true_wind_log_std.unwrap_or(d.log_std), 0.0, 1.0, "")?,
+        dir_std_deg: check_range(
+            "--true-wind-dir-std-deg",
+            a.true_wind_dir_std_deg.unwrap_or(d.dir_std_deg),
+            0.0,
+            90.0,
+            "degrees",
+        )?,
+        ..d
+    };
+    let mut notices = Vec::new();
+    let flags = WeatherFlags {
+        wind_20ft_m_s: a.wind_20ft_m_s,
+        wind_midflame_m_s: a.wind_midflame_m_s,
+        wind_from_deg: a.wind_from_deg,
+        fuel_moisture: a.fuel_moisture.as_deref(),
+        waf: a.waf,
+    };
+    let w = flags.parse(&mut notices)?;
+    let land = Landscape::open(spec)?;
+    land.require_known_fuels(&[])?;
+    firefront::budget::check(
+        "--landscape",
+        &format!("the kernel's layers of {} cells", land.grid.len()),
+        2.0 * land.grid.len() as f64 * std::mem::size_of::<firefront::ensemble::kernel::land::LandCell32>() as f64,
+    )?;
+    notices.extend(land.notices.iter().cloned());
+    if land.has_canopy {
+        notices.push(
+            "the landscape has canopy layers, but the loop models surface fire only (the ensemble's kernel has no \
+             crown fire, and the truth and SWS/SWH are kept to the same physics)"
+                .into(),
+        );
+    }
+    let options = LandscapeOptions { wind_is_midflame: w.midflame, waf: w.waf, ..LandscapeOptions::default() };
+    let ignition = ignition_point(a.ignition_x_m, a.ignition_y_m, &land, &mut notices)?;
+    let g = land.grid;
+    let on_land = |p: Point| p.x >= g.x_min_m && p.x <= g.x_max_m() && p.y >= g.y_min_m && p.y <= g.y_max_m();
+    let depot = match (a.depot_x_m, a.depot_y_m) {
+        (Some(x), Some(y)) => {
+            let p = Point::new(x, y);
+            if !(x.is_finite() && y.is_finite() && on_land(p)) {
+                return Err(Error::usage(
+                    "--depot-x-m/--depot-y-m",
+                    format!(
+                        "({x}, {y}) is not on the landscape (x {}..{}, y {}..{}, its CRS's metres)",
+                        g.x_min_m,
+                        g.x_max_m(),
+                        g.y_min_m,
+                        g.y_max_m()
+                    ),
+                ));
+            }
+            p
+        }
+        (None, None) => {
+            Point::new((ignition.x + DEPOT_OFFSET_M).min(g.x_max_m()), (ignition.y + DEPOT_OFFSET_M).min(g.y_max_m()))
+        }
+        _ => return Err(Error::usage("--depot-x-m/--depot-y-m", "give both coordinates")),
+    };
+    let lf = LandscapeForecast { land: &land, options, moisture: w.moisture, moisture_log_std };
+    // the fastest a member can go: the true wind's gusts (3 σ), historical C (×1.4) and the
+    // members' wind offsets (σ 0.5 m/s) within
+    let gust = (3.0 * variability.log_std).exp();
+    let reach = fastest_head_m_per_min(&land, &lf, 1.4 * gust * w.wind_m_s, 0.5).max(1e-3);
+    let domain_m = lf.domain_m();
+    let origin = lf.frame_origin();
+    // Ω: the landscape's cell (its resolution); the time step: the paper's 5 s, shorter where the
+    // fastest head would cross more than a third of a cell in one step
+    let cell = g.cell_m;
+    base.domain.size_m = domain_m;
+    base.fire.omega_m = cell;
+    // (a whole number of steps a minute, as the loop scores every minute)
+    let dt_s = base.time.dt_s.min((60.0 * cell / 3.0 / reach).max(1.0));
+    base.time.dt_s = 60.0 / (60.0 / dt_s).ceil();
+    base.ignition.x_m = ignition.x - origin.x;
+    base.ignition.y_m = ignition.y - origin.y;
+    base.ignition.radius_m = IGNITION_RADIUS_M;
+    base.ignition.vertices = IGNITION_VERTICES;
+    base.uavs.depot_x_m = depot.x - origin.x;
+    base.uavs.depot_y_m = depot.y - origin.y;
+    base.name = format!("monitor on landscape {}", land.source);
+    let setup =
+        LandscapeSetup::new(land, options, w.moisture, moisture_log_std, w.wind_m_s, w.from_deg, reach, variability);
+    Ok(LandscapeRun { setup, scenario: base, notices })
+}

@@ -1,0 +1,354 @@
+//! The monitoring loop on a landscape (`monitor --landscape`): the true fire, SWS, SWH and the
+//! carried SWE spread by Rothermel's surface fire on the landscape's fuels and terrain
+//! ([`LandscapeFire`]), each with its own wind; the ensemble's members by the kernel's landscape
+//! mode, each at its own fuel moistures and wind offsets.
+//!
+//! - **The frame.** The loop runs in metres east and north of the landscape's south-west corner
+//!   (the ensemble's domain [0, G]², G the longer side, as `forecast --landscape` has it);
+//!   outputs shift by the corner to the landscape's CRS.
+//! - **The truth.** The weather's wind (20-ft or midflame, from a direction) with the
+//!   variability a real wind has and the paper's truth has too (its wind is redrawn every
+//!   30 min): the speed × exp(σZ_U − σ²/2) and the direction + a smooth offset of standard
+//!   deviation s, Z_U and the offset smooth Gaussian fields of correlation length 2 km (the
+//!   offset also varies in time, 30 min), drawn from the run's seed (the generator of
+//!   historical D, on a stream of its own). σ = 0.2 and s = 20° by default (`--true-wind-log-std`,
+//!   `--true-wind-dir-std-deg`; both 0: a steady wind, which one look at the wind tells all of).
+//!   The moistures are the given ones.
+//! - **The historical weather: a biased forecast** of that wind, as Table I's are biased copies
+//!   of the true fields. A, B and C scale the wind speed by Table I's factor (0.6, 1.05, 1.4)
+//!   and turn the wind by (factor − 1) × 50° (A −20°, B +2.5°, C +20°): Table I's θ factor means
+//!   nothing in compass degrees, so the turn is this module's choice. D is the paper loop's D on
+//!   the wind: the speed × a smooth log-normal field and the direction + a smooth offset that
+//!   also varies in time (the scenario's `[historical] d_*`).
+//! - **What the UAVs measure.** The perimeter in their FOVs and the wind at their position (the
+//!   weather's height); not R, which on a landscape is the fuels' and the wind's doing.
+//! - **SWS** is the model on the fused perimeter with the fused wind; **SWH** the model on the
+//!   historical wind. They take their wind fields once a minute (a field change clears the
+//!   model's cell cache; once a step would evaluate every cell under the fronts every 5 s).
+//! - **Surface fire only**, for every estimate and the truth alike, because the ensemble's kernel
+//!   models surface fire only: with crown fire in the truth, the members would miss it everywhere.
+//! - **One perimeter per estimate**, as in the paper's loop: enclosed pockets burn at once
+//!   ([`Islands::Fill`]) and, should a front pinch into pieces at non-burnable ground, the loop
+//!   follows the largest.
+
+use crate::behave::surface::FuelMoisture;
+use crate::field::FireInputs;
+use crate::fire::fronts::{Fronts, FrontsParams, Islands, SpreadModel};
+use crate::fire::landscape_model::{FieldWind, LandscapeFire, LandscapeOptions};
+use crate::fire::terrain::GroundEllipse;
+use crate::fire::Front;
+use crate::geometry::aabb::Aabb;
+use crate::landscape::Landscape;
+use crate::math::{pt, Point};
+use crate::mission::Historical;
+use crate::weather::{MoistureTable, Weather};
+
+/// Turn of the historical wind per unit of (Table I factor − 1), degrees.
+pub const TURN_PER_FACTOR_DEG: f64 = 50.0;
+
+/// Mixed into the run's seed for the true wind's variability (historical D draws from the seed
+/// itself: the two are independent).
+const TRUE_WIND_STREAM: u64 = 0x7A0E_3E1D_0000_0001;
+
+/// The true wind's variability by default (see the module docs).
+pub const DEFAULT_VARIABILITY: crate::field::gaussian::VaryingErrorParams =
+    crate::field::gaussian::VaryingErrorParams { log_std: 0.2, length_m: 2000.0, dir_std_deg: 20.0, time_min: 30.0 };
+
+/// A landscape run's fixed inputs.
+#[derive(Debug, Clone)]
+pub struct LandscapeSetup {
+    pub land: Landscape,
+    /// Crown fire is off (see the module docs).
+    pub options: LandscapeOptions,
+    /// The true moistures, % (every fuel model).
+    pub moisture: FuelMoisture,
+    /// σ of the ensemble members' ln(moisture factor), dead and live drawn apart.
+    pub moisture_log_std: f64,
+    /// The true wind at the weather's height, m/s, and where it blows FROM (degrees clockwise
+    /// from north).
+    pub wind_m_per_s: f64,
+    pub wind_from_deg: f64,
+    /// The fastest head rate any member can reach, m/min (the kernel grid's R, which on a
+    /// landscape only sizes the grid's reach).
+    pub reach_m_per_min: f64,
+    /// The true wind's variability (the `log_std` of its speed, the `dir_std_deg` of its
+    /// direction; see the module docs).
+    pub variability: crate::field::gaussian::VaryingErrorParams,
+    weather: Weather,
+    table: MoistureTable,
+}
+
+impl LandscapeSetup {
+    pub fn new(
+        land: Landscape,
+        options: LandscapeOptions,
+        moisture: FuelMoisture,
+        moisture_log_std: f64,
+        wind_m_per_s: f64,
+        wind_from_deg: f64,
+        reach_m_per_min: f64,
+        variability: crate::field::gaussian::VaryingErrorParams,
+    ) -> Self {
+        let options = LandscapeOptions { crown_fire: false, ..options };
+        Self {
+            land,
+            options,
+            moisture,
+            moisture_log_std,
+            wind_m_per_s,
+            wind_from_deg,
+            reach_m_per_min,
+            variability,
+            weather: Weather::constant(wind_m_per_s, wind_from_deg),
+            table: MoistureTable::uniform(moisture),
+        }
+    }
+
+    /// The loop's (0, 0) in the landscape's CRS: its south-west corner.
+    pub fn origin(&self) -> Point {
+        pt(self.land.grid.x_min_m, self.land.grid.y_min_m)
+    }
+
+    /// Side of the square domain that holds the landscape, m.
+    pub fn domain_m(&self) -> f64 {
+        let g = &self.land.grid;
+        (g.ncols as f64 * g.cell_m).max(g.nrows as f64 * g.cell_m)
+    }
+
+    /// The landscape's extent in the loop's frame (its edge is non-burnable).
+    pub fn bounds(&self) -> Aabb {
+        let g = &self.land.grid;
+        Aabb::new(pt(0.0, 0.0), pt(g.ncols as f64 * g.cell_m, g.nrows as f64 * g.cell_m))
+    }
+
+    /// The weather's wind, steady and uniform, as fields (R: the reach, see
+    /// [`LandscapeSetup::reach_m_per_min`]).
+    pub fn steady_inputs(&self) -> FireInputs {
+        FireInputs::uniform(self.reach_m_per_min, self.wind_m_per_s, (self.wind_from_deg + 180.0).to_radians())
+    }
+
+    /// The true wind of run `seed` over [0, `duration_min`] (see the module docs).
+    pub fn true_inputs(&self, seed: u64, duration_min: f64) -> FireInputs {
+        let steady = self.steady_inputs();
+        let v = &self.variability;
+        if v.log_std <= 0.0 && v.dir_std_deg <= 0.0 {
+            return steady;
+        }
+        let mut truth = crate::field::gaussian::spatially_varying_historical(
+            &steady,
+            seed ^ TRUE_WIND_STREAM,
+            self.domain_m(),
+            duration_min,
+            v,
+        );
+        // R is only the grid's reach here: keep it
+        truth.ros_m_per_min = steady.ros_m_per_min;
+        truth
+    }
+
+    /// The historical (forecast) wind of scenario `h`, a biased copy of `truth` (see the module
+    /// docs); `d` is the D error's parameters, drawn from `seed` over the domain and
+    /// [0, `duration_min`].
+    pub fn historical_inputs(
+        &self,
+        truth: &FireInputs,
+        h: Historical,
+        factor: Option<f64>,
+        seed: u64,
+        duration_min: f64,
+        d: &crate::field::gaussian::VaryingErrorParams,
+    ) -> FireInputs {
+        use crate::field::gaussian::FieldSum;
+        use crate::field::{Scaled, Uniform};
+        use std::sync::Arc;
+        match factor {
+            Some(f) if h != Historical::D => FireInputs {
+                ros_m_per_min: truth.ros_m_per_min.clone(),
+                wind_speed_m_per_s: Arc::new(Scaled { inner: truth.wind_speed_m_per_s.clone(), factor: f }),
+                wind_toward_rad: Arc::new(FieldSum {
+                    inner: truth.wind_toward_rad.clone(),
+                    offset: Arc::new(Uniform(((f - 1.0) * TURN_PER_FACTOR_DEG).to_radians())),
+                }),
+            },
+            _ => {
+                let mut hist =
+                    crate::field::gaussian::spatially_varying_historical(truth, seed, self.domain_m(), duration_min, d);
+                hist.ros_m_per_min = truth.ros_m_per_min.clone();
+                hist
+            }
+        }
+    }
+
+    /// The fire model on this landscape (its wind from fields given later).
+    pub fn model(&self) -> LandscapeFire<'_> {
+        LandscapeFire::new(&self.land, &self.weather, &self.table, self.options)
+    }
+
+    /// What a step of a front on this landscape needs (Ω the loop's).
+    pub fn fronts_params(&self, rediscretise: crate::geometry::RediscretiseParams) -> FrontsParams {
+        FrontsParams { rediscretise, bounds: self.bounds(), max_spacing_m: f64::INFINITY, islands: Islands::Fill }
+    }
+
+    /// The wind of `inputs` for a model.
+    pub fn wind_of(&self, inputs: &FireInputs) -> FieldWind {
+        FieldWind {
+            speed_m_per_s: inputs.wind_speed_m_per_s.clone(),
+            toward_rad: inputs.wind_toward_rad.clone(),
+            origin: self.origin(),
+        }
+    }
+}
+
+/// A landscape model seen from the loop's frame.
+struct InFrame<'m, 'a> {
+    fire: &'m mut LandscapeFire<'a>,
+    origin: Point,
+}
+
+impl SpreadModel for InFrame<'_, '_> {
+    fn ellipse_at(&mut self, x_m: f64, y_m: f64, t_min: f64) -> GroundEllipse {
+        self.fire.ellipse_at(x_m + self.origin.x, y_m + self.origin.y, t_min)
+    }
+
+    fn limit_move(&self, from: Point, to: Point) -> Point {
+        let o = self.origin.coords;
+        let stop = self.fire.limit_move(from + o, to + o);
+        // a move that got where it was going stays exactly as asked
+        if stop == to + o {
+            to
+        } else {
+            stop - o
+        }
+    }
+}
+
+/// One step of Δt of a single-perimeter front on the landscape (see the module docs).
+pub fn step_front(front: &mut Front, fire: &mut LandscapeFire<'_>, origin: Point, dt_s: f64, p: &FrontsParams) {
+    let mut fronts = Fronts::from_rings(std::slice::from_ref(&front.ring), front.t_min);
+    fronts.step(&mut InFrame { fire, origin }, dt_s, p);
+    let largest = fronts.polygons.into_iter().max_by(|a, b| a.area_m2().total_cmp(&b.area_m2()));
+    if let Some(poly) = largest {
+        if poly.outer.len() >= 3 {
+            front.ring = poly.outer;
+        }
+    }
+    front.t_min += dt_s / 60.0;
+}
+
+/// The loop's landscape models: the truth's, SWS's, SWH's and the carried SWE's, each with its
+/// own wind.
+pub struct LandModels<'a> {
+    pub setup: &'a LandscapeSetup,
+    pub truth: LandscapeFire<'a>,
+    pub sws: LandscapeFire<'a>,
+    pub swh: LandscapeFire<'a>,
+    pub carried: LandscapeFire<'a>,
+    pub params: FrontsParams,
+}
+
+impl<'a> LandModels<'a> {
+    pub fn new(setup: &'a LandscapeSetup, rediscretise: crate::geometry::RediscretiseParams) -> Self {
+        Self {
+            setup,
+            truth: setup.model(),
+            sws: setup.model(),
+            swh: setup.model(),
+            carried: setup.model(),
+            params: setup.fronts_params(rediscretise),
+        }
+    }
+
+    /// Give the models their winds (once a minute: see the module docs).
+    pub fn refresh(
+        &mut self,
+        truth: &FireInputs,
+        fused: &FireInputs,
+        historical: &FireInputs,
+        carried: Option<&FireInputs>,
+    ) {
+        let s = self.setup;
+        self.truth.set_field_wind(s.wind_of(truth));
+        self.sws.set_field_wind(s.wind_of(fused));
+        self.swh.set_field_wind(s.wind_of(historical));
+        if let Some(c) = carried {
+            self.carried.set_field_wind(s.wind_of(c));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::ring::regular_polygon;
+
+    fn setup() -> LandscapeSetup {
+        let m = FuelMoisture { m1h_pct: 6.0, m10h_pct: 7.0, m100h_pct: 8.0, herb_pct: 60.0, woody_pct: 90.0 };
+        LandscapeSetup::new(
+            Landscape::demo(),
+            LandscapeOptions::default(),
+            m,
+            0.15,
+            4.5,
+            225.0,
+            60.0,
+            DEFAULT_VARIABILITY,
+        )
+    }
+
+    fn steady() -> LandscapeSetup {
+        let v = crate::field::gaussian::VaryingErrorParams { log_std: 0.0, dir_std_deg: 0.0, ..DEFAULT_VARIABILITY };
+        LandscapeSetup { variability: v, ..setup() }
+    }
+
+    #[test]
+    fn historical_a_b_c_scale_and_turn_the_true_wind() {
+        let d = crate::scenario::Scenario::paper().historical.varying_error();
+        for s in [setup(), steady()] {
+            let truth = s.true_inputs(1, 120.0);
+            for (h, f, turn) in [(Historical::A, 0.6, -20.0), (Historical::B, 1.05, 2.5), (Historical::C, 1.4, 20.0f64)] {
+                let hist = s.historical_inputs(&truth, h, Some(f), 1, 120.0, &d);
+                for (x, y, t) in [(100.0, 100.0, 0.0), (4000.0, 2500.0, 75.0)] {
+                    let (w, tr) = (hist.sample(x, y, t), truth.sample(x, y, t));
+                    assert!((w.wind_speed_m_per_s - tr.wind_speed_m_per_s * f).abs() < 1e-12, "{h:?}");
+                    assert!((w.wind_toward_rad - tr.wind_toward_rad - turn.to_radians()).abs() < 1e-12, "{h:?}");
+                    assert_eq!(w.ros_m_per_min, 60.0, "R stays the reach");
+                }
+            }
+            let hd = s.historical_inputs(&truth, Historical::D, None, 1, 120.0, &d);
+            let (a, b) = (hd.sample(500.0, 500.0, 0.0), hd.sample(5500.0, 5500.0, 90.0));
+            assert_ne!(a.wind_speed_m_per_s, b.wind_speed_m_per_s, "D varies in space");
+            assert_eq!(a.ros_m_per_min, 60.0, "R stays the reach");
+        }
+        // the steady truth is the weather; the default one varies about it, seed by seed
+        let st = steady().true_inputs(1, 120.0).sample(3000.0, 3000.0, 50.0);
+        assert_eq!((st.wind_speed_m_per_s, st.wind_toward_rad), (4.5, 225f64.to_radians() + std::f64::consts::PI));
+        let (v1, v2) = (setup().true_inputs(1, 120.0), setup().true_inputs(2, 120.0));
+        let (p, q) = (v1.sample(3000.0, 3000.0, 50.0), v2.sample(3000.0, 3000.0, 50.0));
+        assert_ne!(p.wind_toward_rad, q.wind_toward_rad);
+        assert_ne!(p.wind_toward_rad, v1.sample(3000.0, 3000.0, 95.0).wind_toward_rad, "it varies in time");
+        assert_eq!(p, setup().true_inputs(1, 120.0).sample(3000.0, 3000.0, 50.0), "drawn from the seed");
+    }
+
+    #[test]
+    fn a_front_steps_downwind_and_stops_at_the_edge() {
+        let s = steady();
+        let mut models =
+            LandModels::new(&s, crate::geometry::RediscretiseParams { omega_m: 30.0, merge_fraction: 0.1 });
+        let truth = s.true_inputs(1, 120.0);
+        models.refresh(&truth, &truth, &truth, None);
+        let (ix, iy) = crate::landscape::demo::DEMO_IGNITION_M;
+        let mut f = Front::new(regular_polygon(pt(ix, iy), 20.0, 16), 0.0);
+        let a0 = f.area_m2();
+        let c0 = crate::geometry::centroid(&f.ring);
+        for _ in 0..120 {
+            step_front(&mut f, &mut models.truth, s.origin(), 5.0, &models.params);
+        }
+        assert!((f.t_min - 10.0).abs() < 1e-9);
+        assert!(f.area_m2() > 4.0 * a0, "it grew: {} → {}", a0, f.area_m2());
+        let c1 = crate::geometry::centroid(&f.ring);
+        // the wind blows from the south-west: the fire's centre moves north-east
+        assert!(c1.x > c0.x && c1.y > c0.y, "{c0:?} → {c1:?}");
+        let b = s.bounds();
+        assert!(f.ring.iter().all(|q| q.x >= b.min.x && q.y >= b.min.y && q.x <= b.max.x && q.y <= b.max.y));
+    }
+}

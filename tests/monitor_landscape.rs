@@ -1,0 +1,129 @@
+//! `firefront monitor --landscape`: the loop on the demo landscape end to end — its files in
+//! the landscape's CRS, the same bytes for any thread count, what the estimates do, and the
+//! flags it refuses.
+
+mod common;
+
+use common::command;
+use std::path::Path;
+
+/// The demo landscape's extent in its CRS (EPSG:5070), m.
+const X0: f64 = -2_100_000.0;
+const Y0: f64 = 2_040_000.0;
+const SIDE: f64 = 6000.0;
+
+fn run(out: &Path, threads: &str, extra: &[&str]) -> std::process::Output {
+    let mut c = command();
+    c.env("RAYON_NUM_THREADS", threads)
+        .args(["monitor", "--landscape", "demo", "--minutes", "30", "--uavs", "2", "--seed", "5", "--out"])
+        .arg(out)
+        .args(extra);
+    c.output().expect("runs")
+}
+
+fn summary(dir: &Path) -> serde_json::Value {
+    serde_json::from_slice(&std::fs::read(dir.join("summary.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn the_loop_runs_on_the_landscape_in_its_crs_and_the_same_for_any_thread_count() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    let flags = ["--estimator", "ensemble", "--members", "24", "--planner", "uncertainty", "--backend", "cpu"];
+    for (dir, threads) in [(&a, "1"), (&b, "2")] {
+        let o = run(dir, threads, &flags);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    for name in ["metrics.csv", "perimeters.csv", "uavs.csv", "state.json", "perimeters.geojson"] {
+        assert_eq!(std::fs::read(a.join(name)).unwrap(), std::fs::read(b.join(name)).unwrap(), "{name}");
+    }
+    // every position in the landscape's CRS, on the landscape
+    let perims = std::fs::read_to_string(a.join("perimeters.csv")).unwrap();
+    let head: Vec<&str> = perims.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| head.iter().position(|c| *c == name).unwrap();
+    let (ix, iy, ir) = (col("x_m"), col("y_m"), col("role"));
+    let mut roles = std::collections::BTreeSet::new();
+    for line in perims.lines().skip(1) {
+        let cols: Vec<&str> = line.split(',').collect();
+        let (x, y): (f64, f64) = (cols[ix].parse().unwrap(), cols[iy].parse().unwrap());
+        assert!((X0..=X0 + SIDE).contains(&x) && (Y0..=Y0 + SIDE).contains(&y), "{line}");
+        roles.insert(cols[ir].to_string());
+    }
+    assert!(["true", "sws", "swh", "mwu", "swe"].iter().all(|r| roles.contains(*r)), "{roles:?}");
+    let s = summary(&a);
+    assert_eq!(s["landscape"]["crs"].as_str().unwrap(), "EPSG:5070 (NAD83 / Conus Albers)");
+    assert_eq!(s["landscape"]["frame_origin_m"], serde_json::json!([X0, Y0]));
+    assert_eq!(s["landscape"]["historical_wind"]["speed_factor"], 0.6);
+    for key in ["E_sws_m", "E_swh_m", "E_mwu_m", "E_swe_m", "spread_skill_ratio", "band_coverage"] {
+        assert!(s[key].as_f64().is_some_and(f64::is_finite), "{key}: {}", s[key]);
+    }
+    // the UAVs fly from their depot, 1.5 km north-east of the demo's ignition
+    let uavs = std::fs::read_to_string(a.join("uavs.csv")).unwrap();
+    let first: Vec<f64> = uavs.lines().nth(1).unwrap().split(',').map(|v| v.parse().unwrap()).collect();
+    assert_eq!((first[2], first[3]), (X0 + 2700.0 + 1500.0, Y0 + 1800.0 + 1500.0));
+    // GeoJSON in WGS84: the demo lies in the western United States
+    let g: serde_json::Value = serde_json::from_slice(&std::fs::read(a.join("perimeters.geojson")).unwrap()).unwrap();
+    let p = &g["features"][0]["geometry"]["coordinates"][0][0];
+    let (lon, lat) = (p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
+    assert!((-125.0..-100.0).contains(&lon) && (30.0..50.0).contains(&lat), "{lon}, {lat}");
+    // the state says it is a landscape's, and a forecast refuses to continue from it
+    let st: serde_json::Value = serde_json::from_slice(&std::fs::read(a.join("state.json")).unwrap()).unwrap();
+    assert_eq!(st["landscape"]["source"], "demo");
+    let o =
+        command().args(["forecast", "--from-monitor"]).arg(&a).arg("--out").arg(tmp.path().join("f")).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("monitor --landscape"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+#[test]
+fn sws_beats_the_biased_forecast_on_the_landscape() {
+    let tmp = tempfile::tempdir().unwrap();
+    for h in ["A", "C"] {
+        let dir = tmp.path().join(h);
+        let o = run(&dir, "2", &["--historical", h, "--wind-20ft-m-s", "7"]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let s = summary(&dir);
+        let (sws, swh) = (s["E_sws_m"].as_f64().unwrap(), s["E_swh_m"].as_f64().unwrap());
+        // the wind 40 % off: SWH strays by tens of metres in 30 min; the UAVs keep SWS close
+        assert!(swh > 10.0 && sws < 0.5 * swh, "{h}: SWS {sws} m, SWH {swh} m");
+    }
+}
+
+#[test]
+fn a_steady_true_wind_and_historical_b_leave_swh_close() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("b");
+    let o = run(&dir, "2", &["--historical", "B", "--true-wind-log-std", "0", "--true-wind-dir-std-deg", "0"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s = summary(&dir);
+    let swh = s["E_swh_m"].as_f64().unwrap();
+    assert!(swh < 10.0, "5 % and 2.5° off a steady wind: SWH {swh} m");
+    assert_eq!(s["landscape"]["true_wind_variability"]["dir_std_deg"], 0.0);
+}
+
+#[test]
+fn bad_landscape_flags_name_themselves() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("o");
+    let cases: &[(&[&str], &str)] = &[
+        (&["monitor", "--wind-from-deg", "90"], "--wind-from-deg"),
+        (&["monitor", "--landscape", "demo", "--scenario", "x.toml"], "--scenario"),
+        (&["monitor", "--landscape", "demo", "--depot-x-m", "0", "--depot-y-m", "0"], "--depot-x-m/--depot-y-m"),
+        (&["monitor", "--landscape", "demo", "--depot-x-m", "-2099000"], "--depot-x-m/--depot-y-m"),
+        (&["monitor", "--landscape", "demo", "--true-wind-dir-std-deg", "nan"], "--true-wind-dir-std-deg"),
+        (&["monitor", "--landscape", "demo", "--wind-20ft-m-s", "-1"], "--wind-20ft-m-s"),
+        (&["monitor", "--landscape", "demo", "--ignition-x-m", "0", "--ignition-y-m", "0"], "--ignition-x-m"),
+        (&["monitor", "--landscape", "/nonexistent/land.lcp"], "/nonexistent/land.lcp"),
+    ];
+    for (args, names) in cases {
+        let o = command().args(*args).arg("--out").arg(&out).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(names), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}
