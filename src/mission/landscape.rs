@@ -305,7 +305,8 @@ mod tests {
         let d = crate::scenario::Scenario::paper().historical.varying_error();
         for s in [setup(), steady()] {
             let truth = s.true_inputs(1, 120.0);
-            for (h, f, turn) in [(Historical::A, 0.6, -20.0), (Historical::B, 1.05, 2.5), (Historical::C, 1.4, 20.0f64)] {
+            for (h, f, turn) in [(Historical::A, 0.6, -20.0), (Historical::B, 1.05, 2.5), (Historical::C, 1.4, 20.0f64)]
+            {
                 let hist = s.historical_inputs(&truth, h, Some(f), 1, 120.0, &d);
                 for (x, y, t) in [(100.0, 100.0, 0.0), (4000.0, 2500.0, 75.0)] {
                     let (w, tr) = (hist.sample(x, y, t), truth.sample(x, y, t));
