@@ -127,3 +127,29 @@ fn bad_landscape_flags_name_themselves() {
         assert!(!err.contains("panicked"), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn the_ensemble_on_the_gpu_agrees_with_the_cpu_on_the_landscape() {
+    let tmp = tempfile::tempdir().unwrap();
+    let flags = |backend: &'static str| ["--estimator", "ensemble", "--members", "32", "--backend", backend];
+    let gpu = tmp.path().join("gpu");
+    let o = run(&gpu, "2", &flags("gpu"));
+    if !o.status.success() {
+        let err = String::from_utf8_lossy(&o.stderr);
+        if std::env::var("FIREFRONT_REQUIRE_GPU").as_deref() == Ok("1") {
+            panic!("FIREFRONT_REQUIRE_GPU=1 but the GPU backend failed: {err}");
+        }
+        eprintln!("skipping: no GPU adapter ({err})");
+        return;
+    }
+    let cpu = tmp.path().join("cpu");
+    let o = run(&cpu, "2", &flags("cpu"));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (g, k) = (summary(&gpu), summary(&cpu));
+    assert_eq!(g["ensemble"]["backend"], "gpu");
+    // the kernels agree to f32 rounding; the loop's decisions may then differ a little
+    let (eg, ek) = (g["E_swe_m"].as_f64().unwrap(), k["E_swe_m"].as_f64().unwrap());
+    assert!((eg - ek).abs() < 0.5 + 0.05 * ek, "gpu {eg} cpu {ek}");
+    let (cg, ck) = (g["band_coverage"].as_f64().unwrap(), k["band_coverage"].as_f64().unwrap());
+    assert!((cg - ck).abs() < 0.1, "coverage gpu {cg} cpu {ck}");
+}
