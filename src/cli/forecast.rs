@@ -121,49 +121,8 @@ pub struct ForecastArgs {
     /// and outputs are the landscape's CRS.
     #[arg(long, help_heading = "Landscape")]
     pub landscape: Option<String>,
-    /// 20-ft (6.1 m) wind speed, m/s (default 4.5).
-    #[arg(long = "wind-20ft-m-s", allow_negative_numbers = true, help_heading = "Landscape")]
-    pub wind_20ft_m_s: Option<f64>,
-    /// Midflame wind speed, m/s (no WAF applied).
-    #[arg(long = "wind-midflame-m-s", allow_negative_numbers = true, help_heading = "Landscape")]
-    pub wind_midflame_m_s: Option<f64>,
-    /// Where the wind blows FROM, degrees clockwise from north (default 225).
-    #[arg(long = "wind-from-deg", allow_negative_numbers = true, help_heading = "Landscape")]
-    pub wind_from_deg: Option<f64>,
-    /// Fuel moistures `1h,10h,100h,herb,woody`, percent (default 6,7,8,60,90).
-    #[arg(long = "fuel-moisture", help_heading = "Landscape")]
-    pub fuel_moisture: Option<String>,
-    /// σ of ln(moisture factor) per member, drawn apart for the dead and the live classes.
-    #[arg(long = "moisture-log-std", allow_negative_numbers = true, help_heading = "Landscape")]
-    pub moisture_log_std: Option<f64>,
-    /// Ignition point in the landscape's CRS, m (default: the demo's, or the burnable cell
-    /// nearest the centre).
-    #[arg(long = "ignition-x-m", allow_negative_numbers = true, help_heading = "Landscape")]
-    pub ignition_x_m: Option<f64>,
-    #[arg(long = "ignition-y-m", allow_negative_numbers = true, help_heading = "Landscape")]
-    pub ignition_y_m: Option<f64>,
-    /// Wind adjustment factor for every cell, (0, 1] (default: from each cell's fuel depth and
-    /// canopy).
-    #[arg(long, allow_negative_numbers = true, help_heading = "Landscape")]
-    pub waf: Option<f64>,
-}
-
-impl ForecastArgs {
-    /// The first flag given that only a forecast on a landscape takes.
-    pub fn landscape_only_flag(&self) -> Option<&'static str> {
-        [
-            (self.wind_20ft_m_s.is_some(), "--wind-20ft-m-s"),
-            (self.wind_midflame_m_s.is_some(), "--wind-midflame-m-s"),
-            (self.wind_from_deg.is_some(), "--wind-from-deg"),
-            (self.fuel_moisture.is_some(), "--fuel-moisture"),
-            (self.moisture_log_std.is_some(), "--moisture-log-std"),
-            (self.ignition_x_m.is_some(), "--ignition-x-m"),
-            (self.ignition_y_m.is_some(), "--ignition-y-m"),
-            (self.waf.is_some(), "--waf"),
-        ]
-        .into_iter()
-        .find_map(|(given, flag)| given.then_some(flag))
-    }
+    #[command(flatten)]
+    pub land: super::forecast_landscape::LandscapeRunArgs,
 }
 
 /// A GeoJSON file of `flag` read through `reader` into the scenario's local metres: a problem
@@ -358,7 +317,7 @@ pub fn run(a: ForecastArgs) -> Result<()> {
     if a.landscape.is_some() {
         return super::forecast_landscape::run(&a);
     }
-    if let Some(flag) = a.landscape_only_flag() {
+    if let Some(flag) = a.land.first_given() {
         return Err(Error::usage(flag, "applies to a forecast on a landscape: add --landscape FILE (or demo)"));
     }
     if a.members == 0 || a.members > 65_536 {

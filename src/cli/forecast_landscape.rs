@@ -44,12 +44,35 @@ pub fn check_range(flag: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f
     Ok(v)
 }
 
-/// The weather flags of a run on a landscape (`forecast` and `monitor` take the same).
-pub struct WeatherFlags<'a> {
+/// The flags of a run on a landscape that `forecast` and `monitor` share: the weather, the
+/// members' moisture spread and the ignition.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct LandscapeRunArgs {
+    /// 20-ft (6.1 m) wind speed, m/s (default 4.5); in `monitor`, the true wind's.
+    #[arg(long = "wind-20ft-m-s", allow_negative_numbers = true, help_heading = "Landscape")]
     pub wind_20ft_m_s: Option<f64>,
+    /// Midflame wind speed, m/s (no WAF applied).
+    #[arg(long = "wind-midflame-m-s", allow_negative_numbers = true, help_heading = "Landscape")]
     pub wind_midflame_m_s: Option<f64>,
+    /// Where the wind blows FROM, degrees clockwise from north (default 225).
+    #[arg(long = "wind-from-deg", allow_negative_numbers = true, help_heading = "Landscape")]
     pub wind_from_deg: Option<f64>,
-    pub fuel_moisture: Option<&'a str>,
+    /// Fuel moistures `1h,10h,100h,herb,woody`, percent (default 6,7,8,60,90).
+    #[arg(long = "fuel-moisture", help_heading = "Landscape")]
+    pub fuel_moisture: Option<String>,
+    /// σ of ln(moisture factor) per member, drawn apart for the dead and the live classes
+    /// (default 0.15).
+    #[arg(long = "moisture-log-std", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub moisture_log_std: Option<f64>,
+    /// Ignition point in the landscape's CRS, m (default: the demo's, or the burnable cell
+    /// nearest the centre).
+    #[arg(long = "ignition-x-m", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub ignition_x_m: Option<f64>,
+    #[arg(long = "ignition-y-m", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub ignition_y_m: Option<f64>,
+    /// Wind adjustment factor for every cell, (0, 1] (default: from each cell's fuel depth and
+    /// canopy).
+    #[arg(long, allow_negative_numbers = true, help_heading = "Landscape")]
     pub waf: Option<f64>,
 }
 
@@ -64,9 +87,31 @@ pub struct LandscapeWeather {
     pub waf: Option<f64>,
 }
 
-impl WeatherFlags<'_> {
-    /// Check the flags (each error names its flag); defaults taken are said in `notices`.
-    pub fn parse(&self, notices: &mut Vec<String>) -> Result<LandscapeWeather> {
+impl LandscapeRunArgs {
+    /// The first of these flags given (for a run that is not on a landscape).
+    pub fn first_given(&self) -> Option<&'static str> {
+        [
+            (self.wind_20ft_m_s.is_some(), "--wind-20ft-m-s"),
+            (self.wind_midflame_m_s.is_some(), "--wind-midflame-m-s"),
+            (self.wind_from_deg.is_some(), "--wind-from-deg"),
+            (self.fuel_moisture.is_some(), "--fuel-moisture"),
+            (self.moisture_log_std.is_some(), "--moisture-log-std"),
+            (self.ignition_x_m.is_some(), "--ignition-x-m"),
+            (self.ignition_y_m.is_some(), "--ignition-y-m"),
+            (self.waf.is_some(), "--waf"),
+        ]
+        .into_iter()
+        .find_map(|(given, flag)| given.then_some(flag))
+    }
+
+    /// `--moisture-log-std`, checked, or its default.
+    pub fn moisture_log_std(&self) -> Result<f64> {
+        check_range("--moisture-log-std", self.moisture_log_std.unwrap_or(DEFAULT_MOISTURE_LOG_STD), 0.0, 2.0, "")
+    }
+
+    /// Check the weather flags (each error names its flag); defaults taken are said in
+    /// `notices`.
+    pub fn weather(&self, notices: &mut Vec<String>) -> Result<LandscapeWeather> {
         if self.wind_20ft_m_s.is_some() && self.wind_midflame_m_s.is_some() {
             return Err(Error::usage(
                 "--wind-20ft-m-s",
@@ -90,7 +135,7 @@ impl WeatherFlags<'_> {
                 (DEFAULT_WIND_20FT_M_PER_S, false)
             }
         };
-        let moisture = match self.fuel_moisture {
+        let moisture = match self.fuel_moisture.as_deref() {
             Some(s) => parse_fuel_moisture(s).map_err(|e| Error::usage("--fuel-moisture", e))?,
             None => {
                 notices.push(
@@ -256,17 +301,9 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
     ] {
         in_range(v, 0.0, max, false).map_err(|m| Error::usage(flag, m))?;
     }
-    let moisture_log_std =
-        check_range("--moisture-log-std", a.moisture_log_std.unwrap_or(DEFAULT_MOISTURE_LOG_STD), 0.0, 2.0, "")?;
+    let moisture_log_std = a.land.moisture_log_std()?;
     let mut notices = Vec::new();
-    let flags = WeatherFlags {
-        wind_20ft_m_s: a.wind_20ft_m_s,
-        wind_midflame_m_s: a.wind_midflame_m_s,
-        wind_from_deg: a.wind_from_deg,
-        fuel_moisture: a.fuel_moisture.as_deref(),
-        waf: a.waf,
-    };
-    let LandscapeWeather { wind_m_s, midflame, from_deg, moisture, waf } = flags.parse(&mut notices)?;
+    let LandscapeWeather { wind_m_s, midflame, from_deg, moisture, waf } = a.land.weather(&mut notices)?;
     let spec = a.landscape.as_deref().unwrap_or("demo");
     let land = Landscape::open(spec)?;
     land.require_known_fuels(&[])?;
@@ -287,7 +324,7 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
     let cell = land.grid.cell_m;
     let options = LandscapeOptions { wind_is_midflame: midflame, waf, ..LandscapeOptions::default() };
     let lf = LandscapeForecast { land: &land, options, moisture, moisture_log_std };
-    let ignition = ignition_point(a.ignition_x_m, a.ignition_y_m, &land, &mut notices)?;
+    let ignition = ignition_point(a.land.ignition_x_m, a.land.ignition_y_m, &land, &mut notices)?;
     let domain_m = lf.domain_m();
     for (flag, c) in [("--cell-m", a.cell_m), ("--field-cell-m", a.field_cell_m)] {
         let n = (domain_m / c).ceil();

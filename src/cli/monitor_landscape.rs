@@ -2,7 +2,7 @@
 //! ([`firefront::mission::landscape`]). The flags that set the landscape's weather are
 //! `forecast --landscape`'s; coordinates of flags and outputs are the landscape's CRS.
 
-use super::forecast_landscape::{check_range, fastest_head_m_per_min, ignition_point, WeatherFlags};
+use super::forecast_landscape::{check_range, fastest_head_m_per_min, ignition_point, LandscapeRunArgs};
 use clap::Args;
 use firefront::ensemble::landscape_forecast::LandscapeForecast;
 use firefront::fire::landscape_model::LandscapeOptions;
@@ -12,8 +12,6 @@ use firefront::mission::landscape::LandscapeSetup;
 use firefront::scenario::Scenario;
 use firefront::{Error, Result};
 
-/// σ of the members' ln(moisture factor) by default (as `forecast --landscape`).
-const DEFAULT_MOISTURE_LOG_STD: f64 = 0.15;
 /// The start ring around the ignition point: radius, m, and vertices.
 const IGNITION_RADIUS_M: f64 = 10.0;
 const IGNITION_VERTICES: usize = 16;
@@ -30,31 +28,8 @@ pub struct LandscapeMonitorArgs {
     /// landscape's CRS. See docs/monitor-landscape.md.
     #[arg(long, help_heading = "Landscape")]
     pub landscape: Option<String>,
-    /// The true 20-ft (6.1 m) wind speed, m/s (default 4.5).
-    #[arg(long = "wind-20ft-m-s", allow_negative_numbers = true, help_heading = "Landscape")]
-    pub wind_20ft_m_s: Option<f64>,
-    /// The true midflame wind speed, m/s (no WAF applied).
-    #[arg(long = "wind-midflame-m-s", allow_negative_numbers = true, help_heading = "Landscape")]
-    pub wind_midflame_m_s: Option<f64>,
-    /// Where the true wind blows FROM, degrees clockwise from north (default 225).
-    #[arg(long = "wind-from-deg", allow_negative_numbers = true, help_heading = "Landscape")]
-    pub wind_from_deg: Option<f64>,
-    /// Fuel moistures `1h,10h,100h,herb,woody`, percent (default 6,7,8,60,90).
-    #[arg(long = "fuel-moisture", help_heading = "Landscape")]
-    pub fuel_moisture: Option<String>,
-    /// σ of the ensemble members' ln(moisture factor), dead and live drawn apart (default 0.15).
-    #[arg(long = "moisture-log-std", allow_negative_numbers = true, help_heading = "Landscape")]
-    pub moisture_log_std: Option<f64>,
-    /// Wind adjustment factor for every cell, (0, 1] (default: from each cell's fuel depth and
-    /// canopy).
-    #[arg(long, allow_negative_numbers = true, help_heading = "Landscape")]
-    pub waf: Option<f64>,
-    /// Ignition point in the landscape's CRS, m (default: the demo's, or the burnable cell
-    /// nearest the centre).
-    #[arg(long = "ignition-x-m", allow_negative_numbers = true, help_heading = "Landscape")]
-    pub ignition_x_m: Option<f64>,
-    #[arg(long = "ignition-y-m", allow_negative_numbers = true, help_heading = "Landscape")]
-    pub ignition_y_m: Option<f64>,
+    #[command(flatten)]
+    pub run: LandscapeRunArgs,
     /// σ of ln(true wind speed / the given one): the true wind's variability in space (2 km)
     /// (default 0.2; with `--true-wind-dir-std-deg 0`, 0 makes the wind steady).
     #[arg(long = "true-wind-log-std", allow_negative_numbers = true, help_heading = "Landscape")]
@@ -77,17 +52,12 @@ impl LandscapeMonitorArgs {
         if self.landscape.is_some() {
             return None;
         }
+        if let Some(flag) = self.run.first_given() {
+            return Some(flag);
+        }
         [
-            (self.wind_20ft_m_s.is_some(), "--wind-20ft-m-s"),
-            (self.wind_midflame_m_s.is_some(), "--wind-midflame-m-s"),
-            (self.wind_from_deg.is_some(), "--wind-from-deg"),
-            (self.fuel_moisture.is_some(), "--fuel-moisture"),
-            (self.moisture_log_std.is_some(), "--moisture-log-std"),
-            (self.waf.is_some(), "--waf"),
             (self.true_wind_log_std.is_some(), "--true-wind-log-std"),
             (self.true_wind_dir_std_deg.is_some(), "--true-wind-dir-std-deg"),
-            (self.ignition_x_m.is_some(), "--ignition-x-m"),
-            (self.ignition_y_m.is_some(), "--ignition-y-m"),
             (self.depot_x_m.is_some(), "--depot-x-m"),
             (self.depot_y_m.is_some(), "--depot-y-m"),
         ]
@@ -107,8 +77,7 @@ pub struct LandscapeRun {
 /// Check the flags and build the run; `base` is the paper scenario with the loop's flags
 /// (`--seed`, `--minutes`, `--uavs`, `--historical`) applied.
 pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result<LandscapeRun> {
-    let moisture_log_std =
-        check_range("--moisture-log-std", a.moisture_log_std.unwrap_or(DEFAULT_MOISTURE_LOG_STD), 0.0, 2.0, "")?;
+    let moisture_log_std = a.run.moisture_log_std()?;
     let d = firefront::mission::landscape::DEFAULT_VARIABILITY;
     let variability = firefront::field::gaussian::VaryingErrorParams {
         log_std: check_range("--true-wind-log-std", a.true_wind_log_std.unwrap_or(d.log_std), 0.0, 1.0, "")?,
@@ -122,14 +91,7 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
         ..d
     };
     let mut notices = Vec::new();
-    let flags = WeatherFlags {
-        wind_20ft_m_s: a.wind_20ft_m_s,
-        wind_midflame_m_s: a.wind_midflame_m_s,
-        wind_from_deg: a.wind_from_deg,
-        fuel_moisture: a.fuel_moisture.as_deref(),
-        waf: a.waf,
-    };
-    let w = flags.parse(&mut notices)?;
+    let w = a.run.weather(&mut notices)?;
     let land = Landscape::open(spec)?;
     land.require_known_fuels(&[])?;
     firefront::budget::check(
@@ -146,7 +108,7 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
         );
     }
     let options = LandscapeOptions { wind_is_midflame: w.midflame, waf: w.waf, ..LandscapeOptions::default() };
-    let ignition = ignition_point(a.ignition_x_m, a.ignition_y_m, &land, &mut notices)?;
+    let ignition = ignition_point(a.run.ignition_x_m, a.run.ignition_y_m, &land, &mut notices)?;
     let g = land.grid;
     let on_land = |p: Point| p.x >= g.x_min_m && p.x <= g.x_max_m() && p.y >= g.y_min_m && p.y <= g.y_max_m();
     let depot = match (a.depot_x_m, a.depot_y_m) {
