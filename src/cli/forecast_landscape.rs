@@ -157,6 +157,20 @@ impl LandscapeRunArgs {
     }
 }
 
+/// Open a landscape the ensemble's kernel will run on: every fuel code known, its per-cell
+/// layers (on the host and on a GPU) within the memory budget; its notices join `notices`.
+pub fn open_for_kernel(spec: &str, notices: &mut Vec<String>) -> Result<Landscape> {
+    let land = Landscape::open(spec)?;
+    land.require_known_fuels(&[])?;
+    firefront::budget::check(
+        "--landscape",
+        &format!("the kernel's layers of {} cells", land.grid.len()),
+        2.0 * land.grid.len() as f64 * std::mem::size_of::<firefront::ensemble::kernel::land::LandCell32>() as f64,
+    )?;
+    notices.extend(land.notices.iter().cloned());
+    Ok(land)
+}
+
 /// The flags of the paper's forecast that have no meaning on a landscape.
 fn paper_only_flag(a: &ForecastArgs) -> Option<&'static str> {
     [
@@ -304,16 +318,7 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
     let moisture_log_std = a.land.moisture_log_std()?;
     let mut notices = Vec::new();
     let LandscapeWeather { wind_m_s, midflame, from_deg, moisture, waf } = a.land.weather(&mut notices)?;
-    let spec = a.landscape.as_deref().unwrap_or("demo");
-    let land = Landscape::open(spec)?;
-    land.require_known_fuels(&[])?;
-    // the kernel's per-cell layers (24 B a cell), on the host and on a GPU
-    firefront::budget::check(
-        "--landscape",
-        &format!("the kernel's layers of {} cells", land.grid.len()),
-        2.0 * land.grid.len() as f64 * std::mem::size_of::<firefront::ensemble::kernel::land::LandCell32>() as f64,
-    )?;
-    notices.extend(land.notices.iter().cloned());
+    let land = open_for_kernel(a.landscape.as_deref().unwrap_or("demo"), &mut notices)?;
     if land.has_canopy {
         notices.push(
             "the landscape has canopy layers, but the ensemble kernel models surface fire only (no crown fire): \

@@ -2,11 +2,12 @@
 //! ([`firefront::mission::landscape`]). The flags that set the landscape's weather are
 //! `forecast --landscape`'s; coordinates of flags and outputs are the landscape's CRS.
 
-use super::forecast_landscape::{check_range, fastest_head_m_per_min, ignition_point, LandscapeRunArgs};
+use super::forecast_landscape::{
+    check_range, fastest_head_m_per_min, ignition_point, open_for_kernel, LandscapeRunArgs,
+};
 use clap::Args;
 use firefront::ensemble::landscape_forecast::LandscapeForecast;
 use firefront::fire::landscape_model::LandscapeOptions;
-use firefront::landscape::Landscape;
 use firefront::math::Point;
 use firefront::mission::landscape::LandscapeSetup;
 use firefront::scenario::Scenario;
@@ -92,14 +93,7 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
     };
     let mut notices = Vec::new();
     let w = a.run.weather(&mut notices)?;
-    let land = Landscape::open(spec)?;
-    land.require_known_fuels(&[])?;
-    firefront::budget::check(
-        "--landscape",
-        &format!("the kernel's layers of {} cells", land.grid.len()),
-        2.0 * land.grid.len() as f64 * std::mem::size_of::<firefront::ensemble::kernel::land::LandCell32>() as f64,
-    )?;
-    notices.extend(land.notices.iter().cloned());
+    let land = open_for_kernel(spec, &mut notices)?;
     if land.has_canopy {
         notices.push(
             "the landscape has canopy layers, but the loop models surface fire only (the ensemble's kernel has no \
