@@ -25,7 +25,7 @@ fn config(inputs: FireInputs, members: usize, perturb: PerturbationSpec, horizon
         seed: 7,
         perturb,
         inputs: inputs.clone(),
-        truth: Some(TruthSpec { ring: start, inputs }),
+        truth: Some(TruthSpec { ring: start, inputs, landscape: None }),
         step: StepParams::default(),
         field_cell_m: 50.0,
         field_refresh_min: 1.0,

@@ -66,17 +66,88 @@ fn the_loop_runs_on_the_landscape_in_its_crs_and_the_same_for_any_thread_count()
     let p = &g["features"][0]["geometry"]["coordinates"][0][0];
     let (lon, lat) = (p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
     assert!((-125.0..-100.0).contains(&lon) && (30.0..50.0).contains(&lat), "{lon}, {lat}");
-    // the state says it is a landscape's, and a forecast refuses to continue from it
+    // the state says it is a landscape's
     let st: serde_json::Value = serde_json::from_slice(&std::fs::read(a.join("state.json")).unwrap()).unwrap();
     assert_eq!(st["landscape"]["source"], "demo");
-    let o =
-        command().args(["forecast", "--from-monitor"]).arg(&a).arg("--out").arg(tmp.path().join("f")).output().unwrap();
-    assert_eq!(o.status.code(), Some(2));
-    assert!(
-        String::from_utf8_lossy(&o.stderr).contains("monitor --landscape"),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_eq!(st["landscape"]["source_path"], "demo");
+}
+
+/// (area, vertices) of the ring of `name` (column `col`) in a CSV of rings.
+fn ring_area(csv: &str, col: &str, name: &str, t: Option<&str>) -> (f64, usize) {
+    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let at = |c: &str| head.iter().position(|h| *h == c).unwrap();
+    let (ic, ix, iy) = (at(col), at("x_m"), at("y_m"));
+    let pts: Vec<(f64, f64)> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .filter(|c| c[ic] == name && t.is_none_or(|t| c[0] == t))
+        .map(|c| (c[ix].parse().unwrap(), c[iy].parse().unwrap()))
+        .collect();
+    let n = pts.len();
+    let a2: f64 = (0..n).map(|i| pts[i].0 * pts[(i + 1) % n].1 - pts[(i + 1) % n].0 * pts[i].1).sum();
+    (0.5 * a2.abs(), n)
+}
+
+#[test]
+fn a_forecast_continues_the_landscape_loop_and_its_truth() {
+    let tmp = tempfile::tempdir().unwrap();
+    let ens = ["--estimator", "ensemble", "--members", "24", "--backend", "cpu"];
+    let (m30, m60, f) = (tmp.path().join("m30"), tmp.path().join("m60"), tmp.path().join("f"));
+    for (dir, minutes) in [(&m30, "30"), (&m60, "60")] {
+        let mut c = command();
+        c.args(["monitor", "--landscape", "demo", "--minutes", minutes, "--uavs", "2", "--seed", "5", "--out"])
+            .arg(dir)
+            .args(ens);
+        let o = c.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let o = command()
+        .args(["forecast", "--from-monitor"])
+        .arg(&m30)
+        .args(["--horizon-min", "30", "--backend", "cpu", "--out"])
+        .arg(&f)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let fj: serde_json::Value = serde_json::from_slice(&std::fs::read(f.join("forecast.json")).unwrap()).unwrap();
+    assert_eq!(fj["members"], 24);
+    assert_eq!((fj["start_t_min"].as_f64(), fj["end_t_min"].as_f64()), (Some(30.0), Some(60.0)));
+    let crps = fj["skill"]["crps_arrival_min"].as_f64().unwrap();
+    assert!(crps.is_finite() && (0.0..30.0).contains(&crps), "{crps}");
+    // the forecast's truth at 60 min is the loop's truth at 60 min: the same landscape, wind and
+    // model carried on from the state's true ring
+    let fc = std::fs::read_to_string(f.join("perimeters_probability.csv")).unwrap();
+    let mc = std::fs::read_to_string(m60.join("perimeters.csv")).unwrap();
+    let (af, nf) = ring_area(&fc, "name", "true", None);
+    let (am, nm) = ring_area(&mc, "role", "true", Some("60.0"));
+    assert!(nf > 10 && nm > 10);
+    assert!((af - am).abs() < 1e-3 * am, "forecast truth {af} m², loop truth {am} m²");
+    // and every output in the landscape's CRS
+    for line in fc.lines().skip(1) {
+        let c: Vec<&str> = line.split(',').collect();
+        let (x, y): (f64, f64) = (c[5].parse().unwrap(), c[6].parse().unwrap());
+        assert!((X0..=X0 + SIDE).contains(&x) && (Y0..=Y0 + SIDE).contains(&y), "{line}");
+    }
+    // what a landscape continuation does not take
+    for (flag, args) in [
+        ("--seed", vec!["--seed", "3"]),
+        ("--fields", vec!["--fields", "B"]),
+        ("--start sws", vec!["--start", "sws"]),
+        ("--from-min", vec!["--from-min", "10"]),
+    ] {
+        let o = command()
+            .args(["forecast", "--from-monitor"])
+            .arg(&m30)
+            .args(&args)
+            .arg("--out")
+            .arg(tmp.path().join("x"))
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{flag}: {err}");
+        assert!(err.contains(flag), "{flag}: {err}");
+    }
 }
 
 #[test]

@@ -277,7 +277,7 @@ fn fields_for(s: &Scenario, truth: &FireInputs, which: &str, end_min: f64) -> Re
 }
 
 /// A parameter memory for people: "15 min", or no limit for `inf`.
-fn memory_text(tau_min: f64) -> String {
+pub fn memory_text(tau_min: f64) -> String {
     match tau_min.is_finite() {
         true => format!("{} min", firefront::limits::fmt(tau_min)),
         false => "kept as learned".into(),
@@ -377,6 +377,9 @@ pub fn run(a: ForecastArgs) -> Result<()> {
             let m = read_monitor_start(dir, a.from_min, flag_scenario, a.seed, a.fields.is_some())?;
             if let Some(n) = &m.notice {
                 eprintln!("{n}");
+            }
+            if m.landscape.is_some() {
+                return super::forecast_landscape::run_from_monitor(&a, dir, m);
             }
             (m.scenario.clone(), Some((dir, m)))
         }
@@ -565,7 +568,7 @@ pub fn run(a: ForecastArgs) -> Result<()> {
         seed: s.seed,
         perturb,
         inputs,
-        truth: Some(TruthSpec { ring: start.truth_ring.clone(), inputs: truth_inputs }),
+        truth: Some(TruthSpec { ring: start.truth_ring.clone(), inputs: truth_inputs, landscape: None }),
         step: s.step_params(),
         field_cell_m: a.field_cell_m,
         field_refresh_min: a.field_refresh_min,

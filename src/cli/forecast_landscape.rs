@@ -473,6 +473,12 @@ fn write_outputs(
             }
         }
     }
+    // the truth at the horizon (a continuation of a monitoring run), level empty
+    if let Some(tr) = &r.truth_final {
+        for (v, p) in tr.iter().enumerate() {
+            csv.push_str(&format!(",true,0,0,{v},{:.3},{:.3}\n", p.x + frame.x, p.y + frame.y));
+        }
+    }
     write_atomic(&out.join("perimeters_probability.csv"), csv.as_bytes())?;
     // GeoJSON (WGS84) needs the landscape's CRS
     match &land.crs {
@@ -493,6 +499,14 @@ fn write_outputs(
                     crs,
                     &polygons,
                     json!({ "name": name, "level": lp.level, "t_min": r.end_t_min }),
+                ));
+            }
+            if let Some(tr) = &r.truth_final {
+                let truth = Polygon { outer: shift(tr), holes: Vec::new() };
+                features.push(geojson::multipolygon_feature(
+                    crs,
+                    &[truth],
+                    json!({ "name": "true", "t_min": r.end_t_min }),
                 ));
             }
             let start = Polygon { outer: shift(&cfg.start_ring), holes: Vec::new() };
@@ -532,6 +546,9 @@ fn write_outputs(
                   "frame": "the landscape's CRS, m",
                   "arrival_unit": "min since ignition", "files": grids,
                   "masked": "cells whose centre cannot burn (non-burnable fuel, no data, off the landscape): probability 0, no arrival" },
+        // with a truth (a continuation of a monitoring run): its skill, at the horizon and by lead
+        "skill": r.skill,
+        "skill_by_lead": r.leads,
         "vertex_steps": r.vertex_steps,
         "final_vertices": { "min": r.final_vertices.0, "mean": r.final_vertices.1, "max": r.final_vertices.2 },
         "timings_s": {
@@ -545,5 +562,189 @@ fn write_outputs(
         },
     });
     write_atomic(&out.join("forecast.json"), serde_json::to_string_pretty(&doc).expect("json").as_bytes())?;
+    Ok(())
+}
+
+/// `forecast --from-monitor DIR` on a `monitor --landscape` run: its assimilated ensemble
+/// continues on the landscape (the kernel's landscape mode, each member at the moistures it had
+/// in the loop, its learned parameters relaxing as in any continuation) on the run's historical
+/// wind, and is scored against the run's truth carried on (the same landscape, true wind and
+/// model as the loop's). Outputs as `forecast --landscape` writes them, in the landscape's CRS,
+/// with the skill.
+// Long by design: the refused flags, the landscape rebuilt, the config, the run and its files.
+pub fn run_from_monitor(
+    a: &ForecastArgs,
+    dir: &Path,
+    m: firefront::ensemble::from_monitor::MonitorStart,
+) -> Result<()> {
+    use firefront::assimilation::memory::ParameterMemory;
+    use firefront::ensemble::forecast::TruthSpec;
+    use firefront::mission::landscape::LandscapeSetup;
+    let refused = [
+        (a.scenario.is_some(), "--scenario"),
+        (a.fields.is_some(), "--fields"),
+        (a.observe.is_some(), "--observe"),
+        (a.assets.is_some(), "--assets"),
+        (a.seed.is_some(), "--seed"),
+        (a.start == Some(super::forecast::StartChoice::Sws), "--start sws"),
+    ];
+    if let Some((_, flag)) = refused.iter().find(|(given, _)| *given) {
+        return Err(Error::usage(
+            *flag,
+            "does not apply to a continuation of a `monitor --landscape` run (its state gives the landscape, \
+             the fields, the seed the members' moistures were drawn from, and the assimilated ensemble)",
+        ));
+    }
+    let shown = dir.join("state.json").display().to_string();
+    let (Some(l), Some(ensemble), Some(truth_ring), Some(historical)) =
+        (m.landscape, m.ensemble, m.truth_ring, m.historical)
+    else {
+        return Err(Error::Invalid {
+            path: shown,
+            problems: vec![
+                "a landscape run's state continues only from its assimilated ensemble (run `monitor --landscape \
+                 … --estimator ensemble`)"
+                    .into(),
+            ],
+        });
+    };
+    for (flag, v) in [("--wind-memory-min", a.wind_memory_min), ("--ros-memory-min", a.ros_memory_min)] {
+        if !(v > 0.0) {
+            return Err(Error::usage(flag, format!("must be > 0 min, or inf (got {})", firefront::limits::fmt(v))));
+        }
+    }
+    check_range("--horizon-min", a.horizon_min, 0.0, firefront::ensemble::from_monitor::MAX_T_MIN, "min")?;
+    positive("--horizon-min", a.horizon_min)?;
+    positive("--cell-m", a.cell_m)?;
+    positive("--field-cell-m", a.field_cell_m)?;
+    positive("--snapshot-every-min", a.snapshot_every_min)?;
+    let s = m.scenario;
+    if a.horizon_min * 60.0 <= s.time.dt_s {
+        return Err(Error::usage("--horizon-min", format!("must be longer than one time step ({} s)", s.time.dt_s)));
+    }
+    let mut notices = Vec::new();
+    let land = open_for_kernel(&l.source_path, &mut notices).map_err(|e| match e {
+        Error::Invalid { path, mut problems } => {
+            problems.push(format!("(the landscape {shown} names in landscape.source_path)"));
+            Error::Invalid { path, problems }
+        }
+        e => e,
+    })?;
+    let corner = pt(land.grid.x_min_m, land.grid.y_min_m);
+    if (corner - l.frame_origin).norm() > 1e-6 {
+        return Err(Error::Invalid {
+            path: shown,
+            problems: vec![format!(
+                "landscape.frame_origin_m: ({}, {}) is not the south-west corner of {} now ({}, {}): the landscape changed",
+                l.frame_origin.x, l.frame_origin.y, l.source_path, corner.x, corner.y
+            )],
+        });
+    }
+    for n in &notices {
+        eprintln!("notice: {n}");
+    }
+    let [m1h, m10h, m100h, herb, woody] = l.moisture_pct;
+    let moisture = FuelMoisture { m1h_pct: m1h, m10h_pct: m10h, m100h_pct: m100h, herb_pct: herb, woody_pct: woody };
+    let options = LandscapeOptions { wind_is_midflame: l.midflame, waf: l.waf, ..LandscapeOptions::default() };
+    let setup = std::sync::Arc::new(LandscapeSetup::new(
+        land,
+        options,
+        moisture,
+        l.moisture_log_std,
+        l.wind_m_per_s,
+        l.wind_from_deg,
+        l.reach_m_per_min,
+        l.variability,
+    ));
+    // the loop's fields, drawn again from its seed (they do not depend on the duration)
+    let end_min = m.t_min + a.horizon_min;
+    let truth_inputs = setup.true_inputs(s.seed, end_min);
+    let factor = s.historical.factor(historical.letter());
+    let inputs =
+        setup.historical_inputs(&truth_inputs, historical, factor, s.seed, end_min, &s.historical.varying_error());
+    let domain_m = setup.domain_m();
+    for (flag, c) in [("--cell-m", a.cell_m), ("--field-cell-m", a.field_cell_m)] {
+        let n = (domain_m / c).ceil();
+        if n * n > 4.0e6 {
+            return Err(Error::usage(
+                flag,
+                format!("{c} m cells over the landscape's {domain_m} m make {n}² cells; at most 4 M"),
+            ));
+        }
+    }
+    let members = ensemble.rings.len();
+    let cells = (domain_m / a.cell_m).ceil().powi(2);
+    firefront::budget::check(
+        "--cell-m",
+        &format!("the arrival bits of {members} members over {cells} cells"),
+        members as f64 * (cells / 8.0).ceil(),
+    )?;
+    let lf =
+        LandscapeForecast { land: &setup.land, options: setup.options, moisture, moisture_log_std: l.moisture_log_std };
+    let cfg = ForecastConfig {
+        start_ring: m.ring,
+        start_t_min: m.t_min,
+        horizon_min: a.horizon_min,
+        members,
+        // the members' moistures are drawn from the loop's seed again
+        seed: s.seed,
+        perturb: PerturbationSpec::default(),
+        inputs,
+        truth: Some(TruthSpec { ring: truth_ring, inputs: truth_inputs, landscape: Some(setup.clone()) }),
+        step: s.step_params(),
+        field_cell_m: a.field_cell_m,
+        field_refresh_min: a.field_refresh_min,
+        grid_cell_m: a.cell_m,
+        snapshot_every_min: a.snapshot_every_min,
+        assimilated: Some(ensemble),
+        memory: ParameterMemory { ros_min: a.ros_memory_min, wind_min: a.wind_memory_min },
+        assets: Vec::new(),
+        observations: Vec::new(),
+        observe: Default::default(),
+    };
+    eprintln!(
+        "forecast: continuing the assimilated ensemble of {} on landscape {} ({members} members at {} min; memory of \
+         the wind offsets {}, of the R factors {})",
+        dir.display(),
+        setup.land.source,
+        firefront::limits::fmt(m.t_min),
+        super::forecast::memory_text(a.wind_memory_min),
+        super::forecast::memory_text(a.ros_memory_min)
+    );
+    let out = prepare_out_dir(&a.out, "--out")?;
+    let (mut backend, notice) = Backend::select(a.backend)?;
+    if let Some(n) = notice {
+        eprintln!("{n}");
+    }
+    let r = run_forecast_with(&cfg, &mut backend, Some(&lf))?;
+    let staged = firefront::staged::Staged::new(&out)?;
+    let weather = json!({
+        "from_monitor": dir.display().to_string(),
+        "historical": historical.letter(),
+        "true_wind_m_per_s": l.wind_m_per_s,
+        "wind_height": if l.midflame { "midflame" } else { "20ft" },
+        "true_wind_from_deg": l.wind_from_deg,
+        "waf": l.waf,
+        "fuel_moisture_pct": l.moisture_pct,
+        "moisture_log_std": l.moisture_log_std,
+        "parameter_memory_min": cfg.memory,
+    });
+    write_outputs(staged.dir(), &setup.land, &cfg, &r, lf.frame_origin(), weather)?;
+    staged.commit()?;
+    println!(
+        "forecast from {} on landscape {}: {members} members, {} to {} min on {} in {:.2} s",
+        dir.display(),
+        setup.land.source,
+        firefront::limits::fmt(m.t_min),
+        firefront::limits::fmt(r.end_t_min),
+        r.backend,
+        r.wall_s
+    );
+    if let Some(sk) = &r.skill {
+        println!(
+            "skill: Brier {:.4} (climatology {:.4}), Sørensen(P50, truth) {:.3}, CRPS of arrival {:.2} min",
+            sk.brier, sk.brier_reference, sk.sorensen_p50, sk.crps_arrival_min
+        );
+    }
     Ok(())
 }

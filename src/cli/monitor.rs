@@ -349,6 +349,9 @@ fn landscape_json(l: &firefront::mission::landscape::LandscapeSetup, cfg: &Monit
     let factor = cfg.scenario.historical.factor(cfg.historical.letter());
     json!({
         "source": l.land.source,
+        // what `forecast --from-monitor` reopens
+        "source_path": l.source_path,
+        "reach_m_per_min": l.reach_m_per_min,
         "crs": l.land.crs.as_ref().map(|c| c.name.clone()),
         "frame_origin_m": [l.origin().x, l.origin().y],
         "coordinates": "the landscape's CRS, m (the loop runs in metres from its south-west corner)",
@@ -531,7 +534,7 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
     });
     let mut state = state;
     if let (Some(l), Some(obj)) = (&cfg.landscape, state.as_object_mut()) {
-        // `forecast --from-monitor` does not continue on a landscape (it refuses this key)
+        // what `forecast --from-monitor` rebuilds the landscape run from
         obj.insert("landscape".into(), landscape_json(l, cfg));
     }
     if !d.final_swe.is_empty() {

@@ -149,7 +149,13 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
     base.uavs.depot_x_m = depot.x - origin.x;
     base.uavs.depot_y_m = depot.y - origin.y;
     base.name = format!("monitor on landscape {}", land.source);
-    let setup =
+    let mut setup =
         LandscapeSetup::new(land, options, w.moisture, moisture_log_std, w.wind_m_s, w.from_deg, reach, variability);
+    // what `forecast --from-monitor` reopens, wherever it runs from
+    if spec != "demo" || std::path::Path::new(spec).exists() {
+        if let Ok(p) = std::fs::canonicalize(spec) {
+            setup.source_path = p.display().to_string();
+        }
+    }
     Ok(LandscapeRun { setup, scenario: base, notices })
 }

@@ -42,6 +42,9 @@ pub const LEVELS: [f64; 3] = [0.1, 0.5, 0.9];
 pub struct TruthSpec {
     pub ring: Vec<Point>,
     pub inputs: FireInputs,
+    /// On a landscape, the truth spreads on it (its wind from `inputs`, taken once a minute, as
+    /// the monitoring loop's truth does; [`crate::mission::landscape`]).
+    pub landscape: Option<std::sync::Arc<crate::mission::landscape::LandscapeSetup>>,
 }
 
 /// Everything a forecast needs.
@@ -275,6 +278,12 @@ pub fn run_forecast_with(
     let mut acc = ArrivalAccumulator::new(grid, ens.rings.len(), &LEVELS, cfg.truth.is_some());
     let mut assets = AssetTracker::new(&cfg.assets, ens.rings.len(), cfg.truth.is_some());
     let mut truth = cfg.truth.as_ref().map(|t| (Front::new(t.ring.clone(), cfg.start_t_min), &t.inputs));
+    let mut truth_on_land = cfg
+        .truth
+        .as_ref()
+        .and_then(|t| t.landscape.as_deref())
+        .map(|l| (l.model(), l.fronts_params(p.rediscretise), l));
+    let per_min = step_count(1.0, p.dt_s).max(1);
     let (mut accumulate_s, mut truth_s, mut ensemble_s) = (0.0, 0.0, 0.0);
     let mut leads: Vec<LeadSkill> = Vec::new();
     let (mut next_obs, mut analyses) = (0usize, Vec::new());
@@ -350,7 +359,17 @@ pub fn run_forecast_with(
         ens.t_min = t_next;
         if let Some((front, inputs)) = truth.as_mut() {
             let t = Instant::now();
-            front.step(inputs, &p);
+            match truth_on_land.as_mut() {
+                None => front.step(inputs, &p),
+                Some((fire, params, l)) => {
+                    // the wind once a minute, at whole minutes since ignition (as in the loop)
+                    let k_abs = (t_now * 60.0 / p.dt_s).round() as usize;
+                    if k == 1 || k_abs.is_multiple_of(per_min) {
+                        fire.set_field_wind(l.wind_of(inputs));
+                    }
+                    crate::mission::landscape::step_front(front, fire, l.origin(), p.dt_s, params);
+                }
+            }
             front.t_min = t_next;
             truth_s += t.elapsed().as_secs_f64();
         }

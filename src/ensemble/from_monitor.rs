@@ -8,7 +8,9 @@
 //! later monitor may add to the file. `--from-min` earlier than the state's time takes the last
 //! snapshot at or before it from `DIR/perimeters.csv` (the state holds only the end). A run
 //! without `state.json` (an older firefront) is read from `perimeters.csv` and `summary.json`,
-//! with a notice.
+//! with a notice. A `monitor --landscape` run's state has a `landscape` object
+//! ([`MonitorLandscape`]); its rings are in the landscape's CRS and come back in the loop's frame
+//! (metres from the landscape's south-west corner).
 
 use crate::error::{Error, Result};
 use crate::limits::{fmt, MAX_DURATION_MIN, MAX_UAVS};
@@ -41,6 +43,8 @@ pub struct MonitorStart {
     pub notice: Option<String>,
     /// The assimilated ensemble at `t_min`, when the run had one (and the start is its end).
     pub ensemble: Option<AssimilatedStart>,
+    /// The landscape of a `monitor --landscape` run.
+    pub landscape: Option<MonitorLandscape>,
 }
 
 /// A monitoring run's assimilating ensemble at its end: each member's ring and parameters.
@@ -63,6 +67,149 @@ pub struct MonitorState {
     pub sws_ring: Vec<Point>,
     pub true_ring: Vec<Point>,
     pub ensemble: Option<AssimilatedStart>,
+    /// The landscape of a `monitor --landscape` run (its rings are then in the loop's frame).
+    pub landscape: Option<MonitorLandscape>,
+}
+
+/// What a `monitor --landscape` run ran on, as its state.json's `landscape` object says: enough
+/// to rebuild [`crate::mission::landscape::LandscapeSetup`] (the landscape reopened from
+/// `source_path`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MonitorLandscape {
+    /// The landscape file (absolute), or `demo`.
+    pub source_path: String,
+    /// The loop's (0, 0) in the landscape's CRS.
+    pub frame_origin: Point,
+    pub wind_m_per_s: f64,
+    pub midflame: bool,
+    pub wind_from_deg: f64,
+    pub waf: Option<f64>,
+    /// 1-h, 10-h, 100-h, herbaceous, woody, %.
+    pub moisture_pct: [f64; 5],
+    pub moisture_log_std: f64,
+    pub variability: crate::field::gaussian::VaryingErrorParams,
+    pub reach_m_per_min: f64,
+}
+
+/// The `landscape` object, every key checked.
+fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscape> {
+    let before = problems.len();
+    let mut num = |key: &str, lo: f64, hi: f64| -> f64 {
+        match v[key].as_f64() {
+            Some(x) if x >= lo && x <= hi => x,
+            _ => {
+                problems.push(format!("landscape.{key}: expected a number in [{lo}, {hi}] (got {})", short(&v[key])));
+                f64::NAN
+            }
+        }
+    };
+    let wind_m_per_s = num("true_wind_m_per_s", 0.0, 100.0);
+    let wind_from_deg = num("true_wind_from_deg", -360.0, 720.0);
+    let moisture_log_std = num("moisture_log_std", 0.0, 2.0);
+    let reach_m_per_min = num("reach_m_per_min", 1e-6, 1e6);
+    let origin = &v["frame_origin_m"];
+    let (ox, oy) = (origin[0].as_f64(), origin[1].as_f64());
+    let waf = match &v["waf"] {
+        Value::Null => None,
+        w => match w.as_f64() {
+            Some(x) if x > 0.0 && x <= 1.0 => Some(x),
+            _ => {
+                problems.push(format!("landscape.waf: expected null or a factor in (0, 1] (got {})", short(w)));
+                None
+            }
+        },
+    };
+    let midflame = match v["wind_height"].as_str() {
+        Some("midflame") => true,
+        Some("20ft") => false,
+        _ => {
+            problems.push(format!(
+                "landscape.wind_height: expected \"20ft\" or \"midflame\" (got {})",
+                short(&v["wind_height"])
+            ));
+            false
+        }
+    };
+    let moisture: Vec<f64> =
+        v["fuel_moisture_pct"].as_array().map_or(Vec::new(), |a| a.iter().filter_map(Value::as_f64).collect());
+    if moisture.len() != 5 || !moisture.iter().all(|m| (0.0..=1000.0).contains(m)) {
+        problems.push("landscape.fuel_moisture_pct: expected five moistures in [0, 1000] %".into());
+    }
+    let var = &v["true_wind_variability"];
+    let (ls, dd, lm, tm) =
+        (var["log_std"].as_f64(), var["dir_std_deg"].as_f64(), var["length_m"].as_f64(), var["time_min"].as_f64());
+    let variability = match (ls, dd, lm, tm) {
+        (Some(a), Some(b), Some(c), Some(d))
+            if (0.0..=1.0).contains(&a)
+                && (0.0..=90.0).contains(&b)
+                && c > 0.0
+                && d > 0.0
+                && c.is_finite()
+                && d.is_finite() =>
+        {
+            Some(crate::field::gaussian::VaryingErrorParams { log_std: a, dir_std_deg: b, length_m: c, time_min: d })
+        }
+        _ => {
+            problems
+                .push("landscape.true_wind_variability: expected {log_std, dir_std_deg, length_m, time_min}".into());
+            None
+        }
+    };
+    let source_path = match v["source_path"].as_str() {
+        Some(p) if !p.is_empty() && p.len() <= 4096 => p.to_string(),
+        _ => {
+            problems.push(format!(
+                "landscape.source_path: expected the landscape's path (got {})",
+                short(&v["source_path"])
+            ));
+            String::new()
+        }
+    };
+    let frame_origin = match (ox, oy) {
+        (Some(x), Some(y)) if x.is_finite() && y.is_finite() && x.abs() < 1e9 && y.abs() < 1e9 => Point::new(x, y),
+        _ => {
+            problems.push("landscape.frame_origin_m: expected [x, y] in the landscape's CRS".into());
+            Point::origin()
+        }
+    };
+    (problems.len() == before).then(|| MonitorLandscape {
+        source_path,
+        frame_origin,
+        wind_m_per_s,
+        midflame,
+        wind_from_deg,
+        waf,
+        moisture_pct: [moisture[0], moisture[1], moisture[2], moisture[3], moisture[4]],
+        moisture_log_std,
+        variability: variability.expect("checked"),
+        reach_m_per_min,
+    })
+}
+
+/// The state with every ring moved by −`origin` (a landscape's CRS to the loop's frame).
+fn shift_rings(mut doc: Value, origin: Point) -> Value {
+    let shift = |ring: &mut Value| {
+        if let Some(points) = ring.as_array_mut() {
+            for q in points.iter_mut() {
+                if let (Some(x), Some(y)) = (q[0].as_f64(), q[1].as_f64()) {
+                    *q = serde_json::json!([x - origin.x, y - origin.y]);
+                }
+            }
+        }
+    };
+    for key in ["sws_ring", "true_ring", "swe_ring"] {
+        if let Some(r) = doc.get_mut(key) {
+            shift(r);
+        }
+    }
+    if let Some(members) = doc.pointer_mut("/ensemble/members").and_then(Value::as_array_mut) {
+        for m in members.iter_mut() {
+            if let Some(r) = m.get_mut("ring") {
+                shift(r);
+            }
+        }
+    }
+    doc
 }
 
 /// The optional `ensemble` key: `{lattice: {nx, ny, spacing_m, local}, members: [{ring,
@@ -227,16 +374,17 @@ pub fn parse_state(text: &str, path: &str, domain_m: Option<f64>) -> Result<Moni
     let Some(obj) = doc.as_object() else {
         return Err(invalid(path, vec![format!("expected a JSON object (got {})", kind(&doc))]));
     };
-    if obj.contains_key("landscape") {
-        // its rings are in a landscape's CRS and its members ran on the landscape's fuels
-        return Err(invalid(
-            path,
-            vec!["landscape: the state of a `monitor --landscape` run; `forecast --from-monitor` continues only \
-                  the paper's loop (a forecast on a landscape starts from an ignition: `forecast --landscape`)"
-                .into()],
-        ));
-    }
+    // a landscape run wrote its rings in the landscape's CRS: back to the loop's frame first
     let mut problems = Vec::new();
+    let landscape = obj.get("landscape").and_then(|v| landscape_of(v, &mut problems));
+    let shifted;
+    let obj = match &landscape {
+        Some(l) => {
+            shifted = shift_rings(doc.clone(), l.frame_origin);
+            shifted.as_object().expect("an object stays one")
+        }
+        None => obj,
+    };
     let t_min = match obj.get("t_min") {
         None => {
             problems.push("t_min: missing".into());
@@ -321,7 +469,7 @@ pub fn parse_state(text: &str, path: &str, domain_m: Option<f64>) -> Result<Moni
         (Some(t_min), Some(seed), Some(historical), Some(uavs), Some(scenario), Some(sws_ring), Some(true_ring))
             if problems.is_empty() =>
         {
-            Ok(MonitorState { t_min, seed, historical, uavs, scenario, sws_ring, true_ring, ensemble })
+            Ok(MonitorState { t_min, seed, historical, uavs, scenario, sws_ring, true_ring, ensemble, landscape })
         }
         _ => Err(invalid(path, problems)),
     }
@@ -444,6 +592,16 @@ pub fn read_monitor_start(
             let mut scenario = scenario_flag.unwrap_or(st.scenario);
             scenario.seed = seed_flag.unwrap_or(st.seed);
             let (t_min, ring, truth_ring, ensemble) = match from_min {
+                Some(want) if want + 1e-9 < st.t_min && st.landscape.is_some() => {
+                    return Err(Error::usage(
+                        "--from-min",
+                        format!(
+                            "a landscape run continues from its end only ({} min): its perimeters.csv is in the \
+                             landscape's CRS",
+                            crate::limits::fmt(st.t_min)
+                        ),
+                    ))
+                }
                 // the state holds only the end; an earlier start is a snapshot of the CSV
                 Some(want) if want + 1e-9 < st.t_min => {
                     let (t, r, tr) = snapshot_from_csv(&per, scenario.domain.size_m, Some(want))?;
@@ -459,6 +617,7 @@ pub fn read_monitor_start(
                 historical: Some(st.historical),
                 notice: None,
                 ensemble,
+                landscape: st.landscape,
             });
         }
     }
@@ -486,6 +645,7 @@ pub fn read_monitor_start(
             summary_path.display()
         )),
         ensemble: None,
+        landscape: None,
     })
 }
 
@@ -535,6 +695,52 @@ mod tests {
         let from_csv = &rings[&(30f64.to_bits(), "sws".to_string())];
         assert_eq!(&st.sws_ring, from_csv);
         assert_ne!(st.sws_ring[0].x, ring[0][0], "rounded to the millimetre");
+    }
+
+    fn landscape_object() -> Value {
+        serde_json::json!({
+            "source_path": "demo", "frame_origin_m": [-2_100_000.0, 2_040_000.0],
+            "true_wind_m_per_s": 4.5, "wind_height": "20ft", "true_wind_from_deg": 225.0, "waf": null,
+            "fuel_moisture_pct": [6.0, 7.0, 8.0, 60.0, 90.0], "moisture_log_std": 0.15, "reach_m_per_min": 40.0,
+            "true_wind_variability": { "log_std": 0.2, "dir_std_deg": 20.0, "length_m": 2000.0, "time_min": 30.0 },
+        })
+    }
+
+    #[test]
+    fn a_landscape_state_comes_back_in_the_loops_frame_and_bad_keys_are_named() {
+        let mut m = state(&Scenario::paper());
+        let o = (-2_100_000.0, 2_040_000.0);
+        // rings written in the landscape's CRS
+        let ring: Vec<[f64; 2]> = (0..8)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / 8.0;
+                [o.0 + 3000.0 + 300.0 * a.cos(), o.1 + 2000.0 + 300.0 * a.sin()]
+            })
+            .collect();
+        m.insert("sws_ring".into(), serde_json::json!(ring));
+        m.insert("true_ring".into(), serde_json::json!(ring));
+        m.insert("landscape".into(), landscape_object());
+        let st = parse_state(&Value::Object(m.clone()).to_string(), "state.json", None).unwrap();
+        let l = st.landscape.expect("read");
+        assert_eq!((l.frame_origin.x, l.frame_origin.y), o);
+        assert_eq!((l.wind_m_per_s, l.midflame, l.waf, l.moisture_pct[3]), (4.5, false, None, 60.0));
+        assert!((st.sws_ring[0].x - 3300.0).abs() < 1e-6 && (st.sws_ring[0].y - 2000.0).abs() < 1e-6);
+        for (key, bad) in [
+            ("waf", serde_json::json!(2.0)),
+            ("wind_height", serde_json::json!("10m")),
+            ("fuel_moisture_pct", serde_json::json!([6.0, 7.0])),
+            ("true_wind_variability", serde_json::json!({ "log_std": -1.0 })),
+            ("source_path", serde_json::json!(7)),
+            ("true_wind_m_per_s", serde_json::json!(f64::MAX)),
+            ("frame_origin_m", serde_json::json!("corner")),
+        ] {
+            let mut l = landscape_object();
+            l[key] = bad;
+            let mut mm = m.clone();
+            mm.insert("landscape".into(), l);
+            let e = parse_state(&Value::Object(mm).to_string(), "D/state.json", None).unwrap_err().to_string();
+            assert!(e.contains(&format!("landscape.{key}")), "{key}: {e}");
+        }
     }
 
     #[test]

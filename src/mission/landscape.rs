@@ -58,6 +58,9 @@ pub const DEFAULT_VARIABILITY: crate::field::gaussian::VaryingErrorParams =
 #[derive(Debug, Clone)]
 pub struct LandscapeSetup {
     pub land: Landscape,
+    /// Where the landscape came from: its file (absolute) or `demo` (what a continuation
+    /// reopens).
+    pub source_path: String,
     /// Crown fire is off (see the module docs).
     pub options: LandscapeOptions,
     /// The true moistures, % (every fuel model).
@@ -91,6 +94,7 @@ impl LandscapeSetup {
     ) -> Self {
         let options = LandscapeOptions { crown_fire: false, ..options };
         Self {
+            source_path: land.source.clone(),
             land,
             options,
             moisture,
