@@ -23,8 +23,9 @@
 //! - **What the UAVs measure.** The perimeter in their FOVs and the wind at their position (the
 //!   weather's height); not R, which on a landscape is the fuels' and the wind's doing.
 //! - **SWS** is the model on the fused perimeter with the fused wind; **SWH** the model on the
-//!   historical wind. They take their wind fields once a minute (a field change clears the
-//!   model's cell cache; once a step would evaluate every cell under the fronts every 5 s).
+//!   historical wind. Every model here (the truth's too) takes its wind fields once a minute,
+//!   at whole minutes (a field change clears the model's cell cache; once a step would
+//!   evaluate every cell under the fronts every 5 s).
 //! - **Surface fire only**, for every estimate and the truth alike, because the ensemble's kernel
 //!   models surface fire only: with crown fire in the truth, the members would miss it everywhere.
 //! - **One perimeter per estimate**, as in the paper's loop: enclosed pockets burn at once
