@@ -9,7 +9,8 @@
 #    mismatch);
 # 3. benchmarks CPU (all threads) and GPU over members × vertices up to 4096 × 1024 (JSON kept);
 # 4. runs the same 4096-member forecast on the CPU and on the GPU and compares their outputs,
-#    and times the assimilating monitor run (256 members, 120 min) on both, and a forecast
+#    and times the assimilating monitor run (256 members, 120 min) on both (on the paper's
+#    fields and on the demo landscape), and a forecast
 #    from its ensemble on both;
 # 5. prints a short table last.
 # Set FIREFRONT_ANY_ADAPTER=1 to let lavapipe stand in for a GPU (for trying the script out).
@@ -62,6 +63,12 @@ for b in cpu gpu; do
     --out "$OUT/monitor-swe-$b" | tee "$OUT/monitor-swe-$b.txt"
 done
 
+echo "== the loop on the demo landscape (SWE in the kernel's landscape mode), 256 members, 120 min, 3 UAVs: CPU vs GPU"
+for b in cpu gpu; do
+  "$BIN" monitor --landscape demo --wind-20ft-m-s 6 --estimator ensemble --planner uncertainty --members 256 \
+    --backend $b --seed 1 --out "$OUT/monitor-land-$b" | tee "$OUT/monitor-land-$b.txt"
+done
+
 echo "== forecast from the GPU run's assimilated ensemble (+60 min; wind offsets relaxing), CPU vs GPU"
 for b in cpu gpu; do
   "$BIN" forecast --from-monitor "$OUT/monitor-swe-gpu" --horizon-min 60 --backend $b \
@@ -102,6 +109,12 @@ for b in ("cpu", "gpu"):
     print(f"monitor SWE {b}: wall {m['wall_s']:.2f} s (ensemble steps {e['step_s']:.2f} s, analyses {e['analysis_s']:.2f} s, "
           f"P50 and calibration {e['estimate_s']:.2f} s), E_swe {m['E_swe_m']:.2f} m, E_sws {m['E_sws_m']:.2f} m, "
           f"spread/skill {m['spread_skill_ratio']:.2f}, coverage {m['band_coverage']:.2f}")
+for b in ("cpu", "gpu"):
+    m = json.load(open(f"{out}/monitor-land-{b}/summary.json"))
+    e = m["ensemble"]
+    print(f"landscape monitor SWE {b}: wall {m['wall_s']:.2f} s (ensemble steps {e['step_s']:.2f} s, analyses "
+          f"{e['analysis_s']:.2f} s), E_swe {m['E_swe_m']:.2f} m, spread/skill {m['spread_skill_ratio']:.2f}, "
+          f"coverage {m['band_coverage']:.2f}")
 for b in ("cpu", "gpu"):
     f = json.load(open(f"{out}/forecast-swe-{b}/forecast.json"))
     t = f["timings_s"]
