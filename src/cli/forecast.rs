@@ -277,6 +277,30 @@ fn fields_for(s: &Scenario, truth: &FireInputs, which: &str, end_min: f64) -> Re
 }
 
 /// A parameter memory for people: "15 min", or no limit for `inf`.
+/// `--cell-m` and `--field-cell-m` over a domain of side `g` (m): at most 4 M cells each.
+pub fn check_grid_cells(a: &ForecastArgs, g: f64) -> Result<()> {
+    for (flag, cell) in [("--cell-m", a.cell_m), ("--field-cell-m", a.field_cell_m)] {
+        let n = (g / cell).ceil();
+        if n * n > 4.0e6 {
+            return Err(Error::usage(
+                flag,
+                format!("{cell} m cells over a {g} m domain make {n}² cells; at most 4 M (use a larger cell)"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// `--wind-memory-min` and `--ros-memory-min`: > 0 min, or inf.
+pub fn check_memories(a: &ForecastArgs) -> Result<()> {
+    for (flag, v) in [("--wind-memory-min", a.wind_memory_min), ("--ros-memory-min", a.ros_memory_min)] {
+        if !(v > 0.0) {
+            return Err(Error::usage(flag, format!("must be > 0 min, or inf (got {})", firefront::limits::fmt(v))));
+        }
+    }
+    Ok(())
+}
+
 pub fn memory_text(tau_min: f64) -> String {
     match tau_min.is_finite() {
         true => format!("{} min", firefront::limits::fmt(tau_min)),
@@ -429,15 +453,7 @@ pub fn run(a: ForecastArgs) -> Result<()> {
             a.members as f64 * nodes * 4.0,
         )?;
     }
-    for (flag, cell) in [("--cell-m", a.cell_m), ("--field-cell-m", a.field_cell_m)] {
-        let n = (g / cell).ceil();
-        if n * n > 4.0e6 {
-            return Err(Error::usage(
-                flag,
-                format!("{cell} m cells over a {g} m domain make {n}² cells; at most 4 M (use a larger cell)"),
-            ));
-        }
-    }
+    check_grid_cells(&a, g)?;
     // each member keeps one bit per output cell (which cells it has burned)
     let cells = (g / a.cell_m).ceil().powi(2);
     let bytes = a.members as f64 * (cells / 8.0).ceil();
@@ -479,11 +495,7 @@ pub fn run(a: ForecastArgs) -> Result<()> {
             }
         }
     };
-    for (flag, v) in [("--wind-memory-min", a.wind_memory_min), ("--ros-memory-min", a.ros_memory_min)] {
-        if !(v > 0.0) {
-            return Err(Error::usage(flag, format!("must be > 0 min, or inf (got {})", firefront::limits::fmt(v))));
-        }
-    }
+    check_memories(&a)?;
     if a.start.is_some() && a.from_monitor.is_none() {
         return Err(Error::usage("--start", "needs --from-monitor DIR (the run to start from)"));
     }

@@ -3,7 +3,7 @@
 //! fuels and terrain at each member's fuel moistures (no crown fire); members perturb the
 //! moistures and the wind. Outputs as `forecast` writes them, in the landscape's CRS.
 
-use super::forecast::{positive, ForecastArgs};
+use super::forecast::{check_grid_cells, check_memories, positive, ForecastArgs};
 use firefront::behave::fuel_models::{lookup, Fuel};
 use firefront::behave::surface::{FuelMoisture, SiteInputs, SurfaceFuelbed, SurfaceOptions};
 use firefront::ensemble::forecast::{run_forecast_with, ForecastConfig, ForecastResult};
@@ -171,6 +171,15 @@ pub fn open_for_kernel(spec: &str, notices: &mut Vec<String>) -> Result<Landscap
     Ok(land)
 }
 
+/// The horizon, cells and snapshot interval of a forecast on a landscape.
+fn check_lengths(a: &ForecastArgs) -> Result<()> {
+    positive("--horizon-min", a.horizon_min)?;
+    check_range("--horizon-min", a.horizon_min, 0.0, firefront::ensemble::from_monitor::MAX_T_MIN, "min")?;
+    positive("--cell-m", a.cell_m)?;
+    positive("--field-cell-m", a.field_cell_m)?;
+    positive("--snapshot-every-min", a.snapshot_every_min)
+}
+
 /// The flags of the paper's forecast that have no meaning on a landscape.
 fn paper_only_flag(a: &ForecastArgs) -> Option<&'static str> {
     [
@@ -219,6 +228,23 @@ pub fn fastest_head_m_per_min(land: &Landscape, lf: &LandscapeForecast, wind_m_s
         .fold(0.0, f64::max)
 }
 
+/// The usage error of a point `flag` put off the landscape.
+pub fn off_landscape(flag: &str, p: Point, land: &Landscape) -> Error {
+    let g = &land.grid;
+    Error::usage(
+        flag,
+        format!(
+            "({}, {}) is not on the landscape (x {}..{}, y {}..{}, its CRS's metres)",
+            p.x,
+            p.y,
+            g.x_min_m,
+            g.x_max_m(),
+            g.y_min_m,
+            g.y_max_m()
+        ),
+    )
+}
+
 /// The ignition point (CRS m): the flags', the demo's, or the burnable cell nearest the centre.
 pub fn ignition_point(
     x_m: Option<f64>,
@@ -261,18 +287,7 @@ pub fn ignition_point(
     };
     let flag = "--ignition-x-m/--ignition-y-m";
     match g.index(p.x, p.y) {
-        None => Err(Error::usage(
-            flag,
-            format!(
-                "({}, {}) is not on the landscape (x {}..{}, y {}..{}, its CRS's metres)",
-                p.x,
-                p.y,
-                g.x_min_m,
-                g.x_max_m(),
-                g.y_min_m,
-                g.y_max_m()
-            ),
-        )),
+        None => Err(off_landscape(flag, p, land)),
         Some(i) if !burnable(i) => Err(Error::usage(
             flag,
             format!("({:.1}, {:.1}) is on non-burnable ground (fuel code {})", p.x, p.y, land.fuel_model[i]),
@@ -289,11 +304,7 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
     if a.members == 0 || a.members > 65_536 {
         return Err(Error::usage("--members", format!("must be between 1 and 65536 (got {})", a.members)));
     }
-    positive("--horizon-min", a.horizon_min)?;
-    check_range("--horizon-min", a.horizon_min, 0.0, firefront::ensemble::from_monitor::MAX_T_MIN, "min")?;
-    positive("--cell-m", a.cell_m)?;
-    positive("--field-cell-m", a.field_cell_m)?;
-    positive("--snapshot-every-min", a.snapshot_every_min)?;
+    check_lengths(a)?;
     let perturb = PerturbationSpec {
         ros_log_std: a.ros_log_std,
         wind_speed_std_m_per_s: a.wind_speed_std,
@@ -331,17 +342,7 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
     let lf = LandscapeForecast { land: &land, options, moisture, moisture_log_std };
     let ignition = ignition_point(a.land.ignition_x_m, a.land.ignition_y_m, &land, &mut notices)?;
     let domain_m = lf.domain_m();
-    for (flag, c) in [("--cell-m", a.cell_m), ("--field-cell-m", a.field_cell_m)] {
-        let n = (domain_m / c).ceil();
-        if n * n > 4.0e6 {
-            return Err(Error::usage(
-                flag,
-                format!(
-                    "{c} m cells over the landscape's {domain_m} m make {n}² cells; at most 4 M (use a larger cell)"
-                ),
-            ));
-        }
-    }
+    check_grid_cells(a, domain_m)?;
     let cells = (domain_m / a.cell_m).ceil().powi(2);
     firefront::budget::check(
         "--members",
@@ -608,16 +609,8 @@ pub fn run_from_monitor(
             ],
         });
     };
-    for (flag, v) in [("--wind-memory-min", a.wind_memory_min), ("--ros-memory-min", a.ros_memory_min)] {
-        if !(v > 0.0) {
-            return Err(Error::usage(flag, format!("must be > 0 min, or inf (got {})", firefront::limits::fmt(v))));
-        }
-    }
-    check_range("--horizon-min", a.horizon_min, 0.0, firefront::ensemble::from_monitor::MAX_T_MIN, "min")?;
-    positive("--horizon-min", a.horizon_min)?;
-    positive("--cell-m", a.cell_m)?;
-    positive("--field-cell-m", a.field_cell_m)?;
-    positive("--snapshot-every-min", a.snapshot_every_min)?;
+    check_memories(a)?;
+    check_lengths(a)?;
     let s = m.scenario;
     if a.horizon_min * 60.0 <= s.time.dt_s {
         return Err(Error::usage("--horizon-min", format!("must be longer than one time step ({} s)", s.time.dt_s)));
@@ -663,15 +656,7 @@ pub fn run_from_monitor(
     let inputs =
         setup.historical_inputs(&truth_inputs, historical, factor, s.seed, end_min, &s.historical.varying_error());
     let domain_m = setup.domain_m();
-    for (flag, c) in [("--cell-m", a.cell_m), ("--field-cell-m", a.field_cell_m)] {
-        let n = (domain_m / c).ceil();
-        if n * n > 4.0e6 {
-            return Err(Error::usage(
-                flag,
-                format!("{c} m cells over the landscape's {domain_m} m make {n}² cells; at most 4 M"),
-            ));
-        }
-    }
+    check_grid_cells(a, domain_m)?;
     let members = ensemble.rings.len();
     let cells = (domain_m / a.cell_m).ceil().powi(2);
     firefront::budget::check(

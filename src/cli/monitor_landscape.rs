@@ -3,7 +3,7 @@
 //! `forecast --landscape`'s; coordinates of flags and outputs are the landscape's CRS.
 
 use super::forecast_landscape::{
-    check_range, fastest_head_m_per_min, ignition_point, open_for_kernel, LandscapeRunArgs,
+    check_range, fastest_head_m_per_min, ignition_point, off_landscape, open_for_kernel, LandscapeRunArgs,
 };
 use clap::Args;
 use firefront::ensemble::landscape_forecast::LandscapeForecast;
@@ -109,16 +109,7 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
         (Some(x), Some(y)) => {
             let p = Point::new(x, y);
             if !(x.is_finite() && y.is_finite() && on_land(p)) {
-                return Err(Error::usage(
-                    "--depot-x-m/--depot-y-m",
-                    format!(
-                        "({x}, {y}) is not on the landscape (x {}..{}, y {}..{}, its CRS's metres)",
-                        g.x_min_m,
-                        g.x_max_m(),
-                        g.y_min_m,
-                        g.y_max_m()
-                    ),
-                ));
+                return Err(off_landscape("--depot-x-m/--depot-y-m", p, &land));
             }
             p
         }

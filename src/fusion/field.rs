@@ -236,6 +236,16 @@ impl FusedInputs {
         }
     }
 
+    /// The fused fields as they are now, copied: for a holder that keeps them while more is
+    /// recorded (a shared [`FusedInputs::inputs`] would make every later record copy the grids).
+    pub fn snapshot(&self) -> FireInputs {
+        FireInputs {
+            ros_m_per_min: Arc::new((*self.ros).clone()),
+            wind_speed_m_per_s: Arc::new((*self.wind_speed).clone()),
+            wind_toward_rad: Arc::new((*self.wind_dir).clone()),
+        }
+    }
+
     fn grid(field: &mut Arc<FusedField>) -> &mut MeasuredGrid {
         // Unique unless a FireInputs from `inputs()` is still alive; then copy (correct, slower).
         &mut Arc::make_mut(field).measured

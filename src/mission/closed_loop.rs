@@ -513,7 +513,8 @@ impl<'a> Mission<'a> {
         if let Some(land) = self.land.as_mut() {
             // the landscape models take their winds once a minute (see `mission::landscape`)
             if self.k.is_multiple_of(self.per_min) {
-                let fused_in: FireInputs = self.fused.inputs();
+                // a copy: the SWS model keeps it for a minute while the UAVs record more
+                let fused_in: FireInputs = self.fused.snapshot();
                 let carried = self.swe.as_ref().map(Swe::carried_inputs);
                 land.refresh(&self.truth_in, &fused_in, &self.hist_in, carried);
             }
