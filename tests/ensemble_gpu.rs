@@ -166,6 +166,25 @@ fn gpu_agrees_with_the_cpu_mirror_with_a_direction_lattice() {
 }
 
 #[test]
+fn gpu_agrees_with_the_cpu_mirror_with_a_speed_lattice() {
+    let Some(mut k) = gpu() else { return };
+    for (seed, members) in [(23u64, 60usize), (24, 1)] {
+        let (worst, cpu) = against_mirror(&mut k, seed, 3, members);
+        assert!(worst < REL_TOLERANCE, "seed {seed}: max relative error {worst}");
+        // the speed channel matters: without it (two channels) the vertices move elsewhere
+        let (batch, ms, mut p1, grid, noise) = firefront::ensemble::kernel::verify::random_case_with(seed, members, 3);
+        assert_eq!(p1.noise_on, 3);
+        p1.noise_on = 2;
+        let mut without = Vec::new();
+        let mut two = noise.clone().expect("lattice");
+        two.channels = 2;
+        two.factors = two.factors.chunks(3).flat_map(|c| [c[0], c[1]]).collect();
+        huygens_step(&batch, &ms, &p1, &grid, Some(&two), &mut without);
+        assert_ne!(cpu, without);
+    }
+}
+
+#[test]
 fn chunked_and_2d_dispatch_give_the_same_result() {
     let Some(mut k) = gpu() else { return };
     let (batch, ms, params, grid, noise) = random_case(9, 200, true);

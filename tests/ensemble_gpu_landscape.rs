@@ -93,7 +93,7 @@ fn gpu() -> Option<GpuKernel> {
 #[test]
 fn gpu_landscape_agrees_with_the_cpu_mirror() {
     let Some(mut k) = gpu() else { return };
-    for (seed, members, channels) in [(31u64, 40usize, 0u32), (32, 123, 1), (33, 1, 2), (34, 300, 2)] {
+    for (seed, members, channels) in [(31u64, 40usize, 0u32), (32, 123, 1), (33, 1, 2), (34, 300, 2), (35, 200, 3)] {
         let c = random_landscape_case(seed, members, channels);
         let land = LandInput { layers: (&c.layers, seed), moisture: &c.moisture };
         let mut cpu = Vec::new();
@@ -164,7 +164,7 @@ fn gpu_landscape_re_uploads_changed_moistures() {
 fn cpu_step_equals_the_per_vertex_evaluation() {
     use firefront::ensemble::kernel::land::landscape_vertex;
     use firefront::ensemble::kernel::layout::Batch;
-    for (seed, members, channels) in [(51u64, 30usize, 0u32), (52, 7, 2)] {
+    for (seed, members, channels) in [(51u64, 30usize, 0u32), (52, 7, 2), (53, 9, 3)] {
         let c = random_landscape_case(seed, members, channels);
         let land = LandInput { layers: (&c.layers, seed), moisture: &c.moisture };
         let mut step = Vec::new();

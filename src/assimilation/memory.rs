@@ -88,6 +88,7 @@ impl Relaxation {
         let p = self.prior;
         let (ros_mu, node_mu) = (-0.5 * p.ros_log_std.powi(2), -0.5 * p.local_log_std.powi(2));
         let k = if params.local { self.layout.nodes() } else { 0 };
+        let params_channels = params.channels();
         let key = self.seed ^ self.count.wrapping_add(1).wrapping_mul(0x9E37_79B9_7F4A_7C15);
         self.count += 1;
         let smoother = self.smoother.as_ref();
@@ -103,10 +104,13 @@ impl Relaxation {
             ou(&mut s[WIND_SPEED], 0.0, p.wind_speed_std_m_per_s, a_wind, z[1]);
             ou(&mut s[WIND_DIR], 0.0, p.wind_dir_std_deg.to_radians(), a_wind, z[2]);
             if let Some(sm) = smoother {
-                for (first, mu, sd, a) in [
+                let speed_mu = -0.5 * p.local_speed_log_std.powi(2);
+                let channels = [
                     (FIRST_NODE, node_mu, p.local_log_std, a_ros),
                     (FIRST_NODE + k, 0.0, p.local_dir_std_deg.to_radians(), a_wind),
-                ] {
+                    (FIRST_NODE + 2 * k, speed_mu, p.local_speed_log_std, a_wind),
+                ];
+                for &(first, mu, sd, a) in &channels[..params_channels] {
                     let white: Vec<f64> = (0..k).map(|_| r.normal()).collect();
                     if a < 1.0 {
                         for (x, z) in s[first..first + k].iter_mut().zip(sm.apply(&white)) {
@@ -131,9 +135,10 @@ mod tests {
             s[LN_ROS] = 2f64.ln();
             s[WIND_SPEED] = 2.0;
             s[WIND_DIR] = 60f64.to_radians();
-            let k = (s.len() - FIRST_NODE) / 2;
+            let k = (s.len() - FIRST_NODE) / 3;
             s[FIRST_NODE..FIRST_NODE + k].iter_mut().for_each(|v| *v = 0.5);
-            s[FIRST_NODE + k..].iter_mut().for_each(|v| *v = 20f64.to_radians());
+            s[FIRST_NODE + k..FIRST_NODE + 2 * k].iter_mut().for_each(|v| *v = 20f64.to_radians());
+            s[FIRST_NODE + 2 * k..].iter_mut().for_each(|v| *v = 0.4);
         }
         p
     }
@@ -156,9 +161,14 @@ mod tests {
         assert!((sd[WIND_SPEED] - want_sd).abs() < 0.03, "spread regrows: {} vs {want_sd}", sd[WIND_SPEED]);
         // R (τ = ∞) untouched, to the bit
         assert!(p.states.iter().all(|s| s[LN_ROS] == 2f64.ln() && s[FIRST_NODE] == 0.5));
-        let k = (p.states[0].len() - FIRST_NODE) / 2;
+        let k = (p.states[0].len() - FIRST_NODE) / 3;
         let node = FIRST_NODE + k + k / 2;
         assert!((mean[node].to_degrees() - 20.0 * e).abs() < 1.5, "δ {}", mean[node].to_degrees());
+        // the speed lattice is weather too: ln V relaxes toward its prior mean −σ²/2
+        let v = p.speed_node(k / 2);
+        let mu = -0.5 * 0.3f64.powi(2);
+        assert!((mean[v] - (mu + (0.4 - mu) * e)).abs() < 0.02, "ln V {}", mean[v]);
+        assert!((sd[v] - 0.3 * (1.0 - e * e).sqrt()).abs() < 0.02, "ln V spread {}", sd[v]);
     }
 
     #[test]

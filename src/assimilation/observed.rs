@@ -158,6 +158,9 @@ pub fn analyse(
             let w = gaspari_cohn((params.layout.node(node) - p).norm(), s.localisation_m);
             loc[FIRST_NODE + node] = w;
             loc[FIRST_NODE + k + node] = w;
+            if params.speed {
+                loc[params.speed_node(node)] = w;
+            }
         }
         for (b, &i) in used.iter().enumerate() {
             loc[dims + b] = gaspari_cohn((probes[i].0 - p).norm(), s.localisation_m);

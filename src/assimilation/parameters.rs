@@ -7,10 +7,16 @@
 //!   (bilinear between nodes, as the ensemble kernel's noise lattice), so that one look corrects
 //!   the ground near it and not the far side of the fire;
 //! - `δ_k`: a local wind-direction offset (rad) at the same nodes (the kernel lattice's second
-//!   channel), for historical winds whose direction error varies in space (scenario D).
+//!   channel), for historical winds whose direction error varies in space (scenario D);
+//! - `ln V_k`: the log of a local wind-speed multiplier at the same nodes (the kernel lattice's
+//!   third channel), for historical winds whose speed error varies in space (scenario D again:
+//!   a global `du` learned from one place is wrong 2 km away).
 //!
-//! The state vector of a member is `[ln f, du, dθ, ln L_0 … ln L_{K−1}, δ_0 … δ_{K−1}]`; R at a
-//! point is R_historical · f · L(x, y) and θ is θ_historical + dθ + δ(x, y). The prior: independent normals for the three globals; for the
+//! The state vector of a member is `[ln f, du, dθ, ln L_0 … ln L_{K−1}, δ_0 … δ_{K−1},
+//! ln V_0 … ln V_{K−1}]` (the `ln V` block only with a speed lattice: prior
+//! `local_speed_log_std` > 0; state files written before it existed have none); R at a point is
+//! R_historical · f · L(x, y), U is U_historical · V(x, y) + du and θ is
+//! θ_historical + dθ + δ(x, y). The prior: independent normals for the three globals; for the
 //! lattice, white noise smoothed by a Gaussian kernel and renormalised per node, so the prior
 //! field has unit-σ-scaled Gaussian covariance exp(−r²/2ℓ²) of correlation length ℓ — a look at
 //! one place informs the nodes within about ℓ of it, through the ensemble's own covariance.
@@ -41,6 +47,8 @@ pub struct ParameterPrior {
     pub local_log_std: f64,
     /// σ of the local direction offset δ at a node, degrees.
     pub local_dir_std_deg: f64,
+    /// σ of ln V (the local wind-speed multiplier) at a node; 0: no speed lattice.
+    pub local_speed_log_std: f64,
     /// Node spacing of the lattice, m.
     pub lattice_m: f64,
     /// Correlation length ℓ of the prior lattice field, m.
@@ -55,6 +63,8 @@ impl Default for ParameterPrior {
             wind_dir_std_deg: 15.0,
             local_log_std: 0.3,
             local_dir_std_deg: 15.0,
+            // scenario D's σ of its speed error; A, B, C learn ln V ≈ 0 from the first looks
+            local_speed_log_std: 0.3,
             lattice_m: 1000.0,
             correlation_m: 2000.0,
         }
@@ -112,16 +122,19 @@ pub struct MemberParameters {
     pub layout: LatticeLayout,
     /// One state vector per member (see the module docs).
     pub states: Vec<Vec<f64>>,
-    /// The lattice is on (`local_log_std` or `local_dir_std_deg` > 0): K R nodes and K
-    /// direction nodes follow the globals.
+    /// The lattice is on (`local_log_std`, `local_dir_std_deg` or `local_speed_log_std` > 0):
+    /// K R nodes and K direction nodes follow the globals.
     pub local: bool,
+    /// With the lattice, K wind-speed nodes follow the direction nodes.
+    pub speed: bool,
 }
 
 impl MemberParameters {
     /// Draw `members` state vectors from the prior, keyed by (seed, member): the same members
     /// for any thread count or backend.
     pub fn draw(prior: &ParameterPrior, domain_m: f64, seed: u64, members: usize) -> Self {
-        let local = prior.local_log_std > 0.0 || prior.local_dir_std_deg > 0.0;
+        let speed = prior.local_speed_log_std > 0.0;
+        let local = prior.local_log_std > 0.0 || prior.local_dir_std_deg > 0.0 || speed;
         let layout = LatticeLayout::covering(domain_m, prior.lattice_m);
         let k = if local { layout.nodes() } else { 0 };
         let smoother = local.then(|| Smoother::new(&layout, prior.correlation_m));
@@ -139,11 +152,33 @@ impl MemberParameters {
                     let white: Vec<f64> = (0..k).map(|_| r.normal()).collect();
                     let sd = prior.local_dir_std_deg.to_radians();
                     s.extend(sm.apply(&white).into_iter().map(|z| sd * z));
+                    if speed {
+                        // drawn after the others: the R and direction lattices are the same
+                        // draws with or without it
+                        let white: Vec<f64> = (0..k).map(|_| r.normal()).collect();
+                        let sd = prior.local_speed_log_std;
+                        s.extend(sm.apply(&white).into_iter().map(|z| sd * z - 0.5 * sd * sd));
+                    }
                 }
                 s
             })
             .collect();
-        Self { layout, states, local }
+        Self { layout, states, local, speed }
+    }
+
+    /// Values per lattice node in the state: 0 without the lattice, 2 (R, direction) or 3 (and
+    /// speed).
+    pub fn channels(&self) -> usize {
+        match (self.local, self.speed) {
+            (false, _) => 0,
+            (true, false) => 2,
+            (true, true) => 3,
+        }
+    }
+
+    /// Length of each member's state vector.
+    pub fn dims(&self) -> usize {
+        FIRST_NODE + self.channels() * self.layout.nodes()
     }
 
     pub fn members(&self) -> usize {
@@ -151,17 +186,20 @@ impl MemberParameters {
     }
 
     /// Parameters read back (a monitoring run's state): `None` when the state vectors do not
-    /// fit the lattice (each must hold the 3 globals and, with the lattice, 2 values per node)
-    /// or hold a non-finite value.
+    /// fit the lattice (each must hold the 3 globals and, with the lattice, 2 or 3 values per
+    /// node, all members alike) or hold a non-finite value.
     pub fn from_parts(layout: LatticeLayout, local: bool, states: Vec<Vec<f64>>) -> Option<Self> {
-        let want = FIRST_NODE + if local { 2 * layout.nodes() } else { 0 };
+        let k = layout.nx.checked_mul(layout.ny)?;
+        let len = states.first()?.len();
+        let speed = local && len == FIRST_NODE + 3 * k;
+        let want = FIRST_NODE + if local { (2 + speed as usize) * k } else { 0 };
         let ok = layout.nx >= 2
             && layout.ny >= 2
             && layout.spacing_m.is_finite()
             && layout.spacing_m > 0.0
             && !states.is_empty()
             && states.iter().all(|s| s.len() == want && s.iter().all(|v| v.is_finite()));
-        ok.then_some(Self { layout, states, local })
+        ok.then_some(Self { layout, states, local, speed })
     }
 
     /// ln of member m's R multiplier at p: ln f + ln L(p), L bilinear between the nodes' L.
@@ -189,6 +227,22 @@ impl MemberParameters {
         s[WIND_DIR] + self.layout.weights(p).iter().map(|&(k, w)| w * s[k0 + k]).sum::<f64>()
     }
 
+    /// Index in the state of speed node k (with a speed lattice).
+    pub fn speed_node(&self, k: usize) -> usize {
+        FIRST_NODE + 2 * self.layout.nodes() + k
+    }
+
+    /// Member m's local wind-speed multiplier at p: V(p), bilinear between the nodes' V (1
+    /// without a speed lattice).
+    pub fn speed_factor(&self, m: usize, p: Point) -> f64 {
+        if !self.speed {
+            return 1.0;
+        }
+        let s = &self.states[m];
+        let k0 = FIRST_NODE + 2 * self.layout.nodes();
+        self.layout.weights(p).iter().map(|&(k, w)| w * s[k0 + k].exp()).sum()
+    }
+
     /// The kernel's view of member m.
     pub fn member32(&self, m: usize) -> Member32 {
         let s = &self.states[m];
@@ -208,10 +262,16 @@ impl MemberParameters {
             return None;
         }
         let k = self.layout.nodes();
+        let channels = self.channels();
         let factors = self
             .states
             .iter()
-            .flat_map(|s| (0..k).flat_map(move |j| [s[FIRST_NODE + j].exp() as f32, s[FIRST_NODE + k + j] as f32]))
+            .flat_map(|s| {
+                (0..k).flat_map(move |j| {
+                    let speed = if channels == 3 { s[FIRST_NODE + 2 * k + j].exp() as f32 } else { f32::NAN };
+                    [s[FIRST_NODE + j].exp() as f32, s[FIRST_NODE + k + j] as f32, speed].into_iter().take(channels)
+                })
+            })
             .collect();
         Some(NoiseLattice {
             nx: self.layout.nx as u32,
@@ -219,7 +279,7 @@ impl MemberParameters {
             x0_m: (-origin.x) as f32,
             y0_m: (-origin.y) as f32,
             spacing_m: self.layout.spacing_m as f32,
-            channels: 2,
+            channels: channels as u32,
             factors,
         })
     }
@@ -242,15 +302,19 @@ impl MemberParameters {
             false => Arc::new(Uniform(f)),
         };
         let dir_offset: Arc<dyn Field> = match self.local {
-            true => Arc::new(lattice(mean[FIRST_NODE + k..].iter().map(|v| dth + v).collect())),
+            true => Arc::new(lattice(mean[FIRST_NODE + k..FIRST_NODE + 2 * k].iter().map(|v| dth + v).collect())),
             false => Arc::new(Uniform(dth)),
+        };
+        let speed: Arc<dyn Field> = match self.speed {
+            true => Arc::new(FieldProduct {
+                inner: historical.wind_speed_m_per_s.clone(),
+                factor: Arc::new(lattice(mean[FIRST_NODE + 2 * k..].iter().map(|v| v.exp()).collect())),
+            }),
+            false => historical.wind_speed_m_per_s.clone(),
         };
         FireInputs {
             ros_m_per_min: Arc::new(FieldProduct { inner: historical.ros_m_per_min.clone(), factor: ros_factor }),
-            wind_speed_m_per_s: Arc::new(FieldSum {
-                inner: historical.wind_speed_m_per_s.clone(),
-                offset: Arc::new(Uniform(du)),
-            }),
+            wind_speed_m_per_s: Arc::new(FieldSum { inner: speed, offset: Arc::new(Uniform(du)) }),
             wind_toward_rad: Arc::new(FieldSum { inner: historical.wind_toward_rad.clone(), offset: dir_offset }),
         }
     }
@@ -320,7 +384,17 @@ mod tests {
         let dir = p.dir_node(5 * 11 + 5);
         assert!((sd[dir].to_degrees() - 15.0).abs() < 0.8, "δ σ {}", sd[dir].to_degrees());
         assert!(corr(dir, centre).abs() < 0.05);
-        assert_eq!(p.states[0].len(), FIRST_NODE + 2 * 121);
+        // the speed lattice: its own σ (of ln V, mean −σ²/2 so V has mean 1), independent of both
+        let speed = p.speed_node(5 * 11 + 5);
+        assert!((sd[speed] - 0.3).abs() < 0.015 && (mean[speed] + 0.045).abs() < 0.015, "ln V σ {}", sd[speed]);
+        assert!(corr(speed, centre).abs() < 0.05 && corr(speed, dir).abs() < 0.05);
+        assert!((corr(speed, p.speed_node(5 * 11 + 7)) - (-0.5f64).exp()).abs() < 0.05);
+        assert_eq!(p.states[0].len(), FIRST_NODE + 3 * 121);
+        assert_eq!(p.dims(), FIRST_NODE + 3 * 121);
+        // without a speed prior the R and direction lattices are the same draws
+        let two = MemberParameters::draw(&ParameterPrior { local_speed_log_std: 0.0, ..prior }, 10_000.0, 5, 50);
+        assert!(!two.speed && two.channels() == 2);
+        assert!(two.states.iter().zip(&p.states).all(|(a, b)| a[..] == b[..FIRST_NODE + 2 * 121]));
     }
 
     #[test]
@@ -337,10 +411,21 @@ mod tests {
             let (sn, cs) = (p.member32(m).dir_sin as f64, p.member32(m).dir_cos as f64);
             let kernel_dir = sn.atan2(cs) + crate::ensemble::kernel::cpu::noise_dir(Some(&lat), m as u32, local) as f64;
             assert!((kernel_dir - p.dir_offset(m, q)).abs() < 1e-5, "member {m} direction");
+            let kernel_speed = crate::ensemble::kernel::cpu::noise_speed(Some(&lat), m as u32, local) as f64;
+            assert!((kernel_speed - p.speed_factor(m, q)).abs() < 1e-5, "member {m} speed");
+            assert!((p.speed_factor(m, q) - 1.0).abs() > 1e-4, "a drawn speed lattice is not 1");
         }
+        assert_eq!(lat.channels, 3);
+        assert_eq!(lat.factors.len(), 3 * 3 * p.layout.nodes());
         // the mean inputs carry the mean factor
         let hist = FireInputs::uniform(10.0, 2.0, 0.3);
         let f = p.mean_inputs(&hist);
         assert!(f.sample(100.0, 100.0, 0.0).ros_m_per_min > 0.0);
+        // and the mean speed: U_hist · V̄(p) + d̄u, V̄ bilinear between the nodes' exp(mean ln V)
+        let (mean, _) = mean_and_sd(&p.states);
+        let q = pt(2345.0, 1717.0);
+        let v: f64 = p.layout.weights(q).iter().map(|&(k, w)| w * mean[p.speed_node(k)].exp()).sum();
+        let want = 2.0 * v + mean[WIND_SPEED];
+        assert!((f.sample(q.x, q.y, 0.0).wind_speed_m_per_s - want).abs() < 1e-9);
     }
 }

@@ -555,7 +555,10 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
         obj.insert(
             "ensemble".into(),
             json!({
-                "lattice": { "nx": p.layout.nx, "ny": p.layout.ny, "spacing_m": p.layout.spacing_m, "local": p.local },
+                "lattice": {
+                    "nx": p.layout.nx, "ny": p.layout.ny, "spacing_m": p.layout.spacing_m, "local": p.local,
+                    "channels": p.channels(),
+                },
                 "prior": cfg.ensemble.as_ref().map(|e| e.prior),
                 "members": members,
             }),

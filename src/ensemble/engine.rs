@@ -186,7 +186,7 @@ impl Ensemble {
             noise_x0_m: n.map_or(0.0, |n| n.x0_m),
             noise_y0_m: n.map_or(0.0, |n| n.y0_m),
             noise_spacing_m: n.map_or(1.0, |n| n.spacing_m),
-            noise_on: n.map_or(0, |n| n.channels.min(2)),
+            noise_on: n.map_or(0, |n| n.channels.min(3)),
             row_stride: 0,
             member_base: 0,
         }

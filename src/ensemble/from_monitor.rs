@@ -212,8 +212,9 @@ fn shift_rings(mut doc: Value, origin: Point) -> Value {
     doc
 }
 
-/// The optional `ensemble` key: `{lattice: {nx, ny, spacing_m, local}, members: [{ring,
-/// parameters}, …]}`.
+/// The optional `ensemble` key: `{lattice: {nx, ny, spacing_m, local, channels}, members:
+/// [{ring, parameters}, …]}` (`channels`, 2 or 3 values per node, since the speed lattice; the
+/// parameters' length must agree with it).
 fn ensemble_of(v: Option<&Value>, g: f64, problems: &mut Vec<String>) -> Option<AssimilatedStart> {
     use crate::assimilation::parameters::{LatticeLayout, MemberParameters};
     let v = v?;
@@ -243,10 +244,17 @@ fn ensemble_of(v: Option<&Value>, g: f64, problems: &mut Vec<String>) -> Option<
     }
     let prior = prior_of(v.get("prior"), problems)?;
     match MemberParameters::from_parts(LatticeLayout { nx, ny, spacing_m }, local, states) {
+        Some(parameters) if lat.get("channels").is_some_and(|c| c.as_u64() != Some(parameters.channels() as u64)) => {
+            problems.push(format!(
+                "ensemble.lattice.channels: expected {} (what the members' parameters hold)",
+                parameters.channels()
+            ));
+            None
+        }
         Some(parameters) => Some(AssimilatedStart { rings, parameters, prior }),
         None => {
             problems
-                .push("ensemble.members[].parameters: do not fit the lattice (3 + 2·nx·ny finite numbers each)".into());
+                .push("ensemble.members[].parameters: do not fit the lattice (3 + 2·nx·ny or 3 + 3·nx·ny finite numbers each, all members alike)".into());
             None
         }
     }
@@ -274,7 +282,19 @@ fn prior_of(v: Option<&Value>, problems: &mut Vec<String>) -> Option<crate::assi
         return None;
     }
     let g: Vec<f64> = got.into_iter().flatten().collect();
+    // written since the speed lattice exists; a state before it has no speed lattice
+    let local_speed_log_std = match v.get("local_speed_log_std").filter(|x| !x.is_null()) {
+        None => 0.0,
+        Some(x) => match x.as_f64().filter(|x| x.is_finite() && (0.0..=3.0).contains(x)) {
+            Some(x) => x,
+            None => {
+                problems.push("ensemble.prior.local_speed_log_std: expected a number in [0, 3]".into());
+                return None;
+            }
+        },
+    };
     Some(ParameterPrior {
+        local_speed_log_std,
         ros_log_std: g[0],
         wind_speed_std_m_per_s: g[1],
         wind_dir_std_deg: g[2],
@@ -786,5 +806,45 @@ mod tests {
         let text = Value::Object(good).to_string();
         let e = parse_state(&text, "D/state.json", Some(1000.0)).unwrap_err().to_string();
         assert!(e.contains("sws_ring[0] x_m"), "{e}");
+    }
+
+    #[test]
+    fn ensembles_with_two_or_three_lattice_channels_read_back_and_mismatches_are_named() {
+        let ring = serde_json::json!([[0.0, 0.0], [100.0, 0.0], [0.0, 100.0]]);
+        let ens = |len: usize, channels: Option<u64>, prior: Value| {
+            let mut lat = serde_json::json!({ "nx": 2, "ny": 2, "spacing_m": 1000.0, "local": true });
+            if let Some(c) = channels {
+                lat["channels"] = c.into();
+            }
+            let member = serde_json::json!({ "ring": ring, "parameters": vec![0.01; len] });
+            serde_json::json!({ "lattice": lat, "prior": prior, "members": [member.clone(), member] })
+        };
+        let prior = serde_json::to_value(crate::assimilation::parameters::ParameterPrior::default()).unwrap();
+        let mut old_prior = prior.clone();
+        old_prior.as_object_mut().unwrap().remove("local_speed_log_std");
+        let read = |v: Value| {
+            let mut problems = Vec::new();
+            let got = ensemble_of(Some(&v), 1e4, &mut problems);
+            (got, problems)
+        };
+        // a state from before the speed lattice: 3 + 2·4 values, no channels key, no speed prior
+        let (got, problems) = read(ens(11, None, old_prior));
+        let got = got.unwrap_or_else(|| panic!("{problems:?}"));
+        assert!(!got.parameters.speed && got.parameters.channels() == 2);
+        assert_eq!(got.prior.local_speed_log_std, 0.0);
+        // today's: 3 + 3·4 values with channels 3
+        let (got, problems) = read(ens(15, Some(3), prior.clone()));
+        let got = got.unwrap_or_else(|| panic!("{problems:?}"));
+        assert!(got.parameters.speed && got.parameters.channels() == 3);
+        assert_eq!(got.prior.local_speed_log_std, 0.3);
+        // channels that disagree with the parameters, lengths that fit neither, a bad speed prior
+        let (got, problems) = read(ens(15, Some(2), prior.clone()));
+        assert!(got.is_none() && problems[0].contains("ensemble.lattice.channels: expected 3"), "{problems:?}");
+        let (got, problems) = read(ens(13, None, prior.clone()));
+        assert!(got.is_none() && problems[0].contains("3 + 3·nx·ny"), "{problems:?}");
+        let mut bad = prior;
+        bad["local_speed_log_std"] = (-1.0).into();
+        let (got, problems) = read(ens(15, None, bad));
+        assert!(got.is_none() && problems[0].contains("ensemble.prior.local_speed_log_std"), "{problems:?}");
     }
 }

@@ -229,10 +229,10 @@ impl Swe {
         seed: u64,
         land: Option<&crate::mission::landscape::LandscapeSetup>,
     ) -> Result<Self> {
-        // the members' parameter vectors (3 globals and 2 values per lattice node) and the
+        // the members' parameter vectors (3 globals and up to 3 values per lattice node) and the
         // filter's working copies of them, before anything is allocated
         let layout = crate::assimilation::parameters::LatticeLayout::covering(step.domain_m, cfg.prior.lattice_m);
-        let dims = crate::assimilation::parameters::FIRST_NODE + 2 * layout.nodes();
+        let dims = crate::assimilation::parameters::FIRST_NODE + 3 * layout.nodes();
         crate::budget::check(
             "--members",
             &format!("the parameters of {} members ({dims} each, with the filter's copies)", cfg.members),
@@ -371,10 +371,20 @@ impl Swe {
             let p = meas.position;
             let u_hist = self.historical.wind_speed_m_per_s.value(p.x, p.y, t_min);
             if meas.wind_speed_m_per_s.is_finite() && u_hist.is_finite() {
+                // of U_hist · (V(p) − 1) + du, the speed lattice localised around the UAV (without
+                // one, V = 1 and this is du alone)
                 let var = self.cfg.wind_speed_obs_std_m_per_s.powi(2) + noise.wind_speed_m_per_s.powi(2);
-                let predicted: Vec<f64> = self.params.states.iter().map(|s| s[WIND_SPEED]).collect();
+                let predicted: Vec<f64> = (0..n)
+                    .map(|m| u_hist * (self.params.speed_factor(m, p) - 1.0) + self.params.states[m][WIND_SPEED])
+                    .collect();
                 let mut loc = vec![0.0; dims];
                 loc[WIND_SPEED] = 1.0;
+                if self.params.speed {
+                    for k in 0..self.params.layout.nodes() {
+                        let d = (self.params.layout.node(k) - p).norm();
+                        loc[self.params.speed_node(k)] = gaspari_cohn(d, self.cfg.localisation_m);
+                    }
+                }
                 let obs = Observation { value: meas.wind_speed_m_per_s - u_hist, error_var: var, angular: false };
                 assimilate(&mut self.params.states, &predicted, &obs, &loc);
             }

@@ -47,8 +47,17 @@ pub fn noise_factor(noise: Option<&NoiseLattice>, m: u32, q: [f32; 2]) -> f32 {
 #[inline]
 pub fn noise_dir(noise: Option<&NoiseLattice>, m: u32, q: [f32; 2]) -> f32 {
     match noise {
-        Some(n) if n.channels == 2 => lattice_value(n, m, q, 1),
+        Some(n) if n.channels >= 2 => lattice_value(n, m, q, 1),
         _ => 0.0,
+    }
+}
+
+/// `noise_speed` of the shader: channel 2 of the lattice, the wind-speed factor (1 without one).
+#[inline]
+pub fn noise_speed(noise: Option<&NoiseLattice>, m: u32, q: [f32; 2]) -> f32 {
+    match noise {
+        Some(n) if n.channels == 3 => lattice_value(n, m, q, 2),
+        _ => 1.0,
     }
 }
 
@@ -62,7 +71,7 @@ pub fn lattice_value(n: &NoiseLattice, m: u32, q: [f32; 2], ch: u32) -> f32 {
     let iy = (floor(gy) as u32).min(ny - 2);
     let tx = gx - ix as f32;
     let ty = gy - iy as f32;
-    let stride = if n.channels == 2 { 2 } else { 1 };
+    let stride = n.channels;
     let base = (m * nx * ny + iy * nx + ix) * stride + ch;
     let at = |k: u32| n.factors[k as usize];
     let v00 = at(base);
@@ -89,10 +98,10 @@ pub fn huygens_vertex(
     let f = sample_field(grid, q);
 
     let ros = (f[0] * mp.ros_factor * noise_factor(noise, m, q)).max(0.0);
-    let u = (f[1] + mp.wind_speed_add_m_per_s).max(0.0);
+    let u = (f[1] * noise_speed(noise, m, q) + mp.wind_speed_add_m_per_s).max(0.0);
     let mut s = f[2] * mp.dir_cos + f[3] * mp.dir_sin;
     let mut c = f[3] * mp.dir_cos - f[2] * mp.dir_sin;
-    if params.noise_on == 2 {
+    if params.noise_on >= 2 {
         // the lattice's local direction offset on top of the member's
         let d = noise_dir(noise, m, q);
         let (sd, cd) = (d.sin(), d.cos());
@@ -213,6 +222,44 @@ mod tests {
         assert!((a[0] - b[0]).abs() < 1e-4 && (a[1] - b[1]).abs() < 1e-4, "{a:?} {b:?}");
         assert_eq!(noise_dir(Some(&n), 0, [30.0, -20.0]), 0.25);
         assert_eq!(noise_factor(Some(&n), 0, [30.0, -20.0]), 1.0);
+    }
+
+    #[test]
+    fn speed_lattice_scales_the_wind_as_a_faster_field() {
+        // a speed channel of 1.5 everywhere, with a member offset of +1 m/s, moves the vertex as
+        // a field of 1.5 × 3 + 1 = 5.5 m/s with no lattice does
+        let g = FieldGrid::uniform(20.0, 3.0, 0.4);
+        let mut p = params(0.5);
+        let node = [1.0, 0.0, 1.5];
+        let n = NoiseLattice {
+            nx: 2,
+            ny: 2,
+            x0_m: -100.0,
+            y0_m: -100.0,
+            spacing_m: 200.0,
+            channels: 3,
+            factors: node.iter().cycle().take(12).copied().collect(),
+        };
+        p.noise_on = 3;
+        let shift = Member32 { wind_speed_add_m_per_s: 1.0, ..Member32::IDENTITY };
+        let (q, prev, next) = ([0.0, 0.0], [1.0, -1.0], [1.0, 1.0]);
+        let a = huygens_vertex(q, prev, next, 0, &shift, &p, &g, Some(&n));
+        let b = huygens_vertex(
+            q,
+            prev,
+            next,
+            0,
+            &Member32::IDENTITY,
+            &params(0.5),
+            &FieldGrid::uniform(20.0, 5.5, 0.4),
+            None,
+        );
+        assert!((a[0] - b[0]).abs() < 1e-5 && (a[1] - b[1]).abs() < 1e-5, "{a:?} {b:?}");
+        let c = huygens_vertex(q, prev, next, 0, &shift, &params(0.5), &g, None);
+        assert!((a[0] - c[0]).abs() > 1e-3 || (a[1] - c[1]).abs() > 1e-3, "the channel changes the step");
+        assert_eq!(noise_speed(Some(&n), 0, [30.0, -20.0]), 1.5);
+        assert_eq!(noise_dir(Some(&n), 0, [30.0, -20.0]), 0.0);
+        assert_eq!(noise_speed(None, 0, [30.0, -20.0]), 1.0);
     }
 
     #[test]

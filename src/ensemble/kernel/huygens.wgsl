@@ -11,7 +11,9 @@
 //   field[c]          input grid cell c = iy * nx + ix: (R m/min, U m/s, sin θ, cos θ)
 //   noise[(m * nodes + j * noise_nx + i) * ch + c]   per-member values at the nodes of a coarse
 //                     lattice, bilinear: c = 0 the R factor (spatially correlated perturbation);
-//                     with noise_on = 2 (ch = 2) also c = 1, a wind-direction offset (rad)
+//                     with noise_on = 2 (ch = 2) also c = 1, a wind-direction offset (rad); with
+//                     noise_on = 3 (ch = 3) also c = 2, a wind-speed factor (the assimilating
+//                     ensemble's local errors of the historical wind)
 // Output: out_pos[v] = pos[v] + Δt · (X, Y), Δt in minutes.
 //
 // The CPU mirror is src/ensemble/kernel/cpu.rs (with fire::ellipse and fire::richards at f32):
@@ -70,12 +72,20 @@ fn noise_factor(m: u32, q: vec2<f32>) -> f32 {
     return lattice_value(m, q, 0u);
 }
 
-// Bilinear wind-direction offset of member m at q (0 unless noise_on = 2).
+// Bilinear wind-direction offset of member m at q (0 unless noise_on ≥ 2).
 fn noise_dir(m: u32, q: vec2<f32>) -> f32 {
-    if (params.noise_on != 2u) {
+    if (params.noise_on < 2u) {
         return 0.0;
     }
     return lattice_value(m, q, 1u);
+}
+
+// Bilinear wind-speed factor of member m at q (1 unless noise_on = 3).
+fn noise_speed(m: u32, q: vec2<f32>) -> f32 {
+    if (params.noise_on != 3u) {
+        return 1.0;
+    }
+    return lattice_value(m, q, 2u);
 }
 
 // Bilinear value of channel ch of member m's lattice at q.
@@ -88,7 +98,8 @@ fn lattice_value(m: u32, q: vec2<f32>, ch: u32) -> f32 {
     let iy = min(u32(floor(gy)), ny - 2u);
     let tx = gx - f32(ix);
     let ty = gy - f32(iy);
-    let stride = select(1u, 2u, params.noise_on == 2u);
+    // one value per channel per node: noise_on channels (this is only called with noise_on ≥ 1)
+    let stride = params.noise_on;
     let base = (m * nx * ny + iy * nx + ix) * stride + ch;
     let v00 = noise[base];
     let v10 = noise[base + stride];
@@ -118,12 +129,13 @@ fn huygens_step(@builtin(global_invocation_id) gid: vec3<u32>) {
     let mp = members[m];
     let f = sample_field(q);
 
-    // Perturbed inputs: R scaled, U shifted (≥ 0), θ rotated by the member's offset.
+    // Perturbed inputs: R scaled, U scaled by the lattice then shifted (≥ 0), θ rotated by the
+    // member's offset.
     let ros = max(f.x * mp.ros_factor * noise_factor(m, q), 0.0);
-    let u = max(f.y + mp.wind_speed_add_m_per_s, 0.0);
+    let u = max(f.y * noise_speed(m, q) + mp.wind_speed_add_m_per_s, 0.0);
     var s = f.z * mp.dir_cos + f.w * mp.dir_sin;
     var c = f.w * mp.dir_cos - f.z * mp.dir_sin;
-    if (params.noise_on == 2u) {
+    if (params.noise_on >= 2u) {
         // the lattice's local direction offset on top of the member's
         let d = noise_dir(m, q);
         let sd = sin(d);
@@ -530,13 +542,14 @@ fn huygens_landscape(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
 
-    // the member's wind: speed shifted (≥ 0) and direction rotated as in the paper entry point
+    // the member's wind: speed scaled and shifted (≥ 0), direction rotated as in the paper entry
+    // point
     let mp = members[m];
     let f = sample_field(q);
-    let u = max(f.y + mp.wind_speed_add_m_per_s, 0.0);
+    let u = max(f.y * noise_speed(m, q) + mp.wind_speed_add_m_per_s, 0.0);
     var s = f.z * mp.dir_cos + f.w * mp.dir_sin;
     var c = f.w * mp.dir_cos - f.z * mp.dir_sin;
-    if (params.noise_on == 2u) {
+    if (params.noise_on >= 2u) {
         let d = noise_dir(m, q);
         let sd = sin(d);
         let cd = cos(d);

@@ -517,7 +517,7 @@ fn landscape_vertex_with(
     layers: &LandscapeLayers,
     bed_of: impl Fn(u32) -> Bed32,
 ) -> [f32; 2] {
-    use super::cpu::{floor, noise_dir, noise_factor, sample_field};
+    use super::cpu::{floor, noise_dir, noise_factor, noise_speed, sample_field};
     let lp = &layers.params;
     let fx = floor((q[0] - lp.land_x0_m) / lp.land_cell_m);
     let fy = floor((q[1] - lp.land_y0_m) / lp.land_cell_m);
@@ -533,10 +533,10 @@ fn landscape_vertex_with(
         return q;
     }
     let f = sample_field(grid, q);
-    let u = (f[1] + mp.wind_speed_add_m_per_s).max(0.0);
+    let u = (f[1] * noise_speed(noise, m, q) + mp.wind_speed_add_m_per_s).max(0.0);
     let mut s = f[2] * mp.dir_cos + f[3] * mp.dir_sin;
     let mut c = f[3] * mp.dir_cos - f[2] * mp.dir_sin;
-    if params.noise_on == 2 {
+    if params.noise_on >= 2 {
         let d = noise_dir(noise, m, q);
         let (sd, cd) = (d.sin(), d.cos());
         (s, c) = (s * cd + c * sd, c * cd - s * sd);

@@ -28,7 +28,8 @@ pub struct StepParams32 {
     pub noise_x0_m: f32,
     pub noise_y0_m: f32,
     pub noise_spacing_m: f32,
-    /// 1 when the correlated R noise is on.
+    /// Channels of the noise lattice (0: no lattice; 1: R factor; 2: also a direction offset;
+    /// 3: also a wind-speed factor).
     pub noise_on: u32,
     /// Invocations per row of a 2-D dispatch (workgroups in x × 256).
     pub row_stride: u32,
@@ -85,8 +86,10 @@ pub struct NoiseLattice {
     pub x0_m: f32,
     pub y0_m: f32,
     pub spacing_m: f32,
-    /// Values per node: 1 (the R factor) or 2 (the R factor, then a wind-direction offset in
-    /// radians, added to θ: the assimilating ensemble's local direction error).
+    /// Values per node: 1 (the R factor), 2 (the R factor, then a wind-direction offset in
+    /// radians, added to θ: the assimilating ensemble's local direction error) or 3 (those, then
+    /// a wind-speed factor multiplying U before the member's offset is added: its local speed
+    /// error).
     pub channels: u32,
     /// `members × nx × ny × channels`, member-major, row = y, channels innermost.
     pub factors: Vec<f32>,

@@ -17,8 +17,8 @@ pub fn random_case(
     random_case_with(seed, members, noise_on as u32)
 }
 
-/// [`random_case`] with `channels` lattice values per node: 0 (no lattice), 1 (R factor) or 2
-/// (R factor and wind-direction offset).
+/// [`random_case`] with `channels` lattice values per node: 0 (no lattice), 1 (R factor), 2
+/// (R factor and wind-direction offset) or 3 (those and a wind-speed factor).
 pub fn random_case_with(
     seed: u64,
     members: usize,
@@ -75,12 +75,13 @@ pub fn random_case_with(
             x0_m: -4000.0,
             y0_m: -4000.0,
             spacing_m: 1000.0,
-            channels: channels.min(2),
+            channels: channels.min(3),
             factors: (0..members as u32 * nx * ny)
                 .flat_map(|_| {
                     let f = (0.2 * r.normal()).exp() as f32;
                     let d = if channels >= 2 { (0.3 * r.normal()) as f32 } else { f32::NAN };
-                    [f, d].into_iter().take(channels.clamp(1, 2) as usize).collect::<Vec<f32>>()
+                    let u = if channels >= 3 { (0.3 * r.normal()).exp() as f32 } else { f32::NAN };
+                    [f, d, u].into_iter().take(channels.clamp(1, 3) as usize).collect::<Vec<f32>>()
                 })
                 .collect(),
         }
@@ -100,7 +101,7 @@ pub fn random_case_with(
         noise_x0_m: n.map_or(0.0, |n| n.x0_m),
         noise_y0_m: n.map_or(0.0, |n| n.y0_m),
         noise_spacing_m: n.map_or(1.0, |n| n.spacing_m),
-        noise_on: if noise_on { channels.min(2) } else { 0 },
+        noise_on: if noise_on { channels.min(3) } else { 0 },
         row_stride: 0,
         member_base: 0,
     };
@@ -153,8 +154,10 @@ pub const REL_TOLERANCE: f64 = 1e-3;
 /// Run the GPU kernel against its CPU mirror on random batches.
 pub fn verify_gpu(k: &mut GpuKernel) -> crate::error::Result<Vec<VerifyCase>> {
     let mut out = Vec::new();
-    for (seed, members, noise_on) in [(1u64, 40usize, false), (2, 123, true), (3, 1, true), (4, 2000, true)] {
-        let (batch, ms, params, grid, noise) = random_case(seed, members, noise_on);
+    // (seed, members, lattice channels): none, the R factor, and the assimilating ensemble's three
+    for (seed, members, channels) in [(1u64, 40usize, 0u32), (2, 123, 1), (3, 1, 1), (4, 2000, 1), (5, 300, 3)] {
+        let noise_on = channels > 0;
+        let (batch, ms, params, grid, noise) = random_case_with(seed, members, channels);
         let mut cpu = Vec::new();
         huygens_step(&batch, &ms, &params, &grid, noise.as_ref(), &mut cpu);
         let mut gpu = Vec::new();
@@ -180,7 +183,7 @@ pub fn verify_gpu(k: &mut GpuKernel) -> crate::error::Result<Vec<VerifyCase>> {
         });
     }
     // the landscape mode: Rothermel per vertex (pow, exp of the GPU's own precision)
-    for (seed, members, channels) in [(31u64, 40usize, 0u32), (32, 123, 1), (34, 300, 2)] {
+    for (seed, members, channels) in [(31u64, 40usize, 0u32), (32, 123, 1), (34, 300, 2), (35, 200, 3)] {
         let c = random_landscape_case(seed, members, channels);
         let land = super::land::LandInput { layers: (&c.layers, seed), moisture: &c.moisture };
         let mut cpu = Vec::new();
