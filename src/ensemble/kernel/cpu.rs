@@ -198,21 +198,27 @@ mod tests {
         assert!((a[0] - b[0]).abs() < 1e-4 && (a[1] - b[1]).abs() < 1e-4, "{a:?} {b:?}");
     }
 
+    /// A 2 × 2 lattice around the origin with the same values `node` (one per channel) at every
+    /// node.
+    fn uniform_lattice(node: &[f32]) -> NoiseLattice {
+        NoiseLattice {
+            nx: 2,
+            ny: 2,
+            x0_m: -100.0,
+            y0_m: -100.0,
+            spacing_m: 200.0,
+            channels: node.len() as u32,
+            factors: node.iter().cycle().take(4 * node.len()).copied().collect(),
+        }
+    }
+
     #[test]
     fn direction_lattice_rotates_like_a_member_offset() {
         // a lattice whose direction channel is 0.25 rad everywhere (R factor 1) turns the wind as
         // a member offset of 0.25 rad does
         let g = FieldGrid::uniform(20.0, 3.0, 0.4);
         let mut p = params(0.5);
-        let n = NoiseLattice {
-            nx: 2,
-            ny: 2,
-            x0_m: -100.0,
-            y0_m: -100.0,
-            spacing_m: 200.0,
-            channels: 2,
-            factors: vec![1.0, 0.25, 1.0, 0.25, 1.0, 0.25, 1.0, 0.25],
-        };
+        let n = uniform_lattice(&[1.0, 0.25]);
         p.noise_on = 2;
         let (q, prev, next) = ([0.0, 0.0], [1.0, -1.0], [1.0, 1.0]);
         let a = huygens_vertex(q, prev, next, 0, &Member32::IDENTITY, &p, &g, Some(&n));
@@ -230,16 +236,7 @@ mod tests {
         // a field of 1.5 × 3 + 1 = 5.5 m/s with no lattice does
         let g = FieldGrid::uniform(20.0, 3.0, 0.4);
         let mut p = params(0.5);
-        let node = [1.0, 0.0, 1.5];
-        let n = NoiseLattice {
-            nx: 2,
-            ny: 2,
-            x0_m: -100.0,
-            y0_m: -100.0,
-            spacing_m: 200.0,
-            channels: 3,
-            factors: node.iter().cycle().take(12).copied().collect(),
-        };
+        let n = uniform_lattice(&[1.0, 0.0, 1.5]);
         p.noise_on = 3;
         let shift = Member32 { wind_speed_add_m_per_s: 1.0, ..Member32::IDENTITY };
         let (q, prev, next) = ([0.0, 0.0], [1.0, -1.0], [1.0, 1.0]);
