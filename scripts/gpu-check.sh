@@ -103,18 +103,13 @@ def grid(p):
     for line in open(p).read().split("\n")[6:]:
         v += [float(x) for x in line.split()]
     return v
-for b in ("cpu", "gpu"):
-    m = json.load(open(f"{out}/monitor-swe-{b}/summary.json"))
-    e = m["ensemble"]
-    print(f"monitor SWE {b}: wall {m['wall_s']:.2f} s (ensemble steps {e['step_s']:.2f} s, analyses {e['analysis_s']:.2f} s, "
-          f"P50 and calibration {e['estimate_s']:.2f} s), E_swe {m['E_swe_m']:.2f} m, E_sws {m['E_sws_m']:.2f} m, "
-          f"spread/skill {m['spread_skill_ratio']:.2f}, coverage {m['band_coverage']:.2f}")
-for b in ("cpu", "gpu"):
-    m = json.load(open(f"{out}/monitor-land-{b}/summary.json"))
-    e = m["ensemble"]
-    print(f"landscape monitor SWE {b}: wall {m['wall_s']:.2f} s (ensemble steps {e['step_s']:.2f} s, analyses "
-          f"{e['analysis_s']:.2f} s), E_swe {m['E_swe_m']:.2f} m, spread/skill {m['spread_skill_ratio']:.2f}, "
-          f"coverage {m['band_coverage']:.2f}")
+for label, run in (("monitor SWE", "monitor-swe"), ("landscape monitor SWE", "monitor-land")):
+    for b in ("cpu", "gpu"):
+        m = json.load(open(f"{out}/{run}-{b}/summary.json"))
+        e = m["ensemble"]
+        print(f"{label} {b}: wall {m['wall_s']:.2f} s (ensemble steps {e['step_s']:.2f} s, analyses {e['analysis_s']:.2f} s, "
+              f"P50 and calibration {e['estimate_s']:.2f} s), E_swe {m['E_swe_m']:.2f} m, E_sws {m['E_sws_m']:.2f} m, "
+              f"spread/skill {m['spread_skill_ratio']:.2f}, coverage {m['band_coverage']:.2f}")
 for b in ("cpu", "gpu"):
     f = json.load(open(f"{out}/forecast-swe-{b}/forecast.json"))
     t = f["timings_s"]
