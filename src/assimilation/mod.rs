@@ -9,6 +9,8 @@
 //!   prior within the hour, R factors keep);
 //! - [`observed`]: observed perimeters and hotspots from a file (`forecast --observe`) through
 //!   the same filter, the front position as the observation;
+//! - [`front_update`]: the parameters from front positions (the members' covariance between
+//!   their fronts' offsets and their parameters), for `--observe` and the loop's FOVs;
 //! - [`front_offsets`]: the members' fronts measured along a reference ring's normals: the
 //!   calibration scores against the truth and the ensemble's median (P50) front.
 //!
@@ -16,6 +18,7 @@
 
 pub mod ensrf;
 pub mod front_offsets;
+pub mod front_update;
 pub mod memory;
 pub mod observed;
 pub mod parameters;

@@ -8,18 +8,16 @@
 //! observed value is 0 (the front is there). A hotspot is a probe at the detection with the
 //! normal pointing away from the ensemble's mean fire centre (an active-fire pixel lies near the
 //! front), with the pixel's size as its error; only hotspots beyond the members' mean front count
-//! (one inside it is consistent with any front that passed it). The offsets are appended to each member's
-//! parameter vector and the augmented vectors go through the serial EnSRF together, so later
-//! probes see the offsets the earlier ones corrected; the parameters learn through the ensemble's
-//! own covariance between "spread further" and "R larger / the wind turned", localised
-//! (Gaspari–Cohn) around each probe for the lattice nodes and the other probes, globally for the
-//! three global parameters. Then, for a perimeter, every member's front becomes the observed one
+//! (one inside it is consistent with any front that passed it). The parameters learn from the
+//! offsets through [`crate::assimilation::front_update`] (the ensemble's own covariance between
+//! "spread further" and "R larger / the wind turned", localised around each probe). Then, for a perimeter, every member's front becomes the observed one
 //! (the loop's perimeter fusion in the camera-accuracy limit, over the whole perimeter); a
 //! hotspot moves no front (it says little about where the front is between detections).
 
-use crate::assimilation::ensrf::{assimilate, gaspari_cohn, wrap_angle, Observation};
+use crate::assimilation::ensrf::wrap_angle;
 use crate::assimilation::front_offsets::{offsets_at, vertex_normal, IndexedFronts};
-use crate::assimilation::parameters::{MemberParameters, FIRST_NODE, LN_ROS, WIND_DIR, WIND_SPEED};
+use crate::assimilation::front_update::{assimilate_fronts, FrontObservation};
+use crate::assimilation::parameters::{MemberParameters, LN_ROS, WIND_DIR};
 use crate::math::{Point, Vector};
 
 /// What was observed at one time.
@@ -134,43 +132,14 @@ pub fn analyse(
         .filter(|&j| offsets[j].iter().all(|v| v.is_finite()))
         .filter(|&j| !hotspots || offsets[j].iter().sum::<f64>() < 0.0)
         .collect();
-    let dims = params.states.first().map_or(0, Vec::len);
     let before = {
         let ms: Vec<f64> = used.iter().map(|&j| offsets[j].iter().sum::<f64>() / n as f64).collect();
         (ms.iter().map(|v| v * v).sum::<f64>() / ms.len().max(1) as f64).sqrt()
     };
-    // the augmented states: parameters then the offset at every used probe
-    let mut aug: Vec<Vec<f64>> = (0..n)
-        .map(|m| {
-            let mut v = params.states[m].clone();
-            v.extend(used.iter().map(|&j| offsets[j][m]));
-            v
-        })
-        .collect();
-    let k = if params.local { params.layout.nodes() } else { 0 };
-    for (a, &j) in used.iter().enumerate() {
-        let p = probes[j].0;
-        let mut loc = vec![0.0; dims + used.len()];
-        loc[LN_ROS] = 1.0;
-        loc[WIND_SPEED] = 1.0;
-        loc[WIND_DIR] = 1.0;
-        for node in 0..k {
-            let w = gaspari_cohn((params.layout.node(node) - p).norm(), s.localisation_m);
-            loc[FIRST_NODE + node] = w;
-            loc[FIRST_NODE + k + node] = w;
-            if params.speed {
-                loc[params.speed_node(node)] = w;
-            }
-        }
-        for (b, &i) in used.iter().enumerate() {
-            loc[dims + b] = gaspari_cohn((probes[i].0 - p).norm(), s.localisation_m);
-        }
-        let predicted: Vec<f64> = aug.iter().map(|v| v[dims + a]).collect();
-        let o = Observation { value: 0.0, error_var: error_m * error_m, angular: false };
-        assimilate(&mut aug, &predicted, &o, &loc);
-    }
-    for (st, v) in params.states.iter_mut().zip(aug) {
-        st.copy_from_slice(&v[..dims]);
+    let observations: Vec<FrontObservation> =
+        used.iter().map(|&j| FrontObservation { at: probes[j].0, offsets_m: offsets[j].clone(), error_m }).collect();
+    assimilate_fronts(params, &mut [], &observations, s.localisation_m);
+    for st in params.states.iter_mut() {
         st[WIND_DIR] = wrap_angle(st[WIND_DIR]);
     }
     let mean = |d: usize| params.states.iter().map(|s| s[d]).sum::<f64>() / n.max(1) as f64;
