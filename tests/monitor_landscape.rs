@@ -177,6 +177,49 @@ fn a_steady_true_wind_and_historical_b_leave_swh_close() {
 }
 
 #[test]
+fn the_ensemble_learns_a_wrong_moisture_forecast_from_the_fronts_and_the_forecast_keeps_it() {
+    // the moisture forecast 40 % too wet: the members start wet, burn short of the fronts the
+    // UAVs see, and the update from the seen fronts dries them; without it they stay as drawn
+    let tmp = tempfile::tempdir().unwrap();
+    let ens =
+        ["--estimator", "ensemble", "--members", "32", "--backend", "cpu", "--moisture-forecast-factor", "1.4,1.4"];
+    let factors = |dir: &Path| {
+        let f = &summary(dir)["ensemble"]["final_moisture_factors"];
+        (f["live_mean"].as_f64().unwrap(), f["live_sd"].as_f64().unwrap())
+    };
+    let (on, off) = (tmp.path().join("on"), tmp.path().join("off"));
+    let o = run(&on, "2", &ens);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = run(&off, "2", &[&ens[..], &["--front-obs-error-m", "0"]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let ((m_on, sd_on), (m_off, sd_off)) = (factors(&on), factors(&off));
+    // the prior: mean 1, σ 0.15 (a few % either way with 32 members)
+    assert!((m_off - 1.0).abs() < 0.08 && (sd_off - 0.15).abs() < 0.05, "without: {m_off} ± {sd_off}");
+    // the truth is 1 / 1.4 = 0.71 of the forecast; on the demo's fuels the live moisture is what
+    // the fronts tell (the dead factor narrows but barely moves in 30 min)
+    assert!(m_on < 0.85 && sd_on < 0.5 * sd_off, "with: {m_on} ± {sd_on} (without: {m_off} ± {sd_off})");
+    let e = |dir: &Path| summary(dir)["E_swe_m"].as_f64().unwrap();
+    assert!(e(&on) < e(&off), "learning the moistures helps SWE: {} m against {} m", e(&on), e(&off));
+    let s = summary(&on);
+    assert_eq!(s["landscape"]["moisture_forecast_factor"], serde_json::json!([1.4, 1.4]));
+    // SWH runs on the wet forecast too: it falls behind the truth
+    assert!(s["E_swh_m"].as_f64().unwrap() > s["E_swe_m"].as_f64().unwrap(), "{s}");
+    // the state carries the learned factors, and a forecast from it starts from them
+    let st: serde_json::Value = serde_json::from_slice(&std::fs::read(on.join("state.json")).unwrap()).unwrap();
+    let mf = &st["ensemble"]["members"][0]["moisture_factors"];
+    assert!(mf[0].as_f64().is_some_and(|d| d > 0.0 && d < 2.0), "{mf}");
+    let f = tmp.path().join("f");
+    let o = command()
+        .args(["forecast", "--from-monitor"])
+        .arg(&on)
+        .args(["--horizon-min", "10", "--backend", "cpu", "--out"])
+        .arg(&f)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+#[test]
 fn bad_landscape_flags_name_themselves() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("o");
@@ -189,6 +232,14 @@ fn bad_landscape_flags_name_themselves() {
         (&["monitor", "--landscape", "demo", "--wind-20ft-m-s", "-1"], "--wind-20ft-m-s"),
         (&["monitor", "--landscape", "demo", "--ignition-x-m", "0", "--ignition-y-m", "0"], "--ignition-x-m"),
         (&["monitor", "--landscape", "/nonexistent/land.lcp"], "/nonexistent/land.lcp"),
+        (&["monitor", "--moisture-forecast-factor", "1,1"], "--moisture-forecast-factor"),
+        (&["monitor", "--landscape", "demo", "--moisture-forecast-factor", "1.2"], "--moisture-forecast-factor"),
+        (&["monitor", "--landscape", "demo", "--moisture-forecast-factor", "0,1"], "--moisture-forecast-factor"),
+        (&["monitor", "--landscape", "demo", "--moisture-forecast-factor", "nan,1"], "--moisture-forecast-factor"),
+        (
+            &["monitor", "--landscape", "demo", "--estimator", "ensemble", "--front-obs-error-m", "-1"],
+            "--front-obs-error-m",
+        ),
     ];
     for (args, names) in cases {
         let o = command().args(*args).arg("--out").arg(&out).output().unwrap();

@@ -564,7 +564,12 @@ pub fn run(a: ForecastArgs) -> Result<()> {
                  direction offsets, local R and direction fields); the perturbation flags are not used"
             );
             let parameters = MemberParameters::draw(&prior, s.domain.size_m, s.seed, members);
-            Some(AssimilatedStart { rings: vec![start.ring.clone(); members], parameters, prior })
+            Some(AssimilatedStart {
+                rings: vec![start.ring.clone(); members],
+                parameters,
+                prior,
+                moisture_factors: None,
+            })
         }
     };
     let out = prepare_out_dir(&a.out, "--out")?;

@@ -639,16 +639,19 @@ pub fn run_from_monitor(
     let [m1h, m10h, m100h, herb, woody] = l.moisture_pct;
     let moisture = FuelMoisture { m1h_pct: m1h, m10h_pct: m10h, m100h_pct: m100h, herb_pct: herb, woody_pct: woody };
     let options = LandscapeOptions { wind_is_midflame: l.midflame, waf: l.waf, ..LandscapeOptions::default() };
-    let setup = std::sync::Arc::new(LandscapeSetup::new(
-        land,
-        options,
-        moisture,
-        l.moisture_log_std,
-        l.wind_m_per_s,
-        l.wind_from_deg,
-        l.reach_m_per_min,
-        l.variability,
-    ));
+    let setup = std::sync::Arc::new(
+        LandscapeSetup::new(
+            land,
+            options,
+            moisture,
+            l.moisture_log_std,
+            l.wind_m_per_s,
+            l.wind_from_deg,
+            l.reach_m_per_min,
+            l.variability,
+        )
+        .with_moisture_forecast_factor(l.moisture_forecast_factor.0, l.moisture_forecast_factor.1),
+    );
     // the loop's fields, drawn again from its seed (they do not depend on the duration)
     let end_min = m.t_min + a.horizon_min;
     let truth_inputs = setup.true_inputs(s.seed, end_min);
@@ -664,14 +667,20 @@ pub fn run_from_monitor(
         &format!("the arrival bits of {members} members over {cells} cells"),
         members as f64 * (cells / 8.0).ceil(),
     )?;
-    let lf =
-        LandscapeForecast { land: &setup.land, options: setup.options, moisture, moisture_log_std: l.moisture_log_std };
+    // the members' moistures: the loop's moisture forecast × what each member learned
+    let lf = LandscapeForecast {
+        land: &setup.land,
+        options: setup.options,
+        moisture: setup.forecast_moisture(),
+        moisture_log_std: l.moisture_log_std,
+    };
     let cfg = ForecastConfig {
         start_ring: m.ring,
         start_t_min: m.t_min,
         horizon_min: a.horizon_min,
         members,
-        // the members' moistures are drawn from the loop's seed again
+        // the members' moistures: the ones the loop learned (drawn from its seed again in a state
+        // written before it learned them)
         seed: s.seed,
         perturb: PerturbationSpec::default(),
         inputs,

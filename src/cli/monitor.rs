@@ -82,6 +82,15 @@ pub struct MonitorArgs {
     /// The least distance from the members' median that counts as an escape, m, in [0, 10000].
     #[arg(long, default_value_t = SweConfig::default().escape_floor_m, allow_negative_numbers = true)]
     pub escape_floor_m: f64,
+    /// σ of a seen front's position as an observation of the members' parameters, m: in each
+    /// FOV the members' mean offset from the true front (before they take it) corrects their R
+    /// factors, wind offsets and, on a landscape, moisture factors through the ensemble's
+    /// covariance with it. 0: the fronts correct the fronts only. In [0, 10000]. Default: 1
+    /// on a landscape (where no UAV measures R and nothing else teaches the moistures), 0 on
+    /// the paper's fields (their R is measured in every FOV; on development seeds the update
+    /// from the fronts added nothing there).
+    #[arg(long, allow_negative_numbers = true)]
+    pub front_obs_error_m: Option<f64>,
     /// Output directory.
     #[arg(long, default_value = "out/monitor")]
     pub out: PathBuf,
@@ -97,6 +106,9 @@ pub enum EstimatorChoice {
     /// The assimilating ensemble (SWE).
     Ensemble,
 }
+
+/// `--front-obs-error-m` on a landscape by default, m.
+const LANDSCAPE_FRONT_OBS_ERROR_M: f64 = 1.0;
 
 /// The ensemble's settings from the flags (None for `--estimator sws` with the paper or
 /// circulate planner, which have no ensemble and ignore its flags).
@@ -118,11 +130,20 @@ fn ensemble_config(a: &MonitorArgs, dt_s: f64) -> Result<Option<SweConfig>> {
             format!("must be between the time step ({} s) and 3600 s (got {every})", fmt_f64(dt_s)),
         ));
     }
+    let front_obs_error_m = a.front_obs_error_m.unwrap_or(if a.land.landscape.is_some() {
+        LANDSCAPE_FRONT_OBS_ERROR_M
+    } else {
+        SweConfig::default().front_obs_error_m
+    });
     let tau = a.inflation_time_min;
     if !(tau.is_finite() && (0.0..=600.0).contains(&tau)) {
         return Err(Error::usage("--inflation-time-min", format!("must be between 0 and 600 minutes (got {tau})")));
     }
-    for (flag, v, hi) in [("--escape-sigmas", a.escape_sigmas, 100.0), ("--escape-floor-m", a.escape_floor_m, 1e4)] {
+    for (flag, v, hi) in [
+        ("--escape-sigmas", a.escape_sigmas, 100.0),
+        ("--escape-floor-m", a.escape_floor_m, 1e4),
+        ("--front-obs-error-m", front_obs_error_m, 1e4),
+    ] {
         if !(v.is_finite() && (0.0..=hi).contains(&v)) {
             return Err(Error::usage(flag, format!("must be between 0 and {hi} (got {v})")));
         }
@@ -142,6 +163,7 @@ fn ensemble_config(a: &MonitorArgs, dt_s: f64) -> Result<Option<SweConfig>> {
         min_spread: a.min_spread,
         escape_sigmas: a.escape_sigmas,
         escape_floor_m: a.escape_floor_m,
+        front_obs_error_m,
         members: a.members as usize,
         backend: a.backend,
         assimilate_every_s: every,
@@ -362,6 +384,7 @@ fn landscape_json(l: &firefront::mission::landscape::LandscapeSetup, cfg: &Monit
         "waf": l.options.waf,
         "fuel_moisture_pct": [m.m1h_pct, m.m10h_pct, m.m100h_pct, m.herb_pct, m.woody_pct],
         "moisture_log_std": l.moisture_log_std,
+        "moisture_forecast_factor": [l.moisture_forecast_factor.0, l.moisture_forecast_factor.1],
         "true_wind_variability": l.variability,
         "historical_wind": match factor {
             Some(f) if cfg.historical != Historical::D => json!({
@@ -550,7 +573,16 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
             .final_members
             .iter()
             .zip(&p.states)
-            .map(|(ring, st)| json!({ "ring": ring.iter().map(|q| [mm(q.x), mm(q.y)]).collect::<Vec<_>>(), "parameters": st }))
+            .enumerate()
+            .map(|(m, (ring, st))| {
+                let mut v =
+                    json!({ "ring": ring.iter().map(|q| [mm(q.x), mm(q.y)]).collect::<Vec<_>>(), "parameters": st });
+                // on a landscape, the (dead, live) moisture factors the seen fronts taught it
+                if let Some(&(dead, live)) = d.final_moisture_factors.as_ref().and_then(|f| f.get(m)) {
+                    v["moisture_factors"] = json!([dead, live]);
+                }
+                v
+            })
             .collect();
         obj.insert(
             "ensemble".into(),

@@ -39,6 +39,11 @@ pub struct LandscapeMonitorArgs {
     /// time (30 min) (default 20).
     #[arg(long = "true-wind-dir-std-deg", allow_negative_numbers = true, help_heading = "Landscape")]
     pub true_wind_dir_std_deg: Option<f64>,
+    /// The moisture forecast: the true moistures (`--fuel-moisture`) × these factors for the
+    /// dead and the live classes, `DEAD,LIVE` (default 1,1). SWS, SWH and the ensemble's
+    /// members start from it; the ensemble learns the rest from the fronts the UAVs see.
+    #[arg(long = "moisture-forecast-factor", help_heading = "Landscape")]
+    pub moisture_forecast_factor: Option<String>,
     /// The UAVs' depot in the landscape's CRS, m (default: 1.5 km east and 1.5 km north of the
     /// ignition, kept on the landscape).
     #[arg(long = "depot-x-m", allow_negative_numbers = true, help_heading = "Landscape")]
@@ -59,6 +64,7 @@ impl LandscapeMonitorArgs {
         [
             (self.true_wind_log_std.is_some(), "--true-wind-log-std"),
             (self.true_wind_dir_std_deg.is_some(), "--true-wind-dir-std-deg"),
+            (self.moisture_forecast_factor.is_some(), "--moisture-forecast-factor"),
             (self.depot_x_m.is_some(), "--depot-x-m"),
             (self.depot_y_m.is_some(), "--depot-y-m"),
         ]
@@ -91,6 +97,7 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
         )?,
         ..d
     };
+    let (dead, live) = moisture_forecast_factor(a.moisture_forecast_factor.as_deref())?;
     let mut notices = Vec::new();
     let w = a.run.weather(&mut notices)?;
     let land = open_for_kernel(spec, &mut notices)?;
@@ -118,7 +125,17 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
         }
         _ => return Err(Error::usage("--depot-x-m/--depot-y-m", "give both coordinates")),
     };
-    let lf = LandscapeForecast { land: &land, options, moisture: w.moisture, moisture_log_std };
+    // (the reach at the true moistures or the forecast's, whichever is drier)
+    let driest = |m: f64, f: f64| m * f.min(1.0);
+    let fm = w.moisture;
+    let moisture = firefront::behave::surface::FuelMoisture {
+        m1h_pct: driest(fm.m1h_pct, dead),
+        m10h_pct: driest(fm.m10h_pct, dead),
+        m100h_pct: driest(fm.m100h_pct, dead),
+        herb_pct: driest(fm.herb_pct, live),
+        woody_pct: driest(fm.woody_pct, live),
+    };
+    let lf = LandscapeForecast { land: &land, options, moisture, moisture_log_std };
     // the fastest a member can go: the true wind's gusts (3 σ), historical C (×1.4) and the
     // members' wind offsets (σ 0.5 m/s) within
     let gust = (3.0 * variability.log_std).exp();
@@ -141,7 +158,8 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
     base.uavs.depot_y_m = depot.y - origin.y;
     base.name = format!("monitor on landscape {}", land.source);
     let mut setup =
-        LandscapeSetup::new(land, options, w.moisture, moisture_log_std, w.wind_m_s, w.from_deg, reach, variability);
+        LandscapeSetup::new(land, options, w.moisture, moisture_log_std, w.wind_m_s, w.from_deg, reach, variability)
+            .with_moisture_forecast_factor(dead, live);
     // what `forecast --from-monitor` reopens, wherever it runs from
     if spec != "demo" || std::path::Path::new(spec).exists() {
         if let Ok(p) = std::fs::canonicalize(spec) {
@@ -149,4 +167,23 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
         }
     }
     Ok(LandscapeRun { setup, scenario: base, notices })
+}
+
+/// `--moisture-forecast-factor DEAD,LIVE`, checked (default 1,1).
+fn moisture_forecast_factor(v: Option<&str>) -> Result<(f64, f64)> {
+    use firefront::ensemble::from_monitor::{MAX_MOISTURE_FACTOR, MIN_MOISTURE_FACTOR};
+    let Some(v) = v else { return Ok((1.0, 1.0)) };
+    let parts: Vec<Option<f64>> = v.split(',').map(|p| p.trim().parse::<f64>().ok()).collect();
+    match parts.as_slice() {
+        [Some(d), Some(l)] if [*d, *l].iter().all(|x| (MIN_MOISTURE_FACTOR..=MAX_MOISTURE_FACTOR).contains(x)) => {
+            Ok((*d, *l))
+        }
+        _ => Err(Error::usage(
+            "--moisture-forecast-factor",
+            format!(
+                "expected DEAD,LIVE: two factors in [{MIN_MOISTURE_FACTOR}, {MAX_MOISTURE_FACTOR}] on the true \
+                 moistures (got {v:?})"
+            ),
+        )),
+    }
 }

@@ -250,6 +250,14 @@ pub fn run_forecast_with(
     let mut ens = build_ensemble(cfg);
     if let Some(l) = land {
         l.attach(&mut ens, cfg.seed);
+        // a continuation of the loop: the moistures its members learned
+        let learned = cfg.assimilated.as_ref().and_then(|a| a.moisture_factors.as_ref());
+        if let (Some(f), Some(el)) = (learned.filter(|f| f.len() == ens.members.len()), ens.land.as_mut()) {
+            el.moisture = f
+                .iter()
+                .map(|&(d, lv)| crate::ensemble::landscape_forecast::moisture_with_factors(&l.moisture, d, lv))
+                .collect();
+        }
     }
     ens.timings.fields_s += t_fields.elapsed().as_secs_f64();
     let p = cfg.step;

@@ -54,6 +54,9 @@ pub struct AssimilatedStart {
     pub parameters: crate::assimilation::parameters::MemberParameters,
     /// The prior the parameters were drawn from (what they relax toward in a forecast).
     pub prior: crate::assimilation::parameters::ParameterPrior,
+    /// On a landscape: each member's (dead, live) moisture factors as the loop left them (None
+    /// in a state written before the loop learned them: the forecast draws them from the seed).
+    pub moisture_factors: Option<Vec<(f64, f64)>>,
 }
 
 /// The checked contents of `state.json`.
@@ -87,9 +90,16 @@ pub struct MonitorLandscape {
     /// 1-h, 10-h, 100-h, herbaceous, woody, %.
     pub moisture_pct: [f64; 5],
     pub moisture_log_std: f64,
+    /// The moisture forecast's (dead, live) factors on the true moistures ((1, 1) in a state
+    /// written before they existed).
+    pub moisture_forecast_factor: (f64, f64),
     pub variability: crate::field::gaussian::VaryingErrorParams,
     pub reach_m_per_min: f64,
 }
+
+/// The range of a moisture forecast factor (`monitor --moisture-forecast-factor`).
+pub const MIN_MOISTURE_FACTOR: f64 = 0.2;
+pub const MAX_MOISTURE_FACTOR: f64 = 5.0;
 
 /// The `landscape` object, every key checked.
 fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscape> {
@@ -135,6 +145,20 @@ fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscap
     if moisture.len() != 5 || !moisture.iter().all(|m| (0.0..=1000.0).contains(m)) {
         problems.push("landscape.fuel_moisture_pct: expected five moistures in [0, 1000] %".into());
     }
+    let moisture_forecast_factor = match v.get("moisture_forecast_factor") {
+        None => (1.0, 1.0),
+        Some(f) => match f.as_array().filter(|a| a.len() == 2).and_then(|a| Some((a[0].as_f64()?, a[1].as_f64()?))) {
+            Some((d, l)) if [d, l].iter().all(|x| *x >= MIN_MOISTURE_FACTOR && *x <= MAX_MOISTURE_FACTOR) => (d, l),
+            _ => {
+                problems.push(format!(
+                    "landscape.moisture_forecast_factor: expected [dead, live], two factors in [{MIN_MOISTURE_FACTOR}, \
+                     {MAX_MOISTURE_FACTOR}] (got {})",
+                    short(f)
+                ));
+                (1.0, 1.0)
+            }
+        },
+    };
     let var = &v["true_wind_variability"];
     let (ls, dd, lm, tm) =
         (var["log_std"].as_f64(), var["dir_std_deg"].as_f64(), var["length_m"].as_f64(), var["time_min"].as_f64());
@@ -181,6 +205,7 @@ fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscap
         waf,
         moisture_pct: [moisture[0], moisture[1], moisture[2], moisture[3], moisture[4]],
         moisture_log_std,
+        moisture_forecast_factor,
         variability: variability.expect("checked"),
         reach_m_per_min,
     })
@@ -232,7 +257,22 @@ fn ensemble_of(v: Option<&Value>, g: f64, problems: &mut Vec<String>) -> Option<
     };
     let mut rings = Vec::with_capacity(items.len());
     let mut states = Vec::with_capacity(items.len());
+    let mut moisture = Vec::new();
     for (m, item) in items.iter().enumerate() {
+        if let Some(f) = item.get("moisture_factors") {
+            let pair = f.as_array().filter(|a| a.len() == 2).and_then(|a| Some((a[0].as_f64()?, a[1].as_f64()?)));
+            match pair {
+                Some((d, l)) if [d, l].iter().all(|v| v.is_finite() && *v > 0.0 && *v <= 100.0) => {
+                    moisture.push((d, l))
+                }
+                _ => {
+                    problems.push(format!(
+                        "ensemble.members[{m}].moisture_factors: expected [dead, live], two numbers in (0, 100]"
+                    ));
+                    return None;
+                }
+            }
+        }
         rings.push(ring_of(item.get("ring"), &format!("ensemble.members[{m}].ring"), g, problems)?);
         let st: Option<Vec<f64>> =
             item["parameters"].as_array().and_then(|a| a.iter().map(Value::as_f64).collect::<Option<Vec<f64>>>());
@@ -243,6 +283,11 @@ fn ensemble_of(v: Option<&Value>, g: f64, problems: &mut Vec<String>) -> Option<
         states.push(st);
     }
     let prior = prior_of(v.get("prior"), problems)?;
+    if !moisture.is_empty() && moisture.len() != items.len() {
+        problems.push("ensemble.members[].moisture_factors: given for some members only (all or none)".into());
+        return None;
+    }
+    let moisture_factors = (!moisture.is_empty()).then_some(moisture);
     match MemberParameters::from_parts(LatticeLayout { nx, ny, spacing_m }, local, states) {
         Some(parameters) if lat.get("channels").is_some_and(|c| c.as_u64() != Some(parameters.channels() as u64)) => {
             problems.push(format!(
@@ -251,7 +296,7 @@ fn ensemble_of(v: Option<&Value>, g: f64, problems: &mut Vec<String>) -> Option<
             ));
             None
         }
-        Some(parameters) => Some(AssimilatedStart { rings, parameters, prior }),
+        Some(parameters) => Some(AssimilatedStart { rings, parameters, prior, moisture_factors }),
         None => {
             problems
                 .push("ensemble.members[].parameters: do not fit the lattice (3 + 2·nx·ny or 3 + 3·nx·ny finite numbers each, all members alike)".into());
@@ -745,7 +790,16 @@ mod tests {
         assert_eq!((l.frame_origin.x, l.frame_origin.y), o);
         assert_eq!((l.wind_m_per_s, l.midflame, l.waf, l.moisture_pct[3]), (4.5, false, None, 60.0));
         assert!((st.sws_ring[0].x - 3300.0).abs() < 1e-6 && (st.sws_ring[0].y - 2000.0).abs() < 1e-6);
+        assert_eq!(l.moisture_forecast_factor, (1.0, 1.0), "a state from before the moisture forecast");
+        let mut with = m.clone();
+        let mut lo = landscape_object();
+        lo["moisture_forecast_factor"] = serde_json::json!([1.4, 0.9]);
+        with.insert("landscape".into(), lo);
+        let st = parse_state(&Value::Object(with).to_string(), "state.json", None).unwrap();
+        assert_eq!(st.landscape.unwrap().moisture_forecast_factor, (1.4, 0.9));
         for (key, bad) in [
+            ("moisture_forecast_factor", serde_json::json!([1.4])),
+            ("moisture_forecast_factor", serde_json::json!([0.0, 1.0])),
             ("waf", serde_json::json!(2.0)),
             ("wind_height", serde_json::json!("10m")),
             ("fuel_moisture_pct", serde_json::json!([6.0, 7.0])),
@@ -842,9 +896,26 @@ mod tests {
         assert!(got.is_none() && problems[0].contains("ensemble.lattice.channels: expected 3"), "{problems:?}");
         let (got, problems) = read(ens(13, None, prior.clone()));
         assert!(got.is_none() && problems[0].contains("3 + 3·nx·ny"), "{problems:?}");
-        let mut bad = prior;
+        let mut bad = prior.clone();
         bad["local_speed_log_std"] = (-1.0).into();
         let (got, problems) = read(ens(15, None, bad));
         assert!(got.is_none() && problems[0].contains("ensemble.prior.local_speed_log_std"), "{problems:?}");
+        // a landscape run's moisture factors: all members or none, each two factors in (0, 100]
+        assert!(read(ens(15, Some(3), prior.clone())).0.unwrap().moisture_factors.is_none());
+        let with = |f: [Value; 2]| {
+            let mut v = ens(15, Some(3), prior.clone());
+            for (m, fm) in f.into_iter().enumerate() {
+                if !fm.is_null() {
+                    v["members"][m]["moisture_factors"] = fm;
+                }
+            }
+            read(v)
+        };
+        let (got, problems) = with([serde_json::json!([0.8, 1.1]), serde_json::json!([0.7, 1.0])]);
+        assert_eq!(got.unwrap_or_else(|| panic!("{problems:?}")).moisture_factors, Some(vec![(0.8, 1.1), (0.7, 1.0)]));
+        let (got, problems) = with([serde_json::json!([0.8, 1.1]), Value::Null]);
+        assert!(got.is_none() && problems[0].contains("all or none"), "{problems:?}");
+        let (got, problems) = with([serde_json::json!([0.8, -1.0]), serde_json::json!([0.7, 1.0])]);
+        assert!(got.is_none() && problems[0].contains("ensemble.members[0].moisture_factors"), "{problems:?}");
     }
 }

@@ -19,6 +19,17 @@ use crate::geometry::grid::GridSpec;
 use crate::landscape::Landscape;
 use crate::math::{pt, Point};
 
+/// The base moistures with the dead classes × `dead` and the live ones × `live`.
+pub fn moisture_with_factors(base: &FuelMoisture, dead: f64, live: f64) -> MemberMoisture32 {
+    MemberMoisture32::from_pct(&FuelMoisture {
+        m1h_pct: base.m1h_pct * dead,
+        m10h_pct: base.m10h_pct * dead,
+        m100h_pct: base.m100h_pct * dead,
+        herb_pct: base.herb_pct * live,
+        woody_pct: base.woody_pct * live,
+    })
+}
+
 /// What a forecast on a landscape adds to a [`crate::ensemble::forecast::ForecastConfig`] (whose
 /// rings, domain and wind fields are then in this forecast's frame).
 #[derive(Debug, Clone)]
@@ -59,14 +70,7 @@ impl LandscapeForecast<'_> {
         (0..members as u64)
             .map(|m| {
                 let (d, l) = self.moisture_factors(seed, m);
-                let b = &self.moisture;
-                MemberMoisture32::from_pct(&FuelMoisture {
-                    m1h_pct: b.m1h_pct * d,
-                    m10h_pct: b.m10h_pct * d,
-                    m100h_pct: b.m100h_pct * d,
-                    herb_pct: b.herb_pct * l,
-                    woody_pct: b.woody_pct * l,
-                })
+                moisture_with_factors(&self.moisture, d, l)
             })
             .collect()
     }

@@ -654,6 +654,7 @@ impl<'a> Mission<'a> {
         let final_members = self.swe.as_ref().map_or(Vec::new(), Swe::member_rings);
         let notice = self.swe.as_ref().and_then(|s| s.notice.clone());
         let final_parameters = self.swe.as_ref().map(|s| s.parameters().clone());
+        let final_moisture_factors = self.swe.as_ref().and_then(Swe::moisture_factors);
         let Recorder { snapshots, uav_rows, frames, tracks, .. } = self.recorder;
         MonitorDetail {
             outcome,
@@ -667,6 +668,7 @@ impl<'a> Mission<'a> {
             final_swe,
             final_members,
             final_parameters,
+            final_moisture_factors,
             notice,
             final_fused: self.fused,
         }

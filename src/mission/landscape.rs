@@ -13,7 +13,8 @@
 //!   offset also varies in time, 30 min), drawn from the run's seed (the generator of
 //!   historical D, on a stream of its own). σ = 0.2 and s = 20° by default (`--true-wind-log-std`,
 //!   `--true-wind-dir-std-deg`; both 0: a steady wind, which one look at the wind tells all of).
-//!   The moistures are the given ones.
+//!   The moistures are the given ones; the estimates (SWS, SWH, the members' base) start from a
+//!   moisture forecast, the true ones × `moisture_forecast_factor` (unbiased by default).
 //! - **The historical weather: a biased forecast** of that wind, as Table I's are biased copies
 //!   of the true fields. A, B and C scale the wind speed by Table I's factor (0.6, 1.05, 1.4)
 //!   and turn the wind by (factor − 1) × 50° (A −20°, B +2.5°, C +20°): Table I's θ factor means
@@ -78,8 +79,13 @@ pub struct LandscapeSetup {
     /// The true wind's variability (the `log_std` of its speed, the `dir_std_deg` of its
     /// direction; see the module docs).
     pub variability: crate::field::gaussian::VaryingErrorParams,
+    /// The moisture forecast: the true moistures × (dead, live) factors (1, 1: unbiased). What
+    /// SWS, SWH, the carried SWE and the ensemble's members start from; the seen fronts teach
+    /// the members the rest.
+    pub moisture_forecast_factor: (f64, f64),
     weather: Weather,
     table: MoistureTable,
+    forecast_table: MoistureTable,
 }
 
 impl LandscapeSetup {
@@ -104,8 +110,30 @@ impl LandscapeSetup {
             wind_from_deg,
             reach_m_per_min,
             variability,
+            moisture_forecast_factor: (1.0, 1.0),
             weather: Weather::constant(wind_m_per_s, wind_from_deg),
             table: MoistureTable::uniform(moisture),
+            forecast_table: MoistureTable::uniform(moisture),
+        }
+    }
+
+    /// The same run with a biased moisture forecast: the true moistures × (dead, live).
+    pub fn with_moisture_forecast_factor(mut self, dead: f64, live: f64) -> Self {
+        self.moisture_forecast_factor = (dead, live);
+        self.forecast_table = MoistureTable::uniform(self.forecast_moisture());
+        self
+    }
+
+    /// The moisture forecast, % (see [`LandscapeSetup::moisture_forecast_factor`]).
+    pub fn forecast_moisture(&self) -> FuelMoisture {
+        let (d, l) = self.moisture_forecast_factor;
+        let m = &self.moisture;
+        FuelMoisture {
+            m1h_pct: m.m1h_pct * d,
+            m10h_pct: m.m10h_pct * d,
+            m100h_pct: m.m100h_pct * d,
+            herb_pct: m.herb_pct * l,
+            woody_pct: m.woody_pct * l,
         }
     }
 
@@ -184,9 +212,14 @@ impl LandscapeSetup {
         }
     }
 
-    /// The fire model on this landscape (its wind from fields given later).
+    /// The true fire on this landscape (its wind from fields given later).
     pub fn model(&self) -> LandscapeFire<'_> {
         LandscapeFire::new(&self.land, &self.weather, &self.table, self.options)
+    }
+
+    /// The fire on this landscape at the moisture forecast: the estimates' model.
+    pub fn forecast_model(&self) -> LandscapeFire<'_> {
+        LandscapeFire::new(&self.land, &self.weather, &self.forecast_table, self.options)
     }
 
     /// What a step of a front on this landscape needs (Ω the loop's).
@@ -256,9 +289,9 @@ impl<'a> LandModels<'a> {
         Self {
             setup,
             truth: setup.model(),
-            sws: setup.model(),
-            swh: setup.model(),
-            carried: setup.model(),
+            sws: setup.forecast_model(),
+            swh: setup.forecast_model(),
+            carried: setup.forecast_model(),
             params: setup.fronts_params(rediscretise),
         }
     }

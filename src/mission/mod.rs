@@ -271,6 +271,8 @@ pub struct MonitorDetail {
     /// The members' parameters at the end (with `final_members`, what `forecast
     /// --from-monitor` continues from).
     pub final_parameters: Option<crate::assimilation::parameters::MemberParameters>,
+    /// On a landscape: the members' (dead, live) moisture factors at the end.
+    pub final_moisture_factors: Option<Vec<(f64, f64)>>,
     /// A notice of the ensemble's backend choice (auto fell back to the CPU).
     pub notice: Option<String>,
     /// SWS's fused fields at the end (historical, overwritten where the UAVs measured).

@@ -31,6 +31,7 @@ use crate::assimilation::ensrf::{
 use crate::assimilation::front_offsets::{
     calibration, median_front, normal_offsets, vertex_lengths, FrontCalibration, IndexedFronts,
 };
+use crate::assimilation::front_update::{assimilate_fronts, FrontObservation};
 use crate::assimilation::parameters::{MemberParameters, ParameterPrior, FIRST_NODE, LN_ROS, WIND_DIR, WIND_SPEED};
 use crate::ensemble::engine::Ensemble;
 use crate::ensemble::fields::{resample_window, sample_grid};
@@ -77,6 +78,12 @@ pub struct SweConfig {
     pub escape_sigmas: f64,
     /// The least distance from the median that counts as an escape, m.
     pub escape_floor_m: f64,
+    /// σ of a seen front's position as an observation of the parameters, m: the members' mean
+    /// offset from the true front in each FOV, before they take it, updates their parameters
+    /// (and on a landscape their moisture factors) through their covariance with it
+    /// ([`crate::assimilation::front_update`]). Larger than the cameras' error: the members'
+    /// fronts differ from the truth also where no parameter could make them agree. 0: off.
+    pub front_obs_error_m: f64,
     /// σ of the representativeness error of ln(R measured / R historical) over a FOV.
     pub ros_obs_log_std: f64,
     /// σ of the representativeness error of a wind speed measurement, m/s.
@@ -108,6 +115,10 @@ impl Default for SweConfig {
             min_spread: 0.1,
             escape_sigmas: 3.0,
             escape_floor_m: 25.0,
+            // off on the paper's fields: their R is measured in every FOV, and on development
+            // seeds the update from the fronts added nothing (docs/assimilation.md);
+            // `monitor --landscape` turns it on
+            front_obs_error_m: 0.0,
             ros_obs_log_std: 0.05,
             wind_speed_obs_std_m_per_s: 0.3,
             wind_dir_obs_std_deg: 5.0,
@@ -175,10 +186,23 @@ pub struct SweSummary {
     /// Members that escaped (see [`SweConfig::escape_sigmas`]) and took another's front.
     #[serde(default)]
     pub escapes: usize,
+    /// On a landscape: the ensemble-mean (dead, live) moisture factors at the end and their
+    /// spread (standard deviation), as the seen fronts left them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub final_moisture_factors: Option<MoistureFactors>,
     /// Seconds in the ensemble's steps, analyses and estimates.
     pub step_s: f64,
     pub analysis_s: f64,
     pub estimate_s: f64,
+}
+
+/// The members' moisture factors on a landscape: mean and standard deviation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MoistureFactors {
+    pub dead_mean: f64,
+    pub dead_sd: f64,
+    pub live_mean: f64,
+    pub live_sd: f64,
 }
 
 /// The assimilating ensemble and its carried estimate.
@@ -211,6 +235,8 @@ pub struct Swe {
     estimate_s: f64,
     /// Members that escaped and took another's front, over the run.
     escapes: usize,
+    /// On a landscape: the members' moistures, which the seen fronts correct.
+    moisture: Option<LandMoisture>,
     /// The reference ring of the last estimate and the spread at each of its segments.
     spread_at_estimate: Option<(Vec<Point>, Vec<f64>)>,
     /// A notice from the backend choice (auto fell back to the CPU).
@@ -247,14 +273,23 @@ impl Swe {
         let members = (0..params.members()).map(|m| params.member32(m)).collect();
         let grid = sample_grid(historical, origin, step.domain_m, cfg.field_cell_m, t_min);
         let mut ens = Ensemble::new(ignition, t_min, origin, members, params.lattice32(origin), grid, step);
+        let mut moisture = None;
         if let Some(l) = land {
+            // the members spread about the moisture forecast
             let lf = crate::ensemble::landscape_forecast::LandscapeForecast {
                 land: &l.land,
                 options: l.options,
-                moisture: l.moisture,
+                moisture: l.forecast_moisture(),
                 moisture_log_std: l.moisture_log_std,
             };
             lf.attach(&mut ens, seed);
+            let ln = (0..params.members() as u64)
+                .map(|m| {
+                    let (d, l) = lf.moisture_factors(seed, m);
+                    vec![d.ln(), l.ln()]
+                })
+                .collect();
+            moisture = Some(LandMoisture { base: lf.moisture, ln_factors: ln, log_std: l.moisture_log_std });
         }
         let carried_inputs = params.mean_inputs(historical);
         Ok(Self {
@@ -283,6 +318,7 @@ impl Swe {
             estimate_s: 0.0,
             spread_at_estimate: None,
             escapes: 0,
+            moisture,
             notice,
         })
     }
@@ -409,19 +445,40 @@ impl Swe {
         if !measured.is_empty() {
             inflate(&mut self.params.states, &prior_sd, self.cfg.rtps, &self.floor_sd);
         }
-        // one pass over the members at the seen front serves the inflation and the escape rule
-        if let Some(rows) = self.seen_front_offsets(sightings) {
-            self.update_inflation(t_min, &rows);
-            self.replace_escaped(&escaped_members(&rows, self.cfg.escape_sigmas, self.cfg.escape_floor_m));
+        // one pass over the members at the seen front serves the inflation, the escape rule and
+        // the parameters' update from the fronts
+        let mut learned_from_fronts = false;
+        if let Some(mut seen) = self.seen_front_offsets(sightings) {
+            self.update_inflation(t_min, &seen.rows);
+            let donors =
+                self.replace_escaped(&escaped_members(&seen.rows, self.cfg.escape_sigmas, self.cfg.escape_floor_m));
+            // an escaped member's front is its donor's now, and so are its offsets
+            for row in seen.rows.iter_mut() {
+                for &(m, d) in &donors {
+                    row[m] = row[d];
+                }
+            }
+            learned_from_fronts = self.learn_from_fronts(&seen);
         }
         let scaled = self.scale_by_inflation(dt_min);
-        if !measured.is_empty() || scaled {
+        if !measured.is_empty() || scaled || learned_from_fronts {
             for s in &mut self.params.states {
                 s[WIND_DIR] = wrap_angle(s[WIND_DIR]);
             }
             self.ens.members = (0..n).map(|m| self.params.member32(m)).collect();
             self.ens.noise = self.params.lattice32(self.ens.origin);
             self.carried_inputs = self.params.mean_inputs(&self.historical);
+        }
+        if learned_from_fronts {
+            if let (Some(lm), Some(land)) = (&self.moisture, self.ens.land.as_mut()) {
+                land.moisture = lm
+                    .ln_factors
+                    .iter()
+                    .map(|f| {
+                        crate::ensemble::landscape_forecast::moisture_with_factors(&lm.base, f[0].exp(), f[1].exp())
+                    })
+                    .collect();
+            }
         }
         // fronts: every member takes what the FOVs show
         if !sightings.is_empty() {
@@ -482,20 +539,18 @@ impl Swe {
     }
 
     /// The members' offsets (row per point, column per member) at up to 96 points of the true
-    /// front inside the FOVs, along its normals: what the inflation and the escape rule read.
-    /// None when no FOV shows the front.
-    fn seen_front_offsets(&self, sightings: &[Sighting]) -> Option<Vec<Vec<f64>>> {
+    /// front inside the FOVs, along its normals: what the inflation, the escape rule and the
+    /// update from the fronts read. None when no FOV shows the front.
+    fn seen_front_offsets(&self, sightings: &[Sighting]) -> Option<SeenFront> {
         const MAX_POINTS: usize = 96;
-        let mut pts: Vec<Point> = Vec::new();
-        let mut normals = Vec::new();
-        for sg in sightings.iter().filter(|s| s.boundary_seen && s.burned.len() >= 3) {
+        let mut pts: Vec<(Point, crate::math::Vector, usize)> = Vec::new();
+        for (g, sg) in sightings.iter().enumerate().filter(|(_, s)| s.boundary_seen && s.burned.len() >= 3) {
             let (lo, hi) = (sg.fov.min(), sg.fov.max());
             let margin = 1e-6 * (1.0 + sg.fov.side_m());
             for (i, q) in sg.burned.iter().enumerate() {
                 let inside = q.x > lo.x + margin && q.x < hi.x - margin && q.y > lo.y + margin && q.y < hi.y - margin;
                 if inside {
-                    pts.push(*q);
-                    normals.push(crate::assimilation::front_offsets::vertex_normal(&sg.burned, i));
+                    pts.push((*q, crate::assimilation::front_offsets::vertex_normal(&sg.burned, i), g));
                 }
             }
         }
@@ -503,19 +558,62 @@ impl Swe {
             return None;
         }
         let stride = pts.len().div_ceil(MAX_POINTS);
-        let probes: Vec<(Point, crate::math::Vector)> =
-            pts.into_iter().zip(normals).step_by(stride).filter(|(_, n)| n.norm_squared() > 0.0).collect();
+        let kept: Vec<(Point, crate::math::Vector, usize)> =
+            pts.into_iter().step_by(stride).filter(|(_, n, _)| n.norm_squared() > 0.0).collect();
+        let probes: Vec<(Point, crate::math::Vector)> = kept.iter().map(|&(p, n, _)| (p, n)).collect();
         let rings = self.member_rings();
         let fronts = IndexedFronts::new(rings.iter().map(|r| r.as_slice()).collect());
-        Some(crate::assimilation::front_offsets::offsets_at(&probes, &fronts))
+        let rows = crate::assimilation::front_offsets::offsets_at(&probes, &fronts);
+        Some(SeenFront { points: probes.iter().map(|p| p.0).collect(), fov: kept.iter().map(|k| k.2).collect(), rows })
+    }
+
+    /// The parameters (and a landscape's moisture factors) from the seen fronts: per FOV, the
+    /// members' mean offset over its probes (those every member's front was measured from) is one
+    /// observation of value 0 at their mean point (the probes of one FOV are one look: their
+    /// errors are not independent). Returns whether anything was assimilated.
+    fn learn_from_fronts(&mut self, seen: &SeenFront) -> bool {
+        let error_m = self.cfg.front_obs_error_m;
+        if !(error_m > 0.0) {
+            return false;
+        }
+        let n = self.params.members();
+        let mut groups: Vec<usize> = seen.fov.clone();
+        groups.dedup();
+        let mut observations = Vec::new();
+        for g in groups {
+            let probes: Vec<usize> = (0..seen.rows.len())
+                .filter(|&j| seen.fov[j] == g && seen.rows[j].len() == n && seen.rows[j].iter().all(|v| v.is_finite()))
+                .collect();
+            if probes.is_empty() {
+                continue;
+            }
+            let k = probes.len() as f64;
+            let offsets_m = (0..n).map(|m| probes.iter().map(|&j| seen.rows[j][m]).sum::<f64>() / k).collect();
+            let (sx, sy) = probes.iter().fold((0.0, 0.0), |(x, y), &j| (x + seen.points[j].x, y + seen.points[j].y));
+            observations.push(FrontObservation { at: pt(sx / k, sy / k), offsets_m, error_m });
+        }
+        let mut none: Vec<Vec<f64>> = Vec::new();
+        let extra = match self.moisture.as_mut() {
+            Some(lm) => lm.ln_factors.as_mut_slice(),
+            None => none.as_mut_slice(),
+        };
+        let learned = assimilate_fronts(&mut self.params, extra, &observations, self.cfg.localisation_m) > 0;
+        if let Some(lm) = self.moisture.as_mut() {
+            // within 3 prior σ of the forecast: the kernel's reach was sized for that
+            let lim = 3.0 * lm.log_std;
+            lm.ln_factors.iter_mut().flatten().for_each(|v| *v = v.clamp(-lim, lim));
+        }
+        learned
     }
 
     /// Escaped members take the front of a member that has not escaped, drawn from (seed,
     /// analysis, member): the same donors for any thread count.
-    fn replace_escaped(&mut self, escaped: &[bool]) {
+    /// Returns (member, donor) for each replacement.
+    fn replace_escaped(&mut self, escaped: &[bool]) -> Vec<(usize, usize)> {
         let stayed: Vec<usize> = (0..escaped.len()).filter(|&m| !escaped[m]).collect();
+        let mut donors = Vec::new();
         if stayed.is_empty() || stayed.len() == escaped.len() {
-            return;
+            return donors;
         }
         let key = self.seed ^ (self.analyses as u64).wrapping_mul(0xD1B5_4A32_D192_ED03);
         for m in (0..escaped.len()).filter(|&m| escaped[m]) {
@@ -524,7 +622,9 @@ impl Swe {
             let donor = stayed[((r.uniform() * stayed.len() as f64) as usize).min(stayed.len() - 1)];
             self.ens.rings[m] = self.ens.rings[donor].clone();
             self.escapes += 1;
+            donors.push((m, donor));
         }
+        donors
     }
 
     /// The two-sided inflation (see [`SweConfig::inflation_time_min`]) over the `dt_min` since
@@ -657,6 +757,11 @@ impl Swe {
             final_wind_dir_add_deg: self.mean_dir_offset_at(self.ignition_centre).to_degrees(),
             final_inflation: self.inflation,
             escapes: self.escapes,
+            final_moisture_factors: self.moisture_factors().map(|f| {
+                let factors: Vec<Vec<f64>> = f.iter().map(|&(d, l)| vec![d, l]).collect();
+                let (mean, sd) = mean_and_sd(&factors);
+                MoistureFactors { dead_mean: mean[0], dead_sd: sd[0], live_mean: mean[1], live_sd: sd[1] }
+            }),
             step_s: self.step_s,
             analysis_s: self.analysis_s,
             estimate_s: self.estimate_s,
@@ -668,6 +773,11 @@ impl Swe {
         (0..self.ens.rings.len()).map(|m| self.ens.ring_abs(m)).collect()
     }
 
+    /// On a landscape: each member's (dead, live) moisture factors.
+    pub fn moisture_factors(&self) -> Option<Vec<(f64, f64)>> {
+        self.moisture.as_ref().map(|lm| lm.ln_factors.iter().map(|f| (f[0].exp(), f[1].exp())).collect())
+    }
+
     /// The members' parameter vectors.
     pub fn parameters(&self) -> &MemberParameters {
         &self.params
@@ -677,6 +787,26 @@ impl Swe {
     pub fn analysis_every_steps(&self) -> usize {
         crate::fire::simulate::step_count(self.cfg.assimilate_every_s / 60.0, self.step.dt_s).max(1)
     }
+}
+
+/// The members' moistures on a landscape.
+struct LandMoisture {
+    /// The moisture forecast the members spread about, %.
+    base: crate::behave::surface::FuelMoisture,
+    /// Each member's [ln dead, ln live] factor on it.
+    ln_factors: Vec<Vec<f64>>,
+    /// σ of the factors' prior.
+    log_std: f64,
+}
+
+/// The members' fronts at the points of the true front the FOVs show.
+struct SeenFront {
+    /// The probes (absolute m).
+    points: Vec<Point>,
+    /// The sighting each probe came from.
+    fov: Vec<usize>,
+    /// Row per probe, column per member: the signed offsets.
+    rows: Vec<Vec<f64>>,
 }
 
 /// Which members have escaped: at some probe (a row of the members' offsets), farther from the
