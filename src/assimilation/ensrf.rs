@@ -83,40 +83,44 @@ pub fn assimilate(states: &mut [Vec<f64>], predicted: &[f64], obs: &Observation,
     }
     // square-root factor of the perturbation update
     let alpha = 1.0 / (1.0 + (obs.error_var / denom).sqrt());
-    // Per component d: mean, covariance with the predicted observation, gain; computed in
-    // passes over the members' rows (cache-friendly; the sums run over members in order, as a
-    // per-component loop would, so the result is the same to the bit).
-    let mut mean = vec![-0.0f64; dims];
+    // Per component d the observation may correct (localisation ≠ 0; a localised observation
+    // reaches a few of the lattice's nodes): mean, covariance with the predicted observation,
+    // gain; computed in passes over the members' rows (cache-friendly; the sums run over members
+    // in order, as a per-component loop would, so the result is the same to the bit). The
+    // components it may not correct are left as they are.
+    let active: Vec<usize> = (0..dims).filter(|&d| localisation[d] != 0.0).collect();
+    let mut mean = vec![-0.0f64; active.len()];
     for s in states.iter() {
-        for (acc, &v) in mean.iter_mut().zip(s.iter()) {
-            *acc += v;
+        for (acc, &d) in mean.iter_mut().zip(&active) {
+            *acc += s[d];
         }
     }
     mean.iter_mut().for_each(|v| *v /= nf);
-    let mut cov = vec![-0.0f64; dims];
+    let mut cov = vec![-0.0f64; active.len()];
     for (s, &p) in states.iter().zip(&hp) {
-        for ((acc, &v), &mu) in cov.iter_mut().zip(s.iter()).zip(&mean) {
-            *acc += (v - mu) * p;
+        for ((acc, &d), &mu) in cov.iter_mut().zip(&active).zip(&mean) {
+            *acc += (s[d] - mu) * p;
         }
     }
-    let gain: Vec<f64> = (0..dims)
-        .map(|d| {
-            let g = localisation[d] * (cov[d] / (nf - 1.0)) / denom;
-            if localisation[d] == 0.0 || !g.is_finite() {
-                0.0
-            } else {
+    let gain: Vec<f64> = active
+        .iter()
+        .zip(&cov)
+        .map(|(&d, &c)| {
+            let g = localisation[d] * (c / (nf - 1.0)) / denom;
+            if g.is_finite() {
                 g
+            } else {
+                0.0
             }
         })
         .collect();
     for (s, &p) in states.iter_mut().zip(&hp) {
-        for d in 0..dims {
-            let g = gain[d];
+        for ((&d, &g), &mu) in active.iter().zip(&gain).zip(&mean) {
             if g == 0.0 {
                 continue;
             }
-            let new_mean = mean[d] + g * innovation;
-            let pert = s[d] - mean[d] - alpha * g * p;
+            let new_mean = mu + g * innovation;
+            let pert = s[d] - mu - alpha * g * p;
             s[d] = new_mean + pert;
         }
     }
