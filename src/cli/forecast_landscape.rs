@@ -200,14 +200,7 @@ fn paper_only_flag(a: &ForecastArgs) -> Option<&'static str> {
 /// the time step and the kernel grid's reach; it need not be tight.
 pub fn fastest_head_m_per_min(land: &Landscape, lf: &LandscapeForecast, wind_m_s: f64, wind_std: f64) -> f64 {
     let dry = (-3.0 * lf.moisture_log_std).exp();
-    let m = &lf.moisture;
-    let m = FuelMoisture {
-        m1h_pct: m.m1h_pct * dry,
-        m10h_pct: m.m10h_pct * dry,
-        m100h_pct: m.m100h_pct * dry,
-        herb_pct: m.herb_pct * dry,
-        woody_pct: m.woody_pct * dry,
-    };
+    let m = firefront::ensemble::landscape_forecast::scaled_moisture(&lf.moisture, dry, dry);
     let slope = land.slope_pct.iter().copied().filter(|s| s.is_finite()).fold(0.0f32, f32::max) as f64;
     let mut codes: Vec<u16> = land.fuel_model.clone();
     codes.sort_unstable();

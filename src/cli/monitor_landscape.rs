@@ -126,15 +126,7 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
         _ => return Err(Error::usage("--depot-x-m/--depot-y-m", "give both coordinates")),
     };
     // (the reach at the true moistures or the forecast's, whichever is drier)
-    let driest = |m: f64, f: f64| m * f.min(1.0);
-    let fm = w.moisture;
-    let moisture = firefront::behave::surface::FuelMoisture {
-        m1h_pct: driest(fm.m1h_pct, dead),
-        m10h_pct: driest(fm.m10h_pct, dead),
-        m100h_pct: driest(fm.m100h_pct, dead),
-        herb_pct: driest(fm.herb_pct, live),
-        woody_pct: driest(fm.woody_pct, live),
-    };
+    let moisture = firefront::ensemble::landscape_forecast::scaled_moisture(&w.moisture, dead.min(1.0), live.min(1.0));
     let lf = LandscapeForecast { land: &land, options, moisture, moisture_log_std };
     // the fastest a member can go: the true wind's gusts (3 σ), historical C (×1.4) and the
     // members' wind offsets (σ 0.5 m/s) within

@@ -19,15 +19,20 @@ use crate::geometry::grid::GridSpec;
 use crate::landscape::Landscape;
 use crate::math::{pt, Point};
 
-/// The base moistures with the dead classes × `dead` and the live ones × `live`.
-pub fn moisture_with_factors(base: &FuelMoisture, dead: f64, live: f64) -> MemberMoisture32 {
-    MemberMoisture32::from_pct(&FuelMoisture {
+/// The base moistures with the dead classes × `dead` and the live ones × `live`, %.
+pub fn scaled_moisture(base: &FuelMoisture, dead: f64, live: f64) -> FuelMoisture {
+    FuelMoisture {
         m1h_pct: base.m1h_pct * dead,
         m10h_pct: base.m10h_pct * dead,
         m100h_pct: base.m100h_pct * dead,
         herb_pct: base.herb_pct * live,
         woody_pct: base.woody_pct * live,
-    })
+    }
+}
+
+/// [`scaled_moisture`] as the kernel takes a member's moistures.
+pub fn moisture_with_factors(base: &FuelMoisture, dead: f64, live: f64) -> MemberMoisture32 {
+    MemberMoisture32::from_pct(&scaled_moisture(base, dead, live))
 }
 
 /// What a forecast on a landscape adds to a [`crate::ensemble::forecast::ForecastConfig`] (whose

@@ -127,14 +127,7 @@ impl LandscapeSetup {
     /// The moisture forecast, % (see [`LandscapeSetup::moisture_forecast_factor`]).
     pub fn forecast_moisture(&self) -> FuelMoisture {
         let (d, l) = self.moisture_forecast_factor;
-        let m = &self.moisture;
-        FuelMoisture {
-            m1h_pct: m.m1h_pct * d,
-            m10h_pct: m.m10h_pct * d,
-            m100h_pct: m.m100h_pct * d,
-            herb_pct: m.herb_pct * l,
-            woody_pct: m.woody_pct * l,
-        }
+        crate::ensemble::landscape_forecast::scaled_moisture(&self.moisture, d, l)
     }
 
     /// The loop's (0, 0) in the landscape's CRS: its south-west corner.
