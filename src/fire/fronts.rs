@@ -283,7 +283,11 @@ fn grown_without_overlay(moved: &[Vec<Point>], before: &Polygon) -> Option<Vec<V
     for (i, r) in rings.iter().enumerate() {
         let half = 0.5 * longest(r);
         for (j, index) in indexes.iter().enumerate() {
-            if i != j && r.iter().any(|&q| index.nearest(q).is_none_or(|n| n.distance_m <= half)) {
+            // an empty index, or a vertex that is not finite, also sends the step to the overlay
+            if i != j
+                && (index.is_empty()
+                    || r.iter().any(|&q| !q.x.is_finite() || !q.y.is_finite() || index.any_within(q, half)))
+            {
                 return None;
             }
         }

@@ -95,6 +95,30 @@ impl Aabb {
         Some((t0, t1))
     }
 
+    /// [`Self::line_interval`] given `inv` = (1/d.x, 1/d.y), for many boxes against one line:
+    /// the same arithmetic without two divisions per box.
+    pub fn line_interval_inv(&self, o: Point, d: Vector, inv: Vector, lo: f64, hi: f64) -> Option<(f64, f64)> {
+        let (mut t0, mut t1) = (lo, hi);
+        for k in 0..2 {
+            if d[k] == 0.0 {
+                if o[k] < self.min[k] || o[k] > self.max[k] {
+                    return None;
+                }
+            } else {
+                let (mut a, mut b) = ((self.min[k] - o[k]) * inv[k], (self.max[k] - o[k]) * inv[k]);
+                if a > b {
+                    std::mem::swap(&mut a, &mut b);
+                }
+                t0 = t0.max(a);
+                t1 = t1.min(b);
+                if t0 > t1 {
+                    return None;
+                }
+            }
+        }
+        Some((t0, t1))
+    }
+
     /// Clip segment a→b to the box (Liang–Barsky). Returns the parameters (t0, t1) of the part
     /// inside, if any.
     pub fn clip_segment(&self, a: Point, b: Point) -> Option<(f64, f64)> {

@@ -62,6 +62,9 @@ pub struct LineHit {
 #[derive(Debug, Clone)]
 pub struct SegmentIndex {
     segs: Vec<(Point, Point)>,
+    /// Length of each segment (the line query's parallel test needs it for every segment it
+    /// meets, a square root each time).
+    seg_len: Vec<f64>,
     nodes: Vec<Node>,
     root: u32,
 }
@@ -89,7 +92,8 @@ impl SegmentIndex {
             .collect();
         let mut nodes = Vec::with_capacity(2 * segs.len().div_ceil(LEAF_SIZE));
         let root = if segs.is_empty() { 0 } else { build(&segs, &mut nodes) };
-        SegmentIndex { segs, nodes, root }
+        let seg_len = segs.iter().map(|(a, b)| (b - a).norm()).collect();
+        SegmentIndex { segs, seg_len, nodes, root }
     }
 
     /// Number of indexed segments.
@@ -109,8 +113,7 @@ impl SegmentIndex {
         }
         let mut best_d2 = f64::INFINITY;
         let mut best: Option<(Point, usize)> = None;
-        let mut stack: Vec<u32> = Vec::with_capacity(64);
-        stack.push(self.root);
+        let mut stack = NodeStack::new(self.root);
         while let Some(ni) = stack.pop() {
             let node = &self.nodes[ni as usize];
             if node.bbox.dist2(p) >= best_d2 && best.is_some() {
@@ -145,6 +148,39 @@ impl SegmentIndex {
         best.map(|(point, segment)| Nearest { distance_m: best_d2.sqrt(), point, segment })
     }
 
+    /// True when some segment passes within `radius_m` of `p` (distance ≤ `radius_m`). The
+    /// same answer as `nearest(p)`'s distance compared with the radius, but it stops at the
+    /// first segment close enough and never opens a box farther away: a far point costs one
+    /// box test. False for an empty index or a non-finite `p`.
+    pub fn any_within(&self, p: Point, radius_m: f64) -> bool {
+        if self.nodes.is_empty() || !(p.x.is_finite() && p.y.is_finite()) || !(radius_m >= 0.0) {
+            return false;
+        }
+        let r2 = radius_m * radius_m;
+        let mut stack = NodeStack::new(self.root);
+        while let Some(ni) = stack.pop() {
+            let node = &self.nodes[ni as usize];
+            if node.bbox.dist2(p) > r2 {
+                continue;
+            }
+            match node.kind {
+                Kind::Leaf(start, count) => {
+                    for pos in start as usize..(start + count) as usize {
+                        let (a, b) = self.segs[pos];
+                        if (p - closest_on_segment(p, a, b)).norm_squared().sqrt() <= radius_m {
+                            return true;
+                        }
+                    }
+                }
+                Kind::Inner(l, r) => {
+                    stack.push(l);
+                    stack.push(r);
+                }
+            }
+        }
+        false
+    }
+
     /// The crossing of the infinite line `origin + t·dir` with the segments that has the least
     /// |t| (both directions along the line). `dir` must be a unit vector for |t| to be metres.
     /// A segment lying on the line counts at its point nearest to `origin`. `None` when the
@@ -158,8 +194,11 @@ impl SegmentIndex {
         }
         let mut best_abs = f64::INFINITY;
         let mut best: Option<LineHit> = None;
-        let mut stack: Vec<(u32, f64)> = Vec::with_capacity(64);
-        stack.push((self.root, 0.0));
+        let mut stack = NodeStack::new((self.root, 0.0));
+        // per query, not per box or segment: the inverse direction of the slab tests and the
+        // direction's length
+        let inv = Vector::new(1.0 / dir.x, 1.0 / dir.y);
+        let dir_len = dir.norm();
         while let Some((ni, lower)) = stack.pop() {
             if lower > best_abs {
                 continue;
@@ -169,7 +208,7 @@ impl SegmentIndex {
                 Kind::Leaf(start, count) => {
                     for pos in start as usize..(start + count) as usize {
                         let (a, b) = self.segs[pos];
-                        if let Some((t, q)) = line_segment_hit(origin, dir, a, b) {
+                        if let Some((t, q)) = line_segment_hit_with(origin, dir, dir_len, a, b, self.seg_len[pos]) {
                             if t.abs() < best_abs {
                                 best_abs = t.abs();
                                 best = Some(LineHit { t_m: t, point: q, segment: pos });
@@ -181,7 +220,7 @@ impl SegmentIndex {
                     let mut kids: [(u32, f64); 2] = [(l, f64::INFINITY), (r, f64::INFINITY)];
                     for kid in kids.iter_mut() {
                         let bb = &self.nodes[kid.0 as usize].bbox;
-                        if let Some((t0, t1)) = bb.line_interval(origin, dir, -best_abs, best_abs) {
+                        if let Some((t0, t1)) = bb.line_interval_inv(origin, dir, inv, -best_abs, best_abs) {
                             kid.1 = if t0 <= 0.0 && t1 >= 0.0 { 0.0 } else { t0.abs().min(t1.abs()) };
                         }
                     }
@@ -195,6 +234,43 @@ impl SegmentIndex {
             }
         }
         best
+    }
+}
+
+/// The depth-first stack of a query, on the call's stack frame: a query runs thousands of
+/// times per step, and a heap stack per query cost more than the search. The tree pairs nodes
+/// level by level, so its depth is at most log2 of the node count (< 32 for `u32` indices) and
+/// a walk holds at most depth + 1 entries; the spill vector is there only so that no bound is
+/// trusted blindly.
+struct NodeStack<T: Copy> {
+    inline: [T; 64],
+    len: usize,
+    spill: Vec<T>,
+}
+
+impl<T: Copy> NodeStack<T> {
+    fn new(first: T) -> Self {
+        NodeStack { inline: [first; 64], len: 1, spill: Vec::new() }
+    }
+
+    fn push(&mut self, v: T) {
+        if self.len < self.inline.len() {
+            self.inline[self.len] = v;
+            self.len += 1;
+        } else {
+            self.spill.push(v);
+        }
+    }
+
+    fn pop(&mut self) -> Option<T> {
+        if let Some(v) = self.spill.pop() {
+            return Some(v);
+        }
+        if self.len == 0 {
+            return None;
+        }
+        self.len -= 1;
+        Some(self.inline[self.len])
     }
 }
 
@@ -241,18 +317,25 @@ fn cross(u: Vector, v: Vector) -> f64 {
     u.x * v.y - u.y * v.x
 }
 
-/// Crossing of the line `o + t·d` with segment [a, b]: (t, point). The segment parameter gets
-/// a tolerance of a few ulps so a line through a shared vertex is not missed by rounding.
+/// The brute-force reference of the tests: [`line_segment_hit_with`] computing the lengths.
+#[cfg(test)]
 fn line_segment_hit(o: Point, d: Vector, a: Point, b: Point) -> Option<(f64, Point)> {
+    line_segment_hit_with(o, d, d.norm(), a, b, (b - a).norm())
+}
+
+/// Crossing of the line `o + t·d` with segment [a, b]: (t, point), given `d_len` = |d| and
+/// `e_len` = |b − a| (computed once per query and once per segment). The segment parameter gets
+/// a tolerance of a few ulps so a line through a shared vertex is not missed by rounding.
+fn line_segment_hit_with(o: Point, d: Vector, d_len: f64, a: Point, b: Point, e_len: f64) -> Option<(f64, Point)> {
     const S_TOL: f64 = 1e-12;
     let e = b - a;
     let denom = cross(d, e);
     let w = a - o;
-    let scale = d.norm() * e.norm();
+    let scale = d_len * e_len;
     if denom.abs() <= 1e-14 * scale || scale == 0.0 {
         // Parallel (or a degenerate segment): a hit only if the segment lies on the line.
         let off = cross(d, w);
-        if off.abs() > 1e-9 * d.norm() * (w.norm() + 1.0) {
+        if off.abs() > 1e-9 * d_len * (w.norm() + 1.0) {
             return None;
         }
         let dn2 = d.norm_squared();
@@ -316,6 +399,39 @@ mod tests {
             let want = brute_nearest(p, &ring);
             assert!((got - want).abs() < 1e-9, "k={k}: {got} vs {want}");
         }
+    }
+
+    /// `any_within` is `nearest`'s distance against the radius, on both sides of the boundary
+    /// (radii just under and at the nearest distance) and for far and non-finite queries.
+    #[test]
+    fn any_within_agrees_with_nearest() {
+        let ring = star(997);
+        let idx = SegmentIndex::from_ring(&ring);
+        for k in 0..300 {
+            let a = k as f64 * 0.53;
+            let r = (k as f64 * 11.9) % 2600.0;
+            let p = pt(10_000.0 + r * a.cos(), 10_000.0 + r * a.sin());
+            let d = idx.nearest(p).unwrap().distance_m;
+            for radius in [0.0, 0.5 * d, d * (1.0 - 1e-9), d, d * (1.0 + 1e-9), 2.0 * d + 10.0] {
+                assert_eq!(idx.any_within(p, radius), d <= radius, "k={k} radius={radius} d={d}");
+            }
+        }
+        assert!(!idx.any_within(pt(f64::NAN, 0.0), 1e9));
+        assert!(!idx.any_within(pt(10_000.0, 10_000.0), f64::NAN));
+        assert!(!SegmentIndex::from_ring(&[]).any_within(pt(0.0, 0.0), 1e9));
+    }
+
+    /// The query stack spills to the heap past its inline part and still pops in order.
+    #[test]
+    fn node_stack_spills_and_keeps_order() {
+        let mut s = NodeStack::new(0u32);
+        for v in 1..200u32 {
+            s.push(v);
+        }
+        for v in (0..200u32).rev() {
+            assert_eq!(s.pop(), Some(v));
+        }
+        assert_eq!(s.pop(), None);
     }
 
     #[test]
