@@ -41,11 +41,13 @@ pub fn self_intersections(ring: &[Point], stop_at_first: bool) -> SelfIntersecti
             [a.x.min(b.x), a.x.max(b.x), a.y.min(b.y), a.y.max(b.y)]
         })
         .collect();
-    let mut order: Vec<u32> = (0..n as u32).collect();
-    order.sort_unstable_by(|&i, &j| ext[i as usize][0].total_cmp(&ext[j as usize][0]).then(i.cmp(&j)));
+    // sort (xmin, edge) pairs: the key beside the index, not looked up through `ext` at
+    // every comparison (the sort is a large part of a step's cost)
+    let mut keyed: Vec<(f64, u32)> = ext.iter().zip(0..n as u32).map(|(e, i)| (e[0], i)).collect();
+    keyed.sort_unstable_by(|p, q| p.0.total_cmp(&q.0).then(p.1.cmp(&q.1)));
     let mut active: Vec<u32> = Vec::new();
     let mut found = Vec::new();
-    for &iu in &order {
+    for &(_, iu) in &keyed {
         let i = iu as usize;
         let e = ext[i];
         active.retain(|&j| ext[j as usize][1] >= e[0]);
