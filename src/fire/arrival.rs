@@ -2,25 +2,39 @@
 //!
 //! After every step the burned polygons are scan-converted (a cell is covered when its centre is
 //! inside an outer ring and inside none of that polygon's holes); a cell not covered before gets
-//! the step's end time. The time is therefore late by at most one step.
+//! the step's end time. The time is therefore late by at most one step. Each row remembers the
+//! runs of cells that already have a time, so a step visits only the cells not yet burned.
 
 use crate::fire::fronts::Fronts;
 use crate::geometry::grid::rasterize;
-use crate::geometry::ring::contains_point;
 use crate::landscape::LandscapeGrid;
-use crate::math::pt;
 
 /// Arrival times, min, row-major with row 0 north (the landscape's order); NaN: not burned.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct ArrivalGrid {
     pub grid: LandscapeGrid,
-    pub t_min: Vec<f32>,
+    t_min: Vec<f32>,
+    /// Per row, sorted disjoint column runs `[start, end)` of cells that already have a time:
+    /// a step's scan skips them, so it costs the cells the front newly covers (and the holes),
+    /// not the whole burned area again.
+    known: Vec<Vec<(u32, u32)>>,
+}
+
+impl PartialEq for ArrivalGrid {
+    fn eq(&self, other: &Self) -> bool {
+        self.grid == other.grid && self.t_min == other.t_min
+    }
 }
 
 impl ArrivalGrid {
     /// Nothing burned yet.
     pub fn new(grid: LandscapeGrid) -> Self {
-        Self { grid, t_min: vec![f32::NAN; grid.len()] }
+        Self { grid, t_min: vec![f32::NAN; grid.len()], known: vec![Vec::new(); grid.nrows] }
+    }
+
+    /// Arrival times, min, row-major with row 0 north; NaN where not burned.
+    pub fn t_min(&self) -> &[f32] {
+        &self.t_min
     }
 
     /// Give every cell the fronts cover and no earlier step did the time `fronts.t_min`.
@@ -29,20 +43,61 @@ impl ArrivalGrid {
         let (ncols, nrows) = (self.grid.ncols, self.grid.nrows);
         let t = fronts.t_min as f32;
         for poly in &fronts.polygons {
+            // the holes' cells, as spans (row from the south, start, end), sorted: a hole's
+            // cells stay without a time and are met again every step, so a point-in-ring test
+            // per cell would cost the hole's vertex count each time
+            let mut hole_spans: Vec<(usize, usize, usize)> = Vec::new();
+            for h in &poly.holes {
+                rasterize(h, &spec, |r, a, b| hole_spans.push((r, a, b)));
+            }
+            hole_spans.sort_unstable();
             let t_min = &mut self.t_min;
+            let known = &mut self.known;
             rasterize(&poly.outer, &spec, |row_south, c0, c1| {
                 let row = nrows - 1 - row_south;
-                for col in c0..c1 {
-                    let i = row * ncols + col;
-                    if t_min[i].is_nan() {
-                        let (x, y) = (
-                            spec.x0_m + (col as f64 + 0.5) * spec.cell_m,
-                            spec.y0_m + (row_south as f64 + 0.5) * spec.cell_m,
-                        );
-                        if !poly.holes.iter().any(|h| contains_point(h, pt(x, y))) {
-                            t_min[i] = t;
+                let holes_here = {
+                    let lo = hole_spans.partition_point(|s| s.0 < row_south);
+                    let hi = hole_spans.partition_point(|s| s.0 <= row_south);
+                    &hole_spans[lo..hi]
+                };
+                let Some(runs) = known.get_mut(row) else {
+                    return;
+                };
+                let old = runs.len();
+                let mut k = runs.partition_point(|r| r.1 as usize <= c0);
+                let mut col = c0;
+                while col < c1 {
+                    if k < old && runs[k].0 as usize <= col {
+                        col = col.max(runs[k].1 as usize);
+                        k += 1;
+                        continue;
+                    }
+                    // a gap: no cell of it has a time yet
+                    let gap_end = if k < old { (runs[k].0 as usize).min(c1) } else { c1 };
+                    let mut run_start: Option<usize> = None;
+                    for c in col..gap_end {
+                        if !holes_here.iter().any(|&(_, a, b)| a <= c && c < b) {
+                            t_min[row * ncols + c] = t;
+                            run_start.get_or_insert(c);
+                        } else if let Some(s) = run_start.take() {
+                            runs.push((s as u32, c as u32));
                         }
                     }
+                    if let Some(s) = run_start {
+                        runs.push((s as u32, gap_end as u32));
+                    }
+                    col = gap_end;
+                }
+                if runs.len() > old {
+                    runs.sort_unstable();
+                    let mut merged: Vec<(u32, u32)> = Vec::with_capacity(runs.len());
+                    for &r in runs.iter() {
+                        match merged.last_mut() {
+                            Some(last) if r.0 <= last.1 => last.1 = last.1.max(r.1),
+                            _ => merged.push(r),
+                        }
+                    }
+                    *runs = merged;
                 }
             });
         }
@@ -58,6 +113,50 @@ impl ArrivalGrid {
 mod tests {
     use super::*;
     use crate::geometry::polygon::Polygon;
+    use crate::math::pt;
+
+    /// The remembered runs skip only cells that have a time: on fronts that grow, merge and
+    /// keep holes (an island that shrinks and burns out, two fires meeting) the grid is what
+    /// a scan of every cell of every front gives.
+    #[test]
+    fn runs_give_the_full_scan() {
+        use crate::geometry::{contains_point, regular_polygon};
+        let grid = LandscapeGrid { ncols: 60, nrows: 50, x_min_m: 1000.0, y_min_m: 2000.0, cell_m: 10.0 };
+        let mut fast = ArrivalGrid::new(grid);
+        let mut full = vec![f32::NAN; grid.len()];
+        let spec = grid.grid_spec();
+        for step in 1..40 {
+            let t = step as f64;
+            let r = 20.0 + 6.0 * t;
+            let mut island = regular_polygon(pt(1300.0, 2250.0), (60.0 - 2.0 * t).max(0.0), 23);
+            island.reverse();
+            let mut polygons = vec![Polygon {
+                outer: regular_polygon(pt(1250.0, 2230.0), r, 57),
+                holes: if t < 30.0 { vec![island] } else { vec![] },
+            }];
+            if t < 20.0 {
+                polygons.push(Polygon { outer: regular_polygon(pt(1520.0, 2300.0), 3.0 * t, 31), holes: vec![] });
+            }
+            let fronts = Fronts { polygons, t_min: t };
+            fast.record(&fronts);
+            for row_south in 0..grid.nrows {
+                for col in 0..grid.ncols {
+                    let i = (grid.nrows - 1 - row_south) * grid.ncols + col;
+                    let c = pt(spec.x0_m + (col as f64 + 0.5) * 10.0, spec.y0_m + (row_south as f64 + 0.5) * 10.0);
+                    let covered = fronts
+                        .polygons
+                        .iter()
+                        .any(|p| contains_point(&p.outer, c) && !p.holes.iter().any(|h| contains_point(h, c)));
+                    if full[i].is_nan() && covered {
+                        full[i] = t as f32;
+                    }
+                }
+            }
+            let same = fast.t_min().iter().zip(&full).all(|(a, b)| a == b || (a.is_nan() && b.is_nan()));
+            assert!(same, "step {step}");
+        }
+        assert!(fast.burned_cells() > 1000);
+    }
 
     #[test]
     fn holes_stay_unburned() {
