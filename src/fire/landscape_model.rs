@@ -105,7 +105,106 @@ pub struct LandscapeFire<'a> {
     period: usize,
     wind_period: usize,
     beds: HashMap<u16, FireBehavior>,
-    cache: HashMap<usize, GroundEllipse>,
+    /// Per cell: can it burn (its fuel model, barriers). Asked for every cell a move crosses,
+    /// so it is a table, not two hash lookups.
+    burnable_cells: Vec<bool>,
+    cache: CellCache,
+    /// The behaviour of cells by their layers, in this weather period, while the wind is the
+    /// same everywhere: cells with the same layers burn alike, and on real landscapes many
+    /// cells share them (a flat stand of one fuel model is one evaluation, not thousands).
+    by_layers: HashMap<LayersKey, CellFire, std::hash::BuildHasherDefault<KeyHasher>>,
+}
+
+/// A multiply-rotate hasher for [`LayersKey`] (the std hasher resists crafted keys, which a
+/// landscape cannot send, at several times the cost of the lookup it serves).
+#[derive(Debug, Default, Clone, Copy)]
+struct KeyHasher(u64);
+
+impl std::hash::Hasher for KeyHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(b as u64);
+        }
+    }
+    fn write_u16(&mut self, v: u16) {
+        self.write_u64(v as u64);
+    }
+    fn write_u32(&mut self, v: u32) {
+        self.write_u64(v as u64);
+    }
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+    fn write_usize(&mut self, v: usize) {
+        self.write_u64(v as u64);
+    }
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
+
+/// What a cell's behaviour depends on besides the weather: its layers, elevation aside (the
+/// float layers by their bits, so that equal keys are equal inputs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+struct LayersKey {
+    fuel_model: u16,
+    bits: [u32; 6],
+}
+
+impl LayersKey {
+    fn of(c: &CellLayers) -> Self {
+        LayersKey {
+            fuel_model: c.fuel_model,
+            bits: [
+                c.slope_pct.to_bits(),
+                c.aspect_deg.to_bits(),
+                c.canopy_cover_pct.to_bits(),
+                c.canopy_height_m.to_bits(),
+                c.canopy_base_height_m.to_bits(),
+                c.canopy_bulk_density_kg_per_m3.to_bits(),
+            ],
+        }
+    }
+}
+
+/// The ground ellipses evaluated in this weather period, by cell: a dense slot per cell (the
+/// vertices ask many times per step, a hash lookup each cost more than the answer) and the
+/// list of filled cells, so that a new period clears only those.
+#[derive(Debug, Clone, Default)]
+struct CellCache {
+    slot: Vec<u32>,
+    filled: Vec<(usize, GroundEllipse)>,
+}
+
+impl CellCache {
+    const EMPTY: u32 = u32::MAX;
+
+    fn new(cells: usize) -> Self {
+        CellCache { slot: vec![Self::EMPTY; cells], filled: Vec::new() }
+    }
+
+    fn get(&self, index: usize) -> Option<&GroundEllipse> {
+        match self.slot.get(index) {
+            Some(&k) if k != Self::EMPTY => self.filled.get(k as usize).map(|(_, g)| g),
+            _ => None,
+        }
+    }
+
+    fn insert(&mut self, index: usize, g: GroundEllipse) {
+        // a landscape has far fewer than u32::MAX cells (the readers refuse larger ones); a
+        // cell past the table is simply not cached
+        if index < self.slot.len() && self.filled.len() < Self::EMPTY as usize {
+            self.slot[index] = self.filled.len() as u32;
+            self.filled.push((index, g));
+        }
+    }
+
+    fn clear(&mut self) {
+        for &(i, _) in &self.filled {
+            self.slot[i] = Self::EMPTY;
+        }
+        self.filled.clear();
+    }
 }
 
 /// Wind from fields given in a frame of their own (the loop's: metres from the landscape's
@@ -143,9 +242,13 @@ pub fn crown_length_to_breadth(wind_20ft_m_per_s: f64, lb_max: f64) -> f64 {
 
 impl<'a> LandscapeFire<'a> {
     pub fn new(land: &'a Landscape, weather: &'a Weather, moisture: &'a MoistureTable, opt: LandscapeOptions) -> Self {
+        // the distinct codes first: a hash lookup per cell cost more than the rest of the setup
+        let mut seen = vec![false; 1 << 16];
         let mut fuels = HashMap::new();
         for &code in &land.fuel_model {
-            fuels.entry(code).or_insert_with(|| if code == 0 { None } else { lookup(&code.to_string()) });
+            if !std::mem::replace(&mut seen[code as usize], true) {
+                fuels.insert(code, if code == 0 { None } else { lookup(&code.to_string()) });
+            }
         }
         Self {
             land,
@@ -159,8 +262,31 @@ impl<'a> LandscapeFire<'a> {
             period: usize::MAX,
             wind_period: usize::MAX,
             beds: HashMap::new(),
-            cache: HashMap::new(),
+            burnable_cells: Vec::new(),
+            cache: CellCache::new(land.fuel_model.len()),
+            by_layers: HashMap::default(),
         }
+        .with_burnable_cells()
+    }
+
+    /// Fill the table of burnable cells from the fuel models and barriers.
+    fn with_burnable_cells(mut self) -> Self {
+        self.refresh_burnable_cells();
+        self
+    }
+
+    fn refresh_burnable_cells(&mut self) {
+        let mut by_code = vec![false; 1 << 16];
+        for (&code, fuel) in &self.fuels {
+            by_code[code as usize] = matches!(fuel, Some(Fuel::Burnable(_)));
+        }
+        let mut cells: Vec<bool> = self.land.fuel_model.iter().map(|&code| by_code[code as usize]).collect();
+        for &i in &self.blocked {
+            if let Some(c) = cells.get_mut(i) {
+                *c = false;
+            }
+        }
+        self.burnable_cells = cells;
     }
 
     /// Custom fuel models (a scenario file's), for the codes of the landscape they number; they
@@ -172,6 +298,7 @@ impl<'a> LandscapeFire<'a> {
             }
         }
         self.period = usize::MAX;
+        self.refresh_burnable_cells();
         self
     }
 
@@ -186,12 +313,15 @@ impl<'a> LandscapeFire<'a> {
     pub fn set_field_wind(&mut self, wind: FieldWind) {
         self.field_wind = Some(wind);
         self.cache.clear();
+        self.by_layers.clear();
     }
 
     /// Make these cells non-burnable (barriers).
     pub fn block_cells(&mut self, cells: impl IntoIterator<Item = usize>) {
         self.blocked.extend(cells);
+        self.refresh_burnable_cells();
         self.cache.clear();
+        self.by_layers.clear();
     }
 
     /// True when fuel code `code` is a burnable model.
@@ -201,8 +331,7 @@ impl<'a> LandscapeFire<'a> {
 
     /// True when cell `index` can burn (a burnable fuel model, not behind a barrier).
     pub fn burnable(&self, index: usize) -> bool {
-        !self.blocked.contains(&index)
-            && matches!(self.fuels.get(&self.land.fuel_model[index]), Some(Some(Fuel::Burnable(_))))
+        self.burnable_cells.get(index).copied().unwrap_or(false)
     }
 
     /// Build the fuel beds for the period in force at `t_min` (once per period).
@@ -212,12 +341,14 @@ impl<'a> LandscapeFire<'a> {
         if q != self.wind_period {
             self.wind_period = q;
             self.cache.clear();
+            self.by_layers.clear();
         }
         if p == self.period {
             return;
         }
         self.period = p;
         self.cache.clear();
+        self.by_layers.clear();
         self.beds.clear();
         let period_moisture = self.weather.periods.get(p).and_then(|w| w.moisture);
         for (&code, fuel) in &self.fuels {
@@ -260,6 +391,22 @@ impl<'a> LandscapeFire<'a> {
             return None;
         }
         let c = self.land.cell(index);
+        // the wind is one value for the whole landscape unless fields or grids give it
+        let uniform_wind = self.field_wind.is_none() && self.gridded.is_none();
+        if uniform_wind {
+            if let Some(f) = self.by_layers.get(&LayersKey::of(&c)) {
+                return Some(*f);
+            }
+        }
+        let f = self.evaluate_cell(index, &c, t_min)?;
+        if uniform_wind {
+            self.by_layers.insert(LayersKey::of(&c), f);
+        }
+        Some(f)
+    }
+
+    /// [`Self::cell_behavior`] without the caches.
+    fn evaluate_cell(&self, index: usize, c: &CellLayers, t_min: f64) -> Option<CellFire> {
         let fb = self.beds.get(&c.fuel_model)?;
         let w = self.weather.periods.get(self.period)?;
         let (x, y) = {
@@ -270,7 +417,7 @@ impl<'a> LandscapeFire<'a> {
             Some(f) => f.at(x, y, t_min),
             None => self.gridded.and_then(|g| g.wind_at(x, y, t_min)).unwrap_or((w.wind_20ft_m_per_s, w.wind_from_deg)),
         };
-        let stand = self.stand(&c);
+        let stand = self.stand(c);
         let slope = if c.slope_pct.is_finite() { c.slope_pct.max(0.0) as f64 } else { 0.0 };
         let aspect = if c.aspect_deg.is_finite() { c.aspect_deg as f64 } else { 0.0 };
         let wind = if self.opt.wind_is_midflame {
@@ -334,7 +481,7 @@ impl SpreadModel for LandscapeFire<'_> {
         let Some(index) = self.land.grid.index(x_m, y_m) else {
             return STILL;
         };
-        if let Some(g) = self.cache.get(&index) {
+        if let Some(g) = self.cache.get(index) {
             return *g;
         }
         let g = match self.cell_behavior(index, t_min) {
@@ -450,6 +597,46 @@ mod tests {
         assert!((g.heading.1 - 1.0).abs() < 1e-9, "{:?}", g.heading);
         let head = g.spread_rate(-1.0, 0.0);
         assert!((head.y - b.surface.ros_head_m_per_min).abs() < 1e-9);
+    }
+
+    /// The caches (by cell, by layers) give what an evaluation of each cell without them
+    /// gives, on the demo landscape (hills, a lake, canopy, a fuel mosaic) and across a
+    /// weather change; with winds from fields the layer cache is not used (the wind varies
+    /// from cell to cell).
+    #[test]
+    fn caches_give_the_uncached_behaviour() {
+        let land = Landscape::demo();
+        let weather = Weather::constant(6.0, 250.0);
+        let m = moisture();
+        let mut f = LandscapeFire::new(&land, &weather, &m, LandscapeOptions::default());
+        let n = land.fuel_model.len();
+        let mut evaluated = 0;
+        for pass in 0..2 {
+            for i in (0..n).step_by(7) {
+                let got = f.cell_behavior(i, 10.0);
+                let want = if f.burnable(i) { f.evaluate_cell(i, &land.cell(i), 10.0) } else { None };
+                assert_eq!(got, want, "pass {pass}, cell {i}");
+                evaluated += usize::from(want.is_some());
+            }
+        }
+        assert!(evaluated > 1000, "{evaluated}");
+        assert!(f.by_layers.len() < n / 7, "cells with equal layers share an entry: {}", f.by_layers.len());
+        // a uniform landscape is one evaluation however many cells burn
+        let flat = Landscape::uniform(grid(), 102, 0.0, 0.0);
+        let mut g = LandscapeFire::new(&flat, &weather, &m, LandscapeOptions::default());
+        for i in 0..flat.fuel_model.len() {
+            g.cell_behavior(i, 0.0);
+        }
+        assert_eq!(g.by_layers.len(), 1);
+        // winds from fields: no layer cache
+        let speed: std::sync::Arc<dyn crate::field::Field> = std::sync::Arc::new(crate::field::Uniform(3.0));
+        let toward: std::sync::Arc<dyn crate::field::Field> = std::sync::Arc::new(crate::field::Uniform(1.0));
+        g.set_field_wind(FieldWind { speed_m_per_s: speed, toward_rad: toward, origin: pt(0.0, 0.0) });
+        for i in 0..flat.fuel_model.len() {
+            let got = g.cell_behavior(i, 0.0);
+            assert_eq!(got, g.evaluate_cell(i, &flat.cell(i), 0.0));
+        }
+        assert!(g.by_layers.is_empty());
     }
 
     #[test]

@@ -240,7 +240,9 @@ fn fill_burnable(v: &mut [f32], derived: &[f32], fuel: &[u16]) {
 /// Fuel numbers from the decoded values: (codes with NODATA as 0, NODATA cells, unknown codes
 /// with their cell counts). A value that is not a whole number in [0, 65535] is unknown.
 fn fuel_codes(values: &[f32]) -> (Vec<u16>, usize, BTreeMap<String, usize>) {
-    let mut known: BTreeMap<u16, bool> = BTreeMap::new();
+    // per code: 0 not yet seen, 1 a known model (or 0, no fuel), 2 unknown (a table, not a
+    // map: it is asked once per cell)
+    let mut known = vec![0u8; 1 << 16];
     let mut unknown: BTreeMap<String, usize> = BTreeMap::new();
     let mut nodata = 0;
     let codes = values
@@ -255,10 +257,11 @@ fn fuel_codes(values: &[f32]) -> (Vec<u16>, usize, BTreeMap<String, usize>) {
                 return 0;
             }
             let code = v as u16;
-            let ok = *known
-                .entry(code)
-                .or_insert_with(|| code == 0 || crate::behave::fuel_models::lookup(&code.to_string()).is_some());
-            if !ok {
+            if known[code as usize] == 0 {
+                let ok = code == 0 || crate::behave::fuel_models::lookup(&code.to_string()).is_some();
+                known[code as usize] = if ok { 1 } else { 2 };
+            }
+            if known[code as usize] == 2 {
                 *unknown.entry(code.to_string()).or_default() += 1;
             }
             code
