@@ -61,6 +61,49 @@ pub fn noise_speed(noise: Option<&NoiseLattice>, m: u32, q: [f32; 2]) -> f32 {
     }
 }
 
+/// The lattice's three values at q, as `noise_factor`, `noise_dir` and `noise_speed` give them
+/// (1, 0, 1 where a channel is absent or the lattice is off), with the cell and weights found
+/// once: the same arithmetic per channel as [`lattice_value`], so the same values to the bit.
+#[inline]
+pub fn noise_values(noise: Option<&NoiseLattice>, m: u32, q: [f32; 2]) -> NoiseValues {
+    let Some(n) = noise else {
+        return NoiseValues { factor: 1.0, dir_rad: 0.0, speed: 1.0 };
+    };
+    let (base, stride, nx, tx, ty) = lattice_cell(n, m, q);
+    let value = |ch: u32| {
+        let at = |k: u32| n.factors[k as usize];
+        let b = base + ch;
+        let lo = at(b) * (1.0 - tx) + at(b + stride) * tx;
+        let hi = at(b + nx * stride) * (1.0 - tx) + at(b + (nx + 1) * stride) * tx;
+        lo * (1.0 - ty) + hi * ty
+    };
+    NoiseValues {
+        factor: value(0),
+        dir_rad: if n.channels >= 2 { value(1) } else { 0.0 },
+        speed: if n.channels == 3 { value(2) } else { 1.0 },
+    }
+}
+
+/// Channels of the noise lattice at one point (see [`noise_values`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NoiseValues {
+    pub factor: f32,
+    pub dir_rad: f32,
+    pub speed: f32,
+}
+
+/// Index of channel 0 at the lattice cell holding q, the channel stride, the row length and the
+/// bilinear weights.
+#[inline]
+fn lattice_cell(n: &NoiseLattice, m: u32, q: [f32; 2]) -> (u32, u32, u32, f32, f32) {
+    let (nx, ny) = (n.nx, n.ny);
+    let gx = ((q[0] - n.x0_m) / n.spacing_m).clamp(0.0, (nx - 1) as f32);
+    let gy = ((q[1] - n.y0_m) / n.spacing_m).clamp(0.0, (ny - 1) as f32);
+    let ix = (floor(gx) as u32).min(nx - 2);
+    let iy = (floor(gy) as u32).min(ny - 2);
+    (((m * nx * ny + iy * nx + ix) * n.channels), n.channels, nx, gx - ix as f32, gy - iy as f32)
+}
+
 /// `lattice_value` of the shader: bilinear value of member m's channel `ch` at q.
 #[inline]
 pub fn lattice_value(n: &NoiseLattice, m: u32, q: [f32; 2], ch: u32) -> f32 {
@@ -97,13 +140,14 @@ pub fn huygens_vertex(
 ) -> [f32; 2] {
     let f = sample_field(grid, q);
 
-    let ros = (f[0] * mp.ros_factor * noise_factor(noise, m, q)).max(0.0);
-    let u = (f[1] * noise_speed(noise, m, q) + mp.wind_speed_add_m_per_s).max(0.0);
+    let nv = noise_values(noise, m, q);
+    let ros = (f[0] * mp.ros_factor * nv.factor).max(0.0);
+    let u = (f[1] * nv.speed + mp.wind_speed_add_m_per_s).max(0.0);
     let mut s = f[2] * mp.dir_cos + f[3] * mp.dir_sin;
     let mut c = f[3] * mp.dir_cos - f[2] * mp.dir_sin;
     if params.noise_on >= 2 {
         // the lattice's local direction offset on top of the member's
-        let d = noise_dir(noise, m, q);
+        let d = nv.dir_rad;
         let (sd, cd) = (d.sin(), d.cos());
         (s, c) = (s * cd + c * sd, c * cd - s * sd);
     }
@@ -168,6 +212,28 @@ mod tests {
             row_stride: 0,
             member_base: 0,
         }
+    }
+
+    /// The three channels read at once are the per-channel reads, to the bit, for lattices of
+    /// one, two and three channels and points inside, on and past the lattice's edges.
+    #[test]
+    fn noise_values_are_the_channel_reads() {
+        for channels in 1..=3u32 {
+            let (nx, ny, members) = (5u32, 4u32, 3u32);
+            let factors: Vec<f32> =
+                (0..nx * ny * members * channels).map(|k| 0.5 + ((k * 37 % 101) as f32) / 67.0).collect();
+            let n = NoiseLattice { nx, ny, x0_m: -100.0, y0_m: 50.0, spacing_m: 250.0, channels, factors };
+            for m in 0..members {
+                for k in 0..200 {
+                    let q = [-400.0 + (k as f32) * 9.7, -100.0 + (k as f32 * 7.3) % 1200.0];
+                    let v = noise_values(Some(&n), m, q);
+                    assert_eq!(v.factor.to_bits(), noise_factor(Some(&n), m, q).to_bits());
+                    assert_eq!(v.dir_rad.to_bits(), noise_dir(Some(&n), m, q).to_bits());
+                    assert_eq!(v.speed.to_bits(), noise_speed(Some(&n), m, q).to_bits());
+                }
+            }
+        }
+        assert_eq!(noise_values(None, 0, [0.0, 0.0]), NoiseValues { factor: 1.0, dir_rad: 0.0, speed: 1.0 });
     }
 
     #[test]

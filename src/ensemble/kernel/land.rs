@@ -517,7 +517,7 @@ fn landscape_vertex_with(
     layers: &LandscapeLayers,
     bed_of: impl Fn(u32) -> Bed32,
 ) -> [f32; 2] {
-    use super::cpu::{floor, noise_dir, noise_factor, noise_speed, sample_field};
+    use super::cpu::{floor, noise_values, sample_field};
     let lp = &layers.params;
     let fx = floor((q[0] - lp.land_x0_m) / lp.land_cell_m);
     let fy = floor((q[1] - lp.land_y0_m) / lp.land_cell_m);
@@ -533,17 +533,18 @@ fn landscape_vertex_with(
         return q;
     }
     let f = sample_field(grid, q);
-    let u = (f[1] * noise_speed(noise, m, q) + mp.wind_speed_add_m_per_s).max(0.0);
+    let nv = noise_values(noise, m, q);
+    let u = (f[1] * nv.speed + mp.wind_speed_add_m_per_s).max(0.0);
     let mut s = f[2] * mp.dir_cos + f[3] * mp.dir_sin;
     let mut c = f[3] * mp.dir_cos - f[2] * mp.dir_sin;
     if params.noise_on >= 2 {
-        let d = noise_dir(noise, m, q);
+        let d = nv.dir_rad;
         let (sd, cd) = (d.sin(), d.cos());
         (s, c) = (s * cd + c * sd, c * cd - s * sd);
     }
     let up = [cell.upslope_sin, cell.upslope_cos];
     let fire = surface_fire(&bed, u * cell.waf, [s, c], cell.slope_tan, up, lp, params.lb_max);
-    let ros = (fire.ros_m_per_min * mp.ros_factor * noise_factor(noise, m, q)).max(0.0);
+    let ros = (fire.ros_m_per_min * mp.ros_factor * nv.factor).max(0.0);
     if !(ros > 0.0) {
         return q;
     }
