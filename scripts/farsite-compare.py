@@ -58,8 +58,10 @@ CASES = {
 RES = {
     "default": [],
     "fine": ["--distance-resolution-m", "15", "--omega-m", "15", "--max-spacing-m", "30", "--dt-s", "30"],
-    "coarse": ["--distance-resolution-m", "60", "--omega-m", "60", "--max-spacing-m", "120", "--dt-s", "120"],
-    "coarser": ["--distance-resolution-m", "90", "--omega-m", "90", "--max-spacing-m", "180", "--dt-s", "300"],
+    # the coarse ones keep the default longest step (600 s): the distance resolution sets
+    # their steps, as FARSITE's (a shorter cap only adds steps)
+    "coarse": ["--distance-resolution-m", "60", "--omega-m", "60", "--max-spacing-m", "120"],
+    "coarser": ["--distance-resolution-m", "90", "--omega-m", "90", "--max-spacing-m", "180"],
 }
 
 
