@@ -107,9 +107,6 @@ pub enum EstimatorChoice {
     Ensemble,
 }
 
-/// `--front-obs-error-m` on a landscape by default, m.
-const LANDSCAPE_FRONT_OBS_ERROR_M: f64 = 1.0;
-
 /// The ensemble's settings from the flags (None for `--estimator sws` with the paper or
 /// circulate planner, which have no ensemble and ignore its flags).
 fn ensemble_config(a: &MonitorArgs, dt_s: f64) -> Result<Option<SweConfig>> {
@@ -131,7 +128,7 @@ fn ensemble_config(a: &MonitorArgs, dt_s: f64) -> Result<Option<SweConfig>> {
         ));
     }
     let front_obs_error_m = a.front_obs_error_m.unwrap_or(if a.land.landscape.is_some() {
-        LANDSCAPE_FRONT_OBS_ERROR_M
+        firefront::mission::swe::LANDSCAPE_FRONT_OBS_ERROR_M
     } else {
         SweConfig::default().front_obs_error_m
     });
@@ -224,10 +221,8 @@ pub fn run(a: MonitorArgs) -> Result<()> {
     };
     let mut ensemble = ensemble_config(&a, s.time.dt_s)?;
     if let (Some(e), Some(_)) = (ensemble.as_mut(), &landscape) {
-        // no UAV measures R on a landscape: the members' spread of R comes from their
-        // moistures, not from R multipliers nothing would correct
-        e.prior.ros_log_std = 0.0;
-        e.prior.local_log_std = 0.0;
+        // (the front error is already resolved, with the landscape's default)
+        *e = e.on_landscape(Some(e.front_obs_error_m));
     }
     let out = prepare_out_dir(&a.out, "--out")?;
     let cfg = MonitorConfig {

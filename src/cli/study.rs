@@ -58,6 +58,10 @@ pub struct StudyArgs {
     /// Progress: auto (bar on a terminal, plain lines otherwise), lines, quiet.
     #[arg(long, value_enum, default_value_t = ProgressMode::Auto)]
     pub progress: ProgressMode,
+    /// Every run on a landscape (`--landscape FILE|demo` and `monitor --landscape`'s weather
+    /// flags) instead of the paper's fields: see docs/monitor-landscape.md.
+    #[command(flatten)]
+    pub land: super::monitor_landscape::LandscapeMonitorArgs,
 }
 
 /// Signals received (Ctrl-C, SIGTERM, SIGHUP).
@@ -154,11 +158,32 @@ pub fn run(a: StudyArgs) -> Result<()> {
         None => default_threads(),
     };
     super::check_threads(if a.threads.is_some() { "--threads" } else { "--threads (default)" }, threads)?;
+    if let Some(flag) = a.land.stray_flag() {
+        return Err(Error::usage(flag, "applies only to a study on a landscape (give --landscape FILE|demo)"));
+    }
+    if a.land.landscape.is_some() && a.scenario.is_some() {
+        return Err(Error::usage(
+            "--scenario",
+            "does not apply beside --landscape (the landscape, its weather flags and the study's flags set the runs)",
+        ));
+    }
     let mut scenario = super::load_scenario(a.scenario.as_deref())?;
     if let Some(m) = a.minutes {
         scenario.time.duration_min = m;
     }
     super::recheck(&scenario, &[("time.duration_min", "--minutes")])?;
+    let landscape = match a.land.landscape.as_deref() {
+        None => None,
+        Some(spec) => {
+            let run = super::monitor_landscape::setup(&a.land, spec, scenario)?;
+            for n in &run.notices {
+                eprintln!("notice: {n}");
+            }
+            scenario = run.scenario;
+            super::recheck(&scenario, &[])?;
+            Some(std::sync::Arc::new(run.setup))
+        }
+    };
     let minutes = scenario.time.duration_min;
     let (shard, shard_note) = match &a.shard {
         Some(s) => (Shard::parse(s).map_err(|m| Error::usage("--shard", m))?, None),
@@ -187,7 +212,7 @@ pub fn run(a: StudyArgs) -> Result<()> {
     })
     .map_err(|e| Error::Runtime(format!("cannot install the Ctrl-C handler: {e}")))?;
 
-    let opts = StudyOptions { plan, scenario, out: out.clone(), shard, threads, progress };
+    let opts = StudyOptions { plan, scenario, landscape, out: out.clone(), shard, threads, progress };
     let o = run_study(&opts, &STOP)?;
     let rate = if o.finished > 0 {
         format!("{:.2} runs/s", o.finished as f64 / o.wall_s.max(1e-9))

@@ -99,6 +99,23 @@ pub struct SweConfig {
     pub field_cell_m: f64,
 }
 
+/// σ of the seen fronts' offsets on a landscape by default, m (`--front-obs-error-m`; off on
+/// the paper's fields, see docs/assimilation.md).
+pub const LANDSCAPE_FRONT_OBS_ERROR_M: f64 = 1.0;
+
+impl SweConfig {
+    /// The settings on a landscape: no UAV measures R there, so the members' spread of R comes
+    /// from their moistures, not from R multipliers nothing would correct; and the seen fronts
+    /// teach the moistures (σ [`LANDSCAPE_FRONT_OBS_ERROR_M`] unless `front_obs_error_m` was
+    /// given). `monitor --landscape` and `study --landscape` both use it.
+    pub fn on_landscape(mut self, front_obs_error_m: Option<f64>) -> Self {
+        self.prior.ros_log_std = 0.0;
+        self.prior.local_log_std = 0.0;
+        self.front_obs_error_m = front_obs_error_m.unwrap_or(LANDSCAPE_FRONT_OBS_ERROR_M);
+        self
+    }
+}
+
 impl Default for SweConfig {
     fn default() -> Self {
         Self {

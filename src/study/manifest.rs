@@ -45,6 +45,87 @@ pub struct Manifest {
     pub input_fingerprints: Vec<(String, String)>,
     pub model_check: ModelCheck,
     pub scenario: Scenario,
+    /// The landscape the runs burn on (`study --landscape`); absent for the paper's fields (and
+    /// in every manifest written before landscapes could be studied).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub landscape: Option<LandscapeManifest>,
+}
+
+/// What a landscape study's runs burn on, besides the scenario (stored whole, in the
+/// landscape's frame): the landscape by content and the weather and moistures of the loop.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LandscapeManifest {
+    /// The landscape: `demo`, or its file or directory (absolute).
+    pub source: String,
+    /// FNV-1a 64 (hex) of the file's bytes (a directory: of its files' names and bytes, in
+    /// name order); `built-in` for the demo.
+    pub fingerprint: String,
+    /// The true wind at the weather's height, m/s, and where it blows FROM, degrees.
+    pub wind_m_per_s: f64,
+    pub wind_is_midflame: bool,
+    pub wind_from_deg: f64,
+    pub waf: Option<f64>,
+    /// The true moistures, %: 1 h, 10 h, 100 h, herbaceous, woody.
+    pub fuel_moisture_pct: [f64; 5],
+    pub moisture_log_std: f64,
+    /// The moisture forecast's (dead, live) factors on the true moistures.
+    pub moisture_forecast_factor: (f64, f64),
+    pub true_wind_log_std: f64,
+    pub true_wind_dir_std_deg: f64,
+}
+
+impl LandscapeManifest {
+    /// The manifest entry of a landscape loop's setup (reads the landscape's file(s) for the
+    /// fingerprint).
+    pub fn of(setup: &crate::mission::landscape::LandscapeSetup) -> Result<Self> {
+        let source = setup.source_path.clone();
+        let fingerprint = if source == "demo" && !Path::new(&source).exists() {
+            "built-in".to_string()
+        } else {
+            format!("{:016x}", fingerprint_path(Path::new(&source))?)
+        };
+        let m = &setup.moisture;
+        Ok(Self {
+            source,
+            fingerprint,
+            wind_m_per_s: setup.wind_m_per_s,
+            wind_is_midflame: setup.options.wind_is_midflame,
+            wind_from_deg: setup.wind_from_deg,
+            waf: setup.options.waf,
+            fuel_moisture_pct: [m.m1h_pct, m.m10h_pct, m.m100h_pct, m.herb_pct, m.woody_pct],
+            moisture_log_std: setup.moisture_log_std,
+            moisture_forecast_factor: setup.moisture_forecast_factor,
+            true_wind_log_std: setup.variability.log_std,
+            true_wind_dir_std_deg: setup.variability.dir_std_deg,
+        })
+    }
+}
+
+/// FNV-1a 64 of a file's bytes, or of a directory's files (names and bytes, in name order; one
+/// level: a LANDFIRE layer directory).
+fn fingerprint_path(p: &Path) -> Result<u64> {
+    if p.is_dir() {
+        let mut names: Vec<std::path::PathBuf> = std::fs::read_dir(p)
+            .map_err(|source| Error::Read { path: p.into(), source })?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|f| f.is_file())
+            .collect();
+        names.sort();
+        let mut all = Vec::new();
+        for f in names {
+            all.extend_from_slice(
+                f.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default().as_bytes(),
+            );
+            all.push(0);
+            all.extend_from_slice(
+                &fnv1a64(&std::fs::read(&f).map_err(|source| Error::Read { path: f.clone(), source })?).to_le_bytes(),
+            );
+        }
+        Ok(fnv1a64(&all))
+    } else {
+        Ok(fnv1a64(&std::fs::read(p).map_err(|source| Error::Read { path: p.into(), source })?))
+    }
 }
 
 /// A short run of the grid's first cell (run 0's seed, at most `MODEL_CHECK_MINUTES` simulated
@@ -73,7 +154,12 @@ impl ModelCheck {
 }
 
 impl Manifest {
-    pub fn new(plan: &StudyPlan, scenario: &Scenario, model_check: ModelCheck) -> Result<Self> {
+    pub fn new(
+        plan: &StudyPlan,
+        scenario: &Scenario,
+        landscape: Option<LandscapeManifest>,
+        model_check: ModelCheck,
+    ) -> Result<Self> {
         let r = &scenario.fields.raster;
         let mut input_fingerprints = Vec::new();
         for p in [&r.ros_path, &r.wind_speed_path, &r.wind_toward_deg_path].into_iter().flatten() {
@@ -94,6 +180,7 @@ impl Manifest {
             input_fingerprints,
             model_check,
             scenario: scenario.clone(),
+            landscape,
         })
     }
 
@@ -325,7 +412,8 @@ mod tests {
         let s = Scenario::paper();
         let mc = ModelCheck::from_values(10.0, [1.5, 2.25, 1.0 / 3.0]);
         assert_eq!(mc.values(), vec![1.5, 2.25, 1.0 / 3.0]);
-        let m = Manifest::new(&plan(), &s, mc.clone()).unwrap();
+        let m = Manifest::new(&plan(), &s, None, mc.clone()).unwrap();
+        assert!(!m.to_json().contains("landscape"), "a paper study's manifest is as before");
         let back: Manifest = serde_json::from_str(&m.to_json()).unwrap();
         assert!(back.differences(&m).is_empty());
         assert_eq!(back.plan().unwrap(), plan());
@@ -333,10 +421,37 @@ mod tests {
         p2.runs = 4;
         let mut s2 = s.clone();
         s2.fire.omega_m = 40.0;
-        let d = m.differences(&Manifest::new(&p2, &s2, mc).unwrap());
+        let d = m.differences(&Manifest::new(&p2, &s2, None, mc.clone()).unwrap());
         assert!(d.iter().any(|l| l.starts_with("runs: stored 3, now 4")), "{d:?}");
         assert!(d.iter().any(|l| l.starts_with("scenario.fire.omega_m")), "{d:?}");
         assert!(d.iter().any(|l| l.starts_with("total_runs")), "{d:?}");
+        // a landscape study differs from the paper's, and by its weather from another one
+        let dir = tempfile::tempdir().unwrap();
+        let f = dir.path().join("x.lcp");
+        std::fs::write(&f, b"not really a landscape").unwrap();
+        let lm = LandscapeManifest {
+            source: f.display().to_string(),
+            fingerprint: format!("{:016x}", fingerprint_path(&f).unwrap()),
+            wind_m_per_s: 6.0,
+            wind_is_midflame: false,
+            wind_from_deg: 270.0,
+            waf: None,
+            fuel_moisture_pct: [6.0, 7.0, 8.0, 60.0, 90.0],
+            moisture_log_std: 0.15,
+            moisture_forecast_factor: (1.0, 1.4),
+            true_wind_log_std: 0.2,
+            true_wind_dir_std_deg: 20.0,
+        };
+        let ml = Manifest::new(&plan(), &s, Some(lm.clone()), mc.clone()).unwrap();
+        let back: Manifest = serde_json::from_str(&ml.to_json()).unwrap();
+        assert!(back.differences(&ml).is_empty());
+        assert!(m.differences(&ml).iter().any(|l| l.starts_with("landscape")), "{:?}", m.differences(&ml));
+        let windier = LandscapeManifest { wind_m_per_s: 8.0, ..lm.clone() };
+        let d = ml.differences(&Manifest::new(&plan(), &s, Some(windier), mc.clone()).unwrap());
+        assert!(d.iter().any(|l| l.starts_with("landscape.wind_m_per_s")), "{d:?}");
+        // the file's content, not only its name
+        std::fs::write(&f, b"another landscape").unwrap();
+        assert_ne!(format!("{:016x}", fingerprint_path(&f).unwrap()), lm.fingerprint);
     }
 
     #[test]

@@ -46,10 +46,20 @@ use std::sync::atomic::AtomicBool;
 pub struct StudyOptions {
     pub plan: StudyPlan,
     pub scenario: Scenario,
+    /// A landscape in place of the scenario's fields (`study --landscape`; the scenario is then
+    /// the loop's, in the landscape's frame).
+    pub landscape: Option<std::sync::Arc<crate::mission::landscape::LandscapeSetup>>,
     pub out: PathBuf,
     pub shard: Shard,
     pub threads: usize,
     pub progress: ProgressMode,
+}
+
+impl StudyOptions {
+    /// What the runs burn on.
+    pub fn ground(&self) -> runner::StudyGround<'_> {
+        runner::StudyGround { scenario: &self.scenario, landscape: self.landscape.as_ref() }
+    }
 }
 
 /// What a study invocation did.
@@ -84,7 +94,8 @@ pub fn run_study(opts: &StudyOptions, stop: &AtomicBool) -> Result<StudyOutcome>
         ));
     }
     opts.scenario.true_inputs(plan.seed)?;
-    let manifest = Manifest::new(plan, &opts.scenario, runner::model_check(plan, &opts.scenario)?)?;
+    let landscape = opts.landscape.as_deref().map(manifest::LandscapeManifest::of).transpose()?;
+    let manifest = Manifest::new(plan, &opts.scenario, landscape, runner::model_check(plan, opts.ground())?)?;
     let created = manifest.create_or_check(out, "--out")?;
     let result = run_checked(opts, stop, &manifest);
     if result.is_err()
@@ -124,7 +135,7 @@ fn run_checked(opts: &StudyOptions, stop: &AtomicBool, manifest: &Manifest) -> R
             if torn_own > 0 { ", a torn last line dropped (that run is redone)" } else { "" }
         ));
     }
-    let exec = runner::execute(plan, &opts.scenario, &todo, opts.threads, &mut writer, &mut progress, stop)?;
+    let exec = runner::execute(plan, opts.ground(), &todo, opts.threads, &mut writer, &mut progress, stop)?;
     let records_file = writer.path().to_path_buf();
     drop(writer);
     let mut summaries = Vec::new();

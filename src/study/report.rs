@@ -128,6 +128,23 @@ pub fn report_md(manifest: &Manifest, plan: &StudyPlan, records: &[RunRecord], s
         manifest.scenario.name,
         manifest.firefront_version
     );
+    if let Some(l) = &manifest.landscape {
+        let p = l.fuel_moisture_pct;
+        let _ = writeln!(
+            s,
+            "Every run burns on the landscape `{}` (fingerprint {}) by Rothermel's surface fire: true wind {} m/s \
+             ({}) from {}°, true moistures {} % (1 h, 10 h, 100 h, herbaceous, woody), moisture forecast × {} (dead) \
+             and × {} (live); the historical scenarios bias the wind forecast (docs/monitor-landscape.md).\n",
+            l.source,
+            l.fingerprint,
+            m(l.wind_m_per_s),
+            if l.wind_is_midflame { "midflame" } else { "20 ft" },
+            m(l.wind_from_deg),
+            p.iter().map(|v| m(*v)).collect::<Vec<_>>().join(", "),
+            m(l.moisture_forecast_factor.0),
+            m(l.moisture_forecast_factor.1),
+        );
+    }
     let _ = writeln!(
         s,
         "E_d is the paper's eq. (7): the mean over the run's minutes of ε_d (eq. 8), in metres. \

@@ -7,6 +7,7 @@
 //! workers take no new run; runs in flight finish and are recorded.
 
 use crate::error::{Error, Result};
+use crate::mission::landscape::LandscapeSetup;
 use crate::mission::{run_monitor, MonitorConfig, MonitorOutcome};
 use crate::scenario::Scenario;
 use crate::study::manifest::ModelCheck;
@@ -14,7 +15,7 @@ use crate::study::plan::{RunSpec, StudyPlan};
 use crate::study::progress::Progress;
 use crate::study::records::{RecordWriter, RunRecord};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::mpsc;
+use std::sync::{mpsc, Arc};
 use std::time::Instant;
 
 /// What an execution did.
@@ -28,8 +29,17 @@ pub struct Execution {
     pub interrupted: bool,
 }
 
+/// What every run of a study burns on: the scenario, and a landscape (`study --landscape`)
+/// in place of its fields.
+#[derive(Clone, Copy)]
+pub struct StudyGround<'a> {
+    pub scenario: &'a Scenario,
+    pub landscape: Option<&'a Arc<LandscapeSetup>>,
+}
+
 /// The monitoring configuration of one run.
-pub fn monitor_config(plan: &StudyPlan, scenario: &Scenario, spec: &RunSpec) -> MonitorConfig {
+pub fn monitor_config(plan: &StudyPlan, ground: StudyGround, spec: &RunSpec) -> MonitorConfig {
+    let scenario = ground.scenario;
     MonitorConfig {
         scenario: scenario.clone(),
         uavs: spec.uavs,
@@ -37,16 +47,19 @@ pub fn monitor_config(plan: &StudyPlan, scenario: &Scenario, spec: &RunSpec) -> 
         seed: spec.seed,
         minutes: plan.minutes,
         planner: spec.planner.planner,
-        ensemble: spec.planner.ensemble(),
-        landscape: None,
+        ensemble: match ground.landscape {
+            Some(_) => spec.planner.ensemble().map(|e| e.on_landscape(None)),
+            None => spec.planner.ensemble(),
+        },
+        landscape: ground.landscape.cloned(),
     }
 }
 
 /// The model check of a study: run 0 of the grid, shortened to at most
 /// [`MODEL_CHECK_MINUTES`](crate::study::manifest::MODEL_CHECK_MINUTES).
-pub fn model_check(plan: &StudyPlan, scenario: &Scenario) -> Result<ModelCheck> {
+pub fn model_check(plan: &StudyPlan, ground: StudyGround) -> Result<ModelCheck> {
     let spec = plan.run(0);
-    let mut cfg = monitor_config(plan, scenario, &spec);
+    let mut cfg = monitor_config(plan, ground, &spec);
     cfg.minutes = plan.minutes.min(crate::study::manifest::MODEL_CHECK_MINUTES);
     let o = run_monitor(&cfg).map_err(|e| match e {
         // an unreadable or invalid input stays an input error (exit 2), naming the input
@@ -61,7 +74,7 @@ pub fn model_check(plan: &StudyPlan, scenario: &Scenario) -> Result<ModelCheck> 
 /// an error naming its index and seed.
 pub fn execute(
     plan: &StudyPlan,
-    scenario: &Scenario,
+    ground: StudyGround,
     todo: &[usize],
     threads: usize,
     writer: &mut RecordWriter,
@@ -89,7 +102,7 @@ pub fn execute(
                 let j = next.fetch_add(1, Ordering::SeqCst);
                 let Some(&index) = todo.get(j) else { break };
                 let spec = plan.run(index);
-                let cfg = monitor_config(plan, scenario, &spec);
+                let cfg = monitor_config(plan, ground, &spec);
                 let out =
                     std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run_monitor(&cfg))).unwrap_or_else(|p| {
                         let msg = p

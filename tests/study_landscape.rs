@@ -1,0 +1,105 @@
+//! `firefront study --landscape`: a study's runs are `monitor --landscape` runs (same seed,
+//! same numbers), its manifest holds the landscape and its weather, a resume with other
+//! weather is refused naming the key, and landscape flags without `--landscape` are refused.
+
+mod common;
+
+use common::*;
+
+/// A short landscape study: the demo, historical D, 1 UAV, the paper planner.
+fn landscape_study(out: &std::path::Path, wind: &str) -> Vec<String> {
+    [
+        "study",
+        "--landscape",
+        "demo",
+        "--wind-20ft-m-s",
+        wind,
+        "--historical",
+        "D",
+        "--uavs",
+        "1",
+        "--runs",
+        "2",
+        "--minutes",
+        "8",
+        "--planner",
+        "paper",
+        "--progress",
+        "quiet",
+        "--threads",
+        "1",
+        "--out",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .chain([out.display().to_string()])
+    .collect()
+}
+
+#[test]
+fn a_study_run_is_the_monitor_run_of_its_seed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("s");
+    ok(&landscape_study(&out, "5"), &[]);
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("study.json")).unwrap()).unwrap();
+    assert_eq!(manifest["landscape"]["source"], "demo");
+    assert_eq!(manifest["landscape"]["wind_m_per_s"], 5.0);
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("landscape `demo`"), "{report}");
+
+    let records = std::fs::read_to_string(out.join("records/shard-0-of-1.jsonl")).unwrap();
+    let first: serde_json::Value = serde_json::from_str(records.lines().next().unwrap()).unwrap();
+    let seed = first["seed"].as_u64().unwrap().to_string();
+    let mon = tmp.path().join("m");
+    ok(
+        &[
+            "monitor",
+            "--landscape",
+            "demo",
+            "--wind-20ft-m-s",
+            "5",
+            "--historical",
+            "D",
+            "--uavs",
+            "1",
+            "--minutes",
+            "8",
+            "--seed",
+            &seed,
+            "--out",
+            mon.to_str().unwrap(),
+        ],
+        &[],
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(mon.join("summary.json")).unwrap()).unwrap();
+    let e_sws = summary["E_sws_m"].as_f64().unwrap();
+    let e_rec = first["E_sws_m"].as_f64().unwrap();
+    assert!(e_sws > 0.0 && e_sws.is_finite(), "{e_sws}");
+    assert_eq!(e_rec.to_bits(), e_sws.to_bits(), "study {e_rec} vs monitor {e_sws}");
+
+    // the same directory with another wind: refused, naming the key
+    let err = usage_error(&landscape_study(&out, "6"), &[]);
+    assert!(err.contains("landscape.wind_m_per_s"), "{err}");
+    // a paper study there: refused too
+    let mut paper = landscape_study(&out, "5");
+    paper.drain(1..5);
+    let err = usage_error(&paper, &[]);
+    assert!(err.contains("landscape"), "{err}");
+}
+
+#[test]
+fn landscape_flags_need_a_landscape() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("s");
+    let mut args = landscape_study(&out, "5");
+    args.drain(1..3); // no --landscape demo
+    let err = usage_error(&args, &[]);
+    assert!(err.contains("--wind-20ft-m-s") && err.contains("--landscape"), "{err}");
+    let mut both = landscape_study(&out, "5");
+    both.extend(["--scenario".to_string(), "x.toml".to_string()]);
+    let err = usage_error(&both, &[]);
+    assert!(err.contains("--scenario"), "{err}");
+    assert!(!out.join("study.json").exists());
+}
