@@ -105,6 +105,27 @@ fn bench(c: &mut Criterion) {
             black_box(arrival.burned_cells())
         })
     });
+    // the FARSITE comparison's demo case (docs/farsite-comparison.md): 5 h, the fire wraps the
+    // lake, so the front carries a hole for most of the run; the CLI's defaults (steps up to
+    // 600 s, the distance resolution sets most)
+    let west = Weather::constant(4.4704, 270.0);
+    let lake_sched = FrontsSchedule { minutes: 300.0, dt_max_s: 600.0, ..sched };
+    let lake_ignition = regular_polygon(pt(-2_097_600.0, 2_042_400.0), 2.0, 16);
+    g.bench_function("demo-300-min-lake/simulation+arrival", |b| {
+        b.iter(|| {
+            let mut model = LandscapeFire::new(&land, &west, &m, LandscapeOptions::default());
+            let mut arrival = ArrivalGrid::new(land.grid);
+            let run = simulate_fronts(
+                Fronts::from_rings(std::slice::from_ref(&lake_ignition), 0.0),
+                &mut model,
+                &p,
+                &lake_sched,
+                |_| None,
+                |f| arrival.record(f),
+            );
+            black_box((run.fronts.polygons.iter().map(|q| q.holes.len()).sum::<usize>(), arrival.burned_cells()))
+        })
+    });
     g.finish();
     let _ = model.ellipse_at(0.0, 0.0, 0.0);
 }
