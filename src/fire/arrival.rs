@@ -89,15 +89,18 @@ impl ArrivalGrid {
                     col = gap_end;
                 }
                 if runs.len() > old {
+                    // sort and join touching runs in place (no allocation per row and step)
                     runs.sort_unstable();
-                    let mut merged: Vec<(u32, u32)> = Vec::with_capacity(runs.len());
-                    for &r in runs.iter() {
-                        match merged.last_mut() {
-                            Some(last) if r.0 <= last.1 => last.1 = last.1.max(r.1),
-                            _ => merged.push(r),
+                    let mut w = 0;
+                    for k in 1..runs.len() {
+                        if runs[k].0 <= runs[w].1 {
+                            runs[w].1 = runs[w].1.max(runs[k].1);
+                        } else {
+                            w += 1;
+                            runs[w] = runs[k];
                         }
                     }
-                    *runs = merged;
+                    runs.truncate(w + 1);
                 }
             });
         }

@@ -112,7 +112,7 @@ pub struct LandscapeFire<'a> {
     /// The behaviour of cells by their layers, in this weather period, while the wind is the
     /// same everywhere: cells with the same layers burn alike, and on real landscapes many
     /// cells share them (a flat stand of one fuel model is one evaluation, not thousands).
-    by_layers: HashMap<LayersKey, CellFire, std::hash::BuildHasherDefault<KeyHasher>>,
+    by_layers: HashMap<LayersKey, (CellFire, GroundEllipse), std::hash::BuildHasherDefault<KeyHasher>>,
 }
 
 /// A multiply-rotate hasher for [`LayersKey`] (the std hasher resists crafted keys, which a
@@ -386,6 +386,11 @@ impl<'a> LandscapeFire<'a> {
 
     /// Full fire behaviour of cell `index` at `t_min` (`None` where it cannot burn).
     pub fn cell_behavior(&mut self, index: usize, t_min: f64) -> Option<CellFire> {
+        self.cell_entry(index, t_min).map(|(f, _)| f)
+    }
+
+    /// The behaviour of cell `index` and its ground ellipse, through the layer cache.
+    fn cell_entry(&mut self, index: usize, t_min: f64) -> Option<(CellFire, GroundEllipse)> {
         self.enter_period(t_min);
         if !self.burnable(index) {
             return None;
@@ -394,15 +399,16 @@ impl<'a> LandscapeFire<'a> {
         // the wind is one value for the whole landscape unless fields or grids give it
         let uniform_wind = self.field_wind.is_none() && self.gridded.is_none();
         if uniform_wind {
-            if let Some(f) = self.by_layers.get(&LayersKey::of(&c)) {
-                return Some(*f);
+            if let Some(e) = self.by_layers.get(&LayersKey::of(&c)) {
+                return Some(*e);
             }
         }
         let f = self.evaluate_cell(index, &c, t_min)?;
+        let e = (f, self.ground_ellipse(&f, &c));
         if uniform_wind {
-            self.by_layers.insert(LayersKey::of(&c), f);
+            self.by_layers.insert(LayersKey::of(&c), e);
         }
-        Some(f)
+        Some(e)
     }
 
     /// [`Self::cell_behavior`] without the caches.
@@ -484,10 +490,7 @@ impl SpreadModel for LandscapeFire<'_> {
         if let Some(g) = self.cache.get(index) {
             return *g;
         }
-        let g = match self.cell_behavior(index, t_min) {
-            Some(f) => self.ground_ellipse(&f, &self.land.cell(index)),
-            None => STILL,
-        };
+        let g = self.cell_entry(index, t_min).map_or(STILL, |(_, g)| g);
         self.cache.insert(index, g);
         g
     }
@@ -616,6 +619,12 @@ mod tests {
                 let got = f.cell_behavior(i, 10.0);
                 let want = if f.burnable(i) { f.evaluate_cell(i, &land.cell(i), 10.0) } else { None };
                 assert_eq!(got, want, "pass {pass}, cell {i}");
+                // the ground ellipse of the cell's centre, from either cache
+                let (col, row) = land.grid.col_row(i);
+                let (x, y) = land.grid.centre(col, row);
+                let ground = f.ellipse_at(x, y, 10.0);
+                let want_ground = want.map_or(STILL, |w| f.ground_ellipse(&w, &land.cell(i)));
+                assert_eq!(ground, want_ground, "pass {pass}, cell {i}");
                 evaluated += usize::from(want.is_some());
             }
         }
