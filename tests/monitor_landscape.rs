@@ -240,6 +240,9 @@ fn bad_landscape_flags_name_themselves() {
             &["monitor", "--landscape", "demo", "--estimator", "ensemble", "--front-obs-error-m", "-1"],
             "--front-obs-error-m",
         ),
+        (&["monitor", "--weather", "w.csv"], "--weather"),
+        (&["monitor", "--landscape", "demo", "--weather", "/nonexistent/w.csv"], "/nonexistent/w.csv"),
+        (&["monitor", "--landscape", "demo", "--weather", "w.txt"], "w.txt"),
     ];
     for (args, names) in cases {
         let o = command().args(*args).arg("--out").arg(&out).output().unwrap();
@@ -274,4 +277,55 @@ fn the_ensemble_on_the_gpu_agrees_with_the_cpu_on_the_landscape() {
     assert!((eg - ek).abs() < 0.5 + 0.05 * ek, "gpu {eg} cpu {ek}");
     let (cg, ck) = (g["band_coverage"].as_f64().unwrap(), k["band_coverage"].as_f64().unwrap());
     assert!((cg - ck).abs() < 0.1, "coverage gpu {cg} cpu {ck}");
+}
+
+/// A weather stream as the truth's wind: a shift from west to south at 10 min turns the true
+/// fire north (against the same run with the first period's wind throughout); the state holds
+/// the stream and a forecast continues from it; wind flags beside `--weather` are refused.
+#[test]
+fn a_weather_stream_drives_the_true_wind_and_the_continuation() {
+    let tmp = tempfile::tempdir().unwrap();
+    let stream = tmp.path().join("shift.csv");
+    std::fs::write(&stream, "t_min,wind_20ft_m_per_s,wind_from_deg\n0,6,270\n10,8,180\n").unwrap();
+    let ens = ["--estimator", "ensemble", "--members", "32", "--historical", "C"];
+    let shifted = tmp.path().join("shifted");
+    let mut flags: Vec<&str> = ens.to_vec();
+    flags.extend(["--weather", stream.to_str().unwrap()]);
+    let o = run(&shifted, "2", &flags);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let steady = tmp.path().join("steady");
+    let mut flags: Vec<&str> = ens.to_vec();
+    flags.extend(["--wind-20ft-m-s", "6", "--wind-from-deg", "270"]);
+    let o = run(&steady, "2", &flags);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // the true fire's northern edge at the end
+    let north = |dir: &Path| {
+        let text = std::fs::read_to_string(dir.join("perimeters.csv")).unwrap();
+        let rows: Vec<Vec<String>> = text.lines().skip(1).map(|l| l.split(',').map(str::to_string).collect()).collect();
+        let t_end = rows.iter().filter(|r| r[1] == "true").map(|r| r[0].parse::<f64>().unwrap()).fold(0.0, f64::max);
+        rows.iter()
+            .filter(|r| r[1] == "true" && r[0].parse::<f64>().unwrap() == t_end)
+            .map(|r| r[4].parse::<f64>().unwrap())
+            .fold(f64::MIN, f64::max)
+    };
+    let (n_shift, n_steady) = (north(&shifted), north(&steady));
+    assert!(n_shift > n_steady + 100.0, "north edge {n_shift} with the shift vs {n_steady} without");
+    let state: serde_json::Value = serde_json::from_slice(&std::fs::read(shifted.join("state.json")).unwrap()).unwrap();
+    assert_eq!(state["landscape"]["true_wind_stream"], serde_json::json!([[0.0, 6.0, 270.0], [10.0, 8.0, 180.0]]));
+    let fc = tmp.path().join("fc");
+    let o = command()
+        .args(["forecast", "--from-monitor"])
+        .arg(&shifted)
+        .args(["--horizon-min", "20", "--out"])
+        .arg(&fc)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let f: serde_json::Value = serde_json::from_slice(&std::fs::read(fc.join("forecast.json")).unwrap()).unwrap();
+    assert_eq!(f["weather"]["true_wind_stream"][1][2], 180.0);
+    // a wind flag beside the stream
+    let o = run(&tmp.path().join("x"), "2", &["--weather", stream.to_str().unwrap(), "--wind-from-deg", "90"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("--wind-from-deg") && err.contains("--weather"), "{err}");
 }

@@ -643,7 +643,8 @@ pub fn run_from_monitor(
             l.reach_m_per_min,
             l.variability,
         )
-        .with_moisture_forecast_factor(l.moisture_forecast_factor.0, l.moisture_forecast_factor.1),
+        .with_moisture_forecast_factor(l.moisture_forecast_factor.0, l.moisture_forecast_factor.1)
+        .with_wind_stream(l.wind_stream.clone()),
     );
     // the loop's fields, drawn again from its seed (they do not depend on the duration)
     let end_min = m.t_min + a.horizon_min;
@@ -711,6 +712,7 @@ pub fn run_from_monitor(
         "true_wind_m_per_s": l.wind_m_per_s,
         "wind_height": if l.midflame { "midflame" } else { "20ft" },
         "true_wind_from_deg": l.wind_from_deg,
+        "true_wind_stream": l.wind_stream.iter().map(|&(t, s, d)| [t, s, d]).collect::<Vec<_>>(),
         "waf": l.waf,
         "fuel_moisture_pct": l.moisture_pct,
         "moisture_log_std": l.moisture_log_std,

@@ -376,6 +376,8 @@ fn landscape_json(l: &firefront::mission::landscape::LandscapeSetup, cfg: &Monit
         "true_wind_m_per_s": l.wind_m_per_s,
         "wind_height": if l.options.wind_is_midflame { "midflame" } else { "20ft" },
         "true_wind_from_deg": l.wind_from_deg,
+        // the true wind's base over time when a weather stream gave it: [start min, m/s, FROM °]
+        "true_wind_stream": l.wind_stream.iter().map(|&(t, s, d)| [t, s, d]).collect::<Vec<_>>(),
         "waf": l.options.waf,
         "fuel_moisture_pct": [m.m1h_pct, m.m10h_pct, m.m100h_pct, m.herb_pct, m.woody_pct],
         "moisture_log_std": l.moisture_log_std,

@@ -50,6 +50,12 @@ pub struct LandscapeMonitorArgs {
     pub depot_x_m: Option<f64>,
     #[arg(long = "depot-y-m", allow_negative_numbers = true, help_heading = "Landscape")]
     pub depot_y_m: Option<f64>,
+    /// The true wind over time from a weather stream (the CSV `t_min,wind_20ft_m_per_s,
+    /// wind_from_deg`, FARSITE's `.wnd`, a `.wxs`), in place of `--wind-20ft-m-s` and
+    /// `--wind-from-deg`: its 20-ft winds, period by period, are the truth's base wind (its
+    /// variability, `--true-wind-*`, on top) and what the historical scenario biases.
+    #[arg(long = "weather", help_heading = "Landscape")]
+    pub weather: Option<std::path::PathBuf>,
 }
 
 impl LandscapeMonitorArgs {
@@ -67,6 +73,7 @@ impl LandscapeMonitorArgs {
             (self.moisture_forecast_factor.is_some(), "--moisture-forecast-factor"),
             (self.depot_x_m.is_some(), "--depot-x-m"),
             (self.depot_y_m.is_some(), "--depot-y-m"),
+            (self.weather.is_some(), "--weather"),
         ]
         .into_iter()
         .find_map(|(given, flag)| given.then_some(flag))
@@ -99,7 +106,32 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
     };
     let (dead, live) = moisture_forecast_factor(a.moisture_forecast_factor.as_deref())?;
     let mut notices = Vec::new();
-    let w = a.run.weather(&mut notices)?;
+    let stream = match &a.weather {
+        None => None,
+        Some(path) => {
+            for (given, flag) in [
+                (a.run.wind_20ft_m_s.is_some(), "--wind-20ft-m-s"),
+                (a.run.wind_midflame_m_s.is_some(), "--wind-midflame-m-s"),
+                (a.run.wind_from_deg.is_some(), "--wind-from-deg"),
+            ] {
+                if given {
+                    return Err(Error::usage(flag, "the true wind comes from --weather; give one or the other"));
+                }
+            }
+            Some(wind_stream(path, &mut notices)?)
+        }
+    };
+    let mut w = {
+        // (with a stream, the steady wind's "no wind given" notice does not apply)
+        let mut wn = Vec::new();
+        let w = a.run.weather(&mut wn)?;
+        notices.extend(wn.into_iter().filter(|n| stream.is_none() || !n.starts_with("no wind given")));
+        w
+    };
+    if let Some(s) = &stream {
+        // the reach and the steady fallback: the stream's strongest wind and its first period
+        w.wind_m_s = s.iter().map(|p| p.1).fold(0.0, f64::max);
+    }
     let land = open_for_kernel(spec, &mut notices)?;
     if land.has_canopy {
         notices.push(
@@ -151,7 +183,8 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
     base.name = format!("monitor on landscape {}", land.source);
     let mut setup =
         LandscapeSetup::new(land, options, w.moisture, moisture_log_std, w.wind_m_s, w.from_deg, reach, variability)
-            .with_moisture_forecast_factor(dead, live);
+            .with_moisture_forecast_factor(dead, live)
+            .with_wind_stream(stream.unwrap_or_default());
     // what `forecast --from-monitor` reopens, wherever it runs from
     if spec != "demo" || std::path::Path::new(spec).exists() {
         if let Ok(p) = std::fs::canonicalize(spec) {
@@ -159,6 +192,37 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
         }
     }
     Ok(LandscapeRun { setup, scenario: base, notices })
+}
+
+/// The periods of a weather stream as the loop's true wind: (start min, 20-ft speed m/s, FROM
+/// degrees), all of them (a forecast from the run's end continues into the later ones).
+/// Moistures in the stream are not used (the loop's are `--fuel-moisture`): said in `notices`.
+fn wind_stream(path: &std::path::Path, notices: &mut Vec<String>) -> Result<Vec<(f64, f64, f64)>> {
+    let w = firefront::weather::read_weather(path, None)?;
+    notices.extend(w.notices.iter().cloned());
+    if w.periods.iter().any(|p| p.moisture.is_some()) {
+        notices.push(format!(
+            "{}: the stream's fuel moistures are not used by the loop (its moistures are --fuel-moisture's)",
+            path.display()
+        ));
+    }
+    let mut out: Vec<(f64, f64, f64)> = Vec::new();
+    for p in &w.periods {
+        // the reader starts the first period at or before 0: the loop's starts at 0
+        out.push((p.start_min.max(0.0), p.wind_20ft_m_per_s, p.wind_from_deg));
+    }
+    // periods that a later one starts at the same time replace
+    out.dedup_by(|later, earlier| {
+        let same = later.0 == earlier.0;
+        if same {
+            *earlier = *later;
+        }
+        same
+    });
+    if out.is_empty() {
+        return Err(Error::Invalid { path: path.display().to_string(), problems: vec!["no weather period".into()] });
+    }
+    Ok(out)
 }
 
 /// `--moisture-forecast-factor DEAD,LIVE`, checked (default 1,1).

@@ -95,6 +95,9 @@ pub struct MonitorLandscape {
     pub moisture_forecast_factor: (f64, f64),
     pub variability: crate::field::gaussian::VaryingErrorParams,
     pub reach_m_per_min: f64,
+    /// The true wind's base over time, (start min, m/s, FROM degrees), when a weather stream
+    /// gave it (empty: steady; and in a state written before streams).
+    pub wind_stream: Vec<(f64, f64, f64)>,
 }
 
 /// The range of a moisture forecast factor (`monitor --moisture-forecast-factor`).
@@ -159,6 +162,38 @@ fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscap
             }
         },
     };
+    let wind_stream = match v.get("true_wind_stream") {
+        None | Some(Value::Null) => Vec::new(),
+        Some(s) => {
+            let periods: Option<Vec<(f64, f64, f64)>> = s.as_array().and_then(|a| {
+                a.iter()
+                    .map(|p| {
+                        let p = p.as_array().filter(|p| p.len() == 3)?;
+                        let (t, speed, from) = (p[0].as_f64()?, p[1].as_f64()?, p[2].as_f64()?);
+                        ((0.0..=1e7).contains(&t) && (0.0..=100.0).contains(&speed) && (-360.0..=720.0).contains(&from))
+                            .then_some((t, speed, from))
+                    })
+                    .collect()
+            });
+            match periods {
+                Some(p)
+                    if p.len() <= crate::limits::MAX_WEATHER_PERIODS
+                        && p.windows(2).all(|w| w[0].0 < w[1].0)
+                        && p.first().is_none_or(|f| f.0 == 0.0) =>
+                {
+                    p
+                }
+                _ => {
+                    problems.push(format!(
+                        "landscape.true_wind_stream: expected [[start min, m/s, FROM degrees], ...], starts increasing \
+                         from 0, speeds in [0, 100] (got {})",
+                        short(s)
+                    ));
+                    Vec::new()
+                }
+            }
+        }
+    };
     let var = &v["true_wind_variability"];
     let (ls, dd, lm, tm) =
         (var["log_std"].as_f64(), var["dir_std_deg"].as_f64(), var["length_m"].as_f64(), var["time_min"].as_f64());
@@ -208,6 +243,7 @@ fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscap
         moisture_forecast_factor,
         variability: variability.expect("checked"),
         reach_m_per_min,
+        wind_stream,
     })
 }
 
@@ -797,7 +833,18 @@ mod tests {
         with.insert("landscape".into(), lo);
         let st = parse_state(&Value::Object(with).to_string(), "state.json", None).unwrap();
         assert_eq!(st.landscape.unwrap().moisture_forecast_factor, (1.4, 0.9));
+        let mut with = m.clone();
+        let mut lo = landscape_object();
+        lo["true_wind_stream"] = serde_json::json!([[0.0, 6.0, 270.0], [10.0, 8.0, 180.0]]);
+        with.insert("landscape".into(), lo);
+        let st = parse_state(&Value::Object(with).to_string(), "state.json", None).unwrap();
+        assert_eq!(st.landscape.unwrap().wind_stream, vec![(0.0, 6.0, 270.0), (10.0, 8.0, 180.0)]);
         for (key, bad) in [
+            ("true_wind_stream", serde_json::json!([[0.0, 6.0]])),
+            ("true_wind_stream", serde_json::json!([[5.0, 6.0, 270.0]])),
+            ("true_wind_stream", serde_json::json!([[0.0, 6.0, 270.0], [0.0, 8.0, 180.0]])),
+            ("true_wind_stream", serde_json::json!([[0.0, 600.0, 270.0]])),
+            ("true_wind_stream", serde_json::json!("west")),
             ("moisture_forecast_factor", serde_json::json!([1.4])),
             ("moisture_forecast_factor", serde_json::json!([0.0, 1.0])),
             ("waf", serde_json::json!(2.0)),

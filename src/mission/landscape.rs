@@ -83,6 +83,11 @@ pub struct LandscapeSetup {
     /// SWS, SWH, the carried SWE and the ensemble's members start from; the seen fronts teach
     /// the members the rest.
     pub moisture_forecast_factor: (f64, f64),
+    /// The true wind's base over time, before its variability: a weather stream's periods
+    /// (start, min since ignition; speed at the weather's height, m/s; where it blows FROM,
+    /// degrees), each holding until the next. Empty: `wind_m_per_s` from `wind_from_deg`
+    /// throughout.
+    pub wind_stream: Vec<(f64, f64, f64)>,
     weather: Weather,
     table: MoistureTable,
     forecast_table: MoistureTable,
@@ -111,6 +116,7 @@ impl LandscapeSetup {
             reach_m_per_min,
             variability,
             moisture_forecast_factor: (1.0, 1.0),
+            wind_stream: Vec::new(),
             weather: Weather::constant(wind_m_per_s, wind_from_deg),
             table: MoistureTable::uniform(moisture),
             forecast_table: MoistureTable::uniform(moisture),
@@ -121,6 +127,18 @@ impl LandscapeSetup {
     pub fn with_moisture_forecast_factor(mut self, dead: f64, live: f64) -> Self {
         self.moisture_forecast_factor = (dead, live);
         self.forecast_table = MoistureTable::uniform(self.forecast_moisture());
+        self
+    }
+
+    /// The same run with the true wind's base from a weather stream (see
+    /// [`LandscapeSetup::wind_stream`]; periods sorted by start, the first at 0). The steady
+    /// wind becomes the first period's. An empty list leaves the wind steady.
+    pub fn with_wind_stream(mut self, periods: Vec<(f64, f64, f64)>) -> Self {
+        if let Some(&(_, speed, from)) = periods.first() {
+            self.wind_m_per_s = speed;
+            self.wind_from_deg = from;
+        }
+        self.wind_stream = periods;
         self
     }
 
@@ -147,10 +165,32 @@ impl LandscapeSetup {
         Aabb::new(pt(0.0, 0.0), pt(g.ncols as f64 * g.cell_m, g.nrows as f64 * g.cell_m))
     }
 
-    /// The weather's wind, steady and uniform, as fields (R: the reach, see
-    /// [`LandscapeSetup::reach_m_per_min`]).
+    /// The weather's wind, uniform in space, as fields: steady, or the stream's periods (R: the
+    /// reach, see [`LandscapeSetup::reach_m_per_min`]).
     pub fn steady_inputs(&self) -> FireInputs {
-        FireInputs::uniform(self.reach_m_per_min, self.wind_m_per_s, (self.wind_from_deg + 180.0).to_radians())
+        use crate::field::{Field, Schedule, Uniform};
+        use std::sync::Arc;
+        if self.wind_stream.is_empty() {
+            return FireInputs::uniform(
+                self.reach_m_per_min,
+                self.wind_m_per_s,
+                (self.wind_from_deg + 180.0).to_radians(),
+            );
+        }
+        let schedule = |value: &dyn Fn(f64, f64) -> f64| -> Arc<dyn Field> {
+            Arc::new(Schedule {
+                periods: self
+                    .wind_stream
+                    .iter()
+                    .map(|&(t, speed, from)| (t, Arc::new(Uniform(value(speed, from))) as Arc<dyn Field>))
+                    .collect(),
+            })
+        };
+        FireInputs {
+            ros_m_per_min: Arc::new(Uniform(self.reach_m_per_min)),
+            wind_speed_m_per_s: schedule(&|speed, _| speed),
+            wind_toward_rad: schedule(&|_, from| (from + 180.0).to_radians()),
+        }
     }
 
     /// The true wind of run `seed` over [0, `duration_min`] (see the module docs).

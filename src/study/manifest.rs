@@ -73,6 +73,10 @@ pub struct LandscapeManifest {
     pub moisture_forecast_factor: (f64, f64),
     pub true_wind_log_std: f64,
     pub true_wind_dir_std_deg: f64,
+    /// The true wind's base over time from `--weather` (start min, m/s, FROM degrees); empty
+    /// for a steady wind.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub wind_stream: Vec<(f64, f64, f64)>,
 }
 
 impl LandscapeManifest {
@@ -98,6 +102,7 @@ impl LandscapeManifest {
             moisture_forecast_factor: setup.moisture_forecast_factor,
             true_wind_log_std: setup.variability.log_std,
             true_wind_dir_std_deg: setup.variability.dir_std_deg,
+            wind_stream: setup.wind_stream.clone(),
         })
     }
 }
@@ -441,6 +446,7 @@ mod tests {
             moisture_forecast_factor: (1.0, 1.4),
             true_wind_log_std: 0.2,
             true_wind_dir_std_deg: 20.0,
+            wind_stream: Vec::new(),
         };
         let ml = Manifest::new(&plan(), &s, Some(lm.clone()), mc.clone()).unwrap();
         let back: Manifest = serde_json::from_str(&ml.to_json()).unwrap();
