@@ -173,15 +173,7 @@ fn ensemble_config(a: &MonitorArgs, dt_s: f64) -> Result<Option<SweConfig>> {
 const MAX_UAVS: usize = firefront::limits::MAX_UAVS;
 
 pub fn run(a: MonitorArgs) -> Result<()> {
-    if let Some(flag) = a.land.stray_flag() {
-        return Err(Error::usage(flag, "applies only to a run on a landscape (give --landscape FILE|demo)"));
-    }
-    if a.land.landscape.is_some() && a.scenario.is_some() {
-        return Err(Error::usage(
-            "--scenario",
-            "does not apply beside --landscape (the landscape, its weather flags and the loop's flags set the run)",
-        ));
-    }
+    super::monitor_landscape::refuse_strays(&a.land, a.scenario.is_some(), "run")?;
     let mut s = super::load_scenario(a.scenario.as_deref())?;
     if let Some(v) = a.seed {
         s.seed = v;
@@ -207,18 +199,7 @@ pub fn run(a: MonitorArgs) -> Result<()> {
         return Err(Error::usage("uavs.count", format!("at most {MAX_UAVS} UAVs (got {})", s.uavs.count)));
     }
     let historical = Historical::parse(&s.historical.scenario).expect("checked");
-    let landscape = match a.land.landscape.as_deref() {
-        None => None,
-        Some(spec) => {
-            let run = super::monitor_landscape::setup(&a.land, spec, s)?;
-            for n in &run.notices {
-                eprintln!("notice: {n}");
-            }
-            s = run.scenario;
-            super::recheck(&s, &[])?;
-            Some(std::sync::Arc::new(run.setup))
-        }
-    };
+    let (s, landscape) = super::monitor_landscape::open_landscape(&a.land, s)?;
     let mut ensemble = ensemble_config(&a, s.time.dt_s)?;
     if let (Some(e), Some(_)) = (ensemble.as_mut(), &landscape) {
         // (the front error is already resolved, with the landscape's default)

@@ -80,6 +80,41 @@ impl LandscapeMonitorArgs {
     }
 }
 
+/// Refuse landscape flags without `--landscape`, and `--scenario` beside it (`what`: "run",
+/// "study", for the message).
+pub fn refuse_strays(a: &LandscapeMonitorArgs, scenario_given: bool, what: &str) -> Result<()> {
+    if let Some(flag) = a.stray_flag() {
+        return Err(Error::usage(
+            flag,
+            format!("applies only to a {what} on a landscape (give --landscape FILE|demo)"),
+        ));
+    }
+    if a.landscape.is_some() && scenario_given {
+        return Err(Error::usage(
+            "--scenario",
+            format!(
+                "does not apply beside --landscape (the landscape, its weather flags and the {what}'s flags set it)"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The scenario to run and the landscape: `base` itself without `--landscape`, else the
+/// landscape's run built on it (notices printed).
+pub fn open_landscape(
+    a: &LandscapeMonitorArgs,
+    base: Scenario,
+) -> Result<(Scenario, Option<std::sync::Arc<LandscapeSetup>>)> {
+    let Some(spec) = a.landscape.as_deref() else { return Ok((base, None)) };
+    let run = setup(a, spec, base)?;
+    for n in &run.notices {
+        eprintln!("notice: {n}");
+    }
+    super::recheck(&run.scenario, &[])?;
+    Ok((run.scenario, Some(std::sync::Arc::new(run.setup))))
+}
+
 /// What a landscape run is set up from: the landscape and its weather, and the loop's scenario
 /// in the landscape's frame (metres from its south-west corner).
 pub struct LandscapeRun {

@@ -158,32 +158,13 @@ pub fn run(a: StudyArgs) -> Result<()> {
         None => default_threads(),
     };
     super::check_threads(if a.threads.is_some() { "--threads" } else { "--threads (default)" }, threads)?;
-    if let Some(flag) = a.land.stray_flag() {
-        return Err(Error::usage(flag, "applies only to a study on a landscape (give --landscape FILE|demo)"));
-    }
-    if a.land.landscape.is_some() && a.scenario.is_some() {
-        return Err(Error::usage(
-            "--scenario",
-            "does not apply beside --landscape (the landscape, its weather flags and the study's flags set the runs)",
-        ));
-    }
+    super::monitor_landscape::refuse_strays(&a.land, a.scenario.is_some(), "study")?;
     let mut scenario = super::load_scenario(a.scenario.as_deref())?;
     if let Some(m) = a.minutes {
         scenario.time.duration_min = m;
     }
     super::recheck(&scenario, &[("time.duration_min", "--minutes")])?;
-    let landscape = match a.land.landscape.as_deref() {
-        None => None,
-        Some(spec) => {
-            let run = super::monitor_landscape::setup(&a.land, spec, scenario)?;
-            for n in &run.notices {
-                eprintln!("notice: {n}");
-            }
-            scenario = run.scenario;
-            super::recheck(&scenario, &[])?;
-            Some(std::sync::Arc::new(run.setup))
-        }
-    };
+    let (scenario, landscape) = super::monitor_landscape::open_landscape(&a.land, scenario)?;
     let minutes = scenario.time.duration_min;
     let (shard, shard_note) = match &a.shard {
         Some(s) => (Shard::parse(s).map_err(|m| Error::usage("--shard", m))?, None),

@@ -73,26 +73,8 @@ impl Aabb {
     /// [lo, hi]; `None` when empty (slab method, with the axis-parallel case done apart so a
     /// zero direction component never divides).
     pub fn line_interval(&self, o: Point, d: Vector, lo: f64, hi: f64) -> Option<(f64, f64)> {
-        let (mut t0, mut t1) = (lo, hi);
-        for k in 0..2 {
-            if d[k] == 0.0 {
-                if o[k] < self.min[k] || o[k] > self.max[k] {
-                    return None;
-                }
-            } else {
-                let inv = 1.0 / d[k];
-                let (mut a, mut b) = ((self.min[k] - o[k]) * inv, (self.max[k] - o[k]) * inv);
-                if a > b {
-                    std::mem::swap(&mut a, &mut b);
-                }
-                t0 = t0.max(a);
-                t1 = t1.min(b);
-                if t0 > t1 {
-                    return None;
-                }
-            }
-        }
-        Some((t0, t1))
+        // (a zero component's inverse is infinite and never used)
+        self.line_interval_inv(o, d, Vector::new(1.0 / d.x, 1.0 / d.y), lo, hi)
     }
 
     /// [`Self::line_interval`] given `inv` = (1/d.x, 1/d.y), for many boxes against one line:
