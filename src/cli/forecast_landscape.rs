@@ -48,7 +48,7 @@ pub fn check_range(flag: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f
 /// members' moisture spread and the ignition.
 #[derive(Debug, Clone, Default, clap::Args)]
 pub struct LandscapeRunArgs {
-    /// 20-ft (6.1 m) wind speed, m/s (default 4.5); in `monitor`, the true wind's.
+    /// 20-ft (6.1 m) wind speed, m/s (default 4.5); in `monitor` and `study`, the true wind's.
     #[arg(long = "wind-20ft-m-s", allow_negative_numbers = true, help_heading = "Landscape")]
     pub wind_20ft_m_s: Option<f64>,
     /// Midflame wind speed, m/s (no WAF applied).
