@@ -439,13 +439,15 @@ fn decode_cells(
             false
         }
     };
+    // whole degrees: 90 values, each computed once
+    let pct_of_deg: Vec<f32> = (0..90).map(|s| ((s as f64).to_radians().tan() * 100.0) as f32).collect();
     let mut slope_pct: Vec<f32> = raw(1, &mut outside)
         .iter()
         .map(|v| match *v {
             None => nan,
             Some(s) if slope_degrees => {
                 if (0..90).contains(&s) {
-                    ((s as f64).to_radians().tan() * 100.0) as f32
+                    pct_of_deg[s as usize]
                 } else {
                     nan
                 }
@@ -604,6 +606,10 @@ fn decode_cells(
 
 /// Degrees into [0, 360).
 fn wrap_deg(a: f64) -> f32 {
+    // (most azimuths are in range already; rem_euclid is a library fmod call per cell)
+    if (0.0..360.0).contains(&a) {
+        return a as f32;
+    }
     let w = a.rem_euclid(360.0);
     (if w >= 360.0 { 0.0 } else { w }) as f32
 }
