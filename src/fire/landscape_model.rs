@@ -145,10 +145,21 @@ impl std::hash::Hasher for KeyHasher {
 
 /// What a cell's behaviour depends on besides the weather: its layers, elevation aside (the
 /// float layers by their bits, so that equal keys are equal inputs).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 struct LayersKey {
     fuel_model: u16,
     bits: [u32; 6],
+}
+
+impl std::hash::Hash for LayersKey {
+    // four words, not a length and 24 bytes one by one (asked once per new cell a vertex meets)
+    fn hash<H: std::hash::Hasher>(&self, h: &mut H) {
+        let b = &self.bits;
+        h.write_u64(self.fuel_model as u64);
+        h.write_u64((b[0] as u64) << 32 | b[1] as u64);
+        h.write_u64((b[2] as u64) << 32 | b[3] as u64);
+        h.write_u64((b[4] as u64) << 32 | b[5] as u64);
+    }
 }
 
 impl LayersKey {
@@ -392,6 +403,17 @@ impl<'a> LandscapeFire<'a> {
     /// The behaviour of cell `index` and its ground ellipse, through the layer cache.
     fn cell_entry(&mut self, index: usize, t_min: f64) -> Option<(CellFire, GroundEllipse)> {
         self.enter_period(t_min);
+        self.cell_entry_in_period(index, t_min, |e| *e)
+    }
+
+    /// [`Self::cell_entry`] once the period is entered, `pick` choosing what to copy out of a
+    /// cached entry (the step needs only the ground ellipse, not the whole behaviour).
+    fn cell_entry_in_period<T>(
+        &mut self,
+        index: usize,
+        t_min: f64,
+        pick: impl Fn(&(CellFire, GroundEllipse)) -> T,
+    ) -> Option<T> {
         if !self.burnable(index) {
             return None;
         }
@@ -400,15 +422,16 @@ impl<'a> LandscapeFire<'a> {
         let uniform_wind = self.field_wind.is_none() && self.gridded.is_none();
         if uniform_wind {
             if let Some(e) = self.by_layers.get(&LayersKey::of(&c)) {
-                return Some(*e);
+                return Some(pick(e));
             }
         }
         let f = self.evaluate_cell(index, &c, t_min)?;
         let e = (f, self.ground_ellipse(&f, &c));
+        let out = pick(&e);
         if uniform_wind {
             self.by_layers.insert(LayersKey::of(&c), e);
         }
-        Some(e)
+        Some(out)
     }
 
     /// [`Self::cell_behavior`] without the caches.
@@ -490,7 +513,7 @@ impl SpreadModel for LandscapeFire<'_> {
         if let Some(g) = self.cache.get(index) {
             return *g;
         }
-        let g = self.cell_entry(index, t_min).map_or(STILL, |(_, g)| g);
+        let g = self.cell_entry_in_period(index, t_min, |e| e.1).unwrap_or(STILL);
         self.cache.insert(index, g);
         g
     }
