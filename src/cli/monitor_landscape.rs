@@ -156,17 +156,15 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
             Some(wind_stream(path, &mut notices)?)
         }
     };
-    let mut w = {
+    let w = {
         // (with a stream, the steady wind's "no wind given" notice does not apply)
         let mut wn = Vec::new();
         let w = a.run.weather(&mut wn)?;
         notices.extend(wn.into_iter().filter(|n| stream.is_none() || !n.starts_with("no wind given")));
         w
     };
-    if let Some(s) = &stream {
-        // the reach and the steady fallback: the stream's strongest wind and its first period
-        w.wind_m_s = s.iter().map(|p| p.1).fold(0.0, f64::max);
-    }
+    // the reach is sized for the strongest wind the truth will have
+    let strongest_m_s = stream.as_ref().map_or(w.wind_m_s, |s| s.iter().map(|p| p.1).fold(0.0, f64::max));
     let land = open_for_kernel(spec, &mut notices)?;
     if land.has_canopy {
         notices.push(
@@ -198,7 +196,7 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
     // the fastest a member can go: the true wind's gusts (3 σ), historical C (×1.4) and the
     // members' wind offsets (σ 0.5 m/s) within
     let gust = (3.0 * variability.log_std).exp();
-    let reach = fastest_head_m_per_min(&land, &lf, 1.4 * gust * w.wind_m_s, 0.5).max(1e-3);
+    let reach = fastest_head_m_per_min(&land, &lf, 1.4 * gust * strongest_m_s, 0.5).max(1e-3);
     let domain_m = lf.domain_m();
     let origin = lf.frame_origin();
     // Ω: the landscape's cell (its resolution); the time step: the paper's 5 s, shorter where the

@@ -283,11 +283,10 @@ fn grown_without_overlay(moved: &[Vec<Point>], before: &Polygon) -> Option<Vec<V
     for (i, r) in rings.iter().enumerate() {
         let half = 0.5 * longest(r);
         for (j, index) in indexes.iter().enumerate() {
-            // an empty index, or a vertex that is not finite, also sends the step to the overlay
-            if i != j
-                && (index.is_empty()
-                    || r.iter().any(|&q| !q.x.is_finite() || !q.y.is_finite() || index.any_within(q, half)))
-            {
+            // (a vertex against an empty index, or one that is not finite, also sends the step
+            // to the overlay, as a missing nearest point did)
+            let near = |q: Point| index.is_empty() || !q.x.is_finite() || !q.y.is_finite() || index.any_within(q, half);
+            if i != j && r.iter().any(|&q| near(q)) {
                 return None;
             }
         }

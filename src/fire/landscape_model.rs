@@ -121,22 +121,14 @@ pub struct LandscapeFire<'a> {
 struct KeyHasher(u64);
 
 impl std::hash::Hasher for KeyHasher {
+    // (LayersKey writes u64 words only; bytes are taken one by one for completeness)
     fn write(&mut self, bytes: &[u8]) {
         for &b in bytes {
             self.write_u64(b as u64);
         }
     }
-    fn write_u16(&mut self, v: u16) {
-        self.write_u64(v as u64);
-    }
-    fn write_u32(&mut self, v: u32) {
-        self.write_u64(v as u64);
-    }
     fn write_u64(&mut self, v: u64) {
         self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-    }
-    fn write_usize(&mut self, v: usize) {
-        self.write_u64(v as u64);
     }
     fn finish(&self) -> u64 {
         self.0
@@ -397,17 +389,13 @@ impl<'a> LandscapeFire<'a> {
 
     /// Full fire behaviour of cell `index` at `t_min` (`None` where it cannot burn).
     pub fn cell_behavior(&mut self, index: usize, t_min: f64) -> Option<CellFire> {
-        self.cell_entry(index, t_min).map(|(f, _)| f)
-    }
-
-    /// The behaviour of cell `index` and its ground ellipse, through the layer cache.
-    fn cell_entry(&mut self, index: usize, t_min: f64) -> Option<(CellFire, GroundEllipse)> {
         self.enter_period(t_min);
-        self.cell_entry_in_period(index, t_min, |e| *e)
+        self.cell_entry_in_period(index, t_min, |e| e.0)
     }
 
-    /// [`Self::cell_entry`] once the period is entered, `pick` choosing what to copy out of a
-    /// cached entry (the step needs only the ground ellipse, not the whole behaviour).
+    /// The behaviour of cell `index` and its ground ellipse through the layer cache, once the
+    /// period is entered; `pick` chooses what to copy out of an entry (the step needs only the
+    /// ground ellipse, not the whole behaviour).
     fn cell_entry_in_period<T>(
         &mut self,
         index: usize,
