@@ -79,7 +79,8 @@ impl Default for LandscapeOptions {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CellFire {
     pub behavior: Behavior,
-    /// The 20-ft wind used, m/s.
+    /// The 20-ft wind used, m/s (with a midflame wind and a stand, the midflame wind back
+    /// through the stand's WAF, as the crown fire takes it).
     pub wind_20ft_m_per_s: f64,
     /// The surface fire's length-to-breadth ratio ([`SlopeLb`]).
     pub surface_lb: f64,
@@ -456,7 +457,20 @@ impl<'a> LandscapeFire<'a> {
             }
             _ => b.surface.length_to_breadth,
         };
-        Some(CellFire { behavior: b, wind_20ft_m_per_s: speed, surface_lb })
+        // with a midflame wind, the crown fire's 20-ft wind is the midflame wind back through the
+        // stand's WAF (as `evaluate_in_stand` takes it for the crown rate); its ratio uses it too
+        let wind_20ft_m_per_s = match (&stand, self.opt.wind_is_midflame) {
+            (Some(s), true) => {
+                let waf = fb.waf_in(Some(s));
+                if waf > 0.0 {
+                    speed / waf
+                } else {
+                    0.0
+                }
+            }
+            _ => speed,
+        };
+        Some(CellFire { behavior: b, wind_20ft_m_per_s, surface_lb })
     }
 
     /// The ground ellipse of a behaviour: the surface head and ratio, or the crown fire's rate
