@@ -44,7 +44,8 @@ fn landscape_structs_match_the_shader() {
     check(
         &module,
         "LandParams",
-        &fields!(LandParams32: land_nx, land_ny, land_x0_m, land_y0_m, land_cell_m, wind_limit, farsite_lb, land_pad),
+        &fields!(LandParams32: land_nx, land_ny, land_x0_m, land_y0_m, land_cell_m, wind_limit, farsite_lb,
+            crown_method, fm10_row, foliar_moisture_pct, wind_is_midflame, land_pad),
         size_of::<LandParams32>(),
     );
     // a uniform buffer: a multiple of 16 bytes
@@ -60,7 +61,7 @@ fn landscape_structs_match_the_shader() {
     check(
         &module,
         "LandCell",
-        &fields!(LandCell32: fuel_row, waf, slope_tan, upslope_sin, upslope_cos, cell_pad),
+        &fields!(LandCell32: fuel_row, waf, slope_tan, upslope_sin, upslope_cos, crown_waf, cbh_m, cbd_kg_per_m3),
         size_of::<LandCell32>(),
     );
     check(
@@ -115,6 +116,15 @@ fn gpu_landscape_agrees_with_the_cpu_mirror() {
             100.0 * same
         );
         assert!(worst < REL_TOLERANCE, "seed {seed}: max relative error {worst}");
+        // the case exercises crown fire: without it some vertices move otherwise
+        let mut surface_only = c.layers.clone();
+        surface_only.params.crown_method = firefront::ensemble::kernel::land::CROWN_OFF;
+        let off = LandInput { layers: (&surface_only, seed + 1000), moisture: &c.moisture };
+        let mut cpu_off = Vec::new();
+        huygens_step_landscape(&c.batch, &c.members, &c.params, &c.grid, c.noise.as_ref(), &off, &mut cpu_off);
+        let crowned = cpu.iter().zip(&cpu_off).filter(|(a, b)| a != b).count();
+        eprintln!("seed {seed}: {crowned} vertices move as crown fire");
+        assert!(crowned > 0 || members == 1, "seed {seed}: no vertex crowned");
         // the case exercises both burning and still vertices
         assert!(moved > 0 && moved < c.batch.vertices() || members == 1, "seed {seed}: {moved} moved");
         // the paper entry point on the same buffers still gives its own result (the pipelines

@@ -7,8 +7,9 @@
 //! The forecast's frame: metres east and north of the landscape's south-west corner (the
 //! ensemble's domain [0, G]², G the longer side), so outputs shift by that corner to the
 //! landscape's CRS. Output cells that cannot burn (their centre on a non-burnable landscape cell
-//! or off the landscape) are masked: burn probability 0, no arrival time. Without crown fire
-//! (the kernel models surface fire only) and with one set of moistures for every fuel model.
+//! or off the landscape) are masked: burn probability 0, no arrival time. Crown fire as the
+//! landscape engine has it, where the landscape has a canopy (unless the options turn it off);
+//! one set of moistures for every fuel model.
 
 use crate::behave::surface::FuelMoisture;
 use crate::ensemble::engine::{Ensemble, EnsembleLand};
@@ -183,6 +184,75 @@ mod tests {
         );
         assert!(rel < 0.01, "area {got} vs {want}");
         assert!((head_x - want_head).abs() < 0.01 * want_head + 1.0, "head {head_x} vs {want_head}");
+    }
+
+    /// Under a canopy that crowns, an unperturbed member grows the crown fire's ellipse of the
+    /// f64 landscape engine (its rate and ratio), both methods, and far beyond the surface fire's.
+    #[test]
+    fn unperturbed_member_grows_the_crown_fire_ellipse() {
+        use crate::behave::crown::{CrownMethod, FireType};
+        use crate::fire::fronts::SpreadModel;
+        use crate::fire::landscape_model::LandscapeFire;
+        use crate::weather::{MoistureTable, Weather};
+        let grid = LandscapeGrid { ncols: 100, nrows: 100, x_min_m: 500_000.0, y_min_m: 4_100_000.0, cell_m: 30.0 };
+        let mut land = Landscape::uniform(grid, 165, 0.0, 0.0);
+        let n = grid.len();
+        (land.canopy_cover_pct, land.canopy_height_m) = (vec![60.0; n], vec![18.0; n]);
+        (land.canopy_base_height_m, land.canopy_bulk_density_kg_per_m3) = (vec![1.0; n], vec![0.25; n]);
+        land.has_canopy = true;
+        let moisture = FuelMoisture { m1h_pct: 4.0, m10h_pct: 5.0, m100h_pct: 6.0, herb_pct: 80.0, woody_pct: 90.0 };
+        let (wind_20ft, from_deg) = (10.0, 270.0);
+        for (method, crown_fire) in
+            [(CrownMethod::ScottReinhardt, true), (CrownMethod::Cruz, true), (CrownMethod::ScottReinhardt, false)]
+        {
+            let options = LandscapeOptions { crown_method: method, crown_fire, ..LandscapeOptions::default() };
+            let lf = LandscapeForecast { land: &land, options, moisture, moisture_log_std: 0.0 };
+            let weather = Weather::constant(wind_20ft, from_deg);
+            let table = MoistureTable::uniform(moisture);
+            let mut engine = LandscapeFire::new(&land, &weather, &table, options);
+            let (cx, cy) = (grid.x_min_m + 900.0, grid.y_min_m + 1500.0);
+            let fire_type = engine
+                .cell_behavior(grid.index(cx, cy).unwrap(), 0.0)
+                .and_then(|f| f.behavior.crown)
+                .map(|c| c.fire_type);
+            assert_eq!(fire_type, crown_fire.then_some(FireType::Crowning), "{method:?}");
+            let e = engine.ellipse_at(cx, cy, 0.0).ellipse;
+            let (r0, t_min) = (10.0, 12.0);
+            let centre = pt(900.0, 1500.0);
+            let start = regular_polygon(centre, r0, 64);
+            let step = StepParams {
+                dt_s: 2.0,
+                lb_max: 8.0,
+                rediscretise: RediscretiseParams { omega_m: 10.0, merge_fraction: 0.1 },
+                domain_m: lf.domain_m(),
+            };
+            let toward = ((from_deg + 180.0) as f32).to_radians();
+            let wind = FieldGrid::uniform(0.0, wind_20ft as f32, toward);
+            let mut ens = Ensemble::new(&start, 0.0, centre, vec![Member32::IDENTITY; 1], None, wind, step);
+            lf.attach(&mut ens, 1);
+            let mut backend = Backend::Cpu;
+            for _ in 0..(t_min * 60.0 / step.dt_s) as usize {
+                ens.step(&mut backend).expect("step");
+            }
+            let ring = ens.ring_abs(0);
+            let (a, b) = (e.a * t_min, e.b * t_min);
+            let h = ((a - b) / (a + b)).powi(2);
+            let perimeter = std::f64::consts::PI * (a + b) * (1.0 + 3.0 * h / (10.0 + (4.0 - 3.0 * h).sqrt()));
+            let want = std::f64::consts::PI * r0 * r0 + r0 * perimeter + std::f64::consts::PI * a * b;
+            let got = area(&ring);
+            let head_x = ring.iter().map(|p| p.x).fold(f64::MIN, f64::max) - centre.x;
+            let want_head = r0 + (e.b + e.c) * t_min;
+            eprintln!(
+                "{method:?} crown {crown_fire}: head {:.2} m/min, LB {:.2}: area {got:.0} vs {want:.0} m², head {head_x:.1} vs {want_head:.1} m",
+                e.b + e.c,
+                e.b / e.a
+            );
+            assert!((got - want).abs() / want < 0.01, "{method:?}: area {got} vs {want}");
+            assert!((head_x - want_head).abs() < 0.01 * want_head + 1.0, "{method:?}: head {head_x} vs {want_head}");
+            if crown_fire {
+                assert!(e.b + e.c > 5.0, "a crown fire, not the surface fire (head {} m/min)", e.b + e.c);
+            }
+        }
     }
 
     #[test]

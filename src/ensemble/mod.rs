@@ -9,7 +9,7 @@
 //! [`forecast`] turns an ensemble into burn-probability and arrival-time grids, P10/P50/P90
 //! perimeters and skill scores, and with [`assets`] when the fire reaches given assets;
 //! [`mod@bench`] times the backends. [`landscape_forecast`] runs a forecast on a landscape: the
-//! kernel's landscape mode (Rothermel surface fire per vertex, no crown fire), members
+//! kernel's landscape mode (Rothermel surface and crown fire per vertex), members
 //! perturbing the fuel moistures and the wind.
 //!
 //! Data layout ([`kernel::layout`]): struct of arrays over all vertices (f32 positions relative

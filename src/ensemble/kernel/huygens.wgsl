@@ -183,13 +183,17 @@ fn huygens_step(@builtin(global_invocation_id) gid: vec3<u32>) {
 // channel is unused here) with the member's speed offset and rotation; the lattice's R factor
 // scales the head rate, its direction channel turns the wind. Wind and slope combine as vectors;
 // on a slope the ellipse lies on the slope plane and its horizontal projection moves the vertex
-// (src/fire/terrain.rs). Crown fire is NOT modelled here (surface fire only).
+// (src/fire/terrain.rs). Where the cell has a stand (cbd > 0) and crown fire is on, a surface
+// fire intense enough to light the crowns (Van Wagner) moves the vertex at the passive or active
+// crown rate (Rothermel 1991 with Scott & Reinhardt 2001, or Cruz et al. 2005) with the crown
+// fire's length-to-breadth ratio (src/behave/crown.rs, LandscapeFire::ground_ellipse).
 //
 // A separate entry point (not a mode switch in Params) so the paper-fields entry above and its
 // bind group stay exactly as they were. Its CPU mirror is src/ensemble/kernel/land.rs.
 //   land                 grid of the landscape (row 0 south here, unlike the landscape files)
 //   fuel_table[k]        one row per fuel model present (Rothermel's units: lb/ft², 1/ft, Btu/lb, ft)
-//   land_cells[c]        c = iy * land_nx + ix: fuel row (NO_FUEL: cannot burn), WAF, slope, upslope
+//   land_cells[c]        c = iy * land_nx + ix: fuel row (NO_FUEL: cannot burn), WAF, slope, upslope,
+//                        the stand (crown WAF, base height, bulk density; cbd 0: no stand)
 //   member_moisture[m]   member m's fuel moistures (fractions)
 
 const NO_FUEL: u32 = 0xffffffffu;
@@ -205,6 +209,13 @@ struct LandParams {
     // 1: on a slope, LB from the vector sum of midflame and slope-equivalent winds (FARSITE);
     // 0: from the effective wind (BehavePlus)
     farsite_lb: u32,
+    // 0: surface fire only; 1: Scott & Reinhardt; 2: Cruz et al.
+    crown_method: u32,
+    // row of fuel model 10 in fuel_table (Rothermel's crown rate)
+    fm10_row: u32,
+    foliar_moisture_pct: f32,
+    // 1: the field's wind is midflame (the crown's 20-ft wind is midflame / crown_waf)
+    wind_is_midflame: u32,
     land_pad: u32,
 }
 
@@ -233,7 +244,9 @@ struct LandCell {
     slope_tan: f32,
     upslope_sin: f32,
     upslope_cos: f32,
-    cell_pad: u32,
+    crown_waf: f32,
+    cbh_m: f32,
+    cbd_kg_per_m3: f32,
 }
 
 struct MemberMoisture {
@@ -275,6 +288,8 @@ struct Bed {
     wind_b: f32,
     slope_coef: f32,
     wind_limit: f32,
+    // heat per unit area I_R 384 / σ, Btu/ft²
+    hpa: f32,
 }
 
 // Albini's size classes by SAV (1/ft).
@@ -371,7 +386,7 @@ fn live_extinction(dead_in: array<Particle, 4>, live_in: array<Particle, 4>, mx_
 
 // Rothermel's fuel bed for one fuel row at one member's moistures (zero ros0: does not burn).
 fn fuel_bed(row: FuelRow, mo: MemberMoisture) -> Bed {
-    var bed = Bed(0.0, 0.0, 1.0, 0.0, 0.0);
+    var bed = Bed(0.0, 0.0, 1.0, 0.0, 0.0, 0.0);
     var cured = 0.0;
     if (row.dynamic != 0u) {
         if (mo.herb < 0.30) {
@@ -432,6 +447,7 @@ fn fuel_bed(row: FuelRow, mo: MemberMoisture) -> Bed {
     bed.wind_b = 0.02526 * pow(sigma, 0.54);
     bed.slope_coef = 5.275 * pow(beta, -0.3);
     bed.wind_limit = 0.9 * ir;
+    bed.hpa = ir * 384.0 / sigma;
     return bed;
 }
 
@@ -496,6 +512,74 @@ fn surface_fire(bed: Bed, mid_m_s: f32, w: vec2<f32>, slope_tan: f32, up: vec2<f
     return SurfaceFire(head * 0.3048, head_dir, lb);
 }
 
+const CROWN_OFF: u32 = 0u;
+const CROWN_CRUZ: u32 = 2u;
+
+// Head rate (m/min) and length-to-breadth ratio in a cell with a stand: the surface fire's, or
+// the passive or active crown fire's where the surface fire lights the crowns (crown_ground of
+// src/ensemble/kernel/land.rs; src/behave/crown.rs in f64).
+fn crown_ground(bed: Bed, fire: SurfaceFire, w: vec2<f32>, cell: LandCell, wind_20ft: f32,
+                mo: MemberMoisture) -> vec2<f32> {
+    let rs = fire.ros_m_min;
+    let surface = vec2<f32>(rs, fire.lb);
+    let cbd = cell.cbd_kg_per_m3;
+    if (land.crown_method == CROWN_OFF || !(cbd > 0.0) || !(rs > 0.0)) {
+        return surface;
+    }
+    // Van Wagner: the surface intensity that lights the crowns, kW/m
+    let x0 = 0.010 * cell.cbh_m * (460.0 + 25.9 * land.foliar_moisture_pct);
+    var i0 = 0.0;
+    if (x0 > 0.0) {
+        i0 = pow(x0, 1.5);
+    }
+    let hpa = bed.hpa * 11.356539; // Btu/ft² → kJ/m²
+    if (!(hpa * rs / 60.0 >= i0)) {
+        return surface;
+    }
+    let r_active = 3.0 / cbd;
+    var final_ros = rs;
+    if (land.crown_method == CROWN_CRUZ) {
+        let u10 = 1.15 * max(wind_20ft, 0.0) * 3.6;
+        var wind_term = 0.0;
+        if (u10 > 0.0) {
+            wind_term = pow(u10, 0.9);
+        }
+        let r_ca = 11.02 * wind_term * pow(cbd, 0.19) * exp(-0.17 * (mo.m1h * 100.0));
+        let cac = r_ca / r_active;
+        if (cac >= 1.0) {
+            final_ros = max(r_ca, rs);
+        } else {
+            final_ros = max(r_ca * exp(-cac), rs);
+        }
+    } else {
+        // Rothermel 1991: 3.34 × fuel model 10's rate on flat ground at 0.4 × the 20-ft wind
+        let b10 = fuel_bed(fuel_table[land.fm10_row], mo);
+        let r_ca = 3.34 * surface_fire(b10, 0.4 * wind_20ft, w, 0.0, w).ros_m_min;
+        if (r_ca >= r_active) {
+            final_ros = max(r_ca, rs);
+        } else {
+            // passive: CFB from R'_SA, the surface rate at the crowning-index wind
+            let r_init = 60.0 * i0 / hpa;
+            let r10_0 = b10.ros0 * 0.3048;
+            var cfb = 0.0;
+            if (r10_0 > 0.0) {
+                let phi = max(r_active / (3.34 * r10_0) - 1.0, 0.0);
+                let ci_m_s = wind_for_factor(b10, phi) * 0.00508 / 0.4;
+                let up = vec2<f32>(cell.upslope_sin, cell.upslope_cos);
+                let r_sa = surface_fire(bed, ci_m_s * cell.crown_waf, w, cell.slope_tan, up).ros_m_min;
+                if (r_sa > r_init) {
+                    cfb = clamp((rs - r_init) / (r_sa - r_init), 0.0, 1.0);
+                } else {
+                    cfb = 1.0;
+                }
+            }
+            final_ros = rs + cfb * (r_ca - rs);
+        }
+    }
+    let lb_crown = clamp(1.0 + 0.125 * (max(wind_20ft, 0.0) * 2.2369363), 1.0, max(params.lb_max, 1.0));
+    return vec2<f32>(max(final_ros, rs), max(lb_crown, fire.lb));
+}
+
 // Richards' eq. (3) for the ellipse (a, b, cc) heading (s, c) and chord (xs, ys); the paper
 // entry point has the same lines inline.
 fn richards_rate(a: f32, b: f32, cc: f32, s: f32, c: f32, xs: f32, ys: f32) -> vec2<f32> {
@@ -537,7 +621,8 @@ fn huygens_landscape(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (cell.fuel_row == NO_FUEL) {
         return;
     }
-    let bed = fuel_bed(fuel_table[cell.fuel_row], member_moisture[m]);
+    let mo = member_moisture[m];
+    let bed = fuel_bed(fuel_table[cell.fuel_row], mo);
     if (!(bed.ros0 > 0.0)) {
         return;
     }
@@ -559,14 +644,26 @@ fn huygens_landscape(@builtin(global_invocation_id) gid: vec3<u32>) {
         c = c2;
     }
     let up = vec2<f32>(cell.upslope_sin, cell.upslope_cos);
-    let fire = surface_fire(bed, u * cell.waf, vec2<f32>(s, c), cell.slope_tan, up);
-    let ros = max(fire.ros_m_min * mp.ros_factor * noise_factor(m, q), 0.0);
+    let mid = u * cell.waf;
+    let fire = surface_fire(bed, mid, vec2<f32>(s, c), cell.slope_tan, up);
+    var ground = vec2<f32>(fire.ros_m_min, fire.lb);
+    if (cell.cbd_kg_per_m3 > 0.0) {
+        var wind_20ft = u;
+        if (land.wind_is_midflame != 0u) {
+            wind_20ft = 0.0;
+            if (cell.crown_waf > 0.0) {
+                wind_20ft = mid / cell.crown_waf;
+            }
+        }
+        ground = crown_ground(bed, fire, vec2<f32>(s, c), cell, wind_20ft, mo);
+    }
+    let ros = max(ground.x * mp.ros_factor * noise_factor(m, q), 0.0);
     if (!(ros > 0.0)) {
         return;
     }
 
     // EllipseParams::from_head_and_lb
-    let lb = fire.lb;
+    let lb = ground.y;
     let r = sqrt(max(lb * lb - 1.0, 0.0));
     let hb = (lb + r) * (lb + r);
     let back = ros / hb;

@@ -5,12 +5,20 @@
 //! ([`crate::behave::surface::SurfaceFuelbed::spread`]) per vertex, at each member's moistures,
 //! then the ground ellipse of [`crate::fire::terrain::GroundEllipse`].
 //!
-//! What the kernel does not do (the CPU landscape engine, `fire::landscape_model`, does): crown
-//! fire (surface fire only), moistures per fuel model (one set per member), stopping a move at
-//! the edge of a non-burnable cell (a vertex in a non-burnable cell or outside the landscape
-//! stands still, but a move from a burnable cell may end a step's length inside one).
+//! Crown fire where a cell has a canopy (cover, height and bulk density > 0) and the layers were
+//! packed with `opt.crown_fire`: Van Wagner's initiation from the surface fire's intensity, then
+//! Rothermel (1991) with Scott & Reinhardt (2001) or Cruz et al. (2005), as
+//! [`crate::behave::crown::crown_fire`]; a passive or active crown fire moves the vertex at the
+//! crown rate with the crown fire's length-to-breadth ratio, as
+//! [`crate::fire::landscape_model::LandscapeFire::ground_ellipse`] does.
+//!
+//! What the kernel does not do (the CPU landscape engine, `fire::landscape_model`, does):
+//! moistures per fuel model (one set per member), stopping a move at the edge of a non-burnable
+//! cell (a vertex in a non-burnable cell or outside the landscape stands still, but a move from a
+//! burnable cell may end a step's length inside one).
 
 use super::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
+use crate::behave::crown::CrownMethod;
 use crate::behave::fuel_models::{lookup, Fuel, FuelModel};
 use crate::behave::surface::FuelMoisture;
 use crate::behave::waf;
@@ -26,7 +34,7 @@ use std::collections::BTreeMap;
 /// `fuel_row` of a cell that cannot burn (non-burnable codes 91–99, no data, unknown codes).
 pub const NO_FUEL: u32 = u32::MAX;
 
-/// Mirror of WGSL `LandParams` (uniform, 32 bytes).
+/// Mirror of WGSL `LandParams` (uniform, 48 bytes).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct LandParams32 {
@@ -40,8 +48,24 @@ pub struct LandParams32 {
     pub wind_limit: u32,
     /// 1: on slopes, the length-to-breadth ratio from FARSITE's wind + slope-equivalent wind.
     pub farsite_lb: u32,
+    /// [`CROWN_OFF`], [`CROWN_SCOTT_REINHARDT`] or [`CROWN_CRUZ`].
+    pub crown_method: u32,
+    /// Row of Anderson's fuel model 10 in the fuel table (Rothermel's crown rate), when crown
+    /// fire is on.
+    pub fm10_row: u32,
+    /// Foliar moisture of the canopy, %.
+    pub foliar_moisture_pct: f32,
+    /// 1: the field's wind is midflame already (the crown's 20-ft wind is midflame / crown WAF).
+    pub wind_is_midflame: u32,
     pub land_pad: u32,
 }
+
+/// `LandParams::crown_method`: surface fire only.
+pub const CROWN_OFF: u32 = 0;
+/// `LandParams::crown_method`: Rothermel 1991 with Scott & Reinhardt 2001 (FARSITE, FlamMap).
+pub const CROWN_SCOTT_REINHARDT: u32 = 1;
+/// `LandParams::crown_method`: Cruz, Alexander & Wakimoto 2005 (ELMFIRE).
+pub const CROWN_CRUZ: u32 = 2;
 
 /// Mirror of WGSL `FuelRow`: one fuel model in Rothermel's units (64 bytes).
 #[repr(C)]
@@ -90,7 +114,7 @@ impl FuelRow32 {
     }
 }
 
-/// Mirror of WGSL `LandCell` (24 bytes).
+/// Mirror of WGSL `LandCell` (32 bytes).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct LandCell32 {
@@ -103,7 +127,14 @@ pub struct LandCell32 {
     /// Horizontal unit vector pointing upslope (aspect + 180°), (sin, cos) of its azimuth.
     pub upslope_sin: f32,
     pub upslope_cos: f32,
-    pub cell_pad: u32,
+    /// The surface WAF crown fire uses (Scott & Reinhardt's surface rate at the crowning
+    /// index; with a midflame wind, also the way back to the 20-ft wind): `waf`, or with a
+    /// midflame wind the sheltered WAF of the stand.
+    pub crown_waf: f32,
+    /// Canopy base height, m.
+    pub cbh_m: f32,
+    /// Canopy bulk density, kg/m³; 0 where the cell has no stand (or crown fire is off).
+    pub cbd_kg_per_m3: f32,
 }
 
 /// Mirror of WGSL `MemberMoisture`: one member's fuel moistures, fractions (32 bytes).
@@ -151,25 +182,31 @@ impl LandscapeLayers {
     /// Pack `land` relative to the local `origin`. The WAF is `opt.waf`, 1 when the wind is
     /// midflame, else computed per cell as the CPU landscape engine does (unsheltered from the
     /// fuel depth; sheltered under a canopy when the landscape has canopy layers and
-    /// `opt.crown_fire`, as `LandscapeFire` gives it its stand). `opt.crown_fire` adds no crown
-    /// fire here: the kernel has surface fire only.
+    /// `opt.crown_fire`, as `LandscapeFire` gives it its stand). With `opt.crown_fire` and canopy
+    /// layers, cells with a stand carry it for crown fire by `opt.crown_method`, and the fuel
+    /// table holds fuel model 10 (Rothermel's crown rate) whether or not a cell has it.
     pub fn from_landscape(land: &Landscape, origin: Point, opt: &LandscapeOptions) -> Self {
+        let crown_on = opt.crown_fire && land.has_canopy;
         let mut rows: BTreeMap<u16, u32> = BTreeMap::new();
         let mut fuel_table = Vec::new();
         let mut fuel_codes = Vec::new();
         let mut models: BTreeMap<u16, Option<FuelModel>> = BTreeMap::new();
         for &code in &land.fuel_model {
-            models.entry(code).or_insert_with(|| match (code, lookup(&code.to_string())) {
-                (0, _) => None,
-                (_, Some(Fuel::Burnable(m))) => Some(m),
-                _ => None,
-            });
+            models.entry(code).or_insert_with(|| burnable_model(code));
         }
         for (&code, m) in &models {
             if let Some(m) = m {
                 rows.insert(code, fuel_table.len() as u32);
                 fuel_table.push(FuelRow32::from_model(m));
                 fuel_codes.push(code);
+            }
+        }
+        let mut fm10_row = rows.get(&10).copied().unwrap_or(0);
+        if crown_on && !rows.contains_key(&10) {
+            if let Some(m) = burnable_model(10) {
+                fm10_row = fuel_table.len() as u32;
+                fuel_table.push(FuelRow32::from_model(&m));
+                fuel_codes.push(10);
             }
         }
         let g = &land.grid;
@@ -180,44 +217,38 @@ impl LandscapeLayers {
             for col in 0..g.ncols {
                 let c = land.cell(row * g.ncols + col);
                 let Some(&fuel_row) = rows.get(&c.fuel_model) else {
-                    cells.push(LandCell32 {
-                        fuel_row: NO_FUEL,
-                        waf: 0.0,
-                        slope_tan: 0.0,
-                        upslope_sin: 0.0,
-                        upslope_cos: 1.0,
-                        cell_pad: 0,
-                    });
+                    cells.push(LandCell32 { fuel_row: NO_FUEL, upslope_cos: 1.0, ..LandCell32::zeroed() });
                     continue;
                 };
                 let depth_ft = models[&c.fuel_model].as_ref().map_or(1.0, |m| m.depth_ft);
+                // the stand as `LandscapeFire::stand` gives it
+                let ok = |v: f32| v.is_finite() && v > 0.0;
+                let stand =
+                    crown_on && ok(c.canopy_cover_pct) && ok(c.canopy_height_m) && ok(c.canopy_bulk_density_kg_per_m3);
+                let base_m =
+                    if c.canopy_base_height_m.is_finite() { c.canopy_base_height_m.max(0.0) as f64 } else { 0.0 };
+                let sheltered_waf = || {
+                    let h = c.canopy_height_m as f64;
+                    let canopy = waf::Canopy {
+                        cover_pct: c.canopy_cover_pct as f64,
+                        height_m: h,
+                        crown_ratio: ((h - base_m) / h).clamp(0.0, 1.0),
+                    };
+                    waf::wind_adjustment_factor(depth_ft.max(0.01), &canopy)
+                };
                 let waf = if opt.wind_is_midflame {
                     1.0
                 } else if let Some(w) = opt.waf {
                     w
+                } else if stand {
+                    sheltered_waf()
                 } else {
-                    let ok = |v: f32| v.is_finite() && v > 0.0;
-                    let sheltered = opt.crown_fire
-                        && land.has_canopy
-                        && ok(c.canopy_cover_pct)
-                        && ok(c.canopy_height_m)
-                        && ok(c.canopy_bulk_density_kg_per_m3);
-                    let canopy = if sheltered {
-                        let h = c.canopy_height_m as f64;
-                        let base = if c.canopy_base_height_m.is_finite() {
-                            c.canopy_base_height_m.max(0.0) as f64
-                        } else {
-                            0.0
-                        };
-                        waf::Canopy {
-                            cover_pct: c.canopy_cover_pct as f64,
-                            height_m: h,
-                            crown_ratio: ((h - base) / h).clamp(0.0, 1.0),
-                        }
-                    } else {
-                        waf::Canopy::default()
-                    };
-                    waf::wind_adjustment_factor(depth_ft.max(0.01), &canopy)
+                    waf::wind_adjustment_factor(depth_ft.max(0.01), &waf::Canopy::default())
+                };
+                let (crown_waf, cbh_m, cbd) = match (stand, opt.wind_is_midflame) {
+                    (false, _) => (0.0, 0.0, 0.0),
+                    (true, false) => (waf, base_m, c.canopy_bulk_density_kg_per_m3 as f64),
+                    (true, true) => (sheltered_waf(), base_m, c.canopy_bulk_density_kg_per_m3 as f64),
                 };
                 let slope_pct = if c.slope_pct.is_finite() { c.slope_pct.max(0.0) as f64 } else { 0.0 };
                 let aspect = if c.aspect_deg.is_finite() { c.aspect_deg as f64 } else { 0.0 };
@@ -228,7 +259,9 @@ impl LandscapeLayers {
                     slope_tan: (slope_pct / 100.0) as f32,
                     upslope_sin: us as f32,
                     upslope_cos: uc as f32,
-                    cell_pad: 0,
+                    crown_waf: crown_waf as f32,
+                    cbh_m: cbh_m as f32,
+                    cbd_kg_per_m3: cbd as f32,
                 });
             }
         }
@@ -240,9 +273,31 @@ impl LandscapeLayers {
             land_cell_m: g.cell_m as f32,
             wind_limit: opt.surface.wind_limit as u32,
             farsite_lb: (opt.slope_lb == SlopeLb::Farsite) as u32,
+            crown_method: match (crown_on, opt.crown_method) {
+                (false, _) => CROWN_OFF,
+                (true, CrownMethod::ScottReinhardt) => CROWN_SCOTT_REINHARDT,
+                (true, CrownMethod::Cruz) => CROWN_CRUZ,
+            },
+            fm10_row,
+            foliar_moisture_pct: opt.foliar_moisture_pct as f32,
+            wind_is_midflame: opt.wind_is_midflame as u32,
             land_pad: 0,
         };
         Self { params, fuel_table, fuel_codes, cells }
+    }
+
+    /// Whether some cell can crown (crown fire on, and a stand somewhere).
+    pub fn has_crown_fire(&self) -> bool {
+        self.params.crown_method != CROWN_OFF && self.cells.iter().any(|c| c.cbd_kg_per_m3 > 0.0)
+    }
+}
+
+/// The built-in model of `code` when it can burn (not 0, not 91–99, known).
+fn burnable_model(code: u16) -> Option<FuelModel> {
+    match (code, lookup(&code.to_string())) {
+        (0, _) => None,
+        (_, Some(Fuel::Burnable(m))) => Some(m),
+        _ => None,
     }
 }
 
@@ -283,6 +338,8 @@ pub struct Bed32 {
     pub wind_b: f32,
     pub slope_coef: f32,
     pub wind_limit_ft_per_min: f32,
+    /// Heat per unit area I_R · 384/σ, Btu/ft² (Byram's intensity, for crown initiation).
+    pub hpa_btu_per_ft2: f32,
 }
 
 fn size_class(sav: f32) -> usize {
@@ -362,8 +419,14 @@ pub const ETA_S: f32 = 0.417_396_93;
 
 /// `fuel_bed` of the shader.
 pub fn fuel_bed(row: &FuelRow32, mo: &MemberMoisture32) -> Bed32 {
-    let mut bed =
-        Bed32 { ros0_ft_per_min: 0.0, wind_coef: 0.0, wind_b: 1.0, slope_coef: 0.0, wind_limit_ft_per_min: 0.0 };
+    let mut bed = Bed32 {
+        ros0_ft_per_min: 0.0,
+        wind_coef: 0.0,
+        wind_b: 1.0,
+        slope_coef: 0.0,
+        wind_limit_ft_per_min: 0.0,
+        hpa_btu_per_ft2: 0.0,
+    };
     let cured = if row.dynamic == 0 {
         0.0
     } else if mo.herb < 0.30 {
@@ -418,6 +481,7 @@ pub fn fuel_bed(row: &FuelRow32, mo: &MemberMoisture32) -> Bed32 {
     bed.wind_b = 0.02526 * sigma.powf(0.54);
     bed.slope_coef = 5.275 * beta.powf(-0.3);
     bed.wind_limit_ft_per_min = 0.9 * ir;
+    bed.hpa_btu_per_ft2 = ir * 384.0 / sigma;
     bed
 }
 
@@ -481,6 +545,83 @@ pub fn surface_fire(
     SurfaceFire32 { ros_m_per_min: head * 0.3048, head: head_dir, lb }
 }
 
+/// Btu/ft² → kJ/m² (1.055056 kJ/Btu over 0.3048² m²/ft²), the shader's literal.
+pub const KJ_M2_PER_BTU_FT2: f32 = 11.356_539;
+/// m/s → mi/h, the shader's literal.
+pub const MI_H_PER_M_S: f32 = 2.236_936_3;
+
+/// `crown_ground` of the shader: the head rate (m/min) and length-to-breadth ratio that move a
+/// vertex in a cell with a stand, from its surface fire `fire` (of the bed `bed`, the wind toward
+/// `w`, the cell's slope), the 20-ft wind `wind_20ft_m_s`, the
+/// member's 1-h moisture (fraction) and fuel model 10's bed at its moistures (`fm10`, called
+/// only when the surface fire lights the crowns). A surface fire keeps its own rate and ratio.
+#[allow(clippy::too_many_arguments)]
+pub fn crown_ground(
+    bed: &Bed32,
+    fire: &SurfaceFire32,
+    w: [f32; 2],
+    cell: &LandCell32,
+    wind_20ft_m_s: f32,
+    m1h: f32,
+    fm10: impl Fn() -> Bed32,
+    land: &LandParams32,
+    lb_max: f32,
+) -> (f32, f32) {
+    let rs = fire.ros_m_per_min;
+    let surface = (rs, fire.lb);
+    let cbd = cell.cbd_kg_per_m3;
+    if land.crown_method == CROWN_OFF || !(cbd > 0.0) || !(rs > 0.0) {
+        return surface;
+    }
+    // Van Wagner: the surface intensity that lights the crowns, kW/m
+    let x0 = 0.010 * cell.cbh_m * (460.0 + 25.9 * land.foliar_moisture_pct);
+    let i0 = if x0 > 0.0 { x0.powf(1.5) } else { 0.0 };
+    let hpa = bed.hpa_btu_per_ft2 * KJ_M2_PER_BTU_FT2;
+    if !(hpa * rs / 60.0 >= i0) {
+        return surface;
+    }
+    let r_active = 3.0 / cbd;
+    let final_ros = if land.crown_method == CROWN_CRUZ {
+        let u10 = 1.15 * wind_20ft_m_s.max(0.0) * 3.6;
+        let wind_term = if u10 > 0.0 { u10.powf(0.9) } else { 0.0 };
+        let r_ca = 11.02 * wind_term * cbd.powf(0.19) * (-0.17 * (m1h * 100.0)).exp();
+        let cac = r_ca / r_active;
+        if cac >= 1.0 {
+            r_ca.max(rs)
+        } else {
+            (r_ca * (-cac).exp()).max(rs)
+        }
+    } else {
+        // Rothermel 1991: 3.34 × fuel model 10's rate on flat ground at 0.4 × the 20-ft wind
+        let b10 = fm10();
+        let r_ca = 3.34 * surface_fire(&b10, 0.4 * wind_20ft_m_s, w, 0.0, w, land, lb_max).ros_m_per_min;
+        if r_ca >= r_active {
+            r_ca.max(rs)
+        } else {
+            // passive: CFB from R'_SA, the surface rate at the crowning-index wind
+            let r_init = 60.0 * i0 / hpa;
+            let r10_0 = b10.ros0_ft_per_min * 0.3048;
+            let cfb = if r10_0 > 0.0 {
+                let phi = (r_active / (3.34 * r10_0) - 1.0).max(0.0);
+                let ci_m_s = wind_for_factor(&b10, phi) * 0.005_08 / 0.4;
+                let up = [cell.upslope_sin, cell.upslope_cos];
+                let r_sa =
+                    surface_fire(bed, ci_m_s * cell.crown_waf, w, cell.slope_tan, up, land, lb_max).ros_m_per_min;
+                if r_sa > r_init {
+                    ((rs - r_init) / (r_sa - r_init)).clamp(0.0, 1.0)
+                } else {
+                    1.0
+                }
+            } else {
+                0.0
+            };
+            rs + cfb * (r_ca - rs)
+        }
+    };
+    let lb_crown = (1.0 + 0.125 * (wind_20ft_m_s.max(0.0) * MI_H_PER_M_S)).clamp(1.0, lb_max.max(1.0));
+    (final_ros.max(rs), lb_crown.max(fire.lb))
+}
+
 /// The body of `huygens_landscape` for one vertex: its new position.
 #[allow(clippy::too_many_arguments)]
 #[inline]
@@ -497,12 +638,12 @@ pub fn landscape_vertex(
     mo: &MemberMoisture32,
 ) -> [f32; 2] {
     let bed_of = |row: u32| fuel_bed(&layers.fuel_table[row as usize], mo);
-    landscape_vertex_with(q, prev, next, m, mp, params, grid, noise, layers, bed_of)
+    landscape_vertex_with(q, prev, next, m, mp, params, grid, noise, layers, mo.m1h, bed_of)
 }
 
 /// [`landscape_vertex`] with the member's fuel bed of a fuel row from `bed_of` (the CPU step
 /// takes them from a table it fills once per call: the same f32 values the shader computes per
-/// vertex).
+/// vertex) and its 1-h moisture `mo_m1h` (fraction).
 #[allow(clippy::too_many_arguments)]
 #[inline]
 fn landscape_vertex_with(
@@ -515,6 +656,7 @@ fn landscape_vertex_with(
     grid: &FieldGrid,
     noise: Option<&NoiseLattice>,
     layers: &LandscapeLayers,
+    mo_m1h: f32,
     bed_of: impl Fn(u32) -> Bed32,
 ) -> [f32; 2] {
     use super::cpu::{floor, noise_values, sample_field};
@@ -543,12 +685,24 @@ fn landscape_vertex_with(
         (s, c) = (s * cd + c * sd, c * cd - s * sd);
     }
     let up = [cell.upslope_sin, cell.upslope_cos];
-    let fire = surface_fire(&bed, u * cell.waf, [s, c], cell.slope_tan, up, lp, params.lb_max);
-    let ros = (fire.ros_m_per_min * mp.ros_factor * nv.factor).max(0.0);
+    let mid = u * cell.waf;
+    let fire = surface_fire(&bed, mid, [s, c], cell.slope_tan, up, lp, params.lb_max);
+    let (ros_m_per_min, lb) = if cell.cbd_kg_per_m3 > 0.0 {
+        let wind_20ft = if lp.wind_is_midflame == 0 {
+            u
+        } else if cell.crown_waf > 0.0 {
+            mid / cell.crown_waf
+        } else {
+            0.0
+        };
+        crown_ground(&bed, &fire, [s, c], cell, wind_20ft, mo_m1h, || bed_of(lp.fm10_row), lp, params.lb_max)
+    } else {
+        (fire.ros_m_per_min, fire.lb)
+    };
+    let ros = (ros_m_per_min * mp.ros_factor * nv.factor).max(0.0);
     if !(ros > 0.0) {
         return q;
     }
-    let lb = fire.lb;
     let back = ros / head_to_back(lb);
     let b = 0.5 * (ros + back);
     let e = EllipseParams { a: b / lb, b, c: b - back };
@@ -613,6 +767,7 @@ pub fn huygens_step_landscape(
                 grid,
                 noise,
                 layers,
+                land.moisture[m as usize].m1h,
                 |row| member_beds[row as usize],
             );
         }
@@ -648,7 +803,7 @@ mod tests {
             land_cell_m: 1.0,
             wind_limit: 1,
             farsite_lb: farsite_lb as u32,
-            land_pad: 0,
+            ..LandParams32::zeroed()
         }
     }
 
@@ -807,6 +962,198 @@ mod tests {
             }
         }
         eprintln!("mirror step vs landscape engine: max rel. error {worst:.2e}");
+    }
+
+    fn with_canopy(mut land: Landscape, cover: f32, height: f32, base: f32, cbd: f32) -> Landscape {
+        let n = land.grid.len();
+        land.canopy_cover_pct = vec![cover; n];
+        land.canopy_height_m = vec![height; n];
+        land.canopy_base_height_m = vec![base; n];
+        land.canopy_bulk_density_kg_per_m3 = vec![cbd; n];
+        land.has_canopy = true;
+        land
+    }
+
+    /// The kernel's crown fire (through its CPU mirror, f32) against `behave::crown` in f64 as
+    /// the landscape engine uses it: over fuels, moistures, winds, slopes and stands, both
+    /// methods, every fire type; the rate and ratio that move a vertex.
+    #[test]
+    fn mirror_crown_fire_matches_behave_crown() {
+        use crate::behave::crown::FireType;
+        use crate::behave::{FireBehavior, Stand, Wind};
+        let mut types = std::collections::BTreeMap::new();
+        let mut worst = 0.0f64;
+        for method in [CrownMethod::ScottReinhardt, CrownMethod::Cruz] {
+            for code in ["10", "TU5", "SH5", "TL3", "GS2", "165"] {
+                let fm = model(code);
+                for mo in [[3.0, 4.0, 5.0, 70.0, 70.0], [6.0, 7.0, 8.0, 100.0, 120.0], [10.0, 11.0, 12.0, 120.0, 150.0]]
+                {
+                    let mo = moisture(mo);
+                    for (cover, height, base, cbd) in [
+                        (60.0, 18.0, 1.0, 0.25),
+                        (40.0, 12.0, 4.0, 0.08),
+                        (80.0, 25.0, 0.3, 0.4),
+                        (20.0, 8.0, 2.0, 0.12),
+                    ] {
+                        for wind_20ft in [0.5, 3.0, 7.0, 12.0, 20.0] {
+                            for (slope, aspect, from) in [(0.0, 0.0, 225.0), (35.0, 120.0, 330.0), (70.0, 200.0, 20.0)]
+                            {
+                                let stand = Stand {
+                                    canopy_cover_pct: cover,
+                                    canopy_height_m: height,
+                                    canopy_base_height_m: base,
+                                    canopy_bulk_density_kg_per_m3: cbd,
+                                    foliar_moisture_pct: 100.0,
+                                };
+                                let fb = FireBehavior::new(
+                                    &Fuel::Burnable(fm.clone()),
+                                    mo,
+                                    Some(stand),
+                                    method,
+                                    SurfaceOptions::default(),
+                                );
+                                let waf = fb.waf();
+                                let b = fb.evaluate(
+                                    Wind::TwentyFoot { speed_m_per_s: wind_20ft, waf },
+                                    from,
+                                    slope,
+                                    aspect,
+                                );
+                                let crown = b.crown.expect("a stand");
+                                let rs = b.surface.ros_head_m_per_min;
+                                if rs == 0.0 {
+                                    continue;
+                                }
+                                *types.entry(format!("{method:?} {:?}", crown.fire_type)).or_insert(0) += 1;
+                                let crowns = matches!(crown.fire_type, FireType::Torching | FireType::Crowning);
+                                let want_ros = if crowns { crown.final_ros_m_per_min.max(rs) } else { rs };
+                                let lb_s = b.surface.length_to_breadth;
+                                let want_lb = if crowns {
+                                    crate::fire::landscape_model::crown_length_to_breadth(wind_20ft, 8.0).max(lb_s)
+                                } else {
+                                    lb_s
+                                };
+                                let row = FuelRow32::from_model(&fm);
+                                let mo32 = MemberMoisture32::from_pct(&mo);
+                                let bed = fuel_bed(&row, &mo32);
+                                let mut lp = land_params(false);
+                                lp.crown_method =
+                                    if method == CrownMethod::Cruz { CROWN_CRUZ } else { CROWN_SCOTT_REINHARDT };
+                                lp.foliar_moisture_pct = 100.0;
+                                let w = sin_cos_deg(from + 180.0);
+                                let up = sin_cos_deg(aspect + 180.0);
+                                let cell = LandCell32 {
+                                    fuel_row: 0,
+                                    waf: waf as f32,
+                                    slope_tan: (slope / 100.0) as f32,
+                                    upslope_sin: up[0],
+                                    upslope_cos: up[1],
+                                    crown_waf: waf as f32,
+                                    cbh_m: base as f32,
+                                    cbd_kg_per_m3: cbd as f32,
+                                };
+                                let fire =
+                                    surface_fire(&bed, (wind_20ft * waf) as f32, w, cell.slope_tan, up, &lp, 8.0);
+                                let fm10 = || fuel_bed(&FuelRow32::from_model(&model("10")), &mo32);
+                                let (ros, lb) =
+                                    crown_ground(&bed, &fire, w, &cell, wind_20ft as f32, mo32.m1h, fm10, &lp, 8.0);
+                                let e = (ros as f64 - want_ros).abs() / want_ros;
+                                worst = worst.max(e);
+                                assert!(
+                                    e < 5e-3,
+                                    "{method:?} {code} {mo:?} stand {cbd} wind {wind_20ft} slope {slope}: {:?} ros {ros} vs {want_ros}",
+                                    crown.fire_type
+                                );
+                                assert!(
+                                    (lb as f64 - want_lb).abs() / want_lb < 5e-3,
+                                    "{method:?} {code} wind {wind_20ft}: lb {lb} vs {want_lb}"
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        eprintln!("mirror crown vs behave: max rel. error {worst:.2e}; cases by fire type {types:?}");
+        // every fire type that moves a vertex differently is exercised, for both methods
+        for t in ["ScottReinhardt Torching", "ScottReinhardt Crowning", "Cruz Torching", "Cruz Crowning"] {
+            assert!(types.get(t).copied().unwrap_or(0) >= 10, "{t}: {types:?}");
+        }
+    }
+
+    /// One vertex step under a canopy against the landscape engine's ground ellipse, with crown
+    /// fire on: surface cells, torching and crowning ones, a 20-ft and a midflame wind.
+    #[test]
+    fn mirror_crown_step_matches_the_landscape_engine() {
+        use crate::behave::crown::FireType;
+        let mo = moisture([4.0, 5.0, 6.0, 80.0, 90.0]);
+        let mut kinds = Vec::new();
+        for (fuel, slope, aspect, wind, from, cbh, cbd, midflame, method) in [
+            (165u16, 0.0f32, 0.0f32, 10.0, 225.0, 1.0f32, 0.25f32, false, CrownMethod::ScottReinhardt),
+            (165, 40.0, 200.0, 5.0, 300.0, 0.5, 0.08, false, CrownMethod::ScottReinhardt),
+            (10, 20.0, 90.0, 12.0, 10.0, 2.0, 0.3, false, CrownMethod::ScottReinhardt),
+            (165, 0.0, 0.0, 2.0, 90.0, 6.0, 0.1, false, CrownMethod::ScottReinhardt),
+            (10, 30.0, 45.0, 8.0, 100.0, 1.0, 0.2, false, CrownMethod::Cruz),
+            (165, 0.0, 0.0, 1.5, 180.0, 0.5, 0.15, true, CrownMethod::Cruz),
+            (10, 0.0, 0.0, 2.5, 270.0, 1.0, 0.2, true, CrownMethod::ScottReinhardt),
+        ] {
+            let land = with_canopy(demo_like(fuel, slope, aspect), 60.0, 18.0, cbh, cbd);
+            let weather = Weather::constant(wind, from);
+            let table = MoistureTable::uniform(mo);
+            let opt =
+                LandscapeOptions { crown_method: method, wind_is_midflame: midflame, ..LandscapeOptions::default() };
+            let mut lf = LandscapeFire::new(&land, &weather, &table, opt);
+            let origin = Point::new(1100.0, 2080.0);
+            let layers = LandscapeLayers::from_landscape(&land, origin, &opt);
+            assert!(layers.has_crown_fire());
+            assert_eq!(layers.fuel_codes[layers.params.fm10_row as usize], 10);
+            let (x, y) = (origin.x + 3.0, origin.y + 4.0);
+            let index = land.grid.index(x, y).expect("on the landscape");
+            let kind = lf.cell_behavior(index, 0.0).and_then(|f| f.behavior.crown).map(|c| c.fire_type);
+            kinds.push(kind);
+            let ge = lf.ellipse_at(x, y, 0.0);
+            let grid = FieldGrid::uniform(0.0, wind as f32, ((from + 180.0) as f32).to_radians());
+            let mut params = StepParams32::zeroed();
+            (params.dt_min, params.lb_max, params.field_nx, params.field_ny, params.field_cell_m) =
+                (1.0, 8.0, 1, 1, 1.0);
+            let q = [3.0f32, 4.0];
+            for k in 0..16 {
+                let a = k as f64 * std::f64::consts::TAU / 16.0;
+                let chord = [a.cos() as f32 * 2.0, a.sin() as f32 * 2.0];
+                let prev = [q[0] - chord[0] / 2.0, q[1] - chord[1] / 2.0];
+                let next = [q[0] + chord[0] / 2.0, q[1] + chord[1] / 2.0];
+                let m32 = MemberMoisture32::from_pct(&mo);
+                let out = landscape_vertex(q, prev, next, 0, &Member32::IDENTITY, &params, &grid, None, &layers, &m32);
+                let want = ge.spread_rate((next[0] - prev[0]) as f64, (next[1] - prev[1]) as f64);
+                let got = [(out[0] - q[0]) as f64, (out[1] - q[1]) as f64];
+                let err = (got[0] - want.x).hypot(got[1] - want.y) / want.norm().max(1e-3);
+                assert!(err < 5e-3, "fuel {fuel} {kind:?} k {k}: {got:?} vs {want:?}");
+            }
+        }
+        for t in [FireType::Surface, FireType::Torching, FireType::Crowning] {
+            assert!(kinds.contains(&Some(t)), "{t:?} not exercised: {kinds:?}");
+        }
+    }
+
+    /// Crown fire off (the option, or no canopy layers) packs no stand and no extra fuel row.
+    #[test]
+    fn crown_fire_off_packs_no_stand() {
+        let land = with_canopy(demo_like(165, 0.0, 0.0), 60.0, 18.0, 1.0, 0.25);
+        let off = LandscapeOptions { crown_fire: false, ..LandscapeOptions::default() };
+        let layers = LandscapeLayers::from_landscape(&land, Point::new(0.0, 0.0), &off);
+        assert!(!layers.has_crown_fire());
+        assert_eq!(layers.fuel_codes, vec![165]);
+        assert!(layers.cells.iter().all(|c| c.cbd_kg_per_m3 == 0.0));
+        let mut bare = land.clone();
+        bare.has_canopy = false;
+        let layers = LandscapeLayers::from_landscape(&bare, Point::new(0.0, 0.0), &LandscapeOptions::default());
+        assert!(!layers.has_crown_fire());
+        // and with it on, the sheltered WAF, the stand and fuel model 10 are there
+        let on = LandscapeLayers::from_landscape(&land, Point::new(0.0, 0.0), &LandscapeOptions::default());
+        assert_eq!(on.fuel_codes, vec![165, 10]);
+        let c = on.cells[0];
+        assert_eq!((c.cbh_m, c.cbd_kg_per_m3), (1.0, 0.25));
+        assert!(c.waf < waf::unsheltered(model("165").depth_ft) as f32 && c.crown_waf == c.waf);
     }
 
     #[test]

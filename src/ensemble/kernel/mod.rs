@@ -2,7 +2,7 @@
 //! by side: the WGSL shader (`huygens.wgsl`), its buffer layout ([`layout`]), its CPU mirror
 //! ([`cpu`], the same f32 math over rayon), the wgpu backend ([`gpu`]) and the check of one
 //! against the other ([`verify`]). The shader's second entry point, `huygens_landscape`
-//! (Rothermel surface fire per vertex on a landscape, no crown fire), has its buffers and CPU
+//! (Rothermel surface and crown fire per vertex on a landscape), has its buffers and CPU
 //! mirror in [`land`] and runs through [`LandscapeKernel`].
 //!
 //! The backend is chosen at run time by the [`Backend`] enum; both implement [`HuygensKernel`].

@@ -228,7 +228,8 @@ pub fn verify_gpu(k: &mut GpuKernel) -> crate::error::Result<Vec<VerifyCase>> {
 
 /// A random case of the landscape mode: [`random_case_with`]'s rings, members, wind grid and
 /// lattice, on a random landscape (fuel models of several kinds, non-burnable and no-data cells,
-/// slopes to 100 %, any aspect) and random member moistures.
+/// slopes to 100 %, any aspect, a canopy on about half the cells so that surface, passive and
+/// active crown fires all occur) and random member moistures.
 pub struct LandscapeCase {
     pub batch: Batch,
     pub members: Vec<Member32>,
@@ -241,6 +242,7 @@ pub struct LandscapeCase {
 
 /// [`LandscapeCase`] for `seed`.
 pub fn random_landscape_case(seed: u64, members: usize, channels: u32) -> LandscapeCase {
+    use crate::behave::crown::CrownMethod;
     use crate::behave::surface::FuelMoisture;
     use crate::fire::landscape_model::LandscapeOptions;
     use crate::landscape::{Landscape, LandscapeGrid};
@@ -253,8 +255,19 @@ pub fn random_landscape_case(seed: u64, members: usize, channels: u32) -> Landsc
         land.fuel_model[i] = fuels[(r.next_u64() % fuels.len() as u64) as usize];
         land.slope_pct[i] = if r.uniform() < 0.2 { 0.0 } else { (100.0 * r.uniform()) as f32 };
         land.aspect_deg[i] = (360.0 * r.uniform()) as f32;
+        if r.uniform() < 0.5 {
+            land.canopy_cover_pct[i] = (20.0 + 70.0 * r.uniform()) as f32;
+            land.canopy_height_m[i] = (8.0 + 20.0 * r.uniform()) as f32;
+            land.canopy_base_height_m[i] = (0.2 + 5.0 * r.uniform()) as f32;
+            land.canopy_bulk_density_kg_per_m3[i] = (0.03 + 0.3 * r.uniform()) as f32;
+        }
     }
-    let opt = LandscapeOptions::default();
+    land.has_canopy = true;
+    // the crown method from the seed: both are exercised across the cases
+    let opt = LandscapeOptions {
+        crown_method: if seed.is_multiple_of(2) { CrownMethod::Cruz } else { CrownMethod::ScottReinhardt },
+        ..LandscapeOptions::default()
+    };
     let layers = super::land::LandscapeLayers::from_landscape(&land, crate::math::Point::new(0.0, 0.0), &opt);
     let moisture = (0..members)
         .map(|_| {
