@@ -33,8 +33,6 @@ fn forecast_on_the_demo_landscape_writes_its_files_and_spares_the_lake() {
     ]);
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.contains("forecast on landscape demo: 8 members"), "{stdout}");
-    // the demo has canopy layers: the user is told the kernel has no crown fire
-    assert!(stderr.contains("no crown fire"), "{stderr}");
     for f in [
         "burn_probability.asc",
         "burn_probability.prj",
@@ -84,7 +82,9 @@ fn forecast_on_the_demo_landscape_writes_its_files_and_spares_the_lake() {
         serde_json::from_str(&std::fs::read_to_string(out.join("forecast.json")).unwrap()).unwrap();
     assert_eq!(json["members"], 8);
     assert_eq!(json["landscape"], "demo");
-    assert!(json["kernel"].as_str().unwrap().contains("no crown fire"));
+    // the demo has canopy layers: crown fire by the default method
+    assert!(json["kernel"].as_str().unwrap().contains("Scott & Reinhardt"), "{}", json["kernel"]);
+    assert_eq!(json["weather"]["crown_fire"]["method"], "scott-reinhardt");
     assert_eq!(json["weather"]["wind_m_per_s"], 10.0);
     // the perimeters are in the CRS too
     let csv = std::fs::read_to_string(out.join("perimeters_probability.csv")).unwrap();
@@ -111,6 +111,9 @@ fn bad_flags_beside_landscape_exit_2_naming_the_flag() {
         (vec!["--ignition-x-m", "-2097000"], "--ignition-x-m"),
         (vec!["--waf", "1.5"], "--waf"),
         (vec!["--waf", "0.4", "--wind-midflame-m-s", "2"], "--waf"),
+        (vec!["--foliar-moisture-pct", "10"], "--foliar-moisture-pct"),
+        (vec!["--no-crown-fire", "--crown-method", "cruz"], "--crown-method"),
+        (vec!["--crown-method", "elmfire"], "--crown-method"),
     ] {
         let mut args: Vec<&str> = base.to_vec();
         args.extend(&extra);
@@ -182,4 +185,81 @@ fn landscape_forecast_on_gpu_agrees_with_cpu() {
     eprintln!("GPU vs CPU: {differ} of {} cells differ, max Δp {max_dp}", g.values.len());
     assert!(differ * 100 <= g.values.len(), "{differ} of {} cells differ", g.values.len());
     assert!(max_dp <= 1.0 / 16.0 + 1e-9, "max Δp {max_dp}: more than one member's cell");
+}
+
+/// On a stand that crowns, the ensemble with every perturbation off burns what `spread
+/// --landscape` (the f64 engine) burns: the kernel's crown fire is the engine's. Without crown
+/// fire it burns a small part of it.
+#[test]
+fn unperturbed_forecast_crowns_as_spread_does() {
+    use firefront::landscape::{lcp::write_lcp, Landscape, LandscapeGrid};
+    let dir = tempfile::tempdir().unwrap();
+    let grid = LandscapeGrid { ncols: 80, nrows: 80, x_min_m: 600_000.0, y_min_m: 4_200_000.0, cell_m: 30.0 };
+    let mut land = Landscape::uniform(grid, 165, 0.0, 0.0);
+    let n = grid.len();
+    (land.canopy_cover_pct, land.canopy_height_m) = (vec![60.0; n], vec![18.0; n]);
+    (land.canopy_base_height_m, land.canopy_bulk_density_kg_per_m3) = (vec![1.0; n], vec![0.25; n]);
+    land.has_canopy = true;
+    let lcp = dir.path().join("stand.lcp");
+    std::fs::write(&lcp, write_lcp(&land)).unwrap();
+    let l = lcp.display().to_string();
+    let weather = ["--wind-20ft-m-s", "10", "--wind-from-deg", "270", "--fuel-moisture", "4,5,6,80,90"];
+    // spread starts from the forecast's start ring: 16 vertices, 10 m about the ignition
+    let (x0, y0) = (600_600.0, 4_201_200.0);
+    let mut ring = String::from("x_m,y_m\n");
+    for k in 0..16 {
+        let a = k as f64 * std::f64::consts::TAU / 16.0;
+        ring += &format!("{},{}\n", x0 + 10.0 * a.cos(), y0 + 10.0 * a.sin());
+    }
+    let ring_csv = dir.path().join("ring.csv");
+    std::fs::write(&ring_csv, ring).unwrap();
+    let rc = ring_csv.display().to_string();
+    let sp = dir.path().join("sp");
+    let mut args = vec!["spread", "--landscape", &l, "--minutes", "30", "--ignition", &rc];
+    args.extend(weather);
+    let sps = sp.display().to_string();
+    args.extend(["--out", &sps]);
+    let (code, _, e) = firefront(&args);
+    assert_eq!(code, 0, "{e}");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(sp.join("summary.json")).unwrap()).unwrap();
+    assert!(s["crown_fire_cells"]["active"].as_u64().unwrap() > 40, "{}", s["crown_fire_cells"]);
+    let spread_m2 = s["area_m2"].as_f64().unwrap();
+    let burned = |extra: &[&str], name: &str| -> f64 {
+        let out = dir.path().join(name);
+        let o = out.display().to_string();
+        let mut args = vec!["forecast", "--landscape", &l, "--members", "4", "--horizon-min", "30", "--cell-m", "15"];
+        args.extend(weather);
+        args.extend([
+            "--ignition-x-m",
+            "600600",
+            "--ignition-y-m",
+            "4201200",
+            "--moisture-log-std",
+            "0",
+            "--ros-log-std",
+            "0",
+            "--wind-speed-std",
+            "0",
+            "--wind-dir-std-deg",
+            "0",
+            "--noise-log-std",
+            "0",
+            "--backend",
+            "cpu",
+            "--out",
+            &o,
+        ]);
+        args.extend(extra);
+        let (code, _, e) = firefront(&args);
+        assert_eq!(code, 0, "{e}");
+        let p = firefront::field::Raster::read_esri_ascii(&out.join("burn_probability.asc")).unwrap();
+        // every member is the same: p is 0 or 1
+        p.values.iter().filter(|&&v| v >= 0.5).count() as f64 * p.cellsize_m * p.cellsize_m
+    };
+    let crown = burned(&[], "crown");
+    let surface = burned(&["--no-crown-fire"], "surface");
+    eprintln!("burned m²: spread {spread_m2:.0}, forecast {crown:.0}, forecast without crown fire {surface:.0}");
+    assert!((crown - spread_m2).abs() < 0.05 * spread_m2, "forecast {crown} vs spread {spread_m2} m²");
+    assert!(surface < 0.3 * crown, "without crown fire {surface} vs {crown} cells");
 }

@@ -117,7 +117,7 @@ pub struct ForecastArgs {
     pub out: PathBuf,
     /// Forecast on a landscape: FARSITE `.lcp`, GeoTIFF (LANDFIRE band order), a directory of
     /// LANDFIRE layers, or `demo`. The kernel then computes Rothermel's surface fire per vertex
-    /// (no crown fire); members perturb the fuel moistures and the wind. Coordinates of inputs
+    /// and crown fire under a canopy; members perturb the fuel moistures and the wind. Coordinates of inputs
     /// and outputs are the landscape's CRS.
     #[arg(long, help_heading = "Landscape")]
     pub landscape: Option<String>,

@@ -1,9 +1,10 @@
 //! `firefront forecast --landscape FILE|demo`: an ensemble forecast on a real landscape. The
 //! kernel's landscape mode computes Rothermel's surface fire per vertex from the landscape's
-//! fuels and terrain at each member's fuel moistures (no crown fire); members perturb the
+//! fuels and terrain at each member's fuel moistures (and crown fire under a canopy); members perturb the
 //! moistures and the wind. Outputs as `forecast` writes them, in the landscape's CRS.
 
 use super::forecast::{check_grid_cells, check_memories, positive, ForecastArgs};
+use firefront::behave::crown::CrownMethod;
 use firefront::behave::fuel_models::{lookup, Fuel};
 use firefront::behave::surface::{FuelMoisture, SiteInputs, SurfaceFuelbed, SurfaceOptions};
 use firefront::ensemble::forecast::{run_forecast_with, ForecastConfig, ForecastResult};
@@ -74,6 +75,17 @@ pub struct LandscapeRunArgs {
     /// canopy).
     #[arg(long, allow_negative_numbers = true, help_heading = "Landscape")]
     pub waf: Option<f64>,
+    /// Crown fire model where the landscape has canopy layers (default scott-reinhardt:
+    /// Rothermel 1991 with Scott & Reinhardt 2001, as FARSITE; cruz: Cruz et al. 2005, as
+    /// ELMFIRE).
+    #[arg(long = "crown-method", value_enum, help_heading = "Landscape")]
+    pub crown_method: Option<super::spread_landscape::CrownMethodArg>,
+    /// Foliar moisture of the canopy, % (default 100, as FARSITE).
+    #[arg(long = "foliar-moisture-pct", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub foliar_moisture_pct: Option<f64>,
+    /// Surface fire only, even under a canopy (as runs before crown fire was in the kernel).
+    #[arg(long = "no-crown-fire", help_heading = "Landscape")]
+    pub no_crown_fire: bool,
 }
 
 /// The weather they give, defaults filled in.
@@ -99,9 +111,40 @@ impl LandscapeRunArgs {
             (self.ignition_x_m.is_some(), "--ignition-x-m"),
             (self.ignition_y_m.is_some(), "--ignition-y-m"),
             (self.waf.is_some(), "--waf"),
+            (self.crown_method.is_some(), "--crown-method"),
+            (self.foliar_moisture_pct.is_some(), "--foliar-moisture-pct"),
+            (self.no_crown_fire, "--no-crown-fire"),
         ]
         .into_iter()
         .find_map(|(given, flag)| given.then_some(flag))
+    }
+
+    /// The fire behaviour options of the run: the weather's wind height and WAF, and crown
+    /// fire (on by default where the landscape has canopy layers).
+    pub fn options(&self, w: &LandscapeWeather) -> Result<LandscapeOptions> {
+        if self.no_crown_fire {
+            if let Some(flag) = [
+                (self.crown_method.is_some(), "--crown-method"),
+                (self.foliar_moisture_pct.is_some(), "--foliar-moisture-pct"),
+            ]
+            .into_iter()
+            .find_map(|(given, flag)| given.then_some(flag))
+            {
+                return Err(Error::usage(flag, "there is no crown fire with --no-crown-fire; give one or the other"));
+            }
+        }
+        let foliar = check_range("--foliar-moisture-pct", self.foliar_moisture_pct.unwrap_or(100.0), 30.0, 300.0, "%")?;
+        Ok(LandscapeOptions {
+            wind_is_midflame: w.midflame,
+            waf: w.waf,
+            crown_fire: !self.no_crown_fire,
+            crown_method: match self.crown_method {
+                Some(super::spread_landscape::CrownMethodArg::Cruz) => CrownMethod::Cruz,
+                _ => CrownMethod::ScottReinhardt,
+            },
+            foliar_moisture_pct: foliar,
+            ..LandscapeOptions::default()
+        })
     }
 
     /// `--moisture-log-std`, checked, or its default.
@@ -196,7 +239,8 @@ fn paper_only_flag(a: &ForecastArgs) -> Option<&'static str> {
 }
 
 /// The fastest head rate (m/min) any member can have anywhere: the driest member moistures
-/// (three σ), the strongest wind (three σ), the steepest slope, wind and slope aligned. It sets
+/// (three σ), the strongest wind (three σ), the steepest slope, wind and slope aligned, and where
+/// the landscape can crown, the fastest active crown fire (the densest, lowest canopy). It sets
 /// the time step and the kernel grid's reach; it need not be tight.
 pub fn fastest_head_m_per_min(land: &Landscape, lf: &LandscapeForecast, wind_m_s: f64, wind_std: f64) -> f64 {
     let dry = (-3.0 * lf.moisture_log_std).exp();
@@ -206,7 +250,7 @@ pub fn fastest_head_m_per_min(land: &Landscape, lf: &LandscapeForecast, wind_m_s
     codes.sort_unstable();
     codes.dedup();
     let wind = wind_m_s + 3.0 * wind_std;
-    codes
+    let surface = codes
         .iter()
         .filter_map(|&c| match lookup(&c.to_string()) {
             Some(Fuel::Burnable(fm)) if c != 0 => Some(fm),
@@ -218,7 +262,86 @@ pub fn fastest_head_m_per_min(land: &Landscape, lf: &LandscapeForecast, wind_m_s
                 SiteInputs { wind_midflame_m_per_s: wind * waf, wind_from_deg: 0.0, slope_pct: slope, aspect_deg: 0.0 };
             SurfaceFuelbed::new(&fm, &m).spread(&site, &SurfaceOptions::default()).ros_head_m_per_min
         })
-        .fold(0.0, f64::max)
+        .fold(0.0, f64::max);
+    if !(lf.options.crown_fire && land.has_canopy) {
+        return surface;
+    }
+    let cbd_max = land.canopy_bulk_density_kg_per_m3.iter().copied().filter(|v| v.is_finite()).fold(0.0f32, f32::max);
+    if !(cbd_max > 0.0) {
+        return surface;
+    }
+    // the 20-ft wind: with a midflame wind, back through the most sheltering WAF of a stand
+    let wind_20ft = if lf.options.wind_is_midflame {
+        let ok = |v: f32| v.is_finite() && v > 0.0;
+        let min_waf = (0..land.grid.len())
+            .map(|i| land.cell(i))
+            .filter(|c| ok(c.canopy_cover_pct) && ok(c.canopy_height_m) && ok(c.canopy_bulk_density_kg_per_m3))
+            .filter_map(|c| match lookup(&c.fuel_model.to_string()) {
+                Some(Fuel::Burnable(fm)) => {
+                    let h = c.canopy_height_m as f64;
+                    let base =
+                        if c.canopy_base_height_m.is_finite() { c.canopy_base_height_m.max(0.0) as f64 } else { 0.0 };
+                    let canopy = firefront::behave::waf::Canopy {
+                        cover_pct: c.canopy_cover_pct as f64,
+                        height_m: h,
+                        crown_ratio: ((h - base) / h).clamp(0.0, 1.0),
+                    };
+                    Some(firefront::behave::waf::wind_adjustment_factor(fm.depth_ft.max(0.01), &canopy))
+                }
+                _ => None,
+            })
+            .fold(1.0f64, f64::min);
+        wind / min_waf.max(1e-3)
+    } else {
+        wind
+    };
+    let crown = match lf.options.crown_method {
+        CrownMethod::ScottReinhardt => {
+            let site = SiteInputs {
+                wind_midflame_m_per_s: 0.4 * wind_20ft,
+                wind_from_deg: 0.0,
+                slope_pct: 0.0,
+                aspect_deg: 0.0,
+            };
+            3.34 * firefront::behave::crown::fm10_fuelbed(&m)
+                .spread(&site, &SurfaceOptions::default())
+                .ros_head_m_per_min
+        }
+        CrownMethod::Cruz => firefront::behave::crown::cruz_active_ros_m_per_min(
+            firefront::behave::units::m_per_s_to_km_per_h(1.15 * wind_20ft),
+            cbd_max as f64,
+            m.m1h_pct,
+        ),
+    };
+    surface.max(crown)
+}
+
+/// The crown fire setting as summaries and states write it: null for surface fire only, else
+/// `{method, foliar_moisture_pct}` (crown fire where the landscape has a canopy).
+pub fn crown_json(options: &LandscapeOptions) -> serde_json::Value {
+    if !options.crown_fire {
+        return serde_json::Value::Null;
+    }
+    json!({
+        "method": match options.crown_method {
+            CrownMethod::ScottReinhardt => "scott-reinhardt",
+            CrownMethod::Cruz => "cruz",
+        },
+        "foliar_moisture_pct": options.foliar_moisture_pct,
+    })
+}
+
+/// What the kernel computes per vertex (summary.json → `kernel`).
+pub fn kernel_physics(options: &LandscapeOptions, land: &Landscape) -> String {
+    match (options.crown_fire && land.has_canopy, options.crown_method) {
+        (false, _) => "landscape surface fire (Rothermel per vertex; no crown fire)".into(),
+        (true, CrownMethod::ScottReinhardt) => "landscape fire (Rothermel surface fire per vertex; crown fire by \
+             Van Wagner 1977 initiation and Rothermel 1991 / Scott & Reinhardt 2001 rates)"
+            .into(),
+        (true, CrownMethod::Cruz) => "landscape fire (Rothermel surface fire per vertex; crown fire by Van Wagner \
+             1977 initiation and Cruz et al. 2005 rates)"
+            .into(),
+    }
 }
 
 /// The usage error of a point `flag` put off the landscape.
@@ -321,17 +444,11 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
     }
     let moisture_log_std = a.land.moisture_log_std()?;
     let mut notices = Vec::new();
-    let LandscapeWeather { wind_m_s, midflame, from_deg, moisture, waf } = a.land.weather(&mut notices)?;
+    let weather = a.land.weather(&mut notices)?;
+    let options = a.land.options(&weather)?;
+    let LandscapeWeather { wind_m_s, midflame, from_deg, moisture, waf } = weather;
     let land = open_for_kernel(a.landscape.as_deref().unwrap_or("demo"), &mut notices)?;
-    if land.has_canopy {
-        notices.push(
-            "the landscape has canopy layers, but the ensemble kernel models surface fire only (no crown fire): \
-             where `spread --landscape` would torch or crown, the forecast spreads at the surface rate"
-                .into(),
-        );
-    }
     let cell = land.grid.cell_m;
-    let options = LandscapeOptions { wind_is_midflame: midflame, waf, ..LandscapeOptions::default() };
     let lf = LandscapeForecast { land: &land, options, moisture, moisture_log_std };
     let ignition = ignition_point(a.land.ignition_x_m, a.land.ignition_y_m, &land, &mut notices)?;
     let domain_m = lf.domain_m();
@@ -397,9 +514,10 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         "waf": waf,
         "fuel_moisture_pct": [moisture.m1h_pct, moisture.m10h_pct, moisture.m100h_pct, moisture.herb_pct, moisture.woody_pct],
         "moisture_log_std": moisture_log_std,
+        "crown_fire": crown_json(&lf.options),
         "ignition_m": [ignition.x, ignition.y],
     });
-    write_outputs(staged.dir(), &land, &cfg, &r, frame, weather)?;
+    write_outputs(staged.dir(), &land, &cfg, &r, frame, &lf.options, weather)?;
     staged.commit()?;
     let t = &r.timings;
     println!(
@@ -431,6 +549,7 @@ fn write_outputs(
     cfg: &ForecastConfig,
     r: &ForecastResult,
     frame: Point,
+    options: &LandscapeOptions,
     weather: serde_json::Value,
 ) -> Result<()> {
     let w = r.window;
@@ -523,7 +642,7 @@ fn write_outputs(
     let doc = json!({
         "backend": r.backend,
         "adapter": r.adapter.as_ref().map(|a| json!({ "name": a.name, "type": a.device_type, "api": a.backend, "driver": a.driver })),
-        "kernel": "landscape surface fire (Rothermel per vertex; no crown fire)",
+        "kernel": kernel_physics(options, land),
         "landscape": land.source,
         "crs": land.crs.as_ref().map(|c| c.name.clone()),
         "members": r.members,
@@ -631,7 +750,7 @@ pub fn run_from_monitor(
     }
     let [m1h, m10h, m100h, herb, woody] = l.moisture_pct;
     let moisture = FuelMoisture { m1h_pct: m1h, m10h_pct: m10h, m100h_pct: m100h, herb_pct: herb, woody_pct: woody };
-    let options = LandscapeOptions { wind_is_midflame: l.midflame, waf: l.waf, ..LandscapeOptions::default() };
+    let options = l.options();
     let setup = std::sync::Arc::new(
         LandscapeSetup::new(
             land,
@@ -716,9 +835,10 @@ pub fn run_from_monitor(
         "waf": l.waf,
         "fuel_moisture_pct": l.moisture_pct,
         "moisture_log_std": l.moisture_log_std,
+        "crown_fire": crown_json(&lf.options),
         "parameter_memory_min": cfg.memory,
     });
-    write_outputs(staged.dir(), &setup.land, &cfg, &r, lf.frame_origin(), weather)?;
+    write_outputs(staged.dir(), &setup.land, &cfg, &r, lf.frame_origin(), &lf.options, weather)?;
     staged.commit()?;
     println!(
         "forecast from {} on landscape {}: {members} members, {} to {} min on {} in {:.2} s",

@@ -7,7 +7,6 @@ use super::forecast_landscape::{
 };
 use clap::Args;
 use firefront::ensemble::landscape_forecast::LandscapeForecast;
-use firefront::fire::landscape_model::LandscapeOptions;
 use firefront::math::Point;
 use firefront::mission::landscape::LandscapeSetup;
 use firefront::scenario::Scenario;
@@ -165,15 +164,8 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
     };
     // the reach is sized for the strongest wind the truth will have
     let strongest_m_s = stream.as_ref().map_or(w.wind_m_s, |s| s.iter().map(|p| p.1).fold(0.0, f64::max));
+    let options = a.run.options(&w)?;
     let land = open_for_kernel(spec, &mut notices)?;
-    if land.has_canopy {
-        notices.push(
-            "the landscape has canopy layers, but the loop models surface fire only (the ensemble's kernel has no \
-             crown fire, and the truth and SWS/SWH are kept to the same physics)"
-                .into(),
-        );
-    }
-    let options = LandscapeOptions { wind_is_midflame: w.midflame, waf: w.waf, ..LandscapeOptions::default() };
     let ignition = ignition_point(a.run.ignition_x_m, a.run.ignition_y_m, &land, &mut notices)?;
     let g = land.grid;
     let on_land = |p: Point| p.x >= g.x_min_m && p.x <= g.x_max_m() && p.y >= g.y_min_m && p.y <= g.y_max_m();

@@ -98,6 +98,53 @@ pub struct MonitorLandscape {
     /// The true wind's base over time, (start min, m/s, FROM degrees), when a weather stream
     /// gave it (empty: steady; and in a state written before streams).
     pub wind_stream: Vec<(f64, f64, f64)>,
+    /// Crown fire where the landscape has a canopy: its method and the foliar moisture, %.
+    /// None: surface fire only (`--no-crown-fire`, and every state written before the kernel
+    /// had crown fire, whose loops ran without it).
+    pub crown: Option<(crate::behave::crown::CrownMethod, f64)>,
+}
+
+impl MonitorLandscape {
+    /// The fire behaviour options the loop ran with.
+    pub fn options(&self) -> crate::fire::landscape_model::LandscapeOptions {
+        use crate::fire::landscape_model::LandscapeOptions;
+        let d = LandscapeOptions::default();
+        LandscapeOptions {
+            wind_is_midflame: self.midflame,
+            waf: self.waf,
+            crown_fire: self.crown.is_some(),
+            crown_method: self.crown.map_or(d.crown_method, |c| c.0),
+            foliar_moisture_pct: self.crown.map_or(d.foliar_moisture_pct, |c| c.1),
+            ..d
+        }
+    }
+}
+
+/// The `landscape.crown_fire` object: absent or null, surface fire only; else its method and
+/// foliar moisture.
+fn crown_of(v: &Value, problems: &mut Vec<String>) -> Option<(crate::behave::crown::CrownMethod, f64)> {
+    use crate::behave::crown::CrownMethod;
+    let c = match v.get("crown_fire") {
+        None | Some(Value::Null) => return None,
+        Some(c) => c,
+    };
+    let method = match c["method"].as_str() {
+        Some("scott-reinhardt") => Some(CrownMethod::ScottReinhardt),
+        Some("cruz") => Some(CrownMethod::Cruz),
+        _ => None,
+    };
+    let foliar = c["foliar_moisture_pct"].as_f64().filter(|f| (30.0..=300.0).contains(f));
+    match (method, foliar) {
+        (Some(m), Some(f)) => Some((m, f)),
+        _ => {
+            problems.push(format!(
+                "landscape.crown_fire: expected null or {{\"method\": \"scott-reinhardt\" or \"cruz\", \
+                 \"foliar_moisture_pct\": a number in [30, 300]}} (got {})",
+                short(c)
+            ));
+            None
+        }
+    }
 }
 
 /// The range of a moisture forecast factor (`monitor --moisture-forecast-factor`).
@@ -194,6 +241,7 @@ fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscap
             }
         }
     };
+    let crown = crown_of(v, problems);
     let var = &v["true_wind_variability"];
     let (ls, dd, lm, tm) =
         (var["log_std"].as_f64(), var["dir_std_deg"].as_f64(), var["length_m"].as_f64(), var["time_min"].as_f64());
@@ -244,6 +292,7 @@ fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscap
         variability: variability.expect("checked"),
         reach_m_per_min,
         wind_stream,
+        crown,
     })
 }
 

@@ -1,5 +1,6 @@
 //! The monitoring loop on a landscape (`monitor --landscape`): the true fire, SWS, SWH and the
-//! carried SWE spread by Rothermel's surface fire on the landscape's fuels and terrain
+//! carried SWE spread by Rothermel's surface fire (and crown fire under a canopy) on the
+//! landscape's fuels and terrain
 //! ([`LandscapeFire`]), each with its own wind; the ensemble's members by the kernel's landscape
 //! mode, each at its own fuel moistures and wind offsets.
 //!
@@ -27,8 +28,10 @@
 //!   historical wind. Every model here (the truth's too) takes its wind fields once a minute,
 //!   at whole minutes (a field change clears the model's cell cache; once a step would
 //!   evaluate every cell under the fronts every 5 s).
-//! - **Surface fire only**, for every estimate and the truth alike, because the ensemble's kernel
-//!   models surface fire only: with crown fire in the truth, the members would miss it everywhere.
+//! - **The same physics** for every estimate, the truth and the members: Rothermel's surface
+//!   fire and, where the landscape has a canopy, crown fire (Van Wagner's initiation; Scott &
+//!   Reinhardt or Cruz et al. rates) unless `options.crown_fire` is off (`--no-crown-fire`). The
+//!   members' crown fire is the kernel's ([`crate::ensemble::kernel::land`]).
 //! - **One perimeter per estimate**, as in the paper's loop: enclosed pockets burn at once
 //!   ([`Islands::Fill`]) and, should a front pinch into pieces at non-burnable ground, the loop
 //!   follows the largest.
@@ -63,7 +66,8 @@ pub struct LandscapeSetup {
     /// Where the landscape came from: its file (absolute) or `demo` (what a continuation
     /// reopens).
     pub source_path: String,
-    /// Crown fire is off (see the module docs).
+    /// Fire behaviour options: the truth, SWS/SWH and the members all burn with them (crown fire
+    /// included where the landscape has a canopy, unless `crown_fire` is off).
     pub options: LandscapeOptions,
     /// The true moistures, % (every fuel model).
     pub moisture: FuelMoisture,
@@ -104,7 +108,6 @@ impl LandscapeSetup {
         reach_m_per_min: f64,
         variability: crate::field::gaussian::VaryingErrorParams,
     ) -> Self {
-        let options = LandscapeOptions { crown_fire: false, ..options };
         Self {
             source_path: land.source.clone(),
             land,

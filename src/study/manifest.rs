@@ -77,6 +77,14 @@ pub struct LandscapeManifest {
     /// for a steady wind.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub wind_stream: Vec<(f64, f64, f64)>,
+    /// Crown fire where the landscape has a canopy: `scott-reinhardt` or `cruz`; absent for
+    /// surface fire only (`--no-crown-fire`, and every manifest written before the loop had
+    /// crown fire, whose runs had none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub crown_method: Option<String>,
+    /// Foliar moisture of the canopy, %, with crown fire.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub foliar_moisture_pct: Option<f64>,
 }
 
 impl LandscapeManifest {
@@ -103,6 +111,14 @@ impl LandscapeManifest {
             true_wind_log_std: setup.variability.log_std,
             true_wind_dir_std_deg: setup.variability.dir_std_deg,
             wind_stream: setup.wind_stream.clone(),
+            crown_method: setup.options.crown_fire.then(|| {
+                match setup.options.crown_method {
+                    crate::behave::crown::CrownMethod::ScottReinhardt => "scott-reinhardt",
+                    crate::behave::crown::CrownMethod::Cruz => "cruz",
+                }
+                .to_string()
+            }),
+            foliar_moisture_pct: setup.options.crown_fire.then_some(setup.options.foliar_moisture_pct),
         })
     }
 }
@@ -447,7 +463,16 @@ mod tests {
             true_wind_log_std: 0.2,
             true_wind_dir_std_deg: 20.0,
             wind_stream: Vec::new(),
+            crown_method: Some("scott-reinhardt".into()),
+            foliar_moisture_pct: Some(100.0),
         };
+        // a manifest from before crown fire (no such keys) reads as surface fire only, and differs
+        let old: LandscapeManifest = {
+            let mut v = serde_json::to_value(&lm).unwrap();
+            v.as_object_mut().unwrap().retain(|k, _| k != "crown_method" && k != "foliar_moisture_pct");
+            serde_json::from_value(v).unwrap()
+        };
+        assert_eq!((old.crown_method.as_deref(), old.foliar_moisture_pct), (None, None));
         let ml = Manifest::new(&plan(), &s, Some(lm.clone()), mc.clone()).unwrap();
         let back: Manifest = serde_json::from_str(&ml.to_json()).unwrap();
         assert!(back.differences(&ml).is_empty());
