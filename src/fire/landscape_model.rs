@@ -367,15 +367,11 @@ impl<'a> LandscapeFire<'a> {
         }
     }
 
-    /// The stand of a cell, when crown fire applies there.
-    fn stand(&self, c: &CellLayers) -> Option<Stand> {
+    /// The canopy over a cell, where it shelters the surface fuel from the wind (cover and
+    /// height given): whether or not crown fire is on, as FARSITE and FlamMap shelter it.
+    fn canopy(&self, c: &CellLayers) -> Option<Stand> {
         let ok = |v: f32| v.is_finite() && v > 0.0;
-        (self.opt.crown_fire
-            && self.land.has_canopy
-            && ok(c.canopy_cover_pct)
-            && ok(c.canopy_height_m)
-            && ok(c.canopy_bulk_density_kg_per_m3))
-        .then(|| Stand {
+        (self.land.has_canopy && ok(c.canopy_cover_pct) && ok(c.canopy_height_m)).then(|| Stand {
             canopy_cover_pct: c.canopy_cover_pct as f64,
             canopy_height_m: c.canopy_height_m as f64,
             canopy_base_height_m: if c.canopy_base_height_m.is_finite() {
@@ -383,9 +379,18 @@ impl<'a> LandscapeFire<'a> {
             } else {
                 0.0
             },
-            canopy_bulk_density_kg_per_m3: c.canopy_bulk_density_kg_per_m3 as f64,
+            canopy_bulk_density_kg_per_m3: if ok(c.canopy_bulk_density_kg_per_m3) {
+                c.canopy_bulk_density_kg_per_m3 as f64
+            } else {
+                0.0
+            },
             foliar_moisture_pct: self.opt.foliar_moisture_pct,
         })
+    }
+
+    /// The stand of a cell, when crown fire applies there (crown fire on, a canopy with fuel).
+    fn stand(&self, canopy: Option<&Stand>) -> Option<Stand> {
+        canopy.filter(|s| self.opt.crown_fire && s.canopy_bulk_density_kg_per_m3 > 0.0).copied()
     }
 
     /// Full fire behaviour of cell `index` at `t_min` (`None` where it cannot burn).
@@ -435,13 +440,14 @@ impl<'a> LandscapeFire<'a> {
             Some(f) => f.at(x, y, t_min),
             None => self.gridded.and_then(|g| g.wind_at(x, y, t_min)).unwrap_or((w.wind_20ft_m_per_s, w.wind_from_deg)),
         };
-        let stand = self.stand(c);
+        let canopy = self.canopy(c);
+        let stand = self.stand(canopy.as_ref());
         let slope = if c.slope_pct.is_finite() { c.slope_pct.max(0.0) as f64 } else { 0.0 };
         let aspect = if c.aspect_deg.is_finite() { c.aspect_deg as f64 } else { 0.0 };
         let wind = if self.opt.wind_is_midflame {
             Wind::Midflame { speed_m_per_s: speed }
         } else {
-            let waf = self.opt.waf.unwrap_or_else(|| fb.waf_in(stand.as_ref()));
+            let waf = self.opt.waf.unwrap_or_else(|| fb.waf_in(canopy.as_ref()));
             Wind::TwentyFoot { speed_m_per_s: speed, waf }
         };
         let b = fb.evaluate_in_stand(stand.as_ref(), wind, from_deg, slope, aspect);
@@ -607,6 +613,49 @@ mod tests {
 
     fn grid() -> LandscapeGrid {
         LandscapeGrid { ncols: 10, nrows: 10, x_min_m: 0.0, y_min_m: 0.0, cell_m: 30.0 }
+    }
+
+    /// A canopy shelters the surface wind wherever it has a cover and a height: with crown fire
+    /// off, and where its bulk density is 0 (no crown fuel), the midflame wind is the sheltered
+    /// one, as FARSITE and FlamMap compute it; without canopy layers it is the unsheltered one.
+    #[test]
+    fn a_canopy_shelters_the_wind_whether_or_not_it_can_crown() {
+        let mut land = Landscape::uniform(grid(), 165, 0.0, 0.0);
+        land.has_canopy = true;
+        land.canopy_cover_pct.fill(60.0);
+        land.canopy_height_m.fill(20.0);
+        land.canopy_base_height_m.fill(4.0);
+        let weather = Weather::constant(8.0, 180.0);
+        let m = moisture();
+        let midflame = |land: &Landscape, crown_fire: bool| {
+            let opt = LandscapeOptions { crown_fire, ..Default::default() };
+            let mut f = LandscapeFire::new(land, &weather, &m, opt);
+            f.cell_behavior(55, 0.0).unwrap().behavior.wind_midflame_m_per_s
+        };
+        let depth_ft = match lookup("165") {
+            Some(Fuel::Burnable(fm)) => fm.depth_ft,
+            _ => panic!("TU5 is built in"),
+        };
+        let sheltered = 8.0
+            * crate::behave::waf::wind_adjustment_factor(
+                depth_ft,
+                &crate::behave::waf::Canopy { cover_pct: 60.0, height_m: 20.0, crown_ratio: 0.8 },
+            );
+        let unsheltered = 8.0 * crate::behave::waf::unsheltered(depth_ft);
+        assert!(sheltered < 0.8 * unsheltered, "{sheltered} vs {unsheltered}");
+        // no crown fuel (CBD 0), crown fire on or off
+        for crown_fire in [true, false] {
+            let got = midflame(&land, crown_fire);
+            assert!((got - sheltered).abs() < 1e-9, "CBD 0, crown {crown_fire}: {got} vs {sheltered}");
+        }
+        // crown fuel, crown fire off
+        land.canopy_bulk_density_kg_per_m3.fill(0.15);
+        let got = midflame(&land, false);
+        assert!((got - sheltered).abs() < 1e-9, "crown off: {got} vs {sheltered}");
+        // no canopy layers at all
+        land.has_canopy = false;
+        let got = midflame(&land, true);
+        assert!((got - unsheltered).abs() < 1e-9, "no canopy: {got} vs {unsheltered}");
     }
 
     #[test]

@@ -181,8 +181,8 @@ pub struct LandscapeLayers {
 impl LandscapeLayers {
     /// Pack `land` relative to the local `origin`. The WAF is `opt.waf`, 1 when the wind is
     /// midflame, else computed per cell as the CPU landscape engine does (unsheltered from the
-    /// fuel depth; sheltered under a canopy when the landscape has canopy layers and
-    /// `opt.crown_fire`, as `LandscapeFire` gives it its stand). With `opt.crown_fire` and canopy
+    /// fuel depth; sheltered where the canopy layers give a cover and a height, crown fire on
+    /// or off, as `LandscapeFire` does). With `opt.crown_fire` and canopy
     /// layers, cells with a stand carry it for crown fire by `opt.crown_method`, and the fuel
     /// table holds fuel model 10 (Rothermel's crown rate) whether or not a cell has it.
     pub fn from_landscape(land: &Landscape, origin: Point, opt: &LandscapeOptions) -> Self {
@@ -221,10 +221,11 @@ impl LandscapeLayers {
                     continue;
                 };
                 let depth_ft = models[&c.fuel_model].as_ref().map_or(1.0, |m| m.depth_ft);
-                // the stand as `LandscapeFire::stand` gives it
+                // the canopy and the stand as `LandscapeFire::canopy` and `::stand` give them:
+                // a canopy shelters the surface wind whether or not crown fire is on
                 let ok = |v: f32| v.is_finite() && v > 0.0;
-                let stand =
-                    crown_on && ok(c.canopy_cover_pct) && ok(c.canopy_height_m) && ok(c.canopy_bulk_density_kg_per_m3);
+                let canopy = land.has_canopy && ok(c.canopy_cover_pct) && ok(c.canopy_height_m);
+                let stand = crown_on && canopy && ok(c.canopy_bulk_density_kg_per_m3);
                 let base_m =
                     if c.canopy_base_height_m.is_finite() { c.canopy_base_height_m.max(0.0) as f64 } else { 0.0 };
                 let sheltered_waf = || {
@@ -240,7 +241,7 @@ impl LandscapeLayers {
                     1.0
                 } else if let Some(w) = opt.waf {
                     w
-                } else if stand {
+                } else if canopy {
                     sheltered_waf()
                 } else {
                     waf::wind_adjustment_factor(depth_ft.max(0.01), &waf::Canopy::default())
