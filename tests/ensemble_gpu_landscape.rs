@@ -55,7 +55,7 @@ fn landscape_structs_match_the_shader() {
         "FuelRow",
         &fields!(FuelRow32: load_1h_lb_ft2, load_10h_lb_ft2, load_100h_lb_ft2, load_herb_lb_ft2, load_woody_lb_ft2,
             sav_1h_per_ft, sav_herb_per_ft, sav_woody_per_ft, heat_dead_btu_lb, heat_live_btu_lb, depth_ft, mx_dead,
-            dynamic, fuel_pad0, fuel_pad1, fuel_pad2),
+            dynamic, ratio_1h, ratio_10h, ratio_100h, ratio_herb, ratio_woody, fuel_pad0, fuel_pad1),
         size_of::<FuelRow32>(),
     );
     check(

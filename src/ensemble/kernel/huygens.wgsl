@@ -233,9 +233,14 @@ struct FuelRow {
     depth_ft: f32,
     mx_dead: f32,
     dynamic: u32,
+    // this model's moistures / the default set, per class (.fms moistures per fuel model)
+    ratio_1h: f32,
+    ratio_10h: f32,
+    ratio_100h: f32,
+    ratio_herb: f32,
+    ratio_woody: f32,
     fuel_pad0: u32,
     fuel_pad1: u32,
-    fuel_pad2: u32,
 }
 
 struct LandCell {
@@ -385,6 +390,17 @@ fn live_extinction(dead_in: array<Particle, 4>, live_in: array<Particle, 4>, mx_
 }
 
 // Rothermel's fuel bed for one fuel row at one member's moistures (zero ros0: does not burn).
+// a member's moistures in the cells of fuel row `row`
+fn cell_moisture(row: FuelRow, mo: MemberMoisture) -> MemberMoisture {
+    var out = mo;
+    out.m1h = mo.m1h * row.ratio_1h;
+    out.m10h = mo.m10h * row.ratio_10h;
+    out.m100h = mo.m100h * row.ratio_100h;
+    out.herb = mo.herb * row.ratio_herb;
+    out.woody = mo.woody * row.ratio_woody;
+    return out;
+}
+
 fn fuel_bed(row: FuelRow, mo: MemberMoisture) -> Bed {
     var bed = Bed(0.0, 0.0, 1.0, 0.0, 0.0, 0.0);
     var cured = 0.0;
@@ -621,8 +637,9 @@ fn huygens_landscape(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (cell.fuel_row == NO_FUEL) {
         return;
     }
-    let mo = member_moisture[m];
-    let bed = fuel_bed(fuel_table[cell.fuel_row], mo);
+    let row = fuel_table[cell.fuel_row];
+    let mo = cell_moisture(row, member_moisture[m]);
+    let bed = fuel_bed(row, mo);
     if (!(bed.ros0 > 0.0)) {
         return;
     }

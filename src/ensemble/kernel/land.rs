@@ -27,6 +27,7 @@ use crate::fire::landscape_model::{LandscapeOptions, SlopeLb};
 use crate::fire::richards::spread_rate_sc;
 use crate::landscape::Landscape;
 use crate::math::Point;
+use crate::weather::MoistureTable;
 use bytemuck::{Pod, Zeroable};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
@@ -67,7 +68,9 @@ pub const CROWN_SCOTT_REINHARDT: u32 = 1;
 /// `LandParams::crown_method`: Cruz, Alexander & Wakimoto 2005 (ELMFIRE).
 pub const CROWN_CRUZ: u32 = 2;
 
-/// Mirror of WGSL `FuelRow`: one fuel model in Rothermel's units (64 bytes).
+/// Mirror of WGSL `FuelRow`: one fuel model in Rothermel's units, and the ratio of its
+/// moistures to the landscape's default set (FARSITE's `.fms`: moistures per fuel model; 1 where
+/// the model takes the default) by which a member's moistures are scaled in its cells (80 bytes).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct FuelRow32 {
@@ -86,9 +89,15 @@ pub struct FuelRow32 {
     pub mx_dead: f32,
     /// 1 for a dynamic model (herbs cure with herb moisture).
     pub dynamic: u32,
+    /// This model's moistures / the default moistures, per class (1-h, 10-h, 100-h, herb,
+    /// woody).
+    pub ratio_1h: f32,
+    pub ratio_10h: f32,
+    pub ratio_100h: f32,
+    pub ratio_herb: f32,
+    pub ratio_woody: f32,
     pub fuel_pad0: u32,
     pub fuel_pad1: u32,
-    pub fuel_pad2: u32,
 }
 
 impl FuelRow32 {
@@ -107,9 +116,26 @@ impl FuelRow32 {
             depth_ft: m.depth_ft as f32,
             mx_dead: (m.mx_dead_pct / 100.0) as f32,
             dynamic: m.dynamic as u32,
+            ratio_1h: 1.0,
+            ratio_10h: 1.0,
+            ratio_100h: 1.0,
+            ratio_herb: 1.0,
+            ratio_woody: 1.0,
             fuel_pad0: 0,
             fuel_pad1: 0,
-            fuel_pad2: 0,
+        }
+    }
+
+    /// The moistures of a member in this model's cells: the member's times this model's ratios
+    /// (the same f32 products as the shader's `cell_moisture`).
+    pub fn cell_moisture(&self, mo: &MemberMoisture32) -> MemberMoisture32 {
+        MemberMoisture32 {
+            m1h: mo.m1h * self.ratio_1h,
+            m10h: mo.m10h * self.ratio_10h,
+            m100h: mo.m100h * self.ratio_100h,
+            herb: mo.herb * self.ratio_herb,
+            woody: mo.woody * self.ratio_woody,
+            ..*mo
         }
     }
 }
@@ -285,6 +311,25 @@ impl LandscapeLayers {
             land_pad: 0,
         };
         Self { params, fuel_table, fuel_codes, cells }
+    }
+
+    /// Moistures per fuel model (FARSITE's `.fms`): each row listed in `table.by_model` takes
+    /// the ratios of its moistures to `table.default`, the set the members' moistures scale
+    /// (rows not listed keep 1: the member's moistures as they are). All moistures of a checked
+    /// table are > 0.
+    pub fn with_moisture_table(mut self, table: &MoistureTable) -> Self {
+        let d = &table.default;
+        let ratio = |m: f64, base: f64| if base > 0.0 { (m / base) as f32 } else { 1.0 };
+        for (row, code) in self.fuel_table.iter_mut().zip(&self.fuel_codes) {
+            if let Some(m) = table.by_model.get(code) {
+                row.ratio_1h = ratio(m.m1h_pct, d.m1h_pct);
+                row.ratio_10h = ratio(m.m10h_pct, d.m10h_pct);
+                row.ratio_100h = ratio(m.m100h_pct, d.m100h_pct);
+                row.ratio_herb = ratio(m.herb_pct, d.herb_pct);
+                row.ratio_woody = ratio(m.woody_pct, d.woody_pct);
+            }
+        }
+        self
     }
 
     /// Whether some cell can crown (crown fire on, and a stand somewhere).
@@ -638,13 +683,21 @@ pub fn landscape_vertex(
     layers: &LandscapeLayers,
     mo: &MemberMoisture32,
 ) -> [f32; 2] {
-    let bed_of = |row: u32| fuel_bed(&layers.fuel_table[row as usize], mo);
-    landscape_vertex_with(q, prev, next, m, mp, params, grid, noise, layers, mo.m1h, bed_of)
+    let table = &layers.fuel_table;
+    let bed_of = |row: u32| {
+        let r = &table[row as usize];
+        fuel_bed(r, &r.cell_moisture(mo))
+    };
+    let crown_bed_of =
+        |row: u32| fuel_bed(&table[layers.params.fm10_row as usize], &table[row as usize].cell_moisture(mo));
+    landscape_vertex_with(q, prev, next, m, mp, params, grid, noise, layers, mo.m1h, bed_of, crown_bed_of)
 }
 
-/// [`landscape_vertex`] with the member's fuel bed of a fuel row from `bed_of` (the CPU step
-/// takes them from a table it fills once per call: the same f32 values the shader computes per
-/// vertex) and its 1-h moisture `mo_m1h` (fraction).
+/// [`landscape_vertex`] with the member's fuel bed of a fuel row from `bed_of`, and the fuel
+/// model 10 bed of Rothermel's crown rate at the moistures of a row's cells from
+/// `crown_bed_of` (the CPU step takes both from tables it fills once per call: the same f32
+/// values the shader computes per vertex), and its 1-h moisture `mo_m1h` (fraction; the row's
+/// ratio scales it as the shader's `cell_moisture` does).
 #[allow(clippy::too_many_arguments)]
 #[inline]
 fn landscape_vertex_with(
@@ -659,6 +712,7 @@ fn landscape_vertex_with(
     layers: &LandscapeLayers,
     mo_m1h: f32,
     bed_of: impl Fn(u32) -> Bed32,
+    crown_bed_of: impl Fn(u32) -> Bed32,
 ) -> [f32; 2] {
     use super::cpu::{floor, noise_values, sample_field};
     let lp = &layers.params;
@@ -696,7 +750,8 @@ fn landscape_vertex_with(
         } else {
             0.0
         };
-        crown_ground(&bed, &fire, [s, c], cell, wind_20ft, mo_m1h, || bed_of(lp.fm10_row), lp, params.lb_max)
+        let cell_m1h = mo_m1h * layers.fuel_table[cell.fuel_row as usize].ratio_1h;
+        crown_ground(&bed, &fire, [s, c], cell, wind_20ft, cell_m1h, || crown_bed_of(cell.fuel_row), lp, params.lb_max)
     } else {
         (fire.ros_m_per_min, fire.lb)
     };
@@ -747,10 +802,24 @@ pub fn huygens_step_landscape(
     // nothing else
     let rows = layers.fuel_table.len();
     let m0 = batch.member_base as usize;
+    let table = &layers.fuel_table;
     let beds: Vec<Bed32> = (0..batch.members() * rows)
         .into_par_iter()
-        .map(|k| fuel_bed(&layers.fuel_table[k % rows], &land.moisture[m0 + k / rows]))
+        .map(|k| {
+            let r = &table[k % rows];
+            fuel_bed(r, &r.cell_moisture(&land.moisture[m0 + k / rows]))
+        })
         .collect();
+    // and, where a cell can crown, the fuel model 10 bed at the moistures of each row's cells
+    let crown_beds: Vec<Bed32> = if layers.has_crown_fire() {
+        let fm10 = &table[layers.params.fm10_row as usize];
+        (0..batch.members() * rows)
+            .into_par_iter()
+            .map(|k| fuel_bed(fm10, &table[k % rows].cell_moisture(&land.moisture[m0 + k / rows])))
+            .collect()
+    } else {
+        Vec::new()
+    };
     out_pos.par_chunks_mut(4096).enumerate().for_each(|(k, chunk)| {
         let v0 = k * 4096;
         for (j, out) in chunk.iter_mut().enumerate() {
@@ -758,6 +827,7 @@ pub fn huygens_step_landscape(
             let m = batch.vertex_member[v];
             let [ip, inx] = Batch::neighbours(&batch.offsets, m - batch.member_base, v as u32);
             let member_beds = &beds[(m as usize - m0) * rows..];
+            let member_crown_beds = crown_beds.get((m as usize - m0) * rows..).unwrap_or(&[]);
             *out = landscape_vertex_with(
                 batch.pos[v],
                 batch.pos[ip as usize],
@@ -770,6 +840,12 @@ pub fn huygens_step_landscape(
                 layers,
                 land.moisture[m as usize].m1h,
                 |row| member_beds[row as usize],
+                |row| {
+                    member_crown_beds.get(row as usize).copied().unwrap_or_else(|| {
+                        let fm10 = &table[layers.params.fm10_row as usize];
+                        fuel_bed(fm10, &table[row as usize].cell_moisture(&land.moisture[m as usize]))
+                    })
+                },
             );
         }
     });
@@ -1100,35 +1176,52 @@ mod tests {
         ] {
             let land = with_canopy(demo_like(fuel, slope, aspect), 60.0, 18.0, cbh, cbd);
             let weather = Weather::constant(wind, from);
-            let table = MoistureTable::uniform(mo);
-            let opt =
-                LandscapeOptions { crown_method: method, wind_is_midflame: midflame, ..LandscapeOptions::default() };
-            let mut lf = LandscapeFire::new(&land, &weather, &table, opt);
-            let origin = Point::new(1100.0, 2080.0);
-            let layers = LandscapeLayers::from_landscape(&land, origin, &opt);
-            assert!(layers.has_crown_fire());
-            assert_eq!(layers.fuel_codes[layers.params.fm10_row as usize], 10);
-            let (x, y) = (origin.x + 3.0, origin.y + 4.0);
-            let index = land.grid.index(x, y).expect("on the landscape");
-            let kind = lf.cell_behavior(index, 0.0).and_then(|f| f.behavior.crown).map(|c| c.fire_type);
-            kinds.push(kind);
-            let ge = lf.ellipse_at(x, y, 0.0);
-            let grid = FieldGrid::uniform(0.0, wind as f32, ((from + 180.0) as f32).to_radians());
-            let mut params = StepParams32::zeroed();
-            (params.dt_min, params.lb_max, params.field_nx, params.field_ny, params.field_cell_m) =
-                (1.0, 8.0, 1, 1, 1.0);
-            let q = [3.0f32, 4.0];
-            for k in 0..16 {
-                let a = k as f64 * std::f64::consts::TAU / 16.0;
-                let chord = [a.cos() as f32 * 2.0, a.sin() as f32 * 2.0];
-                let prev = [q[0] - chord[0] / 2.0, q[1] - chord[1] / 2.0];
-                let next = [q[0] + chord[0] / 2.0, q[1] + chord[1] / 2.0];
-                let m32 = MemberMoisture32::from_pct(&mo);
-                let out = landscape_vertex(q, prev, next, 0, &Member32::IDENTITY, &params, &grid, None, &layers, &m32);
-                let want = ge.spread_rate((next[0] - prev[0]) as f64, (next[1] - prev[1]) as f64);
-                let got = [(out[0] - q[0]) as f64, (out[1] - q[1]) as f64];
-                let err = (got[0] - want.x).hypot(got[1] - want.y) / want.norm().max(1e-3);
-                assert!(err < 5e-3, "fuel {fuel} {kind:?} k {k}: {got:?} vs {want:?}");
+            // one set for every model, or (`.fms`) the cell's model with its own moistures,
+            // the member's (the default set) wetter
+            for per_model in [false, true] {
+                let (table, member) = if per_model {
+                    let mut t = MoistureTable::uniform(moisture([9.0, 11.0, 12.0, 120.0, 140.0]));
+                    t.by_model.insert(fuel, mo);
+                    (t, moisture([9.0, 11.0, 12.0, 120.0, 140.0]))
+                } else {
+                    (MoistureTable::uniform(mo), mo)
+                };
+                let opt = LandscapeOptions {
+                    crown_method: method,
+                    wind_is_midflame: midflame,
+                    ..LandscapeOptions::default()
+                };
+                let mut lf = LandscapeFire::new(&land, &weather, &table, opt);
+                let origin = Point::new(1100.0, 2080.0);
+                let layers = LandscapeLayers::from_landscape(&land, origin, &opt).with_moisture_table(&table);
+                assert!(layers.has_crown_fire());
+                assert_eq!(layers.fuel_codes[layers.params.fm10_row as usize], 10);
+                let (x, y) = (origin.x + 3.0, origin.y + 4.0);
+                let index = land.grid.index(x, y).expect("on the landscape");
+                let kind = lf.cell_behavior(index, 0.0).and_then(|f| f.behavior.crown).map(|c| c.fire_type);
+                if per_model {
+                    assert_eq!(kind, *kinds.last().expect("the one-set case ran first"), "fuel {fuel}");
+                }
+                kinds.push(kind);
+                let ge = lf.ellipse_at(x, y, 0.0);
+                let grid = FieldGrid::uniform(0.0, wind as f32, ((from + 180.0) as f32).to_radians());
+                let mut params = StepParams32::zeroed();
+                (params.dt_min, params.lb_max, params.field_nx, params.field_ny, params.field_cell_m) =
+                    (1.0, 8.0, 1, 1, 1.0);
+                let q = [3.0f32, 4.0];
+                for k in 0..16 {
+                    let a = k as f64 * std::f64::consts::TAU / 16.0;
+                    let chord = [a.cos() as f32 * 2.0, a.sin() as f32 * 2.0];
+                    let prev = [q[0] - chord[0] / 2.0, q[1] - chord[1] / 2.0];
+                    let next = [q[0] + chord[0] / 2.0, q[1] + chord[1] / 2.0];
+                    let m32 = MemberMoisture32::from_pct(&member);
+                    let out =
+                        landscape_vertex(q, prev, next, 0, &Member32::IDENTITY, &params, &grid, None, &layers, &m32);
+                    let want = ge.spread_rate((next[0] - prev[0]) as f64, (next[1] - prev[1]) as f64);
+                    let got = [(out[0] - q[0]) as f64, (out[1] - q[1]) as f64];
+                    let err = (got[0] - want.x).hypot(got[1] - want.y) / want.norm().max(1e-3);
+                    assert!(err < 5e-3, "fuel {fuel} {kind:?} per model {per_model} k {k}: {got:?} vs {want:?}");
+                }
             }
         }
         for t in [FireType::Surface, FireType::Torching, FireType::Crowning] {

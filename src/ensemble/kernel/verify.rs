@@ -269,7 +269,7 @@ pub fn random_landscape_case(seed: u64, members: usize, channels: u32) -> Landsc
         ..LandscapeOptions::default()
     };
     let layers = super::land::LandscapeLayers::from_landscape(&land, crate::math::Point::new(0.0, 0.0), &opt);
-    let moisture = (0..members)
+    let moisture: Vec<_> = (0..members)
         .map(|_| {
             let d = 3.0 + 9.0 * r.uniform();
             let m = FuelMoisture {
@@ -282,5 +282,28 @@ pub fn random_landscape_case(seed: u64, members: usize, channels: u32) -> Landsc
             super::land::MemberMoisture32::from_pct(&m)
         })
         .collect();
+    // moistures per fuel model (`.fms`) for three of the models, FM10 among them (the crown
+    // rate's bed takes the moistures of the crowning cell's model, not FM10's row)
+    let mut table = crate::weather::MoistureTable::uniform(FuelMoisture {
+        m1h_pct: 6.0,
+        m10h_pct: 7.0,
+        m100h_pct: 8.0,
+        herb_pct: 60.0,
+        woody_pct: 90.0,
+    });
+    for code in [165u16, 4, 10] {
+        let f = 0.5 + 1.5 * r.uniform();
+        let live = 0.5 + 1.5 * r.uniform();
+        let d = &table.default;
+        let m = FuelMoisture {
+            m1h_pct: d.m1h_pct * f,
+            m10h_pct: d.m10h_pct * f,
+            m100h_pct: d.m100h_pct * f,
+            herb_pct: d.herb_pct * live,
+            woody_pct: d.woody_pct * live,
+        };
+        table.by_model.insert(code, m);
+    }
+    let layers = layers.with_moisture_table(&table);
     LandscapeCase { batch, members: ms, params, grid, noise, layers, moisture }
 }
