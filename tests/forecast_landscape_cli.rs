@@ -263,3 +263,80 @@ fn unperturbed_forecast_crowns_as_spread_does() {
     assert!((crown - spread_m2).abs() < 0.05 * spread_m2, "forecast {crown} vs spread {spread_m2} m²");
     assert!(surface < 0.3 * crown, "without crown fire {surface} vs {crown} cells");
 }
+
+/// `--fms`: moistures per fuel model. A file of one model-0 row is `--fuel-moisture` to the
+/// byte; the demo's grass (GR2, where its fire starts) made wet burns less, and forecast.json
+/// says so; a file that leaves a model of the landscape out, or beside `--fuel-moisture`, or in
+/// the monitoring loop, exits 2 naming it.
+#[test]
+fn fms_gives_moistures_per_fuel_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |extra: &[&str], name: &str| -> (i32, std::path::PathBuf, String) {
+        let out = dir.path().join(name);
+        let o = out.display().to_string();
+        let mut args = vec![
+            "forecast",
+            "--landscape",
+            "demo",
+            "--members",
+            "6",
+            "--horizon-min",
+            "40",
+            "--wind-20ft-m-s",
+            "8",
+            "--wind-from-deg",
+            "250",
+            "--backend",
+            "cpu",
+            "--out",
+            &o,
+        ];
+        args.extend(extra);
+        let (code, _, e) = firefront(&args);
+        (code, out, e)
+    };
+    let write = |name: &str, text: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        p.display().to_string()
+    };
+    let one_set = write("one.fms", "0 6 7 8 60 90\n");
+    let wet_grass = write("wet.fms", "0 6 7 8 60 90\n102 9 10 11 90 100\n");
+    let partial = write("partial.fms", "102 6 7 8 60 90\n165 6 7 8 60 90\n");
+    let (code, flag_out, e) = run(&["--fuel-moisture", "6,7,8,60,90"], "flag");
+    assert_eq!(code, 0, "{e}");
+    let (code, one_out, e) = run(&["--fms", &one_set], "one");
+    assert_eq!(code, 0, "{e}");
+    for f in ["burn_probability.asc", "arrival_p50_min.asc", "perimeters_probability.csv"] {
+        assert_eq!(std::fs::read(flag_out.join(f)).unwrap(), std::fs::read(one_out.join(f)).unwrap(), "{f}");
+    }
+    let (code, wet_out, e) = run(&["--fms", &wet_grass], "wet");
+    assert_eq!(code, 0, "{e}");
+    let burned = |out: &std::path::Path| {
+        let p = firefront::field::Raster::read_esri_ascii(&out.join("burn_probability.asc")).unwrap();
+        p.values.iter().sum::<f64>() * p.cellsize_m * p.cellsize_m
+    };
+    let (dry, wet) = (burned(&flag_out), burned(&wet_out));
+    eprintln!("expected burned area: one set {dry:.0} m², wet grass {wet:.0} m²");
+    assert!(wet > 0.0 && wet < 0.8 * dry, "wet grass {wet} vs {dry} m²");
+    let fj: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(wet_out.join("forecast.json")).unwrap()).unwrap();
+    let w = &fj["weather"];
+    assert_eq!(w["fuel_moisture_pct_by_model"]["102"][0].as_f64(), Some(9.0), "{w}");
+    assert!(w["fms"].as_str().is_some_and(|p| p.ends_with("wet.fms")), "{w}");
+    // no model-0 row, and the demo has more models than the file lists
+    let (code, _, e) = run(&["--fms", &partial], "partial");
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("partial.fms") && e.contains("no moistures for fuel model"), "{e}");
+    assert!(!dir.path().join("partial").exists());
+    let (code, _, e) = run(&["--fms", &one_set, "--fuel-moisture", "6,7,8,60,90"], "both");
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("--fms"), "{e}");
+    let (code, _, e) = run(&["--fms", "/nonexistent/m.fms"], "missing");
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("/nonexistent/m.fms"), "{e}");
+    let o = dir.path().join("mon").display().to_string();
+    let (code, _, e) = firefront(&["monitor", "--landscape", "demo", "--fms", &one_set, "--out", &o]);
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("--fms"), "{e}");
+}

@@ -23,6 +23,7 @@ use firefront::math::{pt, Point};
 use firefront::output::esri::esri_ascii;
 use firefront::output::{geojson, prepare_out_dir, write_atomic};
 use firefront::weather::fms::parse_fuel_moisture;
+use firefront::weather::MoistureTable;
 use firefront::Result;
 use serde_json::json;
 use std::path::Path;
@@ -61,6 +62,11 @@ pub struct LandscapeRunArgs {
     /// Fuel moistures `1h,10h,100h,herb,woody`, percent (default 6,7,8,60,90).
     #[arg(long = "fuel-moisture", help_heading = "Landscape")]
     pub fuel_moisture: Option<String>,
+    /// Fuel moistures per fuel model: a FARSITE `.fms` file (`model 1h 10h 100h herb woody`;
+    /// model 0 for every model not listed). Members scale each model's moistures by their
+    /// factors. `forecast` only; not with --fuel-moisture.
+    #[arg(long, help_heading = "Landscape")]
+    pub fms: Option<std::path::PathBuf>,
     /// σ of ln(moisture factor) per member, drawn apart for the dead and the live classes
     /// (default 0.15).
     #[arg(long = "moisture-log-std", allow_negative_numbers = true, help_heading = "Landscape")]
@@ -95,8 +101,42 @@ pub struct LandscapeWeather {
     pub midflame: bool,
     pub from_deg: f64,
     pub moisture: FuelMoisture,
+    /// Moistures per fuel model (`--fms`), beside `moisture`, the default set.
+    pub moisture_by_model: std::collections::BTreeMap<u16, FuelMoisture>,
+    /// The `.fms` file, and whether it had a model-0 row (else every model of the landscape
+    /// must be listed: [`LandscapeWeather::check_fms_covers`]).
+    pub fms: Option<(std::path::PathBuf, bool)>,
     /// None: from each cell's fuel depth and canopy.
     pub waf: Option<f64>,
+}
+
+impl LandscapeWeather {
+    /// The moistures as the fire takes them: the default set and the models with their own.
+    pub fn moisture_table(&self) -> MoistureTable {
+        MoistureTable { default: self.moisture, by_model: self.moisture_by_model.clone() }
+    }
+
+    /// An `.fms` without a model-0 row must list every burnable model of the landscape.
+    pub fn check_fms_covers(&self, land: &Landscape) -> Result<()> {
+        let Some((path, false)) = &self.fms else { return Ok(()) };
+        let mut missing: Vec<u16> = land
+            .fuel_model
+            .iter()
+            .copied()
+            .filter(|&c| c != 0 && !(91..=99).contains(&c) && !self.moisture_by_model.contains_key(&c))
+            .collect();
+        missing.sort_unstable();
+        missing.dedup();
+        if missing.is_empty() {
+            return Ok(());
+        }
+        Err(Error::Invalid {
+            path: path.display().to_string(),
+            problems: vec![format!(
+                "no moistures for fuel model(s) {missing:?} of the landscape and no model-0 row for the rest"
+            )],
+        })
+    }
 }
 
 impl LandscapeRunArgs {
@@ -107,6 +147,7 @@ impl LandscapeRunArgs {
             (self.wind_midflame_m_s.is_some(), "--wind-midflame-m-s"),
             (self.wind_from_deg.is_some(), "--wind-from-deg"),
             (self.fuel_moisture.is_some(), "--fuel-moisture"),
+            (self.fms.is_some(), "--fms"),
             (self.moisture_log_std.is_some(), "--moisture-log-std"),
             (self.ignition_x_m.is_some(), "--ignition-x-m"),
             (self.ignition_y_m.is_some(), "--ignition-y-m"),
@@ -178,11 +219,23 @@ impl LandscapeRunArgs {
                 (DEFAULT_WIND_20FT_M_PER_S, false)
             }
         };
-        let moisture = match self.fuel_moisture.as_deref() {
-            Some(s) => parse_fuel_moisture(s).map_err(|e| Error::usage("--fuel-moisture", e))?,
-            None => {
+        if self.fuel_moisture.is_some() && self.fms.is_some() {
+            return Err(Error::usage("--fms", "give the moistures one way: --fuel-moisture or --fms, not both"));
+        }
+        let mut moisture_by_model = std::collections::BTreeMap::new();
+        let mut fms = None;
+        let moisture = match (self.fuel_moisture.as_deref(), &self.fms) {
+            (Some(s), _) => parse_fuel_moisture(s).map_err(|e| Error::usage("--fuel-moisture", e))?,
+            (None, Some(path)) => {
+                let t = firefront::weather::fms::read_fms(path)?;
+                moisture_by_model = t.table.by_model;
+                fms = Some((path.clone(), t.default_given));
+                t.table.default
+            }
+            (None, None) => {
                 notices.push(
-                    "no fuel moistures given: 6,7,8,60,90 % (1h,10h,100h,herb,woody; set --fuel-moisture)".into(),
+                    "no fuel moistures given: 6,7,8,60,90 % (1h,10h,100h,herb,woody; set --fuel-moisture or --fms)"
+                        .into(),
                 );
                 DEFAULT_MOISTURE
             }
@@ -196,7 +249,7 @@ impl LandscapeRunArgs {
             }
             w => w,
         };
-        Ok(LandscapeWeather { wind_m_s, midflame, from_deg, moisture, waf })
+        Ok(LandscapeWeather { wind_m_s, midflame, from_deg, moisture, moisture_by_model, fms, waf })
     }
 }
 
@@ -244,7 +297,8 @@ fn paper_only_flag(a: &ForecastArgs) -> Option<&'static str> {
 /// the time step and the kernel grid's reach; it need not be tight.
 pub fn fastest_head_m_per_min(land: &Landscape, lf: &LandscapeForecast, wind_m_s: f64, wind_std: f64) -> f64 {
     let dry = (-3.0 * lf.moisture_log_std).exp();
-    let m = firefront::ensemble::landscape_forecast::scaled_moisture(&lf.moisture, dry, dry);
+    let dry_for =
+        |code: u16| firefront::ensemble::landscape_forecast::scaled_moisture(&lf.moisture.for_model(code), dry, dry);
     let slope = land.slope_pct.iter().copied().filter(|s| s.is_finite()).fold(0.0f32, f32::max) as f64;
     let mut codes: Vec<u16> = land.fuel_model.clone();
     codes.sort_unstable();
@@ -253,14 +307,14 @@ pub fn fastest_head_m_per_min(land: &Landscape, lf: &LandscapeForecast, wind_m_s
     let surface = codes
         .iter()
         .filter_map(|&c| match lookup(&c.to_string()) {
-            Some(Fuel::Burnable(fm)) if c != 0 => Some(fm),
+            Some(Fuel::Burnable(fm)) if c != 0 => Some((c, fm)),
             _ => None,
         })
-        .map(|fm| {
+        .map(|(c, fm)| {
             let waf = if lf.options.wind_is_midflame { 1.0 } else { 1.0f64.min(lf.options.waf.unwrap_or(1.0)) };
             let site =
                 SiteInputs { wind_midflame_m_per_s: wind * waf, wind_from_deg: 0.0, slope_pct: slope, aspect_deg: 0.0 };
-            SurfaceFuelbed::new(&fm, &m).spread(&site, &SurfaceOptions::default()).ros_head_m_per_min
+            SurfaceFuelbed::new(&fm, &dry_for(c)).spread(&site, &SurfaceOptions::default()).ros_head_m_per_min
         })
         .fold(0.0, f64::max);
     if !(lf.options.crown_fire && land.has_canopy) {
@@ -295,6 +349,20 @@ pub fn fastest_head_m_per_min(land: &Landscape, lf: &LandscapeForecast, wind_m_s
     } else {
         wind
     };
+    // the crown rate at the driest moistures of any model (each class on its own)
+    let m = lf.moisture.by_model.values().fold(
+        firefront::ensemble::landscape_forecast::scaled_moisture(&lf.moisture.default, dry, dry),
+        |a, b| {
+            let b = firefront::ensemble::landscape_forecast::scaled_moisture(b, dry, dry);
+            FuelMoisture {
+                m1h_pct: a.m1h_pct.min(b.m1h_pct),
+                m10h_pct: a.m10h_pct.min(b.m10h_pct),
+                m100h_pct: a.m100h_pct.min(b.m100h_pct),
+                herb_pct: a.herb_pct.min(b.herb_pct),
+                woody_pct: a.woody_pct.min(b.woody_pct),
+            }
+        },
+    );
     let crown = match lf.options.crown_method {
         CrownMethod::ScottReinhardt => {
             let site = SiteInputs {
@@ -446,10 +514,12 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
     let mut notices = Vec::new();
     let weather = a.land.weather(&mut notices)?;
     let options = a.land.options(&weather)?;
-    let LandscapeWeather { wind_m_s, midflame, from_deg, moisture, waf } = weather;
     let land = open_for_kernel(a.landscape.as_deref().unwrap_or("demo"), &mut notices)?;
+    weather.check_fms_covers(&land)?;
+    let moisture_table = weather.moisture_table();
+    let LandscapeWeather { wind_m_s, midflame, from_deg, moisture, waf, .. } = weather;
     let cell = land.grid.cell_m;
-    let lf = LandscapeForecast { land: &land, options, moisture, moisture_log_std };
+    let lf = LandscapeForecast { land: &land, options, moisture: moisture_table, moisture_log_std };
     let ignition = ignition_point(a.land.ignition_x_m, a.land.ignition_y_m, &land, &mut notices)?;
     let domain_m = lf.domain_m();
     check_grid_cells(a, domain_m)?;
@@ -513,6 +583,12 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         // null: per cell from the fuel depth and canopy
         "waf": waf,
         "fuel_moisture_pct": [moisture.m1h_pct, moisture.m10h_pct, moisture.m100h_pct, moisture.herb_pct, moisture.woody_pct],
+        // the models with their own moistures (`--fms`), by fuel model code; the members'
+        // factors scale them too
+        "fuel_moisture_pct_by_model": lf.moisture.by_model.iter().map(|(code, m)| {
+            (code.to_string(), json!([m.m1h_pct, m.m10h_pct, m.m100h_pct, m.herb_pct, m.woody_pct]))
+        }).collect::<serde_json::Map<_, _>>(),
+        "fms": a.land.fms.as_ref().map(|p| p.display().to_string()),
         "moisture_log_std": moisture_log_std,
         "crown_fire": crown_json(&lf.options),
         "ignition_m": [ignition.x, ignition.y],
@@ -784,7 +860,7 @@ pub fn run_from_monitor(
     let lf = LandscapeForecast {
         land: &setup.land,
         options: setup.options,
-        moisture: setup.forecast_moisture(),
+        moisture: MoistureTable::uniform(setup.forecast_moisture()),
         moisture_log_std: l.moisture_log_std,
     };
     let cfg = ForecastConfig {

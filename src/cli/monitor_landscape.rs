@@ -158,6 +158,14 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
     let w = {
         // (with a stream, the steady wind's "no wind given" notice does not apply)
         let mut wn = Vec::new();
+        if a.run.fms.is_some() {
+            // the loop's moisture filter learns one dead and one live factor of one set
+            return Err(Error::usage(
+                "--fms",
+                "the monitoring loop takes one set of moistures for every fuel model (--fuel-moisture); \
+                 moistures per fuel model run in `forecast --landscape` and `spread`",
+            ));
+        }
         let w = a.run.weather(&mut wn)?;
         notices.extend(wn.into_iter().filter(|n| stream.is_none() || !n.starts_with("no wind given")));
         w
@@ -184,7 +192,12 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
     };
     // (the reach at the true moistures or the forecast's, whichever is drier)
     let moisture = firefront::ensemble::landscape_forecast::scaled_moisture(&w.moisture, dead.min(1.0), live.min(1.0));
-    let lf = LandscapeForecast { land: &land, options, moisture, moisture_log_std };
+    let lf = LandscapeForecast {
+        land: &land,
+        options,
+        moisture: firefront::weather::MoistureTable::uniform(moisture),
+        moisture_log_std,
+    };
     // the fastest a member can go: the true wind's gusts (3 σ), historical C (×1.4) and the
     // members' wind offsets (σ 0.5 m/s) within
     let gust = (3.0 * variability.log_std).exp();

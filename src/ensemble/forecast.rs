@@ -255,7 +255,7 @@ pub fn run_forecast_with(
         if let (Some(f), Some(el)) = (learned.filter(|f| f.len() == ens.members.len()), ens.land.as_mut()) {
             el.moisture = f
                 .iter()
-                .map(|&(d, lv)| crate::ensemble::landscape_forecast::moisture_with_factors(&l.moisture, d, lv))
+                .map(|&(d, lv)| crate::ensemble::landscape_forecast::moisture_with_factors(&l.moisture.default, d, lv))
                 .collect();
         }
     }

@@ -19,6 +19,7 @@ use crate::fire::landscape_model::LandscapeOptions;
 use crate::geometry::grid::GridSpec;
 use crate::landscape::Landscape;
 use crate::math::{pt, Point};
+use crate::weather::MoistureTable;
 
 /// The base moistures with the dead classes × `dead` and the live ones × `live`, %.
 pub fn scaled_moisture(base: &FuelMoisture, dead: f64, live: f64) -> FuelMoisture {
@@ -42,8 +43,9 @@ pub fn moisture_with_factors(base: &FuelMoisture, dead: f64, live: f64) -> Membe
 pub struct LandscapeForecast<'a> {
     pub land: &'a Landscape,
     pub options: LandscapeOptions,
-    /// The base moistures, %.
-    pub moisture: FuelMoisture,
+    /// The base moistures, %: `default` the set the members' factors scale, `by_model` the
+    /// models with their own (`.fms`), scaled by the same factors.
+    pub moisture: MoistureTable,
     /// σ of ln(moisture factor) per member, for the dead and the live classes (drawn apart).
     pub moisture_log_std: f64,
 }
@@ -76,7 +78,7 @@ impl LandscapeForecast<'_> {
         (0..members as u64)
             .map(|m| {
                 let (d, l) = self.moisture_factors(seed, m);
-                moisture_with_factors(&self.moisture, d, l)
+                moisture_with_factors(&self.moisture.default, d, l)
             })
             .collect()
     }
@@ -85,7 +87,8 @@ impl LandscapeForecast<'_> {
     pub fn attach(&self, ens: &mut Ensemble, seed: u64) {
         let f = self.frame_origin();
         let origin_crs = pt(f.x + ens.origin.x, f.y + ens.origin.y);
-        let layers = LandscapeLayers::from_landscape(self.land, origin_crs, &self.options);
+        let layers =
+            LandscapeLayers::from_landscape(self.land, origin_crs, &self.options).with_moisture_table(&self.moisture);
         let moisture = self.member_moistures(seed, ens.members.len());
         ens.land = Some(EnsembleLand { layers, version: 1, moisture });
     }
@@ -134,8 +137,12 @@ mod tests {
         let grid = LandscapeGrid { ncols: 100, nrows: 100, x_min_m: 500_000.0, y_min_m: 4_100_000.0, cell_m: 30.0 };
         let land = Landscape::uniform(grid, 102, 0.0, 0.0);
         let moisture = FuelMoisture { m1h_pct: 6.0, m10h_pct: 7.0, m100h_pct: 8.0, herb_pct: 60.0, woody_pct: 90.0 };
-        let lf =
-            LandscapeForecast { land: &land, options: LandscapeOptions::default(), moisture, moisture_log_std: 0.0 };
+        let lf = LandscapeForecast {
+            land: &land,
+            options: LandscapeOptions::default(),
+            moisture: MoistureTable::uniform(moisture),
+            moisture_log_std: 0.0,
+        };
         let (wind_20ft, from_deg) = (5.0, 270.0);
         let Some(Fuel::Burnable(gr2)) = lookup("GR2") else { panic!("GR2") };
         let waf = crate::behave::waf::unsheltered(gr2.depth_ft);
@@ -206,7 +213,12 @@ mod tests {
             [(CrownMethod::ScottReinhardt, true), (CrownMethod::Cruz, true), (CrownMethod::ScottReinhardt, false)]
         {
             let options = LandscapeOptions { crown_method: method, crown_fire, ..LandscapeOptions::default() };
-            let lf = LandscapeForecast { land: &land, options, moisture, moisture_log_std: 0.0 };
+            let lf = LandscapeForecast {
+                land: &land,
+                options,
+                moisture: MoistureTable::uniform(moisture),
+                moisture_log_std: 0.0,
+            };
             let weather = Weather::constant(wind_20ft, from_deg);
             let table = MoistureTable::uniform(moisture);
             let mut engine = LandscapeFire::new(&land, &weather, &table, options);
@@ -264,8 +276,12 @@ mod tests {
             0.0,
         );
         let moisture = FuelMoisture { m1h_pct: 6.0, m10h_pct: 7.0, m100h_pct: 8.0, herb_pct: 60.0, woody_pct: 90.0 };
-        let lf =
-            LandscapeForecast { land: &land, options: LandscapeOptions::default(), moisture, moisture_log_std: 0.2 };
+        let lf = LandscapeForecast {
+            land: &land,
+            options: LandscapeOptions::default(),
+            moisture: MoistureTable::uniform(moisture),
+            moisture_log_std: 0.2,
+        };
         let n = 20_000;
         let (mut sd, mut sl, mut sdl) = (0.0, 0.0, 0.0);
         for m in 0..n {

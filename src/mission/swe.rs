@@ -296,7 +296,7 @@ impl Swe {
             let lf = crate::ensemble::landscape_forecast::LandscapeForecast {
                 land: &l.land,
                 options: l.options,
-                moisture: l.forecast_moisture(),
+                moisture: crate::weather::MoistureTable::uniform(l.forecast_moisture()),
                 moisture_log_std: l.moisture_log_std,
             };
             lf.attach(&mut ens, seed);
@@ -306,7 +306,7 @@ impl Swe {
                     vec![d.ln(), l.ln()]
                 })
                 .collect();
-            moisture = Some(LandMoisture { base: lf.moisture, ln_factors: ln, log_std: l.moisture_log_std });
+            moisture = Some(LandMoisture { base: lf.moisture.default, ln_factors: ln, log_std: l.moisture_log_std });
         }
         let carried_inputs = params.mean_inputs(historical);
         Ok(Self {
