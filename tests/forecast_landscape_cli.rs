@@ -266,8 +266,8 @@ fn unperturbed_forecast_crowns_as_spread_does() {
 
 /// `--fms`: moistures per fuel model. A file of one model-0 row is `--fuel-moisture` to the
 /// byte; the demo's grass (GR2, where its fire starts) made wet burns less, and forecast.json
-/// says so; a file that leaves a model of the landscape out, or beside `--fuel-moisture`, or in
-/// the monitoring loop, exits 2 naming it.
+/// says so; a file that leaves a model of the landscape out, or beside `--fuel-moisture`, or
+/// without `--landscape`, exits 2 naming it.
 #[test]
 fn fms_gives_moistures_per_fuel_model() {
     let dir = tempfile::tempdir().unwrap();
@@ -336,7 +336,7 @@ fn fms_gives_moistures_per_fuel_model() {
     assert_eq!(code, 2, "{e}");
     assert!(e.contains("/nonexistent/m.fms"), "{e}");
     let o = dir.path().join("mon").display().to_string();
-    let (code, _, e) = firefront(&["monitor", "--landscape", "demo", "--fms", &one_set, "--out", &o]);
+    let (code, _, e) = firefront(&["forecast", "--fms", &one_set, "--out", &o]);
     assert_eq!(code, 2, "{e}");
-    assert!(e.contains("--fms"), "{e}");
+    assert!(e.contains("--fms") && e.contains("--landscape"), "{e}");
 }

@@ -329,3 +329,71 @@ fn a_weather_stream_drives_the_true_wind_and_the_continuation() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("--wind-from-deg") && err.contains("--weather"), "{err}");
 }
+
+/// `--fms` in the loop: one model-0 row is `--fuel-moisture` to the byte; the demo's grass made
+/// wetter slows the true fire; the state carries the table and a forecast from it continues
+/// the loop's truth with it (its truth at 60 min is the 60-min loop's).
+#[test]
+fn moistures_per_fuel_model_in_the_loop_and_its_continuation() {
+    let tmp = tempfile::tempdir().unwrap();
+    let one = tmp.path().join("one.fms");
+    std::fs::write(&one, "0 6 7 8 60 90\n").unwrap();
+    let wet = tmp.path().join("wet.fms");
+    std::fs::write(&wet, "0 6 7 8 60 90\n102 9 10 11 90 100\n").unwrap();
+    let ens = ["--estimator", "ensemble", "--members", "24", "--backend", "cpu"];
+    let monitor = |dir: &Path, minutes: &str, moisture: &[&str]| {
+        let mut c = command();
+        c.args(["monitor", "--landscape", "demo", "--minutes", minutes, "--uavs", "2", "--seed", "5", "--out"])
+            .arg(dir)
+            .args(ens)
+            .args(moisture);
+        let o = c.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    let (flag, by_file) = (tmp.path().join("flag"), tmp.path().join("file"));
+    monitor(&flag, "30", &["--fuel-moisture", "6,7,8,60,90"]);
+    monitor(&by_file, "30", &["--fms", one.to_str().unwrap()]);
+    for f in ["metrics.csv", "perimeters.csv"] {
+        assert_eq!(std::fs::read(flag.join(f)).unwrap(), std::fs::read(by_file.join(f)).unwrap(), "{f}");
+    }
+    let (w30, w60, fc) = (tmp.path().join("w30"), tmp.path().join("w60"), tmp.path().join("fc"));
+    monitor(&w30, "30", &["--fms", wet.to_str().unwrap()]);
+    monitor(&w60, "60", &["--fms", wet.to_str().unwrap()]);
+    let true_area = |dir: &Path, t: &str| {
+        ring_area(&std::fs::read_to_string(dir.join("perimeters.csv")).unwrap(), "role", "true", Some(t)).0
+    };
+    let (dry, wetter) = (true_area(&flag, "30.0"), true_area(&w30, "30.0"));
+    eprintln!("true area at 30 min: one set {dry:.0} m², wet grass {wetter:.0} m²");
+    assert!(wetter < 0.8 * dry, "true area at 30 min: wet grass {wetter} vs {dry} m²");
+    let state: serde_json::Value = serde_json::from_slice(&std::fs::read(w30.join("state.json")).unwrap()).unwrap();
+    assert_eq!(
+        state["landscape"]["fuel_moisture_pct_by_model"]["102"],
+        serde_json::json!([9.0, 10.0, 11.0, 90.0, 100.0])
+    );
+    let o = command()
+        .args(["forecast", "--from-monitor"])
+        .arg(&w30)
+        .args(["--horizon-min", "30", "--backend", "cpu", "--out"])
+        .arg(&fc)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (af, _) =
+        ring_area(&std::fs::read_to_string(fc.join("perimeters_probability.csv")).unwrap(), "name", "true", None);
+    let am = true_area(&w60, "60.0");
+    assert!((af - am).abs() < 1e-3 * am, "forecast truth {af} m², loop truth {am} m²");
+    // a state whose table is broken names the key
+    let mut bad = state.clone();
+    bad["landscape"]["fuel_moisture_pct_by_model"] = serde_json::json!({"grass": [9, 10, 11, 90, 100]});
+    std::fs::write(w30.join("state.json"), serde_json::to_vec(&bad).unwrap()).unwrap();
+    let o = command()
+        .args(["forecast", "--from-monitor"])
+        .arg(&w30)
+        .args(["--horizon-min", "30", "--out"])
+        .arg(tmp.path().join("x"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("fuel_moisture_pct_by_model") && err.contains("grass"), "{err}");
+}

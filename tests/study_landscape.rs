@@ -103,3 +103,26 @@ fn landscape_flags_need_a_landscape() {
     assert!(err.contains("--scenario"), "{err}");
     assert!(!out.join("study.json").exists());
 }
+
+/// `--fms` in a study: the manifest records the table, and a resume with one set of moistures
+/// (or another table) is refused naming the key.
+#[test]
+fn a_study_records_its_moistures_per_fuel_model() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("s");
+    let fms = tmp.path().join("wet.fms");
+    std::fs::write(&fms, "0 6 7 8 60 90\n102 9 10 11 90 100\n").unwrap();
+    let mut args = landscape_study(&out, "5");
+    args.extend(["--fms".to_string(), fms.display().to_string()]);
+    ok(&args, &[]);
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("study.json")).unwrap()).unwrap();
+    assert_eq!(
+        manifest["landscape"]["fuel_moisture_pct_by_model"]["102"],
+        serde_json::json!([9.0, 10.0, 11.0, 90.0, 100.0])
+    );
+    // resumed as it was: nothing to do, no complaint
+    ok(&args, &[]);
+    let err = usage_error(&landscape_study(&out, "5"), &[]);
+    assert!(err.contains("landscape.fuel_moisture_pct_by_model"), "{err}");
+}

@@ -64,7 +64,7 @@ pub struct LandscapeRunArgs {
     pub fuel_moisture: Option<String>,
     /// Fuel moistures per fuel model: a FARSITE `.fms` file (`model 1h 10h 100h herb woody`;
     /// model 0 for every model not listed). Members scale each model's moistures by their
-    /// factors. `forecast` only; not with --fuel-moisture.
+    /// factors. Not with --fuel-moisture.
     #[arg(long, help_heading = "Landscape")]
     pub fms: Option<std::path::PathBuf>,
     /// σ of ln(moisture factor) per member, drawn apart for the dead and the live classes
@@ -838,6 +838,7 @@ pub fn run_from_monitor(
             l.reach_m_per_min,
             l.variability,
         )
+        .with_moisture_by_model(l.moisture_by_model.clone())
         .with_moisture_forecast_factor(l.moisture_forecast_factor.0, l.moisture_forecast_factor.1)
         .with_wind_stream(l.wind_stream.clone()),
     );
@@ -860,7 +861,7 @@ pub fn run_from_monitor(
     let lf = LandscapeForecast {
         land: &setup.land,
         options: setup.options,
-        moisture: MoistureTable::uniform(setup.forecast_moisture()),
+        moisture: setup.forecast_moisture_table(),
         moisture_log_std: l.moisture_log_std,
     };
     let cfg = ForecastConfig {

@@ -158,14 +158,6 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
     let w = {
         // (with a stream, the steady wind's "no wind given" notice does not apply)
         let mut wn = Vec::new();
-        if a.run.fms.is_some() {
-            // the loop's moisture filter learns one dead and one live factor of one set
-            return Err(Error::usage(
-                "--fms",
-                "the monitoring loop takes one set of moistures for every fuel model (--fuel-moisture); \
-                 moistures per fuel model run in `forecast --landscape` and `spread`",
-            ));
-        }
         let w = a.run.weather(&mut wn)?;
         notices.extend(wn.into_iter().filter(|n| stream.is_none() || !n.starts_with("no wind given")));
         w
@@ -174,6 +166,7 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
     let strongest_m_s = stream.as_ref().map_or(w.wind_m_s, |s| s.iter().map(|p| p.1).fold(0.0, f64::max));
     let options = a.run.options(&w)?;
     let land = open_for_kernel(spec, &mut notices)?;
+    w.check_fms_covers(&land)?;
     let ignition = ignition_point(a.run.ignition_x_m, a.run.ignition_y_m, &land, &mut notices)?;
     let g = land.grid;
     let on_land = |p: Point| p.x >= g.x_min_m && p.x <= g.x_max_m() && p.y >= g.y_min_m && p.y <= g.y_max_m();
@@ -191,11 +184,16 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
         _ => return Err(Error::usage("--depot-x-m/--depot-y-m", "give both coordinates")),
     };
     // (the reach at the true moistures or the forecast's, whichever is drier)
-    let moisture = firefront::ensemble::landscape_forecast::scaled_moisture(&w.moisture, dead.min(1.0), live.min(1.0));
+    let drier = |m: &firefront::behave::surface::FuelMoisture| {
+        firefront::ensemble::landscape_forecast::scaled_moisture(m, dead.min(1.0), live.min(1.0))
+    };
     let lf = LandscapeForecast {
         land: &land,
         options,
-        moisture: firefront::weather::MoistureTable::uniform(moisture),
+        moisture: firefront::weather::MoistureTable {
+            default: drier(&w.moisture),
+            by_model: w.moisture_by_model.iter().map(|(&k, m)| (k, drier(m))).collect(),
+        },
         moisture_log_std,
     };
     // the fastest a member can go: the true wind's gusts (3 σ), historical C (×1.4) and the
@@ -221,6 +219,7 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
     base.name = format!("monitor on landscape {}", land.source);
     let mut setup =
         LandscapeSetup::new(land, options, w.moisture, moisture_log_std, w.wind_m_s, w.from_deg, reach, variability)
+            .with_moisture_by_model(w.moisture_by_model.clone())
             .with_moisture_forecast_factor(dead, live)
             .with_wind_stream(stream.unwrap_or_default());
     // what `forecast --from-monitor` reopens, wherever it runs from
@@ -240,7 +239,7 @@ fn wind_stream(path: &std::path::Path, notices: &mut Vec<String>) -> Result<Vec<
     notices.extend(w.notices.iter().cloned());
     if w.periods.iter().any(|p| p.moisture.is_some()) {
         notices.push(format!(
-            "{}: the stream's fuel moistures are not used by the loop (its moistures are --fuel-moisture's)",
+            "{}: the stream's fuel moistures are not used by the loop (its moistures are --fuel-moisture's or --fms's)",
             path.display()
         ));
     }

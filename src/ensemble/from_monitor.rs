@@ -89,6 +89,9 @@ pub struct MonitorLandscape {
     pub waf: Option<f64>,
     /// 1-h, 10-h, 100-h, herbaceous, woody, %.
     pub moisture_pct: [f64; 5],
+    /// The fuel models with moistures of their own (`.fms`), % (empty: one set; and in a
+    /// state written before the loop took them).
+    pub moisture_by_model: std::collections::BTreeMap<u16, crate::behave::surface::FuelMoisture>,
     pub moisture_log_std: f64,
     /// The moisture forecast's (dead, live) factors on the true moistures ((1, 1) in a state
     /// written before they existed).
@@ -195,6 +198,7 @@ fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscap
     if moisture.len() != 5 || !moisture.iter().all(|m| (0.0..=1000.0).contains(m)) {
         problems.push("landscape.fuel_moisture_pct: expected five moistures in [0, 1000] %".into());
     }
+    let moisture_by_model = moisture_by_model_of(v, &moisture, problems);
     let moisture_forecast_factor = match v.get("moisture_forecast_factor") {
         None => (1.0, 1.0),
         Some(f) => match f.as_array().filter(|a| a.len() == 2).and_then(|a| Some((a[0].as_f64()?, a[1].as_f64()?))) {
@@ -287,6 +291,7 @@ fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscap
         wind_from_deg,
         waf,
         moisture_pct: [moisture[0], moisture[1], moisture[2], moisture[3], moisture[4]],
+        moisture_by_model,
         moisture_log_std,
         moisture_forecast_factor,
         variability: variability.expect("checked"),
@@ -294,6 +299,56 @@ fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscap
         wind_stream,
         crown,
     })
+}
+
+/// `landscape.fuel_moisture_pct_by_model`: absent, null or `{}`, one set for every model; else
+/// `{"code": [1h, 10h, 100h, herb, woody], …}`, each set within the moistures' ranges, and the
+/// default set (`fuel_moisture_pct`) within them too (the kernel scales by their ratios).
+fn moisture_by_model_of(
+    v: &Value,
+    default: &[f64],
+    problems: &mut Vec<String>,
+) -> std::collections::BTreeMap<u16, crate::behave::surface::FuelMoisture> {
+    use crate::behave::surface::FuelMoisture;
+    let mut out = std::collections::BTreeMap::new();
+    let obj = match v.get("fuel_moisture_pct_by_model") {
+        None | Some(Value::Null) => return out,
+        Some(Value::Object(o)) => o,
+        Some(other) => {
+            problems.push(format!(
+                "landscape.fuel_moisture_pct_by_model: expected an object {{\"fuel model\": [1h, 10h, 100h, herb, woody]}} (got {})",
+                short(other)
+            ));
+            return out;
+        }
+    };
+    let set =
+        |a: &[f64]| FuelMoisture { m1h_pct: a[0], m10h_pct: a[1], m100h_pct: a[2], herb_pct: a[3], woody_pct: a[4] };
+    for (key, value) in obj.iter().take(crate::limits::MAX_WEATHER_PERIODS) {
+        let code = key.parse::<u16>().ok().filter(|&c| c > 0 && f64::from(c) <= crate::limits::MAX_FUEL_MODEL_NUMBER);
+        let nums: Vec<f64> = value.as_array().map_or(Vec::new(), |a| a.iter().filter_map(Value::as_f64).collect());
+        let m = (nums.len() == 5).then(|| set(&nums));
+        match (code, m.map(|m| crate::weather::fms::check_moisture(&m).map(|_| m))) {
+            (Some(c), Some(Ok(m))) => {
+                out.insert(c, m);
+            }
+            (None, _) => problems.push(format!(
+                "landscape.fuel_moisture_pct_by_model: \"{key}\" is not a fuel model number in [1, {}]",
+                crate::limits::MAX_FUEL_MODEL_NUMBER
+            )),
+            (_, Some(Err(msg))) => problems.push(format!("landscape.fuel_moisture_pct_by_model.{key}: {msg}")),
+            (_, None) => problems.push(format!(
+                "landscape.fuel_moisture_pct_by_model.{key}: expected five moistures [1h, 10h, 100h, herb, woody] (got {})",
+                short(value)
+            )),
+        }
+    }
+    if !out.is_empty() && default.len() == 5 {
+        if let Err(msg) = crate::weather::fms::check_moisture(&set(default)) {
+            problems.push(format!("landscape.fuel_moisture_pct (beside fuel_moisture_pct_by_model): {msg}"));
+        }
+    }
+    out
 }
 
 /// The state with every ring moved by −`origin` (a landscape's CRS to the loop's frame).

@@ -69,8 +69,10 @@ pub struct LandscapeSetup {
     /// Fire behaviour options: the truth, SWS/SWH and the members all burn with them (crown fire
     /// included where the landscape has a canopy, unless `crown_fire` is off).
     pub options: LandscapeOptions,
-    /// The true moistures, % (every fuel model).
+    /// The true moistures, %: of every fuel model not in `moisture_by_model`.
     pub moisture: FuelMoisture,
+    /// The fuel models with moistures of their own (`--fms`), %; empty: one set for all.
+    pub moisture_by_model: std::collections::BTreeMap<u16, FuelMoisture>,
     /// σ of the ensemble members' ln(moisture factor), dead and live drawn apart.
     pub moisture_log_std: f64,
     /// The true wind at the weather's height, m/s, and where it blows FROM (degrees clockwise
@@ -113,6 +115,7 @@ impl LandscapeSetup {
             land,
             options,
             moisture,
+            moisture_by_model: Default::default(),
             moisture_log_std,
             wind_m_per_s,
             wind_from_deg,
@@ -129,8 +132,28 @@ impl LandscapeSetup {
     /// The same run with a biased moisture forecast: the true moistures × (dead, live).
     pub fn with_moisture_forecast_factor(mut self, dead: f64, live: f64) -> Self {
         self.moisture_forecast_factor = (dead, live);
-        self.forecast_table = MoistureTable::uniform(self.forecast_moisture());
+        self.forecast_table = self.forecast_moisture_table();
         self
+    }
+
+    /// The same run with moistures per fuel model (`.fms`): the models of `by_model` take
+    /// theirs, the rest `moisture`. The moisture forecast scales each model's alike.
+    pub fn with_moisture_by_model(mut self, by_model: std::collections::BTreeMap<u16, FuelMoisture>) -> Self {
+        self.moisture_by_model = by_model;
+        self.table = MoistureTable { default: self.moisture, by_model: self.moisture_by_model.clone() };
+        self.forecast_table = self.forecast_moisture_table();
+        self
+    }
+
+    /// The moisture forecast of every fuel model: the true table × the forecast's factors
+    /// (what SWS, SWH and the members' base take).
+    pub fn forecast_moisture_table(&self) -> MoistureTable {
+        let (d, l) = self.moisture_forecast_factor;
+        let scale = |m: &FuelMoisture| crate::ensemble::landscape_forecast::scaled_moisture(m, d, l);
+        MoistureTable {
+            default: scale(&self.moisture),
+            by_model: self.moisture_by_model.iter().map(|(&k, m)| (k, scale(m))).collect(),
+        }
     }
 
     /// The same run with the true wind's base from a weather stream (see

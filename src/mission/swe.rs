@@ -296,7 +296,7 @@ impl Swe {
             let lf = crate::ensemble::landscape_forecast::LandscapeForecast {
                 land: &l.land,
                 options: l.options,
-                moisture: crate::weather::MoistureTable::uniform(l.forecast_moisture()),
+                moisture: l.forecast_moisture_table(),
                 moisture_log_std: l.moisture_log_std,
             };
             lf.attach(&mut ens, seed);

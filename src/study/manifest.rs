@@ -68,6 +68,10 @@ pub struct LandscapeManifest {
     pub waf: Option<f64>,
     /// The true moistures, %: 1 h, 10 h, 100 h, herbaceous, woody.
     pub fuel_moisture_pct: [f64; 5],
+    /// The fuel models with moistures of their own (`--fms`), by code; absent for one set
+    /// (and in every manifest written before the loop took them).
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub fuel_moisture_pct_by_model: std::collections::BTreeMap<u16, [f64; 5]>,
     pub moisture_log_std: f64,
     /// The moisture forecast's (dead, live) factors on the true moistures.
     pub moisture_forecast_factor: (f64, f64),
@@ -106,6 +110,11 @@ impl LandscapeManifest {
             wind_from_deg: setup.wind_from_deg,
             waf: setup.options.waf,
             fuel_moisture_pct: [m.m1h_pct, m.m10h_pct, m.m100h_pct, m.herb_pct, m.woody_pct],
+            fuel_moisture_pct_by_model: setup
+                .moisture_by_model
+                .iter()
+                .map(|(&k, m)| (k, [m.m1h_pct, m.m10h_pct, m.m100h_pct, m.herb_pct, m.woody_pct]))
+                .collect(),
             moisture_log_std: setup.moisture_log_std,
             moisture_forecast_factor: setup.moisture_forecast_factor,
             true_wind_log_std: setup.variability.log_std,
@@ -458,6 +467,7 @@ mod tests {
             wind_from_deg: 270.0,
             waf: None,
             fuel_moisture_pct: [6.0, 7.0, 8.0, 60.0, 90.0],
+            fuel_moisture_pct_by_model: Default::default(),
             moisture_log_std: 0.15,
             moisture_forecast_factor: (1.0, 1.4),
             true_wind_log_std: 0.2,
@@ -480,6 +490,16 @@ mod tests {
         let windier = LandscapeManifest { wind_m_per_s: 8.0, ..lm.clone() };
         let d = ml.differences(&Manifest::new(&plan(), &s, Some(windier), mc.clone()).unwrap());
         assert!(d.iter().any(|l| l.starts_with("landscape.wind_m_per_s")), "{d:?}");
+        // moistures per fuel model: a manifest without them (one set) differs from one with
+        let fms = LandscapeManifest {
+            fuel_moisture_pct_by_model: [(102u16, [9.0, 10.0, 11.0, 90.0, 100.0])].into_iter().collect(),
+            ..lm.clone()
+        };
+        let mf = Manifest::new(&plan(), &s, Some(fms), mc.clone()).unwrap();
+        let back: Manifest = serde_json::from_str(&mf.to_json()).unwrap();
+        assert!(back.differences(&mf).is_empty());
+        let d = ml.differences(&mf);
+        assert!(d.iter().any(|l| l.starts_with("landscape.fuel_moisture_pct_by_model")), "{d:?}");
         // the file's content, not only its name
         std::fs::write(&f, b"another landscape").unwrap();
         assert_ne!(format!("{:016x}", fingerprint_path(&f).unwrap()), lm.fingerprint);
