@@ -129,12 +129,40 @@ fn a_forecast_continues_the_landscape_loop_and_its_truth() {
         let (x, y): (f64, f64) = (c[5].parse().unwrap(), c[6].parse().unwrap());
         assert!((X0..=X0 + SIDE).contains(&x) && (Y0..=Y0 + SIDE).contains(&y), "{line}");
     }
+    // from an earlier snapshot of the 60-min run (its SWS and true rings in perimeters.csv, in
+    // the landscape's CRS): fresh members from the SWS perimeter at 30 min, and the same truth
+    let early = tmp.path().join("early");
+    let o = command()
+        .args(["forecast", "--from-monitor"])
+        .arg(&m60)
+        .args(["--from-min", "30", "--horizon-min", "30", "--members", "16", "--backend", "cpu", "--out"])
+        .arg(&early)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let ej: serde_json::Value = serde_json::from_slice(&std::fs::read(early.join("forecast.json")).unwrap()).unwrap();
+    assert_eq!((ej["members"].as_u64(), ej["weather"]["start"].as_str()), (Some(16), Some("sws")), "{ej}");
+    assert_eq!((ej["start_t_min"].as_f64(), ej["end_t_min"].as_f64()), (Some(30.0), Some(60.0)));
+    let ec = std::fs::read_to_string(early.join("perimeters_probability.csv")).unwrap();
+    let (ae, _) = ring_area(&ec, "name", "true", None);
+    assert!((ae - am).abs() < 1e-3 * am, "forecast truth from the snapshot {ae} m², loop truth {am} m²");
+    let skill = ej["skill"]["crps_arrival_min"].as_f64().unwrap();
+    assert!(skill.is_finite() && skill >= 0.0, "{skill}");
+    // --start sws at the state's end: fresh members too
+    let o = command()
+        .args(["forecast", "--from-monitor"])
+        .arg(&m30)
+        .args(["--start", "sws", "--horizon-min", "10", "--members", "8", "--backend", "cpu", "--out"])
+        .arg(tmp.path().join("sws"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     // what a landscape continuation does not take
     for (flag, args) in [
         ("--seed", vec!["--seed", "3"]),
         ("--fields", vec!["--fields", "B"]),
-        ("--start sws", vec!["--start", "sws"]),
-        ("--from-min", vec!["--from-min", "10"]),
+        ("--start ensemble", vec!["--start", "ensemble", "--from-min", "10"]),
+        ("--from-min", vec!["--from-min", "-1"]),
     ] {
         let o = command()
             .args(["forecast", "--from-monitor"])

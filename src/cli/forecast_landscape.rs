@@ -775,27 +775,55 @@ pub fn run_from_monitor(
         (a.observe.is_some(), "--observe"),
         (a.assets.is_some(), "--assets"),
         (a.seed.is_some(), "--seed"),
-        (a.start == Some(super::forecast::StartChoice::Sws), "--start sws"),
     ];
     if let Some((_, flag)) = refused.iter().find(|(given, _)| *given) {
         return Err(Error::usage(
             *flag,
             "does not apply to a continuation of a `monitor --landscape` run (its state gives the landscape, \
-             the fields, the seed the members' moistures were drawn from, and the assimilated ensemble)",
+             the fields, the seed the members' moistures and perturbations are drawn from)",
         ));
     }
     let shown = dir.join("state.json").display().to_string();
-    let (Some(l), Some(ensemble), Some(truth_ring), Some(historical)) =
-        (m.landscape, m.ensemble, m.truth_ring, m.historical)
-    else {
+    let (Some(l), Some(truth_ring), Some(historical)) = (m.landscape, m.truth_ring, m.historical) else {
         return Err(Error::Invalid {
             path: shown,
-            problems: vec![
-                "a landscape run's state continues only from its assimilated ensemble (run `monitor --landscape \
-                 … --estimator ensemble`)"
-                    .into(),
-            ],
+            problems: vec!["a landscape run's state needs its `landscape`, `true_ring` and `historical`".into()],
         });
+    };
+    // the assimilated ensemble (the default, where the state has one at the start's time), or
+    // fresh members about the SWS perimeter as `forecast --landscape` draws them (`--start sws`,
+    // an earlier `--from-min`, a run without an ensemble)
+    let ensemble = match (a.start, m.ensemble) {
+        (Some(super::forecast::StartChoice::Sws), _) => None,
+        (_, Some(e)) => Some(e),
+        (Some(super::forecast::StartChoice::Ensemble), None) => {
+            return Err(Error::usage(
+                "--start ensemble",
+                format!(
+                    "{shown} holds no assimilated ensemble at {} min (a run of `monitor --landscape … --estimator \
+                     ensemble` writes one at its end; an earlier --from-min starts from the SWS snapshot)",
+                    firefront::limits::fmt(m.t_min)
+                ),
+            ))
+        }
+        (None, None) => None,
+    };
+    let perturb = match &ensemble {
+        Some(_) => PerturbationSpec::default(),
+        None => {
+            let p = PerturbationSpec {
+                ros_log_std: a.ros_log_std,
+                wind_speed_std_m_per_s: a.wind_speed_std,
+                wind_dir_std_deg: a.wind_dir_std_deg,
+                noise_log_std: a.noise_log_std,
+                noise_length_m: a.noise_length_m,
+                control_member: false,
+            };
+            if let Some((flag, msg)) = p.problems().into_iter().next() {
+                return Err(Error::usage(flag, msg));
+            }
+            p
+        }
     };
     check_memories(a)?;
     check_lengths(a)?;
@@ -850,7 +878,7 @@ pub fn run_from_monitor(
         setup.historical_inputs(&truth_inputs, historical, factor, s.seed, end_min, &s.historical.varying_error());
     let domain_m = setup.domain_m();
     check_grid_cells(a, domain_m)?;
-    let members = ensemble.rings.len();
+    let members = ensemble.as_ref().map_or(a.members, |e| e.rings.len());
     let cells = (domain_m / a.cell_m).ceil().powi(2);
     firefront::budget::check(
         "--cell-m",
@@ -870,9 +898,9 @@ pub fn run_from_monitor(
         horizon_min: a.horizon_min,
         members,
         // the members' moistures: the ones the loop learned (drawn from its seed again in a state
-        // written before it learned them)
+        // written before it learned them, and for fresh members)
         seed: s.seed,
-        perturb: PerturbationSpec::default(),
+        perturb,
         inputs,
         truth: Some(TruthSpec { ring: truth_ring, inputs: truth_inputs, landscape: Some(setup.clone()) }),
         step: s.step_params(),
@@ -880,21 +908,31 @@ pub fn run_from_monitor(
         field_refresh_min: a.field_refresh_min,
         grid_cell_m: a.cell_m,
         snapshot_every_min: a.snapshot_every_min,
-        assimilated: Some(ensemble),
+        assimilated: ensemble,
         memory: ParameterMemory { ros_min: a.ros_memory_min, wind_min: a.wind_memory_min },
         assets: Vec::new(),
         observations: Vec::new(),
         observe: Default::default(),
     };
-    eprintln!(
-        "forecast: continuing the assimilated ensemble of {} on landscape {} ({members} members at {} min; memory of \
-         the wind offsets {}, of the R factors {})",
-        dir.display(),
-        setup.land.source,
-        firefront::limits::fmt(m.t_min),
-        super::forecast::memory_text(a.wind_memory_min),
-        super::forecast::memory_text(a.ros_memory_min)
-    );
+    if cfg.assimilated.is_some() {
+        eprintln!(
+            "forecast: continuing the assimilated ensemble of {} on landscape {} ({members} members at {} min; memory \
+             of the wind offsets {}, of the R factors {})",
+            dir.display(),
+            setup.land.source,
+            firefront::limits::fmt(m.t_min),
+            super::forecast::memory_text(a.wind_memory_min),
+            super::forecast::memory_text(a.ros_memory_min)
+        );
+    } else {
+        eprintln!(
+            "forecast: {members} fresh members from the SWS perimeter of {} at {} min on landscape {} (the loop's \
+             moisture forecast and wind, perturbed as `forecast --landscape` perturbs them)",
+            dir.display(),
+            firefront::limits::fmt(m.t_min),
+            setup.land.source,
+        );
+    }
     let out = prepare_out_dir(&a.out, "--out")?;
     let (mut backend, notice) = Backend::select(a.backend)?;
     if let Some(n) = notice {
@@ -911,7 +949,12 @@ pub fn run_from_monitor(
         "true_wind_stream": l.wind_stream.iter().map(|&(t, s, d)| [t, s, d]).collect::<Vec<_>>(),
         "waf": l.waf,
         "fuel_moisture_pct": l.moisture_pct,
+        "fuel_moisture_pct_by_model": l.moisture_by_model.iter().map(|(code, m)| {
+            (code.to_string(), json!([m.m1h_pct, m.m10h_pct, m.m100h_pct, m.herb_pct, m.woody_pct]))
+        }).collect::<serde_json::Map<_, _>>(),
         "moisture_log_std": l.moisture_log_std,
+        "start": if cfg.assimilated.is_some() { "ensemble" } else { "sws" },
+        "start_t_min": m.t_min,
         "crown_fire": crown_json(&lf.options),
         "parameter_memory_min": cfg.memory,
     });

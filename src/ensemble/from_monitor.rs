@@ -683,6 +683,17 @@ pub fn parse_state(text: &str, path: &str, domain_m: Option<f64>) -> Result<Moni
 /// `t_min,role,vertex,x_m,y_m` rows → rings by (t, role), in file order of vertices. Times must
 /// lie in [0, a week], coordinates within `[0, g]²` widened by one domain on every side.
 pub fn parse_perimeters(text: &str, path: &str, g: f64) -> Result<BTreeMap<(u64, String), Vec<Point>>> {
+    parse_perimeters_in(text, path, g, pt(0.0, 0.0))
+}
+
+/// [`parse_perimeters`] of a file whose coordinates are the frame's shifted by `origin` (a
+/// landscape run's, in the landscape's CRS): the rings come back in the frame.
+pub fn parse_perimeters_in(
+    text: &str,
+    path: &str,
+    g: f64,
+    origin: Point,
+) -> Result<BTreeMap<(u64, String), Vec<Point>>> {
     let bad = |line: usize, msg: String| invalid(path, vec![format!("line {line}: {msg}")]);
     let mut lines = text.lines().enumerate();
     match lines.next() {
@@ -709,7 +720,7 @@ pub fn parse_perimeters(text: &str, path: &str, g: f64) -> Result<BTreeMap<(u64,
         if !(0.0..=MAX_T_MIN).contains(&t) {
             return Err(bad(no + 1, format!("t_min: must be between 0 and {MAX_T_MIN} min (got {})", fmt(t))));
         }
-        let (x, y) = (num(f[3], "x_m")?, num(f[4], "y_m")?);
+        let (x, y) = (num(f[3], "x_m")? - origin.x, num(f[4], "y_m")? - origin.y);
         for (what, v) in [("x_m", x), ("y_m", y)] {
             if let Some(m) = coord_problem(what, v, g) {
                 return Err(bad(no + 1, m));
@@ -754,10 +765,15 @@ pub fn parse_summary(
 
 /// The `sws` ring of perimeters.csv at its last time at or before `from_min` (or its last time),
 /// with the `true` ring of the same time when there is one.
-fn snapshot_from_csv(path: &Path, g: f64, from_min: Option<f64>) -> Result<(f64, Vec<Point>, Option<Vec<Point>>)> {
+fn snapshot_from_csv(
+    path: &Path,
+    g: f64,
+    from_min: Option<f64>,
+    origin: Point,
+) -> Result<(f64, Vec<Point>, Option<Vec<Point>>)> {
     let shown = path.display().to_string();
     let text = crate::budget::read_text_limited(path, max_file_bytes())?;
-    let rings = parse_perimeters(&text, &shown, g)?;
+    let rings = parse_perimeters_in(&text, &shown, g, origin)?;
     let sws = rings.keys().filter(|(_, r)| r == "sws").map(|(t, _)| f64::from_bits(*t));
     let t = match from_min {
         Some(want) => sws.filter(|&t| t <= want + 1e-9).reduce(f64::max),
@@ -797,19 +813,11 @@ pub fn read_monitor_start(
             let mut scenario = scenario_flag.unwrap_or(st.scenario);
             scenario.seed = seed_flag.unwrap_or(st.seed);
             let (t_min, ring, truth_ring, ensemble) = match from_min {
-                Some(want) if want + 1e-9 < st.t_min && st.landscape.is_some() => {
-                    return Err(Error::usage(
-                        "--from-min",
-                        format!(
-                            "a landscape run continues from its end only ({} min): its perimeters.csv is in the \
-                             landscape's CRS",
-                            crate::limits::fmt(st.t_min)
-                        ),
-                    ))
-                }
-                // the state holds only the end; an earlier start is a snapshot of the CSV
+                // the state holds only the end; an earlier start is a snapshot of the CSV (a
+                // landscape run's in the landscape's CRS: back to the loop's frame)
                 Some(want) if want + 1e-9 < st.t_min => {
-                    let (t, r, tr) = snapshot_from_csv(&per, scenario.domain.size_m, Some(want))?;
+                    let origin = st.landscape.as_ref().map_or(pt(0.0, 0.0), |l| l.frame_origin);
+                    let (t, r, tr) = snapshot_from_csv(&per, scenario.domain.size_m, Some(want), origin)?;
                     (t, r, tr, None)
                 }
                 _ => (st.t_min, st.sws_ring, Some(st.true_ring), st.ensemble),
@@ -828,7 +836,7 @@ pub fn read_monitor_start(
     }
     // an older run: perimeters.csv and summary.json
     let mut scenario = scenario_flag.unwrap_or_else(Scenario::paper);
-    let (t_min, ring, truth_ring) = snapshot_from_csv(&per, scenario.domain.size_m, from_min)?;
+    let (t_min, ring, truth_ring) = snapshot_from_csv(&per, scenario.domain.size_m, from_min, pt(0.0, 0.0))?;
     let summary_path = dir.join("summary.json");
     let (seed, historical) = if seed_flag.is_some() && fields_flag {
         (None, None)
