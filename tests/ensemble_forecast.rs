@@ -246,7 +246,7 @@ fn gpu_forecast_matches_the_cpu_forecast_when_members_learn_mid_run() {
         Some(AssimilatedStart { rings: vec![cfg.start_ring.clone(); 16], parameters, prior, moisture_factors: None });
     cfg.memory = ParameterMemory { ros_min: 20.0, wind_min: 2.0 };
     let seen = regular_polygon(pt(10_000.0, 10_000.0), 700.0, 80);
-    cfg.observations = vec![TimedObservation { t_min: 34.0, what: Observed::Perimeter(seen), feature: 0 }];
+    cfg.observations = vec![TimedObservation { t_min: 34.0, what: Observed::Perimeters(vec![seen]), feature: 0 }];
     let c = run_forecast(&cfg, &mut Backend::Cpu).unwrap();
     let g = run_forecast(&cfg, &mut gpu).unwrap();
     assert_eq!((c.analyses.len(), g.analyses.len()), (1, 1));

@@ -665,3 +665,58 @@ fn observed_perimeters_are_assimilated() {
     assert_eq!(code, 2, "{e}");
     assert!(e.contains("--observe"), "{e}");
 }
+
+/// Hotspots on the true perimeter at 40 min (a satellite's detections along the fire's edge)
+/// where the members on historical A (0.6× the truth) fall short: they learn a larger R and
+/// their fronts grow to the detections, so the forecast does better than without; and a
+/// MultiPolygon perimeter with a second, separate fire is taken, the fronts following the main
+/// fire (the other counted).
+#[test]
+fn hotspots_grow_the_fronts_and_multipolygons_are_perimeters() {
+    let dir = tempfile::tempdir().unwrap();
+    let truth_path = observed_truth(dir.path(), 40.0);
+    let truth: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&truth_path).unwrap()).unwrap();
+    let geom = &truth["features"][0]["geometry"];
+    let outer: Vec<serde_json::Value> = match geom["type"].as_str() {
+        Some("Polygon") => geom["coordinates"][0].as_array().unwrap().clone(),
+        Some("MultiPolygon") => geom["coordinates"][0][0].as_array().unwrap().clone(),
+        t => panic!("{t:?}"),
+    };
+    let step = (outer.len() / 12).max(1);
+    let hot: Vec<serde_json::Value> = outer.iter().step_by(step).cloned().collect();
+    let hot_path = dir.path().join("hot.geojson");
+    let doc = serde_json::json!({"type": "FeatureCollection", "features": [{"type": "Feature",
+        "properties": {"t_min": 40.0}, "geometry": {"type": "MultiPoint", "coordinates": hot}}]});
+    std::fs::write(&hot_path, doc.to_string()).unwrap();
+    // the same perimeter as a MultiPolygon beside a small separate fire 0.02° east
+    let ring0 = outer.clone();
+    let (lon, lat) = (ring0[0][0].as_f64().unwrap() + 0.02, ring0[0][1].as_f64().unwrap());
+    let d = 0.001;
+    let spot = serde_json::json!([[lon, lat], [lon + d, lat], [lon + d, lat + d], [lon, lat + d], [lon, lat]]);
+    let multi_path = dir.path().join("multi.geojson");
+    let doc = serde_json::json!({"type": "FeatureCollection", "features": [{"type": "Feature",
+        "properties": {"t_min": 40.0}, "geometry": {"type": "MultiPolygon", "coordinates": [[ring0], [spot]]}}]});
+    std::fs::write(&multi_path, doc.to_string()).unwrap();
+    let run = |name: &str, extra: &[&str]| {
+        let out = dir.path().join(name);
+        let o = out.display().to_string();
+        let args = ["forecast", "--from-min", "30", "--horizon-min", "30", "--fields", "A", "--members", "32"];
+        let (code, _, e) = firefront(&[&args[..], &["--backend", "cpu", "--out", &o], extra].concat());
+        assert_eq!(code, 0, "{e}");
+        forecast_json(&out)
+    };
+    let crps = |j: &serde_json::Value| j["skill"]["crps_arrival_min"].as_f64().unwrap();
+    let plain = run("plain", &[]);
+    let seen = run("hot", &["--observe", hot_path.to_str().unwrap()]);
+    eprintln!("CRPS of arrival: {:.2} min without, {:.2} min with the hotspots", crps(&plain), crps(&seen));
+    let a = &seen["observations"]["analyses"][0];
+    assert_eq!(a["kind"], "hotspots");
+    assert!(a["fronts_grown"].as_u64().unwrap() > 32, "{a}");
+    assert!(a["mean_ros_factor"].as_f64().unwrap() > 1.1, "{a}");
+    assert!(crps(&seen) < 0.8 * crps(&plain), "CRPS {} with hotspots vs {} without", crps(&seen), crps(&plain));
+    let multi = run("multi", &["--observe", multi_path.to_str().unwrap()]);
+    let a = &multi["observations"]["analyses"][0];
+    assert_eq!((a["kind"].as_str(), a["fires_not_followed"].as_u64()), (Some("perimeter"), Some(1)), "{a}");
+    let f = a["mean_ros_factor"].as_f64().unwrap();
+    assert!((1.3..2.1).contains(&f), "learned R factor {f}");
+}

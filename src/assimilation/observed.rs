@@ -10,9 +10,19 @@
 //! front), with the pixel's size as its error; only hotspots beyond the members' mean front count
 //! (one inside it is consistent with any front that passed it). The parameters learn from the
 //! offsets through [`crate::assimilation::front_update`] (the ensemble's own covariance between
-//! "spread further" and "R larger / the wind turned", localised around each probe). Then, for a perimeter, every member's front becomes the observed one
-//! (the loop's perimeter fusion in the camera-accuracy limit, over the whole perimeter); a
-//! hotspot moves no front (it says little about where the front is between detections).
+//! "spread further" and "R larger / the wind turned", localised around each probe). Then the
+//! fronts ([`FrontCorrection`]):
+//! - for a perimeter, every member's front becomes the observed one (the loop's perimeter fusion
+//!   in the camera-accuracy limit, over the whole perimeter). Several polygons at one time (a
+//!   MultiPolygon, or features with the same time) all give probes; where they overlap they are
+//!   one fire, and a member's front being one ring, it follows the largest of the fires (the
+//!   others teach the parameters only: [`AnalysisReport::fires_not_followed`]);
+//! - for hotspots, a member whose front falls short of a detection grows to cover it: its ring
+//!   is united with the convex hull of a small disc at the detection and of the front's vertices
+//!   near the point of the front closest to it ([`grow_to_cover`]). "Burning by now" says
+//!   nothing of the front between detections, so nothing else moves. A detection farther than
+//!   [`ObserveSettings::hotspot_reach_m`] beyond a member's front (another fire, a spot, a false
+//!   detection) moves no front.
 
 use crate::assimilation::ensrf::wrap_angle;
 use crate::assimilation::front_offsets::{offsets_at, vertex_normal, IndexedFronts};
@@ -23,13 +33,15 @@ use crate::math::{Point, Vector};
 /// What was observed at one time.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Observed {
-    /// The whole perimeter (CCW, not closed, absolute m).
-    Perimeter(Vec<Point>),
+    /// The whole perimeter: one polygon or several mapped at the same time (each CCW, not
+    /// closed, absolute m).
+    Perimeters(Vec<Vec<Point>>),
     /// Points known burning.
     Hotspots(Vec<Point>),
 }
 
-/// One observation: what, when, and which feature of the file it came from.
+/// One observation: what, when, and which feature of the file it came from (the first, when
+/// several features at one time make one observation).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TimedObservation {
     /// Min since ignition.
@@ -52,12 +64,35 @@ pub struct ObserveSettings {
     pub probe_spacing_m: f64,
     /// Gaspari–Cohn half-width of the localisation, m.
     pub localisation_m: f64,
+    /// A front grows to cover a hotspot at most this far beyond it, m (three pixels).
+    pub hotspot_reach_m: f64,
+    /// Radius of the disc a grown front covers at a hotspot, m (the point inside with a margin,
+    /// not the whole pixel).
+    pub hotspot_disc_m: f64,
 }
 
 impl Default for ObserveSettings {
     fn default() -> Self {
-        Self { perimeter_error_m: 100.0, hotspot_error_m: 375.0, probe_spacing_m: 500.0, localisation_m: 2000.0 }
+        Self {
+            perimeter_error_m: 100.0,
+            hotspot_error_m: 375.0,
+            probe_spacing_m: 500.0,
+            localisation_m: 2000.0,
+            hotspot_reach_m: 1125.0,
+            hotspot_disc_m: 30.0,
+        }
     }
+}
+
+/// What an analysis does to the members' fronts.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FrontCorrection {
+    /// Nothing moves.
+    Keep,
+    /// Every member takes this front (CCW, absolute m).
+    Every(Vec<Point>),
+    /// These members take these fronts (member index, CCW ring, absolute m).
+    Members(Vec<(usize, Vec<Point>)>),
 }
 
 /// What one analysis did.
@@ -74,6 +109,11 @@ pub struct AnalysisReport {
     /// Ensemble-mean R multiplier (global) and wind-direction offset (global, degrees) after.
     pub mean_ros_factor: f64,
     pub mean_wind_dir_add_deg: f64,
+    /// Perimeters: separate fires of the observation that the members' fronts (one ring each) do
+    /// not follow (they taught the parameters only).
+    pub fires_not_followed: usize,
+    /// Hotspots: (member, detection) pairs where the member's front grew to cover it.
+    pub fronts_grown: usize,
 }
 
 /// Probes along a ring: points about `spacing_m` apart with the ring's outward normal.
@@ -99,15 +139,20 @@ fn perimeter_probes(ring: &[Point], spacing_m: f64) -> Vec<(Point, Vector)> {
 }
 
 /// Assimilate one observation: update `params` from the members' fronts `rings` (absolute m,
-/// one per member) and return the front every member takes (a perimeter), if any.
+/// one per member, CCW) and return what happens to the fronts.
 pub fn analyse(
     params: &mut MemberParameters,
     rings: &[Vec<Point>],
     obs: &TimedObservation,
     s: &ObserveSettings,
-) -> (Option<Vec<Point>>, AnalysisReport) {
+) -> (FrontCorrection, AnalysisReport) {
     let (probes, error_m, kind) = match &obs.what {
-        Observed::Perimeter(r) => (perimeter_probes(r, s.probe_spacing_m), s.perimeter_error_m, "perimeter"),
+        Observed::Perimeters(rs) => {
+            let mut probes: Vec<(Point, Vector)> =
+                rs.iter().flat_map(|r| perimeter_probes(r, s.probe_spacing_m)).collect();
+            probes.truncate(crate::limits::MAX_OBSERVATION_PROBES);
+            (probes, s.perimeter_error_m, "perimeter")
+        }
         Observed::Hotspots(pts) => {
             let c = mean_centre(rings);
             let probes = pts
@@ -143,7 +188,7 @@ pub fn analyse(
         st[WIND_DIR] = wrap_angle(st[WIND_DIR]);
     }
     let mean = |d: usize| params.states.iter().map(|s| s[d]).sum::<f64>() / n.max(1) as f64;
-    let report = AnalysisReport {
+    let mut report = AnalysisReport {
         t_min: obs.t_min,
         feature: obs.feature,
         kind,
@@ -151,12 +196,110 @@ pub fn analyse(
         rms_offset_before_m: before,
         mean_ros_factor: mean(LN_ROS).exp(),
         mean_wind_dir_add_deg: mean(WIND_DIR).to_degrees(),
+        fires_not_followed: 0,
+        fronts_grown: 0,
     };
-    let front = match &obs.what {
-        Observed::Perimeter(r) => Some(r.clone()),
-        Observed::Hotspots(_) => None,
+    let correction = match &obs.what {
+        Observed::Perimeters(rs) => {
+            let (front, others) = largest_fire(rs);
+            report.fires_not_followed = others;
+            front.map_or(FrontCorrection::Keep, FrontCorrection::Every)
+        }
+        Observed::Hotspots(pts) => {
+            let mut grown = Vec::new();
+            for (m, ring) in rings.iter().enumerate() {
+                let mut r = ring.clone();
+                let mut changed = false;
+                for &p in pts.iter().take(crate::limits::MAX_OBSERVATION_PROBES) {
+                    if let Some(g) = grow_to_cover(&r, p, s.hotspot_reach_m, s.hotspot_disc_m) {
+                        r = g;
+                        changed = true;
+                        report.fronts_grown += 1;
+                    }
+                }
+                if changed {
+                    grown.push((m, r));
+                }
+            }
+            if grown.is_empty() {
+                FrontCorrection::Keep
+            } else {
+                FrontCorrection::Members(grown)
+            }
+        }
     };
-    (front, report)
+    (correction, report)
+}
+
+/// The fire a one-ring front follows among observed polygons: their union's largest piece
+/// (outer ring, CCW), and how many other pieces there were.
+fn largest_fire(rings: &[Vec<Point>]) -> (Option<Vec<Point>>, usize) {
+    use crate::geometry::boolean::{overlay, BoolOp, Fill};
+    use crate::geometry::ring::signed_area;
+    let good: Vec<&[Point]> = rings.iter().filter(|r| r.len() >= 3).map(Vec::as_slice).collect();
+    if good.len() == 1 {
+        let mut r = good[0].to_vec();
+        crate::geometry::make_ccw(&mut r);
+        return (Some(r), 0);
+    }
+    let region = overlay(&good, &[], BoolOp::Union, Fill::NonZero);
+    let pieces = region.len();
+    let best = region
+        .into_iter()
+        .filter_map(|shape| shape.into_iter().next())
+        .filter(|outer| outer.len() >= 3)
+        .max_by(|a, b| signed_area(a).abs().total_cmp(&signed_area(b).abs()));
+    match best {
+        Some(mut r) => {
+            crate::geometry::make_ccw(&mut r);
+            (Some(r), pieces.saturating_sub(1))
+        }
+        None => (None, pieces),
+    }
+}
+
+/// `ring` (CCW) grown to cover `p` when `p` lies outside it and at most `reach_m` from it: the
+/// union with the convex hull of a disc of `disc_m` at `p` and of the ring's vertices near the
+/// ring's point closest to `p` (within half the gap, at least 2 discs and at most `reach_m`), so
+/// the front bulges out to the detection without a thin spike. `None`: nothing to do (covered,
+/// too far, or a degenerate ring).
+pub fn grow_to_cover(ring: &[Point], p: Point, reach_m: f64, disc_m: f64) -> Option<Vec<Point>> {
+    use crate::geometry::boolean::{overlay, BoolOp, Fill};
+    use crate::geometry::ring::{contains_point, signed_area};
+    if ring.len() < 3 || !p.x.is_finite() || !p.y.is_finite() || contains_point(ring, p) {
+        return None;
+    }
+    // the ring's closest edge to p, and the point on it
+    let n = ring.len();
+    let (edge, near) = (0..n)
+        .map(|i| (i, crate::geometry::closest_on_segment(p, ring[i], ring[(i + 1) % n])))
+        .min_by(|a, b| (a.1 - p).norm_squared().total_cmp(&(b.1 - p).norm_squared()))?;
+    let gap = (p - near).norm();
+    if !(gap <= reach_m) {
+        return None;
+    }
+    let half_width = (0.5 * gap).clamp(2.0 * disc_m, reach_m.max(2.0 * disc_m));
+    let mut pts: Vec<Point> = ring.iter().copied().filter(|v| (v - near).norm() <= half_width).collect();
+    // the closest edge's ends too (the ring's vertices may be sparse there)
+    // and a point a disc's radius inside the front behind the closest point, so that they
+    // overlap by an area, not only along an edge
+    let inward = (near - p) / gap.max(1e-9);
+    pts.extend([near, ring[edge], ring[(edge + 1) % n], near + inward * disc_m]);
+    pts.extend(crate::geometry::regular_polygon(p, disc_m, 12));
+    let hull = crate::geometry::hull::convex_hull(&pts);
+    if hull.len() < 3 {
+        return None;
+    }
+    let region = overlay(&[ring], &[&hull], BoolOp::Union, Fill::NonZero);
+    let mut best = region
+        .into_iter()
+        .filter_map(|shape| shape.into_iter().next())
+        .filter(|outer| outer.len() >= 3)
+        .max_by(|a, b| signed_area(a).abs().total_cmp(&signed_area(b).abs()))?;
+    crate::geometry::make_ccw(&mut best);
+    // the union only adds ground and covers p: anything else means the overlay failed
+    let grew = signed_area(&best) >= signed_area(ring) - 1e-6 * signed_area(ring).abs();
+    (grew && contains_point(&best, p)).then_some(best)
 }
 
 /// Mean of the members' vertex centroids.
@@ -195,10 +338,11 @@ mod tests {
         let rings = circles(&p, c);
         // the true fire grew 1.4× as fast as the historical fields say
         let truth = regular_polygon(c, 1400.0, 120);
-        let obs = TimedObservation { t_min: 50.0, what: Observed::Perimeter(truth.clone()), feature: 0 };
+        let obs = TimedObservation { t_min: 50.0, what: Observed::Perimeters(vec![truth.clone()]), feature: 0 };
         let before = p.states.iter().map(|s| s[LN_ROS]).sum::<f64>() / 200.0;
         let (front, rep) = analyse(&mut p, &rings, &obs, &ObserveSettings::default());
-        assert_eq!(front.as_deref(), Some(truth.as_slice()));
+        assert_eq!(front, FrontCorrection::Every(truth));
+        assert_eq!(rep.fires_not_followed, 0);
         assert!(rep.probes >= 15, "{rep:?}");
         assert!(rep.rms_offset_before_m > 300.0, "{rep:?}");
         let after = p.states.iter().map(|s| s[LN_ROS]).sum::<f64>() / 200.0;
@@ -212,7 +356,7 @@ mod tests {
     }
 
     #[test]
-    fn hotspots_beyond_the_fronts_push_r_up_and_move_no_front() {
+    fn hotspots_beyond_the_fronts_push_r_up_and_grow_the_fronts_to_them() {
         let mut p = MemberParameters::draw(&prior_without_lattice(), 20_000.0, 5, 200);
         let c = pt(10_000.0, 10_000.0);
         let rings = circles(&p, c);
@@ -220,13 +364,132 @@ mod tests {
             .map(|i| (i as f64 * 0.785).sin_cos())
             .map(|(s, co)| pt(c.x + 1500.0 * co, c.y + 1500.0 * s))
             .collect();
-        let obs = TimedObservation { t_min: 50.0, what: Observed::Hotspots(hot), feature: 2 };
+        let obs = TimedObservation { t_min: 50.0, what: Observed::Hotspots(hot.clone()), feature: 2 };
         let before = p.states.iter().map(|s| s[LN_ROS]).sum::<f64>() / 200.0;
-        let (front, rep) = analyse(&mut p, &rings, &obs, &ObserveSettings::default());
-        assert!(front.is_none());
+        let s = ObserveSettings::default();
+        let (front, rep) = analyse(&mut p, &rings, &obs, &s);
         assert_eq!(rep.probes, 8);
         let after = p.states.iter().map(|s| s[LN_ROS]).sum::<f64>() / 200.0;
         assert!(after > before + 0.2, "ln f: {before} → {after}");
+        let FrontCorrection::Members(grown) = front else { panic!("{front:?}") };
+        // every member that fell short of a detection within reach grew, and only those
+        let short = |r: &[Point]| {
+            hot.iter().any(|&h| {
+                !crate::geometry::contains_point(r, h)
+                    && crate::geometry::nearest_point_on_ring(r, h).is_some_and(|q| (q - h).norm() <= s.hotspot_reach_m)
+            })
+        };
+        let want: Vec<usize> = (0..rings.len()).filter(|&m| short(&rings[m])).collect();
+        assert!(want.len() > 100, "{} members short", want.len());
+        assert_eq!(grown.iter().map(|(m, _)| *m).collect::<Vec<_>>(), want);
+        assert_eq!(
+            rep.fronts_grown,
+            want.iter()
+                .map(|&m| hot.iter().filter(|&&h| !crate::geometry::contains_point(&rings[m], h)).count())
+                .sum::<usize>()
+        );
+        for (m, r) in &grown {
+            assert!(crate::geometry::is_simple(r), "member {m}");
+            assert!(crate::geometry::is_ccw(r));
+            assert!(crate::geometry::area(r) > crate::geometry::area(&rings[*m]));
+            for &h in &hot {
+                let gap =
+                    crate::geometry::nearest_point_on_ring(&rings[*m], h).map_or(f64::INFINITY, |q| (q - h).norm());
+                if gap <= s.hotspot_reach_m {
+                    assert!(crate::geometry::contains_point(r, h), "member {m}: {h:?} not covered");
+                }
+            }
+            // the old front is inside the grown one: the growth only adds ground
+            let old = &rings[*m];
+            let inter = crate::geometry::boolean::intersection_area(old, r);
+            assert!((inter - crate::geometry::area(old)).abs() < 1e-6 * crate::geometry::area(old), "member {m}");
+        }
+    }
+
+    /// A detection far beyond every front (another fire, a false detection) moves no front;
+    /// one just beyond a front makes a bulge, not a spike, and the rest of the front stays.
+    #[test]
+    fn a_far_hotspot_moves_no_front_and_a_near_one_bulges_locally() {
+        let ring = regular_polygon(pt(0.0, 0.0), 1000.0, 120);
+        assert_eq!(grow_to_cover(&ring, pt(4000.0, 0.0), 1125.0, 30.0), None);
+        assert_eq!(grow_to_cover(&ring, pt(500.0, 0.0), 1125.0, 30.0), None, "inside");
+        let g = grow_to_cover(&ring, pt(1400.0, 0.0), 1125.0, 30.0).expect("grown");
+        assert!(crate::geometry::contains_point(&g, pt(1400.0, 0.0)));
+        assert!(crate::geometry::is_simple(&g));
+        // the bulge's base: half the gap (200 m) either side of the nearest point
+        let (lo, hi) = crate::geometry::bbox(&g);
+        assert!(hi.x > 1400.0 && hi.x < 1431.0, "{hi:?}");
+        assert!(lo.x < -999.0 && (hi.y - 1000.0).abs() < 1.0, "{lo:?} {hi:?}");
+        let added = crate::geometry::area(&g) - crate::geometry::area(&ring);
+        assert!(added > 40_000.0 && added < 200_000.0, "{added} m²");
+        // the far side of the front is untouched
+        for v in ring.iter().filter(|v| v.x < 0.0) {
+            assert!(g.iter().any(|q| (q - v).norm() < 1e-4), "{v:?} moved");
+        }
+    }
+
+    proptest::proptest! {
+        /// Any star-shaped front and any detection within reach outside it: the grown front is
+        /// simple, counter-clockwise, covers the detection and keeps all the old ground.
+        #[test]
+        fn grown_fronts_are_simple_and_cover_the_detection(
+            radii in proptest::collection::vec(300.0f64..1500.0, 8..60),
+            angle in 0.0f64..std::f64::consts::TAU,
+            gap in 1.0f64..1100.0,
+        ) {
+            let n = radii.len();
+            let ring: Vec<Point> = radii
+                .iter()
+                .enumerate()
+                .map(|(i, r)| {
+                    let a = i as f64 * std::f64::consts::TAU / n as f64;
+                    pt(r * a.cos(), r * a.sin())
+                })
+                .collect();
+            let ray = Vector::new(angle.cos(), angle.sin());
+            // the ray's exit from the star: its farthest crossing
+            let far = (0..3000).map(|k| k as f64).filter(|&d| crate::geometry::contains_point(&ring, pt(ray.x * d, ray.y * d))).fold(0.0, f64::max);
+            let p = pt(ray.x * (far + gap), ray.y * (far + gap));
+            if let Some(g) = grow_to_cover(&ring, p, 1125.0, 30.0) {
+                proptest::prop_assert!(crate::geometry::is_simple(&g));
+                proptest::prop_assert!(crate::geometry::is_ccw(&g));
+                proptest::prop_assert!(crate::geometry::contains_point(&g, p));
+                let inter = crate::geometry::boolean::intersection_area(&ring, &g);
+                proptest::prop_assert!((inter - crate::geometry::area(&ring)).abs() < 1e-6 * crate::geometry::area(&ring));
+            } else {
+                // only when the detection is out of reach of the front's nearest point
+                let near = crate::geometry::nearest_point_on_ring(&ring, p).unwrap();
+                proptest::prop_assert!((near - p).norm() > 1125.0 - 1e-6, "not grown at {}", (near - p).norm());
+            }
+        }
+    }
+
+    /// Several polygons at one time: where they overlap they are one fire; apart, the fronts
+    /// follow the largest and the report counts the others. Every polygon gives probes.
+    #[test]
+    fn several_perimeters_at_one_time() {
+        let p0 = MemberParameters::draw(&prior_without_lattice(), 20_000.0, 7, 50);
+        let c = pt(10_000.0, 10_000.0);
+        let rings = circles(&p0, c);
+        let a = regular_polygon(c, 1200.0, 80);
+        let overlapping = regular_polygon(pt(c.x + 1500.0, c.y), 600.0, 40);
+        let apart = regular_polygon(pt(c.x + 4000.0, c.y), 300.0, 40);
+        let s = ObserveSettings::default();
+        let obs = |rs: Vec<Vec<Point>>| TimedObservation { t_min: 20.0, what: Observed::Perimeters(rs), feature: 0 };
+        let mut p = p0.clone();
+        let (f, rep) = analyse(&mut p, &rings, &obs(vec![a.clone(), overlapping.clone()]), &s);
+        let FrontCorrection::Every(union) = f else { panic!() };
+        let want = crate::geometry::area(&a) + crate::geometry::area(&overlapping)
+            - crate::geometry::boolean::intersection_area(&a, &overlapping);
+        assert!((crate::geometry::area(&union) - want).abs() < 1e-6 * want);
+        assert_eq!(rep.fires_not_followed, 0);
+        let single = analyse(&mut p0.clone(), &rings, &obs(vec![a.clone()]), &s).1;
+        assert!(rep.probes > single.probes, "{} vs {}", rep.probes, single.probes);
+        let mut p = p0.clone();
+        let (f, rep) = analyse(&mut p, &rings, &obs(vec![apart, a.clone()]), &s);
+        let FrontCorrection::Every(big) = f else { panic!() };
+        assert!((crate::geometry::area(&big) - crate::geometry::area(&a)).abs() < 1e-6 * crate::geometry::area(&a));
+        assert_eq!(rep.fires_not_followed, 1);
     }
 
     #[test]
@@ -248,8 +511,11 @@ mod tests {
         let p0 = MemberParameters::draw(&ParameterPrior::default(), 20_000.0, 6, 40);
         let c = pt(10_000.0, 10_000.0);
         let rings = circles(&p0, c);
-        let obs =
-            TimedObservation { t_min: 5.0, what: Observed::Perimeter(regular_polygon(c, 1200.0, 60)), feature: 0 };
+        let obs = TimedObservation {
+            t_min: 5.0,
+            what: Observed::Perimeters(vec![regular_polygon(c, 1200.0, 60)]),
+            feature: 0,
+        };
         let (mut a, mut b) = (p0.clone(), p0.clone());
         analyse(&mut a, &rings, &obs, &ObserveSettings::default());
         analyse(&mut b, &rings, &obs, &ObserveSettings::default());

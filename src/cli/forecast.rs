@@ -106,9 +106,9 @@ pub struct ForecastArgs {
     #[arg(long)]
     pub assets: Option<PathBuf>,
     /// Observations to assimilate as the forecast runs (a fire no UAV of ours flew): a GeoJSON
-    /// FeatureCollection (WGS84) of Polygon features (observed perimeters, e.g. from an infrared
-    /// flight) and Point/MultiPoint features (hotspot detections), each with a `t_min` property
-    /// (minutes since ignition). Without an assimilated start the members are drawn from the
+    /// FeatureCollection (WGS84) of Polygon/MultiPolygon features (observed perimeters, e.g. from
+    /// an infrared flight) and Point/MultiPoint features (hotspot detections: fronts that fall
+    /// short grow to them), each with a `t_min` property (minutes since ignition). Without an assimilated start the members are drawn from the
     /// assimilation's parameter prior (the perturbation flags are then unused).
     #[arg(long)]
     pub observe: Option<PathBuf>,

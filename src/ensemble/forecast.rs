@@ -15,7 +15,7 @@
 //! truth's) reach each asset; their first such time is the arrival time at the asset.
 
 use crate::assimilation::memory::{ParameterMemory, Relaxation};
-use crate::assimilation::observed::{analyse, AnalysisReport, ObserveSettings, TimedObservation};
+use crate::assimilation::observed::{analyse, AnalysisReport, FrontCorrection, ObserveSettings, TimedObservation};
 use crate::ensemble::assets::{Asset, AssetResult, AssetTracker};
 use crate::ensemble::engine::{Ensemble, Timings};
 use crate::ensemble::fields::{resample_window, sample_grid};
@@ -334,11 +334,24 @@ pub fn run_forecast_with(
             let (front, report) = analyse(params, &rings, o, &cfg.observe);
             ens.members = (0..params.members()).map(|m| params.member32(m)).collect();
             ens.noise = params.lattice32(ens.origin);
-            if let Some(mut r) = front {
-                crate::geometry::make_ccw(&mut r);
-                let local: Vec<[f32; 2]> =
-                    r.iter().map(|q| [(q.x - ens.origin.x) as f32, (q.y - ens.origin.y) as f32]).collect();
-                ens.rings.iter_mut().for_each(|ring| ring.clone_from(&local));
+            let o = ens.origin;
+            let local =
+                |r: &[Point]| -> Vec<[f32; 2]> { r.iter().map(|q| [(q.x - o.x) as f32, (q.y - o.y) as f32]).collect() };
+            match front {
+                FrontCorrection::Keep => {}
+                FrontCorrection::Every(mut r) => {
+                    crate::geometry::make_ccw(&mut r);
+                    let l = local(&r);
+                    ens.rings.iter_mut().for_each(|ring| ring.clone_from(&l));
+                }
+                FrontCorrection::Members(grown) => {
+                    for (m, mut r) in grown {
+                        crate::geometry::make_ccw(&mut r);
+                        if let Some(ring) = ens.rings.get_mut(m) {
+                            *ring = local(&r);
+                        }
+                    }
+                }
             }
             factor = largest_factor(&ens);
             reach_m_per_min = max_ros(&ens.grid) * factor;

@@ -1,9 +1,10 @@
 //! Observations of a fire for `forecast --observe FILE`: a GeoJSON FeatureCollection (RFC 7946,
 //! WGS84) whose features each carry `properties.t_min` (minutes since ignition, the forecast's
-//! clock) and a geometry: a Polygon is an observed perimeter (its outer ring; holes are dropped
-//! with a notice), a Point or MultiPoint holds hotspot detections. The geometry is read by the
-//! ignition reader ([`super::geojson`]), so its caps and coordinate checks hold. Observations come
-//! back sorted by time (file order among equal times).
+//! clock) and a geometry: a Polygon or MultiPolygon is an observed perimeter (outer rings; holes
+//! are dropped with a notice), a Point or MultiPoint holds hotspot detections. The geometry is
+//! read by the ignition reader ([`super::geojson`]), so its caps and coordinate checks hold.
+//! Observations come back sorted by time (file order among equal times); the perimeters of one
+//! time (several features, or a MultiPolygon) are one observation: the fire as mapped then.
 
 use super::geojson::{parse_value, Project};
 use crate::assimilation::observed::{Observed, TimedObservation};
@@ -23,8 +24,8 @@ pub fn read_observations_geojson(
 }
 
 fn parse_observations(bytes: &[u8], project: Project, path: &Path) -> Result<(Vec<TimedObservation>, Vec<String>)> {
-    let expected = "expected a GeoJSON FeatureCollection of Polygon (observed perimeter) or Point/MultiPoint \
-                    (hotspots) features, each with a `t_min` property (minutes since ignition)";
+    let expected = "expected a GeoJSON FeatureCollection of Polygon/MultiPolygon (observed perimeter) or \
+                    Point/MultiPoint (hotspots) features, each with a `t_min` property (minutes since ignition)";
     let doc: Value = serde_json::from_slice(bytes).map_err(|e| invalid(path, format!("not JSON ({e}): {expected}")))?;
     let features = match (doc.get("type").and_then(Value::as_str), doc.get("features").and_then(Value::as_array)) {
         (Some("FeatureCollection"), Some(f)) if !f.is_empty() => f,
@@ -45,10 +46,10 @@ fn parse_observations(bytes: &[u8], project: Project, path: &Path) -> Result<(Ve
             )),
         }
         match f.get("geometry").and_then(|g| g.get("type")).and_then(Value::as_str) {
-            Some("Polygon" | "Point" | "MultiPoint") => {}
+            Some("Polygon" | "MultiPolygon" | "Point" | "MultiPoint") => {}
             Some(k) => problems.push(format!(
-                "features[{i}].geometry: `{}` is not an observation (expected Polygon for a perimeter — one fire, so \
-                 not MultiPolygon — or Point/MultiPoint for hotspots)",
+                "features[{i}].geometry: `{}` is not an observation (expected Polygon or MultiPolygon for a \
+                 perimeter, Point or MultiPoint for hotspots)",
                 crate::text_input::clip(k)
             )),
             None => problems.push(format!("features[{i}]: expected a geometry")),
@@ -65,8 +66,10 @@ fn parse_observations(bytes: &[u8], project: Project, path: &Path) -> Result<(Ve
     let v = b.out;
     let mut obs: Vec<Option<Observed>> = vec![None; features.len()];
     for (fire, r) in &v.rings {
-        if let Some(o @ None) = obs.get_mut(*fire as usize) {
-            *o = Some(Observed::Perimeter(r.clone()));
+        match obs.get_mut(*fire as usize) {
+            Some(Some(Observed::Perimeters(rs))) => rs.push(r.clone()),
+            Some(o @ None) => *o = Some(Observed::Perimeters(vec![r.clone()])),
+            _ => {}
         }
     }
     for (fire, p) in &v.points {
@@ -74,7 +77,7 @@ fn parse_observations(bytes: &[u8], project: Project, path: &Path) -> Result<(Ve
             match o {
                 Some(Observed::Hotspots(ps)) => ps.push(*p),
                 None => *o = Some(Observed::Hotspots(vec![*p])),
-                Some(Observed::Perimeter(_)) => {}
+                Some(Observed::Perimeters(_)) => {}
             }
         }
     }
@@ -86,7 +89,19 @@ fn parse_observations(bytes: &[u8], project: Project, path: &Path) -> Result<(Ve
         }
     }
     out.sort_by(|a, b| a.t_min.total_cmp(&b.t_min).then(a.feature.cmp(&b.feature)));
-    Ok((out, v.notices))
+    // the perimeters of one time are one observation (the first feature names it)
+    let mut merged: Vec<TimedObservation> = Vec::with_capacity(out.len());
+    for o in out {
+        match (merged.last_mut(), o.what) {
+            (Some(TimedObservation { t_min, what: Observed::Perimeters(rs), .. }), Observed::Perimeters(more))
+                if *t_min == o.t_min =>
+            {
+                rs.extend(more)
+            }
+            (_, what) => merged.push(TimedObservation { what, ..o }),
+        }
+    }
+    Ok((merged, v.notices))
 }
 
 #[cfg(test)]
@@ -112,7 +127,7 @@ mod tests {
         assert_eq!(o.len(), 2);
         assert_eq!((o[0].t_min, o[0].feature), (40.0, 1));
         match &o[0].what {
-            Observed::Perimeter(r) => assert_eq!(r.len(), 4),
+            Observed::Perimeters(r) => assert_eq!((r.len(), r[0].len()), (1, 4)),
             w => panic!("{w:?}"),
         }
         assert_eq!(o[1].what, Observed::Hotspots(vec![pt(1e5, 2e5), pt(2e5, 2e5)]));
@@ -135,7 +150,9 @@ mod tests {
                 for o in &obs {
                     proptest::prop_assert!(o.t_min.is_finite() && o.t_min >= 0.0);
                     match &o.what {
-                        Observed::Perimeter(r) => proptest::prop_assert!(r.len() >= 3),
+                        Observed::Perimeters(rs) => {
+                            proptest::prop_assert!(!rs.is_empty() && rs.iter().all(|r| r.len() >= 3))
+                        }
                         Observed::Hotspots(p) => proptest::prop_assert!(!p.is_empty()),
                     }
                 }
