@@ -425,3 +425,103 @@ fn moistures_per_fuel_model_in_the_loop_and_its_continuation() {
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("fuel_moisture_pct_by_model") && err.contains("grass"), "{err}");
 }
+
+/// `--wind-grids`: gridded winds (WindNinja's grids) as the truth's base wind. Grids from the
+/// south over the whole demo drive the true fire north of where the steady westerly takes it;
+/// the state names the list and a forecast from it carries the same truth on (its truth at
+/// 40 min is the 40-min loop's); a list the state names that is gone, and grids beside a
+/// midflame wind, exit 2 naming them.
+#[test]
+fn gridded_winds_drive_the_truth_and_its_continuation() {
+    let tmp = tempfile::tempdir().unwrap();
+    let grid = |name: &str, value: f64| {
+        let mut text = format!("ncols 6\nnrows 6\nxllcorner {X0}\nyllcorner {Y0}\ncellsize 1000\nNODATA_value -9999\n");
+        for _ in 0..6 {
+            text.push_str(&vec![value.to_string(); 6].join(" "));
+            text.push('\n');
+        }
+        std::fs::write(tmp.path().join(name), text).unwrap();
+    };
+    grid("s_vel.asc", 8.0);
+    grid("s_ang.asc", 180.0);
+    let list = tmp.path().join("grids.csv");
+    std::fs::write(&list, "t_min,speed_file,direction_file\n0,s_vel.asc,s_ang.asc\n").unwrap();
+    let ens = [
+        "--estimator",
+        "ensemble",
+        "--members",
+        "24",
+        "--backend",
+        "cpu",
+        "--wind-20ft-m-s",
+        "6",
+        "--wind-from-deg",
+        "270",
+    ];
+    let monitor = |dir: &Path, minutes: &str, extra: &[&str]| {
+        let mut c = command();
+        c.args(["monitor", "--landscape", "demo", "--minutes", minutes, "--uavs", "2", "--seed", "5", "--out"])
+            .arg(dir)
+            .args(ens)
+            .args(extra);
+        c.output().unwrap()
+    };
+    let (gridded, g40, steady) = (tmp.path().join("g"), tmp.path().join("g40"), tmp.path().join("steady"));
+    for (dir, minutes, extra) in [
+        (&gridded, "30", vec!["--wind-grids", list.to_str().unwrap()]),
+        (&g40, "40", vec!["--wind-grids", list.to_str().unwrap()]),
+        (&steady, "30", vec![]),
+    ] {
+        let o = monitor(dir, minutes, &extra);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let north = |dir: &Path, t: &str| {
+        let text = std::fs::read_to_string(dir.join("perimeters.csv")).unwrap();
+        text.lines()
+            .skip(1)
+            .map(|l| l.split(',').collect::<Vec<_>>())
+            .filter(|r| r[1] == "true" && r[0] == t)
+            .map(|r| r[4].parse::<f64>().unwrap())
+            .fold(f64::MIN, f64::max)
+    };
+    let (n_grid, n_steady) = (north(&gridded, "30.0"), north(&steady, "30.0"));
+    eprintln!("north edge at 30 min: {:.0} m with the grids, {:.0} m without", n_grid - Y0, n_steady - Y0);
+    assert!(n_grid > n_steady + 100.0, "north edge {n_grid} with the grids vs {n_steady} without");
+    let state: serde_json::Value = serde_json::from_slice(&std::fs::read(gridded.join("state.json")).unwrap()).unwrap();
+    let named = state["landscape"]["true_wind_grids"].as_str().unwrap().to_string();
+    assert!(named.ends_with("grids.csv"), "{named}");
+    let fc = tmp.path().join("fc");
+    let o = command()
+        .args(["forecast", "--from-monitor"])
+        .arg(&gridded)
+        .args(["--horizon-min", "10", "--backend", "cpu", "--out"])
+        .arg(&fc)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (af, _) =
+        ring_area(&std::fs::read_to_string(fc.join("perimeters_probability.csv")).unwrap(), "name", "true", None);
+    let (am, _) =
+        ring_area(&std::fs::read_to_string(g40.join("perimeters.csv")).unwrap(), "role", "true", Some("40.0"));
+    assert!((af - am).abs() < 1e-3 * am, "forecast truth {af} m², loop truth {am} m²");
+    // the list gone: the continuation names it
+    std::fs::remove_file(&list).unwrap();
+    let o = command()
+        .args(["forecast", "--from-monitor"])
+        .arg(&gridded)
+        .args(["--horizon-min", "10", "--out"])
+        .arg(tmp.path().join("x"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("grids.csv"), "{err}");
+    let o = command()
+        .args(["monitor", "--landscape", "demo", "--wind-midflame-m-s", "2", "--wind-grids", "g.csv", "--out"])
+        .arg(tmp.path().join("y"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("--wind-grids"), "{err}");
+}

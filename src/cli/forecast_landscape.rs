@@ -870,6 +870,21 @@ pub fn run_from_monitor(
         .with_moisture_forecast_factor(l.moisture_forecast_factor.0, l.moisture_forecast_factor.1)
         .with_wind_stream(l.wind_stream.clone()),
     );
+    // the truth's gridded winds, read again from where the loop read them
+    let setup = match &l.wind_grids_path {
+        None => setup,
+        Some(p) => {
+            let grids = firefront::weather::gridded::read_wind_grids(Path::new(p), None).map_err(|e| match e {
+                Error::Invalid { path, mut problems } => {
+                    problems.push(format!("(the gridded winds {shown} names in landscape.true_wind_grids)"));
+                    Error::Invalid { path, problems }
+                }
+                e => e,
+            })?;
+            let s = std::sync::Arc::try_unwrap(setup).unwrap_or_else(|a| (*a).clone());
+            std::sync::Arc::new(s.with_wind_grids(p.clone(), grids))
+        }
+    };
     // the loop's fields, drawn again from its seed (they do not depend on the duration)
     let end_min = m.t_min + a.horizon_min;
     let truth_inputs = setup.true_inputs(s.seed, end_min);
@@ -947,6 +962,7 @@ pub fn run_from_monitor(
         "wind_height": if l.midflame { "midflame" } else { "20ft" },
         "true_wind_from_deg": l.wind_from_deg,
         "true_wind_stream": l.wind_stream.iter().map(|&(t, s, d)| [t, s, d]).collect::<Vec<_>>(),
+        "true_wind_grids": l.wind_grids_path,
         "waf": l.waf,
         "fuel_moisture_pct": l.moisture_pct,
         "fuel_moisture_pct_by_model": l.moisture_by_model.iter().map(|(code, m)| {

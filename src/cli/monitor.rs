@@ -360,6 +360,8 @@ fn landscape_json(l: &firefront::mission::landscape::LandscapeSetup, cfg: &Monit
         "true_wind_from_deg": l.wind_from_deg,
         // the true wind's base over time when a weather stream gave it: [start min, m/s, FROM °]
         "true_wind_stream": l.wind_stream.iter().map(|&(t, s, d)| [t, s, d]).collect::<Vec<_>>(),
+        // the gridded winds' list (absolute path) when they gave the truth's base wind
+        "true_wind_grids": l.wind_grids.as_ref().map(|(p, _)| p.clone()),
         "waf": l.options.waf,
         "fuel_moisture_pct": [m.m1h_pct, m.m10h_pct, m.m100h_pct, m.herb_pct, m.woody_pct],
         // the fuel models with moistures of their own (`--fms`), by code

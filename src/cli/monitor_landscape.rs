@@ -55,6 +55,13 @@ pub struct LandscapeMonitorArgs {
     /// variability, `--true-wind-*`, on top) and what the historical scenario biases.
     #[arg(long = "weather", help_heading = "Landscape")]
     pub weather: Option<std::path::PathBuf>,
+    /// Winds on grids as the truth's base wind (WindNinja's `*_vel.asc`/`*_ang.asc` per period,
+    /// listed in a CSV `t_min,speed_file,direction_file` or FARSITE's `.atm`, as `spread
+    /// --wind-grids` reads them): 20-ft speeds and FROM directions where they cover the
+    /// landscape, the steady wind or `--weather`'s elsewhere; the variability and the
+    /// historical scenario's bias on top.
+    #[arg(long = "wind-grids", help_heading = "Landscape")]
+    pub wind_grids: Option<std::path::PathBuf>,
 }
 
 impl LandscapeMonitorArgs {
@@ -73,6 +80,7 @@ impl LandscapeMonitorArgs {
             (self.depot_x_m.is_some(), "--depot-x-m"),
             (self.depot_y_m.is_some(), "--depot-y-m"),
             (self.weather.is_some(), "--weather"),
+            (self.wind_grids.is_some(), "--wind-grids"),
         ]
         .into_iter()
         .find_map(|(given, flag)| given.then_some(flag))
@@ -162,8 +170,24 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
         notices.extend(wn.into_iter().filter(|n| stream.is_none() || !n.starts_with("no wind given")));
         w
     };
+    let grids = match &a.wind_grids {
+        None => None,
+        Some(_) if w.midflame => {
+            return Err(Error::usage(
+                "--wind-grids",
+                "gridded winds are 20-ft winds: not with --wind-midflame-m-s (give --wind-20ft-m-s)",
+            ))
+        }
+        Some(path) => Some(firefront::weather::gridded::read_wind_grids(path, None)?),
+    };
     // the reach is sized for the strongest wind the truth will have
     let strongest_m_s = stream.as_ref().map_or(w.wind_m_s, |s| s.iter().map(|p| p.1).fold(0.0, f64::max));
+    let strongest_m_s = grids.as_ref().map_or(strongest_m_s, |g| {
+        g.periods
+            .iter()
+            .flat_map(|p| p.speed_m_per_s.values.iter().filter(|&&v| v != p.speed_m_per_s.nodata && v.is_finite()))
+            .fold(strongest_m_s, |a, &b| a.max(b))
+    });
     let options = a.run.options(&w)?;
     let land = open_for_kernel(spec, &mut notices)?;
     w.check_fms_covers(&land)?;
@@ -222,6 +246,10 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
             .with_moisture_by_model(w.moisture_by_model.clone())
             .with_moisture_forecast_factor(dead, live)
             .with_wind_stream(stream.unwrap_or_default());
+    if let (Some(path), Some(g)) = (&a.wind_grids, grids) {
+        let shown = std::fs::canonicalize(path).unwrap_or_else(|_| path.clone()).display().to_string();
+        setup = setup.with_wind_grids(shown, g);
+    }
     // what `forecast --from-monitor` reopens, wherever it runs from
     if spec != "demo" || std::path::Path::new(spec).exists() {
         if let Ok(p) = std::fs::canonicalize(spec) {

@@ -101,6 +101,8 @@ pub struct MonitorLandscape {
     /// The true wind's base over time, (start min, m/s, FROM degrees), when a weather stream
     /// gave it (empty: steady; and in a state written before streams).
     pub wind_stream: Vec<(f64, f64, f64)>,
+    /// The gridded winds' list the truth's base wind came from (absolute path), when it did.
+    pub wind_grids_path: Option<String>,
     /// Crown fire where the landscape has a canopy: its method and the foliar moisture, %.
     /// None: surface fire only (`--no-crown-fire`, and every state written before the kernel
     /// had crown fire, whose loops ran without it).
@@ -199,6 +201,17 @@ fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscap
         problems.push("landscape.fuel_moisture_pct: expected five moistures in [0, 1000] %".into());
     }
     let moisture_by_model = moisture_by_model_of(v, &moisture, problems);
+    let wind_grids_path = match v.get("true_wind_grids") {
+        None | Some(Value::Null) => None,
+        Some(Value::String(p)) if !p.is_empty() => Some(p.clone()),
+        Some(other) => {
+            problems.push(format!(
+                "landscape.true_wind_grids: expected null or the path of a gridded-wind list (got {})",
+                short(other)
+            ));
+            None
+        }
+    };
     let moisture_forecast_factor = match v.get("moisture_forecast_factor") {
         None => (1.0, 1.0),
         Some(f) => match f.as_array().filter(|a| a.len() == 2).and_then(|a| Some((a[0].as_f64()?, a[1].as_f64()?))) {
@@ -297,6 +310,7 @@ fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscap
         variability: variability.expect("checked"),
         reach_m_per_min,
         wind_stream,
+        wind_grids_path,
         crown,
     })
 }

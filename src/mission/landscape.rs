@@ -94,6 +94,10 @@ pub struct LandscapeSetup {
     /// degrees), each holding until the next. Empty: `wind_m_per_s` from `wind_from_deg`
     /// throughout.
     pub wind_stream: Vec<(f64, f64, f64)>,
+    /// Winds on grids (WindNinja, `--wind-grids`): where a period's grids cover a point (not
+    /// NODATA), the true wind's base there, in place of the stream's or the steady wind; with
+    /// the list's absolute path (what a continuation rereads). The variability rides on it.
+    pub wind_grids: Option<(String, std::sync::Arc<crate::weather::gridded::GriddedWind>)>,
     weather: Weather,
     table: MoistureTable,
     forecast_table: MoistureTable,
@@ -123,6 +127,7 @@ impl LandscapeSetup {
             variability,
             moisture_forecast_factor: (1.0, 1.0),
             wind_stream: Vec::new(),
+            wind_grids: None,
             weather: Weather::constant(wind_m_per_s, wind_from_deg),
             table: MoistureTable::uniform(moisture),
             forecast_table: MoistureTable::uniform(moisture),
@@ -168,6 +173,13 @@ impl LandscapeSetup {
         self
     }
 
+    /// The same run with the true wind's base from grids where they cover the landscape (see
+    /// [`LandscapeSetup::wind_grids`]).
+    pub fn with_wind_grids(mut self, path: String, grids: crate::weather::gridded::GriddedWind) -> Self {
+        self.wind_grids = Some((path, std::sync::Arc::new(grids)));
+        self
+    }
+
     /// The moisture forecast, % (see [`LandscapeSetup::moisture_forecast_factor`]).
     pub fn forecast_moisture(&self) -> FuelMoisture {
         let (d, l) = self.moisture_forecast_factor;
@@ -194,6 +206,32 @@ impl LandscapeSetup {
     /// The weather's wind, uniform in space, as fields: steady, or the stream's periods (R: the
     /// reach, see [`LandscapeSetup::reach_m_per_min`]).
     pub fn steady_inputs(&self) -> FireInputs {
+        let base = self.stream_inputs();
+        match &self.wind_grids {
+            None => base,
+            Some((_, grids)) => {
+                let origin = self.origin();
+                FireInputs {
+                    ros_m_per_min: base.ros_m_per_min,
+                    wind_speed_m_per_s: std::sync::Arc::new(GridWind {
+                        grids: grids.clone(),
+                        origin,
+                        fallback: base.wind_speed_m_per_s,
+                        toward: false,
+                    }),
+                    wind_toward_rad: std::sync::Arc::new(GridWind {
+                        grids: grids.clone(),
+                        origin,
+                        fallback: base.wind_toward_rad,
+                        toward: true,
+                    }),
+                }
+            }
+        }
+    }
+
+    /// The stream's (or the steady) wind, before grids and variability.
+    fn stream_inputs(&self) -> FireInputs {
         use crate::field::{Field, Schedule, Uniform};
         use std::sync::Arc;
         if self.wind_stream.is_empty() {
@@ -369,6 +407,27 @@ impl<'a> LandModels<'a> {
         self.swh.set_field_wind(s.wind_of(historical));
         if let Some(c) = carried {
             self.carried.set_field_wind(s.wind_of(c));
+        }
+    }
+}
+
+/// A wind component from gridded winds (in the landscape's CRS, the loop's frame shifted by
+/// `origin`), `fallback` where no grid covers the point: the 20-ft speed, m/s, or the direction
+/// the wind blows toward, radians (`toward`).
+#[derive(Debug)]
+struct GridWind {
+    grids: std::sync::Arc<crate::weather::gridded::GriddedWind>,
+    origin: Point,
+    fallback: std::sync::Arc<dyn crate::field::Field>,
+    toward: bool,
+}
+
+impl crate::field::Field for GridWind {
+    fn value(&self, x_m: f64, y_m: f64, t_min: f64) -> f64 {
+        match self.grids.wind_at(x_m + self.origin.x, y_m + self.origin.y, t_min) {
+            Some((_, from_deg)) if self.toward => (from_deg + 180.0).to_radians(),
+            Some((speed, _)) => speed,
+            None => self.fallback.value(x_m, y_m, t_min),
         }
     }
 }

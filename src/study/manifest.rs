@@ -81,6 +81,10 @@ pub struct LandscapeManifest {
     /// for a steady wind.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub wind_stream: Vec<(f64, f64, f64)>,
+    /// The gridded winds of the truth (`--wind-grids`): the list's path and an FNV-1a 64 (hex)
+    /// of the grids as read (start times, headers and values); absent without them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wind_grids: Option<(String, String)>,
     /// Crown fire where the landscape has a canopy: `scott-reinhardt` or `cruz`; absent for
     /// surface fire only (`--no-crown-fire`, and every manifest written before the loop had
     /// crown fire, whose runs had none).
@@ -120,6 +124,7 @@ impl LandscapeManifest {
             true_wind_log_std: setup.variability.log_std,
             true_wind_dir_std_deg: setup.variability.dir_std_deg,
             wind_stream: setup.wind_stream.clone(),
+            wind_grids: setup.wind_grids.as_ref().map(|(p, g)| (p.clone(), format!("{:016x}", grids_fingerprint(g)))),
             crown_method: setup.options.crown_fire.then(|| {
                 match setup.options.crown_method {
                     crate::behave::crown::CrownMethod::ScottReinhardt => "scott-reinhardt",
@@ -130,6 +135,23 @@ impl LandscapeManifest {
             foliar_moisture_pct: setup.options.crown_fire.then_some(setup.options.foliar_moisture_pct),
         })
     }
+}
+
+/// FNV-1a 64 of gridded winds as read: each period's start and its two grids' headers and values.
+fn grids_fingerprint(g: &crate::weather::gridded::GriddedWind) -> u64 {
+    let mut bytes = Vec::new();
+    for p in &g.periods {
+        bytes.extend_from_slice(&p.start_min.to_le_bytes());
+        for r in [&p.speed_m_per_s, &p.from_deg] {
+            for v in [r.ncols as f64, r.nrows as f64, r.xll_m, r.yll_m, r.cellsize_m, r.nodata] {
+                bytes.extend_from_slice(&v.to_le_bytes());
+            }
+            for v in &r.values {
+                bytes.extend_from_slice(&v.to_le_bytes());
+            }
+        }
+    }
+    fnv1a64(&bytes)
 }
 
 /// FNV-1a 64 of a file's bytes, or of a directory's files (names and bytes, in name order; one
@@ -473,6 +495,7 @@ mod tests {
             true_wind_log_std: 0.2,
             true_wind_dir_std_deg: 20.0,
             wind_stream: Vec::new(),
+            wind_grids: None,
             crown_method: Some("scott-reinhardt".into()),
             foliar_moisture_pct: Some(100.0),
         };
