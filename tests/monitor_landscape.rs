@@ -72,6 +72,20 @@ fn the_loop_runs_on_the_landscape_in_its_crs_and_the_same_for_any_thread_count()
     assert_eq!(st["landscape"]["source_path"], "demo");
 }
 
+/// `forecast --from-monitor DIR --horizon-min H` into `out` on the CPU: the area of its truth at
+/// the horizon, m².
+fn continued_truth_area(dir: &Path, horizon_min: &str, out: &Path) -> f64 {
+    let o = command()
+        .args(["forecast", "--from-monitor"])
+        .arg(dir)
+        .args(["--horizon-min", horizon_min, "--backend", "cpu", "--out"])
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    ring_area(&std::fs::read_to_string(out.join("perimeters_probability.csv")).unwrap(), "name", "true", None).0
+}
+
 /// (area, vertices) of the ring of `name` (column `col`) in a CSV of rings.
 fn ring_area(csv: &str, col: &str, name: &str, t: Option<&str>) -> (f64, usize) {
     let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
@@ -398,16 +412,7 @@ fn moistures_per_fuel_model_in_the_loop_and_its_continuation() {
         state["landscape"]["fuel_moisture_pct_by_model"]["102"],
         serde_json::json!([9.0, 10.0, 11.0, 90.0, 100.0])
     );
-    let o = command()
-        .args(["forecast", "--from-monitor"])
-        .arg(&w30)
-        .args(["--horizon-min", "30", "--backend", "cpu", "--out"])
-        .arg(&fc)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let (af, _) =
-        ring_area(&std::fs::read_to_string(fc.join("perimeters_probability.csv")).unwrap(), "name", "true", None);
+    let af = continued_truth_area(&w30, "30", &fc);
     let am = true_area(&w60, "60.0");
     assert!((af - am).abs() < 1e-3 * am, "forecast truth {af} m², loop truth {am} m²");
     // a state whose table is broken names the key
@@ -491,16 +496,7 @@ fn gridded_winds_drive_the_truth_and_its_continuation() {
     let named = state["landscape"]["true_wind_grids"].as_str().unwrap().to_string();
     assert!(named.ends_with("grids.csv"), "{named}");
     let fc = tmp.path().join("fc");
-    let o = command()
-        .args(["forecast", "--from-monitor"])
-        .arg(&gridded)
-        .args(["--horizon-min", "10", "--backend", "cpu", "--out"])
-        .arg(&fc)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let (af, _) =
-        ring_area(&std::fs::read_to_string(fc.join("perimeters_probability.csv")).unwrap(), "name", "true", None);
+    let af = continued_truth_area(&gridded, "10", &fc);
     let (am, _) =
         ring_area(&std::fs::read_to_string(g40.join("perimeters.csv")).unwrap(), "role", "true", Some("40.0"));
     assert!((af - am).abs() < 1e-3 * am, "forecast truth {af} m², loop truth {am} m²");

@@ -209,6 +209,32 @@ struct Start {
     assimilated: Option<firefront::ensemble::from_monitor::AssimilatedStart>,
 }
 
+/// The members' perturbations from the flags, checked (each error names its flag), with their
+/// ceilings (σ of ln R: a factor e^±3 at one σ is already extreme).
+pub fn perturbation_flags(a: &ForecastArgs) -> Result<PerturbationSpec> {
+    use firefront::limits::{in_range, MAX_ANGLE_STD_DEG, MAX_WIND_M_PER_S};
+    let perturb = PerturbationSpec {
+        ros_log_std: a.ros_log_std,
+        wind_speed_std_m_per_s: a.wind_speed_std,
+        wind_dir_std_deg: a.wind_dir_std_deg,
+        noise_log_std: a.noise_log_std,
+        noise_length_m: a.noise_length_m,
+        control_member: false,
+    };
+    if let Some((flag, msg)) = perturb.problems().into_iter().next() {
+        return Err(Error::usage(flag, msg));
+    }
+    for (flag, v, max) in [
+        ("--ros-log-std", a.ros_log_std, 3.0),
+        ("--noise-log-std", a.noise_log_std, 3.0),
+        ("--wind-speed-std", a.wind_speed_std, MAX_WIND_M_PER_S),
+        ("--wind-dir-std-deg", a.wind_dir_std_deg, MAX_ANGLE_STD_DEG),
+    ] {
+        in_range(v, 0.0, max, false).map_err(|m| Error::usage(flag, m))?;
+    }
+    Ok(perturb)
+}
+
 /// What a forecast from a monitoring run starts from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum StartChoice {
@@ -371,27 +397,11 @@ pub fn run(a: ForecastArgs) -> Result<()> {
             ));
         }
     }
-    let perturb = PerturbationSpec {
-        ros_log_std: a.ros_log_std,
-        wind_speed_std_m_per_s: a.wind_speed_std,
-        wind_dir_std_deg: a.wind_dir_std_deg,
-        noise_log_std: a.noise_log_std,
-        noise_length_m: a.noise_length_m,
-        control_member: false,
-    };
-    if let Some((flag, msg)) = perturb.problems().into_iter().next() {
-        return Err(Error::usage(flag, msg));
-    }
-    // ceilings of the perturbations (σ of ln R: a factor e^±3 at one σ is already extreme)
-    use firefront::limits::{in_range, MAX_ANGLE_STD_DEG, MAX_WIND_M_PER_S};
-    for (flag, v, max) in [
-        ("--ros-log-std", a.ros_log_std, 3.0),
-        ("--noise-log-std", a.noise_log_std, 3.0),
-        ("--wind-speed-std", a.wind_speed_std, MAX_WIND_M_PER_S),
-        ("--wind-dir-std-deg", a.wind_dir_std_deg, MAX_ANGLE_STD_DEG),
-        ("--field-refresh-min", a.field_refresh_min, MAX_MIN),
-        ("--snapshot-every-min", a.snapshot_every_min, MAX_MIN),
-    ] {
+    let perturb = perturbation_flags(&a)?;
+    use firefront::limits::in_range;
+    for (flag, v, max) in
+        [("--field-refresh-min", a.field_refresh_min, MAX_MIN), ("--snapshot-every-min", a.snapshot_every_min, MAX_MIN)]
+    {
         in_range(v, 0.0, max, false).map_err(|m| Error::usage(flag, m))?;
     }
     // from a monitoring run, its state gives the scenario and seed (the flags win)

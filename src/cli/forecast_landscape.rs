@@ -489,27 +489,9 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         return Err(Error::usage("--members", format!("must be between 1 and 65536 (got {})", a.members)));
     }
     check_lengths(a)?;
-    let perturb = PerturbationSpec {
-        ros_log_std: a.ros_log_std,
-        wind_speed_std_m_per_s: a.wind_speed_std,
-        wind_dir_std_deg: a.wind_dir_std_deg,
-        noise_log_std: a.noise_log_std,
-        noise_length_m: a.noise_length_m,
-        control_member: false,
-    };
-    if let Some((flag, msg)) = perturb.problems().into_iter().next() {
-        return Err(Error::usage(flag, msg));
-    }
-    use firefront::limits::{in_range, MAX_ANGLE_STD_DEG, MAX_WIND_M_PER_S};
-    for (flag, v, max) in [
-        ("--ros-log-std", a.ros_log_std, 3.0),
-        ("--noise-log-std", a.noise_log_std, 3.0),
-        ("--wind-speed-std", a.wind_speed_std, MAX_WIND_M_PER_S),
-        ("--wind-dir-std-deg", a.wind_dir_std_deg, MAX_ANGLE_STD_DEG),
-        ("--snapshot-every-min", a.snapshot_every_min, a.horizon_min.max(1.0)),
-    ] {
-        in_range(v, 0.0, max, false).map_err(|m| Error::usage(flag, m))?;
-    }
+    let perturb = super::forecast::perturbation_flags(a)?;
+    firefront::limits::in_range(a.snapshot_every_min, 0.0, a.horizon_min.max(1.0), false)
+        .map_err(|m| Error::usage("--snapshot-every-min", m))?;
     let moisture_log_std = a.land.moisture_log_std()?;
     let mut notices = Vec::new();
     let weather = a.land.weather(&mut notices)?;
@@ -810,20 +792,7 @@ pub fn run_from_monitor(
     };
     let perturb = match &ensemble {
         Some(_) => PerturbationSpec::default(),
-        None => {
-            let p = PerturbationSpec {
-                ros_log_std: a.ros_log_std,
-                wind_speed_std_m_per_s: a.wind_speed_std,
-                wind_dir_std_deg: a.wind_dir_std_deg,
-                noise_log_std: a.noise_log_std,
-                noise_length_m: a.noise_length_m,
-                control_member: false,
-            };
-            if let Some((flag, msg)) = p.problems().into_iter().next() {
-                return Err(Error::usage(flag, msg));
-            }
-            p
-        }
+        None => super::forecast::perturbation_flags(a)?,
     };
     check_memories(a)?;
     check_lengths(a)?;
