@@ -423,3 +423,79 @@ fn state_reader_on_every_key_at_every_extreme_and_deep_nesting() {
     let text = serde_json::Value::Object(m).to_string();
     assert_eq!(bounded(20, "long ring", || parse_state(&text, "state.json", None)).unwrap().sws_ring.len(), 200_000);
 }
+
+/// Every key of a landscape run's `landscape` object (the new ones too: per-model moistures,
+/// gridded winds, crown fire) at every extreme, and nested extremes inside the per-model table:
+/// an error or a state whose landscape settings are in range, never a panic, in time.
+#[test]
+fn landscape_state_on_every_key_at_every_extreme() {
+    let keys = [
+        "source_path",
+        "frame_origin_m",
+        "true_wind_m_per_s",
+        "wind_height",
+        "true_wind_from_deg",
+        "waf",
+        "fuel_moisture_pct",
+        "fuel_moisture_pct_by_model",
+        "moisture_log_std",
+        "reach_m_per_min",
+        "true_wind_variability",
+        "moisture_forecast_factor",
+        "true_wind_stream",
+        "true_wind_grids",
+        "crown_fire",
+    ];
+    let good = || {
+        serde_json::json!({
+            "source_path": "demo", "frame_origin_m": [0.0, 0.0],
+            "true_wind_m_per_s": 4.5, "wind_height": "20ft", "true_wind_from_deg": 225.0, "waf": null,
+            "fuel_moisture_pct": [6.0, 7.0, 8.0, 60.0, 90.0], "moisture_log_std": 0.15, "reach_m_per_min": 40.0,
+            "fuel_moisture_pct_by_model": {"102": [9.0, 10.0, 11.0, 90.0, 100.0]},
+            "true_wind_variability": { "log_std": 0.2, "dir_std_deg": 20.0, "length_m": 2000.0, "time_min": 30.0 },
+            "crown_fire": {"method": "scott-reinhardt", "foliar_moisture_pct": 100.0},
+        })
+    };
+    let check = |land: serde_json::Value| {
+        let mut m = good_state();
+        m.insert("landscape".into(), land);
+        let text = serde_json::Value::Object(m).to_string();
+        bounded(5, "landscape state", || {
+            if let Ok(st) = parse_state(&text, "state.json", None) {
+                let l = st.landscape.expect("a landscape state");
+                for m in l.moisture_by_model.values() {
+                    assert!(firefront::weather::fms::check_moisture(m).is_ok(), "{m:?}");
+                }
+                assert!(l.moisture_by_model.keys().all(|&c| c > 0));
+                if let Some((_, foliar)) = l.crown {
+                    assert!((30.0..=300.0).contains(&foliar));
+                }
+                assert!(l.wind_grids_path.as_ref().is_none_or(|p| !p.is_empty()));
+            }
+        });
+    };
+    // the unedited object is a good state (so the edits below test what they change)
+    let mut m = good_state();
+    m.insert("landscape".into(), good());
+    let st = parse_state(&serde_json::Value::Object(m).to_string(), "state.json", None).expect("good");
+    assert_eq!(st.landscape.expect("landscape").moisture_by_model.len(), 1);
+    for key in keys {
+        for v in JSON_EXTREMES {
+            let mut land = good();
+            land[key] = serde_json::from_str(v).unwrap_or(serde_json::Value::Null);
+            check(land);
+        }
+    }
+    for v in JSON_EXTREMES {
+        let value = serde_json::from_str(v).unwrap_or(serde_json::Value::Null);
+        let mut land = good();
+        land["fuel_moisture_pct_by_model"] = serde_json::json!({ "102": [value.clone(), 10.0, 11.0, 90.0, 100.0] });
+        check(land);
+        let mut land = good();
+        land["fuel_moisture_pct_by_model"] = serde_json::json!({ (v.to_string()): [9.0, 10.0, 11.0, 90.0, 100.0] });
+        check(land);
+        let mut land = good();
+        land["crown_fire"] = serde_json::json!({ "method": "cruz", "foliar_moisture_pct": value });
+        check(land);
+    }
+}

@@ -965,7 +965,28 @@ mod tests {
         with.insert("landscape".into(), lo);
         let st = parse_state(&Value::Object(with).to_string(), "state.json", None).unwrap();
         assert_eq!(st.landscape.unwrap().wind_stream, vec![(0.0, 6.0, 270.0), (10.0, 8.0, 180.0)]);
+        // moistures per fuel model, gridded winds, crown fire: read back; absent in older states
+        let l = parse_state(&Value::Object(m.clone()).to_string(), "state.json", None).unwrap().landscape.unwrap();
+        assert!(l.moisture_by_model.is_empty() && l.wind_grids_path.is_none() && l.crown.is_none());
+        let mut with = m.clone();
+        let mut lo = landscape_object();
+        lo["fuel_moisture_pct_by_model"] = serde_json::json!({"102": [9.0, 10.0, 11.0, 90.0, 100.0]});
+        lo["true_wind_grids"] = serde_json::json!("/data/grids.csv");
+        lo["crown_fire"] = serde_json::json!({"method": "cruz", "foliar_moisture_pct": 90.0});
+        with.insert("landscape".into(), lo);
+        let l = parse_state(&Value::Object(with).to_string(), "state.json", None).unwrap().landscape.unwrap();
+        assert_eq!(l.moisture_by_model[&102].herb_pct, 90.0);
+        assert_eq!(l.wind_grids_path.as_deref(), Some("/data/grids.csv"));
+        assert_eq!(l.crown, Some((crate::behave::crown::CrownMethod::Cruz, 90.0)));
         for (key, bad) in [
+            ("fuel_moisture_pct_by_model", serde_json::json!({"grass": [9.0, 10.0, 11.0, 90.0, 100.0]})),
+            ("fuel_moisture_pct_by_model", serde_json::json!({"0": [9.0, 10.0, 11.0, 90.0, 100.0]})),
+            ("fuel_moisture_pct_by_model", serde_json::json!({"102": [9.0, 10.0]})),
+            ("fuel_moisture_pct_by_model", serde_json::json!({"102": [0.0, 10.0, 11.0, 90.0, 100.0]})),
+            ("fuel_moisture_pct_by_model", serde_json::json!([1, 2])),
+            ("true_wind_grids", serde_json::json!(3)),
+            ("true_wind_grids", serde_json::json!("")),
+            ("crown_fire", serde_json::json!({"method": "elmfire"})),
             ("true_wind_stream", serde_json::json!([[0.0, 6.0]])),
             ("true_wind_stream", serde_json::json!([[5.0, 6.0, 270.0]])),
             ("true_wind_stream", serde_json::json!([[0.0, 6.0, 270.0], [0.0, 8.0, 180.0]])),
