@@ -90,22 +90,35 @@ pub fn rasterize(ring: &[Point], g: &GridSpec, mut span: impl FnMut(usize, usize
             xs.push((r as u32, x));
         }
     }
-    xs.sort_unstable_by(|p, q| p.0.cmp(&q.0).then(p.1.total_cmp(&q.1)));
+    // the crossings by row (a counting sort: rows are consecutive integers), then by x within
+    // each row (a handful each), instead of one comparison sort of them all
+    let rows = r1 - r0 + 1;
+    let mut start = vec![0usize; rows + 1];
+    for &(r, _) in &xs {
+        start[r as usize - r0 + 1] += 1;
+    }
+    for i in 0..rows {
+        start[i + 1] += start[i];
+    }
+    let mut next = start.clone();
+    let mut by_row = vec![0.0f64; xs.len()];
+    for &(r, x) in &xs {
+        let i = r as usize - r0;
+        by_row[next[i]] = x;
+        next[i] += 1;
+    }
     let col = |x: f64| (((x - g.x0_m) / g.cell_m - 0.5).ceil().clamp(0.0, g.nx as f64)) as usize;
-    let mut k = 0;
-    while k + 1 < xs.len() {
-        let (r, xa) = xs[k];
-        let (r2, xb) = xs[k + 1];
-        if r != r2 {
-            k += 1;
-            continue;
+    for i in 0..rows {
+        let row = &mut by_row[start[i]..start[i + 1]];
+        row.sort_unstable_by(f64::total_cmp);
+        // centres with xa ≤ xc < xb, crossings taken in pairs (an odd one out, from rounding at
+        // a vertex, is dropped)
+        for pair in row.chunks_exact(2) {
+            let (c0, c1) = (col(pair[0]), col(pair[1]));
+            if c1 > c0 {
+                span(r0 + i, c0, c1);
+            }
         }
-        // centres with xa ≤ xc < xb
-        let (c0, c1) = (col(xa), col(xb));
-        if c1 > c0 {
-            span(r as usize, c0, c1);
-        }
-        k += 2;
     }
 }
 
@@ -130,6 +143,30 @@ mod tests {
         for r in 0..g.ny {
             for c in 0..g.nx {
                 assert_eq!(inside[r * g.nx + c], contains_point(&ring, g.centre(c, r)), "cell ({c}, {r})");
+            }
+        }
+    }
+
+    proptest::proptest! {
+        /// Any ring (random vertices: concave, self-intersecting, partly off the grid): every
+        /// cell is covered once exactly when its centre is inside by the even-odd rule.
+        #[test]
+        fn rasterize_agrees_with_point_in_polygon_on_any_ring(
+            pts in proptest::collection::vec((-40.0f64..140.0, -40.0f64..140.0), 3..40),
+        ) {
+            let g = GridSpec { nx: 40, ny: 35, x0_m: 0.0, y0_m: 0.0, cell_m: 2.5 };
+            let ring: Vec<_> = pts.iter().map(|&(x, y)| pt(x, y)).collect();
+            let mut inside = vec![0u8; g.len()];
+            rasterize(&ring, &g, |r, c0, c1| {
+                for c in c0..c1 {
+                    inside[r * g.nx + c] += 1;
+                }
+            });
+            for r in 0..g.ny {
+                for c in 0..g.nx {
+                    let want = contains_point(&ring, g.centre(c, r)) as u8;
+                    proptest::prop_assert_eq!(inside[r * g.nx + c], want, "cell ({}, {})", c, r);
+                }
             }
         }
     }
