@@ -235,7 +235,6 @@ pub fn analyse(
 /// (outer ring, CCW), and how many other pieces there were.
 fn largest_fire(rings: &[Vec<Point>]) -> (Option<Vec<Point>>, usize) {
     use crate::geometry::boolean::{overlay, BoolOp, Fill};
-    use crate::geometry::ring::signed_area;
     let good: Vec<&[Point]> = rings.iter().filter(|r| r.len() >= 3).map(Vec::as_slice).collect();
     if good.len() == 1 {
         let mut r = good[0].to_vec();
@@ -244,16 +243,8 @@ fn largest_fire(rings: &[Vec<Point>]) -> (Option<Vec<Point>>, usize) {
     }
     let region = overlay(&good, &[], BoolOp::Union, Fill::NonZero);
     let pieces = region.len();
-    let best = region
-        .into_iter()
-        .filter_map(|shape| shape.into_iter().next())
-        .filter(|outer| outer.len() >= 3)
-        .max_by(|a, b| signed_area(a).abs().total_cmp(&signed_area(b).abs()));
-    match best {
-        Some(mut r) => {
-            crate::geometry::make_ccw(&mut r);
-            (Some(r), pieces.saturating_sub(1))
-        }
+    match crate::geometry::clip::largest_outer(region) {
+        Some(r) => (Some(r), pieces.saturating_sub(1)),
         None => (None, pieces),
     }
 }
@@ -290,13 +281,7 @@ pub fn grow_to_cover(ring: &[Point], p: Point, reach_m: f64, disc_m: f64) -> Opt
     if hull.len() < 3 {
         return None;
     }
-    let region = overlay(&[ring], &[&hull], BoolOp::Union, Fill::NonZero);
-    let mut best = region
-        .into_iter()
-        .filter_map(|shape| shape.into_iter().next())
-        .filter(|outer| outer.len() >= 3)
-        .max_by(|a, b| signed_area(a).abs().total_cmp(&signed_area(b).abs()))?;
-    crate::geometry::make_ccw(&mut best);
+    let best = crate::geometry::clip::largest_outer(overlay(&[ring], &[&hull], BoolOp::Union, Fill::NonZero))?;
     // the union only adds ground and covers p: anything else means the overlay failed
     let grew = signed_area(&best) >= signed_area(ring) - 1e-6 * signed_area(ring).abs();
     (grew && contains_point(&best, p)).then_some(best)

@@ -118,24 +118,9 @@ impl LandscapeWeather {
 
     /// An `.fms` without a model-0 row must list every burnable model of the landscape.
     pub fn check_fms_covers(&self, land: &Landscape) -> Result<()> {
-        let Some((path, false)) = &self.fms else { return Ok(()) };
-        let mut missing: Vec<u16> = land
-            .fuel_model
-            .iter()
-            .copied()
-            .filter(|&c| c != 0 && !(91..=99).contains(&c) && !self.moisture_by_model.contains_key(&c))
-            .collect();
-        missing.sort_unstable();
-        missing.dedup();
-        if missing.is_empty() {
-            return Ok(());
-        }
-        Err(Error::Invalid {
-            path: path.display().to_string(),
-            problems: vec![format!(
-                "no moistures for fuel model(s) {missing:?} of the landscape and no model-0 row for the rest"
-            )],
-        })
+        let Some((path, default_given)) = &self.fms else { return Ok(()) };
+        let t = firefront::weather::fms::FmsTable { table: self.moisture_table(), default_given: *default_given };
+        t.require_covers(path, land.fuel_model.iter().copied())
     }
 }
 
@@ -324,27 +309,16 @@ pub fn fastest_head_m_per_min(land: &Landscape, lf: &LandscapeForecast, wind_m_s
     if !(cbd_max > 0.0) {
         return surface;
     }
-    // the 20-ft wind: with a midflame wind, back through the most sheltering WAF of a stand
+    // the 20-ft wind: with a midflame wind, back through the most sheltering WAF of a stand (the
+    // kernel's crown WAF of its cells)
     let wind_20ft = if lf.options.wind_is_midflame {
-        let ok = |v: f32| v.is_finite() && v > 0.0;
-        let min_waf = (0..land.grid.len())
-            .map(|i| land.cell(i))
-            .filter(|c| ok(c.canopy_cover_pct) && ok(c.canopy_height_m) && ok(c.canopy_bulk_density_kg_per_m3))
-            .filter_map(|c| match lookup(&c.fuel_model.to_string()) {
-                Some(Fuel::Burnable(fm)) => {
-                    let h = c.canopy_height_m as f64;
-                    let base =
-                        if c.canopy_base_height_m.is_finite() { c.canopy_base_height_m.max(0.0) as f64 } else { 0.0 };
-                    let canopy = firefront::behave::waf::Canopy {
-                        cover_pct: c.canopy_cover_pct as f64,
-                        height_m: h,
-                        crown_ratio: ((h - base) / h).clamp(0.0, 1.0),
-                    };
-                    Some(firefront::behave::waf::wind_adjustment_factor(fm.depth_ft.max(0.01), &canopy))
-                }
-                _ => None,
-            })
-            .fold(1.0f64, f64::min);
+        let layers =
+            firefront::ensemble::kernel::land::LandscapeLayers::from_landscape(land, pt(0.0, 0.0), &lf.options);
+        let min_waf = layers
+            .cells
+            .iter()
+            .filter(|c| c.cbd_kg_per_m3 > 0.0 && c.crown_waf > 0.0)
+            .fold(1.0f64, |a, c| a.min(c.crown_waf as f64));
         wind / min_waf.max(1e-3)
     } else {
         wind
@@ -382,6 +356,16 @@ pub fn fastest_head_m_per_min(land: &Landscape, lf: &LandscapeForecast, wind_m_s
         ),
     };
     surface.max(crown)
+}
+
+/// Moistures per fuel model as summaries and states write them: `{"code": [1h, 10h, 100h, herb,
+/// woody]}`, % (`{}` for one set).
+pub fn moisture_by_model_json(by_model: &std::collections::BTreeMap<u16, FuelMoisture>) -> serde_json::Value {
+    by_model
+        .iter()
+        .map(|(code, m)| (code.to_string(), json!([m.m1h_pct, m.m10h_pct, m.m100h_pct, m.herb_pct, m.woody_pct])))
+        .collect::<serde_json::Map<_, _>>()
+        .into()
 }
 
 /// The crown fire setting as summaries and states write it: null for surface fire only, else
@@ -567,9 +551,7 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         "fuel_moisture_pct": [moisture.m1h_pct, moisture.m10h_pct, moisture.m100h_pct, moisture.herb_pct, moisture.woody_pct],
         // the models with their own moistures (`--fms`), by fuel model code; the members'
         // factors scale them too
-        "fuel_moisture_pct_by_model": lf.moisture.by_model.iter().map(|(code, m)| {
-            (code.to_string(), json!([m.m1h_pct, m.m10h_pct, m.m100h_pct, m.herb_pct, m.woody_pct]))
-        }).collect::<serde_json::Map<_, _>>(),
+        "fuel_moisture_pct_by_model": moisture_by_model_json(&lf.moisture.by_model),
         "fms": a.land.fms.as_ref().map(|p| p.display().to_string()),
         "moisture_log_std": moisture_log_std,
         "crown_fire": crown_json(&lf.options),
@@ -824,36 +806,31 @@ pub fn run_from_monitor(
     let [m1h, m10h, m100h, herb, woody] = l.moisture_pct;
     let moisture = FuelMoisture { m1h_pct: m1h, m10h_pct: m10h, m100h_pct: m100h, herb_pct: herb, woody_pct: woody };
     let options = l.options();
-    let setup = std::sync::Arc::new(
-        LandscapeSetup::new(
-            land,
-            options,
-            moisture,
-            l.moisture_log_std,
-            l.wind_m_per_s,
-            l.wind_from_deg,
-            l.reach_m_per_min,
-            l.variability,
-        )
-        .with_moisture_by_model(l.moisture_by_model.clone())
-        .with_moisture_forecast_factor(l.moisture_forecast_factor.0, l.moisture_forecast_factor.1)
-        .with_wind_stream(l.wind_stream.clone()),
-    );
+    let mut setup = LandscapeSetup::new(
+        land,
+        options,
+        moisture,
+        l.moisture_log_std,
+        l.wind_m_per_s,
+        l.wind_from_deg,
+        l.reach_m_per_min,
+        l.variability,
+    )
+    .with_moisture_by_model(l.moisture_by_model.clone())
+    .with_moisture_forecast_factor(l.moisture_forecast_factor.0, l.moisture_forecast_factor.1)
+    .with_wind_stream(l.wind_stream.clone());
     // the truth's gridded winds, read again from where the loop read them
-    let setup = match &l.wind_grids_path {
-        None => setup,
-        Some(p) => {
-            let grids = firefront::weather::gridded::read_wind_grids(Path::new(p), None).map_err(|e| match e {
-                Error::Invalid { path, mut problems } => {
-                    problems.push(format!("(the gridded winds {shown} names in landscape.true_wind_grids)"));
-                    Error::Invalid { path, problems }
-                }
-                e => e,
-            })?;
-            let s = std::sync::Arc::try_unwrap(setup).unwrap_or_else(|a| (*a).clone());
-            std::sync::Arc::new(s.with_wind_grids(p.clone(), grids))
-        }
-    };
+    if let Some(p) = &l.wind_grids_path {
+        let grids = firefront::weather::gridded::read_wind_grids(Path::new(p), None).map_err(|e| match e {
+            Error::Invalid { path, mut problems } => {
+                problems.push(format!("(the gridded winds {shown} names in landscape.true_wind_grids)"));
+                Error::Invalid { path, problems }
+            }
+            e => e,
+        })?;
+        setup = setup.with_wind_grids(p.clone(), grids);
+    }
+    let setup = std::sync::Arc::new(setup);
     // the loop's fields, drawn again from its seed (they do not depend on the duration)
     let end_min = m.t_min + a.horizon_min;
     let truth_inputs = setup.true_inputs(s.seed, end_min);
@@ -934,9 +911,7 @@ pub fn run_from_monitor(
         "true_wind_grids": l.wind_grids_path,
         "waf": l.waf,
         "fuel_moisture_pct": l.moisture_pct,
-        "fuel_moisture_pct_by_model": l.moisture_by_model.iter().map(|(code, m)| {
-            (code.to_string(), json!([m.m1h_pct, m.m10h_pct, m.m100h_pct, m.herb_pct, m.woody_pct]))
-        }).collect::<serde_json::Map<_, _>>(),
+        "fuel_moisture_pct_by_model": moisture_by_model_json(&l.moisture_by_model),
         "moisture_log_std": l.moisture_log_std,
         "start": if cfg.assimilated.is_some() { "ensemble" } else { "sws" },
         "start_t_min": m.t_min,

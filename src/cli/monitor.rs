@@ -365,9 +365,7 @@ fn landscape_json(l: &firefront::mission::landscape::LandscapeSetup, cfg: &Monit
         "waf": l.options.waf,
         "fuel_moisture_pct": [m.m1h_pct, m.m10h_pct, m.m100h_pct, m.herb_pct, m.woody_pct],
         // the fuel models with moistures of their own (`--fms`), by code
-        "fuel_moisture_pct_by_model": l.moisture_by_model.iter().map(|(code, m)| {
-            (code.to_string(), json!([m.m1h_pct, m.m10h_pct, m.m100h_pct, m.herb_pct, m.woody_pct]))
-        }).collect::<serde_json::Map<_, _>>(),
+        "fuel_moisture_pct_by_model": super::forecast_landscape::moisture_by_model_json(&l.moisture_by_model),
         "moisture_log_std": l.moisture_log_std,
         "moisture_forecast_factor": [l.moisture_forecast_factor.0, l.moisture_forecast_factor.1],
         "true_wind_variability": l.variability,

@@ -208,16 +208,14 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
         _ => return Err(Error::usage("--depot-x-m/--depot-y-m", "give both coordinates")),
     };
     // (the reach at the true moistures or the forecast's, whichever is drier)
-    let drier = |m: &firefront::behave::surface::FuelMoisture| {
-        firefront::ensemble::landscape_forecast::scaled_moisture(m, dead.min(1.0), live.min(1.0))
-    };
     let lf = LandscapeForecast {
         land: &land,
         options,
-        moisture: firefront::weather::MoistureTable {
-            default: drier(&w.moisture),
-            by_model: w.moisture_by_model.iter().map(|(&k, m)| (k, drier(m))).collect(),
-        },
+        moisture: firefront::ensemble::landscape_forecast::scaled_table(
+            &w.moisture_table(),
+            dead.min(1.0),
+            live.min(1.0),
+        ),
         moisture_log_std,
     };
     // the fastest a member can go: the true wind's gusts (3 σ), historical C (×1.4) and the

@@ -272,16 +272,7 @@ fn moisture(a: &LandscapeArgs, land: &Landscape) -> Result<(MoistureTable, Vec<S
     }
     if let Some(path) = &a.fms {
         let t = read_fms(path)?;
-        let missing = t.missing(land.fuel_model.iter().copied().filter(|&c| c != 0 && !(91..=99).contains(&c)));
-        if !missing.is_empty() {
-            return Err(Error::Invalid {
-                path: path.display().to_string(),
-                problems: vec![format!(
-                    "no moistures for fuel model(s) {:?} of the landscape and no model-0 row for the rest",
-                    missing
-                )],
-            });
-        }
+        t.require_covers(path, land.fuel_model.iter().copied())?;
         return Ok((t.table, Vec::new()));
     }
     if any_single {

@@ -32,6 +32,14 @@ pub fn scaled_moisture(base: &FuelMoisture, dead: f64, live: f64) -> FuelMoistur
     }
 }
 
+/// [`scaled_moisture`] of every fuel model of a table.
+pub fn scaled_table(table: &MoistureTable, dead: f64, live: f64) -> MoistureTable {
+    MoistureTable {
+        default: scaled_moisture(&table.default, dead, live),
+        by_model: table.by_model.iter().map(|(&k, m)| (k, scaled_moisture(m, dead, live))).collect(),
+    }
+}
+
 /// [`scaled_moisture`] as the kernel takes a member's moistures.
 pub fn moisture_with_factors(base: &FuelMoisture, dead: f64, live: f64) -> MemberMoisture32 {
     MemberMoisture32::from_pct(&scaled_moisture(base, dead, live))

@@ -105,7 +105,9 @@ pub fn clip_loops_grown(ring: &[Point], previous: &[Point]) -> Option<Vec<Point>
     largest_outer(overlay(&[ring], &[previous], BoolOp::Union, Fill::Positive))
 }
 
-fn largest_outer(shapes: Vec<Vec<Vec<Point>>>) -> Option<Vec<Point>> {
+/// The largest outer ring of a region's shapes (by area), counter-clockwise; `None` when there is
+/// none with 3 vertices.
+pub fn largest_outer(shapes: Vec<Vec<Vec<Point>>>) -> Option<Vec<Point>> {
     let mut outer = shapes
         .into_iter()
         .filter_map(|mut contours| {

@@ -154,11 +154,7 @@ impl LandscapeSetup {
     /// (what SWS, SWH and the members' base take).
     pub fn forecast_moisture_table(&self) -> MoistureTable {
         let (d, l) = self.moisture_forecast_factor;
-        let scale = |m: &FuelMoisture| crate::ensemble::landscape_forecast::scaled_moisture(m, d, l);
-        MoistureTable {
-            default: scale(&self.moisture),
-            by_model: self.moisture_by_model.iter().map(|(&k, m)| (k, scale(m))).collect(),
-        }
+        crate::ensemble::landscape_forecast::scaled_table(&self.table, d, l)
     }
 
     /// The same run with the true wind's base from a weather stream (see

@@ -34,6 +34,21 @@ impl FmsTable {
         out.dedup();
         out
     }
+
+    /// [`FmsTable::missing`] as an error naming the file (`path`), for the fuel models of a
+    /// landscape (`models`; 0 and the non-burnable 91–99 need none).
+    pub fn require_covers(&self, path: &Path, models: impl IntoIterator<Item = u16>) -> Result<()> {
+        let missing = self.missing(models.into_iter().filter(|&c| c != 0 && !(91..=99).contains(&c)));
+        if missing.is_empty() {
+            return Ok(());
+        }
+        Err(crate::error::Error::Invalid {
+            path: path.display().to_string(),
+            problems: vec![format!(
+                "no moistures for fuel model(s) {missing:?} of the landscape and no model-0 row for the rest"
+            )],
+        })
+    }
 }
 
 /// Moistures within their ranges: dead [1, 100] %, live [10, 400] %.

@@ -810,8 +810,9 @@ pub fn huygens_step_landscape(
             fuel_bed(r, &r.cell_moisture(&land.moisture[m0 + k / rows]))
         })
         .collect();
-    // and, where a cell can crown, the fuel model 10 bed at the moistures of each row's cells
-    let crown_beds: Vec<Bed32> = if layers.has_crown_fire() {
+    // and, with crown fire on, the fuel model 10 bed at the moistures of each row's cells
+    // (`crown_ground` asks for it only then)
+    let crown_beds: Vec<Bed32> = if layers.params.crown_method != CROWN_OFF {
         let fm10 = &table[layers.params.fm10_row as usize];
         (0..batch.members() * rows)
             .into_par_iter()
@@ -840,12 +841,7 @@ pub fn huygens_step_landscape(
                 layers,
                 land.moisture[m as usize].m1h,
                 |row| member_beds[row as usize],
-                |row| {
-                    member_crown_beds.get(row as usize).copied().unwrap_or_else(|| {
-                        let fm10 = &table[layers.params.fm10_row as usize];
-                        fuel_bed(fm10, &table[row as usize].cell_moisture(&land.moisture[m as usize]))
-                    })
-                },
+                |row| member_crown_beds[row as usize],
             );
         }
     });
