@@ -138,6 +138,36 @@ mod tests {
     use crate::geometry::RediscretiseParams;
     use crate::landscape::LandscapeGrid;
 
+    /// `members` unperturbed members from a circle of `r0` m at `centre` (the frame's metres),
+    /// grown for `t_min` in steps of `dt_s` on the CPU under a uniform 20-ft wind (m/s, FROM
+    /// degrees).
+    fn grow_unperturbed(
+        lf: &LandscapeForecast,
+        centre: Point,
+        r0: f64,
+        t_min: f64,
+        dt_s: f64,
+        (wind_20ft, from_deg): (f64, f64),
+        members: usize,
+    ) -> Ensemble {
+        let start = regular_polygon(centre, r0, 64);
+        let step = StepParams {
+            dt_s,
+            lb_max: 8.0,
+            rediscretise: RediscretiseParams { omega_m: 10.0, merge_fraction: 0.1 },
+            domain_m: lf.domain_m(),
+        };
+        let toward = ((from_deg + 180.0) as f32).to_radians();
+        let wind = FieldGrid::uniform(0.0, wind_20ft as f32, toward);
+        let mut ens = Ensemble::new(&start, 0.0, centre, vec![Member32::IDENTITY; members], None, wind, step);
+        lf.attach(&mut ens, 1);
+        let mut backend = Backend::Cpu;
+        for _ in 0..(t_min * 60.0 / dt_s) as usize {
+            ens.step(&mut backend).expect("step");
+        }
+        ens
+    }
+
     /// An unperturbed member on a flat, uniform GR2 landscape grows as Rothermel's ellipse does:
     /// the start circle ⊕ the ellipse of the f64 `behave::surface` rates (area and head).
     #[test]
@@ -165,22 +195,7 @@ mod tests {
 
         let (r0, t_min) = (10.0, 20.0);
         let centre = pt(1000.0, 1500.0);
-        let start = regular_polygon(centre, r0, 64);
-        let step = StepParams {
-            dt_s: 5.0,
-            lb_max: 8.0,
-            rediscretise: RediscretiseParams { omega_m: 10.0, merge_fraction: 0.1 },
-            domain_m: lf.domain_m(),
-        };
-        let toward = ((from_deg + 180.0) as f32).to_radians();
-        let wind = FieldGrid::uniform(0.0, wind_20ft as f32, toward);
-        let mut ens = Ensemble::new(&start, 0.0, centre, vec![Member32::IDENTITY; 2], None, wind, step);
-        lf.attach(&mut ens, 1);
-        let mut backend = Backend::Cpu;
-        let steps = (t_min * 60.0 / step.dt_s) as usize;
-        for _ in 0..steps {
-            ens.step(&mut backend).expect("step");
-        }
+        let ens = grow_unperturbed(&lf, centre, r0, t_min, 5.0, (wind_20ft, from_deg), 2);
         let ring = ens.ring_abs(0);
         assert_eq!(ens.rings[0], ens.rings[1], "identical members differ");
         // Minkowski sum of the start disk and the ellipse grown over t: A = πr² + r·P(E) + πab
@@ -239,21 +254,7 @@ mod tests {
             let e = engine.ellipse_at(cx, cy, 0.0).ellipse;
             let (r0, t_min) = (10.0, 12.0);
             let centre = pt(900.0, 1500.0);
-            let start = regular_polygon(centre, r0, 64);
-            let step = StepParams {
-                dt_s: 2.0,
-                lb_max: 8.0,
-                rediscretise: RediscretiseParams { omega_m: 10.0, merge_fraction: 0.1 },
-                domain_m: lf.domain_m(),
-            };
-            let toward = ((from_deg + 180.0) as f32).to_radians();
-            let wind = FieldGrid::uniform(0.0, wind_20ft as f32, toward);
-            let mut ens = Ensemble::new(&start, 0.0, centre, vec![Member32::IDENTITY; 1], None, wind, step);
-            lf.attach(&mut ens, 1);
-            let mut backend = Backend::Cpu;
-            for _ in 0..(t_min * 60.0 / step.dt_s) as usize {
-                ens.step(&mut backend).expect("step");
-            }
+            let ens = grow_unperturbed(&lf, centre, r0, t_min, 2.0, (wind_20ft, from_deg), 1);
             let ring = ens.ring_abs(0);
             let (a, b) = (e.a * t_min, e.b * t_min);
             let h = ((a - b) / (a + b)).powi(2);
