@@ -340,3 +340,119 @@ fn fms_gives_moistures_per_fuel_model() {
     assert_eq!(code, 2, "{e}");
     assert!(e.contains("--fms") && e.contains("--landscape"), "{e}");
 }
+
+/// The P50 perimeter of a forecast's `perimeters_probability.csv` (landscape CRS), as polygons.
+fn p50_polygons(out: &std::path::Path) -> Vec<firefront::geometry::Polygon> {
+    let text = std::fs::read_to_string(out.join("perimeters_probability.csv")).unwrap();
+    let mut rings: std::collections::BTreeMap<(usize, usize), Vec<firefront::math::Point>> = Default::default();
+    for line in text.lines().skip(1) {
+        let c: Vec<&str> = line.split(',').collect();
+        if c[1] == "P50" {
+            let key = (c[2].parse().unwrap(), c[3].parse().unwrap());
+            rings.entry(key).or_default().push(firefront::math::pt(c[5].parse().unwrap(), c[6].parse().unwrap()));
+        }
+    }
+    let mut polys: Vec<firefront::geometry::Polygon> = Vec::new();
+    for ((_, ring), pts) in rings {
+        match ring {
+            0 => polys.push(firefront::geometry::Polygon { outer: pts, holes: Vec::new() }),
+            _ => polys.last_mut().unwrap().holes.push(pts),
+        }
+    }
+    polys
+}
+
+/// `spread`'s outer ring of fire 0 at `t_min` (landscape CRS).
+fn spread_ring(out: &std::path::Path, t_min: f64) -> Vec<firefront::math::Point> {
+    let text = std::fs::read_to_string(out.join("perimeters.csv")).unwrap();
+    let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
+    let (it, ip, ir, ix, iy) = (col("t_min"), col("polygon"), col("ring"), col("x_m"), col("y_m"));
+    text.lines()
+        .skip(1)
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .filter(|c| (c[it].parse::<f64>().unwrap() - t_min).abs() < 1e-6 && c[ip] == "0" && c[ir] == "0")
+        .map(|c| firefront::math::pt(c[ix].parse().unwrap(), c[iy].parse().unwrap()))
+        .collect()
+}
+
+/// `forecast --landscape --observe`: a perimeter mapped at 40 min of a fire that burns in drier
+/// fuels than the forecast says (`spread` at 6/7/8/60/90 %, the forecast at 1.5× those) teaches
+/// the members that the fuels are drier and puts their fronts on it, so the P50 at 90 min finds
+/// the fire the forecast alone misses.
+#[test]
+fn an_observed_perimeter_teaches_the_moistures_on_a_landscape() {
+    let dir = tempfile::tempdir().unwrap();
+    let truth = dir.path().join("truth");
+    let t = truth.display().to_string();
+    let spread = ["spread", "--landscape", "demo", "--fuel-moisture", "6,7,8,60,90", "--minutes", "90"];
+    let (code, _, e) = firefront(&[&spread[..], &["--snapshot-every-min", "10", "--out", &t]].concat());
+    assert_eq!(code, 0, "{e}");
+    // the 40-min perimeter (WGS84, with its `t_min`) is the observation
+    let gj: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(truth.join("perimeters.geojson")).unwrap()).unwrap();
+    let write_obs = |name: &str, t_min: f64| {
+        let mut f =
+            gj["features"].as_array().unwrap().iter().find(|f| f["properties"]["t_min"] == 40.0).unwrap().clone();
+        f["properties"]["t_min"] = serde_json::json!(t_min);
+        let p = dir.path().join(name);
+        std::fs::write(&p, serde_json::json!({ "type": "FeatureCollection", "features": [f] }).to_string()).unwrap();
+        p.display().to_string()
+    };
+    let obs = write_obs("obs.geojson", 40.0);
+    let run = |name: &str, extra: &[&str]| {
+        let out = dir.path().join(name);
+        let o = out.display().to_string();
+        let args = ["forecast", "--landscape", "demo", "--fuel-moisture", "9,10.5,12,90,135", "--horizon-min", "90"];
+        let (code, stdout, e) =
+            firefront(&[&args[..], &["--members", "32", "--backend", "cpu", "--out", &o], extra].concat());
+        assert_eq!(code, 0, "{e}");
+        let j: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("forecast.json")).unwrap()).unwrap();
+        (out, j, stdout, e)
+    };
+    let truth_90 = spread_ring(&truth, 90.0);
+    let s = |out: &std::path::Path| firefront::ensemble::skill::sorensen(&p50_polygons(out), &truth_90).0;
+    let (plain, pj, _, _) = run("plain", &[]);
+    let (seen, sj, stdout, e) = run("seen", &["--observe", &obs]);
+    assert!(e.contains("drawn from the assimilation's landscape prior"), "{e}");
+    assert!(stdout.contains("observed perimeter at t = 40 min"), "{stdout}");
+    assert!(pj.get("observations").is_none());
+    let a = &sj["observations"]["analyses"][0];
+    assert_eq!(a["kind"], "perimeter");
+    assert!(a["probes"].as_u64().unwrap() >= 5, "{a}");
+    // the truth's fuels are 1/1.5 ≈ 0.67 of the forecast's: the members learn them drier
+    let [dead, live] = [0, 1].map(|k| a["mean_moisture_factors"][k].as_f64().unwrap());
+    assert!(dead < 1.0 && live < 0.85, "learned moisture factors dead {dead}, live {live}");
+    let (s_plain, s_seen) = (s(&plain), s(&seen));
+    assert!(s_plain < 0.3 && s_seen > 0.85, "Sørensen(P50, truth) at 90 min: {s_plain} without, {s_seen} with");
+    // the same observation again: the same forecast, byte for byte
+    let (again, _, _, _) = run("again", &["--observe", &obs]);
+    assert_eq!(
+        std::fs::read(seen.join("arrival_p50_min.asc")).unwrap(),
+        std::fs::read(again.join("arrival_p50_min.asc")).unwrap()
+    );
+    // outside the forecast's window: said and skipped
+    let late = write_obs("late.geojson", 120.0);
+    let (_, lj, _, e) = run("late", &["--observe", &late]);
+    assert!(e.contains("outside the forecast"), "{e}");
+    assert_eq!(lj["observations"]["analyses"].as_array().map(Vec::len), Some(0));
+    // a landscape without a CRS cannot place WGS84 features: exit 2 naming --observe
+    let lcp = dir.path().join("flat.lcp");
+    std::fs::copy(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/farsite/flatland.lcp"), &lcp).unwrap();
+    let (code, _, e) = firefront(&[
+        "forecast",
+        "--landscape",
+        &lcp.display().to_string(),
+        "--members",
+        "2",
+        "--horizon-min",
+        "10",
+        "--observe",
+        &obs,
+        "--out",
+        &dir.path().join("x").display().to_string(),
+    ]);
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("--observe") && e.contains("no CRS"), "{e}");
+}

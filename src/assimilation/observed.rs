@@ -84,6 +84,18 @@ impl Default for ObserveSettings {
     }
 }
 
+impl ObserveSettings {
+    /// On a landscape of `cell_m` cells: a mapped perimeter is known to about a cell (the
+    /// resolution at which the landscape's model and a map of its fire can agree; an airborne
+    /// IR mapper's pixels are finer), with probes 4 cells apart, so that the probes of one
+    /// small fire are enough to teach the moistures and neighbouring probes' errors (correlated
+    /// over a few cells) are not counted many times. The paper's fields keep the defaults
+    /// (fires of kilometres, 100 m).
+    pub fn on_landscape(cell_m: f64) -> Self {
+        Self { perimeter_error_m: cell_m, probe_spacing_m: 4.0 * cell_m, ..Self::default() }
+    }
+}
+
 /// What an analysis does to the members' fronts.
 #[derive(Debug, Clone, PartialEq)]
 pub enum FrontCorrection {
@@ -114,6 +126,10 @@ pub struct AnalysisReport {
     pub fires_not_followed: usize,
     /// Hotspots: (member, detection) pairs where the member's front grew to cover it.
     pub fronts_grown: usize,
+    /// On a landscape: the members' mean (dead, live) moisture factors after the update (the
+    /// caller's, who holds them; absent elsewhere).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mean_moisture_factors: Option<[f64; 2]>,
 }
 
 /// Probes along a ring: points about `spacing_m` apart with the ring's outward normal.
@@ -138,10 +154,12 @@ fn perimeter_probes(ring: &[Point], spacing_m: f64) -> Vec<(Point, Vector)> {
     out
 }
 
-/// Assimilate one observation: update `params` from the members' fronts `rings` (absolute m,
-/// one per member, CCW) and return what happens to the fronts.
+/// Assimilate one observation: update `params` and each member's `extra` globals (on a
+/// landscape its ln dead and ln live moisture factors; empty for none) from the members' fronts
+/// `rings` (absolute m, one per member, CCW) and return what happens to the fronts.
 pub fn analyse(
     params: &mut MemberParameters,
+    extra: &mut [Vec<f64>],
     rings: &[Vec<Point>],
     obs: &TimedObservation,
     s: &ObserveSettings,
@@ -183,7 +201,7 @@ pub fn analyse(
     };
     let observations: Vec<FrontObservation> =
         used.iter().map(|&j| FrontObservation { at: probes[j].0, offsets_m: offsets[j].clone(), error_m }).collect();
-    assimilate_fronts(params, &mut [], &observations, s.localisation_m);
+    assimilate_fronts(params, extra, &observations, s.localisation_m);
     for st in params.states.iter_mut() {
         st[WIND_DIR] = wrap_angle(st[WIND_DIR]);
     }
@@ -198,6 +216,7 @@ pub fn analyse(
         mean_wind_dir_add_deg: mean(WIND_DIR).to_degrees(),
         fires_not_followed: 0,
         fronts_grown: 0,
+        mean_moisture_factors: None,
     };
     let correction = match &obs.what {
         Observed::Perimeters(rs) => {
@@ -325,7 +344,7 @@ mod tests {
         let truth = regular_polygon(c, 1400.0, 120);
         let obs = TimedObservation { t_min: 50.0, what: Observed::Perimeters(vec![truth.clone()]), feature: 0 };
         let before = p.states.iter().map(|s| s[LN_ROS]).sum::<f64>() / 200.0;
-        let (front, rep) = analyse(&mut p, &rings, &obs, &ObserveSettings::default());
+        let (front, rep) = analyse(&mut p, &mut [], &rings, &obs, &ObserveSettings::default());
         assert_eq!(front, FrontCorrection::Every(truth));
         assert_eq!(rep.fires_not_followed, 0);
         assert!(rep.probes >= 15, "{rep:?}");
@@ -352,7 +371,7 @@ mod tests {
         let obs = TimedObservation { t_min: 50.0, what: Observed::Hotspots(hot.clone()), feature: 2 };
         let before = p.states.iter().map(|s| s[LN_ROS]).sum::<f64>() / 200.0;
         let s = ObserveSettings::default();
-        let (front, rep) = analyse(&mut p, &rings, &obs, &s);
+        let (front, rep) = analyse(&mut p, &mut [], &rings, &obs, &s);
         assert_eq!(rep.probes, 8);
         let after = p.states.iter().map(|s| s[LN_ROS]).sum::<f64>() / 200.0;
         assert!(after > before + 0.2, "ln f: {before} → {after}");
@@ -462,16 +481,16 @@ mod tests {
         let s = ObserveSettings::default();
         let obs = |rs: Vec<Vec<Point>>| TimedObservation { t_min: 20.0, what: Observed::Perimeters(rs), feature: 0 };
         let mut p = p0.clone();
-        let (f, rep) = analyse(&mut p, &rings, &obs(vec![a.clone(), overlapping.clone()]), &s);
+        let (f, rep) = analyse(&mut p, &mut [], &rings, &obs(vec![a.clone(), overlapping.clone()]), &s);
         let FrontCorrection::Every(union) = f else { panic!() };
         let want = crate::geometry::area(&a) + crate::geometry::area(&overlapping)
             - crate::geometry::boolean::intersection_area(&a, &overlapping);
         assert!((crate::geometry::area(&union) - want).abs() < 1e-6 * want);
         assert_eq!(rep.fires_not_followed, 0);
-        let single = analyse(&mut p0.clone(), &rings, &obs(vec![a.clone()]), &s).1;
+        let single = analyse(&mut p0.clone(), &mut [], &rings, &obs(vec![a.clone()]), &s).1;
         assert!(rep.probes > single.probes, "{} vs {}", rep.probes, single.probes);
         let mut p = p0.clone();
-        let (f, rep) = analyse(&mut p, &rings, &obs(vec![apart, a.clone()]), &s);
+        let (f, rep) = analyse(&mut p, &mut [], &rings, &obs(vec![apart, a.clone()]), &s);
         let FrontCorrection::Every(big) = f else { panic!() };
         assert!((crate::geometry::area(&big) - crate::geometry::area(&a)).abs() < 1e-6 * crate::geometry::area(&a));
         assert_eq!(rep.fires_not_followed, 1);
@@ -486,7 +505,7 @@ mod tests {
         let hot: Vec<Point> =
             (0..8).map(|i| (i as f64 * 0.785).sin_cos()).map(|(s, co)| pt(c.x + 300.0 * co, c.y + 300.0 * s)).collect();
         let obs = TimedObservation { t_min: 50.0, what: Observed::Hotspots(hot), feature: 0 };
-        let (_, rep) = analyse(&mut p, &rings, &obs, &ObserveSettings::default());
+        let (_, rep) = analyse(&mut p, &mut [], &rings, &obs, &ObserveSettings::default());
         assert_eq!(rep.probes, 0);
         assert_eq!(p, p0);
     }
@@ -502,8 +521,8 @@ mod tests {
             feature: 0,
         };
         let (mut a, mut b) = (p0.clone(), p0.clone());
-        analyse(&mut a, &rings, &obs, &ObserveSettings::default());
-        analyse(&mut b, &rings, &obs, &ObserveSettings::default());
+        analyse(&mut a, &mut [], &rings, &obs, &ObserveSettings::default());
+        analyse(&mut b, &mut [], &rings, &obs, &ObserveSettings::default());
         assert_eq!(a, b);
         assert_ne!(a, p0);
     }

@@ -71,6 +71,15 @@ impl Default for ParameterPrior {
     }
 }
 
+impl ParameterPrior {
+    /// The prior on a landscape: no R multipliers (there the fuels, the moistures and the wind
+    /// make R, and no R is measured that would correct one), the wind's globals and local fields
+    /// as they are. The members' moisture factors, which the fronts correct, are kept beside it.
+    pub fn on_landscape(self) -> Self {
+        Self { ros_log_std: 0.0, local_log_std: 0.0, ..self }
+    }
+}
+
 /// Where the lattice nodes lie: a regular grid from the domain's (0, 0) corner, covering
 /// [0, domain_m]².
 #[derive(Debug, Clone, Copy, PartialEq)]

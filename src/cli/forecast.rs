@@ -109,7 +109,9 @@ pub struct ForecastArgs {
     /// FeatureCollection (WGS84) of Polygon/MultiPolygon features (observed perimeters, e.g. from
     /// an infrared flight) and Point/MultiPoint features (hotspot detections: fronts that fall
     /// short grow to them), each with a `t_min` property (minutes since ignition). Without an assimilated start the members are drawn from the
-    /// assimilation's parameter prior (the perturbation flags are then unused).
+    /// assimilation's parameter prior (the perturbation flags are then unused); with --landscape,
+    /// from the loop's landscape prior (wind offsets and fields, moisture factors), which the
+    /// observations correct.
     #[arg(long)]
     pub observe: Option<PathBuf>,
     /// Output directory.
@@ -139,28 +141,33 @@ fn read_wgs84_file<T>(
         .georef
         .crs()
         .map_err(|e| Error::usage(flag, format!("{file}: the scenario's [georef] gives no CRS to place it: {e}")))?;
-    let (v, notices) = reader(path, &|lon, lat| crs.from_wgs84(lon, lat)).map_err(|e| match e {
-        Error::Invalid { .. } => Error::usage(flag, e.to_string()),
-        Error::Read { .. } => Error::usage(flag, format!("{e} (expected {expected})")),
-        // the memory budget's message names the file already
-        e if e.exit_code() == 2 => Error::usage(flag, e.to_string()),
-        e => e,
-    })?;
+    let (v, notices) = reader(path, &|lon, lat| crs.from_wgs84(lon, lat)).map_err(|e| flag_error(flag, expected, e))?;
     for n in notices {
         eprintln!("notice: {flag} {file}: {n}");
     }
     Ok(v)
 }
 
+/// A reader's error as the error of the flag that named the file (exit 2: the user's input).
+pub(super) fn flag_error(flag: &str, expected: &str, e: Error) -> Error {
+    match e {
+        Error::Invalid { .. } => Error::usage(flag, e.to_string()),
+        Error::Read { .. } => Error::usage(flag, format!("{e} (expected {expected})")),
+        // the memory budget's message names the file already
+        e if e.exit_code() == 2 => Error::usage(flag, e.to_string()),
+        e => e,
+    }
+}
+
+/// What `--observe` expects, for its messages.
+pub(super) const OBSERVE_EXPECTED: &str =
+    "a GeoJSON FeatureCollection of perimeter polygons and hotspot points with `t_min`";
+
 /// The observations of `--observe FILE` in the scenario's local metres, sorted by time.
 fn read_observations(path: &Path, s: &Scenario) -> Result<Vec<TimedObservation>> {
-    read_wgs84_file(
-        "--observe",
-        path,
-        s,
-        "a GeoJSON FeatureCollection of perimeter polygons and hotspot points with `t_min`",
-        |p, project| firefront::vector_input::read_observations_geojson(p, project),
-    )
+    read_wgs84_file("--observe", path, s, OBSERVE_EXPECTED, |p, project| {
+        firefront::vector_input::read_observations_geojson(p, project)
+    })
 }
 
 /// Longest start time and horizon accepted, min (a week).

@@ -4,6 +4,9 @@
 //! moistures and the wind. Outputs as `forecast` writes them, in the landscape's CRS.
 
 use super::forecast::{check_grid_cells, check_memories, positive, ForecastArgs};
+use firefront::assimilation::memory::ParameterMemory;
+use firefront::assimilation::observed::{ObserveSettings, TimedObservation};
+use firefront::assimilation::parameters::{MemberParameters, ParameterPrior};
 use firefront::behave::crown::CrownMethod;
 use firefront::behave::fuel_models::{lookup, Fuel};
 use firefront::behave::surface::{FuelMoisture, SiteInputs, SurfaceFuelbed, SurfaceOptions};
@@ -252,6 +255,45 @@ pub fn open_for_kernel(spec: &str, notices: &mut Vec<String>) -> Result<Landscap
     Ok(land)
 }
 
+/// The observations of `--observe FILE` (WGS84) in the forecast's frame (the landscape's CRS
+/// less `frame`), those within the forecast's window [0, horizon) min; the others are named on
+/// stderr.
+fn read_observations_on_landscape(
+    path: &Path,
+    land: &Landscape,
+    frame: Point,
+    horizon_min: f64,
+) -> Result<Vec<TimedObservation>> {
+    let file = path.display();
+    let Some(crs) = &land.crs else {
+        return Err(Error::usage(
+            "--observe",
+            format!(
+                "{file}: the landscape {} has no CRS (no .prj beside the .lcp, no GeoKeys), so WGS84 features cannot \
+                 be placed on it",
+                land.source
+            ),
+        ));
+    };
+    let project = |lon: f64, lat: f64| crs.from_wgs84(lon, lat).map(|(x, y)| (x - frame.x, y - frame.y));
+    let (observations, notices) = firefront::vector_input::read_observations_geojson(path, project)
+        .map_err(|e| super::forecast::flag_error("--observe", super::forecast::OBSERVE_EXPECTED, e))?;
+    for n in notices {
+        eprintln!("notice: --observe {file}: {n}");
+    }
+    let (inside, outside): (Vec<_>, Vec<_>) =
+        observations.into_iter().partition(|o| o.t_min >= 0.0 && o.t_min < horizon_min);
+    for o in &outside {
+        eprintln!(
+            "notice: --observe: features[{}] at t = {} min lies outside the forecast ([0, {}) min); not assimilated",
+            o.feature,
+            firefront::limits::fmt(o.t_min),
+            firefront::limits::fmt(horizon_min)
+        );
+    }
+    Ok(inside)
+}
+
 /// The horizon, cells and snapshot interval of a forecast on a landscape.
 fn check_lengths(a: &ForecastArgs) -> Result<()> {
     positive("--horizon-min", a.horizon_min)?;
@@ -270,7 +312,6 @@ fn paper_only_flag(a: &ForecastArgs) -> Option<&'static str> {
         (a.start.is_some(), "--start"),
         (a.fields.is_some(), "--fields"),
         (a.assets.is_some(), "--assets"),
-        (a.observe.is_some(), "--observe"),
     ]
     .into_iter()
     .find_map(|(given, flag)| given.then_some(flag))
@@ -495,22 +536,67 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         &format!("the arrival bits of {} members over {cells} cells", a.members),
         a.members as f64 * (cells / 8.0).ceil(),
     )?;
-    // the time step: the fastest head crosses at most a third of a cell per step
-    let fastest = fastest_head_m_per_min(&land, &lf, wind_m_s, a.wind_speed_std).max(1e-3);
+    let seed = a.seed.unwrap_or(1);
+    let frame = lf.frame_origin();
+    // with --observe: members with learnable parameters, drawn from the loop's landscape prior
+    let prior = ParameterPrior::default().on_landscape();
+    let observations = match &a.observe {
+        Some(path) => {
+            check_memories(a)?;
+            read_observations_on_landscape(path, &land, frame, a.horizon_min)?
+        }
+        None => Vec::new(),
+    };
+    // the time step: the fastest head crosses at most a third of a cell per step (with
+    // --observe, the prior's wind: its local speed factor at 2 σ and its offset's σ)
+    let fastest = match &a.observe {
+        None => fastest_head_m_per_min(&land, &lf, wind_m_s, a.wind_speed_std),
+        Some(_) => fastest_head_m_per_min(
+            &land,
+            &lf,
+            wind_m_s * (2.0 * prior.local_speed_log_std).exp(),
+            prior.wind_speed_std_m_per_s,
+        ),
+    }
+    .max(1e-3);
     let dt_s = (60.0 * cell / 3.0 / fastest).clamp(1.0, 60.0);
     if a.horizon_min * 60.0 <= dt_s {
         return Err(Error::usage("--horizon-min", format!("must be longer than one time step ({dt_s:.1} s)")));
     }
-    let frame = lf.frame_origin();
     let start_ring: Vec<Point> =
         regular_polygon(pt(ignition.x - frame.x, ignition.y - frame.y), IGNITION_RADIUS_M, IGNITION_VERTICES);
     let toward_rad = (from_deg + 180.0).to_radians();
+    let assimilated = match &a.observe {
+        None => None,
+        Some(_) => {
+            let members = a.members.max(2);
+            let layout = firefront::assimilation::parameters::LatticeLayout::covering(domain_m, prior.lattice_m);
+            firefront::budget::check(
+                "--members",
+                &format!("the parameters of {members} members to assimilate --observe into"),
+                members as f64
+                    * (3.0 + 3.0 * layout.nodes() as f64 + 2.0 + firefront::limits::MAX_OBSERVATION_PROBES as f64)
+                    * 16.0,
+            )?;
+            eprintln!(
+                "forecast: --observe: {members} members drawn from the assimilation's landscape prior (wind speed and \
+                 direction offsets, local wind fields, and moisture factors of --moisture-log-std {moisture_log_std}); \
+                 --wind-speed-std and --wind-dir-std-deg are not used"
+            );
+            Some(firefront::ensemble::from_monitor::AssimilatedStart {
+                rings: vec![start_ring.clone(); members],
+                parameters: MemberParameters::draw(&prior, domain_m, seed, members),
+                prior,
+                moisture_factors: Some((0..members as u64).map(|m| lf.moisture_factors(seed, m)).collect()),
+            })
+        }
+    };
     let cfg = ForecastConfig {
         start_ring,
         start_t_min: 0.0,
         horizon_min: a.horizon_min,
         members: a.members,
-        seed: a.seed.unwrap_or(1),
+        seed,
         perturb,
         // the wind the members perturb; R here is only the kernel grid's reach (the landscape
         // kernel computes R itself)
@@ -526,11 +612,14 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         field_refresh_min: a.field_refresh_min,
         grid_cell_m: a.cell_m,
         snapshot_every_min: a.snapshot_every_min,
-        assimilated: None,
-        memory: Default::default(),
+        assimilated,
+        memory: match &a.observe {
+            Some(_) => ParameterMemory { ros_min: a.ros_memory_min, wind_min: a.wind_memory_min },
+            None => Default::default(),
+        },
         assets: Vec::new(),
-        observations: Vec::new(),
-        observe: Default::default(),
+        observations,
+        observe: ObserveSettings::on_landscape(cell),
     };
     for n in &notices {
         eprintln!("notice: {n}");
@@ -557,7 +646,18 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         "crown_fire": crown_json(&lf.options),
         "ignition_m": [ignition.x, ignition.y],
     });
-    write_outputs(staged.dir(), &land, &cfg, &r, frame, &lf.options, weather)?;
+    // with --observe: the prior the members were drawn from, the update's settings and what
+    // each observation did
+    let observations = a.observe.as_ref().map(|p| {
+        json!({
+            "file": p.display().to_string(),
+            "prior": prior,
+            "parameter_memory_min": cfg.memory,
+            "settings": cfg.observe,
+            "analyses": r.analyses,
+        })
+    });
+    write_outputs(staged.dir(), &land, &cfg, &r, frame, &lf.options, weather, observations)?;
     staged.commit()?;
     let t = &r.timings;
     println!(
@@ -574,6 +674,19 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         t.upload_s + t.download_s,
         t.topology_s
     );
+    for o in &r.analyses {
+        let [dead, live] = o.mean_moisture_factors.unwrap_or([f64::NAN; 2]);
+        println!(
+            "observed {} at t = {} min (features[{}]): {} probes, fronts {:.0} m RMS from it before; mean moisture \
+             factors now dead {dead:.3}, live {live:.3}, wind direction offset {:+.1}°",
+            o.kind,
+            firefront::limits::fmt(o.t_min),
+            o.feature,
+            o.probes,
+            o.rms_offset_before_m,
+            o.mean_wind_dir_add_deg
+        );
+    }
     println!(
         "wrote {}/burn_probability.asc, .png, arrival_p{{10,50,90}}_min.asc, perimeters_probability.csv/.geojson, forecast.json",
         out.display()
@@ -591,6 +704,7 @@ fn write_outputs(
     frame: Point,
     options: &LandscapeOptions,
     weather: serde_json::Value,
+    observations: Option<serde_json::Value>,
 ) -> Result<()> {
     let w = r.window;
     let grid = GridSpec { x0_m: r.grid.x0_m + frame.x, y0_m: r.grid.y0_m + frame.y, ..r.grid };
@@ -679,7 +793,7 @@ fn write_outputs(
     let (c0, c1, r0, r1) = w;
     let sub = grid.crop(c0, c1, r0, r1);
     let t = &r.timings;
-    let doc = json!({
+    let mut doc = json!({
         "backend": r.backend,
         "adapter": r.adapter.as_ref().map(|a| json!({ "name": a.name, "type": a.device_type, "api": a.backend, "driver": a.driver })),
         "kernel": kernel_physics(options, land),
@@ -714,6 +828,9 @@ fn write_outputs(
             "wall": r.wall_s,
         },
     });
+    if let (Some(o), Some(map)) = (observations, doc.as_object_mut()) {
+        map.insert("observations".into(), o);
+    }
     write_atomic(&out.join("forecast.json"), serde_json::to_string_pretty(&doc).expect("json").as_bytes())?;
     Ok(())
 }
@@ -730,7 +847,6 @@ pub fn run_from_monitor(
     dir: &Path,
     m: firefront::ensemble::from_monitor::MonitorStart,
 ) -> Result<()> {
-    use firefront::assimilation::memory::ParameterMemory;
     use firefront::ensemble::forecast::TruthSpec;
     use firefront::mission::landscape::LandscapeSetup;
     let refused = [
@@ -918,7 +1034,7 @@ pub fn run_from_monitor(
         "crown_fire": crown_json(&lf.options),
         "parameter_memory_min": cfg.memory,
     });
-    write_outputs(staged.dir(), &setup.land, &cfg, &r, lf.frame_origin(), &lf.options, weather)?;
+    write_outputs(staged.dir(), &setup.land, &cfg, &r, lf.frame_origin(), &lf.options, weather, None)?;
     staged.commit()?;
     println!(
         "forecast from {} on landscape {}: {members} members, {} to {} min on {} in {:.2} s",

@@ -248,6 +248,9 @@ pub fn run_forecast_with(
     let wall = Instant::now();
     let t_fields = Instant::now();
     let mut ens = build_ensemble(cfg);
+    // on a landscape with learnable members: each member's [ln dead, ln live] moisture factor,
+    // which observations correct beside the parameters
+    let mut moisture_ln: Vec<Vec<f64>> = Vec::new();
     if let Some(l) = land {
         l.attach(&mut ens, cfg.seed);
         // a continuation of the loop: the moistures its members learned
@@ -257,6 +260,18 @@ pub fn run_forecast_with(
                 .iter()
                 .map(|&(d, lv)| crate::ensemble::landscape_forecast::moisture_with_factors(&l.moisture.default, d, lv))
                 .collect();
+        }
+        if cfg.assimilated.is_some() && !cfg.observations.is_empty() {
+            let n = ens.members.len();
+            moisture_ln = match learned.filter(|f| f.len() == n) {
+                Some(f) => f.iter().map(|&(d, lv)| vec![d.ln(), lv.ln()]).collect(),
+                None => (0..n as u64)
+                    .map(|m| {
+                        let (d, lv) = l.moisture_factors(cfg.seed, m);
+                        vec![d.ln(), lv.ln()]
+                    })
+                    .collect(),
+            };
         }
     }
     ens.timings.fields_s += t_fields.elapsed().as_secs_f64();
@@ -331,9 +346,28 @@ pub fn run_forecast_with(
             next_obs += 1;
             let t = Instant::now();
             let rings: Vec<Vec<Point>> = (0..ens.rings.len()).map(|m| ens.ring_abs(m)).collect();
-            let (front, report) = analyse(params, &rings, o, &cfg.observe);
+            let (front, mut report) = analyse(params, &mut moisture_ln, &rings, o, &cfg.observe);
             ens.members = (0..params.members()).map(|m| params.member32(m)).collect();
             ens.noise = params.lattice32(ens.origin);
+            if let (Some(l), Some(el), false) = (land, ens.land.as_mut(), moisture_ln.is_empty()) {
+                // within 3 prior σ of the moisture forecast, as in the loop (the time step and
+                // the kernel's reach were sized for that)
+                let lim = 3.0 * l.moisture_log_std;
+                moisture_ln.iter_mut().flatten().for_each(|v| *v = v.clamp(-lim, lim));
+                el.moisture = moisture_ln
+                    .iter()
+                    .map(|f| {
+                        crate::ensemble::landscape_forecast::moisture_with_factors(
+                            &l.moisture.default,
+                            f[0].exp(),
+                            f[1].exp(),
+                        )
+                    })
+                    .collect();
+                let n = moisture_ln.len() as f64;
+                let mean = |j: usize| moisture_ln.iter().map(|f| f[j].exp()).sum::<f64>() / n;
+                report.mean_moisture_factors = Some([mean(0), mean(1)]);
+            }
             let o = ens.origin;
             let local =
                 |r: &[Point]| -> Vec<[f32; 2]> { r.iter().map(|q| [(q.x - o.x) as f32, (q.y - o.y) as f32]).collect() };

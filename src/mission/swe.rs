@@ -109,8 +109,7 @@ impl SweConfig {
     /// teach the moistures (σ [`LANDSCAPE_FRONT_OBS_ERROR_M`] unless `front_obs_error_m` was
     /// given). `monitor --landscape` and `study --landscape` both use it.
     pub fn on_landscape(mut self, front_obs_error_m: Option<f64>) -> Self {
-        self.prior.ros_log_std = 0.0;
-        self.prior.local_log_std = 0.0;
+        self.prior = self.prior.on_landscape();
         self.front_obs_error_m = front_obs_error_m.unwrap_or(LANDSCAPE_FRONT_OBS_ERROR_M);
         self
     }
