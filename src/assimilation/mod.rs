@@ -18,6 +18,7 @@
 
 pub mod ensrf;
 pub mod front_offsets;
+pub mod front_state;
 pub mod front_update;
 pub mod memory;
 pub mod observed;

@@ -91,6 +91,13 @@ pub struct MonitorArgs {
     /// from the fronts added nothing there).
     #[arg(long, allow_negative_numbers = true)]
     pub front_obs_error_m: Option<f64>,
+    /// Half-width (Gaspari–Cohn) of the update of the members' fronts beyond the FOVs, m: what
+    /// a FOV shows of the true front moves each member's front elsewhere too, as far as the
+    /// members' own covariance between their fronts there and at the FOV says (a member that ran
+    /// ahead everywhere is pulled back everywhere). 0: off (the fronts take what the FOVs show,
+    /// inside them only). In [0, 100000].
+    #[arg(long, default_value_t = SweConfig::default().front_state_localisation_m, allow_negative_numbers = true)]
+    pub front_update_localisation_m: f64,
     /// Output directory.
     #[arg(long, default_value = "out/monitor")]
     pub out: PathBuf,
@@ -140,6 +147,7 @@ fn ensemble_config(a: &MonitorArgs, dt_s: f64) -> Result<Option<SweConfig>> {
         ("--escape-sigmas", a.escape_sigmas, 100.0),
         ("--escape-floor-m", a.escape_floor_m, 1e4),
         ("--front-obs-error-m", front_obs_error_m, 1e4),
+        ("--front-update-localisation-m", a.front_update_localisation_m, 1e5),
     ] {
         if !(v.is_finite() && (0.0..=hi).contains(&v)) {
             return Err(Error::usage(flag, format!("must be between 0 and {hi} (got {v})")));
@@ -161,6 +169,7 @@ fn ensemble_config(a: &MonitorArgs, dt_s: f64) -> Result<Option<SweConfig>> {
         escape_sigmas: a.escape_sigmas,
         escape_floor_m: a.escape_floor_m,
         front_obs_error_m,
+        front_state_localisation_m: a.front_update_localisation_m,
         members: a.members as usize,
         backend: a.backend,
         assimilate_every_s: every,

@@ -18,7 +18,9 @@
 //!    below the members' spread (tens to hundreds of metres), so the gain inside a FOV is 1, and
 //!    the FOV is the localisation. A particle filter was the alternative; with a few FOVs on a
 //!    perimeter of tens of kilometres its weights would degenerate within minutes, and
-//!    resampling whole fronts would discard what each member learned elsewhere.
+//!    resampling whole fronts would discard what each member learned elsewhere. Before that,
+//!    what the FOVs show moves each member's front beyond them too, as far as the members' own
+//!    covariance says ([`crate::assimilation::front_state`]).
 //!
 //! The estimate SWE is the members' median front (P50), computed at vector precision along the
 //! normals of a reference ring ([`crate::assimilation::front_offsets`]) at every whole minute.
@@ -84,6 +86,14 @@ pub struct SweConfig {
     /// ([`crate::assimilation::front_update`]). Larger than the cameras' error: the members'
     /// fronts differ from the truth also where no parameter could make them agree. 0: off.
     pub front_obs_error_m: f64,
+    /// Half-width (Gaspari–Cohn) of the update of the members' fronts beyond the FOVs from the
+    /// fronts the FOVs show, m ([`crate::assimilation::front_state`]); 0: off (the fronts take
+    /// only what the FOVs show, inside them).
+    pub front_state_localisation_m: f64,
+    /// σ of a seen front's position as an observation of the members' fronts, m.
+    pub front_state_error_m: f64,
+    /// No vertex of a member moves more than this in one such update, m.
+    pub front_state_max_move_m: f64,
     /// σ of the representativeness error of ln(R measured / R historical) over a FOV.
     pub ros_obs_log_std: f64,
     /// σ of the representativeness error of a wind speed measurement, m/s.
@@ -135,6 +145,11 @@ impl Default for SweConfig {
             // seeds the update from the fronts added nothing (docs/assimilation.md);
             // `monitor --landscape` turns it on
             front_obs_error_m: 0.0,
+            // on: on development and fresh seeds it cut E_swe and the front CRPS in 13 of 16
+            // runs (docs/assimilation.md)
+            front_state_localisation_m: 5000.0,
+            front_state_error_m: 2.0,
+            front_state_max_move_m: 500.0,
             ros_obs_log_std: 0.05,
             wind_speed_obs_std_m_per_s: 0.3,
             wind_dir_obs_std_deg: 5.0,
@@ -475,6 +490,7 @@ impl Swe {
                 }
             }
             learned_from_fronts = self.learn_from_fronts(&seen);
+            self.update_fronts_beyond_fovs(&seen);
         }
         let scaled = self.scale_by_inflation(dt_min);
         if !measured.is_empty() || scaled || learned_from_fronts {
@@ -592,22 +608,7 @@ impl Swe {
         if !(error_m > 0.0) {
             return false;
         }
-        let n = self.params.members();
-        let mut groups: Vec<usize> = seen.fov.clone();
-        groups.dedup();
-        let mut observations = Vec::new();
-        for g in groups {
-            let probes: Vec<usize> = (0..seen.rows.len())
-                .filter(|&j| seen.fov[j] == g && seen.rows[j].len() == n && seen.rows[j].iter().all(|v| v.is_finite()))
-                .collect();
-            if probes.is_empty() {
-                continue;
-            }
-            let k = probes.len() as f64;
-            let offsets_m = (0..n).map(|m| probes.iter().map(|&j| seen.rows[j][m]).sum::<f64>() / k).collect();
-            let (sx, sy) = probes.iter().fold((0.0, 0.0), |(x, y), &j| (x + seen.points[j].x, y + seen.points[j].y));
-            observations.push(FrontObservation { at: pt(sx / k, sy / k), offsets_m, error_m });
-        }
+        let observations = fov_observations(seen, self.params.members(), error_m);
         let mut none: Vec<Vec<f64>> = Vec::new();
         let extra = match self.moisture.as_mut() {
             Some(lm) => lm.ln_factors.as_mut_slice(),
@@ -620,6 +621,31 @@ impl Swe {
             lm.ln_factors.iter_mut().flatten().for_each(|v| *v = v.clamp(-lim, lim));
         }
         learned
+    }
+
+    /// The members' fronts beyond the FOVs, from what the FOVs show
+    /// ([`crate::assimilation::front_state`]; see [`SweConfig::front_state_localisation_m`]).
+    fn update_fronts_beyond_fovs(&mut self, seen: &SeenFront) {
+        let l = self.cfg.front_state_localisation_m;
+        if !(l > 0.0) || self.carried.ring.len() < 3 {
+            return;
+        }
+        let observations = fov_observations(seen, self.params.members(), self.cfg.front_state_error_m);
+        let mut rings = self.member_rings();
+        let u = crate::assimilation::front_state::update_fronts_along_normals(
+            &self.carried.ring,
+            &mut rings,
+            &observations,
+            l,
+            self.cfg.front_state_max_move_m,
+        );
+        if u.observations > 0 {
+            let o = self.ens.origin;
+            for (local, r) in self.ens.rings.iter_mut().zip(&rings) {
+                local.clear();
+                local.extend(r.iter().map(|q| [(q.x - o.x) as f32, (q.y - o.y) as f32]));
+            }
+        }
     }
 
     /// Escaped members take the front of a member that has not escaped, drawn from (seed,
@@ -823,6 +849,28 @@ struct SeenFront {
     fov: Vec<usize>,
     /// Row per probe, column per member: the signed offsets.
     rows: Vec<Vec<f64>>,
+}
+
+/// Per FOV, the members' mean offset over its probes (those every member's front was measured
+/// from) as one observation of value 0 at their mean point, with error σ `error_m` (the probes
+/// of one FOV are one look: their errors are not independent).
+fn fov_observations(seen: &SeenFront, n: usize, error_m: f64) -> Vec<FrontObservation> {
+    let mut groups: Vec<usize> = seen.fov.clone();
+    groups.dedup();
+    let mut observations = Vec::new();
+    for g in groups {
+        let probes: Vec<usize> = (0..seen.rows.len())
+            .filter(|&j| seen.fov[j] == g && seen.rows[j].len() == n && seen.rows[j].iter().all(|v| v.is_finite()))
+            .collect();
+        if probes.is_empty() {
+            continue;
+        }
+        let k = probes.len() as f64;
+        let offsets_m = (0..n).map(|m| probes.iter().map(|&j| seen.rows[j][m]).sum::<f64>() / k).collect();
+        let (sx, sy) = probes.iter().fold((0.0, 0.0), |(x, y), &j| (x + seen.points[j].x, y + seen.points[j].y));
+        observations.push(FrontObservation { at: pt(sx / k, sy / k), offsets_m, error_m });
+    }
+    observations
 }
 
 /// Which members have escaped: at some probe (a row of the members' offsets), farther from the
