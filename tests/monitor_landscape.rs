@@ -365,6 +365,48 @@ fn a_weather_stream_drives_the_true_wind_and_the_continuation() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let f: serde_json::Value = serde_json::from_slice(&std::fs::read(fc.join("forecast.json")).unwrap()).unwrap();
     assert_eq!(f["weather"]["true_wind_stream"][1][2], 180.0);
+    // a stream in minutes: no clock column
+    let head = |dir: &Path, f: &str| std::fs::read_to_string(dir.join(f)).unwrap().lines().next().unwrap().to_string();
+    assert!(!head(&shifted, "metrics.csv").contains("clock"));
+    // the same stream in clock times: every CSV ends with the rows' clock times, the GeoJSON
+    // perimeters carry them, the summary and the state the clock of t = 0
+    let clocked = tmp.path().join("clock.csv");
+    std::fs::write(&clocked, "time,wind_20ft_m_per_s,wind_from_deg\n2026-07-14T13:00,6,270\n2026-07-14T13:10,8,180\n")
+        .unwrap();
+    let with_clock = tmp.path().join("with-clock");
+    let mut flags: Vec<&str> = ens.to_vec();
+    flags.extend(["--weather", clocked.to_str().unwrap()]);
+    let o = run(&with_clock, "2", &flags);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in ["metrics.csv", "perimeters.csv", "uavs.csv"] {
+        let text = std::fs::read_to_string(with_clock.join(f)).unwrap();
+        let mut lines = text.lines();
+        assert!(lines.next().unwrap().ends_with(",clock"), "{f}");
+        for line in lines {
+            let t: f64 = line.split(',').next().unwrap().parse().unwrap();
+            let clock = line.rsplit(',').next().unwrap();
+            let s = (t * 60.0).round() as u32;
+            let (h, m, sec) = (13 + s / 3600, (s / 60) % 60, s % 60);
+            let want = match sec {
+                0 => format!("2026-07-14T{h:02}:{m:02}"),
+                _ => format!("2026-07-14T{h:02}:{m:02}:{sec:02}"),
+            };
+            assert_eq!(clock, want, "{f}: {line}");
+        }
+    }
+    // the values before the clock column are the minutes-stream run's
+    let strip = |dir: &Path| -> String {
+        let text = std::fs::read_to_string(dir.join("perimeters.csv")).unwrap();
+        text.lines().map(|l| l.rsplit_once(',').map_or(l, |(a, _)| a)).collect::<Vec<_>>().join("\n")
+    };
+    let plain = std::fs::read_to_string(shifted.join("perimeters.csv")).unwrap();
+    assert_eq!(strip(&with_clock), plain.lines().collect::<Vec<_>>().join("\n"));
+    let s = summary(&with_clock);
+    assert_eq!(s["landscape"]["clock_start"], "2026-07-14T13:00");
+    let gj: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(with_clock.join("perimeters.geojson")).unwrap()).unwrap();
+    let last = gj["features"].as_array().unwrap().last().unwrap();
+    assert_eq!(last["properties"]["clock"], "2026-07-14T13:30", "{last}");
     // a wind flag beside the stream
     let o = run(&tmp.path().join("x"), "2", &["--weather", stream.to_str().unwrap(), "--wind-from-deg", "90"]);
     assert_eq!(o.status.code(), Some(2));

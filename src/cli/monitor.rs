@@ -369,6 +369,9 @@ fn landscape_json(l: &firefront::mission::landscape::LandscapeSetup, cfg: &Monit
         "true_wind_from_deg": l.wind_from_deg,
         // the true wind's base over time when a weather stream gave it: [start min, m/s, FROM °]
         "true_wind_stream": l.wind_stream.iter().map(|&(t, s, d)| [t, s, d]).collect::<Vec<_>>(),
+        // the stream's clock time of t = 0 when it has clock times (the CSVs then end with a
+        // `clock` column)
+        "clock_start": l.clock_start,
         // the gridded winds' list (absolute path) when they gave the truth's base wind
         "true_wind_grids": l.wind_grids.as_ref().map(|(p, _)| p.clone()),
         "waf": l.options.waf,
@@ -419,9 +422,15 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
             l.land.crs.as_ref().map(|c| Box::new(move |p| geojson::lon_lat(c, p)) as Box<dyn Fn(Point) -> [f64; 2]>)
         }
     };
-    put("metrics.csv", metrics_csv(d).as_bytes())?;
-    put("perimeters.csv", perimeters::perimeters_csv(&d.snapshots).as_bytes())?;
-    put("uavs.csv", uavs_csv(d).as_bytes())?;
+    // a landscape run whose weather stream has clock times: each row's clock time too
+    let clock = cfg.landscape.as_ref().filter(|l| l.clock_start.is_some());
+    let clocked = |csv: String| match clock {
+        Some(l) => firefront::output::append_clock_column(&csv, |t| l.clock_at(t)),
+        None => csv,
+    };
+    put("metrics.csv", clocked(metrics_csv(d)).as_bytes())?;
+    put("perimeters.csv", clocked(perimeters::perimeters_csv(&d.snapshots)).as_bytes())?;
+    put("uavs.csv", clocked(uavs_csv(d)).as_bytes())?;
 
     let o = &d.outcome;
     let mut summary = json!({
@@ -475,7 +484,11 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
                 .snapshots
                 .iter()
                 .map(|snap| {
-                    geojson::polygon_feature_with(ll, &snap.ring, json!({ "t_min": snap.t_min, "role": snap.role }))
+                    let mut props = json!({ "t_min": snap.t_min, "role": snap.role });
+                    if let Some(l) = clock {
+                        props["clock"] = json!(l.clock_at(snap.t_min));
+                    }
+                    geojson::polygon_feature_with(ll, &snap.ring, props)
                 })
                 .collect();
             put("perimeters.geojson", to_json(&geojson::collection(perims)).as_bytes())?;

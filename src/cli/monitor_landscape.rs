@@ -181,7 +181,7 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
         Some(path) => Some(firefront::weather::gridded::read_wind_grids(path, None)?),
     };
     // the reach is sized for the strongest wind the truth will have
-    let strongest_m_s = stream.as_ref().map_or(w.wind_m_s, |s| s.iter().map(|p| p.1).fold(0.0, f64::max));
+    let strongest_m_s = stream.as_ref().map_or(w.wind_m_s, |s| s.0.iter().map(|p| p.1).fold(0.0, f64::max));
     let strongest_m_s = grids.as_ref().map_or(strongest_m_s, |g| {
         g.periods
             .iter()
@@ -243,7 +243,8 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
         LandscapeSetup::new(land, options, w.moisture, moisture_log_std, w.wind_m_s, w.from_deg, reach, variability)
             .with_moisture_by_model(w.moisture_by_model.clone())
             .with_moisture_forecast_factor(dead, live)
-            .with_wind_stream(stream.unwrap_or_default());
+            .with_wind_stream(stream.as_ref().map(|s| s.0.clone()).unwrap_or_default())
+            .with_clock_start(stream.and_then(|s| s.1));
     if let (Some(path), Some(g)) = (&a.wind_grids, grids) {
         let shown = std::fs::canonicalize(path).unwrap_or_else(|_| path.clone()).display().to_string();
         setup = setup.with_wind_grids(shown, g);
@@ -260,7 +261,10 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
 /// The periods of a weather stream as the loop's true wind: (start min, 20-ft speed m/s, FROM
 /// degrees), all of them (a forecast from the run's end continues into the later ones).
 /// Moistures in the stream are not used (the loop's are `--fuel-moisture`): said in `notices`.
-fn wind_stream(path: &std::path::Path, notices: &mut Vec<String>) -> Result<Vec<(f64, f64, f64)>> {
+/// Also the stream's clock time of t = 0, when it has clock times.
+type WindStream = (Vec<(f64, f64, f64)>, Option<String>);
+
+fn wind_stream(path: &std::path::Path, notices: &mut Vec<String>) -> Result<WindStream> {
     let w = firefront::weather::read_weather(path, None)?;
     notices.extend(w.notices.iter().cloned());
     if w.periods.iter().any(|p| p.moisture.is_some()) {
@@ -285,7 +289,7 @@ fn wind_stream(path: &std::path::Path, notices: &mut Vec<String>) -> Result<Vec<
     if out.is_empty() {
         return Err(Error::Invalid { path: path.display().to_string(), problems: vec!["no weather period".into()] });
     }
-    Ok(out)
+    Ok((out, w.clock_start))
 }
 
 /// `--moisture-forecast-factor DEAD,LIVE`, checked (default 1,1).

@@ -94,6 +94,9 @@ pub struct LandscapeSetup {
     /// degrees), each holding until the next. Empty: `wind_m_per_s` from `wind_from_deg`
     /// throughout.
     pub wind_stream: Vec<(f64, f64, f64)>,
+    /// The clock time of t = 0 (ISO 8601) when the weather stream has clock times: the loop's
+    /// outputs then carry the clock time beside the minutes.
+    pub clock_start: Option<String>,
     /// Winds on grids (WindNinja, `--wind-grids`): where a period's grids cover a point (not
     /// NODATA), the true wind's base there, in place of the stream's or the steady wind; with
     /// the list's absolute path (what a continuation rereads). The variability rides on it.
@@ -127,6 +130,7 @@ impl LandscapeSetup {
             variability,
             moisture_forecast_factor: (1.0, 1.0),
             wind_stream: Vec::new(),
+            clock_start: None,
             wind_grids: None,
             weather: Weather::constant(wind_m_per_s, wind_from_deg),
             table: MoistureTable::uniform(moisture),
@@ -167,6 +171,17 @@ impl LandscapeSetup {
         }
         self.wind_stream = periods;
         self
+    }
+
+    /// The same run with the clock time of t = 0 (see [`LandscapeSetup::clock_start`]).
+    pub fn with_clock_start(mut self, clock_start: Option<String>) -> Self {
+        self.clock_start = clock_start;
+        self
+    }
+
+    /// The clock time `t_min` minutes after ignition, when the run has a clock.
+    pub fn clock_at(&self, t_min: f64) -> Option<String> {
+        crate::weather::clock::clock_after(self.clock_start.as_deref()?, t_min)
     }
 
     /// The same run with the true wind's base from grids where they cover the landscape (see

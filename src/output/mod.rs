@@ -60,8 +60,35 @@ pub fn fmt_f64(v: f64) -> String {
     }
 }
 
+/// A CSV text whose first column is `t_min` with a `clock` column appended: the clock time of
+/// each row's `t_min` (empty where there is none, and in rows whose first field is not a
+/// number).
+pub fn append_clock_column(csv: &str, clock: impl Fn(f64) -> Option<String>) -> String {
+    let mut out = String::with_capacity(csv.len() + csv.len() / 4);
+    for (i, line) in csv.lines().enumerate() {
+        out.push_str(line);
+        out.push(',');
+        if i == 0 {
+            out.push_str("clock");
+        } else if let Some(c) = line.split(',').next().and_then(|t| t.parse::<f64>().ok()).and_then(&clock) {
+            out.push_str(&c);
+        }
+        out.push('\n');
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_clock_column_follows_each_rows_minutes() {
+        let csv = "t_min,x\n0.0,1\n90,2\nnot a number,3\n";
+        let out = super::append_clock_column(csv, |t| crate::weather::clock::clock_after("2026-07-14T13:00", t));
+        assert_eq!(out, "t_min,x,clock\n0.0,1,2026-07-14T13:00\n90,2,2026-07-14T14:30\nnot a number,3,\n");
+        // no clock: the column is there, empty
+        assert_eq!(super::append_clock_column("t_min\n5\n", |_| None), "t_min,clock\n5,\n");
+    }
+
     use super::*;
 
     #[test]

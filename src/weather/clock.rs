@@ -149,6 +149,13 @@ pub fn parse_iso8601(s: &str) -> Result<ClockTime, String> {
     Ok(ClockTime { wall_min, offset_min })
 }
 
+/// The clock time `t_min` minutes after `start` (ISO 8601), on the start's UTC offset; None
+/// when `start` does not parse.
+pub fn clock_after(start: &str, t_min: f64) -> Option<String> {
+    let start = parse_iso8601(start).ok()?;
+    Some(format_iso8601(&start.plus_min(t_min)))
+}
+
 /// Write a clock time as ISO 8601: `YYYY-MM-DDThh:mm`, `:ss` when the seconds are not zero, and
 /// the offset when it has one (`Z` for UTC).
 pub fn format_iso8601(t: &ClockTime) -> String {

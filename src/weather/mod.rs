@@ -58,8 +58,7 @@ impl Weather {
     /// The clock time `t_min` minutes after the start, ISO 8601 on the start's UTC offset
     /// (`None` without a clock start).
     pub fn clock_at(&self, t_min: f64) -> Option<String> {
-        let start = clock::parse_iso8601(self.clock_start.as_deref()?).ok()?;
-        Some(clock::format_iso8601(&start.plus_min(t_min)))
+        clock::clock_after(self.clock_start.as_deref()?, t_min)
     }
 
     /// Index of the period in force at `t_min` (the last one that has started; the first before
