@@ -170,6 +170,22 @@ fn read_observations(path: &Path, s: &Scenario) -> Result<Vec<TimedObservation>>
     })
 }
 
+/// The parameters of `members` members that `--observe` assimilates into fit the memory budget:
+/// the state vectors (the globals, three channels per lattice node, `extra` more per member) with
+/// the filter's augmented copies (one offset per probe).
+pub(super) fn check_observe_members(members: usize, prior: &ParameterPrior, domain_m: f64, extra: usize) -> Result<()> {
+    let layout = firefront::assimilation::parameters::LatticeLayout::covering(domain_m, prior.lattice_m);
+    let dims = firefront::assimilation::parameters::FIRST_NODE
+        + 3 * layout.nodes()
+        + extra
+        + firefront::limits::MAX_OBSERVATION_PROBES;
+    firefront::budget::check(
+        "--members",
+        &format!("the parameters of {members} members to assimilate --observe into"),
+        members as f64 * dims as f64 * 16.0,
+    )
+}
+
 /// Longest start time and horizon accepted, min (a week).
 const MAX_MIN: f64 = firefront::ensemble::from_monitor::MAX_T_MIN;
 
@@ -568,14 +584,7 @@ pub fn run(a: ForecastArgs) -> Result<()> {
         (None, true) => {
             let prior = ParameterPrior::default();
             let members = a.members.max(2);
-            let layout = firefront::assimilation::parameters::LatticeLayout::covering(s.domain.size_m, prior.lattice_m);
-            firefront::budget::check(
-                "--members",
-                &format!("the parameters of {members} members to assimilate --observe into"),
-                members as f64
-                    * (3.0 + 2.0 * layout.nodes() as f64 + firefront::limits::MAX_OBSERVATION_PROBES as f64)
-                    * 16.0,
-            )?;
+            check_observe_members(members, &prior, s.domain.size_m, 0)?;
             eprintln!(
                 "forecast: --observe: {members} members drawn from the assimilation's parameter prior (R, wind speed and \
                  direction offsets, local R and direction fields); the perturbation flags are not used"

@@ -570,14 +570,8 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         None => None,
         Some(_) => {
             let members = a.members.max(2);
-            let layout = firefront::assimilation::parameters::LatticeLayout::covering(domain_m, prior.lattice_m);
-            firefront::budget::check(
-                "--members",
-                &format!("the parameters of {members} members to assimilate --observe into"),
-                members as f64
-                    * (3.0 + 3.0 * layout.nodes() as f64 + 2.0 + firefront::limits::MAX_OBSERVATION_PROBES as f64)
-                    * 16.0,
-            )?;
+            // the two moisture factors ride along
+            super::forecast::check_observe_members(members, &prior, domain_m, 2)?;
             eprintln!(
                 "forecast: --observe: {members} members drawn from the assimilation's landscape prior (wind speed and \
                  direction offsets, local wind fields, and moisture factors of --moisture-log-std {moisture_log_std}); \
