@@ -563,3 +563,58 @@ fn gridded_winds_drive_the_truth_and_its_continuation() {
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("--wind-grids"), "{err}");
 }
+
+/// `forecast --from-monitor` of a landscape run with `--observe`: the loop's true perimeter at
+/// 40 min (from a longer run of the same loop, whose truth the continuation carries on) is
+/// assimilated. Fresh members from the SWS perimeter (`--start sws`) learn from it and come
+/// far closer to the truth; the assimilated ensemble takes it too and stays as good.
+#[test]
+fn a_landscape_continuation_assimilates_an_observed_perimeter() {
+    let tmp = tempfile::tempdir().unwrap();
+    let monitor = |dir: &Path, minutes: &str| {
+        let o = command()
+            .args(["monitor", "--landscape", "demo", "--minutes", minutes, "--uavs", "2", "--seed", "5"])
+            .args(["--estimator", "ensemble", "--members", "32", "--backend", "cpu", "--out"])
+            .arg(dir)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    let (short, long) = (tmp.path().join("m30"), tmp.path().join("m60"));
+    monitor(&short, "30");
+    monitor(&long, "60");
+    let gj: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(long.join("perimeters.geojson")).unwrap()).unwrap();
+    let f = gj["features"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|f| f["properties"]["role"] == "true" && f["properties"]["t_min"] == 40.0)
+        .expect("the true perimeter at 40 min")
+        .clone();
+    let obs = tmp.path().join("obs.geojson");
+    std::fs::write(&obs, serde_json::json!({ "type": "FeatureCollection", "features": [f] }).to_string()).unwrap();
+    let forecast = |name: &str, start: &str, observe: bool| {
+        let out = tmp.path().join(name);
+        let mut c = command();
+        c.args(["forecast", "--from-monitor"]).arg(&short);
+        c.args(["--start", start, "--horizon-min", "30", "--members", "32", "--backend", "cpu", "--out"]).arg(&out);
+        if observe {
+            c.arg("--observe").arg(&obs);
+        }
+        let o = c.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let j: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("forecast.json")).unwrap()).unwrap();
+        (j, String::from_utf8_lossy(&o.stdout).to_string())
+    };
+    let crps = |j: &serde_json::Value| j["skill"]["crps_arrival_min"].as_f64().unwrap();
+    let (plain, _) = forecast("sws", "sws", false);
+    let (seen, stdout) = forecast("sws-obs", "sws", true);
+    assert!(stdout.contains("observed perimeter at t = 40 min"), "{stdout}");
+    assert!(seen["observations"]["analyses"][0]["probes"].as_u64().unwrap() >= 5, "{}", seen["observations"]);
+    assert!(crps(&seen) < 0.6 * crps(&plain), "CRPS {} with the observation, {} without", crps(&seen), crps(&plain));
+    let (ens, _) = forecast("ens", "ensemble", false);
+    let (ens_seen, _) = forecast("ens-obs", "ensemble", true);
+    assert_eq!(ens_seen["weather"]["start"], "ensemble");
+    assert!(crps(&ens_seen) < 1.2 * crps(&ens) + 0.1, "{} vs {}", crps(&ens_seen), crps(&ens));
+}

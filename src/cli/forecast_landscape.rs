@@ -256,13 +256,13 @@ pub fn open_for_kernel(spec: &str, notices: &mut Vec<String>) -> Result<Landscap
 }
 
 /// The observations of `--observe FILE` (WGS84) in the forecast's frame (the landscape's CRS
-/// less `frame`), those within the forecast's window [0, horizon) min; the others are named on
-/// stderr.
+/// less `frame`), those within the forecast's window [start, end) min since ignition; the others
+/// are named on stderr.
 fn read_observations_on_landscape(
     path: &Path,
     land: &Landscape,
     frame: Point,
-    horizon_min: f64,
+    (start_min, end_min): (f64, f64),
 ) -> Result<Vec<TimedObservation>> {
     let file = path.display();
     let Some(crs) = &land.crs else {
@@ -282,13 +282,14 @@ fn read_observations_on_landscape(
         eprintln!("notice: --observe {file}: {n}");
     }
     let (inside, outside): (Vec<_>, Vec<_>) =
-        observations.into_iter().partition(|o| o.t_min >= 0.0 && o.t_min < horizon_min);
+        observations.into_iter().partition(|o| o.t_min >= start_min && o.t_min < end_min);
     for o in &outside {
         eprintln!(
-            "notice: --observe: features[{}] at t = {} min lies outside the forecast ([0, {}) min); not assimilated",
+            "notice: --observe: features[{}] at t = {} min lies outside the forecast ([{}, {}) min); not assimilated",
             o.feature,
             firefront::limits::fmt(o.t_min),
-            firefront::limits::fmt(horizon_min)
+            firefront::limits::fmt(start_min),
+            firefront::limits::fmt(end_min)
         );
     }
     Ok(inside)
@@ -543,7 +544,7 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
     let observations = match &a.observe {
         Some(path) => {
             check_memories(a)?;
-            read_observations_on_landscape(path, &land, frame, a.horizon_min)?
+            read_observations_on_landscape(path, &land, frame, (0.0, a.horizon_min))?
         }
         None => Vec::new(),
     };
@@ -668,6 +669,16 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         t.upload_s + t.download_s,
         t.topology_s
     );
+    print_analyses(&r);
+    println!(
+        "wrote {}/burn_probability.asc, .png, arrival_p{{10,50,90}}_min.asc, perimeters_probability.csv/.geojson, forecast.json",
+        out.display()
+    );
+    Ok(())
+}
+
+/// One line per observation assimilated (`--observe`).
+fn print_analyses(r: &ForecastResult) {
     for o in &r.analyses {
         let [dead, live] = o.mean_moisture_factors.unwrap_or([f64::NAN; 2]);
         println!(
@@ -681,11 +692,6 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
             o.mean_wind_dir_add_deg
         );
     }
-    println!(
-        "wrote {}/burn_probability.asc, .png, arrival_p{{10,50,90}}_min.asc, perimeters_probability.csv/.geojson, forecast.json",
-        out.display()
-    );
-    Ok(())
 }
 
 /// The forecast's files, as `forecast` writes them, shifted from the forecast's frame to the
@@ -846,7 +852,6 @@ pub fn run_from_monitor(
     let refused = [
         (a.scenario.is_some(), "--scenario"),
         (a.fields.is_some(), "--fields"),
-        (a.observe.is_some(), "--observe"),
         (a.assets.is_some(), "--assets"),
         (a.seed.is_some(), "--seed"),
     ];
@@ -963,6 +968,33 @@ pub fn run_from_monitor(
         moisture: setup.forecast_moisture_table(),
         moisture_log_std: l.moisture_log_std,
     };
+    // --observe: the observations of the forecast's window; members that can learn from them
+    // (the assimilated ensemble, or fresh ones drawn from the loop's landscape prior)
+    let observations = match &a.observe {
+        Some(path) => read_observations_on_landscape(path, &setup.land, lf.frame_origin(), (m.t_min, end_min))?,
+        None => Vec::new(),
+    };
+    let prior = ParameterPrior::default().on_landscape();
+    let from_loop = ensemble.is_some();
+    let ensemble = match (ensemble, &a.observe) {
+        (None, Some(_)) => {
+            let seed = s.seed;
+            super::forecast::check_observe_members(members, &prior, domain_m, 2)?;
+            eprintln!(
+                "forecast: --observe: {members} fresh members drawn from the loop's landscape prior (wind speed and \
+                 direction offsets, local wind fields, moisture factors), to learn from the observations"
+            );
+            Some(firefront::ensemble::from_monitor::AssimilatedStart {
+                rings: vec![m.ring.clone(); members.max(2)],
+                parameters: MemberParameters::draw(&prior, domain_m, seed, members.max(2)),
+                prior,
+                moisture_factors: Some((0..members.max(2) as u64).map(|k| lf.moisture_factors(seed, k)).collect()),
+            })
+        }
+        (e, _) => e,
+    };
+    let members = ensemble.as_ref().map_or(members, |e| e.rings.len());
+    let cell = setup.land.grid.cell_m;
     let cfg = ForecastConfig {
         start_ring: m.ring,
         start_t_min: m.t_min,
@@ -982,10 +1014,10 @@ pub fn run_from_monitor(
         assimilated: ensemble,
         memory: ParameterMemory { ros_min: a.ros_memory_min, wind_min: a.wind_memory_min },
         assets: Vec::new(),
-        observations: Vec::new(),
-        observe: Default::default(),
+        observations,
+        observe: ObserveSettings::on_landscape(cell),
     };
-    if cfg.assimilated.is_some() {
+    if from_loop {
         eprintln!(
             "forecast: continuing the assimilated ensemble of {} on landscape {} ({members} members at {} min; memory \
              of the wind offsets {}, of the R factors {})",
@@ -995,7 +1027,7 @@ pub fn run_from_monitor(
             super::forecast::memory_text(a.wind_memory_min),
             super::forecast::memory_text(a.ros_memory_min)
         );
-    } else {
+    } else if a.observe.is_none() {
         eprintln!(
             "forecast: {members} fresh members from the SWS perimeter of {} at {} min on landscape {} (the loop's \
              moisture forecast and wind, perturbed as `forecast --landscape` perturbs them)",
@@ -1023,12 +1055,19 @@ pub fn run_from_monitor(
         "fuel_moisture_pct": l.moisture_pct,
         "fuel_moisture_pct_by_model": moisture_by_model_json(&l.moisture_by_model),
         "moisture_log_std": l.moisture_log_std,
-        "start": if cfg.assimilated.is_some() { "ensemble" } else { "sws" },
+        "start": if from_loop { "ensemble" } else { "sws" },
         "start_t_min": m.t_min,
         "crown_fire": crown_json(&lf.options),
         "parameter_memory_min": cfg.memory,
     });
-    write_outputs(staged.dir(), &setup.land, &cfg, &r, lf.frame_origin(), &lf.options, weather, None)?;
+    let observations = a.observe.as_ref().map(|p| {
+        json!({
+            "file": p.display().to_string(),
+            "settings": cfg.observe,
+            "analyses": r.analyses,
+        })
+    });
+    write_outputs(staged.dir(), &setup.land, &cfg, &r, lf.frame_origin(), &lf.options, weather, observations)?;
     staged.commit()?;
     println!(
         "forecast from {} on landscape {}: {members} members, {} to {} min on {} in {:.2} s",
@@ -1045,5 +1084,6 @@ pub fn run_from_monitor(
             sk.brier, sk.brier_reference, sk.sorensen_p50, sk.crps_arrival_min
         );
     }
+    print_analyses(&r);
     Ok(())
 }
