@@ -246,6 +246,8 @@ fn ensemble_flags_are_checked() {
         (vec!["--min-spread", "1.5"], "--min-spread"),
         (vec!["--escape-sigmas", "inf"], "--escape-sigmas"),
         (vec!["--escape-floor-m", "-3"], "--escape-floor-m"),
+        (vec!["--front-update-localisation-m", "nan"], "--front-update-localisation-m"),
+        (vec!["--front-update-localisation-m", "2e5"], "--front-update-localisation-m"),
         (vec!["--members", "65536", "--max-memory", "64M"], "--members"),
     ] {
         let mut c = command();

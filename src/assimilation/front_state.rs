@@ -30,27 +30,18 @@ use crate::geometry::SegmentIndex;
 use crate::math::{Point, Vector};
 use rayon::prelude::*;
 
-/// What one update did.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct FrontStateUpdate {
-    /// Observations assimilated.
-    pub observations: usize,
-    /// RMS over members and reference vertices of the change of d, m.
-    pub rms_move_m: f64,
-}
-
 /// Update every member's front (`rings`, absolute m, CCW) from the seen fronts `seen` (one
 /// observation each: the members' offsets there, value 0, error σ), localised by Gaspari–Cohn
 /// of half-width `localisation_m` around each observation; no vertex moves more than
 /// `max_move_m`. Rings left degenerate by the move (fewer than 3 vertices after clipping) keep
-/// their old shape.
+/// their old shape. Returns how many observations were assimilated.
 pub fn update_fronts_along_normals(
     reference: &[Point],
     rings: &mut [Vec<Point>],
     seen: &[FrontObservation],
     localisation_m: f64,
     max_move_m: f64,
-) -> FrontStateUpdate {
+) -> usize {
     let n = rings.len();
     let j_count = reference.len();
     let used: Vec<&FrontObservation> = seen
@@ -58,7 +49,7 @@ pub fn update_fronts_along_normals(
         .filter(|o| o.offsets_m.len() == n && o.offsets_m.iter().all(|v| v.is_finite()) && o.error_m > 0.0)
         .collect();
     if n < 2 || j_count < 3 || used.is_empty() || !(max_move_m > 0.0) {
-        return FrontStateUpdate::default();
+        return 0;
     }
     let offsets = {
         let fronts = IndexedFronts::new(rings.iter().map(Vec::as_slice).collect());
@@ -97,8 +88,6 @@ pub fn update_fronts_along_normals(
                 .collect()
         })
         .collect();
-    let moved2: f64 = delta.iter().flatten().map(|d| d * d).sum();
-    let rms_move_m = (moved2 / (n * j_count) as f64).sqrt();
     let normals: Vec<Vector> = (0..j_count).map(|j| vertex_normal(reference, j)).collect();
     let index = SegmentIndex::from_ring(reference);
     rings.par_iter_mut().zip(&delta).for_each(|(ring, dm)| {
@@ -129,7 +118,7 @@ pub fn update_fronts_along_normals(
             *ring = r;
         }
     });
-    FrontStateUpdate { observations, rms_move_m }
+    observations
 }
 
 #[cfg(test)]
@@ -152,7 +141,7 @@ mod tests {
         let before_west: Vec<f64> =
             rings.iter().map(|r| -r.iter().map(|p| p.x).fold(f64::INFINITY, f64::min)).collect();
         let u = update_fronts_along_normals(&reference, &mut rings, std::slice::from_ref(&seen), 10_000.0, 500.0);
-        assert_eq!(u.observations, 1);
+        assert_eq!(u, 1);
         let west: Vec<f64> = rings.iter().map(|r| -r.iter().map(|p| p.x).fold(f64::INFINITY, f64::min)).collect();
         let sd = |v: &[f64]| {
             let mu = v.iter().sum::<f64>() / v.len() as f64;

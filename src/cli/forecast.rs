@@ -186,6 +186,27 @@ pub(super) fn check_observe_members(members: usize, prior: &ParameterPrior, doma
     )
 }
 
+/// The observations within a forecast's window [start, end) min since ignition (one at the
+/// horizon could change nothing); the others are named on stderr and dropped.
+pub(super) fn observations_in_window(
+    observations: Vec<TimedObservation>,
+    start_min: f64,
+    end_min: f64,
+) -> Vec<TimedObservation> {
+    let (inside, outside): (Vec<_>, Vec<_>) =
+        observations.into_iter().partition(|o| o.t_min >= start_min && o.t_min < end_min);
+    for o in &outside {
+        eprintln!(
+            "notice: --observe: features[{}] at t = {} min lies outside the forecast ([{}, {}) min); not assimilated",
+            o.feature,
+            firefront::limits::fmt(o.t_min),
+            firefront::limits::fmt(start_min),
+            firefront::limits::fmt(end_min)
+        );
+    }
+    inside
+}
+
 /// Longest start time and horizon accepted, min (a week).
 const MAX_MIN: f64 = firefront::ensemble::from_monitor::MAX_T_MIN;
 
@@ -564,19 +585,7 @@ pub fn run(a: ForecastArgs) -> Result<()> {
         }
         (false, _) => fields_for(&s, &truth_inputs, &fields_name, end_min)?,
     };
-    // observations within the forecast's window (one at the horizon could change nothing); the
-    // rest cannot be assimilated
-    let (observations, outside): (Vec<_>, Vec<_>) =
-        observations.into_iter().partition(|o| o.t_min >= start.t_min && o.t_min < end_min);
-    for o in &outside {
-        eprintln!(
-            "notice: --observe: features[{}] at t = {} min lies outside the forecast ([{}, {}) min); not assimilated",
-            o.feature,
-            firefront::limits::fmt(o.t_min),
-            firefront::limits::fmt(start.t_min),
-            firefront::limits::fmt(end_min)
-        );
-    }
+    let observations = observations_in_window(observations, start.t_min, end_min);
     // a fire no UAV flew: learnable members drawn from the assimilation's prior
     let assimilated = match (&start.assimilated, a.observe.is_some()) {
         (Some(e), _) => Some(e.clone()),

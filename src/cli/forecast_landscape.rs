@@ -281,18 +281,27 @@ fn read_observations_on_landscape(
     for n in notices {
         eprintln!("notice: --observe {file}: {n}");
     }
-    let (inside, outside): (Vec<_>, Vec<_>) =
-        observations.into_iter().partition(|o| o.t_min >= start_min && o.t_min < end_min);
-    for o in &outside {
-        eprintln!(
-            "notice: --observe: features[{}] at t = {} min lies outside the forecast ([{}, {}) min); not assimilated",
-            o.feature,
-            firefront::limits::fmt(o.t_min),
-            firefront::limits::fmt(start_min),
-            firefront::limits::fmt(end_min)
-        );
-    }
-    Ok(inside)
+    Ok(super::forecast::observations_in_window(observations, start_min, end_min))
+}
+
+/// Members that `--observe` can teach, all at `ring`: their parameters drawn from `prior` and
+/// their moisture factors as the forecast draws them (from `seed`), within the memory budget.
+fn learnable_start(
+    ring: &[Point],
+    members: usize,
+    prior: &ParameterPrior,
+    domain_m: f64,
+    seed: u64,
+    lf: &LandscapeForecast,
+) -> Result<firefront::ensemble::from_monitor::AssimilatedStart> {
+    // the two moisture factors ride along with the parameters
+    super::forecast::check_observe_members(members, prior, domain_m, 2)?;
+    Ok(firefront::ensemble::from_monitor::AssimilatedStart {
+        rings: vec![ring.to_vec(); members],
+        parameters: MemberParameters::draw(prior, domain_m, seed, members),
+        prior: *prior,
+        moisture_factors: Some((0..members as u64).map(|m| lf.moisture_factors(seed, m)).collect()),
+    })
 }
 
 /// The horizon, cells and snapshot interval of a forecast on a landscape.
@@ -571,19 +580,13 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         None => None,
         Some(_) => {
             let members = a.members.max(2);
-            // the two moisture factors ride along
-            super::forecast::check_observe_members(members, &prior, domain_m, 2)?;
+            let start = learnable_start(&start_ring, members, &prior, domain_m, seed, &lf)?;
             eprintln!(
                 "forecast: --observe: {members} members drawn from the assimilation's landscape prior (wind speed and \
                  direction offsets, local wind fields, and moisture factors of --moisture-log-std {moisture_log_std}); \
                  --wind-speed-std and --wind-dir-std-deg are not used"
             );
-            Some(firefront::ensemble::from_monitor::AssimilatedStart {
-                rings: vec![start_ring.clone(); members],
-                parameters: MemberParameters::draw(&prior, domain_m, seed, members),
-                prior,
-                moisture_factors: Some((0..members as u64).map(|m| lf.moisture_factors(seed, m)).collect()),
-            })
+            Some(start)
         }
     };
     let cfg = ForecastConfig {
@@ -978,18 +981,13 @@ pub fn run_from_monitor(
     let from_loop = ensemble.is_some();
     let ensemble = match (ensemble, &a.observe) {
         (None, Some(_)) => {
-            let seed = s.seed;
-            super::forecast::check_observe_members(members, &prior, domain_m, 2)?;
+            let start = learnable_start(&m.ring, members.max(2), &prior, domain_m, s.seed, &lf)?;
             eprintln!(
-                "forecast: --observe: {members} fresh members drawn from the loop's landscape prior (wind speed and \
-                 direction offsets, local wind fields, moisture factors), to learn from the observations"
+                "forecast: --observe: {} fresh members drawn from the loop's landscape prior (wind speed and \
+                 direction offsets, local wind fields, moisture factors), to learn from the observations",
+                start.rings.len()
             );
-            Some(firefront::ensemble::from_monitor::AssimilatedStart {
-                rings: vec![m.ring.clone(); members.max(2)],
-                parameters: MemberParameters::draw(&prior, domain_m, seed, members.max(2)),
-                prior,
-                moisture_factors: Some((0..members.max(2) as u64).map(|k| lf.moisture_factors(seed, k)).collect()),
-            })
+            Some(start)
         }
         (e, _) => e,
     };

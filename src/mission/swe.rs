@@ -639,7 +639,7 @@ impl Swe {
             l,
             self.cfg.front_state_max_move_m,
         );
-        if u.observations > 0 {
+        if u > 0 {
             let o = self.ens.origin;
             for (local, r) in self.ens.rings.iter_mut().zip(&rings) {
                 local.clear();
