@@ -1,8 +1,9 @@
 //! The members' fronts as part of the ensemble's state: what a FOV shows of the true front
 //! corrects each member's front beyond the FOV too, through the members' own covariance between
 //! where their fronts lie there and where they lie at the seen point — the localised ensemble
-//! update of front markers along the normals of a reference ring (the front-marker EnKF of
-//! Rochoux et al. 2014, with the normals of one common ring as the markers).
+//! update of front markers along the normals of a reference ring (in the spirit of the
+//! front-marker ensemble Kalman filters of Rochoux et al. 2014–15, here with the normals of one
+//! common ring as the markers).
 //!
 //! Why: a member's front is the record of its whole history. A member that spread 20 % too fast
 //! in the first minutes, before any UAV looked, lies too far out all round the fire; the
