@@ -127,6 +127,52 @@ pub fn assimilate(states: &mut [Vec<f64>], predicted: &[f64], obs: &Observation,
     Some(innovation)
 }
 
+/// A measurement that disagrees with the members far beyond their spread says the quantity
+/// itself has changed (a wind shift), not that the members were a little off: the filter would
+/// take tens of analyses to walk a collapsed ensemble over to it. When the innovation exceeds
+/// `sigmas` standard deviations of its expected size (√(var of the prediction + error var)),
+/// every member's `component` moves by the innovation and its spread is reopened to at least
+/// `min_sd`; `predicted` is updated with it (it must be `component` plus terms that do not
+/// depend on it). The update that follows then settles on the measurement. Returns the shift,
+/// or `None` when there was none (also with `sigmas` 0 or a non-finite value).
+pub fn recentre_on_shift(
+    states: &mut [Vec<f64>],
+    predicted: &mut [f64],
+    obs: &Observation,
+    component: usize,
+    min_sd: f64,
+    sigmas: f64,
+) -> Option<f64> {
+    let n = states.len();
+    if !(sigmas > 0.0) || n < 2 || predicted.len() != n || !obs.value.is_finite() || !(obs.error_var > 0.0) {
+        return None;
+    }
+    if states.iter().any(|s| s.len() <= component) || predicted.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let nf = n as f64;
+    let h: Vec<f64> = if obs.angular {
+        predicted.iter().map(|&p| predicted[0] + wrap_angle(p - predicted[0])).collect()
+    } else {
+        predicted.to_vec()
+    };
+    let h_mean = h.iter().sum::<f64>() / nf;
+    let var_h = h.iter().map(|v| (v - h_mean).powi(2)).sum::<f64>() / (nf - 1.0);
+    let d = if obs.angular { wrap_angle(obs.value - h_mean) } else { obs.value - h_mean };
+    if !(d * d > sigmas * sigmas * (var_h + obs.error_var)) {
+        return None;
+    }
+    let mean = states.iter().map(|s| s[component]).sum::<f64>() / nf;
+    let sd = (states.iter().map(|s| (s[component] - mean).powi(2)).sum::<f64>() / (nf - 1.0)).sqrt();
+    let k = if sd > 0.0 && sd < min_sd { min_sd / sd } else { 1.0 };
+    for (s, p) in states.iter_mut().zip(predicted.iter_mut()) {
+        let anomaly = s[component] - mean;
+        s[component] = mean + d + k * anomaly;
+        *p += d + (k - 1.0) * anomaly;
+    }
+    Some(d)
+}
+
 /// Per-component sample mean and standard deviation.
 pub fn mean_and_sd(states: &[Vec<f64>]) -> (Vec<f64>, Vec<f64>) {
     let n = states.len();
@@ -306,5 +352,29 @@ mod tests {
         assert!(!scale_anomalies(&mut st, 1.0, &[], &[]));
         assert!(!scale_anomalies(&mut st, f64::NAN, &[], &[]));
         assert!(!scale_anomalies(&mut st, -2.0, &[], &[]));
+    }
+
+    #[test]
+    fn a_measurement_far_outside_the_spread_recentres_the_members() {
+        // 64 members at dθ ≈ 0.10 ± 0.01 rad, and a measurement of 1.0 (a wind shift)
+        let mut states: Vec<Vec<f64>> = (0..64).map(|m| vec![0.1 + 0.01 * ((m % 8) as f64 - 3.5) / 2.3, 5.0]).collect();
+        let mut predicted: Vec<f64> = states.iter().map(|s| s[0] + 0.2).collect();
+        let obs = Observation { value: 1.2, error_var: 0.01, angular: true };
+        let d = recentre_on_shift(&mut states, &mut predicted, &obs, 0, 0.26, 4.0).unwrap();
+        assert!((d - 0.9).abs() < 1e-9, "{d}");
+        let (mean, sd) = mean_and_sd(&states);
+        assert!((mean[0] - 1.0).abs() < 1e-9 && (sd[0] - 0.26).abs() < 1e-9, "{mean:?} {sd:?}");
+        assert_eq!(mean[1], 5.0, "the other components stay");
+        for (s, p) in states.iter().zip(&predicted) {
+            assert!((p - (s[0] + 0.2)).abs() < 1e-12, "the predictions follow the shift");
+        }
+        // now the measurement is inside the spread: no second shift
+        assert!(recentre_on_shift(&mut states, &mut predicted, &obs, 0, 0.26, 4.0).is_none());
+        // across ±π: a measurement just past π from members just under it is no shift
+        let mut states: Vec<Vec<f64>> = (0..8).map(|m| vec![3.1 + 0.001 * m as f64]).collect();
+        let mut predicted: Vec<f64> = states.iter().map(|s| s[0]).collect();
+        let near = Observation { value: -3.13, error_var: 0.0025, angular: true };
+        assert!(recentre_on_shift(&mut states, &mut predicted, &near, 0, 0.26, 4.0).is_none());
+        assert!(recentre_on_shift(&mut states, &mut predicted, &obs, 0, 0.26, 0.0).is_none(), "0: off");
     }
 }

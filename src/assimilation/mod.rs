@@ -12,7 +12,11 @@
 //! - [`front_update`]: the parameters from front positions (the members' covariance between
 //!   their fronts' offsets and their parameters), for `--observe` and the loop's FOVs;
 //! - [`front_offsets`]: the members' fronts measured along a reference ring's normals: the
-//!   calibration scores against the truth and the ensemble's median (P50) front.
+//!   calibration scores against the truth and the ensemble's median (P50) front;
+//! - [`front_state`]: the members' fronts beyond the FOVs, moved along the normals by what the
+//!   FOVs show (a localised update of front markers);
+//! - [`local_amplitude`]: how large the historical fields' local error is, from a variogram of
+//!   the measurements' innovations, so the lattice's spread on unseen ground can follow it.
 //!
 //! The assimilating estimator of the monitoring loop (SWE) is `mission::swe`.
 
@@ -20,6 +24,7 @@ pub mod ensrf;
 pub mod front_offsets;
 pub mod front_state;
 pub mod front_update;
+pub mod local_amplitude;
 pub mod memory;
 pub mod observed;
 pub mod parameters;

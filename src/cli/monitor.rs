@@ -98,6 +98,19 @@ pub struct MonitorArgs {
     /// inside them only). In [0, 100000].
     #[arg(long, default_value_t = SweConfig::default().front_state_localisation_m, allow_negative_numbers = true)]
     pub front_update_localisation_m: f64,
+    /// Learn how large the historical fields' local error is: pairs of the UAVs' measurements
+    /// (R, wind speed, wind direction, each less the historical) within this many minutes of
+    /// each other and 500 m or more apart give a variogram, and the local lattice's spread
+    /// follows the σ it fits (0.1–1.5 × the prior's). 0: off, the lattice keeps its prior
+    /// spread. In [0, 60].
+    #[arg(long, default_value_t = SweConfig::default().local_amplitude_window_min, allow_negative_numbers = true)]
+    pub local_amplitude_window_min: f64,
+    /// A UAV's measurement (R, wind speed or direction) this many σ from what the members
+    /// predict of it (their spread and its error together) is read as a change, a wind shift:
+    /// the members' global offset moves to it and its spread reopens to the prior's before
+    /// the update. 0: off. In [0, 100].
+    #[arg(long, default_value_t = SweConfig::default().shift_sigmas, allow_negative_numbers = true)]
+    pub shift_sigmas: f64,
     /// Output directory.
     #[arg(long, default_value = "out/monitor")]
     pub out: PathBuf,
@@ -148,6 +161,8 @@ fn ensemble_config(a: &MonitorArgs, dt_s: f64) -> Result<Option<SweConfig>> {
         ("--escape-floor-m", a.escape_floor_m, 1e4),
         ("--front-obs-error-m", front_obs_error_m, 1e4),
         ("--front-update-localisation-m", a.front_update_localisation_m, 1e5),
+        ("--local-amplitude-window-min", a.local_amplitude_window_min, 60.0),
+        ("--shift-sigmas", a.shift_sigmas, 100.0),
     ] {
         if !(v.is_finite() && (0.0..=hi).contains(&v)) {
             return Err(Error::usage(flag, format!("must be between 0 and {hi} (got {v})")));
@@ -170,6 +185,8 @@ fn ensemble_config(a: &MonitorArgs, dt_s: f64) -> Result<Option<SweConfig>> {
         escape_floor_m: a.escape_floor_m,
         front_obs_error_m,
         front_state_localisation_m: a.front_update_localisation_m,
+        local_amplitude_window_min: a.local_amplitude_window_min,
+        shift_sigmas: a.shift_sigmas,
         members: a.members as usize,
         backend: a.backend,
         assimilate_every_s: every,

@@ -28,12 +28,13 @@
 //! the ensemble-mean parameters and fused with every step's FOVs, as SWS is.
 
 use crate::assimilation::ensrf::{
-    assimilate, gaspari_cohn, inflate, mean_and_sd, scale_anomalies, wrap_angle, Observation,
+    assimilate, gaspari_cohn, inflate, mean_and_sd, recentre_on_shift, scale_anomalies, wrap_angle, Observation,
 };
 use crate::assimilation::front_offsets::{
     calibration, median_front, normal_offsets, vertex_lengths, FrontCalibration, IndexedFronts,
 };
 use crate::assimilation::front_update::{assimilate_fronts, FrontObservation};
+use crate::assimilation::local_amplitude::{Innovation, LocalAmplitude};
 use crate::assimilation::parameters::{MemberParameters, ParameterPrior, FIRST_NODE, LN_ROS, WIND_DIR, WIND_SPEED};
 use crate::ensemble::engine::Ensemble;
 use crate::ensemble::fields::{resample_window, sample_grid};
@@ -92,6 +93,17 @@ pub struct SweConfig {
     pub front_state_localisation_m: f64,
     /// σ of a seen front's position as an observation of the members' fronts, m.
     pub front_state_error_m: f64,
+    /// Learn how large the historical fields' local error is
+    /// ([`crate::assimilation::local_amplitude`]): pairs of the UAVs' innovations within this
+    /// many minutes of each other give a variogram, and the lattice's spread in each channel
+    /// (R, direction, speed) follows the σ it fits, in [`LOCAL_SCALE_MIN`, `LOCAL_SCALE_MAX`]
+    /// × the prior's. 0: off (the lattice keeps its prior amplitude).
+    pub local_amplitude_window_min: f64,
+    /// A UAV's R, wind speed or direction this many σ (of what the members expect of it, their
+    /// spread and the error together) from the members' prediction has seen a change (a wind
+    /// shift): the global parameter moves to it, its spread reopened to the prior's, before the
+    /// update ([`crate::assimilation::ensrf::recentre_on_shift`]). 0: off.
+    pub shift_sigmas: f64,
     /// No vertex of a member moves more than this in one such update, m.
     pub front_state_max_move_m: f64,
     /// σ of the representativeness error of ln(R measured / R historical) over a FOV.
@@ -108,6 +120,14 @@ pub struct SweConfig {
     /// Cell of the kernel's input grid, m.
     pub field_cell_m: f64,
 }
+
+/// The learned lattice amplitude's bounds, as fractions of the prior's σ
+/// ([`SweConfig::local_amplitude_window_min`]).
+pub const LOCAL_SCALE_MIN: f64 = 0.1;
+pub const LOCAL_SCALE_MAX: f64 = 1.5;
+/// The variogram's pairs must spread this much in 1 − ρ(h) (n · var) before the lattice's
+/// amplitude follows their fit (a pair near and a pair far apart add about ½).
+const LOCAL_AMPLITUDE_MIN_LEVERAGE: f64 = 10.0;
 
 /// σ of the seen fronts' offsets on a landscape by default, m (`--front-obs-error-m`; off on
 /// the paper's fields, see docs/assimilation.md).
@@ -149,6 +169,8 @@ impl Default for SweConfig {
             // runs (docs/assimilation.md)
             front_state_localisation_m: 5000.0,
             front_state_error_m: 2.0,
+            local_amplitude_window_min: 0.0,
+            shift_sigmas: 0.0,
             front_state_max_move_m: 500.0,
             ros_obs_log_std: 0.05,
             wind_speed_obs_std_m_per_s: 0.3,
@@ -217,6 +239,14 @@ pub struct SweSummary {
     /// Members that escaped (see [`SweConfig::escape_sigmas`]) and took another's front.
     #[serde(default)]
     pub escapes: usize,
+    /// With a learned lattice amplitude: the scale of each channel's (R, direction, speed)
+    /// spread at the end, as a fraction of the prior's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub final_local_scale: Option<Vec<f64>>,
+    /// Global parameters moved to a measurement far outside the members' spread (a wind
+    /// shift; see [`SweConfig::shift_sigmas`]).
+    #[serde(default)]
+    pub shifts: usize,
     /// On a landscape: the ensemble-mean (dead, live) moisture factors at the end and their
     /// spread (standard deviation), as the seen fronts left them.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -245,6 +275,13 @@ pub struct Swe {
     params: MemberParameters,
     floor_sd: Vec<f64>,
     prior_sd: Vec<f64>,
+    /// The prior's spread with each lattice channel's scaled by what the variogram learned:
+    /// what the drift and the spread bounds refer to.
+    learned_sd: Vec<f64>,
+    /// The variogram of each lattice channel (R, direction, speed) and the scale of its
+    /// amplitude now (1: the prior's).
+    amplitude: Option<[LocalAmplitude; 3]>,
+    lattice_scale: [f64; 3],
     seed: u64,
     last_analysis_min: f64,
     ignition_centre: Point,
@@ -266,6 +303,8 @@ pub struct Swe {
     estimate_s: f64,
     /// Members that escaped and took another's front, over the run.
     escapes: usize,
+    /// Global parameters moved to a measurement far outside the members' spread, over the run.
+    shifts: usize,
     /// On a landscape: the members' moistures, which the seen fronts correct.
     moisture: Option<LandMoisture>,
     /// The reference ring of the last estimate and the spread at each of its segments.
@@ -300,6 +339,7 @@ impl Swe {
         let (_, prior_sd) = mean_and_sd(&params.states);
         let floor_sd = prior_sd.iter().map(|s| s * cfg.spread_floor).collect();
         let prior_sd_kept = prior_sd.clone();
+        let lattice_on = params.local;
         let origin = centroid(ignition);
         let members = (0..params.members()).map(|m| params.member32(m)).collect();
         let grid = sample_grid(historical, origin, step.domain_m, cfg.field_cell_m, t_min);
@@ -330,7 +370,14 @@ impl Swe {
             backend,
             params,
             floor_sd,
+            learned_sd: prior_sd_kept.clone(),
             prior_sd: prior_sd_kept,
+            amplitude: (cfg.local_amplitude_window_min > 0.0 && lattice_on).then(|| {
+                let new =
+                    |angular| LocalAmplitude::new(cfg.local_amplitude_window_min, cfg.prior.correlation_m, angular);
+                [new(false), new(true), new(false)]
+            }),
+            lattice_scale: [1.0; 3],
             seed,
             last_analysis_min: t_min,
             ignition_centre: origin,
@@ -349,6 +396,7 @@ impl Swe {
             estimate_s: 0.0,
             spread_at_estimate: None,
             escapes: 0,
+            shifts: 0,
             moisture,
             notice,
         })
@@ -419,7 +467,7 @@ impl Swe {
                 .collect();
             if !pts.is_empty() {
                 let y = pts.iter().map(|q| q.1).sum::<f64>() / pts.len() as f64;
-                let predicted: Vec<f64> = (0..n)
+                let mut predicted: Vec<f64> = (0..n)
                     .map(|m| pts.iter().map(|&(p, _)| self.params.ln_ros_factor(m, p)).sum::<f64>() / pts.len() as f64)
                     .collect();
                 let mut loc = vec![0.0; dims];
@@ -432,7 +480,11 @@ impl Swe {
                     }
                 }
                 let var = self.cfg.ros_obs_log_std.powi(2) + noise.ros_rel.powi(2) / pts.len() as f64;
+                if let Some(a) = self.amplitude.as_mut() {
+                    a[0].add(Innovation { t_min, at: meas.fov.center, value: y });
+                }
                 let obs = Observation { value: y, error_var: var, angular: false };
+                self.recentre_on_shift(&mut predicted, &obs, LN_ROS);
                 assimilate(&mut self.params.states, &predicted, &obs, &loc);
             }
             let p = meas.position;
@@ -441,7 +493,7 @@ impl Swe {
                 // of U_hist · (V(p) − 1) + du, the speed lattice localised around the UAV (without
                 // one, V = 1 and this is du alone)
                 let var = self.cfg.wind_speed_obs_std_m_per_s.powi(2) + noise.wind_speed_m_per_s.powi(2);
-                let predicted: Vec<f64> = (0..n)
+                let mut predicted: Vec<f64> = (0..n)
                     .map(|m| u_hist * (self.params.speed_factor(m, p) - 1.0) + self.params.states[m][WIND_SPEED])
                     .collect();
                 let mut loc = vec![0.0; dims];
@@ -452,14 +504,20 @@ impl Swe {
                         loc[self.params.speed_node(k)] = gaspari_cohn(d, self.cfg.localisation_m);
                     }
                 }
+                if let Some(a) = self.amplitude.as_mut().filter(|_| u_hist > 0.5 && meas.wind_speed_m_per_s > 0.5) {
+                    // the lattice is a factor on U: its innovation is relative
+                    let value = (meas.wind_speed_m_per_s / u_hist).ln();
+                    a[2].add(Innovation { t_min, at: p, value });
+                }
                 let obs = Observation { value: meas.wind_speed_m_per_s - u_hist, error_var: var, angular: false };
+                self.recentre_on_shift(&mut predicted, &obs, WIND_SPEED);
                 assimilate(&mut self.params.states, &predicted, &obs, &loc);
             }
             // the direction: of dθ + δ(p), the lattice part localised around the UAV
             let th_hist = self.historical.wind_toward_rad.value(p.x, p.y, t_min);
             if meas.wind_toward_rad.is_finite() && th_hist.is_finite() {
                 let var = self.cfg.wind_dir_obs_std_deg.to_radians().powi(2) + noise.wind_dir_rad.powi(2);
-                let predicted: Vec<f64> = (0..n).map(|m| self.params.dir_offset(m, p)).collect();
+                let mut predicted: Vec<f64> = (0..n).map(|m| self.params.dir_offset(m, p)).collect();
                 let mut loc = vec![0.0; dims];
                 loc[WIND_DIR] = 1.0;
                 if self.params.local {
@@ -468,13 +526,18 @@ impl Swe {
                         loc[self.params.dir_node(k)] = gaspari_cohn(d, self.cfg.localisation_m);
                     }
                 }
-                let obs =
-                    Observation { value: wrap_angle(meas.wind_toward_rad - th_hist), error_var: var, angular: true };
+                let value = wrap_angle(meas.wind_toward_rad - th_hist);
+                if let Some(a) = self.amplitude.as_mut() {
+                    a[1].add(Innovation { t_min, at: p, value });
+                }
+                let obs = Observation { value, error_var: var, angular: true };
+                self.recentre_on_shift(&mut predicted, &obs, WIND_DIR);
                 assimilate(&mut self.params.states, &predicted, &obs, &loc);
             }
         }
         if !measured.is_empty() {
             inflate(&mut self.params.states, &prior_sd, self.cfg.rtps, &self.floor_sd);
+            self.follow_local_amplitude();
         }
         // one pass over the members at the seen front serves the inflation, the escape rule and
         // the parameters' update from the fronts
@@ -669,6 +732,44 @@ impl Swe {
         donors
     }
 
+    /// See [`SweConfig::shift_sigmas`]; counts the shifts.
+    fn recentre_on_shift(&mut self, predicted: &mut [f64], obs: &Observation, component: usize) {
+        let min_sd = self.learned_sd[component];
+        if recentre_on_shift(&mut self.params.states, predicted, obs, component, min_sd, self.cfg.shift_sigmas)
+            .is_some()
+        {
+            self.shifts += 1;
+        }
+    }
+
+    /// Each lattice channel's spread to the amplitude its variogram fits (see
+    /// [`SweConfig::local_amplitude_window_min`]): the anomalies of all its nodes scaled by the
+    /// change of the scale, the drift and the spread bounds with them.
+    fn follow_local_amplitude(&mut self) {
+        let Some(a) = self.amplitude.as_ref() else { return };
+        let k = self.params.layout.nodes();
+        let prior = &self.cfg.prior;
+        let sigmas = [prior.local_log_std, prior.local_dir_std_deg.to_radians(), prior.local_speed_log_std];
+        for c in 0..self.params.channels() {
+            let (Some((v, _)), true) = (a[c].fit(LOCAL_AMPLITUDE_MIN_LEVERAGE), sigmas[c] > 0.0) else { continue };
+            let scale = (v.sqrt() / sigmas[c]).clamp(LOCAL_SCALE_MIN, LOCAL_SCALE_MAX);
+            let g = scale / self.lattice_scale[c];
+            if (g - 1.0).abs() < 1e-3 {
+                continue;
+            }
+            let block = FIRST_NODE + c * k..FIRST_NODE + (c + 1) * k;
+            let n = self.params.members() as f64;
+            for d in block.clone() {
+                let mean = self.params.states.iter().map(|s| s[d]).sum::<f64>() / n;
+                for s in self.params.states.iter_mut() {
+                    s[d] = mean + g * (s[d] - mean);
+                }
+                self.learned_sd[d] = self.prior_sd[d] * scale;
+            }
+            self.lattice_scale[c] = scale;
+        }
+    }
+
     /// The two-sided inflation (see [`SweConfig::inflation_time_min`]) over the `dt_min` since
     /// the last analysis: the anomalies × λ^(Δt/τ), no spread pushed below `min_spread` × or
     /// above 2 × the prior's. Returns whether the parameters changed.
@@ -678,8 +779,8 @@ impl Swe {
             return false;
         }
         let g = self.inflation.powf(dt_min / tau);
-        let lo: Vec<f64> = self.prior_sd.iter().map(|s| s * self.cfg.min_spread).collect();
-        let hi: Vec<f64> = self.prior_sd.iter().map(|s| 2.0 * s).collect();
+        let lo: Vec<f64> = self.learned_sd.iter().map(|s| s * self.cfg.min_spread).collect();
+        let hi: Vec<f64> = self.learned_sd.iter().map(|s| 2.0 * s).collect();
         scale_anomalies(&mut self.params.states, g, &lo, &hi)
     }
 
@@ -696,7 +797,7 @@ impl Swe {
         let key = self.seed ^ (self.analyses as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
         // members in parallel: each draws from its own (key, member) stream, so the thread count
         // changes nothing
-        let prior_sd = &self.prior_sd;
+        let prior_sd = &self.learned_sd;
         self.params.states.par_iter_mut().enumerate().for_each(|(m, s)| {
             let mut r =
                 crate::ensemble::rng::CounterRng::new(key, m as u64, crate::ensemble::rng::streams::ASSIMILATION_DRIFT);
@@ -707,8 +808,8 @@ impl Swe {
         // no spread above twice the prior's
         let (mean, sd) = mean_and_sd(&self.params.states);
         for d in 0..mean.len() {
-            if sd[d] > 2.0 * self.prior_sd[d] && sd[d] > 0.0 {
-                let k = 2.0 * self.prior_sd[d] / sd[d];
+            if sd[d] > 2.0 * self.learned_sd[d] && sd[d] > 0.0 {
+                let k = 2.0 * self.learned_sd[d] / sd[d];
                 for s in self.params.states.iter_mut() {
                     s[d] = mean[d] + k * (s[d] - mean[d]);
                 }
@@ -799,6 +900,8 @@ impl Swe {
             final_wind_dir_add_deg: self.mean_dir_offset_at(self.ignition_centre).to_degrees(),
             final_inflation: self.inflation,
             escapes: self.escapes,
+            shifts: self.shifts,
+            final_local_scale: self.amplitude.is_some().then(|| self.lattice_scale[..self.params.channels()].to_vec()),
             final_moisture_factors: self.moisture_factors().map(|f| {
                 let factors: Vec<Vec<f64>> = f.iter().map(|&(d, l)| vec![d, l]).collect();
                 let (mean, sd) = mean_and_sd(&factors);
