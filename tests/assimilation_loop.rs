@@ -56,6 +56,35 @@ fn learns_the_rate_of_spread_the_historical_data_underestimate() {
 }
 
 #[test]
+fn a_wind_shift_is_followed_at_once_and_one_error_everywhere_is_not_a_local_one() {
+    // the paper's fields, historical A: at 30 min the true wind turns from 45° to 285°, the
+    // historical from 27° to 171°, so the direction error jumps from +18° to +114°
+    let mut c = cfg(Scenario::paper(), 36.0, 64, PlannerKind::Paper, BackendChoice::Cpu);
+    let w = run(&c);
+    let e = w.swe.as_ref().unwrap();
+    assert!(e.shifts >= 1, "the shift was seen: {} shifts", e.shifts);
+    assert!(
+        (e.final_wind_dir_add_deg - 114.0).abs() < 10.0,
+        "dθ {} six minutes after the shift",
+        e.final_wind_dir_add_deg
+    );
+    // A's error is one factor everywhere: the lattice's learned amplitude falls to its floor
+    let scale = e.final_local_scale.clone().expect("the amplitude is learned by default");
+    assert!(scale.iter().all(|&s| s < 0.3), "A's local scales {scale:?}");
+    // off, the members are still near the old offset (the filter walks, it does not jump)
+    c.ensemble = c.ensemble.map(|s| SweConfig { shift_sigmas: 0.0, local_amplitude_window_min: 0.0, ..s });
+    let off = run(&c);
+    let o = off.swe.as_ref().unwrap();
+    assert_eq!((o.shifts, o.final_local_scale.is_none()), (0, true));
+    assert!((o.final_wind_dir_add_deg - 114.0).abs() > 20.0, "without the rule dθ {}", o.final_wind_dir_add_deg);
+    // scenario D's error varies in space: its lattice keeps most of its prior amplitude
+    let mut d = cfg(Scenario::paper(), 36.0, 64, PlannerKind::Paper, BackendChoice::Cpu);
+    d.historical = Historical::D;
+    let scale = run(&d).swe.unwrap().final_local_scale.unwrap();
+    assert!(scale.iter().cloned().fold(0.0, f64::max) > 0.5, "D's local scales {scale:?}");
+}
+
+#[test]
 fn same_outcome_for_any_thread_count() {
     let c = cfg(Scenario::paper(), 12.0, 24, PlannerKind::Uncertainty, BackendChoice::Cpu);
     let in_pool = |n: usize| {

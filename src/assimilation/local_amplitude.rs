@@ -22,7 +22,9 @@
 //! together), not as the filter assumes it: a least-squares line of (r_i − r_j)²/2 over
 //! 1 − ρ(h) across all pairs gives c₀ (intercept) and σ² (slope), both kept ≥ 0. Pairs are
 //! taken only within a short time window, so a wind that changes in time everywhere at once
-//! (the regime changes of the paper's scenario) is not read as a local error.
+//! (the regime changes of the paper's scenario) is not read as a local error; and where the
+//! filter has seen such a change ([`crate::assimilation::ensrf::recentre_on_shift`]), not
+//! across it.
 
 use crate::math::Point;
 use std::collections::VecDeque;
@@ -110,6 +112,12 @@ impl LocalAmplitude {
         } else {
             (slope, nugget)
         })
+    }
+
+    /// The quantity has changed everywhere (a wind shift): innovations from before it are not
+    /// paired with those after.
+    pub fn forget_recent(&mut self) {
+        self.recent.clear();
     }
 
     /// Pairs taken so far.

@@ -97,12 +97,12 @@ pub struct SweConfig {
     /// ([`crate::assimilation::local_amplitude`]): pairs of the UAVs' innovations within this
     /// many minutes of each other give a variogram, and the lattice's spread in each channel
     /// (R, direction, speed) follows the σ it fits, in [`LOCAL_SCALE_MIN`, `LOCAL_SCALE_MAX`]
-    /// × the prior's. 0: off (the lattice keeps its prior amplitude).
+    /// × the prior's. 0: off (the lattice keeps its prior amplitude). Default 2.
     pub local_amplitude_window_min: f64,
     /// A UAV's R, wind speed or direction this many σ (of what the members expect of it, their
     /// spread and the error together) from the members' prediction has seen a change (a wind
     /// shift): the global parameter moves to it, its spread reopened to the prior's, before the
-    /// update ([`crate::assimilation::ensrf::recentre_on_shift`]). 0: off.
+    /// update ([`crate::assimilation::ensrf::recentre_on_shift`]). 0: off. Default 4.
     pub shift_sigmas: f64,
     /// No vertex of a member moves more than this in one such update, m.
     pub front_state_max_move_m: f64,
@@ -169,8 +169,10 @@ impl Default for SweConfig {
             // runs (docs/assimilation.md)
             front_state_localisation_m: 5000.0,
             front_state_error_m: 2.0,
-            local_amplitude_window_min: 0.0,
-            shift_sigmas: 0.0,
+            // on: with both, E_swe fell in all 8 burning runs of development and fresh seeds
+            // (A 9.9 / 23.6 → 3.8 / 4.1 m on seeds 201 / 204; docs/assimilation.md)
+            local_amplitude_window_min: 2.0,
+            shift_sigmas: 4.0,
             front_state_max_move_m: 500.0,
             ros_obs_log_std: 0.05,
             wind_speed_obs_std_m_per_s: 0.3,
@@ -480,11 +482,11 @@ impl Swe {
                     }
                 }
                 let var = self.cfg.ros_obs_log_std.powi(2) + noise.ros_rel.powi(2) / pts.len() as f64;
+                let obs = Observation { value: y, error_var: var, angular: false };
+                self.recentre_on_shift(&mut predicted, &obs, LN_ROS);
                 if let Some(a) = self.amplitude.as_mut() {
                     a[0].add(Innovation { t_min, at: meas.fov.center, value: y });
                 }
-                let obs = Observation { value: y, error_var: var, angular: false };
-                self.recentre_on_shift(&mut predicted, &obs, LN_ROS);
                 assimilate(&mut self.params.states, &predicted, &obs, &loc);
             }
             let p = meas.position;
@@ -504,13 +506,13 @@ impl Swe {
                         loc[self.params.speed_node(k)] = gaspari_cohn(d, self.cfg.localisation_m);
                     }
                 }
+                let obs = Observation { value: meas.wind_speed_m_per_s - u_hist, error_var: var, angular: false };
+                self.recentre_on_shift(&mut predicted, &obs, WIND_SPEED);
                 if let Some(a) = self.amplitude.as_mut().filter(|_| u_hist > 0.5 && meas.wind_speed_m_per_s > 0.5) {
                     // the lattice is a factor on U: its innovation is relative
                     let value = (meas.wind_speed_m_per_s / u_hist).ln();
                     a[2].add(Innovation { t_min, at: p, value });
                 }
-                let obs = Observation { value: meas.wind_speed_m_per_s - u_hist, error_var: var, angular: false };
-                self.recentre_on_shift(&mut predicted, &obs, WIND_SPEED);
                 assimilate(&mut self.params.states, &predicted, &obs, &loc);
             }
             // the direction: of dθ + δ(p), the lattice part localised around the UAV
@@ -527,11 +529,11 @@ impl Swe {
                     }
                 }
                 let value = wrap_angle(meas.wind_toward_rad - th_hist);
+                let obs = Observation { value, error_var: var, angular: true };
+                self.recentre_on_shift(&mut predicted, &obs, WIND_DIR);
                 if let Some(a) = self.amplitude.as_mut() {
                     a[1].add(Innovation { t_min, at: p, value });
                 }
-                let obs = Observation { value, error_var: var, angular: true };
-                self.recentre_on_shift(&mut predicted, &obs, WIND_DIR);
                 assimilate(&mut self.params.states, &predicted, &obs, &loc);
             }
         }
@@ -739,6 +741,11 @@ impl Swe {
             .is_some()
         {
             self.shifts += 1;
+            // the innovations before the change are not comparable with those after it
+            let channel = [LN_ROS, WIND_DIR, WIND_SPEED].iter().position(|&c| c == component);
+            if let (Some(a), Some(c)) = (self.amplitude.as_mut(), channel) {
+                a[c].forget_recent();
+            }
         }
     }
 
