@@ -69,7 +69,8 @@ fn a_wind_shift_is_followed_at_once_and_one_error_everywhere_is_not_a_local_one(
         e.final_wind_dir_add_deg
     );
     // A's error is one factor everywhere: the lattice's learned amplitude falls to its floor
-    let scale = e.final_local_scale.clone().expect("the amplitude is learned by default");
+    let scale: Vec<f64> = e.final_local_scale.iter().flatten().flatten().copied().collect();
+    assert_eq!(scale.len(), 3, "the amplitude is learned by default, in the three channels");
     assert!(scale.iter().all(|&s| s < 0.3), "A's local scales {scale:?}");
     // off, the members are still near the old offset (the filter walks, it does not jump)
     c.ensemble = c.ensemble.map(|s| SweConfig { shift_sigmas: 0.0, local_amplitude_window_min: 0.0, ..s });
@@ -80,7 +81,7 @@ fn a_wind_shift_is_followed_at_once_and_one_error_everywhere_is_not_a_local_one(
     // scenario D's error varies in space: its lattice keeps most of its prior amplitude
     let mut d = cfg(Scenario::paper(), 36.0, 64, PlannerKind::Paper, BackendChoice::Cpu);
     d.historical = Historical::D;
-    let scale = run(&d).swe.unwrap().final_local_scale.unwrap();
+    let scale: Vec<f64> = run(&d).swe.unwrap().final_local_scale.into_iter().flatten().flatten().collect();
     assert!(scale.iter().cloned().fold(0.0, f64::max) > 0.5, "D's local scales {scale:?}");
 }
 

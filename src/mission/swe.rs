@@ -242,9 +242,10 @@ pub struct SweSummary {
     #[serde(default)]
     pub escapes: usize,
     /// With a learned lattice amplitude: the scale of each channel's (R, direction, speed)
-    /// spread at the end, as a fraction of the prior's.
+    /// spread at the end, as a fraction of the prior's (null for a channel without prior
+    /// spread, as R on a landscape).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub final_local_scale: Option<Vec<f64>>,
+    pub final_local_scale: Option<Vec<Option<f64>>>,
     /// Global parameters moved to a measurement far outside the members' spread (a wind
     /// shift; see [`SweConfig::shift_sigmas`]).
     #[serde(default)]
@@ -908,7 +909,15 @@ impl Swe {
             final_inflation: self.inflation,
             escapes: self.escapes,
             shifts: self.shifts,
-            final_local_scale: self.amplitude.is_some().then(|| self.lattice_scale[..self.params.channels()].to_vec()),
+            final_local_scale: self.amplitude.is_some().then(|| {
+                let p = &self.cfg.prior;
+                [p.local_log_std, p.local_dir_std_deg, p.local_speed_log_std]
+                    .iter()
+                    .zip(self.lattice_scale)
+                    .take(self.params.channels())
+                    .map(|(&sd, scale)| (sd > 0.0).then_some(scale))
+                    .collect()
+            }),
             final_moisture_factors: self.moisture_factors().map(|f| {
                 let factors: Vec<Vec<f64>> = f.iter().map(|&(d, l)| vec![d, l]).collect();
                 let (mean, sd) = mean_and_sd(&factors);
