@@ -361,7 +361,8 @@ fn forecast_continues_from_the_assimilated_ensemble() {
         serde_json::from_str(&std::fs::read_to_string(fe.join("forecast.json")).unwrap()).unwrap();
     assert_eq!(j["members"], 8);
     assert_eq!(j["start"]["start"], "ensemble");
-    assert_eq!(j["parameter_memory_min"], serde_json::json!({ "ros_min": null, "wind_min": 15.0 }));
+    // a continuation's R factors relax within about an hour (fresh members keep theirs)
+    assert_eq!(j["parameter_memory_min"], serde_json::json!({ "ros_min": 60.0, "wind_min": 15.0 }));
     assert!(state["ensemble"]["prior"]["wind_dir_std_deg"].as_f64().unwrap() > 0.0, "the prior is written");
     // the wind offsets forget (default 15 min) unless told to keep them: the forecasts differ
     // (relaxed every 5 min of forecast: a 7-min horizon sees one)

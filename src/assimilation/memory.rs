@@ -14,7 +14,8 @@
 //! exact for any Δ; ξ is a standard normal (for the lattice nodes, white noise smoothed as the
 //! prior is, so the new spread has the prior's spatial correlation). A prior draw stays a prior
 //! draw; a learned value forgets its correction with memory τ, and the spread grows back to the
-//! prior's. τ = ∞ keeps the learned value (the default for R: fuels do not change in an hour).
+//! prior's. τ = ∞ keeps the learned value (R's default, except in a continuation of the loop:
+//! [`CONTINUATION_ROS_MEMORY_MIN`]).
 
 use crate::assimilation::parameters::{
     LatticeLayout, MemberParameters, ParameterPrior, Smoother, FIRST_NODE, LN_ROS, WIND_DIR, WIND_SPEED,
@@ -33,11 +34,20 @@ pub struct ParameterMemory {
     pub wind_min: f64,
 }
 
+/// The R factors' memory when a forecast continues a monitoring run's assimilated ensemble, min.
+/// Not forever there: the loop learns how small the local R error is (its lattice narrows to a
+/// tenth in Table I's A, B and C), and a continuation that kept that spread was too sure of
+/// itself when the wind turned. 60 min was the better of ∞, 60 and 30 on development seeds 5, 6
+/// and 8 (docs/assimilation.md). Fresh members (`forecast --observe`) keep ∞: their R is a
+/// prior draw their fronts must stay correlated with.
+pub const CONTINUATION_ROS_MEMORY_MIN: f64 = 60.0;
+
 impl Default for ParameterMemory {
     fn default() -> Self {
         // a wind-forecast error decorrelates within the hour (the paper's winds are re-drawn every
         // 10 min and change regime every 30 min; 15 min was the better of 15/30/60 on the
-        // development seeds); fuels do not change during a forecast
+        // development seeds); fuels do not change during a forecast (but see
+        // CONTINUATION_ROS_MEMORY_MIN)
         Self { ros_min: f64::INFINITY, wind_min: 15.0 }
     }
 }

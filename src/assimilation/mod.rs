@@ -6,7 +6,7 @@
 //!   and a spatially correlated R factor field on a lattice), its prior and its mapping onto the
 //!   ensemble kernel's inputs;
 //! - [`memory`]: how the learned parameters forget in a forecast (wind offsets relax toward the
-//!   prior within the hour, R factors keep);
+//!   prior within the hour, R factors within about an hour);
 //! - [`observed`]: observed perimeters and hotspots from a file (`forecast --observe`) through
 //!   the same filter, the front position as the observation;
 //! - [`front_update`]: the parameters from front positions (the members' covariance between

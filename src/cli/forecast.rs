@@ -1,7 +1,7 @@
 //! `firefront forecast`: a burn-probability forecast from a start state, on the CPU or a GPU.
 
 use clap::Args;
-use firefront::assimilation::memory::ParameterMemory;
+use firefront::assimilation::memory::{ParameterMemory, CONTINUATION_ROS_MEMORY_MIN};
 use firefront::assimilation::observed::{ObserveSettings, TimedObservation};
 use firefront::assimilation::parameters::{MemberParameters, ParameterPrior};
 use firefront::ensemble::assets::Asset;
@@ -54,10 +54,11 @@ pub struct ForecastArgs {
     /// change of the wind); `inf` keeps them as learned.
     #[arg(long = "wind-memory-min", allow_negative_numbers = true, default_value_t = ParameterMemory::default().wind_min)]
     pub wind_memory_min: f64,
-    /// With `--start ensemble`: the memory of the learned R factors, min (default `inf`: fuels
-    /// keep their error through a forecast).
-    #[arg(long = "ros-memory-min", allow_negative_numbers = true, default_value_t = ParameterMemory::default().ros_min)]
-    pub ros_memory_min: f64,
+    /// With `--start ensemble`: the memory of the learned R factors, min (they and their
+    /// spread relax toward the prior on this time scale, slower than the wind's; default 60);
+    /// `inf` keeps them as learned (the default for fresh members, as with `--observe`).
+    #[arg(long = "ros-memory-min", allow_negative_numbers = true)]
+    pub ros_memory_min: Option<f64>,
     /// Forecast horizon, min.
     #[arg(long = "horizon-min", allow_negative_numbers = true, default_value_t = 60.0)]
     pub horizon_min: f64,
@@ -361,9 +362,17 @@ pub fn check_grid_cells(a: &ForecastArgs, g: f64) -> Result<()> {
     Ok(())
 }
 
+impl ForecastArgs {
+    /// `--ros-memory-min`, or its default: [`CONTINUATION_ROS_MEMORY_MIN`] when the forecast
+    /// continues a loop's assimilated ensemble, ∞ otherwise.
+    pub fn ros_memory(&self, continuing: bool) -> f64 {
+        self.ros_memory_min.unwrap_or(if continuing { CONTINUATION_ROS_MEMORY_MIN } else { f64::INFINITY })
+    }
+}
+
 /// `--wind-memory-min` and `--ros-memory-min`: > 0 min, or inf.
 pub fn check_memories(a: &ForecastArgs) -> Result<()> {
-    for (flag, v) in [("--wind-memory-min", a.wind_memory_min), ("--ros-memory-min", a.ros_memory_min)] {
+    for (flag, v) in [("--wind-memory-min", a.wind_memory_min), ("--ros-memory-min", a.ros_memory(false))] {
         if !(v > 0.0) {
             return Err(Error::usage(flag, format!("must be > 0 min, or inf (got {})", firefront::limits::fmt(v))));
         }
@@ -572,7 +581,7 @@ pub fn run(a: ForecastArgs) -> Result<()> {
              (--wind-memory-min), of the R factors: {} (--ros-memory-min)",
             e.rings.len(),
             memory_text(a.wind_memory_min),
-            memory_text(a.ros_memory_min)
+            memory_text(a.ros_memory(true))
         );
     }
     let fields_name = a.fields.clone().unwrap_or(start.fields.clone());
@@ -587,6 +596,8 @@ pub fn run(a: ForecastArgs) -> Result<()> {
     };
     let observations = observations_in_window(observations, start.t_min, end_min);
     // a fire no UAV flew: learnable members drawn from the assimilation's prior
+    // a continuation of the loop's assimilated ensemble, not fresh members
+    let continuing = start.assimilated.is_some();
     let assimilated = match (&start.assimilated, a.observe.is_some()) {
         (Some(e), _) => Some(e.clone()),
         (None, false) => None,
@@ -627,7 +638,7 @@ pub fn run(a: ForecastArgs) -> Result<()> {
         grid_cell_m: a.cell_m,
         snapshot_every_min: a.snapshot_every_min,
         assimilated,
-        memory: ParameterMemory { ros_min: a.ros_memory_min, wind_min: a.wind_memory_min },
+        memory: ParameterMemory { ros_min: a.ros_memory(continuing), wind_min: a.wind_memory_min },
         assets,
         observations,
         observe: ObserveSettings::default(),

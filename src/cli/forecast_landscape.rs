@@ -612,7 +612,7 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         snapshot_every_min: a.snapshot_every_min,
         assimilated,
         memory: match &a.observe {
-            Some(_) => ParameterMemory { ros_min: a.ros_memory_min, wind_min: a.wind_memory_min },
+            Some(_) => ParameterMemory { ros_min: a.ros_memory(false), wind_min: a.wind_memory_min },
             None => Default::default(),
         },
         assets: Vec::new(),
@@ -1010,7 +1010,7 @@ pub fn run_from_monitor(
         grid_cell_m: a.cell_m,
         snapshot_every_min: a.snapshot_every_min,
         assimilated: ensemble,
-        memory: ParameterMemory { ros_min: a.ros_memory_min, wind_min: a.wind_memory_min },
+        memory: ParameterMemory { ros_min: a.ros_memory(false), wind_min: a.wind_memory_min },
         assets: Vec::new(),
         observations,
         observe: ObserveSettings::on_landscape(cell),
@@ -1023,7 +1023,7 @@ pub fn run_from_monitor(
             setup.land.source,
             firefront::limits::fmt(m.t_min),
             super::forecast::memory_text(a.wind_memory_min),
-            super::forecast::memory_text(a.ros_memory_min)
+            super::forecast::memory_text(a.ros_memory(false))
         );
     } else if a.observe.is_none() {
         eprintln!(
