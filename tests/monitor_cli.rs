@@ -248,6 +248,10 @@ fn ensemble_flags_are_checked() {
         (vec!["--escape-floor-m", "-3"], "--escape-floor-m"),
         (vec!["--front-update-localisation-m", "nan"], "--front-update-localisation-m"),
         (vec!["--front-update-localisation-m", "2e5"], "--front-update-localisation-m"),
+        (vec!["--local-amplitude-window-min", "-1"], "--local-amplitude-window-min"),
+        (vec!["--local-amplitude-window-min", "61"], "--local-amplitude-window-min"),
+        (vec!["--shift-sigmas", "nan"], "--shift-sigmas"),
+        (vec!["--shift-sigmas", "101"], "--shift-sigmas"),
         (vec!["--members", "65536", "--max-memory", "64M"], "--members"),
     ] {
         let mut c = command();
@@ -379,11 +383,13 @@ fn forecast_continues_from_the_assimilated_ensemble() {
         std::fs::read(forget.join("arrival_p50_min.asc")).unwrap(),
         std::fs::read(keep.join("arrival_p50_min.asc")).unwrap()
     );
-    for bad in ["0", "-5", "nan"] {
-        let (code, _, e) =
-            common::firefront(&[&args[..], &["--wind-memory-min", bad, "--out", &p(&tmp.path().join("w"))]].concat());
-        assert_eq!(code, 2, "{bad}: {e}");
-        assert!(e.contains("--wind-memory-min"), "{e}");
+    for flag in ["--wind-memory-min", "--ros-memory-min"] {
+        for bad in ["0", "-5", "nan"] {
+            let (code, _, e) =
+                common::firefront(&[&args[..], &[flag, bad, "--out", &p(&tmp.path().join("w"))]].concat());
+            assert_eq!(code, 2, "{flag} {bad}: {e}");
+            assert!(e.contains(flag), "{e}");
+        }
     }
     let fs = tmp.path().join("fs");
     let (code, _, e) =

@@ -48,6 +48,38 @@ pub fn gaspari_cohn(r: f64, half_width: f64) -> f64 {
     }
 }
 
+/// The members' predicted observations about their mean: anomalies, variance and the
+/// innovation (observation − mean), both filters' common start.
+struct Predicted {
+    anomalies: Vec<f64>,
+    var_h: f64,
+    innovation: f64,
+}
+
+impl Predicted {
+    /// `None` with fewer than 2 members or a non-finite prediction.
+    fn of(predicted: &[f64], obs: &Observation) -> Option<Self> {
+        let nf = predicted.len() as f64;
+        if predicted.len() < 2 {
+            return None;
+        }
+        // angles relative to the first member, so that a spread across ±π is not torn apart
+        let h: Vec<f64> = if obs.angular {
+            predicted.iter().map(|&p| predicted[0] + wrap_angle(p - predicted[0])).collect()
+        } else {
+            predicted.to_vec()
+        };
+        if h.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        let h_mean = h.iter().sum::<f64>() / nf;
+        let anomalies: Vec<f64> = h.iter().map(|v| v - h_mean).collect();
+        let var_h = anomalies.iter().map(|v| v * v).sum::<f64>() / (nf - 1.0);
+        let innovation = if obs.angular { wrap_angle(obs.value - h_mean) } else { obs.value - h_mean };
+        Some(Self { anomalies, var_h, innovation })
+    }
+}
+
 /// Assimilate one observation into `states` (one state vector per member, all the same
 /// length). `predicted[m]` is member m's predicted observation H(x_m); `localisation[d]` tapers
 /// the update of component d. Returns the innovation (observation − predicted mean), or `None`
@@ -63,20 +95,7 @@ pub fn assimilate(states: &mut [Vec<f64>], predicted: &[f64], obs: &Observation,
         return None;
     }
     let nf = n as f64;
-    // predicted observations: angles relative to the first member, so that a spread across ±π
-    // is not torn apart
-    let h: Vec<f64> = if obs.angular {
-        predicted.iter().map(|&p| predicted[0] + wrap_angle(p - predicted[0])).collect()
-    } else {
-        predicted.to_vec()
-    };
-    if h.iter().any(|v| !v.is_finite()) {
-        return None;
-    }
-    let h_mean = h.iter().sum::<f64>() / nf;
-    let hp: Vec<f64> = h.iter().map(|v| v - h_mean).collect();
-    let var_h = hp.iter().map(|v| v * v).sum::<f64>() / (nf - 1.0);
-    let innovation = if obs.angular { wrap_angle(obs.value - h_mean) } else { obs.value - h_mean };
+    let Predicted { anomalies: hp, var_h, innovation } = Predicted::of(predicted, obs)?;
     let denom = var_h + obs.error_var;
     if !(var_h > 0.0) {
         return Some(innovation);
@@ -147,18 +166,11 @@ pub fn recentre_on_shift(
     if !(sigmas > 0.0) || n < 2 || predicted.len() != n || !obs.value.is_finite() || !(obs.error_var > 0.0) {
         return None;
     }
-    if states.iter().any(|s| s.len() <= component) || predicted.iter().any(|v| !v.is_finite()) {
+    if states.iter().any(|s| s.len() <= component) {
         return None;
     }
     let nf = n as f64;
-    let h: Vec<f64> = if obs.angular {
-        predicted.iter().map(|&p| predicted[0] + wrap_angle(p - predicted[0])).collect()
-    } else {
-        predicted.to_vec()
-    };
-    let h_mean = h.iter().sum::<f64>() / nf;
-    let var_h = h.iter().map(|v| (v - h_mean).powi(2)).sum::<f64>() / (nf - 1.0);
-    let d = if obs.angular { wrap_angle(obs.value - h_mean) } else { obs.value - h_mean };
+    let Predicted { var_h, innovation: d, .. } = Predicted::of(predicted, obs)?;
     if !(d * d > sigmas * sigmas * (var_h + obs.error_var)) {
         return None;
     }

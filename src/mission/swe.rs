@@ -93,6 +93,8 @@ pub struct SweConfig {
     pub front_state_localisation_m: f64,
     /// σ of a seen front's position as an observation of the members' fronts, m.
     pub front_state_error_m: f64,
+    /// No vertex of a member moves more than this in one such update, m.
+    pub front_state_max_move_m: f64,
     /// Learn how large the historical fields' local error is
     /// ([`crate::assimilation::local_amplitude`]): pairs of the UAVs' innovations within this
     /// many minutes of each other give a variogram, and the lattice's spread in each channel
@@ -104,8 +106,6 @@ pub struct SweConfig {
     /// shift): the global parameter moves to it, its spread reopened to the prior's, before the
     /// update ([`crate::assimilation::ensrf::recentre_on_shift`]). 0: off. Default 4.
     pub shift_sigmas: f64,
-    /// No vertex of a member moves more than this in one such update, m.
-    pub front_state_max_move_m: f64,
     /// σ of the representativeness error of ln(R measured / R historical) over a FOV.
     pub ros_obs_log_std: f64,
     /// σ of the representativeness error of a wind speed measurement, m/s.
@@ -169,11 +169,11 @@ impl Default for SweConfig {
             // runs (docs/assimilation.md)
             front_state_localisation_m: 5000.0,
             front_state_error_m: 2.0,
+            front_state_max_move_m: 500.0,
             // on: with both, E_swe fell in all 8 burning runs of development and fresh seeds
             // (A 9.9 / 23.6 → 3.8 / 4.1 m on seeds 201 / 204; docs/assimilation.md)
             local_amplitude_window_min: 2.0,
             shift_sigmas: 4.0,
-            front_state_max_move_m: 500.0,
             ros_obs_log_std: 0.05,
             wind_speed_obs_std_m_per_s: 0.3,
             wind_dir_obs_std_deg: 5.0,
@@ -767,7 +767,7 @@ impl Swe {
             }
             let block = FIRST_NODE + c * k..FIRST_NODE + (c + 1) * k;
             let n = self.params.members() as f64;
-            for d in block.clone() {
+            for d in block {
                 let mean = self.params.states.iter().map(|s| s[d]).sum::<f64>() / n;
                 for s in self.params.states.iter_mut() {
                     s[d] = mean + g * (s[d] - mean);
