@@ -86,6 +86,24 @@ fn a_wind_shift_is_followed_at_once_and_one_error_everywhere_is_not_a_local_one(
 }
 
 #[test]
+fn a_turn_no_single_measurement_reveals_is_seen_in_their_mean() {
+    // historical B: θ × 1.05, so when the true wind turns from 45° to 285° at 30 min the
+    // direction error moves from −2.25° to −14.25°: 12°, under 3 σ of one measurement (5°)
+    let mut c = cfg(Scenario::paper(), 36.0, 64, PlannerKind::Paper, BackendChoice::Cpu);
+    c.historical = Historical::B;
+    let with = run(&c).swe.unwrap();
+    c.ensemble = c.ensemble.map(|s| SweConfig { shift_window_min: 0.0, ..s });
+    let without = run(&c).swe.unwrap();
+    assert!(with.shifts >= 1 && without.shifts == 0, "shifts {} / {}", with.shifts, without.shifts);
+    assert!((with.final_wind_dir_add_deg + 14.25).abs() < 2.0, "dθ {} with the window", with.final_wind_dir_add_deg);
+    assert!(
+        (without.final_wind_dir_add_deg + 14.25).abs() > 2.0 * (with.final_wind_dir_add_deg + 14.25).abs(),
+        "dθ {} without it",
+        without.final_wind_dir_add_deg
+    );
+}
+
+#[test]
 fn same_outcome_for_any_thread_count() {
     let c = cfg(Scenario::paper(), 12.0, 24, PlannerKind::Uncertainty, BackendChoice::Cpu);
     let in_pool = |n: usize| {

@@ -252,6 +252,8 @@ fn ensemble_flags_are_checked() {
         (vec!["--local-amplitude-window-min", "61"], "--local-amplitude-window-min"),
         (vec!["--shift-sigmas", "nan"], "--shift-sigmas"),
         (vec!["--shift-sigmas", "101"], "--shift-sigmas"),
+        (vec!["--shift-window-min", "-0.5"], "--shift-window-min"),
+        (vec!["--shift-window-min", "inf"], "--shift-window-min"),
         (vec!["--members", "65536", "--max-memory", "64M"], "--members"),
     ] {
         let mut c = command();

@@ -185,6 +185,39 @@ pub fn recentre_on_shift(
     Some(d)
 }
 
+/// Several recent observations of one quantity (the same parameter seen at different places
+/// and minutes) as one: the mean of their values and of each member's predictions, with the
+/// error variance of a mean of independent errors (Σ error var / k²). A change too small for
+/// one measurement to reveal beside its error (a wind that turned by 12° measured to 5°) is
+/// plain in the mean of a dozen; [`recentre_on_shift`] tests it as it tests one. Angles are
+/// averaged relative to member 0's prediction of each, so a spread across ±π is not torn
+/// apart. `predicted[i][m]` is member m's prediction of `obs[i]`. `None` with no observation,
+/// fewer than 2 members, ragged predictions or a non-finite value.
+pub fn window_mean(predicted: &[Vec<f64>], obs: &[Observation]) -> Option<(Vec<f64>, Observation)> {
+    let k = obs.len();
+    let n = predicted.first().map_or(0, Vec::len);
+    if k == 0 || predicted.len() != k || n < 2 || predicted.iter().any(|p| p.len() != n) {
+        return None;
+    }
+    let angular = obs[0].angular;
+    let (mut mean_pred, mut value, mut error_var) = (vec![0.0; n], 0.0, 0.0);
+    for (p, o) in predicted.iter().zip(obs) {
+        if !o.value.is_finite() || !(o.error_var > 0.0) || p.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        let base = p[0];
+        let rel = |v: f64| if angular { base + wrap_angle(v - base) } else { v };
+        for (acc, &v) in mean_pred.iter_mut().zip(p) {
+            *acc += rel(v);
+        }
+        value += rel(o.value);
+        error_var += o.error_var;
+    }
+    let kf = k as f64;
+    mean_pred.iter_mut().for_each(|v| *v /= kf);
+    Some((mean_pred, Observation { value: value / kf, error_var: error_var / (kf * kf), angular }))
+}
+
 /// Per-component sample mean and standard deviation.
 pub fn mean_and_sd(states: &[Vec<f64>]) -> (Vec<f64>, Vec<f64>) {
     let n = states.len();
@@ -364,6 +397,43 @@ mod tests {
         assert!(!scale_anomalies(&mut st, 1.0, &[], &[]));
         assert!(!scale_anomalies(&mut st, f64::NAN, &[], &[]));
         assert!(!scale_anomalies(&mut st, -2.0, &[], &[]));
+    }
+
+    #[test]
+    fn a_window_of_measurements_reveals_a_shift_no_single_one_does() {
+        // members' direction offsets collapsed near 0 (sd 1°), measured to 5°; the truth moved
+        // by 12°: 2.3 σ for one measurement, 5.4 σ for the mean of twelve
+        let deg = std::f64::consts::PI / 180.0;
+        let members: Vec<f64> = (0..64).map(|i| ((i as f64) * 0.71).sin() * 1.4 * deg).collect();
+        let err = (5.0 * deg).powi(2);
+        let truth = 12.0 * deg;
+        let noise = [2.0, -3.0, 1.0, 4.0, -1.0, 0.5, -4.5, 3.0, -2.0, 1.5, 0.0, -0.5];
+        let obs: Vec<Observation> =
+            noise.iter().map(|e| Observation { value: truth + e * deg, error_var: err, angular: true }).collect();
+        let predicted: Vec<Vec<f64>> = obs.iter().map(|_| members.clone()).collect();
+        let mut states: Vec<Vec<f64>> = members.iter().map(|&v| vec![v]).collect();
+        for o in &obs {
+            let mut p = members.clone();
+            assert!(recentre_on_shift(&mut states.clone(), &mut p, o, 0, 0.26, 4.0).is_none(), "one alone");
+        }
+        let (mut p, mean) = window_mean(&predicted, &obs).unwrap();
+        assert!((mean.error_var - err / 12.0).abs() < 1e-15);
+        assert!((mean.value - (truth + noise.iter().sum::<f64>() / 12.0 * deg)).abs() < 1e-12);
+        let d = recentre_on_shift(&mut states, &mut p, &mean, 0, 0.26, 4.0).expect("the mean of twelve");
+        assert!((d - 12.0 * deg).abs() < 1.0 * deg, "shift {}°", d / deg);
+        // across ±π: the same window just under π and just over −π
+        let near_pi: Vec<Observation> = [-0.02, 0.02]
+            .iter()
+            .map(|&e| Observation { value: wrap_angle(std::f64::consts::PI + e), error_var: err, angular: true })
+            .collect();
+        let pred =
+            vec![vec![wrap_angle(std::f64::consts::PI - 0.01); 4], vec![wrap_angle(std::f64::consts::PI + 0.01); 4]];
+        let (p, m) = window_mean(&pred, &near_pi).unwrap();
+        let d = wrap_angle(m.value - p[0]);
+        assert!(d.abs() < 1e-9, "no tear across ±π: {d}");
+        // ragged or empty windows give nothing
+        assert!(window_mean(&[], &[]).is_none());
+        assert!(window_mean(&[vec![0.0, 1.0], vec![0.0]], &obs[..2]).is_none());
     }
 
     #[test]

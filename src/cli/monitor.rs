@@ -111,6 +111,12 @@ pub struct MonitorArgs {
     /// the update. 0: off. In [0, 100].
     #[arg(long, default_value_t = SweConfig::default().shift_sigmas, allow_negative_numbers = true)]
     pub shift_sigmas: f64,
+    /// The same test on the mean of each channel's measurements of the last this many minutes:
+    /// a change too small for one measurement to reveal beside its error (a 12° turn of the
+    /// wind measured to 5°) is plain in the mean of a dozen. 0: one measurement at a time only.
+    /// In [0, 60].
+    #[arg(long, default_value_t = SweConfig::default().shift_window_min, allow_negative_numbers = true)]
+    pub shift_window_min: f64,
     /// Output directory.
     #[arg(long, default_value = "out/monitor")]
     pub out: PathBuf,
@@ -163,6 +169,7 @@ fn ensemble_config(a: &MonitorArgs, dt_s: f64) -> Result<Option<SweConfig>> {
         ("--front-update-localisation-m", a.front_update_localisation_m, 1e5),
         ("--local-amplitude-window-min", a.local_amplitude_window_min, 60.0),
         ("--shift-sigmas", a.shift_sigmas, 100.0),
+        ("--shift-window-min", a.shift_window_min, 60.0),
     ] {
         if !(v.is_finite() && (0.0..=hi).contains(&v)) {
             return Err(Error::usage(flag, format!("must be between 0 and {hi} (got {v})")));
@@ -187,6 +194,7 @@ fn ensemble_config(a: &MonitorArgs, dt_s: f64) -> Result<Option<SweConfig>> {
         front_state_localisation_m: a.front_update_localisation_m,
         local_amplitude_window_min: a.local_amplitude_window_min,
         shift_sigmas: a.shift_sigmas,
+        shift_window_min: a.shift_window_min,
         members: a.members as usize,
         backend: a.backend,
         assimilate_every_s: every,

@@ -28,7 +28,8 @@
 //! the ensemble-mean parameters and fused with every step's FOVs, as SWS is.
 
 use crate::assimilation::ensrf::{
-    assimilate, gaspari_cohn, inflate, mean_and_sd, recentre_on_shift, scale_anomalies, wrap_angle, Observation,
+    assimilate, gaspari_cohn, inflate, mean_and_sd, recentre_on_shift, scale_anomalies, window_mean, wrap_angle,
+    Observation,
 };
 use crate::assimilation::front_offsets::{
     calibration, median_front, normal_offsets, vertex_lengths, FrontCalibration, IndexedFronts,
@@ -50,6 +51,7 @@ use crate::math::{pt, Point};
 use crate::uav::Fov;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::collections::VecDeque;
 
 /// How the assimilating ensemble is set up.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -106,6 +108,11 @@ pub struct SweConfig {
     /// shift): the global parameter moves to it, its spread reopened to the prior's, before the
     /// update ([`crate::assimilation::ensrf::recentre_on_shift`]). 0: off. Default 4.
     pub shift_sigmas: f64,
+    /// The same test on the mean of each channel's measurements of the last this many minutes
+    /// ([`crate::assimilation::ensrf::window_mean`]): a change too small for one measurement to
+    /// reveal beside its error (a 12° turn measured to 5°) is plain in a dozen. 0: one
+    /// measurement at a time only. Default 2.
+    pub shift_window_min: f64,
     /// σ of the representativeness error of ln(R measured / R historical) over a FOV.
     pub ros_obs_log_std: f64,
     /// σ of the representativeness error of a wind speed measurement, m/s.
@@ -155,7 +162,10 @@ impl Default for SweConfig {
             plan_on_swe: true,
             rtps: 0.0,
             spread_floor: 0.0,
-            drift: 0.25,
+            // 0.1 since the windowed shift test catches the wind's turns: on development seeds
+            // (A–D × 101, 102, 201, 204) the front CRPS fell in every scenario against 0.25
+            // (docs/assimilation.md)
+            drift: 0.1,
             // off: on dev seeds it narrowed B but lost accuracy in A and D (docs/assimilation.md)
             inflation_time_min: 0.0,
             min_spread: 0.1,
@@ -174,6 +184,7 @@ impl Default for SweConfig {
             // (A 9.9 / 23.6 → 3.8 / 4.1 m on seeds 201 / 204; docs/assimilation.md)
             local_amplitude_window_min: 2.0,
             shift_sigmas: 4.0,
+            shift_window_min: 2.0,
             ros_obs_log_std: 0.05,
             wind_speed_obs_std_m_per_s: 0.3,
             wind_dir_obs_std_deg: 5.0,
@@ -181,6 +192,18 @@ impl Default for SweConfig {
             field_cell_m: 100.0,
         }
     }
+}
+
+/// One measurement of a channel as the shift test keeps it: enough to predict it again from
+/// the members as they are now.
+#[derive(Debug, Clone)]
+struct RecentMeasurement {
+    t_min: f64,
+    /// Where it was taken: the FOV's points for R, the UAV for the wind.
+    at: Vec<Point>,
+    /// The historical wind speed there (the speed channel's prediction scales with it).
+    u_hist: f64,
+    obs: Observation,
 }
 
 /// What one UAV measured at one time.
@@ -308,6 +331,9 @@ pub struct Swe {
     escapes: usize,
     /// Global parameters moved to a measurement far outside the members' spread, over the run.
     shifts: usize,
+    /// Each channel's (R, direction, speed) measurements of the last `shift_window_min`, for
+    /// the shift test on their mean.
+    recent: [VecDeque<RecentMeasurement>; 3],
     /// On a landscape: the members' moistures, which the seen fronts correct.
     moisture: Option<LandMoisture>,
     /// The reference ring of the last estimate and the spread at each of its segments.
@@ -400,6 +426,7 @@ impl Swe {
             spread_at_estimate: None,
             escapes: 0,
             shifts: 0,
+            recent: Default::default(),
             moisture,
             notice,
         })
@@ -484,7 +511,9 @@ impl Swe {
                 }
                 let var = self.cfg.ros_obs_log_std.powi(2) + noise.ros_rel.powi(2) / pts.len() as f64;
                 let obs = Observation { value: y, error_var: var, angular: false };
-                self.recentre_on_shift(&mut predicted, &obs, LN_ROS);
+                let at = pts.iter().map(|q| q.0).collect();
+                let recent = RecentMeasurement { t_min, at, u_hist: f64::NAN, obs };
+                self.recentre_on_shift(&mut predicted, recent, LN_ROS);
                 if let Some(a) = self.amplitude.as_mut() {
                     a[0].add(Innovation { t_min, at: meas.fov.center, value: y });
                 }
@@ -508,7 +537,11 @@ impl Swe {
                     }
                 }
                 let obs = Observation { value: meas.wind_speed_m_per_s - u_hist, error_var: var, angular: false };
-                self.recentre_on_shift(&mut predicted, &obs, WIND_SPEED);
+                self.recentre_on_shift(
+                    &mut predicted,
+                    RecentMeasurement { t_min, at: vec![p], u_hist, obs },
+                    WIND_SPEED,
+                );
                 if let Some(a) = self.amplitude.as_mut().filter(|_| u_hist > 0.5 && meas.wind_speed_m_per_s > 0.5) {
                     // the lattice is a factor on U: its innovation is relative
                     let value = (meas.wind_speed_m_per_s / u_hist).ln();
@@ -531,7 +564,7 @@ impl Swe {
                 }
                 let value = wrap_angle(meas.wind_toward_rad - th_hist);
                 let obs = Observation { value, error_var: var, angular: true };
-                self.recentre_on_shift(&mut predicted, &obs, WIND_DIR);
+                self.recentre_on_shift(&mut predicted, RecentMeasurement { t_min, at: vec![p], u_hist, obs }, WIND_DIR);
                 if let Some(a) = self.amplitude.as_mut() {
                     a[1].add(Innovation { t_min, at: p, value });
                 }
@@ -735,19 +768,62 @@ impl Swe {
         donors
     }
 
-    /// See [`SweConfig::shift_sigmas`]; counts the shifts.
-    fn recentre_on_shift(&mut self, predicted: &mut [f64], obs: &Observation, component: usize) {
-        let min_sd = self.learned_sd[component];
-        if recentre_on_shift(&mut self.params.states, predicted, obs, component, min_sd, self.cfg.shift_sigmas)
-            .is_some()
-        {
-            self.shifts += 1;
-            // the innovations before the change are not comparable with those after it
-            let channel = [LN_ROS, WIND_DIR, WIND_SPEED].iter().position(|&c| c == component);
-            if let (Some(a), Some(c)) = (self.amplitude.as_mut(), channel) {
-                a[c].forget_recent();
+    /// See [`SweConfig::shift_sigmas`] and [`SweConfig::shift_window_min`]: the newest
+    /// measurement alone, then the mean of the channel's recent ones; counts the shifts.
+    /// `predicted` (the members' predictions of the newest) follows a shift.
+    fn recentre_on_shift(&mut self, predicted: &mut Vec<f64>, newest: RecentMeasurement, component: usize) {
+        let Some(channel) = [LN_ROS, WIND_DIR, WIND_SPEED].iter().position(|&c| c == component) else { return };
+        let (min_sd, sigmas) = (self.learned_sd[component], self.cfg.shift_sigmas);
+        let mut shifted =
+            recentre_on_shift(&mut self.params.states, predicted, &newest.obs, component, min_sd, sigmas).is_some();
+        let window = self.cfg.shift_window_min;
+        let recent = &mut self.recent[channel];
+        if shifted {
+            recent.clear();
+        }
+        recent.retain(|m| newest.t_min - m.t_min < window);
+        if window > 0.0 {
+            recent.push_back(newest.clone());
+        }
+        if !shifted && self.recent[channel].len() >= 2 {
+            // the last 2, 3, … measurements: a change shows in a short window before the
+            // measurements from before it dilute it
+            let preds: Vec<Vec<f64>> = self.recent[channel].iter().map(|m| self.predict(channel, m)).collect();
+            let obs: Vec<Observation> = self.recent[channel].iter().map(|m| m.obs).collect();
+            for k in 2..=obs.len() {
+                let from = obs.len() - k;
+                let Some((mut mean_pred, mean)) = window_mean(&preds[from..], &obs[from..]) else { continue };
+                if recentre_on_shift(&mut self.params.states, &mut mean_pred, &mean, component, min_sd, sigmas)
+                    .is_some()
+                {
+                    shifted = true;
+                    *predicted = self.predict(channel, &newest);
+                    self.recent[channel].clear();
+                    self.recent[channel].push_back(newest);
+                    break;
+                }
             }
         }
+        if shifted {
+            self.shifts += 1;
+            // the innovations before the change are not comparable with those after it
+            if let Some(a) = self.amplitude.as_mut() {
+                a[channel].forget_recent();
+            }
+        }
+    }
+
+    /// The members' predictions of a kept measurement of `channel` (0 R, 1 direction, 2
+    /// speed), as the analysis predicts a new one.
+    fn predict(&self, channel: usize, m: &RecentMeasurement) -> Vec<f64> {
+        let k = m.at.len().max(1) as f64;
+        (0..self.params.members())
+            .map(|i| match channel {
+                0 => m.at.iter().map(|&p| self.params.ln_ros_factor(i, p)).sum::<f64>() / k,
+                1 => self.params.dir_offset(i, m.at[0]),
+                _ => m.u_hist * (self.params.speed_factor(i, m.at[0]) - 1.0) + self.params.states[i][WIND_SPEED],
+            })
+            .collect()
     }
 
     /// Each lattice channel's spread to the amplitude its variogram fits (see
