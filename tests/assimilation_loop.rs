@@ -53,6 +53,24 @@ fn learns_the_rate_of_spread_the_historical_data_underestimate() {
         assert!(s.eps_swe_m.is_finite() && s.spread_swe_m >= 0.0 && (0.0..=1.0).contains(&s.band_coverage_swe));
         assert!(s.crps_front_swe_m >= 0.0 && s.swe_area_m2 > 0.0);
     }
+    // the calibration after the first look is the ratio over the minutes after it
+    let t_look = w.first_look_min.expect("the UAVs saw the fire");
+    assert!(t_look > 0.0 && t_look < 10.0, "first look at {t_look} min");
+    let after = w.spread_skill_ratio_after_first_look.expect("minutes after the first look");
+    let ratio_from = |k: usize| {
+        let rms = |f: fn(&firefront::mission::swe::SweMinute) -> f64| {
+            let v: Vec<f64> = o.minutes[k..].iter().map(|m| f(&m.swe.unwrap()).powi(2)).collect();
+            (v.iter().sum::<f64>() / v.len() as f64).sqrt()
+        };
+        rms(|m| m.spread_swe_m) / rms(|m| m.skill_swe_m)
+    };
+    let before =
+        |strict: bool| o.minutes.iter().filter(|m| if strict { m.t_min < t_look } else { m.t_min <= t_look }).count();
+    assert!(
+        [before(true), before(false)].iter().any(|&k| (ratio_from(k) - after).abs() < 1e-12),
+        "after-first-look ratio {after} is not the ratio of the minutes after {t_look} min"
+    );
+    assert!((0.0..=1.0).contains(&w.band_coverage_after_first_look.unwrap()));
 }
 
 #[test]

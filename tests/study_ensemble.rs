@@ -24,6 +24,9 @@ fn ensemble_arms_are_recorded_summarised_and_reported() {
     assert!(report.contains("SWE arm: `ensemble:uncertainty`"), "{report}");
     assert!(report.contains("| A | 1 |"), "{report}");
     assert!(report.contains("### Calibration"), "{report}");
+    // the calibration after the first look, from the records (5 min: the UAVs see the fire)
+    let row = report.lines().find(|l| l.starts_with("| A | 2 |")).expect("A's calibration row");
+    assert!(row.ends_with("(2 runs) |"), "{row}");
     assert!(out.join("fig9-ensemble-uncertainty.png").exists());
     // records of the ensemble arm carry SWE; the others do not
     let mut with_swe = 0;
@@ -32,6 +35,9 @@ fn ensemble_arms_are_recorded_summarised_and_reported() {
             let r: serde_json::Value = serde_json::from_str(line).unwrap();
             let ensemble = r["planner"] == "ensemble:uncertainty";
             assert_eq!(r["swe"].is_object(), ensemble, "{line}");
+            if ensemble {
+                assert!(r["swe"]["spread_skill_ratio_after_first_look"].is_f64(), "{line}");
+            }
             with_swe += ensemble as usize;
         }
     }

@@ -297,6 +297,11 @@ pub fn run(a: MonitorArgs) -> Result<()> {
             w.analyses,
             w.backend
         );
+        if let (Some(t), Some(r), Some(c)) =
+            (w.first_look_min, w.spread_skill_ratio_after_first_look, w.band_coverage_after_first_look)
+        {
+            println!("  after the first look ({t:.1} min): spread/skill {r:.2}, band coverage {:.0} %", 100.0 * c);
+        }
     }
     println!("wrote {}/{{{}}}", out.display(), written.join(", "));
     Ok(())
@@ -488,6 +493,8 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
             "spread_skill_ratio": w.spread_skill_ratio,
             "band_coverage": w.band_coverage,
             "crps_front_m": w.crps_front_m,
+            "spread_skill_ratio_after_first_look": w.spread_skill_ratio_after_first_look,
+            "band_coverage_after_first_look": w.band_coverage_after_first_look,
             "ensemble": w,
         });
         if let (Some(obj), Some(more)) = (summary.as_object_mut(), extra.as_object()) {

@@ -247,6 +247,13 @@ pub struct SweSummary {
     pub spread_skill_ratio: f64,
     /// Mean over minutes of the band coverage.
     pub band_coverage: f64,
+    /// When a FOV first showed the fire, min (none: never).
+    pub first_look_min: Option<f64>,
+    /// The ratio and the coverage over the minutes scored after the first look: the minutes
+    /// before it are the prior's alone, which no observation can have corrected (the issue's
+    /// ratio over the run counts them).
+    pub spread_skill_ratio_after_first_look: Option<f64>,
+    pub band_coverage_after_first_look: Option<f64>,
     /// Mean over minutes of the front CRPS, m.
     pub crps_front_m: f64,
     pub members: usize,
@@ -331,6 +338,10 @@ pub struct Swe {
     escapes: usize,
     /// Global parameters moved to a measurement far outside the members' spread, over the run.
     shifts: usize,
+    /// Estimates scored against a truth so far, and how many of them came before the first
+    /// analysis with a sighting (and its time).
+    scored: usize,
+    first_look: Option<(usize, f64)>,
     /// Each channel's (R, direction, speed) measurements of the last `shift_window_min`, for
     /// the shift test on their mean.
     recent: [VecDeque<RecentMeasurement>; 3],
@@ -427,6 +438,8 @@ impl Swe {
             escapes: 0,
             shifts: 0,
             recent: Default::default(),
+            scored: 0,
+            first_look: None,
             moisture,
             notice,
         })
@@ -480,6 +493,9 @@ impl Swe {
     pub fn analyse(&mut self, t_min: f64, sightings: &[Sighting], measured: &[UavMeasurement], noise: InstrumentNoise) {
         let start = std::time::Instant::now();
         self.analyses += 1;
+        if self.first_look.is_none() && sightings.iter().any(|s| s.boundary_seen || !s.burned.is_empty()) {
+            self.first_look = Some((self.scored, t_min));
+        }
         let dt_min = (t_min - self.last_analysis_min).max(0.0);
         self.add_drift(t_min);
         let (_, prior_sd) = mean_and_sd(&self.params.states);
@@ -937,6 +953,7 @@ impl Swe {
     /// front restarts from the P50.
     pub fn estimate(&mut self, truth: Option<&[Point]>) -> (Vec<Point>, Option<FrontCalibration>) {
         let start = std::time::Instant::now();
+        self.scored += usize::from(truth.is_some());
         let rings: Vec<Vec<Point>> = (0..self.ens.rings.len()).map(|m| self.ens.ring_abs(m)).collect();
         let fronts = IndexedFronts::new(rings.iter().map(|r| r.as_slice()).collect());
         let reference = self.carried.ring.clone();
@@ -957,7 +974,6 @@ impl Swe {
 
     /// The run's summary from its minutes.
     pub fn summary(&self, minutes: &[SweMinute]) -> SweSummary {
-        let n = minutes.len().max(1) as f64;
         let mean = |f: fn(&SweMinute) -> f64| {
             let v: Vec<f64> = minutes.iter().map(f).filter(|v| v.is_finite()).collect();
             if v.is_empty() {
@@ -966,15 +982,25 @@ impl Swe {
                 v.iter().sum::<f64>() / v.len() as f64
             }
         };
-        let rms = |f: fn(&SweMinute) -> f64| {
+        let rms_of = |minutes: &[SweMinute], f: fn(&SweMinute) -> f64| {
+            let n = minutes.len().max(1) as f64;
             (minutes.iter().map(|m| f(m).powi(2)).filter(|v| v.is_finite()).sum::<f64>() / n).sqrt()
         };
+        let rms = |f: fn(&SweMinute) -> f64| rms_of(minutes, f);
+        let after = self.first_look.map(|(k, _)| &minutes[k.min(minutes.len())..]).filter(|m| !m.is_empty());
         let (mean_p, _) = mean_and_sd(&self.params.states);
         SweSummary {
             e_swe_m: mean(|m| m.eps_swe_m),
             e_swe_lw_m: mean(|m| m.lw_swe_m),
             spread_skill_ratio: rms(|m| m.spread_swe_m) / rms(|m| m.skill_swe_m),
             band_coverage: mean(|m| m.band_coverage_swe),
+            first_look_min: self.first_look.map(|(_, t)| t),
+            spread_skill_ratio_after_first_look: after
+                .map(|m| rms_of(m, |m| m.spread_swe_m) / rms_of(m, |m| m.skill_swe_m)),
+            band_coverage_after_first_look: after.map(|m| {
+                let v: Vec<f64> = m.iter().map(|m| m.band_coverage_swe).filter(|v| v.is_finite()).collect();
+                v.iter().sum::<f64>() / v.len().max(1) as f64
+            }),
             crps_front_m: mean(|m| m.crps_front_swe_m),
             members: self.params.members(),
             backend: self.backend.name().to_string(),

@@ -65,6 +65,12 @@ pub struct SweRecord {
     pub spread_skill_ratio: f64,
     pub band_coverage: f64,
     pub crps_front_m: f64,
+    /// The ratio and the coverage over the minutes after the first look (records written
+    /// before 2026-12-23 have none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spread_skill_ratio_after_first_look: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub band_coverage_after_first_look: Option<f64>,
 }
 
 impl RunRecord {
@@ -92,6 +98,9 @@ impl RunRecord {
                 spread_skill_ratio: w.spread_skill_ratio,
                 band_coverage: w.band_coverage,
                 crps_front_m: w.crps_front_m,
+                // JSON has no NaN: a ratio with no skill to divide by is left out
+                spread_skill_ratio_after_first_look: w.spread_skill_ratio_after_first_look.filter(|v| v.is_finite()),
+                band_coverage_after_first_look: w.band_coverage_after_first_look.filter(|v| v.is_finite()),
             }),
         };
         let series = [&r.t_min, &r.eps_sws_m, &r.eps_swh_m, &r.eps_mwu_m, &r.true_perimeter_m];

@@ -149,8 +149,11 @@ pub fn swe_section(plan: &StudyPlan, records: &[RunRecord]) -> String {
     );
     // calibration per historical scenario, over every run that had an ensemble planned on
     let _ = writeln!(s, "### Calibration (runs of `ensemble:` arms)\n");
-    let _ = writeln!(s, "| historical | runs | spread/skill | P10–P90 coverage | front CRPS (m) | calibrated |");
-    let _ = writeln!(s, "|---|---|---|---|---|---|");
+    let _ = writeln!(
+        s,
+        "| historical | runs | spread/skill | P10–P90 coverage | front CRPS (m) | calibrated | after the first look: spread/skill, coverage |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|");
     for &h in &plan.historical {
         let runs: Vec<&RunRecord> = records
             .iter()
@@ -165,9 +168,21 @@ pub fn swe_section(plan: &StudyPlan, records: &[RunRecord]) -> String {
         let (ratio, cov, crps) =
             (mean(&|x| x.spread_skill_ratio), mean(&|x| x.band_coverage), mean(&|x| x.crps_front_m));
         let ok = (0.8..=1.2).contains(&ratio) && (0.7..=0.9).contains(&cov);
+        // the minutes before a FOV first showed the fire are the prior's alone
+        let after: Vec<(f64, f64)> = w
+            .iter()
+            .filter_map(|x| Some((x.spread_skill_ratio_after_first_look?, x.band_coverage_after_first_look?)))
+            .collect();
+        let after = if after.is_empty() {
+            "—".to_string()
+        } else {
+            let k = after.len() as f64;
+            let (r, c) = after.iter().fold((0.0, 0.0), |(r, c), x| (r + x.0 / k, c + x.1 / k));
+            format!("{r:.2}, {:.0} % ({} runs)", 100.0 * c, after.len())
+        };
         let _ = writeln!(
             s,
-            "| {} | {} | {ratio:.2} | {:.0} % | {crps:.1} | {} |",
+            "| {} | {} | {ratio:.2} | {:.0} % | {crps:.1} | {} | {after} |",
             h.letter(),
             w.len(),
             100.0 * cov,
