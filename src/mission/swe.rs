@@ -801,10 +801,14 @@ impl Swe {
         if window > 0.0 {
             recent.push_back(newest.clone());
         }
-        if !shifted && self.recent[channel].len() >= 2 {
+        if !shifted && sigmas > 0.0 && self.recent[channel].len() >= 2 {
             // the last 2, 3, … measurements: a change shows in a short window before the
-            // measurements from before it dilute it
-            let preds: Vec<Vec<f64>> = self.recent[channel].iter().map(|m| self.predict(channel, m)).collect();
+            // measurements from before it dilute it. The kept ones are predicted again (the
+            // members have changed since); the newest's predictions are `predicted`.
+            let kept = self.recent[channel].len() - 1;
+            let mut preds: Vec<Vec<f64>> =
+                self.recent[channel].iter().take(kept).map(|m| self.predict(channel, m)).collect();
+            preds.push(predicted.clone());
             let obs: Vec<Observation> = self.recent[channel].iter().map(|m| m.obs).collect();
             for k in 2..=obs.len() {
                 let from = obs.len() - k;
