@@ -248,3 +248,63 @@ fn rasters_report_the_head_where_the_head_crossed() {
     // unburned cells are NaN / activity 0
     assert!(r.ros_m_per_min[0].is_nan() && r.crown_fire_activity[0] == 0);
 }
+
+/// An active crown fire against FARSITE's on the same landscape, as data: FARSITE 5 built from
+/// its public source (github.com/firelab/farsite at eb2f9ef, `-O2`), distance / perimeter
+/// resolution 30 / 60 m, Scott & Reinhardt crown fire, no acceleration or spotting, run by
+/// `scripts/farsite-compare.py --cases crown` on 23 Dec 2026 (docs/farsite-comparison.md): TU5
+/// under 50 % cover, 15 m stands with 2 m crown bases and 0.2 kg/m³, a 20-mph 20-ft wind from the
+/// west, moistures 6/7/8/60/90 (FARSITE conditions the dead ones to about 6.1 %). Its perimeter's
+/// head run, widest extent across the wind and area at 3 and 4 h (from the shapefile):
+const FARSITE_CROWN: [(f64, f64, f64, f64); 2] = [
+    // t min, head run m, width m, area ha
+    (180.0, 3390.0, 793.0, 169.7),
+    (240.0, 4530.0, 1095.0, 314.7),
+];
+
+/// The head crowns (Van Wagner's intensity is reached, the crown rate beats 3/CBD), the flanks and
+/// back do not: a vertex crowns only where its own surface rate of travel lights the crowns, as
+/// FARSITE tests each vertex, with FARSITE's crown length-to-breadth ratio. Crowning every vertex
+/// of a crowning cell (the head's fire type for the whole cell) gave 1.6 times FARSITE's area at
+/// these hours and a 20–30 % wider fire.
+#[test]
+fn an_active_crown_fire_keeps_surface_flanks_as_farsite_does() {
+    let grid = LandscapeGrid { ncols: 300, nrows: 300, x_min_m: 500_000.0, y_min_m: 4_100_000.0, cell_m: 30.0 };
+    let mut land = Landscape::uniform(grid, 165, 0.0, 0.0);
+    let n = grid.len();
+    (land.canopy_cover_pct, land.canopy_height_m) = (vec![50.0; n], vec![15.0; n]);
+    (land.canopy_base_height_m, land.canopy_bulk_density_kg_per_m3) = (vec![2.0; n], vec![0.2; n]);
+    land.has_canopy = true;
+    let weather = Weather::constant(20.0 * 0.44704, 270.0);
+    let m = MoistureTable::uniform(FuelMoisture {
+        m1h_pct: 6.0,
+        m10h_pct: 7.0,
+        m100h_pct: 8.0,
+        herb_pct: 60.0,
+        woody_pct: 90.0,
+    });
+    let mut model = LandscapeFire::new(&land, &weather, &m, LandscapeOptions::default());
+    let ign = pt(501_500.0, 4_104_500.0);
+    let fronts = Fronts::from_rings(&[regular_polygon(ign, 2.0, 16)], 0.0);
+    let sched = FrontsSchedule {
+        minutes: 240.0,
+        snapshot_every_min: 60.0,
+        dt_max_s: 600.0,
+        distance_resolution_m: 30.0,
+        max_vertices: f64::INFINITY,
+    };
+    let mut p = params(&land, 30.0);
+    p.max_spacing_m = 60.0;
+    let run = simulate_fronts(fronts, &mut model, &p, &sched, |_| None, |_| {});
+    for (t, head_m, width_m, area_ha) in FARSITE_CROWN {
+        let snap = run.snapshots.iter().find(|s| (s.t_min - t).abs() < 1e-6).expect("a snapshot at the hour");
+        let pts: Vec<Point> = snap.polygons.iter().flat_map(|p| p.outer.iter().copied()).collect();
+        let head = pts.iter().map(|q| q.x - ign.x).fold(f64::MIN, f64::max);
+        let (lo, hi) = pts.iter().fold((f64::MAX, f64::MIN), |(lo, hi), q| (lo.min(q.y), hi.max(q.y)));
+        let area = snap.area_m2() / 1e4;
+        let rel = |a: f64, b: f64| (a - b).abs() / b;
+        assert!(rel(head, head_m) < 0.03, "t {t}: head {head:.0} m vs FARSITE {head_m}");
+        assert!(rel(hi - lo, width_m) < 0.12, "t {t}: width {:.0} m vs FARSITE {width_m}", hi - lo);
+        assert!(rel(area, area_ha) < 0.10, "t {t}: area {area:.1} ha vs FARSITE {area_ha}");
+    }
+}

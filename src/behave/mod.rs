@@ -52,6 +52,14 @@ pub struct FireBehavior {
     pub options: SurfaceOptions,
 }
 
+impl FireBehavior {
+    /// Fuel model 10's bed at this fuel's moistures (Rothermel's crown rate), when a stand
+    /// brought it in.
+    pub fn fm10_bed(&self) -> Option<&SurfaceFuelbed> {
+        self.fm10.as_ref()
+    }
+}
+
 /// One evaluation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Behavior {

@@ -216,25 +216,47 @@ mod tests {
         assert!((head_x - want_head).abs() < 0.01 * want_head + 1.0, "head {head_x} vs {want_head}");
     }
 
-    /// Under a canopy that crowns, an unperturbed member grows the crown fire's ellipse of the
-    /// f64 landscape engine (its rate and ratio), both methods, and far beyond the surface fire's.
+    /// Under a canopy that crowns, an unperturbed member's head runs at the crown fire's rate of
+    /// the f64 landscape engine, both methods, far beyond the surface fire's. With crown bases of
+    /// 1 m even the backing fire lights the crowns and the member sweeps the crown ellipse's
+    /// Minkowski sum with the start circle; with 2.5 m only the head does, the flanks stay
+    /// surface fire (the per-vertex test) and the area lies between the surface ellipse's sum
+    /// and a fraction of the crown ellipse's. Without crown fire it is the surface ellipse's sum.
     #[test]
-    fn unperturbed_member_grows_the_crown_fire_ellipse() {
+    fn unperturbed_member_runs_at_the_crown_fire_rate_with_surface_flanks() {
         use crate::behave::crown::{CrownMethod, FireType};
+        use crate::fire::ellipse::EllipseParams;
         use crate::fire::fronts::SpreadModel;
         use crate::fire::landscape_model::LandscapeFire;
         use crate::weather::{MoistureTable, Weather};
         let grid = LandscapeGrid { ncols: 100, nrows: 100, x_min_m: 500_000.0, y_min_m: 4_100_000.0, cell_m: 30.0 };
-        let mut land = Landscape::uniform(grid, 165, 0.0, 0.0);
-        let n = grid.len();
-        (land.canopy_cover_pct, land.canopy_height_m) = (vec![60.0; n], vec![18.0; n]);
-        (land.canopy_base_height_m, land.canopy_bulk_density_kg_per_m3) = (vec![1.0; n], vec![0.25; n]);
-        land.has_canopy = true;
+        let stand = |base_m: f32| {
+            let mut land = Landscape::uniform(grid, 165, 0.0, 0.0);
+            let n = grid.len();
+            (land.canopy_cover_pct, land.canopy_height_m) = (vec![60.0; n], vec![18.0; n]);
+            (land.canopy_base_height_m, land.canopy_bulk_density_kg_per_m3) = (vec![base_m; n], vec![0.25; n]);
+            land.has_canopy = true;
+            land
+        };
         let moisture = FuelMoisture { m1h_pct: 4.0, m10h_pct: 5.0, m100h_pct: 6.0, herb_pct: 80.0, woody_pct: 90.0 };
         let (wind_20ft, from_deg) = (10.0, 270.0);
-        for (method, crown_fire) in
-            [(CrownMethod::ScottReinhardt, true), (CrownMethod::Cruz, true), (CrownMethod::ScottReinhardt, false)]
-        {
+        let (r0, t_min) = (10.0, 12.0);
+        // the area a circle of radius r0 sweeps with an ellipse's rates over t_min (Minkowski sum)
+        let swept = |e: &EllipseParams| {
+            let (a, b) = (e.a * t_min, e.b * t_min);
+            let h = ((a - b) / (a + b)).powi(2);
+            let perimeter = std::f64::consts::PI * (a + b) * (1.0 + 3.0 * h / (10.0 + (4.0 - 3.0 * h).sqrt()));
+            std::f64::consts::PI * r0 * r0 + r0 * perimeter + std::f64::consts::PI * a * b
+        };
+        let mut regimes = [0usize; 2];
+        for (method, crown_fire, base_m) in [
+            (CrownMethod::ScottReinhardt, true, 1.0),
+            (CrownMethod::Cruz, true, 1.0),
+            (CrownMethod::ScottReinhardt, true, 2.5),
+            (CrownMethod::Cruz, true, 2.5),
+            (CrownMethod::ScottReinhardt, false, 1.0),
+        ] {
+            let land = stand(base_m);
             let options = LandscapeOptions { crown_method: method, crown_fire, ..LandscapeOptions::default() };
             let lf = LandscapeForecast {
                 land: &land,
@@ -251,29 +273,47 @@ mod tests {
                 .and_then(|f| f.behavior.crown)
                 .map(|c| c.fire_type);
             assert_eq!(fire_type, crown_fire.then_some(FireType::Crowning), "{method:?}");
-            let e = engine.ellipse_at(cx, cy, 0.0).ellipse;
-            let (r0, t_min) = (10.0, 12.0);
+            let ground = engine.ellipse_at(cx, cy, 0.0);
+            let surface = ground.ellipse;
+            assert_eq!(ground.crown.is_some(), crown_fire, "{method:?}");
+            let head_ellipse = ground.crown.map_or(surface, |k| k.ellipse);
             let centre = pt(900.0, 1500.0);
             let ens = grow_unperturbed(&lf, centre, r0, t_min, 2.0, (wind_20ft, from_deg), 1);
             let ring = ens.ring_abs(0);
-            let (a, b) = (e.a * t_min, e.b * t_min);
-            let h = ((a - b) / (a + b)).powi(2);
-            let perimeter = std::f64::consts::PI * (a + b) * (1.0 + 3.0 * h / (10.0 + (4.0 - 3.0 * h).sqrt()));
-            let want = std::f64::consts::PI * r0 * r0 + r0 * perimeter + std::f64::consts::PI * a * b;
             let got = area(&ring);
             let head_x = ring.iter().map(|p| p.x).fold(f64::MIN, f64::max) - centre.x;
-            let want_head = r0 + (e.b + e.c) * t_min;
+            let want_head = r0 + (head_ellipse.b + head_ellipse.c) * t_min;
+            let (surface_area, crown_area) = (swept(&surface), swept(&head_ellipse));
             eprintln!(
-                "{method:?} crown {crown_fire}: head {:.2} m/min, LB {:.2}: area {got:.0} vs {want:.0} m², head {head_x:.1} vs {want_head:.1} m",
-                e.b + e.c,
-                e.b / e.a
+                "{method:?} crown {crown_fire}: head {:.2} m/min, LB {:.2}: area {got:.0} m² (surface {surface_area:.0}, \
+                 crown {crown_area:.0}), head {head_x:.1} vs {want_head:.1} m",
+                head_ellipse.b + head_ellipse.c,
+                head_ellipse.b / head_ellipse.a
             );
-            assert!((got - want).abs() / want < 0.01, "{method:?}: area {got} vs {want}");
             assert!((head_x - want_head).abs() < 0.01 * want_head + 1.0, "{method:?}: head {head_x} vs {want_head}");
-            if crown_fire {
-                assert!(e.b + e.c > 5.0, "a crown fire, not the surface fire (head {} m/min)", e.b + e.c);
+            match ground.crown {
+                Some(k) => {
+                    assert!(
+                        head_ellipse.b + head_ellipse.c > 5.0,
+                        "a crown fire head ({} m/min)",
+                        head_ellipse.b + head_ellipse.c
+                    );
+                    // the backing surface fire's rate of travel: does it light the crowns too?
+                    let back_crowns = surface.b - surface.c >= k.initiation_ros_m_per_min;
+                    regimes[back_crowns as usize] += 1;
+                    if back_crowns {
+                        assert!(
+                            (got - crown_area).abs() / crown_area < 0.01,
+                            "{method:?} {base_m}: area {got} vs {crown_area}"
+                        );
+                    } else {
+                        assert!(got > 2.0 * surface_area && got < 0.8 * crown_area, "{method:?} {base_m}: area {got}");
+                    }
+                }
+                None => assert!((got - surface_area).abs() / surface_area < 0.01, "area {got} vs {surface_area}"),
             }
         }
+        assert_eq!(regimes, [2, 2], "both regimes, both methods");
     }
 
     #[test]

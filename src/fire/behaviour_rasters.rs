@@ -11,8 +11,9 @@
 //! - flame length: Byram's 0.0775·I^0.46 for surface fire, Thomas's 0.2·I^(2/3) for crown fire
 //!   (as FARSITE), m;
 //! - crown fire activity: 0 unburned, 1 surface, 2 passive, 3 active (FlamMap's codes): the head's
-//!   fire type where the surface intensity in the crossing direction reaches the critical
-//!   intensity for initiation, surface otherwise.
+//!   fire type where a front crossing in that direction moves as a crown fire (its surface rate
+//!   of travel lights the crowns, the step's own test: [`crate::fire::terrain::CrownEllipse`]),
+//!   surface otherwise.
 
 use crate::behave::crown::FireType;
 use crate::fire::arrival::ArrivalGrid;
@@ -85,13 +86,10 @@ pub fn behaviour_rasters(model: &mut LandscapeFire, arrival: &ArrivalGrid) -> Be
         let b = &fire.behavior;
         let head_dir = Vector::new(ground.heading.0, ground.heading.1);
         let dir = crossing_direction(arrival, col, row).unwrap_or(head_dir);
-        let reach = ground.support_m_per_min(dir).max(0.0);
-        let ros = reach * ground.plane.to_surface(dir).norm();
-        let head = ground.ellipse.b + ground.ellipse.c;
-        let share = if head > 0.0 { (reach / ground.support_m_per_min(head_dir).max(1e-12)).min(1.0) } else { 0.0 };
-        let surface_i = b.surface.fireline_intensity_kw_per_m * share;
+        let (reach, crowned) = ground.rate_along_m_per_min(dir);
+        let ros = reach.max(0.0) * ground.plane.to_surface(dir).norm();
         let (activity, canopy_kj_per_m2) = match b.crown {
-            Some(c) if surface_i >= c.critical_intensity_kw_per_m && c.critical_intensity_kw_per_m.is_finite() => {
+            Some(c) if crowned => {
                 let load = cell.canopy_bulk_density_kg_per_m3 as f64
                     * (cell.canopy_height_m as f64 - cell.canopy_base_height_m.max(0.0) as f64).max(0.0);
                 match c.fire_type {

@@ -22,7 +22,7 @@ use crate::behave::{Behavior, FireBehavior, Stand, Wind};
 use crate::fire::ellipse::length_to_breadth;
 use crate::fire::ellipse::EllipseParams;
 use crate::fire::fronts::SpreadModel;
-use crate::fire::terrain::{GroundEllipse, SlopePlane};
+use crate::fire::terrain::{CrownEllipse, GroundEllipse, SlopePlane};
 use crate::landscape::{CellLayers, Landscape};
 use crate::math::Point;
 use crate::weather::gridded::GriddedWind;
@@ -46,6 +46,20 @@ pub struct LandscapeOptions {
     pub crown_fire: bool,
     /// The wind the surface length-to-breadth ratio comes from on a slope.
     pub slope_lb: SlopeLb,
+    /// The crown fire's length-to-breadth ratio.
+    pub crown_lb: CrownLb,
+}
+
+/// Where the crown fire's length-to-breadth ratio comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CrownLb {
+    /// FARSITE's: Anderson's curve (the surface one) at half the 20-ft wind, vector-summed on a
+    /// slope with fuel model 10's slope-equivalent wind (`Mechanix::VecCrown`, `vectorspd`): the
+    /// default, so crown fires compare with FARSITE's (at a 20-mph wind 2.78, against 3.5).
+    #[default]
+    Farsite,
+    /// Rothermel's (1991) 1 + 0.125 · U20 (mi/h), as BehavePlus's crown fire size.
+    Rothermel1991,
 }
 
 /// Which wind gives the surface fire's length-to-breadth ratio on a slope (on flat ground both
@@ -71,6 +85,7 @@ impl Default for LandscapeOptions {
             surface: SurfaceOptions::default(),
             crown_fire: true,
             slope_lb: SlopeLb::default(),
+            crown_lb: CrownLb::default(),
         }
     }
 }
@@ -84,6 +99,8 @@ pub struct CellFire {
     pub wind_20ft_m_per_s: f64,
     /// The surface fire's length-to-breadth ratio ([`SlopeLb`]).
     pub surface_lb: f64,
+    /// The crown fire's length-to-breadth ratio ([`CrownLb`]; at least the surface one).
+    pub crown_lb: f64,
 }
 
 /// A landscape, its weather and moistures as a [`SpreadModel`].
@@ -236,8 +253,12 @@ impl FieldWind {
 }
 
 /// A fire that does not spread (non-burnable ground, outside the landscape).
-const STILL: GroundEllipse =
-    GroundEllipse { ellipse: EllipseParams { a: 0.0, b: 0.0, c: 0.0 }, heading: (0.0, 1.0), plane: SlopePlane::FLAT };
+const STILL: GroundEllipse = GroundEllipse {
+    ellipse: EllipseParams { a: 0.0, b: 0.0, c: 0.0 },
+    heading: (0.0, 1.0),
+    plane: SlopePlane::FLAT,
+    crown: None,
+};
 
 /// Rothermel's (1991) crown fire length-to-breadth ratio from the 20-ft wind.
 pub fn crown_length_to_breadth(wind_20ft_m_per_s: f64, lb_max: f64) -> f64 {
@@ -476,30 +497,48 @@ impl<'a> LandscapeFire<'a> {
             }
             _ => speed,
         };
-        Some(CellFire { behavior: b, wind_20ft_m_per_s, surface_lb })
+        let lb_max = self.opt.surface.lb_max;
+        let crown_lb = match self.opt.crown_lb {
+            CrownLb::Rothermel1991 => crown_length_to_breadth(wind_20ft_m_per_s, lb_max),
+            CrownLb::Farsite => {
+                let u = m_per_s_to_ft_per_min(0.5 * wind_20ft_m_per_s.max(0.0));
+                let u_slope = match fb.fm10_bed() {
+                    Some(b10) if slope > 0.0 => b10.wind_for_factor(b10.slope_factor(slope / 100.0)),
+                    _ => 0.0,
+                };
+                let theta = (from_deg - aspect).to_radians();
+                let sum = (u * u + u_slope * u_slope + 2.0 * u * u_slope * theta.cos()).max(0.0).sqrt();
+                length_to_breadth(ft_per_min_to_m_per_s(sum), lb_max)
+            }
+        }
+        .max(surface_lb);
+        Some(CellFire { behavior: b, wind_20ft_m_per_s, surface_lb, crown_lb })
     }
 
-    /// The ground ellipse of a behaviour: the surface head and ratio, or the crown fire's rate
-    /// and ratio where the fire is a passive or active crown fire.
+    /// The ground ellipse of a behaviour: the surface head and ratio, and where the head fire is
+    /// a passive or active crown fire, the crown fire's rate and ratio beside it, taken by the
+    /// vertices whose surface fire is fast enough to light the crowns ([`CrownEllipse`]).
     pub fn ground_ellipse(&self, f: &CellFire, cell: &CellLayers) -> GroundEllipse {
         let b = &f.behavior;
         let s = &b.surface;
-        let (ros, lb) = match b.crown {
-            Some(c) if matches!(c.fire_type, FireType::Torching | FireType::Crowning) => (
-                c.final_ros_m_per_min.max(s.ros_head_m_per_min),
-                crown_length_to_breadth(f.wind_20ft_m_per_s, self.opt.surface.lb_max).max(f.surface_lb),
-            ),
-            _ => (s.ros_head_m_per_min, f.surface_lb),
-        };
+        let ros = s.ros_head_m_per_min;
         if !(ros > 0.0) || !ros.is_finite() {
             return STILL;
         }
+        let crown = match b.crown {
+            Some(c) if matches!(c.fire_type, FireType::Torching | FireType::Crowning) => Some(CrownEllipse {
+                ellipse: EllipseParams::from_head_and_lb(c.final_ros_m_per_min.max(ros), f.crown_lb),
+                initiation_ros_m_per_min: c.critical_surface_ros_m_per_min,
+            }),
+            _ => None,
+        };
         let slope = if cell.slope_pct.is_finite() { cell.slope_pct as f64 } else { 0.0 };
         let aspect = if cell.aspect_deg.is_finite() { cell.aspect_deg as f64 } else { 0.0 };
         GroundEllipse {
-            ellipse: EllipseParams::from_head_and_lb(ros, lb),
+            ellipse: EllipseParams::from_head_and_lb(ros, f.surface_lb),
             heading: s.direction_max_spread_deg.to_radians().sin_cos(),
             plane: SlopePlane::new(slope, aspect),
+            crown,
         }
     }
 

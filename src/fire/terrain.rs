@@ -65,39 +65,77 @@ impl SlopePlane {
 }
 
 /// The ellipse of one place on the ground: its surface spread rates, the map azimuth of the head
-/// (as the unit vector (sin, cos) of the direction, clockwise from north) and the slope plane.
+/// (as the unit vector (sin, cos) of the direction, clockwise from north), the slope plane, and
+/// where the canopy can carry a crown fire, the crown fire's ellipse.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GroundEllipse {
     pub ellipse: EllipseParams,
     /// (sin, cos) of the head's map azimuth.
     pub heading: (f64, f64),
     pub plane: SlopePlane,
+    /// The crown fire a fast enough surface fire lights here (`None`: surface fire only).
+    pub crown: Option<CrownEllipse>,
+}
+
+/// A crown fire beside the surface one, as FARSITE moves its vertices: a vertex whose surface
+/// fire travels at least `initiation_ros_m_per_min` (Van Wagner's critical intensity over the
+/// heat per unit area: the rate at which its fireline intensity lights the crowns) moves with the
+/// crown fire's ellipse instead. The test is per vertex, in the direction it travels, so a
+/// crowning head keeps surface-fire flanks and back where those are too slow to crown.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CrownEllipse {
+    /// The crown fire's rates (same heading and plane as the surface ellipse), m/min.
+    pub ellipse: EllipseParams,
+    /// Surface rate of travel from which the crowns ignite, m/min on the surface.
+    pub initiation_ros_m_per_min: f64,
 }
 
 impl GroundEllipse {
     /// An ellipse on flat ground heading toward `heading_rad` (clockwise from north).
     pub fn flat(ellipse: EllipseParams, heading_rad: f64) -> Self {
-        Self { ellipse, heading: heading_rad.sin_cos(), plane: SlopePlane::FLAT }
+        Self { ellipse, heading: heading_rad.sin_cos(), plane: SlopePlane::FLAT, crown: None }
     }
 
-    /// Horizontal spread-rate vector (m/min) of a vertex with horizontal chord (x_s, y_s).
+    /// Horizontal spread-rate vector (m/min) of a vertex with horizontal chord (x_s, y_s): the
+    /// surface ellipse's, or the crown ellipse's where the surface rate reaches its initiation.
     #[inline]
     pub fn spread_rate(&self, xs: f64, ys: f64) -> Vector {
         let (s, c) = self.heading;
         if self.plane.is_flat() {
             let [x, y] = spread_rate_sc(xs, ys, &self.ellipse, s, c);
+            if let Some(crown) = self.crown.as_ref().filter(|k| x.hypot(y) >= k.initiation_ros_m_per_min) {
+                let [x, y] = spread_rate_sc(xs, ys, &crown.ellipse, s, c);
+                return Vector::new(x, y);
+            }
             return Vector::new(x, y);
         }
         let chord = self.plane.to_surface(Vector::new(xs, ys));
         let axis = self.plane.to_surface(Vector::new(s, c));
         let n = axis.norm();
         let (s, c) = if n > 0.0 { (axis.x / n, axis.y / n) } else { (s, c) };
-        let [x, y] = spread_rate_sc(chord.x, chord.y, &self.ellipse, s, c);
+        let [mut x, mut y] = spread_rate_sc(chord.x, chord.y, &self.ellipse, s, c);
+        if let Some(crown) = self.crown.as_ref().filter(|k| x.hypot(y) >= k.initiation_ros_m_per_min) {
+            [x, y] = spread_rate_sc(chord.x, chord.y, &crown.ellipse, s, c);
+        }
         self.plane.to_horizontal(Vector::new(x, y))
     }
 
-    /// Support function of the projected ellipse S⁻¹E for a horizontal unit direction n: how far
-    /// a point ignition's front reaches in direction n per minute (the analytic oracle).
+    /// The rate (m/min, horizontal) at which a front whose outward normal is the horizontal unit
+    /// vector `n` moves along it, and whether it moves as a crown fire there ([`Self::spread_rate`]
+    /// of a counter-clockwise ring's vertex with that normal).
+    pub fn rate_along_m_per_min(&self, n: Vector) -> (f64, bool) {
+        // a CCW ring's outward normal is the chord turned clockwise: chord = n turned anticlockwise
+        let v = self.spread_rate(-n.y, n.x);
+        let crowned = self.crown.is_some() && {
+            let surface = GroundEllipse { crown: None, ..*self }.spread_rate(-n.y, n.x);
+            v != surface
+        };
+        (v.dot(&n), crowned)
+    }
+
+    /// Support function of the projected surface ellipse S⁻¹E for a horizontal unit direction n:
+    /// how far a point ignition's surface fire reaches in direction n per minute (the analytic
+    /// oracle; a crown fire's reach is not one ellipse's).
     pub fn support_m_per_min(&self, n: Vector) -> f64 {
         // h_{S⁻¹E}(n) = h_E(S⁻¹ n) (S symmetric), in surface coordinates
         let m = self.plane.to_horizontal(n);
@@ -120,7 +158,8 @@ mod tests {
         let p = SlopePlane::new(100.0, 180.0);
         assert!((p.upslope - Vector::new(0.0, 1.0)).norm() < 1e-12);
         assert!((p.cos_slope - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-12);
-        let g = GroundEllipse { ellipse: EllipseParams::new(10.0, 0.0, 8.0), heading: (0.0, 1.0), plane: p };
+        let g =
+            GroundEllipse { ellipse: EllipseParams::new(10.0, 0.0, 8.0), heading: (0.0, 1.0), plane: p, crown: None };
         // north vertex of a CCW ring: chord points west
         let v = g.spread_rate(-2.0, 0.0);
         assert!((v.y - 10.0 * p.cos_slope).abs() < 1e-9 && v.x.abs() < 1e-9, "{v:?}");
@@ -147,6 +186,7 @@ mod tests {
             ellipse: EllipseParams::new(12.0, 4.0, 8.0),
             heading: 0.6f64.sin_cos(),
             plane: SlopePlane::new(60.0, 250.0),
+            crown: None,
         };
         for k in 0..72 {
             let a = k as f64 * 5f64.to_radians();
@@ -156,5 +196,42 @@ mod tests {
             let h = g.support_m_per_min(normal);
             assert!((v.dot(&normal) - h).abs() < 1e-9 * h.max(1.0), "k={k}: {} vs {h}", v.dot(&normal));
         }
+    }
+
+    #[test]
+    fn only_vertices_fast_enough_to_light_the_crowns_move_as_crown_fire() {
+        // surface head 2 m/min, back 0.5; crowns light from 1.5 m/min of travel; crown head 20
+        let surface = EllipseParams::from_head_and_lb(2.0, 1.3);
+        let crown = EllipseParams::from_head_and_lb(20.0, 2.8);
+        let g = GroundEllipse {
+            ellipse: surface,
+            heading: (0.0, 1.0), // north
+            plane: SlopePlane::FLAT,
+            crown: Some(CrownEllipse { ellipse: crown, initiation_ros_m_per_min: 1.5 }),
+        };
+        let surface_only = GroundEllipse { crown: None, ..g };
+        let crown_only = GroundEllipse { ellipse: crown, crown: None, ..g };
+        // head (chord west on a CCW ring: normal north), flank (normal east), back (normal south)
+        let head = g.spread_rate(-1.0, 0.0);
+        assert!((head - crown_only.spread_rate(-1.0, 0.0)).norm() < 1e-12 && (head.y - 20.0).abs() < 1e-9);
+        let flank = g.spread_rate(0.0, 1.0);
+        assert_eq!(flank, surface_only.spread_rate(0.0, 1.0));
+        assert!(flank.norm() < 1.5);
+        assert_eq!(g.spread_rate(1.0, 0.0), surface_only.spread_rate(1.0, 0.0));
+        // the switch sits where the surface rate of travel crosses the initiation rate
+        let mut switched = 0;
+        for k in 0..360 {
+            let a = (k as f64).to_radians();
+            let (xs, ys) = (a.cos(), a.sin());
+            let v = surface_only.spread_rate(xs, ys);
+            let crowned = g.spread_rate(xs, ys) != v;
+            assert_eq!(crowned, v.norm() >= 1.5, "k {k}");
+            switched += crowned as usize;
+        }
+        assert!(switched > 20 && switched < 340, "{switched}");
+        // the rate a front moves along its normal reports which fire moved it
+        assert_eq!(g.rate_along_m_per_min(Vector::new(0.0, 1.0)), (20.0, true));
+        let (r, crowned) = g.rate_along_m_per_min(Vector::new(1.0, 0.0));
+        assert!(!crowned && (r - surface_only.support_m_per_min(Vector::new(1.0, 0.0))).abs() < 1e-9);
     }
 }

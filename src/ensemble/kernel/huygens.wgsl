@@ -183,10 +183,11 @@ fn huygens_step(@builtin(global_invocation_id) gid: vec3<u32>) {
 // channel is unused here) with the member's speed offset and rotation; the lattice's R factor
 // scales the head rate, its direction channel turns the wind. Wind and slope combine as vectors;
 // on a slope the ellipse lies on the slope plane and its horizontal projection moves the vertex
-// (src/fire/terrain.rs). Where the cell has a stand (cbd > 0) and crown fire is on, a surface
-// fire intense enough to light the crowns (Van Wagner) moves the vertex at the passive or active
-// crown rate (Rothermel 1991 with Scott & Reinhardt 2001, or Cruz et al. 2005) with the crown
-// fire's length-to-breadth ratio (src/behave/crown.rs, LandscapeFire::ground_ellipse).
+// (src/fire/terrain.rs). Where the cell has a stand (cbd > 0), crown fire is on and the head fire
+// is intense enough to light the crowns (Van Wagner), a vertex whose own surface rate of travel
+// reaches the initiation rate moves at the passive or active crown rate (Rothermel 1991 with
+// Scott & Reinhardt 2001, or Cruz et al. 2005) with the crown fire's length-to-breadth ratio; the
+// others keep the surface fire's (src/behave/crown.rs, LandscapeFire::ground_ellipse, CrownEllipse).
 //
 // A separate entry point (not a mode switch in Params) so the paper-fields entry above and its
 // bind group stay exactly as they were. Its CPU mirror is src/ensemble/kernel/land.rs.
@@ -216,7 +217,9 @@ struct LandParams {
     foliar_moisture_pct: f32,
     // 1: the field's wind is midflame (the crown's 20-ft wind is midflame / crown_waf)
     wind_is_midflame: u32,
-    land_pad: u32,
+    // 1: the crown fire's LB as FARSITE's (half the 20-ft wind and fuel model 10's slope-equivalent
+    // wind as vectors); 0: Rothermel 1991's 1 + 0.125 U20
+    crown_lb_farsite: u32,
 }
 
 struct FuelRow {
@@ -531,16 +534,17 @@ fn surface_fire(bed: Bed, mid_m_s: f32, w: vec2<f32>, slope_tan: f32, up: vec2<f
 const CROWN_OFF: u32 = 0u;
 const CROWN_CRUZ: u32 = 2u;
 
-// Head rate (m/min) and length-to-breadth ratio in a cell with a stand: the surface fire's, or
-// the passive or active crown fire's where the surface fire lights the crowns (crown_ground of
+// The crown fire of a cell with a stand whose head fire lights the crowns: its head rate (m/min),
+// length-to-breadth ratio and the surface rate of travel (m/min) from which a vertex moves with
+// it; a head rate of 0 where the head fire stays a surface fire (crown_ground of
 // src/ensemble/kernel/land.rs; src/behave/crown.rs in f64).
 fn crown_ground(bed: Bed, fire: SurfaceFire, w: vec2<f32>, cell: LandCell, wind_20ft: f32,
-                mo: MemberMoisture) -> vec2<f32> {
+                mo: MemberMoisture) -> vec3<f32> {
     let rs = fire.ros_m_min;
-    let surface = vec2<f32>(rs, fire.lb);
+    let none = vec3<f32>(0.0, 1.0, 0.0);
     let cbd = cell.cbd_kg_per_m3;
     if (land.crown_method == CROWN_OFF || !(cbd > 0.0) || !(rs > 0.0)) {
-        return surface;
+        return none;
     }
     // Van Wagner: the surface intensity that lights the crowns, kW/m
     let x0 = 0.010 * cell.cbh_m * (460.0 + 25.9 * land.foliar_moisture_pct);
@@ -550,9 +554,11 @@ fn crown_ground(bed: Bed, fire: SurfaceFire, w: vec2<f32>, cell: LandCell, wind_
     }
     let hpa = bed.hpa * 11.356539; // Btu/ft² → kJ/m²
     if (!(hpa * rs / 60.0 >= i0)) {
-        return surface;
+        return none;
     }
+    let r_init = 60.0 * i0 / hpa;
     let r_active = 3.0 / cbd;
+    let b10 = fuel_bed(fuel_table[land.fm10_row], mo);
     var final_ros = rs;
     if (land.crown_method == CROWN_CRUZ) {
         let u10 = 1.15 * max(wind_20ft, 0.0) * 3.6;
@@ -569,13 +575,11 @@ fn crown_ground(bed: Bed, fire: SurfaceFire, w: vec2<f32>, cell: LandCell, wind_
         }
     } else {
         // Rothermel 1991: 3.34 × fuel model 10's rate on flat ground at 0.4 × the 20-ft wind
-        let b10 = fuel_bed(fuel_table[land.fm10_row], mo);
         let r_ca = 3.34 * surface_fire(b10, 0.4 * wind_20ft, w, 0.0, w).ros_m_min;
         if (r_ca >= r_active) {
             final_ros = max(r_ca, rs);
         } else {
             // passive: CFB from R'_SA, the surface rate at the crowning-index wind
-            let r_init = 60.0 * i0 / hpa;
             let r10_0 = b10.ros0 * 0.3048;
             var cfb = 0.0;
             if (r10_0 > 0.0) {
@@ -592,8 +596,42 @@ fn crown_ground(bed: Bed, fire: SurfaceFire, w: vec2<f32>, cell: LandCell, wind_
             final_ros = rs + cfb * (r_ca - rs);
         }
     }
-    let lb_crown = clamp(1.0 + 0.125 * (max(wind_20ft, 0.0) * 2.2369363), 1.0, max(params.lb_max, 1.0));
-    return vec2<f32>(max(final_ros, rs), max(lb_crown, fire.lb));
+    var lb_crown = 1.0;
+    if (land.crown_lb_farsite != 0u) {
+        // FARSITE: half the 20-ft wind (ft/min) and fuel model 10's slope-equivalent wind as vectors
+        let u = 0.5 * max(wind_20ft, 0.0) * 196.85039;
+        var us = 0.0;
+        if (cell.slope_tan > 0.0) {
+            us = wind_for_factor(b10, b10.slope_coef * cell.slope_tan * cell.slope_tan);
+        }
+        let cos_t = w.x * cell.upslope_sin + w.y * cell.upslope_cos;
+        lb_crown = length_to_breadth(sqrt(max(u * u + us * us + 2.0 * u * us * cos_t, 0.0)) * 0.00508);
+    } else {
+        lb_crown = clamp(1.0 + 0.125 * (max(wind_20ft, 0.0) * 2.2369363), 1.0, max(params.lb_max, 1.0));
+    }
+    return vec3<f32>(max(final_ros, rs), max(lb_crown, fire.lb), r_init);
+}
+
+// EllipseParams::from_head_and_lb: (a, b, cc) of a head rate and length-to-breadth ratio.
+fn ellipse_of(ros: f32, lb: f32) -> vec3<f32> {
+    let r = sqrt(max(lb * lb - 1.0, 0.0));
+    let hb = (lb + r) * (lb + r);
+    let back = ros / hb;
+    let b = 0.5 * (ros + back);
+    return vec3<f32>(b / lb, b, b - back);
+}
+
+// The surface ellipse's rate, or the crown fire's where the surface rate of travel reaches the
+// crown's initiation rate (GroundEllipse::spread_rate); `crown` as crown_ground returns it, its
+// head rate already scaled like `ros`.
+fn rate_with_crown(ros: f32, lb: f32, crown: vec3<f32>, hs: f32, hc: f32, xs: f32, ys: f32) -> vec2<f32> {
+    let e = ellipse_of(ros, lb);
+    let rate = richards_rate(e.x, e.y, e.z, hs, hc, xs, ys);
+    if (crown.x > 0.0 && length(rate) >= crown.z) {
+        let k = ellipse_of(crown.x, crown.y);
+        return richards_rate(k.x, k.y, k.z, hs, hc, xs, ys);
+    }
+    return rate;
 }
 
 // Richards' eq. (3) for the ellipse (a, b, cc) heading (s, c) and chord (xs, ys); the paper
@@ -663,7 +701,7 @@ fn huygens_landscape(@builtin(global_invocation_id) gid: vec3<u32>) {
     let up = vec2<f32>(cell.upslope_sin, cell.upslope_cos);
     let mid = u * cell.waf;
     let fire = surface_fire(bed, mid, vec2<f32>(s, c), cell.slope_tan, up);
-    var ground = vec2<f32>(fire.ros_m_min, fire.lb);
+    var crown = vec3<f32>(0.0, 1.0, 0.0);
     if (cell.cbd_kg_per_m3 > 0.0) {
         var wind_20ft = u;
         if (land.wind_is_midflame != 0u) {
@@ -672,21 +710,14 @@ fn huygens_landscape(@builtin(global_invocation_id) gid: vec3<u32>) {
                 wind_20ft = mid / cell.crown_waf;
             }
         }
-        ground = crown_ground(bed, fire, vec2<f32>(s, c), cell, wind_20ft, mo);
+        crown = crown_ground(bed, fire, vec2<f32>(s, c), cell, wind_20ft, mo);
     }
-    let ros = max(ground.x * mp.ros_factor * noise_factor(m, q), 0.0);
+    let scale = mp.ros_factor * noise_factor(m, q);
+    let ros = max(fire.ros_m_min * scale, 0.0);
     if (!(ros > 0.0)) {
         return;
     }
-
-    // EllipseParams::from_head_and_lb
-    let lb = ground.y;
-    let r = sqrt(max(lb * lb - 1.0, 0.0));
-    let hb = (lb + r) * (lb + r);
-    let back = ros / hb;
-    let b = 0.5 * (ros + back);
-    let a = b / lb;
-    let cc = b - back;
+    crown.x = max(crown.x * scale, 0.0);
 
     var xs = next.x - prev.x;
     var ys = next.y - prev.y;
@@ -707,11 +738,11 @@ fn huygens_landscape(@builtin(global_invocation_id) gid: vec3<u32>) {
             hs = ax / n;
             hc = ay / n;
         }
-        let rate_s = richards_rate(a, b, cc, hs, hc, xs, ys);
+        let rate_s = rate_with_crown(ros, fire.lb, crown, hs, hc, xs, ys);
         let dr = up.x * rate_s.x + up.y * rate_s.y;
         let rate = vec2<f32>(rate_s.x + (cos_slope - 1.0) * dr * up.x, rate_s.y + (cos_slope - 1.0) * dr * up.y);
         out_pos[v] = q + params.dt_min * rate;
         return;
     }
-    out_pos[v] = q + params.dt_min * richards_rate(a, b, cc, hs, hc, xs, ys);
+    out_pos[v] = q + params.dt_min * rate_with_crown(ros, fire.lb, crown, hs, hc, xs, ys);
 }

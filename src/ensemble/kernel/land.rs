@@ -23,7 +23,7 @@ use crate::behave::fuel_models::{lookup, Fuel, FuelModel};
 use crate::behave::surface::FuelMoisture;
 use crate::behave::waf;
 use crate::fire::ellipse::{head_to_back, length_to_breadth, EllipseParams};
-use crate::fire::landscape_model::{LandscapeOptions, SlopeLb};
+use crate::fire::landscape_model::{CrownLb, LandscapeOptions, SlopeLb};
 use crate::fire::richards::spread_rate_sc;
 use crate::landscape::Landscape;
 use crate::math::Point;
@@ -58,7 +58,9 @@ pub struct LandParams32 {
     pub foliar_moisture_pct: f32,
     /// 1: the field's wind is midflame already (the crown's 20-ft wind is midflame / crown WAF).
     pub wind_is_midflame: u32,
-    pub land_pad: u32,
+    /// 1: the crown fire's length-to-breadth ratio as FARSITE's ([`CrownLb::Farsite`]); 0:
+    /// Rothermel 1991's.
+    pub crown_lb_farsite: u32,
 }
 
 /// `LandParams::crown_method`: surface fire only.
@@ -308,7 +310,7 @@ impl LandscapeLayers {
             fm10_row,
             foliar_moisture_pct: opt.foliar_moisture_pct as f32,
             wind_is_midflame: opt.wind_is_midflame as u32,
-            land_pad: 0,
+            crown_lb_farsite: (opt.crown_lb == CrownLb::Farsite) as u32,
         };
         Self { params, fuel_table, fuel_codes, cells }
     }
@@ -596,11 +598,21 @@ pub const KJ_M2_PER_BTU_FT2: f32 = 11.356_539;
 /// m/s → mi/h, the shader's literal.
 pub const MI_H_PER_M_S: f32 = 2.236_936_3;
 
-/// `crown_ground` of the shader: the head rate (m/min) and length-to-breadth ratio that move a
-/// vertex in a cell with a stand, from its surface fire `fire` (of the bed `bed`, the wind toward
-/// `w`, the cell's slope), the 20-ft wind `wind_20ft_m_s`, the
-/// member's 1-h moisture (fraction) and fuel model 10's bed at its moistures (`fm10`, called
-/// only when the surface fire lights the crowns). A surface fire keeps its own rate and ratio.
+/// The crown fire of a cell whose head fire lights the crowns (`crown_ground` of the shader):
+/// its head rate and length-to-breadth ratio, and the surface rate of travel from which a
+/// vertex moves with it ([`crate::fire::terrain::CrownEllipse`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CrownGround32 {
+    pub ros_m_per_min: f32,
+    pub lb: f32,
+    pub initiation_ros_m_per_min: f32,
+}
+
+/// `crown_ground` of the shader: the crown fire of a cell with a stand, from its surface fire
+/// `fire` (of the bed `bed`, the wind toward `w`, the cell's slope), the 20-ft wind
+/// `wind_20ft_m_s`, the member's 1-h moisture (fraction) and fuel model 10's bed at its
+/// moistures (`fm10`, called only when the surface fire lights the crowns); `None` where the head
+/// fire stays a surface fire.
 #[allow(clippy::too_many_arguments)]
 pub fn crown_ground(
     bed: &Bed32,
@@ -612,21 +624,22 @@ pub fn crown_ground(
     fm10: impl Fn() -> Bed32,
     land: &LandParams32,
     lb_max: f32,
-) -> (f32, f32) {
+) -> Option<CrownGround32> {
     let rs = fire.ros_m_per_min;
-    let surface = (rs, fire.lb);
     let cbd = cell.cbd_kg_per_m3;
     if land.crown_method == CROWN_OFF || !(cbd > 0.0) || !(rs > 0.0) {
-        return surface;
+        return None;
     }
     // Van Wagner: the surface intensity that lights the crowns, kW/m
     let x0 = 0.010 * cell.cbh_m * (460.0 + 25.9 * land.foliar_moisture_pct);
     let i0 = if x0 > 0.0 { x0.powf(1.5) } else { 0.0 };
     let hpa = bed.hpa_btu_per_ft2 * KJ_M2_PER_BTU_FT2;
     if !(hpa * rs / 60.0 >= i0) {
-        return surface;
+        return None;
     }
+    let r_init = 60.0 * i0 / hpa;
     let r_active = 3.0 / cbd;
+    let b10 = fm10();
     let final_ros = if land.crown_method == CROWN_CRUZ {
         let u10 = 1.15 * wind_20ft_m_s.max(0.0) * 3.6;
         let wind_term = if u10 > 0.0 { u10.powf(0.9) } else { 0.0 };
@@ -639,13 +652,11 @@ pub fn crown_ground(
         }
     } else {
         // Rothermel 1991: 3.34 × fuel model 10's rate on flat ground at 0.4 × the 20-ft wind
-        let b10 = fm10();
         let r_ca = 3.34 * surface_fire(&b10, 0.4 * wind_20ft_m_s, w, 0.0, w, land, lb_max).ros_m_per_min;
         if r_ca >= r_active {
             r_ca.max(rs)
         } else {
             // passive: CFB from R'_SA, the surface rate at the crowning-index wind
-            let r_init = 60.0 * i0 / hpa;
             let r10_0 = b10.ros0_ft_per_min * 0.3048;
             let cfb = if r10_0 > 0.0 {
                 let phi = (r_active / (3.34 * r10_0) - 1.0).max(0.0);
@@ -664,8 +675,33 @@ pub fn crown_ground(
             rs + cfb * (r_ca - rs)
         }
     };
-    let lb_crown = (1.0 + 0.125 * (wind_20ft_m_s.max(0.0) * MI_H_PER_M_S)).clamp(1.0, lb_max.max(1.0));
-    (final_ros.max(rs), lb_crown.max(fire.lb))
+    let lb_crown = if land.crown_lb_farsite != 0 {
+        // FARSITE: half the 20-ft wind (ft/min) and fuel model 10's slope-equivalent wind as vectors
+        let u = 0.5 * wind_20ft_m_s.max(0.0) * 196.850_39;
+        let us = if cell.slope_tan > 0.0 {
+            wind_for_factor(&b10, b10.slope_coef * cell.slope_tan * cell.slope_tan)
+        } else {
+            0.0
+        };
+        let cos_t = w[0] * cell.upslope_sin + w[1] * cell.upslope_cos;
+        length_to_breadth((u * u + us * us + 2.0 * u * us * cos_t).max(0.0).sqrt() * 0.005_08, lb_max)
+    } else {
+        (1.0 + 0.125 * (wind_20ft_m_s.max(0.0) * MI_H_PER_M_S)).clamp(1.0, lb_max.max(1.0))
+    };
+    Some(CrownGround32 {
+        ros_m_per_min: final_ros.max(rs),
+        lb: lb_crown.max(fire.lb),
+        initiation_ros_m_per_min: r_init,
+    })
+}
+
+/// The ellipse (a, b, c) of a head rate and length-to-breadth ratio
+/// ([`EllipseParams::from_head_and_lb`] in f32).
+#[inline]
+fn ellipse_of(ros: f32, lb: f32) -> EllipseParams<f32> {
+    let back = ros / head_to_back(lb);
+    let b = 0.5 * (ros + back);
+    EllipseParams { a: b / lb, b, c: b - back }
 }
 
 /// The body of `huygens_landscape` for one vertex: its new position.
@@ -742,7 +778,7 @@ fn landscape_vertex_with(
     let up = [cell.upslope_sin, cell.upslope_cos];
     let mid = u * cell.waf;
     let fire = surface_fire(&bed, mid, [s, c], cell.slope_tan, up, lp, params.lb_max);
-    let (ros_m_per_min, lb) = if cell.cbd_kg_per_m3 > 0.0 {
+    let crown = if cell.cbd_kg_per_m3 > 0.0 {
         let wind_20ft = if lp.wind_is_midflame == 0 {
             u
         } else if cell.crown_waf > 0.0 {
@@ -753,15 +789,24 @@ fn landscape_vertex_with(
         let cell_m1h = mo_m1h * layers.fuel_table[cell.fuel_row as usize].ratio_1h;
         crown_ground(&bed, &fire, [s, c], cell, wind_20ft, cell_m1h, || crown_bed_of(cell.fuel_row), lp, params.lb_max)
     } else {
-        (fire.ros_m_per_min, fire.lb)
+        None
     };
-    let ros = (ros_m_per_min * mp.ros_factor * nv.factor).max(0.0);
+    let scale = mp.ros_factor * nv.factor;
+    let ros = (fire.ros_m_per_min * scale).max(0.0);
     if !(ros > 0.0) {
         return q;
     }
-    let back = ros / head_to_back(lb);
-    let b = 0.5 * (ros + back);
-    let e = EllipseParams { a: b / lb, b, c: b - back };
+    // the surface ellipse's rate; the crown fire's where the surface rate of travel lights the
+    // crowns (GroundEllipse::spread_rate)
+    let rate_in = |xs: f32, ys: f32, hs: f32, hc: f32| -> [f32; 2] {
+        let rate = spread_rate_sc(xs, ys, &ellipse_of(ros, fire.lb), hs, hc);
+        match crown {
+            Some(k) if (rate[0] * rate[0] + rate[1] * rate[1]).sqrt() >= k.initiation_ros_m_per_min => {
+                spread_rate_sc(xs, ys, &ellipse_of((k.ros_m_per_min * scale).max(0.0), k.lb), hs, hc)
+            }
+            _ => rate,
+        }
+    };
     let (mut xs, mut ys) = (next[0] - prev[0], next[1] - prev[1]);
     let [mut hs, mut hc] = fire.head;
     if cell.slope_tan > 0.0 {
@@ -776,12 +821,12 @@ fn landscape_vertex_with(
         if n > 0.0 {
             (hs, hc) = (ax / n, ay / n);
         }
-        let rs = spread_rate_sc(xs, ys, &e, hs, hc);
+        let rs = rate_in(xs, ys, hs, hc);
         let dr = up[0] * rs[0] + up[1] * rs[1];
         let rate = [rs[0] + (cos_slope - 1.0) * dr * up[0], rs[1] + (cos_slope - 1.0) * dr * up[1]];
         return [q[0] + params.dt_min * rate[0], q[1] + params.dt_min * rate[1]];
     }
-    let rate = spread_rate_sc(xs, ys, &e, hs, hc);
+    let rate = rate_in(xs, ys, hs, hc);
     [q[0] + params.dt_min * rate[0], q[1] + params.dt_min * rate[1]]
 }
 
@@ -1099,13 +1144,7 @@ mod tests {
                                 }
                                 *types.entry(format!("{method:?} {:?}", crown.fire_type)).or_insert(0) += 1;
                                 let crowns = matches!(crown.fire_type, FireType::Torching | FireType::Crowning);
-                                let want_ros = if crowns { crown.final_ros_m_per_min.max(rs) } else { rs };
                                 let lb_s = b.surface.length_to_breadth;
-                                let want_lb = if crowns {
-                                    crate::fire::landscape_model::crown_length_to_breadth(wind_20ft, 8.0).max(lb_s)
-                                } else {
-                                    lb_s
-                                };
                                 let row = FuelRow32::from_model(&fm);
                                 let mo32 = MemberMoisture32::from_pct(&mo);
                                 let bed = fuel_bed(&row, &mo32);
@@ -1128,19 +1167,59 @@ mod tests {
                                 let fire =
                                     surface_fire(&bed, (wind_20ft * waf) as f32, w, cell.slope_tan, up, &lp, 8.0);
                                 let fm10 = || fuel_bed(&FuelRow32::from_model(&model("10")), &mo32);
-                                let (ros, lb) =
-                                    crown_ground(&bed, &fire, w, &cell, wind_20ft as f32, mo32.m1h, fm10, &lp, 8.0);
-                                let e = (ros as f64 - want_ros).abs() / want_ros;
-                                worst = worst.max(e);
-                                assert!(
-                                    e < 5e-3,
-                                    "{method:?} {code} {mo:?} stand {cbd} wind {wind_20ft} slope {slope}: {:?} ros {ros} vs {want_ros}",
-                                    crown.fire_type
-                                );
-                                assert!(
-                                    (lb as f64 - want_lb).abs() / want_lb < 5e-3,
-                                    "{method:?} {code} wind {wind_20ft}: lb {lb} vs {want_lb}"
-                                );
+                                // both crown ratios: Rothermel 1991's, and FARSITE's from half the
+                                // 20-ft wind and fuel model 10's slope-equivalent wind (f64 here)
+                                let b10 = fb.fm10_bed().expect("a stand brings fuel model 10");
+                                let u = 0.5 * crate::behave::units::m_per_s_to_ft_per_min(wind_20ft);
+                                let us = if slope > 0.0 {
+                                    b10.wind_for_factor(b10.slope_factor(slope / 100.0))
+                                } else {
+                                    0.0
+                                };
+                                let cos_t = (from - aspect).to_radians().cos();
+                                let farsite_wind = (u * u + us * us + 2.0 * u * us * cos_t).max(0.0).sqrt();
+                                for (farsite, want_lb) in [
+                                    (0u32, crate::fire::landscape_model::crown_length_to_breadth(wind_20ft, 8.0)),
+                                    (
+                                        1,
+                                        crate::fire::ellipse::length_to_breadth(
+                                            crate::behave::units::ft_per_min_to_m_per_s(farsite_wind),
+                                            8.0,
+                                        ),
+                                    ),
+                                ] {
+                                    lp.crown_lb_farsite = farsite;
+                                    let got =
+                                        crown_ground(&bed, &fire, w, &cell, wind_20ft as f32, mo32.m1h, fm10, &lp, 8.0);
+                                    let Some(k) = got else {
+                                        assert!(
+                                            !crowns,
+                                            "{method:?} {code} {mo:?} wind {wind_20ft}: no crown fire, {crown:?}"
+                                        );
+                                        continue;
+                                    };
+                                    assert!(crowns, "{method:?} {code} {mo:?} wind {wind_20ft}: {k:?} for {crown:?}");
+                                    let want_ros = crown.final_ros_m_per_min.max(rs);
+                                    let e = (k.ros_m_per_min as f64 - want_ros).abs() / want_ros;
+                                    worst = worst.max(e);
+                                    assert!(
+                                        e < 5e-3,
+                                        "{method:?} {code} {mo:?} stand {cbd} wind {wind_20ft} slope {slope}: {:?} ros {} vs {want_ros}",
+                                        crown.fire_type, k.ros_m_per_min
+                                    );
+                                    let want_lb = want_lb.max(lb_s);
+                                    assert!(
+                                        (k.lb as f64 - want_lb).abs() / want_lb < 5e-3,
+                                        "{method:?} {code} wind {wind_20ft} slope {slope} farsite {farsite}: lb {} vs {want_lb}",
+                                        k.lb
+                                    );
+                                    let want_init = crown.critical_surface_ros_m_per_min;
+                                    assert!(
+                                        (k.initiation_ros_m_per_min as f64 - want_init).abs() / want_init < 5e-3,
+                                        "{method:?} {code}: initiation {} vs {want_init}",
+                                        k.initiation_ros_m_per_min
+                                    );
+                                }
                             }
                         }
                     }
