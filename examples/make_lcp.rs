@@ -6,7 +6,8 @@
 //! ```
 //! Writes `OUT_DIR/flat.lcp` (300 × 300 cells of 30 m, GR2, flat), `OUT_DIR/slope30.lcp` (the
 //! same grid, GR2 on a uniform 30 % slope facing south, the elevation band level: see below) and `OUT_DIR/demo.lcp` (the built-in demo landscape: hills, a lake,
-//! a fuel mosaic and canopy).
+//! a fuel mosaic and canopy) and `OUT_DIR/crown.lcp` (the flat grid under a closed timber
+//! canopy with low crowns, TU5: an active crown fire at a strong wind).
 
 use firefront::landscape::lcp::write_lcp;
 use firefront::landscape::{Landscape, LandscapeGrid};
@@ -30,6 +31,17 @@ fn main() {
     write(&out, "slope30", &slope);
 
     write(&out, "demo", &Landscape::demo());
+
+    // Timber-understory fuel under a canopy with low crowns: at a 20-mph 20-ft wind the surface
+    // head fire (710 kW/m) exceeds Van Wagner's critical intensity (476 kW/m) and the crown rate
+    // (19 m/min) the critical active rate (3 / CBD = 15 m/min), so the head fire crowns.
+    let mut crown = Landscape::uniform(grid, 165, 0.0, 0.0);
+    crown.canopy_cover_pct.iter_mut().for_each(|v| *v = 50.0);
+    crown.canopy_height_m.iter_mut().for_each(|v| *v = 15.0);
+    crown.canopy_base_height_m.iter_mut().for_each(|v| *v = 2.0);
+    crown.canopy_bulk_density_kg_per_m3.iter_mut().for_each(|v| *v = 0.2);
+    crown.has_canopy = true;
+    write(&out, "crown", &crown);
 }
 
 fn write(dir: &std::path::Path, name: &str, l: &Landscape) {

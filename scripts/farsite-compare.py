@@ -48,10 +48,23 @@ FARSITE_RES = (30.0, 60.0)  # FARSITE_DISTANCE_RES, FARSITE_PERIMETER_RES (m)
 REPEAT = 3  # timing runs per program and case; the minimum is reported
 
 CASES = {
-    # name: lcp, ignition offset from the landscape's SW corner (m), wind from (deg), minutes
+    # name: lcp, ignition offset from the landscape's SW corner (m), wind from (deg), minutes;
+    # optional: wind_mph (20-ft, default WIND_MPH), weather [(t_min, wind_mph, wind_from_deg), ...]
+    # (periods from t_min on, t = 0 first; overrides wind_mph and wind_from), barrier [[(dx, dy), ...]]
+    # (polylines as offsets from the SW corner, m: a FARSITE vector barrier and firefront's
+    # --barriers, both from one shapefile)
     "flat": dict(lcp="flat.lcp", ign=(3000.0, 4500.0), wind_from=270.0, minutes=300, fuel="GR2", slope=0, aspect=0),
     "slope30": dict(lcp="slope30.lcp", ign=(4500.0, 2500.0), wind_from=225.0, minutes=300, fuel="GR2", slope=30, aspect=180),
     "demo": dict(lcp="demo.lcp", ign=(2400.0, 2400.0), wind_from=270.0, minutes=300, fuel=None),
+    # an active crown fire: TU5 under a canopy with 2-m crown bases, 20-mph wind
+    "crown": dict(lcp="crown.lcp", ign=(1500.0, 4500.0), wind_from=270.0, wind_mph=20.0, minutes=240, fuel=None),
+    # a road across the head of the flat case's fire, 1.2 km long, 1.2 km downwind of the
+    # ignition: the head stops there at 2 h, the flanks round its ends and burn in behind it
+    "barrier": dict(lcp="flat.lcp", ign=(3000.0, 4500.0), wind_from=270.0, minutes=300, fuel=None,
+                    barrier=[[(4200.0, 3900.0), (4200.0, 5100.0)]]),
+    # hourly wind turns and speed changes (a front passing), on the flat GR2 landscape
+    "weather": dict(lcp="flat.lcp", ign=(3000.0, 3000.0), wind_from=270.0, minutes=300, fuel=None,
+                    weather=[(0, 10.0, 270.0), (60, 14.0, 250.0), (120, 18.0, 225.0), (180, 12.0, 300.0), (240, 8.0, 330.0)]),
 }
 
 # firefront resolutions: name -> extra flags
@@ -63,6 +76,15 @@ RES = {
     "coarse": ["--distance-resolution-m", "60", "--omega-m", "60", "--max-spacing-m", "120"],
     "coarser": ["--distance-resolution-m", "90", "--omega-m", "90", "--max-spacing-m", "180"],
 }
+
+
+def schedule(case):
+    """[(t_min, wind_mph, wind_from_deg), ...]: the case's wind periods (one when constant)."""
+    return case.get("weather") or [(0, case.get("wind_mph", WIND_MPH), case["wind_from"])]
+
+
+def wind_at(sched, t_min):
+    return [w for w in sched if w[0] <= t_min][-1]
 
 
 def lcp_header(path):
@@ -111,16 +133,30 @@ def write_point_shapefile(base, x, y):
     w.close()
 
 
-def farsite_input(path, minutes, wind_from, raws_elev_ft):
+def write_line_shapefile(base, lines):
+    for ext in (".shp", ".shx", ".dbf"):
+        Path(str(base) + ext).unlink(missing_ok=True)
+    w = shapefile.Writer(str(base), shapeType=shapefile.POLYLINE)
+    w.field("ID", "N")
+    for i, line in enumerate(lines):
+        w.line([[list(p) for p in line]])
+        w.record(i + 1)
+    w.close()
+
+
+def farsite_input(path, minutes, sched, raws_elev_ft):
     hours = int(math.ceil(minutes / 60.0))
     start_h = 8
     # FARSITE runs one time step past FARSITE_END_TIME (its loop is `while SIMTIME <= end`): end one
     # step early so its last perimeter is at `minutes` and its timing covers the same fire
     end_min = start_h * 60 + minutes - 60
     rows = []
+    if any(t % 60 for t, _, _ in sched):
+        sys.exit("wind periods must start on whole hours (FARSITE's RAWS rows are hourly here)")
     for h in range(0, hours + 3):
         hh = start_h + h
-        rows.append(f"2020 6 {1 + hh // 24} {(hh % 24) * 100:04d} {TEMP_F} {RH_PCT} 0.00 {WIND_MPH:g} {wind_from:g} {CLOUD_PCT}")
+        _, mph, wfrom = wind_at(sched, 60 * h)
+        rows.append(f"2020 6 {1 + hh // 24} {(hh % 24) * 100:04d} {TEMP_F} {RH_PCT} 0.00 {mph:g} {wfrom:g} {CLOUD_PCT}")
     text = f"""FARSITE INPUTS FILE VERSION 1.0
 FARSITE_START_TIME: 06 01 {start_h * 100:04d}
 FARSITE_END_TIME: 06 {1 + end_min // 1440:02d} {(end_min % 1440) // 60 * 100 + end_min % 60:04d}
@@ -151,15 +187,16 @@ NUMBER_PROCESSORS: 1
     Path(path).write_text(text)
 
 
-def run_farsite(binary, case_dir, name, lcp, ign_xy, minutes, wind_from, out_type, raws_elev_ft=0.0):
+def run_farsite(binary, case_dir, name, lcp, ign_xy, minutes, sched, out_type, raws_elev_ft=0.0, barrier=None):
     case_dir.mkdir(parents=True, exist_ok=True)
     inp = case_dir / f"{name}.input"
-    farsite_input(inp, minutes, wind_from, raws_elev_ft)
+    farsite_input(inp, minutes, sched, raws_elev_ft)
     ign = case_dir / f"{name}_ignition"
     write_point_shapefile(ign, *ign_xy)
     outbase = case_dir / f"{name}"
     cmd = case_dir / f"{name}_cmd.txt"
-    cmd.write_text(f"{Path(lcp).resolve()} {inp.resolve()} {ign.resolve()}.shp 0 {outbase.resolve()} {out_type}\n")
+    bar = f"{Path(barrier).resolve()}" if barrier else "0"
+    cmd.write_text(f"{Path(lcp).resolve()} {inp.resolve()} {ign.resolve()}.shp {bar} {outbase.resolve()} {out_type}\n")
     best = None
     for _ in range(REPEAT):
         p, wall, cpu = run_timed(["taskset", "-c", "0", str(binary), str(cmd.resolve())], stdin=subprocess.DEVNULL)
@@ -192,13 +229,19 @@ def farsite_perimeters(outbase):
 
 
 # ---------------------------------------------------------------- firefront run
-def run_firefront(ff, case_dir, lcp, ign_xy, minutes, wind_from, res_name, res_flags):
+def run_firefront(ff, case_dir, lcp, ign_xy, minutes, sched, res_name, res_flags, barrier=None):
     out = case_dir / f"ff-{res_name}"
     mf = ",".join(str(m) for m in MOIST)
-    cmd = ["taskset", "-c", "0", str(ff), "spread", "--landscape", str(lcp), "--wind-20ft-m-s", f"{WIND_MPH * MPH:.6f}",
-           "--wind-from-deg", f"{wind_from:g}", "--fuel-moisture", mf, "--ignition-x-m", f"{ign_xy[0]:.3f}",
-           "--ignition-y-m", f"{ign_xy[1]:.3f}", "--minutes", f"{minutes:g}", "--snapshot-every-min", "60",
-           "--out", str(out)] + res_flags
+    if len(sched) > 1:
+        wx = case_dir / "weather.csv"
+        wx.write_text("t_min,wind_20ft_m_per_s,wind_from_deg\n" + "".join(f"{t:g},{mph * MPH:.6f},{wf:g}\n" for t, mph, wf in sched))
+        wind = ["--weather", str(wx)]
+    else:
+        wind = ["--wind-20ft-m-s", f"{sched[0][1] * MPH:.6f}", "--wind-from-deg", f"{sched[0][2]:g}"]
+    cmd = (["taskset", "-c", "0", str(ff), "spread", "--landscape", str(lcp)] + wind +
+           ["--fuel-moisture", mf, "--ignition-x-m", f"{ign_xy[0]:.3f}",
+            "--ignition-y-m", f"{ign_xy[1]:.3f}", "--minutes", f"{minutes:g}", "--snapshot-every-min", "60",
+            "--out", str(out)] + (["--barriers", str(barrier)] if barrier else []) + res_flags)
     env = dict(os.environ, RAYON_NUM_THREADS="1")
     best = None
     for _ in range(REPEAT):
@@ -316,7 +359,7 @@ def main():
     ap.add_argument("farsite", help="path to FARSITE's TestFARSITE binary")
     ap.add_argument("--firefront", default=None, help="firefront binary (default: $CARGO_TARGET_DIR or target /release/firefront)")
     ap.add_argument("--work", default="out/farsite-compare")
-    ap.add_argument("--cases", default="flat,slope30,demo")
+    ap.add_argument("--cases", default="flat,slope30,demo,crown,barrier,weather")
     ap.add_argument("--res", default="default,coarse,coarser,fine")
     ap.add_argument("--farsite-out-type", default="1", help="FARSITE outputs type (0 both, 1 ASCII grids, 4 ASCII + hourly 1h/10h moisture maps)")
     ap.add_argument("--skip-farsite", action="store_true", help="reuse FARSITE outputs already in WORK")
@@ -340,15 +383,22 @@ def main():
         ign = (west + case["ign"][0], south + case["ign"][1])
         cdir = work / name
         minutes, wf = case["minutes"], case["wind_from"]
-        r = dict(ignition=ign, minutes=minutes, wind_from_deg=wf, grid=[ncols, nrows, cell])
+        sched = schedule(case)
+        r = dict(ignition=ign, minutes=minutes, wind_from_deg=wf, wind_periods=sched, grid=[ncols, nrows, cell])
+        barrier = None
+        if case.get("barrier"):
+            cdir.mkdir(parents=True, exist_ok=True)
+            barrier = cdir / f"{name}_barrier.shp"
+            write_line_shapefile(cdir / f"{name}_barrier", [[(west + dx, south + dy) for dx, dy in line] for line in case["barrier"]])
+            r["barrier"] = case["barrier"]
         if a.skip_farsite:
             outbase, fs_sim, fs_wall, fs_cpu = cdir / name, None, None, None
             if (cdir / "timing.json").exists():
                 tj = json.loads((cdir / "timing.json").read_text())
                 fs_sim, fs_wall, fs_cpu = tj["sim_s"], tj["wall_s"], tj["cpu_s"]
         else:
-            outbase, fs_sim, fs_wall, fs_cpu = run_farsite(a.farsite, cdir, name, lcp, ign, minutes, wf, a.farsite_out_type,
-                                                             lcp_elevation_mid_ft(lcp))
+            outbase, fs_sim, fs_wall, fs_cpu = run_farsite(a.farsite, cdir, name, lcp, ign, minutes, sched, a.farsite_out_type,
+                                                             lcp_elevation_mid_ft(lcp), barrier)
             (cdir / "timing.json").write_text(json.dumps(dict(sim_s=fs_sim, wall_s=fs_wall, cpu_s=fs_cpu)))
         r["farsite"] = dict(simulation_s=fs_sim, process_s=fs_wall, process_cpu_s=fs_cpu)
         fs = farsite_perimeters(outbase)
@@ -373,7 +423,7 @@ def main():
                       f"mean {m['mean_dist_m']:.1f} m max {m['max_dist_m']:.1f} m head {h:.0f}/{m['ellipse_head_m']:.0f} m")
         r["firefront"] = {}
         for rn in a.res.split(","):
-            out, summ, wall, cpu, cmdline = run_firefront(ff, cdir, lcp, ign, minutes, wf, rn, RES[rn])
+            out, summ, wall, cpu, cmdline = run_firefront(ff, cdir, lcp, ign, minutes, sched, rn, RES[rn], barrier)
             ffp = firefront_perimeters(out, holes=True)
             ffo = firefront_perimeters(out, holes=False)
             rr = dict(simulation_s=summ["simulation_s"], rasters_s=summ.get("rasters_s"), process_s=wall, process_cpu_s=cpu,
