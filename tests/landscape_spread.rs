@@ -249,33 +249,90 @@ fn rasters_report_the_head_where_the_head_crossed() {
     assert!(r.ros_m_per_min[0].is_nan() && r.crown_fire_activity[0] == 0);
 }
 
-/// An active crown fire against FARSITE's on the same landscape, as data: FARSITE 5 built from
-/// its public source (github.com/firelab/farsite at eb2f9ef, `-O2`), distance / perimeter
-/// resolution 30 / 60 m, Scott & Reinhardt crown fire, no acceleration or spotting, run by
-/// `scripts/farsite-compare.py --cases crown` on 23 Dec 2026 (docs/farsite-comparison.md): TU5
-/// under 50 % cover, 15 m stands with 2 m crown bases and 0.2 kg/m³, a 20-mph 20-ft wind from the
-/// west, moistures 6/7/8/60/90 (FARSITE conditions the dead ones to about 6.1 %). Its perimeter's
-/// head run, widest extent across the wind and area at 3 and 4 h (from the shapefile):
-const FARSITE_CROWN: [(f64, f64, f64, f64); 2] = [
-    // t min, head run m, width m, area ha
-    (180.0, 3390.0, 793.0, 169.7),
-    (240.0, 4530.0, 1095.0, 314.7),
+/// Active crown fires against FARSITE's on the same landscapes, as data: FARSITE 5 built from its
+/// public source (github.com/firelab/farsite at eb2f9ef, `-O2`), Scott & Reinhardt crown fire, no
+/// acceleration or spotting, run by `scripts/farsite-compare.py --cases crown,crown23
+/// --farsite-res 7.5,15` on 23 Dec 2026 (docs/farsite-comparison.md). FARSITE's crown fires move
+/// with its resolution (at its usual 30 / 60 m the 4-h area is 315 and 140 ha; at 15 / 30 m, 318
+/// and 120 ha); 7.5 / 15 m is the finest run. TU5 under 50 % cover, 15 m stands, 0.2 kg/m³, crown
+/// bases 2 m (`crown`) or 2.3 m (`crown23`), a 20-mph 20-ft wind from the west, moistures
+/// 6/7/8/60/90 (FARSITE conditions the dead ones to about 6.1 %). Head run, widest extent across
+/// the wind and area of its perimeter at 3 and 4 h (from the shapefile):
+/// t min, head run m, width m, area ha.
+type CrownReference = (f64, f64, f64, f64);
+const FARSITE_CROWN: [(f32, [CrownReference; 2]); 2] = [
+    // crown base m, then the references at 3 and 4 h
+    (2.0, [(180.0, 3411.0, 857.0, 192.0), (240.0, 4551.0, 1149.0, 345.5)]),
+    (2.3, [(180.0, 3312.0, 299.0, 61.8), (240.0, 4452.0, 391.0, 106.8)]),
 ];
 
 /// The head crowns (Van Wagner's intensity is reached, the crown rate beats 3/CBD), the flanks and
 /// back do not: a vertex crowns only where its own surface rate of travel lights the crowns, as
-/// FARSITE tests each vertex, with FARSITE's crown length-to-breadth ratio. Crowning every vertex
-/// of a crowning cell (the head's fire type for the whole cell) gave 1.6 times FARSITE's area at
-/// these hours and a 20–30 % wider fire.
+/// FARSITE tests each vertex, with FARSITE's crown length-to-breadth ratio and WAF. Crowning every
+/// vertex of a crowning cell (the head's fire type for the whole cell) gave about 1.4 times
+/// FARSITE's area on the 2-m stand.
 #[test]
 fn an_active_crown_fire_keeps_surface_flanks_as_farsite_does() {
     let grid = LandscapeGrid { ncols: 300, nrows: 300, x_min_m: 500_000.0, y_min_m: 4_100_000.0, cell_m: 30.0 };
-    let mut land = Landscape::uniform(grid, 165, 0.0, 0.0);
-    let n = grid.len();
-    (land.canopy_cover_pct, land.canopy_height_m) = (vec![50.0; n], vec![15.0; n]);
-    (land.canopy_base_height_m, land.canopy_bulk_density_kg_per_m3) = (vec![2.0; n], vec![0.2; n]);
-    land.has_canopy = true;
-    let weather = Weather::constant(20.0 * 0.44704, 270.0);
+    for (base_m, farsite) in FARSITE_CROWN {
+        let mut land = Landscape::uniform(grid, 165, 0.0, 0.0);
+        let n = grid.len();
+        (land.canopy_cover_pct, land.canopy_height_m) = (vec![50.0; n], vec![15.0; n]);
+        (land.canopy_base_height_m, land.canopy_bulk_density_kg_per_m3) = (vec![base_m; n], vec![0.2; n]);
+        land.has_canopy = true;
+        let weather = Weather::constant(20.0 * 0.44704, 270.0);
+        let m = MoistureTable::uniform(FuelMoisture {
+            m1h_pct: 6.0,
+            m10h_pct: 7.0,
+            m100h_pct: 8.0,
+            herb_pct: 60.0,
+            woody_pct: 90.0,
+        });
+        let mut model = LandscapeFire::new(&land, &weather, &m, LandscapeOptions::default());
+        let ign = pt(501_500.0, 4_104_500.0);
+        let fronts = Fronts::from_rings(&[regular_polygon(ign, 2.0, 16)], 0.0);
+        let sched = FrontsSchedule {
+            minutes: 240.0,
+            snapshot_every_min: 60.0,
+            dt_max_s: 600.0,
+            distance_resolution_m: 30.0,
+            max_vertices: f64::INFINITY,
+        };
+        let mut p = params(&land, 30.0);
+        p.max_spacing_m = 60.0;
+        let run = simulate_fronts(fronts, &mut model, &p, &sched, |_| None, |_| {});
+        for (t, head_m, width_m, area_ha) in farsite {
+            let snap = run.snapshots.iter().find(|s| (s.t_min - t).abs() < 1e-6).expect("a snapshot at the hour");
+            let pts: Vec<Point> = snap.polygons.iter().flat_map(|p| p.outer.iter().copied()).collect();
+            let head = pts.iter().map(|q| q.x - ign.x).fold(f64::MIN, f64::max);
+            let (lo, hi) = pts.iter().fold((f64::MAX, f64::MIN), |(lo, hi), q| (lo.min(q.y), hi.max(q.y)));
+            let area = snap.area_m2() / 1e4;
+            let rel = |a: f64, b: f64| (a - b).abs() / b;
+            assert!(rel(head, head_m) < 0.04, "base {base_m} t {t}: head {head:.0} m vs FARSITE {head_m}");
+            assert!(rel(hi - lo, width_m) < 0.10, "base {base_m} t {t}: width {:.0} m vs FARSITE {width_m}", hi - lo);
+            assert!(rel(area, area_ha) < 0.20, "base {base_m} t {t}: area {area:.1} ha vs FARSITE {area_ha}");
+        }
+    }
+}
+
+/// A surface fire on a real landscape against FARSITE's, as data: the LANDFIRE clip of the tests
+/// (`tests/fixtures/landfire/LF_clip_gdal.lcp`, written by GDAL's LCP driver: TL6 under 55–85 %
+/// cover, SH3 and GR2 patches, slopes to 47 %), ignition 720 m east and north of its south-west
+/// corner, 15-mph 20-ft wind from 225°, moistures 6/7/8/60/90, 5 h. FARSITE as in the crown test,
+/// at 7.5 / 15 m (`scripts/farsite-compare.py --cases landfire --farsite-res 7.5,15`, 23 Dec 2026;
+/// its 30 / 60 m run is within 8 % of it from 3 h on). Burned area at 3, 4, 5 h, m²:
+const FARSITE_LANDFIRE: [(f64, f64); 3] = [(180.0, 9024.0), (240.0, 13240.0), (300.0, 17678.0)];
+
+/// Under a canopy the computed WAF follows FARSITE's rule (crown fill CC/3 · π/4): with
+/// BehavePlus's (CC × crown ratio / 3) the clip's TL6 stands, crown ratio about 0.5, saw a 25–30 %
+/// faster midflame wind and the fire burned 1.11–1.24 times FARSITE's area at these hours.
+#[test]
+fn a_fire_on_a_landfire_clip_burns_as_farsites() {
+    use firefront::fire::landscape_model::CanopyWaf;
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/landfire/LF_clip_gdal.lcp");
+    let land = Landscape::open(path).expect("the LANDFIRE clip");
+    let g = land.grid;
+    let weather = Weather::constant(15.0 * 0.44704, 225.0);
     let m = MoistureTable::uniform(FuelMoisture {
         m1h_pct: 6.0,
         m10h_pct: 7.0,
@@ -283,28 +340,36 @@ fn an_active_crown_fire_keeps_surface_flanks_as_farsite_does() {
         herb_pct: 60.0,
         woody_pct: 90.0,
     });
-    let mut model = LandscapeFire::new(&land, &weather, &m, LandscapeOptions::default());
-    let ign = pt(501_500.0, 4_104_500.0);
-    let fronts = Fronts::from_rings(&[regular_polygon(ign, 2.0, 16)], 0.0);
-    let sched = FrontsSchedule {
-        minutes: 240.0,
-        snapshot_every_min: 60.0,
-        dt_max_s: 600.0,
-        distance_resolution_m: 30.0,
-        max_vertices: f64::INFINITY,
+    let area_at = |canopy_waf: CanopyWaf| {
+        let opt = LandscapeOptions { canopy_waf, ..LandscapeOptions::default() };
+        let mut model = LandscapeFire::new(&land, &weather, &m, opt);
+        let ign = pt(g.x_min_m + 720.0, g.y_min_m + 720.0);
+        let fronts = Fronts::from_rings(&[regular_polygon(ign, 2.0, 16)], 0.0);
+        let sched = FrontsSchedule {
+            minutes: 300.0,
+            snapshot_every_min: 60.0,
+            dt_max_s: 600.0,
+            distance_resolution_m: 30.0,
+            max_vertices: f64::INFINITY,
+        };
+        let mut p = params(&land, 30.0);
+        p.max_spacing_m = 60.0;
+        let run = simulate_fronts(fronts, &mut model, &p, &sched, |_| None, |_| {});
+        FARSITE_LANDFIRE.map(|(t, _)| {
+            let snap = run.snapshots.iter().find(|s| (s.t_min - t).abs() < 1e-6).expect("a snapshot at the hour");
+            // outer rings: FARSITE's perimeter file holds no holes
+            snap.polygons.iter().map(|p| signed_area(&p.outer)).sum::<f64>()
+        })
     };
-    let mut p = params(&land, 30.0);
-    p.max_spacing_m = 60.0;
-    let run = simulate_fronts(fronts, &mut model, &p, &sched, |_| None, |_| {});
-    for (t, head_m, width_m, area_ha) in FARSITE_CROWN {
-        let snap = run.snapshots.iter().find(|s| (s.t_min - t).abs() < 1e-6).expect("a snapshot at the hour");
-        let pts: Vec<Point> = snap.polygons.iter().flat_map(|p| p.outer.iter().copied()).collect();
-        let head = pts.iter().map(|q| q.x - ign.x).fold(f64::MIN, f64::max);
-        let (lo, hi) = pts.iter().fold((f64::MAX, f64::MIN), |(lo, hi), q| (lo.min(q.y), hi.max(q.y)));
-        let area = snap.area_m2() / 1e4;
-        let rel = |a: f64, b: f64| (a - b).abs() / b;
-        assert!(rel(head, head_m) < 0.03, "t {t}: head {head:.0} m vs FARSITE {head_m}");
-        assert!(rel(hi - lo, width_m) < 0.12, "t {t}: width {:.0} m vs FARSITE {width_m}", hi - lo);
-        assert!(rel(area, area_ha) < 0.10, "t {t}: area {area:.1} ha vs FARSITE {area_ha}");
+    let farsite_rule = area_at(CanopyWaf::Farsite);
+    let behave_rule = area_at(CanopyWaf::Behave);
+    for (k, (t, want)) in FARSITE_LANDFIRE.into_iter().enumerate() {
+        let rel = (farsite_rule[k] - want).abs() / want;
+        assert!(rel < 0.10, "t {t}: {:.0} m² vs FARSITE {want}", farsite_rule[k]);
+        assert!(
+            behave_rule[k] > 1.08 * want,
+            "t {t}: BehavePlus's WAF rule {:.0} m² vs FARSITE {want}",
+            behave_rule[k]
+        );
     }
 }

@@ -113,6 +113,12 @@ impl FireBehavior {
         waf::wind_adjustment_factor(self.depth_ft.max(0.01), &canopy)
     }
 
+    /// FARSITE's WAF of this fuel under `stand` ([`waf::farsite_wind_adjustment_factor`]).
+    pub fn farsite_waf_in(&self, stand: Option<&Stand>) -> f64 {
+        let (cover, height) = stand.map_or((0.0, 0.0), |s| (s.canopy_cover_pct, s.canopy_height_m));
+        waf::farsite_wind_adjustment_factor(self.depth_ft.max(0.01), cover, height)
+    }
+
     /// Build the fuel model 10 bed of Rothermel's crown rate too (for [`Self::evaluate_in_stand`]
     /// on landscapes, where the canopy varies from cell to cell).
     pub fn with_crown_bed(mut self) -> Self {

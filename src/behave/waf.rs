@@ -53,6 +53,19 @@ pub fn wind_adjustment_factor(depth_ft: f64, canopy: &Canopy) -> f64 {
     (0.555 / ((f * hc).sqrt() * ((20.0 + 0.36 * hc) / (0.13 * hc)).ln())).min(1.0)
 }
 
+/// FARSITE's WAF (`FELocalSite::windreduct`): unsheltered as [`unsheltered`] where the canopy
+/// cover is at most 5 % or there is no canopy height, otherwise sheltered with the crown fill
+/// f = CC / 3 × π / 4 (a cone in a cylinder, a circle in a square) — the crown ratio plays no part,
+/// where BehavePlus takes f = CC × CR / 3 — and no minimum fill or height.
+pub fn farsite_wind_adjustment_factor(depth_ft: f64, cover_pct: f64, height_m: f64) -> f64 {
+    let hc = m_to_ft(height_m);
+    if !(cover_pct > 5.0) || !(hc > 0.0) {
+        return unsheltered(depth_ft);
+    }
+    let f = cover_pct / 100.0 / 3.0 * std::f64::consts::FRAC_PI_4;
+    (0.555 / ((f * hc).sqrt() * ((20.0 + 0.36 * hc) / (0.13 * hc)).ln())).min(1.0)
+}
+
 impl WafMethod {
     /// The factor for a fuel bed of `depth_ft`.
     pub fn factor(&self, depth_ft: f64) -> f64 {
@@ -88,5 +101,28 @@ mod tests {
             assert!((got - want).abs() < 1e-6 * want.max(1.0), "{depth} {cc} {h} {cr}: {got} vs {want}");
         }
         assert_eq!(WafMethod::Given(0.4).factor(1.0), 0.4);
+    }
+
+    /// FARSITE's sheltered WAF is BehavePlus's with the crown ratio π/4 (its fill f = CC/3 · π/4),
+    /// switched on from a cover above 5 % (BehavePlus: f ≥ 0.05 and 6 ft); worked by hand for the
+    /// FARSITE comparison's crown stand (cover 50 %, 15 m: 0.1233) and the LANDFIRE clip's TL6
+    /// cell (75 %, 19 m: 0.0959).
+    #[test]
+    fn farsite_rule() {
+        for (cc, h) in [(50.0, 15.0), (75.0, 19.0), (30.0, 8.0), (90.0, 30.0)] {
+            let b = wind_adjustment_factor(
+                0.6,
+                &Canopy { cover_pct: cc, height_m: h, crown_ratio: std::f64::consts::FRAC_PI_4 },
+            );
+            let f = farsite_wind_adjustment_factor(0.6, cc, h);
+            assert!((f - b).abs() < 1e-12, "{cc} {h}: {f} vs {b}");
+        }
+        assert!((farsite_wind_adjustment_factor(1.0, 50.0, 15.0) - 0.1233).abs() < 5e-4);
+        assert!((farsite_wind_adjustment_factor(1.0, 75.0, 19.0) - 0.0959).abs() < 5e-4);
+        // below BehavePlus's minimum fill FARSITE still shelters; at 5 % cover it does not
+        let sparse = farsite_wind_adjustment_factor(0.3, 10.0, 15.0);
+        assert!(sparse != unsheltered(0.3) && sparse < 1.0);
+        assert_eq!(farsite_wind_adjustment_factor(0.3, 5.0, 15.0), unsheltered(0.3));
+        assert_eq!(farsite_wind_adjustment_factor(0.3, 60.0, 0.0), unsheltered(0.3));
     }
 }

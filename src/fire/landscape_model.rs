@@ -48,6 +48,21 @@ pub struct LandscapeOptions {
     pub slope_lb: SlopeLb,
     /// The crown fire's length-to-breadth ratio.
     pub crown_lb: CrownLb,
+    /// The rule of the computed WAF under a canopy.
+    pub canopy_waf: CanopyWaf,
+}
+
+/// How a computed wind adjustment factor treats a canopy (without one both are Albini &
+/// Baughman's unsheltered WAF from the fuel bed depth).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CanopyWaf {
+    /// FARSITE's: sheltered above 5 % cover, crown fill CC/3 · π/4 without the crown ratio (the
+    /// default: fronts under canopies compare with FARSITE's; on the LANDFIRE clip of the tests
+    /// BehavePlus's rule gave a 25–30 % faster midflame wind under its TL6 stands).
+    #[default]
+    Farsite,
+    /// BehavePlus's: crown fill CC × CR / 3, sheltered from f ≥ 0.05 and 6 ft (as `behave`).
+    Behave,
 }
 
 /// Where the crown fire's length-to-breadth ratio comes from.
@@ -86,6 +101,7 @@ impl Default for LandscapeOptions {
             crown_fire: true,
             slope_lb: SlopeLb::default(),
             crown_lb: CrownLb::default(),
+            canopy_waf: CanopyWaf::default(),
         }
     }
 }
@@ -409,6 +425,14 @@ impl<'a> LandscapeFire<'a> {
         })
     }
 
+    /// The WAF of fuel `fb` under `canopy` by the options' rule ([`CanopyWaf`]).
+    fn computed_waf(&self, fb: &FireBehavior, canopy: Option<&Stand>) -> f64 {
+        match self.opt.canopy_waf {
+            CanopyWaf::Farsite => fb.farsite_waf_in(canopy),
+            CanopyWaf::Behave => fb.waf_in(canopy),
+        }
+    }
+
     /// The stand of a cell, when crown fire applies there (crown fire on, a canopy with fuel).
     fn stand(&self, canopy: Option<&Stand>) -> Option<Stand> {
         canopy.filter(|s| self.opt.crown_fire && s.canopy_bulk_density_kg_per_m3 > 0.0).copied()
@@ -466,9 +490,14 @@ impl<'a> LandscapeFire<'a> {
         let slope = if c.slope_pct.is_finite() { c.slope_pct.max(0.0) as f64 } else { 0.0 };
         let aspect = if c.aspect_deg.is_finite() { c.aspect_deg as f64 } else { 0.0 };
         let wind = if self.opt.wind_is_midflame {
-            Wind::Midflame { speed_m_per_s: speed }
+            // a stand's crown fire takes the 20-ft wind behind the midflame one, through the
+            // WAF of the options' rule (`evaluate_in_stand` would assume BehavePlus's)
+            match stand.as_ref().map(|s| self.computed_waf(fb, Some(s))) {
+                Some(waf) if waf > 0.0 => Wind::TwentyFoot { speed_m_per_s: speed / waf, waf },
+                _ => Wind::Midflame { speed_m_per_s: speed },
+            }
         } else {
-            let waf = self.opt.waf.unwrap_or_else(|| fb.waf_in(canopy.as_ref()));
+            let waf = self.opt.waf.unwrap_or_else(|| self.computed_waf(fb, canopy.as_ref()));
             Wind::TwentyFoot { speed_m_per_s: speed, waf }
         };
         let b = fb.evaluate_in_stand(stand.as_ref(), wind, from_deg, slope, aspect);
@@ -488,7 +517,7 @@ impl<'a> LandscapeFire<'a> {
         // stand's WAF (as `evaluate_in_stand` takes it for the crown rate); its ratio uses it too
         let wind_20ft_m_per_s = match (&stand, self.opt.wind_is_midflame) {
             (Some(s), true) => {
-                let waf = fb.waf_in(Some(s));
+                let waf = self.computed_waf(fb, Some(s));
                 if waf > 0.0 {
                     speed / waf
                 } else {
@@ -675,11 +704,8 @@ mod tests {
             Some(Fuel::Burnable(fm)) => fm.depth_ft,
             _ => panic!("TU5 is built in"),
         };
-        let sheltered = 8.0
-            * crate::behave::waf::wind_adjustment_factor(
-                depth_ft,
-                &crate::behave::waf::Canopy { cover_pct: 60.0, height_m: 20.0, crown_ratio: 0.8 },
-            );
+        // FARSITE's sheltered rule (the landscapes' default, `CanopyWaf::Farsite`)
+        let sheltered = 8.0 * crate::behave::waf::farsite_wind_adjustment_factor(depth_ft, 60.0, 20.0);
         let unsheltered = 8.0 * crate::behave::waf::unsheltered(depth_ft);
         assert!(sheltered < 0.8 * unsheltered, "{sheltered} vs {unsheltered}");
         // no crown fuel (CBD 0), crown fire on or off

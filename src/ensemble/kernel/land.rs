@@ -23,7 +23,7 @@ use crate::behave::fuel_models::{lookup, Fuel, FuelModel};
 use crate::behave::surface::FuelMoisture;
 use crate::behave::waf;
 use crate::fire::ellipse::{head_to_back, length_to_breadth, EllipseParams};
-use crate::fire::landscape_model::{CrownLb, LandscapeOptions, SlopeLb};
+use crate::fire::landscape_model::{CanopyWaf, CrownLb, LandscapeOptions, SlopeLb};
 use crate::fire::richards::spread_rate_sc;
 use crate::landscape::Landscape;
 use crate::math::Point;
@@ -258,12 +258,19 @@ impl LandscapeLayers {
                     if c.canopy_base_height_m.is_finite() { c.canopy_base_height_m.max(0.0) as f64 } else { 0.0 };
                 let sheltered_waf = || {
                     let h = c.canopy_height_m as f64;
-                    let canopy = waf::Canopy {
-                        cover_pct: c.canopy_cover_pct as f64,
-                        height_m: h,
-                        crown_ratio: ((h - base_m) / h).clamp(0.0, 1.0),
-                    };
-                    waf::wind_adjustment_factor(depth_ft.max(0.01), &canopy)
+                    match opt.canopy_waf {
+                        CanopyWaf::Farsite => {
+                            waf::farsite_wind_adjustment_factor(depth_ft.max(0.01), c.canopy_cover_pct as f64, h)
+                        }
+                        CanopyWaf::Behave => {
+                            let canopy = waf::Canopy {
+                                cover_pct: c.canopy_cover_pct as f64,
+                                height_m: h,
+                                crown_ratio: ((h - base_m) / h).clamp(0.0, 1.0),
+                            };
+                            waf::wind_adjustment_factor(depth_ft.max(0.01), &canopy)
+                        }
+                    }
                 };
                 let waf = if opt.wind_is_midflame {
                     1.0
