@@ -42,6 +42,11 @@ fn main() {
     crown.canopy_bulk_density_kg_per_m3.iter_mut().for_each(|v| *v = 0.2);
     crown.has_canopy = true;
     write(&out, "crown", &crown);
+    // the same stand with 2.3-m crown bases: the crowns light from 1.21 m/min of surface travel,
+    // well between the flank's rate of travel (0.92) and the head's (1.46); at 2 m (0.98) the
+    // flanks sit just under it and the crowning sector turns on a few percent of surface rate
+    crown.canopy_base_height_m.iter_mut().for_each(|v| *v = 2.3);
+    write(&out, "crown23", &crown);
 }
 
 fn write(dir: &std::path::Path, name: &str, l: &Landscape) {

@@ -58,10 +58,16 @@ CASES = {
     "demo": dict(lcp="demo.lcp", ign=(2400.0, 2400.0), wind_from=270.0, minutes=300, fuel=None),
     # an active crown fire: TU5 under a canopy with 2-m crown bases, 20-mph wind
     "crown": dict(lcp="crown.lcp", ign=(1500.0, 4500.0), wind_from=270.0, wind_mph=20.0, minutes=240, fuel=None),
+    # the same with 2.3-m crown bases: the flanks clearly below the rate that lights the crowns
+    "crown23": dict(lcp="crown23.lcp", ign=(1500.0, 4500.0), wind_from=270.0, wind_mph=20.0, minutes=240, fuel=None),
     # a road across the head of the flat case's fire, 1.2 km long, 1.2 km downwind of the
     # ignition: the head stops there at 2 h, the flanks round its ends and burn in behind it
     "barrier": dict(lcp="flat.lcp", ign=(3000.0, 4500.0), wind_from=270.0, minutes=300, fuel=None,
                     barrier=[[(4200.0, 3900.0), (4200.0, 5100.0)]]),
+    # a real landscape: the LANDFIRE clip of the tests (48 x 48 cells of 30 m in Vermont, a
+    # TL6/SH3/GR2 mosaic under canopy, slopes to 47 %), as GDAL's LCP driver wrote it
+    "landfire": dict(lcp="tests/fixtures/landfire/LF_clip_gdal.lcp", fixture=True, ign=(720.0, 720.0), wind_from=225.0,
+                     wind_mph=15.0, minutes=300, fuel=None),
     # hourly wind turns and speed changes (a front passing), on the flat GR2 landscape
     "weather": dict(lcp="flat.lcp", ign=(3000.0, 3000.0), wind_from=270.0, minutes=300, fuel=None,
                     weather=[(0, 10.0, 270.0), (60, 14.0, 250.0), (120, 18.0, 225.0), (180, 12.0, 300.0), (240, 8.0, 330.0)]),
@@ -359,7 +365,7 @@ def main():
     ap.add_argument("farsite", help="path to FARSITE's TestFARSITE binary")
     ap.add_argument("--firefront", default=None, help="firefront binary (default: $CARGO_TARGET_DIR or target /release/firefront)")
     ap.add_argument("--work", default="out/farsite-compare")
-    ap.add_argument("--cases", default="flat,slope30,demo,crown,barrier,weather")
+    ap.add_argument("--cases", default="flat,slope30,demo,crown,crown23,barrier,weather,landfire")
     ap.add_argument("--res", default="default,coarse,coarser,fine")
     ap.add_argument("--farsite-out-type", default="1", help="FARSITE outputs type (0 both, 1 ASCII grids, 4 ASCII + hourly 1h/10h moisture maps)")
     ap.add_argument("--skip-farsite", action="store_true", help="reuse FARSITE outputs already in WORK")
@@ -373,12 +379,15 @@ def main():
     ff = Path(a.firefront) if a.firefront else Path(os.environ.get("CARGO_TARGET_DIR", root / "target")) / "release" / "firefront"
     work = Path(a.work)
     lcpdir = work / "lcp"
-    if not all((lcpdir / CASES[c]["lcp"]).exists() for c in a.cases.split(",")):
+    def lcp_of(case):
+        return root / case["lcp"] if case.get("fixture") else lcpdir / case["lcp"]
+
+    if not all(lcp_of(CASES[c]).exists() for c in a.cases.split(",")):
         subprocess.run(["cargo", "run", "--release", "--example", "make_lcp", "--", str(lcpdir)], cwd=root, check=True)
     results = {}
     for name in a.cases.split(","):
         case = CASES[name]
-        lcp = lcpdir / case["lcp"]
+        lcp = lcp_of(case)
         ncols, nrows, west, south, east, north, cell = lcp_header(lcp)
         ign = (west + case["ign"][0], south + case["ign"][1])
         cdir = work / name
