@@ -154,6 +154,9 @@ fn landscape_refusals_name_the_flag_or_file() {
     assert!(e.contains("--omega-m") && e.contains("tenth of the cell"), "{e}");
     let e = usage_error(&["spread", "--landscape", "demo", "--fuel-moisture", "6,7,8", "--out", o], &[]);
     assert!(e.contains("--fuel-moisture"), "{e}");
+    // a steady wind has no stream to read `--start` with: it is checked all the same
+    let e = usage_error(&["spread", "--landscape", "demo", "--start", "noon", "--out", o], &[]);
+    assert!(e.contains("--start") && e.contains("ISO 8601"), "{e}");
     // the middle of the demo's lake
     let e = usage_error(
         &["spread", "--landscape", "demo", "--ignition-x-m", "-2096700", "--ignition-y-m", "2042400", "--out", o],

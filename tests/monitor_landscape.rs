@@ -283,6 +283,8 @@ fn bad_landscape_flags_name_themselves() {
             "--front-obs-error-m",
         ),
         (&["monitor", "--weather", "w.csv"], "--weather"),
+        (&["monitor", "--start", "2026-07-14T13:00"], "--start"),
+        (&["monitor", "--landscape", "demo", "--start", "noon"], "--start"),
         (&["monitor", "--landscape", "demo", "--weather", "/nonexistent/w.csv"], "/nonexistent/w.csv"),
         (&["monitor", "--landscape", "demo", "--weather", "w.txt"], "w.txt"),
     ];
@@ -407,6 +409,24 @@ fn a_weather_stream_drives_the_true_wind_and_the_continuation() {
         serde_json::from_slice(&std::fs::read(with_clock.join("perimeters.geojson")).unwrap()).unwrap();
     let last = gj["features"].as_array().unwrap().last().unwrap();
     assert_eq!(last["properties"]["clock"], "2026-07-14T13:30", "{last}");
+    // `--start` gives the minutes stream the same clock: the same files to the byte
+    let started = tmp.path().join("started");
+    let mut flags: Vec<&str> = ens.to_vec();
+    flags.extend(["--weather", stream.to_str().unwrap(), "--start", "2026-07-14T13:00"]);
+    let o = run(&started, "2", &flags);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in ["metrics.csv", "perimeters.csv", "uavs.csv", "perimeters.geojson"] {
+        assert_eq!(std::fs::read(started.join(f)).unwrap(), std::fs::read(with_clock.join(f)).unwrap(), "{f}");
+    }
+    // and a clock stream read from a later start: its first period is in force until 13:10
+    let late = tmp.path().join("late");
+    let mut flags: Vec<&str> = ens.to_vec();
+    flags.extend(["--weather", clocked.to_str().unwrap(), "--start", "2026-07-14T13:05"]);
+    let o = run(&late, "2", &flags);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let state: serde_json::Value = serde_json::from_slice(&std::fs::read(late.join("state.json")).unwrap()).unwrap();
+    assert_eq!(state["landscape"]["true_wind_stream"], serde_json::json!([[0.0, 6.0, 270.0], [5.0, 8.0, 180.0]]));
+    assert_eq!(summary(&late)["landscape"]["clock_start"], "2026-07-14T13:05");
     // a wind flag beside the stream
     let o = run(&tmp.path().join("x"), "2", &["--weather", stream.to_str().unwrap(), "--wind-from-deg", "90"]);
     assert_eq!(o.status.code(), Some(2));

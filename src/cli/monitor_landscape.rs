@@ -62,6 +62,11 @@ pub struct LandscapeMonitorArgs {
     /// historical scenario's bias on top.
     #[arg(long = "wind-grids", help_heading = "Landscape")]
     pub wind_grids: Option<std::path::PathBuf>,
+    /// Clock time of t = 0 (ISO 8601, e.g. 2026-07-14T13:00): the CSV outputs gain a `clock`
+    /// column and the GeoJSON perimeters a `clock` property; a `--weather` stream in clock times
+    /// is read from it (default: the stream's first time).
+    #[arg(long = "start", help_heading = "Landscape")]
+    pub start: Option<String>,
 }
 
 impl LandscapeMonitorArgs {
@@ -81,6 +86,7 @@ impl LandscapeMonitorArgs {
             (self.depot_y_m.is_some(), "--depot-y-m"),
             (self.weather.is_some(), "--weather"),
             (self.wind_grids.is_some(), "--wind-grids"),
+            (self.start.is_some(), "--start"),
         ]
         .into_iter()
         .find_map(|(given, flag)| given.then_some(flag))
@@ -160,9 +166,10 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
                     return Err(Error::usage(flag, "the true wind comes from --weather; give one or the other"));
                 }
             }
-            Some(wind_stream(path, &mut notices)?)
+            Some(wind_stream(path, a.start.as_deref(), &mut notices)?)
         }
     };
+    firefront::weather::parse_start(a.start.as_deref())?;
     let w = {
         // (with a stream, the steady wind's "no wind given" notice does not apply)
         let mut wn = Vec::new();
@@ -244,7 +251,7 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
             .with_moisture_by_model(w.moisture_by_model.clone())
             .with_moisture_forecast_factor(dead, live)
             .with_wind_stream(stream.as_ref().map(|s| s.0.clone()).unwrap_or_default())
-            .with_clock_start(stream.and_then(|s| s.1));
+            .with_clock_start(stream.and_then(|s| s.1).or_else(|| a.start.clone()));
     if let (Some(path), Some(g)) = (&a.wind_grids, grids) {
         let shown = std::fs::canonicalize(path).unwrap_or_else(|_| path.clone()).display().to_string();
         setup = setup.with_wind_grids(shown, g);
@@ -264,8 +271,8 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
 /// Also the stream's clock time of t = 0, when it has clock times.
 type WindStream = (Vec<(f64, f64, f64)>, Option<String>);
 
-fn wind_stream(path: &std::path::Path, notices: &mut Vec<String>) -> Result<WindStream> {
-    let w = firefront::weather::read_weather(path, None)?;
+fn wind_stream(path: &std::path::Path, start: Option<&str>, notices: &mut Vec<String>) -> Result<WindStream> {
+    let w = firefront::weather::read_weather(path, start)?;
     notices.extend(w.notices.iter().cloned());
     if w.periods.iter().any(|p| p.moisture.is_some()) {
         notices.push(format!(

@@ -252,6 +252,8 @@ fn weather(a: &LandscapeArgs) -> Result<(Weather, bool, Vec<String>)> {
         }
     };
     let mut w = Weather::constant(speed, from);
+    // a steady wind has no stream to check `--start` against: check it here
+    firefront::weather::parse_start(a.start.as_deref())?;
     w.clock_start = a.start.clone();
     Ok((w, midflame, notices))
 }

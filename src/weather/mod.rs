@@ -111,8 +111,8 @@ pub fn read_weather(path: &Path, start: Option<&str>) -> Result<Weather> {
     }
 }
 
-/// `--start` as a clock time.
-pub(crate) fn parse_start(start: Option<&str>) -> Result<Option<clock::ClockTime>> {
+/// `--start` as a clock time (a bad one is a usage error naming `--start`).
+pub fn parse_start(start: Option<&str>) -> Result<Option<clock::ClockTime>> {
     start.map(|s| clock::parse_iso8601(s).map_err(|m| Error::usage("--start", m))).transpose()
 }
 
