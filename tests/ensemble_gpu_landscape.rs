@@ -45,7 +45,7 @@ fn landscape_structs_match_the_shader() {
         &module,
         "LandParams",
         &fields!(LandParams32: land_nx, land_ny, land_x0_m, land_y0_m, land_cell_m, wind_limit, farsite_lb,
-            crown_method, fm10_row, foliar_moisture_pct, wind_is_midflame, crown_lb_farsite),
+            crown_method, fm10_row, foliar_moisture_pct, wind_is_midflame, crown_farsite),
         size_of::<LandParams32>(),
     );
     // a uniform buffer: a multiple of 16 bytes

@@ -373,3 +373,54 @@ fn a_fire_on_a_landfire_clip_burns_as_farsites() {
         );
     }
 }
+
+/// The crown test's 2-m stand on a 30 % slope facing south, the 20-mph wind from the south (up the
+/// slope), as the FARSITE comparison's `crownslope` case; FARSITE at 7.5 / 15 m (its 30 / 60 m run
+/// is within 0.5 % of it): head run north, widest extent east–west and area at 3 and 4 h.
+const FARSITE_CROWN_UPSLOPE: [CrownReference; 2] = [(180.0, 3536.0, 1149.0, 292.8), (240.0, 4716.0, 1533.0, 520.8)];
+
+/// Up a slope the crown fire runs faster than on flat ground, as FARSITE's: Rothermel's crown rate
+/// takes fuel model 10's slope factor as a vector with its wind factor (`CrownSpread::Farsite`).
+/// On flat ground's rate (Behave's) the head was 7 % short of FARSITE's at every hour.
+#[test]
+fn a_crown_fire_up_a_slope_runs_as_farsites() {
+    let grid = LandscapeGrid { ncols: 300, nrows: 300, x_min_m: 500_000.0, y_min_m: 4_100_000.0, cell_m: 30.0 };
+    let mut land = Landscape::uniform(grid, 165, 30.0, 180.0);
+    let n = grid.len();
+    land.elevation_m = vec![500.0; n];
+    (land.canopy_cover_pct, land.canopy_height_m) = (vec![50.0; n], vec![15.0; n]);
+    (land.canopy_base_height_m, land.canopy_bulk_density_kg_per_m3) = (vec![2.0; n], vec![0.2; n]);
+    land.has_canopy = true;
+    let weather = Weather::constant(20.0 * 0.44704, 180.0);
+    let m = MoistureTable::uniform(FuelMoisture {
+        m1h_pct: 6.0,
+        m10h_pct: 7.0,
+        m100h_pct: 8.0,
+        herb_pct: 60.0,
+        woody_pct: 90.0,
+    });
+    let mut model = LandscapeFire::new(&land, &weather, &m, LandscapeOptions::default());
+    let ign = pt(504_500.0, 4_101_500.0);
+    let fronts = Fronts::from_rings(&[regular_polygon(ign, 2.0, 16)], 0.0);
+    let sched = FrontsSchedule {
+        minutes: 240.0,
+        snapshot_every_min: 60.0,
+        dt_max_s: 600.0,
+        distance_resolution_m: 30.0,
+        max_vertices: f64::INFINITY,
+    };
+    let mut p = params(&land, 30.0);
+    p.max_spacing_m = 60.0;
+    let run = simulate_fronts(fronts, &mut model, &p, &sched, |_| None, |_| {});
+    for (t, head_m, width_m, area_ha) in FARSITE_CROWN_UPSLOPE {
+        let snap = run.snapshots.iter().find(|s| (s.t_min - t).abs() < 1e-6).expect("a snapshot at the hour");
+        let pts: Vec<Point> = snap.polygons.iter().flat_map(|p| p.outer.iter().copied()).collect();
+        let head = pts.iter().map(|q| q.y - ign.y).fold(f64::MIN, f64::max);
+        let (lo, hi) = pts.iter().fold((f64::MAX, f64::MIN), |(lo, hi), q| (lo.min(q.x), hi.max(q.x)));
+        let area = snap.area_m2() / 1e4;
+        let rel = |a: f64, b: f64| (a - b).abs() / b;
+        assert!(rel(head, head_m) < 0.025, "t {t}: head {head:.0} m vs FARSITE {head_m}");
+        assert!(rel(hi - lo, width_m) < 0.04, "t {t}: width {:.0} m vs FARSITE {width_m}", hi - lo);
+        assert!(rel(area, area_ha) < 0.05, "t {t}: area {area:.1} ha vs FARSITE {area_ha}");
+    }
+}

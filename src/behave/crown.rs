@@ -55,6 +55,9 @@ pub struct CrownInputs {
     /// Wind adjustment factor of the surface fuel (for the crowning-index surface rate).
     pub surface_waf: f64,
     pub method: CrownMethod,
+    /// Rothermel's crown rate on the site's slope (FARSITE: fuel model 10's slope factor vectored
+    /// with its wind factor, `Mechanix::VecCrown`) instead of on flat ground (Behave).
+    pub rate_on_slope: bool,
 }
 
 /// Crown fire results.
@@ -152,8 +155,10 @@ fn scott_reinhardt(
 ) {
     let (rs, r_init, r_active) =
         (out.final_ros_m_per_min, out.critical_surface_ros_m_per_min, out.critical_active_ros_m_per_min);
-    // Rothermel's correlation is for wind-driven fires: FM10 on flat ground, as Behave.
-    let crown_site = SiteInputs { wind_midflame_m_per_s: 0.4 * crown.wind_20ft_m_per_s, slope_pct: 0.0, ..*site };
+    // Rothermel's correlation is for wind-driven fires: FM10 on flat ground, as Behave; FARSITE
+    // (on landscapes) adds the slope as a vector
+    let slope_pct = if crown.rate_on_slope { site.slope_pct } else { 0.0 };
+    let crown_site = SiteInputs { wind_midflame_m_per_s: 0.4 * crown.wind_20ft_m_per_s, slope_pct, ..*site };
     let r_ca = 3.34 * fm10.spread(&crown_site, opt).ros_head_m_per_min;
     out.crown_ros_m_per_min = r_ca;
     // Crowning index: the 20-ft wind at which 3.34 R10 = R'_active (flat, as R_CA).

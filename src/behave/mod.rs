@@ -50,6 +50,8 @@ pub struct FireBehavior {
     pub stand: Option<Stand>,
     pub crown_method: CrownMethod,
     pub options: SurfaceOptions,
+    /// Rothermel's crown rate on the slope, as FARSITE ([`crown::CrownInputs::rate_on_slope`]).
+    pub crown_rate_on_slope: bool,
 }
 
 impl FireBehavior {
@@ -90,7 +92,7 @@ impl FireBehavior {
             Fuel::NonBurnable { .. } => (SurfaceFuelbed::non_burnable(), 0.0),
         };
         let fm10 = stand.map(|_| crown::fm10_fuelbed(&moisture));
-        Self { surface_bed, fm10, moisture, depth_ft, stand, crown_method, options }
+        Self { surface_bed, fm10, moisture, depth_ft, stand, crown_method, options, crown_rate_on_slope: false }
     }
 
     /// The unsheltered or sheltered WAF of this fuel bed under its stand (crown ratio from the
@@ -160,6 +162,7 @@ impl FireBehavior {
                     wind_20ft_m_per_s: twenty.unwrap_or(if waf > 0.0 { mid / waf } else { 0.0 }),
                     surface_waf: waf,
                     method: self.crown_method,
+                    rate_on_slope: self.crown_rate_on_slope,
                 };
                 Some(crown::crown_fire(
                     &self.surface_bed,

@@ -46,8 +46,8 @@ pub struct LandscapeOptions {
     pub crown_fire: bool,
     /// The wind the surface length-to-breadth ratio comes from on a slope.
     pub slope_lb: SlopeLb,
-    /// The crown fire's length-to-breadth ratio.
-    pub crown_lb: CrownLb,
+    /// The crown fire's rate on slopes and its length-to-breadth ratio.
+    pub crown_spread: CrownSpread,
     /// The rule of the computed WAF under a canopy.
     pub canopy_waf: CanopyWaf,
 }
@@ -65,16 +65,19 @@ pub enum CanopyWaf {
     Behave,
 }
 
-/// Where the crown fire's length-to-breadth ratio comes from.
+/// The crown fire's ellipse: its rate on a slope and its length-to-breadth ratio.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum CrownLb {
-    /// FARSITE's: Anderson's curve (the surface one) at half the 20-ft wind, vector-summed on a
-    /// slope with fuel model 10's slope-equivalent wind (`Mechanix::VecCrown`, `vectorspd`): the
-    /// default, so crown fires compare with FARSITE's (at a 20-mph wind 2.78, against 3.5).
+pub enum CrownSpread {
+    /// FARSITE's (the default, so crown fires compare with FARSITE's): Rothermel's crown rate with
+    /// fuel model 10's slope factor vectored with its wind factor (`Mechanix::VecCrown`; 7 % faster
+    /// up a 30 % slope at 20 mph than on flat ground), and Anderson's curve (the surface one) at
+    /// half the 20-ft wind, vector-summed on a slope with fuel model 10's slope-equivalent wind
+    /// (`vectorspd`): 2.78 at a 20-mph wind on flat ground.
     #[default]
     Farsite,
-    /// Rothermel's (1991) 1 + 0.125 · U20 (mi/h), as BehavePlus's crown fire size.
-    Rothermel1991,
+    /// Behave's: the crown rate on flat ground, and Rothermel's (1991) 1 + 0.125 · U20 (mi/h),
+    /// as BehavePlus's crown fire size (3.5 at 20 mph).
+    Behave,
 }
 
 /// Which wind gives the surface fire's length-to-breadth ratio on a slope (on flat ground both
@@ -100,7 +103,7 @@ impl Default for LandscapeOptions {
             surface: SurfaceOptions::default(),
             crown_fire: true,
             slope_lb: SlopeLb::default(),
-            crown_lb: CrownLb::default(),
+            crown_spread: CrownSpread::default(),
             canopy_waf: CanopyWaf::default(),
         }
     }
@@ -115,7 +118,7 @@ pub struct CellFire {
     pub wind_20ft_m_per_s: f64,
     /// The surface fire's length-to-breadth ratio ([`SlopeLb`]).
     pub surface_lb: f64,
-    /// The crown fire's length-to-breadth ratio ([`CrownLb`]; at least the surface one).
+    /// The crown fire's length-to-breadth ratio ([`CrownSpread`]; at least the surface one).
     pub crown_lb: f64,
 }
 
@@ -396,6 +399,7 @@ impl<'a> LandscapeFire<'a> {
             if let Some(fuel @ Fuel::Burnable(_)) = fuel {
                 let m = period_moisture.unwrap_or_else(|| self.moisture.for_model(code));
                 let mut fb = FireBehavior::new(fuel, m, None, self.opt.crown_method, self.opt.surface);
+                fb.crown_rate_on_slope = self.opt.crown_spread == CrownSpread::Farsite;
                 if self.opt.crown_fire && self.land.has_canopy {
                     fb = fb.with_crown_bed();
                 }
@@ -527,9 +531,9 @@ impl<'a> LandscapeFire<'a> {
             _ => speed,
         };
         let lb_max = self.opt.surface.lb_max;
-        let crown_lb = match self.opt.crown_lb {
-            CrownLb::Rothermel1991 => crown_length_to_breadth(wind_20ft_m_per_s, lb_max),
-            CrownLb::Farsite => {
+        let crown_lb = match self.opt.crown_spread {
+            CrownSpread::Behave => crown_length_to_breadth(wind_20ft_m_per_s, lb_max),
+            CrownSpread::Farsite => {
                 let u = m_per_s_to_ft_per_min(0.5 * wind_20ft_m_per_s.max(0.0));
                 let u_slope = match fb.fm10_bed() {
                     Some(b10) if slope > 0.0 => b10.wind_for_factor(b10.slope_factor(slope / 100.0)),

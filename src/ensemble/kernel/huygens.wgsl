@@ -217,9 +217,10 @@ struct LandParams {
     foliar_moisture_pct: f32,
     // 1: the field's wind is midflame (the crown's 20-ft wind is midflame / crown_waf)
     wind_is_midflame: u32,
-    // 1: the crown fire's LB as FARSITE's (half the 20-ft wind and fuel model 10's slope-equivalent
-    // wind as vectors); 0: Rothermel 1991's 1 + 0.125 U20
-    crown_lb_farsite: u32,
+    // 1: the crown fire as FARSITE's: its rate with the slope as a vector, its LB from half the
+    // 20-ft wind and fuel model 10's slope-equivalent wind as vectors; 0: Behave's (flat-ground
+    // rate, Rothermel 1991's LB 1 + 0.125 U20)
+    crown_farsite: u32,
 }
 
 struct FuelRow {
@@ -574,8 +575,15 @@ fn crown_ground(bed: Bed, fire: SurfaceFire, w: vec2<f32>, cell: LandCell, wind_
             final_ros = max(r_ca * exp(-cac), rs);
         }
     } else {
-        // Rothermel 1991: 3.34 × fuel model 10's rate on flat ground at 0.4 × the 20-ft wind
-        let r_ca = 3.34 * surface_fire(b10, 0.4 * wind_20ft, w, 0.0, w).ros_m_min;
+        // Rothermel 1991: 3.34 × fuel model 10's rate at 0.4 × the 20-ft wind, on flat ground
+        // (Behave) or with the slope as a vector (FARSITE)
+        var crown_slope = 0.0;
+        var crown_up = w;
+        if (land.crown_farsite != 0u) {
+            crown_slope = cell.slope_tan;
+            crown_up = vec2<f32>(cell.upslope_sin, cell.upslope_cos);
+        }
+        let r_ca = 3.34 * surface_fire(b10, 0.4 * wind_20ft, w, crown_slope, crown_up).ros_m_min;
         if (r_ca >= r_active) {
             final_ros = max(r_ca, rs);
         } else {
@@ -597,7 +605,7 @@ fn crown_ground(bed: Bed, fire: SurfaceFire, w: vec2<f32>, cell: LandCell, wind_
         }
     }
     var lb_crown = 1.0;
-    if (land.crown_lb_farsite != 0u) {
+    if (land.crown_farsite != 0u) {
         // FARSITE: half the 20-ft wind (ft/min) and fuel model 10's slope-equivalent wind as vectors
         let u = 0.5 * max(wind_20ft, 0.0) * 196.85039;
         var us = 0.0;

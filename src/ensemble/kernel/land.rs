@@ -23,7 +23,7 @@ use crate::behave::fuel_models::{lookup, Fuel, FuelModel};
 use crate::behave::surface::FuelMoisture;
 use crate::behave::waf;
 use crate::fire::ellipse::{head_to_back, length_to_breadth, EllipseParams};
-use crate::fire::landscape_model::{CanopyWaf, CrownLb, LandscapeOptions, SlopeLb};
+use crate::fire::landscape_model::{CanopyWaf, CrownSpread, LandscapeOptions, SlopeLb};
 use crate::fire::richards::spread_rate_sc;
 use crate::landscape::Landscape;
 use crate::math::Point;
@@ -58,9 +58,9 @@ pub struct LandParams32 {
     pub foliar_moisture_pct: f32,
     /// 1: the field's wind is midflame already (the crown's 20-ft wind is midflame / crown WAF).
     pub wind_is_midflame: u32,
-    /// 1: the crown fire's length-to-breadth ratio as FARSITE's ([`CrownLb::Farsite`]); 0:
-    /// Rothermel 1991's.
-    pub crown_lb_farsite: u32,
+    /// 1: the crown fire's rate on the slope and its length-to-breadth ratio as FARSITE's
+    /// ([`CrownSpread::Farsite`]); 0: Behave's (flat-ground rate, Rothermel 1991's ratio).
+    pub crown_farsite: u32,
 }
 
 /// `LandParams::crown_method`: surface fire only.
@@ -317,7 +317,7 @@ impl LandscapeLayers {
             fm10_row,
             foliar_moisture_pct: opt.foliar_moisture_pct as f32,
             wind_is_midflame: opt.wind_is_midflame as u32,
-            crown_lb_farsite: (opt.crown_lb == CrownLb::Farsite) as u32,
+            crown_farsite: (opt.crown_spread == CrownSpread::Farsite) as u32,
         };
         Self { params, fuel_table, fuel_codes, cells }
     }
@@ -658,8 +658,11 @@ pub fn crown_ground(
             (r_ca * (-cac).exp()).max(rs)
         }
     } else {
-        // Rothermel 1991: 3.34 × fuel model 10's rate on flat ground at 0.4 × the 20-ft wind
-        let r_ca = 3.34 * surface_fire(&b10, 0.4 * wind_20ft_m_s, w, 0.0, w, land, lb_max).ros_m_per_min;
+        // Rothermel 1991: 3.34 × fuel model 10's rate at 0.4 × the 20-ft wind, on flat ground
+        // (Behave) or with the slope as a vector (FARSITE)
+        let (slope_tan, up) =
+            if land.crown_farsite != 0 { (cell.slope_tan, [cell.upslope_sin, cell.upslope_cos]) } else { (0.0, w) };
+        let r_ca = 3.34 * surface_fire(&b10, 0.4 * wind_20ft_m_s, w, slope_tan, up, land, lb_max).ros_m_per_min;
         if r_ca >= r_active {
             r_ca.max(rs)
         } else {
@@ -682,7 +685,7 @@ pub fn crown_ground(
             rs + cfb * (r_ca - rs)
         }
     };
-    let lb_crown = if land.crown_lb_farsite != 0 {
+    let lb_crown = if land.crown_farsite != 0 {
         // FARSITE: half the 20-ft wind (ft/min) and fuel model 10's slope-equivalent wind as vectors
         let u = 0.5 * wind_20ft_m_s.max(0.0) * 196.850_39;
         let us = if cell.slope_tan > 0.0 {
@@ -1150,7 +1153,6 @@ mod tests {
                                     continue;
                                 }
                                 *types.entry(format!("{method:?} {:?}", crown.fire_type)).or_insert(0) += 1;
-                                let crowns = matches!(crown.fire_type, FireType::Torching | FireType::Crowning);
                                 let lb_s = b.surface.length_to_breadth;
                                 let row = FuelRow32::from_model(&fm);
                                 let mo32 = MemberMoisture32::from_pct(&mo);
@@ -1195,7 +1197,20 @@ mod tests {
                                         ),
                                     ),
                                 ] {
-                                    lp.crown_lb_farsite = farsite;
+                                    lp.crown_farsite = farsite;
+                                    // FARSITE's crown rate takes the slope: its f64 reference too
+                                    let mut fb_rule = fb.clone();
+                                    fb_rule.crown_rate_on_slope = farsite == 1;
+                                    let crown = fb_rule
+                                        .evaluate(
+                                            Wind::TwentyFoot { speed_m_per_s: wind_20ft, waf },
+                                            from,
+                                            slope,
+                                            aspect,
+                                        )
+                                        .crown
+                                        .expect("a stand");
+                                    let crowns = matches!(crown.fire_type, FireType::Torching | FireType::Crowning);
                                     let got =
                                         crown_ground(&bed, &fire, w, &cell, wind_20ft as f32, mo32.m1h, fm10, &lp, 8.0);
                                     let Some(k) = got else {
