@@ -47,6 +47,12 @@ fn main() {
     // flanks sit just under it and the crowning sector turns on a few percent of surface rate
     crown.canopy_base_height_m.iter_mut().for_each(|v| *v = 2.3);
     write(&out, "crown23", &crown);
+    // the 2-m stand on slope30's plane (30 % facing south, elevation level as there)
+    crown.canopy_base_height_m.iter_mut().for_each(|v| *v = 2.0);
+    crown.slope_pct.iter_mut().for_each(|v| *v = 30.0);
+    crown.aspect_deg.iter_mut().for_each(|v| *v = 180.0);
+    crown.elevation_m.iter_mut().for_each(|z| *z = 500.0);
+    write(&out, "crownslope", &crown);
 }
 
 fn write(dir: &std::path::Path, name: &str, l: &Landscape) {

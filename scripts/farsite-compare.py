@@ -60,6 +60,9 @@ CASES = {
     "crown": dict(lcp="crown.lcp", ign=(1500.0, 4500.0), wind_from=270.0, wind_mph=20.0, minutes=240, fuel=None),
     # the same with 2.3-m crown bases: the flanks clearly below the rate that lights the crowns
     "crown23": dict(lcp="crown23.lcp", ign=(1500.0, 4500.0), wind_from=270.0, wind_mph=20.0, minutes=240, fuel=None),
+    # the crown case's stand on a 30 % slope facing south, the wind from the south: up the slope
+    "crownslope": dict(lcp="crownslope.lcp", ign=(4500.0, 1500.0), wind_from=180.0, wind_mph=20.0, minutes=240,
+                       fuel=None),
     # a road across the head of the flat case's fire, 1.2 km long, 1.2 km downwind of the
     # ignition: the head stops there at 2 h, the flanks round its ends and burn in behind it
     "barrier": dict(lcp="flat.lcp", ign=(3000.0, 4500.0), wind_from=270.0, minutes=300, fuel=None,
@@ -365,7 +368,7 @@ def main():
     ap.add_argument("farsite", help="path to FARSITE's TestFARSITE binary")
     ap.add_argument("--firefront", default=None, help="firefront binary (default: $CARGO_TARGET_DIR or target /release/firefront)")
     ap.add_argument("--work", default="out/farsite-compare")
-    ap.add_argument("--cases", default="flat,slope30,demo,crown,crown23,barrier,weather,landfire")
+    ap.add_argument("--cases", default="flat,slope30,demo,crown,crown23,crownslope,barrier,weather,landfire")
     ap.add_argument("--res", default="default,coarse,coarser,fine")
     ap.add_argument("--farsite-out-type", default="1", help="FARSITE outputs type (0 both, 1 ASCII grids, 4 ASCII + hourly 1h/10h moisture maps)")
     ap.add_argument("--skip-farsite", action="store_true", help="reuse FARSITE outputs already in WORK")
