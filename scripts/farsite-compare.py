@@ -3,7 +3,8 @@
 fuel moistures, perimeter by perimeter at every hour (docs/farsite-comparison.md).
 
     python3 scripts/farsite-compare.py FARSITE_BIN [--firefront BIN] [--work DIR]
-                                       [--cases flat,slope30,demo] [--res default,coarse,...]
+                                       [--cases flat,slope30,demo,crown,crown23,crownslope,barrier,weather,landfire]
+                                       [--res default,coarse,...] [--farsite-res 7.5,15]
 
 FARSITE_BIN is a TestFARSITE binary built from FARSITE's public source (github.com/firelab/farsite);
 nothing of FARSITE is part of this project. The landscapes are written by firefront's own .lcp
