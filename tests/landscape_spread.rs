@@ -300,7 +300,18 @@ fn an_active_crown_fire_keeps_surface_flanks_as_farsite_does() {
         };
         let mut p = params(&land, 30.0);
         p.max_spacing_m = 60.0;
-        let run = simulate_fronts(fronts, &mut model, &p, &sched, |_| None, |_| {});
+        let mut arrival = ArrivalGrid::new(land.grid);
+        let run = simulate_fronts(fronts, &mut model, &p, &sched, |_| None, |a| arrival.record(a));
+        if base_m == 2.0 {
+            // the crown fire activity raster against FARSITE's grid (7.5 / 15 m, same run): 781
+            // surface, 138 passive, 2930 active cells (its 30 / 60 m grid: 785, 286, 2430)
+            let r = firefront::fire::behaviour_rasters::behaviour_rasters(&mut model, &arrival);
+            let count = |code: u8| r.crown_fire_activity.iter().filter(|&&c| c == code).count() as f64;
+            let (surface, passive, active) = (count(1), count(2), count(3));
+            assert!((surface - 781.0).abs() < 0.1 * 781.0, "surface cells {surface} vs FARSITE 781");
+            assert!((active - 2930.0).abs() < 0.15 * 2930.0, "active cells {active} vs FARSITE 2930");
+            assert!(passive > 0.0 && passive < 0.15 * (passive + active), "passive cells {passive}, active {active}");
+        }
         for (t, head_m, width_m, area_ha) in farsite {
             let snap = run.snapshots.iter().find(|s| (s.t_min - t).abs() < 1e-6).expect("a snapshot at the hour");
             let pts: Vec<Point> = snap.polygons.iter().flat_map(|p| p.outer.iter().copied()).collect();

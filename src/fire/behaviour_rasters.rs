@@ -10,10 +10,12 @@
 //!   fuel burned (crown fraction burned × CBD × (CH − CBH) × 18 000 kJ/kg, Scott & Reinhardt);
 //! - flame length: Byram's 0.0775·I^0.46 for surface fire, Thomas's 0.2·I^(2/3) for crown fire
 //!   (as FARSITE), m;
-//! - crown fire activity: 0 unburned, 1 surface, 2 passive, 3 active (FlamMap's codes): the head's
-//!   fire type where a front crossing in that direction moves as a crown fire (its surface rate
-//!   of travel lights the crowns, the step's own test: [`crate::fire::terrain::CrownEllipse`]),
-//!   surface otherwise.
+//! - crown fire activity: 0 unburned, 1 surface, 2 passive, 3 active (FlamMap's codes): surface
+//!   where a front crossing in that direction moves as a surface fire (the step's own test:
+//!   [`crate::fire::terrain::CrownEllipse`]); where it crowns, active if the head fire is an
+//!   active crown fire and the front's rate of travel there (the moving vertex's speed, as
+//!   FARSITE's grid records it) reaches Scott & Reinhardt's 3 / CBD, passive otherwise
+//!   (FARSITE's grid takes 2.8 / CBD for the same split).
 
 use crate::behave::crown::FireType;
 use crate::fire::arrival::ArrivalGrid;
@@ -92,9 +94,15 @@ pub fn behaviour_rasters(model: &mut LandscapeFire, arrival: &ArrivalGrid) -> Be
             Some(c) if crowned => {
                 let load = cell.canopy_bulk_density_kg_per_m3 as f64
                     * (cell.canopy_height_m as f64 - cell.canopy_base_height_m.max(0.0) as f64).max(0.0);
+                // an active crown fire needs the canopy's mass flow, a spread of at least 3 / CBD
+                // (Scott & Reinhardt): the front's rate of travel where it crossed (as FARSITE's
+                // grid takes its vertices' rates); slower, the crowns torch
+                let travel = ground.plane.to_surface(ground.spread_rate(-dir.y, dir.x)).norm();
+                let active = c.fire_type == FireType::Crowning && travel >= c.critical_active_ros_m_per_min;
                 match c.fire_type {
-                    FireType::Crowning => (3u8, c.crown_fraction_burned * load * CANOPY_HEAT_KJ_PER_KG),
-                    FireType::Torching => (2u8, c.crown_fraction_burned * load * CANOPY_HEAT_KJ_PER_KG),
+                    FireType::Crowning | FireType::Torching => {
+                        (if active { 3u8 } else { 2u8 }, c.crown_fraction_burned * load * CANOPY_HEAT_KJ_PER_KG)
+                    }
                     _ => (1u8, 0.0),
                 }
             }
