@@ -249,6 +249,74 @@ fn rasters_report_the_head_where_the_head_crossed() {
     assert!(r.ros_m_per_min[0].is_nan() && r.crown_fire_activity[0] == 0);
 }
 
+/// The FARSITE comparison's moistures: 6/7/8 % dead, 60 % herbaceous, 90 % woody.
+fn farsite_moistures() -> MoistureTable {
+    MoistureTable::uniform(FuelMoisture {
+        m1h_pct: 6.0,
+        m10h_pct: 7.0,
+        m100h_pct: 8.0,
+        herb_pct: 60.0,
+        woody_pct: 90.0,
+    })
+}
+
+/// The FARSITE comparison's crown stand on its 300 × 300 grid of 30 m: TU5 under 50 % cover, 15 m
+/// stands, `base_m` crown bases, 0.2 kg/m³; the slope level at 500 m as `make_lcp` writes it.
+fn crown_stand(base_m: f32, slope_pct: f32, aspect_deg: f32) -> Landscape {
+    let grid = LandscapeGrid { ncols: 300, nrows: 300, x_min_m: 500_000.0, y_min_m: 4_100_000.0, cell_m: 30.0 };
+    let mut land = Landscape::uniform(grid, 165, slope_pct, aspect_deg);
+    let n = grid.len();
+    land.elevation_m = vec![500.0; n];
+    (land.canopy_cover_pct, land.canopy_height_m) = (vec![50.0; n], vec![15.0; n]);
+    (land.canopy_base_height_m, land.canopy_bulk_density_kg_per_m3) = (vec![base_m; n], vec![0.2; n]);
+    land.has_canopy = true;
+    land
+}
+
+/// A fire from `spread`'s point ignition (a 2-m ring of 16) at firefront's default resolution on
+/// a 30-m landscape (distance resolution and Ω 30 m, spacing cap 60 m, steps up to 600 s),
+/// snapshots every hour; the arrival grid recorded.
+fn farsite_case_run(
+    model: &mut LandscapeFire,
+    land: &Landscape,
+    ign: Point,
+    minutes: f64,
+) -> (firefront::fire::simulate::FrontsRun, ArrivalGrid) {
+    let fronts = Fronts::from_rings(&[regular_polygon(ign, 2.0, 16)], 0.0);
+    let sched = FrontsSchedule {
+        minutes,
+        snapshot_every_min: 60.0,
+        dt_max_s: 600.0,
+        distance_resolution_m: 30.0,
+        max_vertices: f64::INFINITY,
+    };
+    let mut p = params(land, 30.0);
+    p.max_spacing_m = 60.0;
+    let mut arrival = ArrivalGrid::new(land.grid);
+    let run = simulate_fronts(fronts, model, &p, &sched, |_| None, |a| arrival.record(a));
+    (run, arrival)
+}
+
+/// Head run along `toward` (a unit vector), widest extent across it and area (ha, outer rings,
+/// as FARSITE's perimeter file holds no holes) of the snapshot at `t_min`.
+fn head_width_area(
+    run: &firefront::fire::simulate::FrontsRun,
+    ign: Point,
+    toward: Vector,
+    t_min: f64,
+) -> (f64, f64, f64) {
+    let snap = run.snapshots.iter().find(|s| (s.t_min - t_min).abs() < 1e-6).expect("a snapshot at the hour");
+    let pts: Vec<Point> = snap.polygons.iter().flat_map(|p| p.outer.iter().copied()).collect();
+    let head = pts.iter().map(|q| (*q - ign).dot(&toward)).fold(f64::MIN, f64::max);
+    let across = Vector::new(-toward.y, toward.x);
+    let (lo, hi) = pts.iter().fold((f64::MAX, f64::MIN), |(lo, hi), q| {
+        let c = (*q - ign).dot(&across);
+        (lo.min(c), hi.max(c))
+    });
+    let area = snap.polygons.iter().map(|p| signed_area(&p.outer)).sum::<f64>() / 1e4;
+    (head, hi - lo, area)
+}
+
 /// Active crown fires against FARSITE's on the same landscapes, as data: FARSITE 5 built from its
 /// public source (github.com/firelab/farsite at eb2f9ef, `-O2`), Scott & Reinhardt crown fire, no
 /// acceleration or spotting, run by `scripts/farsite-compare.py --cases crown,crown23
@@ -273,35 +341,13 @@ const FARSITE_CROWN: [(f32, [CrownReference; 2]); 2] = [
 /// FARSITE's area on the 2-m stand.
 #[test]
 fn an_active_crown_fire_keeps_surface_flanks_as_farsite_does() {
-    let grid = LandscapeGrid { ncols: 300, nrows: 300, x_min_m: 500_000.0, y_min_m: 4_100_000.0, cell_m: 30.0 };
+    let weather = Weather::constant(20.0 * 0.44704, 270.0);
+    let m = farsite_moistures();
     for (base_m, farsite) in FARSITE_CROWN {
-        let mut land = Landscape::uniform(grid, 165, 0.0, 0.0);
-        let n = grid.len();
-        (land.canopy_cover_pct, land.canopy_height_m) = (vec![50.0; n], vec![15.0; n]);
-        (land.canopy_base_height_m, land.canopy_bulk_density_kg_per_m3) = (vec![base_m; n], vec![0.2; n]);
-        land.has_canopy = true;
-        let weather = Weather::constant(20.0 * 0.44704, 270.0);
-        let m = MoistureTable::uniform(FuelMoisture {
-            m1h_pct: 6.0,
-            m10h_pct: 7.0,
-            m100h_pct: 8.0,
-            herb_pct: 60.0,
-            woody_pct: 90.0,
-        });
+        let land = crown_stand(base_m, 0.0, 0.0);
         let mut model = LandscapeFire::new(&land, &weather, &m, LandscapeOptions::default());
         let ign = pt(501_500.0, 4_104_500.0);
-        let fronts = Fronts::from_rings(&[regular_polygon(ign, 2.0, 16)], 0.0);
-        let sched = FrontsSchedule {
-            minutes: 240.0,
-            snapshot_every_min: 60.0,
-            dt_max_s: 600.0,
-            distance_resolution_m: 30.0,
-            max_vertices: f64::INFINITY,
-        };
-        let mut p = params(&land, 30.0);
-        p.max_spacing_m = 60.0;
-        let mut arrival = ArrivalGrid::new(land.grid);
-        let run = simulate_fronts(fronts, &mut model, &p, &sched, |_| None, |a| arrival.record(a));
+        let (run, arrival) = farsite_case_run(&mut model, &land, ign, 240.0);
         if base_m == 2.0 {
             // the crown fire activity raster against FARSITE's grid (7.5 / 15 m, same run): 781
             // surface, 138 passive, 2930 active cells (its 30 / 60 m grid: 785, 286, 2430)
@@ -313,14 +359,10 @@ fn an_active_crown_fire_keeps_surface_flanks_as_farsite_does() {
             assert!(passive > 0.0 && passive < 0.15 * (passive + active), "passive cells {passive}, active {active}");
         }
         for (t, head_m, width_m, area_ha) in farsite {
-            let snap = run.snapshots.iter().find(|s| (s.t_min - t).abs() < 1e-6).expect("a snapshot at the hour");
-            let pts: Vec<Point> = snap.polygons.iter().flat_map(|p| p.outer.iter().copied()).collect();
-            let head = pts.iter().map(|q| q.x - ign.x).fold(f64::MIN, f64::max);
-            let (lo, hi) = pts.iter().fold((f64::MAX, f64::MIN), |(lo, hi), q| (lo.min(q.y), hi.max(q.y)));
-            let area = snap.area_m2() / 1e4;
+            let (head, width, area) = head_width_area(&run, ign, Vector::new(1.0, 0.0), t);
             let rel = |a: f64, b: f64| (a - b).abs() / b;
             assert!(rel(head, head_m) < 0.04, "base {base_m} t {t}: head {head:.0} m vs FARSITE {head_m}");
-            assert!(rel(hi - lo, width_m) < 0.10, "base {base_m} t {t}: width {:.0} m vs FARSITE {width_m}", hi - lo);
+            assert!(rel(width, width_m) < 0.10, "base {base_m} t {t}: width {width:.0} m vs FARSITE {width_m}");
             assert!(rel(area, area_ha) < 0.20, "base {base_m} t {t}: area {area:.1} ha vs FARSITE {area_ha}");
         }
     }
@@ -344,33 +386,13 @@ fn a_fire_on_a_landfire_clip_burns_as_farsites() {
     let land = Landscape::open(path).expect("the LANDFIRE clip");
     let g = land.grid;
     let weather = Weather::constant(15.0 * 0.44704, 225.0);
-    let m = MoistureTable::uniform(FuelMoisture {
-        m1h_pct: 6.0,
-        m10h_pct: 7.0,
-        m100h_pct: 8.0,
-        herb_pct: 60.0,
-        woody_pct: 90.0,
-    });
+    let m = farsite_moistures();
     let area_at = |canopy_waf: CanopyWaf| {
         let opt = LandscapeOptions { canopy_waf, ..LandscapeOptions::default() };
         let mut model = LandscapeFire::new(&land, &weather, &m, opt);
         let ign = pt(g.x_min_m + 720.0, g.y_min_m + 720.0);
-        let fronts = Fronts::from_rings(&[regular_polygon(ign, 2.0, 16)], 0.0);
-        let sched = FrontsSchedule {
-            minutes: 300.0,
-            snapshot_every_min: 60.0,
-            dt_max_s: 600.0,
-            distance_resolution_m: 30.0,
-            max_vertices: f64::INFINITY,
-        };
-        let mut p = params(&land, 30.0);
-        p.max_spacing_m = 60.0;
-        let run = simulate_fronts(fronts, &mut model, &p, &sched, |_| None, |_| {});
-        FARSITE_LANDFIRE.map(|(t, _)| {
-            let snap = run.snapshots.iter().find(|s| (s.t_min - t).abs() < 1e-6).expect("a snapshot at the hour");
-            // outer rings: FARSITE's perimeter file holds no holes
-            snap.polygons.iter().map(|p| signed_area(&p.outer)).sum::<f64>()
-        })
+        let (run, _) = farsite_case_run(&mut model, &land, ign, 300.0);
+        FARSITE_LANDFIRE.map(|(t, _)| head_width_area(&run, ign, Vector::new(0.0, 1.0), t).2 * 1e4)
     };
     let farsite_rule = area_at(CanopyWaf::Farsite);
     let behave_rule = area_at(CanopyWaf::Behave);
@@ -395,43 +417,17 @@ const FARSITE_CROWN_UPSLOPE: [CrownReference; 2] = [(180.0, 3536.0, 1149.0, 292.
 /// On flat ground's rate (Behave's) the head was 7 % short of FARSITE's at every hour.
 #[test]
 fn a_crown_fire_up_a_slope_runs_as_farsites() {
-    let grid = LandscapeGrid { ncols: 300, nrows: 300, x_min_m: 500_000.0, y_min_m: 4_100_000.0, cell_m: 30.0 };
-    let mut land = Landscape::uniform(grid, 165, 30.0, 180.0);
-    let n = grid.len();
-    land.elevation_m = vec![500.0; n];
-    (land.canopy_cover_pct, land.canopy_height_m) = (vec![50.0; n], vec![15.0; n]);
-    (land.canopy_base_height_m, land.canopy_bulk_density_kg_per_m3) = (vec![2.0; n], vec![0.2; n]);
-    land.has_canopy = true;
+    let land = crown_stand(2.0, 30.0, 180.0);
     let weather = Weather::constant(20.0 * 0.44704, 180.0);
-    let m = MoistureTable::uniform(FuelMoisture {
-        m1h_pct: 6.0,
-        m10h_pct: 7.0,
-        m100h_pct: 8.0,
-        herb_pct: 60.0,
-        woody_pct: 90.0,
-    });
+    let m = farsite_moistures();
     let mut model = LandscapeFire::new(&land, &weather, &m, LandscapeOptions::default());
     let ign = pt(504_500.0, 4_101_500.0);
-    let fronts = Fronts::from_rings(&[regular_polygon(ign, 2.0, 16)], 0.0);
-    let sched = FrontsSchedule {
-        minutes: 240.0,
-        snapshot_every_min: 60.0,
-        dt_max_s: 600.0,
-        distance_resolution_m: 30.0,
-        max_vertices: f64::INFINITY,
-    };
-    let mut p = params(&land, 30.0);
-    p.max_spacing_m = 60.0;
-    let run = simulate_fronts(fronts, &mut model, &p, &sched, |_| None, |_| {});
+    let (run, _) = farsite_case_run(&mut model, &land, ign, 240.0);
     for (t, head_m, width_m, area_ha) in FARSITE_CROWN_UPSLOPE {
-        let snap = run.snapshots.iter().find(|s| (s.t_min - t).abs() < 1e-6).expect("a snapshot at the hour");
-        let pts: Vec<Point> = snap.polygons.iter().flat_map(|p| p.outer.iter().copied()).collect();
-        let head = pts.iter().map(|q| q.y - ign.y).fold(f64::MIN, f64::max);
-        let (lo, hi) = pts.iter().fold((f64::MAX, f64::MIN), |(lo, hi), q| (lo.min(q.x), hi.max(q.x)));
-        let area = snap.area_m2() / 1e4;
+        let (head, width, area) = head_width_area(&run, ign, Vector::new(0.0, 1.0), t);
         let rel = |a: f64, b: f64| (a - b).abs() / b;
         assert!(rel(head, head_m) < 0.025, "t {t}: head {head:.0} m vs FARSITE {head_m}");
-        assert!(rel(hi - lo, width_m) < 0.04, "t {t}: width {:.0} m vs FARSITE {width_m}", hi - lo);
+        assert!(rel(width, width_m) < 0.04, "t {t}: width {width:.0} m vs FARSITE {width_m}");
         assert!(rel(area, area_ha) < 0.05, "t {t}: area {area:.1} ha vs FARSITE {area_ha}");
     }
 }
