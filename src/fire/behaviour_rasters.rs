@@ -88,8 +88,8 @@ pub fn behaviour_rasters(model: &mut LandscapeFire, arrival: &ArrivalGrid) -> Be
         let b = &fire.behavior;
         let head_dir = Vector::new(ground.heading.0, ground.heading.1);
         let dir = crossing_direction(arrival, col, row).unwrap_or(head_dir);
-        let (reach, crowned) = ground.rate_along_m_per_min(dir);
-        let ros = reach.max(0.0) * ground.plane.to_surface(dir).norm();
+        let (velocity, crowned) = ground.crossing(dir);
+        let ros = velocity.dot(&dir).max(0.0) * ground.plane.to_surface(dir).norm();
         let (activity, canopy_kj_per_m2) = match b.crown {
             Some(c) if crowned => {
                 let load = cell.canopy_bulk_density_kg_per_m3 as f64
@@ -97,7 +97,7 @@ pub fn behaviour_rasters(model: &mut LandscapeFire, arrival: &ArrivalGrid) -> Be
                 // an active crown fire needs the canopy's mass flow, a spread of at least 3 / CBD
                 // (Scott & Reinhardt): the front's rate of travel where it crossed (as FARSITE's
                 // grid takes its vertices' rates); slower, the crowns torch
-                let travel = ground.plane.to_surface(ground.spread_rate(-dir.y, dir.x)).norm();
+                let travel = ground.plane.to_surface(velocity).norm();
                 let active = c.fire_type == FireType::Crowning && travel >= c.critical_active_ros_m_per_min;
                 match c.fire_type {
                     FireType::Crowning | FireType::Torching => {

@@ -100,37 +100,36 @@ impl GroundEllipse {
     /// surface ellipse's, or the crown ellipse's where the surface rate reaches its initiation.
     #[inline]
     pub fn spread_rate(&self, xs: f64, ys: f64) -> Vector {
-        let (s, c) = self.heading;
-        if self.plane.is_flat() {
-            let [x, y] = spread_rate_sc(xs, ys, &self.ellipse, s, c);
-            if let Some(crown) = self.crown.as_ref().filter(|k| x.hypot(y) >= k.initiation_ros_m_per_min) {
-                let [x, y] = spread_rate_sc(xs, ys, &crown.ellipse, s, c);
-                return Vector::new(x, y);
-            }
-            return Vector::new(x, y);
-        }
-        let chord = self.plane.to_surface(Vector::new(xs, ys));
-        let axis = self.plane.to_surface(Vector::new(s, c));
-        let n = axis.norm();
-        let (s, c) = if n > 0.0 { (axis.x / n, axis.y / n) } else { (s, c) };
-        let [mut x, mut y] = spread_rate_sc(chord.x, chord.y, &self.ellipse, s, c);
-        if let Some(crown) = self.crown.as_ref().filter(|k| x.hypot(y) >= k.initiation_ros_m_per_min) {
-            [x, y] = spread_rate_sc(chord.x, chord.y, &crown.ellipse, s, c);
-        }
-        self.plane.to_horizontal(Vector::new(x, y))
+        self.spread_rate_and_crowning(xs, ys).0
     }
 
-    /// The rate (m/min, horizontal) at which a front whose outward normal is the horizontal unit
-    /// vector `n` moves along it, and whether it moves as a crown fire there ([`Self::spread_rate`]
-    /// of a counter-clockwise ring's vertex with that normal).
-    pub fn rate_along_m_per_min(&self, n: Vector) -> (f64, bool) {
-        // a CCW ring's outward normal is the chord turned clockwise: chord = n turned anticlockwise
-        let v = self.spread_rate(-n.y, n.x);
-        let crowned = self.crown.is_some() && {
-            let surface = GroundEllipse { crown: None, ..*self }.spread_rate(-n.y, n.x);
-            v != surface
+    /// [`Self::spread_rate`], and whether the vertex moves as a crown fire.
+    #[inline]
+    pub fn spread_rate_and_crowning(&self, xs: f64, ys: f64) -> (Vector, bool) {
+        let (s, c) = self.heading;
+        // in surface coordinates on a slope (the identity on flat ground)
+        let (chord, (s, c)) = if self.plane.is_flat() {
+            (Vector::new(xs, ys), (s, c))
+        } else {
+            let axis = self.plane.to_surface(Vector::new(s, c));
+            let n = axis.norm();
+            (self.plane.to_surface(Vector::new(xs, ys)), if n > 0.0 { (axis.x / n, axis.y / n) } else { (s, c) })
         };
-        (v.dot(&n), crowned)
+        let [mut x, mut y] = spread_rate_sc(chord.x, chord.y, &self.ellipse, s, c);
+        let crown = self.crown.as_ref().filter(|k| x.hypot(y) >= k.initiation_ros_m_per_min);
+        if let Some(k) = crown {
+            [x, y] = spread_rate_sc(chord.x, chord.y, &k.ellipse, s, c);
+        }
+        let v = Vector::new(x, y);
+        (if self.plane.is_flat() { v } else { self.plane.to_horizontal(v) }, crown.is_some())
+    }
+
+    /// The horizontal spread-rate vector (m/min) of a front whose outward normal is the horizontal
+    /// unit vector `n` ([`Self::spread_rate`] of a counter-clockwise ring's vertex with that
+    /// normal), and whether it moves as a crown fire there.
+    pub fn crossing(&self, n: Vector) -> (Vector, bool) {
+        // a CCW ring's outward normal is the chord turned clockwise: chord = n turned anticlockwise
+        self.spread_rate_and_crowning(-n.y, n.x)
     }
 
     /// Support function of the projected surface ellipse S⁻¹E for a horizontal unit direction n:
@@ -230,8 +229,9 @@ mod tests {
         }
         assert!(switched > 20 && switched < 340, "{switched}");
         // the rate a front moves along its normal reports which fire moved it
-        assert_eq!(g.rate_along_m_per_min(Vector::new(0.0, 1.0)), (20.0, true));
-        let (r, crowned) = g.rate_along_m_per_min(Vector::new(1.0, 0.0));
-        assert!(!crowned && (r - surface_only.support_m_per_min(Vector::new(1.0, 0.0))).abs() < 1e-9);
+        let (v, crowned) = g.crossing(Vector::new(0.0, 1.0));
+        assert_eq!((v.y, crowned), (20.0, true), "{v:?}");
+        let (v, crowned) = g.crossing(Vector::new(1.0, 0.0));
+        assert!(!crowned && (v.x - surface_only.support_m_per_min(Vector::new(1.0, 0.0))).abs() < 1e-9);
     }
 }

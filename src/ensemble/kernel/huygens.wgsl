@@ -559,7 +559,11 @@ fn crown_ground(bed: Bed, fire: SurfaceFire, w: vec2<f32>, cell: LandCell, wind_
     }
     let r_init = 60.0 * i0 / hpa;
     let r_active = 3.0 / cbd;
-    let b10 = fuel_bed(fuel_table[land.fm10_row], mo);
+    // fuel model 10's bed, where Rothermel's crown rate or FARSITE's crown ratio on a slope needs it
+    var b10: Bed;
+    if (land.crown_method != CROWN_CRUZ || (land.crown_farsite != 0u && cell.slope_tan > 0.0)) {
+        b10 = fuel_bed(fuel_table[land.fm10_row], mo);
+    }
     var final_ros = rs;
     if (land.crown_method == CROWN_CRUZ) {
         let u10 = 1.15 * max(wind_20ft, 0.0) * 3.6;

@@ -646,7 +646,8 @@ pub fn crown_ground(
     }
     let r_init = 60.0 * i0 / hpa;
     let r_active = 3.0 / cbd;
-    let b10 = fm10();
+    // fuel model 10's bed, where Rothermel's crown rate or FARSITE's crown ratio on a slope needs it
+    let b10 = (land.crown_method != CROWN_CRUZ || (land.crown_farsite != 0 && cell.slope_tan > 0.0)).then(&fm10);
     let final_ros = if land.crown_method == CROWN_CRUZ {
         let u10 = 1.15 * wind_20ft_m_s.max(0.0) * 3.6;
         let wind_term = if u10 > 0.0 { u10.powf(0.9) } else { 0.0 };
@@ -660,6 +661,7 @@ pub fn crown_ground(
     } else {
         // Rothermel 1991: 3.34 × fuel model 10's rate at 0.4 × the 20-ft wind, on flat ground
         // (Behave) or with the slope as a vector (FARSITE)
+        let b10 = b10.unwrap_or_else(&fm10);
         let (slope_tan, up) =
             if land.crown_farsite != 0 { (cell.slope_tan, [cell.upslope_sin, cell.upslope_cos]) } else { (0.0, w) };
         let r_ca = 3.34 * surface_fire(&b10, 0.4 * wind_20ft_m_s, w, slope_tan, up, land, lb_max).ros_m_per_min;
@@ -688,10 +690,11 @@ pub fn crown_ground(
     let lb_crown = if land.crown_farsite != 0 {
         // FARSITE: half the 20-ft wind (ft/min) and fuel model 10's slope-equivalent wind as vectors
         let u = 0.5 * wind_20ft_m_s.max(0.0) * 196.850_39;
-        let us = if cell.slope_tan > 0.0 {
-            wind_for_factor(&b10, b10.slope_coef * cell.slope_tan * cell.slope_tan)
-        } else {
-            0.0
+        let us = match b10 {
+            Some(b10) if cell.slope_tan > 0.0 => {
+                wind_for_factor(&b10, b10.slope_coef * cell.slope_tan * cell.slope_tan)
+            }
+            _ => 0.0,
         };
         let cos_t = w[0] * cell.upslope_sin + w[1] * cell.upslope_cos;
         length_to_breadth((u * u + us * us + 2.0 * u * us * cos_t).max(0.0).sqrt() * 0.005_08, lb_max)
