@@ -179,7 +179,7 @@ fn the_fire_wraps_around_a_lake_and_keeps_it_as_a_hole() {
     // no lake cell burned
     for (i, &code) in land.fuel_model.iter().enumerate() {
         if code == 98 {
-            assert!(arrival.t_min()[i].is_nan(), "lake cell {i} burned");
+            assert!(arrival.t_min_at(i).is_nan(), "lake cell {i} burned");
         }
     }
     assert!(arrival.burned_cells() > 500);
@@ -234,7 +234,7 @@ fn rasters_report_the_head_where_the_head_crossed() {
     let s = fb.evaluate(Wind::TwentyFoot { speed_m_per_s: 6.0, waf: 0.4 }, 270.0, 0.0, 0.0).surface;
     // the row of the ignition, a few cells behind the farthest burned cell east
     let row = (grid.nrows as f64 - 1200.0 / 30.0) as usize;
-    let last = (0..grid.ncols).rev().find(|&c| !arrival.t_min()[row * grid.ncols + c].is_nan()).unwrap();
+    let last = (0..grid.ncols).rev().find(|&c| !arrival.t_min_at(row * grid.ncols + c).is_nan()).unwrap();
     let i = row * grid.ncols + last - 3;
     let rel = |a: f32, b: f64| (a as f64 - b).abs() / b;
     assert!(rel(r.ros_m_per_min[i], s.ros_head_m_per_min) < 0.02, "{} vs {}", r.ros_m_per_min[i], s.ros_head_m_per_min);
@@ -242,7 +242,7 @@ fn rasters_report_the_head_where_the_head_crossed() {
     assert!(rel(r.flame_length_m[i], s.flame_length_m) < 0.02);
     assert_eq!(r.crown_fire_activity[i], 1);
     // the back of the fire, west of the ignition, burns slower
-    let first = (0..grid.ncols).find(|&c| !arrival.t_min()[row * grid.ncols + c].is_nan()).unwrap();
+    let first = (0..grid.ncols).find(|&c| !arrival.t_min_at(row * grid.ncols + c).is_nan()).unwrap();
     let back = r.ros_m_per_min[row * grid.ncols + first + 2];
     assert!((back as f64) < 0.3 * s.ros_head_m_per_min, "back {back}");
     // unburned cells are NaN / activity 0

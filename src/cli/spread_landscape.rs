@@ -568,7 +568,7 @@ pub fn run(
         let bytes = firefront::output::geotiff::try_geotiff_f32(&g, &cells, -9999.0, crs).map_err(Error::Runtime)?;
         write_atomic(&dir.join(name), &bytes)
     };
-    tif("arrival_time_min.tif", arrival.t_min())?;
+    tif("arrival_time_min.tif", &arrival.t_min())?;
     tif("rate_of_spread_m_per_min.tif", &rasters.ros_m_per_min)?;
     tif("fireline_intensity_kw_per_m.tif", &rasters.fireline_intensity_kw_per_m)?;
     tif("flame_length_m.tif", &rasters.flame_length_m)?;

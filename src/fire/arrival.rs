@@ -4,6 +4,11 @@
 //! inside an outer ring and inside none of that polygon's holes); a cell not covered before gets
 //! the step's end time. The time is therefore late by at most one step. Each row remembers the
 //! runs of cells that already have a time, so a step visits only the cells not yet burned.
+//!
+//! The table is stored zeroed-means-unburned: a zeroed allocation comes from the OS untouched
+//! (its pages are mapped on first write), so a run pays for the rows its fire reaches, not for
+//! the whole landscape (filling 300 × 300 cells with NaN up front was 0.25 ms, a third of a
+//! 5-h fire's simulation on FARSITE's flat case).
 
 use crate::fire::fronts::Fronts;
 use crate::geometry::grid::rasterize;
@@ -13,7 +18,9 @@ use crate::landscape::LandscapeGrid;
 #[derive(Debug, Clone)]
 pub struct ArrivalGrid {
     pub grid: LandscapeGrid,
-    t_min: Vec<f32>,
+    /// Per cell 0 (not burned) or the arrival time's f32 bits + 1 (times are ≥ 0 and finite,
+    /// so the sum never wraps): see the module docs for why zero means unburned.
+    coded: Vec<u32>,
     /// Per row, sorted disjoint column runs `[start, end)` of cells that already have a time:
     /// a step's scan skips them, so it costs the cells the front newly covers (and the holes),
     /// not the whole burned area again.
@@ -22,26 +29,45 @@ pub struct ArrivalGrid {
 
 impl PartialEq for ArrivalGrid {
     fn eq(&self, other: &Self) -> bool {
-        self.grid == other.grid && self.t_min == other.t_min
+        self.grid == other.grid && self.coded == other.coded
+    }
+}
+
+fn encode(t_min: f32) -> u32 {
+    t_min.max(0.0).to_bits() + 1
+}
+
+fn decode(coded: u32) -> f32 {
+    if coded == 0 {
+        f32::NAN
+    } else {
+        f32::from_bits(coded - 1)
     }
 }
 
 impl ArrivalGrid {
     /// Nothing burned yet.
     pub fn new(grid: LandscapeGrid) -> Self {
-        Self { grid, t_min: vec![f32::NAN; grid.len()], known: vec![Vec::new(); grid.nrows] }
+        Self { grid, coded: vec![0; grid.len()], known: vec![Vec::new(); grid.nrows] }
     }
 
-    /// Arrival times, min, row-major with row 0 north; NaN where not burned.
-    pub fn t_min(&self) -> &[f32] {
-        &self.t_min
+    /// Arrival time of cell `index` (row-major, row 0 north), min; NaN where not burned or
+    /// outside the grid.
+    pub fn t_min_at(&self, index: usize) -> f32 {
+        self.coded.get(index).map_or(f32::NAN, |&c| decode(c))
+    }
+
+    /// Arrival times, min, row-major with row 0 north; NaN where not burned (a new table: the
+    /// raster to write).
+    pub fn t_min(&self) -> Vec<f32> {
+        self.coded.iter().map(|&c| decode(c)).collect()
     }
 
     /// Give every cell the fronts cover and no earlier step did the time `fronts.t_min`.
     pub fn record(&mut self, fronts: &Fronts) {
         let spec = self.grid.grid_spec();
         let (ncols, nrows) = (self.grid.ncols, self.grid.nrows);
-        let t = fronts.t_min as f32;
+        let t = encode(fronts.t_min as f32);
         for poly in &fronts.polygons {
             // the holes' cells, as spans (row from the south, start, end), sorted: a hole's
             // cells stay without a time and are met again every step, so a point-in-ring test
@@ -51,7 +77,7 @@ impl ArrivalGrid {
                 rasterize(h, &spec, |r, a, b| hole_spans.push((r, a, b)));
             }
             hole_spans.sort_unstable();
-            let t_min = &mut self.t_min;
+            let coded = &mut self.coded;
             let known = &mut self.known;
             rasterize(&poly.outer, &spec, |row_south, c0, c1| {
                 let row = nrows - 1 - row_south;
@@ -77,7 +103,7 @@ impl ArrivalGrid {
                     let mut run_start: Option<usize> = None;
                     for c in col..gap_end {
                         if !holes_here.iter().any(|&(_, a, b)| a <= c && c < b) {
-                            t_min[row * ncols + c] = t;
+                            coded[row * ncols + c] = t;
                             run_start.get_or_insert(c);
                         } else if let Some(s) = run_start.take() {
                             runs.push((s as u32, c as u32));
@@ -108,7 +134,7 @@ impl ArrivalGrid {
 
     /// Number of burned cells.
     pub fn burned_cells(&self) -> usize {
-        self.t_min.iter().filter(|t| !t.is_nan()).count()
+        self.coded.iter().filter(|&&c| c != 0).count()
     }
 }
 
@@ -175,7 +201,13 @@ mod tests {
         a.record(&f2);
         assert_eq!(a.burned_cells(), 100);
         // row 0 is north: the cell (col 4, row 4) from the north is y in [50, 60]
-        assert_eq!(a.t_min[4 * 10 + 4], 5.0);
-        assert_eq!(a.t_min[0], 3.0);
+        assert_eq!(a.t_min_at(4 * 10 + 4), 5.0);
+        assert_eq!(a.t_min_at(0), 3.0);
+        assert!(a.t_min_at(100).is_nan(), "past the grid");
+        // the time 0 (an ignition) is a time, not "unburned"
+        let mut b = ArrivalGrid::new(grid);
+        b.record(&Fronts { t_min: 0.0, ..f2 });
+        assert_eq!(b.t_min_at(0), 0.0);
+        assert_eq!(b.burned_cells(), 100);
     }
 }

@@ -41,7 +41,7 @@ fn crossing_direction(arrival: &ArrivalGrid, col: usize, row: usize) -> Option<V
         if c < 0 || r < 0 || c >= g.ncols as i64 || r >= g.nrows as i64 {
             return None;
         }
-        let v = arrival.t_min()[r as usize * g.ncols + c as usize];
+        let v = arrival.t_min_at(r as usize * g.ncols + c as usize);
         (!v.is_nan()).then_some(v as f64)
     };
     let (c, r) = (col as i64, row as i64);
@@ -70,7 +70,7 @@ pub fn behaviour_rasters(model: &mut LandscapeFire, arrival: &ArrivalGrid) -> Be
         crown_fire_activity: vec![0; n],
     };
     for i in 0..n {
-        let t = arrival.t_min()[i];
+        let t = arrival.t_min_at(i);
         if t.is_nan() {
             continue;
         }
