@@ -57,12 +57,12 @@ pub fn rasterize(ring: &[Point], g: &GridSpec, mut span: impl FnMut(usize, usize
     }
     let (lo, hi) = crate::geometry::bbox(ring);
     // rows whose centre y lies in [lo.y, hi.y]
-    let r0 = (((lo.y - g.y0_m) / g.cell_m - 0.5).ceil().max(0.0)) as usize;
-    let r1f = ((hi.y - g.y0_m) / g.cell_m - 0.5).floor();
-    if r1f < 0.0 || r0 >= g.ny {
+    let r0 = ceil_i64((lo.y - g.y0_m) / g.cell_m - 0.5).max(0) as usize;
+    let r1i = floor_i64((hi.y - g.y0_m) / g.cell_m - 0.5);
+    if r1i < 0 || r0 >= g.ny {
         return;
     }
-    let r1 = (r1f as usize).min(g.ny - 1);
+    let r1 = (r1i as usize).min(g.ny - 1);
     if r0 > r1 {
         return;
     }
@@ -75,12 +75,12 @@ pub fn rasterize(ring: &[Point], g: &GridSpec, mut span: impl FnMut(usize, usize
         }
         let (ylo, yhi) = if a.y < b.y { (a.y, b.y) } else { (b.y, a.y) };
         // rows with centre yc: ylo ≤ yc < yhi  ⇔  (a.y > yc) != (b.y > yc)
-        let ra = (((ylo - g.y0_m) / g.cell_m - 0.5).ceil().max(r0 as f64)) as usize;
-        let rb_f = ((yhi - g.y0_m) / g.cell_m - 0.5).ceil() - 1.0;
-        if rb_f < ra as f64 {
+        let ra = ceil_i64((ylo - g.y0_m) / g.cell_m - 0.5).max(r0 as i64) as usize;
+        let rb_i = ceil_i64((yhi - g.y0_m) / g.cell_m - 0.5).saturating_sub(1);
+        if rb_i < ra as i64 {
             continue;
         }
-        let rb = (rb_f as usize).min(r1);
+        let rb = (rb_i as usize).min(r1);
         for r in ra..=rb {
             let yc = g.y0_m + (r as f64 + 0.5) * g.cell_m;
             if (a.y > yc) == (b.y > yc) {
@@ -107,10 +107,17 @@ pub fn rasterize(ring: &[Point], g: &GridSpec, mut span: impl FnMut(usize, usize
         by_row[next[i]] = x;
         next[i] += 1;
     }
-    let col = |x: f64| (((x - g.x0_m) / g.cell_m - 0.5).ceil().clamp(0.0, g.nx as f64)) as usize;
+    let col = |x: f64| ceil_i64((x - g.x0_m) / g.cell_m - 0.5).clamp(0, g.nx as i64) as usize;
     for i in 0..rows {
         let row = &mut by_row[start[i]..start[i + 1]];
-        row.sort_unstable_by(f64::total_cmp);
+        if row.len() == 2 {
+            // the common row (one span): no call into the sort
+            if row[0].total_cmp(&row[1]).is_gt() {
+                row.swap(0, 1);
+            }
+        } else {
+            row.sort_unstable_by(f64::total_cmp);
+        }
         // centres with xa ≤ xc < xb, crossings taken in pairs (an odd one out, from rounding at
         // a vertex, is dropped)
         for pair in row.chunks_exact(2) {
@@ -122,11 +129,48 @@ pub fn rasterize(ring: &[Point], g: &GridSpec, mut span: impl FnMut(usize, usize
     }
 }
 
+/// `x.ceil() as i64` (saturating; NaN gives 0) without a library call: the x86-64 baseline
+/// has no rounding instruction, and the scan conversion rounds three times per edge.
+#[inline]
+fn ceil_i64(x: f64) -> i64 {
+    let i = x as i64;
+    if (i as f64) < x {
+        i.saturating_add(1)
+    } else {
+        i
+    }
+}
+
+/// `x.floor() as i64`, as [`ceil_i64`].
+#[inline]
+fn floor_i64(x: f64) -> i64 {
+    let i = x as i64;
+    if (i as f64) > x {
+        i.saturating_sub(1)
+    } else {
+        i
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::geometry::{contains_point, regular_polygon};
     use crate::math::pt;
+
+    #[test]
+    fn integer_rounding_is_the_library_s() {
+        let xs = [0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 2.5, -2.5, 1e-300, -1e-300, 4.5e15, -4.5e15, 1e19, -1e19];
+        for x in xs.into_iter().chain([f64::INFINITY, f64::NEG_INFINITY, f64::NAN, f64::MAX, f64::MIN]) {
+            assert_eq!(ceil_i64(x), x.ceil() as i64, "ceil {x}");
+            assert_eq!(floor_i64(x), x.floor() as i64, "floor {x}");
+        }
+        for k in -2000..2000 {
+            let x = k as f64 * 0.37 - 0.123;
+            assert_eq!(ceil_i64(x), x.ceil() as i64, "ceil {x}");
+            assert_eq!(floor_i64(x), x.floor() as i64, "floor {x}");
+        }
+    }
 
     #[test]
     fn rasterize_agrees_with_point_in_polygon() {
