@@ -93,3 +93,46 @@ impl_float!(f32, hb: |lb, r| (lb + r) * (lb + r), div: |x, y, d| {
     (x * inv_d, y * inv_d)
 });
 impl_float!(f64, hb: |lb, r| (lb + r) / (lb - r), div: |x, y, d| (x / d, y / d));
+
+/// `x.ceil() as i64` (saturating; NaN gives 0) without a library call: the x86-64 baseline
+/// has no rounding instruction, and the scan conversion and the cell walk round per edge
+/// and per move.
+#[inline]
+pub fn ceil_i64(x: f64) -> i64 {
+    let i = x as i64;
+    if (i as f64) < x {
+        i.saturating_add(1)
+    } else {
+        i
+    }
+}
+
+/// `x.floor() as i64`, as [`ceil_i64`].
+#[inline]
+pub fn floor_i64(x: f64) -> i64 {
+    let i = x as i64;
+    if (i as f64) > x {
+        i.saturating_sub(1)
+    } else {
+        i
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn integer_rounding_is_the_library_s() {
+        let xs = [0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 2.5, -2.5, 1e-300, -1e-300, 4.5e15, -4.5e15, 1e19, -1e19];
+        for x in xs.into_iter().chain([f64::INFINITY, f64::NEG_INFINITY, f64::NAN, f64::MAX, f64::MIN]) {
+            assert_eq!(ceil_i64(x), x.ceil() as i64, "ceil {x}");
+            assert_eq!(floor_i64(x), x.floor() as i64, "floor {x}");
+        }
+        for k in -2000..2000 {
+            let x = k as f64 * 0.37 - 0.123;
+            assert_eq!(ceil_i64(x), x.ceil() as i64, "ceil {x}");
+            assert_eq!(floor_i64(x), x.floor() as i64, "floor {x}");
+        }
+    }
+}

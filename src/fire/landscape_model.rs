@@ -24,6 +24,7 @@ use crate::fire::ellipse::EllipseParams;
 use crate::fire::fronts::SpreadModel;
 use crate::fire::terrain::{CrownEllipse, GroundEllipse, SlopePlane};
 use crate::landscape::{CellLayers, Landscape};
+use crate::math::floor_i64;
 use crate::math::Point;
 use crate::weather::gridded::GriddedWind;
 use crate::weather::{MoistureTable, Weather};
@@ -608,8 +609,8 @@ impl SpreadModel for LandscapeFire<'_> {
         if !(u0.is_finite() && v0.is_finite() && u1.is_finite() && v1.is_finite()) {
             return from;
         }
-        let (mut c, mut r) = (u0.floor() as i64, v0.floor() as i64);
-        let (c1, r1) = (u1.floor() as i64, v1.floor() as i64);
+        let (mut c, mut r) = (floor_i64(u0), floor_i64(v0));
+        let (c1, r1) = (floor_i64(u1), floor_i64(v1));
         if (c, r) == (c1, r1) {
             return to;
         }

@@ -1,7 +1,7 @@
 //! A regular grid of square cells and the scan conversion of rings onto it (a cell is covered
 //! when its centre is inside the ring, even-odd rule).
 
-use crate::math::Point;
+use crate::math::{ceil_i64, floor_i64, Point};
 
 /// A regular grid of square cells; row 0 is the southern-most row here (ESRI output flips it).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -129,48 +129,11 @@ pub fn rasterize(ring: &[Point], g: &GridSpec, mut span: impl FnMut(usize, usize
     }
 }
 
-/// `x.ceil() as i64` (saturating; NaN gives 0) without a library call: the x86-64 baseline
-/// has no rounding instruction, and the scan conversion rounds three times per edge.
-#[inline]
-fn ceil_i64(x: f64) -> i64 {
-    let i = x as i64;
-    if (i as f64) < x {
-        i.saturating_add(1)
-    } else {
-        i
-    }
-}
-
-/// `x.floor() as i64`, as [`ceil_i64`].
-#[inline]
-fn floor_i64(x: f64) -> i64 {
-    let i = x as i64;
-    if (i as f64) > x {
-        i.saturating_sub(1)
-    } else {
-        i
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::geometry::{contains_point, regular_polygon};
     use crate::math::pt;
-
-    #[test]
-    fn integer_rounding_is_the_library_s() {
-        let xs = [0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 2.5, -2.5, 1e-300, -1e-300, 4.5e15, -4.5e15, 1e19, -1e19];
-        for x in xs.into_iter().chain([f64::INFINITY, f64::NEG_INFINITY, f64::NAN, f64::MAX, f64::MIN]) {
-            assert_eq!(ceil_i64(x), x.ceil() as i64, "ceil {x}");
-            assert_eq!(floor_i64(x), x.floor() as i64, "floor {x}");
-        }
-        for k in -2000..2000 {
-            let x = k as f64 * 0.37 - 0.123;
-            assert_eq!(ceil_i64(x), x.ceil() as i64, "ceil {x}");
-            assert_eq!(floor_i64(x), x.floor() as i64, "floor {x}");
-        }
-    }
 
     #[test]
     fn rasterize_agrees_with_point_in_polygon() {
