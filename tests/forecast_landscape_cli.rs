@@ -4,7 +4,9 @@
 mod common;
 
 use common::firefront;
-use firefront::landscape::demo::{DEMO_LAKE_CENTRE_M, DEMO_LAKE_SEMI_AXES_M, DEMO_X_MIN_M, DEMO_Y_MIN_M};
+use firefront::landscape::demo::{
+    DEMO_IGNITION_M, DEMO_LAKE_CENTRE_M, DEMO_LAKE_SEMI_AXES_M, DEMO_X_MIN_M, DEMO_Y_MIN_M,
+};
 
 #[test]
 fn forecast_on_the_demo_landscape_writes_its_files_and_spares_the_lake() {
@@ -455,4 +457,90 @@ fn an_observed_perimeter_teaches_the_moistures_on_a_landscape() {
     ]);
     assert_eq!(code, 2, "{e}");
     assert!(e.contains("--observe") && e.contains("no CRS"), "{e}");
+}
+
+/// `forecast --landscape --assets`: an asset's probability is the share of members whose front
+/// reached it, so a point at a cell centre of the burn-probability grid reads that cell's value;
+/// the ignition is reached by every member at 0 min; a point off the landscape by none (said on
+/// stderr); the forecast itself is the one without assets; and a landscape without a CRS cannot
+/// place the WGS84 file (exit 2 naming --assets).
+#[test]
+fn assets_on_a_landscape_read_the_members_fronts() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |name: &str, extra: &[&str]| {
+        let out = dir.path().join(name);
+        let o = out.display().to_string();
+        let args = ["forecast", "--landscape", "demo", "--members", "16", "--horizon-min", "60", "--backend", "cpu"];
+        let (code, stdout, e) = firefront(&[&args[..], &["--out", &o], extra].concat());
+        assert_eq!(code, 0, "{e}");
+        (out, stdout, e)
+    };
+    let (plain, _, _) = run("plain", &[]);
+    let p = firefront::field::Raster::read_esri_ascii(&plain.join("burn_probability.asc")).unwrap();
+    // cells the members disagree on, spread over the grid
+    let partial: Vec<usize> = (0..p.values.len()).filter(|&i| p.values[i] > 0.0 && p.values[i] < 1.0).collect();
+    assert!(partial.len() >= 10, "{} cells with 0 < p < 1", partial.len());
+    let picked: Vec<usize> = (0..5).map(|k| partial[k * (partial.len() - 1) / 4]).collect();
+    let land = firefront::landscape::Landscape::demo();
+    let crs = land.crs.as_ref().expect("the demo has a CRS");
+    let ll = |x: f64, y: f64| {
+        let (lon, lat) = crs.to_wgs84(x, y).unwrap();
+        format!("[{lon},{lat}]")
+    };
+    let centre = |i: usize| {
+        let (c, r) = (i % p.ncols, i / p.ncols);
+        (p.xll_m + (c as f64 + 0.5) * p.cellsize_m, p.yll_m + ((p.nrows - 1 - r) as f64 + 0.5) * p.cellsize_m)
+    };
+    let point = |name: &str, (x, y): (f64, f64)| {
+        format!(
+            r#"{{"type":"Feature","properties":{{"name":"{name}"}},"geometry":{{"type":"Point","coordinates":{}}}}}"#,
+            ll(x, y)
+        )
+    };
+    let (ix, iy) = (DEMO_X_MIN_M + DEMO_IGNITION_M.0, DEMO_Y_MIN_M + DEMO_IGNITION_M.1);
+    let mut features = vec![point("camp", (ix, iy)), point("far", (ix - 50_000.0, iy - 50_000.0))];
+    for (k, &i) in picked.iter().enumerate() {
+        features.push(point(&format!("cell {k}"), centre(i)));
+    }
+    let file = dir.path().join("assets.geojson");
+    std::fs::write(&file, format!(r#"{{"type":"FeatureCollection","features":[{}]}}"#, features.join(","))).unwrap();
+    let a = file.display().to_string();
+    let (with, stdout, e) = run("with", &["--assets", &a]);
+    assert!(e.contains("`far` lies off the landscape demo"), "{e}");
+    assert!(stdout.contains("asset `camp` (point): reached by 16/16 members"), "{stdout}");
+    assert_eq!(
+        std::fs::read(plain.join("burn_probability.asc")).unwrap(),
+        std::fs::read(with.join("burn_probability.asc")).unwrap(),
+        "assets change nothing of the forecast"
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(with.join("forecast.json")).unwrap()).unwrap();
+    let assets = json["assets"].as_array().expect("an assets list");
+    assert_eq!(assets.len(), 2 + picked.len());
+    assert_eq!(assets[0]["probability"], 1.0);
+    assert_eq!(assets[0]["arrival_p50_min"], 0.0);
+    assert_eq!(assets[1]["probability"], 0.0);
+    assert!(assets[1]["arrival_p10_min"].is_null());
+    for (k, &i) in picked.iter().enumerate() {
+        let got = assets[2 + k]["probability"].as_f64().unwrap();
+        assert!((got - p.values[i]).abs() < 1e-3, "cell {k}: asset {got}, burn probability {}", p.values[i]);
+    }
+    // no CRS: WGS84 assets cannot be placed
+    let lcp = dir.path().join("flat.lcp");
+    std::fs::copy(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/farsite/flatland.lcp"), &lcp).unwrap();
+    let (code, _, e) = firefront(&[
+        "forecast",
+        "--landscape",
+        &lcp.display().to_string(),
+        "--members",
+        "2",
+        "--horizon-min",
+        "10",
+        "--assets",
+        &a,
+        "--out",
+        &dir.path().join("x").display().to_string(),
+    ]);
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("--assets") && e.contains("no CRS"), "{e}");
 }

@@ -143,6 +143,46 @@ fn a_forecast_continues_the_landscape_loop_and_its_truth() {
         let (x, y): (f64, f64) = (c[5].parse().unwrap(), c[6].parse().unwrap());
         assert!((X0..=X0 + SIDE).contains(&x) && (Y0..=Y0 + SIDE).contains(&y), "{line}");
     }
+    // --assets: the ignition (inside the start and the truth: reached at the start by every
+    // member and by the truth), and a town far off the landscape; the forecast is unchanged
+    let land = firefront::landscape::Landscape::demo();
+    let ll = |x: f64, y: f64| {
+        let (lon, lat) = land.crs.as_ref().unwrap().to_wgs84(x, y).unwrap();
+        format!("[{lon},{lat}]")
+    };
+    let (ix, iy) =
+        (X0 + firefront::landscape::demo::DEMO_IGNITION_M.0, Y0 + firefront::landscape::demo::DEMO_IGNITION_M.1);
+    let assets = tmp.path().join("assets.geojson");
+    std::fs::write(
+        &assets,
+        format!(
+            r#"{{"type":"FeatureCollection","features":[
+              {{"type":"Feature","properties":{{"name":"camp"}},"geometry":{{"type":"Point","coordinates":{}}}}},
+              {{"type":"Feature","properties":{{"name":"town"}},"geometry":{{"type":"Point","coordinates":{}}}}}]}}"#,
+            ll(ix, iy),
+            ll(ix + 40_000.0, iy + 40_000.0)
+        ),
+    )
+    .unwrap();
+    let fa = tmp.path().join("fa");
+    let o = command()
+        .args(["forecast", "--from-monitor"])
+        .arg(&m30)
+        .args(["--horizon-min", "30", "--backend", "cpu", "--assets"])
+        .arg(&assets)
+        .arg("--out")
+        .arg(&fa)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("asset `camp` (point): reached by 24/24 members"));
+    let aj: serde_json::Value = serde_json::from_slice(&std::fs::read(fa.join("forecast.json")).unwrap()).unwrap();
+    let a = &aj["assets"];
+    assert_eq!((a[0]["probability"].as_f64(), a[0]["arrival_p10_min"].as_f64()), (Some(1.0), Some(30.0)), "{a}");
+    assert_eq!(a[0]["true_arrival_min"].as_f64(), Some(30.0), "{a}");
+    assert_eq!(a[1]["probability"].as_f64(), Some(0.0), "{a}");
+    assert!(a[1]["true_arrival_min"].is_null() && a[1]["arrival_p90_min"].is_null(), "{a}");
+    assert_eq!(aj["skill"], fj["skill"], "assets change nothing of the forecast");
     // from an earlier snapshot of the 60-min run (its SWS and true rings in perimeters.csv, in
     // the landscape's CRS): fresh members from the SWS perimeter at 30 min, and the same truth
     let early = tmp.path().join("early");

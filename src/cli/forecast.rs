@@ -219,17 +219,16 @@ pub(super) fn positive(flag: &str, v: f64) -> Result<()> {
     }
 }
 
+/// What `--assets` expects, for its messages.
+pub(super) const ASSETS_EXPECTED: &str = "a GeoJSON FeatureCollection of point, line or polygon features";
+
 /// The assets of `--assets FILE` in the scenario's local metres, with a notice on stderr for
 /// what the reader dropped and for each asset wholly outside the domain.
 fn read_assets(path: &Path, s: &Scenario) -> Result<Vec<Asset>> {
     let file = path.display();
-    let assets = read_wgs84_file(
-        "--assets",
-        path,
-        s,
-        "a GeoJSON FeatureCollection of point, line or polygon features",
-        |p, project| firefront::vector_input::read_assets_geojson(p, project),
-    )?;
+    let assets = read_wgs84_file("--assets", path, s, ASSETS_EXPECTED, |p, project| {
+        firefront::vector_input::read_assets_geojson(p, project)
+    })?;
     let g = s.domain.size_m;
     let domain = firefront::geometry::Aabb::new(firefront::math::pt(0.0, 0.0), firefront::math::pt(g, g));
     for a in &assets {
@@ -782,7 +781,7 @@ fn write_outputs(
 /// `{name, kind, probability, members_reached, arrival_p10_min, arrival_p50_min,
 /// arrival_p90_min, true_arrival_min}` of one asset (null for a quantile fewer members reached,
 /// and for a truth that never reached it).
-fn asset_json(a: &firefront::ensemble::assets::AssetResult) -> Value {
+pub(super) fn asset_json(a: &firefront::ensemble::assets::AssetResult) -> Value {
     let mut o = serde_json::Map::new();
     o.insert("name".into(), json!(a.name));
     o.insert("kind".into(), json!(a.kind));
@@ -798,7 +797,7 @@ fn asset_json(a: &firefront::ensemble::assets::AssetResult) -> Value {
 }
 
 /// One line per asset: its probability, arrival quantiles and true arrival.
-fn asset_line(a: &firefront::ensemble::assets::AssetResult, members: usize) -> String {
+pub(super) fn asset_line(a: &firefront::ensemble::assets::AssetResult, members: usize) -> String {
     let t = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v:.1}"));
     let qs: Vec<String> = a.arrival_quantiles_min.iter().map(|(_, v)| t(*v)).collect();
     let labels: Vec<String> =

@@ -10,6 +10,7 @@ use firefront::assimilation::parameters::{MemberParameters, ParameterPrior};
 use firefront::behave::crown::CrownMethod;
 use firefront::behave::fuel_models::{lookup, Fuel};
 use firefront::behave::surface::{FuelMoisture, SiteInputs, SurfaceFuelbed, SurfaceOptions};
+use firefront::ensemble::assets::Asset;
 use firefront::ensemble::forecast::{run_forecast_with, ForecastConfig, ForecastResult};
 use firefront::ensemble::landscape_forecast::LandscapeForecast;
 use firefront::ensemble::{Backend, PerturbationSpec};
@@ -284,6 +285,48 @@ fn read_observations_on_landscape(
     Ok(super::forecast::observations_in_window(observations, start_min, end_min))
 }
 
+/// The assets of `--assets FILE` (WGS84 GeoJSON) in the forecast's frame (`frame`: the
+/// landscape's CRS point at the frame's (0, 0)), with a notice for what the reader dropped and
+/// for each asset wholly off the landscape; their arrival-time tracker checked against the
+/// memory budget for `members`.
+fn read_assets_on_landscape(path: &Path, land: &Landscape, frame: Point, members: usize) -> Result<Vec<Asset>> {
+    let file = path.display();
+    let Some(crs) = &land.crs else {
+        return Err(Error::usage(
+            "--assets",
+            format!(
+                "{file}: the landscape {} has no CRS (no .prj beside the .lcp, no GeoKeys), so WGS84 features cannot \
+                 be placed on it",
+                land.source
+            ),
+        ));
+    };
+    let project = |lon: f64, lat: f64| crs.from_wgs84(lon, lat).map(|(x, y)| (x - frame.x, y - frame.y));
+    let (assets, notices) = firefront::vector_input::read_assets_geojson(path, project)
+        .map_err(|e| super::forecast::flag_error("--assets", super::forecast::ASSETS_EXPECTED, e))?;
+    for n in notices {
+        eprintln!("notice: --assets {file}: {n}");
+    }
+    let g = &land.grid;
+    let extent = firefront::geometry::Aabb::new(pt(0.0, 0.0), pt(g.x_max_m() - g.x_min_m, g.y_max_m() - g.y_min_m));
+    for a in &assets {
+        if !a.shape.bbox().overlaps(&extent) {
+            eprintln!(
+                "notice: --assets {file}: `{}` lies off the landscape {}; no fire reaches it",
+                a.name, land.source
+            );
+        }
+    }
+    if !assets.is_empty() {
+        firefront::budget::check(
+            "--assets",
+            &format!("the arrival times of {members} members at {} assets", assets.len()),
+            firefront::ensemble::assets::AssetTracker::bytes(assets.len(), members),
+        )?;
+    }
+    Ok(assets)
+}
+
 /// Members that `--observe` can teach, all at `ring`: their parameters drawn from `prior` and
 /// their moisture factors as the forecast draws them (from `seed`), within the memory budget.
 fn learnable_start(
@@ -321,7 +364,6 @@ fn paper_only_flag(a: &ForecastArgs) -> Option<&'static str> {
         (a.from_min.is_some(), "--from-min"),
         (a.start.is_some(), "--start"),
         (a.fields.is_some(), "--fields"),
-        (a.assets.is_some(), "--assets"),
     ]
     .into_iter()
     .find_map(|(given, flag)| given.then_some(flag))
@@ -575,6 +617,10 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
     }
     let start_ring: Vec<Point> =
         regular_polygon(pt(ignition.x - frame.x, ignition.y - frame.y), IGNITION_RADIUS_M, IGNITION_VERTICES);
+    let assets = match &a.assets {
+        Some(path) => read_assets_on_landscape(path, &land, frame, a.members.max(2))?,
+        None => Vec::new(),
+    };
     let toward_rad = (from_deg + 180.0).to_radians();
     let assimilated = match &a.observe {
         None => None,
@@ -615,7 +661,7 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
             Some(_) => ParameterMemory { ros_min: a.ros_memory(false), wind_min: a.wind_memory_min },
             None => Default::default(),
         },
-        assets: Vec::new(),
+        assets,
         observations,
         observe: ObserveSettings::on_landscape(cell),
     };
@@ -673,6 +719,9 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         t.topology_s
     );
     print_analyses(&r);
+    for asset in &r.assets {
+        println!("{}", super::forecast::asset_line(asset, r.members));
+    }
     println!(
         "wrote {}/burn_probability.asc, .png, arrival_p{{10,50,90}}_min.asc, perimeters_probability.csv/.geojson, forecast.json",
         out.display()
@@ -834,6 +883,9 @@ fn write_outputs(
     if let (Some(o), Some(map)) = (observations, doc.as_object_mut()) {
         map.insert("observations".into(), o);
     }
+    if !cfg.assets.is_empty() {
+        doc["assets"] = serde_json::Value::Array(r.assets.iter().map(super::forecast::asset_json).collect());
+    }
     write_atomic(&out.join("forecast.json"), serde_json::to_string_pretty(&doc).expect("json").as_bytes())?;
     Ok(())
 }
@@ -852,12 +904,8 @@ pub fn run_from_monitor(
 ) -> Result<()> {
     use firefront::ensemble::forecast::TruthSpec;
     use firefront::mission::landscape::LandscapeSetup;
-    let refused = [
-        (a.scenario.is_some(), "--scenario"),
-        (a.fields.is_some(), "--fields"),
-        (a.assets.is_some(), "--assets"),
-        (a.seed.is_some(), "--seed"),
-    ];
+    let refused =
+        [(a.scenario.is_some(), "--scenario"), (a.fields.is_some(), "--fields"), (a.seed.is_some(), "--seed")];
     if let Some((_, flag)) = refused.iter().find(|(given, _)| *given) {
         return Err(Error::usage(
             *flag,
@@ -993,6 +1041,10 @@ pub fn run_from_monitor(
     };
     let members = ensemble.as_ref().map_or(members, |e| e.rings.len());
     let cell = setup.land.grid.cell_m;
+    let assets = match &a.assets {
+        Some(path) => read_assets_on_landscape(path, &setup.land, lf.frame_origin(), members)?,
+        None => Vec::new(),
+    };
     let cfg = ForecastConfig {
         start_ring: m.ring,
         start_t_min: m.t_min,
@@ -1011,7 +1063,7 @@ pub fn run_from_monitor(
         snapshot_every_min: a.snapshot_every_min,
         assimilated: ensemble,
         memory: ParameterMemory { ros_min: a.ros_memory(false), wind_min: a.wind_memory_min },
-        assets: Vec::new(),
+        assets,
         observations,
         observe: ObserveSettings::on_landscape(cell),
     };
@@ -1083,5 +1135,8 @@ pub fn run_from_monitor(
         );
     }
     print_analyses(&r);
+    for asset in &r.assets {
+        println!("{}", super::forecast::asset_line(asset, r.members));
+    }
     Ok(())
 }
