@@ -467,6 +467,63 @@ fn a_weather_stream_drives_the_true_wind_and_the_continuation() {
     let state: serde_json::Value = serde_json::from_slice(&std::fs::read(late.join("state.json")).unwrap()).unwrap();
     assert_eq!(state["landscape"]["true_wind_stream"], serde_json::json!([[0.0, 6.0, 270.0], [5.0, 8.0, 180.0]]));
     assert_eq!(summary(&late)["landscape"]["clock_start"], "2026-07-14T13:05");
+    // a forecast from the clocked run carries the clock: its start and end, every lead, the
+    // GeoJSON contours; its values are the minutes run's continuation's
+    let fcc = tmp.path().join("fc-clock");
+    let land = firefront::landscape::Landscape::demo();
+    let (ix, iy) =
+        (X0 + firefront::landscape::demo::DEMO_IGNITION_M.0, Y0 + firefront::landscape::demo::DEMO_IGNITION_M.1);
+    let (lon, lat) = land.crs.as_ref().unwrap().to_wgs84(ix, iy).unwrap();
+    let camp = tmp.path().join("camp.geojson");
+    std::fs::write(
+        &camp,
+        format!(
+            r#"{{"type":"FeatureCollection","features":[{{"type":"Feature","properties":{{"name":"camp"}},"geometry":{{"type":"Point","coordinates":[{lon},{lat}]}}}}]}}"#
+        ),
+    )
+    .unwrap();
+    let o = command()
+        .args(["forecast", "--from-monitor"])
+        .arg(&with_clock)
+        .args(["--horizon-min", "20", "--assets"])
+        .arg(&camp)
+        .arg("--out")
+        .arg(&fcc)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("30 min (2026-07-14T13:30) to 50 min (2026-07-14T13:50)"));
+    let g: serde_json::Value = serde_json::from_slice(&std::fs::read(fcc.join("forecast.json")).unwrap()).unwrap();
+    assert_eq!(
+        (&g["clock_start"], &g["start_clock"], &g["end_clock"]),
+        (
+            &serde_json::json!("2026-07-14T13:00"),
+            &serde_json::json!("2026-07-14T13:30"),
+            &serde_json::json!("2026-07-14T13:50")
+        )
+    );
+    let leads = g["skill_by_lead"].as_array().unwrap();
+    assert!(!leads.is_empty());
+    for l in leads {
+        let t = l["t_min"].as_f64().unwrap();
+        assert_eq!(l["clock"], format!("2026-07-14T13:{:02}", t as u32), "{l}");
+    }
+    assert_eq!(g["skill"], f["skill"], "the clock changes no value");
+    // the camp at the ignition: reached at the start, by the members and the truth
+    let a = &g["assets"][0];
+    assert_eq!(
+        (&a["arrival_p50_min"], &a["arrival_p50_clock"]),
+        (&serde_json::json!(30.0), &serde_json::json!("2026-07-14T13:30")),
+        "{a}"
+    );
+    assert_eq!(a["true_arrival_clock"], "2026-07-14T13:30", "{a}");
+    assert!(f.get("clock_start").is_none() && f["skill_by_lead"][0].get("clock").is_none());
+    let gj: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(fcc.join("perimeters_probability.geojson")).unwrap()).unwrap();
+    for feature in gj["features"].as_array().unwrap() {
+        let want = if feature["properties"]["name"] == "start" { "2026-07-14T13:30" } else { "2026-07-14T13:50" };
+        assert_eq!(feature["properties"]["clock"], want, "{feature}");
+    }
     // a wind flag beside the stream
     let o = run(&tmp.path().join("x"), "2", &["--weather", stream.to_str().unwrap(), "--wind-from-deg", "90"]);
     assert_eq!(o.status.code(), Some(2));

@@ -701,7 +701,7 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
             "analyses": r.analyses,
         })
     });
-    write_outputs(staged.dir(), &land, &cfg, &r, frame, &lf.options, weather, observations)?;
+    write_outputs(staged.dir(), &land, &cfg, &r, frame, &lf.options, weather, observations, None)?;
     staged.commit()?;
     let t = &r.timings;
     println!(
@@ -757,8 +757,11 @@ fn write_outputs(
     options: &LandscapeOptions,
     weather: serde_json::Value,
     observations: Option<serde_json::Value>,
+    clock_start: Option<&str>,
 ) -> Result<()> {
     let w = r.window;
+    // clock times beside minutes since ignition, where the run has a clock
+    let clock = |t_min: f64| clock_start.and_then(|c| firefront::weather::clock::clock_after(c, t_min));
     let grid = GridSpec { x0_m: r.grid.x0_m + frame.x, y0_m: r.grid.y0_m + frame.y, ..r.grid };
     let prj = land.crs.as_ref().map(|c| c.to_esri_wkt());
     let write_grid = |name: &str, text: String| -> Result<()> {
@@ -817,7 +820,7 @@ fn write_outputs(
                 features.push(geojson::multipolygon_feature(
                     crs,
                     &polygons,
-                    json!({ "name": name, "level": lp.level, "t_min": r.end_t_min }),
+                    json!({ "name": name, "level": lp.level, "t_min": r.end_t_min, "clock": clock(r.end_t_min) }),
                 ));
             }
             if let Some(tr) = &r.truth_final {
@@ -825,14 +828,14 @@ fn write_outputs(
                 features.push(geojson::multipolygon_feature(
                     crs,
                     &[truth],
-                    json!({ "name": "true", "t_min": r.end_t_min }),
+                    json!({ "name": "true", "t_min": r.end_t_min, "clock": clock(r.end_t_min) }),
                 ));
             }
             let start = Polygon { outer: shift(&cfg.start_ring), holes: Vec::new() };
             features.push(geojson::multipolygon_feature(
                 crs,
                 &[start],
-                json!({ "name": "start", "t_min": cfg.start_t_min }),
+                json!({ "name": "start", "t_min": cfg.start_t_min, "clock": clock(cfg.start_t_min) }),
             ));
             let fc = geojson::collection(features);
             write_atomic(
@@ -884,7 +887,30 @@ fn write_outputs(
         map.insert("observations".into(), o);
     }
     if !cfg.assets.is_empty() {
-        doc["assets"] = serde_json::Value::Array(r.assets.iter().map(super::forecast::asset_json).collect());
+        let with_clocks = |a: &firefront::ensemble::assets::AssetResult| {
+            let mut v = super::forecast::asset_json(a);
+            if clock_start.is_some() {
+                for (q, t) in &a.arrival_quantiles_min {
+                    v[format!("arrival_p{:02}_clock", (q * 100.0).round() as u32)] = json!(t.and_then(clock));
+                }
+                if let Some(t) = a.true_arrival_min {
+                    v["true_arrival_clock"] = json!(t.and_then(clock));
+                }
+            }
+            v
+        };
+        doc["assets"] = serde_json::Value::Array(r.assets.iter().map(with_clocks).collect());
+    }
+    if let Some(c) = clock_start {
+        doc["clock_start"] = json!(c);
+        doc["start_clock"] = json!(clock(cfg.start_t_min));
+        doc["end_clock"] = json!(clock(r.end_t_min));
+        if let Some(leads) = doc["skill_by_lead"].as_array_mut() {
+            for l in leads {
+                let t = l["t_min"].as_f64();
+                l["clock"] = json!(t.and_then(clock));
+            }
+        }
     }
     write_atomic(&out.join("forecast.json"), serde_json::to_string_pretty(&doc).expect("json").as_bytes())?;
     Ok(())
@@ -1117,14 +1143,29 @@ pub fn run_from_monitor(
             "analyses": r.analyses,
         })
     });
-    write_outputs(staged.dir(), &setup.land, &cfg, &r, lf.frame_origin(), &lf.options, weather, observations)?;
+    let clock_start = l.clock_start.as_deref();
+    write_outputs(
+        staged.dir(),
+        &setup.land,
+        &cfg,
+        &r,
+        lf.frame_origin(),
+        &lf.options,
+        weather,
+        observations,
+        clock_start,
+    )?;
     staged.commit()?;
+    let at = |t: f64| match clock_start.and_then(|c| firefront::weather::clock::clock_after(c, t)) {
+        Some(c) => format!("{} min ({c})", firefront::limits::fmt(t)),
+        None => format!("{} min", firefront::limits::fmt(t)),
+    };
     println!(
-        "forecast from {} on landscape {}: {members} members, {} to {} min on {} in {:.2} s",
+        "forecast from {} on landscape {}: {members} members, {} to {} on {} in {:.2} s",
         dir.display(),
         setup.land.source,
-        firefront::limits::fmt(m.t_min),
-        firefront::limits::fmt(r.end_t_min),
+        at(m.t_min),
+        at(r.end_t_min),
         r.backend,
         r.wall_s
     );

@@ -107,6 +107,9 @@ pub struct MonitorLandscape {
     /// None: surface fire only (`--no-crown-fire`, and every state written before the kernel
     /// had crown fire, whose loops ran without it).
     pub crown: Option<(crate::behave::crown::CrownMethod, f64)>,
+    /// The clock time of the loop's t = 0 (ISO 8601, `monitor --start` or a weather stream in
+    /// clock times), when it had one: a continuation's outputs carry clock times beside minutes.
+    pub clock_start: Option<String>,
 }
 
 impl MonitorLandscape {
@@ -259,6 +262,17 @@ fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscap
         }
     };
     let crown = crown_of(v, problems);
+    let clock_start = match v.get("clock_start") {
+        None | Some(Value::Null) => None,
+        Some(Value::String(c)) if crate::weather::clock::parse_iso8601(c).is_ok() => Some(c.clone()),
+        Some(other) => {
+            problems.push(format!(
+                "landscape.clock_start: expected null or an ISO 8601 clock time such as 2026-07-14T13:00 (got {})",
+                short(other)
+            ));
+            None
+        }
+    };
     let var = &v["true_wind_variability"];
     let (ls, dd, lm, tm) =
         (var["log_std"].as_f64(), var["dir_std_deg"].as_f64(), var["length_m"].as_f64(), var["time_min"].as_f64());
@@ -312,6 +326,7 @@ fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscap
         wind_stream,
         wind_grids_path,
         crown,
+        clock_start,
     })
 }
 
@@ -978,7 +993,22 @@ mod tests {
         assert_eq!(l.moisture_by_model[&102].herb_pct, 90.0);
         assert_eq!(l.wind_grids_path.as_deref(), Some("/data/grids.csv"));
         assert_eq!(l.crown, Some((crate::behave::crown::CrownMethod::Cruz, 90.0)));
+        // the loop's clock: read back; none in a state without one
+        assert!(parse_state(&Value::Object(m.clone()).to_string(), "state.json", None)
+            .unwrap()
+            .landscape
+            .unwrap()
+            .clock_start
+            .is_none());
+        let mut with = m.clone();
+        let mut lo = landscape_object();
+        lo["clock_start"] = serde_json::json!("2026-07-14T13:00-07:00");
+        with.insert("landscape".into(), lo);
+        let l = parse_state(&Value::Object(with).to_string(), "state.json", None).unwrap().landscape.unwrap();
+        assert_eq!(l.clock_start.as_deref(), Some("2026-07-14T13:00-07:00"));
         for (key, bad) in [
+            ("clock_start", serde_json::json!("noon")),
+            ("clock_start", serde_json::json!(1300)),
             ("fuel_moisture_pct_by_model", serde_json::json!({"grass": [9.0, 10.0, 11.0, 90.0, 100.0]})),
             ("fuel_moisture_pct_by_model", serde_json::json!({"0": [9.0, 10.0, 11.0, 90.0, 100.0]})),
             ("fuel_moisture_pct_by_model", serde_json::json!({"102": [9.0, 10.0]})),
