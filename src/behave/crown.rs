@@ -11,11 +11,16 @@
 //!   R_S + CFB (R_CA − R_S), CFB = (R_S − R′_init)/(R′_SA − R′_init), R′_SA the surface rate at
 //!   the crowning-index wind (the 20-ft wind at which R_CA = R′_active). Fire types: surface,
 //!   torching (passive), crowning (active), conditional (not initiated, but would be active).
+//! - Finney (1998), FARSITE's default: the same R_CA; Van Wagner's (1993) crown fraction burned
+//!   from the surface rate, CFB = 1 − exp(−a (R_S − R′_init)), a = −ln 0.1 / (0.9 (R′_active −
+//!   R′_init)) (1 where R′_init ≥ R′_active); the crown fire spreads at R_S + CFB (R_CA − R_S),
+//!   active where that reaches R′_active, and a passive one at the surface rate.
 //! - Cruz et al.: R_CA = 11.02 U₁₀^0.90 CBD^0.19 e^(−0.17 EFFM) (m/min; U₁₀ the 10-m wind,
 //!   km/h, taken as 1.15 × the 20-ft wind as ELMFIRE does; EFFM the 1-h moisture, %). With the
 //!   criterion CAC = R_CA / R′_active: active when CAC ≥ 1, otherwise passive at R_CA e^(−CAC).
 //!
-//! Out of scope: spotting from torching trees, crown fire flame length and intensity.
+//! Crown fire flame length: Thomas's, [`thomas_flame_length_m`] (intensity: the rasters'). Out of
+//! scope: spotting from torching trees.
 
 use super::fuel_models::{lookup, Fuel};
 use super::surface::{FuelMoisture, SiteInputs, SurfaceFire, SurfaceFuelbed, SurfaceOptions};
@@ -24,11 +29,34 @@ use super::units::m_per_s_to_km_per_h;
 /// Which crown fire model to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum CrownMethod {
-    /// Rothermel 1991 + Scott & Reinhardt 2001 (FARSITE, FlamMap).
+    /// Rothermel 1991 + Scott & Reinhardt 2001 (BehavePlus; FARSITE's and FlamMap's
+    /// "ScottReinhardt" option).
     #[default]
     ScottReinhardt,
+    /// Rothermel 1991 + Van Wagner's crown fraction burned as Finney 1998 (FARSITE's own
+    /// default calculation, FlamMap's "Finney" option).
+    Finney,
     /// Cruz, Alexander & Wakimoto 2005 (ELMFIRE).
     Cruz,
+}
+
+impl CrownMethod {
+    /// Every method, in the order of [`CrownMethod::name`]'s list.
+    pub const ALL: [CrownMethod; 3] = [CrownMethod::ScottReinhardt, CrownMethod::Finney, CrownMethod::Cruz];
+
+    /// The name files and flags use: `scott-reinhardt`, `finney` or `cruz`.
+    pub fn name(self) -> &'static str {
+        match self {
+            CrownMethod::ScottReinhardt => "scott-reinhardt",
+            CrownMethod::Finney => "finney",
+            CrownMethod::Cruz => "cruz",
+        }
+    }
+
+    /// The method of a name (as [`CrownMethod::name`] writes it).
+    pub fn from_name(name: &str) -> Option<CrownMethod> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
 }
 
 /// Fire type.
@@ -81,6 +109,14 @@ pub struct CrownFire {
     pub crowning_index_20ft_m_per_s: Option<f64>,
 }
 
+/// Thomas's flame length of a crown fire, m, from Byram's fireline intensity, kW/m: Rothermel
+/// (1991) gives it in English units, L = 0.2 I^(2/3) with L in ft and I in Btu/ft/s, and FARSITE
+/// and FlamMap take it so (`Crown::CrownIntensity`). In SI that is 0.0266 I^(2/3), not 0.2 I^(2/3).
+pub fn thomas_flame_length_m(intensity_kw_per_m: f64) -> f64 {
+    let btu_per_ft_s = super::units::kw_per_m_to_btu_per_ft_s(intensity_kw_per_m.max(0.0));
+    super::units::ft_to_m(0.2 * btu_per_ft_s.powf(2.0 / 3.0))
+}
+
 /// Van Wagner's critical surface fireline intensity, kW/m.
 pub fn critical_intensity_kw_per_m(cbh_m: f64, foliar_moisture_pct: f64) -> f64 {
     (0.010 * cbh_m.max(0.0) * (460.0 + 25.9 * foliar_moisture_pct)).powf(1.5)
@@ -129,6 +165,7 @@ pub fn crown_fire(
     };
     match crown.method {
         CrownMethod::ScottReinhardt => scott_reinhardt(&mut out, initiated, surface_bed, fm10, site, crown, opt),
+        CrownMethod::Finney => finney(&mut out, initiated, fm10, site, crown, opt),
         CrownMethod::Cruz => cruz(&mut out, initiated, moisture.m1h_pct, crown),
     }
     out
@@ -155,21 +192,7 @@ fn scott_reinhardt(
 ) {
     let (rs, r_init, r_active) =
         (out.final_ros_m_per_min, out.critical_surface_ros_m_per_min, out.critical_active_ros_m_per_min);
-    // Rothermel's correlation is for wind-driven fires: FM10 on flat ground, as Behave; FARSITE
-    // (on landscapes) adds the slope as a vector
-    let slope_pct = if crown.rate_on_slope { site.slope_pct } else { 0.0 };
-    let crown_site = SiteInputs { wind_midflame_m_per_s: 0.4 * crown.wind_20ft_m_per_s, slope_pct, ..*site };
-    let r_ca = 3.34 * fm10.spread(&crown_site, opt).ros_head_m_per_min;
-    out.crown_ros_m_per_min = r_ca;
-    // Crowning index: the 20-ft wind at which 3.34 R10 = R'_active (flat, as R_CA).
-    let r10_0 = super::units::ft_per_min_to_m_per_min(fm10.ros0_ft_per_min);
-    let ci = if r10_0 > 0.0 && r_active.is_finite() {
-        let phi_w = (r_active / (3.34 * r10_0) - 1.0).max(0.0);
-        Some(super::units::ft_per_min_to_m_per_s(fm10.wind_for_factor(phi_w)) / 0.4)
-    } else {
-        None
-    };
-    out.crowning_index_20ft_m_per_s = ci;
+    let (r_ca, ci) = rothermel_crown_rate(out, fm10, site, crown, opt);
     out.fire_type = fire_type(initiated, r_ca >= r_active);
     match out.fire_type {
         FireType::Crowning => {
@@ -189,6 +212,64 @@ fn scott_reinhardt(
         }
         _ => {}
     }
+}
+
+/// Rothermel's (1991) active crown rate R_CA and the crowning index (the 20-ft wind at which
+/// R_CA on flat ground reaches R′_active), both also set in `out`.
+fn rothermel_crown_rate(
+    out: &mut CrownFire,
+    fm10: &SurfaceFuelbed,
+    site: &SiteInputs,
+    crown: &CrownInputs,
+    opt: &SurfaceOptions,
+) -> (f64, Option<f64>) {
+    let r_active = out.critical_active_ros_m_per_min;
+    // Rothermel's correlation is for wind-driven fires: FM10 on flat ground, as Behave; FARSITE
+    // (on landscapes) adds the slope as a vector
+    let slope_pct = if crown.rate_on_slope { site.slope_pct } else { 0.0 };
+    let crown_site = SiteInputs { wind_midflame_m_per_s: 0.4 * crown.wind_20ft_m_per_s, slope_pct, ..*site };
+    let r_ca = 3.34 * fm10.spread(&crown_site, opt).ros_head_m_per_min;
+    out.crown_ros_m_per_min = r_ca;
+    let r10_0 = super::units::ft_per_min_to_m_per_min(fm10.ros0_ft_per_min);
+    let ci = if r10_0 > 0.0 && r_active.is_finite() {
+        let phi_w = (r_active / (3.34 * r10_0) - 1.0).max(0.0);
+        Some(super::units::ft_per_min_to_m_per_s(fm10.wind_for_factor(phi_w)) / 0.4)
+    } else {
+        None
+    };
+    out.crowning_index_20ft_m_per_s = ci;
+    (r_ca, ci)
+}
+
+/// Finney's (1998) crown fire, FARSITE's default (module docs).
+fn finney(
+    out: &mut CrownFire,
+    initiated: bool,
+    fm10: &SurfaceFuelbed,
+    site: &SiteInputs,
+    crown: &CrownInputs,
+    opt: &SurfaceOptions,
+) {
+    let (rs, r_init, r_active) =
+        (out.final_ros_m_per_min, out.critical_surface_ros_m_per_min, out.critical_active_ros_m_per_min);
+    let (r_ca, _) = rothermel_crown_rate(out, fm10, site, crown, opt);
+    if !initiated {
+        out.fire_type = fire_type(false, r_ca >= r_active);
+        return;
+    }
+    // Van Wagner's CFB reaches 0.9 at 90 % of the way from initiation to active crowning
+    let cfb = if r_active > r_init {
+        let a = -(0.1f64).ln() / (0.9 * (r_active - r_init));
+        (1.0 - (-a * (rs - r_init)).exp()).clamp(0.0, 1.0)
+    } else {
+        1.0
+    };
+    let blended = rs + cfb * (r_ca - rs);
+    let active = blended >= r_active;
+    out.fire_type = fire_type(true, active);
+    out.crown_fraction_burned = cfb;
+    // a passive crown fire does not spread faster than the surface fire (FARSITE)
+    out.final_ros_m_per_min = if active { blended.max(rs) } else { rs };
 }
 
 /// Cruz, Alexander & Wakimoto 2005 active and passive crown rates.

@@ -207,3 +207,18 @@ fn scott_reinhardt_fire_types_follow_the_thresholds() {
     let at_ci = run(0.5, 0.4, ci);
     assert!((at_ci.crown_ros_m_per_min - at_ci.critical_active_ros_m_per_min).abs() < 1e-6 * at_ci.crown_ros_m_per_min);
 }
+
+/// Thomas's crown flame length is Rothermel's (1991) English-unit form: 1000 Btu/ft/s (3461 kW/m)
+/// gives 0.2 × 1000^(2/3) = 20 ft; and FlamMap's own crown cells (pyretechnics' FlamMap run on its
+/// LANDFIRE landscape: 369.9 kW/m → 1.37 m, 13 698 kW/m → 15.25 m, read from its `FL_ft.tif` and
+/// `FLI_BTU_ft-s.tif`).
+#[test]
+fn thomas_flame_length_is_in_english_units() {
+    use super::crown::thomas_flame_length_m;
+    let i = units::btu_per_ft_s_to_kw_per_m(1000.0);
+    assert!((thomas_flame_length_m(i) - units::ft_to_m(20.0)).abs() < 1e-9);
+    assert!((thomas_flame_length_m(369.9) - 1.372).abs() < 0.005);
+    assert!((thomas_flame_length_m(13_698.0) - 15.25).abs() < 0.05);
+    assert_eq!(thomas_flame_length_m(0.0), 0.0);
+    assert_eq!(thomas_flame_length_m(-5.0), 0.0);
+}

@@ -1,4 +1,6 @@
-//! `firefront behave`: surface and crown fire behaviour at one point, BehavePlus style.
+//! `firefront behave`: surface and crown fire behaviour at one point, BehavePlus style; with
+//! `--landscape`, at every cell of a landscape, as FlamMap's basic fire behaviour run
+//! ([`super::behave_landscape`]).
 
 use clap::{Args, ValueEnum};
 use firefront::behave::crown::CrownMethod;
@@ -9,19 +11,57 @@ use firefront::error::Error;
 use firefront::Result;
 use serde_json::json;
 
+/// `--crown-method` values (every command that takes the flag).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum CrownMethodArg {
-    /// Rothermel 1991 + Scott & Reinhardt 2001 (FARSITE, FlamMap).
+    /// Rothermel 1991 + Scott & Reinhardt 2001 (BehavePlus; FARSITE's and FlamMap's
+    /// "ScottReinhardt" option).
     ScottReinhardt,
+    /// Rothermel 1991 + Van Wagner's crown fraction burned as Finney 1998 (FARSITE's own
+    /// default, FlamMap's "Finney" option): a passive crown fire spreads at the surface rate.
+    Finney,
     /// Cruz, Alexander & Wakimoto 2005 (ELMFIRE).
     Cruz,
 }
 
+impl CrownMethodArg {
+    /// The library's method.
+    pub fn method(self) -> CrownMethod {
+        match self {
+            CrownMethodArg::ScottReinhardt => CrownMethod::ScottReinhardt,
+            CrownMethodArg::Finney => CrownMethod::Finney,
+            CrownMethodArg::Cruz => CrownMethod::Cruz,
+        }
+    }
+
+    /// The flag value of a library method.
+    pub fn of(m: CrownMethod) -> Self {
+        match m {
+            CrownMethod::ScottReinhardt => CrownMethodArg::ScottReinhardt,
+            CrownMethod::Finney => CrownMethodArg::Finney,
+            CrownMethod::Cruz => CrownMethodArg::Cruz,
+        }
+    }
+}
+
 #[derive(Debug, Args)]
 pub struct BehaveArgs {
-    /// Fuel model: number or code (`1`..`13`, `FM4`, `101`, `GR2`, `NB8`).
+    /// Fuel model: number or code (`1`..`13`, `FM4`, `101`, `GR2`, `NB8`). Required unless
+    /// --landscape gives every cell's.
     #[arg(long = "fuel-model")]
-    pub fuel_model: String,
+    pub fuel_model: Option<String>,
+    /// Every cell of a landscape instead of one point (as FlamMap's basic run): FARSITE `.lcp`,
+    /// GeoTIFF (LANDFIRE band order), a directory of LANDFIRE layers, or `demo`. The cells give
+    /// the fuel, slope, aspect and canopy; writes the head fire's rasters to --out.
+    #[arg(long)]
+    pub landscape: Option<String>,
+    /// With --landscape: fuel moistures per fuel model, a FARSITE `.fms` file (`model 1h 10h
+    /// 100h herb woody`; model 0 for every model not listed), instead of --fuel-moisture.
+    #[arg(long)]
+    pub fms: Option<std::path::PathBuf>,
+    /// With --landscape: the output directory (created; its rasters are replaced atomically).
+    #[arg(long)]
+    pub out: Option<std::path::PathBuf>,
     /// Dead 1-h fuel moisture, % (1–100).
     #[arg(long, allow_negative_numbers = true)]
     pub m1h: Option<f64>,
@@ -52,12 +92,13 @@ pub struct BehaveArgs {
     /// Where the wind comes FROM, degrees clockwise from north (0–360).
     #[arg(long = "wind-from-deg", default_value_t = 0.0, allow_negative_numbers = true)]
     pub wind_from_deg: f64,
-    /// Slope, percent (0–400).
-    #[arg(long = "slope-pct", default_value_t = 0.0, allow_negative_numbers = true)]
-    pub slope_pct: f64,
-    /// Aspect: the direction the slope faces (downslope), degrees clockwise from north (0–360).
-    #[arg(long = "aspect-deg", default_value_t = 0.0, allow_negative_numbers = true)]
-    pub aspect_deg: f64,
+    /// Slope, percent (0–400; default 0).
+    #[arg(long = "slope-pct", allow_negative_numbers = true)]
+    pub slope_pct: Option<f64>,
+    /// Aspect: the direction the slope faces (downslope), degrees clockwise from north (0–360;
+    /// default 0).
+    #[arg(long = "aspect-deg", allow_negative_numbers = true)]
+    pub aspect_deg: Option<f64>,
     /// Canopy cover, % (0–100), for the sheltered WAF.
     #[arg(long = "canopy-cover-pct", allow_negative_numbers = true)]
     pub canopy_cover_pct: Option<f64>,
@@ -86,7 +127,7 @@ pub struct BehaveArgs {
 }
 
 /// `value` must be finite and within [lo, hi].
-fn in_range(flag: &str, value: f64, lo: f64, hi: f64, unit: &str) -> Result<f64> {
+pub(super) fn in_range(flag: &str, value: f64, lo: f64, hi: f64, unit: &str) -> Result<f64> {
     if value.is_finite() && (lo..=hi).contains(&value) {
         Ok(value)
     } else {
@@ -94,7 +135,7 @@ fn in_range(flag: &str, value: f64, lo: f64, hi: f64, unit: &str) -> Result<f64>
     }
 }
 
-fn moisture(a: &BehaveArgs) -> Result<FuelMoisture> {
+pub(super) fn moisture(a: &BehaveArgs) -> Result<FuelMoisture> {
     let single =
         [("--m1h", a.m1h), ("--m10h", a.m10h), ("--m100h", a.m100h), ("--mherb", a.mherb), ("--mwoody", a.mwoody)];
     let given: Vec<&str> = single.iter().filter(|(_, v)| v.is_some()).map(|(f, _)| *f).collect();
@@ -192,24 +233,29 @@ fn stand(a: &BehaveArgs) -> Result<(CanopyOverFuel, Option<Stand>)> {
 }
 
 pub fn run(a: BehaveArgs) -> Result<()> {
-    let fuel = lookup(&a.fuel_model).ok_or_else(|| {
+    if a.landscape.is_some() {
+        return super::behave_landscape::run(&a);
+    }
+    for (given, flag) in [(a.fms.is_some(), "--fms"), (a.out.is_some(), "--out")] {
+        if given {
+            return Err(Error::usage(flag, "applies with --landscape only (one point prints its table)"));
+        }
+    }
+    let Some(code) = a.fuel_model.as_deref() else {
+        return Err(Error::usage("--fuel-model", "missing: give the fuel model (or --landscape FILE for every cell)"));
+    };
+    let fuel = lookup(code).ok_or_else(|| {
         Error::usage(
             "--fuel-model",
-            format!(
-                "unknown fuel model `{}` (1–13, 101–204 by number or code such as GR2, or NB1/2/3/8/9)",
-                a.fuel_model
-            ),
+            format!("unknown fuel model `{code}` (1–13, 101–204 by number or code such as GR2, or NB1/2/3/8/9)"),
         )
     })?;
     let m = moisture(&a)?;
     let wind_from = in_range("--wind-from-deg", a.wind_from_deg, 0.0, 360.0, "deg")?;
-    let slope = in_range("--slope-pct", a.slope_pct, 0.0, 400.0, "%")?;
-    let aspect = in_range("--aspect-deg", a.aspect_deg, 0.0, 360.0, "deg")?;
+    let slope = in_range("--slope-pct", a.slope_pct.unwrap_or(0.0), 0.0, 400.0, "%")?;
+    let aspect = in_range("--aspect-deg", a.aspect_deg.unwrap_or(0.0), 0.0, 360.0, "deg")?;
     let (canopy, crown_stand) = stand(&a)?;
-    let method = match a.crown_method {
-        CrownMethodArg::ScottReinhardt => CrownMethod::ScottReinhardt,
-        CrownMethodArg::Cruz => CrownMethod::Cruz,
-    };
+    let method = a.crown_method.method();
     let options = SurfaceOptions { wind_limit: !a.no_wind_limit, ..SurfaceOptions::default() };
     let fb = FireBehavior::new(&fuel, m, crown_stand, method, options);
     let depth_ft = fb.depth_ft.max(0.01);

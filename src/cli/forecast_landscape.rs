@@ -3,6 +3,7 @@
 //! fuels and terrain at each member's fuel moistures (and crown fire under a canopy); members perturb the
 //! moistures and the wind. Outputs as `forecast` writes them, in the landscape's CRS.
 
+use super::behave::CrownMethodArg;
 use super::forecast::{check_grid_cells, check_memories, positive, ForecastArgs};
 use firefront::assimilation::memory::ParameterMemory;
 use firefront::assimilation::observed::{ObserveSettings, TimedObservation};
@@ -89,7 +90,7 @@ pub struct LandscapeRunArgs {
     /// Rothermel 1991 with Scott & Reinhardt 2001, as FARSITE; cruz: Cruz et al. 2005, as
     /// ELMFIRE).
     #[arg(long = "crown-method", value_enum, help_heading = "Landscape")]
-    pub crown_method: Option<super::spread_landscape::CrownMethodArg>,
+    pub crown_method: Option<CrownMethodArg>,
     /// Foliar moisture of the canopy, % (default 100, as FARSITE).
     #[arg(long = "foliar-moisture-pct", allow_negative_numbers = true, help_heading = "Landscape")]
     pub foliar_moisture_pct: Option<f64>,
@@ -168,10 +169,7 @@ impl LandscapeRunArgs {
             wind_is_midflame: w.midflame,
             waf: w.waf,
             crown_fire: !self.no_crown_fire,
-            crown_method: match self.crown_method {
-                Some(super::spread_landscape::CrownMethodArg::Cruz) => CrownMethod::Cruz,
-                _ => CrownMethod::ScottReinhardt,
-            },
+            crown_method: self.crown_method.map(CrownMethodArg::method).unwrap_or_default(),
             foliar_moisture_pct: foliar,
             ..LandscapeOptions::default()
         })
@@ -431,7 +429,8 @@ pub fn fastest_head_m_per_min(land: &Landscape, lf: &LandscapeForecast, wind_m_s
         },
     );
     let crown = match lf.options.crown_method {
-        CrownMethod::ScottReinhardt => {
+        // Finney's crown fire is at most Rothermel's rate
+        CrownMethod::ScottReinhardt | CrownMethod::Finney => {
             let site = SiteInputs {
                 wind_midflame_m_per_s: 0.4 * wind_20ft,
                 wind_from_deg: 0.0,
@@ -468,10 +467,7 @@ pub fn crown_json(options: &LandscapeOptions) -> serde_json::Value {
         return serde_json::Value::Null;
     }
     json!({
-        "method": match options.crown_method {
-            CrownMethod::ScottReinhardt => "scott-reinhardt",
-            CrownMethod::Cruz => "cruz",
-        },
+        "method": options.crown_method.name(),
         "foliar_moisture_pct": options.foliar_moisture_pct,
     })
 }
@@ -482,6 +478,9 @@ pub fn kernel_physics(options: &LandscapeOptions, land: &Landscape) -> String {
         (false, _) => "landscape surface fire (Rothermel per vertex; no crown fire)".into(),
         (true, CrownMethod::ScottReinhardt) => "landscape fire (Rothermel surface fire per vertex; crown fire by \
              Van Wagner 1977 initiation and Rothermel 1991 / Scott & Reinhardt 2001 rates)"
+            .into(),
+        (true, CrownMethod::Finney) => "landscape fire (Rothermel surface fire per vertex; crown fire by Van Wagner \
+             1977 initiation and Rothermel 1991 rates with Van Wagner's crown fraction burned, as Finney 1998)"
             .into(),
         (true, CrownMethod::Cruz) => "landscape fire (Rothermel surface fire per vertex; crown fire by Van Wagner \
              1977 initiation and Cruz et al. 2005 rates)"

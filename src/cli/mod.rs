@@ -1,6 +1,7 @@
 //! Subcommands, one file each.
 
 mod behave;
+mod behave_landscape;
 mod bench;
 mod check;
 mod forecast;

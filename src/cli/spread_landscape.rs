@@ -134,11 +134,8 @@ pub fn apply_scenario(
     let l = &s.landscape;
     or(&mut a.landscape, &Some(l.file.clone()));
     if a.crown_method.is_none() {
-        a.crown_method = match l.crown_method.as_deref() {
-            Some("cruz") => Some(CrownMethodArg::Cruz),
-            Some(_) => Some(CrownMethodArg::ScottReinhardt),
-            None => None,
-        };
+        // the scenario's reader checked the name
+        a.crown_method = l.crown_method.as_deref().and_then(CrownMethod::from_name).map(CrownMethodArg::of);
     }
     or(&mut a.foliar_moisture_pct, &l.foliar_moisture_pct);
     or(&mut a.waf, &l.waf);
@@ -179,12 +176,7 @@ pub fn apply_scenario(
     Ok(())
 }
 
-/// `--crown-method` values.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum CrownMethodArg {
-    ScottReinhardt,
-    Cruz,
-}
+pub use super::behave::CrownMethodArg;
 
 /// Wind and moistures used when none are given (and said so on stderr): a moderate dry day.
 const DEFAULT_WIND_20FT_M_PER_S: f64 = 4.5;
@@ -494,10 +486,7 @@ pub fn run(
     let opt = LandscapeOptions {
         waf,
         wind_is_midflame: midflame,
-        crown_method: match a.crown_method {
-            Some(CrownMethodArg::Cruz) => CrownMethod::Cruz,
-            _ => CrownMethod::ScottReinhardt,
-        },
+        crown_method: a.crown_method.map(CrownMethodArg::method).unwrap_or_default(),
         foliar_moisture_pct: foliar,
         ..Default::default()
     };

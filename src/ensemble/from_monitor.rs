@@ -136,17 +136,13 @@ fn crown_of(v: &Value, problems: &mut Vec<String>) -> Option<(crate::behave::cro
         None | Some(Value::Null) => return None,
         Some(c) => c,
     };
-    let method = match c["method"].as_str() {
-        Some("scott-reinhardt") => Some(CrownMethod::ScottReinhardt),
-        Some("cruz") => Some(CrownMethod::Cruz),
-        _ => None,
-    };
+    let method = c["method"].as_str().and_then(CrownMethod::from_name);
     let foliar = c["foliar_moisture_pct"].as_f64().filter(|f| (30.0..=300.0).contains(f));
     match (method, foliar) {
         (Some(m), Some(f)) => Some((m, f)),
         _ => {
             problems.push(format!(
-                "landscape.crown_fire: expected null or {{\"method\": \"scott-reinhardt\" or \"cruz\", \
+                "landscape.crown_fire: expected null or {{\"method\": \"scott-reinhardt\", \"finney\" or \"cruz\", \
                  \"foliar_moisture_pct\": a number in [30, 300]}} (got {})",
                 short(c)
             ));

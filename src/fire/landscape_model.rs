@@ -560,10 +560,18 @@ impl<'a> LandscapeFire<'a> {
             return STILL;
         }
         let crown = match b.crown {
-            Some(c) if matches!(c.fire_type, FireType::Torching | FireType::Crowning) => Some(CrownEllipse {
-                ellipse: EllipseParams::from_head_and_lb(c.final_ros_m_per_min.max(ros), f.crown_lb),
-                initiation_ros_m_per_min: c.critical_surface_ros_m_per_min,
-            }),
+            Some(c) if matches!(c.fire_type, FireType::Torching | FireType::Crowning) => {
+                // Finney's (FARSITE's) passive crown fire spreads as the surface fire does
+                let lb = if self.opt.crown_method == CrownMethod::Finney && c.fire_type == FireType::Torching {
+                    f.surface_lb
+                } else {
+                    f.crown_lb
+                };
+                Some(CrownEllipse {
+                    ellipse: EllipseParams::from_head_and_lb(c.final_ros_m_per_min.max(ros), lb),
+                    initiation_ros_m_per_min: c.critical_surface_ros_m_per_min,
+                })
+            }
             _ => None,
         };
         let slope = if cell.slope_pct.is_finite() { cell.slope_pct as f64 } else { 0.0 };

@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 pub struct LandscapeSection {
     /// `.lcp`, `.tif`, a directory of LANDFIRE layers, or `demo`.
     pub file: String,
-    /// `scott-reinhardt` (default) or `cruz`.
+    /// `scott-reinhardt` (default), `finney` (FARSITE's own) or `cruz`.
     pub crown_method: Option<String>,
     pub foliar_moisture_pct: Option<f64>,
     pub waf: Option<f64>,
@@ -128,8 +128,10 @@ impl LandscapeScenario {
     pub fn check(&self) -> Vec<String> {
         let mut p = Vec::new();
         if let Some(m) = &self.landscape.crown_method {
-            if m != "scott-reinhardt" && m != "cruz" {
-                p.push(format!("landscape.crown_method: expected \"scott-reinhardt\" or \"cruz\", got \"{m}\""));
+            if crate::behave::crown::CrownMethod::from_name(m).is_none() {
+                p.push(format!(
+                    "landscape.crown_method: expected \"scott-reinhardt\", \"finney\" or \"cruz\", got \"{m}\""
+                ));
             }
         }
         let w = &self.weather;
@@ -186,7 +188,7 @@ pub const EXAMPLE: &str = r#"# A firefront landscape scenario: `firefront spread
 
 [landscape]
 file = "demo"                  # FARSITE .lcp, GeoTIFF (LANDFIRE band order), a LANDFIRE directory, or demo
-crown_method = "scott-reinhardt" # or "cruz" (ELMFIRE's)
+crown_method = "scott-reinhardt" # or "finney" (FARSITE's default calculation), "cruz" (ELMFIRE's)
 foliar_moisture_pct = 100
 # waf = 0.4                    # one wind adjustment factor for all cells (default: per cell)
 

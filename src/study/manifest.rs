@@ -85,7 +85,7 @@ pub struct LandscapeManifest {
     /// of the grids as read (start times, headers and values); absent without them.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wind_grids: Option<(String, String)>,
-    /// Crown fire where the landscape has a canopy: `scott-reinhardt` or `cruz`; absent for
+    /// Crown fire where the landscape has a canopy: `scott-reinhardt`, `finney` or `cruz`; absent for
     /// surface fire only (`--no-crown-fire`, and every manifest written before the loop had
     /// crown fire, whose runs had none).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -125,13 +125,7 @@ impl LandscapeManifest {
             true_wind_dir_std_deg: setup.variability.dir_std_deg,
             wind_stream: setup.wind_stream.clone(),
             wind_grids: setup.wind_grids.as_ref().map(|(p, g)| (p.clone(), format!("{:016x}", grids_fingerprint(g)))),
-            crown_method: setup.options.crown_fire.then(|| {
-                match setup.options.crown_method {
-                    crate::behave::crown::CrownMethod::ScottReinhardt => "scott-reinhardt",
-                    crate::behave::crown::CrownMethod::Cruz => "cruz",
-                }
-                .to_string()
-            }),
+            crown_method: setup.options.crown_fire.then(|| setup.options.crown_method.name().to_string()),
             foliar_moisture_pct: setup.options.crown_fire.then_some(setup.options.foliar_moisture_pct),
         })
     }

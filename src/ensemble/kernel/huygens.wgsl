@@ -534,6 +534,7 @@ fn surface_fire(bed: Bed, mid_m_s: f32, w: vec2<f32>, slope_tan: f32, up: vec2<f
 
 const CROWN_OFF: u32 = 0u;
 const CROWN_CRUZ: u32 = 2u;
+const CROWN_FINNEY: u32 = 3u;
 
 // The crown fire of a cell with a stand whose head fire lights the crowns: its head rate (m/min),
 // length-to-breadth ratio and the surface rate of travel (m/min) from which a vertex moves with
@@ -565,6 +566,8 @@ fn crown_ground(bed: Bed, fire: SurfaceFire, w: vec2<f32>, cell: LandCell, wind_
         b10 = fuel_bed(fuel_table[land.fm10_row], mo);
     }
     var final_ros = rs;
+    // Finney's passive crown fire spreads as the surface fire: its ellipse is the surface one
+    var spreads_as_surface = false;
     if (land.crown_method == CROWN_CRUZ) {
         let u10 = 1.15 * max(wind_20ft, 0.0) * 3.6;
         var wind_term = 0.0;
@@ -588,7 +591,20 @@ fn crown_ground(bed: Bed, fire: SurfaceFire, w: vec2<f32>, cell: LandCell, wind_
             crown_up = vec2<f32>(cell.upslope_sin, cell.upslope_cos);
         }
         let r_ca = 3.34 * surface_fire(b10, 0.4 * wind_20ft, w, crown_slope, crown_up).ros_m_min;
-        if (r_ca >= r_active) {
+        if (land.crown_method == CROWN_FINNEY) {
+            // Van Wagner's CFB from the surface rate, 0.9 at 90 % of the way to active crowning
+            var cfb = 1.0;
+            if (r_active > r_init) {
+                let a = 2.3025851 / (0.9 * (r_active - r_init));
+                cfb = clamp(1.0 - exp(-a * (rs - r_init)), 0.0, 1.0);
+            }
+            let blended = rs + cfb * (r_ca - rs);
+            if (blended >= r_active) {
+                final_ros = max(blended, rs);
+            } else {
+                spreads_as_surface = true;
+            }
+        } else if (r_ca >= r_active) {
             final_ros = max(r_ca, rs);
         } else {
             // passive: CFB from R'_SA, the surface rate at the crowning-index wind
@@ -620,6 +636,9 @@ fn crown_ground(bed: Bed, fire: SurfaceFire, w: vec2<f32>, cell: LandCell, wind_
         lb_crown = length_to_breadth(sqrt(max(u * u + us * us + 2.0 * u * us * cos_t, 0.0)) * 0.00508);
     } else {
         lb_crown = clamp(1.0 + 0.125 * (max(wind_20ft, 0.0) * 2.2369363), 1.0, max(params.lb_max, 1.0));
+    }
+    if (spreads_as_surface) {
+        return vec3<f32>(rs, fire.lb, r_init);
     }
     return vec3<f32>(max(final_ros, rs), max(lb_crown, fire.lb), r_init);
 }

@@ -49,7 +49,7 @@ pub struct LandParams32 {
     pub wind_limit: u32,
     /// 1: on slopes, the length-to-breadth ratio from FARSITE's wind + slope-equivalent wind.
     pub farsite_lb: u32,
-    /// [`CROWN_OFF`], [`CROWN_SCOTT_REINHARDT`] or [`CROWN_CRUZ`].
+    /// [`CROWN_OFF`], [`CROWN_SCOTT_REINHARDT`], [`CROWN_CRUZ`] or [`CROWN_FINNEY`].
     pub crown_method: u32,
     /// Row of Anderson's fuel model 10 in the fuel table (Rothermel's crown rate), when crown
     /// fire is on.
@@ -69,6 +69,9 @@ pub const CROWN_OFF: u32 = 0;
 pub const CROWN_SCOTT_REINHARDT: u32 = 1;
 /// `LandParams::crown_method`: Cruz, Alexander & Wakimoto 2005 (ELMFIRE).
 pub const CROWN_CRUZ: u32 = 2;
+/// `LandParams::crown_method`: Rothermel 1991 with Van Wagner's CFB as Finney 1998 (FARSITE's
+/// default).
+pub const CROWN_FINNEY: u32 = 3;
 
 /// Mirror of WGSL `FuelRow`: one fuel model in Rothermel's units, and the ratio of its
 /// moistures to the landscape's default set (FARSITE's `.fms`: moistures per fuel model; 1 where
@@ -313,6 +316,7 @@ impl LandscapeLayers {
                 (false, _) => CROWN_OFF,
                 (true, CrownMethod::ScottReinhardt) => CROWN_SCOTT_REINHARDT,
                 (true, CrownMethod::Cruz) => CROWN_CRUZ,
+                (true, CrownMethod::Finney) => CROWN_FINNEY,
             },
             fm10_row,
             foliar_moisture_pct: opt.foliar_moisture_pct as f32,
@@ -648,6 +652,8 @@ pub fn crown_ground(
     let r_active = 3.0 / cbd;
     // fuel model 10's bed, where Rothermel's crown rate or FARSITE's crown ratio on a slope needs it
     let b10 = (land.crown_method != CROWN_CRUZ || (land.crown_farsite != 0 && cell.slope_tan > 0.0)).then(&fm10);
+    // Finney's passive crown fire spreads as the surface fire: its ellipse is the surface one
+    let mut spreads_as_surface = false;
     let final_ros = if land.crown_method == CROWN_CRUZ {
         let u10 = 1.15 * wind_20ft_m_s.max(0.0) * 3.6;
         let wind_term = if u10 > 0.0 { u10.powf(0.9) } else { 0.0 };
@@ -665,7 +671,22 @@ pub fn crown_ground(
         let (slope_tan, up) =
             if land.crown_farsite != 0 { (cell.slope_tan, [cell.upslope_sin, cell.upslope_cos]) } else { (0.0, w) };
         let r_ca = 3.34 * surface_fire(&b10, 0.4 * wind_20ft_m_s, w, slope_tan, up, land, lb_max).ros_m_per_min;
-        if r_ca >= r_active {
+        if land.crown_method == CROWN_FINNEY {
+            // Van Wagner's CFB from the surface rate, 0.9 at 90 % of the way to active crowning
+            let cfb = if r_active > r_init {
+                let a = std::f32::consts::LN_10 / (0.9 * (r_active - r_init));
+                (1.0 - (-a * (rs - r_init)).exp()).clamp(0.0, 1.0)
+            } else {
+                1.0
+            };
+            let blended = rs + cfb * (r_ca - rs);
+            if blended >= r_active {
+                blended.max(rs)
+            } else {
+                spreads_as_surface = true;
+                rs
+            }
+        } else if r_ca >= r_active {
             r_ca.max(rs)
         } else {
             // passive: CFB from R'_SA, the surface rate at the crowning-index wind
@@ -701,6 +722,9 @@ pub fn crown_ground(
     } else {
         (1.0 + 0.125 * (wind_20ft_m_s.max(0.0) * MI_H_PER_M_S)).clamp(1.0, lb_max.max(1.0))
     };
+    if spreads_as_surface {
+        return Some(CrownGround32 { ros_m_per_min: rs, lb: fire.lb, initiation_ros_m_per_min: r_init });
+    }
     Some(CrownGround32 {
         ros_m_per_min: final_ros.max(rs),
         lb: lb_crown.max(fire.lb),
@@ -1114,7 +1138,7 @@ mod tests {
         use crate::behave::{FireBehavior, Stand, Wind};
         let mut types = std::collections::BTreeMap::new();
         let mut worst = 0.0f64;
-        for method in [CrownMethod::ScottReinhardt, CrownMethod::Cruz] {
+        for method in [CrownMethod::ScottReinhardt, CrownMethod::Finney, CrownMethod::Cruz] {
             for code in ["10", "TU5", "SH5", "TL3", "GS2", "165"] {
                 let fm = model(code);
                 for mo in [[3.0, 4.0, 5.0, 70.0, 70.0], [6.0, 7.0, 8.0, 100.0, 120.0], [10.0, 11.0, 12.0, 120.0, 150.0]]
@@ -1161,8 +1185,11 @@ mod tests {
                                 let mo32 = MemberMoisture32::from_pct(&mo);
                                 let bed = fuel_bed(&row, &mo32);
                                 let mut lp = land_params(false);
-                                lp.crown_method =
-                                    if method == CrownMethod::Cruz { CROWN_CRUZ } else { CROWN_SCOTT_REINHARDT };
+                                lp.crown_method = match method {
+                                    CrownMethod::Cruz => CROWN_CRUZ,
+                                    CrownMethod::Finney => CROWN_FINNEY,
+                                    CrownMethod::ScottReinhardt => CROWN_SCOTT_REINHARDT,
+                                };
                                 lp.foliar_moisture_pct = 100.0;
                                 let w = sin_cos_deg(from + 180.0);
                                 let up = sin_cos_deg(aspect + 180.0);
@@ -1232,7 +1259,13 @@ mod tests {
                                         "{method:?} {code} {mo:?} stand {cbd} wind {wind_20ft} slope {slope}: {:?} ros {} vs {want_ros}",
                                         crown.fire_type, k.ros_m_per_min
                                     );
-                                    let want_lb = want_lb.max(lb_s);
+                                    // Finney's passive crown fire keeps the surface ellipse
+                                    let want_lb =
+                                        if method == CrownMethod::Finney && crown.fire_type == FireType::Torching {
+                                            lb_s
+                                        } else {
+                                            want_lb.max(lb_s)
+                                        };
                                     assert!(
                                         (k.lb as f64 - want_lb).abs() / want_lb < 5e-3,
                                         "{method:?} {code} wind {wind_20ft} slope {slope} farsite {farsite}: lb {} vs {want_lb}",

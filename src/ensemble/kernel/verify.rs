@@ -263,9 +263,13 @@ pub fn random_landscape_case(seed: u64, members: usize, channels: u32) -> Landsc
         }
     }
     land.has_canopy = true;
-    // the crown method from the seed: both are exercised across the cases
+    // the crown method from the seed: all three are exercised across the cases
     let opt = LandscapeOptions {
-        crown_method: if seed.is_multiple_of(2) { CrownMethod::Cruz } else { CrownMethod::ScottReinhardt },
+        crown_method: match seed % 3 {
+            0 => CrownMethod::Cruz,
+            1 => CrownMethod::ScottReinhardt,
+            _ => CrownMethod::Finney,
+        },
         ..LandscapeOptions::default()
     };
     let layers = super::land::LandscapeLayers::from_landscape(&land, crate::math::Point::new(0.0, 0.0), &opt);

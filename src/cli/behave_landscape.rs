@@ -1,0 +1,164 @@
+//! `firefront behave --landscape FILE --out DIR`: the head fire of every cell under one weather,
+//! as FlamMap's basic fire behaviour run reports it: rasters on the landscape's grid (GeoTIFF
+//! with its CRS) and a summary. Each cell's fuel, slope, aspect and canopy come from the
+//! landscape; the wind, moistures, WAF and crown fire options from the flags, with the
+//! landscape rules `spread` uses (FARSITE's sheltered WAF, crown ratio and crown rate on slopes).
+
+use super::behave::{in_range, BehaveArgs};
+use clap::ValueEnum;
+use firefront::behave::surface::SurfaceOptions;
+use firefront::error::Error;
+use firefront::fire::behaviour_rasters::head_fire_rasters;
+use firefront::fire::landscape_model::{LandscapeFire, LandscapeOptions};
+use firefront::landscape::Landscape;
+use firefront::output::{prepare_out_dir, write_atomic};
+use firefront::weather::{MoistureTable, Weather};
+use firefront::Result;
+use serde_json::json;
+use std::time::Instant;
+
+/// The rasters written, in order: file name and what it holds.
+const FILES: [&str; 6] = [
+    "rate_of_spread_m_per_min.tif",
+    "horizontal_rate_of_spread_m_per_min.tif",
+    "fireline_intensity_kw_per_m.tif",
+    "flame_length_m.tif",
+    "direction_max_spread_deg.tif",
+    "crown_fire_activity.tif",
+];
+
+pub fn run(a: &BehaveArgs) -> Result<()> {
+    for (given, flag) in [
+        (a.fuel_model.is_some(), "--fuel-model"),
+        (a.slope_pct.is_some(), "--slope-pct"),
+        (a.aspect_deg.is_some(), "--aspect-deg"),
+        (a.canopy_cover_pct.is_some(), "--canopy-cover-pct"),
+        (a.canopy_height_m.is_some(), "--canopy-height-m"),
+        (a.canopy_base_height_m.is_some(), "--canopy-base-height-m"),
+        (a.canopy_bulk_density_kg_m3.is_some(), "--canopy-bulk-density-kg-m3"),
+        (a.json, "--json"),
+    ] {
+        if given {
+            return Err(Error::usage(
+                flag,
+                "does not apply with --landscape (every cell's fuel, terrain and canopy come from the landscape; the rasters go to --out)",
+            ));
+        }
+    }
+    let Some(out_flag) = &a.out else {
+        return Err(Error::usage("--out", "missing: the directory for the rasters of --landscape"));
+    };
+    let spec = a.landscape.as_deref().unwrap_or("demo");
+    let land = Landscape::open(spec)?;
+    land.require_known_fuels(&[])?;
+    let mut notices: Vec<String> = land.notices.clone();
+    let moisture = match &a.fms {
+        Some(path) => {
+            let singles = [a.m1h, a.m10h, a.m100h, a.mherb, a.mwoody];
+            if a.fuel_moisture.is_some() || singles.iter().any(Option::is_some) {
+                return Err(Error::usage(
+                    "--fms",
+                    "give the moistures one way: --fms, or --fuel-moisture (or --m1h … --mwoody)",
+                ));
+            }
+            let t = firefront::weather::fms::read_fms(path)?;
+            t.require_covers(path, land.fuel_model.iter().copied())?;
+            t.table
+        }
+        None => MoistureTable::uniform(super::behave::moisture(a)?),
+    };
+    let wind_from = in_range("--wind-from-deg", a.wind_from_deg, 0.0, 360.0, "deg")?;
+    let (speed, midflame) = match (a.wind_20ft_m_s, a.wind_midflame_m_s) {
+        (Some(_), Some(_)) => {
+            return Err(Error::usage("--wind-20ft-m-s", "give either it or --wind-midflame-m-s, not both"))
+        }
+        (None, None) => return Err(Error::usage("--wind-20ft-m-s", "missing: give it or --wind-midflame-m-s")),
+        (Some(u), None) => (in_range("--wind-20ft-m-s", u, 0.0, 50.0, "m/s")?, false),
+        (None, Some(u)) => (in_range("--wind-midflame-m-s", u, 0.0, 50.0, "m/s")?, true),
+    };
+    let waf = match a.waf {
+        Some(_) if midflame => {
+            return Err(Error::usage("--waf", "applies to --wind-20ft-m-s only, not to a midflame wind"))
+        }
+        Some(w) if !(w > 0.0 && w <= 1.0) => return Err(Error::usage("--waf", format!("must be in (0, 1] (got {w})"))),
+        w => w,
+    };
+    let foliar = in_range("--foliar-moisture-pct", a.foliar_moisture_pct, 30.0, 300.0, "%")?;
+    let options = LandscapeOptions {
+        waf,
+        wind_is_midflame: midflame,
+        crown_method: a.crown_method.method(),
+        foliar_moisture_pct: foliar,
+        surface: SurfaceOptions { wind_limit: !a.no_wind_limit, ..SurfaceOptions::default() },
+        ..Default::default()
+    };
+    let weather = Weather::constant(speed, wind_from);
+    let mut model = LandscapeFire::new(&land, &weather, &moisture, options);
+    for n in notices.drain(..) {
+        eprintln!("notice: {n}");
+    }
+    let out = prepare_out_dir(out_flag, "--out")?;
+    let start = Instant::now();
+    let r = head_fire_rasters(&mut model, 0.0);
+    let compute_s = start.elapsed().as_secs_f64();
+
+    let staged = firefront::staged::Staged::new(&out)?;
+    let dir = staged.dir().to_path_buf();
+    let g = land.grid;
+    let crs = land.crs.as_ref();
+    let tif = |name: &str, values: &[f32]| -> Result<()> {
+        // cells that cannot burn (NaN) are the file's NODATA
+        let cells: Vec<f32> = values.iter().map(|&v| if v.is_nan() { -9999.0 } else { v }).collect();
+        let bytes = firefront::output::geotiff::try_geotiff_f32(&g, &cells, -9999.0, crs).map_err(Error::Runtime)?;
+        write_atomic(&dir.join(name), &bytes)
+    };
+    tif(FILES[0], &r.ros_m_per_min)?;
+    tif(FILES[1], &r.horizontal_ros_m_per_min)?;
+    tif(FILES[2], &r.fireline_intensity_kw_per_m)?;
+    tif(FILES[3], &r.flame_length_m)?;
+    tif(FILES[4], &r.direction_max_spread_deg)?;
+    let activity =
+        firefront::output::geotiff::try_geotiff_u8(&g, &r.crown_fire_activity, None, crs).map_err(Error::Runtime)?;
+    write_atomic(&dir.join(FILES[5]), &activity)?;
+    let counts = |k: u8| r.crown_fire_activity.iter().filter(|&&v| v == k).count();
+    let burnable = g.len() - counts(0);
+    let max = |v: &[f32]| {
+        v.iter().copied().filter(|x| !x.is_nan()).fold(None, |m: Option<f32>, x| Some(m.map_or(x, |m| m.max(x))))
+    };
+    let m = &moisture.default;
+    let summary = json!({
+        "landscape": land.source,
+        "crs": crs.map(|c| c.name.clone()),
+        "cell_m": g.cell_m,
+        "ncols": g.ncols,
+        "nrows": g.nrows,
+        "wind_m_per_s": speed,
+        "wind_height": if midflame { "midflame" } else { "20ft" },
+        "wind_from_deg": wind_from,
+        "waf": waf,
+        "fuel_moisture_pct": [m.m1h_pct, m.m10h_pct, m.m100h_pct, m.herb_pct, m.woody_pct],
+        "fms": a.fms.as_ref().map(|p| p.display().to_string()),
+        "foliar_moisture_pct": foliar,
+        "crown_method": a.crown_method.to_possible_value().map(|v| v.get_name().to_string()),
+        "wind_limit": !a.no_wind_limit,
+        "burnable_cells": burnable,
+        "crown_fire_cells": { "surface": counts(1), "passive": counts(2), "active": counts(3) },
+        "max_rate_of_spread_m_per_min": max(&r.ros_m_per_min),
+        "max_flame_length_m": max(&r.flame_length_m),
+        "compute_s": compute_s,
+        "files": FILES,
+    });
+    write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(&summary).expect("json").as_bytes())?;
+    staged.commit()?;
+    println!(
+        "behave: {burnable} burnable cells of {} on {} in {compute_s:.3} s ({} surface, {} passive, {} active crown fire)\nwrote {}/{}, summary.json",
+        g.len(),
+        land.source,
+        counts(1),
+        counts(2),
+        counts(3),
+        out.display(),
+        FILES.join(", ")
+    );
+    Ok(())
+}
