@@ -375,6 +375,8 @@ def main():
     ap.add_argument("--skip-farsite", action="store_true", help="reuse FARSITE outputs already in WORK")
     ap.add_argument("--farsite-res", default="30,60", help="FARSITE_DISTANCE_RES,FARSITE_PERIMETER_RES in m (default 30,60)")
     ap.add_argument("--repeat", type=int, default=3, help="timing runs per program and case (the minimum is kept)")
+    ap.add_argument("--ff-flags", default="", help="more flags for every firefront run (e.g. '--crown-method finney')")
+    ap.add_argument("--ff-tag", default="", help="suffix of firefront's output directories (ff-RES-TAG), to keep runs apart")
     a = ap.parse_args()
     global REPEAT, FARSITE_RES
     REPEAT = a.repeat
@@ -436,7 +438,9 @@ def main():
                       f"mean {m['mean_dist_m']:.1f} m max {m['max_dist_m']:.1f} m head {h:.0f}/{m['ellipse_head_m']:.0f} m")
         r["firefront"] = {}
         for rn in a.res.split(","):
-            out, summ, wall, cpu, cmdline = run_firefront(ff, cdir, lcp, ign, minutes, sched, rn, RES[rn], barrier)
+            run_name = f"{rn}-{a.ff_tag}" if a.ff_tag else rn
+            out, summ, wall, cpu, cmdline = run_firefront(ff, cdir, lcp, ign, minutes, sched, run_name,
+                                                          RES[rn] + a.ff_flags.split(), barrier)
             ffp = firefront_perimeters(out, holes=True)
             ffo = firefront_perimeters(out, holes=False)
             rr = dict(simulation_s=summ["simulation_s"], rasters_s=summ.get("rasters_s"), process_s=wall, process_cpu_s=cpu,
@@ -457,7 +461,7 @@ def main():
                       f"mean {m['mean_dist_m']:.1f} m max {m['max_dist_m']:.1f} m  centroid shift ({m['centroid_dx_m']:.0f},{m['centroid_dy_m']:.0f}) m"
                       + (f"  [vs ellipse S={m['vs_ellipse']['sorensen']:.4f}]" if "vs_ellipse" in m else ""))
             print(f"  firefront[{rn}]: simulation {summ['simulation_s']:.4f} s, process {wall:.3f} s wall, {cpu:.3f} s CPU, {summ['steps']} steps")
-            r["firefront"][rn] = rr
+            r["firefront"][run_name] = rr
         results[name] = r
     (work / "results.json").write_text(json.dumps(results, indent=1, default=float))
     (work / "tables.md").write_text(markdown(results))
