@@ -53,6 +53,14 @@ fn main() {
     crown.aspect_deg.iter_mut().for_each(|v| *v = 180.0);
     crown.elevation_m.iter_mut().for_each(|z| *z = 500.0);
     write(&out, "crownslope", &crown);
+    // the 2-m stand, flat, with a sparse canopy (0.05 kg/m³): the head fire lights the crowns
+    // (710 against 476 kW/m) but no crown fire can be active (3 / CBD = 60 m/min, the crown rate
+    // 19): a passive crown fire, where the methods differ in how fast it spreads
+    crown.slope_pct.iter_mut().for_each(|v| *v = 0.0);
+    crown.aspect_deg.iter_mut().for_each(|v| *v = 0.0);
+    crown.elevation_m.iter_mut().for_each(|z| *z = 0.0);
+    crown.canopy_bulk_density_kg_per_m3.iter_mut().for_each(|v| *v = 0.05);
+    write(&out, "crownsparse", &crown);
 }
 
 fn write(dir: &std::path::Path, name: &str, l: &Landscape) {

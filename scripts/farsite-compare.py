@@ -64,6 +64,10 @@ CASES = {
     # the crown case's stand on a 30 % slope facing south, the wind from the south: up the slope
     "crownslope": dict(lcp="crownslope.lcp", ign=(4500.0, 1500.0), wind_from=180.0, wind_mph=20.0, minutes=240,
                        fuel=None),
+    # the crown stand with a sparse canopy (0.05 kg/m³): the crowns light, no crown fire can be
+    # active (3/CBD = 60 m/min against a crown rate of 19): a passive crown fire
+    "crownsparse": dict(lcp="crownsparse.lcp", ign=(1500.0, 4500.0), wind_from=270.0, wind_mph=20.0, minutes=240,
+                        fuel=None),
     # a road across the head of the flat case's fire, 1.2 km long, 1.2 km downwind of the
     # ignition: the head stops there at 2 h, the flanks round its ends and burn in behind it
     "barrier": dict(lcp="flat.lcp", ign=(3000.0, 4500.0), wind_from=270.0, minutes=300, fuel=None,

@@ -7,7 +7,7 @@ use firefront::behave::surface::{FuelMoisture, SurfaceOptions};
 use firefront::behave::{FireBehavior, Wind};
 use firefront::fire::arrival::ArrivalGrid;
 use firefront::fire::fronts::{Fronts, FrontsParams, Islands};
-use firefront::fire::landscape_model::{LandscapeFire, LandscapeOptions};
+use firefront::fire::landscape_model::{CrownSpread, LandscapeFire, LandscapeOptions};
 use firefront::fire::simulate::{simulate_fronts, FrontsSchedule};
 use firefront::geometry::aabb::Aabb;
 use firefront::geometry::crossings::is_simple;
@@ -366,6 +366,47 @@ fn an_active_crown_fire_keeps_surface_flanks_as_farsite_does() {
             assert!(rel(area, area_ha) < 0.20, "base {base_m} t {t}: area {area:.1} ha vs FARSITE {area_ha}");
         }
     }
+}
+
+/// A crown fire that can only be passive (the 2-m stand at 0.05 kg/m³: 3/CBD = 60 m/min against a
+/// crown rate of 19) spreads in FARSITE exactly as the active one does: its perimeters at 7.5 / 15 m
+/// are the 0.2 kg/m³ stand's to the metre (head 4551 m, width 1149 m at 4 h; the `crownsparse`
+/// case of scripts/farsite-compare.py, 23 Dec 2026), as FARSITE grows a crowning vertex on the crown
+/// ellipse whatever it then calls the fire. firefront's vertices do the same under
+/// `CrownSpread::Farsite` (the default); the raster calls the crowning cells passive, as FARSITE's
+/// grid does (795 surface, 2706 passive cells, no active one). Under `CrownSpread::Behave` the
+/// passive fire runs at Scott & Reinhardt's R_S + CFB (R_CA − R_S) instead: before this rule,
+/// firefront's fire here was 0.15 of FARSITE's area.
+#[test]
+fn a_passive_crown_fire_spreads_as_farsite_s_vertices_do() {
+    let weather = Weather::constant(20.0 * 0.44704, 270.0);
+    let m = farsite_moistures();
+    let mut land = crown_stand(2.0, 0.0, 0.0);
+    land.canopy_bulk_density_kg_per_m3.iter_mut().for_each(|v| *v = 0.05);
+    let ign = pt(501_500.0, 4_104_500.0);
+    let mut model = LandscapeFire::new(&land, &weather, &m, LandscapeOptions::default());
+    let (run, arrival) = farsite_case_run(&mut model, &land, ign, 240.0);
+    for (t, head_m, width_m, area_ha) in FARSITE_CROWN[0].1 {
+        let (head, width, area) = head_width_area(&run, ign, Vector::new(1.0, 0.0), t);
+        let rel = |a: f64, b: f64| (a - b).abs() / b;
+        assert!(rel(head, head_m) < 0.04, "t {t}: head {head:.0} m vs FARSITE {head_m}");
+        assert!(rel(width, width_m) < 0.10, "t {t}: width {width:.0} m vs FARSITE {width_m}");
+        assert!(rel(area, area_ha) < 0.20, "t {t}: area {area:.1} ha vs FARSITE {area_ha}");
+    }
+    let r = firefront::fire::behaviour_rasters::behaviour_rasters(&mut model, &arrival);
+    let count = |code: u8| r.crown_fire_activity.iter().filter(|&&c| c == code).count();
+    assert_eq!(count(3), 0, "no crown fire can be active at 0.05 kg/m³");
+    // FARSITE's grid: 795 surface, 2706 passive cells (firefront: 772 and 3370, its crowning
+    // cells as on the 0.2 kg/m³ stand, where FARSITE's grid has 3068)
+    let rel = |a: usize, b: f64| (a as f64 - b).abs() / b;
+    assert!(rel(count(1), 795.0) < 0.1, "surface cells {} vs FARSITE 795", count(1));
+    assert!(rel(count(2), 2706.0) < 0.3, "passive cells {} vs FARSITE 2706", count(2));
+    // Behave's rule: the passive fire at Scott & Reinhardt's own rate, far behind FARSITE's
+    let behave = LandscapeOptions { crown_spread: CrownSpread::Behave, ..LandscapeOptions::default() };
+    let mut model = LandscapeFire::new(&land, &weather, &m, behave);
+    let (run, _) = farsite_case_run(&mut model, &land, ign, 240.0);
+    let (head, _, _) = head_width_area(&run, ign, Vector::new(1.0, 0.0), 240.0);
+    assert!(head < 0.5 * 4551.0, "Behave's passive fire: head {head:.0} m");
 }
 
 /// A surface fire on a real landscape against FARSITE's, as data: the LANDFIRE clip of the tests

@@ -75,7 +75,7 @@ pub fn behaviour_rasters(model: &mut LandscapeFire, arrival: &ArrivalGrid) -> Be
             continue;
         }
         let (col, row) = g.col_row(i);
-        let v = cell_values(model, i, t as f64, |head| crossing_direction(arrival, col, row).unwrap_or(head))
+        let v = cell_values(model, i, t as f64, false, |head| crossing_direction(arrival, col, row).unwrap_or(head))
             // burned where it cannot burn (an ignition on rock): no behaviour to report
             .unwrap_or(CellValues { activity: 1, ..CellValues::NONE });
         out.ros_m_per_min[i] = v.ros_m_per_min as f32;
@@ -103,7 +103,9 @@ pub struct HeadFireRasters {
 }
 
 /// Every cell's head fire at `t_min` (its weather period): the values of [`behaviour_rasters`]
-/// for a front crossing each cell in its direction of maximum spread.
+/// for a front crossing each cell in its direction of maximum spread, a crown fire at its
+/// method's rate ([`LandscapeFire::method_ground_ellipse`]: a passive one as the method has it,
+/// as FlamMap reports it, not at the full crown rate FARSITE moves its crowning vertices).
 pub fn head_fire_rasters(model: &mut LandscapeFire, t_min: f64) -> HeadFireRasters {
     let n = model.land.grid.len();
     let mut out = HeadFireRasters {
@@ -118,7 +120,7 @@ pub fn head_fire_rasters(model: &mut LandscapeFire, t_min: f64) -> HeadFireRaste
         if !model.burnable(i) {
             continue;
         }
-        let Some(v) = cell_values(model, i, t_min, |head| head) else {
+        let Some(v) = cell_values(model, i, t_min, true, |head| head) else {
             continue;
         };
         out.ros_m_per_min[i] = v.ros_m_per_min as f32;
@@ -155,17 +157,20 @@ impl CellValues {
 }
 
 /// Cell `i` at `t_min` crossed in the map direction `direction(head)` (a unit vector; `head` is
-/// the cell's direction of maximum spread); None where the cell has no behaviour (it cannot
+/// the cell's direction of maximum spread), the crown fire at the method's rate where
+/// `method_rate`, else as the vertices move; None where the cell has no behaviour (it cannot
 /// burn).
 fn cell_values(
     model: &mut LandscapeFire,
     i: usize,
     t_min: f64,
+    method_rate: bool,
     direction: impl FnOnce(Vector) -> Vector,
 ) -> Option<CellValues> {
     let cell = model.land.cell(i);
     let fire = model.cell_behavior(i, t_min)?;
-    let ground = model.ground_ellipse(&fire, &cell);
+    let ground =
+        if method_rate { model.method_ground_ellipse(&fire, &cell) } else { model.ground_ellipse(&fire, &cell) };
     let b = &fire.behavior;
     let head_dir = Vector::new(ground.heading.0, ground.heading.1);
     let dir = direction(head_dir);

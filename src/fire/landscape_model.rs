@@ -73,11 +73,16 @@ pub enum CrownSpread {
     /// fuel model 10's slope factor vectored with its wind factor (`Mechanix::VecCrown`; 7 % faster
     /// up a 30 % slope at 20 mph than on flat ground), and Anderson's curve (the surface one) at
     /// half the 20-ft wind, vector-summed on a slope with fuel model 10's slope-equivalent wind
-    /// (`vectorspd`): 2.78 at a 20-mph wind on flat ground.
+    /// (`vectorspd`): 2.78 at a 20-mph wind on flat ground. With Rothermel's crown rate (Scott &
+    /// Reinhardt, Finney), a vertex whose surface fire lights the crowns moves with that crown
+    /// fire at the full rate R_CA, passive or active, as FARSITE's vertices do
+    /// (`BurnThread::CrownFire` grows them on the crown ellipse whatever the method then calls
+    /// the fire: on a stand that can only torch, FARSITE's head runs at R_CA).
     #[default]
     Farsite,
-    /// Behave's: the crown rate on flat ground, and Rothermel's (1991) 1 + 0.125 · U20 (mi/h),
-    /// as BehavePlus's crown fire size (3.5 at 20 mph).
+    /// Behave's: the crown rate on flat ground, Rothermel's (1991) 1 + 0.125 · U20 (mi/h), as
+    /// BehavePlus's crown fire size (3.5 at 20 mph), and the method's own rate of a passive fire
+    /// (Scott & Reinhardt's R_S + CFB (R_CA − R_S); Finney's surface rate).
     Behave,
 }
 
@@ -553,22 +558,37 @@ impl<'a> LandscapeFire<'a> {
     /// a passive or active crown fire, the crown fire's rate and ratio beside it, taken by the
     /// vertices whose surface fire is fast enough to light the crowns ([`CrownEllipse`]).
     pub fn ground_ellipse(&self, f: &CellFire, cell: &CellLayers) -> GroundEllipse {
+        self.ground_ellipse_with(f, cell, self.opt.crown_spread == CrownSpread::Farsite)
+    }
+
+    /// [`Self::ground_ellipse`] with the crown fire at the method's own rate (its passive rate,
+    /// as FlamMap reports a cell's head fire), not at the rate FARSITE moves a crowning vertex.
+    pub fn method_ground_ellipse(&self, f: &CellFire, cell: &CellLayers) -> GroundEllipse {
+        self.ground_ellipse_with(f, cell, false)
+    }
+
+    /// The ground ellipse; `farsite_vertices`: a crowning vertex moves at Rothermel's full crown
+    /// rate, passive or active ([`CrownSpread::Farsite`]).
+    fn ground_ellipse_with(&self, f: &CellFire, cell: &CellLayers, farsite_vertices: bool) -> GroundEllipse {
         let b = &f.behavior;
         let s = &b.surface;
         let ros = s.ros_head_m_per_min;
         if !(ros > 0.0) || !ros.is_finite() {
             return STILL;
         }
+        let rothermel = matches!(self.opt.crown_method, CrownMethod::ScottReinhardt | CrownMethod::Finney);
         let crown = match b.crown {
             Some(c) if matches!(c.fire_type, FireType::Torching | FireType::Crowning) => {
-                // Finney's (FARSITE's) passive crown fire spreads as the surface fire does
-                let lb = if self.opt.crown_method == CrownMethod::Finney && c.fire_type == FireType::Torching {
-                    f.surface_lb
+                let (head, lb) = if farsite_vertices && rothermel {
+                    (c.crown_ros_m_per_min, f.crown_lb)
+                } else if self.opt.crown_method == CrownMethod::Finney && c.fire_type == FireType::Torching {
+                    // Finney's passive crown fire spreads as the surface fire does
+                    (ros, f.surface_lb)
                 } else {
-                    f.crown_lb
+                    (c.final_ros_m_per_min, f.crown_lb)
                 };
                 Some(CrownEllipse {
-                    ellipse: EllipseParams::from_head_and_lb(c.final_ros_m_per_min.max(ros), lb),
+                    ellipse: EllipseParams::from_head_and_lb(head.max(ros), lb),
                     initiation_ros_m_per_min: c.critical_surface_ros_m_per_min,
                 })
             }

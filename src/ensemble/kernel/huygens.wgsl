@@ -591,7 +591,10 @@ fn crown_ground(bed: Bed, fire: SurfaceFire, w: vec2<f32>, cell: LandCell, wind_
             crown_up = vec2<f32>(cell.upslope_sin, cell.upslope_cos);
         }
         let r_ca = 3.34 * surface_fire(b10, 0.4 * wind_20ft, w, crown_slope, crown_up).ros_m_min;
-        if (land.crown_method == CROWN_FINNEY) {
+        if (land.crown_farsite != 0u) {
+            // FARSITE moves a crowning vertex at the full crown rate, passive or active
+            final_ros = max(r_ca, rs);
+        } else if (land.crown_method == CROWN_FINNEY) {
             // Van Wagner's CFB from the surface rate, 0.9 at 90 % of the way to active crowning
             var cfb = 1.0;
             if (r_active > r_init) {

@@ -671,7 +671,10 @@ pub fn crown_ground(
         let (slope_tan, up) =
             if land.crown_farsite != 0 { (cell.slope_tan, [cell.upslope_sin, cell.upslope_cos]) } else { (0.0, w) };
         let r_ca = 3.34 * surface_fire(&b10, 0.4 * wind_20ft_m_s, w, slope_tan, up, land, lb_max).ros_m_per_min;
-        if land.crown_method == CROWN_FINNEY {
+        if land.crown_farsite != 0 {
+            // FARSITE moves a crowning vertex at the full crown rate, passive or active
+            r_ca.max(rs)
+        } else if land.crown_method == CROWN_FINNEY {
             // Van Wagner's CFB from the surface rate, 0.9 at 90 % of the way to active crowning
             let cfb = if r_active > r_init {
                 let a = std::f32::consts::LN_10 / (0.9 * (r_active - r_init));
@@ -1251,7 +1254,12 @@ mod tests {
                                         continue;
                                     };
                                     assert!(crowns, "{method:?} {code} {mo:?} wind {wind_20ft}: {k:?} for {crown:?}");
-                                    let want_ros = crown.final_ros_m_per_min.max(rs);
+                                    // FARSITE's vertices move at the full crown rate
+                                    let want_ros = if farsite == 1 && method != CrownMethod::Cruz {
+                                        crown.crown_ros_m_per_min.max(rs)
+                                    } else {
+                                        crown.final_ros_m_per_min.max(rs)
+                                    };
                                     let e = (k.ros_m_per_min as f64 - want_ros).abs() / want_ros;
                                     worst = worst.max(e);
                                     assert!(
@@ -1260,12 +1268,14 @@ mod tests {
                                         crown.fire_type, k.ros_m_per_min
                                     );
                                     // Finney's passive crown fire keeps the surface ellipse
-                                    let want_lb =
-                                        if method == CrownMethod::Finney && crown.fire_type == FireType::Torching {
-                                            lb_s
-                                        } else {
-                                            want_lb.max(lb_s)
-                                        };
+                                    let want_lb = if method == CrownMethod::Finney
+                                        && crown.fire_type == FireType::Torching
+                                        && farsite == 0
+                                    {
+                                        lb_s
+                                    } else {
+                                        want_lb.max(lb_s)
+                                    };
                                     assert!(
                                         (k.lb as f64 - want_lb).abs() / want_lb < 5e-3,
                                         "{method:?} {code} wind {wind_20ft} slope {slope} farsite {farsite}: lb {} vs {want_lb}",
