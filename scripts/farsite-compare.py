@@ -76,6 +76,11 @@ CASES = {
     # TL6/SH3/GR2 mosaic under canopy, slopes to 47 %), as GDAL's LCP driver wrote it
     "landfire": dict(lcp="tests/fixtures/landfire/LF_clip_gdal.lcp", fixture=True, ign=(720.0, 720.0), wind_from=225.0,
                      wind_mph=15.0, minutes=300, fuel=None),
+    # the whole LANDFIRE landscape the clip comes from (549 x 613 cells in Vermont, 28 fuel models
+    # under canopy, hills to 1100 m), written as an .lcp by `cargo run --release --example to_lcp --
+    # DIR WORK/lcp/landfire_full.lcp` from pyretechnics' test/data/landfire_inputs layers
+    "landfirefull": dict(lcp="landfire_full.lcp", ign=(14235.0, 6225.0), wind_from=225.0, wind_mph=20.0, minutes=240,
+                         fuel=None),
     # hourly wind turns and speed changes (a front passing), on the flat GR2 landscape
     "weather": dict(lcp="flat.lcp", ign=(3000.0, 3000.0), wind_from=270.0, minutes=300, fuel=None,
                     weather=[(0, 10.0, 270.0), (60, 14.0, 250.0), (120, 18.0, 225.0), (180, 12.0, 300.0), (240, 8.0, 330.0)]),
