@@ -210,3 +210,37 @@ fn forecast_grids_overlay_their_geojson_perimeters() {
     let val: f64 = String::from_utf8_lossy(&v.stdout).trim().parse().unwrap();
     assert!(val == 0.0 || val == -9999.0, "corner value {val}");
 }
+
+/// `behave --landscape` on a LANDFIRE directory: GDAL reads each raster on the input layers' own
+/// grid and CRS (the same geotransform as the fuel layer, EPSG:5070, NODATA −9999), and the
+/// crown fire activity as bytes.
+#[test]
+fn behave_landscape_rasters_lie_on_the_input_grid() {
+    if !gdal() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/flammap");
+    let out = dir.path().join("b");
+    let o = Command::new(env!("CARGO_BIN_EXE_firefront"))
+        .args(["behave", "--landscape"])
+        .arg(&input)
+        .args(["--fuel-moisture", "6,8,10,75,60", "--wind-20ft-m-s", "3", "--wind-from-deg", "225", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let fuel = gdalinfo(&input.join("LC22_F40_230.tif"));
+    for name in ["rate_of_spread_m_per_min.tif", "flame_length_m.tif", "direction_max_spread_deg.tif"] {
+        let j = gdalinfo(&out.join(name));
+        assert_eq!(j["size"], fuel["size"], "{name}");
+        assert_eq!(j["geoTransform"], fuel["geoTransform"], "{name}");
+        let wkt = j["coordinateSystem"]["wkt"].as_str().unwrap();
+        assert!(wkt.trim_end().ends_with("ID[\"EPSG\",5070]]"), "{name}: {wkt}");
+        assert_eq!(j["bands"][0]["noDataValue"].as_f64(), Some(-9999.0), "{name}");
+        assert_eq!(j["bands"][0]["type"], "Float32", "{name}");
+    }
+    let a = gdalinfo(&out.join("crown_fire_activity.tif"));
+    assert_eq!(a["bands"][0]["type"], "Byte");
+    assert_eq!(a["geoTransform"], fuel["geoTransform"]);
+}
