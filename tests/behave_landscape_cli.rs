@@ -136,3 +136,18 @@ fn behave_landscape_flags_name_themselves() {
     assert_eq!(code, 2, "{e}");
     assert!(e.contains("/nonexistent.lcp"), "{e}");
 }
+
+/// A landscape whose rasters would not fit the memory budget is refused before any is made.
+#[test]
+fn behave_landscape_rasters_fit_the_memory_budget() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x").display().to_string();
+    let r = common::run(
+        &["behave", "--landscape", "demo", "--fuel-moisture", "6,7,8,60,90", "--wind-20ft-m-s", "6", "--out", &out],
+        &[("FIREFRONT_MAX_MEMORY", "1M")],
+    );
+    let e = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(2), "{e}");
+    assert!(e.contains("memory budget") || e.contains("FIREFRONT_MAX_MEMORY"), "{e}");
+    assert!(!dir.path().join("x").join("rate_of_spread_m_per_min.tif").exists());
+}

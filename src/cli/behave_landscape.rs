@@ -92,6 +92,12 @@ pub fn run(a: &BehaveArgs) -> Result<()> {
         surface: SurfaceOptions { wind_limit: !a.no_wind_limit, ..SurfaceOptions::default() },
         ..Default::default()
     };
+    // six rasters of 4 bytes and one of 1 per cell, and one GeoTIFF's bytes at a time
+    firefront::budget::check(
+        "--landscape",
+        &format!("the head fire rasters of {} cells", land.grid.len()),
+        land.grid.len() as f64 * 29.0,
+    )?;
     let weather = Weather::constant(speed, wind_from);
     let mut model = LandscapeFire::new(&land, &weather, &moisture, options);
     for n in notices.drain(..) {
