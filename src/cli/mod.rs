@@ -78,7 +78,7 @@ pub enum Command {
     Forecast(forecast::ForecastArgs),
     /// Time the ensemble backends (CPU one thread, all threads, GPU) over members × vertices.
     Bench(bench::BenchArgs),
-    /// Surface and crown fire behaviour at one point (Rothermel, as BehavePlus; Van Wagner, Scott & Reinhardt or Cruz).
+    /// Surface and crown fire behaviour at one point (Rothermel, as BehavePlus; Van Wagner, Scott & Reinhardt, Finney or Cruz), or at every cell of a landscape (--landscape, as FlamMap's basic run).
     Behave(behave::BehaveArgs),
 }
 
