@@ -46,6 +46,7 @@ TEMP_F = 80
 RH_PCT = 13  # 80 °F, 13 %, overcast: FARSITE's conditioned 1-h moisture stays at 6.0-6.1 % (scanned)
 CLOUD_PCT = 100
 FARSITE_RES = (30.0, 60.0)  # FARSITE_DISTANCE_RES, FARSITE_PERIMETER_RES (m)
+FARSITE_CROWN_METHOD = "ScottReinhardt"  # or Finney (FARSITE's own default calculation)
 REPEAT = 3  # timing runs per program and case; the minimum is reported
 
 CASES = {
@@ -197,10 +198,10 @@ FUEL_MOISTURES_DATA: 1
 RAWS_ELEVATION: {raws_elev_ft:.0f}
 RAWS_UNITS: English
 RAWS: {len(rows)}
-""" + "\n".join(rows) + """
+""" + "\n".join(rows) + f"""
 
 FOLIAR_MOISTURE_CONTENT: 100
-CROWN_FIRE_METHOD: ScottReinhardt
+CROWN_FIRE_METHOD: {FARSITE_CROWN_METHOD}
 NUMBER_PROCESSORS: 1
 """
     Path(path).write_text(text)
@@ -384,11 +385,14 @@ def main():
     ap.add_argument("--skip-farsite", action="store_true", help="reuse FARSITE outputs already in WORK")
     ap.add_argument("--farsite-res", default="30,60", help="FARSITE_DISTANCE_RES,FARSITE_PERIMETER_RES in m (default 30,60)")
     ap.add_argument("--repeat", type=int, default=3, help="timing runs per program and case (the minimum is kept)")
+    ap.add_argument("--farsite-crown-method", default="ScottReinhardt", choices=["ScottReinhardt", "Finney"],
+                    help="FARSITE's CROWN_FIRE_METHOD (default ScottReinhardt)")
     ap.add_argument("--ff-flags", default="", help="more flags for every firefront run (e.g. '--crown-method finney')")
     ap.add_argument("--ff-tag", default="", help="suffix of firefront's output directories (ff-RES-TAG), to keep runs apart")
     a = ap.parse_args()
-    global REPEAT, FARSITE_RES
+    global REPEAT, FARSITE_RES, FARSITE_CROWN_METHOD
     REPEAT = a.repeat
+    FARSITE_CROWN_METHOD = a.farsite_crown_method
     FARSITE_RES = tuple(float(v) for v in a.farsite_res.split(","))
     root = Path(__file__).resolve().parent.parent
     ff = Path(a.firefront) if a.firefront else Path(os.environ.get("CARGO_TARGET_DIR", root / "target")) / "release" / "firefront"

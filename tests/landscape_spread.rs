@@ -409,6 +409,31 @@ fn a_passive_crown_fire_spreads_as_farsite_s_vertices_do() {
     assert!(head < 0.5 * 4551.0, "Behave's passive fire: head {head:.0} m");
 }
 
+/// FARSITE's own crown calculation (CROWN_FIRE_METHOD Finney) calls the 2-m stand's crown fire
+/// passive (R_S + CFB (R_CA − R_S) = 2.9 m/min, under 3/CBD = 15) and spreads it as the surface
+/// fire: its perimeters at 30 / 60 m are those of the 0.05 and 0.2 kg/m³ stands and of the
+/// 2.3-m one alike, and firefront's with `--crown-method finney` agree with them at S 0.952 /
+/// 0.966 / 0.974 / 0.980 at 1–4 h (23 Dec 2026, docs/farsite-comparison.md). Here: firefront's
+/// Finney fire on the 2-m stand is its surface-only fire, vertex for vertex.
+#[test]
+fn finney_s_passive_crown_fire_spreads_as_the_surface_fire() {
+    let weather = Weather::constant(20.0 * 0.44704, 270.0);
+    let m = farsite_moistures();
+    let land = crown_stand(2.0, 0.0, 0.0);
+    let ign = pt(501_500.0, 4_104_500.0);
+    let run = |opt: LandscapeOptions| {
+        let mut model = LandscapeFire::new(&land, &weather, &m, opt);
+        farsite_case_run(&mut model, &land, ign, 120.0).0
+    };
+    let finney = run(LandscapeOptions { crown_method: CrownMethod::Finney, ..LandscapeOptions::default() });
+    let surface = run(LandscapeOptions { crown_fire: false, ..LandscapeOptions::default() });
+    let sr = run(LandscapeOptions::default());
+    assert_eq!(finney.snapshots, surface.snapshots);
+    let head = |r: &firefront::fire::simulate::FrontsRun| head_width_area(r, ign, Vector::new(1.0, 0.0), 120.0).0;
+    // Scott & Reinhardt's crowning vertices run at the crown rate: far ahead
+    assert!(head(&sr) > 5.0 * head(&finney), "{} vs {}", head(&sr), head(&finney));
+}
+
 /// A surface fire on a real landscape against FARSITE's, as data: the LANDFIRE clip of the tests
 /// (`tests/fixtures/landfire/LF_clip_gdal.lcp`, written by GDAL's LCP driver: TL6 under 55–85 %
 /// cover, SH3 and GR2 patches, slopes to 47 %), ignition 720 m east and north of its south-west

@@ -73,11 +73,12 @@ pub enum CrownSpread {
     /// fuel model 10's slope factor vectored with its wind factor (`Mechanix::VecCrown`; 7 % faster
     /// up a 30 % slope at 20 mph than on flat ground), and Anderson's curve (the surface one) at
     /// half the 20-ft wind, vector-summed on a slope with fuel model 10's slope-equivalent wind
-    /// (`vectorspd`): 2.78 at a 20-mph wind on flat ground. With Rothermel's crown rate (Scott &
-    /// Reinhardt, Finney), a vertex whose surface fire lights the crowns moves with that crown
-    /// fire at the full rate R_CA, passive or active, as FARSITE's vertices do
-    /// (`BurnThread::CrownFire` grows them on the crown ellipse whatever the method then calls
-    /// the fire: on a stand that can only torch, FARSITE's head runs at R_CA).
+    /// (`vectorspd`): 2.78 at a 20-mph wind on flat ground. A vertex whose surface fire lights the
+    /// crowns moves with the crown fire at Rothermel's full rate R_CA as FARSITE's vertices do:
+    /// with Scott & Reinhardt passive or active (FARSITE's ScottReinhardt mode grows them on the
+    /// crown ellipse whatever it calls the fire: on a stand that can only torch its head runs at
+    /// R_CA), with Finney where the fire is active (a passive one spreads as the surface fire, in
+    /// FARSITE's Finney mode too).
     #[default]
     Farsite,
     /// Behave's: the crown rate on flat ground, Rothermel's (1991) 1 + 0.125 · U20 (mi/h), as
@@ -576,16 +577,16 @@ impl<'a> LandscapeFire<'a> {
         if !(ros > 0.0) || !ros.is_finite() {
             return STILL;
         }
-        let rothermel = matches!(self.opt.crown_method, CrownMethod::ScottReinhardt | CrownMethod::Finney);
         let crown = match b.crown {
             Some(c) if matches!(c.fire_type, FireType::Torching | FireType::Crowning) => {
-                let (head, lb) = if farsite_vertices && rothermel {
-                    (c.crown_ros_m_per_min, f.crown_lb)
-                } else if self.opt.crown_method == CrownMethod::Finney && c.fire_type == FireType::Torching {
-                    // Finney's passive crown fire spreads as the surface fire does
-                    (ros, f.surface_lb)
-                } else {
-                    (c.final_ros_m_per_min, f.crown_lb)
+                let (head, lb) = match (self.opt.crown_method, c.fire_type) {
+                    // Finney's passive crown fire spreads as the surface fire does (FARSITE, FlamMap)
+                    (CrownMethod::Finney, FireType::Torching) => (ros, f.surface_lb),
+                    // FARSITE moves its other crowning vertices at the full crown rate
+                    (CrownMethod::ScottReinhardt | CrownMethod::Finney, _) if farsite_vertices => {
+                        (c.crown_ros_m_per_min, f.crown_lb)
+                    }
+                    _ => (c.final_ros_m_per_min, f.crown_lb),
                 };
                 Some(CrownEllipse {
                     ellipse: EllipseParams::from_head_and_lb(head.max(ros), lb),

@@ -591,10 +591,7 @@ fn crown_ground(bed: Bed, fire: SurfaceFire, w: vec2<f32>, cell: LandCell, wind_
             crown_up = vec2<f32>(cell.upslope_sin, cell.upslope_cos);
         }
         let r_ca = 3.34 * surface_fire(b10, 0.4 * wind_20ft, w, crown_slope, crown_up).ros_m_min;
-        if (land.crown_farsite != 0u) {
-            // FARSITE moves a crowning vertex at the full crown rate, passive or active
-            final_ros = max(r_ca, rs);
-        } else if (land.crown_method == CROWN_FINNEY) {
+        if (land.crown_method == CROWN_FINNEY) {
             // Van Wagner's CFB from the surface rate, 0.9 at 90 % of the way to active crowning
             var cfb = 1.0;
             if (r_active > r_init) {
@@ -602,11 +599,17 @@ fn crown_ground(bed: Bed, fire: SurfaceFire, w: vec2<f32>, cell: LandCell, wind_
                 cfb = clamp(1.0 - exp(-a * (rs - r_init)), 0.0, 1.0);
             }
             let blended = rs + cfb * (r_ca - rs);
-            if (blended >= r_active) {
-                final_ros = max(blended, rs);
-            } else {
+            if (blended < r_active) {
                 spreads_as_surface = true;
+            } else if (land.crown_farsite != 0u) {
+                // FARSITE moves an active crowning vertex at the full crown rate
+                final_ros = max(r_ca, rs);
+            } else {
+                final_ros = max(blended, rs);
             }
+        } else if (land.crown_farsite != 0u) {
+            // FARSITE moves a crowning vertex at the full crown rate, passive or active
+            final_ros = max(r_ca, rs);
         } else if (r_ca >= r_active) {
             final_ros = max(r_ca, rs);
         } else {

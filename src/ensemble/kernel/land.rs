@@ -671,10 +671,7 @@ pub fn crown_ground(
         let (slope_tan, up) =
             if land.crown_farsite != 0 { (cell.slope_tan, [cell.upslope_sin, cell.upslope_cos]) } else { (0.0, w) };
         let r_ca = 3.34 * surface_fire(&b10, 0.4 * wind_20ft_m_s, w, slope_tan, up, land, lb_max).ros_m_per_min;
-        if land.crown_farsite != 0 {
-            // FARSITE moves a crowning vertex at the full crown rate, passive or active
-            r_ca.max(rs)
-        } else if land.crown_method == CROWN_FINNEY {
+        if land.crown_method == CROWN_FINNEY {
             // Van Wagner's CFB from the surface rate, 0.9 at 90 % of the way to active crowning
             let cfb = if r_active > r_init {
                 let a = std::f32::consts::LN_10 / (0.9 * (r_active - r_init));
@@ -683,12 +680,18 @@ pub fn crown_ground(
                 1.0
             };
             let blended = rs + cfb * (r_ca - rs);
-            if blended >= r_active {
-                blended.max(rs)
-            } else {
+            if blended < r_active {
                 spreads_as_surface = true;
                 rs
+            } else if land.crown_farsite != 0 {
+                // FARSITE moves an active crowning vertex at the full crown rate
+                r_ca.max(rs)
+            } else {
+                blended.max(rs)
             }
+        } else if land.crown_farsite != 0 {
+            // FARSITE moves a crowning vertex at the full crown rate, passive or active
+            r_ca.max(rs)
         } else if r_ca >= r_active {
             r_ca.max(rs)
         } else {
@@ -1255,7 +1258,10 @@ mod tests {
                                     };
                                     assert!(crowns, "{method:?} {code} {mo:?} wind {wind_20ft}: {k:?} for {crown:?}");
                                     // FARSITE's vertices move at the full crown rate
-                                    let want_ros = if farsite == 1 && method != CrownMethod::Cruz {
+                                    let want_ros = if farsite == 1
+                                        && (method == CrownMethod::ScottReinhardt
+                                            || method == CrownMethod::Finney && crown.fire_type == FireType::Crowning)
+                                    {
                                         crown.crown_ros_m_per_min.max(rs)
                                     } else {
                                         crown.final_ros_m_per_min.max(rs)
@@ -1268,14 +1274,12 @@ mod tests {
                                         crown.fire_type, k.ros_m_per_min
                                     );
                                     // Finney's passive crown fire keeps the surface ellipse
-                                    let want_lb = if method == CrownMethod::Finney
-                                        && crown.fire_type == FireType::Torching
-                                        && farsite == 0
-                                    {
-                                        lb_s
-                                    } else {
-                                        want_lb.max(lb_s)
-                                    };
+                                    let want_lb =
+                                        if method == CrownMethod::Finney && crown.fire_type == FireType::Torching {
+                                            lb_s
+                                        } else {
+                                            want_lb.max(lb_s)
+                                        };
                                     assert!(
                                         (k.lb as f64 - want_lb).abs() / want_lb < 5e-3,
                                         "{method:?} {code} wind {wind_20ft} slope {slope} farsite {farsite}: lb {} vs {want_lb}",
