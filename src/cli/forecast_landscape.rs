@@ -254,6 +254,28 @@ pub fn open_for_kernel(spec: &str, notices: &mut Vec<String>) -> Result<Landscap
     Ok(land)
 }
 
+/// WGS84 longitude, latitude → the forecast's frame (the landscape's CRS less `frame`), for the
+/// GeoJSON file `path` given to `flag`; exit 2 naming both where the landscape has no CRS.
+fn wgs84_to_frame<'a>(
+    flag: &str,
+    path: &Path,
+    land: &'a Landscape,
+    frame: Point,
+) -> Result<impl Fn(f64, f64) -> std::result::Result<(f64, f64), String> + 'a> {
+    let Some(crs) = &land.crs else {
+        return Err(Error::usage(
+            flag,
+            format!(
+                "{}: the landscape {} has no CRS (no .prj beside the .lcp, no GeoKeys), so WGS84 features cannot be \
+                 placed on it",
+                path.display(),
+                land.source
+            ),
+        ));
+    };
+    Ok(move |lon: f64, lat: f64| crs.from_wgs84(lon, lat).map(|(x, y)| (x - frame.x, y - frame.y)))
+}
+
 /// The observations of `--observe FILE` (WGS84) in the forecast's frame (the landscape's CRS
 /// less `frame`), those within the forecast's window [start, end) min since ignition; the others
 /// are named on stderr.
@@ -264,17 +286,7 @@ fn read_observations_on_landscape(
     (start_min, end_min): (f64, f64),
 ) -> Result<Vec<TimedObservation>> {
     let file = path.display();
-    let Some(crs) = &land.crs else {
-        return Err(Error::usage(
-            "--observe",
-            format!(
-                "{file}: the landscape {} has no CRS (no .prj beside the .lcp, no GeoKeys), so WGS84 features cannot \
-                 be placed on it",
-                land.source
-            ),
-        ));
-    };
-    let project = |lon: f64, lat: f64| crs.from_wgs84(lon, lat).map(|(x, y)| (x - frame.x, y - frame.y));
+    let project = wgs84_to_frame("--observe", path, land, frame)?;
     let (observations, notices) = firefront::vector_input::read_observations_geojson(path, project)
         .map_err(|e| super::forecast::flag_error("--observe", super::forecast::OBSERVE_EXPECTED, e))?;
     for n in notices {
@@ -289,17 +301,7 @@ fn read_observations_on_landscape(
 /// memory budget for `members`.
 fn read_assets_on_landscape(path: &Path, land: &Landscape, frame: Point, members: usize) -> Result<Vec<Asset>> {
     let file = path.display();
-    let Some(crs) = &land.crs else {
-        return Err(Error::usage(
-            "--assets",
-            format!(
-                "{file}: the landscape {} has no CRS (no .prj beside the .lcp, no GeoKeys), so WGS84 features cannot \
-                 be placed on it",
-                land.source
-            ),
-        ));
-    };
-    let project = |lon: f64, lat: f64| crs.from_wgs84(lon, lat).map(|(x, y)| (x - frame.x, y - frame.y));
+    let project = wgs84_to_frame("--assets", path, land, frame)?;
     let (assets, notices) = firefront::vector_input::read_assets_geojson(path, project)
         .map_err(|e| super::forecast::flag_error("--assets", super::forecast::ASSETS_EXPECTED, e))?;
     for n in notices {
