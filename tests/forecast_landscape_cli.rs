@@ -440,23 +440,7 @@ fn an_observed_perimeter_teaches_the_moistures_on_a_landscape() {
     assert!(e.contains("outside the forecast"), "{e}");
     assert_eq!(lj["observations"]["analyses"].as_array().map(Vec::len), Some(0));
     // a landscape without a CRS cannot place WGS84 features: exit 2 naming --observe
-    let lcp = dir.path().join("flat.lcp");
-    std::fs::copy(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/farsite/flatland.lcp"), &lcp).unwrap();
-    let (code, _, e) = firefront(&[
-        "forecast",
-        "--landscape",
-        &lcp.display().to_string(),
-        "--members",
-        "2",
-        "--horizon-min",
-        "10",
-        "--observe",
-        &obs,
-        "--out",
-        &dir.path().join("x").display().to_string(),
-    ]);
-    assert_eq!(code, 2, "{e}");
-    assert!(e.contains("--observe") && e.contains("no CRS"), "{e}");
+    refused_without_crs(dir.path(), "--observe", &obs);
 }
 
 /// `forecast --landscape --assets`: an asset's probability is the share of members whose front
@@ -526,21 +510,18 @@ fn assets_on_a_landscape_read_the_members_fronts() {
         assert!((got - p.values[i]).abs() < 1e-3, "cell {k}: asset {got}, burn probability {}", p.values[i]);
     }
     // no CRS: WGS84 assets cannot be placed
-    let lcp = dir.path().join("flat.lcp");
+    refused_without_crs(dir.path(), "--assets", &a);
+}
+
+/// `forecast --landscape` on an `.lcp` without a `.prj` (FARSITE's flatland) with the WGS84 file
+/// `file` given to `flag`: exit 2 naming the flag and the missing CRS.
+fn refused_without_crs(dir: &std::path::Path, flag: &str, file: &str) {
+    let lcp = dir.join("flat.lcp");
     std::fs::copy(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/farsite/flatland.lcp"), &lcp).unwrap();
-    let (code, _, e) = firefront(&[
-        "forecast",
-        "--landscape",
-        &lcp.display().to_string(),
-        "--members",
-        "2",
-        "--horizon-min",
-        "10",
-        "--assets",
-        &a,
-        "--out",
-        &dir.path().join("x").display().to_string(),
-    ]);
+    let out = dir.join("x").display().to_string();
+    let l = lcp.display().to_string();
+    let (code, _, e) =
+        firefront(&["forecast", "--landscape", &l, "--members", "2", "--horizon-min", "10", flag, file, "--out", &out]);
     assert_eq!(code, 2, "{e}");
-    assert!(e.contains("--assets") && e.contains("no CRS"), "{e}");
+    assert!(e.contains(flag) && e.contains("no CRS"), "{e}");
 }
