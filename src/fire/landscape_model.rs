@@ -152,11 +152,7 @@ pub struct LandscapeFire<'a> {
     /// Per cell: can it burn (its fuel model, barriers). Asked for every cell a move crosses,
     /// so it is a table, not two hash lookups.
     burnable_cells: Vec<bool>,
-    cache: CellCache,
-    /// The behaviour of cells by their layers, in this weather period, while the wind is the
-    /// same everywhere: cells with the same layers burn alike, and on real landscapes many
-    /// cells share them (a flat stand of one fuel model is one evaluation, not thousands).
-    by_layers: HashMap<LayersKey, (CellFire, GroundEllipse), std::hash::BuildHasherDefault<KeyHasher>>,
+    cache: BehaviourCache,
 }
 
 /// A multiply-rotate hasher for [`LayersKey`] (the std hasher resists crafted keys, which a
@@ -214,43 +210,77 @@ impl LayersKey {
     }
 }
 
-/// The ground ellipses evaluated in this weather period, by cell: a dense slot per cell (the
-/// vertices ask many times per step, a hash lookup each cost more than the answer) and the
-/// list of filled cells, so that a new period clears only those.
+/// The behaviours evaluated in this weather period: one entry per evaluation, found by cell
+/// (a dense slot per cell: the vertices ask many times per step, and a hash lookup each cost
+/// more than the answer) and, while the wind is the same everywhere, by layers (cells with the
+/// same layers burn alike, and on real landscapes many share them: a flat stand of one fuel
+/// model is one evaluation, not thousands).
+///
+/// The entries sit in one table and the maps hold their indices: a hash table of whole entries
+/// (about 300 bytes each) touched a new page for most of its inserts, and its page faults were
+/// a tenth of a short run. The slots are zeroed-means-unasked, so a run maps the pages of the
+/// rows its fire reaches, not the whole landscape's.
 #[derive(Debug, Clone, Default)]
-struct CellCache {
+struct BehaviourCache {
+    entries: Vec<(CellFire, GroundEllipse)>,
+    /// Per cell: 0 not asked yet, [`Self::STILL`] cannot burn, else the entry's index + 1.
     slot: Vec<u32>,
-    filled: Vec<(usize, GroundEllipse)>,
+    /// The cells whose slot is set, so that a new period clears only those.
+    filled: Vec<usize>,
+    by_layers: HashMap<LayersKey, u32, std::hash::BuildHasherDefault<KeyHasher>>,
 }
 
-impl CellCache {
-    const EMPTY: u32 = u32::MAX;
+/// What a cell's slot says.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Slot {
+    Unasked,
+    Still,
+    Entry(usize),
+}
+
+impl BehaviourCache {
+    const STILL: u32 = u32::MAX;
 
     fn new(cells: usize) -> Self {
-        CellCache { slot: vec![Self::EMPTY; cells], filled: Vec::new() }
+        BehaviourCache { slot: vec![0; cells], ..Default::default() }
     }
 
-    fn get(&self, index: usize) -> Option<&GroundEllipse> {
+    fn slot(&self, index: usize) -> Slot {
         match self.slot.get(index) {
-            Some(&k) if k != Self::EMPTY => self.filled.get(k as usize).map(|(_, g)| g),
-            _ => None,
+            None | Some(0) => Slot::Unasked,
+            Some(&Self::STILL) => Slot::Still,
+            Some(&k) => Slot::Entry(k as usize - 1),
         }
     }
 
-    fn insert(&mut self, index: usize, g: GroundEllipse) {
-        // a landscape has far fewer than u32::MAX cells (the readers refuse larger ones); a
-        // cell past the table is simply not cached
-        if index < self.slot.len() && self.filled.len() < Self::EMPTY as usize {
-            self.slot[index] = self.filled.len() as u32;
-            self.filled.push((index, g));
+    /// Remember what cell `index` is (a cell past the table is simply not remembered).
+    fn set_slot(&mut self, index: usize, entry: Option<usize>) {
+        // a landscape has far fewer than u32::MAX cells (the readers refuse larger ones)
+        let code = match entry {
+            Some(k) if k + 1 < Self::STILL as usize => k as u32 + 1,
+            Some(_) => return,
+            None => Self::STILL,
+        };
+        if let Some(s) = self.slot.get_mut(index) {
+            if *s == 0 {
+                self.filled.push(index);
+            }
+            *s = code;
         }
+    }
+
+    fn push(&mut self, e: (CellFire, GroundEllipse)) -> usize {
+        self.entries.push(e);
+        self.entries.len() - 1
     }
 
     fn clear(&mut self) {
-        for &(i, _) in &self.filled {
-            self.slot[i] = Self::EMPTY;
+        for &i in &self.filled {
+            self.slot[i] = 0;
         }
         self.filled.clear();
+        self.entries.clear();
+        self.by_layers.clear();
     }
 }
 
@@ -314,8 +344,7 @@ impl<'a> LandscapeFire<'a> {
             wind_period: usize::MAX,
             beds: HashMap::new(),
             burnable_cells: Vec::new(),
-            cache: CellCache::new(land.fuel_model.len()),
-            by_layers: HashMap::default(),
+            cache: BehaviourCache::new(land.fuel_model.len()),
         }
         .with_burnable_cells()
     }
@@ -364,7 +393,6 @@ impl<'a> LandscapeFire<'a> {
     pub fn set_field_wind(&mut self, wind: FieldWind) {
         self.field_wind = Some(wind);
         self.cache.clear();
-        self.by_layers.clear();
     }
 
     /// Make these cells non-burnable (barriers).
@@ -372,7 +400,6 @@ impl<'a> LandscapeFire<'a> {
         self.blocked.extend(cells);
         self.refresh_burnable_cells();
         self.cache.clear();
-        self.by_layers.clear();
     }
 
     /// True when fuel code `code` is a burnable model.
@@ -392,14 +419,12 @@ impl<'a> LandscapeFire<'a> {
         if q != self.wind_period {
             self.wind_period = q;
             self.cache.clear();
-            self.by_layers.clear();
         }
         if p == self.period {
             return;
         }
         self.period = p;
         self.cache.clear();
-        self.by_layers.clear();
         self.beds.clear();
         let period_moisture = self.weather.periods.get(p).and_then(|w| w.moisture);
         for (&code, fuel) in &self.fuels {
@@ -452,36 +477,49 @@ impl<'a> LandscapeFire<'a> {
     /// Full fire behaviour of cell `index` at `t_min` (`None` where it cannot burn).
     pub fn cell_behavior(&mut self, index: usize, t_min: f64) -> Option<CellFire> {
         self.enter_period(t_min);
-        self.cell_entry_in_period(index, t_min, |e| e.0)
+        if !self.uniform_wind() {
+            // winds from fields or grids: evaluated at this time, as asked
+            return if self.burnable(index) { self.evaluate_cell(index, &self.land.cell(index), t_min) } else { None };
+        }
+        self.entry_in_period(index, t_min).map(|k| self.cache.entries[k].0)
     }
 
-    /// The behaviour of cell `index` and its ground ellipse through the layer cache, once the
-    /// period is entered; `pick` chooses what to copy out of an entry (the step needs only the
-    /// ground ellipse, not the whole behaviour).
-    fn cell_entry_in_period<T>(
-        &mut self,
-        index: usize,
-        t_min: f64,
-        pick: impl Fn(&(CellFire, GroundEllipse)) -> T,
-    ) -> Option<T> {
+    /// The wind is one value for the whole landscape unless fields or grids give it.
+    fn uniform_wind(&self) -> bool {
+        self.field_wind.is_none() && self.gridded.is_none()
+    }
+
+    /// The cache entry of cell `index` (`None` where it cannot burn), once the period is
+    /// entered: its slot, else the entry of a cell with the same layers (while the wind is
+    /// uniform), else a new evaluation; the cell's slot is set.
+    fn entry_in_period(&mut self, index: usize, t_min: f64) -> Option<usize> {
+        match self.cache.slot(index) {
+            Slot::Entry(k) => return Some(k),
+            Slot::Still => return None,
+            Slot::Unasked => {}
+        }
+        let entry = self.new_entry(index, t_min);
+        self.cache.set_slot(index, entry);
+        entry
+    }
+
+    fn new_entry(&mut self, index: usize, t_min: f64) -> Option<usize> {
         if !self.burnable(index) {
             return None;
         }
         let c = self.land.cell(index);
-        // the wind is one value for the whole landscape unless fields or grids give it
-        let uniform_wind = self.field_wind.is_none() && self.gridded.is_none();
+        let uniform_wind = self.uniform_wind();
         if uniform_wind {
-            if let Some(e) = self.by_layers.get(&LayersKey::of(&c)) {
-                return Some(pick(e));
+            if let Some(&k) = self.cache.by_layers.get(&LayersKey::of(&c)) {
+                return Some(k as usize);
             }
         }
         let f = self.evaluate_cell(index, &c, t_min)?;
-        let e = (f, self.ground_ellipse(&f, &c));
-        let out = pick(&e);
-        if uniform_wind {
-            self.by_layers.insert(LayersKey::of(&c), e);
+        let k = self.cache.push((f, self.ground_ellipse(&f, &c)));
+        if uniform_wind && k < u32::MAX as usize {
+            self.cache.by_layers.insert(LayersKey::of(&c), k as u32);
         }
-        Some(out)
+        Some(k)
     }
 
     /// [`Self::cell_behavior`] without the caches.
@@ -620,12 +658,10 @@ impl SpreadModel for LandscapeFire<'_> {
         let Some(index) = self.land.grid.index(x_m, y_m) else {
             return STILL;
         };
-        if let Some(g) = self.cache.get(index) {
-            return *g;
+        match self.entry_in_period(index, t_min) {
+            Some(k) => self.cache.entries[k].1,
+            None => STILL,
         }
-        let g = self.cell_entry_in_period(index, t_min, |e| e.1).unwrap_or(STILL);
-        self.cache.insert(index, g);
-        g
     }
 
     /// Walk the cells the move crosses (Amanatides & Woo); stop just before the first one that
@@ -802,14 +838,14 @@ mod tests {
             }
         }
         assert!(evaluated > 1000, "{evaluated}");
-        assert!(f.by_layers.len() < n / 7, "cells with equal layers share an entry: {}", f.by_layers.len());
+        assert!(f.cache.by_layers.len() < n / 7, "cells with equal layers share an entry: {}", f.cache.by_layers.len());
         // a uniform landscape is one evaluation however many cells burn
         let flat = Landscape::uniform(grid(), 102, 0.0, 0.0);
         let mut g = LandscapeFire::new(&flat, &weather, &m, LandscapeOptions::default());
         for i in 0..flat.fuel_model.len() {
             g.cell_behavior(i, 0.0);
         }
-        assert_eq!(g.by_layers.len(), 1);
+        assert_eq!(g.cache.by_layers.len(), 1);
         // winds from fields: no layer cache
         let speed: std::sync::Arc<dyn crate::field::Field> = std::sync::Arc::new(crate::field::Uniform(3.0));
         let toward: std::sync::Arc<dyn crate::field::Field> = std::sync::Arc::new(crate::field::Uniform(1.0));
@@ -818,7 +854,7 @@ mod tests {
             let got = g.cell_behavior(i, 0.0);
             assert_eq!(got, g.evaluate_cell(i, &flat.cell(i), 0.0));
         }
-        assert!(g.by_layers.is_empty());
+        assert!(g.cache.by_layers.is_empty());
     }
 
     #[test]
