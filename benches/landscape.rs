@@ -126,6 +126,30 @@ fn bench(c: &mut Criterion) {
             black_box((run.fronts.polygons.iter().map(|q| q.holes.len()).sum::<usize>(), arrival.burned_cells()))
         })
     });
+    // the same fire at the comparison's "coarse" resolution (distance resolution and Ω 60 m,
+    // spacing 120 m), the setting at which its perimeters agree with FARSITE's as closely as
+    // FARSITE's own resolutions agree with each other (docs/farsite-comparison.md)
+    let coarse = FrontsParams {
+        rediscretise: RediscretiseParams { omega_m: 60.0, merge_fraction: 0.1 },
+        max_spacing_m: 120.0,
+        ..p
+    };
+    let coarse_sched = FrontsSchedule { distance_resolution_m: 60.0, ..lake_sched };
+    g.bench_function("demo-300-min-lake-60m/simulation+arrival", |b| {
+        b.iter(|| {
+            let mut model = LandscapeFire::new(&land, &west, &m, LandscapeOptions::default());
+            let mut arrival = ArrivalGrid::new(land.grid);
+            let run = simulate_fronts(
+                Fronts::from_rings(std::slice::from_ref(&lake_ignition), 0.0),
+                &mut model,
+                &coarse,
+                &coarse_sched,
+                |_| None,
+                |f| arrival.record(f),
+            );
+            black_box((run.steps, arrival.burned_cells()))
+        })
+    });
     g.finish();
     let _ = model.ellipse_at(0.0, 0.0, 0.0);
 }
