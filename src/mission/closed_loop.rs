@@ -257,7 +257,7 @@ impl<'a> Mission<'a> {
     }
 
     fn t_of(&self, k: usize) -> f64 {
-        k as f64 * self.p.dt_s / 60.0
+        step_time_min(k, self.p.dt_s, self.per_min)
     }
 
     /// UAV j leaves the depot at `first_deploy_min + j·deploy_interval_min`.
@@ -649,7 +649,7 @@ impl<'a> Mission<'a> {
             shortcuts: self.shortcuts_taken,
             swe: swe_summary,
         };
-        let final_t_min = self.k as f64 * self.p.dt_s / 60.0;
+        let final_t_min = step_time_min(self.k, self.p.dt_s, self.per_min);
         let final_swe = self.swe.as_ref().map_or(Vec::new(), |s| s.carried_ring().to_vec());
         let final_members = self.swe.as_ref().map_or(Vec::new(), Swe::member_rings);
         let notice = self.swe.as_ref().and_then(|s| s.notice.clone());
@@ -751,5 +751,38 @@ impl Recorder {
             let swe = swe.map_or(Vec::new(), <[Point]>::to_vec);
             self.frames.push(Frame { t_min: t, truth, sws, swh, mwu, swe, uavs: views });
         }
+    }
+}
+
+/// The time at the end of step `k`, min: k / `per_min` when a minute is `per_min` whole steps of
+/// `dt_s` (so every minute mark is exact: steps of 60/13 s summed to 0.9999999999999999 min,
+/// and files keyed by whole minutes missed them), else k·Δt. For Δt = 5 s both give the same bits
+/// (each is the one correctly rounded quotient of the same two exact integers).
+fn step_time_min(k: usize, dt_s: f64, per_min: usize) -> f64 {
+    if per_min > 0 && (per_min as f64 * dt_s - 60.0).abs() <= 1e-9 {
+        k as f64 / per_min as f64
+    } else {
+        k as f64 * dt_s / 60.0
+    }
+}
+
+#[cfg(test)]
+mod step_time_tests {
+    use super::step_time_min;
+
+    #[test]
+    fn minute_marks_are_exact_and_the_paper_s_steps_keep_their_bits() {
+        for n in [7usize, 13, 25, 12] {
+            let dt = 60.0 / n as f64;
+            for minute in 0..500usize {
+                assert_eq!(step_time_min(minute * n, dt, n), minute as f64, "{n} steps a minute");
+            }
+        }
+        // the paper's 5-s steps: the same value as k·Δt/60, bit for bit
+        for k in 0..200_000usize {
+            assert_eq!(step_time_min(k, 5.0, 12).to_bits(), (k as f64 * 5.0 / 60.0).to_bits(), "{k}");
+        }
+        // a step that does not divide the minute
+        assert_eq!(step_time_min(10, 7.0, 9), 70.0 / 60.0);
     }
 }
