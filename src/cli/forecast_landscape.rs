@@ -10,10 +10,11 @@ use firefront::assimilation::observed::{ObserveSettings, TimedObservation};
 use firefront::assimilation::parameters::{MemberParameters, ParameterPrior};
 use firefront::behave::crown::CrownMethod;
 use firefront::behave::fuel_models::{lookup, Fuel};
-use firefront::behave::surface::{FuelMoisture, SiteInputs, SurfaceFuelbed, SurfaceOptions};
+use firefront::behave::surface::FuelMoisture;
 use firefront::ensemble::assets::Asset;
 use firefront::ensemble::forecast::{run_forecast_with, ForecastConfig, ForecastResult};
 use firefront::ensemble::landscape_forecast::LandscapeForecast;
+pub use firefront::ensemble::speed_bound::fastest_head_m_per_min;
 use firefront::ensemble::{Backend, PerturbationSpec};
 use firefront::error::Error;
 use firefront::field::FireInputs;
@@ -369,89 +370,6 @@ fn paper_only_flag(a: &ForecastArgs) -> Option<&'static str> {
     .find_map(|(given, flag)| given.then_some(flag))
 }
 
-/// The fastest head rate (m/min) any member can have anywhere: the driest member moistures
-/// (three σ), the strongest wind (three σ), the steepest slope, wind and slope aligned, and where
-/// the landscape can crown, the fastest active crown fire (the densest, lowest canopy). It sets
-/// the time step and the kernel grid's reach; it need not be tight.
-pub fn fastest_head_m_per_min(land: &Landscape, lf: &LandscapeForecast, wind_m_s: f64, wind_std: f64) -> f64 {
-    let dry = (-3.0 * lf.moisture_log_std).exp();
-    let dry_for =
-        |code: u16| firefront::ensemble::landscape_forecast::scaled_moisture(&lf.moisture.for_model(code), dry, dry);
-    let slope = land.slope_pct.iter().copied().filter(|s| s.is_finite()).fold(0.0f32, f32::max) as f64;
-    let mut codes: Vec<u16> = land.fuel_model.clone();
-    codes.sort_unstable();
-    codes.dedup();
-    let wind = wind_m_s + 3.0 * wind_std;
-    let surface = codes
-        .iter()
-        .filter_map(|&c| match lookup(&c.to_string()) {
-            Some(Fuel::Burnable(fm)) if c != 0 => Some((c, fm)),
-            _ => None,
-        })
-        .map(|(c, fm)| {
-            let waf = if lf.options.wind_is_midflame { 1.0 } else { 1.0f64.min(lf.options.waf.unwrap_or(1.0)) };
-            let site =
-                SiteInputs { wind_midflame_m_per_s: wind * waf, wind_from_deg: 0.0, slope_pct: slope, aspect_deg: 0.0 };
-            SurfaceFuelbed::new(&fm, &dry_for(c)).spread(&site, &SurfaceOptions::default()).ros_head_m_per_min
-        })
-        .fold(0.0, f64::max);
-    if !(lf.options.crown_fire && land.has_canopy) {
-        return surface;
-    }
-    let cbd_max = land.canopy_bulk_density_kg_per_m3.iter().copied().filter(|v| v.is_finite()).fold(0.0f32, f32::max);
-    if !(cbd_max > 0.0) {
-        return surface;
-    }
-    // the 20-ft wind: with a midflame wind, back through the most sheltering WAF of a stand (the
-    // kernel's crown WAF of its cells)
-    let wind_20ft = if lf.options.wind_is_midflame {
-        let layers =
-            firefront::ensemble::kernel::land::LandscapeLayers::from_landscape(land, pt(0.0, 0.0), &lf.options);
-        let min_waf = layers
-            .cells
-            .iter()
-            .filter(|c| c.cbd_kg_per_m3 > 0.0 && c.crown_waf > 0.0)
-            .fold(1.0f64, |a, c| a.min(c.crown_waf as f64));
-        wind / min_waf.max(1e-3)
-    } else {
-        wind
-    };
-    // the crown rate at the driest moistures of any model (each class on its own)
-    let m = lf.moisture.by_model.values().fold(
-        firefront::ensemble::landscape_forecast::scaled_moisture(&lf.moisture.default, dry, dry),
-        |a, b| {
-            let b = firefront::ensemble::landscape_forecast::scaled_moisture(b, dry, dry);
-            FuelMoisture {
-                m1h_pct: a.m1h_pct.min(b.m1h_pct),
-                m10h_pct: a.m10h_pct.min(b.m10h_pct),
-                m100h_pct: a.m100h_pct.min(b.m100h_pct),
-                herb_pct: a.herb_pct.min(b.herb_pct),
-                woody_pct: a.woody_pct.min(b.woody_pct),
-            }
-        },
-    );
-    let crown = match lf.options.crown_method {
-        // Finney's crown fire is at most Rothermel's rate
-        CrownMethod::ScottReinhardt | CrownMethod::Finney => {
-            let site = SiteInputs {
-                wind_midflame_m_per_s: 0.4 * wind_20ft,
-                wind_from_deg: 0.0,
-                slope_pct: 0.0,
-                aspect_deg: 0.0,
-            };
-            3.34 * firefront::behave::crown::fm10_fuelbed(&m)
-                .spread(&site, &SurfaceOptions::default())
-                .ros_head_m_per_min
-        }
-        CrownMethod::Cruz => firefront::behave::crown::cruz_active_ros_m_per_min(
-            firefront::behave::units::m_per_s_to_km_per_h(1.15 * wind_20ft),
-            cbd_max as f64,
-            m.m1h_pct,
-        ),
-    };
-    surface.max(crown)
-}
-
 /// Moistures per fuel model as summaries and states write them: `{"code": [1h, 10h, 100h, herb,
 /// woody]}`, % (`{}` for one set).
 pub fn moisture_by_model_json(by_model: &std::collections::BTreeMap<u16, FuelMoisture>) -> serde_json::Value {
@@ -612,7 +530,15 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         ),
     }
     .max(1e-3);
-    let dt_s = (60.0 * cell / 3.0 / fastest).clamp(1.0, 60.0);
+    // (times the members' largest R factor: the kernel scales its Rothermel rate by it; the
+    // members with learnable parameters of --observe have none), and a whole number of steps in
+    // every scored lead (30 min), so the leads and a horizon of whole half hours end on a step
+    let factor = match &a.observe {
+        None => firefront::ensemble::speed_bound::largest_member_factor(&perturb, seed, a.members, domain_m),
+        Some(_) => 1.0,
+    };
+    let lead_s = 60.0 * firefront::ensemble::forecast::LEAD_EVERY_MIN;
+    let dt_s = lead_s / (lead_s / (60.0 * cell / 3.0 / (fastest * factor)).clamp(1.0, 60.0)).ceil();
     if a.horizon_min * 60.0 <= dt_s {
         return Err(Error::usage("--horizon-min", format!("must be longer than one time step ({dt_s:.1} s)")));
     }

@@ -30,6 +30,7 @@ pub mod landscape_forecast;
 pub mod perturb;
 pub mod rng;
 pub mod skill;
+pub mod speed_bound;
 
 pub use engine::{Ensemble, Timings};
 pub use kernel::layout::{Batch, FieldGrid, Member32, NoiseLattice, StepParams32};
