@@ -230,6 +230,12 @@ impl Ensemble {
         self.groups.first().map(|g| &g.batch)
     }
 
+    /// Positions after the last kernel run of the first group (after [`Self::pack`] and
+    /// [`Self::run_kernel`], every vertex of [`Self::batch`], in its order).
+    pub fn moved(&self) -> Option<&[[f32; 2]]> {
+        self.groups.first().map(|g| g.moved.as_slice())
+    }
+
     /// Positions after the last kernel run, per group.
     pub fn moved_len(&self) -> usize {
         self.groups.iter().map(|g| g.moved.len()).sum()

@@ -214,6 +214,70 @@ mod tests {
     }
 
     #[test]
+    fn no_vertex_of_a_demo_forecast_moves_more_than_a_third_of_a_cell_a_step() {
+        use crate::ensemble::forecast::{build_ensemble, ForecastConfig};
+        use crate::ensemble::Backend;
+        let land = Landscape::demo();
+        let cell = land.grid.cell_m;
+        // no moisture or wind-speed spread, so the bound has no 3-σ slack there: the R factors
+        // are the members' only speed-up (a bound without them is crossed; tested)
+        let lf = forecast(&land, CrownMethod::ScottReinhardt, 0.0);
+        let spec = PerturbationSpec { wind_speed_std_m_per_s: 0.0, ..PerturbationSpec::default() };
+        let (seed, members, wind) = (3, 48, 9.0);
+        let domain_m = lf.domain_m();
+        // the time step as `forecast --landscape` sets it
+        let fastest = fastest_head_m_per_min(&land, &lf, wind, spec.wind_speed_std_m_per_s);
+        let factor = largest_member_factor(&spec, seed, members, domain_m);
+        let dt_s = (60.0 * cell / 3.0 / (fastest * factor)).clamp(1.0, 60.0);
+        let frame = lf.frame_origin();
+        let ignition = pt(-2_097_300.0 - frame.x, 2_041_800.0 - frame.y);
+        let cfg = ForecastConfig {
+            assimilated: None,
+            memory: Default::default(),
+            start_ring: crate::geometry::ring::regular_polygon(ignition, 10.0, 16),
+            start_t_min: 0.0,
+            horizon_min: 40.0,
+            members,
+            seed,
+            perturb: spec,
+            // blowing toward the north-east, across the demo's hills
+            inputs: crate::field::FireInputs::uniform(fastest, wind, 45f64.to_radians()),
+            truth: None,
+            step: crate::fire::StepParams {
+                dt_s,
+                rediscretise: crate::geometry::RediscretiseParams { omega_m: cell, merge_fraction: 0.1 },
+                domain_m,
+                ..Default::default()
+            },
+            field_cell_m: 100.0,
+            field_refresh_min: 1.0,
+            grid_cell_m: cell,
+            snapshot_every_min: 1.0,
+            assets: Vec::new(),
+            observations: Vec::new(),
+            observe: Default::default(),
+        };
+        let mut ens = build_ensemble(&cfg);
+        lf.attach(&mut ens, seed);
+        let mut backend = Backend::Cpu;
+        let mut farthest = 0.0f64;
+        for _ in 0..(40.0 * 60.0 / dt_s) as usize {
+            ens.pack();
+            ens.run_kernel(&mut backend, 1).unwrap();
+            let (from, to) = (&ens.batch().unwrap().pos, ens.moved().unwrap());
+            assert_eq!(from.len(), to.len());
+            for (a, b) in from.iter().zip(to) {
+                farthest = farthest.max(((b[0] - a[0]) as f64).hypot((b[1] - a[1]) as f64));
+            }
+            ens.step(&mut backend).unwrap();
+        }
+        // (f32 positions: a few mm of rounding on a kilometre-wide frame)
+        assert!(farthest <= cell / 3.0 + 1e-2, "a vertex moved {farthest} m in one step of {dt_s} s");
+        // and the bound is not idle: the fastest vertex gets a fair part of the way
+        assert!(farthest > 0.5 * cell / 3.0, "{farthest} m in a step of {dt_s} s");
+    }
+
+    #[test]
     fn on_flat_uniform_ground_the_bound_is_the_head_rate() {
         let grid = LandscapeGrid { ncols: 20, nrows: 20, cell_m: 30.0, x_min_m: 0.0, y_min_m: 0.0 };
         for code in [1u16, 102, 145, 165] {
