@@ -78,8 +78,8 @@ pub fn fastest_head_m_per_min(land: &Landscape, lf: &LandscapeForecast, wind_m_s
 /// times the largest node of its correlated-noise lattice; the kernel interpolates between the
 /// nodes), drawn as [`crate::ensemble::forecast::build_ensemble`] draws them over a domain of
 /// `domain_m` a side. The landscape kernel scales its Rothermel rate by it, so the time step's
-/// bound must too: at the default σ (0.2 and 0.1) the fastest of 256 members is about 2.4 times
-/// the unperturbed rate.
+/// bound must too: at the default σ (0.2 and 0.1) the fastest of 256 members on the demo (seed
+/// 1) is about twice the unperturbed rate (1.95–1.97, from the two time steps it gives).
 pub fn largest_member_factor(spec: &PerturbationSpec, seed: u64, members: usize, domain_m: f64) -> f64 {
     let noise = draw_noise(spec, seed, members, 0.0, 0.0, domain_m, domain_m);
     let nodes = noise.as_ref().map_or(0, |n| (n.nx * n.ny * n.channels) as usize);
