@@ -111,22 +111,7 @@ fn bench(c: &mut Criterion) {
     let west = Weather::constant(4.4704, 270.0);
     let lake_sched = FrontsSchedule { minutes: 300.0, dt_max_s: 600.0, ..sched };
     let lake_ignition = regular_polygon(pt(-2_097_600.0, 2_042_400.0), 2.0, 16);
-    g.bench_function("demo-300-min-lake/simulation+arrival", |b| {
-        b.iter(|| {
-            let mut model = LandscapeFire::new(&land, &west, &m, LandscapeOptions::default());
-            let mut arrival = ArrivalGrid::new(land.grid);
-            let run = simulate_fronts(
-                Fronts::from_rings(std::slice::from_ref(&lake_ignition), 0.0),
-                &mut model,
-                &p,
-                &lake_sched,
-                |_| None,
-                |f| arrival.record(f),
-            );
-            black_box((run.fronts.polygons.iter().map(|q| q.holes.len()).sum::<usize>(), arrival.burned_cells()))
-        })
-    });
-    // the same fire at the comparison's "coarse" resolution (distance resolution and Ω 60 m,
+    // and the same fire at the comparison's "coarse" resolution (distance resolution and Ω 60 m,
     // spacing 120 m), the setting at which its perimeters agree with FARSITE's as closely as
     // FARSITE's own resolutions agree with each other (docs/farsite-comparison.md)
     let coarse = FrontsParams {
@@ -135,21 +120,25 @@ fn bench(c: &mut Criterion) {
         ..p
     };
     let coarse_sched = FrontsSchedule { distance_resolution_m: 60.0, ..lake_sched };
-    g.bench_function("demo-300-min-lake-60m/simulation+arrival", |b| {
-        b.iter(|| {
-            let mut model = LandscapeFire::new(&land, &west, &m, LandscapeOptions::default());
-            let mut arrival = ArrivalGrid::new(land.grid);
-            let run = simulate_fronts(
-                Fronts::from_rings(std::slice::from_ref(&lake_ignition), 0.0),
-                &mut model,
-                &coarse,
-                &coarse_sched,
-                |_| None,
-                |f| arrival.record(f),
-            );
-            black_box((run.steps, arrival.burned_cells()))
-        })
-    });
+    for (name, params, schedule) in
+        [("demo-300-min-lake", &p, &lake_sched), ("demo-300-min-lake-60m", &coarse, &coarse_sched)]
+    {
+        g.bench_function(format!("{name}/simulation+arrival"), |b| {
+            b.iter(|| {
+                let mut model = LandscapeFire::new(&land, &west, &m, LandscapeOptions::default());
+                let mut arrival = ArrivalGrid::new(land.grid);
+                let run = simulate_fronts(
+                    Fronts::from_rings(std::slice::from_ref(&lake_ignition), 0.0),
+                    &mut model,
+                    params,
+                    schedule,
+                    |_| None,
+                    |f| arrival.record(f),
+                );
+                black_box((run.fronts.polygons.iter().map(|q| q.holes.len()).sum::<usize>(), arrival.burned_cells()))
+            })
+        });
+    }
     g.finish();
     let _ = model.ellipse_at(0.0, 0.0, 0.0);
 }

@@ -112,19 +112,10 @@ fn driest(lf: &LandscapeForecast, dry: f64) -> FuelMoisture {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fire::landscape_model::tests::moisture;
     use crate::fire::landscape_model::LandscapeFire;
     use crate::landscape::LandscapeGrid;
-    use crate::weather::{MoistureTable, Weather};
-
-    fn moisture() -> MoistureTable {
-        MoistureTable::uniform(FuelMoisture {
-            m1h_pct: 6.0,
-            m10h_pct: 7.0,
-            m100h_pct: 8.0,
-            herb_pct: 60.0,
-            woody_pct: 90.0,
-        })
-    }
+    use crate::weather::Weather;
 
     fn forecast(land: &Landscape, crown_method: CrownMethod, log_std: f64) -> LandscapeForecast<'_> {
         let options = crate::fire::landscape_model::LandscapeOptions { crown_method, ..Default::default() };

@@ -733,13 +733,14 @@ pub fn next_weather_change_min(weather: &Weather, gridded: Option<&GriddedWind>,
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::behave::surface::FuelMoisture;
     use crate::landscape::LandscapeGrid;
     use crate::math::pt;
 
-    fn moisture() -> MoistureTable {
+    /// The FARSITE comparison's moistures: 6/7/8 % dead, 60 % herbaceous, 90 % woody.
+    pub(crate) fn moisture() -> MoistureTable {
         MoistureTable::uniform(FuelMoisture {
             m1h_pct: 6.0,
             m10h_pct: 7.0,
