@@ -202,7 +202,16 @@ impl Fronts {
                 Islands::Fill => false,
                 Islands::Keep { min_area_m2 } => -signed_area(h) >= min_area_m2,
             });
-            let refine = |r: &[Point]| split_longer_than(&split_by_eq4(r, p.rediscretise.omega_m), p.max_spacing_m);
+            // the overlay's and the swallowtail cuts' new points can round a few 1e-7 m past a
+            // bound the moved vertices were clamped to (seen at x = −1.9e-7 on a random
+            // landscape): clamp them back, so every vertex stays on the landscape
+            let refine = |r: &[Point]| {
+                let mut r = split_longer_than(&split_by_eq4(r, p.rediscretise.omega_m), p.max_spacing_m);
+                for q in &mut r {
+                    *q = Point::new(q.x.clamp(b.min.x, b.max.x), q.y.clamp(b.min.y, b.max.y));
+                }
+                r
+            };
             poly.outer = refine(&poly.outer);
             poly.holes = poly.holes.iter().map(|h| refine(h)).collect();
             out.push(poly);
