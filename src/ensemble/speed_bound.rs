@@ -17,7 +17,7 @@ use crate::behave::crown::{cruz_active_ros_m_per_min, fm10_fuelbed, CrownMethod}
 use crate::behave::fuel_models::{lookup, Fuel};
 use crate::behave::surface::{FuelMoisture, SurfaceFuelbed};
 use crate::behave::units::{ft_per_min_to_m_per_min, m_per_s_to_ft_per_min, m_per_s_to_km_per_h};
-use crate::ensemble::kernel::land::{LandscapeLayers, NO_FUEL};
+use crate::ensemble::kernel::land::LandscapeLayers;
 use crate::ensemble::landscape_forecast::{scaled_moisture, LandscapeForecast};
 use crate::ensemble::perturb::{draw_member, draw_noise, PerturbationSpec};
 use crate::landscape::Landscape;
@@ -51,11 +51,12 @@ pub fn fastest_head_m_per_min(land: &Landscape, lf: &LandscapeForecast, wind_m_s
     let mut cbd_max = 0.0f64;
     let mut stand_wind_20ft = 0.0f64;
     for c in &layers.cells {
-        let Some(Some(bed)) = (c.fuel_row != NO_FUEL).then(|| beds.get(c.fuel_row as usize).cloned().flatten()) else {
+        // (a cell without fuel has the row `NO_FUEL`, past the table)
+        let Some(bed) = beds.get(c.fuel_row as usize).and_then(Option::as_ref) else {
             continue;
         };
         let slope_tan = c.slope_tan.max(0.0) as f64;
-        fastest_ft = fastest_ft.max(head_ft(&bed, wind * c.waf as f64, slope_tan));
+        fastest_ft = fastest_ft.max(head_ft(bed, wind * c.waf as f64, slope_tan));
         if c.cbd_kg_per_m3 > 0.0 {
             // the 20-ft wind over the stand: with a midflame wind, back through its WAF
             let wind_20ft = if lf.options.wind_is_midflame { wind / (c.crown_waf as f64).max(1e-3) } else { wind };
