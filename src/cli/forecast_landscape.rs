@@ -14,7 +14,7 @@ use firefront::behave::surface::FuelMoisture;
 use firefront::ensemble::assets::Asset;
 use firefront::ensemble::forecast::{run_forecast_with, ForecastConfig, ForecastResult};
 use firefront::ensemble::landscape_forecast::LandscapeForecast;
-pub use firefront::ensemble::speed_bound::fastest_head_m_per_min;
+use firefront::ensemble::speed_bound::{fastest_head_m_per_min, largest_member_factor};
 use firefront::ensemble::{Backend, PerturbationSpec};
 use firefront::error::Error;
 use firefront::field::FireInputs;
@@ -534,7 +534,7 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
     // members with learnable parameters of --observe have none), and a whole number of steps in
     // every scored lead (30 min), so the leads and a horizon of whole half hours end on a step
     let factor = match &a.observe {
-        None => firefront::ensemble::speed_bound::largest_member_factor(&perturb, seed, a.members, domain_m),
+        None => largest_member_factor(&perturb, seed, a.members, domain_m),
         Some(_) => 1.0,
     };
     let lead_s = 60.0 * firefront::ensemble::forecast::LEAD_EVERY_MIN;

@@ -2,11 +2,10 @@
 //! ([`firefront::mission::landscape`]). The flags that set the landscape's weather are
 //! `forecast --landscape`'s; coordinates of flags and outputs are the landscape's CRS.
 
-use super::forecast_landscape::{
-    check_range, fastest_head_m_per_min, ignition_point, off_landscape, open_for_kernel, LandscapeRunArgs,
-};
+use super::forecast_landscape::{check_range, ignition_point, off_landscape, open_for_kernel, LandscapeRunArgs};
 use clap::Args;
 use firefront::ensemble::landscape_forecast::LandscapeForecast;
+use firefront::ensemble::speed_bound::fastest_head_m_per_min;
 use firefront::math::Point;
 use firefront::mission::landscape::LandscapeSetup;
 use firefront::scenario::Scenario;
