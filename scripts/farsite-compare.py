@@ -95,6 +95,10 @@ RES = {
     # their steps, as FARSITE's (a shorter cap only adds steps)
     "coarse": ["--distance-resolution-m", "60", "--omega-m", "60", "--max-spacing-m", "120"],
     "coarser": ["--distance-resolution-m", "90", "--omega-m", "90", "--max-spacing-m", "180"],
+    # long steps, fine spacing: four cells a step, Ω one cell, at most three cells between
+    # vertices. On the whole LANDFIRE landscape the spacing, not the step, sets how closely the
+    # perimeters agree (docs/farsite-comparison.md, 24 Dec 2026)
+    "long-steps": ["--distance-resolution-m", "120", "--omega-m", "30", "--max-spacing-m", "90"],
 }
 
 
@@ -388,8 +392,15 @@ def main():
     ap.add_argument("--farsite-crown-method", default="ScottReinhardt", choices=["ScottReinhardt", "Finney"],
                     help="FARSITE's CROWN_FIRE_METHOD (default ScottReinhardt)")
     ap.add_argument("--ff-flags", default="", help="more flags for every firefront run (e.g. '--crown-method finney')")
+    ap.add_argument("--extra-res", action="append", default=[], metavar="NAME=FLAGS",
+                    help="one more firefront resolution for --res (e.g. 'dr60=--distance-resolution-m 60'); repeatable")
     ap.add_argument("--ff-tag", default="", help="suffix of firefront's output directories (ff-RES-TAG), to keep runs apart")
     a = ap.parse_args()
+    for spec in a.extra_res:
+        name, _, flags = spec.partition("=")
+        if not name or not flags:
+            sys.exit(f"--extra-res: expected NAME=FLAGS, got {spec!r}")
+        RES[name] = flags.split()
     global REPEAT, FARSITE_RES, FARSITE_CROWN_METHOD
     REPEAT = a.repeat
     FARSITE_CROWN_METHOD = a.farsite_crown_method
