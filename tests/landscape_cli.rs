@@ -244,3 +244,101 @@ fn fronts_that_outgrow_the_memory_budget_stop_with_exit_1() {
         assert!(left.is_empty(), "nothing written: {left:?}");
     }
 }
+
+/// A FARSITE inputs file gives the run what the equivalent flags give: byte-identical outputs.
+#[test]
+fn a_farsite_inputs_file_runs_as_its_flags() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let raws = "RAWS_ELEVATION: 2000\nRAWS_UNITS: English\nRAWS: 3\n\
+                2020 6 1 0800 80 13 0.00 8 250 100\n2020 6 1 0900 80 13 0.00 14 270 100\n2020 6 1 1000 80 13 0.00 10 300 100\n";
+    std::fs::write(d.join("w.wxs"), raws).unwrap();
+    std::fs::write(d.join("m.fms"), "0 6 7 8 60 90\n102 5 6 7 50 80\n").unwrap();
+    let input = format!(
+        "FARSITE INPUTS FILE VERSION 1.0\nFARSITE_START_TIME: 06 01 0800\nFARSITE_END_TIME: 06 01 0930\n\
+         FARSITE_TIMESTEP: 5\nFARSITE_VISIBLESTEP: 30\nFARSITE_DISTANCE_RES: 45.0\nFARSITE_PERIMETER_RES: 90.0\n\
+         FARSITE_SPOT_PROBABILITY: 0.0\nNUMBER_PROCESSORS: 1\n\nFUEL_MOISTURES_DATA: 2\n0 6 7 8 60 90\n102 5 6 7 50 80\n\n\
+         {raws}\nFOLIAR_MOISTURE_CONTENT: 110\nCROWN_FIRE_METHOD: Finney\n"
+    );
+    std::fs::write(d.join("run.input"), input).unwrap();
+    let out_file = d.join("from-file");
+    let out_flags = d.join("from-flags");
+    let (code, stdout, stderr) = firefront(&[
+        "spread",
+        "--landscape",
+        "demo",
+        "--farsite-input",
+        d.join("run.input").to_str().unwrap(),
+        "--out",
+        out_file.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stdout}\n{stderr}");
+    assert!(stderr.contains("ignored (no effect on the spread here): NUMBER_PROCESSORS"), "{stderr}");
+    assert!(!stderr.contains("no wind given") && !stderr.contains("no fuel moistures given"), "{stderr}");
+    let (code, stdout, stderr) = firefront(&[
+        "spread",
+        "--landscape",
+        "demo",
+        "--weather",
+        d.join("w.wxs").to_str().unwrap(),
+        "--start",
+        "2020-06-01T08:00",
+        "--fms",
+        d.join("m.fms").to_str().unwrap(),
+        "--minutes",
+        "95",
+        "--dt-s",
+        "300",
+        "--snapshot-every-min",
+        "30",
+        "--distance-resolution-m",
+        "45",
+        "--max-spacing-m",
+        "90",
+        "--foliar-moisture-pct",
+        "110",
+        "--crown-method",
+        "finney",
+        "--out",
+        out_flags.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stdout}\n{stderr}");
+    for f in ["perimeters.csv", "arrival_time_min.tif", "crown_fire_activity.tif"] {
+        let (a, b) = (std::fs::read(out_file.join(f)).unwrap(), std::fs::read(out_flags.join(f)).unwrap());
+        assert!(a == b, "{f} differs");
+    }
+    let csv = std::fs::read_to_string(out_file.join("perimeters.csv")).unwrap();
+    assert!(
+        csv.lines().any(|l| l.starts_with("95.0,2020-06-01T09:35,")),
+        "runs one 5-min step past the end time, with clock times"
+    );
+    // a flag given beside the file wins, and says so
+    let (code, _, stderr) = firefront(&[
+        "spread",
+        "--landscape",
+        "demo",
+        "--farsite-input",
+        d.join("run.input").to_str().unwrap(),
+        "--minutes",
+        "30",
+        "--out",
+        d.join("short").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stderr.contains("not taken from the file: --minutes"), "{stderr}");
+    // a keyword it cannot honour: exit 2, naming the file and the line
+    std::fs::write(d.join("bad.input"), "FARSITE_TIMESTEP: 30\nROS_ADJUST_FILE: adj.adj\n").unwrap();
+    let bad = d.join("bad.input");
+    let (code, _, stderr) = firefront(&[
+        "spread",
+        "--landscape",
+        "demo",
+        "--farsite-input",
+        bad.to_str().unwrap(),
+        "--out",
+        d.join("x").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("bad.input") && stderr.contains("line 2: ROS_ADJUST_FILE"), "{stderr}");
+    assert!(!d.join("x").exists(), "nothing written");
+}

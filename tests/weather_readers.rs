@@ -306,6 +306,7 @@ fn read_all(path: &Path) {
     let _ = firefront::vector_input::read_observations_geojson(path, kilo);
     let _ = firefront::vector_input::read_assets_geojson(path, kilo);
     let _ = read_shapefile(path);
+    let _ = firefront::weather::farsite_inputs::read_farsite_inputs(path);
 }
 
 /// Tokens that make lines look nearly right to the readers.
@@ -333,6 +334,18 @@ const TOKENS: &[&str] = &[
     "Metric",
     "RAWS:",
     "RAWS_UNITS:",
+    "FARSITE_START_TIME:",
+    "FARSITE_END_TIME:",
+    "FARSITE_TIMESTEP:",
+    "FUEL_MOISTURES_DATA:",
+    "WIND_DATA:",
+    "WIND_SPEED:",
+    "WIND_DIRECTION:",
+    "RAWS_FILE:",
+    "WIND_FILE:",
+    "f.wnd",
+    "CROWN_FIRE_METHOD:",
+    "Finney",
     "t_min",
     "time",
     "wind_20ft_m_per_s",

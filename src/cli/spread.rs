@@ -96,6 +96,9 @@ pub fn run(a: SpreadArgs) -> Result<()> {
             wind_toward: a.wind_toward_deg.is_some(),
             scenario: a.scenario.is_some() && scenario.is_none(),
         };
+        if let Some(path) = a.land.farsite_input.clone() {
+            super::spread_landscape::apply_farsite_inputs(&path, &mut land, &mut common)?;
+        }
         let custom = match &scenario {
             Some(s) => {
                 super::spread_landscape::apply_scenario(s, &mut land, &mut common)?;

@@ -91,6 +91,17 @@ pub struct LandscapeArgs {
     /// Foliar moisture of the canopy, %.
     #[arg(long = "foliar-moisture-pct", allow_negative_numbers = true, help_heading = "Landscape")]
     pub foliar_moisture_pct: Option<f64>,
+    /// FARSITE's or FlamMap's inputs file (`.input`): its start and end times, time step,
+    /// visible step, distance and perimeter resolutions, fuel moistures, weather, foliar
+    /// moisture, crown fire method, ignition and barrier files (a flag given wins).
+    #[arg(long = "farsite-input", help_heading = "Landscape")]
+    pub farsite_input: Option<PathBuf>,
+    /// The weather of an inputs file's `RAWS` rows (set from `--farsite-input`, not a flag).
+    #[arg(skip)]
+    pub inline_weather: Option<Weather>,
+    /// The moistures of an inputs file's `FUEL_MOISTURES_DATA` rows, and the file.
+    #[arg(skip)]
+    pub inline_moisture: Option<(firefront::weather::FmsTable, PathBuf)>,
 }
 
 impl LandscapeArgs {
@@ -114,6 +125,7 @@ impl LandscapeArgs {
             (self.distance_resolution_m.is_some(), "--distance-resolution-m"),
             (self.crown_method.is_some(), "--crown-method"),
             (self.foliar_moisture_pct.is_some(), "--foliar-moisture-pct"),
+            (self.farsite_input.is_some(), "--farsite-input"),
         ]
         .into_iter()
         .find_map(|(given, flag)| given.then_some(flag))
@@ -176,7 +188,87 @@ pub fn apply_scenario(
     Ok(())
 }
 
+/// A FARSITE/FlamMap inputs file's values under the flags: a flag given wins (said in a
+/// notice). Its notices are printed here.
+pub fn apply_farsite_inputs(path: &std::path::Path, a: &mut LandscapeArgs, c: &mut CommonFlags) -> Result<()> {
+    let f = firefront::weather::farsite_inputs::read_farsite_inputs(path)?;
+    let mut overridden: Vec<&str> = Vec::new();
+    let mut or = |flag: &mut Option<f64>, file: Option<f64>, name: &'static str| {
+        if let Some(v) = file {
+            if flag.is_some() {
+                overridden.push(name);
+            } else {
+                *flag = Some(v);
+            }
+        }
+    };
+    or(&mut c.minutes, f.minutes, "--minutes");
+    // FARSITE's time step caps the step only where it is shorter than this run's own cap:
+    // longer steps lose agreement on slow fires (docs/spread-landscape.md)
+    or(&mut c.dt_s, f.timestep_min.map(|m| (m * 60.0).min(DEFAULT_DT_MAX_S)), "--dt-s");
+    or(&mut c.snapshot_every_min, f.visible_step_min, "--snapshot-every-min");
+    or(&mut a.distance_resolution_m, f.distance_res_m, "--distance-resolution-m");
+    or(&mut a.max_spacing_m, f.perimeter_res_m, "--max-spacing-m");
+    or(&mut a.foliar_moisture_pct, f.foliar_moisture_pct, "--foliar-moisture-pct");
+    if let Some(m) = f.crown_method.and_then(CrownMethod::from_name) {
+        if a.crown_method.is_some() {
+            overridden.push("--crown-method");
+        } else {
+            a.crown_method = Some(CrownMethodArg::of(m));
+        }
+    }
+    let file_weather = f.weather.is_some() || f.weather_file.is_some() || f.wind.is_some();
+    let wind_flags =
+        a.weather.is_some() || a.wind_20ft_m_s.is_some() || a.wind_midflame_m_s.is_some() || a.wind_from_deg.is_some();
+    if file_weather && wind_flags {
+        overridden.push("the wind flags");
+    } else if file_weather {
+        a.inline_weather = f.weather;
+        a.weather = f.weather_file;
+        if let Some((speed, from)) = f.wind {
+            a.wind_20ft_m_s = Some(speed);
+            a.wind_from_deg = Some(from);
+        }
+    }
+    if a.start.is_none() {
+        a.start = f.start_clock;
+    }
+    let file_moisture = f.moisture.is_some() || f.moisture_file.is_some();
+    let moisture_flags = a.fuel_moisture.is_some() || a.fms.is_some() || a.m1h.is_some() || a.mherb.is_some();
+    if file_moisture && moisture_flags {
+        overridden.push("the moisture flags");
+    } else if file_moisture {
+        a.inline_moisture = f.moisture.map(|m| (m, path.to_path_buf()));
+        a.fms = f.moisture_file;
+    }
+    if f.ignition_file.is_some() {
+        if a.ignition.is_some() || c.ignition_x_m.is_some() || c.ignition_y_m.is_some() {
+            overridden.push("the ignition flags");
+        } else {
+            a.ignition = f.ignition_file;
+        }
+    }
+    if f.barrier_file.is_some() {
+        if a.barriers.is_some() {
+            overridden.push("--barriers");
+        } else {
+            a.barriers = f.barrier_file;
+        }
+    }
+    let name = path.display();
+    for n in &f.notices {
+        eprintln!("notice: {name}: {n}");
+    }
+    if !overridden.is_empty() {
+        eprintln!("notice: {name}: given on the command line, so not taken from the file: {}", overridden.join(", "));
+    }
+    Ok(())
+}
+
 pub use super::behave::CrownMethodArg;
+
+/// The longest step when `--dt-s` is not given, s.
+const DEFAULT_DT_MAX_S: f64 = 600.0;
 
 /// Wind and moistures used when none are given (and said so on stderr): a moderate dry day.
 const DEFAULT_WIND_20FT_M_PER_S: f64 = 4.5;
@@ -216,6 +308,10 @@ fn weather(a: &LandscapeArgs) -> Result<(Weather, bool, Vec<String>)> {
     let mut notices = Vec::new();
     if a.wind_20ft_m_s.is_some() && a.wind_midflame_m_s.is_some() {
         return Err(Error::usage("--wind-20ft-m-s", "give either --wind-20ft-m-s or --wind-midflame-m-s, not both"));
+    }
+    if let Some(w) = &a.inline_weather {
+        // from `--farsite-input`'s RAWS rows (the wind flags then were not given)
+        return Ok((w.clone(), false, notices));
     }
     if let Some(path) = &a.weather {
         for (given, flag) in [
@@ -263,6 +359,10 @@ fn moisture(a: &LandscapeArgs, land: &Landscape) -> Result<(MoistureTable, Vec<S
     if let Some(s) = &a.fuel_moisture {
         let m = parse_fuel_moisture(s).map_err(|e| Error::usage("--fuel-moisture", e))?;
         return Ok((MoistureTable::uniform(m), Vec::new()));
+    }
+    if let Some((t, path)) = &a.inline_moisture {
+        t.require_covers(path, land.fuel_model.iter().copied())?;
+        return Ok((t.table.clone(), Vec::new()));
     }
     if let Some(path) = &a.fms {
         let t = read_fms(path)?;
@@ -446,7 +546,7 @@ pub fn run(
     let cell = land.grid.cell_m;
     let minutes =
         check_range("--minutes", c.minutes.unwrap_or(120.0), 1e-3, firefront::limits::MAX_DURATION_MIN, "min")?;
-    let dt_max_s = check_range("--dt-s", c.dt_s.unwrap_or(600.0), 0.01, firefront::limits::MAX_DT_S, "s")?;
+    let dt_max_s = check_range("--dt-s", c.dt_s.unwrap_or(DEFAULT_DT_MAX_S), 0.01, firefront::limits::MAX_DT_S, "s")?;
     // Vertices and steps finer than a tenth of a cell add nothing (fuels, terrain and wind are
     // constant within a cell) and would let a run grow without end: the floors below.
     let tenth = (cell / 10.0).max(firefront::limits::MIN_OMEGA_M);

@@ -415,7 +415,7 @@ pub fn read_wxs(path: &Path, start: Option<&str>) -> Result<Weather> {
 }
 
 // Long by design: the header keys, then each row's ten fields with their own messages.
-fn parse_wxs(text: &str, start: Option<&ClockTime>, problems: &mut Problems) -> Weather {
+pub(crate) fn parse_wxs(text: &str, start: Option<&ClockTime>, problems: &mut Problems) -> Weather {
     let mut notices = Vec::new();
     let mut units = None;
     let mut count: Option<(usize, usize)> = None;

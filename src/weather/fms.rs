@@ -99,7 +99,7 @@ pub fn read_fms(path: &Path) -> Result<FmsTable> {
     table.ok_or_else(|| crate::text_input::invalid(path, "no moisture table could be read"))
 }
 
-fn parse_fms(text: &str, problems: &mut Problems) -> Option<FmsTable> {
+pub(crate) fn parse_fms(text: &str, problems: &mut Problems) -> Option<FmsTable> {
     let mut rows: BTreeMap<u16, (usize, FuelMoisture)> = BTreeMap::new();
     let mut first: Option<FuelMoisture> = None;
     for (count, (line, l)) in data_lines(text).enumerate() {

@@ -9,6 +9,7 @@
 
 pub mod clock;
 pub mod farsite;
+pub mod farsite_inputs;
 pub mod fms;
 pub mod gridded;
 pub mod stream_csv;
