@@ -342,3 +342,57 @@ fn a_farsite_inputs_file_runs_as_its_flags() {
     assert!(stderr.contains("bad.input") && stderr.contains("line 2: ROS_ADJUST_FILE"), "{stderr}");
     assert!(!d.join("x").exists(), "nothing written");
 }
+
+/// `TestFARSITE`'s command file (landscape, inputs file, ignition, barrier) runs as the flags that
+/// name the same files.
+#[test]
+fn a_farsite_command_file_names_the_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let lcp = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/landfire/LF_clip_gdal.lcp");
+    std::fs::write(d.join("ign.csv"), "x_m,y_m\n1842045,2608485\n").unwrap();
+    std::fs::write(
+        d.join("run.input"),
+        "FARSITE_START_TIME: 06 01 0800\nFARSITE_END_TIME: 06 01 0900\nFARSITE_TIMESTEP: 60\n\
+         FUEL_MOISTURES_DATA: 1\n0 6 7 8 60 90\nWIND_SPEED: 15\nWIND_DIRECTION: 225\n",
+    )
+    .unwrap();
+    std::fs::write(d.join("cmd.txt"), format!("{} run.input ign.csv 0 out/run 1\n", lcp.display())).unwrap();
+    let (a, b) = (d.join("a"), d.join("b"));
+    let (code, _, stderr) =
+        firefront(&["spread", "--farsite-command", d.join("cmd.txt").to_str().unwrap(), "--out", a.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    let (code, _, stderr) = firefront(&[
+        "spread",
+        "--landscape",
+        lcp.to_str().unwrap(),
+        "--farsite-input",
+        d.join("run.input").to_str().unwrap(),
+        "--ignition",
+        d.join("ign.csv").to_str().unwrap(),
+        "--out",
+        b.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    for f in ["perimeters.csv", "arrival_time_min.tif"] {
+        assert!(std::fs::read(a.join(f)).unwrap() == std::fs::read(b.join(f)).unwrap(), "{f} differs");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(a.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["t_min"], 120.0, "to one 60-min step past the end time");
+    // a file of two runs is refused, naming it
+    std::fs::write(
+        d.join("two.txt"),
+        format!("{0} run.input ign.csv 0 o 1\n{0} run.input ign.csv 0 p 1\n", lcp.display()),
+    )
+    .unwrap();
+    let (code, _, stderr) = firefront(&[
+        "spread",
+        "--farsite-command",
+        d.join("two.txt").to_str().unwrap(),
+        "--out",
+        d.join("c").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("two.txt") && stderr.contains("2 runs"), "{stderr}");
+}

@@ -96,6 +96,10 @@ pub struct LandscapeArgs {
     /// moisture, crown fire method, ignition and barrier files (a flag given wins).
     #[arg(long = "farsite-input", help_heading = "Landscape")]
     pub farsite_input: Option<PathBuf>,
+    /// A `TestFARSITE` command file of one run (`LCP INPUTS IGNITION BARRIER OUTBASE OUTTYPE`):
+    /// its landscape, inputs file, ignition and barrier (its outputs go to --out).
+    #[arg(long = "farsite-command", help_heading = "Landscape")]
+    pub farsite_command: Option<PathBuf>,
     /// The weather of an inputs file's `RAWS` rows (set from `--farsite-input`, not a flag).
     #[arg(skip)]
     pub inline_weather: Option<Weather>,
@@ -126,6 +130,7 @@ impl LandscapeArgs {
             (self.crown_method.is_some(), "--crown-method"),
             (self.foliar_moisture_pct.is_some(), "--foliar-moisture-pct"),
             (self.farsite_input.is_some(), "--farsite-input"),
+            (self.farsite_command.is_some(), "--farsite-command"),
         ]
         .into_iter()
         .find_map(|(given, flag)| given.then_some(flag))

@@ -388,6 +388,56 @@ fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
     out
 }
 
+/// One run of a `TestFARSITE` command file: `LCP INPUTS IGNITION BARRIER OUTBASE OUTTYPE`
+/// (`0` for no barrier), paths resolved against the file's directory.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FarsiteCommand {
+    pub landscape: PathBuf,
+    pub inputs: PathBuf,
+    pub ignition: PathBuf,
+    pub barrier: Option<PathBuf>,
+}
+
+/// Read a `TestFARSITE` command file of one run (FARSITE takes one run a line; firefront runs
+/// one, so a file of several is refused).
+pub fn read_farsite_command(path: &Path) -> Result<FarsiteCommand> {
+    let text = super::read_text(path)?;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let runs: Vec<(usize, &str)> = data_lines(&text).collect();
+    let bad = |m: String| crate::text_input::invalid(path, m);
+    let (line, l) = match runs.as_slice() {
+        [one] => *one,
+        [] => return Err(bad("no run in the file (expected `LCP INPUTS IGNITION BARRIER OUTBASE OUTTYPE`)".into())),
+        more => {
+            return Err(bad(format!(
+                "{} runs (lines); firefront runs one: give a file of one line, or --farsite-input with --landscape",
+                more.len()
+            )))
+        }
+    };
+    let f: Vec<&str> = l.split_whitespace().collect();
+    if f.len() != 6 {
+        return Err(bad(format!(
+            "line {line}: expected 6 fields `LCP INPUTS IGNITION BARRIER OUTBASE OUTTYPE`, found {}",
+            f.len()
+        )));
+    }
+    let resolve = |v: &str| {
+        let p = PathBuf::from(v);
+        if p.is_absolute() {
+            p
+        } else {
+            dir.join(p)
+        }
+    };
+    Ok(FarsiteCommand {
+        landscape: resolve(f[0]),
+        inputs: resolve(f[1]),
+        ignition: resolve(f[2]),
+        barrier: (f[3] != "0").then(|| resolve(f[3])),
+    })
+}
+
 /// `MM DD HHMM`.
 fn month_day_hhmm(v: &str) -> std::result::Result<(u32, u32, u32, u32), String> {
     let f: Vec<&str> = v.split_whitespace().collect();
@@ -484,6 +534,24 @@ NUMBER_PROCESSORS: 1
         assert!(f.notices.iter().any(|n| n.contains("spotting is out of scope")));
         assert!(f.notices.iter().any(|n| n.contains("acceleration is out of scope")));
         assert_eq!(f.start_clock, None);
+    }
+
+    #[test]
+    fn reads_a_command_file_of_one_run() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("cmd.txt");
+        std::fs::write(&p, "a.lcp run.input /abs/ign.shp 0 out/run 1\n").unwrap();
+        let c = read_farsite_command(&p).unwrap();
+        assert_eq!(c.landscape, dir.path().join("a.lcp"));
+        assert_eq!(c.inputs, dir.path().join("run.input"));
+        assert_eq!(c.ignition, PathBuf::from("/abs/ign.shp"));
+        assert_eq!(c.barrier, None);
+        std::fs::write(&p, "a.lcp run.input ign.shp bar.shp out 0\nb.lcp run.input ign.shp 0 out 0\n").unwrap();
+        let e = read_farsite_command(&p).unwrap_err().to_string();
+        assert!(e.contains("2 runs"), "{e}");
+        std::fs::write(&p, "a.lcp run.input\n").unwrap();
+        let e = read_farsite_command(&p).unwrap_err().to_string();
+        assert!(e.contains("line 1: expected 6 fields"), "{e}");
     }
 
     #[test]
