@@ -151,3 +151,91 @@ fn behave_landscape_rasters_fit_the_memory_budget() {
     assert!(e.contains("memory budget") || e.contains("FIREFRONT_MAX_MEMORY"), "{e}");
     assert!(!dir.path().join("x").join("rate_of_spread_m_per_min.tif").exists());
 }
+
+/// FlamMap's inputs file (wind, moistures, foliar moisture, crown method) gives the rasters its
+/// flags give; a weather stream is refused (one wind here).
+#[test]
+fn a_flammap_inputs_file_runs_as_its_flags() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let input = d.join("basic.input");
+    std::fs::write(
+        &input,
+        "FLAMMAP INPUTS FILE VERSION 1.0\nFUEL_MOISTURES_DATA: 2\n0 6 7 8 60 90\n102 5 6 7 50 80\nWIND_SPEED: 10\n\
+         WIND_DIRECTION: 225\nFOLIAR_MOISTURE_CONTENT: 90\nCROWN_FIRE_METHOD: Finney\nFLAMELENGTH:\nNUMBER_PROCESSORS: 2\n",
+    )
+    .unwrap();
+    std::fs::write(d.join("m.fms"), "0 6 7 8 60 90\n102 5 6 7 50 80\n").unwrap();
+    let (a, b) = (d.join("a"), d.join("b"));
+    let (code, _, stderr) = firefront(&[
+        "behave",
+        "--landscape",
+        "demo",
+        "--farsite-input",
+        input.to_str().unwrap(),
+        "--out",
+        a.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let (code, _, stderr) = firefront(&[
+        "behave",
+        "--landscape",
+        "demo",
+        "--fms",
+        d.join("m.fms").to_str().unwrap(),
+        "--wind-20ft-m-s",
+        "4.4704",
+        "--wind-from-deg",
+        "225",
+        "--foliar-moisture-pct",
+        "90",
+        "--crown-method",
+        "finney",
+        "--out",
+        b.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    for f in ["rate_of_spread_m_per_min.tif", "fireline_intensity_kw_per_m.tif", "crown_fire_activity.tif"] {
+        assert!(std::fs::read(a.join(f)).unwrap() == std::fs::read(b.join(f)).unwrap(), "{f} differs");
+    }
+    // a flag beside the file wins, and says so
+    let (code, _, stderr) = firefront(&[
+        "behave",
+        "--landscape",
+        "demo",
+        "--farsite-input",
+        input.to_str().unwrap(),
+        "--wind-20ft-m-s",
+        "3",
+        "--out",
+        d.join("c").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stderr.contains("not taken from the file: the wind flags"), "{stderr}");
+    // a stream: exit 2 naming the file
+    let stream = d.join("stream.input");
+    std::fs::write(&stream, "RAWS_UNITS: English\nRAWS: 1\n2020 6 1 0800 80 13 0.00 8 250 100\n").unwrap();
+    let (code, _, stderr) = firefront(&[
+        "behave",
+        "--landscape",
+        "demo",
+        "--farsite-input",
+        stream.to_str().unwrap(),
+        "--out",
+        d.join("e").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("stream.input") && stderr.contains("takes one wind"), "{stderr}");
+    // without --landscape the flag is refused
+    let (code, _, stderr) = firefront(&[
+        "behave",
+        "--fuel-model",
+        "GR2",
+        "--wind-20ft-m-s",
+        "4",
+        "--farsite-input",
+        input.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("--farsite-input"), "{stderr}");
+}

@@ -12,10 +12,11 @@ use firefront::Result;
 use serde_json::json;
 
 /// `--crown-method` values (every command that takes the flag).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
 pub enum CrownMethodArg {
     /// Rothermel 1991 + Scott & Reinhardt 2001 (BehavePlus; FARSITE's and FlamMap's
     /// "ScottReinhardt" option).
+    #[default]
     ScottReinhardt,
     /// Rothermel 1991 + Van Wagner's crown fraction burned as Finney 1998 (FARSITE's own
     /// default, FlamMap's "Finney" option): a passive crown fire spreads at the surface rate.
@@ -44,7 +45,7 @@ impl CrownMethodArg {
     }
 }
 
-#[derive(Debug, Args)]
+#[derive(Debug, Clone, Args)]
 pub struct BehaveArgs {
     /// Fuel model: number or code (`1`..`13`, `FM4`, `101`, `GR2`, `NB8`). Required unless
     /// --landscape gives every cell's.
@@ -89,9 +90,9 @@ pub struct BehaveArgs {
     /// Wind adjustment factor (0–1]; default: from fuel bed depth and canopy (Albini & Baughman).
     #[arg(long, allow_negative_numbers = true)]
     pub waf: Option<f64>,
-    /// Where the wind comes FROM, degrees clockwise from north (0–360).
-    #[arg(long = "wind-from-deg", default_value_t = 0.0, allow_negative_numbers = true)]
-    pub wind_from_deg: f64,
+    /// Where the wind comes FROM, degrees clockwise from north (0–360; default 0).
+    #[arg(long = "wind-from-deg", allow_negative_numbers = true)]
+    pub wind_from_deg: Option<f64>,
     /// Slope, percent (0–400; default 0).
     #[arg(long = "slope-pct", allow_negative_numbers = true)]
     pub slope_pct: Option<f64>,
@@ -112,12 +113,17 @@ pub struct BehaveArgs {
     /// Canopy bulk density, kg/m³ (0.01–2).
     #[arg(long = "canopy-bulk-density-kg-m3", allow_negative_numbers = true)]
     pub canopy_bulk_density_kg_m3: Option<f64>,
-    /// Foliar moisture content, % (30–300).
-    #[arg(long = "foliar-moisture-pct", default_value_t = 100.0, allow_negative_numbers = true)]
-    pub foliar_moisture_pct: f64,
-    /// Crown fire model.
-    #[arg(long = "crown-method", value_enum, default_value = "scott-reinhardt")]
-    pub crown_method: CrownMethodArg,
+    /// Foliar moisture content, % (30–300; default 100).
+    #[arg(long = "foliar-moisture-pct", allow_negative_numbers = true)]
+    pub foliar_moisture_pct: Option<f64>,
+    /// Crown fire model (default scott-reinhardt).
+    #[arg(long = "crown-method", value_enum)]
+    pub crown_method: Option<CrownMethodArg>,
+    /// With --landscape: FARSITE's or FlamMap's inputs file (`.input`) for the wind
+    /// (`WIND_SPEED`, `WIND_DIRECTION`), the moistures, the foliar moisture and the crown fire
+    /// method (a flag given wins).
+    #[arg(long = "farsite-input")]
+    pub farsite_input: Option<std::path::PathBuf>,
     /// Do not apply the wind limit (BehavePlus applies it by default).
     #[arg(long = "no-wind-limit")]
     pub no_wind_limit: bool,
@@ -198,7 +204,7 @@ fn stand(a: &BehaveArgs) -> Result<(CanopyOverFuel, Option<Stand>)> {
         .canopy_bulk_density_kg_m3
         .map(|v| in_range("--canopy-bulk-density-kg-m3", v, 0.01, 2.0, "kg/m³"))
         .transpose()?;
-    let fmc = in_range("--foliar-moisture-pct", a.foliar_moisture_pct, 30.0, 300.0, "%")?;
+    let fmc = in_range("--foliar-moisture-pct", a.foliar_moisture_pct.unwrap_or(100.0), 30.0, 300.0, "%")?;
     let canopy = match (cover, height) {
         (Some(c), Some(h)) => Some((c, h)),
         (None, None) => None,
@@ -236,7 +242,9 @@ pub fn run(a: BehaveArgs) -> Result<()> {
     if a.landscape.is_some() {
         return super::behave_landscape::run(&a);
     }
-    for (given, flag) in [(a.fms.is_some(), "--fms"), (a.out.is_some(), "--out")] {
+    for (given, flag) in
+        [(a.fms.is_some(), "--fms"), (a.out.is_some(), "--out"), (a.farsite_input.is_some(), "--farsite-input")]
+    {
         if given {
             return Err(Error::usage(flag, "applies with --landscape only (one point prints its table)"));
         }
@@ -251,11 +259,11 @@ pub fn run(a: BehaveArgs) -> Result<()> {
         )
     })?;
     let m = moisture(&a)?;
-    let wind_from = in_range("--wind-from-deg", a.wind_from_deg, 0.0, 360.0, "deg")?;
+    let wind_from = in_range("--wind-from-deg", a.wind_from_deg.unwrap_or(0.0), 0.0, 360.0, "deg")?;
     let slope = in_range("--slope-pct", a.slope_pct.unwrap_or(0.0), 0.0, 400.0, "%")?;
     let aspect = in_range("--aspect-deg", a.aspect_deg.unwrap_or(0.0), 0.0, 360.0, "deg")?;
     let (canopy, crown_stand) = stand(&a)?;
-    let method = a.crown_method.method();
+    let method = a.crown_method.unwrap_or_default().method();
     let options = SurfaceOptions { wind_limit: !a.no_wind_limit, ..SurfaceOptions::default() };
     let fb = FireBehavior::new(&fuel, m, crown_stand, method, options);
     let depth_ft = fb.depth_ft.max(0.01);
@@ -302,7 +310,15 @@ pub fn run(a: BehaveArgs) -> Result<()> {
         }
         (None, true) => "surface".to_string(),
     };
-    let report = Report { b: &b, fb: &fb, code, fire_type, waf: waf_used, moisture: m, method: a.crown_method };
+    let report = Report {
+        b: &b,
+        fb: &fb,
+        code,
+        fire_type,
+        waf: waf_used,
+        moisture: m,
+        method: a.crown_method.unwrap_or_default(),
+    };
     if a.json {
         print_json(&report)
     } else {

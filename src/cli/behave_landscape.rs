@@ -28,6 +28,12 @@ const FILES: [&str; 6] = [
 ];
 
 pub fn run(a: &BehaveArgs) -> Result<()> {
+    let mut a: BehaveArgs = a.clone();
+    let mut file_moisture = None;
+    if let Some(path) = a.farsite_input.clone() {
+        file_moisture = apply_farsite_inputs(&path, &mut a)?;
+    }
+    let a = &a;
     for (given, flag) in [
         (a.fuel_model.is_some(), "--fuel-model"),
         (a.slope_pct.is_some(), "--slope-pct"),
@@ -52,22 +58,28 @@ pub fn run(a: &BehaveArgs) -> Result<()> {
     let land = Landscape::open(spec)?;
     land.require_known_fuels(&[])?;
     let mut notices: Vec<String> = land.notices.clone();
-    let moisture = match &a.fms {
-        Some(path) => {
-            let singles = [a.m1h, a.m10h, a.m100h, a.mherb, a.mwoody];
-            if a.fuel_moisture.is_some() || singles.iter().any(Option::is_some) {
-                return Err(Error::usage(
-                    "--fms",
-                    "give the moistures one way: --fms, or --fuel-moisture (or --m1h … --mwoody)",
-                ));
+    let moisture = if let Some((t, path)) = file_moisture {
+        // the inputs file's FUEL_MOISTURES_DATA rows
+        t.require_covers(&path, land.fuel_model.iter().copied())?;
+        t.table
+    } else {
+        match &a.fms {
+            Some(path) => {
+                let singles = [a.m1h, a.m10h, a.m100h, a.mherb, a.mwoody];
+                if a.fuel_moisture.is_some() || singles.iter().any(Option::is_some) {
+                    return Err(Error::usage(
+                        "--fms",
+                        "give the moistures one way: --fms, or --fuel-moisture (or --m1h … --mwoody)",
+                    ));
+                }
+                let t = firefront::weather::fms::read_fms(path)?;
+                t.require_covers(path, land.fuel_model.iter().copied())?;
+                t.table
             }
-            let t = firefront::weather::fms::read_fms(path)?;
-            t.require_covers(path, land.fuel_model.iter().copied())?;
-            t.table
+            None => MoistureTable::uniform(super::behave::moisture(a)?),
         }
-        None => MoistureTable::uniform(super::behave::moisture(a)?),
     };
-    let wind_from = in_range("--wind-from-deg", a.wind_from_deg, 0.0, 360.0, "deg")?;
+    let wind_from = in_range("--wind-from-deg", a.wind_from_deg.unwrap_or(0.0), 0.0, 360.0, "deg")?;
     let (speed, midflame) = match (a.wind_20ft_m_s, a.wind_midflame_m_s) {
         (Some(_), Some(_)) => {
             return Err(Error::usage("--wind-20ft-m-s", "give either it or --wind-midflame-m-s, not both"))
@@ -83,11 +95,11 @@ pub fn run(a: &BehaveArgs) -> Result<()> {
         Some(w) if !(w > 0.0 && w <= 1.0) => return Err(Error::usage("--waf", format!("must be in (0, 1] (got {w})"))),
         w => w,
     };
-    let foliar = in_range("--foliar-moisture-pct", a.foliar_moisture_pct, 30.0, 300.0, "%")?;
+    let foliar = in_range("--foliar-moisture-pct", a.foliar_moisture_pct.unwrap_or(100.0), 30.0, 300.0, "%")?;
     let options = LandscapeOptions {
         waf,
         wind_is_midflame: midflame,
-        crown_method: a.crown_method.method(),
+        crown_method: a.crown_method.unwrap_or_default().method(),
         foliar_moisture_pct: foliar,
         surface: SurfaceOptions { wind_limit: !a.no_wind_limit, ..SurfaceOptions::default() },
         ..Default::default()
@@ -145,7 +157,7 @@ pub fn run(a: &BehaveArgs) -> Result<()> {
         "fuel_moisture_pct": [m.m1h_pct, m.m10h_pct, m.m100h_pct, m.herb_pct, m.woody_pct],
         "fms": a.fms.as_ref().map(|p| p.display().to_string()),
         "foliar_moisture_pct": foliar,
-        "crown_method": a.crown_method.to_possible_value().map(|v| v.get_name().to_string()),
+        "crown_method": a.crown_method.unwrap_or_default().to_possible_value().map(|v| v.get_name().to_string()),
         "wind_limit": !a.no_wind_limit,
         "burnable_cells": burnable,
         "crown_fire_cells": { "surface": counts(1), "passive": counts(2), "active": counts(3) },
@@ -167,4 +179,63 @@ pub fn run(a: &BehaveArgs) -> Result<()> {
         FILES.join(", ")
     );
     Ok(())
+}
+
+/// A FARSITE/FlamMap inputs file's wind, moistures, foliar moisture and crown method under the
+/// flags (a flag given wins, said in a notice); the file's moisture rows, if it has them.
+fn apply_farsite_inputs(
+    path: &std::path::Path,
+    a: &mut BehaveArgs,
+) -> Result<Option<(firefront::weather::FmsTable, std::path::PathBuf)>> {
+    let f = firefront::weather::farsite_inputs::read_farsite_inputs(path)?;
+    if f.weather.is_some() || f.weather_file.is_some() {
+        return Err(Error::Invalid {
+            path: path.display().to_string(),
+            problems: vec![
+                "a weather stream (RAWS rows, RAWS_FILE or WIND_FILE): `behave --landscape` takes one wind, WIND_SPEED and WIND_DIRECTION (or `spread --farsite-input` runs the stream)"
+                    .into(),
+            ],
+        });
+    }
+    let mut overridden: Vec<&str> = Vec::new();
+    if let Some((speed, from)) = f.wind {
+        if a.wind_20ft_m_s.is_some() || a.wind_midflame_m_s.is_some() || a.wind_from_deg.is_some() {
+            overridden.push("the wind flags");
+        } else {
+            a.wind_20ft_m_s = Some(speed);
+            a.wind_from_deg = Some(from);
+        }
+    }
+    if let Some(v) = f.foliar_moisture_pct {
+        if a.foliar_moisture_pct.is_some() {
+            overridden.push("--foliar-moisture-pct");
+        } else {
+            a.foliar_moisture_pct = Some(v);
+        }
+    }
+    if let Some(m) = f.crown_method.and_then(firefront::behave::crown::CrownMethod::from_name) {
+        if a.crown_method.is_some() {
+            overridden.push("--crown-method");
+        } else {
+            a.crown_method = Some(super::behave::CrownMethodArg::of(m));
+        }
+    }
+    let mut rows = None;
+    if f.moisture.is_some() || f.moisture_file.is_some() {
+        let singles = [a.m1h, a.m10h, a.m100h, a.mherb, a.mwoody];
+        if a.fms.is_some() || a.fuel_moisture.is_some() || singles.iter().any(Option::is_some) {
+            overridden.push("the moisture flags");
+        } else {
+            a.fms = f.moisture_file;
+            rows = f.moisture.map(|m| (m, path.to_path_buf()));
+        }
+    }
+    let name = path.display();
+    for n in f.notices.iter().filter(|n| !n.contains("ignored (no effect")) {
+        eprintln!("notice: {name}: {n}");
+    }
+    if !overridden.is_empty() {
+        eprintln!("notice: {name}: given on the command line, so not taken from the file: {}", overridden.join(", "));
+    }
+    Ok(rows)
 }
