@@ -396,3 +396,46 @@ fn a_farsite_command_file_names_the_run() {
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("two.txt") && stderr.contains("2 runs"), "{stderr}");
 }
+
+/// FARSITE's burn periods: the fire spreads in its windows and holds between them.
+#[test]
+fn burn_periods_hold_the_fire_between_windows() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let input = d.join("bp.input");
+    std::fs::write(
+        &input,
+        "FARSITE_START_TIME: 06 01 1200\nFARSITE_END_TIME: 06 02 1300\nFARSITE_TIMESTEP: 60\nFARSITE_VISIBLESTEP: 60\n\
+         FARSITE_BURN_PERIODS: 2\n06 01 1200 1400\n06 02 1200 1300\nFUEL_MOISTURES_DATA: 1\n0 6 7 8 60 90\n\
+         WIND_SPEED: 10\nWIND_DIRECTION: 225\n",
+    )
+    .unwrap();
+    let out = d.join("out");
+    let (code, _, stderr) = firefront(&[
+        "spread",
+        "--landscape",
+        "demo",
+        "--farsite-input",
+        input.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let csv = std::fs::read_to_string(out.join("perimeters.csv")).unwrap();
+    let area = |t: &str| {
+        let p: Vec<(f64, f64)> = csv
+            .lines()
+            .filter(|l| l.split(',').next() == Some(t))
+            .map(|l| {
+                let f: Vec<&str> = l.split(',').collect();
+                (f[6].parse().unwrap(), f[7].parse().unwrap())
+            })
+            .collect();
+        let n = p.len();
+        0.5 * (0..n).map(|i| p[i].0 * p[(i + 1) % n].1 - p[(i + 1) % n].0 * p[i].1).sum::<f64>().abs()
+    };
+    assert!(area("60.0") < area("120.0"), "spreads in the first window");
+    assert_eq!(area("120.0"), area("1440.0"), "holds overnight");
+    assert!(area("1500.0") > area("1440.0"), "spreads in the second");
+    assert_eq!(area("1500.0"), area("1560.0"), "holds after it, to one step past the end");
+}

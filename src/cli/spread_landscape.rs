@@ -6,6 +6,7 @@ use firefront::behave::crown::CrownMethod;
 use firefront::behave::surface::FuelMoisture;
 use firefront::fire::arrival::ArrivalGrid;
 use firefront::fire::behaviour_rasters::behaviour_rasters;
+use firefront::fire::burn_periods::{BurnPeriods, WithinBurnPeriods};
 use firefront::fire::fronts::{Fronts, FrontsParams, Islands};
 use firefront::fire::landscape_model::{next_weather_change_min, LandscapeFire, LandscapeOptions};
 use firefront::fire::simulate::{simulate_fronts, FrontsSchedule};
@@ -106,6 +107,9 @@ pub struct LandscapeArgs {
     /// The moistures of an inputs file's `FUEL_MOISTURES_DATA` rows, and the file.
     #[arg(skip)]
     pub inline_moisture: Option<(firefront::weather::FmsTable, PathBuf)>,
+    /// An inputs file's `FARSITE_BURN_PERIODS`: the windows the fire spreads in, min.
+    #[arg(skip)]
+    pub burn_periods_min: Option<Vec<(f64, f64)>>,
 }
 
 impl LandscapeArgs {
@@ -238,6 +242,7 @@ pub fn apply_farsite_inputs(path: &std::path::Path, a: &mut LandscapeArgs, c: &m
     if a.start.is_none() {
         a.start = f.start_clock;
     }
+    a.burn_periods_min = f.burn_periods_min;
     let file_moisture = f.moisture.is_some() || f.moisture_file.is_some();
     let moisture_flags = a.fuel_moisture.is_some() || a.fms.is_some() || a.m1h.is_some() || a.mherb.is_some();
     if file_moisture && moisture_flags {
@@ -629,8 +634,26 @@ pub fn run(
     let mut arrival = ArrivalGrid::new(g);
     let fronts = Fronts::from_rings(&rings, 0.0);
     arrival.record(&fronts);
-    let breaks = |t: f64| next_weather_change_min(&weather, gridded.as_ref(), t);
-    let run = simulate_fronts(fronts, &mut model, &params, &schedule, breaks, |after| arrival.record(after));
+    let burn = a.burn_periods_min.clone().map(BurnPeriods::new);
+    let breaks = |t: f64| {
+        let w = next_weather_change_min(&weather, gridded.as_ref(), t);
+        match (w, burn.as_ref().and_then(|b| b.next_edge_after(t))) {
+            (Some(x), Some(y)) => Some(x.min(y)),
+            (x, y) => x.or(y),
+        }
+    };
+    let run = match &burn {
+        // FARSITE's burn periods: the fire holds outside them
+        Some(periods) => simulate_fronts(
+            fronts,
+            &mut WithinBurnPeriods { model: &mut model, periods },
+            &params,
+            &schedule,
+            breaks,
+            |after| arrival.record(after),
+        ),
+        None => simulate_fronts(fronts, &mut model, &params, &schedule, breaks, |after| arrival.record(after)),
+    };
     if let Some(v) = run.outgrown {
         return Err(super::spread::outgrown_error(v, run.fronts.t_min, limit));
     }

@@ -309,7 +309,7 @@ impl FieldWind {
 }
 
 /// A fire that does not spread (non-burnable ground, outside the landscape).
-const STILL: GroundEllipse = GroundEllipse {
+pub(crate) const STILL: GroundEllipse = GroundEllipse {
     ellipse: EllipseParams { a: 0.0, b: 0.0, c: 0.0 },
     heading: (0.0, 1.0),
     plane: SlopePlane::FLAT,

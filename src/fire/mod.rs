@@ -4,6 +4,7 @@
 
 pub mod arrival;
 pub mod behaviour_rasters;
+pub mod burn_periods;
 pub mod ellipse;
 pub mod front;
 pub mod fronts;

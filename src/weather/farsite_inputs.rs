@@ -6,11 +6,11 @@
 //! Read: the start and end times (the run's length and clock), the time step, the visible step
 //! (snapshots), the distance and perimeter resolutions, fuel moistures (rows or a `.fms`), the
 //! weather (`RAWS` rows or a `.wxs`, a `.wnd`, or FlamMap's constant `WIND_SPEED` and
-//! `WIND_DIRECTION`), the foliar moisture, the crown fire method, and the ignition and barrier
-//! shapefiles. Keywords for what firefront does not model and that do not change a fire's
+//! `WIND_DIRECTION`), the foliar moisture, the crown fire method, the burn periods, and the
+//! ignition and barrier shapefiles. Keywords for what firefront does not model and that do not change a fire's
 //! spread (spotting's settings with no spotting, outputs to write, processors, memory) are
 //! listed in one notice; those that would change it and cannot be honoured (custom fuels, rate
-//! adjustments, embedded `.wnd` rows, burn periods, gridded winds to generate) are errors that
+//! adjustments, embedded `.wnd` rows, gridded winds to generate) are errors that
 //! say what to give instead. A keyword neither program knows is an error naming its line.
 
 use super::farsite::parse_wxs;
@@ -54,6 +54,9 @@ pub struct FarsiteInputs {
     pub ignition_file: Option<PathBuf>,
     /// `FARSITE_BARRIER_FILE`.
     pub barrier_file: Option<PathBuf>,
+    /// `FARSITE_BURN_PERIODS`: the windows `[start, end)` in which the fire spreads, min since
+    /// the start.
+    pub burn_periods_min: Option<Vec<(f64, f64)>>,
     /// What was read but not used, for the user.
     pub notices: Vec<String>,
 }
@@ -135,7 +138,6 @@ fn refused(key: &str) -> Option<&'static str> {
         }
         "ROS_ADJUST_FILE" => "rate-of-spread adjustment factors are not supported",
         "WIND_DATA" => "embedded .wnd rows are not read: give the winds as RAWS rows, or WIND_FILE / RAWS_FILE",
-        "FARSITE_BURN_PERIODS" => "burn periods are not supported (the fire spreads the whole time)",
         "GRIDDED_WINDS_GENERATE" => "winds are not generated on grids here: give WindNinja's grids with --wind-grids",
         "GRIDDED_WIND_SPEED_FILE" | "GRIDDED_WINDS_DIRECTION_FILE" => "give gridded winds with --wind-grids",
         "FARSITE_ATM_FILE" => "an .atm file of gridded weather is not read: give gridded winds with --wind-grids",
@@ -167,6 +169,7 @@ fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
     let mut raws_lines: Vec<usize> = Vec::new();
     let mut wind_speed: Option<f64> = None;
     let mut wind_dir: Option<f64> = None;
+    let mut burn_lines: Vec<usize> = Vec::new();
     let mut k = 0;
     let file = |v: &str| -> PathBuf {
         let p = PathBuf::from(v.trim_matches('"'));
@@ -275,6 +278,7 @@ fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
                 Ok(v) => problems.at(line, format!("WIND_DIRECTION: {v} is outside [0, 360]")),
                 Err(m) => problems.at(line, m),
             },
+            "FARSITE_BURN_PERIODS" => burn_lines.extend(rows("FARSITE_BURN_PERIODS", problems)),
             "FARSITE_IGNITION_FILE" => out.ignition_file = Some(file(value)),
             "FARSITE_BARRIER_FILE" => out.barrier_file = Some(file(value)),
             "FARSITE_ACCELERATION_ON" => {
@@ -300,7 +304,7 @@ fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
             }
             _ => {
                 if let Some(why) = refused(&key) {
-                    if matches!(key.as_str(), "CUSTOM_FUELS_DATA" | "WIND_DATA" | "FARSITE_BURN_PERIODS") {
+                    if matches!(key.as_str(), "CUSTOM_FUELS_DATA" | "WIND_DATA") {
                         let _ = rows(&key, problems);
                     }
                     problems.at(line, format!("{key}: {why}"));
@@ -314,6 +318,21 @@ fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
     }
     if !ignored.is_empty() {
         out.notices.push(format!("ignored (no effect on the spread here): {}", ignored.join(", ")));
+    }
+    let stream_has_weather = !raws_lines.is_empty()
+        || out
+            .weather_file
+            .as_deref()
+            .is_some_and(|p| !p.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("wnd")))
+        || ignored.iter().any(|k| k == "WEATHER_FILE" || k == "WEATHER_DATA");
+    if stream_has_weather {
+        out.notices.push(
+            "FARSITE conditions the dead-fuel moistures during its run from this weather's temperature, humidity, \
+             cloud cover and the sun; firefront keeps the moistures as given (out of scope). On FARSITE's own flatland \
+             examples that alone makes the 7-h fires 30 % larger here; to follow a drying or wetting day, give \
+             moistures per period in a --weather CSV (docs/farsite-comparison.md)"
+                .into(),
+        );
     }
     let masked = |keep: &[usize]| -> String {
         let mut s = String::new();
@@ -368,6 +387,41 @@ fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
     }
     if let (Some(s), Some(y)) = (start, year) {
         out.start_clock = Some(clock::format_iso8601(&clock_of(s, y)));
+    }
+    if !burn_lines.is_empty() {
+        let all: Vec<&str> = text.lines().collect();
+        match start {
+            None => problems.push("FARSITE_BURN_PERIODS needs FARSITE_START_TIME (the windows are dates and times)"),
+            Some(s) => {
+                let y = year.unwrap_or(2001);
+                let t0 = clock_of(s, y);
+                let mut windows = Vec::new();
+                for &line in &burn_lines {
+                    let f: Vec<&str> = all.get(line - 1).map_or(Vec::new(), |l| l.split_whitespace().collect());
+                    let window = || -> std::result::Result<(f64, f64), String> {
+                        if f.len() != 4 {
+                            return Err(format!(
+                                "expected `MM DD HHMM HHMM` (a day's start and end), found {} fields",
+                                f.len()
+                            ));
+                        }
+                        let (mo, d, h0, m0) = month_day_hhmm(&f[..3].join(" "))?;
+                        let (h1, m1) = super::farsite::hhmm(f[3], "end HHMM")?;
+                        let a = clock_of((line, mo, d, h0, m0), y).minutes_since(&t0);
+                        let b = clock_of((line, mo, d, h1, m1), y).minutes_since(&t0);
+                        if b <= a {
+                            return Err("the end is not after the start".into());
+                        }
+                        Ok((a, b))
+                    };
+                    match window() {
+                        Ok(w) => windows.push(w),
+                        Err(m) => problems.at(line, format!("FARSITE_BURN_PERIODS: {m}")),
+                    }
+                }
+                out.burn_periods_min = Some(windows);
+            }
+        }
     }
     if !raws_lines.is_empty() {
         let start = out.start_clock.as_deref().and_then(|s| clock::parse_iso8601(s).ok());
@@ -515,6 +569,7 @@ NUMBER_PROCESSORS: 1
         assert!((w.periods[1].wind_20ft_m_per_s - 14.0 * 0.44704).abs() < 1e-9);
         assert_eq!(w.periods[2].wind_from_deg, 225.0);
         assert!(f.notices.iter().any(|n| n.contains("SPOTTING_SEED") && n.contains("NUMBER_PROCESSORS")));
+        assert!(f.notices.iter().any(|n| n.contains("conditions the dead-fuel moistures")), "{:?}", f.notices);
         // no spotting asked, no acceleration asked: no notice of them
         assert!(!f.notices.iter().any(|n| n.contains("spotting is out of scope") || n.contains("acceleration")));
     }
@@ -533,6 +588,7 @@ NUMBER_PROCESSORS: 1
         assert_eq!(f.barrier_file, Some(PathBuf::from("/runs/roads.shp")));
         assert!(f.notices.iter().any(|n| n.contains("spotting is out of scope")));
         assert!(f.notices.iter().any(|n| n.contains("acceleration is out of scope")));
+        assert!(!f.notices.iter().any(|n| n.contains("conditions the dead-fuel moistures")), "one wind, no stream");
         assert_eq!(f.start_clock, None);
     }
 
@@ -555,9 +611,28 @@ NUMBER_PROCESSORS: 1
     }
 
     #[test]
+    fn burn_periods_become_windows_from_the_start() {
+        let f = parsed(
+            "FARSITE_START_TIME: 05 03 1200\nFARSITE_END_TIME: 05 04 2000\nFARSITE_TIMESTEP: 60\n\
+             FARSITE_BURN_PERIODS: 2\n05 03 1200 1959\n05 04 1300 1959\nRAWS_UNITS: English\nRAWS: 1\n\
+             2013 5 3 1200 77 26 0.00 4 220 25\n",
+        )
+        .unwrap();
+        assert_eq!(f.burn_periods_min, Some(vec![(0.0, 479.0), (1500.0, 1919.0)]));
+        assert_eq!(f.minutes, Some(1920.0 + 60.0));
+        let problems =
+            parsed("FARSITE_START_TIME: 05 03 1200\nFARSITE_BURN_PERIODS: 1\n05 03 1800 1200\n").unwrap_err();
+        assert!(
+            problems.iter().any(|p| p.starts_with("line 3: FARSITE_BURN_PERIODS: the end is not after")),
+            "{problems:?}"
+        );
+    }
+
+    #[test]
     fn what_cannot_be_honoured_is_refused_with_its_line() {
-        let cases: [(&str, &str); 8] = [
+        let cases: [(&str, &str); 9] = [
             ("CUSTOM_FUELS_FILE: my.fmd\n", "line 1: CUSTOM_FUELS_FILE: custom fuel models"),
+            ("FARSITE_BURN_PERIODS: 1\n05 03 1200 1959\n", "FARSITE_BURN_PERIODS needs FARSITE_START_TIME"),
             ("WIND_DATA: 1\n6 1 0800 10 270 0\nFARSITE_TIMESTEP: 60\n", "line 1: WIND_DATA: embedded .wnd rows"),
             ("FARSITE_TIMESTEPS: 60\n", "line 1: unknown keyword `FARSITE_TIMESTEPS`"),
             ("FARSITE_START_TIME: 06 01 0800\nFARSITE_END_TIME: 06 01 0700\n", "line 2: FARSITE_END_TIME is not after"),

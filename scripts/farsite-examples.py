@@ -1,0 +1,131 @@
+#!/usr/bin/env python3
+"""firefront on FARSITE's own example runs (github.com/firelab/farsite, examples/flatland).
+
+    scripts/farsite-examples.py TestFARSITE --farsite-repo CHECKOUT --work WORK [--firefront BIN]
+
+Copies CHECKOUT/examples into WORK/farsite/examples (the command files name their inputs under
+`$scriptRoot/farsite/examples/...`; `$scriptRoot` becomes WORK), then for every flatland case
+driven by a RAWS stream (the `.atm` cases need gridded winds FARSITE makes itself, and are left
+out):
+
+1. runs `firefront spread --farsite-command` on the case's own command file and compares its
+   perimeters, hour by hour, with the ones FARSITE shipped in the repository (Sørensen, area
+   ratio firefront / FARSITE);
+2. runs TestFARSITE (built here) on the same inputs at output type 4, which also writes FARSITE's
+   hourly 1-h and 10-h dead-fuel moisture maps, checks that its perimeters are the shipped ones,
+   and runs firefront again with those conditioned moistures given hour by hour in a `--weather`
+   CSV. The difference between the two firefront runs is FARSITE's dead-fuel moisture
+   conditioning, which firefront leaves out (docs/weather.md, "Out of scope").
+
+Prints a table per case and writes WORK/results.json. Needs pyshp and shapely (the comparison's
+venv), as scripts/farsite-compare.py.
+"""
+import argparse
+import importlib.util
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+spec = importlib.util.spec_from_file_location("farsite_compare", HERE / "farsite-compare.py")
+fc = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(fc)
+
+
+def grid_mean_pct(path):
+    """Mean of an ESRI ASCII grid's cells (fractions), in percent."""
+    lines = Path(path).read_text().split("\n")
+    v = [float(x) for line in lines[6:] for x in line.split() if float(x) != -9999.0]
+    return 100.0 * sum(v) / len(v)
+
+
+def score(farsite, firefront):
+    """[(t_min, Sørensen, area ratio firefront / FARSITE)] at FARSITE's perimeter times."""
+    out = []
+    for t in sorted(farsite):
+        if t <= 0:
+            continue
+        k = min(firefront, key=lambda x: abs(x - t))
+        if abs(k - t) <= 1.0:
+            r = fc.compare(farsite[t], firefront[k])
+            out.append((t, r["sorensen"], r["area_ratio"]))
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("farsite", help="path to FARSITE's TestFARSITE binary")
+    ap.add_argument("--farsite-repo", required=True, help="a checkout of github.com/firelab/farsite (with its .lcp files)")
+    ap.add_argument("--work", required=True)
+    ap.add_argument("--firefront", default=None, help="firefront binary (default: $CARGO_TARGET_DIR or target /release/firefront)")
+    a = ap.parse_args()
+    root = HERE.parent
+    ff = a.firefront or str(Path(os.environ.get("CARGO_TARGET_DIR", root / "target")) / "release" / "firefront")
+    work = Path(a.work).resolve()
+    ex = work / "farsite" / "examples"
+    if not ex.exists():
+        shutil.copytree(Path(a.farsite_repo) / "examples", ex)
+        for p in list(ex.rglob("*.txt")) + list(ex.rglob("*.input")):
+            p.write_text(p.read_text().replace("$scriptRoot", str(work)))
+    runs = work / "runs"
+    runs.mkdir(exist_ok=True)
+    cases = sorted(p for p in (ex / "flatland" / "caseRunFiles").rglob("run_*.txt") if "atm" not in p.name)
+    results = {}
+    for cmd in cases:
+        name = cmd.stem.removeprefix("run_flatland_")
+        lcp, inp, ign, bar, outbase, _ = cmd.read_text().split()
+        shipped = fc.farsite_perimeters(Path(outbase))
+        out = runs / f"ff-{name}"
+        p = subprocess.run([ff, "spread", "--farsite-command", str(cmd), "--out", str(out)], capture_output=True, text=True)
+        if p.returncode != 0:
+            sys.exit(f"firefront failed on {cmd}: {p.stderr[-2000:]}")
+        as_given = score(shipped, fc.firefront_perimeters(out, holes=False))
+        # FARSITE here, output type 4: its hourly conditioned moistures beside its perimeters
+        fbase = runs / f"fs-{name}"
+        mcmd = runs / f"cmd-{name}.txt"
+        mcmd.write_text(f"{lcp} {inp} {ign} {bar} {fbase} 4\n")
+        subprocess.run([a.farsite, str(mcmd)], capture_output=True, stdin=subprocess.DEVNULL)
+        rebuilt = score(shipped, fc.farsite_perimeters(fbase))
+        maps = sorted(runs.glob(f"fs-{name}_*_FM1.asc"))
+        fm1 = [grid_mean_pct(f) for f in maps]
+        fm10 = [grid_mean_pct(str(f).replace("_FM1.asc", "_FM10.asc")) for f in maps]
+        text = Path(inp).read_text()
+        raws_file = re.search(r"^RAWS_FILE:\s*(\S+)", text, re.M).group(1)
+        rows = [line.split() for line in Path(raws_file).read_text().split("\n") if len(line.split()) == 10]
+        m100, herb, woody = re.search(
+            r"FUEL_MOISTURES_DATA:\s*\d+\s*\n\s*0\s+\S+\s+\S+\s+(\S+)\s+(\S+)\s+(\S+)", text).groups()
+        csv = ["t_min,wind_20ft_m_per_s,wind_from_deg,m1h_pct,m10h_pct,m100h_pct,herb_pct,woody_pct"]
+        for k in range(len(fm1) - 1):
+            r = rows[min(k, len(rows) - 1)]
+            csv.append(f"{60 * k},{float(r[7]) * 0.44704:.6f},{r[8]},{(fm1[k] + fm1[k + 1]) / 2:.3f},"
+                       f"{(fm10[k] + fm10[k + 1]) / 2:.3f},{m100},{herb},{woody}")
+        wx = runs / f"conditioned-{name}.csv"
+        wx.write_text("\n".join(csv) + "\n")
+        t_end = json.loads((out / "summary.json").read_text())["t_min"]
+        crown = re.search(r"^CROWN_FIRE_METHOD:\s*(\S+)", text, re.M)
+        outc = runs / f"ffc-{name}"
+        p = subprocess.run([ff, "spread", "--landscape", lcp, "--weather", str(wx), "--ignition", ign, "--minutes", str(t_end),
+                            "--crown-method", "finney" if crown and crown.group(1).lower() == "finney" else "scott-reinhardt",
+                            "--out", str(outc)], capture_output=True, text=True)
+        if p.returncode != 0:
+            sys.exit(f"firefront failed on {wx}: {p.stderr[-2000:]}")
+        conditioned = score(shipped, fc.firefront_perimeters(outc, holes=False))
+        results[name] = dict(as_given=as_given, farsite_here_vs_shipped=rebuilt, with_farsites_moistures=conditioned,
+                             farsite_m1h_pct_hourly=fm1, farsite_m10h_pct_hourly=fm10)
+        s = lambda v: " / ".join(f"{x:.3f}" for _, x, _ in v)
+        ar = lambda v: " / ".join(f"{x:.2f}" for _, _, x in v)
+        print(f"{name} (hours {', '.join(str(int(t / 60)) for t, _, _ in as_given)})\n"
+              f"  as given: S {s(as_given)}; area {ar(as_given)}\n"
+              f"  FARSITE built here against the shipped run: S {s(rebuilt)}\n"
+              f"  with FARSITE's conditioned moistures: S {s(conditioned)}; area {ar(conditioned)}\n"
+              f"  FARSITE's 1-h moisture on the hour: {' '.join(f'{v:.1f}' for v in fm1)} %")
+    (work / "results.json").write_text(json.dumps(results, indent=1))
+    print(f"wrote {work / 'results.json'}")
+
+
+if __name__ == "__main__":
+    main()
