@@ -5,8 +5,7 @@
 
 Copies CHECKOUT/examples into WORK/farsite/examples (the command files name their inputs under
 `$scriptRoot/farsite/examples/...`; `$scriptRoot` becomes WORK), then for every flatland case
-driven by a RAWS stream (the `.atm` cases need gridded winds FARSITE makes itself, and are left
-out):
+that FARSITE shipped perimeters for (RAWS streams, and `.atm` wind grids beside them):
 
 1. runs `firefront spread --farsite-command` on the case's own command file and compares its
    perimeters, hour by hour, with the ones FARSITE shipped in the repository (Sørensen, area
@@ -69,11 +68,14 @@ def main():
     ex = work / "farsite" / "examples"
     if not ex.exists():
         shutil.copytree(Path(a.farsite_repo) / "examples", ex)
-        for p in list(ex.rglob("*.txt")) + list(ex.rglob("*.input")):
+        for p in list(ex.rglob("*.txt")) + list(ex.rglob("*.input")) + list(ex.rglob("*.atm")):
             p.write_text(p.read_text().replace("$scriptRoot", str(work)))
     runs = work / "runs"
     runs.mkdir(exist_ok=True)
-    cases = sorted(p for p in (ex / "flatland" / "caseRunFiles").rglob("run_*.txt") if "atm" not in p.name)
+    # every case FARSITE shipped perimeters for (the .atm-only ones have none: FARSITE needs a
+    # weather stream beside the wind grids)
+    cases = sorted(p for p in (ex / "flatland" / "caseRunFiles").rglob("run_*.txt")
+                   if Path(p.read_text().split()[4] + "_Perimeters.shp").exists())
     results = {}
     for cmd in cases:
         name = cmd.stem.removeprefix("run_flatland_")
@@ -105,12 +107,11 @@ def main():
                        f"{(fm10[k] + fm10[k + 1]) / 2:.3f},{m100},{herb},{woody}")
         wx = runs / f"conditioned-{name}.csv"
         wx.write_text("\n".join(csv) + "\n")
-        t_end = json.loads((out / "summary.json").read_text())["t_min"]
-        crown = re.search(r"^CROWN_FIRE_METHOD:\s*(\S+)", text, re.M)
+        # the same command file, the stream (with its moistures per hour) given beside it; an
+        # .atm's wind grids still give the winds
         outc = runs / f"ffc-{name}"
-        p = subprocess.run([ff, "spread", "--landscape", lcp, "--weather", str(wx), "--ignition", ign, "--minutes", str(t_end),
-                            "--crown-method", "finney" if crown and crown.group(1).lower() == "finney" else "scott-reinhardt",
-                            "--out", str(outc)], capture_output=True, text=True)
+        p = subprocess.run([ff, "spread", "--farsite-command", str(cmd), "--weather", str(wx), "--out", str(outc)],
+                           capture_output=True, text=True)
         if p.returncode != 0:
             sys.exit(f"firefront failed on {wx}: {p.stderr[-2000:]}")
         conditioned = score(shipped, fc.firefront_perimeters(outc, holes=False))

@@ -243,6 +243,13 @@ pub fn apply_farsite_inputs(path: &std::path::Path, a: &mut LandscapeArgs, c: &m
         a.start = f.start_clock;
     }
     a.burn_periods_min = f.burn_periods_min;
+    if let Some(atm) = f.atm_file {
+        if a.wind_grids.is_some() {
+            overridden.push("--wind-grids");
+        } else {
+            a.wind_grids = Some(atm);
+        }
+    }
     let file_moisture = f.moisture.is_some() || f.moisture_file.is_some();
     let moisture_flags = a.fuel_moisture.is_some() || a.fms.is_some() || a.m1h.is_some() || a.mherb.is_some();
     if file_moisture && moisture_flags {

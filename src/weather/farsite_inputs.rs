@@ -6,11 +6,11 @@
 //! Read: the start and end times (the run's length and clock), the time step, the visible step
 //! (snapshots), the distance and perimeter resolutions, fuel moistures (rows or a `.fms`), the
 //! weather (`RAWS` rows or a `.wxs`, a `.wnd`, or FlamMap's constant `WIND_SPEED` and
-//! `WIND_DIRECTION`), the foliar moisture, the crown fire method, the burn periods, and the
-//! ignition and barrier shapefiles. Keywords for what firefront does not model and that do not change a fire's
+//! `WIND_DIRECTION`; gridded winds by hour from an `.atm`), the foliar moisture, the crown fire
+//! method, the burn periods, and the ignition and barrier shapefiles. Keywords for what firefront does not model and that do not change a fire's
 //! spread (spotting's settings with no spotting, outputs to write, processors, memory) are
 //! listed in one notice; those that would change it and cannot be honoured (custom fuels, rate
-//! adjustments, embedded `.wnd` rows, gridded winds to generate) are errors that
+//! adjustments, embedded `.wnd` rows, gridded winds to generate with WindNinja) are errors that
 //! say what to give instead. A keyword neither program knows is an error naming its line.
 
 use super::farsite::parse_wxs;
@@ -54,6 +54,8 @@ pub struct FarsiteInputs {
     pub ignition_file: Option<PathBuf>,
     /// `FARSITE_BARRIER_FILE`.
     pub barrier_file: Option<PathBuf>,
+    /// `FARSITE_ATM_FILE`: FARSITE's list of wind grids by hour (as `--wind-grids`).
+    pub atm_file: Option<PathBuf>,
     /// `FARSITE_BURN_PERIODS`: the windows `[start, end)` in which the fire spreads, min since
     /// the start.
     pub burn_periods_min: Option<Vec<(f64, f64)>>,
@@ -140,7 +142,6 @@ fn refused(key: &str) -> Option<&'static str> {
         "WIND_DATA" => "embedded .wnd rows are not read: give the winds as RAWS rows, or WIND_FILE / RAWS_FILE",
         "GRIDDED_WINDS_GENERATE" => "winds are not generated on grids here: give WindNinja's grids with --wind-grids",
         "GRIDDED_WIND_SPEED_FILE" | "GRIDDED_WINDS_DIRECTION_FILE" => "give gridded winds with --wind-grids",
-        "FARSITE_ATM_FILE" => "an .atm file of gridded weather is not read: give gridded winds with --wind-grids",
         _ => return None,
     })
 }
@@ -279,6 +280,7 @@ fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
                 Err(m) => problems.at(line, m),
             },
             "FARSITE_BURN_PERIODS" => burn_lines.extend(rows("FARSITE_BURN_PERIODS", problems)),
+            "FARSITE_ATM_FILE" => out.atm_file = Some(file(value)),
             "FARSITE_IGNITION_FILE" => out.ignition_file = Some(file(value)),
             "FARSITE_BARRIER_FILE" => out.barrier_file = Some(file(value)),
             "FARSITE_ACCELERATION_ON" => {
