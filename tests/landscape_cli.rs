@@ -439,3 +439,30 @@ fn burn_periods_hold_the_fire_between_windows() {
     assert!(area("1500.0") > area("1440.0"), "spreads in the second");
     assert_eq!(area("1500.0"), area("1560.0"), "holds after it, to one step past the end");
 }
+
+/// `firefront check` on a FARSITE inputs file: a summary and its notices, or exit 2 naming the
+/// line or the file it names that is not there.
+#[test]
+fn check_reads_a_farsite_inputs_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let good = d.join("run.input");
+    std::fs::write(
+        &good,
+        "FARSITE_START_TIME: 06 01 1200\nFARSITE_END_TIME: 06 01 1500\nFARSITE_TIMESTEP: 60\n\
+         FUEL_MOISTURES_DATA: 1\n0 6 7 8 60 90\nRAWS_UNITS: English\nRAWS: 1\n2020 6 1 1200 80 13 0.00 8 250 100\n",
+    )
+    .unwrap();
+    let (code, stdout, stderr) = firefront(&["check", good.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        stdout.contains("run: 240 min from 2020-06-01T12:00") && stdout.contains("1 period(s) of RAWS rows"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("conditions the dead-fuel moistures"), "{stdout}");
+    let missing = d.join("missing.input");
+    std::fs::write(&missing, "FARSITE_TIMESTEP: 60\nFUEL_MOISTURE_FILE: nowhere.fms\n").unwrap();
+    let (code, _, stderr) = firefront(&["check", missing.to_str().unwrap()]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("missing.input") && stderr.contains("nowhere.fms: no such file"), "{stderr}");
+}

@@ -7,11 +7,14 @@ use std::path::PathBuf;
 #[derive(Debug, Args)]
 pub struct CheckArgs {
     /// Scenario file (TOML), or a landscape: FARSITE `.lcp`, GeoTIFF `.tif`/`.tiff`, a directory
-    /// of LANDFIRE layer GeoTIFFs, or `demo`.
+    /// of LANDFIRE layer GeoTIFFs, or `demo`; or a FARSITE/FlamMap inputs file (`.input`).
     pub file: PathBuf,
 }
 
 pub fn run(a: CheckArgs) -> Result<()> {
+    if a.file.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("input")) {
+        return check_farsite_inputs(&a.file);
+    }
     if Landscape::is_landscape_path(&a.file) {
         let l = Landscape::open(&a.file.to_string_lossy())?;
         l.require_known_fuels(&[])?;
@@ -38,5 +41,58 @@ pub fn run(a: CheckArgs) -> Result<()> {
     // Rasters named by the file must also be readable.
     s.true_inputs(s.seed)?;
     println!("{}: ok (scenario `{}`)", a.file.display(), s.name);
+    Ok(())
+}
+
+/// A FARSITE/FlamMap inputs file: what `spread --farsite-input` would take from it, its notices,
+/// and whether the files it names are there.
+fn check_farsite_inputs(path: &std::path::Path) -> Result<()> {
+    let f = firefront::weather::farsite_inputs::read_farsite_inputs(path)?;
+    let named = [&f.moisture_file, &f.weather_file, &f.atm_file, &f.ignition_file, &f.barrier_file];
+    let missing: Vec<String> = named
+        .iter()
+        .filter_map(|p| p.as_ref())
+        .filter(|p| !p.exists())
+        .map(|p| format!("{}: no such file", p.display()))
+        .collect();
+    if !missing.is_empty() {
+        return Err(firefront::Error::Invalid { path: path.display().to_string(), problems: missing });
+    }
+    let opt = |v: Option<f64>, unit: &str| v.map_or("-".to_string(), |v| format!("{v} {unit}"));
+    println!("{}: ok (FARSITE/FlamMap inputs file)", path.display());
+    println!("  run: {} from {}", opt(f.minutes, "min"), f.start_clock.as_deref().unwrap_or("(no clock)"));
+    println!(
+        "  time step {}, visible step {}, distance resolution {}, perimeter resolution {}",
+        opt(f.timestep_min, "min"),
+        opt(f.visible_step_min, "min"),
+        opt(f.distance_res_m, "m"),
+        opt(f.perimeter_res_m, "m")
+    );
+    let moisture = match (&f.moisture, &f.moisture_file) {
+        (Some(t), _) => match (t.table.by_model.len(), t.default_given) {
+            (0, _) => "one set for every fuel model (a model-0 row)".to_string(),
+            (n, true) => format!("{n} fuel model row(s), and a model-0 row for the rest"),
+            (n, false) => format!("{n} fuel model row(s), no model-0 row"),
+        },
+        (None, Some(p)) => p.display().to_string(),
+        _ => "-".into(),
+    };
+    println!("  moistures: {moisture}");
+    let weather = match (&f.weather, &f.weather_file, f.wind) {
+        (Some(w), _, _) => format!("{} period(s) of RAWS rows", w.periods.len()),
+        (None, Some(p), _) => p.display().to_string(),
+        (None, None, Some((s, d))) => format!("{s:.2} m/s (20 ft) from {d}°"),
+        _ => "-".into(),
+    };
+    println!(
+        "  weather: {weather}{}",
+        f.atm_file.as_ref().map_or(String::new(), |p| format!("; wind grids {}", p.display()))
+    );
+    if let Some(b) = &f.burn_periods_min {
+        println!("  burn periods: {} window(s)", b.len());
+    }
+    for n in &f.notices {
+        println!("  notice: {n}");
+    }
     Ok(())
 }
