@@ -197,6 +197,14 @@ fn apply_farsite_inputs(
             ],
         });
     }
+    if !f.custom_fuels.is_empty() {
+        return Err(Error::Invalid {
+            path: path.display().to_string(),
+            problems: vec![
+                "custom fuel models: `behave --landscape` takes the standard ones only (`spread --farsite-input` takes these)".into(),
+            ],
+        });
+    }
     let mut overridden: Vec<&str> = Vec::new();
     if let Some((speed, from)) = f.wind {
         if a.wind_20ft_m_s.is_some() || a.wind_midflame_m_s.is_some() || a.wind_from_deg.is_some() {

@@ -88,6 +88,10 @@ fn check_farsite_inputs(path: &std::path::Path) -> Result<()> {
         "  weather: {weather}{}",
         f.atm_file.as_ref().map_or(String::new(), |p| format!("; wind grids {}", p.display()))
     );
+    if !f.custom_fuels.is_empty() {
+        let codes: Vec<String> = f.custom_fuels.iter().map(|m| format!("{} {}", m.number, m.code)).collect();
+        println!("  custom fuel models: {}", codes.join(", "));
+    }
     if let Some(b) = &f.burn_periods_min {
         println!("  burn periods: {} window(s)", b.len());
     }

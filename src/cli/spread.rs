@@ -124,16 +124,20 @@ pub fn run(mut a: SpreadArgs) -> Result<()> {
             wind_toward: a.wind_toward_deg.is_some(),
             scenario: a.scenario.is_some() && scenario.is_none(),
         };
-        if let Some(path) = a.land.farsite_input.clone() {
-            super::spread_landscape::apply_farsite_inputs(&path, &mut land, &mut common)?;
-        }
-        let custom = match &scenario {
-            Some(s) => {
-                super::spread_landscape::apply_scenario(s, &mut land, &mut common)?;
-                s.fuel_models.clone()
-            }
+        let mut custom = match a.land.farsite_input.clone() {
+            Some(path) => super::spread_landscape::apply_farsite_inputs(&path, &mut land, &mut common)?,
             None => Vec::new(),
         };
+        if let Some(s) = &scenario {
+            super::spread_landscape::apply_scenario(s, &mut land, &mut common)?;
+            if !custom.is_empty() && !s.fuel_models.is_empty() {
+                return Err(firefront::Error::usage(
+                    "--farsite-input",
+                    "custom fuel models come from the inputs file and from --scenario: give them in one",
+                ));
+            }
+            custom.extend(s.fuel_models.iter().cloned());
+        }
         return super::spread_landscape::run(&land, &common, &paper, &custom);
     }
     let mut s = super::load_scenario(a.scenario.as_deref())?;

@@ -199,7 +199,11 @@ pub fn apply_scenario(
 
 /// A FARSITE/FlamMap inputs file's values under the flags: a flag given wins (said in a
 /// notice). Its notices are printed here.
-pub fn apply_farsite_inputs(path: &std::path::Path, a: &mut LandscapeArgs, c: &mut CommonFlags) -> Result<()> {
+pub fn apply_farsite_inputs(
+    path: &std::path::Path,
+    a: &mut LandscapeArgs,
+    c: &mut CommonFlags,
+) -> Result<Vec<firefront::behave::fuel_models::FuelModel>> {
     let f = firefront::weather::farsite_inputs::read_farsite_inputs(path)?;
     let mut overridden: Vec<&str> = Vec::new();
     let mut or = |flag: &mut Option<f64>, file: Option<f64>, name: &'static str| {
@@ -279,7 +283,7 @@ pub fn apply_farsite_inputs(path: &std::path::Path, a: &mut LandscapeArgs, c: &m
     if !overridden.is_empty() {
         eprintln!("notice: {name}: given on the command line, so not taken from the file: {}", overridden.join(", "));
     }
-    Ok(())
+    Ok(f.custom_fuels)
 }
 
 pub use super::behave::CrownMethodArg;

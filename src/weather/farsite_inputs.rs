@@ -7,11 +7,14 @@
 //! (snapshots), the distance and perimeter resolutions, fuel moistures (rows or a `.fms`), the
 //! weather (`RAWS` rows or a `.wxs`, a `.wnd`, or FlamMap's constant `WIND_SPEED` and
 //! `WIND_DIRECTION`; gridded winds by hour from an `.atm`), the foliar moisture, the crown fire
-//! method, the burn periods, and the ignition and barrier shapefiles. Keywords for what firefront does not model and that do not change a fire's
+//! method, custom fuel models (rows or an `.fmd`), the burn periods, and the ignition and barrier
+//! shapefiles. Keywords for what firefront does not model and that do not change a fire's
 //! spread (spotting's settings with no spotting, outputs to write, processors, memory) are
-//! listed in one notice; those that would change it and cannot be honoured (custom fuels, rate
-//! adjustments, embedded `.wnd` rows, gridded winds to generate with WindNinja) are errors that
-//! say what to give instead. A keyword neither program knows is an error naming its line.
+//! listed in one notice; those that would change it and cannot be honoured (rate adjustments,
+//! embedded `.wnd` rows, gridded winds to generate with WindNinja) are errors that say what to
+//! give instead. A keyword neither program knows is an error naming its line. FARSITE's
+//! dead-fuel moisture conditioning is not done (out of scope): a notice says so when the inputs
+//! carry a weather stream.
 
 use super::farsite::parse_wxs;
 use super::fms::{parse_fms, FmsTable};
@@ -54,6 +57,9 @@ pub struct FarsiteInputs {
     pub ignition_file: Option<PathBuf>,
     /// `FARSITE_BARRIER_FILE`.
     pub barrier_file: Option<PathBuf>,
+    /// `CUSTOM_FUELS_DATA` rows or `CUSTOM_FUELS_FILE` (FARSITE's `.fmd`), as custom fuel
+    /// models.
+    pub custom_fuels: Vec<crate::behave::fuel_models::FuelModel>,
     /// `FARSITE_ATM_FILE`: FARSITE's list of wind grids by hour (as `--wind-grids`).
     pub atm_file: Option<PathBuf>,
     /// `FARSITE_BURN_PERIODS`: the windows `[start, end)` in which the fire spreads, min since
@@ -76,7 +82,6 @@ const IGNORED: &[&str] = &[
     "WEATHER_FILE",
     "WEATHER_DATA_UNITS",
     "WIND_DATA_UNITS",
-    "CUSTOM_FUELS_UNITS",
     "SPREAD_DIRECTION_FROM_NORTH",
     "SPREAD_DIRECTION_FROM_MAX",
     "USE_MEMORY_LCP",
@@ -135,9 +140,6 @@ const IGNORED: &[&str] = &[
 /// Keywords that would change the fire and that firefront cannot honour: what to do instead.
 fn refused(key: &str) -> Option<&'static str> {
     Some(match key {
-        "CUSTOM_FUELS_FILE" | "CUSTOM_FUELS_DATA" => {
-            "custom fuel models are read from a scenario file (`firefront scenario landscape`), not from FARSITE's .fmd"
-        }
         "ROS_ADJUST_FILE" => "rate-of-spread adjustment factors are not supported",
         "WIND_DATA" => "embedded .wnd rows are not read: give the winds as RAWS rows, or WIND_FILE / RAWS_FILE",
         "GRIDDED_WINDS_GENERATE" => "winds are not generated on grids here: give WindNinja's grids with --wind-grids",
@@ -171,6 +173,9 @@ fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
     let mut wind_speed: Option<f64> = None;
     let mut wind_dir: Option<f64> = None;
     let mut burn_lines: Vec<usize> = Vec::new();
+    let mut fuel_lines: Vec<usize> = Vec::new();
+    let mut fuel_units_metric: Option<bool> = None;
+    let mut fuel_file: Option<(usize, PathBuf)> = None;
     let mut k = 0;
     let file = |v: &str| -> PathBuf {
         let p = PathBuf::from(v.trim_matches('"'));
@@ -280,6 +285,13 @@ fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
                 Err(m) => problems.at(line, m),
             },
             "FARSITE_BURN_PERIODS" => burn_lines.extend(rows("FARSITE_BURN_PERIODS", problems)),
+            "CUSTOM_FUELS_DATA" => fuel_lines.extend(rows("CUSTOM_FUELS_DATA", problems)),
+            "CUSTOM_FUELS_FILE" => fuel_file = Some((line, file(value))),
+            "CUSTOM_FUELS_UNITS" => match value.to_ascii_lowercase().as_str() {
+                "english" => fuel_units_metric = Some(false),
+                "metric" => fuel_units_metric = Some(true),
+                _ => problems.at(line, format!("CUSTOM_FUELS_UNITS: `{}` (expected English or Metric)", clip(value))),
+            },
             "FARSITE_ATM_FILE" => out.atm_file = Some(file(value)),
             "FARSITE_IGNITION_FILE" => out.ignition_file = Some(file(value)),
             "FARSITE_BARRIER_FILE" => out.barrier_file = Some(file(value)),
@@ -306,7 +318,7 @@ fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
             }
             _ => {
                 if let Some(why) = refused(&key) {
-                    if matches!(key.as_str(), "CUSTOM_FUELS_DATA" | "WIND_DATA") {
+                    if key == "WIND_DATA" {
                         let _ = rows(&key, problems);
                     }
                     problems.at(line, format!("{key}: {why}"));
@@ -347,6 +359,38 @@ fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
         }
         s
     };
+    if !fuel_lines.is_empty() {
+        let all: Vec<&str> = text.lines().collect();
+        let rows: Vec<(usize, &str)> = fuel_lines.iter().filter_map(|&l| all.get(l - 1).map(|r| (l, *r))).collect();
+        out.custom_fuels = custom_fuels(&rows, fuel_units_metric.unwrap_or(false), problems);
+    }
+    if let Some((line, path)) = fuel_file {
+        if !fuel_lines.is_empty() {
+            problems.at(line, "custom fuels given twice (CUSTOM_FUELS_DATA and CUSTOM_FUELS_FILE): give one");
+        }
+        match super::read_text(&path) {
+            Ok(t) => {
+                // an .fmd: an optional English / Metric line, then the rows
+                let mut metric = fuel_units_metric.unwrap_or(false);
+                let mut rows = Vec::new();
+                for (l, r) in data_lines(&t) {
+                    match r.to_ascii_lowercase().as_str() {
+                        "english" => metric = false,
+                        "metric" => metric = true,
+                        _ => rows.push((l, r)),
+                    }
+                }
+                let mut inner = Problems::new();
+                out.custom_fuels = custom_fuels(&rows, metric, &mut inner);
+                if let Err(crate::error::Error::Invalid { problems: list, .. }) = inner.into_result(&path) {
+                    for m in list {
+                        problems.at(line, format!("CUSTOM_FUELS_FILE {}: {m}", path.display()));
+                    }
+                }
+            }
+            Err(e) => problems.at(line, format!("CUSTOM_FUELS_FILE: {e}")),
+        }
+    }
     if !fms_lines.is_empty() {
         out.moisture = parse_fms(&masked(&fms_lines), problems);
     }
@@ -494,6 +538,76 @@ pub fn read_farsite_command(path: &Path) -> Result<FarsiteCommand> {
     })
 }
 
+/// FARSITE's custom fuel model rows (`CUSTOM_FUELS_DATA`, `.fmd`): `number code h1 h10 h100
+/// herb woody dynamic|static sav1 sav_herb sav_woody depth mx_dead heat_dead heat_live
+/// [description]`; English: loads in tons/acre, SAVs 1/ft, depth ft, heats Btu/lb; Metric:
+/// t/ha, 1/cm, cm, kJ/kg (FARSITE's own conversions, to English, then to lb/ft²).
+fn custom_fuels(
+    rows: &[(usize, &str)],
+    metric: bool,
+    problems: &mut Problems,
+) -> Vec<crate::behave::fuel_models::FuelModel> {
+    use crate::behave::fuel_models::{lookup, FuelModel};
+    const LB_PER_FT2_PER_TON_PER_ACRE: f64 = 2000.0 / 43_560.0;
+    let mut out: Vec<FuelModel> = Vec::new();
+    for &(line, r) in rows {
+        let f: Vec<&str> = r.split_whitespace().collect();
+        let model = || -> std::result::Result<FuelModel, String> {
+            if f.len() < 15 {
+                return Err(format!(
+                    "expected 15 fields `number code h1 h10 h100 herb woody dynamic|static sav1 sav_herb sav_woody depth mx_dead heat_dead heat_live`, found {}",
+                    f.len()
+                ));
+            }
+            let v = |k: usize, name: &str| number(f[k], name);
+            let number_ = super::farsite::int_in(f[0], "fuel model number", 14, 256)? as u16;
+            let dynamic = match f[7].to_ascii_lowercase().as_str() {
+                "dynamic" => true,
+                "static" => false,
+                other => return Err(format!("`{}`: expected dynamic or static", clip(other))),
+            };
+            let (load, sav, depth, heat) = if metric {
+                (1.0 / 2.2417, 30.480_060_96, 1.0 / 30.480_060_96, 1.0 / 2.324_375)
+            } else {
+                (1.0, 1.0, 1.0, 1.0)
+            };
+            let m = FuelModel {
+                number: number_,
+                code: f[1].to_string(),
+                load_1h_lb_per_ft2: v(2, "1-h load")? * load * LB_PER_FT2_PER_TON_PER_ACRE,
+                load_10h_lb_per_ft2: v(3, "10-h load")? * load * LB_PER_FT2_PER_TON_PER_ACRE,
+                load_100h_lb_per_ft2: v(4, "100-h load")? * load * LB_PER_FT2_PER_TON_PER_ACRE,
+                load_herb_lb_per_ft2: v(5, "herb load")? * load * LB_PER_FT2_PER_TON_PER_ACRE,
+                load_woody_lb_per_ft2: v(6, "woody load")? * load * LB_PER_FT2_PER_TON_PER_ACRE,
+                sav_1h_per_ft: v(8, "1-h SAV")? * sav,
+                sav_herb_per_ft: v(9, "herb SAV")? * sav,
+                sav_woody_per_ft: v(10, "woody SAV")? * sav,
+                depth_ft: v(11, "depth")? * depth,
+                mx_dead_pct: v(12, "dead moisture of extinction (%)")?,
+                heat_dead_btu_per_lb: v(13, "dead heat content")? * heat,
+                heat_live_btu_per_lb: v(14, "live heat content")? * heat,
+                dynamic,
+            };
+            let p = m.check();
+            if !p.is_empty() {
+                return Err(p.join("; "));
+            }
+            if lookup(&m.number.to_string()).is_some() {
+                return Err(format!("{} is a standard fuel model's number: custom models take others", m.number));
+            }
+            if out.iter().any(|o| o.number == m.number) {
+                return Err(format!("fuel model {} defined twice", m.number));
+            }
+            Ok(m)
+        };
+        match model() {
+            Ok(m) => out.push(m),
+            Err(e) => problems.at(line, format!("custom fuel model: {e}")),
+        }
+    }
+    out
+}
+
 /// `MM DD HHMM`.
 fn month_day_hhmm(v: &str) -> std::result::Result<(u32, u32, u32, u32), String> {
     let f: Vec<&str> = v.split_whitespace().collect();
@@ -612,6 +726,47 @@ NUMBER_PROCESSORS: 1
         assert!(e.contains("line 1: expected 6 fields"), "{e}");
     }
 
+    /// Panther's custom fuels (FARSITE's example `cust.input`), English, and one in Metric.
+    #[test]
+    fn custom_fuels_become_fuel_models() {
+        let f = parsed(
+            "CUSTOM_FUELS_DATA: 2\n\
+             28 FM1  0.740  0.000  0.000  0.000  0.000 static 3500 1800 1500  1.000 11 8000 8000   Short Grass\n\
+             29 FM5  1.000  0.500  0.000  0.000  2.000 static 2000 1800 1500  2.000 20 8000 8000   Short Brush\n",
+        )
+        .unwrap();
+        assert_eq!(f.custom_fuels.len(), 2);
+        let m = &f.custom_fuels[0];
+        assert_eq!((m.number, m.code.as_str(), m.dynamic), (28, "FM1", false));
+        // Anderson's FM1 as a custom model: its built-in loads and bed
+        let Some(crate::behave::fuel_models::Fuel::Burnable(fm1)) = crate::behave::fuel_models::lookup("1") else {
+            panic!("FM1 is built in")
+        };
+        assert!(
+            (m.load_1h_lb_per_ft2 - fm1.load_1h_lb_per_ft2).abs() < 1e-4,
+            "{} {}",
+            m.load_1h_lb_per_ft2,
+            fm1.load_1h_lb_per_ft2
+        );
+        assert_eq!((m.sav_1h_per_ft, m.depth_ft), (fm1.sav_1h_per_ft, fm1.depth_ft));
+        assert_eq!(m.mx_dead_pct, 11.0, "as the file writes it (Anderson's is 12)");
+        let g = parsed(
+            "CUSTOM_FUELS_UNITS: Metric\nCUSTOM_FUELS_DATA: 1\n40 X 2.2417 0 0 0 0 dynamic 114.83 59.05 49.21 30.48 15 18597 18597\n",
+        )
+        .unwrap();
+        let x = &g.custom_fuels[0];
+        assert!((x.load_1h_lb_per_ft2 - 2000.0 / 43_560.0).abs() < 1e-9, "1 ton/acre");
+        assert!((x.sav_1h_per_ft - 3500.0).abs() < 1.0 && (x.depth_ft - 1.0).abs() < 1e-5 && x.dynamic);
+        assert!((x.heat_dead_btu_per_lb - 8000.0).abs() < 1.0);
+        let bad =
+            parsed("CUSTOM_FUELS_DATA: 1\n102 GR2x 0.1 0 0 0 0 static 2000 1800 1500 1 15 8000 8000\n").unwrap_err();
+        assert!(
+            bad.iter().any(|p| p.starts_with("line 2: custom fuel model: expected an integer in [14, 256]")
+                || p.contains("standard fuel model")),
+            "{bad:?}"
+        );
+    }
+
     #[test]
     fn burn_periods_become_windows_from_the_start() {
         let f = parsed(
@@ -633,7 +788,7 @@ NUMBER_PROCESSORS: 1
     #[test]
     fn what_cannot_be_honoured_is_refused_with_its_line() {
         let cases: [(&str, &str); 9] = [
-            ("CUSTOM_FUELS_FILE: my.fmd\n", "line 1: CUSTOM_FUELS_FILE: custom fuel models"),
+            ("CUSTOM_FUELS_FILE: my.fmd\n", "line 1: CUSTOM_FUELS_FILE: cannot read"),
             ("FARSITE_BURN_PERIODS: 1\n05 03 1200 1959\n", "FARSITE_BURN_PERIODS needs FARSITE_START_TIME"),
             ("WIND_DATA: 1\n6 1 0800 10 270 0\nFARSITE_TIMESTEP: 60\n", "line 1: WIND_DATA: embedded .wnd rows"),
             ("FARSITE_TIMESTEPS: 60\n", "line 1: unknown keyword `FARSITE_TIMESTEPS`"),
