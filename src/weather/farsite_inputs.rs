@@ -177,14 +177,7 @@ fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
     let mut fuel_units_metric: Option<bool> = None;
     let mut fuel_file: Option<(usize, PathBuf)> = None;
     let mut k = 0;
-    let file = |v: &str| -> PathBuf {
-        let p = PathBuf::from(v.trim_matches('"'));
-        if p.is_absolute() {
-            p
-        } else {
-            dir.join(p)
-        }
-    };
+    let file = |v: &str| beside(dir, v.trim_matches('"'));
     while k < lines.len() {
         let (line, l) = lines[k];
         k += 1;
@@ -522,14 +515,7 @@ pub fn read_farsite_command(path: &Path) -> Result<FarsiteCommand> {
             f.len()
         )));
     }
-    let resolve = |v: &str| {
-        let p = PathBuf::from(v);
-        if p.is_absolute() {
-            p
-        } else {
-            dir.join(p)
-        }
-    };
+    let resolve = |v: &str| beside(dir, v);
     Ok(FarsiteCommand {
         landscape: resolve(f[0]),
         inputs: resolve(f[1]),
@@ -606,6 +592,16 @@ fn custom_fuels(
         }
     }
     out
+}
+
+/// A path a FARSITE file names: as written when absolute, else relative to the file's directory.
+fn beside(dir: &Path, v: &str) -> PathBuf {
+    let p = PathBuf::from(v);
+    if p.is_absolute() {
+        p
+    } else {
+        dir.join(p)
+    }
 }
 
 /// `MM DD HHMM`.
