@@ -204,7 +204,7 @@ fn stand(a: &BehaveArgs) -> Result<(CanopyOverFuel, Option<Stand>)> {
         .canopy_bulk_density_kg_m3
         .map(|v| in_range("--canopy-bulk-density-kg-m3", v, 0.01, 2.0, "kg/m³"))
         .transpose()?;
-    let fmc = in_range("--foliar-moisture-pct", a.foliar_moisture_pct.unwrap_or(100.0), 30.0, 300.0, "%")?;
+    let fmc = in_range("--foliar-moisture-pct", a.foliar_moisture_pct(), 30.0, 300.0, "%")?;
     let canopy = match (cover, height) {
         (Some(c), Some(h)) => Some((c, h)),
         (None, None) => None,
@@ -238,6 +238,18 @@ fn stand(a: &BehaveArgs) -> Result<(CanopyOverFuel, Option<Stand>)> {
     Ok((canopy, crown))
 }
 
+impl BehaveArgs {
+    /// `--wind-from-deg`, default 0 (as given: its range is checked where it is used).
+    pub fn wind_from_deg(&self) -> f64 {
+        self.wind_from_deg.unwrap_or(0.0)
+    }
+
+    /// `--foliar-moisture-pct`, default 100 (FARSITE's).
+    pub fn foliar_moisture_pct(&self) -> f64 {
+        self.foliar_moisture_pct.unwrap_or(100.0)
+    }
+}
+
 pub fn run(a: BehaveArgs) -> Result<()> {
     if a.landscape.is_some() {
         return super::behave_landscape::run(&a);
@@ -259,7 +271,7 @@ pub fn run(a: BehaveArgs) -> Result<()> {
         )
     })?;
     let m = moisture(&a)?;
-    let wind_from = in_range("--wind-from-deg", a.wind_from_deg.unwrap_or(0.0), 0.0, 360.0, "deg")?;
+    let wind_from = in_range("--wind-from-deg", a.wind_from_deg(), 0.0, 360.0, "deg")?;
     let slope = in_range("--slope-pct", a.slope_pct.unwrap_or(0.0), 0.0, 400.0, "%")?;
     let aspect = in_range("--aspect-deg", a.aspect_deg.unwrap_or(0.0), 0.0, 360.0, "deg")?;
     let (canopy, crown_stand) = stand(&a)?;

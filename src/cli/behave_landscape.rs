@@ -79,7 +79,7 @@ pub fn run(a: &BehaveArgs) -> Result<()> {
             None => MoistureTable::uniform(super::behave::moisture(a)?),
         }
     };
-    let wind_from = in_range("--wind-from-deg", a.wind_from_deg.unwrap_or(0.0), 0.0, 360.0, "deg")?;
+    let wind_from = in_range("--wind-from-deg", a.wind_from_deg(), 0.0, 360.0, "deg")?;
     let (speed, midflame) = match (a.wind_20ft_m_s, a.wind_midflame_m_s) {
         (Some(_), Some(_)) => {
             return Err(Error::usage("--wind-20ft-m-s", "give either it or --wind-midflame-m-s, not both"))
@@ -95,7 +95,7 @@ pub fn run(a: &BehaveArgs) -> Result<()> {
         Some(w) if !(w > 0.0 && w <= 1.0) => return Err(Error::usage("--waf", format!("must be in (0, 1] (got {w})"))),
         w => w,
     };
-    let foliar = in_range("--foliar-moisture-pct", a.foliar_moisture_pct.unwrap_or(100.0), 30.0, 300.0, "%")?;
+    let foliar = in_range("--foliar-moisture-pct", a.foliar_moisture_pct(), 30.0, 300.0, "%")?;
     let options = LandscapeOptions {
         waf,
         wind_is_midflame: midflame,

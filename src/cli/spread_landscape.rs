@@ -8,7 +8,7 @@ use firefront::fire::arrival::ArrivalGrid;
 use firefront::fire::behaviour_rasters::behaviour_rasters;
 use firefront::fire::burn_periods::{BurnPeriods, WithinBurnPeriods};
 use firefront::fire::fronts::{Fronts, FrontsParams, Islands};
-use firefront::fire::landscape_model::{next_weather_change_min, LandscapeFire, LandscapeOptions};
+use firefront::fire::landscape_model::{earliest, next_weather_change_min, LandscapeFire, LandscapeOptions};
 use firefront::fire::simulate::{simulate_fronts, FrontsSchedule};
 use firefront::geometry::aabb::Aabb;
 use firefront::geometry::ring::regular_polygon;
@@ -647,11 +647,10 @@ pub fn run(
     arrival.record(&fronts);
     let burn = a.burn_periods_min.clone().map(BurnPeriods::new);
     let breaks = |t: f64| {
-        let w = next_weather_change_min(&weather, gridded.as_ref(), t);
-        match (w, burn.as_ref().and_then(|b| b.next_edge_after(t))) {
-            (Some(x), Some(y)) => Some(x.min(y)),
-            (x, y) => x.or(y),
-        }
+        earliest(
+            next_weather_change_min(&weather, gridded.as_ref(), t),
+            burn.as_ref().and_then(|b| b.next_edge_after(t)),
+        )
     };
     let run = match &burn {
         // FARSITE's burn periods: the fire holds outside them

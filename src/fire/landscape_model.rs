@@ -724,8 +724,11 @@ impl SpreadModel for LandscapeFire<'_> {
 /// The next time after `t_min` at which the weather or the gridded wind changes (a step must
 /// end there: the cells' behaviour changes).
 pub fn next_weather_change_min(weather: &Weather, gridded: Option<&GriddedWind>, t_min: f64) -> Option<f64> {
-    let a = weather.next_change_min(t_min);
-    let b = gridded.and_then(|g| g.next_change_min(t_min));
+    earliest(weather.next_change_min(t_min), gridded.and_then(|g| g.next_change_min(t_min)))
+}
+
+/// The earlier of two times that may not come.
+pub fn earliest(a: Option<f64>, b: Option<f64>) -> Option<f64> {
     match (a, b) {
         (Some(a), Some(b)) => Some(a.min(b)),
         (a, b) => a.or(b),

@@ -161,7 +161,8 @@ pub fn read_farsite_inputs(path: &Path) -> Result<FarsiteInputs> {
 // Long by design: one arm per keyword, each with its own message.
 fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
     let lines: Vec<(usize, &str)> = data_lines(text).collect();
-    let n_lines = text.lines().count();
+    // every line as written, by number − 1 (the counted rows are read from it)
+    let all: Vec<&str> = text.lines().collect();
     let mut out = FarsiteInputs::default();
     let mut start: Option<(usize, u32, u32, u32, u32)> = None;
     let mut end: Option<(usize, u32, u32, u32, u32)> = None;
@@ -269,7 +270,11 @@ fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
                 }
                 out.weather_file = Some(file(value));
             }
-            "WIND_SPEED" => wind_speed = num("WIND_SPEED (20-ft, mph)", 0.0, 250.0, problems),
+            "WIND_SPEED" => {
+                // the project's bound on a 20-ft wind, in the file's mph
+                let most = crate::limits::MAX_WIND_M_PER_S / crate::behave::units::mi_per_h_to_m_per_s(1.0);
+                wind_speed = num("WIND_SPEED (20-ft, mph)", 0.0, most.floor(), problems)
+            }
             "WIND_DIRECTION" => match number(value, "WIND_DIRECTION") {
                 Ok(v) if v < 0.0 => problems
                     .at(line, "WIND_DIRECTION: uphill and downhill winds (−1, −2) are not supported: give an azimuth"),
@@ -341,19 +346,24 @@ fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
                 .into(),
         );
     }
+    // linear in the file: a table of the kept lines, not a search per line
     let masked = |keep: &[usize]| -> String {
-        let mut s = String::new();
-        let all: Vec<&str> = text.lines().collect();
-        for i in 1..=n_lines {
-            if keep.contains(&i) {
-                s.push_str(all[i - 1]);
+        let mut kept = vec![false; all.len()];
+        for &l in keep {
+            if let Some(k) = kept.get_mut(l - 1) {
+                *k = true;
+            }
+        }
+        let mut s = String::with_capacity(text.len());
+        for (line, keep) in all.iter().zip(kept) {
+            if keep {
+                s.push_str(line);
             }
             s.push('\n');
         }
         s
     };
     if !fuel_lines.is_empty() {
-        let all: Vec<&str> = text.lines().collect();
         let rows: Vec<(usize, &str)> = fuel_lines.iter().filter_map(|&l| all.get(l - 1).map(|r| (l, *r))).collect();
         out.custom_fuels = custom_fuels(&rows, fuel_units_metric.unwrap_or(false), problems);
     }
@@ -388,8 +398,9 @@ fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
         out.moisture = parse_fms(&masked(&fms_lines), problems);
     }
     // the year is in the weather rows; FARSITE's start and end give month, day and time only
-    let year = if !raws_lines.is_empty() {
-        first_row_year(&masked(&raws_lines))
+    let raws_text = (!raws_lines.is_empty()).then(|| masked(&raws_lines));
+    let year = if let Some(t) = &raws_text {
+        first_row_year(t)
     } else {
         out.weather_file.as_deref().and_then(|p| super::read_text(p).ok()).and_then(|t| first_row_year(&t))
     };
@@ -428,7 +439,6 @@ fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
         out.start_clock = Some(clock::format_iso8601(&clock_of(s, y)));
     }
     if !burn_lines.is_empty() {
-        let all: Vec<&str> = text.lines().collect();
         match start {
             None => problems.push("FARSITE_BURN_PERIODS needs FARSITE_START_TIME (the windows are dates and times)"),
             Some(s) => {
@@ -462,9 +472,9 @@ fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
             }
         }
     }
-    if !raws_lines.is_empty() {
+    if let Some(t) = &raws_text {
         let start = out.start_clock.as_deref().and_then(|s| clock::parse_iso8601(s).ok());
-        out.weather = Some(parse_wxs(&masked(&raws_lines), start.as_ref(), problems));
+        out.weather = Some(parse_wxs(t, start.as_ref(), problems));
     }
     match (wind_speed, wind_dir) {
         (Some(s), Some(d)) => out.wind = Some((crate::behave::units::mi_per_h_to_m_per_s(s), d)),
