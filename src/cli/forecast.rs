@@ -59,9 +59,9 @@ pub struct ForecastArgs {
     /// `inf` keeps them as learned (the default for fresh members, as with `--observe`).
     #[arg(long = "ros-memory-min", allow_negative_numbers = true)]
     pub ros_memory_min: Option<f64>,
-    /// Forecast horizon, min.
-    #[arg(long = "horizon-min", allow_negative_numbers = true, default_value_t = 60.0)]
-    pub horizon_min: f64,
+    /// Forecast horizon, min (default 60; with --farsite-input, its run's length).
+    #[arg(long = "horizon-min", allow_negative_numbers = true)]
+    pub horizon_min: Option<f64>,
     /// auto (a real GPU if there is one, else the CPU), cpu, or gpu (any adapter, lavapipe too).
     #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
     pub backend: BackendChoice,
@@ -126,7 +126,19 @@ pub struct ForecastArgs {
     pub landscape: Option<String>,
     #[command(flatten)]
     pub land: super::forecast_landscape::LandscapeRunArgs,
+    #[command(flatten)]
+    pub land_files: super::forecast_landscape_inputs::LandscapeFileArgs,
 }
+
+impl ForecastArgs {
+    /// `--horizon-min`, or its default.
+    pub fn horizon_min(&self) -> f64 {
+        self.horizon_min.unwrap_or(DEFAULT_HORIZON_MIN)
+    }
+}
+
+/// The forecast horizon when `--horizon-min` is not given, min.
+pub const DEFAULT_HORIZON_MIN: f64 = 60.0;
 
 /// A GeoJSON file of `flag` read through `reader` into the scenario's local metres: a problem
 /// with the file is a usage error naming the flag (exit 2), the reader's notices go to stderr.
@@ -416,20 +428,20 @@ fn sws_fused_fields(dir: &Path, historical: &FireInputs) -> Result<FireInputs> {
 
 // Long by design: the flags are checked one by one in --help order, then the start state is built from either source; each step is a few lines and reads top to bottom.
 pub fn run(a: ForecastArgs) -> Result<()> {
-    if a.landscape.is_some() {
+    if a.landscape.is_some() || a.land_files.farsite_command.is_some() {
         return super::forecast_landscape::run(&a);
     }
-    if let Some(flag) = a.land.first_given() {
+    if let Some(flag) = a.land.first_given().or_else(|| a.land_files.first_given()) {
         return Err(Error::usage(flag, "applies to a forecast on a landscape: add --landscape FILE (or demo)"));
     }
     if a.members == 0 || a.members > 65_536 {
         return Err(Error::usage("--members", format!("must be between 1 and 65536 (got {})", a.members)));
     }
-    positive("--horizon-min", a.horizon_min)?;
-    if a.horizon_min > MAX_MIN {
+    positive("--horizon-min", a.horizon_min())?;
+    if a.horizon_min() > MAX_MIN {
         return Err(Error::usage(
             "--horizon-min",
-            format!("at most {MAX_MIN} min (a week) (got {})", firefront::limits::fmt(a.horizon_min)),
+            format!("at most {MAX_MIN} min (a week) (got {})", firefront::limits::fmt(a.horizon_min())),
         ));
     }
     positive("--cell-m", a.cell_m)?;
@@ -486,13 +498,13 @@ pub fn run(a: ForecastArgs) -> Result<()> {
         Some(path) => read_assets(path, &s)?,
         None => Vec::new(),
     };
-    if a.horizon_min * 60.0 <= s.time.dt_s {
+    if a.horizon_min() * 60.0 <= s.time.dt_s {
         return Err(Error::usage(
             "--horizon-min",
             format!(
                 "must be longer than one time step (time.dt_s = {} s) (got {} min)",
                 s.time.dt_s,
-                firefront::limits::fmt(a.horizon_min)
+                firefront::limits::fmt(a.horizon_min())
             ),
         ));
     }
@@ -585,7 +597,7 @@ pub fn run(a: ForecastArgs) -> Result<()> {
     }
     let fields_name = a.fields.clone().unwrap_or(start.fields.clone());
     let truth_inputs = s.true_inputs(s.seed)?;
-    let end_min = start.t_min + a.horizon_min;
+    let end_min = start.t_min + a.horizon_min();
     let inputs = match (fields_name.eq_ignore_ascii_case("sws"), a.from_monitor.as_ref()) {
         (true, Some(dir)) => sws_fused_fields(dir, &fields_for(&s, &truth_inputs, &start.fields, end_min)?)?,
         (true, None) => {
@@ -625,7 +637,7 @@ pub fn run(a: ForecastArgs) -> Result<()> {
     let cfg = ForecastConfig {
         start_ring: start.ring.clone(),
         start_t_min: start.t_min,
-        horizon_min: a.horizon_min,
+        horizon_min: a.horizon_min(),
         members: a.members,
         seed: s.seed,
         perturb,

@@ -22,7 +22,6 @@ use firefront::fire::landscape_model::LandscapeOptions;
 use firefront::fire::StepParams;
 use firefront::geometry::grid::GridSpec;
 use firefront::geometry::polygon::Polygon;
-use firefront::geometry::ring::regular_polygon;
 use firefront::geometry::RediscretiseParams;
 use firefront::landscape::Landscape;
 use firefront::math::{pt, Point};
@@ -243,9 +242,9 @@ impl LandscapeRunArgs {
 
 /// Open a landscape the ensemble's kernel will run on: every fuel code known, its per-cell
 /// layers (on the host and on a GPU) within the memory budget; its notices join `notices`.
-pub fn open_for_kernel(spec: &str, notices: &mut Vec<String>) -> Result<Landscape> {
+pub fn open_for_kernel(spec: &str, custom_codes: &[u16], notices: &mut Vec<String>) -> Result<Landscape> {
     let land = Landscape::open(spec)?;
-    land.require_known_fuels(&[])?;
+    land.require_known_fuels(custom_codes)?;
     firefront::budget::check(
         "--landscape",
         &format!("the kernel's layers of {} cells", land.grid.len()),
@@ -349,9 +348,9 @@ fn learnable_start(
 }
 
 /// The horizon, cells and snapshot interval of a forecast on a landscape.
-fn check_lengths(a: &ForecastArgs) -> Result<()> {
-    positive("--horizon-min", a.horizon_min)?;
-    check_range("--horizon-min", a.horizon_min, 0.0, firefront::ensemble::from_monitor::MAX_T_MIN, "min")?;
+fn check_lengths(a: &ForecastArgs, horizon_min: f64) -> Result<()> {
+    positive("--horizon-min", horizon_min)?;
+    check_range("--horizon-min", horizon_min, 0.0, firefront::ensemble::from_monitor::MAX_T_MIN, "min")?;
     positive("--cell-m", a.cell_m)?;
     positive("--field-cell-m", a.field_cell_m)?;
     positive("--snapshot-every-min", a.snapshot_every_min)
@@ -425,18 +424,23 @@ pub fn off_landscape(flag: &str, p: Point, land: &Landscape) -> Error {
     )
 }
 
-/// The ignition point (CRS m): the flags', the demo's, or the burnable cell nearest the centre.
+/// Whether cells of fuel code `code` can burn: a built-in burnable model, or one of the custom
+/// models' `custom_codes`.
+pub fn burnable_code(code: u16, custom_codes: &[u16]) -> bool {
+    code != 0 && (custom_codes.contains(&code) || matches!(lookup(&code.to_string()), Some(Fuel::Burnable(_))))
+}
+
+/// The ignition point (CRS m): the flags', the demo's, or the burnable cell nearest the centre
+/// (`custom_codes`: the custom fuel models', which burn).
 pub fn ignition_point(
     x_m: Option<f64>,
     y_m: Option<f64>,
     land: &Landscape,
+    custom_codes: &[u16],
     notices: &mut Vec<String>,
 ) -> Result<Point> {
     let g = land.grid;
-    let burnable = |i: usize| {
-        let c = land.fuel_model[i];
-        c != 0 && matches!(lookup(&c.to_string()), Some(Fuel::Burnable(_)))
-    };
+    let burnable = |i: usize| burnable_code(land.fuel_model[i], custom_codes);
     let p = match (x_m, y_m) {
         (Some(x), Some(y)) => pt(x, y),
         (None, None) if land.source == "demo" => {
@@ -484,21 +488,87 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
     if a.members == 0 || a.members > 65_536 {
         return Err(Error::usage("--members", format!("must be between 1 and 65536 (got {})", a.members)));
     }
-    check_lengths(a)?;
+    let files = super::forecast_landscape_inputs::resolve(a)?;
+    let horizon_min = files.horizon_min.unwrap_or(super::forecast::DEFAULT_HORIZON_MIN);
+    check_lengths(a, horizon_min)?;
     let perturb = super::forecast::perturbation_flags(a)?;
-    firefront::limits::in_range(a.snapshot_every_min, 0.0, a.horizon_min.max(1.0), false)
+    firefront::limits::in_range(a.snapshot_every_min, 0.0, horizon_min.max(1.0), false)
         .map_err(|m| Error::usage("--snapshot-every-min", m))?;
-    let moisture_log_std = a.land.moisture_log_std()?;
+    let moisture_log_std = files.run.moisture_log_std()?;
     let mut notices = Vec::new();
-    let weather = a.land.weather(&mut notices)?;
-    let options = a.land.options(&weather)?;
-    let land = open_for_kernel(a.landscape.as_deref().unwrap_or("demo"), &mut notices)?;
+    let stream_moistures_throughout =
+        files.stream.as_ref().is_some_and(|(w, _)| w.periods.iter().all(|p| p.moisture.is_some()));
+    let mut weather = {
+        // (with a stream or an inputs file's moistures, the defaults' notices do not apply)
+        let mut wn = Vec::new();
+        let w = files.run.weather(&mut wn)?;
+        notices.extend(wn.into_iter().filter(|n| {
+            !(files.stream.is_some() && n.starts_with("no wind given")
+                || (files.inline_moisture.is_some() || stream_moistures_throughout)
+                    && n.starts_with("no fuel moistures given"))
+        }));
+        w
+    };
+    if let Some((t, path)) = &files.inline_moisture {
+        if files.run.fuel_moisture.is_some() || files.run.fms.is_some() {
+            // (apply_farsite_inputs keeps the flags' moistures then: unreachable)
+            return Err(Error::usage("--fuel-moisture", "the moistures come from the flags and the inputs file"));
+        }
+        weather.moisture = t.table.default;
+        weather.moisture_by_model = t.table.by_model.clone();
+        weather.fms = Some((path.clone(), t.default_given));
+    }
+    if files.stream.is_some() && weather.midflame {
+        return Err(Error::usage(
+            "--wind-midflame-m-s",
+            "the wind comes from --weather (20-ft winds); give one or the other",
+        ));
+    }
+    let options = files.run.options(&weather)?;
+    let custom_codes = files.custom_codes();
+    let mut land = open_for_kernel(&files.landscape, &custom_codes, &mut notices)?;
+    super::forecast_landscape_inputs::apply_barriers(&files, &mut land, &mut notices)?;
     weather.check_fms_covers(&land)?;
+    let grids = super::forecast_landscape_inputs::wind_grids(&files, weather.midflame)?.map(std::sync::Arc::new);
     let moisture_table = weather.moisture_table();
-    let LandscapeWeather { wind_m_s, midflame, from_deg, moisture, waf, .. } = weather;
+    let LandscapeWeather { midflame, moisture, waf, .. } = weather;
+    let (wind_m_s, from_deg) = match &files.stream {
+        // (a stream's first period stands for it where one wind is written)
+        Some((w, _)) => (w.periods[0].wind_20ft_m_per_s, w.periods[0].wind_from_deg),
+        None => (weather.wind_m_s, weather.from_deg),
+    };
+    // the strongest wind the members perturb: the stream's and the grids'
+    let strongest_m_s = match &files.stream {
+        Some((w, _)) => w.periods.iter().map(|p| p.wind_20ft_m_per_s).fold(0.0, f64::max),
+        None => wind_m_s,
+    };
+    let strongest_m_s = grids.as_ref().map_or(strongest_m_s, |g| {
+        g.periods
+            .iter()
+            .flat_map(|p| p.speed_m_per_s.values.iter().filter(|&&v| v != p.speed_m_per_s.nodata && v.is_finite()))
+            .fold(strongest_m_s, |a, &b| a.max(b))
+    });
     let cell = land.grid.cell_m;
-    let lf = LandscapeForecast { land: &land, options, moisture: moisture_table, moisture_log_std };
-    let ignition = ignition_point(a.land.ignition_x_m, a.land.ignition_y_m, &land, &mut notices)?;
+    let mut lf = LandscapeForecast::new(&land, options, moisture_table, moisture_log_std);
+    lf.custom_fuels = files.custom_fuels.clone();
+    if let Some((w, _)) = &files.stream {
+        if w.periods.iter().any(|p| p.moisture.is_some()) {
+            lf.moisture_periods = w.periods.iter().map(|p| (p.start_min.max(0.0), p.moisture)).collect();
+        }
+        lf.weather_changes_min = w.wind_periods().iter().map(|p| p.0).filter(|&t| t > 0.0).collect();
+    }
+    if let Some(g) = &grids {
+        lf.weather_changes_min.extend(g.periods.iter().map(|p| p.start_min).filter(|&t| t > 0.0));
+        lf.weather_changes_min.sort_by(f64::total_cmp);
+        lf.weather_changes_min.dedup();
+    }
+    lf.burn_periods = files.burn_periods_min.clone().map(firefront::fire::burn_periods::BurnPeriods::new);
+    let (ignition_ring, ignition_point_m) = super::forecast_landscape_inputs::start_ring(
+        &files,
+        &land,
+        (IGNITION_RADIUS_M, IGNITION_VERTICES),
+        &mut notices,
+    )?;
     let domain_m = lf.domain_m();
     check_grid_cells(a, domain_m)?;
     let cells = (domain_m / a.cell_m).ceil().powi(2);
@@ -514,18 +584,18 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
     let observations = match &a.observe {
         Some(path) => {
             check_memories(a)?;
-            read_observations_on_landscape(path, &land, frame, (0.0, a.horizon_min))?
+            read_observations_on_landscape(path, &land, frame, (0.0, horizon_min))?
         }
         None => Vec::new(),
     };
     // the time step: the fastest head crosses at most a third of a cell per step (with
     // --observe, the prior's wind: its local speed factor at 2 σ and its offset's σ)
     let fastest = match &a.observe {
-        None => fastest_head_m_per_min(&land, &lf, wind_m_s, a.wind_speed_std),
+        None => fastest_head_m_per_min(&land, &lf, strongest_m_s, a.wind_speed_std),
         Some(_) => fastest_head_m_per_min(
             &land,
             &lf,
-            wind_m_s * (2.0 * prior.local_speed_log_std).exp(),
+            strongest_m_s * (2.0 * prior.local_speed_log_std).exp(),
             prior.wind_speed_std_m_per_s,
         ),
     }
@@ -539,16 +609,25 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
     };
     let lead_s = 60.0 * firefront::ensemble::forecast::LEAD_EVERY_MIN;
     let dt_s = lead_s / (lead_s / (60.0 * cell / 3.0 / (fastest * factor)).clamp(1.0, 60.0)).ceil();
-    if a.horizon_min * 60.0 <= dt_s {
+    if horizon_min * 60.0 <= dt_s {
         return Err(Error::usage("--horizon-min", format!("must be longer than one time step ({dt_s:.1} s)")));
     }
-    let start_ring: Vec<Point> =
-        regular_polygon(pt(ignition.x - frame.x, ignition.y - frame.y), IGNITION_RADIUS_M, IGNITION_VERTICES);
+    let start_ring: Vec<Point> = ignition_ring.iter().map(|p| pt(p.x - frame.x, p.y - frame.y)).collect();
     let assets = match &a.assets {
         Some(path) => read_assets_on_landscape(path, &land, frame, a.members.max(2))?,
         None => Vec::new(),
     };
-    let toward_rad = (from_deg + 180.0).to_radians();
+    // the wind the members perturb: steady, or the stream's periods, and the grids' where they
+    // cover the landscape; R here is only the kernel grid's reach (the landscape kernel
+    // computes R itself)
+    let inputs = match &files.stream {
+        Some((w, _)) => firefront::field::schedule::wind_stream_inputs(fastest, &w.wind_periods()),
+        None => FireInputs::uniform(fastest, wind_m_s, (from_deg + 180.0).to_radians()),
+    };
+    let inputs = match &grids {
+        Some(g) => firefront::weather::gridded::GridWindField::inputs(inputs, g, frame),
+        None => inputs,
+    };
     let assimilated = match &a.observe {
         None => None,
         Some(_) => {
@@ -565,13 +644,11 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
     let cfg = ForecastConfig {
         start_ring,
         start_t_min: 0.0,
-        horizon_min: a.horizon_min,
+        horizon_min,
         members: a.members,
         seed,
         perturb,
-        // the wind the members perturb; R here is only the kernel grid's reach (the landscape
-        // kernel computes R itself)
-        inputs: FireInputs::uniform(fastest, wind_m_s, toward_rad),
+        inputs,
         truth: None,
         step: StepParams {
             dt_s,
@@ -612,10 +689,24 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         // the models with their own moistures (`--fms`), by fuel model code; the members'
         // factors scale them too
         "fuel_moisture_pct_by_model": moisture_by_model_json(&lf.moisture.by_model),
-        "fms": a.land.fms.as_ref().map(|p| p.display().to_string()),
+        "fms": weather.fms.as_ref().map(|(p, _)| p.display().to_string()),
         "moisture_log_std": moisture_log_std,
+        // a weather stream the members perturb (null: the steady wind above), its periods, and
+        // whether they carry their own moistures; winds on grids
+        "stream": files.stream.as_ref().map(|(w, source)| json!({
+            "file": source,
+            "periods": w.wind_periods().len(),
+            "moistures_per_period": !lf.moisture_periods.is_empty(),
+        })),
+        "wind_grids": files.wind_grids.as_ref().map(|p| p.display().to_string()),
+        "clock_start": files.clock_start,
+        "burn_periods_min": lf.burn_periods.as_ref().map(|b| b.windows().to_vec()),
+        "custom_fuel_models": files.custom_codes(),
+        "barriers": files.barriers.as_ref().map(|p| p.display().to_string()),
         "crown_fire": crown_json(&lf.options),
-        "ignition_m": [ignition.x, ignition.y],
+        // the ignition point, or null for an ignition polygon (`ignition_file`)
+        "ignition_m": ignition_point_m.map(|p| [p.x, p.y]),
+        "ignition_file": files.ignition.as_ref().map(|p| p.display().to_string()),
     });
     // with --observe: the prior the members were drawn from, the update's settings and what
     // each observation did
@@ -628,7 +719,17 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
             "analyses": r.analyses,
         })
     });
-    write_outputs(staged.dir(), &land, &cfg, &r, frame, &lf.options, weather, observations, None)?;
+    write_outputs(
+        staged.dir(),
+        &land,
+        &cfg,
+        &r,
+        frame,
+        &lf.options,
+        weather,
+        observations,
+        files.clock_start.as_deref(),
+    )?;
     staged.commit()?;
     let t = &r.timings;
     println!(
@@ -896,13 +997,13 @@ pub fn run_from_monitor(
         None => super::forecast::perturbation_flags(a)?,
     };
     check_memories(a)?;
-    check_lengths(a)?;
+    check_lengths(a, a.horizon_min())?;
     let s = m.scenario;
-    if a.horizon_min * 60.0 <= s.time.dt_s {
+    if a.horizon_min() * 60.0 <= s.time.dt_s {
         return Err(Error::usage("--horizon-min", format!("must be longer than one time step ({} s)", s.time.dt_s)));
     }
     let mut notices = Vec::new();
-    let land = open_for_kernel(&l.source_path, &mut notices).map_err(|e| match e {
+    let land = open_for_kernel(&l.source_path, &[], &mut notices).map_err(|e| match e {
         Error::Invalid { path, mut problems } => {
             problems.push(format!("(the landscape {shown} names in landscape.source_path)"));
             Error::Invalid { path, problems }
@@ -951,7 +1052,7 @@ pub fn run_from_monitor(
     }
     let setup = std::sync::Arc::new(setup);
     // the loop's fields, drawn again from its seed (they do not depend on the duration)
-    let end_min = m.t_min + a.horizon_min;
+    let end_min = m.t_min + a.horizon_min();
     let truth_inputs = setup.true_inputs(s.seed, end_min);
     let factor = s.historical.factor(historical.letter());
     let inputs =
@@ -966,12 +1067,7 @@ pub fn run_from_monitor(
         members as f64 * (cells / 8.0).ceil(),
     )?;
     // the members' moistures: the loop's moisture forecast × what each member learned
-    let lf = LandscapeForecast {
-        land: &setup.land,
-        options: setup.options,
-        moisture: setup.forecast_moisture_table(),
-        moisture_log_std: l.moisture_log_std,
-    };
+    let lf = LandscapeForecast::new(&setup.land, setup.options, setup.forecast_moisture_table(), l.moisture_log_std);
     // --observe: the observations of the forecast's window; members that can learn from them
     // (the assimilated ensemble, or fresh ones drawn from the loop's landscape prior)
     let observations = match &a.observe {
@@ -1001,7 +1097,7 @@ pub fn run_from_monitor(
     let cfg = ForecastConfig {
         start_ring: m.ring,
         start_t_min: m.t_min,
-        horizon_min: a.horizon_min,
+        horizon_min: a.horizon_min(),
         members,
         // the members' moistures: the ones the loop learned (drawn from its seed again in a state
         // written before it learned them, and for fresh members)

@@ -6,6 +6,7 @@ mod bench;
 mod check;
 mod forecast;
 mod forecast_landscape;
+mod forecast_landscape_inputs;
 mod merge;
 mod monitor;
 mod monitor_landscape;

@@ -195,9 +195,9 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
             .fold(strongest_m_s, |a, &b| a.max(b))
     });
     let options = a.run.options(&w)?;
-    let land = open_for_kernel(spec, &mut notices)?;
+    let land = open_for_kernel(spec, &[], &mut notices)?;
     w.check_fms_covers(&land)?;
-    let ignition = ignition_point(a.run.ignition_x_m, a.run.ignition_y_m, &land, &mut notices)?;
+    let ignition = ignition_point(a.run.ignition_x_m, a.run.ignition_y_m, &land, &[], &mut notices)?;
     let g = land.grid;
     let on_land = |p: Point| p.x >= g.x_min_m && p.x <= g.x_max_m() && p.y >= g.y_min_m && p.y <= g.y_max_m();
     let depot = match (a.depot_x_m, a.depot_y_m) {
@@ -214,16 +214,12 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
         _ => return Err(Error::usage("--depot-x-m/--depot-y-m", "give both coordinates")),
     };
     // (the reach at the true moistures or the forecast's, whichever is drier)
-    let lf = LandscapeForecast {
-        land: &land,
+    let lf = LandscapeForecast::new(
+        &land,
         options,
-        moisture: firefront::ensemble::landscape_forecast::scaled_table(
-            &w.moisture_table(),
-            dead.min(1.0),
-            live.min(1.0),
-        ),
+        firefront::ensemble::landscape_forecast::scaled_table(&w.moisture_table(), dead.min(1.0), live.min(1.0)),
         moisture_log_std,
-    };
+    );
     // the fastest a member can go: the true wind's gusts (3 σ), historical C (×1.4) and the
     // members' wind offsets (σ 0.5 m/s) within
     let gust = (3.0 * variability.log_std).exp();
@@ -279,19 +275,7 @@ fn wind_stream(path: &std::path::Path, start: Option<&str>, notices: &mut Vec<St
             path.display()
         ));
     }
-    let mut out: Vec<(f64, f64, f64)> = Vec::new();
-    for p in &w.periods {
-        // the reader starts the first period at or before 0: the loop's starts at 0
-        out.push((p.start_min.max(0.0), p.wind_20ft_m_per_s, p.wind_from_deg));
-    }
-    // periods that a later one starts at the same time replace
-    out.dedup_by(|later, earlier| {
-        let same = later.0 == earlier.0;
-        if same {
-            *earlier = *later;
-        }
-        same
-    });
+    let out = w.wind_periods();
     if out.is_empty() {
         return Err(Error::Invalid { path: path.display().to_string(), problems: vec!["no weather period".into()] });
     }

@@ -62,32 +62,8 @@ pub struct SpreadArgs {
 // Long by design: flag checks in --help order, the run, then its files; a straight sequence.
 pub fn run(mut a: SpreadArgs) -> Result<()> {
     if let Some(path) = a.land.farsite_command.clone() {
-        // FARSITE's command file names the landscape, the inputs file, the ignition and the
-        // barrier: the same flags given as well win over it
-        let c = firefront::weather::farsite_inputs::read_farsite_command(&path)?;
-        let l = &mut a.land;
-        let given = [
-            (l.landscape.is_some(), "--landscape"),
-            (l.farsite_input.is_some(), "--farsite-input"),
-            (l.ignition.is_some() || a.ignition_x_m.is_some(), "the ignition flags"),
-            (l.barriers.is_some() && c.barrier.is_some(), "--barriers"),
-        ];
-        let overridden: Vec<&str> = given.iter().filter(|g| g.0).map(|g| g.1).collect();
-        l.landscape.get_or_insert_with(|| c.landscape.display().to_string());
-        l.farsite_input.get_or_insert(c.inputs);
-        if l.ignition.is_none() && a.ignition_x_m.is_none() && a.ignition_y_m.is_none() {
-            l.ignition = Some(c.ignition);
-        }
-        if l.barriers.is_none() {
-            l.barriers = c.barrier;
-        }
-        if !overridden.is_empty() {
-            eprintln!(
-                "notice: {}: given on the command line, so not taken from the file: {}",
-                path.display(),
-                overridden.join(", ")
-            );
-        }
+        let ignition_given = a.ignition_x_m.is_some() || a.ignition_y_m.is_some();
+        super::spread_landscape::apply_farsite_command(&path, &mut a.land, ignition_given)?;
     }
     if let Some(flag) = a.land.landscape_only_flag() {
         if a.land.landscape.is_none() && a.scenario.is_none() {
@@ -125,7 +101,7 @@ pub fn run(mut a: SpreadArgs) -> Result<()> {
             scenario: a.scenario.is_some() && scenario.is_none(),
         };
         let mut custom = match a.land.farsite_input.clone() {
-            Some(path) => super::spread_landscape::apply_farsite_inputs(&path, &mut land, &mut common)?,
+            Some(path) => super::spread_landscape::apply_farsite_inputs(&path, &mut land, &mut common, "--minutes")?,
             None => Vec::new(),
         };
         if let Some(s) = &scenario {

@@ -197,12 +197,43 @@ pub fn apply_scenario(
     Ok(())
 }
 
+/// A `TestFARSITE` command file's landscape, inputs file, ignition and barrier under the flags:
+/// the same flags given as well win over it (said in a notice). `ignition_given`: the ignition
+/// point's flags were given.
+pub fn apply_farsite_command(path: &std::path::Path, l: &mut LandscapeArgs, ignition_given: bool) -> Result<()> {
+    let c = firefront::weather::farsite_inputs::read_farsite_command(path)?;
+    let given = [
+        (l.landscape.is_some(), "--landscape"),
+        (l.farsite_input.is_some(), "--farsite-input"),
+        (l.ignition.is_some() || ignition_given, "the ignition flags"),
+        (l.barriers.is_some() && c.barrier.is_some(), "--barriers"),
+    ];
+    let overridden: Vec<&str> = given.iter().filter(|g| g.0).map(|g| g.1).collect();
+    l.landscape.get_or_insert_with(|| c.landscape.display().to_string());
+    l.farsite_input.get_or_insert(c.inputs);
+    if l.ignition.is_none() && !ignition_given {
+        l.ignition = Some(c.ignition);
+    }
+    if l.barriers.is_none() {
+        l.barriers = c.barrier;
+    }
+    if !overridden.is_empty() {
+        eprintln!(
+            "notice: {}: given on the command line, so not taken from the file: {}",
+            path.display(),
+            overridden.join(", ")
+        );
+    }
+    Ok(())
+}
+
 /// A FARSITE/FlamMap inputs file's values under the flags: a flag given wins (said in a
-/// notice). Its notices are printed here.
+/// notice, where the run's length is `minutes_flag`). Its notices are printed here.
 pub fn apply_farsite_inputs(
     path: &std::path::Path,
     a: &mut LandscapeArgs,
     c: &mut CommonFlags,
+    minutes_flag: &'static str,
 ) -> Result<Vec<firefront::behave::fuel_models::FuelModel>> {
     let f = firefront::weather::farsite_inputs::read_farsite_inputs(path)?;
     let mut overridden: Vec<&str> = Vec::new();
@@ -215,7 +246,7 @@ pub fn apply_farsite_inputs(
             }
         }
     };
-    or(&mut c.minutes, f.minutes, "--minutes");
+    or(&mut c.minutes, f.minutes, minutes_flag);
     // FARSITE's time step caps the step only where it is shorter than this run's own cap:
     // longer steps lose agreement on slow fires (docs/spread-landscape.md)
     or(&mut c.dt_s, f.timestep_min.map(|m| (m * 60.0).min(DEFAULT_DT_MAX_S)), "--dt-s");
@@ -325,7 +356,7 @@ fn check_range(flag: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64> 
     Ok(v)
 }
 
-fn weather(a: &LandscapeArgs) -> Result<(Weather, bool, Vec<String>)> {
+pub fn weather(a: &LandscapeArgs) -> Result<(Weather, bool, Vec<String>)> {
     let mut notices = Vec::new();
     if a.wind_20ft_m_s.is_some() && a.wind_midflame_m_s.is_some() {
         return Err(Error::usage("--wind-20ft-m-s", "give either --wind-20ft-m-s or --wind-midflame-m-s, not both"));
@@ -508,7 +539,7 @@ fn ignitions(
 }
 
 /// An ignition or barrier file in the landscape's coordinates (GeoJSON's WGS84 through its CRS).
-fn read_on_landscape(path: &std::path::Path, land: &Landscape) -> Result<firefront::vector_input::VectorFeatures> {
+pub fn read_on_landscape(path: &std::path::Path, land: &Landscape) -> Result<firefront::vector_input::VectorFeatures> {
     firefront::vector_input::read_vector_file(path, |lon, lat| match &land.crs {
         Some(crs) => crs.from_wgs84(lon, lat),
         None => Err("the landscape has no CRS, so WGS84 coordinates cannot be placed on it".into()),

@@ -251,27 +251,23 @@ pub fn run_forecast_with(
     // on a landscape with learnable members: each member's [ln dead, ln live] moisture factor,
     // which observations correct beside the parameters
     let mut moisture_ln: Vec<Vec<f64>> = Vec::new();
+    // on a landscape: each member's (dead, live) moisture factor on the base moistures in force
+    // (a weather stream's period's), kept to set the moistures again when the period changes
+    let mut moisture_factors: Vec<(f64, f64)> = Vec::new();
     if let Some(l) = land {
         l.attach(&mut ens, cfg.seed);
+        let n = ens.members.len();
         // a continuation of the loop: the moistures its members learned
-        let learned = cfg.assimilated.as_ref().and_then(|a| a.moisture_factors.as_ref());
-        if let (Some(f), Some(el)) = (learned.filter(|f| f.len() == ens.members.len()), ens.land.as_mut()) {
-            el.moisture = f
-                .iter()
-                .map(|&(d, lv)| crate::ensemble::landscape_forecast::moisture_with_factors(&l.moisture.default, d, lv))
-                .collect();
+        let learned = cfg.assimilated.as_ref().and_then(|a| a.moisture_factors.as_ref()).filter(|f| f.len() == n);
+        moisture_factors = match learned {
+            Some(f) => f.clone(),
+            None => (0..n as u64).map(|m| l.moisture_factors(cfg.seed, m)).collect(),
+        };
+        if learned.is_some() {
+            l.set_moistures(&mut ens, &l.moisture_at(cfg.start_t_min), &moisture_factors);
         }
         if cfg.assimilated.is_some() && !cfg.observations.is_empty() {
-            let n = ens.members.len();
-            moisture_ln = match learned.filter(|f| f.len() == n) {
-                Some(f) => f.iter().map(|&(d, lv)| vec![d.ln(), lv.ln()]).collect(),
-                None => (0..n as u64)
-                    .map(|m| {
-                        let (d, lv) = l.moisture_factors(cfg.seed, m);
-                        vec![d.ln(), lv.ln()]
-                    })
-                    .collect(),
-            };
+            moisture_ln = moisture_factors.iter().map(|&(d, lv)| vec![d.ln(), lv.ln()]).collect();
         }
     }
     ens.timings.fields_s += t_fields.elapsed().as_secs_f64();
@@ -354,15 +350,11 @@ pub fn run_forecast_with(
                 // the kernel's reach were sized for that)
                 let lim = 3.0 * l.moisture_log_std;
                 moisture_ln.iter_mut().flatten().for_each(|v| *v = v.clamp(-lim, lim));
-                el.moisture = moisture_ln
+                moisture_factors = moisture_ln.iter().map(|f| (f[0].exp(), f[1].exp())).collect();
+                let base = l.moisture_at(t_now).default;
+                el.moisture = moisture_factors
                     .iter()
-                    .map(|f| {
-                        crate::ensemble::landscape_forecast::moisture_with_factors(
-                            &l.moisture.default,
-                            f[0].exp(),
-                            f[1].exp(),
-                        )
-                    })
+                    .map(|&(d, lv)| crate::ensemble::landscape_forecast::moisture_with_factors(&base, d, lv))
                     .collect();
                 let n = moisture_ln.len() as f64;
                 let mean = |j: usize| moisture_ln.iter().map(|f| f[j].exp()).sum::<f64>() / n;
@@ -392,7 +384,14 @@ pub fn run_forecast_with(
             analyses.push(report);
             ens.timings.fields_s += t.elapsed().as_secs_f64();
         }
-        if k > 1 && (k - 1) % refresh == 0 {
+        // a weather stream's new period: its moistures, and its wind sampled now
+        let weather_changed = k > 1 && land.is_some_and(|l| l.weather_changes_in(t_now - dt_min, t_now));
+        if let Some(l) = land.filter(|l| k > 1 && l.moisture_period(t_now) != l.moisture_period(t_now - dt_min)) {
+            let t = Instant::now();
+            l.set_moistures(&mut ens, &l.moisture_at(t_now), &moisture_factors);
+            ens.timings.fields_s += t.elapsed().as_secs_f64();
+        }
+        if k > 1 && ((k - 1) % refresh == 0 || weather_changed) {
             let t = Instant::now();
             // Only the cells the fronts can reach before the next refresh: their bounding box
             // grown by twice the fastest head spread seen in the grid (with the largest member
@@ -408,7 +407,10 @@ pub fn run_forecast_with(
             }
             ens.timings.fields_s += t.elapsed().as_secs_f64();
         }
-        ens.step(backend)?;
+        // outside a burn period the fronts hold
+        if land.is_none_or(|l| l.burning(t_now)) {
+            ens.step(backend)?;
+        }
         ensemble_s += t_step.elapsed().as_secs_f64();
         let t_next = cfg.start_t_min + k as f64 * dt_min;
         ens.t_min = t_next;

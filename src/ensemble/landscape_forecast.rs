@@ -11,10 +11,12 @@
 //! landscape engine has it, where the landscape has a canopy (unless the options turn it off);
 //! one set of moistures for every fuel model.
 
+use crate::behave::fuel_models::FuelModel;
 use crate::behave::surface::FuelMoisture;
 use crate::ensemble::engine::{Ensemble, EnsembleLand};
 use crate::ensemble::kernel::land::{LandscapeLayers, MemberMoisture32, NO_FUEL};
 use crate::ensemble::rng::{streams, CounterRng};
+use crate::fire::burn_periods::BurnPeriods;
 use crate::fire::landscape_model::LandscapeOptions;
 use crate::geometry::grid::GridSpec;
 use crate::landscape::Landscape;
@@ -56,9 +58,67 @@ pub struct LandscapeForecast<'a> {
     pub moisture: MoistureTable,
     /// σ of ln(moisture factor) per member, for the dead and the live classes (drawn apart).
     pub moisture_log_std: f64,
+    /// Custom fuel models (a scenario's or a FARSITE inputs file's), in place of a built-in
+    /// model of the same number.
+    pub custom_fuels: Vec<FuelModel>,
+    /// The moistures of a weather stream's periods: (start, min since ignition; the period's
+    /// moistures for every fuel model, or `None`: `moisture`). Sorted by start; empty: `moisture`
+    /// throughout.
+    pub moisture_periods: Vec<(f64, Option<FuelMoisture>)>,
+    /// When the weather changes (a stream's period starts, the wind grids'), min since ignition,
+    /// sorted: the kernel's wind is sampled again at the first step after each.
+    pub weather_changes_min: Vec<f64>,
+    /// FARSITE's burn periods: outside them the fronts hold (`None`: the fire always spreads).
+    pub burn_periods: Option<BurnPeriods>,
 }
 
-impl LandscapeForecast<'_> {
+impl<'a> LandscapeForecast<'a> {
+    /// A forecast at one set of moistures (per fuel model as `moisture` gives them), the
+    /// built-in fuel models, a fire that always spreads.
+    pub fn new(land: &'a Landscape, options: LandscapeOptions, moisture: MoistureTable, moisture_log_std: f64) -> Self {
+        Self {
+            land,
+            options,
+            moisture,
+            moisture_log_std,
+            custom_fuels: Vec::new(),
+            moisture_periods: Vec::new(),
+            weather_changes_min: Vec::new(),
+            burn_periods: None,
+        }
+    }
+
+    /// The moistures in force at `t_min`: the stream period's for every model where it has
+    /// its own, else `moisture`.
+    pub fn moisture_at(&self, t_min: f64) -> MoistureTable {
+        match self.moisture_periods.get(self.moisture_period(t_min)).and_then(|p| p.1) {
+            Some(m) => MoistureTable::uniform(m),
+            None => self.moisture.clone(),
+        }
+    }
+
+    /// Index of the moisture period in force at `t_min` (0 before the first starts).
+    pub fn moisture_period(&self, t_min: f64) -> usize {
+        self.moisture_periods.partition_point(|p| p.0 <= t_min).saturating_sub(1)
+    }
+
+    /// Whether the weather changes in (`from_min`, `to_min`].
+    pub fn weather_changes_in(&self, from_min: f64, to_min: f64) -> bool {
+        let k = self.weather_changes_min.partition_point(|&t| t <= from_min);
+        self.weather_changes_min.get(k).is_some_and(|&t| t <= to_min)
+    }
+
+    /// Whether the fire spreads at `t_min` (within a burn period, or always without them).
+    pub fn burning(&self, t_min: f64) -> bool {
+        self.burn_periods.as_ref().is_none_or(|b| b.burning(t_min))
+    }
+
+    /// The kernel's layers at `table`'s moistures, relative to `origin_crs` (the landscape's CRS).
+    pub fn layers(&self, origin_crs: Point, table: &MoistureTable) -> LandscapeLayers {
+        LandscapeLayers::from_landscape_with_custom(self.land, origin_crs, &self.options, &self.custom_fuels)
+            .with_moisture_table(table)
+    }
+
     /// The frame's origin in the landscape's CRS: its south-west corner.
     pub fn frame_origin(&self) -> Point {
         pt(self.land.grid.x_min_m, self.land.grid.y_min_m)
@@ -81,30 +141,49 @@ impl LandscapeForecast<'_> {
         ((s * z1 - 0.5 * s * s).exp(), (s * z2 - 0.5 * s * s).exp())
     }
 
-    /// Every member's moistures.
-    pub fn member_moistures(&self, seed: u64, members: usize) -> Vec<MemberMoisture32> {
+    /// Every member's moistures at `t_min`.
+    pub fn member_moistures(&self, seed: u64, members: usize, t_min: f64) -> Vec<MemberMoisture32> {
+        let base = self.moisture_at(t_min).default;
         (0..members as u64)
             .map(|m| {
                 let (d, l) = self.moisture_factors(seed, m);
-                moisture_with_factors(&self.moisture.default, d, l)
+                moisture_with_factors(&base, d, l)
             })
             .collect()
     }
 
-    /// Put the ensemble's kernel in landscape mode (its origin is in the forecast's frame).
+    /// Put the ensemble's kernel in landscape mode (its origin is in the forecast's frame), at
+    /// the moistures of the ensemble's time.
     pub fn attach(&self, ens: &mut Ensemble, seed: u64) {
-        let f = self.frame_origin();
-        let origin_crs = pt(f.x + ens.origin.x, f.y + ens.origin.y);
-        let layers =
-            LandscapeLayers::from_landscape(self.land, origin_crs, &self.options).with_moisture_table(&self.moisture);
-        let moisture = self.member_moistures(seed, ens.members.len());
+        let origin_crs = self.origin_crs(ens);
+        let layers = self.layers(origin_crs, &self.moisture_at(ens.t_min));
+        let moisture = self.member_moistures(seed, ens.members.len(), ens.t_min);
         ens.land = Some(EnsembleLand { layers, version: 1, moisture });
+    }
+
+    /// The ensemble's local origin in the landscape's CRS.
+    fn origin_crs(&self, ens: &Ensemble) -> Point {
+        let f = self.frame_origin();
+        pt(f.x + ens.origin.x, f.y + ens.origin.y)
+    }
+
+    /// Set the kernel's moistures to `table` with each member's (dead, live) `factors`: the
+    /// layers' per-model ratios (re-uploaded) and the members' moistures.
+    pub fn set_moistures(&self, ens: &mut Ensemble, table: &MoistureTable, factors: &[(f64, f64)]) {
+        let layers = self.layers(self.origin_crs(ens), table);
+        if let Some(el) = ens.land.as_mut() {
+            if el.layers != layers {
+                el.layers = layers;
+                el.version += 1;
+            }
+            el.moisture = factors.iter().map(|&(d, l)| moisture_with_factors(&table.default, d, l)).collect();
+        }
     }
 
     /// For each cell of an output grid in the forecast's frame: whether its centre can burn.
     pub fn burnable_mask(&self, grid: &GridSpec) -> Vec<bool> {
         let f = self.frame_origin();
-        let layers = LandscapeLayers::from_landscape(self.land, f, &self.options);
+        let layers = LandscapeLayers::from_landscape_with_custom(self.land, f, &self.options, &self.custom_fuels);
         let g = &self.land.grid;
         let mut mask = Vec::with_capacity(grid.len());
         for j in 0..grid.ny {
@@ -130,6 +209,7 @@ mod tests {
     use super::*;
     use crate::behave::fuel_models::{lookup, Fuel};
     use crate::behave::surface::{SiteInputs, SurfaceFuelbed, SurfaceOptions};
+    use crate::ensemble::kernel::land::FuelRow32;
     use crate::ensemble::kernel::layout::{FieldGrid, Member32};
     use crate::ensemble::Backend;
     use crate::fire::ellipse::EllipseParams;
@@ -175,12 +255,7 @@ mod tests {
         let grid = LandscapeGrid { ncols: 100, nrows: 100, x_min_m: 500_000.0, y_min_m: 4_100_000.0, cell_m: 30.0 };
         let land = Landscape::uniform(grid, 102, 0.0, 0.0);
         let moisture = FuelMoisture { m1h_pct: 6.0, m10h_pct: 7.0, m100h_pct: 8.0, herb_pct: 60.0, woody_pct: 90.0 };
-        let lf = LandscapeForecast {
-            land: &land,
-            options: LandscapeOptions::default(),
-            moisture: MoistureTable::uniform(moisture),
-            moisture_log_std: 0.0,
-        };
+        let lf = LandscapeForecast::new(&land, LandscapeOptions::default(), MoistureTable::uniform(moisture), 0.0);
         let (wind_20ft, from_deg) = (5.0, 270.0);
         let Some(Fuel::Burnable(gr2)) = lookup("GR2") else { panic!("GR2") };
         let waf = crate::behave::waf::unsheltered(gr2.depth_ft);
@@ -258,12 +333,7 @@ mod tests {
         ] {
             let land = stand(base_m);
             let options = LandscapeOptions { crown_method: method, crown_fire, ..LandscapeOptions::default() };
-            let lf = LandscapeForecast {
-                land: &land,
-                options,
-                moisture: MoistureTable::uniform(moisture),
-                moisture_log_std: 0.0,
-            };
+            let lf = LandscapeForecast::new(&land, options, MoistureTable::uniform(moisture), 0.0);
             let weather = Weather::constant(wind_20ft, from_deg);
             let table = MoistureTable::uniform(moisture);
             let mut engine = LandscapeFire::new(&land, &weather, &table, options);
@@ -325,12 +395,7 @@ mod tests {
             0.0,
         );
         let moisture = FuelMoisture { m1h_pct: 6.0, m10h_pct: 7.0, m100h_pct: 8.0, herb_pct: 60.0, woody_pct: 90.0 };
-        let lf = LandscapeForecast {
-            land: &land,
-            options: LandscapeOptions::default(),
-            moisture: MoistureTable::uniform(moisture),
-            moisture_log_std: 0.2,
-        };
+        let lf = LandscapeForecast::new(&land, LandscapeOptions::default(), MoistureTable::uniform(moisture), 0.2);
         let n = 20_000;
         let (mut sd, mut sl, mut sdl) = (0.0, 0.0, 0.0);
         for m in 0..n {
@@ -342,11 +407,65 @@ mod tests {
         let n = n as f64;
         assert!((sd / n - 1.0).abs() < 0.01 && (sl / n - 1.0).abs() < 0.01, "{} {}", sd / n, sl / n);
         assert!((sdl / n - 0.02f64.powi(2)).abs() < 0.002, "dead and live drawn apart");
-        let ms = lf.member_moistures(7, 3);
-        assert_eq!(ms, lf.member_moistures(7, 3), "a pure function of (seed, member)");
+        let ms = lf.member_moistures(7, 3, 0.0);
+        assert_eq!(ms, lf.member_moistures(7, 3, 0.0), "a pure function of (seed, member)");
         let (d, _) = lf.moisture_factors(7, 1);
         assert!((ms[1].m10h as f64 - 0.07 * d).abs() < 1e-6);
         let off = LandscapeForecast { moisture_log_std: 0.0, ..lf.clone() };
         assert_eq!(off.moisture_factors(7, 5), (1.0, 1.0));
+    }
+
+    /// A stream's periods: moistures of the period in force (its own for every model, else the
+    /// table's), weather changes in a half-open window, burn periods.
+    #[test]
+    fn the_weather_in_force_follows_the_stream() {
+        let land = Landscape::demo();
+        let base = FuelMoisture { m1h_pct: 6.0, m10h_pct: 7.0, m100h_pct: 8.0, herb_pct: 60.0, woody_pct: 90.0 };
+        let wet = FuelMoisture { m1h_pct: 12.0, ..base };
+        let mut table = MoistureTable::uniform(base);
+        table.by_model.insert(102, FuelMoisture { m1h_pct: 4.0, ..base });
+        let mut lf = LandscapeForecast::new(&land, LandscapeOptions::default(), table.clone(), 0.0);
+        assert_eq!(lf.moisture_at(50.0), table, "no stream: the table");
+        lf.moisture_periods = vec![(0.0, None), (30.0, Some(wet)), (60.0, None)];
+        assert_eq!(lf.moisture_at(29.9), table);
+        assert_eq!(lf.moisture_at(30.0), MoistureTable::uniform(wet), "a period's own moistures hold for every model");
+        assert_eq!(lf.moisture_at(61.0), table);
+        assert_eq!((lf.moisture_period(-1.0), lf.moisture_period(45.0), lf.moisture_period(90.0)), (0, 1, 2));
+        lf.weather_changes_min = vec![30.0, 60.0];
+        assert!(lf.weather_changes_in(29.0, 30.0) && lf.weather_changes_in(59.5, 61.0));
+        assert!(!lf.weather_changes_in(30.0, 59.9) && !lf.weather_changes_in(60.0, 500.0));
+        assert!(lf.burning(1e6), "no burn periods: always");
+        lf.burn_periods = Some(BurnPeriods::new(vec![(0.0, 60.0), (120.0, 180.0)]));
+        assert!(lf.burning(59.9) && !lf.burning(60.0) && !lf.burning(119.9) && lf.burning(120.0));
+    }
+
+    /// Custom fuel models take the place of the built-in ones of their number in the kernel's
+    /// table, and a custom model 10 leaves Rothermel's crown rate on the built-in one.
+    #[test]
+    fn custom_fuels_enter_the_kernels_table() {
+        let grid = LandscapeGrid { ncols: 4, nrows: 4, x_min_m: 0.0, y_min_m: 0.0, cell_m: 30.0 };
+        let Some(Fuel::Burnable(fm1)) = lookup("1") else { panic!("FM1") };
+        let mut custom = fm1.clone();
+        custom.number = 150;
+        let land = Landscape::uniform(grid, 150, 0.0, 0.0);
+        let plain = LandscapeLayers::from_landscape(&land, pt(0.0, 0.0), &LandscapeOptions::default());
+        assert!(plain.fuel_table.is_empty(), "150 is no built-in model");
+        let with =
+            LandscapeLayers::from_landscape_with_custom(&land, pt(0.0, 0.0), &LandscapeOptions::default(), &[custom]);
+        assert_eq!(with.fuel_codes, vec![150]);
+        assert_eq!(with.fuel_table[0], FuelRow32::from_model(&fm1));
+        // a custom 10 on a stand: the cells burn it, the crown rate reads the built-in 10
+        let mut stand = Landscape::uniform(grid, 10, 0.0, 0.0);
+        let n = grid.len();
+        (stand.canopy_cover_pct, stand.canopy_height_m) = (vec![60.0; n], vec![18.0; n]);
+        (stand.canopy_base_height_m, stand.canopy_bulk_density_kg_per_m3) = (vec![1.0; n], vec![0.25; n]);
+        stand.has_canopy = true;
+        let mut c10 = fm1.clone();
+        c10.number = 10;
+        let l = LandscapeLayers::from_landscape_with_custom(&stand, pt(0.0, 0.0), &LandscapeOptions::default(), &[c10]);
+        let Some(Fuel::Burnable(fm10)) = lookup("10") else { panic!("FM10") };
+        assert_eq!(l.fuel_codes, vec![10, 10]);
+        assert_eq!(l.fuel_table[0], FuelRow32::from_model(&fm1));
+        assert_eq!(l.fuel_table[l.params.fm10_row as usize], FuelRow32::from_model(&fm10));
     }
 }

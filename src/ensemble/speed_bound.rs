@@ -22,6 +22,7 @@ use crate::ensemble::landscape_forecast::{scaled_moisture, LandscapeForecast};
 use crate::ensemble::perturb::{draw_member, draw_noise, PerturbationSpec};
 use crate::landscape::Landscape;
 use crate::math::pt;
+use crate::weather::MoistureTable;
 
 /// The fastest head any member can have anywhere on `land`, m/min: members whose 20-ft wind
 /// (midflame when the options say so) is at most `wind_m_s` + 3 `wind_std` m/s and whose
@@ -29,23 +30,28 @@ use crate::math::pt;
 pub fn fastest_head_m_per_min(land: &Landscape, lf: &LandscapeForecast, wind_m_s: f64, wind_std: f64) -> f64 {
     let dry = (-3.0 * lf.moisture_log_std).exp();
     let wind = (wind_m_s + 3.0 * wind_std).max(0.0);
-    let layers = LandscapeLayers::from_landscape(land, pt(0.0, 0.0), &lf.options);
+    let layers = LandscapeLayers::from_landscape_with_custom(land, pt(0.0, 0.0), &lf.options, &lf.custom_fuels);
+    // (over a weather stream's periods, the driest moistures of any)
+    let table = driest_over_periods(lf);
     // each table row's bed at its driest moistures
     let beds: Vec<Option<SurfaceFuelbed>> = layers
         .fuel_codes
         .iter()
-        .map(|&code| match lookup(&code.to_string()) {
-            Some(Fuel::Burnable(fm)) if code != 0 => {
-                Some(SurfaceFuelbed::new(&fm, &scaled_moisture(&lf.moisture.for_model(code), dry, dry)))
+        .map(|&code| {
+            let custom = lf.custom_fuels.iter().find(|m| m.number == code).cloned();
+            match custom.map(Fuel::Burnable).or_else(|| lookup(&code.to_string())) {
+                Some(Fuel::Burnable(fm)) if code != 0 => {
+                    Some(SurfaceFuelbed::new(&fm, &scaled_moisture(&table.for_model(code), dry, dry)))
+                }
+                _ => None,
             }
-            _ => None,
         })
         .collect();
     let head_ft = |bed: &SurfaceFuelbed, mid_m_s: f64, slope_tan: f64| {
         bed.ros0_ft_per_min * (1.0 + bed.wind_factor(m_per_s_to_ft_per_min(mid_m_s)) + bed.slope_factor(slope_tan))
     };
     // the crown rate's fuel model 10 at the driest moistures of any model (each class on its own)
-    let crown_bed = fm10_fuelbed(&driest(lf, dry));
+    let crown_bed = fm10_fuelbed(&driest(&table, dry));
     let rothermel_crown = matches!(lf.options.crown_method, CrownMethod::ScottReinhardt | CrownMethod::Finney);
     let mut fastest_ft = 0.0f64;
     let mut cbd_max = 0.0f64;
@@ -69,7 +75,7 @@ pub fn fastest_head_m_per_min(land: &Landscape, lf: &LandscapeForecast, wind_m_s
     }
     let mut fastest = ft_per_min_to_m_per_min(fastest_ft);
     if lf.options.crown_method == CrownMethod::Cruz && cbd_max > 0.0 {
-        let m1h = driest(lf, dry).m1h_pct;
+        let m1h = driest(&table, dry).m1h_pct;
         fastest = fastest.max(cruz_active_ros_m_per_min(m_per_s_to_km_per_h(1.15 * stand_wind_20ft), cbd_max, m1h));
     }
     fastest
@@ -97,17 +103,33 @@ pub fn largest_member_factor(spec: &PerturbationSpec, seed: u64, members: usize,
 }
 
 /// The driest of the base moistures of every model × `dry`, class by class.
-fn driest(lf: &LandscapeForecast, dry: f64) -> FuelMoisture {
-    lf.moisture.by_model.values().fold(scaled_moisture(&lf.moisture.default, dry, dry), |a, b| {
-        let b = scaled_moisture(b, dry, dry);
-        FuelMoisture {
-            m1h_pct: a.m1h_pct.min(b.m1h_pct),
-            m10h_pct: a.m10h_pct.min(b.m10h_pct),
-            m100h_pct: a.m100h_pct.min(b.m100h_pct),
-            herb_pct: a.herb_pct.min(b.herb_pct),
-            woody_pct: a.woody_pct.min(b.woody_pct),
-        }
-    })
+fn driest(table: &MoistureTable, dry: f64) -> FuelMoisture {
+    table
+        .by_model
+        .values()
+        .fold(scaled_moisture(&table.default, dry, dry), |a, b| drier_of(&a, &scaled_moisture(b, dry, dry)))
+}
+
+/// Class by class, the drier of two sets.
+fn drier_of(a: &FuelMoisture, b: &FuelMoisture) -> FuelMoisture {
+    FuelMoisture {
+        m1h_pct: a.m1h_pct.min(b.m1h_pct),
+        m10h_pct: a.m10h_pct.min(b.m10h_pct),
+        m100h_pct: a.m100h_pct.min(b.m100h_pct),
+        herb_pct: a.herb_pct.min(b.herb_pct),
+        woody_pct: a.woody_pct.min(b.woody_pct),
+    }
+}
+
+/// The forecast's moistures, each model's (and the default) the driest it has in any period
+/// of a weather stream (a period's own moistures hold for every model).
+fn driest_over_periods(lf: &LandscapeForecast) -> MoistureTable {
+    let mut t = lf.moisture.clone();
+    for m in lf.moisture_periods.iter().filter_map(|p| p.1) {
+        t.default = drier_of(&t.default, &m);
+        t.by_model.values_mut().for_each(|b| *b = drier_of(b, &m));
+    }
+    t
 }
 
 #[cfg(test)]
@@ -120,7 +142,7 @@ mod tests {
 
     fn forecast(land: &Landscape, crown_method: CrownMethod, log_std: f64) -> LandscapeForecast<'_> {
         let options = crate::fire::landscape_model::LandscapeOptions { crown_method, ..Default::default() };
-        LandscapeForecast { land, options, moisture: moisture(), moisture_log_std: log_std }
+        LandscapeForecast::new(land, options, moisture(), log_std)
     }
 
     /// The fastest head of any cell, by the CPU landscape engine (its ground ellipses, crown

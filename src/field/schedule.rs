@@ -16,6 +16,26 @@ impl Field for Schedule {
     }
 }
 
+/// A weather stream's wind as fields, uniform in space: `periods[k] = (start, min; speed, m/s;
+/// where it blows FROM, degrees clockwise from north)`, sorted by start; R is `reach_m_per_min`
+/// everywhere (on a landscape only the kernel grid's reach: Rothermel gives the rate).
+pub fn wind_stream_inputs(reach_m_per_min: f64, periods: &[(f64, f64, f64)]) -> super::FireInputs {
+    use super::Uniform;
+    let schedule = |value: &dyn Fn(f64, f64) -> f64| -> Arc<dyn Field> {
+        Arc::new(Schedule {
+            periods: periods
+                .iter()
+                .map(|&(t, speed, from)| (t, Arc::new(Uniform(value(speed, from))) as Arc<dyn Field>))
+                .collect(),
+        })
+    };
+    super::FireInputs {
+        ros_m_per_min: Arc::new(Uniform(reach_m_per_min)),
+        wind_speed_m_per_s: schedule(&|speed, _| speed),
+        wind_toward_rad: schedule(&|_, from| (from + 180.0).to_radians()),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

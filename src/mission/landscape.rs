@@ -222,29 +222,13 @@ impl LandscapeSetup {
             None => base,
             Some((_, grids)) => {
                 let origin = self.origin();
-                FireInputs {
-                    ros_m_per_min: base.ros_m_per_min,
-                    wind_speed_m_per_s: std::sync::Arc::new(GridWind {
-                        grids: grids.clone(),
-                        origin,
-                        fallback: base.wind_speed_m_per_s,
-                        toward: false,
-                    }),
-                    wind_toward_rad: std::sync::Arc::new(GridWind {
-                        grids: grids.clone(),
-                        origin,
-                        fallback: base.wind_toward_rad,
-                        toward: true,
-                    }),
-                }
+                crate::weather::gridded::GridWindField::inputs(base, grids, origin)
             }
         }
     }
 
     /// The stream's (or the steady) wind, before grids and variability.
     fn stream_inputs(&self) -> FireInputs {
-        use crate::field::{Field, Schedule, Uniform};
-        use std::sync::Arc;
         if self.wind_stream.is_empty() {
             return FireInputs::uniform(
                 self.reach_m_per_min,
@@ -252,20 +236,7 @@ impl LandscapeSetup {
                 (self.wind_from_deg + 180.0).to_radians(),
             );
         }
-        let schedule = |value: &dyn Fn(f64, f64) -> f64| -> Arc<dyn Field> {
-            Arc::new(Schedule {
-                periods: self
-                    .wind_stream
-                    .iter()
-                    .map(|&(t, speed, from)| (t, Arc::new(Uniform(value(speed, from))) as Arc<dyn Field>))
-                    .collect(),
-            })
-        };
-        FireInputs {
-            ros_m_per_min: Arc::new(Uniform(self.reach_m_per_min)),
-            wind_speed_m_per_s: schedule(&|speed, _| speed),
-            wind_toward_rad: schedule(&|_, from| (from + 180.0).to_radians()),
-        }
+        crate::field::schedule::wind_stream_inputs(self.reach_m_per_min, &self.wind_stream)
     }
 
     /// The true wind of run `seed` over [0, `duration_min`] (see the module docs).
@@ -418,27 +389,6 @@ impl<'a> LandModels<'a> {
         self.swh.set_field_wind(s.wind_of(historical));
         if let Some(c) = carried {
             self.carried.set_field_wind(s.wind_of(c));
-        }
-    }
-}
-
-/// A wind component from gridded winds (in the landscape's CRS, the loop's frame shifted by
-/// `origin`), `fallback` where no grid covers the point: the 20-ft speed, m/s, or the direction
-/// the wind blows toward, radians (`toward`).
-#[derive(Debug)]
-struct GridWind {
-    grids: std::sync::Arc<crate::weather::gridded::GriddedWind>,
-    origin: Point,
-    fallback: std::sync::Arc<dyn crate::field::Field>,
-    toward: bool,
-}
-
-impl crate::field::Field for GridWind {
-    fn value(&self, x_m: f64, y_m: f64, t_min: f64) -> f64 {
-        match self.grids.wind_at(x_m + self.origin.x, y_m + self.origin.y, t_min) {
-            Some((_, from_deg)) if self.toward => (from_deg + 180.0).to_radians(),
-            Some((speed, _)) => speed,
-            None => self.fallback.value(x_m, y_m, t_min),
         }
     }
 }

@@ -387,12 +387,12 @@ impl Swe {
         let mut moisture = None;
         if let Some(l) = land {
             // the members spread about the moisture forecast
-            let lf = crate::ensemble::landscape_forecast::LandscapeForecast {
-                land: &l.land,
-                options: l.options,
-                moisture: l.forecast_moisture_table(),
-                moisture_log_std: l.moisture_log_std,
-            };
+            let lf = crate::ensemble::landscape_forecast::LandscapeForecast::new(
+                &l.land,
+                l.options,
+                l.forecast_moisture_table(),
+                l.moisture_log_std,
+            );
             lf.attach(&mut ens, seed);
             let ln = (0..params.members() as u64)
                 .map(|m| {

@@ -45,6 +45,45 @@ impl GriddedWind {
     }
 }
 
+/// A wind component from gridded winds as a field of a frame shifted by `origin` from the
+/// landscape's CRS, `fallback` where no grid covers the point: the 20-ft speed, m/s, or the
+/// direction the wind blows toward, radians (`toward`).
+#[derive(Debug)]
+pub struct GridWindField {
+    grids: std::sync::Arc<GriddedWind>,
+    origin: crate::math::Point,
+    fallback: std::sync::Arc<dyn crate::field::Field>,
+    toward: bool,
+}
+
+impl GridWindField {
+    /// `base` with its wind taken from `grids` where they cover a point (its R kept).
+    pub fn inputs(
+        base: crate::field::FireInputs,
+        grids: &std::sync::Arc<GriddedWind>,
+        origin: crate::math::Point,
+    ) -> crate::field::FireInputs {
+        let field = |fallback, toward| -> std::sync::Arc<dyn crate::field::Field> {
+            std::sync::Arc::new(GridWindField { grids: grids.clone(), origin, fallback, toward })
+        };
+        crate::field::FireInputs {
+            ros_m_per_min: base.ros_m_per_min,
+            wind_speed_m_per_s: field(base.wind_speed_m_per_s, false),
+            wind_toward_rad: field(base.wind_toward_rad, true),
+        }
+    }
+}
+
+impl crate::field::Field for GridWindField {
+    fn value(&self, x_m: f64, y_m: f64, t_min: f64) -> f64 {
+        match self.grids.wind_at(x_m + self.origin.x, y_m + self.origin.y, t_min) {
+            Some((_, from_deg)) if self.toward => (from_deg + 180.0).to_radians(),
+            Some((speed, _)) => speed,
+            None => self.fallback.value(x_m, y_m, t_min),
+        }
+    }
+}
+
 /// The cell value at (x, y), `None` outside or on NODATA.
 fn cell(r: &Raster, x_m: f64, y_m: f64) -> Option<f64> {
     let c = ((x_m - r.xll_m) / r.cellsize_m).floor();

@@ -72,6 +72,22 @@ impl Weather {
     pub fn next_change_min(&self, t_min: f64) -> Option<f64> {
         self.periods.get(self.period_index(t_min) + 1).map(|p| p.start_min)
     }
+
+    /// The wind of every period as (start, min; 20-ft speed, m/s; FROM, degrees), the first
+    /// starting at 0 (a reader starts it at or before 0) and a period that a later one starts at
+    /// the same time replaced by it.
+    pub fn wind_periods(&self) -> Vec<(f64, f64, f64)> {
+        let mut out: Vec<(f64, f64, f64)> =
+            self.periods.iter().map(|p| (p.start_min.max(0.0), p.wind_20ft_m_per_s, p.wind_from_deg)).collect();
+        out.dedup_by(|later, earlier| {
+            let same = later.0 == earlier.0;
+            if same {
+                *earlier = *later;
+            }
+            same
+        });
+        out
+    }
 }
 
 /// Fuel moistures: one set for all fuel models, optionally overridden per model number.

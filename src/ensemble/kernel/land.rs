@@ -217,13 +217,28 @@ impl LandscapeLayers {
     /// layers, cells with a stand carry it for crown fire by `opt.crown_method`, and the fuel
     /// table holds fuel model 10 (Rothermel's crown rate) whether or not a cell has it.
     pub fn from_landscape(land: &Landscape, origin: Point, opt: &LandscapeOptions) -> Self {
+        Self::from_landscape_with_custom(land, origin, opt, &[])
+    }
+
+    /// [`LandscapeLayers::from_landscape`] with custom fuel models (a scenario's or a FARSITE
+    /// inputs file's), which take the place of a built-in model of the same number, as the
+    /// CPU landscape engine's `with_custom_models` does.
+    pub fn from_landscape_with_custom(
+        land: &Landscape,
+        origin: Point,
+        opt: &LandscapeOptions,
+        custom: &[FuelModel],
+    ) -> Self {
         let crown_on = opt.crown_fire && land.has_canopy;
         let mut rows: BTreeMap<u16, u32> = BTreeMap::new();
         let mut fuel_table = Vec::new();
         let mut fuel_codes = Vec::new();
         let mut models: BTreeMap<u16, Option<FuelModel>> = BTreeMap::new();
         for &code in &land.fuel_model {
-            models.entry(code).or_insert_with(|| burnable_model(code));
+            models.entry(code).or_insert_with(|| match custom.iter().find(|m| m.number == code && code != 0) {
+                Some(m) => Some(m.clone()),
+                None => burnable_model(code),
+            });
         }
         for (&code, m) in &models {
             if let Some(m) = m {
@@ -232,8 +247,10 @@ impl LandscapeLayers {
                 fuel_codes.push(code);
             }
         }
-        let mut fm10_row = rows.get(&10).copied().unwrap_or(0);
-        if crown_on && !rows.contains_key(&10) {
+        // Rothermel's crown rate is the built-in model 10's, whatever a custom 10 says
+        let custom_10 = custom.iter().any(|m| m.number == 10);
+        let mut fm10_row = rows.get(&10).copied().filter(|_| !custom_10).unwrap_or(0);
+        if crown_on && (!rows.contains_key(&10) || custom_10) {
             if let Some(m) = burnable_model(10) {
                 fm10_row = fuel_table.len() as u32;
                 fuel_table.push(FuelRow32::from_model(&m));

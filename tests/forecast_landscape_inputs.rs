@@ -1,0 +1,397 @@
+//! `firefront forecast --landscape` with what `spread --landscape` takes from files: a weather
+//! stream (winds and moistures per period), an ignition file, barriers, FARSITE's inputs and
+//! command files. Unperturbed members must burn what `spread` burns from the same inputs, and
+//! the inputs must matter (a steady wind, or no barrier, burns something else).
+
+mod common;
+
+use common::firefront;
+use firefront::geometry::Polygon;
+use firefront::landscape::demo::{DEMO_IGNITION_M, DEMO_X_MIN_M, DEMO_Y_MIN_M};
+use firefront::math::{pt, Point};
+use std::path::Path;
+
+/// Every member the same: no moisture, wind or R spread.
+const UNPERTURBED: [&str; 10] = [
+    "--moisture-log-std",
+    "0",
+    "--ros-log-std",
+    "0",
+    "--wind-speed-std",
+    "0",
+    "--wind-dir-std-deg",
+    "0",
+    "--noise-log-std",
+    "0",
+];
+
+/// `forecast` with `args` into `out` (CPU, 10-m output cells); exit code and stderr.
+fn forecast(args: &[&str], out: &Path, unperturbed: bool) -> (i32, String) {
+    let o = out.display().to_string();
+    let mut all = vec!["forecast", "--members", "4", "--cell-m", "10", "--backend", "cpu", "--out", &o];
+    if unperturbed {
+        all.extend(UNPERTURBED);
+    }
+    all.extend(args);
+    let (code, _, stderr) = firefront(&all);
+    (code, stderr)
+}
+
+/// `spread` with `args` into `out`, from a 10-m circle of 16 vertices as the forecast starts.
+fn spread(args: &[&str], out: &Path) {
+    let o = out.display().to_string();
+    let mut all = vec!["spread", "--ignition-radius-m", "10", "--out", &o];
+    all.extend(args);
+    let (code, _, stderr) = firefront(&all);
+    assert_eq!(code, 0, "{stderr}");
+}
+
+/// The P50 perimeter of a forecast (landscape CRS).
+fn p50(out: &Path) -> Vec<Polygon> {
+    let text = std::fs::read_to_string(out.join("perimeters_probability.csv")).unwrap();
+    let mut rings: std::collections::BTreeMap<(usize, usize), Vec<Point>> = Default::default();
+    for line in text.lines().skip(1) {
+        let c: Vec<&str> = line.split(',').collect();
+        if c[1] == "P50" {
+            let key = (c[2].parse().unwrap(), c[3].parse().unwrap());
+            rings.entry(key).or_default().push(pt(c[5].parse().unwrap(), c[6].parse().unwrap()));
+        }
+    }
+    let mut polys: Vec<Polygon> = Vec::new();
+    for ((_, ring), pts) in rings {
+        match ring {
+            0 => polys.push(Polygon { outer: pts, holes: Vec::new() }),
+            _ => polys.last_mut().unwrap().holes.push(pts),
+        }
+    }
+    polys
+}
+
+/// `spread`'s outer ring of fire 0 at `t_min` (landscape CRS).
+fn spread_ring(out: &Path, t_min: f64) -> Vec<Point> {
+    let text = std::fs::read_to_string(out.join("perimeters.csv")).unwrap();
+    let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
+    let (it, ip, ir, ix, iy) = (col("t_min"), col("polygon"), col("ring"), col("x_m"), col("y_m"));
+    text.lines()
+        .skip(1)
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .filter(|c| (c[it].parse::<f64>().unwrap() - t_min).abs() < 1e-6 && c[ip] == "0" && c[ir] == "0")
+        .map(|c| pt(c[ix].parse().unwrap(), c[iy].parse().unwrap()))
+        .collect()
+}
+
+/// Sørensen of a forecast's P50 against `spread`'s ring at `t_min`.
+fn agreement(forecast_out: &Path, spread_out: &Path, t_min: f64) -> f64 {
+    firefront::ensemble::skill::sorensen(&p50(forecast_out), &spread_ring(spread_out, t_min)).0
+}
+
+fn forecast_json(out: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(out.join("forecast.json")).unwrap()).unwrap()
+}
+
+/// A stream whose wind turns from west to south-south-west and strengthens at 30 min: the
+/// unperturbed members burn what `spread` burns on it, not what the first period's steady wind
+/// would; a stream of one period is the steady wind to the byte.
+#[test]
+fn a_weather_stream_turns_the_members_as_spread_does() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let stream = d.join("stream.csv");
+    std::fs::write(&stream, "t_min,wind_20ft_m_per_s,wind_from_deg\n0,4.5,270\n30,8,200\n").unwrap();
+    let s = stream.display().to_string();
+    let common = ["--landscape", "demo", "--horizon-min", "60"];
+    let (code, e) = forecast(&[&common[..], &["--weather", &s]].concat(), &d.join("f"), true);
+    assert_eq!(code, 0, "{e}");
+    spread(&["--landscape", "demo", "--minutes", "60", "--weather", &s], &d.join("s"));
+    let steady = ["--wind-20ft-m-s", "4.5", "--wind-from-deg", "270"];
+    let (code, e) = forecast(&[&common[..], &steady].concat(), &d.join("f0"), true);
+    assert_eq!(code, 0, "{e}");
+    let (with, without) = (agreement(&d.join("f"), &d.join("s"), 60.0), agreement(&d.join("f0"), &d.join("s"), 60.0));
+    eprintln!("Sørensen with spread on the stream: forecast on it {with:.4}, on its first period's wind {without:.4}");
+    assert!(with > 0.97, "{with}");
+    assert!(without < 0.8, "{without}");
+    let w = &forecast_json(&d.join("f"))["weather"];
+    assert_eq!(w["stream"]["periods"], 2, "{w}");
+    assert_eq!(w["stream"]["moistures_per_period"], false, "{w}");
+
+    // one period: the steady wind's forecast, perturbed members and all
+    let one = d.join("one.csv");
+    std::fs::write(&one, "t_min,wind_20ft_m_per_s,wind_from_deg\n0,4.5,270\n").unwrap();
+    let (code, e) = forecast(&[&common[..], &["--weather", one.to_str().unwrap()]].concat(), &d.join("g"), false);
+    assert_eq!(code, 0, "{e}");
+    let (code, e) = forecast(&[&common[..], &steady].concat(), &d.join("g0"), false);
+    assert_eq!(code, 0, "{e}");
+    for f in ["burn_probability.asc", "arrival_p50_min.asc", "perimeters_probability.csv"] {
+        assert_eq!(std::fs::read(d.join("g").join(f)).unwrap(), std::fs::read(d.join("g0").join(f)).unwrap(), "{f}");
+    }
+}
+
+/// Moistures per period hold for every fuel model from their period on: a fuel bed wetted at
+/// 30 min burns as `spread` burns it, and far less than the dry stream's.
+#[test]
+fn moistures_per_period_follow_the_stream() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let wet = d.join("wet.csv");
+    std::fs::write(
+        &wet,
+        "t_min,wind_20ft_m_per_s,wind_from_deg,m1h_pct,m10h_pct,m100h_pct,herb_pct,woody_pct\n\
+         0,6,250,6,7,8,60,90\n30,6,250,12,13,14,90,120\n",
+    )
+    .unwrap();
+    let dry = d.join("dry.csv");
+    std::fs::write(&dry, "t_min,wind_20ft_m_per_s,wind_from_deg\n0,6,250\n").unwrap();
+    let common = ["--landscape", "demo", "--horizon-min", "60", "--fuel-moisture", "6,7,8,60,90"];
+    let (code, e) = forecast(&[&common[..], &["--weather", wet.to_str().unwrap()]].concat(), &d.join("f"), true);
+    assert_eq!(code, 0, "{e}");
+    let (code, e) = forecast(&[&common[..], &["--weather", dry.to_str().unwrap()]].concat(), &d.join("f0"), true);
+    assert_eq!(code, 0, "{e}");
+    spread(&["--landscape", "demo", "--minutes", "60", "--weather", wet.to_str().unwrap()], &d.join("s"));
+    let s = agreement(&d.join("f"), &d.join("s"), 60.0);
+    let area = |out: &Path| p50(out).iter().map(Polygon::area_m2).sum::<f64>();
+    let (wet_m2, dry_m2) = (area(&d.join("f")), area(&d.join("f0")));
+    eprintln!("Sørensen with spread {s:.4}; P50 area wetted {wet_m2:.0} m², dry {dry_m2:.0} m²");
+    assert!(s > 0.95, "{s}");
+    assert!(wet_m2 < 0.5 * dry_m2, "{wet_m2} vs {dry_m2}");
+    assert_eq!(forecast_json(&d.join("f"))["weather"]["stream"]["moistures_per_period"], true);
+}
+
+/// A FARSITE inputs file on the demo: its RAWS rows, moistures and burn periods; the horizon is
+/// its run's length (to one time step past its end, as FARSITE runs), the fronts hold between
+/// the burn periods (no cell's P50 arrival falls in the gap), and the members burn what `spread`
+/// burns from the same file.
+#[test]
+fn a_farsite_inputs_file_sets_the_ensemble_forecast() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let input = d.join("run.input");
+    std::fs::write(
+        &input,
+        "FARSITE_START_TIME: 06 01 1200\nFARSITE_END_TIME: 06 01 1400\nFARSITE_TIMESTEP: 60\n\
+         FARSITE_BURN_PERIODS: 2\n06 01 1200 1300\n06 01 1400 1600\nFUEL_MOISTURES_DATA: 1\n0 5 6 7 60 90\n\
+         RAWS_UNITS: English\nRAWS: 3\n2020 6 1 1200 80 13 0.00 12 250 100\n2020 6 1 1300 80 13 0.00 16 270 100\n\
+         2020 6 1 1400 80 13 0.00 10 220 100\n",
+    )
+    .unwrap();
+    let i = input.display().to_string();
+    let (code, e) = forecast(&["--landscape", "demo", "--farsite-input", &i], &d.join("f"), true);
+    assert_eq!(code, 0, "{e}");
+    spread(&["--landscape", "demo", "--farsite-input", &i], &d.join("s"));
+    let j = forecast_json(&d.join("f"));
+    assert_eq!(j["end_t_min"].as_f64().map(f64::round), Some(180.0), "{}", j["end_t_min"]);
+    let w = &j["weather"];
+    assert_eq!(w["clock_start"], "2020-06-01T12:00", "{w}");
+    assert_eq!(w["stream"]["periods"], 3, "{w}");
+    assert_eq!(w["burn_periods_min"], serde_json::json!([[0.0, 60.0], [120.0, 240.0]]), "{w}");
+    assert_eq!(w["fuel_moisture_pct"], serde_json::json!([5.0, 6.0, 7.0, 60.0, 90.0]), "{w}");
+    let s = agreement(&d.join("f"), &d.join("s"), 180.0);
+    eprintln!("Sørensen with spread at 180 min: {s:.4}");
+    assert!(s > 0.95, "{s}");
+    let arrival = firefront::field::Raster::read_esri_ascii(&d.join("f").join("arrival_p50_min.asc")).unwrap();
+    let in_gap = arrival.values.iter().filter(|&&v| v != arrival.nodata && v > 61.0 && v < 120.0).count();
+    let after = arrival.values.iter().filter(|&&v| v != arrival.nodata && v > 121.0).count();
+    assert_eq!(in_gap, 0, "cells reached while the fire holds");
+    assert!(after > 10, "{after} cells reached in the second burn period");
+}
+
+/// A command file names the landscape, the inputs file and the ignition; an ignition file of
+/// one polygon starts the members from it; barriers stop them as they stop `spread`.
+#[test]
+fn a_farsite_command_file_with_a_barrier_runs_as_spread_runs_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let (x0, y0) = (DEMO_X_MIN_M + DEMO_IGNITION_M.0, DEMO_Y_MIN_M + DEMO_IGNITION_M.1);
+    // the ignition: a 20 m square; a 60 m wide strip 300 m downwind (east), 1.5 km long
+    std::fs::write(
+        d.join("ign.csv"),
+        format!(
+            "x_m,y_m\n{},{}\n{},{}\n{},{}\n{},{}\n",
+            x0 - 10.0,
+            y0 - 10.0,
+            x0 + 10.0,
+            y0 - 10.0,
+            x0 + 10.0,
+            y0 + 10.0,
+            x0 - 10.0,
+            y0 + 10.0
+        ),
+    )
+    .unwrap();
+    let (bx, by) = (x0 + 300.0, y0 - 750.0);
+    std::fs::write(
+        d.join("strip.csv"),
+        format!("x_m,y_m\n{bx},{by}\n{},{by}\n{},{}\n{bx},{}\n", bx + 60.0, bx + 60.0, by + 1500.0, by + 1500.0),
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("run.input"),
+        "FARSITE_START_TIME: 06 01 1200\nFARSITE_END_TIME: 06 01 1240\nFARSITE_TIMESTEP: 10\n\
+         FUEL_MOISTURES_DATA: 1\n0 6 7 8 60 90\nWIND_SPEED: 15\nWIND_DIRECTION: 270\n",
+    )
+    .unwrap();
+    // (the demo as a file: a command file names its landscape's path)
+    std::fs::write(d.join("demo.lcp"), firefront::landscape::lcp::write_lcp(&firefront::landscape::Landscape::demo()))
+        .unwrap();
+    let p = |n: &str| d.join(n).display().to_string();
+    std::fs::write(
+        d.join("cmd.txt"),
+        format!("{} {} {} {} {} 1\n", p("demo.lcp"), p("run.input"), p("ign.csv"), p("strip.csv"), p("out")),
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("cmd0.txt"),
+        format!("{} {} {} 0 {} 1\n", p("demo.lcp"), p("run.input"), p("ign.csv"), p("out")),
+    )
+    .unwrap();
+    let (code, e) = forecast(&["--farsite-command", &p("cmd.txt")], &d.join("f"), true);
+    assert_eq!(code, 0, "{e}");
+    assert!(e.contains("cells made non-burnable"), "{e}");
+    let (code, e) = forecast(&["--farsite-command", &p("cmd0.txt")], &d.join("f0"), true);
+    assert_eq!(code, 0, "{e}");
+    // (spread starts from the same square, as the file gives it)
+    let (code, _, e) = firefront(&["spread", "--farsite-command", &p("cmd.txt"), "--out", &p("s")]);
+    assert_eq!(code, 0, "{e}");
+    let end = forecast_json(&d.join("f"))["end_t_min"].as_f64().unwrap().round();
+    let s = agreement(&d.join("f"), &d.join("s"), end);
+    let east = |out: &Path| p50(out).iter().flat_map(|q| q.outer.iter()).map(|q| q.x).fold(f64::MIN, f64::max);
+    eprintln!(
+        "Sørensen with spread {s:.4}; P50 east edge {:.0} m with the barrier, {:.0} m without",
+        east(&d.join("f")) - x0,
+        east(&d.join("f0")) - x0
+    );
+    assert!(s > 0.95, "{s}");
+    assert!(east(&d.join("f")) < bx + 60.0 && east(&d.join("f0")) > bx + 100.0, "the strip stops the head");
+    assert!(forecast_json(&d.join("f"))["weather"]["ignition_m"].is_null());
+}
+
+/// Custom fuel models of an inputs file reach the kernel: FM1 as custom model 150 forecasts as
+/// built-in FM1 does (to the rounding of the built-in table's loads).
+#[test]
+fn custom_fuels_of_an_inputs_file_reach_the_kernel() {
+    use firefront::landscape::{lcp::write_lcp, Landscape, LandscapeGrid};
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let grid = LandscapeGrid { ncols: 60, nrows: 60, x_min_m: 1000.0, y_min_m: 2000.0, cell_m: 30.0 };
+    std::fs::write(d.join("custom.lcp"), write_lcp(&Landscape::uniform(grid, 150, 0.0, 0.0))).unwrap();
+    std::fs::write(d.join("fm1.lcp"), write_lcp(&Landscape::uniform(grid, 1, 0.0, 0.0))).unwrap();
+    let common = "FARSITE_START_TIME: 06 01 1200\nFARSITE_END_TIME: 06 01 1220\nFARSITE_TIMESTEP: 10\n\
+                  FUEL_MOISTURES_DATA: 1\n0 6 7 8 60 90\nWIND_SPEED: 10\nWIND_DIRECTION: 270\n";
+    let fuels = "CUSTOM_FUELS_DATA: 1\n150 C1 0.74 0 0 0 0 static 3500 1800 1500 1.0 12 8000 8000 custom short grass\n";
+    std::fs::write(d.join("custom.input"), format!("{common}{fuels}")).unwrap();
+    std::fs::write(d.join("fm1.input"), common).unwrap();
+    let run = |lcp: &str, input: &str, out: &str| {
+        let args = [
+            "--landscape",
+            d.join(lcp).to_str().unwrap(),
+            "--farsite-input",
+            d.join(input).to_str().unwrap(),
+            "--ignition-x-m",
+            "1300",
+            "--ignition-y-m",
+            "2900",
+        ]
+        .map(String::from);
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        forecast(&args, &d.join(out), false)
+    };
+    let (code, e) = run("custom.lcp", "custom.input", "a");
+    assert_eq!(code, 0, "{e}");
+    let (code, e) = run("fm1.lcp", "fm1.input", "b");
+    assert_eq!(code, 0, "{e}");
+    let burned = |o: &str| {
+        let p = firefront::field::Raster::read_esri_ascii(&d.join(o).join("burn_probability.asc")).unwrap();
+        p.values.iter().sum::<f64>()
+    };
+    let (a, b) = (burned("a"), burned("b"));
+    assert!(a > 50.0 && (a - b).abs() < 0.01 * b, "custom {a} vs FM1 {b}");
+    assert_eq!(forecast_json(&d.join("a"))["weather"]["custom_fuel_models"], serde_json::json!([150]));
+    // without the custom rows, code 150 is unknown: exit 2 naming it
+    let (code, e) = run("custom.lcp", "fm1.input", "c");
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("150"), "{e}");
+}
+
+/// Bad uses exit 2 naming the flag or the file: two ignitions, a stream beside the wind flags
+/// or a midflame wind, the files without --landscape, a bad clock time.
+#[test]
+fn bad_landscape_files_exit_2_naming_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let (x0, y0) = (DEMO_X_MIN_M + DEMO_IGNITION_M.0, DEMO_Y_MIN_M + DEMO_IGNITION_M.1);
+    let two = d.join("two.csv");
+    std::fs::write(&two, format!("fire,x_m,y_m\n1,{x0},{y0}\n2,{},{y0}\n", x0 + 500.0)).unwrap();
+    let stream = d.join("stream.csv");
+    std::fs::write(&stream, "time,wind_20ft_m_per_s,wind_from_deg\n2026-07-14T13:00,5,270\n").unwrap();
+    let (t, s) = (two.display().to_string(), stream.display().to_string());
+    for (args, names) in [
+        (vec!["--landscape", "demo", "--ignition", &t], vec!["two.csv", "one"]),
+        (vec!["--landscape", "demo", "--weather", &s, "--wind-20ft-m-s", "5"], vec!["--wind-20ft-m-s", "--weather"]),
+        (vec!["--landscape", "demo", "--weather", &s, "--wind-midflame-m-s", "2"], vec!["--wind-midflame-m-s"]),
+        (vec!["--weather", &s], vec!["--weather", "--landscape"]),
+        (vec!["--ignition", &t], vec!["--ignition", "--landscape"]),
+        (vec!["--landscape", "demo", "--weather", &s, "--clock-start", "yesterday"], vec!["--clock-start"]),
+    ] {
+        let (code, e) = forecast(&args, &d.join("out"), false);
+        assert_eq!(code, 2, "{args:?}: {e}");
+        for n in names {
+            assert!(e.contains(n), "{args:?}: no {n} in {e}");
+        }
+        assert!(!d.join("out").join("forecast.json").exists(), "{args:?} wrote outputs");
+    }
+}
+
+/// A stream whose wind and moistures change: the GPU's forecast (lavapipe in CI) agrees with the
+/// CPU's as the steady one does (its layers and the members' moistures re-uploaded at the
+/// change).
+#[test]
+fn a_stream_forecast_on_gpu_agrees_with_cpu() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let stream = d.join("stream.csv");
+    std::fs::write(
+        &stream,
+        "t_min,wind_20ft_m_per_s,wind_from_deg,m1h_pct,m10h_pct,m100h_pct,herb_pct,woody_pct\n\
+         0,8,270,6,7,8,60,90\n15,6,200,9,10,11,80,100\n",
+    )
+    .unwrap();
+    let s = stream.display().to_string();
+    let run = |backend: &str| {
+        let out = d.join(backend);
+        let o = out.display().to_string();
+        let args = [
+            "forecast",
+            "--landscape",
+            "demo",
+            "--members",
+            "16",
+            "--horizon-min",
+            "30",
+            "--weather",
+            &s,
+            "--backend",
+            backend,
+            "--out",
+            &o,
+        ];
+        let (code, _, stderr) = firefront(&args);
+        (code, stderr, out)
+    };
+    let (code, stderr, gpu_out) = run("gpu");
+    if code == 2 && stderr.contains("no usable GPU adapter") {
+        assert_ne!(std::env::var("FIREFRONT_REQUIRE_GPU").as_deref(), Ok("1"), "FIREFRONT_REQUIRE_GPU=1: {stderr}");
+        eprintln!("skipping: {stderr}");
+        return;
+    }
+    assert_eq!(code, 0, "{stderr}");
+    let (code, stderr, cpu_out) = run("cpu");
+    assert_eq!(code, 0, "{stderr}");
+    let read = |d: &Path| firefront::field::Raster::read_esri_ascii(&d.join("burn_probability.asc")).unwrap();
+    let (g, c) = (read(&gpu_out), read(&cpu_out));
+    assert_eq!((g.ncols, g.nrows, g.xll_m, g.yll_m), (c.ncols, c.nrows, c.xll_m, c.yll_m));
+    let differ = g.values.iter().zip(&c.values).filter(|(a, b)| a != b).count();
+    let max_dp = g.values.iter().zip(&c.values).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    eprintln!("GPU vs CPU: {differ} of {} cells differ, max Δp {max_dp}", g.values.len());
+    assert!(differ * 100 <= g.values.len(), "{differ} of {} cells differ", g.values.len());
+    assert!(max_dp <= 1.0 / 16.0 + 1e-9, "max Δp {max_dp}: more than one member's cell");
+}
