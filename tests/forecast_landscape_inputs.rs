@@ -395,3 +395,44 @@ fn a_stream_forecast_on_gpu_agrees_with_cpu() {
     assert!(differ * 100 <= g.values.len(), "{differ} of {} cells differ", g.values.len());
     assert!(max_dp <= 1.0 / 16.0 + 1e-9, "max Δp {max_dp}: more than one member's cell");
 }
+
+/// Winds on grids that cover the landscape with the stream's winds forecast what the stream
+/// forecasts, to the byte; without them the steady wind burns something else.
+#[test]
+fn wind_grids_over_the_landscape_are_its_stream() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let grid = |name: &str, value: f64| {
+        let mut text = format!(
+            "ncols 20\nnrows 20\nxllcorner {DEMO_X_MIN_M}\nyllcorner {DEMO_Y_MIN_M}\ncellsize 300\nNODATA_value -9999\n"
+        );
+        for _ in 0..20 {
+            text += &vec![value.to_string(); 20].join(" ");
+            text += "\n";
+        }
+        std::fs::write(d.join(name), text).unwrap();
+    };
+    grid("a_vel.asc", 4.5);
+    grid("a_ang.asc", 270.0);
+    grid("b_vel.asc", 8.0);
+    grid("b_ang.asc", 200.0);
+    std::fs::write(
+        d.join("grids.csv"),
+        "t_min,speed_file,direction_file\n0,a_vel.asc,a_ang.asc\n30,b_vel.asc,b_ang.asc\n",
+    )
+    .unwrap();
+    std::fs::write(d.join("stream.csv"), "t_min,wind_20ft_m_per_s,wind_from_deg\n0,4.5,270\n30,8,200\n").unwrap();
+    let p = |n: &str| d.join(n).display().to_string();
+    let common = ["--landscape", "demo", "--horizon-min", "60"];
+    let steady = ["--wind-20ft-m-s", "4.5", "--wind-from-deg", "270"];
+    let (code, e) = forecast(&[&common[..], &steady, &["--wind-grids", &p("grids.csv")]].concat(), &d.join("g"), false);
+    assert_eq!(code, 0, "{e}");
+    let (code, e) = forecast(&[&common[..], &["--weather", &p("stream.csv")]].concat(), &d.join("s"), false);
+    assert_eq!(code, 0, "{e}");
+    let (code, e) = forecast(&[&common[..], &steady].concat(), &d.join("0"), false);
+    assert_eq!(code, 0, "{e}");
+    let read = |o: &str| std::fs::read(d.join(o).join("burn_probability.asc")).unwrap();
+    assert_eq!(read("g"), read("s"), "the grids' forecast is the stream's");
+    assert_ne!(read("g"), read("0"), "the grids change nothing");
+    assert!(forecast_json(&d.join("g"))["weather"]["wind_grids"].as_str().is_some_and(|s| s.ends_with("grids.csv")));
+}
