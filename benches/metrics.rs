@@ -92,5 +92,29 @@ fn segment_index(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, metrics, segment_index);
+/// The members' normal offsets from a reference front, as the assimilating ensemble takes
+/// them every analysis and every minute (its P50, its calibration, the front update beyond
+/// the FOVs): 256 fronts of 1500 vertices, each a little off the 1500-vertex reference.
+fn front_offsets(c: &mut Criterion) {
+    use firefront::assimilation::front_offsets::{normal_offsets, IndexedFronts};
+    let mut g = c.benchmark_group("front_offsets");
+    g.sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(5));
+    let reference = fire(1500, 2000.0, 0.0);
+    let members: Vec<Vec<Point>> =
+        (0..256).map(|m| fire(1500, 2000.0 * (0.97 + 0.06 * (m as f64 / 255.0)), 0.05 * (m as f64).sin())).collect();
+    let fronts = IndexedFronts::new(members.iter().map(Vec::as_slice).collect());
+    // the offsets are those of the plain nearest-crossing query
+    let rows = normal_offsets(&reference, &fronts);
+    for (i, row) in rows.iter().enumerate().step_by(97) {
+        let nrm = firefront::assimilation::front_offsets::vertex_normal(&reference, i);
+        for (m, &d) in row.iter().enumerate().step_by(31) {
+            let want = SegmentIndex::from_ring(&members[m]).nearest_line_hit(reference[i], nrm).map(|h| h.t_m);
+            assert_eq!(Some(d), want, "vertex {i}, member {m}");
+        }
+    }
+    g.bench_function("normal_offsets_256x1500", |b| b.iter(|| black_box(normal_offsets(&reference, &fronts))));
+    g.finish();
+}
+
+criterion_group!(benches, metrics, segment_index, front_offsets);
 criterion_main!(benches);

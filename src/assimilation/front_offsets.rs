@@ -62,18 +62,31 @@ pub fn vertex_lengths(ring: &[Point]) -> Vec<f64> {
     (0..n).map(|i| 0.5 * ((ring[(i + 1) % n] - ring[i]).norm() + (ring[i] - ring[(i + n - 1) % n]).norm())).collect()
 }
 
-fn signed_offset(p: Point, normal: Vector, ring: &[Point], index: &SegmentIndex) -> f64 {
+/// The signed offset at `p` along `normal`, and the segment its normal line crossed (the hint
+/// for the next probe along the reference: `near`, the previous probe's).
+fn signed_offset(
+    p: Point,
+    normal: Vector,
+    ring: &[Point],
+    index: &SegmentIndex,
+    near: Option<usize>,
+) -> (f64, Option<usize>) {
     if normal.norm_squared() > 0.0 {
-        if let Some(hit) = index.nearest_line_hit(p, normal) {
-            return hit.t_m;
+        if let Some(hit) = index.nearest_line_hit_near(p, normal, near) {
+            return (hit.t_m, Some(hit.segment));
         }
     }
-    match index.nearest(p) {
+    let d = match index.nearest(p) {
         Some(near) if contains_point(ring, p) => near.distance_m,
         Some(near) => -near.distance_m,
         None => f64::NAN,
-    }
+    };
+    (d, None)
 }
+
+/// Probes per task of [`offsets_at`]: consecutive probes along a ring cross each member's front
+/// at neighbouring segments, so each starts its search where the one before it hit.
+const PROBES_PER_TASK: usize = 32;
 
 /// d_{i,m} for every vertex i of `reference` (CCW) and every member m: row i, column m.
 pub fn normal_offsets(reference: &[Point], fronts: &IndexedFronts) -> Vec<Vec<f64>> {
@@ -85,10 +98,21 @@ pub fn normal_offsets(reference: &[Point], fronts: &IndexedFronts) -> Vec<Vec<f6
 /// The signed offsets of every member's front from each (point, outward unit normal): row per
 /// point, column per member.
 pub fn offsets_at(probes: &[(Point, Vector)], fronts: &IndexedFronts) -> Vec<Vec<f64>> {
+    let members = fronts.rings.len();
     probes
-        .par_iter()
-        .with_min_len(16)
-        .map(|&(p, nrm)| fronts.rings.iter().zip(&fronts.index).map(|(r, ix)| signed_offset(p, nrm, r, ix)).collect())
+        .par_chunks(PROBES_PER_TASK)
+        .flat_map_iter(|chunk| {
+            let mut rows = vec![vec![0.0; members]; chunk.len()];
+            for (m, (r, ix)) in fronts.rings.iter().zip(&fronts.index).enumerate() {
+                let mut near = None;
+                for (row, &(p, nrm)) in rows.iter_mut().zip(chunk) {
+                    let (d, hit) = signed_offset(p, nrm, r, ix, near);
+                    row[m] = d;
+                    near = hit;
+                }
+            }
+            rows
+        })
         .collect()
 }
 

@@ -186,14 +186,53 @@ impl SegmentIndex {
     /// A segment lying on the line counts at its point nearest to `origin`. `None` when the
     /// line misses every segment.
     pub fn nearest_line_hit(&self, origin: Point, dir: Vector) -> Option<LineHit> {
-        if self.nodes.is_empty()
-            || !(origin.x.is_finite() && origin.y.is_finite() && dir.x.is_finite() && dir.y.is_finite())
-            || dir.norm_squared() == 0.0
-        {
+        if !self.line_query_ok(origin, dir) {
             return None;
         }
-        let mut best_abs = f64::INFINITY;
-        let mut best: Option<LineHit> = None;
+        self.line_search(origin, dir, None)
+    }
+
+    /// [`SegmentIndex::nearest_line_hit`] for a query next to an earlier one (the next probe
+    /// along a ring): the segments stored within [`NEAR_WINDOW`] places of `near` (the earlier
+    /// hit's `segment`; the tree stores neighbours in space next to each other) are tried
+    /// first, and the tree is then searched only for a crossing nearer than theirs. The same
+    /// distance as the plain query; where two crossings are exactly as near, either may be the
+    /// one returned.
+    pub fn nearest_line_hit_near(&self, origin: Point, dir: Vector, near: Option<usize>) -> Option<LineHit> {
+        if !self.line_query_ok(origin, dir) {
+            return None;
+        }
+        let seed = near.filter(|&k| k < self.segs.len()).and_then(|k| {
+            let dir_len = dir.norm();
+            let (lo, hi) = (k.saturating_sub(NEAR_WINDOW), (k + NEAR_WINDOW + 1).min(self.segs.len()));
+            let mut best: Option<LineHit> = None;
+            for pos in lo..hi {
+                let (a, b) = self.segs[pos];
+                if let Some((t, q)) = line_segment_hit_with(origin, dir, dir_len, a, b, self.seg_len[pos]) {
+                    if best.as_ref().is_none_or(|h| t.abs() < h.t_m.abs()) {
+                        best = Some(LineHit { t_m: t, point: q, segment: pos });
+                    }
+                }
+            }
+            best
+        });
+        self.line_search(origin, dir, seed)
+    }
+
+    fn line_query_ok(&self, origin: Point, dir: Vector) -> bool {
+        !self.nodes.is_empty()
+            && origin.x.is_finite()
+            && origin.y.is_finite()
+            && dir.x.is_finite()
+            && dir.y.is_finite()
+            && dir.norm_squared() != 0.0
+    }
+
+    /// The tree's depth-first search for the nearest crossing, from `seed` (a crossing known
+    /// already: only nearer ones are searched for).
+    fn line_search(&self, origin: Point, dir: Vector, seed: Option<LineHit>) -> Option<LineHit> {
+        let mut best_abs = seed.as_ref().map_or(f64::INFINITY, |h| h.t_m.abs());
+        let mut best: Option<LineHit> = seed;
         let mut stack = NodeStack::new((self.root, 0.0));
         // per query, not per box or segment: the inverse direction of the slab tests and the
         // direction's length
@@ -236,6 +275,10 @@ impl SegmentIndex {
         best
     }
 }
+
+/// How many stored places either side of an earlier hit [`SegmentIndex::nearest_line_hit_near`]
+/// tries before it searches the tree.
+pub const NEAR_WINDOW: usize = 4;
 
 /// The depth-first stack of a query, on the call's stack frame: a query runs thousands of
 /// times per step, and a heap stack per query cost more than the search. The tree pairs nodes
@@ -432,6 +475,31 @@ mod tests {
             assert_eq!(s.pop(), Some(v));
         }
         assert_eq!(s.pop(), None);
+    }
+
+    /// The query from a hint gives the plain query's crossing whatever the hint: none, the
+    /// right segment, a neighbour, one far away, one past the end.
+    #[test]
+    fn line_hit_near_a_hint_is_the_plain_line_hit() {
+        let ring = star(501);
+        let idx = SegmentIndex::from_ring(&ring);
+        let n = idx.segs.len();
+        let mut hinted = 0;
+        for k in 0..300 {
+            let a = k as f64 * 0.91;
+            let r = (k as f64 * 17.3) % 2500.0;
+            let o = pt(10_000.0 + r * a.cos(), 10_000.0 + r * a.sin());
+            let dir = Vector::new((k as f64 * 2.3).cos(), (k as f64 * 2.3).sin());
+            let plain = idx.nearest_line_hit(o, dir);
+            let right = plain.as_ref().map(|h| h.segment);
+            for near in [None, right, right.map(|s| s + 3), right.map(|s| (s + n / 2) % n), Some(n + 7)] {
+                let got = idx.nearest_line_hit_near(o, dir, near);
+                assert_eq!(got.as_ref().map(|h| h.t_m), plain.as_ref().map(|h| h.t_m), "k={k} near={near:?}");
+                hinted += near.is_some() as usize;
+            }
+        }
+        assert!(hinted > 600, "{hinted}");
+        assert!(idx.nearest_line_hit_near(pt(f64::NAN, 0.0), Vector::new(1.0, 0.0), Some(0)).is_none());
     }
 
     #[test]
