@@ -152,6 +152,17 @@ pub struct LeadSkill {
     pub skill: Skill,
 }
 
+/// A time that k steps of Δt put within 1e-9 min of a whole minute (240 steps of 1800/62 s:
+/// 239.99999999999997 min), reported as that minute.
+fn whole_minute_snapped(t_min: f64) -> f64 {
+    let r = t_min.round();
+    if (t_min - r).abs() < 1e-9 {
+        r
+    } else {
+        t_min
+    }
+}
+
 /// Step k (of Δt = `dt_min`) ends a whole multiple of [`LEAD_EVERY_MIN`] after the start.
 fn lead_step(k: usize, dt_min: f64) -> bool {
     let whole = |j: usize| (j as f64 * dt_min / LEAD_EVERY_MIN + 1e-9).floor();
@@ -430,14 +441,15 @@ pub fn run_forecast_with(
             front.t_min = t_next;
             truth_s += t.elapsed().as_secs_f64();
         }
-        let lead_min = k as f64 * dt_min;
+        let lead_min = whole_minute_snapped(k as f64 * dt_min);
         let at_lead = k < steps && lead_step(k, dt_min);
         if k % every == 0 || k == steps || at_lead {
             let t = Instant::now();
             snapshot(&ens, &truth, &mut acc, &mut assets, t_next);
             if let (true, Some((front, _))) = (at_lead, truth.as_ref()) {
                 let scored = score_now(&acc, &acc.probability(), Some(&front.ring));
-                leads.extend(scored.skill.map(|skill| LeadSkill { lead_min, t_min: t_next, skill }));
+                let t_min = whole_minute_snapped(t_next);
+                leads.extend(scored.skill.map(|skill| LeadSkill { lead_min, t_min, skill }));
             }
             accumulate_s += t.elapsed().as_secs_f64();
         }
@@ -467,7 +479,7 @@ pub fn run_forecast_with(
         adapter: backend.adapter(),
         members: ens.rings.len(),
         steps,
-        end_t_min: cfg.start_t_min + steps as f64 * dt_min,
+        end_t_min: whole_minute_snapped(cfg.start_t_min + steps as f64 * dt_min),
         grid,
         window,
         arrival_quantiles: LEVELS.iter().copied().zip(acc.quantile_min.iter().cloned()).collect(),
@@ -477,8 +489,8 @@ pub fn run_forecast_with(
         truth_final,
         leads: {
             leads.extend(skill.clone().map(|skill| LeadSkill {
-                lead_min: steps as f64 * dt_min,
-                t_min: cfg.start_t_min + steps as f64 * dt_min,
+                lead_min: whole_minute_snapped(steps as f64 * dt_min),
+                t_min: whole_minute_snapped(cfg.start_t_min + steps as f64 * dt_min),
                 skill,
             }));
             leads
@@ -494,4 +506,24 @@ pub fn run_forecast_with(
         assets: assets.results(&LEVELS),
         analyses,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Whole minutes reached by steps that do not divide them exactly read as whole minutes;
+    /// other times, and the paper's 5-s steps, are left as they are.
+    #[test]
+    fn step_times_at_whole_minutes_are_whole() {
+        let dt_min = 1800.0 / 62.0 / 60.0;
+        assert_ne!(496.0 * dt_min, 240.0, "the case this is for");
+        assert_eq!(whole_minute_snapped(496.0 * dt_min), 240.0);
+        assert_eq!(whole_minute_snapped(495.0 * dt_min), 495.0 * dt_min);
+        for k in 0..10_000u32 {
+            let t = k as f64 * (5.0 / 60.0);
+            assert!(whole_minute_snapped(t) == t || (t - t.round()).abs() < 1e-9, "{k}");
+        }
+        assert!(whole_minute_snapped(f64::NAN).is_nan());
+    }
 }
