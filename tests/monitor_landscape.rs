@@ -735,3 +735,119 @@ fn a_landscape_continuation_assimilates_an_observed_perimeter() {
     assert_eq!(ens_seen["weather"]["start"], "ensemble");
     assert!(crps(&ens_seen) < 1.2 * crps(&ens) + 0.1, "{} vs {}", crps(&ens_seen), crps(&ens));
 }
+
+/// FARSITE's inputs file in the loop: its run length, RAWS rows (the truth's base wind), one
+/// moisture row per model and its clock start make the same run as the flags that say the
+/// same (metrics.csv byte for byte); what the loop cannot take yet exits 2 naming the file.
+#[test]
+fn a_farsite_inputs_file_sets_the_loop_as_its_flags_do() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let input = d.join("run.input");
+    let head = "FARSITE_START_TIME: 06 01 1200\nFARSITE_END_TIME: 06 01 1220\nFARSITE_TIMESTEP: 10\n";
+    let moist = "FUEL_MOISTURES_DATA: 2\n0 6 7 8 60 90\n102 5 6 7 50 80\n";
+    let raws =
+        "RAWS_UNITS: English\nRAWS: 2\n2020 6 1 1200 80 13 0.00 12 250 100\n2020 6 1 1210 80 13 0.00 18 200 100\n";
+    std::fs::write(&input, format!("{head}{moist}{raws}")).unwrap();
+    let ens = ["--uavs", "2", "--seed", "5", "--estimator", "ensemble", "--members", "16"];
+    let monitor = |out: &Path, extra: &[&str]| {
+        let o = command()
+            .args(["monitor", "--landscape", "demo", "--out"])
+            .arg(out)
+            .args(ens)
+            .args(extra)
+            .output()
+            .unwrap();
+        (o.status.code(), String::from_utf8_lossy(&o.stderr).to_string())
+    };
+    let (code, e) = monitor(&d.join("file"), &["--farsite-input", input.to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{e}");
+    let s = summary(&d.join("file"));
+    assert_eq!(s["minutes"], 30.0, "END − START + one time step");
+    let l = &s["landscape"];
+    assert_eq!(l["clock_start"], "2020-06-01T12:00", "{l}");
+    assert_eq!(l["fuel_moisture_pct_by_model"]["102"], serde_json::json!([5.0, 6.0, 7.0, 50.0, 80.0]), "{l}");
+    // the same run from flags: the stream as the loop read it (m/s), the moistures as an .fms
+    let periods = l["true_wind_stream"].as_array().unwrap();
+    assert_eq!(periods.len(), 2, "{l}");
+    let mut csv = String::from("t_min,wind_20ft_m_per_s,wind_from_deg\n");
+    for p in periods {
+        csv += &format!("{},{},{}\n", p[0], p[1], p[2]);
+    }
+    std::fs::write(d.join("stream.csv"), csv).unwrap();
+    std::fs::write(d.join("run.fms"), "0 6 7 8 60 90\n102 5 6 7 50 80\n").unwrap();
+    let flags = [
+        "--weather",
+        d.join("stream.csv").to_str().unwrap().to_string().leak(),
+        "--fms",
+        d.join("run.fms").to_str().unwrap().to_string().leak(),
+        "--minutes",
+        "30",
+        "--start",
+        "2020-06-01T12:00",
+    ];
+    let (code, e) = monitor(&d.join("flags"), &flags);
+    assert_eq!(code, Some(0), "{e}");
+    let read = |dir: &str| std::fs::read(d.join(dir).join("metrics.csv")).unwrap();
+    assert_eq!(read("file"), read("flags"), "metrics.csv from the inputs file and from its flags");
+    // not yet in the loop: burn periods, custom fuels, barriers
+    for (extra, what) in [
+        ("FARSITE_BURN_PERIODS: 1\n06 01 1200 1300\n", "burn periods"),
+        (
+            "CUSTOM_FUELS_DATA: 1\n150 C1 0.74 0 0 0 0 static 3500 1800 1500 1.0 12 8000 8000 custom short grass\n",
+            "custom fuel models",
+        ),
+    ] {
+        let bad = d.join("bad.input");
+        std::fs::write(&bad, format!("{head}{moist}{raws}{extra}")).unwrap();
+        let (code, e) = monitor(&d.join("bad"), &["--farsite-input", bad.to_str().unwrap()]);
+        assert_eq!(code, Some(2), "{what}: {e}");
+        assert!(e.contains("bad.input") && e.contains(what) && e.contains("forecast --landscape"), "{what}: {e}");
+        assert!(!d.join("bad").join("summary.json").exists());
+    }
+    // a command file: the landscape, the inputs file and an ignition point (the loop's true fire
+    // starts around it); one with a barrier exits 2 naming the inputs file
+    std::fs::write(d.join("demo.lcp"), firefront::landscape::lcp::write_lcp(&firefront::landscape::Landscape::demo()))
+        .unwrap();
+    let (x, y) = (X0 + 2500.0, Y0 + 2000.0);
+    std::fs::write(d.join("ign.csv"), format!("x_m,y_m\n{x},{y}\n")).unwrap();
+    std::fs::write(d.join("strip.csv"), format!("x_m,y_m\n{x},{y}\n{},{y}\n{},{}\n", x + 60.0, x + 60.0, y + 500.0))
+        .unwrap();
+    let p = |n: &str| d.join(n).display().to_string();
+    let cmd_file = |name: &str, barrier: &str| {
+        let text = format!("{} {} {} {barrier} {} 1\n", p("demo.lcp"), p("run.input"), p("ign.csv"), p("o"));
+        std::fs::write(d.join(name), text).unwrap();
+    };
+    cmd_file("cmd.txt", "0");
+    cmd_file("barrier.txt", &p("strip.csv"));
+    let cmd = |file: &str, out: &str| {
+        let o =
+            command().args(["monitor", "--farsite-command", &p(file), "--out", &p(out)]).args(ens).output().unwrap();
+        (o.status.code(), String::from_utf8_lossy(&o.stderr).to_string())
+    };
+    let (code, e) = cmd("cmd.txt", "cmd");
+    assert_eq!(code, Some(0), "{e}");
+    let text = std::fs::read_to_string(d.join("cmd").join("perimeters.csv")).unwrap();
+    let start: Vec<(f64, f64)> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .filter(|c| c[0] == "0.0" && c[1] == "true")
+        .map(|c| (c[3].parse().unwrap(), c[4].parse().unwrap()))
+        .collect();
+    let n = start.len() as f64;
+    let (cx, cy) = (start.iter().map(|q| q.0).sum::<f64>() / n, start.iter().map(|q| q.1).sum::<f64>() / n);
+    assert!((cx - x).abs() < 1.0 && (cy - y).abs() < 1.0, "the true fire starts at ({cx}, {cy}), not ({x}, {y})");
+    let (code, e) = cmd("barrier.txt", "barrier");
+    assert_eq!(code, Some(2), "{e}");
+    assert!(e.contains("run.input") && e.contains("barriers"), "{e}");
+    // the flags without a landscape
+    let o = command()
+        .args(["monitor", "--farsite-input", input.to_str().unwrap(), "--out"])
+        .arg(d.join("x"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("--farsite-input") && e.contains("--landscape"), "{e}");
+}

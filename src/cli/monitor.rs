@@ -233,7 +233,7 @@ pub fn run(a: MonitorArgs) -> Result<()> {
         return Err(Error::usage("uavs.count", format!("at most {MAX_UAVS} UAVs (got {})", s.uavs.count)));
     }
     let historical = Historical::parse(&s.historical.scenario).expect("checked");
-    let (s, landscape) = super::monitor_landscape::open_landscape(&a.land, s)?;
+    let (s, landscape) = super::monitor_landscape::open_landscape(&a.land, s, a.minutes.is_some())?;
     let mut ensemble = ensemble_config(&a, s.time.dt_s)?;
     if let (Some(e), Some(_)) = (ensemble.as_mut(), &landscape) {
         // (the front error is already resolved, with the landscape's default)

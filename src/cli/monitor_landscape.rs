@@ -18,7 +18,7 @@ const IGNITION_VERTICES: usize = 16;
 /// 1.5 km, 1.5 km).
 const DEPOT_OFFSET_M: f64 = 1500.0;
 
-#[derive(Debug, Args)]
+#[derive(Debug, Clone, Args)]
 pub struct LandscapeMonitorArgs {
     /// Run the loop on a landscape (`.lcp`, GeoTIFF, a directory of LANDFIRE layers, or `demo`)
     /// instead of the paper's fields: the fire spreads by Rothermel's surface fire on its fuels
@@ -66,12 +66,21 @@ pub struct LandscapeMonitorArgs {
     /// is read from it (default: the stream's first time).
     #[arg(long = "start", help_heading = "Landscape")]
     pub start: Option<String>,
+    /// FARSITE's or FlamMap's inputs file (`.input`): its run length (`--minutes`), fuel
+    /// moistures, weather (the truth's base wind), foliar moisture, crown fire method and
+    /// ignition point (a flag given wins). Custom fuel models, burn periods and barriers are not
+    /// in the loop yet (exit 2; `spread` and `forecast` take them).
+    #[arg(long = "farsite-input", help_heading = "Landscape")]
+    pub farsite_input: Option<std::path::PathBuf>,
+    /// A `TestFARSITE` command file of one run: its landscape, inputs file and ignition point.
+    #[arg(long = "farsite-command", help_heading = "Landscape")]
+    pub farsite_command: Option<std::path::PathBuf>,
 }
 
 impl LandscapeMonitorArgs {
     /// The first landscape flag given without `--landscape`.
     pub fn stray_flag(&self) -> Option<&'static str> {
-        if self.landscape.is_some() {
+        if self.landscape.is_some() || self.farsite_command.is_some() {
             return None;
         }
         if let Some(flag) = self.run.first_given() {
@@ -86,6 +95,7 @@ impl LandscapeMonitorArgs {
             (self.weather.is_some(), "--weather"),
             (self.wind_grids.is_some(), "--wind-grids"),
             (self.start.is_some(), "--start"),
+            (self.farsite_input.is_some(), "--farsite-input"),
         ]
         .into_iter()
         .find_map(|(given, flag)| given.then_some(flag))
@@ -117,9 +127,14 @@ pub fn refuse_strays(a: &LandscapeMonitorArgs, scenario_given: bool, what: &str)
 pub fn open_landscape(
     a: &LandscapeMonitorArgs,
     base: Scenario,
+    minutes_given: bool,
 ) -> Result<(Scenario, Option<std::sync::Arc<LandscapeSetup>>)> {
-    let Some(spec) = a.landscape.as_deref() else { return Ok((base, None)) };
-    let run = setup(a, spec, base)?;
+    if a.landscape.is_none() && a.farsite_command.is_none() {
+        return Ok((base, None));
+    }
+    let (a, inline, base) = with_farsite_files(a, base, minutes_given)?;
+    let spec = a.landscape.clone().unwrap_or_else(|| "demo".into());
+    let run = setup(&a, &spec, base, inline)?;
     for n in &run.notices {
         eprintln!("notice: {n}");
     }
@@ -135,9 +150,125 @@ pub struct LandscapeRun {
     pub notices: Vec<String>,
 }
 
+/// What an inputs file gives the loop beyond its flags: its RAWS rows as the truth's stream
+/// (with the file's name), and its `FUEL_MOISTURES_DATA` rows (with the file).
+#[derive(Default)]
+pub struct InlineInputs {
+    pub stream: Option<(firefront::weather::Weather, String)>,
+    pub moisture: Option<(firefront::weather::FmsTable, std::path::PathBuf)>,
+}
+
+/// A FARSITE command file's landscape, inputs file and ignition, and the inputs file's values,
+/// under the loop's flags (`spread`'s rules: a flag given wins): the flags as they then stand,
+/// the inputs file's RAWS rows as a stream (with the file's name), and `base` with its run's
+/// length unless `--minutes` was given.
+fn with_farsite_files(
+    a: &LandscapeMonitorArgs,
+    mut base: Scenario,
+    minutes_given: bool,
+) -> Result<(LandscapeMonitorArgs, InlineInputs, Scenario)> {
+    use super::spread_landscape::{apply_farsite_command, apply_farsite_inputs, CommonFlags, LandscapeArgs};
+    let mut out = a.clone();
+    if a.farsite_command.is_none() && a.farsite_input.is_none() {
+        return Ok((out, InlineInputs::default(), base));
+    }
+    let r = &a.run;
+    let mut la = LandscapeArgs {
+        landscape: a.landscape.clone(),
+        weather: a.weather.clone(),
+        start: a.start.clone(),
+        wind_grids: a.wind_grids.clone(),
+        wind_20ft_m_s: r.wind_20ft_m_s,
+        wind_midflame_m_s: r.wind_midflame_m_s,
+        wind_from_deg: r.wind_from_deg,
+        fuel_moisture: r.fuel_moisture.clone(),
+        fms: r.fms.clone(),
+        waf: r.waf,
+        crown_method: r.crown_method,
+        foliar_moisture_pct: r.foliar_moisture_pct,
+        farsite_input: a.farsite_input.clone(),
+        farsite_command: a.farsite_command.clone(),
+        ..Default::default()
+    };
+    let ignition_given = r.ignition_x_m.is_some() || r.ignition_y_m.is_some();
+    if let Some(path) = &a.farsite_command {
+        apply_farsite_command(path, &mut la, ignition_given)?;
+    }
+    let mut c = CommonFlags {
+        minutes: minutes_given.then_some(base.time.duration_min),
+        dt_s: None,
+        omega_m: None,
+        snapshot_every_min: None,
+        ignition_x_m: r.ignition_x_m,
+        ignition_y_m: r.ignition_y_m,
+        ignition_radius_m: None,
+        ignition_vertices: None,
+        out: std::path::PathBuf::new(),
+    };
+    let Some(input) = la.farsite_input.clone() else {
+        return Err(Error::usage("--farsite-command", "names no inputs file"));
+    };
+    let name = input.display().to_string();
+    let custom = apply_farsite_inputs(&input, &mut la, &mut c, "--minutes")?;
+    let not_yet = |what: &str| {
+        Err(Error::Invalid {
+            path: name.clone(),
+            problems: vec![format!(
+                "{what} are not in the monitoring loop yet: `spread --landscape` and `forecast --landscape` take them"
+            )],
+        })
+    };
+    if !custom.is_empty() {
+        return not_yet("custom fuel models (CUSTOM_FUELS_DATA, CUSTOM_FUELS_FILE)");
+    }
+    if la.burn_periods_min.is_some() {
+        return not_yet("burn periods (FARSITE_BURN_PERIODS)");
+    }
+    if la.barriers.is_some() {
+        return not_yet("barriers (the command file's or FARSITE_BARRIER_FILE)");
+    }
+    if let Some(m) = c.minutes.filter(|_| !minutes_given) {
+        base.time.duration_min = m;
+    }
+    // the loop starts from a point: an ignition file's one point
+    if let Some(path) = &la.ignition {
+        let land = firefront::landscape::Landscape::open(la.landscape.as_deref().unwrap_or("demo"))?;
+        let f = super::spread_landscape::read_on_landscape(path, &land)?;
+        match (f.points.as_slice(), f.rings.len()) {
+            ([(_, p)], 0) => {
+                out.run.ignition_x_m = Some(p.x);
+                out.run.ignition_y_m = Some(p.y);
+            }
+            _ => {
+                return Err(Error::Invalid {
+                    path: path.display().to_string(),
+                    problems: vec![format!(
+                        "{} points and {} polygons: the monitoring loop starts from one ignition point",
+                        f.points.len(),
+                        f.rings.len()
+                    )],
+                })
+            }
+        }
+    }
+    out.landscape = la.landscape.clone();
+    out.run.wind_20ft_m_s = la.wind_20ft_m_s;
+    out.run.wind_from_deg = la.wind_from_deg;
+    out.run.fms = la.fms.clone();
+    out.run.crown_method = la.crown_method;
+    out.run.foliar_moisture_pct = la.foliar_moisture_pct;
+    out.weather = la.weather.clone();
+    out.wind_grids = la.wind_grids.clone();
+    out.start = la.start.clone();
+    let inline =
+        InlineInputs { stream: la.inline_weather.clone().map(|w| (w, name)), moisture: la.inline_moisture.clone() };
+    Ok((out, inline, base))
+}
+
 /// Check the flags and build the run; `base` is the paper scenario with the loop's flags
-/// (`--seed`, `--minutes`, `--uavs`, `--historical`) applied.
-pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result<LandscapeRun> {
+/// (`--seed`, `--minutes`, `--uavs`, `--historical`) applied; `inline`: the truth's stream read
+/// already (an inputs file's RAWS rows, and the file's name) and its moistures.
+pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: InlineInputs) -> Result<LandscapeRun> {
     let moisture_log_std = a.run.moisture_log_std()?;
     let d = firefront::mission::landscape::DEFAULT_VARIABILITY;
     let variability = firefront::field::gaussian::VaryingErrorParams {
@@ -153,9 +284,10 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
     };
     let (dead, live) = moisture_forecast_factor(a.moisture_forecast_factor.as_deref())?;
     let mut notices = Vec::new();
-    let stream = match &a.weather {
-        None => None,
-        Some(path) => {
+    let stream = match (&a.weather, inline.stream) {
+        (_, Some((w, name))) => Some(stream_periods(w, &name, &mut notices)?),
+        (None, None) => None,
+        (Some(path), None) => {
             for (given, flag) in [
                 (a.run.wind_20ft_m_s.is_some(), "--wind-20ft-m-s"),
                 (a.run.wind_midflame_m_s.is_some(), "--wind-midflame-m-s"),
@@ -172,8 +304,18 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario) -> Result
     let w = {
         // (with a stream, the steady wind's "no wind given" notice does not apply)
         let mut wn = Vec::new();
-        let w = a.run.weather(&mut wn)?;
-        notices.extend(wn.into_iter().filter(|n| stream.is_none() || !n.starts_with("no wind given")));
+        let mut w = a.run.weather(&mut wn)?;
+        let from_file = inline.moisture.is_some();
+        notices.extend(wn.into_iter().filter(|n| {
+            !(stream.is_some() && n.starts_with("no wind given")
+                || from_file && n.starts_with("no fuel moistures given"))
+        }));
+        if let Some((t, path)) = inline.moisture {
+            // (the inputs file's FUEL_MOISTURES_DATA rows, as an .fms gives them)
+            w.moisture = t.table.default;
+            w.moisture_by_model = t.table.by_model;
+            w.fms = Some((path, t.default_given));
+        }
         w
     };
     let grids = match &a.wind_grids {
@@ -268,16 +410,20 @@ type WindStream = (Vec<(f64, f64, f64)>, Option<String>);
 
 fn wind_stream(path: &std::path::Path, start: Option<&str>, notices: &mut Vec<String>) -> Result<WindStream> {
     let w = firefront::weather::read_weather(path, start)?;
+    stream_periods(w, &path.display().to_string(), notices)
+}
+
+/// A stream read already (`source`: its file) as the loop's true wind.
+fn stream_periods(w: firefront::weather::Weather, source: &str, notices: &mut Vec<String>) -> Result<WindStream> {
     notices.extend(w.notices.iter().cloned());
     if w.periods.iter().any(|p| p.moisture.is_some()) {
         notices.push(format!(
-            "{}: the stream's fuel moistures are not used by the loop (its moistures are --fuel-moisture's or --fms's)",
-            path.display()
+            "{source}: the stream's fuel moistures are not used by the loop (its moistures are --fuel-moisture's or --fms's)"
         ));
     }
     let out = w.wind_periods();
     if out.is_empty() {
-        return Err(Error::Invalid { path: path.display().to_string(), problems: vec!["no weather period".into()] });
+        return Err(Error::Invalid { path: source.to_string(), problems: vec!["no weather period".into()] });
     }
     Ok((out, w.clock_start))
 }

@@ -164,7 +164,7 @@ pub fn run(a: StudyArgs) -> Result<()> {
         scenario.time.duration_min = m;
     }
     super::recheck(&scenario, &[("time.duration_min", "--minutes")])?;
-    let (scenario, landscape) = super::monitor_landscape::open_landscape(&a.land, scenario)?;
+    let (scenario, landscape) = super::monitor_landscape::open_landscape(&a.land, scenario, a.minutes.is_some())?;
     let minutes = scenario.time.duration_min;
     let (shard, shard_note) = match &a.shard {
         Some(s) => (Shard::parse(s).map_err(|m| Error::usage("--shard", m))?, None),
