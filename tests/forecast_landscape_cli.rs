@@ -148,45 +148,11 @@ fn bad_flags_beside_landscape_exit_2_naming_the_flag() {
 #[test]
 fn landscape_forecast_on_gpu_agrees_with_cpu() {
     let dir = tempfile::tempdir().unwrap();
-    let run = |backend: &str| {
-        let out = dir.path().join(backend);
-        let o = out.display().to_string();
-        let args = [
-            "forecast",
-            "--landscape",
-            "demo",
-            "--members",
-            "16",
-            "--horizon-min",
-            "30",
-            "--wind-20ft-m-s",
-            "8",
-            "--backend",
-            backend,
-            "--out",
-            &o,
-        ];
-        let (code, _, stderr) = firefront(&args);
-        (code, stderr, out)
-    };
-    let (code, stderr, gpu_out) = run("gpu");
-    if code == 2 && stderr.contains("no usable GPU adapter") {
-        assert_ne!(std::env::var("FIREFRONT_REQUIRE_GPU").as_deref(), Ok("1"), "FIREFRONT_REQUIRE_GPU=1: {stderr}");
-        eprintln!("skipping: {stderr}");
-        return;
-    }
-    assert_eq!(code, 0, "{stderr}");
-    let (code, stderr, cpu_out) = run("cpu");
-    assert_eq!(code, 0, "{stderr}");
-    let read =
-        |d: &std::path::Path| firefront::field::Raster::read_esri_ascii(&d.join("burn_probability.asc")).unwrap();
-    let (g, c) = (read(&gpu_out), read(&cpu_out));
-    assert_eq!((g.ncols, g.nrows, g.xll_m, g.yll_m), (c.ncols, c.nrows, c.xll_m, c.yll_m));
-    let differ = g.values.iter().zip(&c.values).filter(|(a, b)| a != b).count();
-    let max_dp = g.values.iter().zip(&c.values).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-    eprintln!("GPU vs CPU: {differ} of {} cells differ, max Δp {max_dp}", g.values.len());
-    assert!(differ * 100 <= g.values.len(), "{differ} of {} cells differ", g.values.len());
-    assert!(max_dp <= 1.0 / 16.0 + 1e-9, "max Δp {max_dp}: more than one member's cell");
+    common::assert_gpu_forecast_matches_cpu(
+        dir.path(),
+        &["--landscape", "demo", "--horizon-min", "30", "--wind-20ft-m-s", "8"],
+        16,
+    );
 }
 
 /// On a stand that crowns, the ensemble with every perturbation off burns what `spread

@@ -102,6 +102,75 @@ impl ResolvedInputs {
     }
 }
 
+/// The files a run names beside the flags of [`LandscapeRunArgs`], for [`carry`].
+#[derive(Default)]
+pub struct CarriedFiles {
+    pub landscape: Option<String>,
+    pub weather: Option<PathBuf>,
+    pub start: Option<String>,
+    pub wind_grids: Option<PathBuf>,
+    pub ignition: Option<PathBuf>,
+    pub barriers: Option<PathBuf>,
+    pub farsite_input: Option<PathBuf>,
+    pub farsite_command: Option<PathBuf>,
+}
+
+/// `spread`'s flags carrying a forecast's or a loop's (`run`, `files`, the run's length
+/// `minutes` when given), with a FARSITE command file's landscape, inputs file, ignition and
+/// barrier under them: what [`apply_farsite_inputs`] then fills with spread's rules.
+pub fn carry(
+    run: &LandscapeRunArgs,
+    files: CarriedFiles,
+    minutes: Option<f64>,
+) -> Result<(LandscapeArgs, CommonFlags)> {
+    let r = run;
+    let mut la = LandscapeArgs {
+        landscape: files.landscape,
+        weather: files.weather,
+        start: files.start,
+        wind_grids: files.wind_grids,
+        wind_20ft_m_s: r.wind_20ft_m_s,
+        wind_midflame_m_s: r.wind_midflame_m_s,
+        wind_from_deg: r.wind_from_deg,
+        fuel_moisture: r.fuel_moisture.clone(),
+        fms: r.fms.clone(),
+        ignition: files.ignition,
+        barriers: files.barriers,
+        waf: r.waf,
+        crown_method: r.crown_method,
+        foliar_moisture_pct: r.foliar_moisture_pct,
+        farsite_input: files.farsite_input,
+        farsite_command: files.farsite_command.clone(),
+        ..Default::default()
+    };
+    let ignition_point_given = r.ignition_x_m.is_some() || r.ignition_y_m.is_some();
+    if let Some(path) = &files.farsite_command {
+        apply_farsite_command(path, &mut la, ignition_point_given)?;
+    }
+    let c = CommonFlags {
+        minutes,
+        dt_s: None,
+        omega_m: None,
+        snapshot_every_min: None,
+        ignition_x_m: r.ignition_x_m,
+        ignition_y_m: r.ignition_y_m,
+        ignition_radius_m: None,
+        ignition_vertices: None,
+        out: PathBuf::new(),
+    };
+    Ok((la, c))
+}
+
+/// An inputs file's FlamMap wind, `.fms`, foliar moisture and crown method, from the carrier
+/// back into the run's flags.
+pub fn take_back(run: &mut LandscapeRunArgs, la: &LandscapeArgs) {
+    run.wind_20ft_m_s = la.wind_20ft_m_s;
+    run.wind_from_deg = la.wind_from_deg;
+    run.fms = la.fms.clone();
+    run.crown_method = la.crown_method;
+    run.foliar_moisture_pct = la.foliar_moisture_pct;
+}
+
 /// Resolve the files of a forecast on a landscape (their notices printed). The readers name a
 /// bad clock time `--start`, spread's flag: here it is `--clock-start`.
 pub fn resolve(a: &ForecastArgs) -> Result<ResolvedInputs> {
@@ -114,41 +183,17 @@ pub fn resolve(a: &ForecastArgs) -> Result<ResolvedInputs> {
 fn resolve_files(a: &ForecastArgs) -> Result<ResolvedInputs> {
     let f = &a.land_files;
     let r = &a.land;
-    // spread's flags carry the files through the rules spread has for them
-    let mut la = LandscapeArgs {
+    let files = CarriedFiles {
         landscape: a.landscape.clone(),
         weather: f.weather.clone(),
         start: f.clock_start.clone(),
         wind_grids: f.wind_grids.clone(),
-        wind_20ft_m_s: r.wind_20ft_m_s,
-        wind_midflame_m_s: r.wind_midflame_m_s,
-        wind_from_deg: r.wind_from_deg,
-        fuel_moisture: r.fuel_moisture.clone(),
-        fms: r.fms.clone(),
         ignition: f.ignition.clone(),
         barriers: f.barriers.clone(),
-        waf: r.waf,
-        crown_method: r.crown_method,
-        foliar_moisture_pct: r.foliar_moisture_pct,
         farsite_input: f.farsite_input.clone(),
         farsite_command: f.farsite_command.clone(),
-        ..Default::default()
     };
-    let ignition_point_given = r.ignition_x_m.is_some() || r.ignition_y_m.is_some();
-    if let Some(path) = &f.farsite_command {
-        apply_farsite_command(path, &mut la, ignition_point_given)?;
-    }
-    let mut c = CommonFlags {
-        minutes: a.horizon_min,
-        dt_s: None,
-        omega_m: None,
-        snapshot_every_min: None,
-        ignition_x_m: r.ignition_x_m,
-        ignition_y_m: r.ignition_y_m,
-        ignition_radius_m: None,
-        ignition_vertices: None,
-        out: a.out.clone(),
-    };
+    let (mut la, mut c) = carry(r, files, a.horizon_min)?;
     let custom_fuels = match la.farsite_input.clone() {
         Some(path) => {
             let custom = apply_farsite_inputs(&path, &mut la, &mut c, "--horizon-min")?;
@@ -174,12 +219,7 @@ fn resolve_files(a: &ForecastArgs) -> Result<ResolvedInputs> {
         None => Vec::new(),
     };
     let mut run = r.clone();
-    // (an inputs file's FlamMap wind, .fms, foliar moisture and crown method)
-    run.wind_20ft_m_s = la.wind_20ft_m_s;
-    run.wind_from_deg = la.wind_from_deg;
-    run.fms = la.fms.clone();
-    run.crown_method = la.crown_method;
-    run.foliar_moisture_pct = la.foliar_moisture_pct;
+    take_back(&mut run, &la);
     let stream = match (&la.inline_weather, &la.weather) {
         (None, None) => None,
         (inline, path) => {

@@ -167,49 +167,26 @@ fn with_farsite_files(
     mut base: Scenario,
     minutes_given: bool,
 ) -> Result<(LandscapeMonitorArgs, InlineInputs, Scenario)> {
-    use super::spread_landscape::{apply_farsite_command, apply_farsite_inputs, CommonFlags, LandscapeArgs};
+    use super::forecast_landscape_inputs::{carry, take_back, CarriedFiles};
     let mut out = a.clone();
     if a.farsite_command.is_none() && a.farsite_input.is_none() {
         return Ok((out, InlineInputs::default(), base));
     }
-    let r = &a.run;
-    let mut la = LandscapeArgs {
+    let files = CarriedFiles {
         landscape: a.landscape.clone(),
         weather: a.weather.clone(),
         start: a.start.clone(),
         wind_grids: a.wind_grids.clone(),
-        wind_20ft_m_s: r.wind_20ft_m_s,
-        wind_midflame_m_s: r.wind_midflame_m_s,
-        wind_from_deg: r.wind_from_deg,
-        fuel_moisture: r.fuel_moisture.clone(),
-        fms: r.fms.clone(),
-        waf: r.waf,
-        crown_method: r.crown_method,
-        foliar_moisture_pct: r.foliar_moisture_pct,
         farsite_input: a.farsite_input.clone(),
         farsite_command: a.farsite_command.clone(),
         ..Default::default()
     };
-    let ignition_given = r.ignition_x_m.is_some() || r.ignition_y_m.is_some();
-    if let Some(path) = &a.farsite_command {
-        apply_farsite_command(path, &mut la, ignition_given)?;
-    }
-    let mut c = CommonFlags {
-        minutes: minutes_given.then_some(base.time.duration_min),
-        dt_s: None,
-        omega_m: None,
-        snapshot_every_min: None,
-        ignition_x_m: r.ignition_x_m,
-        ignition_y_m: r.ignition_y_m,
-        ignition_radius_m: None,
-        ignition_vertices: None,
-        out: std::path::PathBuf::new(),
-    };
+    let (mut la, mut c) = carry(&a.run, files, minutes_given.then_some(base.time.duration_min))?;
     let Some(input) = la.farsite_input.clone() else {
         return Err(Error::usage("--farsite-command", "names no inputs file"));
     };
     let name = input.display().to_string();
-    let custom = apply_farsite_inputs(&input, &mut la, &mut c, "--minutes")?;
+    let custom = super::spread_landscape::apply_farsite_inputs(&input, &mut la, &mut c, "--minutes")?;
     let not_yet = |what: &str| {
         Err(Error::Invalid {
             path: name.clone(),
@@ -252,11 +229,7 @@ fn with_farsite_files(
         }
     }
     out.landscape = la.landscape.clone();
-    out.run.wind_20ft_m_s = la.wind_20ft_m_s;
-    out.run.wind_from_deg = la.wind_from_deg;
-    out.run.fms = la.fms.clone();
-    out.run.crown_method = la.crown_method;
-    out.run.foliar_moisture_pct = la.foliar_moisture_pct;
+    take_back(&mut out.run, &la);
     out.weather = la.weather.clone();
     out.wind_grids = la.wind_grids.clone();
     out.start = la.start.clone();

@@ -72,3 +72,35 @@ pub fn usage_error<S: AsRef<std::ffi::OsStr>>(args: &[S], env: &[(&str, &str)]) 
 fn joined<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> String {
     args.iter().map(|a| a.as_ref().to_string_lossy().into_owned()).collect::<Vec<_>>().join(" ")
 }
+
+/// `forecast` with `args` and `members` members, run on `gpu` and on `cpu` into `dir`, writes
+/// nearly the same burn probability: at most 1 % of the cells differ, by at most one member's
+/// share. Skipped (unless `FIREFRONT_REQUIRE_GPU=1`) where no adapter is found.
+pub fn assert_gpu_forecast_matches_cpu(dir: &std::path::Path, args: &[&str], members: usize) {
+    let run = |backend: &str| {
+        let out = dir.join(backend);
+        let (o, m) = (out.display().to_string(), members.to_string());
+        let mut all = vec!["forecast", "--members", &m, "--backend", backend, "--out", &o];
+        all.extend(args);
+        let (code, _, stderr) = firefront(&all);
+        (code, stderr, out)
+    };
+    let (code, stderr, gpu_out) = run("gpu");
+    if code == 2 && stderr.contains("no usable GPU adapter") {
+        assert_ne!(std::env::var("FIREFRONT_REQUIRE_GPU").as_deref(), Ok("1"), "FIREFRONT_REQUIRE_GPU=1: {stderr}");
+        eprintln!("skipping: {stderr}");
+        return;
+    }
+    assert_eq!(code, 0, "{stderr}");
+    let (code, stderr, cpu_out) = run("cpu");
+    assert_eq!(code, 0, "{stderr}");
+    let read =
+        |d: &std::path::Path| firefront::field::Raster::read_esri_ascii(&d.join("burn_probability.asc")).unwrap();
+    let (g, c) = (read(&gpu_out), read(&cpu_out));
+    assert_eq!((g.ncols, g.nrows, g.xll_m, g.yll_m), (c.ncols, c.nrows, c.xll_m, c.yll_m));
+    let differ = g.values.iter().zip(&c.values).filter(|(a, b)| a != b).count();
+    let max_dp = g.values.iter().zip(&c.values).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    eprintln!("GPU vs CPU: {differ} of {} cells differ, max Δp {max_dp}", g.values.len());
+    assert!(differ * 100 <= g.values.len(), "{differ} of {} cells differ", g.values.len());
+    assert!(max_dp <= 1.0 / members as f64 + 1e-9, "max Δp {max_dp}: more than one member's cell");
+}
