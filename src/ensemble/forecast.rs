@@ -275,7 +275,8 @@ pub fn run_forecast_with(
             None => (0..n as u64).map(|m| l.moisture_factors(cfg.seed, m)).collect(),
         };
         if learned.is_some() {
-            l.set_moistures(&mut ens, &l.moisture_at(cfg.start_t_min), &moisture_factors);
+            let now = l.moisture_at(cfg.start_t_min);
+            l.set_moistures(&mut ens, &now, &now, &moisture_factors);
         }
         if cfg.assimilated.is_some() && !cfg.observations.is_empty() {
             moisture_ln = moisture_factors.iter().map(|&(d, lv)| vec![d.ln(), lv.ln()]).collect();
@@ -399,7 +400,7 @@ pub fn run_forecast_with(
         let weather_changed = k > 1 && land.is_some_and(|l| l.weather_changes_in(t_now - dt_min, t_now));
         if let Some(l) = land.filter(|l| k > 1 && l.moisture_period(t_now) != l.moisture_period(t_now - dt_min)) {
             let t = Instant::now();
-            l.set_moistures(&mut ens, &l.moisture_at(t_now), &moisture_factors);
+            l.set_moistures(&mut ens, &l.moisture_at(t_now - dt_min), &l.moisture_at(t_now), &moisture_factors);
             ens.timings.fields_s += t.elapsed().as_secs_f64();
         }
         if k > 1 && ((k - 1) % refresh == 0 || weather_changed) {

@@ -167,12 +167,21 @@ impl<'a> LandscapeForecast<'a> {
         pt(f.x + ens.origin.x, f.y + ens.origin.y)
     }
 
-    /// Set the kernel's moistures to `table` with each member's (dead, live) `factors`: the
-    /// layers' per-model ratios (re-uploaded) and the members' moistures.
-    pub fn set_moistures(&self, ens: &mut Ensemble, table: &MoistureTable, factors: &[(f64, f64)]) {
-        let layers = self.layers(self.origin_crs(ens), table);
+    /// Set the kernel's moistures to `table` (from `previous`) with each member's (dead, live)
+    /// `factors`: the members' moistures, and the layers' per-model ratios (re-uploaded) where
+    /// a model has its own in either table (one set for all has every ratio 1: a stream's
+    /// periods then cost no pass over the landscape).
+    pub fn set_moistures(
+        &self,
+        ens: &mut Ensemble,
+        previous: &MoistureTable,
+        table: &MoistureTable,
+        factors: &[(f64, f64)],
+    ) {
+        let ratios_may_change = previous != table && !(previous.by_model.is_empty() && table.by_model.is_empty());
+        let layers = ratios_may_change.then(|| self.layers(self.origin_crs(ens), table));
         if let Some(el) = ens.land.as_mut() {
-            if el.layers != layers {
+            if let Some(layers) = layers.filter(|l| *l != el.layers) {
                 el.layers = layers;
                 el.version += 1;
             }
