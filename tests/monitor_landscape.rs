@@ -790,7 +790,7 @@ fn a_farsite_inputs_file_sets_the_loop_as_its_flags_do() {
     assert_eq!(code, Some(0), "{e}");
     let read = |dir: &str| std::fs::read(d.join(dir).join("metrics.csv")).unwrap();
     assert_eq!(read("file"), read("flags"), "metrics.csv from the inputs file and from its flags");
-    // not yet in the loop: burn periods, custom fuels, barriers
+    // not yet in the loop: burn periods, custom fuels
     for (extra, what) in [
         ("FARSITE_BURN_PERIODS: 1\n06 01 1200 1300\n", "burn periods"),
         (
@@ -806,13 +806,17 @@ fn a_farsite_inputs_file_sets_the_loop_as_its_flags_do() {
         assert!(!d.join("bad").join("summary.json").exists());
     }
     // a command file: the landscape, the inputs file and an ignition point (the loop's true fire
-    // starts around it); one with a barrier exits 2 naming the inputs file
+    // starts around it); one with a barrier: a 60-m strip 80 m downwind
     std::fs::write(d.join("demo.lcp"), firefront::landscape::lcp::write_lcp(&firefront::landscape::Landscape::demo()))
         .unwrap();
     let (x, y) = (X0 + 2500.0, Y0 + 2000.0);
     std::fs::write(d.join("ign.csv"), format!("x_m,y_m\n{x},{y}\n")).unwrap();
-    std::fs::write(d.join("strip.csv"), format!("x_m,y_m\n{x},{y}\n{},{y}\n{},{}\n", x + 60.0, x + 60.0, y + 500.0))
-        .unwrap();
+    let (bx, by) = (x + 80.0, y - 900.0);
+    std::fs::write(
+        d.join("strip.csv"),
+        format!("x_m,y_m\n{bx},{by}\n{},{by}\n{},{}\n{bx},{}\n", bx + 60.0, bx + 60.0, by + 1800.0, by + 1800.0),
+    )
+    .unwrap();
     let p = |n: &str| d.join(n).display().to_string();
     let cmd_file = |name: &str, barrier: &str| {
         let text = format!("{} {} {} {barrier} {} 1\n", p("demo.lcp"), p("run.input"), p("ign.csv"), p("o"));
@@ -839,8 +843,43 @@ fn a_farsite_inputs_file_sets_the_loop_as_its_flags_do() {
     let (cx, cy) = (start.iter().map(|q| q.0).sum::<f64>() / n, start.iter().map(|q| q.1).sum::<f64>() / n);
     assert!((cx - x).abs() < 1.0 && (cy - y).abs() < 1.0, "the true fire starts at ({cx}, {cy}), not ({x}, {y})");
     let (code, e) = cmd("barrier.txt", "barrier");
-    assert_eq!(code, Some(2), "{e}");
-    assert!(e.contains("run.input") && e.contains("barriers"), "{e}");
+    assert_eq!(code, Some(0), "{e}");
+    assert!(e.contains("cells made non-burnable"), "{e}");
+    // the true fire's vertices past the strip, beside it
+    let past = |dir: &Path| {
+        let text = std::fs::read_to_string(dir.join("perimeters.csv")).unwrap();
+        let rows: Vec<Vec<String>> = text.lines().skip(1).map(|l| l.split(',').map(str::to_string).collect()).collect();
+        let t_end = rows.iter().filter(|r| r[1] == "true").map(|r| r[0].parse::<f64>().unwrap()).fold(0.0, f64::max);
+        rows.iter()
+            .filter(|r| r[1] == "true" && r[0].parse::<f64>().unwrap() == t_end)
+            .map(|r| (r[3].parse::<f64>().unwrap(), r[4].parse::<f64>().unwrap()))
+            .filter(|&(px, py)| px > bx + 60.0 && (py - y).abs() < 700.0)
+            .count()
+    };
+    let (with, without) = (past(&d.join("barrier")), past(&d.join("cmd")));
+    assert_eq!(with, 0, "the true fire crossed the strip");
+    assert!(without > 0, "without the strip the fire does not reach past it: the test tests nothing");
+    let state: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(d.join("barrier").join("state.json")).unwrap()).unwrap();
+    let cells = state["landscape"]["barrier_cells"].as_array().map_or(0, Vec::len);
+    assert!(cells > 60, "{cells} barrier cells in state.json");
+    // the continuation makes them non-burnable again: its truth does not cross either
+    let fc = d.join("fc");
+    let o = command()
+        .args(["forecast", "--from-monitor", &p("barrier"), "--horizon-min", "20", "--out"])
+        .arg(&fc)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let p50 = std::fs::read_to_string(fc.join("perimeters_probability.csv")).unwrap();
+    let crossed = p50
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .filter(|c| c[1] == "true")
+        .filter(|c| c[5].parse::<f64>().unwrap() > bx + 60.0 && (c[6].parse::<f64>().unwrap() - y).abs() < 700.0)
+        .count();
+    assert_eq!(crossed, 0, "the continuation's truth crossed the strip");
     // the flags without a landscape
     let o = command()
         .args(["monitor", "--farsite-input", input.to_str().unwrap(), "--out"])

@@ -527,7 +527,7 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
     let options = files.run.options(&weather)?;
     let custom_codes = files.custom_codes();
     let mut land = open_for_kernel(&files.landscape, &custom_codes, &mut notices)?;
-    super::forecast_landscape_inputs::apply_barriers(&files, &mut land, &mut notices)?;
+    super::forecast_landscape_inputs::apply_barriers(files.barriers.as_deref(), &mut land, &mut notices)?;
     weather.check_fms_covers(&land)?;
     let grids = super::forecast_landscape_inputs::wind_grids(&files, weather.midflame)?.map(std::sync::Arc::new);
     let moisture_table = weather.moisture_table();
@@ -1020,6 +1020,16 @@ pub fn run_from_monitor(
             )],
         });
     }
+    if let Some(&i) = l.barrier_cells.iter().find(|&&i| i >= land.grid.len()) {
+        return Err(Error::Invalid {
+            path: shown,
+            problems: vec![format!(
+                "landscape.barrier_cells: cell {i} is past the {} cells of {} now: the landscape changed",
+                land.grid.len(),
+                l.source_path
+            )],
+        });
+    }
     for n in &notices {
         eprintln!("notice: {n}");
     }
@@ -1038,7 +1048,8 @@ pub fn run_from_monitor(
     )
     .with_moisture_by_model(l.moisture_by_model.clone())
     .with_moisture_forecast_factor(l.moisture_forecast_factor.0, l.moisture_forecast_factor.1)
-    .with_wind_stream(l.wind_stream.clone());
+    .with_wind_stream(l.wind_stream.clone())
+    .with_barrier_cells(l.barrier_cells.iter().copied());
     // the truth's gridded winds, read again from where the loop read them
     if let Some(p) = &l.wind_grids_path {
         let grids = firefront::weather::gridded::read_wind_grids(Path::new(p), None).map_err(|e| match e {

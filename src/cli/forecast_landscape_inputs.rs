@@ -270,18 +270,23 @@ pub fn wind_grids(r: &ResolvedInputs, midflame: bool) -> Result<Option<GriddedWi
     }
 }
 
-/// Make the cells the barriers cross non-burnable (fuel code 99, barren), said in `notices`.
-pub fn apply_barriers(r: &ResolvedInputs, land: &mut Landscape, notices: &mut Vec<String>) -> Result<()> {
-    let Some(path) = &r.barriers else { return Ok(()) };
+/// Make the cells the barriers of `path` cross non-burnable (fuel code 99), said in `notices`;
+/// the cells, sorted.
+pub fn apply_barriers(
+    path: Option<&std::path::Path>,
+    land: &mut Landscape,
+    notices: &mut Vec<String>,
+) -> Result<Vec<usize>> {
+    let Some(path) = path else { return Ok(Vec::new()) };
     let f = read_on_landscape(path, land)?;
     notices.extend(f.notices.iter().cloned());
     let rings: Vec<Vec<Point>> = f.rings.iter().map(|(_, r)| r.clone()).collect();
     let cells = barrier_cells(&land.grid, &f.lines, &rings);
     notices.push(format!("barriers: {} cells made non-burnable", cells.len()));
-    for i in cells {
-        land.fuel_model[i] = 99;
+    for &i in &cells {
+        land.fuel_model[i] = firefront::mission::landscape::NON_BURNABLE_BARRIER;
     }
-    Ok(())
+    Ok(cells.into_iter().collect())
 }
 
 /// The members' start ring in the landscape's CRS (CCW): `--ignition`'s one point (a circle of

@@ -404,6 +404,8 @@ fn landscape_json(l: &firefront::mission::landscape::LandscapeSetup, cfg: &Monit
         "clock_start": l.clock_start,
         // the gridded winds' list (absolute path) when they gave the truth's base wind
         "true_wind_grids": l.wind_grids.as_ref().map(|(p, _)| p.clone()),
+        // the cells barriers made non-burnable (a continuation makes them so again)
+        "barrier_cells": l.barrier_cells,
         "waf": l.options.waf,
         "fuel_moisture_pct": [m.m1h_pct, m.m10h_pct, m.m100h_pct, m.herb_pct, m.woody_pct],
         // the fuel models with moistures of their own (`--fms`), by code

@@ -66,13 +66,18 @@ pub struct LandscapeMonitorArgs {
     /// is read from it (default: the stream's first time).
     #[arg(long = "start", help_heading = "Landscape")]
     pub start: Option<String>,
+    /// Barriers (fuel breaks, roads, rivers): GeoJSON or shapefile lines or polygons, or CSV
+    /// rings; the cells they cross do not burn, for the truth, the estimates and the members.
+    #[arg(long = "barriers", help_heading = "Landscape")]
+    pub barriers: Option<std::path::PathBuf>,
     /// FARSITE's or FlamMap's inputs file (`.input`): its run length (`--minutes`), fuel
-    /// moistures, weather (the truth's base wind), foliar moisture, crown fire method and
-    /// ignition point (a flag given wins). Custom fuel models, burn periods and barriers are not
-    /// in the loop yet (exit 2; `spread` and `forecast` take them).
+    /// moistures, weather (the truth's base wind), foliar moisture, crown fire method, ignition
+    /// point and barriers (a flag given wins). Custom fuel models and burn periods are not in
+    /// the loop yet (exit 2; `spread` and `forecast` take them).
     #[arg(long = "farsite-input", help_heading = "Landscape")]
     pub farsite_input: Option<std::path::PathBuf>,
-    /// A `TestFARSITE` command file of one run: its landscape, inputs file and ignition point.
+    /// A `TestFARSITE` command file of one run: its landscape, inputs file, ignition point and
+    /// barrier.
     #[arg(long = "farsite-command", help_heading = "Landscape")]
     pub farsite_command: Option<std::path::PathBuf>,
 }
@@ -96,6 +101,7 @@ impl LandscapeMonitorArgs {
             (self.wind_grids.is_some(), "--wind-grids"),
             (self.start.is_some(), "--start"),
             (self.farsite_input.is_some(), "--farsite-input"),
+            (self.barriers.is_some(), "--barriers"),
         ]
         .into_iter()
         .find_map(|(given, flag)| given.then_some(flag))
@@ -177,6 +183,7 @@ fn with_farsite_files(
         weather: a.weather.clone(),
         start: a.start.clone(),
         wind_grids: a.wind_grids.clone(),
+        barriers: a.barriers.clone(),
         farsite_input: a.farsite_input.clone(),
         farsite_command: a.farsite_command.clone(),
         ..Default::default()
@@ -200,9 +207,6 @@ fn with_farsite_files(
     }
     if la.burn_periods_min.is_some() {
         return not_yet("burn periods (FARSITE_BURN_PERIODS)");
-    }
-    if la.barriers.is_some() {
-        return not_yet("barriers (the command file's or FARSITE_BARRIER_FILE)");
     }
     if let Some(m) = c.minutes.filter(|_| !minutes_given) {
         base.time.duration_min = m;
@@ -229,6 +233,7 @@ fn with_farsite_files(
         }
     }
     out.landscape = la.landscape.clone();
+    out.barriers = la.barriers.clone();
     take_back(&mut out.run, &la);
     out.weather = la.weather.clone();
     out.wind_grids = la.wind_grids.clone();
@@ -310,7 +315,9 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
             .fold(strongest_m_s, |a, &b| a.max(b))
     });
     let options = a.run.options(&w)?;
-    let land = open_for_kernel(spec, &[], &mut notices)?;
+    let mut land = open_for_kernel(spec, &[], &mut notices)?;
+    let barrier_cells =
+        super::forecast_landscape_inputs::apply_barriers(a.barriers.as_deref(), &mut land, &mut notices)?;
     w.check_fms_covers(&land)?;
     let ignition = ignition_point(a.run.ignition_x_m, a.run.ignition_y_m, &land, &[], &mut notices)?;
     let g = land.grid;
@@ -361,7 +368,8 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
             .with_moisture_by_model(w.moisture_by_model.clone())
             .with_moisture_forecast_factor(dead, live)
             .with_wind_stream(stream.as_ref().map(|s| s.0.clone()).unwrap_or_default())
-            .with_clock_start(stream.and_then(|s| s.1).or_else(|| a.start.clone()));
+            .with_clock_start(stream.and_then(|s| s.1).or_else(|| a.start.clone()))
+            .with_barrier_cells(barrier_cells);
     if let (Some(path), Some(g)) = (&a.wind_grids, grids) {
         let shown = std::fs::canonicalize(path).unwrap_or_else(|_| path.clone()).display().to_string();
         setup = setup.with_wind_grids(shown, g);

@@ -110,6 +110,9 @@ pub struct MonitorLandscape {
     /// The clock time of the loop's t = 0 (ISO 8601, `monitor --start` or a weather stream in
     /// clock times), when it had one: a continuation's outputs carry clock times beside minutes.
     pub clock_start: Option<String>,
+    /// The landscape's cells that barriers made non-burnable (empty: none; and in a state
+    /// written before the loop took barriers).
+    pub barrier_cells: Vec<usize>,
 }
 
 impl MonitorLandscape {
@@ -269,6 +272,23 @@ fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscap
             None
         }
     };
+    let barrier_cells = match v.get("barrier_cells") {
+        None | Some(Value::Null) => Vec::new(),
+        Some(b) => {
+            // (indices only here: the continuation checks them against the landscape it reopens)
+            let max = crate::limits::MAX_GRID_CELLS as u64;
+            let cells: Option<Vec<usize>> = b
+                .as_array()
+                .and_then(|a| a.iter().map(|c| c.as_u64().filter(|&c| c < max).map(|c| c as usize)).collect());
+            cells.unwrap_or_else(|| {
+                problems.push(format!(
+                    "landscape.barrier_cells: expected the indices of the landscape's non-burnable barrier cells (got {})",
+                    short(b)
+                ));
+                Vec::new()
+            })
+        }
+    };
     let var = &v["true_wind_variability"];
     let (ls, dd, lm, tm) =
         (var["log_std"].as_f64(), var["dir_std_deg"].as_f64(), var["length_m"].as_f64(), var["time_min"].as_f64());
@@ -323,6 +343,7 @@ fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscap
         wind_grids_path,
         crown,
         clock_start,
+        barrier_cells,
     })
 }
 
@@ -1012,6 +1033,9 @@ mod tests {
             ("fuel_moisture_pct_by_model", serde_json::json!([1, 2])),
             ("true_wind_grids", serde_json::json!(3)),
             ("true_wind_grids", serde_json::json!("")),
+            ("barrier_cells", serde_json::json!("the road")),
+            ("barrier_cells", serde_json::json!([1, -2])),
+            ("barrier_cells", serde_json::json!([1.5])),
             ("crown_fire", serde_json::json!({"method": "elmfire"})),
             ("true_wind_stream", serde_json::json!([[0.0, 6.0]])),
             ("true_wind_stream", serde_json::json!([[5.0, 6.0, 270.0]])),

@@ -59,6 +59,9 @@ const TRUE_WIND_STREAM: u64 = 0x7A0E_3E1D_0000_0001;
 pub const DEFAULT_VARIABILITY: crate::field::gaussian::VaryingErrorParams =
     crate::field::gaussian::VaryingErrorParams { log_std: 0.2, length_m: 2000.0, dir_std_deg: 20.0, time_min: 30.0 };
 
+/// The fuel code barrier cells take: 99, non-burnable (Scott & Burgan's NB9, bare ground).
+pub const NON_BURNABLE_BARRIER: u16 = 99;
+
 /// A landscape run's fixed inputs.
 #[derive(Debug, Clone)]
 pub struct LandscapeSetup {
@@ -101,6 +104,9 @@ pub struct LandscapeSetup {
     /// NODATA), the true wind's base there, in place of the stream's or the steady wind; with
     /// the list's absolute path (what a continuation rereads). The variability rides on it.
     pub wind_grids: Option<(String, std::sync::Arc<crate::weather::gridded::GriddedWind>)>,
+    /// The landscape's cells that barriers made non-burnable (fuel code 99; sorted): what the
+    /// state records, so a continuation that reopens the landscape makes them so again.
+    pub barrier_cells: Vec<usize>,
     weather: Weather,
     table: MoistureTable,
     forecast_table: MoistureTable,
@@ -132,6 +138,7 @@ impl LandscapeSetup {
             wind_stream: Vec::new(),
             clock_start: None,
             wind_grids: None,
+            barrier_cells: Vec::new(),
             weather: Weather::constant(wind_m_per_s, wind_from_deg),
             table: MoistureTable::uniform(moisture),
             forecast_table: MoistureTable::uniform(moisture),
@@ -188,6 +195,20 @@ impl LandscapeSetup {
     /// [`LandscapeSetup::wind_grids`]).
     pub fn with_wind_grids(mut self, path: String, grids: crate::weather::gridded::GriddedWind) -> Self {
         self.wind_grids = Some((path, std::sync::Arc::new(grids)));
+        self
+    }
+
+    /// The same run with barriers: `cells` of the landscape (indices, any order; those off it
+    /// ignored) made non-burnable, fuel code 99, for the truth, the estimates and the members.
+    pub fn with_barrier_cells(mut self, cells: impl IntoIterator<Item = usize>) -> Self {
+        let n = self.land.fuel_model.len();
+        let mut cells: Vec<usize> = cells.into_iter().filter(|&i| i < n).collect();
+        cells.sort_unstable();
+        cells.dedup();
+        for &i in &cells {
+            self.land.fuel_model[i] = NON_BURNABLE_BARRIER;
+        }
+        self.barrier_cells = cells;
         self
     }
 

@@ -93,6 +93,10 @@ pub struct LandscapeManifest {
     /// Foliar moisture of the canopy, %, with crown fire.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub foliar_moisture_pct: Option<f64>,
+    /// The cells barriers made non-burnable (`--barriers`, a FARSITE barrier file); absent
+    /// without barriers (and in every manifest written before the loop took them).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub barrier_cells: Vec<usize>,
 }
 
 impl LandscapeManifest {
@@ -127,6 +131,7 @@ impl LandscapeManifest {
             wind_grids: setup.wind_grids.as_ref().map(|(p, g)| (p.clone(), format!("{:016x}", grids_fingerprint(g)))),
             crown_method: setup.options.crown_fire.then(|| setup.options.crown_method.name().to_string()),
             foliar_moisture_pct: setup.options.crown_fire.then_some(setup.options.foliar_moisture_pct),
+            barrier_cells: setup.barrier_cells.clone(),
         })
     }
 }
@@ -492,6 +497,7 @@ mod tests {
             wind_grids: None,
             crown_method: Some("scott-reinhardt".into()),
             foliar_moisture_pct: Some(100.0),
+            barrier_cells: Vec::new(),
         };
         // a manifest from before crown fire (no such keys) reads as surface fire only, and differs
         let old: LandscapeManifest = {
@@ -517,6 +523,13 @@ mod tests {
         assert!(back.differences(&mf).is_empty());
         let d = ml.differences(&mf);
         assert!(d.iter().any(|l| l.starts_with("landscape.fuel_moisture_pct_by_model")), "{d:?}");
+        // barriers: a manifest with them differs from one without, and reads back the same
+        let barred = LandscapeManifest { barrier_cells: vec![3, 4, 5], ..lm.clone() };
+        let mb = Manifest::new(&plan(), &s, Some(barred), mc.clone()).unwrap();
+        let back: Manifest = serde_json::from_str(&mb.to_json()).unwrap();
+        assert!(back.differences(&mb).is_empty());
+        let d = ml.differences(&mb);
+        assert!(d.iter().any(|l| l.starts_with("landscape.barrier_cells")), "{d:?}");
         // the file's content, not only its name
         std::fs::write(&f, b"another landscape").unwrap();
         assert_ne!(format!("{:016x}", fingerprint_path(&f).unwrap()), lm.fingerprint);
