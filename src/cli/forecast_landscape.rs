@@ -510,10 +510,7 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         w
     };
     if let Some((t, path)) = &files.inline_moisture {
-        if files.run.fuel_moisture.is_some() || files.run.fms.is_some() {
-            // (apply_farsite_inputs keeps the flags' moistures then: unreachable)
-            return Err(Error::usage("--fuel-moisture", "the moistures come from the flags and the inputs file"));
-        }
+        // (only where no moisture flag was given: apply_farsite_inputs keeps the flags' then)
         weather.moisture = t.table.default;
         weather.moisture_by_model = t.table.by_model.clone();
         weather.fms = Some((path.clone(), t.default_given));
@@ -542,12 +539,7 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         Some((w, _)) => w.periods.iter().map(|p| p.wind_20ft_m_per_s).fold(0.0, f64::max),
         None => wind_m_s,
     };
-    let strongest_m_s = grids.as_ref().map_or(strongest_m_s, |g| {
-        g.periods
-            .iter()
-            .flat_map(|p| p.speed_m_per_s.values.iter().filter(|&&v| v != p.speed_m_per_s.nodata && v.is_finite()))
-            .fold(strongest_m_s, |a, &b| a.max(b))
-    });
+    let strongest_m_s = grids.as_ref().map_or(strongest_m_s, |g| g.strongest_m_per_s().max(strongest_m_s));
     let cell = land.grid.cell_m;
     let mut lf = LandscapeForecast::new(&land, options, moisture_table, moisture_log_std);
     lf.custom_fuels = files.custom_fuels.clone();

@@ -308,12 +308,7 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
     };
     // the reach is sized for the strongest wind the truth will have
     let strongest_m_s = stream.as_ref().map_or(w.wind_m_s, |s| s.0.iter().map(|p| p.1).fold(0.0, f64::max));
-    let strongest_m_s = grids.as_ref().map_or(strongest_m_s, |g| {
-        g.periods
-            .iter()
-            .flat_map(|p| p.speed_m_per_s.values.iter().filter(|&&v| v != p.speed_m_per_s.nodata && v.is_finite()))
-            .fold(strongest_m_s, |a, &b| a.max(b))
-    });
+    let strongest_m_s = grids.as_ref().map_or(strongest_m_s, |g| g.strongest_m_per_s().max(strongest_m_s));
     let options = a.run.options(&w)?;
     let mut land = open_for_kernel(spec, &[], &mut notices)?;
     let barrier_cells =

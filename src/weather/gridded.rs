@@ -43,6 +43,14 @@ impl GriddedWind {
     pub fn next_change_min(&self, t_min: f64) -> Option<f64> {
         self.periods.get(self.period_index(t_min) + 1).map(|p| p.start_min)
     }
+
+    /// The strongest speed of any period's grid (NODATA left out), m/s; 0 without data.
+    pub fn strongest_m_per_s(&self) -> f64 {
+        self.periods
+            .iter()
+            .flat_map(|p| p.speed_m_per_s.values.iter().filter(|&&v| v != p.speed_m_per_s.nodata && v.is_finite()))
+            .fold(0.0, |a, &b| a.max(b))
+    }
 }
 
 /// A wind component from gridded winds as a field of a frame shifted by `origin` from the
