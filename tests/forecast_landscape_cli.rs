@@ -198,26 +198,8 @@ fn unperturbed_forecast_crowns_as_spread_does() {
         let o = out.display().to_string();
         let mut args = vec!["forecast", "--landscape", &l, "--members", "4", "--horizon-min", "30", "--cell-m", "15"];
         args.extend(weather);
-        args.extend([
-            "--ignition-x-m",
-            "600600",
-            "--ignition-y-m",
-            "4201200",
-            "--moisture-log-std",
-            "0",
-            "--ros-log-std",
-            "0",
-            "--wind-speed-std",
-            "0",
-            "--wind-dir-std-deg",
-            "0",
-            "--noise-log-std",
-            "0",
-            "--backend",
-            "cpu",
-            "--out",
-            &o,
-        ]);
+        args.extend(["--ignition-x-m", "600600", "--ignition-y-m", "4201200", "--backend", "cpu", "--out", &o]);
+        args.extend(common::FORECAST_UNPERTURBED);
         args.extend(extra);
         let (code, _, e) = firefront(&args);
         assert_eq!(code, 0, "{e}");

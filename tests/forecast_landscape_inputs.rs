@@ -11,26 +11,12 @@ use firefront::landscape::demo::{DEMO_IGNITION_M, DEMO_X_MIN_M, DEMO_Y_MIN_M};
 use firefront::math::{pt, Point};
 use std::path::Path;
 
-/// Every member the same: no moisture, wind or R spread.
-const UNPERTURBED: [&str; 10] = [
-    "--moisture-log-std",
-    "0",
-    "--ros-log-std",
-    "0",
-    "--wind-speed-std",
-    "0",
-    "--wind-dir-std-deg",
-    "0",
-    "--noise-log-std",
-    "0",
-];
-
 /// `forecast` with `args` into `out` (CPU, 10-m output cells); exit code and stderr.
 fn forecast(args: &[&str], out: &Path, unperturbed: bool) -> (i32, String) {
     let o = out.display().to_string();
     let mut all = vec!["forecast", "--members", "4", "--cell-m", "10", "--backend", "cpu", "--out", &o];
     if unperturbed {
-        all.extend(UNPERTURBED);
+        all.extend(common::FORECAST_UNPERTURBED);
     }
     all.extend(args);
     let (code, _, stderr) = firefront(&all);
@@ -269,17 +255,16 @@ fn a_farsite_command_file_with_a_barrier_runs_as_spread_runs_it() {
 /// built-in FM1 does (to the rounding of the built-in table's loads).
 #[test]
 fn custom_fuels_of_an_inputs_file_reach_the_kernel() {
-    use firefront::landscape::{lcp::write_lcp, Landscape, LandscapeGrid};
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let grid = LandscapeGrid { ncols: 60, nrows: 60, x_min_m: 1000.0, y_min_m: 2000.0, cell_m: 30.0 };
-    std::fs::write(d.join("custom.lcp"), write_lcp(&Landscape::uniform(grid, 150, 0.0, 0.0))).unwrap();
-    std::fs::write(d.join("fm1.lcp"), write_lcp(&Landscape::uniform(grid, 1, 0.0, 0.0))).unwrap();
-    let common = "FARSITE_START_TIME: 06 01 1200\nFARSITE_END_TIME: 06 01 1220\nFARSITE_TIMESTEP: 10\n\
-                  FUEL_MOISTURES_DATA: 1\n0 6 7 8 60 90\nWIND_SPEED: 10\nWIND_DIRECTION: 270\n";
-    let fuels = "CUSTOM_FUELS_DATA: 1\n150 C1 0.74 0 0 0 0 static 3500 1800 1500 1.0 12 8000 8000 custom short grass\n";
-    std::fs::write(d.join("custom.input"), format!("{common}{fuels}")).unwrap();
-    std::fs::write(d.join("fm1.input"), common).unwrap();
+    let grid =
+        firefront::landscape::LandscapeGrid { ncols: 60, nrows: 60, x_min_m: 1000.0, y_min_m: 2000.0, cell_m: 30.0 };
+    common::write_custom_fm1_twins(
+        d,
+        grid,
+        "FARSITE_START_TIME: 06 01 1200\nFARSITE_END_TIME: 06 01 1220\nFARSITE_TIMESTEP: 10\n\
+         FUEL_MOISTURES_DATA: 1\n0 6 7 8 60 90\nWIND_SPEED: 10\nWIND_DIRECTION: 270\n",
+    );
     let run = |lcp: &str, input: &str, out: &str| {
         let args = [
             "--landscape",

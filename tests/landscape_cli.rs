@@ -471,18 +471,16 @@ fn check_reads_a_farsite_inputs_file() {
 /// burns as built-in FM1 does on the same landscape (to 1e-4 of the area).
 #[test]
 fn custom_fuels_of_an_inputs_file_burn_as_their_standard_twins() {
-    use firefront::landscape::{lcp::write_lcp, Landscape, LandscapeGrid};
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let grid = LandscapeGrid { ncols: 40, nrows: 40, x_min_m: 1000.0, y_min_m: 2000.0, cell_m: 30.0 };
-    std::fs::write(d.join("custom.lcp"), write_lcp(&Landscape::uniform(grid, 150, 0.0, 0.0))).unwrap();
-    std::fs::write(d.join("fm1.lcp"), write_lcp(&Landscape::uniform(grid, 1, 0.0, 0.0))).unwrap();
-    let common = "FARSITE_START_TIME: 06 01 1200\nFARSITE_END_TIME: 06 01 1220\nFARSITE_TIMESTEP: 10\n\
-                  FUEL_MOISTURES_DATA: 1\n0 6 7 8 60 90\nWIND_SPEED: 10\nWIND_DIRECTION: 270\n";
-    // Anderson's FM1: 0.74 t/ac, SAV 3500, 1 ft deep, 12 % extinction, 8000 Btu/lb
-    let fuels = "CUSTOM_FUELS_DATA: 1\n150 C1 0.74 0 0 0 0 static 3500 1800 1500 1.0 12 8000 8000 custom short grass\n";
-    std::fs::write(d.join("custom.input"), format!("{common}{fuels}")).unwrap();
-    std::fs::write(d.join("fm1.input"), common).unwrap();
+    let grid =
+        firefront::landscape::LandscapeGrid { ncols: 40, nrows: 40, x_min_m: 1000.0, y_min_m: 2000.0, cell_m: 30.0 };
+    common::write_custom_fm1_twins(
+        d,
+        grid,
+        "FARSITE_START_TIME: 06 01 1200\nFARSITE_END_TIME: 06 01 1220\nFARSITE_TIMESTEP: 10\n\
+         FUEL_MOISTURES_DATA: 1\n0 6 7 8 60 90\nWIND_SPEED: 10\nWIND_DIRECTION: 270\n",
+    );
     let run = |lcp: &str, input: &str, out: &str| {
         let (code, _, stderr) = firefront(&[
             "spread",

@@ -793,10 +793,7 @@ fn a_farsite_inputs_file_sets_the_loop_as_its_flags_do() {
     // not yet in the loop: burn periods, custom fuels
     for (extra, what) in [
         ("FARSITE_BURN_PERIODS: 1\n06 01 1200 1300\n", "burn periods"),
-        (
-            "CUSTOM_FUELS_DATA: 1\n150 C1 0.74 0 0 0 0 static 3500 1800 1500 1.0 12 8000 8000 custom short grass\n",
-            "custom fuel models",
-        ),
+        (common::CUSTOM_FM1_AS_150, "custom fuel models"),
     ] {
         let bad = d.join("bad.input");
         std::fs::write(&bad, format!("{head}{moist}{raws}{extra}")).unwrap();

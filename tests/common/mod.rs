@@ -104,3 +104,33 @@ pub fn assert_gpu_forecast_matches_cpu(dir: &std::path::Path, args: &[&str], mem
     assert!(differ * 100 <= g.values.len(), "{differ} of {} cells differ", g.values.len());
     assert!(max_dp <= 1.0 / members as f64 + 1e-9, "max Δp {max_dp}: more than one member's cell");
 }
+
+/// `forecast`'s perturbations all off: every member is the unperturbed fire.
+pub const FORECAST_UNPERTURBED: [&str; 10] = [
+    "--moisture-log-std",
+    "0",
+    "--ros-log-std",
+    "0",
+    "--wind-speed-std",
+    "0",
+    "--wind-dir-std-deg",
+    "0",
+    "--noise-log-std",
+    "0",
+];
+
+/// Anderson's FM1 (0.74 t/ac, SAV 3500, 1 ft deep, 12 % extinction, 8000 Btu/lb) as FARSITE
+/// custom fuel model 150, the `CUSTOM_FUELS_DATA` rows of an inputs file.
+pub const CUSTOM_FM1_AS_150: &str =
+    "CUSTOM_FUELS_DATA: 1\n150 C1 0.74 0 0 0 0 static 3500 1800 1500 1.0 12 8000 8000 custom short grass\n";
+
+/// Into `dir`: `custom.lcp` (uniform code 150 on `grid`) with `custom.input` (`inputs` and
+/// [`CUSTOM_FM1_AS_150`]), and its twin `fm1.lcp` (uniform built-in FM1) with `fm1.input`
+/// (`inputs` alone).
+pub fn write_custom_fm1_twins(dir: &std::path::Path, grid: firefront::landscape::LandscapeGrid, inputs: &str) {
+    use firefront::landscape::{lcp::write_lcp, Landscape};
+    std::fs::write(dir.join("custom.lcp"), write_lcp(&Landscape::uniform(grid, 150, 0.0, 0.0))).unwrap();
+    std::fs::write(dir.join("fm1.lcp"), write_lcp(&Landscape::uniform(grid, 1, 0.0, 0.0))).unwrap();
+    std::fs::write(dir.join("custom.input"), format!("{inputs}{CUSTOM_FM1_AS_150}")).unwrap();
+    std::fs::write(dir.join("fm1.input"), inputs).unwrap();
+}
