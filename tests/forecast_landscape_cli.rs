@@ -291,41 +291,6 @@ fn fms_gives_moistures_per_fuel_model() {
     assert!(e.contains("--fms") && e.contains("--landscape"), "{e}");
 }
 
-/// The P50 perimeter of a forecast's `perimeters_probability.csv` (landscape CRS), as polygons.
-fn p50_polygons(out: &std::path::Path) -> Vec<firefront::geometry::Polygon> {
-    let text = std::fs::read_to_string(out.join("perimeters_probability.csv")).unwrap();
-    let mut rings: std::collections::BTreeMap<(usize, usize), Vec<firefront::math::Point>> = Default::default();
-    for line in text.lines().skip(1) {
-        let c: Vec<&str> = line.split(',').collect();
-        if c[1] == "P50" {
-            let key = (c[2].parse().unwrap(), c[3].parse().unwrap());
-            rings.entry(key).or_default().push(firefront::math::pt(c[5].parse().unwrap(), c[6].parse().unwrap()));
-        }
-    }
-    let mut polys: Vec<firefront::geometry::Polygon> = Vec::new();
-    for ((_, ring), pts) in rings {
-        match ring {
-            0 => polys.push(firefront::geometry::Polygon { outer: pts, holes: Vec::new() }),
-            _ => polys.last_mut().unwrap().holes.push(pts),
-        }
-    }
-    polys
-}
-
-/// `spread`'s outer ring of fire 0 at `t_min` (landscape CRS).
-fn spread_ring(out: &std::path::Path, t_min: f64) -> Vec<firefront::math::Point> {
-    let text = std::fs::read_to_string(out.join("perimeters.csv")).unwrap();
-    let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
-    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
-    let (it, ip, ir, ix, iy) = (col("t_min"), col("polygon"), col("ring"), col("x_m"), col("y_m"));
-    text.lines()
-        .skip(1)
-        .map(|l| l.split(',').collect::<Vec<_>>())
-        .filter(|c| (c[it].parse::<f64>().unwrap() - t_min).abs() < 1e-6 && c[ip] == "0" && c[ir] == "0")
-        .map(|c| firefront::math::pt(c[ix].parse().unwrap(), c[iy].parse().unwrap()))
-        .collect()
-}
-
 /// `forecast --landscape --observe`: a perimeter mapped at 40 min of a fire that burns in drier
 /// fuels than the forecast says (`spread` at 6/7/8/60/90 %, the forecast at 1.5× those) teaches
 /// the members that the fuels are drier and puts their fronts on it, so the P50 at 90 min finds
@@ -361,8 +326,8 @@ fn an_observed_perimeter_teaches_the_moistures_on_a_landscape() {
             serde_json::from_str(&std::fs::read_to_string(out.join("forecast.json")).unwrap()).unwrap();
         (out, j, stdout, e)
     };
-    let truth_90 = spread_ring(&truth, 90.0);
-    let s = |out: &std::path::Path| firefront::ensemble::skill::sorensen(&p50_polygons(out), &truth_90).0;
+    let truth_90 = common::spread_ring(&truth, 90.0);
+    let s = |out: &std::path::Path| firefront::ensemble::skill::sorensen(&common::forecast_p50(out), &truth_90).0;
     let (plain, pj, _, _) = run("plain", &[]);
     let (seen, sj, stdout, e) = run("seen", &["--observe", &obs]);
     assert!(e.contains("drawn from the assimilation's landscape prior"), "{e}");

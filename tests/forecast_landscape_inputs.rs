@@ -8,7 +8,6 @@ mod common;
 use common::firefront;
 use firefront::geometry::Polygon;
 use firefront::landscape::demo::{DEMO_IGNITION_M, DEMO_X_MIN_M, DEMO_Y_MIN_M};
-use firefront::math::{pt, Point};
 use std::path::Path;
 
 /// `forecast` with `args` into `out` (CPU, 10-m output cells); exit code and stderr.
@@ -32,44 +31,9 @@ fn spread(args: &[&str], out: &Path) {
     assert_eq!(code, 0, "{stderr}");
 }
 
-/// The P50 perimeter of a forecast (landscape CRS).
-fn p50(out: &Path) -> Vec<Polygon> {
-    let text = std::fs::read_to_string(out.join("perimeters_probability.csv")).unwrap();
-    let mut rings: std::collections::BTreeMap<(usize, usize), Vec<Point>> = Default::default();
-    for line in text.lines().skip(1) {
-        let c: Vec<&str> = line.split(',').collect();
-        if c[1] == "P50" {
-            let key = (c[2].parse().unwrap(), c[3].parse().unwrap());
-            rings.entry(key).or_default().push(pt(c[5].parse().unwrap(), c[6].parse().unwrap()));
-        }
-    }
-    let mut polys: Vec<Polygon> = Vec::new();
-    for ((_, ring), pts) in rings {
-        match ring {
-            0 => polys.push(Polygon { outer: pts, holes: Vec::new() }),
-            _ => polys.last_mut().unwrap().holes.push(pts),
-        }
-    }
-    polys
-}
-
-/// `spread`'s outer ring of fire 0 at `t_min` (landscape CRS).
-fn spread_ring(out: &Path, t_min: f64) -> Vec<Point> {
-    let text = std::fs::read_to_string(out.join("perimeters.csv")).unwrap();
-    let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
-    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
-    let (it, ip, ir, ix, iy) = (col("t_min"), col("polygon"), col("ring"), col("x_m"), col("y_m"));
-    text.lines()
-        .skip(1)
-        .map(|l| l.split(',').collect::<Vec<_>>())
-        .filter(|c| (c[it].parse::<f64>().unwrap() - t_min).abs() < 1e-6 && c[ip] == "0" && c[ir] == "0")
-        .map(|c| pt(c[ix].parse().unwrap(), c[iy].parse().unwrap()))
-        .collect()
-}
-
 /// Sørensen of a forecast's P50 against `spread`'s ring at `t_min`.
 fn agreement(forecast_out: &Path, spread_out: &Path, t_min: f64) -> f64 {
-    firefront::ensemble::skill::sorensen(&p50(forecast_out), &spread_ring(spread_out, t_min)).0
+    firefront::ensemble::skill::sorensen(&common::forecast_p50(forecast_out), &common::spread_ring(spread_out, t_min)).0
 }
 
 fn forecast_json(out: &Path) -> serde_json::Value {
@@ -135,7 +99,7 @@ fn moistures_per_period_follow_the_stream() {
     assert_eq!(code, 0, "{e}");
     spread(&["--landscape", "demo", "--minutes", "60", "--weather", wet.to_str().unwrap()], &d.join("s"));
     let s = agreement(&d.join("f"), &d.join("s"), 60.0);
-    let area = |out: &Path| p50(out).iter().map(Polygon::area_m2).sum::<f64>();
+    let area = |out: &Path| common::forecast_p50(out).iter().map(Polygon::area_m2).sum::<f64>();
     let (wet_m2, dry_m2) = (area(&d.join("f")), area(&d.join("f0")));
     eprintln!("Sørensen with spread {s:.4}; P50 area wetted {wet_m2:.0} m², dry {dry_m2:.0} m²");
     assert!(s > 0.95, "{s}");
@@ -240,7 +204,9 @@ fn a_farsite_command_file_with_a_barrier_runs_as_spread_runs_it() {
     assert_eq!(code, 0, "{e}");
     let end = forecast_json(&d.join("f"))["end_t_min"].as_f64().unwrap().round();
     let s = agreement(&d.join("f"), &d.join("s"), end);
-    let east = |out: &Path| p50(out).iter().flat_map(|q| q.outer.iter()).map(|q| q.x).fold(f64::MIN, f64::max);
+    let east = |out: &Path| {
+        common::forecast_p50(out).iter().flat_map(|q| q.outer.iter()).map(|q| q.x).fold(f64::MIN, f64::max)
+    };
     eprintln!(
         "Sørensen with spread {s:.4}; P50 east edge {:.0} m with the barrier, {:.0} m without",
         east(&d.join("f")) - x0,
@@ -259,12 +225,7 @@ fn custom_fuels_of_an_inputs_file_reach_the_kernel() {
     let d = dir.path();
     let grid =
         firefront::landscape::LandscapeGrid { ncols: 60, nrows: 60, x_min_m: 1000.0, y_min_m: 2000.0, cell_m: 30.0 };
-    common::write_custom_fm1_twins(
-        d,
-        grid,
-        "FARSITE_START_TIME: 06 01 1200\nFARSITE_END_TIME: 06 01 1220\nFARSITE_TIMESTEP: 10\n\
-         FUEL_MOISTURES_DATA: 1\n0 6 7 8 60 90\nWIND_SPEED: 10\nWIND_DIRECTION: 270\n",
-    );
+    common::write_custom_fm1_twins(d, grid);
     let run = |lcp: &str, input: &str, out: &str| {
         let args = [
             "--landscape",

@@ -475,12 +475,7 @@ fn custom_fuels_of_an_inputs_file_burn_as_their_standard_twins() {
     let d = dir.path();
     let grid =
         firefront::landscape::LandscapeGrid { ncols: 40, nrows: 40, x_min_m: 1000.0, y_min_m: 2000.0, cell_m: 30.0 };
-    common::write_custom_fm1_twins(
-        d,
-        grid,
-        "FARSITE_START_TIME: 06 01 1200\nFARSITE_END_TIME: 06 01 1220\nFARSITE_TIMESTEP: 10\n\
-         FUEL_MOISTURES_DATA: 1\n0 6 7 8 60 90\nWIND_SPEED: 10\nWIND_DIRECTION: 270\n",
-    );
+    common::write_custom_fm1_twins(d, grid);
     let run = |lcp: &str, input: &str, out: &str| {
         let (code, _, stderr) = firefront(&[
             "spread",

@@ -124,13 +124,52 @@ pub const FORECAST_UNPERTURBED: [&str; 10] = [
 pub const CUSTOM_FM1_AS_150: &str =
     "CUSTOM_FUELS_DATA: 1\n150 C1 0.74 0 0 0 0 static 3500 1800 1500 1.0 12 8000 8000 custom short grass\n";
 
-/// Into `dir`: `custom.lcp` (uniform code 150 on `grid`) with `custom.input` (`inputs` and
-/// [`CUSTOM_FM1_AS_150`]), and its twin `fm1.lcp` (uniform built-in FM1) with `fm1.input`
-/// (`inputs` alone).
-pub fn write_custom_fm1_twins(dir: &std::path::Path, grid: firefront::landscape::LandscapeGrid, inputs: &str) {
+/// Into `dir`: `custom.lcp` (uniform code 150 on `grid`) with `custom.input` (a 20-min run in a
+/// 10 m/s westerly at 6/7/8/60/90 %, and [`CUSTOM_FM1_AS_150`]), and its twin `fm1.lcp`
+/// (uniform built-in FM1) with `fm1.input` (the same run without the custom rows).
+pub fn write_custom_fm1_twins(dir: &std::path::Path, grid: firefront::landscape::LandscapeGrid) {
+    let inputs = "FARSITE_START_TIME: 06 01 1200\nFARSITE_END_TIME: 06 01 1220\nFARSITE_TIMESTEP: 10\n\
+                  FUEL_MOISTURES_DATA: 1\n0 6 7 8 60 90\nWIND_SPEED: 10\nWIND_DIRECTION: 270\n";
     use firefront::landscape::{lcp::write_lcp, Landscape};
     std::fs::write(dir.join("custom.lcp"), write_lcp(&Landscape::uniform(grid, 150, 0.0, 0.0))).unwrap();
     std::fs::write(dir.join("fm1.lcp"), write_lcp(&Landscape::uniform(grid, 1, 0.0, 0.0))).unwrap();
     std::fs::write(dir.join("custom.input"), format!("{inputs}{CUSTOM_FM1_AS_150}")).unwrap();
     std::fs::write(dir.join("fm1.input"), inputs).unwrap();
+}
+
+/// The P50 perimeter of a forecast's `perimeters_probability.csv` in `out` (its CRS), as
+/// polygons with their holes.
+pub fn forecast_p50(out: &std::path::Path) -> Vec<firefront::geometry::Polygon> {
+    use firefront::geometry::Polygon;
+    let text = std::fs::read_to_string(out.join("perimeters_probability.csv")).unwrap();
+    let mut rings: std::collections::BTreeMap<(usize, usize), Vec<firefront::math::Point>> = Default::default();
+    for line in text.lines().skip(1) {
+        let c: Vec<&str> = line.split(',').collect();
+        if c[1] == "P50" {
+            let key = (c[2].parse().unwrap(), c[3].parse().unwrap());
+            rings.entry(key).or_default().push(firefront::math::pt(c[5].parse().unwrap(), c[6].parse().unwrap()));
+        }
+    }
+    let mut polys: Vec<Polygon> = Vec::new();
+    for ((_, ring), pts) in rings {
+        match ring {
+            0 => polys.push(Polygon { outer: pts, holes: Vec::new() }),
+            _ => polys.last_mut().unwrap().holes.push(pts),
+        }
+    }
+    polys
+}
+
+/// `spread`'s outer ring of fire 0 at `t_min` in `out`'s `perimeters.csv` (its CRS).
+pub fn spread_ring(out: &std::path::Path, t_min: f64) -> Vec<firefront::math::Point> {
+    let text = std::fs::read_to_string(out.join("perimeters.csv")).unwrap();
+    let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
+    let (it, ip, ir, ix, iy) = (col("t_min"), col("polygon"), col("ring"), col("x_m"), col("y_m"));
+    text.lines()
+        .skip(1)
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .filter(|c| (c[it].parse::<f64>().unwrap() - t_min).abs() < 1e-6 && c[ip] == "0" && c[ir] == "0")
+        .map(|c| firefront::math::pt(c[ix].parse().unwrap(), c[iy].parse().unwrap()))
+        .collect()
 }
