@@ -738,7 +738,7 @@ fn a_landscape_continuation_assimilates_an_observed_perimeter() {
 
 /// FARSITE's inputs file in the loop: its run length, RAWS rows (the truth's base wind), one
 /// moisture row per model and its clock start make the same run as the flags that say the
-/// same (metrics.csv byte for byte); what the loop cannot take yet exits 2 naming the file.
+/// same (metrics.csv byte for byte).
 #[test]
 fn a_farsite_inputs_file_sets_the_loop_as_its_flags_do() {
     let tmp = tempfile::tempdir().unwrap();
@@ -790,18 +790,6 @@ fn a_farsite_inputs_file_sets_the_loop_as_its_flags_do() {
     assert_eq!(code, Some(0), "{e}");
     let read = |dir: &str| std::fs::read(d.join(dir).join("metrics.csv")).unwrap();
     assert_eq!(read("file"), read("flags"), "metrics.csv from the inputs file and from its flags");
-    // not yet in the loop: burn periods, custom fuels
-    for (extra, what) in [
-        ("FARSITE_BURN_PERIODS: 1\n06 01 1200 1300\n", "burn periods"),
-        (common::CUSTOM_FM1_AS_150, "custom fuel models"),
-    ] {
-        let bad = d.join("bad.input");
-        std::fs::write(&bad, format!("{head}{moist}{raws}{extra}")).unwrap();
-        let (code, e) = monitor(&d.join("bad"), &["--farsite-input", bad.to_str().unwrap()]);
-        assert_eq!(code, Some(2), "{what}: {e}");
-        assert!(e.contains("bad.input") && e.contains(what) && e.contains("forecast --landscape"), "{what}: {e}");
-        assert!(!d.join("bad").join("summary.json").exists());
-    }
     // a command file: the landscape, the inputs file and an ignition point (the loop's true fire
     // starts around it); one with a barrier: a 60-m strip 80 m downwind
     std::fs::write(d.join("demo.lcp"), firefront::landscape::lcp::write_lcp(&firefront::landscape::Landscape::demo()))
@@ -886,4 +874,76 @@ fn a_farsite_inputs_file_sets_the_loop_as_its_flags_do() {
     assert_eq!(o.status.code(), Some(2));
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(e.contains("--farsite-input") && e.contains("--landscape"), "{e}");
+}
+
+/// An inputs file's custom fuel models burn in the loop and its continuation as the built-in
+/// model they copy does (FM1 as custom model 150, against the twin landscape of FM1), and its
+/// burn periods hold every front of the loop, and the continuation's truth, outside them.
+#[test]
+fn custom_fuels_and_burn_periods_of_an_inputs_file_run_in_the_loop() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let grid =
+        firefront::landscape::LandscapeGrid { ncols: 60, nrows: 60, x_min_m: 1000.0, y_min_m: 2000.0, cell_m: 30.0 };
+    common::write_custom_fm1_twins(d, grid);
+    let ens = ["--uavs", "1", "--seed", "3", "--estimator", "ensemble", "--members", "16", "--backend", "cpu"];
+    let monitor = |lcp: &str, input: &Path, out: &str| {
+        let o = command()
+            .args(["monitor", "--landscape", d.join(lcp).to_str().unwrap(), "--farsite-input"])
+            .arg(input)
+            .args(["--ignition-x-m", "1300", "--ignition-y-m", "2900", "--out"])
+            .arg(d.join(out))
+            .args(ens)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{out}: {}", String::from_utf8_lossy(&o.stderr));
+    };
+    monitor("custom.lcp", &d.join("custom.input"), "custom");
+    monitor("fm1.lcp", &d.join("fm1.input"), "fm1");
+    let perims = |dir: &str| std::fs::read_to_string(d.join(dir).join("perimeters.csv")).unwrap();
+    let area = |dir: &str, role: &str, t: &str| ring_area(&perims(dir), "role", role, Some(t)).0;
+    for role in ["true", "sws", "swe"] {
+        let (c, f) = (area("custom", role, "30.0"), area("fm1", role, "30.0"));
+        eprintln!("{role} at 30 min: custom 150 {c:.0} m², FM1 {f:.0} m²");
+        assert!(f > 4.0 * area("fm1", role, "0.0"), "{role}: the fire grew ({f} m²)");
+        assert!((c - f).abs() < 0.01 * f, "{role}: custom 150 {c} m² against FM1 {f} m²");
+    }
+    let state: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(d.join("custom").join("state.json")).unwrap()).unwrap();
+    assert_eq!(state["landscape"]["custom_fuel_models"][0]["number"], 150, "{}", state["landscape"]);
+    // the continuation burns code 150 by the state's model, with no inputs file
+    let (c, f) = (
+        continued_truth_area(&d.join("custom"), "10", &d.join("fc_custom")),
+        continued_truth_area(&d.join("fm1"), "10", &d.join("fc_fm1")),
+    );
+    eprintln!("continued 10 min: custom 150 {c:.0} m², FM1 {f:.0} m²");
+    assert!(c > area("custom", "true", "30.0") && (c - f).abs() < 0.01 * f, "continued: custom {c} m², FM1 {f} m²");
+
+    // burn periods: [0, 10) and [40, 60) min; the loop runs 30 min, its continuation 20 more
+    let burn = d.join("burn.input");
+    let text = std::fs::read_to_string(d.join("fm1.input")).unwrap();
+    std::fs::write(&burn, format!("{text}FARSITE_BURN_PERIODS: 2\n06 01 1200 1210\n06 01 1240 1300\n")).unwrap();
+    monitor("fm1.lcp", &burn, "burn");
+    for role in ["true", "swh", "sws", "swe"] {
+        let (a0, a10, a30) = (area("burn", role, "0.0"), area("burn", role, "10.0"), area("burn", role, "30.0"));
+        assert!(a0 > 0.0 && a10 > 1.5 * a0, "{role} grows within the period: {a0} → {a10} m²");
+        let always = area("fm1", role, "30.0") / area("fm1", role, "10.0");
+        eprintln!("{role} with burn periods: {a0:.0} / {a10:.0} / {a30:.0} m² at 0 / 10 / 30 min; without, × {always:.2} from 10 to 30");
+        assert!(always > 1.5, "{role}: without burn periods it grows from 10 to 30 min (× {always})");
+        if matches!(role, "true" | "swh") {
+            assert_eq!(a30, a10, "{role} holds after the period");
+        } else {
+            // (the fused estimates move only by what the UAVs see of the held truth)
+            assert!((a30 - a10).abs() < 0.03 * a10, "{role} holds after the period: {a10} → {a30} m²");
+        }
+    }
+    let state: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(d.join("burn").join("state.json")).unwrap()).unwrap();
+    assert_eq!(state["landscape"]["burn_periods_min"], serde_json::json!([[0.0, 10.0], [40.0, 60.0]]));
+    let held = continued_truth_area(&d.join("burn"), "10", &d.join("fc_held"));
+    let burned = continued_truth_area(&d.join("burn"), "20", &d.join("fc_burned"));
+    let a30 = area("burn", "true", "30.0");
+    eprintln!("burn periods: the continuation's truth {a30:.0} m² at 30 min, {held:.0} at 40, {burned:.0} at 50");
+    assert!((held - a30).abs() < 1e-6 * a30, "the continuation's truth holds in [30, 40): {a30} → {held} m²");
+    assert!(burned > 1.2 * held, "and burns again from 40 min: {held} → {burned} m²");
 }

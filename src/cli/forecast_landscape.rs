@@ -995,7 +995,8 @@ pub fn run_from_monitor(
         return Err(Error::usage("--horizon-min", format!("must be longer than one time step ({} s)", s.time.dt_s)));
     }
     let mut notices = Vec::new();
-    let land = open_for_kernel(&l.source_path, &[], &mut notices).map_err(|e| match e {
+    let custom_codes: Vec<u16> = l.custom_fuels.iter().map(|m| m.number).collect();
+    let land = open_for_kernel(&l.source_path, &custom_codes, &mut notices).map_err(|e| match e {
         Error::Invalid { path, mut problems } => {
             problems.push(format!("(the landscape {shown} names in landscape.source_path)"));
             Error::Invalid { path, problems }
@@ -1041,7 +1042,9 @@ pub fn run_from_monitor(
     .with_moisture_by_model(l.moisture_by_model.clone())
     .with_moisture_forecast_factor(l.moisture_forecast_factor.0, l.moisture_forecast_factor.1)
     .with_wind_stream(l.wind_stream.clone())
-    .with_barrier_cells(l.barrier_cells.iter().copied());
+    .with_barrier_cells(l.barrier_cells.iter().copied())
+    .with_custom_fuels(l.custom_fuels.clone())
+    .with_burn_periods(l.burn_periods_min.clone());
     // the truth's gridded winds, read again from where the loop read them
     if let Some(p) = &l.wind_grids_path {
         let grids = firefront::weather::gridded::read_wind_grids(Path::new(p), None).map_err(|e| match e {
@@ -1070,7 +1073,10 @@ pub fn run_from_monitor(
         members as f64 * (cells / 8.0).ceil(),
     )?;
     // the members' moistures: the loop's moisture forecast × what each member learned
-    let lf = LandscapeForecast::new(&setup.land, setup.options, setup.forecast_moisture_table(), l.moisture_log_std);
+    let mut lf =
+        LandscapeForecast::new(&setup.land, setup.options, setup.forecast_moisture_table(), l.moisture_log_std);
+    lf.custom_fuels = setup.custom_fuels.clone();
+    lf.burn_periods = setup.burn_periods.clone();
     // --observe: the observations of the forecast's window; members that can learn from them
     // (the assimilated ensemble, or fresh ones drawn from the loop's landscape prior)
     let observations = match &a.observe {
@@ -1160,6 +1166,8 @@ pub fn run_from_monitor(
         "start": if from_loop { "ensemble" } else { "sws" },
         "start_t_min": m.t_min,
         "crown_fire": crown_json(&lf.options),
+        "custom_fuel_models": setup.custom_codes(),
+        "burn_periods_min": l.burn_periods_min,
         "parameter_memory_min": cfg.memory,
     });
     let observations = a.observe.as_ref().map(|p| {

@@ -406,6 +406,11 @@ fn landscape_json(l: &firefront::mission::landscape::LandscapeSetup, cfg: &Monit
         "true_wind_grids": l.wind_grids.as_ref().map(|(p, _)| p.clone()),
         // the cells barriers made non-burnable (a continuation makes them so again)
         "barrier_cells": l.barrier_cells,
+        // custom fuel models the cells burn by (an inputs file's), whole: a continuation needs
+        // no file to burn as the loop did
+        "custom_fuel_models": l.custom_fuels,
+        // FARSITE's burn periods, [start, end) min since ignition; outside them the fronts hold
+        "burn_periods_min": l.burn_periods.as_ref().map(|b| b.windows().to_vec()),
         "waf": l.options.waf,
         "fuel_moisture_pct": [m.m1h_pct, m.m10h_pct, m.m100h_pct, m.herb_pct, m.woody_pct],
         // the fuel models with moistures of their own (`--fms`), by code

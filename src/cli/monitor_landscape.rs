@@ -71,9 +71,9 @@ pub struct LandscapeMonitorArgs {
     #[arg(long = "barriers", help_heading = "Landscape")]
     pub barriers: Option<std::path::PathBuf>,
     /// FARSITE's or FlamMap's inputs file (`.input`): its run length (`--minutes`), fuel
-    /// moistures, weather (the truth's base wind), foliar moisture, crown fire method, ignition
-    /// point and barriers (a flag given wins). Custom fuel models and burn periods are not in
-    /// the loop yet (exit 2; `spread` and `forecast` take them).
+    /// moistures, weather (the truth's base wind), foliar moisture, crown fire method, custom
+    /// fuel models, burn periods (outside them every front holds), ignition point and barriers
+    /// (a flag given wins).
     #[arg(long = "farsite-input", help_heading = "Landscape")]
     pub farsite_input: Option<std::path::PathBuf>,
     /// A `TestFARSITE` command file of one run: its landscape, inputs file, ignition point and
@@ -157,11 +157,14 @@ pub struct LandscapeRun {
 }
 
 /// What an inputs file gives the loop beyond its flags: its RAWS rows as the truth's stream
-/// (with the file's name), and its `FUEL_MOISTURES_DATA` rows (with the file).
+/// (with the file's name), its `FUEL_MOISTURES_DATA` rows (with the file), its custom fuel
+/// models and its burn periods (minutes since ignition).
 #[derive(Default)]
 pub struct InlineInputs {
     pub stream: Option<(firefront::weather::Weather, String)>,
     pub moisture: Option<(firefront::weather::FmsTable, std::path::PathBuf)>,
+    pub custom_fuels: Vec<firefront::behave::fuel_models::FuelModel>,
+    pub burn_periods_min: Option<Vec<(f64, f64)>>,
 }
 
 /// A FARSITE command file's landscape, inputs file and ignition, and the inputs file's values,
@@ -193,21 +196,7 @@ fn with_farsite_files(
         return Err(Error::usage("--farsite-command", "names no inputs file"));
     };
     let name = input.display().to_string();
-    let custom = super::spread_landscape::apply_farsite_inputs(&input, &mut la, &mut c, "--minutes")?;
-    let not_yet = |what: &str| {
-        Err(Error::Invalid {
-            path: name.clone(),
-            problems: vec![format!(
-                "{what} are not in the monitoring loop yet: `spread --landscape` and `forecast --landscape` take them"
-            )],
-        })
-    };
-    if !custom.is_empty() {
-        return not_yet("custom fuel models (CUSTOM_FUELS_DATA, CUSTOM_FUELS_FILE)");
-    }
-    if la.burn_periods_min.is_some() {
-        return not_yet("burn periods (FARSITE_BURN_PERIODS)");
-    }
+    let custom_fuels = super::spread_landscape::apply_farsite_inputs(&input, &mut la, &mut c, "--minutes")?;
     if let Some(m) = c.minutes.filter(|_| !minutes_given) {
         base.time.duration_min = m;
     }
@@ -238,8 +227,12 @@ fn with_farsite_files(
     out.weather = la.weather.clone();
     out.wind_grids = la.wind_grids.clone();
     out.start = la.start.clone();
-    let inline =
-        InlineInputs { stream: la.inline_weather.clone().map(|w| (w, name)), moisture: la.inline_moisture.clone() };
+    let inline = InlineInputs {
+        stream: la.inline_weather.clone().map(|w| (w, name)),
+        moisture: la.inline_moisture.clone(),
+        custom_fuels,
+        burn_periods_min: la.burn_periods_min.clone(),
+    };
     Ok((out, inline, base))
 }
 
@@ -310,11 +303,12 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
     let strongest_m_s = stream.as_ref().map_or(w.wind_m_s, |s| s.0.iter().map(|p| p.1).fold(0.0, f64::max));
     let strongest_m_s = grids.as_ref().map_or(strongest_m_s, |g| g.strongest_m_per_s().max(strongest_m_s));
     let options = a.run.options(&w)?;
-    let mut land = open_for_kernel(spec, &[], &mut notices)?;
+    let custom_codes: Vec<u16> = inline.custom_fuels.iter().map(|m| m.number).collect();
+    let mut land = open_for_kernel(spec, &custom_codes, &mut notices)?;
     let barrier_cells =
         super::forecast_landscape_inputs::apply_barriers(a.barriers.as_deref(), &mut land, &mut notices)?;
     w.check_fms_covers(&land)?;
-    let ignition = ignition_point(a.run.ignition_x_m, a.run.ignition_y_m, &land, &[], &mut notices)?;
+    let ignition = ignition_point(a.run.ignition_x_m, a.run.ignition_y_m, &land, &custom_codes, &mut notices)?;
     let g = land.grid;
     let on_land = |p: Point| p.x >= g.x_min_m && p.x <= g.x_max_m() && p.y >= g.y_min_m && p.y <= g.y_max_m();
     let depot = match (a.depot_x_m, a.depot_y_m) {
@@ -331,12 +325,13 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
         _ => return Err(Error::usage("--depot-x-m/--depot-y-m", "give both coordinates")),
     };
     // (the reach at the true moistures or the forecast's, whichever is drier)
-    let lf = LandscapeForecast::new(
+    let mut lf = LandscapeForecast::new(
         &land,
         options,
         firefront::ensemble::landscape_forecast::scaled_table(&w.moisture_table(), dead.min(1.0), live.min(1.0)),
         moisture_log_std,
     );
+    lf.custom_fuels = inline.custom_fuels.clone();
     // the fastest a member can go: the true wind's gusts (3 σ), historical C (×1.4) and the
     // members' wind offsets (σ 0.5 m/s) within
     let gust = (3.0 * variability.log_std).exp();
@@ -364,7 +359,9 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
             .with_moisture_forecast_factor(dead, live)
             .with_wind_stream(stream.as_ref().map(|s| s.0.clone()).unwrap_or_default())
             .with_clock_start(stream.and_then(|s| s.1).or_else(|| a.start.clone()))
-            .with_barrier_cells(barrier_cells);
+            .with_barrier_cells(barrier_cells)
+            .with_custom_fuels(inline.custom_fuels)
+            .with_burn_periods(inline.burn_periods_min);
     if let (Some(path), Some(g)) = (&a.wind_grids, grids) {
         let shown = std::fs::canonicalize(path).unwrap_or_else(|_| path.clone()).display().to_string();
         setup = setup.with_wind_grids(shown, g);

@@ -436,7 +436,10 @@ pub fn run_forecast_with(
                     if k == 1 || k_abs.is_multiple_of(per_min) {
                         fire.set_field_wind(l.wind_of(inputs));
                     }
-                    crate::mission::landscape::step_front(front, fire, l.origin(), p.dt_s, params);
+                    // (outside the loop's burn periods the truth holds, as the members do)
+                    if l.burning(t_now) {
+                        crate::mission::landscape::step_front(front, fire, l.origin(), p.dt_s, params);
+                    }
                 }
             }
             front.t_min = t_next;

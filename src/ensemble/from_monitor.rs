@@ -113,6 +113,11 @@ pub struct MonitorLandscape {
     /// The landscape's cells that barriers made non-burnable (empty: none; and in a state
     /// written before the loop took barriers).
     pub barrier_cells: Vec<usize>,
+    /// The custom fuel models the loop's cells burned by (empty: none; and in a state written
+    /// before the loop took them).
+    pub custom_fuels: Vec<crate::behave::fuel_models::FuelModel>,
+    /// The loop's burn periods, [start, end) min since ignition (None: always burning).
+    pub burn_periods_min: Option<Vec<(f64, f64)>>,
 }
 
 impl MonitorLandscape {
@@ -289,6 +294,8 @@ fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscap
             })
         }
     };
+    let custom_fuels = custom_fuels_of(v.get("custom_fuel_models"), problems);
+    let burn_periods_min = burn_periods_of(v.get("burn_periods_min"), problems);
     let var = &v["true_wind_variability"];
     let (ls, dd, lm, tm) =
         (var["log_std"].as_f64(), var["dir_std_deg"].as_f64(), var["length_m"].as_f64(), var["time_min"].as_f64());
@@ -344,7 +351,81 @@ fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscap
         crown,
         clock_start,
         barrier_cells,
+        custom_fuels,
+        burn_periods_min,
     })
+}
+
+/// Most custom fuel models a state may carry (FARSITE's numbers 14–99 and 150–256 and a few
+/// more would all fit).
+const MAX_CUSTOM_FUELS: usize = 256;
+
+/// `landscape.custom_fuel_models`: absent, null or `[]`, none; else fuel models as the loop
+/// wrote them, each checked as a scenario's custom model is.
+fn custom_fuels_of(v: Option<&Value>, problems: &mut Vec<String>) -> Vec<crate::behave::fuel_models::FuelModel> {
+    use crate::behave::fuel_models::FuelModel;
+    let list = match v {
+        None | Some(Value::Null) => return Vec::new(),
+        Some(Value::Array(a)) if a.len() <= MAX_CUSTOM_FUELS => a,
+        Some(other) => {
+            problems.push(format!(
+                "landscape.custom_fuel_models: expected a list of at most {MAX_CUSTOM_FUELS} fuel models (got {})",
+                short(other)
+            ));
+            return Vec::new();
+        }
+    };
+    let mut out: Vec<FuelModel> = Vec::with_capacity(list.len());
+    for (i, m) in list.iter().enumerate() {
+        match serde_json::from_value::<FuelModel>(m.clone()) {
+            Ok(model) => {
+                let p = model.check();
+                if p.is_empty() && out.iter().all(|o| o.number != model.number) {
+                    out.push(model);
+                } else if p.is_empty() {
+                    problems.push(format!("landscape.custom_fuel_models[{i}]: fuel model {} twice", model.number));
+                } else {
+                    problems.extend(p.into_iter().map(|e| format!("landscape.custom_fuel_models[{i}].{e}")));
+                }
+            }
+            Err(e) => problems.push(format!("landscape.custom_fuel_models[{i}]: {e}")),
+        }
+    }
+    out
+}
+
+/// `landscape.burn_periods_min`: absent or null, always burning; else `[[start, end], ...]` in
+/// minutes since ignition, each finite with start < end.
+fn burn_periods_of(v: Option<&Value>, problems: &mut Vec<String>) -> Option<Vec<(f64, f64)>> {
+    let b = match v {
+        None | Some(Value::Null) => return None,
+        Some(b) => b,
+    };
+    let windows: Option<Vec<(f64, f64)>> =
+        b.as_array().filter(|a| a.len() <= crate::limits::MAX_WEATHER_PERIODS).and_then(|a| {
+            a.iter()
+                .map(|w| {
+                    match w
+                        .as_array()
+                        .map(|p| (p.len(), p.first().and_then(Value::as_f64), p.get(1).and_then(Value::as_f64)))
+                    {
+                        Some((2, Some(s), Some(e)))
+                            if s.is_finite() && e.is_finite() && s < e && s.abs() <= MAX_T_MIN * 10.0 =>
+                        {
+                            Some((s, e))
+                        }
+                        _ => None,
+                    }
+                })
+                .collect()
+        });
+    if windows.is_none() {
+        problems.push(format!(
+            "landscape.burn_periods_min: expected null or [[start min, end min], ...] with start < end (got {})",
+            short(b)
+        ));
+    }
+    windows
 }
 
 /// `landscape.fuel_moisture_pct_by_model`: absent, null or `{}`, one set for every model; else
@@ -1023,7 +1104,27 @@ mod tests {
         with.insert("landscape".into(), lo);
         let l = parse_state(&Value::Object(with).to_string(), "state.json", None).unwrap().landscape.unwrap();
         assert_eq!(l.clock_start.as_deref(), Some("2026-07-14T13:00-07:00"));
+        // custom fuel models and burn periods: read back; none in a state without them
+        assert!(l.custom_fuels.is_empty() && l.burn_periods_min.is_none());
+        let mut fm1 = crate::behave::fuel_models::standard_models().remove(0);
+        fm1.number = 150;
+        let mut with = m.clone();
+        let mut lo = landscape_object();
+        lo["custom_fuel_models"] = serde_json::json!([fm1]);
+        lo["burn_periods_min"] = serde_json::json!([[0.0, 479.0], [1500.0, 1919.0]]);
+        with.insert("landscape".into(), lo);
+        let l = parse_state(&Value::Object(with).to_string(), "state.json", None).unwrap().landscape.unwrap();
+        assert_eq!(l.custom_fuels, vec![fm1.clone()]);
+        assert_eq!(l.burn_periods_min, Some(vec![(0.0, 479.0), (1500.0, 1919.0)]));
+        let wet = crate::behave::fuel_models::FuelModel { mx_dead_pct: -5.0, ..fm1.clone() };
         for (key, bad) in [
+            ("custom_fuel_models", serde_json::json!("FM1")),
+            ("custom_fuel_models", serde_json::json!([{"number": 150}])),
+            ("custom_fuel_models", serde_json::json!([wet])),
+            ("custom_fuel_models", serde_json::json!([fm1, fm1])),
+            ("burn_periods_min", serde_json::json!([[10.0, 5.0]])),
+            ("burn_periods_min", serde_json::json!([[0.0]])),
+            ("burn_periods_min", serde_json::json!("afternoons")),
             ("clock_start", serde_json::json!("noon")),
             ("clock_start", serde_json::json!(1300)),
             ("fuel_moisture_pct_by_model", serde_json::json!({"grass": [9.0, 10.0, 11.0, 90.0, 100.0]})),

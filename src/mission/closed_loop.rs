@@ -519,7 +519,9 @@ impl<'a> Mission<'a> {
                 land.refresh(&self.truth_in, &fused_in, &self.hist_in, carried);
             }
         }
-        if let Some(swe) = self.swe.as_mut() {
+        // outside a landscape's burn periods every front holds (the UAVs fly on)
+        let burning = self.land.as_ref().is_none_or(|l| l.setup.burning(t0));
+        if let Some(swe) = self.swe.as_mut().filter(|_| burning) {
             // a failing backend (a lost GPU) ends the run at the next growth check
             let stepped = match self.land.as_mut() {
                 None => swe.step(t0, |f, i, p| f.step(i, p)),
@@ -540,6 +542,7 @@ impl<'a> Mission<'a> {
                 self.sws.step(&fused_in, &self.p);
                 self.swh.step(&self.hist_in, &self.p);
             }
+            Some(_) if !burning => {}
             Some(land) => {
                 let (origin, params, dt_s) = (land.setup.origin(), land.params, self.p.dt_s);
                 landscape::step_front(&mut self.truth, &mut land.truth, origin, dt_s, &params);

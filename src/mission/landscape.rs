@@ -107,6 +107,12 @@ pub struct LandscapeSetup {
     /// The landscape's cells that barriers made non-burnable (fuel code 99; sorted): what the
     /// state records, so a continuation that reopens the landscape makes them so again.
     pub barrier_cells: Vec<usize>,
+    /// Custom fuel models (an inputs file's `CUSTOM_FUELS_DATA` or `.fmd`): the truth, the
+    /// estimates and the members burn their cells by them (empty: the built-in models only).
+    pub custom_fuels: Vec<crate::behave::fuel_models::FuelModel>,
+    /// FARSITE's burn periods (minutes since ignition): outside them every front of the loop
+    /// holds (the truth, SWS, SWH, the members); the UAVs fly on. None: always burning.
+    pub burn_periods: Option<crate::fire::burn_periods::BurnPeriods>,
     weather: Weather,
     table: MoistureTable,
     forecast_table: MoistureTable,
@@ -139,6 +145,8 @@ impl LandscapeSetup {
             clock_start: None,
             wind_grids: None,
             barrier_cells: Vec::new(),
+            custom_fuels: Vec::new(),
+            burn_periods: None,
             weather: Weather::constant(wind_m_per_s, wind_from_deg),
             table: MoistureTable::uniform(moisture),
             forecast_table: MoistureTable::uniform(moisture),
@@ -210,6 +218,28 @@ impl LandscapeSetup {
         }
         self.barrier_cells = cells;
         self
+    }
+
+    /// The same run with custom fuel models (see [`LandscapeSetup::custom_fuels`]).
+    pub fn with_custom_fuels(mut self, models: Vec<crate::behave::fuel_models::FuelModel>) -> Self {
+        self.custom_fuels = models;
+        self
+    }
+
+    /// The custom fuel models' numbers.
+    pub fn custom_codes(&self) -> Vec<u16> {
+        self.custom_fuels.iter().map(|m| m.number).collect()
+    }
+
+    /// The same run with burn periods (see [`LandscapeSetup::burn_periods`]; None: always).
+    pub fn with_burn_periods(mut self, windows_min: Option<Vec<(f64, f64)>>) -> Self {
+        self.burn_periods = windows_min.map(crate::fire::burn_periods::BurnPeriods::new);
+        self
+    }
+
+    /// Whether the fire spreads at `t_min` (within a burn period, or always without them).
+    pub fn burning(&self, t_min: f64) -> bool {
+        self.burn_periods.as_ref().is_none_or(|b| b.burning(t_min))
     }
 
     /// The moisture forecast, % (see [`LandscapeSetup::moisture_forecast_factor`]).
@@ -314,12 +344,21 @@ impl LandscapeSetup {
 
     /// The true fire on this landscape (its wind from fields given later).
     pub fn model(&self) -> LandscapeFire<'_> {
-        LandscapeFire::new(&self.land, &self.weather, &self.table, self.options)
+        self.with_custom(LandscapeFire::new(&self.land, &self.weather, &self.table, self.options))
     }
 
     /// The fire on this landscape at the moisture forecast: the estimates' model.
     pub fn forecast_model(&self) -> LandscapeFire<'_> {
-        LandscapeFire::new(&self.land, &self.weather, &self.forecast_table, self.options)
+        self.with_custom(LandscapeFire::new(&self.land, &self.weather, &self.forecast_table, self.options))
+    }
+
+    /// `fire` with the run's custom fuel models (untouched without any).
+    fn with_custom<'a>(&self, fire: LandscapeFire<'a>) -> LandscapeFire<'a> {
+        if self.custom_fuels.is_empty() {
+            fire
+        } else {
+            fire.with_custom_models(&self.custom_fuels)
+        }
     }
 
     /// What a step of a front on this landscape needs (Ω the loop's).

@@ -387,12 +387,13 @@ impl Swe {
         let mut moisture = None;
         if let Some(l) = land {
             // the members spread about the moisture forecast
-            let lf = crate::ensemble::landscape_forecast::LandscapeForecast::new(
+            let mut lf = crate::ensemble::landscape_forecast::LandscapeForecast::new(
                 &l.land,
                 l.options,
                 l.forecast_moisture_table(),
                 l.moisture_log_std,
             );
+            lf.custom_fuels = l.custom_fuels.clone();
             lf.attach(&mut ens, seed);
             let ln = (0..params.members() as u64)
                 .map(|m| {

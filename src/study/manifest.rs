@@ -97,6 +97,13 @@ pub struct LandscapeManifest {
     /// without barriers (and in every manifest written before the loop took them).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub barrier_cells: Vec<usize>,
+    /// The custom fuel models the cells burn by (an inputs file's), whole; absent without them
+    /// (and in every manifest written before the loop took them).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub custom_fuel_models: Vec<crate::behave::fuel_models::FuelModel>,
+    /// FARSITE's burn periods, [start, end) min since ignition; absent: always burning.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub burn_periods_min: Option<Vec<(f64, f64)>>,
 }
 
 impl LandscapeManifest {
@@ -132,6 +139,8 @@ impl LandscapeManifest {
             crown_method: setup.options.crown_fire.then(|| setup.options.crown_method.name().to_string()),
             foliar_moisture_pct: setup.options.crown_fire.then_some(setup.options.foliar_moisture_pct),
             barrier_cells: setup.barrier_cells.clone(),
+            custom_fuel_models: setup.custom_fuels.clone(),
+            burn_periods_min: setup.burn_periods.as_ref().map(|b| b.windows().to_vec()),
         })
     }
 }
@@ -498,6 +507,8 @@ mod tests {
             crown_method: Some("scott-reinhardt".into()),
             foliar_moisture_pct: Some(100.0),
             barrier_cells: Vec::new(),
+            custom_fuel_models: Vec::new(),
+            burn_periods_min: None,
         };
         // a manifest from before crown fire (no such keys) reads as surface fire only, and differs
         let old: LandscapeManifest = {
@@ -530,6 +541,24 @@ mod tests {
         assert!(back.differences(&mb).is_empty());
         let d = ml.differences(&mb);
         assert!(d.iter().any(|l| l.starts_with("landscape.barrier_cells")), "{d:?}");
+        // custom fuel models and burn periods likewise
+        let mut fm1 = crate::behave::fuel_models::standard_models().remove(0);
+        fm1.number = 150;
+        for other in [
+            LandscapeManifest { custom_fuel_models: vec![fm1], ..lm.clone() },
+            LandscapeManifest { burn_periods_min: Some(vec![(0.0, 479.0)]), ..lm.clone() },
+        ] {
+            let mo = Manifest::new(&plan(), &s, Some(other), mc.clone()).unwrap();
+            let back: Manifest = serde_json::from_str(&mo.to_json()).unwrap();
+            assert!(back.differences(&mo).is_empty());
+            let d = ml.differences(&mo);
+            assert!(
+                d.iter()
+                    .any(|l| l.starts_with("landscape.custom_fuel_models")
+                        || l.starts_with("landscape.burn_periods_min")),
+                "{d:?}"
+            );
+        }
         // the file's content, not only its name
         std::fs::write(&f, b"another landscape").unwrap();
         assert_ne!(format!("{:016x}", fingerprint_path(&f).unwrap()), lm.fingerprint);
