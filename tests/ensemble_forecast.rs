@@ -16,6 +16,7 @@ use firefront::scenario::Scenario;
 fn config(inputs: FireInputs, members: usize, perturb: PerturbationSpec, horizon_min: f64) -> ForecastConfig {
     let start = regular_polygon(pt(10_000.0, 10_000.0), 300.0, 60);
     ForecastConfig {
+        more_fires: Vec::new(),
         assimilated: None,
         memory: firefront::assimilation::memory::ParameterMemory::default(),
         start_ring: start.clone(),

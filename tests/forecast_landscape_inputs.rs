@@ -258,8 +258,8 @@ fn custom_fuels_of_an_inputs_file_reach_the_kernel() {
     assert!(e.contains("150"), "{e}");
 }
 
-/// Bad uses exit 2 naming the flag or the file: two ignitions, a stream beside the wind flags
-/// or a midflame wind, the files without --landscape, a bad clock time.
+/// Bad uses exit 2 naming the flag or the file: two ignitions with --observe, a stream beside
+/// the wind flags or a midflame wind, the files without --landscape, a bad clock time.
 #[test]
 fn bad_landscape_files_exit_2_naming_them() {
     let dir = tempfile::tempdir().unwrap();
@@ -270,8 +270,11 @@ fn bad_landscape_files_exit_2_naming_them() {
     let stream = d.join("stream.csv");
     std::fs::write(&stream, "time,wind_20ft_m_per_s,wind_from_deg\n2026-07-14T13:00,5,270\n").unwrap();
     let (t, s) = (two.display().to_string(), stream.display().to_string());
+    let obs = d.join("obs.geojson");
+    std::fs::write(&obs, r#"{"type": "FeatureCollection", "features": []}"#).unwrap();
+    let o = obs.display().to_string();
     for (args, names) in [
-        (vec!["--landscape", "demo", "--ignition", &t], vec!["two.csv", "one"]),
+        (vec!["--landscape", "demo", "--ignition", &t, "--observe", &o], vec!["--observe", "one fire"]),
         (vec!["--landscape", "demo", "--weather", &s, "--wind-20ft-m-s", "5"], vec!["--wind-20ft-m-s", "--weather"]),
         (vec!["--landscape", "demo", "--weather", &s, "--wind-midflame-m-s", "2"], vec!["--wind-midflame-m-s"]),
         (vec!["--weather", &s], vec!["--weather", "--landscape"]),
@@ -344,4 +347,92 @@ fn wind_grids_over_the_landscape_are_its_stream() {
     assert_eq!(read("g"), read("s"), "the grids' forecast is the stream's");
     assert_ne!(read("g"), read("0"), "the grids change nothing");
     assert!(forecast_json(&d.join("g"))["weather"]["wind_grids"].as_str().is_some_and(|s| s.ends_with("grids.csv")));
+}
+
+/// `spread`'s outer rings at `t_min` in `out`'s `perimeters.csv` (every fire's).
+fn spread_outers(out: &Path, t_min: f64) -> Vec<Vec<firefront::math::Point>> {
+    let text = std::fs::read_to_string(out.join("perimeters.csv")).unwrap();
+    let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
+    let (it, ip, ir, ix, iy) = (col("t_min"), col("polygon"), col("ring"), col("x_m"), col("y_m"));
+    let mut rings: std::collections::BTreeMap<usize, Vec<firefront::math::Point>> = Default::default();
+    for c in text.lines().skip(1).map(|l| l.split(',').collect::<Vec<_>>()) {
+        if (c[it].parse::<f64>().unwrap() - t_min).abs() < 1e-6 && c[ir] == "0" {
+            let p = firefront::math::pt(c[ix].parse().unwrap(), c[iy].parse().unwrap());
+            rings.entry(c[ip].parse().unwrap()).or_default().push(p);
+        }
+    }
+    rings.into_values().collect()
+}
+
+/// Sørensen of two sets of outer rings (each set's union against the other's).
+fn sorensen_of_sets(a: &[Vec<firefront::math::Point>], b: &[Vec<firefront::math::Point>]) -> f64 {
+    use firefront::geometry::boolean::{overlay, region_area, BoolOp, Fill};
+    let (ra, rb): (Vec<&[_]>, Vec<&[_]>) =
+        (a.iter().map(Vec::as_slice).collect(), b.iter().map(Vec::as_slice).collect());
+    let area = |r: &[&[firefront::math::Point]]| region_area(&overlay(r, &[], BoolOp::Union, Fill::NonZero));
+    let both = region_area(&overlay(&ra, &rb, BoolOp::Intersection, Fill::NonZero));
+    2.0 * both / (area(&ra) + area(&rb))
+}
+
+/// Two ignitions: every member carries both fires, which burn apart (two P50 polygons at
+/// 20 min) and merge where they meet (one at 90 min), as `spread` burns them from the same
+/// rings; the same bytes for any thread count; the GPU (lavapipe in CI) as the CPU.
+#[test]
+fn several_fires_burn_apart_and_merge_as_spread_burns_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let (x0, y0) = (DEMO_X_MIN_M + DEMO_IGNITION_M.0, DEMO_Y_MIN_M + DEMO_IGNITION_M.1);
+    // two 10-m circles of 16 vertices, 583 m apart across the wind
+    let mut csv = String::from("x_m,y_m,fire\n");
+    for (f, (cx, cy)) in [(x0, y0), (x0 + 300.0, y0 - 500.0)].into_iter().enumerate() {
+        for k in 0..16 {
+            let a = std::f64::consts::TAU * k as f64 / 16.0;
+            csv += &format!("{:.3},{:.3},{f}\n", cx + 10.0 * a.cos(), cy + 10.0 * a.sin());
+        }
+    }
+    let ign = d.join("two.csv");
+    std::fs::write(&ign, csv).unwrap();
+    let i = ign.display().to_string();
+    let weather = ["--wind-20ft-m-s", "6", "--wind-from-deg", "250", "--fuel-moisture", "6,7,8,60,90"];
+    let spread_out = d.join("s");
+    spread(
+        &[&["--landscape", "demo", "--ignition", &i, "--minutes", "90", "--snapshot-every-min", "10"], &weather[..]]
+            .concat(),
+        &spread_out,
+    );
+    for (h, fires) in [("20", 2), ("90", 1)] {
+        let out = d.join(format!("f{h}"));
+        let (code, e) = forecast(
+            &[&["--landscape", "demo", "--ignition", &i, "--horizon-min", h], &weather[..]].concat(),
+            &out,
+            true,
+        );
+        assert_eq!(code, 0, "{e}");
+        let p50 = common::forecast_p50(&out);
+        let truth = spread_outers(&spread_out, h.parse().unwrap());
+        let outers: Vec<Vec<firefront::math::Point>> = p50.iter().map(|p| p.outer.clone()).collect();
+        let s = sorensen_of_sets(&outers, &truth);
+        eprintln!("{h} min: {} P50 polygon(s), {} of spread's; Sørensen {s:.4}", p50.len(), truth.len());
+        assert_eq!((p50.len(), truth.len()), (fires, fires), "{h} min: the fires apart, then merged");
+        assert!(s > 0.97, "{h} min: Sørensen {s}");
+    }
+    // perturbed: the same bytes on one thread and on two
+    let args = [&["--landscape", "demo", "--ignition", &i, "--horizon-min", "40"], &weather[..]].concat();
+    let run = |threads: &str, out: &Path| {
+        let o = common::command()
+            .env("RAYON_NUM_THREADS", threads)
+            .args(["forecast", "--members", "16", "--cell-m", "10", "--backend", "cpu", "--out"])
+            .arg(out)
+            .args(&args)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    run("1", &d.join("t1"));
+    run("2", &d.join("t2"));
+    for f in ["burn_probability.asc", "arrival_p50_min.asc", "perimeters_probability.csv"] {
+        assert_eq!(std::fs::read(d.join("t1").join(f)).unwrap(), std::fs::read(d.join("t2").join(f)).unwrap(), "{f}");
+    }
+    common::assert_gpu_forecast_matches_cpu(d, &args, 16);
 }

@@ -635,6 +635,7 @@ pub fn run(a: ForecastArgs) -> Result<()> {
         eprintln!("{n}");
     }
     let cfg = ForecastConfig {
+        more_fires: Vec::new(),
         start_ring: start.ring.clone(),
         start_t_min: start.t_min,
         horizon_min: a.horizon_min(),
@@ -689,7 +690,7 @@ fn write_outputs(
         Ok(())
     };
     write_grid("burn_probability.asc", esri_ascii(&r.grid, w, &r.probability, 4))?;
-    firefront::output::plot::burn_probability_png(&out.join("burn_probability.png"), r, &cfg.start_ring)?;
+    firefront::output::plot::burn_probability_png(&out.join("burn_probability.png"), r, &[&cfg.start_ring])?;
     let mut grids = Vec::new();
     for (q, g) in &r.arrival_quantiles {
         let name = format!("arrival_p{:02}_min.asc", (q * 100.0).round() as u32);

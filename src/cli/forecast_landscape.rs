@@ -555,12 +555,21 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         lf.weather_changes_min.dedup();
     }
     lf.burn_periods = files.burn_periods_min.clone().map(firefront::fire::burn_periods::BurnPeriods::new);
-    let (ignition_ring, ignition_point_m) = super::forecast_landscape_inputs::start_ring(
+    let (ignition_rings, ignition_point_m) = super::forecast_landscape_inputs::start_rings(
         &files,
         &land,
         (IGNITION_RADIUS_M, IGNITION_VERTICES),
         &mut notices,
     )?;
+    if ignition_rings.len() > 1 && a.observe.is_some() {
+        return Err(Error::usage(
+            "--observe",
+            format!(
+                "assimilates into members of one fire; --ignition gives {} (run them without --observe, or one at a time)",
+                ignition_rings.len()
+            ),
+        ));
+    }
     let domain_m = lf.domain_m();
     check_grid_cells(a, domain_m)?;
     let cells = (domain_m / a.cell_m).ceil().powi(2);
@@ -604,7 +613,9 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
     if horizon_min * 60.0 <= dt_s {
         return Err(Error::usage("--horizon-min", format!("must be longer than one time step ({dt_s:.1} s)")));
     }
-    let start_ring: Vec<Point> = ignition_ring.iter().map(|p| pt(p.x - frame.x, p.y - frame.y)).collect();
+    let in_frame = |r: &Vec<Point>| -> Vec<Point> { r.iter().map(|p| pt(p.x - frame.x, p.y - frame.y)).collect() };
+    let start_ring = in_frame(&ignition_rings[0]);
+    let more_fires: Vec<Vec<Point>> = ignition_rings[1..].iter().map(in_frame).collect();
     let assets = match &a.assets {
         Some(path) => read_assets_on_landscape(path, &land, frame, a.members.max(2))?,
         None => Vec::new(),
@@ -635,6 +646,7 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
     };
     let cfg = ForecastConfig {
         start_ring,
+        more_fires,
         start_t_min: 0.0,
         horizon_min,
         members: a.members,
@@ -792,7 +804,9 @@ fn write_outputs(
         Ok(())
     };
     write_grid("burn_probability.asc", esri_ascii(&grid, w, &r.probability, 4))?;
-    firefront::output::plot::burn_probability_png(&out.join("burn_probability.png"), r, &cfg.start_ring)?;
+    let starts: Vec<&[Point]> =
+        std::iter::once(cfg.start_ring.as_slice()).chain(cfg.more_fires.iter().map(Vec::as_slice)).collect();
+    firefront::output::plot::burn_probability_png(&out.join("burn_probability.png"), r, &starts)?;
     let mut grids = Vec::new();
     for (q, g) in &r.arrival_quantiles {
         let name = format!("arrival_p{:02}_min.asc", (q * 100.0).round() as u32);
@@ -851,10 +865,13 @@ fn write_outputs(
                     json!({ "name": "true", "t_min": r.end_t_min, "clock": clock(r.end_t_min) }),
                 ));
             }
-            let start = Polygon { outer: shift(&cfg.start_ring), holes: Vec::new() };
+            let start: Vec<Polygon> = std::iter::once(&cfg.start_ring)
+                .chain(&cfg.more_fires)
+                .map(|r| Polygon { outer: shift(r), holes: Vec::new() })
+                .collect();
             features.push(geojson::multipolygon_feature(
                 crs,
-                &[start],
+                &start,
                 json!({ "name": "start", "t_min": cfg.start_t_min, "clock": clock(cfg.start_t_min) }),
             ));
             let fc = geojson::collection(features);
@@ -1105,6 +1122,7 @@ pub fn run_from_monitor(
     };
     let cfg = ForecastConfig {
         start_ring: m.ring,
+        more_fires: Vec::new(),
         start_t_min: m.t_min,
         horizon_min: a.horizon_min(),
         members,

@@ -36,8 +36,9 @@ pub struct LandscapeFileArgs {
     /// `monitor`'s `--start`; here `--start` chooses a continuation's start).
     #[arg(long = "clock-start", help_heading = "Landscape")]
     pub clock_start: Option<String>,
-    /// Ignition: one point or one polygon (CSV `x_m,y_m`, GeoJSON in WGS84, a shapefile); a
-    /// member carries one fire, so one ignition (`spread --landscape` runs several).
+    /// Ignition: points and polygons (CSV `x_m,y_m[,fire]`, GeoJSON in WGS84, a shapefile), one
+    /// fire each: every member carries them all, and a member's fires merge where they meet (with
+    /// `--observe`, one fire).
     #[arg(long = "ignition", help_heading = "Landscape")]
     pub ignition: Option<PathBuf>,
     /// Barriers (fuel breaks, roads, rivers): GeoJSON or shapefile lines or polygons, or CSV
@@ -289,19 +290,19 @@ pub fn apply_barriers(
     Ok(cells.into_iter().collect())
 }
 
-/// The members' start ring in the landscape's CRS (CCW): `--ignition`'s one point (a circle of
-/// `radius_m` with `vertices`) or polygon, else the point of the flags, the demo's or the
-/// burnable cell nearest the centre; and the point, where it is one.
-pub fn start_ring(
+/// The members' start rings in the landscape's CRS (CCW), one per fire: `--ignition`'s points
+/// (circles of `radius_m` with `vertices`) and polygons, else the point of the flags, the
+/// demo's or the burnable cell nearest the centre; and the point, where the one fire is one.
+pub fn start_rings(
     r: &ResolvedInputs,
     land: &Landscape,
     (radius_m, vertices): (f64, usize),
     notices: &mut Vec<String>,
-) -> Result<(Vec<Point>, Option<Point>)> {
+) -> Result<(Vec<Vec<Point>>, Option<Point>)> {
     let custom = r.custom_codes();
     let Some(path) = &r.ignition else {
         let p = ignition_point(r.run.ignition_x_m, r.run.ignition_y_m, land, &custom, notices)?;
-        return Ok((regular_polygon(p, radius_m, vertices), Some(p)));
+        return Ok((vec![regular_polygon(p, radius_m, vertices)], Some(p)));
     };
     if r.run.ignition_x_m.is_some() || r.run.ignition_y_m.is_some() {
         return Err(Error::usage("--ignition", "give --ignition or --ignition-x-m/--ignition-y-m, not both"));
@@ -309,13 +310,12 @@ pub fn start_ring(
     let file = path.display().to_string();
     let f = read_on_landscape(path, land)?;
     notices.extend(f.notices.iter().cloned());
-    let fires = f.rings.len() + f.points.len();
-    if fires != 1 {
+    if f.rings.len() + f.points.len() > MAX_FIRES {
         return Err(Error::Invalid {
             path: file,
             problems: vec![format!(
-                "{fires} ignitions (points and polygons): an ensemble member carries one fire, so give one (`spread \
-                 --landscape` runs several)"
+                "{} ignitions (points and polygons): an ensemble carries at most {MAX_FIRES} fires",
+                f.rings.len() + f.points.len()
             )],
         });
     }
@@ -333,7 +333,8 @@ pub fn start_ring(
             g.y_max_m()
         )],
     };
-    if let Some(&(_, p)) = f.points.first() {
+    let mut fires = Vec::with_capacity(f.points.len() + f.rings.len());
+    for &(_, p) in &f.points {
         let Some(i) = g.index(p.x, p.y) else { return Err(off(p)) };
         if !burnable_code(land.fuel_model[i], &custom) {
             return Err(Error::Invalid {
@@ -344,12 +345,21 @@ pub fn start_ring(
                 )],
             });
         }
-        return Ok((regular_polygon(p, radius_m, vertices), Some(p)));
+        fires.push(regular_polygon(p, radius_m, vertices));
     }
-    let mut ring = f.rings.into_iter().next().map(|(_, r)| r).unwrap_or_default();
-    if let Some(&p) = ring.iter().find(|&&p| !on_land(p)) {
-        return Err(off(p));
+    for (_, mut ring) in f.rings {
+        if let Some(&p) = ring.iter().find(|&&p| !on_land(p)) {
+            return Err(off(p));
+        }
+        firefront::geometry::make_ccw(&mut ring);
+        fires.push(ring);
     }
-    firefront::geometry::make_ccw(&mut ring);
-    Ok((ring, None))
+    if fires.is_empty() {
+        return Err(Error::Invalid { path: file, problems: vec!["no ignition point or polygon".into()] });
+    }
+    let point = (fires.len() == 1 && f.points.len() == 1).then(|| f.points[0].1);
+    Ok((fires, point))
 }
+
+/// Most fires a landscape ensemble starts from (each member carries them all).
+pub const MAX_FIRES: usize = 1000;

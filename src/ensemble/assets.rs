@@ -269,16 +269,21 @@ impl AssetTracker {
 
     /// Record the members' fronts (`rings[m]`, absolute m, one per member) and the truth's at
     /// snapshot time `t_min`.
-    pub fn snapshot(&mut self, t_min: f64, rings: &[Vec<Point>], truth: Option<&[Point]>) {
+    pub fn snapshot(&mut self, t_min: f64, fronts: &[Vec<Vec<Point>>], truth: Option<&[Point]>) {
         let n = self.prepared.len();
         if n == 0 {
             return;
         }
-        assert_eq!(rings.len(), self.members, "one ring per member");
+        assert_eq!(fronts.len(), self.members, "one front (its rings) per member");
         let k = u32::try_from(self.times.len()).ok().filter(|&k| k != NOT_YET).expect("fewer than 2³² snapshots");
         self.times.push(t_min);
         let prepared = &self.prepared;
-        self.arrival.par_chunks_mut(n).zip(rings.par_iter()).for_each(|(row, ring)| update(row, ring, prepared, k));
+        self.arrival.par_chunks_mut(n).zip(fronts.par_iter()).for_each(|(row, rings)| {
+            // (a member of several fires reaches an asset when any of them does)
+            for ring in rings {
+                update(row, ring, prepared, k);
+            }
+        });
         if let (Some(row), Some(ring)) = (self.truth.as_mut(), truth) {
             update(row, ring, prepared, k);
         }
@@ -347,7 +352,7 @@ mod tests {
     /// Whether one front reaches one asset.
     fn hit(ring: &[Point], shape: AssetShape) -> bool {
         let mut t = AssetTracker::new(&one("a", shape), 1, false);
-        t.snapshot(0.0, &[ring.to_vec()], None);
+        t.snapshot(0.0, &[vec![ring.to_vec()]], None);
         t.arrival(0, 0).is_some()
     }
 
@@ -362,7 +367,7 @@ mod tests {
         for k in 0..5 {
             let tm = 30.0 + k as f64;
             let r = regular_polygon(pt(500.0, 500.0), 100.0 + 10.0 * k as f64, 40);
-            t.snapshot(tm, &vec![r.clone(); 4], Some(&start));
+            t.snapshot(tm, &vec![vec![r.clone()]; 4], Some(&start));
         }
         let r = t.results(&LEVELS);
         assert_eq!(r[0].probability, 1.0);
@@ -388,10 +393,10 @@ mod tests {
         let mut t = AssetTracker::new(&assets, m, false);
         for s in 0..=8 {
             let tm = 10.0 * s as f64;
-            let rings: Vec<Vec<Point>> = (0..m)
+            let rings: Vec<Vec<Vec<Point>>> = (0..m)
                 .map(|k| match times.get(k) {
-                    Some(&ta) if tm >= ta && tm < ta + 15.0 => square(0.0, 0.0, 50.0),
-                    _ => square(1000.0, 0.0, 50.0),
+                    Some(&ta) if tm >= ta && tm < ta + 15.0 => vec![square(0.0, 0.0, 50.0)],
+                    _ => vec![square(1000.0, 0.0, 50.0)],
                 })
                 .collect();
             t.snapshot(tm, &rings, None);
@@ -460,8 +465,9 @@ mod tests {
             pool.install(|| {
                 let mut t = AssetTracker::new(&assets, 7, false);
                 for s in 0..10 {
-                    let rings: Vec<Vec<Point>> =
-                        (0..7).map(|m| regular_polygon(pt(0.0, 0.0), 10.0 + (s * (m + 1)) as f64 * 5.0, 32)).collect();
+                    let rings: Vec<Vec<Vec<Point>>> = (0..7)
+                        .map(|m| vec![regular_polygon(pt(0.0, 0.0), 10.0 + (s * (m + 1)) as f64 * 5.0, 32)])
+                        .collect();
                     t.snapshot(s as f64, &rings, None);
                 }
                 t.results(&LEVELS)

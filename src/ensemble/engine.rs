@@ -77,16 +77,28 @@ pub struct EnsembleLand {
     pub moisture: Vec<MemberMoisture32>,
 }
 
+/// What the kernel reads per ring: its member's perturbation, noise lattice and moistures.
+struct RingInputs<'a> {
+    members: Cow<'a, [Member32]>,
+    noise: Option<Cow<'a, NoiseLattice>>,
+    moisture: Option<Cow<'a, [MemberMoisture32]>>,
+}
+
 /// Groups a GPU step is split into, so that the CPU clips group g − 1 while the GPU moves g.
 const PIPELINE_GROUPS: usize = 4;
 
-/// A batch of members, each a CCW ring, stepped together.
+/// A batch of members, each a CCW ring (or, with several fires, a few), stepped together.
 #[derive(Debug, Clone)]
 pub struct Ensemble {
     /// Absolute position (m) of the local origin of the f32 frame.
     pub origin: Point,
-    /// Each member's ring, local frame, f32.
+    /// The rings the kernel moves, local frame, f32: each member's one ring, member by member;
+    /// or, for an ensemble of several fires ([`Ensemble::with_more_fires`]), each member's rings
+    /// one after another ([`Ensemble::member_of_ring`]).
     pub rings: Vec<Vec<[f32; 2]>>,
+    /// With several fires: the member of every ring (non-decreasing). Empty: ring k is member
+    /// k's only one (every ensemble of one fire, whose code paths stay as they were).
+    ring_member: Vec<u32>,
     /// Each member's perturbation.
     pub members: Vec<Member32>,
     /// Correlated R noise (members × nodes), if on.
@@ -139,7 +151,157 @@ impl Ensemble {
             vertex_steps: 0,
             land: None,
             groups: Vec::new(),
+            ring_member: Vec::new(),
         }
+    }
+
+    /// The same ensemble with more fires: every member also starts from each ring of `more`
+    /// (absolute m, made CCW). The fires of a member spread apart until they touch, and merge
+    /// then (see [`Ensemble::step`]).
+    pub fn with_more_fires(mut self, more: &[Vec<Point>]) -> Self {
+        if more.is_empty() {
+            return self;
+        }
+        let o = self.origin;
+        let local: Vec<Vec<[f32; 2]>> = more
+            .iter()
+            .map(|r| {
+                let mut r = r.clone();
+                crate::geometry::make_ccw(&mut r);
+                r.iter().map(|p| [(p.x - o.x) as f32, (p.y - o.y) as f32]).collect()
+            })
+            .collect();
+        let members = self.members.len();
+        let first = std::mem::take(&mut self.rings);
+        for (m, ring) in first.into_iter().enumerate().take(members) {
+            self.rings.push(ring);
+            self.ring_member.push(m as u32);
+            for r in &local {
+                self.rings.push(r.clone());
+                self.ring_member.push(m as u32);
+            }
+        }
+        self
+    }
+
+    /// Whether a member may have several rings (an ensemble of several fires).
+    pub fn has_several_fires(&self) -> bool {
+        !self.ring_member.is_empty()
+    }
+
+    /// The member ring `k` belongs to.
+    pub fn member_of_ring(&self, k: usize) -> usize {
+        self.ring_member.get(k).map_or(k, |&m| m as usize)
+    }
+
+    /// Each member's rings in absolute metres (one each for an ensemble of one fire).
+    pub fn member_rings_abs(&self) -> Vec<Vec<Vec<Point>>> {
+        let mut out: Vec<Vec<Vec<Point>>> = vec![Vec::new(); self.members.len()];
+        for k in 0..self.rings.len() {
+            if let Some(rings) = out.get_mut(self.member_of_ring(k)) {
+                rings.push(self.ring_abs(k));
+            }
+        }
+        out
+    }
+
+    /// The kernel's per-ring inputs: each ring's member's perturbation, noise lattice and fuel
+    /// moistures (the ensemble's own, borrowed, when every member has one ring).
+    fn ring_inputs_of<'a>(
+        members: &'a [Member32],
+        noise: Option<&'a NoiseLattice>,
+        land: Option<&'a EnsembleLand>,
+        ring_member: &[u32],
+    ) -> RingInputs<'a> {
+        if ring_member.is_empty() {
+            return RingInputs {
+                members: Cow::Borrowed(members),
+                noise: noise.map(Cow::Borrowed),
+                moisture: land.map(|l| Cow::Borrowed(l.moisture.as_slice())),
+            };
+        }
+        let of = |k: usize| ring_member[k] as usize;
+        let rings = ring_member.len();
+        let per_member = members;
+        let members = (0..rings).map(|k| per_member[of(k)]).collect::<Vec<_>>();
+        let noise = noise.map(|n| {
+            let block = n.factors.len() / per_member.len().max(1);
+            let mut factors = Vec::with_capacity(block * rings);
+            for k in 0..rings {
+                factors.extend_from_slice(&n.factors[of(k) * block..(of(k) + 1) * block]);
+            }
+            Cow::Owned(NoiseLattice {
+                nx: n.nx,
+                ny: n.ny,
+                x0_m: n.x0_m,
+                y0_m: n.y0_m,
+                spacing_m: n.spacing_m,
+                channels: n.channels,
+                factors,
+            })
+        });
+        let moisture = land.map(|l| Cow::Owned((0..rings).map(|k| l.moisture[of(k)]).collect()));
+        RingInputs { members: Cow::Owned(members), noise, moisture }
+    }
+
+    /// Join the fires of each member that now overlap (the union of their rings; pockets they
+    /// close burn at once, as a single ring's do), and drop rings that loop clipping emptied.
+    fn merge_touching_fires(&mut self) {
+        if self.ring_member.is_empty() {
+            return;
+        }
+        let o = self.origin;
+        let mut spans: Vec<std::ops::Range<usize>> = Vec::new();
+        for k in 0..self.rings.len() {
+            match spans.last_mut() {
+                Some(s) if self.ring_member[s.start] == self.ring_member[k] => s.end = k + 1,
+                _ => spans.push(k..k + 1),
+            }
+        }
+        let rings = &self.rings;
+        let merged: Vec<Option<Vec<Vec<[f32; 2]>>>> = spans
+            .par_iter()
+            .map(|span| {
+                if span.len() < 2 {
+                    return None;
+                }
+                let abs: Vec<Vec<Point>> = rings[span.clone()]
+                    .iter()
+                    .map(|r| r.iter().map(|q| pt(o.x + q[0] as f64, o.y + q[1] as f64)).collect())
+                    .collect();
+                let n = abs.len();
+                let touch = (0..n).any(|i| (i + 1..n).any(|j| crate::geometry::rings_touch(&abs[i], &abs[j])));
+                if !touch {
+                    return None;
+                }
+                let refs: Vec<&[Point]> = abs.iter().map(Vec::as_slice).collect();
+                let region = crate::geometry::boolean::positive_region(&refs);
+                let outers: Vec<Vec<[f32; 2]>> = region
+                    .into_iter()
+                    .filter_map(|shape| shape.into_iter().next())
+                    .filter(|outer| outer.len() >= 3)
+                    .map(|outer| outer.iter().map(|p| [(p.x - o.x) as f32, (p.y - o.y) as f32]).collect())
+                    .collect();
+                // (a union that came out empty keeps the rings it had)
+                (!outers.is_empty()).then_some(outers)
+            })
+            .collect();
+        if merged.iter().all(Option::is_none) {
+            return;
+        }
+        let (mut rings, mut owner) = (Vec::with_capacity(self.rings.len()), Vec::with_capacity(self.rings.len()));
+        let old = std::mem::take(&mut self.rings);
+        let mut old = old.into_iter();
+        for (span, new) in spans.iter().zip(merged) {
+            let m = self.ring_member[span.start];
+            let kept: Vec<Vec<[f32; 2]>> = old.by_ref().take(span.len()).collect();
+            for r in new.unwrap_or(kept) {
+                rings.push(r);
+                owner.push(m);
+            }
+        }
+        self.rings = rings;
+        self.ring_member = owner;
     }
 
     /// Replace the input grid.
@@ -241,24 +403,23 @@ impl Ensemble {
         self.groups.iter().map(|g| g.moved.len()).sum()
     }
 
-    #[allow(clippy::too_many_arguments)]
     fn kernel_on(
         backend: &mut Backend,
         gr: &mut Group,
-        members: &[Member32],
+        per_ring: &RingInputs,
         params: &StepParams32,
         grid: (&FieldGrid, u64),
-        noise: Option<&NoiseLattice>,
         land: Option<&EnsembleLand>,
         repeats: u32,
     ) -> Result<KernelCost> {
-        let input = KernelInput { batch: &gr.batch, members, params, grid, noise };
-        match land {
-            Some(l) => {
-                let li = LandInput { layers: (&l.layers, l.version), moisture: &l.moisture };
+        let noise = per_ring.noise.as_deref();
+        let input = KernelInput { batch: &gr.batch, members: &per_ring.members, params, grid, noise };
+        match (land, per_ring.moisture.as_deref()) {
+            (Some(l), Some(moisture)) => {
+                let li = LandInput { layers: (&l.layers, l.version), moisture };
                 backend.run_landscape(&input, &li, &mut gr.moved, repeats)
             }
-            None => backend.run(&input, &mut gr.moved, repeats),
+            _ => backend.run(&input, &mut gr.moved, repeats),
         }
     }
 
@@ -268,17 +429,9 @@ impl Ensemble {
         let params = self.kernel_params();
         let grid = (&self.grid, self.grid_version);
         let mut total = KernelCost::default();
+        let per_ring = Self::ring_inputs_of(&self.members, self.noise.as_ref(), self.land.as_ref(), &self.ring_member);
         for gr in &mut self.groups {
-            total += Self::kernel_on(
-                backend,
-                gr,
-                &self.members,
-                &params,
-                grid,
-                self.noise.as_ref(),
-                self.land.as_ref(),
-                repeats,
-            )?;
+            total += Self::kernel_on(backend, gr, &per_ring, &params, grid, self.land.as_ref(), repeats)?;
         }
         self.timings += total;
         Ok(())
@@ -300,6 +453,11 @@ impl Ensemble {
                 self.timings.topology_s += t.elapsed().as_secs_f64();
             }
             Backend::Gpu(_) => self.step_pipelined(backend)?,
+        }
+        if !self.ring_member.is_empty() {
+            let t = Instant::now();
+            self.merge_touching_fires();
+            self.timings.topology_s += t.elapsed().as_secs_f64();
         }
         self.steps_done += 1;
         self.t_min += self.step_params.dt_s / 60.0;
@@ -331,7 +489,8 @@ impl Ensemble {
         let g = if self.rings.len() >= 4 * PIPELINE_GROUPS { PIPELINE_GROUPS } else { 1 };
         self.regroup(g);
         let params = self.kernel_params();
-        let (members, grid, noise) = (&self.members, (&self.grid, self.grid_version), self.noise.as_ref());
+        let grid = (&self.grid, self.grid_version);
+        let per_ring = Self::ring_inputs_of(&self.members, self.noise.as_ref(), self.land.as_ref(), &self.ring_member);
         let land = self.land.as_ref();
         let (origin, sp) = (self.origin, &self.step_params);
         // the rings of each group, as disjoint mutable slices
@@ -355,7 +514,7 @@ impl Ensemble {
                     let t = Instant::now();
                     gr.batch.repack(rings, gr.members.start as u32);
                     let pack = t.elapsed().as_secs_f64();
-                    let c = Self::kernel_on(backend, gr, members, &params, grid, noise, land, 1)?;
+                    let c = Self::kernel_on(backend, gr, &per_ring, &params, grid, land, 1)?;
                     Ok(Some((c, pack, gr.batch.vertices())))
                 },
                 || -> Result<f64> {
@@ -433,4 +592,61 @@ fn finish_group(origin: Point, p: &StepParams, gr: &Group, rings: &mut [Vec<[f32
         }
     });
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::ring::regular_polygon;
+    use crate::geometry::RediscretiseParams;
+
+    /// Two members, each with two fires 300 m apart in a calm 10 m/min spread: the fires burn
+    /// apart (two rings each, every ring stepped with its member's perturbation), then merge into
+    /// one ring per member when they meet; a member's fires and the members stay in order.
+    #[test]
+    fn a_members_fires_burn_apart_then_merge() {
+        let step = StepParams {
+            dt_s: 30.0,
+            lb_max: 8.0,
+            rediscretise: RediscretiseParams { omega_m: 10.0, merge_fraction: 0.1 },
+            domain_m: 4000.0,
+        };
+        let (a, b) = (pt(1850.0, 2000.0), pt(2150.0, 2000.0));
+        let grid = FieldGrid::uniform(10.0, 0.0, 0.0);
+        let slow = Member32 { ros_factor: 0.5, ..Member32::IDENTITY };
+        let mut ens = Ensemble::new(
+            &regular_polygon(a, 20.0, 16),
+            0.0,
+            pt(2000.0, 2000.0),
+            vec![Member32::IDENTITY, slow],
+            None,
+            grid,
+            step,
+        )
+        .with_more_fires(&[regular_polygon(b, 20.0, 16)]);
+        assert!(ens.has_several_fires());
+        assert_eq!((ens.rings.len(), ens.member_of_ring(1), ens.member_of_ring(2)), (4, 0, 1));
+        let mut backend = Backend::Cpu;
+        let radius = |ring: &[Point], c: Point| ring.iter().map(|q| (q - c).norm()).sum::<f64>() / ring.len() as f64;
+        for _ in 0..10 {
+            ens.step(&mut backend).unwrap();
+        }
+        // 5 min: 20 m + 50 m (member 0) and 20 m + 25 m (member 1), apart
+        let fronts = ens.member_rings_abs();
+        assert_eq!(fronts.iter().map(Vec::len).collect::<Vec<_>>(), vec![2, 2]);
+        assert!((radius(&fronts[0][0], a) - 70.0).abs() < 3.0, "{}", radius(&fronts[0][0], a));
+        assert!((radius(&fronts[1][1], b) - 45.0).abs() < 3.0, "{}", radius(&fronts[1][1], b));
+        for _ in 0..20 {
+            ens.step(&mut backend).unwrap();
+        }
+        // 15 min: member 0's fires (170 m each) have met and merged; member 1's (95 m) not yet
+        let fronts = ens.member_rings_abs();
+        assert_eq!(fronts.iter().map(Vec::len).collect::<Vec<_>>(), vec![1, 2]);
+        let merged = &fronts[0][0];
+        assert!(crate::geometry::is_simple(merged) && crate::geometry::is_ccw(merged));
+        let area = crate::geometry::area(merged);
+        let disc = std::f64::consts::PI * 170.0f64.powi(2);
+        assert!(area > 1.5 * disc && area < 2.0 * disc, "the union of two overlapping discs: {area} m²");
+        assert!(crate::geometry::contains_point(merged, pt(2000.0, 2000.0)), "the ground between them burned");
+    }
 }

@@ -52,6 +52,10 @@ pub struct TruthSpec {
 pub struct ForecastConfig {
     /// Start ring, absolute m.
     pub start_ring: Vec<Point>,
+    /// The other fires' start rings, absolute m (empty: one fire). Every member carries every
+    /// fire; a member's fires merge where they meet. Not with an assimilated start or
+    /// observations, whose members carry one ring each.
+    pub more_fires: Vec<Vec<Point>>,
     /// Start time, min since ignition.
     pub start_t_min: f64,
     pub horizon_min: f64,
@@ -240,6 +244,7 @@ pub fn build_ensemble(cfg: &ForecastConfig) -> Ensemble {
     let noise = draw_noise(&cfg.perturb, cfg.seed, cfg.members, -origin.x, -origin.y, g, g);
     let grid = sample_grid(&cfg.inputs, origin, g, cfg.field_cell_m, cfg.start_t_min);
     Ensemble::new(&cfg.start_ring, cfg.start_t_min, origin, members, noise, grid, cfg.step)
+        .with_more_fires(&cfg.more_fires)
 }
 
 /// Run a forecast on `backend`.
@@ -257,6 +262,12 @@ pub fn run_forecast_with(
     land: Option<&crate::ensemble::landscape_forecast::LandscapeForecast>,
 ) -> Result<ForecastResult> {
     let wall = Instant::now();
+    if !cfg.more_fires.is_empty() && (cfg.assimilated.is_some() || !cfg.observations.is_empty()) {
+        return Err(crate::Error::Runtime(
+            "forecast: several fires with an assimilated start or observations: their members carry one ring each"
+                .into(),
+        ));
+    }
     let t_fields = Instant::now();
     let mut ens = build_ensemble(cfg);
     // on a landscape with learnable members: each member's [ln dead, ln live] moisture factor,
@@ -306,8 +317,8 @@ pub fn run_forecast_with(
     let max_ros =
         |g: &crate::ensemble::kernel::layout::FieldGrid| g.cells.iter().map(|c| c[0]).fold(0.0f32, f32::max) as f64;
     let mut reach_m_per_min = max_ros(&ens.grid) * factor;
-    let mut acc = ArrivalAccumulator::new(grid, ens.rings.len(), &LEVELS, cfg.truth.is_some());
-    let mut assets = AssetTracker::new(&cfg.assets, ens.rings.len(), cfg.truth.is_some());
+    let mut acc = ArrivalAccumulator::new(grid, ens.members.len(), &LEVELS, cfg.truth.is_some());
+    let mut assets = AssetTracker::new(&cfg.assets, ens.members.len(), cfg.truth.is_some());
     let mut truth = cfg.truth.as_ref().map(|t| (Front::new(t.ring.clone(), cfg.start_t_min), &t.inputs));
     let mut truth_on_land = cfg
         .truth
@@ -324,7 +335,7 @@ pub fn run_forecast_with(
                     acc: &mut ArrivalAccumulator,
                     assets: &mut AssetTracker,
                     t: f64| {
-        let rings: Vec<Vec<Point>> = (0..ens.rings.len()).map(|m| ens.ring_abs(m)).collect();
+        let rings = ens.member_rings_abs();
         let truth_ring = truth.as_ref().map(|(f, _)| f.ring.as_slice());
         acc.add_snapshot(t, &rings, truth_ring);
         assets.snapshot(t, &rings, truth_ring);
@@ -472,7 +483,10 @@ pub fn run_forecast_with(
         score_now(&acc, &probability, truth.as_ref().map(|(f, _)| f.ring.as_slice()));
     let truth_final = truth.as_ref().map(|(f, _)| f.ring.clone());
     accumulate_s += t.elapsed().as_secs_f64();
-    let nv: Vec<usize> = ens.rings.iter().map(Vec::len).collect();
+    let mut nv: Vec<usize> = vec![0; ens.members.len()];
+    for (k, r) in ens.rings.iter().enumerate() {
+        nv[ens.member_of_ring(k)] += r.len();
+    }
     let final_vertices = (
         nv.iter().copied().min().unwrap_or(0),
         nv.iter().sum::<usize>() as f64 / nv.len().max(1) as f64,
@@ -481,7 +495,7 @@ pub fn run_forecast_with(
     Ok(ForecastResult {
         backend: backend.name(),
         adapter: backend.adapter(),
-        members: ens.rings.len(),
+        members: ens.members.len(),
         steps,
         end_t_min: whole_minute_snapped(cfg.start_t_min + steps as f64 * dt_min),
         grid,

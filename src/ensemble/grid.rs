@@ -68,7 +68,7 @@ impl ArrivalAccumulator {
     }
 
     /// Record the members' fronts (absolute m) and the truth's at time `t_min`.
-    pub fn add_snapshot(&mut self, t_min: f64, rings: &[Vec<Point>], truth: Option<&[Point]>) {
+    pub fn add_snapshot(&mut self, t_min: f64, fronts: &[Vec<Vec<Point>>], truth: Option<&[Point]>) {
         let g = self.grid;
         // CRPS: F and H held their previous values over [last_t, t).
         if let (Some(t_prev), Some(ta)) = (self.last_t_min, &self.truth_arrival_min) {
@@ -83,15 +83,18 @@ impl ArrivalAccumulator {
             );
         }
         let count = &self.count;
-        self.seen.par_iter_mut().zip(rings.par_iter()).for_each(|(bits, ring)| {
-            rasterize(ring, &g, |r, c0, c1| {
-                for c in c0..c1 {
-                    let i = r * g.nx + c;
-                    if !bits.test_and_set(i) {
-                        count[i].fetch_add(1, Ordering::Relaxed);
+        self.seen.par_iter_mut().zip(fronts.par_iter()).for_each(|(bits, rings)| {
+            // (a member's fires, one after another: a cell counts once)
+            for ring in rings {
+                rasterize(ring, &g, |r, c0, c1| {
+                    for c in c0..c1 {
+                        let i = r * g.nx + c;
+                        if !bits.test_and_set(i) {
+                            count[i].fetch_add(1, Ordering::Relaxed);
+                        }
                     }
-                }
-            });
+                });
+            }
         });
         if let (Some(ta), Some(truth)) = (self.truth_arrival_min.as_mut(), truth) {
             rasterize(truth, &g, |r, c0, c1| {
@@ -166,7 +169,7 @@ mod tests {
         for k in 0..3 {
             let t = k as f64 * 10.0;
             // member m's front reaches x = 1 + k + m (so larger m burns earlier)
-            let rings: Vec<Vec<Point>> = (0..4).map(|m| strip((1 + k + m) as f64)).collect();
+            let rings: Vec<Vec<Vec<Point>>> = (0..4).map(|m| vec![strip((1 + k + m) as f64)]).collect();
             acc.add_snapshot(t, &rings, Some(&strip(1.0 + k as f64)));
         }
         let p = acc.probability();
@@ -181,5 +184,16 @@ mod tests {
         // CRPS cell 1: F = 0.75 on [0,10) (m=1,2,3 burned at 0), 1 on [10,20); H = 0, then 1
         // → 0.75²·10 + 0 = 5.625
         assert!((acc.crps_min()[1] - 5.625).abs() < 1e-9, "{}", acc.crps_min()[1]);
+    }
+
+    /// A member of two fires burns the cells of both, and a cell both cover counts once.
+    #[test]
+    fn a_member_of_several_fires_counts_each_cell_once() {
+        let g = GridSpec { nx: 4, ny: 1, x0_m: 0.0, y0_m: 0.0, cell_m: 1.0 };
+        let mut acc = ArrivalAccumulator::new(g, 2, &[0.5], false);
+        let cells = |x0: f64, x1: f64| vec![pt(x0, 0.0), pt(x1, 0.0), pt(x1, 1.0), pt(x0, 1.0)];
+        // member 0: fires over cells 0–1 and 1–2 (overlapping at 1); member 1: cell 3
+        acc.add_snapshot(0.0, &[vec![cells(0.0, 2.0), cells(1.0, 3.0)], vec![cells(3.0, 4.0)]], None);
+        assert_eq!(acc.probability(), vec![0.5, 0.5, 0.5, 0.5]);
     }
 }

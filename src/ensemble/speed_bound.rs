@@ -190,6 +190,7 @@ mod tests {
         // the ensemble a forecast builds from the same spec and seed
         let start = crate::geometry::ring::regular_polygon(pt(3000.0, 3000.0), 10.0, 16);
         let cfg = ForecastConfig {
+            more_fires: Vec::new(),
             assimilated: None,
             memory: Default::default(),
             start_ring: start,
@@ -246,6 +247,7 @@ mod tests {
         let frame = lf.frame_origin();
         let ignition = pt(-2_097_300.0 - frame.x, 2_041_800.0 - frame.y);
         let cfg = ForecastConfig {
+            more_fires: Vec::new(),
             assimilated: None,
             memory: Default::default(),
             start_ring: crate::geometry::ring::regular_polygon(ignition, 10.0, 16),

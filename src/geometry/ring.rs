@@ -165,6 +165,32 @@ pub fn segments_touch(a: Point, b: Point, c: Point, d: Point) -> bool {
         || (d4 == 0.0 && in_span(a, b, d))
 }
 
+/// True when two closed rings share ground: their boundaries touch or cross, or one lies
+/// inside the other. Only the segments within both rings' boxes are compared, pair by pair.
+pub fn rings_touch(a: &[Point], b: &[Point]) -> bool {
+    use crate::geometry::aabb::Aabb;
+    if a.is_empty() || b.is_empty() {
+        return false;
+    }
+    let (ba, bb) = (Aabb::around(a), Aabb::around(b));
+    if !ba.overlaps(&bb) {
+        return false;
+    }
+    let both = Aabb::new(
+        Point::new(ba.min.x.max(bb.min.x), ba.min.y.max(bb.min.y)),
+        Point::new(ba.max.x.min(bb.max.x), ba.max.y.min(bb.max.y)),
+    );
+    let near = |r: &[Point]| -> Vec<(Point, Point)> {
+        let n = r.len();
+        (0..n).map(|i| (r[i], r[(i + 1) % n])).filter(|&(p, q)| Aabb::around(&[p, q]).overlaps(&both)).collect()
+    };
+    let (sa, sb) = (near(a), near(b));
+    if sa.iter().any(|&(p, q)| sb.iter().any(|&(c, d)| segments_touch(p, q, c, d))) {
+        return true;
+    }
+    contains_point(b, a[0]) || contains_point(a, b[0])
+}
+
 /// Closest point of segment [a, b] to `p` (a itself for a zero-length segment).
 #[inline]
 pub fn closest_on_segment(p: Point, a: Point, b: Point) -> Point {
@@ -240,5 +266,19 @@ mod tests {
         let p = regular_polygon(pt(5.0, 5.0), 10.0, 1000);
         let exact = std::f64::consts::PI * 100.0;
         assert!((area(&p) - exact).abs() / exact < 1e-4);
+    }
+
+    #[test]
+    fn rings_touch_when_they_cross_touch_or_nest() {
+        let sq = |x: f64, y: f64, w: f64| vec![pt(x, y), pt(x + w, y), pt(x + w, y + w), pt(x, y + w)];
+        assert!(rings_touch(&sq(0.0, 0.0, 10.0), &sq(5.0, 5.0, 10.0)), "crossing");
+        assert!(rings_touch(&sq(0.0, 0.0, 10.0), &sq(10.0, 2.0, 5.0)), "an edge on an edge");
+        assert!(rings_touch(&sq(0.0, 0.0, 10.0), &sq(2.0, 2.0, 3.0)), "nested");
+        assert!(rings_touch(&sq(2.0, 2.0, 3.0), &sq(0.0, 0.0, 10.0)), "nested, the other way");
+        assert!(!rings_touch(&sq(0.0, 0.0, 10.0), &sq(10.5, 0.0, 10.0)), "apart");
+        // an L whose box overlaps a square it does not reach
+        let l = vec![pt(0.0, 0.0), pt(10.0, 0.0), pt(10.0, 2.0), pt(2.0, 2.0), pt(2.0, 10.0), pt(0.0, 10.0)];
+        assert!(!rings_touch(&l, &sq(5.0, 5.0, 4.0)), "boxes overlap, rings apart");
+        assert!(!rings_touch(&[], &sq(0.0, 0.0, 1.0)));
     }
 }

@@ -23,7 +23,7 @@ fn colour(p: f32) -> RGBColor {
 
 /// Draw `r` to `path` (rendered to a temporary name, then renamed into place) with the same
 /// plotters setup and embedded DejaVu Sans as the figures ([`render_png`]).
-pub fn burn_probability_png(path: &Path, r: &ForecastResult, start_ring: &[Point]) -> Result<()> {
+pub fn burn_probability_png(path: &Path, r: &ForecastResult, start_rings: &[&[Point]]) -> Result<()> {
     let (c0, c1, r0, r1) = r.window;
     let sub = r.grid.crop(c0, c1, r0, r1);
     let (w_m, h_m) = (sub.nx as f64 * sub.cell_m, sub.ny as f64 * sub.cell_m);
@@ -69,7 +69,9 @@ pub fn burn_probability_png(path: &Path, r: &ForecastResult, start_ring: &[Point
                 }
             }
         }
-        chart.draw_series(LineSeries::new(closed(start_ring), RGBColor(90, 90, 90).stroke_width(1)))?;
+        for ring in start_rings {
+            chart.draw_series(LineSeries::new(closed(ring), RGBColor(90, 90, 90).stroke_width(1)))?;
+        }
         if let Some(tr) = &r.truth_final {
             chart.draw_series(LineSeries::new(closed(tr), BLACK.stroke_width(2)))?;
         }
