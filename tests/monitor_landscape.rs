@@ -827,6 +827,33 @@ fn a_farsite_inputs_file_sets_the_loop_as_its_flags_do() {
     let n = start.len() as f64;
     let (cx, cy) = (start.iter().map(|q| q.0).sum::<f64>() / n, start.iter().map(|q| q.1).sum::<f64>() / n);
     assert!((cx - x).abs() < 1.0 && (cy - y).abs() < 1.0, "the true fire starts at ({cx}, {cy}), not ({x}, {y})");
+    // an ignition polygon (a 60-m square about the point): the true fire starts from it
+    std::fs::write(
+        d.join("square.csv"),
+        format!(
+            "x_m,y_m\n{},{}\n{},{}\n{},{}\n{},{}\n",
+            x - 30.0,
+            y - 30.0,
+            x + 30.0,
+            y - 30.0,
+            x + 30.0,
+            y + 30.0,
+            x - 30.0,
+            y + 30.0
+        ),
+    )
+    .unwrap();
+    let text = format!("{} {} {} 0 {} 1\n", p("demo.lcp"), p("run.input"), p("square.csv"), p("o"));
+    std::fs::write(d.join("square.txt"), text).unwrap();
+    let (code, e) = cmd("square.txt", "square");
+    assert_eq!(code, Some(0), "{e}");
+    let perims = std::fs::read_to_string(d.join("square").join("perimeters.csv")).unwrap();
+    let (a0, n0) = ring_area(&perims, "role", "true", Some("0.0"));
+    assert!((a0 - 3600.0).abs() < 1.0 && n0 == 4, "the true fire starts from the square: {a0} m², {n0} vertices");
+    assert!(
+        ring_area(&perims, "role", "sws", Some("0.0")).0 == a0
+            && ring_area(&perims, "role", "true", Some("30.0")).0 > 10.0 * a0
+    );
     let (code, e) = cmd("barrier.txt", "barrier");
     assert_eq!(code, Some(0), "{e}");
     assert!(e.contains("cells made non-burnable"), "{e}");

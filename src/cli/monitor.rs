@@ -411,6 +411,11 @@ fn landscape_json(l: &firefront::mission::landscape::LandscapeSetup, cfg: &Monit
         "custom_fuel_models": l.custom_fuels,
         // FARSITE's burn periods, [start, end) min since ignition; outside them the fronts hold
         "burn_periods_min": l.burn_periods.as_ref().map(|b| b.windows().to_vec()),
+        // the start polygon of an ignition file, in the landscape's CRS (null: the circle)
+        "ignition_polygon_m": l.ignition_ring.as_ref().map(|r| {
+            let o = l.origin();
+            r.iter().map(|p| [p.x + o.x, p.y + o.y]).collect::<Vec<_>>()
+        }),
         "waf": l.options.waf,
         "fuel_moisture_pct": [m.m1h_pct, m.m10h_pct, m.m100h_pct, m.herb_pct, m.woody_pct],
         // the fuel models with moistures of their own (`--fms`), by code

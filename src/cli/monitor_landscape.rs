@@ -72,12 +72,12 @@ pub struct LandscapeMonitorArgs {
     pub barriers: Option<std::path::PathBuf>,
     /// FARSITE's or FlamMap's inputs file (`.input`): its run length (`--minutes`), fuel
     /// moistures, weather (the truth's base wind), foliar moisture, crown fire method, custom
-    /// fuel models, burn periods (outside them every front holds), ignition point and barriers
-    /// (a flag given wins).
+    /// fuel models, burn periods (outside them every front holds), ignition (one point or one
+    /// polygon) and barriers (a flag given wins).
     #[arg(long = "farsite-input", help_heading = "Landscape")]
     pub farsite_input: Option<std::path::PathBuf>,
-    /// A `TestFARSITE` command file of one run: its landscape, inputs file, ignition point and
-    /// barrier.
+    /// A `TestFARSITE` command file of one run: its landscape, inputs file, ignition (one point
+    /// or polygon) and barrier.
     #[arg(long = "farsite-command", help_heading = "Landscape")]
     pub farsite_command: Option<std::path::PathBuf>,
 }
@@ -165,6 +165,8 @@ pub struct InlineInputs {
     pub moisture: Option<(firefront::weather::FmsTable, std::path::PathBuf)>,
     pub custom_fuels: Vec<firefront::behave::fuel_models::FuelModel>,
     pub burn_periods_min: Option<Vec<(f64, f64)>>,
+    /// An ignition file's one polygon, in the landscape's CRS, with the file's name.
+    pub ignition_polygon: Option<(Vec<Point>, String)>,
 }
 
 /// A FARSITE command file's landscape, inputs file and ignition, and the inputs file's values,
@@ -200,20 +202,22 @@ fn with_farsite_files(
     if let Some(m) = c.minutes.filter(|_| !minutes_given) {
         base.time.duration_min = m;
     }
-    // the loop starts from a point: an ignition file's one point
+    // the loop follows one fire: an ignition file's one point or one polygon
+    let mut ignition_polygon = None;
     if let Some(path) = &la.ignition {
         let land = firefront::landscape::Landscape::open(la.landscape.as_deref().unwrap_or("demo"))?;
         let f = super::spread_landscape::read_on_landscape(path, &land)?;
-        match (f.points.as_slice(), f.rings.len()) {
-            ([(_, p)], 0) => {
+        match (f.points.as_slice(), f.rings.as_slice()) {
+            ([(_, p)], []) => {
                 out.run.ignition_x_m = Some(p.x);
                 out.run.ignition_y_m = Some(p.y);
             }
+            ([], [(_, ring)]) => ignition_polygon = Some((ring.clone(), path.display().to_string())),
             _ => {
                 return Err(Error::Invalid {
                     path: path.display().to_string(),
                     problems: vec![format!(
-                        "{} points and {} polygons: the monitoring loop starts from one ignition point",
+                        "{} points and {} polygons: the monitoring loop follows one fire (one point or one polygon)",
                         f.points.len(),
                         f.rings.len()
                     )],
@@ -232,6 +236,7 @@ fn with_farsite_files(
         moisture: la.inline_moisture.clone(),
         custom_fuels,
         burn_periods_min: la.burn_periods_min.clone(),
+        ignition_polygon,
     };
     Ok((out, inline, base))
 }
@@ -308,7 +313,10 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
     let barrier_cells =
         super::forecast_landscape_inputs::apply_barriers(a.barriers.as_deref(), &mut land, &mut notices)?;
     w.check_fms_covers(&land)?;
-    let ignition = ignition_point(a.run.ignition_x_m, a.run.ignition_y_m, &land, &custom_codes, &mut notices)?;
+    let ignition = match &inline.ignition_polygon {
+        None => ignition_point(a.run.ignition_x_m, a.run.ignition_y_m, &land, &custom_codes, &mut notices)?,
+        Some((ring, file)) => polygon_on_landscape(ring, file, &land, &custom_codes)?,
+    };
     let g = land.grid;
     let on_land = |p: Point| p.x >= g.x_min_m && p.x <= g.x_max_m() && p.y >= g.y_min_m && p.y <= g.y_max_m();
     let depot = match (a.depot_x_m, a.depot_y_m) {
@@ -361,7 +369,8 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
             .with_clock_start(stream.and_then(|s| s.1).or_else(|| a.start.clone()))
             .with_barrier_cells(barrier_cells)
             .with_custom_fuels(inline.custom_fuels)
-            .with_burn_periods(inline.burn_periods_min);
+            .with_burn_periods(inline.burn_periods_min)
+            .with_ignition_polygon(inline.ignition_polygon.map(|(ring, _)| ring));
     if let (Some(path), Some(g)) = (&a.wind_grids, grids) {
         let shown = std::fs::canonicalize(path).unwrap_or_else(|_| path.clone()).display().to_string();
         setup = setup.with_wind_grids(shown, g);
@@ -399,6 +408,31 @@ fn stream_periods(w: firefront::weather::Weather, source: &str, notices: &mut Ve
         return Err(Error::Invalid { path: source.to_string(), problems: vec!["no weather period".into()] });
     }
     Ok((out, w.clock_start))
+}
+
+/// An ignition polygon (from `file`) that lies on the landscape with burnable ground at its
+/// centroid: the centroid (the depot's default is placed from it).
+fn polygon_on_landscape(
+    ring: &[Point],
+    file: &str,
+    land: &firefront::landscape::Landscape,
+    custom_codes: &[u16],
+) -> Result<Point> {
+    let g = land.grid;
+    let bad = |what: String| Err(Error::Invalid { path: file.to_string(), problems: vec![what] });
+    if let Some(p) = ring.iter().find(|p| g.index(p.x, p.y).is_none()) {
+        return bad(format!("the ignition polygon's vertex ({:.1}, {:.1}) is not on the landscape", p.x, p.y));
+    }
+    let c = firefront::geometry::centroid(ring);
+    let burnable =
+        g.index(c.x, c.y).is_some_and(|i| super::forecast_landscape::burnable_code(land.fuel_model[i], custom_codes));
+    let any_burnable = ring.iter().any(|p| {
+        g.index(p.x, p.y).is_some_and(|i| super::forecast_landscape::burnable_code(land.fuel_model[i], custom_codes))
+    });
+    if !(burnable || any_burnable) {
+        return bad("the ignition polygon lies on non-burnable ground".into());
+    }
+    Ok(c)
 }
 
 /// `--moisture-forecast-factor DEAD,LIVE`, checked (default 1,1).

@@ -138,7 +138,8 @@ impl<'a> Mission<'a> {
             s.domain.size_m,
             FieldFusionParams { wind_sense_radius_m: u.wind_sense_radius_m, ..FieldFusionParams::default() },
         );
-        let ignition = s.ignition_ring();
+        // (a landscape's ignition polygon, else the scenario's circle)
+        let ignition = setup.and_then(|l| l.ignition_ring.clone()).unwrap_or_else(|| s.ignition_ring());
         let truth = Front::new(ignition.clone(), 0.0);
         let (z_min_m, z_max_m) = (u.altitude_min_m, u.altitude_max_m.max(u.altitude_min_m));
         let circ = CirculateParams::default();

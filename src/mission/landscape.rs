@@ -113,6 +113,9 @@ pub struct LandscapeSetup {
     /// FARSITE's burn periods (minutes since ignition): outside them every front of the loop
     /// holds (the truth, SWS, SWH, the members); the UAVs fly on. None: always burning.
     pub burn_periods: Option<crate::fire::burn_periods::BurnPeriods>,
+    /// The fire's start as a polygon (an ignition file's), in the loop's frame, CCW: the truth,
+    /// SWS, SWH and the members start from it. None: the scenario's circle at the ignition point.
+    pub ignition_ring: Option<Vec<Point>>,
     weather: Weather,
     table: MoistureTable,
     forecast_table: MoistureTable,
@@ -147,6 +150,7 @@ impl LandscapeSetup {
             barrier_cells: Vec::new(),
             custom_fuels: Vec::new(),
             burn_periods: None,
+            ignition_ring: None,
             weather: Weather::constant(wind_m_per_s, wind_from_deg),
             table: MoistureTable::uniform(moisture),
             forecast_table: MoistureTable::uniform(moisture),
@@ -234,6 +238,18 @@ impl LandscapeSetup {
     /// The same run with burn periods (see [`LandscapeSetup::burn_periods`]; None: always).
     pub fn with_burn_periods(mut self, windows_min: Option<Vec<(f64, f64)>>) -> Self {
         self.burn_periods = windows_min.map(crate::fire::burn_periods::BurnPeriods::new);
+        self
+    }
+
+    /// The same run started from a polygon in the landscape's CRS (see
+    /// [`LandscapeSetup::ignition_ring`]).
+    pub fn with_ignition_polygon(mut self, ring_crs: Option<Vec<Point>>) -> Self {
+        let o = self.origin();
+        self.ignition_ring = ring_crs.map(|r| {
+            let mut r: Vec<Point> = r.iter().map(|p| pt(p.x - o.x, p.y - o.y)).collect();
+            crate::geometry::make_ccw(&mut r);
+            r
+        });
         self
     }
 

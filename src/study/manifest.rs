@@ -104,6 +104,10 @@ pub struct LandscapeManifest {
     /// FARSITE's burn periods, [start, end) min since ignition; absent: always burning.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub burn_periods_min: Option<Vec<(f64, f64)>>,
+    /// The ignition polygon (an ignition file's), [x, y] in the loop's frame; absent for the
+    /// scenario's circle.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ignition_ring_m: Option<Vec<(f64, f64)>>,
 }
 
 impl LandscapeManifest {
@@ -141,6 +145,7 @@ impl LandscapeManifest {
             barrier_cells: setup.barrier_cells.clone(),
             custom_fuel_models: setup.custom_fuels.clone(),
             burn_periods_min: setup.burn_periods.as_ref().map(|b| b.windows().to_vec()),
+            ignition_ring_m: setup.ignition_ring.as_ref().map(|r| r.iter().map(|p| (p.x, p.y)).collect()),
         })
     }
 }
@@ -509,6 +514,7 @@ mod tests {
             barrier_cells: Vec::new(),
             custom_fuel_models: Vec::new(),
             burn_periods_min: None,
+            ignition_ring_m: None,
         };
         // a manifest from before crown fire (no such keys) reads as surface fire only, and differs
         let old: LandscapeManifest = {
