@@ -716,7 +716,26 @@ fn hotspots_grow_the_fronts_and_multipolygons_are_perimeters() {
     assert!(crps(&seen) < 0.8 * crps(&plain), "CRPS {} with hotspots vs {} without", crps(&seen), crps(&plain));
     let multi = run("multi", &["--observe", multi_path.to_str().unwrap()]);
     let a = &multi["observations"]["analyses"][0];
-    assert_eq!((a["kind"].as_str(), a["fires_not_followed"].as_u64()), (Some("perimeter"), Some(1)), "{a}");
+    assert_eq!(
+        (a["kind"].as_str(), a["fires"].as_u64(), a["fires_not_followed"].as_u64()),
+        (Some("perimeter"), Some(2), Some(0)),
+        "{a}"
+    );
     let f = a["mean_ros_factor"].as_f64().unwrap();
     assert!((1.3..2.1).contains(&f), "learned R factor {f}");
+    // every member carries the separate fire on from 40 min: the P50 has two polygons where the
+    // forecast without the observation has one
+    let polygons = |name: &str| {
+        let text = std::fs::read_to_string(dir.path().join(name).join("perimeters_probability.csv")).unwrap();
+        let set: std::collections::BTreeSet<String> = text
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').collect::<Vec<_>>())
+            .filter(|c| c[1] == "P50")
+            .map(|c| c[2].to_string())
+            .collect();
+        set.len()
+    };
+    eprintln!("P50 polygons: {} without the observation, {} with the two fires", polygons("plain"), polygons("multi"));
+    assert_eq!((polygons("plain"), polygons("multi")), (1, 2));
 }

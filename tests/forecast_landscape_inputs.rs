@@ -258,8 +258,8 @@ fn custom_fuels_of_an_inputs_file_reach_the_kernel() {
     assert!(e.contains("150"), "{e}");
 }
 
-/// Bad uses exit 2 naming the flag or the file: two ignitions with --observe, a stream beside
-/// the wind flags or a midflame wind, the files without --landscape, a bad clock time.
+/// Bad uses exit 2 naming the flag or the file: a stream beside the wind flags or a midflame
+/// wind, the files without --landscape, a bad clock time.
 #[test]
 fn bad_landscape_files_exit_2_naming_them() {
     let dir = tempfile::tempdir().unwrap();
@@ -270,11 +270,7 @@ fn bad_landscape_files_exit_2_naming_them() {
     let stream = d.join("stream.csv");
     std::fs::write(&stream, "time,wind_20ft_m_per_s,wind_from_deg\n2026-07-14T13:00,5,270\n").unwrap();
     let (t, s) = (two.display().to_string(), stream.display().to_string());
-    let obs = d.join("obs.geojson");
-    std::fs::write(&obs, r#"{"type": "FeatureCollection", "features": []}"#).unwrap();
-    let o = obs.display().to_string();
     for (args, names) in [
-        (vec!["--landscape", "demo", "--ignition", &t, "--observe", &o], vec!["--observe", "one fire"]),
         (vec!["--landscape", "demo", "--weather", &s, "--wind-20ft-m-s", "5"], vec!["--wind-20ft-m-s", "--weather"]),
         (vec!["--landscape", "demo", "--weather", &s, "--wind-midflame-m-s", "2"], vec!["--wind-midflame-m-s"]),
         (vec!["--weather", &s], vec!["--weather", "--landscape"]),

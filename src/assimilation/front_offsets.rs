@@ -22,17 +22,37 @@ use crate::geometry::{contains_point, SegmentIndex};
 use crate::math::{Point, Vector};
 use rayon::prelude::*;
 
-/// The members' fronts, each indexed for the normal-line queries.
+/// The members' fronts, each indexed for the normal-line queries: one ring per member, or a
+/// member's several fires' rings (one index over all their segments).
 pub struct IndexedFronts<'a> {
-    rings: Vec<&'a [Point]>,
+    rings: Vec<Vec<&'a [Point]>>,
     index: Vec<SegmentIndex>,
 }
 
 impl<'a> IndexedFronts<'a> {
-    /// Index every ring (rayon over rings).
+    /// Index every member's one ring (rayon over rings).
     pub fn new(rings: Vec<&'a [Point]>) -> Self {
         let index = rings.par_iter().map(|r| SegmentIndex::from_ring(r)).collect();
-        Self { rings, index }
+        Self { rings: rings.into_iter().map(|r| vec![r]).collect(), index }
+    }
+
+    /// Index every member's rings (each member's fires: their segments in one index).
+    pub fn of_members(fronts: &'a [Vec<Vec<Point>>]) -> Self {
+        let index = fronts
+            .par_iter()
+            .map(|rings| match rings.as_slice() {
+                [one] => SegmentIndex::from_ring(one),
+                many => SegmentIndex::from_segments(
+                    many.iter()
+                        .flat_map(|r| {
+                            let n = r.len();
+                            (0..n).map(move |i| (r[i], r[(i + 1) % n]))
+                        })
+                        .collect(),
+                ),
+            })
+            .collect();
+        Self { rings: fronts.iter().map(|rs| rs.iter().map(Vec::as_slice).collect()).collect(), index }
     }
 
     pub fn len(&self) -> usize {
@@ -67,7 +87,7 @@ pub fn vertex_lengths(ring: &[Point]) -> Vec<f64> {
 fn signed_offset(
     p: Point,
     normal: Vector,
-    ring: &[Point],
+    rings: &[&[Point]],
     index: &SegmentIndex,
     near: Option<usize>,
 ) -> (f64, Option<usize>) {
@@ -77,7 +97,7 @@ fn signed_offset(
         }
     }
     let d = match index.nearest(p) {
-        Some(near) if contains_point(ring, p) => near.distance_m,
+        Some(near) if rings.iter().any(|r| contains_point(r, p)) => near.distance_m,
         Some(near) => -near.distance_m,
         None => f64::NAN,
     };

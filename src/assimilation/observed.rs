@@ -15,11 +15,11 @@
 //! - for a perimeter, every member's front becomes the observed one (the loop's perimeter fusion
 //!   in the camera-accuracy limit, over the whole perimeter). Several polygons at one time (a
 //!   MultiPolygon, or features with the same time) all give probes; where they overlap they are
-//!   one fire, and a member's front being one ring, it follows the largest of the fires (the
-//!   others teach the parameters only: [`AnalysisReport::fires_not_followed`]);
+//!   one fire, and apart each is a fire of its own: every member then carries them all (a
+//!   forecast's members take several rings, [`crate::ensemble::Ensemble::set_member_fronts`]);
 //! - for hotspots, a member whose front falls short of a detection grows to cover it: its ring
-//!   is united with the convex hull of a small disc at the detection and of the front's vertices
-//!   near the point of the front closest to it ([`grow_to_cover`]). "Burning by now" says
+//!   nearest the detection is united with the convex hull of a small disc at the detection and
+//!   of the front's vertices near the point of the front closest to it ([`grow_to_cover`]). "Burning by now" says
 //!   nothing of the front between detections, so nothing else moves. A detection farther than
 //!   [`ObserveSettings::hotspot_reach_m`] beyond a member's front (another fire, a spot, a false
 //!   detection) moves no front.
@@ -101,10 +101,10 @@ impl ObserveSettings {
 pub enum FrontCorrection {
     /// Nothing moves.
     Keep,
-    /// Every member takes this front (CCW, absolute m).
-    Every(Vec<Point>),
-    /// These members take these fronts (member index, CCW ring, absolute m).
-    Members(Vec<(usize, Vec<Point>)>),
+    /// Every member takes this front: its fires' rings (CCW, absolute m).
+    Every(Vec<Vec<Point>>),
+    /// These members take these fronts (member index, its fires' CCW rings, absolute m).
+    Members(Vec<(usize, Vec<Vec<Point>>)>),
 }
 
 /// What one analysis did.
@@ -121,9 +121,13 @@ pub struct AnalysisReport {
     /// Ensemble-mean R multiplier (global) and wind-direction offset (global, degrees) after.
     pub mean_ros_factor: f64,
     pub mean_wind_dir_add_deg: f64,
-    /// Perimeters: separate fires of the observation that the members' fronts (one ring each) do
-    /// not follow (they taught the parameters only).
+    /// Perimeters: separate fires of the observation that the members' fronts do not follow
+    /// (they taught the parameters only). 0 since the members carry every fire; kept for the
+    /// readers of `forecast.json` written before.
     pub fires_not_followed: usize,
+    /// Perimeters: the separate fires the observation shows (its polygons' union's pieces), each
+    /// member's front after it.
+    pub fires: usize,
     /// Hotspots: (member, detection) pairs where the member's front grew to cover it.
     pub fronts_grown: usize,
     /// On a landscape: the members' mean (dead, live) moisture factors after the update (the
@@ -156,11 +160,12 @@ fn perimeter_probes(ring: &[Point], spacing_m: f64) -> Vec<(Point, Vector)> {
 
 /// Assimilate one observation: update `params` and each member's `extra` globals (on a
 /// landscape its ln dead and ln live moisture factors; empty for none) from the members' fronts
-/// `rings` (absolute m, one per member, CCW) and return what happens to the fronts.
+/// `fronts` (absolute m, CCW: each member's rings, one per fire) and return what happens to the
+/// fronts.
 pub fn analyse(
     params: &mut MemberParameters,
     extra: &mut [Vec<f64>],
-    rings: &[Vec<Point>],
+    fronts: &[Vec<Vec<Point>>],
     obs: &TimedObservation,
     s: &ObserveSettings,
 ) -> (FrontCorrection, AnalysisReport) {
@@ -172,7 +177,7 @@ pub fn analyse(
             (probes, s.perimeter_error_m, "perimeter")
         }
         Observed::Hotspots(pts) => {
-            let c = mean_centre(rings);
+            let c = mean_centre(fronts);
             let probes = pts
                 .iter()
                 .filter_map(|&p| {
@@ -184,8 +189,8 @@ pub fn analyse(
             (probes, s.hotspot_error_m, "hotspots")
         }
     };
-    let fronts = IndexedFronts::new(rings.iter().map(Vec::as_slice).collect());
-    let offsets = offsets_at(&probes, &fronts);
+    let indexed = IndexedFronts::of_members(fronts);
+    let offsets = offsets_at(&probes, &indexed);
     // only probes every member's front can be measured from; a hotspot says "burning by now",
     // which any front beyond it already honours: only hotspots the mean front falls short of
     // are assimilated (an inequality, not a position)
@@ -215,29 +220,46 @@ pub fn analyse(
         mean_ros_factor: mean(LN_ROS).exp(),
         mean_wind_dir_add_deg: mean(WIND_DIR).to_degrees(),
         fires_not_followed: 0,
+        fires: 0,
         fronts_grown: 0,
         mean_moisture_factors: None,
     };
     let correction = match &obs.what {
         Observed::Perimeters(rs) => {
-            let (front, others) = largest_fire(rs);
-            report.fires_not_followed = others;
-            front.map_or(FrontCorrection::Keep, FrontCorrection::Every)
+            let fires = observed_fires(rs);
+            report.fires = fires.len();
+            if fires.is_empty() {
+                FrontCorrection::Keep
+            } else {
+                FrontCorrection::Every(fires)
+            }
         }
         Observed::Hotspots(pts) => {
             let mut grown = Vec::new();
-            for (m, ring) in rings.iter().enumerate() {
-                let mut r = ring.clone();
+            for (m, rings) in fronts.iter().enumerate() {
+                let mut rs = rings.clone();
                 let mut changed = false;
                 for &p in pts.iter().take(crate::limits::MAX_OBSERVATION_PROBES) {
-                    if let Some(g) = grow_to_cover(&r, p, s.hotspot_reach_m, s.hotspot_disc_m) {
-                        r = g;
-                        changed = true;
-                        report.fronts_grown += 1;
+                    // (the member's fire nearest the detection grows, none if it burns already)
+                    if rs.iter().any(|r| crate::geometry::contains_point(r, p)) {
+                        continue;
+                    }
+                    let nearest = (0..rs.len()).min_by(|&a, &b| {
+                        let d = |k: usize| {
+                            crate::geometry::nearest_point_on_ring(&rs[k], p).map_or(f64::INFINITY, |q| (q - p).norm())
+                        };
+                        d(a).total_cmp(&d(b))
+                    });
+                    if let Some(k) = nearest {
+                        if let Some(g) = grow_to_cover(&rs[k], p, s.hotspot_reach_m, s.hotspot_disc_m) {
+                            rs[k] = g;
+                            changed = true;
+                            report.fronts_grown += 1;
+                        }
                     }
                 }
                 if changed {
-                    grown.push((m, r));
+                    grown.push((m, rs));
                 }
             }
             if grown.is_empty() {
@@ -250,22 +272,28 @@ pub fn analyse(
     (correction, report)
 }
 
-/// The fire a one-ring front follows among observed polygons: their union's largest piece
-/// (outer ring, CCW), and how many other pieces there were.
-fn largest_fire(rings: &[Vec<Point>]) -> (Option<Vec<Point>>, usize) {
+/// The fires of observed polygons: their union's pieces, each its outer ring (CCW; the
+/// ensemble's fronts have no holes: a pocket inside an observed fire burns, as the loop's do),
+/// largest first.
+fn observed_fires(rings: &[Vec<Point>]) -> Vec<Vec<Point>> {
     use crate::geometry::boolean::{overlay, BoolOp, Fill};
     let good: Vec<&[Point]> = rings.iter().filter(|r| r.len() >= 3).map(Vec::as_slice).collect();
     if good.len() == 1 {
         let mut r = good[0].to_vec();
         crate::geometry::make_ccw(&mut r);
-        return (Some(r), 0);
+        return vec![r];
     }
-    let region = overlay(&good, &[], BoolOp::Union, Fill::NonZero);
-    let pieces = region.len();
-    match crate::geometry::clip::largest_outer(region) {
-        Some(r) => (Some(r), pieces.saturating_sub(1)),
-        None => (None, pieces),
-    }
+    let mut outers: Vec<Vec<Point>> = overlay(&good, &[], BoolOp::Union, Fill::NonZero)
+        .into_iter()
+        .filter_map(|shape| shape.into_iter().next())
+        .filter(|r| r.len() >= 3)
+        .map(|mut r| {
+            crate::geometry::make_ccw(&mut r);
+            r
+        })
+        .collect();
+    outers.sort_by(|a, b| crate::geometry::area(b).total_cmp(&crate::geometry::area(a)));
+    outers
 }
 
 /// `ring` (CCW) grown to cover `p` when `p` lies outside it and at most `reach_m` from it: the
@@ -307,9 +335,9 @@ pub fn grow_to_cover(ring: &[Point], p: Point, reach_m: f64, disc_m: f64) -> Opt
 }
 
 /// Mean of the members' vertex centroids.
-fn mean_centre(rings: &[Vec<Point>]) -> Point {
+fn mean_centre(fronts: &[Vec<Vec<Point>>]) -> Point {
     let (mut x, mut y, mut n) = (0.0, 0.0, 0usize);
-    for r in rings.iter().filter(|r| !r.is_empty()) {
+    for r in fronts.iter().flatten().filter(|r| !r.is_empty()) {
         let c = crate::geometry::centroid(r);
         x += c.x;
         y += c.y;
@@ -331,6 +359,11 @@ mod tests {
         (0..p.members()).map(|m| regular_polygon(c, 1000.0 * p.states[m][LN_ROS].exp(), 90)).collect()
     }
 
+    /// Each member's front as one fire.
+    fn one_each(rings: &[Vec<Point>]) -> Vec<Vec<Vec<Point>>> {
+        rings.iter().map(|r| vec![r.clone()]).collect()
+    }
+
     fn prior_without_lattice() -> ParameterPrior {
         ParameterPrior { local_log_std: 0.0, local_dir_std_deg: 0.0, ..ParameterPrior::default() }
     }
@@ -344,8 +377,8 @@ mod tests {
         let truth = regular_polygon(c, 1400.0, 120);
         let obs = TimedObservation { t_min: 50.0, what: Observed::Perimeters(vec![truth.clone()]), feature: 0 };
         let before = p.states.iter().map(|s| s[LN_ROS]).sum::<f64>() / 200.0;
-        let (front, rep) = analyse(&mut p, &mut [], &rings, &obs, &ObserveSettings::default());
-        assert_eq!(front, FrontCorrection::Every(truth));
+        let (front, rep) = analyse(&mut p, &mut [], &one_each(&rings), &obs, &ObserveSettings::default());
+        assert_eq!(front, FrontCorrection::Every(vec![truth]));
         assert_eq!(rep.fires_not_followed, 0);
         assert!(rep.probes >= 15, "{rep:?}");
         assert!(rep.rms_offset_before_m > 300.0, "{rep:?}");
@@ -371,7 +404,7 @@ mod tests {
         let obs = TimedObservation { t_min: 50.0, what: Observed::Hotspots(hot.clone()), feature: 2 };
         let before = p.states.iter().map(|s| s[LN_ROS]).sum::<f64>() / 200.0;
         let s = ObserveSettings::default();
-        let (front, rep) = analyse(&mut p, &mut [], &rings, &obs, &s);
+        let (front, rep) = analyse(&mut p, &mut [], &one_each(&rings), &obs, &s);
         assert_eq!(rep.probes, 8);
         let after = p.states.iter().map(|s| s[LN_ROS]).sum::<f64>() / 200.0;
         assert!(after > before + 0.2, "ln f: {before} → {after}");
@@ -392,7 +425,8 @@ mod tests {
                 .map(|&m| hot.iter().filter(|&&h| !crate::geometry::contains_point(&rings[m], h)).count())
                 .sum::<usize>()
         );
-        for (m, r) in &grown {
+        for (m, rs) in &grown {
+            let r = &rs[0];
             assert!(crate::geometry::is_simple(r), "member {m}");
             assert!(crate::geometry::is_ccw(r));
             assert!(crate::geometry::area(r) > crate::geometry::area(&rings[*m]));
@@ -468,8 +502,8 @@ mod tests {
         }
     }
 
-    /// Several polygons at one time: where they overlap they are one fire; apart, the fronts
-    /// follow the largest and the report counts the others. Every polygon gives probes.
+    /// Several polygons at one time: where they overlap they are one fire; apart, every member
+    /// takes them all, largest first. Every polygon gives probes.
     #[test]
     fn several_perimeters_at_one_time() {
         let p0 = MemberParameters::draw(&prior_without_lattice(), 20_000.0, 7, 50);
@@ -481,19 +515,41 @@ mod tests {
         let s = ObserveSettings::default();
         let obs = |rs: Vec<Vec<Point>>| TimedObservation { t_min: 20.0, what: Observed::Perimeters(rs), feature: 0 };
         let mut p = p0.clone();
-        let (f, rep) = analyse(&mut p, &mut [], &rings, &obs(vec![a.clone(), overlapping.clone()]), &s);
+        let (f, rep) = analyse(&mut p, &mut [], &one_each(&rings), &obs(vec![a.clone(), overlapping.clone()]), &s);
         let FrontCorrection::Every(union) = f else { panic!() };
         let want = crate::geometry::area(&a) + crate::geometry::area(&overlapping)
             - crate::geometry::boolean::intersection_area(&a, &overlapping);
-        assert!((crate::geometry::area(&union) - want).abs() < 1e-6 * want);
+        assert_eq!((union.len(), rep.fires), (1, 1));
+        assert!((crate::geometry::area(&union[0]) - want).abs() < 1e-6 * want);
         assert_eq!(rep.fires_not_followed, 0);
-        let single = analyse(&mut p0.clone(), &mut [], &rings, &obs(vec![a.clone()]), &s).1;
+        let single = analyse(&mut p0.clone(), &mut [], &one_each(&rings), &obs(vec![a.clone()]), &s).1;
         assert!(rep.probes > single.probes, "{} vs {}", rep.probes, single.probes);
         let mut p = p0.clone();
-        let (f, rep) = analyse(&mut p, &mut [], &rings, &obs(vec![apart, a.clone()]), &s);
-        let FrontCorrection::Every(big) = f else { panic!() };
-        assert!((crate::geometry::area(&big) - crate::geometry::area(&a)).abs() < 1e-6 * crate::geometry::area(&a));
-        assert_eq!(rep.fires_not_followed, 1);
+        let (f, rep) = analyse(&mut p, &mut [], &one_each(&rings), &obs(vec![apart.clone(), a.clone()]), &s);
+        let FrontCorrection::Every(both) = f else { panic!() };
+        assert_eq!((both.len(), rep.fires, rep.fires_not_followed), (2, 2, 0));
+        let area = crate::geometry::area;
+        assert!((area(&both[0]) - area(&a)).abs() < 1e-6 * area(&a), "the largest first");
+        assert!((area(&both[1]) - area(&apart)).abs() < 1e-6 * area(&apart));
+        // members of both fires measured against a perimeter of the small one: the probes see
+        // the members' small fire, not the large one's far side
+        let fronts: Vec<Vec<Vec<Point>>> = rings.iter().map(|r| vec![r.clone(), apart.clone()]).collect();
+        let (_, rep) = analyse(&mut p0.clone(), &mut [], &fronts, &obs(vec![apart.clone()]), &s);
+        assert!(rep.rms_offset_before_m < 1.0, "{}", rep.rms_offset_before_m);
+        // hotspots beside each of a member's two fires grow each fire, not the other one
+        let hot = vec![pt(c.x + 4000.0 + 320.0, c.y), pt(c.x - 1400.0, c.y)];
+        let ho = TimedObservation { t_min: 20.0, what: Observed::Hotspots(hot.clone()), feature: 0 };
+        let (f, _) = analyse(&mut p0.clone(), &mut [], &fronts, &ho, &s);
+        let FrontCorrection::Members(grown) = f else { panic!("{f:?}") };
+        assert!(!grown.is_empty());
+        for (m, rs) in &grown {
+            assert_eq!(rs.len(), 2, "member {m} keeps two fires");
+            let covers = |k: usize, h: Point| crate::geometry::contains_point(&rs[k], h);
+            assert!(covers(1, hot[0]) && !covers(0, hot[0]), "member {m}: the small fire grew to the first");
+            if !crate::geometry::contains_point(&rings[*m], hot[1]) && covers(0, hot[1]) {
+                assert!(!covers(1, hot[1]));
+            }
+        }
     }
 
     #[test]
@@ -505,7 +561,7 @@ mod tests {
         let hot: Vec<Point> =
             (0..8).map(|i| (i as f64 * 0.785).sin_cos()).map(|(s, co)| pt(c.x + 300.0 * co, c.y + 300.0 * s)).collect();
         let obs = TimedObservation { t_min: 50.0, what: Observed::Hotspots(hot), feature: 0 };
-        let (_, rep) = analyse(&mut p, &mut [], &rings, &obs, &ObserveSettings::default());
+        let (_, rep) = analyse(&mut p, &mut [], &one_each(&rings), &obs, &ObserveSettings::default());
         assert_eq!(rep.probes, 0);
         assert_eq!(p, p0);
     }
@@ -521,8 +577,8 @@ mod tests {
             feature: 0,
         };
         let (mut a, mut b) = (p0.clone(), p0.clone());
-        analyse(&mut a, &mut [], &rings, &obs, &ObserveSettings::default());
-        analyse(&mut b, &mut [], &rings, &obs, &ObserveSettings::default());
+        analyse(&mut a, &mut [], &one_each(&rings), &obs, &ObserveSettings::default());
+        analyse(&mut b, &mut [], &one_each(&rings), &obs, &ObserveSettings::default());
         assert_eq!(a, b);
         assert_ne!(a, p0);
     }

@@ -561,15 +561,6 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         (IGNITION_RADIUS_M, IGNITION_VERTICES),
         &mut notices,
     )?;
-    if ignition_rings.len() > 1 && a.observe.is_some() {
-        return Err(Error::usage(
-            "--observe",
-            format!(
-                "assimilates into members of one fire; --ignition gives {} (run them without --observe, or one at a time)",
-                ignition_rings.len()
-            ),
-        ));
-    }
     let domain_m = lf.domain_m();
     check_grid_cells(a, domain_m)?;
     let cells = (domain_m / a.cell_m).ceil().powi(2);

@@ -37,8 +37,7 @@ pub struct LandscapeFileArgs {
     #[arg(long = "clock-start", help_heading = "Landscape")]
     pub clock_start: Option<String>,
     /// Ignition: points and polygons (CSV `x_m,y_m[,fire]`, GeoJSON in WGS84, a shapefile), one
-    /// fire each: every member carries them all, and a member's fires merge where they meet (with
-    /// `--observe`, one fire).
+    /// fire each: every member carries them all, and a member's fires merge where they meet.
     #[arg(long = "ignition", help_heading = "Landscape")]
     pub ignition: Option<PathBuf>,
     /// Barriers (fuel breaks, roads, rivers): GeoJSON or shapefile lines or polygons, or CSV

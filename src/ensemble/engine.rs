@@ -205,6 +205,41 @@ impl Ensemble {
         out
     }
 
+    /// Replace the fronts of the members `fronts` names (member, its fires' rings, absolute m;
+    /// each made CCW): an observation's correction. A member may gain or lose fires; while every
+    /// member has one ring the ensemble stays one of one fire.
+    pub fn set_member_fronts(&mut self, fronts: Vec<(usize, Vec<Vec<Point>>)>) {
+        let o = self.origin;
+        let local = |r: &[Point]| -> Vec<[f32; 2]> {
+            let mut r = r.to_vec();
+            crate::geometry::make_ccw(&mut r);
+            r.iter().map(|q| [(q.x - o.x) as f32, (q.y - o.y) as f32]).collect()
+        };
+        let n = self.members.len();
+        let mut per_member: Vec<Vec<Vec<[f32; 2]>>> = vec![Vec::new(); n];
+        for (k, ring) in std::mem::take(&mut self.rings).into_iter().enumerate() {
+            let m = self.member_of_ring(k);
+            if m < n {
+                per_member[m].push(ring);
+            }
+        }
+        for (m, rings) in fronts {
+            if m < n && !rings.is_empty() {
+                per_member[m] = rings.iter().map(|r| local(r)).collect();
+            }
+        }
+        let one_each = per_member.iter().all(|r| r.len() == 1);
+        self.ring_member.clear();
+        for (m, rings) in per_member.into_iter().enumerate() {
+            for r in rings {
+                self.rings.push(r);
+                if !one_each {
+                    self.ring_member.push(m as u32);
+                }
+            }
+        }
+    }
+
     /// The kernel's per-ring inputs: each ring's member's perturbation, noise lattice and fuel
     /// moistures (the ensemble's own, borrowed, when every member has one ring).
     fn ring_inputs_of<'a>(

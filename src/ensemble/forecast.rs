@@ -53,8 +53,8 @@ pub struct ForecastConfig {
     /// Start ring, absolute m.
     pub start_ring: Vec<Point>,
     /// The other fires' start rings, absolute m (empty: one fire). Every member carries every
-    /// fire; a member's fires merge where they meet. Not with an assimilated start or
-    /// observations, whose members carry one ring each.
+    /// fire; a member's fires merge where they meet (with an assimilated start, beside its
+    /// members' own rings).
     pub more_fires: Vec<Vec<Point>>,
     /// Start time, min since ignition.
     pub start_t_min: f64,
@@ -237,7 +237,7 @@ pub fn build_ensemble(cfg: &ForecastConfig) -> Ensemble {
             crate::geometry::make_ccw(&mut r);
             *local = r.iter().map(|q| [(q.x - origin.x) as f32, (q.y - origin.y) as f32]).collect();
         }
-        return ens;
+        return ens.with_more_fires(&cfg.more_fires);
     }
     let members = (0..cfg.members as u64).map(|m| draw_member(&cfg.perturb, cfg.seed, m).to_gpu()).collect();
     let g = cfg.step.domain_m;
@@ -364,8 +364,8 @@ pub fn run_forecast_with(
             }
             next_obs += 1;
             let t = Instant::now();
-            let rings: Vec<Vec<Point>> = (0..ens.rings.len()).map(|m| ens.ring_abs(m)).collect();
-            let (front, mut report) = analyse(params, &mut moisture_ln, &rings, o, &cfg.observe);
+            let fronts = ens.member_rings_abs();
+            let (front, mut report) = analyse(params, &mut moisture_ln, &fronts, o, &cfg.observe);
             ens.members = (0..params.members()).map(|m| params.member32(m)).collect();
             ens.noise = params.lattice32(ens.origin);
             if let (Some(l), Some(el), false) = (land, ens.land.as_mut(), moisture_ln.is_empty()) {
@@ -383,24 +383,13 @@ pub fn run_forecast_with(
                 let mean = |j: usize| moisture_ln.iter().map(|f| f[j].exp()).sum::<f64>() / n;
                 report.mean_moisture_factors = Some([mean(0), mean(1)]);
             }
-            let o = ens.origin;
-            let local =
-                |r: &[Point]| -> Vec<[f32; 2]> { r.iter().map(|q| [(q.x - o.x) as f32, (q.y - o.y) as f32]).collect() };
             match front {
                 FrontCorrection::Keep => {}
-                FrontCorrection::Every(mut r) => {
-                    crate::geometry::make_ccw(&mut r);
-                    let l = local(&r);
-                    ens.rings.iter_mut().for_each(|ring| ring.clone_from(&l));
+                FrontCorrection::Every(rings) => {
+                    let all = (0..ens.members.len()).map(|m| (m, rings.clone())).collect();
+                    ens.set_member_fronts(all);
                 }
-                FrontCorrection::Members(grown) => {
-                    for (m, mut r) in grown {
-                        crate::geometry::make_ccw(&mut r);
-                        if let Some(ring) = ens.rings.get_mut(m) {
-                            *ring = local(&r);
-                        }
-                    }
-                }
+                FrontCorrection::Members(grown) => ens.set_member_fronts(grown),
             }
             factor = largest_factor(&ens);
             reach_m_per_min = max_ros(&ens.grid) * factor;
