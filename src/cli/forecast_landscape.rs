@@ -561,6 +561,13 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         (IGNITION_RADIUS_M, IGNITION_VERTICES),
         &mut notices,
     )?;
+    // every member carries every fire from the start
+    let start_vertices: usize = ignition_rings.iter().map(Vec::len).sum();
+    firefront::budget::check(
+        "--members",
+        &format!("the start perimeters of {} members ({start_vertices} vertices each)", a.members.max(2)),
+        a.members.max(2) as f64 * start_vertices as f64 * firefront::ensemble::engine::MEMBER_VERTEX_BYTES,
+    )?;
     let domain_m = lf.domain_m();
     check_grid_cells(a, domain_m)?;
     let cells = (domain_m / a.cell_m).ceil().powi(2);
