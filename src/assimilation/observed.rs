@@ -136,6 +136,17 @@ pub struct AnalysisReport {
     pub mean_moisture_factors: Option<[f64; 2]>,
 }
 
+impl AnalysisReport {
+    /// What was observed, for a line of text: `perimeter`, `perimeter of 3 fires`, `hotspots`.
+    pub fn what(&self) -> String {
+        if self.fires > 1 {
+            format!("{} of {} fires", self.kind, self.fires)
+        } else {
+            self.kind.to_string()
+        }
+    }
+}
+
 /// Probes along a ring: points about `spacing_m` apart with the ring's outward normal.
 fn perimeter_probes(ring: &[Point], spacing_m: f64) -> Vec<(Point, Vector)> {
     let mut out = Vec::new();
@@ -528,6 +539,7 @@ mod tests {
         let (f, rep) = analyse(&mut p, &mut [], &one_each(&rings), &obs(vec![apart.clone(), a.clone()]), &s);
         let FrontCorrection::Every(both) = f else { panic!() };
         assert_eq!((both.len(), rep.fires, rep.fires_not_followed), (2, 2, 0));
+        assert_eq!(rep.what(), "perimeter of 2 fires");
         let area = crate::geometry::area;
         assert!((area(&both[0]) - area(&a)).abs() < 1e-6 * area(&a), "the largest first");
         assert!((area(&both[1]) - area(&apart)).abs() < 1e-6 * area(&apart));

@@ -862,7 +862,7 @@ pub(super) fn print_summary(out: &Path, r: &ForecastResult) {
     for o in &r.analyses {
         println!(
             "observed {} at t = {} min (features[{}]): {} probes, fronts {:.0} m RMS from it before; mean R factor now {:.3}, wind direction offset {:+.1}°",
-            o.kind,
+            o.what(),
             firefront::limits::fmt(o.t_min),
             o.feature,
             o.probes,

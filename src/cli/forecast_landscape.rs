@@ -766,7 +766,7 @@ fn print_analyses(r: &ForecastResult) {
         println!(
             "observed {} at t = {} min (features[{}]): {} probes, fronts {:.0} m RMS from it before; mean moisture \
              factors now dead {dead:.3}, live {live:.3}, wind direction offset {:+.1}°",
-            o.kind,
+            o.what(),
             firefront::limits::fmt(o.t_min),
             o.feature,
             o.probes,
