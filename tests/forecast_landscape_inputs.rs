@@ -412,6 +412,7 @@ fn several_fires_burn_apart_and_merge_as_spread_burns_them() {
         eprintln!("{h} min: {} P50 polygon(s), {} of spread's; Sørensen {s:.4}", p50.len(), truth.len());
         assert_eq!((p50.len(), truth.len()), (fires, fires), "{h} min: the fires apart, then merged");
         assert!(s > 0.97, "{h} min: Sørensen {s}");
+        assert_eq!(forecast_json(&out)["weather"]["ignition_fires"], 2);
     }
     // perturbed: the same bytes on one thread and on two
     let args = [&["--landscape", "demo", "--ignition", &i, "--horizon-min", "40"], &weather[..]].concat();

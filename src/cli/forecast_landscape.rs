@@ -706,9 +706,11 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         "custom_fuel_models": files.custom_codes(),
         "barriers": files.barriers.as_ref().map(|p| p.display().to_string()),
         "crown_fire": crown_json(&lf.options),
-        // the ignition point, or null for an ignition polygon (`ignition_file`)
+        // the ignition point, or null for an ignition polygon or several fires (`ignition_file`)
         "ignition_m": ignition_point_m.map(|p| [p.x, p.y]),
         "ignition_file": files.ignition.as_ref().map(|p| p.display().to_string()),
+        // the fires every member starts from (`perimeters_probability.geojson` → `start`)
+        "ignition_fires": 1 + cfg.more_fires.len(),
     });
     // with --observe: the prior the members were drawn from, the update's settings and what
     // each observation did
