@@ -1,5 +1,6 @@
 //! Property tests of stepping and clipping on random fields and random polygons: rings stay
-//! simple, counter-clockwise and free of NaN, and the burned area never shrinks when R ≥ 0.
+//! simple, counter-clockwise and free of NaN, and the burned area never shrinks when R ≥ 0 (for
+//! a single front, and for an ensemble's members of several fires that merge).
 
 use firefront::field::{CellPartition, FireInputs, Lattice};
 use firefront::fire::{Front, StepParams};
@@ -146,6 +147,64 @@ proptest! {
         prop_assert!(rel < 1e-6, "area {} vs expected {}", area(&c), area(&expected));
         for q in &tips {
             prop_assert!(winding(&c, *q) == 1);
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    /// An ensemble of several fires on a random cell field (fires that start overlapping, meet
+    /// later, or stay apart): after every step each member's rings are simple, CCW and free of
+    /// NaN, no two of them touch (touching fires are merged), and the member's burned area (the
+    /// union of its rings) never shrinks.
+    #[test]
+    fn several_fires_stay_simple_apart_and_never_shrink(
+        centres in prop::collection::vec((1500.0f64..2500.0, 1500.0f64..2500.0, 15.0f64..120.0), 2..5),
+        ros in prop::collection::vec(0.0f64..40.0, 9),
+        dir in prop::collection::vec(-3.2f64..3.2, 9),
+        speed in prop::collection::vec(0.0f64..8.0, 9),
+    ) {
+        use firefront::ensemble::{Backend, Ensemble, FieldGrid, Member32};
+        use firefront::geometry::boolean::{overlay, region_area, BoolOp, Fill};
+        let cuts = vec![1500.0, 2500.0];
+        let inputs = random_inputs(ros, cuts.clone(), cuts, speed, dir);
+        let domain_m = 4000.0;
+        let step = StepParams {
+            dt_s: 20.0,
+            lb_max: 8.0,
+            rediscretise: RediscretiseParams { omega_m: 15.0, merge_fraction: 0.1 },
+            domain_m,
+        };
+        let origin = pt(2000.0, 2000.0);
+        let grid: FieldGrid = firefront::ensemble::fields::sample_grid(&inputs, origin, domain_m, 50.0, 0.0);
+        let fires: Vec<Vec<Point>> = centres.iter().map(|&(x, y, r)| firefront::geometry::regular_polygon(pt(x, y), r, 24)).collect();
+        let members = vec![Member32::IDENTITY, Member32 { ros_factor: 1.5, ..Member32::IDENTITY }];
+        let mut ens = Ensemble::new(&fires[0], 0.0, origin, members, None, grid, step).with_more_fires(&fires[1..]);
+        let union_area = |rings: &[Vec<Point>]| {
+            let r: Vec<&[Point]> = rings.iter().map(Vec::as_slice).collect();
+            region_area(&overlay(&r, &[], BoolOp::Union, Fill::NonZero))
+        };
+        let mut last: Vec<f64> = ens.member_rings_abs().iter().map(|r| union_area(r)).collect();
+        let mut backend = Backend::Cpu;
+        for k in 0..30 {
+            ens.step(&mut backend).unwrap();
+            for (m, rings) in ens.member_rings_abs().iter().enumerate() {
+                prop_assert!(!rings.is_empty());
+                for r in rings {
+                    prop_assert!(r.iter().all(|p| p.x.is_finite() && p.y.is_finite()));
+                    prop_assert!(r.len() >= 3 && is_simple(r) && is_ccw(r), "step {k}, member {m}");
+                }
+                for i in 0..rings.len() {
+                    for j in i + 1..rings.len() {
+                        prop_assert!(!firefront::geometry::rings_touch(&rings[i], &rings[j]), "step {k}, member {m}: fires {i}, {j} touch");
+                    }
+                }
+                let a = union_area(rings);
+                // (f32 vertices: a few mm² of rounding on fires of 10⁵ m²)
+                prop_assert!(a >= last[m] - 1e-4 * last[m].max(1.0), "step {k}, member {m}: {} → {a}", last[m]);
+                last[m] = a;
+            }
         }
     }
 }
