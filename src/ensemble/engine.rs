@@ -336,7 +336,9 @@ impl Ensemble {
             }
         }
         self.rings = rings;
-        self.ring_member = owner;
+        // every member down to one ring: an ensemble of one fire again (no per-ring copies)
+        let one_each = owner.len() == self.members.len() && owner.iter().enumerate().all(|(k, &m)| m as usize == k);
+        self.ring_member = if one_each { Vec::new() } else { owner };
     }
 
     /// Replace the input grid.
@@ -677,11 +679,18 @@ mod tests {
         // 15 min: member 0's fires (170 m each) have met and merged; member 1's (95 m) not yet
         let fronts = ens.member_rings_abs();
         assert_eq!(fronts.iter().map(Vec::len).collect::<Vec<_>>(), vec![1, 2]);
+        assert!(ens.has_several_fires());
         let merged = &fronts[0][0];
         assert!(crate::geometry::is_simple(merged) && crate::geometry::is_ccw(merged));
         let area = crate::geometry::area(merged);
         let disc = std::f64::consts::PI * 170.0f64.powi(2);
         assert!(area > 1.5 * disc && area < 2.0 * disc, "the union of two overlapping discs: {area} m²");
         assert!(crate::geometry::contains_point(merged, pt(2000.0, 2000.0)), "the ground between them burned");
+        // 30 min: member 1's (170 m) too: one ring each, an ensemble of one fire again
+        for _ in 0..30 {
+            ens.step(&mut backend).unwrap();
+        }
+        assert_eq!(ens.member_rings_abs().iter().map(Vec::len).collect::<Vec<_>>(), vec![1, 1]);
+        assert!(!ens.has_several_fires());
     }
 }
