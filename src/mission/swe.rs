@@ -53,6 +53,18 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
 
+/// The drift's standard normals of the analysis keyed `key`: member by member, component by
+/// component, as [`Swe`]'s drift draws them in place.
+fn drift_normals(key: u64, members: usize, dims: usize) -> Vec<Vec<f64>> {
+    (0..members)
+        .map(|m| {
+            let mut r =
+                crate::ensemble::rng::CounterRng::new(key, m as u64, crate::ensemble::rng::streams::ASSIMILATION_DRIFT);
+            (0..dims).map(|_| r.normal()).collect()
+        })
+        .collect()
+}
+
 /// How the assimilating ensemble is set up.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SweConfig {
@@ -317,6 +329,9 @@ pub struct Swe {
     lattice_scale: [f64; 3],
     seed: u64,
     last_analysis_min: f64,
+    /// The next analysis's drift normals, drawn ahead on a thread of their own while the loop
+    /// steps (the loop leaves a core idle part of the time): (analysis number, the draws).
+    drift_ahead: Option<(usize, std::thread::JoinHandle<Vec<Vec<f64>>>)>,
     ignition_centre: Point,
     /// Exponentially forgotten sums of the squared ensemble-mean offset (innovation) and of the
     /// ensemble variance of the fronts seen in the FOVs, and their ratio's root (λ).
@@ -421,6 +436,7 @@ impl Swe {
             lattice_scale: [1.0; 3],
             seed,
             last_analysis_min: t_min,
+            drift_ahead: None,
             ignition_centre: origin,
             innovation2: 0.0,
             variance2: 0.0,
@@ -895,21 +911,46 @@ impl Swe {
     fn add_drift(&mut self, t_min: f64) {
         let dt = (t_min - self.last_analysis_min).max(0.0);
         self.last_analysis_min = t_min;
-        if !(self.cfg.drift > 0.0 && dt > 0.0) {
+        if self.cfg.drift <= 0.0 {
+            return;
+        }
+        // this analysis's normals, if drawn ahead (a thread that failed: drawn here)
+        let ahead = match self.drift_ahead.take() {
+            Some((a, h)) if a == self.analyses => h.join().ok(),
+            _ => None,
+        };
+        let (members, dims) = (self.params.members(), self.learned_sd.len());
+        self.drift_ahead = Some((self.analyses + 1, {
+            let key = self.drift_key(self.analyses + 1);
+            std::thread::spawn(move || drift_normals(key, members, dims))
+        }));
+        if dt <= 0.0 {
             return;
         }
         let scale = self.cfg.drift * self.inflation * (dt / 10.0).sqrt();
-        let key = self.seed ^ (self.analyses as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        let key = self.drift_key(self.analyses);
         // members in parallel: each draws from its own (key, member) stream, so the thread count
-        // changes nothing
+        // (and drawing ahead) changes nothing
         let prior_sd = &self.learned_sd;
-        self.params.states.par_iter_mut().enumerate().for_each(|(m, s)| {
-            let mut r =
-                crate::ensemble::rng::CounterRng::new(key, m as u64, crate::ensemble::rng::streams::ASSIMILATION_DRIFT);
-            for (v, sd) in s.iter_mut().zip(prior_sd) {
-                *v += scale * sd * r.normal();
+        match ahead {
+            Some(z) if z.len() == members && z.iter().all(|zm| zm.len() == dims) => {
+                self.params.states.par_iter_mut().zip(z).for_each(|(s, zm)| {
+                    for ((v, sd), z) in s.iter_mut().zip(prior_sd).zip(zm) {
+                        *v += scale * sd * z;
+                    }
+                });
             }
-        });
+            _ => self.params.states.par_iter_mut().enumerate().for_each(|(m, s)| {
+                let mut r = crate::ensemble::rng::CounterRng::new(
+                    key,
+                    m as u64,
+                    crate::ensemble::rng::streams::ASSIMILATION_DRIFT,
+                );
+                for (v, sd) in s.iter_mut().zip(prior_sd) {
+                    *v += scale * sd * r.normal();
+                }
+            }),
+        }
         // no spread above twice the prior's
         let (mean, sd) = mean_and_sd(&self.params.states);
         for d in 0..mean.len() {
@@ -920,6 +961,11 @@ impl Swe {
                 }
             }
         }
+    }
+
+    /// The drift's key of analysis number `a`.
+    fn drift_key(&self, a: usize) -> u64 {
+        self.seed ^ (a as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
     }
 
     /// One step of Δt from `t_min`: the members (fields refreshed every minute) and the carried
@@ -1149,6 +1195,21 @@ fn segment_spread(offsets: &[Vec<f64>]) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The normals drawn ahead are the ones the drift draws in place: member m's stream,
+    /// component by component.
+    #[test]
+    fn drift_drawn_ahead_is_the_drift_drawn_in_place() {
+        let key = 0xABCD_u64 ^ 7u64.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        let z = drift_normals(key, 3, 5);
+        for (m, zm) in z.iter().enumerate() {
+            let mut r =
+                crate::ensemble::rng::CounterRng::new(key, m as u64, crate::ensemble::rng::streams::ASSIMILATION_DRIFT);
+            for &v in zm {
+                assert_eq!(v.to_bits(), r.normal().to_bits());
+            }
+        }
+    }
     use crate::mission::Historical;
     use crate::scenario::Scenario;
 
