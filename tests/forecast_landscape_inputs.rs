@@ -413,6 +413,11 @@ fn several_fires_burn_apart_and_merge_as_spread_burns_them() {
         assert_eq!((p50.len(), truth.len()), (fires, fires), "{h} min: the fires apart, then merged");
         assert!(s > 0.97, "{h} min: Sørensen {s}");
         assert_eq!(forecast_json(&out)["weather"]["ignition_fires"], 2);
+        // the WGS84 perimeters' start feature holds both fires
+        let gj: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.join("perimeters_probability.geojson")).unwrap()).unwrap();
+        let start = gj["features"].as_array().unwrap().iter().find(|f| f["properties"]["name"] == "start").unwrap();
+        assert_eq!(start["geometry"]["coordinates"].as_array().map(Vec::len), Some(2), "{}", start["geometry"]["type"]);
     }
     // perturbed: the same bytes on one thread and on two
     let args = [&["--landscape", "demo", "--ignition", &i, "--horizon-min", "40"], &weather[..]].concat();
