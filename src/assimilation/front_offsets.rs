@@ -38,21 +38,9 @@ impl<'a> IndexedFronts<'a> {
 
     /// Index every member's rings (each member's fires: their segments in one index).
     pub fn of_members(fronts: &'a [Vec<Vec<Point>>]) -> Self {
-        let index = fronts
-            .par_iter()
-            .map(|rings| match rings.as_slice() {
-                [one] => SegmentIndex::from_ring(one),
-                many => SegmentIndex::from_segments(
-                    many.iter()
-                        .flat_map(|r| {
-                            let n = r.len();
-                            (0..n).map(move |i| (r[i], r[(i + 1) % n]))
-                        })
-                        .collect(),
-                ),
-            })
-            .collect();
-        Self { rings: fronts.iter().map(|rs| rs.iter().map(Vec::as_slice).collect()).collect(), index }
+        let rings: Vec<Vec<&[Point]>> = fronts.iter().map(|rs| rs.iter().map(Vec::as_slice).collect()).collect();
+        let index = rings.par_iter().map(|rs| SegmentIndex::from_rings(rs)).collect();
+        Self { rings, index }
     }
 
     pub fn len(&self) -> usize {

@@ -424,12 +424,10 @@ fn polygon_on_landscape(
         return bad(format!("the ignition polygon's vertex ({:.1}, {:.1}) is not on the landscape", p.x, p.y));
     }
     let c = firefront::geometry::centroid(ring);
-    let burnable =
-        g.index(c.x, c.y).is_some_and(|i| super::forecast_landscape::burnable_code(land.fuel_model[i], custom_codes));
-    let any_burnable = ring.iter().any(|p| {
+    let burnable = |p: &Point| {
         g.index(p.x, p.y).is_some_and(|i| super::forecast_landscape::burnable_code(land.fuel_model[i], custom_codes))
-    });
-    if !(burnable || any_burnable) {
+    };
+    if !(burnable(&c) || ring.iter().any(burnable)) {
         return bad("the ignition polygon lies on non-burnable ground".into());
     }
     Ok(c)

@@ -73,8 +73,20 @@ impl SegmentIndex {
     /// Index the closing segments of a ring (vertex i to vertex i+1, last to first). A ring of
     /// one vertex is one degenerate segment; an empty ring gives an empty index.
     pub fn from_ring(ring: &[Point]) -> Self {
-        let n = ring.len();
-        Self::from_segments((0..n).map(|i| (ring[i], ring[(i + 1) % n])).collect())
+        Self::from_rings(&[ring])
+    }
+
+    /// Index the closing segments of several rings (a front of several fires), ring after ring.
+    pub fn from_rings(rings: &[&[Point]]) -> Self {
+        Self::from_segments(
+            rings
+                .iter()
+                .flat_map(|r| {
+                    let n = r.len();
+                    (0..n).map(move |i| (r[i], r[(i + 1) % n]))
+                })
+                .collect(),
+        )
     }
 
     /// Index an open polyline (n − 1 segments).

@@ -928,29 +928,17 @@ impl Swe {
             return;
         }
         let scale = self.cfg.drift * self.inflation * (dt / 10.0).sqrt();
-        let key = self.drift_key(self.analyses);
-        // members in parallel: each draws from its own (key, member) stream, so the thread count
-        // (and drawing ahead) changes nothing
+        // each member's draws come from its own (key, member) stream, so the thread count (and
+        // drawing ahead) changes nothing; the first analysis draws here
+        let z = ahead
+            .filter(|z| z.len() == members && z.iter().all(|zm| zm.len() == dims))
+            .unwrap_or_else(|| drift_normals(self.drift_key(self.analyses), members, dims));
         let prior_sd = &self.learned_sd;
-        match ahead {
-            Some(z) if z.len() == members && z.iter().all(|zm| zm.len() == dims) => {
-                self.params.states.par_iter_mut().zip(z).for_each(|(s, zm)| {
-                    for ((v, sd), z) in s.iter_mut().zip(prior_sd).zip(zm) {
-                        *v += scale * sd * z;
-                    }
-                });
+        self.params.states.par_iter_mut().zip(z).for_each(|(s, zm)| {
+            for ((v, sd), z) in s.iter_mut().zip(prior_sd).zip(zm) {
+                *v += scale * sd * z;
             }
-            _ => self.params.states.par_iter_mut().enumerate().for_each(|(m, s)| {
-                let mut r = crate::ensemble::rng::CounterRng::new(
-                    key,
-                    m as u64,
-                    crate::ensemble::rng::streams::ASSIMILATION_DRIFT,
-                );
-                for (v, sd) in s.iter_mut().zip(prior_sd) {
-                    *v += scale * sd * r.normal();
-                }
-            }),
-        }
+        });
         // no spread above twice the prior's
         let (mean, sd) = mean_and_sd(&self.params.states);
         for d in 0..mean.len() {
