@@ -22,6 +22,7 @@
 pub mod assimilation;
 pub mod behave;
 pub mod budget;
+pub mod conditioning;
 pub mod crs;
 pub mod ensemble;
 pub mod error;

@@ -178,6 +178,7 @@ pub(crate) fn assemble(d: Decoded, source: &str) -> Result<Landscape, Vec<String
         notices,
         unknown_fuel_codes: unknown.keys().filter_map(|k| k.parse().ok()).collect(),
         unknown_fuel_message: unknown_message,
+        header_latitude_deg: None,
     })
 }
 

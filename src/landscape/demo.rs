@@ -131,6 +131,7 @@ impl Landscape {
             notices,
             unknown_fuel_codes: Vec::new(),
             unknown_fuel_message: None,
+            header_latitude_deg: None,
         }
     }
 }

@@ -320,7 +320,9 @@ pub fn read_lcp(path: &Path) -> Result<Landscape> {
     decoded.crs = crs;
     notices.append(&mut decoded.notices);
     decoded.notices = notices;
-    assemble::assemble(decoded, &name).map_err(invalid)
+    let mut land = assemble::assemble(decoded, &name).map_err(invalid)?;
+    land.header_latitude_deg = Some(header.latitude as f64);
+    Ok(land)
 }
 
 /// Parse a whole `.lcp` held in memory (no `.prj`): what [`read_lcp`] does after reading.
@@ -335,7 +337,9 @@ pub fn parse_lcp(bytes: &[u8], source: &str) -> std::result::Result<Landscape, V
     let mut decoded = decode_cells(&header, grid, bands, body)?;
     notices.append(&mut decoded.notices);
     decoded.notices = notices;
-    assemble::assemble(decoded, source)
+    let mut land = assemble::assemble(decoded, source)?;
+    land.header_latitude_deg = Some(header.latitude as f64);
+    Ok(land)
 }
 
 fn layout(h: &LcpHeader) -> std::result::Result<(LandscapeGrid, usize), String> {

@@ -114,6 +114,9 @@ pub struct Landscape {
     /// [`Landscape::require_known_fuels`]), and the message naming them with their cell counts.
     pub unknown_fuel_codes: Vec<u16>,
     pub unknown_fuel_message: Option<String>,
+    /// The latitude an `.lcp` header gives (whole degrees, as FARSITE keeps it), for the sun in
+    /// dead-fuel moisture conditioning; other files take it from their CRS.
+    pub header_latitude_deg: Option<f64>,
 }
 
 /// The layers of one cell.
@@ -164,6 +167,7 @@ impl Landscape {
             notices: Vec::new(),
             unknown_fuel_codes: Vec::new(),
             unknown_fuel_message: None,
+            header_latitude_deg: None,
         }
     }
 

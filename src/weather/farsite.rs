@@ -20,7 +20,9 @@
 //! (any other step back is an error).
 
 use super::clock::{self, ClockTime};
-use super::{check_direction, check_wind, periods_from_rows, Weather, WeatherPeriod};
+use super::{
+    check_direction, check_wind, periods_from_rows, StationObservation, StationWeather, Weather, WeatherPeriod,
+};
 use crate::error::Result;
 use crate::text_input::{clip, data_lines, number, Problems};
 use std::path::Path;
@@ -278,7 +280,7 @@ fn parse_wnd(text: &str, start: Option<&ClockTime>, problems: &mut Problems) -> 
     }
     let periods = periods_from_rows(periods, problems);
     let clock_start = start.map(clock::format_iso8601);
-    Weather { periods, clock_start, notices }
+    Weather { periods, clock_start, notices, station: None }
 }
 
 /// Read a FARSITE `.wtr` daily weather file: checked and kept, not used (see [`NOT_USED`]).
@@ -420,6 +422,8 @@ pub(crate) fn parse_wxs(text: &str, start: Option<&ClockTime>, problems: &mut Pr
     let mut units = None;
     let mut count: Option<(usize, usize)> = None;
     let mut periods = Vec::new();
+    let mut observations = Vec::new();
+    let mut elevation_m = None;
     let mut first = None;
     let mut rows = 0usize;
     for (line, l) in data_lines(text) {
@@ -433,11 +437,10 @@ pub(crate) fn parse_wxs(text: &str, start: Option<&ClockTime>, problems: &mut Pr
                     None => problems
                         .at(line, format!("RAWS_UNITS: unknown units `{}` (expected English or Metric)", clip(value))),
                 },
-                "RAWS_ELEVATION" => {
-                    if let Err(m) = number(value, "RAWS_ELEVATION") {
-                        problems.at(line, m);
-                    }
-                }
+                "RAWS_ELEVATION" => match number(value, "RAWS_ELEVATION") {
+                    Ok(z) => elevation_m = Some((line, z)),
+                    Err(m) => problems.at(line, m),
+                },
                 "RAWS" => match int_in(value, "RAWS (number of rows)", 1, crate::limits::MAX_WEATHER_PERIODS as u32) {
                     Ok(n) => count = Some((line, n as usize)),
                     Err(m) => problems.at(line, m),
@@ -469,7 +472,7 @@ pub(crate) fn parse_wxs(text: &str, start: Option<&ClockTime>, problems: &mut Pr
             );
             continue;
         }
-        let mut row = || -> std::result::Result<WeatherPeriod, String> {
+        let mut row = || -> std::result::Result<(WeatherPeriod, StationObservation), String> {
             let year = int_in(f[0], "year", 1, 9999)?;
             let month = int_in(f[1], "month", 1, 12)?;
             let day = int_in(f[2], "day", 1, 31)?;
@@ -477,25 +480,31 @@ pub(crate) fn parse_wxs(text: &str, start: Option<&ClockTime>, problems: &mut Pr
                 return Err(format!("{year:04}-{month:02} has no day {day}"));
             }
             let (h, m) = hhmm(f[3], "hhmm")?;
-            temperature(u, f[4], "temperature")?;
-            crate::text_input::number_in(f[5], "relative humidity (%)", 0.0, 100.0)?;
-            crate::text_input::number_in(f[6], "hourly precipitation", 0.0, 1e4)?;
+            let air_c = temperature(u, f[4], "temperature")?;
+            let rh_pct = crate::text_input::number_in(f[5], "relative humidity (%)", 0.0, 100.0)?;
+            let precip = crate::text_input::number_in(f[6], "hourly precipitation", 0.0, 1e4)?;
             let speed = number(f[7], "wind speed")?;
             let v = u.wind_20ft_m_per_s(speed);
             check_wind(v, &format!("{speed} {}", u.speed_unit()))?;
             let dir = number(f[8], "wind direction")?;
             check_direction(dir)?;
-            crate::text_input::number_in(f[9], "cloud cover (%)", 0.0, 100.0)?;
+            let cloud_pct = crate::text_input::number_in(f[9], "cloud cover (%)", 0.0, 100.0)?;
             let t = ClockTime::from_civil(i64::from(year), month, day, h, m);
-            Ok(WeatherPeriod {
-                start_min: minutes(&t, start, &mut first),
-                wind_20ft_m_per_s: v,
-                wind_from_deg: dir,
-                moisture: None,
-            })
+            let t_min = minutes(&t, start, &mut first);
+            let precip_mm = match u {
+                Units::English => precip * 25.4, // inches
+                Units::Metric => precip,
+            };
+            Ok((
+                WeatherPeriod { start_min: t_min, wind_20ft_m_per_s: v, wind_from_deg: dir, moisture: None },
+                StationObservation { t_min, clock: t, air_c, rh_pct, precip_mm, cloud_pct },
+            ))
         };
         match row() {
-            Ok(p) => periods.push((line, p)),
+            Ok((p, o)) => {
+                periods.push((line, p));
+                observations.push(o);
+            }
             Err(m) => problems.at(line, m),
         }
         if problems.is_full() {
@@ -510,9 +519,22 @@ pub(crate) fn parse_wxs(text: &str, start: Option<&ClockTime>, problems: &mut Pr
         _ => {}
     }
     let periods = periods_from_rows(periods, problems);
-    notices.push(format!("the stream's {NOT_USED}"));
+    let units = units.unwrap_or(Units::English);
+    let elevation_m = match elevation_m {
+        Some((line, z)) => {
+            let z = units.metres(z);
+            if !(-500.0..=9000.0).contains(&z) {
+                problems.at(line, format!("RAWS_ELEVATION: {z:.0} m, outside [−500, 9000] m"));
+            }
+            z
+        }
+        None => {
+            notices.push("no RAWS_ELEVATION: the station is taken at the landscape's elevations".into());
+            f64::NAN
+        }
+    };
     let clock_start = start.or(first.as_ref()).map(clock::format_iso8601);
-    Weather { periods, clock_start, notices }
+    Weather { periods, clock_start, notices, station: Some(StationWeather { elevation_m, rows: observations }) }
 }
 
 #[cfg(test)]

@@ -44,6 +44,33 @@ pub struct Weather {
     /// One-line notices for the user: a default the reader assumed, something it read and
     /// does not use.
     pub notices: Vec<String>,
+    /// The temperatures, humidities, rain and cloud a station stream recorded beside its
+    /// winds (`.wxs`, RAWS rows), for dead-fuel moisture conditioning.
+    pub station: Option<StationWeather>,
+}
+
+/// What a weather station recorded beside the wind: the input of dead-fuel moisture
+/// conditioning ([`crate::conditioning`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct StationWeather {
+    /// The station's elevation, m (`RAWS_ELEVATION`).
+    pub elevation_m: f64,
+    /// Observations in increasing time.
+    pub rows: Vec<StationObservation>,
+}
+
+/// One station observation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StationObservation {
+    /// Minutes since the start of the simulation (negative before it).
+    pub t_min: f64,
+    /// Its clock time (for the sun).
+    pub clock: clock::ClockTime,
+    pub air_c: f64,
+    pub rh_pct: f64,
+    /// Rain in the hour the row stands for, mm.
+    pub precip_mm: f64,
+    pub cloud_pct: f64,
 }
 
 impl Weather {
@@ -53,6 +80,7 @@ impl Weather {
             periods: vec![WeatherPeriod { start_min: 0.0, wind_20ft_m_per_s, wind_from_deg, moisture: None }],
             clock_start: None,
             notices: Vec::new(),
+            station: None,
         }
     }
 

@@ -1,0 +1,392 @@
+//! Dead-fuel moisture conditioning: the 1-h, 10-h and 100-h moistures of a landscape's fuels
+//! followed through a station's weather (temperature, humidity, cloud, rain) and the sun, as
+//! FARSITE does it.
+//!
+//! - [`stick`]: Nelson's (2000) fuel stick.
+//! - [`solar`]: the sun on a site.
+//! - here: the pipeline. From the first station record (records before the start of the fire
+//!   condition the fuels before it) to one step past the end, a 10-h stick steps every 60 min
+//!   and a 100-h stick every 120 min, at each *site class* of the landscape (elevation in bands
+//!   of 200 m, slope in 10°, aspect in 45°, canopy cover in 15 %, FARSITE's classes) and for
+//!   each distinct set of initial moistures. The station's temperature and humidity are moved to
+//!   the class's elevation (Rothermel et al. 1986: 5.5 °F and 1.1 °F of dew point per 1000 ft);
+//!   slope, aspect and cover shade the sun. The 1-h moisture is FARSITE's, made from the 10-h
+//!   stick: (4 × its surface equilibrium + its mean) / 5. Moistures between steps are linear in
+//!   time. Live moistures stay as given.
+//!
+//! Where firefront departs from FARSITE (each a choice for the physics over a quirk, and said
+//! in `docs/weather.md`): a cell takes its nearest class (FARSITE interpolates between classes,
+//! across elevation with the wrong pair of values); every distinct set of initial moistures is
+//! conditioned from its own values (FARSITE groups fuel models whose values lie within 3, 4 and
+//! 8 % and starts the group from its first model's); rain in the first step counts; the moisture
+//! just after t = 0 is the conditioned one (FARSITE restarts from the initial values there when
+//! a conditioning period comes before the fire); the station's elevation is not rounded to
+//! whole feet.
+
+pub mod solar;
+pub mod stick;
+
+use crate::behave::surface::FuelMoisture;
+use crate::landscape::Landscape;
+use crate::weather::clock::civil_from_days;
+use crate::weather::{MoistureTable, StationWeather};
+use solar::SunSite;
+use std::collections::HashMap;
+use stick::{Stick, StickParams, StickWeather};
+
+/// The 10-h and 100-h sticks' steps, min.
+pub const TEN_HOUR_STEP_MIN: f64 = 60.0;
+pub const HUNDRED_HOUR_STEP_MIN: f64 = 120.0;
+/// FARSITE's class widths: elevation (m), slope (°), aspect (°), canopy cover (%), and the
+/// highest slope and cover classes.
+const ELEVATION_BAND_M: f64 = 200.0;
+const SLOPE_CLASS_DEG: f64 = 10.0;
+const ASPECT_CLASS_DEG: f64 = 45.0;
+const COVER_CLASS_PCT: f64 = 15.0;
+const SLOPE_MAX_DEG: f64 = 50.0;
+const COVER_MAX_PCT: f64 = 80.0;
+/// How long the last station record holds, min (FARSITE's 6 h; after that it still holds).
+const LAST_RECORD_SPAN_MIN: f64 = 360.0;
+/// The most site classes × moisture sets conditioned (each is two sticks).
+pub const MAX_STICK_SETS: usize = 200_000;
+/// The most steps (a year of 10-h steps, the weather streams' span).
+const MAX_STEPS: usize = 366 * 24 + 2;
+
+/// One site class: what changes the weather and the sun a stick there sees.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SiteClass {
+    pub elevation_m: f64,
+    pub slope_deg: f64,
+    pub aspect_deg: f64,
+    pub canopy_cover_pct: f64,
+}
+
+/// The weather a stick sees over one step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct StepWeather {
+    air_f: f64,
+    rh_pct: f64,
+    cloud_pct: f64,
+    rain_cum_cm: f64,
+    /// Month, day and whole hour of the step's start (for the sun).
+    month: u32,
+    day: u32,
+    hour: u32,
+}
+
+/// The conditioned dead moistures of a landscape over the run.
+#[derive(Debug, Clone)]
+pub struct ConditionedMoisture {
+    /// Minutes since the start of the fire at which conditioning starts (≤ 0).
+    pub start_min: f64,
+    pub sites: Vec<SiteClass>,
+    /// Per cell, its site class.
+    cell_site: Vec<u32>,
+    /// The distinct initial (1-h, 10-h, 100-h) sets, and each fuel code's.
+    sets: Vec<[f64; 3]>,
+    set_of_code: HashMap<u16, usize>,
+    /// Per 10-h step end (start + 60 k, k = 0 the initial values), per (site, set): the 10-h
+    /// stick's mean moisture and surface equilibrium, g/g.
+    ten: Vec<Vec<(f64, f64)>>,
+    /// Per 100-h step end (start + 120 k), per (site, set): the 100-h stick's mean moisture.
+    hundred: Vec<Vec<f64>>,
+}
+
+/// The site class of a cell's layers (NaN layers count as flat, open ground at the lowest
+/// elevation).
+fn class_of(
+    elevation_m: f32,
+    slope_pct: f32,
+    aspect_deg: f32,
+    cover_pct: f32,
+    elevation_lo_m: f64,
+) -> (u32, u32, u32, u32) {
+    let ok = |v: f32| if v.is_finite() { v as f64 } else { 0.0 };
+    let e = ((ok(elevation_m) - elevation_lo_m).max(0.0) / ELEVATION_BAND_M).round();
+    let slope_deg = (ok(slope_pct).max(0.0) / 100.0).atan().to_degrees().min(SLOPE_MAX_DEG);
+    let s = (slope_deg / SLOPE_CLASS_DEG).round();
+    let a = (ok(aspect_deg).rem_euclid(360.0) / ASPECT_CLASS_DEG).round() as u32 % 8;
+    let c = (ok(cover_pct).clamp(0.0, COVER_MAX_PCT) / COVER_CLASS_PCT)
+        .round()
+        .min((COVER_MAX_PCT / COVER_CLASS_PCT).floor());
+    (e.min(1e6) as u32, s as u32, a, c as u32)
+}
+
+/// A station's temperature (°F) and humidity (%) moved `rise_ft` feet up (negative: down), as
+/// FARSITE does after Rothermel et al. (1986): the air cools 5.5 °F and the dew point 1.1 °F per
+/// 1000 ft; the humidity follows from the two, at most 99 %.
+pub fn site_air(air_f: f64, rh_pct: f64, rise_ft: f64) -> (f64, f64) {
+    let dew = -398.0 - 7469.0 / ((rh_pct / 100.0).ln() - 7469.0 / (air_f + 398.0));
+    let t = air_f - 5.5 * rise_ft / 1000.0;
+    let d = dew - 1.1 * rise_ft / 1000.0;
+    let rh = 100.0 * (7469.0 * (1.0 / (t + 398.0) - 1.0 / (d + 398.0))).exp();
+    (t, rh.min(99.0))
+}
+
+/// The station's weather over (`a_min`, `b_min`]: temperature, humidity and cloud weighted by
+/// the time each record covers in the window (a record holds until the next, the last for
+/// 6 h and then on), cloud in whole percent, rain summed from `from_min` to `b_min` with each
+/// record's rain spread over its span.
+fn step_weather(station: &StationWeather, from_min: f64, a_min: f64, b_min: f64) -> StepWeather {
+    let rows = &station.rows;
+    let span_end = |k: usize| rows.get(k + 1).map_or(rows[k].t_min + LAST_RECORD_SPAN_MIN, |r| r.t_min);
+    let (mut w, mut t, mut h, mut cl) = (0.0, 0.0, 0.0, 0.0);
+    let mut rain_mm = 0.0;
+    for (k, r) in rows.iter().enumerate() {
+        let end = if k + 1 == rows.len() { f64::INFINITY } else { span_end(k) };
+        let overlap = (end.min(b_min) - r.t_min.max(a_min)).max(0.0);
+        if overlap > 0.0 {
+            w += overlap;
+            t += overlap * (r.air_c * 1.8 + 32.0);
+            h += overlap * r.rh_pct.min(99.0);
+            cl += overlap * r.cloud_pct;
+        }
+        let rain_span = span_end(k) - r.t_min;
+        if rain_span > 0.0 {
+            let wet = (span_end(k).min(b_min) - r.t_min.max(from_min)).max(0.0);
+            rain_mm += r.precip_mm * wet / rain_span;
+        }
+    }
+    let first = &rows[0];
+    let (air_f, rh_pct, cloud_pct) = if w > 0.0 {
+        (t / w, h / w, (cl / w).trunc())
+    } else {
+        (first.air_c * 1.8 + 32.0, first.rh_pct.min(99.0), first.cloud_pct.trunc())
+    };
+    // the clock at the window's start, from the first record's
+    let wall = first.clock.wall_min + (a_min - first.t_min);
+    let days = (wall / 1440.0).floor();
+    let (_, month, day) = civil_from_days(days as i64);
+    let hour = ((wall - days * 1440.0) / 60.0).floor().clamp(0.0, 23.0) as u32;
+    StepWeather { air_f, rh_pct, cloud_pct, rain_cum_cm: rain_mm / 10.0, month, day, hour }
+}
+
+impl ConditionedMoisture {
+    /// Condition the dead moistures of `land`'s burnable codes (`moisture`, the initial values)
+    /// through `station` until `end_min` (the end of the run), the sun at `latitude_deg`.
+    /// `burnable(code)` says which codes burn. Errors name what is wrong.
+    pub fn condition(
+        land: &Landscape,
+        station: &StationWeather,
+        latitude_deg: f64,
+        moisture: &MoistureTable,
+        burnable: impl Fn(u16) -> bool,
+        end_min: f64,
+    ) -> Result<Self, String> {
+        if station.rows.is_empty() {
+            return Err("the weather stream has no temperature and humidity records".into());
+        }
+        if !(-90.0..=90.0).contains(&latitude_deg) {
+            return Err(format!("latitude {latitude_deg}° is outside [−90, 90]"));
+        }
+        let start_min = station.rows[0].t_min.min(0.0);
+        let steps = ((end_min.max(0.0) - start_min) / TEN_HOUR_STEP_MIN).ceil() as usize + 1;
+        if steps > MAX_STEPS {
+            return Err(format!(
+                "conditioning from {:.0} min to {:.0} min is over {MAX_STEPS} hourly steps",
+                start_min, end_min
+            ));
+        }
+        // site classes present on burnable cells
+        let elevation_lo_m = land
+            .elevation_m
+            .iter()
+            .zip(&land.fuel_model)
+            .filter(|(e, &c)| e.is_finite() && burnable(c))
+            .map(|(&e, _)| e as f64)
+            .fold(f64::INFINITY, f64::min);
+        let elevation_lo_m = if elevation_lo_m.is_finite() { elevation_lo_m } else { 0.0 };
+        let mut index_of: HashMap<(u32, u32, u32, u32), u32> = HashMap::new();
+        let mut sites = Vec::new();
+        let mut cell_site = vec![0u32; land.fuel_model.len()];
+        for (i, &code) in land.fuel_model.iter().enumerate() {
+            if !burnable(code) {
+                continue;
+            }
+            let k = class_of(
+                land.elevation_m[i],
+                land.slope_pct[i],
+                land.aspect_deg[i],
+                land.canopy_cover_pct.get(i).copied().unwrap_or(0.0),
+                elevation_lo_m,
+            );
+            let n = index_of.len() as u32;
+            cell_site[i] = *index_of.entry(k).or_insert_with(|| {
+                sites.push(SiteClass {
+                    elevation_m: elevation_lo_m + k.0 as f64 * ELEVATION_BAND_M,
+                    slope_deg: k.1 as f64 * SLOPE_CLASS_DEG,
+                    aspect_deg: k.2 as f64 * ASPECT_CLASS_DEG,
+                    canopy_cover_pct: k.3 as f64 * COVER_CLASS_PCT,
+                });
+                n
+            });
+        }
+        if sites.is_empty() {
+            sites.push(SiteClass {
+                elevation_m: elevation_lo_m,
+                slope_deg: 0.0,
+                aspect_deg: 0.0,
+                canopy_cover_pct: 0.0,
+            });
+        }
+        // distinct initial dead moistures
+        let mut sets: Vec<[f64; 3]> = Vec::new();
+        let mut set_of_code = HashMap::new();
+        let mut codes: Vec<u16> = land.fuel_model.iter().copied().filter(|&c| burnable(c)).collect();
+        codes.sort_unstable();
+        codes.dedup();
+        for code in codes {
+            let m = moisture.for_model(code);
+            let v = [m.m1h_pct / 100.0, m.m10h_pct / 100.0, m.m100h_pct / 100.0];
+            let k = match sets.iter().position(|s| *s == v) {
+                Some(k) => k,
+                None => {
+                    sets.push(v);
+                    sets.len() - 1
+                }
+            };
+            set_of_code.insert(code, k);
+        }
+        if sets.is_empty() {
+            let m = moisture.default;
+            sets.push([m.m1h_pct / 100.0, m.m10h_pct / 100.0, m.m100h_pct / 100.0]);
+        }
+        let cells = sites.len() * sets.len();
+        if cells > MAX_STICK_SETS {
+            return Err(format!(
+                "{} site classes × {} moisture sets is over {MAX_STICK_SETS} sticks to condition",
+                sites.len(),
+                sets.len()
+            ));
+        }
+        let station_m = if station.elevation_m.is_finite() { Some(station.elevation_m) } else { None };
+        let stick_weather = |site: &SiteClass, w: &StepWeather| {
+            let rise_ft = station_m.map_or(0.0, |z| (site.elevation_m - z) * 3.2808);
+            let (t_f, rh) = site_air(w.air_f, w.rh_pct, rise_ft);
+            let sun = SunSite {
+                latitude_deg,
+                elevation_m: site.elevation_m,
+                slope_deg: site.slope_deg,
+                aspect_deg: site.aspect_deg,
+                canopy_cover_pct: site.canopy_cover_pct,
+            };
+            StickWeather {
+                air_c: (t_f - 32.0) / 1.8,
+                rh: rh / 100.0,
+                solar_w_m2: solar::radiation_w_m2(&sun, w.month, w.day, w.hour, w.cloud_pct),
+                rain_cum_cm: w.rain_cum_cm,
+            }
+        };
+        let mut ten = Vec::with_capacity(steps + 1);
+        ten.push((0..cells).map(|k| (sets[k % sets.len()][1], sets[k % sets.len()][0])).collect::<Vec<_>>());
+        let mut hundred = vec![(0..cells).map(|k| sets[k % sets.len()][2]).collect::<Vec<_>>()];
+        let mut ten_sticks: Vec<Stick> = Vec::new();
+        let mut hundred_sticks: Vec<Stick> = Vec::new();
+        for k in 1..=steps {
+            let (a, b) = (start_min + (k - 1) as f64 * TEN_HOUR_STEP_MIN, start_min + k as f64 * TEN_HOUR_STEP_MIN);
+            let w = step_weather(station, start_min, a, b);
+            let weather: Vec<StickWeather> = sites.iter().map(|s| stick_weather(s, &w)).collect();
+            if k == 1 {
+                // each stick starts at its initial moisture under the first step's weather, dry
+                // (the step's rain falls on it)
+                for j in 0..cells {
+                    let w = StickWeather { rain_cum_cm: 0.0, ..weather[j / sets.len()] };
+                    ten_sticks.push(Stick::new(StickParams::ten_hour(), w, sets[j % sets.len()][1]));
+                }
+            }
+            ten.push(
+                ten_sticks
+                    .iter_mut()
+                    .enumerate()
+                    .map(|(j, s)| {
+                        s.advance(TEN_HOUR_STEP_MIN / 60.0, weather[j / sets.len()]);
+                        (s.mean_moisture(), s.surface_emc())
+                    })
+                    .collect(),
+            );
+            if k % 2 == 0 {
+                let a = start_min + (k - 2) as f64 * TEN_HOUR_STEP_MIN;
+                let w = step_weather(station, start_min, a, b);
+                let weather: Vec<StickWeather> = sites.iter().map(|s| stick_weather(s, &w)).collect();
+                if k == 2 {
+                    for j in 0..cells {
+                        let w = StickWeather { rain_cum_cm: 0.0, ..weather[j / sets.len()] };
+                        hundred_sticks.push(Stick::new(StickParams::hundred_hour(), w, sets[j % sets.len()][2]));
+                    }
+                }
+                hundred.push(
+                    hundred_sticks
+                        .iter_mut()
+                        .enumerate()
+                        .map(|(j, s)| {
+                            s.advance(HUNDRED_HOUR_STEP_MIN / 60.0, weather[j / sets.len()]);
+                            s.mean_moisture()
+                        })
+                        .collect(),
+                );
+            }
+        }
+        Ok(Self { start_min, sites, cell_site, sets, set_of_code, ten, hundred })
+    }
+
+    /// The site class of cell `index`.
+    pub fn site_of(&self, index: usize) -> u32 {
+        self.cell_site.get(index).copied().unwrap_or(0)
+    }
+
+    /// The dead moistures (1-h, 10-h, 100-h, %) of fuel `code` at site class `site` and time
+    /// `t_min`, linear between steps and held after the last.
+    pub fn dead_pct(&self, code: u16, site: u32, t_min: f64) -> [f64; 3] {
+        let set = self.set_of_code.get(&code).copied().unwrap_or(0);
+        let j = (site as usize).min(self.sites.len() - 1) * self.sets.len() + set;
+        let lerp = |series_len: usize, step: f64, v: &dyn Fn(usize) -> f64| {
+            let x = ((t_min - self.start_min) / step).max(0.0);
+            let k = (x.floor() as usize).min(series_len - 1);
+            if k + 1 >= series_len {
+                return v(series_len - 1);
+            }
+            let f = x - k as f64;
+            v(k) + f * (v(k + 1) - v(k))
+        };
+        let m10 = lerp(self.ten.len(), TEN_HOUR_STEP_MIN, &|k| self.ten[k][j].0);
+        let e10 = lerp(self.ten.len(), TEN_HOUR_STEP_MIN, &|k| self.ten[k][j].1);
+        let m100 = lerp(self.hundred.len(), HUNDRED_HOUR_STEP_MIN, &|k| self.hundred[k][j]);
+        [100.0 * (4.0 * e10 + m10) / 5.0, 100.0 * m10, 100.0 * m100]
+    }
+
+    /// `base` (a fuel's given moistures: its live ones stay) with the dead ones conditioned.
+    pub fn moisture(&self, base: FuelMoisture, code: u16, site: u32, t_min: f64) -> FuelMoisture {
+        let [m1, m10, m100] = self.dead_pct(code, site, t_min);
+        FuelMoisture { m1h_pct: m1, m10h_pct: m10, m100h_pct: m100, ..base }
+    }
+
+    /// The distinct sets of initial moistures conditioned.
+    pub fn sets(&self) -> usize {
+        self.sets.len()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Rothermel et al.'s adjustment: going up cools the air and raises its humidity (the dew
+    /// point falls less than the air), and going up then down returns to the start.
+    #[test]
+    fn site_air_follows_the_lapse_rates() {
+        let (t, rh) = site_air(77.0, 25.0, 1000.0);
+        assert!((t - 71.5).abs() < 1e-12);
+        assert!(rh > 25.0 && rh < 35.0, "{rh}");
+        let (t2, rh2) = site_air(t, rh, -1000.0);
+        assert!((t2 - 77.0).abs() < 1e-12 && (rh2 - 25.0).abs() < 1e-9, "{t2} {rh2}");
+        assert_eq!(site_air(60.0, 98.0, 5000.0).1, 99.0);
+    }
+
+    #[test]
+    fn classes_round_to_farsites_widths() {
+        assert_eq!(class_of(100.0, 0.0, 0.0, 0.0, 100.0), (0, 0, 0, 0));
+        // 30 % is 16.7°: class 20°; aspect 350° is north; 95 % cover is the top class (75 %)
+        assert_eq!(class_of(410.0, 30.0, 350.0, 95.0, 100.0), (2, 2, 0, 5));
+        assert_eq!(class_of(f32::NAN, f32::NAN, f32::NAN, f32::NAN, 0.0), (0, 0, 0, 0));
+    }
+}
