@@ -7,14 +7,14 @@ Copies CHECKOUT/examples into WORK/farsite/examples (the command files name thei
 `$scriptRoot/farsite/examples/...`; `$scriptRoot` becomes WORK), then for every flatland case
 that FARSITE shipped perimeters for (RAWS streams, and `.atm` wind grids beside them):
 
-1. runs `firefront spread --farsite-command` on the case's own command file and compares its
-   perimeters, hour by hour, with the ones FARSITE shipped in the repository (Sørensen, area
-   ratio firefront / FARSITE);
+1. runs `firefront spread --farsite-command` on the case's own command file (its dead-fuel
+   moistures conditioned through the RAWS stream, the default) and compares its perimeters,
+   hour by hour, with the ones FARSITE shipped in the repository (Sørensen, area ratio
+   firefront / FARSITE), and again with `--dead-moisture fixed` (the moistures held as given);
 2. runs TestFARSITE (built here) on the same inputs at output type 4, which also writes FARSITE's
    hourly 1-h and 10-h dead-fuel moisture maps, checks that its perimeters are the shipped ones,
    and runs firefront again with those conditioned moistures given hour by hour in a `--weather`
-   CSV. The difference between the two firefront runs is FARSITE's dead-fuel moisture
-   conditioning, which firefront leaves out (docs/weather.md, "Out of scope").
+   CSV, and compares firefront's conditioned moistures (`dead_moisture.csv`) with FARSITE's maps.
 
 Prints a table per case and writes WORK/results.json. Needs pyshp and shapely (the comparison's
 venv), as scripts/farsite-compare.py.
@@ -86,6 +86,14 @@ def main():
         if p.returncode != 0:
             sys.exit(f"firefront failed on {cmd}: {p.stderr[-2000:]}")
         as_given = score(shipped, fc.firefront_perimeters(out, holes=False))
+        outf = runs / f"fff-{name}"
+        p = subprocess.run([ff, "spread", "--farsite-command", str(cmd), "--dead-moisture", "fixed", "--out", str(outf)],
+                           capture_output=True, text=True)
+        if p.returncode != 0:
+            sys.exit(f"firefront failed on {cmd} (fixed): {p.stderr[-2000:]}")
+        fixed = score(shipped, fc.firefront_perimeters(outf, holes=False))
+        ours = [line.split(",") for line in (out / "dead_moisture.csv").read_text().split("\n")[1:] if line]
+        ff_m1 = [float(r[8]) for r in ours]
         # FARSITE here, output type 4: its hourly conditioned moistures beside its perimeters
         fbase = runs / f"fs-{name}"
         mcmd = runs / f"cmd-{name}.txt"
@@ -115,15 +123,18 @@ def main():
         if p.returncode != 0:
             sys.exit(f"firefront failed on {wx}: {p.stderr[-2000:]}")
         conditioned = score(shipped, fc.firefront_perimeters(outc, holes=False))
-        results[name] = dict(as_given=as_given, farsite_here_vs_shipped=rebuilt, with_farsites_moistures=conditioned,
-                             farsite_m1h_pct_hourly=fm1, farsite_m10h_pct_hourly=fm10)
+        results[name] = dict(conditioned=as_given, fixed=fixed, farsite_here_vs_shipped=rebuilt,
+                             with_farsites_moistures=conditioned, farsite_m1h_pct_hourly=fm1, farsite_m10h_pct_hourly=fm10,
+                             firefront_m1h_pct_hourly=ff_m1)
         s = lambda v: " / ".join(f"{x:.3f}" for _, x, _ in v)
         ar = lambda v: " / ".join(f"{x:.2f}" for _, _, x in v)
         print(f"{name} (hours {', '.join(str(int(t / 60)) for t, _, _ in as_given)})\n"
-              f"  as given: S {s(as_given)}; area {ar(as_given)}\n"
+              f"  conditioned (default): S {s(as_given)}; area {ar(as_given)}\n"
+              f"  fixed moistures: S {s(fixed)}; area {ar(fixed)}\n"
               f"  FARSITE built here against the shipped run: S {s(rebuilt)}\n"
               f"  with FARSITE's conditioned moistures: S {s(conditioned)}; area {ar(conditioned)}\n"
-              f"  FARSITE's 1-h moisture on the hour: {' '.join(f'{v:.1f}' for v in fm1)} %")
+              f"  FARSITE's 1-h moisture on the hour: {' '.join(f'{v:.2f}' for v in fm1)} %\n"
+              f"  firefront's conditioned 1-h:        {' '.join(f'{v:.2f}' for v in ff_m1)} %")
     (work / "results.json").write_text(json.dumps(results, indent=1))
     print(f"wrote {work / 'results.json'}")
 

@@ -3,6 +3,8 @@
 //! weather streams (`tests/fixtures/farsite/conditioning_oracles.csv`, provenance in its header
 //! and in `PROVENANCE.md`).
 
+mod common;
+
 use firefront::behave::surface::FuelMoisture;
 use firefront::conditioning::ConditionedMoisture;
 use firefront::landscape::{Landscape, LandscapeGrid};
@@ -91,4 +93,101 @@ fn conditioned_moistures_follow_farsites() {
     }
     assert!(rows >= 70, "{rows} rows compared");
     eprintln!("worst differences (1-h, 10-h, 100-h): {worst:?} % over {rows} rows");
+}
+
+/// FARSITE's own perimeters of its flatland example (3 mph from 180°, 77 °F, 25 % humidity, 1-h
+/// moisture 3 % at noon), at 3 h and 7 h.
+fn farsite_perimeter(t_min: f64) -> Vec<firefront::math::Point> {
+    include_str!("fixtures/farsite/flatland_180deg_perimeters.csv")
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("t_min"))
+        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect::<Vec<_>>())
+        .filter(|v| v[0] == t_min)
+        .map(|v| firefront::math::pt(v[1], v[2]))
+        .collect()
+}
+
+/// The whole path, as a FARSITE user runs it: the example's inputs file (its RAWS rows inline),
+/// landscape and ignition through `spread`. With the moistures conditioned (the default for a
+/// stream with temperatures) the fire agrees with FARSITE's to Sørensen ≥ 0.99 at 3 h and 7 h;
+/// held at the given 3 % it runs away (the gap FARSITE's conditioning makes), and the conditioned
+/// 1-h moistures written out are FARSITE's on the hour.
+#[test]
+fn spread_with_conditioned_moistures_agrees_with_farsites_fire() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let lcp = d.join("flatland.lcp");
+    std::fs::copy(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/farsite/flatland.lcp"), &lcp).unwrap();
+    std::fs::copy(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/farsite/flatland.prj"), d.join("flatland.prj"))
+        .unwrap();
+    let mut input = String::from(
+        "FARSITE INPUTS FILE VERSION 1.0\nFARSITE_START_TIME: 04 26 1200\nFARSITE_END_TIME: 04 26 1800\n\
+         FARSITE_TIMESTEP: 60\nFARSITE_DISTANCE_RES: 30.0\nFARSITE_PERIMETER_RES: 60.0\n\
+         FUEL_MOISTURES_DATA: 1\n0 3 4 6 70 100\nFOLIAR_MOISTURE_CONTENT: 100\nCROWN_FIRE_METHOD: Finney\n\
+         RAWS_ELEVATION: 500\nRAWS_UNITS: English\nRAWS: 7\n",
+    );
+    for h in 12..19 {
+        input.push_str(&format!("2013 4 26 {h}00 77 25 0.00 3 180 25\n"));
+    }
+    std::fs::write(d.join("case.input"), input).unwrap();
+    // FARSITE's ignition polygon (examples/flatland/Inputs/b_ignitionFiles/flatland_centerIgnit.shp)
+    std::fs::write(
+        d.join("ignition.csv"),
+        "x_m,y_m\n21362.604,21530.659\n21485.238,21376.230\n21587.434,21530.659\n21457.986,21676.003\n",
+    )
+    .unwrap();
+    let run = |extra: &[&str], out: &str| {
+        let out = d.join(out);
+        let mut args = vec![
+            "spread",
+            "--landscape",
+            lcp.to_str().unwrap(),
+            "--farsite-input",
+            d.join("case.input").to_str().unwrap(),
+            "--ignition",
+            d.join("ignition.csv").to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]
+        .into_iter()
+        .map(String::from)
+        .collect::<Vec<_>>();
+        args.extend(extra.iter().map(|s| s.to_string()));
+        let o = common::ok(&args, &[]);
+        (out, common::text(&o))
+    };
+    let (conditioned, said) = run(&[], "conditioned");
+    assert!(said.contains("dead-fuel moistures conditioned through the weather"), "{said}");
+    let (fixed, _) = run(&["--dead-moisture", "fixed"], "fixed");
+    for (t, floor) in [(180.0, 0.99), (420.0, 0.99)] {
+        let want = farsite_perimeter(t);
+        let s = firefront::metrics::area::sorensen(&common::spread_ring(&conditioned, t), &want);
+        let s_fixed = firefront::metrics::area::sorensen(&common::spread_ring(&fixed, t), &want);
+        eprintln!("at {t} min: Sørensen {s:.4} against FARSITE's fire, {s_fixed:.4} with fixed moistures");
+        assert!(s >= floor, "at {t} min: Sørensen {s:.4} against FARSITE's fire (fixed moistures: {s_fixed:.4})");
+        if t == 420.0 {
+            assert!(s_fixed < 0.9, "fixed moistures at 7 h: {s_fixed:.4}");
+        }
+    }
+    // the 1-h moistures written, on the hour, against FARSITE's maps (the oracle's base case)
+    let csv = std::fs::read_to_string(conditioned.join("dead_moisture.csv")).unwrap();
+    let ours: Vec<(f64, f64)> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .map(|c| (c[0].parse().unwrap(), c[8].parse().unwrap()))
+        .collect();
+    let base = &cases()["base"];
+    let mut compared = 0;
+    for (t, m) in ours {
+        if let Some((_, want)) = base.farsite.iter().find(|(ft, _)| *ft == t) {
+            assert!((m - want[0]).abs() < 0.002, "1-h at {t} min: {m} % against FARSITE's {} %", want[0]);
+            compared += 1;
+        }
+    }
+    assert_eq!(compared, 8, "{csv}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(conditioned.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["dead_moisture"]["conditioned"], true);
+    assert_eq!(summary["dead_moisture"]["latitude_deg"], 45.0);
 }

@@ -459,7 +459,7 @@ fn check_reads_a_farsite_inputs_file() {
         stdout.contains("run: 240 min from 2020-06-01T12:00") && stdout.contains("1 period(s) of RAWS rows"),
         "{stdout}"
     );
-    assert!(stdout.contains("conditions the dead-fuel moistures"), "{stdout}");
+    assert!(stdout.contains("dead-fuel moistures: conditioned through the stream's temperature"), "{stdout}");
     let missing = d.join("missing.input");
     std::fs::write(&missing, "FARSITE_TIMESTEP: 60\nFUEL_MOISTURE_FILE: nowhere.fms\n").unwrap();
     let (code, _, stderr) = firefront(&["check", missing.to_str().unwrap()]);

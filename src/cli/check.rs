@@ -88,6 +88,15 @@ fn check_farsite_inputs(path: &std::path::Path) -> Result<()> {
         "  weather: {weather}{}",
         f.atm_file.as_ref().map_or(String::new(), |p| format!("; wind grids {}", p.display()))
     );
+    let hourly = f.weather.is_some()
+        || f.weather_file.as_ref().is_some_and(|p| {
+            p.extension()
+                .and_then(|e| e.to_str())
+                .is_some_and(|e| e.eq_ignore_ascii_case("wxs") || e.eq_ignore_ascii_case("raws"))
+        });
+    if hourly {
+        println!("  dead-fuel moistures: conditioned through the stream's temperature, humidity, cloud and rain (as FARSITE; `spread --dead-moisture fixed` holds them)");
+    }
     if !f.custom_fuels.is_empty() {
         let codes: Vec<String> = f.custom_fuels.iter().map(|m| format!("{} {}", m.number, m.code)).collect();
         println!("  custom fuel models: {}", codes.join(", "));

@@ -230,7 +230,7 @@ fn resolve_files(a: &ForecastArgs) -> Result<ResolvedInputs> {
                 (None, Some(p)) => p.display().to_string(),
                 (None, None) => String::new(),
             };
-            for n in &w.notices {
+            for n in w.notices.iter().chain(super::spread_landscape::station_not_used(&w).iter()) {
                 eprintln!("notice: {source}: {n}");
             }
             if w.periods.is_empty() {

@@ -398,6 +398,7 @@ fn wind_stream(path: &std::path::Path, start: Option<&str>, notices: &mut Vec<St
 /// A stream read already (`source`: its file) as the loop's true wind.
 fn stream_periods(w: firefront::weather::Weather, source: &str, notices: &mut Vec<String>) -> Result<WindStream> {
     notices.extend(w.notices.iter().cloned());
+    notices.extend(super::spread_landscape::station_not_used(&w).map(|n| format!("{source}: {n}")));
     if w.periods.iter().any(|p| p.moisture.is_some()) {
         notices.push(format!(
             "{source}: the stream's fuel moistures are not used by the loop (its moistures are --fuel-moisture's or --fms's)"

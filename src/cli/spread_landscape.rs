@@ -8,7 +8,9 @@ use firefront::fire::arrival::ArrivalGrid;
 use firefront::fire::behaviour_rasters::behaviour_rasters;
 use firefront::fire::burn_periods::{BurnPeriods, WithinBurnPeriods};
 use firefront::fire::fronts::{Fronts, FrontsParams, Islands};
-use firefront::fire::landscape_model::{earliest, next_weather_change_min, LandscapeFire, LandscapeOptions};
+use firefront::fire::landscape_model::{
+    earliest, moisture_slot_end, next_weather_change_min, LandscapeFire, LandscapeOptions,
+};
 use firefront::fire::simulate::{simulate_fronts, FrontsSchedule};
 use firefront::geometry::aabb::Aabb;
 use firefront::geometry::ring::regular_polygon;
@@ -92,6 +94,18 @@ pub struct LandscapeArgs {
     /// Foliar moisture of the canopy, %.
     #[arg(long = "foliar-moisture-pct", allow_negative_numbers = true, help_heading = "Landscape")]
     pub foliar_moisture_pct: Option<f64>,
+    /// Dead-fuel moistures: `conditioned` through the weather stream's temperature, humidity,
+    /// cloud and rain and the sun, as FARSITE does (the default when the stream has them: `.wxs`,
+    /// an inputs file's RAWS rows), or `fixed` at the values given.
+    #[arg(long = "dead-moisture", value_enum, help_heading = "Landscape")]
+    pub dead_moisture: Option<DeadMoistureArg>,
+    /// Latitude for the sun in conditioning, degrees (default: an `.lcp` header's, else the
+    /// landscape's centre through its CRS).
+    #[arg(long = "latitude-deg", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub latitude_deg: Option<f64>,
+    /// How often the conditioned moistures are taken anew in the spread, min.
+    #[arg(long = "moisture-every-min", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub moisture_every_min: Option<f64>,
     /// FARSITE's or FlamMap's inputs file (`.input`): its start and end times, time step,
     /// visible step, distance and perimeter resolutions, fuel moistures, weather, foliar
     /// moisture, crown fire method, ignition and barrier files (a flag given wins).
@@ -135,6 +149,9 @@ impl LandscapeArgs {
             (self.foliar_moisture_pct.is_some(), "--foliar-moisture-pct"),
             (self.farsite_input.is_some(), "--farsite-input"),
             (self.farsite_command.is_some(), "--farsite-command"),
+            (self.dead_moisture.is_some(), "--dead-moisture"),
+            (self.latitude_deg.is_some(), "--latitude-deg"),
+            (self.moisture_every_min.is_some(), "--moisture-every-min"),
         ]
         .into_iter()
         .find_map(|(given, flag)| given.then_some(flag))
@@ -318,6 +335,136 @@ pub fn apply_farsite_inputs(
 }
 
 pub use super::behave::CrownMethodArg;
+
+/// `--dead-moisture` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum DeadMoistureArg {
+    /// Followed through the weather (Nelson's sticks, as FARSITE).
+    Conditioned,
+    /// Held at the values given.
+    Fixed,
+}
+
+/// The notice for a command that does not condition moistures, when the stream could have.
+pub fn station_not_used(w: &Weather) -> Option<String> {
+    w.station.as_ref().filter(|s| !s.rows.is_empty()).map(|_| {
+        "the stream's temperatures, humidities, cloud and rain are not used here: the moistures are the ones given (dead-fuel moisture conditioning is `spread`'s, docs/weather.md)".to_string()
+    })
+}
+
+/// How often conditioned moistures are taken anew in the spread when not given, min.
+const DEFAULT_MOISTURE_EVERY_MIN: f64 = 15.0;
+
+/// The dead moistures conditioned through the stream's station weather, if they are to be
+/// (`--dead-moisture`, by default whenever the stream has temperatures), with the facts the
+/// summary reports.
+pub fn conditioned_moisture(
+    a: &LandscapeArgs,
+    land: &Landscape,
+    weather: &Weather,
+    moist: &MoistureTable,
+    burnable: impl Fn(u16) -> bool,
+    minutes: f64,
+    notices: &mut Vec<String>,
+) -> Result<Option<(firefront::conditioning::ConditionedMoisture, f64, Value)>> {
+    let station = weather.station.as_ref().filter(|s| !s.rows.is_empty());
+    let want = match (a.dead_moisture, station) {
+        (Some(DeadMoistureArg::Fixed), _) => false,
+        (Some(DeadMoistureArg::Conditioned), None) => {
+            return Err(Error::usage(
+                "--dead-moisture",
+                "conditioning needs a weather stream with temperature and humidity (a .wxs/.raws, or an inputs file's RAWS rows)",
+            ))
+        }
+        (_, Some(_)) => true,
+        (None, None) => false,
+    };
+    if !want {
+        if station.is_some() {
+            notices.push("dead-fuel moistures held as given (--dead-moisture fixed): the stream's temperatures, humidities, cloud and rain are not used".into());
+        }
+        return Ok(None);
+    }
+    let Some(station) = station else { return Ok(None) };
+    let every = check_range(
+        "--moisture-every-min",
+        a.moisture_every_min.unwrap_or(DEFAULT_MOISTURE_EVERY_MIN),
+        0.5,
+        60.0,
+        "min",
+    )?;
+    let latitude = match a.latitude_deg {
+        Some(l) => check_range("--latitude-deg", l, -90.0, 90.0, "degrees")?,
+        None => match land.header_latitude_deg {
+            Some(l) if (-90.0..=90.0).contains(&l) => l,
+            _ => {
+                let g = &land.grid;
+                let centre = (0.5 * (g.x_min_m + g.x_max_m()), 0.5 * (g.y_min_m + g.y_max_m()));
+                match land.crs.as_ref().and_then(|c| c.to_wgs84(centre.0, centre.1).ok()) {
+                    Some((_, lat)) => lat,
+                    None => {
+                        return Err(Error::usage(
+                            "--latitude-deg",
+                            "the landscape gives no latitude (no .lcp header, no CRS) for the sun in dead-fuel moisture conditioning: give --latitude-deg, or --dead-moisture fixed",
+                        ))
+                    }
+                }
+            }
+        },
+    };
+    let c = firefront::conditioning::ConditionedMoisture::condition(land, station, latitude, moist, burnable, minutes)
+        .map_err(|m| Error::usage("--dead-moisture", m))?;
+    notices.push(format!(
+        "dead-fuel moistures conditioned through the weather from {:.0} min (Nelson's sticks, as FARSITE): {} site class(es), {} moisture set(s), latitude {latitude:.2}°, taken anew every {every} min",
+        c.start_min,
+        c.sites.len(),
+        c.sets()
+    ));
+    let facts = json!({
+        "conditioned": true,
+        "from_min": c.start_min,
+        "site_classes": c.sites.len(),
+        "moisture_sets": c.sets(),
+        "latitude_deg": latitude,
+        "every_min": every,
+        "station_elevation_m": if station.elevation_m.is_finite() { Some(station.elevation_m) } else { None },
+    });
+    Ok(Some((c, every, facts)))
+}
+
+/// The conditioned moistures hour by hour: per site class and fuel code, CSV.
+pub fn dead_moisture_csv(
+    c: &firefront::conditioning::ConditionedMoisture,
+    land: &Landscape,
+    burnable: impl Fn(u16) -> bool,
+    minutes: f64,
+    clock: impl Fn(f64) -> Option<String>,
+) -> String {
+    let mut codes: Vec<u16> = land.fuel_model.iter().copied().filter(|&k| burnable(k)).collect();
+    codes.sort_unstable();
+    codes.dedup();
+    let mut out = String::from(
+        "t_min,clock,site,elevation_m,slope_deg,aspect_deg,canopy_cover_pct,fuel_model,m1h_pct,m10h_pct,m100h_pct\n",
+    );
+    let hours = (minutes / 60.0).ceil() as usize;
+    for h in 0..=hours {
+        let t = (h as f64 * 60.0).min(minutes);
+        let clock = clock(t).unwrap_or_default();
+        for (k, site) in c.sites.iter().enumerate() {
+            for &code in &codes {
+                let [m1, m10, m100] = c.dead_pct(code, k as u32, t);
+                out.push_str(&format!(
+                    "{t},{clock},{k},{:.1},{},{},{},{code},{m1:.4},{m10:.4},{m100:.4}\n",
+                    site.elevation_m, site.slope_deg, site.aspect_deg, site.canopy_cover_pct
+                ));
+            }
+        }
+        if t >= minutes {
+            break;
+        }
+    }
+    out
+}
 
 /// The longest step when `--dt-s` is not given, s.
 const DEFAULT_DT_MAX_S: f64 = 600.0;
@@ -646,6 +793,13 @@ pub fn run(
     if let Some(g) = &gridded {
         model = model.with_gridded_wind(g);
     }
+    let conditioned = {
+        let burnable = |code: u16| model.fuel_burnable(code);
+        conditioned_moisture(a, &land, &weather, &moist, burnable, minutes, &mut notices)?
+    };
+    if let Some((c, every, _)) = &conditioned {
+        model = model.with_conditioned_moisture(c, *every);
+    }
     if let Some(path) = &a.barriers {
         let f = read_on_landscape(path, &land)?;
         let rings: Vec<Vec<Point>> = f.rings.iter().map(|(_, r)| r.clone()).collect();
@@ -677,10 +831,14 @@ pub fn run(
     let fronts = Fronts::from_rings(&rings, 0.0);
     arrival.record(&fronts);
     let burn = a.burn_periods_min.clone().map(BurnPeriods::new);
+    let moisture_every = conditioned.as_ref().map(|(_, every, _)| *every);
     let breaks = |t: f64| {
         earliest(
-            next_weather_change_min(&weather, gridded.as_ref(), t),
-            burn.as_ref().and_then(|b| b.next_edge_after(t)),
+            earliest(
+                next_weather_change_min(&weather, gridded.as_ref(), t),
+                burn.as_ref().and_then(|b| b.next_edge_after(t)),
+            ),
+            moisture_every.map(|every| moisture_slot_end(every, t)),
         )
     };
     let run = match &burn {
@@ -726,6 +884,10 @@ pub fn run(
         let bytes = firefront::output::geotiff::try_geotiff_f32(&g, &cells, -9999.0, crs).map_err(Error::Runtime)?;
         write_atomic(&dir.join(name), &bytes)
     };
+    if let Some((c, _, _)) = &conditioned {
+        let csv = dead_moisture_csv(c, &land, |code| model.fuel_burnable(code), minutes, |t| weather.clock_at(t));
+        write_atomic(&dir.join("dead_moisture.csv"), csv.as_bytes())?;
+    }
     tif("arrival_time_min.tif", &arrival.t_min())?;
     tif("rate_of_spread_m_per_min.tif", &rasters.ros_m_per_min)?;
     tif("fireline_intensity_kw_per_m.tif", &rasters.fireline_intensity_kw_per_m)?;
@@ -755,11 +917,12 @@ pub fn run(
         "max_spacing_m": max_spacing,
         "distance_resolution_m": dres,
         "dt_max_s": dt_max_s,
+        "dead_moisture": conditioned.as_ref().map_or(json!({ "conditioned": false }), |(_, _, facts)| facts.clone()),
     });
     write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(&summary).expect("json").as_bytes())?;
     staged.commit()?;
     println!(
-        "spread: {:.0} min on {} in {} steps ({:.3} s simulation, {:.3} s rasters): {} fire(s), {} island(s), area {:.3} km², {} vertices\nwrote {}/perimeters.csv{}, arrival_time_min.tif, rate_of_spread_m_per_min.tif, fireline_intensity_kw_per_m.tif, flame_length_m.tif, crown_fire_activity.tif, summary.json",
+        "spread: {:.0} min on {} in {} steps ({:.3} s simulation, {:.3} s rasters): {} fire(s), {} island(s), area {:.3} km², {} vertices\nwrote {}/perimeters.csv{}, arrival_time_min.tif, rate_of_spread_m_per_min.tif, fireline_intensity_kw_per_m.tif, flame_length_m.tif, crown_fire_activity.tif{}, summary.json",
         f.t_min,
         land.source,
         run.steps,
@@ -771,6 +934,7 @@ pub fn run(
         f.vertex_count(),
         out.display(),
         if crs.is_some() { ", perimeters.geojson" } else { "" },
+        if conditioned.is_some() { ", dead_moisture.csv" } else { "" },
     );
     Ok(())
 }

@@ -26,7 +26,9 @@ mod c {
     /// Highest relative humidity at the stick surface [hfs].
     pub const SURFACE_RH_MAX: f64 = 0.99;
     pub const KELVIN: f64 = 273.2;
-    /// π as the model writes it (it divides the rain by it).
+    /// π to five decimals, as the model writes it where it divides the rain by it (kept so that
+    /// rain wets a stick here as much as FARSITE's).
+    #[allow(clippy::approx_constant)]
     pub const PI: f64 = 3.14159;
     /// Prandtl and Schmidt numbers of air [Pr, Sc].
     pub const PRANDTL: f64 = 0.7;
@@ -280,12 +282,13 @@ impl Stick {
     /// of the model's range or an interval too short to count, as FARSITE's stick skips such
     /// records.
     pub fn advance(&mut self, hours: f64, now: StickWeather) -> bool {
-        if !(0.001..=1.0).contains(&now.rh)
-            || !(-40.0..=50.0).contains(&now.air_c)
-            || !(0.0..=2000.0).contains(&now.solar_w_m2)
-            || !(now.rain_cum_cm >= self.last.rain_cum_cm)
-            || !(hours >= 0.0000027 && hours.is_finite())
-        {
+        let usable = (0.001..=1.0).contains(&now.rh)
+            && (-40.0..=50.0).contains(&now.air_c)
+            && (0.0..=2000.0).contains(&now.solar_w_m2)
+            && now.rain_cum_cm >= self.last.rain_cum_cm
+            && hours >= 0.0000027
+            && hours.is_finite();
+        if !usable {
             return false;
         }
         let prev = std::mem::replace(&mut self.last, now);

@@ -16,9 +16,10 @@
 
 use crate::behave::crown::{CrownMethod, FireType};
 use crate::behave::fuel_models::{lookup, Fuel};
-use crate::behave::surface::SurfaceOptions;
+use crate::behave::surface::{FuelMoisture, SurfaceOptions};
 use crate::behave::units::{ft_per_min_to_m_per_s, m_per_s_to_ft_per_min, m_per_s_to_mi_per_h};
 use crate::behave::{Behavior, FireBehavior, Stand, Wind};
+use crate::conditioning::ConditionedMoisture;
 use crate::fire::ellipse::length_to_breadth;
 use crate::fire::ellipse::EllipseParams;
 use crate::fire::fronts::SpreadModel;
@@ -148,7 +149,13 @@ pub struct LandscapeFire<'a> {
     /// gridded-wind period.
     period: usize,
     wind_period: usize,
-    beds: HashMap<u16, FireBehavior>,
+    /// The fuel beds of this period by (fuel code, moisture site class; 0 unless moistures are
+    /// conditioned).
+    beds: HashMap<(u16, u32), FireBehavior>,
+    /// Dead moistures conditioned through the weather, and how often they are taken anew (min;
+    /// each slot takes them at its middle), with the slot the beds are for.
+    conditioned: Option<(&'a ConditionedMoisture, f64)>,
+    moisture_slot: usize,
     /// Per cell: can it burn (its fuel model, barriers). Asked for every cell a move crosses,
     /// so it is a table, not two hash lookups.
     burnable_cells: Vec<bool>,
@@ -180,6 +187,8 @@ impl std::hash::Hasher for KeyHasher {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 struct LayersKey {
     fuel_model: u16,
+    /// The cell's moisture site class when moistures are conditioned (0 otherwise).
+    site: u32,
     bits: [u32; 6],
 }
 
@@ -187,7 +196,7 @@ impl std::hash::Hash for LayersKey {
     // four words, not a length and 24 bytes one by one (asked once per new cell a vertex meets)
     fn hash<H: std::hash::Hasher>(&self, h: &mut H) {
         let b = &self.bits;
-        h.write_u64(self.fuel_model as u64);
+        h.write_u64(self.fuel_model as u64 | (self.site as u64) << 16);
         h.write_u64((b[0] as u64) << 32 | b[1] as u64);
         h.write_u64((b[2] as u64) << 32 | b[3] as u64);
         h.write_u64((b[4] as u64) << 32 | b[5] as u64);
@@ -195,9 +204,10 @@ impl std::hash::Hash for LayersKey {
 }
 
 impl LayersKey {
-    fn of(c: &CellLayers) -> Self {
+    fn of(c: &CellLayers, site: u32) -> Self {
         LayersKey {
             fuel_model: c.fuel_model,
+            site,
             bits: [
                 c.slope_pct.to_bits(),
                 c.aspect_deg.to_bits(),
@@ -343,6 +353,8 @@ impl<'a> LandscapeFire<'a> {
             period: usize::MAX,
             wind_period: usize::MAX,
             beds: HashMap::new(),
+            conditioned: None,
+            moisture_slot: usize::MAX,
             burnable_cells: Vec::new(),
             cache: BehaviourCache::new(land.fuel_model.len()),
         }
@@ -380,6 +392,19 @@ impl<'a> LandscapeFire<'a> {
         self.period = usize::MAX;
         self.refresh_burnable_cells();
         self
+    }
+
+    /// Take the dead moistures from `conditioned`, anew every `every_min` minutes (the value at
+    /// each slot's middle); the live ones stay the table's.
+    pub fn with_conditioned_moisture(mut self, conditioned: &'a ConditionedMoisture, every_min: f64) -> Self {
+        self.conditioned = Some((conditioned, every_min.max(1e-3)));
+        self.period = usize::MAX;
+        self
+    }
+
+    /// The next time after `t_min` the conditioned moistures are taken anew, if they are.
+    pub fn next_moisture_change_min(&self, t_min: f64) -> Option<f64> {
+        self.conditioned.map(|(_, every)| moisture_slot_end(every, t_min))
     }
 
     /// Use winds on grids where they cover a cell.
@@ -420,23 +445,61 @@ impl<'a> LandscapeFire<'a> {
             self.wind_period = q;
             self.cache.clear();
         }
-        if p == self.period {
+        let slot = self.conditioned.map_or(0, |(_, every)| (t_min.max(0.0) / every).floor() as usize);
+        if p == self.period && slot == self.moisture_slot {
             return;
         }
         self.period = p;
+        self.moisture_slot = slot;
         self.cache.clear();
         self.beds.clear();
+        if self.conditioned.is_some() {
+            return; // beds by (code, site), made as cells ask (`bed_for`)
+        }
         let period_moisture = self.weather.periods.get(p).and_then(|w| w.moisture);
-        for (&code, fuel) in &self.fuels {
-            if let Some(fuel @ Fuel::Burnable(_)) = fuel {
-                let m = period_moisture.unwrap_or_else(|| self.moisture.for_model(code));
-                let mut fb = FireBehavior::new(fuel, m, None, self.opt.crown_method, self.opt.surface);
-                fb.crown_rate_on_slope = self.opt.crown_spread == CrownSpread::Farsite;
-                if self.opt.crown_fire && self.land.has_canopy {
-                    fb = fb.with_crown_bed();
-                }
-                self.beds.insert(code, fb);
+        let codes: Vec<u16> = self.fuels.keys().copied().collect();
+        for code in codes {
+            let m = period_moisture.unwrap_or_else(|| self.moisture.for_model(code));
+            if let Some(fb) = self.new_bed(code, m) {
+                self.beds.insert((code, 0), fb);
             }
+        }
+    }
+
+    /// The fuel bed of fuel `code` at moistures `m`, if it burns.
+    fn new_bed(&self, code: u16, m: FuelMoisture) -> Option<FireBehavior> {
+        let Some(Some(fuel @ Fuel::Burnable(_))) = self.fuels.get(&code) else { return None };
+        let mut fb = FireBehavior::new(fuel, m, None, self.opt.crown_method, self.opt.surface);
+        fb.crown_rate_on_slope = self.opt.crown_spread == CrownSpread::Farsite;
+        if self.opt.crown_fire && self.land.has_canopy {
+            fb = fb.with_crown_bed();
+        }
+        Some(fb)
+    }
+
+    /// The moisture site class of cell `index` (0 unless moistures are conditioned).
+    fn site_of(&self, index: usize) -> u32 {
+        self.conditioned.map_or(0, |(c, _)| c.site_of(index))
+    }
+
+    /// Make the bed cell `index` burns in this period, where moistures are conditioned (the
+    /// beds of the period otherwise are all made on entering it).
+    fn bed_for(&mut self, index: usize) {
+        let Some((c, every)) = self.conditioned else { return };
+        let code = self.land.fuel_model[index];
+        let site = c.site_of(index);
+        if self.beds.contains_key(&(code, site)) {
+            return;
+        }
+        let t_mid = (self.moisture_slot as f64 + 0.5) * every;
+        let base = self
+            .weather
+            .periods
+            .get(self.period)
+            .and_then(|w| w.moisture)
+            .unwrap_or_else(|| self.moisture.for_model(code));
+        if let Some(fb) = self.new_bed(code, c.moisture(base, code, site, t_mid)) {
+            self.beds.insert((code, site), fb);
         }
     }
 
@@ -479,7 +542,11 @@ impl<'a> LandscapeFire<'a> {
         self.enter_period(t_min);
         if !self.uniform_wind() {
             // winds from fields or grids: evaluated at this time, as asked
-            return if self.burnable(index) { self.evaluate_cell(index, &self.land.cell(index), t_min) } else { None };
+            if !self.burnable(index) {
+                return None;
+            }
+            self.bed_for(index);
+            return self.evaluate_cell(index, &self.land.cell(index), t_min);
         }
         self.entry_in_period(index, t_min).map(|k| self.cache.entries[k].0)
     }
@@ -509,22 +576,24 @@ impl<'a> LandscapeFire<'a> {
         }
         let c = self.land.cell(index);
         let uniform_wind = self.uniform_wind();
+        let key = LayersKey::of(&c, self.site_of(index));
         if uniform_wind {
-            if let Some(&k) = self.cache.by_layers.get(&LayersKey::of(&c)) {
+            if let Some(&k) = self.cache.by_layers.get(&key) {
                 return Some(k as usize);
             }
         }
+        self.bed_for(index);
         let f = self.evaluate_cell(index, &c, t_min)?;
         let k = self.cache.push((f, self.ground_ellipse(&f, &c)));
         if uniform_wind && k < u32::MAX as usize {
-            self.cache.by_layers.insert(LayersKey::of(&c), k as u32);
+            self.cache.by_layers.insert(key, k as u32);
         }
         Some(k)
     }
 
     /// [`Self::cell_behavior`] without the caches.
     fn evaluate_cell(&self, index: usize, c: &CellLayers, t_min: f64) -> Option<CellFire> {
-        let fb = self.beds.get(&c.fuel_model)?;
+        let fb = self.beds.get(&(c.fuel_model, self.site_of(index)))?;
         let w = self.weather.periods.get(self.period)?;
         let (x, y) = {
             let (col, row) = self.land.grid.col_row(index);
@@ -725,6 +794,11 @@ impl SpreadModel for LandscapeFire<'_> {
 /// end there: the cells' behaviour changes).
 pub fn next_weather_change_min(weather: &Weather, gridded: Option<&GriddedWind>, t_min: f64) -> Option<f64> {
     earliest(weather.next_change_min(t_min), gridded.and_then(|g| g.next_change_min(t_min)))
+}
+
+/// The end of the conditioned-moisture slot (of `every_min`) that holds `t_min`.
+pub fn moisture_slot_end(every_min: f64, t_min: f64) -> f64 {
+    ((t_min.max(0.0) / every_min).floor() + 1.0) * every_min
 }
 
 /// The earlier of two times that may not come.

@@ -308,7 +308,7 @@ fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
                 }
             }
             "CONDITIONING_PERIOD_START" | "CONDITIONING_PERIOD_END" => out.notices.push(format!(
-                "line {line}: {key}: dead-fuel moisture conditioning is out of scope (the moistures are used as given)"
+                "line {line}: {key}: not read: conditioning starts at the first weather record, as FARSITE's does"
             )),
             "WEATHER_DATA" | "CONDITIONING_DATA" => {
                 let _ = rows(&key, problems);
@@ -331,18 +331,11 @@ fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
     if !ignored.is_empty() {
         out.notices.push(format!("ignored (no effect on the spread here): {}", ignored.join(", ")));
     }
-    let stream_has_weather = !raws_lines.is_empty()
-        || out
-            .weather_file
-            .as_deref()
-            .is_some_and(|p| !p.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("wnd")))
-        || ignored.iter().any(|k| k == "WEATHER_FILE" || k == "WEATHER_DATA");
-    if stream_has_weather {
+    if ignored.iter().any(|k| k == "WEATHER_FILE" || k == "WEATHER_DATA") {
         out.notices.push(
-            "FARSITE conditions the dead-fuel moistures during its run from this weather's temperature, humidity, \
-             cloud cover and the sun; firefront keeps the moistures as given (out of scope). On FARSITE's own flatland \
-             examples that alone makes the 7-h fires 30 % larger here; to follow a drying or wetting day, give \
-             moistures per period in a --weather CSV (docs/farsite-comparison.md)"
+            "FARSITE conditions the dead-fuel moistures from a .wtr's daily temperatures and humidities; firefront \
+             conditions them from hourly streams only (RAWS rows, RAWS_FILE .wxs), so with this file the moistures \
+             are used as given (docs/weather.md)"
                 .into(),
         );
     }
@@ -691,7 +684,9 @@ NUMBER_PROCESSORS: 1
         assert!((w.periods[1].wind_20ft_m_per_s - 14.0 * 0.44704).abs() < 1e-9);
         assert_eq!(w.periods[2].wind_from_deg, 225.0);
         assert!(f.notices.iter().any(|n| n.contains("SPOTTING_SEED") && n.contains("NUMBER_PROCESSORS")));
-        assert!(f.notices.iter().any(|n| n.contains("conditions the dead-fuel moistures")), "{:?}", f.notices);
+        // RAWS rows are conditioned from: no notice that they are not
+        assert!(!f.notices.iter().any(|n| n.contains("conditions the dead-fuel moistures")), "{:?}", f.notices);
+        assert!(w.station.as_ref().is_some_and(|s| s.rows.len() == 3), "{:?}", w.station);
         // no spotting asked, no acceleration asked: no notice of them
         assert!(!f.notices.iter().any(|n| n.contains("spotting is out of scope") || n.contains("acceleration")));
     }
