@@ -171,12 +171,18 @@ fn spread_with_conditioned_moistures_agrees_with_farsites_fire() {
     }
     // the 1-h moistures written, on the hour, against FARSITE's maps (the oracle's base case)
     let csv = std::fs::read_to_string(conditioned.join("dead_moisture.csv")).unwrap();
+    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let m1 = head.iter().position(|h| *h == "m1h_pct").unwrap();
     let ours: Vec<(f64, f64)> = csv
         .lines()
         .skip(1)
         .map(|l| l.split(',').collect::<Vec<_>>())
-        .map(|c| (c[0].parse().unwrap(), c[8].parse().unwrap()))
+        .map(|c| (c[0].parse().unwrap(), c[m1].parse().unwrap()))
         .collect();
+    assert!(
+        csv.lines().nth(1).unwrap().contains(",1,3.0000,4.0000,6.0000,"),
+        "one set, fuel model 1, from 3/4/6 %: {csv}"
+    );
     let base = &cases()["base"];
     let mut compared = 0;
     for (t, m) in ours {

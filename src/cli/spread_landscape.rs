@@ -432,35 +432,46 @@ pub fn conditioned_moisture(
     Ok(Some((c, every, facts)))
 }
 
-/// The conditioned moistures hour by hour: per site class and fuel code, CSV.
+/// The most rows of `dead_moisture.csv` (beyond, it keeps every n-th hour).
+const MAX_MOISTURE_ROWS: usize = 1_000_000;
+
+/// The conditioned moistures hour by hour, per site class and set of initial moistures (the fuel
+/// models of a set, space-separated, share its values), CSV.
 pub fn dead_moisture_csv(
     c: &firefront::conditioning::ConditionedMoisture,
-    land: &Landscape,
-    burnable: impl Fn(u16) -> bool,
     minutes: f64,
     clock: impl Fn(f64) -> Option<String>,
 ) -> String {
-    let mut codes: Vec<u16> = land.fuel_model.iter().copied().filter(|&k| burnable(k)).collect();
-    codes.sort_unstable();
-    codes.dedup();
+    let sets = c.initial_sets();
     let mut out = String::from(
-        "t_min,clock,site,elevation_m,slope_deg,aspect_deg,canopy_cover_pct,fuel_model,m1h_pct,m10h_pct,m100h_pct\n",
+        "t_min,clock,site,elevation_m,slope_deg,aspect_deg,canopy_cover_pct,fuel_models,initial_m1h_pct,initial_m10h_pct,initial_m100h_pct,m1h_pct,m10h_pct,m100h_pct\n",
     );
     let hours = (minutes / 60.0).ceil() as usize;
-    for h in 0..=hours {
-        let t = (h as f64 * 60.0).min(minutes);
+    let per_hour = (c.sites.len() * sets.len()).max(1);
+    let every = (per_hour * (hours + 1)).div_ceil(MAX_MOISTURE_ROWS).max(1);
+    let mut times: Vec<f64> = (0..=hours).step_by(every).map(|h| (h as f64 * 60.0).min(minutes)).collect();
+    times.dedup();
+    if times.last() != Some(&minutes) {
+        times.push(minutes);
+    }
+    for t in times {
         let clock = clock(t).unwrap_or_default();
         for (k, site) in c.sites.iter().enumerate() {
-            for &code in &codes {
-                let [m1, m10, m100] = c.dead_pct(code, k as u32, t);
+            for (set, (initial, codes)) in sets.iter().enumerate() {
+                let [m1, m10, m100] = c.dead_pct_of_set(set, k as u32, t);
+                let codes: Vec<String> = codes.iter().map(|c| c.to_string()).collect();
                 out.push_str(&format!(
-                    "{t},{clock},{k},{:.1},{},{},{},{code},{m1:.4},{m10:.4},{m100:.4}\n",
-                    site.elevation_m, site.slope_deg, site.aspect_deg, site.canopy_cover_pct
+                    "{t},{clock},{k},{:.1},{},{},{},{},{:.4},{:.4},{:.4},{m1:.4},{m10:.4},{m100:.4}\n",
+                    site.elevation_m,
+                    site.slope_deg,
+                    site.aspect_deg,
+                    site.canopy_cover_pct,
+                    codes.join(" "),
+                    initial[0],
+                    initial[1],
+                    initial[2]
                 ));
             }
-        }
-        if t >= minutes {
-            break;
         }
     }
     out
@@ -885,7 +896,7 @@ pub fn run(
         write_atomic(&dir.join(name), &bytes)
     };
     if let Some((c, _, _)) = &conditioned {
-        let csv = dead_moisture_csv(c, &land, |code| model.fuel_burnable(code), minutes, |t| weather.clock_at(t));
+        let csv = dead_moisture_csv(c, minutes, |t| weather.clock_at(t));
         write_atomic(&dir.join("dead_moisture.csv"), csv.as_bytes())?;
     }
     tif("arrival_time_min.tif", &arrival.t_min())?;

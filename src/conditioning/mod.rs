@@ -30,6 +30,7 @@ use crate::behave::surface::FuelMoisture;
 use crate::landscape::Landscape;
 use crate::weather::clock::civil_from_days;
 use crate::weather::{MoistureTable, StationWeather};
+use rayon::prelude::*;
 use solar::SunSite;
 use std::collections::HashMap;
 use stick::{Stick, StickParams, StickWeather};
@@ -294,9 +295,10 @@ impl ConditionedMoisture {
                     ten_sticks.push(Stick::new(StickParams::ten_hour(), w, sets[j % sets.len()][1]));
                 }
             }
+            // every stick on its own: in parallel, the same values on any number of threads
             ten.push(
                 ten_sticks
-                    .iter_mut()
+                    .par_iter_mut()
                     .enumerate()
                     .map(|(j, s)| {
                         s.advance(TEN_HOUR_STEP_MIN / 60.0, weather[j / sets.len()]);
@@ -316,7 +318,7 @@ impl ConditionedMoisture {
                 }
                 hundred.push(
                     hundred_sticks
-                        .iter_mut()
+                        .par_iter_mut()
                         .enumerate()
                         .map(|(j, s)| {
                             s.advance(HUNDRED_HOUR_STEP_MIN / 60.0, weather[j / sets.len()]);
@@ -337,7 +339,12 @@ impl ConditionedMoisture {
     /// The dead moistures (1-h, 10-h, 100-h, %) of fuel `code` at site class `site` and time
     /// `t_min`, linear between steps and held after the last.
     pub fn dead_pct(&self, code: u16, site: u32, t_min: f64) -> [f64; 3] {
-        let set = self.set_of_code.get(&code).copied().unwrap_or(0);
+        self.dead_pct_of_set(self.set_of_code.get(&code).copied().unwrap_or(0), site, t_min)
+    }
+
+    /// [`Self::dead_pct`] for the fuels of initial-moisture set `set` ([`Self::initial_sets`]).
+    pub fn dead_pct_of_set(&self, set: usize, site: u32, t_min: f64) -> [f64; 3] {
+        let set = set.min(self.sets.len() - 1);
         let j = (site as usize).min(self.sites.len() - 1) * self.sets.len() + set;
         let lerp = |series_len: usize, step: f64, v: &dyn Fn(usize) -> f64| {
             let x = ((t_min - self.start_min) / step).max(0.0);
@@ -363,6 +370,22 @@ impl ConditionedMoisture {
     /// The distinct sets of initial moistures conditioned.
     pub fn sets(&self) -> usize {
         self.sets.len()
+    }
+
+    /// The initial (1-h, 10-h, 100-h) moistures of each set, %, and the fuel codes of each.
+    pub fn initial_sets(&self) -> Vec<([f64; 3], Vec<u16>)> {
+        let mut codes: Vec<Vec<u16>> = vec![Vec::new(); self.sets.len()];
+        for (&code, &k) in &self.set_of_code {
+            codes[k].push(code);
+        }
+        self.sets
+            .iter()
+            .zip(codes)
+            .map(|(v, mut c)| {
+                c.sort_unstable();
+                (v.map(|x| 100.0 * x), c)
+            })
+            .collect()
     }
 }
 

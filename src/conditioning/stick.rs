@@ -169,6 +169,8 @@ pub struct Stick {
     radius_of: Vec<f64>,
     /// Share of the stick's cross-section each node stands for (sums to 1).
     volume_share: Vec<f64>,
+    /// Heat conduction coefficient per node (thermal diffusivity × radius).
+    heat: Vec<f64>,
     /// Most water the wood can hold, g/g.
     moisture_cap: f64,
     temp_c: Vec<f64>,
@@ -211,6 +213,7 @@ impl Stick {
         let mut s = Self {
             p: StickParams { nodes: n, ..p },
             dx_cm: dx,
+            heat: radius_of.iter().map(|r| c::THERMAL_DIFFUSIVITY * r).collect(),
             radius_of,
             volume_share,
             moisture_cap: 1.0 / p.density - 1.0 / c::WALL_DENSITY,
@@ -321,7 +324,7 @@ impl Stick {
         let dx = self.dx_cm;
         let mut next_diffusivity = p.diffusivity_every_h;
         let (mut old_w, mut old_s, mut old_t) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        let mut free_water = vec![0.0; n];
+        let (mut free_water, mut bound) = (vec![0.0; n], vec![0.0; n]);
         // Steps at dt, 2 dt, … while ≤ hours + dt, the time summed as FARSITE's stick sums it:
         // the last step runs a little past the observation, the weather extrapolated.
         let mut t_h = dt;
@@ -428,7 +431,6 @@ impl Stick {
                 (e * old[i + 1] + w * old[i - 1] + r * old[i]) / (e + w + r)
             };
             if !stagnant {
-                let mut bound = vec![0.0; n];
                 for i in 0..n {
                     let sat = (self.moisture[i] - self.fsp) / free_range;
                     self.saturation[i] = sat.max(0.0);
@@ -460,9 +462,8 @@ impl Stick {
                 }
                 self.moisture[n - 1] = self.moisture[n - 2];
             }
-            let heat: Vec<f64> = radius_of.iter().map(|r| c::THERMAL_DIFFUSIVITY * r).collect();
             for i in 1..n - 1 {
-                self.temp_c[i] = step_of(&heat, &old_t, i).min(c::NODE_MAX_C);
+                self.temp_c[i] = step_of(&self.heat, &old_t, i).min(c::NODE_MAX_C);
             }
             self.temp_c[n - 1] = self.temp_c[n - 2];
 
