@@ -197,3 +197,112 @@ fn spread_with_conditioned_moistures_agrees_with_farsites_fire() {
     assert_eq!(summary["dead_moisture"]["conditioned"], true);
     assert_eq!(summary["dead_moisture"]["latitude_deg"], 45.0);
 }
+
+/// A `.wxs` of `rows` (`hhmm temp_f rh_pct precip_in cloud_pct`), 2 mph from 225°, in `dir`.
+fn wxs(dir: &std::path::Path, rows: &[(u32, f64, f64, f64, f64)]) -> std::path::PathBuf {
+    let mut text = format!("RAWS_ELEVATION: 1500\nRAWS_UNITS: English\nRAWS: {}\n", rows.len());
+    for (hhmm, t, rh, p, cl) in rows {
+        text.push_str(&format!("2026 7 14 {hhmm:04} {t} {rh} {p} 2 225 {cl}\n"));
+    }
+    let path = dir.join("station.wxs");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// On the demo (hills, a lake, canopy: many site classes), the conditioned run is the same, byte
+/// for byte, on one thread and on two; sunny slopes dry more than shaded ones.
+#[test]
+fn conditioning_on_the_demo_is_deterministic_and_follows_the_sun() {
+    let dir = tempfile::tempdir().unwrap();
+    let rows: Vec<_> = (8..=16).map(|h| (h * 100, 85.0, 20.0, 0.0, 0.0)).collect();
+    let w = wxs(dir.path(), &rows);
+    let run = |threads: &str, out: &str| {
+        let out = dir.path().join(out);
+        let args = [
+            "spread",
+            "--landscape",
+            "demo",
+            "--weather",
+            w.to_str().unwrap(),
+            "--fuel-moisture",
+            "8,9,10,60,90",
+            "--minutes",
+            "240",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        common::ok(&args, &[("RAYON_NUM_THREADS", threads)]);
+        out
+    };
+    let (a, b) = (run("1", "one"), run("2", "two"));
+    for f in ["dead_moisture.csv", "perimeters.csv", "arrival_time_min.tif"] {
+        assert_eq!(std::fs::read(a.join(f)).unwrap(), std::fs::read(b.join(f)).unwrap(), "{f}");
+    }
+    let csv = std::fs::read_to_string(a.join("dead_moisture.csv")).unwrap();
+    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
+    let (t, slope, aspect, cover, m1) =
+        (col("t_min"), col("slope_deg"), col("aspect_deg"), col("canopy_cover_pct"), col("m1h_pct"));
+    // at 4 h (noon): open south-facing slopes against open north-facing ones
+    let mean = |facing: &str| {
+        let v: Vec<f64> = csv
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').collect::<Vec<_>>())
+            .filter(|c| c[t] == "240" && c[cover] == "0" && c[slope] != "0" && c[aspect] == facing)
+            .map(|c| c[m1].parse().unwrap())
+            .collect();
+        assert!(!v.is_empty(), "no open slope facing {facing}: {csv}");
+        v.iter().sum::<f64>() / v.len() as f64
+    };
+    let (south, north) = (mean("180"), mean("0"));
+    assert!(south < north - 0.2, "1-h at noon: south-facing {south:.2} %, north-facing {north:.2} %");
+}
+
+/// The errors a user can make, each naming its flag; weather outside the stick model is held
+/// through and said.
+#[test]
+fn conditioning_refusals_and_out_of_range_weather() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let o = out.to_str().unwrap();
+    let e = common::usage_error(
+        &["spread", "--landscape", "demo", "--wind-20ft-m-s", "3", "--dead-moisture", "conditioned", "--out", o],
+        &[],
+    );
+    assert!(e.contains("--dead-moisture") && e.contains("temperature and humidity"), "{e}");
+    let w = wxs(dir.path(), &[(1200, 80.0, 20.0, 0.0, 0.0), (1300, 80.0, 20.0, 0.0, 0.0)]);
+    let ws = w.to_str().unwrap();
+    let e = common::usage_error(
+        &["spread", "--landscape", "demo", "--weather", ws, "--latitude-deg", "95", "--out", o],
+        &[],
+    );
+    assert!(e.contains("--latitude-deg"), "{e}");
+    let e = common::usage_error(
+        &["spread", "--landscape", "demo", "--weather", ws, "--moisture-every-min", "0", "--out", o],
+        &[],
+    );
+    assert!(e.contains("--moisture-every-min"), "{e}");
+    // a bone-dry, bitter hour (0 % humidity, −50 °F): the sticks hold through it
+    let w =
+        wxs(dir.path(), &[(1200, 80.0, 20.0, 0.0, 0.0), (1300, -50.0, 0.0, 0.0, 0.0), (1400, 80.0, 20.0, 0.0, 0.0)]);
+    let o = common::ok(
+        &[
+            "spread",
+            "--landscape",
+            "demo",
+            "--weather",
+            w.to_str().unwrap(),
+            "--minutes",
+            "120",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &[],
+    );
+    let said = common::text(&o);
+    assert!(said.contains("stick step(s) had weather outside Nelson's model"), "{said}");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert!(s["dead_moisture"]["skipped_stick_steps"].as_u64().unwrap() > 0, "{s}");
+}

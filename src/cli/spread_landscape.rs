@@ -420,6 +420,12 @@ pub fn conditioned_moisture(
         c.sites.len(),
         c.sets()
     ));
+    if c.skipped_steps > 0 {
+        notices.push(format!(
+            "dead-fuel moisture conditioning: {} stick step(s) had weather outside Nelson's model (humidity under 0.1 %, air under −40 or over 50 °C at a site) and held their moisture, as FARSITE's do",
+            c.skipped_steps
+        ));
+    }
     let facts = json!({
         "conditioned": true,
         "from_min": c.start_min,
@@ -427,6 +433,7 @@ pub fn conditioned_moisture(
         "moisture_sets": c.sets(),
         "latitude_deg": latitude,
         "every_min": every,
+        "skipped_stick_steps": c.skipped_steps,
         "station_elevation_m": if station.elevation_m.is_finite() { Some(station.elevation_m) } else { None },
     });
     Ok(Some((c, every, facts)))

@@ -91,6 +91,9 @@ pub struct ConditionedMoisture {
     ten: Vec<Vec<(f64, f64)>>,
     /// Per 100-h step end (start + 120 k), per (site, set): the 100-h stick's mean moisture.
     hundred: Vec<Vec<f64>>,
+    /// Stick steps whose weather lay outside the model's range (humidity below 0.1 %, air
+    /// below −40 or above 50 °C): the stick held its moisture over them, as FARSITE's does.
+    pub skipped_steps: usize,
 }
 
 /// The site class of a cell's layers (NaN layers count as flat, open ground at the lowest
@@ -282,6 +285,7 @@ impl ConditionedMoisture {
         ten.push((0..cells).map(|k| (sets[k % sets.len()][1], sets[k % sets.len()][0])).collect::<Vec<_>>());
         let mut hundred = vec![(0..cells).map(|k| sets[k % sets.len()][2]).collect::<Vec<_>>()];
         let mut ten_sticks: Vec<Stick> = Vec::new();
+        let mut skipped_steps = 0;
         let mut hundred_sticks: Vec<Stick> = Vec::new();
         for k in 1..=steps {
             let (a, b) = (start_min + (k - 1) as f64 * TEN_HOUR_STEP_MIN, start_min + k as f64 * TEN_HOUR_STEP_MIN);
@@ -296,16 +300,16 @@ impl ConditionedMoisture {
                 }
             }
             // every stick on its own: in parallel, the same values on any number of threads
-            ten.push(
-                ten_sticks
-                    .par_iter_mut()
-                    .enumerate()
-                    .map(|(j, s)| {
-                        s.advance(TEN_HOUR_STEP_MIN / 60.0, weather[j / sets.len()]);
-                        (s.mean_moisture(), s.surface_emc())
-                    })
-                    .collect(),
-            );
+            let stepped: Vec<(f64, f64, bool)> = ten_sticks
+                .par_iter_mut()
+                .enumerate()
+                .map(|(j, s)| {
+                    let ok = s.advance(TEN_HOUR_STEP_MIN / 60.0, weather[j / sets.len()]);
+                    (s.mean_moisture(), s.surface_emc(), ok)
+                })
+                .collect();
+            skipped_steps += stepped.iter().filter(|v| !v.2).count();
+            ten.push(stepped.into_iter().map(|(m, e, _)| (m, e)).collect());
             if k % 2 == 0 {
                 let a = start_min + (k - 2) as f64 * TEN_HOUR_STEP_MIN;
                 let w = step_weather(station, start_min, a, b);
@@ -316,19 +320,19 @@ impl ConditionedMoisture {
                         hundred_sticks.push(Stick::new(StickParams::hundred_hour(), w, sets[j % sets.len()][2]));
                     }
                 }
-                hundred.push(
-                    hundred_sticks
-                        .par_iter_mut()
-                        .enumerate()
-                        .map(|(j, s)| {
-                            s.advance(HUNDRED_HOUR_STEP_MIN / 60.0, weather[j / sets.len()]);
-                            s.mean_moisture()
-                        })
-                        .collect(),
-                );
+                let stepped: Vec<(f64, bool)> = hundred_sticks
+                    .par_iter_mut()
+                    .enumerate()
+                    .map(|(j, s)| {
+                        let ok = s.advance(HUNDRED_HOUR_STEP_MIN / 60.0, weather[j / sets.len()]);
+                        (s.mean_moisture(), ok)
+                    })
+                    .collect();
+                skipped_steps += stepped.iter().filter(|v| !v.1).count();
+                hundred.push(stepped.into_iter().map(|(m, _)| m).collect());
             }
         }
-        Ok(Self { start_min, sites, cell_site, sets, set_of_code, ten, hundred })
+        Ok(Self { start_min, sites, cell_site, sets, set_of_code, ten, hundred, skipped_steps })
     }
 
     /// The site class of cell `index`.
