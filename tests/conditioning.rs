@@ -29,7 +29,7 @@ fn cases() -> BTreeMap<String, Case> {
         let f: Vec<&str> = l.split(',').collect();
         let num = |name: &str| f[col(name)].parse::<f64>().unwrap();
         let case = out.entry(f[0].to_string()).or_insert_with(|| Case {
-            station: StationWeather { elevation_m: 0.0, rows: Vec::new() },
+            station: StationWeather { elevation_m: 0.0, rows: Vec::new(), weather_at_step_end: false },
             farsite: Vec::new(),
         });
         case.station.elevation_m = num("raws_elev_ft") * 0.3048;
@@ -44,6 +44,7 @@ fn cases() -> BTreeMap<String, Case> {
                     rh_pct: num("rh_pct"),
                     precip_mm: num("ppt_in") * 25.4,
                     cloud_pct: num("cloud_pct"),
+                    wet_rh_pct: None,
                 })
             }
             _ => case.farsite.push((num("t_min"), [num("m1h_pct"), num("m10h_pct"), num("m100h_pct")])),
@@ -305,4 +306,112 @@ fn conditioning_refusals_and_out_of_range_weather() {
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert!(s["dead_moisture"]["skipped_stick_steps"].as_u64().unwrap() > 0, "{s}");
+}
+
+/// A `.wtr`'s days beside a `.wnd` (FARSITE's `WEATHER_FILE` and `WIND_FILE`): the hours made
+/// from the days as FARSITE makes them, then conditioned. FARSITE's maps (built from its source
+/// here, 2026-12-24, the flatland landscape and inputs; days 55–80 °F at 05:00–15:00, 70–25 %
+/// humidity, 25 % cloud; the second case with 0.10 in of rain from 13:00 to 15:00 on the fire's
+/// day) at 12:00 … 19:00, (1-h, 10-h, 100-h) %. Conditioning starts at 00:00 of the second day,
+/// 12 h before the fire. The 100-h at 13:00 is left out: FARSITE restarts it from the initial
+/// value over its first step after t = 0.
+#[test]
+fn daily_weather_is_conditioned_as_farsite_does() {
+    let farsite_dry = [
+        [5.3382, 8.2055, 6.4892],
+        [5.0062, 7.8885, 6.1811],
+        [5.0148, 7.6035, 6.3622],
+        [5.4267, 7.3983, 6.3966],
+        [6.2308, 7.3057, 6.4311],
+        [7.3533, 7.3246, 6.5142],
+        [8.5671, 7.4025, 6.5973],
+        [9.4927, 7.5236, 6.6689],
+    ];
+    let farsite_rain = [
+        [5.3382, 8.2055, 6.4892],
+        [5.0062, 7.8885, 6.9612],
+        [29.2081, 27.6617, 7.9223],
+        [31.2315, 37.9432, 8.3830],
+        [10.1215, 32.1729, 8.8437],
+        [12.0130, 30.2993, 8.6820],
+        [12.8932, 28.4219, 8.5204],
+        [13.4825, 26.7900, 8.6186],
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::copy(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/farsite/flatland.lcp"), d.join("flatland.lcp"))
+        .unwrap();
+    let mut wnd = String::from("English\n");
+    for day in 25..=27 {
+        for h in 0..24 {
+            wnd.push_str(&format!("4 {day} {:04} 3 180 25\n", h * 100));
+        }
+    }
+    std::fs::write(d.join("w.wnd"), wnd).unwrap();
+    let mut worst = 0.0f64;
+    for (case, rain, want) in [("dry", "0 0 0", farsite_dry), ("rain", "10 1300 1500", farsite_rain)] {
+        let (ppt, s, e) = {
+            let v: Vec<&str> = rain.split(' ').collect();
+            (v[0], v[1], v[2])
+        };
+        std::fs::write(
+            d.join(format!("{case}.wtr")),
+            format!(
+                "English\n4 25 0 500 1500 55 80 70 25 500 0 0\n4 26 {ppt} 500 1500 55 80 70 25 500 {s} {e}\n4 27 0 500 1500 55 80 70 25 500 0 0\n"
+            ),
+        )
+        .unwrap();
+        std::fs::write(
+            d.join(format!("{case}.input")),
+            format!(
+                "FARSITE INPUTS FILE VERSION 1.0\nFARSITE_START_TIME: 04 26 1200\nFARSITE_END_TIME: 04 26 1800\n\
+                 FARSITE_TIMESTEP: 60\nFUEL_MOISTURES_DATA: 1\n0 3 4 6 70 100\nWIND_FILE: w.wnd\nWEATHER_FILE: {case}.wtr\n\
+                 FOLIAR_MOISTURE_CONTENT: 100\nCROWN_FIRE_METHOD: Finney\n"
+            ),
+        )
+        .unwrap();
+        let out = d.join(format!("out-{case}"));
+        let (lcp, input) = (d.join("flatland.lcp"), d.join(format!("{case}.input")));
+        let args = [
+            "spread",
+            "--landscape",
+            lcp.to_str().unwrap(),
+            "--farsite-input",
+            input.to_str().unwrap(),
+            "--ignition-x-m",
+            "21475",
+            "--ignition-y-m",
+            "21525",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        let o = common::ok(&args, &[]);
+        let said = common::text(&o);
+        assert!(said.contains("conditioned through the weather from -720 min"), "{said}");
+        let csv = std::fs::read_to_string(out.join("dead_moisture.csv")).unwrap();
+        let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+        let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
+        let rows: Vec<Vec<f64>> = csv
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').collect::<Vec<_>>())
+            .map(|c| ["t_min", "m1h_pct", "m10h_pct", "m100h_pct"].iter().map(|n| c[col(n)].parse().unwrap()).collect())
+            .collect();
+        assert_eq!(rows.len(), 8, "{csv}");
+        for (h, r) in rows.iter().enumerate() {
+            assert_eq!(r[0], 60.0 * h as f64);
+            for k in 0..3 {
+                if k == 2 && h == 1 {
+                    continue;
+                }
+                let (got, farsite) = (r[k + 1], want[h][k]);
+                worst = worst.max((got - farsite).abs());
+                assert!(
+                    (got - farsite).abs() < 0.002,
+                    "{case} at {h} h, size {k}: firefront {got:.4} %, FARSITE {farsite:.4} %"
+                );
+            }
+        }
+    }
+    eprintln!("worst difference from FARSITE's maps: {worst:.5} % of moisture");
 }

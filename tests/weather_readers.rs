@@ -88,7 +88,7 @@ fn farsite_wtr_is_checked_and_noted() {
     assert!(close(d.days[0].t_max_c, 31.111_111_1));
     assert!(close(d.days[1].precip_mm, 2.54));
     assert!(close(d.days[0].elevation_m, 1267.6632));
-    assert!(d.notices.iter().any(|n| n.contains("dead-fuel moisture conditioning is out of scope")));
+    assert!(!d.notices.iter().any(|n| n.contains("out of scope")), "{:?}", d.notices);
     let e = read_weather(&fixture("weather/daily.wtr"), None).unwrap_err();
     assert!(input_error(e, "daily.wtr").contains("no wind"));
 }

@@ -15,8 +15,8 @@
 //! where the wind comes FROM, degrees clockwise from north; aspect is the direction the slope
 //! faces; slope in percent; the spread direction is where the head goes TO.
 //!
-//! Out of scope: spotting, FARSITE's point-ignition acceleration (rates are steady-state), and
-//! dead-fuel moisture conditioning (moistures are inputs).
+//! Out of scope: spotting and FARSITE's point-ignition acceleration (rates are steady-state).
+//! Moistures are inputs here; [`crate::conditioning`] follows dead ones through the weather.
 
 pub mod crown;
 pub mod fuel_models;

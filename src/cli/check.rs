@@ -48,7 +48,8 @@ pub fn run(a: CheckArgs) -> Result<()> {
 /// and whether the files it names are there.
 fn check_farsite_inputs(path: &std::path::Path) -> Result<()> {
     let f = firefront::weather::farsite_inputs::read_farsite_inputs(path)?;
-    let named = [&f.moisture_file, &f.weather_file, &f.atm_file, &f.ignition_file, &f.barrier_file];
+    let named =
+        [&f.moisture_file, &f.weather_file, &f.daily_weather_file, &f.atm_file, &f.ignition_file, &f.barrier_file];
     let missing: Vec<String> = named
         .iter()
         .filter_map(|p| p.as_ref())
@@ -94,7 +95,7 @@ fn check_farsite_inputs(path: &std::path::Path) -> Result<()> {
                 .and_then(|e| e.to_str())
                 .is_some_and(|e| e.eq_ignore_ascii_case("wxs") || e.eq_ignore_ascii_case("raws"))
         });
-    if hourly {
+    if hourly || f.daily_weather_file.is_some() {
         println!("  dead-fuel moistures: conditioned through the stream's temperature, humidity, cloud and rain (as FARSITE; `spread --dead-moisture fixed` holds them)");
     }
     if !f.custom_fuels.is_empty() {

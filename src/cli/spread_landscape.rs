@@ -118,6 +118,9 @@ pub struct LandscapeArgs {
     /// The weather of an inputs file's `RAWS` rows (set from `--farsite-input`, not a flag).
     #[arg(skip)]
     pub inline_weather: Option<Weather>,
+    /// An inputs file's `WEATHER_FILE` (`.wtr`), for conditioning beside its `.wnd`.
+    #[arg(skip)]
+    pub daily_weather: Option<PathBuf>,
     /// The moistures of an inputs file's `FUEL_MOISTURES_DATA` rows, and the file.
     #[arg(skip)]
     pub inline_moisture: Option<(firefront::weather::FmsTable, PathBuf)>,
@@ -286,6 +289,7 @@ pub fn apply_farsite_inputs(
     } else if file_weather {
         a.inline_weather = f.weather;
         a.weather = f.weather_file;
+        a.daily_weather = f.daily_weather_file;
         if let Some((speed, from)) = f.wind {
             a.wind_20ft_m_s = Some(speed);
             a.wind_from_deg = Some(from);
@@ -343,6 +347,39 @@ pub enum DeadMoistureArg {
     Conditioned,
     /// Held at the values given.
     Fixed,
+}
+
+/// A `.wtr` beside a `.wnd` (an inputs file's `WEATHER_FILE`): hourly station weather made from
+/// its days, for conditioning, when the wind stream has none and the days reach the start.
+fn with_daily_weather(
+    w: &mut Weather,
+    wtr: &std::path::Path,
+    start: Option<&str>,
+    notices: &mut Vec<String>,
+) -> Result<()> {
+    let daily = firefront::weather::read_wtr(wtr)?;
+    notices.extend(daily.notices.iter().map(|n| format!("{}: {n}", wtr.display())));
+    if w.station.is_some() {
+        notices.push(format!("{}: not used: the wind stream has its own temperatures and humidities", wtr.display()));
+        return Ok(());
+    }
+    let clock = start
+        .and_then(|s| firefront::weather::clock::parse_iso8601(s).ok())
+        .or_else(|| w.clock_start.as_deref().and_then(|s| firefront::weather::clock::parse_iso8601(s).ok()));
+    let Some(clock) = clock else {
+        notices.push(format!("{}: not used: the run has no clock start to date its days", wtr.display()));
+        return Ok(());
+    };
+    // through the file's last day (the conditioning takes the hours it needs)
+    let until = firefront::limits::MAX_WEATHER_SPAN_MIN;
+    match firefront::conditioning::daily::hourly_from_daily(&daily, &clock, until, |t| w.cloud_at(t)) {
+        Some(s) => w.station = Some(s),
+        None => notices.push(format!(
+            "{}: not used: its days begin after the start of the fire (conditioning starts at 00:00 of its second day)",
+            wtr.display()
+        )),
+    }
+    Ok(())
 }
 
 /// The notice for a command that does not condition moistures, when the stream could have.
@@ -540,7 +577,11 @@ pub fn weather(a: &LandscapeArgs) -> Result<(Weather, bool, Vec<String>)> {
                 return Err(Error::usage(flag, "the wind comes from --weather; give one or the other"));
             }
         }
-        return Ok((firefront::weather::read_weather(path, a.start.as_deref())?, false, notices));
+        let mut w = firefront::weather::read_weather(path, a.start.as_deref())?;
+        if let Some(wtr) = &a.daily_weather {
+            with_daily_weather(&mut w, wtr, a.start.as_deref(), &mut notices)?;
+        }
+        return Ok((w, false, notices));
     }
     let from = match a.wind_from_deg {
         Some(d) => check_range("--wind-from-deg", d, -360.0, 720.0, "degrees")?,

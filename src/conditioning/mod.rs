@@ -23,6 +23,7 @@
 //! a conditioning period comes before the fire); the station's elevation is not rounded to
 //! whole feet.
 
+pub mod daily;
 pub mod solar;
 pub mod stick;
 
@@ -134,6 +135,12 @@ pub fn site_air(air_f: f64, rh_pct: f64, rise_ft: f64) -> (f64, f64) {
 fn step_weather(station: &StationWeather, from_min: f64, a_min: f64, b_min: f64) -> StepWeather {
     let rows = &station.rows;
     let span_end = |k: usize| rows.get(k + 1).map_or(rows[k].t_min + LAST_RECORD_SPAN_MIN, |r| r.t_min);
+    // a `.wtr`'s hours hold the weather at their end: the step takes its last hour's, and the
+    // sun at its end
+    let window_start = a_min;
+    let (a_min, sun_min) =
+        if station.weather_at_step_end { (b_min - TEN_HOUR_STEP_MIN, b_min) } else { (a_min, a_min) };
+    let mut wet_rh = None;
     let (mut w, mut t, mut h, mut cl) = (0.0, 0.0, 0.0, 0.0);
     let mut rain_mm = 0.0;
     for (k, r) in rows.iter().enumerate() {
@@ -145,6 +152,9 @@ fn step_weather(station: &StationWeather, from_min: f64, a_min: f64, b_min: f64)
             h += overlap * r.rh_pct.min(99.0);
             cl += overlap * r.cloud_pct;
         }
+        if r.precip_mm > 0.0 && r.t_min >= window_start && r.t_min < b_min {
+            wet_rh = wet_rh.or(Some(r.wet_rh_pct));
+        }
         let rain_span = span_end(k) - r.t_min;
         if rain_span > 0.0 {
             let wet = (span_end(k).min(b_min) - r.t_min.max(from_min)).max(0.0);
@@ -152,13 +162,18 @@ fn step_weather(station: &StationWeather, from_min: f64, a_min: f64, b_min: f64)
         }
     }
     let first = &rows[0];
-    let (air_f, rh_pct, cloud_pct) = if w > 0.0 {
+    let (air_f, mut rh_pct, mut cloud_pct) = if w > 0.0 {
         (t / w, h / w, (cl / w).trunc())
     } else {
         (first.air_c * 1.8 + 32.0, first.rh_pct.min(99.0), first.cloud_pct.trunc())
     };
+    // a rainy step of a stream that sets the humidity of rain (a `.wtr`'s): humid and overcast
+    if let Some(Some(rh)) = wet_rh {
+        rh_pct = rh;
+        cloud_pct = 100.0;
+    }
     // the clock at the window's start, from the first record's
-    let wall = first.clock.wall_min + (a_min - first.t_min);
+    let wall = first.clock.wall_min + (sun_min - first.t_min);
     let days = (wall / 1440.0).floor();
     let (_, month, day) = civil_from_days(days as i64);
     let hour = ((wall - days * 1440.0) / 60.0).floor().clamp(0.0, 23.0) as u32;

@@ -7,8 +7,8 @@
 //!   speeds are 10-m km/h, which FARSITE turns into 20-ft speeds by dividing by 1.15.
 //! - `.wtr` daily weather: the same units line, then rows `month day precip hhmm_tmin
 //!   hhmm_tmax tmin tmax rh_max rh_min elevation [hhmm_rain_start hhmm_rain_end]`; English:
-//!   precipitation in hundredths of an inch, °F, feet; metric: mm, °C, m. Read and checked only:
-//!   it feeds dead-fuel moisture conditioning, which is out of scope.
+//!   precipitation in hundredths of an inch, °F, feet; metric: mm, °C, m. It feeds dead-fuel
+//!   moisture conditioning (an inputs file's `WEATHER_FILE`).
 //! - `.wxs` (also `.raws`) hourly weather stream: `RAWS_UNITS: English|Metric`,
 //!   `RAWS_ELEVATION: z`, `RAWS: n`, then n rows `year month day hhmm temp rh hourly_precip
 //!   wind_speed wind_direction cloud_cover_pct`; English: °F, inches, 20-ft mph, feet; metric:
@@ -108,9 +108,6 @@ pub struct DailyWeather {
     pub days: Vec<DailyWeatherRow>,
     pub notices: Vec<String>,
 }
-
-const NOT_USED: &str = "temperature, humidity and precipitation are checked but not used: dead-fuel \
-                        moisture conditioning is out of scope; give moistures with --fuel-moisture or --fms";
 
 /// The units line of a `.wnd`/`.wtr`, if the first data line is one. A first line that is
 /// neither a number nor `English`/`Metric` is a problem.
@@ -244,6 +241,7 @@ fn parse_wnd(text: &str, start: Option<&ClockTime>, problems: &mut Problems) -> 
     let mut dates = YearlessDates::new(first_md, start, leap);
     let mut first = None;
     let mut periods = Vec::new();
+    let mut clouds = Vec::new();
     for (line, f) in fields.iter().take(crate::limits::MAX_WEATHER_PERIODS) {
         if f.len() != 6 {
             problems.at(
@@ -252,7 +250,7 @@ fn parse_wnd(text: &str, start: Option<&ClockTime>, problems: &mut Problems) -> 
             );
             continue;
         }
-        let mut row = || -> std::result::Result<WeatherPeriod, String> {
+        let mut row = || -> std::result::Result<(WeatherPeriod, f64), String> {
             let month = int_in(f[0], "month", 1, 12)?;
             let day = int_in(f[1], "day", 1, 31)?;
             let (h, m) = hhmm(f[2], "hhmm")?;
@@ -261,17 +259,23 @@ fn parse_wnd(text: &str, start: Option<&ClockTime>, problems: &mut Problems) -> 
             check_wind(v, &format!("{speed} {}", units.speed_unit()))?;
             let dir = number(f[4], "wind direction")?;
             check_direction(dir)?;
-            crate::text_input::number_in(f[5], "cloud cover (%)", 0.0, 100.0)?;
+            let cloud = crate::text_input::number_in(f[5], "cloud cover (%)", 0.0, 100.0)?;
             let t = dates.at(month, day, h, m)?;
-            Ok(WeatherPeriod {
-                start_min: minutes(&t, start, &mut first),
-                wind_20ft_m_per_s: v,
-                wind_from_deg: dir,
-                moisture: None,
-            })
+            Ok((
+                WeatherPeriod {
+                    start_min: minutes(&t, start, &mut first),
+                    wind_20ft_m_per_s: v,
+                    wind_from_deg: dir,
+                    moisture: None,
+                },
+                cloud,
+            ))
         };
         match row() {
-            Ok(p) => periods.push((*line, p)),
+            Ok((p, cloud)) => {
+                clouds.push((p.start_min, cloud));
+                periods.push((*line, p));
+            }
             Err(m) => problems.at(*line, m),
         }
         if problems.is_full() {
@@ -280,10 +284,11 @@ fn parse_wnd(text: &str, start: Option<&ClockTime>, problems: &mut Problems) -> 
     }
     let periods = periods_from_rows(periods, problems);
     let clock_start = start.map(clock::format_iso8601);
-    Weather { periods, clock_start, notices, station: None }
+    Weather { periods, clock_start, notices, station: None, cloud_pct: clouds }
 }
 
-/// Read a FARSITE `.wtr` daily weather file: checked and kept, not used (see [`NOT_USED`]).
+/// Read a FARSITE `.wtr` daily weather file (for conditioning beside a `.wnd`:
+/// [`crate::conditioning::daily`]).
 pub fn read_wtr(path: &Path) -> Result<DailyWeather> {
     let text = super::read_text(path)?;
     let mut problems = Problems::new();
@@ -382,7 +387,6 @@ fn parse_wtr(text: &str, problems: &mut Problems) -> DailyWeather {
     if days.is_empty() && problems.is_empty() {
         problems.push("no data rows: expected one row per day");
     }
-    notices.push(format!("the .wtr {NOT_USED}"));
     DailyWeather { units, days, notices }
 }
 
@@ -497,7 +501,7 @@ pub(crate) fn parse_wxs(text: &str, start: Option<&ClockTime>, problems: &mut Pr
             };
             Ok((
                 WeatherPeriod { start_min: t_min, wind_20ft_m_per_s: v, wind_from_deg: dir, moisture: None },
-                StationObservation { t_min, clock: t, air_c, rh_pct, precip_mm, cloud_pct },
+                StationObservation { t_min, clock: t, air_c, rh_pct, precip_mm, cloud_pct, wet_rh_pct: None },
             ))
         };
         match row() {
@@ -534,7 +538,13 @@ pub(crate) fn parse_wxs(text: &str, start: Option<&ClockTime>, problems: &mut Pr
         }
     };
     let clock_start = start.or(first.as_ref()).map(clock::format_iso8601);
-    Weather { periods, clock_start, notices, station: Some(StationWeather { elevation_m, rows: observations }) }
+    Weather {
+        periods,
+        clock_start,
+        notices,
+        station: Some(StationWeather { elevation_m, rows: observations, weather_at_step_end: false }),
+        cloud_pct: Vec::new(),
+    }
 }
 
 #[cfg(test)]
@@ -614,7 +624,7 @@ mod tests {
         assert!((d.days[0].t_min_c - 15.0).abs() < 1e-12);
         assert!((d.days[1].precip_mm - 2.54).abs() < 1e-12);
         assert_eq!(d.days[0].rain_hhmm, Some((1200, 2300)));
-        assert!(d.notices.iter().any(|n| n.contains("out of scope")));
+        assert!(!d.notices.iter().any(|n| n.contains("out of scope")), "{:?}", d.notices);
         for (t, want) in [
             ("English\n4 26 0 2200 1300 59 79 52 19\n", "line 2: expected 10 or 12 fields"),
             ("English\n4 26 0 2200 1300 59 79 152 19 4159\n", "line 2: maximum relative humidity"),

@@ -12,9 +12,9 @@
 //! spread (spotting's settings with no spotting, outputs to write, processors, memory) are
 //! listed in one notice; those that would change it and cannot be honoured (rate adjustments,
 //! embedded `.wnd` rows, gridded winds to generate with WindNinja) are errors that say what to
-//! give instead. A keyword neither program knows is an error naming its line. FARSITE's
-//! dead-fuel moisture conditioning is not done (out of scope): a notice says so when the inputs
-//! carry a weather stream.
+//! give instead. A keyword neither program knows is an error naming its line. The weather's
+//! temperatures and humidities (RAWS rows, a `.wxs`, or a `.wtr` as `WEATHER_FILE` beside a
+//! `.wnd`) condition the dead-fuel moistures in `spread` (`crate::conditioning`).
 
 use super::farsite::parse_wxs;
 use super::fms::{parse_fms, FmsTable};
@@ -51,6 +51,9 @@ pub struct FarsiteInputs {
     pub weather: Option<Weather>,
     /// `RAWS_FILE` (`.wxs`) or `WIND_FILE` (`.wnd`).
     pub weather_file: Option<PathBuf>,
+    /// `WEATHER_FILE` (`.wtr`): daily temperatures, humidities and rain, for dead-fuel moisture
+    /// conditioning beside a `.wnd`.
+    pub daily_weather_file: Option<PathBuf>,
     /// `WIND_SPEED` (20-ft, mph as FlamMap takes it) as m/s and `WIND_DIRECTION` (from, °).
     pub wind: Option<(f64, f64)>,
     /// `FARSITE_IGNITION_FILE`.
@@ -79,7 +82,6 @@ const IGNORED: &[&str] = &[
     "FARSITE_FILL_BARRIERS",
     "SPOTTING_SEED",
     "NUMBER_PROCESSORS",
-    "WEATHER_FILE",
     "WEATHER_DATA_UNITS",
     "WIND_DATA_UNITS",
     "SPREAD_DIRECTION_FROM_NORTH",
@@ -264,6 +266,7 @@ fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
                 raws_lines.push(line);
                 raws_lines.extend(rows("RAWS", problems));
             }
+            "WEATHER_FILE" => out.daily_weather_file = Some(file(value)),
             "RAWS_FILE" | "WIND_FILE" => {
                 if out.weather_file.is_some() {
                     problems.at(line, "a second weather file (give RAWS_FILE or WIND_FILE, one of them)");
@@ -331,11 +334,10 @@ fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
     if !ignored.is_empty() {
         out.notices.push(format!("ignored (no effect on the spread here): {}", ignored.join(", ")));
     }
-    if ignored.iter().any(|k| k == "WEATHER_FILE" || k == "WEATHER_DATA") {
+    if ignored.iter().any(|k| k == "WEATHER_DATA") {
         out.notices.push(
-            "FARSITE conditions the dead-fuel moistures from a .wtr's daily temperatures and humidities; firefront \
-             conditions them from hourly streams only (RAWS rows, RAWS_FILE .wxs), so with this file the moistures \
-             are used as given (docs/weather.md)"
+            "WEATHER_DATA rows are not read: give the daily weather as WEATHER_FILE (.wtr) for dead-fuel moisture \
+             conditioning, or RAWS rows; without, the moistures are used as given (docs/weather.md)"
                 .into(),
         );
     }

@@ -4,8 +4,9 @@
 //!
 //! Conventions: wind speed at 20 ft (6.1 m) above the vegetation, m/s; wind direction where
 //! the wind comes FROM, degrees clockwise from north; times in minutes since the start of the
-//! simulation. Dead-fuel moisture conditioning from temperature and humidity is out of scope:
-//! moistures are inputs. The file formats and their units: `docs/weather.md`.
+//! simulation. Temperatures, humidities, rain and cloud (`.wxs`, RAWS rows, a `.wtr` beside a
+//! `.wnd`) feed dead-fuel moisture conditioning ([`crate::conditioning`]). The file formats
+//! and their units: `docs/weather.md`.
 
 pub mod clock;
 pub mod farsite;
@@ -47,6 +48,9 @@ pub struct Weather {
     /// The temperatures, humidities, rain and cloud a station stream recorded beside its
     /// winds (`.wxs`, RAWS rows), for dead-fuel moisture conditioning.
     pub station: Option<StationWeather>,
+    /// (minutes since the start, cloud cover %) of each row of a `.wnd`, for conditioning from
+    /// a `.wtr` beside it.
+    pub cloud_pct: Vec<(f64, f64)>,
 }
 
 /// What a weather station recorded beside the wind: the input of dead-fuel moisture
@@ -57,6 +61,9 @@ pub struct StationWeather {
     pub elevation_m: f64,
     /// Observations in increasing time.
     pub rows: Vec<StationObservation>,
+    /// Each row holds the weather at the end of its hour, the sun taken there too (a `.wtr`'s
+    /// hours, as FARSITE makes them); else the weather from the row's time on.
+    pub weather_at_step_end: bool,
 }
 
 /// One station observation.
@@ -71,6 +78,9 @@ pub struct StationObservation {
     /// Rain in the hour the row stands for, mm.
     pub precip_mm: f64,
     pub cloud_pct: f64,
+    /// The humidity of any step with rain, where the stream sets one (a `.wtr`'s: its day's
+    /// maximum, at least 90 %, and overcast, as FARSITE makes it).
+    pub wet_rh_pct: Option<f64>,
 }
 
 impl Weather {
@@ -81,7 +91,14 @@ impl Weather {
             clock_start: None,
             notices: Vec::new(),
             station: None,
+            cloud_pct: Vec::new(),
         }
+    }
+
+    /// The cloud cover of the `.wnd` row in force at `t_min` (0 without rows).
+    pub fn cloud_at(&self, t_min: f64) -> f64 {
+        let k = self.cloud_pct.partition_point(|c| c.0 <= t_min);
+        self.cloud_pct.get(k.saturating_sub(1)).map_or(0.0, |c| c.1)
     }
 
     /// The clock time `t_min` minutes after the start, ISO 8601 on the start's UTC offset

@@ -122,7 +122,13 @@ fn parse(text: &str, start: Option<clock::ClockTime>, problems: &mut Problems) -
         }
     }
     let periods = periods_from_rows(rows, problems);
-    Some(Weather { periods, clock_start: start.as_ref().map(clock::format_iso8601), notices, station: None })
+    Some(Weather {
+        periods,
+        clock_start: start.as_ref().map(clock::format_iso8601),
+        notices,
+        station: None,
+        cloud_pct: Vec::new(),
+    })
 }
 
 #[cfg(test)]
