@@ -415,3 +415,56 @@ fn daily_weather_is_conditioned_as_farsite_does() {
     }
     eprintln!("worst difference from FARSITE's maps: {worst:.5} % of moisture");
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+    /// Any weather the readers let through (−60…60 °C, 0–100 % humidity, any rain, any cloud),
+    /// on slopes of every class, any latitude: conditioning finishes, and every moisture is
+    /// finite, positive and at most the sticks' rain maximum (60 % for the 10-h and the 1-h made
+    /// from it, 40 % for the 100-h).
+    #[test]
+    fn conditioning_stays_bounded(
+        rows in proptest::collection::vec((-60.0f64..60.0, 0.0f64..100.0, 0.0f64..30.0, 0.0f64..100.0), 1..30),
+        latitude in -90.0f64..90.0,
+        slope_pct in 0.0f32..300.0,
+        aspect in 0.0f32..360.0,
+        start in prop_start(),
+    ) {
+        let grid = LandscapeGrid { ncols: 3, nrows: 1, x_min_m: 0.0, y_min_m: 0.0, cell_m: 30.0 };
+        let mut land = Landscape::uniform(grid, 2, slope_pct, aspect);
+        land.elevation_m = vec![0.0, 1500.0, 3000.0];
+        land.canopy_cover_pct = vec![0.0, 50.0, 90.0];
+        let t0 = ClockTime::from_civil(2026, 1 + start.0 % 12, 1 + start.1 % 28, start.2 % 24, 0);
+        let station = StationWeather {
+            elevation_m: 800.0,
+            rows: rows
+                .iter()
+                .enumerate()
+                .map(|(k, &(air_c, rh_pct, precip_mm, cloud_pct))| StationObservation {
+                    t_min: 60.0 * k as f64 - 120.0,
+                    clock: t0.plus_min(60.0 * k as f64 - 120.0),
+                    air_c,
+                    rh_pct,
+                    precip_mm,
+                    cloud_pct,
+                    wet_rh_pct: None,
+                })
+                .collect(),
+            weather_at_step_end: false,
+        };
+        let table = MoistureTable::uniform(FuelMoisture { m1h_pct: 2.0, m10h_pct: 30.0, m100h_pct: 12.0, herb_pct: 60.0, woody_pct: 90.0 });
+        let c = ConditionedMoisture::condition(&land, &station, latitude, &table, |code| code == 2, 60.0 * rows.len() as f64).unwrap();
+        for cell in 0..3 {
+            for t in [-120.0, 0.0, 30.0, 60.0 * rows.len() as f64] {
+                let [m1, m10, m100] = c.dead_pct(2, c.site_of(cell), t);
+                for (m, top) in [(m1, 60.0), (m10, 60.0), (m100, 40.0)] {
+                    proptest::prop_assert!(m.is_finite() && m > 0.0 && m <= top + 1e-9, "{m} at {t} min, cell {cell}");
+                }
+            }
+        }
+    }
+}
+
+fn prop_start() -> impl proptest::strategy::Strategy<Value = (u32, u32, u32)> {
+    (0u32..12, 0u32..28, 0u32..24)
+}
