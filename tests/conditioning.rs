@@ -242,6 +242,26 @@ fn conditioning_on_the_demo_is_deterministic_and_follows_the_sun() {
     let csv = std::fs::read_to_string(a.join("dead_moisture.csv")).unwrap();
     let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
     let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
+    // the end-of-run map: south-facing open cells drier than north-facing ones there too
+    let tif = a.join("dead_moisture_1h_pct.tif");
+    let mut dec = tiff::decoder::Decoder::new(std::io::BufReader::new(std::fs::File::open(&tif).unwrap())).unwrap();
+    let tiff::decoder::DecodingResult::F32(map) = dec.read_image().unwrap() else { panic!("not f32") };
+    let land = Landscape::open("demo").unwrap();
+    let open_slope = |want: f32| {
+        let v: Vec<f64> = (0..map.len())
+            .filter(|&i| {
+                map[i] > 0.0
+                    && land.canopy_cover_pct[i] == 0.0
+                    && land.slope_pct[i] > 20.0
+                    && (land.aspect_deg[i] - want).abs() < 20.0
+            })
+            .map(|i| map[i] as f64)
+            .collect();
+        assert!(!v.is_empty(), "no open slope facing {want}");
+        v.iter().sum::<f64>() / v.len() as f64
+    };
+    assert!(open_slope(180.0) < open_slope(0.0) - 0.2, "{} {}", open_slope(180.0), open_slope(0.0));
+    assert!(map.iter().any(|&v| v == -9999.0), "the lake is NODATA");
     let (t, slope, aspect, cover, m1) =
         (col("t_min"), col("slope_deg"), col("aspect_deg"), col("canopy_cover_pct"), col("m1h_pct"));
     // at 4 h (noon): open south-facing slopes against open north-facing ones

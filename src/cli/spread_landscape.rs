@@ -946,6 +946,21 @@ pub fn run(
     if let Some((c, _, _)) = &conditioned {
         let csv = dead_moisture_csv(c, minutes, |t| weather.clock_at(t));
         write_atomic(&dir.join("dead_moisture.csv"), csv.as_bytes())?;
+        // FARSITE's moisture maps at the end of the run (its output type 4), NODATA where
+        // nothing burns
+        for (k, name) in [(0, "dead_moisture_1h_pct.tif"), (1, "dead_moisture_10h_pct.tif")] {
+            let cells: Vec<f32> = (0..land.fuel_model.len())
+                .map(|i| {
+                    let code = land.fuel_model[i];
+                    if model.fuel_burnable(code) {
+                        c.dead_pct(code, c.site_of(i), run.fronts.t_min)[k] as f32
+                    } else {
+                        f32::NAN
+                    }
+                })
+                .collect();
+            tif(name, &cells)?;
+        }
     }
     tif("arrival_time_min.tif", &arrival.t_min())?;
     tif("rate_of_spread_m_per_min.tif", &rasters.ros_m_per_min)?;
@@ -993,7 +1008,7 @@ pub fn run(
         f.vertex_count(),
         out.display(),
         if crs.is_some() { ", perimeters.geojson" } else { "" },
-        if conditioned.is_some() { ", dead_moisture.csv" } else { "" },
+        if conditioned.is_some() { ", dead_moisture.csv, dead_moisture_1h_pct.tif, dead_moisture_10h_pct.tif" } else { "" },
     );
     Ok(())
 }
