@@ -108,15 +108,10 @@ fn farsite_perimeter(t_min: f64) -> Vec<firefront::math::Point> {
         .collect()
 }
 
-/// The whole path, as a FARSITE user runs it: the example's inputs file (its RAWS rows inline),
-/// landscape and ignition through `spread`. With the moistures conditioned (the default for a
-/// stream with temperatures) the fire agrees with FARSITE's to Sørensen ≥ 0.99 at 3 h and 7 h;
-/// held at the given 3 % it runs away (the gap FARSITE's conditioning makes), and the conditioned
-/// 1-h moistures written out are FARSITE's on the hour.
-#[test]
-fn spread_with_conditioned_moistures_agrees_with_farsites_fire() {
-    let dir = tempfile::tempdir().unwrap();
-    let d = dir.path();
+/// FARSITE's flatland example in `dir` as a FARSITE user has it: `flatland.lcp` (+ `.prj`), the
+/// inputs file `case.input` with its RAWS rows inline, and FARSITE's ignition polygon as
+/// `ignition.csv`; the landscape's path.
+fn flatland_example(d: &std::path::Path) -> std::path::PathBuf {
     let lcp = d.join("flatland.lcp");
     std::fs::copy(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/farsite/flatland.lcp"), &lcp).unwrap();
     std::fs::copy(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/farsite/flatland.prj"), d.join("flatland.prj"))
@@ -137,6 +132,19 @@ fn spread_with_conditioned_moistures_agrees_with_farsites_fire() {
         "x_m,y_m\n21362.604,21530.659\n21485.238,21376.230\n21587.434,21530.659\n21457.986,21676.003\n",
     )
     .unwrap();
+    lcp
+}
+
+/// The whole path, as a FARSITE user runs it: the example's inputs file (its RAWS rows inline),
+/// landscape and ignition through `spread`. With the moistures conditioned (the default for a
+/// stream with temperatures) the fire agrees with FARSITE's to Sørensen ≥ 0.99 at 3 h and 7 h;
+/// held at the given 3 % it runs away (the gap FARSITE's conditioning makes), and the conditioned
+/// 1-h moistures written out are FARSITE's on the hour.
+#[test]
+fn spread_with_conditioned_moistures_agrees_with_farsites_fire() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let lcp = flatland_example(d);
     let run = |extra: &[&str], out: &str| {
         let out = d.join(out);
         let mut args = vec![
@@ -487,4 +495,54 @@ proptest::proptest! {
 
 fn prop_start() -> impl proptest::strategy::Strategy<Value = (u32, u32, u32)> {
     (0u32..12, 0u32..28, 0u32..24)
+}
+
+/// `forecast` on the same example, its members unperturbed: the ensemble takes the conditioned
+/// moistures too (one set for the flat landscape's one class), so its P50 at 7 h agrees with
+/// FARSITE's fire as `spread`'s does; with `--dead-moisture fixed` it runs away as spread's.
+#[test]
+fn forecast_takes_the_conditioned_moistures() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let lcp = flatland_example(d);
+    let run = |extra: &[&str], out: &str| {
+        let out = d.join(out);
+        let mut args: Vec<String> = [
+            "forecast",
+            "--landscape",
+            lcp.to_str().unwrap(),
+            "--farsite-input",
+            d.join("case.input").to_str().unwrap(),
+            "--ignition",
+            d.join("ignition.csv").to_str().unwrap(),
+            "--members",
+            "4",
+            "--backend",
+            "cpu",
+            "--out",
+            out.to_str().unwrap(),
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        args.extend(common::FORECAST_UNPERTURBED.iter().map(|s| s.to_string()));
+        args.extend(extra.iter().map(|s| s.to_string()));
+        let o = common::ok(&args, &[]);
+        (out, common::text(&o))
+    };
+    let (conditioned, said) = run(&[], "conditioned");
+    assert!(said.contains("one set of conditioned dead moistures"), "{said}");
+    let (fixed, _) = run(&["--dead-moisture", "fixed"], "fixed");
+    let want = farsite_perimeter(420.0);
+    let s_of = |out: &std::path::Path| {
+        let p50 = common::forecast_p50(out);
+        assert_eq!(p50.len(), 1, "one P50 polygon");
+        firefront::metrics::area::sorensen(&p50[0].outer, &want)
+    };
+    let (s, s_fixed) = (s_of(&conditioned), s_of(&fixed));
+    eprintln!("forecast P50 at 7 h: Sørensen {s:.4} against FARSITE's fire, {s_fixed:.4} with fixed moistures");
+    assert!(s >= 0.98 && s_fixed < 0.9, "{s:.4} / {s_fixed:.4}");
+    let f: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(conditioned.join("forecast.json")).unwrap()).unwrap();
+    assert_eq!(f["weather"]["stream"]["dead_moisture"]["conditioned"], true, "{}", f["weather"]);
 }

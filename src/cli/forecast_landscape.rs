@@ -97,6 +97,10 @@ pub struct LandscapeRunArgs {
     /// Surface fire only, even under a canopy (as runs before crown fire was in the kernel).
     #[arg(long = "no-crown-fire", help_heading = "Landscape")]
     pub no_crown_fire: bool,
+    /// Dead-fuel moistures: `conditioned` through the weather stream's temperatures (the default
+    /// when it has them; `forecast` only), or `fixed` at the values given.
+    #[arg(long = "dead-moisture", value_enum, help_heading = "Landscape")]
+    pub dead_moisture: Option<super::spread_landscape::DeadMoistureArg>,
 }
 
 /// The weather they give, defaults filled in.
@@ -480,6 +484,57 @@ pub fn ignition_point(
     }
 }
 
+/// The dead moistures conditioned through the stream (as `spread` does, by default when it has
+/// temperatures): the kernel takes one set for every cell, so the periods of `lf` (every
+/// `--moisture-every-min` of spread's, 15 min) take the conditioned moistures of the landscape's
+/// most common site class and of its most common burnable fuel model's initial values. What
+/// `forecast.json` says of it, if anything was conditioned.
+fn conditioned_periods(
+    files: &super::forecast_landscape_inputs::ResolvedInputs,
+    land: &firefront::landscape::Landscape,
+    table: &firefront::weather::MoistureTable,
+    horizon_min: f64,
+    lf: &mut LandscapeForecast,
+    notices: &mut Vec<String>,
+) -> Result<Option<serde_json::Value>> {
+    let Some((w, _)) = &files.stream else { return Ok(None) };
+    let flags =
+        super::spread_landscape::ConditioningFlags { dead_moisture: files.run.dead_moisture, ..Default::default() };
+    let probe = firefront::fire::landscape_model::LandscapeFire::new(land, w, table, Default::default())
+        .with_custom_models(&files.custom_fuels);
+    let burnable = |code: u16| probe.fuel_burnable(code);
+    let Some((c, every, mut facts)) =
+        super::spread_landscape::conditioned_moisture(&flags, land, w, table, burnable, horizon_min, notices)?
+    else {
+        return Ok(None);
+    };
+    let (site, share) = c.most_common_site();
+    let mut counts = std::collections::BTreeMap::new();
+    for &code in &land.fuel_model {
+        if burnable(code) {
+            *counts.entry(code).or_insert(0usize) += 1;
+        }
+    }
+    let code = counts.iter().max_by_key(|&(k, &n)| (n, std::cmp::Reverse(*k))).map_or(0, |(&k, _)| k);
+    let slots = (horizon_min / every).ceil() as usize;
+    lf.moisture_periods = (0..slots.max(1))
+        .map(|k| {
+            let t = k as f64 * every;
+            (t, Some(c.moisture(table.for_model(code), code, site, t + 0.5 * every)))
+        })
+        .collect();
+    let s = &c.sites[site as usize];
+    notices.push(format!(
+        "the ensemble takes one set of conditioned dead moistures for every cell: fuel model {code}'s at the most common site class ({:.0} m, slope {}°, aspect {}°, cover {} %; {:.0} % of the burnable cells); `spread` conditions each class",
+        s.elevation_m, s.slope_deg, s.aspect_deg, s.canopy_cover_pct, 100.0 * share
+    ));
+    if let Some(o) = facts.as_object_mut() {
+        o.insert("site_class".into(), serde_json::json!({ "elevation_m": s.elevation_m, "slope_deg": s.slope_deg, "aspect_deg": s.aspect_deg, "canopy_cover_pct": s.canopy_cover_pct, "share_of_burnable_cells": share }));
+        o.insert("fuel_model".into(), serde_json::json!(code));
+    }
+    Ok(Some(facts))
+}
+
 // Long by design: the flags checked in --help order, then the config, the run and the files.
 pub fn run(a: &ForecastArgs) -> Result<()> {
     if let Some(flag) = paper_only_flag(a) {
@@ -555,6 +610,8 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         lf.weather_changes_min.dedup();
     }
     lf.burn_periods = files.burn_periods_min.clone().map(firefront::fire::burn_periods::BurnPeriods::new);
+    let table = lf.moisture.clone();
+    let conditioning = conditioned_periods(&files, &land, &table, horizon_min, &mut lf, &mut notices)?;
     let (ignition_rings, ignition_point_m) = super::forecast_landscape_inputs::start_rings(
         &files,
         &land,
@@ -699,6 +756,7 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
             "file": source,
             "periods": w.wind_periods().len(),
             "moistures_per_period": !lf.moisture_periods.is_empty(),
+            "dead_moisture": conditioning.clone().unwrap_or_else(|| json!({ "conditioned": false })),
         })),
         "wind_grids": files.wind_grids.as_ref().map(|p| p.display().to_string()),
         "clock_start": files.clock_start,

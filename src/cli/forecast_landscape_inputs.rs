@@ -141,6 +141,7 @@ pub fn carry(
         foliar_moisture_pct: r.foliar_moisture_pct,
         farsite_input: files.farsite_input,
         farsite_command: files.farsite_command.clone(),
+        dead_moisture: r.dead_moisture,
         ..Default::default()
     };
     let ignition_point_given = r.ignition_x_m.is_some() || r.ignition_y_m.is_some();
@@ -230,7 +231,7 @@ fn resolve_files(a: &ForecastArgs) -> Result<ResolvedInputs> {
                 (None, Some(p)) => p.display().to_string(),
                 (None, None) => String::new(),
             };
-            for n in w.notices.iter().chain(super::spread_landscape::station_not_used(&w).iter()) {
+            for n in &w.notices {
                 eprintln!("notice: {source}: {n}");
             }
             if w.periods.is_empty() {

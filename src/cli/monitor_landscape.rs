@@ -277,6 +277,12 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
         }
     };
     firefront::weather::parse_start(a.start.as_deref())?;
+    if a.run.dead_moisture == Some(super::spread_landscape::DeadMoistureArg::Conditioned) {
+        return Err(Error::usage(
+            "--dead-moisture",
+            "the loop holds the moistures given (its ensemble learns them from the UAVs); conditioning is spread's and forecast's",
+        ));
+    }
     let w = {
         // (with a stream, the steady wind's "no wind given" notice does not apply)
         let mut wn = Vec::new();

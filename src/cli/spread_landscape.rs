@@ -340,8 +340,22 @@ pub fn apply_farsite_inputs(
 
 pub use super::behave::CrownMethodArg;
 
+/// The flags of dead-fuel moisture conditioning.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ConditioningFlags {
+    pub dead_moisture: Option<DeadMoistureArg>,
+    pub latitude_deg: Option<f64>,
+    pub moisture_every_min: Option<f64>,
+}
+
+impl ConditioningFlags {
+    pub fn of(a: &LandscapeArgs) -> Self {
+        Self { dead_moisture: a.dead_moisture, latitude_deg: a.latitude_deg, moisture_every_min: a.moisture_every_min }
+    }
+}
+
 /// `--dead-moisture` values.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize)]
 pub enum DeadMoistureArg {
     /// Followed through the weather (Nelson's sticks, as FARSITE).
     Conditioned,
@@ -396,7 +410,7 @@ const DEFAULT_MOISTURE_EVERY_MIN: f64 = 15.0;
 /// (`--dead-moisture`, by default whenever the stream has temperatures), with the facts the
 /// summary reports.
 pub fn conditioned_moisture(
-    a: &LandscapeArgs,
+    a: &ConditioningFlags,
     land: &Landscape,
     weather: &Weather,
     moist: &MoistureTable,
@@ -854,7 +868,7 @@ pub fn run(
     }
     let conditioned = {
         let burnable = |code: u16| model.fuel_burnable(code);
-        conditioned_moisture(a, &land, &weather, &moist, burnable, minutes, &mut notices)?
+        conditioned_moisture(&ConditioningFlags::of(a), &land, &weather, &moist, burnable, minutes, &mut notices)?
     };
     if let Some((c, every, _)) = &conditioned {
         model = model.with_conditioned_moisture(c, *every);

@@ -217,7 +217,8 @@ impl ConditionedMoisture {
         let elevation_lo_m = if elevation_lo_m.is_finite() { elevation_lo_m } else { 0.0 };
         let mut index_of: HashMap<(u32, u32, u32, u32), u32> = HashMap::new();
         let mut sites = Vec::new();
-        let mut cell_site = vec![0u32; land.fuel_model.len()];
+        // (u32::MAX: a cell that does not burn)
+        let mut cell_site = vec![u32::MAX; land.fuel_model.len()];
         for (i, &code) in land.fuel_model.iter().enumerate() {
             if !burnable(code) {
                 continue;
@@ -350,9 +351,23 @@ impl ConditionedMoisture {
         Ok(Self { start_min, sites, cell_site, sets, set_of_code, ten, hundred, skipped_steps })
     }
 
-    /// The site class of cell `index`.
+    /// The site class of cell `index` (`u32::MAX` for a cell that does not burn; the moistures
+    /// of such a "class" are the last class's).
     pub fn site_of(&self, index: usize) -> u32 {
-        self.cell_site.get(index).copied().unwrap_or(0)
+        self.cell_site.get(index).copied().unwrap_or(u32::MAX)
+    }
+
+    /// The site class most burnable cells have, and the share of them it holds.
+    pub fn most_common_site(&self) -> (u32, f64) {
+        let mut count = vec![0usize; self.sites.len()];
+        for &s in &self.cell_site {
+            if let Some(c) = count.get_mut(s as usize) {
+                *c += 1;
+            }
+        }
+        let total: usize = count.iter().sum();
+        let (k, n) = count.iter().enumerate().max_by_key(|&(k, &n)| (n, std::cmp::Reverse(k))).unwrap_or((0, &0));
+        (k as u32, if total > 0 { *n as f64 / total as f64 } else { 1.0 })
     }
 
     /// The dead moistures (1-h, 10-h, 100-h, %) of fuel `code` at site class `site` and time
