@@ -143,5 +143,74 @@ fn bench(c: &mut Criterion) {
     let _ = model.ellipse_at(0.0, 0.0, 0.0);
 }
 
-criterion_group!(benches, bench);
+/// Dead-fuel moisture conditioning on the demo (its site classes): the sticks through a day of
+/// hourly records before a 4-hour fire, and that fire with the moistures conditioned against it
+/// with them fixed.
+fn bench_conditioning(c: &mut Criterion) {
+    use firefront::conditioning::ConditionedMoisture;
+    use firefront::weather::clock::ClockTime;
+    use firefront::weather::{StationObservation, StationWeather};
+    let (land, _, m) = setup();
+    let t0 = ClockTime::from_civil(2026, 7, 14, 12, 0);
+    let rows = (-24..=4)
+        .map(|h| {
+            let hour_of_day = (12i32 + h).rem_euclid(24) as f64;
+            let warm = (std::f64::consts::PI * (hour_of_day - 9.0) / 12.0).sin();
+            StationObservation {
+                t_min: 60.0 * h as f64,
+                clock: t0.plus_min(60.0 * h as f64),
+                air_c: 22.0 + 8.0 * warm,
+                rh_pct: 35.0 - 15.0 * warm,
+                precip_mm: 0.0,
+                cloud_pct: 20.0,
+                wet_rh_pct: None,
+            }
+        })
+        .collect();
+    let station = StationWeather { elevation_m: 800.0, rows, weather_at_step_end: false };
+    let mut weather = Weather::constant(4.5, 225.0);
+    weather.station = Some(station.clone());
+    let probe = LandscapeFire::new(&land, &weather, &m, LandscapeOptions::default());
+    let burnable = |code: u16| probe.fuel_burnable(code);
+    let cond = ConditionedMoisture::condition(&land, &station, 39.0, &m, burnable, 240.0).unwrap();
+    let mut g = c.benchmark_group("conditioning");
+    g.sample_size(10);
+    g.bench_function(format!("demo-{}-classes-28-h", cond.sites.len()), |b| {
+        b.iter(|| {
+            black_box(ConditionedMoisture::condition(&land, &station, 39.0, &m, burnable, 240.0).unwrap().sites.len())
+        })
+    });
+    let ignition = regular_polygon(pt(land.grid.x_min_m + 1500.0, land.grid.y_min_m + 1500.0), 2.0, 16);
+    let p = params(&land);
+    let sched = FrontsSchedule {
+        minutes: 240.0,
+        snapshot_every_min: 60.0,
+        dt_max_s: 600.0,
+        distance_resolution_m: land.grid.cell_m,
+        max_vertices: 1e7,
+    };
+    for conditioned in [false, true] {
+        g.bench_function(format!("demo-240-min/{}", if conditioned { "conditioned" } else { "fixed" }), |b| {
+            b.iter(|| {
+                let mut model = LandscapeFire::new(&land, &weather, &m, LandscapeOptions::default());
+                if conditioned {
+                    model = model.with_conditioned_moisture(&cond, 15.0);
+                }
+                let every = conditioned.then_some(15.0);
+                let run = simulate_fronts(
+                    Fronts::from_rings(std::slice::from_ref(&ignition), 0.0),
+                    &mut model,
+                    &p,
+                    &sched,
+                    |t| every.map(|e| firefront::fire::landscape_model::moisture_slot_end(e, t)),
+                    |_| {},
+                );
+                black_box(run.fronts.area_m2())
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench, bench_conditioning);
 criterion_main!(benches);
