@@ -300,52 +300,52 @@ impl ConditionedMoisture {
         let mut ten = Vec::with_capacity(steps + 1);
         ten.push((0..cells).map(|k| (sets[k % sets.len()][1], sets[k % sets.len()][0])).collect::<Vec<_>>());
         let mut hundred = vec![(0..cells).map(|k| sets[k % sets.len()][2]).collect::<Vec<_>>()];
-        let mut ten_sticks: Vec<Stick> = Vec::new();
-        let mut skipped_steps = 0;
-        let mut hundred_sticks: Vec<Stick> = Vec::new();
-        for k in 1..=steps {
-            let (a, b) = (start_min + (k - 1) as f64 * TEN_HOUR_STEP_MIN, start_min + k as f64 * TEN_HOUR_STEP_MIN);
-            let w = step_weather(station, start_min, a, b);
-            let weather: Vec<StickWeather> = sites.iter().map(|s| stick_weather(s, &w)).collect();
-            if k == 1 {
-                // each stick starts at its initial moisture under the first step's weather, dry
-                // (the step's rain falls on it)
-                for j in 0..cells {
+        // each stick starts at its initial moisture (of size `size`) under its first step's
+        // weather, dry (that step's rain falls on it)
+        let start = |p: StickParams, weather: &[StickWeather], size: usize| -> Vec<Stick> {
+            (0..cells)
+                .map(|j| {
                     let w = StickWeather { rain_cum_cm: 0.0, ..weather[j / sets.len()] };
-                    ten_sticks.push(Stick::new(StickParams::ten_hour(), w, sets[j % sets.len()][1]));
-                }
-            }
-            // every stick on its own: in parallel, the same values on any number of threads
-            let stepped: Vec<(f64, f64, bool)> = ten_sticks
+                    Stick::new(p, w, sets[j % sets.len()][size])
+                })
+                .collect()
+        };
+        // every stick on its own: in parallel, the same values on any number of threads; each
+        // stick's (mean moisture, surface equilibrium), and how many skipped the step
+        let step = |sticks: &mut Vec<Stick>, hours: f64, weather: &[StickWeather]| -> (Vec<(f64, f64)>, usize) {
+            let out: Vec<(f64, f64, bool)> = sticks
                 .par_iter_mut()
                 .enumerate()
                 .map(|(j, s)| {
-                    let ok = s.advance(TEN_HOUR_STEP_MIN / 60.0, weather[j / sets.len()]);
+                    let ok = s.advance(hours, weather[j / sets.len()]);
                     (s.mean_moisture(), s.surface_emc(), ok)
                 })
                 .collect();
-            skipped_steps += stepped.iter().filter(|v| !v.2).count();
-            ten.push(stepped.into_iter().map(|(m, e, _)| (m, e)).collect());
+            let skipped = out.iter().filter(|v| !v.2).count();
+            (out.into_iter().map(|(m, e, _)| (m, e)).collect(), skipped)
+        };
+        let mut ten_sticks: Vec<Stick> = Vec::new();
+        let mut hundred_sticks: Vec<Stick> = Vec::new();
+        let mut skipped_steps = 0;
+        for k in 1..=steps {
+            let b = start_min + k as f64 * TEN_HOUR_STEP_MIN;
+            let w = step_weather(station, start_min, b - TEN_HOUR_STEP_MIN, b);
+            let weather: Vec<StickWeather> = sites.iter().map(|s| stick_weather(s, &w)).collect();
+            if k == 1 {
+                ten_sticks = start(StickParams::ten_hour(), &weather, 1);
+            }
+            let (values, skipped) = step(&mut ten_sticks, TEN_HOUR_STEP_MIN / 60.0, &weather);
+            skipped_steps += skipped;
+            ten.push(values);
             if k % 2 == 0 {
-                let a = start_min + (k - 2) as f64 * TEN_HOUR_STEP_MIN;
-                let w = step_weather(station, start_min, a, b);
+                let w = step_weather(station, start_min, b - HUNDRED_HOUR_STEP_MIN, b);
                 let weather: Vec<StickWeather> = sites.iter().map(|s| stick_weather(s, &w)).collect();
                 if k == 2 {
-                    for j in 0..cells {
-                        let w = StickWeather { rain_cum_cm: 0.0, ..weather[j / sets.len()] };
-                        hundred_sticks.push(Stick::new(StickParams::hundred_hour(), w, sets[j % sets.len()][2]));
-                    }
+                    hundred_sticks = start(StickParams::hundred_hour(), &weather, 2);
                 }
-                let stepped: Vec<(f64, bool)> = hundred_sticks
-                    .par_iter_mut()
-                    .enumerate()
-                    .map(|(j, s)| {
-                        let ok = s.advance(HUNDRED_HOUR_STEP_MIN / 60.0, weather[j / sets.len()]);
-                        (s.mean_moisture(), ok)
-                    })
-                    .collect();
-                skipped_steps += stepped.iter().filter(|v| !v.1).count();
-                hundred.push(stepped.into_iter().map(|(m, _)| m).collect());
+                let (values, skipped) = step(&mut hundred_sticks, HUNDRED_HOUR_STEP_MIN / 60.0, &weather);
+                skipped_steps += skipped;
+                hundred.push(values.into_iter().map(|(m, _)| m).collect());
             }
         }
         Ok(Self { start_min, sites, cell_site, sets, set_of_code, ten, hundred, skipped_steps })
