@@ -546,3 +546,38 @@ fn forecast_takes_the_conditioned_moistures() {
         serde_json::from_str(&std::fs::read_to_string(conditioned.join("forecast.json")).unwrap()).unwrap();
     assert_eq!(f["weather"]["stream"]["dead_moisture"]["conditioned"], true, "{}", f["weather"]);
 }
+
+/// A landscape scenario file's `moisture.dead_moisture`: `"fixed"` holds the moistures beside a
+/// stream with temperatures, the default conditions them, another word is refused naming the key.
+#[test]
+fn a_scenario_file_chooses_the_dead_moisture() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let w = wxs(d, &[(1200, 85.0, 15.0, 0.0, 0.0), (1300, 85.0, 15.0, 0.0, 0.0)]);
+    let scenario = |extra: &str| {
+        let path = d.join("s.toml");
+        std::fs::write(
+            &path,
+            format!(
+                "[landscape]\nfile = \"demo\"\n[weather]\nfile = \"{}\"\n[moisture]\nfuel_moisture = [6, 7, 8, 60, 90]\n{extra}\
+                 [ignition]\nx_m = -2097300\ny_m = 2041800\n[run]\nminutes = 60\n",
+                w.display()
+            ),
+        )
+        .unwrap();
+        path
+    };
+    let conditioned = |extra: &str, out: &str| {
+        let out = d.join(out);
+        let s = scenario(extra);
+        common::ok(&["spread", "--scenario", s.to_str().unwrap(), "--out", out.to_str().unwrap()], &[]);
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+        v["dead_moisture"]["conditioned"].as_bool().unwrap()
+    };
+    assert!(conditioned("", "default"));
+    assert!(!conditioned("dead_moisture = \"fixed\"\n", "fixed"));
+    let s = scenario("dead_moisture = \"wet\"\n");
+    let e = common::usage_error(&["check", s.to_str().unwrap()], &[]);
+    assert!(e.contains("moisture.dead_moisture") && e.contains("wet"), "{e}");
+}

@@ -198,6 +198,14 @@ pub fn apply_scenario(
         a.fuel_moisture = m.fuel_moisture.map(|v| v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(","));
         a.fms = m.fms.as_ref().map(PathBuf::from);
     }
+    if a.dead_moisture.is_none() {
+        // (the scenario's reader checked the word)
+        a.dead_moisture = match m.dead_moisture.as_deref() {
+            Some("fixed") => Some(DeadMoistureArg::Fixed),
+            Some("conditioned") => Some(DeadMoistureArg::Conditioned),
+            _ => None,
+        };
+    }
     let i = &s.ignition;
     if a.ignition.is_none() && c.ignition_x_m.is_none() && c.ignition_y_m.is_none() {
         a.ignition = i.file.as_ref().map(PathBuf::from);

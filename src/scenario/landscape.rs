@@ -42,6 +42,9 @@ pub struct MoistureSection {
     /// 1-h, 10-h, 100-h, live herbaceous, live woody, %.
     pub fuel_moisture: Option<[f64; 5]>,
     pub fms: Option<String>,
+    /// `"conditioned"` (through the stream's temperatures, the default when it has them) or
+    /// `"fixed"`: spread's `--dead-moisture`.
+    pub dead_moisture: Option<String>,
 }
 
 /// `[ignition]`: a point, or a file of points and polygons.
@@ -144,6 +147,9 @@ impl LandscapeScenario {
         if self.moisture.fuel_moisture.is_some() && self.moisture.fms.is_some() {
             p.push("moisture.fms: give moisture.fuel_moisture or moisture.fms, not both".into());
         }
+        if let Some(d) = self.moisture.dead_moisture.as_deref().filter(|d| !matches!(*d, "conditioned" | "fixed")) {
+            p.push(format!("moisture.dead_moisture: `{d}` is not one of \"conditioned\", \"fixed\""));
+        }
         let i = &self.ignition;
         if i.file.is_some() && (i.x_m.is_some() || i.y_m.is_some()) {
             p.push("ignition.file: give a file or ignition.x_m/y_m, not both".into());
@@ -202,6 +208,8 @@ wind_from_deg = 225
 [moisture]
 fuel_moisture = [6, 7, 8, 60, 90]   # 1-h, 10-h, 100-h, live herbaceous, live woody, %
 # fms = "moistures.fms"        # per fuel model instead
+# dead_moisture = "fixed"      # with a stream of temperatures (.wxs), the dead moistures are
+                               # conditioned through it by default, as FARSITE does
 
 [ignition]
 x_m = -2097300                 # south-west of the demo's lake
