@@ -69,11 +69,12 @@ pub fn behaviour_rasters(model: &mut LandscapeFire, arrival: &ArrivalGrid) -> Be
         flame_length_m: vec![f32::NAN; n],
         crown_fire_activity: vec![0; n],
     };
-    for i in 0..n {
-        let t = arrival.t_min_at(i);
-        if t.is_nan() {
-            continue;
-        }
+    // in order of arrival, so the model enters each weather period (and conditioned-moisture
+    // slot) once, not once per cell whose neighbour came from another
+    let mut burned: Vec<(f32, usize)> =
+        (0..n).map(|i| (arrival.t_min_at(i), i)).filter(|(t, _)| !t.is_nan()).collect();
+    burned.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    for (t, i) in burned {
         let (col, row) = g.col_row(i);
         let v = cell_values(model, i, t as f64, false, |head| crossing_direction(arrival, col, row).unwrap_or(head))
             // burned where it cannot burn (an ignition on rock): no behaviour to report
