@@ -71,8 +71,7 @@ pub fn behaviour_rasters(model: &mut LandscapeFire, arrival: &ArrivalGrid) -> Be
     };
     // in order of arrival, so the model enters each weather period (and conditioned-moisture
     // slot) once, not once per cell whose neighbour came from another
-    let mut burned: Vec<(f32, usize)> =
-        (0..n).map(|i| (arrival.t_min_at(i), i)).filter(|(t, _)| !t.is_nan()).collect();
+    let mut burned: Vec<(f32, usize)> = (0..n).map(|i| (arrival.t_min_at(i), i)).filter(|(t, _)| !t.is_nan()).collect();
     burned.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     for (t, i) in burned {
         let (col, row) = g.col_row(i);
