@@ -312,6 +312,32 @@ fn conditioning_refusals_and_out_of_range_weather() {
         &[],
     );
     assert!(e.contains("--moisture-every-min"), "{e}");
+    // a year of records before the fire: the stored series are checked against the memory
+    // budget before they are allocated, naming the flag, and nothing is written
+    let year = dir.path().join("year.wxs");
+    std::fs::write(
+        &year,
+        "RAWS_ELEVATION: 1500\nRAWS_UNITS: English\nRAWS: 2\n2025 7 15 1200 85 15 0.00 8 225 0\n2026 7 14 1200 85 15 0.00 8 225 0\n",
+    )
+    .unwrap();
+    let e = common::usage_error(
+        &[
+            "spread",
+            "--landscape",
+            "demo",
+            "--weather",
+            year.to_str().unwrap(),
+            "--start",
+            "2026-07-14T12:00",
+            "--minutes",
+            "60",
+            "--out",
+            o,
+        ],
+        &[("FIREFRONT_MAX_MEMORY", "15M")],
+    );
+    assert!(e.contains("--dead-moisture") && e.contains("memory budget"), "{e}");
+    assert!(!out.exists(), "nothing written");
     // a bone-dry, bitter hour (0 % humidity, −50 °F): the sticks hold through it
     let w =
         wxs(dir.path(), &[(1200, 80.0, 20.0, 0.0, 0.0), (1300, -50.0, 0.0, 0.0, 0.0), (1400, 80.0, 20.0, 0.0, 0.0)]);

@@ -500,9 +500,8 @@ fn conditioned_periods(
     let Some((w, _)) = &files.stream else { return Ok(None) };
     let flags =
         super::spread_landscape::ConditioningFlags { dead_moisture: files.run.dead_moisture, ..Default::default() };
-    let probe = firefront::fire::landscape_model::LandscapeFire::new(land, w, table, Default::default())
-        .with_custom_models(&files.custom_fuels);
-    let burnable = |code: u16| probe.fuel_burnable(code);
+    let custom_codes = files.custom_codes();
+    let burnable = |code: u16| burnable_code(code, &custom_codes);
     let Some((c, every, mut facts)) =
         super::spread_landscape::conditioned_moisture(&flags, land, w, table, burnable, horizon_min, notices)?
     else {

@@ -432,7 +432,7 @@ pub fn conditioned_moisture(
         (Some(DeadMoistureArg::Conditioned), None) => {
             return Err(Error::usage(
                 "--dead-moisture",
-                "conditioning needs a weather stream with temperature and humidity (a .wxs/.raws, or an inputs file's RAWS rows)",
+                "conditioning needs weather with temperature and humidity (a .wxs/.raws, an inputs file's RAWS rows, or its WEATHER_FILE .wtr)",
             ))
         }
         (_, Some(_)) => true,
@@ -520,19 +520,20 @@ pub fn dead_moisture_csv(
     if times.last() != Some(&minutes) {
         times.push(minutes);
     }
+    let codes: Vec<String> =
+        sets.iter().map(|(_, codes)| codes.iter().map(|c| c.to_string()).collect::<Vec<_>>().join(" ")).collect();
     for t in times {
         let clock = clock(t).unwrap_or_default();
         for (k, site) in c.sites.iter().enumerate() {
-            for (set, (initial, codes)) in sets.iter().enumerate() {
+            for (set, (initial, _)) in sets.iter().enumerate() {
                 let [m1, m10, m100] = c.dead_pct_of_set(set, k as u32, t);
-                let codes: Vec<String> = codes.iter().map(|c| c.to_string()).collect();
                 out.push_str(&format!(
                     "{t},{clock},{k},{:.1},{},{},{},{},{:.4},{:.4},{:.4},{m1:.4},{m10:.4},{m100:.4}\n",
                     site.elevation_m,
                     site.slope_deg,
                     site.aspect_deg,
                     site.canopy_cover_pct,
-                    codes.join(" "),
+                    codes[set],
                     initial[0],
                     initial[1],
                     initial[2]

@@ -206,6 +206,13 @@ impl ConditionedMoisture {
                 start_min, end_min
             ));
         }
+        // which codes burn, asked once per code present (not once per cell)
+        let mut code_burns: Vec<Option<bool>> = vec![None; 1 << 16];
+        for &c in &land.fuel_model {
+            code_burns[c as usize].get_or_insert_with(|| burnable(c));
+        }
+        let burnable = |c: u16| code_burns[c as usize] == Some(true);
+        let codes: Vec<u16> = (0..=u16::MAX).filter(|&c| burnable(c)).collect();
         // site classes present on burnable cells
         let elevation_lo_m = land
             .elevation_m
@@ -252,9 +259,6 @@ impl ConditionedMoisture {
         // distinct initial dead moistures
         let mut sets: Vec<[f64; 3]> = Vec::new();
         let mut set_of_code = HashMap::new();
-        let mut codes: Vec<u16> = land.fuel_model.iter().copied().filter(|&c| burnable(c)).collect();
-        codes.sort_unstable();
-        codes.dedup();
         for code in codes {
             let m = moisture.for_model(code);
             let v = [m.m1h_pct / 100.0, m.m10h_pct / 100.0, m.m100h_pct / 100.0];
@@ -277,6 +281,20 @@ impl ConditionedMoisture {
                 "{} site classes × {} moisture sets is over {MAX_STICK_SETS} sticks to condition",
                 sites.len(),
                 sets.len()
+            ));
+        }
+        // the stored series (10-h mean and surface per step, 100-h per two) and the sticks,
+        // checked against the memory budget before any is allocated
+        let series_bytes = cells as f64 * (steps as f64 + 1.0) * (16.0 + 4.0)
+            + 2.0 * cells as f64 * (std::mem::size_of::<Stick>() as f64 + 11.0 * 4.0 * 8.0);
+        let (limit, source) = crate::budget::budget();
+        if series_bytes > limit as f64 {
+            return Err(format!(
+                "{} site classes × {} moisture sets over {steps} hours would need {}, more than the memory budget of {} ({source})",
+                sites.len(),
+                sets.len(),
+                crate::budget::human(series_bytes),
+                crate::budget::human(limit as f64)
             ));
         }
         let station_m = if station.elevation_m.is_finite() { Some(station.elevation_m) } else { None };

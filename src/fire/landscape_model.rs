@@ -402,11 +402,6 @@ impl<'a> LandscapeFire<'a> {
         self
     }
 
-    /// The next time after `t_min` the conditioned moistures are taken anew, if they are.
-    pub fn next_moisture_change_min(&self, t_min: f64) -> Option<f64> {
-        self.conditioned.map(|(_, every)| moisture_slot_end(every, t_min))
-    }
-
     /// Use winds on grids where they cover a cell.
     pub fn with_gridded_wind(mut self, gridded: &'a GriddedWind) -> Self {
         self.gridded = Some(gridded);
