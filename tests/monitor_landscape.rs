@@ -760,7 +760,12 @@ fn a_farsite_inputs_file_sets_the_loop_as_its_flags_do() {
             .unwrap();
         (o.status.code(), String::from_utf8_lossy(&o.stderr).to_string())
     };
-    let (code, e) = monitor(&d.join("file"), &["--farsite-input", input.to_str().unwrap()]);
+    // the RAWS rows' temperatures and humidities condition the dead moistures by default; held
+    // as given, the run is its flags' (whose CSV stream has no temperatures)
+    let (code, e) = monitor(&d.join("conditioned"), &["--farsite-input", input.to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{e}");
+    assert_eq!(summary(&d.join("conditioned"))["landscape"]["dead_moisture"]["conditioned"], true);
+    let (code, e) = monitor(&d.join("file"), &["--farsite-input", input.to_str().unwrap(), "--dead-moisture", "fixed"]);
     assert_eq!(code, Some(0), "{e}");
     let s = summary(&d.join("file"));
     assert_eq!(s["minutes"], 30.0, "END − START + one time step");
@@ -790,6 +795,7 @@ fn a_farsite_inputs_file_sets_the_loop_as_its_flags_do() {
     assert_eq!(code, Some(0), "{e}");
     let read = |dir: &str| std::fs::read(d.join(dir).join("metrics.csv")).unwrap();
     assert_eq!(read("file"), read("flags"), "metrics.csv from the inputs file and from its flags");
+    assert_ne!(read("conditioned"), read("file"), "conditioned moistures burn differently");
     // a command file: the landscape, the inputs file and an ignition point (the loop's true fire
     // starts around it); one with a barrier: a 60-m strip 80 m downwind
     std::fs::write(d.join("demo.lcp"), firefront::landscape::lcp::write_lcp(&firefront::landscape::Landscape::demo()))
@@ -973,4 +979,100 @@ fn custom_fuels_and_burn_periods_of_an_inputs_file_run_in_the_loop() {
     eprintln!("burn periods: the continuation's truth {a30:.0} m² at 30 min, {held:.0} at 40, {burned:.0} at 50");
     assert!((held - a30).abs() < 1e-6 * a30, "the continuation's truth holds in [30, 40): {a30} → {held} m²");
     assert!(burned > 1.2 * held, "and burns again from 40 min: {held} → {burned} m²");
+}
+
+/// Dead-fuel moistures conditioned through a `.wxs` station in the loop (the default when the
+/// stream has temperatures): the loop's truth is `spread`'s conditioned fire (same steps, same
+/// ring), the members follow the conditioned moistures as the estimates do, a continuation
+/// conditions again from the station records the state carries (its truth 30 min on is the
+/// 60-min loop's), and a state with a broken record names it.
+#[test]
+fn dead_moistures_are_conditioned_in_the_loop_as_spread_conditions_them() {
+    let tmp = tempfile::tempdir().unwrap();
+    let wxs = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/weather/english.wxs");
+    let wxs = wxs.to_str().unwrap();
+    let steady = ["--true-wind-log-std", "0", "--true-wind-dir-std-deg", "0", "--backend", "cpu"];
+    let monitor = |dir: &Path, minutes: &str, extra: &[&str]| {
+        let o = command()
+            .args(["monitor", "--landscape", "demo", "--weather", wxs, "--minutes", minutes, "--seed", "5", "--out"])
+            .arg(dir)
+            .args(steady)
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stderr).to_string()
+    };
+    let last = |dir: &Path, col: &str| -> f64 {
+        let text = std::fs::read_to_string(dir.join("metrics.csv")).unwrap();
+        let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+        let i = head.iter().position(|h| *h == col).unwrap();
+        text.lines().last().unwrap().split(',').nth(i).unwrap().parse().unwrap()
+    };
+    let ens = ["--uavs", "1", "--estimator", "ensemble", "--members", "16"];
+    let (c30, c60, f60) = (tmp.path().join("c30"), tmp.path().join("c60"), tmp.path().join("f60"));
+    let err = monitor(&c60, "60", &ens);
+    assert!(err.contains("dead-fuel moistures conditioned"), "{err}");
+    monitor(&c30, "30", &ens);
+    let mut fixed = ens.to_vec();
+    fixed.extend(["--dead-moisture", "fixed"]);
+    monitor(&f60, "60", &fixed);
+    let s = summary(&c60);
+    let dm = &s["landscape"]["dead_moisture"];
+    assert_eq!(dm["conditioned"], true, "{dm}");
+    assert!(dm["site_classes"].as_u64().unwrap() > 1, "{dm}");
+    assert_eq!(dm["station"]["rows"].as_array().unwrap().len(), 3, "{dm}");
+    assert!(summary(&f60)["landscape"]["dead_moisture"].is_null());
+    // the truth against `spread` with the loop's time step and Ω
+    let (dt, omega) = (s["landscape"]["dt_s"].as_f64().unwrap(), s["landscape"]["omega_m"].as_f64().unwrap());
+    let spread = |mode: &str| {
+        let out = tmp.path().join(format!("spread-{mode}"));
+        let o = command()
+            .args(["spread", "--landscape", "demo", "--weather", wxs, "--minutes", "60", "--dead-moisture", mode])
+            .args(["--dt-s", &dt.to_string(), "--omega-m", &omega.to_string()])
+            .args(["--ignition-radius-m", "10", "--ignition-vertices", "16", "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        summary(&out)["area_m2"].as_f64().unwrap()
+    };
+    let (sc, sf) = (spread("conditioned"), spread("fixed"));
+    let (tc, tf) = (last(&c60, "true_area_m2"), last(&f60, "true_area_m2"));
+    eprintln!("true area at 60 min: loop {tc:.1} / {tf:.1} m², spread {sc:.1} / {sf:.1} m² (conditioned / fixed)");
+    assert!((tc - sc).abs() < 1e-6 * sc && (tf - sf).abs() < 1e-6 * sf, "{tc} vs {sc}, {tf} vs {sf}");
+    assert!(tc > 1.05 * tf, "the stream's afternoon dries the fuels: {tc} vs {tf}");
+    // no UAV: SWE is the members' P50 on the historical wind, as SWH is the model on it; the
+    // members' moistures follow conditioning as SWH's do
+    let blind = ["--uavs", "0", "--historical", "B", "--estimator", "ensemble", "--members", "16"];
+    let (bc, bf) = (tmp.path().join("bc"), tmp.path().join("bf"));
+    monitor(&bc, "60", &[&blind[..], &["--moisture-log-std", "0"]].concat());
+    monitor(&bf, "60", &[&blind[..], &["--moisture-log-std", "0", "--dead-moisture", "fixed"]].concat());
+    let ratio = |d: &Path| last(d, "swe_area_m2") / last(d, "swh_area_m2");
+    let (swe_c, swe_f) = (last(&bc, "swe_area_m2"), last(&bf, "swe_area_m2"));
+    eprintln!("no UAV, SWE at 60 min: {swe_c:.0} / {swe_f:.0} m²; SWE/SWH {:.4} / {:.4}", ratio(&bc), ratio(&bf));
+    assert!(swe_c > 1.05 * swe_f, "{swe_c} vs {swe_f}");
+    assert!((ratio(&bc) - ratio(&bf)).abs() < 0.02, "{} vs {}", ratio(&bc), ratio(&bf));
+    // the continuation conditions again: its truth at 60 min is the 60-min loop's
+    let af = continued_truth_area(&c30, "30", &tmp.path().join("fc"));
+    let am = ring_area(&std::fs::read_to_string(c60.join("perimeters.csv")).unwrap(), "role", "true", Some("60.0")).0;
+    assert!((af - am).abs() < 1e-3 * am, "forecast truth {af} m², loop truth {am} m²");
+    let f: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(tmp.path().join("fc").join("forecast.json")).unwrap()).unwrap();
+    assert_eq!(f["weather"]["dead_moisture"]["conditioned"], true, "{}", f["weather"]);
+    // a broken record in the state names itself
+    let state_path = c30.join("state.json");
+    let mut state: serde_json::Value = serde_json::from_slice(&std::fs::read(&state_path).unwrap()).unwrap();
+    state["landscape"]["dead_moisture"]["station"]["rows"][1][4] = serde_json::json!(140.0);
+    std::fs::write(&state_path, serde_json::to_vec(&state).unwrap()).unwrap();
+    let o = command()
+        .args(["forecast", "--from-monitor"])
+        .arg(&c30)
+        .args(["--horizon-min", "30", "--out"])
+        .arg(tmp.path().join("x"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("landscape.dead_moisture.station.rows[1]"), "{err}");
 }

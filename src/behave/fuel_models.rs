@@ -203,6 +203,12 @@ pub fn standard_models() -> Vec<FuelModel> {
         .collect()
 }
 
+/// Whether cells of fuel code `code` can burn: a built-in burnable model, or one of the custom
+/// models' `custom_codes`.
+pub fn burnable_code(code: u16, custom_codes: &[u16]) -> bool {
+    code != 0 && (custom_codes.contains(&code) || matches!(lookup(&code.to_string()), Some(Fuel::Burnable(_))))
+}
+
 /// Look a standard model up by number (`"101"`, `"1"`) or code (`"GR2"`, `"FM1"`, `"NB8"`),
 /// case-insensitive. `None` when nothing matches.
 ///

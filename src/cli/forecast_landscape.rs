@@ -9,7 +9,6 @@ use firefront::assimilation::memory::ParameterMemory;
 use firefront::assimilation::observed::{ObserveSettings, TimedObservation};
 use firefront::assimilation::parameters::{MemberParameters, ParameterPrior};
 use firefront::behave::crown::CrownMethod;
-use firefront::behave::fuel_models::{lookup, Fuel};
 use firefront::behave::surface::FuelMoisture;
 use firefront::ensemble::assets::Asset;
 use firefront::ensemble::forecast::{run_forecast_with, ForecastConfig, ForecastResult};
@@ -101,6 +100,10 @@ pub struct LandscapeRunArgs {
     /// when it has them; `forecast` only), or `fixed` at the values given.
     #[arg(long = "dead-moisture", value_enum, help_heading = "Landscape")]
     pub dead_moisture: Option<super::spread_landscape::DeadMoistureArg>,
+    /// Latitude of the sun in dead-fuel moisture conditioning, degrees (default: the `.lcp`
+    /// header's, else the centre of the landscape's CRS).
+    #[arg(long = "latitude-deg", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub latitude_deg: Option<f64>,
 }
 
 /// The weather they give, defaults filled in.
@@ -149,6 +152,8 @@ impl LandscapeRunArgs {
             (self.crown_method.is_some(), "--crown-method"),
             (self.foliar_moisture_pct.is_some(), "--foliar-moisture-pct"),
             (self.no_crown_fire, "--no-crown-fire"),
+            (self.dead_moisture.is_some(), "--dead-moisture"),
+            (self.latitude_deg.is_some(), "--latitude-deg"),
         ]
         .into_iter()
         .find_map(|(given, flag)| given.then_some(flag))
@@ -431,7 +436,7 @@ pub fn off_landscape(flag: &str, p: Point, land: &Landscape) -> Error {
 /// Whether cells of fuel code `code` can burn: a built-in burnable model, or one of the custom
 /// models' `custom_codes`.
 pub fn burnable_code(code: u16, custom_codes: &[u16]) -> bool {
-    code != 0 && (custom_codes.contains(&code) || matches!(lookup(&code.to_string()), Some(Fuel::Burnable(_))))
+    firefront::behave::fuel_models::burnable_code(code, custom_codes)
 }
 
 /// The ignition point (CRS m): the flags', the demo's, or the burnable cell nearest the centre
@@ -498,8 +503,11 @@ fn conditioned_periods(
     notices: &mut Vec<String>,
 ) -> Result<Option<serde_json::Value>> {
     let Some((w, _)) = &files.stream else { return Ok(None) };
-    let flags =
-        super::spread_landscape::ConditioningFlags { dead_moisture: files.run.dead_moisture, ..Default::default() };
+    let flags = super::spread_landscape::ConditioningFlags {
+        dead_moisture: files.run.dead_moisture,
+        latitude_deg: files.run.latitude_deg,
+        ..Default::default()
+    };
     let custom_codes = files.custom_codes();
     let burnable = |code: u16| burnable_code(code, &custom_codes);
     let Some((c, every, mut facts)) =
@@ -1130,9 +1138,22 @@ pub fn run_from_monitor(
         })?;
         setup = setup.with_wind_grids(p.clone(), grids);
     }
+    // the loop's conditioned dead moistures, conditioned again from its station's records
+    // through the horizon (the same values over the loop's minutes)
+    let end_min = m.t_min + a.horizon_min();
+    if let Some(c) = &l.dead_moisture {
+        let lc = firefront::mission::landscape::LoopConditioning::new(
+            &setup,
+            c.station.clone(),
+            c.latitude_deg,
+            c.every_min,
+            end_min,
+        )
+        .map_err(|e| Error::Invalid { path: shown.clone(), problems: vec![format!("landscape.dead_moisture: {e}")] })?;
+        setup = setup.with_conditioning(Some(lc));
+    }
     let setup = std::sync::Arc::new(setup);
     // the loop's fields, drawn again from its seed (they do not depend on the duration)
-    let end_min = m.t_min + a.horizon_min();
     let truth_inputs = setup.true_inputs(s.seed, end_min);
     let factor = s.historical.factor(historical.letter());
     let inputs =
@@ -1151,6 +1172,7 @@ pub fn run_from_monitor(
         LandscapeForecast::new(&setup.land, setup.options, setup.forecast_moisture_table(), l.moisture_log_std);
     lf.custom_fuels = setup.custom_fuels.clone();
     lf.burn_periods = setup.burn_periods.clone();
+    lf.moisture_periods = setup.members_moisture_periods();
     // --observe: the observations of the forecast's window; members that can learn from them
     // (the assimilated ensemble, or fresh ones drawn from the loop's landscape prior)
     let observations = match &a.observe {
@@ -1243,6 +1265,14 @@ pub fn run_from_monitor(
         "crown_fire": crown_json(&lf.options),
         "custom_fuel_models": setup.custom_codes(),
         "burn_periods_min": l.burn_periods_min,
+        // the loop's dead moistures conditioned again through its station (null: held)
+        "dead_moisture": setup.conditioning.as_ref().map(|c| {
+            let mut v = c.to_json();
+            if let Some(o) = v.as_object_mut() {
+                o.remove("station");
+            }
+            v
+        }),
         "parameter_memory_min": cfg.memory,
     });
     let observations = a.observe.as_ref().map(|p| {

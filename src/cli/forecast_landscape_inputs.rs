@@ -142,6 +142,7 @@ pub fn carry(
         farsite_input: files.farsite_input,
         farsite_command: files.farsite_command.clone(),
         dead_moisture: r.dead_moisture,
+        latitude_deg: r.latitude_deg,
         ..Default::default()
     };
     let ignition_point_given = r.ignition_x_m.is_some() || r.ignition_y_m.is_some();

@@ -422,6 +422,9 @@ fn landscape_json(l: &firefront::mission::landscape::LandscapeSetup, cfg: &Monit
         "fuel_moisture_pct_by_model": super::forecast_landscape::moisture_by_model_json(&l.moisture_by_model),
         "moisture_log_std": l.moisture_log_std,
         "moisture_forecast_factor": [l.moisture_forecast_factor.0, l.moisture_forecast_factor.1],
+        // dead moistures conditioned through the stream's station records (null: held as
+        // given), with the records a continuation conditions again from
+        "dead_moisture": l.conditioning.as_ref().map(|c| c.to_json()),
         "true_wind_variability": l.variability,
         "historical_wind": match factor {
             Some(f) if cfg.historical != Historical::D => json!({

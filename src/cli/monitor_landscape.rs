@@ -7,7 +7,7 @@ use clap::Args;
 use firefront::ensemble::landscape_forecast::LandscapeForecast;
 use firefront::ensemble::speed_bound::fastest_head_m_per_min;
 use firefront::math::Point;
-use firefront::mission::landscape::LandscapeSetup;
+use firefront::mission::landscape::{LandscapeSetup, LoopConditioning};
 use firefront::scenario::Scenario;
 use firefront::{Error, Result};
 
@@ -260,7 +260,7 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
     };
     let (dead, live) = moisture_forecast_factor(a.moisture_forecast_factor.as_deref())?;
     let mut notices = Vec::new();
-    let stream = match (&a.weather, inline.stream) {
+    let mut stream = match (&a.weather, inline.stream) {
         (_, Some((w, name))) => Some(stream_periods(w, &name, &mut notices)?),
         (None, None) => None,
         (Some(path), None) => {
@@ -277,12 +277,7 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
         }
     };
     firefront::weather::parse_start(a.start.as_deref())?;
-    if a.run.dead_moisture == Some(super::spread_landscape::DeadMoistureArg::Conditioned) {
-        return Err(Error::usage(
-            "--dead-moisture",
-            "the loop holds the moistures given (its ensemble learns them from the UAVs); conditioning is spread's and forecast's",
-        ));
-    }
+    let station = stream.as_mut().and_then(|s| s.2.take());
     let w = {
         // (with a stream, the steady wind's "no wind given" notice does not apply)
         let mut wn = Vec::new();
@@ -381,6 +376,9 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
         let shown = std::fs::canonicalize(path).unwrap_or_else(|_| path.clone()).display().to_string();
         setup = setup.with_wind_grids(shown, g);
     }
+    // dead moistures conditioned through the stream's station records, as `spread` does
+    let conditioning = conditioning(a, &setup, station, base.time.duration_min, &mut notices)?;
+    let mut setup = setup.with_conditioning(conditioning);
     // what `forecast --from-monitor` reopens, wherever it runs from
     if spec != "demo" || std::path::Path::new(spec).exists() {
         if let Ok(p) = std::fs::canonicalize(spec) {
@@ -393,8 +391,9 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
 /// The periods of a weather stream as the loop's true wind: (start min, 20-ft speed m/s, FROM
 /// degrees), all of them (a forecast from the run's end continues into the later ones).
 /// Moistures in the stream are not used (the loop's are `--fuel-moisture`): said in `notices`.
-/// Also the stream's clock time of t = 0, when it has clock times.
-type WindStream = (Vec<(f64, f64, f64)>, Option<String>);
+/// Also the stream's clock time of t = 0, when it has clock times, and its station records
+/// (temperatures, humidities, cloud, rain), when it has them.
+type WindStream = (Vec<(f64, f64, f64)>, Option<String>, Option<firefront::weather::StationWeather>);
 
 fn wind_stream(path: &std::path::Path, start: Option<&str>, notices: &mut Vec<String>) -> Result<WindStream> {
     let w = firefront::weather::read_weather(path, start)?;
@@ -404,7 +403,6 @@ fn wind_stream(path: &std::path::Path, start: Option<&str>, notices: &mut Vec<St
 /// A stream read already (`source`: its file) as the loop's true wind.
 fn stream_periods(w: firefront::weather::Weather, source: &str, notices: &mut Vec<String>) -> Result<WindStream> {
     notices.extend(w.notices.iter().cloned());
-    notices.extend(super::spread_landscape::station_not_used(&w).map(|n| format!("{source}: {n}")));
     if w.periods.iter().any(|p| p.moisture.is_some()) {
         notices.push(format!(
             "{source}: the stream's fuel moistures are not used by the loop (its moistures are --fuel-moisture's or --fms's)"
@@ -414,7 +412,40 @@ fn stream_periods(w: firefront::weather::Weather, source: &str, notices: &mut Ve
     if out.is_empty() {
         return Err(Error::Invalid { path: source.to_string(), problems: vec!["no weather period".into()] });
     }
-    Ok((out, w.clock_start))
+    let station = w.station.filter(|s| !s.rows.is_empty());
+    Ok((out, w.clock_start, station))
+}
+
+/// The run's dead moistures conditioned through `station` over `minutes` (`--dead-moisture`, by
+/// default when the stream has station records), its facts said in `notices`; None: held.
+fn conditioning(
+    a: &LandscapeMonitorArgs,
+    setup: &LandscapeSetup,
+    station: Option<firefront::weather::StationWeather>,
+    minutes: f64,
+    notices: &mut Vec<String>,
+) -> Result<Option<LoopConditioning>> {
+    let mut w = firefront::weather::Weather::constant(setup.wind_m_per_s, setup.wind_from_deg);
+    w.station = station;
+    let flags = super::spread_landscape::ConditioningFlags {
+        dead_moisture: a.run.dead_moisture,
+        latitude_deg: a.run.latitude_deg,
+        ..Default::default()
+    };
+    let Some((station, latitude, every)) =
+        super::spread_landscape::conditioning_plan(&flags, &setup.land, &w, notices)?
+    else {
+        return Ok(None);
+    };
+    let c = LoopConditioning::new(setup, station.clone(), latitude, every, minutes)
+        .map_err(|m| Error::usage("--dead-moisture", m))?;
+    super::spread_landscape::conditioning_facts(&c.moisture, station, latitude, every, notices);
+    let site = &c.moisture.sites[c.members_site as usize];
+    notices.push(format!(
+        "the ensemble's members take one set of conditioned dead moistures for every cell: fuel model {}'s at the most common site class ({:.0} m, slope {}°, aspect {}°, cover {} %); the truth, SWS and SWH condition each class",
+        c.members_code, site.elevation_m, site.slope_deg, site.aspect_deg, site.canopy_cover_pct
+    ));
+    Ok(Some(c))
 }
 
 /// An ignition polygon (from `file`) that lies on the landscape with burnable ground at its

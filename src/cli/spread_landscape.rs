@@ -404,28 +404,19 @@ fn with_daily_weather(
     Ok(())
 }
 
-/// The notice for a command that does not condition moistures, when the stream could have.
-pub fn station_not_used(w: &Weather) -> Option<String> {
-    w.station.as_ref().filter(|s| !s.rows.is_empty()).map(|_| {
-        "the stream's temperatures, humidities, cloud and rain are not used here: the moistures are the ones given (dead-fuel moisture conditioning is `spread`'s, docs/weather.md)".to_string()
-    })
-}
-
 /// How often conditioned moistures are taken anew in the spread when not given, min.
 const DEFAULT_MOISTURE_EVERY_MIN: f64 = 15.0;
 
-/// The dead moistures conditioned through the stream's station weather, if they are to be
-/// (`--dead-moisture`, by default whenever the stream has temperatures), with the facts the
-/// summary reports.
-pub fn conditioned_moisture(
+/// Whether and how dead moistures are to be conditioned (`--dead-moisture`, by default whenever
+/// the stream has temperatures): the station's records, the latitude of the sun and the slot
+/// length, min. None: held at the values given (said in `notices` where the stream could
+/// have conditioned them).
+pub fn conditioning_plan<'w>(
     a: &ConditioningFlags,
     land: &Landscape,
-    weather: &Weather,
-    moist: &MoistureTable,
-    burnable: impl Fn(u16) -> bool,
-    minutes: f64,
+    weather: &'w Weather,
     notices: &mut Vec<String>,
-) -> Result<Option<(firefront::conditioning::ConditionedMoisture, f64, Value)>> {
+) -> Result<Option<(&'w firefront::weather::StationWeather, f64, f64)>> {
     let station = weather.station.as_ref().filter(|s| !s.rows.is_empty());
     let want = match (a.dead_moisture, station) {
         (Some(DeadMoistureArg::Fixed), _) => false,
@@ -471,8 +462,18 @@ pub fn conditioned_moisture(
             }
         },
     };
-    let c = firefront::conditioning::ConditionedMoisture::condition(land, station, latitude, moist, burnable, minutes)
-        .map_err(|m| Error::usage("--dead-moisture", m))?;
+    Ok(Some((station, latitude, every)))
+}
+
+/// What the outputs say of conditioned moistures (`summary.json` → `dead_moisture`), with the
+/// notices of a run that conditions.
+pub fn conditioning_facts(
+    c: &firefront::conditioning::ConditionedMoisture,
+    station: &firefront::weather::StationWeather,
+    latitude: f64,
+    every: f64,
+    notices: &mut Vec<String>,
+) -> Value {
     notices.push(format!(
         "dead-fuel moistures conditioned through the weather from {:.0} min (Nelson's sticks, as FARSITE): {} site class(es), {} moisture set(s), latitude {latitude:.2}°, taken anew every {every} min",
         c.start_min,
@@ -485,7 +486,7 @@ pub fn conditioned_moisture(
             c.skipped_steps
         ));
     }
-    let facts = json!({
+    json!({
         "conditioned": true,
         "from_min": c.start_min,
         "site_classes": c.sites.len(),
@@ -494,7 +495,24 @@ pub fn conditioned_moisture(
         "every_min": every,
         "skipped_stick_steps": c.skipped_steps,
         "station_elevation_m": if station.elevation_m.is_finite() { Some(station.elevation_m) } else { None },
-    });
+    })
+}
+
+/// The dead moistures conditioned through the stream's station weather, if they are to be
+/// ([`conditioning_plan`]), with the facts the summary reports.
+pub fn conditioned_moisture(
+    a: &ConditioningFlags,
+    land: &Landscape,
+    weather: &Weather,
+    moist: &MoistureTable,
+    burnable: impl Fn(u16) -> bool,
+    minutes: f64,
+    notices: &mut Vec<String>,
+) -> Result<Option<(firefront::conditioning::ConditionedMoisture, f64, Value)>> {
+    let Some((station, latitude, every)) = conditioning_plan(a, land, weather, notices)? else { return Ok(None) };
+    let c = firefront::conditioning::ConditionedMoisture::condition(land, station, latitude, moist, burnable, minutes)
+        .map_err(|m| Error::usage("--dead-moisture", m))?;
+    let facts = conditioning_facts(&c, station, latitude, every, notices);
     Ok(Some((c, every, facts)))
 }
 

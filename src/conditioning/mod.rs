@@ -419,6 +419,12 @@ impl ConditionedMoisture {
         FuelMoisture { m1h_pct: m1, m10h_pct: m10, m100h_pct: m100, ..base }
     }
 
+    /// The last 10-h step's end, minutes since the start of the fire: later times hold its
+    /// moistures.
+    pub fn end_min(&self) -> f64 {
+        self.start_min + self.ten.len().saturating_sub(1) as f64 * TEN_HOUR_STEP_MIN
+    }
+
     /// The distinct sets of initial moistures conditioned.
     pub fn sets(&self) -> usize {
         self.sets.len()

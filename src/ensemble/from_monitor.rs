@@ -118,6 +118,111 @@ pub struct MonitorLandscape {
     pub custom_fuels: Vec<crate::behave::fuel_models::FuelModel>,
     /// The loop's burn periods, [start, end) min since ignition (None: always burning).
     pub burn_periods_min: Option<Vec<(f64, f64)>>,
+    /// The loop's dead moistures conditioned through a station (None: held as given; and in a
+    /// state written before the loop conditioned): what a continuation conditions again.
+    pub dead_moisture: Option<StateConditioning>,
+}
+
+/// `landscape.dead_moisture` of a loop that conditioned its dead moistures: the station's
+/// records, the sun's latitude and the slot length.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StateConditioning {
+    pub station: crate::weather::StationWeather,
+    pub latitude_deg: f64,
+    pub every_min: f64,
+}
+
+/// Most station records a state may carry (a year of hours, and some).
+const MAX_STATION_ROWS: usize = 10_000;
+
+/// `landscape.dead_moisture`: absent or null, held; else the object
+/// [`crate::mission::landscape::LoopConditioning::to_json`] writes, every value checked.
+fn dead_moisture_of(v: &Value, problems: &mut Vec<String>) -> Option<StateConditioning> {
+    use crate::weather::{clock::ClockTime, StationObservation, StationWeather};
+    if v.is_null() {
+        return None;
+    }
+    let key = "landscape.dead_moisture";
+    let before = problems.len();
+    let mut num = |name: &str, lo: f64, hi: f64| match v[name].as_f64() {
+        Some(x) if (lo..=hi).contains(&x) => x,
+        _ => {
+            problems.push(format!("{key}.{name}: expected a number in [{lo}, {hi}] (got {})", short(&v[name])));
+            f64::NAN
+        }
+    };
+    let latitude_deg = num("latitude_deg", -90.0, 90.0);
+    let every_min = num("every_min", 0.5, 60.0);
+    let st = &v["station"];
+    let elevation_m = match &st["elevation_m"] {
+        Value::Null => f64::NAN,
+        e => match e.as_f64() {
+            Some(x) if (-1000.0..=10_000.0).contains(&x) => x,
+            _ => {
+                problems.push(format!(
+                    "{key}.station.elevation_m: expected null or metres in [-1000, 10000] (got {})",
+                    short(e)
+                ));
+                f64::NAN
+            }
+        },
+    };
+    let Some(weather_at_step_end) = st["weather_at_step_end"].as_bool() else {
+        problems.push(format!(
+            "{key}.station.weather_at_step_end: expected true or false (got {})",
+            short(&st["weather_at_step_end"])
+        ));
+        return None;
+    };
+    let rows = match st["rows"].as_array() {
+        Some(r) if !r.is_empty() && r.len() <= MAX_STATION_ROWS => r,
+        _ => {
+            problems.push(format!(
+                "{key}.station.rows: expected 1 to {MAX_STATION_ROWS} records [t_min, clock min, UTC offset min or null, air °C, humidity %, rain mm, cloud %, wet humidity % or null]"
+            ));
+            return None;
+        }
+    };
+    let mut out = Vec::with_capacity(rows.len());
+    for (i, r) in rows.iter().enumerate() {
+        let a = r.as_array().map(|a| a.as_slice()).unwrap_or(&[]);
+        let n = |k: usize, lo: f64, hi: f64| a.get(k).and_then(Value::as_f64).filter(|x| (lo..=hi).contains(x));
+        let opt = |k: usize, lo: f64, hi: f64| match a.get(k) {
+            Some(Value::Null) => Some(None),
+            _ => n(k, lo, hi).map(Some),
+        };
+        let offset = match a.get(2) {
+            Some(Value::Null) => Some(None),
+            Some(x) => x.as_i64().filter(|o| o.abs() <= 24 * 60).map(|o| Some(o as i32)),
+            None => None,
+        };
+        let row = (|| {
+            Some(StationObservation {
+                t_min: n(0, -1e7, 1e7)?,
+                clock: ClockTime { wall_min: n(1, -1e10, 1e10)?, offset_min: offset? },
+                air_c: n(3, -100.0, 100.0)?,
+                rh_pct: n(4, 0.0, 100.0)?,
+                precip_mm: n(5, 0.0, 1000.0)?,
+                cloud_pct: n(6, 0.0, 100.0)?,
+                wet_rh_pct: opt(7, 0.0, 100.0)?,
+            })
+        })();
+        match row {
+            Some(o) if a.len() == 8 && out.last().is_none_or(|p: &StationObservation| p.t_min < o.t_min) => out.push(o),
+            _ => {
+                problems.push(format!(
+                    "{key}.station.rows[{i}]: expected [t_min (after the row before), clock min, UTC offset min or null, air °C in [-100, 100], humidity % in [0, 100], rain mm in [0, 1000], cloud % in [0, 100], wet humidity % or null] (got {})",
+                    short(r)
+                ));
+                return None;
+            }
+        }
+    }
+    (problems.len() == before).then_some(StateConditioning {
+        station: StationWeather { elevation_m, rows: out, weather_at_step_end },
+        latitude_deg,
+        every_min,
+    })
 }
 
 impl MonitorLandscape {
@@ -333,6 +438,7 @@ fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscap
             Point::origin()
         }
     };
+    let dead_moisture = dead_moisture_of(&v["dead_moisture"], problems);
     (problems.len() == before).then(|| MonitorLandscape {
         source_path,
         frame_origin,
@@ -353,6 +459,7 @@ fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscap
         barrier_cells,
         custom_fuels,
         burn_periods_min,
+        dead_moisture,
     })
 }
 

@@ -152,9 +152,10 @@ pub struct LandscapeFire<'a> {
     /// The fuel beds of this period by (fuel code, moisture site class; 0 unless moistures are
     /// conditioned).
     beds: HashMap<(u16, u32), FireBehavior>,
-    /// Dead moistures conditioned through the weather, and how often they are taken anew (min;
-    /// each slot takes them at its middle), with the slot the beds are for.
-    conditioned: Option<(&'a ConditionedMoisture, f64)>,
+    /// Dead moistures conditioned through the weather, how often they are taken anew (min;
+    /// each slot takes them at its middle) and the factor on them (1; a moisture forecast's
+    /// bias in the monitoring loop), with the slot the beds are for.
+    conditioned: Option<(&'a ConditionedMoisture, f64, f64)>,
     moisture_slot: usize,
     /// Per cell: can it burn (its fuel model, barriers). Asked for every cell a move crosses,
     /// so it is a table, not two hash lookups.
@@ -396,8 +397,19 @@ impl<'a> LandscapeFire<'a> {
 
     /// Take the dead moistures from `conditioned`, anew every `every_min` minutes (the value at
     /// each slot's middle); the live ones stay the table's.
-    pub fn with_conditioned_moisture(mut self, conditioned: &'a ConditionedMoisture, every_min: f64) -> Self {
-        self.conditioned = Some((conditioned, every_min.max(1e-3)));
+    pub fn with_conditioned_moisture(self, conditioned: &'a ConditionedMoisture, every_min: f64) -> Self {
+        self.with_scaled_conditioned_moisture(conditioned, every_min, 1.0)
+    }
+
+    /// The same with the conditioned dead moistures × `dead_factor` (a forecast of them that is
+    /// biased by that factor: the estimates' model in the monitoring loop).
+    pub fn with_scaled_conditioned_moisture(
+        mut self,
+        conditioned: &'a ConditionedMoisture,
+        every_min: f64,
+        dead_factor: f64,
+    ) -> Self {
+        self.conditioned = Some((conditioned, every_min.max(1e-3), dead_factor));
         self.period = usize::MAX;
         self
     }
@@ -440,7 +452,7 @@ impl<'a> LandscapeFire<'a> {
             self.wind_period = q;
             self.cache.clear();
         }
-        let slot = self.conditioned.map_or(0, |(_, every)| (t_min.max(0.0) / every).floor() as usize);
+        let slot = self.conditioned.map_or(0, |(_, every, _)| (t_min.max(0.0) / every).floor() as usize);
         if p == self.period && slot == self.moisture_slot {
             return;
         }
@@ -474,13 +486,13 @@ impl<'a> LandscapeFire<'a> {
 
     /// The moisture site class of cell `index` (0 unless moistures are conditioned).
     fn site_of(&self, index: usize) -> u32 {
-        self.conditioned.map_or(0, |(c, _)| c.site_of(index))
+        self.conditioned.map_or(0, |(c, _, _)| c.site_of(index))
     }
 
     /// Make the bed cell `index` burns in this period, where moistures are conditioned (the
     /// beds of the period otherwise are all made on entering it).
     fn bed_for(&mut self, index: usize) {
-        let Some((c, every)) = self.conditioned else { return };
+        let Some((c, every, dead_factor)) = self.conditioned else { return };
         let code = self.land.fuel_model[index];
         let site = c.site_of(index);
         if self.beds.contains_key(&(code, site)) {
@@ -493,7 +505,12 @@ impl<'a> LandscapeFire<'a> {
             .get(self.period)
             .and_then(|w| w.moisture)
             .unwrap_or_else(|| self.moisture.for_model(code));
-        if let Some(fb) = self.new_bed(code, c.moisture(base, code, site, t_mid)) {
+        let mut m = c.moisture(base, code, site, t_mid);
+        // (× 1 leaves the conditioned values exactly as they are)
+        for v in [&mut m.m1h_pct, &mut m.m10h_pct, &mut m.m100h_pct] {
+            *v *= dead_factor;
+        }
+        if let Some(fb) = self.new_bed(code, m) {
             self.beds.insert((code, site), fb);
         }
     }

@@ -37,6 +37,7 @@
 //!   follows the largest.
 
 use crate::behave::surface::FuelMoisture;
+use crate::conditioning::ConditionedMoisture;
 use crate::field::FireInputs;
 use crate::fire::fronts::{Fronts, FrontsParams, Islands, SpreadModel};
 use crate::fire::landscape_model::{FieldWind, LandscapeFire, LandscapeOptions};
@@ -46,7 +47,7 @@ use crate::geometry::aabb::Aabb;
 use crate::landscape::Landscape;
 use crate::math::{pt, Point};
 use crate::mission::Historical;
-use crate::weather::{MoistureTable, Weather};
+use crate::weather::{MoistureTable, StationWeather, Weather};
 
 /// Turn of the historical wind per unit of (Table I factor − 1), degrees.
 pub const TURN_PER_FACTOR_DEG: f64 = 50.0;
@@ -116,9 +117,88 @@ pub struct LandscapeSetup {
     /// The fire's start as a polygon (an ignition file's), in the loop's frame, CCW: the truth,
     /// SWS, SWH and the members start from it. None: the scenario's circle at the ignition point.
     pub ignition_ring: Option<Vec<Point>>,
+    /// Dead-fuel moistures conditioned through the truth's weather station (None: held at the
+    /// given ones).
+    pub conditioning: Option<LoopConditioning>,
     weather: Weather,
     table: MoistureTable,
     forecast_table: MoistureTable,
+}
+
+/// Dead-fuel moistures conditioned through the truth's weather station, as `spread` conditions
+/// them ([`crate::conditioning`]): the truth burns each site class's; SWS, SWH and the carried
+/// SWE the same × the moisture forecast's dead factor; the members the set of the landscape's
+/// most common site class and burnable fuel model (the kernel has one set per member) × the
+/// forecast's factor × what each member learned.
+#[derive(Debug, Clone)]
+pub struct LoopConditioning {
+    /// Every site class's conditioned dead moistures, from the true moistures, over the run.
+    pub moisture: ConditionedMoisture,
+    /// How often the moistures are taken anew, min (each slot takes them at its middle).
+    pub every_min: f64,
+    /// The latitude the sun was computed at, degrees.
+    pub latitude_deg: f64,
+    /// The station's records: what a continuation conditions again from.
+    pub station: StationWeather,
+    /// The members' one set: this site class's and this fuel model's.
+    pub members_site: u32,
+    pub members_code: u16,
+}
+
+impl LoopConditioning {
+    /// Condition `setup`'s true moistures through `station` up to `end_min` (after barriers
+    /// and custom fuel models are set: only burnable cells are classed).
+    pub fn new(
+        setup: &LandscapeSetup,
+        station: StationWeather,
+        latitude_deg: f64,
+        every_min: f64,
+        end_min: f64,
+    ) -> Result<Self, String> {
+        let custom = setup.custom_codes();
+        let burnable = |code: u16| crate::behave::fuel_models::burnable_code(code, &custom);
+        let moisture =
+            ConditionedMoisture::condition(&setup.land, &station, latitude_deg, &setup.table, burnable, end_min)?;
+        let (members_site, _) = moisture.most_common_site();
+        let mut counts = std::collections::BTreeMap::new();
+        for &code in &setup.land.fuel_model {
+            if burnable(code) {
+                *counts.entry(code).or_insert(0usize) += 1;
+            }
+        }
+        let members_code = counts.iter().max_by_key(|&(k, &n)| (n, std::cmp::Reverse(*k))).map_or(0, |(&k, _)| k);
+        Ok(Self { moisture, every_min, latitude_deg, station, members_site, members_code })
+    }
+
+    /// What summary.json and state.json say of it: the facts, the members' set, and the
+    /// station's records (rows `[t_min, clock wall min, clock UTC offset min or null, air °C,
+    /// humidity %, rain mm, cloud %, wet humidity % or null]`) that
+    /// [`crate::ensemble::from_monitor`] reads back.
+    pub fn to_json(&self) -> serde_json::Value {
+        let c = &self.moisture;
+        let site = &c.sites[self.members_site as usize];
+        let st = &self.station;
+        serde_json::json!({
+            "conditioned": true,
+            "from_min": c.start_min,
+            "site_classes": c.sites.len(),
+            "moisture_sets": c.sets(),
+            "latitude_deg": self.latitude_deg,
+            "every_min": self.every_min,
+            "skipped_stick_steps": c.skipped_steps,
+            "members": {
+                "fuel_model": self.members_code,
+                "site_class": { "elevation_m": site.elevation_m, "slope_deg": site.slope_deg, "aspect_deg": site.aspect_deg, "canopy_cover_pct": site.canopy_cover_pct },
+            },
+            "station": {
+                "elevation_m": st.elevation_m.is_finite().then_some(st.elevation_m),
+                "weather_at_step_end": st.weather_at_step_end,
+                "rows": st.rows.iter().map(|r| serde_json::json!([
+                    r.t_min, r.clock.wall_min, r.clock.offset_min, r.air_c, r.rh_pct, r.precip_mm, r.cloud_pct, r.wet_rh_pct,
+                ])).collect::<Vec<_>>(),
+            },
+        })
+    }
 }
 
 impl LandscapeSetup {
@@ -151,6 +231,7 @@ impl LandscapeSetup {
             custom_fuels: Vec::new(),
             burn_periods: None,
             ignition_ring: None,
+            conditioning: None,
             weather: Weather::constant(wind_m_per_s, wind_from_deg),
             table: MoistureTable::uniform(moisture),
             forecast_table: MoistureTable::uniform(moisture),
@@ -360,12 +441,48 @@ impl LandscapeSetup {
 
     /// The true fire on this landscape (its wind from fields given later).
     pub fn model(&self) -> LandscapeFire<'_> {
-        self.with_custom(LandscapeFire::new(&self.land, &self.weather, &self.table, self.options))
+        let fire = self.with_custom(LandscapeFire::new(&self.land, &self.weather, &self.table, self.options));
+        match &self.conditioning {
+            None => fire,
+            Some(c) => fire.with_conditioned_moisture(&c.moisture, c.every_min),
+        }
     }
 
     /// The fire on this landscape at the moisture forecast: the estimates' model.
     pub fn forecast_model(&self) -> LandscapeFire<'_> {
-        self.with_custom(LandscapeFire::new(&self.land, &self.weather, &self.forecast_table, self.options))
+        let fire = self.with_custom(LandscapeFire::new(&self.land, &self.weather, &self.forecast_table, self.options));
+        match &self.conditioning {
+            None => fire,
+            Some(c) => fire.with_scaled_conditioned_moisture(&c.moisture, c.every_min, self.moisture_forecast_factor.0),
+        }
+    }
+
+    /// The same run with its dead moistures conditioned (see [`LoopConditioning`]).
+    pub fn with_conditioning(mut self, conditioning: Option<LoopConditioning>) -> Self {
+        self.conditioning = conditioning;
+        self
+    }
+
+    /// The members' base moistures where the run is conditioned: one set per slot from 0 to
+    /// the end of conditioning (its start, min; the moisture forecast of the members' site class
+    /// and fuel model at the slot's middle), as `LandscapeForecast::moisture_periods` takes them
+    /// (the last holds on); empty when the moistures are held.
+    pub fn members_moisture_periods(&self) -> Vec<(f64, Option<FuelMoisture>)> {
+        let Some(c) = &self.conditioning else { return Vec::new() };
+        let every = c.every_min;
+        let slots = (c.moisture.end_min().max(every) / every).ceil() as usize;
+        let base = self.forecast_table.for_model(c.members_code);
+        let dead = self.moisture_forecast_factor.0;
+        (0..slots)
+            .map(|k| {
+                let t = k as f64 * every;
+                let mut m = c.moisture.moisture(base, c.members_code, c.members_site, t + 0.5 * every);
+                for v in [&mut m.m1h_pct, &mut m.m10h_pct, &mut m.m100h_pct] {
+                    *v *= dead;
+                }
+                (t, Some(m))
+            })
+            .collect()
     }
 
     /// `fire` with the run's custom fuel models (untouched without any).
@@ -544,5 +661,52 @@ mod tests {
         assert!(c1.x > c0.x && c1.y > c0.y, "{c0:?} → {c1:?}");
         let b = s.bounds();
         assert!(f.ring.iter().all(|q| q.x >= b.min.x && q.y >= b.min.y && q.x <= b.max.x && q.y <= b.max.y));
+    }
+
+    #[test]
+    fn conditioned_moistures_reach_the_estimates_and_the_members_scaled_by_the_forecast() {
+        use crate::weather::{clock::ClockTime, StationObservation};
+        // a hot, dry, clear afternoon from noon, hourly
+        let rows = (0..5)
+            .map(|h| StationObservation {
+                t_min: 60.0 * h as f64,
+                clock: ClockTime::from_civil(2026, 7, 14, 12 + h, 0),
+                air_c: 32.0,
+                rh_pct: 12.0,
+                precip_mm: 0.0,
+                cloud_pct: 0.0,
+                wet_rh_pct: None,
+            })
+            .collect();
+        let station = StationWeather { elevation_m: f64::NAN, rows, weather_at_step_end: false };
+        let base = steady();
+        assert!(base.members_moisture_periods().is_empty(), "held: no periods");
+        let c = LoopConditioning::new(&base, station, 39.0, 15.0, 240.0).unwrap();
+        let end = c.moisture.end_min();
+        let plain = base.clone().with_conditioning(Some(c.clone()));
+        let biased = base.clone().with_moisture_forecast_factor(1.3, 1.0).with_conditioning(Some(c));
+        let (p, b) = (plain.members_moisture_periods(), biased.members_moisture_periods());
+        assert!(end >= 240.0);
+        assert_eq!(p.len(), (end / 15.0).ceil() as usize, "15-min slots through the end of conditioning, {end} min");
+        assert!(p.iter().enumerate().all(|(k, s)| s.0 == 15.0 * k as f64));
+        let (p0, p_late) = (p[0].1.unwrap(), p[15].1.unwrap());
+        assert!(p_late.m1h_pct < 0.9 * p0.m1h_pct, "the afternoon dries the 1-h fuels: {p0:?} → {p_late:?}");
+        assert_eq!((p_late.herb_pct, p_late.woody_pct), (60.0, 90.0), "live moistures as given");
+        for (x, y) in p.iter().zip(&b) {
+            let (x, y) = (x.1.unwrap(), y.1.unwrap());
+            for (u, v) in [(x.m1h_pct, y.m1h_pct), (x.m10h_pct, y.m10h_pct), (x.m100h_pct, y.m100h_pct)] {
+                assert!((v - 1.3 * u).abs() < 1e-12, "{u} × 1.3 vs {v}");
+            }
+        }
+        // the estimates' model is the truth's at factor 1, slower at 1.3
+        let (ix, iy) = crate::landscape::demo::DEMO_IGNITION_M;
+        let o = base.origin();
+        let (x, y) = (ix + o.x, iy + o.y);
+        let head = |fire: &mut LandscapeFire<'_>| fire.ellipse_at(x, y, 200.0).ellipse.b;
+        let (truth, same, wetter) =
+            (head(&mut plain.model()), head(&mut plain.forecast_model()), head(&mut biased.forecast_model()));
+        let held = head(&mut base.model());
+        assert_eq!(truth, same);
+        assert!(wetter < 0.95 * truth && truth > 1.05 * held, "held {held}, conditioned {truth}, × 1.3 {wetter}");
     }
 }

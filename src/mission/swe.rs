@@ -409,6 +409,8 @@ impl Swe {
                 l.moisture_log_std,
             );
             lf.custom_fuels = l.custom_fuels.clone();
+            // conditioned: the members' base follows the moisture forecast's slots
+            lf.moisture_periods = l.members_moisture_periods();
             lf.attach(&mut ens, seed);
             let ln = (0..params.members() as u64)
                 .map(|m| {
@@ -416,7 +418,14 @@ impl Swe {
                     vec![d.ln(), l.ln()]
                 })
                 .collect();
-            moisture = Some(LandMoisture { base: lf.moisture.default, ln_factors: ln, log_std: l.moisture_log_std });
+            let period = lf.moisture_period(t_min);
+            moisture = Some(LandMoisture {
+                base: lf.moisture_at(t_min).default,
+                ln_factors: ln,
+                log_std: l.moisture_log_std,
+                periods: lf.moisture_periods.clone(),
+                period,
+            });
         }
         let carried_inputs = params.mean_inputs(historical);
         Ok(Self {
@@ -634,15 +643,7 @@ impl Swe {
             self.carried_inputs = self.params.mean_inputs(&self.historical);
         }
         if learned_from_fronts {
-            if let (Some(lm), Some(land)) = (&self.moisture, self.ens.land.as_mut()) {
-                land.moisture = lm
-                    .ln_factors
-                    .iter()
-                    .map(|f| {
-                        crate::ensemble::landscape_forecast::moisture_with_factors(&lm.base, f[0].exp(), f[1].exp())
-                    })
-                    .collect();
-            }
+            self.set_member_moistures();
         }
         // fronts: every member takes what the FOVs show
         if !sightings.is_empty() {
@@ -970,11 +971,33 @@ impl Swe {
                 }
             }
         }
+        // conditioned moistures: a new slot's base for every member
+        if let Some(lm) = self.moisture.as_mut().filter(|lm| !lm.periods.is_empty()) {
+            let k = lm.periods.partition_point(|p| p.0 <= t_min).saturating_sub(1);
+            if k != lm.period {
+                lm.period = k;
+                if let Some(m) = lm.periods[k].1 {
+                    lm.base = m;
+                }
+                self.set_member_moistures();
+            }
+        }
         self.ens.step(&mut self.backend)?;
         step_carried(&mut self.carried, &self.carried_inputs, &self.step);
         self.steps += 1;
         self.step_s += start.elapsed().as_secs_f64();
         Ok(())
+    }
+
+    /// On a landscape: every member's moistures in the kernel, its factors on the base.
+    fn set_member_moistures(&mut self) {
+        if let (Some(lm), Some(land)) = (&self.moisture, self.ens.land.as_mut()) {
+            land.moisture = lm
+                .ln_factors
+                .iter()
+                .map(|f| crate::ensemble::landscape_forecast::moisture_with_factors(&lm.base, f[0].exp(), f[1].exp()))
+                .collect();
+        }
     }
 
     /// The ensemble-mean inputs the carried front moves on.
@@ -1099,6 +1122,10 @@ struct LandMoisture {
     ln_factors: Vec<Vec<f64>>,
     /// σ of the factors' prior.
     log_std: f64,
+    /// Conditioned moistures: the base of each slot (start, min), and the slot `base` is of
+    /// (empty: `base` throughout).
+    periods: Vec<(f64, Option<crate::behave::surface::FuelMoisture>)>,
+    period: usize,
 }
 
 /// The members' fronts at the points of the true front the FOVs show.

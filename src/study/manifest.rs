@@ -108,6 +108,11 @@ pub struct LandscapeManifest {
     /// scenario's circle.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ignition_ring_m: Option<Vec<(f64, f64)>>,
+    /// Dead moistures conditioned through the stream's station: the slot length, the latitude
+    /// and an FNV-1a 64 (hex) of the station's records; absent: held as given (and in every
+    /// manifest written before the loop conditioned).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dead_moisture: Option<String>,
 }
 
 impl LandscapeManifest {
@@ -146,6 +151,15 @@ impl LandscapeManifest {
             custom_fuel_models: setup.custom_fuels.clone(),
             burn_periods_min: setup.burn_periods.as_ref().map(|b| b.windows().to_vec()),
             ignition_ring_m: setup.ignition_ring.as_ref().map(|r| r.iter().map(|p| (p.x, p.y)).collect()),
+            dead_moisture: setup.conditioning.as_ref().map(|c| {
+                let station = c.to_json()["station"].to_string();
+                format!(
+                    "conditioned every {} min at latitude {}°, station records {:016x}",
+                    c.every_min,
+                    c.latitude_deg,
+                    fnv1a64(station.as_bytes())
+                )
+            }),
         })
     }
 }
@@ -515,6 +529,7 @@ mod tests {
             custom_fuel_models: Vec::new(),
             burn_periods_min: None,
             ignition_ring_m: None,
+            dead_moisture: None,
         };
         // a manifest from before crown fire (no such keys) reads as surface fire only, and differs
         let old: LandscapeManifest = {
@@ -553,15 +568,16 @@ mod tests {
         for other in [
             LandscapeManifest { custom_fuel_models: vec![fm1], ..lm.clone() },
             LandscapeManifest { burn_periods_min: Some(vec![(0.0, 479.0)]), ..lm.clone() },
+            LandscapeManifest { dead_moisture: Some("conditioned every 15 min".into()), ..lm.clone() },
         ] {
             let mo = Manifest::new(&plan(), &s, Some(other), mc.clone()).unwrap();
             let back: Manifest = serde_json::from_str(&mo.to_json()).unwrap();
             assert!(back.differences(&mo).is_empty());
             let d = ml.differences(&mo);
             assert!(
-                d.iter()
-                    .any(|l| l.starts_with("landscape.custom_fuel_models")
-                        || l.starts_with("landscape.burn_periods_min")),
+                d.iter().any(|l| l.starts_with("landscape.custom_fuel_models")
+                    || l.starts_with("landscape.burn_periods_min")
+                    || l.starts_with("landscape.dead_moisture")),
                 "{d:?}"
             );
         }
