@@ -557,7 +557,7 @@ fn forecast_takes_the_conditioned_moistures() {
         (out, common::text(&o))
     };
     let (conditioned, said) = run(&[], "conditioned");
-    assert!(said.contains("one set of conditioned dead moistures"), "{said}");
+    assert!(said.contains("its own through the kernel's fuel table"), "{said}");
     let (fixed, _) = run(&["--dead-moisture", "fixed"], "fixed");
     let want = farsite_perimeter(420.0);
     let s_of = |out: &std::path::Path| {

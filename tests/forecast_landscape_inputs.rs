@@ -438,3 +438,32 @@ fn several_fires_burn_apart_and_merge_as_spread_burns_them() {
     }
     common::assert_gpu_forecast_matches_cpu(d, &args, 16);
 }
+
+/// Dead moistures conditioned through a diurnal `.wxs` (75–90 °F, 35–20 %) over the demo's
+/// terrain, where the site classes dry apart (aspect, slope, elevation, cover): unperturbed
+/// members burn what `spread` burns conditioning each class (the members' set reaches every
+/// (fuel model, site class) through the kernel's fuel table); held moistures burn something
+/// else; the GPU (lavapipe) agrees with the CPU.
+#[test]
+fn conditioned_moistures_reach_every_site_class_as_in_spread() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let wxs = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/weather/diurnal.wxs");
+    let w = wxs.display().to_string();
+    let common = ["--landscape", "demo", "--weather", &w];
+    let (code, e) = forecast(&[&common[..], &["--horizon-min", "240"]].concat(), &d.join("f"), true);
+    assert_eq!(code, 0, "{e}");
+    assert!(e.contains("every other (fuel model, site class) its own"), "{e}");
+    assert_eq!(forecast_json(&d.join("f"))["weather"]["stream"]["dead_moisture"]["per_site_class"], true);
+    spread(&[&common[..], &["--minutes", "240"]].concat(), &d.join("s"));
+    spread(&[&common[..], &["--minutes", "240", "--dead-moisture", "fixed"]].concat(), &d.join("s-fixed"));
+    // (outer rings: both have the lake as a hole)
+    let p50: Vec<Vec<firefront::math::Point>> =
+        common::forecast_p50(&d.join("f")).into_iter().map(|p| p.outer).collect();
+    let s = sorensen_of_sets(&p50, &spread_outers(&d.join("s"), 240.0));
+    let held = sorensen_of_sets(&p50, &spread_outers(&d.join("s-fixed"), 240.0));
+    eprintln!("Sørensen at 240 min with spread conditioned per class {s:.4}; with spread held {held:.4}");
+    assert!(s > 0.99, "{s}");
+    assert!(held < s - 0.02, "held {held} vs conditioned {s}");
+    common::assert_gpu_forecast_matches_cpu(d, &[&common[..], &["--horizon-min", "120"]].concat(), 8);
+}

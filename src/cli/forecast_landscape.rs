@@ -490,9 +490,10 @@ pub fn ignition_point(
 }
 
 /// The dead moistures conditioned through the stream (as `spread` does, by default when it has
-/// temperatures): the kernel takes one set for every cell, so the periods of `lf` (every
+/// temperatures): the members' moistures are one set, so the periods of `lf` (every
 /// `--moisture-every-min` of spread's, 15 min) take the conditioned moistures of the landscape's
-/// most common site class and of its most common burnable fuel model's initial values. What
+/// most common site class and of its most common burnable fuel model's initial values, and
+/// `lf.sites` gives every other (fuel model, site class) its own as a multiple of them. What
 /// `forecast.json` says of it, if anything was conditioned.
 fn conditioned_periods(
     files: &super::forecast_landscape_inputs::ResolvedInputs,
@@ -532,13 +533,21 @@ fn conditioned_periods(
         .collect();
     let s = &c.sites[site as usize];
     notices.push(format!(
-        "the ensemble takes one set of conditioned dead moistures for every cell: fuel model {code}'s at the most common site class ({:.0} m, slope {}°, aspect {}°, cover {} %; {:.0} % of the burnable cells); `spread` conditions each class",
+        "the members' conditioned dead moistures are fuel model {code}'s at the most common site class ({:.0} m, slope {}°, aspect {}°, cover {} %; {:.0} % of the burnable cells), and every other (fuel model, site class) its own through the kernel's fuel table, as `spread` conditions each class",
         s.elevation_m, s.slope_deg, s.aspect_deg, s.canopy_cover_pct, 100.0 * share
     ));
     if let Some(o) = facts.as_object_mut() {
         o.insert("site_class".into(), serde_json::json!({ "elevation_m": s.elevation_m, "slope_deg": s.slope_deg, "aspect_deg": s.aspect_deg, "canopy_cover_pct": s.canopy_cover_pct, "share_of_burnable_cells": share }));
         o.insert("fuel_model".into(), serde_json::json!(code));
+        o.insert("per_site_class".into(), serde_json::json!(true));
     }
+    lf.sites = Some(firefront::ensemble::landscape_forecast::SiteConditioning {
+        moisture: std::sync::Arc::new(c),
+        table: table.clone(),
+        members_code: code,
+        members_site: site,
+        every_min: every,
+    });
     Ok(Some(facts))
 }
 
@@ -1173,6 +1182,7 @@ pub fn run_from_monitor(
     lf.custom_fuels = setup.custom_fuels.clone();
     lf.burn_periods = setup.burn_periods.clone();
     lf.moisture_periods = setup.members_moisture_periods();
+    lf.sites = setup.site_conditioning();
     // --observe: the observations of the forecast's window; members that can learn from them
     // (the assimilated ensemble, or fresh ones drawn from the loop's landscape prior)
     let observations = match &a.observe {

@@ -442,7 +442,7 @@ fn conditioning(
     super::spread_landscape::conditioning_facts(&c.moisture, station, latitude, every, notices);
     let site = &c.moisture.sites[c.members_site as usize];
     notices.push(format!(
-        "the ensemble's members take one set of conditioned dead moistures for every cell: fuel model {}'s at the most common site class ({:.0} m, slope {}°, aspect {}°, cover {} %); the truth, SWS and SWH condition each class",
+        "the ensemble's members' conditioned dead moistures are fuel model {}'s at the most common site class ({:.0} m, slope {}°, aspect {}°, cover {} %), every other (fuel model, site class) its own through the kernel's fuel table; the truth, SWS and SWH condition each class",
         c.members_code, site.elevation_m, site.slope_deg, site.aspect_deg, site.canopy_cover_pct
     ));
     Ok(Some(c))

@@ -401,6 +401,7 @@ pub fn run_forecast_with(
         if let Some(l) = land.filter(|l| k > 1 && l.moisture_period(t_now) != l.moisture_period(t_now - dt_min)) {
             let t = Instant::now();
             l.set_moistures(&mut ens, &l.moisture_at(t_now - dt_min), &l.moisture_at(t_now), &moisture_factors);
+            l.set_site_ratios(&mut ens, t_now);
             ens.timings.fields_s += t.elapsed().as_secs_f64();
         }
         if k > 1 && ((k - 1) % refresh == 0 || weather_changed) {

@@ -70,6 +70,75 @@ pub struct LandscapeForecast<'a> {
     pub weather_changes_min: Vec<f64>,
     /// FARSITE's burn periods: outside them the fronts hold (`None`: the fire always spreads).
     pub burn_periods: Option<BurnPeriods>,
+    /// Dead moistures conditioned per site class: the members' moistures (`moisture_periods`,
+    /// one class's) reach every class through the kernel's site rows. None: one set for all.
+    pub sites: Option<SiteConditioning>,
+}
+
+/// Conditioned dead moistures for the kernel: every (fuel model, site class) of the landscape
+/// takes its own, as a multiple of the members' set (one class's and one model's, what
+/// `moisture_periods` hold), anew every slot.
+#[derive(Debug, Clone)]
+pub struct SiteConditioning {
+    pub moisture: std::sync::Arc<crate::conditioning::ConditionedMoisture>,
+    /// The initial moistures conditioning started from, per fuel model (their live ones hold).
+    pub table: MoistureTable,
+    /// The members' set is this fuel model's at this site class.
+    pub members_code: u16,
+    pub members_site: u32,
+    /// Slot length, min (each slot takes its middle's moistures).
+    pub every_min: f64,
+}
+
+impl SiteConditioning {
+    /// The middle of the slot that holds `t_min`.
+    pub fn slot_middle(&self, t_min: f64) -> f64 {
+        ((t_min.max(0.0) / self.every_min).floor() + 0.5) * self.every_min
+    }
+
+    /// Fuel `code` at site class `site` as multiples of the members' set, at `t_min`.
+    pub fn ratios(&self, code: u16, site: u32, t_min: f64) -> [f64; 5] {
+        let c = &self.moisture;
+        let m = c.moisture(self.table.for_model(code), code, site, t_min);
+        let b = c.moisture(self.table.for_model(self.members_code), self.members_code, self.members_site, t_min);
+        let r = |x: f64, base: f64| if base > 0.0 { x / base } else { 1.0 };
+        [
+            r(m.m1h_pct, b.m1h_pct),
+            r(m.m10h_pct, b.m10h_pct),
+            r(m.m100h_pct, b.m100h_pct),
+            r(m.herb_pct, b.herb_pct),
+            r(m.woody_pct, b.woody_pct),
+        ]
+    }
+
+    /// Give `layers` (with site rows) the ratios of the slot that holds `t_min`; true when
+    /// they changed (a GPU then uploads the table again).
+    pub fn apply(&self, layers: &mut LandscapeLayers, t_min: f64) -> bool {
+        let before: Vec<[f32; 5]> = layers.fuel_table.iter().map(|r| r.ratios()).collect();
+        let t = self.slot_middle(t_min);
+        layers.set_site_ratios(|code, site| self.ratios(code, site, t));
+        layers.fuel_table.iter().zip(&before).any(|(r, b)| r.ratios() != *b)
+    }
+
+    /// The driest each class gets at any site class and slot up to the end of conditioning
+    /// (a bound on the members' fastest spread).
+    pub fn driest(&self) -> FuelMoisture {
+        let c = &self.moisture;
+        let slots = (c.end_min().max(self.every_min) / self.every_min).ceil() as usize;
+        let mut d = FuelMoisture { m1h_pct: f64::MAX, m10h_pct: f64::MAX, m100h_pct: f64::MAX, ..self.table.default };
+        for k in 0..slots {
+            let t = (k as f64 + 0.5) * self.every_min;
+            for site in 0..c.sites.len() as u32 {
+                for set in 0..c.sets() {
+                    let [m1, m10, m100] = c.dead_pct_of_set(set, site, t);
+                    d.m1h_pct = d.m1h_pct.min(m1);
+                    d.m10h_pct = d.m10h_pct.min(m10);
+                    d.m100h_pct = d.m100h_pct.min(m100);
+                }
+            }
+        }
+        d
+    }
 }
 
 impl<'a> LandscapeForecast<'a> {
@@ -85,6 +154,7 @@ impl<'a> LandscapeForecast<'a> {
             moisture_periods: Vec::new(),
             weather_changes_min: Vec::new(),
             burn_periods: None,
+            sites: None,
         }
     }
 
@@ -156,7 +226,11 @@ impl<'a> LandscapeForecast<'a> {
     /// the moistures of the ensemble's time.
     pub fn attach(&self, ens: &mut Ensemble, seed: u64) {
         let origin_crs = self.origin_crs(ens);
-        let layers = self.layers(origin_crs, &self.moisture_at(ens.t_min));
+        let mut layers = self.layers(origin_crs, &self.moisture_at(ens.t_min));
+        if let Some(s) = &self.sites {
+            layers = layers.with_site_rows(|i| s.moisture.site_of(i));
+            s.apply(&mut layers, ens.t_min);
+        }
         let moisture = self.member_moistures(seed, ens.members.len(), ens.t_min);
         ens.land = Some(EnsembleLand { layers, version: 1, moisture });
     }
@@ -179,13 +253,33 @@ impl<'a> LandscapeForecast<'a> {
         factors: &[(f64, f64)],
     ) {
         let ratios_may_change = previous != table && !(previous.by_model.is_empty() && table.by_model.is_empty());
-        let layers = ratios_may_change.then(|| self.layers(self.origin_crs(ens), table));
+        let layers = ratios_may_change.then(|| {
+            let l = self.layers(self.origin_crs(ens), table);
+            match &self.sites {
+                Some(s) => {
+                    let mut l = l.with_site_rows(|i| s.moisture.site_of(i));
+                    s.apply(&mut l, ens.t_min);
+                    l
+                }
+                None => l,
+            }
+        });
         if let Some(el) = ens.land.as_mut() {
             if let Some(layers) = layers.filter(|l| *l != el.layers) {
                 el.layers = layers;
                 el.version += 1;
             }
             el.moisture = factors.iter().map(|&(d, l)| moisture_with_factors(&table.default, d, l)).collect();
+        }
+    }
+
+    /// Where moistures are conditioned per site class: the kernel's site rows take the ratios
+    /// of the slot that holds `t_min` (a new version when they changed).
+    pub fn set_site_ratios(&self, ens: &mut Ensemble, t_min: f64) {
+        if let (Some(s), Some(el)) = (&self.sites, ens.land.as_mut()) {
+            if s.apply(&mut el.layers, t_min) {
+                el.version += 1;
+            }
         }
     }
 

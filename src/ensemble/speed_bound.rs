@@ -129,6 +129,18 @@ fn driest_over_periods(lf: &LandscapeForecast) -> MoistureTable {
         t.default = drier_of(&t.default, &m);
         t.by_model.values_mut().for_each(|b| *b = drier_of(b, &m));
     }
+    // conditioned per site class: the driest dead moistures of any class and slot
+    if let Some(s) = &lf.sites {
+        let d = s.driest();
+        let dead = |m: &FuelMoisture| FuelMoisture {
+            m1h_pct: m.m1h_pct.min(d.m1h_pct),
+            m10h_pct: m.m10h_pct.min(d.m10h_pct),
+            m100h_pct: m.m100h_pct.min(d.m100h_pct),
+            ..*m
+        };
+        t.default = dead(&t.default);
+        t.by_model.values_mut().for_each(|b| *b = dead(b));
+    }
     t
 }
 

@@ -133,7 +133,7 @@ pub struct LandscapeSetup {
 #[derive(Debug, Clone)]
 pub struct LoopConditioning {
     /// Every site class's conditioned dead moistures, from the true moistures, over the run.
-    pub moisture: ConditionedMoisture,
+    pub moisture: std::sync::Arc<ConditionedMoisture>,
     /// How often the moistures are taken anew, min (each slot takes them at its middle).
     pub every_min: f64,
     /// The latitude the sun was computed at, degrees.
@@ -167,7 +167,14 @@ impl LoopConditioning {
             }
         }
         let members_code = counts.iter().max_by_key(|&(k, &n)| (n, std::cmp::Reverse(*k))).map_or(0, |(&k, _)| k);
-        Ok(Self { moisture, every_min, latitude_deg, station, members_site, members_code })
+        Ok(Self {
+            moisture: std::sync::Arc::new(moisture),
+            every_min,
+            latitude_deg,
+            station,
+            members_site,
+            members_code,
+        })
     }
 
     /// What summary.json and state.json say of it: the facts, the members' set, and the
@@ -461,6 +468,18 @@ impl LandscapeSetup {
     pub fn with_conditioning(mut self, conditioning: Option<LoopConditioning>) -> Self {
         self.conditioning = conditioning;
         self
+    }
+
+    /// Where the run is conditioned: what the members' kernel needs to give every (fuel model,
+    /// site class) its own conditioned moistures beside the members' set.
+    pub fn site_conditioning(&self) -> Option<crate::ensemble::landscape_forecast::SiteConditioning> {
+        self.conditioning.as_ref().map(|c| crate::ensemble::landscape_forecast::SiteConditioning {
+            moisture: c.moisture.clone(),
+            table: self.table.clone(),
+            members_code: c.members_code,
+            members_site: c.members_site,
+            every_min: c.every_min,
+        })
     }
 
     /// The members' base moistures where the run is conditioned: one set per slot from 0 to

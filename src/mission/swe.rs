@@ -411,6 +411,7 @@ impl Swe {
             lf.custom_fuels = l.custom_fuels.clone();
             // conditioned: the members' base follows the moisture forecast's slots
             lf.moisture_periods = l.members_moisture_periods();
+            lf.sites = l.site_conditioning();
             lf.attach(&mut ens, seed);
             let ln = (0..params.members() as u64)
                 .map(|m| {
@@ -425,6 +426,7 @@ impl Swe {
                 log_std: l.moisture_log_std,
                 periods: lf.moisture_periods.clone(),
                 period,
+                sites: lf.sites.clone(),
             });
         }
         let carried_inputs = params.mean_inputs(historical);
@@ -979,6 +981,12 @@ impl Swe {
                 if let Some(m) = lm.periods[k].1 {
                     lm.base = m;
                 }
+                // every (fuel model, site class) its own, beside the members' set
+                if let (Some(s), Some(el)) = (&lm.sites, self.ens.land.as_mut()) {
+                    if s.apply(&mut el.layers, t_min) {
+                        el.version += 1;
+                    }
+                }
                 self.set_member_moistures();
             }
         }
@@ -1126,6 +1134,8 @@ struct LandMoisture {
     /// (empty: `base` throughout).
     periods: Vec<(f64, Option<crate::behave::surface::FuelMoisture>)>,
     period: usize,
+    /// The kernel's site rows' ratios, slot by slot (None: one set for all cells).
+    sites: Option<crate::ensemble::landscape_forecast::SiteConditioning>,
 }
 
 /// The members' fronts at the points of the true front the FOVs show.

@@ -106,6 +106,11 @@ pub struct FuelRow32 {
 }
 
 impl FuelRow32 {
+    /// The moisture ratios (1-h, 10-h, 100-h, herb, woody).
+    pub fn ratios(&self) -> [f32; 5] {
+        [self.ratio_1h, self.ratio_10h, self.ratio_100h, self.ratio_herb, self.ratio_woody]
+    }
+
     pub fn from_model(m: &FuelModel) -> Self {
         Self {
             load_1h_lb_ft2: m.load_1h_lb_per_ft2 as f32,
@@ -207,6 +212,11 @@ pub struct LandscapeLayers {
     /// Fuel code of each table row (for messages and tests).
     pub fuel_codes: Vec<u16>,
     pub cells: Vec<LandCell32>,
+    /// Where dead moistures are conditioned per site class
+    /// ([`LandscapeLayers::with_site_rows`]): the table's last rows are one per (fuel row,
+    /// site class) that cells have, in this order; each names its model's row and its class.
+    /// Empty otherwise.
+    pub site_rows: Vec<(u32, u32)>,
 }
 
 impl LandscapeLayers {
@@ -340,7 +350,49 @@ impl LandscapeLayers {
             wind_is_midflame: opt.wind_is_midflame as u32,
             crown_farsite: (opt.crown_spread == CrownSpread::Farsite) as u32,
         };
-        Self { params, fuel_table, fuel_codes, cells }
+        Self { params, fuel_table, fuel_codes, cells, site_rows: Vec::new() }
+    }
+
+    /// One table row per (fuel model, moisture site class) that burnable cells have, the cells
+    /// pointing at theirs (`site_of`: the class of landscape cell index i, row 0 north): the
+    /// members' one set of moistures then reaches each class through its row's ratios
+    /// ([`LandscapeLayers::set_site_ratios`]), as `spread` conditions each class. The model
+    /// rows stay (crown fire reads model 10's).
+    pub fn with_site_rows(mut self, site_of: impl Fn(usize) -> u32) -> Self {
+        let (nx, ny) = (self.params.land_nx as usize, self.params.land_ny as usize);
+        let mut index: std::collections::HashMap<(u32, u32), u32> = Default::default();
+        for iy in 0..ny {
+            let row = ny - 1 - iy;
+            for col in 0..nx {
+                let cell = &mut self.cells[iy * nx + col];
+                if cell.fuel_row == NO_FUEL {
+                    continue;
+                }
+                let key = (cell.fuel_row, site_of(row * nx + col));
+                cell.fuel_row = *index.entry(key).or_insert_with(|| {
+                    self.fuel_table.push(self.fuel_table[key.0 as usize]);
+                    self.fuel_codes.push(self.fuel_codes[key.0 as usize]);
+                    self.site_rows.push(key);
+                    (self.fuel_table.len() - 1) as u32
+                });
+            }
+        }
+        self
+    }
+
+    /// Set the site rows' moisture ratios: `ratios(code, class)` gives (1-h, 10-h, 100-h,
+    /// herb, woody) as multiples of the members' moistures.
+    pub fn set_site_ratios(&mut self, ratios: impl Fn(u16, u32) -> [f64; 5]) {
+        let first = self.fuel_table.len() - self.site_rows.len();
+        for (i, &(model_row, class)) in self.site_rows.iter().enumerate() {
+            let r = ratios(self.fuel_codes[model_row as usize], class);
+            let row = &mut self.fuel_table[first + i];
+            row.ratio_1h = r[0] as f32;
+            row.ratio_10h = r[1] as f32;
+            row.ratio_100h = r[2] as f32;
+            row.ratio_herb = r[3] as f32;
+            row.ratio_woody = r[4] as f32;
+        }
     }
 
     /// Moistures per fuel model (FARSITE's `.fms`): each row listed in `table.by_model` takes
