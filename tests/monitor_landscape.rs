@@ -361,6 +361,22 @@ fn the_ensemble_on_the_gpu_agrees_with_the_cpu_on_the_landscape() {
     assert!((eg - ek).abs() < 0.5 + 0.05 * ek, "gpu {eg} cpu {ek}");
     let (cg, ck) = (g["band_coverage"].as_f64().unwrap(), k["band_coverage"].as_f64().unwrap());
     assert!((cg - ck).abs() < 0.1, "coverage gpu {cg} cpu {ck}");
+    // conditioned through a diurnal station (the kernel's site rows re-uploaded every slot)
+    let wxs = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/weather/diurnal.wxs");
+    let with = |backend: &'static str| {
+        let mut f = flags(backend).to_vec();
+        f.extend(["--weather", wxs.to_str().unwrap().to_string().leak()]);
+        f
+    };
+    let (gpu, cpu) = (tmp.path().join("gpu-c"), tmp.path().join("cpu-c"));
+    for (dir, backend) in [(&gpu, "gpu"), (&cpu, "cpu")] {
+        let o = run(dir, "2", &with(backend));
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let (g, k) = (summary(&gpu), summary(&cpu));
+    assert_eq!(g["landscape"]["dead_moisture"]["conditioned"], true);
+    let (eg, ek) = (g["E_swe_m"].as_f64().unwrap(), k["E_swe_m"].as_f64().unwrap());
+    assert!((eg - ek).abs() < 0.5 + 0.05 * ek, "conditioned: gpu {eg} cpu {ek}");
 }
 
 /// A weather stream as the truth's wind: a shift from west to south at 10 min turns the true

@@ -571,4 +571,49 @@ mod tests {
         assert_eq!(l.fuel_table[0], FuelRow32::from_model(&fm1));
         assert_eq!(l.fuel_table[l.params.fm10_row as usize], FuelRow32::from_model(&fm10));
     }
+
+    /// Rows per (fuel model, site class) with every ratio 1 burn as the model rows they copy:
+    /// the same rings, to the bit, for members of different moistures (the CPU kernel makes a
+    /// vertex's bed where its class changes instead of from the per-row table).
+    #[test]
+    fn site_rows_at_ratio_one_burn_as_the_model_rows() {
+        let land = Landscape::demo();
+        let lf = LandscapeForecast::new(
+            &land,
+            LandscapeOptions::default(),
+            crate::fire::landscape_model::tests::moisture(),
+            0.3,
+        );
+        // (the demo's ignition is in the frame's metres already)
+        let (ix, iy) = crate::landscape::demo::DEMO_IGNITION_M;
+        let centre = pt(ix, iy);
+        let run = |site_rows: bool| {
+            let step = StepParams {
+                dt_s: 10.0,
+                lb_max: 8.0,
+                rediscretise: RediscretiseParams { omega_m: 10.0, merge_fraction: 0.1 },
+                domain_m: lf.domain_m(),
+            };
+            let wind = FieldGrid::uniform(0.0, 6.0, 60f32.to_radians());
+            let start = regular_polygon(centre, 20.0, 32);
+            let mut ens = Ensemble::new(&start, 0.0, centre, vec![Member32::IDENTITY; 3], None, wind, step);
+            lf.attach(&mut ens, 7);
+            if site_rows {
+                let el = ens.land.as_mut().unwrap();
+                el.layers = el.layers.clone().with_site_rows(|i| (i % 7) as u32);
+                el.version += 1;
+                assert!(el.layers.site_rows.len() >= 7, "{} site rows", el.layers.site_rows.len());
+            }
+            let mut backend = Backend::Cpu;
+            for _ in 0..60 {
+                ens.step(&mut backend).expect("step");
+            }
+            (0..3).map(|m| ens.ring_abs(m)).collect::<Vec<_>>()
+        };
+        let (plain, sited) = (run(false), run(true));
+        let a = area(&plain[0]);
+        assert!(a > 4.0 * std::f64::consts::PI * 400.0, "it burned: {a} m²");
+        assert_ne!(plain[0], plain[1], "the members' moistures differ");
+        assert_eq!(plain, sited);
+    }
 }

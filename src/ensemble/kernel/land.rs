@@ -955,50 +955,70 @@ pub fn huygens_step_landscape(
     out_pos.resize(batch.pos.len(), [0.0; 2]);
     let noise = if params.noise_on != 0 { noise } else { None };
     let layers = land.layers.0;
-    // the fuel bed of every (member of the batch, fuel row) once, not per vertex: it depends on
-    // nothing else
     let rows = layers.fuel_table.len();
     let m0 = batch.member_base as usize;
     let table = &layers.fuel_table;
-    let beds: Vec<Bed32> = (0..batch.members() * rows)
-        .into_par_iter()
-        .map(|k| {
-            let r = &table[k % rows];
-            fuel_bed(r, &r.cell_moisture(&land.moisture[m0 + k / rows]))
-        })
-        .collect();
-    // and, with crown fire on, the fuel model 10 bed at the moistures of each row's cells
-    // (`crown_ground` asks for it only then)
-    let crown_beds: Vec<Bed32> = if layers.params.crown_method != CROWN_OFF {
-        let fm10 = &table[layers.params.fm10_row as usize];
-        (0..batch.members() * rows)
-            .into_par_iter()
-            .map(|k| fuel_bed(fm10, &table[k % rows].cell_moisture(&land.moisture[m0 + k / rows])))
-            .collect()
-    } else {
-        Vec::new()
+    let bed = |m: usize, row: u32| {
+        let r = &table[row as usize];
+        fuel_bed(r, &r.cell_moisture(&land.moisture[m]))
     };
+    let crown_bed = |m: usize, row: u32| {
+        fuel_bed(&table[layers.params.fm10_row as usize], &table[row as usize].cell_moisture(&land.moisture[m]))
+    };
+    let crown_on = layers.params.crown_method != CROWN_OFF;
+    // A few model rows: the fuel bed of every (member of the batch, row) once, not per vertex
+    // (it depends on nothing else). Rows per site class (hundreds): each vertex's bed, made
+    // again only where it differs from the vertex before's (neighbours share a class).
+    let per_site = !layers.site_rows.is_empty();
+    let table_of = |f: &(dyn Fn(usize, u32) -> Bed32 + Sync)| -> Vec<Bed32> {
+        if per_site {
+            return Vec::new();
+        }
+        (0..batch.members() * rows).into_par_iter().map(|k| f(m0 + k / rows, (k % rows) as u32)).collect()
+    };
+    let beds = table_of(&bed);
+    let crown_beds = if crown_on { table_of(&crown_bed) } else { Vec::new() };
     out_pos.par_chunks_mut(4096).enumerate().for_each(|(k, chunk)| {
         let v0 = k * 4096;
+        let last = std::cell::Cell::new(None::<(usize, u32, Bed32)>);
+        let last_crown = std::cell::Cell::new(None::<(usize, u32, Bed32)>);
+        let memo = |cell: &std::cell::Cell<Option<(usize, u32, Bed32)>>,
+                    m: usize,
+                    row: u32,
+                    f: &dyn Fn(usize, u32) -> Bed32| {
+            match cell.get() {
+                Some((lm, lr, b)) if lm == m && lr == row => b,
+                _ => {
+                    let b = f(m, row);
+                    cell.set(Some((m, row, b)));
+                    b
+                }
+            }
+        };
         for (j, out) in chunk.iter_mut().enumerate() {
             let v = v0 + j;
             let m = batch.vertex_member[v];
+            let mi = m as usize;
             let [ip, inx] = Batch::neighbours(&batch.offsets, m - batch.member_base, v as u32);
-            let member_beds = &beds[(m as usize - m0) * rows..];
-            let member_crown_beds = crown_beds.get((m as usize - m0) * rows..).unwrap_or(&[]);
             *out = landscape_vertex_with(
                 batch.pos[v],
                 batch.pos[ip as usize],
                 batch.pos[inx as usize],
                 m,
-                &members[m as usize],
+                &members[mi],
                 params,
                 grid,
                 noise,
                 layers,
-                land.moisture[m as usize].m1h,
-                |row| member_beds[row as usize],
-                |row| member_crown_beds[row as usize],
+                land.moisture[mi].m1h,
+                |row| match per_site {
+                    false => beds[(mi - m0) * rows + row as usize],
+                    true => memo(&last, mi, row, &bed),
+                },
+                |row| match per_site {
+                    false => crown_beds[(mi - m0) * rows + row as usize],
+                    true => memo(&last_crown, mi, row, &crown_bed),
+                },
             );
         }
     });
