@@ -86,6 +86,20 @@ fn continued_truth_area(dir: &Path, horizon_min: &str, out: &Path) -> f64 {
     ring_area(&std::fs::read_to_string(out.join("perimeters_probability.csv")).unwrap(), "name", "true", None).0
 }
 
+/// `forecast --from-monitor DIR` refused: exit 2; its message.
+fn refused_continuation(dir: &Path, horizon_min: &str, out: &Path) -> String {
+    let o = command()
+        .args(["forecast", "--from-monitor"])
+        .arg(dir)
+        .args(["--horizon-min", horizon_min, "--out"])
+        .arg(out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr).to_string();
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    err
+}
+
 /// (area, vertices) of the ring of `name` (column `col`) in a CSV of rings.
 fn ring_area(csv: &str, col: &str, name: &str, t: Option<&str>) -> (f64, usize) {
     let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
@@ -594,15 +608,7 @@ fn moistures_per_fuel_model_in_the_loop_and_its_continuation() {
     let mut bad = state.clone();
     bad["landscape"]["fuel_moisture_pct_by_model"] = serde_json::json!({"grass": [9, 10, 11, 90, 100]});
     std::fs::write(w30.join("state.json"), serde_json::to_vec(&bad).unwrap()).unwrap();
-    let o = command()
-        .args(["forecast", "--from-monitor"])
-        .arg(&w30)
-        .args(["--horizon-min", "30", "--out"])
-        .arg(tmp.path().join("x"))
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
+    let err = refused_continuation(&w30, "30", &tmp.path().join("x"));
     assert!(err.contains("fuel_moisture_pct_by_model") && err.contains("grass"), "{err}");
 }
 
@@ -677,15 +683,7 @@ fn gridded_winds_drive_the_truth_and_its_continuation() {
     assert!((af - am).abs() < 1e-3 * am, "forecast truth {af} m², loop truth {am} m²");
     // the list gone: the continuation names it
     std::fs::remove_file(&list).unwrap();
-    let o = command()
-        .args(["forecast", "--from-monitor"])
-        .arg(&gridded)
-        .args(["--horizon-min", "10", "--out"])
-        .arg(tmp.path().join("x"))
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
+    let err = refused_continuation(&gridded, "10", &tmp.path().join("x"));
     assert!(err.contains("grids.csv"), "{err}");
     let o = command()
         .args(["monitor", "--landscape", "demo", "--wind-midflame-m-s", "2", "--wind-grids", "g.csv", "--out"])
@@ -1081,14 +1079,6 @@ fn dead_moistures_are_conditioned_in_the_loop_as_spread_conditions_them() {
     let mut state: serde_json::Value = serde_json::from_slice(&std::fs::read(&state_path).unwrap()).unwrap();
     state["landscape"]["dead_moisture"]["station"]["rows"][1][4] = serde_json::json!(140.0);
     std::fs::write(&state_path, serde_json::to_vec(&state).unwrap()).unwrap();
-    let o = command()
-        .args(["forecast", "--from-monitor"])
-        .arg(&c30)
-        .args(["--horizon-min", "30", "--out"])
-        .arg(tmp.path().join("x"))
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
+    let err = refused_continuation(&c30, "30", &tmp.path().join("x"));
     assert!(err.contains("landscape.dead_moisture.station.rows[1]"), "{err}");
 }
