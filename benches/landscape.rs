@@ -1,6 +1,7 @@
 //! Landscape fire speed: fire-behaviour evaluations per second (one cell, one weather period;
 //! what the per-cell cache saves), the share of a step that the rates take (cached), and whole
-//! 4-hour runs on the demo landscape (30 m cells, 200 × 200), the FARSITE-style case.
+//! 4-hour runs on the demo landscape (30 m cells, 200 × 200), the FARSITE-style case; dead-fuel
+//! moisture conditioning, and the ensemble kernel with moistures per site class.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use firefront::behave::surface::FuelMoisture;
@@ -209,7 +210,59 @@ fn bench_conditioning(c: &mut Criterion) {
             })
         });
     }
+    // the ensemble kernel (CPU) on a 64-member fire grown 60 min on the demo: one set of
+    // moistures for every cell (its model rows), and every (fuel model, site class) its own
+    // (the site rows, each vertex's bed made where its class changes)
+    for per_site in [false, true] {
+        let mut ens = demo_ensemble(&land, &m, per_site.then_some(&cond));
+        ens.pack();
+        let mut backend = firefront::ensemble::Backend::Cpu;
+        let name = if per_site { "site-rows" } else { "model-rows" };
+        eprintln!("kernel-64-members/{name}: {} vertices", ens.packed_vertices());
+        g.bench_function(format!("kernel-64-members/{name}"), |b| {
+            b.iter(|| ens.run_kernel(&mut backend, 1).expect("kernel"))
+        });
+    }
     g.finish();
+}
+
+/// 64 members on the demo from its ignition, grown 60 min under a 6 m/s south-westerly at
+/// the moistures `m`, conditioned per site class by `cond` when given.
+fn demo_ensemble(
+    land: &Landscape,
+    m: &MoistureTable,
+    cond: Option<&firefront::conditioning::ConditionedMoisture>,
+) -> firefront::ensemble::engine::Ensemble {
+    use firefront::ensemble::engine::Ensemble;
+    use firefront::ensemble::kernel::layout::{FieldGrid, Member32};
+    use firefront::ensemble::landscape_forecast::{LandscapeForecast, SiteConditioning};
+    let mut lf = LandscapeForecast::new(land, LandscapeOptions::default(), m.clone(), 0.15);
+    if let Some(c) = cond {
+        let (site, _) = c.most_common_site();
+        lf.sites = Some(SiteConditioning {
+            moisture: std::sync::Arc::new(c.clone()),
+            table: m.clone(),
+            members_code: 102,
+            members_site: site,
+            every_min: 15.0,
+        });
+    }
+    let (ix, iy) = firefront::landscape::demo::DEMO_IGNITION_M;
+    let step = firefront::fire::StepParams {
+        dt_s: 10.0,
+        lb_max: 8.0,
+        rediscretise: RediscretiseParams { omega_m: 30.0, merge_fraction: 0.1 },
+        domain_m: lf.domain_m(),
+    };
+    let wind = FieldGrid::uniform(0.0, 6.0, 45f32.to_radians());
+    let start = regular_polygon(pt(ix, iy), 10.0, 16);
+    let mut ens = Ensemble::new(&start, 0.0, pt(ix, iy), vec![Member32::IDENTITY; 64], None, wind, step);
+    lf.attach(&mut ens, 1);
+    let mut backend = firefront::ensemble::Backend::Cpu;
+    for _ in 0..360 {
+        ens.step(&mut backend).expect("step");
+    }
+    ens
 }
 
 criterion_group!(benches, bench, bench_conditioning);
