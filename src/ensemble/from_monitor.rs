@@ -1153,6 +1153,82 @@ mod tests {
         })
     }
 
+    /// A good `landscape.dead_moisture` (what `LoopConditioning::to_json` writes).
+    fn dead_moisture_object() -> Value {
+        serde_json::json!({
+            "conditioned": true, "latitude_deg": 38.9, "every_min": 15.0,
+            "station": { "elevation_m": 1267.7, "weather_at_step_end": false, "rows": [
+                [0.0, 29733840.0, null, 25.0, 26.0, 0.0, 25.0, null],
+                [60.0, 29733900.0, null, 26.1, 23.0, 0.0, 32.0, null],
+                [120.0, 29733960.0, -420, 25.6, 21.0, 0.5, 39.0, 90.0],
+            ]},
+        })
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+        /// `landscape.dead_moisture` with any key or record value replaced by an extreme: no
+        /// panic; what is read back is within the reader's bounds, and what is refused names
+        /// the key.
+        #[test]
+        fn dead_moisture_reader_takes_only_what_it_bounds(
+            edits in proptest::collection::vec((0usize..12, 0usize..3, 0usize..24), 1..4)
+        ) {
+            const EXTREMES: [&str; 24] = [
+                "0", "-1", "1e308", "-1e308", "5e-324", "0.5", "100", "100.5", "-100.5", "1441",
+                "null", "true", "\"x\"", "[]", "{}", "[1, 2]", "90", "-90", "90.5", "60.5",
+                "18446744073709551616", "-0.0", "1e7", "[[0, 0, null, 0, 0, 0, 0, null]]",
+            ];
+            let mut v = dead_moisture_object();
+            for (key, row, x) in edits {
+                let x: Value = serde_json::from_str(EXTREMES[x]).unwrap();
+                match key {
+                    0 => v["latitude_deg"] = x,
+                    1 => v["every_min"] = x,
+                    2 => v["station"]["elevation_m"] = x,
+                    3 => v["station"]["weather_at_step_end"] = x,
+                    4 => v["station"]["rows"] = x,
+                    // (a record's field, where the rows are still records)
+                    k => {
+                        if let Some(r) = v["station"]["rows"].get_mut(row).and_then(Value::as_array_mut) {
+                            if let Some(f) = r.get_mut(k - 5) {
+                                *f = x;
+                            }
+                        }
+                    }
+                }
+            }
+            let mut problems = Vec::new();
+            match dead_moisture_of(&v, &mut problems) {
+                Some(c) => {
+                    proptest::prop_assert!(problems.is_empty());
+                    proptest::prop_assert!((-90.0..=90.0).contains(&c.latitude_deg) && (0.5..=60.0).contains(&c.every_min));
+                    let rows = &c.station.rows;
+                    proptest::prop_assert!(!rows.is_empty() && rows.windows(2).all(|w| w[0].t_min < w[1].t_min));
+                    for r in rows {
+                        proptest::prop_assert!((0.0..=100.0).contains(&r.rh_pct) && (0.0..=100.0).contains(&r.cloud_pct));
+                        proptest::prop_assert!((-100.0..=100.0).contains(&r.air_c) && r.precip_mm >= 0.0);
+                    }
+                }
+                None => proptest::prop_assert!(
+                    problems.iter().all(|p| p.starts_with("landscape.dead_moisture")),
+                    "{:?}", problems
+                ),
+            }
+        }
+    }
+
+    #[test]
+    fn a_good_dead_moisture_object_reads_back() {
+        let mut problems = Vec::new();
+        let c = dead_moisture_of(&dead_moisture_object(), &mut problems).expect("read");
+        assert!(problems.is_empty(), "{problems:?}");
+        assert_eq!((c.latitude_deg, c.every_min, c.station.rows.len()), (38.9, 15.0, 3));
+        assert_eq!(c.station.rows[2].clock.offset_min, Some(-420));
+        assert_eq!(c.station.rows[2].wet_rh_pct, Some(90.0));
+        assert!(dead_moisture_of(&Value::Null, &mut problems).is_none() && problems.is_empty(), "null: held");
+    }
+
     #[test]
     fn a_landscape_state_comes_back_in_the_loops_frame_and_bad_keys_are_named() {
         let mut m = state(&Scenario::paper());
