@@ -251,9 +251,7 @@ fn conditioning_on_the_demo_is_deterministic_and_follows_the_sun() {
     let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
     let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
     // the end-of-run map: south-facing open cells drier than north-facing ones there too
-    let tif = a.join("dead_moisture_1h_pct.tif");
-    let mut dec = tiff::decoder::Decoder::new(std::io::BufReader::new(std::fs::File::open(&tif).unwrap())).unwrap();
-    let tiff::decoder::DecodingResult::F32(map) = dec.read_image().unwrap() else { panic!("not f32") };
+    let map = tif_f32(&a.join("dead_moisture_1h_pct.tif"));
     let land = Landscape::open("demo").unwrap();
     let open_slope = |want: f32| {
         let v: Vec<f64> = (0..map.len())
@@ -606,4 +604,95 @@ fn a_scenario_file_chooses_the_dead_moisture() {
     let s = scenario("dead_moisture = \"wet\"\n");
     let e = common::usage_error(&["check", s.to_str().unwrap()], &[]);
     assert!(e.contains("moisture.dead_moisture") && e.contains("wet"), "{e}");
+}
+
+/// FlamMap's fuel moisture conditioning through `behave --landscape --weather
+/// --conditioning-end`: on FARSITE's flatland landscape, the base case's station records
+/// (12:00–18:00) conditioned to 18:00 give every cell FARSITE's 1-h, 10-h and 100-h at 18:00
+/// (the oracles' base case) in the moisture grids, and the rate-of-spread raster is that of
+/// those moistures, not the given ones; an end outside the records exits 2 naming the flag.
+#[test]
+fn behave_conditions_the_landscape_as_flammap_does() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let lcp = flatland_example(d);
+    let mut text = String::from("RAWS_ELEVATION: 500\nRAWS_UNITS: English\nRAWS: 7\n");
+    for h in 12..19 {
+        text.push_str(&format!("2013 4 26 {h}00 77 25 0.00 3 180 25\n"));
+    }
+    std::fs::write(d.join("base.wxs"), text).unwrap();
+    let behave = |extra: &[&str], out: &str| {
+        let out = d.join(out);
+        let mut args: Vec<String> = [
+            "behave",
+            "--landscape",
+            lcp.to_str().unwrap(),
+            "--fuel-moisture",
+            "3,4,6,70,100",
+            "--wind-20ft-m-s",
+            "1.34",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        args.extend(extra.iter().map(|s| s.to_string()));
+        args.extend(["--out".to_string(), out.to_str().unwrap().to_string()]);
+        (common::run(&args, &[]), out)
+    };
+    let wxs = d.join("base.wxs");
+    let (o, conditioned) = behave(&["--weather", wxs.to_str().unwrap(), "--conditioning-end", "2013-04-26T18:00"], "c");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (o, given) = behave(&[], "g");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let want = cases()["base"].farsite.iter().find(|(t, _)| *t == 360.0).expect("FARSITE at 18:00").1;
+    for (k, name) in
+        ["dead_moisture_1h_pct.tif", "dead_moisture_10h_pct.tif", "dead_moisture_100h_pct.tif"].iter().enumerate()
+    {
+        let values = tif_f32(&conditioned.join(name));
+        let worst = values.iter().map(|&v| (v as f64 - want[k]).abs()).fold(0.0, f64::max);
+        eprintln!("{name}: worst difference from FARSITE's {} % over {} cells: {worst:.5} %", want[k], values.len());
+        assert!(worst < 0.002, "{name}: {worst}");
+    }
+    let ros =
+        |dir: &std::path::Path| tif_f32(&dir.join("rate_of_spread_m_per_min.tif")).into_iter().fold(0.0, f32::max);
+    let (rc, rg) = (ros(&conditioned), ros(&given));
+    eprintln!("head rate: {rc:.3} m/min conditioned to 6.4 % 1-h, {rg:.3} at the given 3 %");
+    assert!(rc < 0.9 * rg, "{rc} vs {rg}");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(conditioned.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["dead_moisture"]["conditioning_end"], "2013-04-26T18:00", "{}", s["dead_moisture"]);
+    // FlamMap's inputs file says the same: its RAWS rows, CONDITIONING_PERIOD_END and the wind
+    let mut input = String::from(
+        "FlamMap-Inputs-File-Version-1\nCONDITIONING_PERIOD_END: 04 26 1800\nFUEL_MOISTURES_DATA: 1\n0 3 4 6 70 100\n\
+         WIND_SPEED: 3\nWIND_DIRECTION: 180\nRAWS_ELEVATION: 500\nRAWS_UNITS: English\nRAWS: 7\n",
+    );
+    for h in 12..19 {
+        input.push_str(&format!("2013 4 26 {h}00 77 25 0.00 3 180 25\n"));
+    }
+    std::fs::write(d.join("flammap.input"), input).unwrap();
+    let out = d.join("file");
+    let o = common::run(
+        &["behave", "--landscape", lcp.to_str().unwrap(), "--farsite-input", d.join("flammap.input").to_str().unwrap()]
+            .into_iter()
+            .chain(["--out", out.to_str().unwrap()])
+            .collect::<Vec<_>>(),
+        &[],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for name in ["dead_moisture_1h_pct.tif", "dead_moisture_10h_pct.tif", "dead_moisture_100h_pct.tif"] {
+        assert_eq!(std::fs::read(out.join(name)).unwrap(), std::fs::read(conditioned.join(name)).unwrap(), "{name}");
+    }
+    let (o, _) = behave(&["--weather", wxs.to_str().unwrap(), "--conditioning-end", "2013-04-27T18:00"], "late");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("--conditioning-end"), "{err}");
+}
+
+/// The values of a one-band f32 GeoTIFF.
+fn tif_f32(path: &std::path::Path) -> Vec<f32> {
+    let mut dec = tiff::decoder::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap())).unwrap();
+    let tiff::decoder::DecodingResult::F32(v) = dec.read_image().unwrap() else {
+        panic!("{}: not f32", path.display())
+    };
+    v
 }

@@ -124,6 +124,20 @@ pub struct BehaveArgs {
     /// method (a flag given wins).
     #[arg(long = "farsite-input")]
     pub farsite_input: Option<std::path::PathBuf>,
+    /// With --landscape: FlamMap's fuel moisture conditioning. A weather stream with station
+    /// records (`.wxs`/`.raws`: temperature, humidity, rain, cloud) conditions every cell's dead
+    /// moistures from the values given (Nelson's sticks, as `spread` and FARSITE do) up to
+    /// `--conditioning-end`; the rasters are for those moistures and the one wind given.
+    #[arg(long)]
+    pub weather: Option<std::path::PathBuf>,
+    /// With --weather: the end of the conditioning period, ISO 8601 (e.g. 2026-07-14T15:00;
+    /// default: the stream's last record).
+    #[arg(long = "conditioning-end")]
+    pub conditioning_end: Option<String>,
+    /// With --weather: latitude of the sun, degrees (default: the `.lcp` header's, else the
+    /// centre of the landscape's CRS).
+    #[arg(long = "latitude-deg", allow_negative_numbers = true)]
+    pub latitude_deg: Option<f64>,
     /// Do not apply the wind limit (BehavePlus applies it by default).
     #[arg(long = "no-wind-limit")]
     pub no_wind_limit: bool,
@@ -254,9 +268,14 @@ pub fn run(a: BehaveArgs) -> Result<()> {
     if a.landscape.is_some() {
         return super::behave_landscape::run(&a);
     }
-    for (given, flag) in
-        [(a.fms.is_some(), "--fms"), (a.out.is_some(), "--out"), (a.farsite_input.is_some(), "--farsite-input")]
-    {
+    for (given, flag) in [
+        (a.fms.is_some(), "--fms"),
+        (a.out.is_some(), "--out"),
+        (a.farsite_input.is_some(), "--farsite-input"),
+        (a.weather.is_some(), "--weather"),
+        (a.conditioning_end.is_some(), "--conditioning-end"),
+        (a.latitude_deg.is_some(), "--latitude-deg"),
+    ] {
         if given {
             return Err(Error::usage(flag, "applies with --landscape only (one point prints its table)"));
         }

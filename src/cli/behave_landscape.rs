@@ -30,8 +30,9 @@ const FILES: [&str; 6] = [
 pub fn run(a: &BehaveArgs) -> Result<()> {
     let mut a: BehaveArgs = a.clone();
     let mut file_moisture = None;
+    let mut file_stream = None;
     if let Some(path) = a.farsite_input.clone() {
-        file_moisture = apply_farsite_inputs(&path, &mut a)?;
+        (file_moisture, file_stream) = apply_farsite_inputs(&path, &mut a)?;
     }
     let a = &a;
     for (given, flag) in [
@@ -111,13 +112,17 @@ pub fn run(a: &BehaveArgs) -> Result<()> {
         land.grid.len() as f64 * 29.0,
     )?;
     let weather = Weather::constant(speed, wind_from);
+    let conditioned = conditioning(a, file_stream, &land, &moisture, &mut notices)?;
     let mut model = LandscapeFire::new(&land, &weather, &moisture, options);
+    if let Some(c) = &conditioned {
+        model = model.with_conditioned_moisture_at(&c.moisture, c.end_min);
+    }
     for n in notices.drain(..) {
         eprintln!("notice: {n}");
     }
     let out = prepare_out_dir(out_flag, "--out")?;
     let start = Instant::now();
-    let r = head_fire_rasters(&mut model, 0.0);
+    let r = head_fire_rasters(&mut model, conditioned.as_ref().map_or(0.0, |c| c.end_min));
     let compute_s = start.elapsed().as_secs_f64();
 
     let staged = firefront::staged::Staged::new(&out)?;
@@ -138,6 +143,22 @@ pub fn run(a: &BehaveArgs) -> Result<()> {
     let activity =
         firefront::output::geotiff::try_geotiff_u8(&g, &r.crown_fire_activity, None, crs).map_err(Error::Runtime)?;
     write_atomic(&dir.join(FILES[5]), &activity)?;
+    // FlamMap's conditioned moisture grids: every burnable cell at the end of conditioning
+    if let Some(c) = &conditioned {
+        for (k, name) in MOISTURE_FILES.iter().enumerate() {
+            let cells: Vec<f32> = (0..land.fuel_model.len())
+                .map(|i| {
+                    let code = land.fuel_model[i];
+                    if model.fuel_burnable(code) {
+                        c.moisture.dead_pct(code, c.moisture.site_of(i), c.end_min)[k] as f32
+                    } else {
+                        f32::NAN
+                    }
+                })
+                .collect();
+            tif(name, &cells)?;
+        }
+    }
     let counts = |k: u8| r.crown_fire_activity.iter().filter(|&&v| v == k).count();
     let burnable = g.len() - counts(0);
     let max = |v: &[f32]| {
@@ -156,6 +177,17 @@ pub fn run(a: &BehaveArgs) -> Result<()> {
         "waf": waf,
         "fuel_moisture_pct": [m.m1h_pct, m.m10h_pct, m.m100h_pct, m.herb_pct, m.woody_pct],
         "fms": a.fms.as_ref().map(|p| p.display().to_string()),
+        // the dead moistures conditioned through --weather up to its end (null: as given)
+        "dead_moisture": conditioned.as_ref().map(|c| {
+            let mut v = c.facts.clone();
+            if let Some(o) = v.as_object_mut() {
+                o.insert("weather".into(), json!(c.source));
+                o.insert("conditioning_end".into(), json!(c.end_clock));
+                o.insert("conditioning_end_min".into(), json!(c.end_min));
+                o.insert("files".into(), json!(MOISTURE_FILES));
+            }
+            v
+        }),
         "foliar_moisture_pct": foliar,
         "crown_method": a.crown_method.unwrap_or_default().to_possible_value().map(|v| v.get_name().to_string()),
         "wind_limit": !a.no_wind_limit,
@@ -168,8 +200,9 @@ pub fn run(a: &BehaveArgs) -> Result<()> {
     });
     write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(&summary).expect("json").as_bytes())?;
     staged.commit()?;
+    let moisture_files = if conditioned.is_some() { format!(", {}", MOISTURE_FILES.join(", ")) } else { String::new() };
     println!(
-        "behave: {burnable} burnable cells of {} on {} in {compute_s:.3} s ({} surface, {} passive, {} active crown fire)\nwrote {}/{}, summary.json",
+        "behave: {burnable} burnable cells of {} on {} in {compute_s:.3} s ({} surface, {} passive, {} active crown fire)\nwrote {}/{}{moisture_files}, summary.json",
         g.len(),
         land.source,
         counts(1),
@@ -181,21 +214,147 @@ pub fn run(a: &BehaveArgs) -> Result<()> {
     Ok(())
 }
 
+/// The conditioned moisture grids, 1-h, 10-h, 100-h (FlamMap writes the same three).
+const MOISTURE_FILES: [&str; 3] =
+    ["dead_moisture_1h_pct.tif", "dead_moisture_10h_pct.tif", "dead_moisture_100h_pct.tif"];
+
+/// Dead moistures conditioned through `--weather` up to `--conditioning-end`.
+struct Conditioned {
+    moisture: firefront::conditioning::ConditionedMoisture,
+    /// The end of conditioning, minutes after the stream's first record, and its clock time.
+    end_min: f64,
+    end_clock: Option<String>,
+    source: String,
+    facts: serde_json::Value,
+}
+
+/// FlamMap's fuel moisture conditioning (`--weather`, `--conditioning-end`, `--latitude-deg`),
+/// when asked for: every burnable cell's site class conditioned from the moistures given.
+fn conditioning(
+    a: &BehaveArgs,
+    file: Option<FileStream>,
+    land: &Landscape,
+    moisture: &MoistureTable,
+    notices: &mut Vec<String>,
+) -> Result<Option<Conditioned>> {
+    let (w, source, file_end) = match (&a.weather, file) {
+        (Some(path), _) => (firefront::weather::read_weather(path, None)?, path.display().to_string(), None),
+        (None, Some(f)) => (f.weather, f.source, Some(f.end)),
+        (None, None) => {
+            for (given, flag) in
+                [(a.conditioning_end.is_some(), "--conditioning-end"), (a.latitude_deg.is_some(), "--latitude-deg")]
+            {
+                if given {
+                    return Err(Error::usage(
+                        flag,
+                        "applies with --weather only (the stream that conditions the moistures)",
+                    ));
+                }
+            }
+            return Ok(None);
+        }
+    };
+    let Some(station) = w.station.as_ref().filter(|s| !s.rows.is_empty()) else {
+        return Err(Error::usage(
+            "--weather",
+            format!("{source} has no temperature and humidity records to condition the dead moistures from (give a .wxs or .raws stream)"),
+        ));
+    };
+    let (first, last) = (station.rows[0].t_min, station.rows[station.rows.len() - 1].t_min);
+    // an inputs file's CONDITIONING_PERIOD_END, in the year of the stream's first record
+    let file_end_text = file_end.and_then(|(mo, d, h, mi)| {
+        let start = firefront::weather::clock::parse_iso8601(w.clock_start.as_deref()?).ok()?;
+        let (year, _, _) = firefront::weather::clock::civil_from_days((start.wall_min / 1440.0).floor() as i64);
+        Some(format!("{year:04}-{mo:02}-{d:02}T{h:02}:{mi:02}"))
+    });
+    let end_text = a.conditioning_end.clone().or(file_end_text);
+    let end_min = match &end_text {
+        None => last,
+        Some(text) => {
+            let end =
+                firefront::weather::clock::parse_iso8601(text).map_err(|e| Error::usage("--conditioning-end", e))?;
+            let start = w.clock_start.as_deref().map(firefront::weather::clock::parse_iso8601);
+            let Some(Ok(start)) = start else {
+                return Err(Error::usage("--conditioning-end", format!("{source} has no clock times to place it on")));
+            };
+            end.minutes_since(&start)
+        }
+    };
+    if !(end_min >= first && end_min <= last) {
+        return Err(Error::usage(
+            "--conditioning-end",
+            format!(
+                "must lie within the stream's records ({} to {}; got {})",
+                w.clock_start
+                    .as_deref()
+                    .and_then(|s| firefront::weather::clock::clock_after(s, first))
+                    .unwrap_or_default(),
+                w.clock_start
+                    .as_deref()
+                    .and_then(|s| firefront::weather::clock::clock_after(s, last))
+                    .unwrap_or_default(),
+                end_text.as_deref().unwrap_or_default()
+            ),
+        ));
+    }
+    let flags = super::spread_landscape::ConditioningFlags {
+        dead_moisture: Some(super::spread_landscape::DeadMoistureArg::Conditioned),
+        latitude_deg: a.latitude_deg,
+        moisture_every_min: None,
+    };
+    let Some((station, latitude, _)) = super::spread_landscape::conditioning_plan(&flags, land, &w, notices)? else {
+        return Ok(None);
+    };
+    let burnable = |code: u16| firefront::behave::fuel_models::burnable_code(code, &[]);
+    let c =
+        firefront::conditioning::ConditionedMoisture::condition(land, station, latitude, moisture, burnable, end_min)
+            .map_err(|m| Error::usage("--weather", m))?;
+    // (the facts `spread` reports, less its slot length: here there is one time)
+    let mut said = Vec::new();
+    let mut facts = super::spread_landscape::conditioning_facts(&c, station, latitude, 0.0, &mut said);
+    if let Some(o) = facts.as_object_mut() {
+        o.remove("every_min");
+    }
+    let end_clock = w.clock_start.as_deref().and_then(|s| firefront::weather::clock::clock_after(s, end_min));
+    notices.push(format!(
+        "dead-fuel moistures conditioned through {source} (Nelson's sticks, as FARSITE and FlamMap): {} site class(es), latitude {latitude:.2}°; the rasters are for the moistures at the end of conditioning ({}) and the wind given",
+        c.sites.len(),
+        end_clock.as_deref().unwrap_or("the stream's last record")
+    ));
+    notices.extend(said.into_iter().skip(1));
+    Ok(Some(Conditioned { moisture: c, end_min, end_clock, source, facts }))
+}
+
 /// A FARSITE/FlamMap inputs file's wind, moistures, foliar moisture and crown method under the
 /// flags (a flag given wins, said in a notice); the file's moisture rows, if it has them.
 fn apply_farsite_inputs(
     path: &std::path::Path,
     a: &mut BehaveArgs,
-) -> Result<Option<(firefront::weather::FmsTable, std::path::PathBuf)>> {
+) -> Result<(Option<FileMoisture>, Option<FileStream>)> {
     let f = firefront::weather::farsite_inputs::read_farsite_inputs(path)?;
+    let mut stream = None;
     if f.weather.is_some() || f.weather_file.is_some() {
-        return Err(Error::Invalid {
-            path: path.display().to_string(),
-            problems: vec![
-                "a weather stream (RAWS rows, RAWS_FILE or WIND_FILE): `behave --landscape` takes one wind, WIND_SPEED and WIND_DIRECTION (or `spread --farsite-input` runs the stream)"
-                    .into(),
-            ],
-        });
+        // FlamMap's fuel moisture conditioning: the stream conditions the moistures up to
+        // CONDITIONING_PERIOD_END; the rasters take the one wind
+        let Some(end) = f.conditioning_end else {
+            return Err(Error::Invalid {
+                path: path.display().to_string(),
+                problems: vec![
+                    "a weather stream (RAWS rows, RAWS_FILE or WIND_FILE) without CONDITIONING_PERIOD_END: `behave --landscape` takes one wind, WIND_SPEED and WIND_DIRECTION, and conditions the moistures through a stream up to CONDITIONING_PERIOD_END (or `spread --farsite-input` runs the stream)"
+                        .into(),
+                ],
+            });
+        };
+        if a.weather.is_some() {
+            eprintln!("notice: {}: given on the command line, so not taken from the file: --weather", path.display());
+        } else {
+            let rows = f.weather.clone().map(|w| (w, format!("{}'s RAWS rows", path.display())));
+            let from_file = match (&rows, &f.weather_file) {
+                (None, Some(file)) => Some((firefront::weather::read_weather(file, None)?, file.display().to_string())),
+                _ => None,
+            };
+            stream = rows.or(from_file).map(|(weather, source)| FileStream { weather, source, end });
+        }
     }
     if !f.custom_fuels.is_empty() {
         return Err(Error::Invalid {
@@ -245,5 +404,15 @@ fn apply_farsite_inputs(
     if !overridden.is_empty() {
         eprintln!("notice: {name}: given on the command line, so not taken from the file: {}", overridden.join(", "));
     }
-    Ok(rows)
+    Ok((rows, stream))
+}
+
+/// An inputs file's moisture rows, and the file.
+type FileMoisture = (firefront::weather::FmsTable, std::path::PathBuf);
+
+/// An inputs file's weather stream and its `CONDITIONING_PERIOD_END` (month, day, hour, minute).
+struct FileStream {
+    weather: Weather,
+    source: String,
+    end: (u32, u32, u32, u32),
 }

@@ -340,6 +340,11 @@ pub fn apply_farsite_inputs(
     for n in &f.notices {
         eprintln!("notice: {name}: {n}");
     }
+    if f.conditioning_end.is_some() {
+        eprintln!(
+            "notice: {name}: CONDITIONING_PERIOD_END: not used here: the moistures are conditioned from the first weather record through the run (FlamMap's conditioning to one time is `behave --landscape`'s)"
+        );
+    }
     if !overridden.is_empty() {
         eprintln!("notice: {name}: given on the command line, so not taken from the file: {}", overridden.join(", "));
     }

@@ -156,6 +156,8 @@ pub struct LandscapeFire<'a> {
     /// each slot takes them at its middle) and the factor on them (1; a moisture forecast's
     /// bias in the monitoring loop), with the slot the beds are for.
     conditioned: Option<(&'a ConditionedMoisture, f64, f64)>,
+    /// With [`LandscapeFire::with_conditioned_moisture_at`]: the one time they are taken at.
+    conditioned_at_min: Option<f64>,
     moisture_slot: usize,
     /// Per cell: can it burn (its fuel model, barriers). Asked for every cell a move crosses,
     /// so it is a table, not two hash lookups.
@@ -355,6 +357,7 @@ impl<'a> LandscapeFire<'a> {
             wind_period: usize::MAX,
             beds: HashMap::new(),
             conditioned: None,
+            conditioned_at_min: None,
             moisture_slot: usize::MAX,
             burnable_cells: Vec::new(),
             cache: BehaviourCache::new(land.fuel_model.len()),
@@ -410,6 +413,16 @@ impl<'a> LandscapeFire<'a> {
         dead_factor: f64,
     ) -> Self {
         self.conditioned = Some((conditioned, every_min.max(1e-3), dead_factor));
+        self.period = usize::MAX;
+        self
+    }
+
+    /// Take the dead moistures from `conditioned` as they are at `at_min` (minutes since the
+    /// start), whatever time the fire is asked about: FlamMap's fuel moisture conditioning, the
+    /// moistures at the end of its conditioning period.
+    pub fn with_conditioned_moisture_at(mut self, conditioned: &'a ConditionedMoisture, at_min: f64) -> Self {
+        self.conditioned = Some((conditioned, f64::INFINITY, 1.0));
+        self.conditioned_at_min = Some(at_min);
         self.period = usize::MAX;
         self
     }
@@ -498,7 +511,7 @@ impl<'a> LandscapeFire<'a> {
         if self.beds.contains_key(&(code, site)) {
             return;
         }
-        let t_mid = (self.moisture_slot as f64 + 0.5) * every;
+        let t_mid = self.conditioned_at_min.unwrap_or((self.moisture_slot as f64 + 0.5) * every);
         let base = self
             .weather
             .periods

@@ -68,6 +68,9 @@ pub struct FarsiteInputs {
     /// `FARSITE_BURN_PERIODS`: the windows `[start, end)` in which the fire spreads, min since
     /// the start.
     pub burn_periods_min: Option<Vec<(f64, f64)>>,
+    /// FlamMap's `CONDITIONING_PERIOD_END` (month, day, hour, minute): the time fuel moisture
+    /// conditioning runs to (the year is the weather's).
+    pub conditioning_end: Option<(u32, u32, u32, u32)>,
     /// What was read but not used, for the user.
     pub notices: Vec<String>,
 }
@@ -185,7 +188,11 @@ fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
         let (line, l) = lines[k];
         k += 1;
         let upper = l.to_ascii_uppercase();
-        if upper.starts_with("FARSITE INPUTS FILE") || upper.starts_with("FLAMMAP INPUTS FILE") {
+        // (FlamMap's command-line header is `FlamMap-Inputs-File-Version-1`)
+        if upper.starts_with("FARSITE INPUTS FILE")
+            || upper.starts_with("FLAMMAP INPUTS FILE")
+            || upper.starts_with("FLAMMAP-INPUTS-FILE")
+        {
             continue;
         }
         let Some((key, value)) = l.split_once(':') else {
@@ -310,9 +317,13 @@ fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
                     ));
                 }
             }
-            "CONDITIONING_PERIOD_START" | "CONDITIONING_PERIOD_END" => out.notices.push(format!(
+            "CONDITIONING_PERIOD_START" => out.notices.push(format!(
                 "line {line}: {key}: not read: conditioning starts at the first weather record, as FARSITE's does"
             )),
+            "CONDITIONING_PERIOD_END" => match month_day_hhmm(value) {
+                Ok(t) => out.conditioning_end = Some(t),
+                Err(m) => problems.at(line, format!("{key}: {m}")),
+            },
             "WEATHER_DATA" | "CONDITIONING_DATA" => {
                 let _ = rows(&key, problems);
                 ignored.push(key.clone());
@@ -476,7 +487,10 @@ fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
         (None, None) => {}
         _ => problems.push("give both WIND_SPEED and WIND_DIRECTION"),
     }
-    let weather_ways = [out.weather.is_some(), out.weather_file.is_some(), out.wind.is_some()];
+    // (with FlamMap's CONDITIONING_PERIOD_END a stream conditions the moistures and WIND_SPEED
+    // is the fire's wind: both are wanted)
+    let wind_apart = out.conditioning_end.is_some();
+    let weather_ways = [out.weather.is_some(), out.weather_file.is_some(), out.wind.is_some() && !wind_apart];
     if weather_ways.iter().filter(|&&b| b).count() > 1 {
         problems.push("the weather is given more than one way (RAWS rows, RAWS_FILE/WIND_FILE, WIND_SPEED): give one");
     }
@@ -811,6 +825,12 @@ NUMBER_PROCESSORS: 1
         // the weather two ways
         let problems = parsed("WIND_SPEED: 10\nWIND_DIRECTION: 90\nRAWS_FILE: w.wxs\n").unwrap_err();
         assert!(problems.iter().any(|p| p.contains("more than one way")), "{problems:?}");
+        // FlamMap's conditioning: a stream for the moistures and the fire's one wind
+        let f = parsed("CONDITIONING_PERIOD_END: 04 26 1800\nWIND_SPEED: 10\nWIND_DIRECTION: 90\nRAWS_FILE: w.wxs\n")
+            .expect("a stream and a wind");
+        assert_eq!(f.conditioning_end, Some((4, 26, 18, 0)));
+        let problems = parsed("CONDITIONING_PERIOD_END: 13 26 1800\n").unwrap_err();
+        assert!(problems.iter().any(|p| p.contains("CONDITIONING_PERIOD_END")), "{problems:?}");
     }
 
     #[test]
