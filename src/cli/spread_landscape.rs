@@ -298,9 +298,19 @@ pub fn apply_farsite_inputs(
         a.inline_weather = f.weather;
         a.weather = f.weather_file;
         a.daily_weather = f.daily_weather_file;
-        if let Some((speed, from)) = f.wind {
-            a.wind_20ft_m_s = Some(speed);
-            a.wind_from_deg = Some(from);
+        // (beside a stream, FlamMap's WIND_SPEED is its conditioning run's fire wind: the
+        // stream's winds drive this spread)
+        let stream = a.inline_weather.is_some() || a.weather.is_some();
+        match f.wind {
+            Some((speed, from)) if !stream => {
+                a.wind_20ft_m_s = Some(speed);
+                a.wind_from_deg = Some(from);
+            }
+            Some(_) => eprintln!(
+                "notice: {}: WIND_SPEED/WIND_DIRECTION: not used: the weather stream's winds drive the spread",
+                path.display()
+            ),
+            None => {}
         }
     }
     if a.start.is_none() {
