@@ -10,7 +10,7 @@
 # 3. benchmarks CPU (all threads) and GPU over members × vertices up to 4096 × 1024 (JSON kept);
 # 4. runs the same 4096-member forecast on the CPU and on the GPU and compares their outputs,
 #    and times the assimilating monitor run (256 members, 120 min) on both (on the paper's
-#    fields and on the demo landscape), and a forecast
+#    fields and on the demo landscape), the landscape forecast with conditioned moistures, and a forecast
 #    from its ensemble on both;
 # 5. prints a short table last.
 # Set FIREFRONT_ANY_ADAPTER=1 to let lavapipe stand in for a GPU (for trying the script out).
@@ -55,6 +55,12 @@ echo "== forecast on the demo landscape (Rothermel per vertex in the kernel), 10
 for b in cpu gpu; do
   "$BIN" forecast --landscape demo --members 1024 --horizon-min 60 --wind-20ft-m-s 8 --backend $b \
     --out "$OUT/forecast-land-$b" | tee "$OUT/forecast-land-$b.txt"
+done
+
+echo "== forecast on the demo with dead moistures conditioned per site class (diurnal station, its 10 mph), 1024 members: CPU vs GPU"
+for b in cpu gpu; do
+  "$BIN" forecast --landscape demo --members 1024 --horizon-min 60 --backend $b \
+    --weather tests/fixtures/weather/diurnal.wxs --out "$OUT/forecast-landc-$b" | tee "$OUT/forecast-landc-$b.txt"
 done
 
 echo "== assimilating monitor run (SWE), 256 members, 120 min, 3 UAVs, seed 1: CPU vs GPU"
@@ -115,10 +121,15 @@ for b in ("cpu", "gpu"):
     t = f["timings_s"]
     print(f"forecast from SWE {b}: wall {t['wall']:.2f} s, CRPS of arrival {f['skill']['crps_arrival_min']:.3f} min, "
           f"Sørensen(P50) {f['skill']['sorensen_p50']:.4f}")
-for b in ("cpu", "gpu"):
-    t = json.load(open(f"{out}/forecast-land-{b}/forecast.json"))["timings_s"]
-    print(f"landscape forecast {b}: wall {t['wall']:.2f} s, kernel {t['gpu_kernel'] + t['cpu_kernel']:.3f} s, "
-          f"transfers {t['transfers']:.3f} s, topology {t['cpu_topology']:.3f} s")
+for run, label in (("forecast-land", "landscape forecast"), ("forecast-landc", "conditioned landscape forecast")):
+    for b in ("cpu", "gpu"):
+        t = json.load(open(f"{out}/{run}-{b}/forecast.json"))["timings_s"]
+        print(f"{label} {b}: wall {t['wall']:.2f} s, kernel {t['gpu_kernel'] + t['cpu_kernel']:.3f} s, "
+              f"transfers {t['transfers']:.3f} s, topology {t['cpu_topology']:.3f} s")
+lc, ld = grid(f"{out}/forecast-landc-cpu/burn_probability.asc"), grid(f"{out}/forecast-landc-gpu/burn_probability.asc")
+if len(lc) == len(ld):
+    print(f"conditioned landscape burn probability CPU vs GPU: {sum(1 for x, y in zip(lc, ld) if x != y)} of {len(lc)} cells differ, "
+          f"max |Δp| = {max(abs(x - y) for x, y in zip(lc, ld)):.4f}")
 la, lb = grid(f"{out}/forecast-land-cpu/burn_probability.asc"), grid(f"{out}/forecast-land-gpu/burn_probability.asc")
 if len(la) == len(lb):
     print(f"landscape burn probability CPU vs GPU: {sum(1 for x, y in zip(la, lb) if x != y)} of {len(la)} cells differ, "
