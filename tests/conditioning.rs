@@ -680,8 +680,28 @@ fn behave_conditions_the_landscape_as_flammap_does() {
     );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     for name in ["dead_moisture_1h_pct.tif", "dead_moisture_10h_pct.tif", "dead_moisture_100h_pct.tif"] {
-        assert_eq!(std::fs::read(out.join(name)).unwrap(), std::fs::read(conditioned.join(name)).unwrap(), "{name}");
+        assert!(std::fs::read(out.join(name)).unwrap() == std::fs::read(conditioned.join(name)).unwrap(), "{name}");
     }
+    // a conditioning period from 14:00: the records from then on, the moistures given standing
+    // at 14:00 (the same grids as a stream that starts at 14:00; not those from 12:00)
+    let mut late = String::from("RAWS_ELEVATION: 500\nRAWS_UNITS: English\nRAWS: 5\n");
+    for h in 14..19 {
+        late.push_str(&format!("2013 4 26 {h}00 77 25 0.00 3 180 25\n"));
+    }
+    std::fs::write(d.join("from14.wxs"), late).unwrap();
+    let from14 = d.join("from14.wxs");
+    let period = ["--weather", wxs.to_str().unwrap(), "--conditioning-start", "2013-04-26T14:00"];
+    let (o, started) = behave(&[&period[..], &["--conditioning-end", "2013-04-26T18:00"]].concat(), "start14");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (o, short) = behave(&["--weather", from14.to_str().unwrap()], "short");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let grid = |dir: &std::path::Path| std::fs::read(dir.join("dead_moisture_1h_pct.tif")).unwrap();
+    assert!(grid(&started) == grid(&short), "a period from 14:00 is a stream from 14:00");
+    assert!(grid(&started) != grid(&conditioned), "and not the one from 12:00");
+    let (o, _) = behave(&[&period[..], &["--conditioning-end", "2013-04-26T13:00"]].concat(), "backwards");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("--conditioning-start"), "{err}");
     let (o, _) = behave(&["--weather", wxs.to_str().unwrap(), "--conditioning-end", "2013-04-27T18:00"], "late");
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");

@@ -130,6 +130,10 @@ pub struct BehaveArgs {
     /// `--conditioning-end`; the rasters are for those moistures and the one wind given.
     #[arg(long)]
     pub weather: Option<std::path::PathBuf>,
+    /// With --weather: the start of the conditioning period, ISO 8601 (default: the stream's
+    /// first record); the moistures given stand there, and earlier records are not used.
+    #[arg(long = "conditioning-start")]
+    pub conditioning_start: Option<String>,
     /// With --weather: the end of the conditioning period, ISO 8601 (e.g. 2026-07-14T15:00;
     /// default: the stream's last record).
     #[arg(long = "conditioning-end")]
@@ -273,6 +277,7 @@ pub fn run(a: BehaveArgs) -> Result<()> {
         (a.out.is_some(), "--out"),
         (a.farsite_input.is_some(), "--farsite-input"),
         (a.weather.is_some(), "--weather"),
+        (a.conditioning_start.is_some(), "--conditioning-start"),
         (a.conditioning_end.is_some(), "--conditioning-end"),
         (a.latitude_deg.is_some(), "--latitude-deg"),
     ] {

@@ -115,14 +115,14 @@ pub fn run(a: &BehaveArgs) -> Result<()> {
     let conditioned = conditioning(a, file_stream, &land, &moisture, &mut notices)?;
     let mut model = LandscapeFire::new(&land, &weather, &moisture, options);
     if let Some(c) = &conditioned {
-        model = model.with_conditioned_moisture_at(&c.moisture, c.end_min);
+        model = model.with_conditioned_moisture_at(&c.moisture, c.at_min);
     }
     for n in notices.drain(..) {
         eprintln!("notice: {n}");
     }
     let out = prepare_out_dir(out_flag, "--out")?;
     let start = Instant::now();
-    let r = head_fire_rasters(&mut model, conditioned.as_ref().map_or(0.0, |c| c.end_min));
+    let r = head_fire_rasters(&mut model, conditioned.as_ref().map_or(0.0, |c| c.at_min));
     let compute_s = start.elapsed().as_secs_f64();
 
     let staged = firefront::staged::Staged::new(&out)?;
@@ -150,7 +150,7 @@ pub fn run(a: &BehaveArgs) -> Result<()> {
                 .map(|i| {
                     let code = land.fuel_model[i];
                     if model.fuel_burnable(code) {
-                        c.moisture.dead_pct(code, c.moisture.site_of(i), c.end_min)[k] as f32
+                        c.moisture.dead_pct(code, c.moisture.site_of(i), c.at_min)[k] as f32
                     } else {
                         f32::NAN
                     }
@@ -221,6 +221,8 @@ const MOISTURE_FILES: [&str; 3] =
 /// Dead moistures conditioned through `--weather` up to `--conditioning-end`.
 struct Conditioned {
     moisture: firefront::conditioning::ConditionedMoisture,
+    /// The end of conditioning, minutes after its start (the moistures' time in `moisture`).
+    at_min: f64,
     /// The end of conditioning, minutes after the stream's first record, and its clock time.
     end_min: f64,
     end_clock: Option<String>,
@@ -237,13 +239,15 @@ fn conditioning(
     moisture: &MoistureTable,
     notices: &mut Vec<String>,
 ) -> Result<Option<Conditioned>> {
-    let (w, source, file_end) = match (&a.weather, file) {
-        (Some(path), _) => (firefront::weather::read_weather(path, None)?, path.display().to_string(), None),
-        (None, Some(f)) => (f.weather, f.source, Some(f.end)),
+    let (w, source, file_start, file_end) = match (&a.weather, file) {
+        (Some(path), _) => (firefront::weather::read_weather(path, None)?, path.display().to_string(), None, None),
+        (None, Some(f)) => (f.weather, f.source, f.start, Some(f.end)),
         (None, None) => {
-            for (given, flag) in
-                [(a.conditioning_end.is_some(), "--conditioning-end"), (a.latitude_deg.is_some(), "--latitude-deg")]
-            {
+            for (given, flag) in [
+                (a.conditioning_start.is_some(), "--conditioning-start"),
+                (a.conditioning_end.is_some(), "--conditioning-end"),
+                (a.latitude_deg.is_some(), "--latitude-deg"),
+            ] {
                 if given {
                     return Err(Error::usage(
                         flag,
@@ -261,42 +265,56 @@ fn conditioning(
         ));
     };
     let (first, last) = (station.rows[0].t_min, station.rows[station.rows.len() - 1].t_min);
-    // an inputs file's CONDITIONING_PERIOD_END, in the year of the stream's first record
-    let file_end_text = file_end.and_then(|(mo, d, h, mi)| {
+    let clock = |t: f64| w.clock_start.as_deref().and_then(|s| firefront::weather::clock::clock_after(s, t));
+    // an inputs file's CONDITIONING_PERIOD_START/_END, in the year of the stream's first record
+    let in_year = |t: Option<(u32, u32, u32, u32)>| {
+        let (mo, d, h, mi) = t?;
         let start = firefront::weather::clock::parse_iso8601(w.clock_start.as_deref()?).ok()?;
         let (year, _, _) = firefront::weather::clock::civil_from_days((start.wall_min / 1440.0).floor() as i64);
         Some(format!("{year:04}-{mo:02}-{d:02}T{h:02}:{mi:02}"))
-    });
-    let end_text = a.conditioning_end.clone().or(file_end_text);
+    };
+    // a clock time as minutes after the stream's first time, within its records
+    let place = |text: &str, flag: &str| -> Result<f64> {
+        let t = firefront::weather::clock::parse_iso8601(text).map_err(|e| Error::usage(flag, e))?;
+        let start = w.clock_start.as_deref().map(firefront::weather::clock::parse_iso8601);
+        let Some(Ok(start)) = start else {
+            return Err(Error::usage(flag, format!("{source} has no clock times to place it on")));
+        };
+        let m = t.minutes_since(&start);
+        if !(m >= first && m <= last) {
+            return Err(Error::usage(
+                flag,
+                format!(
+                    "must lie within the stream's records ({} to {}; got {text})",
+                    clock(first).unwrap_or_default(),
+                    clock(last).unwrap_or_default()
+                ),
+            ));
+        }
+        Ok(m)
+    };
+    let end_text = a.conditioning_end.clone().or(in_year(file_end));
     let end_min = match &end_text {
         None => last,
-        Some(text) => {
-            let end =
-                firefront::weather::clock::parse_iso8601(text).map_err(|e| Error::usage("--conditioning-end", e))?;
-            let start = w.clock_start.as_deref().map(firefront::weather::clock::parse_iso8601);
-            let Some(Ok(start)) = start else {
-                return Err(Error::usage("--conditioning-end", format!("{source} has no clock times to place it on")));
-            };
-            end.minutes_since(&start)
-        }
+        Some(text) => place(text, "--conditioning-end")?,
     };
-    if !(end_min >= first && end_min <= last) {
-        return Err(Error::usage(
-            "--conditioning-end",
-            format!(
-                "must lie within the stream's records ({} to {}; got {})",
-                w.clock_start
-                    .as_deref()
-                    .and_then(|s| firefront::weather::clock::clock_after(s, first))
-                    .unwrap_or_default(),
-                w.clock_start
-                    .as_deref()
-                    .and_then(|s| firefront::weather::clock::clock_after(s, last))
-                    .unwrap_or_default(),
-                end_text.as_deref().unwrap_or_default()
-            ),
-        ));
+    let start_text = a.conditioning_start.clone().or(in_year(file_start));
+    let start_min = match &start_text {
+        None => first,
+        Some(text) => place(text, "--conditioning-start")?,
+    };
+    if start_min >= end_min && start_text.is_some() {
+        return Err(Error::usage("--conditioning-start", "must come before the end of conditioning"));
     }
+    // FlamMap's conditioning period: the records from its start (the one in force then moved
+    // to it), the moistures given standing at the start
+    // (its records timed from the start, which conditioning takes as its t = 0)
+    let mut w = w.clone();
+    if let Some(st) = w.station.as_mut() {
+        st.rows = from_start(&st.rows, start_min);
+        st.rows.iter_mut().for_each(|r| r.t_min -= start_min);
+    }
+    let at_min = end_min - start_min;
     let flags = super::spread_landscape::ConditioningFlags {
         dead_moisture: Some(super::spread_landscape::DeadMoistureArg::Conditioned),
         latitude_deg: a.latitude_deg,
@@ -307,7 +325,7 @@ fn conditioning(
     };
     let burnable = |code: u16| firefront::behave::fuel_models::burnable_code(code, &[]);
     let c =
-        firefront::conditioning::ConditionedMoisture::condition(land, station, latitude, moisture, burnable, end_min)
+        firefront::conditioning::ConditionedMoisture::condition(land, station, latitude, moisture, burnable, at_min)
             .map_err(|m| Error::usage("--weather", m))?;
     // (the facts `spread` reports, less its slot length: here there is one time)
     let mut said = Vec::new();
@@ -315,14 +333,18 @@ fn conditioning(
     if let Some(o) = facts.as_object_mut() {
         o.remove("every_min");
     }
-    let end_clock = w.clock_start.as_deref().and_then(|s| firefront::weather::clock::clock_after(s, end_min));
+    let end_clock = clock(end_min);
+    if let Some(o) = facts.as_object_mut() {
+        o.insert("conditioning_start".into(), json!(clock(start_min)));
+        o.insert("conditioning_start_min".into(), json!(start_min));
+    }
     notices.push(format!(
         "dead-fuel moistures conditioned through {source} (Nelson's sticks, as FARSITE and FlamMap): {} site class(es), latitude {latitude:.2}°; the rasters are for the moistures at the end of conditioning ({}) and the wind given",
         c.sites.len(),
         end_clock.as_deref().unwrap_or("the stream's last record")
     ));
     notices.extend(said.into_iter().skip(1));
-    Ok(Some(Conditioned { moisture: c, end_min, end_clock, source, facts }))
+    Ok(Some(Conditioned { moisture: c, at_min, end_min, end_clock, source, facts }))
 }
 
 /// A FARSITE/FlamMap inputs file's wind, moistures, foliar moisture and crown method under the
@@ -353,7 +375,8 @@ fn apply_farsite_inputs(
                 (None, Some(file)) => Some((firefront::weather::read_weather(file, None)?, file.display().to_string())),
                 _ => None,
             };
-            stream = rows.or(from_file).map(|(weather, source)| FileStream { weather, source, end });
+            let start = f.conditioning_start;
+            stream = rows.or(from_file).map(|(weather, source)| FileStream { weather, source, start, end });
         }
     }
     if !f.custom_fuels.is_empty() {
@@ -410,9 +433,30 @@ fn apply_farsite_inputs(
 /// An inputs file's moisture rows, and the file.
 type FileMoisture = (firefront::weather::FmsTable, std::path::PathBuf);
 
-/// An inputs file's weather stream and its `CONDITIONING_PERIOD_END` (month, day, hour, minute).
+/// An inputs file's weather stream and its `CONDITIONING_PERIOD_START` and `_END` (month, day,
+/// hour, minute).
 struct FileStream {
     weather: Weather,
     source: String,
+    start: Option<(u32, u32, u32, u32)>,
     end: (u32, u32, u32, u32),
+}
+
+/// The station records of a conditioning period from `start_min`: those at or after it, led by
+/// the one in force at it, moved to it (a record's weather holds until the next).
+fn from_start(
+    rows: &[firefront::weather::StationObservation],
+    start_min: f64,
+) -> Vec<firefront::weather::StationObservation> {
+    let k = rows.partition_point(|r| r.t_min <= start_min);
+    let mut out = Vec::with_capacity(rows.len() - k + 1);
+    if let Some(r) = k.checked_sub(1).and_then(|i| rows.get(i)) {
+        out.push(firefront::weather::StationObservation {
+            t_min: start_min,
+            clock: r.clock.plus_min(start_min - r.t_min),
+            ..*r
+        });
+    }
+    out.extend_from_slice(&rows[k..]);
+    out
 }

@@ -350,9 +350,9 @@ pub fn apply_farsite_inputs(
     for n in &f.notices {
         eprintln!("notice: {name}: {n}");
     }
-    if f.conditioning_end.is_some() {
+    if f.conditioning_end.is_some() || f.conditioning_start.is_some() {
         eprintln!(
-            "notice: {name}: CONDITIONING_PERIOD_END: not used here: the moistures are conditioned from the first weather record through the run (FlamMap's conditioning to one time is `behave --landscape`'s)"
+            "notice: {name}: CONDITIONING_PERIOD_START/_END: not used here: the moistures are conditioned from the first weather record through the run, as FARSITE does (FlamMap's conditioning period is `behave --landscape`'s)"
         );
     }
     if !overridden.is_empty() {

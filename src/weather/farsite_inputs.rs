@@ -71,6 +71,9 @@ pub struct FarsiteInputs {
     /// FlamMap's `CONDITIONING_PERIOD_END` (month, day, hour, minute): the time fuel moisture
     /// conditioning runs to (the year is the weather's).
     pub conditioning_end: Option<(u32, u32, u32, u32)>,
+    /// FlamMap's `CONDITIONING_PERIOD_START`: where it starts (`behave --landscape` only;
+    /// FARSITE, and `spread`, condition from the first record).
+    pub conditioning_start: Option<(u32, u32, u32, u32)>,
     /// What was read but not used, for the user.
     pub notices: Vec<String>,
 }
@@ -317,9 +320,10 @@ fn parse(text: &str, dir: &Path, problems: &mut Problems) -> FarsiteInputs {
                     ));
                 }
             }
-            "CONDITIONING_PERIOD_START" => out.notices.push(format!(
-                "line {line}: {key}: not read: conditioning starts at the first weather record, as FARSITE's does"
-            )),
+            "CONDITIONING_PERIOD_START" => match month_day_hhmm(value) {
+                Ok(t) => out.conditioning_start = Some(t),
+                Err(m) => problems.at(line, format!("{key}: {m}")),
+            },
             "CONDITIONING_PERIOD_END" => match month_day_hhmm(value) {
                 Ok(t) => out.conditioning_end = Some(t),
                 Err(m) => problems.at(line, format!("{key}: {m}")),
