@@ -670,6 +670,12 @@ fn behave_conditions_the_landscape_as_flammap_does() {
         input.push_str(&format!("2013 4 26 {h}00 77 25 0.00 3 180 25\n"));
     }
     std::fs::write(d.join("flammap.input"), input).unwrap();
+    let o = common::run(&["check", d.join("flammap.input").to_str().unwrap()], &[]);
+    let said = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success() && said.contains("conditioning period (FlamMap's): the first record to 04-26 18:00"),
+        "{said}"
+    );
     let out = d.join("file");
     let o = common::run(
         &["behave", "--landscape", lcp.to_str().unwrap(), "--farsite-input", d.join("flammap.input").to_str().unwrap()]

@@ -98,6 +98,15 @@ fn check_farsite_inputs(path: &std::path::Path) -> Result<()> {
     if hourly || f.daily_weather_file.is_some() {
         println!("  dead-fuel moistures: conditioned through the stream's temperature, humidity, cloud and rain (as FARSITE; `spread --dead-moisture fixed` holds them)");
     }
+    // FlamMap's conditioning period and the fire's one wind beside the stream
+    let at = |t: Option<(u32, u32, u32, u32)>| t.map(|(mo, d, h, mi)| format!("{mo:02}-{d:02} {h:02}:{mi:02}"));
+    if let Some(end) = at(f.conditioning_end) {
+        let start = at(f.conditioning_start).unwrap_or_else(|| "the first record".into());
+        let wind = f.wind.map_or(String::new(), |(s, d)| format!(", with {s:.2} m/s (20 ft) from {d}° for the fire"));
+        println!(
+            "  conditioning period (FlamMap's): {start} to {end}{wind}: `behave --landscape` takes it; `spread`, `forecast` and `monitor` condition through the whole run"
+        );
+    }
     if !f.custom_fuels.is_empty() {
         let codes: Vec<String> = f.custom_fuels.iter().map(|m| format!("{} {}", m.number, m.code)).collect();
         println!("  custom fuel models: {}", codes.join(", "));
