@@ -517,20 +517,7 @@ fn conditioned_periods(
         return Ok(None);
     };
     let (site, share) = c.most_common_site();
-    let mut counts = std::collections::BTreeMap::new();
-    for &code in &land.fuel_model {
-        if burnable(code) {
-            *counts.entry(code).or_insert(0usize) += 1;
-        }
-    }
-    let code = counts.iter().max_by_key(|&(k, &n)| (n, std::cmp::Reverse(*k))).map_or(0, |(&k, _)| k);
-    let slots = (horizon_min / every).ceil() as usize;
-    lf.moisture_periods = (0..slots.max(1))
-        .map(|k| {
-            let t = k as f64 * every;
-            (t, Some(c.moisture(table.for_model(code), code, site, t + 0.5 * every)))
-        })
-        .collect();
+    let code = land.most_common_code(burnable);
     let s = &c.sites[site as usize];
     notices.push(format!(
         "the members' conditioned dead moistures are fuel model {code}'s at the most common site class ({:.0} m, slope {}°, aspect {}°, cover {} %; {:.0} % of the burnable cells), and every other (fuel model, site class) its own through the kernel's fuel table, as `spread` conditions each class",
@@ -541,13 +528,15 @@ fn conditioned_periods(
         o.insert("fuel_model".into(), serde_json::json!(code));
         o.insert("per_site_class".into(), serde_json::json!(true));
     }
-    lf.sites = Some(firefront::ensemble::landscape_forecast::SiteConditioning {
+    let sites = firefront::ensemble::landscape_forecast::SiteConditioning {
         moisture: std::sync::Arc::new(c),
         table: table.clone(),
         members_code: code,
         members_site: site,
         every_min: every,
-    });
+    };
+    lf.moisture_periods = sites.member_periods(&table.for_model(code), 1.0, horizon_min);
+    lf.sites = Some(sites);
     Ok(Some(facts))
 }
 

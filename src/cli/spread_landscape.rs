@@ -470,7 +470,7 @@ pub fn conditioning_plan<'w>(
                     None => {
                         return Err(Error::usage(
                             "--latitude-deg",
-                            "the landscape gives no latitude (no .lcp header, no CRS) for the sun in dead-fuel moisture conditioning: give --latitude-deg, or --dead-moisture fixed",
+                            "the landscape gives no latitude (no .lcp header, no CRS) for the sun in dead-fuel moisture conditioning: give --latitude-deg (or hold the moistures as given: --dead-moisture fixed, or no station stream)",
                         ))
                     }
                 }

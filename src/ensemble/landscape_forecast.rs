@@ -91,6 +91,26 @@ pub struct SiteConditioning {
 }
 
 impl SiteConditioning {
+    /// The members' moistures slot by slot from 0 to `end_min` (each slot's start, min; `base`,
+    /// the members' model's moistures, with the dead ones conditioned at the slot's middle and
+    /// × `dead_factor`), as [`LandscapeForecast::moisture_periods`] takes them.
+    pub fn member_periods(
+        &self,
+        base: &FuelMoisture,
+        dead_factor: f64,
+        end_min: f64,
+    ) -> Vec<(f64, Option<FuelMoisture>)> {
+        let every = self.every_min;
+        let slots = (end_min.max(every) / every).ceil() as usize;
+        (0..slots)
+            .map(|k| {
+                let t = k as f64 * every;
+                let m = self.moisture.moisture(*base, self.members_code, self.members_site, t + 0.5 * every);
+                (t, Some(scaled_moisture(&m, dead_factor, 1.0)))
+            })
+            .collect()
+    }
+
     /// The middle of the slot that holds `t_min`.
     pub fn slot_middle(&self, t_min: f64) -> f64 {
         ((t_min.max(0.0) / self.every_min).floor() + 0.5) * self.every_min

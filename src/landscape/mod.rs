@@ -133,6 +133,16 @@ pub struct CellLayers {
 }
 
 impl Landscape {
+    /// The fuel code of the most cells among those `burnable` accepts (the smaller code on a
+    /// tie; 0 when none burns).
+    pub fn most_common_code(&self, burnable: impl Fn(u16) -> bool) -> u16 {
+        let mut counts = std::collections::BTreeMap::new();
+        for &code in self.fuel_model.iter().filter(|&&c| burnable(c)) {
+            *counts.entry(code).or_insert(0usize) += 1;
+        }
+        counts.iter().max_by_key(|&(k, &n)| (n, std::cmp::Reverse(*k))).map_or(0, |(&k, _)| k)
+    }
+
     /// The layers of cell `index` (row-major, row 0 north).
     #[inline]
     pub fn cell(&self, index: usize) -> CellLayers {

@@ -160,13 +160,7 @@ impl LoopConditioning {
         let moisture =
             ConditionedMoisture::condition(&setup.land, &station, latitude_deg, &setup.table, burnable, end_min)?;
         let (members_site, _) = moisture.most_common_site();
-        let mut counts = std::collections::BTreeMap::new();
-        for &code in &setup.land.fuel_model {
-            if burnable(code) {
-                *counts.entry(code).or_insert(0usize) += 1;
-            }
-        }
-        let members_code = counts.iter().max_by_key(|&(k, &n)| (n, std::cmp::Reverse(*k))).map_or(0, |(&k, _)| k);
+        let members_code = setup.land.most_common_code(burnable);
         Ok(Self {
             moisture: std::sync::Arc::new(moisture),
             every_min,
@@ -487,21 +481,10 @@ impl LandscapeSetup {
     /// and fuel model at the slot's middle), as `LandscapeForecast::moisture_periods` takes them
     /// (the last holds on); empty when the moistures are held.
     pub fn members_moisture_periods(&self) -> Vec<(f64, Option<FuelMoisture>)> {
-        let Some(c) = &self.conditioning else { return Vec::new() };
-        let every = c.every_min;
-        let slots = (c.moisture.end_min().max(every) / every).ceil() as usize;
-        let base = self.forecast_table.for_model(c.members_code);
-        let dead = self.moisture_forecast_factor.0;
-        (0..slots)
-            .map(|k| {
-                let t = k as f64 * every;
-                let mut m = c.moisture.moisture(base, c.members_code, c.members_site, t + 0.5 * every);
-                for v in [&mut m.m1h_pct, &mut m.m10h_pct, &mut m.m100h_pct] {
-                    *v *= dead;
-                }
-                (t, Some(m))
-            })
-            .collect()
+        self.site_conditioning().map_or(Vec::new(), |s| {
+            let base = self.forecast_table.for_model(s.members_code);
+            s.member_periods(&base, self.moisture_forecast_factor.0, s.moisture.end_min())
+        })
     }
 
     /// `fire` with the run's custom fuel models (untouched without any).
