@@ -45,7 +45,8 @@ fn landscape_structs_match_the_shader() {
         &module,
         "LandParams",
         &fields!(LandParams32: land_nx, land_ny, land_x0_m, land_y0_m, land_cell_m, wind_limit, farsite_lb,
-            crown_method, fm10_row, foliar_moisture_pct, wind_is_midflame, crown_farsite),
+            crown_method, fm10_row, foliar_moisture_pct, wind_is_midflame, crown_farsite, moisture_groups, land_pad0,
+            land_pad1, land_pad2),
         size_of::<LandParams32>(),
     );
     // a uniform buffer: a multiple of 16 bytes
@@ -55,7 +56,7 @@ fn landscape_structs_match_the_shader() {
         "FuelRow",
         &fields!(FuelRow32: load_1h_lb_ft2, load_10h_lb_ft2, load_100h_lb_ft2, load_herb_lb_ft2, load_woody_lb_ft2,
             sav_1h_per_ft, sav_herb_per_ft, sav_woody_per_ft, heat_dead_btu_lb, heat_live_btu_lb, depth_ft, mx_dead,
-            dynamic, ratio_1h, ratio_10h, ratio_100h, ratio_herb, ratio_woody, fuel_pad0, fuel_pad1),
+            dynamic, ratio_1h, ratio_10h, ratio_100h, ratio_herb, ratio_woody, moisture_group, fuel_pad1),
         size_of::<FuelRow32>(),
     );
     check(
@@ -180,6 +181,7 @@ fn cpu_step_equals_the_per_vertex_evaluation() {
         let mut step = Vec::new();
         huygens_step_landscape(&c.batch, &c.members, &c.params, &c.grid, c.noise.as_ref(), &land, &mut step);
         let noise = if c.params.noise_on != 0 { c.noise.as_ref() } else { None };
+        let g = c.layers.moisture_groups();
         for v in 0..c.batch.vertices() {
             let m = c.batch.vertex_member[v];
             let [ip, inx] = Batch::neighbours(&c.batch.offsets, m - c.batch.member_base, v as u32);
@@ -193,7 +195,7 @@ fn cpu_step_equals_the_per_vertex_evaluation() {
                 &c.grid,
                 noise,
                 &c.layers,
-                &c.moisture[m as usize],
+                &c.moisture[m as usize * g..(m as usize + 1) * g],
             );
             assert_eq!(one, step[v], "seed {seed}, vertex {v}");
         }

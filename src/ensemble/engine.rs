@@ -74,6 +74,7 @@ struct Group {
 pub struct EnsembleLand {
     pub layers: LandscapeLayers,
     pub version: u64,
+    /// `layers.moisture_groups()` sets per member, member-major.
     pub moisture: Vec<MemberMoisture32>,
 }
 
@@ -275,7 +276,10 @@ impl Ensemble {
                 factors,
             })
         });
-        let moisture = land.map(|l| Cow::Owned((0..rings).map(|k| l.moisture[of(k)]).collect()));
+        let moisture = land.map(|l| {
+            let g = l.layers.moisture_groups();
+            Cow::Owned((0..rings).flat_map(|k| l.moisture[of(k) * g..(of(k) + 1) * g].iter().copied()).collect())
+        });
         RingInputs { members: Cow::Owned(members), noise, moisture }
     }
 

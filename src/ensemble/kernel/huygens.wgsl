@@ -195,7 +195,7 @@ fn huygens_step(@builtin(global_invocation_id) gid: vec3<u32>) {
 //   fuel_table[k]        one row per fuel model present (Rothermel's units: lb/ft², 1/ft, Btu/lb, ft)
 //   land_cells[c]        c = iy * land_nx + ix: fuel row (NO_FUEL: cannot burn), WAF, slope, upslope,
 //                        the stand (crown WAF, base height, bulk density; cbd 0: no stand)
-//   member_moisture[m]   member m's fuel moistures (fractions)
+//   member_moisture[k]   the members' fuel moistures (fractions), land.moisture_groups sets each
 
 const NO_FUEL: u32 = 0xffffffffu;
 
@@ -221,6 +221,12 @@ struct LandParams {
     // 20-ft wind and fuel model 10's slope-equivalent wind as vectors; 0: Behave's (flat-ground
     // rate, Rothermel 1991's LB 1 + 0.125 U20)
     crown_farsite: u32,
+    // moisture sets per member (≥ 1): member m's set for row r is
+    // member_moisture[m * moisture_groups + r.moisture_group]
+    moisture_groups: u32,
+    land_pad0: u32,
+    land_pad1: u32,
+    land_pad2: u32,
 }
 
 struct FuelRow {
@@ -243,7 +249,8 @@ struct FuelRow {
     ratio_100h: f32,
     ratio_herb: f32,
     ratio_woody: f32,
-    fuel_pad0: u32,
+    // which of its member's moisture sets this row's cells burn at
+    moisture_group: u32,
     fuel_pad1: u32,
 }
 
@@ -713,7 +720,7 @@ fn huygens_landscape(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     let row = fuel_table[cell.fuel_row];
-    let mo = cell_moisture(row, member_moisture[m]);
+    let mo = cell_moisture(row, member_moisture[m * land.moisture_groups + row.moisture_group]);
     let bed = fuel_bed(row, mo);
     if (!(bed.ros0 > 0.0)) {
         return;

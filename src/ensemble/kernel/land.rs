@@ -61,6 +61,12 @@ pub struct LandParams32 {
     /// 1: the crown fire's rate on the slope and its length-to-breadth ratio as FARSITE's
     /// ([`CrownSpread::Farsite`]); 0: Behave's (flat-ground rate, Rothermel 1991's ratio).
     pub crown_farsite: u32,
+    /// How many moisture sets each member has (≥ 1): member m's set for fuel row r is
+    /// `moisture[m × moisture_groups + r.moisture_group]` ([`LandscapeLayers::with_moisture_groups`]).
+    pub moisture_groups: u32,
+    pub land_pad0: u32,
+    pub land_pad1: u32,
+    pub land_pad2: u32,
 }
 
 /// `LandParams::crown_method`: surface fire only.
@@ -101,7 +107,8 @@ pub struct FuelRow32 {
     pub ratio_100h: f32,
     pub ratio_herb: f32,
     pub ratio_woody: f32,
-    pub fuel_pad0: u32,
+    /// Which of its member's moisture sets this row's cells burn at (0 with one set).
+    pub moisture_group: u32,
     pub fuel_pad1: u32,
 }
 
@@ -131,7 +138,7 @@ impl FuelRow32 {
             ratio_100h: 1.0,
             ratio_herb: 1.0,
             ratio_woody: 1.0,
-            fuel_pad0: 0,
+            moisture_group: 0,
             fuel_pad1: 0,
         }
     }
@@ -349,6 +356,10 @@ impl LandscapeLayers {
             foliar_moisture_pct: opt.foliar_moisture_pct as f32,
             wind_is_midflame: opt.wind_is_midflame as u32,
             crown_farsite: (opt.crown_spread == CrownSpread::Farsite) as u32,
+            moisture_groups: 1,
+            land_pad0: 0,
+            land_pad1: 0,
+            land_pad2: 0,
         };
         Self { params, fuel_table, fuel_codes, cells, site_rows: Vec::new() }
     }
@@ -378,6 +389,22 @@ impl LandscapeLayers {
             }
         }
         self
+    }
+
+    /// Moistures per fuel model for each member: the rows of `codes[g]` (their site rows too)
+    /// read each member's set g, every other row set 0; the members' moistures then hold
+    /// `codes.len()` sets each, member-major. An empty `codes` is one set.
+    pub fn with_moisture_groups(mut self, codes: &[u16]) -> Self {
+        self.params.moisture_groups = codes.len().max(1) as u32;
+        for (row, code) in self.fuel_table.iter_mut().zip(&self.fuel_codes) {
+            row.moisture_group = codes.iter().position(|c| c == code).unwrap_or(0) as u32;
+        }
+        self
+    }
+
+    /// How many moisture sets each member has.
+    pub fn moisture_groups(&self) -> usize {
+        self.params.moisture_groups.max(1) as usize
     }
 
     /// Set the site rows' moisture ratios: `ratios(code, class)` gives (1-h, 10-h, 100-h,
@@ -829,23 +856,24 @@ pub fn landscape_vertex(
     grid: &FieldGrid,
     noise: Option<&NoiseLattice>,
     layers: &LandscapeLayers,
-    mo: &MemberMoisture32,
+    mo: &[MemberMoisture32],
 ) -> [f32; 2] {
     let table = &layers.fuel_table;
-    let bed_of = |row: u32| {
+    let moisture_of = |row: u32| {
         let r = &table[row as usize];
-        fuel_bed(r, &r.cell_moisture(mo))
+        r.cell_moisture(&mo[r.moisture_group as usize])
     };
-    let crown_bed_of =
-        |row: u32| fuel_bed(&table[layers.params.fm10_row as usize], &table[row as usize].cell_moisture(mo));
-    landscape_vertex_with(q, prev, next, m, mp, params, grid, noise, layers, mo.m1h, bed_of, crown_bed_of)
+    let bed_of = |row: u32| fuel_bed(&table[row as usize], &moisture_of(row));
+    let crown_bed_of = |row: u32| fuel_bed(&table[layers.params.fm10_row as usize], &moisture_of(row));
+    landscape_vertex_with(q, prev, next, m, mp, params, grid, noise, layers, mo, bed_of, crown_bed_of)
 }
 
 /// [`landscape_vertex`] with the member's fuel bed of a fuel row from `bed_of`, and the fuel
 /// model 10 bed of Rothermel's crown rate at the moistures of a row's cells from
 /// `crown_bed_of` (the CPU step takes both from tables it fills once per call: the same f32
-/// values the shader computes per vertex), and its 1-h moisture `mo_m1h` (fraction; the row's
-/// ratio scales it as the shader's `cell_moisture` does).
+/// values the shader computes per vertex), and the member's moisture sets `mo` (one per group;
+/// Cruz's crown rate takes the 1-h of the cell's, scaled by the row's ratio as the shader's
+/// `cell_moisture` does).
 #[allow(clippy::too_many_arguments)]
 #[inline]
 fn landscape_vertex_with(
@@ -858,7 +886,7 @@ fn landscape_vertex_with(
     grid: &FieldGrid,
     noise: Option<&NoiseLattice>,
     layers: &LandscapeLayers,
-    mo_m1h: f32,
+    mo: &[MemberMoisture32],
     bed_of: impl Fn(u32) -> Bed32,
     crown_bed_of: impl Fn(u32) -> Bed32,
 ) -> [f32; 2] {
@@ -898,7 +926,8 @@ fn landscape_vertex_with(
         } else {
             0.0
         };
-        let cell_m1h = mo_m1h * layers.fuel_table[cell.fuel_row as usize].ratio_1h;
+        let row = &layers.fuel_table[cell.fuel_row as usize];
+        let cell_m1h = mo[row.moisture_group as usize].m1h * row.ratio_1h;
         crown_ground(&bed, &fire, [s, c], cell, wind_20ft, cell_m1h, || crown_bed_of(cell.fuel_row), lp, params.lb_max)
     } else {
         None
@@ -958,13 +987,14 @@ pub fn huygens_step_landscape(
     let rows = layers.fuel_table.len();
     let m0 = batch.member_base as usize;
     let table = &layers.fuel_table;
-    let bed = |m: usize, row: u32| {
+    let groups = layers.moisture_groups();
+    // member m's moistures in the cells of `row` (the set of the row's group)
+    let moisture_of = |m: usize, row: u32| {
         let r = &table[row as usize];
-        fuel_bed(r, &r.cell_moisture(&land.moisture[m]))
+        r.cell_moisture(&land.moisture[m * groups + r.moisture_group as usize])
     };
-    let crown_bed = |m: usize, row: u32| {
-        fuel_bed(&table[layers.params.fm10_row as usize], &table[row as usize].cell_moisture(&land.moisture[m]))
-    };
+    let bed = |m: usize, row: u32| fuel_bed(&table[row as usize], &moisture_of(m, row));
+    let crown_bed = |m: usize, row: u32| fuel_bed(&table[layers.params.fm10_row as usize], &moisture_of(m, row));
     let crown_on = layers.params.crown_method != CROWN_OFF;
     // A few model rows: the fuel bed of every (member of the batch, row) once, not per vertex
     // (it depends on nothing else). Rows per site class (hundreds): each vertex's bed, made
@@ -1010,7 +1040,7 @@ pub fn huygens_step_landscape(
                 grid,
                 noise,
                 layers,
-                land.moisture[mi].m1h,
+                &land.moisture[mi * groups..(mi + 1) * groups],
                 |row| match per_site {
                     false => beds[(mi - m0) * rows + row as usize],
                     true => memo(&last, mi, row, &bed),
@@ -1202,7 +1232,7 @@ mod tests {
                     &grid,
                     None,
                     &layers,
-                    &MemberMoisture32::from_pct(&mo),
+                    &[MemberMoisture32::from_pct(&mo)],
                 );
                 let want = ge.spread_rate((next[0] - prev[0]) as f64, (next[1] - prev[1]) as f64);
                 let got = [(out[0] - q[0]) as f64, (out[1] - q[1]) as f64];
@@ -1452,7 +1482,7 @@ mod tests {
                     let next = [q[0] + chord[0] / 2.0, q[1] + chord[1] / 2.0];
                     let m32 = MemberMoisture32::from_pct(&member);
                     let out =
-                        landscape_vertex(q, prev, next, 0, &Member32::IDENTITY, &params, &grid, None, &layers, &m32);
+                        landscape_vertex(q, prev, next, 0, &Member32::IDENTITY, &params, &grid, None, &layers, &[m32]);
                     let want = ge.spread_rate((next[0] - prev[0]) as f64, (next[1] - prev[1]) as f64);
                     let got = [(out[0] - q[0]) as f64, (out[1] - q[1]) as f64];
                     let err = (got[0] - want.x).hypot(got[1] - want.y) / want.norm().max(1e-3);
@@ -1519,7 +1549,7 @@ mod tests {
                 &grid,
                 None,
                 &layers,
-                &mo,
+                &[mo],
             )
         };
         // in the water cell (x 0..30, y 150..180 from the corner), outside, and in grass
@@ -1538,5 +1568,71 @@ mod tests {
         assert!(dry.ros0_ft_per_min > wet.ros0_ft_per_min && wet.ros0_ft_per_min > 0.0);
         let out = fuel_bed(&row, &MemberMoisture32::from_pct(&moisture([16.0, 17.0, 18.0, 200.0, 200.0])));
         assert_eq!(out.ros0_ft_per_min, 0.0, "above the dead extinction moisture (15 %)");
+    }
+}
+
+#[cfg(test)]
+mod moisture_group_tests {
+    use super::*;
+    use crate::ensemble::kernel::verify::random_landscape_case;
+
+    /// The fuel code of the cell `q` stands in (None off the landscape or where nothing burns).
+    fn code_at(layers: &LandscapeLayers, q: [f32; 2]) -> Option<u16> {
+        let lp = &layers.params;
+        let (fx, fy) =
+            (((q[0] - lp.land_x0_m) / lp.land_cell_m).floor(), ((q[1] - lp.land_y0_m) / lp.land_cell_m).floor());
+        if !(fx >= 0.0 && fy >= 0.0 && fx < lp.land_nx as f32 && fy < lp.land_ny as f32) {
+            return None;
+        }
+        let row = layers.cells[(fy as u32 * lp.land_nx + fx as u32) as usize].fuel_row;
+        (row != NO_FUEL).then(|| layers.fuel_codes[row as usize])
+    }
+
+    /// Moisture sets per fuel model: with every member's sets equal to its one set, the step is
+    /// the one-set step to the bit; a model's set made too wet to burn stops exactly the vertices
+    /// in that model's cells and leaves every other vertex's move as it was.
+    #[test]
+    fn a_models_moisture_set_reaches_its_cells_only() {
+        for seed in [60u64, 62] {
+            let c = random_landscape_case(seed, 24, (seed % 3) as u32);
+            assert_eq!(c.layers.moisture_groups(), 1);
+            let step = |layers: &LandscapeLayers, moisture: &[MemberMoisture32]| {
+                let land = LandInput { layers: (layers, 1), moisture };
+                let mut out = Vec::new();
+                huygens_step_landscape(&c.batch, &c.members, &c.params, &c.grid, c.noise.as_ref(), &land, &mut out);
+                out
+            };
+            let one = step(&c.layers, &c.moisture);
+            let codes = [102u16, 1, 145];
+            let grouped = c.layers.clone().with_moisture_groups(&codes);
+            assert_eq!(grouped.moisture_groups(), 3);
+            let same: Vec<MemberMoisture32> = c.moisture.iter().flat_map(|m| [*m; 3]).collect();
+            assert!(one == step(&grouped, &same), "seed {seed}: equal sets, one-set bits");
+            // FM1's set (group 1) soaked: above every extinction moisture
+            let soaked = MemberMoisture32::from_pct(&crate::behave::surface::FuelMoisture {
+                m1h_pct: 300.0,
+                m10h_pct: 300.0,
+                m100h_pct: 300.0,
+                herb_pct: 300.0,
+                woody_pct: 300.0,
+            });
+            let wet: Vec<MemberMoisture32> = c.moisture.iter().flat_map(|m| [*m, soaked, *m]).collect();
+            let out = step(&grouped, &wet);
+            let (mut in_fm1, mut moved_elsewhere) = (0, 0);
+            for v in 0..c.batch.vertices() {
+                let q = c.batch.pos[v];
+                if code_at(&grouped, q) == Some(1) {
+                    in_fm1 += 1;
+                    assert_eq!(out[v], q, "seed {seed}, vertex {v} in FM1 moved");
+                } else {
+                    assert_eq!(out[v], one[v], "seed {seed}, vertex {v} outside FM1 changed");
+                    moved_elsewhere += (out[v] != q) as usize;
+                }
+            }
+            assert!(
+                in_fm1 > 0 && moved_elsewhere > 0,
+                "seed {seed}: {in_fm1} in FM1, {moved_elsewhere} moved elsewhere"
+            );
+        }
     }
 }

@@ -229,7 +229,8 @@ pub fn verify_gpu(k: &mut GpuKernel) -> crate::error::Result<Vec<VerifyCase>> {
 /// A random case of the landscape mode: [`random_case_with`]'s rings, members, wind grid and
 /// lattice, on a random landscape (fuel models of several kinds, non-burnable and no-data cells,
 /// slopes to 100 %, any aspect, a canopy on about half the cells so that surface, passive and
-/// active crown fires all occur) and random member moistures.
+/// active crown fires all occur) and random member moistures (for odd seeds, a set per member
+/// for FM1, one for FM10 and one for the rest: [`super::land::LandscapeLayers::with_moisture_groups`]).
 pub struct LandscapeCase {
     pub batch: Batch,
     pub members: Vec<Member32>,
@@ -237,6 +238,7 @@ pub struct LandscapeCase {
     pub grid: FieldGrid,
     pub noise: Option<NoiseLattice>,
     pub layers: super::land::LandscapeLayers,
+    /// `layers.moisture_groups()` sets per member, member-major.
     pub moisture: Vec<super::land::MemberMoisture32>,
 }
 
@@ -273,7 +275,10 @@ pub fn random_landscape_case(seed: u64, members: usize, channels: u32) -> Landsc
         ..LandscapeOptions::default()
     };
     let layers = super::land::LandscapeLayers::from_landscape(&land, crate::math::Point::new(0.0, 0.0), &opt);
-    let moisture: Vec<_> = (0..members)
+    // odd seeds: three moisture sets per member (FM1's, FM10's, and one for 102 and the rest)
+    let group_codes: &[u16] = if seed % 2 == 1 { &[102, 1, 10] } else { &[] };
+    let layers = layers.with_moisture_groups(group_codes);
+    let moisture: Vec<_> = (0..members * layers.moisture_groups())
         .map(|_| {
             let d = 3.0 + 9.0 * r.uniform();
             let m = FuelMoisture {
