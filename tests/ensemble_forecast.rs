@@ -243,8 +243,13 @@ fn gpu_forecast_matches_the_cpu_forecast_when_members_learn_mid_run() {
     let mut cfg = config(inputs, 16, PerturbationSpec::default(), 12.0);
     let prior = ParameterPrior::default();
     let parameters = MemberParameters::draw(&prior, s.domain.size_m, 3, 16);
-    cfg.assimilated =
-        Some(AssimilatedStart { rings: vec![cfg.start_ring.clone(); 16], parameters, prior, moisture_factors: None });
+    cfg.assimilated = Some(AssimilatedStart {
+        rings: vec![cfg.start_ring.clone(); 16],
+        parameters,
+        prior,
+        moisture_factors: None,
+        moisture_pairs_per_member: 1,
+    });
     cfg.memory = ParameterMemory { ros_min: 20.0, wind_min: 2.0 };
     let seen = regular_polygon(pt(10_000.0, 10_000.0), 700.0, 80);
     cfg.observations = vec![TimedObservation { t_min: 34.0, what: Observed::Perimeters(vec![seen]), feature: 0 }];

@@ -626,6 +626,7 @@ pub fn run(a: ForecastArgs) -> Result<()> {
                 parameters,
                 prior,
                 moisture_factors: None,
+                moisture_pairs_per_member: 1,
             })
         }
     };

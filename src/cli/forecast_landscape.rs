@@ -346,13 +346,14 @@ fn learnable_start(
     seed: u64,
     lf: &LandscapeForecast,
 ) -> Result<firefront::ensemble::from_monitor::AssimilatedStart> {
-    // the two moisture factors ride along with the parameters
-    super::forecast::check_observe_members(members, prior, domain_m, 2)?;
+    // the moisture factors (two per moisture group) ride along with the parameters
+    super::forecast::check_observe_members(members, prior, domain_m, 2 * lf.moisture_groups())?;
     Ok(firefront::ensemble::from_monitor::AssimilatedStart {
         rings: vec![ring.to_vec(); members],
         parameters: MemberParameters::draw(prior, domain_m, seed, members),
         prior: *prior,
-        moisture_factors: Some((0..members as u64).map(|m| lf.moisture_factors(seed, m)).collect()),
+        moisture_factors: Some((0..members as u64).flat_map(|m| lf.member_factors(seed, m)).collect()),
+        moisture_pairs_per_member: lf.moisture_groups(),
     })
 }
 
@@ -1121,10 +1122,24 @@ pub fn run_from_monitor(
     )
     .with_moisture_by_model(l.moisture_by_model.clone())
     .with_moisture_forecast_factor(l.moisture_forecast_factor.0, l.moisture_forecast_factor.1)
+    .with_moisture_forecast_factor_by_model(l.moisture_forecast_factor_by_model.clone())
+    .with_moisture_model_correlation(l.moisture_model_correlation)
     .with_wind_stream(l.wind_stream.clone())
     .with_barrier_cells(l.barrier_cells.iter().copied())
     .with_custom_fuels(l.custom_fuels.clone())
     .with_burn_periods(l.burn_periods_min.clone());
+    // moistures learned per fuel model: the reopened landscape must have the loop's models
+    let codes = setup.moisture_group_codes();
+    if codes != l.moisture_group_codes {
+        return Err(Error::Invalid {
+            path: shown,
+            problems: vec![format!(
+                "landscape.moisture_group_codes: {:?} are not the burnable fuel models of {} now ({codes:?}): the \
+                 landscape changed",
+                l.moisture_group_codes, l.source_path
+            )],
+        });
+    }
     // the truth's gridded winds, read again from where the loop read them
     if let Some(p) = &l.wind_grids_path {
         let grids = firefront::weather::gridded::read_wind_grids(Path::new(p), None).map_err(|e| match e {
@@ -1170,6 +1185,8 @@ pub fn run_from_monitor(
         LandscapeForecast::new(&setup.land, setup.options, setup.forecast_moisture_table(), l.moisture_log_std);
     lf.custom_fuels = setup.custom_fuels.clone();
     lf.burn_periods = setup.burn_periods.clone();
+    lf.moisture_group_codes = codes;
+    lf.moisture_model_correlation = setup.moisture_model_correlation.unwrap_or(1.0);
     lf.moisture_periods = setup.members_moisture_periods();
     lf.sites = setup.site_conditioning();
     // --observe: the observations of the forecast's window; members that can learn from them

@@ -422,6 +422,16 @@ fn landscape_json(l: &firefront::mission::landscape::LandscapeSetup, cfg: &Monit
         "fuel_moisture_pct_by_model": super::forecast_landscape::moisture_by_model_json(&l.moisture_by_model),
         "moisture_log_std": l.moisture_log_std,
         "moisture_forecast_factor": [l.moisture_forecast_factor.0, l.moisture_forecast_factor.1],
+        // fuel models whose moisture forecast has factors of its own, by code
+        "moisture_forecast_factor_by_model": l
+            .moisture_forecast_factor_by_model
+            .iter()
+            .map(|(code, &(dead, live))| (code.to_string(), json!([dead, live])))
+            .collect::<serde_json::Map<_, _>>(),
+        // moistures learned per fuel model: the correlation of the members' prior between two
+        // models (null: one factor pair for all), and the model of each member's pairs
+        "moisture_model_correlation": l.moisture_model_correlation,
+        "moisture_group_codes": l.moisture_group_codes(),
         // dead moistures conditioned through the stream's station records (null: held as
         // given), with the records a continuation conditions again from
         "dead_moisture": l.conditioning.as_ref().map(|c| c.to_json()),
@@ -621,6 +631,9 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
         // the assimilated ensemble: what `forecast --from-monitor` continues from (rings to the
         // millimetre, as perimeters.csv has them)
         let mm = |v: f64| (v * 1000.0).round() / 1000.0;
+        // moistures learned per fuel model: a pair per model and member
+        let group_codes = cfg.landscape.as_ref().map_or(Vec::new(), |l| l.moisture_group_codes());
+        let pairs = group_codes.len().max(1);
         let members: Vec<serde_json::Value> = d
             .final_members
             .iter()
@@ -630,8 +643,12 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
                 let mut v =
                     json!({ "ring": ring.iter().map(|q| [mm(q.x), mm(q.y)]).collect::<Vec<_>>(), "parameters": st });
                 // on a landscape, the (dead, live) moisture factors the seen fronts taught it
-                if let Some(&(dead, live)) = d.final_moisture_factors.as_ref().and_then(|f| f.get(m)) {
-                    v["moisture_factors"] = json!([dead, live]);
+                // (per fuel model, `landscape.moisture_group_codes`, when learned so)
+                if let Some(f) = d.final_moisture_factors.as_ref().and_then(|f| f.get(m * pairs..(m + 1) * pairs)) {
+                    v["moisture_factors"] = match group_codes.is_empty() {
+                        true => json!([f[0].0, f[0].1]),
+                        false => json!(f.iter().map(|&(dead, live)| [dead, live]).collect::<Vec<_>>()),
+                    };
                 }
                 v
             })

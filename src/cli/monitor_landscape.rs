@@ -38,10 +38,18 @@ pub struct LandscapeMonitorArgs {
     #[arg(long = "true-wind-dir-std-deg", allow_negative_numbers = true, help_heading = "Landscape")]
     pub true_wind_dir_std_deg: Option<f64>,
     /// The moisture forecast: the true moistures (`--fuel-moisture`) × these factors for the
-    /// dead and the live classes, `DEAD,LIVE` (default 1,1). SWS, SWH and the ensemble's
-    /// members start from it; the ensemble learns the rest from the fronts the UAVs see.
+    /// dead and the live classes, `DEAD,LIVE` (default 1,1), and for fuel models whose forecast
+    /// is off by factors of their own `CODE=DEAD,LIVE` after it, `;`-separated (e.g.
+    /// `1,1;102=0.7,1;165=1.2,1`; moistures held only). SWS, SWH and the ensemble's members
+    /// start from it; the ensemble learns the rest from the fronts the UAVs see.
     #[arg(long = "moisture-forecast-factor", help_heading = "Landscape")]
     pub moisture_forecast_factor: Option<String>,
+    /// The moistures are learned per fuel model: each member has a (dead, live) factor pair for
+    /// every burnable fuel model of the landscape, their ln correlated by this between two
+    /// models (in [0, 1], default 0.5; each pair keeps `--moisture-log-std`), and the fronts
+    /// the UAVs see correct each model's where it burns. 1: one pair per member for all models.
+    #[arg(long = "moisture-model-correlation", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub moisture_model_correlation: Option<f64>,
     /// The UAVs' depot in the landscape's CRS, m (default: 1.5 km east and 1.5 km north of the
     /// ignition, kept on the landscape).
     #[arg(long = "depot-x-m", allow_negative_numbers = true, help_heading = "Landscape")]
@@ -95,6 +103,7 @@ impl LandscapeMonitorArgs {
             (self.true_wind_log_std.is_some(), "--true-wind-log-std"),
             (self.true_wind_dir_std_deg.is_some(), "--true-wind-dir-std-deg"),
             (self.moisture_forecast_factor.is_some(), "--moisture-forecast-factor"),
+            (self.moisture_model_correlation.is_some(), "--moisture-model-correlation"),
             (self.depot_x_m.is_some(), "--depot-x-m"),
             (self.depot_y_m.is_some(), "--depot-y-m"),
             (self.weather.is_some(), "--weather"),
@@ -258,7 +267,12 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
         )?,
         ..d
     };
-    let (dead, live) = moisture_forecast_factor(a.moisture_forecast_factor.as_deref())?;
+    let ((dead, live), forecast_factor_by_model) = moisture_forecast_factor(a.moisture_forecast_factor.as_deref())?;
+    // 1: the same draw for every model, which one pair per member is (and costs less)
+    let moisture_model_correlation = match a.moisture_model_correlation {
+        None => Some(firefront::mission::landscape::DEFAULT_MOISTURE_MODEL_CORRELATION),
+        Some(r) => Some(check_range("--moisture-model-correlation", r, 0.0, 1.0, "")?).filter(|&r| r < 1.0),
+    };
     let mut notices = Vec::new();
     let mut stream = match (&a.weather, inline.stream) {
         (_, Some((w, name))) => Some(stream_periods(w, &name, &mut notices)?),
@@ -366,6 +380,8 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
         LandscapeSetup::new(land, options, w.moisture, moisture_log_std, w.wind_m_s, w.from_deg, reach, variability)
             .with_moisture_by_model(w.moisture_by_model.clone())
             .with_moisture_forecast_factor(dead, live)
+            .with_moisture_forecast_factor_by_model(forecast_factor_by_model)
+            .with_moisture_model_correlation(moisture_model_correlation)
             .with_wind_stream(stream.as_ref().map(|s| s.0.clone()).unwrap_or_default())
             .with_clock_start(stream.and_then(|s| s.1).or_else(|| a.start.clone()))
             .with_barrier_cells(barrier_cells)
@@ -378,6 +394,23 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
     }
     // dead moistures conditioned through the stream's station records, as `spread` does
     let conditioning = conditioning(a, &setup, station, base.time.duration_min, &mut notices)?;
+    if conditioning.is_some() && !setup.moisture_forecast_factor_by_model.is_empty() {
+        // the conditioned estimates take one dead factor on every class's moistures
+        return Err(Error::usage(
+            "--moisture-forecast-factor",
+            "factors per fuel model need the dead moistures held (--dead-moisture fixed): the weather's station \
+             records condition them here",
+        ));
+    }
+    if setup.moisture_model_correlation.is_some() && setup.moisture_group_codes().len() > 64 {
+        return Err(Error::usage(
+            "--moisture-model-correlation",
+            format!(
+                "at most 64 burnable fuel models to learn apart (the landscape has {})",
+                setup.moisture_group_codes().len()
+            ),
+        ));
+    }
     let mut setup = setup.with_conditioning(conditioning);
     // what `forecast --from-monitor` reopens, wherever it runs from
     if spec != "demo" || std::path::Path::new(spec).exists() {
@@ -471,21 +504,45 @@ fn polygon_on_landscape(
     Ok(c)
 }
 
-/// `--moisture-forecast-factor DEAD,LIVE`, checked (default 1,1).
-fn moisture_forecast_factor(v: Option<&str>) -> Result<(f64, f64)> {
-    use firefront::ensemble::from_monitor::{MAX_MOISTURE_FACTOR, MIN_MOISTURE_FACTOR};
-    let Some(v) = v else { return Ok((1.0, 1.0)) };
-    let parts: Vec<Option<f64>> = v.split(',').map(|p| p.trim().parse::<f64>().ok()).collect();
-    match parts.as_slice() {
-        [Some(d), Some(l)] if [*d, *l].iter().all(|x| (MIN_MOISTURE_FACTOR..=MAX_MOISTURE_FACTOR).contains(x)) => {
-            Ok((*d, *l))
-        }
-        _ => Err(Error::usage(
+/// The factors per fuel model of `--moisture-forecast-factor`, by code.
+type FactorsByModel = std::collections::BTreeMap<u16, (f64, f64)>;
+
+/// `--moisture-forecast-factor DEAD,LIVE[;CODE=DEAD,LIVE...]`, checked (default 1,1): the
+/// factors of every model, and those of the models listed.
+fn moisture_forecast_factor(v: Option<&str>) -> Result<((f64, f64), FactorsByModel)> {
+    use firefront::ensemble::from_monitor::{MAX_MOISTURE_FACTOR, MAX_MOISTURE_GROUPS, MIN_MOISTURE_FACTOR};
+    let Some(v) = v else { return Ok(((1.0, 1.0), Default::default())) };
+    let bad = |what: String| {
+        Error::usage(
             "--moisture-forecast-factor",
             format!(
                 "expected DEAD,LIVE: two factors in [{MIN_MOISTURE_FACTOR}, {MAX_MOISTURE_FACTOR}] on the true \
-                 moistures (got {v:?})"
+                 moistures, then CODE=DEAD,LIVE for fuel models of their own, ';'-separated ({what}; got {v:?})"
             ),
-        )),
+        )
+    };
+    let pair = |p: &str| -> Option<(f64, f64)> {
+        let parts: Vec<Option<f64>> = p.split(',').map(|x| x.trim().parse::<f64>().ok()).collect();
+        match parts.as_slice() {
+            [Some(d), Some(l)] if [*d, *l].iter().all(|x| (MIN_MOISTURE_FACTOR..=MAX_MOISTURE_FACTOR).contains(x)) => {
+                Some((*d, *l))
+            }
+            _ => None,
+        }
+    };
+    let mut entries = v.split(';').map(str::trim);
+    let all = entries.next().and_then(pair).ok_or_else(|| bad("the first entry".into()))?;
+    let mut by_model = FactorsByModel::new();
+    for e in entries.filter(|e| !e.is_empty()) {
+        let (code, p) = e.split_once('=').ok_or_else(|| bad(format!("{e:?} has no CODE=")))?;
+        let code = code.trim().parse::<u16>().ok().filter(|c| (1..1000).contains(c));
+        let (Some(code), Some(p)) = (code, pair(p)) else { return Err(bad(format!("entry {e:?}"))) };
+        if by_model.insert(code, p).is_some() {
+            return Err(bad(format!("fuel model {code} twice")));
+        }
     }
+    if by_model.len() > MAX_MOISTURE_GROUPS {
+        return Err(bad(format!("more than {MAX_MOISTURE_GROUPS} fuel models")));
+    }
+    Ok((all, by_model))
 }

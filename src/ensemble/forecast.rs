@@ -270,27 +270,32 @@ pub fn run_forecast_with(
     }
     let t_fields = Instant::now();
     let mut ens = build_ensemble(cfg);
-    // on a landscape with learnable members: each member's [ln dead, ln live] moisture factor,
-    // which observations correct beside the parameters
+    // on a landscape with learnable members: each member's [ln dead, ln live] moisture factor
+    // per moisture group, which observations correct beside the parameters
     let mut moisture_ln: Vec<Vec<f64>> = Vec::new();
-    // on a landscape: each member's (dead, live) moisture factor on the base moistures in force
-    // (a weather stream's period's), kept to set the moistures again when the period changes
+    // on a landscape: each member's (dead, live) moisture factors on the base moistures in force
+    // (a weather stream's period's), one pair per moisture group, member-major; kept to set the
+    // moistures again when the period changes
     let mut moisture_factors: Vec<(f64, f64)> = Vec::new();
     if let Some(l) = land {
         l.attach(&mut ens, cfg.seed);
-        let n = ens.members.len();
+        let (n, groups) = (ens.members.len(), l.moisture_groups());
         // a continuation of the loop: the moistures its members learned
-        let learned = cfg.assimilated.as_ref().and_then(|a| a.moisture_factors.as_ref()).filter(|f| f.len() == n);
+        let learned =
+            cfg.assimilated.as_ref().and_then(|a| a.moisture_factors.as_ref()).filter(|f| f.len() == n * groups);
         moisture_factors = match learned {
             Some(f) => f.clone(),
-            None => (0..n as u64).map(|m| l.moisture_factors(cfg.seed, m)).collect(),
+            None => (0..n as u64).flat_map(|m| l.member_factors(cfg.seed, m)).collect(),
         };
         if learned.is_some() {
             let now = l.moisture_at(cfg.start_t_min);
             l.set_moistures(&mut ens, &now, &now, &moisture_factors);
         }
         if cfg.assimilated.is_some() && !cfg.observations.is_empty() {
-            moisture_ln = moisture_factors.iter().map(|&(d, lv)| vec![d.ln(), lv.ln()]).collect();
+            moisture_ln = moisture_factors
+                .chunks(groups)
+                .map(|pairs| pairs.iter().flat_map(|&(d, lv)| [d.ln(), lv.ln()]).collect())
+                .collect();
         }
     }
     ens.timings.fields_s += t_fields.elapsed().as_secs_f64();
@@ -373,15 +378,19 @@ pub fn run_forecast_with(
                 // the kernel's reach were sized for that)
                 let lim = 3.0 * l.moisture_log_std;
                 moisture_ln.iter_mut().flatten().for_each(|v| *v = v.clamp(-lim, lim));
-                moisture_factors = moisture_ln.iter().map(|f| (f[0].exp(), f[1].exp())).collect();
+                moisture_factors =
+                    moisture_ln.iter().flat_map(|f| f.chunks(2).map(|p| (p[0].exp(), p[1].exp()))).collect();
                 let base = l.moisture_at(t_now).default;
                 el.moisture = moisture_factors
                     .iter()
                     .map(|&(d, lv)| crate::ensemble::landscape_forecast::moisture_with_factors(&base, d, lv))
                     .collect();
-                let n = moisture_ln.len() as f64;
-                let mean = |j: usize| moisture_ln.iter().map(|f| f[j].exp()).sum::<f64>() / n;
-                report.mean_moisture_factors = Some([mean(0), mean(1)]);
+                // over members and moisture groups
+                let n = moisture_factors.len() as f64;
+                report.mean_moisture_factors = Some([
+                    moisture_factors.iter().map(|f| f.0).sum::<f64>() / n,
+                    moisture_factors.iter().map(|f| f.1).sum::<f64>() / n,
+                ]);
             }
             match front {
                 FrontCorrection::Keep => {}

@@ -54,9 +54,13 @@ pub struct AssimilatedStart {
     pub parameters: crate::assimilation::parameters::MemberParameters,
     /// The prior the parameters were drawn from (what they relax toward in a forecast).
     pub prior: crate::assimilation::parameters::ParameterPrior,
-    /// On a landscape: each member's (dead, live) moisture factors as the loop left them (None
-    /// in a state written before the loop learned them: the forecast draws them from the seed).
+    /// On a landscape: each member's (dead, live) moisture factors as the loop left them, one
+    /// pair per moisture group (`landscape.moisture_group_codes`; one for all models where that
+    /// is empty), member-major (None in a state written before the loop learned them: the
+    /// forecast draws them from the seed).
     pub moisture_factors: Option<Vec<(f64, f64)>>,
+    /// How many pairs each member has in `moisture_factors`.
+    pub moisture_pairs_per_member: usize,
 }
 
 /// The checked contents of `state.json`.
@@ -96,6 +100,13 @@ pub struct MonitorLandscape {
     /// The moisture forecast's (dead, live) factors on the true moistures ((1, 1) in a state
     /// written before they existed).
     pub moisture_forecast_factor: (f64, f64),
+    /// Fuel models whose moisture forecast had factors of their own (empty: none; and in a
+    /// state written before they existed).
+    pub moisture_forecast_factor_by_model: std::collections::BTreeMap<u16, (f64, f64)>,
+    /// Moistures learned per fuel model: the members' prior correlation between models (None:
+    /// one factor pair for all), and the fuel model of each member's pairs.
+    pub moisture_model_correlation: Option<f64>,
+    pub moisture_group_codes: Vec<u16>,
     pub variability: crate::field::gaussian::VaryingErrorParams,
     pub reach_m_per_min: f64,
     /// The true wind's base over time, (start min, m/s, FROM degrees), when a weather stream
@@ -338,6 +349,66 @@ fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscap
             }
         },
     };
+    let moisture_forecast_factor_by_model = match v.get("moisture_forecast_factor_by_model") {
+        None | Some(Value::Null) => Default::default(),
+        Some(f) => {
+            let entries: Option<std::collections::BTreeMap<u16, (f64, f64)>> =
+                f.as_object().filter(|o| o.len() <= MAX_MOISTURE_GROUPS).and_then(|o| {
+                    o.iter()
+                        .map(|(code, pair)| {
+                            let code = code.parse::<u16>().ok()?;
+                            let a = pair.as_array().filter(|a| a.len() == 2)?;
+                            let (d, l) = (a[0].as_f64()?, a[1].as_f64()?);
+                            [d, l]
+                                .iter()
+                                .all(|x| *x >= MIN_MOISTURE_FACTOR && *x <= MAX_MOISTURE_FACTOR)
+                                .then_some((code, (d, l)))
+                        })
+                        .collect()
+                });
+            entries.unwrap_or_else(|| {
+                problems.push(format!(
+                    "landscape.moisture_forecast_factor_by_model: expected an object of fuel codes to [dead, live], \
+                     factors in [{MIN_MOISTURE_FACTOR}, {MAX_MOISTURE_FACTOR}] (got {})",
+                    short(f)
+                ));
+                Default::default()
+            })
+        }
+    };
+    let moisture_model_correlation = match v.get("moisture_model_correlation") {
+        None | Some(Value::Null) => None,
+        Some(c) => match c.as_f64() {
+            Some(x) if (0.0..=1.0).contains(&x) => Some(x),
+            _ => {
+                problems.push(format!(
+                    "landscape.moisture_model_correlation: expected null or a number in [0, 1] (got {})",
+                    short(c)
+                ));
+                None
+            }
+        },
+    };
+    let moisture_group_codes = match v.get("moisture_group_codes") {
+        None | Some(Value::Null) => Vec::new(),
+        Some(c) => {
+            let codes: Option<Vec<u16>> = c
+                .as_array()
+                .filter(|a| a.len() <= MAX_MOISTURE_GROUPS)
+                .and_then(|a| a.iter().map(|x| x.as_u64().filter(|&n| n > 0 && n < 1000).map(|n| n as u16)).collect());
+            codes.unwrap_or_else(|| {
+                problems.push(format!(
+                    "landscape.moisture_group_codes: expected an array of at most {MAX_MOISTURE_GROUPS} fuel codes \
+                     (1–999) (got {})",
+                    short(c)
+                ));
+                Vec::new()
+            })
+        }
+    };
+    if moisture_model_correlation.is_none() && !moisture_group_codes.is_empty() {
+        problems.push("landscape.moisture_group_codes: expected none where moisture_model_correlation is null".into());
+    }
     let wind_stream = match v.get("true_wind_stream") {
         None | Some(Value::Null) => Vec::new(),
         Some(s) => {
@@ -450,6 +521,9 @@ fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscap
         moisture_by_model,
         moisture_log_std,
         moisture_forecast_factor,
+        moisture_forecast_factor_by_model,
+        moisture_model_correlation,
+        moisture_group_codes,
         variability: variability.expect("checked"),
         reach_m_per_min,
         wind_stream,
@@ -611,6 +685,25 @@ fn shift_rings(mut doc: Value, origin: Point) -> Value {
     doc
 }
 
+/// Most fuel models a state's members may have moisture factors of their own for.
+pub const MAX_MOISTURE_GROUPS: usize = 256;
+
+/// A member's `moisture_factors`: `[dead, live]` (one pair) or `[[dead, live], ...]` (one per
+/// fuel model), each factor finite in (0, 100].
+fn moisture_pairs_of(v: &Value) -> Option<Vec<(f64, f64)>> {
+    let pair = |p: &Value| -> Option<(f64, f64)> {
+        let a = p.as_array().filter(|a| a.len() == 2)?;
+        let (d, l) = (a[0].as_f64()?, a[1].as_f64()?);
+        [d, l].iter().all(|v| v.is_finite() && *v > 0.0 && *v <= 100.0).then_some((d, l))
+    };
+    let a = v.as_array()?;
+    if a.first().is_some_and(Value::is_array) {
+        (a.len() <= MAX_MOISTURE_GROUPS).then(|| a.iter().map(pair).collect::<Option<Vec<_>>>())?
+    } else {
+        pair(v).map(|p| vec![p])
+    }
+}
+
 /// The optional `ensemble` key: `{lattice: {nx, ny, spacing_m, local, channels}, members:
 /// [{ring, parameters}, …]}` (`channels`, 2 or 3 values per node, since the speed lattice; the
 /// parameters' length must agree with it).
@@ -632,16 +725,21 @@ fn ensemble_of(v: Option<&Value>, g: f64, problems: &mut Vec<String>) -> Option<
     let mut rings = Vec::with_capacity(items.len());
     let mut states = Vec::with_capacity(items.len());
     let mut moisture = Vec::new();
+    let mut members_with_moisture = 0;
+    let mut pairs_per_member = None;
     for (m, item) in items.iter().enumerate() {
         if let Some(f) = item.get("moisture_factors") {
-            let pair = f.as_array().filter(|a| a.len() == 2).and_then(|a| Some((a[0].as_f64()?, a[1].as_f64()?)));
-            match pair {
-                Some((d, l)) if [d, l].iter().all(|v| v.is_finite() && *v > 0.0 && *v <= 100.0) => {
-                    moisture.push((d, l))
+            match moisture_pairs_of(f).filter(|p| pairs_per_member.is_none_or(|n| n == p.len())) {
+                Some(pairs) => {
+                    pairs_per_member = Some(pairs.len());
+                    members_with_moisture += 1;
+                    moisture.extend(pairs);
                 }
-                _ => {
+                None => {
                     problems.push(format!(
-                        "ensemble.members[{m}].moisture_factors: expected [dead, live], two numbers in (0, 100]"
+                        "ensemble.members[{m}].moisture_factors: expected [dead, live], two numbers in (0, 100], or \
+                         one such pair per fuel model ([[dead, live], ...], at most {MAX_MOISTURE_GROUPS}), as many \
+                         for every member"
                     ));
                     return None;
                 }
@@ -657,11 +755,12 @@ fn ensemble_of(v: Option<&Value>, g: f64, problems: &mut Vec<String>) -> Option<
         states.push(st);
     }
     let prior = prior_of(v.get("prior"), problems)?;
-    if !moisture.is_empty() && moisture.len() != items.len() {
+    if members_with_moisture != 0 && members_with_moisture != items.len() {
         problems.push("ensemble.members[].moisture_factors: given for some members only (all or none)".into());
         return None;
     }
     let moisture_factors = (!moisture.is_empty()).then_some(moisture);
+    let moisture_pairs_per_member = pairs_per_member.unwrap_or(1);
     match MemberParameters::from_parts(LatticeLayout { nx, ny, spacing_m }, local, states) {
         Some(parameters) if lat.get("channels").is_some_and(|c| c.as_u64() != Some(parameters.channels() as u64)) => {
             problems.push(format!(
@@ -670,7 +769,9 @@ fn ensemble_of(v: Option<&Value>, g: f64, problems: &mut Vec<String>) -> Option<
             ));
             None
         }
-        Some(parameters) => Some(AssimilatedStart { rings, parameters, prior, moisture_factors }),
+        Some(parameters) => {
+            Some(AssimilatedStart { rings, parameters, prior, moisture_factors, moisture_pairs_per_member })
+        }
         None => {
             problems
                 .push("ensemble.members[].parameters: do not fit the lattice (3 + 2·nx·ny or 3 + 3·nx·ny finite numbers each, all members alike)".into());
@@ -904,6 +1005,17 @@ pub fn parse_state(text: &str, path: &str, domain_m: Option<f64>) -> Result<Moni
     let sws_ring = ring_of(obj.get("sws_ring"), "sws_ring", g, &mut problems);
     let true_ring = ring_of(obj.get("true_ring"), "true_ring", g, &mut problems);
     let ensemble = ensemble_of(obj.get("ensemble"), g, &mut problems);
+    // moistures learned per fuel model: a pair per model for every member
+    if let (Some(e), Some(l)) = (&ensemble, &landscape) {
+        let want = l.moisture_group_codes.len().max(1);
+        if e.moisture_factors.is_some() && e.moisture_pairs_per_member != want {
+            problems.push(format!(
+                "ensemble.members[].moisture_factors: expected {want} (dead, live) pair(s) per member, one per fuel \
+                 model of landscape.moisture_group_codes (got {})",
+                e.moisture_pairs_per_member
+            ));
+        }
+    }
     match (t_min, seed, historical, uavs, scenario, sws_ring, true_ring) {
         (Some(t_min), Some(seed), Some(historical), Some(uavs), Some(scenario), Some(sws_ring), Some(true_ring))
             if problems.is_empty() =>
@@ -1214,6 +1326,64 @@ mod tests {
                     problems.iter().all(|p| p.starts_with("landscape.dead_moisture")),
                     "{:?}", problems
                 ),
+            }
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+        /// The keys of moistures learned per fuel model (`landscape.moisture_model_correlation`,
+        /// `moisture_group_codes`, `moisture_forecast_factor_by_model`, and a member's
+        /// `moisture_factors`) with any value replaced by an extreme: no panic; what is read back
+        /// is within bounds, and what is refused names the key.
+        #[test]
+        fn per_model_moisture_keys_take_only_what_they_bound(
+            edits in proptest::collection::vec((0usize..5, 0usize..22), 1..4)
+        ) {
+            const EXTREMES: [&str; 22] = [
+                "0", "-1", "1e308", "0.5", "1", "1.5", "null", "true", "\"x\"", "[]", "{}", "[1, 2]",
+                "[102, 145]", "[0]", "[65536]", "{\"102\": [0.7, 1]}", "{\"x\": [1, 1]}", "{\"102\": [0, 1]}",
+                "[[1, 1], [0.5, 2]]", "[[1, 1], [1]]", "[[1e308, 1]]", "[0.8, 1.2]",
+            ];
+            let mut v = landscape_object();
+            v["moisture_model_correlation"] = serde_json::json!(0.5);
+            v["moisture_group_codes"] = serde_json::json!([102, 145]);
+            let mut factors = serde_json::json!([[0.9, 1.1], [1.2, 0.8]]);
+            for (key, x) in edits {
+                let x: Value = serde_json::from_str(EXTREMES[x]).unwrap();
+                match key {
+                    0 => v["moisture_model_correlation"] = x,
+                    1 => v["moisture_group_codes"] = x,
+                    2 => v["moisture_forecast_factor_by_model"] = x,
+                    3 => factors = x,
+                    _ => {
+                        if let Some(first) = factors.get_mut(0) {
+                            *first = x;
+                        }
+                    }
+                }
+            }
+            let mut problems = Vec::new();
+            match landscape_of(&v, &mut problems) {
+                Some(l) => {
+                    proptest::prop_assert!(problems.is_empty());
+                    proptest::prop_assert!(l.moisture_model_correlation.is_none_or(|r| (0.0..=1.0).contains(&r)));
+                    proptest::prop_assert!(l.moisture_group_codes.iter().all(|&c| (1..1000).contains(&c)));
+                    proptest::prop_assert!(l.moisture_group_codes.is_empty() || l.moisture_model_correlation.is_some());
+                    for &(d, lv) in l.moisture_forecast_factor_by_model.values() {
+                        proptest::prop_assert!([d, lv].iter().all(|x| (MIN_MOISTURE_FACTOR..=MAX_MOISTURE_FACTOR).contains(x)));
+                    }
+                }
+                None => proptest::prop_assert!(
+                    problems.iter().all(|p| p.starts_with("landscape.moisture_")),
+                    "{:?}", problems
+                ),
+            }
+            if let Some(pairs) = moisture_pairs_of(&factors) {
+                proptest::prop_assert!(!pairs.is_empty() && pairs.len() <= MAX_MOISTURE_GROUPS);
+                for (d, lv) in pairs {
+                    proptest::prop_assert!([d, lv].iter().all(|x| x.is_finite() && *x > 0.0 && *x <= 100.0));
+                }
             }
         }
     }

@@ -58,6 +58,13 @@ pub struct LandscapeForecast<'a> {
     pub moisture: MoistureTable,
     /// σ of ln(moisture factor) per member, for the dead and the live classes (drawn apart).
     pub moisture_log_std: f64,
+    /// Moistures per fuel model: each member has a (dead, live) factor pair for each of these
+    /// fuel codes (cells of any other code take the first's), so a filter can learn them apart.
+    /// Empty: one pair per member for every model.
+    pub moisture_group_codes: Vec<u16>,
+    /// With `moisture_group_codes`: the correlation of a member's ln factors between two fuel
+    /// models (1: the same draw for all; each is still N(−σ²/2, σ²)).
+    pub moisture_model_correlation: f64,
     /// Custom fuel models (a scenario's or a FARSITE inputs file's), in place of a built-in
     /// model of the same number.
     pub custom_fuels: Vec<FuelModel>,
@@ -170,6 +177,8 @@ impl<'a> LandscapeForecast<'a> {
             options,
             moisture,
             moisture_log_std,
+            moisture_group_codes: Vec::new(),
+            moisture_model_correlation: 1.0,
             custom_fuels: Vec::new(),
             moisture_periods: Vec::new(),
             weather_changes_min: Vec::new(),
@@ -207,6 +216,7 @@ impl<'a> LandscapeForecast<'a> {
     pub fn layers(&self, origin_crs: Point, table: &MoistureTable) -> LandscapeLayers {
         LandscapeLayers::from_landscape_with_custom(self.land, origin_crs, &self.options, &self.custom_fuels)
             .with_moisture_table(table)
+            .with_moisture_groups(&self.moisture_group_codes)
     }
 
     /// The frame's origin in the landscape's CRS: its south-west corner.
@@ -231,14 +241,44 @@ impl<'a> LandscapeForecast<'a> {
         ((s * z1 - 0.5 * s * s).exp(), (s * z2 - 0.5 * s * s).exp())
     }
 
-    /// Every member's moistures at `t_min`.
+    /// How many (dead, live) factor pairs each member has: one per fuel model of
+    /// `moisture_group_codes`, or one.
+    pub fn moisture_groups(&self) -> usize {
+        self.moisture_group_codes.len().max(1)
+    }
+
+    /// Member `m`'s (dead, live) factors, one pair per moisture group: the pair of
+    /// [`LandscapeForecast::moisture_factors`] (the member's common part, z) mixed with a draw of
+    /// each model's own (y) as ln f = σ(√ρ z + √(1−ρ) y) − σ²/2, so every pair keeps the prior's
+    /// distribution and two models' pairs correlate by ρ. With one group or ρ = 1 every pair
+    /// is the common one, to the bit.
+    pub fn member_factors(&self, seed: u64, m: u64) -> Vec<(f64, f64)> {
+        let groups = self.moisture_groups();
+        let common = self.moisture_factors(seed, m);
+        let (s, rho) = (self.moisture_log_std, self.moisture_model_correlation.clamp(0.0, 1.0));
+        if groups == 1 || rho >= 1.0 || s <= 0.0 {
+            return vec![common; groups];
+        }
+        let mut zr = CounterRng::new(seed, m, streams::MOISTURE);
+        let z = [zr.normal(), zr.normal()];
+        let mut yr = CounterRng::new(seed, m, streams::MOISTURE_BY_MODEL);
+        let (a, b) = (rho.sqrt(), (1.0 - rho).sqrt());
+        (0..groups)
+            .map(|_| {
+                let y = [yr.normal(), yr.normal()];
+                let f = |k: usize| (s * (a * z[k] + b * y[k]) - 0.5 * s * s).exp();
+                (f(0), f(1))
+            })
+            .collect()
+    }
+
+    /// Every member's moistures at `t_min`: [`LandscapeForecast::moisture_groups`] sets per
+    /// member, member-major, as the kernel reads them.
     pub fn member_moistures(&self, seed: u64, members: usize, t_min: f64) -> Vec<MemberMoisture32> {
         let base = self.moisture_at(t_min).default;
         (0..members as u64)
-            .map(|m| {
-                let (d, l) = self.moisture_factors(seed, m);
-                moisture_with_factors(&base, d, l)
-            })
+            .flat_map(|m| self.member_factors(seed, m))
+            .map(|(d, l)| moisture_with_factors(&base, d, l))
             .collect()
     }
 
@@ -262,7 +302,8 @@ impl<'a> LandscapeForecast<'a> {
     }
 
     /// Set the kernel's moistures to `table` (from `previous`) with each member's (dead, live)
-    /// `factors`: the members' moistures, and the layers' per-model ratios (re-uploaded) where
+    /// `factors` ([`LandscapeForecast::moisture_groups`] pairs per member, member-major): the
+    /// members' moistures, and the layers' per-model ratios (re-uploaded) where
     /// a model has its own in either table (one set for all has every ratio 1: a stream's
     /// periods then cost no pass over the landscape).
     pub fn set_moistures(

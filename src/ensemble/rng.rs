@@ -36,6 +36,8 @@ pub mod streams {
     pub const MOISTURE: u64 = 6;
     /// The donor an assimilating ensemble's escaped member takes its front from.
     pub const ASSIMILATION_DONOR: u64 = 7;
+    /// The fuel models' own parts of a member's moisture factors (moistures per fuel model).
+    pub const MOISTURE_BY_MODEL: u64 = 8;
 }
 
 impl CounterRng {

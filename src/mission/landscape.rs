@@ -49,6 +49,14 @@ use crate::math::{pt, Point};
 use crate::mission::Historical;
 use crate::weather::{MoistureTable, StationWeather, Weather};
 
+/// The members' prior correlation of ln moisture factors between two fuel models where the
+/// loop learns moistures per fuel model (`--moisture-model-correlation`): half of a moisture
+/// forecast's error shared by every model (the weather's), half each model's own. On a
+/// two-model mosaic with one model's forecast too wet and the other's too dry, 0.5 and 0 both
+/// cut E_swe to about a fifth of one shared pair's; unbiased, all three were alike (note of
+/// issue 11, 2026-12-24).
+pub const DEFAULT_MOISTURE_MODEL_CORRELATION: f64 = 0.5;
+
 /// Turn of the historical wind per unit of (Table I factor − 1), degrees.
 pub const TURN_PER_FACTOR_DEG: f64 = 50.0;
 
@@ -93,6 +101,15 @@ pub struct LandscapeSetup {
     /// SWS, SWH, the carried SWE and the ensemble's members start from; the seen fronts teach
     /// the members the rest.
     pub moisture_forecast_factor: (f64, f64),
+    /// Fuel models whose moisture forecast is off by factors of their own (dead, live), in
+    /// place of `moisture_forecast_factor` (a forecast that has the grass drier than the timber
+    /// wrong, say). Empty: every model by `moisture_forecast_factor`.
+    pub moisture_forecast_factor_by_model: std::collections::BTreeMap<u16, (f64, f64)>,
+    /// Moistures learned per fuel model: each member has a (dead, live) factor pair for every
+    /// burnable fuel model of the landscape, their ln correlated by this between two models
+    /// (each still the prior's N(−σ²/2, σ²)), and the seen fronts correct each model's where it
+    /// burns. None: one pair per member for all models.
+    pub moisture_model_correlation: Option<f64>,
     /// The true wind's base over time, before its variability: a weather stream's periods
     /// (start, min since ignition; speed at the weather's height, m/s; where it blows FROM,
     /// degrees), each holding until the next. Empty: `wind_m_per_s` from `wind_from_deg`
@@ -225,6 +242,8 @@ impl LandscapeSetup {
             reach_m_per_min,
             variability,
             moisture_forecast_factor: (1.0, 1.0),
+            moisture_forecast_factor_by_model: Default::default(),
+            moisture_model_correlation: None,
             wind_stream: Vec::new(),
             clock_start: None,
             wind_grids: None,
@@ -246,6 +265,45 @@ impl LandscapeSetup {
         self
     }
 
+    /// The same run with the moisture forecast of some fuel models off by their own (dead, live)
+    /// factors (see [`LandscapeSetup::moisture_forecast_factor_by_model`]).
+    pub fn with_moisture_forecast_factor_by_model(
+        mut self,
+        by_model: std::collections::BTreeMap<u16, (f64, f64)>,
+    ) -> Self {
+        self.moisture_forecast_factor_by_model = by_model;
+        self.forecast_table = self.forecast_moisture_table();
+        self
+    }
+
+    /// The same run with the members' moistures learned per fuel model (see
+    /// [`LandscapeSetup::moisture_model_correlation`]).
+    pub fn with_moisture_model_correlation(mut self, correlation: Option<f64>) -> Self {
+        self.moisture_model_correlation = correlation;
+        self
+    }
+
+    /// The fuel models each member has a moisture factor pair of its own for: every burnable
+    /// code of the landscape (built-in or custom), ascending, where moistures are learned per
+    /// fuel model and the landscape has two or more; empty otherwise (one pair for all).
+    pub fn moisture_group_codes(&self) -> Vec<u16> {
+        if self.moisture_model_correlation.is_none() {
+            return Vec::new();
+        }
+        let custom: Vec<u16> = self.custom_fuels.iter().map(|m| m.number).collect();
+        let codes: std::collections::BTreeSet<u16> = self
+            .land
+            .fuel_model
+            .iter()
+            .copied()
+            .filter(|&c| crate::behave::fuel_models::burnable_code(c, &custom))
+            .collect();
+        match codes.len() {
+            0 | 1 => Vec::new(),
+            _ => codes.into_iter().collect(),
+        }
+    }
+
     /// The same run with moistures per fuel model (`.fms`): the models of `by_model` take
     /// theirs, the rest `moisture`. The moisture forecast scales each model's alike.
     pub fn with_moisture_by_model(mut self, by_model: std::collections::BTreeMap<u16, FuelMoisture>) -> Self {
@@ -258,8 +316,13 @@ impl LandscapeSetup {
     /// The moisture forecast of every fuel model: the true table × the forecast's factors
     /// (what SWS, SWH and the members' base take).
     pub fn forecast_moisture_table(&self) -> MoistureTable {
+        use crate::ensemble::landscape_forecast::{scaled_moisture, scaled_table};
         let (d, l) = self.moisture_forecast_factor;
-        crate::ensemble::landscape_forecast::scaled_table(&self.table, d, l)
+        let mut t = scaled_table(&self.table, d, l);
+        for (&code, &(dm, lm)) in &self.moisture_forecast_factor_by_model {
+            t.by_model.insert(code, scaled_moisture(&self.table.for_model(code), dm, lm));
+        }
+        t
     }
 
     /// The same run with the true wind's base from a weather stream (see

@@ -302,9 +302,22 @@ pub struct SweSummary {
     pub estimate_s: f64,
 }
 
-/// The members' moisture factors on a landscape: mean and standard deviation.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// The members' moisture factors on a landscape: mean and standard deviation (over members,
+/// and over fuel models where they are learned per model; `by_model` then gives each model's).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MoistureFactors {
+    pub dead_mean: f64,
+    pub dead_sd: f64,
+    pub live_mean: f64,
+    pub live_sd: f64,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub by_model: Vec<ModelMoistureFactors>,
+}
+
+/// One fuel model's moisture factors over the members: mean and standard deviation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModelMoistureFactors {
+    pub fuel_model: u16,
     pub dead_mean: f64,
     pub dead_sd: f64,
     pub live_mean: f64,
@@ -409,20 +422,21 @@ impl Swe {
                 l.moisture_log_std,
             );
             lf.custom_fuels = l.custom_fuels.clone();
+            // learned per fuel model: a factor pair per member for each burnable model
+            lf.moisture_group_codes = l.moisture_group_codes();
+            lf.moisture_model_correlation = l.moisture_model_correlation.unwrap_or(1.0);
             // conditioned: the members' base follows the moisture forecast's slots
             lf.moisture_periods = l.members_moisture_periods();
             lf.sites = l.site_conditioning();
             lf.attach(&mut ens, seed);
             let ln = (0..params.members() as u64)
-                .map(|m| {
-                    let (d, l) = lf.moisture_factors(seed, m);
-                    vec![d.ln(), l.ln()]
-                })
+                .map(|m| lf.member_factors(seed, m).iter().flat_map(|&(d, l)| [d.ln(), l.ln()]).collect())
                 .collect();
             let period = lf.moisture_period(t_min);
             moisture = Some(LandMoisture {
                 base: lf.moisture_at(t_min).default,
                 ln_factors: ln,
+                group_codes: lf.moisture_group_codes.clone(),
                 log_std: l.moisture_log_std,
                 periods: lf.moisture_periods.clone(),
                 period,
@@ -1003,6 +1017,7 @@ impl Swe {
             land.moisture = lm
                 .ln_factors
                 .iter()
+                .flat_map(|f| f.chunks(2))
                 .map(|f| crate::ensemble::landscape_forecast::moisture_with_factors(&lm.base, f[0].exp(), f[1].exp()))
                 .collect();
         }
@@ -1091,9 +1106,28 @@ impl Swe {
                     .collect()
             }),
             final_moisture_factors: self.moisture_factors().map(|f| {
-                let factors: Vec<Vec<f64>> = f.iter().map(|&(d, l)| vec![d, l]).collect();
-                let (mean, sd) = mean_and_sd(&factors);
-                MoistureFactors { dead_mean: mean[0], dead_sd: sd[0], live_mean: mean[1], live_sd: sd[1] }
+                let stats = |pairs: Vec<Vec<f64>>| {
+                    let (mean, sd) = mean_and_sd(&pairs);
+                    (mean, sd)
+                };
+                let (mean, sd) = stats(f.iter().map(|&(d, l)| vec![d, l]).collect());
+                let codes = self.moisture_group_codes();
+                let by_model = codes
+                    .iter()
+                    .enumerate()
+                    .map(|(g, &code)| {
+                        let (mean, sd) =
+                            stats(f.iter().skip(g).step_by(codes.len()).map(|&(d, l)| vec![d, l]).collect());
+                        ModelMoistureFactors {
+                            fuel_model: code,
+                            dead_mean: mean[0],
+                            dead_sd: sd[0],
+                            live_mean: mean[1],
+                            live_sd: sd[1],
+                        }
+                    })
+                    .collect();
+                MoistureFactors { dead_mean: mean[0], dead_sd: sd[0], live_mean: mean[1], live_sd: sd[1], by_model }
             }),
             step_s: self.step_s,
             analysis_s: self.analysis_s,
@@ -1106,9 +1140,18 @@ impl Swe {
         (0..self.ens.rings.len()).map(|m| self.ens.ring_abs(m)).collect()
     }
 
-    /// On a landscape: each member's (dead, live) moisture factors.
+    /// On a landscape: each member's (dead, live) moisture factors, one pair per moisture group
+    /// ([`Swe::moisture_group_codes`]), member-major.
     pub fn moisture_factors(&self) -> Option<Vec<(f64, f64)>> {
-        self.moisture.as_ref().map(|lm| lm.ln_factors.iter().map(|f| (f[0].exp(), f[1].exp())).collect())
+        self.moisture
+            .as_ref()
+            .map(|lm| lm.ln_factors.iter().flat_map(|f| f.chunks(2)).map(|f| (f[0].exp(), f[1].exp())).collect())
+    }
+
+    /// On a landscape with moistures learned per fuel model: the fuel code of each member's
+    /// factor pairs; empty with one pair for all models.
+    pub fn moisture_group_codes(&self) -> &[u16] {
+        self.moisture.as_ref().map_or(&[], |lm| lm.group_codes.as_slice())
     }
 
     /// The members' parameter vectors.
@@ -1126,8 +1169,10 @@ impl Swe {
 struct LandMoisture {
     /// The moisture forecast the members spread about, %.
     base: crate::behave::surface::FuelMoisture,
-    /// Each member's [ln dead, ln live] factor on it.
+    /// Each member's [ln dead, ln live] factor on it, one pair per moisture group.
     ln_factors: Vec<Vec<f64>>,
+    /// The fuel code of each moisture group (empty: one group for all models).
+    group_codes: Vec<u16>,
     /// σ of the factors' prior.
     log_std: f64,
     /// Conditioned moistures: the base of each slot (start, min), and the slot `base` is of

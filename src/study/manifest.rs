@@ -75,6 +75,14 @@ pub struct LandscapeManifest {
     pub moisture_log_std: f64,
     /// The moisture forecast's (dead, live) factors on the true moistures.
     pub moisture_forecast_factor: (f64, f64),
+    /// Fuel models whose moisture forecast has factors of its own; absent for none (and in
+    /// every manifest written before they existed).
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub moisture_forecast_factor_by_model: std::collections::BTreeMap<u16, (f64, f64)>,
+    /// Moistures learned per fuel model: the members' prior correlation between models;
+    /// absent: one factor pair for all (and in every manifest written before).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub moisture_model_correlation: Option<f64>,
     pub true_wind_log_std: f64,
     pub true_wind_dir_std_deg: f64,
     /// The true wind's base over time from `--weather` (start min, m/s, FROM degrees); empty
@@ -141,6 +149,8 @@ impl LandscapeManifest {
                 .collect(),
             moisture_log_std: setup.moisture_log_std,
             moisture_forecast_factor: setup.moisture_forecast_factor,
+            moisture_forecast_factor_by_model: setup.moisture_forecast_factor_by_model.clone(),
+            moisture_model_correlation: setup.moisture_model_correlation,
             true_wind_log_std: setup.variability.log_std,
             true_wind_dir_std_deg: setup.variability.dir_std_deg,
             wind_stream: setup.wind_stream.clone(),
@@ -519,6 +529,8 @@ mod tests {
             fuel_moisture_pct_by_model: Default::default(),
             moisture_log_std: 0.15,
             moisture_forecast_factor: (1.0, 1.4),
+            moisture_forecast_factor_by_model: Default::default(),
+            moisture_model_correlation: None,
             true_wind_log_std: 0.2,
             true_wind_dir_std_deg: 20.0,
             wind_stream: Vec::new(),
