@@ -134,6 +134,10 @@ pub struct AnalysisReport {
     /// caller's, who holds them; absent elsewhere).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mean_moisture_factors: Option<[f64; 2]>,
+    /// Where moistures are learned per fuel model: each model's mean (dead, live) factors, by
+    /// fuel code (`mean_moisture_factors` pools them).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mean_moisture_factors_by_model: Option<std::collections::BTreeMap<String, [f64; 2]>>,
 }
 
 impl AnalysisReport {
@@ -234,6 +238,7 @@ pub fn analyse(
         fires: 0,
         fronts_grown: 0,
         mean_moisture_factors: None,
+        mean_moisture_factors_by_model: None,
     };
     let correction = match &obs.what {
         Observed::Perimeters(rs) => {

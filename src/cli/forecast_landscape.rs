@@ -75,6 +75,13 @@ pub struct LandscapeRunArgs {
     /// (default 0.15).
     #[arg(long = "moisture-log-std", allow_negative_numbers = true, help_heading = "Landscape")]
     pub moisture_log_std: Option<f64>,
+    /// Moistures learned per fuel model: each member has a (dead, live) factor pair for every
+    /// burnable fuel model of the landscape, their ln correlated by this between two models (in
+    /// [0, 1]; each pair keeps `--moisture-log-std`), and what the UAVs or `--observe` see
+    /// corrects each model's where it burns. Default 0.5 where something learns (`monitor`,
+    /// `forecast --observe`), else 1: one pair per member for all models.
+    #[arg(long = "moisture-model-correlation", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub moisture_model_correlation: Option<f64>,
     /// Ignition point in the landscape's CRS, m (default: the demo's, or the burnable cell
     /// nearest the centre).
     #[arg(long = "ignition-x-m", allow_negative_numbers = true, help_heading = "Landscape")]
@@ -136,6 +143,9 @@ impl LandscapeWeather {
     }
 }
 
+/// Most burnable fuel models whose moistures the members learn apart (a factor pair each).
+pub const MAX_LEARNED_MOISTURE_MODELS: usize = 64;
+
 impl LandscapeRunArgs {
     /// The first of these flags given (for a run that is not on a landscape).
     pub fn first_given(&self) -> Option<&'static str> {
@@ -146,6 +156,7 @@ impl LandscapeRunArgs {
             (self.fuel_moisture.is_some(), "--fuel-moisture"),
             (self.fms.is_some(), "--fms"),
             (self.moisture_log_std.is_some(), "--moisture-log-std"),
+            (self.moisture_model_correlation.is_some(), "--moisture-model-correlation"),
             (self.ignition_x_m.is_some(), "--ignition-x-m"),
             (self.ignition_y_m.is_some(), "--ignition-y-m"),
             (self.waf.is_some(), "--waf"),
@@ -187,6 +198,17 @@ impl LandscapeRunArgs {
     /// `--moisture-log-std`, checked, or its default.
     pub fn moisture_log_std(&self) -> Result<f64> {
         check_range("--moisture-log-std", self.moisture_log_std.unwrap_or(DEFAULT_MOISTURE_LOG_STD), 0.0, 2.0, "")
+    }
+
+    /// `--moisture-model-correlation`, checked: the correlation of a member's moisture factors
+    /// between fuel models where they are learned per model, or None for one pair (1, and the
+    /// default where nothing learns: `learning` false).
+    pub fn moisture_model_correlation(&self, learning: bool) -> Result<Option<f64>> {
+        use firefront::mission::landscape::DEFAULT_MOISTURE_MODEL_CORRELATION;
+        match self.moisture_model_correlation {
+            None => Ok(learning.then_some(DEFAULT_MOISTURE_MODEL_CORRELATION)),
+            Some(r) => Ok(Some(check_range("--moisture-model-correlation", r, 0.0, 1.0, "")?).filter(|&r| r < 1.0)),
+        }
     }
 
     /// Check the weather flags (each error names its flag); defaults taken are said in
@@ -604,6 +626,21 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
     let cell = land.grid.cell_m;
     let mut lf = LandscapeForecast::new(&land, options, moisture_table, moisture_log_std);
     lf.custom_fuels = files.custom_fuels.clone();
+    // moistures per fuel model where an observation can teach them
+    if let Some(r) = files.run.moisture_model_correlation(a.observe.is_some())? {
+        lf.moisture_group_codes =
+            firefront::ensemble::landscape_forecast::moisture_group_codes_of(&land, &lf.custom_fuels);
+        lf.moisture_model_correlation = r;
+        if lf.moisture_group_codes.len() > MAX_LEARNED_MOISTURE_MODELS {
+            return Err(Error::usage(
+                "--moisture-model-correlation",
+                format!(
+                    "at most {MAX_LEARNED_MOISTURE_MODELS} burnable fuel models to learn apart (the landscape has {})",
+                    lf.moisture_group_codes.len()
+                ),
+            ));
+        }
+    }
     if let Some((w, _)) = &files.stream {
         if w.periods.iter().any(|p| p.moisture.is_some()) {
             lf.moisture_periods = w.periods.iter().map(|p| (p.start_min.max(0.0), p.moisture)).collect();
@@ -756,6 +793,10 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         "fuel_moisture_pct_by_model": moisture_by_model_json(&lf.moisture.by_model),
         "fms": weather.fms.as_ref().map(|(p, _)| p.display().to_string()),
         "moisture_log_std": moisture_log_std,
+        // moistures per fuel model: the members' prior correlation between models (null: one
+        // factor pair for all) and the model of each member's pairs
+        "moisture_model_correlation": (!lf.moisture_group_codes.is_empty()).then_some(lf.moisture_model_correlation),
+        "moisture_group_codes": lf.moisture_group_codes,
         // a weather stream the members perturb (null: the steady wind above), its periods, and
         // whether they carry their own moistures; winds on grids
         "stream": files.stream.as_ref().map(|(w, source)| json!({
@@ -1276,6 +1317,9 @@ pub fn run_from_monitor(
         "fuel_moisture_pct": l.moisture_pct,
         "fuel_moisture_pct_by_model": moisture_by_model_json(&l.moisture_by_model),
         "moisture_log_std": l.moisture_log_std,
+        // moistures per fuel model, as the loop learned them (null: one pair for all)
+        "moisture_model_correlation": l.moisture_model_correlation,
+        "moisture_group_codes": l.moisture_group_codes,
         "start": if from_loop { "ensemble" } else { "sws" },
         "start_t_min": m.t_min,
         "crown_fire": crown_json(&lf.options),

@@ -44,12 +44,6 @@ pub struct LandscapeMonitorArgs {
     /// start from it; the ensemble learns the rest from the fronts the UAVs see.
     #[arg(long = "moisture-forecast-factor", help_heading = "Landscape")]
     pub moisture_forecast_factor: Option<String>,
-    /// The moistures are learned per fuel model: each member has a (dead, live) factor pair for
-    /// every burnable fuel model of the landscape, their ln correlated by this between two
-    /// models (in [0, 1], default 0.5; each pair keeps `--moisture-log-std`), and the fronts
-    /// the UAVs see correct each model's where it burns. 1: one pair per member for all models.
-    #[arg(long = "moisture-model-correlation", allow_negative_numbers = true, help_heading = "Landscape")]
-    pub moisture_model_correlation: Option<f64>,
     /// The UAVs' depot in the landscape's CRS, m (default: 1.5 km east and 1.5 km north of the
     /// ignition, kept on the landscape).
     #[arg(long = "depot-x-m", allow_negative_numbers = true, help_heading = "Landscape")]
@@ -103,7 +97,6 @@ impl LandscapeMonitorArgs {
             (self.true_wind_log_std.is_some(), "--true-wind-log-std"),
             (self.true_wind_dir_std_deg.is_some(), "--true-wind-dir-std-deg"),
             (self.moisture_forecast_factor.is_some(), "--moisture-forecast-factor"),
-            (self.moisture_model_correlation.is_some(), "--moisture-model-correlation"),
             (self.depot_x_m.is_some(), "--depot-x-m"),
             (self.depot_y_m.is_some(), "--depot-y-m"),
             (self.weather.is_some(), "--weather"),
@@ -268,11 +261,7 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
         ..d
     };
     let ((dead, live), forecast_factor_by_model) = moisture_forecast_factor(a.moisture_forecast_factor.as_deref())?;
-    // 1: the same draw for every model, which one pair per member is (and costs less)
-    let moisture_model_correlation = match a.moisture_model_correlation {
-        None => Some(firefront::mission::landscape::DEFAULT_MOISTURE_MODEL_CORRELATION),
-        Some(r) => Some(check_range("--moisture-model-correlation", r, 0.0, 1.0, "")?).filter(|&r| r < 1.0),
-    };
+    let moisture_model_correlation = a.run.moisture_model_correlation(true)?;
     let mut notices = Vec::new();
     let mut stream = match (&a.weather, inline.stream) {
         (_, Some((w, name))) => Some(stream_periods(w, &name, &mut notices)?),
@@ -402,11 +391,12 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
              records condition them here",
         ));
     }
-    if setup.moisture_model_correlation.is_some() && setup.moisture_group_codes().len() > 64 {
+    let max = super::forecast_landscape::MAX_LEARNED_MOISTURE_MODELS;
+    if setup.moisture_group_codes().len() > max {
         return Err(Error::usage(
             "--moisture-model-correlation",
             format!(
-                "at most 64 burnable fuel models to learn apart (the landscape has {})",
+                "at most {max} burnable fuel models to learn apart (the landscape has {}; 1 learns one pair for all)",
                 setup.moisture_group_codes().len()
             ),
         ));

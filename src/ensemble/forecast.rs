@@ -391,6 +391,22 @@ pub fn run_forecast_with(
                     moisture_factors.iter().map(|f| f.0).sum::<f64>() / n,
                     moisture_factors.iter().map(|f| f.1).sum::<f64>() / n,
                 ]);
+                let codes = &l.moisture_group_codes;
+                if !codes.is_empty() {
+                    let members = (moisture_factors.len() / codes.len()) as f64;
+                    let of_model = |g: usize| moisture_factors.iter().skip(g).step_by(codes.len());
+                    report.mean_moisture_factors_by_model = Some(
+                        codes
+                            .iter()
+                            .enumerate()
+                            .map(|(g, c)| {
+                                let dead = of_model(g).map(|f| f.0).sum::<f64>() / members;
+                                let live = of_model(g).map(|f| f.1).sum::<f64>() / members;
+                                (c.to_string(), [dead, live])
+                            })
+                            .collect(),
+                    );
+                }
             }
             match front {
                 FrontCorrection::Keep => {}

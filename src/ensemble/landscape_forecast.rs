@@ -42,6 +42,19 @@ pub fn scaled_table(table: &MoistureTable, dead: f64, live: f64) -> MoistureTabl
     }
 }
 
+/// The fuel models each member has a moisture factor pair of its own for where moistures are
+/// learned per fuel model: every burnable code of `land` (built-in, or one of `custom`),
+/// ascending, when it has two or more; empty otherwise (one pair for all).
+pub fn moisture_group_codes_of(land: &Landscape, custom: &[FuelModel]) -> Vec<u16> {
+    let custom: Vec<u16> = custom.iter().map(|m| m.number).collect();
+    let codes: std::collections::BTreeSet<u16> =
+        land.fuel_model.iter().copied().filter(|&c| crate::behave::fuel_models::burnable_code(c, &custom)).collect();
+    match codes.len() {
+        0 | 1 => Vec::new(),
+        _ => codes.into_iter().collect(),
+    }
+}
+
 /// [`scaled_moisture`] as the kernel takes a member's moistures.
 pub fn moisture_with_factors(base: &FuelMoisture, dead: f64, live: f64) -> MemberMoisture32 {
     MemberMoisture32::from_pct(&scaled_moisture(base, dead, live))

@@ -287,20 +287,9 @@ impl LandscapeSetup {
     /// code of the landscape (built-in or custom), ascending, where moistures are learned per
     /// fuel model and the landscape has two or more; empty otherwise (one pair for all).
     pub fn moisture_group_codes(&self) -> Vec<u16> {
-        if self.moisture_model_correlation.is_none() {
-            return Vec::new();
-        }
-        let custom: Vec<u16> = self.custom_fuels.iter().map(|m| m.number).collect();
-        let codes: std::collections::BTreeSet<u16> = self
-            .land
-            .fuel_model
-            .iter()
-            .copied()
-            .filter(|&c| crate::behave::fuel_models::burnable_code(c, &custom))
-            .collect();
-        match codes.len() {
-            0 | 1 => Vec::new(),
-            _ => codes.into_iter().collect(),
+        match self.moisture_model_correlation {
+            None => Vec::new(),
+            Some(_) => crate::ensemble::landscape_forecast::moisture_group_codes_of(&self.land, &self.custom_fuels),
         }
     }
 
