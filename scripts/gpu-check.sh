@@ -69,7 +69,7 @@ for b in cpu gpu; do
     --out "$OUT/monitor-swe-$b" | tee "$OUT/monitor-swe-$b.txt"
 done
 
-echo "== the loop on the demo landscape (SWE in the kernel's landscape mode), 256 members, 120 min, 3 UAVs: CPU vs GPU"
+echo "== the loop on the demo landscape (SWE in the kernel's landscape mode, moistures per fuel model), 256 members, 120 min, 3 UAVs: CPU vs GPU"
 for b in cpu gpu; do
   "$BIN" monitor --landscape demo --wind-20ft-m-s 6 --estimator ensemble --planner uncertainty --members 256 \
     --backend $b --seed 1 --out "$OUT/monitor-land-$b" | tee "$OUT/monitor-land-$b.txt"
