@@ -391,6 +391,13 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
              records condition them here",
         ));
     }
+    for code in setup.moisture_forecast_factor_by_model.keys() {
+        if !setup.land.fuel_model.contains(code) {
+            notices.push(format!(
+                "--moisture-forecast-factor: fuel model {code} is not on the landscape (its factors are unused)"
+            ));
+        }
+    }
     let max = super::forecast_landscape::MAX_LEARNED_MOISTURE_MODELS;
     if setup.moisture_group_codes().len() > max {
         return Err(Error::usage(

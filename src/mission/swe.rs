@@ -1106,10 +1106,7 @@ impl Swe {
                     .collect()
             }),
             final_moisture_factors: self.moisture_factors().map(|f| {
-                let stats = |pairs: Vec<Vec<f64>>| {
-                    let (mean, sd) = mean_and_sd(&pairs);
-                    (mean, sd)
-                };
+                let stats = |pairs: Vec<Vec<f64>>| mean_and_sd(&pairs);
                 let (mean, sd) = stats(f.iter().map(|&(d, l)| vec![d, l]).collect());
                 let codes = self.moisture_group_codes();
                 let by_model = codes
