@@ -329,6 +329,22 @@ impl GpuKernel {
             self.land_pipeline = Some((pipeline, layout));
         }
         let (layers, version): (&LandscapeLayers, u64) = land.layers;
+        // the layers and the members' moistures are bound whole (not chunked as vertices are)
+        let limits = self.device.limits();
+        let binding = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
+        for (what, bytes) in [
+            ("the members' moisture sets", std::mem::size_of_val(land.moisture)),
+            ("the landscape's cells", std::mem::size_of_val(layers.cells.as_slice())),
+            ("the fuel table", std::mem::size_of_val(layers.fuel_table.as_slice())),
+        ] {
+            if bytes as u64 > binding {
+                return Err(Error::Runtime(format!(
+                    "{what} ({bytes} B) exceed one storage binding of {} ({binding} B): fewer members, fewer fuel \
+                     models learned apart, or the CPU backend",
+                    self.info.name
+                )));
+            }
+        }
         let init = |label: &str, bytes: &[u8], usage: wgpu::BufferUsages, d: &wgpu::Device| {
             d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some(label),
