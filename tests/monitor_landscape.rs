@@ -1147,6 +1147,10 @@ fn moistures_are_learned_per_fuel_model() {
             .output()
             .unwrap();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        // the summary on stdout names what was learned
+        let stdout = String::from_utf8_lossy(&o.stdout);
+        let said = if extra.is_empty() { "     145: dead ×" } else { "  learned moisture factors: dead ×" };
+        assert!(stdout.contains(said), "{stdout}");
         summary(dir)
     };
     let (per_model, shared) = (tmp.path().join("per-model"), tmp.path().join("shared"));

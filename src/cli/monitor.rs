@@ -302,6 +302,19 @@ pub fn run(a: MonitorArgs) -> Result<()> {
         {
             println!("  after the first look ({t:.1} min): spread/skill {r:.2}, band coverage {:.0} %", 100.0 * c);
         }
+        // on a landscape: the moisture factors the seen fronts taught (× the moisture forecast)
+        if let Some(m) = &w.final_moisture_factors {
+            let pair = |d: f64, ds: f64, l: f64, ls: f64| format!("dead ×{d:.2} ± {ds:.2}, live ×{l:.2} ± {ls:.2}");
+            match m.by_model.as_slice() {
+                [] => println!("  learned moisture factors: {}", pair(m.dead_mean, m.dead_sd, m.live_mean, m.live_sd)),
+                models => {
+                    println!("  learned moisture factors per fuel model (mean ± sd over members):");
+                    for x in models {
+                        println!("    {:>4}: {}", x.fuel_model, pair(x.dead_mean, x.dead_sd, x.live_mean, x.live_sd));
+                    }
+                }
+            }
+        }
     }
     println!("wrote {}/{{{}}}", out.display(), written.join(", "));
     Ok(())
