@@ -1282,12 +1282,16 @@ pub fn run_from_monitor(
     if from_loop {
         eprintln!(
             "forecast: continuing the assimilated ensemble of {} on landscape {} ({members} members at {} min; memory \
-             of the wind offsets {}, of the R factors {})",
+             of the wind offsets {}, of the R factors {}; the moisture factors as learned, {})",
             dir.display(),
             setup.land.source,
             firefront::limits::fmt(m.t_min),
             super::forecast::memory_text(a.wind_memory_min),
-            super::forecast::memory_text(a.ros_memory(false))
+            super::forecast::memory_text(a.ros_memory(false)),
+            match lf.moisture_group_codes.len() {
+                0 => "one pair for all fuel models".to_string(),
+                n => format!("per fuel model ({n})"),
+            }
         );
     } else if a.observe.is_none() {
         eprintln!(
