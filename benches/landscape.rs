@@ -1,7 +1,8 @@
 //! Landscape fire speed: fire-behaviour evaluations per second (one cell, one weather period;
 //! what the per-cell cache saves), the share of a step that the rates take (cached), and whole
 //! 4-hour runs on the demo landscape (30 m cells, 200 × 200), the FARSITE-style case; dead-fuel
-//! moisture conditioning, and the ensemble kernel with moistures per site class.
+//! moisture conditioning, and the ensemble kernel with moistures per site class and per fuel
+//! model.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use firefront::behave::surface::FuelMoisture;
@@ -211,13 +212,18 @@ fn bench_conditioning(c: &mut Criterion) {
         });
     }
     // the ensemble kernel (CPU) on a 64-member fire grown 60 min on the demo: one set of
-    // moistures for every cell (its model rows), and every (fuel model, site class) its own
-    // (the site rows, each vertex's bed made where its class changes)
-    for per_site in [false, true] {
-        let mut ens = demo_ensemble(&land, &m, per_site.then_some(&cond));
+    // moistures for every cell (its model rows), every (fuel model, site class) its own (the
+    // site rows, each vertex's bed made where its class changes), and each member's moistures
+    // per fuel model (moisture groups, as the loop learns them)
+    for (per_site, per_model) in [(false, false), (true, false), (false, true)] {
+        let mut ens = demo_ensemble(&land, &m, per_site.then_some(&cond), per_model);
         ens.pack();
         let mut backend = firefront::ensemble::Backend::Cpu;
-        let name = if per_site { "site-rows" } else { "model-rows" };
+        let name = match (per_site, per_model) {
+            (true, _) => "site-rows",
+            (_, true) => "moisture-per-model",
+            _ => "model-rows",
+        };
         eprintln!("kernel-64-members/{name}: {} vertices", ens.packed_vertices());
         g.bench_function(format!("kernel-64-members/{name}"), |b| {
             b.iter(|| ens.run_kernel(&mut backend, 1).expect("kernel"))
@@ -227,16 +233,22 @@ fn bench_conditioning(c: &mut Criterion) {
 }
 
 /// 64 members on the demo from its ignition, grown 60 min under a 6 m/s south-westerly at
-/// the moistures `m`, conditioned per site class by `cond` when given.
+/// the moistures `m`, conditioned per site class by `cond` when given, each member's moistures
+/// per fuel model with `per_model` (correlation 0.5 between models).
 fn demo_ensemble(
     land: &Landscape,
     m: &MoistureTable,
     cond: Option<&firefront::conditioning::ConditionedMoisture>,
+    per_model: bool,
 ) -> firefront::ensemble::engine::Ensemble {
     use firefront::ensemble::engine::Ensemble;
     use firefront::ensemble::kernel::layout::{FieldGrid, Member32};
     use firefront::ensemble::landscape_forecast::{LandscapeForecast, SiteConditioning};
     let mut lf = LandscapeForecast::new(land, LandscapeOptions::default(), m.clone(), 0.15);
+    if per_model {
+        lf.moisture_group_codes = firefront::ensemble::landscape_forecast::moisture_group_codes_of(land, &[]);
+        lf.moisture_model_correlation = 0.5;
+    }
     if let Some(c) = cond {
         let (site, _) = c.most_common_site();
         lf.sites = Some(SiteConditioning {
