@@ -29,6 +29,7 @@
 //! | historical factors | (0, 10] |
 //! | historical D (`d_log_std`, `d_length_m`, `d_dir_std_deg`, `d_time_min`) | [0, 3]; [max(1 m, domain / 100), 10 000 km]; [0, 360°]; [0.1 min, 10⁶ min] |
 //! | ensemble members | [1, 65 536], their arrival bits and noise lattices within the memory budget |
+//! | fuel models whose moistures the members learn apart (`--moisture-model-correlation`, a state's `moisture_group_codes` and pairs), and per-model forecast factors | at most 64 |
 //! | forecast σ (`--ros-log-std`, `--noise-log-std`) | [0, 3]; wind σ [0, 100 m/s]; direction σ [0, 360°] |
 //! | `--noise-length-m` | ≥ max(1 m, domain / 10 000) |
 //! | `--horizon-min` | longer than one time step, at most a week |
@@ -109,6 +110,10 @@ pub const MAX_D_LENGTH_M: f64 = 1e7;
 pub const MIN_D_LENGTH_DOMAIN_FRACTION: f64 = 0.01;
 /// Longest correlation time of historical scenario D, min.
 pub const MAX_D_TIME_MIN: f64 = 1e6;
+/// Most fuel models whose moistures each member learns apart (a factor pair each); also the
+/// most per-model moisture forecast factors a run takes.
+pub const MAX_LEARNED_MOISTURE_MODELS: usize = 64;
+
 /// Most ensemble members.
 pub const MAX_MEMBERS: usize = 65_536;
 /// Most runs of a study (all cells).

@@ -143,8 +143,21 @@ impl LandscapeWeather {
     }
 }
 
-/// Most burnable fuel models whose moistures the members learn apart (a factor pair each).
-pub const MAX_LEARNED_MOISTURE_MODELS: usize = 64;
+/// Moistures learned per fuel model for `codes`: refused (naming the flag) past
+/// [`firefront::limits::MAX_LEARNED_MOISTURE_MODELS`] models.
+pub fn check_learned_models(codes: &[u16]) -> Result<()> {
+    let max = firefront::limits::MAX_LEARNED_MOISTURE_MODELS;
+    if codes.len() > max {
+        return Err(Error::usage(
+            "--moisture-model-correlation",
+            format!(
+                "at most {max} burnable fuel models to learn apart (the landscape has {}; 1 learns one pair for all)",
+                codes.len()
+            ),
+        ));
+    }
+    Ok(())
+}
 
 impl LandscapeRunArgs {
     /// The first of these flags given (for a run that is not on a landscape).
@@ -631,15 +644,7 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         lf.moisture_group_codes =
             firefront::ensemble::landscape_forecast::moisture_group_codes_of(&land, &lf.custom_fuels);
         lf.moisture_model_correlation = r;
-        if lf.moisture_group_codes.len() > MAX_LEARNED_MOISTURE_MODELS {
-            return Err(Error::usage(
-                "--moisture-model-correlation",
-                format!(
-                    "at most {MAX_LEARNED_MOISTURE_MODELS} burnable fuel models to learn apart (the landscape has {})",
-                    lf.moisture_group_codes.len()
-                ),
-            ));
-        }
+        check_learned_models(&lf.moisture_group_codes)?;
     }
     if let Some((w, _)) = &files.stream {
         if w.periods.iter().any(|p| p.moisture.is_some()) {

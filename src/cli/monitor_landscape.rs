@@ -398,16 +398,7 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
             ));
         }
     }
-    let max = super::forecast_landscape::MAX_LEARNED_MOISTURE_MODELS;
-    if setup.moisture_group_codes().len() > max {
-        return Err(Error::usage(
-            "--moisture-model-correlation",
-            format!(
-                "at most {max} burnable fuel models to learn apart (the landscape has {}; 1 learns one pair for all)",
-                setup.moisture_group_codes().len()
-            ),
-        ));
-    }
+    super::forecast_landscape::check_learned_models(&setup.moisture_group_codes())?;
     let mut setup = setup.with_conditioning(conditioning);
     // what `forecast --from-monitor` reopens, wherever it runs from
     if spec != "demo" || std::path::Path::new(spec).exists() {
@@ -507,7 +498,8 @@ type FactorsByModel = std::collections::BTreeMap<u16, (f64, f64)>;
 /// `--moisture-forecast-factor DEAD,LIVE[;CODE=DEAD,LIVE...]`, checked (default 1,1): the
 /// factors of every model, and those of the models listed.
 fn moisture_forecast_factor(v: Option<&str>) -> Result<((f64, f64), FactorsByModel)> {
-    use firefront::ensemble::from_monitor::{MAX_MOISTURE_FACTOR, MAX_MOISTURE_GROUPS, MIN_MOISTURE_FACTOR};
+    use firefront::ensemble::from_monitor::{MAX_MOISTURE_FACTOR, MIN_MOISTURE_FACTOR};
+    use firefront::limits::MAX_LEARNED_MOISTURE_MODELS;
     let Some(v) = v else { return Ok(((1.0, 1.0), Default::default())) };
     let bad = |what: String| {
         Error::usage(
@@ -538,8 +530,8 @@ fn moisture_forecast_factor(v: Option<&str>) -> Result<((f64, f64), FactorsByMod
             return Err(bad(format!("fuel model {code} twice")));
         }
     }
-    if by_model.len() > MAX_MOISTURE_GROUPS {
-        return Err(bad(format!("more than {MAX_MOISTURE_GROUPS} fuel models")));
+    if by_model.len() > MAX_LEARNED_MOISTURE_MODELS {
+        return Err(bad(format!("more than {MAX_LEARNED_MOISTURE_MODELS} fuel models")));
     }
     Ok((all, by_model))
 }

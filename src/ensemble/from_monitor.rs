@@ -13,7 +13,7 @@
 //! (metres from the landscape's south-west corner).
 
 use crate::error::{Error, Result};
-use crate::limits::{fmt, MAX_DURATION_MIN, MAX_UAVS};
+use crate::limits::{fmt, MAX_DURATION_MIN, MAX_LEARNED_MOISTURE_MODELS, MAX_UAVS};
 use crate::math::{pt, Point};
 use crate::mission::Historical;
 use crate::scenario::{parse_scenario, Scenario};
@@ -353,7 +353,7 @@ fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscap
         None | Some(Value::Null) => Default::default(),
         Some(f) => {
             let entries: Option<std::collections::BTreeMap<u16, (f64, f64)>> =
-                f.as_object().filter(|o| o.len() <= MAX_MOISTURE_GROUPS).and_then(|o| {
+                f.as_object().filter(|o| o.len() <= MAX_LEARNED_MOISTURE_MODELS).and_then(|o| {
                     o.iter()
                         .map(|(code, pair)| {
                             let code = code.parse::<u16>().ok()?;
@@ -394,11 +394,11 @@ fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscap
         Some(c) => {
             let codes: Option<Vec<u16>> = c
                 .as_array()
-                .filter(|a| a.len() <= MAX_MOISTURE_GROUPS)
+                .filter(|a| a.len() <= MAX_LEARNED_MOISTURE_MODELS)
                 .and_then(|a| a.iter().map(|x| x.as_u64().filter(|&n| n > 0 && n < 1000).map(|n| n as u16)).collect());
             codes.unwrap_or_else(|| {
                 problems.push(format!(
-                    "landscape.moisture_group_codes: expected an array of at most {MAX_MOISTURE_GROUPS} fuel codes \
+                    "landscape.moisture_group_codes: expected an array of at most {MAX_LEARNED_MOISTURE_MODELS} fuel codes \
                      (1–999) (got {})",
                     short(c)
                 ));
@@ -406,7 +406,9 @@ fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<MonitorLandscap
             })
         }
     };
-    if moisture_model_correlation.is_none() && !moisture_group_codes.is_empty() {
+    // (only where the correlation itself was read: a refused one is named above)
+    let correlation_null = v.get("moisture_model_correlation").is_none_or(Value::is_null);
+    if correlation_null && !moisture_group_codes.is_empty() {
         problems.push("landscape.moisture_group_codes: expected none where moisture_model_correlation is null".into());
     }
     let wind_stream = match v.get("true_wind_stream") {
@@ -685,9 +687,6 @@ fn shift_rings(mut doc: Value, origin: Point) -> Value {
     doc
 }
 
-/// Most fuel models a state's members may have moisture factors of their own for.
-pub const MAX_MOISTURE_GROUPS: usize = 256;
-
 /// A member's `moisture_factors`: `[dead, live]` (one pair) or `[[dead, live], ...]` (one per
 /// fuel model), each factor finite in (0, 100].
 fn moisture_pairs_of(v: &Value) -> Option<Vec<(f64, f64)>> {
@@ -698,7 +697,7 @@ fn moisture_pairs_of(v: &Value) -> Option<Vec<(f64, f64)>> {
     };
     let a = v.as_array()?;
     if a.first().is_some_and(Value::is_array) {
-        (a.len() <= MAX_MOISTURE_GROUPS).then(|| a.iter().map(pair).collect::<Option<Vec<_>>>())?
+        (a.len() <= MAX_LEARNED_MOISTURE_MODELS).then(|| a.iter().map(pair).collect::<Option<Vec<_>>>())?
     } else {
         pair(v).map(|p| vec![p])
     }
@@ -738,7 +737,7 @@ fn ensemble_of(v: Option<&Value>, g: f64, problems: &mut Vec<String>) -> Option<
                 None => {
                     problems.push(format!(
                         "ensemble.members[{m}].moisture_factors: expected [dead, live], two numbers in (0, 100], or \
-                         one such pair per fuel model ([[dead, live], ...], at most {MAX_MOISTURE_GROUPS}), as many \
+                         one such pair per fuel model ([[dead, live], ...], at most {MAX_LEARNED_MOISTURE_MODELS}), as many \
                          for every member"
                     ));
                     return None;
@@ -1380,12 +1379,34 @@ mod tests {
                 ),
             }
             if let Some(pairs) = moisture_pairs_of(&factors) {
-                proptest::prop_assert!(!pairs.is_empty() && pairs.len() <= MAX_MOISTURE_GROUPS);
+                proptest::prop_assert!(!pairs.is_empty() && pairs.len() <= MAX_LEARNED_MOISTURE_MODELS);
                 for (d, lv) in pairs {
                     proptest::prop_assert!([d, lv].iter().all(|x| x.is_finite() && *x > 0.0 && *x <= 100.0));
                 }
             }
         }
+    }
+
+    /// A refused correlation is named once: its codes are not refused again for it.
+    #[test]
+    fn a_bad_moisture_model_correlation_is_one_problem() {
+        let mut v = landscape_object();
+        v["moisture_model_correlation"] = serde_json::json!(7);
+        v["moisture_group_codes"] = serde_json::json!([102, 145]);
+        let mut problems = Vec::new();
+        assert!(landscape_of(&v, &mut problems).is_none());
+        assert_eq!(problems.len(), 1, "{problems:?}");
+        assert!(problems[0].starts_with("landscape.moisture_model_correlation"), "{problems:?}");
+        // codes without a correlation: named as the codes'
+        v["moisture_model_correlation"] = Value::Null;
+        let mut problems = Vec::new();
+        assert!(landscape_of(&v, &mut problems).is_none());
+        assert!(problems.len() == 1 && problems[0].starts_with("landscape.moisture_group_codes"), "{problems:?}");
+        // and both good: read back
+        v["moisture_model_correlation"] = serde_json::json!(0.5);
+        let mut problems = Vec::new();
+        let l = landscape_of(&v, &mut problems).expect("read");
+        assert_eq!((l.moisture_model_correlation, l.moisture_group_codes), (Some(0.5), vec![102, 145]));
     }
 
     #[test]

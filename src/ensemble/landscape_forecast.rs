@@ -55,6 +55,12 @@ pub fn moisture_group_codes_of(land: &Landscape, custom: &[FuelModel]) -> Vec<u1
     }
 }
 
+/// Member `m`'s two standard normals (dead, live) behind its moisture factors.
+fn moisture_normals(seed: u64, m: u64) -> [f64; 2] {
+    let mut r = CounterRng::new(seed, m, streams::MOISTURE);
+    [r.normal(), r.normal()]
+}
+
 /// [`scaled_moisture`] as the kernel takes a member's moistures.
 pub fn moisture_with_factors(base: &FuelMoisture, dead: f64, live: f64) -> MemberMoisture32 {
     MemberMoisture32::from_pct(&scaled_moisture(base, dead, live))
@@ -249,8 +255,7 @@ impl<'a> LandscapeForecast<'a> {
         if s <= 0.0 {
             return (1.0, 1.0);
         }
-        let mut r = CounterRng::new(seed, m, streams::MOISTURE);
-        let (z1, z2) = (r.normal(), r.normal());
+        let [z1, z2] = moisture_normals(seed, m);
         ((s * z1 - 0.5 * s * s).exp(), (s * z2 - 0.5 * s * s).exp())
     }
 
@@ -272,8 +277,7 @@ impl<'a> LandscapeForecast<'a> {
         if groups == 1 || rho >= 1.0 || s <= 0.0 {
             return vec![common; groups];
         }
-        let mut zr = CounterRng::new(seed, m, streams::MOISTURE);
-        let z = [zr.normal(), zr.normal()];
+        let z = moisture_normals(seed, m);
         let mut yr = CounterRng::new(seed, m, streams::MOISTURE_BY_MODEL);
         let (a, b) = (rho.sqrt(), (1.0 - rho).sqrt());
         (0..groups)

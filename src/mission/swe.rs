@@ -1108,6 +1108,7 @@ impl Swe {
             final_moisture_factors: self.moisture_factors().map(|f| {
                 let stats = |pairs: Vec<Vec<f64>>| mean_and_sd(&pairs);
                 let (mean, sd) = stats(f.iter().map(|&(d, l)| vec![d, l]).collect());
+                // each model's pairs: every `codes.len()`-th, from its index
                 let codes = self.moisture_group_codes();
                 let by_model = codes
                     .iter()
