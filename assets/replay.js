@@ -9,7 +9,8 @@
     { key: "mwu", name: "MWU (UAV measurements only)", color: "#2ca02c", width: 2, dash: [] }
   ];
   var UAVC = ["#d62728", "#9467bd", "#8c564b", "#e377c2", "#17becf", "#bcbd22"];
-  var show = { truth: true, sws: true, swh: true, mwu: true, swe: true, uavs: true };
+  var show = { truth: true, sws: true, swh: true, mwu: true, swe: true, band: true, uavs: true };
+  var BAND_COLOR = "#9467bd";
   // runs with an assimilating ensemble carry its P50 (SWE) as a fifth layer
   if (D.has_swe) LAYERS.push({ key: "swe", name: "SWE (assimilating ensemble, P50)", color: "#9467bd", width: 2, dash: [3, 4] });
   var EST = D.has_swe ? ["sws", "swh", "mwu", "swe"] : ["sws", "swh", "mwu"];
@@ -26,6 +27,7 @@
   var frames = D.frames.map(function (f) {
     var g = { t: f.t, eps: f.eps || {}, uavs: [] };
     LAYERS.forEach(function (L) { g[L.key] = decode(f[L.key] || []); });
+    g.p10 = decode(f.swe_p10 || []); g.p90 = decode(f.swe_p90 || []);
     (f.uavs || []).forEach(function (u) {
       g.uavs.push({
         x: u.x === null ? null : OX + u.x * RES, y: u.y === null ? null : OY + u.y * RES,
@@ -53,6 +55,14 @@
     lab.firstChild.addEventListener("change", function (e) { show[L.key] = e.target.checked; draw(); });
     legend.appendChild(lab);
   });
+  // the members' P10–P90 band: the ground between the front nine members in ten burned past
+  // and the one a tenth burned past (the band the calibration's coverage counts)
+  if (D.has_band) {
+    var bl = document.createElement("label");
+    bl.innerHTML = '<input type="checkbox" checked> <span class="sw band" style="background:' + BAND_COLOR + '"></span> SWE P10\u2013P90 band (members)';
+    bl.firstChild.addEventListener("change", function (e) { show.band = e.target.checked; draw(); });
+    legend.appendChild(bl);
+  }
   var ul = document.createElement("label");
   var uavSw = "";
   for (var k = 0; k < nU; k++) uavSw += '<span style="color:' + UAVC[k % UAVC.length] + '">&#9650;</span>';
@@ -64,6 +74,7 @@
     var b = [Infinity, Infinity, -Infinity, -Infinity];
     function add(x, y) { if (isFinite(x) && isFinite(y)) { b[0] = Math.min(b[0], x); b[1] = Math.min(b[1], y); b[2] = Math.max(b[2], x); b[3] = Math.max(b[3], y); } }
     LAYERS.forEach(function (L) { f[L.key].forEach(function (p) { add(p[0], p[1]); }); });
+    f.p90.forEach(function (p) { add(p[0], p[1]); });
     f.uavs.forEach(function (u) { if (u.x !== null) { var h = (u.fov || 0) / 2; add(u.x - h, u.y - h); add(u.x + h, u.y + h); } });
     return b;
   }
@@ -151,7 +162,19 @@
         }
       });
     }
-    [LAYERS[0], LAYERS[3], LAYERS[2], LAYERS[1]].forEach(function (L) {
+    if (show.band && f.p10.length > 2 && f.p90.length > 2) {
+      // both rings in one path, filled even-odd: the band between them
+      ctx.beginPath();
+      [f.p90, f.p10].forEach(function (r) {
+        ctx.moveTo(X(r[0][0]), Y(r[0][1]));
+        for (var i = 1; i < r.length; i++) ctx.lineTo(X(r[i][0]), Y(r[i][1]));
+        ctx.closePath();
+      });
+      ctx.fillStyle = BAND_COLOR; ctx.globalAlpha = 0.25; ctx.fill("evenodd"); ctx.globalAlpha = 1;
+      drawnPaths++;
+    }
+    // truth at the bottom, SWS over the other estimates, SWE (when there) on top
+    [LAYERS[0], LAYERS[3], LAYERS[2], LAYERS[1]].concat(LAYERS.slice(4)).forEach(function (L) {
       if (!show[L.key]) return;
       ctx.strokeStyle = L.color; ctx.lineWidth = L.width * s; ctx.lineJoin = "round";
       ctx.setLineDash(L.dash.map(function (d) { return d * s; }));

@@ -218,6 +218,59 @@ fn ensemble_estimator_writes_swe_scores() {
     assert!(state["swe_ring"].as_array().is_some_and(|r| r.len() >= 3));
 }
 
+/// The members' P10 and P90 fronts written to `perimeters.csv` are the band the calibration
+/// counts: the share of the true perimeter's length between them, measured from the files with
+/// a point-in-polygon test, is `metrics.csv`'s `band_coverage_swe` at each snapshot.
+#[test]
+fn the_band_in_the_files_is_the_band_the_coverage_counts() {
+    use firefront::geometry::{area, contains_point};
+    use firefront::math::{pt, Point};
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("band");
+    let mut c = command();
+    c.args(["monitor", "--minutes", "40", "--estimator", "ensemble", "--members", "48", "--backend", "cpu"]);
+    c.args(["--historical", "D", "--uavs", "2", "--seed", "86401", "--out"]).arg(&out);
+    let o = c.output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut rings: std::collections::BTreeMap<(String, String), Vec<Point>> = Default::default();
+    for line in std::fs::read_to_string(out.join("perimeters.csv")).unwrap().lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let p = pt(f[3].parse().unwrap(), f[4].parse().unwrap());
+        rings.entry((f[0].to_string(), f[1].to_string())).or_default().push(p);
+    }
+    let metrics = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
+    let header: Vec<&str> = metrics.lines().next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "band_coverage_swe").unwrap();
+    let coverage_at = |t: &str| -> f64 {
+        let row = metrics.lines().find(|l| l.split(',').next() == Some(t)).unwrap();
+        row.split(',').nth(col).unwrap().parse().unwrap()
+    };
+    let times: Vec<String> = rings.keys().filter(|k| k.1 == "swe_p10").map(|k| k.0.clone()).collect();
+    assert_eq!(times, ["10.0", "20.0", "30.0", "40.0"], "the band at every snapshot after the first estimate");
+    let mut seen_partial = false;
+    for t in &times {
+        let ring = |role: &str| &rings[&(t.clone(), role.to_string())];
+        let (truth, p10, p50, p90) = (ring("true"), ring("swe_p10"), ring("swe"), ring("swe_p90"));
+        assert!(area(p10) < area(p50) && area(p50) < area(p90), "t {t}: P10 inside P50 inside P90");
+        // the true perimeter's length between the two, at four points a segment
+        let (mut inside, mut total) = (0.0, 0.0);
+        for i in 0..truth.len() {
+            let (a, b) = (truth[i], truth[(i + 1) % truth.len()]);
+            for k in 0..4 {
+                let q = a + (b - a) * ((k as f64 + 0.5) / 4.0);
+                total += (b - a).norm() / 4.0;
+                if contains_point(p90, q) && !contains_point(p10, q) {
+                    inside += (b - a).norm() / 4.0;
+                }
+            }
+        }
+        let (from_files, reported) = (inside / total, coverage_at(t));
+        seen_partial |= reported > 0.05 && reported < 0.95;
+        assert!((from_files - reported).abs() < 0.05, "t {t}: {from_files:.3} from the files vs {reported:.3}");
+    }
+    assert!(seen_partial, "a case where the band holds part of the truth, not all or none");
+}
+
 #[test]
 fn the_waypoint_form_of_the_uncertainty_planner_still_runs() {
     let tmp = tempfile::tempdir().unwrap();

@@ -51,6 +51,8 @@ fn frames() -> Vec<Frame> {
                 swh: ellipse(0.75, 300),
                 mwu: regular_polygon(pt(10_000.0, 10_000.0), 80.0 + 5.0 * t, 80),
                 swe: Vec::new(),
+                swe_p10: Vec::new(),
+                swe_p90: Vec::new(),
                 uavs,
             }
         })
@@ -145,4 +147,40 @@ fn replay_plays_in_headless_chromium() {
         .and_then(|s| s.parse().ok())
         .unwrap_or_else(|| panic!("no frame in status '{status}'"));
     assert!(frame > 0 && frame < 120, "after 3 s of playback the page should be mid-run, at frame {frame}: {status}");
+}
+
+/// The paths the replay's last frame drew (its status line), or the checker's failure.
+fn drawn_paths(frames: &[Frame], name: &str) -> usize {
+    let dir = tempfile::tempdir().unwrap();
+    let html_path = dir.path().join(format!("{name}.html"));
+    std::fs::write(&html_path, replay_html(frames, name)).unwrap();
+    let out = check(&html_path, &dir.path().join(format!("{name}.png")));
+    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "check-replay failed:\n{text}");
+    text.split("paths=").nth(1).and_then(|s| s.split_whitespace().next()).and_then(|s| s.parse().ok()).unwrap()
+}
+
+/// A run with an assimilating ensemble: its P50 (SWE) is drawn as a line of its own and its
+/// members' P10–P90 band as a filled ring pair, beside the four perimeters of a run without one.
+#[test]
+fn replay_draws_the_ensemble_and_its_band() {
+    let required = std::env::var("FIREFRONT_REQUIRE_CHROMIUM").is_ok_and(|v| v == "1");
+    if browser().is_none() {
+        assert!(!required, "FIREFRONT_REQUIRE_CHROMIUM=1 but no chromium on PATH");
+        println!("SKIPPED replay_draws_the_ensemble_and_its_band: no chromium on PATH");
+        return;
+    }
+    let plain: Vec<Frame> = frames().into_iter().take(20).collect();
+    let scale = |r: &[Point], s: f64| -> Vec<Point> {
+        let c = firefront::geometry::centroid(r);
+        r.iter().map(|p| c + (p - c) * s).collect()
+    };
+    let with_p50: Vec<Frame> = plain.iter().map(|f| Frame { swe: scale(&f.truth, 0.99), ..f.clone() }).collect();
+    let with_band: Vec<Frame> = with_p50
+        .iter()
+        .map(|f| Frame { swe_p10: scale(&f.truth, 0.97), swe_p90: scale(&f.truth, 1.02), ..f.clone() })
+        .collect();
+    let (a, b, c) = (drawn_paths(&plain, "plain"), drawn_paths(&with_p50, "p50"), drawn_paths(&with_band, "band"));
+    assert_eq!(b, a + 1, "the P50 is drawn: {a} → {b} paths");
+    assert_eq!(c, b + 1, "the band is drawn: {b} → {c} paths");
 }

@@ -205,6 +205,29 @@ pub fn median_front(reference: &[Point], offsets: &[Vec<f64>]) -> Vec<Point> {
         .collect()
 }
 
+/// Each vertex of `reference` moved along its normal by the `q`-quantile of its offsets (linear
+/// between order statistics, as R's type 7): the members' P10 front at q = 0.1, their P90 at 0.9
+/// (the front a tenth of the members burned past); the caller clips its loops. A vertex with no
+/// finite offset stays where it is.
+pub fn quantile_front(reference: &[Point], offsets: &[Vec<f64>], q: f64) -> Vec<Point> {
+    reference
+        .iter()
+        .enumerate()
+        .map(|(i, &p)| {
+            let mut d: Vec<f64> = offsets[i].iter().copied().filter(|v| v.is_finite()).collect();
+            if d.is_empty() {
+                return p;
+            }
+            d.sort_by(f64::total_cmp);
+            let h = q.clamp(0.0, 1.0) * (d.len() - 1) as f64;
+            let lo = h.floor() as usize;
+            let hi = (lo + 1).min(d.len() - 1);
+            let v = d[lo] + (h - lo as f64) * (d[hi] - d[lo]);
+            p + vertex_normal(reference, i) * v
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -235,6 +258,25 @@ mod tests {
         let med = median_front(&truth, &d);
         let r: f64 = med.iter().map(|p| p.coords.norm()).sum::<f64>() / med.len() as f64;
         assert!((r - 1050.0).abs() < 0.3, "P50 radius {r}");
+    }
+
+    #[test]
+    fn quantile_fronts_of_concentric_members_are_their_quantile_radii() {
+        let reference = regular_polygon(pt(0.0, 0.0), 1000.0, 360);
+        // eleven members at 900, 920, …, 1100 m: type-7 quantiles at 0.1 and 0.9 are 920 and 1080
+        let radii: Vec<f64> = (0..11).map(|k| 900.0 + 20.0 * k as f64).collect();
+        let members = circles(&radii);
+        let fronts = IndexedFronts::new(members.iter().map(|r| r.as_slice()).collect());
+        let d = normal_offsets(&reference, &fronts);
+        for (q, want) in [(0.1, 920.0), (0.9, 1080.0), (0.0, 900.0), (1.0, 1100.0), (0.25, 950.0)] {
+            let ring = quantile_front(&reference, &d, q);
+            for p in &ring {
+                assert!((p.coords.norm() - want).abs() < 0.3, "q {q}: {} vs {want}", p.coords.norm());
+            }
+        }
+        // no finite offset: the vertex stays
+        let nan = vec![vec![f64::NAN; 11]; reference.len()];
+        assert_eq!(quantile_front(&reference, &nan, 0.1), reference);
     }
 
     #[test]

@@ -15,7 +15,7 @@ use crate::geometry::SegmentIndex;
 use crate::math::{pt, Point};
 use crate::metrics::{eps_d_indexed, score_indexed};
 use crate::mission::landscape::{self, LandModels};
-use crate::mission::swe::{InstrumentNoise, Swe, SweMinute, UavMeasurement};
+use crate::mission::swe::{FrontBand, InstrumentNoise, Swe, SweMinute, UavMeasurement};
 use crate::mission::{
     DetailOptions, Estimator, Frame, MinuteRecord, MonitorConfig, MonitorDetail, MonitorOutcome, PlannerKind, UavRow,
     UavView,
@@ -99,6 +99,8 @@ pub struct Mission<'a> {
     failure: Option<crate::error::Error>,
     /// On a landscape: the models of the truth, SWS, SWH and the carried SWE.
     land: Option<LandModels<'a>>,
+    /// The step count at which the ensemble's last estimate (and its band) was made.
+    estimated_at_k: Option<usize>,
 }
 
 /// Memory a ring vertex costs while the loop runs, B: the point (16 B) and the step's working
@@ -157,13 +159,18 @@ impl<'a> Mission<'a> {
         let steps = step_count(cfg.minutes, dt_s);
         let recorder = Recorder::new(opts, s.time.snapshot_every_min, dt_s, steps, cfg.uavs);
         let budget = crate::budget::budget();
-        let swe = match &cfg.ensemble {
+        let mut swe = match &cfg.ensemble {
             Some(e) => Some(Swe::new(e, &hist_in, &ignition, p, 0.0, cfg.seed, setup)?),
             None => None,
         };
+        // the band is drawn and written, never scored: only a run that keeps detail needs it
+        if let Some(s) = swe.as_mut() {
+            s.keep_band(opts.rows_and_snapshots || opts.frame_every_min > 0.0);
+        }
         let swe_every = swe.as_ref().map_or(1, Swe::analysis_every_steps);
         let land = setup.map(|l| LandModels::new(l, p.rediscretise));
         let mut m = Mission {
+            estimated_at_k: None,
             land,
             swe,
             swe_every,
@@ -593,6 +600,7 @@ impl<'a> Mission<'a> {
         };
         if let Some(swe) = self.swe.as_mut() {
             let (p50, cal) = swe.estimate(Some(&self.truth.ring));
+            self.estimated_at_k = Some(k1);
             if self.rules.planner == PlannerKind::Uncertainty {
                 self.spread_on_ring = swe.spread_at_estimate().cloned();
             }
@@ -625,7 +633,9 @@ impl<'a> Mission<'a> {
         let t = self.t_of(self.k);
         let fronts = [&self.truth.ring[..], &self.sws.ring[..], &self.swh.ring[..], &self.mwu[..]];
         let swe = self.swe.as_ref().map(Swe::carried_ring);
-        self.recorder.keep(self.k, t, fronts, swe, &self.uavs, &self.cam);
+        // the band of the estimate made at this step (the carried P50 moves on from it)
+        let band = self.swe.as_ref().and_then(Swe::band_at_estimate).filter(|_| self.estimated_at_k == Some(self.k));
+        self.recorder.keep(self.k, t, fronts, swe, band, &self.uavs, &self.cam);
     }
 
     /// The run's outcome and what the recorder kept.
@@ -715,8 +725,18 @@ impl Recorder {
     }
 
     /// Keep what step `k` (time `t`) asks for; `fronts` are truth, SWS, SWH, MWU; `swe` the
-    /// ensemble's estimate when the run has one.
-    fn keep(&mut self, k: usize, t: f64, fronts: [&[Point]; 4], swe: Option<&[Point]>, uavs: &[Uav], cam: &Camera) {
+    /// ensemble's estimate when the run has one, `band` its P10–P90 band when made at this step.
+    #[allow(clippy::too_many_arguments)]
+    fn keep(
+        &mut self,
+        k: usize,
+        t: f64,
+        fronts: [&[Point]; 4],
+        swe: Option<&[Point]>,
+        band: Option<&FrontBand>,
+        uavs: &[Uav],
+        cam: &Camera,
+    ) {
         let last = k == self.steps;
         if self.rows_and_snapshots {
             for uav in uavs {
@@ -732,6 +752,12 @@ impl Recorder {
                 if let Some(ring) = swe {
                     self.kept_vertices += ring.len();
                     self.snapshots.push(Snapshot { t_min: t, role: "swe".to_string(), ring: ring.to_vec() });
+                }
+                if let Some(b) = band {
+                    for (role, ring) in [("swe_p10", &b.p10), ("swe_p90", &b.p90)] {
+                        self.kept_vertices += ring.len();
+                        self.snapshots.push(Snapshot { t_min: t, role: role.to_string(), ring: ring.clone() });
+                    }
                 }
             }
         }
@@ -753,7 +779,9 @@ impl Recorder {
             self.kept_vertices += fronts.iter().map(|r| r.len()).sum::<usize>() + swe.map_or(0, <[Point]>::len);
             let [truth, sws, swh, mwu] = fronts.map(<[Point]>::to_vec);
             let swe = swe.map_or(Vec::new(), <[Point]>::to_vec);
-            self.frames.push(Frame { t_min: t, truth, sws, swh, mwu, swe, uavs: views });
+            self.kept_vertices += band.map_or(0, |b| b.p10.len() + b.p90.len());
+            let (swe_p10, swe_p90) = band.map_or((Vec::new(), Vec::new()), |b| (b.p10.clone(), b.p90.clone()));
+            self.frames.push(Frame { t_min: t, truth, sws, swh, mwu, swe, swe_p10, swe_p90, uavs: views });
         }
     }
 }

@@ -34,6 +34,10 @@ pub struct Frame {
     pub mwu: Vec<Point>,
     /// The assimilating ensemble's P50 (empty when the run has none).
     pub swe: Vec<Point>,
+    /// Its members' P10 and P90 fronts at this time (empty when the run has no ensemble, or no
+    /// estimate was made at this time).
+    pub swe_p10: Vec<Point>,
+    pub swe_p90: Vec<Point>,
     /// The UAVs at this time.
     pub uavs: Vec<UavView>,
 }

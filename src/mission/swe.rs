@@ -32,7 +32,7 @@ use crate::assimilation::ensrf::{
     Observation,
 };
 use crate::assimilation::front_offsets::{
-    calibration, median_front, normal_offsets, vertex_lengths, FrontCalibration, IndexedFronts,
+    calibration, median_front, normal_offsets, quantile_front, vertex_lengths, FrontCalibration, IndexedFronts,
 };
 use crate::assimilation::front_update::{assimilate_fronts, FrontObservation};
 use crate::assimilation::local_amplitude::{Innovation, LocalAmplitude};
@@ -238,6 +238,17 @@ pub struct InstrumentNoise {
     pub wind_dir_rad: f64,
 }
 
+/// The members' P10 and P90 fronts at one time: the band the calibration's coverage counts,
+/// built along the P50's normals as the P50 is (`swe_p10`, `swe_p90` in `perimeters.csv`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrontBand {
+    pub t_min: f64,
+    /// Nine members in ten burned past it.
+    pub p10: Vec<Point>,
+    /// One member in ten burned past it.
+    pub p90: Vec<Point>,
+}
+
 /// SWE's scores at one whole minute.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SweMinute {
@@ -377,6 +388,9 @@ pub struct Swe {
     moisture: Option<LandMoisture>,
     /// The reference ring of the last estimate and the spread at each of its segments.
     spread_at_estimate: Option<(Vec<Point>, Vec<f64>)>,
+    /// The members' P10–P90 band at the last estimate, when asked for ([`Swe::keep_band`]).
+    band_at_estimate: Option<FrontBand>,
+    keep_band: bool,
     /// A notice from the backend choice (auto fell back to the CPU).
     pub notice: Option<String>,
 }
@@ -477,6 +491,8 @@ impl Swe {
             analysis_s: 0.0,
             estimate_s: 0.0,
             spread_at_estimate: None,
+            band_at_estimate: None,
+            keep_band: false,
             escapes: 0,
             shifts: 0,
             recent: Default::default(),
@@ -512,6 +528,17 @@ impl Swe {
     /// offsets the estimate measured anyway: no second pass over the members).
     pub fn spread_at_estimate(&self) -> Option<&(Vec<Point>, Vec<f64>)> {
         self.spread_at_estimate.as_ref()
+    }
+
+    /// Keep the members' P10–P90 band at every estimate ([`Swe::band_at_estimate`]): the
+    /// monitor's perimeters and replay show it; a study does not ask for it.
+    pub fn keep_band(&mut self, keep: bool) {
+        self.keep_band = keep;
+    }
+
+    /// The members' P10 and P90 fronts at the last estimate (see [`Swe::keep_band`]).
+    pub fn band_at_estimate(&self) -> Option<&FrontBand> {
+        self.band_at_estimate.as_ref()
     }
 
     /// The ring the planner follows.
@@ -1051,6 +1078,15 @@ impl Swe {
             .map(|r| split_by_eq4(&r, self.step.rediscretise.omega_m))
             .unwrap_or_else(|| reference.clone());
         let cal = truth.map(|t| calibration(&normal_offsets(t, &fronts), &vertex_lengths(t)));
+        if self.keep_band {
+            // the band's fronts at the same normals as the P50 (a front whose loops cannot be
+            // clipped is left out rather than drawn wrong)
+            let at = |q: f64| clip_loops(&quantile_front(&reference, &offsets, q)).filter(|r| r.len() >= 3);
+            self.band_at_estimate = match (at(0.1), at(0.9)) {
+                (Some(p10), Some(p90)) => Some(FrontBand { t_min: self.carried.t_min, p10, p90 }),
+                _ => None,
+            };
+        }
         self.spread_at_estimate = Some((reference, spread));
         self.carried.ring = p50.clone();
         self.estimate_s += start.elapsed().as_secs_f64();

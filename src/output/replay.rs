@@ -131,6 +131,8 @@ fn replay_data(frames: &[Frame], title: &str) -> Value {
             .chain(&f.swh)
             .chain(&f.mwu)
             .chain(&f.swe)
+            .chain(&f.swe_p10)
+            .chain(&f.swe_p90)
             .copied()
             .chain(f.uavs.iter().flat_map(|u| u.track.iter().copied().chain([Point::new(u.x_m, u.y_m)])))
     });
@@ -150,6 +152,8 @@ fn replay_data(frames: &[Frame], title: &str) -> Value {
     let ring = |r: &[Point]| delta_encode(&simplify_ring(r, SIMPLIFY_TOLERANCE_M), origin);
     // the assimilating ensemble's P50, in runs that had one
     let has_swe = frames.iter().any(|f| !f.swe.is_empty());
+    // and its members' P10–P90 band, in runs that kept it
+    let has_band = frames.iter().any(|f| !f.swe_p10.is_empty() && !f.swe_p90.is_empty());
     let out_frames: Vec<Value> = frames
         .iter()
         .enumerate()
@@ -193,6 +197,10 @@ fn replay_data(frames: &[Frame], title: &str) -> Value {
                 frame["swe"] = json!(ring(&f.swe));
                 frame["eps"]["swe"] = eps(&f.swe);
             }
+            if has_band && !f.swe_p10.is_empty() && !f.swe_p90.is_empty() {
+                frame["swe_p10"] = json!(ring(&f.swe_p10));
+                frame["swe_p90"] = json!(ring(&f.swe_p90));
+            }
             frame
         })
         .collect();
@@ -206,6 +214,9 @@ fn replay_data(frames: &[Frame], title: &str) -> Value {
     });
     if has_swe {
         data["has_swe"] = json!(true);
+    }
+    if has_band {
+        data["has_band"] = json!(true);
     }
     data
 }
@@ -238,6 +249,8 @@ mod tests {
                     swh: regular_polygon(pt(10_000.0, 10_000.0), r * 0.8, 300),
                     mwu: regular_polygon(pt(10_000.0, 10_000.0), 100.0, 80),
                     swe: Vec::new(),
+                    swe_p10: Vec::new(),
+                    swe_p90: Vec::new(),
                     uavs: vec![UavView {
                         x_m: 10_000.0 + r,
                         y_m: 10_000.0 + t,

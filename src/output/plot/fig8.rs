@@ -2,7 +2,7 @@
 
 use super::{
     centred_note, font, legend_line, render_png, tick_formatter, title, uav_colour, Area, DrawResult, View, GRID_C,
-    MWU_C, SWH_C, SWS_C, TRUTH_C,
+    MWU_C, SWE_C, SWH_C, SWS_C, TRUTH_C,
 };
 use crate::error::Result;
 use crate::math::Point;
@@ -13,6 +13,8 @@ use std::path::Path;
 
 const PANEL_PX: u32 = 430;
 const HEADER_PX: u32 = 96;
+/// The second legend row of a run with an assimilating ensemble (SWE and its band).
+const SWE_LEGEND_PX: u32 = 28;
 const PANEL_MARGIN_PX: u32 = 8;
 const X_LABEL_PX: u32 = 30;
 const Y_LABEL_PX: u32 = 48;
@@ -49,18 +51,36 @@ fn fov_square_km(u: &UavView) -> Option<[(f64, f64); 4]> {
     Some([(x - h, y - h), (x + h, y - h), (x + h, y + h), (x - h, y + h)])
 }
 
+/// The members' P10–P90 band as one polygon: the P90 ring, a slit to the P10 ring, the P10 ring
+/// the other way round, and back (filled, the slit has no width and the P10's inside stays
+/// open). Empty when either ring is.
+fn band_polygon_km(p10: &[Point], p90: &[Point]) -> Vec<(f64, f64)> {
+    if p10.len() < 3 || p90.len() < 3 {
+        return Vec::new();
+    }
+    let start = p90[0];
+    let j = (0..p10.len()).min_by(|&a, &b| (p10[a] - start).norm().total_cmp(&(p10[b] - start).norm())).unwrap_or(0);
+    let mut out: Vec<(f64, f64)> = p90.iter().chain(std::iter::once(&start)).map(km).collect();
+    out.extend((0..=p10.len()).map(|k| km(&p10[(j + p10.len() - k % p10.len()) % p10.len()])));
+    out
+}
+
 /// Paper Fig. 8: one panel per frame (the caller passes a frame every 10 min), each zoomed on
 /// the fire and the UAVs at that time with equal x/y scale, axes in km. The true perimeter is
 /// black, SWS blue, SWH orange dashed, MWU green; each UAV has a colour, its FOV square is
-/// shaded, its track so far is a thin line, its position a triangle. One legend on top.
+/// shaded, its track so far is a thin line, its position a triangle. One legend on top. A run
+/// with an assimilating ensemble adds SWE (its P50, purple dotted) and its members' P10–P90
+/// band (shaded purple), with a second legend row.
 pub fn fig8_snapshots_png(path: &Path, frames: &[Frame], title_text: &str) -> Result<()> {
     let cols = grid_columns(frames.len());
     let rows = frames.len().div_ceil(cols).max(1);
+    let has_swe = frames.iter().any(|f| !f.swe.is_empty());
+    let header_px = HEADER_PX + if has_swe { SWE_LEGEND_PX } else { 0 };
     // At least as wide as the legend's perimeter entries; fewer columns get wider panels.
-    let size = ((cols as u32 * PANEL_PX + 20).max(FIG8_MIN_WIDTH_PX), HEADER_PX + rows as u32 * PANEL_PX + 10);
+    let size = ((cols as u32 * PANEL_PX + 20).max(FIG8_MIN_WIDTH_PX), header_px + rows as u32 * PANEL_PX + 10);
     let max_uavs = frames.iter().map(|f| f.uavs.len()).max().unwrap_or(0);
     render_png(path, size, |root| {
-        let (header, body) = root.split_vertically(HEADER_PX);
+        let (header, body) = root.split_vertically(header_px);
         title(&header, title_text, 6)?;
         let (hw, _) = header.dim_in_pixel();
         header.draw(&Text::new(
@@ -92,6 +112,16 @@ pub fn fig8_snapshots_png(path: &Path, frames: &[Frame], title_text: &str) -> Re
             header.draw(&Text::new(label.clone(), (x + 22, y), font(16).pos(Pos::new(HPos::Left, VPos::Center))))?;
             x += need;
         }
+        if has_swe {
+            let y = 72 + SWE_LEGEND_PX as i32;
+            let x = legend_line(&header, 20, y, SWE_C.stroke_width(3), true, "SWE (assimilating ensemble, P50)")?;
+            header.draw(&Rectangle::new([(x, y - 8), (x + 30, y + 8)], SWE_C.mix(0.3).filled()))?;
+            header.draw(&Text::new(
+                "SWE P10–P90 band (its members)",
+                (x + 38, y),
+                font(16).pos(Pos::new(HPos::Left, VPos::Center)),
+            ))?;
+        }
         if frames.is_empty() {
             return centred_note(&body, "no snapshots");
         }
@@ -109,7 +139,7 @@ fn snapshot_panel(panel: &Area, f: &Frame) -> DrawResult<()> {
     let pw = aw.saturating_sub(2 * PANEL_MARGIN_PX + Y_LABEL_PX);
     let ph = ah.saturating_sub(2 * PANEL_MARGIN_PX + X_LABEL_PX);
     let mut bounds = View::empty();
-    for ring in [&f.truth, &f.sws, &f.swh, &f.mwu] {
+    for ring in [&f.truth, &f.sws, &f.swh, &f.mwu, &f.swe, &f.swe_p90] {
         for p in ring.iter() {
             bounds.add(p.x / 1000.0, p.y / 1000.0);
         }
@@ -142,6 +172,10 @@ fn snapshot_panel(panel: &Area, f: &Frame) -> DrawResult<()> {
         .bold_line_style(GRID_C)
         .draw()?;
 
+    let band = band_polygon_km(&f.swe_p10, &f.swe_p90);
+    if !band.is_empty() {
+        chart.draw_series(std::iter::once(Polygon::new(band, SWE_C.mix(0.3).filled())))?;
+    }
     for (k, u) in f.uavs.iter().enumerate() {
         let c = uav_colour(k);
         if let Some(sq) = fov_square_km(u) {
@@ -172,6 +206,9 @@ fn snapshot_panel(panel: &Area, f: &Frame) -> DrawResult<()> {
     for run in closed(&f.sws) {
         chart.draw_series(LineSeries::new(run, SWS_C.stroke_width(2)))?;
     }
+    for run in closed(&f.swe) {
+        chart.draw_series(DashedLineSeries::new(run, 3, 4, SWE_C.stroke_width(2)))?;
+    }
     for (k, u) in f.uavs.iter().enumerate() {
         let p = (u.x_m / 1000.0, u.y_m / 1000.0);
         if p.0 >= view.x0 && p.0 <= view.x1 && p.1 >= view.y0 && p.1 <= view.y1 {
@@ -200,6 +237,44 @@ mod tests {
         assert_eq!(png_size(&path), (FIG8_MIN_WIDTH_PX, HEADER_PX + PANEL_PX + 10));
         // No temp file left behind.
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn fig8_of_a_run_with_an_ensemble_draws_it_and_its_band() {
+        use crate::geometry::regular_polygon;
+        let dir = tempfile::tempdir().unwrap();
+        let (plain_path, swe_path) = (dir.path().join("plain.png"), dir.path().join("swe.png"));
+        let plain = frames(4, 2);
+        fig8_snapshots_png(&plain_path, &plain, "plain").unwrap();
+        let with_swe: Vec<Frame> = plain
+            .iter()
+            .map(|f| {
+                let c = crate::geometry::centroid(&f.truth);
+                let r = (f.truth[0] - c).norm();
+                Frame {
+                    swe: regular_polygon(c, 0.99 * r, 120),
+                    swe_p10: regular_polygon(c, 0.9 * r, 120),
+                    swe_p90: regular_polygon(c, 1.1 * r, 120),
+                    ..f.clone()
+                }
+            })
+            .collect();
+        fig8_snapshots_png(&swe_path, &with_swe, "with an ensemble").unwrap();
+        let (w, h) = png_size(&plain_path);
+        assert_eq!(png_size(&swe_path), (w, h + SWE_LEGEND_PX), "one more legend row");
+        // the band is shaded: more of the purple-tinted pixels than a run without it has
+        let purple = |path: &std::path::Path| {
+            let img = image::open(path).unwrap().to_rgb8();
+            img.pixels().filter(|p| p[2] > p[1] + 20 && p[0] > p[1] + 10).count()
+        };
+        assert!(purple(&swe_path) > purple(&plain_path) + 10_000, "{} vs {}", purple(&swe_path), purple(&plain_path));
+        // the slit polygon: the P90 ring, closed, then the P10 ring the other way round, closed
+        let (p10, p90) = (regular_polygon(pt(0.0, 0.0), 900.0, 8), regular_polygon(pt(0.0, 0.0), 1100.0, 10));
+        let band = band_polygon_km(&p10, &p90);
+        assert_eq!(band.len(), 11 + 9);
+        assert_eq!(band[0], band[10]);
+        assert_eq!(band[11], band[19]);
+        assert!(band_polygon_km(&[], &p90).is_empty());
     }
 
     #[test]

@@ -43,6 +43,8 @@ const TRUTH_C: RGBColor = RGBColor(0, 0, 0);
 const SWS_C: RGBColor = RGBColor(31, 119, 180);
 const SWH_C: RGBColor = RGBColor(255, 127, 14);
 const MWU_C: RGBColor = RGBColor(44, 160, 44);
+/// The assimilating ensemble's P50 (SWE) and its members' P10–P90 band.
+const SWE_C: RGBColor = RGBColor(148, 103, 189);
 const UAV_C: [RGBColor; 6] = [
     RGBColor(214, 39, 40),
     RGBColor(148, 103, 189),
@@ -323,6 +325,8 @@ mod tests {
                     swh: regular_polygon(c, r * 0.7, 120),
                     mwu: regular_polygon(c, r * 0.5, 80),
                     swe: Vec::new(),
+                    swe_p10: Vec::new(),
+                    swe_p90: Vec::new(),
                     uavs: (0..uavs)
                         .map(|j| {
                             let a = j as f64 * 2.0 + t / 30.0;
