@@ -9,6 +9,10 @@ Per run: the spread/skill ratio over the run (RMS over minutes of `spread_swe_m`
 `band_coverage_swe`), the share of the run's spread² that falls before the first look, and the
 bound: the ratio over the run if the spread equalled the skill at every minute from the first
 look on (an ensemble calibrated perfectly from then; what remains above 1 is the prior's).
+Where perimeters.csv has the members' band (roles swe_p10, swe_p90), also the band coverage
+measured from the rings themselves at each snapshot: the share of the true perimeter's length
+inside the P90 ring and outside the P10 ring (four points a segment, point in polygon), beside
+metrics.csv's figure for the same minute.
 """
 import csv
 import json
@@ -18,6 +22,40 @@ import sys
 
 def rms(values):
     return math.sqrt(sum(v * v for v in values) / len(values)) if values else float("nan")
+
+
+def inside(p, ring):
+    x, y = p
+    hit = False
+    for i in range(len(ring)):
+        (x1, y1), (x2, y2) = ring[i], ring[(i + 1) % len(ring)]
+        if (y1 > y) != (y2 > y) and x1 + (y - y1) * (x2 - x1) / (y2 - y1) > x:
+            hit = not hit
+    return hit
+
+
+def band_from_rings(d, rows):
+    """(t, coverage from the rings, metrics.csv's coverage) at each snapshot with a band."""
+    rings = {}
+    with open(f"{d}/perimeters.csv", newline="") as f:
+        for r in csv.DictReader(f):
+            rings.setdefault((float(r["t_min"]), r["role"]), []).append((float(r["x_m"]), float(r["y_m"])))
+    reported = {float(r["t_min"]): float(r["band_coverage_swe"]) for r in rows}
+    out = []
+    for t in sorted({k[0] for k in rings if k[1] == "swe_p10"}):
+        truth, p10, p90 = rings.get((t, "true")), rings[(t, "swe_p10")], rings.get((t, "swe_p90"))
+        if not truth or not p90 or t not in reported:
+            continue
+        hit = total = 0.0
+        for i in range(len(truth)):
+            (ax, ay), (bx, by) = truth[i], truth[(i + 1) % len(truth)]
+            length = math.hypot(bx - ax, by - ay) / 4
+            for k in range(4):
+                q = (ax + (k + 0.5) / 4 * (bx - ax), ay + (k + 0.5) / 4 * (by - ay))
+                total += length
+                hit += length if inside(q, p90) and not inside(q, p10) else 0.0
+        out.append((t, hit / total if total > 0 else float("nan"), reported[t]))
+    return out
 
 
 def main(dirs):
@@ -45,6 +83,10 @@ def main(dirs):
             f"bound {rms(bound) / rms(skill):.2f}, band coverage {coverage:.2f}, "
             f"spread² before the first look {100 * before / total if total > 0 else 0:.0f} %"
         )
+        band = band_from_rings(d, rows)
+        if band:
+            cells = ", ".join(f"{t:g} min {a:.2f} ({b:.2f})" for t, a, b in band)
+            print(f"  band coverage from perimeters.csv's swe_p10/swe_p90 (metrics.csv's): {cells}")
 
 
 if __name__ == "__main__":
