@@ -25,7 +25,7 @@
     return out;
   }
   var frames = D.frames.map(function (f) {
-    var g = { t: f.t, eps: f.eps || {}, uavs: [] };
+    var g = { t: f.t, eps: f.eps || {}, cal: f.cal || null, uavs: [] };
     LAYERS.forEach(function (L) { g[L.key] = decode(f[L.key] || []); });
     g.p10 = decode(f.swe_p10 || []); g.p90 = decode(f.swe_p90 || []);
     (f.uavs || []).forEach(function (u) {
@@ -217,6 +217,17 @@
       rows += '<tr><td><span class="sw' + (L.dash.length ? ' dash' : '') + '" style="border-color:' + L.color + '"></span> ' + k.toUpperCase() + '</td><td>' + fmt(f.eps[k]) + '</td><td>' + (n ? fmt(sum / n) : "–") + '</td></tr>';
     });
     document.getElementById("eps").innerHTML = rows;
+    // the ensemble's calibration now and over the frames so far
+    var cal = document.getElementById("cal");
+    if (cal) {
+      var c = f.cal, sum = 0, n = 0;
+      for (var j = 0; j <= cur; j++) { var x = frames[j].cal; if (x && x.coverage !== null) { sum += x.coverage; n++; } }
+      cal.innerHTML = c && c.coverage !== null
+        ? "SWE P10\u2013P90 band: holds " + (100 * c.coverage).toFixed(0) + " % of the true perimeter now (" +
+          (n ? (100 * sum / n).toFixed(0) + " % on average so far" : "\u2013") + "); members' spread " + fmt(c.spread_m) +
+          ", front CRPS " + fmt(c.crps_m) + "."
+        : "";
+    }
     var ur = '<tr><th>UAV</th><th>z (m)</th><th>FOV side (m)</th></tr>';
     f.uavs.forEach(function (u, k) {
       ur += '<tr><td><span style="color:' + UAVC[k % UAVC.length] + '">&#9650;</span> ' + (k + 1) + '</td><td>' + (u.z === null ? "–" : u.z.toFixed(0)) + '</td><td>' + (u.fov === null ? "–" : u.fov.toFixed(0)) + '</td></tr>';

@@ -53,6 +53,7 @@ fn frames() -> Vec<Frame> {
                 swe: Vec::new(),
                 swe_p10: Vec::new(),
                 swe_p90: Vec::new(),
+                swe_score: None,
                 uavs,
             }
         })

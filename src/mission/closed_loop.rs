@@ -635,7 +635,9 @@ impl<'a> Mission<'a> {
         let swe = self.swe.as_ref().map(Swe::carried_ring);
         // the band of the estimate made at this step (the carried P50 moves on from it)
         let band = self.swe.as_ref().and_then(Swe::band_at_estimate).filter(|_| self.estimated_at_k == Some(self.k));
-        self.recorder.keep(self.k, t, fronts, swe, band, &self.uavs, &self.cam);
+        // and the scores of that estimate: the minute just scored
+        let score = band.and(self.minutes.last().and_then(|m| m.swe));
+        self.recorder.keep(self.k, t, fronts, swe, band.map(|b| (b, score)), &self.uavs, &self.cam);
     }
 
     /// The run's outcome and what the recorder kept.
@@ -733,7 +735,7 @@ impl Recorder {
         t: f64,
         fronts: [&[Point]; 4],
         swe: Option<&[Point]>,
-        band: Option<&FrontBand>,
+        band: Option<(&FrontBand, Option<SweMinute>)>,
         uavs: &[Uav],
         cam: &Camera,
     ) {
@@ -753,7 +755,7 @@ impl Recorder {
                     self.kept_vertices += ring.len();
                     self.snapshots.push(Snapshot { t_min: t, role: "swe".to_string(), ring: ring.to_vec() });
                 }
-                if let Some(b) = band {
+                if let Some((b, _)) = band {
                     for (role, ring) in [("swe_p10", &b.p10), ("swe_p90", &b.p90)] {
                         self.kept_vertices += ring.len();
                         self.snapshots.push(Snapshot { t_min: t, role: role.to_string(), ring: ring.clone() });
@@ -779,9 +781,10 @@ impl Recorder {
             self.kept_vertices += fronts.iter().map(|r| r.len()).sum::<usize>() + swe.map_or(0, <[Point]>::len);
             let [truth, sws, swh, mwu] = fronts.map(<[Point]>::to_vec);
             let swe = swe.map_or(Vec::new(), <[Point]>::to_vec);
-            self.kept_vertices += band.map_or(0, |b| b.p10.len() + b.p90.len());
-            let (swe_p10, swe_p90) = band.map_or((Vec::new(), Vec::new()), |b| (b.p10.clone(), b.p90.clone()));
-            self.frames.push(Frame { t_min: t, truth, sws, swh, mwu, swe, swe_p10, swe_p90, uavs: views });
+            self.kept_vertices += band.map_or(0, |(b, _)| b.p10.len() + b.p90.len());
+            let (swe_p10, swe_p90) = band.map_or((Vec::new(), Vec::new()), |(b, _)| (b.p10.clone(), b.p90.clone()));
+            let swe_score = band.and_then(|(_, s)| s);
+            self.frames.push(Frame { t_min: t, truth, sws, swh, mwu, swe, swe_p10, swe_p90, swe_score, uavs: views });
         }
     }
 }

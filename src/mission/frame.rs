@@ -38,6 +38,8 @@ pub struct Frame {
     /// estimate was made at this time).
     pub swe_p10: Vec<Point>,
     pub swe_p90: Vec<Point>,
+    /// SWE's calibration against the truth at this time (with the band).
+    pub swe_score: Option<crate::mission::swe::SweMinute>,
     /// The UAVs at this time.
     pub uavs: Vec<UavView>,
 }

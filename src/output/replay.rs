@@ -201,6 +201,16 @@ fn replay_data(frames: &[Frame], title: &str) -> Value {
                 frame["swe_p10"] = json!(ring(&f.swe_p10));
                 frame["swe_p90"] = json!(ring(&f.swe_p90));
             }
+            // the calibration of that minute: the band's coverage of the truth, the members'
+            // spread and their front CRPS (null where not finite)
+            if let Some(c) = &f.swe_score {
+                let num = |v: f64, k: f64| if v.is_finite() { json!((v * k).round() / k) } else { Value::Null };
+                frame["cal"] = json!({
+                    "coverage": num(c.band_coverage_swe, 1000.0),
+                    "spread_m": num(c.spread_swe_m, 10.0),
+                    "crps_m": num(c.crps_front_swe_m, 10.0),
+                });
+            }
             frame
         })
         .collect();
@@ -251,6 +261,7 @@ mod tests {
                     swe: Vec::new(),
                     swe_p10: Vec::new(),
                     swe_p90: Vec::new(),
+                    swe_score: None,
                     uavs: vec![UavView {
                         x_m: 10_000.0 + r,
                         y_m: 10_000.0 + t,

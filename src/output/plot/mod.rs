@@ -327,6 +327,7 @@ mod tests {
                     swe: Vec::new(),
                     swe_p10: Vec::new(),
                     swe_p90: Vec::new(),
+                    swe_score: None,
                     uavs: (0..uavs)
                         .map(|j| {
                             let a = j as f64 * 2.0 + t / 30.0;
