@@ -1149,13 +1149,21 @@ fn moistures_are_learned_per_fuel_model() {
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         // the summary on stdout names what was learned
         let stdout = String::from_utf8_lossy(&o.stdout);
-        let said = if extra.is_empty() { "     145: dead ×" } else { "  learned moisture factors: dead ×" };
+        let one_pair = extra.contains(&"--moisture-model-correlation");
+        let said = if one_pair { "  learned moisture factors: dead ×" } else { "     145: dead ×" };
         assert!(stdout.contains(said), "{stdout}");
         summary(dir)
     };
     let (per_model, shared) = (tmp.path().join("per-model"), tmp.path().join("shared"));
     let s = monitor(&per_model, &[]);
     let one = monitor(&shared, &["--moisture-model-correlation", "1"]);
+    // where the UAVs fly to the members' disagreement, most FOVs hold both models: each model's
+    // part of a look teaches its own factors (pooled, the grass's and the shrub's opposite
+    // misses cancelled: here 0.06, against 0.39 per (FOV, model))
+    let steered = monitor(&tmp.path().join("steered"), &["--planner", "uncertainty"]);
+    let coverage = steered["band_coverage"].as_f64().unwrap();
+    eprintln!("band coverage with the uncertainty planner: {coverage:.2}");
+    assert!(coverage > 0.25, "{coverage}");
     let by_model = &s["ensemble"]["final_moisture_factors"]["by_model"];
     let live = |code: u64| {
         by_model.as_array().unwrap().iter().find(|m| m["fuel_model"] == code).unwrap()["live_mean"].as_f64().unwrap()

@@ -772,7 +772,21 @@ impl Swe {
         let rings = self.member_rings();
         let fronts = IndexedFronts::new(rings.iter().map(|r| r.as_slice()).collect());
         let rows = crate::assimilation::front_offsets::offsets_at(&probes, &fronts);
-        Some(SeenFront { points: probes.iter().map(|p| p.0).collect(), fov: kept.iter().map(|k| k.2).collect(), rows })
+        // on a landscape whose fuel models learn their moistures apart: the model under each probe
+        let o = self.ens.origin;
+        let model = match self.ens.land.as_ref().filter(|l| l.layers.moisture_groups() > 1) {
+            Some(l) => probes
+                .iter()
+                .map(|(p, _)| l.layers.moisture_group_at([(p.x - o.x) as f32, (p.y - o.y) as f32]).unwrap_or(0))
+                .collect(),
+            None => vec![0; probes.len()],
+        };
+        Some(SeenFront {
+            points: probes.iter().map(|p| p.0).collect(),
+            fov: kept.iter().map(|k| k.2).collect(),
+            model,
+            rows,
+        })
     }
 
     /// The parameters (and a landscape's moisture factors) from the seen fronts: per FOV, the
@@ -784,7 +798,10 @@ impl Swe {
         if !(error_m > 0.0) {
             return false;
         }
-        let observations = fov_observations(seen, self.params.members(), error_m);
+        // per FOV and fuel model: a FOV across two models whose forecasts err oppositely would
+        // average the two misses away (a mosaic's grass too slow and shrub too fast showed no
+        // offset in the FOVs that held both, and the members kept both errors)
+        let observations = fov_observations(seen, self.params.members(), error_m, true);
         let mut none: Vec<Vec<f64>> = Vec::new();
         let extra = match self.moisture.as_mut() {
             Some(lm) => lm.ln_factors.as_mut_slice(),
@@ -806,7 +823,7 @@ impl Swe {
         if !(l > 0.0) || self.carried.ring.len() < 3 {
             return;
         }
-        let observations = fov_observations(seen, self.params.members(), self.cfg.front_state_error_m);
+        let observations = fov_observations(seen, self.params.members(), self.cfg.front_state_error_m, false);
         let mut rings = self.member_rings();
         let u = crate::assimilation::front_state::update_fronts_along_normals(
             &self.carried.ring,
@@ -1223,20 +1240,29 @@ struct SeenFront {
     points: Vec<Point>,
     /// The sighting each probe came from.
     fov: Vec<usize>,
+    /// The moisture group of the cell under each probe (0 without groups).
+    model: Vec<u32>,
     /// Row per probe, column per member: the signed offsets.
     rows: Vec<Vec<f64>>,
 }
 
 /// Per FOV, the members' mean offset over its probes (those every member's front was measured
 /// from) as one observation of value 0 at their mean point, with error σ `error_m` (the probes
-/// of one FOV are one look: their errors are not independent).
-fn fov_observations(seen: &SeenFront, n: usize, error_m: f64) -> Vec<FrontObservation> {
-    let mut groups: Vec<usize> = seen.fov.clone();
-    groups.dedup();
+/// of one FOV are one look: their errors are not independent). With `by_model`, one observation
+/// per (FOV, moisture group under the probes) instead: each fuel model's part of the look.
+fn fov_observations(seen: &SeenFront, n: usize, error_m: f64, by_model: bool) -> Vec<FrontObservation> {
+    let key = |j: usize| (seen.fov[j], if by_model { seen.model.get(j).copied().unwrap_or(0) } else { 0 });
+    // in the order the probes came (FOV by FOV)
+    let mut keys: Vec<(usize, u32)> = Vec::new();
+    for j in 0..seen.fov.len() {
+        if !keys.contains(&key(j)) {
+            keys.push(key(j));
+        }
+    }
     let mut observations = Vec::new();
-    for g in groups {
+    for g in keys {
         let probes: Vec<usize> = (0..seen.rows.len())
-            .filter(|&j| seen.fov[j] == g && seen.rows[j].len() == n && seen.rows[j].iter().all(|v| v.is_finite()))
+            .filter(|&j| key(j) == g && seen.rows[j].len() == n && seen.rows[j].iter().all(|v| v.is_finite()))
             .collect();
         if probes.is_empty() {
             continue;
@@ -1328,6 +1354,32 @@ mod tests {
         assert!((s[1] - k * 3.0).abs() < 1e-12, "{s:?}");
         assert!((s[2] - k * 2.0).abs() < 1e-12, "{s:?}"); // the closing segment: ends 2 and 0
         assert_eq!(half_band_m(&[1.0, f64::NAN]), 0.0);
+    }
+
+    #[test]
+    fn a_look_across_two_fuel_models_is_one_observation_of_each() {
+        // one FOV, four probes: two over model 0 where every member is 2 m behind, two over
+        // model 1 where every member is 2 m ahead; a second FOV over model 1 alone
+        let seen = SeenFront {
+            points: vec![pt(0.0, 0.0), pt(10.0, 0.0), pt(20.0, 0.0), pt(30.0, 0.0), pt(500.0, 0.0)],
+            fov: vec![0, 0, 0, 0, 1],
+            model: vec![0, 0, 1, 1, 1],
+            rows: vec![vec![-2.0, -2.5], vec![-2.0, -1.5], vec![2.0, 2.5], vec![2.0, 1.5], vec![1.0, 1.0]],
+        };
+        let pooled = fov_observations(&seen, 2, 1.0, false);
+        assert_eq!(pooled.len(), 2);
+        assert_eq!(pooled[0].offsets_m, vec![0.0, 0.0], "the two misses cancel in the FOV's mean");
+        assert_eq!(pooled[0].at, pt(15.0, 0.0));
+        let split = fov_observations(&seen, 2, 1.0, true);
+        assert_eq!(split.len(), 3);
+        assert_eq!((split[0].offsets_m.clone(), split[0].at), (vec![-2.0, -2.0], pt(5.0, 0.0)));
+        assert_eq!((split[1].offsets_m.clone(), split[1].at), (vec![2.0, 2.0], pt(25.0, 0.0)));
+        assert_eq!((split[2].offsets_m.clone(), split[2].at), (vec![1.0, 1.0], pt(500.0, 0.0)));
+        assert!(split.iter().all(|o| o.error_m == 1.0));
+        // a probe some member's front missed is left out of its group
+        let mut holed = seen;
+        holed.rows[0][1] = f64::NAN;
+        assert_eq!(fov_observations(&holed, 2, 1.0, true)[0].offsets_m, vec![-2.0, -1.5]);
     }
 
     #[test]

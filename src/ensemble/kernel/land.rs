@@ -403,6 +403,19 @@ impl LandscapeLayers {
     }
 
     /// How many moisture sets each member has.
+    /// The moisture group of the cell at `q` (local m), None off the landscape or where nothing
+    /// burns.
+    pub fn moisture_group_at(&self, q: [f32; 2]) -> Option<u32> {
+        let lp = &self.params;
+        let (fx, fy) =
+            (((q[0] - lp.land_x0_m) / lp.land_cell_m).floor(), ((q[1] - lp.land_y0_m) / lp.land_cell_m).floor());
+        if !(fx >= 0.0 && fy >= 0.0 && fx < lp.land_nx as f32 && fy < lp.land_ny as f32) {
+            return None;
+        }
+        let row = self.cells.get((fy as u32 * lp.land_nx + fx as u32) as usize)?.fuel_row;
+        (row != NO_FUEL).then(|| self.fuel_table.get(row as usize).map(|r| r.moisture_group)).flatten()
+    }
+
     pub fn moisture_groups(&self) -> usize {
         self.params.moisture_groups.max(1) as usize
     }
