@@ -55,8 +55,9 @@
     lab.firstChild.addEventListener("change", function (e) { show[L.key] = e.target.checked; draw(); });
     legend.appendChild(lab);
   });
-  // the members' P10–P90 band: the ground between the front nine members in ten burned past
-  // and the one a tenth burned past (the band the calibration's coverage counts)
+  // the members' P10–P90 band: the ground between the front one member in ten burned past (P10,
+  // outer, as forecast's burn-probability contours are named) and the one nine in ten burned
+  // past (P90, inner): the band the calibration's coverage counts
   if (D.has_band) {
     var bl = document.createElement("label");
     bl.innerHTML = '<input type="checkbox" checked> <span class="sw band" style="background:' + BAND_COLOR + '"></span> SWE P10\u2013P90 band (members)';
@@ -74,7 +75,7 @@
     var b = [Infinity, Infinity, -Infinity, -Infinity];
     function add(x, y) { if (isFinite(x) && isFinite(y)) { b[0] = Math.min(b[0], x); b[1] = Math.min(b[1], y); b[2] = Math.max(b[2], x); b[3] = Math.max(b[3], y); } }
     LAYERS.forEach(function (L) { f[L.key].forEach(function (p) { add(p[0], p[1]); }); });
-    f.p90.forEach(function (p) { add(p[0], p[1]); });
+    f.p10.forEach(function (p) { add(p[0], p[1]); });
     f.uavs.forEach(function (u) { if (u.x !== null) { var h = (u.fov || 0) / 2; add(u.x - h, u.y - h); add(u.x + h, u.y + h); } });
     return b;
   }
@@ -165,7 +166,7 @@
     if (show.band && f.p10.length > 2 && f.p90.length > 2) {
       // both rings in one path, filled even-odd: the band between them
       ctx.beginPath();
-      [f.p90, f.p10].forEach(function (r) {
+      [f.p10, f.p90].forEach(function (r) {
         ctx.moveTo(X(r[0][0]), Y(r[0][1]));
         for (var i = 1; i < r.length; i++) ctx.lineTo(X(r[i][0]), Y(r[i][1]));
         ctx.closePath();

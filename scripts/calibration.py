@@ -11,7 +11,8 @@ bound: the ratio over the run if the spread equalled the skill at every minute f
 look on (an ensemble calibrated perfectly from then; what remains above 1 is the prior's).
 Where perimeters.csv has the members' band (roles swe_p10, swe_p90), also the band coverage
 measured from the rings themselves at each snapshot: the share of the true perimeter's length
-inside the P90 ring and outside the P10 ring (four points a segment, point in polygon), beside
+inside the P10 ring (outer: one member in ten burned past it, as forecast's burn-probability
+contours are named) and outside the P90 ring (inner) (four points a segment, point in polygon), beside
 metrics.csv's figure for the same minute.
 """
 import csv
@@ -53,7 +54,7 @@ def band_from_rings(d, rows):
             for k in range(4):
                 q = (ax + (k + 0.5) / 4 * (bx - ax), ay + (k + 0.5) / 4 * (by - ay))
                 total += length
-                hit += length if inside(q, p90) and not inside(q, p10) else 0.0
+                hit += length if inside(q, p10) and not inside(q, p90) else 0.0
         out.append((t, hit / total if total > 0 else float("nan"), reported[t]))
     return out
 

@@ -251,7 +251,8 @@ fn the_band_in_the_files_is_the_band_the_coverage_counts() {
     for t in &times {
         let ring = |role: &str| &rings[&(t.clone(), role.to_string())];
         let (truth, p10, p50, p90) = (ring("true"), ring("swe_p10"), ring("swe"), ring("swe_p90"));
-        assert!(area(p10) < area(p50) && area(p50) < area(p90), "t {t}: P10 inside P50 inside P90");
+        // named as forecast's burn-probability contours: P10 outer, P90 inner
+        assert!(area(p90) < area(p50) && area(p50) < area(p10), "t {t}: P90 inside P50 inside P10");
         // the true perimeter's length between the two, at four points a segment
         let (mut inside, mut total) = (0.0, 0.0);
         for i in 0..truth.len() {
@@ -259,7 +260,7 @@ fn the_band_in_the_files_is_the_band_the_coverage_counts() {
             for k in 0..4 {
                 let q = a + (b - a) * ((k as f64 + 0.5) / 4.0);
                 total += (b - a).norm() / 4.0;
-                if contains_point(p90, q) && !contains_point(p10, q) {
+                if contains_point(p10, q) && !contains_point(p90, q) {
                     inside += (b - a).norm() / 4.0;
                 }
             }

@@ -179,7 +179,7 @@ fn replay_draws_the_ensemble_and_its_band() {
     let with_p50: Vec<Frame> = plain.iter().map(|f| Frame { swe: scale(&f.truth, 0.99), ..f.clone() }).collect();
     let with_band: Vec<Frame> = with_p50
         .iter()
-        .map(|f| Frame { swe_p10: scale(&f.truth, 0.97), swe_p90: scale(&f.truth, 1.02), ..f.clone() })
+        .map(|f| Frame { swe_p10: scale(&f.truth, 1.02), swe_p90: scale(&f.truth, 0.97), ..f.clone() })
         .collect();
     let (a, b, c) = (drawn_paths(&plain, "plain"), drawn_paths(&with_p50, "p50"), drawn_paths(&with_band, "band"));
     assert_eq!(b, a + 1, "the P50 is drawn: {a} → {b} paths");

@@ -240,12 +240,14 @@ pub struct InstrumentNoise {
 
 /// The members' P10 and P90 fronts at one time: the band the calibration's coverage counts,
 /// built along the P50's normals as the P50 is (`swe_p10`, `swe_p90` in `perimeters.csv`).
+/// Named as `forecast`'s burn-probability contours are: P10 the outer front (ground one member
+/// in ten burned), P90 the inner one (ground nine in ten burned).
 #[derive(Debug, Clone, PartialEq)]
 pub struct FrontBand {
     pub t_min: f64,
-    /// Nine members in ten burned past it.
+    /// One member in ten burned past it (the 90 % quantile of the offsets).
     pub p10: Vec<Point>,
-    /// One member in ten burned past it.
+    /// Nine members in ten burned past it (the 10 % quantile).
     pub p90: Vec<Point>,
 }
 
@@ -1099,7 +1101,7 @@ impl Swe {
             // the band's fronts at the same normals as the P50 (a front whose loops cannot be
             // clipped is left out rather than drawn wrong)
             let at = |q: f64| clip_loops(&quantile_front(&reference, &offsets, q)).filter(|r| r.len() >= 3);
-            self.band_at_estimate = match (at(0.1), at(0.9)) {
+            self.band_at_estimate = match (at(0.9), at(0.1)) {
                 (Some(p10), Some(p90)) => Some(FrontBand { t_min: self.carried.t_min, p10, p90 }),
                 _ => None,
             };

@@ -51,17 +51,18 @@ fn fov_square_km(u: &UavView) -> Option<[(f64, f64); 4]> {
     Some([(x - h, y - h), (x + h, y - h), (x + h, y + h), (x - h, y + h)])
 }
 
-/// The members' P10–P90 band as one polygon: the P90 ring, a slit to the P10 ring, the P10 ring
-/// the other way round, and back (filled, the slit has no width and the P10's inside stays
-/// open). Empty when either ring is.
-fn band_polygon_km(p10: &[Point], p90: &[Point]) -> Vec<(f64, f64)> {
-    if p10.len() < 3 || p90.len() < 3 {
+/// The members' P10–P90 band as one polygon: the outer ring (P10), a slit to the inner one (P90),
+/// the inner ring the other way round, and back (filled, the slit has no width and the inner
+/// ring's inside stays open). Empty when either ring is.
+fn band_polygon_km(inner: &[Point], outer: &[Point]) -> Vec<(f64, f64)> {
+    if inner.len() < 3 || outer.len() < 3 {
         return Vec::new();
     }
-    let start = p90[0];
-    let j = (0..p10.len()).min_by(|&a, &b| (p10[a] - start).norm().total_cmp(&(p10[b] - start).norm())).unwrap_or(0);
-    let mut out: Vec<(f64, f64)> = p90.iter().chain(std::iter::once(&start)).map(km).collect();
-    out.extend((0..=p10.len()).map(|k| km(&p10[(j + p10.len() - k % p10.len()) % p10.len()])));
+    let n = inner.len();
+    let start = outer[0];
+    let j = (0..n).min_by(|&a, &b| (inner[a] - start).norm().total_cmp(&(inner[b] - start).norm())).unwrap_or(0);
+    let mut out: Vec<(f64, f64)> = outer.iter().chain(std::iter::once(&start)).map(km).collect();
+    out.extend((0..=n).map(|k| km(&inner[(j + n - k % n) % n])));
     out
 }
 
@@ -139,7 +140,7 @@ fn snapshot_panel(panel: &Area, f: &Frame) -> DrawResult<()> {
     let pw = aw.saturating_sub(2 * PANEL_MARGIN_PX + Y_LABEL_PX);
     let ph = ah.saturating_sub(2 * PANEL_MARGIN_PX + X_LABEL_PX);
     let mut bounds = View::empty();
-    for ring in [&f.truth, &f.sws, &f.swh, &f.mwu, &f.swe, &f.swe_p90] {
+    for ring in [&f.truth, &f.sws, &f.swh, &f.mwu, &f.swe, &f.swe_p10] {
         for p in ring.iter() {
             bounds.add(p.x / 1000.0, p.y / 1000.0);
         }
@@ -172,7 +173,7 @@ fn snapshot_panel(panel: &Area, f: &Frame) -> DrawResult<()> {
         .bold_line_style(GRID_C)
         .draw()?;
 
-    let band = band_polygon_km(&f.swe_p10, &f.swe_p90);
+    let band = band_polygon_km(&f.swe_p90, &f.swe_p10);
     if !band.is_empty() {
         chart.draw_series(std::iter::once(Polygon::new(band, SWE_C.mix(0.3).filled())))?;
     }
@@ -253,8 +254,8 @@ mod tests {
                 let r = (f.truth[0] - c).norm();
                 Frame {
                     swe: regular_polygon(c, 0.99 * r, 120),
-                    swe_p10: regular_polygon(c, 0.9 * r, 120),
-                    swe_p90: regular_polygon(c, 1.1 * r, 120),
+                    swe_p10: regular_polygon(c, 1.1 * r, 120),
+                    swe_p90: regular_polygon(c, 0.9 * r, 120),
                     ..f.clone()
                 }
             })
@@ -268,13 +269,13 @@ mod tests {
             img.pixels().filter(|p| p[2] > p[1] + 20 && p[0] > p[1] + 10).count()
         };
         assert!(purple(&swe_path) > purple(&plain_path) + 10_000, "{} vs {}", purple(&swe_path), purple(&plain_path));
-        // the slit polygon: the P90 ring, closed, then the P10 ring the other way round, closed
-        let (p10, p90) = (regular_polygon(pt(0.0, 0.0), 900.0, 8), regular_polygon(pt(0.0, 0.0), 1100.0, 10));
-        let band = band_polygon_km(&p10, &p90);
+        // the slit polygon: the outer ring, closed, then the inner one the other way round, closed
+        let (inner, outer) = (regular_polygon(pt(0.0, 0.0), 900.0, 8), regular_polygon(pt(0.0, 0.0), 1100.0, 10));
+        let band = band_polygon_km(&inner, &outer);
         assert_eq!(band.len(), 11 + 9);
         assert_eq!(band[0], band[10]);
         assert_eq!(band[11], band[19]);
-        assert!(band_polygon_km(&[], &p90).is_empty());
+        assert!(band_polygon_km(&[], &outer).is_empty());
     }
 
     #[test]
