@@ -186,9 +186,9 @@ pub fn calibration(offsets: &[Vec<f64>], lengths: &[f64]) -> FrontCalibration {
     }
 }
 
-/// Each vertex of `reference` moved along its normal by the median of its offsets: the median
-/// front (P50) at the reference's vertices; the caller clips its loops.
-pub fn median_front(reference: &[Point], offsets: &[Vec<f64>]) -> Vec<Point> {
+/// Each vertex of `reference` moved along its normal by `pick` of its finite offsets (sorted);
+/// a vertex with none stays where it is.
+fn moved_by(reference: &[Point], offsets: &[Vec<f64>], pick: impl Fn(&[f64]) -> f64) -> Vec<Point> {
     reference
         .iter()
         .enumerate()
@@ -198,34 +198,36 @@ pub fn median_front(reference: &[Point], offsets: &[Vec<f64>]) -> Vec<Point> {
                 return p;
             }
             d.sort_by(f64::total_cmp);
-            let k = d.len();
-            let med = if k % 2 == 1 { d[k / 2] } else { 0.5 * (d[k / 2 - 1] + d[k / 2]) };
-            p + vertex_normal(reference, i) * med
+            p + vertex_normal(reference, i) * pick(&d)
         })
         .collect()
 }
 
+/// Each vertex of `reference` moved along its normal by the median of its offsets: the median
+/// front (P50) at the reference's vertices; the caller clips its loops.
+pub fn median_front(reference: &[Point], offsets: &[Vec<f64>]) -> Vec<Point> {
+    moved_by(reference, offsets, |d| {
+        let k = d.len();
+        if k % 2 == 1 {
+            d[k / 2]
+        } else {
+            0.5 * (d[k / 2 - 1] + d[k / 2])
+        }
+    })
+}
+
 /// Each vertex of `reference` moved along its normal by the `q`-quantile of its offsets (linear
-/// between order statistics, as R's type 7): the members' P10 front at q = 0.1, their P90 at 0.9
-/// (the front a tenth of the members burned past); the caller clips its loops. A vertex with no
-/// finite offset stays where it is.
+/// between order statistics, as R's type 7): at q = 0.9 the front one member in ten burned past
+/// (the loop's `swe_p10`, named as burn-probability contours are), at q = 0.1 the one nine in
+/// ten burned past (`swe_p90`); the caller clips its loops. A vertex with no finite offset stays
+/// where it is.
 pub fn quantile_front(reference: &[Point], offsets: &[Vec<f64>], q: f64) -> Vec<Point> {
-    reference
-        .iter()
-        .enumerate()
-        .map(|(i, &p)| {
-            let mut d: Vec<f64> = offsets[i].iter().copied().filter(|v| v.is_finite()).collect();
-            if d.is_empty() {
-                return p;
-            }
-            d.sort_by(f64::total_cmp);
-            let h = q.clamp(0.0, 1.0) * (d.len() - 1) as f64;
-            let lo = h.floor() as usize;
-            let hi = (lo + 1).min(d.len() - 1);
-            let v = d[lo] + (h - lo as f64) * (d[hi] - d[lo]);
-            p + vertex_normal(reference, i) * v
-        })
-        .collect()
+    moved_by(reference, offsets, |d| {
+        let h = q.clamp(0.0, 1.0) * (d.len() - 1) as f64;
+        let lo = h.floor() as usize;
+        let hi = (lo + 1).min(d.len() - 1);
+        d[lo] + (h - lo as f64) * (d[hi] - d[lo])
+    })
 }
 
 #[cfg(test)]
