@@ -202,6 +202,17 @@ fn a_farsite_command_file_with_a_barrier_runs_as_spread_runs_it() {
     // (spread starts from the same square, as the file gives it)
     let (code, _, e) = firefront(&["spread", "--farsite-command", &p("cmd.txt"), "--out", &p("s")]);
     assert_eq!(code, 0, "{e}");
+    // two fires: the monitoring loop follows one, and says which commands follow several
+    std::fs::write(d.join("two.csv"), format!("fire,x_m,y_m\n1,{x0},{y0}\n2,{},{y0}\n", x0 + 900.0)).unwrap();
+    std::fs::write(
+        d.join("cmd2.txt"),
+        format!("{} {} {} 0 {} 1\n", p("demo.lcp"), p("run.input"), p("two.csv"), p("out")),
+    )
+    .unwrap();
+    let (code, _, e) = firefront(&["monitor", "--farsite-command", &p("cmd2.txt"), "--out", &p("m2")]);
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("two.csv") && e.contains("2 points and 0 polygons") && e.contains("follow several"), "{e}");
+    assert!(!d.join("m2").exists(), "a refused run writes nothing");
     let end = forecast_json(&d.join("f"))["end_t_min"].as_f64().unwrap().round();
     let s = agreement(&d.join("f"), &d.join("s"), end);
     let east = |out: &Path| {

@@ -219,7 +219,7 @@ fn with_farsite_files(
                 return Err(Error::Invalid {
                     path: path.display().to_string(),
                     problems: vec![format!(
-                        "{} points and {} polygons: the monitoring loop follows one fire (one point or one polygon)",
+                        "{} points and {} polygons: the monitoring loop follows one fire (one point or one polygon); `spread --landscape` and `forecast --landscape` follow several",
                         f.points.len(),
                         f.rings.len()
                     )],
