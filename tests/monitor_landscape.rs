@@ -1159,7 +1159,7 @@ fn moistures_are_learned_per_fuel_model() {
     let one = monitor(&shared, &["--moisture-model-correlation", "1"]);
     // where the UAVs fly to the members' disagreement, most FOVs hold both models: each model's
     // part of a look teaches its own factors (pooled, the grass's and the shrub's opposite
-    // misses cancelled: here 0.06, against 0.39 per (FOV, model))
+    // misses cancelled: here 0.06, against 0.50 per (FOV, model) with the moisture drift)
     let steered = monitor(&tmp.path().join("steered"), &["--planner", "uncertainty"]);
     let coverage = steered["band_coverage"].as_f64().unwrap();
     eprintln!("band coverage with the uncertainty planner: {coverage:.2}");

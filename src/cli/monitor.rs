@@ -60,7 +60,7 @@ pub struct MonitorArgs {
     #[arg(long, default_value_t = SweConfig::default().spread_floor, allow_negative_numbers = true)]
     pub spread_floor: f64,
     /// Parameter drift between analyses: σ of a random walk over 10 min as a fraction of each
-    /// parameter's prior σ, in [0, 1].
+    /// parameter's prior σ (on a landscape, the moisture factors' too), in [0, 1].
     #[arg(long, default_value_t = SweConfig::default().drift, allow_negative_numbers = true)]
     pub drift: f64,
     /// Time constant of the two-sided adaptive inflation, minutes: the parameters' spread is

@@ -65,6 +65,26 @@ fn drift_normals(key: u64, members: usize, dims: usize) -> Vec<Vec<f64>> {
         .collect()
 }
 
+/// Each member's ln moisture factors plus `scale` × `log_std` × its normals `z`, kept within
+/// ±3 `log_std` (the kernel's reach) and, per factor, to a spread of at most 2 `log_std`.
+fn drift_ln_factors(factors: &mut [Vec<f64>], z: &[Vec<f64>], scale: f64, log_std: f64) {
+    let lim = 3.0 * log_std;
+    for (f, zm) in factors.iter_mut().zip(z) {
+        for (v, z) in f.iter_mut().zip(zm) {
+            *v = (*v + scale * log_std * z).clamp(-lim, lim);
+        }
+    }
+    let (mean, sd) = mean_and_sd(factors);
+    for d in 0..mean.len() {
+        if sd[d] > 2.0 * log_std {
+            let k = 2.0 * log_std / sd[d];
+            for f in factors.iter_mut() {
+                f[d] = mean[d] + k * (f[d] - mean[d]);
+            }
+        }
+    }
+}
+
 /// How the assimilating ensemble is set up.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SweConfig {
@@ -80,6 +100,7 @@ pub struct SweConfig {
     /// Parameter drift: between analyses every parameter takes a random-walk step whose σ over
     /// 10 minutes is this fraction of its prior σ times the adaptive inflation λ (the wind
     /// changes, a new place has its own error), capped so no spread exceeds twice the prior's.
+    /// On a landscape the members' moisture factors drift alike.
     pub drift: f64,
     /// Time constant of the two-sided adaptive inflation, minutes: at each analysis the
     /// parameters' anomalies are scaled by λ^(Δt/τ) (λ the innovation ratio of the fronts the
@@ -355,6 +376,8 @@ pub struct Swe {
     lattice_scale: [f64; 3],
     seed: u64,
     last_analysis_min: f64,
+    /// The drift moved the moisture factors since the kernel last took them.
+    moisture_drifted: bool,
     /// The next analysis's drift normals, drawn ahead on a thread of their own while the loop
     /// steps (the loop leaves a core idle part of the time): (analysis number, the draws).
     drift_ahead: Option<(usize, std::thread::JoinHandle<Vec<Vec<f64>>>)>,
@@ -477,6 +500,7 @@ impl Swe {
             lattice_scale: [1.0; 3],
             seed,
             last_analysis_min: t_min,
+            moisture_drifted: false,
             drift_ahead: None,
             ignition_centre: origin,
             innovation2: 0.0,
@@ -687,7 +711,7 @@ impl Swe {
             self.ens.noise = self.params.lattice32(self.ens.origin);
             self.carried_inputs = self.params.mean_inputs(&self.historical);
         }
-        if learned_from_fronts {
+        if learned_from_fronts || std::mem::take(&mut self.moisture_drifted) {
             self.set_member_moistures();
         }
         // fronts: every member takes what the FOVs show
@@ -1002,6 +1026,7 @@ impl Swe {
                 *v += scale * sd * z;
             }
         });
+        self.drift_moisture_factors(scale);
         // no spread above twice the prior's
         let (mean, sd) = mean_and_sd(&self.params.states);
         for d in 0..mean.len() {
@@ -1012,6 +1037,24 @@ impl Swe {
                 }
             }
         }
+    }
+
+    /// On a landscape: the members' ln moisture factors take the drift's step too, `scale` × their
+    /// prior σ (a moisture forecast's error changes with the weather as the wind's does, and
+    /// without it the factors' spread, once narrowed by the fronts, never regrows where the
+    /// ensemble turns out too sure: the adaptive λ in `scale` says so). From their own key, so
+    /// the other parameters' draws are as before; within 3 prior σ of the forecast as the
+    /// update from the fronts keeps them, and no wider than twice the prior.
+    fn drift_moisture_factors(&mut self, scale: f64) {
+        let key = self.drift_key(self.analyses) ^ 0x4D4F_4953_5455_5245;
+        let Some(lm) = self.moisture.as_mut() else { return };
+        let members = lm.ln_factors.len();
+        let dims = lm.ln_factors.first().map_or(0, Vec::len);
+        if members < 2 || dims == 0 || !(lm.log_std > 0.0 && scale > 0.0) {
+            return;
+        }
+        drift_ln_factors(&mut lm.ln_factors, &drift_normals(key, members, dims), scale, lm.log_std);
+        self.moisture_drifted = true;
     }
 
     /// The drift's key of analysis number `a`.
@@ -1356,6 +1399,31 @@ mod tests {
         assert!((s[1] - k * 3.0).abs() < 1e-12, "{s:?}");
         assert!((s[2] - k * 2.0).abs() < 1e-12, "{s:?}"); // the closing segment: ends 2 and 0
         assert_eq!(half_band_m(&[1.0, f64::NAN]), 0.0);
+    }
+
+    #[test]
+    fn the_moisture_factors_drift_regrows_their_spread_within_bounds() {
+        let (members, sigma) = (4000, 0.15);
+        let z = drift_normals(99, members, 4);
+        // collapsed onto the forecast's ×0.8 (dead) and ×1.2 (live) of two models
+        let start = vec![0.8f64.ln(), 1.2f64.ln(), 0.8f64.ln(), 1.2f64.ln()];
+        let mut f = vec![start.clone(); members];
+        drift_ln_factors(&mut f, &z, 0.1, sigma);
+        let (mean, sd) = mean_and_sd(&f);
+        for d in 0..4 {
+            assert!((sd[d] - 0.1 * sigma).abs() < 0.05 * 0.1 * sigma, "factor {d}: sd {}", sd[d]);
+            assert!((mean[d] - start[d]).abs() < 0.002, "a random walk has no drift of its mean");
+        }
+        // nothing at scale 0
+        let mut same = vec![start.clone(); members];
+        drift_ln_factors(&mut same, &z, 0.0, sigma);
+        assert!(same.iter().all(|m| *m == start));
+        // a huge step: clamped to the kernel's reach, its spread capped at twice the prior's
+        let mut wide = vec![start; members];
+        drift_ln_factors(&mut wide, &z, 100.0, sigma);
+        let (_, sd) = mean_and_sd(&wide);
+        assert!(wide.iter().flatten().all(|v| v.abs() <= 3.0 * sigma + 1e-12));
+        assert!(sd.iter().all(|s| *s <= 2.0 * sigma + 1e-12), "{sd:?}");
     }
 
     #[test]
