@@ -42,6 +42,24 @@ fn ensemble_arms_are_recorded_summarised_and_reported() {
         }
     }
     assert_eq!(with_swe, 2);
+    // the model check covers the ensemble arm too (run 0 is a `paper` run): a stored E_swe one
+    // ulp away, as another version of the filter would give, is refused; a manifest from before
+    // the check had one resumes with a notice
+    let path = out.join("study.json");
+    let stored: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let bits = stored["model_check"]["swe_bits"].as_str().expect("the ensemble arm is checked").to_string();
+    let mut other = stored.clone();
+    let v = u64::from_str_radix(&bits, 16).unwrap();
+    other["model_check"]["swe_bits"] = serde_json::Value::String(format!("{:016x}", v ^ 1));
+    std::fs::write(&path, serde_json::to_string_pretty(&other).unwrap()).unwrap();
+    let err = usage_error(&args, &[]);
+    assert!(err.contains("results differ") && err.contains("E_swe of the first ensemble arm"), "{err}");
+    let mut older = stored;
+    older["model_check"].as_object_mut().unwrap().remove("swe_bits");
+    std::fs::write(&path, serde_json::to_string_pretty(&older).unwrap()).unwrap();
+    let o = command().args(&args).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("written before studies checked their ensemble arm"));
 }
 
 #[test]

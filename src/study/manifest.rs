@@ -218,13 +218,23 @@ fn fingerprint_path(p: &Path) -> Result<u64> {
 }
 
 /// A short run of the grid's first cell (run 0's seed, at most `MODEL_CHECK_MINUTES` simulated
-/// minutes) and the exact bits of its E_sws, E_swh, E_mwu: same program, same bits.
+/// minutes) and the exact bits of its E_sws, E_swh, E_mwu: same program, same bits. A study
+/// with an assimilating-ensemble arm also checks that arm's first cell, by its E_swe: run 0 is
+/// often a `paper` arm, whose numbers do not see a change in the ensemble.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModelCheck {
     pub minutes: f64,
     /// `f64::to_bits` of E_sws_m, E_swh_m, E_mwu_m, in hex (exact, unlike decimal JSON floats).
     pub e_bits: Vec<String>,
+    /// The bits of E_swe_m of the first ensemble arm's first run, as long (none: no ensemble
+    /// arm, or a manifest written before 2026-12-24's seventh session).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub swe_bits: Option<String>,
+}
+
+fn bits(v: f64) -> String {
+    format!("{:016x}", v.to_bits())
 }
 
 /// Length of the model check run, simulated minutes.
@@ -233,12 +243,19 @@ pub const MODEL_CHECK_MINUTES: f64 = 10.0;
 impl ModelCheck {
     /// From the three E_d values of the check run.
     pub fn from_values(minutes: f64, e_m: [f64; 3]) -> Self {
-        Self { minutes, e_bits: e_m.iter().map(|v| format!("{:016x}", v.to_bits())).collect() }
+        Self { minutes, e_bits: e_m.iter().map(|v| bits(*v)).collect(), swe_bits: None }
     }
 
-    /// The three values, readable.
+    /// With the E_swe of the first ensemble arm's check run.
+    pub fn with_swe(mut self, e_swe_m: Option<f64>) -> Self {
+        self.swe_bits = e_swe_m.map(bits);
+        self
+    }
+
+    /// The three values, and E_swe where checked, readable.
     pub fn values(&self) -> Vec<f64> {
-        self.e_bits.iter().map(|b| u64::from_str_radix(b, 16).map_or(f64::NAN, f64::from_bits)).collect()
+        let read = |b: &String| u64::from_str_radix(b, 16).map_or(f64::NAN, f64::from_bits);
+        self.e_bits.iter().chain(&self.swe_bits).map(read).collect()
     }
 }
 
@@ -381,8 +398,25 @@ impl Manifest {
                 Err(Error::Runtime(format!("{} vanished while this study started", dir.join(MANIFEST_FILE).display())))
             }
             Some(stored) => {
-                let diffs = stored.differences(self);
+                // a manifest from before the ensemble arm was checked: check what it has
+                let unchecked_swe = stored.model_check.swe_bits.is_none() && self.model_check.swe_bits.is_some();
+                let now = if unchecked_swe {
+                    let mut m = self.clone();
+                    m.model_check.swe_bits = None;
+                    std::borrow::Cow::Owned(m)
+                } else {
+                    std::borrow::Cow::Borrowed(self)
+                };
+                let diffs = stored.differences(&now);
                 if diffs.is_empty() {
+                    if unchecked_swe {
+                        eprintln!(
+                            "study: notice: {} was written before studies checked their ensemble arm; its \
+                             recorded SWE runs may come from another version of the filter than the runs \
+                             added now",
+                            dir.join(MANIFEST_FILE).display()
+                        );
+                    }
                     Ok(())
                 } else if diffs.iter().all(|d| d.starts_with("model_check")) {
                     let f = |v: Vec<f64>| v.iter().map(|x| format!("{x}")).collect::<Vec<_>>().join(", ");
@@ -390,13 +424,18 @@ impl Manifest {
                         flag,
                         format!(
                             "{} holds runs computed by a firefront whose results differ from this one's: the \
-                             model check run (first cell, {} min) gave E_sws, E_swh, E_mwu = {} m then and {} m now. \
+                             model check run (first cell, {} min) gave E_sws, E_swh, E_mwu{} = {} m then and {} m now. \
                              Resuming would mix two models in one study; use the build that started it, or a new \
                              directory.",
                             dir.display(),
                             self.model_check.minutes,
+                            if now.model_check.swe_bits.is_some() {
+                                " (and E_swe of the first ensemble arm)"
+                            } else {
+                                ""
+                            },
                             f(stored.model_check.values()),
-                            f(self.model_check.values())
+                            f(now.model_check.values())
                         ),
                     ))
                 } else {

@@ -61,12 +61,28 @@ pub fn model_check(plan: &StudyPlan, ground: StudyGround) -> Result<ModelCheck> 
     let spec = plan.run(0);
     let mut cfg = monitor_config(plan, ground, &spec);
     cfg.minutes = plan.minutes.min(crate::study::manifest::MODEL_CHECK_MINUTES);
-    let o = run_monitor(&cfg).map_err(|e| match e {
-        // an unreadable or invalid input stays an input error (exit 2), naming the input
-        Error::Runtime(_) => Error::Runtime(format!("model check run (run 0, {} min) failed: {e}", cfg.minutes)),
-        other => other,
-    })?;
-    Ok(ModelCheck::from_values(cfg.minutes, [o.e_sws_m, o.e_swh_m, o.e_mwu_m]))
+    let check = |cfg: &MonitorConfig, index: usize| {
+        run_monitor(cfg).map_err(|e| match e {
+            // an unreadable or invalid input stays an input error (exit 2), naming the input
+            Error::Runtime(_) => {
+                Error::Runtime(format!("model check run (run {index}, {} min) failed: {e}", cfg.minutes))
+            }
+            other => other,
+        })
+    };
+    let o = check(&cfg, 0)?;
+    // and the first run of the first arm with an ensemble, whose SWE run 0 may not have
+    let first_ensemble = (0..plan.total_runs()).find(|&i| plan.run(i).planner.ensemble().is_some());
+    let e_swe = match first_ensemble {
+        None => None,
+        Some(0) => o.swe.as_ref().map(|w| w.e_swe_m),
+        Some(i) => {
+            let mut c = monitor_config(plan, ground, &plan.run(i));
+            c.minutes = cfg.minutes;
+            check(&c, i)?.swe.map(|w| w.e_swe_m)
+        }
+    };
+    Ok(ModelCheck::from_values(cfg.minutes, [o.e_sws_m, o.e_swh_m, o.e_mwu_m]).with_swe(e_swe))
 }
 
 /// Run `todo` (run indices of `plan`) with `threads` workers; append records to `writer`.
