@@ -265,7 +265,6 @@ pub struct InstrumentNoise {
 /// in ten burned), P90 the inner one (ground nine in ten burned).
 #[derive(Debug, Clone, PartialEq)]
 pub struct FrontBand {
-    pub t_min: f64,
     /// One member in ten burned past it (the 90 % quantile of the offsets).
     pub p10: Vec<Point>,
     /// Nine members in ten burned past it (the 10 % quantile).
@@ -1145,7 +1144,7 @@ impl Swe {
             // clipped is left out rather than drawn wrong)
             let at = |q: f64| clip_loops(&quantile_front(&reference, &offsets, q)).filter(|r| r.len() >= 3);
             self.band_at_estimate = match (at(0.9), at(0.1)) {
-                (Some(p10), Some(p90)) => Some(FrontBand { t_min: self.carried.t_min, p10, p90 }),
+                (Some(p10), Some(p90)) => Some(FrontBand { p10, p90 }),
                 _ => None,
             };
         }
