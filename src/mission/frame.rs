@@ -43,3 +43,61 @@ pub struct Frame {
     /// The UAVs at this time.
     pub uavs: Vec<UavView>,
 }
+
+impl Frame {
+    /// Move every position it holds by `by` (the loop's frame to a landscape's CRS). The
+    /// destructuring names every field, so a ring added later cannot be left behind unshifted.
+    pub fn shift(&mut self, by: Point) {
+        let Frame { t_min: _, truth, sws, swh, mwu, swe, swe_p10, swe_p90, swe_score: _, uavs } = self;
+        let v = by.coords;
+        for r in [truth, sws, swh, mwu, swe, swe_p10, swe_p90] {
+            r.iter_mut().for_each(|q| *q += v);
+        }
+        for u in uavs {
+            let UavView { x_m, y_m, z_m: _, fov_side_m: _, track } = u;
+            *x_m += by.x;
+            *y_m += by.y;
+            track.iter_mut().for_each(|q| *q += v);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::pt;
+
+    #[test]
+    fn a_shift_moves_every_ring_and_uav_of_the_frame() {
+        let one = vec![pt(1.0, 2.0)];
+        let uav = UavView { x_m: 1.0, y_m: 2.0, z_m: 50.0, fov_side_m: 40.0, track: one.clone() };
+        let mut f = Frame {
+            t_min: 3.0,
+            truth: one.clone(),
+            sws: one.clone(),
+            swh: one.clone(),
+            mwu: one.clone(),
+            swe: one.clone(),
+            swe_p10: one.clone(),
+            swe_p90: one.clone(),
+            swe_score: None,
+            uavs: vec![uav],
+        };
+        f.shift(pt(500_000.0, 4_100_000.0));
+        let moved = pt(500_001.0, 4_100_002.0);
+        for (name, r) in [
+            ("truth", &f.truth),
+            ("sws", &f.sws),
+            ("swh", &f.swh),
+            ("mwu", &f.mwu),
+            ("swe", &f.swe),
+            ("swe_p10", &f.swe_p10),
+            ("swe_p90", &f.swe_p90),
+            ("track", &f.uavs[0].track),
+        ] {
+            assert_eq!(r[0], moved, "{name} moved");
+        }
+        assert_eq!((f.uavs[0].x_m, f.uavs[0].y_m, f.uavs[0].z_m), (moved.x, moved.y, 50.0));
+        assert_eq!(f.t_min, 3.0);
+    }
+}

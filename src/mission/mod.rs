@@ -293,14 +293,7 @@ impl MonitorDetail {
             r.y_m += by.y;
         }
         for f in &mut self.frames {
-            for r in [&mut f.truth, &mut f.sws, &mut f.swh, &mut f.mwu, &mut f.swe] {
-                ring(r);
-            }
-            for u in &mut f.uavs {
-                u.x_m += by.x;
-                u.y_m += by.y;
-                ring(&mut u.track);
-            }
+            f.shift(by);
         }
         for t in &mut self.tracks {
             for q in t.iter_mut() {
