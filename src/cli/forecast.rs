@@ -596,8 +596,16 @@ pub fn run(a: ForecastArgs) -> Result<()> {
         );
     }
     let fields_name = a.fields.clone().unwrap_or(start.fields.clone());
-    let truth_inputs = s.true_inputs(s.seed)?;
     let end_min = start.t_min + a.horizon_min();
+    // the true world does not end with the scenario's duration (a monitoring run's is its
+    // length): its fields cover the whole forecast, the wind's periods after the duration
+    // appended to the same draws (so the truth of a forecast from a loop's state is the truth
+    // the loop would have gone on in, whatever its length)
+    let truth_inputs = {
+        let mut whole = s.clone();
+        whole.time.duration_min = whole.time.duration_min.max(end_min);
+        whole.true_inputs(s.seed)?
+    };
     let inputs = match (fields_name.eq_ignore_ascii_case("sws"), a.from_monitor.as_ref()) {
         (true, Some(dir)) => sws_fused_fields(dir, &fields_for(&s, &truth_inputs, &start.fields, end_min)?)?,
         (true, None) => {
