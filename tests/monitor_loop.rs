@@ -80,7 +80,7 @@ fn fire_reaching_the_domain_edge() {
         let inside = |p: &&firefront::math::Point| p.x >= -tol && p.x <= g + tol && p.y >= -tol && p.y <= g + tol;
         assert!(snap.ring.iter().all(|p| inside(&p)), "{}", snap.role);
     }
-    assert!(d.final_truth.iter().any(|p| (p.x - g).abs() < 1e-6), "the truth reaches x = G");
+    assert!(d.final_state.truth.iter().any(|p| (p.x - g).abs() < 1e-6), "the truth reaches x = G");
     let o = &d.outcome;
     assert!(o.e_sws_m.is_finite() && o.e_sws_m < o.e_swh_m, "{} vs {}", o.e_sws_m, o.e_swh_m);
 }
@@ -95,7 +95,7 @@ fn more_uavs_than_waypoints() {
     s.uavs.depot_x_m = 10_500.0;
     s.uavs.depot_y_m = 10_500.0;
     let d = run_monitor_detailed(&cfg(s, 40, 12.0), &DetailOptions::full()).unwrap();
-    assert!(d.final_sws.len() < 40, "fewer waypoints ({}) than UAVs", d.final_sws.len());
+    assert!(d.final_state.sws.len() < 40, "fewer waypoints ({}) than UAVs", d.final_state.sws.len());
     assert!(d.outcome.replans >= 1);
     assert!(d.outcome.e_sws_m < 1e-3, "{}", d.outcome.e_sws_m);
     // every UAV got airborne and none ran away

@@ -32,12 +32,15 @@ pub struct ForecastArgs {
     #[arg(long)]
     pub seed: Option<u64>,
     /// Start from the true fire at this time, min since ignition (default 30). With
-    /// --from-monitor: the SWS snapshot at this time (default: the last one).
+    /// --from-monitor: the state `monitor --state-at` kept at this time (DIR/states/<T>min,
+    /// the assimilated ensemble included), else the SWS snapshot at this time (default: the
+    /// run's end).
     #[arg(long = "from-min", allow_negative_numbers = true)]
     pub from_min: Option<f64>,
     /// Start from the fused SWS perimeter a `firefront monitor` run wrote into DIR: its final
     /// state, DIR/state.json (ring, truth, scenario, seed, historical scenario); an earlier
-    /// --from-min takes that snapshot from DIR/perimeters.csv.
+    /// --from-min takes the state kept there (`monitor --state-at`) or else that snapshot from
+    /// DIR/perimeters.csv.
     #[arg(long = "from-monitor")]
     pub from_monitor: Option<PathBuf>,
     /// Number of members.
@@ -300,6 +303,28 @@ pub enum StartChoice {
     Sws,
 }
 
+/// `--from-monitor DIR --from-min T`: the folder of the state `monitor --state-at` kept at T
+/// when there is one (everything the forecast reads of the run is then read there), else DIR,
+/// with a notice naming the kept times when the run has others.
+fn kept_state_or_run(dir: PathBuf, from_min: Option<f64>) -> PathBuf {
+    use firefront::ensemble::from_monitor::{kept_state_dir, kept_state_times};
+    if let Some(kept) = kept_state_dir(&dir, from_min) {
+        eprintln!("forecast: --from-min: continuing the state the loop kept then, {}", kept.display());
+        return kept;
+    }
+    let times = kept_state_times(&dir);
+    if let (Some(t), false) = (from_min, times.is_empty()) {
+        let list: Vec<String> = times.iter().map(i64::to_string).collect();
+        eprintln!(
+            "notice: {} kept the loop's state at {} min, not at {}: starting from the run's snapshot at or before it",
+            dir.display(),
+            list.join(", "),
+            firefront::limits::fmt(t)
+        );
+    }
+    dir
+}
+
 /// The start from a monitoring run read by `firefront::ensemble::from_monitor`: the truth from
 /// its true ring, or simulated when an older run has none at that time.
 fn start_from_monitor(dir: &Path, m: MonitorStart, choice: Option<StartChoice>) -> Result<Start> {
@@ -427,7 +452,8 @@ fn sws_fused_fields(dir: &Path, historical: &FireInputs) -> Result<FireInputs> {
 }
 
 // Long by design: the flags are checked one by one in --help order, then the start state is built from either source; each step is a few lines and reads top to bottom.
-pub fn run(a: ForecastArgs) -> Result<()> {
+pub fn run(mut a: ForecastArgs) -> Result<()> {
+    a.from_monitor = a.from_monitor.take().map(|dir| kept_state_or_run(dir, a.from_min));
     if a.landscape.is_some() || a.land_files.farsite_command.is_some() {
         return super::forecast_landscape::run(&a);
     }

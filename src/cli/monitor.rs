@@ -1,6 +1,7 @@
 //! `firefront monitor`: the paper's closed-loop multi-UAV monitoring run, with its files.
 
 use clap::Args;
+use firefront::ensemble::from_monitor::state_dir_name;
 use firefront::ensemble::kernel::BackendChoice;
 use firefront::math::Point;
 use firefront::mission::swe::SweConfig;
@@ -117,6 +118,12 @@ pub struct MonitorArgs {
     /// In [0, 60].
     #[arg(long, default_value_t = SweConfig::default().shift_window_min, allow_negative_numbers = true)]
     pub shift_window_min: f64,
+    /// Also keep the loop's state at these times, whole minutes before the end, comma-separated
+    /// (`--state-at 30,60`): each in `OUT/states/<T>min/` (state.json and SWS's fused fields, as
+    /// the end's), so `forecast --from-monitor OUT --from-min T` continues the assimilated
+    /// ensemble from T without a second loop.
+    #[arg(long = "state-at", value_delimiter = ',', allow_negative_numbers = true)]
+    pub state_at: Vec<f64>,
     /// Output directory.
     #[arg(long, default_value = "out/monitor")]
     pub out: PathBuf,
@@ -239,6 +246,7 @@ pub fn run(a: MonitorArgs) -> Result<()> {
         // (the front error is already resolved, with the landscape's default)
         *e = e.on_landscape(Some(e.front_obs_error_m));
     }
+    let state_at_min = state_times(&a.state_at, s.time.duration_min)?;
     let out = prepare_out_dir(&a.out, "--out")?;
     let cfg = MonitorConfig {
         scenario: s.clone(),
@@ -261,7 +269,7 @@ pub fn run(a: MonitorArgs) -> Result<()> {
     if let Some(e) = &cfg.ensemble {
         eprintln!("  with an assimilating ensemble of {} members (SWE; the UAVs plan on it)", e.members);
     }
-    let mut d = run_monitor_detailed(&cfg, &DetailOptions::full())?;
+    let mut d = run_monitor_detailed(&cfg, &DetailOptions { state_at_min, ..DetailOptions::full() })?;
     if let Some(n) = &d.notice {
         eprintln!("{n}");
     }
@@ -591,94 +599,15 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
         None => eprintln!("notice: the landscape has no CRS: no perimeters/tracks/fovs.geojson (WGS84)"),
     }
 
-    // SWS's fused fields: what the UAVs measured (NODATA where the historical field holds), for
-    // `forecast --from-monitor DIR --fields sws` and for a GIS (a .prj beside each grid); on a
-    // landscape in its CRS
-    let (prj, shift) = match &cfg.landscape {
-        None => (s.georef.crs().ok().map(|c| c.to_esri_wkt()), Point::origin()),
-        Some(l) => (l.land.crs.as_ref().map(|c| c.to_esri_wkt()), l.origin()),
-    };
-    let fu = &d.final_fused;
-    let mut fused_files = Vec::new();
-    for (name, grid, decimals, unit) in [
-        (SWS_FUSED_FILES[0], &fu.ros.measured, 3, (|v| v) as fn(f64) -> f64),
-        (SWS_FUSED_FILES[1], &fu.wind_speed.measured, 3, |v| v),
-        (SWS_FUSED_FILES[2], &fu.wind_dir.measured, 2, |v: f64| v.to_degrees().rem_euclid(360.0)),
-    ] {
-        let (mut g, values) = grid.cells(unit);
-        g.x0_m += shift.x;
-        g.y0_m += shift.y;
-        if values.iter().any(|v| !v.is_nan()) {
-            let window = firefront::ensemble::grid::active_window(&g, |i| !values[i].is_nan(), 0);
-            let text = firefront::output::esri::esri_ascii(&g, window, &values, decimals);
-            put(name, text.as_bytes())?;
-            if let Some(p) = &prj {
-                put(&std::path::Path::new(name).with_extension("prj").display().to_string(), p.as_bytes())?;
-            }
-            fused_files.push(name);
-        }
+    // the loop's state at the end (state.json, and SWS's fused fields beside it), and at each
+    // `--state-at` time in a folder of its own
+    write_state(&mut put, "", cfg, &d.final_state)?;
+    for st in &d.states {
+        let sub = state_dir_name(st.t_min);
+        let path = out.join(&sub);
+        std::fs::create_dir_all(&path).map_err(|source| Error::Write { path, source })?;
+        write_state(&mut put, &format!("{sub}/"), cfg, st)?;
     }
-    let scenario_toml =
-        toml::to_string(s).map_err(|e| Error::Runtime(format!("cannot serialise the scenario as TOML: {e}")))?;
-    let state = json!({
-        "t_min": d.final_t_min,
-        "seed": cfg.seed,
-        "historical": cfg.historical.letter(),
-        "uavs": cfg.uavs,
-        "scenario_toml": scenario_toml,
-        "sws_ring": ring_json(&d.final_sws),
-        "true_ring": ring_json(&d.final_truth),
-        "sws_fused_files": fused_files,
-    });
-    let mut state = state;
-    if let (Some(l), Some(obj)) = (&cfg.landscape, state.as_object_mut()) {
-        // what `forecast --from-monitor` rebuilds the landscape run from
-        obj.insert("landscape".into(), landscape_json(l, cfg));
-    }
-    if !d.final_swe.is_empty() {
-        if let Some(obj) = state.as_object_mut() {
-            obj.insert("swe_ring".into(), json!(ring_json(&d.final_swe)));
-        }
-    }
-    if let (Some(p), Some(obj)) = (&d.final_parameters, state.as_object_mut()) {
-        // the assimilated ensemble: what `forecast --from-monitor` continues from (rings to the
-        // millimetre, as perimeters.csv has them)
-        let mm = |v: f64| (v * 1000.0).round() / 1000.0;
-        // moistures learned per fuel model: a pair per model and member
-        let group_codes = cfg.landscape.as_ref().map_or(Vec::new(), |l| l.moisture_group_codes());
-        let pairs = group_codes.len().max(1);
-        let members: Vec<serde_json::Value> = d
-            .final_members
-            .iter()
-            .zip(&p.states)
-            .enumerate()
-            .map(|(m, (ring, st))| {
-                let mut v =
-                    json!({ "ring": ring.iter().map(|q| [mm(q.x), mm(q.y)]).collect::<Vec<_>>(), "parameters": st });
-                // on a landscape, the (dead, live) moisture factors the seen fronts taught it
-                // (per fuel model, `landscape.moisture_group_codes`, when learned so)
-                if let Some(f) = d.final_moisture_factors.as_ref().and_then(|f| f.get(m * pairs..(m + 1) * pairs)) {
-                    v["moisture_factors"] = match group_codes.is_empty() {
-                        true => json!([f[0].0, f[0].1]),
-                        false => json!(f.iter().map(|&(dead, live)| [dead, live]).collect::<Vec<_>>()),
-                    };
-                }
-                v
-            })
-            .collect();
-        obj.insert(
-            "ensemble".into(),
-            json!({
-                "lattice": {
-                    "nx": p.layout.nx, "ny": p.layout.ny, "spacing_m": p.layout.spacing_m, "local": p.local,
-                    "channels": p.channels(),
-                },
-                "prior": cfg.ensemble.as_ref().map(|e| e.prior),
-                "members": members,
-            }),
-        );
-    }
-    put("state.json", to_json(&state).as_bytes())?;
 
     let title = format!(
         "firefront monitor: {} UAV(s), historical {}, seed {}, planner {}",
@@ -699,4 +628,132 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
     };
     put("replay.html", plot_replay::replay_html(figure_frames, &title).as_bytes())?;
     Ok(names)
+}
+
+/// Most states `--state-at` keeps (each holds every member's ring).
+pub const MAX_STATES: usize = 100;
+
+/// `--state-at`'s times checked (whole minutes in (0, the run's minutes)), sorted, once each.
+fn state_times(times: &[f64], minutes: f64) -> Result<Vec<f64>> {
+    let mut out = Vec::with_capacity(times.len());
+    for &t in times {
+        if !(t.is_finite() && t > 0.0 && t < minutes && t == t.round()) {
+            return Err(Error::usage(
+                "--state-at",
+                format!(
+                    "each time must be a whole minute after 0 and before the run's end at {} min (the end's state is \
+                     state.json) (got {})",
+                    fmt_f64(minutes),
+                    fmt_f64(t)
+                ),
+            ));
+        }
+        out.push(t);
+    }
+    out.sort_by(f64::total_cmp);
+    out.dedup();
+    if out.len() > MAX_STATES {
+        return Err(Error::usage("--state-at", format!("at most {MAX_STATES} times (got {})", out.len())));
+    }
+    Ok(out)
+}
+
+/// Write a state of the loop as `{prefix}state.json` with SWS's fused fields beside it (what
+/// `forecast --from-monitor` continues from).
+fn write_state(
+    put: &mut impl FnMut(&str, &[u8]) -> Result<()>,
+    prefix: &str,
+    cfg: &MonitorConfig,
+    st: &firefront::mission::LoopState,
+) -> Result<()> {
+    let s = &cfg.scenario;
+    let to_json = |v: &serde_json::Value| serde_json::to_string(v).expect("json");
+    // SWS's fused fields: what the UAVs measured (NODATA where the historical field holds), for
+    // `forecast --from-monitor DIR --fields sws` and for a GIS (a .prj beside each grid); on a
+    // landscape in its CRS
+    let (prj, shift) = match &cfg.landscape {
+        None => (s.georef.crs().ok().map(|c| c.to_esri_wkt()), Point::origin()),
+        Some(l) => (l.land.crs.as_ref().map(|c| c.to_esri_wkt()), l.origin()),
+    };
+    let fu = &st.fused;
+    let mut fused_files = Vec::new();
+    for (name, grid, decimals, unit) in [
+        (SWS_FUSED_FILES[0], &fu.ros.measured, 3, (|v| v) as fn(f64) -> f64),
+        (SWS_FUSED_FILES[1], &fu.wind_speed.measured, 3, |v| v),
+        (SWS_FUSED_FILES[2], &fu.wind_dir.measured, 2, |v: f64| v.to_degrees().rem_euclid(360.0)),
+    ] {
+        let (mut g, values) = grid.cells(unit);
+        g.x0_m += shift.x;
+        g.y0_m += shift.y;
+        if values.iter().any(|v| !v.is_nan()) {
+            let window = firefront::ensemble::grid::active_window(&g, |i| !values[i].is_nan(), 0);
+            let text = firefront::output::esri::esri_ascii(&g, window, &values, decimals);
+            put(&format!("{prefix}{name}"), text.as_bytes())?;
+            if let Some(p) = &prj {
+                put(&format!("{prefix}{}", std::path::Path::new(name).with_extension("prj").display()), p.as_bytes())?;
+            }
+            fused_files.push(name);
+        }
+    }
+    let scenario_toml =
+        toml::to_string(s).map_err(|e| Error::Runtime(format!("cannot serialise the scenario as TOML: {e}")))?;
+    let state = json!({
+        "t_min": st.t_min,
+        "seed": cfg.seed,
+        "historical": cfg.historical.letter(),
+        "uavs": cfg.uavs,
+        "scenario_toml": scenario_toml,
+        "sws_ring": ring_json(&st.sws),
+        "true_ring": ring_json(&st.truth),
+        "sws_fused_files": fused_files,
+    });
+    let mut state = state;
+    if let (Some(l), Some(obj)) = (&cfg.landscape, state.as_object_mut()) {
+        // what `forecast --from-monitor` rebuilds the landscape run from
+        obj.insert("landscape".into(), landscape_json(l, cfg));
+    }
+    if !st.swe.is_empty() {
+        if let Some(obj) = state.as_object_mut() {
+            obj.insert("swe_ring".into(), json!(ring_json(&st.swe)));
+        }
+    }
+    if let (Some(p), Some(obj)) = (&st.parameters, state.as_object_mut()) {
+        // the assimilated ensemble: what `forecast --from-monitor` continues from (rings to the
+        // millimetre, as perimeters.csv has them)
+        let mm = |v: f64| (v * 1000.0).round() / 1000.0;
+        // moistures learned per fuel model: a pair per model and member
+        let group_codes = cfg.landscape.as_ref().map_or(Vec::new(), |l| l.moisture_group_codes());
+        let pairs = group_codes.len().max(1);
+        let members: Vec<serde_json::Value> = st
+            .members
+            .iter()
+            .zip(&p.states)
+            .enumerate()
+            .map(|(m, (ring, member))| {
+                let mut v = json!({ "ring": ring.iter().map(|q| [mm(q.x), mm(q.y)]).collect::<Vec<_>>(), "parameters": member });
+                // on a landscape, the (dead, live) moisture factors the seen fronts taught it
+                // (per fuel model, `landscape.moisture_group_codes`, when learned so)
+                if let Some(f) = st.moisture_factors.as_ref().and_then(|f| f.get(m * pairs..(m + 1) * pairs)) {
+                    v["moisture_factors"] = match group_codes.is_empty() {
+                        true => json!([f[0].0, f[0].1]),
+                        false => json!(f.iter().map(|&(dead, live)| [dead, live]).collect::<Vec<_>>()),
+                    };
+                }
+                v
+            })
+            .collect();
+        obj.insert(
+            "ensemble".into(),
+            json!({
+                "lattice": {
+                    "nx": p.layout.nx, "ny": p.layout.ny, "spacing_m": p.layout.spacing_m, "local": p.local,
+                    "channels": p.channels(),
+                },
+                "prior": cfg.ensemble.as_ref().map(|e| e.prior),
+                "members": members,
+            }),
+        );
+    }
+    put(&format!("{prefix}state.json"), to_json(&state).as_bytes())?;
+    Ok(())
 }

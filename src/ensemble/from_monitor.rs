@@ -6,7 +6,9 @@
 //! file and the key, never a silent default. Ring coordinates are taken to the millimetre, as
 //! perimeters.csv has them. Keys this reader does not know are ignored, so a
 //! later monitor may add to the file. `--from-min` earlier than the state's time takes the last
-//! snapshot at or before it from `DIR/perimeters.csv` (the state holds only the end). A run
+//! snapshot at or before it from `DIR/perimeters.csv` (the state holds only the end; a state
+//! `monitor --state-at` kept, `DIR/states/<T>min`, is read as a run of its own: the forecast's
+//! CLI points there first, [`kept_state_dir`]). A run
 //! without `state.json` (an older firefront) is read from `perimeters.csv` and `summary.json`,
 //! with a notice. A `monitor --landscape` run's state has a `landscape` object
 //! ([`MonitorLandscape`]); its rings are in the landscape's CRS and come back in the loop's frame
@@ -1106,6 +1108,38 @@ pub fn parse_summary(
         None
     };
     Ok((seed, historical))
+}
+
+/// Where `monitor --state-at` keeps its states, under the run's folder.
+pub const STATES_DIR: &str = "states";
+
+/// The folder, under the run's, of the state `monitor --state-at` kept at `t_min` (a whole
+/// minute): `states/60min`.
+pub fn state_dir_name(t_min: f64) -> String {
+    format!("{STATES_DIR}/{}min", t_min.round() as i64)
+}
+
+/// The folder of the state `monitor --state-at` kept at exactly `from_min` in the run `dir`,
+/// when there is one (its `state.json` exists): the start `--from-min` then continues from.
+pub fn kept_state_dir(dir: &Path, from_min: Option<f64>) -> Option<std::path::PathBuf> {
+    let t = from_min.filter(|t| t.is_finite() && *t == t.round() && *t > 0.0 && *t <= MAX_T_MIN)?;
+    let sub = dir.join(state_dir_name(t));
+    sub.join("state.json").is_file().then_some(sub)
+}
+
+/// The times, min, of the states `monitor --state-at` kept in the run `dir` (ascending; empty
+/// when it kept none).
+pub fn kept_state_times(dir: &Path) -> Vec<i64> {
+    let Ok(entries) = std::fs::read_dir(dir.join(STATES_DIR)) else {
+        return Vec::new();
+    };
+    let mut times: Vec<i64> = entries
+        .filter_map(|e| e.ok())
+        .filter(|e| e.path().join("state.json").is_file())
+        .filter_map(|e| e.file_name().to_str()?.strip_suffix("min")?.parse().ok())
+        .collect();
+    times.sort_unstable();
+    times
 }
 
 /// The `sws` ring of perimeters.csv at its last time at or before `from_min` (or its last time),

@@ -17,8 +17,8 @@ use crate::metrics::{eps_d_indexed, score_indexed};
 use crate::mission::landscape::{self, LandModels};
 use crate::mission::swe::{FrontBand, InstrumentNoise, Swe, SweMinute, UavMeasurement};
 use crate::mission::{
-    DetailOptions, Estimator, Frame, MinuteRecord, MonitorConfig, MonitorDetail, MonitorOutcome, PlannerKind, UavRow,
-    UavView,
+    DetailOptions, Estimator, Frame, LoopState, MinuteRecord, MonitorConfig, MonitorDetail, MonitorOutcome,
+    PlannerKind, UavRow, UavView,
 };
 use crate::planning::circulate::{self, CirculateParams};
 use crate::planning::guidance::{velocity_toward, Follower};
@@ -101,6 +101,10 @@ pub struct Mission<'a> {
     land: Option<LandModels<'a>>,
     /// The step count at which the ensemble's last estimate (and its band) was made.
     estimated_at_k: Option<usize>,
+    /// The steps after which the loop's state is kept (`DetailOptions::state_at_min`), and the
+    /// states kept so far.
+    state_at_steps: Vec<usize>,
+    states: Vec<LoopState>,
 }
 
 /// Memory a ring vertex costs while the loop runs, B: the point (16 B) and the step's working
@@ -169,7 +173,11 @@ impl<'a> Mission<'a> {
         }
         let swe_every = swe.as_ref().map_or(1, Swe::analysis_every_steps);
         let land = setup.map(|l| LandModels::new(l, p.rediscretise));
+        // (a time past the end keeps nothing: the end's state is the final one)
+        let state_at_steps = opts.state_at_min.iter().map(|&t| step_count(t, dt_s)).filter(|&k| k < steps).collect();
         let mut m = Mission {
+            state_at_steps,
+            states: Vec::new(),
             estimated_at_k: None,
             land,
             swe,
@@ -638,6 +646,26 @@ impl<'a> Mission<'a> {
         // and the scores of that estimate: the minute just scored
         let score = band.and(self.minutes.last().and_then(|m| m.swe));
         self.recorder.keep(self.k, t, fronts, swe, band.map(|b| (b, score)), &self.uavs, &self.cam);
+        if self.state_at_steps.contains(&self.k) {
+            let st = self.state();
+            // (counted against the memory budget as the recorder's rings are)
+            self.recorder.kept_vertices += st.vertex_count();
+            self.states.push(st);
+        }
+    }
+
+    /// The loop's state now: what `state.json` holds (read only: keeping it changes nothing).
+    fn state(&self) -> LoopState {
+        LoopState {
+            t_min: self.t_of(self.k),
+            truth: self.truth.ring.clone(),
+            sws: self.sws.ring.clone(),
+            swe: self.swe.as_ref().map_or(Vec::new(), |s| s.carried_ring().to_vec()),
+            members: self.swe.as_ref().map_or(Vec::new(), Swe::member_rings),
+            parameters: self.swe.as_ref().map(|s| s.parameters().clone()),
+            moisture_factors: self.swe.as_ref().and_then(Swe::moisture_factors),
+            fused: self.fused.clone(),
+        }
     }
 
     /// The run's outcome and what the recorder kept.
@@ -650,6 +678,7 @@ impl<'a> Mission<'a> {
                 s / n as f64
             }
         };
+        let final_state = self.state();
         let swe_minutes: Vec<SweMinute> = self.minutes.iter().filter_map(|m| m.swe).collect();
         let swe_summary = self.swe.as_ref().map(|s| s.summary(&swe_minutes));
         let outcome = MonitorOutcome {
@@ -665,29 +694,9 @@ impl<'a> Mission<'a> {
             shortcuts: self.shortcuts_taken,
             swe: swe_summary,
         };
-        let final_t_min = step_time_min(self.k, self.p.dt_s, self.per_min);
-        let final_swe = self.swe.as_ref().map_or(Vec::new(), |s| s.carried_ring().to_vec());
-        let final_members = self.swe.as_ref().map_or(Vec::new(), Swe::member_rings);
         let notice = self.swe.as_ref().and_then(|s| s.notice.clone());
-        let final_parameters = self.swe.as_ref().map(|s| s.parameters().clone());
-        let final_moisture_factors = self.swe.as_ref().and_then(Swe::moisture_factors);
         let Recorder { snapshots, uav_rows, frames, tracks, .. } = self.recorder;
-        MonitorDetail {
-            outcome,
-            snapshots,
-            uav_rows,
-            frames,
-            tracks,
-            final_t_min,
-            final_truth: self.truth.ring,
-            final_sws: self.sws.ring,
-            final_swe,
-            final_members,
-            final_parameters,
-            final_moisture_factors,
-            notice,
-            final_fused: self.fused,
-        }
+        MonitorDetail { outcome, snapshots, uav_rows, frames, tracks, final_state, states: self.states, notice }
     }
 }
 

@@ -217,7 +217,7 @@ pub struct MonitorOutcome {
 }
 
 /// What to keep beyond the outcome.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct DetailOptions {
     /// Keep a [`Frame`] every this many minutes (≤ 0: none).
     pub frame_every_min: f64,
@@ -227,16 +227,31 @@ pub struct DetailOptions {
     pub rows_and_snapshots: bool,
     /// Compute SMD, Hausdorff and Sørensen every minute.
     pub extras: bool,
+    /// Keep the loop's state ([`LoopState`]) at these times too, min: whole minutes before the
+    /// end, ascending (`monitor --state-at`; the end's state is always kept).
+    pub state_at_min: Vec<f64>,
 }
 
 impl DetailOptions {
     /// What the study needs: the outcome only.
     pub fn outcome_only() -> Self {
-        Self { frame_every_min: 0.0, track_tail_min: 0.0, rows_and_snapshots: false, extras: false }
+        Self {
+            frame_every_min: 0.0,
+            track_tail_min: 0.0,
+            rows_and_snapshots: false,
+            extras: false,
+            state_at_min: Vec::new(),
+        }
     }
     /// What `firefront monitor` writes.
     pub fn full() -> Self {
-        Self { frame_every_min: 1.0, track_tail_min: 10.0, rows_and_snapshots: true, extras: true }
+        Self {
+            frame_every_min: 1.0,
+            track_tail_min: 10.0,
+            rows_and_snapshots: true,
+            extras: true,
+            state_at_min: Vec::new(),
+        }
     }
 }
 
@@ -262,21 +277,47 @@ pub struct MonitorDetail {
     pub frames: Vec<Frame>,
     /// Full ground tracks of the UAVs (x, y, z every step once deployed).
     pub tracks: Vec<Vec<Point3<f64>>>,
-    pub final_t_min: f64,
-    pub final_truth: Vec<Point>,
-    pub final_sws: Vec<Point>,
-    /// SWE's P50 at the end and the members' rings (empty without an ensemble).
-    pub final_swe: Vec<Point>,
-    pub final_members: Vec<Vec<Point>>,
-    /// The members' parameters at the end (with `final_members`, what `forecast
-    /// --from-monitor` continues from).
-    pub final_parameters: Option<crate::assimilation::parameters::MemberParameters>,
-    /// On a landscape: the members' (dead, live) moisture factors at the end.
-    pub final_moisture_factors: Option<Vec<(f64, f64)>>,
+    /// The loop's state at the end: what `state.json` holds.
+    pub final_state: LoopState,
+    /// The states kept before the end (`DetailOptions::state_at_min`), in time order.
+    pub states: Vec<LoopState>,
     /// A notice of the ensemble's backend choice (auto fell back to the CPU).
     pub notice: Option<String>,
-    /// SWS's fused fields at the end (historical, overwritten where the UAVs measured).
-    pub final_fused: crate::fusion::FusedInputs,
+}
+
+/// What a forecast continues from at one time of the loop: the truth, SWS with its fused
+/// fields and, with an ensemble, SWE's carried P50 and every member's ring and parameters.
+#[derive(Debug, Clone)]
+pub struct LoopState {
+    pub t_min: f64,
+    pub truth: Vec<Point>,
+    pub sws: Vec<Point>,
+    /// SWE's carried P50 and the members' rings (empty without an ensemble).
+    pub swe: Vec<Point>,
+    pub members: Vec<Vec<Point>>,
+    /// The members' parameters (with `members`, what `forecast --from-monitor` continues from).
+    pub parameters: Option<crate::assimilation::parameters::MemberParameters>,
+    /// On a landscape: the members' (dead, live) moisture factors.
+    pub moisture_factors: Option<Vec<(f64, f64)>>,
+    /// SWS's fused fields (historical, overwritten where the UAVs measured).
+    pub fused: crate::fusion::FusedInputs,
+}
+
+impl LoopState {
+    /// Vertices its rings hold (what keeping it costs the memory budget).
+    pub fn vertex_count(&self) -> usize {
+        self.truth.len() + self.sws.len() + self.swe.len() + self.members.iter().map(Vec::len).sum::<usize>()
+    }
+
+    /// Move its rings by `by` (the fused fields stay where their grids say; the destructuring
+    /// names every field, so a ring added later cannot be left behind).
+    fn shift(&mut self, by: Point) {
+        let LoopState { t_min: _, truth, sws, swe, members, parameters: _, moisture_factors: _, fused: _ } = self;
+        let v = by.coords;
+        for r in [truth, sws, swe].into_iter().chain(members.iter_mut()) {
+            r.iter_mut().for_each(|q| *q += v);
+        }
+    }
 }
 
 impl MonitorDetail {
@@ -301,10 +342,10 @@ impl MonitorDetail {
                 q.y += by.y;
             }
         }
-        for r in [&mut self.final_truth, &mut self.final_sws, &mut self.final_swe] {
-            ring(r);
+        self.final_state.shift(by);
+        for st in &mut self.states {
+            st.shift(by);
         }
-        self.final_members.iter_mut().for_each(ring);
     }
 }
 
