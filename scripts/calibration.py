@@ -9,7 +9,10 @@ Per run: the spread/skill ratio over the run (RMS over minutes of `spread_swe_m`
 `band_coverage_swe`), the share of the run's spread² that falls before the first look, and the
 bound: the ratio over the run if the spread equalled the skill at every minute from the first
 look on (an ensemble calibrated perfectly from then; what remains above 1 is the prior's).
-Where perimeters.csv has the members' band (roles swe_p10, swe_p90), also the band coverage
+With several runs (e.g. a cell's seeds), also the ratio over all of them: the mean of the runs'
+ratios and the ratio pooled over every minute of every run, which is the one that is 1 in
+expectation for a calibrated ensemble (the mean of ratios is biased high by the runs whose error
+happened to be small). Where perimeters.csv has the members' band (roles swe_p10, swe_p90), also the band coverage
 measured from the rings themselves at each snapshot: the share of the true perimeter's length
 inside the P10 ring (outer: one member in ten burned past it, as forecast's burn-probability
 contours are named) and outside the P90 ring (inner) (four points a segment, point in polygon), beside
@@ -60,6 +63,7 @@ def band_from_rings(d, rows):
 
 
 def main(dirs):
+    runs = []  # per run: (ratio, ratio after the first look, spread, skill, after-look indices)
     for d in dirs:
         with open(f"{d}/metrics.csv", newline="") as f:
             rows = [r for r in csv.DictReader(f) if r.get("spread_swe_m", "") != ""]
@@ -84,10 +88,29 @@ def main(dirs):
             f"bound {rms(bound) / rms(skill):.2f}, band coverage {coverage:.2f}, "
             f"spread² before the first look {100 * before / total if total > 0 else 0:.0f} %"
         )
+        runs.append((rms(spread) / rms(skill), spread, skill, after))
         band = band_from_rings(d, rows)
         if band:
             cells = ", ".join(f"{t:g} min {a:.2f} ({b:.2f})" for t, a, b in band)
             print(f"  band coverage from perimeters.csv's swe_p10/swe_p90 (metrics.csv's): {cells}")
+
+
+    if len(runs) >= 2:
+        # The mean of the runs' ratios is biased high for a calibrated ensemble: a run whose
+        # error happened to be small has a large ratio (1/skill is convex). The spread-error
+        # relation is a statement about averages (Fortin et al. 2014, Mon. Wea. Rev. 142:
+        # mean ensemble variance against the mean squared error of the ensemble mean), so the
+        # pooled ratio takes the RMS over every minute of every run.
+        all_spread = [v for r in runs for v in r[1]]
+        all_skill = [v for r in runs for v in r[2]]
+        after_spread = [r[1][i] for r in runs for i in r[3]]
+        after_skill = [r[2][i] for r in runs for i in r[3]]
+        mean_ratio = sum(r[0] for r in runs) / len(runs)
+        print(
+            f"over {len(runs)} runs: spread/skill mean of the runs' ratios {mean_ratio:.2f}, "
+            f"pooled over their minutes {rms(all_spread) / rms(all_skill):.2f}; "
+            f"after the first look pooled {rms(after_spread) / rms(after_skill):.2f}"
+        )
 
 
 if __name__ == "__main__":

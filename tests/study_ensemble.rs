@@ -30,6 +30,7 @@ fn ensemble_arms_are_recorded_summarised_and_reported() {
     assert!(out.join("fig9-ensemble-uncertainty.png").exists());
     // records of the ensemble arm carry SWE; the others do not
     let mut with_swe = 0;
+    let mut squares = Vec::new();
     for entry in std::fs::read_dir(out.join("records")).unwrap() {
         for line in std::fs::read_to_string(entry.unwrap().path()).unwrap().lines() {
             let r: serde_json::Value = serde_json::from_str(line).unwrap();
@@ -37,11 +38,20 @@ fn ensemble_arms_are_recorded_summarised_and_reported() {
             assert_eq!(r["swe"].is_object(), ensemble, "{line}");
             if ensemble {
                 assert!(r["swe"]["spread_skill_ratio_after_first_look"].is_f64(), "{line}");
+                let w = &r["swe"];
+                let (a, b) = (w["spread_ms_m2"].as_f64().unwrap(), w["skill_ms_m2"].as_f64().unwrap());
+                let ratio = w["spread_skill_ratio"].as_f64().unwrap();
+                assert!(((a / b).sqrt() - ratio).abs() < 1e-12 * ratio, "the run's ratio is its squares': {line}");
+                squares.push((a, b, ratio));
             }
             with_swe += ensemble as usize;
         }
     }
     assert_eq!(with_swe, 2);
+    // the scenario's ratio pools the runs' squares; the mean of their ratios stands beside it
+    let pooled = (squares.iter().map(|q| q.0).sum::<f64>() / squares.iter().map(|q| q.1).sum::<f64>()).sqrt();
+    let mean = squares.iter().map(|q| q.2).sum::<f64>() / squares.len() as f64;
+    assert!(row.starts_with(&format!("| A | 2 | {pooled:.2} | {mean:.2} |")), "pooled {pooled}, mean {mean}: {row}");
     // the model check covers the ensemble arm too (run 0 is a `paper` run): a stored E_swe one
     // ulp away, as another version of the filter would give, is refused; a manifest from before
     // the check had one resumes with a notice

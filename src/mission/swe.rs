@@ -299,6 +299,14 @@ pub struct SweSummary {
     /// ratio over the run counts them).
     pub spread_skill_ratio_after_first_look: Option<f64>,
     pub band_coverage_after_first_look: Option<f64>,
+    /// The squares the ratios are made of: the mean over minutes of spread² and of skill², m²,
+    /// over the run and after the first look. A ratio over several runs pools these (the
+    /// mean of runs' ratios is biased high: a run whose error happened to be small has a large
+    /// one).
+    pub spread_ms_m2: f64,
+    pub skill_ms_m2: f64,
+    pub spread_ms_after_first_look_m2: Option<f64>,
+    pub skill_ms_after_first_look_m2: Option<f64>,
     /// Mean over minutes of the front CRPS, m.
     pub crps_front_m: f64,
     pub members: usize,
@@ -1164,10 +1172,11 @@ impl Swe {
                 v.iter().sum::<f64>() / v.len() as f64
             }
         };
-        let rms_of = |minutes: &[SweMinute], f: fn(&SweMinute) -> f64| {
+        let ms_of = |minutes: &[SweMinute], f: fn(&SweMinute) -> f64| {
             let n = minutes.len().max(1) as f64;
-            (minutes.iter().map(|m| f(m).powi(2)).filter(|v| v.is_finite()).sum::<f64>() / n).sqrt()
+            minutes.iter().map(|m| f(m).powi(2)).filter(|v| v.is_finite()).sum::<f64>() / n
         };
+        let rms_of = |minutes: &[SweMinute], f: fn(&SweMinute) -> f64| ms_of(minutes, f).sqrt();
         let rms = |f: fn(&SweMinute) -> f64| rms_of(minutes, f);
         let after = self.first_look.map(|(k, _)| &minutes[k.min(minutes.len())..]).filter(|m| !m.is_empty());
         let (mean_p, _) = mean_and_sd(&self.params.states);
@@ -1183,6 +1192,10 @@ impl Swe {
                 let v: Vec<f64> = m.iter().map(|m| m.band_coverage_swe).filter(|v| v.is_finite()).collect();
                 v.iter().sum::<f64>() / v.len().max(1) as f64
             }),
+            spread_ms_m2: ms_of(minutes, |m| m.spread_swe_m),
+            skill_ms_m2: ms_of(minutes, |m| m.skill_swe_m),
+            spread_ms_after_first_look_m2: after.map(|m| ms_of(m, |m| m.spread_swe_m)),
+            skill_ms_after_first_look_m2: after.map(|m| ms_of(m, |m| m.skill_swe_m)),
             crps_front_m: mean(|m| m.crps_front_swe_m),
             members: self.params.members(),
             backend: self.backend.name().to_string(),

@@ -71,6 +71,16 @@ pub struct SweRecord {
     pub spread_skill_ratio_after_first_look: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub band_coverage_after_first_look: Option<f64>,
+    /// Mean over minutes of spread² and skill², m², over the run and after the first look:
+    /// what a ratio over several runs pools (records written before 2026-12-24 have none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spread_ms_m2: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub skill_ms_m2: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spread_ms_after_first_look_m2: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub skill_ms_after_first_look_m2: Option<f64>,
 }
 
 impl RunRecord {
@@ -101,6 +111,10 @@ impl RunRecord {
                 // JSON has no NaN: a ratio with no skill to divide by is left out
                 spread_skill_ratio_after_first_look: w.spread_skill_ratio_after_first_look.filter(|v| v.is_finite()),
                 band_coverage_after_first_look: w.band_coverage_after_first_look.filter(|v| v.is_finite()),
+                spread_ms_m2: Some(w.spread_ms_m2).filter(|v| v.is_finite()),
+                skill_ms_m2: Some(w.skill_ms_m2).filter(|v| v.is_finite()),
+                spread_ms_after_first_look_m2: w.spread_ms_after_first_look_m2.filter(|v| v.is_finite()),
+                skill_ms_after_first_look_m2: w.skill_ms_after_first_look_m2.filter(|v| v.is_finite()),
             }),
         };
         let series = [&r.t_min, &r.eps_sws_m, &r.eps_swh_m, &r.eps_mwu_m, &r.true_perimeter_m];

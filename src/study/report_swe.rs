@@ -151,9 +151,9 @@ pub fn swe_section(plan: &StudyPlan, records: &[RunRecord]) -> String {
     let _ = writeln!(s, "### Calibration (runs of `ensemble:` arms)\n");
     let _ = writeln!(
         s,
-        "| historical | runs | spread/skill | P10–P90 coverage | front CRPS (m) | calibrated | after the first look: spread/skill, coverage |"
+        "| historical | runs | spread/skill, pooled | mean of the runs' ratios | P10–P90 coverage | front CRPS (m) | calibrated | after the first look: spread/skill pooled, coverage |"
     );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
     for &h in &plan.historical {
         let runs: Vec<&RunRecord> = records
             .iter()
@@ -165,8 +165,12 @@ pub fn swe_section(plan: &StudyPlan, records: &[RunRecord]) -> String {
         }
         let mean =
             |f: &dyn Fn(&crate::study::records::SweRecord) -> f64| w.iter().map(|x| f(x)).sum::<f64>() / w.len() as f64;
-        let (ratio, cov, crps) =
+        let (mean_ratio, cov, crps) =
             (mean(&|x| x.spread_skill_ratio), mean(&|x| x.band_coverage), mean(&|x| x.crps_front_m));
+        // the ratio over the runs pools their squares (runs of a study have the same minutes);
+        // older records have none: the mean of their ratios then stands in, marked
+        let pooled = pooled_ratio(w.iter().map(|x| (x.spread_ms_m2, x.skill_ms_m2)));
+        let ratio = pooled.unwrap_or(mean_ratio);
         let ok = (0.8..=1.2).contains(&ratio) && (0.7..=0.9).contains(&cov);
         // the minutes before a FOV first showed the fire are the prior's alone
         let after: Vec<(f64, f64)> = w
@@ -178,17 +182,59 @@ pub fn swe_section(plan: &StudyPlan, records: &[RunRecord]) -> String {
         } else {
             let k = after.len() as f64;
             let (r, c) = after.iter().fold((0.0, 0.0), |(r, c), x| (r + x.0 / k, c + x.1 / k));
+            let r = pooled_ratio(w.iter().map(|x| (x.spread_ms_after_first_look_m2, x.skill_ms_after_first_look_m2)))
+                .unwrap_or(r);
             format!("{r:.2}, {:.0} % ({} runs)", 100.0 * c, after.len())
+        };
+        let shown = match pooled {
+            Some(r) => format!("{r:.2}"),
+            None => "— (records without the squares)".to_string(),
         };
         let _ = writeln!(
             s,
-            "| {} | {} | {ratio:.2} | {:.0} % | {crps:.1} | {} | {after} |",
+            "| {} | {} | {shown} | {mean_ratio:.2} | {:.0} % | {crps:.1} | {} | {after} |",
             h.letter(),
             w.len(),
             100.0 * cov,
             if ok { "yes" } else { "no" }
         );
     }
-    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "\nThe ratio over a scenario's runs is pooled: the RMS spread over every minute of every run over the \
+         RMS skill likewise, which is 1 in expectation for a calibrated ensemble. The mean of the runs' own \
+         ratios (beside it) is biased high: a run whose error happened to be small has a large ratio \
+         (Fortin et al. 2014, Mon. Wea. Rev. 142, on the spread-error relation as one of averages). The \
+         verdict takes the pooled ratio and the mean coverage.\n"
+    );
     s
+}
+
+/// √(Σ spread² / Σ skill²) over runs given each run's mean squares; None if any run lacks them,
+/// there are none, or the skill is 0.
+fn pooled_ratio(runs: impl Iterator<Item = (Option<f64>, Option<f64>)>) -> Option<f64> {
+    let (mut spread, mut skill, mut n) = (0.0, 0.0, 0usize);
+    for (a, b) in runs {
+        spread += a?;
+        skill += b?;
+        n += 1;
+    }
+    (n > 0 && skill > 0.0).then(|| (spread / skill).sqrt())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::pooled_ratio;
+
+    #[test]
+    fn the_pooled_ratio_is_the_ratio_of_the_summed_squares_not_the_mean_of_ratios() {
+        // one run too narrow (0.5), one too wide (2): the mean of ratios says 1.25, but the
+        // second run's error was simply small; together the spread is under the error
+        let runs = [(Some(1.0), Some(4.0)), (Some(1.0), Some(0.25))];
+        let r = pooled_ratio(runs.into_iter()).unwrap();
+        assert!((r - (2.0f64 / 4.25).sqrt()).abs() < 1e-15, "{r}");
+        assert_eq!(pooled_ratio([(Some(1.0), Some(1.0)), (None, Some(1.0))].into_iter()), None, "a run lacks them");
+        assert_eq!(pooled_ratio(std::iter::empty()), None);
+        assert_eq!(pooled_ratio([(Some(1.0), Some(0.0))].into_iter()), None, "no skill: no ratio");
+    }
 }
