@@ -98,7 +98,7 @@ def main(dirs):
     if len(runs) >= 2:
         # The mean of the runs' ratios is biased high for a calibrated ensemble: a run whose
         # error happened to be small has a large ratio (1/skill is convex). The spread-error
-        # relation is a statement about averages (Fortin et al. 2014, Mon. Wea. Rev. 142:
+        # relation is a statement about averages (Fortin et al. 2014, J. Hydrometeor. 15:
         # mean ensemble variance against the mean squared error of the ensemble mean), so the
         # pooled ratio takes the RMS over every minute of every run.
         all_spread = [v for r in runs for v in r[1]]

@@ -204,7 +204,7 @@ pub fn swe_section(plan: &StudyPlan, records: &[RunRecord]) -> String {
         "\nThe ratio over a scenario's runs is pooled: the RMS spread over every minute of every run over the \
          RMS skill likewise, which is 1 in expectation for a calibrated ensemble. The mean of the runs' own \
          ratios (beside it) is biased high: a run whose error happened to be small has a large ratio \
-         (Fortin et al. 2014, Mon. Wea. Rev. 142, on the spread-error relation as one of averages). The \
+         (Fortin et al. 2014, J. Hydrometeor. 15, on the spread-error relation as one of averages). The \
          verdict takes the pooled ratio and the mean coverage.\n"
     );
     s
