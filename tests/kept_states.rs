@@ -95,6 +95,9 @@ fn a_landscape_loop_keeps_its_state_in_the_landscape_s_crs() {
     assert!((x(&a) - x(&end)).abs() < 2000.0, "kept {} and end {} in one frame", x(&a), x(&end));
     let m0 = a["ensemble"]["members"][0]["ring"][0][0].as_f64().unwrap();
     assert!((m0 - x(&a)).abs() < 2000.0, "a member's ring ({m0}) beside the truth ({})", x(&a));
+    // (its replay says its coordinates are the landscape's CRS's, not the paper domain's)
+    let replay = std::fs::read_to_string(long.join("replay.html")).unwrap();
+    assert!(replay.contains("Coordinates in km of the landscape's CRS"), "the replay's coordinate note");
     let (fa, fb) = (tmp.path().join("fa"), tmp.path().join("fb"));
     forecast(&long, &fa, &["--from-min", "4"]);
     forecast(&short, &fb, &[]);

@@ -626,7 +626,14 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
         names.push(name.to_string());
         Ok(())
     };
-    put("replay.html", plot_replay::replay_html(figure_frames, &title).as_bytes())?;
+    let coordinates = match &cfg.landscape {
+        None => plot_replay::DOMAIN_COORDINATES.to_string(),
+        Some(l) => match &l.land.crs {
+            Some(c) => format!("Coordinates in km of the landscape's CRS, {}, x east, y north.", c.name),
+            None => "Coordinates in km of the landscape's grid (it has no CRS), x east, y north.".to_string(),
+        },
+    };
+    put("replay.html", plot_replay::replay_html_in(figure_frames, &title, &coordinates).as_bytes())?;
     Ok(names)
 }
 

@@ -31,12 +31,24 @@ pub const SIMPLIFY_TOLERANCE_M: f64 = 0.25;
 /// Stored coordinate resolution, m.
 const RESOLUTION_M: f64 = 0.1;
 
-/// Build the page for `frames` (the caller passes one per simulated minute).
+/// What the page says its coordinates are, on the paper's fields.
+pub const DOMAIN_COORDINATES: &str = "Coordinates in km from the domain's south-west corner, x east, y north.";
+
+/// Build the page for `frames` (the caller passes one per simulated minute), coordinates in the
+/// domain's local plane.
 pub fn replay_html(frames: &[Frame], title: &str) -> String {
+    replay_html_in(frames, title, DOMAIN_COORDINATES)
+}
+
+/// [`replay_html`] with the sentence that says what the coordinates are (a landscape's CRS).
+pub fn replay_html_in(frames: &[Frame], title: &str, coordinates: &str) -> String {
     let data = replay_data(frames, title);
     // "</" inside the JSON (only possible in strings) would end the script element early.
     let json = serde_json::to_string(&data).unwrap_or_else(|_| "{}".into()).replace("</", "<\\/");
-    TEMPLATE.replace("__TITLE__", &html_escape(title)).replace("__DATA__", &json)
+    TEMPLATE
+        .replace("__TITLE__", &html_escape(title))
+        .replace("__COORDINATES__", &html_escape(coordinates))
+        .replace("__DATA__", &json)
 }
 
 fn html_escape(s: &str) -> String {
@@ -346,6 +358,14 @@ mod tests {
         assert!(!TEMPLATE.contains("__REPLAY_"), "a placeholder was left in the page");
         assert!(TEMPLATE.contains("<style>\n  html, body {") && TEMPLATE.contains("<script>\n\"use strict\";"));
         assert!(TEMPLATE.ends_with("</html>\n"));
+    }
+
+    #[test]
+    fn the_page_says_what_its_coordinates_are() {
+        let html = replay_html(&[], "t");
+        assert!(html.contains(DOMAIN_COORDINATES) && !html.contains("__COORDINATES__"));
+        let html = replay_html_in(&[], "t", "Coordinates in km of the landscape's CRS, EPSG:32610 <x>.");
+        assert!(html.contains("landscape's CRS, EPSG:32610 &lt;x&gt;.") && !html.contains(DOMAIN_COORDINATES));
     }
 
     #[test]
