@@ -74,6 +74,12 @@ fn a_state_kept_in_the_loop_is_the_end_of_a_shorter_loop_and_a_forecast_continue
     let j: Value = serde_json::from_slice(&std::fs::read(fa.join("forecast.json")).unwrap()).unwrap();
     assert!(j["start"]["dir"].as_str().is_some_and(|d| d.ends_with("states/6min")), "{}", j["start"]);
 
+    // an earlier start from a kept state's own folder points to the run's folder
+    let e = usage_error(
+        &["forecast", "--from-monitor", kept.to_str().unwrap(), "--from-min", "4", "--out", fa.to_str().unwrap()],
+        &[],
+    );
+    assert!(e.contains("--from-min") && e.contains(&format!("--from-monitor {}", long.display())), "{e}");
     // a time the loop kept no state at: the snapshot as before, with a notice naming the kept ones
     let said = forecast(&long, &tmp.path().join("fc"), &["--from-min", "5"]);
     assert!(said.contains("kept the loop's state at 3, 6 min, not at 5"), "{said}");

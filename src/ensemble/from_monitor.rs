@@ -1195,6 +1195,23 @@ pub fn read_monitor_start(
                 // the state holds only the end; an earlier start is a snapshot of the CSV (a
                 // landscape run's in the landscape's CRS: back to the loop's frame)
                 Some(want) if want + 1e-9 < st.t_min => {
+                    // a state `monitor --state-at` kept has no snapshots of its own: the run's
+                    // folder (two up) has them
+                    let kept_in = dir.parent().filter(|p| p.file_name().is_some_and(|n| n == STATES_DIR));
+                    if let (false, Some(run)) = (per.is_file(), kept_in.and_then(Path::parent)) {
+                        return Err(Error::usage(
+                            "--from-min",
+                            format!(
+                                "{} is the state the loop kept at {} min, which has no earlier snapshots; \
+                                 for a start at {} min give the run's folder: --from-monitor {} --from-min {}",
+                                dir.display(),
+                                fmt(st.t_min),
+                                fmt(want),
+                                run.display(),
+                                fmt(want)
+                            ),
+                        ));
+                    }
                     let origin = st.landscape.as_ref().map_or(pt(0.0, 0.0), |l| l.frame_origin);
                     let (t, r, tr) = snapshot_from_csv(&per, scenario.domain.size_m, Some(want), origin)?;
                     (t, r, tr, None)
