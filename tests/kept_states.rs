@@ -8,11 +8,11 @@ use common::{ok, usage_error};
 use serde_json::Value;
 use std::path::Path;
 
-fn monitor(out: &Path, minutes: &str, extra: &[&str]) {
+fn monitor(out: &Path, minutes: &str, extra: &[&str]) -> String {
     let mut args = vec!["monitor", "--estimator", "ensemble", "--members", "16", "--historical", "D", "--seed", "31"];
     args.extend(["--minutes", minutes, "--out", out.to_str().unwrap()]);
     args.extend(extra);
-    ok(&args, &[]);
+    String::from_utf8_lossy(&ok(&args, &[]).stdout).into_owned()
 }
 
 /// state.json without its scenario (whose duration is the run's length), and that duration.
@@ -41,7 +41,10 @@ fn same_files(a: &Path, b: &Path, names: &[&str]) {
 fn a_state_kept_in_the_loop_is_the_end_of_a_shorter_loop_and_a_forecast_continues_it() {
     let tmp = tempfile::tempdir().unwrap();
     let (long, short) = (tmp.path().join("long"), tmp.path().join("short"));
-    monitor(&long, "12", &["--state-at", "6,3"]);
+    let said = monitor(&long, "12", &["--state-at", "6,3"]);
+    // the kept states' files are listed as one entry
+    assert!(said.contains("states/{3,6}min/ (state.json and the fused fields)"), "{said}");
+    assert!(!said.contains("states/3min/state.json"), "{said}");
     monitor(&short, "6", &[]);
     for t in ["3", "6"] {
         assert!(long.join(format!("states/{t}min/state.json")).is_file(), "state at {t} min kept");

@@ -324,7 +324,15 @@ pub fn run(a: MonitorArgs) -> Result<()> {
             }
         }
     }
-    println!("wrote {}/{{{}}}", out.display(), written.join(", "));
+    // the kept states' files in one entry (a hundred times would be seven hundred names)
+    let prefix = format!("{}/", firefront::ensemble::from_monitor::STATES_DIR);
+    let (kept, files): (Vec<String>, Vec<String>) = written.into_iter().partition(|n| n.starts_with(&prefix));
+    let mut shown = files;
+    let minutes: Vec<String> = d.states.iter().map(|st| format!("{}", st.t_min.round() as i64)).collect();
+    if !kept.is_empty() {
+        shown.push(format!("{prefix}{{{}}}min/ (state.json and the fused fields)", minutes.join(",")));
+    }
+    println!("wrote {}/{{{}}}", out.display(), shown.join(", "));
     Ok(())
 }
 
