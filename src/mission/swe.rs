@@ -74,12 +74,19 @@ fn drift_ln_factors(factors: &mut [Vec<f64>], z: &[Vec<f64>], scale: f64, log_st
             *v = (*v + scale * log_std * z).clamp(-lim, lim);
         }
     }
-    let (mean, sd) = mean_and_sd(factors);
+    cap_spread(factors, |_| 2.0 * log_std);
+}
+
+/// Shrink each component's anomalies about the members' mean so its spread is at most
+/// `max_sd(component)` (the drift's bound: no spread above twice the prior's).
+fn cap_spread(rows: &mut [Vec<f64>], max_sd: impl Fn(usize) -> f64) {
+    let (mean, sd) = mean_and_sd(rows);
     for d in 0..mean.len() {
-        if sd[d] > 2.0 * log_std {
-            let k = 2.0 * log_std / sd[d];
-            for f in factors.iter_mut() {
-                f[d] = mean[d] + k * (f[d] - mean[d]);
+        let cap = max_sd(d);
+        if sd[d] > cap && sd[d] > 0.0 {
+            let k = cap / sd[d];
+            for r in rows.iter_mut() {
+                r[d] = mean[d] + k * (r[d] - mean[d]);
             }
         }
     }
@@ -1035,15 +1042,8 @@ impl Swe {
         });
         self.drift_moisture_factors(scale);
         // no spread above twice the prior's
-        let (mean, sd) = mean_and_sd(&self.params.states);
-        for d in 0..mean.len() {
-            if sd[d] > 2.0 * self.learned_sd[d] && sd[d] > 0.0 {
-                let k = 2.0 * self.learned_sd[d] / sd[d];
-                for s in self.params.states.iter_mut() {
-                    s[d] = mean[d] + k * (s[d] - mean[d]);
-                }
-            }
-        }
+        let learned_sd = &self.learned_sd;
+        cap_spread(&mut self.params.states, |d| 2.0 * learned_sd[d]);
     }
 
     /// On a landscape: the members' ln moisture factors take the drift's step too, `scale` × their

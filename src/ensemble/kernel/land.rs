@@ -402,7 +402,6 @@ impl LandscapeLayers {
         self
     }
 
-    /// How many moisture sets each member has.
     /// The moisture group of the cell at `q` (local m), None off the landscape or where nothing
     /// burns.
     pub fn moisture_group_at(&self, q: [f32; 2]) -> Option<u32> {
@@ -416,6 +415,7 @@ impl LandscapeLayers {
         (row != NO_FUEL).then(|| self.fuel_table.get(row as usize).map(|r| r.moisture_group)).flatten()
     }
 
+    /// How many moisture sets each member has.
     pub fn moisture_groups(&self) -> usize {
         self.params.moisture_groups.max(1) as usize
     }
