@@ -19,6 +19,7 @@ fn config(inputs: FireInputs, members: usize, perturb: PerturbationSpec, horizon
         more_fires: Vec::new(),
         assimilated: None,
         memory: firefront::assimilation::memory::ParameterMemory::default(),
+        turns: Default::default(),
         start_ring: start.clone(),
         start_t_min: 30.0,
         horizon_min,
@@ -249,6 +250,7 @@ fn gpu_forecast_matches_the_cpu_forecast_when_members_learn_mid_run() {
         prior,
         moisture_factors: None,
         moisture_pairs_per_member: 1,
+        shifts: None,
     });
     cfg.memory = ParameterMemory { ros_min: 20.0, wind_min: 2.0 };
     let seen = regular_polygon(pt(10_000.0, 10_000.0), 700.0, 80);

@@ -95,6 +95,22 @@ impl Relaxation {
         }
         let keep = |tau: f64| if tau.is_finite() && tau > 0.0 { (-dt_min / tau).exp() } else { 1.0 };
         let (a_ros, a_wind) = (keep(self.memory.ros_min), keep(self.memory.wind_min));
+        self.apply(params, [a_ros, a_wind, a_wind]);
+    }
+
+    /// Forget the direction and/or the speed offsets (global and lattice) at once: every member
+    /// draws them afresh from the prior, as at a turn of the wind whose error the loop saw move
+    /// with it ([`crate::assimilation::turns`]). The R factors keep theirs.
+    pub fn forget_wind(&mut self, params: &mut MemberParameters, direction: bool, speed: bool) {
+        if direction || speed {
+            self.apply(params, [1.0, if direction { 0.0 } else { 1.0 }, if speed { 0.0 } else { 1.0 }]);
+        }
+    }
+
+    /// x ← μ + a (x − μ) + σ √(1 − a²) ξ with a = `a[0]` for the R factors, `a[1]` for the
+    /// direction offsets and `a[2]` for the speed offsets (1: unchanged).
+    fn apply(&mut self, params: &mut MemberParameters, a: [f64; 3]) {
+        let [a_ros, a_dir, a_speed] = a;
         let p = self.prior;
         let (ros_mu, node_mu) = (-0.5 * p.ros_log_std.powi(2), -0.5 * p.local_log_std.powi(2));
         let k = if params.local { self.layout.nodes() } else { 0 };
@@ -111,14 +127,14 @@ impl Relaxation {
             };
             let z = [r.normal(), r.normal(), r.normal()];
             ou(&mut s[LN_ROS], ros_mu, p.ros_log_std, a_ros, z[0]);
-            ou(&mut s[WIND_SPEED], 0.0, p.wind_speed_std_m_per_s, a_wind, z[1]);
-            ou(&mut s[WIND_DIR], 0.0, p.wind_dir_std_deg.to_radians(), a_wind, z[2]);
+            ou(&mut s[WIND_SPEED], 0.0, p.wind_speed_std_m_per_s, a_speed, z[1]);
+            ou(&mut s[WIND_DIR], 0.0, p.wind_dir_std_deg.to_radians(), a_dir, z[2]);
             if let Some(sm) = smoother {
                 let speed_mu = -0.5 * p.local_speed_log_std.powi(2);
                 let channels = [
                     (FIRST_NODE, node_mu, p.local_log_std, a_ros),
-                    (FIRST_NODE + k, 0.0, p.local_dir_std_deg.to_radians(), a_wind),
-                    (FIRST_NODE + 2 * k, speed_mu, p.local_speed_log_std, a_wind),
+                    (FIRST_NODE + k, 0.0, p.local_dir_std_deg.to_radians(), a_dir),
+                    (FIRST_NODE + 2 * k, speed_mu, p.local_speed_log_std, a_speed),
                 ];
                 for &(first, mu, sd, a) in &channels[..params_channels] {
                     let white: Vec<f64> = (0..k).map(|_| r.normal()).collect();
@@ -179,6 +195,36 @@ mod tests {
         let mu = -0.5 * 0.3f64.powi(2);
         assert!((mean[v] - (mu + (0.4 - mu) * e)).abs() < 0.02, "ln V {}", mean[v]);
         assert!((sd[v] - 0.3 * (1.0 - e * e).sqrt()).abs() < 0.02, "ln V spread {}", sd[v]);
+    }
+
+    #[test]
+    fn a_turn_redraws_the_forgotten_channel_from_the_prior_and_leaves_the_others() {
+        let prior = ParameterPrior::default();
+        let mut p = learned(3000);
+        let before = p.clone();
+        // τ = ∞ everywhere: only the turn changes anything
+        let mut r = Relaxation::new(prior, ParameterMemory::forever(), &p, 3);
+        r.forget_wind(&mut p, true, false);
+        let (mean, sd) = mean_and_sd(&p.states);
+        assert!(mean[WIND_DIR].to_degrees().abs() < 1.0, "dθ {}", mean[WIND_DIR].to_degrees());
+        assert!((sd[WIND_DIR].to_degrees() - prior.wind_dir_std_deg).abs() < 0.8, "σ {}", sd[WIND_DIR].to_degrees());
+        let k = p.layout.nodes();
+        let node = FIRST_NODE + k + k / 2;
+        assert!(mean[node].to_degrees().abs() < 1.0 && (sd[node].to_degrees() - prior.local_dir_std_deg).abs() < 0.8);
+        // the speed offsets and the R factors are untouched, to the bit
+        for (a, b) in p.states.iter().zip(&before.states) {
+            assert_eq!(a[WIND_SPEED], b[WIND_SPEED]);
+            assert_eq!(a[LN_ROS], b[LN_ROS]);
+            assert_eq!(a[FIRST_NODE..FIRST_NODE + k], b[FIRST_NODE..FIRST_NODE + k]);
+            assert_eq!(a[FIRST_NODE + 2 * k..], b[FIRST_NODE + 2 * k..]);
+        }
+        // the speed too; nothing to forget is a no-op
+        r.forget_wind(&mut p, false, true);
+        let (mean, _) = mean_and_sd(&p.states);
+        assert!(mean[WIND_SPEED].abs() < 0.05, "du {}", mean[WIND_SPEED]);
+        let now = p.clone();
+        r.forget_wind(&mut p, false, false);
+        assert_eq!(p.states, now.states);
     }
 
     #[test]

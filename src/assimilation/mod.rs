@@ -16,7 +16,9 @@
 //! - [`front_state`]: the members' fronts beyond the FOVs, moved along the normals by what the
 //!   FOVs show (a localised update of front markers);
 //! - [`local_amplitude`]: how large the historical fields' local error is, from a variogram of
-//!   the measurements' innovations, so the lattice's spread on unseen ground can follow it.
+//!   the measurements' innovations, so the lattice's spread on unseen ground can follow it;
+//! - [`turns`]: the historical wind's turns, and whether a forecast forgets its learned wind
+//!   offsets at them (the loop's shifts after its own turns say).
 //!
 //! The assimilating estimator of the monitoring loop (SWE) is `mission::swe`.
 
@@ -28,3 +30,4 @@ pub mod local_amplitude;
 pub mod memory;
 pub mod observed;
 pub mod parameters;
+pub mod turns;

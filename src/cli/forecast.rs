@@ -4,6 +4,7 @@ use clap::Args;
 use firefront::assimilation::memory::{ParameterMemory, CONTINUATION_ROS_MEMORY_MIN};
 use firefront::assimilation::observed::{ObserveSettings, TimedObservation};
 use firefront::assimilation::parameters::{MemberParameters, ParameterPrior};
+use firefront::assimilation::turns::{TurnMode, TurnPlan};
 use firefront::ensemble::assets::Asset;
 use firefront::ensemble::forecast::{run_forecast, ForecastConfig, ForecastResult, TruthSpec};
 use firefront::ensemble::from_monitor::AssimilatedStart;
@@ -62,6 +63,14 @@ pub struct ForecastArgs {
     /// `inf` keeps them as learned (the default for fresh members, as with `--observe`).
     #[arg(long = "ros-memory-min", allow_negative_numbers = true)]
     pub ros_memory_min: Option<f64>,
+    /// With `--start ensemble`: redraw the learned wind offsets from the prior at a turn of the
+    /// historical wind (its mean direction changes by more than 25° within 10 min). `auto`: at
+    /// the start, when the state sits just after a turn the loop has not re-learned, for a
+    /// channel (direction, speed) whose error jumped during the loop (its shift test fired); `yes`:
+    /// at such a start and at every turn inside the forecast; `no`: never (the offsets relax on
+    /// --wind-memory-min only).
+    #[arg(long = "forget-at-turns", value_enum, default_value_t = TurnMode::Auto)]
+    pub forget_at_turns: TurnMode,
     /// Forecast horizon, min (default 60; with --farsite-input, its run's length).
     #[arg(long = "horizon-min", allow_negative_numbers = true)]
     pub horizon_min: Option<f64>,
@@ -661,9 +670,26 @@ pub fn run(mut a: ForecastArgs) -> Result<()> {
                 prior,
                 moisture_factors: None,
                 moisture_pairs_per_member: 1,
+                shifts: None,
             })
         }
     };
+    // the learned wind offsets at the historical wind's turns
+    let turns = match &assimilated {
+        Some(e) => firefront::assimilation::turns::plan_on(
+            a.forget_at_turns,
+            inputs.wind_toward_rad.as_ref(),
+            (0.0, 0.0),
+            s.domain.size_m,
+            start.t_min,
+            end_min,
+            e.shifts.as_deref(),
+        ),
+        None => TurnPlan::none(),
+    };
+    if let Some(line) = firefront::assimilation::turns::describe(&turns) {
+        eprintln!("{line}");
+    }
     let out = prepare_out_dir(&a.out, "--out")?;
     let (mut backend, notice) = Backend::select(a.backend)?;
     if let Some(n) = notice {
@@ -686,6 +712,7 @@ pub fn run(mut a: ForecastArgs) -> Result<()> {
         snapshot_every_min: a.snapshot_every_min,
         assimilated,
         memory: ParameterMemory { ros_min: a.ros_memory(continuing), wind_min: a.wind_memory_min },
+        turns,
         assets,
         observations,
         observe: ObserveSettings::default(),
@@ -790,6 +817,8 @@ fn write_outputs(
         "perturbation": cfg.perturb,
         // with an assimilated start: how long its learned parameters were kept (null: forever)
         "parameter_memory_min": cfg.assimilated.as_ref().map(|_| cfg.memory),
+        // ... and whether its wind offsets were redrawn at the historical wind's turns
+        "wind_turns": cfg.assimilated.as_ref().map(|_| &cfg.turns),
         // with --observe: the update's settings and what each observation did
         "observations": (!cfg.observations.is_empty()).then(|| json!({ "settings": cfg.observe, "analyses": r.analyses })),
         "grid": { "cell_m": sub.cell_m, "xll_m": sub.x0_m, "yll_m": sub.y0_m, "ncols": sub.nx, "nrows": sub.ny,

@@ -389,6 +389,7 @@ fn learnable_start(
         prior: *prior,
         moisture_factors: Some((0..members as u64).flat_map(|m| lf.member_factors(seed, m)).collect()),
         moisture_pairs_per_member: lf.moisture_groups(),
+        shifts: None,
     })
 }
 
@@ -772,6 +773,7 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
             Some(_) => ParameterMemory { ros_min: a.ros_memory(false), wind_min: a.wind_memory_min },
             None => Default::default(),
         },
+        turns: Default::default(),
         assets,
         observations,
         observe: ObserveSettings::on_landscape(cell),
@@ -1261,6 +1263,22 @@ pub fn run_from_monitor(
         Some(path) => read_assets_on_landscape(path, &setup.land, lf.frame_origin(), members)?,
         None => Vec::new(),
     };
+    // the learned wind offsets at the turns of the loop's wind forecast
+    let turns = match &ensemble {
+        Some(e) => firefront::assimilation::turns::plan_on(
+            a.forget_at_turns,
+            inputs.wind_toward_rad.as_ref(),
+            (0.0, 0.0),
+            domain_m,
+            m.t_min,
+            end_min,
+            e.shifts.as_deref(),
+        ),
+        None => Default::default(),
+    };
+    if let Some(line) = firefront::assimilation::turns::describe(&turns) {
+        eprintln!("{line}");
+    }
     let cfg = ForecastConfig {
         start_ring: m.ring,
         more_fires: Vec::new(),
@@ -1280,6 +1298,7 @@ pub fn run_from_monitor(
         snapshot_every_min: a.snapshot_every_min,
         assimilated: ensemble,
         memory: ParameterMemory { ros_min: a.ros_memory(false), wind_min: a.wind_memory_min },
+        turns,
         assets,
         observations,
         observe: ObserveSettings::on_landscape(cell),
@@ -1343,6 +1362,7 @@ pub fn run_from_monitor(
             v
         }),
         "parameter_memory_min": cfg.memory,
+        "wind_turns": cfg.assimilated.as_ref().map(|_| &cfg.turns),
     });
     let observations = a.observe.as_ref().map(|p| {
         json!({

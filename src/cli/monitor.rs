@@ -765,6 +765,8 @@ fn write_state(
                     "channels": p.channels(),
                 },
                 "prior": cfg.ensemble.as_ref().map(|e| e.prior),
+                // the shift test's finds: a forecast reads whether they followed the wind's turns
+                "shifts": st.shifts,
                 "members": members,
             }),
         );

@@ -81,6 +81,9 @@ pub struct ForecastConfig {
     /// How long the assimilated parameters stay true (see [`crate::assimilation::memory`]);
     /// unused without `assimilated`.
     pub memory: ParameterMemory,
+    /// When the learned wind offsets are redrawn from the prior at once (the historical wind's
+    /// turns; [`crate::assimilation::turns`]); unused without `assimilated`.
+    pub turns: crate::assimilation::turns::TurnPlan,
     /// Assets (absolute m) whose arrival times to report, at the snapshots' resolution.
     pub assets: Vec<Asset>,
     /// Observed perimeters and hotspots to assimilate, sorted by time (`forecast --observe`);
@@ -334,6 +337,8 @@ pub fn run_forecast_with(
     let (mut accumulate_s, mut truth_s, mut ensemble_s) = (0.0, 0.0, 0.0);
     let mut leads: Vec<LeadSkill> = Vec::new();
     let (mut next_obs, mut analyses) = (0usize, Vec::new());
+    // the next forget time of the direction and of the speed offsets (`cfg.turns`)
+    let mut next_forget = (0usize, 0usize);
 
     let snapshot = |ens: &Ensemble,
                     truth: &Option<(Front, &FireInputs)>,
@@ -352,14 +357,31 @@ pub fn run_forecast_with(
     for k in 1..=steps {
         let t_step = Instant::now();
         let t_now = cfg.start_t_min + (k - 1) as f64 * dt_min;
-        if let Some((params, relax)) = learned.as_mut().filter(|_| k > 1 && (k - 1) % relax_every == 0) {
-            let t = Instant::now();
-            relax.relax(params, relax_every as f64 * dt_min);
-            ens.members = (0..params.members()).map(|m| params.member32(m)).collect();
-            ens.noise = params.lattice32(ens.origin);
-            factor = largest_factor(&ens);
-            reach_m_per_min = max_ros(&ens.grid) * factor;
-            ens.timings.fields_s += t.elapsed().as_secs_f64();
+        if let Some((params, relax)) = learned.as_mut() {
+            let relax_due = k > 1 && (k - 1) % relax_every == 0;
+            // a turn of the historical wind whose error the loop saw move with it: now (or at
+            // the start, for one the loop had not re-learned)
+            let due = |times: &[f64], next: &mut usize| {
+                let at = *next;
+                while times.get(*next).is_some_and(|&t| t <= t_now + 0.5 * dt_min) {
+                    *next += 1;
+                }
+                *next > at
+            };
+            let direction = due(&cfg.turns.direction_forget_min, &mut next_forget.0);
+            let speed = due(&cfg.turns.speed_forget_min, &mut next_forget.1);
+            if relax_due || direction || speed {
+                let t = Instant::now();
+                if relax_due {
+                    relax.relax(params, relax_every as f64 * dt_min);
+                }
+                relax.forget_wind(params, direction, speed);
+                ens.members = (0..params.members()).map(|m| params.member32(m)).collect();
+                ens.noise = params.lattice32(ens.origin);
+                factor = largest_factor(&ens);
+                reach_m_per_min = max_ros(&ens.grid) * factor;
+                ens.timings.fields_s += t.elapsed().as_secs_f64();
+            }
         }
         // observations due by now (a file's perimeters and hotspots; they need learnable
         // parameters, which every ensemble with observations has: see the CLI)

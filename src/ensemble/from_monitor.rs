@@ -63,6 +63,9 @@ pub struct AssimilatedStart {
     pub moisture_factors: Option<Vec<(f64, f64)>>,
     /// How many pairs each member has in `moisture_factors`.
     pub moisture_pairs_per_member: usize,
+    /// The shifts the loop's test found, in time order (None: a state written before they were
+    /// kept, and members drawn fresh for `forecast --observe`).
+    pub shifts: Option<Vec<crate::assimilation::turns::Shift>>,
 }
 
 /// The checked contents of `state.json`.
@@ -756,6 +759,7 @@ fn ensemble_of(v: Option<&Value>, g: f64, problems: &mut Vec<String>) -> Option<
         states.push(st);
     }
     let prior = prior_of(v.get("prior"), problems)?;
+    let shifts = shifts_of(v.get("shifts"), problems)?;
     if members_with_moisture != 0 && members_with_moisture != items.len() {
         problems.push("ensemble.members[].moisture_factors: given for some members only (all or none)".into());
         return None;
@@ -771,7 +775,7 @@ fn ensemble_of(v: Option<&Value>, g: f64, problems: &mut Vec<String>) -> Option<
             None
         }
         Some(parameters) => {
-            Some(AssimilatedStart { rings, parameters, prior, moisture_factors, moisture_pairs_per_member })
+            Some(AssimilatedStart { rings, parameters, prior, moisture_factors, moisture_pairs_per_member, shifts })
         }
         None => {
             problems
@@ -779,6 +783,34 @@ fn ensemble_of(v: Option<&Value>, g: f64, problems: &mut Vec<String>) -> Option<
             None
         }
     }
+}
+
+/// Most shifts read back (a loop logs one per measurement at most; a week of three UAVs' minutes
+/// is far below this).
+const MAX_SHIFTS: usize = 1_000_000;
+
+/// The optional `ensemble.shifts`: `[{channel: "ros"|"direction"|"speed", t_min, jump}, …]` (absent in
+/// a state written before the log was kept: `Some(None)`; a bad entry: `None`, with a problem).
+#[allow(clippy::option_option)]
+fn shifts_of(v: Option<&Value>, problems: &mut Vec<String>) -> Option<Option<Vec<crate::assimilation::turns::Shift>>> {
+    use crate::assimilation::turns::{Shift, ShiftChannel};
+    let Some(v) = v.filter(|v| !v.is_null()) else { return Some(None) };
+    let entry = |e: &Value| {
+        let channel = e["channel"].as_str().and_then(ShiftChannel::parse)?;
+        let t_min = e["t_min"].as_f64().filter(|t| t.is_finite() && (0.0..=MAX_T_MIN).contains(t))?;
+        let jump = e["jump"].as_f64().filter(|j| j.is_finite())?;
+        Some(Shift { channel, t_min, jump })
+    };
+    let got =
+        v.as_array().filter(|a| a.len() <= MAX_SHIFTS).and_then(|a| a.iter().map(entry).collect::<Option<Vec<_>>>());
+    if got.is_none() {
+        problems.push(format!(
+            "ensemble.shifts: expected an array of at most {MAX_SHIFTS} {{\"channel\": \"ros\", \"direction\" or \"speed\", \"t_min\": a number in [0, {}], \"jump\": a number}}",
+            fmt(MAX_T_MIN)
+        ));
+        return None;
+    }
+    Some(got)
 }
 
 /// The optional `ensemble.prior` (a run before it was written: the monitor's default prior, the

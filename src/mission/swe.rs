@@ -340,6 +340,9 @@ pub struct SweSummary {
     /// shift; see [`SweConfig::shift_sigmas`]).
     #[serde(default)]
     pub shifts: usize,
+    /// Each shift's channel and minute.
+    #[serde(default)]
+    pub shift_log: Vec<crate::assimilation::turns::Shift>,
     /// On a landscape: the ensemble-mean (dead, live) moisture factors at the end and their
     /// spread (standard deviation), as the seen fronts left them.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -416,6 +419,9 @@ pub struct Swe {
     escapes: usize,
     /// Global parameters moved to a measurement far outside the members' spread, over the run.
     shifts: usize,
+    /// Each of them: its channel and minute (a forecast reads whether they followed the
+    /// historical wind's turns: [`crate::assimilation::turns`]).
+    shift_log: Vec<crate::assimilation::turns::Shift>,
     /// Estimates scored against a truth so far, and how many of them came before the first
     /// analysis with a sighting (and its time).
     scored: usize,
@@ -535,6 +541,7 @@ impl Swe {
             keep_band: false,
             escapes: 0,
             shifts: 0,
+            shift_log: Vec::new(),
             recent: Default::default(),
             scored: 0,
             first_look: None,
@@ -908,8 +915,10 @@ impl Swe {
     fn recentre_on_shift(&mut self, predicted: &mut Vec<f64>, newest: RecentMeasurement, component: usize) {
         let Some(channel) = [LN_ROS, WIND_DIR, WIND_SPEED].iter().position(|&c| c == component) else { return };
         let (min_sd, sigmas) = (self.learned_sd[component], self.cfg.shift_sigmas);
-        let mut shifted =
-            recentre_on_shift(&mut self.params.states, predicted, &newest.obs, component, min_sd, sigmas).is_some();
+        let t_min = newest.t_min;
+        // the shift found (the innovation it moved the members by), if any
+        let mut jump = recentre_on_shift(&mut self.params.states, predicted, &newest.obs, component, min_sd, sigmas);
+        let mut shifted = jump.is_some();
         let window = self.cfg.shift_window_min;
         let recent = &mut self.recent[channel];
         if shifted {
@@ -931,9 +940,8 @@ impl Swe {
             for k in 2..=obs.len() {
                 let from = obs.len() - k;
                 let Some((mut mean_pred, mean)) = window_mean(&preds[from..], &obs[from..]) else { continue };
-                if recentre_on_shift(&mut self.params.states, &mut mean_pred, &mean, component, min_sd, sigmas)
-                    .is_some()
-                {
+                jump = recentre_on_shift(&mut self.params.states, &mut mean_pred, &mean, component, min_sd, sigmas);
+                if jump.is_some() {
                     shifted = true;
                     *predicted = self.predict(channel, &newest);
                     self.recent[channel].clear();
@@ -944,6 +952,10 @@ impl Swe {
         }
         if shifted {
             self.shifts += 1;
+            let logged = crate::assimilation::turns::ShiftChannel::ALL[channel];
+            let jump = jump.unwrap_or(f64::NAN);
+            let jump = if component == WIND_DIR { jump.to_degrees() } else { jump };
+            self.shift_log.push(crate::assimilation::turns::Shift { channel: logged, t_min, jump });
             // the innovations before the change are not comparable with those after it
             if let Some(a) = self.amplitude.as_mut() {
                 a[channel].forget_recent();
@@ -1206,6 +1218,7 @@ impl Swe {
             final_inflation: self.inflation,
             escapes: self.escapes,
             shifts: self.shifts,
+            shift_log: self.shift_log.clone(),
             final_local_scale: self.amplitude.is_some().then(|| {
                 let p = &self.cfg.prior;
                 [p.local_log_std, p.local_dir_std_deg, p.local_speed_log_std]
@@ -1263,6 +1276,11 @@ impl Swe {
     }
 
     /// The members' parameter vectors.
+    /// The shifts the test found so far, in time order.
+    pub fn shift_log(&self) -> &[crate::assimilation::turns::Shift] {
+        &self.shift_log
+    }
+
     pub fn parameters(&self) -> &MemberParameters {
         &self.params
     }
