@@ -468,6 +468,10 @@ fn a_weather_stream_drives_the_true_wind_and_the_continuation() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let f: serde_json::Value = serde_json::from_slice(&std::fs::read(fc.join("forecast.json")).unwrap()).unwrap();
     assert_eq!(f["weather"]["true_wind_stream"][1][2], 180.0);
+    // the loop's wind forecast turns with the stream at 10 min, and the continuation finds the turn
+    // (whether it redraws the wind offsets is the loop's shift log's to say)
+    assert_eq!(f["weather"]["wind_turns"]["loop_turns_min"], serde_json::json!([10.0]));
+    assert_eq!(f["weather"]["wind_turns"]["mode"], "auto");
     // a stream in minutes: no clock column
     let head = |dir: &Path, f: &str| std::fs::read_to_string(dir.join(f)).unwrap().lines().next().unwrap().to_string();
     assert!(!head(&shifted, "metrics.csv").contains("clock"));
