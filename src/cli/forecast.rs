@@ -4,7 +4,7 @@ use clap::Args;
 use firefront::assimilation::memory::{ParameterMemory, CONTINUATION_ROS_MEMORY_MIN};
 use firefront::assimilation::observed::{ObserveSettings, TimedObservation};
 use firefront::assimilation::parameters::{MemberParameters, ParameterPrior};
-use firefront::assimilation::turns::{TurnMode, TurnPlan};
+use firefront::assimilation::turns::{self, TurnMode, TurnPlan};
 use firefront::ensemble::assets::Asset;
 use firefront::ensemble::forecast::{run_forecast, ForecastConfig, ForecastResult, TruthSpec};
 use firefront::ensemble::from_monitor::AssimilatedStart;
@@ -425,6 +425,26 @@ pub fn check_memories(a: &ForecastArgs) -> Result<()> {
     Ok(())
 }
 
+/// When a continuation forgets its learned wind offsets (`--forget-at-turns`), from the turns of
+/// its historical wind `inputs` (the loop's frame, over [0, `domain_m`]²); says so on stderr.
+/// Nothing without learned parameters.
+pub fn wind_turn_plan(
+    a: &ForecastArgs,
+    inputs: &firefront::field::FireInputs,
+    domain_m: f64,
+    start_t_min: f64,
+    end_min: f64,
+    ensemble: Option<&AssimilatedStart>,
+) -> TurnPlan {
+    let Some(e) = ensemble else { return TurnPlan::none() };
+    let wind = inputs.wind_toward_rad.as_ref();
+    let plan = turns::plan_on(a.forget_at_turns, wind, (0.0, 0.0), domain_m, start_t_min, end_min, e.shifts.as_deref());
+    if let Some(line) = turns::describe(&plan) {
+        eprintln!("{line}");
+    }
+    plan
+}
+
 pub fn memory_text(tau_min: f64) -> String {
     match tau_min.is_finite() {
         true => format!("{} min", firefront::limits::fmt(tau_min)),
@@ -675,21 +695,7 @@ pub fn run(mut a: ForecastArgs) -> Result<()> {
         }
     };
     // the learned wind offsets at the historical wind's turns
-    let turns = match &assimilated {
-        Some(e) => firefront::assimilation::turns::plan_on(
-            a.forget_at_turns,
-            inputs.wind_toward_rad.as_ref(),
-            (0.0, 0.0),
-            s.domain.size_m,
-            start.t_min,
-            end_min,
-            e.shifts.as_deref(),
-        ),
-        None => TurnPlan::none(),
-    };
-    if let Some(line) = firefront::assimilation::turns::describe(&turns) {
-        eprintln!("{line}");
-    }
+    let turns = wind_turn_plan(&a, &inputs, s.domain.size_m, start.t_min, end_min, assimilated.as_ref());
     let out = prepare_out_dir(&a.out, "--out")?;
     let (mut backend, notice) = Backend::select(a.backend)?;
     if let Some(n) = notice {

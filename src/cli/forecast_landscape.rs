@@ -1264,21 +1264,7 @@ pub fn run_from_monitor(
         None => Vec::new(),
     };
     // the learned wind offsets at the turns of the loop's wind forecast
-    let turns = match &ensemble {
-        Some(e) => firefront::assimilation::turns::plan_on(
-            a.forget_at_turns,
-            inputs.wind_toward_rad.as_ref(),
-            (0.0, 0.0),
-            domain_m,
-            m.t_min,
-            end_min,
-            e.shifts.as_deref(),
-        ),
-        None => Default::default(),
-    };
-    if let Some(line) = firefront::assimilation::turns::describe(&turns) {
-        eprintln!("{line}");
-    }
+    let turns = super::forecast::wind_turn_plan(a, &inputs, domain_m, m.t_min, end_min, ensemble.as_ref());
     let cfg = ForecastConfig {
         start_ring: m.ring,
         more_fires: Vec::new(),
