@@ -95,22 +95,26 @@ impl Relaxation {
         }
         let keep = |tau: f64| if tau.is_finite() && tau > 0.0 { (-dt_min / tau).exp() } else { 1.0 };
         let (a_ros, a_wind) = (keep(self.memory.ros_min), keep(self.memory.wind_min));
-        self.apply(params, [a_ros, a_wind, a_wind]);
+        self.apply(params, [a_ros, a_wind, a_wind], [a_ros, a_wind, a_wind]);
     }
 
-    /// Forget the direction and/or the speed offsets (global and lattice) at once: every member
-    /// draws them afresh from the prior, as at a turn of the wind whose error the loop saw move
-    /// with it ([`crate::assimilation::turns`]). The R factors keep theirs.
+    /// Forget the global direction and/or speed offset at once: every member draws it afresh
+    /// from the prior, as at a turn of the wind that the loop's error jumped at before
+    /// ([`crate::assimilation::turns`]). What jumped is what the shift test moved, the global
+    /// offset; the lattices hold the error of the place and keep relaxing on their memory, and
+    /// the R factors keep theirs.
     pub fn forget_wind(&mut self, params: &mut MemberParameters, direction: bool, speed: bool) {
         if direction || speed {
-            self.apply(params, [1.0, if direction { 0.0 } else { 1.0 }, if speed { 0.0 } else { 1.0 }]);
+            let global = [1.0, if direction { 0.0 } else { 1.0 }, if speed { 0.0 } else { 1.0 }];
+            self.apply(params, global, [1.0; 3]);
         }
     }
 
     /// x ← μ + a (x − μ) + σ √(1 − a²) ξ with a = `a[0]` for the R factors, `a[1]` for the
     /// direction offsets and `a[2]` for the speed offsets (1: unchanged).
-    fn apply(&mut self, params: &mut MemberParameters, a: [f64; 3]) {
+    fn apply(&mut self, params: &mut MemberParameters, a: [f64; 3], a_lattice: [f64; 3]) {
         let [a_ros, a_dir, a_speed] = a;
+        let [l_ros, l_dir, l_speed] = a_lattice;
         let p = self.prior;
         let (ros_mu, node_mu) = (-0.5 * p.ros_log_std.powi(2), -0.5 * p.local_log_std.powi(2));
         let k = if params.local { self.layout.nodes() } else { 0 };
@@ -132,9 +136,9 @@ impl Relaxation {
             if let Some(sm) = smoother {
                 let speed_mu = -0.5 * p.local_speed_log_std.powi(2);
                 let channels = [
-                    (FIRST_NODE, node_mu, p.local_log_std, a_ros),
-                    (FIRST_NODE + k, 0.0, p.local_dir_std_deg.to_radians(), a_dir),
-                    (FIRST_NODE + 2 * k, speed_mu, p.local_speed_log_std, a_speed),
+                    (FIRST_NODE, node_mu, p.local_log_std, l_ros),
+                    (FIRST_NODE + k, 0.0, p.local_dir_std_deg.to_radians(), l_dir),
+                    (FIRST_NODE + 2 * k, speed_mu, p.local_speed_log_std, l_speed),
                 ];
                 for &(first, mu, sd, a) in &channels[..params_channels] {
                     let white: Vec<f64> = (0..k).map(|_| r.normal()).collect();
@@ -198,7 +202,7 @@ mod tests {
     }
 
     #[test]
-    fn a_turn_redraws_the_forgotten_channel_from_the_prior_and_leaves_the_others() {
+    fn a_turn_redraws_the_forgotten_global_offset_from_the_prior_and_leaves_the_rest() {
         let prior = ParameterPrior::default();
         let mut p = learned(3000);
         let before = p.clone();
@@ -208,20 +212,19 @@ mod tests {
         let (mean, sd) = mean_and_sd(&p.states);
         assert!(mean[WIND_DIR].to_degrees().abs() < 1.0, "dθ {}", mean[WIND_DIR].to_degrees());
         assert!((sd[WIND_DIR].to_degrees() - prior.wind_dir_std_deg).abs() < 0.8, "σ {}", sd[WIND_DIR].to_degrees());
-        let k = p.layout.nodes();
-        let node = FIRST_NODE + k + k / 2;
-        assert!(mean[node].to_degrees().abs() < 1.0 && (sd[node].to_degrees() - prior.local_dir_std_deg).abs() < 0.8);
-        // the speed offsets and the R factors are untouched, to the bit
+        // the speed offset, the R factors and every lattice (the place's error) are untouched,
+        // to the bit
         for (a, b) in p.states.iter().zip(&before.states) {
             assert_eq!(a[WIND_SPEED], b[WIND_SPEED]);
             assert_eq!(a[LN_ROS], b[LN_ROS]);
-            assert_eq!(a[FIRST_NODE..FIRST_NODE + k], b[FIRST_NODE..FIRST_NODE + k]);
-            assert_eq!(a[FIRST_NODE + 2 * k..], b[FIRST_NODE + 2 * k..]);
+            assert_eq!(a[FIRST_NODE..], b[FIRST_NODE..]);
         }
         // the speed too; nothing to forget is a no-op
         r.forget_wind(&mut p, false, true);
-        let (mean, _) = mean_and_sd(&p.states);
+        let (mean, sd) = mean_and_sd(&p.states);
         assert!(mean[WIND_SPEED].abs() < 0.05, "du {}", mean[WIND_SPEED]);
+        assert!((sd[WIND_SPEED] - prior.wind_speed_std_m_per_s).abs() < 0.03, "σ {}", sd[WIND_SPEED]);
+        assert!(p.states.iter().zip(&before.states).all(|(a, b)| a[FIRST_NODE..] == b[FIRST_NODE..]));
         let now = p.clone();
         r.forget_wind(&mut p, false, false);
         assert_eq!(p.states, now.states);

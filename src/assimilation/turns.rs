@@ -13,9 +13,11 @@
 //! turned at 30 min while the error went from 18° to 114°). An error that jumped once is one that
 //! changes with the weather. In `auto`, when the loop's state sits just after a turn of the
 //! historical wind that it has not re-learned (no shift of the channel since: the UAVs had not
-//! yet measured the new wind), the forecast starts with that channel's offsets (global and
-//! lattice) redrawn from the prior instead of the old regime's correction at full strength. A
-//! channel whose error never jumped keeps its memory, and so does a state without a log.
+//! yet measured the new wind), the forecast starts with that channel's global offset redrawn
+//! from the prior instead of the old regime's correction at full strength. The global offset is
+//! what jumped (the shift test moves it); the lattice holds the error of the place and keeps
+//! relaxing on its memory. A channel whose error never jumped keeps its memory, and so does a
+//! state without a log.
 //!
 //! Later turns, inside the forecast, are left to the wind memory in `auto`: by then the offsets
 //! have relaxed part of the way, and redrawing them there too (`yes`) cost 2–10 % of arrival CRPS
