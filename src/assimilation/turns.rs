@@ -20,9 +20,10 @@
 //! state without a log.
 //!
 //! Later turns, inside the forecast, are left to the wind memory in `auto`: by then the offsets
-//! have relaxed part of the way, and redrawing them there too (`yes`) cost 2–10 % of arrival CRPS
-//! on the development seeds (Table I's errors keep their sign across turns, so a relaxed offset is
-//! nearer the new error than the prior's zero; docs/assimilation.md).
+//! have relaxed part of the way, and redrawing them there too (as `yes` does; measured with the
+//! lattice redrawn as well) cost 1–13 % of arrival CRPS on the development seeds (Table I's
+//! errors keep their sign across turns, so a relaxed offset is nearer the new error than the
+//! prior's zero; docs/assimilation.md).
 //!
 //! A turn is detected on the historical forecast's own wind: its mean direction over the domain
 //! changes by more than [`TURN_DEG`] within [`TURN_SPAN_MIN`].
