@@ -765,7 +765,7 @@ fn write_state(
                     "channels": p.channels(),
                 },
                 "prior": cfg.ensemble.as_ref().map(|e| e.prior),
-                // the shift test's finds: a forecast reads whether they followed the wind's turns
+                // the shift test's finds: a forecast reads whether the wind error jumps with the weather
                 "shifts": st.shifts,
                 "members": members,
             }),

@@ -359,8 +359,8 @@ pub fn run_forecast_with(
         let t_now = cfg.start_t_min + (k - 1) as f64 * dt_min;
         if let Some((params, relax)) = learned.as_mut() {
             let relax_due = k > 1 && (k - 1) % relax_every == 0;
-            // a turn of the historical wind whose error the loop saw move with it: now (or at
-            // the start, for one the loop had not re-learned)
+            // a turn of the historical wind at which a learned offset is redrawn (`cfg.turns`:
+            // at the start for one the loop had not re-learned; later ones with `yes`)
             let due = |times: &[f64], next: &mut usize| {
                 let at = *next;
                 while times.get(*next).is_some_and(|&t| t <= t_now + 0.5 * dt_min) {

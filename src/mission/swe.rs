@@ -340,7 +340,7 @@ pub struct SweSummary {
     /// shift; see [`SweConfig::shift_sigmas`]).
     #[serde(default)]
     pub shifts: usize,
-    /// Each shift's channel and minute.
+    /// Each shift's channel, minute and jump.
     #[serde(default)]
     pub shift_log: Vec<crate::assimilation::turns::Shift>,
     /// On a landscape: the ensemble-mean (dead, live) moisture factors at the end and their
@@ -419,8 +419,8 @@ pub struct Swe {
     escapes: usize,
     /// Global parameters moved to a measurement far outside the members' spread, over the run.
     shifts: usize,
-    /// Each of them: its channel and minute (a forecast reads whether they followed the
-    /// historical wind's turns: [`crate::assimilation::turns`]).
+    /// Each of them: its channel, minute and jump (a forecast reads from them whether the
+    /// loop's wind error jumps with the weather: [`crate::assimilation::turns`]).
     shift_log: Vec<crate::assimilation::turns::Shift>,
     /// Estimates scored against a truth so far, and how many of them came before the first
     /// analysis with a sighting (and its time).
