@@ -1,5 +1,5 @@
 //! `forecast --forget-at-turns`: a forecast from a loop's state at a turn of the historical wind
-//! (the paper's at 60 min) starts with its learned wind offsets redrawn from the prior where the
+//! (the paper's at 60 min) starts with its learned global wind offsets redrawn around zero where the
 //! loop's error of that channel jumped (Table I's A: the direction error is θ × factor, and jumped
 //! at the 30-min turn), and keeps its memory where it never did (or where the state has no log).
 

@@ -88,6 +88,11 @@ impl Relaxation {
         Self { prior, memory, layout: params.layout, smoother, seed, count: 0 }
     }
 
+    /// The prior the parameters relax toward.
+    pub fn prior(&self) -> ParameterPrior {
+        self.prior
+    }
+
     /// Relax every member's parameters over `dt_min` (the same draws for any thread count).
     pub fn relax(&mut self, params: &mut MemberParameters, dt_min: f64) {
         if !(dt_min > 0.0) || self.memory.is_forever() {
@@ -95,25 +100,37 @@ impl Relaxation {
         }
         let keep = |tau: f64| if tau.is_finite() && tau > 0.0 { (-dt_min / tau).exp() } else { 1.0 };
         let (a_ros, a_wind) = (keep(self.memory.ros_min), keep(self.memory.wind_min));
-        self.apply(params, [a_ros, a_wind, a_wind], [a_ros, a_wind, a_wind]);
+        let p = self.prior;
+        let sd = [p.ros_log_std, p.wind_speed_std_m_per_s, p.wind_dir_std_deg.to_radians()];
+        self.apply(params, [a_ros, a_wind, a_wind], [a_ros, a_wind, a_wind], sd);
     }
 
     /// Forget the global direction and/or speed offset at once: every member draws it afresh
-    /// from the prior, as at a turn of the wind that the loop's error jumped at before
-    /// ([`crate::assimilation::turns`]). What jumped is what the shift test moved, the global
-    /// offset; the lattices hold the error of the place and keep relaxing on their memory, and
-    /// the R factors keep theirs.
-    pub fn forget_wind(&mut self, params: &mut MemberParameters, direction: bool, speed: bool) {
-        if direction || speed {
-            let global = [1.0, if direction { 0.0 } else { 1.0 }, if speed { 0.0 } else { 1.0 }];
-            self.apply(params, global, [1.0; 3]);
+    /// from N(0, sd²), `direction` in radians and `speed` in m/s (None: kept), as at a turn of the
+    /// wind that the loop's error jumped at before ([`crate::assimilation::turns`]; sd is the
+    /// regime error's spread the loop's jumps measured, or the prior's). What jumped is what the
+    /// shift test moved, the global offset; the lattices hold the error of the place and keep
+    /// relaxing on their memory, and the R factors keep theirs.
+    pub fn forget_wind(&mut self, params: &mut MemberParameters, direction: Option<f64>, speed: Option<f64>) {
+        if direction.is_none() && speed.is_none() {
+            return;
         }
+        let p = self.prior;
+        let forget = |x: Option<f64>| if x.is_some() { 0.0 } else { 1.0 };
+        let sd = [
+            p.ros_log_std,
+            speed.unwrap_or(p.wind_speed_std_m_per_s),
+            direction.unwrap_or(p.wind_dir_std_deg.to_radians()),
+        ];
+        self.apply(params, [1.0, forget(direction), forget(speed)], [1.0; 3], sd);
     }
 
     /// x ← μ + a (x − μ) + σ √(1 − a²) ξ with a = `a[0]` for the R factors, `a[1]` for the
-    /// direction offsets and `a[2]` for the speed offsets (1: unchanged).
-    fn apply(&mut self, params: &mut MemberParameters, a: [f64; 3], a_lattice: [f64; 3]) {
+    /// direction offsets and `a[2]` for the speed offsets (1: unchanged), globally and on the
+    /// lattices; the global offsets' σ are `sd` (ln R, m/s, radians).
+    fn apply(&mut self, params: &mut MemberParameters, a: [f64; 3], a_lattice: [f64; 3], sd: [f64; 3]) {
         let [a_ros, a_dir, a_speed] = a;
+        let [sd_ros, sd_speed, sd_dir] = sd;
         let [l_ros, l_dir, l_speed] = a_lattice;
         let p = self.prior;
         let (ros_mu, node_mu) = (-0.5 * p.ros_log_std.powi(2), -0.5 * p.local_log_std.powi(2));
@@ -130,9 +147,9 @@ impl Relaxation {
                 }
             };
             let z = [r.normal(), r.normal(), r.normal()];
-            ou(&mut s[LN_ROS], ros_mu, p.ros_log_std, a_ros, z[0]);
-            ou(&mut s[WIND_SPEED], 0.0, p.wind_speed_std_m_per_s, a_speed, z[1]);
-            ou(&mut s[WIND_DIR], 0.0, p.wind_dir_std_deg.to_radians(), a_dir, z[2]);
+            ou(&mut s[LN_ROS], ros_mu, sd_ros, a_ros, z[0]);
+            ou(&mut s[WIND_SPEED], 0.0, sd_speed, a_speed, z[1]);
+            ou(&mut s[WIND_DIR], 0.0, sd_dir, a_dir, z[2]);
             if let Some(sm) = smoother {
                 let speed_mu = -0.5 * p.local_speed_log_std.powi(2);
                 let channels = [
@@ -208,7 +225,7 @@ mod tests {
         let before = p.clone();
         // τ = ∞ everywhere: only the turn changes anything
         let mut r = Relaxation::new(prior, ParameterMemory::forever(), &p, 3);
-        r.forget_wind(&mut p, true, false);
+        r.forget_wind(&mut p, Some(prior.wind_dir_std_deg.to_radians()), None);
         let (mean, sd) = mean_and_sd(&p.states);
         assert!(mean[WIND_DIR].to_degrees().abs() < 1.0, "dθ {}", mean[WIND_DIR].to_degrees());
         assert!((sd[WIND_DIR].to_degrees() - prior.wind_dir_std_deg).abs() < 0.8, "σ {}", sd[WIND_DIR].to_degrees());
@@ -220,14 +237,22 @@ mod tests {
             assert_eq!(a[FIRST_NODE..], b[FIRST_NODE..]);
         }
         // the speed too; nothing to forget is a no-op
-        r.forget_wind(&mut p, false, true);
+        r.forget_wind(&mut p, None, Some(prior.wind_speed_std_m_per_s));
         let (mean, sd) = mean_and_sd(&p.states);
         assert!(mean[WIND_SPEED].abs() < 0.05, "du {}", mean[WIND_SPEED]);
         assert!((sd[WIND_SPEED] - prior.wind_speed_std_m_per_s).abs() < 0.03, "σ {}", sd[WIND_SPEED]);
         assert!(p.states.iter().zip(&before.states).all(|(a, b)| a[FIRST_NODE..] == b[FIRST_NODE..]));
         let now = p.clone();
-        r.forget_wind(&mut p, false, false);
+        r.forget_wind(&mut p, None, None);
         assert_eq!(p.states, now.states);
+        // a spread of its own: the regime error's the loop measured (B's jump of 11°: 7.8°)
+        r.forget_wind(&mut p, Some(7.8f64.to_radians()), None);
+        let (mean, sd) = mean_and_sd(&p.states);
+        assert!(
+            mean[WIND_DIR].to_degrees().abs() < 0.5 && (sd[WIND_DIR].to_degrees() - 7.8).abs() < 0.4,
+            "{}",
+            sd[WIND_DIR].to_degrees()
+        );
     }
 
     #[test]

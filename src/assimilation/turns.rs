@@ -14,10 +14,11 @@
 //! changes with the weather. In `auto`, when the loop's state sits just after a turn of the
 //! historical wind that it has not re-learned (no shift of the channel since: the UAVs had not
 //! yet measured the new wind), the forecast starts with that channel's global offset redrawn
-//! from the prior instead of the old regime's correction at full strength. The global offset is
-//! what jumped (the shift test moves it); the lattice holds the error of the place and keeps
-//! relaxing on its memory. A channel whose error never jumped keeps its memory, and so does a
-//! state without a log.
+//! around zero instead of the old regime's correction at full strength, with the spread of a
+//! regime's error that the loop's jumps measured ([`regime_sd`]). The global offset is what
+//! jumped (the shift test moves it); the lattice holds the error of the place and keeps relaxing
+//! on its memory. A channel whose error never jumped keeps its memory, and so does a state
+//! without a log.
 //!
 //! Later turns, inside the forecast, are left to the wind memory in `auto`: by then the offsets
 //! have relaxed part of the way, and redrawing them there too (as `yes` does; measured with the
@@ -149,11 +150,16 @@ pub struct TurnPlan {
     pub forecast_turns_min: Vec<f64>,
     /// The shifts the loop logged (None: a state written before they were logged).
     pub loop_shifts: Option<Vec<Shift>>,
-    /// The minutes at which the direction offsets are redrawn from the prior (at the start for
+    /// The minutes at which the global direction offset is redrawn (at the start for
     /// a turn the loop had not yet re-learned).
     pub direction_forget_min: Vec<f64>,
     /// The same for the speed offsets.
     pub speed_forget_min: Vec<f64>,
+    /// The spread the direction offset is redrawn with, degrees: the regime error's the loop's
+    /// jumps measured ([`regime_sd`]; None: the prior's).
+    pub direction_redraw_sd_deg: Option<f64>,
+    /// The same for the speed offset, m/s.
+    pub speed_redraw_sd_m_per_s: Option<f64>,
     /// One sentence: which evidence decided.
     pub reason: String,
 }
@@ -174,6 +180,8 @@ impl TurnPlan {
             loop_shifts: None,
             direction_forget_min: Vec::new(),
             speed_forget_min: Vec::new(),
+            direction_redraw_sd_deg: None,
+            speed_redraw_sd_m_per_s: None,
             reason: "no learned wind offsets".into(),
         }
     }
@@ -181,6 +189,16 @@ impl TurnPlan {
     pub fn forgets_anything(&self) -> bool {
         !self.direction_forget_min.is_empty() || !self.speed_forget_min.is_empty()
     }
+}
+
+/// The spread of a regime's error of `channel`, from the jumps the loop logged of it:
+/// RMS(jump) / √2. A jump is the difference of two regimes' errors; if each regime draws its
+/// error independently with spread σ, a jump has spread σ√2. (A's +94–98° gives 67–69°; B's
+/// 10–12°, 7–8°: B's errors are small, and the prior's 15° was too wide for them.) None without
+/// a jump of it.
+pub fn regime_sd(shifts: &[Shift], channel: ShiftChannel) -> Option<f64> {
+    let j: Vec<f64> = shifts.iter().filter(|s| s.channel == channel && s.jump.is_finite()).map(|s| s.jump).collect();
+    (!j.is_empty()).then(|| (j.iter().map(|x| x * x).sum::<f64>() / j.len() as f64 / 2.0).sqrt())
 }
 
 /// Decide when a forecast from a loop's state at `state_t_min` to `end_min` forgets its wind
@@ -251,8 +269,11 @@ pub fn plan(mode: TurnMode, turns: &[f64], state_t_min: f64, end_min: f64, shift
         true => dir_why,
         false => format!("direction: {dir_why}; speed: {speed_why}"),
     };
+    let sd_if = |at: &[f64], channel: ShiftChannel| (!at.is_empty()).then(|| regime_sd(log, channel)).flatten();
     TurnPlan {
         mode,
+        direction_redraw_sd_deg: sd_if(&direction_forget_min, ShiftChannel::Direction),
+        speed_redraw_sd_m_per_s: sd_if(&speed_forget_min, ShiftChannel::Speed),
         direction_forget_min,
         speed_forget_min,
         loop_turns_min: loop_turns,
@@ -301,8 +322,18 @@ pub fn describe(p: &TurnPlan) -> Option<String> {
             list(&p.speed_forget_min)
         ),
     };
+    let spread = |sd: Option<f64>, unit: &str| match sd {
+        Some(v) => format!("{v:.1}{unit}, the loop's jumps / √2"),
+        None => "the prior's".into(),
+    };
+    let with = match (p.direction_forget_min.is_empty(), p.speed_forget_min.is_empty()) {
+        (false, true) => spread(p.direction_redraw_sd_deg, "°"),
+        (true, false) => spread(p.speed_redraw_sd_m_per_s, " m/s"),
+        _ => format!("{} and {}", spread(p.direction_redraw_sd_deg, "°"), spread(p.speed_redraw_sd_m_per_s, " m/s")),
+    };
     Some(format!(
-        "forecast: {what} are redrawn from the prior, at turns of the historical wind ({}; --forget-at-turns)",
+        "forecast: {what} are redrawn around zero (the global offsets; spread: {with}), at turns of the historical \
+         wind ({}; --forget-at-turns)",
         p.reason
     ))
 }
@@ -383,6 +414,9 @@ mod tests {
         assert!(p.speed_forget_min.is_empty(), "no speed shift: the speed error held");
         assert!(p.reason.contains("direction error jumped by 96.0° at 30.4 min"), "{}", p.reason);
         assert!(p.reason.contains("speed error never jumped in its 60 min"), "{}", p.reason);
+        // redrawn with the regime error's spread the jump measured: 96° / √2
+        assert!((p.direction_redraw_sd_deg.unwrap() - 96.0 / 2f64.sqrt()).abs() < 1e-9);
+        assert_eq!(p.speed_redraw_sd_m_per_s, None);
         // a state 5 min after the turn, still not re-learned: the same
         assert_eq!(plan(TurnMode::Auto, &turns, 65.0, 120.0, Some(&log)).direction_forget_min, vec![65.0]);
         // not just after a turn: nothing, and the reason says why
@@ -403,8 +437,17 @@ mod tests {
         // a state without a log: no evidence
         let p = plan(TurnMode::Auto, &turns, 60.0, 120.0, None);
         assert!(!p.forgets_anything() && p.reason.contains("no shift log"), "{}", p.reason);
-        // yes: at the fresh turn and every later one, whatever the log says; no: never
+        // RMS of several jumps, over √2
+        let two = [
+            shift(ShiftChannel::Direction, 30.4),
+            Shift { channel: ShiftChannel::Direction, t_min: 60.4, jump: -72.0 },
+        ];
+        assert!((regime_sd(&two, ShiftChannel::Direction).unwrap() - 60.0).abs() < 1e-9, "√((96² + 72²)/4) = 60");
+        assert_eq!(regime_sd(&two, ShiftChannel::Speed), None);
+        // yes: at the fresh turn and every later one, whatever the log says (with the prior's
+        // spread where the log has no jump); no: never
         let p = plan(TurnMode::Yes, &turns, 60.0, 120.0, None);
+        assert_eq!((p.direction_redraw_sd_deg, p.speed_redraw_sd_m_per_s), (None, None));
         assert_eq!((p.direction_forget_min.clone(), p.speed_forget_min.clone()), (vec![60.0, 90.0], vec![60.0, 90.0]));
         assert_eq!(plan(TurnMode::Yes, &turns, 50.0, 110.0, None).direction_forget_min, vec![60.0, 90.0]);
         assert!(!plan(TurnMode::No, &turns, 60.0, 120.0, Some(&log)).forgets_anything());
@@ -414,7 +457,10 @@ mod tests {
     fn the_line_for_stderr_says_what_is_forgotten_when() {
         let log = [shift(ShiftChannel::Direction, 30.4)];
         let line = describe(&plan(TurnMode::Auto, &[30.0, 60.0], 60.0, 120.0, Some(&log))).unwrap();
-        assert!(line.contains("the direction offsets at 60 min are redrawn from the prior"), "{line}");
+        assert!(line.contains("the direction offsets at 60 min are redrawn around zero"), "{line}");
+        assert!(line.contains("spread: 67.9°, the loop's jumps / √2"), "{line}");
+        let yes = describe(&plan(TurnMode::Yes, &[30.0, 60.0], 60.0, 120.0, Some(&[]))).unwrap();
+        assert!(yes.contains("spread: the prior's and the prior's"), "{yes}");
         let keep = describe(&plan(TurnMode::Auto, &[30.0, 60.0], 45.0, 105.0, Some(&[]))).unwrap();
         assert!(keep.contains("relax on --wind-memory-min through the historical wind's turns at 60 min"), "{keep}");
         assert!(describe(&plan(TurnMode::Auto, &[30.0], 45.0, 55.0, Some(&log))).is_none(), "no turn ahead");

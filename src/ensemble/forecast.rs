@@ -375,7 +375,11 @@ pub fn run_forecast_with(
                 if relax_due {
                     relax.relax(params, relax_every as f64 * dt_min);
                 }
-                relax.forget_wind(params, direction, speed);
+                // around zero, with the regime error's spread the loop measured (else the prior's)
+                let prior = relax.prior();
+                let dir_sd = cfg.turns.direction_redraw_sd_deg.unwrap_or(prior.wind_dir_std_deg).to_radians();
+                let speed_sd = cfg.turns.speed_redraw_sd_m_per_s.unwrap_or(prior.wind_speed_std_m_per_s);
+                relax.forget_wind(params, direction.then_some(dir_sd), speed.then_some(speed_sd));
                 ens.members = (0..params.members()).map(|m| params.member32(m)).collect();
                 ens.noise = params.lattice32(ens.origin);
                 factor = largest_factor(&ens);
