@@ -79,6 +79,8 @@ fn the_direction_is_forgotten_at_turns_where_the_loops_error_of_it_jumped() {
         serde_json::json!([{ "channel": "sideways", "t_min": 3.0, "jump": 1.0 }]),
         serde_json::json!([{ "channel": "direction", "t_min": -1.0, "jump": 1.0 }]),
         serde_json::json!([{ "channel": "direction", "t_min": 3.0 }]),
+        serde_json::json!([{ "channel": "direction", "t_min": 3.0, "jump": 1e300 }]),
+        serde_json::json!([{ "channel": "speed", "t_min": 3.0, "jump": -101.0 }]),
         serde_json::json!({ "direction": 3 }),
     ] {
         s["ensemble"]["shifts"] = bad;

@@ -139,7 +139,7 @@ pub fn historical_turns_min(wind: &dyn Field, origin: (f64, f64), size_m: f64, t
     turns
 }
 
-/// When a forecast forgets each wind channel, and why (what `forecast.json` → `memory.turns`
+/// When a forecast forgets each wind channel, and why (what `forecast.json` → `wind_turns`
 /// says).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct TurnPlan {
@@ -220,7 +220,7 @@ pub fn plan(mode: TurnMode, turns: &[f64], state_t_min: f64, end_min: f64, shift
             TurnMode::No => (false, "--forget-at-turns no".into()),
             TurnMode::Yes => (true, "--forget-at-turns yes".into()),
             TurnMode::Auto => match (shifts, log.iter().find(|s| s.channel == channel)) {
-                (None, _) => (false, "the state has no shift log (written before it was kept)".into()),
+                (None, _) => (false, "no shift log (fresh members, or a state written before the log was kept)".into()),
                 (Some(_), Some(s)) => (
                     true,
                     format!(

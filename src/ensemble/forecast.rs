@@ -81,8 +81,9 @@ pub struct ForecastConfig {
     /// How long the assimilated parameters stay true (see [`crate::assimilation::memory`]);
     /// unused without `assimilated`.
     pub memory: ParameterMemory,
-    /// When the learned wind offsets are redrawn from the prior at once (the historical wind's
-    /// turns; [`crate::assimilation::turns`]); unused without `assimilated`.
+    /// When the learned global wind offsets are redrawn around zero at once, and with what
+    /// spread (the historical wind's turns; [`crate::assimilation::turns`]); unused without
+    /// `assimilated`.
     pub turns: crate::assimilation::turns::TurnPlan,
     /// Assets (absolute m) whose arrival times to report, at the snapshots' resolution.
     pub assets: Vec<Asset>,

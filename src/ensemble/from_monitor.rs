@@ -798,14 +798,20 @@ fn shifts_of(v: Option<&Value>, problems: &mut Vec<String>) -> Option<Option<Vec
     let entry = |e: &Value| {
         let channel = e["channel"].as_str().and_then(ShiftChannel::parse)?;
         let t_min = e["t_min"].as_f64().filter(|t| t.is_finite() && (0.0..=MAX_T_MIN).contains(t))?;
-        let jump = e["jump"].as_f64().filter(|j| j.is_finite())?;
+        // an innovation: a wrapped angle, a wind speed, a log factor (their spread sizes a redraw)
+        let most = match channel {
+            ShiftChannel::Direction => 180.0,
+            ShiftChannel::Speed => 100.0,
+            ShiftChannel::Ros => 20.0,
+        };
+        let jump = e["jump"].as_f64().filter(|j| j.is_finite() && j.abs() <= most)?;
         Some(Shift { channel, t_min, jump })
     };
     let got =
         v.as_array().filter(|a| a.len() <= MAX_SHIFTS).and_then(|a| a.iter().map(entry).collect::<Option<Vec<_>>>());
     if got.is_none() {
         problems.push(format!(
-            "ensemble.shifts: expected an array of at most {MAX_SHIFTS} {{\"channel\": \"ros\", \"direction\" or \"speed\", \"t_min\": a number in [0, {}], \"jump\": a number}}",
+            "ensemble.shifts: expected an array of at most {MAX_SHIFTS} {{\"channel\": \"ros\", \"direction\" or \"speed\", \"t_min\": a number in [0, {}], \"jump\": within ±180 (direction, °), ±100 (speed, m/s) or ±20 (ros, ln)}}",
             fmt(MAX_T_MIN)
         ));
         return None;
