@@ -10,8 +10,9 @@
 //! Which kind the loop faced, it saw for itself: its shift test
 //! ([`crate::assimilation::ensrf::recentre_on_shift`]) logs when a channel's measurements leave
 //! the members' spread, which is when that channel's error jumped (in A and C the true wind
-//! turned at 30 min while the error went from 18° to 114°). An error that jumped once is one that
-//! changes with the weather. In `auto`, when the loop's state sits just after a turn of the
+//! turned at 30 min while the error went from 18° to 114°). An error that jumped once, right
+//! after a turn of the historical wind, is one that changes with the weather; a shift away from
+//! every turn is the filter catching up with a drift, and is not counted. In `auto`, when the loop's state sits just after a turn of the
 //! historical wind that it has not re-learned (no shift of the channel since: the UAVs had not
 //! yet measured the new wind), the forecast starts with that channel's global offset redrawn
 //! around zero instead of the old regime's correction at full strength, with the spread of a
@@ -21,10 +22,11 @@
 //! without a log.
 //!
 //! Later turns, inside the forecast, are left to the wind memory in `auto`: by then the offsets
-//! have relaxed part of the way, and redrawing them there too (as `yes` does; measured with the
-//! lattice redrawn as well) cost 1–13 % of arrival CRPS on the development seeds (Table I's
-//! errors keep their sign across turns, so a relaxed offset is nearer the new error than the
-//! prior's zero; docs/assimilation.md).
+//! have relaxed part of the way, and Table I's errors keep their sign across turns (A: +114° →
+//! +30° → +10°), so a relaxed offset is often nearer the new error than the prior's zero.
+//! Redrawing the evidenced channel there too helped forecasts issued 15 min before a turn and
+//! cost those issued on or after one, with the 30-min wind memory as with the 15-min one
+//! (development seeds; docs/assimilation.md). `yes` does it.
 //!
 //! A turn is detected on the historical forecast's own wind: its mean direction over the domain
 //! changes by more than [`TURN_DEG`] within [`TURN_SPAN_MIN`].
@@ -33,10 +35,13 @@ use crate::assimilation::ensrf::wrap_angle;
 use crate::field::Field;
 
 /// A turn: the historical wind's mean direction changes by more than this within
-/// [`TURN_SPAN_MIN`], degrees. The paper's regime changes are 50–150° (× Table I's factor: 30° is
-/// A's smallest); its 10-min redraws move a lattice node by 5° σ, and the mean of the sampled
-/// points by far less.
-pub const TURN_DEG: f64 = 25.0;
+/// [`TURN_SPAN_MIN`], degrees. The paper's regime changes are 50–150° in the truth; Table I's
+/// factors keep them large in A, B and D (105–153°) except C's first (× 1.4 takes 45° → 285° to
+/// 63° → 39°: 21–29° on the seeds looked at). Away from the turns the 10-min change of the
+/// domain's mean direction stays under 5° in all four scenarios (the 10-min redraws move a
+/// lattice node by 5° σ, D's smooth error field drifts; 44 loops' fields, seeds 5–24,
+/// docs/assimilation.md). 12° sits between the two.
+pub const TURN_DEG: f64 = 12.0;
 
 /// The span over which a change counts as one turn, min: a front that rotates the wind by 90°
 /// over 20 min is a turn; the slow drift of a smooth field over an hour is not.
@@ -46,6 +51,13 @@ pub const TURN_SPAN_MIN: f64 = 10.0;
 /// has not re-learned yet: the forecast forgets at its start, min (the shift test needs a few
 /// measurements of the new wind; its window is 2 min, and a UAV measures once a minute).
 pub const AFTER_TURN_MIN: f64 = 10.0;
+
+/// A shift is evidence of an error that changes with the weather only when the loop logged it
+/// within [`AFTER_TURN_MIN`] after a turn of the historical wind (from a minute before it: the
+/// turns are whole minutes). A shift away from any turn is the filter catching up with a drift or
+/// with noise (a −7° direction shift at 19.4 min in one loop of scenario D, whose error belongs
+/// to the place), not a regime change.
+pub const SHIFT_BEFORE_TURN_MIN: f64 = 1.0;
 
 /// Points sampled per side of the domain for the mean direction.
 const SAMPLES_PER_SIDE: usize = 5;
@@ -204,12 +216,19 @@ pub fn regime_sd(shifts: &[Shift], channel: ShiftChannel) -> Option<f64> {
 /// Decide when a forecast from a loop's state at `state_t_min` to `end_min` forgets its wind
 /// offsets. `turns` are the historical wind's over [0, `end_min`]; `shifts` the loop's log.
 ///
-/// A turn in the last [`AFTER_TURN_MIN`] before the state that the loop did not already follow
-/// with a shift of the channel is forgotten at the start: the loop had not yet re-learned it.
+/// In `auto`, a channel is forgotten only if the loop logged a shift of it at a turn
+/// ([`SHIFT_BEFORE_TURN_MIN`]); then a turn in the last [`AFTER_TURN_MIN`] before the state that
+/// the loop did not already follow with a shift of the channel is forgotten at the start: the
+/// loop had not yet re-learned it. The redraw's spread is measured from the shifts at turns.
 pub fn plan(mode: TurnMode, turns: &[f64], state_t_min: f64, end_min: f64, shifts: Option<&[Shift]>) -> TurnPlan {
     let loop_turns: Vec<f64> = turns.iter().copied().filter(|&t| t <= state_t_min).collect();
     let forecast_turns: Vec<f64> = turns.iter().copied().filter(|&t| t > state_t_min && t <= end_min).collect();
     let log = shifts.unwrap_or(&[]);
+    // the shifts at a turn: the evidence, and what the redraw's spread is measured from
+    let at_turn = |s: &Shift| {
+        loop_turns.iter().any(|&tau| s.t_min >= tau - SHIFT_BEFORE_TURN_MIN && s.t_min <= tau + AFTER_TURN_MIN)
+    };
+    let evidence: Vec<Shift> = log.iter().copied().filter(|s| at_turn(s)).collect();
     let decide = |channel: ShiftChannel| -> (bool, String) {
         let unit = match channel {
             ShiftChannel::Direction => "°",
@@ -219,7 +238,7 @@ pub fn plan(mode: TurnMode, turns: &[f64], state_t_min: f64, end_min: f64, shift
         match mode {
             TurnMode::No => (false, "--forget-at-turns no".into()),
             TurnMode::Yes => (true, "--forget-at-turns yes".into()),
-            TurnMode::Auto => match (shifts, log.iter().find(|s| s.channel == channel)) {
+            TurnMode::Auto => match (shifts, evidence.iter().find(|s| s.channel == channel)) {
                 (None, _) => (false, "no shift log (fresh members, or a state written before the log was kept)".into()),
                 (Some(_), Some(s)) => (
                     true,
@@ -230,10 +249,21 @@ pub fn plan(mode: TurnMode, turns: &[f64], state_t_min: f64, end_min: f64, shift
                         s.t_min
                     ),
                 ),
-                (Some(_), None) => (
-                    false,
-                    format!("the loop's {} error never jumped in its {} min", channel.name(), crate::limits::fmt(state_t_min)),
-                ),
+                (Some(_), None) => match log.iter().find(|s| s.channel == channel) {
+                    Some(s) => (
+                        false,
+                        format!(
+                            "the loop's {} error jumped only away from the historical wind's turns (by {:.1}{unit} at {:.1} min): a drift, not a change of regime",
+                            channel.name(),
+                            s.jump,
+                            s.t_min
+                        ),
+                    ),
+                    None => (
+                        false,
+                        format!("the loop's {} error never jumped in its {} min", channel.name(), crate::limits::fmt(state_t_min)),
+                    ),
+                },
             },
         }
     };
@@ -269,7 +299,7 @@ pub fn plan(mode: TurnMode, turns: &[f64], state_t_min: f64, end_min: f64, shift
         true => dir_why,
         false => format!("direction: {dir_why}; speed: {speed_why}"),
     };
-    let sd_if = |at: &[f64], channel: ShiftChannel| (!at.is_empty()).then(|| regime_sd(log, channel)).flatten();
+    let sd_if = |at: &[f64], channel: ShiftChannel| (!at.is_empty()).then(|| regime_sd(&evidence, channel)).flatten();
     TurnPlan {
         mode,
         direction_redraw_sd_deg: sd_if(&direction_forget_min, ShiftChannel::Direction),
@@ -365,11 +395,10 @@ mod tests {
                 let h = Scaled { inner: f.inputs.wind_toward_rad.clone(), factor };
                 assert_eq!(historical_turns_min(&h, (0.0, 0.0), 6000.0, 120.0), vec![30.0, 60.0, 90.0], "× {factor}");
             }
-            // C's × 1.4 takes the 45° → 285° turn to 63° → 39° (399° − 360°), 24° plus the
-            // redraw's noise: a turn on some seeds, not on others; the later two are plain
+            // C's × 1.4 takes the 45° → 285° turn to 63° → 39° (399° − 360°): 24° plus the
+            // redraw's noise, still a turn
             let c = Scaled { inner: f.inputs.wind_toward_rad.clone(), factor: 1.4 };
-            let got = historical_turns_min(&c, (0.0, 0.0), 6000.0, 120.0);
-            assert!(got.ends_with(&[60.0, 90.0]) && got.len() <= 3, "{got:?}");
+            assert_eq!(historical_turns_min(&c, (0.0, 0.0), 6000.0, 120.0), vec![30.0, 60.0, 90.0], "seed {seed}");
         }
         // a steady wind, and a smooth slow drift of 40° over 2 h, do not turn
         let steady = crate::field::Uniform(1.0);
@@ -382,19 +411,19 @@ mod tests {
             }
         }
         assert!(historical_turns_min(&Drift, (0.0, 0.0), 6000.0, 120.0).is_empty());
-        // across ±π: 170° to −170° is 20°, no turn; to −130° is 60°, one
+        // across ±π: 175° to −175° is 10°, no turn; to −130° is 55°, one
         #[derive(Debug)]
         struct Step(f64);
         impl Field for Step {
             fn value(&self, _x: f64, _y: f64, t: f64) -> f64 {
                 if t < 40.0 {
-                    170f64.to_radians()
+                    175f64.to_radians()
                 } else {
                     self.0.to_radians()
                 }
             }
         }
-        assert!(historical_turns_min(&Step(-170.0), (0.0, 0.0), 6000.0, 90.0).is_empty());
+        assert!(historical_turns_min(&Step(-175.0), (0.0, 0.0), 6000.0, 90.0).is_empty());
         assert_eq!(historical_turns_min(&Step(-130.0), (0.0, 0.0), 6000.0, 90.0), vec![40.0]);
         // nothing to sample: no turns, no panic
         assert!(historical_turns_min(&Step(0.0), (0.0, 0.0), 0.0, 90.0).is_empty());
@@ -433,6 +462,29 @@ mod tests {
             let p = plan(TurnMode::Auto, &turns, 60.0, 120.0, Some(log));
             assert!(!p.forgets_anything(), "{p:?}");
             assert!(p.reason.contains("direction error never jumped"), "{}", p.reason);
+        }
+        // a shift away from any turn (scenario D seed 22: −7° at 19.4 min) is a drift, not
+        // evidence; beside one at a turn it does not size the redraw either
+        let drift = Shift { channel: ShiftChannel::Direction, t_min: 19.4, jump: -7.0 };
+        let p = plan(TurnMode::Auto, &turns, 60.0, 120.0, Some(&[drift]));
+        assert!(!p.forgets_anything(), "{p:?}");
+        assert!(
+            p.reason.contains("jumped only away from the historical wind's turns (by -7.0° at 19.4 min)"),
+            "{}",
+            p.reason
+        );
+        let both = [drift, shift(ShiftChannel::Direction, 30.4)];
+        let p = plan(TurnMode::Auto, &turns, 60.0, 120.0, Some(&both));
+        assert_eq!(p.direction_forget_min, vec![60.0]);
+        assert!((p.direction_redraw_sd_deg.unwrap() - 96.0 / 2f64.sqrt()).abs() < 1e-9, "{p:?}");
+        // the window: from a minute before a turn (whole minutes) to AFTER_TURN_MIN after it
+        for (t, counts) in [(28.9, false), (29.1, true), (40.0, true), (40.1, false)] {
+            let log = [Shift { t_min: t, ..shift(ShiftChannel::Direction, 0.0) }];
+            assert_eq!(
+                plan(TurnMode::Auto, &turns, 60.0, 120.0, Some(&log)).forgets_anything(),
+                counts,
+                "shift at {t}"
+            );
         }
         // a state without a log: no evidence
         let p = plan(TurnMode::Auto, &turns, 60.0, 120.0, None);
