@@ -422,9 +422,9 @@ fn forecast_continues_from_the_assimilated_ensemble() {
     assert_eq!(j["members"], 8);
     assert_eq!(j["start"]["start"], "ensemble");
     // a continuation's R factors relax within about an hour (fresh members keep theirs)
-    assert_eq!(j["parameter_memory_min"], serde_json::json!({ "ros_min": 60.0, "wind_min": 15.0 }));
+    assert_eq!(j["parameter_memory_min"], serde_json::json!({ "ros_min": 60.0, "wind_min": 30.0 }));
     assert!(state["ensemble"]["prior"]["wind_dir_std_deg"].as_f64().unwrap() > 0.0, "the prior is written");
-    // the wind offsets forget (default 15 min) unless told to keep them: the forecasts differ
+    // the wind offsets forget (default 30 min) unless told to keep them: the forecasts differ
     // (relaxed every 5 min of forecast: a 7-min horizon sees one)
     let (keep, forget) = (tmp.path().join("keep"), tmp.path().join("forget"));
     let long = ["forecast", "--from-monitor", &p(&m), "--horizon-min", "7", "--backend", "cpu"];

@@ -45,10 +45,12 @@ pub const CONTINUATION_ROS_MEMORY_MIN: f64 = 60.0;
 impl Default for ParameterMemory {
     fn default() -> Self {
         // a wind-forecast error decorrelates within the hour (the paper's winds are re-drawn every
-        // 10 min and change regime every 30 min; 15 min was the better of 15/30/60 on the
-        // development seeds); fuels do not change during a forecast (but see
-        // CONTINUATION_ROS_MEMORY_MIN)
-        Self { ros_min: f64::INFINITY, wind_min: 15.0 }
+        // 10 min and change regime every 30 min). 30 min since the forecast redraws a stale
+        // offset at a turn (assimilation::turns): the memory no longer has to do that job, and
+        // 30 beat 15 and 60 on the development seeds (15 had been the best before the redraw;
+        // docs/assimilation.md). Fuels do not change during a forecast (but see
+        // CONTINUATION_ROS_MEMORY_MIN).
+        Self { ros_min: f64::INFINITY, wind_min: 30.0 }
     }
 }
 
