@@ -102,8 +102,8 @@ pub struct Shift {
 #[serde(rename_all = "snake_case")]
 pub enum TurnMode {
     /// Forget a wind channel at the start when the state sits just after a turn the loop has
-    /// not re-learned and the loop's error of that channel jumped once (its shift test found a
-    /// shift of it).
+    /// not re-learned and the loop's error of that channel jumped once at a turn (its shift test
+    /// found a shift of it within 10 min after one).
     Auto,
     /// Forget both wind channels at such a start and at every turn inside the forecast.
     Yes,

@@ -64,11 +64,12 @@ pub struct ForecastArgs {
     #[arg(long = "ros-memory-min", allow_negative_numbers = true)]
     pub ros_memory_min: Option<f64>,
     /// With `--start ensemble`: redraw the learned global wind offsets around zero at a turn of
-    /// the historical wind (its mean direction changes by more than 25° within 10 min), with the
+    /// the historical wind (its mean direction changes by more than 12° within 10 min), with the
     /// spread the loop's jumps measured (RMS/√2; else the prior's); the local lattices keep
     /// relaxing on --wind-memory-min. `auto`: at
     /// the start, when the state sits just after a turn the loop has not re-learned, for a
-    /// channel (direction, speed) whose error jumped during the loop (its shift test fired); `yes`:
+    /// channel (direction, speed) whose error jumped at a turn during the loop (its shift test
+    /// fired within 10 min after one); `yes`:
     /// at such a start and at every turn inside the forecast; `no`: never (the offsets relax on
     /// --wind-memory-min only).
     #[arg(long = "forget-at-turns", value_enum, default_value_t = TurnMode::Auto)]
