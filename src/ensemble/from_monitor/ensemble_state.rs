@@ -1,0 +1,179 @@
+//! The `ensemble` object of a `monitor --estimator ensemble` run's `state.json`, read back and
+//! checked ([`AssimilatedStart`]): the members' rings and parameters, the prior they relax
+//! toward, and the loop's shift log.
+
+use super::{ring_of, AssimilatedStart, MAX_T_MIN};
+use crate::limits::{fmt, MAX_LEARNED_MOISTURE_MODELS};
+use serde_json::Value;
+
+/// A member's `moisture_factors`: `[dead, live]` (one pair) or `[[dead, live], ...]` (one per
+/// fuel model), each factor finite in (0, 100].
+pub(super) fn moisture_pairs_of(v: &Value) -> Option<Vec<(f64, f64)>> {
+    let pair = |p: &Value| -> Option<(f64, f64)> {
+        let a = p.as_array().filter(|a| a.len() == 2)?;
+        let (d, l) = (a[0].as_f64()?, a[1].as_f64()?);
+        [d, l].iter().all(|v| v.is_finite() && *v > 0.0 && *v <= 100.0).then_some((d, l))
+    };
+    let a = v.as_array()?;
+    if a.first().is_some_and(Value::is_array) {
+        (a.len() <= MAX_LEARNED_MOISTURE_MODELS).then(|| a.iter().map(pair).collect::<Option<Vec<_>>>())?
+    } else {
+        pair(v).map(|p| vec![p])
+    }
+}
+
+/// The optional `ensemble` key: `{lattice: {nx, ny, spacing_m, local, channels}, members:
+/// [{ring, parameters}, …]}` (`channels`, 2 or 3 values per node, since the speed lattice; the
+/// parameters' length must agree with it).
+pub(super) fn ensemble_of(v: Option<&Value>, g: f64, problems: &mut Vec<String>) -> Option<AssimilatedStart> {
+    use crate::assimilation::parameters::{LatticeLayout, MemberParameters};
+    let v = v?;
+    let lat = &v["lattice"];
+    let dim = |k: &str| lat[k].as_u64().filter(|&n| (2..=128).contains(&n)).map(|n| n as usize);
+    let (Some(nx), Some(ny), Some(spacing_m), Some(local)) =
+        (dim("nx"), dim("ny"), lat["spacing_m"].as_f64(), lat["local"].as_bool())
+    else {
+        problems.push("ensemble.lattice: expected {nx, ny (2..=128), spacing_m, local}".into());
+        return None;
+    };
+    let Some(items) = v["members"].as_array().filter(|a| a.len() >= 2 && a.len() <= crate::limits::MAX_MEMBERS) else {
+        problems.push(format!("ensemble.members: expected an array of 2 to {} members", crate::limits::MAX_MEMBERS));
+        return None;
+    };
+    let mut rings = Vec::with_capacity(items.len());
+    let mut states = Vec::with_capacity(items.len());
+    let mut moisture = Vec::new();
+    let mut members_with_moisture = 0;
+    let mut pairs_per_member = None;
+    for (m, item) in items.iter().enumerate() {
+        if let Some(f) = item.get("moisture_factors") {
+            match moisture_pairs_of(f).filter(|p| pairs_per_member.is_none_or(|n| n == p.len())) {
+                Some(pairs) => {
+                    pairs_per_member = Some(pairs.len());
+                    members_with_moisture += 1;
+                    moisture.extend(pairs);
+                }
+                None => {
+                    problems.push(format!(
+                        "ensemble.members[{m}].moisture_factors: expected [dead, live], two numbers in (0, 100], or \
+                         one such pair per fuel model ([[dead, live], ...], at most {MAX_LEARNED_MOISTURE_MODELS}), as many \
+                         for every member"
+                    ));
+                    return None;
+                }
+            }
+        }
+        rings.push(ring_of(item.get("ring"), &format!("ensemble.members[{m}].ring"), g, problems)?);
+        let st: Option<Vec<f64>> =
+            item["parameters"].as_array().and_then(|a| a.iter().map(Value::as_f64).collect::<Option<Vec<f64>>>());
+        let Some(st) = st else {
+            problems.push(format!("ensemble.members[{m}].parameters: expected an array of numbers"));
+            return None;
+        };
+        states.push(st);
+    }
+    let prior = prior_of(v.get("prior"), problems)?;
+    let shifts = shifts_of(v.get("shifts"), problems)?;
+    if members_with_moisture != 0 && members_with_moisture != items.len() {
+        problems.push("ensemble.members[].moisture_factors: given for some members only (all or none)".into());
+        return None;
+    }
+    let moisture_factors = (!moisture.is_empty()).then_some(moisture);
+    let moisture_pairs_per_member = pairs_per_member.unwrap_or(1);
+    match MemberParameters::from_parts(LatticeLayout { nx, ny, spacing_m }, local, states) {
+        Some(parameters) if lat.get("channels").is_some_and(|c| c.as_u64() != Some(parameters.channels() as u64)) => {
+            problems.push(format!(
+                "ensemble.lattice.channels: expected {} (what the members' parameters hold)",
+                parameters.channels()
+            ));
+            None
+        }
+        Some(parameters) => {
+            Some(AssimilatedStart { rings, parameters, prior, moisture_factors, moisture_pairs_per_member, shifts })
+        }
+        None => {
+            problems
+                .push("ensemble.members[].parameters: do not fit the lattice (3 + 2·nx·ny or 3 + 3·nx·ny finite numbers each, all members alike)".into());
+            None
+        }
+    }
+}
+
+/// Most shifts read back (a loop logs one per measurement at most; a week of three UAVs' minutes
+/// is far below this).
+const MAX_SHIFTS: usize = 1_000_000;
+
+/// The optional `ensemble.shifts`: `[{channel: "ros"|"direction"|"speed", t_min, jump}, …]` (absent in
+/// a state written before the log was kept: `Some(None)`; a bad entry: `None`, with a problem).
+#[allow(clippy::option_option)]
+fn shifts_of(v: Option<&Value>, problems: &mut Vec<String>) -> Option<Option<Vec<crate::assimilation::turns::Shift>>> {
+    use crate::assimilation::turns::{Shift, ShiftChannel};
+    let Some(v) = v.filter(|v| !v.is_null()) else { return Some(None) };
+    let entry = |e: &Value| {
+        let channel = e["channel"].as_str().and_then(ShiftChannel::parse)?;
+        let t_min = e["t_min"].as_f64().filter(|t| t.is_finite() && (0.0..=MAX_T_MIN).contains(t))?;
+        // an innovation: a wrapped angle, a wind speed, a log factor (their spread sizes a redraw)
+        let most = match channel {
+            ShiftChannel::Direction => 180.0,
+            ShiftChannel::Speed => 100.0,
+            ShiftChannel::Ros => 20.0,
+        };
+        let jump = e["jump"].as_f64().filter(|j| j.is_finite() && j.abs() <= most)?;
+        Some(Shift { channel, t_min, jump })
+    };
+    let got =
+        v.as_array().filter(|a| a.len() <= MAX_SHIFTS).and_then(|a| a.iter().map(entry).collect::<Option<Vec<_>>>());
+    if got.is_none() {
+        problems.push(format!(
+            "ensemble.shifts: expected an array of at most {MAX_SHIFTS} {{\"channel\": \"ros\", \"direction\" or \"speed\", \"t_min\": a number in [0, {}], \"jump\": within ±180 (direction, °), ±100 (speed, m/s) or ±20 (ros, ln)}}",
+            fmt(MAX_T_MIN)
+        ));
+        return None;
+    }
+    Some(got)
+}
+
+/// The optional `ensemble.prior` (a run before it was written: the monitor's default prior, the
+/// only one it has used).
+fn prior_of(v: Option<&Value>, problems: &mut Vec<String>) -> Option<crate::assimilation::parameters::ParameterPrior> {
+    use crate::assimilation::parameters::ParameterPrior;
+    let Some(v) = v.filter(|v| !v.is_null()) else { return Some(ParameterPrior::default()) };
+    let num = |k: &str, lo: f64, hi: f64| v[k].as_f64().filter(|x| x.is_finite() && (lo..=hi).contains(x));
+    let keys = [
+        ("ros_log_std", 0.0, 3.0),
+        ("wind_speed_std_m_per_s", 0.0, 50.0),
+        ("wind_dir_std_deg", 0.0, 180.0),
+        ("local_log_std", 0.0, 3.0),
+        ("local_dir_std_deg", 0.0, 180.0),
+        ("lattice_m", 1.0, 1e6),
+        ("correlation_m", 1.0, 1e6),
+    ];
+    let got: Vec<Option<f64>> = keys.iter().map(|&(k, lo, hi)| num(k, lo, hi)).collect();
+    if let Some(i) = got.iter().position(Option::is_none) {
+        let (k, lo, hi) = keys[i];
+        problems.push(format!("ensemble.prior.{k}: expected a number in [{lo}, {hi}]"));
+        return None;
+    }
+    let g: Vec<f64> = got.into_iter().flatten().collect();
+    // written since the speed lattice exists; a state before it has no speed lattice
+    let local_speed_log_std = match v.get("local_speed_log_std").filter(|x| !x.is_null()) {
+        None => 0.0,
+        Some(x) => match x.as_f64().filter(|x| x.is_finite() && (0.0..=3.0).contains(x)) {
+            Some(x) => x,
+            None => {
+                problems.push("ensemble.prior.local_speed_log_std: expected a number in [0, 3]".into());
+                return None;
+            }
+        },
+    };
+    Some(ParameterPrior {
+        local_speed_log_std,
+        ros_log_std: g[0],
+        wind_speed_std_m_per_s: g[1],
+        wind_dir_std_deg: g[2],
+        local_log_std: g[3],
+        local_dir_std_deg: g[4],
+        lattice_m: g[5],
+        correlation_m: g[6],
+    })
+}
