@@ -35,9 +35,10 @@ use crate::assimilation::ensrf::wrap_angle;
 use crate::field::Field;
 
 /// A turn: the historical wind's mean direction changes by more than this within
-/// [`TURN_SPAN_MIN`], degrees. The paper's regime changes are 50–150° in the truth; Table I's
-/// factors keep them large in A, B and D (105–153°) except C's first (× 1.4 takes 45° → 285° to
-/// 63° → 39°: 21–29° on the seeds looked at). Away from the turns the 10-min change of the
+/// [`TURN_SPAN_MIN`], degrees. The paper's regime changes are 50–150° in the truth; in the
+/// historical fields they are 28–153° in A, B and D (A's 90-min turn, × 0.6 of 50°, is the
+/// smallest) and 21–73° in C (× 1.4 takes the first, 45° → 285°, to 63° → 39°: 21–29° on the
+/// seeds looked at). Away from the turns the 10-min change of the
 /// domain's mean direction stays under 5° in all four scenarios (the 10-min redraws move a
 /// lattice node by 5° σ, D's smooth error field drifts; 44 loops' fields, seeds 5–24,
 /// docs/assimilation.md). 12° sits between the two.
