@@ -8,17 +8,17 @@
 //! error that belongs to the place (scenario D's smooth field) is not.
 //!
 //! Which kind the loop faced, it saw for itself: its shift test
-//! ([`crate::assimilation::ensrf::recentre_on_shift`]) logs when a channel's measurements leave
-//! the members' spread, which is when that channel's error jumped (in A and C the true wind
-//! turned at 30 min while the error went from 18° to 114°). An error that jumped once, right
-//! after a turn of the historical wind, is one that changes with the weather; a shift away from
-//! every turn is the filter catching up with a drift, and is not counted. In `auto`, when the loop's state sits just after a turn of the
-//! historical wind that it has not re-learned (no shift of the channel since: the UAVs had not
-//! yet measured the new wind), the forecast starts with that channel's global offset redrawn
-//! around zero instead of the old regime's correction at full strength, with the spread of a
-//! regime's error that the loop's jumps measured ([`regime_sd`]). The global offset is what
-//! jumped (the shift test moves it); the lattice holds the error of the place and keeps relaxing
-//! on its memory. A channel whose error never jumped keeps its memory, and so does a state
+//! ([`crate::assimilation::ensrf::recentre_on_shift`]) logs when a channel's measurements leave the
+//! members' spread, which is when that channel's error jumped (in A and C the true wind turned at
+//! 30 min while the error went from 18° to 114°). An error that jumped once, right after a turn of
+//! the historical wind, is one that changes with the weather; a shift away from every turn is the
+//! filter catching up with a drift, and is not counted. In `auto`, when the loop's state sits just
+//! after a turn of the historical wind that it has not re-learned (no shift of the channel since:
+//! the UAVs had not yet measured the new wind), the forecast starts with that channel's global
+//! offset redrawn around zero instead of the old regime's correction at full strength, with the
+//! spread of a regime's error that the loop's jumps measured ([`regime_sd`]). The global offset is
+//! what jumped (the shift test moves it); the lattice holds the error of the place and keeps
+//! relaxing on its memory. A channel whose error never jumped keeps its memory, and so does a state
 //! without a log.
 //!
 //! Later turns, inside the forecast, are left to the wind memory in `auto`: by then the offsets
@@ -34,14 +34,13 @@
 use crate::assimilation::ensrf::wrap_angle;
 use crate::field::Field;
 
-/// A turn: the historical wind's mean direction changes by more than this within
-/// [`TURN_SPAN_MIN`], degrees. The paper's regime changes are 50–150° in the truth; in the
-/// historical fields they are 28–153° in A, B and D (A's 90-min turn, × 0.6 of 50°, is the
-/// smallest) and 21–73° in C (× 1.4 takes the first, 45° → 285°, to 63° → 39°: 21–29° on the
-/// seeds looked at). Away from the turns the 10-min change of the
-/// domain's mean direction stays under 5° in all four scenarios (the 10-min redraws move a
-/// lattice node by 5° σ, D's smooth error field drifts; 44 loops' fields, seeds 5–24,
-/// docs/assimilation.md). 12° sits between the two.
+/// A turn: the historical wind's mean direction changes by more than this within [`TURN_SPAN_MIN`],
+/// degrees. The paper's regime changes are 50–150° in the truth; in the historical fields they are
+/// 28–153° in A, B and D (A's 90-min turn, × 0.6 of 50°, is the smallest) and 21–73° in C (× 1.4
+/// takes the first, 45° → 285°, to 63° → 39°: 21–29° on the seeds looked at). Away from the turns
+/// the 10-min change of the domain's mean direction stays under 5° in all four scenarios (the
+/// 10-min redraws move a lattice node by 5° σ, D's smooth error field drifts; 44 loops' fields,
+/// seeds 5–24, docs/assimilation.md). 12° sits between the two.
 pub const TURN_DEG: f64 = 12.0;
 
 /// The span over which a change counts as one turn, min: a front that rotates the wind by 90°
