@@ -113,6 +113,17 @@ fn an_error_that_never_jumped_keeps_its_memory() {
     assert!(e.contains("relax on --wind-memory-min through"), "{e}");
     forecast(&m, &tmp.path().join("no"), "no");
     assert_eq!(grid(&tmp.path().join("auto")), grid(&tmp.path().join("no")));
+    // a direction shift away from every turn (a D loop's −7° at 19.4 min) is a drift, not
+    // evidence: still the memory, the same bytes
+    state["ensemble"]["shifts"] = serde_json::json!([{ "channel": "direction", "t_min": 19.4, "jump": -7.0 }]);
+    std::fs::write(&path, serde_json::to_vec(&state).unwrap()).unwrap();
+    let (drift, _) = forecast(&m, &tmp.path().join("drift"), "auto");
+    assert!(
+        drift["wind_turns"]["reason"].as_str().unwrap().contains("only away from the historical wind's turns"),
+        "{drift}"
+    );
+    assert!(times(&drift["wind_turns"]["direction_forget_min"]).is_empty());
+    assert_eq!(grid(&tmp.path().join("drift")), grid(&tmp.path().join("no")));
     // the log decides: told to forget, the same state forecasts otherwise
     forecast(&m, &tmp.path().join("yes"), "yes");
     assert_ne!(grid(&tmp.path().join("auto")), grid(&tmp.path().join("yes")));
