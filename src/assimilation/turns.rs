@@ -39,8 +39,8 @@ use crate::field::Field;
 /// 28–153° in A, B and D (A's 90-min turn, × 0.6 of 50°, is the smallest) and 21–73° in C (× 1.4
 /// takes the first, 45° → 285°, to 63° → 39°: 21–29° on the seeds looked at). Away from the turns
 /// the 10-min change of the domain's mean direction stays under 5° in all four scenarios (the
-/// 10-min redraws move a lattice node by 5° σ, D's smooth error field drifts; 44 loops' fields,
-/// seeds 5–24, docs/assimilation.md). 12° sits between the two.
+/// 10-min redraws move a lattice node by 5° σ, D's smooth error field drifts; the fields of 44
+/// loops, seeds 5, 6, 8, 11–14 and 21–24; docs/assimilation.md). 12° sits between the two.
 pub const TURN_DEG: f64 = 12.0;
 
 /// The span over which a change counts as one turn, min: a front that rotates the wind by 90°
