@@ -918,17 +918,16 @@ impl Swe {
         let t_min = newest.t_min;
         // the shift found (the innovation it moved the members by), if any
         let mut jump = recentre_on_shift(&mut self.params.states, predicted, &newest.obs, component, min_sd, sigmas);
-        let mut shifted = jump.is_some();
         let window = self.cfg.shift_window_min;
         let recent = &mut self.recent[channel];
-        if shifted {
+        if jump.is_some() {
             recent.clear();
         }
         recent.retain(|m| newest.t_min - m.t_min < window);
         if window > 0.0 {
             recent.push_back(newest.clone());
         }
-        if !shifted && sigmas > 0.0 && self.recent[channel].len() >= 2 {
+        if jump.is_none() && sigmas > 0.0 && self.recent[channel].len() >= 2 {
             // the last 2, 3, … measurements: a change shows in a short window before the
             // measurements from before it dilute it. The kept ones are predicted again (the
             // members have changed since); the newest's predictions are `predicted`.
@@ -942,7 +941,6 @@ impl Swe {
                 let Some((mut mean_pred, mean)) = window_mean(&preds[from..], &obs[from..]) else { continue };
                 jump = recentre_on_shift(&mut self.params.states, &mut mean_pred, &mean, component, min_sd, sigmas);
                 if jump.is_some() {
-                    shifted = true;
                     *predicted = self.predict(channel, &newest);
                     self.recent[channel].clear();
                     self.recent[channel].push_back(newest);
@@ -950,10 +948,9 @@ impl Swe {
                 }
             }
         }
-        if shifted {
+        if let Some(jump) = jump {
             self.shifts += 1;
             let logged = crate::assimilation::turns::ShiftChannel::ALL[channel];
-            let jump = jump.unwrap_or(f64::NAN);
             let jump = if component == WIND_DIR { jump.to_degrees() } else { jump };
             self.shift_log.push(crate::assimilation::turns::Shift { channel: logged, t_min, jump });
             // the innovations before the change are not comparable with those after it
@@ -1275,12 +1272,12 @@ impl Swe {
         self.moisture.as_ref().map_or(&[], |lm| lm.group_codes.as_slice())
     }
 
-    /// The members' parameter vectors.
     /// The shifts the test found so far, in time order.
     pub fn shift_log(&self) -> &[crate::assimilation::turns::Shift] {
         &self.shift_log
     }
 
+    /// The members' parameter vectors.
     pub fn parameters(&self) -> &MemberParameters {
         &self.params
     }
