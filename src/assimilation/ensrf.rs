@@ -10,6 +10,8 @@
 //! on each component's spread keep the ensemble from collapsing onto a parameter that can drift
 //! (the wind changes; a new place has its own error).
 
+use rayon::prelude::*;
+
 /// One scalar observation of the ensemble state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Observation {
@@ -133,7 +135,8 @@ pub fn assimilate(states: &mut [Vec<f64>], predicted: &[f64], obs: &Observation,
             }
         })
         .collect();
-    for (s, &p) in states.iter_mut().zip(&hp) {
+    // each member's update is its own: in parallel
+    states.par_iter_mut().zip(&hp).with_min_len(32).for_each(|(s, &p)| {
         for ((&d, &g), &mu) in active.iter().zip(&gain).zip(&mean) {
             if g == 0.0 {
                 continue;
@@ -142,7 +145,7 @@ pub fn assimilate(states: &mut [Vec<f64>], predicted: &[f64], obs: &Observation,
             let pert = s[d] - mu - alpha * g * p;
             s[d] = new_mean + pert;
         }
-    }
+    });
     Some(innovation)
 }
 
@@ -218,6 +221,9 @@ pub fn window_mean(predicted: &[Vec<f64>], obs: &[Observation]) -> Option<(Vec<f
     Some((mean_pred, Observation { value: value / kf, error_var: error_var / (kf * kf), angular }))
 }
 
+/// Components per parallel task of [`mean_and_sd`].
+const MEAN_SD_BLOCK: usize = 256;
+
 /// Per-component sample mean and standard deviation.
 pub fn mean_and_sd(states: &[Vec<f64>]) -> (Vec<f64>, Vec<f64>) {
     let n = states.len();
@@ -227,20 +233,29 @@ pub fn mean_and_sd(states: &[Vec<f64>]) -> (Vec<f64>, Vec<f64>) {
     if n == 0 {
         return (mean, sd);
     }
-    for s in states {
-        for (m, v) in mean.iter_mut().zip(s) {
-            *m += v;
+    // blocks of components in parallel, each summed over the members in their order: the
+    // same bits as one pass for any thread count
+    mean.par_chunks_mut(MEAN_SD_BLOCK).zip(sd.par_chunks_mut(MEAN_SD_BLOCK)).enumerate().for_each(|(b, (mean, sd))| {
+        let start = b * MEAN_SD_BLOCK;
+        // a short row adds what it has, as a zip over the whole row would
+        fn block(s: &[f64], start: usize) -> &[f64] {
+            &s[start.min(s.len())..(start + MEAN_SD_BLOCK).min(s.len())]
         }
-    }
-    mean.iter_mut().for_each(|m| *m /= n as f64);
-    if n > 1 {
         for s in states {
-            for ((q, v), m) in sd.iter_mut().zip(s).zip(&mean) {
-                *q += (v - m) * (v - m);
+            for (m, v) in mean.iter_mut().zip(block(s, start)) {
+                *m += v;
             }
         }
-        sd.iter_mut().for_each(|q| *q = (*q / (n as f64 - 1.0)).sqrt());
-    }
+        mean.iter_mut().for_each(|m| *m /= n as f64);
+        if n > 1 {
+            for s in states {
+                for ((q, v), m) in sd.iter_mut().zip(block(s, start)).zip(mean.iter()) {
+                    *q += (v - m) * (v - m);
+                }
+            }
+            sd.iter_mut().for_each(|q| *q = (*q / (n as f64 - 1.0)).sqrt());
+        }
+    });
     (mean, sd)
 }
 

@@ -154,23 +154,32 @@ pub fn crps_against_zero(x: &mut [f64]) -> f64 {
 /// The calibration scores from the offsets of the members to the true ring (`offsets` from
 /// [`normal_offsets`] with the truth as reference, `lengths` from [`vertex_lengths`]).
 pub fn calibration(offsets: &[Vec<f64>], lengths: &[f64]) -> FrontCalibration {
+    // each vertex's scores in parallel (the sort for its CRPS is most of the cost), summed in
+    // the vertices' order as one loop would: the same bits for any thread count
+    let per_vertex: Vec<Option<(f64, f64, f64, bool)>> = offsets
+        .par_iter()
+        .map(|row| {
+            let mut d: Vec<f64> = row.iter().copied().filter(|v| v.is_finite()).collect();
+            if d.len() < 2 {
+                return None;
+            }
+            let n = d.len() as f64;
+            let mean = d.iter().sum::<f64>() / n;
+            let var = d.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / (n - 1.0);
+            let beyond = d.iter().filter(|&&v| v > 0.0).count() as f64 / n;
+            Some((var, mean * mean, crps_against_zero(&mut d), (0.1..=0.9).contains(&beyond)))
+        })
+        .collect();
     let (mut var_sum, mut mean2_sum, mut crps_sum, mut rows) = (0.0, 0.0, 0.0, 0usize);
     let (mut in_band, mut total_len) = (0.0, 0.0);
-    for (row, &len) in offsets.iter().zip(lengths) {
-        let mut d: Vec<f64> = row.iter().copied().filter(|v| v.is_finite()).collect();
-        if d.len() < 2 {
-            continue;
-        }
-        let n = d.len() as f64;
-        let mean = d.iter().sum::<f64>() / n;
-        let var = d.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / (n - 1.0);
-        let beyond = d.iter().filter(|&&v| v > 0.0).count() as f64 / n;
+    for (scores, &len) in per_vertex.iter().zip(lengths) {
+        let Some((var, mean2, crps, banded)) = *scores else { continue };
         var_sum += var;
-        mean2_sum += mean * mean;
-        crps_sum += crps_against_zero(&mut d);
+        mean2_sum += mean2;
+        crps_sum += crps;
         rows += 1;
         total_len += len;
-        if (0.1..=0.9).contains(&beyond) {
+        if banded {
             in_band += len;
         }
     }
@@ -188,9 +197,10 @@ pub fn calibration(offsets: &[Vec<f64>], lengths: &[f64]) -> FrontCalibration {
 
 /// Each vertex of `reference` moved along its normal by `pick` of its finite offsets (sorted);
 /// a vertex with none stays where it is.
-fn moved_by(reference: &[Point], offsets: &[Vec<f64>], pick: impl Fn(&[f64]) -> f64) -> Vec<Point> {
+fn moved_by(reference: &[Point], offsets: &[Vec<f64>], pick: impl Fn(&[f64]) -> f64 + Sync) -> Vec<Point> {
+    // vertex by vertex in parallel (a sort each), collected in order
     reference
-        .iter()
+        .par_iter()
         .enumerate()
         .map(|(i, &p)| {
             let mut d: Vec<f64> = offsets[i].iter().copied().filter(|v| v.is_finite()).collect();

@@ -26,6 +26,7 @@ use crate::ensemble::rng::{streams, CounterRng};
 use crate::field::gaussian::{FieldProduct, FieldSum};
 use crate::field::{Field, FireInputs, Lattice, Uniform};
 use crate::math::Point;
+use rayon::prelude::*;
 use std::sync::Arc;
 
 /// Index of `ln f`, `du`, `dθ` in the state; the lattice follows.
@@ -272,10 +273,11 @@ impl MemberParameters {
         }
         let k = self.layout.nodes();
         let channels = self.channels();
+        // member by member in parallel (two exponentials per node), collected in member order
         let factors = self
             .states
-            .iter()
-            .flat_map(|s| {
+            .par_iter()
+            .flat_map_iter(|s| {
                 (0..k).flat_map(move |j| {
                     let speed = if channels == 3 { s[FIRST_NODE + 2 * k + j].exp() as f32 } else { f32::NAN };
                     [s[FIRST_NODE + j].exp() as f32, s[FIRST_NODE + k + j] as f32, speed].into_iter().take(channels)

@@ -630,6 +630,7 @@ impl Swe {
             if !pts.is_empty() {
                 let y = pts.iter().map(|q| q.1).sum::<f64>() / pts.len() as f64;
                 let mut predicted: Vec<f64> = (0..n)
+                    .into_par_iter()
                     .map(|m| pts.iter().map(|&(p, _)| self.params.ln_ros_factor(m, p)).sum::<f64>() / pts.len() as f64)
                     .collect();
                 let mut loc = vec![0.0; dims];
@@ -964,7 +965,10 @@ impl Swe {
     /// speed), as the analysis predicts a new one.
     fn predict(&self, channel: usize, m: &RecentMeasurement) -> Vec<f64> {
         let k = m.at.len().max(1) as f64;
+        // member by member in parallel (an R measurement's prediction takes a lattice lookup
+        // per point of its FOV), collected in member order
         (0..self.params.members())
+            .into_par_iter()
             .map(|i| match channel {
                 0 => m.at.iter().map(|&p| self.params.ln_ros_factor(i, p)).sum::<f64>() / k,
                 1 => self.params.dir_offset(i, m.at[0]),
