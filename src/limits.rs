@@ -114,6 +114,11 @@ pub const MAX_D_TIME_MIN: f64 = 1e6;
 /// most per-model moisture forecast factors a run takes.
 pub const MAX_LEARNED_MOISTURE_MODELS: usize = 64;
 
+/// Largest |ln factor| an assimilated ensemble's state may hold (an R or wind-speed multiplier,
+/// or a shift of one, read back from a state file): e^20 ≈ 5·10⁸, far past any learned
+/// correction (the priors' σ is at most 3), short of what overflows a member's step.
+pub const MAX_LEARNED_LN_FACTOR: f64 = 20.0;
+
 /// Most ensemble members.
 pub const MAX_MEMBERS: usize = 65_536;
 /// Most runs of a study (all cells).

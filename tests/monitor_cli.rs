@@ -485,4 +485,32 @@ fn forecast_continues_from_the_assimilated_ensemble() {
     let (code, _, e) = common::firefront(&[&args[..], &["--out", &p(&tmp.path().join("z"))]].concat());
     assert_eq!(code, 2, "{e}");
     assert!(e.contains("ensemble.members"), "{e}");
+    // parameters no learned state holds (found by a mutation fuzz: a lattice node's ln R of 1e19
+    // overflowed the member's step and the overlay panicked on its NaN vertices), each named;
+    // [3] is the first lattice node's ln L, 1 the speed offset, 2 the direction offset
+    let nodes = (state["ensemble"]["lattice"]["nx"].as_u64().unwrap()
+        * state["ensemble"]["lattice"]["ny"].as_u64().unwrap()) as usize;
+    for (d, v, what) in [
+        (3, 1e19, "a log factor"),
+        (3, -20.5, "a log factor"),
+        (1, 101.0, "a wind-speed offset"),
+        (3 + nodes, 1e3, "an angle"),
+    ] {
+        let mut bad = state.clone();
+        bad["ensemble"]["members"][5]["parameters"][d] = serde_json::json!(v);
+        std::fs::write(m.join("state.json"), serde_json::to_string(&bad).unwrap()).unwrap();
+        let (code, _, e) = common::firefront(&[&args[..], &["--out", &p(&tmp.path().join("z"))]].concat());
+        assert_eq!(code, 2, "{d} {v}: {e}");
+        assert!(e.contains(&format!("ensemble.members[5].parameters[{d}]")) && e.contains(what), "{e}");
+        assert!(!e.contains("panicked"), "{e}");
+    }
+    // at the bound it runs: R × e^40 overflows the member's f32 step, and the vertices it
+    // cannot place are dropped, not handed to the overlay
+    let mut edge = state.clone();
+    for d in (0..1).chain(3..3 + nodes) {
+        edge["ensemble"]["members"][5]["parameters"][d] = serde_json::json!(20.0);
+    }
+    std::fs::write(m.join("state.json"), serde_json::to_string(&edge).unwrap()).unwrap();
+    let (code, _, e) = common::firefront(&[&args[..], &["--out", &p(&tmp.path().join("edge"))]].concat());
+    assert_eq!(code, 0, "{e}");
 }

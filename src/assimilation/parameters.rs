@@ -29,6 +29,15 @@ use crate::math::Point;
 use rayon::prelude::*;
 use std::sync::Arc;
 
+/// The kinds of a member's state components: a log factor (`ln f`, `ln L_k`, `ln V_k`), a
+/// wind-speed offset (`du`, m/s) or an angle (`dθ`, `δ_k`, rad).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ComponentKind {
+    LnFactor,
+    SpeedOffset,
+    Angle,
+}
+
 /// Index of `ln f`, `du`, `dθ` in the state; the lattice follows.
 pub const LN_ROS: usize = 0;
 pub const WIND_SPEED: usize = 1;
@@ -210,6 +219,17 @@ impl MemberParameters {
             && !states.is_empty()
             && states.iter().all(|s| s.len() == want && s.iter().all(|v| v.is_finite()));
         ok.then_some(Self { layout, states, local, speed })
+    }
+
+    /// What component `d` of a member's state is (see the module docs for the layout).
+    pub fn component_kind(&self, d: usize) -> ComponentKind {
+        let k = self.layout.nodes();
+        match d {
+            WIND_SPEED => ComponentKind::SpeedOffset,
+            WIND_DIR => ComponentKind::Angle,
+            d if d >= FIRST_NODE + k && d < FIRST_NODE + 2 * k => ComponentKind::Angle,
+            _ => ComponentKind::LnFactor,
+        }
     }
 
     /// ln of member m's R multiplier at p: ln f + ln L(p), L bilinear between the nodes' L.

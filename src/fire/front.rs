@@ -85,6 +85,12 @@ pub fn finish_step<'a>(
     p: &StepParams,
 ) -> Option<Vec<Point>> {
     let g = p.domain_m;
+    // a vertex the step could not place (NaN: an ensemble member whose factors overflowed) is
+    // dropped rather than handed to the overlay, which cannot take it; the domain's edge holds
+    // the infinite ones
+    if moved.iter().any(|q| q.x.is_nan() || q.y.is_nan()) {
+        moved.retain(|q| !(q.x.is_nan() || q.y.is_nan()));
+    }
     for q in &mut moved {
         q.x = q.x.clamp(0.0, g);
         q.y = q.y.clamp(0.0, g);
@@ -138,6 +144,26 @@ mod tests {
         }
         let merged = merge_close(&moved, p.rediscretise.merge_fraction * p.rediscretise.omega_m);
         Some(split_by_eq4(&clip_loops_grown(&merged, previous)?, p.rediscretise.omega_m))
+    }
+
+    /// A step whose moved vertices hold NaN (an ensemble member's overflowed factors) drops
+    /// them instead of panicking in the overlay, and keeps the burned ground.
+    #[test]
+    fn vertices_the_step_could_not_place_are_dropped() {
+        let p = StepParams::default();
+        let c = pt(0.5 * p.domain_m, 0.5 * p.domain_m);
+        let previous = crate::geometry::regular_polygon(c, 100.0, 32);
+        let mut moved = crate::geometry::regular_polygon(c, 120.0, 32);
+        // a swallowtail, so the overlay runs, and NaN and infinite vertices
+        moved[5] = pt(c.x - 300.0, c.y + 10.0);
+        moved[9] = pt(f64::NAN, c.y);
+        moved[17] = pt(c.x, f64::NAN);
+        moved[21] = pt(f64::INFINITY, c.y);
+        let next = finish_step_grown(&previous, moved, &p).expect("a ring is left");
+        assert!(next.iter().all(|q| q.x.is_finite() && q.y.is_finite()));
+        assert!(signed_area(&next) >= signed_area(&previous));
+        let all_nan = vec![pt(f64::NAN, f64::NAN); 32];
+        assert!(finish_step_grown(&previous, all_nan, &p).is_none_or(|r| r.iter().all(|q| q.x.is_finite())));
     }
 
     #[test]

@@ -3,7 +3,7 @@
 //! toward, and the loop's shift log.
 
 use super::{ring_of, AssimilatedStart, MAX_T_MIN};
-use crate::limits::{fmt, MAX_LEARNED_MOISTURE_MODELS};
+use crate::limits::{fmt, MAX_ANGLE_DEG, MAX_LEARNED_LN_FACTOR, MAX_LEARNED_MOISTURE_MODELS, MAX_WIND_M_PER_S};
 use serde_json::Value;
 
 /// A member's `moisture_factors`: `[dead, live]` (one pair) or `[[dead, live], ...]` (one per
@@ -89,6 +89,10 @@ pub(super) fn ensemble_of(v: Option<&Value>, g: f64, problems: &mut Vec<String>)
             None
         }
         Some(parameters) => {
+            if let Some(problem) = out_of_range_parameter(&parameters) {
+                problems.push(problem);
+                return None;
+            }
             Some(AssimilatedStart { rings, parameters, prior, moisture_factors, moisture_pairs_per_member, shifts })
         }
         None => {
@@ -97,6 +101,31 @@ pub(super) fn ensemble_of(v: Option<&Value>, g: f64, problems: &mut Vec<String>)
             None
         }
     }
+}
+
+/// The first member's component beyond what a learned state can hold (a log factor within
+/// ±[`MAX_LEARNED_LN_FACTOR`], a wind-speed offset within ±[`MAX_WIND_M_PER_S`] m/s, an angle
+/// within ±[`MAX_ANGLE_DEG`]°), as a problem naming it: a member stepped with e^(10¹⁹) would
+/// leave its front nowhere.
+fn out_of_range_parameter(parameters: &crate::assimilation::parameters::MemberParameters) -> Option<String> {
+    use crate::assimilation::parameters::ComponentKind;
+    for (m, s) in parameters.states.iter().enumerate() {
+        for (d, &v) in s.iter().enumerate() {
+            let (most, what) = match parameters.component_kind(d) {
+                ComponentKind::LnFactor => (MAX_LEARNED_LN_FACTOR, "a log factor"),
+                ComponentKind::SpeedOffset => (MAX_WIND_M_PER_S, "a wind-speed offset, m/s"),
+                ComponentKind::Angle => (MAX_ANGLE_DEG.to_radians(), "an angle, rad"),
+            };
+            if v.abs() > most {
+                return Some(format!(
+                    "ensemble.members[{m}].parameters[{d}]: expected {what} within ±{}, got {}",
+                    fmt(most),
+                    fmt(v)
+                ));
+            }
+        }
+    }
+    None
 }
 
 /// Most shifts read back (a loop logs one per measurement at most; a week of three UAVs' minutes
@@ -115,8 +144,8 @@ fn shifts_of(v: Option<&Value>, problems: &mut Vec<String>) -> Option<Option<Vec
         // an innovation: a wrapped angle, a wind speed, a log factor (their spread sizes a redraw)
         let most = match channel {
             ShiftChannel::Direction => 180.0,
-            ShiftChannel::Speed => 100.0,
-            ShiftChannel::Ros => 20.0,
+            ShiftChannel::Speed => MAX_WIND_M_PER_S,
+            ShiftChannel::Ros => MAX_LEARNED_LN_FACTOR,
         };
         let jump = e["jump"].as_f64().filter(|j| j.is_finite() && j.abs() <= most)?;
         Some(Shift { channel, t_min, jump })
