@@ -4,8 +4,10 @@
 The readers' own fuzz (tests/fuzz_readers.rs) mutates a small hand-made state; this one takes
 the state a run wrote (with its assimilated ensemble: members, lattice, prior, shift log, and on
 a landscape the `landscape` object), replaces or deletes one to three values anywhere in it
-(numbers, strings, arrays, nested keys), sometimes truncates the file, runs a short forecast
-from it, and reports every run that did not end in exit 0, 1 or 2 or that printed "panicked".
+(absurd values, strings, arrays, nested keys; with --plausible P, a number is replaced by a
+plausible one with chance P, so more states get past the readers and run), sometimes truncates
+the file, runs a short forecast from it, and reports every run that did not end in exit 0, 1 or
+2 or that printed "panicked".
 Each such case is kept under OUT/bad_<seed>_<n>/ to rerun by hand.
 
     firefront monitor --historical D --estimator ensemble --seed 777 --out RUN
@@ -39,7 +41,15 @@ def paths(obj, rng, prefix=()):
             yield from paths(obj[i], rng, prefix + (i,))
 
 
-def mutate(state, rng):
+def is_number(parent, key):
+    try:
+        v = parent[key]
+    except (KeyError, IndexError, TypeError):
+        return False
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def mutate(state, rng, plausible):
     candidates = [p for p in paths(state, rng) if p]
     for _ in range(rng.choice([1, 1, 2, 3])):
         p = rng.choice(candidates)
@@ -49,6 +59,11 @@ def mutate(state, rng):
                 parent = parent[k]
             if rng.random() < 0.25 and isinstance(parent, dict):
                 del parent[p[-1]]
+            elif plausible > 0 and is_number(parent, p[-1]) and rng.random() < plausible:
+                # a plausible number instead of an absurd one: such states get past the readers
+                # and run, so the forecast's deeper paths see them
+                v = parent[p[-1]]
+                parent[p[-1]] = rng.choice([v * rng.uniform(-2, 3), v + rng.uniform(-30, 30), 0.0])
             else:
                 parent[p[-1]] = rng.choice(BAD_VALUES)
         except (KeyError, IndexError, TypeError):
@@ -63,6 +78,8 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--members", type=int, default=16)
     ap.add_argument("--out", default="fuzz-out")
+    ap.add_argument("--plausible", type=float, default=0.0,
+                    help="chance that a number is replaced by a plausible one (0: absurd values only)")
     a = ap.parse_args()
     rng = random.Random(a.seed)
     out = Path(a.out)
@@ -77,7 +94,7 @@ def main():
     bad = 0
     for n in range(a.runs):
         state = json.loads(json.dumps(base))
-        mutate(state, rng)
+        mutate(state, rng, a.plausible)
         case = out / "case"
         shutil.rmtree(case, ignore_errors=True)
         shutil.copytree(base_dir, case)
