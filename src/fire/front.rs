@@ -88,9 +88,7 @@ pub fn finish_step<'a>(
     // a vertex the step could not place (NaN: an ensemble member whose factors overflowed) is
     // dropped rather than handed to the overlay, which cannot take it; the domain's edge holds
     // the infinite ones
-    if moved.iter().any(|q| q.x.is_nan() || q.y.is_nan()) {
-        moved.retain(|q| !(q.x.is_nan() || q.y.is_nan()));
-    }
+    moved.retain(|q| !(q.x.is_nan() || q.y.is_nan()));
     for q in &mut moved {
         q.x = q.x.clamp(0.0, g);
         q.y = q.y.clamp(0.0, g);
