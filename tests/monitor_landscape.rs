@@ -1124,10 +1124,10 @@ fn dead_moistures_are_conditioned_in_the_loop_as_spread_conditions_them() {
 /// SWE is far closer to the truth than with one pair for all models, which cannot be right for
 /// both; the state carries a pair per model, a forecast continues from it, and a state whose
 /// pairs do not fit its models exits 2 naming the key.
-#[test]
-fn moistures_are_learned_per_fuel_model() {
+/// A flat 6 × 6 km mosaic of 300-m GR2 (102) and SH5 (145) blocks, south-west corner at
+/// (500 km, 4100 km), written as an `.lcp` in `dir`.
+fn mosaic_lcp(dir: &Path) -> std::path::PathBuf {
     use firefront::landscape::{Landscape, LandscapeGrid};
-    let tmp = tempfile::tempdir().unwrap();
     let grid = LandscapeGrid { ncols: 200, nrows: 200, x_min_m: 500_000.0, y_min_m: 4_100_000.0, cell_m: 30.0 };
     let mut land = Landscape::uniform(grid, 102, 0.0, 0.0);
     for (i, code) in land.fuel_model.iter_mut().enumerate() {
@@ -1136,8 +1136,15 @@ fn moistures_are_learned_per_fuel_model() {
             *code = 145; // 300-m blocks
         }
     }
-    let lcp = tmp.path().join("mosaic.lcp");
+    let lcp = dir.join("mosaic.lcp");
     std::fs::write(&lcp, firefront::landscape::lcp::write_lcp(&land)).unwrap();
+    lcp
+}
+
+#[test]
+fn moistures_are_learned_per_fuel_model() {
+    let tmp = tempfile::tempdir().unwrap();
+    let lcp = mosaic_lcp(tmp.path());
     let monitor = |dir: &Path, extra: &[&str]| {
         let o = command()
             .args(["monitor", "--landscape"])
@@ -1203,4 +1210,94 @@ fn moistures_are_learned_per_fuel_model() {
     std::fs::write(per_model.join("state.json"), serde_json::to_vec(&bad).unwrap()).unwrap();
     let err = refused_continuation(&per_model, "10", &tmp.path().join("y"));
     assert!(err.contains("moisture_group_codes"), "{err}");
+}
+
+#[test]
+fn true_moistures_by_place_and_the_members_local_r_factors_that_learn_them() {
+    let tmp = tempfile::tempdir().unwrap();
+    let lcp = mosaic_lcp(tmp.path());
+    let monitor = |dir: &Path, minutes: &str, extra: &[&str]| {
+        let o = command()
+            .args(["monitor", "--landscape"])
+            .arg(&lcp)
+            .args(["--wind-20ft-m-s", "6", "--wind-from-deg", "250", "--fuel-moisture", "6,7,8,60,90"])
+            .args(["--uavs", "2", "--minutes", minutes, "--seed", "5", "--estimator", "ensemble"])
+            .args(["--members", "32", "--backend", "cpu", "--out"])
+            .arg(dir)
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        summary(dir)
+    };
+    let by_place = ["--true-moisture-log-std", "0.3"];
+    let (plain, learned) = (tmp.path().join("plain"), tmp.path().join("learned"));
+    let p = monitor(&plain, "30", &[&by_place[..], &["--local-ros-log-std", "0"]].concat());
+    let l = monitor(&learned, "30", &by_place);
+    // the truth burns by its moistures at each place (not the given ones): the same truth with
+    // or without the members' factors, another without the factor by place
+    let uniform = monitor(&tmp.path().join("uniform"), "30", &[]);
+    let area = |s: &serde_json::Value| s["final_true_area_m2"].as_f64().unwrap();
+    assert_eq!(area(&p), area(&l));
+    assert!((area(&p) - area(&uniform)).abs() > 0.01 * area(&uniform), "{} vs {}", area(&p), area(&uniform));
+    assert_eq!(l["landscape"]["true_moisture_by_place"], serde_json::json!({"log_std": 0.3, "length_m": 2000.0}));
+    assert_eq!(uniform["landscape"]["true_moisture_by_place"]["log_std"], 0.0);
+    assert_eq!(
+        (l["landscape"]["local_ros_log_std"].as_f64(), p["landscape"]["local_ros_log_std"].as_f64()),
+        (Some(0.15), Some(0.0))
+    );
+    // the members' local R factors (σ 0.15 by default) learn the error by place where the UAVs
+    // look: a lower front CRPS and a wider band (on 10 development seeds of a 60-min run with
+    // 128 members: CRPS −5 to −11 %, coverage +0.12 to +0.24; docs/monitor-landscape.md)
+    let (crps, cov) = (
+        |s: &serde_json::Value| s["crps_front_m"].as_f64().unwrap(),
+        |s: &serde_json::Value| s["band_coverage"].as_f64().unwrap(),
+    );
+    eprintln!("front CRPS {:.2} → {:.2} m, coverage {:.2} → {:.2}", crps(&p), crps(&l), cov(&p), cov(&l));
+    assert!(
+        crps(&l) < crps(&p) && cov(&l) > cov(&p),
+        "CRPS {} / {} m, coverage {} / {}",
+        crps(&l),
+        crps(&p),
+        cov(&l),
+        cov(&p)
+    );
+    let st: serde_json::Value = serde_json::from_slice(&std::fs::read(learned.join("state.json")).unwrap()).unwrap();
+    assert_eq!(st["ensemble"]["prior"]["local_log_std"], 0.15, "{}", st["ensemble"]["prior"]);
+    // the continuation's truth is the loop's: a 30-min forecast from the 30-min state ends where
+    // the 60-min loop's truth does
+    let m60 = tmp.path().join("m60");
+    monitor(&m60, "60", &by_place);
+    let fc = tmp.path().join("fc");
+    let af = continued_truth_area(&learned, "30", &fc);
+    let mc = std::fs::read_to_string(m60.join("perimeters.csv")).unwrap();
+    let (am, _) = ring_area(&mc, "role", "true", Some("60.0"));
+    assert!((af - am).abs() < 1e-3 * am, "forecast truth {af} m², loop truth {am} m²");
+    // a state whose factor by place is out of range is refused, naming the key
+    let mut bad = st.clone();
+    bad["landscape"]["true_moisture_by_place"] = serde_json::json!({"log_std": 7.0, "length_m": 2000.0});
+    std::fs::write(learned.join("state.json"), serde_json::to_vec(&bad).unwrap()).unwrap();
+    let err = refused_continuation(&learned, "10", &tmp.path().join("x"));
+    assert!(err.contains("landscape.true_moisture_by_place"), "{err}");
+    // and flags out of range, or without --landscape
+    for (flag, v) in
+        [("--true-moisture-log-std", "1.5"), ("--local-ros-log-std", "-0.1"), ("--local-ros-log-std", "NaN")]
+    {
+        let o = command()
+            .args(["monitor", "--landscape", "demo", "--minutes", "2", flag, v, "--out"])
+            .arg(tmp.path().join("y"))
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{flag} {v}: {err}");
+        assert!(err.contains(flag), "{flag} {v}: {err}");
+    }
+    let o = command()
+        .args(["monitor", "--minutes", "2", "--true-moisture-log-std", "0.2", "--out"])
+        .arg(tmp.path().join("z"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("--true-moisture-log-std"), "{err}");
 }

@@ -713,7 +713,12 @@ pub fn run(mut a: ForecastArgs) -> Result<()> {
         seed: s.seed,
         perturb,
         inputs,
-        truth: Some(TruthSpec { ring: start.truth_ring.clone(), inputs: truth_inputs, landscape: None }),
+        truth: Some(TruthSpec {
+            ring: start.truth_ring.clone(),
+            inputs: truth_inputs,
+            landscape: None,
+            place_moisture: None,
+        }),
         step: s.step_params(),
         field_cell_m: a.field_cell_m,
         field_refresh_min: a.field_refresh_min,

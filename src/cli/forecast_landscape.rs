@@ -1175,7 +1175,8 @@ pub fn run_from_monitor(
     .with_wind_stream(l.wind_stream.clone())
     .with_barrier_cells(l.barrier_cells.iter().copied())
     .with_custom_fuels(l.custom_fuels.clone())
-    .with_burn_periods(l.burn_periods_min.clone());
+    .with_burn_periods(l.burn_periods_min.clone())
+    .with_true_moisture_by_place(l.true_moisture_by_place);
     // moistures learned per fuel model: the reopened landscape must have the loop's models
     let codes = setup.moisture_group_codes();
     if codes != l.moisture_group_codes {
@@ -1276,7 +1277,12 @@ pub fn run_from_monitor(
         seed: s.seed,
         perturb,
         inputs,
-        truth: Some(TruthSpec { ring: truth_ring, inputs: truth_inputs, landscape: Some(setup.clone()) }),
+        truth: Some(TruthSpec {
+            ring: truth_ring,
+            inputs: truth_inputs,
+            place_moisture: setup.true_place_moisture(s.seed),
+            landscape: Some(setup.clone()),
+        }),
         step: s.step_params(),
         field_cell_m: a.field_cell_m,
         field_refresh_min: a.field_refresh_min,

@@ -242,9 +242,9 @@ pub fn run(a: MonitorArgs) -> Result<()> {
     let historical = Historical::parse(&s.historical.scenario).expect("checked");
     let (s, landscape) = super::monitor_landscape::open_landscape(&a.land, s, a.minutes.is_some())?;
     let mut ensemble = ensemble_config(&a, s.time.dt_s)?;
-    if let (Some(e), Some(_)) = (ensemble.as_mut(), &landscape) {
+    if let (Some(e), Some(l)) = (ensemble.as_mut(), &landscape) {
         // (the front error is already resolved, with the landscape's default)
-        *e = e.on_landscape(Some(e.front_obs_error_m));
+        *e = e.on_landscape(Some(e.front_obs_error_m), l.local_ros_log_std);
     }
     let state_at_min = state_times(&a.state_at, s.time.duration_min)?;
     let out = prepare_out_dir(&a.out, "--out")?;
@@ -450,6 +450,8 @@ fn landscape_json(l: &firefront::mission::landscape::LandscapeSetup, cfg: &Monit
         // the fuel models with moistures of their own (`--fms`), by code
         "fuel_moisture_pct_by_model": super::forecast_landscape::moisture_by_model_json(&l.moisture_by_model),
         "moisture_log_std": l.moisture_log_std,
+        // σ of the members' local R factor (ln L at a lattice node): the moistures' error by place
+        "local_ros_log_std": l.local_ros_log_std,
         "moisture_forecast_factor": [l.moisture_forecast_factor.0, l.moisture_forecast_factor.1],
         // fuel models whose moisture forecast has factors of its own, by code
         "moisture_forecast_factor_by_model": l
@@ -465,6 +467,8 @@ fn landscape_json(l: &firefront::mission::landscape::LandscapeSetup, cfg: &Monit
         // given), with the records a continuation conditions again from
         "dead_moisture": l.conditioning.as_ref().map(|c| c.to_json()),
         "true_wind_variability": l.variability,
+        // the true moistures × a smooth factor by place (log_std 0: none)
+        "true_moisture_by_place": l.true_moisture_by_place,
         "historical_wind": match factor {
             Some(f) if cfg.historical != Historical::D => json!({
                 "speed_factor": f,

@@ -37,6 +37,16 @@ pub struct LandscapeMonitorArgs {
     /// time (30 min) (default 20).
     #[arg(long = "true-wind-dir-std-deg", allow_negative_numbers = true, help_heading = "Landscape")]
     pub true_wind_dir_std_deg: Option<f64>,
+    /// σ of ln(true moisture at a place / the given one): the true moistures, dead and live
+    /// alike, × a smooth log-normal factor varying in space (2 km), drawn from the seed, which
+    /// the moisture forecast knows nothing of (default 0: none; at most 1).
+    #[arg(long = "true-moisture-log-std", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub true_moisture_log_std: Option<f64>,
+    /// σ of the ensemble members' local R factor at a lattice node (ln L, 1-km nodes, 2-km
+    /// correlation), on top of their moistures: the moisture forecast's error by place, which the
+    /// seen fronts teach (default 0.15; 0: none; at most 1). With `--estimator ensemble`.
+    #[arg(long = "local-ros-log-std", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub local_ros_log_std: Option<f64>,
     /// The moisture forecast: the true moistures (`--fuel-moisture`) × these factors for the
     /// dead and the live classes, `DEAD,LIVE` (default 1,1), and for fuel models whose forecast
     /// is off by factors of their own `CODE=DEAD,LIVE` after it, `;`-separated (e.g.
@@ -96,6 +106,8 @@ impl LandscapeMonitorArgs {
         [
             (self.true_wind_log_std.is_some(), "--true-wind-log-std"),
             (self.true_wind_dir_std_deg.is_some(), "--true-wind-dir-std-deg"),
+            (self.true_moisture_log_std.is_some(), "--true-moisture-log-std"),
+            (self.local_ros_log_std.is_some(), "--local-ros-log-std"),
             (self.moisture_forecast_factor.is_some(), "--moisture-forecast-factor"),
             (self.depot_x_m.is_some(), "--depot-x-m"),
             (self.depot_y_m.is_some(), "--depot-y-m"),
@@ -260,6 +272,17 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
         )?,
         ..d
     };
+    let true_moisture_by_place = firefront::fire::place_moisture::PlaceMoistureParams {
+        log_std: check_range("--true-moisture-log-std", a.true_moisture_log_std.unwrap_or(0.0), 0.0, 1.0, "")?,
+        length_m: firefront::fire::place_moisture::PlaceMoistureParams::DEFAULT_LENGTH_M,
+    };
+    let local_ros_log_std = check_range(
+        "--local-ros-log-std",
+        a.local_ros_log_std.unwrap_or(firefront::mission::landscape::DEFAULT_LOCAL_ROS_LOG_STD),
+        0.0,
+        1.0,
+        "",
+    )?;
     let ((dead, live), forecast_factor_by_model) = moisture_forecast_factor(a.moisture_forecast_factor.as_deref())?;
     let moisture_model_correlation = a.run.moisture_model_correlation(true)?;
     let mut notices = Vec::new();
@@ -336,17 +359,26 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
         }
         _ => return Err(Error::usage("--depot-x-m/--depot-y-m", "give both coordinates")),
     };
-    // (the reach at the true moistures or the forecast's, whichever is drier)
+    // (the reach at the true moistures or the forecast's, whichever is drier; with moistures by
+    // place, at the truth's driest places, 3 σ below)
+    let s = true_moisture_by_place.log_std;
+    let driest = (-3.0 * s - 0.5 * s * s).exp();
     let mut lf = LandscapeForecast::new(
         &land,
         options,
-        firefront::ensemble::landscape_forecast::scaled_table(&w.moisture_table(), dead.min(1.0), live.min(1.0)),
+        firefront::ensemble::landscape_forecast::scaled_table(
+            &w.moisture_table(),
+            dead.min(1.0) * driest,
+            live.min(1.0) * driest,
+        ),
         moisture_log_std,
     );
     lf.custom_fuels = inline.custom_fuels.clone();
     // the fastest a member can go: the true wind's gusts (3 σ), historical C (×1.4) and the
     // members' wind offsets (σ 0.5 m/s) within
     let gust = (3.0 * variability.log_std).exp();
+    // (the members' local R factors are left out: the truth's time step, which the reach sets,
+    // stays the same whatever the members' prior; the loop's kernel window has a fixed margin)
     let reach = fastest_head_m_per_min(&land, &lf, 1.4 * gust * strongest_m_s, 0.5).max(1e-3);
     let domain_m = lf.domain_m();
     let origin = lf.frame_origin();
@@ -376,7 +408,9 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
             .with_barrier_cells(barrier_cells)
             .with_custom_fuels(inline.custom_fuels)
             .with_burn_periods(inline.burn_periods_min)
-            .with_ignition_polygon(inline.ignition_polygon.map(|(ring, _)| ring));
+            .with_ignition_polygon(inline.ignition_polygon.map(|(ring, _)| ring))
+            .with_true_moisture_by_place(true_moisture_by_place)
+            .with_local_ros_log_std(local_ros_log_std);
     if let (Some(path), Some(g)) = (&a.wind_grids, grids) {
         let shown = std::fs::canonicalize(path).unwrap_or_else(|_| path.clone()).display().to_string();
         setup = setup.with_wind_grids(shown, g);

@@ -45,6 +45,8 @@ pub struct TruthSpec {
     /// On a landscape, the truth spreads on it (its wind from `inputs`, taken once a minute, as
     /// the monitoring loop's truth does; [`crate::mission::landscape`]).
     pub landscape: Option<std::sync::Arc<crate::mission::landscape::LandscapeSetup>>,
+    /// There, the truth's moistures by place (the loop's run drew them from its seed).
+    pub place_moisture: Option<std::sync::Arc<crate::fire::place_moisture::PlaceMoisture>>,
 }
 
 /// Everything a forecast needs.
@@ -332,8 +334,8 @@ pub fn run_forecast_with(
     let mut truth_on_land = cfg
         .truth
         .as_ref()
-        .and_then(|t| t.landscape.as_deref())
-        .map(|l| (l.model(), l.fronts_params(p.rediscretise), l));
+        .and_then(|t| t.landscape.as_deref().map(|l| (l, t.place_moisture.as_ref())))
+        .map(|(l, place)| (l.model(place), l.fronts_params(p.rediscretise), l));
     let per_min = step_count(1.0, p.dt_s).max(1);
     let (mut accumulate_s, mut truth_s, mut ensemble_s) = (0.0, 0.0, 0.0);
     let mut leads: Vec<LeadSkill> = Vec::new();

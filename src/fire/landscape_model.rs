@@ -23,6 +23,7 @@ use crate::conditioning::ConditionedMoisture;
 use crate::fire::ellipse::length_to_breadth;
 use crate::fire::ellipse::EllipseParams;
 use crate::fire::fronts::SpreadModel;
+use crate::fire::place_moisture::PlaceMoisture;
 use crate::fire::terrain::{CrownEllipse, GroundEllipse, SlopePlane};
 use crate::landscape::{CellLayers, Landscape};
 use crate::math::floor_i64;
@@ -149,9 +150,9 @@ pub struct LandscapeFire<'a> {
     /// gridded-wind period.
     period: usize,
     wind_period: usize,
-    /// The fuel beds of this period by (fuel code, moisture site class; 0 unless moistures are
-    /// conditioned).
-    beds: HashMap<(u16, u32), FireBehavior>,
+    /// The fuel beds of this period by (fuel code, moisture site class, place zone; each 0
+    /// unless moistures are conditioned, or vary by place).
+    beds: HashMap<(u16, u32, u8), FireBehavior>,
     /// Dead moistures conditioned through the weather, how often they are taken anew (min;
     /// each slot takes them at its middle) and the factor on them (1; a moisture forecast's
     /// bias in the monitoring loop), with the slot the beds are for.
@@ -159,6 +160,8 @@ pub struct LandscapeFire<'a> {
     /// With [`LandscapeFire::with_conditioned_moisture_at`]: the one time they are taken at.
     conditioned_at_min: Option<f64>,
     moisture_slot: usize,
+    /// Moistures × a factor by place (the monitoring loop's truth; None: as given everywhere).
+    place: Option<std::sync::Arc<PlaceMoisture>>,
     /// Per cell: can it burn (its fuel model, barriers). Asked for every cell a move crosses,
     /// so it is a table, not two hash lookups.
     burnable_cells: Vec<bool>,
@@ -192,6 +195,8 @@ struct LayersKey {
     fuel_model: u16,
     /// The cell's moisture site class when moistures are conditioned (0 otherwise).
     site: u32,
+    /// The cell's place zone when moistures vary by place (0 otherwise).
+    zone: u8,
     bits: [u32; 6],
 }
 
@@ -199,7 +204,7 @@ impl std::hash::Hash for LayersKey {
     // four words, not a length and 24 bytes one by one (asked once per new cell a vertex meets)
     fn hash<H: std::hash::Hasher>(&self, h: &mut H) {
         let b = &self.bits;
-        h.write_u64(self.fuel_model as u64 | (self.site as u64) << 16);
+        h.write_u64(self.fuel_model as u64 | (self.site as u64) << 16 | (self.zone as u64) << 48);
         h.write_u64((b[0] as u64) << 32 | b[1] as u64);
         h.write_u64((b[2] as u64) << 32 | b[3] as u64);
         h.write_u64((b[4] as u64) << 32 | b[5] as u64);
@@ -207,10 +212,11 @@ impl std::hash::Hash for LayersKey {
 }
 
 impl LayersKey {
-    fn of(c: &CellLayers, site: u32) -> Self {
+    fn of(c: &CellLayers, site: u32, zone: u8) -> Self {
         LayersKey {
             fuel_model: c.fuel_model,
             site,
+            zone,
             bits: [
                 c.slope_pct.to_bits(),
                 c.aspect_deg.to_bits(),
@@ -359,6 +365,7 @@ impl<'a> LandscapeFire<'a> {
             conditioned: None,
             conditioned_at_min: None,
             moisture_slot: usize::MAX,
+            place: None,
             burnable_cells: Vec::new(),
             cache: BehaviourCache::new(land.fuel_model.len()),
         }
@@ -427,6 +434,13 @@ impl<'a> LandscapeFire<'a> {
         self
     }
 
+    /// Take every cell's moistures × its place factor (dead and live alike).
+    pub fn with_place_moisture(mut self, place: std::sync::Arc<PlaceMoisture>) -> Self {
+        self.place = Some(place);
+        self.period = usize::MAX;
+        self
+    }
+
     /// Use winds on grids where they cover a cell.
     pub fn with_gridded_wind(mut self, gridded: &'a GriddedWind) -> Self {
         self.gridded = Some(gridded);
@@ -473,15 +487,15 @@ impl<'a> LandscapeFire<'a> {
         self.moisture_slot = slot;
         self.cache.clear();
         self.beds.clear();
-        if self.conditioned.is_some() {
-            return; // beds by (code, site), made as cells ask (`bed_for`)
+        if self.conditioned.is_some() || self.place.is_some() {
+            return; // beds by (code, site, zone), made as cells ask (`bed_for`)
         }
         let period_moisture = self.weather.periods.get(p).and_then(|w| w.moisture);
         let codes: Vec<u16> = self.fuels.keys().copied().collect();
         for code in codes {
             let m = period_moisture.unwrap_or_else(|| self.moisture.for_model(code));
             if let Some(fb) = self.new_bed(code, m) {
-                self.beds.insert((code, 0), fb);
+                self.beds.insert((code, 0, 0), fb);
             }
         }
     }
@@ -502,29 +516,48 @@ impl<'a> LandscapeFire<'a> {
         self.conditioned.map_or(0, |(c, _, _)| c.site_of(index))
     }
 
-    /// Make the bed cell `index` burns in this period, where moistures are conditioned (the
-    /// beds of the period otherwise are all made on entering it).
+    /// The place zone of cell `index` (0 unless moistures vary by place).
+    fn zone_of(&self, index: usize) -> u8 {
+        self.place.as_ref().map_or(0, |p| p.zone_of(index))
+    }
+
+    /// Make the bed cell `index` burns in this period, where moistures are conditioned or vary
+    /// by place (the beds of the period otherwise are all made on entering it).
     fn bed_for(&mut self, index: usize) {
-        let Some((c, every, dead_factor)) = self.conditioned else { return };
-        let code = self.land.fuel_model[index];
-        let site = c.site_of(index);
-        if self.beds.contains_key(&(code, site)) {
+        if self.conditioned.is_none() && self.place.is_none() {
             return;
         }
-        let t_mid = self.conditioned_at_min.unwrap_or((self.moisture_slot as f64 + 0.5) * every);
+        let code = self.land.fuel_model[index];
+        let (site, zone) = (self.site_of(index), self.zone_of(index));
+        if self.beds.contains_key(&(code, site, zone)) {
+            return;
+        }
         let base = self
             .weather
             .periods
             .get(self.period)
             .and_then(|w| w.moisture)
             .unwrap_or_else(|| self.moisture.for_model(code));
-        let mut m = c.moisture(base, code, site, t_mid);
-        // (× 1 leaves the conditioned values exactly as they are)
-        for v in [&mut m.m1h_pct, &mut m.m10h_pct, &mut m.m100h_pct] {
-            *v *= dead_factor;
+        let mut m = match self.conditioned {
+            None => base,
+            Some((c, every, dead_factor)) => {
+                let t_mid = self.conditioned_at_min.unwrap_or((self.moisture_slot as f64 + 0.5) * every);
+                let mut m = c.moisture(base, code, site, t_mid);
+                // (× 1 leaves the conditioned values exactly as they are)
+                for v in [&mut m.m1h_pct, &mut m.m10h_pct, &mut m.m100h_pct] {
+                    *v *= dead_factor;
+                }
+                m
+            }
+        };
+        if let Some(p) = &self.place {
+            let f = p.factor_of_zone(zone);
+            for v in [&mut m.m1h_pct, &mut m.m10h_pct, &mut m.m100h_pct, &mut m.herb_pct, &mut m.woody_pct] {
+                *v *= f;
+            }
         }
         if let Some(fb) = self.new_bed(code, m) {
-            self.beds.insert((code, site), fb);
+            self.beds.insert((code, site, zone), fb);
         }
     }
 
@@ -601,7 +634,7 @@ impl<'a> LandscapeFire<'a> {
         }
         let c = self.land.cell(index);
         let uniform_wind = self.uniform_wind();
-        let key = LayersKey::of(&c, self.site_of(index));
+        let key = LayersKey::of(&c, self.site_of(index), self.zone_of(index));
         if uniform_wind {
             if let Some(&k) = self.cache.by_layers.get(&key) {
                 return Some(k as usize);
@@ -618,7 +651,7 @@ impl<'a> LandscapeFire<'a> {
 
     /// [`Self::cell_behavior`] without the caches.
     fn evaluate_cell(&self, index: usize, c: &CellLayers, t_min: f64) -> Option<CellFire> {
-        let fb = self.beds.get(&(c.fuel_model, self.site_of(index)))?;
+        let fb = self.beds.get(&(c.fuel_model, self.site_of(index), self.zone_of(index)))?;
         let w = self.weather.periods.get(self.period)?;
         let (x, y) = {
             let (col, row) = self.land.grid.col_row(index);

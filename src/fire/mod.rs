@@ -9,6 +9,7 @@ pub mod ellipse;
 pub mod front;
 pub mod fronts;
 pub mod landscape_model;
+pub mod place_moisture;
 pub mod richards;
 pub mod simulate;
 pub mod terrain;

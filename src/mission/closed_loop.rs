@@ -172,7 +172,7 @@ impl<'a> Mission<'a> {
             s.keep_band(opts.rows_and_snapshots || opts.frame_every_min > 0.0);
         }
         let swe_every = swe.as_ref().map_or(1, Swe::analysis_every_steps);
-        let land = setup.map(|l| LandModels::new(l, p.rediscretise));
+        let land = setup.map(|l| LandModels::new(l, p.rediscretise, cfg.seed));
         // (a time past the end keeps nothing: the end's state is the final one)
         let state_at_steps = opts.state_at_min.iter().map(|&t| step_count(t, dt_s)).filter(|&k| k < steps).collect();
         let mut m = Mission {

@@ -14,8 +14,10 @@
 //!   offset also varies in time, 30 min), drawn from the run's seed (the generator of
 //!   historical D, on a stream of its own). σ = 0.2 and s = 20° by default (`--true-wind-log-std`,
 //!   `--true-wind-dir-std-deg`; both 0: a steady wind, which one look at the wind tells all of).
-//!   The moistures are the given ones; the estimates (SWS, SWH, the members' base) start from a
-//!   moisture forecast, the true ones × `moisture_forecast_factor` (unbiased by default).
+//!   The moistures are the given ones, or those × a smooth factor by place
+//!   (`true_moisture_by_place`, [`PlaceMoisture`]: off by default); the estimates (SWS, SWH, the
+//!   members' base) start from a moisture forecast, the given ones × `moisture_forecast_factor`
+//!   (unbiased by default), which knows nothing of the factor by place.
 //! - **The historical weather: a biased forecast** of that wind, as Table I's are biased copies
 //!   of the true fields. A, B and C scale the wind speed by Table I's factor (0.6, 1.05, 1.4)
 //!   and turn the wind by (factor − 1) × 50° (A −20°, B +2.5°, C +20°): Table I's θ factor means
@@ -41,6 +43,7 @@ use crate::conditioning::ConditionedMoisture;
 use crate::field::FireInputs;
 use crate::fire::fronts::{Fronts, FrontsParams, Islands, SpreadModel};
 use crate::fire::landscape_model::{FieldWind, LandscapeFire, LandscapeOptions};
+use crate::fire::place_moisture::{PlaceMoisture, PlaceMoistureParams};
 use crate::fire::terrain::GroundEllipse;
 use crate::fire::Front;
 use crate::geometry::aabb::Aabb;
@@ -56,6 +59,14 @@ use crate::weather::{MoistureTable, StationWeather, Weather};
 /// cut E_swe to about a fifth of one shared pair's; unbiased, all three were alike (note of
 /// issue 11, 2026-12-24).
 pub const DEFAULT_MOISTURE_MODEL_CORRELATION: f64 = 0.5;
+
+/// σ of the members' local R factor on a landscape by default (`--local-ros-log-std`): a
+/// moisture forecast is never right place by place, and the seen fronts teach the factor where
+/// the UAVs look. Chosen on development seeds (docs/monitor-landscape.md → *Moistures by
+/// place*): with a truth whose moistures are off by place (σ 0.3) 0.15 cut the mean front CRPS
+/// by 5–35 % and raised the band coverage by 0.11–0.51 (mosaic and demo); with a truth that has
+/// none it changed the CRPS by under 1 %.
+pub const DEFAULT_LOCAL_ROS_LOG_STD: f64 = 0.15;
 
 /// Turn of the historical wind per unit of (Table I factor − 1), degrees.
 pub const TURN_PER_FACTOR_DEG: f64 = 50.0;
@@ -137,6 +148,15 @@ pub struct LandscapeSetup {
     /// Dead-fuel moistures conditioned through the truth's weather station (None: held at the
     /// given ones).
     pub conditioning: Option<LoopConditioning>,
+    /// The true moistures' error by place (σ 0: none): the truth's moistures × a smooth
+    /// log-normal factor drawn from the run's seed ([`PlaceMoisture`]), which the moisture
+    /// forecast knows nothing of.
+    pub true_moisture_by_place: PlaceMoistureParams,
+    /// σ of the ensemble members' local R factor (ln L at a lattice node) on this landscape:
+    /// the moisture forecast's error by place, which the seen fronts teach, beside the
+    /// moistures. `monitor`/`study --landscape` give [`DEFAULT_LOCAL_ROS_LOG_STD`] unless told;
+    /// [`LandscapeSetup::new`] leaves 0 (none).
+    pub local_ros_log_std: f64,
     weather: Weather,
     table: MoistureTable,
     forecast_table: MoistureTable,
@@ -252,6 +272,11 @@ impl LandscapeSetup {
             burn_periods: None,
             ignition_ring: None,
             conditioning: None,
+            true_moisture_by_place: PlaceMoistureParams {
+                log_std: 0.0,
+                length_m: PlaceMoistureParams::DEFAULT_LENGTH_M,
+            },
+            local_ros_log_std: 0.0,
             weather: Weather::constant(wind_m_per_s, wind_from_deg),
             table: MoistureTable::uniform(moisture),
             forecast_table: MoistureTable::uniform(moisture),
@@ -492,12 +517,37 @@ impl LandscapeSetup {
         }
     }
 
-    /// The true fire on this landscape (its wind from fields given later).
-    pub fn model(&self) -> LandscapeFire<'_> {
+    /// The same run with the true moistures off by place (see
+    /// [`LandscapeSetup::true_moisture_by_place`]).
+    pub fn with_true_moisture_by_place(mut self, params: PlaceMoistureParams) -> Self {
+        self.true_moisture_by_place = params;
+        self
+    }
+
+    /// The same run with the members' local R factors of this σ (see
+    /// [`LandscapeSetup::local_ros_log_std`]).
+    pub fn with_local_ros_log_std(mut self, sigma: f64) -> Self {
+        self.local_ros_log_std = sigma;
+        self
+    }
+
+    /// The true moistures' factor by place of run `seed` (None where there is none).
+    pub fn true_place_moisture(&self, seed: u64) -> Option<std::sync::Arc<PlaceMoisture>> {
+        let p = self.true_moisture_by_place;
+        (!p.is_off()).then(|| std::sync::Arc::new(PlaceMoisture::draw(&self.land.grid, self.domain_m(), seed, p)))
+    }
+
+    /// The true fire on this landscape (its wind from fields given later), its moistures × `place`
+    /// (the run's [`LandscapeSetup::true_place_moisture`]).
+    pub fn model(&self, place: Option<&std::sync::Arc<PlaceMoisture>>) -> LandscapeFire<'_> {
         let fire = self.with_custom(LandscapeFire::new(&self.land, &self.weather, &self.table, self.options));
-        match &self.conditioning {
+        let fire = match &self.conditioning {
             None => fire,
             Some(c) => fire.with_conditioned_moisture(&c.moisture, c.every_min),
+        };
+        match place {
+            None => fire,
+            Some(p) => fire.with_place_moisture(p.clone()),
         }
     }
 
@@ -611,10 +661,11 @@ pub struct LandModels<'a> {
 }
 
 impl<'a> LandModels<'a> {
-    pub fn new(setup: &'a LandscapeSetup, rediscretise: crate::geometry::RediscretiseParams) -> Self {
+    /// The models of run `seed` (which draws the truth's moistures by place, if any).
+    pub fn new(setup: &'a LandscapeSetup, rediscretise: crate::geometry::RediscretiseParams, seed: u64) -> Self {
         Self {
             setup,
-            truth: setup.model(),
+            truth: setup.model(setup.true_place_moisture(seed).as_ref()),
             sws: setup.forecast_model(),
             swh: setup.forecast_model(),
             carried: setup.forecast_model(),
@@ -698,7 +749,7 @@ mod tests {
     fn a_front_steps_downwind_and_stops_at_the_edge() {
         let s = steady();
         let mut models =
-            LandModels::new(&s, crate::geometry::RediscretiseParams { omega_m: 30.0, merge_fraction: 0.1 });
+            LandModels::new(&s, crate::geometry::RediscretiseParams { omega_m: 30.0, merge_fraction: 0.1 }, 1);
         let truth = s.true_inputs(1, 120.0);
         models.refresh(&truth, &truth, &truth, None);
         let (ix, iy) = crate::landscape::demo::DEMO_IGNITION_M;
@@ -715,6 +766,43 @@ mod tests {
         assert!(c1.x > c0.x && c1.y > c0.y, "{c0:?} → {c1:?}");
         let b = s.bounds();
         assert!(f.ring.iter().all(|q| q.x >= b.min.x && q.y >= b.min.y && q.x <= b.max.x && q.y <= b.max.y));
+    }
+
+    #[test]
+    fn the_truth_s_moistures_by_place_slow_it_where_damp_and_speed_it_where_dry() {
+        let base = steady();
+        assert!(base.true_place_moisture(1).is_none(), "off by default");
+        let s = base.with_true_moisture_by_place(PlaceMoistureParams { log_std: 0.3, length_m: 2000.0 });
+        let (mut damp, mut dry) = (0, 0);
+        let mut plain = s.model(None);
+        let g = s.land.grid;
+        for seed in 1..=3 {
+            let place = s.true_place_moisture(seed).unwrap();
+            assert_eq!(s.true_place_moisture(seed), Some(place.clone()), "drawn from the seed");
+            let mut varied = s.model(Some(&place));
+            for index in (0..g.len()).step_by(997) {
+                let (col, row) = g.col_row(index);
+                let (x, y) = g.centre(col, row);
+                let (a, b) = (plain.ellipse_at(x, y, 10.0).ellipse.b, varied.ellipse_at(x, y, 10.0).ellipse.b);
+                if !(a > 0.0) {
+                    continue; // non-burnable
+                }
+                let f = place.factor_at(index);
+                if f > 1.05 {
+                    assert!(b < a, "damper ×{f}: {b} against {a} at {index}");
+                    damp += 1;
+                } else if f < 0.95 {
+                    assert!(b > a, "drier ×{f}: {b} against {a} at {index}");
+                    dry += 1;
+                }
+            }
+        }
+        assert!(damp > 3 && dry > 3, "{damp} damp and {dry} dry cells seen");
+        // the estimates' model knows nothing of it
+        let o = s.origin();
+        let (ix, iy) = crate::landscape::demo::DEMO_IGNITION_M;
+        let head = |fire: &mut LandscapeFire<'_>| fire.ellipse_at(ix + o.x, iy + o.y, 10.0).ellipse.b;
+        assert_eq!(head(&mut s.forecast_model()), head(&mut plain));
     }
 
     #[test]
@@ -758,8 +846,8 @@ mod tests {
         let (x, y) = (ix + o.x, iy + o.y);
         let head = |fire: &mut LandscapeFire<'_>| fire.ellipse_at(x, y, 200.0).ellipse.b;
         let (truth, same, wetter) =
-            (head(&mut plain.model()), head(&mut plain.forecast_model()), head(&mut biased.forecast_model()));
-        let held = head(&mut base.model());
+            (head(&mut plain.model(None)), head(&mut plain.forecast_model()), head(&mut biased.forecast_model()));
+        let held = head(&mut base.model(None));
         assert_eq!(truth, same);
         assert!(wetter < 0.95 * truth && truth > 1.05 * held, "held {held}, conditioned {truth}, × 1.3 {wetter}");
     }

@@ -184,9 +184,11 @@ impl SweConfig {
     /// The settings on a landscape: no UAV measures R there, so the members' spread of R comes
     /// from their moistures, not from R multipliers nothing would correct; and the seen fronts
     /// teach the moistures (σ [`LANDSCAPE_FRONT_OBS_ERROR_M`] unless `front_obs_error_m` was
-    /// given). `monitor --landscape` and `study --landscape` both use it.
-    pub fn on_landscape(mut self, front_obs_error_m: Option<f64>) -> Self {
+    /// given). `monitor --landscape` and `study --landscape` both use it. `local_ros_log_std`:
+    /// σ of the local R factors all the same (0: none; `LandscapeSetup::local_ros_log_std`).
+    pub fn on_landscape(mut self, front_obs_error_m: Option<f64>, local_ros_log_std: f64) -> Self {
         self.prior = self.prior.on_landscape();
+        self.prior.local_log_std = local_ros_log_std;
         self.front_obs_error_m = front_obs_error_m.unwrap_or(LANDSCAPE_FRONT_OBS_ERROR_M);
         self
     }

@@ -85,6 +85,13 @@ pub struct LandscapeManifest {
     pub moisture_model_correlation: Option<f64>,
     pub true_wind_log_std: f64,
     pub true_wind_dir_std_deg: f64,
+    /// σ of ln(true moisture at a place / the given one) (`--true-moisture-log-std`); absent
+    /// for none (and in every manifest written before it existed).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub true_moisture_log_std: f64,
+    /// σ of the members' local R factors (`--local-ros-log-std`); absent for none.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub local_ros_log_std: f64,
     /// The true wind's base over time from `--weather` (start min, m/s, FROM degrees); empty
     /// for a steady wind.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -153,6 +160,8 @@ impl LandscapeManifest {
             moisture_model_correlation: setup.moisture_model_correlation,
             true_wind_log_std: setup.variability.log_std,
             true_wind_dir_std_deg: setup.variability.dir_std_deg,
+            true_moisture_log_std: setup.true_moisture_by_place.log_std,
+            local_ros_log_std: setup.local_ros_log_std,
             wind_stream: setup.wind_stream.clone(),
             wind_grids: setup.wind_grids.as_ref().map(|(p, g)| (p.clone(), format!("{:016x}", grids_fingerprint(g)))),
             crown_method: setup.options.crown_fire.then(|| setup.options.crown_method.name().to_string()),
@@ -518,6 +527,11 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
     h
 }
 
+/// For serde: leave a zero σ out of the manifest (what manifests before it had).
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -572,6 +586,8 @@ mod tests {
             moisture_model_correlation: None,
             true_wind_log_std: 0.2,
             true_wind_dir_std_deg: 20.0,
+            true_moisture_log_std: 0.0,
+            local_ros_log_std: 0.0,
             wind_stream: Vec::new(),
             wind_grids: None,
             crown_method: Some("scott-reinhardt".into()),

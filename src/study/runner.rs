@@ -48,7 +48,7 @@ pub fn monitor_config(plan: &StudyPlan, ground: StudyGround, spec: &RunSpec) -> 
         minutes: plan.minutes,
         planner: spec.planner.planner,
         ensemble: match ground.landscape {
-            Some(_) => spec.planner.ensemble().map(|e| e.on_landscape(None)),
+            Some(l) => spec.planner.ensemble().map(|e| e.on_landscape(None, l.local_ros_log_std)),
             None => spec.planner.ensemble(),
         },
         landscape: ground.landscape.cloned(),

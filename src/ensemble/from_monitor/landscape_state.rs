@@ -37,6 +37,8 @@ pub struct MonitorLandscape {
     pub moisture_model_correlation: Option<f64>,
     pub moisture_group_codes: Vec<u16>,
     pub variability: crate::field::gaussian::VaryingErrorParams,
+    /// The true moistures' error by place (σ 0: none; and in a state written before it existed).
+    pub true_moisture_by_place: crate::fire::place_moisture::PlaceMoistureParams,
     pub reach_m_per_min: f64,
     /// The true wind's base over time, (start min, m/s, FROM degrees), when a weather stream
     /// gave it (empty: steady; and in a state written before streams).
@@ -423,6 +425,7 @@ pub(super) fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<Moni
             None
         }
     };
+    let true_moisture_by_place = true_moisture_by_place_of(v.get("true_moisture_by_place"), problems);
     let source_path = match v["source_path"].as_str() {
         Some(p) if !p.is_empty() && p.len() <= 4096 => p.to_string(),
         _ => {
@@ -456,6 +459,7 @@ pub(super) fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<Moni
         moisture_model_correlation,
         moisture_group_codes,
         variability: variability.expect("checked"),
+        true_moisture_by_place,
         reach_m_per_min,
         wind_stream,
         wind_grids_path,
@@ -588,4 +592,27 @@ fn moisture_by_model_of(
         }
     }
     out
+}
+
+/// `landscape.true_moisture_by_place`: `{log_std, length_m}`, σ in [0, 1] and ℓ in (0, 1000 km];
+/// absent or null: none (a state written before it existed).
+fn true_moisture_by_place_of(
+    v: Option<&serde_json::Value>,
+    problems: &mut Vec<String>,
+) -> crate::fire::place_moisture::PlaceMoistureParams {
+    use crate::fire::place_moisture::PlaceMoistureParams;
+    let off = PlaceMoistureParams { log_std: 0.0, length_m: PlaceMoistureParams::DEFAULT_LENGTH_M };
+    let Some(v) = v.filter(|v| !v.is_null()) else { return off };
+    match (v["log_std"].as_f64(), v["length_m"].as_f64()) {
+        (Some(s), Some(l)) if (0.0..=1.0).contains(&s) && l > 0.0 && l <= 1e6 => {
+            PlaceMoistureParams { log_std: s, length_m: l }
+        }
+        _ => {
+            problems.push(format!(
+                "landscape.true_moisture_by_place: expected {{log_std in [0, 1], length_m in (0, 1e6]}} or null (got {})",
+                short(v)
+            ));
+            off
+        }
+    }
 }
