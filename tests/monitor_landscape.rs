@@ -1279,6 +1279,8 @@ fn true_moistures_by_place_and_the_members_local_r_factors_that_learn_them() {
     std::fs::write(learned.join("state.json"), serde_json::to_vec(&bad).unwrap()).unwrap();
     let err = refused_continuation(&learned, "10", &tmp.path().join("x"));
     assert!(err.contains("landscape.true_moisture_by_place"), "{err}");
+    // one bad landscape key is one problem (the rings are still read in the landscape's frame)
+    assert!(err.contains("1 problem(s)"), "{err}");
     // and flags out of range, or without --landscape
     for (flag, v) in
         [("--true-moisture-log-std", "1.5"), ("--local-ros-log-std", "-0.1"), ("--local-ros-log-std", "NaN")]

@@ -226,8 +226,6 @@ pub(super) fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<Moni
     let wind_from_deg = num("true_wind_from_deg", -360.0, 720.0);
     let moisture_log_std = num("moisture_log_std", 0.0, 2.0);
     let reach_m_per_min = num("reach_m_per_min", 1e-6, 1e6);
-    let origin = &v["frame_origin_m"];
-    let (ox, oy) = (origin[0].as_f64(), origin[1].as_f64());
     let waf = match &v["waf"] {
         Value::Null => None,
         w => match w.as_f64() {
@@ -436,9 +434,9 @@ pub(super) fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<Moni
             String::new()
         }
     };
-    let frame_origin = match (ox, oy) {
-        (Some(x), Some(y)) if x.is_finite() && y.is_finite() && x.abs() < 1e9 && y.abs() < 1e9 => Point::new(x, y),
-        _ => {
+    let frame_origin = match super::frame_origin_of(v) {
+        Some(o) => o,
+        None => {
             problems.push("landscape.frame_origin_m: expected [x, y] in the landscape's CRS".into());
             Point::origin()
         }

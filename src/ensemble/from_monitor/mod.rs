@@ -119,6 +119,16 @@ fn shift_rings(mut doc: Value, origin: Point) -> Value {
     doc
 }
 
+/// `landscape.frame_origin_m` where it reads as [x, y] (the check of the landscape names it
+/// otherwise).
+fn frame_origin_of(landscape: &Value) -> Option<Point> {
+    let o = &landscape["frame_origin_m"];
+    match (o[0].as_f64(), o[1].as_f64()) {
+        (Some(x), Some(y)) if x.is_finite() && y.is_finite() && x.abs() < 1e9 && y.abs() < 1e9 => Some(pt(x, y)),
+        _ => None,
+    }
+}
+
 /// Largest monitor file read, bytes: an eighth of the memory budget, at most 4 GiB (the text
 /// and its parsed values must fit beside the forecast).
 fn max_file_bytes() -> u64 {
@@ -211,10 +221,13 @@ pub fn parse_state(text: &str, path: &str, domain_m: Option<f64>) -> Result<Moni
     // a landscape run wrote its rings in the landscape's CRS: back to the loop's frame first
     let mut problems = Vec::new();
     let landscape = obj.get("landscape").and_then(|v| landscape_of(v, &mut problems));
+    // (a landscape with a bad key still says where its frame is: the rings are checked in it,
+    // so that one bad key is one message, not one more for every ring)
+    let origin = landscape.as_ref().map(|l| l.frame_origin).or_else(|| obj.get("landscape").and_then(frame_origin_of));
     let shifted;
-    let obj = match &landscape {
-        Some(l) => {
-            shifted = shift_rings(doc.clone(), l.frame_origin);
+    let obj = match origin {
+        Some(o) => {
+            shifted = shift_rings(doc.clone(), o);
             shifted.as_object().expect("an object stays one")
         }
         None => obj,
