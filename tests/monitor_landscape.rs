@@ -1282,9 +1282,13 @@ fn true_moistures_by_place_and_the_members_local_r_factors_that_learn_them() {
     // one bad landscape key is one problem (the rings are still read in the landscape's frame)
     assert!(err.contains("1 problem(s)"), "{err}");
     // and flags out of range, or without --landscape
-    for (flag, v) in
-        [("--true-moisture-log-std", "1.5"), ("--local-ros-log-std", "-0.1"), ("--local-ros-log-std", "NaN")]
-    {
+    for (flag, v) in [
+        ("--true-moisture-log-std", "1.5"),
+        ("--local-ros-log-std", "-0.1"),
+        ("--local-ros-log-std", "NaN"),
+        ("--max-dt-s", "0"),
+        ("--max-dt-s", "inf"),
+    ] {
         let o = command()
             .args(["monitor", "--landscape", "demo", "--minutes", "2", flag, v, "--out"])
             .arg(tmp.path().join("y"))
@@ -1293,6 +1297,17 @@ fn true_moistures_by_place_and_the_members_local_r_factors_that_learn_them() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{flag} {v}: {err}");
         assert!(err.contains(flag), "{flag} {v}: {err}");
+    }
+    // --max-dt-s bounds the step (a whole number of steps a minute)
+    for (max, dt) in [("1.5", 1.5), ("0.7", 60.0 / 86.0)] {
+        let d = tmp.path().join(format!("dt{max}"));
+        let o = command()
+            .args(["monitor", "--landscape", "demo", "--minutes", "1", "--uavs", "1", "--max-dt-s", max, "--out"])
+            .arg(&d)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        assert_eq!(summary(&d)["dt_s"].as_f64(), Some(dt), "--max-dt-s {max}");
     }
     let o = command()
         .args(["monitor", "--minutes", "2", "--true-moisture-log-std", "0.2", "--out"])

@@ -47,6 +47,11 @@ pub struct LandscapeMonitorArgs {
     /// seen fronts teach (default 0.15; 0: none; at most 1). With `--estimator ensemble`.
     #[arg(long = "local-ros-log-std", allow_negative_numbers = true, help_heading = "Landscape")]
     pub local_ros_log_std: Option<f64>,
+    /// The loop's time step at most this, s (default 5, the paper's; shorter still where the
+    /// fastest head would cross a third of a cell in one step; in [0.1, 60]). The loop senses
+    /// and fuses once per step: a shorter step is more looks per minute, at more cost.
+    #[arg(long = "max-dt-s", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub max_dt_s: Option<f64>,
     /// The moisture forecast: the true moistures (`--fuel-moisture`) × these factors for the
     /// dead and the live classes, `DEAD,LIVE` (default 1,1), and for fuel models whose forecast
     /// is off by factors of their own `CODE=DEAD,LIVE` after it, `;`-separated (e.g.
@@ -108,6 +113,7 @@ impl LandscapeMonitorArgs {
             (self.true_wind_dir_std_deg.is_some(), "--true-wind-dir-std-deg"),
             (self.true_moisture_log_std.is_some(), "--true-moisture-log-std"),
             (self.local_ros_log_std.is_some(), "--local-ros-log-std"),
+            (self.max_dt_s.is_some(), "--max-dt-s"),
             (self.moisture_forecast_factor.is_some(), "--moisture-forecast-factor"),
             (self.depot_x_m.is_some(), "--depot-x-m"),
             (self.depot_y_m.is_some(), "--depot-y-m"),
@@ -276,6 +282,7 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
         log_std: check_range("--true-moisture-log-std", a.true_moisture_log_std.unwrap_or(0.0), 0.0, 1.0, "")?,
         length_m: firefront::fire::place_moisture::PlaceMoistureParams::DEFAULT_LENGTH_M,
     };
+    let max_dt_s = check_range("--max-dt-s", a.max_dt_s.unwrap_or(base.time.dt_s), 0.1, 60.0, "s")?;
     let local_ros_log_std = check_range(
         "--local-ros-log-std",
         a.local_ros_log_std.unwrap_or(firefront::mission::landscape::DEFAULT_LOCAL_ROS_LOG_STD),
@@ -388,7 +395,7 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
     base.domain.size_m = domain_m;
     base.fire.omega_m = cell;
     // (a whole number of steps a minute, as the loop scores every minute)
-    let dt_s = base.time.dt_s.min((60.0 * cell / 3.0 / reach).max(1.0));
+    let dt_s = max_dt_s.min((60.0 * cell / 3.0 / reach).max(1.0));
     base.time.dt_s = 60.0 / (60.0 / dt_s).ceil();
     base.ignition.x_m = ignition.x - origin.x;
     base.ignition.y_m = ignition.y - origin.y;
