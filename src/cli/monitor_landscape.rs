@@ -280,7 +280,7 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
     };
     let true_moisture_by_place = firefront::fire::place_moisture::PlaceMoistureParams {
         log_std: check_range("--true-moisture-log-std", a.true_moisture_log_std.unwrap_or(0.0), 0.0, 1.0, "")?,
-        length_m: firefront::fire::place_moisture::PlaceMoistureParams::DEFAULT_LENGTH_M,
+        ..firefront::fire::place_moisture::PlaceMoistureParams::OFF
     };
     let max_dt_s = check_range("--max-dt-s", a.max_dt_s.unwrap_or(base.time.dt_s), 0.1, 60.0, "s")?;
     let local_ros_log_std = check_range(

@@ -41,6 +41,9 @@ impl PlaceMoistureParams {
     /// The correlation length by default (historical D's).
     pub const DEFAULT_LENGTH_M: f64 = 2000.0;
 
+    /// No factor by place (σ 0), at the default length.
+    pub const OFF: Self = Self { log_std: 0.0, length_m: Self::DEFAULT_LENGTH_M };
+
     /// True when the factor is 1 everywhere.
     pub fn is_off(&self) -> bool {
         !(self.log_std > 0.0)

@@ -272,10 +272,7 @@ impl LandscapeSetup {
             burn_periods: None,
             ignition_ring: None,
             conditioning: None,
-            true_moisture_by_place: PlaceMoistureParams {
-                log_std: 0.0,
-                length_m: PlaceMoistureParams::DEFAULT_LENGTH_M,
-            },
+            true_moisture_by_place: PlaceMoistureParams::OFF,
             local_ros_log_std: 0.0,
             weather: Weather::constant(wind_m_per_s, wind_from_deg),
             table: MoistureTable::uniform(moisture),

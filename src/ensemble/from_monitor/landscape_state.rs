@@ -599,7 +599,7 @@ fn true_moisture_by_place_of(
     problems: &mut Vec<String>,
 ) -> crate::fire::place_moisture::PlaceMoistureParams {
     use crate::fire::place_moisture::PlaceMoistureParams;
-    let off = PlaceMoistureParams { log_std: 0.0, length_m: PlaceMoistureParams::DEFAULT_LENGTH_M };
+    let off = PlaceMoistureParams::OFF;
     let Some(v) = v.filter(|v| !v.is_null()) else { return off };
     match (v["log_std"].as_f64(), v["length_m"].as_f64()) {
         (Some(s), Some(l)) if (0.0..=1.0).contains(&s) && l > 0.0 && l <= 1e6 => {
