@@ -382,15 +382,10 @@ fn sorensen_of_sets(a: &[Vec<firefront::math::Point>], b: &[Vec<firefront::math:
     2.0 * both / (area(&ra) + area(&rb))
 }
 
-/// Two ignitions: every member carries both fires, which burn apart (two P50 polygons at
-/// 20 min) and merge where they meet (one at 90 min), as `spread` burns them from the same
-/// rings; the same bytes for any thread count; the GPU (lavapipe in CI) as the CPU.
-#[test]
-fn several_fires_burn_apart_and_merge_as_spread_burns_them() {
-    let dir = tempfile::tempdir().unwrap();
-    let d = dir.path();
+/// An ignition file of two 10-m circles of 16 vertices on the demo, 583 m apart across its
+/// 250° wind (the demo's ignition and one 300 m east, 500 m south of it); its path.
+fn two_ignitions(d: &Path) -> String {
     let (x0, y0) = (DEMO_X_MIN_M + DEMO_IGNITION_M.0, DEMO_Y_MIN_M + DEMO_IGNITION_M.1);
-    // two 10-m circles of 16 vertices, 583 m apart across the wind
     let mut csv = String::from("x_m,y_m,fire\n");
     for (f, (cx, cy)) in [(x0, y0), (x0 + 300.0, y0 - 500.0)].into_iter().enumerate() {
         for k in 0..16 {
@@ -400,7 +395,17 @@ fn several_fires_burn_apart_and_merge_as_spread_burns_them() {
     }
     let ign = d.join("two.csv");
     std::fs::write(&ign, csv).unwrap();
-    let i = ign.display().to_string();
+    ign.display().to_string()
+}
+
+/// Two ignitions: every member carries both fires, which burn apart (two P50 polygons at
+/// 20 min) and merge where they meet (one at 90 min), as `spread` burns them from the same
+/// rings; the same bytes for any thread count; the GPU (lavapipe in CI) as the CPU.
+#[test]
+fn several_fires_burn_apart_and_merge_as_spread_burns_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let i = two_ignitions(d);
     let weather = ["--wind-20ft-m-s", "6", "--wind-from-deg", "250", "--fuel-moisture", "6,7,8,60,90"];
     let spread_out = d.join("s");
     spread(
@@ -477,4 +482,79 @@ fn conditioned_moistures_reach_every_site_class_as_in_spread() {
     assert!(s > 0.99, "{s}");
     assert!(held < s - 0.02, "held {held} vs conditioned {s}");
     common::assert_gpu_forecast_matches_cpu(d, &[&common[..], &["--horizon-min", "120"]].concat(), 8);
+}
+
+/// `forecast --landscape --ignition TWO --observe`: both fires mapped at 40 min, burning in
+/// drier fuels than the forecast says (`spread` at 6/7/8/60/90 %, the forecast at 1.5× those).
+/// The one observation holds two fires: every member takes both, and learns from both that the
+/// fuels are drier, so the P50 at 90 min finds the fire (merged by then) the forecast alone
+/// misses. (Hotspots beside one of a member's fires: `assimilation::observed`'s unit tests.)
+#[test]
+fn observed_perimeters_of_two_fires_teach_a_forecast_of_two_fires() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let i = two_ignitions(d);
+    let weather = ["--wind-20ft-m-s", "6", "--wind-from-deg", "250"];
+    let truth = d.join("truth");
+    spread(
+        &[
+            &["--landscape", "demo", "--ignition", &i, "--fuel-moisture", "6,7,8,60,90", "--minutes", "90"],
+            &["--snapshot-every-min", "10"][..],
+            &weather[..],
+        ]
+        .concat(),
+        &truth,
+    );
+    // the 40-min perimeters (WGS84, with their `t_min`): both fires, apart still
+    let gj: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(truth.join("perimeters.geojson")).unwrap()).unwrap();
+    let at_40: Vec<serde_json::Value> =
+        gj["features"].as_array().unwrap().iter().filter(|f| f["properties"]["t_min"] == 40.0).cloned().collect();
+    assert!(!at_40.is_empty());
+    assert_eq!(spread_outers(&truth, 40.0).len(), 2, "the fires are apart at 40 min");
+    let obs = d.join("obs.geojson");
+    std::fs::write(&obs, serde_json::json!({ "type": "FeatureCollection", "features": at_40 }).to_string()).unwrap();
+    let o = obs.display().to_string();
+    let run = |name: &str, extra: &[&str]| {
+        let out = d.join(name);
+        let od = out.display().to_string();
+        let args = ["forecast", "--landscape", "demo", "--ignition", &i, "--fuel-moisture", "9,10.5,12,90,135"];
+        let (code, stdout, e) = firefront(
+            &[
+                &args[..],
+                &weather[..],
+                &["--horizon-min", "90", "--members", "64", "--backend", "cpu", "--out", &od][..],
+                extra,
+            ]
+            .concat(),
+        );
+        assert_eq!(code, 0, "{e}");
+        (out, stdout)
+    };
+    let truth_90 = spread_outers(&truth, 90.0);
+    let s = |out: &Path| {
+        let outers: Vec<Vec<firefront::math::Point>> = common::forecast_p50(out).into_iter().map(|p| p.outer).collect();
+        eprintln!("P50: {} polygon(s); the truth's: {}", outers.len(), truth_90.len());
+        sorensen_of_sets(&outers, &truth_90)
+    };
+    let (plain, _) = run("plain", &[]);
+    let (seen, stdout) = run("seen", &["--observe", &o]);
+    assert!(stdout.contains("observed perimeter of 2 fires at t = 40 min"), "{stdout}");
+    let j = forecast_json(&seen);
+    assert_eq!(j["weather"]["ignition_fires"], 2);
+    let a = &j["observations"]["analyses"][0];
+    assert_eq!((a["kind"].as_str(), a["fires"].as_u64()), (Some("perimeter"), Some(2)), "{a}");
+    // both fires give probes (500 m apart along perimeters of 1–2 km each)
+    assert!(a["probes"].as_u64().unwrap() >= 5, "{a}");
+    let live = a["mean_moisture_factors_by_model"]["102"][1].as_f64().unwrap();
+    let (s_plain, s_seen) = (s(&plain), s(&seen));
+    eprintln!("two fires: Sørensen(P50, truth) at 90 min {s_plain:.3} without, {s_seen:.3} with; GR2 live {live:.3}");
+    assert!(live < 0.85, "learned live moisture factor of GR2: {live}");
+    assert!(s_plain < 0.5 && s_seen > 0.85, "Sørensen(P50, truth) at 90 min: {s_plain} without, {s_seen} with");
+    // the same inputs: the same bytes
+    let (again, _) = run("again", &["--observe", &o]);
+    assert_eq!(
+        std::fs::read(seen.join("arrival_p50_min.asc")).unwrap(),
+        std::fs::read(again.join("arrival_p50_min.asc")).unwrap()
+    );
 }

@@ -268,12 +268,6 @@ pub fn run_forecast_with(
     land: Option<&crate::ensemble::landscape_forecast::LandscapeForecast>,
 ) -> Result<ForecastResult> {
     let wall = Instant::now();
-    if !cfg.more_fires.is_empty() && (cfg.assimilated.is_some() || !cfg.observations.is_empty()) {
-        return Err(crate::Error::Runtime(
-            "forecast: several fires with an assimilated start or observations: their members carry one ring each"
-                .into(),
-        ));
-    }
     let t_fields = Instant::now();
     let mut ens = build_ensemble(cfg);
     // on a landscape with learnable members: each member's [ln dead, ln live] moisture factor
