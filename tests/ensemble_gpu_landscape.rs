@@ -45,7 +45,7 @@ fn landscape_structs_match_the_shader() {
         &module,
         "LandParams",
         &fields!(LandParams32: land_nx, land_ny, land_x0_m, land_y0_m, land_cell_m, wind_limit, farsite_lb,
-            crown_method, fm10_row, foliar_moisture_pct, wind_is_midflame, crown_farsite, moisture_groups, land_pad0,
+            crown_method, fm10_row, foliar_moisture_pct, wind_is_midflame, crown_farsite, moisture_groups, local_moisture,
             land_pad1, land_pad2),
         size_of::<LandParams32>(),
     );
@@ -198,6 +198,105 @@ fn cpu_step_equals_the_per_vertex_evaluation() {
                 &c.moisture[m as usize * g..(m as usize + 1) * g],
             );
             assert_eq!(one, step[v], "seed {seed}, vertex {v}");
+        }
+    }
+}
+
+/// With `local_moisture` the lattice's first channel scales a vertex's moistures (in steps of
+/// `LOCAL_MOISTURE_STEP`), not its rate: each vertex moves as it does without the lattice's
+/// factor at moistures × that step's multiplier (to f32 rounding); the rate mode moves them otherwise;
+/// and the GPU agrees with the CPU mirror.
+#[test]
+fn the_local_factor_on_the_moistures() {
+    use firefront::ensemble::kernel::cpu::noise_values;
+    use firefront::ensemble::kernel::land::{
+        landscape_vertex, local_moisture_multiplier, local_moisture_steps, LOCAL_MOISTURE_MAX_STEPS,
+    };
+    use firefront::ensemble::kernel::layout::Batch;
+    // the steps: the nearest whole number, bounded; NaN and ≤ 0 read as bounds or none
+    assert_eq!(local_moisture_steps(1.0), 0);
+    assert_eq!(local_moisture_steps((0.02f32 * 3.4).exp()), 3);
+    assert_eq!(local_moisture_steps((-0.02f32 * 3.6).exp()), -4);
+    assert_eq!(local_moisture_steps(1e9), LOCAL_MOISTURE_MAX_STEPS);
+    assert_eq!(local_moisture_steps(0.0), -LOCAL_MOISTURE_MAX_STEPS);
+    assert_eq!(local_moisture_steps(f32::NAN), 0);
+    assert_eq!(local_moisture_steps(-1.0), 0);
+    assert_eq!(local_moisture_multiplier(0), 1.0);
+    let mut gpu = gpu();
+    for (seed, members, channels) in [(61u64, 20usize, 1u32), (62, 9, 3)] {
+        let c = random_landscape_case(seed, members, channels);
+        let mut on_moisture = c.layers.clone();
+        on_moisture.params.local_moisture = 1;
+        let land = LandInput { layers: (&on_moisture, seed), moisture: &c.moisture };
+        let mut step = Vec::new();
+        huygens_step_landscape(&c.batch, &c.members, &c.params, &c.grid, c.noise.as_ref(), &land, &mut step);
+        let rate_land = LandInput { layers: (&c.layers, seed + 500), moisture: &c.moisture };
+        let mut on_rate = Vec::new();
+        huygens_step_landscape(&c.batch, &c.members, &c.params, &c.grid, c.noise.as_ref(), &rate_land, &mut on_rate);
+        let differ = step.iter().zip(&on_rate).filter(|(a, b)| a != b).count();
+        assert!(differ > c.batch.vertices() / 4, "seed {seed}: {differ} of {} differ", c.batch.vertices());
+        let g = c.layers.moisture_groups();
+        let (mut scaled, mut steps_seen) = (0, std::collections::BTreeSet::new());
+        for v in 0..c.batch.vertices() {
+            let m = c.batch.vertex_member[v];
+            let q = c.batch.pos[v];
+            let nv = noise_values(c.noise.as_ref(), m, q);
+            let k = local_moisture_steps(nv.factor);
+            steps_seen.insert(k);
+            let by = local_moisture_multiplier(k);
+            let mo: Vec<MemberMoisture32> = c.moisture[m as usize * g..(m as usize + 1) * g]
+                .iter()
+                .map(|x| MemberMoisture32 {
+                    m1h: x.m1h * by,
+                    m10h: x.m10h * by,
+                    m100h: x.m100h * by,
+                    herb: x.herb * by,
+                    woody: x.woody * by,
+                    ..*x
+                })
+                .collect();
+            // the same vertex without the lattice's factor: a lattice of 1s in its first
+            // channel, the other channels as they are
+            let mut lattice = c.noise.clone().expect("a lattice");
+            let ch = lattice.channels as usize;
+            for f in lattice.factors.iter_mut().step_by(ch) {
+                *f = 1.0;
+            }
+            let [ip, inx] = Batch::neighbours(&c.batch.offsets, m - c.batch.member_base, v as u32);
+            let want = landscape_vertex(
+                q,
+                c.batch.pos[ip as usize],
+                c.batch.pos[inx as usize],
+                m,
+                &c.members[m as usize],
+                &c.params,
+                &c.grid,
+                Some(&lattice),
+                &c.layers,
+                &mo,
+            );
+            // (to f32 rounding: the kernel scales the row's moistures, here the member's)
+            let moved = |p: [f32; 2]| [(p[0] - q[0]) as f64, (p[1] - q[1]) as f64];
+            let (a, b) = (moved(step[v]), moved(want));
+            let gap = (a[0] - b[0]).hypot(a[1] - b[1]);
+            assert!(gap <= 1e-4 * b[0].hypot(b[1]).max(1e-3), "seed {seed}, vertex {v}: {a:?} against {b:?}");
+            scaled += (k != 0) as usize;
+        }
+        eprintln!("seed {seed}: {scaled} vertices at a moisture step ≠ 0, steps {steps_seen:?}");
+        assert!(scaled > c.batch.vertices() / 2 && steps_seen.len() > 5, "seed {seed}");
+        if let Some(k) = gpu.as_mut() {
+            let input = KernelInput {
+                batch: &c.batch,
+                members: &c.members,
+                params: &c.params,
+                grid: (&c.grid, seed),
+                noise: c.noise.as_ref(),
+            };
+            let mut out = Vec::new();
+            k.run_landscape(&input, &land, &mut out, 1).expect("gpu landscape step");
+            let (worst, same) = compare(&c.batch, &step, &out);
+            eprintln!("seed {seed}: GPU against CPU, max rel. error {worst:.2e}, bitwise equal {:.1} %", 100.0 * same);
+            assert!(worst < REL_TOLERANCE, "seed {seed}: max relative error {worst}");
         }
     }
 }

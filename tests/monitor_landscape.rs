@@ -276,9 +276,24 @@ fn a_steady_true_wind_and_historical_b_leave_swh_close() {
 fn the_ensemble_learns_a_wrong_moisture_forecast_from_the_fronts_and_the_forecast_keeps_it() {
     // the moisture forecast 40 % too wet: the members start wet, burn short of the fronts the
     // UAVs see, and the update from the seen fronts dries them; without it they stay as drawn
+    // (with the local factors on the rate, as before 2026-12-25's thirteenth session: by default
+    // they act on the moistures with σ 0.3, and in a 30-min run whose fire stays within one
+    // correlation length they take most of a uniform error near the fire, so the per-model
+    // factor this test reads moves little: GR2's live 1.05 here, 0.92–0.97 on 60-min runs
+    // with 128 members; docs/monitor-landscape.md → *Moistures by place*)
     let tmp = tempfile::tempdir().unwrap();
-    let ens =
-        ["--estimator", "ensemble", "--members", "32", "--backend", "cpu", "--moisture-forecast-factor", "1.4,1.4"];
+    let ens = [
+        "--estimator",
+        "ensemble",
+        "--members",
+        "32",
+        "--backend",
+        "cpu",
+        "--moisture-forecast-factor",
+        "1.4,1.4",
+        "--local-factor",
+        "rate",
+    ];
     // the factors of the grass the fire burns (GR2: moistures are learned per fuel model)
     let factors = |dir: &Path| {
         let f = &summary(dir)["ensemble"]["final_moisture_factors"]["by_model"];
@@ -1232,38 +1247,87 @@ fn true_moistures_by_place_and_the_members_local_r_factors_that_learn_them() {
     };
     let by_place = ["--true-moisture-log-std", "0.3"];
     let (plain, learned) = (tmp.path().join("plain"), tmp.path().join("learned"));
+    // (the old name of --local-log-std still works)
     let p = monitor(&plain, "30", &[&by_place[..], &["--local-ros-log-std", "0"]].concat());
+    // by default the local factors act on the moistures (σ 0.3)
     let l = monitor(&learned, "30", &by_place);
+    let on_rate = tmp.path().join("on_rate");
+    let rr = monitor(&on_rate, "30", &[&by_place[..], &["--local-factor", "rate"]].concat());
     // the truth burns by its moistures at each place (not the given ones): the same truth with
     // or without the members' factors, another without the factor by place
     let uniform = monitor(&tmp.path().join("uniform"), "30", &[]);
     let area = |s: &serde_json::Value| s["final_true_area_m2"].as_f64().unwrap();
-    assert_eq!(area(&p), area(&l));
+    assert_eq!((area(&p), area(&rr)), (area(&l), area(&l)));
     assert!((area(&p) - area(&uniform)).abs() > 0.01 * area(&uniform), "{} vs {}", area(&p), area(&uniform));
     assert_eq!(l["landscape"]["true_moisture_by_place"], serde_json::json!({"log_std": 0.3, "length_m": 2000.0}));
     assert_eq!(uniform["landscape"]["true_moisture_by_place"]["log_std"], 0.0);
-    assert_eq!(
-        (l["landscape"]["local_ros_log_std"].as_f64(), p["landscape"]["local_ros_log_std"].as_f64()),
-        (Some(0.15), Some(0.0))
-    );
-    // the members' local R factors (σ 0.15 by default) learn the error by place where the UAVs
-    // look: a lower front CRPS and a wider band (on 10 development seeds of a 60-min run with
-    // 128 members: CRPS −5 to −11 %, coverage +0.12 to +0.24; docs/monitor-landscape.md)
+    let local = |s: &serde_json::Value| {
+        (s["landscape"]["local_factor"].as_str().map(str::to_string), s["landscape"]["local_ros_log_std"].as_f64())
+    };
+    assert_eq!(local(&l), (Some("moisture".into()), Some(0.3)));
+    assert_eq!(local(&rr), (Some("rate".into()), Some(0.15)));
+    assert_eq!(local(&p).1, Some(0.0));
+    // the members' local factors learn the error by place where the UAVs look: a lower front
+    // CRPS and a wider band, on the rate or the moistures (here within 3 % of each other: a
+    // 30-min run with 32 members; on 12 development seeds of a 60-min run with 128 members the
+    // moisture factors lower the CRPS 9–25 % below the rate factors', and those 5–35 % below
+    // none: docs/monitor-landscape.md → *Moistures by place*)
     let (crps, cov) = (
         |s: &serde_json::Value| s["crps_front_m"].as_f64().unwrap(),
         |s: &serde_json::Value| s["band_coverage"].as_f64().unwrap(),
     );
-    eprintln!("front CRPS {:.2} → {:.2} m, coverage {:.2} → {:.2}", crps(&p), crps(&l), cov(&p), cov(&l));
+    eprintln!(
+        "front CRPS {:.2} (none) / {:.2} (rate) / {:.2} (moisture) m, coverage {:.2} / {:.2} / {:.2}",
+        crps(&p),
+        crps(&rr),
+        crps(&l),
+        cov(&p),
+        cov(&rr),
+        cov(&l)
+    );
     assert!(
-        crps(&l) < crps(&p) && cov(&l) > cov(&p),
-        "CRPS {} / {} m, coverage {} / {}",
+        crps(&rr) < crps(&p) && cov(&rr) > cov(&p),
+        "rate: CRPS {} / {} m, coverage {} / {}",
+        crps(&rr),
+        crps(&p),
+        cov(&rr),
+        cov(&p)
+    );
+    assert!(
+        crps(&l) < crps(&p) && cov(&l) > cov(&p) + 0.05,
+        "moisture: CRPS {} / {} m, coverage {} / {}",
         crps(&l),
         crps(&p),
         cov(&l),
         cov(&p)
     );
+    assert_ne!(crps(&l), crps(&rr));
+    // (a copy of the loop's files, whose state the checks below edit)
+    let on_moisture = tmp.path().join("on_moisture");
+    std::fs::create_dir(&on_moisture).unwrap();
+    for f in std::fs::read_dir(&learned).unwrap() {
+        let f = f.unwrap().path();
+        std::fs::copy(&f, on_moisture.join(f.file_name().unwrap())).unwrap();
+    }
+    // its continuation: the loop's truth, and members whose factors still act on the moistures
+    // (the same state read as rate factors forecasts otherwise)
+    let (fm, fr) = (tmp.path().join("fm"), tmp.path().join("fr"));
+    let a_m = continued_truth_area(&on_moisture, "30", &fm);
+    let mut st_m: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(on_moisture.join("state.json")).unwrap()).unwrap();
+    assert_eq!(st_m["landscape"]["local_factor"], "moisture");
+    st_m["landscape"]["local_factor"] = serde_json::json!("rate");
+    std::fs::write(on_moisture.join("state.json"), serde_json::to_vec(&st_m).unwrap()).unwrap();
+    let a_r = continued_truth_area(&on_moisture, "30", &fr);
+    assert_eq!(a_m, a_r, "the same truth");
+    let p50 = |d: &Path| std::fs::read(d.join("arrival_p50_min.asc")).unwrap();
+    assert_ne!(p50(&fm), p50(&fr), "the continuation ignores landscape.local_factor");
+    st_m["landscape"]["local_factor"] = serde_json::json!("wet");
+    std::fs::write(on_moisture.join("state.json"), serde_json::to_vec(&st_m).unwrap()).unwrap();
+    let err = refused_continuation(&on_moisture, "10", &tmp.path().join("w"));
+    assert!(err.contains("landscape.local_factor") && err.contains("1 problem(s)"), "{err}");
     let st: serde_json::Value = serde_json::from_slice(&std::fs::read(learned.join("state.json")).unwrap()).unwrap();
-    assert_eq!(st["ensemble"]["prior"]["local_log_std"], 0.15, "{}", st["ensemble"]["prior"]);
+    assert_eq!(st["ensemble"]["prior"]["local_log_std"], 0.3, "{}", st["ensemble"]["prior"]);
     // the continuation's truth is the loop's: a 30-min forecast from the 30-min state ends where
     // the 60-min loop's truth does
     let m60 = tmp.path().join("m60");
@@ -1284,10 +1348,11 @@ fn true_moistures_by_place_and_the_members_local_r_factors_that_learn_them() {
     // and flags out of range, or without --landscape
     for (flag, v) in [
         ("--true-moisture-log-std", "1.5"),
-        ("--local-ros-log-std", "-0.1"),
-        ("--local-ros-log-std", "NaN"),
+        ("--local-log-std", "-0.1"),
+        ("--local-log-std", "NaN"),
         ("--max-dt-s", "0"),
         ("--max-dt-s", "inf"),
+        ("--local-factor", "wet"),
     ] {
         let o = command()
             .args(["monitor", "--landscape", "demo", "--minutes", "2", flag, v, "--out"])

@@ -1176,7 +1176,8 @@ pub fn run_from_monitor(
     .with_barrier_cells(l.barrier_cells.iter().copied())
     .with_custom_fuels(l.custom_fuels.clone())
     .with_burn_periods(l.burn_periods_min.clone())
-    .with_true_moisture_by_place(l.true_moisture_by_place);
+    .with_true_moisture_by_place(l.true_moisture_by_place)
+    .with_local_factor_on(l.local_factor_on);
     // moistures learned per fuel model: the reopened landscape must have the loop's models
     let codes = setup.moisture_group_codes();
     if codes != l.moisture_group_codes {
@@ -1238,6 +1239,8 @@ pub fn run_from_monitor(
     lf.moisture_model_correlation = setup.moisture_model_correlation.unwrap_or(1.0);
     lf.moisture_periods = setup.members_moisture_periods();
     lf.sites = setup.site_conditioning();
+    // the members' local factors act where the loop's did
+    lf.local_factor_on_moisture = l.local_factor_on == firefront::mission::landscape::LocalFactorOn::Moisture;
     // --observe: the observations of the forecast's window; members that can learn from them
     // (the assimilated ensemble, or fresh ones drawn from the loop's landscape prior)
     let observations = match &a.observe {

@@ -452,6 +452,8 @@ fn landscape_json(l: &firefront::mission::landscape::LandscapeSetup, cfg: &Monit
         "moisture_log_std": l.moisture_log_std,
         // σ of the members' local R factor (ln L at a lattice node): the moistures' error by place
         "local_ros_log_std": l.local_ros_log_std,
+        // what that factor scales: "rate" or "moisture"
+        "local_factor": l.local_factor_on.name(),
         "moisture_forecast_factor": [l.moisture_forecast_factor.0, l.moisture_forecast_factor.1],
         // fuel models whose moisture forecast has factors of its own, by code
         "moisture_forecast_factor_by_model": l

@@ -99,6 +99,11 @@ pub struct LandscapeForecast<'a> {
     /// Dead moistures conditioned per site class: the members' moistures (`moisture_periods`,
     /// one class's) reach every class through the kernel's site rows. None: one set for all.
     pub sites: Option<SiteConditioning>,
+    /// The members' local factors (the noise lattice's first channel) scale the fuel moistures
+    /// at each vertex, not the rate: one factor by place then changes each fuel model's rate as
+    /// Rothermel says (grass more than timber), as a moisture error by place does
+    /// (`LandParams32::local_moisture`). False: they scale the rate.
+    pub local_factor_on_moisture: bool,
 }
 
 /// Conditioned dead moistures for the kernel: every (fuel model, site class) of the landscape
@@ -203,6 +208,7 @@ impl<'a> LandscapeForecast<'a> {
             weather_changes_min: Vec::new(),
             burn_periods: None,
             sites: None,
+            local_factor_on_moisture: false,
         }
     }
 
@@ -233,9 +239,12 @@ impl<'a> LandscapeForecast<'a> {
 
     /// The kernel's layers at `table`'s moistures, relative to `origin_crs` (the landscape's CRS).
     pub fn layers(&self, origin_crs: Point, table: &MoistureTable) -> LandscapeLayers {
-        LandscapeLayers::from_landscape_with_custom(self.land, origin_crs, &self.options, &self.custom_fuels)
-            .with_moisture_table(table)
-            .with_moisture_groups(&self.moisture_group_codes)
+        let mut layers =
+            LandscapeLayers::from_landscape_with_custom(self.land, origin_crs, &self.options, &self.custom_fuels)
+                .with_moisture_table(table)
+                .with_moisture_groups(&self.moisture_group_codes);
+        layers.params.local_moisture = self.local_factor_on_moisture as u32;
+        layers
     }
 
     /// The frame's origin in the landscape's CRS: its south-west corner.

@@ -60,13 +60,64 @@ use crate::weather::{MoistureTable, StationWeather, Weather};
 /// issue 11, 2026-12-24).
 pub const DEFAULT_MOISTURE_MODEL_CORRELATION: f64 = 0.5;
 
-/// σ of the members' local R factor on a landscape by default (`--local-ros-log-std`): a
-/// moisture forecast is never right place by place, and the seen fronts teach the factor where
-/// the UAVs look. Chosen on development seeds (docs/monitor-landscape.md → *Moistures by
-/// place*): with a truth whose moistures are off by place (σ 0.3) 0.15 cut the mean front CRPS
-/// by 5–35 % and raised the band coverage by 0.11–0.51 (mosaic and demo); with a truth that has
-/// none it changed the CRPS by under 1 %.
+/// σ of the members' local R factor on a landscape by default with `--local-factor rate`
+/// (`--local-log-std`): a moisture forecast is never right place by place, and the seen fronts
+/// teach the factor where the UAVs look. Chosen on development seeds (docs/monitor-landscape.md
+/// → *Moistures by place*): with a truth whose moistures are off by place (σ 0.3) 0.15 cut the
+/// mean front CRPS by 5–35 % and raised the band coverage by 0.11–0.51 (mosaic and demo); with a
+/// truth that has none it changed the CRPS by under 1 %.
 pub const DEFAULT_LOCAL_ROS_LOG_STD: f64 = 0.15;
+
+/// σ of ln(the members' local moisture factor) by default with `--local-factor moisture`: the
+/// truth's error by place in the tests below is of that size, and on development seeds 0.3 gave
+/// a lower front CRPS than 0.15 in every setup, with the truth off by place or not
+/// (docs/monitor-landscape.md → *Moistures by place*).
+pub const DEFAULT_LOCAL_MOISTURE_LOG_STD: f64 = 0.3;
+
+/// What the local factor scales unless `--local-factor` says (the moistures: on development and
+/// fresh seeds a lower front CRPS than the rate factors in every setup measured).
+pub const DEFAULT_LOCAL_FACTOR_ON: LocalFactorOn = LocalFactorOn::Moisture;
+
+/// What the members' local factor by place scales on a landscape (`--local-factor`). `Default`
+/// is what a state or study file written before the choice meant (the rate); the flag's default
+/// is [`DEFAULT_LOCAL_FACTOR_ON`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LocalFactorOn {
+    /// The rate of spread, alike for every fuel model.
+    #[default]
+    Rate,
+    /// The fuel moistures, dead and live alike: Rothermel turns one factor by place into each
+    /// fuel model's own change of rate, as a moisture error by place does.
+    Moisture,
+}
+
+impl LocalFactorOn {
+    /// The name the flag and the state files use.
+    pub fn name(self) -> &'static str {
+        match self {
+            LocalFactorOn::Rate => "rate",
+            LocalFactorOn::Moisture => "moisture",
+        }
+    }
+
+    /// The σ of the factor unless `--local-log-std` says.
+    pub fn default_log_std(self) -> f64 {
+        match self {
+            LocalFactorOn::Rate => DEFAULT_LOCAL_ROS_LOG_STD,
+            LocalFactorOn::Moisture => DEFAULT_LOCAL_MOISTURE_LOG_STD,
+        }
+    }
+
+    /// From its name (None for any other).
+    pub fn parse(name: &str) -> Option<Self> {
+        match name {
+            "rate" => Some(LocalFactorOn::Rate),
+            "moisture" => Some(LocalFactorOn::Moisture),
+            _ => None,
+        }
+    }
+}
 
 /// Turn of the historical wind per unit of (Table I factor − 1), degrees.
 pub const TURN_PER_FACTOR_DEG: f64 = 50.0;
@@ -157,6 +208,9 @@ pub struct LandscapeSetup {
     /// moistures. `monitor`/`study --landscape` give [`DEFAULT_LOCAL_ROS_LOG_STD`] unless told;
     /// [`LandscapeSetup::new`] leaves 0 (none).
     pub local_ros_log_std: f64,
+    /// What that local factor scales: the rate, or the moistures (then each fuel model's rate
+    /// answers it as Rothermel says).
+    pub local_factor_on: LocalFactorOn,
     weather: Weather,
     table: MoistureTable,
     forecast_table: MoistureTable,
@@ -274,6 +328,7 @@ impl LandscapeSetup {
             conditioning: None,
             true_moisture_by_place: PlaceMoistureParams::OFF,
             local_ros_log_std: 0.0,
+            local_factor_on: LocalFactorOn::Rate,
             weather: Weather::constant(wind_m_per_s, wind_from_deg),
             table: MoistureTable::uniform(moisture),
             forecast_table: MoistureTable::uniform(moisture),
@@ -525,6 +580,13 @@ impl LandscapeSetup {
     /// [`LandscapeSetup::local_ros_log_std`]).
     pub fn with_local_ros_log_std(mut self, sigma: f64) -> Self {
         self.local_ros_log_std = sigma;
+        self
+    }
+
+    /// The same run with the members' local factors on `on` (see
+    /// [`LandscapeSetup::local_factor_on`]).
+    pub fn with_local_factor_on(mut self, on: LocalFactorOn) -> Self {
+        self.local_factor_on = on;
         self
     }
 

@@ -489,6 +489,7 @@ impl Swe {
             // conditioned: the members' base follows the moisture forecast's slots
             lf.moisture_periods = l.members_moisture_periods();
             lf.sites = l.site_conditioning();
+            lf.local_factor_on_moisture = l.local_factor_on == crate::mission::landscape::LocalFactorOn::Moisture;
             lf.attach(&mut ens, seed);
             let ln = (0..params.members() as u64)
                 .map(|m| lf.member_factors(seed, m).iter().flat_map(|&(d, l)| [d.ln(), l.ln()]).collect())

@@ -89,9 +89,13 @@ pub struct LandscapeManifest {
     /// for none (and in every manifest written before it existed).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub true_moisture_log_std: f64,
-    /// σ of the members' local R factors (`--local-ros-log-std`); absent for none.
+    /// σ of the members' local factors (`--local-log-std`); absent for none.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub local_ros_log_std: f64,
+    /// What those factors scale (`--local-factor`); absent for the rate (and in every manifest
+    /// written before the choice).
+    #[serde(default, skip_serializing_if = "is_rate")]
+    pub local_factor: crate::mission::landscape::LocalFactorOn,
     /// The true wind's base over time from `--weather` (start min, m/s, FROM degrees); empty
     /// for a steady wind.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -162,6 +166,7 @@ impl LandscapeManifest {
             true_wind_dir_std_deg: setup.variability.dir_std_deg,
             true_moisture_log_std: setup.true_moisture_by_place.log_std,
             local_ros_log_std: setup.local_ros_log_std,
+            local_factor: setup.local_factor_on,
             wind_stream: setup.wind_stream.clone(),
             wind_grids: setup.wind_grids.as_ref().map(|(p, g)| (p.clone(), format!("{:016x}", grids_fingerprint(g)))),
             crown_method: setup.options.crown_fire.then(|| setup.options.crown_method.name().to_string()),
@@ -528,6 +533,10 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
 }
 
 /// For serde: leave a zero σ out of the manifest (what manifests before it had).
+fn is_rate(v: &crate::mission::landscape::LocalFactorOn) -> bool {
+    *v == crate::mission::landscape::LocalFactorOn::Rate
+}
+
 fn is_zero(v: &f64) -> bool {
     *v == 0.0
 }
@@ -588,6 +597,7 @@ mod tests {
             true_wind_dir_std_deg: 20.0,
             true_moisture_log_std: 0.0,
             local_ros_log_std: 0.0,
+            local_factor: Default::default(),
             wind_stream: Vec::new(),
             wind_grids: None,
             crown_method: Some("scott-reinhardt".into()),

@@ -39,6 +39,8 @@ pub struct MonitorLandscape {
     pub variability: crate::field::gaussian::VaryingErrorParams,
     /// The true moistures' error by place (σ 0: none; and in a state written before it existed).
     pub true_moisture_by_place: crate::fire::place_moisture::PlaceMoistureParams,
+    /// What the members' local factor scaled (rate in a state written before the choice).
+    pub local_factor_on: crate::mission::landscape::LocalFactorOn,
     pub reach_m_per_min: f64,
     /// The true wind's base over time, (start min, m/s, FROM degrees), when a weather stream
     /// gave it (empty: steady; and in a state written before streams).
@@ -424,6 +426,16 @@ pub(super) fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<Moni
         }
     };
     let true_moisture_by_place = true_moisture_by_place_of(v.get("true_moisture_by_place"), problems);
+    let local_factor_on = match v.get("local_factor") {
+        None | Some(serde_json::Value::Null) => crate::mission::landscape::LocalFactorOn::Rate,
+        Some(x) => match x.as_str().and_then(crate::mission::landscape::LocalFactorOn::parse) {
+            Some(on) => on,
+            None => {
+                problems.push(format!("landscape.local_factor: expected \"rate\" or \"moisture\" (got {})", short(x)));
+                crate::mission::landscape::LocalFactorOn::Rate
+            }
+        },
+    };
     let source_path = match v["source_path"].as_str() {
         Some(p) if !p.is_empty() && p.len() <= 4096 => p.to_string(),
         _ => {
@@ -458,6 +470,7 @@ pub(super) fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<Moni
         moisture_group_codes,
         variability: variability.expect("checked"),
         true_moisture_by_place,
+        local_factor_on,
         reach_m_per_min,
         wind_stream,
         wind_grids_path,

@@ -224,7 +224,9 @@ struct LandParams {
     // moisture sets per member (≥ 1): member m's set for row r is
     // member_moisture[m * moisture_groups + r.moisture_group]
     moisture_groups: u32,
-    land_pad0: u32,
+    // 1: the lattice's first channel scales each vertex's moistures (in steps of
+    // LOCAL_MOISTURE_STEP in ln), not its rate
+    local_moisture: u32,
     land_pad1: u32,
     land_pad2: u32,
 }
@@ -398,6 +400,35 @@ fn live_extinction(dead_in: array<Particle, 4>, live_in: array<Particle, 4>, mx_
     }
     let w = dead_fine / live_fine;
     return max(2.9 * w * (1.0 - fdm / mx_dead) - 0.226, mx_dead);
+}
+
+// land.rs LOCAL_MOISTURE_STEP and LOCAL_MOISTURE_MAX_STEPS
+const LOCAL_MOISTURE_STEP: f32 = 0.02;
+const LOCAL_MOISTURE_MAX_STEPS: f32 = 60.0;
+
+// The multiplier of a local moisture factor: exp(k · step), k the nearest whole number to
+// ln(factor) / step, |k| ≤ the maximum (land.rs local_moisture_steps / _multiplier).
+fn local_moisture_multiplier(factor: f32) -> f32 {
+    var k = floor(log(factor) / LOCAL_MOISTURE_STEP + 0.5);
+    if (k != k) {
+        k = 0.0;
+    }
+    k = clamp(k, -LOCAL_MOISTURE_MAX_STEPS, LOCAL_MOISTURE_MAX_STEPS);
+    return exp(f32(i32(k)) * LOCAL_MOISTURE_STEP);
+}
+
+// Moistures times a local multiplier (land.rs FuelRow32::cell_moisture_scaled).
+fn scaled_moisture(mo: MemberMoisture, by: f32) -> MemberMoisture {
+    if (by == 1.0) {
+        return mo;
+    }
+    var out = mo;
+    out.m1h = mo.m1h * by;
+    out.m10h = mo.m10h * by;
+    out.m100h = mo.m100h * by;
+    out.herb = mo.herb * by;
+    out.woody = mo.woody * by;
+    return out;
 }
 
 // Rothermel's fuel bed for one fuel row at one member's moistures (zero ros0: does not burn).
@@ -720,7 +751,14 @@ fn huygens_landscape(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     let row = fuel_table[cell.fuel_row];
-    let mo = cell_moisture(row, member_moisture[m * land.moisture_groups + row.moisture_group]);
+    // the member's local factor: on the moistures (then not on the rate) or on the rate
+    var local = noise_factor(m, q);
+    var by = 1.0;
+    if (land.local_moisture != 0u) {
+        by = local_moisture_multiplier(local);
+        local = 1.0;
+    }
+    let mo = scaled_moisture(cell_moisture(row, member_moisture[m * land.moisture_groups + row.moisture_group]), by);
     let bed = fuel_bed(row, mo);
     if (!(bed.ros0 > 0.0)) {
         return;
@@ -756,7 +794,7 @@ fn huygens_landscape(@builtin(global_invocation_id) gid: vec3<u32>) {
         }
         crown = crown_ground(bed, fire, vec2<f32>(s, c), cell, wind_20ft, mo);
     }
-    let scale = mp.ros_factor * noise_factor(m, q);
+    let scale = mp.ros_factor * local;
     let ros = max(fire.ros_m_min * scale, 0.0);
     if (!(ros > 0.0)) {
         return;

@@ -64,9 +64,38 @@ pub struct LandParams32 {
     /// How many moisture sets each member has (≥ 1): member m's set for fuel row r is
     /// `moisture[m × moisture_groups + r.moisture_group]` ([`LandscapeLayers::with_moisture_groups`]).
     pub moisture_groups: u32,
-    pub land_pad0: u32,
+    /// 1: the noise lattice's first channel (the members' local factor) scales each vertex's
+    /// fuel moistures, dead and live alike, in steps of [`LOCAL_MOISTURE_STEP`] (so Rothermel
+    /// turns one factor by place into each fuel model's own change of rate); 0: it scales the
+    /// rate.
+    pub local_moisture: u32,
     pub land_pad1: u32,
     pub land_pad2: u32,
+}
+
+/// With `LandParams::local_moisture`: the local factor acts on the moistures as
+/// exp(k · this), k the nearest whole number to ln(factor) / this (a member's fuel beds are then
+/// a few per fuel row, which the CPU step computes once per run of vertices that share one).
+pub const LOCAL_MOISTURE_STEP: f32 = 0.02;
+/// With `LandParams::local_moisture`: |k| at most this (factors in [0.30, 3.3]).
+pub const LOCAL_MOISTURE_MAX_STEPS: i32 = 60;
+
+/// The step k of a local moisture factor (see [`LOCAL_MOISTURE_STEP`]); the shader's
+/// `local_moisture_steps`.
+#[inline]
+pub fn local_moisture_steps(factor: f32) -> i32 {
+    let k = (factor.ln() / LOCAL_MOISTURE_STEP + 0.5).floor();
+    // (NaN and a factor ≤ 0 read as the limits: clamp keeps them in range)
+    if k.is_nan() {
+        return 0;
+    }
+    (k.clamp(-(LOCAL_MOISTURE_MAX_STEPS as f32), LOCAL_MOISTURE_MAX_STEPS as f32)) as i32
+}
+
+/// The moisture multiplier of step k: exp(k · [`LOCAL_MOISTURE_STEP`]).
+#[inline]
+pub fn local_moisture_multiplier(k: i32) -> f32 {
+    (k as f32 * LOCAL_MOISTURE_STEP).exp()
 }
 
 /// `LandParams::crown_method`: surface fire only.
@@ -153,6 +182,23 @@ impl FuelRow32 {
             herb: mo.herb * self.ratio_herb,
             woody: mo.woody * self.ratio_woody,
             ..*mo
+        }
+    }
+
+    /// [`FuelRow32::cell_moisture`] times a local moisture multiplier (the shader's
+    /// `scaled_moisture` of `cell_moisture`; `by` 1 leaves it as it is).
+    pub fn cell_moisture_scaled(&self, mo: &MemberMoisture32, by: f32) -> MemberMoisture32 {
+        let c = self.cell_moisture(mo);
+        if by == 1.0 {
+            return c;
+        }
+        MemberMoisture32 {
+            m1h: c.m1h * by,
+            m10h: c.m10h * by,
+            m100h: c.m100h * by,
+            herb: c.herb * by,
+            woody: c.woody * by,
+            ..c
         }
     }
 }
@@ -357,7 +403,7 @@ impl LandscapeLayers {
             wind_is_midflame: opt.wind_is_midflame as u32,
             crown_farsite: (opt.crown_spread == CrownSpread::Farsite) as u32,
             moisture_groups: 1,
-            land_pad0: 0,
+            local_moisture: 0,
             land_pad1: 0,
             land_pad2: 0,
         };
@@ -872,21 +918,22 @@ pub fn landscape_vertex(
     mo: &[MemberMoisture32],
 ) -> [f32; 2] {
     let table = &layers.fuel_table;
-    let moisture_of = |row: u32| {
+    let moisture_of = |row: u32, k: i32| {
         let r = &table[row as usize];
-        r.cell_moisture(&mo[r.moisture_group as usize])
+        r.cell_moisture_scaled(&mo[r.moisture_group as usize], local_moisture_multiplier(k))
     };
-    let bed_of = |row: u32| fuel_bed(&table[row as usize], &moisture_of(row));
-    let crown_bed_of = |row: u32| fuel_bed(&table[layers.params.fm10_row as usize], &moisture_of(row));
+    let bed_of = |row: u32, k: i32| fuel_bed(&table[row as usize], &moisture_of(row, k));
+    let crown_bed_of = |row: u32, k: i32| fuel_bed(&table[layers.params.fm10_row as usize], &moisture_of(row, k));
     landscape_vertex_with(q, prev, next, m, mp, params, grid, noise, layers, mo, bed_of, crown_bed_of)
 }
 
-/// [`landscape_vertex`] with the member's fuel bed of a fuel row from `bed_of`, and the fuel
-/// model 10 bed of Rothermel's crown rate at the moistures of a row's cells from
-/// `crown_bed_of` (the CPU step takes both from tables it fills once per call: the same f32
-/// values the shader computes per vertex), and the member's moisture sets `mo` (one per group;
-/// Cruz's crown rate takes the 1-h of the cell's, scaled by the row's ratio as the shader's
-/// `cell_moisture` does).
+/// [`landscape_vertex`] with the member's fuel bed of a fuel row at local moisture step k
+/// (0 unless `LandParams::local_moisture`) from `bed_of`, and the fuel model 10 bed of
+/// Rothermel's crown rate at the moistures of a row's cells from `crown_bed_of` (the CPU step
+/// takes both from tables it fills once per call, or computes them once per run of vertices that
+/// share them: the same f32 values the shader computes per vertex), and the member's moisture
+/// sets `mo` (one per group; Cruz's crown rate takes the 1-h of the cell's, scaled by the row's
+/// ratio and the local step as the shader's `cell_moisture` and `scaled_moisture` do).
 #[allow(clippy::too_many_arguments)]
 #[inline]
 fn landscape_vertex_with(
@@ -900,8 +947,8 @@ fn landscape_vertex_with(
     noise: Option<&NoiseLattice>,
     layers: &LandscapeLayers,
     mo: &[MemberMoisture32],
-    bed_of: impl Fn(u32) -> Bed32,
-    crown_bed_of: impl Fn(u32) -> Bed32,
+    bed_of: impl Fn(u32, i32) -> Bed32,
+    crown_bed_of: impl Fn(u32, i32) -> Bed32,
 ) -> [f32; 2] {
     use super::cpu::{floor, noise_values, sample_field};
     let lp = &layers.params;
@@ -914,12 +961,17 @@ fn landscape_vertex_with(
     if cell.fuel_row == NO_FUEL {
         return q;
     }
-    let bed = bed_of(cell.fuel_row);
+    let mut nv = noise_values(noise, m, q);
+    // the local factor on the moistures (then not on the rate)
+    let k = if lp.local_moisture != 0 { local_moisture_steps(nv.factor) } else { 0 };
+    if lp.local_moisture != 0 {
+        nv.factor = 1.0;
+    }
+    let bed = bed_of(cell.fuel_row, k);
     if !(bed.ros0_ft_per_min > 0.0) {
         return q;
     }
     let f = sample_field(grid, q);
-    let nv = noise_values(noise, m, q);
     let u = (f[1] * nv.speed + mp.wind_speed_add_m_per_s).max(0.0);
     let mut s = f[2] * mp.dir_cos + f[3] * mp.dir_sin;
     let mut c = f[3] * mp.dir_cos - f[2] * mp.dir_sin;
@@ -940,8 +992,18 @@ fn landscape_vertex_with(
             0.0
         };
         let row = &layers.fuel_table[cell.fuel_row as usize];
-        let cell_m1h = mo[row.moisture_group as usize].m1h * row.ratio_1h;
-        crown_ground(&bed, &fire, [s, c], cell, wind_20ft, cell_m1h, || crown_bed_of(cell.fuel_row), lp, params.lb_max)
+        let cell_m1h = row.cell_moisture_scaled(&mo[row.moisture_group as usize], local_moisture_multiplier(k)).m1h;
+        crown_ground(
+            &bed,
+            &fire,
+            [s, c],
+            cell,
+            wind_20ft,
+            cell_m1h,
+            || crown_bed_of(cell.fuel_row, k),
+            lp,
+            params.lb_max,
+        )
     } else {
         None
     };
@@ -1002,40 +1064,38 @@ pub fn huygens_step_landscape(
     let table = &layers.fuel_table;
     let groups = layers.moisture_groups();
     // member m's moistures in the cells of `row` (the set of the row's group)
-    let moisture_of = |m: usize, row: u32| {
+    let moisture_of = |m: usize, row: u32, k: i32| {
         let r = &table[row as usize];
-        r.cell_moisture(&land.moisture[m * groups + r.moisture_group as usize])
+        r.cell_moisture_scaled(&land.moisture[m * groups + r.moisture_group as usize], local_moisture_multiplier(k))
     };
-    let bed = |m: usize, row: u32| fuel_bed(&table[row as usize], &moisture_of(m, row));
-    let crown_bed = |m: usize, row: u32| fuel_bed(&table[layers.params.fm10_row as usize], &moisture_of(m, row));
+    let bed = |m: usize, row: u32, k: i32| fuel_bed(&table[row as usize], &moisture_of(m, row, k));
+    let crown_bed =
+        |m: usize, row: u32, k: i32| fuel_bed(&table[layers.params.fm10_row as usize], &moisture_of(m, row, k));
     let crown_on = layers.params.crown_method != CROWN_OFF;
     // A few model rows: the fuel bed of every (member of the batch, row) once, not per vertex
-    // (it depends on nothing else). Rows per site class (hundreds): each vertex's bed, made
-    // again only where it differs from the vertex before's (neighbours share a class).
-    let per_site = !layers.site_rows.is_empty();
-    let table_of = |f: &(dyn Fn(usize, u32) -> Bed32 + Sync)| -> Vec<Bed32> {
-        if per_site {
+    // (it depends on nothing else). Rows per site class (hundreds), or local moisture steps:
+    // each vertex's bed, made again only where it differs from the vertex before's (neighbours
+    // share a class and a step).
+    let per_vertex = !layers.site_rows.is_empty() || layers.params.local_moisture != 0;
+    let table_of = |f: &(dyn Fn(usize, u32, i32) -> Bed32 + Sync)| -> Vec<Bed32> {
+        if per_vertex {
             return Vec::new();
         }
-        (0..batch.members() * rows).into_par_iter().map(|k| f(m0 + k / rows, (k % rows) as u32)).collect()
+        (0..batch.members() * rows).into_par_iter().map(|k| f(m0 + k / rows, (k % rows) as u32, 0)).collect()
     };
     let beds = table_of(&bed);
     let crown_beds = if crown_on { table_of(&crown_bed) } else { Vec::new() };
+    type Memo = std::cell::Cell<Option<(usize, u32, i32, Bed32)>>;
     out_pos.par_chunks_mut(4096).enumerate().for_each(|(k, chunk)| {
         let v0 = k * 4096;
-        let last = std::cell::Cell::new(None::<(usize, u32, Bed32)>);
-        let last_crown = std::cell::Cell::new(None::<(usize, u32, Bed32)>);
-        let memo = |cell: &std::cell::Cell<Option<(usize, u32, Bed32)>>,
-                    m: usize,
-                    row: u32,
-                    f: &dyn Fn(usize, u32) -> Bed32| {
-            match cell.get() {
-                Some((lm, lr, b)) if lm == m && lr == row => b,
-                _ => {
-                    let b = f(m, row);
-                    cell.set(Some((m, row, b)));
-                    b
-                }
+        let last = Memo::new(None);
+        let last_crown = Memo::new(None);
+        let memo = |cell: &Memo, m: usize, row: u32, step: i32, f: &dyn Fn(usize, u32, i32) -> Bed32| match cell.get() {
+            Some((lm, lr, ls, b)) if lm == m && lr == row && ls == step => b,
+            _ => {
+                let b = f(m, row, step);
+                cell.set(Some((m, row, step, b)));
+                b
             }
         };
         for (j, out) in chunk.iter_mut().enumerate() {
@@ -1054,13 +1114,13 @@ pub fn huygens_step_landscape(
                 noise,
                 layers,
                 &land.moisture[mi * groups..(mi + 1) * groups],
-                |row| match per_site {
+                |row, step| match per_vertex {
                     false => beds[(mi - m0) * rows + row as usize],
-                    true => memo(&last, mi, row, &bed),
+                    true => memo(&last, mi, row, step, &bed),
                 },
-                |row| match per_site {
+                |row, step| match per_vertex {
                     false => crown_beds[(mi - m0) * rows + row as usize],
-                    true => memo(&last_crown, mi, row, &crown_bed),
+                    true => memo(&last_crown, mi, row, step, &crown_bed),
                 },
             );
         }
