@@ -341,9 +341,16 @@ fn an_observed_perimeter_teaches_the_moistures_on_a_landscape() {
     let a = &sj["observations"]["analyses"][0];
     assert_eq!(a["kind"], "perimeter");
     assert!(a["probes"].as_u64().unwrap() >= 5, "{a}");
-    // the truth's fuels are 1/1.5 ≈ 0.67 of the forecast's: the members learn them drier, each
-    // model apart (moistures per fuel model, the default with --observe), most of all the
-    // grass the fire burns
+    // by default the members' local factors by place act on the moistures (σ 0.3)
+    assert_eq!(sj["observations"]["local_factor"], "moisture");
+    assert_eq!(sj["observations"]["prior"]["local_log_std"], 0.3);
+    // the truth's fuels are 1/1.5 ≈ 0.67 of the forecast's: without the local factors the
+    // members learn them drier, each model apart (moistures per fuel model, the default with
+    // --observe), most of all the grass the fire burns. (With them, the factors by place near
+    // the fire take most of it: GR2's live factor 0.96 here, the P50 as good; see
+    // docs/monitor-landscape.md → *Moistures by place*.)
+    let (_, mj, _, _) = run("per_model", &["--observe", &obs, "--local-log-std", "0"]);
+    let a = &mj["observations"]["analyses"][0];
     assert_eq!(sj["weather"]["moisture_group_codes"], serde_json::json!([10, 102, 145, 165, 183]));
     let by_model = &a["mean_moisture_factors_by_model"];
     let [dead, live] = [0, 1].map(|k| by_model["102"][k].as_f64().unwrap());
@@ -454,4 +461,108 @@ fn refused_without_crs(dir: &std::path::Path, flag: &str, file: &str) {
         firefront(&["forecast", "--landscape", &l, "--members", "2", "--horizon-min", "10", flag, file, "--out", &out]);
     assert_eq!(code, 2, "{e}");
     assert!(e.contains(flag) && e.contains("no CRS"), "{e}");
+}
+
+/// The Brier score of `out`'s burn probability against the inside of `truth` (a ring in the
+/// landscape's CRS), over the cells some member or the truth burned.
+fn brier_against(out: &std::path::Path, truth: &[firefront::math::Point]) -> f64 {
+    let r = firefront::field::raster::Raster::read_esri_ascii(&out.join("burn_probability.asc")).unwrap();
+    let (mut sum, mut n) = (0.0, 0usize);
+    for j in 0..r.nrows {
+        for i in 0..r.ncols {
+            let p = r.values[j * r.ncols + i];
+            if p < 0.0 || p == r.nodata {
+                continue;
+            }
+            let c = firefront::math::pt(
+                r.xll_m + (i as f64 + 0.5) * r.cellsize_m,
+                r.yll_m + ((r.nrows - 1 - j) as f64 + 0.5) * r.cellsize_m,
+            );
+            let burned = firefront::geometry::contains_point(truth, c);
+            if p > 0.0 || burned {
+                sum += (p - if burned { 1.0 } else { 0.0 }).powi(2);
+                n += 1;
+            }
+        }
+    }
+    sum / n.max(1) as f64
+}
+
+/// `forecast --landscape --observe` on a fire whose moistures are off by place (a `monitor`
+/// truth with `--true-moisture-log-std 0.3` and a steady wind; its perimeter at 40 min is the
+/// observation): the members' local moisture factors (the default) learn where it burned
+/// faster or slower than forecast, and the burn probability at 90 min scores a lower Brier
+/// against the truth than without them (on 8 seeds, 11–18: 0.0381 → 0.0319 mean, lower on 8
+/// of 8; docs/monitor-landscape.md). Without --observe the flags are refused.
+#[test]
+fn observed_perimeters_teach_the_moistures_by_place() {
+    let dir = tempfile::tempdir().unwrap();
+    let truth = dir.path().join("truth");
+    let t = truth.display().to_string();
+    let (code, _, e) = firefront(&[
+        "monitor",
+        "--landscape",
+        "demo",
+        "--minutes",
+        "90",
+        "--uavs",
+        "1",
+        "--true-moisture-log-std",
+        "0.3",
+        "--true-wind-log-std",
+        "0",
+        "--true-wind-dir-std-deg",
+        "0",
+        "--seed",
+        "12",
+        "--out",
+        &t,
+    ]);
+    assert_eq!(code, 0, "{e}");
+    let gj: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(truth.join("perimeters.geojson")).unwrap()).unwrap();
+    let seen = gj["features"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|f| f["properties"]["role"] == "true" && f["properties"]["t_min"] == 40.0)
+        .unwrap();
+    let feature = serde_json::json!({"type": "Feature", "geometry": seen["geometry"], "properties": {"t_min": 40.0}});
+    let obs = dir.path().join("obs.geojson");
+    std::fs::write(&obs, serde_json::json!({"type": "FeatureCollection", "features": [feature]}).to_string()).unwrap();
+    let o = obs.display().to_string();
+    // the truth at 90 min, in the landscape's CRS
+    let csv = std::fs::read_to_string(truth.join("perimeters.csv")).unwrap();
+    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let at = |c: &str| head.iter().position(|h| *h == c).unwrap();
+    let ring: Vec<firefront::math::Point> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .filter(|c| c[at("role")] == "true" && c[at("t_min")].parse::<f64>().unwrap() == 90.0)
+        .map(|c| firefront::math::pt(c[at("x_m")].parse().unwrap(), c[at("y_m")].parse().unwrap()))
+        .collect();
+    assert!(ring.len() > 10);
+    let run = |name: &str, extra: &[&str]| {
+        let out = dir.path().join(name);
+        let od = out.display().to_string();
+        let args = ["forecast", "--landscape", "demo", "--observe", &o, "--horizon-min", "90", "--seed", "12"];
+        let (code, _, e) =
+            firefront(&[&args[..], &["--members", "64", "--backend", "cpu", "--out", &od], extra].concat());
+        assert_eq!(code, 0, "{e}");
+        brier_against(&out, &ring)
+    };
+    let (none, local) = (run("none", &["--local-log-std", "0"]), run("local", &[]));
+    eprintln!("Brier at 90 min: {none:.4} without local factors, {local:.4} with");
+    assert!(local < 0.85 * none, "Brier {local} with the local moisture factors, {none} without");
+    // without members that learn, the flags mean nothing: refused, naming themselves
+    for (flag, v) in [("--local-factor", "rate"), ("--local-log-std", "0.2")] {
+        let (code, _, e) = firefront(&["forecast", "--landscape", "demo", "--horizon-min", "10", flag, v, "--out", &t]);
+        assert_eq!(code, 2, "{e}");
+        assert!(e.contains(flag) && e.contains("--observe"), "{e}");
+    }
+    let (code, _, e) =
+        firefront(&["forecast", "--landscape", "demo", "--observe", &o, "--local-log-std", "2", "--out", &t]);
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("--local-log-std"), "{e}");
 }

@@ -82,6 +82,23 @@ pub struct LandscapeRunArgs {
     /// `forecast --observe`), else 1: one pair per member for all models.
     #[arg(long = "moisture-model-correlation", allow_negative_numbers = true, help_heading = "Landscape")]
     pub moisture_model_correlation: Option<f64>,
+    /// σ of the ensemble members' local factor at a lattice node (ln L, 1-km nodes, 2-km
+    /// correlation), on top of their moistures: the moisture forecast's error by place, which the
+    /// seen fronts teach (default 0.3 with `--local-factor moisture`, 0.15 with `rate`; 0: none;
+    /// at most 1). With `monitor`/`study --estimator ensemble`, and `forecast --landscape --observe`.
+    #[arg(
+        long = "local-log-std",
+        visible_alias = "local-ros-log-std",
+        allow_negative_numbers = true,
+        help_heading = "Landscape"
+    )]
+    pub local_ros_log_std: Option<f64>,
+    /// What that local factor scales: `moisture` (the fuel moistures at the place, dead and
+    /// live alike, so each fuel model's rate answers as Rothermel says: grass more than timber;
+    /// the default) or `rate` (every fuel model's alike; the default before 2026-12-25's
+    /// thirteenth session).
+    #[arg(long = "local-factor", value_name = "moisture|rate", help_heading = "Landscape")]
+    pub local_factor: Option<String>,
     /// Ignition point in the landscape's CRS, m (default: the demo's, or the burnable cell
     /// nearest the centre).
     #[arg(long = "ignition-x-m", allow_negative_numbers = true, help_heading = "Landscape")]
@@ -170,6 +187,8 @@ impl LandscapeRunArgs {
             (self.fms.is_some(), "--fms"),
             (self.moisture_log_std.is_some(), "--moisture-log-std"),
             (self.moisture_model_correlation.is_some(), "--moisture-model-correlation"),
+            (self.local_ros_log_std.is_some(), "--local-log-std"),
+            (self.local_factor.is_some(), "--local-factor"),
             (self.ignition_x_m.is_some(), "--ignition-x-m"),
             (self.ignition_y_m.is_some(), "--ignition-y-m"),
             (self.waf.is_some(), "--waf"),
@@ -222,6 +241,30 @@ impl LandscapeRunArgs {
             None => Ok(learning.then_some(DEFAULT_MOISTURE_MODEL_CORRELATION)),
             Some(r) => Ok(Some(check_range("--moisture-model-correlation", r, 0.0, 1.0, "")?).filter(|&r| r < 1.0)),
         }
+    }
+
+    /// `--local-factor` and `--local-log-std`, checked: what the members' local factors by
+    /// place scale, and their σ. Their defaults where something learns (`learning`: `monitor`,
+    /// `forecast --observe`); elsewhere none (σ 0), and either flag is refused.
+    pub fn local_factor(&self, learning: bool) -> Result<(firefront::mission::landscape::LocalFactorOn, f64)> {
+        use firefront::mission::landscape::{LocalFactorOn, DEFAULT_LOCAL_FACTOR_ON};
+        if !learning {
+            if let Some(flag) =
+                [(self.local_factor.is_some(), "--local-factor"), (self.local_ros_log_std.is_some(), "--local-log-std")]
+                    .into_iter()
+                    .find_map(|(given, flag)| given.then_some(flag))
+            {
+                return Err(Error::usage(flag, "needs members that learn: `forecast --observe FILE` (or `monitor`)"));
+            }
+            return Ok((DEFAULT_LOCAL_FACTOR_ON, 0.0));
+        }
+        let on = match self.local_factor.as_deref() {
+            None => DEFAULT_LOCAL_FACTOR_ON,
+            Some(v) => LocalFactorOn::parse(v)
+                .ok_or_else(|| Error::usage("--local-factor", format!("expected moisture or rate (got {v:?})")))?,
+        };
+        let sd = check_range("--local-log-std", self.local_ros_log_std.unwrap_or(on.default_log_std()), 0.0, 1.0, "")?;
+        Ok((on, sd))
     }
 
     /// Check the weather flags (each error names its flag); defaults taken are said in
@@ -684,8 +727,11 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
     )?;
     let seed = a.seed.unwrap_or(1);
     let frame = lf.frame_origin();
-    // with --observe: members with learnable parameters, drawn from the loop's landscape prior
-    let prior = ParameterPrior::default().on_landscape();
+    // with --observe: members with learnable parameters, drawn from the loop's landscape prior,
+    // with its local factors by place (on the moistures by default)
+    let (local_on, local_log_std) = files.run.local_factor(a.observe.is_some())?;
+    let prior = ParameterPrior { local_log_std, ..ParameterPrior::default().on_landscape() };
+    lf.local_factor_on_moisture = local_on == firefront::mission::landscape::LocalFactorOn::Moisture;
     let observations = match &a.observe {
         Some(path) => {
             check_memories(a)?;
@@ -694,15 +740,24 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         None => Vec::new(),
     };
     // the time step: the fastest head crosses at most a third of a cell per step (with
-    // --observe, the prior's wind: its local speed factor at 2 σ and its offset's σ)
+    // --observe, the prior's wind: its local speed factor at 2 σ and its offset's σ; and its
+    // local factors at 2 σ: moistures that much drier beside the members' 3 σ, or a rate that
+    // much faster)
     let fastest = match &a.observe {
         None => fastest_head_m_per_min(&land, &lf, strongest_m_s, a.wind_speed_std),
-        Some(_) => fastest_head_m_per_min(
-            &land,
-            &lf,
-            strongest_m_s * (2.0 * prior.local_speed_log_std).exp(),
-            prior.wind_speed_std_m_per_s,
-        ),
+        Some(_) => {
+            let mut bound = lf.clone();
+            if lf.local_factor_on_moisture {
+                bound.moisture_log_std += 2.0 * local_log_std / 3.0;
+            }
+            let rate = if lf.local_factor_on_moisture { 1.0 } else { (2.0 * local_log_std).exp() };
+            rate * fastest_head_m_per_min(
+                &land,
+                &bound,
+                strongest_m_s * (2.0 * prior.local_speed_log_std).exp(),
+                prior.wind_speed_std_m_per_s,
+            )
+        }
     }
     .max(1e-3);
     // (times the members' largest R factor: the kernel scales its Rothermel rate by it; the
@@ -742,8 +797,10 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
             let start = learnable_start(&start_ring, members, &prior, domain_m, seed, &lf)?;
             eprintln!(
                 "forecast: --observe: {members} members drawn from the assimilation's landscape prior (wind speed and \
-                 direction offsets, local wind fields, and moisture factors of --moisture-log-std {moisture_log_std}); \
-                 --wind-speed-std and --wind-dir-std-deg are not used"
+                 direction offsets, local wind fields, moisture factors of --moisture-log-std {moisture_log_std}, \
+                 and local factors by place on the {} of --local-log-std {local_log_std}); --wind-speed-std and \
+                 --wind-dir-std-deg are not used",
+                local_on.name()
             );
             Some(start)
         }
@@ -830,6 +887,8 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         json!({
             "file": p.display().to_string(),
             "prior": prior,
+            // what the prior's local factors (σ `prior.local_log_std`) scale
+            "local_factor": local_on.name(),
             "parameter_memory_min": cfg.memory,
             "settings": cfg.observe,
             "analyses": r.analyses,
@@ -1247,15 +1306,19 @@ pub fn run_from_monitor(
         Some(path) => read_observations_on_landscape(path, &setup.land, lf.frame_origin(), (m.t_min, end_min))?,
         None => Vec::new(),
     };
-    let prior = ParameterPrior::default().on_landscape();
+    // (fresh members: the loop's local factors by place, at its prior σ)
+    let prior = ParameterPrior { local_log_std: l.local_log_std, ..ParameterPrior::default().on_landscape() };
     let from_loop = ensemble.is_some();
     let ensemble = match (ensemble, &a.observe) {
         (None, Some(_)) => {
             let start = learnable_start(&m.ring, members.max(2), &prior, domain_m, s.seed, &lf)?;
             eprintln!(
                 "forecast: --observe: {} fresh members drawn from the loop's landscape prior (wind speed and \
-                 direction offsets, local wind fields, moisture factors), to learn from the observations",
-                start.rings.len()
+                 direction offsets, local wind fields, moisture factors, local factors by place on the {} of σ {}), \
+                 to learn from the observations",
+                start.rings.len(),
+                l.local_factor_on.name(),
+                l.local_log_std
             );
             Some(start)
         }

@@ -42,23 +42,6 @@ pub struct LandscapeMonitorArgs {
     /// the moisture forecast knows nothing of (default 0: none; at most 1).
     #[arg(long = "true-moisture-log-std", allow_negative_numbers = true, help_heading = "Landscape")]
     pub true_moisture_log_std: Option<f64>,
-    /// σ of the ensemble members' local factor at a lattice node (ln L, 1-km nodes, 2-km
-    /// correlation), on top of their moistures: the moisture forecast's error by place, which the
-    /// seen fronts teach (default 0.3 with `--local-factor moisture`, 0.15 with `rate`; 0: none;
-    /// at most 1). With `--estimator ensemble`.
-    #[arg(
-        long = "local-log-std",
-        visible_alias = "local-ros-log-std",
-        allow_negative_numbers = true,
-        help_heading = "Landscape"
-    )]
-    pub local_ros_log_std: Option<f64>,
-    /// What that local factor scales: `moisture` (the fuel moistures at the place, dead and
-    /// live alike, so each fuel model's rate answers as Rothermel says: grass more than timber;
-    /// the default) or `rate` (every fuel model's alike; the default before 2026-12-25's
-    /// thirteenth session).
-    #[arg(long = "local-factor", value_name = "moisture|rate", help_heading = "Landscape")]
-    pub local_factor: Option<String>,
     /// The loop's time step at most this, s (default 5, the paper's; shorter still where the
     /// fastest head would cross a third of a cell in one step; in [0.1, 60]). The loop senses
     /// and fuses once per step: a shorter step is more looks per minute, at more cost.
@@ -124,8 +107,6 @@ impl LandscapeMonitorArgs {
             (self.true_wind_log_std.is_some(), "--true-wind-log-std"),
             (self.true_wind_dir_std_deg.is_some(), "--true-wind-dir-std-deg"),
             (self.true_moisture_log_std.is_some(), "--true-moisture-log-std"),
-            (self.local_ros_log_std.is_some(), "--local-log-std"),
-            (self.local_factor.is_some(), "--local-factor"),
             (self.max_dt_s.is_some(), "--max-dt-s"),
             (self.moisture_forecast_factor.is_some(), "--moisture-forecast-factor"),
             (self.depot_x_m.is_some(), "--depot-x-m"),
@@ -296,13 +277,7 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
         ..firefront::fire::place_moisture::PlaceMoistureParams::OFF
     };
     let max_dt_s = check_range("--max-dt-s", a.max_dt_s.unwrap_or(base.time.dt_s), 0.1, 60.0, "s")?;
-    let local_factor_on = match a.local_factor.as_deref() {
-        None => firefront::mission::landscape::DEFAULT_LOCAL_FACTOR_ON,
-        Some(v) => firefront::mission::landscape::LocalFactorOn::parse(v)
-            .ok_or_else(|| Error::usage("--local-factor", format!("expected moisture or rate (got {v:?})")))?,
-    };
-    let local_ros_log_std =
-        check_range("--local-log-std", a.local_ros_log_std.unwrap_or(local_factor_on.default_log_std()), 0.0, 1.0, "")?;
+    let (local_factor_on, local_ros_log_std) = a.run.local_factor(true)?;
     let ((dead, live), forecast_factor_by_model) = moisture_forecast_factor(a.moisture_forecast_factor.as_deref())?;
     let moisture_model_correlation = a.run.moisture_model_correlation(true)?;
     let mut notices = Vec::new();

@@ -41,6 +41,8 @@ pub struct MonitorLandscape {
     pub true_moisture_by_place: crate::fire::place_moisture::PlaceMoistureParams,
     /// What the members' local factor scaled (rate in a state written before the choice).
     pub local_factor_on: crate::mission::landscape::LocalFactorOn,
+    /// σ of those factors (`local_ros_log_std`; 0 in a state written before it existed).
+    pub local_log_std: f64,
     pub reach_m_per_min: f64,
     /// The true wind's base over time, (start min, m/s, FROM degrees), when a weather stream
     /// gave it (empty: steady; and in a state written before streams).
@@ -227,6 +229,10 @@ pub(super) fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<Moni
     let wind_m_per_s = num("true_wind_m_per_s", 0.0, 100.0);
     let wind_from_deg = num("true_wind_from_deg", -360.0, 720.0);
     let moisture_log_std = num("moisture_log_std", 0.0, 2.0);
+    let local_log_std = match v.get("local_ros_log_std") {
+        None | Some(Value::Null) => 0.0,
+        Some(_) => num("local_ros_log_std", 0.0, 1.0),
+    };
     let reach_m_per_min = num("reach_m_per_min", 1e-6, 1e6);
     let waf = match &v["waf"] {
         Value::Null => None,
@@ -471,6 +477,7 @@ pub(super) fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<Moni
         variability: variability.expect("checked"),
         true_moisture_by_place,
         local_factor_on,
+        local_log_std,
         reach_m_per_min,
         wind_stream,
         wind_grids_path,

@@ -85,7 +85,8 @@ pub const LOCAL_MOISTURE_MAX_STEPS: i32 = 60;
 #[inline]
 pub fn local_moisture_steps(factor: f32) -> i32 {
     let k = (factor.ln() / LOCAL_MOISTURE_STEP + 0.5).floor();
-    // (NaN and a factor ≤ 0 read as the limits: clamp keeps them in range)
+    // (the lattice's factors are exp of a number, so > 0; defensively, 0 reads as the lower
+    // limit and NaN or a negative factor as no step, as in the shader)
     if k.is_nan() {
         return 0;
     }
