@@ -92,6 +92,25 @@ fn gpu() -> Option<GpuKernel> {
     }
 }
 
+/// One landscape step of case `c` on the GPU, with `land`'s layers and moistures.
+fn gpu_step(
+    k: &mut GpuKernel,
+    c: &firefront::ensemble::kernel::verify::LandscapeCase,
+    land: &LandInput,
+    seed: u64,
+) -> Vec<[f32; 2]> {
+    let input = KernelInput {
+        batch: &c.batch,
+        members: &c.members,
+        params: &c.params,
+        grid: (&c.grid, seed),
+        noise: c.noise.as_ref(),
+    };
+    let mut out = Vec::new();
+    k.run_landscape(&input, land, &mut out, 1).expect("gpu landscape step");
+    out
+}
+
 #[test]
 fn gpu_landscape_agrees_with_the_cpu_mirror() {
     let Some(mut k) = gpu() else { return };
@@ -100,15 +119,7 @@ fn gpu_landscape_agrees_with_the_cpu_mirror() {
         let land = LandInput { layers: (&c.layers, seed), moisture: &c.moisture };
         let mut cpu = Vec::new();
         huygens_step_landscape(&c.batch, &c.members, &c.params, &c.grid, c.noise.as_ref(), &land, &mut cpu);
-        let input = KernelInput {
-            batch: &c.batch,
-            members: &c.members,
-            params: &c.params,
-            grid: (&c.grid, seed),
-            noise: c.noise.as_ref(),
-        };
-        let mut out = Vec::new();
-        k.run_landscape(&input, &land, &mut out, 1).expect("gpu landscape step");
+        let out = gpu_step(&mut k, &c, &land, seed);
         let (worst, same) = compare(&c.batch, &cpu, &out);
         let moved = cpu.iter().zip(&c.batch.pos).filter(|(a, b)| a != b).count();
         eprintln!(
@@ -131,6 +142,13 @@ fn gpu_landscape_agrees_with_the_cpu_mirror() {
         // the paper entry point on the same buffers still gives its own result (the pipelines
         // do not share state that matters)
         let mut paper = Vec::new();
+        let input = KernelInput {
+            batch: &c.batch,
+            members: &c.members,
+            params: &c.params,
+            grid: (&c.grid, seed),
+            noise: c.noise.as_ref(),
+        };
         firefront::ensemble::kernel::HuygensKernel::run(&mut k, &input, &mut paper, 1).expect("paper step");
         let mut paper_cpu = Vec::new();
         firefront::ensemble::kernel::cpu::huygens_step(
@@ -236,6 +254,13 @@ fn the_local_factor_on_the_moistures() {
         let differ = step.iter().zip(&on_rate).filter(|(a, b)| a != b).count();
         assert!(differ > c.batch.vertices() / 4, "seed {seed}: {differ} of {} differ", c.batch.vertices());
         let g = c.layers.moisture_groups();
+        // each vertex again without the lattice's factor: a lattice of 1s in its first channel,
+        // the other channels as they are
+        let mut lattice = c.noise.clone().expect("a lattice");
+        let ch = lattice.channels as usize;
+        for f in lattice.factors.iter_mut().step_by(ch) {
+            *f = 1.0;
+        }
         let (mut scaled, mut steps_seen) = (0, std::collections::BTreeSet::new());
         for v in 0..c.batch.vertices() {
             let m = c.batch.vertex_member[v];
@@ -255,13 +280,6 @@ fn the_local_factor_on_the_moistures() {
                     ..*x
                 })
                 .collect();
-            // the same vertex without the lattice's factor: a lattice of 1s in its first
-            // channel, the other channels as they are
-            let mut lattice = c.noise.clone().expect("a lattice");
-            let ch = lattice.channels as usize;
-            for f in lattice.factors.iter_mut().step_by(ch) {
-                *f = 1.0;
-            }
             let [ip, inx] = Batch::neighbours(&c.batch.offsets, m - c.batch.member_base, v as u32);
             let want = landscape_vertex(
                 q,
@@ -285,15 +303,7 @@ fn the_local_factor_on_the_moistures() {
         eprintln!("seed {seed}: {scaled} vertices at a moisture step ≠ 0, steps {steps_seen:?}");
         assert!(scaled > c.batch.vertices() / 2 && steps_seen.len() > 5, "seed {seed}");
         if let Some(k) = gpu.as_mut() {
-            let input = KernelInput {
-                batch: &c.batch,
-                members: &c.members,
-                params: &c.params,
-                grid: (&c.grid, seed),
-                noise: c.noise.as_ref(),
-            };
-            let mut out = Vec::new();
-            k.run_landscape(&input, &land, &mut out, 1).expect("gpu landscape step");
+            let out = gpu_step(k, &c, &land, seed);
             let (worst, same) = compare(&c.batch, &step, &out);
             eprintln!("seed {seed}: GPU against CPU, max rel. error {worst:.2e}, bitwise equal {:.1} %", 100.0 * same);
             assert!(worst < REL_TOLERANCE, "seed {seed}: max relative error {worst}");
