@@ -303,6 +303,9 @@ fn the_ensemble_learns_a_wrong_moisture_forecast_from_the_fronts_and_the_forecas
     let (on, off) = (tmp.path().join("on"), tmp.path().join("off"));
     let o = run(&on, "2", &ens);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // the summary says what the factors by place may have taken beside the per-model ones
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("beside local factors by place on the rate (σ 0.15)"), "{stdout}");
     let o = run(&off, "2", &[&ens[..], &["--front-obs-error-m", "0"]].concat());
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let ((m_on, sd_on), (m_off, sd_off)) = (factors(&on), factors(&off));

@@ -322,6 +322,18 @@ pub fn run(a: MonitorArgs) -> Result<()> {
                     }
                 }
             }
+            // (what the factors by place took near the fire is not in them)
+            if let Some(l) = cfg.landscape.as_ref().filter(|l| l.local_ros_log_std > 0.0) {
+                println!(
+                    "  beside local factors by place on the {} (σ {}), which take part of any error the UAVs see near \
+                     the fire",
+                    match l.local_factor_on {
+                        firefront::mission::landscape::LocalFactorOn::Moisture => "moistures",
+                        firefront::mission::landscape::LocalFactorOn::Rate => "rate",
+                    },
+                    fmt_f64(l.local_ros_log_std)
+                );
+            }
         }
     }
     // the kept states' files in one entry (a hundred times would be seven hundred names)
