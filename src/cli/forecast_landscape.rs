@@ -88,6 +88,7 @@ pub struct LandscapeRunArgs {
     /// at most 1). With `monitor`/`study --estimator ensemble`, and `forecast --landscape --observe`.
     #[arg(
         long = "local-log-std",
+        value_name = "SIGMA",
         visible_alias = "local-ros-log-std",
         allow_negative_numbers = true,
         help_heading = "Landscape"
