@@ -73,5 +73,40 @@ fn end_to_end(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, kernel, end_to_end);
+/// The landscape kernel on the CPU (all threads) over a random landscape (a fuel model drawn
+/// per 100-m cell: the fuel beds change at nearly every cell a front crosses), with the
+/// members' local factors on the rate and on the moistures (`LandParams.local_moisture`: a fuel
+/// bed per run of vertices that share a row and a moisture step, where the rate mode takes one
+/// per member and row from a table).
+fn landscape_kernel(c: &mut Criterion) {
+    use firefront::ensemble::kernel::land::{huygens_step_landscape, LandInput};
+    use firefront::ensemble::kernel::verify::random_landscape_case;
+    let mut g = c.benchmark_group("landscape_kernel");
+    g.sample_size(10);
+    let case = random_landscape_case(7, 256, 3);
+    g.throughput(Throughput::Elements(case.batch.vertices() as u64));
+    for (name, on_moisture) in [("cpu-all/local-factor-rate", 0u32), ("cpu-all/local-factor-moisture", 1)] {
+        let mut layers = case.layers.clone();
+        layers.params.local_moisture = on_moisture;
+        let land = LandInput { layers: (&layers, 1), moisture: &case.moisture };
+        let mut out = Vec::new();
+        g.bench_function(BenchmarkId::new(name, format!("256x{}", case.batch.vertices() / 256)), |b| {
+            b.iter(|| {
+                huygens_step_landscape(
+                    &case.batch,
+                    &case.members,
+                    &case.params,
+                    &case.grid,
+                    case.noise.as_ref(),
+                    &land,
+                    &mut out,
+                );
+                black_box(out.len())
+            });
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, kernel, end_to_end, landscape_kernel);
 criterion_main!(benches);
