@@ -99,15 +99,8 @@ fn gpu_step(
     land: &LandInput,
     seed: u64,
 ) -> Vec<[f32; 2]> {
-    let input = KernelInput {
-        batch: &c.batch,
-        members: &c.members,
-        params: &c.params,
-        grid: (&c.grid, seed),
-        noise: c.noise.as_ref(),
-    };
     let mut out = Vec::new();
-    k.run_landscape(&input, land, &mut out, 1).expect("gpu landscape step");
+    k.run_landscape(&c.kernel_input(seed), land, &mut out, 1).expect("gpu landscape step");
     out
 }
 
@@ -142,14 +135,8 @@ fn gpu_landscape_agrees_with_the_cpu_mirror() {
         // the paper entry point on the same buffers still gives its own result (the pipelines
         // do not share state that matters)
         let mut paper = Vec::new();
-        let input = KernelInput {
-            batch: &c.batch,
-            members: &c.members,
-            params: &c.params,
-            grid: (&c.grid, seed),
-            noise: c.noise.as_ref(),
-        };
-        firefront::ensemble::kernel::HuygensKernel::run(&mut k, &input, &mut paper, 1).expect("paper step");
+        firefront::ensemble::kernel::HuygensKernel::run(&mut k, &c.kernel_input(seed), &mut paper, 1)
+            .expect("paper step");
         let mut paper_cpu = Vec::new();
         firefront::ensemble::kernel::cpu::huygens_step(
             &c.batch,

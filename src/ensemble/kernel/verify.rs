@@ -182,9 +182,11 @@ pub fn verify_gpu(k: &mut GpuKernel) -> crate::error::Result<Vec<VerifyCase>> {
             chunked_equal: chunked == gpu,
         });
     }
-    // the landscape mode: Rothermel per vertex (pow, exp of the GPU's own precision)
-    for (seed, members, channels) in [(31u64, 40usize, 0u32), (32, 123, 1), (34, 300, 2), (35, 200, 3)] {
-        let c = random_landscape_case(seed, members, channels);
+    // the landscape mode: Rothermel per vertex (pow, exp of the GPU's own precision); the last
+    // case with the members' local factors on the moistures (`LandParams.local_moisture`)
+    for (seed, members, channels) in [(31u64, 40usize, 0u32), (32, 123, 1), (34, 300, 2), (35, 200, 3), (36, 200, 3)] {
+        let mut c = random_landscape_case(seed, members, channels);
+        c.layers.params.local_moisture = (seed == 36) as u32;
         let land = super::land::LandInput { layers: (&c.layers, seed), moisture: &c.moisture };
         let mut cpu = Vec::new();
         super::land::huygens_step_landscape(
@@ -196,13 +198,7 @@ pub fn verify_gpu(k: &mut GpuKernel) -> crate::error::Result<Vec<VerifyCase>> {
             &land,
             &mut cpu,
         );
-        let input = KernelInput {
-            batch: &c.batch,
-            members: &c.members,
-            params: &c.params,
-            grid: (&c.grid, seed),
-            noise: c.noise.as_ref(),
-        };
+        let input = c.kernel_input(seed);
         let mut gpu = Vec::new();
         super::LandscapeKernel::run_landscape(k, &input, &land, &mut gpu, 1)?;
         let (max_rel_error, bitwise_equal) = compare(&c.batch, &cpu, &gpu);
@@ -240,6 +236,19 @@ pub struct LandscapeCase {
     pub layers: super::land::LandscapeLayers,
     /// `layers.moisture_groups()` sets per member, member-major.
     pub moisture: Vec<super::land::MemberMoisture32>,
+}
+
+impl LandscapeCase {
+    /// The kernel's input of this case (its grid's version: `seed`).
+    pub fn kernel_input(&self, seed: u64) -> KernelInput<'_> {
+        KernelInput {
+            batch: &self.batch,
+            members: &self.members,
+            params: &self.params,
+            grid: (&self.grid, seed),
+            noise: self.noise.as_ref(),
+        }
+    }
 }
 
 /// [`LandscapeCase`] for `seed`.
