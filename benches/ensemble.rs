@@ -77,18 +77,30 @@ fn end_to_end(c: &mut Criterion) {
 /// per 100-m cell: the fuel beds change at nearly every cell a front crosses), with the
 /// members' local factors on the rate and on the moistures (`LandParams.local_moisture`: a fuel
 /// bed per run of vertices that share a row and a moisture step, where the rate mode takes one
-/// per member and row from a table).
+/// per member and row from a table), and with fuel swaps (`ensemble::fuel_swap`, P 0.5: the
+/// table's beds are the members' bed rows').
 fn landscape_kernel(c: &mut Criterion) {
+    use firefront::ensemble::fuel_swap;
     use firefront::ensemble::kernel::land::{huygens_step_landscape, LandInput};
     use firefront::ensemble::kernel::verify::random_landscape_case;
     let mut g = c.benchmark_group("landscape_kernel");
     g.sample_size(10);
     let case = random_landscape_case(7, 256, 3);
     g.throughput(Throughput::Elements(case.batch.vertices() as u64));
-    for (name, on_moisture) in [("cpu-all/local-factor-rate", 0u32), ("cpu-all/local-factor-moisture", 1)] {
+    let variants = [
+        ("cpu-all/local-factor-rate", 0u32, false),
+        ("cpu-all/local-factor-moisture", 1, false),
+        ("cpu-all/local-factor-rate-fuel-swaps", 0, true),
+    ];
+    for (name, on_moisture, swaps) in variants {
         let mut layers = case.layers.clone();
         layers.params.local_moisture = on_moisture;
-        let land = LandInput { layers: (&layers, 1), moisture: &case.moisture };
+        let mut bed_rows = Vec::new();
+        if swaps {
+            layers = layers.with_fuel_swaps(&fuel_swap::missing_codes(&layers.fuel_codes, &[]));
+            bed_rows = fuel_swap::bed_rows(&layers, 7, case.members.len(), 0.5, &[]);
+        }
+        let land = LandInput { layers: (&layers, 1), moisture: &case.moisture, bed_rows: &bed_rows };
         let mut out = Vec::new();
         g.bench_function(BenchmarkId::new(name, format!("256x{}", case.batch.vertices() / 256)), |b| {
             b.iter(|| {

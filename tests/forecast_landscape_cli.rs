@@ -149,13 +149,23 @@ fn bad_flags_beside_landscape_exit_2_naming_the_flag() {
 
 /// The same landscape forecast on the GPU (lavapipe in CI) and the CPU: the burn probability
 /// grids agree but for a few cells at the edge of a member's front (f32 rounding differences
-/// grow through the topology steps). Skips without an adapter unless FIREFRONT_REQUIRE_GPU=1.
+/// grow through the topology steps); so they do with fuel swaps (`--fuel-swap`, the members'
+/// bed rows in the kernel) and the dead moistures conditioned per site class (rows after the
+/// swaps' rows). Skips without an adapter unless FIREFRONT_REQUIRE_GPU=1.
 #[test]
 fn landscape_forecast_on_gpu_agrees_with_cpu() {
     let dir = tempfile::tempdir().unwrap();
     common::assert_gpu_forecast_matches_cpu(
         dir.path(),
         &["--landscape", "demo", "--horizon-min", "30", "--wind-20ft-m-s", "8"],
+        16,
+    );
+    let swaps = dir.path().join("swaps");
+    std::fs::create_dir_all(&swaps).unwrap();
+    let wxs = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/weather/diurnal.wxs");
+    common::assert_gpu_forecast_matches_cpu(
+        &swaps,
+        &["--landscape", "demo", "--horizon-min", "30", "--weather", wxs, "--fuel-swap", "0.5"],
         16,
     );
 }
@@ -565,4 +575,93 @@ fn observed_perimeters_teach_the_moistures_by_place() {
         firefront(&["forecast", "--landscape", "demo", "--observe", &o, "--local-log-std", "2", "--out", &t]);
     assert_eq!(code, 2, "{e}");
     assert!(e.contains("--local-log-std"), "{e}");
+}
+
+/// `--fuel-swap P` (fuel-map error): on a map of GR2 with every other perturbation off, P = 0
+/// writes what no flag writes and burns what `spread` burns on the map; P = 1 has every member
+/// burn GR1 or GR3 (GR2's neighbours), so the cells all members burn are GR1's fire, the cells
+/// any member burns GR3's, and the members' mean burned area lies between them (half of each,
+/// to the draw). forecast.json records P; out of [0, 1], NaN, or without --landscape it exits 2.
+#[test]
+fn fuel_swaps_burn_the_mapped_models_neighbours() {
+    use firefront::landscape::{lcp::write_lcp, Landscape, LandscapeGrid};
+    let dir = tempfile::tempdir().unwrap();
+    let grid = LandscapeGrid { ncols: 100, nrows: 100, x_min_m: 600_000.0, y_min_m: 4_200_000.0, cell_m: 30.0 };
+    let lcp = |code: u16| {
+        let p = dir.path().join(format!("fm{code}.lcp"));
+        std::fs::write(&p, write_lcp(&Landscape::uniform(grid, code, 0.0, 0.0))).unwrap();
+        p.display().to_string()
+    };
+    let weather = ["--wind-20ft-m-s", "6", "--wind-from-deg", "270", "--fuel-moisture", "6,7,8,60,90"];
+    let (x0, y0) = (600_900.0, 4_201_500.0);
+    let mut ring = String::from("x_m,y_m\n");
+    for k in 0..16 {
+        let a = k as f64 * std::f64::consts::TAU / 16.0;
+        ring += &format!("{},{}\n", x0 + 10.0 * a.cos(), y0 + 10.0 * a.sin());
+    }
+    let ring_csv = dir.path().join("ring.csv");
+    std::fs::write(&ring_csv, ring).unwrap();
+    let rc = ring_csv.display().to_string();
+    let spread_m2 = |code: u16| -> f64 {
+        let out = dir.path().join(format!("sp{code}"));
+        let (l, o) = (lcp(code), out.display().to_string());
+        let mut args = vec!["spread", "--landscape", &l, "--minutes", "30", "--ignition", &rc, "--out", &o];
+        args.extend(weather);
+        let (code, _, e) = firefront(&args);
+        assert_eq!(code, 0, "{e}");
+        let s: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+        s["area_m2"].as_f64().unwrap()
+    };
+    let (a1, a2, a3) = (spread_m2(101), spread_m2(102), spread_m2(103));
+    let map = lcp(102);
+    let forecast = |extra: &[&str], name: &str| -> (i32, std::path::PathBuf, String) {
+        let out = dir.path().join(name);
+        let o = out.display().to_string();
+        let mut args =
+            vec!["forecast", "--landscape", &map, "--members", "64", "--horizon-min", "30", "--cell-m", "15"];
+        args.extend(weather);
+        args.extend(["--ignition-x-m", "600900", "--ignition-y-m", "4201500", "--backend", "cpu", "--out", &o]);
+        args.extend(common::FORECAST_UNPERTURBED);
+        args.extend(extra);
+        let (code, _, e) = firefront(&args);
+        (code, out, e)
+    };
+    // areas of the cells every member burns, some member burns, and the members' mean
+    let areas = |out: &std::path::Path| -> (f64, f64, f64) {
+        let p = firefront::field::Raster::read_esri_ascii(&out.join("burn_probability.asc")).unwrap();
+        let cell = p.cellsize_m * p.cellsize_m;
+        let count = |f: &dyn Fn(f64) -> bool| p.values.iter().filter(|&&v| v >= 0.0 && f(v)).count() as f64 * cell;
+        let mean: f64 = p.values.iter().filter(|&&v| v > 0.0).sum::<f64>() * cell;
+        (count(&|v| v >= 0.999), count(&|v| v > 0.0), mean)
+    };
+    let (code, plain, e) = forecast(&[], "plain");
+    assert_eq!(code, 0, "{e}");
+    let (code, zero, e) = forecast(&["--fuel-swap", "0"], "zero");
+    assert_eq!(code, 0, "{e}");
+    let read = |d: &std::path::Path| std::fs::read(d.join("burn_probability.asc")).unwrap();
+    assert_eq!(read(&plain), read(&zero), "--fuel-swap 0 is no swap");
+    let (all2, _, _) = areas(&zero);
+    assert!((all2 - a2).abs() < 0.06 * a2, "GR2: forecast {all2} against spread {a2} m²");
+    let (code, swapped, e) = forecast(&["--fuel-swap", "1"], "swapped");
+    assert_eq!(code, 0, "{e}");
+    let (every, some, mean) = areas(&swapped);
+    eprintln!("m²: spread GR1 {a1:.0}, GR2 {a2:.0}, GR3 {a3:.0}; swapped: every member {every:.0}, some {some:.0}, mean {mean:.0}");
+    assert!(a1 < 0.7 * a2 && a3 > 1.3 * a2, "the neighbours burn otherwise: {a1} {a2} {a3}");
+    assert!((every - a1).abs() < 0.08 * a1, "all members burn GR1's fire: {every} against {a1}");
+    assert!((some - a3).abs() < 0.08 * a3, "some member burns GR3's: {some} against {a3}");
+    let half = 0.5 * (a1 + a3);
+    assert!((mean - half).abs() < 0.2 * half, "mean {mean} against {half}");
+    let f: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(swapped.join("forecast.json")).unwrap()).unwrap();
+    assert_eq!(f["weather"]["fuel_swap_probability"], 1.0, "{}", f["weather"]);
+    for bad in ["1.5", "-0.1", "nan"] {
+        let (code, _, e) = forecast(&["--fuel-swap", bad], "bad");
+        assert_eq!(code, 2, "{bad}: {e}");
+        assert!(e.contains("--fuel-swap"), "{e}");
+    }
+    let o = dir.path().join("x").display().to_string();
+    let (code, _, e) = firefront(&["forecast", "--fuel-swap", "0.5", "--out", &o]);
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("--fuel-swap") && e.contains("--landscape"), "{e}");
 }

@@ -229,6 +229,7 @@ fn a_forecast_continues_the_landscape_loop_and_its_truth() {
     for (flag, args) in [
         ("--seed", vec!["--seed", "3"]),
         ("--fields", vec!["--fields", "B"]),
+        ("--fuel-swap", vec!["--fuel-swap", "0.5"]),
         ("--start ensemble", vec!["--start", "ensemble", "--from-min", "10"]),
         ("--from-min", vec!["--from-min", "-1"]),
     ] {

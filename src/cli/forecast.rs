@@ -139,6 +139,12 @@ pub struct ForecastArgs {
     /// and outputs are the landscape's CRS.
     #[arg(long, help_heading = "Landscape")]
     pub landscape: Option<String>,
+    /// Fuel-map error: the probability, in [0, 1], that a member burns a standard fuel model
+    /// of the landscape as a neighbour in its type (GR2 as GR1 or GR3, SH5 as SH4 or SH6: the
+    /// numbering orders each type by load), one choice per member and model for the whole run,
+    /// at the place's moistures (default 0: the map's models). Not with --from-monitor.
+    #[arg(long = "fuel-swap", value_name = "P", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub fuel_swap: Option<f64>,
     #[command(flatten)]
     pub land: super::forecast_landscape::LandscapeRunArgs,
     #[command(flatten)]
@@ -489,7 +495,9 @@ pub fn run(mut a: ForecastArgs) -> Result<()> {
     if a.landscape.is_some() || a.land_files.farsite_command.is_some() {
         return super::forecast_landscape::run(&a);
     }
-    if let Some(flag) = a.land.first_given().or_else(|| a.land_files.first_given()) {
+    if let Some(flag) =
+        a.land.first_given().or_else(|| a.land_files.first_given()).or(a.fuel_swap.is_some().then_some("--fuel-swap"))
+    {
         return Err(Error::usage(flag, "applies to a forecast on a landscape: add --landscape FILE (or demo)"));
     }
     if a.members == 0 || a.members > 65_536 {

@@ -684,6 +684,7 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
     let cell = land.grid.cell_m;
     let mut lf = LandscapeForecast::new(&land, options, moisture_table, moisture_log_std);
     lf.custom_fuels = files.custom_fuels.clone();
+    lf.fuel_swap_probability = check_range("--fuel-swap", a.fuel_swap.unwrap_or(0.0), 0.0, 1.0, "")?;
     // moistures per fuel model where an observation can teach them
     if let Some(r) = files.run.moisture_model_correlation(a.observe.is_some())? {
         lf.moisture_group_codes =
@@ -874,6 +875,9 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         "clock_start": files.clock_start,
         "burn_periods_min": lf.burn_periods.as_ref().map(|b| b.windows().to_vec()),
         "custom_fuel_models": files.custom_codes(),
+        // fuel-map error: the probability that a member burns a standard model as a neighbour
+        // in its type (0: never)
+        "fuel_swap_probability": lf.fuel_swap_probability,
         "barriers": files.barriers.as_ref().map(|p| p.display().to_string()),
         "crown_fire": crown_json(&lf.options),
         // the ignition point, or null for an ignition polygon or several fires (`ignition_file`)
@@ -1139,8 +1143,12 @@ pub fn run_from_monitor(
 ) -> Result<()> {
     use firefront::ensemble::forecast::TruthSpec;
     use firefront::mission::landscape::LandscapeSetup;
-    let refused =
-        [(a.scenario.is_some(), "--scenario"), (a.fields.is_some(), "--fields"), (a.seed.is_some(), "--seed")];
+    let refused = [
+        (a.scenario.is_some(), "--scenario"),
+        (a.fields.is_some(), "--fields"),
+        (a.seed.is_some(), "--seed"),
+        (a.fuel_swap.is_some(), "--fuel-swap"),
+    ];
     if let Some((_, flag)) = refused.iter().find(|(given, _)| *given) {
         return Err(Error::usage(
             *flag,

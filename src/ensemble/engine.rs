@@ -76,6 +76,9 @@ pub struct EnsembleLand {
     pub version: u64,
     /// `layers.moisture_groups()` sets per member, member-major.
     pub moisture: Vec<MemberMoisture32>,
+    /// With `layers.params.fuel_swaps`: each member's bed row for every fuel-table row,
+    /// member-major (`ensemble::fuel_swap`); empty otherwise.
+    pub bed_rows: Vec<u32>,
 }
 
 /// What the kernel reads per ring: its member's perturbation, noise lattice and moistures.
@@ -83,6 +86,7 @@ struct RingInputs<'a> {
     members: Cow<'a, [Member32]>,
     noise: Option<Cow<'a, NoiseLattice>>,
     moisture: Option<Cow<'a, [MemberMoisture32]>>,
+    bed_rows: Cow<'a, [u32]>,
 }
 
 /// Groups a GPU step is split into, so that the CPU clips group g − 1 while the GPU moves g.
@@ -254,6 +258,7 @@ impl Ensemble {
                 members: Cow::Borrowed(members),
                 noise: noise.map(Cow::Borrowed),
                 moisture: land.map(|l| Cow::Borrowed(l.moisture.as_slice())),
+                bed_rows: Cow::Borrowed(land.map_or(&[][..], |l| l.bed_rows.as_slice())),
             };
         }
         let of = |k: usize| ring_member[k] as usize;
@@ -280,7 +285,16 @@ impl Ensemble {
             let g = l.layers.moisture_groups();
             Cow::Owned((0..rings).flat_map(|k| l.moisture[of(k) * g..(of(k) + 1) * g].iter().copied()).collect())
         });
-        RingInputs { members: Cow::Owned(members), noise, moisture }
+        let bed_rows = match land.filter(|l| !l.bed_rows.is_empty()) {
+            Some(l) => {
+                let rows = l.layers.fuel_table.len();
+                Cow::Owned(
+                    (0..rings).flat_map(|k| l.bed_rows[of(k) * rows..(of(k) + 1) * rows].iter().copied()).collect(),
+                )
+            }
+            None => Cow::Borrowed(&[][..]),
+        };
+        RingInputs { members: Cow::Owned(members), noise, moisture, bed_rows }
     }
 
     /// Join the fires of each member that now overlap (the union of their rings; pockets they
@@ -457,7 +471,7 @@ impl Ensemble {
         let input = KernelInput { batch: &gr.batch, members: &per_ring.members, params, grid, noise };
         match (land, per_ring.moisture.as_deref()) {
             (Some(l), Some(moisture)) => {
-                let li = LandInput { layers: (&l.layers, l.version), moisture };
+                let li = LandInput { layers: (&l.layers, l.version), moisture, bed_rows: &per_ring.bed_rows };
                 backend.run_landscape(&input, &li, &mut gr.moved, repeats)
             }
             _ => backend.run(&input, &mut gr.moved, repeats),

@@ -14,6 +14,7 @@
 use crate::behave::fuel_models::FuelModel;
 use crate::behave::surface::FuelMoisture;
 use crate::ensemble::engine::{Ensemble, EnsembleLand};
+use crate::ensemble::fuel_swap;
 use crate::ensemble::kernel::land::{LandscapeLayers, MemberMoisture32, NO_FUEL};
 use crate::ensemble::rng::{streams, CounterRng};
 use crate::fire::burn_periods::BurnPeriods;
@@ -104,6 +105,9 @@ pub struct LandscapeForecast<'a> {
     /// Rothermel says (grass more than timber), as a moisture error by place does
     /// (`LandParams32::local_moisture`). False: they scale the rate.
     pub local_factor_on_moisture: bool,
+    /// Fuel-map error: the probability that a member burns a standard fuel model of the
+    /// landscape as one of its neighbours in its type (`ensemble::fuel_swap`; 0: never).
+    pub fuel_swap_probability: f64,
 }
 
 /// Conditioned dead moistures for the kernel: every (fuel model, site class) of the landscape
@@ -209,6 +213,7 @@ impl<'a> LandscapeForecast<'a> {
             burn_periods: None,
             sites: None,
             local_factor_on_moisture: false,
+            fuel_swap_probability: 0.0,
         }
     }
 
@@ -240,11 +245,29 @@ impl<'a> LandscapeForecast<'a> {
     /// The kernel's layers at `table`'s moistures, relative to `origin_crs` (the landscape's CRS).
     pub fn layers(&self, origin_crs: Point, table: &MoistureTable) -> LandscapeLayers {
         let mut layers =
-            LandscapeLayers::from_landscape_with_custom(self.land, origin_crs, &self.options, &self.custom_fuels)
-                .with_moisture_table(table)
-                .with_moisture_groups(&self.moisture_group_codes);
+            LandscapeLayers::from_landscape_with_custom(self.land, origin_crs, &self.options, &self.custom_fuels);
+        if self.fuel_swap_probability > 0.0 {
+            // rows for the models a member may burn instead (before the site rows)
+            let missing = fuel_swap::missing_codes(&layers.fuel_codes, &self.custom_codes());
+            layers = layers.with_fuel_swaps(&missing);
+        }
+        let mut layers = layers.with_moisture_table(table).with_moisture_groups(&self.moisture_group_codes);
         layers.params.local_moisture = self.local_factor_on_moisture as u32;
         layers
+    }
+
+    /// The numbers of the custom fuel models.
+    fn custom_codes(&self) -> Vec<u16> {
+        self.custom_fuels.iter().map(|m| m.number).collect()
+    }
+
+    /// Every member's bed row for each row of `layers` (`ensemble::fuel_swap::bed_rows`), or
+    /// none without fuel swaps.
+    pub fn bed_rows(&self, layers: &LandscapeLayers, seed: u64, members: usize) -> Vec<u32> {
+        match layers.params.fuel_swaps != 0 {
+            true => fuel_swap::bed_rows(layers, seed, members, self.fuel_swap_probability, &self.custom_codes()),
+            false => Vec::new(),
+        }
     }
 
     /// The frame's origin in the landscape's CRS: its south-west corner.
@@ -318,7 +341,8 @@ impl<'a> LandscapeForecast<'a> {
             s.apply(&mut layers, ens.t_min);
         }
         let moisture = self.member_moistures(seed, ens.members.len(), ens.t_min);
-        ens.land = Some(EnsembleLand { layers, version: 1, moisture });
+        let bed_rows = self.bed_rows(&layers, seed, ens.members.len());
+        ens.land = Some(EnsembleLand { layers, version: 1, moisture, bed_rows });
     }
 
     /// The ensemble's local origin in the landscape's CRS.

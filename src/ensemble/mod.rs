@@ -24,6 +24,7 @@ pub mod engine;
 pub mod fields;
 pub mod forecast;
 pub mod from_monitor;
+pub mod fuel_swap;
 pub mod grid;
 pub mod kernel;
 pub mod landscape_forecast;

@@ -38,6 +38,9 @@ pub mod streams {
     pub const ASSIMILATION_DONOR: u64 = 7;
     /// The fuel models' own parts of a member's moisture factors (moistures per fuel model).
     pub const MOISTURE_BY_MODEL: u64 = 8;
+    /// Which fuel models a member of a forecast on a landscape burns as a neighbour
+    /// (`ensemble::fuel_swap`).
+    pub const FUEL_SWAP: u64 = 9;
 }
 
 impl CounterRng {

@@ -17,6 +17,7 @@ use crate::behave::crown::{cruz_active_ros_m_per_min, fm10_fuelbed, CrownMethod}
 use crate::behave::fuel_models::{lookup, Fuel};
 use crate::behave::surface::{FuelMoisture, SurfaceFuelbed};
 use crate::behave::units::{ft_per_min_to_m_per_min, m_per_s_to_ft_per_min, m_per_s_to_km_per_h};
+use crate::ensemble::fuel_swap;
 use crate::ensemble::kernel::land::LandscapeLayers;
 use crate::ensemble::landscape_forecast::{scaled_moisture, LandscapeForecast};
 use crate::ensemble::perturb::{draw_member, draw_noise, PerturbationSpec};
@@ -33,18 +34,33 @@ pub fn fastest_head_m_per_min(land: &Landscape, lf: &LandscapeForecast, wind_m_s
     let layers = LandscapeLayers::from_landscape_with_custom(land, pt(0.0, 0.0), &lf.options, &lf.custom_fuels);
     // (over a weather stream's periods, the driest moistures of any)
     let table = driest_over_periods(lf);
-    // each table row's bed at its driest moistures
-    let beds: Vec<Option<SurfaceFuelbed>> = layers
+    // each table row's beds at its driest moistures: its model's, and with fuel swaps the
+    // neighbours' a member may burn its cells as (at the row's moistures, as the kernel does),
+    // each with its unsheltered WAF (an open cell's for a member that burns it so)
+    let custom_codes: Vec<u16> = lf.custom_fuels.iter().map(|m| m.number).collect();
+    let open_waf = |fm: &crate::behave::fuel_models::FuelModel| {
+        crate::behave::waf::wind_adjustment_factor(fm.depth_ft.max(0.01), &Default::default()) as f32 as f64
+    };
+    let beds: Vec<Vec<(SurfaceFuelbed, f64)>> = layers
         .fuel_codes
         .iter()
         .map(|&code| {
             let custom = lf.custom_fuels.iter().find(|m| m.number == code).cloned();
-            match custom.map(Fuel::Burnable).or_else(|| lookup(&code.to_string())) {
-                Some(Fuel::Burnable(fm)) if code != 0 => {
-                    Some(SurfaceFuelbed::new(&fm, &scaled_moisture(&table.for_model(code), dry, dry)))
+            let moisture = scaled_moisture(&table.for_model(code), dry, dry);
+            let mut beds = Vec::new();
+            if let Some(Fuel::Burnable(fm)) = custom.map(Fuel::Burnable).or_else(|| lookup(&code.to_string())) {
+                if code != 0 {
+                    beds.push((SurfaceFuelbed::new(&fm, &moisture), open_waf(&fm)));
                 }
-                _ => None,
             }
+            if lf.fuel_swap_probability > 0.0 && !beds.is_empty() && !custom_codes.contains(&code) {
+                for alt in fuel_swap::neighbours(code).into_iter().filter(|c| !custom_codes.contains(c)) {
+                    if let Some(Fuel::Burnable(fm)) = lookup(&alt.to_string()) {
+                        beds.push((SurfaceFuelbed::new(&fm, &moisture), open_waf(&fm)));
+                    }
+                }
+            }
+            beds
         })
         .collect();
     let head_ft = |bed: &SurfaceFuelbed, mid_m_s: f64, slope_tan: f64| {
@@ -56,13 +72,16 @@ pub fn fastest_head_m_per_min(land: &Landscape, lf: &LandscapeForecast, wind_m_s
     let mut fastest_ft = 0.0f64;
     let mut cbd_max = 0.0f64;
     let mut stand_wind_20ft = 0.0f64;
-    for c in &layers.cells {
+    for (c, &from_depth) in layers.cells.iter().zip(&layers.waf_from_depth) {
         // (a cell without fuel has the row `NO_FUEL`, past the table)
-        let Some(bed) = beds.get(c.fuel_row as usize).and_then(Option::as_ref) else {
+        let Some(cell_beds) = beds.get(c.fuel_row as usize).filter(|b| !b.is_empty()) else {
             continue;
         };
         let slope_tan = c.slope_tan.max(0.0) as f64;
-        fastest_ft = fastest_ft.max(head_ft(bed, wind * c.waf as f64, slope_tan));
+        for (bed, open_waf) in cell_beds {
+            let waf = if from_depth { *open_waf } else { c.waf as f64 };
+            fastest_ft = fastest_ft.max(head_ft(bed, wind * waf, slope_tan));
+        }
         if c.cbd_kg_per_m3 > 0.0 {
             // the 20-ft wind over the stand: with a midflame wind, back through its WAF
             let wind_20ft = if lf.options.wind_is_midflame { wind / (c.crown_waf as f64).max(1e-3) } else { wind };
@@ -243,13 +262,22 @@ mod tests {
 
     #[test]
     fn no_vertex_of_a_demo_forecast_moves_more_than_a_third_of_a_cell_a_step() {
+        // as the forecast's members burn the map's fuel models, and with every model swapped
+        // for a neighbour (the bound then takes the faster of the model and its neighbours)
+        for swap in [0.0, 0.5] {
+            farthest_step_within_the_bound(swap);
+        }
+    }
+
+    fn farthest_step_within_the_bound(fuel_swap_probability: f64) {
         use crate::ensemble::forecast::{build_ensemble, ForecastConfig};
         use crate::ensemble::Backend;
         let land = Landscape::demo();
         let cell = land.grid.cell_m;
         // no moisture or wind-speed spread, so the bound has no 3-σ slack there: the R factors
         // are the members' only speed-up (a bound without them is crossed; tested)
-        let lf = forecast(&land, CrownMethod::ScottReinhardt, 0.0);
+        let mut lf = forecast(&land, CrownMethod::ScottReinhardt, 0.0);
+        lf.fuel_swap_probability = fuel_swap_probability;
         let spec = PerturbationSpec { wind_speed_std_m_per_s: 0.0, ..PerturbationSpec::default() };
         let (seed, members, wind) = (3, 48, 9.0);
         let domain_m = lf.domain_m();
@@ -302,9 +330,31 @@ mod tests {
             ens.step(&mut backend).unwrap();
         }
         // (f32 positions: a few mm of rounding on a kilometre-wide frame)
-        assert!(farthest <= cell / 3.0 + 1e-2, "a vertex moved {farthest} m in one step of {dt_s} s");
+        assert!(
+            farthest <= cell / 3.0 + 1e-2,
+            "swap {fuel_swap_probability}: a vertex moved {farthest} m in one step of {dt_s} s"
+        );
         // and the bound is not idle: the fastest vertex gets a fair part of the way
-        assert!(farthest > 0.5 * cell / 3.0, "{farthest} m in a step of {dt_s} s");
+        assert!(farthest > 0.5 * cell / 3.0, "swap {fuel_swap_probability}: {farthest} m in a step of {dt_s} s");
+    }
+
+    #[test]
+    fn with_fuel_swaps_the_bound_is_the_fastest_neighbours() {
+        let grid = LandscapeGrid { ncols: 20, nrows: 20, cell_m: 30.0, x_min_m: 0.0, y_min_m: 0.0 };
+        // GR2's neighbours GR1 and GR3; SH5's SH4 and SH6
+        for (code, alts) in [(102u16, [101u16, 103]), (145, [144, 146])] {
+            let rate = |c: u16, swap: f64| {
+                let land = Landscape::uniform(grid, c, 0.0, 0.0);
+                let mut lf = forecast(&land, CrownMethod::ScottReinhardt, 0.0);
+                lf.fuel_swap_probability = swap;
+                fastest_head_m_per_min(&land, &lf, 3.0, 0.0)
+            };
+            let want = rate(code, 0.0).max(rate(alts[0], 0.0)).max(rate(alts[1], 0.0));
+            let got = rate(code, 0.5);
+            assert!((got - want).abs() <= 1e-9 * want, "{code}: {got} against {want}");
+            // (GR3 outruns GR2; SH5 outruns both its neighbours, so its bound stays its own)
+            assert_eq!(got > rate(code, 0.0), code == 102, "{code}");
+        }
     }
 
     #[test]

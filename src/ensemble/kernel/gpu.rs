@@ -93,6 +93,8 @@ struct LandBuffers {
     cells: wgpu::Buffer,
     version: u64,
     moisture: (wgpu::Buffer, Vec<MemberMoisture32>),
+    /// The members' bed rows (fuel swaps), or one placeholder word.
+    bed_rows: (wgpu::Buffer, Vec<u32>),
 }
 
 impl GpuKernel {
@@ -334,6 +336,7 @@ impl GpuKernel {
         let binding = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
         for (what, bytes) in [
             ("the members' moisture sets", std::mem::size_of_val(land.moisture)),
+            ("the members' fuel swaps", std::mem::size_of_val(land.bed_rows)),
             ("the landscape's cells", std::mem::size_of_val(layers.cells.as_slice())),
             ("the fuel table", std::mem::size_of_val(layers.fuel_table.as_slice())),
         ] {
@@ -364,6 +367,10 @@ impl GpuKernel {
                     init("member moisture", bytemuck::cast_slice(land.moisture), storage, d),
                     land.moisture.to_vec(),
                 ),
+                bed_rows: (
+                    init("member bed rows", bytemuck::cast_slice(land.bed_rows), storage, d),
+                    land.bed_rows.to_vec(),
+                ),
             });
         }
         let lb = self.land.as_mut().expect("just set");
@@ -372,6 +379,10 @@ impl GpuKernel {
         if lb.moisture.1.as_slice() != land.moisture {
             let buf = init("member moisture", bytemuck::cast_slice(land.moisture), storage, &self.device);
             lb.moisture = (buf, land.moisture.to_vec());
+        }
+        if lb.bed_rows.1.as_slice() != land.bed_rows {
+            let buf = init("member bed rows", bytemuck::cast_slice(land.bed_rows), storage, &self.device);
+            lb.bed_rows = (buf, land.bed_rows.to_vec());
         }
         Ok(())
     }
@@ -478,6 +489,7 @@ impl GpuKernel {
                     entry(9, &lb.fuel_table),
                     entry(10, &lb.cells),
                     entry(11, &lb.moisture.0),
+                    entry(12, &lb.bed_rows.0),
                 ]);
                 (p, l)
             }

@@ -196,6 +196,8 @@ fn huygens_step(@builtin(global_invocation_id) gid: vec3<u32>) {
 //   land_cells[c]        c = iy * land_nx + ix: fuel row (NO_FUEL: cannot burn), WAF, slope, upslope,
 //                        the stand (crown WAF, base height, bulk density; cbd 0: no stand)
 //   member_moisture[k]   the members' fuel moistures (fractions), land.moisture_groups sets each
+//   member_bed_rows[k]   with land.fuel_swaps: each member's bed row for every fuel row (one
+//                        placeholder otherwise)
 
 const NO_FUEL: u32 = 0xffffffffu;
 
@@ -227,7 +229,9 @@ struct LandParams {
     // 1: the lattice's first channel scales each vertex's moistures (in steps of
     // LOCAL_MOISTURE_STEP in ln), not its rate
     local_moisture: u32,
-    land_pad1: u32,
+    // 1: member m burns the cells of row r with row member_bed_rows[m * rows + r]'s fuel bed
+    // (at r's moistures): fuel-map error (src/ensemble/fuel_swap.rs)
+    fuel_swaps: u32,
     land_pad2: u32,
 }
 
@@ -253,7 +257,9 @@ struct FuelRow {
     ratio_woody: f32,
     // which of its member's moisture sets this row's cells burn at
     moisture_group: u32,
-    fuel_pad1: u32,
+    // the unsheltered WAF of this model's depth: an open cell's (marked by a negative WAF) for
+    // a member that burns it as this model (land.fuel_swaps)
+    waf_unsheltered: f32,
 }
 
 struct LandCell {
@@ -282,6 +288,7 @@ struct MemberMoisture {
 @group(0) @binding(9) var<storage, read> fuel_table: array<FuelRow>;
 @group(0) @binding(10) var<storage, read> land_cells: array<LandCell>;
 @group(0) @binding(11) var<storage, read> member_moisture: array<MemberMoisture>;
+@group(0) @binding(12) var<storage, read> member_bed_rows: array<u32>;
 
 struct Particle {
     load: f32,
@@ -759,7 +766,12 @@ fn huygens_landscape(@builtin(global_invocation_id) gid: vec3<u32>) {
         local = 1.0;
     }
     let mo = scaled_moisture(cell_moisture(row, member_moisture[m * land.moisture_groups + row.moisture_group]), by);
-    let bed = fuel_bed(row, mo);
+    // the member's fuel bed here: the mapped model's, or with fuel swaps the one it burns as
+    var bed_row = cell.fuel_row;
+    if (land.fuel_swaps != 0u) {
+        bed_row = member_bed_rows[m * arrayLength(&fuel_table) + cell.fuel_row];
+    }
+    let bed = fuel_bed(fuel_table[bed_row], mo);
     if (!(bed.ros0 > 0.0)) {
         return;
     }
@@ -781,7 +793,11 @@ fn huygens_landscape(@builtin(global_invocation_id) gid: vec3<u32>) {
         c = c2;
     }
     let up = vec2<f32>(cell.upslope_sin, cell.upslope_cos);
-    let mid = u * cell.waf;
+    var waf = cell.waf;
+    if (land.fuel_swaps != 0u && waf < 0.0) {
+        waf = fuel_table[bed_row].waf_unsheltered;
+    }
+    let mid = u * waf;
     let fire = surface_fire(bed, mid, vec2<f32>(s, c), cell.slope_tan, up);
     var crown = vec3<f32>(0.0, 1.0, 0.0);
     if (cell.cbd_kg_per_m3 > 0.0) {

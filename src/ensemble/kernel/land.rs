@@ -69,7 +69,9 @@ pub struct LandParams32 {
     /// turns one factor by place into each fuel model's own change of rate); 0: it scales the
     /// rate.
     pub local_moisture: u32,
-    pub land_pad1: u32,
+    /// 1: members burn some fuel rows as others (fuel-map error, `ensemble::fuel_swap`): member
+    /// m's bed in the cells of row r is row `member_bed_rows[m × rows + r]`'s, at r's moistures.
+    pub fuel_swaps: u32,
     pub land_pad2: u32,
 }
 
@@ -139,7 +141,9 @@ pub struct FuelRow32 {
     pub ratio_woody: f32,
     /// Which of its member's moisture sets this row's cells burn at (0 with one set).
     pub moisture_group: u32,
-    pub fuel_pad1: u32,
+    /// The unsheltered wind adjustment factor of this model's depth (Albini & Baughman): what a
+    /// member that burns an open cell as this model takes there (`LandParams::fuel_swaps`).
+    pub waf_unsheltered: f32,
 }
 
 impl FuelRow32 {
@@ -169,7 +173,7 @@ impl FuelRow32 {
             ratio_herb: 1.0,
             ratio_woody: 1.0,
             moisture_group: 0,
-            fuel_pad1: 0,
+            waf_unsheltered: waf::wind_adjustment_factor(m.depth_ft.max(0.01), &waf::Canopy::default()) as f32,
         }
     }
 
@@ -266,6 +270,9 @@ pub struct LandscapeLayers {
     /// Fuel code of each table row (for messages and tests).
     pub fuel_codes: Vec<u16>,
     pub cells: Vec<LandCell32>,
+    /// Whether each cell's WAF is the unsheltered one of its fuel model's depth (no canopy, no
+    /// fixed WAF, not a midflame wind), cell by cell as `cells`.
+    pub waf_from_depth: Vec<bool>,
     /// Where dead moistures are conditioned per site class
     /// ([`LandscapeLayers::with_site_rows`]): the table's last rows are one per (fuel row,
     /// site class) that cells have, in this order; each names its model's row and its class.
@@ -323,6 +330,7 @@ impl LandscapeLayers {
         }
         let g = &land.grid;
         let mut cells = Vec::with_capacity(g.len());
+        let mut waf_from_depth = Vec::with_capacity(g.len());
         for iy in 0..g.nrows {
             // kernel row iy (from the south) is landscape row nrows − 1 − iy (row 0 north)
             let row = g.nrows - 1 - iy;
@@ -330,6 +338,7 @@ impl LandscapeLayers {
                 let c = land.cell(row * g.ncols + col);
                 let Some(&fuel_row) = rows.get(&c.fuel_model) else {
                     cells.push(LandCell32 { fuel_row: NO_FUEL, upslope_cos: 1.0, ..LandCell32::zeroed() });
+                    waf_from_depth.push(false);
                     continue;
                 };
                 let depth_ft = models[&c.fuel_model].as_ref().map_or(1.0, |m| m.depth_ft);
@@ -356,6 +365,8 @@ impl LandscapeLayers {
                         }
                     }
                 };
+                let from_depth = !opt.wind_is_midflame && opt.waf.is_none() && !canopy;
+                waf_from_depth.push(from_depth);
                 let waf = if opt.wind_is_midflame {
                     1.0
                 } else if let Some(w) = opt.waf {
@@ -405,10 +416,43 @@ impl LandscapeLayers {
             crown_farsite: (opt.crown_spread == CrownSpread::Farsite) as u32,
             moisture_groups: 1,
             local_moisture: 0,
-            land_pad1: 0,
+            fuel_swaps: 0,
             land_pad2: 0,
         };
-        Self { params, fuel_table, fuel_codes, cells, site_rows: Vec::new() }
+        Self { params, fuel_table, fuel_codes, cells, waf_from_depth, site_rows: Vec::new() }
+    }
+
+    /// Layers for members that burn some fuel rows as others (`ensemble::fuel_swap`): rows for
+    /// the standard models of `codes` that no cell has, `LandParams::fuel_swaps` on, and the
+    /// cells whose WAF is their model's unsheltered one marked by a negative WAF, so that a
+    /// member takes its bed row's there (a deeper bed stands in more wind). Before
+    /// [`LandscapeLayers::with_site_rows`], whose rows must stay last.
+    pub fn with_fuel_swaps(mut self, codes: &[u16]) -> Self {
+        debug_assert!(self.site_rows.is_empty(), "site rows stay last");
+        for &code in codes {
+            if let (false, Some(m)) = (self.fuel_codes.contains(&code), burnable_model(code)) {
+                self.fuel_table.push(FuelRow32::from_model(&m));
+                self.fuel_codes.push(code);
+            }
+        }
+        for (cell, &from_depth) in self.cells.iter_mut().zip(&self.waf_from_depth) {
+            if from_depth && cell.fuel_row != NO_FUEL {
+                cell.waf = -cell.waf;
+            }
+        }
+        self.params.fuel_swaps = 1;
+        self
+    }
+
+    /// A cell's WAF for a member that burns it with the bed of `bed_row`: the cell's, or where
+    /// it is marked as its model's unsheltered one ([`LandscapeLayers::with_fuel_swaps`]) the
+    /// bed row's (the shader's `cell_waf`).
+    #[inline]
+    pub fn cell_waf(&self, cell: &LandCell32, bed_row: u32) -> f32 {
+        match self.params.fuel_swaps != 0 && cell.waf < 0.0 {
+            true => self.fuel_table[bed_row as usize].waf_unsheltered,
+            false => cell.waf,
+        }
     }
 
     /// One table row per (fuel model, moisture site class) that burnable cells have, the cells
@@ -523,6 +567,16 @@ fn burnable_model(code: u16) -> Option<FuelModel> {
 pub struct LandInput<'a> {
     pub layers: (&'a LandscapeLayers, u64),
     pub moisture: &'a [MemberMoisture32],
+    /// With `LandParams::fuel_swaps`: each member's bed row for every fuel-table row, member-major
+    /// (`ensemble::fuel_swap::bed_rows`); empty otherwise.
+    pub bed_rows: &'a [u32],
+}
+
+impl<'a> LandInput<'a> {
+    /// The layers and the members' moistures, every member burning the mapped fuel models.
+    pub fn new(layers: (&'a LandscapeLayers, u64), moisture: &'a [MemberMoisture32]) -> Self {
+        Self { layers, moisture, bed_rows: &[] }
+    }
 }
 
 // ---- CPU mirror of the shader's Rothermel (f32, same operations in the same order) ----
@@ -903,7 +957,15 @@ fn ellipse_of(ros: f32, lb: f32) -> EllipseParams<f32> {
     EllipseParams { a: b / lb, b, c: b - back }
 }
 
-/// The body of `huygens_landscape` for one vertex: its new position.
+/// The row whose fuel bed a member burns in the cells of `row`: `bed_rows[row]` (one member's
+/// slice), or `row` itself where there is none (no swaps, or a row past the slice).
+#[inline]
+pub fn bed_row(bed_rows: &[u32], row: u32) -> u32 {
+    bed_rows.get(row as usize).copied().unwrap_or(row)
+}
+
+/// The body of `huygens_landscape` for one vertex: its new position (`bed_rows`: this member's
+/// bed row of every fuel row, empty where it burns the mapped models).
 #[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn landscape_vertex(
@@ -917,15 +979,16 @@ pub fn landscape_vertex(
     noise: Option<&NoiseLattice>,
     layers: &LandscapeLayers,
     mo: &[MemberMoisture32],
+    bed_rows: &[u32],
 ) -> [f32; 2] {
     let table = &layers.fuel_table;
     let moisture_of = |row: u32, k: i32| {
         let r = &table[row as usize];
         r.cell_moisture_scaled(&mo[r.moisture_group as usize], local_moisture_multiplier(k))
     };
-    let bed_of = |row: u32, k: i32| fuel_bed(&table[row as usize], &moisture_of(row, k));
+    let bed_of = |row: u32, k: i32| fuel_bed(&table[bed_row(bed_rows, row) as usize], &moisture_of(row, k));
     let crown_bed_of = |row: u32, k: i32| fuel_bed(&table[layers.params.fm10_row as usize], &moisture_of(row, k));
-    landscape_vertex_with(q, prev, next, m, mp, params, grid, noise, layers, mo, bed_of, crown_bed_of)
+    landscape_vertex_with(q, prev, next, m, mp, params, grid, noise, layers, (mo, bed_rows), bed_of, crown_bed_of)
 }
 
 /// [`landscape_vertex`] with the member's fuel bed of a fuel row at local moisture step k
@@ -934,7 +997,8 @@ pub fn landscape_vertex(
 /// takes both from tables it fills once per call, or computes them once per run of vertices that
 /// share them: the same f32 values the shader computes per vertex), and the member's moisture
 /// sets `mo` (one per group; Cruz's crown rate takes the 1-h of the cell's, scaled by the row's
-/// ratio and the local step as the shader's `cell_moisture` and `scaled_moisture` do).
+/// ratio and the local step as the shader's `cell_moisture` and `scaled_moisture` do) and bed
+/// rows (empty: none swapped; they give an open cell's WAF).
 #[allow(clippy::too_many_arguments)]
 #[inline]
 fn landscape_vertex_with(
@@ -947,7 +1011,7 @@ fn landscape_vertex_with(
     grid: &FieldGrid,
     noise: Option<&NoiseLattice>,
     layers: &LandscapeLayers,
-    mo: &[MemberMoisture32],
+    (mo, bed_rows): (&[MemberMoisture32], &[u32]),
     bed_of: impl Fn(u32, i32) -> Bed32,
     crown_bed_of: impl Fn(u32, i32) -> Bed32,
 ) -> [f32; 2] {
@@ -982,7 +1046,7 @@ fn landscape_vertex_with(
         (s, c) = (s * cd + c * sd, c * cd - s * sd);
     }
     let up = [cell.upslope_sin, cell.upslope_cos];
-    let mid = u * cell.waf;
+    let mid = u * layers.cell_waf(cell, bed_row(bed_rows, cell.fuel_row));
     let fire = surface_fire(&bed, mid, [s, c], cell.slope_tan, up, lp, params.lb_max);
     let crown = if cell.cbd_kg_per_m3 > 0.0 {
         let wind_20ft = if lp.wind_is_midflame == 0 {
@@ -1069,7 +1133,13 @@ pub fn huygens_step_landscape(
         let r = &table[row as usize];
         r.cell_moisture_scaled(&land.moisture[m * groups + r.moisture_group as usize], local_moisture_multiplier(k))
     };
-    let bed = |m: usize, row: u32, k: i32| fuel_bed(&table[row as usize], &moisture_of(m, row, k));
+    // member m's bed row in the cells of `row` (another where its fuel model is swapped)
+    let swapped = layers.params.fuel_swaps != 0 && land.bed_rows.len() >= (m0 + batch.members()) * rows;
+    let bed_row_of = |m: usize, row: u32| match swapped {
+        true => land.bed_rows[m * rows + row as usize],
+        false => row,
+    };
+    let bed = |m: usize, row: u32, k: i32| fuel_bed(&table[bed_row_of(m, row) as usize], &moisture_of(m, row, k));
     let crown_bed =
         |m: usize, row: u32, k: i32| fuel_bed(&table[layers.params.fm10_row as usize], &moisture_of(m, row, k));
     let crown_on = layers.params.crown_method != CROWN_OFF;
@@ -1114,7 +1184,10 @@ pub fn huygens_step_landscape(
                 grid,
                 noise,
                 layers,
-                &land.moisture[mi * groups..(mi + 1) * groups],
+                (
+                    &land.moisture[mi * groups..(mi + 1) * groups],
+                    if swapped { &land.bed_rows[mi * rows..(mi + 1) * rows] } else { &[] },
+                ),
                 |row, step| match per_vertex {
                     false => beds[(mi - m0) * rows + row as usize],
                     true => memo(&last, mi, row, step, &bed),
@@ -1307,6 +1380,7 @@ mod tests {
                     None,
                     &layers,
                     &[MemberMoisture32::from_pct(&mo)],
+                    &[],
                 );
                 let want = ge.spread_rate((next[0] - prev[0]) as f64, (next[1] - prev[1]) as f64);
                 let got = [(out[0] - q[0]) as f64, (out[1] - q[1]) as f64];
@@ -1555,8 +1629,19 @@ mod tests {
                     let prev = [q[0] - chord[0] / 2.0, q[1] - chord[1] / 2.0];
                     let next = [q[0] + chord[0] / 2.0, q[1] + chord[1] / 2.0];
                     let m32 = MemberMoisture32::from_pct(&member);
-                    let out =
-                        landscape_vertex(q, prev, next, 0, &Member32::IDENTITY, &params, &grid, None, &layers, &[m32]);
+                    let out = landscape_vertex(
+                        q,
+                        prev,
+                        next,
+                        0,
+                        &Member32::IDENTITY,
+                        &params,
+                        &grid,
+                        None,
+                        &layers,
+                        &[m32],
+                        &[],
+                    );
                     let want = ge.spread_rate((next[0] - prev[0]) as f64, (next[1] - prev[1]) as f64);
                     let got = [(out[0] - q[0]) as f64, (out[1] - q[1]) as f64];
                     let err = (got[0] - want.x).hypot(got[1] - want.y) / want.norm().max(1e-3);
@@ -1624,6 +1709,7 @@ mod tests {
                 None,
                 &layers,
                 &[mo],
+                &[],
             )
         };
         // in the water cell (x 0..30, y 150..180 from the corner), outside, and in grass
@@ -1671,7 +1757,7 @@ mod moisture_group_tests {
             let c = random_landscape_case(seed, 24, (seed % 3) as u32);
             assert_eq!(c.layers.moisture_groups(), 1);
             let step = |layers: &LandscapeLayers, moisture: &[MemberMoisture32]| {
-                let land = LandInput { layers: (layers, 1), moisture };
+                let land = LandInput::new((layers, 1), moisture);
                 let mut out = Vec::new();
                 huygens_step_landscape(&c.batch, &c.members, &c.params, &c.grid, c.noise.as_ref(), &land, &mut out);
                 out

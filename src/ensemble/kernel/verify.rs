@@ -182,12 +182,21 @@ pub fn verify_gpu(k: &mut GpuKernel) -> crate::error::Result<Vec<VerifyCase>> {
             chunked_equal: chunked == gpu,
         });
     }
-    // the landscape mode: Rothermel per vertex (pow, exp of the GPU's own precision); the last
-    // case with the members' local factors on the moistures (`LandParams.local_moisture`)
-    for (seed, members, channels) in [(31u64, 40usize, 0u32), (32, 123, 1), (34, 300, 2), (35, 200, 3), (36, 200, 3)] {
+    // the landscape mode: Rothermel per vertex (pow, exp of the GPU's own precision); seed 36
+    // with the members' local factors on the moistures (`LandParams.local_moisture`), seed 37
+    // with fuel swaps (`ensemble::fuel_swap`, half the models a neighbour)
+    let cases = [(31u64, 40usize, 0u32), (32, 123, 1), (34, 300, 2), (35, 200, 3), (36, 200, 3), (37, 150, 3)];
+    for (seed, members, channels) in cases {
         let mut c = random_landscape_case(seed, members, channels);
         c.layers.params.local_moisture = (seed == 36) as u32;
-        let land = super::land::LandInput { layers: (&c.layers, seed), moisture: &c.moisture };
+        let mut bed_rows = Vec::new();
+        if seed == 37 {
+            use crate::ensemble::fuel_swap;
+            let missing = fuel_swap::missing_codes(&c.layers.fuel_codes, &[]);
+            c.layers = c.layers.clone().with_fuel_swaps(&missing);
+            bed_rows = fuel_swap::bed_rows(&c.layers, seed, members, 0.5, &[]);
+        }
+        let land = super::land::LandInput { layers: (&c.layers, seed), moisture: &c.moisture, bed_rows: &bed_rows };
         let mut cpu = Vec::new();
         super::land::huygens_step_landscape(
             &c.batch,
