@@ -97,7 +97,8 @@ fn landscape_kernel(c: &mut Criterion) {
         layers.params.local_moisture = on_moisture;
         let mut bed_rows = Vec::new();
         if swaps {
-            layers = layers.with_fuel_swaps(&fuel_swap::missing_codes(&layers.fuel_codes, &[]));
+            let missing = fuel_swap::missing_codes(&layers.fuel_codes, &[]);
+            layers = layers.with_fuel_swaps(&missing);
             bed_rows = fuel_swap::bed_rows(&layers, 7, case.members.len(), 0.5, &[]);
         }
         let land = LandInput { layers: (&layers, 1), moisture: &case.moisture, bed_rows: &bed_rows };
