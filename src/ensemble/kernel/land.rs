@@ -273,6 +273,9 @@ pub struct LandscapeLayers {
     /// Whether each cell's WAF is the unsheltered one of its fuel model's depth (no canopy, no
     /// fixed WAF, not a midflame wind), cell by cell as `cells`.
     pub waf_from_depth: Vec<bool>,
+    /// The rows [`LandscapeLayers::with_fuel_swaps`] added: beds a member may burn another
+    /// row's cells with, which no cell maps to (empty without swaps).
+    pub swap_rows: std::ops::Range<u32>,
     /// Where dead moistures are conditioned per site class
     /// ([`LandscapeLayers::with_site_rows`]): the table's last rows are one per (fuel row,
     /// site class) that cells have, in this order; each names its model's row and its class.
@@ -419,7 +422,7 @@ impl LandscapeLayers {
             fuel_swaps: 0,
             land_pad2: 0,
         };
-        Self { params, fuel_table, fuel_codes, cells, waf_from_depth, site_rows: Vec::new() }
+        Self { params, fuel_table, fuel_codes, cells, waf_from_depth, swap_rows: 0..0, site_rows: Vec::new() }
     }
 
     /// Layers for members that burn some fuel rows as others (`ensemble::fuel_swap`): rows for
@@ -429,6 +432,7 @@ impl LandscapeLayers {
     /// [`LandscapeLayers::with_site_rows`], whose rows must stay last.
     pub fn with_fuel_swaps(mut self, codes: &[u16]) -> Self {
         debug_assert!(self.site_rows.is_empty(), "site rows stay last");
+        let first = self.fuel_table.len() as u32;
         for &code in codes {
             if let (false, Some(m)) = (self.fuel_codes.contains(&code), burnable_model(code)) {
                 self.fuel_table.push(FuelRow32::from_model(&m));
@@ -440,6 +444,7 @@ impl LandscapeLayers {
                 cell.waf = -cell.waf;
             }
         }
+        self.swap_rows = first..self.fuel_table.len() as u32;
         self.params.fuel_swaps = 1;
         self
     }
@@ -1152,7 +1157,22 @@ pub fn huygens_step_landscape(
         if per_vertex {
             return Vec::new();
         }
-        (0..batch.members() * rows).into_par_iter().map(|k| f(m0 + k / rows, (k % rows) as u32, 0)).collect()
+        // (a swap's own rows hold no cells: their entries are never read)
+        let unread = Bed32 {
+            ros0_ft_per_min: 0.0,
+            wind_coef: 0.0,
+            wind_b: 0.0,
+            slope_coef: 0.0,
+            wind_limit_ft_per_min: 0.0,
+            hpa_btu_per_ft2: 0.0,
+        };
+        (0..batch.members() * rows)
+            .into_par_iter()
+            .map(|k| match layers.swap_rows.contains(&((k % rows) as u32)) {
+                true => unread,
+                false => f(m0 + k / rows, (k % rows) as u32, 0),
+            })
+            .collect()
     };
     let beds = table_of(&bed);
     let crown_beds = if crown_on { table_of(&crown_bed) } else { Vec::new() };
