@@ -1387,3 +1387,137 @@ fn true_moistures_by_place_and_the_members_local_r_factors_that_learn_them() {
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("--true-moisture-log-std"), "{err}");
 }
+
+/// `--true-landscape FILE`: the truth burns another fuel map's codes (the map SWS, SWH and the
+/// members know is wrong). A true map equal to the map writes the bytes of none; a truth on GR3
+/// under a GR2 map burns what `spread` burns on GR3, in the loop and on into a continuation
+/// (`landscape.true_landscape` in the state; the same state without it continues on GR2);
+/// `--fuel-swap P` gives the members fuel swaps, which the state keeps for a continuation. A true
+/// map on another grid, a bad state key, or P out of [0, 1] exits 2 naming it.
+#[test]
+fn a_truth_on_its_own_fuel_map_and_members_that_swap_fuel_models() {
+    use firefront::landscape::{lcp::write_lcp, Landscape, LandscapeGrid};
+    let tmp = tempfile::tempdir().unwrap();
+    let grid = LandscapeGrid { ncols: 100, nrows: 100, x_min_m: 600_000.0, y_min_m: 4_200_000.0, cell_m: 30.0 };
+    let lcp = |name: &str, grid: LandscapeGrid, code: u16| {
+        let p = tmp.path().join(name);
+        std::fs::write(&p, write_lcp(&Landscape::uniform(grid, code, 0.0, 0.0))).unwrap();
+        p
+    };
+    let (map, same, gr3) = (lcp("gr2.lcp", grid, 102), lcp("same.lcp", grid, 102), lcp("gr3.lcp", grid, 103));
+    let other_grid = lcp("small.lcp", LandscapeGrid { ncols: 50, ..grid }, 103);
+    let weather = ["--wind-20ft-m-s", "6", "--wind-from-deg", "270", "--fuel-moisture", "6,7,8,60,90"];
+    let steady = ["--true-wind-log-std", "0", "--true-wind-dir-std-deg", "0"];
+    let ignition = ["--ignition-x-m", "600900", "--ignition-y-m", "4201500"];
+    let monitor = |dir: &Path, extra: &[&str]| -> std::process::Output {
+        command()
+            .args(["monitor", "--landscape"])
+            .arg(&map)
+            .args(weather)
+            .args(steady)
+            .args(ignition)
+            .args(["--uavs", "2", "--minutes", "20", "--seed", "5", "--estimator", "ensemble"])
+            .args(["--members", "16", "--backend", "cpu", "--out"])
+            .arg(dir)
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let ok = |o: std::process::Output| assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (plain, copy, wrong, swaps) =
+        (tmp.path().join("plain"), tmp.path().join("copy"), tmp.path().join("wrong"), tmp.path().join("swaps"));
+    ok(monitor(&plain, &[]));
+    let s = |p: &Path| p.display().to_string();
+    ok(monitor(&copy, &["--true-landscape", &s(&same)]));
+    for f in ["metrics.csv", "perimeters.csv", "uavs.csv"] {
+        assert_eq!(std::fs::read(plain.join(f)).unwrap(), std::fs::read(copy.join(f)).unwrap(), "{f}");
+    }
+    ok(monitor(&wrong, &["--true-landscape", &s(&gr3)]));
+    // `spread` on the true map from the loop's start ring (10 m, 16 vertices)
+    let spread_m2 = |minutes: &str, name: &str| -> f64 {
+        let mut ring = String::from("x_m,y_m\n");
+        for k in 0..16 {
+            let a = k as f64 * std::f64::consts::TAU / 16.0;
+            ring += &format!("{},{}\n", 600_900.0 + 10.0 * a.cos(), 4_201_500.0 + 10.0 * a.sin());
+        }
+        let rc = tmp.path().join("ring.csv");
+        std::fs::write(&rc, ring).unwrap();
+        let out = tmp.path().join(name);
+        let o = command()
+            .args(["spread", "--landscape"])
+            .arg(&gr3)
+            .args(weather)
+            .args(["--minutes", minutes, "--ignition"])
+            .arg(&rc)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        ok(o);
+        summary(&out)["area_m2"].as_f64().unwrap()
+    };
+    let area = |d: &Path| summary(d)["final_true_area_m2"].as_f64().unwrap();
+    let (on_gr3, on_map) = (spread_m2("20", "sp20"), area(&plain));
+    eprintln!("true area at 20 min: on GR3 {:.0} m² (spread {on_gr3:.0}), on the map {on_map:.0}", area(&wrong));
+    assert!((area(&wrong) - on_gr3).abs() < 0.05 * on_gr3, "{} against spread's {on_gr3}", area(&wrong));
+    assert!(area(&wrong) > 1.3 * on_map, "GR3 outruns GR2: {} against {on_map}", area(&wrong));
+    let state = |d: &Path| -> serde_json::Value {
+        serde_json::from_slice(&std::fs::read(d.join("state.json")).unwrap()).unwrap()
+    };
+    let st = state(&wrong);
+    let canonical = std::fs::canonicalize(&gr3).unwrap().display().to_string();
+    assert_eq!(st["landscape"]["true_landscape"], serde_json::json!(canonical));
+    assert_eq!(state(&plain)["landscape"]["true_landscape"], serde_json::Value::Null);
+    // the continuation's truth goes on burning GR3 (10 more minutes: spread's 30-min area)
+    let on_gr3_30 = spread_m2("30", "sp30");
+    let fw = tmp.path().join("fw");
+    let a30 = continued_truth_area(&wrong, "10", &fw);
+    assert!((a30 - on_gr3_30).abs() < 0.05 * on_gr3_30, "continued truth {a30} against spread's {on_gr3_30}");
+    let mut edited = st.clone();
+    edited["landscape"]["true_landscape"] = serde_json::Value::Null;
+    std::fs::write(wrong.join("state.json"), serde_json::to_vec(&edited).unwrap()).unwrap();
+    let a30_map = continued_truth_area(&wrong, "10", &tmp.path().join("fm"));
+    assert!(a30_map < 0.8 * a30, "without the true map the truth continues on GR2: {a30_map} against {a30}");
+    for (key, v) in [("true_landscape", serde_json::json!(5)), ("fuel_swap_probability", serde_json::json!(2.0))] {
+        let mut bad = st.clone();
+        bad["landscape"][key] = v;
+        std::fs::write(wrong.join("state.json"), serde_json::to_vec(&bad).unwrap()).unwrap();
+        let err = refused_continuation(&wrong, "10", &tmp.path().join("x"));
+        assert!(err.contains(&format!("landscape.{key}")) && err.contains("1 problem(s)"), "{err}");
+    }
+    std::fs::write(wrong.join("state.json"), serde_json::to_vec(&st).unwrap()).unwrap();
+    // members with fuel swaps: another ensemble on the same truth; the state keeps P, and a
+    // continuation honours it (the same state read without swaps forecasts otherwise)
+    ok(monitor(&swaps, &["--true-landscape", &s(&gr3), "--fuel-swap", "1"]));
+    assert_eq!(area(&swaps), area(&wrong), "the same truth");
+    assert_ne!(summary(&swaps)["E_swe_m"], summary(&wrong)["E_swe_m"]);
+    let sw = state(&swaps);
+    assert_eq!(sw["landscape"]["fuel_swap_probability"], 1.0);
+    assert_eq!(st["landscape"]["fuel_swap_probability"], 0.0);
+    let (f1, f0) = (tmp.path().join("f1"), tmp.path().join("f0"));
+    continued_truth_area(&swaps, "10", &f1);
+    let mut none = sw.clone();
+    none["landscape"]["fuel_swap_probability"] = serde_json::json!(0.0);
+    std::fs::write(swaps.join("state.json"), serde_json::to_vec(&none).unwrap()).unwrap();
+    continued_truth_area(&swaps, "10", &f0);
+    let p50 = |d: &Path| std::fs::read(d.join("arrival_p50_min.asc")).unwrap();
+    assert_ne!(p50(&f1), p50(&f0), "the continuation ignores landscape.fuel_swap_probability");
+    // refused: a true map on another grid, one that is not there, P out of range
+    let bad = tmp.path().join("bad");
+    for (extra, needle) in [
+        (vec!["--true-landscape".to_string(), s(&other_grid)], "--true-landscape".to_string()),
+        (vec!["--true-landscape".to_string(), "/nonexistent/true.lcp".into()], "/nonexistent/true.lcp".into()),
+        (vec!["--fuel-swap".to_string(), "1.5".into()], "--fuel-swap".into()),
+        (vec!["--fuel-swap".to_string(), "nan".into()], "--fuel-swap".into()),
+    ] {
+        let extra: Vec<&str> = extra.iter().map(String::as_str).collect();
+        let o = monitor(&bad, &extra);
+        let err = String::from_utf8_lossy(&o.stderr).to_string();
+        assert_eq!(o.status.code(), Some(2), "{extra:?}: {err}");
+        assert!(err.contains(&needle), "{extra:?}: {err}");
+    }
+    // and without --landscape
+    let o = command().args(["monitor", "--true-landscape"]).arg(&gr3).arg("--out").arg(&bad).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--true-landscape"));
+}

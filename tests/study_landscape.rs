@@ -126,3 +126,33 @@ fn a_study_records_its_moistures_per_fuel_model() {
     let err = usage_error(&landscape_study(&out, "5"), &[]);
     assert!(err.contains("landscape.fuel_moisture_pct_by_model"), "{err}");
 }
+
+/// `--true-landscape` and `--fuel-swap` in a study: the manifest records the true map (its path
+/// and a fingerprint of its codes) and P, and a resume without them is refused naming the key.
+#[test]
+fn a_study_records_its_true_fuel_map_and_fuel_swaps() {
+    use firefront::landscape::{lcp::write_lcp, Landscape};
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("s");
+    // the demo with its grass a GR3
+    let mut land = Landscape::demo();
+    for c in land.fuel_model.iter_mut().filter(|c| **c == 102) {
+        *c = 103;
+    }
+    let true_map = tmp.path().join("true.lcp");
+    std::fs::write(&true_map, write_lcp(&land)).unwrap();
+    let mut args = landscape_study(&out, "5");
+    args.extend(["--true-landscape".into(), true_map.display().to_string(), "--fuel-swap".into(), "0.5".into()]);
+    ok(&args, &[]);
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("study.json")).unwrap()).unwrap();
+    let t = &manifest["landscape"]["true_landscape"];
+    assert_eq!(t[0], serde_json::json!(std::fs::canonicalize(&true_map).unwrap().display().to_string()), "{t}");
+    assert_eq!(t[1].as_str().map(str::len), Some(16), "{t}");
+    assert_eq!(manifest["landscape"]["fuel_swap_probability"], 0.5);
+    ok(&args, &[]);
+    let err = usage_error(&args[..args.len() - 2], &[]);
+    assert!(err.contains("landscape.fuel_swap_probability"), "{err}");
+    let err = usage_error(&landscape_study(&out, "5"), &[]);
+    assert!(err.contains("landscape.true_landscape") || err.contains("landscape.fuel_swap_probability"), "{err}");
+}

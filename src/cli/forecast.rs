@@ -495,8 +495,10 @@ pub fn run(mut a: ForecastArgs) -> Result<()> {
     if a.landscape.is_some() || a.land_files.farsite_command.is_some() {
         return super::forecast_landscape::run(&a);
     }
+    // (--fuel-swap beside --from-monitor: a landscape continuation refuses it by name)
+    let fuel_swap = a.fuel_swap.is_some() && a.from_monitor.is_none();
     if let Some(flag) =
-        a.land.first_given().or_else(|| a.land_files.first_given()).or(a.fuel_swap.is_some().then_some("--fuel-swap"))
+        a.land.first_given().or_else(|| a.land_files.first_given()).or(fuel_swap.then_some("--fuel-swap"))
     {
         return Err(Error::usage(flag, "applies to a forecast on a landscape: add --landscape FILE (or demo)"));
     }
@@ -544,6 +546,12 @@ pub fn run(mut a: ForecastArgs) -> Result<()> {
             }
             if m.landscape.is_some() {
                 return super::forecast_landscape::run_from_monitor(&a, dir, m);
+            }
+            if a.fuel_swap.is_some() {
+                return Err(Error::usage(
+                    "--fuel-swap",
+                    "applies to a forecast on a landscape (this run is on the paper's fields)",
+                ));
             }
             (m.scenario.clone(), Some((dir, m)))
         }

@@ -1153,7 +1153,8 @@ pub fn run_from_monitor(
         return Err(Error::usage(
             *flag,
             "does not apply to a continuation of a `monitor --landscape` run (its state gives the landscape, \
-             the fields, the seed the members' moistures and perturbations are drawn from)",
+             the fields, the seed the members' moistures and perturbations are drawn from, and their fuel swaps: \
+             `monitor --fuel-swap`)",
         ));
     }
     let shown = dir.join("state.json").display().to_string();
@@ -1245,7 +1246,25 @@ pub fn run_from_monitor(
     .with_custom_fuels(l.custom_fuels.clone())
     .with_burn_periods(l.burn_periods_min.clone())
     .with_true_moisture_by_place(l.true_moisture_by_place)
-    .with_local_factor_on(l.local_factor_on);
+    .with_local_factor_on(l.local_factor_on)
+    .with_fuel_swap(l.fuel_swap_probability);
+    // the truth's own fuel map, reopened from where the loop read it
+    if let Some(p) = &l.true_landscape {
+        let mut tn = Vec::new();
+        let t = super::monitor_landscape::open_true_fuel_map(Path::new(p), &setup.land, &custom_codes, &mut tn)
+            .map_err(|e| match e {
+                Error::Invalid { path, mut problems } => {
+                    problems.push(format!("(the true fuel map {shown} names in landscape.true_landscape)"));
+                    Error::Invalid { path, problems }
+                }
+                Error::Usage { message, .. } => Error::Invalid {
+                    path: shown.clone(),
+                    problems: vec![format!("landscape.true_landscape: {message}")],
+                },
+                e => e,
+            })?;
+        setup = setup.with_true_fuel_map(Some(t));
+    }
     // moistures learned per fuel model: the reopened landscape must have the loop's models
     let codes = setup.moisture_group_codes();
     if codes != l.moisture_group_codes {
@@ -1307,8 +1326,10 @@ pub fn run_from_monitor(
     lf.moisture_model_correlation = setup.moisture_model_correlation.unwrap_or(1.0);
     lf.moisture_periods = setup.members_moisture_periods();
     lf.sites = setup.site_conditioning();
-    // the members' local factors act where the loop's did
+    // the members' local factors act where the loop's did, and they burn the fuel models the
+    // loop's burned (their swaps drawn from the loop's seed again)
     lf.local_factor_on_moisture = l.local_factor_on == firefront::mission::landscape::LocalFactorOn::Moisture;
+    lf.fuel_swap_probability = l.fuel_swap_probability;
     // --observe: the observations of the forecast's window; members that can learn from them
     // (the assimilated ensemble, or fresh ones drawn from the loop's landscape prior)
     let observations = match &a.observe {

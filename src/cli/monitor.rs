@@ -483,6 +483,10 @@ fn landscape_json(l: &firefront::mission::landscape::LandscapeSetup, cfg: &Monit
         "true_wind_variability": l.variability,
         // the true moistures × a smooth factor by place (log_std 0: none)
         "true_moisture_by_place": l.true_moisture_by_place,
+        // the truth's own fuel map (`--true-landscape`, absolute; null: the map's)
+        "true_landscape": l.true_fuel_map.as_ref().map(|t| t.source_path.clone()),
+        // the members' fuel-map error: the probability a member burns a model as a neighbour
+        "fuel_swap_probability": l.fuel_swap_probability,
         "historical_wind": match factor {
             Some(f) if cfg.historical != Historical::D => json!({
                 "speed_factor": f,

@@ -42,6 +42,18 @@ pub struct LandscapeMonitorArgs {
     /// the moisture forecast knows nothing of (default 0: none; at most 1).
     #[arg(long = "true-moisture-log-std", allow_negative_numbers = true, help_heading = "Landscape")]
     pub true_moisture_log_std: Option<f64>,
+    /// The truth's fuel map: a landscape on the same grid whose fuel codes the true fire burns,
+    /// where the map (`--landscape`, what SWS, SWH and the members know) is wrong; its other
+    /// layers are not used (the terrain and the canopy are the map's). Not with dead moistures
+    /// conditioned through a station.
+    #[arg(long = "true-landscape", help_heading = "Landscape")]
+    pub true_landscape: Option<std::path::PathBuf>,
+    /// Fuel-map error in the ensemble (`--estimator ensemble`): the probability, in [0, 1],
+    /// that a member burns a standard fuel model of the map as a neighbour in its type (GR2 as
+    /// GR1 or GR3), one choice per member and model for the whole run (default 0: the map's
+    /// models). A continuation's members keep their choices.
+    #[arg(long = "fuel-swap", value_name = "P", allow_negative_numbers = true, help_heading = "Landscape")]
+    pub fuel_swap: Option<f64>,
     /// The loop's time step at most this, s (default 5, the paper's; shorter still where the
     /// fastest head would cross a third of a cell in one step; in [0.1, 60]). The loop senses
     /// and fuses once per step: a shorter step is more looks per minute, at more cost.
@@ -107,6 +119,8 @@ impl LandscapeMonitorArgs {
             (self.true_wind_log_std.is_some(), "--true-wind-log-std"),
             (self.true_wind_dir_std_deg.is_some(), "--true-wind-dir-std-deg"),
             (self.true_moisture_log_std.is_some(), "--true-moisture-log-std"),
+            (self.true_landscape.is_some(), "--true-landscape"),
+            (self.fuel_swap.is_some(), "--fuel-swap"),
             (self.max_dt_s.is_some(), "--max-dt-s"),
             (self.moisture_forecast_factor.is_some(), "--moisture-forecast-factor"),
             (self.depot_x_m.is_some(), "--depot-x-m"),
@@ -335,6 +349,22 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
     let barrier_cells =
         super::forecast_landscape_inputs::apply_barriers(a.barriers.as_deref(), &mut land, &mut notices)?;
     w.check_fms_covers(&land)?;
+    let true_map = match &a.true_landscape {
+        None => None,
+        Some(path) => {
+            let t = open_true_fuel_map(path, &land, &custom_codes, &mut notices)?;
+            w.check_fms_covers(&t.land)?;
+            let differ = t.cells_differing(&land);
+            notices.push(format!(
+                "--true-landscape {}: the truth burns its fuel codes, which differ from the map's on {differ} of {} cells \
+                 ({:.1} %)",
+                path.display(),
+                land.fuel_model.len(),
+                100.0 * differ as f64 / land.fuel_model.len().max(1) as f64
+            ));
+            Some(t)
+        }
+    };
     let ignition = match &inline.ignition_polygon {
         None => ignition_point(a.run.ignition_x_m, a.run.ignition_y_m, &land, &custom_codes, &mut notices)?,
         Some((ring, file)) => polygon_on_landscape(ring, file, &land, &custom_codes)?,
@@ -369,12 +399,19 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
         moisture_log_std,
     );
     lf.custom_fuels = inline.custom_fuels.clone();
+    // (members that burn a model as a faster neighbour are bounded too)
+    let fuel_swap = check_range("--fuel-swap", a.fuel_swap.unwrap_or(0.0), 0.0, 1.0, "")?;
+    lf.fuel_swap_probability = fuel_swap;
     // the fastest a member can go: the true wind's gusts (3 σ), historical C (×1.4) and the
     // members' wind offsets (σ 0.5 m/s) within
     let gust = (3.0 * variability.log_std).exp();
     // (the members' local R factors are left out: the truth's time step, which the reach sets,
     // stays the same whatever the members' prior; the loop's kernel window has a fixed margin)
-    let reach = fastest_head_m_per_min(&land, &lf, 1.4 * gust * strongest_m_s, 0.5).max(1e-3);
+    let mut reach = fastest_head_m_per_min(&land, &lf, 1.4 * gust * strongest_m_s, 0.5).max(1e-3);
+    if let Some(t) = &true_map {
+        // (the truth on its own map may be faster than anything on the map)
+        reach = reach.max(fastest_head_m_per_min(&t.land, &lf, 1.4 * gust * strongest_m_s, 0.5));
+    }
     let domain_m = lf.domain_m();
     let origin = lf.frame_origin();
     // Ω: the landscape's cell (its resolution); the time step: the paper's 5 s, shorter where the
@@ -406,13 +443,22 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
             .with_ignition_polygon(inline.ignition_polygon.map(|(ring, _)| ring))
             .with_true_moisture_by_place(true_moisture_by_place)
             .with_local_ros_log_std(local_ros_log_std)
-            .with_local_factor_on(local_factor_on);
+            .with_local_factor_on(local_factor_on)
+            .with_true_fuel_map(true_map)
+            .with_fuel_swap(fuel_swap);
     if let (Some(path), Some(g)) = (&a.wind_grids, grids) {
         let shown = std::fs::canonicalize(path).unwrap_or_else(|_| path.clone()).display().to_string();
         setup = setup.with_wind_grids(shown, g);
     }
     // dead moistures conditioned through the stream's station records, as `spread` does
     let conditioning = conditioning(a, &setup, station, base.time.duration_min, &mut notices)?;
+    if conditioning.is_some() && setup.true_fuel_map.is_some() {
+        return Err(Error::usage(
+            "--true-landscape",
+            "a true fuel map needs the dead moistures held (--dead-moisture fixed): the weather's station records \
+             condition them here",
+        ));
+    }
     if conditioning.is_some() && !setup.moisture_forecast_factor_by_model.is_empty() {
         // the conditioned estimates take one dead factor on every class's moistures
         return Err(Error::usage(
@@ -564,4 +610,42 @@ fn moisture_forecast_factor(v: Option<&str>) -> Result<((f64, f64), FactorsByMod
         return Err(bad(format!("more than {MAX_LEARNED_MOISTURE_MODELS} fuel models")));
     }
     Ok((all, by_model))
+}
+
+/// The truth's fuel map from `path` (`--true-landscape`, or a continuation's state): opened as
+/// the map is (`custom_codes` known), on the map's grid, its fuel codes over the map's other
+/// layers.
+pub fn open_true_fuel_map(
+    path: &std::path::Path,
+    map: &firefront::landscape::Landscape,
+    custom_codes: &[u16],
+    notices: &mut Vec<String>,
+) -> Result<firefront::mission::landscape::TrueFuelMap> {
+    let shown = path.display().to_string();
+    let t = open_for_kernel(&shown, custom_codes, notices).map_err(|e| match e {
+        Error::Invalid { path, mut problems } => {
+            problems.push("(the true fuel map, --true-landscape)".into());
+            Error::Invalid { path, problems }
+        }
+        e => e,
+    })?;
+    let (a, b) = (t.grid, map.grid);
+    let near = |x: f64, y: f64| (x - y).abs() <= 1e-6 * (1.0 + x.abs().max(y.abs()));
+    if !(a.ncols == b.ncols
+        && a.nrows == b.nrows
+        && near(a.cell_m, b.cell_m)
+        && near(a.x_min_m, b.x_min_m)
+        && near(a.y_min_m, b.y_min_m))
+    {
+        return Err(Error::usage(
+            "--true-landscape",
+            format!(
+                "{shown}: its grid ({} × {} cells of {} m from ({}, {})) is not the landscape's ({} × {} cells of {} m \
+                 from ({}, {}))",
+                a.ncols, a.nrows, a.cell_m, a.x_min_m, a.y_min_m, b.ncols, b.nrows, b.cell_m, b.x_min_m, b.y_min_m
+            ),
+        ));
+    }
+    let source = std::fs::canonicalize(path).map_or(shown, |p| p.display().to_string());
+    Ok(firefront::mission::landscape::TrueFuelMap::new(source, map, t.fuel_model))
 }

@@ -133,6 +133,28 @@ pub const DEFAULT_VARIABILITY: crate::field::gaussian::VaryingErrorParams =
 /// The fuel code barrier cells take: 99, non-burnable (Scott & Burgan's NB9, bare ground).
 pub const NON_BURNABLE_BARRIER: u16 = 99;
 
+/// The fuel map the truth burns when the map the estimates know is wrong: `land` is the
+/// run's landscape with the true map's fuel codes (its terrain and canopy are the run's).
+#[derive(Debug, Clone)]
+pub struct TrueFuelMap {
+    /// The true map's file (absolute): what the state records and a continuation reopens.
+    pub source_path: String,
+    pub land: Landscape,
+}
+
+impl TrueFuelMap {
+    /// The run's landscape `map` with `fuel_codes` (one per cell, as `map.fuel_model`).
+    pub fn new(source_path: String, map: &Landscape, fuel_codes: Vec<u16>) -> Self {
+        debug_assert_eq!(fuel_codes.len(), map.fuel_model.len());
+        Self { source_path, land: Landscape { fuel_model: fuel_codes, ..map.clone() } }
+    }
+
+    /// How many cells burn another code than the map's.
+    pub fn cells_differing(&self, map: &Landscape) -> usize {
+        self.land.fuel_model.iter().zip(&map.fuel_model).filter(|(a, b)| a != b).count()
+    }
+}
+
 /// A landscape run's fixed inputs.
 #[derive(Debug, Clone)]
 pub struct LandscapeSetup {
@@ -211,6 +233,13 @@ pub struct LandscapeSetup {
     /// What that local factor scales: the rate, or the moistures (then each fuel model's rate
     /// answers it as Rothermel says).
     pub local_factor_on: LocalFactorOn,
+    /// The truth's fuel map where it is not the map's (`monitor --true-landscape`): the true fire
+    /// burns these fuel codes, SWS, SWH and the members the map's. None: the map is right.
+    pub true_fuel_map: Option<TrueFuelMap>,
+    /// Fuel-map error in the ensemble's members (`--fuel-swap P`): each member burns each
+    /// standard fuel model as a neighbour in its type with this probability
+    /// (`ensemble::fuel_swap`; 0: the map's models).
+    pub fuel_swap_probability: f64,
     weather: Weather,
     table: MoistureTable,
     forecast_table: MoistureTable,
@@ -329,6 +358,8 @@ impl LandscapeSetup {
             true_moisture_by_place: PlaceMoistureParams::OFF,
             local_ros_log_std: 0.0,
             local_factor_on: LocalFactorOn::Rate,
+            true_fuel_map: None,
+            fuel_swap_probability: 0.0,
             weather: Weather::constant(wind_m_per_s, wind_from_deg),
             table: MoistureTable::uniform(moisture),
             forecast_table: MoistureTable::uniform(moisture),
@@ -590,6 +621,27 @@ impl LandscapeSetup {
         self
     }
 
+    /// The same run with members that burn each standard fuel model as a neighbour with
+    /// probability `p` (see [`LandscapeSetup::fuel_swap_probability`]).
+    pub fn with_fuel_swap(mut self, p: f64) -> Self {
+        self.fuel_swap_probability = p;
+        self
+    }
+
+    /// The same run with the truth on its own fuel map (None: the map's); the run's barrier
+    /// cells do not burn there either.
+    pub fn with_true_fuel_map(mut self, map: Option<TrueFuelMap>) -> Self {
+        self.true_fuel_map = map.map(|mut t| {
+            for &i in &self.barrier_cells {
+                if let Some(code) = t.land.fuel_model.get_mut(i) {
+                    *code = NON_BURNABLE_BARRIER;
+                }
+            }
+            t
+        });
+        self
+    }
+
     /// The true moistures' factor by place of run `seed` (None where there is none).
     pub fn true_place_moisture(&self, seed: u64) -> Option<std::sync::Arc<PlaceMoisture>> {
         let p = self.true_moisture_by_place;
@@ -597,9 +649,11 @@ impl LandscapeSetup {
     }
 
     /// The true fire on this landscape (its wind from fields given later), its moistures × `place`
-    /// (the run's [`LandscapeSetup::true_place_moisture`]).
+    /// (the run's [`LandscapeSetup::true_place_moisture`]), on the true fuel map where the run
+    /// has one ([`LandscapeSetup::true_fuel_map`]).
     pub fn model(&self, place: Option<&std::sync::Arc<PlaceMoisture>>) -> LandscapeFire<'_> {
-        let fire = self.with_custom(LandscapeFire::new(&self.land, &self.weather, &self.table, self.options));
+        let land = self.true_fuel_map.as_ref().map_or(&self.land, |t| &t.land);
+        let fire = self.with_custom(LandscapeFire::new(land, &self.weather, &self.table, self.options));
         let fire = match &self.conditioning {
             None => fire,
             Some(c) => fire.with_conditioned_moisture(&c.moisture, c.every_min),

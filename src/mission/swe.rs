@@ -490,6 +490,7 @@ impl Swe {
             lf.moisture_periods = l.members_moisture_periods();
             lf.sites = l.site_conditioning();
             lf.local_factor_on_moisture = l.local_factor_on == crate::mission::landscape::LocalFactorOn::Moisture;
+            lf.fuel_swap_probability = l.fuel_swap_probability;
             lf.attach(&mut ens, seed);
             let ln = (0..params.members() as u64)
                 .map(|m| lf.member_factors(seed, m).iter().flat_map(|&(d, l)| [d.ln(), l.ln()]).collect())

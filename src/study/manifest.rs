@@ -104,6 +104,13 @@ pub struct LandscapeManifest {
     /// of the grids as read (start times, headers and values); absent without them.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wind_grids: Option<(String, String)>,
+    /// The truth's own fuel map (`--true-landscape`): its path and an FNV-1a 64 (hex) of its
+    /// fuel codes as the truth burns them; absent where the map is right.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub true_landscape: Option<(String, String)>,
+    /// The members' fuel swaps (`--fuel-swap`); absent for none.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub fuel_swap_probability: f64,
     /// Crown fire where the landscape has a canopy: `scott-reinhardt`, `finney` or `cruz`; absent for
     /// surface fire only (`--no-crown-fire`, and every manifest written before the loop had
     /// crown fire, whose runs had none).
@@ -169,6 +176,11 @@ impl LandscapeManifest {
             local_factor: setup.local_factor_on,
             wind_stream: setup.wind_stream.clone(),
             wind_grids: setup.wind_grids.as_ref().map(|(p, g)| (p.clone(), format!("{:016x}", grids_fingerprint(g)))),
+            true_landscape: setup.true_fuel_map.as_ref().map(|t| {
+                let codes: Vec<u8> = t.land.fuel_model.iter().flat_map(|c| c.to_le_bytes()).collect();
+                (t.source_path.clone(), format!("{:016x}", fnv1a64(&codes)))
+            }),
+            fuel_swap_probability: setup.fuel_swap_probability,
             crown_method: setup.options.crown_fire.then(|| setup.options.crown_method.name().to_string()),
             foliar_moisture_pct: setup.options.crown_fire.then_some(setup.options.foliar_moisture_pct),
             barrier_cells: setup.barrier_cells.clone(),
@@ -600,6 +612,8 @@ mod tests {
             local_factor: Default::default(),
             wind_stream: Vec::new(),
             wind_grids: None,
+            true_landscape: None,
+            fuel_swap_probability: 0.0,
             crown_method: Some("scott-reinhardt".into()),
             foliar_moisture_pct: Some(100.0),
             barrier_cells: Vec::new(),

@@ -39,6 +39,11 @@ pub struct MonitorLandscape {
     pub variability: crate::field::gaussian::VaryingErrorParams,
     /// The true moistures' error by place (σ 0: none; and in a state written before it existed).
     pub true_moisture_by_place: crate::fire::place_moisture::PlaceMoistureParams,
+    /// The truth's own fuel map (`--true-landscape`, absolute), which a continuation's truth
+    /// burns (None: the map's; and in a state written before it existed).
+    pub true_landscape: Option<String>,
+    /// The members' fuel swaps (`--fuel-swap`; 0: none, and in a state written before them).
+    pub fuel_swap_probability: f64,
     /// What the members' local factor scaled (rate in a state written before the choice).
     pub local_factor_on: crate::mission::landscape::LocalFactorOn,
     /// σ of those factors (`local_ros_log_std`; 0 in a state written before it existed).
@@ -432,6 +437,28 @@ pub(super) fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<Moni
         }
     };
     let true_moisture_by_place = true_moisture_by_place_of(v.get("true_moisture_by_place"), problems);
+    let fuel_swap_probability = match v.get("fuel_swap_probability") {
+        None | Some(Value::Null) => 0.0,
+        Some(x) => match x.as_f64().filter(|p| (0.0..=1.0).contains(p)) {
+            Some(p) => p,
+            None => {
+                problems
+                    .push(format!("landscape.fuel_swap_probability: expected a number in [0, 1] (got {})", short(x)));
+                0.0
+            }
+        },
+    };
+    let true_landscape = match v.get("true_landscape") {
+        None | Some(Value::Null) => None,
+        Some(Value::String(p)) if !p.is_empty() && p.len() <= 4096 => Some(p.clone()),
+        Some(other) => {
+            problems.push(format!(
+                "landscape.true_landscape: expected null or the true fuel map's path (got {})",
+                short(other)
+            ));
+            None
+        }
+    };
     let local_factor_on = match v.get("local_factor") {
         None | Some(serde_json::Value::Null) => crate::mission::landscape::LocalFactorOn::Rate,
         Some(x) => match x.as_str().and_then(crate::mission::landscape::LocalFactorOn::parse) {
@@ -476,6 +503,8 @@ pub(super) fn landscape_of(v: &Value, problems: &mut Vec<String>) -> Option<Moni
         moisture_group_codes,
         variability: variability.expect("checked"),
         true_moisture_by_place,
+        true_landscape,
+        fuel_swap_probability,
         local_factor_on,
         local_log_std,
         reach_m_per_min,
