@@ -188,15 +188,7 @@ fn unperturbed_forecast_crowns_as_spread_does() {
     let l = lcp.display().to_string();
     let weather = ["--wind-20ft-m-s", "10", "--wind-from-deg", "270", "--fuel-moisture", "4,5,6,80,90"];
     // spread starts from the forecast's start ring: 16 vertices, 10 m about the ignition
-    let (x0, y0) = (600_600.0, 4_201_200.0);
-    let mut ring = String::from("x_m,y_m\n");
-    for k in 0..16 {
-        let a = k as f64 * std::f64::consts::TAU / 16.0;
-        ring += &format!("{},{}\n", x0 + 10.0 * a.cos(), y0 + 10.0 * a.sin());
-    }
-    let ring_csv = dir.path().join("ring.csv");
-    std::fs::write(&ring_csv, ring).unwrap();
-    let rc = ring_csv.display().to_string();
+    let rc = common::start_ring_csv(dir.path(), 600_600.0, 4_201_200.0);
     let sp = dir.path().join("sp");
     let mut args = vec!["spread", "--landscape", &l, "--minutes", "30", "--ignition", &rc];
     args.extend(weather);
@@ -593,15 +585,7 @@ fn fuel_swaps_burn_the_mapped_models_neighbours() {
         p.display().to_string()
     };
     let weather = ["--wind-20ft-m-s", "6", "--wind-from-deg", "270", "--fuel-moisture", "6,7,8,60,90"];
-    let (x0, y0) = (600_900.0, 4_201_500.0);
-    let mut ring = String::from("x_m,y_m\n");
-    for k in 0..16 {
-        let a = k as f64 * std::f64::consts::TAU / 16.0;
-        ring += &format!("{},{}\n", x0 + 10.0 * a.cos(), y0 + 10.0 * a.sin());
-    }
-    let ring_csv = dir.path().join("ring.csv");
-    std::fs::write(&ring_csv, ring).unwrap();
-    let rc = ring_csv.display().to_string();
+    let rc = common::start_ring_csv(dir.path(), 600_900.0, 4_201_500.0);
     let spread_m2 = |code: u16| -> f64 {
         let out = dir.path().join(format!("sp{code}"));
         let (l, o) = (lcp(code), out.display().to_string());

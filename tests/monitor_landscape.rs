@@ -1435,13 +1435,7 @@ fn a_truth_on_its_own_fuel_map_and_members_that_swap_fuel_models() {
     ok(monitor(&wrong, &["--true-landscape", &s(&gr3)]));
     // `spread` on the true map from the loop's start ring (10 m, 16 vertices)
     let spread_m2 = |minutes: &str, name: &str| -> f64 {
-        let mut ring = String::from("x_m,y_m\n");
-        for k in 0..16 {
-            let a = k as f64 * std::f64::consts::TAU / 16.0;
-            ring += &format!("{},{}\n", 600_900.0 + 10.0 * a.cos(), 4_201_500.0 + 10.0 * a.sin());
-        }
-        let rc = tmp.path().join("ring.csv");
-        std::fs::write(&rc, ring).unwrap();
+        let rc = common::start_ring_csv(tmp.path(), 600_900.0, 4_201_500.0);
         let out = tmp.path().join(name);
         let o = command()
             .args(["spread", "--landscape"])

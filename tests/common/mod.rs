@@ -173,3 +173,17 @@ pub fn spread_ring(out: &std::path::Path, t_min: f64) -> Vec<firefront::math::Po
         .map(|c| firefront::math::pt(c[ix].parse().unwrap(), c[iy].parse().unwrap()))
         .collect()
 }
+
+/// Into `dir`: `ring.csv`, the start ring `forecast --landscape` and `monitor --landscape` draw
+/// about an ignition point (10 m, 16 vertices) about (`x_m`, `y_m`), as `spread --ignition`
+/// reads it (so `spread` starts where they do); its path.
+pub fn start_ring_csv(dir: &std::path::Path, x_m: f64, y_m: f64) -> String {
+    let mut ring = String::from("x_m,y_m\n");
+    for k in 0..16 {
+        let a = k as f64 * std::f64::consts::TAU / 16.0;
+        ring += &format!("{},{}\n", x_m + 10.0 * a.cos(), y_m + 10.0 * a.sin());
+    }
+    let path = dir.join("ring.csv");
+    std::fs::write(&path, ring).unwrap();
+    path.display().to_string()
+}
