@@ -1252,16 +1252,12 @@ pub fn run_from_monitor(
     if let Some(p) = &l.true_landscape {
         let mut tn = Vec::new();
         let t = super::monitor_landscape::open_true_fuel_map(Path::new(p), &setup.land, &custom_codes, &mut tn)
-            .map_err(|e| match e {
-                Error::Invalid { path, mut problems } => {
-                    problems.push(format!("(the true fuel map {shown} names in landscape.true_landscape)"));
-                    Error::Invalid { path, problems }
-                }
-                Error::Usage { message, .. } => Error::Invalid {
-                    path: shown.clone(),
-                    problems: vec![format!("landscape.true_landscape: {message}")],
-                },
-                e => e,
+            .map_err(|e| {
+                let message = match e {
+                    Error::Usage { message, .. } => message,
+                    e => e.to_string(),
+                };
+                Error::Invalid { path: shown.clone(), problems: vec![format!("landscape.true_landscape: {message}")] }
             })?;
         setup = setup.with_true_fuel_map(Some(t));
     }

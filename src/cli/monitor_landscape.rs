@@ -352,7 +352,13 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
     let true_map = match &a.true_landscape {
         None => None,
         Some(path) => {
-            let t = open_true_fuel_map(path, &land, &custom_codes, &mut notices)?;
+            let t = open_true_fuel_map(path, &land, &custom_codes, &mut notices).map_err(|e| match e {
+                Error::Invalid { path, mut problems } => {
+                    problems.push("(the true fuel map, --true-landscape)".into());
+                    Error::Invalid { path, problems }
+                }
+                e => e,
+            })?;
             w.check_fms_covers(&t.land)?;
             let differ = t.cells_differing(&land);
             notices.push(format!(
@@ -622,13 +628,7 @@ pub fn open_true_fuel_map(
     notices: &mut Vec<String>,
 ) -> Result<firefront::mission::landscape::TrueFuelMap> {
     let shown = path.display().to_string();
-    let t = open_for_kernel(&shown, custom_codes, notices).map_err(|e| match e {
-        Error::Invalid { path, mut problems } => {
-            problems.push("(the true fuel map, --true-landscape)".into());
-            Error::Invalid { path, problems }
-        }
-        e => e,
-    })?;
+    let t = open_for_kernel(&shown, custom_codes, notices)?;
     let (a, b) = (t.grid, map.grid);
     let near = |x: f64, y: f64| (x - y).abs() <= 1e-6 * (1.0 + x.abs().max(y.abs()));
     if !(a.ncols == b.ncols
