@@ -1392,8 +1392,9 @@ fn true_moistures_by_place_and_the_members_local_r_factors_that_learn_them() {
 /// members know is wrong). A true map equal to the map writes the bytes of none; a truth on GR3
 /// under a GR2 map burns what `spread` burns on GR3, in the loop and on into a continuation
 /// (`landscape.true_landscape` in the state; the same state without it continues on GR2);
-/// `--fuel-swap P` gives the members fuel swaps, which the state keeps for a continuation. A true
-/// map on another grid, a bad state key, or P out of [0, 1] exits 2 naming it.
+/// `--fuel-swap P` gives the members fuel swaps, which the state keeps (P, and each member's
+/// choices) for a continuation. A true map on another grid, a bad state key, or P out of [0, 1]
+/// exits 2 naming it.
 #[test]
 fn a_truth_on_its_own_fuel_map_and_members_that_swap_fuel_models() {
     use firefront::landscape::{lcp::write_lcp, Landscape, LandscapeGrid};
@@ -1496,6 +1497,36 @@ fn a_truth_on_its_own_fuel_map_and_members_that_swap_fuel_models() {
     continued_truth_area(&swaps, "10", &f0);
     let p50 = |d: &Path| std::fs::read(d.join("arrival_p50_min.asc")).unwrap();
     assert_ne!(p50(&f1), p50(&f0), "the continuation ignores landscape.fuel_swap_probability");
+    // each member's choices are in the state (P = 1: GR2 burns as GR1 or GR3), and a
+    // continuation burns what they say: every member on GR1 burns less than every one on GR3
+    let members = sw["ensemble"]["members"].as_array().unwrap().clone();
+    for m in &members {
+        let c = &m["fuel_models"];
+        assert!(c == &serde_json::json!([[102, 101]]) || c == &serde_json::json!([[102, 103]]), "{c}");
+    }
+    // the choices are the seed's draws (a member keeps its choice for the run)
+    for (m, member) in members.iter().enumerate() {
+        let drawn = firefront::ensemble::fuel_swap::member_model(5, m as u64, 102, 1.0, &[]);
+        assert_eq!(member["fuel_models"], serde_json::json!([[102, drawn]]), "member {m}");
+    }
+    let burned_as = |code: u16, name: &str| -> f64 {
+        let mut all = sw.clone();
+        for m in all["ensemble"]["members"].as_array_mut().unwrap() {
+            m["fuel_models"] = serde_json::json!([[102, code]]);
+        }
+        std::fs::write(swaps.join("state.json"), serde_json::to_vec(&all).unwrap()).unwrap();
+        let out = tmp.path().join(name);
+        continued_truth_area(&swaps, "10", &out);
+        let p = firefront::field::Raster::read_esri_ascii(&out.join("burn_probability.asc")).unwrap();
+        p.values.iter().filter(|&&v| v > 0.0).sum::<f64>() * p.cellsize_m * p.cellsize_m
+    };
+    let (as_gr1, as_gr3) = (burned_as(101, "g1"), burned_as(103, "g3"));
+    assert!(as_gr1 < 0.8 * as_gr3, "members' mean burned area as GR1 {as_gr1} m², as GR3 {as_gr3} m²");
+    let mut bad = sw.clone();
+    bad["ensemble"]["members"][0]["fuel_models"] = serde_json::json!([[102, 104]]);
+    std::fs::write(swaps.join("state.json"), serde_json::to_vec(&bad).unwrap()).unwrap();
+    let err = refused_continuation(&swaps, "10", &tmp.path().join("x"));
+    assert!(err.contains("ensemble.members[0].fuel_models") && err.contains("1 problem(s)"), "{err}");
     // refused: a true map on another grid, one that is not there, P out of range
     let bad = tmp.path().join("bad");
     for (extra, needle) in [

@@ -709,6 +709,7 @@ pub fn run(mut a: ForecastArgs) -> Result<()> {
                 prior,
                 moisture_factors: None,
                 moisture_pairs_per_member: 1,
+                fuel_choices: None,
                 shifts: None,
             })
         }

@@ -433,6 +433,7 @@ fn learnable_start(
         prior: *prior,
         moisture_factors: Some((0..members as u64).flat_map(|m| lf.member_factors(seed, m)).collect()),
         moisture_pairs_per_member: lf.moisture_groups(),
+        fuel_choices: None,
         shifts: None,
     })
 }

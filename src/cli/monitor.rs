@@ -776,6 +776,10 @@ fn write_state(
                         false => json!(f.iter().map(|&(dead, live)| [dead, live]).collect::<Vec<_>>()),
                     };
                 }
+                // with fuel swaps, the models it burns as others: [mapped, burned] code pairs
+                if let Some(c) = st.fuel_choices.as_ref().and_then(|c| c.get(m)) {
+                    v["fuel_models"] = json!(c.iter().map(|&(from, to)| [from, to]).collect::<Vec<_>>());
+                }
                 v
             })
             .collect();

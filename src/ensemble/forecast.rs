@@ -279,6 +279,12 @@ pub fn run_forecast_with(
     let mut moisture_factors: Vec<(f64, f64)> = Vec::new();
     if let Some(l) = land {
         l.attach(&mut ens, cfg.seed);
+        // a continuation of the loop: the fuel models its members burned, as its state says
+        let kept =
+            cfg.assimilated.as_ref().and_then(|a| a.fuel_choices.as_ref()).filter(|c| c.len() == ens.members.len());
+        if let (Some(c), Some(el)) = (kept, ens.land.as_mut().filter(|el| !el.bed_rows.is_empty())) {
+            el.bed_rows = crate::ensemble::fuel_swap::bed_rows_of_choices(&el.layers, c);
+        }
         let (n, groups) = (ens.members.len(), l.moisture_groups());
         // a continuation of the loop: the moistures its members learned
         let learned =

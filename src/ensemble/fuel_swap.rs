@@ -92,11 +92,63 @@ pub fn bed_rows(
     let mut out = Vec::with_capacity(members * rows);
     for m in 0..members as u64 {
         for (r, &code) in codes.iter().enumerate() {
+            // (the rows added for the neighbours hold no cells: nothing to choose there)
+            if layers.swap_rows.contains(&(r as u32)) {
+                out.push(r as u32);
+                continue;
+            }
             let chosen = member_model(seed, m, code, probability, custom_codes);
             out.push(if chosen == code { r } else { row_of(chosen).unwrap_or(r) } as u32);
         }
     }
     out
+}
+
+/// Each member's fuel choices in `bed_rows` (of `layers`, member-major): the (mapped, burned)
+/// codes of every model it burns as another, in code order (empty: none). What a loop's state
+/// keeps, so that a continuation burns what the members burned, whatever draws it would make.
+pub fn choices_of(layers: &LandscapeLayers, bed_rows: &[u32], members: usize) -> Vec<Vec<(u16, u16)>> {
+    let (codes, rows) = (&layers.fuel_codes, layers.fuel_codes.len());
+    (0..members)
+        .map(|m| {
+            let mut pairs: Vec<(u16, u16)> = (0..rows)
+                .filter(|&r| !layers.swap_rows.contains(&(r as u32)))
+                .filter_map(|r| {
+                    let b = *bed_rows.get(m * rows + r)? as usize;
+                    let (from, to) = (codes[r], *codes.get(b)?);
+                    (from != to).then_some((from, to))
+                })
+                .collect();
+            pairs.sort_unstable();
+            pairs.dedup();
+            pairs
+        })
+        .collect()
+}
+
+/// The bed rows (as [`bed_rows`] makes them) of members whose choices are `choices` (as
+/// [`choices_of`] gives them): a code not in a member's list burns as itself, one whose
+/// neighbour has no row too.
+pub fn bed_rows_of_choices(layers: &LandscapeLayers, choices: &[Vec<(u16, u16)>]) -> Vec<u32> {
+    let codes = &layers.fuel_codes;
+    let row_of = |code: u16| codes.iter().position(|&c| c == code);
+    let mut out = Vec::with_capacity(choices.len() * codes.len());
+    for member in choices {
+        for (r, &code) in codes.iter().enumerate() {
+            let burned = member
+                .iter()
+                .find(|(from, _)| *from == code && !layers.swap_rows.contains(&(r as u32)))
+                .map(|&(_, to)| to);
+            out.push(burned.and_then(row_of).unwrap_or(r) as u32);
+        }
+    }
+    out
+}
+
+/// Whether `burned` is a choice a member may make where the map says `code`: itself or one of
+/// its [`neighbours`].
+pub fn is_choice(code: u16, burned: u16) -> bool {
+    code == burned || neighbours(code).contains(&burned)
 }
 
 #[cfg(test)]
@@ -134,6 +186,32 @@ mod tests {
         assert!((0..1000).all(|m| member_model(7, m, 145, f64::NAN, &[]) == 145));
         // the same (seed, member, code) draws the same, whatever else is asked
         assert!((0..1000).all(|m| member_model(7, m, 102, 0.5, &[]) == member_model(7, m, 102, 0.5, &[145])));
+    }
+
+    #[test]
+    fn a_members_choices_give_back_its_bed_rows() {
+        let c = crate::ensemble::kernel::verify::random_landscape_case(81, 40, 1);
+        let layers = c.layers.clone().with_fuel_swaps(&missing_codes(&c.layers.fuel_codes, &[]));
+        let rows = bed_rows(&layers, 81, 40, 0.5, &[]);
+        let choices = choices_of(&layers, &rows, 40);
+        assert_eq!(bed_rows_of_choices(&layers, &choices), rows);
+        // every choice is a neighbour, and about half the models are swapped
+        let models = layers.fuel_codes[..layers.swap_rows.start as usize]
+            .iter()
+            .filter(|&&c| !neighbours(c).is_empty())
+            .collect::<std::collections::BTreeSet<_>>()
+            .len();
+        let swapped: usize = choices.iter().map(Vec::len).sum();
+        assert!(choices.iter().flatten().all(|&(a, b)| a != b && is_choice(a, b)));
+        let share = swapped as f64 / (40 * models) as f64;
+        assert!((0.35..0.65).contains(&share), "{share}");
+        // the rows added for the neighbours keep their own beds
+        for m in 0..40 {
+            for r in layers.swap_rows.clone() {
+                assert_eq!(rows[m * layers.fuel_codes.len() + r as usize], r);
+            }
+        }
+        assert!(!is_choice(102, 104) && is_choice(102, 102) && is_choice(145, 146));
     }
 
     #[test]

@@ -664,6 +664,7 @@ impl<'a> Mission<'a> {
             members: self.swe.as_ref().map_or(Vec::new(), Swe::member_rings),
             parameters: self.swe.as_ref().map(|s| s.parameters().clone()),
             moisture_factors: self.swe.as_ref().and_then(Swe::moisture_factors),
+            fuel_choices: self.swe.as_ref().and_then(Swe::fuel_choices),
             shifts: self.swe.as_ref().map_or(Vec::new(), |s| s.shift_log().to_vec()),
             fused: self.fused.clone(),
         }

@@ -299,6 +299,8 @@ pub struct LoopState {
     pub parameters: Option<crate::assimilation::parameters::MemberParameters>,
     /// On a landscape: the members' (dead, live) moisture factors.
     pub moisture_factors: Option<Vec<(f64, f64)>>,
+    /// On a landscape with fuel swaps: each member's (mapped, burned) fuel codes.
+    pub fuel_choices: Option<Vec<Vec<(u16, u16)>>>,
     /// The shifts SWE's test found up to now (empty without an ensemble).
     pub shifts: Vec<crate::assimilation::turns::Shift>,
     /// SWS's fused fields (historical, overwritten where the UAVs measured).
@@ -314,8 +316,18 @@ impl LoopState {
     /// Move its rings by `by` (the fused fields stay where their grids say; the destructuring
     /// names every field, so a ring added later cannot be left behind).
     fn shift(&mut self, by: Point) {
-        let LoopState { t_min: _, truth, sws, swe, members, parameters: _, moisture_factors: _, shifts: _, fused: _ } =
-            self;
+        let LoopState {
+            t_min: _,
+            truth,
+            sws,
+            swe,
+            members,
+            parameters: _,
+            moisture_factors: _,
+            fuel_choices: _,
+            shifts: _,
+            fused: _,
+        } = self;
         let v = by.coords;
         for r in [truth, sws, swe].into_iter().chain(members.iter_mut()) {
             r.iter_mut().for_each(|q| *q += v);

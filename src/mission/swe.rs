@@ -907,6 +907,8 @@ impl Swe {
             let mut r =
                 crate::ensemble::rng::CounterRng::new(key, m as u64, crate::ensemble::rng::streams::ASSIMILATION_DONOR);
             let donor = stayed[((r.uniform() * stayed.len() as f64) as usize).min(stayed.len() - 1)];
+            // (with fuel swaps the member keeps its fuel choices too, as its parameters: handing
+            // the donor's on was tried and gained nothing, docs/monitor-landscape.md)
             self.ens.rings[m] = self.ens.rings[donor].clone();
             self.escapes += 1;
             donors.push((m, donor));
@@ -1272,6 +1274,13 @@ impl Swe {
         self.moisture
             .as_ref()
             .map(|lm| lm.ln_factors.iter().flat_map(|f| f.chunks(2)).map(|f| (f[0].exp(), f[1].exp())).collect())
+    }
+
+    /// On a landscape with fuel swaps: each member's (mapped, burned) fuel codes where it burns
+    /// a model as another (`ensemble::fuel_swap::choices_of`); None without swaps.
+    pub fn fuel_choices(&self) -> Option<Vec<Vec<(u16, u16)>>> {
+        let l = self.ens.land.as_ref().filter(|l| !l.bed_rows.is_empty())?;
+        Some(crate::ensemble::fuel_swap::choices_of(&l.layers, &l.bed_rows, self.ens.rings.len()))
     }
 
     /// On a landscape with moistures learned per fuel model: the fuel code of each member's

@@ -22,6 +22,23 @@ pub(super) fn moisture_pairs_of(v: &Value) -> Option<Vec<(f64, f64)>> {
     }
 }
 
+/// Most (mapped, burned) pairs a member's `fuel_models` may hold (one per standard model).
+const MAX_FUEL_CHOICES: usize = 64;
+
+/// A member's `fuel_models`: `[[mapped, burned], ...]`, each burned code the mapped one's
+/// neighbour (`ensemble::fuel_swap::is_choice`).
+fn fuel_choices_of(v: &Value) -> Option<Vec<(u16, u16)>> {
+    let a = v.as_array().filter(|a| a.len() <= MAX_FUEL_CHOICES)?;
+    let code = |x: &Value| x.as_u64().filter(|&c| c <= u16::MAX as u64).map(|c| c as u16);
+    a.iter()
+        .map(|p| {
+            let p = p.as_array().filter(|p| p.len() == 2)?;
+            let (from, to) = (code(&p[0])?, code(&p[1])?);
+            (from != to && crate::ensemble::fuel_swap::is_choice(from, to)).then_some((from, to))
+        })
+        .collect()
+}
+
 /// The optional `ensemble` key: `{lattice: {nx, ny, spacing_m, local, channels}, members:
 /// [{ring, parameters}, …]}` (`channels`, 2 or 3 values per node, since the speed lattice; the
 /// parameters' length must agree with it).
@@ -45,7 +62,20 @@ pub(super) fn ensemble_of(v: Option<&Value>, g: f64, problems: &mut Vec<String>)
     let mut moisture = Vec::new();
     let mut members_with_moisture = 0;
     let mut pairs_per_member = None;
+    let mut fuel_choices: Vec<Vec<(u16, u16)>> = Vec::new();
     for (m, item) in items.iter().enumerate() {
+        if let Some(f) = item.get("fuel_models") {
+            match fuel_choices_of(f) {
+                Some(c) => fuel_choices.push(c),
+                None => {
+                    problems.push(format!(
+                        "ensemble.members[{m}].fuel_models: expected [[mapped, burned], ...], fuel codes where the \
+                         member burns a standard model as a neighbour in its type (at most {MAX_FUEL_CHOICES})"
+                    ));
+                    return None;
+                }
+            }
+        }
         if let Some(f) = item.get("moisture_factors") {
             match moisture_pairs_of(f).filter(|p| pairs_per_member.is_none_or(|n| n == p.len())) {
                 Some(pairs) => {
@@ -74,6 +104,11 @@ pub(super) fn ensemble_of(v: Option<&Value>, g: f64, problems: &mut Vec<String>)
     }
     let prior = prior_of(v.get("prior"), problems)?;
     let shifts = shifts_of(v.get("shifts"), problems)?;
+    if !fuel_choices.is_empty() && fuel_choices.len() != items.len() {
+        problems.push("ensemble.members[].fuel_models: given for some members only (all or none)".into());
+        return None;
+    }
+    let fuel_choices = (!fuel_choices.is_empty()).then_some(fuel_choices);
     if members_with_moisture != 0 && members_with_moisture != items.len() {
         problems.push("ensemble.members[].moisture_factors: given for some members only (all or none)".into());
         return None;
@@ -93,7 +128,15 @@ pub(super) fn ensemble_of(v: Option<&Value>, g: f64, problems: &mut Vec<String>)
                 problems.push(problem);
                 return None;
             }
-            Some(AssimilatedStart { rings, parameters, prior, moisture_factors, moisture_pairs_per_member, shifts })
+            Some(AssimilatedStart {
+                rings,
+                parameters,
+                prior,
+                moisture_factors,
+                moisture_pairs_per_member,
+                fuel_choices,
+                shifts,
+            })
         }
         None => {
             problems

@@ -66,6 +66,9 @@ pub struct AssimilatedStart {
     pub moisture_factors: Option<Vec<(f64, f64)>>,
     /// How many pairs each member has in `moisture_factors`.
     pub moisture_pairs_per_member: usize,
+    /// On a landscape with fuel swaps: each member's (mapped, burned) fuel codes as the loop
+    /// left them (None: none kept; the forecast draws them from the seed).
+    pub fuel_choices: Option<Vec<Vec<(u16, u16)>>>,
     /// The shifts the loop's test found, in time order (None: a state written before they were
     /// kept, and members drawn fresh for `forecast --observe`).
     pub shifts: Option<Vec<crate::assimilation::turns::Shift>>,
