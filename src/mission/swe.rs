@@ -1280,7 +1280,7 @@ impl Swe {
     /// a model as another (`ensemble::fuel_swap::choices_of`); None without swaps.
     pub fn fuel_choices(&self) -> Option<Vec<Vec<(u16, u16)>>> {
         let l = self.ens.land.as_ref().filter(|l| !l.bed_rows.is_empty())?;
-        Some(crate::ensemble::fuel_swap::choices_of(&l.layers, &l.bed_rows, self.ens.rings.len()))
+        Some(crate::ensemble::fuel_swap::choices_of(&l.layers, &l.bed_rows, self.ens.members.len()))
     }
 
     /// On a landscape with moistures learned per fuel model: the fuel code of each member's

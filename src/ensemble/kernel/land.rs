@@ -451,7 +451,7 @@ impl LandscapeLayers {
 
     /// A cell's WAF for a member that burns it with the bed of `bed_row`: the cell's, or where
     /// it is marked as its model's unsheltered one ([`LandscapeLayers::with_fuel_swaps`]) the
-    /// bed row's (the shader's `cell_waf`).
+    /// bed row's (as `huygens_landscape` takes it).
     #[inline]
     pub fn cell_waf(&self, cell: &LandCell32, bed_row: u32) -> f32 {
         match self.params.fuel_swaps != 0 && cell.waf < 0.0 {
