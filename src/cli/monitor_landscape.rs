@@ -46,7 +46,7 @@ pub struct LandscapeMonitorArgs {
     /// where the map (`--landscape`, what SWS, SWH and the members know) is wrong; its other
     /// layers are not used (the terrain and the canopy are the map's). Not with dead moistures
     /// conditioned through a station.
-    #[arg(long = "true-landscape", help_heading = "Landscape")]
+    #[arg(long = "true-landscape", value_name = "FILE", help_heading = "Landscape")]
     pub true_landscape: Option<std::path::PathBuf>,
     /// Fuel-map error in the ensemble (`--estimator ensemble`): the probability, in [0, 1],
     /// that a member burns a standard fuel model of the map as a neighbour in its type (GR2 as
