@@ -63,6 +63,12 @@ for b in cpu gpu; do
     --weather tests/fixtures/weather/diurnal.wxs --out "$OUT/forecast-landc-$b" | tee "$OUT/forecast-landc-$b.txt"
 done
 
+echo "== forecast on the demo with fuel swaps (--fuel-swap 0.5: the members' bed rows in the kernel), 1024 members: CPU vs GPU"
+for b in cpu gpu; do
+  "$BIN" forecast --landscape demo --members 1024 --horizon-min 60 --wind-20ft-m-s 8 --fuel-swap 0.5 --backend $b \
+    --out "$OUT/forecast-lands-$b" | tee "$OUT/forecast-lands-$b.txt"
+done
+
 echo "== assimilating monitor run (SWE), 256 members, 120 min, 3 UAVs, seed 1: CPU vs GPU"
 for b in cpu gpu; do
   "$BIN" monitor --estimator ensemble --planner uncertainty --members 256 --backend $b --seed 1 \
@@ -121,7 +127,8 @@ for b in ("cpu", "gpu"):
     t = f["timings_s"]
     print(f"forecast from SWE {b}: wall {t['wall']:.2f} s, CRPS of arrival {f['skill']['crps_arrival_min']:.3f} min, "
           f"Sørensen(P50) {f['skill']['sorensen_p50']:.4f}")
-for run, label in (("forecast-land", "landscape forecast"), ("forecast-landc", "conditioned landscape forecast")):
+for run, label in (("forecast-land", "landscape forecast"), ("forecast-landc", "conditioned landscape forecast"),
+                   ("forecast-lands", "landscape forecast with fuel swaps")):
     for b in ("cpu", "gpu"):
         t = json.load(open(f"{out}/{run}-{b}/forecast.json"))["timings_s"]
         print(f"{label} {b}: wall {t['wall']:.2f} s, kernel {t['gpu_kernel'] + t['cpu_kernel']:.3f} s, "
@@ -130,6 +137,10 @@ lc, ld = grid(f"{out}/forecast-landc-cpu/burn_probability.asc"), grid(f"{out}/fo
 if len(lc) == len(ld):
     print(f"conditioned landscape burn probability CPU vs GPU: {sum(1 for x, y in zip(lc, ld) if x != y)} of {len(lc)} cells differ, "
           f"max |Δp| = {max(abs(x - y) for x, y in zip(lc, ld)):.4f}")
+ls, lt = grid(f"{out}/forecast-lands-cpu/burn_probability.asc"), grid(f"{out}/forecast-lands-gpu/burn_probability.asc")
+if len(ls) == len(lt):
+    print(f"fuel-swap landscape burn probability CPU vs GPU: {sum(1 for x, y in zip(ls, lt) if x != y)} of {len(ls)} cells differ, "
+          f"max |Δp| = {max(abs(x - y) for x, y in zip(ls, lt)):.4f}")
 la, lb = grid(f"{out}/forecast-land-cpu/burn_probability.asc"), grid(f"{out}/forecast-land-gpu/burn_probability.asc")
 if len(la) == len(lb):
     print(f"landscape burn probability CPU vs GPU: {sum(1 for x, y in zip(la, lb) if x != y)} of {len(la)} cells differ, "
