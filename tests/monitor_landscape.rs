@@ -1497,6 +1497,23 @@ fn a_truth_on_its_own_fuel_map_and_members_that_swap_fuel_models() {
     continued_truth_area(&swaps, "10", &f0);
     let p50 = |d: &Path| std::fs::read(d.join("arrival_p50_min.asc")).unwrap();
     assert_ne!(p50(&f1), p50(&f0), "the continuation ignores landscape.fuel_swap_probability");
+    // fresh members about the SWS perimeter (`--start sws`) draw their swaps at the loop's P
+    let fresh = |name: &str| -> std::path::PathBuf {
+        let out = tmp.path().join(name);
+        let o = command()
+            .args(["forecast", "--from-monitor"])
+            .arg(&swaps)
+            .args(["--start", "sws", "--members", "16", "--horizon-min", "10", "--backend", "cpu", "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        out
+    };
+    let s0 = fresh("s0");
+    std::fs::write(swaps.join("state.json"), serde_json::to_vec(&sw).unwrap()).unwrap();
+    let s1 = fresh("s1");
+    assert_ne!(p50(&s1), p50(&s0), "fresh members ignore landscape.fuel_swap_probability");
     // each member's choices are in the state (P = 1: GR2 burns as GR1 or GR3), and a
     // continuation burns what they say: every member on GR1 burns less than every one on GR3
     let members = sw["ensemble"]["members"].as_array().unwrap().clone();
