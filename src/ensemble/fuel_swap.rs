@@ -37,11 +37,6 @@ pub fn neighbours(code: u16) -> Vec<u16> {
     }
 }
 
-/// Uniform in (0, 1) from 64 random bits.
-fn unit(bits: u64) -> f64 {
-    ((bits >> 11) as f64 + 0.5) * (1.0 / (1u64 << 53) as f64)
-}
-
 /// The model member `member` burns where the map says `code`: `code` itself, or with
 /// `probability` one of its neighbours (not one of `custom_codes`).
 pub fn member_model(seed: u64, member: u64, code: u16, probability: f64, custom_codes: &[u16]) -> u16 {
@@ -53,10 +48,10 @@ pub fn member_model(seed: u64, member: u64, code: u16, probability: f64, custom_
         return code;
     }
     let r = CounterRng::new(seed, member, streams::FUEL_SWAP);
-    if unit(r.at(2 * code as u64)) >= probability {
+    if r.uniform_at(2 * code as u64) >= probability {
         return code;
     }
-    let pick = (unit(r.at(2 * code as u64 + 1)) * options.len() as f64) as usize;
+    let pick = (r.uniform_at(2 * code as u64 + 1) * options.len() as f64) as usize;
     options[pick.min(options.len() - 1)]
 }
 

@@ -67,7 +67,20 @@ impl CounterRng {
     /// Uniform in the open interval (0, 1).
     #[inline]
     pub fn uniform(&mut self) -> f64 {
-        ((self.next_u64() >> 11) as f64 + 0.5) * (1.0 / (1u64 << 53) as f64)
+        let bits = self.next_u64();
+        Self::to_unit(bits)
+    }
+
+    /// Draw number `k` of this stream as a uniform in (0, 1), without advancing (what
+    /// [`CounterRng::uniform`] gives as its k-th draw).
+    #[inline]
+    pub fn uniform_at(&self, k: u64) -> f64 {
+        Self::to_unit(self.at(k))
+    }
+
+    #[inline]
+    fn to_unit(bits: u64) -> f64 {
+        ((bits >> 11) as f64 + 0.5) * (1.0 / (1u64 << 53) as f64)
     }
 
     /// Standard normal (Box–Muller, one of the pair; two draws per value so that draw k of a

@@ -38,9 +38,8 @@ pub fn fastest_head_m_per_min(land: &Landscape, lf: &LandscapeForecast, wind_m_s
     // neighbours' a member may burn its cells as (at the row's moistures, as the kernel does),
     // each with its unsheltered WAF (an open cell's for a member that burns it so)
     let custom_codes: Vec<u16> = lf.custom_fuels.iter().map(|m| m.number).collect();
-    let open_waf = |fm: &crate::behave::fuel_models::FuelModel| {
-        crate::behave::waf::wind_adjustment_factor(fm.depth_ft.max(0.01), &Default::default()) as f32 as f64
-    };
+    let open_waf =
+        |fm: &crate::behave::fuel_models::FuelModel| crate::ensemble::kernel::land::open_waf(fm.depth_ft) as f64;
     let beds: Vec<Vec<(SurfaceFuelbed, f64)>> = layers
         .fuel_codes
         .iter()

@@ -101,6 +101,13 @@ pub fn local_moisture_multiplier(k: i32) -> f32 {
     (k as f32 * LOCAL_MOISTURE_STEP).exp()
 }
 
+/// The WAF of an open cell (no canopy) whose fuel bed is `depth_ft` deep, as the kernel takes
+/// it: Albini & Baughman's unsheltered factor (the cell's, and a fuel row's `waf_unsheltered`,
+/// so that a member burning the mapped model gets the cell's WAF to the bit).
+pub fn open_waf(depth_ft: f64) -> f32 {
+    waf::unsheltered(depth_ft.max(0.01)) as f32
+}
+
 /// `LandParams::crown_method`: surface fire only.
 pub const CROWN_OFF: u32 = 0;
 /// `LandParams::crown_method`: Rothermel 1991 with Scott & Reinhardt 2001 (FARSITE, FlamMap).
@@ -173,7 +180,7 @@ impl FuelRow32 {
             ratio_herb: 1.0,
             ratio_woody: 1.0,
             moisture_group: 0,
-            waf_unsheltered: waf::wind_adjustment_factor(m.depth_ft.max(0.01), &waf::Canopy::default()) as f32,
+            waf_unsheltered: open_waf(m.depth_ft),
         }
     }
 
@@ -377,7 +384,7 @@ impl LandscapeLayers {
                 } else if canopy {
                     sheltered_waf()
                 } else {
-                    waf::wind_adjustment_factor(depth_ft.max(0.01), &waf::Canopy::default())
+                    open_waf(depth_ft) as f64
                 };
                 let (crown_waf, cbh_m, cbd) = match (stand, opt.wind_is_midflame) {
                     (false, _) => (0.0, 0.0, 0.0),
