@@ -331,6 +331,12 @@ impl GpuKernel {
             self.land_pipeline = Some((pipeline, layout));
         }
         let (layers, version): (&LandscapeLayers, u64) = land.layers;
+        if layers.params.fuel_swaps != 0
+            && land.bed_rows.len() < land.moisture.len() / layers.moisture_groups() * layers.fuel_table.len()
+        {
+            // (the shader would read past them: the CPU mirror then burns the mapped rows)
+            return Err(Error::Runtime("fuel swaps without every member's bed rows".into()));
+        }
         // the layers and the members' moistures are bound whole (not chunked as vertices are)
         let limits = self.device.limits();
         let binding = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);

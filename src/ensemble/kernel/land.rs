@@ -1147,6 +1147,7 @@ pub fn huygens_step_landscape(
     };
     // member m's bed row in the cells of `row` (another where its fuel model is swapped)
     let swapped = layers.params.fuel_swaps != 0 && land.bed_rows.len() >= (m0 + batch.members()) * rows;
+    debug_assert!(layers.params.fuel_swaps == 0 || swapped, "fuel swaps without every member's bed rows");
     let bed_row_of = |m: usize, row: u32| match swapped {
         true => land.bed_rows[m * rows + row as usize],
         false => row,
