@@ -1483,7 +1483,7 @@ fn a_truth_on_its_own_fuel_map_and_members_that_swap_fuel_models() {
     std::fs::write(wrong.join("state.json"), serde_json::to_vec(&st).unwrap()).unwrap();
     // members with fuel swaps: another ensemble on the same truth; the state keeps P, and a
     // continuation honours it (the same state read without swaps forecasts otherwise)
-    ok(monitor(&swaps, &["--true-landscape", &s(&gr3), "--fuel-swap", "1"]));
+    ok(monitor(&swaps, &["--true-landscape", &s(&gr3), "--fuel-swap", "1", "--keep-fuel-choices"]));
     assert_eq!(area(&swaps), area(&wrong), "the same truth");
     assert_ne!(summary(&swaps)["E_swe_m"], summary(&wrong)["E_swe_m"]);
     let sw = state(&swaps);
@@ -1521,7 +1521,8 @@ fn a_truth_on_its_own_fuel_map_and_members_that_swap_fuel_models() {
         let c = &m["fuel_models"];
         assert!(c == &serde_json::json!([[102, 101]]) || c == &serde_json::json!([[102, 103]]), "{c}");
     }
-    // the choices are the seed's draws (a member keeps its choice for the run)
+    // the choices are the seed's draws (with --keep-fuel-choices a member keeps its choice
+    // for the run)
     for (m, member) in members.iter().enumerate() {
         let drawn = firefront::ensemble::fuel_swap::member_model(5, m as u64, 102, 1.0, &[]);
         assert_eq!(member["fuel_models"], serde_json::json!([[102, drawn]]), "member {m}");
@@ -1562,4 +1563,94 @@ fn a_truth_on_its_own_fuel_map_and_members_that_swap_fuel_models() {
     let o = command().args(["monitor", "--true-landscape"]).arg(&gr3).arg("--out").arg(&bad).output().unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--true-landscape"));
+}
+
+/// Members that learn their fuel choices (`--fuel-swap` without `--keep-fuel-choices`): under a
+/// GR2 map whose truth burns GR3, the seen fronts move the members' choices to GR3 (the prior
+/// gives it a quarter of them at P 0.5, as GR1); where the map is right, fewer members end on a
+/// neighbour than the prior's half. The members' shares in summary.json are their choices in
+/// state.json, which a continuation burns.
+#[test]
+fn members_learn_their_fuel_choices_from_the_seen_fronts() {
+    use firefront::landscape::{lcp::write_lcp, Landscape, LandscapeGrid};
+    let tmp = tempfile::tempdir().unwrap();
+    let grid = LandscapeGrid { ncols: 100, nrows: 100, x_min_m: 600_000.0, y_min_m: 4_200_000.0, cell_m: 30.0 };
+    let lcp = |name: &str, code: u16| {
+        let p = tmp.path().join(name);
+        std::fs::write(&p, write_lcp(&Landscape::uniform(grid, code, 0.0, 0.0))).unwrap();
+        p
+    };
+    let (map, gr3) = (lcp("gr2.lcp", 102), lcp("gr3.lcp", 103));
+    let monitor = |dir: &Path, extra: &[&str]| -> std::process::Output {
+        command()
+            .args(["monitor", "--landscape"])
+            .arg(&map)
+            .args(["--wind-20ft-m-s", "6", "--wind-from-deg", "270", "--fuel-moisture", "6,7,8,60,90"])
+            .args(["--true-wind-log-std", "0", "--true-wind-dir-std-deg", "0"])
+            .args(["--ignition-x-m", "600900", "--ignition-y-m", "4201500"])
+            .args(["--uavs", "2", "--minutes", "20", "--seed", "7", "--estimator", "ensemble"])
+            .args(["--members", "48", "--backend", "cpu", "--out"])
+            .arg(dir)
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let ok = |o: std::process::Output| assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let t = |name: &str| tmp.path().join(name);
+    let truth_gr3 = ["--true-landscape".to_string(), gr3.display().to_string()];
+    let truth_gr3: Vec<&str> = truth_gr3.iter().map(String::as_str).chain(["--fuel-swap", "0.5"]).collect();
+    ok(monitor(&t("learned"), &truth_gr3));
+    ok(monitor(&t("kept"), &[truth_gr3.as_slice(), &["--keep-fuel-choices"]].concat()));
+    ok(monitor(&t("right"), &["--fuel-swap", "0.5"]));
+    // the share of members burning GR2 as `code`, from the state's choices
+    let share = |dir: &Path, code: u16| -> f64 {
+        let st: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("state.json")).unwrap()).unwrap();
+        let members = st["ensemble"]["members"].as_array().unwrap().clone();
+        let on = |m: &serde_json::Value| match m["fuel_models"].as_array() {
+            Some(c) if !c.is_empty() => c.contains(&serde_json::json!([102, code])),
+            _ => code == 102,
+        };
+        members.iter().filter(|m| on(m)).count() as f64 / members.len() as f64
+    };
+    let (learned, kept) = (share(&t("learned"), 103), share(&t("kept"), 103));
+    eprintln!(
+        "members on GR3 at 20 min: learned {learned:.2}, kept {kept:.2}; right map: on GR2 {:.2}",
+        share(&t("right"), 102)
+    );
+    assert!(learned > 0.6 && learned > kept + 0.25, "learned {learned}, kept {kept}");
+    assert!(share(&t("right"), 102) > 0.6, "the right map: {} on GR2", share(&t("right"), 102));
+    // summary.json's shares are the state's, and count the changes; kept choices report none
+    let sm = summary(&t("learned"));
+    let e = &sm["ensemble"];
+    let gr2 = e["final_fuel_choices"].as_array().unwrap().iter().find(|c| c["fuel_model"] == 102).unwrap().clone();
+    let shares: Vec<(u64, f64)> = gr2["burned_as"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| (b["fuel_model"].as_u64().unwrap(), b["share"].as_f64().unwrap()))
+        .collect();
+    assert_eq!(shares.iter().map(|s| s.0).collect::<Vec<_>>(), vec![101, 102, 103], "slowest first");
+    assert!((shares[2].1 - learned).abs() < 1e-12 && (shares.iter().map(|s| s.1).sum::<f64>() - 1.0).abs() < 1e-9);
+    assert!(e["fuel_choice_changes"].as_u64().unwrap() > 0);
+    let ek = &summary(&t("kept"))["ensemble"];
+    assert!(ek.get("final_fuel_choices").is_none() && ek.get("fuel_choice_changes").is_none(), "{ek}");
+    // the learned run's forecast from its end burns more than the kept one's (its members burn GR3)
+    let burned = |dir: &Path, name: &str| -> f64 {
+        let out = t(name);
+        continued_truth_area(dir, "10", &out);
+        let p = firefront::field::Raster::read_esri_ascii(&out.join("burn_probability.asc")).unwrap();
+        p.values.iter().filter(|&&v| v > 0.0).sum::<f64>() * p.cellsize_m * p.cellsize_m
+    };
+    let (bl, bk) = (burned(&t("learned"), "fl"), burned(&t("kept"), "fk"));
+    assert!(bl > bk, "members' mean burned area in the 10 min after: learned {bl} m², kept {bk} m²");
+    // --keep-fuel-choices needs swaps to keep, and a landscape
+    for extra in [vec!["--keep-fuel-choices", "--fuel-swap", "0"], vec!["--keep-fuel-choices"]] {
+        let o = monitor(&t("bad"), &extra);
+        assert_eq!(o.status.code(), Some(2), "{extra:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains("--keep-fuel-choices") && err.contains("--fuel-swap"), "{err}");
+    }
+    let o = command().args(["monitor", "--keep-fuel-choices", "--out"]).arg(t("bad")).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--keep-fuel-choices"));
 }

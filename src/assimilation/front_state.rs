@@ -138,7 +138,12 @@ mod tests {
         let errors: Vec<f64> = (0..40).map(|m| ((m * 37) % 40) as f64 * 5.0 - 100.0).collect();
         let mut rings: Vec<Vec<Point>> = errors.iter().map(|e| regular_polygon(c, 1000.0 + e, 180)).collect();
         let reference = regular_polygon(c, 1000.0, 120);
-        let seen = FrontObservation { at: pt(1000.0, 0.0), offsets_m: errors.clone(), error_m: 2.0 };
+        let seen = FrontObservation {
+            at: pt(1000.0, 0.0),
+            offsets_m: errors.clone(),
+            error_m: 2.0,
+            extra_weights: Vec::new(),
+        };
         let before_west: Vec<f64> =
             rings.iter().map(|r| -r.iter().map(|p| p.x).fold(f64::INFINITY, f64::min)).collect();
         let u = update_fronts_along_normals(&reference, &mut rings, std::slice::from_ref(&seen), 10_000.0, 500.0);
@@ -183,7 +188,8 @@ mod tests {
                 .collect()
         };
         let reference = regular_polygon(c, 1000.0, 120);
-        let seen = FrontObservation { at: pt(1000.0, 0.0), offsets_m: e.clone(), error_m: 2.0 };
+        let seen =
+            FrontObservation { at: pt(1000.0, 0.0), offsets_m: e.clone(), error_m: 2.0, extra_weights: Vec::new() };
         let mut rings: Vec<Vec<Point>> = (0..n).map(member).collect();
         update_fronts_along_normals(&reference, &mut rings, std::slice::from_ref(&seen), 3000.0, 500.0);
         let west = |rs: &[Vec<Point>]| -> Vec<f64> {

@@ -28,6 +28,11 @@ pub struct FrontObservation {
     pub offsets_m: Vec<f64>,
     /// σ of the observation's error, m (> 0).
     pub error_m: f64,
+    /// The localisation of each `extra` global for this observation, in their order (one past
+    /// the end, and all of them where empty: 1). The loop's fuel-choice latents take the share
+    /// of the look that lay on their fuel model: a model's choice is independent of another's,
+    /// so the members' covariance between them is sampling noise.
+    pub extra_weights: Vec<f64>,
 }
 
 /// Assimilate `observations` into `params` and the per-member `extra` globals (each member's
@@ -77,7 +82,9 @@ pub fn assimilate_fronts(
                 loc[params.speed_node(node)] = w;
             }
         }
-        loc[dims..base].iter_mut().for_each(|l| *l = 1.0);
+        for (i, l) in loc[dims..base].iter_mut().enumerate() {
+            *l = o.extra_weights.get(i).copied().unwrap_or(1.0);
+        }
         for (b, other) in used.iter().enumerate() {
             loc[base + b] = gaspari_cohn((other.at - o.at).norm(), localisation_m);
         }
@@ -121,7 +128,12 @@ mod tests {
         let mut extra: Vec<Vec<f64>> = (0..200).map(|m| vec![0.1 * ((m as f64 * 0.37).sin())]).collect();
         let spread_before = crate::assimilation::ensrf::mean_and_sd(&p.states).1[LN_ROS];
         for _ in 0..5 {
-            let obs = FrontObservation { at: pt(5000.0, 5000.0), offsets_m: offsets(&p, &extra), error_m: 5.0 };
+            let obs = FrontObservation {
+                at: pt(5000.0, 5000.0),
+                offsets_m: offsets(&p, &extra),
+                error_m: 5.0,
+                extra_weights: Vec::new(),
+            };
             assert_eq!(assimilate_fronts(&mut p, &mut extra, &[obs], 2000.0), 1);
         }
         let prod: f64 = (0..200).map(|m| (p.states[m][LN_ROS] + extra[m][0]).exp()).sum::<f64>() / 200.0;
@@ -134,15 +146,36 @@ mod tests {
     }
 
     #[test]
+    fn an_extra_global_weighted_zero_stays_and_one_weighted_one_learns() {
+        // two extras: g as above, and a second that the offsets also depend on but that this
+        // look localises away (weight 0); weight 1 on g, as an empty list gives
+        let mut p = MemberParameters::draw(&global_prior(), 20_000.0, 5, 200);
+        let mut extra: Vec<Vec<f64>> =
+            (0..200).map(|m| vec![0.1 * (m as f64 * 0.37).sin(), 0.1 * (m as f64 * 0.71).cos()]).collect();
+        let before: Vec<f64> = extra.iter().map(|e| e[1]).collect();
+        let obs = FrontObservation {
+            at: pt(5000.0, 5000.0),
+            offsets_m: (0..200).map(|m| 100.0 * (extra[m][0] + extra[m][1] + 0.3)).collect(),
+            error_m: 5.0,
+            extra_weights: vec![1.0, 0.0],
+        };
+        let g_before = extra.iter().map(|e| e[0]).sum::<f64>() / 200.0;
+        assert_eq!(assimilate_fronts(&mut p, &mut extra, &[obs], 2000.0), 1);
+        let g_after = extra.iter().map(|e| e[0]).sum::<f64>() / 200.0;
+        assert!(g_after < g_before - 0.05, "the weighted extra learned the members ran ahead: {g_before} → {g_after}");
+        assert_eq!(extra.iter().map(|e| e[1]).collect::<Vec<_>>(), before, "weight 0: untouched");
+    }
+
+    #[test]
     fn non_finite_or_short_observations_are_skipped_and_change_nothing() {
         let mut p = MemberParameters::draw(&ParameterPrior::default(), 20_000.0, 4, 20);
         let p0 = p.clone();
         let mut nan = vec![1.0; 20];
         nan[3] = f64::NAN;
         let bad = [
-            FrontObservation { at: pt(1.0, 1.0), offsets_m: nan, error_m: 5.0 },
-            FrontObservation { at: pt(1.0, 1.0), offsets_m: vec![1.0; 19], error_m: 5.0 },
-            FrontObservation { at: pt(1.0, 1.0), offsets_m: vec![1.0; 20], error_m: 0.0 },
+            FrontObservation { at: pt(1.0, 1.0), offsets_m: nan, error_m: 5.0, extra_weights: Vec::new() },
+            FrontObservation { at: pt(1.0, 1.0), offsets_m: vec![1.0; 19], error_m: 5.0, extra_weights: Vec::new() },
+            FrontObservation { at: pt(1.0, 1.0), offsets_m: vec![1.0; 20], error_m: 0.0, extra_weights: Vec::new() },
         ];
         assert_eq!(assimilate_fronts(&mut p, &mut [], &bad, 2000.0), 0);
         assert_eq!(p, p0);
@@ -155,7 +188,12 @@ mod tests {
         let at = pt(2000.0, 2000.0);
         let offs: Vec<f64> = (0..64).map(|m| 50.0 * p.ln_ros_factor(m, at)).collect();
         assert_eq!(
-            assimilate_fronts(&mut p, &mut [], &[FrontObservation { at, offsets_m: offs, error_m: 2.0 }], 2000.0),
+            assimilate_fronts(
+                &mut p,
+                &mut [],
+                &[FrontObservation { at, offsets_m: offs, error_m: 2.0, extra_weights: Vec::new() }],
+                2000.0
+            ),
             1
         );
         let far = p.layout.nodes() - 1; // the corner (20 km, 20 km), 25 km away

@@ -219,8 +219,15 @@ pub fn analyse(
         let ms: Vec<f64> = used.iter().map(|&j| offsets[j].iter().sum::<f64>() / n as f64).collect();
         (ms.iter().map(|v| v * v).sum::<f64>() / ms.len().max(1) as f64).sqrt()
     };
-    let observations: Vec<FrontObservation> =
-        used.iter().map(|&j| FrontObservation { at: probes[j].0, offsets_m: offsets[j].clone(), error_m }).collect();
+    let observations: Vec<FrontObservation> = used
+        .iter()
+        .map(|&j| FrontObservation {
+            at: probes[j].0,
+            offsets_m: offsets[j].clone(),
+            error_m,
+            extra_weights: Vec::new(),
+        })
+        .collect();
     assimilate_fronts(params, extra, &observations, s.localisation_m);
     for st in params.states.iter_mut() {
         st[WIND_DIR] = wrap_angle(st[WIND_DIR]);

@@ -50,10 +50,15 @@ pub struct LandscapeMonitorArgs {
     pub true_landscape: Option<std::path::PathBuf>,
     /// Fuel-map error in the ensemble (`--estimator ensemble`): the probability, in [0, 1],
     /// that a member burns a standard fuel model of the map as a neighbour in its type (GR2 as
-    /// GR1 or GR3), one choice per member and model for the whole run (default 0: the map's
-    /// models). A continuation's members keep their choices.
+    /// GR1 or GR3), drawn per member and model (default 0: the map's models). The members then
+    /// learn their choices from the fronts the UAVs see, as they learn the moistures (see
+    /// `--keep-fuel-choices`). A continuation's members keep the choices they ended with.
     #[arg(long = "fuel-swap", value_name = "P", allow_negative_numbers = true, help_heading = "Landscape")]
     pub fuel_swap: Option<f64>,
+    /// With `--fuel-swap`: each member keeps the choices it drew for the whole loop instead of
+    /// learning them from the seen fronts.
+    #[arg(long = "keep-fuel-choices", help_heading = "Landscape")]
+    pub keep_fuel_choices: bool,
     /// The loop's time step at most this, s (default 5, the paper's; shorter still where the
     /// fastest head would cross a third of a cell in one step; in [0.1, 60]). The loop senses
     /// and fuses once per step: a shorter step is more looks per minute, at more cost.
@@ -121,6 +126,7 @@ impl LandscapeMonitorArgs {
             (self.true_moisture_log_std.is_some(), "--true-moisture-log-std"),
             (self.true_landscape.is_some(), "--true-landscape"),
             (self.fuel_swap.is_some(), "--fuel-swap"),
+            (self.keep_fuel_choices, "--keep-fuel-choices"),
             (self.max_dt_s.is_some(), "--max-dt-s"),
             (self.moisture_forecast_factor.is_some(), "--moisture-forecast-factor"),
             (self.depot_x_m.is_some(), "--depot-x-m"),
@@ -407,6 +413,9 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
     lf.custom_fuels = inline.custom_fuels.clone();
     // (members that burn a model as a faster neighbour are bounded too)
     let fuel_swap = check_range("--fuel-swap", a.fuel_swap.unwrap_or(0.0), 0.0, 1.0, "")?;
+    if a.keep_fuel_choices && !(fuel_swap > 0.0) {
+        return Err(Error::usage("--keep-fuel-choices", "needs fuel swaps to keep (--fuel-swap P with P > 0)"));
+    }
     lf.fuel_swap_probability = fuel_swap;
     // the fastest a member can go: the true wind's gusts (3 σ), historical C (×1.4) and the
     // members' wind offsets (σ 0.5 m/s) within
@@ -451,7 +460,8 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
             .with_local_ros_log_std(local_ros_log_std)
             .with_local_factor_on(local_factor_on)
             .with_true_fuel_map(true_map)
-            .with_fuel_swap(fuel_swap);
+            .with_fuel_swap(fuel_swap)
+            .with_fuel_choices_kept(a.keep_fuel_choices);
     if let (Some(path), Some(g)) = (&a.wind_grids, grids) {
         let shown = std::fs::canonicalize(path).unwrap_or_else(|_| path.clone()).display().to_string();
         setup = setup.with_wind_grids(shown, g);

@@ -40,10 +40,10 @@ pub fn neighbours(code: u16) -> Vec<u16> {
 /// The model member `member` burns where the map says `code`: `code` itself, or with
 /// `probability` one of its neighbours (not one of `custom_codes`).
 pub fn member_model(seed: u64, member: u64, code: u16, probability: f64, custom_codes: &[u16]) -> u16 {
-    if !(probability > 0.0) || custom_codes.contains(&code) {
+    if !(probability > 0.0) {
         return code;
     }
-    let options: Vec<u16> = neighbours(code).into_iter().filter(|c| !custom_codes.contains(c)).collect();
+    let options = swap_options(code, custom_codes);
     if options.is_empty() {
         return code;
     }
@@ -53,6 +53,77 @@ pub fn member_model(seed: u64, member: u64, code: u16, probability: f64, custom_
     }
     let pick = (r.uniform_at(2 * code as u64 + 1) * options.len() as f64) as usize;
     options[pick.min(options.len() - 1)]
+}
+
+/// The models `code` may burn as in a member: its [`neighbours`], neither it nor they one of
+/// `custom_codes` (none for a custom code).
+pub fn swap_options(code: u16, custom_codes: &[u16]) -> Vec<u16> {
+    if custom_codes.contains(&code) {
+        return Vec::new();
+    }
+    neighbours(code).into_iter().filter(|c| !custom_codes.contains(c)).collect()
+}
+
+/// The standard deviation of a fuel choice's latent value (a standard logistic's, π/√3).
+pub const LATENT_SD: f64 = std::f64::consts::PI / 1.732_050_807_568_877_2;
+
+/// A loop's members learn their fuel choices (`monitor --fuel-swap`): each member's choice for
+/// a model is a continuous latent value z that the filter updates from the seen fronts with
+/// the moisture factors, and the choice is the interval z falls in. z is logistic (u = 1 /
+/// (1 + e^−z) uniform; both ways exact in closed form); u's unit interval is cut, in the order
+/// `order` lists the code and its [`swap_options`], into one interval per model: 1 − `probability`
+/// wide for the code itself, `probability` shared alike by its options. So z drawn from the
+/// prior chooses as [`member_model`] draws, and an `order` from the slowest model to the
+/// fastest makes the choice monotone in z: a faster truth than the members' raises every
+/// member's z (an order by number, [`order_by_number`], would not be: SH5 outruns both SH4
+/// and SH6). A code not in `order` is chosen.
+pub fn choice_of_latent(code: u16, latent: f64, probability: f64, order: &[u16]) -> u16 {
+    let u = 1.0 / (1.0 + (-latent).exp());
+    let mut upper = 0.0;
+    for &c in order {
+        upper += interval_width(code, c, probability, order.len());
+        if u < upper {
+            return c;
+        }
+    }
+    order.last().copied().unwrap_or(code)
+}
+
+/// The latent value of member `member`'s choice `chosen` for `code` (see
+/// [`choice_of_latent`]): drawn from (seed, member, code) within the choice's interval of u,
+/// away from its ends by 0.1 % of its width, so it makes that choice again.
+pub fn latent_of_choice(seed: u64, member: u64, code: u16, chosen: u16, probability: f64, order: &[u16]) -> f64 {
+    let (mut a, mut b) = (0.0, 1.0);
+    let mut lower = 0.0;
+    for &c in order {
+        let w = interval_width(code, c, probability, order.len());
+        if c == chosen {
+            (a, b) = (lower, lower + w);
+            break;
+        }
+        lower += w;
+    }
+    let v = CounterRng::new(seed, member, streams::FUEL_LATENT).uniform_at(code as u64);
+    let u = (a + (b - a) * (0.001 + 0.998 * v)).clamp(1e-12, 1.0 - 1e-12);
+    (u / (1.0 - u)).ln()
+}
+
+/// `code` and its `options` by number: the latent's order where nothing says which is faster.
+pub fn order_by_number(code: u16, options: &[u16]) -> Vec<u16> {
+    let mut order: Vec<u16> = options.iter().copied().chain([code]).collect();
+    order.sort_unstable();
+    order.dedup();
+    order
+}
+
+/// The width of `choice`'s interval of u for `code` among `models` (the code and its options).
+fn interval_width(code: u16, choice: u16, probability: f64, models: usize) -> f64 {
+    let p = if probability > 0.0 { probability.min(1.0) } else { 0.0 };
+    match (choice == code, models > 1) {
+        (true, true) => 1.0 - p,
+        (true, false) => 1.0,
+        (false, _) => p / (models - 1).max(1) as f64,
+    }
 }
 
 /// The fuel codes the layers need beside their own so that every swap has a row: the
@@ -207,6 +278,46 @@ mod tests {
             }
         }
         assert!(!is_choice(102, 104) && is_choice(102, 102) && is_choice(145, 146));
+    }
+
+    #[test]
+    fn a_choices_latent_value_makes_it_again_and_the_priors_latents_choose_as_the_draws() {
+        for (code, p) in [(145u16, 0.5), (101, 0.3), (109, 0.7), (102, 1.0), (5, 0.01)] {
+            let by_number = order_by_number(code, &swap_options(code, &[]));
+            // and an order that puts the code first (as SH5's, faster than both neighbours)
+            let mut code_last: Vec<u16> = by_number.iter().copied().filter(|&c| c != code).collect();
+            code_last.push(code);
+            for order in [by_number, code_last] {
+                let mut counts = std::collections::BTreeMap::<u16, usize>::new();
+                for m in 0..4000 {
+                    let chosen = member_model(3, m, code, p, &[]);
+                    let z = latent_of_choice(3, m, code, chosen, p, &order);
+                    assert!(z.is_finite());
+                    assert_eq!(choice_of_latent(code, z, p, &order), chosen, "{code} {p} {m} {order:?}");
+                    *counts.entry(chosen).or_default() += 1;
+                }
+                // a logistic z of the prior (u uniform) chooses in the draws' shares
+                let mut from_latent = std::collections::BTreeMap::<u16, usize>::new();
+                for k in 0..4000 {
+                    let u = (k as f64 + 0.5) / 4000.0;
+                    *from_latent.entry(choice_of_latent(code, (u / (1.0 - u)).ln(), p, &order)).or_default() += 1;
+                }
+                for (c, n) in &counts {
+                    let expected = from_latent.get(c).copied().unwrap_or(0) as f64;
+                    let tol = 4.0 * expected.sqrt().max(10.0);
+                    assert!((*n as f64 - expected).abs() < tol, "{code} {p} {c}: {n} {expected}");
+                }
+            }
+        }
+        // monotone in z: low values choose the order's first model, high ones its last
+        let order = [146, 144, 145];
+        assert_eq!(choice_of_latent(145, -5.0, 0.5, &order), 146);
+        assert_eq!(choice_of_latent(145, -0.5, 0.5, &order), 144);
+        assert_eq!(choice_of_latent(145, 5.0, 0.5, &order), 145);
+        assert_eq!(choice_of_latent(145, 5.0, 0.5, &order_by_number(145, &[144, 146])), 146);
+        assert_eq!(choice_of_latent(145, 5.0, 0.0, &order), 145);
+        assert_eq!(choice_of_latent(145, 5.0, 0.5, &[]), 145);
+        assert!(swap_options(145, &[145]).is_empty() && swap_options(145, &[146]) == vec![144]);
     }
 
     #[test]

@@ -41,6 +41,9 @@ pub mod streams {
     /// Which fuel models a member of a forecast on a landscape burns as a neighbour
     /// (`ensemble::fuel_swap`).
     pub const FUEL_SWAP: u64 = 9;
+    /// Where in its choice's interval a loop member's fuel-choice latent value starts
+    /// (`ensemble::fuel_swap::latent_of_choice`).
+    pub const FUEL_LATENT: u64 = 10;
 }
 
 impl CounterRng {

@@ -240,6 +240,9 @@ pub struct LandscapeSetup {
     /// standard fuel model as a neighbour in its type with this probability
     /// (`ensemble::fuel_swap`; 0: the map's models).
     pub fuel_swap_probability: f64,
+    /// With fuel swaps: each member keeps the choices it drew (`--keep-fuel-choices`) instead
+    /// of learning them from the seen fronts (`mission::swe`'s latent fuel choices).
+    pub fuel_choices_kept: bool,
     weather: Weather,
     table: MoistureTable,
     forecast_table: MoistureTable,
@@ -360,6 +363,7 @@ impl LandscapeSetup {
             local_factor_on: LocalFactorOn::Rate,
             true_fuel_map: None,
             fuel_swap_probability: 0.0,
+            fuel_choices_kept: false,
             weather: Weather::constant(wind_m_per_s, wind_from_deg),
             table: MoistureTable::uniform(moisture),
             forecast_table: MoistureTable::uniform(moisture),
@@ -625,6 +629,13 @@ impl LandscapeSetup {
     /// probability `p` (see [`LandscapeSetup::fuel_swap_probability`]).
     pub fn with_fuel_swap(mut self, p: f64) -> Self {
         self.fuel_swap_probability = p;
+        self
+    }
+
+    /// The same run with members that keep the fuel choices they drew (see
+    /// [`LandscapeSetup::fuel_choices_kept`]).
+    pub fn with_fuel_choices_kept(mut self, kept: bool) -> Self {
+        self.fuel_choices_kept = kept;
         self
     }
 

@@ -349,10 +349,30 @@ pub struct SweSummary {
     /// spread (standard deviation), as the seen fronts left them.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub final_moisture_factors: Option<MoistureFactors>,
+    /// With fuel swaps learned (`--fuel-swap`): for each swappable fuel model of the map, the
+    /// share of the members that burn it as each model at the end (itself included), and how
+    /// many members' choices the seen fronts changed over the run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub final_fuel_choices: Option<Vec<FuelChoiceShares>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fuel_choice_changes: Option<usize>,
     /// Seconds in the ensemble's steps, analyses and estimates.
     pub step_s: f64,
     pub analysis_s: f64,
     pub estimate_s: f64,
+}
+
+/// What the members burn a fuel model of the map as: each choice's share of the members.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FuelChoiceShares {
+    pub fuel_model: u16,
+    pub burned_as: Vec<FuelChoiceShare>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FuelChoiceShare {
+    pub fuel_model: u16,
+    pub share: f64,
 }
 
 /// The members' moisture factors on a landscape: mean and standard deviation (over members,
@@ -433,6 +453,10 @@ pub struct Swe {
     recent: [VecDeque<RecentMeasurement>; 3],
     /// On a landscape: the members' moistures, which the seen fronts correct.
     moisture: Option<LandMoisture>,
+    /// On a landscape with fuel swaps learned: the members' fuel choices as latent values.
+    fuel_latent: Option<FuelLatent>,
+    /// Members' fuel choices the seen fronts changed, over the run.
+    fuel_switches: usize,
     /// The reference ring of the last estimate and the spread at each of its segments.
     spread_at_estimate: Option<(Vec<Point>, Vec<f64>)>,
     /// The members' P10–P90 band at the last estimate, when asked for ([`Swe::keep_band`]).
@@ -506,6 +530,13 @@ impl Swe {
                 sites: lf.sites.clone(),
             });
         }
+        let fuel_latent = match (land, &moisture) {
+            (Some(l), Some(lm)) if !l.fuel_choices_kept && l.fuel_swap_probability > 0.0 => {
+                let u20 = historical.wind_speed_m_per_s.value(origin.x, origin.y, t_min);
+                FuelLatent::of_members(&ens, l, seed, &lm.base, u20)
+            }
+            _ => None,
+        };
         let carried_inputs = params.mean_inputs(historical);
         Ok(Self {
             cfg: *cfg,
@@ -550,6 +581,8 @@ impl Swe {
             scored: 0,
             first_look: None,
             moisture,
+            fuel_latent,
+            fuel_switches: 0,
             notice,
         })
     }
@@ -826,17 +859,21 @@ impl Swe {
         let rows = crate::assimilation::front_offsets::offsets_at(&probes, &fronts);
         // on a landscape whose fuel models learn their moistures apart: the model under each probe
         let o = self.ens.origin;
+        let local = |p: &Point| [(p.x - o.x) as f32, (p.y - o.y) as f32];
         let model = match self.ens.land.as_ref().filter(|l| l.layers.moisture_groups() > 1) {
-            Some(l) => probes
-                .iter()
-                .map(|(p, _)| l.layers.moisture_group_at([(p.x - o.x) as f32, (p.y - o.y) as f32]).unwrap_or(0))
-                .collect(),
+            Some(l) => probes.iter().map(|(p, _)| l.layers.moisture_group_at(local(p)).unwrap_or(0)).collect(),
             None => vec![0; probes.len()],
+        };
+        // the mapped fuel code under each probe, for the fuel choices' localisation
+        let code = match (&self.ens.land, &self.fuel_latent) {
+            (Some(l), Some(_)) => probes.iter().map(|(p, _)| l.layers.fuel_code_at(local(p)).unwrap_or(0)).collect(),
+            _ => Vec::new(),
         };
         Some(SeenFront {
             points: probes.iter().map(|p| p.0).collect(),
             fov: kept.iter().map(|k| k.2).collect(),
             model,
+            code,
             rows,
         })
     }
@@ -853,19 +890,69 @@ impl Swe {
         // per FOV and fuel model: a FOV across two models whose forecasts err oppositely would
         // average the two misses away (a mosaic's grass too slow and shrub too fast showed no
         // offset in the FOVs that held both, and the members kept both errors)
-        let observations = fov_observations(seen, self.params.members(), error_m, true);
-        let mut none: Vec<Vec<f64>> = Vec::new();
-        let extra = match self.moisture.as_mut() {
-            Some(lm) => lm.ln_factors.as_mut_slice(),
-            None => none.as_mut_slice(),
+        // the extra globals the fronts teach: a landscape's moisture factors (every look teaches
+        // them all: the prior correlates the models' moistures), then the latent values of the
+        // members' fuel choices (each from the share of a look on its model)
+        let n = self.params.members();
+        let moisture_dims = self.moisture.as_ref().map_or(0, |lm| lm.ln_factors.first().map_or(0, Vec::len));
+        let latent_codes = self.fuel_latent.as_ref().map_or(&[][..], |fl| fl.codes.as_slice());
+        let weights = |probes: &[usize]| -> Vec<f64> {
+            if latent_codes.is_empty() {
+                return Vec::new();
+            }
+            let k = probes.len().max(1) as f64;
+            let share = |c: u16| probes.iter().filter(|&&j| seen.code.get(j) == Some(&c)).count() as f64 / k;
+            std::iter::repeat_n(1.0, moisture_dims).chain(latent_codes.iter().map(|&c| share(c))).collect()
         };
-        let learned = assimilate_fronts(&mut self.params, extra, &observations, self.cfg.localisation_m) > 0;
+        let observations = fov_observations(seen, n, error_m, true, &weights);
+        let mut extra: Vec<Vec<f64>> = Vec::new();
+        if self.moisture.is_some() || self.fuel_latent.is_some() {
+            extra = (0..n)
+                .map(|m| {
+                    let mut v = self.moisture.as_ref().map_or(Vec::new(), |lm| lm.ln_factors[m].clone());
+                    if let Some(fl) = &self.fuel_latent {
+                        v.extend_from_slice(&fl.z[m]);
+                    }
+                    v
+                })
+                .collect();
+        }
+        let learned = assimilate_fronts(&mut self.params, &mut extra, &observations, self.cfg.localisation_m) > 0;
         if let Some(lm) = self.moisture.as_mut() {
             // within 3 prior σ of the forecast: the kernel's reach was sized for that
             let lim = 3.0 * lm.log_std;
-            lm.ln_factors.iter_mut().flatten().for_each(|v| *v = v.clamp(-lim, lim));
+            for (f, e) in lm.ln_factors.iter_mut().zip(&extra) {
+                for (v, x) in f.iter_mut().zip(&e[..moisture_dims]) {
+                    *v = x.clamp(-lim, lim);
+                }
+            }
+        }
+        if let Some(fl) = self.fuel_latent.as_mut() {
+            for (z, e) in fl.z.iter_mut().zip(&extra) {
+                for (v, x) in z.iter_mut().zip(&e[moisture_dims..]) {
+                    *v = x.clamp(-FuelLatent::LIMIT, FuelLatent::LIMIT);
+                }
+            }
+        }
+        if learned {
+            self.apply_fuel_choices();
         }
         learned
+    }
+
+    /// The kernel's bed rows from the members' latent fuel choices, where they changed.
+    fn apply_fuel_choices(&mut self) {
+        let (Some(fl), Some(el)) = (self.fuel_latent.as_ref(), self.ens.land.as_mut()) else { return };
+        let rows = crate::ensemble::fuel_swap::bed_rows_of_choices(&el.layers, &fl.choices());
+        if rows.len() == el.bed_rows.len() && rows != el.bed_rows {
+            let per_member = el.layers.fuel_codes.len().max(1);
+            self.fuel_switches += rows
+                .chunks(per_member)
+                .zip(el.bed_rows.chunks(per_member))
+                .map(|(a, b)| a.iter().zip(b).filter(|(x, y)| x != y).count())
+                .sum::<usize>();
+            el.bed_rows = rows;
+        }
     }
 
     /// The members' fronts beyond the FOVs, from what the FOVs show
@@ -875,7 +962,8 @@ impl Swe {
         if !(l > 0.0) || self.carried.ring.len() < 3 {
             return;
         }
-        let observations = fov_observations(seen, self.params.members(), self.cfg.front_state_error_m, false);
+        let observations =
+            fov_observations(seen, self.params.members(), self.cfg.front_state_error_m, false, &|_| Vec::new());
         let mut rings = self.member_rings();
         let u = crate::assimilation::front_state::update_fronts_along_normals(
             &self.carried.ring,
@@ -1060,6 +1148,7 @@ impl Swe {
             }
         });
         self.drift_moisture_factors(scale);
+        self.drift_fuel_latents(scale);
         // no spread above twice the prior's
         let learned_sd = &self.learned_sd;
         cap_spread(&mut self.params.states, |d| 2.0 * learned_sd[d]);
@@ -1081,6 +1170,22 @@ impl Swe {
         }
         drift_ln_factors(&mut lm.ln_factors, &drift_normals(key, members, dims), scale, lm.log_std);
         self.moisture_drifted = true;
+    }
+
+    /// With learned fuel choices: their latent values take the drift's step too, `scale` × the
+    /// latent's σ (as the moisture factors, so a choice the fronts settled can reopen where the
+    /// ensemble turns out too sure), from their own key; the choices follow.
+    fn drift_fuel_latents(&mut self, scale: f64) {
+        let key = self.drift_key(self.analyses) ^ 0x4655_454C_4C41_5445;
+        let Some(fl) = self.fuel_latent.as_mut() else { return };
+        let members = fl.z.len();
+        let dims = fl.z.first().map_or(0, Vec::len);
+        if members < 2 || dims == 0 || !(scale > 0.0) {
+            return;
+        }
+        let sd = crate::ensemble::fuel_swap::LATENT_SD;
+        drift_ln_factors(&mut fl.z, &drift_normals(key, members, dims), scale, sd);
+        self.apply_fuel_choices();
     }
 
     /// The drift's key of analysis number `a`.
@@ -1257,6 +1362,8 @@ impl Swe {
                     .collect();
                 MoistureFactors { dead_mean: mean[0], dead_sd: sd[0], live_mean: mean[1], live_sd: sd[1], by_model }
             }),
+            final_fuel_choices: self.fuel_latent.as_ref().map(FuelLatent::shares),
+            fuel_choice_changes: self.fuel_latent.as_ref().map(|_| self.fuel_switches),
             step_s: self.step_s,
             analysis_s: self.analysis_s,
             estimate_s: self.estimate_s,
@@ -1323,6 +1430,140 @@ struct LandMoisture {
     sites: Option<crate::ensemble::landscape_forecast::SiteConditioning>,
 }
 
+/// The members' fuel choices as latent values (`ensemble::fuel_swap::choice_of_latent`), which
+/// the seen fronts update with the moisture factors: a member whose heavier choice runs as the
+/// truth does pulls the others' values its way, and where a value crosses its interval the
+/// member burns another model. One value per member and swappable fuel model of the map.
+struct FuelLatent {
+    /// The map's swappable fuel codes, and each one's choices (itself and the models it may
+    /// burn as) from the slowest to the fastest.
+    codes: Vec<u16>,
+    orders: Vec<Vec<u16>>,
+    probability: f64,
+    /// Member × code.
+    z: Vec<Vec<f64>>,
+}
+
+impl FuelLatent {
+    /// The values' bound, 3 σ (u within 0.5 % of 0 or 1), as the moisture factors'.
+    const LIMIT: f64 = 3.0 * crate::ensemble::fuel_swap::LATENT_SD;
+
+    /// The latent values of the members' choices as the kernel has them (None without swaps or
+    /// without a model to swap). Each code's choices are ordered by their head fire's rate on
+    /// flat ground at `moisture` in the open at a 20-ft wind of `wind_20ft_m_s` (the forecast's
+    /// at the ignition): an order, not a prediction, so the place's own slope and moistures
+    /// need not enter.
+    fn of_members(
+        ens: &Ensemble,
+        l: &crate::mission::landscape::LandscapeSetup,
+        seed: u64,
+        moisture: &crate::behave::surface::FuelMoisture,
+        wind_20ft_m_s: f64,
+    ) -> Option<Self> {
+        use crate::ensemble::fuel_swap::{choices_of, latent_of_choice, order_by_number, swap_options};
+        let el = ens.land.as_ref().filter(|el| !el.bed_rows.is_empty())?;
+        let custom: Vec<u16> = l.custom_fuels.iter().map(|m| m.number).collect();
+        let mut codes: Vec<u16> = Vec::new();
+        for (r, &c) in el.layers.fuel_codes.iter().enumerate() {
+            if !el.layers.swap_rows.contains(&(r as u32)) && !codes.contains(&c) && !swap_options(c, &custom).is_empty()
+            {
+                codes.push(c);
+            }
+        }
+        if codes.is_empty() {
+            return None;
+        }
+        let rate = |code: u16| reference_rate_m_per_min(code, moisture, wind_20ft_m_s);
+        let orders: Vec<Vec<u16>> = codes
+            .iter()
+            .map(|&c| {
+                let mut order = order_by_number(c, &swap_options(c, &custom));
+                // (a stable sort: equal rates keep the numbering's order)
+                order.sort_by(|&a, &b| rate(a).total_cmp(&rate(b)));
+                order
+            })
+            .collect();
+        let p = l.fuel_swap_probability;
+        let members = ens.members.len();
+        let z = choices_of(&el.layers, &el.bed_rows, members)
+            .iter()
+            .enumerate()
+            .map(|(m, pairs)| {
+                codes
+                    .iter()
+                    .zip(&orders)
+                    .map(|(&c, o)| {
+                        let chosen = pairs.iter().find(|(from, _)| *from == c).map_or(c, |&(_, to)| to);
+                        latent_of_choice(seed, m as u64, c, chosen, p, o)
+                    })
+                    .collect()
+            })
+            .collect();
+        Some(Self { codes, orders, probability: p, z })
+    }
+
+    /// For each code, the share of the members that burn it as each of its choices.
+    fn shares(&self) -> Vec<FuelChoiceShares> {
+        let n = self.z.len().max(1) as f64;
+        self.codes
+            .iter()
+            .zip(&self.orders)
+            .enumerate()
+            .map(|(k, (&c, o))| {
+                let burned_as = o
+                    .iter()
+                    .map(|&b| {
+                        let count = self
+                            .z
+                            .iter()
+                            .filter(|zm| {
+                                crate::ensemble::fuel_swap::choice_of_latent(c, zm[k], self.probability, o) == b
+                            })
+                            .count();
+                        FuelChoiceShare { fuel_model: b, share: count as f64 / n }
+                    })
+                    .collect();
+                FuelChoiceShares { fuel_model: c, burned_as }
+            })
+            .collect()
+    }
+
+    /// Each member's (mapped, burned) choices where it burns a model as another, as
+    /// `ensemble::fuel_swap::choices_of` gives them.
+    fn choices(&self) -> Vec<Vec<(u16, u16)>> {
+        self.z
+            .iter()
+            .map(|zm| {
+                let mut pairs: Vec<(u16, u16)> = self
+                    .codes
+                    .iter()
+                    .zip(&self.orders)
+                    .zip(zm)
+                    .filter_map(|((&c, o), &z)| {
+                        let b = crate::ensemble::fuel_swap::choice_of_latent(c, z, self.probability, o);
+                        (b != c).then_some((c, b))
+                    })
+                    .collect();
+                pairs.sort_unstable();
+                pairs
+            })
+            .collect()
+    }
+}
+
+/// The head fire's rate of standard fuel model `code` on flat ground at `moisture`, in the open
+/// at a 20-ft wind of `wind_20ft_m_s` (its unsheltered WAF), m/min; 0 for a code that is not a
+/// standard burnable model or a wind that is not finite.
+fn reference_rate_m_per_min(code: u16, moisture: &crate::behave::surface::FuelMoisture, wind_20ft_m_s: f64) -> f64 {
+    use crate::behave::fuel_models::{lookup, Fuel};
+    use crate::behave::surface::{SiteInputs, SurfaceFuelbed, SurfaceOptions};
+    let Some(Fuel::Burnable(model)) = lookup(&code.to_string()) else { return 0.0 };
+    let u = if wind_20ft_m_s.is_finite() { wind_20ft_m_s.max(0.0) } else { 0.0 };
+    let waf = crate::behave::waf::unsheltered(model.depth_ft.max(0.01));
+    let site = SiteInputs { wind_midflame_m_per_s: u * waf, wind_from_deg: 0.0, slope_pct: 0.0, aspect_deg: 0.0 };
+    SurfaceFuelbed::new(&model, moisture).spread(&site, &SurfaceOptions::default()).ros_head_m_per_min
+}
+
 /// The members' fronts at the points of the true front the FOVs show.
 struct SeenFront {
     /// The probes (absolute m).
@@ -1331,6 +1572,9 @@ struct SeenFront {
     fov: Vec<usize>,
     /// The moisture group of the cell under each probe (0 without groups).
     model: Vec<u32>,
+    /// With fuel choices learned: the mapped fuel code under each probe (0 where none; empty
+    /// otherwise).
+    code: Vec<u16>,
     /// Row per probe, column per member: the signed offsets.
     rows: Vec<Vec<f64>>,
 }
@@ -1339,7 +1583,14 @@ struct SeenFront {
 /// from) as one observation of value 0 at their mean point, with error σ `error_m` (the probes
 /// of one FOV are one look: their errors are not independent). With `by_model`, one observation
 /// per (FOV, moisture group under the probes) instead: each fuel model's part of the look.
-fn fov_observations(seen: &SeenFront, n: usize, error_m: f64, by_model: bool) -> Vec<FrontObservation> {
+/// `extra_weights` gives each observation's localisation of the extra globals from its probes.
+fn fov_observations(
+    seen: &SeenFront,
+    n: usize,
+    error_m: f64,
+    by_model: bool,
+    extra_weights: &dyn Fn(&[usize]) -> Vec<f64>,
+) -> Vec<FrontObservation> {
     let key = |j: usize| (seen.fov[j], if by_model { seen.model.get(j).copied().unwrap_or(0) } else { 0 });
     // in the order the probes came (FOV by FOV)
     let mut keys: Vec<(usize, u32)> = Vec::new();
@@ -1359,7 +1610,8 @@ fn fov_observations(seen: &SeenFront, n: usize, error_m: f64, by_model: bool) ->
         let k = probes.len() as f64;
         let offsets_m = (0..n).map(|m| probes.iter().map(|&j| seen.rows[j][m]).sum::<f64>() / k).collect();
         let (sx, sy) = probes.iter().fold((0.0, 0.0), |(x, y), &j| (x + seen.points[j].x, y + seen.points[j].y));
-        observations.push(FrontObservation { at: pt(sx / k, sy / k), offsets_m, error_m });
+        let extra_weights = extra_weights(&probes);
+        observations.push(FrontObservation { at: pt(sx / k, sy / k), offsets_m, error_m, extra_weights });
     }
     observations
 }
@@ -1470,6 +1722,27 @@ mod tests {
         assert!(sd.iter().all(|s| *s <= 2.0 * sigma + 1e-12), "{sd:?}");
     }
 
+    /// The fuel choices' order is by rate, not by number: SH5 outruns both its neighbours at
+    /// these moistures (BehavePlus's SH4 18.3, SH5 41.8, SH6 12.3 m/min at 8 m/s, as `behave`
+    /// gives them), the grasses go by load.
+    #[test]
+    fn the_fuel_choices_order_is_their_rates() {
+        let m = crate::behave::surface::FuelMoisture {
+            m1h_pct: 6.0,
+            m10h_pct: 7.0,
+            m100h_pct: 8.0,
+            herb_pct: 60.0,
+            woody_pct: 90.0,
+        };
+        let r = |code| reference_rate_m_per_min(code, &m, 8.0);
+        assert!(r(146) < r(144) && r(144) < r(145), "{} {} {}", r(144), r(145), r(146));
+        assert!(r(101) < r(102) && r(102) < r(103));
+        assert!((r(145) - 41.78).abs() < 0.1, "{}", r(145));
+        assert_eq!(r(98), 0.0);
+        assert_eq!(r(500), 0.0);
+        assert!(reference_rate_m_per_min(102, &m, f64::NAN) > 0.0, "no wind, still a rate");
+    }
+
     #[test]
     fn a_look_across_two_fuel_models_is_one_observation_of_each() {
         // one FOV, four probes: two over model 0 where every member is 2 m behind, two over
@@ -1478,22 +1751,31 @@ mod tests {
             points: vec![pt(0.0, 0.0), pt(10.0, 0.0), pt(20.0, 0.0), pt(30.0, 0.0), pt(500.0, 0.0)],
             fov: vec![0, 0, 0, 0, 1],
             model: vec![0, 0, 1, 1, 1],
+            code: vec![102, 102, 145, 145, 145],
             rows: vec![vec![-2.0, -2.5], vec![-2.0, -1.5], vec![2.0, 2.5], vec![2.0, 1.5], vec![1.0, 1.0]],
         };
-        let pooled = fov_observations(&seen, 2, 1.0, false);
+        let none = |_: &[usize]| Vec::new();
+        let pooled = fov_observations(&seen, 2, 1.0, false, &none);
         assert_eq!(pooled.len(), 2);
         assert_eq!(pooled[0].offsets_m, vec![0.0, 0.0], "the two misses cancel in the FOV's mean");
         assert_eq!(pooled[0].at, pt(15.0, 0.0));
-        let split = fov_observations(&seen, 2, 1.0, true);
+        let split = fov_observations(&seen, 2, 1.0, true, &none);
         assert_eq!(split.len(), 3);
         assert_eq!((split[0].offsets_m.clone(), split[0].at), (vec![-2.0, -2.0], pt(5.0, 0.0)));
         assert_eq!((split[1].offsets_m.clone(), split[1].at), (vec![2.0, 2.0], pt(25.0, 0.0)));
         assert_eq!((split[2].offsets_m.clone(), split[2].at), (vec![1.0, 1.0], pt(500.0, 0.0)));
-        assert!(split.iter().all(|o| o.error_m == 1.0));
+        assert!(split.iter().all(|o| o.error_m == 1.0 && o.extra_weights.is_empty()));
+        // the extra globals' weights come from each observation's own probes: the pooled look
+        // lay half on 102
+        let on_102 = |probes: &[usize]| {
+            vec![probes.iter().filter(|&&j| seen.code[j] == 102).count() as f64 / probes.len() as f64]
+        };
+        let weighted = fov_observations(&seen, 2, 1.0, false, &on_102);
+        assert_eq!(weighted.iter().map(|o| o.extra_weights[0]).collect::<Vec<_>>(), vec![0.5, 0.0]);
         // a probe some member's front missed is left out of its group
         let mut holed = seen;
         holed.rows[0][1] = f64::NAN;
-        assert_eq!(fov_observations(&holed, 2, 1.0, true)[0].offsets_m, vec![-2.0, -1.5]);
+        assert_eq!(fov_observations(&holed, 2, 1.0, true, &none)[0].offsets_m, vec![-2.0, -1.5]);
     }
 
     #[test]

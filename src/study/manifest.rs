@@ -111,6 +111,10 @@ pub struct LandscapeManifest {
     /// The members' fuel swaps (`--fuel-swap`); absent for none.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub fuel_swap_probability: f64,
+    /// The members kept the fuel choices they drew (`--keep-fuel-choices`); absent where they
+    /// learned them.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub fuel_choices_kept: bool,
     /// Crown fire where the landscape has a canopy: `scott-reinhardt`, `finney` or `cruz`; absent for
     /// surface fire only (`--no-crown-fire`, and every manifest written before the loop had
     /// crown fire, whose runs had none).
@@ -181,6 +185,7 @@ impl LandscapeManifest {
                 (t.source_path.clone(), format!("{:016x}", fnv1a64(&codes)))
             }),
             fuel_swap_probability: setup.fuel_swap_probability,
+            fuel_choices_kept: setup.fuel_choices_kept,
             crown_method: setup.options.crown_fire.then(|| setup.options.crown_method.name().to_string()),
             foliar_moisture_pct: setup.options.crown_fire.then_some(setup.options.foliar_moisture_pct),
             barrier_cells: setup.barrier_cells.clone(),
@@ -614,6 +619,7 @@ mod tests {
             wind_grids: None,
             true_landscape: None,
             fuel_swap_probability: 0.0,
+            fuel_choices_kept: false,
             crown_method: Some("scott-reinhardt".into()),
             foliar_moisture_pct: Some(100.0),
             barrier_cells: Vec::new(),

@@ -508,6 +508,18 @@ impl LandscapeLayers {
     /// The moisture group of the cell at `q` (local m), None off the landscape or where nothing
     /// burns.
     pub fn moisture_group_at(&self, q: [f32; 2]) -> Option<u32> {
+        self.fuel_row_at(q).and_then(|row| self.fuel_table.get(row as usize).map(|r| r.moisture_group))
+    }
+
+    /// The fuel code the map gives the cell at `q` (local m), None off the landscape or where
+    /// nothing burns.
+    pub fn fuel_code_at(&self, q: [f32; 2]) -> Option<u16> {
+        self.fuel_row_at(q).and_then(|row| self.fuel_codes.get(row as usize).copied())
+    }
+
+    /// The fuel-table row of the cell at `q` (local m), None off the landscape or where nothing
+    /// burns.
+    fn fuel_row_at(&self, q: [f32; 2]) -> Option<u32> {
         let lp = &self.params;
         let (fx, fy) =
             (((q[0] - lp.land_x0_m) / lp.land_cell_m).floor(), ((q[1] - lp.land_y0_m) / lp.land_cell_m).floor());
@@ -515,7 +527,7 @@ impl LandscapeLayers {
             return None;
         }
         let row = self.cells.get((fy as u32 * lp.land_nx + fx as u32) as usize)?.fuel_row;
-        (row != NO_FUEL).then(|| self.fuel_table.get(row as usize).map(|r| r.moisture_group)).flatten()
+        (row != NO_FUEL).then_some(row)
     }
 
     /// How many moisture sets each member has.
