@@ -1643,6 +1643,25 @@ fn members_learn_their_fuel_choices_from_the_seen_fronts() {
     };
     let (bl, bk) = (burned(&t("learned"), "fl"), burned(&t("kept"), "fk"));
     assert!(bl > bk, "members' mean burned area in the 10 min after: learned {bl} m², kept {bk} m²");
+    // a landscape loop's continuation keeps its learned wind offsets longer than the paper's
+    // (120 min against 30: the landscape's historical wind is biased for the whole run); the
+    // flag wins
+    let memory = |dir: &Path| -> serde_json::Value {
+        let j: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("forecast.json")).unwrap()).unwrap();
+        j["weather"]["parameter_memory_min"].clone()
+    };
+    assert_eq!(memory(&t("fl")), serde_json::json!({ "ros_min": null, "wind_min": 120.0 }));
+    let o = command()
+        .args(["forecast", "--from-monitor"])
+        .arg(t("learned"))
+        .args(["--horizon-min", "10", "--backend", "cpu", "--wind-memory-min", "30", "--out"])
+        .arg(t("f30"))
+        .output()
+        .unwrap();
+    ok(o);
+    assert_eq!(memory(&t("f30"))["wind_min"], 30.0);
+    let p50 = |d: &Path| std::fs::read(d.join("arrival_p50_min.asc")).unwrap();
+    assert_ne!(p50(&t("f30")), p50(&t("fl")), "the memory changes the forecast");
     // --keep-fuel-choices needs swaps to keep, and a landscape
     for extra in [vec!["--keep-fuel-choices", "--fuel-swap", "0"], vec!["--keep-fuel-choices"]] {
         let o = monitor(&t("bad"), &extra);

@@ -1,7 +1,9 @@
 //! `firefront forecast`: a burn-probability forecast from a start state, on the CPU or a GPU.
 
 use clap::Args;
-use firefront::assimilation::memory::{ParameterMemory, CONTINUATION_ROS_MEMORY_MIN};
+use firefront::assimilation::memory::{
+    ParameterMemory, CONTINUATION_ROS_MEMORY_MIN, LANDSCAPE_CONTINUATION_WIND_MEMORY_MIN,
+};
 use firefront::assimilation::observed::{ObserveSettings, TimedObservation};
 use firefront::assimilation::parameters::{MemberParameters, ParameterPrior};
 use firefront::assimilation::turns::{self, TurnMode, TurnPlan};
@@ -55,9 +57,10 @@ pub struct ForecastArgs {
     pub start: Option<StartChoice>,
     /// With `--start ensemble`: the memory of the learned wind speed and direction offsets, min
     /// (they relax toward the prior on this time scale: a wind-forecast error does not outlast a
-    /// change of the wind); `inf` keeps them as learned.
-    #[arg(long = "wind-memory-min", allow_negative_numbers = true, default_value_t = ParameterMemory::default().wind_min)]
-    pub wind_memory_min: f64,
+    /// change of the wind); `inf` keeps them as learned. Default 30, and 120 when continuing a
+    /// landscape loop (whose historical wind is biased for the whole run).
+    #[arg(long = "wind-memory-min", allow_negative_numbers = true)]
+    pub wind_memory_min: Option<f64>,
     /// With `--start ensemble`: the memory of the learned R factors, min (they and their
     /// spread relax toward the prior on this time scale, slower than the wind's; default 60);
     /// `inf` keeps them as learned (the default for fresh members, as with `--observe`).
@@ -422,11 +425,21 @@ impl ForecastArgs {
     pub fn ros_memory(&self, continuing: bool) -> f64 {
         self.ros_memory_min.unwrap_or(if continuing { CONTINUATION_ROS_MEMORY_MIN } else { f64::INFINITY })
     }
+
+    /// `--wind-memory-min`, or its default: [`LANDSCAPE_CONTINUATION_WIND_MEMORY_MIN`] when the
+    /// forecast continues a landscape loop, the paper's 30 min otherwise.
+    pub fn wind_memory(&self, landscape_loop: bool) -> f64 {
+        self.wind_memory_min.unwrap_or(if landscape_loop {
+            LANDSCAPE_CONTINUATION_WIND_MEMORY_MIN
+        } else {
+            ParameterMemory::default().wind_min
+        })
+    }
 }
 
 /// `--wind-memory-min` and `--ros-memory-min`: > 0 min, or inf.
 pub fn check_memories(a: &ForecastArgs) -> Result<()> {
-    for (flag, v) in [("--wind-memory-min", a.wind_memory_min), ("--ros-memory-min", a.ros_memory(false))] {
+    for (flag, v) in [("--wind-memory-min", a.wind_memory(false)), ("--ros-memory-min", a.ros_memory(false))] {
         if !(v > 0.0) {
             return Err(Error::usage(flag, format!("must be > 0 min, or inf (got {})", firefront::limits::fmt(v))));
         }
@@ -665,7 +678,7 @@ pub fn run(mut a: ForecastArgs) -> Result<()> {
              --members and the perturbation flags are not used); memory of the wind offsets: {} \
              (--wind-memory-min), of the R factors: {} (--ros-memory-min)",
             e.rings.len(),
-            memory_text(a.wind_memory_min),
+            memory_text(a.wind_memory(false)),
             memory_text(a.ros_memory(true))
         );
     }
@@ -742,7 +755,7 @@ pub fn run(mut a: ForecastArgs) -> Result<()> {
         grid_cell_m: a.cell_m,
         snapshot_every_min: a.snapshot_every_min,
         assimilated,
-        memory: ParameterMemory { ros_min: a.ros_memory(continuing), wind_min: a.wind_memory_min },
+        memory: ParameterMemory { ros_min: a.ros_memory(continuing), wind_min: a.wind_memory(false) },
         turns,
         assets,
         observations,

@@ -830,7 +830,7 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
         snapshot_every_min: a.snapshot_every_min,
         assimilated,
         memory: match &a.observe {
-            Some(_) => ParameterMemory { ros_min: a.ros_memory(false), wind_min: a.wind_memory_min },
+            Some(_) => ParameterMemory { ros_min: a.ros_memory(false), wind_min: a.wind_memory(false) },
             None => Default::default(),
         },
         turns: Default::default(),
@@ -1382,7 +1382,7 @@ pub fn run_from_monitor(
         grid_cell_m: a.cell_m,
         snapshot_every_min: a.snapshot_every_min,
         assimilated: ensemble,
-        memory: ParameterMemory { ros_min: a.ros_memory(false), wind_min: a.wind_memory_min },
+        memory: ParameterMemory { ros_min: a.ros_memory(false), wind_min: a.wind_memory(from_loop) },
         turns,
         assets,
         observations,
@@ -1395,7 +1395,7 @@ pub fn run_from_monitor(
             dir.display(),
             setup.land.source,
             firefront::limits::fmt(m.t_min),
-            super::forecast::memory_text(a.wind_memory_min),
+            super::forecast::memory_text(a.wind_memory(from_loop)),
             super::forecast::memory_text(a.ros_memory(false)),
             match lf.moisture_group_codes.len() {
                 0 => "one pair for all fuel models".to_string(),
