@@ -649,3 +649,79 @@ fn fuel_swaps_burn_the_mapped_models_neighbours() {
     assert_eq!(code, 2, "{e}");
     assert!(e.contains("--fuel-swap") && e.contains("--landscape"), "{e}");
 }
+
+/// `forecast --landscape --fuel-swap P --observe`: an observed perimeter teaches the members
+/// their fuel choices with their moistures. A uniform GR2 map whose fire burns as GR3 (`spread`
+/// on a GR3 copy, its 20-min perimeter observed): after the update more members burn GR2 as GR3
+/// than the prior's quarter, and the forecast burns more than with the choices kept
+/// (`--keep-fuel-choices`), which the observations list without the shares.
+#[test]
+fn an_observed_perimeter_teaches_the_members_fuel_choices() {
+    use firefront::landscape::{lcp::write_lcp, Landscape, LandscapeGrid};
+    let dir = tempfile::tempdir().unwrap();
+    // on the flatland fixture's extent, so its .prj places it
+    let grid = LandscapeGrid { ncols: 100, nrows: 100, x_min_m: 0.0, y_min_m: 0.0, cell_m: 30.0 };
+    let prj = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/farsite/flatland.prj");
+    let lcp = |code: u16| {
+        let p = dir.path().join(format!("fm{code}.lcp"));
+        std::fs::write(&p, write_lcp(&Landscape::uniform(grid, code, 0.0, 0.0))).unwrap();
+        std::fs::copy(prj, p.with_extension("prj")).unwrap();
+        p.display().to_string()
+    };
+    let weather = ["--wind-20ft-m-s", "6", "--wind-from-deg", "270", "--fuel-moisture", "6,7,8,60,90"];
+    let rc = common::start_ring_csv(dir.path(), 900.0, 1500.0);
+    let (map, gr3) = (lcp(102), lcp(103));
+    let truth = dir.path().join("truth");
+    let t = truth.display().to_string();
+    let mut args = vec!["spread", "--landscape", &gr3, "--minutes", "20", "--snapshot-every-min", "10"];
+    args.extend(["--ignition", &rc, "--out", &t]);
+    args.extend(weather);
+    let (code, _, e) = firefront(&args);
+    assert_eq!(code, 0, "{e}");
+    let gj: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(truth.join("perimeters.geojson")).unwrap()).unwrap();
+    let f = gj["features"].as_array().unwrap().iter().find(|f| f["properties"]["t_min"] == 20.0).unwrap().clone();
+    let obs = dir.path().join("obs.geojson");
+    std::fs::write(&obs, serde_json::json!({ "type": "FeatureCollection", "features": [f] }).to_string()).unwrap();
+    let obs = obs.display().to_string();
+    let forecast = |extra: &[&str], name: &str| -> (i32, std::path::PathBuf, String) {
+        let out = dir.path().join(name);
+        let o = out.display().to_string();
+        let mut args = vec!["forecast", "--landscape", &map, "--members", "64", "--horizon-min", "30", "--seed", "3"];
+        args.extend(weather);
+        args.extend(["--ignition-x-m", "900", "--ignition-y-m", "1500", "--backend", "cpu", "--out", &o]);
+        args.extend(extra);
+        let (code, _, e) = firefront(&args);
+        (code, out, e)
+    };
+    let json = |d: &std::path::Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(d.join("forecast.json")).unwrap()).unwrap()
+    };
+    let (code, learned, e) = forecast(&["--fuel-swap", "0.5", "--observe", &obs], "learned");
+    assert_eq!(code, 0, "{e}");
+    let (code, kept, e) = forecast(&["--fuel-swap", "0.5", "--observe", &obs, "--keep-fuel-choices"], "kept");
+    assert_eq!(code, 0, "{e}");
+    let analysis = |d: &std::path::Path| json(d)["observations"]["analyses"][0].clone();
+    let shares = analysis(&learned)["fuel_choice_shares"]["102"].clone();
+    let on = |c: &str| shares[c].as_f64().unwrap();
+    eprintln!("after the look: GR2 as GR1 {:.2}, GR2 {:.2}, GR3 {:.2}", on("101"), on("102"), on("103"));
+    assert!(on("103") > 0.4 && on("103") > on("101"), "{shares}");
+    assert!((on("101") + on("102") + on("103") - 1.0).abs() < 1e-9);
+    assert!(analysis(&kept).get("fuel_choice_shares").is_none(), "{}", analysis(&kept));
+    let burned = |d: &std::path::Path| -> f64 {
+        let p = firefront::field::Raster::read_esri_ascii(&d.join("burn_probability.asc")).unwrap();
+        p.values.iter().filter(|&&v| v > 0.0).sum::<f64>() * p.cellsize_m * p.cellsize_m
+    };
+    let (bl, bk) = (burned(&learned), burned(&kept));
+    assert!(bl > bk, "members' mean burned area: learned {bl} m², kept {bk} m²");
+    // nothing to keep without swaps, nothing to learn from without --observe
+    for extra in [vec!["--keep-fuel-choices", "--observe", &obs], vec!["--keep-fuel-choices", "--fuel-swap", "0.5"]] {
+        let (code, _, e) = forecast(&extra, "bad");
+        assert_eq!(code, 2, "{extra:?}: {e}");
+        assert!(e.contains("--keep-fuel-choices"), "{e}");
+    }
+    let o = dir.path().join("x").display().to_string();
+    let (code, _, e) = firefront(&["forecast", "--keep-fuel-choices", "--out", &o]);
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("--keep-fuel-choices") && e.contains("--landscape"), "{e}");
+}

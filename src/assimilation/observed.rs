@@ -138,6 +138,11 @@ pub struct AnalysisReport {
     /// fuel code (`mean_moisture_factors` pools them).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mean_moisture_factors_by_model: Option<std::collections::BTreeMap<String, [f64; 2]>>,
+    /// On a landscape whose members learn their fuel choices (`--fuel-swap`): for each
+    /// swappable fuel model, the share of the members that burn it as each choice after the
+    /// update (by fuel code, then the burned code; the caller's, who holds them).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fuel_choice_shares: Option<std::collections::BTreeMap<String, std::collections::BTreeMap<String, f64>>>,
 }
 
 impl AnalysisReport {
@@ -184,6 +189,20 @@ pub fn analyse(
     obs: &TimedObservation,
     s: &ObserveSettings,
 ) -> (FrontCorrection, AnalysisReport) {
+    analyse_weighted(params, extra, fronts, obs, s, &|_| Vec::new())
+}
+
+/// [`analyse`], each probe's localisation of the `extra` globals given by `extra_weights` of
+/// its point (`FrontObservation::extra_weights`: the fuel choices' weights of the fuel under
+/// it).
+pub fn analyse_weighted(
+    params: &mut MemberParameters,
+    extra: &mut [Vec<f64>],
+    fronts: &[Vec<Vec<Point>>],
+    obs: &TimedObservation,
+    s: &ObserveSettings,
+    extra_weights: &dyn Fn(Point) -> Vec<f64>,
+) -> (FrontCorrection, AnalysisReport) {
     let (probes, error_m, kind) = match &obs.what {
         Observed::Perimeters(rs) => {
             let mut probes: Vec<(Point, Vector)> =
@@ -225,7 +244,7 @@ pub fn analyse(
             at: probes[j].0,
             offsets_m: offsets[j].clone(),
             error_m,
-            extra_weights: Vec::new(),
+            extra_weights: extra_weights(probes[j].0),
         })
         .collect();
     assimilate_fronts(params, extra, &observations, s.localisation_m);
@@ -246,6 +265,7 @@ pub fn analyse(
         fronts_grown: 0,
         mean_moisture_factors: None,
         mean_moisture_factors_by_model: None,
+        fuel_choice_shares: None,
     };
     let correction = match &obs.what {
         Observed::Perimeters(rs) => {

@@ -148,6 +148,10 @@ pub struct ForecastArgs {
     /// at the place's moistures (default 0: the map's models). Not with --from-monitor.
     #[arg(long = "fuel-swap", value_name = "P", allow_negative_numbers = true, help_heading = "Landscape")]
     pub fuel_swap: Option<f64>,
+    /// With fuel swaps (`--fuel-swap`, or a loop's) and `--observe`: each member keeps its fuel
+    /// choices instead of learning them from the observations.
+    #[arg(long = "keep-fuel-choices", help_heading = "Landscape")]
+    pub keep_fuel_choices: bool,
     #[command(flatten)]
     pub land: super::forecast_landscape::LandscapeRunArgs,
     #[command(flatten)]
@@ -510,8 +514,13 @@ pub fn run(mut a: ForecastArgs) -> Result<()> {
     }
     // (--fuel-swap beside --from-monitor: a landscape continuation refuses it by name)
     let fuel_swap = a.fuel_swap.is_some() && a.from_monitor.is_none();
-    if let Some(flag) =
-        a.land.first_given().or_else(|| a.land_files.first_given()).or(fuel_swap.then_some("--fuel-swap"))
+    let keep = a.keep_fuel_choices && a.from_monitor.is_none();
+    if let Some(flag) = a
+        .land
+        .first_given()
+        .or_else(|| a.land_files.first_given())
+        .or(fuel_swap.then_some("--fuel-swap"))
+        .or(keep.then_some("--keep-fuel-choices"))
     {
         return Err(Error::usage(flag, "applies to a forecast on a landscape: add --landscape FILE (or demo)"));
     }
@@ -560,11 +569,14 @@ pub fn run(mut a: ForecastArgs) -> Result<()> {
             if m.landscape.is_some() {
                 return super::forecast_landscape::run_from_monitor(&a, dir, m);
             }
-            if a.fuel_swap.is_some() {
-                return Err(Error::usage(
-                    "--fuel-swap",
-                    "applies to a forecast on a landscape (this run is on the paper's fields)",
-                ));
+            for (given, flag) in [(a.fuel_swap.is_some(), "--fuel-swap"), (a.keep_fuel_choices, "--keep-fuel-choices")]
+            {
+                if given {
+                    return Err(Error::usage(
+                        flag,
+                        "applies to a forecast on a landscape (this run is on the paper's fields)",
+                    ));
+                }
             }
             (m.scenario.clone(), Some((dir, m)))
         }

@@ -367,6 +367,18 @@ fn wgs84_to_frame<'a>(
 /// The observations of `--observe FILE` (WGS84) in the forecast's frame (the landscape's CRS
 /// less `frame`), those within the forecast's window [start, end) min since ignition; the others
 /// are named on stderr.
+/// `--keep-fuel-choices`: only where members have fuel swaps (probability `p`) and observations
+/// to learn them from.
+fn keep_fuel_choices(a: &ForecastArgs, p: f64) -> Result<bool> {
+    if a.keep_fuel_choices && !(p > 0.0 && a.observe.is_some()) {
+        return Err(Error::usage(
+            "--keep-fuel-choices",
+            "applies where the members have fuel swaps (--fuel-swap P, or the loop's) and --observe something to learn them from",
+        ));
+    }
+    Ok(a.keep_fuel_choices)
+}
+
 fn read_observations_on_landscape(
     path: &Path,
     land: &Landscape,
@@ -686,6 +698,7 @@ pub fn run(a: &ForecastArgs) -> Result<()> {
     let mut lf = LandscapeForecast::new(&land, options, moisture_table, moisture_log_std);
     lf.custom_fuels = files.custom_fuels.clone();
     lf.fuel_swap_probability = check_range("--fuel-swap", a.fuel_swap.unwrap_or(0.0), 0.0, 1.0, "")?;
+    lf.fuel_choices_kept = keep_fuel_choices(a, lf.fuel_swap_probability)?;
     // moistures per fuel model where an observation can teach them
     if let Some(r) = files.run.moisture_model_correlation(a.observe.is_some())? {
         lf.moisture_group_codes =
@@ -1327,6 +1340,7 @@ pub fn run_from_monitor(
     // loop's burned (their swaps drawn from the loop's seed again)
     lf.local_factor_on_moisture = l.local_factor_on == firefront::mission::landscape::LocalFactorOn::Moisture;
     lf.fuel_swap_probability = l.fuel_swap_probability;
+    lf.fuel_choices_kept = keep_fuel_choices(a, lf.fuel_swap_probability)?;
     // --observe: the observations of the forecast's window; members that can learn from them
     // (the assimilated ensemble, or fresh ones drawn from the loop's landscape prior)
     let observations = match &a.observe {

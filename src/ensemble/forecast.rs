@@ -15,7 +15,9 @@
 //! truth's) reach each asset; their first such time is the arrival time at the asset.
 
 use crate::assimilation::memory::{ParameterMemory, Relaxation};
-use crate::assimilation::observed::{analyse, AnalysisReport, FrontCorrection, ObserveSettings, TimedObservation};
+use crate::assimilation::observed::{
+    analyse_weighted, AnalysisReport, FrontCorrection, ObserveSettings, TimedObservation,
+};
 use crate::ensemble::assets::{Asset, AssetResult, AssetTracker};
 use crate::ensemble::engine::{Ensemble, Timings};
 use crate::ensemble::fields::{resample_window, sample_grid};
@@ -277,6 +279,9 @@ pub fn run_forecast_with(
     // (a weather stream's period's), one pair per moisture group, member-major; kept to set the
     // moistures again when the period changes
     let mut moisture_factors: Vec<(f64, f64)> = Vec::new();
+    // on a landscape with fuel swaps and observations: the members' fuel choices as latent
+    // values the observations update with the moisture factors (`fuel_swap::LatentChoices`)
+    let mut fuel_latent: Option<crate::ensemble::fuel_swap::LatentChoices> = None;
     if let Some(l) = land {
         l.attach(&mut ens, cfg.seed);
         // a continuation of the loop: the fuel models its members burned, as its state says
@@ -302,6 +307,25 @@ pub fn run_forecast_with(
                 .chunks(groups)
                 .map(|pairs| pairs.iter().flat_map(|&(d, lv)| [d.ln(), lv.ln()]).collect())
                 .collect();
+            if let Some(el) = ens.land.as_ref().filter(|_| !l.fuel_choices_kept) {
+                // each model's choices ordered by rate at the moisture forecast and the
+                // forecast's wind at the start
+                let c = centroid(&cfg.start_ring);
+                let u20 = cfg.inputs.wind_speed_m_per_s.value(c.x, c.y, cfg.start_t_min);
+                let base = l.moisture_at(cfg.start_t_min).default;
+                let rate = |code| crate::ensemble::fuel_swap::reference_rate_m_per_min(code, &base, u20);
+                let custom: Vec<u16> = l.custom_fuels.iter().map(|m| m.number).collect();
+                let (p, n) = (l.fuel_swap_probability, ens.members.len());
+                fuel_latent = crate::ensemble::fuel_swap::LatentChoices::new(
+                    &el.layers,
+                    &el.bed_rows,
+                    n,
+                    cfg.seed,
+                    p,
+                    &custom,
+                    &rate,
+                );
+            }
         }
     }
     ens.timings.fields_s += t_fields.elapsed().as_secs_f64();
@@ -399,7 +423,35 @@ pub fn run_forecast_with(
             next_obs += 1;
             let t = Instant::now();
             let fronts = ens.member_rings_abs();
-            let (front, mut report) = analyse(params, &mut moisture_ln, &fronts, o, &cfg.observe);
+            // the extra globals: the moisture factors (every probe teaches them all), then the
+            // fuel choices' values (each probe its own fuel's)
+            let moisture_dims = moisture_ln.first().map_or(0, Vec::len);
+            let mut extra = moisture_ln.clone();
+            if let Some(fl) = &fuel_latent {
+                extra.iter_mut().zip(&fl.z).for_each(|(e, z)| e.extend_from_slice(z));
+            }
+            let code_at = |q: Point| {
+                let (el, o) = (ens.land.as_ref(), ens.origin);
+                el.and_then(|el| el.layers.fuel_code_at([(q.x - o.x) as f32, (q.y - o.y) as f32])).unwrap_or(0)
+            };
+            let weights = |q: Point| -> Vec<f64> {
+                let Some(fl) = &fuel_latent else { return Vec::new() };
+                std::iter::repeat_n(1.0, moisture_dims).chain(fl.weights(&[code_at(q)])).collect()
+            };
+            let (front, mut report) = analyse_weighted(params, &mut extra, &fronts, o, &cfg.observe, &weights);
+            for (m, e) in moisture_ln.iter_mut().zip(&extra) {
+                m.copy_from_slice(&e[..moisture_dims]);
+            }
+            if let (Some(fl), Some(el)) = (fuel_latent.as_mut(), ens.land.as_mut()) {
+                fl.set_from(&extra, moisture_dims);
+                fl.apply(&el.layers, &mut el.bed_rows);
+                report.fuel_choice_shares = Some(
+                    fl.shares()
+                        .into_iter()
+                        .map(|(c, b)| (c.to_string(), b.into_iter().map(|(b, s)| (b.to_string(), s)).collect()))
+                        .collect(),
+                );
+            }
             ens.members = (0..params.members()).map(|m| params.member32(m)).collect();
             ens.noise = params.lattice32(ens.origin);
             if let (Some(l), Some(el), false) = (land, ens.land.as_mut(), moisture_ln.is_empty()) {

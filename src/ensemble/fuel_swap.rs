@@ -126,6 +126,169 @@ fn interval_width(code: u16, choice: u16, probability: f64, models: usize) -> f6
     }
 }
 
+/// The members' fuel choices as latent values ([`choice_of_latent`]), which the fronts seen
+/// (by a loop's UAVs) or observed (`forecast --observe`) update with the moisture factors: the
+/// members whose choice runs as the truth does pull the others' values their way, and where a
+/// value crosses into another interval its member burns another model. One value per member
+/// and swappable fuel model of the map.
+#[derive(Debug, Clone)]
+pub struct LatentChoices {
+    /// The map's swappable fuel codes, and each one's choices (itself and the models it may
+    /// burn as) from the slowest to the fastest.
+    pub codes: Vec<u16>,
+    pub orders: Vec<Vec<u16>>,
+    pub probability: f64,
+    /// Member × code.
+    pub z: Vec<Vec<f64>>,
+}
+
+impl LatentChoices {
+    /// The values' bound, 3 σ (u within 0.5 % of 0 or 1), as the moisture factors'.
+    pub const LIMIT: f64 = 3.0 * LATENT_SD;
+
+    /// The latent values of the `members` members' choices in `bed_rows` (of `layers`, drawn
+    /// at `probability` from `seed`), None without swaps or without a model to swap. Each
+    /// code's choices are ordered by `rate` (m/min, e.g. [`reference_rate_m_per_min`]; equal
+    /// rates keep the numbering's order): an order, not a prediction.
+    pub fn new(
+        layers: &LandscapeLayers,
+        bed_rows: &[u32],
+        members: usize,
+        seed: u64,
+        probability: f64,
+        custom_codes: &[u16],
+        rate: &dyn Fn(u16) -> f64,
+    ) -> Option<Self> {
+        if bed_rows.is_empty() || !(probability > 0.0) {
+            return None;
+        }
+        let mut codes: Vec<u16> = Vec::new();
+        for (r, &c) in layers.fuel_codes.iter().enumerate() {
+            if !layers.swap_rows.contains(&(r as u32))
+                && !codes.contains(&c)
+                && !swap_options(c, custom_codes).is_empty()
+            {
+                codes.push(c);
+            }
+        }
+        if codes.is_empty() {
+            return None;
+        }
+        let orders: Vec<Vec<u16>> = codes
+            .iter()
+            .map(|&c| {
+                let mut order = order_by_number(c, &swap_options(c, custom_codes));
+                order.sort_by(|&a, &b| rate(a).total_cmp(&rate(b)));
+                order
+            })
+            .collect();
+        let z = choices_of(layers, bed_rows, members)
+            .iter()
+            .enumerate()
+            .map(|(m, pairs)| {
+                codes
+                    .iter()
+                    .zip(&orders)
+                    .map(|(&c, o)| {
+                        let chosen = pairs.iter().find(|(from, _)| *from == c).map_or(c, |&(_, to)| to);
+                        latent_of_choice(seed, m as u64, c, chosen, probability, o)
+                    })
+                    .collect()
+            })
+            .collect();
+        Some(Self { codes, orders, probability, z })
+    }
+
+    /// Each member's (mapped, burned) choices where it burns a model as another, as
+    /// [`choices_of`] gives them.
+    pub fn choices(&self) -> Vec<Vec<(u16, u16)>> {
+        self.z
+            .iter()
+            .map(|zm| {
+                let mut pairs: Vec<(u16, u16)> = self
+                    .codes
+                    .iter()
+                    .zip(&self.orders)
+                    .zip(zm)
+                    .filter_map(|((&c, o), &z)| {
+                        let b = choice_of_latent(c, z, self.probability, o);
+                        (b != c).then_some((c, b))
+                    })
+                    .collect();
+                pairs.sort_unstable();
+                pairs
+            })
+            .collect()
+    }
+
+    /// For each code, the share of the members that burn it as each of its choices, slowest
+    /// first.
+    pub fn shares(&self) -> Vec<(u16, Vec<(u16, f64)>)> {
+        let n = self.z.len().max(1) as f64;
+        let on = |k: usize, c: u16, o: &[u16], b: u16| {
+            self.z.iter().filter(|zm| choice_of_latent(c, zm[k], self.probability, o) == b).count() as f64 / n
+        };
+        (self.codes.iter().zip(&self.orders).enumerate())
+            .map(|(k, (&c, o))| (c, o.iter().map(|&b| (b, on(k, c, o, b))).collect()))
+            .collect()
+    }
+
+    /// The localisation of each code's value for a look whose probes lie on `under` (the mapped
+    /// code under each): the share of them on that code. A model's choice is independent of
+    /// another's in the prior, so the members' covariance between one model's value and an
+    /// offset seen over another is sampling noise.
+    pub fn weights(&self, under: &[u16]) -> Vec<f64> {
+        let k = under.len().max(1) as f64;
+        self.codes.iter().map(|c| under.iter().filter(|u| *u == c).count() as f64 / k).collect()
+    }
+
+    /// The values from an update's extra globals (each member's `extra[m][offset..]`), within
+    /// [`Self::LIMIT`].
+    pub fn set_from(&mut self, extra: &[Vec<f64>], offset: usize) {
+        for (z, e) in self.z.iter_mut().zip(extra) {
+            for (v, x) in z.iter_mut().zip(e.iter().skip(offset)) {
+                *v = *x;
+            }
+        }
+        self.clamp();
+    }
+
+    /// Every value within [`Self::LIMIT`].
+    pub fn clamp(&mut self) {
+        self.z.iter_mut().flatten().for_each(|v| *v = v.clamp(-Self::LIMIT, Self::LIMIT));
+    }
+
+    /// The kernel's bed rows (of `layers`, as [`bed_rows`] makes them) from the values, where
+    /// they changed; returns how many members' rows changed.
+    pub fn apply(&self, layers: &LandscapeLayers, bed_rows: &mut Vec<u32>) -> usize {
+        let rows = bed_rows_of_choices(layers, &self.choices());
+        if rows.len() != bed_rows.len() || rows == *bed_rows {
+            return 0;
+        }
+        let per_member = layers.fuel_codes.len().max(1);
+        let changed = rows
+            .chunks(per_member)
+            .zip(bed_rows.chunks(per_member))
+            .map(|(a, b)| a.iter().zip(b).filter(|(x, y)| x != y).count())
+            .sum();
+        *bed_rows = rows;
+        changed
+    }
+}
+
+/// The head fire's rate of standard fuel model `code` on flat ground at `moisture`, in the open
+/// at a 20-ft wind of `wind_20ft_m_s` (its unsheltered WAF), m/min; 0 for a code that is not a
+/// standard burnable model, no wind for one that is not finite. What orders a model's choices.
+pub fn reference_rate_m_per_min(code: u16, moisture: &crate::behave::surface::FuelMoisture, wind_20ft_m_s: f64) -> f64 {
+    use crate::behave::fuel_models::{lookup, Fuel};
+    use crate::behave::surface::{SiteInputs, SurfaceFuelbed, SurfaceOptions};
+    let Some(Fuel::Burnable(model)) = lookup(&code.to_string()) else { return 0.0 };
+    let u = if wind_20ft_m_s.is_finite() { wind_20ft_m_s.max(0.0) } else { 0.0 };
+    let waf = crate::behave::waf::unsheltered(model.depth_ft.max(0.01));
+    let site = SiteInputs { wind_midflame_m_per_s: u * waf, wind_from_deg: 0.0, slope_pct: 0.0, aspect_deg: 0.0 };
+    SurfaceFuelbed::new(&model, moisture).spread(&site, &SurfaceOptions::default()).ros_head_m_per_min
+}
+
 /// The fuel codes the layers need beside their own so that every swap has a row: the
 /// neighbours of each of their codes, less those they hold and `custom_codes`.
 pub fn missing_codes(layers_codes: &[u16], custom_codes: &[u16]) -> Vec<u16> {
@@ -318,6 +481,68 @@ mod tests {
         assert_eq!(choice_of_latent(145, 5.0, 0.0, &order), 145);
         assert_eq!(choice_of_latent(145, 5.0, 0.5, &[]), 145);
         assert!(swap_options(145, &[145]).is_empty() && swap_options(145, &[146]) == vec![144]);
+    }
+
+    /// The fuel choices' order is by rate, not by number: SH5 outruns both its neighbours at
+    /// these moistures (BehavePlus's SH4 18.3, SH5 41.8, SH6 12.3 m/min at 8 m/s, as `behave`
+    /// gives them), the grasses go by load.
+    #[test]
+    fn the_fuel_choices_order_is_their_rates() {
+        let m = crate::behave::surface::FuelMoisture {
+            m1h_pct: 6.0,
+            m10h_pct: 7.0,
+            m100h_pct: 8.0,
+            herb_pct: 60.0,
+            woody_pct: 90.0,
+        };
+        let r = |code| reference_rate_m_per_min(code, &m, 8.0);
+        assert!(r(146) < r(144) && r(144) < r(145), "{} {} {}", r(144), r(145), r(146));
+        assert!(r(101) < r(102) && r(102) < r(103));
+        assert!((r(145) - 41.78).abs() < 0.1, "{}", r(145));
+        assert_eq!(r(98), 0.0);
+        assert_eq!(r(500), 0.0);
+        assert!(reference_rate_m_per_min(102, &m, f64::NAN) > 0.0, "no wind, still a rate");
+    }
+
+    /// The latent values of a draw give back its choices and bed rows; the shares are the
+    /// choices'; a look's weights are its probes' share on each code.
+    #[test]
+    fn latent_choices_start_on_the_draws() {
+        let c = crate::ensemble::kernel::verify::random_landscape_case(82, 40, 1);
+        let layers = c.layers.clone().with_fuel_swaps(&missing_codes(&c.layers.fuel_codes, &[]));
+        let rows = bed_rows(&layers, 82, 40, 0.5, &[]);
+        let by_number = |code: u16| code as f64;
+        let mut lc = LatentChoices::new(&layers, &rows, 40, 82, 0.5, &[], &by_number).unwrap();
+        assert_eq!(lc.choices(), choices_of(&layers, &rows, 40));
+        let mut same = rows.clone();
+        assert_eq!(lc.apply(&layers, &mut same), 0);
+        assert_eq!(same, rows);
+        for (code, burned) in lc.shares() {
+            assert!((burned.iter().map(|b| b.1).sum::<f64>() - 1.0).abs() < 1e-12, "{code}");
+            assert!(burned.windows(2).all(|w| w[0].0 < w[1].0), "by number here: {burned:?}");
+        }
+        let first = lc.codes[0];
+        let w = lc.weights(&[first, first, 0, first]);
+        assert_eq!(w[0], 0.75);
+        assert!(w[1..].iter().all(|&v| v == 0.0));
+        // every value to the top of its range: every model burns as its fastest choice
+        for z in lc.z.iter_mut().flatten() {
+            *z = 100.0;
+        }
+        lc.clamp();
+        assert!(lc.z.iter().flatten().all(|&v| v == LatentChoices::LIMIT));
+        let mut top = rows.clone();
+        assert!(lc.apply(&layers, &mut top) > 0);
+        let top_choices = choices_of(&layers, &top, 40);
+        for (k, &code) in lc.codes.iter().enumerate() {
+            let fastest = *lc.orders[k].last().unwrap();
+            for member in &top_choices {
+                let burned = member.iter().find(|p| p.0 == code).map_or(code, |p| p.1);
+                assert_eq!(burned, fastest, "{code}");
+            }
+        }
+        assert!(LatentChoices::new(&layers, &rows, 40, 82, 0.0, &[], &by_number).is_none());
+        assert!(LatentChoices::new(&layers, &[], 40, 82, 0.5, &[], &by_number).is_none());
     }
 
     #[test]

@@ -108,6 +108,9 @@ pub struct LandscapeForecast<'a> {
     /// Fuel-map error: the probability that a member burns a standard fuel model of the
     /// landscape as one of its neighbours in its type (`ensemble::fuel_swap`; 0: never).
     pub fuel_swap_probability: f64,
+    /// With fuel swaps and observations: each member keeps its fuel choices instead of learning
+    /// them (`forecast --keep-fuel-choices`).
+    pub fuel_choices_kept: bool,
 }
 
 /// Conditioned dead moistures for the kernel: every (fuel model, site class) of the landscape
@@ -214,6 +217,7 @@ impl<'a> LandscapeForecast<'a> {
             sites: None,
             local_factor_on_moisture: false,
             fuel_swap_probability: 0.0,
+            fuel_choices_kept: false,
         }
     }
 

@@ -454,7 +454,7 @@ pub struct Swe {
     /// On a landscape: the members' moistures, which the seen fronts correct.
     moisture: Option<LandMoisture>,
     /// On a landscape with fuel swaps learned: the members' fuel choices as latent values.
-    fuel_latent: Option<FuelLatent>,
+    fuel_latent: Option<crate::ensemble::fuel_swap::LatentChoices>,
     /// Members' fuel choices the seen fronts changed, over the run.
     fuel_switches: usize,
     /// The reference ring of the last estimate and the spread at each of its segments.
@@ -533,7 +533,12 @@ impl Swe {
         let fuel_latent = match (land, &moisture) {
             (Some(l), Some(lm)) if !l.fuel_choices_kept && l.fuel_swap_probability > 0.0 => {
                 let u20 = historical.wind_speed_m_per_s.value(origin.x, origin.y, t_min);
-                FuelLatent::of_members(&ens, l, seed, &lm.base, u20)
+                let custom: Vec<u16> = l.custom_fuels.iter().map(|m| m.number).collect();
+                ens.land.as_ref().and_then(|el| {
+                    let rate = |code| crate::ensemble::fuel_swap::reference_rate_m_per_min(code, &lm.base, u20);
+                    let (p, n) = (l.fuel_swap_probability, ens.members.len());
+                    crate::ensemble::fuel_swap::LatentChoices::new(&el.layers, &el.bed_rows, n, seed, p, &custom, &rate)
+                })
             }
             _ => None,
         };
@@ -895,14 +900,11 @@ impl Swe {
         // members' fuel choices (each from the share of a look on its model)
         let n = self.params.members();
         let moisture_dims = self.moisture.as_ref().map_or(0, |lm| lm.ln_factors.first().map_or(0, Vec::len));
-        let latent_codes = self.fuel_latent.as_ref().map_or(&[][..], |fl| fl.codes.as_slice());
+        let latent = self.fuel_latent.as_ref();
         let weights = |probes: &[usize]| -> Vec<f64> {
-            if latent_codes.is_empty() {
-                return Vec::new();
-            }
-            let k = probes.len().max(1) as f64;
-            let share = |c: u16| probes.iter().filter(|&&j| seen.code.get(j) == Some(&c)).count() as f64 / k;
-            std::iter::repeat_n(1.0, moisture_dims).chain(latent_codes.iter().map(|&c| share(c))).collect()
+            let Some(fl) = latent else { return Vec::new() };
+            let under: Vec<u16> = probes.iter().map(|&j| seen.code.get(j).copied().unwrap_or(0)).collect();
+            std::iter::repeat_n(1.0, moisture_dims).chain(fl.weights(&under)).collect()
         };
         let observations = fov_observations(seen, n, error_m, true, &weights);
         let mut extra: Vec<Vec<f64>> = Vec::new();
@@ -928,11 +930,7 @@ impl Swe {
             }
         }
         if let Some(fl) = self.fuel_latent.as_mut() {
-            for (z, e) in fl.z.iter_mut().zip(&extra) {
-                for (v, x) in z.iter_mut().zip(&e[moisture_dims..]) {
-                    *v = x.clamp(-FuelLatent::LIMIT, FuelLatent::LIMIT);
-                }
-            }
+            fl.set_from(&extra, moisture_dims);
         }
         if learned {
             self.apply_fuel_choices();
@@ -942,16 +940,8 @@ impl Swe {
 
     /// The kernel's bed rows from the members' latent fuel choices, where they changed.
     fn apply_fuel_choices(&mut self) {
-        let (Some(fl), Some(el)) = (self.fuel_latent.as_ref(), self.ens.land.as_mut()) else { return };
-        let rows = crate::ensemble::fuel_swap::bed_rows_of_choices(&el.layers, &fl.choices());
-        if rows.len() == el.bed_rows.len() && rows != el.bed_rows {
-            let per_member = el.layers.fuel_codes.len().max(1);
-            self.fuel_switches += rows
-                .chunks(per_member)
-                .zip(el.bed_rows.chunks(per_member))
-                .map(|(a, b)| a.iter().zip(b).filter(|(x, y)| x != y).count())
-                .sum::<usize>();
-            el.bed_rows = rows;
+        if let (Some(fl), Some(el)) = (self.fuel_latent.as_ref(), self.ens.land.as_mut()) {
+            self.fuel_switches += fl.apply(&el.layers, &mut el.bed_rows);
         }
     }
 
@@ -1185,6 +1175,7 @@ impl Swe {
         }
         let sd = crate::ensemble::fuel_swap::LATENT_SD;
         drift_ln_factors(&mut fl.z, &drift_normals(key, members, dims), scale, sd);
+        fl.clamp();
         self.apply_fuel_choices();
     }
 
@@ -1362,7 +1353,18 @@ impl Swe {
                     .collect();
                 MoistureFactors { dead_mean: mean[0], dead_sd: sd[0], live_mean: mean[1], live_sd: sd[1], by_model }
             }),
-            final_fuel_choices: self.fuel_latent.as_ref().map(FuelLatent::shares),
+            final_fuel_choices: self.fuel_latent.as_ref().map(|fl| {
+                fl.shares()
+                    .into_iter()
+                    .map(|(code, burned)| FuelChoiceShares {
+                        fuel_model: code,
+                        burned_as: burned
+                            .into_iter()
+                            .map(|(b, share)| FuelChoiceShare { fuel_model: b, share })
+                            .collect(),
+                    })
+                    .collect()
+            }),
             fuel_choice_changes: self.fuel_latent.as_ref().map(|_| self.fuel_switches),
             step_s: self.step_s,
             analysis_s: self.analysis_s,
@@ -1428,140 +1430,6 @@ struct LandMoisture {
     period: usize,
     /// The kernel's site rows' ratios, slot by slot (None: one set for all cells).
     sites: Option<crate::ensemble::landscape_forecast::SiteConditioning>,
-}
-
-/// The members' fuel choices as latent values (`ensemble::fuel_swap::choice_of_latent`), which
-/// the seen fronts update with the moisture factors: a member whose heavier choice runs as the
-/// truth does pulls the others' values its way, and where a value crosses its interval the
-/// member burns another model. One value per member and swappable fuel model of the map.
-struct FuelLatent {
-    /// The map's swappable fuel codes, and each one's choices (itself and the models it may
-    /// burn as) from the slowest to the fastest.
-    codes: Vec<u16>,
-    orders: Vec<Vec<u16>>,
-    probability: f64,
-    /// Member × code.
-    z: Vec<Vec<f64>>,
-}
-
-impl FuelLatent {
-    /// The values' bound, 3 σ (u within 0.5 % of 0 or 1), as the moisture factors'.
-    const LIMIT: f64 = 3.0 * crate::ensemble::fuel_swap::LATENT_SD;
-
-    /// The latent values of the members' choices as the kernel has them (None without swaps or
-    /// without a model to swap). Each code's choices are ordered by their head fire's rate on
-    /// flat ground at `moisture` in the open at a 20-ft wind of `wind_20ft_m_s` (the forecast's
-    /// at the ignition): an order, not a prediction, so the place's own slope and moistures
-    /// need not enter.
-    fn of_members(
-        ens: &Ensemble,
-        l: &crate::mission::landscape::LandscapeSetup,
-        seed: u64,
-        moisture: &crate::behave::surface::FuelMoisture,
-        wind_20ft_m_s: f64,
-    ) -> Option<Self> {
-        use crate::ensemble::fuel_swap::{choices_of, latent_of_choice, order_by_number, swap_options};
-        let el = ens.land.as_ref().filter(|el| !el.bed_rows.is_empty())?;
-        let custom: Vec<u16> = l.custom_fuels.iter().map(|m| m.number).collect();
-        let mut codes: Vec<u16> = Vec::new();
-        for (r, &c) in el.layers.fuel_codes.iter().enumerate() {
-            if !el.layers.swap_rows.contains(&(r as u32)) && !codes.contains(&c) && !swap_options(c, &custom).is_empty()
-            {
-                codes.push(c);
-            }
-        }
-        if codes.is_empty() {
-            return None;
-        }
-        let rate = |code: u16| reference_rate_m_per_min(code, moisture, wind_20ft_m_s);
-        let orders: Vec<Vec<u16>> = codes
-            .iter()
-            .map(|&c| {
-                let mut order = order_by_number(c, &swap_options(c, &custom));
-                // (a stable sort: equal rates keep the numbering's order)
-                order.sort_by(|&a, &b| rate(a).total_cmp(&rate(b)));
-                order
-            })
-            .collect();
-        let p = l.fuel_swap_probability;
-        let members = ens.members.len();
-        let z = choices_of(&el.layers, &el.bed_rows, members)
-            .iter()
-            .enumerate()
-            .map(|(m, pairs)| {
-                codes
-                    .iter()
-                    .zip(&orders)
-                    .map(|(&c, o)| {
-                        let chosen = pairs.iter().find(|(from, _)| *from == c).map_or(c, |&(_, to)| to);
-                        latent_of_choice(seed, m as u64, c, chosen, p, o)
-                    })
-                    .collect()
-            })
-            .collect();
-        Some(Self { codes, orders, probability: p, z })
-    }
-
-    /// For each code, the share of the members that burn it as each of its choices.
-    fn shares(&self) -> Vec<FuelChoiceShares> {
-        let n = self.z.len().max(1) as f64;
-        self.codes
-            .iter()
-            .zip(&self.orders)
-            .enumerate()
-            .map(|(k, (&c, o))| {
-                let burned_as = o
-                    .iter()
-                    .map(|&b| {
-                        let count = self
-                            .z
-                            .iter()
-                            .filter(|zm| {
-                                crate::ensemble::fuel_swap::choice_of_latent(c, zm[k], self.probability, o) == b
-                            })
-                            .count();
-                        FuelChoiceShare { fuel_model: b, share: count as f64 / n }
-                    })
-                    .collect();
-                FuelChoiceShares { fuel_model: c, burned_as }
-            })
-            .collect()
-    }
-
-    /// Each member's (mapped, burned) choices where it burns a model as another, as
-    /// `ensemble::fuel_swap::choices_of` gives them.
-    fn choices(&self) -> Vec<Vec<(u16, u16)>> {
-        self.z
-            .iter()
-            .map(|zm| {
-                let mut pairs: Vec<(u16, u16)> = self
-                    .codes
-                    .iter()
-                    .zip(&self.orders)
-                    .zip(zm)
-                    .filter_map(|((&c, o), &z)| {
-                        let b = crate::ensemble::fuel_swap::choice_of_latent(c, z, self.probability, o);
-                        (b != c).then_some((c, b))
-                    })
-                    .collect();
-                pairs.sort_unstable();
-                pairs
-            })
-            .collect()
-    }
-}
-
-/// The head fire's rate of standard fuel model `code` on flat ground at `moisture`, in the open
-/// at a 20-ft wind of `wind_20ft_m_s` (its unsheltered WAF), m/min; 0 for a code that is not a
-/// standard burnable model or a wind that is not finite.
-fn reference_rate_m_per_min(code: u16, moisture: &crate::behave::surface::FuelMoisture, wind_20ft_m_s: f64) -> f64 {
-    use crate::behave::fuel_models::{lookup, Fuel};
-    use crate::behave::surface::{SiteInputs, SurfaceFuelbed, SurfaceOptions};
-    let Some(Fuel::Burnable(model)) = lookup(&code.to_string()) else { return 0.0 };
-    let u = if wind_20ft_m_s.is_finite() { wind_20ft_m_s.max(0.0) } else { 0.0 };
-    let waf = crate::behave::waf::unsheltered(model.depth_ft.max(0.01));
-    let site = SiteInputs { wind_midflame_m_per_s: u * waf, wind_from_deg: 0.0, slope_pct: 0.0, aspect_deg: 0.0 };
-    SurfaceFuelbed::new(&model, moisture).spread(&site, &SurfaceOptions::default()).ros_head_m_per_min
 }
 
 /// The members' fronts at the points of the true front the FOVs show.
@@ -1720,27 +1588,6 @@ mod tests {
         let (_, sd) = mean_and_sd(&wide);
         assert!(wide.iter().flatten().all(|v| v.abs() <= 3.0 * sigma + 1e-12));
         assert!(sd.iter().all(|s| *s <= 2.0 * sigma + 1e-12), "{sd:?}");
-    }
-
-    /// The fuel choices' order is by rate, not by number: SH5 outruns both its neighbours at
-    /// these moistures (BehavePlus's SH4 18.3, SH5 41.8, SH6 12.3 m/min at 8 m/s, as `behave`
-    /// gives them), the grasses go by load.
-    #[test]
-    fn the_fuel_choices_order_is_their_rates() {
-        let m = crate::behave::surface::FuelMoisture {
-            m1h_pct: 6.0,
-            m10h_pct: 7.0,
-            m100h_pct: 8.0,
-            herb_pct: 60.0,
-            woody_pct: 90.0,
-        };
-        let r = |code| reference_rate_m_per_min(code, &m, 8.0);
-        assert!(r(146) < r(144) && r(144) < r(145), "{} {} {}", r(144), r(145), r(146));
-        assert!(r(101) < r(102) && r(102) < r(103));
-        assert!((r(145) - 41.78).abs() < 0.1, "{}", r(145));
-        assert_eq!(r(98), 0.0);
-        assert_eq!(r(500), 0.0);
-        assert!(reference_rate_m_per_min(102, &m, f64::NAN) > 0.0, "no wind, still a rate");
     }
 
     #[test]
