@@ -441,6 +441,24 @@ fn the_ensemble_on_the_gpu_agrees_with_the_cpu_on_the_landscape() {
     assert_eq!(g["landscape"]["dead_moisture"]["conditioned"], true);
     let (eg, ek) = (g["E_swe_m"].as_f64().unwrap(), k["E_swe_m"].as_f64().unwrap());
     assert!((eg - ek).abs() < 0.5 + 0.05 * ek, "conditioned: gpu {eg} cpu {ek}");
+    // members that learn their fuel choices: the kernel's bed rows change during the run (the
+    // GPU's re-uploaded)
+    let swapping = |backend: &'static str| {
+        let mut f = flags(backend).to_vec();
+        f.extend(["--fuel-swap", "0.5"]);
+        f
+    };
+    let (gpu, cpu) = (tmp.path().join("gpu-s"), tmp.path().join("cpu-s"));
+    for (dir, backend) in [(&gpu, "gpu"), (&cpu, "cpu")] {
+        let o = run(dir, "2", &swapping(backend));
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let (g, k) = (summary(&gpu), summary(&cpu));
+    let (eg, ek) = (g["E_swe_m"].as_f64().unwrap(), k["E_swe_m"].as_f64().unwrap());
+    assert!((eg - ek).abs() < 0.5 + 0.05 * ek, "fuel swaps: gpu {eg} cpu {ek}");
+    for s in [&g, &k] {
+        assert!(s["ensemble"]["fuel_choice_changes"].as_u64().unwrap() > 0, "{}", s["ensemble"]);
+    }
 }
 
 /// A weather stream as the truth's wind: a shift from west to south at 10 min turns the true
