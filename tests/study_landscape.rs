@@ -155,4 +155,16 @@ fn a_study_records_its_true_fuel_map_and_fuel_swaps() {
     assert!(err.contains("landscape.fuel_swap_probability"), "{err}");
     let err = usage_error(&landscape_study(&out, "5"), &[]);
     assert!(err.contains("landscape.true_landscape") || err.contains("landscape.fuel_swap_probability"), "{err}");
+    // the members learn their choices unless told to keep them, which the manifest records
+    assert!(manifest["landscape"].get("fuel_choices_kept").is_none(), "{}", manifest["landscape"]);
+    let kept_out = tmp.path().join("k");
+    let mut kept = landscape_study(&kept_out, "5");
+    kept.extend(args[args.len() - 4..].iter().cloned());
+    kept.push("--keep-fuel-choices".into());
+    ok(&kept, &[]);
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(kept_out.join("study.json")).unwrap()).unwrap();
+    assert_eq!(manifest["landscape"]["fuel_choices_kept"], true);
+    let err = usage_error(&kept[..kept.len() - 1], &[]);
+    assert!(err.contains("landscape.fuel_choices_kept"), "{err}");
 }
