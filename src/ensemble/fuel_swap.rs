@@ -3,10 +3,11 @@
 //!
 //! A fuel map is a classification, and its errors are mostly between neighbouring models of
 //! one type: a GR2 that is really a GR1 or a GR3, an SH5 that is an SH4 or an SH6. Moistures
-//! and the wind are perturbed continuously; the fuel model is a discrete choice, so a member
-//! keeps one choice per fuel model for the whole run: with probability P each standard
-//! burnable model of the landscape burns, in that member, as the model numbered one below or
-//! one above it in its type (each of the two alike; the one there is at either end). The
+//! and the wind are perturbed continuously; the fuel model is a discrete choice, one per member
+//! and fuel model: with probability P each standard burnable model of the landscape burns, in
+//! that member, as the model numbered one below or one above it in its type (each of the two
+//! alike; the one there is at either end). A plain forecast's member keeps its choice for the
+//! run; where fronts are seen or observed ([`LatentChoices`]) the members learn them. The
 //! neighbours are the standard numbering's, which orders each type by load: Anderson's grass
 //! 1–3, shrub 4–7, timber 8–10 and slash 11–13, and Scott & Burgan's GR1–9, GS1–4, SH1–9, TU1–5,
 //! TL1–9 and SB1–4.
@@ -67,9 +68,10 @@ pub fn swap_options(code: u16, custom_codes: &[u16]) -> Vec<u16> {
 /// The standard deviation of a fuel choice's latent value (a standard logistic's, π/√3).
 pub const LATENT_SD: f64 = std::f64::consts::PI / 1.732_050_807_568_877_2;
 
-/// A loop's members learn their fuel choices (`monitor --fuel-swap`): each member's choice for
-/// a model is a continuous latent value z that the filter updates from the seen fronts with
-/// the moisture factors, and the choice is the interval z falls in. z is logistic (u = 1 /
+/// Members learn their fuel choices (`monitor --fuel-swap`, `forecast --fuel-swap --observe`):
+/// each member's choice for a model is a continuous latent value z that the filter updates from
+/// the seen or observed fronts with the moisture factors, and the choice is the interval z
+/// falls in. z is logistic (u = 1 /
 /// (1 + e^−z) uniform; both ways exact in closed form); u's unit interval is cut, in the order
 /// `order` lists the code and its [`swap_options`], into one interval per model: 1 − `probability`
 /// wide for the code itself, `probability` shared alike by its options. So z drawn from the
