@@ -46,9 +46,9 @@ pub const CONTINUATION_ROS_MEMORY_MIN: f64 = 60.0;
 /// min. There the truth's wind is a steady (or streamed) wind with gusts, and the historical a
 /// forecast of it biased for the whole run (Table I's A, B, C; D's direction error alone
 /// changes, every 30 min): what the loop learned of the bias holds in the hour after. 120 beat
-/// the paper's 30 in every scenario (A, B, C, D on the demo, 60-min loops, +60 min; ∞ was better
-/// still in A, B and C but worse in D; docs/monitor-landscape.md, *The wind's memory after a
-/// landscape loop*).
+/// the paper's 30 in every scenario (A, B, C, D on the demo, 60-min loops, +60 min, a steady
+/// wind and a stream that changes twice; ∞ was better still in A, B and C but worse in D;
+/// docs/monitor-landscape.md, *The wind's memory after a landscape loop*).
 pub const LANDSCAPE_CONTINUATION_WIND_MEMORY_MIN: f64 = 120.0;
 
 impl Default for ParameterMemory {
