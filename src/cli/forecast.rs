@@ -144,8 +144,10 @@ pub struct ForecastArgs {
     pub landscape: Option<String>,
     /// Fuel-map error: the probability, in [0, 1], that a member burns a standard fuel model
     /// of the landscape as a neighbour in its type (GR2 as GR1 or GR3, SH5 as SH4 or SH6: the
-    /// numbering orders each type by load), one choice per member and model for the whole run,
-    /// at the place's moistures (default 0: the map's models). Not with --from-monitor.
+    /// numbering orders each type by load), drawn per member and model, at the place's
+    /// moistures (default 0: the map's models); with --observe the members learn their choices
+    /// from the observations (see --keep-fuel-choices). Not with --from-monitor (its members
+    /// burn the loop's choices).
     #[arg(long = "fuel-swap", value_name = "P", allow_negative_numbers = true, help_heading = "Landscape")]
     pub fuel_swap: Option<f64>,
     /// With fuel swaps (`--fuel-swap`, or a loop's) and `--observe`: each member keeps its fuel
