@@ -261,17 +261,17 @@ impl LatentChoices {
     }
 
     /// The kernel's bed rows (of `layers`, as [`bed_rows`] makes them) from the values, where
-    /// they changed; returns how many members' rows changed.
+    /// they changed; returns how many (member, fuel model) choices changed.
     pub fn apply(&self, layers: &LandscapeLayers, bed_rows: &mut Vec<u32>) -> usize {
-        let rows = bed_rows_of_choices(layers, &self.choices());
+        let choices = self.choices();
+        let rows = bed_rows_of_choices(layers, &choices);
         if rows.len() != bed_rows.len() || rows == *bed_rows {
             return 0;
         }
-        let per_member = layers.fuel_codes.len().max(1);
-        let changed = rows
-            .chunks(per_member)
-            .zip(bed_rows.chunks(per_member))
-            .map(|(a, b)| a.iter().zip(b).filter(|(x, y)| x != y).count())
+        let before = choices_of(layers, bed_rows, choices.len());
+        let burned = |pairs: &[(u16, u16)], c: u16| pairs.iter().find(|p| p.0 == c).map_or(c, |p| p.1);
+        let changed = (choices.iter().zip(&before))
+            .map(|(now, was)| self.codes.iter().filter(|&&c| burned(now, c) != burned(was, c)).count())
             .sum();
         *bed_rows = rows;
         changed
@@ -534,7 +534,7 @@ mod tests {
         lc.clamp();
         assert!(lc.z.iter().flatten().all(|&v| v == LatentChoices::LIMIT));
         let mut top = rows.clone();
-        assert!(lc.apply(&layers, &mut top) > 0);
+        let changed = lc.apply(&layers, &mut top);
         let top_choices = choices_of(&layers, &top, 40);
         for (k, &code) in lc.codes.iter().enumerate() {
             let fastest = *lc.orders[k].last().unwrap();
@@ -543,6 +543,15 @@ mod tests {
                 assert_eq!(burned, fastest, "{code}");
             }
         }
+        // the changes counted are the (member, model) choices that were not the fastest
+        let was = choices_of(&layers, &rows, 40);
+        let not_fastest: usize = (lc.codes.iter().enumerate())
+            .map(|(k, &code)| {
+                let fastest = *lc.orders[k].last().unwrap();
+                was.iter().filter(|m| m.iter().find(|p| p.0 == code).map_or(code, |p| p.1) != fastest).count()
+            })
+            .sum();
+        assert_eq!(changed, not_fastest);
         assert!(LatentChoices::new(&layers, &rows, 40, 82, 0.0, &[], &by_number).is_none());
         assert!(LatentChoices::new(&layers, &[], 40, 82, 0.5, &[], &by_number).is_none());
     }

@@ -351,7 +351,7 @@ pub struct SweSummary {
     pub final_moisture_factors: Option<MoistureFactors>,
     /// With fuel swaps learned (`--fuel-swap`): for each swappable fuel model of the map, the
     /// share of the members that burn it as each model at the end (itself included), and how
-    /// many members' choices the seen fronts changed over the run.
+    /// many (member, fuel model) choices changed over the run (by the seen fronts and the drift).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub final_fuel_choices: Option<Vec<FuelChoiceShares>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -455,7 +455,7 @@ pub struct Swe {
     moisture: Option<LandMoisture>,
     /// On a landscape with fuel swaps learned: the members' fuel choices as latent values.
     fuel_latent: Option<crate::ensemble::fuel_swap::LatentChoices>,
-    /// Members' fuel choices the seen fronts changed, over the run.
+    /// (Member, fuel model) choices changed over the run, by the fronts and the drift.
     fuel_switches: usize,
     /// The reference ring of the last estimate and the spread at each of its segments.
     spread_at_estimate: Option<(Vec<Point>, Vec<f64>)>,
