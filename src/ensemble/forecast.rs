@@ -313,17 +313,16 @@ pub fn run_forecast_with(
                 let c = centroid(&cfg.start_ring);
                 let u20 = cfg.inputs.wind_speed_m_per_s.value(c.x, c.y, cfg.start_t_min);
                 let base = l.moisture_at(cfg.start_t_min).default;
-                let rate = |code| crate::ensemble::fuel_swap::reference_rate_m_per_min(code, &base, u20);
-                let custom: Vec<u16> = l.custom_fuels.iter().map(|m| m.number).collect();
                 let (p, n) = (l.fuel_swap_probability, ens.members.len());
-                fuel_latent = crate::ensemble::fuel_swap::LatentChoices::new(
+                fuel_latent = crate::ensemble::fuel_swap::LatentChoices::ordered_by_rate(
                     &el.layers,
                     &el.bed_rows,
                     n,
                     cfg.seed,
                     p,
-                    &custom,
-                    &rate,
+                    &l.custom_fuels,
+                    &base,
+                    u20,
                 );
             }
         }

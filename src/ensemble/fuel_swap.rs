@@ -78,7 +78,7 @@ pub const LATENT_SD: f64 = std::f64::consts::PI / 1.732_050_807_568_877_2;
 /// prior chooses as [`member_model`] draws, and an `order` from the slowest model to the
 /// fastest makes the choice monotone in z: a faster truth than the members' raises every
 /// member's z (an order by number, [`order_by_number`], would not be: SH5 outruns both SH4
-/// and SH6). A code not in `order` is chosen.
+/// and SH6). An empty `order` chooses the code itself.
 pub fn choice_of_latent(code: u16, latent: f64, probability: f64, order: &[u16]) -> u16 {
     let u = 1.0 / (1.0 + (-latent).exp());
     let mut upper = 0.0;
@@ -199,6 +199,26 @@ impl LatentChoices {
             })
             .collect();
         Some(Self { codes, orders, probability, z })
+    }
+
+    /// [`LatentChoices::new`] with each code's choices ordered by [`reference_rate_m_per_min`]
+    /// at `moisture` and a 20-ft wind of `wind_20ft_m_s` (the loop's and the forecast's rule:
+    /// the moisture forecast and the forecast wind at the start); `custom` models are neither
+    /// swapped nor swapped to.
+    #[allow(clippy::too_many_arguments)]
+    pub fn ordered_by_rate(
+        layers: &LandscapeLayers,
+        bed_rows: &[u32],
+        members: usize,
+        seed: u64,
+        probability: f64,
+        custom: &[crate::behave::fuel_models::FuelModel],
+        moisture: &crate::behave::surface::FuelMoisture,
+        wind_20ft_m_s: f64,
+    ) -> Option<Self> {
+        let custom_codes: Vec<u16> = custom.iter().map(|m| m.number).collect();
+        let rate = |code| reference_rate_m_per_min(code, moisture, wind_20ft_m_s);
+        Self::new(layers, bed_rows, members, seed, probability, &custom_codes, &rate)
     }
 
     /// Each member's (mapped, burned) choices where it burns a model as another, as
@@ -486,8 +506,9 @@ mod tests {
     }
 
     /// The fuel choices' order is by rate, not by number: SH5 outruns both its neighbours at
-    /// these moistures (BehavePlus's SH4 18.3, SH5 41.8, SH6 12.3 m/min at 8 m/s, as `behave`
-    /// gives them), the grasses go by load.
+    /// these moistures (SH4 18.3, SH5 41.8, SH6 12.3 m/min at a 20-ft wind of 8 m/s in the open,
+    /// as `firefront behave` gives them: this crate's Rothermel, not a published table), the
+    /// grasses go by load.
     #[test]
     fn the_fuel_choices_order_is_their_rates() {
         let m = crate::behave::surface::FuelMoisture {

@@ -533,11 +533,18 @@ impl Swe {
         let fuel_latent = match (land, &moisture) {
             (Some(l), Some(lm)) if !l.fuel_choices_kept && l.fuel_swap_probability > 0.0 => {
                 let u20 = historical.wind_speed_m_per_s.value(origin.x, origin.y, t_min);
-                let custom: Vec<u16> = l.custom_fuels.iter().map(|m| m.number).collect();
+                let (p, n) = (l.fuel_swap_probability, ens.members.len());
                 ens.land.as_ref().and_then(|el| {
-                    let rate = |code| crate::ensemble::fuel_swap::reference_rate_m_per_min(code, &lm.base, u20);
-                    let (p, n) = (l.fuel_swap_probability, ens.members.len());
-                    crate::ensemble::fuel_swap::LatentChoices::new(&el.layers, &el.bed_rows, n, seed, p, &custom, &rate)
+                    crate::ensemble::fuel_swap::LatentChoices::ordered_by_rate(
+                        &el.layers,
+                        &el.bed_rows,
+                        n,
+                        seed,
+                        p,
+                        &l.custom_fuels,
+                        &lm.base,
+                        u20,
+                    )
                 })
             }
             _ => None,
