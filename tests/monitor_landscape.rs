@@ -1155,6 +1155,73 @@ fn dead_moistures_are_conditioned_in_the_loop_as_spread_conditions_them() {
     assert!(err.contains("landscape.dead_moisture.station.rows[1]"), "{err}");
 }
 
+/// A truth on its own fuel map with dead moistures conditioned through a station: the cells
+/// only the true map burns (an east-facing slope the map calls rock, a site class of its own)
+/// are conditioned as on the true map, so the truth is the one of the same loop run on the true
+/// map, vertex for vertex, while the model on the map (SWH) stops at the rock. The members' moistures are
+/// those of the map's own most common site class.
+#[test]
+fn a_truth_on_its_own_fuel_map_conditions_its_own_cells() {
+    use firefront::landscape::{lcp::write_lcp, Landscape, LandscapeGrid};
+    let tmp = tempfile::tempdir().unwrap();
+    let grid = LandscapeGrid { ncols: 100, nrows: 100, x_min_m: 600_000.0, y_min_m: 4_200_000.0, cell_m: 30.0 };
+    let mut map = Landscape::uniform(grid, 102, 0.0, 0.0);
+    for r in 0..100 {
+        for c in 40..100 {
+            let i = r * 100 + c;
+            (map.slope_pct[i], map.aspect_deg[i], map.fuel_model[i]) = (40.0, 90.0, 99);
+        }
+    }
+    let mut truth = map.clone();
+    truth.fuel_model.iter_mut().filter(|c| **c == 99).for_each(|c| *c = 103);
+    let (map_path, true_path) = (tmp.path().join("map.lcp"), tmp.path().join("true.lcp"));
+    std::fs::write(&map_path, write_lcp(&map)).unwrap();
+    std::fs::write(&true_path, write_lcp(&truth)).unwrap();
+    let wxs = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/weather/english.wxs");
+    let run = |landscape: &Path, extra: &[&std::ffi::OsStr], name: &str| -> std::path::PathBuf {
+        let out = tmp.path().join(name);
+        let o = command()
+            .args(["monitor", "--landscape"])
+            .arg(landscape)
+            .args(extra)
+            .arg("--weather")
+            .arg(&wxs)
+            .args(["--true-wind-log-std", "0", "--true-wind-dir-std-deg", "0", "--backend", "cpu"])
+            .args(["--ignition-x-m", "601150", "--ignition-y-m", "4201500", "--minutes", "60", "--seed", "5"])
+            .args(["--uavs", "1", "--estimator", "ensemble", "--members", "16", "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        out
+    };
+    let wrong = run(&map_path, &["--true-landscape".as_ref(), true_path.as_os_str()], "wrong");
+    let right = run(&true_path, &[], "right");
+    // the truth's rows of perimeters.csv, and the slope's reach
+    let rows = |d: &Path, role: &str| -> Vec<String> {
+        let text = std::fs::read_to_string(d.join("perimeters.csv")).unwrap();
+        let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+        let k = head.iter().position(|h| *h == "role").unwrap();
+        text.lines().skip(1).filter(|l| l.split(',').nth(k) == Some(role)).map(String::from).collect()
+    };
+    let header = std::fs::read_to_string(wrong.join("perimeters.csv")).unwrap();
+    let xk = header.lines().next().unwrap().split(',').position(|h| h == "x_m").unwrap();
+    let east = |rows: &[String]| {
+        let x = |l: &String| l.split(',').nth(xk).unwrap().parse::<f64>().unwrap();
+        rows.iter().map(x).fold(f64::MIN, f64::max)
+    };
+    let truth_rows = rows(&wrong, "true");
+    assert_eq!(truth_rows, rows(&right, "true"), "the truth is the loop's on the true map");
+    let dm = &summary(&wrong)["landscape"]["dead_moisture"];
+    assert_eq!(dm["conditioned"], true, "{dm}");
+    assert_eq!(dm["site_classes"], 2, "the flat and the slope: {dm}");
+    assert_eq!(dm["members"]["site_class"]["slope_deg"], 0.0, "the map burns only the flat: {dm}");
+    let rock_edge_m = 601_200.0;
+    eprintln!("farthest east: truth {:.0} m, SWH {:.0} m", east(&truth_rows), east(&rows(&wrong, "swh")));
+    assert!(east(&truth_rows) > rock_edge_m + 60.0, "the truth burns onto the slope: {}", east(&truth_rows));
+    assert!(east(&rows(&wrong, "swh")) < rock_edge_m + 30.0, "the model on the map (SWH) stops at the rock");
+}
+
 /// Moistures learned per fuel model (the default on a landscape of several models): on a flat
 /// mosaic of GR2 and SH5 blocks whose moisture forecast is too wet for the grass (× 1.4) and too
 /// dry for the shrubs (× 0.7), each model's factors move toward the truth (1/1.4 and 1/0.7) and

@@ -605,8 +605,12 @@ fn conditioned_periods(
     };
     let custom_codes = files.custom_codes();
     let burnable = |code: u16| burnable_code(code, &custom_codes);
+    // the models members burn in place of the map's get their initial moistures' sets too
+    let swapped =
+        firefront::ensemble::fuel_swap::swap_targets(&land.fuel_model, lf.fuel_swap_probability, &custom_codes);
+    let other = firefront::conditioning::OtherCodes { per_cell: None, anywhere: &swapped };
     let Some((c, every, mut facts)) =
-        super::spread_landscape::conditioned_moisture(&flags, land, w, table, burnable, horizon_min, notices)?
+        super::spread_landscape::conditioned_moisture(&flags, land, other, w, table, burnable, horizon_min, notices)?
     else {
         return Ok(None);
     };

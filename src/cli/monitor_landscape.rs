@@ -468,13 +468,6 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
     }
     // dead moistures conditioned through the stream's station records, as `spread` does
     let conditioning = conditioning(a, &setup, station, base.time.duration_min, &mut notices)?;
-    if conditioning.is_some() && setup.true_fuel_map.is_some() {
-        return Err(Error::usage(
-            "--true-landscape",
-            "a true fuel map needs the dead moistures held (--dead-moisture fixed): the weather's station records \
-             condition them here",
-        ));
-    }
     if conditioning.is_some() && !setup.moisture_forecast_factor_by_model.is_empty() {
         // the conditioned estimates take one dead factor on every class's moistures
         return Err(Error::usage(

@@ -515,9 +515,12 @@ pub fn conditioning_facts(
 
 /// The dead moistures conditioned through the stream's station weather, if they are to be
 /// ([`conditioning_plan`]), with the facts the summary reports.
+/// `other`: the codes fires burn beside the map's (an ensemble's fuel swaps).
+#[allow(clippy::too_many_arguments)]
 pub fn conditioned_moisture(
     a: &ConditioningFlags,
     land: &Landscape,
+    other: firefront::conditioning::OtherCodes<'_>,
     weather: &Weather,
     moist: &MoistureTable,
     burnable: impl Fn(u16) -> bool,
@@ -525,8 +528,10 @@ pub fn conditioned_moisture(
     notices: &mut Vec<String>,
 ) -> Result<Option<(firefront::conditioning::ConditionedMoisture, f64, Value)>> {
     let Some((station, latitude, every)) = conditioning_plan(a, land, weather, notices)? else { return Ok(None) };
-    let c = firefront::conditioning::ConditionedMoisture::condition(land, station, latitude, moist, burnable, minutes)
-        .map_err(|m| Error::usage("--dead-moisture", m))?;
+    let c = firefront::conditioning::ConditionedMoisture::condition_with(
+        land, other, station, latitude, moist, burnable, minutes,
+    )
+    .map_err(|m| Error::usage("--dead-moisture", m))?;
     let facts = conditioning_facts(&c, station, latitude, every, notices);
     Ok(Some((c, every, facts)))
 }
@@ -910,7 +915,16 @@ pub fn run(
     }
     let conditioned = {
         let burnable = |code: u16| model.fuel_burnable(code);
-        conditioned_moisture(&ConditioningFlags::of(a), &land, &weather, &moist, burnable, minutes, &mut notices)?
+        conditioned_moisture(
+            &ConditioningFlags::of(a),
+            &land,
+            Default::default(),
+            &weather,
+            &moist,
+            burnable,
+            minutes,
+            &mut notices,
+        )?
     };
     if let Some((c, every, _)) = &conditioned {
         model = model.with_conditioned_moisture(c, *every);

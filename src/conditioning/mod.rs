@@ -76,6 +76,16 @@ struct StepWeather {
     hour: u32,
 }
 
+/// Fuel codes fires burn beside a map's own ([`ConditionedMoisture::condition_with`]).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct OtherCodes<'a> {
+    /// Another fuel map's code per cell, on the map's grid (the truth's, where it burns
+    /// another map): its burnable cells are classed too.
+    pub per_cell: Option<&'a [u16]>,
+    /// Codes any cell may be burned as (an ensemble's fuel swaps).
+    pub anywhere: &'a [u16],
+}
+
 /// The conditioned dead moistures of a landscape over the run.
 #[derive(Debug, Clone)]
 pub struct ConditionedMoisture {
@@ -192,6 +202,22 @@ impl ConditionedMoisture {
         burnable: impl Fn(u16) -> bool,
         end_min: f64,
     ) -> Result<Self, String> {
+        Self::condition_with(land, OtherCodes::default(), station, latitude_deg, moisture, burnable, end_min)
+    }
+
+    /// [`Self::condition`] where fires burn `other` codes beside the map's: a cell is classed
+    /// where its code or its `other.per_cell` code burns, and every code either gives, or
+    /// `other.anywhere` lists, gets its set of initial moistures (a code with none would be
+    /// read as the first set's).
+    pub fn condition_with(
+        land: &Landscape,
+        other: OtherCodes<'_>,
+        station: &StationWeather,
+        latitude_deg: f64,
+        moisture: &MoistureTable,
+        burnable: impl Fn(u16) -> bool,
+        end_min: f64,
+    ) -> Result<Self, String> {
         if station.rows.is_empty() {
             return Err("the weather stream has no temperature and humidity records".into());
         }
@@ -208,26 +234,29 @@ impl ConditionedMoisture {
         }
         // which codes burn, asked once per code present (not once per cell)
         let mut code_burns: Vec<Option<bool>> = vec![None; 1 << 16];
-        for &c in &land.fuel_model {
+        let per_cell = other.per_cell.filter(|c| c.len() == land.fuel_model.len());
+        for &c in land.fuel_model.iter().chain(per_cell.unwrap_or(&[])).chain(other.anywhere) {
             code_burns[c as usize].get_or_insert_with(|| burnable(c));
         }
         let burnable = |c: u16| code_burns[c as usize] == Some(true);
         let codes: Vec<u16> = (0..=u16::MAX).filter(|&c| burnable(c)).collect();
+        // a cell burns where its code or its other map's does
+        let cell_burns = |i: usize| burnable(land.fuel_model[i]) || per_cell.is_some_and(|c| burnable(c[i]));
         // site classes present on burnable cells
         let elevation_lo_m = land
             .elevation_m
             .iter()
-            .zip(&land.fuel_model)
-            .filter(|(e, &c)| e.is_finite() && burnable(c))
-            .map(|(&e, _)| e as f64)
+            .enumerate()
+            .filter(|&(i, e)| e.is_finite() && cell_burns(i))
+            .map(|(_, &e)| e as f64)
             .fold(f64::INFINITY, f64::min);
         let elevation_lo_m = if elevation_lo_m.is_finite() { elevation_lo_m } else { 0.0 };
         let mut index_of: HashMap<(u32, u32, u32, u32), u32> = HashMap::new();
         let mut sites = Vec::new();
         // (u32::MAX: a cell that does not burn)
         let mut cell_site = vec![u32::MAX; land.fuel_model.len()];
-        for (i, &code) in land.fuel_model.iter().enumerate() {
-            if !burnable(code) {
+        for i in 0..land.fuel_model.len() {
+            if !cell_burns(i) {
                 continue;
             }
             let k = class_of(
@@ -377,8 +406,17 @@ impl ConditionedMoisture {
 
     /// The site class most burnable cells have, and the share of them it holds.
     pub fn most_common_site(&self) -> (u32, f64) {
+        self.most_common_site_where(|_| true)
+    }
+
+    /// [`Self::most_common_site`] among the cells `keep` keeps (by index): a map's own burnable
+    /// cells where another map's were conditioned too.
+    pub fn most_common_site_where(&self, keep: impl Fn(usize) -> bool) -> (u32, f64) {
         let mut count = vec![0usize; self.sites.len()];
-        for &s in &self.cell_site {
+        for (i, &s) in self.cell_site.iter().enumerate() {
+            if !keep(i) {
+                continue;
+            }
             if let Some(c) = count.get_mut(s as usize) {
                 *c += 1;
             }
@@ -461,6 +499,75 @@ mod tests {
         let (t2, rh2) = site_air(t, rh, -1000.0);
         assert!((t2 - 77.0).abs() < 1e-12 && (rh2 - 25.0).abs() < 1e-9, "{t2} {rh2}");
         assert_eq!(site_air(60.0, 98.0, 5000.0).1, 99.0);
+    }
+
+    /// A hot, dry, clear afternoon from noon, hourly.
+    fn dry_afternoon() -> StationWeather {
+        use crate::weather::{clock::ClockTime, StationObservation};
+        let rows = (0..5)
+            .map(|h| StationObservation {
+                t_min: 60.0 * h as f64,
+                clock: ClockTime::from_civil(2026, 7, 14, 12 + h, 0),
+                air_c: 32.0,
+                rh_pct: 12.0,
+                precip_mm: 0.0,
+                cloud_pct: 0.0,
+                wet_rh_pct: None,
+            })
+            .collect();
+        StationWeather { elevation_m: f64::NAN, rows, weather_at_step_end: false }
+    }
+
+    /// Another map's codes (a truth on its own fuel map, the members' swapped models): its
+    /// burnable cells get the site classes conditioning that map alone gives them (here an
+    /// east-facing slope the map calls rock), and a code only the other map or the swaps burn,
+    /// with initial moistures of its own, gets its own set, not the first set's.
+    #[test]
+    fn another_maps_codes_are_conditioned_as_that_map_alone_would_be() {
+        use crate::landscape::{Landscape, LandscapeGrid};
+        let grid = LandscapeGrid { ncols: 4, nrows: 1, x_min_m: 0.0, y_min_m: 0.0, cell_m: 30.0 };
+        let mut map = Landscape::uniform(grid, 102, 0.0, 0.0);
+        // the east half: a 40 % east-facing slope, rock (99) on the map, GR3 in the truth
+        for i in 2..4 {
+            map.slope_pct[i] = 40.0;
+            map.aspect_deg[i] = 90.0;
+            map.fuel_model[i] = 99;
+        }
+        let mut truth = map.clone();
+        truth.fuel_model[2..4].fill(103);
+        let m = |d: f64| FuelMoisture {
+            m1h_pct: d,
+            m10h_pct: d + 1.0,
+            m100h_pct: d + 2.0,
+            herb_pct: 60.0,
+            woody_pct: 90.0,
+        };
+        let mut table = MoistureTable::uniform(m(6.0));
+        table.by_model.insert(102, m(9.0));
+        let burns = |c: u16| c != 99;
+        let station = dry_afternoon();
+        let run = |land: &Landscape, other: OtherCodes<'_>| {
+            ConditionedMoisture::condition_with(land, other, &station, 39.0, &table, burns, 240.0).unwrap()
+        };
+        let alone = run(&truth, OtherCodes::default());
+        let both = run(&map, OtherCodes { per_cell: Some(&truth.fuel_model), anywhere: &[] });
+        let map_only = run(&map, OtherCodes::default());
+        assert_eq!(map_only.site_of(3), u32::MAX, "the map alone does not class its rock");
+        assert_eq!(alone.sites.len(), 2, "flat and the east slope");
+        for i in 0..4 {
+            assert_eq!(both.sites[both.site_of(i) as usize], alone.sites[alone.site_of(i) as usize], "cell {i}");
+            for t in [0.0, 90.0, 200.0] {
+                let (s, a) = (both.site_of(i), alone.site_of(i));
+                assert_eq!(both.dead_pct(truth.fuel_model[i], s, t), alone.dead_pct(truth.fuel_model[i], a, t));
+            }
+        }
+        // GR3 (the default's 6 %) against GR2's 9 %: without it in the codes it reads GR2's set
+        let gr3 = |c: &ConditionedMoisture| c.dead_pct(103, 0, 0.0)[1];
+        assert!((gr3(&map_only) - 10.0).abs() < 1e-9, "the first set's 10-h: {}", gr3(&map_only));
+        let swaps = run(&map, OtherCodes { per_cell: None, anywhere: &[103] });
+        assert!((gr3(&swaps) - 7.0).abs() < 1e-9, "its own 10-h: {}", gr3(&swaps));
+        assert!((gr3(&both) - 7.0).abs() < 1e-9);
+        assert_eq!(swaps.sites, map_only.sites, "swapped codes add no cells");
     }
 
     #[test]

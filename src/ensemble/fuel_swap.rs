@@ -65,6 +65,25 @@ pub fn swap_options(code: u16, custom_codes: &[u16]) -> Vec<u16> {
     neighbours(code).into_iter().filter(|c| !custom_codes.contains(c)).collect()
 }
 
+/// Every model a member may burn in place of one of `codes` (a map's) at swap `probability`:
+/// their [`swap_options`], sorted, none without swaps. What conditioned dead moistures must
+/// hold a set of initial moistures for.
+pub fn swap_targets(codes: &[u16], probability: f64, custom_codes: &[u16]) -> Vec<u16> {
+    if !(probability > 0.0) {
+        return Vec::new();
+    }
+    let mut present = vec![false; 1 << 16];
+    let mut out = Vec::new();
+    for &c in codes {
+        if !std::mem::replace(&mut present[c as usize], true) {
+            out.extend(swap_options(c, custom_codes));
+        }
+    }
+    out.sort_unstable();
+    out.dedup();
+    out
+}
+
 /// The standard deviation of a fuel choice's latent value (a standard logistic's, π/√3).
 pub const LATENT_SD: f64 = std::f64::consts::PI / 1.732_050_807_568_877_2;
 

@@ -280,9 +280,23 @@ impl LoopConditioning {
     ) -> Result<Self, String> {
         let custom = setup.custom_codes();
         let burnable = |code: u16| crate::behave::fuel_models::burnable_code(code, &custom);
-        let moisture =
-            ConditionedMoisture::condition(&setup.land, &station, latitude_deg, &setup.table, burnable, end_min)?;
-        let (members_site, _) = moisture.most_common_site();
+        // the truth's own fuel map and the members' swapped models are conditioned too
+        let swapped = setup.swapped_codes();
+        let other = crate::conditioning::OtherCodes {
+            per_cell: setup.true_fuel_map.as_ref().map(|t| t.land.fuel_model.as_slice()),
+            anywhere: &swapped,
+        };
+        let moisture = ConditionedMoisture::condition_with(
+            &setup.land,
+            other,
+            &station,
+            latitude_deg,
+            &setup.table,
+            burnable,
+            end_min,
+        )?;
+        // (the members burn the map: its own burnable cells' most common class)
+        let (members_site, _) = moisture.most_common_site_where(|i| burnable(setup.land.fuel_model[i]));
         let members_code = setup.land.most_common_code(burnable);
         Ok(Self {
             moisture: std::sync::Arc::new(moisture),
@@ -479,6 +493,15 @@ impl LandscapeSetup {
     /// The custom fuel models' numbers.
     pub fn custom_codes(&self) -> Vec<u16> {
         self.custom_fuels.iter().map(|m| m.number).collect()
+    }
+
+    /// The models the members may burn in place of the map's (`--fuel-swap`; none without).
+    pub fn swapped_codes(&self) -> Vec<u16> {
+        crate::ensemble::fuel_swap::swap_targets(
+            &self.land.fuel_model,
+            self.fuel_swap_probability,
+            &self.custom_codes(),
+        )
     }
 
     /// The same run with burn periods (see [`LandscapeSetup::burn_periods`]; None: always).
