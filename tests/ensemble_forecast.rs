@@ -251,6 +251,7 @@ fn gpu_forecast_matches_the_cpu_forecast_when_members_learn_mid_run() {
         moisture_factors: None,
         moisture_pairs_per_member: 1,
         fuel_choices: None,
+        fuel_latents: None,
         shifts: None,
     });
     cfg.memory = ParameterMemory { ros_min: 20.0, wind_min: 2.0 };

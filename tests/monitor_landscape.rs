@@ -1222,6 +1222,90 @@ fn a_truth_on_its_own_fuel_map_conditions_its_own_cells() {
     assert!(east(&rows(&wrong, "swh")) < rock_edge_m + 30.0, "the model on the map (SWH) stops at the rock");
 }
 
+/// A continuation that observes the fire (`forecast --from-monitor DIR --observe FILE`) goes on
+/// learning the fuel choices from the loop's latent values (`forecast.json` →
+/// `observations.fuel_latents` "loop"); from a state without them it draws them within each
+/// member's choice ("drawn"). (Here the loop has every member on GR3 by its end, so both learn
+/// the same shares; `fuel_swap::take_carried`'s unit test checks what is taken.)
+#[test]
+fn an_observing_continuation_learns_on_from_the_loops_latent_values() {
+    use firefront::landscape::{lcp::write_lcp, Landscape, LandscapeGrid};
+    let tmp = tempfile::tempdir().unwrap();
+    // on the flatland fixture's extent, so its .prj places it (observations are WGS84)
+    let grid = LandscapeGrid { ncols: 100, nrows: 100, x_min_m: 0.0, y_min_m: 0.0, cell_m: 30.0 };
+    let prj = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/farsite/flatland.prj");
+    let lcp = |code: u16| {
+        let p = tmp.path().join(format!("fm{code}.lcp"));
+        std::fs::write(&p, write_lcp(&Landscape::uniform(grid, code, 0.0, 0.0))).unwrap();
+        std::fs::copy(prj, p.with_extension("prj")).unwrap();
+        p
+    };
+    let (map, gr3) = (lcp(102), lcp(103));
+    let weather = ["--wind-20ft-m-s", "6", "--wind-from-deg", "270", "--fuel-moisture", "6,7,8,60,90"];
+    let ok = |o: std::process::Output| {
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    let run_dir = tmp.path().join("loop");
+    ok(command()
+        .args(["monitor", "--landscape"])
+        .arg(&map)
+        .arg("--true-landscape")
+        .arg(&gr3)
+        .args(weather)
+        .args(["--true-wind-log-std", "0", "--true-wind-dir-std-deg", "0", "--fuel-swap", "0.5"])
+        .args(["--ignition-x-m", "900", "--ignition-y-m", "1500", "--uavs", "2", "--minutes", "20", "--seed", "7"])
+        .args(["--estimator", "ensemble", "--members", "48", "--backend", "cpu", "--out"])
+        .arg(&run_dir)
+        .output()
+        .unwrap());
+    // the true fire at 25 min, as `spread` burns it on GR3, observed
+    let truth = tmp.path().join("truth");
+    ok(command()
+        .args(["spread", "--landscape"])
+        .arg(&gr3)
+        .args(weather)
+        .args(["--minutes", "25", "--snapshot-every-min", "5", "--ignition"])
+        .arg(common::start_ring_csv(tmp.path(), 900.0, 1500.0))
+        .arg("--out")
+        .arg(&truth)
+        .output()
+        .unwrap());
+    let gj: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(truth.join("perimeters.geojson")).unwrap()).unwrap();
+    let f = gj["features"].as_array().unwrap().iter().find(|f| f["properties"]["t_min"] == 25.0).unwrap().clone();
+    let obs = tmp.path().join("obs.geojson");
+    std::fs::write(&obs, serde_json::json!({ "type": "FeatureCollection", "features": [f] }).to_string()).unwrap();
+    let forecast = |name: &str| -> serde_json::Value {
+        let out = tmp.path().join(name);
+        ok(command()
+            .args(["forecast", "--from-monitor"])
+            .arg(&run_dir)
+            .args(["--horizon-min", "10", "--backend", "cpu", "--observe"])
+            .arg(&obs)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap());
+        serde_json::from_slice(&std::fs::read(out.join("forecast.json")).unwrap()).unwrap()
+    };
+    let carried = forecast("carried");
+    assert_eq!(carried["observations"]["fuel_latents"], "loop", "{}", carried["observations"]);
+    let path = run_dir.join("state.json");
+    let mut st: serde_json::Value = serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    st["ensemble"].as_object_mut().unwrap().remove("fuel_choice_orders");
+    for m in st["ensemble"]["members"].as_array_mut().unwrap() {
+        m.as_object_mut().unwrap().remove("fuel_latents");
+    }
+    std::fs::write(&path, serde_json::to_vec(&st).unwrap()).unwrap();
+    let drawn = forecast("drawn");
+    assert_eq!(drawn["observations"]["fuel_latents"], "drawn");
+    let shares = |j: &serde_json::Value| j["observations"]["analyses"][0]["fuel_choice_shares"]["102"].clone();
+    eprintln!("after the look: from the loop's values {}, drawn {}", shares(&carried), shares(&drawn));
+    let total =
+        |j: &serde_json::Value| shares(j).as_object().unwrap().values().map(|v| v.as_f64().unwrap()).sum::<f64>();
+    assert!((total(&carried) - 1.0).abs() < 1e-9 && (total(&drawn) - 1.0).abs() < 1e-9);
+}
+
 /// Moistures learned per fuel model (the default on a landscape of several models): on a flat
 /// mosaic of GR2 and SH5 blocks whose moisture forecast is too wet for the grass (× 1.4) and too
 /// dry for the shrubs (× 0.7), each model's factors move toward the truth (1/1.4 and 1/0.7) and
@@ -1747,6 +1831,52 @@ fn members_learn_their_fuel_choices_from_the_seen_fronts() {
     assert_eq!(memory(&t("f30"))["wind_min"], 30.0);
     let p50 = |d: &Path| std::fs::read(d.join("arrival_p50_min.asc")).unwrap();
     assert_ne!(p50(&t("f30")), p50(&t("fl")), "the memory changes the forecast");
+    // the state keeps the learned latent values and each model's order (slowest first), and
+    // each member's values make its choices; a kept run's state has neither
+    let state = |dir: &Path| -> serde_json::Value {
+        serde_json::from_slice(&std::fs::read(dir.join("state.json")).unwrap()).unwrap()
+    };
+    let st = state(&t("learned"));
+    assert_eq!(st["ensemble"]["fuel_choice_orders"], serde_json::json!([[102, [101, 102, 103]]]));
+    for m in st["ensemble"]["members"].as_array().unwrap() {
+        let z = m["fuel_latents"].as_array().unwrap();
+        assert_eq!(z.len(), 1, "{m}");
+        let burned = m["fuel_models"].as_array().filter(|c| !c.is_empty()).map_or(102, |c| c[0][1].as_u64().unwrap());
+        let chosen =
+            firefront::ensemble::fuel_swap::choice_of_latent(102, z[0].as_f64().unwrap(), 0.5, &[101, 102, 103]);
+        assert_eq!(chosen as u64, burned, "{m}");
+    }
+    let sk = state(&t("kept"));
+    assert!(sk["ensemble"].get("fuel_choice_orders").is_none());
+    assert!(sk["ensemble"]["members"].as_array().unwrap().iter().all(|m| m.get("fuel_latents").is_none()));
+    // a continuation refuses values that do not make the members' choices, and bad orders
+    let path = t("learned").join("state.json");
+    let z0 = st["ensemble"]["members"][0]["fuel_latents"][0].as_f64().unwrap();
+    type Edit = Box<dyn Fn(&mut serde_json::Value)>;
+    let edits: [(&str, Edit); 3] = [
+        (
+            "ensemble.members[0].fuel_latents[0]",
+            Box::new(move |v| {
+                v["ensemble"]["members"][0]["fuel_latents"][0] = serde_json::json!(if z0 > 0.0 { -4.0 } else { 4.0 })
+            }),
+        ),
+        (
+            "ensemble.fuel_choice_orders",
+            Box::new(|v| v["ensemble"]["fuel_choice_orders"] = serde_json::json!([[102, [101, 104]]])),
+        ),
+        (
+            "ensemble.members[1].fuel_latents",
+            Box::new(|v| v["ensemble"]["members"][1]["fuel_latents"] = serde_json::json!([1e9])),
+        ),
+    ];
+    for (key, edit) in edits {
+        let mut bad = st.clone();
+        edit(&mut bad);
+        std::fs::write(&path, serde_json::to_vec(&bad).unwrap()).unwrap();
+        let err = refused_continuation(&t("learned"), "10", &t("x"));
+        assert!(err.contains(key) && err.contains("1 problem(s)"), "{key}: {err}");
+    }
+    std::fs::write(&path, serde_json::to_vec(&st).unwrap()).unwrap();
     // --keep-fuel-choices needs swaps to keep, and a landscape
     for extra in [vec!["--keep-fuel-choices", "--fuel-swap", "0"], vec!["--keep-fuel-choices"]] {
         let o = monitor(&t("bad"), &extra);

@@ -737,6 +737,7 @@ pub fn run(mut a: ForecastArgs) -> Result<()> {
                 moisture_factors: None,
                 moisture_pairs_per_member: 1,
                 fuel_choices: None,
+                fuel_latents: None,
                 shifts: None,
             })
         }

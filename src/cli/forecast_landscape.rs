@@ -446,6 +446,7 @@ fn learnable_start(
         moisture_factors: Some((0..members as u64).flat_map(|m| lf.member_factors(seed, m)).collect()),
         moisture_pairs_per_member: lf.moisture_groups(),
         fuel_choices: None,
+        fuel_latents: None,
         shifts: None,
     })
 }
@@ -636,6 +637,30 @@ fn conditioned_periods(
     lf.moisture_periods = sites.member_periods(&table.for_model(code), 1.0, horizon_min);
     lf.sites = Some(sites);
     Ok(Some(facts))
+}
+
+/// A state's latent fuel-choice values make the choices its members burn (`fuel_models`) at
+/// the loop's swap probability `p`; the first member and model where one does not is named.
+fn check_carried_latents(e: &firefront::ensemble::from_monitor::AssimilatedStart, p: f64, shown: &str) -> Result<()> {
+    use firefront::ensemble::fuel_swap::choice_of_latent;
+    let (Some(c), Some(choices)) = (&e.fuel_latents, &e.fuel_choices) else { return Ok(()) };
+    for (m, (zm, pairs)) in c.z.iter().zip(choices).enumerate() {
+        for (k, (&code, order)) in c.codes.iter().zip(&c.orders).enumerate() {
+            let burned = pairs.iter().find(|x| x.0 == code).map_or(code, |x| x.1);
+            let chosen = choice_of_latent(code, zm[k], p, order);
+            if chosen != burned {
+                return Err(Error::Invalid {
+                    path: shown.to_string(),
+                    problems: vec![format!(
+                        "ensemble.members[{m}].fuel_latents[{k}]: {} chooses fuel model {chosen} for {code} at \
+                         landscape.fuel_swap_probability {p}, but the member's fuel_models burn {burned}",
+                        zm[k]
+                    )],
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 // Long by design: the flags checked in --help order, then the config, the run and the files.
@@ -1200,6 +1225,9 @@ pub fn run_from_monitor(
         }
         (None, None) => None,
     };
+    if let Some(e) = &ensemble {
+        check_carried_latents(e, l.fuel_swap_probability, &shown)?;
+    }
     let perturb = match &ensemble {
         Some(_) => PerturbationSpec::default(),
         None => super::forecast::perturbation_flags(a)?,
@@ -1468,11 +1496,16 @@ pub fn run_from_monitor(
         "wind_turns": cfg.assimilated.as_ref().map(|_| &cfg.turns),
     });
     let observations = a.observe.as_ref().map(|p| {
-        json!({
+        let mut o = json!({
             "file": p.display().to_string(),
             "settings": cfg.observe,
             "analyses": r.analyses,
-        })
+        });
+        // where the members learn their fuel choices: from the loop's latent values or drawn
+        if let Some(c) = r.fuel_latents_carried {
+            o["fuel_latents"] = json!(if c { "loop" } else { "drawn" });
+        }
+        o
     });
     let clock_start = l.clock_start.as_deref();
     write_outputs(

@@ -780,6 +780,10 @@ fn write_state(
                 if let Some(c) = st.fuel_choices.as_ref().and_then(|c| c.get(m)) {
                     v["fuel_models"] = json!(c.iter().map(|&(from, to)| [from, to]).collect::<Vec<_>>());
                 }
+                // where it learns them: its latent value per model (`ensemble.fuel_choice_orders`)
+                if let Some(z) = st.fuel_latents.as_ref().and_then(|l| l.z.get(m)) {
+                    v["fuel_latents"] = json!(z);
+                }
                 v
             })
             .collect();
@@ -796,6 +800,11 @@ fn write_state(
                 "members": members,
             }),
         );
+        if let (Some(l), Some(e)) = (&st.fuel_latents, obj.get_mut("ensemble")) {
+            // each learned model's choices, slowest first: the order its latent values cut
+            e["fuel_choice_orders"] =
+                json!(l.codes.iter().zip(&l.orders).map(|(c, o)| json!([c, o])).collect::<Vec<_>>());
+        }
     }
     put(&format!("{prefix}state.json"), to_json(&state).as_bytes())?;
     Ok(())

@@ -147,6 +147,10 @@ pub struct ForecastResult {
     pub assets: Vec<AssetResult>,
     /// One per observation assimilated (`observations` of the config), in time order.
     pub analyses: Vec<AnalysisReport>,
+    /// Where members learn their fuel choices from the observations: whether their latent
+    /// values are a loop's (its state's) rather than drawn within each choice's interval (None:
+    /// they learn none).
+    pub fuel_latents_carried: Option<bool>,
 }
 
 /// Lead times scored before the horizon: every whole this many minutes after the start.
@@ -282,6 +286,7 @@ pub fn run_forecast_with(
     // on a landscape with fuel swaps and observations: the members' fuel choices as latent
     // values the observations update with the moisture factors (`fuel_swap::LatentChoices`)
     let mut fuel_latent: Option<crate::ensemble::fuel_swap::LatentChoices> = None;
+    let mut fuel_latents_carried = None;
     if let Some(l) = land {
         l.attach(&mut ens, cfg.seed);
         // a continuation of the loop: the fuel models its members burned, as its state says
@@ -324,6 +329,12 @@ pub fn run_forecast_with(
                     &base,
                     u20,
                 );
+                // a continuation of a loop that learned them: its values and orders, where they
+                // are of the same models and choices
+                let carried = cfg.assimilated.as_ref().and_then(|a| a.fuel_latents.as_ref());
+                if let Some(fl) = fuel_latent.as_mut() {
+                    fuel_latents_carried = Some(carried.is_some_and(|c| fl.take_carried(&c.codes, &c.orders, &c.z)));
+                }
             }
         }
     }
@@ -618,6 +629,7 @@ pub fn run_forecast_with(
         final_vertices,
         assets: assets.results(&LEVELS),
         analyses,
+        fuel_latents_carried,
     })
 }
 

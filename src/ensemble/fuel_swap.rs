@@ -240,6 +240,35 @@ impl LatentChoices {
         Self::new(layers, bed_rows, members, seed, probability, &custom_codes, &rate)
     }
 
+    /// Take a loop's values and orders (`codes`' `orders`, member × code `z`, as a state carries
+    /// them) in place of these, where they are of the same models with the same choices and
+    /// members; returns whether they were taken (otherwise these stay).
+    pub fn take_carried(&mut self, codes: &[u16], orders: &[Vec<u16>], z: &[Vec<f64>]) -> bool {
+        let as_set = |o: &[u16]| {
+            let mut s = o.to_vec();
+            s.sort_unstable();
+            s
+        };
+        // for each of these codes, its place in the carried ones
+        let at: Option<Vec<usize>> = self
+            .codes
+            .iter()
+            .zip(&self.orders)
+            .map(|(c, o)| {
+                let k = codes.iter().position(|x| x == c)?;
+                (orders.get(k).map(|q| as_set(q)) == Some(as_set(o))).then_some(k)
+            })
+            .collect();
+        let Some(at) = at.filter(|a| a.len() == codes.len()) else { return false };
+        if z.len() != self.z.len() || z.iter().any(|zm| zm.len() != codes.len() || zm.iter().any(|v| !v.is_finite())) {
+            return false;
+        }
+        self.orders = at.iter().map(|&k| orders[k].clone()).collect();
+        self.z = z.iter().map(|zm| at.iter().map(|&k| zm[k]).collect()).collect();
+        self.clamp();
+        true
+    }
+
     /// Each member's (mapped, burned) choices where it burns a model as another, as
     /// [`choices_of`] gives them.
     pub fn choices(&self) -> Vec<Vec<(u16, u16)>> {
@@ -424,6 +453,44 @@ pub fn is_choice(code: u16, burned: u16) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The models conditioning must hold sets for: every neighbour of the map's codes, none
+    /// without swaps, none that is custom.
+    #[test]
+    fn swap_targets_are_the_neighbours_of_the_maps_codes() {
+        assert_eq!(swap_targets(&[102, 102, 145, 99], 0.5, &[]), vec![101, 103, 144, 146]);
+        assert_eq!(swap_targets(&[102, 145], 0.0, &[]), Vec::<u16>::new());
+        assert_eq!(swap_targets(&[102, 145], 0.5, &[103]), vec![101, 144, 146]);
+    }
+
+    /// A state's values and orders are taken, realigned to these codes, only where they are of
+    /// the same models, choices and members.
+    #[test]
+    fn carried_latents_are_taken_only_for_the_same_models_and_choices() {
+        let fresh = LatentChoices {
+            codes: vec![102, 145],
+            orders: vec![vec![101, 102, 103], vec![144, 145, 146]],
+            probability: 0.5,
+            z: vec![vec![0.1, 0.2], vec![0.3, 0.4]],
+        };
+        let mut l = fresh.clone();
+        let orders = [vec![146, 145, 144], vec![103, 102, 101]];
+        assert!(l.take_carried(&[145, 102], &orders, &[vec![1.0, 2.0], vec![3.0, 99.0]]));
+        assert_eq!(l.orders, vec![vec![103, 102, 101], vec![146, 145, 144]]);
+        assert_eq!(l.z, vec![vec![2.0, 1.0], vec![LatentChoices::LIMIT, 3.0]], "realigned and bounded");
+        let z = [vec![1.0, 2.0], vec![3.0, 4.0]];
+        for (codes, orders, z) in [
+            (vec![145, 101], orders.to_vec(), z.to_vec()),
+            (vec![145, 102], vec![vec![146, 145], vec![103, 102, 101]], z.to_vec()),
+            (vec![145, 102], orders.to_vec(), z[..1].to_vec()),
+            (vec![145, 102], orders.to_vec(), vec![vec![1.0, f64::NAN], vec![3.0, 4.0]]),
+            (vec![145], orders[..1].to_vec(), vec![vec![1.0], vec![3.0]]),
+        ] {
+            let mut l = fresh.clone();
+            assert!(!l.take_carried(&codes, &orders, &z), "{codes:?} {orders:?} {z:?}");
+            assert_eq!((l.orders, l.z), (fresh.orders.clone(), fresh.z.clone()));
+        }
+    }
 
     #[test]
     fn neighbours_stay_in_their_type() {

@@ -665,6 +665,7 @@ impl<'a> Mission<'a> {
             parameters: self.swe.as_ref().map(|s| s.parameters().clone()),
             moisture_factors: self.swe.as_ref().and_then(Swe::moisture_factors),
             fuel_choices: self.swe.as_ref().and_then(Swe::fuel_choices),
+            fuel_latents: self.swe.as_ref().and_then(|s| s.fuel_latents().cloned()),
             shifts: self.swe.as_ref().map_or(Vec::new(), |s| s.shift_log().to_vec()),
             fused: self.fused.clone(),
         }

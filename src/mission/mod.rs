@@ -301,6 +301,8 @@ pub struct LoopState {
     pub moisture_factors: Option<Vec<(f64, f64)>>,
     /// On a landscape with fuel swaps: each member's (mapped, burned) fuel codes.
     pub fuel_choices: Option<Vec<Vec<(u16, u16)>>>,
+    /// Where the members learn those choices: their latent values and each model's order.
+    pub fuel_latents: Option<crate::ensemble::fuel_swap::LatentChoices>,
     /// The shifts SWE's test found up to now (empty without an ensemble).
     pub shifts: Vec<crate::assimilation::turns::Shift>,
     /// SWS's fused fields (historical, overwritten where the UAVs measured).
@@ -325,6 +327,7 @@ impl LoopState {
             parameters: _,
             moisture_factors: _,
             fuel_choices: _,
+            fuel_latents: _,
             shifts: _,
             fused: _,
         } = self;

@@ -1399,6 +1399,11 @@ impl Swe {
         Some(crate::ensemble::fuel_swap::choices_of(&l.layers, &l.bed_rows, self.ens.members.len()))
     }
 
+    /// Where the members learn their fuel choices: the latent values and each model's order.
+    pub fn fuel_latents(&self) -> Option<&crate::ensemble::fuel_swap::LatentChoices> {
+        self.fuel_latent.as_ref()
+    }
+
     /// On a landscape with moistures learned per fuel model: the fuel code of each member's
     /// factor pairs; empty with one pair for all models.
     pub fn moisture_group_codes(&self) -> &[u16] {

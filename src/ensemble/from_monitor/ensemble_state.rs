@@ -39,6 +39,40 @@ fn fuel_choices_of(v: &Value) -> Option<Vec<(u16, u16)>> {
         .collect()
 }
 
+/// `ensemble.fuel_choice_orders`: `[[code, [choice, ...]], ...]`, each code's choices itself
+/// and its neighbours, each once (`ensemble::fuel_swap::is_choice`).
+fn fuel_orders_of(v: &Value) -> Option<(Vec<u16>, Vec<Vec<u16>>)> {
+    let a = v.as_array().filter(|a| !a.is_empty() && a.len() <= MAX_FUEL_CHOICES)?;
+    let code = |x: &Value| x.as_u64().filter(|&c| c <= u16::MAX as u64).map(|c| c as u16);
+    let mut codes = Vec::with_capacity(a.len());
+    let mut orders = Vec::with_capacity(a.len());
+    for item in a {
+        let item = item.as_array().filter(|p| p.len() == 2)?;
+        let c = code(&item[0]).filter(|c| !codes.contains(c))?;
+        let order: Vec<u16> =
+            item[1].as_array().filter(|o| (2..=8).contains(&o.len()))?.iter().map(code).collect::<Option<_>>()?;
+        let mut sorted = order.clone();
+        sorted.sort_unstable();
+        sorted.dedup();
+        let fits = sorted.len() == order.len()
+            && order.contains(&c)
+            && order.iter().all(|&o| o == c || crate::ensemble::fuel_swap::is_choice(c, o));
+        if !fits {
+            return None;
+        }
+        codes.push(c);
+        orders.push(order);
+    }
+    Some((codes, orders))
+}
+
+/// A member's `fuel_latents`: one finite value per learned model, within the values' bound.
+fn fuel_latents_of(v: &Value, models: usize) -> Option<Vec<f64>> {
+    let bound = crate::ensemble::fuel_swap::LatentChoices::LIMIT;
+    let a = v.as_array().filter(|a| a.len() == models)?;
+    a.iter().map(|x| x.as_f64().filter(|z| z.is_finite() && z.abs() <= bound)).collect()
+}
+
 /// The optional `ensemble` key: `{lattice: {nx, ny, spacing_m, local, channels}, members:
 /// [{ring, parameters}, …]}` (`channels`, 2 or 3 values per node, since the speed lattice; the
 /// parameters' length must agree with it).
@@ -63,7 +97,35 @@ pub(super) fn ensemble_of(v: Option<&Value>, g: f64, problems: &mut Vec<String>)
     let mut members_with_moisture = 0;
     let mut pairs_per_member = None;
     let mut fuel_choices: Vec<Vec<(u16, u16)>> = Vec::new();
+    let orders = match v.get("fuel_choice_orders") {
+        None => None,
+        Some(o) => match fuel_orders_of(o) {
+            Some(o) => Some(o),
+            None => {
+                problems.push(format!(
+                    "ensemble.fuel_choice_orders: expected [[code, [choice, ...]], ...] (at most {MAX_FUEL_CHOICES}), each \
+                     code's choices itself and its neighbours in its type, each once"
+                ));
+                return None;
+            }
+        },
+    };
+    let mut latents: Vec<Vec<f64>> = Vec::new();
     for (m, item) in items.iter().enumerate() {
+        if let Some(f) = item.get("fuel_latents") {
+            let models = orders.as_ref().map_or(0, |(c, _)| c.len());
+            match fuel_latents_of(f, models).filter(|_| models > 0) {
+                Some(z) => latents.push(z),
+                None => {
+                    problems.push(format!(
+                        "ensemble.members[{m}].fuel_latents: expected one number within ±{:.2} per model of \
+                         ensemble.fuel_choice_orders ({models})",
+                        crate::ensemble::fuel_swap::LatentChoices::LIMIT
+                    ));
+                    return None;
+                }
+            }
+        }
         if let Some(f) = item.get("fuel_models") {
             match fuel_choices_of(f) {
                 Some(c) => fuel_choices.push(c),
@@ -109,6 +171,20 @@ pub(super) fn ensemble_of(v: Option<&Value>, g: f64, problems: &mut Vec<String>)
         return None;
     }
     let fuel_choices = (!fuel_choices.is_empty()).then_some(fuel_choices);
+    let fuel_latents = match (orders, latents.len()) {
+        (_, 0) => None,
+        (Some((codes, orders)), n) if n == items.len() && fuel_choices.is_some() => {
+            Some(super::CarriedLatents { codes, orders, z: latents })
+        }
+        _ => {
+            problems.push(
+                "ensemble.members[].fuel_latents: given for some members only, or without ensemble.members[].fuel_models \
+                 (all or none, with the choices they make)"
+                    .into(),
+            );
+            return None;
+        }
+    };
     if members_with_moisture != 0 && members_with_moisture != items.len() {
         problems.push("ensemble.members[].moisture_factors: given for some members only (all or none)".into());
         return None;
@@ -135,6 +211,7 @@ pub(super) fn ensemble_of(v: Option<&Value>, g: f64, problems: &mut Vec<String>)
                 moisture_factors,
                 moisture_pairs_per_member,
                 fuel_choices,
+                fuel_latents,
                 shifts,
             })
         }

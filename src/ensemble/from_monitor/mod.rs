@@ -69,9 +69,24 @@ pub struct AssimilatedStart {
     /// On a landscape with fuel swaps: each member's (mapped, burned) fuel codes as the loop
     /// left them (None: none kept; the forecast draws them from the seed).
     pub fuel_choices: Option<Vec<Vec<(u16, u16)>>>,
+    /// Where the loop's members learned those choices: each learned model's code and choices
+    /// (slowest first) and each member's latent value per model (None: a loop that kept its
+    /// draws, or a state written before the values were kept; a continuation that observes
+    /// then draws them within each choice's interval).
+    pub fuel_latents: Option<CarriedLatents>,
     /// The shifts the loop's test found, in time order (None: a state written before they were
     /// kept, and members drawn fresh for `forecast --observe`).
     pub shifts: Option<Vec<crate::assimilation::turns::Shift>>,
+}
+
+/// The latent fuel-choice values a loop's members ended with (`ensemble.fuel_choice_orders`
+/// and `ensemble.members[].fuel_latents`), as `ensemble::fuel_swap::LatentChoices` holds them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CarriedLatents {
+    pub codes: Vec<u16>,
+    pub orders: Vec<Vec<u16>>,
+    /// Member × code.
+    pub z: Vec<Vec<f64>>,
 }
 
 /// The checked contents of `state.json`.
