@@ -486,7 +486,7 @@ impl ConditionedMoisture {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// Rothermel et al.'s adjustment: going up cools the air and raises its humidity (the dew
@@ -502,7 +502,7 @@ mod tests {
     }
 
     /// A hot, dry, clear afternoon from noon, hourly.
-    fn dry_afternoon() -> StationWeather {
+    pub(crate) fn dry_afternoon() -> StationWeather {
         use crate::weather::{clock::ClockTime, StationObservation};
         let rows = (0..5)
             .map(|h| StationObservation {

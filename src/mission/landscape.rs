@@ -954,20 +954,7 @@ mod tests {
 
     #[test]
     fn conditioned_moistures_reach_the_estimates_and_the_members_scaled_by_the_forecast() {
-        use crate::weather::{clock::ClockTime, StationObservation};
-        // a hot, dry, clear afternoon from noon, hourly
-        let rows = (0..5)
-            .map(|h| StationObservation {
-                t_min: 60.0 * h as f64,
-                clock: ClockTime::from_civil(2026, 7, 14, 12 + h, 0),
-                air_c: 32.0,
-                rh_pct: 12.0,
-                precip_mm: 0.0,
-                cloud_pct: 0.0,
-                wet_rh_pct: None,
-            })
-            .collect();
-        let station = StationWeather { elevation_m: f64::NAN, rows, weather_at_step_end: false };
+        let station = crate::conditioning::tests::dry_afternoon();
         let base = steady();
         assert!(base.members_moisture_periods().is_empty(), "held: no periods");
         let c = LoopConditioning::new(&base, station, 39.0, 15.0, 240.0).unwrap();
