@@ -10,8 +10,9 @@
 # 3. benchmarks CPU (all threads) and GPU over members × vertices up to 4096 × 1024 (JSON kept);
 # 4. runs the same 4096-member forecast on the CPU and on the GPU and compares their outputs,
 #    and times the assimilating monitor run (256 members, 120 min) on both (on the paper's
-#    fields and on the demo landscape), the landscape forecast with conditioned moistures, and a forecast
-#    from its ensemble on both;
+#    fields, on the demo landscape, and there with learned fuel choices and station-conditioned
+#    dead moistures), the landscape forecast with conditioned moistures, and a forecast from its
+#    ensemble on both;
 # 5. prints a short table last.
 # Set FIREFRONT_ANY_ADAPTER=1 to let lavapipe stand in for a GPU (for trying the script out).
 set -euo pipefail
@@ -81,6 +82,12 @@ for b in cpu gpu; do
     --backend $b --seed 1 --out "$OUT/monitor-land-$b" | tee "$OUT/monitor-land-$b.txt"
 done
 
+echo "== the same loop with learned fuel choices (--fuel-swap 0.5: bed rows re-uploaded as choices change) and dead moistures conditioned through a station: CPU vs GPU"
+for b in cpu gpu; do
+  "$BIN" monitor --landscape demo --weather tests/fixtures/weather/diurnal.wxs --fuel-swap 0.5 --estimator ensemble \
+    --planner uncertainty --members 256 --backend $b --seed 1 --out "$OUT/monitor-landsc-$b" | tee "$OUT/monitor-landsc-$b.txt"
+done
+
 echo "== forecast from the GPU run's assimilated ensemble (+60 min; wind offsets relaxing), CPU vs GPU"
 for b in cpu gpu; do
   "$BIN" forecast --from-monitor "$OUT/monitor-swe-gpu" --horizon-min 60 --backend $b \
@@ -115,7 +122,8 @@ def grid(p):
     for line in open(p).read().split("\n")[6:]:
         v += [float(x) for x in line.split()]
     return v
-for label, run in (("monitor SWE", "monitor-swe"), ("landscape monitor SWE", "monitor-land")):
+for label, run in (("monitor SWE", "monitor-swe"), ("landscape monitor SWE", "monitor-land"),
+                   ("landscape monitor SWE, fuel choices, conditioned", "monitor-landsc")):
     for b in ("cpu", "gpu"):
         m = json.load(open(f"{out}/{run}-{b}/summary.json"))
         e = m["ensemble"]
