@@ -946,6 +946,29 @@ fn a_farsite_inputs_file_sets_the_loop_as_its_flags_do() {
         ring_area(&perims, "role", "sws", Some("0.0")).0 == a0
             && ring_area(&perims, "role", "true", Some("30.0")).0 > 10.0 * a0
     );
+    // two polygons (a perimeter mapped in pieces) that overlap into one fire are that fire: the
+    // union of the square and one 30 m east of it; apart (500 m) they are two fires, refused
+    let squares = |name: &str, dx: f64| {
+        let sq = |fire: u32, x0: f64| {
+            [(-30.0, -30.0), (30.0, -30.0), (30.0, 30.0), (-30.0, 30.0)]
+                .iter()
+                .map(|(u, v)| format!("{fire},{},{}\n", x0 + u, y + v))
+                .collect::<String>()
+        };
+        std::fs::write(d.join(name), format!("fire,x_m,y_m\n{}{}", sq(1, x), sq(2, x + dx))).unwrap();
+        let text = format!("{} {} {} 0 {} 1\n", p("demo.lcp"), p("run.input"), p(name), p("o"));
+        std::fs::write(d.join(format!("{name}.txt")), text).unwrap();
+    };
+    squares("pieces.csv", 30.0);
+    let (code, e) = cmd("pieces.csv.txt", "pieces");
+    assert_eq!(code, Some(0), "{e}");
+    let perims = std::fs::read_to_string(d.join("pieces").join("perimeters.csv")).unwrap();
+    let (a0, _) = ring_area(&perims, "role", "true", Some("0.0"));
+    assert!((a0 - 5400.0).abs() < 1.0, "the true fire starts from the union: {a0} m²");
+    squares("apart.csv", 500.0);
+    let (code, e) = cmd("apart.csv.txt", "apart");
+    assert_eq!(code, Some(2), "{e}");
+    assert!(e.contains("apart.csv") && e.contains("2 separate fires"), "{e}");
     let (code, e) = cmd("barrier.txt", "barrier");
     assert_eq!(code, Some(0), "{e}");
     assert!(e.contains("cells made non-burnable"), "{e}");

@@ -101,12 +101,12 @@ pub struct LandscapeMonitorArgs {
     pub barriers: Option<std::path::PathBuf>,
     /// FARSITE's or FlamMap's inputs file (`.input`): its run length (`--minutes`), fuel
     /// moistures, weather (the truth's base wind), foliar moisture, crown fire method, custom
-    /// fuel models, burn periods (outside them every front holds), ignition (one point or one
-    /// polygon) and barriers (a flag given wins).
+    /// fuel models, burn periods (outside them every front holds), ignition (one point, or
+    /// polygons that overlap into one fire) and barriers (a flag given wins).
     #[arg(long = "farsite-input", help_heading = "Landscape")]
     pub farsite_input: Option<std::path::PathBuf>,
-    /// A `TestFARSITE` command file of one run: its landscape, inputs file, ignition (one point
-    /// or polygon) and barrier.
+    /// A `TestFARSITE` command file of one run: its landscape, inputs file, ignition (one point,
+    /// or polygons that overlap into one fire) and barrier.
     #[arg(long = "farsite-command", help_heading = "Landscape")]
     pub farsite_command: Option<std::path::PathBuf>,
 }
@@ -236,7 +236,8 @@ fn with_farsite_files(
     if let Some(m) = c.minutes.filter(|_| !minutes_given) {
         base.time.duration_min = m;
     }
-    // the loop follows one fire: an ignition file's one point or one polygon
+    // the loop follows one fire: an ignition file's one point, or its polygons where they
+    // overlap into one without a hole
     let mut ignition_polygon = None;
     if let Some(path) = &la.ignition {
         let land = firefront::landscape::Landscape::open(la.landscape.as_deref().unwrap_or("demo"))?;
@@ -247,15 +248,24 @@ fn with_farsite_files(
                 out.run.ignition_y_m = Some(p.y);
             }
             ([], [(_, ring)]) => ignition_polygon = Some((ring.clone(), path.display().to_string())),
+            // polygons that overlap into one fire (a perimeter mapped in pieces) are that fire
+            ([], rings) if one_fire(rings).is_some() => {
+                ignition_polygon = one_fire(rings).map(|r| (r, path.display().to_string()))
+            }
             _ => {
+                let fires = match (f.points.is_empty(), separate_fires(&f.rings)) {
+                    (false, _) | (true, 0) => String::new(),
+                    (true, 1) => " (one fire with an unburned island)".to_string(),
+                    (true, n) => format!(" (they make {n} separate fires)"),
+                };
                 return Err(Error::Invalid {
                     path: path.display().to_string(),
                     problems: vec![format!(
-                        "{} points and {} polygons: the monitoring loop follows one fire (one point or one polygon); `spread --landscape` and `forecast --landscape` follow several",
+                        "{} points and {} polygons{fires}: the monitoring loop follows one fire (one point, or polygons that overlap into one without a hole); `spread --landscape` and `forecast --landscape` follow several",
                         f.points.len(),
                         f.rings.len()
                     )],
-                })
+                });
             }
         }
     }
@@ -552,6 +562,27 @@ fn conditioning(
         c.members_code, site.elevation_m, site.slope_deg, site.aspect_deg, site.canopy_cover_pct
     ));
     Ok(Some(c))
+}
+
+/// The burned region of an ignition file's polygons (overlapping ones merge, as `spread` merges
+/// them).
+fn ignition_region<T>(rings: &[(T, Vec<Point>)]) -> firefront::fire::fronts::Fronts {
+    let rings: Vec<Vec<Point>> = rings.iter().map(|(_, r)| r.clone()).collect();
+    firefront::fire::fronts::Fronts::from_rings(&rings, 0.0)
+}
+
+/// The one fire several polygons make where they overlap into one polygon without a hole: its
+/// outer ring (None where they make several fires, or an unburned island).
+fn one_fire<T>(rings: &[(T, Vec<Point>)]) -> Option<Vec<Point>> {
+    match ignition_region(rings).polygons.as_slice() {
+        [p] if p.holes.is_empty() && p.outer.len() >= 3 => Some(p.outer.clone()),
+        _ => None,
+    }
+}
+
+/// How many separate fires an ignition file's polygons make.
+fn separate_fires<T>(rings: &[(T, Vec<Point>)]) -> usize {
+    ignition_region(rings).polygons.len()
 }
 
 /// An ignition polygon (from `file`) that lies on the landscape with burnable ground at its
