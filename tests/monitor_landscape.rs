@@ -969,6 +969,11 @@ fn a_farsite_inputs_file_sets_the_loop_as_its_flags_do() {
     let (code, e) = cmd("apart.csv.txt", "apart");
     assert_eq!(code, Some(2), "{e}");
     assert!(e.contains("apart.csv") && e.contains("2 separate fires"), "{e}");
+    // a piece off the landscape is not merged (nor counted): refused, naming the file
+    squares("off.csv", 1e6);
+    let (code, e) = cmd("off.csv.txt", "off");
+    assert_eq!(code, Some(2), "{e}");
+    assert!(e.contains("off.csv") && e.contains("2 polygons") && !e.contains("separate"), "{e}");
     let (code, e) = cmd("barrier.txt", "barrier");
     assert_eq!(code, Some(0), "{e}");
     assert!(e.contains("cells made non-burnable"), "{e}");

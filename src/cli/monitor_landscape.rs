@@ -242,6 +242,11 @@ fn with_farsite_files(
     if let Some(path) = &la.ignition {
         let land = firefront::landscape::Landscape::open(la.landscape.as_deref().unwrap_or("demo"))?;
         let f = super::spread_landscape::read_on_landscape(path, &land)?;
+        // several polygons' union (merged only where every vertex lies on the landscape: the
+        // polygon overlay takes no coordinates from beyond it)
+        let union =
+            (f.points.is_empty() && f.rings.len() > 1 && on_grid(&f.rings, &land)).then(|| ignition_region(&f.rings));
+        let merged = union.as_ref().and_then(one_fire);
         match (f.points.as_slice(), f.rings.as_slice()) {
             ([(_, p)], []) => {
                 out.run.ignition_x_m = Some(p.x);
@@ -249,14 +254,12 @@ fn with_farsite_files(
             }
             ([], [(_, ring)]) => ignition_polygon = Some((ring.clone(), path.display().to_string())),
             // polygons that overlap into one fire (a perimeter mapped in pieces) are that fire
-            ([], rings) if one_fire(rings).is_some() => {
-                ignition_polygon = one_fire(rings).map(|r| (r, path.display().to_string()))
-            }
+            ([], _) if merged.is_some() => ignition_polygon = merged.map(|r| (r, path.display().to_string())),
             _ => {
-                let fires = match (f.points.is_empty(), separate_fires(&f.rings)) {
-                    (false, _) | (true, 0) => String::new(),
-                    (true, 1) => " (one fire with an unburned island)".to_string(),
-                    (true, n) => format!(" (they make {n} separate fires)"),
+                let fires = match union.as_ref().map_or(0, |u| u.polygons.len()) {
+                    0 => String::new(),
+                    1 => " (one fire with an unburned island)".to_string(),
+                    n => format!(" (they make {n} separate fires)"),
                 };
                 return Err(Error::Invalid {
                     path: path.display().to_string(),
@@ -571,18 +574,18 @@ fn ignition_region<T>(rings: &[(T, Vec<Point>)]) -> firefront::fire::fronts::Fro
     firefront::fire::fronts::Fronts::from_rings(&rings, 0.0)
 }
 
-/// The one fire several polygons make where they overlap into one polygon without a hole: its
-/// outer ring (None where they make several fires, or an unburned island).
-fn one_fire<T>(rings: &[(T, Vec<Point>)]) -> Option<Vec<Point>> {
-    match ignition_region(rings).polygons.as_slice() {
+/// The one fire several polygons make where they overlap into one polygon without a hole (their
+/// `union`): its outer ring (None where they make several fires, or an unburned island).
+fn one_fire(union: &firefront::fire::fronts::Fronts) -> Option<Vec<Point>> {
+    match union.polygons.as_slice() {
         [p] if p.holes.is_empty() && p.outer.len() >= 3 => Some(p.outer.clone()),
         _ => None,
     }
 }
 
-/// How many separate fires an ignition file's polygons make.
-fn separate_fires<T>(rings: &[(T, Vec<Point>)]) -> usize {
-    ignition_region(rings).polygons.len()
+/// Whether every vertex of the polygons lies on the landscape's grid.
+fn on_grid<T>(rings: &[(T, Vec<Point>)], land: &firefront::landscape::Landscape) -> bool {
+    rings.iter().all(|(_, r)| r.iter().all(|q| land.grid.index(q.x, q.y).is_some()))
 }
 
 /// An ignition polygon (from `file`) that lies on the landscape with burnable ground at its
