@@ -657,17 +657,8 @@ fn fuel_swaps_burn_the_mapped_models_neighbours() {
 /// (`--keep-fuel-choices`), which the observations list without the shares.
 #[test]
 fn an_observed_perimeter_teaches_the_members_fuel_choices() {
-    use firefront::landscape::{lcp::write_lcp, Landscape, LandscapeGrid};
     let dir = tempfile::tempdir().unwrap();
-    // on the flatland fixture's extent, so its .prj places it
-    let grid = LandscapeGrid { ncols: 100, nrows: 100, x_min_m: 0.0, y_min_m: 0.0, cell_m: 30.0 };
-    let prj = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/farsite/flatland.prj");
-    let lcp = |code: u16| {
-        let p = dir.path().join(format!("fm{code}.lcp"));
-        std::fs::write(&p, write_lcp(&Landscape::uniform(grid, code, 0.0, 0.0))).unwrap();
-        std::fs::copy(prj, p.with_extension("prj")).unwrap();
-        p.display().to_string()
-    };
+    let lcp = |code: u16| common::flatland_lcp(dir.path(), code).display().to_string();
     let weather = ["--wind-20ft-m-s", "6", "--wind-from-deg", "270", "--fuel-moisture", "6,7,8,60,90"];
     let rc = common::start_ring_csv(dir.path(), 900.0, 1500.0);
     let (map, gr3) = (lcp(102), lcp(103));

@@ -1257,17 +1257,9 @@ fn a_truth_on_its_own_fuel_map_conditions_its_own_cells() {
 /// the same shares; `fuel_swap::take_carried`'s unit test checks what is taken.)
 #[test]
 fn an_observing_continuation_learns_on_from_the_loops_latent_values() {
-    use firefront::landscape::{lcp::write_lcp, Landscape, LandscapeGrid};
     let tmp = tempfile::tempdir().unwrap();
     // on the flatland fixture's extent, so its .prj places it (observations are WGS84)
-    let grid = LandscapeGrid { ncols: 100, nrows: 100, x_min_m: 0.0, y_min_m: 0.0, cell_m: 30.0 };
-    let prj = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/farsite/flatland.prj");
-    let lcp = |code: u16| {
-        let p = tmp.path().join(format!("fm{code}.lcp"));
-        std::fs::write(&p, write_lcp(&Landscape::uniform(grid, code, 0.0, 0.0))).unwrap();
-        std::fs::copy(prj, p.with_extension("prj")).unwrap();
-        p
-    };
+    let lcp = |code: u16| common::flatland_lcp(tmp.path(), code);
     let (map, gr3) = (lcp(102), lcp(103));
     let weather = ["--wind-20ft-m-s", "6", "--wind-from-deg", "270", "--fuel-moisture", "6,7,8,60,90"];
     let ok = |o: std::process::Output| {

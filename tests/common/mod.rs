@@ -187,3 +187,16 @@ pub fn start_ring_csv(dir: &std::path::Path, x_m: f64, y_m: f64) -> String {
     std::fs::write(&path, ring).unwrap();
     path.display().to_string()
 }
+
+/// A uniform flat landscape of fuel `code` (100 × 100 cells of 30 m from (0, 0)) written as
+/// `fm{code}.lcp` in `dir`, with the flatland fixture's `.prj` beside it, so that WGS84 inputs
+/// (observed perimeters) and outputs place it.
+pub fn flatland_lcp(dir: &std::path::Path, code: u16) -> std::path::PathBuf {
+    use firefront::landscape::{lcp::write_lcp, Landscape, LandscapeGrid};
+    let grid = LandscapeGrid { ncols: 100, nrows: 100, x_min_m: 0.0, y_min_m: 0.0, cell_m: 30.0 };
+    let prj = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/farsite/flatland.prj");
+    let p = dir.join(format!("fm{code}.lcp"));
+    std::fs::write(&p, write_lcp(&Landscape::uniform(grid, code, 0.0, 0.0))).unwrap();
+    std::fs::copy(prj, p.with_extension("prj")).unwrap();
+    p
+}
