@@ -23,13 +23,18 @@ pub struct AreaScores {
 /// Sørensen and Jaccard of the regions bounded by rings `a` and `b`. Two regions of zero area
 /// count as agreeing perfectly (both scores 1); rings with non-finite coordinates give NaN.
 pub fn area_scores(a: &[Point], b: &[Point]) -> AreaScores {
-    let finite = |r: &[Point]| r.iter().all(|p| p.x.is_finite() && p.y.is_finite());
+    area_scores_of_fires(&[a], &[b])
+}
+
+/// [`area_scores`] of two burned regions of several separate fires each (outer rings).
+pub fn area_scores_of_fires(a: &[&[Point]], b: &[&[Point]]) -> AreaScores {
+    let finite = |rs: &[&[Point]]| rs.iter().all(|r| r.iter().all(|p| p.x.is_finite() && p.y.is_finite()));
     if !finite(a) || !finite(b) {
         return AreaScores { sorensen: f64::NAN, jaccard: f64::NAN, intersection_m2: f64::NAN, union_m2: f64::NAN };
     }
     // Fewer than 3 vertices bound no area; i_overlay is not asked about them.
-    let subj: Vec<&[Point]> = if a.len() >= 3 { vec![a] } else { vec![] };
-    let clip: Vec<&[Point]> = if b.len() >= 3 { vec![b] } else { vec![] };
+    let subj: Vec<&[Point]> = a.iter().copied().filter(|r| r.len() >= 3).collect();
+    let clip: Vec<&[Point]> = b.iter().copied().filter(|r| r.len() >= 3).collect();
     let inter = if subj.is_empty() || clip.is_empty() {
         0.0
     } else {

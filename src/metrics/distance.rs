@@ -21,24 +21,40 @@ fn dist(p: Point, idx: &SegmentIndex) -> f64 {
 /// the largest sampled distance (vertices and edge midpoints, for the Hausdorff distance).
 /// A ring of zero length (coincident vertices) averages its vertices. NaN for an empty `a`.
 pub fn directed_stats(a: &[Point], b: &SegmentIndex) -> (f64, f64) {
-    let n = a.len();
-    if n == 0 {
+    directed_stats_of_fires(std::slice::from_ref(&a), b)
+}
+
+/// [`directed_stats`] along every ring of `a` (several separate fires): the line integral and
+/// the length summed over the rings, the largest sampled distance over all of them. NaN when `a`
+/// has no vertex.
+pub fn directed_stats_of_fires<R: AsRef<[Point]>>(a: &[R], b: &SegmentIndex) -> (f64, f64) {
+    let (mut integral, mut length, mut max) = (0.0, 0.0, 0.0f64);
+    let (mut vertex_sum, mut vertices) = (0.0, 0usize);
+    for ring in a {
+        let a = ring.as_ref();
+        let n = a.len();
+        if n == 0 {
+            continue;
+        }
+        let dv: Vec<f64> = a.iter().map(|&p| dist(p, b)).collect();
+        max = dv.iter().copied().fold(max, f64::max);
+        for i in 0..n {
+            let (p, q) = (a[i], a[(i + 1) % n]);
+            let l = (q - p).norm();
+            if l > 0.0 {
+                let dm = dist(Point::from((p.coords + q.coords) * 0.5), b);
+                max = max.max(dm);
+                integral += l * (dv[i] + 4.0 * dm + dv[(i + 1) % n]) / 6.0;
+                length += l;
+            }
+        }
+        vertex_sum += dv.iter().sum::<f64>();
+        vertices += n;
+    }
+    if vertices == 0 {
         return (f64::NAN, f64::NAN);
     }
-    let dv: Vec<f64> = a.iter().map(|&p| dist(p, b)).collect();
-    let mut max = dv.iter().copied().fold(0.0, f64::max);
-    let (mut integral, mut length) = (0.0, 0.0);
-    for i in 0..n {
-        let (p, q) = (a[i], a[(i + 1) % n]);
-        let l = (q - p).norm();
-        if l > 0.0 {
-            let dm = dist(Point::from((p.coords + q.coords) * 0.5), b);
-            max = max.max(dm);
-            integral += l * (dv[i] + 4.0 * dm + dv[(i + 1) % n]) / 6.0;
-            length += l;
-        }
-    }
-    let mean = if length > 0.0 { integral / length } else { dv.iter().sum::<f64>() / n as f64 };
+    let mean = if length > 0.0 { integral / length } else { vertex_sum / vertices as f64 };
     (mean, max)
 }
 
@@ -88,6 +104,25 @@ pub fn smd_and_hausdorff_indexed(a: &[Point], a_idx: &SegmentIndex, b: &[Point],
         (false, false) => {
             let (ma, ha) = directed_stats(a, b_idx);
             let (mb, hb) = directed_stats(b, a_idx);
+            (0.5 * (ma + mb), ha.max(hb))
+        }
+        _ => (f64::NAN, f64::NAN),
+    }
+}
+
+/// [`smd_and_hausdorff_indexed`] between two sets of separate fires, each set indexed whole.
+pub fn smd_and_hausdorff_of_fires<R: AsRef<[Point]>>(
+    a: &[R],
+    a_idx: &SegmentIndex,
+    b: &[R],
+    b_idx: &SegmentIndex,
+) -> (f64, f64) {
+    let empty = |r: &[R]| r.iter().all(|x| x.as_ref().is_empty());
+    match (empty(a), empty(b)) {
+        (true, true) => (0.0, 0.0),
+        (false, false) => {
+            let (ma, ha) = directed_stats_of_fires(a, b_idx);
+            let (mb, hb) = directed_stats_of_fires(b, a_idx);
             (0.5 * (ma + mb), ha.max(hb))
         }
         _ => (f64::NAN, f64::NAN),

@@ -16,7 +16,7 @@ pub mod normal_line;
 
 pub use area::{area_scores, jaccard, sorensen, AreaScores};
 pub use distance::{hausdorff, nearest_distance, symmetric_mean_distance};
-pub use normal_line::{eps_d, eps_d_indexed, segment_distances, SegmentDistance};
+pub use normal_line::{eps_d, eps_d_indexed, eps_d_of_fires, segment_distances, SegmentDistance};
 
 use crate::geometry::SegmentIndex;
 use crate::math::Point;
@@ -65,6 +65,25 @@ pub fn score_indexed(estimate: &[Point], truth: &[Point], truth_idx: &SegmentInd
     }
 }
 
+/// [`score_indexed`] of an estimate of several separate fires against a truth of several
+/// (`truth_idx` must index every true ring, [`SegmentIndex::from_rings`]); one ring each is
+/// [`score_indexed`].
+pub fn score_of_fires(estimate: &[Vec<Point>], truth: &[Vec<Point>], truth_idx: &SegmentIndex) -> PerimeterScores {
+    if let ([e], [t]) = (estimate, truth) {
+        return score_indexed(e, t, truth_idx);
+    }
+    let est: Vec<&[Point]> = estimate.iter().map(Vec::as_slice).collect();
+    let tru: Vec<&[Point]> = truth.iter().map(Vec::as_slice).collect();
+    let est_idx = SegmentIndex::from_rings(&est);
+    let (smd_m, hausdorff_m) = distance::smd_and_hausdorff_of_fires(&est, &est_idx, &tru, truth_idx);
+    PerimeterScores {
+        error: normal_line::eps_d_of_fires(&est, truth_idx),
+        smd_m,
+        hausdorff_m,
+        area: area::area_scores_of_fires(&est, &tru),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -81,5 +100,24 @@ mod tests {
         assert_eq!(s.hausdorff_m, hausdorff(&est, &truth));
         assert_eq!(s.area.sorensen, sorensen(&est, &truth));
         assert!(s.hausdorff_m >= s.smd_m && s.smd_m > 0.0);
+    }
+
+    #[test]
+    fn several_fires_are_scored_as_one_burned_region() {
+        let (a, b) = (pt(0.0, 0.0), pt(3000.0, 0.0));
+        let truth = vec![regular_polygon(a, 200.0, 240), regular_polygon(b, 200.0, 240)];
+        let idx = SegmentIndex::from_rings(&[&truth[0], &truth[1]]);
+        let same = score_of_fires(&truth, &truth, &idx);
+        assert!(same.smd_m < 1e-9 && same.hausdorff_m < 1e-9 && (same.area.sorensen - 1.0).abs() < 1e-9);
+        // an estimate that knows only the first fire: half the burned ground, the second fire
+        // ~3 km from anything estimated
+        let one = vec![truth[0].clone()];
+        let s = score_of_fires(&one, &truth, &idx);
+        assert!((s.area.sorensen - 2.0 / 3.0).abs() < 1e-6 && (s.area.jaccard - 0.5).abs() < 1e-6, "{s:?}");
+        assert!(s.hausdorff_m > 2500.0 && s.error.eps_d_m < 1e-6, "eq. (8) looks from the estimate only");
+        // one ring each is score_indexed
+        let t0 = SegmentIndex::from_ring(&truth[0]);
+        let shifted = vec![regular_polygon(pt(30.0, 0.0), 180.0, 100)];
+        assert_eq!(score_of_fires(&shifted, &one, &t0), score_indexed(&shifted[0], &truth[0], &t0));
     }
 }

@@ -87,16 +87,29 @@ pub fn eps_d(estimate: &[Point], truth: &[Point]) -> PerimeterError {
 
 /// [`eps_d`] against a truth indexed once and reused (e.g. for SWS, SWH and MWU at one time).
 pub fn eps_d_indexed(estimate: &[Point], truth: &SegmentIndex) -> PerimeterError {
-    let n = estimate.len();
+    eps_d_of_fires(std::slice::from_ref(&estimate), truth)
+}
+
+/// Eq. (8) for an estimate of several separate fires (each a closed ring) against the indexed
+/// truth (all its fires, [`SegmentIndex::from_rings`]): the mean over every segment of every
+/// ring, so a fire counts by its segments as a stretch of one perimeter does. One ring is
+/// [`eps_d_indexed`].
+pub fn eps_d_of_fires<R: AsRef<[Point]>>(estimate: &[R], truth: &SegmentIndex) -> PerimeterError {
     let (mut sum, mut wsum, mut lsum, mut fallbacks) = (0.0, 0.0, 0.0, 0usize);
-    for i in 0..n {
-        let s = segment_distance(estimate[i], estimate[(i + 1) % n], truth);
-        sum += s.distance_m;
-        if s.length_m.is_finite() {
-            wsum += s.distance_m * s.length_m;
-            lsum += s.length_m;
+    let mut n = 0usize;
+    for ring in estimate {
+        let ring = ring.as_ref();
+        let m = ring.len();
+        for i in 0..m {
+            let s = segment_distance(ring[i], ring[(i + 1) % m], truth);
+            sum += s.distance_m;
+            if s.length_m.is_finite() {
+                wsum += s.distance_m * s.length_m;
+                lsum += s.length_m;
+            }
+            fallbacks += s.fallback as usize;
         }
-        fallbacks += s.fallback as usize;
+        n += m;
     }
     let eps_d_m = if n > 0 { sum / n as f64 } else { 0.0 };
     // A ring of coincident vertices has no length to weight by: the plain mean is the answer.
@@ -118,6 +131,25 @@ mod tests {
     /// of the estimate passes through the centre, so d_i = r2' − r1·cos(π/n1), where r2' is
     /// the truth polygon's radius along that ray, between r2·cos(π/n2) and r2. The bounds below
     /// are those sagittas, not a fudge factor.
+    #[test]
+    fn several_fires_count_every_segment_of_every_ring() {
+        // two estimated fires 20 m inside two true ones far apart: every segment is 20 m off its
+        // own fire (the other is 5 km away), whatever the ring it belongs to
+        let (a, b) = (pt(0.0, 0.0), pt(5000.0, 0.0));
+        let truth = [regular_polygon(a, 100.0, 720), regular_polygon(b, 300.0, 720)];
+        let est = [regular_polygon(a, 80.0, 100), regular_polygon(b, 280.0, 300)];
+        let idx = SegmentIndex::from_rings(&[&truth[0], &truth[1]]);
+        let e = eps_d_of_fires(&est, &idx);
+        assert_eq!(e.segments, 400);
+        assert!((e.eps_d_m - 20.0).abs() < 0.1 && e.fallbacks == 0, "{e:?}");
+        // against the first true fire only, the second estimate is ~5 km off
+        let e1 = eps_d_of_fires(&est, &SegmentIndex::from_ring(&truth[0]));
+        assert!(e1.eps_d_m > 3000.0);
+        // one ring is eps_d_indexed, bit for bit
+        let one = eps_d_of_fires(&est[..1], &idx);
+        assert_eq!(one, eps_d_indexed(&est[0], &idx));
+    }
+
     #[test]
     fn concentric_circles() {
         for &(r1, n1, r2, n2) in &[(80.0, 360, 100.0, 720), (1000.0, 97, 700.0, 1500), (500.0, 2000, 500.0, 64)] {
