@@ -212,6 +212,17 @@ pub fn nearest_point_on_ring(ring: &[Point], p: Point) -> Option<Point> {
         .min_by(|q, r| (p - q).norm_squared().total_cmp(&(p - r).norm_squared()))
 }
 
+/// The closest point to `p` on any of several rings (separate fires); the first ring's on ties.
+pub fn nearest_point_on_fires(rings: &[Vec<Point>], p: Point) -> Option<Point> {
+    rings.iter().filter_map(|r| nearest_point_on_ring(r, p)).reduce(|a, b| {
+        if (p - b).norm_squared() < (p - a).norm_squared() {
+            b
+        } else {
+            a
+        }
+    })
+}
+
 /// Orientation of the triple (a, b, c): > 0 left turn, < 0 right turn, 0 collinear.
 #[inline]
 pub fn orient(a: Point, b: Point, c: Point) -> Real {

@@ -30,6 +30,46 @@ pub fn counter_clockwise(id: usize) -> bool {
     id.is_multiple_of(2)
 }
 
+/// Which fire each circulating UAV follows when there are several: fire i gets UAVs in
+/// proportion to its perimeter (largest remainders; every fire one while there are UAVs
+/// enough), and the fires, longest first, take the nearest UAVs not yet taken. One fire: all 0.
+pub fn share_fires(fires: &[Vec<Point>], uavs: &[Point]) -> Vec<usize> {
+    let (n, k) = (uavs.len(), fires.len());
+    if k <= 1 || n == 0 {
+        return vec![0; n];
+    }
+    let lengths: Vec<f64> = fires.iter().map(|r| crate::geometry::perimeter_length(r)).collect();
+    let total: f64 = lengths.iter().sum();
+    let floor = usize::from(n >= k);
+    let spare = n - floor * k;
+    let quota: Vec<f64> =
+        lengths.iter().map(|l| if total > 0.0 { spare as f64 * l / total } else { spare as f64 / k as f64 }).collect();
+    let mut count: Vec<usize> = quota.iter().map(|q| floor + q.floor() as usize).collect();
+    let mut by_rest: Vec<usize> = (0..k).collect();
+    by_rest.sort_by(|&a, &b| (quota[b] - quota[b].floor()).total_cmp(&(quota[a] - quota[a].floor())).then(a.cmp(&b)));
+    for &f in by_rest.iter().cycle().take(n.saturating_sub(count.iter().sum())) {
+        count[f] += 1;
+    }
+    let mut order: Vec<usize> = (0..k).collect();
+    order.sort_by(|&a, &b| lengths[b].total_cmp(&lengths[a]).then(a.cmp(&b)));
+    let mut fire_of = vec![0; n];
+    let mut free: Vec<usize> = (0..n).collect();
+    for f in order {
+        for _ in 0..count[f] {
+            let near = |j: &usize| {
+                crate::geometry::nearest_point_on_ring(&fires[f], uavs[*j])
+                    .map_or(f64::INFINITY, |q| (q - uavs[*j]).norm())
+            };
+            let Some(at) = (0..free.len()).min_by(|&a, &b| near(&free[a]).total_cmp(&near(&free[b])).then(a.cmp(&b)))
+            else {
+                break;
+            };
+            fire_of[free.remove(at)] = f;
+        }
+    }
+    fire_of
+}
+
 /// The carrot for a UAV at ground position `p` on CCW ring `ring`.
 pub fn carrot(ring: &[Point], p: Point, ccw: bool, params: &CirculateParams) -> Option<Point> {
     let n = ring.len();
@@ -73,6 +113,27 @@ pub fn carrot(ring: &[Point], p: Point, ccw: bool, params: &CirculateParams) -> 
 mod tests {
     use super::*;
     use crate::math::pt;
+
+    #[test]
+    fn circulating_uavs_are_shared_out_by_perimeter_and_nearness() {
+        let square = |x0: f64, side: f64| vec![pt(x0, 0.0), pt(x0 + side, 0.0), pt(x0 + side, side), pt(x0, side)];
+        // a fire of 12 km perimeter and one of 4 km, 10 km apart
+        let fires = vec![square(0.0, 3000.0), square(13_000.0, 1000.0)];
+        let near_first = |n: usize| (0..n).map(|i| pt(-100.0 - i as f64, 0.0)).collect::<Vec<_>>();
+        // one UAV: the longer fire; two: one each (every fire one while there are enough)
+        assert_eq!(share_fires(&fires, &near_first(1)), vec![0]);
+        let two = share_fires(&fires, &near_first(2));
+        assert_eq!(two.iter().filter(|&&f| f == 1).count(), 1);
+        // five: one each, and the three spare by perimeter (3 : 1 → quotas 2.25, 0.75: two, and
+        // the last to the largest remainder, 0.75): 3 and 2
+        let five = share_fires(&fires, &near_first(5));
+        assert_eq!((five.iter().filter(|&&f| f == 0).count(), five.iter().filter(|&&f| f == 1).count()), (3, 2));
+        // the nearest UAV takes the fire: one beside the small fire goes to it
+        let uavs = vec![pt(-100.0, 0.0), pt(14_500.0, 500.0)];
+        assert_eq!(share_fires(&fires, &uavs), vec![0, 1]);
+        // one fire: all follow it
+        assert_eq!(share_fires(&fires[..1], &near_first(3)), vec![0, 0, 0]);
+    }
 
     #[test]
     fn carrot_runs_ahead_at_the_offset() {

@@ -49,6 +49,72 @@ pub fn chain_graph(wps: &[Waypoint]) -> UnGraph<(), f64> {
     g
 }
 
+/// The chain graph of several separate fires: `per_fire[i]` consecutive waypoints are fire i's
+/// closed chain, and the fires are joined into one graph by their shortest links (a minimum
+/// spanning tree over the fires, each link between the two fires' nearest waypoints), so a UAV
+/// may fly from one fire to the next. One fire is [`chain_graph`].
+pub fn chain_graph_of_fires(wps: &[Waypoint], per_fire: &[usize]) -> UnGraph<(), f64> {
+    let spans: Vec<std::ops::Range<usize>> = per_fire
+        .iter()
+        .scan(0usize, |at, &n| {
+            let r = *at..*at + n;
+            *at += n;
+            Some(r)
+        })
+        .filter(|r| !r.is_empty())
+        .collect();
+    if spans.len() <= 1 || spans.last().is_some_and(|r| r.end != wps.len()) {
+        return chain_graph(wps);
+    }
+    let mut g = UnGraph::<(), f64>::with_capacity(wps.len(), wps.len() + spans.len());
+    for _ in 0..wps.len() {
+        g.add_node(());
+    }
+    for span in &spans {
+        let chain = chain_graph(&wps[span.clone()]);
+        for e in chain.raw_edges() {
+            let (a, b) = (span.start + e.source().index(), span.start + e.target().index());
+            g.add_edge(NodeIndex::new(a), NodeIndex::new(b), e.weight);
+        }
+    }
+    // Prim over the fires: the nearest waypoint pair of two fires is their link (every pair's
+    // found once)
+    let k = spans.len();
+    let mut links = vec![(f64::INFINITY, 0usize, 0usize); k * k];
+    for a in 0..k {
+        for b in a + 1..k {
+            let mut best = (f64::INFINITY, spans[a].start, spans[b].start);
+            for i in spans[a].clone() {
+                for j in spans[b].clone() {
+                    let d = (wps[j].pos - wps[i].pos).norm();
+                    if d < best.0 {
+                        best = (d, i, j);
+                    }
+                }
+            }
+            links[a * k + b] = best;
+        }
+    }
+    let link = |a: usize, b: usize| links[a.min(b) * k + a.max(b)];
+    let mut joined = vec![false; k];
+    joined[0] = true;
+    for _ in 1..k {
+        let mut best: Option<(f64, usize, usize, usize)> = None;
+        for a in (0..k).filter(|&a| joined[a]) {
+            for b in (0..k).filter(|&b| !joined[b]) {
+                let (d, i, j) = link(a, b);
+                if best.is_none_or(|x| d < x.0) {
+                    best = Some((d, i, j, b));
+                }
+            }
+        }
+        let Some((d, i, j, b)) = best else { break };
+        joined[b] = true;
+        g.add_edge(NodeIndex::new(i), NodeIndex::new(j), d);
+    }
+    g
+}
+
 /// Chain distances from waypoint `from` to every waypoint (Dijkstra).
 pub fn chain_distances(g: &UnGraph<(), f64>, from: usize) -> Vec<f64> {
     let scores = petgraph::algo::dijkstra(g, NodeIndex::new(from), None, |e| *e.weight());
@@ -104,10 +170,17 @@ pub struct Plan {
 
 /// Algorithm 1 lines 4–11 for all UAVs at once.
 pub fn plan_all(wps: &[Waypoint], uavs: &[Point3<f64>]) -> Vec<Plan> {
+    plan_all_fires(wps, &[wps.len()], uavs)
+}
+
+/// [`plan_all`] over the waypoints of several separate fires (`per_fire[i]` consecutive
+/// waypoints each), on [`chain_graph_of_fires`]: the partition divides the fires' whole chain,
+/// so each fire gets UAVs as its share of the waypoints and their distances say.
+pub fn plan_all_fires(wps: &[Waypoint], per_fire: &[usize], uavs: &[Point3<f64>]) -> Vec<Plan> {
     if wps.is_empty() {
         return vec![Plan::default(); uavs.len()];
     }
-    let g = chain_graph(wps);
+    let g = chain_graph_of_fires(wps, per_fire);
     let regions = partition(wps, &g, uavs);
     uavs.iter()
         .zip(&regions)
@@ -154,6 +227,7 @@ pub fn end_waypoint(wps: &[Waypoint], g: &UnGraph<(), f64>, region: &[usize], st
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::Vector3;
 
     fn ring_wps(n: usize, r: f64, d: impl Fn(usize) -> f64) -> Vec<Waypoint> {
         (0..n)
@@ -162,6 +236,43 @@ mod tests {
                 Waypoint { pos: Point3::new(r * a.cos(), r * a.sin(), 100.0), d_m: d(i) }
             })
             .collect()
+    }
+
+    #[test]
+    fn several_fires_make_one_graph_linked_at_their_nearest_waypoints() {
+        // three fires on a line, 5 km apart: each its own closed chain, linked to its neighbour
+        // (a spanning tree: two links, not three)
+        let fire = |x: f64| -> Vec<Waypoint> {
+            ring_wps(8, 500.0, |_| 0.0)
+                .into_iter()
+                .map(|w| Waypoint { pos: w.pos + Vector3::new(x, 0.0, 0.0), ..w })
+                .collect()
+        };
+        let wps: Vec<Waypoint> = [0.0, 5000.0, 10_000.0].iter().flat_map(|&x| fire(x)).collect();
+        let g = chain_graph_of_fires(&wps, &[8, 8, 8]);
+        assert_eq!(g.edge_count(), 3 * 8 + 2);
+        let d = chain_distances(&g, 0);
+        assert!(d.iter().all(|x| x.is_finite()), "every waypoint reachable");
+        // the link from the first fire to the second is between its east point (index 0, at
+        // x = 500) and the second's west point (index 12, at x = 4500): 4 km
+        let path = shortest_path(&g, 0, 12);
+        assert_eq!(path, vec![0, 12]);
+        // one fire is the chain graph
+        let one = chain_graph_of_fires(&wps[..8], &[8]);
+        assert_eq!(one.edge_count(), chain_graph(&wps[..8]).edge_count());
+        // the partition gives each UAV near a fire that fire's waypoints, and a fire with no
+        // UAV near goes to the UAV whose flight to it is shortest
+        let uavs = [Point3::new(0.0, 0.0, 100.0), Point3::new(10_000.0, 0.0, 100.0)];
+        let regions = partition(&wps, &g, &uavs);
+        assert!(regions[0].iter().all(|&w| w < 16) && regions[1].iter().all(|&w| w >= 8));
+        assert_eq!(regions[0].len() + regions[1].len(), 24);
+        assert!((0..8).all(|w| regions[0].contains(&w)) && (16..24).all(|w| regions[1].contains(&w)));
+        // plans over the fires: one of the UAVs flies to the middle fire where its d^m is large
+        let mut hot = wps.clone();
+        hot[12].d_m = 50.0;
+        let plans = plan_all_fires(&hot, &[8, 8, 8], &uavs);
+        assert!(plans.iter().any(|p| p.indices.last() == Some(&12)), "{plans:?}");
+        assert!(plans.iter().all(|p| !p.indices.is_empty()));
     }
 
     #[test]

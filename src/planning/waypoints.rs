@@ -68,6 +68,44 @@ pub fn generate(
         .collect()
 }
 
+/// [`generate`] for several separate fires: each simulated fire's waypoints against every
+/// measured fire, fire after fire, with the count of each fire's waypoints. One fire of each is
+/// [`generate`].
+pub fn generate_for_fires(
+    simulated: &[Vec<Point>],
+    measured: &[Vec<Point>],
+    scaling: f64,
+    tan_half_fov: f64,
+    z_min_m: f64,
+    z_max_m: f64,
+) -> (Vec<Waypoint>, Vec<usize>) {
+    if let ([sim], [mea]) = (simulated, measured) {
+        let w = generate(sim, mea, scaling, tan_half_fov, z_min_m, z_max_m);
+        let n = w.len();
+        return (w, vec![n]);
+    }
+    let refs: Vec<&[Point]> = measured.iter().map(Vec::as_slice).collect();
+    let index = SegmentIndex::from_rings(&refs);
+    let mut out = Vec::new();
+    let mut per_fire = Vec::with_capacity(simulated.len());
+    for sim in simulated {
+        if sim.len() < 3 {
+            per_fire.push(0);
+            continue;
+        }
+        let before = out.len();
+        out.extend(segment_distances(sim, &index).into_iter().map(|sd| {
+            let d = if sd.distance_m.is_finite() { sd.distance_m } else { 0.0 };
+            Waypoint {
+                pos: Point3::new(sd.midpoint.x, sd.midpoint.y, altitude_m(d, scaling, tan_half_fov, z_min_m, z_max_m)),
+                d_m: d,
+            }
+        }));
+        per_fire.push(out.len() - before);
+    }
+    (out, per_fire)
+}
+
 /// Waypoints at the midpoints of `simulated`'s segments with given distances (one per segment,
 /// e.g. the ensemble's front-position spread there for the `uncertainty` planner), the altitude
 /// from eq. (10) as for d^m.
@@ -97,6 +135,20 @@ mod tests {
     use super::*;
     use crate::geometry::regular_polygon;
     use crate::math::pt;
+
+    #[test]
+    fn each_fire_s_waypoints_measure_against_every_seen_fire() {
+        let (a, b) = (pt(0.0, 0.0), pt(5000.0, 0.0));
+        let sim = vec![regular_polygon(a, 100.0, 50), regular_polygon(b, 200.0, 80)];
+        let seen = vec![regular_polygon(a, 130.0, 400), regular_polygon(b, 210.0, 400)];
+        let (w, per_fire) = generate_for_fires(&sim, &seen, 2.0, 0.5, 0.0, 1e9);
+        assert_eq!(per_fire, vec![50, 80]);
+        assert!(w[..50].iter().all(|x| (x.d_m - 30.0).abs() < 0.5), "first fire against its own seen ring");
+        assert!(w[50..].iter().all(|x| (x.d_m - 10.0).abs() < 0.5), "second fire against its own");
+        // one fire each: generate
+        let (one, n) = generate_for_fires(&sim[..1], &seen[..1], 2.0, 0.5, 0.0, 1e9);
+        assert_eq!((one, n), (generate(&sim[0], &seen[0], 2.0, 0.5, 0.0, 1e9), vec![50]));
+    }
 
     #[test]
     fn concentric_circles_give_the_radius_gap() {
