@@ -27,6 +27,9 @@
   var frames = D.frames.map(function (f) {
     var g = { t: f.t, eps: f.eps || {}, cal: f.cal || null, uavs: [] };
     LAYERS.forEach(function (L) { g[L.key] = decode(f[L.key] || []); });
+    // a loop of several fires: each layer's fires beyond the first
+    g.more = {};
+    LAYERS.forEach(function (L) { g.more[L.key] = ((f.more || {})[L.key] || []).map(decode); });
     g.p10 = decode(f.swe_p10 || []); g.p90 = decode(f.swe_p90 || []);
     (f.uavs || []).forEach(function (u) {
       g.uavs.push({
@@ -74,7 +77,10 @@
   function bounds(f) {
     var b = [Infinity, Infinity, -Infinity, -Infinity];
     function add(x, y) { if (isFinite(x) && isFinite(y)) { b[0] = Math.min(b[0], x); b[1] = Math.min(b[1], y); b[2] = Math.max(b[2], x); b[3] = Math.max(b[3], y); } }
-    LAYERS.forEach(function (L) { f[L.key].forEach(function (p) { add(p[0], p[1]); }); });
+    LAYERS.forEach(function (L) {
+      f[L.key].forEach(function (p) { add(p[0], p[1]); });
+      f.more[L.key].forEach(function (r) { r.forEach(function (p) { add(p[0], p[1]); }); });
+    });
     f.p10.forEach(function (p) { add(p[0], p[1]); });
     f.uavs.forEach(function (u) { if (u.x !== null) { var h = (u.fov || 0) / 2; add(u.x - h, u.y - h); add(u.x + h, u.y + h); } });
     return b;
@@ -180,6 +186,7 @@
       ctx.strokeStyle = L.color; ctx.lineWidth = L.width * s; ctx.lineJoin = "round";
       ctx.setLineDash(L.dash.map(function (d) { return d * s; }));
       if (path(f[L.key], true)) ctx.stroke();
+      f.more[L.key].forEach(function (r) { if (path(r, true)) ctx.stroke(); });
     });
     ctx.setLineDash([]);
     if (show.uavs) {

@@ -202,17 +202,25 @@ fn a_farsite_command_file_with_a_barrier_runs_as_spread_runs_it() {
     // (spread starts from the same square, as the file gives it)
     let (code, _, e) = firefront(&["spread", "--farsite-command", &p("cmd.txt"), "--out", &p("s")]);
     assert_eq!(code, 0, "{e}");
-    // two fires: the monitoring loop follows one, and says which commands follow several
+    // two fires: the monitoring loop follows both (its files say which fire a ring is); its
+    // ensemble follows one, refused naming the flag
     std::fs::write(d.join("two.csv"), format!("fire,x_m,y_m\n1,{x0},{y0}\n2,{},{y0}\n", x0 + 900.0)).unwrap();
     std::fs::write(
         d.join("cmd2.txt"),
         format!("{} {} {} 0 {} 1\n", p("demo.lcp"), p("run.input"), p("two.csv"), p("out")),
     )
     .unwrap();
-    let (code, _, e) = firefront(&["monitor", "--farsite-command", &p("cmd2.txt"), "--out", &p("m2")]);
+    let (code, _, e) =
+        firefront(&["monitor", "--farsite-command", &p("cmd2.txt"), "--minutes", "5", "--out", &p("m2")]);
+    assert_eq!(code, 0, "{e}");
+    let perims = std::fs::read_to_string(d.join("m2").join("perimeters.csv")).unwrap();
+    assert!(perims.lines().next().unwrap().ends_with(",fire"), "{}", perims.lines().next().unwrap());
+    assert!(perims.lines().any(|l| l.starts_with("0.0,true,0,") && l.ends_with(",1")), "a second true fire");
+    let (code, _, e) =
+        firefront(&["monitor", "--farsite-command", &p("cmd2.txt"), "--estimator", "ensemble", "--out", &p("m2e")]);
     assert_eq!(code, 2, "{e}");
-    assert!(e.contains("two.csv") && e.contains("2 points and 0 polygons") && e.contains("follow several"), "{e}");
-    assert!(!d.join("m2").exists(), "a refused run writes nothing");
+    assert!(e.contains("--estimator") && e.contains("2 separate fires"), "{e}");
+    assert!(!d.join("m2e").exists(), "a refused run writes nothing");
     let end = forecast_json(&d.join("f"))["end_t_min"].as_f64().unwrap().round();
     let s = agreement(&d.join("f"), &d.join("s"), end);
     let east = |out: &Path| {

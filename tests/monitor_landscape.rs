@@ -947,7 +947,8 @@ fn a_farsite_inputs_file_sets_the_loop_as_its_flags_do() {
             && ring_area(&perims, "role", "true", Some("30.0")).0 > 10.0 * a0
     );
     // two polygons (a perimeter mapped in pieces) that overlap into one fire are that fire: the
-    // union of the square and one 30 m east of it; apart (500 m) they are two fires, refused
+    // union of the square and one 30 m east of it; apart (500 m) they are two fires, which the
+    // ensemble refuses (it follows one; the loop without it follows both: the next test)
     let squares = |name: &str, dx: f64| {
         let sq = |fire: u32, x0: f64| {
             [(-30.0, -30.0), (30.0, -30.0), (30.0, 30.0), (-30.0, 30.0)]
@@ -968,7 +969,7 @@ fn a_farsite_inputs_file_sets_the_loop_as_its_flags_do() {
     squares("apart.csv", 500.0);
     let (code, e) = cmd("apart.csv.txt", "apart");
     assert_eq!(code, Some(2), "{e}");
-    assert!(e.contains("apart.csv") && e.contains("2 separate fires"), "{e}");
+    assert!(e.contains("--estimator") && e.contains("2 separate fires"), "{e}");
     // a piece off the landscape is not merged (nor counted): refused, naming the file
     squares("off.csv", 1e6);
     let (code, e) = cmd("off.csv.txt", "off");
@@ -1907,4 +1908,125 @@ fn members_learn_their_fuel_choices_from_the_seen_fronts() {
     let o = command().args(["monitor", "--keep-fuel-choices", "--out"]).arg(t("bad")).output().unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--keep-fuel-choices"));
+}
+
+/// The rings of `role` at minute `t` in a loop's `perimeters.csv`, by fire (a file without a
+/// `fire` column holds fire 0 only).
+fn fires_at(csv: &str, role: &str, t: &str) -> Vec<Vec<(f64, f64)>> {
+    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let at = |c: &str| head.iter().position(|h| *h == c);
+    let (ix, iy, fire) = (at("x_m").unwrap(), at("y_m").unwrap(), at("fire"));
+    let mut out: Vec<Vec<(f64, f64)>> = Vec::new();
+    for c in csv.lines().skip(1).map(|l| l.split(',').collect::<Vec<_>>()).filter(|c| c[0] == t && c[1] == role) {
+        let k: usize = fire.map_or(0, |i| c[i].parse().unwrap());
+        if out.len() <= k {
+            out.resize(k + 1, Vec::new());
+        }
+        out[k].push((c[ix].parse().unwrap(), c[iy].parse().unwrap()));
+    }
+    out
+}
+
+fn shoelace(r: &[(f64, f64)]) -> f64 {
+    let n = r.len();
+    0.5 * (0..n).map(|i| r[i].0 * r[(i + 1) % n].1 - r[(i + 1) % n].0 * r[i].1).sum::<f64>().abs()
+}
+
+#[test]
+fn the_loop_follows_each_of_several_fires() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    // two ignition points 1.8 km apart on the demo's grass, and one of them alone
+    let (a, b) = ((X0 + 1500.0, Y0 + 1500.0), (X0 + 3200.0, Y0 + 1000.0));
+    std::fs::write(d.join("two.csv"), format!("fire,x_m,y_m\n1,{},{}\n2,{},{}\n", a.0, a.1, b.0, b.1)).unwrap();
+    std::fs::write(d.join("one.csv"), format!("x_m,y_m\n{},{}\n", a.0, a.1)).unwrap();
+    let loop_run = |file: &str, out: &str, extra: &[&str]| {
+        let o = command()
+            .args(["monitor", "--landscape", "demo", "--minutes", "40", "--uavs", "3", "--seed", "5", "--ignition"])
+            .arg(d.join(file))
+            .arg("--out")
+            .arg(d.join(out))
+            .args(extra)
+            .output()
+            .unwrap();
+        (o.status.code(), String::from_utf8_lossy(&o.stderr).to_string())
+    };
+    let (code, e) = loop_run("two.csv", "two", &[]);
+    assert_eq!(code, Some(0), "{e}");
+    let perims = std::fs::read_to_string(d.join("two").join("perimeters.csv")).unwrap();
+    assert!(perims.lines().next().unwrap().ends_with(",fire"), "a fire column");
+    // both true fires start at their points, each the 10-m circle
+    let start = fires_at(&perims, "true", "0.0");
+    assert_eq!(start.len(), 2);
+    for (ring, p) in start.iter().zip([a, b]) {
+        let n = ring.len() as f64;
+        let c = (ring.iter().map(|q| q.0).sum::<f64>() / n, ring.iter().map(|q| q.1).sum::<f64>() / n);
+        assert!((c.0 - p.0).abs() < 1.0 && (c.1 - p.1).abs() < 1.0 && ring.len() == 16, "{c:?} {p:?}");
+    }
+    // at the end both have grown, in the truth, SWS and what the UAVs saw (MWU): the UAVs
+    // flew to both
+    for role in ["true", "sws", "mwu"] {
+        let end = fires_at(&perims, role, "40.0");
+        assert_eq!(end.len(), 2, "{role}");
+        for (k, ring) in end.iter().enumerate() {
+            assert!(shoelace(ring) > 10.0 * shoelace(&start[k]), "{role} fire {k}: {} m²", shoelace(ring));
+        }
+    }
+    // metrics.csv's true area is both fires'
+    let metrics = std::fs::read_to_string(d.join("two").join("metrics.csv")).unwrap();
+    let head: Vec<&str> = metrics.lines().next().unwrap().split(',').collect();
+    let last: Vec<&str> = metrics.lines().last().unwrap().split(',').collect();
+    let col = |c: &str| last[head.iter().position(|h| *h == c).unwrap()].parse::<f64>().unwrap();
+    let end = fires_at(&perims, "true", "40.0");
+    let both = shoelace(&end[0]) + shoelace(&end[1]);
+    assert!((col("true_area_m2") - both).abs() < 1e-3 * both, "{} against {both}", col("true_area_m2"));
+    // the first fire burns as it does alone (the truth does not depend on the UAVs): the same
+    // area to a small fraction (stepped together, the fires share their sub-steps)
+    let (code, e) = loop_run("one.csv", "one", &[]);
+    assert_eq!(code, Some(0), "{e}");
+    let alone = std::fs::read_to_string(d.join("one").join("perimeters.csv")).unwrap();
+    assert!(!alone.lines().next().unwrap().contains("fire"), "one fire: the file as before");
+    let alone = fires_at(&alone, "true", "40.0");
+    assert_eq!(alone.len(), 1);
+    let (x, y) = (shoelace(&end[0]), shoelace(&alone[0]));
+    assert!((x - y).abs() < 0.01 * y, "fire 0: {x} m² beside another, {y} m² alone");
+    // the files say so: GeoJSON features by fire, the state's other fires, the start
+    let geo: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(d.join("two").join("perimeters.geojson")).unwrap()).unwrap();
+    let fire1 = geo["features"].as_array().unwrap().iter().filter(|f| f["properties"]["fire"] == 1).count();
+    assert!(fire1 >= 4 * 5, "{fire1} features of fire 1 (4 roles, 5 snapshots at least)");
+    let state: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(d.join("two").join("state.json")).unwrap()).unwrap();
+    assert_eq!(state["more_true_rings"].as_array().map(Vec::len), Some(1), "{}", state["more_true_rings"]);
+    assert_eq!(state["landscape"]["more_fires_m"].as_array().map(Vec::len), Some(1));
+    // a continuation follows one fire: refused, naming the key
+    let o = command()
+        .args(["forecast", "--from-monitor"])
+        .arg(d.join("two"))
+        .args(["--members", "8", "--backend", "cpu", "--out"])
+        .arg(d.join("fc"))
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("more_true_rings") && e.contains("several fires"), "{e}");
+    // the ensemble follows one fire: refused, naming the flag
+    let (code, e) = loop_run("two.csv", "ens", &["--estimator", "ensemble", "--members", "8"]);
+    assert_eq!(code, Some(2), "{e}");
+    assert!(e.contains("--estimator") && e.contains("2 separate fires"), "{e}");
+    // circulating UAVs share the fires out: both seen
+    let (code, e) = loop_run("two.csv", "circ", &["--planner", "circulate"]);
+    assert_eq!(code, Some(0), "{e}");
+    let circ = std::fs::read_to_string(d.join("circ").join("perimeters.csv")).unwrap();
+    let mwu = fires_at(&circ, "mwu", "40.0");
+    assert_eq!(mwu.len(), 2);
+    assert!(mwu.iter().zip(&start).all(|(r, s)| shoelace(r) > 10.0 * shoelace(s)), "circulate: both fires seen");
+    // fires that meet are one: two points 60 m apart end as one true fire
+    std::fs::write(d.join("near.csv"), format!("fire,x_m,y_m\n1,{},{}\n2,{},{}\n", a.0, a.1, a.0 + 60.0, a.1)).unwrap();
+    let (code, e) = loop_run("near.csv", "near", &[]);
+    assert_eq!(code, Some(0), "{e}");
+    let near = std::fs::read_to_string(d.join("near").join("perimeters.csv")).unwrap();
+    assert_eq!(fires_at(&near, "true", "0.0").len(), 2);
+    assert_eq!(fires_at(&near, "true", "40.0").len(), 1, "merged");
+    assert_eq!(fires_at(&near, "sws", "40.0").len(), 1, "merged");
 }

@@ -55,6 +55,7 @@ fn frames() -> Vec<Frame> {
                 swe_p90: Vec::new(),
                 swe_score: None,
                 uavs,
+                more_fires: Default::default(),
             }
         })
         .collect()
@@ -184,4 +185,19 @@ fn replay_draws_the_ensemble_and_its_band() {
     let (a, b, c) = (drawn_paths(&plain, "plain"), drawn_paths(&with_p50, "p50"), drawn_paths(&with_band, "band"));
     assert_eq!(b, a + 1, "the P50 is drawn: {a} → {b} paths");
     assert_eq!(c, b + 1, "the band is drawn: {b} → {c} paths");
+    // a loop of several fires: a second true fire and SWS's estimate of it, each drawn
+    let shift = |r: &[Point]| -> Vec<Point> { r.iter().map(|p| pt(p.x + 3000.0, p.y)).collect() };
+    let two: Vec<Frame> = plain
+        .iter()
+        .map(|f| Frame {
+            more_fires: firefront::mission::frame::MoreFires {
+                truth: vec![shift(&f.truth)],
+                sws: vec![shift(&f.sws)],
+                ..Default::default()
+            },
+            ..f.clone()
+        })
+        .collect();
+    let d = drawn_paths(&two, "two");
+    assert_eq!(d, a + 2, "the second fire's truth and SWS are drawn: {a} → {d} paths");
 }

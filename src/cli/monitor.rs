@@ -242,6 +242,16 @@ pub fn run(a: MonitorArgs) -> Result<()> {
     let historical = Historical::parse(&s.historical.scenario).expect("checked");
     let (s, landscape) = super::monitor_landscape::open_landscape(&a.land, s, a.minutes.is_some())?;
     let mut ensemble = ensemble_config(&a, s.time.dt_s)?;
+    if let (Some(_), Some(l)) = (&ensemble, landscape.as_ref().filter(|l| !l.more_fires.is_empty())) {
+        return Err(Error::usage(
+            "--estimator",
+            format!(
+                "ensemble follows one fire, and the ignition file gives {} separate fires; --estimator sws follows \
+                 each of them (or run one fire at a time)",
+                l.more_fires.len() + 1
+            ),
+        ));
+    }
     if let (Some(e), Some(l)) = (ensemble.as_mut(), &landscape) {
         // (the front error is already resolved, with the landscape's default)
         *e = e.on_landscape(Some(e.front_obs_error_m), l.local_ros_log_std);
@@ -425,7 +435,7 @@ pub fn uavs_csv(d: &MonitorDetail) -> String {
 fn landscape_json(l: &firefront::mission::landscape::LandscapeSetup, cfg: &MonitorConfig) -> serde_json::Value {
     let m = &l.moisture;
     let factor = cfg.scenario.historical.factor(cfg.historical.letter());
-    json!({
+    let mut v = json!({
         "source": l.land.source,
         // what `forecast --from-monitor` reopens
         "source_path": l.source_path,
@@ -496,7 +506,17 @@ fn landscape_json(l: &firefront::mission::landscape::LandscapeSetup, cfg: &Monit
         },
         "dt_s": cfg.scenario.time.dt_s,
         "omega_m": cfg.scenario.fire.omega_m,
-    })
+    });
+    if !l.more_fires.is_empty() {
+        // the other fires of an ignition file of several, in the landscape's CRS (absent: one)
+        let o = l.origin();
+        v["more_fires_m"] = json!(l
+            .more_fires
+            .iter()
+            .map(|r| r.iter().map(|p| [p.x + o.x, p.y + o.y]).collect::<Vec<_>>())
+            .collect::<Vec<_>>());
+    }
+    v
 }
 
 fn fov_ring(x: f64, y: f64, side: f64) -> Vec<Point> {
@@ -588,11 +608,15 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
 
     match &lon_lat {
         Some(ll) => {
+            let several = d.snapshots.iter().any(|s| s.fire > 0);
             let perims: Vec<_> = d
                 .snapshots
                 .iter()
                 .map(|snap| {
                     let mut props = json!({ "t_min": snap.t_min, "role": snap.role });
+                    if several {
+                        props["fire"] = json!(snap.fire);
+                    }
                     if let Some(l) = clock {
                         props["clock"] = json!(l.clock_at(snap.t_min));
                     }
@@ -753,6 +777,12 @@ fn write_state(
         if let Some(obj) = state.as_object_mut() {
             obj.insert("swe_ring".into(), json!(ring_json(&st.swe)));
         }
+    }
+    if let (false, Some(obj)) = (st.more_true_fires.is_empty() && st.more_sws_fires.is_empty(), state.as_object_mut()) {
+        // a loop of several fires: the fires beyond the first (`true_ring`, `sws_ring`)
+        let rings = |r: &[Vec<Point>]| r.iter().map(|x| ring_json(x)).collect::<Vec<_>>();
+        obj.insert("more_true_rings".into(), json!(rings(&st.more_true_fires)));
+        obj.insert("more_sws_rings".into(), json!(rings(&st.more_sws_fires)));
     }
     if let (Some(p), Some(obj)) = (&st.parameters, state.as_object_mut()) {
         // the assimilated ensemble: what `forecast --from-monitor` continues from (rings to the

@@ -14,6 +14,9 @@ use firefront::{Error, Result};
 /// The start ring around the ignition point: radius, m, and vertices.
 const IGNITION_RADIUS_M: f64 = 10.0;
 const IGNITION_VERTICES: usize = 16;
+/// Most fires an ignition file may start the loop with: the planner links every pair of fires
+/// (their nearest waypoints) at each replan.
+pub const MAX_LOOP_FIRES: usize = 64;
 /// The depot's default offset from the ignition point, m east and north (the paper's
 /// 1.5 km, 1.5 km).
 const DEPOT_OFFSET_M: f64 = 1500.0;
@@ -99,14 +102,20 @@ pub struct LandscapeMonitorArgs {
     /// rings; the cells they cross do not burn, for the truth, the estimates and the members.
     #[arg(long = "barriers", help_heading = "Landscape")]
     pub barriers: Option<std::path::PathBuf>,
+    /// The fire's start: GeoJSON, shapefile or CSV points or polygons in the landscape's CRS (as
+    /// `spread --landscape --ignition`): one point (the scenario's 10-m circle about it), one
+    /// polygon, or several fires, which the truth, SWS, SWH and MWU follow each (overlapping
+    /// ones are one fire; the ensemble follows one fire only).
+    #[arg(long = "ignition", help_heading = "Landscape")]
+    pub ignition: Option<std::path::PathBuf>,
     /// FARSITE's or FlamMap's inputs file (`.input`): its run length (`--minutes`), fuel
     /// moistures, weather (the truth's base wind), foliar moisture, crown fire method, custom
-    /// fuel models, burn periods (outside them every front holds), ignition (one point, or
-    /// polygons that overlap into one fire) and barriers (a flag given wins).
+    /// fuel models, burn periods (outside them every front holds), ignition (as `--ignition`)
+    /// and barriers (a flag given wins).
     #[arg(long = "farsite-input", help_heading = "Landscape")]
     pub farsite_input: Option<std::path::PathBuf>,
-    /// A `TestFARSITE` command file of one run: its landscape, inputs file, ignition (one point,
-    /// or polygons that overlap into one fire) and barrier.
+    /// A `TestFARSITE` command file of one run: its landscape, inputs file, ignition (as
+    /// `--ignition`) and barrier.
     #[arg(long = "farsite-command", help_heading = "Landscape")]
     pub farsite_command: Option<std::path::PathBuf>,
 }
@@ -135,6 +144,7 @@ impl LandscapeMonitorArgs {
             (self.wind_grids.is_some(), "--wind-grids"),
             (self.start.is_some(), "--start"),
             (self.farsite_input.is_some(), "--farsite-input"),
+            (self.ignition.is_some(), "--ignition"),
             (self.barriers.is_some(), "--barriers"),
         ]
         .into_iter()
@@ -199,8 +209,12 @@ pub struct InlineInputs {
     pub moisture: Option<(firefront::weather::FmsTable, std::path::PathBuf)>,
     pub custom_fuels: Vec<firefront::behave::fuel_models::FuelModel>,
     pub burn_periods_min: Option<Vec<(f64, f64)>>,
-    /// An ignition file's one polygon, in the landscape's CRS, with the file's name.
+    /// An ignition file's one polygon, in the landscape's CRS, with the file's name; of
+    /// several fires, the first.
     pub ignition_polygon: Option<(Vec<Point>, String)>,
+    /// The file's other fires (several points or polygons that do not overlap into one), in
+    /// the landscape's CRS.
+    pub more_fires: Vec<Vec<Point>>,
 }
 
 /// A FARSITE command file's landscape, inputs file and ignition, and the inputs file's values,
@@ -214,8 +228,11 @@ fn with_farsite_files(
 ) -> Result<(LandscapeMonitorArgs, InlineInputs, Scenario)> {
     use super::forecast_landscape_inputs::{carry, take_back, CarriedFiles};
     let mut out = a.clone();
-    if a.farsite_command.is_none() && a.farsite_input.is_none() {
+    if a.farsite_command.is_none() && a.farsite_input.is_none() && a.ignition.is_none() {
         return Ok((out, InlineInputs::default(), base));
+    }
+    if a.ignition.is_some() && (a.run.ignition_x_m.is_some() || a.run.ignition_y_m.is_some()) {
+        return Err(Error::usage("--ignition", "give --ignition or --ignition-x-m/--ignition-y-m, not both"));
     }
     let files = CarriedFiles {
         landscape: a.landscape.clone(),
@@ -223,52 +240,88 @@ fn with_farsite_files(
         start: a.start.clone(),
         wind_grids: a.wind_grids.clone(),
         barriers: a.barriers.clone(),
+        ignition: a.ignition.clone(),
         farsite_input: a.farsite_input.clone(),
         farsite_command: a.farsite_command.clone(),
-        ..Default::default()
     };
     let (mut la, mut c) = carry(&a.run, files, minutes_given.then_some(base.time.duration_min))?;
-    let Some(input) = la.farsite_input.clone() else {
-        return Err(Error::usage("--farsite-command", "names no inputs file"));
+    let (name, custom_fuels) = match la.farsite_input.clone() {
+        Some(input) => {
+            let custom = super::spread_landscape::apply_farsite_inputs(&input, &mut la, &mut c, "--minutes")?;
+            (input.display().to_string(), custom)
+        }
+        None if a.farsite_command.is_some() => {
+            return Err(Error::usage("--farsite-command", "names no inputs file"));
+        }
+        // (an ignition file alone)
+        None => (String::new(), Vec::new()),
     };
-    let name = input.display().to_string();
-    let custom_fuels = super::spread_landscape::apply_farsite_inputs(&input, &mut la, &mut c, "--minutes")?;
     if let Some(m) = c.minutes.filter(|_| !minutes_given) {
         base.time.duration_min = m;
     }
-    // the loop follows one fire: an ignition file's one point, or its polygons where they
-    // overlap into one without a hole
+    // an ignition file's one point, its one polygon, or its points and polygons as the fires
+    // they make: overlapping ones are one fire (a perimeter mapped in pieces), and the loop
+    // follows each of several
     let mut ignition_polygon = None;
+    let mut more_fires = Vec::new();
     if let Some(path) = &la.ignition {
         let land = firefront::landscape::Landscape::open(la.landscape.as_deref().unwrap_or("demo"))?;
         let f = super::spread_landscape::read_on_landscape(path, &land)?;
-        // several polygons' union (merged only where every vertex lies on the landscape: the
-        // polygon overlay takes no coordinates from beyond it)
-        let union =
-            (f.points.is_empty() && f.rings.len() > 1 && on_grid(&f.rings, &land)).then(|| ignition_region(&f.rings));
-        let merged = union.as_ref().and_then(one_fire);
+        let file = path.display().to_string();
+        let circle = |p: Point| firefront::geometry::regular_polygon(p, IGNITION_RADIUS_M, IGNITION_VERTICES);
+        let pieces: Vec<((), Vec<Point>)> = f
+            .points
+            .iter()
+            .map(|&(_, p)| ((), circle(p)))
+            .chain(f.rings.iter().map(|(_, r)| ((), r.clone())))
+            .collect();
+        if pieces.len() > MAX_LOOP_FIRES {
+            return Err(Error::Invalid {
+                path: file,
+                problems: vec![format!(
+                    "{} ignitions (points and polygons): the loop follows at most {} fires",
+                    pieces.len(),
+                    MAX_LOOP_FIRES
+                )],
+            });
+        }
         match (f.points.as_slice(), f.rings.as_slice()) {
             ([(_, p)], []) => {
                 out.run.ignition_x_m = Some(p.x);
                 out.run.ignition_y_m = Some(p.y);
             }
-            ([], [(_, ring)]) => ignition_polygon = Some((ring.clone(), path.display().to_string())),
-            // polygons that overlap into one fire (a perimeter mapped in pieces) are that fire
-            ([], _) if merged.is_some() => ignition_polygon = merged.map(|r| (r, path.display().to_string())),
+            ([], [(_, ring)]) => ignition_polygon = Some((ring.clone(), file)),
             _ => {
-                let fires = match union.as_ref().map_or(0, |u| u.polygons.len()) {
-                    0 => String::new(),
-                    1 => " (one fire with an unburned island)".to_string(),
-                    n => format!(" (they make {n} separate fires)"),
-                };
-                return Err(Error::Invalid {
-                    path: path.display().to_string(),
-                    problems: vec![format!(
-                        "{} points and {} polygons{fires}: the monitoring loop follows one fire (one point, or polygons that overlap into one without a hole); `spread --landscape` and `forecast --landscape` follow several",
-                        f.points.len(),
-                        f.rings.len()
-                    )],
-                });
+                // their union (formed only where every vertex lies on the landscape: the polygon
+                // overlay takes no coordinates from beyond it)
+                if let Some(q) = off_grid(&pieces, &land) {
+                    return Err(Error::Invalid {
+                        path: file,
+                        problems: vec![format!(
+                            "{} points and {} polygons: ({:.1}, {:.1}) is not on the landscape",
+                            f.points.len(),
+                            f.rings.len(),
+                            q.x,
+                            q.y
+                        )],
+                    });
+                }
+                let union = ignition_region(&pieces);
+                if union.polygons.iter().any(|p| !p.holes.is_empty()) {
+                    return Err(Error::Invalid {
+                        path: file,
+                        problems: vec![format!(
+                            "{} points and {} polygons make a fire with an unburned island: the monitoring loop \
+                             burns its pockets, so give the fire's outer perimeter (`spread --landscape` and \
+                             `forecast --landscape` keep islands)",
+                            f.points.len(),
+                            f.rings.len()
+                        )],
+                    });
+                }
+                let mut fires = union.polygons.into_iter().map(|p| p.outer).filter(|r| r.len() >= 3);
+                ignition_polygon = fires.next().map(|r| (r, file));
+                more_fires = fires.collect();
             }
         }
     }
@@ -284,6 +337,7 @@ fn with_farsite_files(
         custom_fuels,
         burn_periods_min: la.burn_periods_min.clone(),
         ignition_polygon,
+        more_fires,
     };
     Ok((out, inline, base))
 }
@@ -392,7 +446,12 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
     };
     let ignition = match &inline.ignition_polygon {
         None => ignition_point(a.run.ignition_x_m, a.run.ignition_y_m, &land, &custom_codes, &mut notices)?,
-        Some((ring, file)) => polygon_on_landscape(ring, file, &land, &custom_codes)?,
+        Some((ring, file)) => {
+            for more in &inline.more_fires {
+                polygon_on_landscape(more, file, &land, &custom_codes)?;
+            }
+            polygon_on_landscape(ring, file, &land, &custom_codes)?
+        }
     };
     let g = land.grid;
     let on_land = |p: Point| p.x >= g.x_min_m && p.x <= g.x_max_m() && p.y >= g.y_min_m && p.y <= g.y_max_m();
@@ -469,6 +528,7 @@ pub fn setup(a: &LandscapeMonitorArgs, spec: &str, mut base: Scenario, inline: I
             .with_custom_fuels(inline.custom_fuels)
             .with_burn_periods(inline.burn_periods_min)
             .with_ignition_polygon(inline.ignition_polygon.map(|(ring, _)| ring))
+            .with_more_fires(inline.more_fires)
             .with_true_moisture_by_place(true_moisture_by_place)
             .with_local_ros_log_std(local_ros_log_std)
             .with_local_factor_on(local_factor_on)
@@ -574,18 +634,9 @@ fn ignition_region<T>(rings: &[(T, Vec<Point>)]) -> firefront::fire::fronts::Fro
     firefront::fire::fronts::Fronts::from_rings(&rings, 0.0)
 }
 
-/// The one fire several polygons make where they overlap into one polygon without a hole (their
-/// `union`): its outer ring (None where they make several fires, or an unburned island).
-fn one_fire(union: &firefront::fire::fronts::Fronts) -> Option<Vec<Point>> {
-    match union.polygons.as_slice() {
-        [p] if p.holes.is_empty() && p.outer.len() >= 3 => Some(p.outer.clone()),
-        _ => None,
-    }
-}
-
-/// Whether every vertex of the polygons lies on the landscape's grid.
-fn on_grid<T>(rings: &[(T, Vec<Point>)], land: &firefront::landscape::Landscape) -> bool {
-    rings.iter().all(|(_, r)| r.iter().all(|q| land.grid.index(q.x, q.y).is_some()))
+/// The first vertex of the polygons that does not lie on the landscape's grid.
+fn off_grid<T>(rings: &[(T, Vec<Point>)], land: &firefront::landscape::Landscape) -> Option<Point> {
+    rings.iter().flat_map(|(_, r)| r.iter()).find(|q| land.grid.index(q.x, q.y).is_none()).copied()
 }
 
 /// An ignition polygon (from `file`) that lies on the landscape with burnable ground at its

@@ -166,6 +166,18 @@ pub fn run(a: StudyArgs) -> Result<()> {
     super::recheck(&scenario, &[("time.duration_min", "--minutes")])?;
     let (scenario, landscape) = super::monitor_landscape::open_landscape(&a.land, scenario, a.minutes.is_some())?;
     let minutes = scenario.time.duration_min;
+    if let Some(l) = landscape.as_ref().filter(|l| !l.more_fires.is_empty()) {
+        if planners.iter().any(|p| p.plan_on == PlanOn::Swe) {
+            return Err(Error::usage(
+                "--planner/--estimator",
+                format!(
+                    "an arm plans on the ensemble, which follows one fire, and the ignition file gives {} \
+                     separate fires; give sws arms only (or one fire at a time)",
+                    l.more_fires.len() + 1
+                ),
+            ));
+        }
+    }
     let (shard, shard_note) = match &a.shard {
         Some(s) => (Shard::parse(s).map_err(|m| Error::usage("--shard", m))?, None),
         None => match Shard::from_slurm_env(|k| std::env::var(k).ok())? {

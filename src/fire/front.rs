@@ -35,6 +35,8 @@ pub struct Snapshot {
     pub t_min: f64,
     pub role: String,
     pub ring: Vec<Point>,
+    /// Which of the role's separate fires this ring is (0 but in a loop of several fires).
+    pub fire: usize,
 }
 
 /// A fire perimeter at a time.

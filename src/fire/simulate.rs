@@ -60,6 +60,7 @@ pub fn simulate_within(
         t_min: t0 + k as f64 * p.dt_s / 60.0,
         role: role.to_string(),
         ring: f.ring.clone(),
+        fire: 0,
     };
     let mut snapshots = vec![snap(&front, 0)];
     let mut kept = front.ring.len();

@@ -3,7 +3,9 @@
 //! FOVs ([`perimeter`]).
 
 pub mod field;
+pub mod fires;
 pub mod perimeter;
 
 pub use field::{FusedField, FusedInputs, MeasuredGrid, MeasuredOverlay};
+pub use fires::fuse_fires;
 pub use perimeter::{fuse_perimeter, Sighting};

@@ -24,13 +24,14 @@ use crate::geometry::{convex_hull, Aabb};
 use crate::math::Point;
 use crate::uav::Fov;
 
-/// What one UAV saw of the true fire at one time.
+/// What one UAV saw of the true fire(s) at one time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sighting {
     pub fov: Fov,
-    /// truth ∩ FOV as a (possibly degenerate) ring; empty when nothing burned is in view.
-    pub burned: Vec<Point>,
-    /// Does the true perimeter cross the square?
+    /// truth ∩ FOV, one (possibly degenerate) ring per true fire in view, in the fires' order;
+    /// empty when nothing burned is in view.
+    pub burned: Vec<Vec<Point>>,
+    /// Does a true perimeter cross the square?
     pub boundary_seen: bool,
     /// Is the FOV centre inside the true region?
     pub centre_burned: bool,
@@ -39,12 +40,21 @@ pub struct Sighting {
 impl Sighting {
     /// Sense the true ring `truth` through `fov`.
     pub fn new(truth: &[Point], fov: Fov) -> Self {
+        Self::of_fires(std::slice::from_ref(&truth), fov)
+    }
+
+    /// Sense several separate true fires (outer rings) through `fov`.
+    pub fn of_fires<R: AsRef<[Point]>>(fires: &[R], fov: Fov) -> Self {
         let (lo, hi) = (fov.min(), fov.max());
-        let burned = if fov.is_empty() { Vec::new() } else { Aabb::new(lo, hi).clip_ring(truth) };
+        let burned = if fov.is_empty() {
+            Vec::new()
+        } else {
+            fires.iter().map(|r| Aabb::new(lo, hi).clip_ring(r.as_ref())).filter(|c| !c.is_empty()).collect()
+        };
         Self {
             fov,
-            boundary_seen: ring_crosses_box(truth, &fov),
-            centre_burned: contains_point(truth, fov.center),
+            boundary_seen: fires.iter().any(|r| ring_crosses_box(r.as_ref(), &fov)),
+            centre_burned: fires.iter().any(|r| contains_point(r.as_ref(), fov.center)),
             burned,
         }
     }
@@ -68,7 +78,8 @@ pub fn ring_crosses_box(ring: &[Point], fov: &Fov) -> bool {
     })
 }
 
-fn outer_rings(shapes: Vec<Vec<Vec<Point>>>) -> Vec<Vec<Point>> {
+/// The outer rings (CCW) of a boolean's shapes, slivers dropped.
+pub(crate) fn outer_rings(shapes: Vec<Vec<Vec<Point>>>) -> Vec<Vec<Point>> {
     shapes
         .into_iter()
         .filter_map(|mut s| {
@@ -125,8 +136,7 @@ fn connect(mut rings: Vec<Vec<Point>>) -> Option<Vec<Point>> {
 pub fn fuse_perimeter(estimate: &[Point], sightings: &[Sighting]) -> Option<Vec<Point>> {
     if estimate.len() < 3 {
         // nothing estimated yet: the union of what was seen
-        let pieces: Vec<Vec<Point>> =
-            sightings.iter().filter(|s| !s.burned.is_empty()).map(|s| s.burned.clone()).collect();
+        let pieces: Vec<Vec<Point>> = sightings.iter().flat_map(|s| s.burned.iter().cloned()).collect();
         if pieces.is_empty() {
             return None;
         }
@@ -162,9 +172,7 @@ fn fused_outer_rings(base: &[Point], relevant: &[&Sighting]) -> Vec<Vec<Point>> 
             inside.reverse();
             rings.push(inside);
         }
-        if !s.burned.is_empty() {
-            rings.push(s.burned.clone());
-        }
+        rings.extend(s.burned.iter().cloned());
     }
     let mut refs: Vec<&[Point]> = vec![base];
     refs.extend(rings.iter().map(|r| r.as_slice()));

@@ -8,12 +8,15 @@
 use crate::error::Result;
 use crate::field::FireInputs;
 use crate::fire::simulate::step_count;
-use crate::fire::{Front, Snapshot, StepParams};
+use crate::fire::{Snapshot, StepParams};
 use crate::fusion::field::FieldFusionParams;
-use crate::fusion::{fuse_perimeter, FusedInputs, Sighting};
+use crate::fusion::{fuse_fires, FusedInputs, Sighting};
+use crate::geometry::nearest_point_on_fires;
 use crate::geometry::SegmentIndex;
 use crate::math::{pt, Point};
-use crate::metrics::{eps_d_indexed, score_indexed};
+use crate::metrics::{eps_d_indexed, eps_d_of_fires, score_of_fires};
+use crate::mission::fires::LoopFires;
+use crate::mission::frame::MoreFires;
 use crate::mission::landscape::{self, LandModels};
 use crate::mission::swe::{FrontBand, InstrumentNoise, Swe, SweMinute, UavMeasurement};
 use crate::mission::{
@@ -22,9 +25,9 @@ use crate::mission::{
 };
 use crate::planning::circulate::{self, CirculateParams};
 use crate::planning::guidance::{velocity_toward, Follower};
-use crate::planning::plan_all;
+use crate::planning::plan_all_fires;
 use crate::planning::steer::{self, SteerParams};
-use crate::planning::waypoints::{self, altitude_m, nearest_point_on_ring};
+use crate::planning::waypoints::{self, altitude_m};
 use crate::scenario::Scenario;
 use crate::uav::{gauss, Camera, SensorNoise, Uav};
 use nalgebra::{Point3, Vector3};
@@ -65,10 +68,12 @@ pub struct Mission<'a> {
     noise: SensorNoise,
     rng: ChaCha8Rng,
     rules: FlightRules,
-    truth: Front,
-    sws: Front,
-    swh: Front,
-    mwu: Vec<Point>,
+    /// The true fires, SWS and SWH (one ring per fire; one fire but for an ignition file of
+    /// several), and what the UAVs alone have seen (MWU).
+    truth: LoopFires,
+    sws: LoopFires,
+    swh: LoopFires,
+    mwu: Vec<Vec<Point>>,
     /// The assimilating ensemble, when the run has one (the UAVs then plan on it).
     swe: Option<Swe>,
     /// Steps between the ensemble's analyses.
@@ -78,6 +83,9 @@ pub struct Mission<'a> {
     /// The `uncertainty` planner: each UAV's shortcut target, while it cuts across.
     shortcuts: Vec<Option<Point>>,
     shortcuts_taken: usize,
+    /// The `circulate` planner on several fires: the fire count and the tracking UAVs when the
+    /// fires were last shared out, and the fire each UAV follows (by UAV id).
+    circling: (usize, Vec<usize>, Vec<usize>),
     /// The `uncertainty` planner: the planning ring and the ensemble's spread on each of its
     /// segments, refreshed at every estimate (each whole minute) from the offsets it measured.
     spread_on_ring: Option<(Vec<Point>, Vec<f64>)>,
@@ -146,7 +154,19 @@ impl<'a> Mission<'a> {
         );
         // (a landscape's ignition polygon, else the scenario's circle)
         let ignition = setup.and_then(|l| l.ignition_ring.clone()).unwrap_or_else(|| s.ignition_ring());
-        let truth = Front::new(ignition.clone(), 0.0);
+        let mut fires = vec![ignition.clone()];
+        fires.extend(setup.map_or(&[][..], |l| &l.more_fires[..]).iter().cloned());
+        if fires.len() > 1 && cfg.ensemble.is_some() {
+            return Err(crate::error::Error::usage(
+                "--estimator",
+                format!(
+                    "the ensemble (SWE) follows one fire, and the ignition gives {} separate fires; run them \
+                     with --estimator sws, or one fire at a time",
+                    fires.len()
+                ),
+            ));
+        }
+        let truth = LoopFires::new(fires, 0.0);
         let (z_min_m, z_max_m) = (u.altitude_min_m, u.altitude_max_m.max(u.altitude_min_m));
         let circ = CirculateParams::default();
         let rules = FlightRules {
@@ -187,13 +207,14 @@ impl<'a> Mission<'a> {
             budget,
             noise: SensorNoise::from_cfg(u),
             rng: ChaCha8Rng::seed_from_u64(cfg.seed ^ 0x005E_ED0F_0AF5_u64),
-            sws: Front::new(ignition.clone(), 0.0),
-            swh: Front::new(ignition, 0.0),
-            mwu: truth.ring.clone(),
+            sws: truth.clone(),
+            swh: truth.clone(),
+            mwu: truth.rings.clone(),
             uavs: (0..cfg.uavs).map(|j| Uav::at_depot(j, u)).collect(),
             phases: vec![Phase::Depot; cfg.uavs],
             shortcuts: vec![None; cfg.uavs],
             shortcuts_taken: 0,
+            circling: (0, Vec::new(), Vec::new()),
             spread_on_ring: None,
             per_min: step_count(1.0, dt_s).max(1),
             steps,
@@ -231,10 +252,10 @@ impl<'a> Mission<'a> {
             return Err(e);
         }
         let rings = [
-            ("true", self.truth.ring.len()),
-            ("SWS", self.sws.ring.len()),
-            ("SWH", self.swh.ring.len()),
-            ("MWU", self.mwu.len()),
+            ("true", self.truth.vertex_count()),
+            ("SWS", self.sws.vertex_count()),
+            ("SWH", self.swh.vertex_count()),
+            ("MWU", self.mwu.iter().map(Vec::len).sum()),
             ("SWE members", self.swe.as_ref().map_or(0, Swe::vertex_count)),
         ];
         let all = rings.iter().map(|r| r.1).sum::<usize>() + self.recorder.kept_vertices;
@@ -296,9 +317,9 @@ impl<'a> Mission<'a> {
                 continue;
             }
             let fov = uav.fov(&self.cam);
-            let mut sg = Sighting::new(&self.truth.ring, fov);
+            let mut sg = Sighting::of_fires(&self.truth.rings, fov);
             if noise.position_m > 0.0 {
-                for q in sg.burned.iter_mut() {
+                for q in sg.burned.iter_mut().flatten() {
                     // vertices on the square's edges stay there; the ones inside move
                     let inner = (q.x - fov.center.x).abs() < fov.half_side_m - 1e-9
                         && (q.y - fov.center.y).abs() < fov.half_side_m - 1e-9;
@@ -384,11 +405,12 @@ impl<'a> Mission<'a> {
         }
     }
 
-    /// The estimate the UAVs plan on: SWE's carried front when the run has an ensemble, else SWS.
-    fn planning_ring(&self) -> &[Point] {
+    /// The estimate the UAVs plan on: SWE's carried front when the run has an ensemble, else SWS
+    /// (one ring per fire).
+    fn planning_fires(&self) -> &[Vec<Point>] {
         match &self.swe {
-            Some(swe) if swe.plan_on_swe() => swe.carried_ring(),
-            _ => &self.sws.ring,
+            Some(swe) if swe.plan_on_swe() => swe.carried_fires(),
+            _ => &self.sws.rings,
         }
     }
 
@@ -397,10 +419,10 @@ impl<'a> Mission<'a> {
         if sightings.is_empty() {
             return;
         }
-        if let Some(r) = fuse_perimeter(&self.sws.ring, sightings) {
-            self.sws.ring = r;
+        if let Some(r) = fuse_fires(&self.sws.rings, sightings) {
+            self.sws.rings = r;
         }
-        if let Some(r) = fuse_perimeter(&self.mwu, sightings) {
+        if let Some(r) = fuse_fires(&self.mwu, sightings) {
             self.mwu = r;
         }
     }
@@ -412,13 +434,13 @@ impl<'a> Mission<'a> {
         let (eps_m, planner) = (self.rules.eps_m, self.rules.planner);
         let mut replan = false;
         let est = match &self.swe {
-            Some(swe) if swe.plan_on_swe() => swe.carried_ring(),
-            _ => &self.sws.ring[..],
+            Some(swe) if swe.plan_on_swe() => swe.carried_fires(),
+            _ => &self.sws.rings[..],
         };
         for (uav, ph) in self.uavs.iter().zip(self.phases.iter_mut()) {
             match ph {
                 Phase::Transit => {
-                    if let Some(q) = nearest_point_on_ring(est, uav.xy()) {
+                    if let Some(q) = nearest_point_on_fires(est, uav.xy()) {
                         if (q - uav.xy()).norm() <= eps_m {
                             *ph = Phase::Track { follower: Follower::default(), hold: false };
                             replan = true;
@@ -441,18 +463,21 @@ impl<'a> Mission<'a> {
         }
         let u = &self.scenario.uavs;
         let (scaling, tan, z0, z1) = (u.scaling, self.cam.tan_half_fov, self.rules.z_min_m, self.rules.z_max_m);
-        let wps = match (planner, &self.swe) {
+        let (wps, per_fire) = match (planner, &self.swe) {
             (PlannerKind::UncertaintyWaypoints, Some(swe)) => {
-                let ring = self.planning_ring();
+                // (an ensemble follows one fire: Mission::new refuses several)
+                let ring = self.planning_fires().first().map_or(&[][..], Vec::as_slice);
                 let spread = swe.front_spread_at_segments(ring);
-                waypoints::from_distances(ring, &spread, scaling, tan, z0, z1)
+                let wps = waypoints::from_distances(ring, &spread, scaling, tan, z0, z1);
+                let n = wps.len();
+                (wps, vec![n])
             }
-            _ => waypoints::generate(self.planning_ring(), &self.mwu, scaling, tan, z0, z1),
+            _ => waypoints::generate_for_fires(self.planning_fires(), &self.mwu, scaling, tan, z0, z1),
         };
         let tracking: Vec<usize> =
             (0..self.uavs.len()).filter(|&j| matches!(self.phases[j], Phase::Track { .. })).collect();
         let positions: Vec<Point3<f64>> = tracking.iter().map(|&j| self.uavs[j].pos).collect();
-        let plans = plan_all(&wps, &positions);
+        let plans = plan_all_fires(&wps, &per_fire, &positions);
         for (&j, plan) in tracking.iter().zip(plans) {
             let follower = Follower::new(plan.waypoints);
             let hold = follower.done(&self.uavs[j].pos, eps_m);
@@ -467,15 +492,33 @@ impl<'a> Mission<'a> {
         let r = &self.rules;
         let dt_s = self.p.dt_s;
         let est = match &self.swe {
-            Some(swe) if swe.plan_on_swe() => swe.carried_ring(),
-            _ => &self.sws.ring[..],
+            Some(swe) if swe.plan_on_swe() => swe.carried_fires(),
+            _ => &self.sws.rings[..],
         };
         let airborne: Vec<Point> =
             self.uavs.iter().zip(&self.phases).filter(|(_, ph)| **ph != Phase::Depot).map(|(u, _)| u.xy()).collect();
+        // of several fires, the one each circulating UAV follows: shared out again only when
+        // the fires or the tracking UAVs change, so a UAV does not turn back and forth
+        if est.len() > 1 && r.planner == PlannerKind::Circulate {
+            let tracking: Vec<usize> =
+                (0..self.uavs.len()).filter(|&j| matches!(self.phases[j], Phase::Track { .. })).collect();
+            if self.circling.0 != est.len() || self.circling.1 != tracking {
+                let at: Vec<Point> = tracking.iter().map(|&j| self.uavs[j].xy()).collect();
+                let mut fire_of = vec![0; self.uavs.len()];
+                for (&j, f) in tracking.iter().zip(circulate::share_fires(est, &at)) {
+                    fire_of[j] = f;
+                }
+                self.circling = (est.len(), tracking, fire_of);
+            }
+        }
+        let followed = |j: usize| -> &[Point] {
+            let f = self.circling.2.get(j).copied().filter(|&f| f < est.len()).unwrap_or(0);
+            est.get(f).map_or(&[][..], Vec::as_slice)
+        };
         for (j, (uav, ph)) in self.uavs.iter_mut().zip(self.phases.iter_mut()).enumerate() {
             let v = match ph {
                 Phase::Depot => Vector3::zeros(),
-                Phase::Transit => match nearest_point_on_ring(est, uav.xy()) {
+                Phase::Transit => match nearest_point_on_fires(est, uav.xy()) {
                     Some(q) => velocity_toward(&uav.pos, &Point3::new(q.x, q.y, r.z_max_m), r.v_ref_m_per_s),
                     None => Vector3::zeros(),
                 },
@@ -497,7 +540,7 @@ impl<'a> Mission<'a> {
                                 self.shortcuts_taken += usize::from(cut.is_some());
                             }
                         }
-                        match cut.or_else(|| circulate::carrot(est, here, ccw, &r.circulate)) {
+                        match cut.or_else(|| circulate::carrot(followed(j), here, ccw, &r.circulate)) {
                             Some(c) => {
                                 velocity_toward(&uav.pos, &Point3::new(c.x, c.y, r.z_circulate_m), r.v_ref_m_per_s)
                             }
@@ -506,7 +549,7 @@ impl<'a> Mission<'a> {
                     }
                     PlannerKind::Circulate => {
                         let ccw = circulate::counter_clockwise(j);
-                        match circulate::carrot(est, uav.xy(), ccw, &r.circulate) {
+                        match circulate::carrot(followed(j), uav.xy(), ccw, &r.circulate) {
                             Some(c) => {
                                 velocity_toward(&uav.pos, &Point3::new(c.x, c.y, r.z_circulate_m), r.v_ref_m_per_s)
                             }
@@ -553,17 +596,17 @@ impl<'a> Mission<'a> {
         }
         match self.land.as_mut() {
             None => {
-                self.truth.step(&self.truth_in, &self.p);
+                self.truth.step_on_fields(&self.truth_in, &self.p);
                 let fused_in: FireInputs = self.fused.inputs();
-                self.sws.step(&fused_in, &self.p);
-                self.swh.step(&self.hist_in, &self.p);
+                self.sws.step_on_fields(&fused_in, &self.p);
+                self.swh.step_on_fields(&self.hist_in, &self.p);
             }
             Some(_) if !burning => {}
             Some(land) => {
                 let (origin, params, dt_s) = (land.setup.origin(), land.params, self.p.dt_s);
-                landscape::step_front(&mut self.truth, &mut land.truth, origin, dt_s, &params);
-                landscape::step_front(&mut self.sws, &mut land.sws, origin, dt_s, &params);
-                landscape::step_front(&mut self.swh, &mut land.swh, origin, dt_s, &params);
+                landscape::step_fires(&mut self.truth, &mut land.truth, origin, dt_s, &params);
+                landscape::step_fires(&mut self.sws, &mut land.sws, origin, dt_s, &params);
+                landscape::step_fires(&mut self.swh, &mut land.swh, origin, dt_s, &params);
             }
         }
         let t1 = self.t_of(self.k + 1);
@@ -582,9 +625,10 @@ impl<'a> Mission<'a> {
         if !(k1.is_multiple_of(self.per_min) || (k1 == self.steps && self.minutes.is_empty())) {
             return;
         }
-        let index = SegmentIndex::from_ring(&self.truth.ring);
-        let estimates: [&[Point]; 3] = [&self.sws.ring, &self.swh.ring, &self.mwu];
-        let e = estimates.map(|ring| eps_d_indexed(ring, &index));
+        let true_rings: Vec<&[Point]> = self.truth.rings.iter().map(Vec::as_slice).collect();
+        let index = SegmentIndex::from_rings(&true_rings);
+        let estimates: [&[Vec<Point>]; 3] = [&self.sws.rings, &self.swh.rings, &self.mwu];
+        let e = estimates.map(|rings| eps_d_of_fires(rings, &index));
         let (s, h, m) = (Estimator::Sws.index(), Estimator::Swh.index(), Estimator::Mwu.index());
         let mut rec = MinuteRecord {
             t_min: self.t_of(k1),
@@ -598,7 +642,7 @@ impl<'a> Mission<'a> {
             true_area_m2: self.truth.area_m2(),
             sws_area_m2: self.sws.area_m2(),
             swh_area_m2: self.swh.area_m2(),
-            mwu_area_m2: crate::geometry::area(&self.mwu),
+            mwu_area_m2: self.mwu.iter().map(|r| crate::geometry::area(r)).sum(),
             smd_m: [f64::NAN; 3],
             hausdorff_m: [f64::NAN; 3],
             sorensen: [f64::NAN; 3],
@@ -607,7 +651,8 @@ impl<'a> Mission<'a> {
             swe: None,
         };
         if let Some(swe) = self.swe.as_mut() {
-            let (p50, cal) = swe.estimate(Some(&self.truth.ring));
+            // (an ensemble follows one fire: Mission::new refuses several)
+            let (p50, cal) = swe.estimate(self.truth.rings.first().map(Vec::as_slice));
             self.estimated_at_k = Some(k1);
             if self.rules.planner == PlannerKind::Uncertainty {
                 self.spread_on_ring = swe.spread_at_estimate().cloned();
@@ -627,7 +672,7 @@ impl<'a> Mission<'a> {
         if self.extras {
             for est in Estimator::ALL {
                 let i = est.index();
-                let sc = score_indexed(estimates[i], &self.truth.ring, &index);
+                let sc = score_of_fires(estimates[i], &self.truth.rings, &index);
                 rec.smd_m[i] = sc.smd_m;
                 rec.hausdorff_m[i] = sc.hausdorff_m;
                 rec.sorensen[i] = sc.area.sorensen;
@@ -639,7 +684,7 @@ impl<'a> Mission<'a> {
 
     fn record(&mut self) {
         let t = self.t_of(self.k);
-        let fronts = [&self.truth.ring[..], &self.sws.ring[..], &self.swh.ring[..], &self.mwu[..]];
+        let fronts = [&self.truth.rings[..], &self.sws.rings[..], &self.swh.rings[..], &self.mwu[..]];
         let swe = self.swe.as_ref().map(Swe::carried_ring);
         // the band of the estimate made at this step (the carried P50 moves on from it)
         let band = self.swe.as_ref().and_then(Swe::band_at_estimate).filter(|_| self.estimated_at_k == Some(self.k));
@@ -658,8 +703,10 @@ impl<'a> Mission<'a> {
     fn state(&self) -> LoopState {
         LoopState {
             t_min: self.t_of(self.k),
-            truth: self.truth.ring.clone(),
-            sws: self.sws.ring.clone(),
+            truth: self.truth.rings.first().cloned().unwrap_or_default(),
+            sws: self.sws.rings.first().cloned().unwrap_or_default(),
+            more_true_fires: self.truth.rings.get(1..).map_or(Vec::new(), <[Vec<Point>]>::to_vec),
+            more_sws_fires: self.sws.rings.get(1..).map_or(Vec::new(), <[Vec<Point>]>::to_vec),
             swe: self.swe.as_ref().map_or(Vec::new(), |s| s.carried_ring().to_vec()),
             members: self.swe.as_ref().map_or(Vec::new(), Swe::member_rings),
             parameters: self.swe.as_ref().map(|s| s.parameters().clone()),
@@ -738,14 +785,15 @@ impl Recorder {
         }
     }
 
-    /// Keep what step `k` (time `t`) asks for; `fronts` are truth, SWS, SWH, MWU; `swe` the
+    /// Keep what step `k` (time `t`) asks for; `fronts` are truth, SWS, SWH, MWU (a ring per
+    /// fire); `swe` the
     /// ensemble's estimate when the run has one, `band` its P10–P90 band when made at this step.
     #[allow(clippy::too_many_arguments)]
     fn keep(
         &mut self,
         k: usize,
         t: f64,
-        fronts: [&[Point]; 4],
+        fronts: [&[Vec<Point>]; 4],
         swe: Option<&[Point]>,
         band: Option<(&FrontBand, Option<SweMinute>)>,
         uavs: &[Uav],
@@ -759,18 +807,20 @@ impl Recorder {
                 self.uav_rows.push(UavRow { t_min: t, uav: uav.id, x_m: p.x, y_m: p.y, z_m: p.z, fov_side_m });
             }
             if k.is_multiple_of(self.snap_every) || last {
-                for (role, ring) in ["true", "sws", "swh", "mwu"].into_iter().zip(fronts) {
-                    self.kept_vertices += ring.len();
-                    self.snapshots.push(Snapshot { t_min: t, role: role.to_string(), ring: ring.to_vec() });
+                for (role, rings) in ["true", "sws", "swh", "mwu"].into_iter().zip(fronts) {
+                    for (fire, ring) in rings.iter().enumerate() {
+                        self.kept_vertices += ring.len();
+                        self.snapshots.push(Snapshot { t_min: t, role: role.to_string(), ring: ring.clone(), fire });
+                    }
                 }
                 if let Some(ring) = swe {
                     self.kept_vertices += ring.len();
-                    self.snapshots.push(Snapshot { t_min: t, role: "swe".to_string(), ring: ring.to_vec() });
+                    self.snapshots.push(Snapshot { t_min: t, role: "swe".to_string(), ring: ring.to_vec(), fire: 0 });
                 }
                 if let Some((b, _)) = band {
                     for (role, ring) in [("swe_p10", &b.p10), ("swe_p90", &b.p90)] {
                         self.kept_vertices += ring.len();
-                        self.snapshots.push(Snapshot { t_min: t, role: role.to_string(), ring: ring.clone() });
+                        self.snapshots.push(Snapshot { t_min: t, role: role.to_string(), ring: ring.clone(), fire: 0 });
                     }
                 }
             }
@@ -790,13 +840,30 @@ impl Recorder {
                     }
                 })
                 .collect();
-            self.kept_vertices += fronts.iter().map(|r| r.len()).sum::<usize>() + swe.map_or(0, <[Point]>::len);
-            let [truth, sws, swh, mwu] = fronts.map(<[Point]>::to_vec);
+            self.kept_vertices +=
+                fronts.iter().flat_map(|f| f.iter()).map(Vec::len).sum::<usize>() + swe.map_or(0, <[Point]>::len);
+            let first = |f: &[Vec<Point>]| f.first().cloned().unwrap_or_default();
+            let rest = |f: &[Vec<Point>]| f.get(1..).map_or(Vec::new(), <[Vec<Point>]>::to_vec);
+            let [truth, sws, swh, mwu] = fronts.map(first);
+            let more_fires =
+                MoreFires { truth: rest(fronts[0]), sws: rest(fronts[1]), swh: rest(fronts[2]), mwu: rest(fronts[3]) };
             let swe = swe.map_or(Vec::new(), <[Point]>::to_vec);
             self.kept_vertices += band.map_or(0, |(b, _)| b.p10.len() + b.p90.len());
             let (swe_p10, swe_p90) = band.map_or((Vec::new(), Vec::new()), |(b, _)| (b.p10.clone(), b.p90.clone()));
             let swe_score = band.and_then(|(_, s)| s);
-            self.frames.push(Frame { t_min: t, truth, sws, swh, mwu, swe, swe_p10, swe_p90, swe_score, uavs: views });
+            self.frames.push(Frame {
+                t_min: t,
+                truth,
+                sws,
+                swh,
+                mwu,
+                swe,
+                swe_p10,
+                swe_p90,
+                swe_score,
+                uavs: views,
+                more_fires,
+            });
         }
     }
 }

@@ -42,15 +42,43 @@ pub struct Frame {
     pub swe_score: Option<crate::mission::swe::SweMinute>,
     /// The UAVs at this time.
     pub uavs: Vec<UavView>,
+    /// In a loop of several fires, the fires beyond the first of the truth, SWS, SWH and MWU
+    /// (whose first fire is `truth`, `sws`, `swh`, `mwu`); empty for one fire.
+    pub more_fires: MoreFires,
+}
+
+/// The fires beyond the first of each role in a [`Frame`] (one ring each).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct MoreFires {
+    pub truth: Vec<Vec<Point>>,
+    pub sws: Vec<Vec<Point>>,
+    pub swh: Vec<Vec<Point>>,
+    pub mwu: Vec<Vec<Point>>,
+}
+
+impl MoreFires {
+    /// Every ring it holds.
+    pub fn rings(&self) -> impl Iterator<Item = &Vec<Point>> {
+        self.truth.iter().chain(&self.sws).chain(&self.swh).chain(&self.mwu)
+    }
+
+    /// Whether there is none (a loop of one fire).
+    pub fn is_empty(&self) -> bool {
+        self.rings().next().is_none()
+    }
 }
 
 impl Frame {
     /// Move every position it holds by `by` (the loop's frame to a landscape's CRS). The
     /// destructuring names every field, so a ring added later cannot be left behind unshifted.
     pub fn shift(&mut self, by: Point) {
-        let Frame { t_min: _, truth, sws, swh, mwu, swe, swe_p10, swe_p90, swe_score: _, uavs } = self;
+        let Frame { t_min: _, truth, sws, swh, mwu, swe, swe_p10, swe_p90, swe_score: _, uavs, more_fires } = self;
         let v = by.coords;
         for r in [truth, sws, swh, mwu, swe, swe_p10, swe_p90] {
+            r.iter_mut().for_each(|q| *q += v);
+        }
+        let MoreFires { truth, sws, swh, mwu } = more_fires;
+        for r in [truth, sws, swh, mwu].into_iter().flatten() {
             r.iter_mut().for_each(|q| *q += v);
         }
         for u in uavs {
@@ -82,6 +110,7 @@ mod tests {
             swe_p90: one.clone(),
             swe_score: None,
             uavs: vec![uav],
+            more_fires: MoreFires { truth: vec![one.clone()], ..MoreFires::default() },
         };
         f.shift(pt(500_000.0, 4_100_000.0));
         let moved = pt(500_001.0, 4_100_002.0);
@@ -94,6 +123,7 @@ mod tests {
             ("swe_p10", &f.swe_p10),
             ("swe_p90", &f.swe_p90),
             ("track", &f.uavs[0].track),
+            ("another true fire", &f.more_fires.truth[0]),
         ] {
             assert_eq!(r[0], moved, "{name} moved");
         }

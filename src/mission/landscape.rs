@@ -49,6 +49,7 @@ use crate::fire::Front;
 use crate::geometry::aabb::Aabb;
 use crate::landscape::Landscape;
 use crate::math::{pt, Point};
+use crate::mission::fires::{kept_after_step, LoopFires};
 use crate::mission::Historical;
 use crate::weather::{MoistureTable, StationWeather, Weather};
 
@@ -218,6 +219,9 @@ pub struct LandscapeSetup {
     /// The fire's start as a polygon (an ignition file's), in the loop's frame, CCW: the truth,
     /// SWS, SWH and the members start from it. None: the scenario's circle at the ignition point.
     pub ignition_ring: Option<Vec<Point>>,
+    /// The other fires of an ignition file of several (each CCW, in the loop's frame), beside
+    /// `ignition_ring`'s first; empty: one fire.
+    pub more_fires: Vec<Vec<Point>>,
     /// Dead-fuel moistures conditioned through the truth's weather station (None: held at the
     /// given ones).
     pub conditioning: Option<LoopConditioning>,
@@ -371,6 +375,7 @@ impl LandscapeSetup {
             custom_fuels: Vec::new(),
             burn_periods: None,
             ignition_ring: None,
+            more_fires: Vec::new(),
             conditioning: None,
             true_moisture_by_place: PlaceMoistureParams::OFF,
             local_ros_log_std: 0.0,
@@ -519,6 +524,21 @@ impl LandscapeSetup {
             crate::geometry::make_ccw(&mut r);
             r
         });
+        self
+    }
+
+    /// The same run with more fires beside the ignition polygon, in the landscape's CRS (see
+    /// [`LandscapeSetup::more_fires`]).
+    pub fn with_more_fires(mut self, rings_crs: Vec<Vec<Point>>) -> Self {
+        let o = self.origin();
+        self.more_fires = rings_crs
+            .iter()
+            .map(|r| {
+                let mut r: Vec<Point> = r.iter().map(|p| pt(p.x - o.x, p.y - o.y)).collect();
+                crate::geometry::make_ccw(&mut r);
+                r
+            })
+            .collect();
         self
     }
 
@@ -794,6 +814,22 @@ pub fn step_front(front: &mut Front, fire: &mut LandscapeFire<'_>, origin: Point
         }
     }
     front.t_min += dt_s / 60.0;
+}
+
+/// [`step_front`] for a set of separate fires: stepped together as one [`Fronts`] (fires that
+/// meet merge), each keeping its largest polygon ([`kept_after_step`]). One fire is
+/// [`step_front`].
+pub fn step_fires(fires: &mut LoopFires, fire: &mut LandscapeFire<'_>, origin: Point, dt_s: f64, p: &FrontsParams) {
+    if let [ring] = fires.rings.as_mut_slice() {
+        let mut f = Front { ring: std::mem::take(ring), t_min: fires.t_min };
+        step_front(&mut f, fire, origin, dt_s, p);
+        (*ring, fires.t_min) = (f.ring, f.t_min);
+        return;
+    }
+    let mut fronts = Fronts::from_rings(&fires.rings, fires.t_min);
+    fronts.step(&mut InFrame { fire, origin }, dt_s, p);
+    fires.rings = kept_after_step(&fires.rings, fronts.polygons);
+    fires.t_min += dt_s / 60.0;
 }
 
 /// The loop's landscape models: the truth's, SWS's, SWH's and the carried SWE's, each with its

@@ -23,6 +23,7 @@
 //! triggers a replan only after `hold_replan_min` (30 s); at most one replan per step.
 
 pub mod closed_loop;
+pub mod fires;
 pub mod frame;
 pub mod landscape;
 pub mod swe;
@@ -292,6 +293,10 @@ pub struct LoopState {
     pub t_min: f64,
     pub truth: Vec<Point>,
     pub sws: Vec<Point>,
+    /// In a loop of several fires, the true and SWS fires beyond the first (`truth`, `sws`);
+    /// empty for one fire.
+    pub more_true_fires: Vec<Vec<Point>>,
+    pub more_sws_fires: Vec<Vec<Point>>,
     /// SWE's carried P50 and the members' rings (empty without an ensemble).
     pub swe: Vec<Point>,
     pub members: Vec<Vec<Point>>,
@@ -312,7 +317,8 @@ pub struct LoopState {
 impl LoopState {
     /// Vertices its rings hold (what keeping it costs the memory budget).
     pub fn vertex_count(&self) -> usize {
-        self.truth.len() + self.sws.len() + self.swe.len() + self.members.iter().map(Vec::len).sum::<usize>()
+        let more = self.more_true_fires.iter().chain(&self.more_sws_fires).map(Vec::len).sum::<usize>();
+        self.truth.len() + self.sws.len() + more + self.swe.len() + self.members.iter().map(Vec::len).sum::<usize>()
     }
 
     /// Move its rings by `by` (the fused fields stay where their grids say; the destructuring
@@ -322,6 +328,8 @@ impl LoopState {
             t_min: _,
             truth,
             sws,
+            more_true_fires,
+            more_sws_fires,
             swe,
             members,
             parameters: _,
@@ -332,7 +340,8 @@ impl LoopState {
             fused: _,
         } = self;
         let v = by.coords;
-        for r in [truth, sws, swe].into_iter().chain(members.iter_mut()) {
+        let more = more_true_fires.iter_mut().chain(more_sws_fires.iter_mut());
+        for r in [truth, sws, swe].into_iter().chain(members.iter_mut()).chain(more) {
             r.iter_mut().for_each(|q| *q += v);
         }
     }

@@ -642,6 +642,11 @@ impl Swe {
         &self.carried.ring
     }
 
+    /// The same as a set of fires (the ensemble follows one).
+    pub fn carried_fires(&self) -> &[Vec<Point>] {
+        std::slice::from_ref(&self.carried.ring)
+    }
+
     /// Vertices held by the members and the carried front.
     pub fn vertex_count(&self) -> usize {
         self.ens.vertex_count() + self.carried.ring.len()
@@ -849,13 +854,16 @@ impl Swe {
     fn seen_front_offsets(&self, sightings: &[Sighting]) -> Option<SeenFront> {
         const MAX_POINTS: usize = 96;
         let mut pts: Vec<(Point, crate::math::Vector, usize)> = Vec::new();
-        for (g, sg) in sightings.iter().enumerate().filter(|(_, s)| s.boundary_seen && s.burned.len() >= 3) {
+        for (g, sg) in sightings.iter().enumerate().filter(|(_, s)| s.boundary_seen) {
             let (lo, hi) = (sg.fov.min(), sg.fov.max());
             let margin = 1e-6 * (1.0 + sg.fov.side_m());
-            for (i, q) in sg.burned.iter().enumerate() {
-                let inside = q.x > lo.x + margin && q.x < hi.x - margin && q.y > lo.y + margin && q.y < hi.y - margin;
-                if inside {
-                    pts.push((*q, crate::assimilation::front_offsets::vertex_normal(&sg.burned, i), g));
+            for piece in sg.burned.iter().filter(|b| b.len() >= 3) {
+                for (i, q) in piece.iter().enumerate() {
+                    let inside =
+                        q.x > lo.x + margin && q.x < hi.x - margin && q.y > lo.y + margin && q.y < hi.y - margin;
+                    if inside {
+                        pts.push((*q, crate::assimilation::front_offsets::vertex_normal(piece, i), g));
+                    }
                 }
             }
         }

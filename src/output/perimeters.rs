@@ -1,15 +1,21 @@
 //! `perimeters.csv`: `t_min,role,vertex,x_m,y_m`, one row per vertex, counter-clockwise, ring
-//! not closed, one ring per snapshot and role.
+//! not closed, one ring per snapshot and role; a loop of several fires adds `fire` (which of
+//! the role's fires the ring is, from 0), one ring per snapshot, role and fire.
 
 use crate::fire::fronts::Fronts;
 use crate::fire::Snapshot;
 
 /// The CSV text of a list of snapshots.
 pub fn perimeters_csv(snapshots: &[Snapshot]) -> String {
-    let mut s = String::from("t_min,role,vertex,x_m,y_m\n");
+    let several = snapshots.iter().any(|s| s.fire > 0);
+    let mut s = String::from(if several { "t_min,role,vertex,x_m,y_m,fire\n" } else { "t_min,role,vertex,x_m,y_m\n" });
     for snap in snapshots {
         for (i, p) in snap.ring.iter().enumerate() {
-            s.push_str(&format!("{},{},{},{:.3},{:.3}\n", super::fmt_f64(snap.t_min), snap.role, i, p.x, p.y));
+            s.push_str(&format!("{},{},{},{:.3},{:.3}", super::fmt_f64(snap.t_min), snap.role, i, p.x, p.y));
+            if several {
+                s.push_str(&format!(",{}", snap.fire));
+            }
+            s.push('\n');
         }
     }
     s

@@ -20,7 +20,7 @@
 use crate::geometry::simplify::simplify_ring;
 use crate::geometry::SegmentIndex;
 use crate::math::Point;
-use crate::metrics::eps_d_indexed;
+use crate::metrics::{eps_d_indexed, eps_d_of_fires};
 use crate::mission::Frame;
 use serde_json::{json, Value};
 use std::sync::LazyLock;
@@ -145,6 +145,7 @@ fn replay_data(frames: &[Frame], title: &str) -> Value {
             .chain(&f.swe)
             .chain(&f.swe_p10)
             .chain(&f.swe_p90)
+            .chain(f.more_fires.rings().flatten())
             .copied()
             .chain(f.uavs.iter().flat_map(|u| u.track.iter().copied().chain([Point::new(u.x_m, u.y_m)])))
     });
@@ -170,14 +171,22 @@ fn replay_data(frames: &[Frame], title: &str) -> Value {
         .iter()
         .enumerate()
         .map(|(fi, f)| {
-            let idx = SegmentIndex::from_ring(&f.truth);
-            let eps = |est: &[Point]| {
-                if est.is_empty() || f.truth.is_empty() {
+            // (a loop of several fires: ε_d of every fire of an estimate against every true fire)
+            let true_fires: Vec<&[Point]> =
+                std::iter::once(&f.truth).chain(&f.more_fires.truth).map(Vec::as_slice).collect();
+            let idx = SegmentIndex::from_rings(&true_fires);
+            let eps_of = |first: &[Point], more: &[Vec<Point>]| {
+                if first.is_empty() || f.truth.is_empty() {
                     Value::Null
+                } else if more.is_empty() {
+                    round1(eps_d_indexed(first, &idx).eps_d_m)
                 } else {
-                    round1(eps_d_indexed(est, &idx).eps_d_m)
+                    let all: Vec<&[Point]> = std::iter::once(first).chain(more.iter().map(Vec::as_slice)).collect();
+                    round1(eps_d_of_fires(&all, &idx).eps_d_m)
                 }
             };
+            let eps = |est: &[Point]| eps_of(est, &[]);
+            let m = &f.more_fires;
             let uavs: Vec<Value> = f
                 .uavs
                 .iter()
@@ -203,8 +212,17 @@ fn replay_data(frames: &[Frame], title: &str) -> Value {
                 "swh": ring(&f.swh),
                 "mwu": ring(&f.mwu),
                 "uavs": uavs,
-                "eps": { "sws": eps(&f.sws), "swh": eps(&f.swh), "mwu": eps(&f.mwu) },
+                "eps": { "sws": eps_of(&f.sws, &m.sws), "swh": eps_of(&f.swh, &m.swh), "mwu": eps_of(&f.mwu, &m.mwu) },
             });
+            if !m.is_empty() {
+                let rings = |r: &[Vec<Point>]| r.iter().map(|x| ring(x)).collect::<Vec<_>>();
+                frame["more"] = json!({
+                    "truth": rings(&m.truth),
+                    "sws": rings(&m.sws),
+                    "swh": rings(&m.swh),
+                    "mwu": rings(&m.mwu),
+                });
+            }
             if has_swe {
                 frame["swe"] = json!(ring(&f.swe));
                 frame["eps"]["swe"] = eps(&f.swe);
@@ -274,6 +292,7 @@ mod tests {
                     swe_p10: Vec::new(),
                     swe_p90: Vec::new(),
                     swe_score: None,
+                    more_fires: Default::default(),
                     uavs: vec![UavView {
                         x_m: 10_000.0 + r,
                         y_m: 10_000.0 + t,
@@ -284,6 +303,36 @@ mod tests {
                 }
             })
             .collect()
+    }
+
+    #[test]
+    fn a_loop_of_several_fires_carries_them_and_scores_against_them_all() {
+        use crate::mission::frame::MoreFires;
+        let mut fr = frames(3);
+        let data = |fr: &[Frame]| replay_data(fr, "t");
+        let one = data(&fr);
+        assert!(one["frames"][2].get("more").is_none(), "one fire: no key");
+        // a second true fire 5 km away, and SWS's estimate of it 20 m short
+        let c = pt(15_000.0, 10_000.0);
+        for f in fr.iter_mut() {
+            f.more_fires = MoreFires {
+                truth: vec![regular_polygon(c, 300.0, 400)],
+                sws: vec![regular_polygon(c, 280.0, 300)],
+                ..MoreFires::default()
+            };
+        }
+        let two = data(&fr);
+        let f2 = &two["frames"][2];
+        assert_eq!(f2["more"]["truth"].as_array().map(Vec::len), Some(1));
+        assert_eq!(f2["more"]["mwu"].as_array().map(Vec::len), Some(0));
+        // SWS's ε_d over both of its fires: its first fire's segments (about r·5 % short) and
+        // the second's (20 m short), by their counts
+        let first = one["frames"][2]["eps"]["sws"].as_f64().unwrap();
+        let both = f2["eps"]["sws"].as_f64().unwrap();
+        let want = (300.0 * first + 300.0 * 20.0) / 600.0;
+        assert!((both - want).abs() < 0.2, "{both} against {want}");
+        // SWH has one fire only: against both true fires it is as near as to the first
+        assert_eq!(f2["eps"]["swh"], one["frames"][2]["eps"]["swh"]);
     }
 
     #[test]

@@ -138,6 +138,10 @@ pub struct LandscapeManifest {
     /// scenario's circle.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ignition_ring_m: Option<Vec<(f64, f64)>>,
+    /// The other fires of an ignition file of several, [x, y] in the loop's frame; absent for
+    /// one fire.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub more_fires_m: Vec<Vec<(f64, f64)>>,
     /// Dead moistures conditioned through the stream's station: the slot length, the latitude
     /// and an FNV-1a 64 (hex) of the station's records; absent: held as given (and in every
     /// manifest written before the loop conditioned).
@@ -192,6 +196,7 @@ impl LandscapeManifest {
             custom_fuel_models: setup.custom_fuels.clone(),
             burn_periods_min: setup.burn_periods.as_ref().map(|b| b.windows().to_vec()),
             ignition_ring_m: setup.ignition_ring.as_ref().map(|r| r.iter().map(|p| (p.x, p.y)).collect()),
+            more_fires_m: setup.more_fires.iter().map(|r| r.iter().map(|p| (p.x, p.y)).collect()).collect(),
             dead_moisture: setup.conditioning.as_ref().map(|c| {
                 let station = c.to_json()["station"].to_string();
                 format!(
@@ -626,6 +631,7 @@ mod tests {
             custom_fuel_models: Vec::new(),
             burn_periods_min: None,
             ignition_ring_m: None,
+            more_fires_m: Vec::new(),
             dead_moisture: None,
         };
         // a manifest from before crown fire (no such keys) reads as surface fire only, and differs

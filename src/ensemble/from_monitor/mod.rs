@@ -327,6 +327,14 @@ pub fn parse_state(text: &str, path: &str, domain_m: Option<f64>) -> Result<Moni
     };
     // without a scenario the domain is unknown; the rings are still checked for shape
     let g = domain_m.or(scenario.as_ref().map(|s| s.domain.size_m)).unwrap_or(crate::limits::MAX_DOMAIN_M);
+    for key in ["more_true_rings", "more_sws_rings"] {
+        if obj.contains_key(key) {
+            problems.push(format!(
+                "{key}: the state of a loop of several fires; a forecast continues a loop of one fire only (for \
+                 several, `forecast --landscape` from the fires' perimeters, e.g. perimeters.geojson's)"
+            ));
+        }
+    }
     let sws_ring = ring_of(obj.get("sws_ring"), "sws_ring", g, &mut problems);
     let true_ring = ring_of(obj.get("true_ring"), "true_ring", g, &mut problems);
     let ensemble = ensemble_of(obj.get("ensemble"), g, &mut problems);

@@ -140,7 +140,7 @@ fn snapshot_panel(panel: &Area, f: &Frame) -> DrawResult<()> {
     let pw = aw.saturating_sub(2 * PANEL_MARGIN_PX + Y_LABEL_PX);
     let ph = ah.saturating_sub(2 * PANEL_MARGIN_PX + X_LABEL_PX);
     let mut bounds = View::empty();
-    for ring in [&f.truth, &f.sws, &f.swh, &f.mwu, &f.swe, &f.swe_p10] {
+    for ring in [&f.truth, &f.sws, &f.swh, &f.mwu, &f.swe, &f.swe_p10].into_iter().chain(f.more_fires.rings()) {
         for p in ring.iter() {
             bounds.add(p.x / 1000.0, p.y / 1000.0);
         }
@@ -194,17 +194,22 @@ fn snapshot_panel(panel: &Area, f: &Frame) -> DrawResult<()> {
             chart.draw_series(LineSeries::new(run, c.mix(0.75).stroke_width(2)))?;
         }
     }
+    // (a loop of several fires: every fire of each role in its style)
     let closed = |ring: &[Point]| view.clip_path(&to_km(ring), true);
-    for run in closed(&f.truth) {
+    let fires = |first: &'_ Vec<Point>, more: &'_ [Vec<Point>]| {
+        std::iter::once(first.clone()).chain(more.iter().cloned()).flat_map(|r| closed(&r)).collect::<Vec<_>>()
+    };
+    let m = &f.more_fires;
+    for run in fires(&f.truth, &m.truth) {
         chart.draw_series(LineSeries::new(run, TRUTH_C.stroke_width(3)))?;
     }
-    for run in closed(&f.mwu) {
+    for run in fires(&f.mwu, &m.mwu) {
         chart.draw_series(LineSeries::new(run, MWU_C.stroke_width(2)))?;
     }
-    for run in closed(&f.swh) {
+    for run in fires(&f.swh, &m.swh) {
         chart.draw_series(DashedLineSeries::new(run, 9, 6, SWH_C.stroke_width(2)))?;
     }
-    for run in closed(&f.sws) {
+    for run in fires(&f.sws, &m.sws) {
         chart.draw_series(LineSeries::new(run, SWS_C.stroke_width(2)))?;
     }
     for run in closed(&f.swe) {

@@ -328,6 +328,7 @@ mod tests {
                     swe_p10: Vec::new(),
                     swe_p90: Vec::new(),
                     swe_score: None,
+                    more_fires: Default::default(),
                     uavs: (0..uavs)
                         .map(|j| {
                             let a = j as f64 * 2.0 + t / 30.0;
