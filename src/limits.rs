@@ -80,6 +80,8 @@ pub const MIN_OMEGA_DOMAIN_FRACTION: f64 = 1e-5;
 pub const MAX_LB: f64 = 100.0;
 /// Most ignition vertices.
 pub const MAX_IGNITION_VERTICES: usize = 10_000;
+/// Most separate fires an ignition file, a landscape ensemble or a loop's state may hold.
+pub const MAX_FIRES: usize = 1000;
 /// Most random cuts per axis of the paper's R partition.
 pub const MAX_CUTS: usize = 10_000;
 /// Smallest wind lattice spacing, m, whatever the domain.

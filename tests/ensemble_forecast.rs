@@ -27,7 +27,7 @@ fn config(inputs: FireInputs, members: usize, perturb: PerturbationSpec, horizon
         seed: 7,
         perturb,
         inputs: inputs.clone(),
-        truth: Some(TruthSpec { ring: start, inputs, landscape: None, place_moisture: None }),
+        truth: Some(TruthSpec { rings: vec![start], inputs, landscape: None, place_moisture: None }),
         step: StepParams::default(),
         field_cell_m: 50.0,
         field_refresh_min: 1.0,

@@ -1999,17 +1999,52 @@ fn the_loop_follows_each_of_several_fires() {
         serde_json::from_slice(&std::fs::read(d.join("two").join("state.json")).unwrap()).unwrap();
     assert_eq!(state["more_true_rings"].as_array().map(Vec::len), Some(1), "{}", state["more_true_rings"]);
     assert_eq!(state["landscape"]["more_fires_m"].as_array().map(Vec::len), Some(1));
-    // a continuation follows one fire: refused, naming the key
-    let o = command()
-        .args(["forecast", "--from-monitor"])
-        .arg(d.join("two"))
-        .args(["--members", "8", "--backend", "cpu", "--out"])
-        .arg(d.join("fc"))
-        .output()
-        .unwrap();
-    let e = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{e}");
-    assert!(e.contains("more_true_rings") && e.contains("several fires"), "{e}");
+    // a continuation from the 20-min snapshot carries both fires: its truth at 40 min is the
+    // loop's (from the CSV's millimetres, so to a small fraction), a polygon per fire
+    let forecast = |out: &str, extra: &[&str]| {
+        let o = command()
+            .args(["forecast", "--from-monitor"])
+            .arg(d.join("two"))
+            .args(["--members", "16", "--backend", "cpu", "--out"])
+            .arg(d.join(out))
+            .args(extra)
+            .output()
+            .unwrap();
+        (o.status.code(), String::from_utf8_lossy(&o.stderr).to_string())
+    };
+    let (code, e) = forecast("fc", &["--from-min", "20", "--horizon-min", "20"]);
+    assert_eq!(code, Some(0), "{e}");
+    let csv = std::fs::read_to_string(d.join("fc").join("perimeters_probability.csv")).unwrap();
+    let truth_fc: Vec<Vec<(f64, f64)>> = (0..3)
+        .map(|k| {
+            csv.lines()
+                .map(|l| l.split(',').collect::<Vec<_>>())
+                .filter(|c| c[1] == "true" && c[2] == k.to_string())
+                .map(|c| (c[5].parse().unwrap(), c[6].parse().unwrap()))
+                .collect()
+        })
+        .collect();
+    assert!(truth_fc[2].is_empty(), "two true fires");
+    for k in 0..2 {
+        let (x, y) = (shoelace(&truth_fc[k]), shoelace(&end[k]));
+        assert!((x - y).abs() < 1e-3 * y, "true fire {k} at 40 min: {x} m² in the forecast, {y} m² in the loop");
+    }
+    // from the state at 40 min too; but a forecast learns from observations for one fire only
+    let (code, e) = forecast("fc40", &["--horizon-min", "10"]);
+    assert_eq!(code, Some(0), "{e}");
+    let seen = geo["features"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|f| f["properties"]["role"] == "true" && f["properties"]["t_min"] == 30.0)
+        .expect("the true perimeter at 30 min")
+        .clone();
+    let obs = d.join("obs.geojson");
+    std::fs::write(&obs, serde_json::json!({ "type": "FeatureCollection", "features": [seen] }).to_string()).unwrap();
+    let obs = obs.display().to_string();
+    let (code, e) = forecast("fco", &["--from-min", "20", "--horizon-min", "20", "--observe", &obs]);
+    assert_eq!(code, Some(2), "{e}");
+    assert!(e.contains("--observe") && e.contains("2 separate fires"), "{e}");
     // the ensemble follows one fire: refused, naming the flag
     let (code, e) = loop_run("two.csv", "ens", &["--estimator", "ensemble", "--members", "8"]);
     assert_eq!(code, Some(2), "{e}");

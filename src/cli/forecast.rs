@@ -370,6 +370,13 @@ fn start_from_monitor(dir: &Path, m: MonitorStart, choice: Option<StartChoice>) 
         }
         (None, None) => None,
     };
+    if !(m.more_rings.is_empty() && m.more_truth_rings.is_empty()) {
+        // (several fires are a landscape loop's; without its state the folder reads as the paper's)
+        return Err(Error::Invalid {
+            path: dir.join("perimeters.csv").display().to_string(),
+            problems: vec!["several fires (a `fire` column): a landscape loop's, whose state.json is missing".into()],
+        });
+    }
     let truth_ring = match m.truth_ring {
         Some(r) => r,
         None => true_fire_at(&m.scenario, m.t_min)?,
@@ -759,7 +766,7 @@ pub fn run(mut a: ForecastArgs) -> Result<()> {
         perturb,
         inputs,
         truth: Some(TruthSpec {
-            ring: start.truth_ring.clone(),
+            rings: vec![start.truth_ring.clone()],
             inputs: truth_inputs,
             landscape: None,
             place_moisture: None,
@@ -842,7 +849,7 @@ fn write_outputs(
             }));
         }
     }
-    if let Some(tr) = &r.truth_final {
+    for tr in r.truth_final.iter().flatten() {
         features.push(firefront::output::geojson::polygon_feature(
             &s.georef,
             tr,

@@ -1048,10 +1048,11 @@ fn write_outputs(
             }
         }
     }
-    // the truth at the horizon (a continuation of a monitoring run), level empty
-    if let Some(tr) = &r.truth_final {
+    // the truth at the horizon (a continuation of a monitoring run), level empty; a polygon
+    // per true fire
+    for (k, tr) in r.truth_final.iter().flatten().enumerate() {
         for (v, p) in tr.iter().enumerate() {
-            csv.push_str(&format!(",true,0,0,{v},{:.3},{:.3}\n", p.x + frame.x, p.y + frame.y));
+            csv.push_str(&format!(",true,{k},0,{v},{:.3},{:.3}\n", p.x + frame.x, p.y + frame.y));
         }
     }
     write_atomic(&out.join("perimeters_probability.csv"), csv.as_bytes())?;
@@ -1076,11 +1077,12 @@ fn write_outputs(
                     json!({ "name": name, "level": lp.level, "t_min": r.end_t_min, "clock": clock(r.end_t_min) }),
                 ));
             }
-            if let Some(tr) = &r.truth_final {
-                let truth = Polygon { outer: shift(tr), holes: Vec::new() };
+            if let Some(fires) = &r.truth_final {
+                let truth: Vec<Polygon> =
+                    fires.iter().map(|tr| Polygon { outer: shift(tr), holes: Vec::new() }).collect();
                 features.push(geojson::multipolygon_feature(
                     crs,
-                    &[truth],
+                    &truth,
                     json!({ "name": "true", "t_min": r.end_t_min, "clock": clock(r.end_t_min) }),
                 ));
             }
@@ -1382,6 +1384,15 @@ pub fn run_from_monitor(
     // (fresh members: the loop's local factors by place, at its prior σ)
     let prior = ParameterPrior { local_log_std: l.local_log_std, ..ParameterPrior::default().on_landscape() };
     let from_loop = ensemble.is_some();
+    if let (false, Some(_)) = (m.more_rings.is_empty(), &a.observe) {
+        return Err(Error::usage(
+            "--observe",
+            format!(
+                "the loop followed {} separate fires, and a forecast learns from observations for one fire only",
+                m.more_rings.len() + 1
+            ),
+        ));
+    }
     let ensemble = match (ensemble, &a.observe) {
         (None, Some(_)) => {
             let start = learnable_start(&m.ring, members.max(2), &prior, domain_m, s.seed, &lf)?;
@@ -1407,7 +1418,8 @@ pub fn run_from_monitor(
     let turns = super::forecast::wind_turn_plan(a, &inputs, domain_m, m.t_min, end_min, ensemble.as_ref());
     let cfg = ForecastConfig {
         start_ring: m.ring,
-        more_fires: Vec::new(),
+        // (a loop of several fires: its SWS fires beyond the first)
+        more_fires: m.more_rings,
         start_t_min: m.t_min,
         horizon_min: a.horizon_min(),
         members,
@@ -1417,7 +1429,7 @@ pub fn run_from_monitor(
         perturb,
         inputs,
         truth: Some(TruthSpec {
-            ring: truth_ring,
+            rings: std::iter::once(truth_ring).chain(m.more_truth_rings).collect(),
             inputs: truth_inputs,
             place_moisture: setup.true_place_moisture(s.seed),
             landscape: Some(setup.clone()),

@@ -363,4 +363,4 @@ pub fn start_rings(
 }
 
 /// Most fires a landscape ensemble starts from (each member carries them all).
-pub const MAX_FIRES: usize = 1000;
+pub use firefront::limits::MAX_FIRES;

@@ -269,7 +269,7 @@ impl AssetTracker {
 
     /// Record the members' fronts (`rings[m]`, absolute m, one per member) and the truth's at
     /// snapshot time `t_min`.
-    pub fn snapshot(&mut self, t_min: f64, fronts: &[Vec<Vec<Point>>], truth: Option<&[Point]>) {
+    pub fn snapshot(&mut self, t_min: f64, fronts: &[Vec<Vec<Point>>], truth: Option<&[Vec<Point>]>) {
         let n = self.prepared.len();
         if n == 0 {
             return;
@@ -284,8 +284,10 @@ impl AssetTracker {
                 update(row, ring, prepared, k);
             }
         });
-        if let (Some(row), Some(ring)) = (self.truth.as_mut(), truth) {
-            update(row, ring, prepared, k);
+        if let (Some(row), Some(rings)) = (self.truth.as_mut(), truth) {
+            for ring in rings {
+                update(row, ring, prepared, k);
+            }
         }
     }
 
@@ -367,7 +369,7 @@ mod tests {
         for k in 0..5 {
             let tm = 30.0 + k as f64;
             let r = regular_polygon(pt(500.0, 500.0), 100.0 + 10.0 * k as f64, 40);
-            t.snapshot(tm, &vec![vec![r.clone()]; 4], Some(&start));
+            t.snapshot(tm, &vec![vec![r.clone()]; 4], Some(std::slice::from_ref(&start)));
         }
         let r = t.results(&LEVELS);
         assert_eq!(r[0].probability, 1.0);

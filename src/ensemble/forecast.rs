@@ -24,16 +24,17 @@ use crate::ensemble::fields::{resample_window, sample_grid};
 use crate::ensemble::grid::{active_window, ArrivalAccumulator};
 use crate::ensemble::kernel::{AdapterSummary, Backend};
 use crate::ensemble::perturb::{draw_member, draw_noise, PerturbationSpec};
-use crate::ensemble::skill::{brier, reliability, sorensen, Skill};
+use crate::ensemble::skill::{brier, reliability, sorensen_of_fires, Skill};
 use crate::error::Result;
 use crate::field::FireInputs;
 use crate::fire::simulate::step_count;
-use crate::fire::{Front, StepParams};
+use crate::fire::StepParams;
 use crate::geometry::centroid;
 use crate::geometry::contour::contour_polygons;
 use crate::geometry::grid::GridSpec;
 use crate::geometry::Polygon;
 use crate::math::Point;
+use crate::mission::fires::LoopFires;
 use std::time::Instant;
 
 /// Probability levels of the perimeters and arrival quantiles.
@@ -42,7 +43,8 @@ pub const LEVELS: [f64; 3] = [0.1, 0.5, 0.9];
 /// The true fire to score against: its ring at the start time and its fields.
 #[derive(Debug, Clone)]
 pub struct TruthSpec {
-    pub ring: Vec<Point>,
+    /// The true fires at the start (one ring each; one fire but after a loop of several).
+    pub rings: Vec<Vec<Point>>,
     pub inputs: FireInputs,
     /// On a landscape, the truth spreads on it (its wind from `inputs`, taken once a minute, as
     /// the monitoring loop's truth does; [`crate::mission::landscape`]).
@@ -126,7 +128,8 @@ pub struct ForecastResult {
     pub arrival_quantiles: Vec<(f64, Vec<f32>)>,
     pub truth_arrival_min: Option<Vec<f32>>,
     pub contours: Vec<LevelPolygons>,
-    pub truth_final: Option<Vec<Point>>,
+    /// The true fires at the horizon (one ring each), where the truth is known.
+    pub truth_final: Option<Vec<Vec<Point>>>,
     pub skill: Option<Skill>,
     /// The skill at every whole 30 min of lead time before the horizon and at the horizon
     /// (empty without a truth).
@@ -193,7 +196,7 @@ struct Scored {
     skill: Option<Skill>,
 }
 
-fn score_now(acc: &ArrivalAccumulator, probability: &[f32], truth_ring: Option<&[Point]>) -> Scored {
+fn score_now(acc: &ArrivalAccumulator, probability: &[f32], truth_rings: Option<&[Vec<Point>]>) -> Scored {
     let grid = acc.grid;
     let observed: Vec<bool> = match &acc.truth_arrival_min {
         Some(ta) => ta.iter().map(|v| !v.is_nan()).collect(),
@@ -212,11 +215,11 @@ fn score_now(acc: &ArrivalAccumulator, probability: &[f32], truth_ring: Option<&
         .iter()
         .map(|&q| LevelPolygons { level: q, polygons: contour_polygons(&sub, &sub_p, q - 1e-6) })
         .collect();
-    let skill = truth_ring.map(|tr| {
+    let skill = truth_rings.map(|tr| {
         let (b, bref, n) = brier(probability, &observed, &active);
         let rel = reliability(probability, &observed, &active, 10);
         let p50 = &contours.iter().find(|c| c.level == 0.5).expect("P50 level").polygons;
-        let (s, a50, at) = sorensen(p50, tr);
+        let (s, a50, at) = sorensen_of_fires(p50, tr);
         let crps = acc.crps_min();
         let crps_mean =
             if n > 0 { (0..grid.len()).filter(|&i| active[i]).map(|i| crps[i]).sum::<f64>() / n as f64 } else { 0.0 };
@@ -364,7 +367,7 @@ pub fn run_forecast_with(
     let mut reach_m_per_min = max_ros(&ens.grid) * factor;
     let mut acc = ArrivalAccumulator::new(grid, ens.members.len(), &LEVELS, cfg.truth.is_some());
     let mut assets = AssetTracker::new(&cfg.assets, ens.members.len(), cfg.truth.is_some());
-    let mut truth = cfg.truth.as_ref().map(|t| (Front::new(t.ring.clone(), cfg.start_t_min), &t.inputs));
+    let mut truth = cfg.truth.as_ref().map(|t| (LoopFires::new(t.rings.clone(), cfg.start_t_min), &t.inputs));
     let mut truth_on_land = cfg
         .truth
         .as_ref()
@@ -378,14 +381,14 @@ pub fn run_forecast_with(
     let mut next_forget = (0usize, 0usize);
 
     let snapshot = |ens: &Ensemble,
-                    truth: &Option<(Front, &FireInputs)>,
+                    truth: &Option<(LoopFires, &FireInputs)>,
                     acc: &mut ArrivalAccumulator,
                     assets: &mut AssetTracker,
                     t: f64| {
         let rings = ens.member_rings_abs();
-        let truth_ring = truth.as_ref().map(|(f, _)| f.ring.as_slice());
-        acc.add_snapshot(t, &rings, truth_ring);
-        assets.snapshot(t, &rings, truth_ring);
+        let truth_rings = truth.as_ref().map(|(f, _)| f.rings.as_slice());
+        acc.add_snapshot(t, &rings, truth_rings);
+        assets.snapshot(t, &rings, truth_rings);
     };
     let t = Instant::now();
     snapshot(&ens, &truth, &mut acc, &mut assets, cfg.start_t_min);
@@ -546,7 +549,7 @@ pub fn run_forecast_with(
         if let Some((front, inputs)) = truth.as_mut() {
             let t = Instant::now();
             match truth_on_land.as_mut() {
-                None => front.step(inputs, &p),
+                None => front.step_on_fields(inputs, &p),
                 Some((fire, params, l)) => {
                     // the wind once a minute, at whole minutes since ignition (as in the loop)
                     let k_abs = (t_now * 60.0 / p.dt_s).round() as usize;
@@ -555,7 +558,7 @@ pub fn run_forecast_with(
                     }
                     // (outside the loop's burn periods the truth holds, as the members do)
                     if l.burning(t_now) {
-                        crate::mission::landscape::step_front(front, fire, l.origin(), p.dt_s, params);
+                        crate::mission::landscape::step_fires(front, fire, l.origin(), p.dt_s, params);
                     }
                 }
             }
@@ -568,7 +571,7 @@ pub fn run_forecast_with(
             let t = Instant::now();
             snapshot(&ens, &truth, &mut acc, &mut assets, t_next);
             if let (true, Some((front, _))) = (at_lead, truth.as_ref()) {
-                let scored = score_now(&acc, &acc.probability(), Some(&front.ring));
+                let scored = score_now(&acc, &acc.probability(), Some(&front.rings));
                 let t_min = whole_minute_snapped(t_next);
                 leads.extend(scored.skill.map(|skill| LeadSkill { lead_min, t_min, skill }));
             }
@@ -586,8 +589,8 @@ pub fn run_forecast_with(
         }
     }
     let Scored { window, contours, skill } =
-        score_now(&acc, &probability, truth.as_ref().map(|(f, _)| f.ring.as_slice()));
-    let truth_final = truth.as_ref().map(|(f, _)| f.ring.clone());
+        score_now(&acc, &probability, truth.as_ref().map(|(f, _)| f.rings.as_slice()));
+    let truth_final = truth.as_ref().map(|(f, _)| f.rings.clone());
     accumulate_s += t.elapsed().as_secs_f64();
     let mut nv: Vec<usize> = vec![0; ens.members.len()];
     for (k, r) in ens.rings.iter().enumerate() {

@@ -67,8 +67,8 @@ impl ArrivalAccumulator {
         }
     }
 
-    /// Record the members' fronts (absolute m) and the truth's at time `t_min`.
-    pub fn add_snapshot(&mut self, t_min: f64, fronts: &[Vec<Vec<Point>>], truth: Option<&[Point]>) {
+    /// Record the members' fronts (absolute m) and the truth's (its fires) at time `t_min`.
+    pub fn add_snapshot(&mut self, t_min: f64, fronts: &[Vec<Vec<Point>>], truth: Option<&[Vec<Point>]>) {
         let g = self.grid;
         // CRPS: F and H held their previous values over [last_t, t).
         if let (Some(t_prev), Some(ta)) = (self.last_t_min, &self.truth_arrival_min) {
@@ -97,13 +97,15 @@ impl ArrivalAccumulator {
             }
         });
         if let (Some(ta), Some(truth)) = (self.truth_arrival_min.as_mut(), truth) {
-            rasterize(truth, &g, |r, c0, c1| {
-                for v in &mut ta[r * g.nx + c0..r * g.nx + c1] {
-                    if v.is_nan() {
-                        *v = t_min as f32;
+            for ring in truth {
+                rasterize(ring, &g, |r, c0, c1| {
+                    for v in &mut ta[r * g.nx + c0..r * g.nx + c1] {
+                        if v.is_nan() {
+                            *v = t_min as f32;
+                        }
                     }
-                }
-            });
+                });
+            }
         }
         let m = self.members;
         for (q, grid) in self.levels.iter().zip(self.quantile_min.iter_mut()) {
@@ -170,7 +172,7 @@ mod tests {
             let t = k as f64 * 10.0;
             // member m's front reaches x = 1 + k + m (so larger m burns earlier)
             let rings: Vec<Vec<Vec<Point>>> = (0..4).map(|m| vec![strip((1 + k + m) as f64)]).collect();
-            acc.add_snapshot(t, &rings, Some(&strip(1.0 + k as f64)));
+            acc.add_snapshot(t, &rings, Some(&[strip(1.0 + k as f64)]));
         }
         let p = acc.probability();
         assert_eq!(p, vec![1.0, 1.0, 1.0, 0.75]);

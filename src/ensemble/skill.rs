@@ -87,20 +87,26 @@ pub fn reliability(prob: &[f32], observed: &[bool], active: &[bool], bins: usize
 
 /// Sørensen index of a set of polygons against a ring; also returns the two areas.
 pub fn sorensen(polys: &[Polygon], truth: &[Point]) -> (f64, f64, f64) {
+    sorensen_of_fires(polys, std::slice::from_ref(&truth))
+}
+
+/// [`sorensen`] against a truth of several separate fires (outer rings).
+pub fn sorensen_of_fires<R: AsRef<[Point]>>(polys: &[Polygon], truth: &[R]) -> (f64, f64, f64) {
     let rings: Vec<&[Point]> = polys
         .iter()
         .flat_map(|p| std::iter::once(p.outer.as_slice()).chain(p.holes.iter().map(|h| h.as_slice())))
         .collect();
     let a: f64 = polys.iter().map(Polygon::area_m2).sum();
-    let b = signed_area(truth).abs();
+    let truth: Vec<&[Point]> = truth.iter().map(AsRef::as_ref).collect();
+    let b = match truth.as_slice() {
+        [one] => signed_area(one).abs(),
+        more => more.iter().map(|r| signed_area(r).abs()).sum(),
+    };
     if a + b <= 0.0 {
         return (1.0, a, b);
     }
-    let inter = if rings.is_empty() {
-        0.0
-    } else {
-        region_area(&overlay(&rings, &[truth], BoolOp::Intersection, Fill::NonZero))
-    };
+    let inter =
+        if rings.is_empty() { 0.0 } else { region_area(&overlay(&rings, &truth, BoolOp::Intersection, Fill::NonZero)) };
     (2.0 * inter / (a + b), a, b)
 }
 

@@ -35,13 +35,17 @@ pub struct MonitorStart {
     /// The scenario to run: `--scenario` when given, else the state's `scenario_toml` (the
     /// built-in paper scenario for an older run); its seed is the one resolved below.
     pub scenario: Scenario,
-    /// The fused SWS perimeter the members start from (CCW).
+    /// The fused SWS perimeter the members start from (CCW); of several fires, the first.
     pub ring: Vec<Point>,
+    /// SWS's other fires (a loop of several; empty for one).
+    pub more_rings: Vec<Vec<Point>>,
     /// Its time, min since ignition.
     pub t_min: f64,
     /// The true perimeter at `t_min`; `None` when an older run's perimeters.csv has no `true`
     /// ring there (the caller then simulates the truth).
     pub truth_ring: Option<Vec<Point>>,
+    /// The truth's other fires (a loop of several; empty for one).
+    pub more_truth_rings: Vec<Vec<Point>>,
     /// The monitoring run's historical scenario (`--fields` wins over it).
     pub historical: Option<Historical>,
     /// A line for stderr (an older run read from its CSV and summary).
@@ -99,6 +103,10 @@ pub struct MonitorState {
     pub scenario: Scenario,
     pub sws_ring: Vec<Point>,
     pub true_ring: Vec<Point>,
+    /// A loop of several fires: SWS's and the truth's fires beyond the first (`sws_ring`,
+    /// `true_ring`); empty for one.
+    pub more_sws_rings: Vec<Vec<Point>>,
+    pub more_true_rings: Vec<Vec<Point>>,
     pub ensemble: Option<AssimilatedStart>,
     /// The landscape of a `monitor --landscape` run (its rings are then in the loop's frame).
     pub landscape: Option<MonitorLandscape>,
@@ -125,6 +133,11 @@ fn shift_rings(mut doc: Value, origin: Point) -> Value {
     for key in ["sws_ring", "true_ring", "swe_ring"] {
         if let Some(r) = doc.get_mut(key) {
             shift(r);
+        }
+    }
+    for key in ["more_sws_rings", "more_true_rings"] {
+        if let Some(rings) = doc.get_mut(key).and_then(Value::as_array_mut) {
+            rings.iter_mut().for_each(shift);
         }
     }
     if let Some(members) = doc.pointer_mut("/ensemble/members").and_then(Value::as_array_mut) {
@@ -327,15 +340,33 @@ pub fn parse_state(text: &str, path: &str, domain_m: Option<f64>) -> Result<Moni
     };
     // without a scenario the domain is unknown; the rings are still checked for shape
     let g = domain_m.or(scenario.as_ref().map(|s| s.domain.size_m)).unwrap_or(crate::limits::MAX_DOMAIN_M);
-    for key in ["more_true_rings", "more_sws_rings"] {
-        if obj.contains_key(key) {
-            problems.push(format!(
-                "{key}: the state of a loop of several fires; a forecast continues a loop of one fire only (for \
-                 several, `forecast --landscape` from the fires' perimeters, e.g. perimeters.geojson's)"
-            ));
-        }
-    }
     let sws_ring = ring_of(obj.get("sws_ring"), "sws_ring", g, &mut problems);
+    // a loop of several fires: the fires beyond the first (a landscape's only, and never with an
+    // ensemble, which follows one fire)
+    let [more_sws_rings, more_true_rings] = ["more_sws_rings", "more_true_rings"].map(|key| match obj.get(key) {
+        None => Vec::new(),
+        Some(_) if landscape.is_none() => {
+            problems.push(format!("{key}: several fires are a landscape loop's, and this state has no `landscape`"));
+            Vec::new()
+        }
+        Some(_) if obj.contains_key("ensemble") => {
+            problems.push(format!("{key}: a loop of several fires has no ensemble (SWE follows one fire)"));
+            Vec::new()
+        }
+        Some(Value::Array(rings)) if rings.len() < crate::limits::MAX_FIRES => rings
+            .iter()
+            .enumerate()
+            .filter_map(|(i, r)| ring_of(Some(r), &format!("{key}[{i}]"), g, &mut problems))
+            .collect(),
+        Some(v) => {
+            problems.push(format!(
+                "{key}: expected a list of fewer than {} rings of [x_m, y_m] pairs (got {})",
+                crate::limits::MAX_FIRES,
+                short(v)
+            ));
+            Vec::new()
+        }
+    });
     let true_ring = ring_of(obj.get("true_ring"), "true_ring", g, &mut problems);
     let ensemble = ensemble_of(obj.get("ensemble"), g, &mut problems);
     // moistures learned per fuel model: a pair per model for every member
@@ -353,33 +384,72 @@ pub fn parse_state(text: &str, path: &str, domain_m: Option<f64>) -> Result<Moni
         (Some(t_min), Some(seed), Some(historical), Some(uavs), Some(scenario), Some(sws_ring), Some(true_ring))
             if problems.is_empty() =>
         {
-            Ok(MonitorState { t_min, seed, historical, uavs, scenario, sws_ring, true_ring, ensemble, landscape })
+            Ok(MonitorState {
+                t_min,
+                seed,
+                historical,
+                uavs,
+                scenario,
+                sws_ring,
+                true_ring,
+                more_sws_rings,
+                more_true_rings,
+                ensemble,
+                landscape,
+            })
         }
         _ => Err(invalid(path, problems)),
     }
 }
 
-/// `t_min,role,vertex,x_m,y_m` rows → rings by (t, role), in file order of vertices. Times must
-/// lie in [0, a week], coordinates within `[0, g]²` widened by one domain on every side.
+/// `t_min,role,vertex,x_m,y_m` rows → rings by (t, role), in file order of vertices (of a loop of
+/// several fires, the first fire's). Times must lie in [0, a week], coordinates within `[0, g]²`
+/// widened by one domain on every side.
 pub fn parse_perimeters(text: &str, path: &str, g: f64) -> Result<BTreeMap<(u64, String), Vec<Point>>> {
     parse_perimeters_in(text, path, g, pt(0.0, 0.0))
 }
 
+/// Rings by (t as bits, role): one per fire.
+pub type FiresByTimeAndRole = BTreeMap<(u64, String), Vec<Vec<Point>>>;
+
+/// The perimeters of a loop's `perimeters.csv` by (t, role), one ring per fire in the order of
+/// its `fire` column (a file without one: one fire), coordinates shifted by −`origin`.
+pub fn parse_perimeters_by_fire(text: &str, path: &str, g: f64, origin: Point) -> Result<FiresByTimeAndRole> {
+    let mut out = FiresByTimeAndRole::new();
+    for ((t, role, _), ring) in parse_rows(text, path, g, origin)? {
+        let rings = out.entry((t, role)).or_default();
+        if ring.len() >= 3 {
+            rings.push(ring);
+        }
+    }
+    Ok(out)
+}
+
 /// [`parse_perimeters`] of a file whose coordinates are the frame's shifted by `origin` (a
-/// landscape run's, in the landscape's CRS): the rings come back in the frame.
+/// landscape run's, in the landscape's CRS): the rings come back in the frame (of several
+/// fires, the first's).
 pub fn parse_perimeters_in(
     text: &str,
     path: &str,
     g: f64,
     origin: Point,
 ) -> Result<BTreeMap<(u64, String), Vec<Point>>> {
+    let rows = parse_rows(text, path, g, origin)?;
+    Ok(rows.into_iter().filter(|((_, _, f), _)| *f == 0).map(|((t, r, _), v)| ((t, r), v)).collect())
+}
+
+/// The rows of a `perimeters.csv` as rings by (t, role, fire), vertices in file order; the
+/// fire is the `fire` column's (0 without one).
+fn parse_rows(text: &str, path: &str, g: f64, origin: Point) -> Result<BTreeMap<(u64, String, usize), Vec<Point>>> {
     let bad = |line: usize, msg: String| invalid(path, vec![format!("line {line}: {msg}")]);
     let mut lines = text.lines().enumerate();
-    match lines.next() {
-        Some((_, h)) if h.trim().starts_with("t_min,role,vertex,x_m,y_m") => {}
+    let fire_col = match lines.next() {
+        Some((_, h)) if h.trim().starts_with("t_min,role,vertex,x_m,y_m") => {
+            h.trim().split(',').position(|c| c == "fire")
+        }
         _ => return Err(bad(1, "expected the header `t_min,role,vertex,x_m,y_m`".into())),
-    }
-    let mut out: BTreeMap<(u64, String), Vec<Point>> = BTreeMap::new();
+    };
+    let mut out: BTreeMap<(u64, String, usize), Vec<Point>> = BTreeMap::new();
     for (no, line) in lines {
         if line.trim().is_empty() {
             continue;
@@ -405,7 +475,17 @@ pub fn parse_perimeters_in(
                 return Err(bad(no + 1, m));
             }
         }
-        out.entry((t.to_bits(), f[1].trim().to_string())).or_default().push(pt(x, y));
+        let fire = match fire_col.map(|i| f.get(i).copied().unwrap_or("")) {
+            None => 0,
+            Some(v) => match v.trim().parse::<usize>() {
+                Ok(k) if k < crate::limits::MAX_FIRES => k,
+                _ => {
+                    let most = crate::limits::MAX_FIRES;
+                    return Err(bad(no + 1, format!("fire: expected a fire number below {most} (got `{v}`)")));
+                }
+            },
+        };
+        out.entry((t.to_bits(), f[1].trim().to_string(), fire)).or_default().push(pt(x, y));
     }
     Ok(out)
 }
@@ -476,15 +556,14 @@ pub fn kept_state_times(dir: &Path) -> Vec<i64> {
 
 /// The `sws` ring of perimeters.csv at its last time at or before `from_min` (or its last time),
 /// with the `true` ring of the same time when there is one.
-fn snapshot_from_csv(
-    path: &Path,
-    g: f64,
-    from_min: Option<f64>,
-    origin: Point,
-) -> Result<(f64, Vec<Point>, Option<Vec<Point>>)> {
+/// The `sws` fires at the last snapshot at or before `from_min` (the last one without it) and
+/// the true fires then, one ring each.
+type CsvSnapshot = (f64, Vec<Vec<Point>>, Option<Vec<Vec<Point>>>);
+
+fn snapshot_from_csv(path: &Path, g: f64, from_min: Option<f64>, origin: Point) -> Result<CsvSnapshot> {
     let shown = path.display().to_string();
     let text = crate::budget::read_text_limited(path, max_file_bytes())?;
-    let rings = parse_perimeters_in(&text, &shown, g, origin)?;
+    let rings = parse_perimeters_by_fire(&text, &shown, g, origin)?;
     let sws = rings.keys().filter(|(_, r)| r == "sws").map(|(t, _)| f64::from_bits(*t));
     let t = match from_min {
         Some(want) => sws.filter(|&t| t <= want + 1e-9).reduce(f64::max),
@@ -494,12 +573,23 @@ fn snapshot_from_csv(
         Some(w) => Error::usage("--from-min", format!("{shown} has no `sws` perimeter at or before {w} min")),
         None => invalid(&shown, vec!["no rows with role `sws`".into()]),
     })?;
-    let ring = rings[&(t.to_bits(), "sws".to_string())].clone();
-    if ring.len() < 3 {
+    let fires = rings[&(t.to_bits(), "sws".to_string())].clone();
+    if fires.is_empty() {
         return Err(invalid(&shown, vec![format!("the `sws` ring at {t} min has fewer than 3 vertices")]));
     }
-    let truth = rings.get(&(t.to_bits(), "true".to_string())).cloned();
-    Ok((t, ring, truth))
+    let truth = rings.get(&(t.to_bits(), "true".to_string())).cloned().filter(|r| !r.is_empty());
+    Ok((t, fires, truth))
+}
+
+/// The first fire and the others.
+fn split_first(fires: Option<Vec<Vec<Point>>>) -> (Option<Vec<Point>>, Vec<Vec<Point>>) {
+    match fires {
+        Some(mut f) if !f.is_empty() => {
+            let first = f.remove(0);
+            (Some(first), f)
+        }
+        _ => (None, Vec::new()),
+    }
 }
 
 /// Read a monitoring run's directory as a forecast's start. `scenario_flag` (`--scenario`),
@@ -523,7 +613,7 @@ pub fn read_monitor_start(
             let st = parse_state(&text, &shown, scenario_flag.as_ref().map(|s| s.domain.size_m))?;
             let mut scenario = scenario_flag.unwrap_or(st.scenario);
             scenario.seed = seed_flag.unwrap_or(st.seed);
-            let (t_min, ring, truth_ring, ensemble) = match from_min {
+            let (t_min, mut fires, truth_fires, ensemble) = match from_min {
                 // the state holds only the end; an earlier start is a snapshot of the CSV (a
                 // landscape run's in the landscape's CRS: back to the loop's frame)
                 Some(want) if want + 1e-9 < st.t_min => {
@@ -548,13 +638,21 @@ pub fn read_monitor_start(
                     let (t, r, tr) = snapshot_from_csv(&per, scenario.domain.size_m, Some(want), origin)?;
                     (t, r, tr, None)
                 }
-                _ => (st.t_min, st.sws_ring, Some(st.true_ring), st.ensemble),
+                _ => {
+                    let sws = std::iter::once(st.sws_ring).chain(st.more_sws_rings).collect();
+                    let truth = std::iter::once(st.true_ring).chain(st.more_true_rings).collect();
+                    (st.t_min, sws, Some(truth), st.ensemble)
+                }
             };
+            let ring = fires.remove(0);
+            let (truth_ring, more_truth_rings) = split_first(truth_fires);
             return Ok(MonitorStart {
                 scenario,
                 ring,
+                more_rings: fires,
                 t_min,
                 truth_ring,
+                more_truth_rings,
                 historical: Some(st.historical),
                 notice: None,
                 ensemble,
@@ -564,7 +662,9 @@ pub fn read_monitor_start(
     }
     // an older run: perimeters.csv and summary.json
     let mut scenario = scenario_flag.unwrap_or_else(Scenario::paper);
-    let (t_min, ring, truth_ring) = snapshot_from_csv(&per, scenario.domain.size_m, from_min, pt(0.0, 0.0))?;
+    let (t_min, mut fires, truth_fires) = snapshot_from_csv(&per, scenario.domain.size_m, from_min, pt(0.0, 0.0))?;
+    let ring = fires.remove(0);
+    let (truth_ring, more_truth_rings) = split_first(truth_fires);
     let summary_path = dir.join("summary.json");
     let (seed, historical) = if seed_flag.is_some() && fields_flag {
         (None, None)
@@ -576,8 +676,10 @@ pub fn read_monitor_start(
     Ok(MonitorStart {
         scenario,
         ring,
+        more_rings: fires,
         t_min,
         truth_ring,
+        more_truth_rings,
         historical,
         notice: Some(format!(
             "notice: no {} (a run of an older firefront); reading {} and {}",
@@ -804,6 +906,58 @@ mod tests {
         assert_eq!(c.station.rows[2].clock.offset_min, Some(-420));
         assert_eq!(c.station.rows[2].wet_rh_pct, Some(90.0));
         assert!(dead_moisture_of(&Value::Null, &mut problems).is_none() && problems.is_empty(), "null: held");
+    }
+
+    #[test]
+    fn several_fires_read_back_from_a_landscape_state_and_a_csv_by_its_fire_column() {
+        let o = (-2_100_000.0, 2_040_000.0);
+        let circle = |cx: f64| -> Vec<[f64; 2]> {
+            (0..8)
+                .map(|k| {
+                    let a = std::f64::consts::TAU * k as f64 / 8.0;
+                    [o.0 + cx + 100.0 * a.cos(), o.1 + 2000.0 + 100.0 * a.sin()]
+                })
+                .collect()
+        };
+        let mut m = state(&Scenario::paper());
+        m.insert("sws_ring".into(), serde_json::json!(circle(1000.0)));
+        m.insert("true_ring".into(), serde_json::json!(circle(1000.0)));
+        m.insert("landscape".into(), landscape_object());
+        m.insert("more_sws_rings".into(), serde_json::json!([circle(3000.0)]));
+        m.insert("more_true_rings".into(), serde_json::json!([circle(3000.0), circle(5000.0)]));
+        let st = parse_state(&Value::Object(m.clone()).to_string(), "state.json", None).unwrap();
+        assert_eq!((st.more_sws_rings.len(), st.more_true_rings.len()), (1, 2));
+        assert!((st.more_true_rings[1][0].x - 5100.0).abs() < 1e-6, "in the loop's frame");
+        // not without a landscape, nor beside an ensemble, nor a ring that is not one
+        let named = |m: serde_json::Map<String, Value>, what: &str| {
+            let e = parse_state(&Value::Object(m).to_string(), "state.json", None).unwrap_err().to_string();
+            assert!(e.contains(what), "{e}");
+        };
+        let mut bare = m.clone();
+        bare.remove("landscape");
+        named(bare, "more_sws_rings: several fires are a landscape loop's");
+        let mut with = m.clone();
+        with.insert("ensemble".into(), serde_json::json!({}));
+        named(with, "more_true_rings: a loop of several fires has no ensemble");
+        let mut bad = m.clone();
+        bad.insert("more_true_rings".into(), serde_json::json!([[[1.0, 2.0]]]));
+        named(bad, "more_true_rings[0]: a ring needs at least 3 vertices");
+        // a CSV with a fire column: rings by fire; the one-fire reader takes the first fire
+        let mut csv = String::from("t_min,role,vertex,x_m,y_m,fire\n");
+        for (fire, cx) in [(0, 0.0), (1, 500.0)] {
+            for (i, [x, y]) in circle(cx).iter().enumerate() {
+                csv += &format!("10.0,sws,{i},{x:.3},{y:.3},{fire}\n");
+            }
+        }
+        let by_fire = parse_perimeters_by_fire(&csv, "p.csv", 10_000.0, pt(o.0, o.1)).unwrap();
+        let fires = &by_fire[&(10.0f64.to_bits(), "sws".to_string())];
+        assert_eq!(fires.len(), 2);
+        assert!((fires[1][0].x - 600.0).abs() < 1e-6);
+        let first = parse_perimeters_in(&csv, "p.csv", 10_000.0, pt(o.0, o.1)).unwrap();
+        assert_eq!(first[&(10.0f64.to_bits(), "sws".to_string())], fires[0]);
+        let broken = csv.replacen(",1\n", ",x\n", 1);
+        let e = parse_perimeters_by_fire(&broken, "p.csv", 10_000.0, pt(o.0, o.1)).unwrap_err().to_string();
+        assert!(e.contains("p.csv") && e.contains("line 10: fire: expected a fire number"), "{e}");
     }
 
     #[test]

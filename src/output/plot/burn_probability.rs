@@ -72,7 +72,7 @@ pub fn burn_probability_png(path: &Path, r: &ForecastResult, start_rings: &[&[Po
         for ring in start_rings {
             chart.draw_series(LineSeries::new(closed(ring), RGBColor(90, 90, 90).stroke_width(1)))?;
         }
-        if let Some(tr) = &r.truth_final {
+        for tr in r.truth_final.iter().flatten() {
             chart.draw_series(LineSeries::new(closed(tr), BLACK.stroke_width(2)))?;
         }
         let lines: [(&str, RGBColor); 5] = [
