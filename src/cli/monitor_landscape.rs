@@ -275,13 +275,13 @@ fn with_farsite_files(
             .map(|&(_, p)| ((), circle(p)))
             .chain(f.rings.iter().map(|(_, r)| ((), r.clone())))
             .collect();
-        if pieces.len() > MAX_LOOP_FIRES {
+        if pieces.len() > firefront::limits::MAX_FIRES {
             return Err(Error::Invalid {
                 path: file,
                 problems: vec![format!(
-                    "{} ignitions (points and polygons): the loop follows at most {} fires",
+                    "{} ignitions (points and polygons): at most {}",
                     pieces.len(),
-                    MAX_LOOP_FIRES
+                    firefront::limits::MAX_FIRES
                 )],
             });
         }
@@ -316,6 +316,18 @@ fn with_farsite_files(
                              `forecast --landscape` keep islands)",
                             f.points.len(),
                             f.rings.len()
+                        )],
+                    });
+                }
+                if union.polygons.len() > MAX_LOOP_FIRES {
+                    return Err(Error::Invalid {
+                        path: file,
+                        problems: vec![format!(
+                            "{} points and {} polygons make {} separate fires: the loop follows at most {}",
+                            f.points.len(),
+                            f.rings.len(),
+                            union.polygons.len(),
+                            MAX_LOOP_FIRES
                         )],
                     });
                 }
