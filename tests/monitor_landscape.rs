@@ -2056,6 +2056,17 @@ fn the_loop_follows_each_of_several_fires() {
     let mwu = fires_at(&circ, "mwu", "40.0");
     assert_eq!(mwu.len(), 2);
     assert!(mwu.iter().zip(&start).all(|(r, s)| shoelace(r) > 10.0 * shoelace(s)), "circulate: both fires seen");
+    // at most 64 fires: 65 points 80 m apart are 65 fires (refused); the same 65 points 10 m
+    // apart overlap into one fire (run)
+    let row =
+        |step: f64| -> String { (0..65).map(|i| format!("{i},{},{}\n", X0 + 300.0 + i as f64 * step, a.1)).collect() };
+    std::fs::write(d.join("many.csv"), format!("fire,x_m,y_m\n{}", row(80.0))).unwrap();
+    let (code, e) = loop_run("many.csv", "many", &[]);
+    assert_eq!(code, Some(2), "{e}");
+    assert!(e.contains("many.csv") && e.contains("make 65 separate fires") && e.contains("at most 64"), "{e}");
+    std::fs::write(d.join("line.csv"), format!("fire,x_m,y_m\n{}", row(10.0))).unwrap();
+    let (code, e) = loop_run("line.csv", "line", &[]);
+    assert_eq!(code, Some(0), "{e}");
     // fires that meet are one: two points 60 m apart end as one true fire
     std::fs::write(d.join("near.csv"), format!("fire,x_m,y_m\n1,{},{}\n2,{},{}\n", a.0, a.1, a.0 + 60.0, a.1)).unwrap();
     let (code, e) = loop_run("near.csv", "near", &[]);
