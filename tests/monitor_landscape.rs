@@ -2075,4 +2075,7 @@ fn the_loop_follows_each_of_several_fires() {
     assert_eq!(fires_at(&near, "true", "0.0").len(), 2);
     assert_eq!(fires_at(&near, "true", "40.0").len(), 1, "merged");
     assert_eq!(fires_at(&near, "sws", "40.0").len(), 1, "merged");
+    assert_eq!(summary(&d.join("near"))["fires"], serde_json::json!({"start": 2, "true_at_end": 1, "sws_at_end": 1}));
+    assert_eq!(summary(&d.join("two"))["fires"]["true_at_end"], 2);
+    assert!(summary(&d.join("one")).get("fires").is_none(), "one fire: no key");
 }

@@ -301,6 +301,15 @@ pub fn run(a: MonitorArgs) -> Result<()> {
         o.replans,
         o.wall_s
     );
+    if let Some(l) = cfg.landscape.as_ref().filter(|l| !l.more_fires.is_empty()) {
+        let st = &d.final_state;
+        println!(
+            "fires: {} at the start; at the end {} true, {} in SWS (fires that meet are one)",
+            l.more_fires.len() + 1,
+            st.more_true_fires.len() + 1,
+            st.more_sws_fires.len() + 1
+        );
+    }
     println!("E_d (eq. 7, mean over minutes of eq. 8 ε_d):");
     println!("  SWS (system: model on fused perimeter and fields)  {:>9.1} m", o.e_sws_m);
     println!("  SWH (model on historical fields only)              {:>9.1} m", o.e_swh_m);
@@ -580,6 +589,16 @@ fn write_outputs(out: &Path, cfg: &MonitorConfig, d: &MonitorDetail) -> Result<V
     });
     if cfg.planner == PlannerKind::Uncertainty {
         summary["shortcuts"] = json!(o.shortcuts);
+    }
+    if let Some(l) = cfg.landscape.as_ref().filter(|l| !l.more_fires.is_empty()) {
+        // a loop of several fires: how many it started with and how many they are at the end
+        // (fires that met are one)
+        let st = &d.final_state;
+        summary["fires"] = json!({
+            "start": l.more_fires.len() + 1,
+            "true_at_end": st.more_true_fires.len() + 1,
+            "sws_at_end": st.more_sws_fires.len() + 1,
+        });
     }
     if let Some(w) = &o.swe {
         let extra = json!({
