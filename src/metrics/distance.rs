@@ -99,15 +99,7 @@ pub fn directed_hausdorff(a: &[Point], b: &SegmentIndex) -> f64 {
 
 /// SMD and Hausdorff together from one pass in each direction: (smd_m, hausdorff_m).
 pub fn smd_and_hausdorff_indexed(a: &[Point], a_idx: &SegmentIndex, b: &[Point], b_idx: &SegmentIndex) -> (f64, f64) {
-    match (a.is_empty(), b.is_empty()) {
-        (true, true) => (0.0, 0.0),
-        (false, false) => {
-            let (ma, ha) = directed_stats(a, b_idx);
-            let (mb, hb) = directed_stats(b, a_idx);
-            (0.5 * (ma + mb), ha.max(hb))
-        }
-        _ => (f64::NAN, f64::NAN),
-    }
+    smd_and_hausdorff_of_fires(&[a], a_idx, &[b], b_idx)
 }
 
 /// [`smd_and_hausdorff_indexed`] between two sets of separate fires, each set indexed whole.
