@@ -10,7 +10,7 @@
 
 use super::perimeter::{fuse_perimeter, outer_rings, Sighting};
 use crate::geometry::boolean::positive_region;
-use crate::geometry::{contains_point, nearest_point_on_ring, rings_touch, signed_area};
+use crate::geometry::{contains_point, nearest_point_on_ring, rings_touch, signed_area, Aabb};
 use crate::math::Point;
 
 /// Fuse the estimated fires `estimates` (simple CCW rings, apart from one another) with what the
@@ -21,10 +21,14 @@ pub fn fuse_fires(estimates: &[Vec<Point>], sightings: &[Sighting]) -> Option<Ve
         let one: &[Point] = estimates.first().map_or(&[], |r| r.as_slice());
         return fuse_perimeter(one, sightings).map(|r| vec![r]);
     }
+    // which fires each seen piece goes to, found once
+    let boxes: Vec<Aabb> = estimates.iter().map(|e| Aabb::around(e)).collect();
+    let targets: Vec<Vec<Vec<usize>>> =
+        sightings.iter().map(|s| s.burned.iter().map(|p| fires_of_piece(p, estimates, &boxes)).collect()).collect();
     let mut changed = false;
     let mut fused: Vec<Vec<Point>> = Vec::with_capacity(estimates.len());
     for (i, est) in estimates.iter().enumerate() {
-        let own: Vec<Sighting> = sightings.iter().map(|s| for_fire(s, i, estimates)).collect();
+        let own: Vec<Sighting> = sightings.iter().zip(&targets).map(|(s, t)| for_fire(s, t, i)).collect();
         match fuse_perimeter(est, &own) {
             Some(r) => {
                 changed = true;
@@ -39,10 +43,11 @@ pub fn fuse_fires(estimates: &[Vec<Point>], sightings: &[Sighting]) -> Option<Ve
     Some(merge_touching(fused))
 }
 
-/// What sighting `s` shows of fire `i`: the burned pieces that go to it (see the module docs),
-/// with the perimeter seen and the centre burned only by those pieces.
-fn for_fire(s: &Sighting, i: usize, estimates: &[Vec<Point>]) -> Sighting {
-    let burned: Vec<Vec<Point>> = s.burned.iter().filter(|p| goes_to(p, i, estimates)).cloned().collect();
+/// What sighting `s` shows of fire `i`: the burned pieces that go to it (`targets`, piece by
+/// piece; see the module docs), with the perimeter seen and the centre burned only by those.
+fn for_fire(s: &Sighting, targets: &[Vec<usize>], i: usize) -> Sighting {
+    let burned: Vec<Vec<Point>> =
+        s.burned.iter().zip(targets).filter(|(_, t)| t.contains(&i)).map(|(p, _)| p.clone()).collect();
     Sighting {
         fov: s.fov,
         boundary_seen: s.boundary_seen && !burned.is_empty(),
@@ -51,21 +56,26 @@ fn for_fire(s: &Sighting, i: usize, estimates: &[Vec<Point>]) -> Sighting {
     }
 }
 
-/// Whether a piece of seen burned ground goes to estimated fire `i`: to every fire it shares
-/// ground with (burned ground that joins two estimated fires makes them one), else to the
-/// first that is nearest the mean of its vertices.
-fn goes_to(piece: &[Point], i: usize, estimates: &[Vec<Point>]) -> bool {
+/// The estimated fires a piece of seen burned ground goes to: every fire it shares ground with
+/// (burned ground that joins two estimated fires makes them one), else the first of those
+/// nearest the mean of its vertices. `boxes`: the fires' bounding boxes.
+fn fires_of_piece(piece: &[Point], estimates: &[Vec<Point>], boxes: &[Aabb]) -> Vec<usize> {
     if piece.is_empty() {
-        return false;
+        return Vec::new();
     }
-    if estimates.iter().any(|e| rings_touch(piece, e)) {
-        return rings_touch(piece, &estimates[i]);
+    let pbox = Aabb::around(piece);
+    let touching: Vec<usize> =
+        (0..estimates.len()).filter(|&i| boxes[i].overlaps(&pbox) && rings_touch(piece, &estimates[i])).collect();
+    if !touching.is_empty() {
+        return touching;
     }
     let n = piece.len() as f64;
     let c = Point::new(piece.iter().map(|p| p.x).sum::<f64>() / n, piece.iter().map(|p| p.y).sum::<f64>() / n);
     let d = |e: &Vec<Point>| nearest_point_on_ring(e, c).map_or(f64::INFINITY, |q| (q - c).norm());
-    let nearest = (0..estimates.len()).min_by(|&a, &b| d(&estimates[a]).total_cmp(&d(&estimates[b])).then(a.cmp(&b)));
-    nearest == Some(i)
+    (0..estimates.len())
+        .min_by(|&a, &b| d(&estimates[a]).total_cmp(&d(&estimates[b])).then(a.cmp(&b)))
+        .into_iter()
+        .collect()
 }
 
 /// Fires that share ground are one: each group of touching rings becomes the largest outer
@@ -81,10 +91,11 @@ pub fn merge_touching(rings: Vec<Vec<Point>>) -> Vec<Vec<Point>> {
         }
         i
     }
+    let boxes: Vec<Aabb> = rings.iter().map(|r| Aabb::around(r)).collect();
     let mut any = false;
     for i in 0..n {
         for j in i + 1..n {
-            if rings_touch(&rings[i], &rings[j]) {
+            if boxes[i].overlaps(&boxes[j]) && rings_touch(&rings[i], &rings[j]) {
                 let (a, b) = (root(&mut group, i), root(&mut group, j));
                 if a != b {
                     group[a.max(b)] = a.min(b);

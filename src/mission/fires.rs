@@ -7,7 +7,7 @@
 
 use crate::field::FireInputs;
 use crate::fire::{Front, StepParams};
-use crate::geometry::{area, contains_point, make_ccw, perimeter_length, Polygon};
+use crate::geometry::{area, contains_point, make_ccw, perimeter_length, Aabb, Polygon};
 use crate::math::Point;
 
 /// A set of separate fires at a time.
@@ -77,10 +77,13 @@ pub fn kept_after_step(before: &[Vec<Point>], polygons: Vec<Polygon>) -> Vec<Vec
         };
     }
     const SAMPLES: usize = 16;
+    let boxes: Vec<Aabb> = polygons.iter().map(|p| Aabb::around(&p.outer)).collect();
     let mut chosen: Vec<Option<usize>> = Vec::with_capacity(before.len());
     for ring in before {
         let stride = ring.len().div_ceil(SAMPLES).max(1);
-        let holds = |k: &usize| ring.iter().step_by(stride).any(|&q| contains_point(&polygons[*k].outer, q));
+        let holds = |k: &usize| {
+            ring.iter().step_by(stride).any(|&q| boxes[*k].contains(q) && contains_point(&polygons[*k].outer, q))
+        };
         chosen.push(largest(&mut (0..polygons.len()).filter(|k| polygons[*k].outer.len() >= 3).filter(holds)));
     }
     let mut out = Vec::with_capacity(before.len());
