@@ -2056,6 +2056,20 @@ fn the_loop_follows_each_of_several_fires() {
     let mwu = fires_at(&circ, "mwu", "40.0");
     assert_eq!(mwu.len(), 2);
     assert!(mwu.iter().zip(&start).all(|(r, s)| shoelace(r) > 10.0 * shoelace(s)), "circulate: both fires seen");
+    // one circulating UAV takes the fires in turn (a lap each): it sees both too
+    let o = command()
+        .args(["monitor", "--landscape", "demo", "--minutes", "60", "--uavs", "1", "--seed", "5", "--planner"])
+        .args(["circulate", "--ignition"])
+        .arg(d.join("two.csv"))
+        .arg("--out")
+        .arg(d.join("circ1"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let circ1 = std::fs::read_to_string(d.join("circ1").join("perimeters.csv")).unwrap();
+    let mwu = fires_at(&circ1, "mwu", "60.0");
+    assert_eq!(mwu.len(), 2);
+    assert!(mwu.iter().zip(&start).all(|(r, s)| shoelace(r) > 10.0 * shoelace(s)), "one UAV: both fires seen");
     // at most 64 fires: 65 points 80 m apart are 65 fires (refused); the same 65 points 10 m
     // apart overlap into one fire (run)
     let row =

@@ -83,9 +83,8 @@ pub struct Mission<'a> {
     /// The `uncertainty` planner: each UAV's shortcut target, while it cuts across.
     shortcuts: Vec<Option<Point>>,
     shortcuts_taken: usize,
-    /// The `circulate` planner on several fires: the fire count and the tracking UAVs when the
-    /// fires were last shared out, and the fire each UAV follows (by UAV id).
-    circling: (usize, Vec<usize>, Vec<usize>),
+    /// The `circulate` planner on several fires: the fire each UAV follows.
+    circling: circulate::FireRounds,
     /// The `uncertainty` planner: the planning ring and the ensemble's spread on each of its
     /// segments, refreshed at every estimate (each whole minute) from the offsets it measured.
     spread_on_ring: Option<(Vec<Point>, Vec<f64>)>,
@@ -214,7 +213,7 @@ impl<'a> Mission<'a> {
             phases: vec![Phase::Depot; cfg.uavs],
             shortcuts: vec![None; cfg.uavs],
             shortcuts_taken: 0,
-            circling: (0, Vec::new(), Vec::new()),
+            circling: circulate::FireRounds::default(),
             spread_on_ring: None,
             per_min: step_count(1.0, dt_s).max(1),
             steps,
@@ -497,22 +496,18 @@ impl<'a> Mission<'a> {
         };
         let airborne: Vec<Point> =
             self.uavs.iter().zip(&self.phases).filter(|(_, ph)| **ph != Phase::Depot).map(|(u, _)| u.xy()).collect();
-        // of several fires, the one each circulating UAV follows: shared out again only when
-        // the fires or the tracking UAVs change, so a UAV does not turn back and forth
+        // of several fires, the one each circulating UAV follows (shared out again only when
+        // the fires or the tracking UAVs change, so a UAV does not turn back and forth; in turn
+        // where the UAVs are fewer than the fires)
         if est.len() > 1 && r.planner == PlannerKind::Circulate {
             let tracking: Vec<usize> =
                 (0..self.uavs.len()).filter(|&j| matches!(self.phases[j], Phase::Track { .. })).collect();
-            if self.circling.0 != est.len() || self.circling.1 != tracking {
-                let at: Vec<Point> = tracking.iter().map(|&j| self.uavs[j].xy()).collect();
-                let mut fire_of = vec![0; self.uavs.len()];
-                for (&j, f) in tracking.iter().zip(circulate::share_fires(est, &at)) {
-                    fire_of[j] = f;
-                }
-                self.circling = (est.len(), tracking, fire_of);
-            }
+            let at: Vec<Point> = self.uavs.iter().map(Uav::xy).collect();
+            let arrive_m = 2.0 * r.circulate.offset_m;
+            self.circling.update(est, &at, &tracking, r.v_ref_m_per_s * dt_s, arrive_m, self.k);
         }
         let followed = |j: usize| -> &[Point] {
-            let f = self.circling.2.get(j).copied().filter(|&f| f < est.len()).unwrap_or(0);
+            let f = Some(self.circling.fire_of(j)).filter(|&f| f < est.len()).unwrap_or(0);
             est.get(f).map_or(&[][..], Vec::as_slice)
         };
         for (j, (uav, ph)) in self.uavs.iter_mut().zip(self.phases.iter_mut()).enumerate() {

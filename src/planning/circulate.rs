@@ -70,6 +70,87 @@ pub fn share_fires(fires: &[Vec<Point>], uavs: &[Point]) -> Vec<usize> {
     fire_of
 }
 
+/// Which fire each circulating UAV follows over time, with several fires. UAVs are shared out by
+/// [`share_fires`] when the fires or the tracking UAVs change. Where there are more fires than
+/// UAVs, a UAV that has flown one lap of its fire (its perimeter, counted from when it came
+/// within `arrive_m` of it) moves on to the unfollowed fire that was left longest ago (one never
+/// followed first, then the nearest), so no fire stays unseen.
+#[derive(Debug, Clone, Default)]
+pub struct FireRounds {
+    fires: usize,
+    tracking: Vec<usize>,
+    /// By UAV id: the fire followed, whether the UAV has reached it, metres flown there since.
+    fire_of: Vec<usize>,
+    arrived: Vec<bool>,
+    flown_m: Vec<f64>,
+    /// By fire: the step a UAV last left it (None: never followed).
+    left_at: Vec<Option<usize>>,
+}
+
+impl FireRounds {
+    /// Bring the rounds to step `k`: `fires` the estimated fires, `uavs` every UAV's ground
+    /// position, `tracking` the ids of the tracking ones, `step_m` how far a UAV flies in a step.
+    pub fn update(
+        &mut self,
+        fires: &[Vec<Point>],
+        uavs: &[Point],
+        tracking: &[usize],
+        step_m: f64,
+        arrive_m: f64,
+        k: usize,
+    ) {
+        if self.fires != fires.len() || self.tracking != tracking {
+            let at: Vec<Point> = tracking.iter().map(|&j| uavs[j]).collect();
+            self.fire_of = vec![0; uavs.len()];
+            for (&j, f) in tracking.iter().zip(share_fires(fires, &at)) {
+                self.fire_of[j] = f;
+            }
+            self.arrived = vec![false; uavs.len()];
+            self.flown_m = vec![0.0; uavs.len()];
+            self.left_at = vec![None; fires.len()];
+            self.fires = fires.len();
+            self.tracking = tracking.to_vec();
+        }
+        if fires.len() <= tracking.len() {
+            return;
+        }
+        for &j in tracking {
+            let f = self.fire_of[j];
+            let here = uavs[j];
+            let near =
+                crate::geometry::nearest_point_on_ring(&fires[f], here).map_or(f64::INFINITY, |q| (q - here).norm());
+            if !self.arrived[j] {
+                self.arrived[j] = near <= arrive_m;
+                continue;
+            }
+            self.flown_m[j] += step_m;
+            if self.flown_m[j] < crate::geometry::perimeter_length(&fires[f]) {
+                continue;
+            }
+            // a lap done: on to the unfollowed fire left longest ago, else stay
+            let followed: Vec<usize> = tracking.iter().map(|&u| self.fire_of[u]).collect();
+            let dist = |g: usize| {
+                crate::geometry::nearest_point_on_ring(&fires[g], here).map_or(f64::INFINITY, |q| (q - here).norm())
+            };
+            let next = (0..fires.len()).filter(|g| !followed.contains(g)).min_by(|&a, &b| {
+                let key = |g: usize| self.left_at[g].map_or((0, 0), |s| (1, s));
+                key(a).cmp(&key(b)).then(dist(a).total_cmp(&dist(b))).then(a.cmp(&b))
+            });
+            if let Some(g) = next {
+                self.left_at[f] = Some(k);
+                self.fire_of[j] = g;
+                self.arrived[j] = false;
+                self.flown_m[j] = 0.0;
+            }
+        }
+    }
+
+    /// The fire UAV `j` follows (0 before any sharing).
+    pub fn fire_of(&self, j: usize) -> usize {
+        self.fire_of.get(j).copied().unwrap_or(0)
+    }
+}
+
 /// The carrot for a UAV at ground position `p` on CCW ring `ring`.
 pub fn carrot(ring: &[Point], p: Point, ccw: bool, params: &CirculateParams) -> Option<Point> {
     let n = ring.len();
@@ -133,6 +214,41 @@ mod tests {
         assert_eq!(share_fires(&fires, &uavs), vec![0, 1]);
         // one fire: all follow it
         assert_eq!(share_fires(&fires[..1], &near_first(3)), vec![0, 0, 0]);
+    }
+
+    #[test]
+    fn a_uav_with_more_fires_than_uavs_takes_them_in_turn() {
+        let square = |x0: f64, side: f64| vec![pt(x0, 0.0), pt(x0 + side, 0.0), pt(x0 + side, side), pt(x0, side)];
+        // fires of 4 km and 2 km perimeter, 5 km apart; one UAV at the first, flying 100 m a step
+        let fires = vec![square(0.0, 1000.0), square(6000.0, 500.0)];
+        let mut r = FireRounds::default();
+        let at_first = [pt(-50.0, 500.0)];
+        r.update(&fires, &at_first, &[0], 100.0, 200.0, 0);
+        assert_eq!(r.fire_of(0), 0, "the longer fire first");
+        // arrived at step 0; a lap is 4 km: 40 more steps, then the other fire
+        for k in 1..40 {
+            r.update(&fires, &at_first, &[0], 100.0, 200.0, k);
+            assert_eq!(r.fire_of(0), 0, "step {k}");
+        }
+        r.update(&fires, &at_first, &[0], 100.0, 200.0, 40);
+        assert_eq!(r.fire_of(0), 1, "a lap done: on to the unseen fire");
+        // no lap counts until it has reached the second fire; there a lap is 2 km
+        for k in 41..100 {
+            r.update(&fires, &at_first, &[0], 100.0, 200.0, k);
+        }
+        assert_eq!(r.fire_of(0), 1, "still on its way");
+        let at_second = [pt(6000.0, -50.0)];
+        for k in 100..=120 {
+            r.update(&fires, &at_second, &[0], 100.0, 200.0, k);
+        }
+        assert_eq!(r.fire_of(0), 0, "back to the fire left longest ago");
+        // as many UAVs as fires: each keeps its own
+        let mut two = FireRounds::default();
+        let uavs = [pt(-50.0, 500.0), pt(6000.0, -50.0)];
+        for k in 0..500 {
+            two.update(&fires, &uavs, &[0, 1], 100.0, 200.0, k);
+        }
+        assert_eq!((two.fire_of(0), two.fire_of(1)), (0, 1));
     }
 
     #[test]
