@@ -1953,6 +1953,20 @@ fn the_loop_follows_each_of_several_fires() {
     };
     let (code, e) = loop_run("two.csv", "two", &[]);
     assert_eq!(code, Some(0), "{e}");
+    // the same bytes on one thread as on two
+    let o = command()
+        .env("RAYON_NUM_THREADS", "1")
+        .args(["monitor", "--landscape", "demo", "--minutes", "40", "--uavs", "3", "--seed", "5", "--ignition"])
+        .arg(d.join("two.csv"))
+        .arg("--out")
+        .arg(d.join("two-1t"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for name in ["metrics.csv", "perimeters.csv", "uavs.csv", "state.json", "perimeters.geojson"] {
+        let read = |dir: &str| std::fs::read(d.join(dir).join(name)).unwrap();
+        assert_eq!(read("two"), read("two-1t"), "{name}: 1 thread against 2");
+    }
     let perims = std::fs::read_to_string(d.join("two").join("perimeters.csv")).unwrap();
     assert!(perims.lines().next().unwrap().ends_with(",fire"), "a fire column");
     // both true fires start at their points, each the 10-m circle
