@@ -67,8 +67,9 @@ impl LoopFires {
 /// holds one of its sampled vertices (fires that merged share one), and a fire no polygon holds
 /// keeps its ring. Empty `polygons` keep `before`.
 pub fn kept_after_step(before: &[Vec<Point>], polygons: Vec<Polygon>) -> Vec<Vec<Point>> {
+    // (of equal areas the last, as the one-fire loop always took)
     let largest = |among: &mut dyn Iterator<Item = usize>| {
-        among.max_by(|&a, &b| polygons[a].area_m2().total_cmp(&polygons[b].area_m2()).then(b.cmp(&a)))
+        among.max_by(|&a, &b| polygons[a].area_m2().total_cmp(&polygons[b].area_m2()))
     };
     if before.len() <= 1 {
         return match largest(&mut (0..polygons.len())) {

@@ -805,27 +805,15 @@ impl SpreadModel for InFrame<'_, '_> {
 
 /// One step of Δt of a single-perimeter front on the landscape (see the module docs).
 pub fn step_front(front: &mut Front, fire: &mut LandscapeFire<'_>, origin: Point, dt_s: f64, p: &FrontsParams) {
-    let mut fronts = Fronts::from_rings(std::slice::from_ref(&front.ring), front.t_min);
-    fronts.step(&mut InFrame { fire, origin }, dt_s, p);
-    let largest = fronts.polygons.into_iter().max_by(|a, b| a.area_m2().total_cmp(&b.area_m2()));
-    if let Some(poly) = largest {
-        if poly.outer.len() >= 3 {
-            front.ring = poly.outer;
-        }
-    }
-    front.t_min += dt_s / 60.0;
+    let mut fires = LoopFires { rings: vec![std::mem::take(&mut front.ring)], t_min: front.t_min };
+    step_fires(&mut fires, fire, origin, dt_s, p);
+    front.ring = fires.rings.pop().unwrap_or_default();
+    front.t_min = fires.t_min;
 }
 
 /// [`step_front`] for a set of separate fires: stepped together as one [`Fronts`] (fires that
-/// meet merge), each keeping its largest polygon ([`kept_after_step`]). One fire is
-/// [`step_front`].
+/// meet merge), each keeping its largest polygon ([`kept_after_step`]).
 pub fn step_fires(fires: &mut LoopFires, fire: &mut LandscapeFire<'_>, origin: Point, dt_s: f64, p: &FrontsParams) {
-    if let [ring] = fires.rings.as_mut_slice() {
-        let mut f = Front { ring: std::mem::take(ring), t_min: fires.t_min };
-        step_front(&mut f, fire, origin, dt_s, p);
-        (*ring, fires.t_min) = (f.ring, f.t_min);
-        return;
-    }
     let mut fronts = Fronts::from_rings(&fires.rings, fires.t_min);
     fronts.step(&mut InFrame { fire, origin }, dt_s, p);
     fires.rings = kept_after_step(&fires.rings, fronts.polygons);
